@@ -1,0 +1,141 @@
+// The illumination equation i_tot = i_amb + sum_k (i_diff^k + i_spec^k) with the five reflection models.
+// Formulas and sources: docs/models.md. src/shading/oracle.rs is the same code in f64; keep them in step,
+// including every guard below (each is listed with its reason in docs/models.md).
+#ifndef ILLUMINATION_GLSL
+#define ILLUMINATION_GLSL
+
+const float PI = 3.14159265358979;
+const float MIN_ROUGHNESS = 0.01;
+const float MIN_ISOTROPY = 0.01;
+const float MIN_COSINE = 1e-4;
+const float MIN_LENGTH2 = 1e-12;
+
+// x^e for x >= 0 with 0^0 = 1 (its limit); GLSL leaves pow(0, e <= 0) undefined.
+float safe_pow(float x, float e) {
+    if (x <= 0.0) {
+        return e <= 0.0 ? 1.0 : 0.0;
+    }
+    return pow(x, e);
+}
+
+// Unpolarised Fresnel reflectance of a dielectric (Cook & Torrance 1982, eq. in the appendix).
+float fresnel_dielectric(float c, float eta) {
+    float g2 = eta * eta + c * c - 1.0;
+    if (g2 <= 0.0) {
+        return 1.0; // total internal reflection
+    }
+    float g = sqrt(g2);
+    float a = (g - c) / (g + c);
+    float b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+    return 0.5 * a * a * (1.0 + b * b);
+}
+
+// Tangent orthogonalised against n (Gram-Schmidt); any perpendicular when the tangent is missing or parallel.
+vec3 tangent_frame(vec3 n, vec3 t) {
+    vec3 o = t - n * dot(n, t);
+    float o2 = dot(o, o);
+    if (o2 > MIN_LENGTH2) {
+        return o * inversesqrt(o2);
+    }
+    vec3 a = abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+    return normalize(a - n * dot(n, a));
+}
+
+// The specular factor of one light: i_spec = m_spec * S_spec * specular_factor(...).
+// n, v, l are unit vectors with n.l > 0; physical models return pi * f_spec * (n.l) so that they share the
+// lecture's scale, in which a white Lambertian surface gives i_diff = S_diff (n.l).
+float specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
+    float shininess = max(params.x, 0.0);
+    if (REFLECTION == REFLECT_PHONG) {
+        vec3 r = 2.0 * nl * n - l;
+        return safe_pow(max(dot(v, r), 0.0), shininess);
+    }
+    vec3 hv = l + v;
+    float h2 = dot(hv, hv);
+    if (h2 <= MIN_LENGTH2) {
+        return 0.0; // l = -v: the half vector is undefined (viewer looks into the light from behind)
+    }
+    vec3 h = hv * inversesqrt(h2);
+    float nh = dot(n, h);
+    if (REFLECTION == REFLECT_BLINN_PHONG) {
+        return safe_pow(max(nh, 0.0), shininess);
+    }
+    float nv = dot(n, v);
+    if (nv <= 0.0) {
+        return 0.0; // viewer below the shading horizon (interpolated normals at silhouettes)
+    }
+    nv = min(max(nv, MIN_COSINE), 1.0);
+    nh = clamp(nh, MIN_COSINE, 1.0);
+    float vh = clamp(dot(v, h), MIN_COSINE, 1.0);
+    float roughness = clamp(params.y, MIN_ROUGHNESS, 1.0);
+    float eta = max(params.z, 1.0);
+    if (REFLECTION == REFLECT_COOK_TORRANCE) {
+        float m2 = roughness * roughness;
+        float nh2 = nh * nh;
+        float d = exp((nh2 - 1.0) / (nh2 * m2)) / (PI * m2 * nh2 * nh2);
+        float g = min(1.0, min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh));
+        float f = fresnel_dielectric(vh, eta);
+        // pi * D F G / (4 (n.l)(n.v)) * (n.l)
+        return PI * d * f * g / (4.0 * nv);
+    }
+    // Schlick 1994: rational zenith Z(t), azimuth A(w), Smith-like G, Fresnel approximation.
+    float r = roughness * roughness;
+    float p = clamp(params.w, MIN_ISOTROPY, 1.0);
+    float f0 = (eta - 1.0) / (eta + 1.0);
+    f0 *= f0;
+    float s = f0 + (1.0 - f0) * pow(max(1.0 - vh, 0.0), 5.0);
+    float zd = 1.0 + r * nh * nh - nh * nh;
+    float z = r / (zd * zd);
+    vec3 hp = h - n * nh;
+    float hp2 = dot(hp, hp);
+    float a = 1.0; // h along n: the azimuth is undefined and A's isotropic value is used
+    if (hp2 > MIN_LENGTH2) {
+        float w = dot(hp, t) * inversesqrt(hp2);
+        float w2 = w * w;
+        a = sqrt(p / (p * p - p * p * w2 + w2));
+    }
+    float gv = nv / (r - r * nv + nv);
+    float gl = nl / (r - r * nl + nl);
+    float d = gv * gl * z * a / (4.0 * PI * nv * nl) + (1.0 - gv * gl) / PI;
+    return PI * s * d * nl;
+}
+
+// The illumination equation at one surface point. `normal` and `tangent` need not be unit length.
+vec3 illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms) {
+    vec3 to_eye = frame.eye.xyz - position;
+    float v2 = dot(to_eye, to_eye);
+    float n2 = dot(normal, normal);
+    vec3 n = n2 > MIN_LENGTH2 ? normal * inversesqrt(n2) : vec3(0.0, 0.0, 1.0);
+    vec3 v = v2 > MIN_LENGTH2 ? to_eye * inversesqrt(v2) : n;
+    if (n2 <= MIN_LENGTH2) {
+        n = v; // zero-length normal: shade as if the surface faced the viewer
+    }
+    vec3 color = vec3(0.0);
+    if ((terms & TERM_AMBIENT) != 0u) {
+        color += m.ambient.rgb * frame.ambient.rgb;
+    }
+    vec3 t = REFLECTION == REFLECT_SCHLICK ? tangent_frame(n, tangent.xyz) : vec3(0.0);
+    uint count = min(frame.counts.x, MAX_LIGHTS);
+    for (uint k = 0u; k < count; ++k) {
+        Light light = frame.lights[k];
+        vec3 lv = light.position.xyz - light.position.w * position;
+        float l2 = dot(lv, lv);
+        if (l2 <= MIN_LENGTH2) {
+            continue; // a point light on the surface has no direction
+        }
+        vec3 l = lv * inversesqrt(l2);
+        float nl = dot(n, l);
+        if (nl <= 0.0) {
+            continue; // light behind the surface: neither diffuse nor specular
+        }
+        if ((terms & TERM_DIFFUSE) != 0u) {
+            color += m.diffuse.rgb * light.diffuse.rgb * nl;
+        }
+        if (REFLECTION != REFLECT_LAMBERT && (terms & TERM_SPECULAR) != 0u) {
+            color += m.specular.rgb * light.specular.rgb * specular_factor(n, v, l, nl, t, m.params);
+        }
+    }
+    return color;
+}
+
+#endif

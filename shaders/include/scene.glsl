@@ -1,0 +1,48 @@
+// Resources of the forward pass: the per-frame uniform block, the per-object storage buffer and the push
+// constants. Layouts mirror `shadelab::render::gpu` (std140 / std430); tests check the Rust sizes.
+#ifndef SCENE_GLSL
+#define SCENE_GLSL
+
+const uint MAX_LIGHTS = 16u;
+
+const uint TERM_AMBIENT = 1u;
+const uint TERM_DIFFUSE = 2u;
+const uint TERM_SPECULAR = 4u;
+
+struct Light {
+    vec4 position; // w = 1: point light at xyz; w = 0: directional, xyz points towards the light
+    vec4 diffuse;  // rgb S_diff
+    vec4 specular; // rgb S_spec
+};
+
+struct Material {
+    vec4 ambient;  // rgb m_amb
+    vec4 diffuse;  // rgb m_diff
+    vec4 specular; // rgb m_spec
+    vec4 params;   // x m_shi, y roughness, z index of refraction, w Schlick isotropy p
+};
+
+struct Object {
+    mat4 model;
+    mat4 normal_matrix; // inverse transpose of the model matrix's upper 3x3, in a mat4 for alignment
+    Material material;
+};
+
+layout(set = 0, binding = 0, std140) uniform Frame {
+    mat4 view_proj;
+    vec4 eye;       // xyz camera position
+    vec4 ambient;   // rgb S_amb
+    uvec4 counts;   // x number of lights in use
+    Light lights[MAX_LIGHTS];
+} frame;
+
+layout(set = 0, binding = 1, std430) readonly buffer Objects {
+    Object objects[];
+};
+
+layout(push_constant) uniform Push {
+    uint object; // index into objects[]
+    uint terms;  // TERM_* mask: a push constant so toggling terms never needs another pipeline
+} pc;
+
+#endif

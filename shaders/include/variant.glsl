@@ -1,0 +1,28 @@
+// Specialization constants shared by every stage of the forward pass. Their ids and meanings mirror
+// `shadelab::shading::SpecConstants` (src/shading/variant.rs); a test checks the Rust side's layout.
+#ifndef VARIANT_GLSL
+#define VARIANT_GLSL
+
+const uint INTERP_FLAT = 0u;
+const uint INTERP_GOURAUD = 1u;
+const uint INTERP_PHONG = 2u;
+
+const uint REFLECT_LAMBERT = 0u;
+const uint REFLECT_PHONG = 1u;
+const uint REFLECT_BLINN_PHONG = 2u;
+const uint REFLECT_COOK_TORRANCE = 3u;
+const uint REFLECT_SCHLICK = 4u;
+
+// What the fragment shader writes: the shaded colour, or one of the float AOVs tests and the CPU reference read.
+const uint OUTPUT_SHADE = 0u;
+const uint OUTPUT_POSITION = 1u;  // xyz world position, w object index + 1 (0 = background)
+const uint OUTPUT_NORMAL = 2u;    // xyz interpolated normal before renormalisation
+const uint OUTPUT_TANGENT = 3u;   // xyzw interpolated tangent and handedness
+const uint OUTPUT_PRIMITIVE = 4u; // x primitive index, y object index + 1
+const uint OUTPUT_UV = 5u;        // xy texture coordinates
+
+layout(constant_id = 0) const uint INTERPOLATION = INTERP_PHONG;
+layout(constant_id = 1) const uint REFLECTION = REFLECT_BLINN_PHONG;
+layout(constant_id = 2) const uint OUTPUT = OUTPUT_SHADE;
+
+#endif

@@ -1,0 +1,306 @@
+//! The headless renderer: draws a scene into an offscreen target, copies it to a host-visible buffer,
+//! waits on a fence and hands back the pixels. Tests, `shadelab render` and later the benchmarks use it.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::image::{FloatImage, Rgba8Image};
+use super::target::{Offscreen, TargetFormat};
+use crate::render::gpu::FrameUniforms;
+use crate::render::{DrawSettings, ForwardPass, GpuScene};
+use crate::scene::Scene;
+use crate::shading::{Output, Terms, Variant};
+use crate::vk::{Context, Error, Fence, Result, VkResultExt, subresource_range};
+
+/// What to render.
+#[derive(Debug, Clone, Copy)]
+pub struct RenderRequest {
+    /// Interpolation × reflection for objects without their own.
+    pub variant: Variant,
+    /// Which terms of the equation.
+    pub terms: Terms,
+    /// Shaded colour or an AOV.
+    pub output: Output,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+}
+
+impl RenderRequest {
+    /// The full equation, shaded, at `width` × `height`.
+    pub fn new(variant: Variant, width: u32, height: u32) -> Self {
+        Self {
+            variant,
+            terms: Terms::ALL,
+            output: Output::Shade,
+            width,
+            height,
+        }
+    }
+}
+
+/// A scene on the GPU with everything needed to render it offscreen.
+pub struct HeadlessRenderer {
+    target: Option<Offscreen>,
+    gpu: GpuScene,
+    pass: ForwardPass,
+    pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    scene: Scene,
+    ctx: Arc<Context>,
+}
+
+impl HeadlessRenderer {
+    /// Uploads `scene` and prepares the forward pass.
+    pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Self> {
+        let pass = ForwardPass::new(ctx)?;
+        let gpu = GpuScene::new(ctx, pass.set_layout(), &scene)?;
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: the device is valid; the pool is destroyed in Drop after the last submission is waited on.
+        let pool =
+            unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .command_buffer_count(1);
+        // SAFETY: pool was just created.
+        let cmd = match unsafe { ctx.device().allocate_command_buffers(&alloc) } {
+            Ok(c) => c[0],
+            Err(e) => {
+                // SAFETY: nothing uses the pool yet.
+                unsafe { ctx.device().destroy_command_pool(pool, None) };
+                return Err(e).ctx("vkAllocateCommandBuffers");
+            }
+        };
+        ctx.name(pool, "headless command pool");
+        ctx.name(cmd, "headless command buffer");
+        Ok(Self {
+            target: None,
+            gpu,
+            pass,
+            pool,
+            cmd,
+            scene,
+            ctx: ctx.clone(),
+        })
+    }
+
+    /// The scene being rendered.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The forward pass (pipeline count and creation time).
+    pub fn pass(&self) -> &ForwardPass {
+        &self.pass
+    }
+
+    /// Renders into an RGBA32F target and returns linear floats.
+    pub fn render_float(&mut self, request: &RenderRequest) -> Result<FloatImage> {
+        let bytes = self.render(request, TargetFormat::Float32)?;
+        let pixels = bytes
+            .chunks_exact(16)
+            .map(|p| bytemuck::pod_read_unaligned::<[f32; 4]>(p))
+            .collect();
+        Ok(FloatImage {
+            width: request.width,
+            height: request.height,
+            pixels,
+        })
+    }
+
+    /// Renders into an `R8G8B8A8_SRGB` target and returns its bytes.
+    pub fn render_srgb8(&mut self, request: &RenderRequest) -> Result<Rgba8Image> {
+        let pixels = self.render(request, TargetFormat::Srgb8)?.to_vec();
+        Ok(Rgba8Image {
+            width: request.width,
+            height: request.height,
+            pixels,
+        })
+    }
+
+    fn render(&mut self, request: &RenderRequest, format: TargetFormat) -> Result<&[u8]> {
+        let reuse = self.target.as_ref().is_some_and(|t| {
+            t.format == format
+                && t.extent()
+                    == vk::Extent2D {
+                        width: request.width,
+                        height: request.height,
+                    }
+        });
+        if !reuse {
+            self.target = None;
+            self.target = Some(Offscreen::new(
+                &self.ctx,
+                request.width,
+                request.height,
+                format,
+            )?);
+        }
+        let settings = DrawSettings {
+            variant: request.variant,
+            output: request.output,
+            terms: request.terms,
+            color_format: format.vk(),
+        };
+        self.pass.prepare(&self.scene, &settings)?;
+        let aspect = request.width as f32 / request.height as f32;
+        self.gpu
+            .write_frame(&FrameUniforms::new(&self.scene, aspect))?;
+        let clear = if request.output == Output::Shade {
+            self.scene.background.extend(1.0).to_array()
+        } else {
+            [0.0; 4]
+        };
+        let target = self
+            .target
+            .as_ref()
+            .ok_or_else(|| Error::Invalid("no target".into()))?;
+        self.record(target, &settings, clear)?;
+        let fence = Fence::new(&self.ctx, false, "headless fence")?;
+        self.ctx.submit(self.cmd, fence.raw)?;
+        fence.wait()?;
+        target.readback.mapped()
+    }
+
+    fn record(&self, target: &Offscreen, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {
+        let device = self.ctx.device();
+        let extent = target.extent();
+        let begin = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the previous submission of cmd was waited on, so it can be re-recorded.
+        unsafe {
+            device
+                .reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty())
+                .ctx("vkResetCommandBuffer")?;
+            device
+                .begin_command_buffer(self.cmd, &begin)
+                .ctx("vkBeginCommandBuffer")?;
+        }
+        let to_attachment = [
+            image_barrier(target.color.raw, vk::ImageAspectFlags::COLOR)
+                .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+                .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+                .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+            image_barrier(target.depth.raw, vk::ImageAspectFlags::DEPTH)
+                .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
+                .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
+                .dst_stage_mask(
+                    vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                        | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+                )
+                .dst_access_mask(
+                    vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE
+                        | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
+                )
+                .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
+        ];
+        let color_attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(target.color.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue {
+                color: vk::ClearColorValue { float32: clear },
+            })];
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(target.depth.view)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            });
+        let area = vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent,
+        };
+        let rendering = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&color_attachment)
+            .depth_attachment(&depth_attachment);
+        let to_transfer = [image_barrier(target.color.raw, vk::ImageAspectFlags::COLOR)
+            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+        let copy = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D {
+                width: extent.width,
+                height: extent.height,
+                depth: 1,
+            });
+        let to_host = [vk::BufferMemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COPY)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)
+            .buffer(target.readback.raw)
+            .size(vk::WHOLE_SIZE)];
+        // SAFETY: cmd is recording; every image and buffer referenced lives in `target` or `self.gpu`, which stay
+        // alive until the fence of this submission has been waited on.
+        unsafe {
+            device.cmd_pipeline_barrier2(
+                self.cmd,
+                &vk::DependencyInfo::default().image_memory_barriers(&to_attachment),
+            );
+            device.cmd_begin_rendering(self.cmd, &rendering);
+            self.pass
+                .record(self.cmd, &self.scene, &self.gpu, settings, area);
+            device.cmd_end_rendering(self.cmd);
+            device.cmd_pipeline_barrier2(
+                self.cmd,
+                &vk::DependencyInfo::default().image_memory_barriers(&to_transfer),
+            );
+            device.cmd_copy_image_to_buffer(
+                self.cmd,
+                target.color.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                target.readback.raw,
+                &[copy],
+            );
+            device.cmd_pipeline_barrier2(
+                self.cmd,
+                &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+            );
+            device
+                .end_command_buffer(self.cmd)
+                .ctx("vkEndCommandBuffer")?;
+        }
+        Ok(())
+    }
+}
+
+fn image_barrier(
+    image: vk::Image,
+    aspect: vk::ImageAspectFlags,
+) -> vk::ImageMemoryBarrier2<'static> {
+    vk::ImageMemoryBarrier2::default()
+        .image(image)
+        .subresource_range(subresource_range(aspect))
+        .old_layout(vk::ImageLayout::UNDEFINED)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+}
+
+impl Drop for HeadlessRenderer {
+    fn drop(&mut self) {
+        // SAFETY: every submission of cmd was waited on before render() returned.
+        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
+    }
+}

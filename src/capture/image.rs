@@ -1,0 +1,135 @@
+//! CPU-side images read back from the GPU: RGBA32F for exact checks, 8-bit sRGB for PNG files.
+
+use std::path::Path;
+
+/// A linear RGBA float image, rows top to bottom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloatImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` pixels.
+    pub pixels: Vec<[f32; 4]>,
+}
+
+impl FloatImage {
+    /// The pixel at column `x`, row `y`.
+    pub fn get(&self, x: u32, y: u32) -> [f32; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+
+    /// Whether every channel of every pixel is finite.
+    pub fn all_finite(&self) -> bool {
+        self.pixels.iter().flatten().all(|c| c.is_finite())
+    }
+
+    /// Encodes to 8-bit sRGB (clamping to [0, 1]), as an `R8G8B8A8_SRGB` attachment would store it.
+    pub fn to_srgb8(&self) -> Rgba8Image {
+        let pixels = self
+            .pixels
+            .iter()
+            .flat_map(|p| {
+                [
+                    srgb_byte(p[0]),
+                    srgb_byte(p[1]),
+                    srgb_byte(p[2]),
+                    (p[3].clamp(0.0, 1.0) * 255.0).round() as u8,
+                ]
+            })
+            .collect();
+        Rgba8Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        }
+    }
+}
+
+/// An 8-bit RGBA image with sRGB-encoded colour, rows top to bottom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rgba8Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `4 * width * height` bytes.
+    pub pixels: Vec<u8>,
+}
+
+impl Rgba8Image {
+    /// The RGBA bytes at column `x`, row `y`.
+    pub fn get(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = 4 * (y * self.width + x) as usize;
+        self.pixels[i..i + 4].try_into().expect("4 bytes")
+    }
+
+    /// Encodes a PNG (with the sRGB chunk) in memory.
+    pub fn encode_png(&self) -> Result<Vec<u8>, png::EncodingError> {
+        let mut out = Vec::new();
+        let mut encoder = png::Encoder::new(&mut out, self.width, self.height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(&self.pixels)?;
+        writer.finish()?;
+        Ok(out)
+    }
+
+    /// Writes a PNG to `path` atomically: a failure leaves no partial file.
+    pub fn write_png(&self, path: &Path) -> anyhow::Result<()> {
+        use anyhow::Context as _;
+        let bytes = self.encode_png().context("PNG encoding failed")?;
+        crate::util::write_atomic(path, &bytes).with_context(|| {
+            format!(
+                "cannot write {} — check that the folder exists and is writable",
+                path.display()
+            )
+        })
+    }
+
+    /// Reads an 8-bit RGBA or RGB PNG.
+    pub fn read_png(path: &Path) -> anyhow::Result<Self> {
+        use anyhow::Context as _;
+        let file =
+            std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+            .read_info()
+            .with_context(|| format!("{} is not a PNG", path.display()))?;
+        let mut buf = vec![0; reader.output_buffer_size().context("PNG too large")?];
+        let info = reader
+            .next_frame(&mut buf)
+            .with_context(|| format!("cannot decode {}", path.display()))?;
+        let pixels = match (info.color_type, info.bit_depth) {
+            (png::ColorType::Rgba, png::BitDepth::Eight) => buf[..info.buffer_size()].to_vec(),
+            (png::ColorType::Rgb, png::BitDepth::Eight) => buf[..info.buffer_size()]
+                .chunks(3)
+                .flat_map(|c| [c[0], c[1], c[2], 255])
+                .collect(),
+            other => anyhow::bail!(
+                "{}: unsupported PNG format {other:?} (8-bit RGB or RGBA expected)",
+                path.display()
+            ),
+        };
+        Ok(Self {
+            width: info.width,
+            height: info.height,
+            pixels,
+        })
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
+pub fn linear_to_srgb(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+fn srgb_byte(c: f32) -> u8 {
+    (linear_to_srgb(c) * 255.0).round() as u8
+}

@@ -1,0 +1,97 @@
+//! The offscreen render target: a colour image, a depth image and a host-visible readback buffer.
+
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::render::DEPTH_FORMAT;
+use crate::vk::{Buffer, Context, Error, Image, Result};
+
+/// Formats an offscreen target can have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TargetFormat {
+    /// `R32G32B32A32_SFLOAT`: linear floats, exact values for tests and the CPU reference.
+    Float32,
+    /// `R8G8B8A8_SRGB`: what a PNG stores; the GPU does the sRGB encoding.
+    Srgb8,
+}
+
+impl TargetFormat {
+    /// The Vulkan format.
+    pub fn vk(self) -> vk::Format {
+        match self {
+            Self::Float32 => vk::Format::R32G32B32A32_SFLOAT,
+            Self::Srgb8 => vk::Format::R8G8B8A8_SRGB,
+        }
+    }
+
+    /// Bytes per pixel.
+    pub fn bytes_per_pixel(self) -> u64 {
+        match self {
+            Self::Float32 => 16,
+            Self::Srgb8 => 4,
+        }
+    }
+}
+
+/// Images and readback buffer of one size and format.
+pub struct Offscreen {
+    /// Colour attachment, copied out after rendering.
+    pub color: Image,
+    /// Depth attachment.
+    pub depth: Image,
+    /// Where the colour lands for the CPU.
+    pub readback: Buffer,
+    /// The colour format.
+    pub format: TargetFormat,
+}
+
+impl Offscreen {
+    /// Creates a target; sizes beyond the device's `maxImageDimension2D` are an error, not a validation failure.
+    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, format: TargetFormat) -> Result<Self> {
+        let max = ctx.properties.limits.max_image_dimension2_d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(Error::Invalid(format!(
+                "image size {width}x{height} is outside 1..={max} per side on {}",
+                ctx.info.name
+            )));
+        }
+        let extent = vk::Extent2D { width, height };
+        let color = Image::new(
+            ctx,
+            extent,
+            format.vk(),
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            vk::ImageAspectFlags::COLOR,
+            "offscreen colour",
+        )?;
+        let depth = Image::new(
+            ctx,
+            extent,
+            DEPTH_FORMAT,
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+            "offscreen depth",
+        )?;
+        let size = u64::from(width) * u64::from(height) * format.bytes_per_pixel();
+        let readback = Buffer::new(
+            ctx,
+            size,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+            "readback",
+        )?;
+        Ok(Self {
+            color,
+            depth,
+            readback,
+            format,
+        })
+    }
+
+    /// Width and height.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.color.extent
+    }
+}

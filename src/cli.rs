@@ -1,0 +1,156 @@
+//! The commands behind the CLI: `render` and `devices`. `main.rs` only parses arguments and calls these.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+
+use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::scene::Scene;
+use crate::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, kind_name};
+
+/// Exit code for "no Vulkan device / loader": the user must install a driver.
+pub const EXIT_NO_DEVICE: i32 = 2;
+
+/// Options of `shadelab render`.
+#[derive(Debug, Clone)]
+pub struct RenderOptions {
+    /// A built-in scene name.
+    pub scene: String,
+    /// Interpolation.
+    pub interpolation: Interpolation,
+    /// Reflection model.
+    pub reflection: Reflection,
+    /// Term mask.
+    pub terms: Terms,
+    /// Width and height.
+    pub size: (u32, u32),
+    /// Output PNG; `None` derives `<scene>-<interp>-<reflect>.png` in the current folder.
+    pub out: Option<PathBuf>,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Validation layer on or off.
+    pub validation: bool,
+}
+
+/// Parses `WIDTHxHEIGHT` with each side in 1..=16384.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || {
+        format!(
+            "invalid size {s:?}: expected WIDTHxHEIGHT with each side from 1 to 16384, e.g. 800x600"
+        )
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(1..=16384).contains(&w) || !(1..=16384).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// Where the pipeline cache lives: `$XDG_CACHE_HOME/shadelab` or `~/.cache/shadelab`.
+pub fn default_pipeline_cache() -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
+    Some(base.join("shadelab").join("pipeline-cache.bin"))
+}
+
+/// Renders a scene to a PNG and returns the path written.
+pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
+    let scene = Scene::builtin(&options.scene).map_err(anyhow::Error::msg)?;
+    let variant = Variant::new(options.interpolation, options.reflection);
+    let out = options.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "{}-{}-{}.png",
+            scene.name, options.interpolation, options.reflection
+        ))
+    });
+    check_writable(&out)?;
+    let ctx = Context::new(&ContextOptions {
+        validation: options.validation,
+        device: options.device.clone(),
+        pipeline_cache: default_pipeline_cache(),
+    })?;
+    let mut renderer = HeadlessRenderer::new(&ctx, scene)?;
+    let request = RenderRequest {
+        variant,
+        terms: options.terms,
+        output: Output::Shade,
+        width: options.size.0,
+        height: options.size.1,
+    };
+    let image = renderer.render_srgb8(&request)?;
+    image.write_png(&out)?;
+    Ok(out)
+}
+
+/// Fails early, before any GPU work, when the output's folder is missing or the path is a folder.
+fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
+    if out.is_dir() {
+        anyhow::bail!(
+            "output {} is a folder — give a file name ending in .png",
+            out.display()
+        );
+    }
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let meta = std::fs::metadata(parent).with_context(|| {
+        format!(
+            "output folder {} does not exist — create it or choose another --out",
+            parent.display()
+        )
+    })?;
+    if !meta.is_dir() {
+        anyhow::bail!(
+            "output folder {} is not a folder — choose another --out",
+            parent.display()
+        );
+    }
+    Ok(())
+}
+
+/// Lists the Vulkan devices, marking the one `auto` would choose.
+pub fn devices() -> anyhow::Result<String> {
+    let instance = Instance::new(false)?;
+    let devices = instance.physical_devices()?;
+    if devices.is_empty() {
+        return Err(crate::vk::Error::NoDevice.into());
+    }
+    let best = devices
+        .iter()
+        .min_by_key(|(_, d)| (crate::vk::instance_kind_rank(d.kind), d.index))
+        .map(|(_, d)| d.index);
+    let mut text = String::new();
+    for (_, d) in &devices {
+        let mark = if Some(d.index) == best {
+            " (default)"
+        } else {
+            ""
+        };
+        let (major, minor, patch) = (
+            ash::vk::api_version_major(d.api_version),
+            ash::vk::api_version_minor(d.api_version),
+            ash::vk::api_version_patch(d.api_version),
+        );
+        text += &format!(
+            "{}: {} [{}] Vulkan {major}.{minor}.{patch}, {}{mark}\n",
+            d.index,
+            d.name,
+            kind_name(d.kind),
+            d.driver
+        );
+    }
+    Ok(text)
+}
+
+/// Whether an error means "no Vulkan available" (exit code [`EXIT_NO_DEVICE`]).
+pub fn is_no_device(error: &anyhow::Error) -> bool {
+    matches!(
+        error.downcast_ref::<crate::vk::Error>(),
+        Some(crate::vk::Error::NoDevice | crate::vk::Error::Loader(_))
+    )
+}

@@ -1,0 +1,118 @@
+//! The `shadelab` command line: argument parsing only; the work is in `shadelab::cli`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use shadelab::cli::{self, RenderOptions};
+use shadelab::shading::{Interpolation, Reflection, Terms};
+use shadelab::vk::DeviceSelector;
+
+/// See and measure the classic illumination models side by side.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// Vulkan device: an index or part of a name from `shadelab devices` (default: the best by type).
+    #[arg(long, global = true, default_value = "auto")]
+    device: DeviceSelector,
+    /// Turn the Khronos validation layer on (default in debug builds) or off.
+    #[arg(long, global = true, value_name = "on|off")]
+    validation: Option<OnOff>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene headlessly to a PNG (the default command).
+    Render(RenderArgs),
+    /// List the Vulkan devices.
+    Devices,
+}
+
+#[derive(Args, Default)]
+struct RenderArgs {
+    /// Built-in scene name.
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// Interpolation: flat, gouraud or phong.
+    #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
+    interp: Option<Interpolation>,
+    /// Reflection model: lambert, phong, blinn-phong, cook-torrance or schlick.
+    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
+    reflect: Option<Reflection>,
+    /// Terms of the equation, comma-separated: ambient,diffuse,specular (or all).
+    #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
+    terms: Option<Terms>,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
+    size: Option<(u32, u32)>,
+    /// Output PNG (default: <scene>-<interp>-<reflect>.png here).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum OnOff {
+    On,
+    Off,
+}
+
+fn parse<T: std::str::FromStr<Err: std::fmt::Display>>(s: &str) -> Result<T, String> {
+    s.parse().map_err(|e: T::Err| e.to_string())
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
+        .format_timestamp(None)
+        .init();
+    let cli = Cli::parse();
+    let validation = match cli.validation {
+        Some(OnOff::On) => true,
+        Some(OnOff::Off) => false,
+        None => cfg!(debug_assertions),
+    };
+    let result = match cli.command {
+        Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
+        Some(Command::Render(args)) => render(args, cli.device, validation),
+        None => render(RenderArgs::parse_defaults(), cli.device, validation),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(if cli::is_no_device(&e) {
+                cli::EXIT_NO_DEVICE as u8
+            } else {
+                1
+            })
+        }
+    }
+}
+
+impl RenderArgs {
+    fn parse_defaults() -> Self {
+        #[derive(Parser)]
+        struct Only {
+            #[command(flatten)]
+            args: RenderArgs,
+        }
+        Only::parse_from(["shadelab"]).args
+    }
+}
+
+fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow::Result<()> {
+    let options = RenderOptions {
+        scene: args.scene,
+        interpolation: args.interp.unwrap_or(Interpolation::Phong),
+        reflection: args.reflect.unwrap_or(Reflection::BlinnPhong),
+        terms: args.terms.unwrap_or_default(),
+        size: args.size.unwrap_or((800, 600)),
+        out: args.out,
+        device,
+        validation,
+    };
+    let path = cli::render(&options)?;
+    println!("{}", path.display());
+    Ok(())
+}

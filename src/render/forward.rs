@@ -1,0 +1,235 @@
+//! The forward pass: colour + depth with dynamic rendering, one pipeline per (variant, output, colour format)
+//! built lazily from the specialization constants, drawing every object of a [`GpuScene`].
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use ash::vk;
+
+use super::gpu::PushConstants;
+use super::gpu_scene::GpuScene;
+use crate::scene::{Scene, Vertex};
+use crate::shading::{Interpolation, Output, SpecConstants, Terms, Variant};
+use crate::vk::{
+    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result,
+    ShaderModule, Stage, spirv,
+};
+
+/// The depth format of every forward-pass target.
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// What identifies one forward-pass pipeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// Interpolation × reflection.
+    pub variant: Variant,
+    /// Shaded colour or an AOV.
+    pub output: Output,
+    /// The colour attachment's format.
+    pub color_format: vk::Format,
+}
+
+/// Settings of one pass over the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct DrawSettings {
+    /// The variant for objects without their own.
+    pub variant: Variant,
+    /// What the fragment shader writes.
+    pub output: Output,
+    /// Which terms of the equation are on.
+    pub terms: Terms,
+    /// The colour attachment's format.
+    pub color_format: vk::Format,
+}
+
+impl DrawSettings {
+    /// The pipeline `object` is drawn with.
+    pub fn key_for(&self, object_variant: Option<Variant>) -> PipelineKey {
+        PipelineKey {
+            variant: object_variant.unwrap_or(self.variant),
+            output: self.output,
+            color_format: self.color_format,
+        }
+    }
+}
+
+/// Shaders, layouts and the lazily filled pipeline table of the forward pass.
+pub struct ForwardPass {
+    ctx: Arc<Context>,
+    pipelines: HashMap<PipelineKey, Pipeline>,
+    creation_time: Duration,
+    layout: PipelineLayout,
+    set_layout: DescriptorSetLayout,
+    vert: ShaderModule,
+    geom: ShaderModule,
+    frag: ShaderModule,
+}
+
+impl ForwardPass {
+    /// Loads the shaders and creates the layouts; no pipeline is built yet.
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let all = vk::ShaderStageFlags::VERTEX
+            | vk::ShaderStageFlags::GEOMETRY
+            | vk::ShaderStageFlags::FRAGMENT;
+        let bindings = [
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(all),
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(1)
+                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(all),
+        ];
+        let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
+        let push = [vk::PushConstantRange {
+            stage_flags: all,
+            offset: 0,
+            size: size_of::<PushConstants>() as u32,
+        }];
+        let layout = PipelineLayout::new(ctx, &[set_layout.raw], &push, "forward pipeline layout")?;
+        Ok(Self {
+            ctx: ctx.clone(),
+            pipelines: HashMap::new(),
+            creation_time: Duration::ZERO,
+            vert: ShaderModule::new(ctx, spirv::FORWARD_VERT, "forward.vert")?,
+            geom: ShaderModule::new(ctx, spirv::FLAT_GEOM, "flat.geom")?,
+            frag: ShaderModule::new(ctx, spirv::FORWARD_FRAG, "forward.frag")?,
+            layout,
+            set_layout,
+        })
+    }
+
+    /// The descriptor-set layout a [`GpuScene`] must be created with.
+    pub fn set_layout(&self) -> vk::DescriptorSetLayout {
+        self.set_layout.raw
+    }
+
+    /// Total time spent creating pipelines so far.
+    pub fn creation_time(&self) -> Duration {
+        self.creation_time
+    }
+
+    /// Number of pipelines built so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    /// Builds the pipeline for `key` unless it exists. Pipelines are built on first use, so a scene pays only
+    /// for the variants it draws; `shadelab bench` measures the cost against building all up front.
+    pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
+        if let Some(p) = self.pipelines.get(&key) {
+            return Ok(p.raw);
+        }
+        let start = Instant::now();
+        let spec = SpecConstants::new(key.variant, key.output);
+        let entries = SpecConstants::map_entries();
+        let mut stages = vec![Stage {
+            stage: vk::ShaderStageFlags::VERTEX,
+            module: self.vert.raw,
+        }];
+        if key.variant.interpolation == Interpolation::Flat {
+            stages.push(Stage {
+                stage: vk::ShaderStageFlags::GEOMETRY,
+                module: self.geom.raw,
+            });
+        }
+        stages.push(Stage {
+            stage: vk::ShaderStageFlags::FRAGMENT,
+            module: self.frag.raw,
+        });
+        let desc = GraphicsPipelineDesc {
+            stages: &stages,
+            spec_data: bytemuck::bytes_of(&spec),
+            spec_entries: &entries,
+            vertex_bindings: &Vertex::bindings(),
+            vertex_attributes: &Vertex::attributes(),
+            color_format: key.color_format,
+            depth_format: DEPTH_FORMAT,
+            cull: vk::CullModeFlags::BACK,
+            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+        };
+        let name = format!(
+            "forward {} {} {:?}",
+            key.variant, key.output, key.color_format
+        );
+        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
+        self.creation_time += start.elapsed();
+        let raw = pipeline.raw;
+        self.pipelines.insert(key, pipeline);
+        Ok(raw)
+    }
+
+    /// Builds every pipeline the scene needs under `settings`.
+    pub fn prepare(&mut self, scene: &Scene, settings: &DrawSettings) -> Result<()> {
+        for object in &scene.objects {
+            self.ensure(settings.key_for(object.variant))?;
+        }
+        Ok(())
+    }
+
+    /// Records the draws of every object inside an active dynamic-rendering scope of size `extent`.
+    /// [`ForwardPass::prepare`] must have run for these settings.
+    pub fn record(
+        &self,
+        cmd: vk::CommandBuffer,
+        scene: &Scene,
+        gpu: &GpuScene,
+        settings: &DrawSettings,
+        viewport: vk::Rect2D,
+    ) {
+        let device = self.ctx.device();
+        let vp = vk::Viewport {
+            x: viewport.offset.x as f32,
+            y: viewport.offset.y as f32,
+            width: viewport.extent.width as f32,
+            height: viewport.extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        // SAFETY: cmd is recording inside a rendering scope whose formats match the pipelines; every bound
+        // object lives in `gpu` or `self`, which the caller keeps alive until the submission completes.
+        unsafe {
+            device.cmd_set_viewport(cmd, 0, &[vp]);
+            device.cmd_set_scissor(cmd, 0, &[viewport]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw,
+                0,
+                &[gpu.set],
+                &[],
+            );
+            let mut bound = None;
+            for (index, object) in scene.objects.iter().enumerate() {
+                let key = settings.key_for(object.variant);
+                let pipeline = self.pipelines[&key].raw;
+                if bound != Some(pipeline) {
+                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                    bound = Some(pipeline);
+                }
+                let mesh = &gpu.meshes[gpu.mesh_of[index]];
+                device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                device.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                let push = PushConstants {
+                    object: index as u32,
+                    terms: settings.terms.bits(),
+                };
+                let stages = vk::ShaderStageFlags::VERTEX
+                    | vk::ShaderStageFlags::GEOMETRY
+                    | vk::ShaderStageFlags::FRAGMENT;
+                device.cmd_push_constants(
+                    cmd,
+                    self.layout.raw,
+                    stages,
+                    0,
+                    bytemuck::bytes_of(&push),
+                );
+                device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+            }
+        }
+    }
+}

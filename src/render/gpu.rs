@@ -1,0 +1,139 @@
+//! The forward pass's GPU data layouts, mirroring `shaders/include/scene.glsl` (std140 / std430).
+
+use glam::{Mat4, Vec3};
+
+use crate::scene::{MAX_LIGHTS, Material, Object, Scene};
+
+/// One light (std140: three vec4).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GpuLight {
+    /// w = 1 point at xyz, w = 0 direction towards the light.
+    pub position: [f32; 4],
+    /// S_diff.
+    pub diffuse: [f32; 4],
+    /// S_spec.
+    pub specular: [f32; 4],
+}
+
+/// The `Frame` uniform block.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct FrameUniforms {
+    /// World to clip.
+    pub view_proj: [[f32; 4]; 4],
+    /// Camera position.
+    pub eye: [f32; 4],
+    /// S_amb.
+    pub ambient: [f32; 4],
+    /// x = number of lights.
+    pub counts: [u32; 4],
+    /// The lights; only the first `counts[0]` are read.
+    pub lights: [GpuLight; MAX_LIGHTS],
+}
+
+/// A material (std430: four vec4).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GpuMaterial {
+    /// m_amb.
+    pub ambient: [f32; 4],
+    /// m_diff.
+    pub diffuse: [f32; 4],
+    /// m_spec.
+    pub specular: [f32; 4],
+    /// m_shi, roughness, ior, isotropy.
+    pub params: [f32; 4],
+}
+
+/// One entry of the `Objects` storage buffer.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GpuObject {
+    /// Object to world.
+    pub model: [[f32; 4]; 4],
+    /// Inverse transpose of the model's upper 3×3, padded to a mat4.
+    pub normal_matrix: [[f32; 4]; 4],
+    /// The surface.
+    pub material: GpuMaterial,
+}
+
+/// The push constants of one draw.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PushConstants {
+    /// Index into the objects buffer.
+    pub object: u32,
+    /// `Terms` bits.
+    pub terms: u32,
+}
+
+fn rgb(c: Vec3) -> [f32; 4] {
+    c.extend(0.0).to_array()
+}
+
+impl FrameUniforms {
+    /// The frame block of `scene` rendered at `aspect` (width / height).
+    pub fn new(scene: &Scene, aspect: f32) -> Self {
+        let mut lights = [GpuLight {
+            position: [0.0; 4],
+            diffuse: [0.0; 4],
+            specular: [0.0; 4],
+        }; MAX_LIGHTS];
+        for (slot, light) in lights.iter_mut().zip(&scene.lights) {
+            *slot = GpuLight {
+                position: light.homogeneous().to_array(),
+                diffuse: rgb(light.diffuse),
+                specular: rgb(light.specular),
+            };
+        }
+        Self {
+            view_proj: scene.camera.view_projection(aspect).to_cols_array_2d(),
+            eye: scene.camera.position.extend(1.0).to_array(),
+            ambient: rgb(scene.ambient),
+            counts: [scene.lights.len().min(MAX_LIGHTS) as u32, 0, 0, 0],
+            lights,
+        }
+    }
+}
+
+impl From<&Material> for GpuMaterial {
+    fn from(m: &Material) -> Self {
+        Self {
+            ambient: rgb(m.ambient),
+            diffuse: rgb(m.diffuse),
+            specular: rgb(m.specular),
+            params: [m.shininess, m.roughness, m.ior, m.isotropy],
+        }
+    }
+}
+
+impl From<&Object> for GpuObject {
+    fn from(o: &Object) -> Self {
+        Self {
+            model: o.transform.to_cols_array_2d(),
+            normal_matrix: Mat4::from_mat3(o.normal_matrix()).to_cols_array_2d(),
+            material: (&o.material).into(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::mem::{offset_of, size_of};
+
+    #[test]
+    fn layouts_match_the_glsl_blocks() {
+        assert_eq!(size_of::<GpuLight>(), 48);
+        assert_eq!(offset_of!(FrameUniforms, eye), 64);
+        assert_eq!(offset_of!(FrameUniforms, ambient), 80);
+        assert_eq!(offset_of!(FrameUniforms, counts), 96);
+        assert_eq!(offset_of!(FrameUniforms, lights), 112);
+        assert_eq!(size_of::<FrameUniforms>(), 112 + 48 * MAX_LIGHTS);
+        assert_eq!(size_of::<GpuMaterial>(), 64);
+        assert_eq!(offset_of!(GpuObject, material), 128);
+        assert_eq!(size_of::<GpuObject>(), 192);
+        assert_eq!(size_of::<PushConstants>(), 8);
+    }
+}

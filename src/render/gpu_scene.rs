@@ -1,0 +1,140 @@
+//! A scene uploaded to the GPU: one vertex and index buffer per mesh, the frame uniforms, the object buffer
+//! and the descriptor set that binds them.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::gpu::{FrameUniforms, GpuObject};
+use crate::scene::{Mesh, Scene};
+use crate::vk::{Buffer, Context, DescriptorPool, Error, Result};
+
+/// One mesh's buffers.
+pub struct GpuMesh {
+    /// Vertex buffer (binding 0).
+    pub vertices: Buffer,
+    /// 32-bit index buffer.
+    pub indices: Buffer,
+    /// Number of indices.
+    pub index_count: u32,
+}
+
+/// The uploaded scene. Meshes shared between objects are uploaded once.
+pub struct GpuScene {
+    /// Meshes, indexed by `mesh_of`.
+    pub meshes: Vec<GpuMesh>,
+    /// For each object, its mesh in `meshes`.
+    pub mesh_of: Vec<usize>,
+    frame: Buffer,
+    _objects: Buffer,
+    _pool: DescriptorPool,
+    /// Set 0 of the forward pass.
+    pub set: vk::DescriptorSet,
+}
+
+impl GpuScene {
+    /// Uploads `scene` (validated first) and writes the descriptor set of `layout`.
+    pub fn new(ctx: &Arc<Context>, layout: vk::DescriptorSetLayout, scene: &Scene) -> Result<Self> {
+        scene.validate().map_err(Error::Invalid)?;
+        let mut meshes = Vec::new();
+        let mut mesh_of = Vec::new();
+        let mut seen: HashMap<*const Mesh, usize> = HashMap::new();
+        for object in &scene.objects {
+            let key = Arc::as_ptr(&object.mesh);
+            let index = match seen.get(&key) {
+                Some(&i) => i,
+                None => {
+                    meshes.push(upload_mesh(ctx, &object.mesh, &object.name)?);
+                    seen.insert(key, meshes.len() - 1);
+                    meshes.len() - 1
+                }
+            };
+            mesh_of.push(index);
+        }
+        let frame = Buffer::new(
+            ctx,
+            size_of::<FrameUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+            "frame uniforms",
+        )?;
+        let objects: Vec<GpuObject> = scene.objects.iter().map(GpuObject::from).collect();
+        let objects = Buffer::device_local(
+            ctx,
+            bytemuck::cast_slice(&objects),
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            "objects",
+        )?;
+        let sizes = [
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER,
+                descriptor_count: 1,
+            },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::STORAGE_BUFFER,
+                descriptor_count: 1,
+            },
+        ];
+        let pool = DescriptorPool::new(ctx, 1, &sizes, "scene descriptor pool")?;
+        let set = pool.allocate(layout, "scene set")?;
+        let frame_info = [vk::DescriptorBufferInfo {
+            buffer: frame.raw,
+            offset: 0,
+            range: vk::WHOLE_SIZE,
+        }];
+        let object_info = [vk::DescriptorBufferInfo {
+            buffer: objects.raw,
+            offset: 0,
+            range: vk::WHOLE_SIZE,
+        }];
+        let writes = [
+            vk::WriteDescriptorSet::default()
+                .dst_set(set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .buffer_info(&frame_info),
+            vk::WriteDescriptorSet::default()
+                .dst_set(set)
+                .dst_binding(1)
+                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .buffer_info(&object_info),
+        ];
+        // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
+        unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
+        Ok(Self {
+            meshes,
+            mesh_of,
+            frame,
+            _objects: objects,
+            _pool: pool,
+            set,
+        })
+    }
+
+    /// Writes the frame uniforms; call only while no submission that reads them is in flight.
+    pub fn write_frame(&mut self, uniforms: &FrameUniforms) -> Result<()> {
+        self.frame.write(0, bytemuck::bytes_of(uniforms))
+    }
+}
+
+fn upload_mesh(ctx: &Arc<Context>, mesh: &Mesh, name: &str) -> Result<GpuMesh> {
+    let index_count = u32::try_from(mesh.indices.len())
+        .map_err(|_| Error::Invalid(format!("{name}: too many indices")))?;
+    Ok(GpuMesh {
+        vertices: Buffer::device_local(
+            ctx,
+            bytemuck::cast_slice(&mesh.vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            &format!("{name} vertices"),
+        )?,
+        indices: Buffer::device_local(
+            ctx,
+            bytemuck::cast_slice(&mesh.indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            &format!("{name} indices"),
+        )?,
+        index_count,
+    })
+}

@@ -1,0 +1,8 @@
+//! The renderer: GPU data layouts, the uploaded scene and the forward pass.
+
+pub mod forward;
+pub mod gpu;
+mod gpu_scene;
+
+pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
+pub use gpu_scene::{GpuMesh, GpuScene};

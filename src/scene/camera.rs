@@ -1,0 +1,115 @@
+//! The camera: position, target, up, vertical field of view, near and far planes.
+
+use glam::{Mat4, Vec3, Vec4};
+
+/// A perspective camera.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Eye position (the lecture's observer; v points from the surface to here).
+    pub position: Vec3,
+    /// The point looked at.
+    pub target: Vec3,
+    /// World up.
+    pub up: Vec3,
+    /// Vertical field of view in degrees, in (0, 180).
+    pub fov_y_degrees: f32,
+    /// Near plane distance, > 0.
+    pub near: f32,
+    /// Far plane distance, > near.
+    pub far: f32,
+}
+
+impl Camera {
+    /// World to view (right-handed, looking down −z).
+    pub fn view(&self) -> Mat4 {
+        let f = (self.target - self.position).normalize();
+        let s = f.cross(self.up).normalize();
+        let u = s.cross(f);
+        let e = self.position;
+        Mat4::from_cols(
+            Vec4::new(s.x, u.x, -f.x, 0.0),
+            Vec4::new(s.y, u.y, -f.y, 0.0),
+            Vec4::new(s.z, u.z, -f.z, 0.0),
+            Vec4::new(-s.dot(e), -u.dot(e), f.dot(e), 1.0),
+        )
+    }
+
+    /// View to Vulkan clip space: depth in [0, 1], y flipped so +y is up on screen.
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        let f = 1.0 / (0.5 * self.fov_y_degrees.to_radians()).tan();
+        let (n, far) = (self.near, self.far);
+        Mat4::from_cols(
+            Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, -f, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, far / (n - far), -1.0),
+            Vec4::new(0.0, 0.0, n * far / (n - far), 0.0),
+        )
+    }
+
+    /// World to clip for a target of the given aspect ratio (width / height).
+    pub fn view_projection(&self, aspect: f32) -> Mat4 {
+        self.projection(aspect) * self.view()
+    }
+
+    /// Checks the camera describes a valid projection.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.position.is_finite() && self.target.is_finite() && self.up.is_finite()) {
+            return Err("camera position, target and up must be finite".into());
+        }
+        let forward = self.target - self.position;
+        if forward.length_squared() < 1e-12 {
+            return Err("camera target equals its position".into());
+        }
+        if forward.cross(self.up).length_squared()
+            < 1e-12 * forward.length_squared() * self.up.length_squared().max(1e-30)
+        {
+            return Err("camera up is zero or parallel to the view direction".into());
+        }
+        if !(self.fov_y_degrees > 0.0 && self.fov_y_degrees < 180.0) {
+            return Err(format!(
+                "camera fov {} must be in (0, 180) degrees",
+                self.fov_y_degrees
+            ));
+        }
+        if !(self.near > 0.0 && self.far > self.near && self.far.is_finite()) {
+            return Err(format!(
+                "camera near {} and far {} need 0 < near < far",
+                self.near, self.far
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            position: Vec3::new(0.0, 2.0, 5.0),
+            target: Vec3::new(0.0, 0.9, 0.0),
+            up: Vec3::Y,
+            fov_y_degrees: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn target_projects_to_the_centre_and_near_far_to_depth_zero_one() {
+        let c = Camera::default();
+        let vp = c.view_projection(1.5);
+        let t = vp * c.target.extend(1.0);
+        assert!((t.x / t.w).abs() < 1e-6 && (t.y / t.w).abs() < 1e-6);
+        let dir = (c.target - c.position).normalize();
+        let near = vp * (c.position + dir * c.near).extend(1.0);
+        let far = vp * (c.position + dir * c.far).extend(1.0);
+        assert!((near.z / near.w).abs() < 1e-5 && (far.z / far.w - 1.0).abs() < 1e-5);
+        // World up is screen up: Vulkan's y points down, so a point above the target has negative NDC y.
+        let above = vp * (c.target + Vec3::Y * 0.1).extend(1.0);
+        assert!(above.y / above.w < 0.0);
+    }
+}

@@ -1,0 +1,7 @@
+//! The illumination models as data: interpolation, reflection model, term mask and AOV output, the
+//! specialization constants they become, and the f64 CPU oracle that evaluates the same equations.
+
+pub mod oracle;
+mod variant;
+
+pub use variant::{Interpolation, Output, Reflection, SpecConstants, Terms, Variant};

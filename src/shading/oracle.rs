@@ -1,0 +1,404 @@
+//! The CPU shading oracle: the illumination equation and the five reflection models in f64, with the same
+//! guards as `shaders/include/illumination.glsl`. Tests check GPU pixels against it; the accuracy work uses
+//! it as the reference. Formulas and sources: docs/models.md.
+
+use std::f64::consts::PI;
+
+use glam::{DMat3, DMat4, DVec3, DVec4};
+
+use super::{Reflection, Terms};
+use crate::scene::{Material, Object, Scene};
+
+/// Below this roughness the microfacet lobes are clamped (D would overflow; the highlight is sub-pixel anyway).
+pub const MIN_ROUGHNESS: f64 = 0.01;
+/// Below this isotropy Schlick's A(w) is clamped (it diverges as p → 0).
+pub const MIN_ISOTROPY: f64 = 0.01;
+/// Smallest cosine the physical models divide by.
+pub const MIN_COSINE: f64 = 1e-4;
+/// Squared lengths at or below this are treated as zero vectors.
+pub const MIN_LENGTH2: f64 = 1e-12;
+
+/// A light in the shader's form: `position.w` = 1 point at xyz, 0 direction towards the light.
+#[derive(Debug, Clone, Copy)]
+pub struct OracleLight {
+    /// Homogeneous position or direction.
+    pub position: DVec4,
+    /// S_diff.
+    pub diffuse: DVec3,
+    /// S_spec.
+    pub specular: DVec3,
+}
+
+/// Everything about a scene the equation reads besides the surface point and material.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    /// The observer's position.
+    pub eye: DVec3,
+    /// S_amb.
+    pub ambient: DVec3,
+    /// The lights.
+    pub lights: Vec<OracleLight>,
+}
+
+impl Environment {
+    /// The environment of a scene.
+    pub fn of(scene: &Scene) -> Self {
+        Self {
+            eye: scene.camera.position.as_dvec3(),
+            ambient: scene.ambient.as_dvec3(),
+            lights: scene
+                .lights
+                .iter()
+                .map(|l| OracleLight {
+                    position: l.homogeneous().as_dvec4(),
+                    diffuse: l.diffuse.as_dvec3(),
+                    specular: l.specular.as_dvec3(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A surface point: position, normal and tangent, none of which need be unit length.
+#[derive(Debug, Clone, Copy)]
+pub struct SurfacePoint {
+    /// World position.
+    pub position: DVec3,
+    /// Normal (renormalised here; zero-length means "face the viewer").
+    pub normal: DVec3,
+    /// Tangent xyz (handedness in w is unused by the models).
+    pub tangent: DVec3,
+}
+
+/// `x^e` for `x ≥ 0` with `0^0 = 1`.
+pub fn safe_pow(x: f64, e: f64) -> f64 {
+    if x <= 0.0 {
+        if e <= 0.0 { 1.0 } else { 0.0 }
+    } else {
+        x.powf(e)
+    }
+}
+
+/// Unpolarised Fresnel reflectance of a dielectric with relative index `eta` at `c` = cos θ (Cook & Torrance 1982).
+pub fn fresnel_dielectric(c: f64, eta: f64) -> f64 {
+    let g2 = eta * eta + c * c - 1.0;
+    if g2 <= 0.0 {
+        return 1.0;
+    }
+    let g = g2.sqrt();
+    let a = (g - c) / (g + c);
+    let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+    0.5 * a * a * (1.0 + b * b)
+}
+
+fn tangent_frame(n: DVec3, t: DVec3) -> DVec3 {
+    let o = t - n * n.dot(t);
+    if o.length_squared() > MIN_LENGTH2 {
+        return o.normalize();
+    }
+    let a = if n.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+    (a - n * n.dot(a)).normalize()
+}
+
+/// The specular factor of one light, `i_spec = m_spec · S_spec · factor`; `n`, `v`, `l` unit, `nl > 0`.
+pub fn specular_factor(
+    reflection: Reflection,
+    n: DVec3,
+    v: DVec3,
+    l: DVec3,
+    nl: f64,
+    t: DVec3,
+    m: &Material,
+) -> f64 {
+    let shininess = f64::from(m.shininess).max(0.0);
+    match reflection {
+        Reflection::Lambert => return 0.0,
+        Reflection::Phong => {
+            let r = 2.0 * nl * n - l;
+            return safe_pow(v.dot(r).max(0.0), shininess);
+        }
+        _ => {}
+    }
+    let hv = l + v;
+    if hv.length_squared() <= MIN_LENGTH2 {
+        return 0.0;
+    }
+    let h = hv.normalize();
+    let nh = n.dot(h);
+    if reflection == Reflection::BlinnPhong {
+        return safe_pow(nh.max(0.0), shininess);
+    }
+    let nv = n.dot(v);
+    if nv <= 0.0 {
+        return 0.0;
+    }
+    let nv = nv.clamp(MIN_COSINE, 1.0);
+    let nh = nh.clamp(MIN_COSINE, 1.0);
+    let vh = v.dot(h).clamp(MIN_COSINE, 1.0);
+    let roughness = f64::from(m.roughness).clamp(MIN_ROUGHNESS, 1.0);
+    let eta = f64::from(m.ior).max(1.0);
+    if reflection == Reflection::CookTorrance {
+        let m2 = roughness * roughness;
+        let nh2 = nh * nh;
+        let d = ((nh2 - 1.0) / (nh2 * m2)).exp() / (PI * m2 * nh2 * nh2);
+        let g = (2.0 * nh * nv / vh).min(2.0 * nh * nl / vh).min(1.0);
+        let f = fresnel_dielectric(vh, eta);
+        return PI * d * f * g / (4.0 * nv);
+    }
+    let r = roughness * roughness;
+    let p = f64::from(m.isotropy).clamp(MIN_ISOTROPY, 1.0);
+    let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
+    let s = f0 + (1.0 - f0) * (1.0 - vh).max(0.0).powi(5);
+    let zd = 1.0 + r * nh * nh - nh * nh;
+    let z = r / (zd * zd);
+    let hp = h - n * nh;
+    let a = if hp.length_squared() > MIN_LENGTH2 {
+        let w = hp.dot(t) / hp.length();
+        (p / (p * p - p * p * w * w + w * w)).sqrt()
+    } else {
+        1.0
+    };
+    let gv = nv / (r - r * nv + nv);
+    let gl = nl / (r - r * nl + nl);
+    let d = gv * gl * z * a / (4.0 * PI * nv * nl) + (1.0 - gv * gl) / PI;
+    PI * s * d * nl
+}
+
+/// The illumination equation i_tot = i_amb + Σ_k (i_diff^k + i_spec^k) at one surface point.
+pub fn illuminate(
+    env: &Environment,
+    point: &SurfacePoint,
+    m: &Material,
+    reflection: Reflection,
+    terms: Terms,
+) -> DVec3 {
+    let to_eye = env.eye - point.position;
+    let n_in = point.normal;
+    let has_n = n_in.length_squared() > MIN_LENGTH2;
+    let mut n = if has_n { n_in.normalize() } else { DVec3::Z };
+    let v = if to_eye.length_squared() > MIN_LENGTH2 {
+        to_eye.normalize()
+    } else {
+        n
+    };
+    if !has_n {
+        n = v;
+    }
+    let mut color = DVec3::ZERO;
+    if terms.contains(Terms::AMBIENT) {
+        color += m.ambient.as_dvec3() * env.ambient;
+    }
+    let t = if reflection == Reflection::Schlick {
+        tangent_frame(n, point.tangent)
+    } else {
+        DVec3::ZERO
+    };
+    for light in &env.lights {
+        let lv = light.position.truncate() - light.position.w * point.position;
+        if lv.length_squared() <= MIN_LENGTH2 {
+            continue;
+        }
+        let l = lv.normalize();
+        let nl = n.dot(l);
+        if nl <= 0.0 {
+            continue;
+        }
+        if terms.contains(Terms::DIFFUSE) {
+            color += m.diffuse.as_dvec3() * light.diffuse * nl;
+        }
+        if reflection != Reflection::Lambert && terms.contains(Terms::SPECULAR) {
+            color += m.specular.as_dvec3()
+                * light.specular
+                * specular_factor(reflection, n, v, l, nl, t, m);
+        }
+    }
+    color
+}
+
+/// An object's vertex `i` in world space, transformed exactly as the vertex shader does.
+pub fn world_vertex(object: &Object, i: usize) -> SurfacePoint {
+    let model: DMat4 = object.transform.as_dmat4();
+    let normal_matrix: DMat3 = object.normal_matrix().as_dmat3();
+    let v = &object.mesh.vertices[i];
+    SurfacePoint {
+        position: model.transform_point3(DVec3::from(v.position.map(f64::from))),
+        normal: normal_matrix * DVec3::from(v.normal.map(f64::from)),
+        tangent: DMat3::from_mat4(model)
+            * DVec3::from([v.tangent[0], v.tangent[1], v.tangent[2]].map(f64::from)),
+    }
+}
+
+/// The colour Gouraud and flat interpolation light at each vertex of an object.
+pub fn vertex_colors(
+    env: &Environment,
+    object: &Object,
+    reflection: Reflection,
+    terms: Terms,
+) -> Vec<DVec3> {
+    (0..object.mesh.vertices.len())
+        .map(|i| {
+            illuminate(
+                env,
+                &world_vertex(object, i),
+                &object.material,
+                reflection,
+                terms,
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn env_with_light(l: DVec3) -> Environment {
+        Environment {
+            eye: DVec3::new(0.0, 0.0, 10.0),
+            ambient: DVec3::splat(0.1),
+            lights: vec![OracleLight {
+                position: l.extend(0.0),
+                diffuse: DVec3::ONE,
+                specular: DVec3::ONE,
+            }],
+        }
+    }
+
+    fn point(n: DVec3) -> SurfacePoint {
+        SurfacePoint {
+            position: DVec3::ZERO,
+            normal: n,
+            tangent: DVec3::X,
+        }
+    }
+
+    fn white() -> Material {
+        Material {
+            ambient: glam::Vec3::ONE,
+            diffuse: glam::Vec3::ONE,
+            specular: glam::Vec3::ONE,
+            ..Material::default()
+        }
+    }
+
+    #[test]
+    fn lambert_follows_the_cosine_law() {
+        for deg in [0.0f64, 30.0, 60.0, 89.0, 91.0, 180.0] {
+            let l = DVec3::new(deg.to_radians().sin(), 0.0, deg.to_radians().cos());
+            let c = illuminate(
+                &env_with_light(l),
+                &point(DVec3::Z),
+                &white(),
+                Reflection::Lambert,
+                Terms::DIFFUSE,
+            );
+            assert!(
+                (c.x - deg.to_radians().cos().max(0.0)).abs() < 1e-12,
+                "{deg}: {c}"
+            );
+        }
+    }
+
+    #[test]
+    fn phong_and_blinn_peak_at_the_mirror_direction() {
+        let n = DVec3::Z;
+        let l = DVec3::new(0.6, 0.0, 0.8);
+        let v = DVec3::new(-0.6, 0.0, 0.8);
+        let m = white();
+        assert!(
+            (specular_factor(Reflection::Phong, n, v, l, 0.8, DVec3::X, &m) - 1.0).abs() < 1e-12
+        );
+        assert!(
+            (specular_factor(Reflection::BlinnPhong, n, v, l, 0.8, DVec3::X, &m) - 1.0).abs()
+                < 1e-12
+        );
+        let off = DVec3::new(-0.5, 0.3, 0.8).normalize();
+        let r = 2.0 * 0.8 * n - l;
+        let expected = off.dot(r).powf(m.shininess as f64);
+        assert!(
+            (specular_factor(Reflection::Phong, n, off, l, 0.8, DVec3::X, &m) - expected).abs()
+                < 1e-12
+        );
+    }
+
+    #[test]
+    fn fresnel_matches_f0_at_normal_incidence_and_one_at_grazing() {
+        let eta = 1.5;
+        let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
+        assert!((fresnel_dielectric(1.0, eta) - f0).abs() < 1e-12);
+        assert!(fresnel_dielectric(MIN_COSINE, eta) > 0.99);
+        assert_eq!(fresnel_dielectric(0.5, 0.5), 1.0);
+    }
+
+    #[test]
+    fn schlick_isotropic_is_symmetric_about_the_normal_and_anisotropic_is_not() {
+        let n = DVec3::Z;
+        let l = DVec3::new(0.3, 0.0, 1.0).normalize();
+        let along = DVec3::new(-0.25, 0.0, 1.0).normalize();
+        let across = DVec3::new(0.0, -0.25, 1.0).normalize();
+        let lx = DVec3::new(0.0, 0.3, 1.0).normalize();
+        let mut m = white();
+        m.isotropy = 1.0;
+        let iso_a = specular_factor(Reflection::Schlick, n, along, l, n.dot(l), DVec3::X, &m);
+        let iso_b = specular_factor(Reflection::Schlick, n, across, lx, n.dot(lx), DVec3::X, &m);
+        assert!((iso_a - iso_b).abs() < 1e-12);
+        m.isotropy = 0.2;
+        let an_a = specular_factor(Reflection::Schlick, n, along, l, n.dot(l), DVec3::X, &m);
+        let an_b = specular_factor(Reflection::Schlick, n, across, lx, n.dot(lx), DVec3::X, &m);
+        assert!((an_a - an_b).abs() > 1e-3 * an_a.max(an_b));
+    }
+
+    #[test]
+    fn every_guard_keeps_the_result_finite() {
+        let mut nasty = white();
+        nasty.shininess = 0.0;
+        nasty.roughness = 0.0;
+        nasty.isotropy = 0.0;
+        nasty.ior = 1.0;
+        let normals = [
+            DVec3::ZERO,
+            DVec3::Z,
+            DVec3::new(1e-9, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 1e-7),
+        ];
+        let lights = [
+            DVec3::Z,
+            DVec3::X,
+            -DVec3::Z,
+            DVec3::new(0.0, 0.0, 1e-9),
+            DVec3::new(1.0, 0.0, 1e-8),
+        ];
+        for r in Reflection::ALL {
+            for n in normals {
+                for l in lights {
+                    for tangent in [DVec3::ZERO, DVec3::Z, DVec3::X] {
+                        for mat in [nasty, white()] {
+                            let mut env = env_with_light(l);
+                            env.lights.push(OracleLight {
+                                position: DVec4::new(0.0, 0.0, 0.0, 1.0),
+                                ..env.lights[0]
+                            });
+                            for eye in [
+                                DVec3::ZERO,
+                                DVec3::new(0.0, 0.0, 5.0),
+                                DVec3::new(5.0, 0.0, 1e-9),
+                            ] {
+                                env.eye = eye;
+                                let p = SurfacePoint {
+                                    position: DVec3::ZERO,
+                                    normal: n,
+                                    tangent,
+                                };
+                                let c = illuminate(&env, &p, &mat, *r, Terms::ALL);
+                                assert!(
+                                    c.is_finite(),
+                                    "{r} n={n} l={l} t={tangent} eye={eye}: {c}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,319 @@
+//! Variants described as data, enumerated the same way by the renderer, the benchmarks and the tests.
+//! The numeric values are the GLSL constants in `shaders/include/variant.glsl`.
+
+use std::fmt;
+use std::mem::{offset_of, size_of};
+use std::str::FromStr;
+
+use ash::vk;
+
+/// An unknown name, with the valid ones for the message.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} {given:?}; valid: {valid}")]
+pub struct UnknownName {
+    what: &'static str,
+    given: String,
+    valid: String,
+}
+
+/// Declares a C-like enum whose variants have stable names and GLSL values.
+macro_rules! named_enum {
+    ($(#[$meta:meta])* $name:ident, $what:literal, { $($(#[$vmeta:meta])* $variant:ident = $value:literal, $text:literal;)+ }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        #[repr(u32)]
+        pub enum $name { $($(#[$vmeta])* $variant = $value,)+ }
+
+        impl $name {
+            /// Every value, in GLSL order.
+            pub const ALL: &'static [Self] = &[$(Self::$variant,)+];
+
+            /// The name the CLI and scene files use.
+            pub const fn name(self) -> &'static str {
+                match self { $(Self::$variant => $text,)+ }
+            }
+
+            /// The value of the GLSL constant.
+            pub const fn value(self) -> u32 {
+                self as u32
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl FromStr for $name {
+            type Err = UnknownName;
+            fn from_str(s: &str) -> Result<Self, UnknownName> {
+                Self::ALL.iter().copied().find(|v| v.name() == s).ok_or_else(|| UnknownName {
+                    what: $what,
+                    given: s.to_string(),
+                    valid: Self::ALL.iter().map(|v| v.name()).collect::<Vec<_>>().join(", "),
+                })
+            }
+        }
+    };
+}
+
+named_enum!(
+    /// Where the illumination equation is evaluated and how its result spreads over a triangle.
+    Interpolation, "interpolation", {
+        /// Lit at the three vertices; the face gets their mean, C = (C1 + C2 + C3) / 3.
+        Flat = 0, "flat";
+        /// Lit at the vertices; colours interpolated across the triangle.
+        Gouraud = 1, "gouraud";
+        /// Normals and positions interpolated; the equation solved per pixel.
+        Phong = 2, "phong";
+    }
+);
+
+named_enum!(
+    /// The reflection model: which specular term joins the Lambert diffuse term.
+    Reflection, "reflection model", {
+        /// Ambient + Lambert diffuse, no specular.
+        Lambert = 0, "lambert";
+        /// Phong specular (v . r)^m_shi, r = 2 (n . l) n - l.
+        Phong = 1, "phong";
+        /// Blinn specular (n . h)^m_shi.
+        BlinnPhong = 2, "blinn-phong";
+        /// Cook-Torrance: Beckmann D, the V-cavity G, unpolarised dielectric Fresnel.
+        CookTorrance = 3, "cook-torrance";
+        /// Schlick 1994: rational zenith and azimuth (anisotropic), Smith-like G, Fresnel approximation.
+        Schlick = 4, "schlick";
+    }
+);
+
+named_enum!(
+    /// What the fragment shader writes: the shaded colour or a float AOV.
+    Output, "output", {
+        /// The illumination equation's colour.
+        Shade = 0, "shade";
+        /// World position; alpha is the object index + 1 (0 = background).
+        Position = 1, "position";
+        /// Interpolated normal before renormalisation; alpha is the object index + 1.
+        Normal = 2, "normal";
+        /// Interpolated tangent (xyz) and handedness (w).
+        Tangent = 3, "tangent";
+        /// x = primitive index within the object's mesh, y = object index + 1.
+        Primitive = 4, "primitive";
+        /// Texture coordinates; alpha is the object index + 1.
+        Uv = 5, "uv";
+    }
+);
+
+/// One interpolation × reflection combination: what a pipeline renders.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Variant {
+    /// How values spread over a triangle.
+    pub interpolation: Interpolation,
+    /// Which reflection model.
+    pub reflection: Reflection,
+}
+
+impl Variant {
+    /// A variant from its parts.
+    pub const fn new(interpolation: Interpolation, reflection: Reflection) -> Self {
+        Self {
+            interpolation,
+            reflection,
+        }
+    }
+
+    /// All 3 × 5 variants, interpolation-major.
+    pub fn all() -> impl Iterator<Item = Self> {
+        Interpolation::ALL
+            .iter()
+            .flat_map(|&i| Reflection::ALL.iter().map(move |&r| Self::new(i, r)))
+    }
+}
+
+impl Default for Variant {
+    fn default() -> Self {
+        Self::new(Interpolation::Phong, Reflection::BlinnPhong)
+    }
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.interpolation, self.reflection)
+    }
+}
+
+/// The ambient / diffuse / specular term mask. It is a push constant, not a specialization constant: toggling
+/// terms is a teaching switch that must not multiply the 15 pipelines by 8, and a branch on a push constant is
+/// uniform across the draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Terms(u32);
+
+impl Terms {
+    /// i_amb.
+    pub const AMBIENT: Self = Self(1);
+    /// Σ i_diff.
+    pub const DIFFUSE: Self = Self(2);
+    /// Σ i_spec.
+    pub const SPECULAR: Self = Self(4);
+    /// All three terms: the full equation.
+    pub const ALL: Self = Self(7);
+    const NAMED: [(&'static str, Self); 3] = [
+        ("ambient", Self::AMBIENT),
+        ("diffuse", Self::DIFFUSE),
+        ("specular", Self::SPECULAR),
+    ];
+
+    /// The mask as the shader's `TERM_*` bits.
+    pub const fn bits(self) -> u32 {
+        self.0
+    }
+
+    /// Whether every term of `other` is on.
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// The union of two masks.
+    pub const fn with(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
+impl fmt::Display for Terms {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names: Vec<_> = Self::NAMED
+            .iter()
+            .filter(|(_, t)| self.contains(*t))
+            .map(|(n, _)| *n)
+            .collect();
+        f.write_str(&names.join(","))
+    }
+}
+
+impl FromStr for Terms {
+    type Err = UnknownName;
+    /// Comma-separated term names, or `all`.
+    fn from_str(s: &str) -> Result<Self, UnknownName> {
+        if s == "all" {
+            return Ok(Self::ALL);
+        }
+        let mut terms = Self(0);
+        for part in s.split(',').map(str::trim) {
+            let found = Self::NAMED
+                .iter()
+                .find(|(n, _)| *n == part)
+                .map(|(_, t)| *t);
+            terms = terms.with(found.ok_or_else(|| UnknownName {
+                what: "term",
+                given: part.to_string(),
+                valid: "ambient, diffuse, specular (comma-separated), or all".into(),
+            })?);
+        }
+        Ok(terms)
+    }
+}
+
+/// The forward pass's specialization constants, one field per `constant_id` (GLSL `uint`, 4 bytes each).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SpecConstants {
+    /// `constant_id = 0`: INTERPOLATION.
+    pub interpolation: u32,
+    /// `constant_id = 1`: REFLECTION.
+    pub reflection: u32,
+    /// `constant_id = 2`: OUTPUT.
+    pub output: u32,
+}
+
+impl SpecConstants {
+    /// The constants that select `variant` writing `output`.
+    pub const fn new(variant: Variant, output: Output) -> Self {
+        Self {
+            interpolation: variant.interpolation.value(),
+            reflection: variant.reflection.value(),
+            output: output.value(),
+        }
+    }
+
+    /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 3] {
+        let entry = |id, offset, size| vk::SpecializationMapEntry {
+            constant_id: id,
+            offset: offset as u32,
+            size,
+        };
+        [
+            entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
+            entry(1, offset_of!(Self, reflection), size_of::<u32>()),
+            entry(2, offset_of!(Self, output), size_of::<u32>()),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn map_entries_cover_the_struct_without_overlap() {
+        let entries = SpecConstants::map_entries();
+        let mut covered = vec![false; size_of::<SpecConstants>()];
+        for (i, e) in entries.iter().enumerate() {
+            assert_eq!(e.constant_id, i as u32);
+            for b in e.offset as usize..e.offset as usize + e.size {
+                assert!(!covered[b], "byte {b} mapped twice");
+                covered[b] = true;
+            }
+        }
+        assert!(
+            covered.iter().all(|&c| c),
+            "every byte of SpecConstants is a constant"
+        );
+        let c = SpecConstants::new(
+            Variant::new(Interpolation::Gouraud, Reflection::Schlick),
+            Output::Normal,
+        );
+        let bytes = bytemuck::bytes_of(&c);
+        let read = |e: &vk::SpecializationMapEntry| {
+            u32::from_ne_bytes(bytes[e.offset as usize..][..4].try_into().unwrap())
+        };
+        assert_eq!(read(&entries[0]), 1);
+        assert_eq!(read(&entries[1]), 4);
+        assert_eq!(read(&entries[2]), 2);
+    }
+
+    #[test]
+    fn fifteen_distinct_variants() {
+        let all: Vec<_> = Variant::all().collect();
+        assert_eq!(all.len(), 15);
+        let mut unique = all.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), 15);
+    }
+
+    #[test]
+    fn names_round_trip_and_unknown_names_list_the_valid_ones() {
+        for r in Reflection::ALL {
+            assert_eq!(r.name().parse::<Reflection>(), Ok(*r));
+        }
+        let err = "gooraud".parse::<Interpolation>().unwrap_err().to_string();
+        assert!(err.contains("flat, gouraud, phong"), "{err}");
+        assert_eq!("ambient,specular".parse::<Terms>().unwrap().bits(), 5);
+        assert_eq!("all".parse::<Terms>().unwrap(), Terms::ALL);
+        assert!(
+            "ambient,glow"
+                .parse::<Terms>()
+                .unwrap_err()
+                .to_string()
+                .contains("\"glow\"")
+        );
+        assert_eq!(Terms::ALL.to_string(), "ambient,diffuse,specular");
+    }
+}

@@ -1,0 +1,161 @@
+//! Buffers allocated through gpu-allocator, freed in Drop.
+
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+
+use super::context::Context;
+use super::error::{Error, Result, VkResultExt};
+
+/// A buffer and its memory.
+pub struct Buffer {
+    ctx: Arc<Context>,
+    /// The raw handle.
+    pub raw: vk::Buffer,
+    allocation: Option<Allocation>,
+    /// Size in bytes.
+    pub size: vk::DeviceSize,
+}
+
+impl Buffer {
+    /// Creates a buffer of `size` bytes in `location` memory.
+    pub fn new(
+        ctx: &Arc<Context>,
+        size: vk::DeviceSize,
+        usage: vk::BufferUsageFlags,
+        location: MemoryLocation,
+        name: &str,
+    ) -> Result<Self> {
+        let size = size.max(4);
+        let info = vk::BufferCreateInfo::default()
+            .size(size)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: the device is valid; the buffer is destroyed in Drop.
+        let raw = unsafe { ctx.device.create_buffer(&info, None) }.ctx("vkCreateBuffer")?;
+        // SAFETY: raw was just created on this device.
+        let requirements = unsafe { ctx.device.get_buffer_memory_requirements(raw) };
+        let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear: true,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: the buffer was never bound or used.
+                unsafe { ctx.device.destroy_buffer(raw, None) };
+                return Err(e.into());
+            }
+        };
+        let buffer = Self {
+            ctx: ctx.clone(),
+            raw,
+            allocation: Some(allocation),
+            size,
+        };
+        let a = buffer.allocation.as_ref().expect("set above");
+        // SAFETY: the allocation satisfies the buffer's requirements and is not bound elsewhere.
+        unsafe { ctx.device.bind_buffer_memory(raw, a.memory(), a.offset()) }
+            .ctx("vkBindBufferMemory")?;
+        ctx.name(raw, name);
+        Ok(buffer)
+    }
+
+    /// A host-visible buffer filled with `data`.
+    pub fn with_data(
+        ctx: &Arc<Context>,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+        name: &str,
+    ) -> Result<Self> {
+        let mut buffer = Self::new(
+            ctx,
+            data.len() as u64,
+            usage,
+            MemoryLocation::CpuToGpu,
+            name,
+        )?;
+        buffer.write(0, data)?;
+        Ok(buffer)
+    }
+
+    /// A device-local buffer filled with `data` through a staging copy.
+    pub fn device_local(
+        ctx: &Arc<Context>,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+        name: &str,
+    ) -> Result<Self> {
+        let staging = Self::with_data(
+            ctx,
+            data,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            &format!("{name} (staging)"),
+        )?;
+        let buffer = Self::new(
+            ctx,
+            data.len() as u64,
+            usage | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+            name,
+        )?;
+        let region = vk::BufferCopy::default().size(data.len() as u64);
+        ctx.one_shot(|cmd| {
+            // SAFETY: both buffers are alive until the one-shot submission has completed.
+            unsafe {
+                ctx.device
+                    .cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region])
+            };
+        })?;
+        Ok(buffer)
+    }
+
+    /// Copies `data` into host-visible memory at `offset`.
+    pub fn write(&mut self, offset: usize, data: &[u8]) -> Result<()> {
+        let mapped = self.mapped_mut()?;
+        let end = offset
+            .checked_add(data.len())
+            .filter(|&e| e <= mapped.len());
+        let Some(end) = end else {
+            return Err(Error::Invalid(format!(
+                "write of {} bytes at {offset} overflows a {}-byte buffer",
+                data.len(),
+                mapped.len()
+            )));
+        };
+        mapped[offset..end].copy_from_slice(data);
+        Ok(())
+    }
+
+    /// The host-visible contents (the caller waits for the GPU's writes first).
+    pub fn mapped(&self) -> Result<&[u8]> {
+        self.allocation
+            .as_ref()
+            .and_then(Allocation::mapped_slice)
+            .ok_or_else(|| Error::Invalid("buffer memory is not host visible".into()))
+    }
+
+    fn mapped_mut(&mut self) -> Result<&mut [u8]> {
+        self.allocation
+            .as_mut()
+            .and_then(Allocation::mapped_slice_mut)
+            .ok_or_else(|| Error::Invalid("buffer memory is not host visible".into()))
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        // SAFETY: owners drop buffers only after the GPU work using them has completed.
+        unsafe { self.ctx.device.destroy_buffer(self.raw, None) };
+        if let Some(a) = self.allocation.take() {
+            if let Err(e) = self.ctx.allocator().free(a) {
+                log::warn!("freeing buffer memory failed: {e}");
+            }
+        }
+    }
+}

@@ -1,0 +1,360 @@
+//! The device context every GPU object shares: device, queue, allocator, debug names, pipeline cache and a pool
+//! for one-shot command buffers. Drop waits idle, saves the cache, drops the allocator, then the device.
+
+use std::mem::ManuallyDrop;
+use std::path::PathBuf;
+use std::str::FromStr;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use super::debug::{self, MessageCounts};
+use super::error::{Error, Result, VkResultExt};
+use super::instance::{DeviceInfo, Instance, kind_name, kind_rank};
+use super::pipeline_cache;
+
+/// Which physical device to use.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum DeviceSelector {
+    /// The best by type: discrete > integrated > virtual > CPU.
+    #[default]
+    Auto,
+    /// The N-th device in `shadelab devices`.
+    Index(usize),
+    /// The first device whose name contains this text (case-insensitive).
+    Name(String),
+}
+
+impl FromStr for DeviceSelector {
+    type Err = std::convert::Infallible;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s {
+            "" | "auto" => Self::Auto,
+            _ => s
+                .parse()
+                .map(Self::Index)
+                .unwrap_or_else(|_| Self::Name(s.to_string())),
+        })
+    }
+}
+
+/// How to create a [`Context`].
+#[derive(Debug, Clone, Default)]
+pub struct ContextOptions {
+    /// Enable VK_LAYER_KHRONOS_validation and count its messages.
+    pub validation: bool,
+    /// Which device to open.
+    pub device: DeviceSelector,
+    /// Where the pipeline cache is loaded from and saved to; `None` keeps it in memory.
+    pub pipeline_cache: Option<PathBuf>,
+}
+
+/// The shared device context. Hold it in an `Arc`; every GPU object keeps one.
+pub struct Context {
+    /// The device this context drives.
+    pub info: DeviceInfo,
+    /// Its core properties (limits, timestamp period, pipeline-cache UUID).
+    pub properties: vk::PhysicalDeviceProperties,
+    pub(crate) physical: vk::PhysicalDevice,
+    pub(crate) device: ash::Device,
+    queue: Mutex<vk::Queue>,
+    pub(crate) queue_family: u32,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    debug: Option<ash::ext::debug_utils::Device>,
+    pub(crate) pipeline_cache: vk::PipelineCache,
+    cache_path: Option<PathBuf>,
+    one_shot_pool: Mutex<vk::CommandPool>,
+    instance: Instance,
+}
+
+impl Context {
+    /// Opens the selected device with a graphics queue, the allocator and the pipeline cache.
+    pub fn new(options: &ContextOptions) -> Result<Arc<Self>> {
+        let instance = Instance::new(options.validation)?;
+        let devices = instance.physical_devices()?;
+        if devices.is_empty() {
+            return Err(Error::NoDevice);
+        }
+        let (physical, info) = select(&devices, &options.device)?;
+        // SAFETY: physical comes from this instance.
+        let properties = unsafe { instance.raw.get_physical_device_properties(physical) };
+        if properties.api_version < vk::API_VERSION_1_3 {
+            return Err(Error::Unsupported {
+                device: info.name.clone(),
+                missing: "Vulkan 1.3".into(),
+            });
+        }
+        let queue_family =
+            graphics_queue_family(&instance, physical).ok_or_else(|| Error::Unsupported {
+                device: info.name.clone(),
+                missing: "a graphics queue".into(),
+            })?;
+        check_features(&instance, physical, &info)?;
+
+        let priorities = [1.0];
+        let queues = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities)];
+        let features = vk::PhysicalDeviceFeatures::default().geometry_shader(true);
+        // maintenance4 (mandatory in 1.3) relaxes interface matching: the vertex stage hands the flat colour to a
+        // geometry shader that does not read it.
+        let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true)
+            .maintenance4(true);
+        let info_create = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queues)
+            .enabled_features(&features)
+            .push_next(&mut features13);
+        // SAFETY: the queue family and features were checked above; pointers outlive the call.
+        let device = unsafe { instance.raw.create_device(physical, &info_create, None) }
+            .ctx("vkCreateDevice")?;
+        // SAFETY: queue 0 of this family was requested.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let debug = instance
+            .debug_utils()
+            .then(|| ash::ext::debug_utils::Device::new(&instance.raw, &device));
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: device.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { device.destroy_device(None) };
+                return Err(e.into());
+            }
+        };
+        let cache_data = options
+            .pipeline_cache
+            .as_deref()
+            .map(|p| pipeline_cache::read(p, &properties))
+            .unwrap_or_default();
+        let pipeline_cache = pipeline_cache::create(&device, &cache_data)?;
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(
+                vk::CommandPoolCreateFlags::TRANSIENT
+                    | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER,
+            );
+        // SAFETY: device is valid.
+        let pool =
+            unsafe { device.create_command_pool(&pool_info, None) }.ctx("vkCreateCommandPool")?;
+        let ctx = Self {
+            info,
+            properties,
+            physical,
+            device,
+            queue: Mutex::new(queue),
+            queue_family,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            debug,
+            pipeline_cache,
+            cache_path: options.pipeline_cache.clone(),
+            one_shot_pool: Mutex::new(pool),
+            instance,
+        };
+        ctx.name(ctx.pipeline_cache, "pipeline cache");
+        ctx.name(pool, "one-shot command pool");
+        ctx.name(queue, "graphics queue");
+        log::info!(
+            "using {} ({}, {})",
+            ctx.info.name,
+            kind_name(ctx.info.kind),
+            ctx.info.driver
+        );
+        Ok(Arc::new(ctx))
+    }
+
+    /// The physical device behind this context.
+    pub fn physical_device(&self) -> vk::PhysicalDevice {
+        self.physical
+    }
+
+    /// The instance the device was made from.
+    pub fn instance(&self) -> &Instance {
+        &self.instance
+    }
+
+    /// The graphics queue family index.
+    pub fn queue_family(&self) -> u32 {
+        self.queue_family
+    }
+
+    /// The raw `ash` device.
+    pub fn device(&self) -> &ash::Device {
+        &self.device
+    }
+
+    /// Names a handle for validation messages and debuggers.
+    pub fn name<H: vk::Handle>(&self, handle: H, name: &str) {
+        debug::set_name(self.debug.as_ref(), handle, name);
+    }
+
+    /// The allocator; every allocation goes through it.
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Validation message counters (`None` when the layer is not active).
+    pub fn message_counts(&self) -> Option<Arc<MessageCounts>> {
+        self.instance.message_counts()
+    }
+
+    /// Whether the validation layer is active.
+    pub fn validation(&self) -> bool {
+        self.instance.validation
+    }
+
+    /// Records commands into a fresh command buffer, submits it and waits for its fence.
+    pub fn one_shot(&self, record: impl FnOnce(vk::CommandBuffer)) -> Result<()> {
+        let pool = self.one_shot_pool.lock().unwrap_or_else(|p| p.into_inner());
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(*pool)
+            .command_buffer_count(1);
+        // SAFETY: the pool is locked, so no other thread records from it.
+        let cmd = unsafe { self.device.allocate_command_buffers(&alloc) }
+            .ctx("vkAllocateCommandBuffers")?[0];
+        let result = self.submit_wait(cmd, record);
+        // SAFETY: the submission has completed (or never started) when submit_wait returns.
+        unsafe { self.device.free_command_buffers(*pool, &[cmd]) };
+        result
+    }
+
+    fn submit_wait(
+        &self,
+        cmd: vk::CommandBuffer,
+        record: impl FnOnce(vk::CommandBuffer),
+    ) -> Result<()> {
+        let begin = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: cmd was just allocated and is not in use.
+        unsafe { self.device.begin_command_buffer(cmd, &begin) }.ctx("vkBeginCommandBuffer")?;
+        record(cmd);
+        // SAFETY: recording started above.
+        unsafe { self.device.end_command_buffer(cmd) }.ctx("vkEndCommandBuffer")?;
+        let fence = super::sync::Fence::new(self, false, "one-shot fence")?;
+        self.submit(cmd, fence.raw)?;
+        fence.wait()
+    }
+
+    /// Submits one recorded command buffer to the graphics queue, signalling `fence` when it completes.
+    pub fn submit(&self, cmd: vk::CommandBuffer, fence: vk::Fence) -> Result<()> {
+        let cmds = [cmd];
+        let submit = vk::SubmitInfo::default().command_buffers(&cmds);
+        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: the queue is externally synchronised by its mutex; cmd is fully recorded.
+        unsafe { self.device.queue_submit(*queue, &[submit], fence) }.ctx("vkQueueSubmit")
+    }
+
+    /// Writes the pipeline cache to its file (if it has one); failures are warnings.
+    pub fn save_pipeline_cache(&self) {
+        if let Some(path) = &self.cache_path {
+            pipeline_cache::save(&self.device, self.pipeline_cache, path);
+        }
+    }
+}
+
+impl Drop for Context {
+    fn drop(&mut self) {
+        // SAFETY: every object made from this device holds an Arc to this context, so all are gone; waiting idle
+        // makes sure no submission still runs before the allocator and device are destroyed.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.save_pipeline_cache();
+            self.device
+                .destroy_pipeline_cache(self.pipeline_cache, None);
+            self.device.destroy_command_pool(
+                *self
+                    .one_shot_pool
+                    .get_mut()
+                    .unwrap_or_else(|p| p.into_inner()),
+                None,
+            );
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+        }
+    }
+}
+
+fn select(
+    devices: &[(vk::PhysicalDevice, DeviceInfo)],
+    wanted: &DeviceSelector,
+) -> Result<(vk::PhysicalDevice, DeviceInfo)> {
+    let found = match wanted {
+        DeviceSelector::Auto => devices
+            .iter()
+            .min_by_key(|(_, info)| (kind_rank(info.kind), info.index)),
+        DeviceSelector::Index(i) => devices.get(*i),
+        DeviceSelector::Name(name) => {
+            let name = name.to_lowercase();
+            devices
+                .iter()
+                .find(|(_, info)| info.name.to_lowercase().contains(&name))
+        }
+    };
+    found.cloned().ok_or_else(|| Error::DeviceNotFound {
+        wanted: match wanted {
+            DeviceSelector::Auto => "auto".into(),
+            DeviceSelector::Index(i) => i.to_string(),
+            DeviceSelector::Name(n) => n.clone(),
+        },
+        available: devices
+            .iter()
+            .map(|(_, d)| format!("{}: {}", d.index, d.name))
+            .collect::<Vec<_>>()
+            .join(", "),
+    })
+}
+
+fn graphics_queue_family(instance: &Instance, physical: vk::PhysicalDevice) -> Option<u32> {
+    // SAFETY: physical comes from this instance.
+    let families = unsafe {
+        instance
+            .raw
+            .get_physical_device_queue_family_properties(physical)
+    };
+    families
+        .iter()
+        .position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS))
+        .map(|i| i as u32)
+}
+
+fn check_features(
+    instance: &Instance,
+    physical: vk::PhysicalDevice,
+    info: &DeviceInfo,
+) -> Result<()> {
+    let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
+    let mut f = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
+    // SAFETY: physical comes from this instance; the chain lives through the call.
+    unsafe { instance.raw.get_physical_device_features2(physical, &mut f) };
+    let core = f.features;
+    let mut missing = Vec::new();
+    if core.geometry_shader == vk::FALSE {
+        missing.push("geometryShader (flat interpolation averages the three vertex colours in a geometry shader)");
+    }
+    if f13.dynamic_rendering == vk::FALSE {
+        missing.push("dynamicRendering");
+    }
+    if f13.synchronization2 == vk::FALSE {
+        missing.push("synchronization2");
+    }
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Unsupported {
+            device: info.name.clone(),
+            missing: missing.join(", "),
+        })
+    }
+}

@@ -1,0 +1,121 @@
+//! 2D images with one view, allocated through gpu-allocator, freed in Drop.
+
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+
+use super::context::Context;
+use super::error::{Result, VkResultExt};
+
+/// A device-local 2D image and its view.
+pub struct Image {
+    ctx: Arc<Context>,
+    /// The raw image.
+    pub raw: vk::Image,
+    /// A view of the whole image.
+    pub view: vk::ImageView,
+    allocation: Option<Allocation>,
+    /// Its format.
+    pub format: vk::Format,
+    /// Its size.
+    pub extent: vk::Extent2D,
+}
+
+impl Image {
+    /// Creates a single-mip, single-layer image with a view on `aspect`.
+    pub fn new(
+        ctx: &Arc<Context>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        name: &str,
+    ) -> Result<Self> {
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(format)
+            .extent(vk::Extent3D {
+                width: extent.width,
+                height: extent.height,
+                depth: 1,
+            })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(usage)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: the device is valid; the image is destroyed in Drop.
+        let raw = unsafe { ctx.device.create_image(&info, None) }.ctx("vkCreateImage")?;
+        // SAFETY: raw was just created on this device.
+        let requirements = unsafe { ctx.device.get_image_memory_requirements(raw) };
+        let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location: MemoryLocation::GpuOnly,
+            linear: false,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: the image was never bound or used.
+                unsafe { ctx.device.destroy_image(raw, None) };
+                return Err(e.into());
+            }
+        };
+        let mut image = Self {
+            ctx: ctx.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            allocation: Some(allocation),
+            format,
+            extent,
+        };
+        let a = image.allocation.as_ref().expect("set above");
+        // SAFETY: the allocation satisfies the image's requirements.
+        unsafe { ctx.device.bind_image_memory(raw, a.memory(), a.offset()) }
+            .ctx("vkBindImageMemory")?;
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(format)
+            .subresource_range(subresource_range(aspect));
+        // SAFETY: the image is bound to memory.
+        image.view =
+            unsafe { ctx.device.create_image_view(&view_info, None) }.ctx("vkCreateImageView")?;
+        ctx.name(raw, name);
+        ctx.name(image.view, &format!("{name} view"));
+        Ok(image)
+    }
+}
+
+/// The whole single-mip, single-layer range of `aspect`.
+pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange {
+        aspect_mask: aspect,
+        base_mip_level: 0,
+        level_count: 1,
+        base_array_layer: 0,
+        layer_count: 1,
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: owners drop images only after the GPU work using them has completed.
+        unsafe {
+            if self.view != vk::ImageView::null() {
+                self.ctx.device.destroy_image_view(self.view, None);
+            }
+            self.ctx.device.destroy_image(self.raw, None);
+        }
+        if let Some(a) = self.allocation.take() {
+            if let Err(e) = self.ctx.allocator().free(a) {
+                log::warn!("freeing image memory failed: {e}");
+            }
+        }
+    }
+}

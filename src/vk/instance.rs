@@ -1,0 +1,197 @@
+//! The Vulkan instance: loader, validation layer and debug messenger when asked for, and device listing.
+
+use std::ffi::{CStr, c_char};
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::debug::{MessageCounts, Messenger};
+use super::error::{Error, Result, VkResultExt};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// A loaded Vulkan instance. Dropped after every device made from it.
+pub struct Instance {
+    pub(crate) entry: ash::Entry,
+    pub(crate) raw: ash::Instance,
+    messenger: Option<Messenger>,
+    /// Whether VK_LAYER_KHRONOS_validation is active.
+    pub validation: bool,
+}
+
+/// One physical device as `shadelab devices` lists it.
+#[derive(Debug, Clone)]
+pub struct DeviceInfo {
+    /// Position in the loader's enumeration (what `--device N` takes).
+    pub index: usize,
+    /// The driver's device name.
+    pub name: String,
+    /// Discrete, integrated, virtual, CPU or other.
+    pub kind: vk::PhysicalDeviceType,
+    /// Vulkan version the device supports.
+    pub api_version: u32,
+    /// Driver name and version string (VK_KHR_driver_properties).
+    pub driver: String,
+}
+
+impl Instance {
+    /// Loads the Vulkan library and creates an instance; `validation` enables the Khronos layer when installed.
+    pub fn new(validation: bool) -> Result<Self> {
+        // SAFETY: loading the system Vulkan loader runs its initialisation; nothing else is loaded yet.
+        let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
+        // SAFETY: entry is a valid loader.
+        let api =
+            unsafe { entry.try_enumerate_instance_version() }.ctx("vkEnumerateInstanceVersion")?;
+        if api.unwrap_or(vk::API_VERSION_1_0) < vk::API_VERSION_1_3 {
+            return Err(Error::Loader("the Vulkan loader is older than 1.3".into()));
+        }
+        // SAFETY: entry is valid.
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }
+            .ctx("vkEnumerateInstanceLayerProperties")?;
+        let has_layer = layers
+            .iter()
+            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
+        // SAFETY: entry is valid.
+        let extensions = unsafe { entry.enumerate_instance_extension_properties(None) }
+            .ctx("vkEnumerateInstanceExtensionProperties")?;
+        let has_debug_utils = extensions
+            .iter()
+            .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+        if validation && !has_layer {
+            log::warn!(
+                "VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers); running without it"
+            );
+        }
+        let use_layer = validation && has_layer;
+        let use_debug = use_layer && has_debug_utils;
+
+        let app = vk::ApplicationInfo::default()
+            .application_name(c"shadelab")
+            .application_version(1)
+            .engine_name(c"shadelab")
+            .api_version(vk::API_VERSION_1_3);
+        let layer_names: Vec<*const c_char> = if use_layer {
+            vec![VALIDATION_LAYER.as_ptr()]
+        } else {
+            vec![]
+        };
+        let ext_names: Vec<*const c_char> = if use_debug {
+            vec![ash::ext::debug_utils::NAME.as_ptr()]
+        } else {
+            vec![]
+        };
+        let chained_counts = Arc::new(MessageCounts::default());
+        let mut debug_info = super::debug::create_info(&chained_counts);
+        let mut info = vk::InstanceCreateInfo::default()
+            .application_info(&app)
+            .enabled_layer_names(&layer_names)
+            .enabled_extension_names(&ext_names);
+        if use_debug {
+            info = info.push_next(&mut debug_info);
+        }
+        // SAFETY: every pointer in `info` refers to locals that outlive the call.
+        let raw = unsafe { entry.create_instance(&info, None) }.ctx("vkCreateInstance")?;
+        let messenger = if use_debug {
+            Some(Messenger::new(&entry, &raw)?)
+        } else {
+            None
+        };
+        Ok(Self {
+            entry,
+            raw,
+            messenger,
+            validation: use_layer,
+        })
+    }
+
+    /// The loader entry points (surface creation needs them).
+    pub fn entry(&self) -> &ash::Entry {
+        &self.entry
+    }
+
+    /// The raw `ash` instance.
+    pub fn raw(&self) -> &ash::Instance {
+        &self.raw
+    }
+
+    /// The validation message counters, when the messenger is active.
+    pub fn message_counts(&self) -> Option<Arc<MessageCounts>> {
+        self.messenger.as_ref().map(Messenger::counts)
+    }
+
+    /// Whether object names and the messenger are available.
+    pub fn debug_utils(&self) -> bool {
+        self.messenger.is_some()
+    }
+
+    /// Physical devices in the loader's order.
+    pub fn physical_devices(&self) -> Result<Vec<(vk::PhysicalDevice, DeviceInfo)>> {
+        // SAFETY: the instance is valid.
+        let devices =
+            unsafe { self.raw.enumerate_physical_devices() }.ctx("vkEnumeratePhysicalDevices")?;
+        Ok(devices
+            .into_iter()
+            .enumerate()
+            .map(|(index, pd)| (pd, self.describe(index, pd)))
+            .collect())
+    }
+
+    fn describe(&self, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
+        let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        let mut props = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+        // SAFETY: pd comes from this instance; the chained struct lives through the call.
+        unsafe { self.raw.get_physical_device_properties2(pd, &mut props) };
+        let p = props.properties;
+        let driver_text = format!(
+            "{} {}",
+            driver
+                .driver_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            driver
+                .driver_info_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        );
+        DeviceInfo {
+            index,
+            name: p
+                .device_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            kind: p.device_type,
+            api_version: p.api_version,
+            driver: driver_text.trim().to_string(),
+        }
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        self.messenger = None;
+        // SAFETY: every device and messenger made from this instance is gone (devices hold an Arc to it).
+        unsafe { self.raw.destroy_instance(None) };
+    }
+}
+
+/// Preference order for automatic device choice: discrete > integrated > virtual > CPU > other.
+pub fn kind_rank(kind: vk::PhysicalDeviceType) -> u32 {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+/// A human name for a device type.
+pub fn kind_name(kind: vk::PhysicalDeviceType) -> &'static str {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+        vk::PhysicalDeviceType::CPU => "CPU",
+        _ => "other",
+    }
+}

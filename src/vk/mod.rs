@@ -1,0 +1,25 @@
+//! Thin Vulkan wrappers with no scene knowledge: instance, device context, buffers, images, shaders,
+//! pipelines, sync, debug messages and the pipeline cache. Everything frees itself in Drop.
+
+mod buffer;
+mod context;
+mod debug;
+mod error;
+mod image;
+mod instance;
+mod pipeline;
+pub mod pipeline_cache;
+mod shader;
+mod sync;
+
+pub use buffer::Buffer;
+pub use context::{Context, ContextOptions, DeviceSelector};
+pub use debug::MessageCounts;
+pub use error::{Error, Result, VkResultExt};
+pub use image::{Image, subresource_range};
+pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
+pub use pipeline::{
+    DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage,
+};
+pub use shader::{ShaderModule, spirv};
+pub use sync::Fence;

@@ -1,0 +1,262 @@
+//! Graphics pipelines from one value-type description, pipeline layouts and descriptor-set layouts.
+//! Every pipeline goes through the context's `VkPipelineCache`.
+
+use std::ffi::CStr;
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::context::Context;
+use super::error::{Result, VkResultExt};
+
+/// One shader stage of a pipeline.
+#[derive(Clone, Copy)]
+pub struct Stage {
+    /// Which stage.
+    pub stage: vk::ShaderStageFlags,
+    /// The module.
+    pub module: vk::ShaderModule,
+}
+
+/// Everything that defines a graphics pipeline for dynamic rendering.
+pub struct GraphicsPipelineDesc<'a> {
+    /// Stages, entry point `main`.
+    pub stages: &'a [Stage],
+    /// Specialization data shared by every stage.
+    pub spec_data: &'a [u8],
+    /// Where each constant id sits in `spec_data`.
+    pub spec_entries: &'a [vk::SpecializationMapEntry],
+    /// Vertex buffer bindings.
+    pub vertex_bindings: &'a [vk::VertexInputBindingDescription],
+    /// Vertex attributes.
+    pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
+    /// The colour attachment's format.
+    pub color_format: vk::Format,
+    /// The depth attachment's format (`UNDEFINED` for none).
+    pub depth_format: vk::Format,
+    /// Face culling.
+    pub cull: vk::CullModeFlags,
+    /// Which winding is front facing.
+    pub front_face: vk::FrontFace,
+}
+
+/// A pipeline, destroyed in Drop.
+pub struct Pipeline {
+    ctx: Arc<Context>,
+    /// The raw handle.
+    pub raw: vk::Pipeline,
+}
+
+const MAIN: &CStr = c"main";
+
+impl Pipeline {
+    /// Builds a graphics pipeline (viewport and scissor are dynamic).
+    pub fn graphics(
+        ctx: &Arc<Context>,
+        layout: vk::PipelineLayout,
+        desc: &GraphicsPipelineDesc,
+        name: &str,
+    ) -> Result<Self> {
+        let spec = vk::SpecializationInfo::default()
+            .map_entries(desc.spec_entries)
+            .data(desc.spec_data);
+        let stages: Vec<_> = desc
+            .stages
+            .iter()
+            .map(|s| {
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(s.stage)
+                    .module(s.module)
+                    .name(MAIN)
+                    .specialization_info(&spec)
+            })
+            .collect();
+        let vertex = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(desc.vertex_bindings)
+            .vertex_attribute_descriptions(desc.vertex_attributes);
+        let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default()
+            .viewport_count(1)
+            .scissor_count(1);
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(desc.cull)
+            .front_face(desc.front_face)
+            .line_width(1.0);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let has_depth = desc.depth_format != vk::Format::UNDEFINED;
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(has_depth)
+            .depth_write_enable(has_depth)
+            .depth_compare_op(vk::CompareOp::LESS);
+        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
+            .color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend =
+            vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let color_formats = [desc.color_format];
+        let mut rendering = vk::PipelineRenderingCreateInfo::default()
+            .color_attachment_formats(&color_formats)
+            .depth_attachment_format(desc.depth_format);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex)
+            .input_assembly_state(&assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout)
+            .push_next(&mut rendering);
+        // SAFETY: every pointer in `info` refers to locals that outlive the call; modules and layout are alive.
+        let raw = unsafe {
+            ctx.device
+                .create_graphics_pipelines(ctx.pipeline_cache, &[info], None)
+        }
+        .map_err(|(_, e)| e)
+        .ctx("vkCreateGraphicsPipelines")?[0];
+        ctx.name(raw, name);
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        // SAFETY: owners drop pipelines only after the command buffers using them have completed.
+        unsafe { self.ctx.device.destroy_pipeline(self.raw, None) };
+    }
+}
+
+/// A pipeline layout, destroyed in Drop.
+pub struct PipelineLayout {
+    ctx: Arc<Context>,
+    /// The raw handle.
+    pub raw: vk::PipelineLayout,
+}
+
+impl PipelineLayout {
+    /// A layout over descriptor-set layouts and push-constant ranges.
+    pub fn new(
+        ctx: &Arc<Context>,
+        sets: &[vk::DescriptorSetLayout],
+        push: &[vk::PushConstantRange],
+        name: &str,
+    ) -> Result<Self> {
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(sets)
+            .push_constant_ranges(push);
+        // SAFETY: the set layouts are alive.
+        let raw = unsafe { ctx.device.create_pipeline_layout(&info, None) }
+            .ctx("vkCreatePipelineLayout")?;
+        ctx.name(raw, name);
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        // SAFETY: dropped after every pipeline made with it.
+        unsafe { self.ctx.device.destroy_pipeline_layout(self.raw, None) };
+    }
+}
+
+/// A descriptor-set layout, destroyed in Drop.
+pub struct DescriptorSetLayout {
+    ctx: Arc<Context>,
+    /// The raw handle.
+    pub raw: vk::DescriptorSetLayout,
+}
+
+impl DescriptorSetLayout {
+    /// A layout of the given bindings.
+    pub fn new(
+        ctx: &Arc<Context>,
+        bindings: &[vk::DescriptorSetLayoutBinding],
+        name: &str,
+    ) -> Result<Self> {
+        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
+        // SAFETY: the device is valid.
+        let raw = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }
+            .ctx("vkCreateDescriptorSetLayout")?;
+        ctx.name(raw, name);
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+}
+
+impl Drop for DescriptorSetLayout {
+    fn drop(&mut self) {
+        // SAFETY: dropped after the pipeline layouts and pools that use it.
+        unsafe {
+            self.ctx
+                .device
+                .destroy_descriptor_set_layout(self.raw, None)
+        };
+    }
+}
+
+/// A descriptor pool, destroyed in Drop (which frees its sets).
+pub struct DescriptorPool {
+    ctx: Arc<Context>,
+    /// The raw handle.
+    pub raw: vk::DescriptorPool,
+}
+
+impl DescriptorPool {
+    /// A pool for `max_sets` sets with the given sizes.
+    pub fn new(
+        ctx: &Arc<Context>,
+        max_sets: u32,
+        sizes: &[vk::DescriptorPoolSize],
+        name: &str,
+    ) -> Result<Self> {
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(max_sets)
+            .pool_sizes(sizes);
+        // SAFETY: the device is valid.
+        let raw = unsafe { ctx.device.create_descriptor_pool(&info, None) }
+            .ctx("vkCreateDescriptorPool")?;
+        ctx.name(raw, name);
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+
+    /// Allocates one set of `layout`.
+    pub fn allocate(
+        &self,
+        layout: vk::DescriptorSetLayout,
+        name: &str,
+    ) -> Result<vk::DescriptorSet> {
+        let layouts = [layout];
+        let info = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(self.raw)
+            .set_layouts(&layouts);
+        // SAFETY: pool and layout are alive.
+        let set = unsafe { self.ctx.device.allocate_descriptor_sets(&info) }
+            .ctx("vkAllocateDescriptorSets")?[0];
+        self.ctx.name(set, name);
+        Ok(set)
+    }
+}
+
+impl Drop for DescriptorPool {
+    fn drop(&mut self) {
+        // SAFETY: dropped after the command buffers that bound its sets have completed.
+        unsafe { self.ctx.device.destroy_descriptor_pool(self.raw, None) };
+    }
+}

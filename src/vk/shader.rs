@@ -1,0 +1,44 @@
+//! Shader modules from the SPIR-V that build.rs embeds.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::context::Context;
+use super::error::{Error, Result, VkResultExt};
+
+/// SPIR-V compiled from `shaders/` by build.rs.
+pub mod spirv {
+    include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+}
+
+/// A shader module, destroyed in Drop.
+pub struct ShaderModule {
+    ctx: Arc<Context>,
+    /// The raw handle.
+    pub raw: vk::ShaderModule,
+}
+
+impl ShaderModule {
+    /// Creates a module from SPIR-V bytes (read with `ash::util::read_spv`, which handles alignment).
+    pub fn new(ctx: &Arc<Context>, bytes: &[u8], name: &'static str) -> Result<Self> {
+        let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))
+            .map_err(|source| Error::Spirv { name, source })?;
+        let info = vk::ShaderModuleCreateInfo::default().code(&words);
+        // SAFETY: words is valid SPIR-V produced by shaderc.
+        let raw =
+            unsafe { ctx.device.create_shader_module(&info, None) }.ctx("vkCreateShaderModule")?;
+        ctx.name(raw, name);
+        Ok(Self {
+            ctx: ctx.clone(),
+            raw,
+        })
+    }
+}
+
+impl Drop for ShaderModule {
+    fn drop(&mut self) {
+        // SAFETY: modules may be destroyed once the pipelines using them are created.
+        unsafe { self.ctx.device.destroy_shader_module(self.raw, None) };
+    }
+}
