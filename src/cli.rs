@@ -35,11 +35,7 @@ pub struct RenderOptions {
 
 /// Parses `WIDTHxHEIGHT` with each side in 1..=16384.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || {
-        format!(
-            "invalid size {s:?}: expected WIDTHxHEIGHT with each side from 1 to 16384, e.g. 800x600"
-        )
-    };
+    let bad = || format!("invalid size {s:?}: expected WIDTHxHEIGHT with each side from 1 to 16384, e.g. 800x600");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
@@ -62,10 +58,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     let scene = Scene::builtin(&options.scene).map_err(anyhow::Error::msg)?;
     let variant = Variant::new(options.interpolation, options.reflection);
     let out = options.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!(
-            "{}-{}-{}.png",
-            scene.name, options.interpolation, options.reflection
-        ))
+        PathBuf::from(format!("{}-{}-{}.png", scene.name, options.interpolation, options.reflection))
     });
     check_writable(&out)?;
     let ctx = Context::new(&ContextOptions {
@@ -89,26 +82,14 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
 /// Fails early, before any GPU work, when the output's folder is missing or the path is a folder.
 fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
     if out.is_dir() {
-        anyhow::bail!(
-            "output {} is a folder — give a file name ending in .png",
-            out.display()
-        );
+        anyhow::bail!("output {} is a folder — give a file name ending in .png", out.display());
     }
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     let meta = std::fs::metadata(parent).with_context(|| {
-        format!(
-            "output folder {} does not exist — create it or choose another --out",
-            parent.display()
-        )
+        format!("output folder {} does not exist — create it or choose another --out", parent.display())
     })?;
     if !meta.is_dir() {
-        anyhow::bail!(
-            "output folder {} is not a folder — choose another --out",
-            parent.display()
-        );
+        anyhow::bail!("output folder {} is not a folder — choose another --out", parent.display());
     }
     Ok(())
 }
@@ -120,17 +101,11 @@ pub fn devices() -> anyhow::Result<String> {
     if devices.is_empty() {
         return Err(crate::vk::Error::NoDevice.into());
     }
-    let best = devices
-        .iter()
-        .min_by_key(|(_, d)| (crate::vk::instance_kind_rank(d.kind), d.index))
-        .map(|(_, d)| d.index);
+    let best =
+        devices.iter().min_by_key(|(_, d)| (crate::vk::instance_kind_rank(d.kind), d.index)).map(|(_, d)| d.index);
     let mut text = String::new();
     for (_, d) in &devices {
-        let mark = if Some(d.index) == best {
-            " (default)"
-        } else {
-            ""
-        };
+        let mark = if Some(d.index) == best { " (default)" } else { "" };
         let (major, minor, patch) = (
             ash::vk::api_version_major(d.api_version),
             ash::vk::api_version_minor(d.api_version),
@@ -149,8 +124,5 @@ pub fn devices() -> anyhow::Result<String> {
 
 /// Whether an error means "no Vulkan available" (exit code [`EXIT_NO_DEVICE`]).
 pub fn is_no_device(error: &anyhow::Error) -> bool {
-    matches!(
-        error.downcast_ref::<crate::vk::Error>(),
-        Some(crate::vk::Error::NoDevice | crate::vk::Error::Loader(_))
-    )
+    matches!(error.downcast_ref::<crate::vk::Error>(), Some(crate::vk::Error::NoDevice | crate::vk::Error::Loader(_)))
 }

@@ -63,9 +63,7 @@ fn parse<T: std::str::FromStr<Err: std::fmt::Display>>(s: &str) -> Result<T, Str
 }
 
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
-        .format_timestamp(None)
-        .init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).format_timestamp(None).init();
     let cli = Cli::parse();
     let validation = match cli.validation {
         Some(OnOff::On) => true,
@@ -81,11 +79,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(if cli::is_no_device(&e) {
-                cli::EXIT_NO_DEVICE as u8
-            } else {
-                1
-            })
+            ExitCode::from(if cli::is_no_device(&e) { cli::EXIT_NO_DEVICE as u8 } else { 1 })
         }
     }
 }

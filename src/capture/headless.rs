@@ -31,13 +31,7 @@ pub struct RenderRequest {
 impl RenderRequest {
     /// The full equation, shaded, at `width` × `height`.
     pub fn new(variant: Variant, width: u32, height: u32) -> Self {
-        Self {
-            variant,
-            terms: Terms::ALL,
-            output: Output::Shade,
-            width,
-            height,
-        }
+        Self { variant, terms: Terms::ALL, output: Output::Shade, width, height }
     }
 }
 
@@ -61,11 +55,8 @@ impl HeadlessRenderer {
             .queue_family_index(ctx.queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: the device is valid; the pool is destroyed in Drop after the last submission is waited on.
-        let pool =
-            unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
-        let alloc = vk::CommandBufferAllocateInfo::default()
-            .command_pool(pool)
-            .command_buffer_count(1);
+        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
         // SAFETY: pool was just created.
         let cmd = match unsafe { ctx.device().allocate_command_buffers(&alloc) } {
             Ok(c) => c[0],
@@ -77,15 +68,7 @@ impl HeadlessRenderer {
         };
         ctx.name(pool, "headless command pool");
         ctx.name(cmd, "headless command buffer");
-        Ok(Self {
-            target: None,
-            gpu,
-            pass,
-            pool,
-            cmd,
-            scene,
-            ctx: ctx.clone(),
-        })
+        Ok(Self { target: None, gpu, pass, pool, cmd, scene, ctx: ctx.clone() })
     }
 
     /// The scene being rendered.
@@ -101,44 +84,23 @@ impl HeadlessRenderer {
     /// Renders into an RGBA32F target and returns linear floats.
     pub fn render_float(&mut self, request: &RenderRequest) -> Result<FloatImage> {
         let bytes = self.render(request, TargetFormat::Float32)?;
-        let pixels = bytes
-            .chunks_exact(16)
-            .map(|p| bytemuck::pod_read_unaligned::<[f32; 4]>(p))
-            .collect();
-        Ok(FloatImage {
-            width: request.width,
-            height: request.height,
-            pixels,
-        })
+        let pixels = bytes.chunks_exact(16).map(|p| bytemuck::pod_read_unaligned::<[f32; 4]>(p)).collect();
+        Ok(FloatImage { width: request.width, height: request.height, pixels })
     }
 
     /// Renders into an `R8G8B8A8_SRGB` target and returns its bytes.
     pub fn render_srgb8(&mut self, request: &RenderRequest) -> Result<Rgba8Image> {
         let pixels = self.render(request, TargetFormat::Srgb8)?.to_vec();
-        Ok(Rgba8Image {
-            width: request.width,
-            height: request.height,
-            pixels,
-        })
+        Ok(Rgba8Image { width: request.width, height: request.height, pixels })
     }
 
     fn render(&mut self, request: &RenderRequest, format: TargetFormat) -> Result<&[u8]> {
         let reuse = self.target.as_ref().is_some_and(|t| {
-            t.format == format
-                && t.extent()
-                    == vk::Extent2D {
-                        width: request.width,
-                        height: request.height,
-                    }
+            t.format == format && t.extent() == vk::Extent2D { width: request.width, height: request.height }
         });
         if !reuse {
             self.target = None;
-            self.target = Some(Offscreen::new(
-                &self.ctx,
-                request.width,
-                request.height,
-                format,
-            )?);
+            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, format)?);
         }
         let settings = DrawSettings {
             variant: request.variant,
@@ -148,17 +110,10 @@ impl HeadlessRenderer {
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;
-        self.gpu
-            .write_frame(&FrameUniforms::new(&self.scene, aspect))?;
-        let clear = if request.output == Output::Shade {
-            self.scene.background.extend(1.0).to_array()
-        } else {
-            [0.0; 4]
-        };
-        let target = self
-            .target
-            .as_ref()
-            .ok_or_else(|| Error::Invalid("no target".into()))?;
+        self.gpu.write_frame(&FrameUniforms::new(&self.scene, aspect))?;
+        let clear =
+            if request.output == Output::Shade { self.scene.background.extend(1.0).to_array() } else { [0.0; 4] };
+        let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
         self.record(target, &settings, clear)?;
         let fence = Fence::new(&self.ctx, false, "headless fence")?;
         self.ctx.submit(self.cmd, fence.raw)?;
@@ -169,16 +124,11 @@ impl HeadlessRenderer {
     fn record(&self, target: &Offscreen, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {
         let device = self.ctx.device();
         let extent = target.extent();
-        let begin = vk::CommandBufferBeginInfo::default()
-            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: the previous submission of cmd was waited on, so it can be re-recorded.
         unsafe {
-            device
-                .reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty())
-                .ctx("vkResetCommandBuffer")?;
-            device
-                .begin_command_buffer(self.cmd, &begin)
-                .ctx("vkBeginCommandBuffer")?;
+            device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
+            device.begin_command_buffer(self.cmd, &begin).ctx("vkBeginCommandBuffer")?;
         }
         let to_attachment = [
             image_barrier(target.color.raw, vk::ImageAspectFlags::COLOR)
@@ -189,12 +139,10 @@ impl HeadlessRenderer {
                 .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
                 .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
                 .dst_stage_mask(
-                    vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
-                        | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+                    vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
                 )
                 .dst_access_mask(
-                    vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE
-                        | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
+                    vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
                 )
                 .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
         ];
@@ -203,24 +151,14 @@ impl HeadlessRenderer {
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue {
-                color: vk::ClearColorValue { float32: clear },
-            })];
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
         let depth_attachment = vk::RenderingAttachmentInfo::default()
             .image_view(target.depth.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .clear_value(vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 1.0,
-                    stencil: 0,
-                },
-            });
-        let area = vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent,
-        };
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } });
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let rendering = vk::RenderingInfo::default()
             .render_area(area)
             .layer_count(1)
@@ -240,11 +178,7 @@ impl HeadlessRenderer {
                 base_array_layer: 0,
                 layer_count: 1,
             })
-            .image_extent(vk::Extent3D {
-                width: extent.width,
-                height: extent.height,
-                depth: 1,
-            });
+            .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
         let to_host = [vk::BufferMemoryBarrier2::default()
             .src_stage_mask(vk::PipelineStageFlags2::COPY)
             .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
@@ -255,18 +189,12 @@ impl HeadlessRenderer {
         // SAFETY: cmd is recording; every image and buffer referenced lives in `target` or `self.gpu`, which stay
         // alive until the fence of this submission has been waited on.
         unsafe {
-            device.cmd_pipeline_barrier2(
-                self.cmd,
-                &vk::DependencyInfo::default().image_memory_barriers(&to_attachment),
-            );
+            device
+                .cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
             device.cmd_begin_rendering(self.cmd, &rendering);
-            self.pass
-                .record(self.cmd, &self.scene, &self.gpu, settings, area);
+            self.pass.record(self.cmd, &self.scene, &self.gpu, settings, area);
             device.cmd_end_rendering(self.cmd);
-            device.cmd_pipeline_barrier2(
-                self.cmd,
-                &vk::DependencyInfo::default().image_memory_barriers(&to_transfer),
-            );
+            device.cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_transfer));
             device.cmd_copy_image_to_buffer(
                 self.cmd,
                 target.color.raw,
@@ -274,22 +202,14 @@ impl HeadlessRenderer {
                 target.readback.raw,
                 &[copy],
             );
-            device.cmd_pipeline_barrier2(
-                self.cmd,
-                &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
-            );
-            device
-                .end_command_buffer(self.cmd)
-                .ctx("vkEndCommandBuffer")?;
+            device.cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().buffer_memory_barriers(&to_host));
+            device.end_command_buffer(self.cmd).ctx("vkEndCommandBuffer")?;
         }
         Ok(())
     }
 }
 
-fn image_barrier(
-    image: vk::Image,
-    aspect: vk::ImageAspectFlags,
-) -> vk::ImageMemoryBarrier2<'static> {
+fn image_barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
     vk::ImageMemoryBarrier2::default()
         .image(image)
         .subresource_range(subresource_range(aspect))

@@ -30,19 +30,10 @@ impl FloatImage {
             .pixels
             .iter()
             .flat_map(|p| {
-                [
-                    srgb_byte(p[0]),
-                    srgb_byte(p[1]),
-                    srgb_byte(p[2]),
-                    (p[3].clamp(0.0, 1.0) * 255.0).round() as u8,
-                ]
+                [srgb_byte(p[0]), srgb_byte(p[1]), srgb_byte(p[2]), (p[3].clamp(0.0, 1.0) * 255.0).round() as u8]
             })
             .collect();
-        Rgba8Image {
-            width: self.width,
-            height: self.height,
-            pixels,
-        }
+        Rgba8Image { width: self.width, height: self.height, pixels }
     }
 }
 
@@ -81,53 +72,34 @@ impl Rgba8Image {
     pub fn write_png(&self, path: &Path) -> anyhow::Result<()> {
         use anyhow::Context as _;
         let bytes = self.encode_png().context("PNG encoding failed")?;
-        crate::util::write_atomic(path, &bytes).with_context(|| {
-            format!(
-                "cannot write {} — check that the folder exists and is writable",
-                path.display()
-            )
-        })
+        crate::util::write_atomic(path, &bytes)
+            .with_context(|| format!("cannot write {} — check that the folder exists and is writable", path.display()))
     }
 
     /// Reads an 8-bit RGBA or RGB PNG.
     pub fn read_png(path: &Path) -> anyhow::Result<Self> {
         use anyhow::Context as _;
-        let file =
-            std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
         let mut reader = png::Decoder::new(std::io::BufReader::new(file))
             .read_info()
             .with_context(|| format!("{} is not a PNG", path.display()))?;
         let mut buf = vec![0; reader.output_buffer_size().context("PNG too large")?];
-        let info = reader
-            .next_frame(&mut buf)
-            .with_context(|| format!("cannot decode {}", path.display()))?;
+        let info = reader.next_frame(&mut buf).with_context(|| format!("cannot decode {}", path.display()))?;
         let pixels = match (info.color_type, info.bit_depth) {
             (png::ColorType::Rgba, png::BitDepth::Eight) => buf[..info.buffer_size()].to_vec(),
-            (png::ColorType::Rgb, png::BitDepth::Eight) => buf[..info.buffer_size()]
-                .chunks(3)
-                .flat_map(|c| [c[0], c[1], c[2], 255])
-                .collect(),
-            other => anyhow::bail!(
-                "{}: unsupported PNG format {other:?} (8-bit RGB or RGBA expected)",
-                path.display()
-            ),
+            (png::ColorType::Rgb, png::BitDepth::Eight) => {
+                buf[..info.buffer_size()].chunks(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect()
+            }
+            other => anyhow::bail!("{}: unsupported PNG format {other:?} (8-bit RGB or RGBA expected)", path.display()),
         };
-        Ok(Self {
-            width: info.width,
-            height: info.height,
-            pixels,
-        })
+        Ok(Self { width: info.width, height: info.height, pixels })
     }
 }
 
 /// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 pub fn linear_to_srgb(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);
-    if c <= 0.003_130_8 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
+    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }
 
 fn srgb_byte(c: f32) -> u8 {

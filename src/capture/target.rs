@@ -75,19 +75,9 @@ impl Offscreen {
             "offscreen depth",
         )?;
         let size = u64::from(width) * u64::from(height) * format.bytes_per_pixel();
-        let readback = Buffer::new(
-            ctx,
-            size,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-            "readback",
-        )?;
-        Ok(Self {
-            color,
-            depth,
-            readback,
-            format,
-        })
+        let readback =
+            Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu, "readback")?;
+        Ok(Self { color, depth, readback, format })
     }
 
     /// Width and height.

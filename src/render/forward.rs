@@ -12,8 +12,7 @@ use super::gpu_scene::GpuScene;
 use crate::scene::{Scene, Vertex};
 use crate::shading::{Interpolation, Output, SpecConstants, Terms, Variant};
 use crate::vk::{
-    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result,
-    ShaderModule, Stage, spirv,
+    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
 
 /// The depth format of every forward-pass target.
@@ -69,9 +68,7 @@ pub struct ForwardPass {
 impl ForwardPass {
     /// Loads the shaders and creates the layouts; no pipeline is built yet.
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
-        let all = vk::ShaderStageFlags::VERTEX
-            | vk::ShaderStageFlags::GEOMETRY
-            | vk::ShaderStageFlags::FRAGMENT;
+        let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
         let bindings = [
             vk::DescriptorSetLayoutBinding::default()
                 .binding(0)
@@ -85,11 +82,7 @@ impl ForwardPass {
                 .stage_flags(all),
         ];
         let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
-        let push = [vk::PushConstantRange {
-            stage_flags: all,
-            offset: 0,
-            size: size_of::<PushConstants>() as u32,
-        }];
+        let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
         let layout = PipelineLayout::new(ctx, &[set_layout.raw], &push, "forward pipeline layout")?;
         Ok(Self {
             ctx: ctx.clone(),
@@ -127,20 +120,11 @@ impl ForwardPass {
         let start = Instant::now();
         let spec = SpecConstants::new(key.variant, key.output);
         let entries = SpecConstants::map_entries();
-        let mut stages = vec![Stage {
-            stage: vk::ShaderStageFlags::VERTEX,
-            module: self.vert.raw,
-        }];
+        let mut stages = vec![Stage { stage: vk::ShaderStageFlags::VERTEX, module: self.vert.raw }];
         if key.variant.interpolation == Interpolation::Flat {
-            stages.push(Stage {
-                stage: vk::ShaderStageFlags::GEOMETRY,
-                module: self.geom.raw,
-            });
+            stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module: self.geom.raw });
         }
-        stages.push(Stage {
-            stage: vk::ShaderStageFlags::FRAGMENT,
-            module: self.frag.raw,
-        });
+        stages.push(Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: self.frag.raw });
         let desc = GraphicsPipelineDesc {
             stages: &stages,
             spec_data: bytemuck::bytes_of(&spec),
@@ -152,10 +136,7 @@ impl ForwardPass {
             cull: vk::CullModeFlags::BACK,
             front_face: vk::FrontFace::COUNTER_CLOCKWISE,
         };
-        let name = format!(
-            "forward {} {} {:?}",
-            key.variant, key.output, key.color_format
-        );
+        let name = format!("forward {} {} {:?}", key.variant, key.output, key.color_format);
         let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
         self.creation_time += start.elapsed();
         let raw = pipeline.raw;
@@ -195,14 +176,7 @@ impl ForwardPass {
         unsafe {
             device.cmd_set_viewport(cmd, 0, &[vp]);
             device.cmd_set_scissor(cmd, 0, &[viewport]);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw,
-                0,
-                &[gpu.set],
-                &[],
-            );
+            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[gpu.set], &[]);
             let mut bound = None;
             for (index, object) in scene.objects.iter().enumerate() {
                 let key = settings.key_for(object.variant);
@@ -214,20 +188,10 @@ impl ForwardPass {
                 let mesh = &gpu.meshes[gpu.mesh_of[index]];
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 device.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                let push = PushConstants {
-                    object: index as u32,
-                    terms: settings.terms.bits(),
-                };
-                let stages = vk::ShaderStageFlags::VERTEX
-                    | vk::ShaderStageFlags::GEOMETRY
-                    | vk::ShaderStageFlags::FRAGMENT;
-                device.cmd_push_constants(
-                    cmd,
-                    self.layout.raw,
-                    stages,
-                    0,
-                    bytemuck::bytes_of(&push),
-                );
+                let push = PushConstants { object: index as u32, terms: settings.terms.bits() };
+                let stages =
+                    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
+                device.cmd_push_constants(cmd, self.layout.raw, stages, 0, bytemuck::bytes_of(&push));
                 device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
             }
         }

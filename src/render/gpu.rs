@@ -75,11 +75,7 @@ fn rgb(c: Vec3) -> [f32; 4] {
 impl FrameUniforms {
     /// The frame block of `scene` rendered at `aspect` (width / height).
     pub fn new(scene: &Scene, aspect: f32) -> Self {
-        let mut lights = [GpuLight {
-            position: [0.0; 4],
-            diffuse: [0.0; 4],
-            specular: [0.0; 4],
-        }; MAX_LIGHTS];
+        let mut lights = [GpuLight { position: [0.0; 4], diffuse: [0.0; 4], specular: [0.0; 4] }; MAX_LIGHTS];
         for (slot, light) in lights.iter_mut().zip(&scene.lights) {
             *slot = GpuLight {
                 position: light.homogeneous().to_array(),

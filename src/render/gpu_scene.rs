@@ -61,34 +61,16 @@ impl GpuScene {
             "frame uniforms",
         )?;
         let objects: Vec<GpuObject> = scene.objects.iter().map(GpuObject::from).collect();
-        let objects = Buffer::device_local(
-            ctx,
-            bytemuck::cast_slice(&objects),
-            vk::BufferUsageFlags::STORAGE_BUFFER,
-            "objects",
-        )?;
+        let objects =
+            Buffer::device_local(ctx, bytemuck::cast_slice(&objects), vk::BufferUsageFlags::STORAGE_BUFFER, "objects")?;
         let sizes = [
-            vk::DescriptorPoolSize {
-                ty: vk::DescriptorType::UNIFORM_BUFFER,
-                descriptor_count: 1,
-            },
-            vk::DescriptorPoolSize {
-                ty: vk::DescriptorType::STORAGE_BUFFER,
-                descriptor_count: 1,
-            },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 1 },
         ];
         let pool = DescriptorPool::new(ctx, 1, &sizes, "scene descriptor pool")?;
         let set = pool.allocate(layout, "scene set")?;
-        let frame_info = [vk::DescriptorBufferInfo {
-            buffer: frame.raw,
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
-        let object_info = [vk::DescriptorBufferInfo {
-            buffer: objects.raw,
-            offset: 0,
-            range: vk::WHOLE_SIZE,
-        }];
+        let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
+        let object_info = [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: vk::WHOLE_SIZE }];
         let writes = [
             vk::WriteDescriptorSet::default()
                 .dst_set(set)
@@ -103,14 +85,7 @@ impl GpuScene {
         ];
         // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
         unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
-        Ok(Self {
-            meshes,
-            mesh_of,
-            frame,
-            _objects: objects,
-            _pool: pool,
-            set,
-        })
+        Ok(Self { meshes, mesh_of, frame, _objects: objects, _pool: pool, set })
     }
 
     /// Writes the frame uniforms; call only while no submission that reads them is in flight.
@@ -120,8 +95,8 @@ impl GpuScene {
 }
 
 fn upload_mesh(ctx: &Arc<Context>, mesh: &Mesh, name: &str) -> Result<GpuMesh> {
-    let index_count = u32::try_from(mesh.indices.len())
-        .map_err(|_| Error::Invalid(format!("{name}: too many indices")))?;
+    let index_count =
+        u32::try_from(mesh.indices.len()).map_err(|_| Error::Invalid(format!("{name}: too many indices")))?;
     Ok(GpuMesh {
         vertices: Buffer::device_local(
             ctx,

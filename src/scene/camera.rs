@@ -66,16 +66,10 @@ impl Camera {
             return Err("camera up is zero or parallel to the view direction".into());
         }
         if !(self.fov_y_degrees > 0.0 && self.fov_y_degrees < 180.0) {
-            return Err(format!(
-                "camera fov {} must be in (0, 180) degrees",
-                self.fov_y_degrees
-            ));
+            return Err(format!("camera fov {} must be in (0, 180) degrees", self.fov_y_degrees));
         }
         if !(self.near > 0.0 && self.far > self.near && self.far.is_finite()) {
-            return Err(format!(
-                "camera near {} and far {} need 0 < near < far",
-                self.near, self.far
-            ));
+            return Err(format!("camera near {} and far {} need 0 < near < far", self.near, self.far));
         }
         Ok(())
     }

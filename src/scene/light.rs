@@ -50,12 +50,8 @@ impl Light {
             LightKind::Point { position } if !position.is_finite() => {
                 Err(format!("light position {position} is not finite"))
             }
-            LightKind::Directional { direction }
-                if !direction.is_finite() || direction.length_squared() < 1e-12 =>
-            {
-                Err(format!(
-                    "light direction {direction} must be finite and non-zero"
-                ))
+            LightKind::Directional { direction } if !direction.is_finite() || direction.length_squared() < 1e-12 => {
+                Err(format!("light direction {direction} must be finite and non-zero"))
             }
             _ => Ok(()),
         }

@@ -39,11 +39,7 @@ impl Default for Material {
 impl Material {
     /// Checks every parameter is finite and in range; the message names the parameter and the valid range.
     pub fn validate(&self) -> Result<(), String> {
-        for (name, c) in [
-            ("m_amb", self.ambient),
-            ("m_diff", self.diffuse),
-            ("m_spec", self.specular),
-        ] {
+        for (name, c) in [("m_amb", self.ambient), ("m_diff", self.diffuse), ("m_spec", self.specular)] {
             if !c.is_finite() || c.min_element() < 0.0 {
                 return Err(format!("{name} = {c} must be finite and ≥ 0"));
             }

@@ -21,12 +21,7 @@ pub struct Vertex {
 impl Vertex {
     /// A vertex from glam values.
     pub fn new(position: Vec3, normal: Vec3, uv: Vec2, tangent: Vec4) -> Self {
-        Self {
-            position: position.into(),
-            normal: normal.into(),
-            uv: uv.into(),
-            tangent: tangent.into(),
-        }
+        Self { position: position.into(), normal: normal.into(), uv: uv.into(), tangent: tangent.into() }
     }
 
     /// The vertex buffer binding.
@@ -50,11 +45,7 @@ impl Vertex {
             attr(0, vk::Format::R32G32B32_SFLOAT, offset_of!(Self, position)),
             attr(1, vk::Format::R32G32B32_SFLOAT, offset_of!(Self, normal)),
             attr(2, vk::Format::R32G32_SFLOAT, offset_of!(Self, uv)),
-            attr(
-                3,
-                vk::Format::R32G32B32A32_SFLOAT,
-                offset_of!(Self, tangent),
-            ),
+            attr(3, vk::Format::R32G32B32A32_SFLOAT, offset_of!(Self, tangent)),
         ]
     }
 }
@@ -77,11 +68,7 @@ impl Mesh {
     /// The three vertices of triangle `t`.
     pub fn triangle(&self, t: usize) -> [&Vertex; 3] {
         let i = &self.indices[3 * t..3 * t + 3];
-        [
-            &self.vertices[i[0] as usize],
-            &self.vertices[i[1] as usize],
-            &self.vertices[i[2] as usize],
-        ]
+        [&self.vertices[i[0] as usize], &self.vertices[i[1] as usize], &self.vertices[i[2] as usize]]
     }
 
     /// Checks the mesh can go to the GPU: triangles only, indices in range, finite attributes.
@@ -90,30 +77,13 @@ impl Mesh {
             return Err("the mesh has no triangles".into());
         }
         if self.indices.len() % 3 != 0 {
-            return Err(format!(
-                "{} indices is not a whole number of triangles",
-                self.indices.len()
-            ));
+            return Err(format!("{} indices is not a whole number of triangles", self.indices.len()));
         }
-        if let Some((i, &index)) = self
-            .indices
-            .iter()
-            .enumerate()
-            .find(|(_, v)| **v as usize >= self.vertices.len())
-        {
-            return Err(format!(
-                "index {i} is {index}, but the mesh has {} vertices",
-                self.vertices.len()
-            ));
+        if let Some((i, &index)) = self.indices.iter().enumerate().find(|(_, v)| **v as usize >= self.vertices.len()) {
+            return Err(format!("index {i} is {index}, but the mesh has {} vertices", self.vertices.len()));
         }
-        let finite = |v: &Vertex| {
-            v.position
-                .iter()
-                .chain(&v.normal)
-                .chain(&v.uv)
-                .chain(&v.tangent)
-                .all(|c| c.is_finite())
-        };
+        let finite =
+            |v: &Vertex| v.position.iter().chain(&v.normal).chain(&v.uv).chain(&v.tangent).all(|c| c.is_finite());
         if let Some(i) = self.vertices.iter().position(|v| !finite(v)) {
             return Err(format!("vertex {i} has a NaN or infinite attribute"));
         }

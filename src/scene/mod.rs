@@ -99,16 +99,12 @@ impl Scene {
             background: Vec3::new(0.02, 0.022, 0.03),
             lights: vec![
                 Light {
-                    kind: LightKind::Point {
-                        position: Vec3::new(3.0, 4.5, 3.5),
-                    },
+                    kind: LightKind::Point { position: Vec3::new(3.0, 4.5, 3.5) },
                     diffuse: Vec3::splat(0.85),
                     specular: Vec3::ONE,
                 },
                 Light {
-                    kind: LightKind::Directional {
-                        direction: Vec3::new(0.7, -0.6, 0.2),
-                    },
+                    kind: LightKind::Directional { direction: Vec3::new(0.7, -0.6, 0.2) },
                     diffuse: Vec3::new(0.2, 0.25, 0.38),
                     specular: Vec3::new(0.25, 0.3, 0.4),
                 },
@@ -121,10 +117,7 @@ impl Scene {
     pub fn validate(&self) -> Result<(), String> {
         self.camera.validate()?;
         if self.lights.len() > MAX_LIGHTS {
-            return Err(format!(
-                "{} lights: at most {MAX_LIGHTS} are supported",
-                self.lights.len()
-            ));
+            return Err(format!("{} lights: at most {MAX_LIGHTS} are supported", self.lights.len()));
         }
         for (i, c) in [("ambient", self.ambient), ("background", self.background)] {
             if !c.is_finite() || c.min_element() < 0.0 {
@@ -138,17 +131,10 @@ impl Scene {
             return Err("the scene has no objects".into());
         }
         for o in &self.objects {
-            o.mesh
-                .validate()
-                .map_err(|e| format!("object {:?}: {e}", o.name))?;
-            o.material
-                .validate()
-                .map_err(|e| format!("object {:?}: {e}", o.name))?;
+            o.mesh.validate().map_err(|e| format!("object {:?}: {e}", o.name))?;
+            o.material.validate().map_err(|e| format!("object {:?}: {e}", o.name))?;
             if !o.transform.is_finite() || o.transform.determinant().abs() < 1e-12 {
-                return Err(format!(
-                    "object {:?}: its transform is not finite or not invertible",
-                    o.name
-                ));
+                return Err(format!("object {:?}: its transform is not finite or not invertible", o.name));
             }
         }
         Ok(())

@@ -15,15 +15,10 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         let theta = PI * i as f32 / rings as f32;
         for j in 0..=segments {
             let phi = 2.0 * PI * j as f32 / segments as f32;
-            let n = Vec3::new(
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                theta.sin() * phi.sin(),
-            );
+            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
             let t = Vec3::new(-phi.sin(), 0.0, phi.cos());
             let uv = Vec2::new(j as f32 / segments as f32, i as f32 / rings as f32);
-            mesh.vertices
-                .push(Vertex::new(n * radius, n, uv, t.extend(1.0)));
+            mesh.vertices.push(Vertex::new(n * radius, n, uv, t.extend(1.0)));
         }
     }
     let at = |i: u32, j: u32| i * (segments + 1) + j;
@@ -49,8 +44,7 @@ pub fn plane(size: f32, subdivisions: u32) -> Mesh {
         for j in 0..=n {
             let uv = Vec2::new(j as f32 / n as f32, i as f32 / n as f32);
             let p = Vec3::new((uv.x - 0.5) * size, 0.0, (uv.y - 0.5) * size);
-            mesh.vertices
-                .push(Vertex::new(p, Vec3::Y, uv, Vec3::X.extend(1.0)));
+            mesh.vertices.push(Vertex::new(p, Vec3::Y, uv, Vec3::X.extend(1.0)));
         }
     }
     let at = |i: u32, j: u32| i * (n + 1) + j;
@@ -80,11 +74,9 @@ pub fn cube(size: f32) -> Mesh {
         let base = mesh.vertices.len() as u32;
         for (u, v) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
             let p = (n + t * (2.0 * u - 1.0) + b * (2.0 * v - 1.0)) * h;
-            mesh.vertices
-                .push(Vertex::new(p, n, Vec2::new(u, v), t.extend(1.0)));
+            mesh.vertices.push(Vertex::new(p, n, Vec2::new(u, v), t.extend(1.0)));
         }
-        mesh.indices
-            .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        mesh.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     }
     mesh
 }
@@ -115,12 +107,7 @@ mod tests {
             let p = Vec3::from(v.position);
             assert!((p.length() - 2.0).abs() < 1e-5);
             assert!((Vec3::from(v.normal) - p / 2.0).length() < 1e-5);
-            assert!(
-                Vec3::from(v.normal)
-                    .dot(Vec3::from_slice(&v.tangent[..3]))
-                    .abs()
-                    < 1e-5
-            );
+            assert!(Vec3::from(v.normal).dot(Vec3::from_slice(&v.tangent[..3])).abs() < 1e-5);
         }
     }
 

@@ -72,11 +72,7 @@ pub struct SurfacePoint {
 
 /// `x^e` for `x ≥ 0` with `0^0 = 1`.
 pub fn safe_pow(x: f64, e: f64) -> f64 {
-    if x <= 0.0 {
-        if e <= 0.0 { 1.0 } else { 0.0 }
-    } else {
-        x.powf(e)
-    }
+    if x <= 0.0 { if e <= 0.0 { 1.0 } else { 0.0 } } else { x.powf(e) }
 }
 
 /// Unpolarised Fresnel reflectance of a dielectric with relative index `eta` at `c` = cos θ (Cook & Torrance 1982).
@@ -101,15 +97,7 @@ fn tangent_frame(n: DVec3, t: DVec3) -> DVec3 {
 }
 
 /// The specular factor of one light, `i_spec = m_spec · S_spec · factor`; `n`, `v`, `l` unit, `nl > 0`.
-pub fn specular_factor(
-    reflection: Reflection,
-    n: DVec3,
-    v: DVec3,
-    l: DVec3,
-    nl: f64,
-    t: DVec3,
-    m: &Material,
-) -> f64 {
+pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl: f64, t: DVec3, m: &Material) -> f64 {
     let shininess = f64::from(m.shininess).max(0.0);
     match reflection {
         Reflection::Lambert => return 0.0,
@@ -176,11 +164,7 @@ pub fn illuminate(
     let n_in = point.normal;
     let has_n = n_in.length_squared() > MIN_LENGTH2;
     let mut n = if has_n { n_in.normalize() } else { DVec3::Z };
-    let v = if to_eye.length_squared() > MIN_LENGTH2 {
-        to_eye.normalize()
-    } else {
-        n
-    };
+    let v = if to_eye.length_squared() > MIN_LENGTH2 { to_eye.normalize() } else { n };
     if !has_n {
         n = v;
     }
@@ -188,11 +172,7 @@ pub fn illuminate(
     if terms.contains(Terms::AMBIENT) {
         color += m.ambient.as_dvec3() * env.ambient;
     }
-    let t = if reflection == Reflection::Schlick {
-        tangent_frame(n, point.tangent)
-    } else {
-        DVec3::ZERO
-    };
+    let t = if reflection == Reflection::Schlick { tangent_frame(n, point.tangent) } else { DVec3::ZERO };
     for light in &env.lights {
         let lv = light.position.truncate() - light.position.w * point.position;
         if lv.length_squared() <= MIN_LENGTH2 {
@@ -207,9 +187,7 @@ pub fn illuminate(
             color += m.diffuse.as_dvec3() * light.diffuse * nl;
         }
         if reflection != Reflection::Lambert && terms.contains(Terms::SPECULAR) {
-            color += m.specular.as_dvec3()
-                * light.specular
-                * specular_factor(reflection, n, v, l, nl, t, m);
+            color += m.specular.as_dvec3() * light.specular * specular_factor(reflection, n, v, l, nl, t, m);
         }
     }
     color
@@ -223,28 +201,14 @@ pub fn world_vertex(object: &Object, i: usize) -> SurfacePoint {
     SurfacePoint {
         position: model.transform_point3(DVec3::from(v.position.map(f64::from))),
         normal: normal_matrix * DVec3::from(v.normal.map(f64::from)),
-        tangent: DMat3::from_mat4(model)
-            * DVec3::from([v.tangent[0], v.tangent[1], v.tangent[2]].map(f64::from)),
+        tangent: DMat3::from_mat4(model) * DVec3::from([v.tangent[0], v.tangent[1], v.tangent[2]].map(f64::from)),
     }
 }
 
 /// The colour Gouraud and flat interpolation light at each vertex of an object.
-pub fn vertex_colors(
-    env: &Environment,
-    object: &Object,
-    reflection: Reflection,
-    terms: Terms,
-) -> Vec<DVec3> {
+pub fn vertex_colors(env: &Environment, object: &Object, reflection: Reflection, terms: Terms) -> Vec<DVec3> {
     (0..object.mesh.vertices.len())
-        .map(|i| {
-            illuminate(
-                env,
-                &world_vertex(object, i),
-                &object.material,
-                reflection,
-                terms,
-            )
-        })
+        .map(|i| illuminate(env, &world_vertex(object, i), &object.material, reflection, terms))
         .collect()
 }
 
@@ -256,20 +220,12 @@ mod tests {
         Environment {
             eye: DVec3::new(0.0, 0.0, 10.0),
             ambient: DVec3::splat(0.1),
-            lights: vec![OracleLight {
-                position: l.extend(0.0),
-                diffuse: DVec3::ONE,
-                specular: DVec3::ONE,
-            }],
+            lights: vec![OracleLight { position: l.extend(0.0), diffuse: DVec3::ONE, specular: DVec3::ONE }],
         }
     }
 
     fn point(n: DVec3) -> SurfacePoint {
-        SurfacePoint {
-            position: DVec3::ZERO,
-            normal: n,
-            tangent: DVec3::X,
-        }
+        SurfacePoint { position: DVec3::ZERO, normal: n, tangent: DVec3::X }
     }
 
     fn white() -> Material {
@@ -285,17 +241,8 @@ mod tests {
     fn lambert_follows_the_cosine_law() {
         for deg in [0.0f64, 30.0, 60.0, 89.0, 91.0, 180.0] {
             let l = DVec3::new(deg.to_radians().sin(), 0.0, deg.to_radians().cos());
-            let c = illuminate(
-                &env_with_light(l),
-                &point(DVec3::Z),
-                &white(),
-                Reflection::Lambert,
-                Terms::DIFFUSE,
-            );
-            assert!(
-                (c.x - deg.to_radians().cos().max(0.0)).abs() < 1e-12,
-                "{deg}: {c}"
-            );
+            let c = illuminate(&env_with_light(l), &point(DVec3::Z), &white(), Reflection::Lambert, Terms::DIFFUSE);
+            assert!((c.x - deg.to_radians().cos().max(0.0)).abs() < 1e-12, "{deg}: {c}");
         }
     }
 
@@ -305,20 +252,12 @@ mod tests {
         let l = DVec3::new(0.6, 0.0, 0.8);
         let v = DVec3::new(-0.6, 0.0, 0.8);
         let m = white();
-        assert!(
-            (specular_factor(Reflection::Phong, n, v, l, 0.8, DVec3::X, &m) - 1.0).abs() < 1e-12
-        );
-        assert!(
-            (specular_factor(Reflection::BlinnPhong, n, v, l, 0.8, DVec3::X, &m) - 1.0).abs()
-                < 1e-12
-        );
+        assert!((specular_factor(Reflection::Phong, n, v, l, 0.8, DVec3::X, &m) - 1.0).abs() < 1e-12);
+        assert!((specular_factor(Reflection::BlinnPhong, n, v, l, 0.8, DVec3::X, &m) - 1.0).abs() < 1e-12);
         let off = DVec3::new(-0.5, 0.3, 0.8).normalize();
         let r = 2.0 * 0.8 * n - l;
         let expected = off.dot(r).powf(m.shininess as f64);
-        assert!(
-            (specular_factor(Reflection::Phong, n, off, l, 0.8, DVec3::X, &m) - expected).abs()
-                < 1e-12
-        );
+        assert!((specular_factor(Reflection::Phong, n, off, l, 0.8, DVec3::X, &m) - expected).abs() < 1e-12);
     }
 
     #[test]
@@ -355,45 +294,20 @@ mod tests {
         nasty.roughness = 0.0;
         nasty.isotropy = 0.0;
         nasty.ior = 1.0;
-        let normals = [
-            DVec3::ZERO,
-            DVec3::Z,
-            DVec3::new(1e-9, 0.0, 0.0),
-            DVec3::new(0.0, 1.0, 1e-7),
-        ];
-        let lights = [
-            DVec3::Z,
-            DVec3::X,
-            -DVec3::Z,
-            DVec3::new(0.0, 0.0, 1e-9),
-            DVec3::new(1.0, 0.0, 1e-8),
-        ];
+        let normals = [DVec3::ZERO, DVec3::Z, DVec3::new(1e-9, 0.0, 0.0), DVec3::new(0.0, 1.0, 1e-7)];
+        let lights = [DVec3::Z, DVec3::X, -DVec3::Z, DVec3::new(0.0, 0.0, 1e-9), DVec3::new(1.0, 0.0, 1e-8)];
         for r in Reflection::ALL {
             for n in normals {
                 for l in lights {
                     for tangent in [DVec3::ZERO, DVec3::Z, DVec3::X] {
                         for mat in [nasty, white()] {
                             let mut env = env_with_light(l);
-                            env.lights.push(OracleLight {
-                                position: DVec4::new(0.0, 0.0, 0.0, 1.0),
-                                ..env.lights[0]
-                            });
-                            for eye in [
-                                DVec3::ZERO,
-                                DVec3::new(0.0, 0.0, 5.0),
-                                DVec3::new(5.0, 0.0, 1e-9),
-                            ] {
+                            env.lights.push(OracleLight { position: DVec4::new(0.0, 0.0, 0.0, 1.0), ..env.lights[0] });
+                            for eye in [DVec3::ZERO, DVec3::new(0.0, 0.0, 5.0), DVec3::new(5.0, 0.0, 1e-9)] {
                                 env.eye = eye;
-                                let p = SurfacePoint {
-                                    position: DVec3::ZERO,
-                                    normal: n,
-                                    tangent,
-                                };
+                                let p = SurfacePoint { position: DVec3::ZERO, normal: n, tangent };
                                 let c = illuminate(&env, &p, &mat, *r, Terms::ALL);
-                                assert!(
-                                    c.is_finite(),
-                                    "{r} n={n} l={l} t={tangent} eye={eye}: {c}"
-                                );
+                                assert!(c.is_finite(), "{r} n={n} l={l} t={tangent} eye={eye}: {c}");
                             }
                         }
                     }

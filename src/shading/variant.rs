@@ -116,17 +116,12 @@ pub struct Variant {
 impl Variant {
     /// A variant from its parts.
     pub const fn new(interpolation: Interpolation, reflection: Reflection) -> Self {
-        Self {
-            interpolation,
-            reflection,
-        }
+        Self { interpolation, reflection }
     }
 
     /// All 3 × 5 variants, interpolation-major.
     pub fn all() -> impl Iterator<Item = Self> {
-        Interpolation::ALL
-            .iter()
-            .flat_map(|&i| Reflection::ALL.iter().map(move |&r| Self::new(i, r)))
+        Interpolation::ALL.iter().flat_map(|&i| Reflection::ALL.iter().map(move |&r| Self::new(i, r)))
     }
 }
 
@@ -157,11 +152,8 @@ impl Terms {
     pub const SPECULAR: Self = Self(4);
     /// All three terms: the full equation.
     pub const ALL: Self = Self(7);
-    const NAMED: [(&'static str, Self); 3] = [
-        ("ambient", Self::AMBIENT),
-        ("diffuse", Self::DIFFUSE),
-        ("specular", Self::SPECULAR),
-    ];
+    const NAMED: [(&'static str, Self); 3] =
+        [("ambient", Self::AMBIENT), ("diffuse", Self::DIFFUSE), ("specular", Self::SPECULAR)];
 
     /// The mask as the shader's `TERM_*` bits.
     pub const fn bits(self) -> u32 {
@@ -187,11 +179,7 @@ impl Default for Terms {
 
 impl fmt::Display for Terms {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names: Vec<_> = Self::NAMED
-            .iter()
-            .filter(|(_, t)| self.contains(*t))
-            .map(|(n, _)| *n)
-            .collect();
+        let names: Vec<_> = Self::NAMED.iter().filter(|(_, t)| self.contains(*t)).map(|(n, _)| *n).collect();
         f.write_str(&names.join(","))
     }
 }
@@ -205,10 +193,7 @@ impl FromStr for Terms {
         }
         let mut terms = Self(0);
         for part in s.split(',').map(str::trim) {
-            let found = Self::NAMED
-                .iter()
-                .find(|(n, _)| *n == part)
-                .map(|(_, t)| *t);
+            let found = Self::NAMED.iter().find(|(n, _)| *n == part).map(|(_, t)| *t);
             terms = terms.with(found.ok_or_else(|| UnknownName {
                 what: "term",
                 given: part.to_string(),
@@ -243,11 +228,7 @@ impl SpecConstants {
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
     pub fn map_entries() -> [vk::SpecializationMapEntry; 3] {
-        let entry = |id, offset, size| vk::SpecializationMapEntry {
-            constant_id: id,
-            offset: offset as u32,
-            size,
-        };
+        let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
             entry(1, offset_of!(Self, reflection), size_of::<u32>()),
@@ -271,18 +252,11 @@ mod tests {
                 covered[b] = true;
             }
         }
-        assert!(
-            covered.iter().all(|&c| c),
-            "every byte of SpecConstants is a constant"
-        );
-        let c = SpecConstants::new(
-            Variant::new(Interpolation::Gouraud, Reflection::Schlick),
-            Output::Normal,
-        );
+        assert!(covered.iter().all(|&c| c), "every byte of SpecConstants is a constant");
+        let c = SpecConstants::new(Variant::new(Interpolation::Gouraud, Reflection::Schlick), Output::Normal);
         let bytes = bytemuck::bytes_of(&c);
-        let read = |e: &vk::SpecializationMapEntry| {
-            u32::from_ne_bytes(bytes[e.offset as usize..][..4].try_into().unwrap())
-        };
+        let read =
+            |e: &vk::SpecializationMapEntry| u32::from_ne_bytes(bytes[e.offset as usize..][..4].try_into().unwrap());
         assert_eq!(read(&entries[0]), 1);
         assert_eq!(read(&entries[1]), 4);
         assert_eq!(read(&entries[2]), 2);
@@ -307,13 +281,7 @@ mod tests {
         assert!(err.contains("flat, gouraud, phong"), "{err}");
         assert_eq!("ambient,specular".parse::<Terms>().unwrap().bits(), 5);
         assert_eq!("all".parse::<Terms>().unwrap(), Terms::ALL);
-        assert!(
-            "ambient,glow"
-                .parse::<Terms>()
-                .unwrap_err()
-                .to_string()
-                .contains("\"glow\"")
-        );
+        assert!("ambient,glow".parse::<Terms>().unwrap_err().to_string().contains("\"glow\""));
         assert_eq!(Terms::ALL.to_string(), "ambient,diffuse,specular");
     }
 }

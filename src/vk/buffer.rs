@@ -29,10 +29,7 @@ impl Buffer {
         name: &str,
     ) -> Result<Self> {
         let size = size.max(4);
-        let info = vk::BufferCreateInfo::default()
-            .size(size)
-            .usage(usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: the device is valid; the buffer is destroyed in Drop.
         let raw = unsafe { ctx.device.create_buffer(&info, None) }.ctx("vkCreateBuffer")?;
         // SAFETY: raw was just created on this device.
@@ -52,51 +49,24 @@ impl Buffer {
                 return Err(e.into());
             }
         };
-        let buffer = Self {
-            ctx: ctx.clone(),
-            raw,
-            allocation: Some(allocation),
-            size,
-        };
+        let buffer = Self { ctx: ctx.clone(), raw, allocation: Some(allocation), size };
         let a = buffer.allocation.as_ref().expect("set above");
         // SAFETY: the allocation satisfies the buffer's requirements and is not bound elsewhere.
-        unsafe { ctx.device.bind_buffer_memory(raw, a.memory(), a.offset()) }
-            .ctx("vkBindBufferMemory")?;
+        unsafe { ctx.device.bind_buffer_memory(raw, a.memory(), a.offset()) }.ctx("vkBindBufferMemory")?;
         ctx.name(raw, name);
         Ok(buffer)
     }
 
     /// A host-visible buffer filled with `data`.
-    pub fn with_data(
-        ctx: &Arc<Context>,
-        data: &[u8],
-        usage: vk::BufferUsageFlags,
-        name: &str,
-    ) -> Result<Self> {
-        let mut buffer = Self::new(
-            ctx,
-            data.len() as u64,
-            usage,
-            MemoryLocation::CpuToGpu,
-            name,
-        )?;
+    pub fn with_data(ctx: &Arc<Context>, data: &[u8], usage: vk::BufferUsageFlags, name: &str) -> Result<Self> {
+        let mut buffer = Self::new(ctx, data.len() as u64, usage, MemoryLocation::CpuToGpu, name)?;
         buffer.write(0, data)?;
         Ok(buffer)
     }
 
     /// A device-local buffer filled with `data` through a staging copy.
-    pub fn device_local(
-        ctx: &Arc<Context>,
-        data: &[u8],
-        usage: vk::BufferUsageFlags,
-        name: &str,
-    ) -> Result<Self> {
-        let staging = Self::with_data(
-            ctx,
-            data,
-            vk::BufferUsageFlags::TRANSFER_SRC,
-            &format!("{name} (staging)"),
-        )?;
+    pub fn device_local(ctx: &Arc<Context>, data: &[u8], usage: vk::BufferUsageFlags, name: &str) -> Result<Self> {
+        let staging = Self::with_data(ctx, data, vk::BufferUsageFlags::TRANSFER_SRC, &format!("{name} (staging)"))?;
         let buffer = Self::new(
             ctx,
             data.len() as u64,
@@ -107,10 +77,7 @@ impl Buffer {
         let region = vk::BufferCopy::default().size(data.len() as u64);
         ctx.one_shot(|cmd| {
             // SAFETY: both buffers are alive until the one-shot submission has completed.
-            unsafe {
-                ctx.device
-                    .cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region])
-            };
+            unsafe { ctx.device.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]) };
         })?;
         Ok(buffer)
     }
@@ -118,9 +85,7 @@ impl Buffer {
     /// Copies `data` into host-visible memory at `offset`.
     pub fn write(&mut self, offset: usize, data: &[u8]) -> Result<()> {
         let mapped = self.mapped_mut()?;
-        let end = offset
-            .checked_add(data.len())
-            .filter(|&e| e <= mapped.len());
+        let end = offset.checked_add(data.len()).filter(|&e| e <= mapped.len());
         let Some(end) = end else {
             return Err(Error::Invalid(format!(
                 "write of {} bytes at {offset} overflows a {}-byte buffer",

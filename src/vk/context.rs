@@ -31,10 +31,7 @@ impl FromStr for DeviceSelector {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Ok(match s {
             "" | "auto" => Self::Auto,
-            _ => s
-                .parse()
-                .map(Self::Index)
-                .unwrap_or_else(|_| Self::Name(s.to_string())),
+            _ => s.parse().map(Self::Index).unwrap_or_else(|_| Self::Name(s.to_string())),
         })
     }
 }
@@ -80,22 +77,15 @@ impl Context {
         // SAFETY: physical comes from this instance.
         let properties = unsafe { instance.raw.get_physical_device_properties(physical) };
         if properties.api_version < vk::API_VERSION_1_3 {
-            return Err(Error::Unsupported {
-                device: info.name.clone(),
-                missing: "Vulkan 1.3".into(),
-            });
+            return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.3".into() });
         }
-        let queue_family =
-            graphics_queue_family(&instance, physical).ok_or_else(|| Error::Unsupported {
-                device: info.name.clone(),
-                missing: "a graphics queue".into(),
-            })?;
+        let queue_family = graphics_queue_family(&instance, physical)
+            .ok_or_else(|| Error::Unsupported { device: info.name.clone(), missing: "a graphics queue".into() })?;
         check_features(&instance, physical, &info)?;
 
         let priorities = [1.0];
-        let queues = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
+        let queues =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let features = vk::PhysicalDeviceFeatures::default().geometry_shader(true);
         // maintenance4 (mandatory in 1.3) relaxes interface matching: the vertex stage hands the flat colour to a
         // geometry shader that does not read it.
@@ -108,13 +98,10 @@ impl Context {
             .enabled_features(&features)
             .push_next(&mut features13);
         // SAFETY: the queue family and features were checked above; pointers outlive the call.
-        let device = unsafe { instance.raw.create_device(physical, &info_create, None) }
-            .ctx("vkCreateDevice")?;
+        let device = unsafe { instance.raw.create_device(physical, &info_create, None) }.ctx("vkCreateDevice")?;
         // SAFETY: queue 0 of this family was requested.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let debug = instance
-            .debug_utils()
-            .then(|| ash::ext::debug_utils::Device::new(&instance.raw, &device));
+        let debug = instance.debug_utils().then(|| ash::ext::debug_utils::Device::new(&instance.raw, &device));
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.raw.clone(),
@@ -132,21 +119,14 @@ impl Context {
                 return Err(e.into());
             }
         };
-        let cache_data = options
-            .pipeline_cache
-            .as_deref()
-            .map(|p| pipeline_cache::read(p, &properties))
-            .unwrap_or_default();
+        let cache_data =
+            options.pipeline_cache.as_deref().map(|p| pipeline_cache::read(p, &properties)).unwrap_or_default();
         let pipeline_cache = pipeline_cache::create(&device, &cache_data)?;
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
-            .flags(
-                vk::CommandPoolCreateFlags::TRANSIENT
-                    | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER,
-            );
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: device is valid.
-        let pool =
-            unsafe { device.create_command_pool(&pool_info, None) }.ctx("vkCreateCommandPool")?;
+        let pool = unsafe { device.create_command_pool(&pool_info, None) }.ctx("vkCreateCommandPool")?;
         let ctx = Self {
             info,
             properties,
@@ -164,12 +144,7 @@ impl Context {
         ctx.name(ctx.pipeline_cache, "pipeline cache");
         ctx.name(pool, "one-shot command pool");
         ctx.name(queue, "graphics queue");
-        log::info!(
-            "using {} ({}, {})",
-            ctx.info.name,
-            kind_name(ctx.info.kind),
-            ctx.info.driver
-        );
+        log::info!("using {} ({}, {})", ctx.info.name, kind_name(ctx.info.kind), ctx.info.driver);
         Ok(Arc::new(ctx))
     }
 
@@ -200,9 +175,7 @@ impl Context {
 
     /// The allocator; every allocation goes through it.
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
-        self.allocator
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
+        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     /// Validation message counters (`None` when the layer is not active).
@@ -218,25 +191,17 @@ impl Context {
     /// Records commands into a fresh command buffer, submits it and waits for its fence.
     pub fn one_shot(&self, record: impl FnOnce(vk::CommandBuffer)) -> Result<()> {
         let pool = self.one_shot_pool.lock().unwrap_or_else(|p| p.into_inner());
-        let alloc = vk::CommandBufferAllocateInfo::default()
-            .command_pool(*pool)
-            .command_buffer_count(1);
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(*pool).command_buffer_count(1);
         // SAFETY: the pool is locked, so no other thread records from it.
-        let cmd = unsafe { self.device.allocate_command_buffers(&alloc) }
-            .ctx("vkAllocateCommandBuffers")?[0];
+        let cmd = unsafe { self.device.allocate_command_buffers(&alloc) }.ctx("vkAllocateCommandBuffers")?[0];
         let result = self.submit_wait(cmd, record);
         // SAFETY: the submission has completed (or never started) when submit_wait returns.
         unsafe { self.device.free_command_buffers(*pool, &[cmd]) };
         result
     }
 
-    fn submit_wait(
-        &self,
-        cmd: vk::CommandBuffer,
-        record: impl FnOnce(vk::CommandBuffer),
-    ) -> Result<()> {
-        let begin = vk::CommandBufferBeginInfo::default()
-            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+    fn submit_wait(&self, cmd: vk::CommandBuffer, record: impl FnOnce(vk::CommandBuffer)) -> Result<()> {
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: cmd was just allocated and is not in use.
         unsafe { self.device.begin_command_buffer(cmd, &begin) }.ctx("vkBeginCommandBuffer")?;
         record(cmd);
@@ -271,15 +236,8 @@ impl Drop for Context {
         unsafe {
             let _ = self.device.device_wait_idle();
             self.save_pipeline_cache();
-            self.device
-                .destroy_pipeline_cache(self.pipeline_cache, None);
-            self.device.destroy_command_pool(
-                *self
-                    .one_shot_pool
-                    .get_mut()
-                    .unwrap_or_else(|p| p.into_inner()),
-                None,
-            );
+            self.device.destroy_pipeline_cache(self.pipeline_cache, None);
+            self.device.destroy_command_pool(*self.one_shot_pool.get_mut().unwrap_or_else(|p| p.into_inner()), None);
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
         }
@@ -291,15 +249,11 @@ fn select(
     wanted: &DeviceSelector,
 ) -> Result<(vk::PhysicalDevice, DeviceInfo)> {
     let found = match wanted {
-        DeviceSelector::Auto => devices
-            .iter()
-            .min_by_key(|(_, info)| (kind_rank(info.kind), info.index)),
+        DeviceSelector::Auto => devices.iter().min_by_key(|(_, info)| (kind_rank(info.kind), info.index)),
         DeviceSelector::Index(i) => devices.get(*i),
         DeviceSelector::Name(name) => {
             let name = name.to_lowercase();
-            devices
-                .iter()
-                .find(|(_, info)| info.name.to_lowercase().contains(&name))
+            devices.iter().find(|(_, info)| info.name.to_lowercase().contains(&name))
         }
     };
     found.cloned().ok_or_else(|| Error::DeviceNotFound {
@@ -308,32 +262,17 @@ fn select(
             DeviceSelector::Index(i) => i.to_string(),
             DeviceSelector::Name(n) => n.clone(),
         },
-        available: devices
-            .iter()
-            .map(|(_, d)| format!("{}: {}", d.index, d.name))
-            .collect::<Vec<_>>()
-            .join(", "),
+        available: devices.iter().map(|(_, d)| format!("{}: {}", d.index, d.name)).collect::<Vec<_>>().join(", "),
     })
 }
 
 fn graphics_queue_family(instance: &Instance, physical: vk::PhysicalDevice) -> Option<u32> {
     // SAFETY: physical comes from this instance.
-    let families = unsafe {
-        instance
-            .raw
-            .get_physical_device_queue_family_properties(physical)
-    };
-    families
-        .iter()
-        .position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS))
-        .map(|i| i as u32)
+    let families = unsafe { instance.raw.get_physical_device_queue_family_properties(physical) };
+    families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS)).map(|i| i as u32)
 }
 
-fn check_features(
-    instance: &Instance,
-    physical: vk::PhysicalDevice,
-    info: &DeviceInfo,
-) -> Result<()> {
+fn check_features(instance: &Instance, physical: vk::PhysicalDevice, info: &DeviceInfo) -> Result<()> {
     let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
     let mut f = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
     // SAFETY: physical comes from this instance; the chain lives through the call.
@@ -352,9 +291,6 @@ fn check_features(
     if missing.is_empty() {
         Ok(())
     } else {
-        Err(Error::Unsupported {
-            device: info.name.clone(),
-            missing: missing.join(", "),
-        })
+        Err(Error::Unsupported { device: info.name.clone(), missing: missing.join(", ") })
     }
 }

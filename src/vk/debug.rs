@@ -37,26 +37,16 @@ pub(crate) struct Messenger {
     loader: ash::ext::debug_utils::Instance,
     raw: vk::DebugUtilsMessengerEXT,
     // The callback's user data points here; it must live as long as `raw`.
-    counts: Arc<MessageCounts>,
+    _counts: Arc<MessageCounts>,
 }
 
 impl Messenger {
-    pub(crate) fn new(entry: &ash::Entry, instance: &ash::Instance) -> Result<Self> {
+    pub(crate) fn new(entry: &ash::Entry, instance: &ash::Instance, counts: Arc<MessageCounts>) -> Result<Self> {
         let loader = ash::ext::debug_utils::Instance::new(entry, instance);
-        let counts = Arc::new(MessageCounts::default());
         let info = create_info(&counts);
         // SAFETY: the instance was created with VK_EXT_debug_utils; `counts` outlives the messenger (held by self).
-        let raw = unsafe { loader.create_debug_utils_messenger(&info, None) }
-            .ctx("vkCreateDebugUtilsMessengerEXT")?;
-        Ok(Self {
-            loader,
-            raw,
-            counts,
-        })
-    }
-
-    pub(crate) fn counts(&self) -> Arc<MessageCounts> {
-        self.counts.clone()
+        let raw = unsafe { loader.create_debug_utils_messenger(&info, None) }.ctx("vkCreateDebugUtilsMessengerEXT")?;
+        Ok(Self { loader, raw, _counts: counts })
     }
 }
 
@@ -68,9 +58,7 @@ impl Drop for Messenger {
 }
 
 /// The messenger description, also chained into instance creation so creation itself is validated.
-pub(crate) fn create_info(
-    counts: &Arc<MessageCounts>,
-) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
+pub(crate) fn create_info(counts: &Arc<MessageCounts>) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
     vk::DebugUtilsMessengerCreateInfoEXT::default()
         .message_severity(
             vk::DebugUtilsMessageSeverityFlagsEXT::ERROR
@@ -102,10 +90,8 @@ unsafe extern "system" fn callback(
     };
     // SAFETY: user data is the `MessageCounts` the messenger keeps alive.
     let counts = unsafe { (user as *const MessageCounts).as_ref() };
-    let validation = kind.intersects(
-        vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
-            | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
-    );
+    let validation =
+        kind.intersects(vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE);
     if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
         log::error!(target: "vulkan", "{text}");
         if let Some(c) = counts {
@@ -123,18 +109,12 @@ unsafe extern "system" fn callback(
 }
 
 /// Gives `handle` a debug name when debug utils are enabled (RenderDoc and validation messages show it).
-pub(crate) fn set_name<H: vk::Handle>(
-    device: Option<&ash::ext::debug_utils::Device>,
-    handle: H,
-    name: &str,
-) {
+pub(crate) fn set_name<H: vk::Handle>(device: Option<&ash::ext::debug_utils::Device>, handle: H, name: &str) {
     let Some(device) = device else { return };
     let Ok(name) = std::ffi::CString::new(name) else {
         return;
     };
-    let info = vk::DebugUtilsObjectNameInfoEXT::default()
-        .object_handle(handle)
-        .object_name(&name);
+    let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
     // SAFETY: the handle belongs to this device; naming is advisory, so a failure is ignored.
     let _ = unsafe { device.set_debug_utils_object_name(&info) };
 }

@@ -17,9 +17,7 @@ pub enum Error {
     #[error("GPU memory allocation failed: {0}")]
     Alloc(#[from] gpu_allocator::AllocationError),
     /// The Vulkan loader library is missing.
-    #[error(
-        "no Vulkan loader found ({0}) — install libvulkan1 and mesa-vulkan-drivers (lavapipe) or a GPU driver"
-    )]
+    #[error("no Vulkan loader found ({0}) — install libvulkan1 and mesa-vulkan-drivers (lavapipe) or a GPU driver")]
     Loader(String),
     /// The loader works but lists no usable physical device.
     #[error("no Vulkan device found — install mesa-vulkan-drivers or a GPU driver")]

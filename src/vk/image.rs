@@ -36,11 +36,7 @@ impl Image {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
-            .extent(vk::Extent3D {
-                width: extent.width,
-                height: extent.height,
-                depth: 1,
-            })
+            .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
             .mip_levels(1)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -66,26 +62,18 @@ impl Image {
                 return Err(e.into());
             }
         };
-        let mut image = Self {
-            ctx: ctx.clone(),
-            raw,
-            view: vk::ImageView::null(),
-            allocation: Some(allocation),
-            format,
-            extent,
-        };
+        let mut image =
+            Self { ctx: ctx.clone(), raw, view: vk::ImageView::null(), allocation: Some(allocation), format, extent };
         let a = image.allocation.as_ref().expect("set above");
         // SAFETY: the allocation satisfies the image's requirements.
-        unsafe { ctx.device.bind_image_memory(raw, a.memory(), a.offset()) }
-            .ctx("vkBindImageMemory")?;
+        unsafe { ctx.device.bind_image_memory(raw, a.memory(), a.offset()) }.ctx("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(format)
             .subresource_range(subresource_range(aspect));
         // SAFETY: the image is bound to memory.
-        image.view =
-            unsafe { ctx.device.create_image_view(&view_info, None) }.ctx("vkCreateImageView")?;
+        image.view = unsafe { ctx.device.create_image_view(&view_info, None) }.ctx("vkCreateImageView")?;
         ctx.name(raw, name);
         ctx.name(image.view, &format!("{name} view"));
         Ok(image)

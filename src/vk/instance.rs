@@ -15,6 +15,9 @@ pub struct Instance {
     pub(crate) entry: ash::Entry,
     pub(crate) raw: ash::Instance,
     messenger: Option<Messenger>,
+    // The messenger chained into instance creation also reports during vkDestroyInstance, so the counters its
+    // user data points to must live until then.
+    counts: Arc<MessageCounts>,
     /// Whether VK_LAYER_KHRONOS_validation is active.
     pub validation: bool,
 }
@@ -40,23 +43,18 @@ impl Instance {
         // SAFETY: loading the system Vulkan loader runs its initialisation; nothing else is loaded yet.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
         // SAFETY: entry is a valid loader.
-        let api =
-            unsafe { entry.try_enumerate_instance_version() }.ctx("vkEnumerateInstanceVersion")?;
+        let api = unsafe { entry.try_enumerate_instance_version() }.ctx("vkEnumerateInstanceVersion")?;
         if api.unwrap_or(vk::API_VERSION_1_0) < vk::API_VERSION_1_3 {
             return Err(Error::Loader("the Vulkan loader is older than 1.3".into()));
         }
         // SAFETY: entry is valid.
-        let layers = unsafe { entry.enumerate_instance_layer_properties() }
-            .ctx("vkEnumerateInstanceLayerProperties")?;
-        let has_layer = layers
-            .iter()
-            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
+        let layers =
+            unsafe { entry.enumerate_instance_layer_properties() }.ctx("vkEnumerateInstanceLayerProperties")?;
+        let has_layer = layers.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
         // SAFETY: entry is valid.
         let extensions = unsafe { entry.enumerate_instance_extension_properties(None) }
             .ctx("vkEnumerateInstanceExtensionProperties")?;
-        let has_debug_utils = extensions
-            .iter()
-            .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+        let has_debug_utils = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
         if validation && !has_layer {
             log::warn!(
                 "VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers); running without it"
@@ -70,18 +68,10 @@ impl Instance {
             .application_version(1)
             .engine_name(c"shadelab")
             .api_version(vk::API_VERSION_1_3);
-        let layer_names: Vec<*const c_char> = if use_layer {
-            vec![VALIDATION_LAYER.as_ptr()]
-        } else {
-            vec![]
-        };
-        let ext_names: Vec<*const c_char> = if use_debug {
-            vec![ash::ext::debug_utils::NAME.as_ptr()]
-        } else {
-            vec![]
-        };
-        let chained_counts = Arc::new(MessageCounts::default());
-        let mut debug_info = super::debug::create_info(&chained_counts);
+        let layer_names: Vec<*const c_char> = if use_layer { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
+        let ext_names: Vec<*const c_char> = if use_debug { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+        let counts = Arc::new(MessageCounts::default());
+        let mut debug_info = super::debug::create_info(&counts);
         let mut info = vk::InstanceCreateInfo::default()
             .application_info(&app)
             .enabled_layer_names(&layer_names)
@@ -90,18 +80,27 @@ impl Instance {
             info = info.push_next(&mut debug_info);
         }
         // SAFETY: every pointer in `info` refers to locals that outlive the call.
-        let raw = unsafe { entry.create_instance(&info, None) }.ctx("vkCreateInstance")?;
+        let raw = match unsafe { entry.create_instance(&info, None) } {
+            Ok(raw) => raw,
+            // The loader found no driver (ICD) at all.
+            Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED) => {
+                return Err(Error::NoDevice);
+            }
+            Err(e) => return Err(e).ctx("vkCreateInstance"),
+        };
         let messenger = if use_debug {
-            Some(Messenger::new(&entry, &raw)?)
+            match Messenger::new(&entry, &raw, counts.clone()) {
+                Ok(m) => Some(m),
+                Err(e) => {
+                    // SAFETY: nothing else was created from this instance.
+                    unsafe { raw.destroy_instance(None) };
+                    return Err(e);
+                }
+            }
         } else {
             None
         };
-        Ok(Self {
-            entry,
-            raw,
-            messenger,
-            validation: use_layer,
-        })
+        Ok(Self { entry, raw, messenger, counts, validation: use_layer })
     }
 
     /// The loader entry points (surface creation needs them).
@@ -116,7 +115,7 @@ impl Instance {
 
     /// The validation message counters, when the messenger is active.
     pub fn message_counts(&self) -> Option<Arc<MessageCounts>> {
-        self.messenger.as_ref().map(Messenger::counts)
+        self.messenger.as_ref().map(|_| self.counts.clone())
     }
 
     /// Whether object names and the messenger are available.
@@ -127,13 +126,8 @@ impl Instance {
     /// Physical devices in the loader's order.
     pub fn physical_devices(&self) -> Result<Vec<(vk::PhysicalDevice, DeviceInfo)>> {
         // SAFETY: the instance is valid.
-        let devices =
-            unsafe { self.raw.enumerate_physical_devices() }.ctx("vkEnumeratePhysicalDevices")?;
-        Ok(devices
-            .into_iter()
-            .enumerate()
-            .map(|(index, pd)| (pd, self.describe(index, pd)))
-            .collect())
+        let devices = unsafe { self.raw.enumerate_physical_devices() }.ctx("vkEnumeratePhysicalDevices")?;
+        Ok(devices.into_iter().enumerate().map(|(index, pd)| (pd, self.describe(index, pd))).collect())
     }
 
     fn describe(&self, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
@@ -144,21 +138,12 @@ impl Instance {
         let p = props.properties;
         let driver_text = format!(
             "{} {}",
-            driver
-                .driver_name_as_c_str()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-            driver
-                .driver_info_as_c_str()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default()
+            driver.driver_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+            driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
         );
         DeviceInfo {
             index,
-            name: p
-                .device_name_as_c_str()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default(),
+            name: p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
             kind: p.device_type,
             api_version: p.api_version,
             driver: driver_text.trim().to_string(),

@@ -18,8 +18,6 @@ pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};
 pub use image::{Image, subresource_range};
 pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
-pub use pipeline::{
-    DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage,
-};
+pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
 pub use shader::{ShaderModule, spirv};
 pub use sync::Fence;

@@ -57,9 +57,7 @@ impl Pipeline {
         desc: &GraphicsPipelineDesc,
         name: &str,
     ) -> Result<Self> {
-        let spec = vk::SpecializationInfo::default()
-            .map_entries(desc.spec_entries)
-            .data(desc.spec_data);
+        let spec = vk::SpecializationInfo::default().map_entries(desc.spec_entries).data(desc.spec_data);
         let stages: Vec<_> = desc
             .stages
             .iter()
@@ -74,27 +72,24 @@ impl Pipeline {
         let vertex = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(desc.vertex_bindings)
             .vertex_attribute_descriptions(desc.vertex_attributes);
-        let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        let viewport = vk::PipelineViewportStateCreateInfo::default()
-            .viewport_count(1)
-            .scissor_count(1);
+        let assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
             .cull_mode(desc.cull)
             .front_face(desc.front_face)
             .line_width(1.0);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let multisample =
+            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let has_depth = desc.depth_format != vk::Format::UNDEFINED;
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(has_depth)
             .depth_write_enable(has_depth)
             .depth_compare_op(vk::CompareOp::LESS);
-        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
-            .color_write_mask(vk::ColorComponentFlags::RGBA)];
-        let blend =
-            vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let blend_attachments =
+            [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let color_formats = [desc.color_format];
@@ -114,17 +109,11 @@ impl Pipeline {
             .layout(layout)
             .push_next(&mut rendering);
         // SAFETY: every pointer in `info` refers to locals that outlive the call; modules and layout are alive.
-        let raw = unsafe {
-            ctx.device
-                .create_graphics_pipelines(ctx.pipeline_cache, &[info], None)
-        }
-        .map_err(|(_, e)| e)
-        .ctx("vkCreateGraphicsPipelines")?[0];
+        let raw = unsafe { ctx.device.create_graphics_pipelines(ctx.pipeline_cache, &[info], None) }
+            .map_err(|(_, e)| e)
+            .ctx("vkCreateGraphicsPipelines")?[0];
         ctx.name(raw, name);
-        Ok(Self {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(Self { ctx: ctx.clone(), raw })
     }
 }
 
@@ -150,17 +139,11 @@ impl PipelineLayout {
         push: &[vk::PushConstantRange],
         name: &str,
     ) -> Result<Self> {
-        let info = vk::PipelineLayoutCreateInfo::default()
-            .set_layouts(sets)
-            .push_constant_ranges(push);
+        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets).push_constant_ranges(push);
         // SAFETY: the set layouts are alive.
-        let raw = unsafe { ctx.device.create_pipeline_layout(&info, None) }
-            .ctx("vkCreatePipelineLayout")?;
+        let raw = unsafe { ctx.device.create_pipeline_layout(&info, None) }.ctx("vkCreatePipelineLayout")?;
         ctx.name(raw, name);
-        Ok(Self {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(Self { ctx: ctx.clone(), raw })
     }
 }
 
@@ -180,31 +163,19 @@ pub struct DescriptorSetLayout {
 
 impl DescriptorSetLayout {
     /// A layout of the given bindings.
-    pub fn new(
-        ctx: &Arc<Context>,
-        bindings: &[vk::DescriptorSetLayoutBinding],
-        name: &str,
-    ) -> Result<Self> {
+    pub fn new(ctx: &Arc<Context>, bindings: &[vk::DescriptorSetLayoutBinding], name: &str) -> Result<Self> {
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
         // SAFETY: the device is valid.
-        let raw = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }
-            .ctx("vkCreateDescriptorSetLayout")?;
+        let raw = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }.ctx("vkCreateDescriptorSetLayout")?;
         ctx.name(raw, name);
-        Ok(Self {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(Self { ctx: ctx.clone(), raw })
     }
 }
 
 impl Drop for DescriptorSetLayout {
     fn drop(&mut self) {
         // SAFETY: dropped after the pipeline layouts and pools that use it.
-        unsafe {
-            self.ctx
-                .device
-                .destroy_descriptor_set_layout(self.raw, None)
-        };
+        unsafe { self.ctx.device.destroy_descriptor_set_layout(self.raw, None) };
     }
 }
 
@@ -217,38 +188,20 @@ pub struct DescriptorPool {
 
 impl DescriptorPool {
     /// A pool for `max_sets` sets with the given sizes.
-    pub fn new(
-        ctx: &Arc<Context>,
-        max_sets: u32,
-        sizes: &[vk::DescriptorPoolSize],
-        name: &str,
-    ) -> Result<Self> {
-        let info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(max_sets)
-            .pool_sizes(sizes);
+    pub fn new(ctx: &Arc<Context>, max_sets: u32, sizes: &[vk::DescriptorPoolSize], name: &str) -> Result<Self> {
+        let info = vk::DescriptorPoolCreateInfo::default().max_sets(max_sets).pool_sizes(sizes);
         // SAFETY: the device is valid.
-        let raw = unsafe { ctx.device.create_descriptor_pool(&info, None) }
-            .ctx("vkCreateDescriptorPool")?;
+        let raw = unsafe { ctx.device.create_descriptor_pool(&info, None) }.ctx("vkCreateDescriptorPool")?;
         ctx.name(raw, name);
-        Ok(Self {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(Self { ctx: ctx.clone(), raw })
     }
 
     /// Allocates one set of `layout`.
-    pub fn allocate(
-        &self,
-        layout: vk::DescriptorSetLayout,
-        name: &str,
-    ) -> Result<vk::DescriptorSet> {
+    pub fn allocate(&self, layout: vk::DescriptorSetLayout, name: &str) -> Result<vk::DescriptorSet> {
         let layouts = [layout];
-        let info = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(self.raw)
-            .set_layouts(&layouts);
+        let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(self.raw).set_layouts(&layouts);
         // SAFETY: pool and layout are alive.
-        let set = unsafe { self.ctx.device.allocate_descriptor_sets(&info) }
-            .ctx("vkAllocateDescriptorSets")?[0];
+        let set = unsafe { self.ctx.device.allocate_descriptor_sets(&info) }.ctx("vkAllocateDescriptorSets")?[0];
         self.ctx.name(set, name);
         Ok(set)
     }

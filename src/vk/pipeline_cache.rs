@@ -22,10 +22,7 @@ pub(crate) fn read(path: &Path, props: &vk::PhysicalDeviceProperties) -> Vec<u8>
     match check_header(&data, props) {
         Ok(()) => data,
         Err(why) => {
-            log::warn!(
-                "ignoring pipeline cache {}: {why}; it will be rebuilt",
-                path.display()
-            );
+            log::warn!("ignoring pipeline cache {}: {why}; it will be rebuilt", path.display());
             Vec::new()
         }
     }
@@ -34,22 +31,14 @@ pub(crate) fn read(path: &Path, props: &vk::PhysicalDeviceProperties) -> Vec<u8>
 /// Checks VkPipelineCacheHeaderVersionOne against the device: length, version, vendor, device and UUID.
 pub fn check_header(data: &[u8], props: &vk::PhysicalDeviceProperties) -> Result<(), String> {
     if data.len() < HEADER_LEN {
-        return Err(format!(
-            "{} bytes is shorter than a cache header",
-            data.len()
-        ));
+        return Err(format!("{} bytes is shorter than a cache header", data.len()));
     }
-    let word =
-        |i: usize| u32::from_le_bytes(data[i * 4..i * 4 + 4].try_into().expect("4-byte slice"));
+    let word = |i: usize| u32::from_le_bytes(data[i * 4..i * 4 + 4].try_into().expect("4-byte slice"));
     let (len, version, vendor, device) = (word(0), word(1), word(2), word(3));
-    if len as usize != HEADER_LEN || version != vk::PipelineCacheHeaderVersion::ONE.as_raw() as u32
-    {
+    if len as usize != HEADER_LEN || version != vk::PipelineCacheHeaderVersion::ONE.as_raw() as u32 {
         return Err("not a pipeline cache (bad header)".into());
     }
-    if vendor != props.vendor_id
-        || device != props.device_id
-        || data[16..32] != props.pipeline_cache_uuid
-    {
+    if vendor != props.vendor_id || device != props.device_id || data[16..32] != props.pipeline_cache_uuid {
         return Err("made by another device or driver".into());
     }
     Ok(())

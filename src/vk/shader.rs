@@ -22,17 +22,13 @@ pub struct ShaderModule {
 impl ShaderModule {
     /// Creates a module from SPIR-V bytes (read with `ash::util::read_spv`, which handles alignment).
     pub fn new(ctx: &Arc<Context>, bytes: &[u8], name: &'static str) -> Result<Self> {
-        let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))
-            .map_err(|source| Error::Spirv { name, source })?;
+        let words =
+            ash::util::read_spv(&mut std::io::Cursor::new(bytes)).map_err(|source| Error::Spirv { name, source })?;
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
         // SAFETY: words is valid SPIR-V produced by shaderc.
-        let raw =
-            unsafe { ctx.device.create_shader_module(&info, None) }.ctx("vkCreateShaderModule")?;
+        let raw = unsafe { ctx.device.create_shader_module(&info, None) }.ctx("vkCreateShaderModule")?;
         ctx.name(raw, name);
-        Ok(Self {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(Self { ctx: ctx.clone(), raw })
     }
 }
 

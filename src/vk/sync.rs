@@ -15,22 +15,12 @@ pub struct Fence<'a> {
 impl<'a> Fence<'a> {
     /// Creates a fence, signalled or not.
     pub fn new(ctx: &'a Context, signaled: bool, name: &str) -> Result<Self> {
-        let flags = if signaled {
-            vk::FenceCreateFlags::SIGNALED
-        } else {
-            vk::FenceCreateFlags::empty()
-        };
+        let flags = if signaled { vk::FenceCreateFlags::SIGNALED } else { vk::FenceCreateFlags::empty() };
         // SAFETY: the device is valid for 'a.
-        let raw = unsafe {
-            ctx.device
-                .create_fence(&vk::FenceCreateInfo::default().flags(flags), None)
-        }
-        .ctx("vkCreateFence")?;
+        let raw = unsafe { ctx.device.create_fence(&vk::FenceCreateInfo::default().flags(flags), None) }
+            .ctx("vkCreateFence")?;
         ctx.name(raw, name);
-        Ok(Self {
-            device: &ctx.device,
-            raw,
-        })
+        Ok(Self { device: &ctx.device, raw })
     }
 
     /// Blocks until the fence signals.
