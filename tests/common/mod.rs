@@ -1,0 +1,79 @@
+//! Shared helpers of the GPU tests: a validated context on lavapipe (a failure under CI=true when there is
+//! none), the zero-validation-messages check, and colour comparison in the display (sRGB 8-bit) domain.
+#![allow(dead_code)]
+
+use std::sync::Arc;
+
+use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, linear_to_srgb};
+use shadelab::scene::Scene;
+use shadelab::shading::{Output, Terms, Variant};
+use shadelab::vk::{Context, ContextOptions};
+
+/// Tolerance of GPU-vs-oracle comparisons: 2/255 per channel after sRGB encoding.
+pub const TOLERANCE: f64 = 2.0 / 255.0;
+
+fn under_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+/// Runs `test` with a validated context, then drops everything and asserts the layer reported nothing.
+/// Without a device: a failure under CI=true, a skip (with a message) elsewhere.
+pub fn with_gpu(test: impl FnOnce(&Arc<Context>)) {
+    let _ = env_logger::builder().is_test(true).try_init();
+    let ctx = match Context::new(&ContextOptions { validation: true, ..Default::default() }) {
+        Ok(ctx) => ctx,
+        Err(e) if under_ci() => panic!("CI=true but no usable Vulkan device: {e}"),
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            return;
+        }
+    };
+    if under_ci() {
+        assert!(ctx.validation(), "CI=true but VK_LAYER_KHRONOS_validation is not installed");
+    }
+    let counts = ctx.message_counts();
+    test(&ctx);
+    drop(ctx);
+    if let Some(counts) = counts {
+        assert_eq!(
+            counts.total(),
+            0,
+            "validation layer reported {} errors and {} warnings",
+            counts.errors(),
+            counts.warnings()
+        );
+    }
+}
+
+/// Renders one float image of `scene`.
+pub fn render(
+    renderer: &mut HeadlessRenderer,
+    variant: Variant,
+    output: Output,
+    terms: Terms,
+    size: (u32, u32),
+) -> FloatImage {
+    let request = RenderRequest { variant, terms, output, width: size.0, height: size.1 };
+    renderer.render_float(&request).expect("render")
+}
+
+/// A linear value as the display shows it: sRGB-encoded, clamped to [0, 1].
+pub fn display(c: f64) -> f64 {
+    f64::from(linear_to_srgb(c as f32))
+}
+
+/// The largest per-channel difference of two linear colours in the display domain.
+pub fn display_error(gpu: [f32; 4], oracle: glam::DVec3) -> f64 {
+    (0..3).map(|i| (display(f64::from(gpu[i])) - display(oracle[i])).abs()).fold(0.0, f64::max)
+}
+
+/// The object index a pixel of a position / normal / primitive AOV belongs to (`None` for background).
+pub fn object_at(aov_alpha_or_y: f32) -> Option<usize> {
+    let id = aov_alpha_or_y.round() as i64;
+    (id > 0).then(|| (id - 1) as usize)
+}
+
+/// The default scene at test size.
+pub fn default_renderer(ctx: &Arc<Context>) -> HeadlessRenderer {
+    HeadlessRenderer::new(ctx, Scene::default_scene()).expect("default scene uploads")
+}

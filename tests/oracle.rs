@@ -1,0 +1,241 @@
+//! GPU pixels against the f64 CPU oracle: Phong interpolation per pixel, flat per triangle, Gouraud as the
+//! barycentric blend of the oracle's vertex colours, and the term mask term by term.
+
+mod common;
+
+use common::{TOLERANCE, default_renderer, display, display_error, object_at, render, with_gpu};
+use glam::{DVec3, Vec4Swizzles};
+use shadelab::capture::FloatImage;
+use shadelab::scene::Scene;
+use shadelab::shading::oracle::{self, Environment, SurfacePoint};
+use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+
+const SIZE: (u32, u32) = (200, 150);
+
+fn dvec3(p: [f32; 4]) -> DVec3 {
+    DVec3::new(p[0].into(), p[1].into(), p[2].into())
+}
+
+/// The AOVs that give each pixel's surface point under Phong interpolation.
+struct Aovs {
+    position: FloatImage,
+    normal: FloatImage,
+    tangent: FloatImage,
+    primitive: FloatImage,
+}
+
+fn aovs(r: &mut shadelab::capture::HeadlessRenderer) -> Aovs {
+    let v = Variant::default();
+    Aovs {
+        position: render(r, v, Output::Position, Terms::ALL, SIZE),
+        normal: render(r, v, Output::Normal, Terms::ALL, SIZE),
+        tangent: render(r, v, Output::Tangent, Terms::ALL, SIZE),
+        primitive: render(r, v, Output::Primitive, Terms::ALL, SIZE),
+    }
+}
+
+impl Aovs {
+    fn covered(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.position.pixels.iter().enumerate().filter_map(|(i, p)| object_at(p[3]).map(|o| (i, o)))
+    }
+
+    fn point(&self, i: usize) -> SurfacePoint {
+        SurfacePoint {
+            position: dvec3(self.position.pixels[i]),
+            normal: dvec3(self.normal.pixels[i]),
+            tangent: dvec3(self.tangent.pixels[i]),
+        }
+    }
+}
+
+/// Whether the oracle itself is stable at this point: a 1e-4 nudge of the normal must not move the result by
+/// more than 1/255 (pixels on a cut-off such as n·l = 0 or a silhouette's n·v = 0 are not a fair probe).
+fn well_conditioned(
+    env: &Environment,
+    p: &SurfacePoint,
+    scene: &Scene,
+    object: usize,
+    reflection: Reflection,
+    terms: Terms,
+) -> bool {
+    let m = &scene.objects[object].material;
+    let base = oracle::illuminate(env, p, m, reflection, terms);
+    let n = p.normal.normalize_or_zero();
+    [DVec3::X, DVec3::Y, DVec3::Z, -DVec3::X, -DVec3::Y, -DVec3::Z].iter().all(|d| {
+        let nudged = SurfacePoint { normal: n + *d * 1e-4, ..*p };
+        let c = oracle::illuminate(env, &nudged, m, reflection, terms);
+        (0..3).all(|k| (display(c[k]) - display(base[k])).abs() <= 1.0 / 255.0)
+    })
+}
+
+/// Compares a Phong-interpolated render to the oracle at every covered, well-conditioned pixel.
+fn check_phong(scene: &Scene, a: &Aovs, img: &FloatImage, reflection: Reflection, terms: Terms) {
+    let env = Environment::of(scene);
+    let (mut checked, mut skipped, mut worst) = (0, 0, 0.0f64);
+    for (i, object) in a.covered() {
+        let p = a.point(i);
+        if !well_conditioned(&env, &p, scene, object, reflection, terms) {
+            skipped += 1;
+            continue;
+        }
+        let expected = oracle::illuminate(&env, &p, &scene.objects[object].material, reflection, terms);
+        let err = display_error(img.pixels[i], expected);
+        worst = worst.max(err);
+        assert!(
+            err <= TOLERANCE,
+            "{reflection} {terms}: pixel {i} is {:?}, oracle {expected} (error {err:.4})",
+            img.pixels[i]
+        );
+        checked += 1;
+    }
+    assert!(checked > 5000, "{reflection}: only {checked} pixels checked");
+    assert!(skipped * 50 < checked, "{reflection}: {skipped} of {checked} pixels ill-conditioned");
+    eprintln!("{reflection} [{terms}]: {checked} pixels within {:.2}/255 ({skipped} skipped)", worst * 255.0);
+}
+
+#[test]
+fn phong_interpolation_matches_the_oracle_per_pixel_for_every_model_and_term_mask() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        let a = aovs(&mut r);
+        let scene = r.scene().clone();
+        for &reflection in Reflection::ALL {
+            let variant = Variant::new(Interpolation::Phong, reflection);
+            let ambient = Terms::AMBIENT;
+            let ambient_diffuse = Terms::AMBIENT.with(Terms::DIFFUSE);
+            for terms in [ambient, ambient_diffuse, Terms::ALL] {
+                let img = render(&mut r, variant, Output::Shade, terms, SIZE);
+                check_phong(&scene, &a, &img, reflection, terms);
+            }
+            // The masks differ by exactly one term: (a+d+s) − (a+d) is the oracle's specular alone.
+            let full = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
+            let no_spec = render(&mut r, variant, Output::Shade, ambient_diffuse, SIZE);
+            let env = Environment::of(&scene);
+            for (i, object) in a.covered() {
+                let p = a.point(i);
+                if !well_conditioned(&env, &p, &scene, object, reflection, Terms::SPECULAR) {
+                    continue;
+                }
+                let s = oracle::illuminate(&env, &p, &scene.objects[object].material, reflection, Terms::SPECULAR);
+                let diff = dvec3(full.pixels[i]) - dvec3(no_spec.pixels[i]);
+                let err = (diff - s).abs().max_element();
+                assert!(
+                    err <= TOLERANCE.max(1e-3 * s.max_element()),
+                    "{reflection}: specular term at {i} is {diff}, oracle {s}"
+                );
+            }
+        }
+    });
+}
+
+#[test]
+fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        let scene = r.scene().clone();
+        let env = Environment::of(&scene);
+        let primitive = render(&mut r, Variant::default(), Output::Primitive, Terms::ALL, SIZE);
+        for &reflection in Reflection::ALL {
+            let img = render(&mut r, Variant::new(Interpolation::Flat, reflection), Output::Shade, Terms::ALL, SIZE);
+            let colors: Vec<_> =
+                scene.objects.iter().map(|o| oracle::vertex_colors(&env, o, reflection, Terms::ALL)).collect();
+            let mut faces = std::collections::HashMap::new();
+            for (i, p) in primitive.pixels.iter().enumerate() {
+                let Some(object) = object_at(p[1]) else { continue };
+                let face = faces.entry((object, p[0] as usize)).or_insert(img.pixels[i]);
+                assert_eq!(
+                    *face, img.pixels[i],
+                    "{reflection}: triangle {} of object {object} is not one colour",
+                    p[0]
+                );
+            }
+            assert!(faces.len() > 100, "{reflection}: only {} triangles visible", faces.len());
+            for ((object, t), gpu) in faces {
+                let mesh = &scene.objects[object].mesh;
+                let idx = &mesh.indices[3 * t..3 * t + 3];
+                let mean = idx.iter().map(|&v| colors[object][v as usize]).sum::<DVec3>() / 3.0;
+                let err = display_error(gpu, mean);
+                assert!(
+                    err <= TOLERANCE,
+                    "{reflection}: triangle {t} of object {object} is {gpu:?}, mean {mean} (error {err:.4})"
+                );
+            }
+        }
+    });
+}
+
+/// Barycentric coordinates of `p` in triangle (a, b, c), by the ratio of sub-triangle areas.
+fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    let n = (b - a).cross(c - a);
+    let area = n.length_squared();
+    let u = (c - b).cross(p - b).dot(n) / area;
+    let v = (a - c).cross(p - c).dot(n) / area;
+    DVec3::new(u, v, 1.0 - u - v)
+}
+
+#[test]
+fn gouraud_pixels_blend_the_oracle_vertex_colours_and_match_them_at_vertices() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        let scene = r.scene().clone();
+        let env = Environment::of(&scene);
+        let a = aovs(&mut r);
+        for &reflection in Reflection::ALL {
+            let img = render(&mut r, Variant::new(Interpolation::Gouraud, reflection), Output::Shade, Terms::ALL, SIZE);
+            let colors: Vec<_> =
+                scene.objects.iter().map(|o| oracle::vertex_colors(&env, o, reflection, Terms::ALL)).collect();
+            let (mut checked, mut near_vertex) = (0, 0);
+            for (i, object) in a.covered() {
+                let t = a.primitive.pixels[i][0] as usize;
+                let o = &scene.objects[object];
+                let idx = &o.mesh.indices[3 * t..3 * t + 3];
+                let [pa, pb, pc] = [0, 1, 2].map(|k| oracle::world_vertex(o, idx[k] as usize).position);
+                let b = barycentric(dvec3(a.position.pixels[i]), pa, pb, pc);
+                // The interpolated position carries llvmpipe's f32 interpolation error (~1e-4 world units), a few
+                // thousandths in barycentrics on these small triangles.
+                assert!(b.min_element() > -1e-2, "pixel {i} lies outside its triangle {t}: {b}");
+                let [ca, cb, cc] = [0, 1, 2].map(|k| colors[object][idx[k] as usize]);
+                let expected = ca * b.x + cb * b.y + cc * b.z;
+                let err = display_error(img.pixels[i], expected);
+                assert!(
+                    err <= TOLERANCE,
+                    "{reflection}: pixel {i} is {:?}, blend {expected} (error {err:.4})",
+                    img.pixels[i]
+                );
+                if b.max_element() > 0.97 {
+                    let vertex = [ca, cb, cc][b.to_array().iter().position(|&w| w > 0.97).unwrap()];
+                    let err = display_error(img.pixels[i], vertex);
+                    assert!(
+                        err <= 2.0 * TOLERANCE,
+                        "{reflection}: pixel {i} at a vertex is {:?}, vertex {vertex}",
+                        img.pixels[i]
+                    );
+                    near_vertex += 1;
+                }
+                checked += 1;
+            }
+            assert!(checked > 5000 && near_vertex > 20, "{reflection}: {checked} pixels, {near_vertex} at vertices");
+        }
+    });
+}
+
+#[test]
+fn the_sphere_shows_its_near_side_and_faces_the_camera() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        let scene = r.scene().clone();
+        let a = aovs(&mut r);
+        let centre = scene.objects[0].transform.w_axis.xyz();
+        let clip = scene.camera.view_projection(SIZE.0 as f32 / SIZE.1 as f32) * centre.extend(1.0);
+        let ndc = clip.xy() / clip.w;
+        let (x, y) = (((ndc.x + 1.0) * 0.5 * SIZE.0 as f32) as u32, ((ndc.y + 1.0) * 0.5 * SIZE.1 as f32) as u32);
+        let i = (y * SIZE.0 + x) as usize;
+        assert_eq!(object_at(a.position.pixels[i][3]), Some(0), "the sphere is not at its projected centre");
+        let eye = scene.camera.position.as_dvec3();
+        let c = centre.as_dvec3();
+        let near = c + (eye - c).normalize();
+        let p = dvec3(a.position.pixels[i]);
+        assert!((p - near).length() < 0.05, "pixel at the sphere's centre shows {p}, the near side is {near}");
+        assert!(dvec3(a.normal.pixels[i]).dot(eye - p) > 0.0, "the visible normal faces away from the camera");
+    });
+}
