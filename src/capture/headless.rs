@@ -84,7 +84,7 @@ impl HeadlessRenderer {
     /// Renders into an RGBA32F target and returns linear floats.
     pub fn render_float(&mut self, request: &RenderRequest) -> Result<FloatImage> {
         let bytes = self.render(request, TargetFormat::Float32)?;
-        let pixels = bytes.chunks_exact(16).map(|p| bytemuck::pod_read_unaligned::<[f32; 4]>(p)).collect();
+        let pixels = bytes.chunks_exact(16).map(bytemuck::pod_read_unaligned::<[f32; 4]>).collect();
         Ok(FloatImage { width: request.width, height: request.height, pixels })
     }
 

@@ -262,7 +262,7 @@ mod tests {
 
     #[test]
     fn fresnel_matches_f0_at_normal_incidence_and_one_at_grazing() {
-        let eta = 1.5;
+        let eta: f64 = 1.5;
         let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
         assert!((fresnel_dielectric(1.0, eta) - f0).abs() < 1e-12);
         assert!(fresnel_dielectric(MIN_COSINE, eta) > 0.99);

@@ -247,9 +247,9 @@ mod tests {
         let mut covered = vec![false; size_of::<SpecConstants>()];
         for (i, e) in entries.iter().enumerate() {
             assert_eq!(e.constant_id, i as u32);
-            for b in e.offset as usize..e.offset as usize + e.size {
-                assert!(!covered[b], "byte {b} mapped twice");
-                covered[b] = true;
+            for byte in &mut covered[e.offset as usize..e.offset as usize + e.size] {
+                assert!(!*byte, "constant {i} overlaps another");
+                *byte = true;
             }
         }
         assert!(covered.iter().all(|&c| c), "every byte of SpecConstants is a constant");

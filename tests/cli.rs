@@ -1,0 +1,157 @@
+//! The binary as a user runs it: defaults, bad arguments, unwritable outputs, a machine without Vulkan.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use shadelab::capture::Rgba8Image;
+
+fn shadelab(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Whether the machine has a Vulkan device (GPU-dependent checks are skipped without one outside CI).
+fn has_device(dir: &Path) -> bool {
+    let ok = shadelab(dir, &["devices"]).status.success();
+    assert!(ok || std::env::var("CI").is_err(), "CI=true but `shadelab devices` finds no Vulkan device");
+    ok
+}
+
+#[test]
+fn no_arguments_renders_the_default_scene_and_prints_its_path() {
+    let dir = temp_dir("default");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let out = shadelab(&dir, &[]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let printed = String::from_utf8(out.stdout.clone()).unwrap();
+    let path = dir.join(printed.trim());
+    let image = Rgba8Image::read_png(&path).expect("a valid PNG at the printed path");
+    assert_eq!((image.width, image.height), (800, 600));
+    assert!(stderr(&out).is_empty(), "unexpected messages: {}", stderr(&out));
+}
+
+#[test]
+fn render_writes_the_requested_size_and_variant() {
+    let dir = temp_dir("render");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let run = |interp: &str, terms: &str, name: &str| {
+        let args = [
+            "render",
+            "--interp",
+            interp,
+            "--reflect",
+            "cook-torrance",
+            "--terms",
+            terms,
+            "--size",
+            "64x48",
+            "--out",
+            name,
+        ];
+        let out = shadelab(&dir, &args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        Rgba8Image::read_png(&dir.join(name)).unwrap()
+    };
+    let full = run("gouraud", "ambient,diffuse,specular", "full.png");
+    assert_eq!((full.width, full.height), (64, 48));
+    let ambient = run("gouraud", "ambient", "ambient.png");
+    assert_ne!(full, ambient, "the term mask changed nothing");
+    let sum = |img: &Rgba8Image| img.pixels.iter().map(|&b| u64::from(b)).sum::<u64>();
+    assert!(sum(&full) > sum(&ambient), "adding diffuse and specular light made the image darker");
+}
+
+#[test]
+fn unknown_values_are_rejected_with_the_valid_ones_listed() {
+    let dir = temp_dir("bad-values");
+    let cases: [(&[&str], &str); 6] = [
+        (&["render", "--interp", "gooraud"], "flat, gouraud, phong"),
+        (&["render", "--reflect", "ward"], "lambert, phong, blinn-phong, cook-torrance, schlick"),
+        (&["render", "--terms", "ambient,glow"], "ambient, diffuse, specular"),
+        (&["render", "--size", "800by600"], "WIDTHxHEIGHT"),
+        (&["render", "--size", "0x600"], "from 1 to 16384"),
+        (&["render", "--scene", "castle"], "built-in scenes: default"),
+    ];
+    for (args, expected) in cases {
+        let out = shadelab(&dir, args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(stderr(&out).contains(expected), "{args:?}: stderr lacks {expected:?}:\n{}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"), "{args:?} panicked");
+    }
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "a rejected command wrote a file");
+}
+
+#[test]
+fn an_unwritable_output_is_a_clear_error_and_leaves_no_file() {
+    let dir = temp_dir("unwritable");
+    std::fs::write(dir.join("plain-file"), b"not a folder").unwrap();
+    let cases = [("missing/out.png", "does not exist"), ("plain-file/out.png", "not a folder"), (".", "is a folder")];
+    for (out_path, expected) in cases {
+        let out = shadelab(&dir, &["render", "--size", "32x32", "--out", out_path]);
+        assert_eq!(out.status.code(), Some(1), "{out_path}: {}", stderr(&out));
+        assert!(stderr(&out).contains(expected), "{out_path}: stderr lacks {expected:?}: {}", stderr(&out));
+    }
+    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, vec![std::ffi::OsString::from("plain-file")], "stray files were left");
+}
+
+#[test]
+fn no_vulkan_driver_exits_2_with_what_to_install() {
+    let dir = temp_dir("no-driver");
+    let missing = dir.join("no-such-icd.json");
+    for args in [&["render", "--size", "16x16"][..], &["devices"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .args(args)
+            .current_dir(&dir)
+            .env("VK_ICD_FILENAMES", &missing)
+            .env("VK_DRIVER_FILES", &missing)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("no Vulkan device found — install mesa-vulkan-drivers or a GPU driver"),
+            "{}",
+            stderr(&out)
+        );
+    }
+    assert!(!dir.join("default-phong-blinn-phong.png").exists());
+}
+
+#[test]
+fn devices_lists_the_default_device() {
+    let dir = temp_dir("devices");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let out = shadelab(&dir, &["devices"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("0: ") && text.contains("(default)") && text.contains("Vulkan 1."), "{text}");
+}
+
+#[test]
+fn a_device_that_is_not_there_is_named_in_the_error() {
+    let dir = temp_dir("bad-device");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let out = shadelab(&dir, &["render", "--device", "7", "--size", "8x8"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("no Vulkan device matches \"7\"") && stderr(&out).contains("shadelab devices"),
+        "{}",
+        stderr(&out)
+    );
+}
