@@ -10,10 +10,13 @@ use shadelab::vk::DeviceSelector;
 
 /// See and measure the classic illumination models side by side.
 #[derive(Parser)]
-#[command(version, about)]
+#[command(version, about, args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Without a command, `shadelab` renders: `shadelab --reflect phong` is `shadelab render --reflect phong`.
+    #[command(flatten)]
+    render: RenderArgs,
     /// Vulkan device: an index or part of a name from `shadelab devices` (default: the best by type).
     #[arg(long, global = true, default_value = "auto")]
     device: DeviceSelector,
@@ -30,23 +33,23 @@ enum Command {
     Devices,
 }
 
-#[derive(Args, Default)]
+#[derive(Args)]
 struct RenderArgs {
     /// Built-in scene name.
     #[arg(long, default_value = "default")]
     scene: String,
     /// Interpolation: flat, gouraud or phong.
     #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
-    interp: Option<Interpolation>,
+    interp: Interpolation,
     /// Reflection model: lambert, phong, blinn-phong, cook-torrance or schlick.
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
-    reflect: Option<Reflection>,
+    reflect: Reflection,
     /// Terms of the equation, comma-separated: ambient,diffuse,specular (or all).
     #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
-    terms: Option<Terms>,
+    terms: Terms,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
-    size: Option<(u32, u32)>,
+    size: (u32, u32),
     /// Output PNG (default: <scene>-<interp>-<reflect>.png here).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -73,7 +76,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
         Some(Command::Render(args)) => render(args, cli.device, validation),
-        None => render(RenderArgs::parse_defaults(), cli.device, validation),
+        None => render(cli.render, cli.device, validation),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -84,24 +87,13 @@ fn main() -> ExitCode {
     }
 }
 
-impl RenderArgs {
-    fn parse_defaults() -> Self {
-        #[derive(Parser)]
-        struct Only {
-            #[command(flatten)]
-            args: RenderArgs,
-        }
-        Only::parse_from(["shadelab"]).args
-    }
-}
-
 fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow::Result<()> {
     let options = RenderOptions {
         scene: args.scene,
-        interpolation: args.interp.unwrap_or(Interpolation::Phong),
-        reflection: args.reflect.unwrap_or(Reflection::BlinnPhong),
-        terms: args.terms.unwrap_or_default(),
-        size: args.size.unwrap_or((800, 600)),
+        interpolation: args.interp,
+        reflection: args.reflect,
+        terms: args.terms,
+        size: args.size,
         out: args.out,
         device,
         validation,
