@@ -194,6 +194,7 @@ impl Context {
         let alloc = vk::CommandBufferAllocateInfo::default().command_pool(*pool).command_buffer_count(1);
         // SAFETY: the pool is locked, so no other thread records from it.
         let cmd = unsafe { self.device.allocate_command_buffers(&alloc) }.ctx("vkAllocateCommandBuffers")?[0];
+        self.name(cmd, "one-shot command buffer");
         let result = self.submit_wait(cmd, record);
         // SAFETY: the submission has completed (or never started) when submit_wait returns.
         unsafe { self.device.free_command_buffers(*pool, &[cmd]) };

@@ -69,7 +69,15 @@ impl Instance {
             .engine_name(c"shadelab")
             .api_version(vk::API_VERSION_1_3);
         let layer_names: Vec<*const c_char> = if use_layer { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
-        let ext_names: Vec<*const c_char> = if use_debug { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+        let mut ext_names: Vec<*const c_char> =
+            if use_debug { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+        // Synchronization validation catches missing barriers (off by default in the layer).
+        let sync_validation = use_layer && layer_has_extension(&entry, ash::ext::validation_features::NAME);
+        if sync_validation {
+            ext_names.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let counts = Arc::new(MessageCounts::default());
         let mut debug_info = super::debug::create_info(&counts);
         let mut info = vk::InstanceCreateInfo::default()
@@ -78,6 +86,9 @@ impl Instance {
             .enabled_extension_names(&ext_names);
         if use_debug {
             info = info.push_next(&mut debug_info);
+        }
+        if sync_validation {
+            info = info.push_next(&mut features);
         }
         // SAFETY: every pointer in `info` refers to locals that outlive the call.
         let raw = match unsafe { entry.create_instance(&info, None) } {
@@ -157,6 +168,13 @@ impl Drop for Instance {
         // SAFETY: every device and messenger made from this instance is gone (devices hold an Arc to it).
         unsafe { self.raw.destroy_instance(None) };
     }
+}
+
+/// Whether the validation layer provides instance extension `name`.
+fn layer_has_extension(entry: &ash::Entry, name: &CStr) -> bool {
+    // SAFETY: entry is valid; the layer name is NUL-terminated.
+    let extensions = unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) };
+    extensions.is_ok_and(|list| list.iter().any(|e| e.extension_name_as_c_str() == Ok(name)))
 }
 
 /// Preference order for automatic device choice: discrete > integrated > virtual > CPU > other.
