@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::vulkan::Allocation;
 
 use super::context::Context;
 use super::error::{Error, Result, VkResultExt};
@@ -34,19 +34,12 @@ impl Buffer {
         let raw = unsafe { ctx.device.create_buffer(&info, None) }.ctx("vkCreateBuffer")?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { ctx.device.get_buffer_memory_requirements(raw) };
-        let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
-            name,
-            requirements,
-            location,
-            linear: true,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        });
-        let allocation = match allocation {
+        let allocation = match ctx.allocate(requirements, location, true, name) {
             Ok(a) => a,
             Err(e) => {
                 // SAFETY: the buffer was never bound or used.
                 unsafe { ctx.device.destroy_buffer(raw, None) };
-                return Err(e.into());
+                return Err(e);
             }
         };
         let buffer = Self { ctx: ctx.clone(), raw, allocation: Some(allocation), size };
@@ -117,10 +110,6 @@ impl Drop for Buffer {
     fn drop(&mut self) {
         // SAFETY: owners drop buffers only after the GPU work using them has completed.
         unsafe { self.ctx.device.destroy_buffer(self.raw, None) };
-        if let Some(a) = self.allocation.take() {
-            if let Err(e) = self.ctx.allocator().free(a) {
-                log::warn!("freeing buffer memory failed: {e}");
-            }
-        }
+        self.ctx.free(self.allocation.take());
     }
 }

@@ -178,6 +178,33 @@ impl Context {
         self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
+    /// Allocates memory for a resource with `requirements`; the caller binds it and later passes it to `free`.
+    pub(crate) fn allocate(
+        &self,
+        requirements: vk::MemoryRequirements,
+        location: gpu_allocator::MemoryLocation,
+        linear: bool,
+        name: &str,
+    ) -> Result<gpu_allocator::vulkan::Allocation> {
+        let desc = gpu_allocator::vulkan::AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear,
+            allocation_scheme: gpu_allocator::vulkan::AllocationScheme::GpuAllocatorManaged,
+        };
+        Ok(self.allocator().allocate(&desc)?)
+    }
+
+    /// Returns an allocation to the allocator (an `Allocation` does not free itself).
+    pub(crate) fn free(&self, allocation: Option<gpu_allocator::vulkan::Allocation>) {
+        if let Some(a) = allocation {
+            if let Err(e) = self.allocator().free(a) {
+                log::warn!("freeing GPU memory failed: {e}");
+            }
+        }
+    }
+
     /// Validation message counters (`None` when the layer is not active).
     pub fn message_counts(&self) -> Option<Arc<MessageCounts>> {
         self.instance.message_counts()

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::vulkan::Allocation;
 
 use super::context::Context;
 use super::error::{Result, VkResultExt};
@@ -47,19 +47,12 @@ impl Image {
         let raw = unsafe { ctx.device.create_image(&info, None) }.ctx("vkCreateImage")?;
         // SAFETY: raw was just created on this device.
         let requirements = unsafe { ctx.device.get_image_memory_requirements(raw) };
-        let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
-            name,
-            requirements,
-            location: MemoryLocation::GpuOnly,
-            linear: false,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        });
-        let allocation = match allocation {
+        let allocation = match ctx.allocate(requirements, MemoryLocation::GpuOnly, false, name) {
             Ok(a) => a,
             Err(e) => {
                 // SAFETY: the image was never bound or used.
                 unsafe { ctx.device.destroy_image(raw, None) };
-                return Err(e.into());
+                return Err(e);
             }
         };
         let mut image =
@@ -100,10 +93,6 @@ impl Drop for Image {
             }
             self.ctx.device.destroy_image(self.raw, None);
         }
-        if let Some(a) = self.allocation.take() {
-            if let Err(e) = self.ctx.allocator().free(a) {
-                log::warn!("freeing image memory failed: {e}");
-            }
-        }
+        self.ctx.free(self.allocation.take());
     }
 }
