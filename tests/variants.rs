@@ -153,3 +153,35 @@ fn invalid_scenes_are_rejected_before_the_gpu_sees_them() {
         assert!(err.contains("100000x10"), "{err}");
     });
 }
+
+#[test]
+fn an_object_with_its_own_variant_keeps_it_whatever_the_render_asks() {
+    with_gpu(|ctx| {
+        let forced = Variant::new(Interpolation::Flat, Reflection::Lambert);
+        let mut scene = Scene::default_scene();
+        scene.objects[1].variant = Some(forced);
+        let mut mixed = HeadlessRenderer::new(ctx, scene).unwrap();
+        let mut plain = default_renderer(ctx);
+        let ids = render(&mut plain, Variant::default(), Output::Position, Terms::ALL, SIZE);
+        let asked = Variant::new(Interpolation::Phong, Reflection::Schlick);
+        let got = render(&mut mixed, asked, Output::Shade, Terms::ALL, SIZE);
+        let floor_forced = render(&mut plain, forced, Output::Shade, Terms::ALL, SIZE);
+        let sphere_asked = render(&mut plain, asked, Output::Shade, Terms::ALL, SIZE);
+        let (mut floor, mut sphere) = (0, 0);
+        for (i, p) in ids.pixels.iter().enumerate() {
+            match p[3].round() as i32 {
+                1 => {
+                    assert_eq!(got.pixels[i], sphere_asked.pixels[i], "the sphere did not use the requested variant");
+                    sphere += 1;
+                }
+                2 => {
+                    assert_eq!(got.pixels[i], floor_forced.pixels[i], "the floor did not keep its own variant");
+                    floor += 1;
+                }
+                _ => {}
+            }
+        }
+        assert!(floor > 1000 && sphere > 1000);
+        assert_eq!(mixed.pass().pipeline_count(), 2);
+    });
+}
