@@ -251,7 +251,7 @@ fn transformed_scene() -> Scene {
     scene.objects = vec![
         Object {
             name: "cube".into(),
-            mesh: Arc::new(primitives::cube(1.0)),
+            mesh: Arc::new(primitives::cube(1.0, 1)),
             transform: Mat4::from_scale_rotation_translation(
                 Vec3::new(1.4, 0.7, 1.0),
                 Quat::from_euler(glam::EulerRot::YXZ, 0.7, 0.4, 0.2),

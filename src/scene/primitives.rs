@@ -1,4 +1,6 @@
-//! Procedural meshes with a tessellation parameter: UV sphere, subdivided plane, cube with per-face normals.
+//! Procedural meshes with a tessellation parameter: UV sphere, subdivided plane, cube with per-face normals,
+//! torus and capped cylinder. Every mesh has analytic normals, UVs and tangents, and winds counter-clockwise
+//! seen from outside.
 
 use std::f32::consts::PI;
 
@@ -38,27 +40,15 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
 
 /// A square in the XZ plane facing +Y, `size` wide, split into `subdivisions`² quads.
 pub fn plane(size: f32, subdivisions: u32) -> Mesh {
-    let n = subdivisions.max(1);
     let mut mesh = Mesh::default();
-    for i in 0..=n {
-        for j in 0..=n {
-            let uv = Vec2::new(j as f32 / n as f32, i as f32 / n as f32);
-            let p = Vec3::new((uv.x - 0.5) * size, 0.0, (uv.y - 0.5) * size);
-            mesh.vertices.push(Vertex::new(p, Vec3::Y, uv, Vec3::X.extend(1.0)));
-        }
-    }
-    let at = |i: u32, j: u32| i * (n + 1) + j;
-    for i in 0..n {
-        for j in 0..n {
-            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
-            mesh.indices.extend([a, b, c, c, b, d]);
-        }
-    }
+    let n = subdivisions.max(1);
+    grid(&mut mesh, n, n, |u, v| (Vec3::new((u - 0.5) * size, 0.0, (v - 0.5) * size), Vec3::Y, Vec3::X));
     mesh
 }
 
-/// An axis-aligned cube of edge `size` centred at the origin: 24 vertices, one normal per face.
-pub fn cube(size: f32) -> Mesh {
+/// An axis-aligned cube of edge `size` centred at the origin, each face split into `subdivisions`² quads with
+/// the face's normal (4 vertices a face at 1).
+pub fn cube(size: f32, subdivisions: u32) -> Mesh {
     let h = size * 0.5;
     let faces = [
         (Vec3::X, Vec3::NEG_Z),
@@ -69,16 +59,72 @@ pub fn cube(size: f32) -> Mesh {
         (Vec3::NEG_Z, Vec3::NEG_X),
     ];
     let mut mesh = Mesh::default();
-    for (n, t) in faces {
-        let b = n.cross(t);
-        let base = mesh.vertices.len() as u32;
-        for (u, v) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
-            let p = (n + t * (2.0 * u - 1.0) + b * (2.0 * v - 1.0)) * h;
-            mesh.vertices.push(Vertex::new(p, n, Vec2::new(u, v), t.extend(1.0)));
-        }
-        mesh.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+    let n = subdivisions.max(1);
+    for (normal, t) in faces {
+        let b = t.cross(normal);
+        grid(&mut mesh, n, n, |u, v| ((normal + t * (2.0 * u - 1.0) + b * (2.0 * v - 1.0)) * h, normal, t));
     }
     mesh
+}
+
+/// A torus around +Y: the tube's centre circle has radius `major`, the tube radius `minor`; `segments` around
+/// the centre circle, `sides` around the tube.
+pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    grid(&mut mesh, sides.max(3), segments.max(3), |u, v| {
+        let (phi, theta) = (2.0 * PI * u, 2.0 * PI * v);
+        let normal = Vec3::new(theta.cos() * phi.cos(), theta.sin(), theta.cos() * phi.sin());
+        let centre = Vec3::new(phi.cos(), 0.0, phi.sin()) * major;
+        (centre + normal * minor, normal, Vec3::new(-phi.sin(), 0.0, phi.cos()))
+    });
+    mesh
+}
+
+/// A cylinder around +Y of `radius` and `height`, centred at the origin, with `segments` around and flat caps.
+pub fn cylinder(radius: f32, height: f32, segments: u32) -> Mesh {
+    let segments = segments.max(3);
+    let mut mesh = Mesh::default();
+    let rows = (segments / 4).max(1);
+    grid(&mut mesh, rows, segments, |u, v| {
+        let phi = 2.0 * PI * u;
+        let normal = Vec3::new(phi.cos(), 0.0, phi.sin());
+        (normal * radius + Vec3::Y * (v - 0.5) * height, normal, Vec3::new(-phi.sin(), 0.0, phi.cos()))
+    });
+    for (normal, y) in [(Vec3::Y, 0.5 * height), (Vec3::NEG_Y, -0.5 * height)] {
+        let centre = mesh.vertices.len() as u32;
+        mesh.vertices.push(Vertex::new(Vec3::Y * y, normal, Vec2::splat(0.5), Vec3::X.extend(1.0)));
+        for j in 0..=segments {
+            let phi = 2.0 * PI * j as f32 / segments as f32;
+            let (c, s) = (phi.cos(), phi.sin());
+            let uv = Vec2::new(0.5 + 0.5 * c, 0.5 + 0.5 * s);
+            mesh.vertices.push(Vertex::new(Vec3::new(c * radius, y, s * radius), normal, uv, Vec3::X.extend(1.0)));
+        }
+        for j in 0..segments {
+            let (a, b) = (centre + 1 + j, centre + 2 + j);
+            mesh.indices.extend(if normal.y > 0.0 { [centre, b, a] } else { [centre, a, b] });
+        }
+    }
+    mesh
+}
+
+/// Appends a (`cols` + 1) × (`rows` + 1) vertex grid over u, v ∈ [0, 1]: `at(u, v)` gives position, normal and
+/// tangent, and ∂P/∂v × ∂P/∂u must point along the normal for the triangles to wind outward.
+fn grid(mesh: &mut Mesh, rows: u32, cols: u32, at: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3)) {
+    let base = mesh.vertices.len() as u32;
+    for i in 0..=rows {
+        for j in 0..=cols {
+            let (u, v) = (j as f32 / cols as f32, i as f32 / rows as f32);
+            let (p, n, t) = at(u, v);
+            mesh.vertices.push(Vertex::new(p, n, Vec2::new(u, v), t.extend(1.0)));
+        }
+    }
+    let index = |i: u32, j: u32| base + i * (cols + 1) + j;
+    for i in 0..rows {
+        for j in 0..cols {
+            let (a, b, c, d) = (index(i, j), index(i + 1, j), index(i, j + 1), index(i + 1, j + 1));
+            mesh.indices.extend([a, b, c, c, b, d]);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -112,14 +158,35 @@ mod tests {
     }
 
     #[test]
-    fn plane_and_cube_wind_outward() {
+    fn plane_cube_torus_and_cylinder_wind_outward() {
         assert_outward(&plane(4.0, 3));
         assert_eq!(plane(4.0, 3).triangle_count(), 18);
-        let c = cube(2.0);
+        let c = cube(2.0, 1);
         assert_outward(&c);
         assert_eq!((c.vertices.len(), c.triangle_count()), (24, 12));
         for v in &c.vertices {
-            assert!(Vec3::from(v.position).abs().max_element() - 1.0 < 1e-6);
+            assert!((Vec3::from(v.position).abs().max_element() - 1.0).abs() < 1e-6);
+        }
+        assert_eq!(cube(1.0, 3).triangle_count(), 6 * 18);
+        assert_outward(&cube(1.0, 3));
+        let t = torus(1.0, 0.3, 24, 12);
+        assert_outward(&t);
+        for v in &t.vertices {
+            let p = Vec3::from(v.position);
+            let ring = Vec3::new(p.x, 0.0, p.z).normalize();
+            assert!(((p - ring).length() - 0.3).abs() < 1e-5, "a torus vertex is off the tube");
+        }
+        assert_outward(&cylinder(0.5, 2.0, 16));
+    }
+
+    #[test]
+    fn tangents_are_unit_and_perpendicular_to_normals() {
+        for mesh in [uv_sphere(1.0, 8, 4), plane(1.0, 2), cube(1.0, 2), torus(1.0, 0.4, 8, 6), cylinder(1.0, 1.0, 8)] {
+            for v in &mesh.vertices {
+                let (n, t) = (Vec3::from(v.normal), Vec3::from_slice(&v.tangent[..3]));
+                assert!((n.length() - 1.0).abs() < 1e-5 && (t.length() - 1.0).abs() < 1e-5);
+                assert!(n.dot(t).abs() < 1e-5);
+            }
         }
     }
 }
