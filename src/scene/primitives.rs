@@ -92,12 +92,14 @@ pub fn cylinder(radius: f32, height: f32, segments: u32) -> Mesh {
     });
     for (normal, y) in [(Vec3::Y, 0.5 * height), (Vec3::NEG_Y, -0.5 * height)] {
         let centre = mesh.vertices.len() as u32;
-        mesh.vertices.push(Vertex::new(Vec3::Y * y, normal, Vec2::splat(0.5), Vec3::X.extend(1.0)));
+        // v grows along +z, so the bitangent sign is −normal.y.
+        let tangent = Vec3::X.extend(-normal.y);
+        mesh.vertices.push(Vertex::new(Vec3::Y * y, normal, Vec2::splat(0.5), tangent));
         for j in 0..=segments {
             let phi = 2.0 * PI * j as f32 / segments as f32;
             let (c, s) = (phi.cos(), phi.sin());
             let uv = Vec2::new(0.5 + 0.5 * c, 0.5 + 0.5 * s);
-            mesh.vertices.push(Vertex::new(Vec3::new(c * radius, y, s * radius), normal, uv, Vec3::X.extend(1.0)));
+            mesh.vertices.push(Vertex::new(Vec3::new(c * radius, y, s * radius), normal, uv, tangent));
         }
         for j in 0..segments {
             let (a, b) = (centre + 1 + j, centre + 2 + j);
@@ -115,7 +117,8 @@ fn grid(mesh: &mut Mesh, rows: u32, cols: u32, at: impl Fn(f32, f32) -> (Vec3, V
         for j in 0..=cols {
             let (u, v) = (j as f32 / cols as f32, i as f32 / rows as f32);
             let (p, n, t) = at(u, v);
-            mesh.vertices.push(Vertex::new(p, n, Vec2::new(u, v), t.extend(1.0)));
+            // ∂P/∂v × ∂P/∂u = n makes the bitangent −(n × t): w = −1.
+            mesh.vertices.push(Vertex::new(p, n, Vec2::new(u, v), t.extend(-1.0)));
         }
     }
     let index = |i: u32, j: u32| base + i * (cols + 1) + j;
@@ -177,6 +180,18 @@ mod tests {
             assert!(((p - ring).length() - 0.3).abs() < 1e-5, "a torus vertex is off the tube");
         }
         assert_outward(&cylinder(0.5, 2.0, 16));
+    }
+
+    #[test]
+    fn tangents_agree_with_the_ones_computed_from_uvs() {
+        for mesh in [plane(1.0, 2), cube(1.0, 2), torus(1.0, 0.4, 96, 48), cylinder(1.0, 1.0, 96)] {
+            let mut computed = mesh.clone();
+            crate::scene::geometry::compute_tangents(&mut computed);
+            for (a, b) in mesh.vertices.iter().zip(&computed.vertices) {
+                let (ta, tb) = (Vec3::from_slice(&a.tangent[..3]), Vec3::from_slice(&b.tangent[..3]));
+                assert!(ta.dot(tb) > 0.99 && a.tangent[3] == b.tangent[3], "{a:?} vs computed {b:?}");
+            }
+        }
     }
 
     #[test]
