@@ -55,7 +55,7 @@ pub fn default_pipeline_cache() -> Option<PathBuf> {
 
 /// Renders a scene to a PNG and returns the path written.
 pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
-    let scene = Scene::builtin(&options.scene).map_err(anyhow::Error::msg)?;
+    let scene = Scene::open(&options.scene)?;
     let variant = Variant::new(options.interpolation, options.reflection);
     let out = options.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!("{}-{}-{}.png", scene.name, options.interpolation, options.reflection))

@@ -35,7 +35,7 @@ enum Command {
 
 #[derive(Args)]
 struct RenderArgs {
-    /// Built-in scene name.
+    /// A built-in scene (default) or the path of a .toml scene file.
     #[arg(long, default_value = "default")]
     scene: String,
     /// Interpolation: flat, gouraud or phong.

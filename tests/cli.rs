@@ -83,7 +83,7 @@ fn unknown_values_are_rejected_with_the_valid_ones_listed() {
         (&["render", "--terms", "ambient,glow"], "ambient, diffuse, specular"),
         (&["render", "--size", "800by600"], "WIDTHxHEIGHT"),
         (&["render", "--size", "0x600"], "from 1 to 16384"),
-        (&["render", "--scene", "castle"], "built-in scenes: default"),
+        (&["render", "--scene", "castle"], "neither a built-in scene (default) nor a scene file"),
     ];
     for (args, expected) in cases {
         let out = shadelab(&dir, args);

@@ -258,7 +258,8 @@ fn transformed_scene() -> Scene {
                 Vec3::new(-1.1, 0.9, 0.0),
             ),
             material,
-            variant: None,
+            variant: Default::default(),
+            texture: None,
         },
         Object {
             name: "squashed sphere".into(),
@@ -269,7 +270,8 @@ fn transformed_scene() -> Scene {
                 Vec3::new(1.2, 1.0, 0.3),
             ),
             material,
-            variant: None,
+            variant: Default::default(),
+            texture: None,
         },
     ];
     scene

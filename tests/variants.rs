@@ -94,21 +94,24 @@ fn hostile_scene() -> Scene {
             mesh: Arc::new(mesh.clone()),
             transform: Mat4::IDENTITY,
             material: nasty,
-            variant: None,
+            variant: Default::default(),
+            texture: None,
         },
         Object {
             name: "sharp".into(),
             mesh: Arc::new(mesh),
             transform: Mat4::from_translation(Vec3::new(2.2, 0.0, 0.0)),
             material: sharp,
-            variant: None,
+            variant: Default::default(),
+            texture: None,
         },
         Object {
             name: "zero normals".into(),
             mesh: Arc::new(zero_normal_quad),
             transform: Mat4::from_translation(Vec3::new(-2.0, -0.5, 0.0)),
             material: nasty,
-            variant: None,
+            variant: Default::default(),
+            texture: None,
         },
     ];
     scene.camera.target = Vec3::ZERO;
@@ -159,7 +162,7 @@ fn an_object_with_its_own_variant_keeps_it_whatever_the_render_asks() {
     with_gpu(|ctx| {
         let forced = Variant::new(Interpolation::Flat, Reflection::Lambert);
         let mut scene = Scene::default_scene();
-        scene.objects[1].variant = Some(forced);
+        scene.objects[1].variant = forced.into();
         let mut mixed = HeadlessRenderer::new(ctx, scene).unwrap();
         let mut plain = default_renderer(ctx);
         let ids = render(&mut plain, Variant::default(), Output::Position, Terms::ALL, SIZE);

@@ -76,24 +76,31 @@ impl Rgba8Image {
             .with_context(|| format!("cannot write {} — check that the folder exists and is writable", path.display()))
     }
 
-    /// Reads an 8-bit RGBA or RGB PNG.
+    /// Reads a PNG of any colour type and bit depth, converted to 8-bit RGBA.
     pub fn read_png(path: &Path) -> anyhow::Result<Self> {
         use anyhow::Context as _;
-        let file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-        let mut reader = png::Decoder::new(std::io::BufReader::new(file))
-            .read_info()
-            .with_context(|| format!("{} is not a PNG", path.display()))?;
-        let mut buf = vec![0; reader.output_buffer_size().context("PNG too large")?];
-        let info = reader.next_frame(&mut buf).with_context(|| format!("cannot decode {}", path.display()))?;
-        let pixels = match (info.color_type, info.bit_depth) {
-            (png::ColorType::Rgba, png::BitDepth::Eight) => buf[..info.buffer_size()].to_vec(),
-            (png::ColorType::Rgb, png::BitDepth::Eight) => {
-                buf[..info.buffer_size()].chunks(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect()
-            }
-            other => anyhow::bail!("{}: unsupported PNG format {other:?} (8-bit RGB or RGBA expected)", path.display()),
-        };
-        Ok(Self { width: info.width, height: info.height, pixels })
+        let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        decode_png(&bytes).with_context(|| format!("{} is not a readable PNG", path.display()))
     }
+}
+
+/// Decodes PNG bytes to 8-bit RGBA: palettes expanded, 16-bit stripped, grey and grey-alpha widened.
+pub fn decode_png(bytes: &[u8]) -> Result<Rgba8Image, png::DecodingError> {
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info()?;
+    let size = reader.output_buffer_size().ok_or(png::DecodingError::LimitsExceeded)?;
+    let mut buf = vec![0; size];
+    let info = reader.next_frame(&mut buf)?;
+    let data = &buf[..info.buffer_size()];
+    let pixels = match info.color_type {
+        png::ColorType::Rgba => data.to_vec(),
+        png::ColorType::Rgb => data.chunks_exact(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect(),
+        png::ColorType::GrayscaleAlpha => data.chunks_exact(2).flat_map(|c| [c[0], c[0], c[0], c[1]]).collect(),
+        png::ColorType::Grayscale => data.iter().flat_map(|&g| [g, g, g, 255]).collect(),
+        png::ColorType::Indexed => unreachable!("EXPAND turns palettes into RGB(A)"),
+    };
+    Ok(Rgba8Image { width: info.width, height: info.height, pixels })
 }
 
 /// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].

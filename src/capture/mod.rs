@@ -5,5 +5,5 @@ mod image;
 mod target;
 
 pub use headless::{HeadlessRenderer, RenderRequest};
-pub use image::{FloatImage, Rgba8Image, linear_to_srgb};
+pub use image::{FloatImage, Rgba8Image, decode_png, linear_to_srgb};
 pub use target::{Offscreen, TargetFormat};

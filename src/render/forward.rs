@@ -10,7 +10,7 @@ use ash::vk;
 use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
 use crate::scene::{Scene, Vertex};
-use crate::shading::{Interpolation, Output, SpecConstants, Terms, Variant};
+use crate::shading::{Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride};
 use crate::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
@@ -44,9 +44,9 @@ pub struct DrawSettings {
 
 impl DrawSettings {
     /// The pipeline `object` is drawn with.
-    pub fn key_for(&self, object_variant: Option<Variant>) -> PipelineKey {
+    pub fn key_for(&self, object_variant: VariantOverride) -> PipelineKey {
         PipelineKey {
-            variant: object_variant.unwrap_or(self.variant),
+            variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
         }

@@ -74,10 +74,12 @@ fn corner_angle(at: Vec3, p: Vec3, q: Vec3) -> f32 {
 }
 
 fn smooth_normals(mesh: &Mesh, crease_degrees: f32) -> Mesh {
-    let faces: Vec<Vec3> = (0..mesh.triangle_count()).map(|t| {
-        let [a, b, c] = positions(mesh, t);
-        face_normal(a, b, c)
-    }).collect();
+    let faces: Vec<Vec3> = (0..mesh.triangle_count())
+        .map(|t| {
+            let [a, b, c] = positions(mesh, t);
+            face_normal(a, b, c)
+        })
+        .collect();
     // Corners grouped by position (bitwise, with −0 as +0), so vertices that a file splits for UVs but that
     // share one `v` line still share one smooth normal.
     let key = |v: &Vertex| v.position.map(|c| (c + 0.0).to_bits());
@@ -123,7 +125,8 @@ pub fn compute_tangents(mesh: &mut Mesh) {
     for t in 0..mesh.triangle_count() {
         let idx = [0, 1, 2].map(|k| mesh.indices[3 * t + k] as usize);
         let [a, b, c] = idx.map(|i| &mesh.vertices[i]);
-        let (e1, e2) = (Vec3::from(b.position) - Vec3::from(a.position), Vec3::from(c.position) - Vec3::from(a.position));
+        let (e1, e2) =
+            (Vec3::from(b.position) - Vec3::from(a.position), Vec3::from(c.position) - Vec3::from(a.position));
         let (d1, d2) = (Vec2::from(b.uv) - Vec2::from(a.uv), Vec2::from(c.uv) - Vec2::from(a.uv));
         let det = d1.x * d2.y - d2.x * d1.y;
         if det.abs() < 1e-12 || !det.is_finite() {
@@ -185,7 +188,8 @@ mod tests {
             v.position = v.position.map(|c| (c * 1e6).round() / 1e6);
         }
         let mesh = apply_normals(&strip_normals(&sphere), NormalMode::Smooth { crease_degrees: 180.0 });
-        let worst = mesh.vertices.iter().map(|v| (Vec3::from(v.normal) - Vec3::from(v.position)).length()).fold(0.0, f32::max);
+        let worst =
+            mesh.vertices.iter().map(|v| (Vec3::from(v.normal) - Vec3::from(v.position)).length()).fold(0.0, f32::max);
         assert!(worst < 1e-3, "smooth normal off the analytic one by {worst}");
     }
 
@@ -208,7 +212,8 @@ mod tests {
             vertices: vec![p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(2.0, 0.0, 0.0), p(0.0, 0.0, 0.0), p(0.0, 1.0, 0.0)],
             indices: vec![0, 1, 2, 0, 3, 3, 0, 1, 4],
         };
-        for mode in [NormalMode::Flat, NormalMode::AUTO, NormalMode::Smooth { crease_degrees: 180.0 }, NormalMode::File] {
+        for mode in [NormalMode::Flat, NormalMode::AUTO, NormalMode::Smooth { crease_degrees: 180.0 }, NormalMode::File]
+        {
             let mut out = apply_normals(&mesh, mode);
             compute_tangents(&mut out);
             for v in &out.vertices {

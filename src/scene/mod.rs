@@ -1,25 +1,64 @@
 //! What gets rendered: camera, global ambient S_amb, lights, and objects (mesh + transform + material).
 
 mod camera;
+mod file;
 pub mod geometry;
 mod light;
 mod material;
 mod mesh;
+pub mod obj;
 pub mod primitives;
+mod texture;
 
 use std::sync::Arc;
+
+use std::path::{Path, PathBuf};
 
 use glam::{Mat3, Mat4, Vec3};
 
 pub use camera::Camera;
+pub use file::{MAX_TESSELLATION, load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use material::Material;
 pub use mesh::{Mesh, Vertex};
+pub use texture::{MAX_TEXTURE_SIDE, Texture};
 
-use crate::shading::Variant;
+use crate::shading::VariantOverride;
+
+/// The text of the default scene, compiled into the binary.
+const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
 
 /// The most lights the forward pass takes (the size of the uniform array in `shaders/include/scene.glsl`).
 pub const MAX_LIGHTS: usize = 16;
+
+/// A problem with a scene, mesh, material or texture file: the file, the line where it is known, what to fix.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct SceneError {
+    /// The file at fault.
+    pub path: PathBuf,
+    /// 1-based line, where the parser knows it.
+    pub line: Option<usize>,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+impl SceneError {
+    /// An error at `path` (and `line`).
+    pub fn at(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
+        Self { path: path.to_path_buf(), line, message: message.into() }
+    }
+
+    /// A file that cannot be read.
+    pub fn io(path: &Path, e: &std::io::Error) -> Self {
+        let hint = if e.kind() == std::io::ErrorKind::NotFound {
+            " — check the path (paths in a scene file are relative to the scene file)"
+        } else {
+            ""
+        };
+        Self::at(path, None, format!("cannot read: {e}{hint}"))
+    }
+}
 
 /// One drawable: a mesh placed in the world with a material.
 #[derive(Debug, Clone)]
@@ -32,8 +71,10 @@ pub struct Object {
     pub transform: Mat4,
     /// Surface parameters.
     pub material: Material,
-    /// A variant this object always uses, whatever the render asks for.
-    pub variant: Option<Variant>,
+    /// The parts of the variant this object always uses, whatever the render asks for.
+    pub variant: VariantOverride,
+    /// A diffuse texture modulating m_amb and m_diff.
+    pub texture: Option<Arc<Texture>>,
 }
 
 impl Object {
@@ -61,57 +102,11 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The embedded default scene: a glossy sphere on a plane under a point and a directional light.
+    /// The embedded default scene (`assets/scenes/default.toml`): a glossy sphere on a plane under a point and
+    /// a directional light.
     pub fn default_scene() -> Self {
-        let sphere = Object {
-            name: "sphere".into(),
-            mesh: Arc::new(primitives::uv_sphere(1.0, 48, 24)),
-            transform: Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
-            material: Material {
-                ambient: Vec3::new(0.75, 0.14, 0.08),
-                diffuse: Vec3::new(0.75, 0.14, 0.08),
-                specular: Vec3::ONE,
-                shininess: 48.0,
-                roughness: 0.25,
-                ior: 1.5,
-                isotropy: 0.3,
-            },
-            variant: None,
-        };
-        let floor = Object {
-            name: "floor".into(),
-            mesh: Arc::new(primitives::plane(8.0, 8)),
-            transform: Mat4::IDENTITY,
-            material: Material {
-                ambient: Vec3::new(0.5, 0.5, 0.46),
-                diffuse: Vec3::new(0.5, 0.5, 0.46),
-                specular: Vec3::splat(0.3),
-                shininess: 8.0,
-                roughness: 0.6,
-                ior: 1.5,
-                isotropy: 1.0,
-            },
-            variant: None,
-        };
-        Self {
-            name: "default".into(),
-            camera: Camera::default(),
-            ambient: Vec3::splat(0.12),
-            background: Vec3::new(0.02, 0.022, 0.03),
-            lights: vec![
-                Light {
-                    kind: LightKind::Point { position: Vec3::new(3.0, 4.5, 3.5) },
-                    diffuse: Vec3::splat(0.85),
-                    specular: Vec3::ONE,
-                },
-                Light {
-                    kind: LightKind::Directional { direction: Vec3::new(0.7, -0.6, 0.2) },
-                    diffuse: Vec3::new(0.2, 0.25, 0.38),
-                    specular: Vec3::new(0.25, 0.3, 0.4),
-                },
-            ],
-            objects: vec![sphere, floor],
-        }
+        parse_scene(DEFAULT_SCENE, Path::new("assets/scenes/default.toml"))
+            .expect("the embedded default scene is valid")
     }
 
     /// Checks everything the GPU will read; the message names the object or light at fault.
@@ -141,11 +136,17 @@ impl Scene {
         Ok(())
     }
 
-    /// A built-in scene by name.
-    pub fn builtin(name: &str) -> Result<Self, String> {
-        match name {
+    /// A built-in scene by name (`default`), or a scene file by path.
+    pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
+        let path = Path::new(name_or_path);
+        match name_or_path {
             "default" => Ok(Self::default_scene()),
-            other => Err(format!("unknown scene {other:?}; built-in scenes: default")),
+            _ if path.exists() || path.extension().is_some_and(|e| e == "toml") => load_scene(path),
+            _ => Err(SceneError::at(
+                path,
+                None,
+                "neither a built-in scene (default) nor a scene file — give the path of a .toml scene",
+            )),
         }
     }
 }

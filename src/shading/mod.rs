@@ -4,4 +4,4 @@
 pub mod oracle;
 mod variant;
 
-pub use variant::{Interpolation, Output, Reflection, SpecConstants, Terms, Variant};
+pub use variant::{Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride};

@@ -45,6 +45,13 @@ macro_rules! named_enum {
             }
         }
 
+        impl<'de> serde::Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let text = String::deserialize(d)?;
+                text.parse().map_err(serde::de::Error::custom)
+            }
+        }
+
         impl FromStr for $name {
             type Err = UnknownName;
             fn from_str(s: &str) -> Result<Self, UnknownName> {
@@ -134,6 +141,28 @@ impl Default for Variant {
 impl fmt::Display for Variant {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}/{}", self.interpolation, self.reflection)
+    }
+}
+
+/// What one object fixes of the variant a render asks for; unset parts follow the render.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct VariantOverride {
+    /// Interpolation this object always uses.
+    pub interpolation: Option<Interpolation>,
+    /// Reflection model this object always uses.
+    pub reflection: Option<Reflection>,
+}
+
+impl VariantOverride {
+    /// The variant an object with this override is drawn with when the render asks for `base`.
+    pub fn apply(self, base: Variant) -> Variant {
+        Variant::new(self.interpolation.unwrap_or(base.interpolation), self.reflection.unwrap_or(base.reflection))
+    }
+}
+
+impl From<Variant> for VariantOverride {
+    fn from(v: Variant) -> Self {
+        Self { interpolation: Some(v.interpolation), reflection: Some(v.reflection) }
     }
 }
 

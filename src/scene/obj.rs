@@ -1,0 +1,323 @@
+//! OBJ + MTL loading through tobj: triangulated, single-indexed meshes, one object per (OBJ object, material),
+//! MTL parameters mapped onto the model's. Before tobj parses a file, a line scanner checks what tobj reports
+//! without a line number — unparsable or non-finite numbers, out-of-range face indices, short faces — so every
+//! error names the file and the line.
+//!
+//! MTL mapping: Ka → m_amb (Kd when absent), Kd → m_diff, Ks → m_spec, Ns → m_shi, map_Kd → diffuse texture,
+//! Ni → index of refraction, Pr (PBR extension) → roughness, aniso (PBR extension) → Schlick isotropy 1 − aniso.
+//! Without Pr, roughness is derived from Ns as √(2 / (Ns + 2)), the Beckmann width that matches a Blinn-Phong
+//! exponent (Walter et al. 2007), so the physical models look like the Phong ones by default.
+//!
+//! What warns and continues (collected in [`LoadedObj::warnings`] and logged): a missing MTL file, a `usemtl`
+//! naming no material, a missing or unreadable texture (the object falls back to m_diff), parameters outside
+//! the model's range (clamped), lines and points (skipped). Everything else is an error.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3, Vec4};
+
+use super::SceneError;
+use super::geometry::{NormalMode, apply_normals, compute_tangents};
+use super::material::Material;
+use super::mesh::{Mesh, Vertex};
+use super::texture::Texture;
+
+/// One drawable piece of an OBJ file.
+#[derive(Debug, Clone)]
+pub struct ObjPart {
+    /// `object name` or `object name/material name` when an object uses several materials.
+    pub name: String,
+    /// Triangles with normals and tangents.
+    pub mesh: Mesh,
+    /// The mapped MTL material (or the default one).
+    pub material: Material,
+    /// The MTL's `map_Kd`, when it loaded.
+    pub texture: Option<Arc<Texture>>,
+    /// Whether the file had normals for this part (else they were computed).
+    pub had_normals: bool,
+}
+
+/// A loaded OBJ file.
+#[derive(Debug, Clone)]
+pub struct LoadedObj {
+    /// Its parts, in file order.
+    pub parts: Vec<ObjPart>,
+    /// What was wrong but survivable, each naming the file (and line where known).
+    pub warnings: Vec<String>,
+}
+
+/// Loads `path`. `normals` overrides the normal source; `None` keeps the file's normals where it has them and
+/// computes [`NormalMode::AUTO`] normals elsewhere.
+pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
+    scan_obj(path, &text)?;
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
+    let mut warnings = Vec::new();
+    let mtl_errors = std::cell::RefCell::new(Vec::new());
+    let mtl_dirs = std::cell::RefCell::new(HashMap::new());
+    let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
+        let mtl_path = dir.join(mtl);
+        match std::fs::read_to_string(&mtl_path) {
+            Ok(mtl_text) => {
+                if let Err(e) = scan_mtl(&mtl_path, &mtl_text) {
+                    mtl_errors.borrow_mut().push(e);
+                    return Err(tobj::LoadError::MaterialParseError);
+                }
+                let result = tobj::load_mtl_buf(&mut mtl_text.as_bytes());
+                if let Ok((materials, _)) = &result {
+                    for m in materials {
+                        mtl_dirs.borrow_mut().insert(m.name.clone(), mtl_path.parent().unwrap_or(&dir).to_path_buf());
+                    }
+                }
+                result
+            }
+            Err(e) => {
+                mtl_errors.borrow_mut().push(SceneError::at(
+                    path,
+                    None,
+                    format!("material library {} cannot be read ({e}); using the default material", mtl_path.display()),
+                ));
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+        }
+    });
+    let (models, materials) = match loaded {
+        Ok(r) => r,
+        Err(e) => return Err(SceneError::at(path, None, format!("not a valid OBJ file: {e}"))),
+    };
+    // A broken MTL is an error; an unreadable one a warning (tobj reports both only as "no materials").
+    let mut mtl_errors = mtl_errors.into_inner();
+    if let Some(pos) = mtl_errors.iter().position(|e| e.line.is_some()) {
+        return Err(mtl_errors.swap_remove(pos));
+    }
+    warnings.extend(mtl_errors.into_iter().map(|e| e.to_string()));
+    let materials = materials.unwrap_or_default();
+    warnings.extend(unknown_materials(path, &text, &materials));
+
+    let mtl_dirs = mtl_dirs.into_inner();
+    let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
+    let mut parts = Vec::new();
+    for model in models {
+        let m = &model.mesh;
+        if m.indices.is_empty() {
+            continue;
+        }
+        let had_normals = !m.normals.is_empty();
+        let mesh = build_mesh(m);
+        let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
+        let mut mesh = apply_normals(&mesh, mode);
+        compute_tangents(&mut mesh);
+        let mtl = m.material_id.and_then(|i| materials.get(i));
+        let (material, texture) = match mtl {
+            Some(mtl) => {
+                let base = mtl_dirs.get(&mtl.name).cloned().unwrap_or_else(|| dir.clone());
+                let material = map_material(path, mtl, &mut warnings);
+                let texture = mtl.diffuse_texture.as_ref().and_then(|t| {
+                    let tex_path = base.join(t.trim());
+                    textures
+                        .entry(tex_path.clone())
+                        .or_insert_with(|| match Texture::load_png(&tex_path) {
+                            Ok(t) => Some(Arc::new(t)),
+                            Err(e) => {
+                                warnings.push(format!(
+                                    "{}: material {:?}: {e}; using m_diff",
+                                    path.display(),
+                                    mtl.name
+                                ));
+                                None
+                            }
+                        })
+                        .clone()
+                });
+                (material, texture)
+            }
+            None => (Material::default(), None),
+        };
+        let name = match mtl {
+            Some(mtl) => format!("{}/{}", model.name, mtl.name),
+            None => model.name.clone(),
+        };
+        parts.push(ObjPart { name, mesh, material, texture, had_normals });
+    }
+    // Parts are named `object/material`; an object with a single material keeps its plain name.
+    let objects: Vec<String> = parts.iter().map(|p| p.name.split('/').next().unwrap_or("").to_string()).collect();
+    for (i, part) in parts.iter_mut().enumerate() {
+        if objects.iter().filter(|o| **o == objects[i]).count() == 1 {
+            part.name = objects[i].clone();
+        }
+    }
+    if parts.is_empty() {
+        let what = if text.lines().any(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))) {
+            "it has only lines or points — shadelab draws triangles (faces `f` with 3 or more vertices)"
+        } else {
+            "it has no faces — add `f` statements with 3 or more vertices"
+        };
+        return Err(SceneError::at(path, None, format!("the mesh is empty: {what}")));
+    }
+    for w in &warnings {
+        log::warn!("{w}");
+    }
+    Ok(LoadedObj { parts, warnings })
+}
+
+fn build_mesh(m: &tobj::Mesh) -> Mesh {
+    let count = m.positions.len() / 3;
+    let vertices = (0..count)
+        .map(|i| {
+            let p = Vec3::from_slice(&m.positions[3 * i..3 * i + 3]);
+            let n =
+                if m.normals.len() >= 3 * count { Vec3::from_slice(&m.normals[3 * i..3 * i + 3]) } else { Vec3::ZERO };
+            // OBJ's v runs upwards; image rows run downwards.
+            let uv = if m.texcoords.len() >= 2 * count {
+                Vec2::new(m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1])
+            } else {
+                Vec2::ZERO
+            };
+            Vertex::new(p, n, uv, Vec4::ZERO)
+        })
+        .collect();
+    Mesh { vertices, indices: m.indices.clone() }
+}
+
+fn map_material(path: &Path, mtl: &tobj::Material, warnings: &mut Vec<String>) -> Material {
+    let defaults = Material::default();
+    let diffuse = mtl.diffuse.map(Vec3::from).unwrap_or(defaults.diffuse);
+    let shininess = mtl.shininess.unwrap_or(defaults.shininess);
+    let mut warn = |what: String| warnings.push(format!("{}: material {:?}: {what}", path.display(), mtl.name));
+    let number = |key: &str| mtl.unknown_param.get(key).and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());
+    let mut m = Material {
+        ambient: mtl.ambient.map(Vec3::from).unwrap_or(diffuse),
+        diffuse,
+        specular: mtl.specular.map(Vec3::from).unwrap_or(Vec3::ZERO),
+        shininess,
+        roughness: number("Pr").unwrap_or_else(|| (2.0 / (shininess.max(0.0) + 2.0)).sqrt()),
+        ior: mtl.optical_density.unwrap_or(defaults.ior),
+        isotropy: number("aniso").map_or(defaults.isotropy, |a| 1.0 - a),
+    };
+    if !(1.0..=10.0).contains(&m.ior) {
+        warn(format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));
+        m.ior = defaults.ior;
+    }
+    for (name, value, lo, hi) in
+        [("Ns", &mut m.shininess, 0.0, 1.0e4), ("Pr", &mut m.roughness, 0.0, 1.0), ("aniso", &mut m.isotropy, 0.0, 1.0)]
+    {
+        if !(lo..=hi).contains(value) {
+            warn(format!("{name} gives {value}, outside [{lo}, {hi}]; clamped"));
+            *value = value.clamp(lo, hi);
+        }
+    }
+    for (name, c) in [("Ka", &mut m.ambient), ("Kd", &mut m.diffuse), ("Ks", &mut m.specular)] {
+        if c.min_element() < 0.0 {
+            warn(format!("{name} {c} has negative components; clamped to 0"));
+            *c = c.max(Vec3::ZERO);
+        }
+    }
+    m
+}
+
+/// `usemtl` names that no loaded material has.
+fn unknown_materials(path: &Path, text: &str, materials: &[tobj::Material]) -> Vec<String> {
+    text.lines()
+        .enumerate()
+        .filter_map(|(i, line)| {
+            let name = line.trim().strip_prefix("usemtl")?.trim();
+            (!name.is_empty() && !materials.iter().any(|m| m.name == name)).then(|| {
+                format!("{}:{}: material {name:?} is not defined; using the default material", path.display(), i + 1)
+            })
+        })
+        .collect()
+}
+
+/// Checks numbers and face indices line by line, so errors carry a line number.
+fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
+    let mut counts = [0usize; 3]; // v, vt, vn
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let mut words = line.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        let err = |message: String| SceneError::at(path, Some(i + 1), message);
+        match keyword {
+            "v" | "vt" | "vn" => {
+                let slot = ["v", "vt", "vn"].iter().position(|k| *k == keyword).expect("matched above");
+                let needed = if keyword == "vt" { 1 } else { 3 };
+                let values: Vec<&str> = words.collect();
+                if values.len() < needed {
+                    return Err(err(format!("`{keyword}` needs {needed} numbers, found {}", values.len())));
+                }
+                for v in values.iter().take(if keyword == "vt" { 2 } else { 3 }) {
+                    match v.parse::<f32>() {
+                        Ok(x) if x.is_finite() => {}
+                        Ok(_) => return Err(err(format!("coordinate {v:?} is not a finite number"))),
+                        Err(_) => return Err(err(format!("coordinate {v:?} is not a number"))),
+                    }
+                }
+                counts[slot] += 1;
+            }
+            "f" => {
+                let corners: Vec<&str> = words.collect();
+                if corners.len() < 3 {
+                    return Err(err(format!("a face needs at least 3 vertices, this one has {}", corners.len())));
+                }
+                for corner in corners {
+                    for (k, index) in corner.split('/').enumerate().take(3) {
+                        if index.is_empty() && k > 0 {
+                            continue;
+                        }
+                        let what = ["vertex", "texture coordinate", "normal"][k];
+                        let n: i64 =
+                            index.parse().map_err(|_| err(format!("face index {index:?} is not an integer")))?;
+                        let available = counts[k] as i64;
+                        let resolved = if n < 0 { available + n + 1 } else { n };
+                        if n == 0 || resolved < 1 || resolved > available {
+                            return Err(err(format!(
+                                "face {what} index {n} is out of range: {available} {what}s are defined above this line \
+                                 (indices start at 1; negative ones count back from the last)"
+                            )));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Checks the numeric statements of an MTL file line by line.
+fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
+    let mut in_material = false;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let mut words = line.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        let err = |message: String| SceneError::at(path, Some(i + 1), message);
+        let count = match keyword {
+            "newmtl" => {
+                if words.next().is_none() {
+                    return Err(err("`newmtl` needs a material name".into()));
+                }
+                in_material = true;
+                continue;
+            }
+            "Ka" | "Kd" | "Ks" | "Ke" | "Tf" => 3,
+            "Ns" | "Ni" | "d" | "Tr" | "Pr" | "Pm" | "aniso" | "illum" => 1,
+            _ => continue,
+        };
+        if !in_material {
+            return Err(err(format!("`{keyword}` before any `newmtl`")));
+        }
+        let values: Vec<&str> = words.collect();
+        if values.len() < count.min(1) || (count == 3 && values.len() != 1 && values.len() < 3) {
+            return Err(err(format!("`{keyword}` needs {count} number(s)")));
+        }
+        for v in values.iter().take(count) {
+            if !v.parse::<f32>().is_ok_and(f32::is_finite) {
+                return Err(err(format!("`{keyword}` value {v:?} is not a finite number")));
+            }
+        }
+    }
+    Ok(())
+}
