@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 
 use crate::capture::{HeadlessRenderer, RenderRequest};
-use crate::scene::Scene;
+use crate::scene::{Scene, Shape, obj_export};
 use crate::shading::{Interpolation, Output, Reflection, Terms, Variant};
 use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, kind_name};
 
@@ -92,6 +92,19 @@ fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
         anyhow::bail!("output folder {} is not a folder — choose another --out", parent.display());
     }
     Ok(())
+}
+
+/// Writes a procedural shape as an OBJ file and returns a one-line summary.
+pub fn export_mesh(shape: Shape, tessellation: Option<u32>, out: &std::path::Path) -> anyhow::Result<String> {
+    if let Some(t) = tessellation.filter(|&t| t == 0 || t > crate::scene::MAX_TESSELLATION) {
+        anyhow::bail!("tessellation {t} must be 1 to {}", crate::scene::MAX_TESSELLATION);
+    }
+    check_writable(out)?;
+    let t = tessellation.unwrap_or(shape.default_tessellation());
+    let mesh = shape.mesh(Some(t));
+    let text = obj_export::to_obj(&mesh, shape.name(), &format!("shadelab {} tessellation {t}", shape.name()));
+    crate::util::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write {}", out.display()))?;
+    Ok(format!("{}: {} vertices, {} triangles", out.display(), mesh.vertices.len(), mesh.triangle_count()))
 }
 
 /// Lists the Vulkan devices, marking the one `auto` would choose.

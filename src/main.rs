@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use shadelab::cli::{self, RenderOptions};
+use shadelab::scene::Shape;
 use shadelab::shading::{Interpolation, Reflection, Terms};
 use shadelab::vk::DeviceSelector;
 
@@ -31,6 +32,18 @@ enum Command {
     Render(RenderArgs),
     /// List the Vulkan devices.
     Devices,
+    /// Write a procedural shape as an OBJ file (how assets/meshes is made).
+    ExportMesh {
+        /// sphere, plane, cube, torus or cylinder.
+        #[arg(value_parser = parse::<Shape>)]
+        shape: Shape,
+        /// Segments around (sphere, torus, cylinder) or subdivisions per side (plane, cube).
+        #[arg(long)]
+        tessellation: Option<u32>,
+        /// The OBJ file to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 #[derive(Args)]
@@ -75,6 +88,9 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
+        Some(Command::ExportMesh { shape, tessellation, out }) => {
+            cli::export_mesh(shape, tessellation, &out).map(|line| println!("{line}"))
+        }
         Some(Command::Render(args)) => render(args, cli.device, validation),
         None => render(cli.render, cli.device, validation),
     };

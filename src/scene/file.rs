@@ -10,7 +10,8 @@ use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 
 use super::geometry::NormalMode;
-use super::{Camera, Light, LightKind, Material, Object, Scene, SceneError, Texture, obj, primitives};
+use super::primitives::Shape;
+use super::{Camera, Light, LightKind, Material, Object, Scene, SceneError, Texture, obj};
 use crate::shading::{Interpolation, Reflection, VariantOverride};
 
 #[derive(Deserialize)]
@@ -53,16 +54,6 @@ struct LightSpec {
     direction: Option<[f32; 3]>,
     diffuse: Option<[f32; 3]>,
     specular: Option<[f32; 3]>,
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq, Eq, Debug)]
-#[serde(rename_all = "lowercase")]
-enum Shape {
-    Sphere,
-    Plane,
-    Cube,
-    Torus,
-    Cylinder,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -109,25 +100,6 @@ struct ObjectSpec {
     texture: Option<String>,
     #[serde(default)]
     material: MaterialSpec,
-}
-
-/// The largest tessellation a procedural shape takes (a 4096-segment sphere has 33 million triangles).
-pub const MAX_TESSELLATION: u32 = 4096;
-
-/// A shape's mesh at a tessellation: spheres, tori and cylinders take it as segments around; planes and cubes
-/// as subdivisions per side. Every shape fits the cube [−1, 1]³.
-fn shape_mesh(shape: Shape, tessellation: Option<u32>) -> super::Mesh {
-    let t = tessellation.unwrap_or(match shape {
-        Shape::Plane | Shape::Cube => 1,
-        Shape::Sphere | Shape::Torus | Shape::Cylinder => 32,
-    });
-    match shape {
-        Shape::Sphere => primitives::uv_sphere(1.0, t, (t / 2).max(2)),
-        Shape::Plane => primitives::plane(2.0, t),
-        Shape::Cube => primitives::cube(2.0, t),
-        Shape::Torus => primitives::torus(0.7, 0.3, t, (t / 2).max(3)),
-        Shape::Cylinder => primitives::cylinder(1.0, 2.0, t),
-    }
 }
 
 /// Reads and builds the scene file at `path`. Paths inside it are relative to its folder.
@@ -249,7 +221,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
     });
     let texture = match &spec.texture {
         None => None,
-        Some(name) if name == "checker" => Some(Arc::new(Texture::checker(256, 8, [230, 230, 230], [40, 40, 40]))),
+        Some(name) if name == "checker" => Some(Arc::new(Texture::builtin_checker())),
         Some(file) => {
             let p = dir.join(file);
             match Texture::load_png(&p) {
@@ -265,15 +237,15 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
     match (spec.shape, &spec.obj) {
         (Some(shape), None) => {
             let t = spec.tessellation;
-            if let Some(t) = t.filter(|&t| t == 0 || t > MAX_TESSELLATION) {
-                return Err(format!("tessellation {t} must be 1 to {MAX_TESSELLATION}").into());
+            if let Some(t) = t.filter(|&t| t == 0 || t > super::MAX_TESSELLATION) {
+                return Err(format!("tessellation {t} must be 1 to {}", super::MAX_TESSELLATION).into());
             }
-            let mut mesh = shape_mesh(shape, t);
+            let mut mesh = shape.mesh(t);
             if let Some(mode) = normals {
                 mesh = super::geometry::apply_normals(&mesh, mode);
             }
             let material = overridden(Material::default(), &spec.material);
-            let name = default_name(&format!("{shape:?}").to_lowercase());
+            let name = default_name(shape.name());
             Ok(vec![Object { name, mesh: Arc::new(mesh), transform, material, variant, texture }])
         }
         (None, Some(file)) => {

@@ -7,6 +7,7 @@ mod light;
 mod material;
 mod mesh;
 pub mod obj;
+pub mod obj_export;
 pub mod primitives;
 mod texture;
 
@@ -17,10 +18,11 @@ use std::path::{Path, PathBuf};
 use glam::{Mat3, Mat4, Vec3};
 
 pub use camera::Camera;
-pub use file::{MAX_TESSELLATION, load_scene, parse_scene};
+pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use material::Material;
 pub use mesh::{Mesh, Vertex};
+pub use primitives::{MAX_TESSELLATION, Shape};
 pub use texture::{MAX_TEXTURE_SIDE, Texture};
 
 use crate::shading::VariantOverride;

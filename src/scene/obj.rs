@@ -266,14 +266,18 @@ fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
                         if index.is_empty() && k > 0 {
                             continue;
                         }
-                        let what = ["vertex", "texture coordinate", "normal"][k];
+                        let (what, plural) = [
+                            ("vertex", "vertices"),
+                            ("texture coordinate", "texture coordinates"),
+                            ("normal", "normals"),
+                        ][k];
                         let n: i64 =
                             index.parse().map_err(|_| err(format!("face index {index:?} is not an integer")))?;
                         let available = counts[k] as i64;
                         let resolved = if n < 0 { available + n + 1 } else { n };
                         if n == 0 || resolved < 1 || resolved > available {
                             return Err(err(format!(
-                                "face {what} index {n} is out of range: {available} {what}s are defined above this line \
+                                "face {what} index {n} is out of range: {available} {plural} are defined above this line \
                                  (indices start at 1; negative ones count back from the last)"
                             )));
                         }

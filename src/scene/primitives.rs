@@ -8,6 +8,71 @@ use glam::{Vec2, Vec3};
 
 use super::mesh::{Mesh, Vertex};
 
+/// The largest tessellation a procedural shape takes (a 4096-segment sphere has 16 million triangles).
+pub const MAX_TESSELLATION: u32 = 4096;
+
+/// The procedural shapes scene files and `shadelab export-mesh` name. Each fits the cube [−1, 1]³.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// UV sphere of radius 1: tessellation = segments around, half as many rings.
+    Sphere,
+    /// 2 × 2 square in XZ facing +Y: tessellation = subdivisions per side.
+    Plane,
+    /// Cube of edge 2: tessellation = subdivisions per face side.
+    Cube,
+    /// Torus around +Y, centre radius 0.7, tube radius 0.3: tessellation = segments around, half as many sides.
+    Torus,
+    /// Cylinder around +Y of radius 1 and height 2 with caps: tessellation = segments around.
+    Cylinder,
+}
+
+impl Shape {
+    /// Every shape.
+    pub const ALL: [Self; 5] = [Self::Sphere, Self::Plane, Self::Cube, Self::Torus, Self::Cylinder];
+
+    /// Its name in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sphere => "sphere",
+            Self::Plane => "plane",
+            Self::Cube => "cube",
+            Self::Torus => "torus",
+            Self::Cylinder => "cylinder",
+        }
+    }
+
+    /// The tessellation used when none is given.
+    pub fn default_tessellation(self) -> u32 {
+        match self {
+            Self::Plane | Self::Cube => 1,
+            Self::Sphere | Self::Torus | Self::Cylinder => 32,
+        }
+    }
+
+    /// The mesh at `tessellation` (the default when `None`), clamped to 1..=[`MAX_TESSELLATION`].
+    pub fn mesh(self, tessellation: Option<u32>) -> Mesh {
+        let t = tessellation.unwrap_or(self.default_tessellation()).clamp(1, MAX_TESSELLATION);
+        match self {
+            Self::Sphere => uv_sphere(1.0, t, (t / 2).max(2)),
+            Self::Plane => plane(2.0, t),
+            Self::Cube => cube(2.0, t),
+            Self::Torus => torus(0.7, 0.3, t, (t / 2).max(3)),
+            Self::Cylinder => cylinder(1.0, 2.0, t),
+        }
+    }
+}
+
+impl std::str::FromStr for Shape {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|shape| shape.name() == s)
+            .ok_or_else(|| format!("unknown shape {s:?}; valid: {}", Self::ALL.map(Self::name).join(", ")))
+    }
+}
+
 /// A UV sphere of `radius` centred at the origin with `segments` around and `rings` from pole to pole.
 /// Normals are analytic; the tangent follows increasing longitude; pole triangles are not degenerate.
 pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {

@@ -36,6 +36,12 @@ impl Texture {
         Ok(Self { name, width: image.width, height: image.height, pixels: image.pixels })
     }
 
+    /// The checker scene files name as `texture = "checker"`, also saved as `assets/textures/checker.png`:
+    /// 256² texels, 8 × 8 squares of light and dark grey.
+    pub fn builtin_checker() -> Self {
+        Self { name: "checker".into(), ..Self::checker(256, 8, [230, 230, 230], [40, 40, 40]) }
+    }
+
     /// A `size`² checkerboard of `squares`² squares alternating sRGB colours `a` and `b`.
     pub fn checker(size: u32, squares: u32, a: [u8; 3], b: [u8; 3]) -> Self {
         let cell = (size / squares.max(1)).max(1);

@@ -1,0 +1,212 @@
+//! Scene files, OBJ/MTL loading and the bad-input corpus: every malformed file in tests/data/bad gets its own
+//! error (named in the file's `# expect:` line, with the file and line it names), survivable problems in
+//! tests/data/warn warn and load, and the generated assets match their generators.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use shadelab::capture::Rgba8Image;
+use shadelab::scene::{self, SceneError, Shape, Texture, obj, obj_export};
+use shadelab::shading::{Interpolation, Reflection};
+
+fn data(dir: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(dir)
+}
+
+fn asset(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(path)
+}
+
+/// The values of `# key: value` header lines.
+fn header(path: &Path, key: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let prefix = format!("# {key}: ");
+    text.lines().filter_map(|l| l.strip_prefix(&prefix).map(str::to_string)).collect()
+}
+
+fn files(dir: &Path, extensions: &[&str]) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| extensions.iter().any(|x| e == *x)))
+        .collect();
+    files.sort();
+    files
+}
+
+fn load(path: &Path) -> Result<Vec<String>, SceneError> {
+    if path.extension().is_some_and(|e| e == "obj") {
+        obj::load_obj(path, None).map(|o| o.warnings)
+    } else {
+        scene::load_scene(path).map(|_| Vec::new())
+    }
+}
+
+#[test]
+fn every_malformed_file_gets_its_own_error_with_file_and_line() {
+    let cases = files(&data("bad"), &["obj", "toml"]);
+    assert!(cases.len() >= 25, "the corpus has only {} files", cases.len());
+    for path in cases {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let expected = header(&path, "expect");
+        assert_eq!(expected.len(), 1, "{name}: needs one `# expect:` line");
+        let err = match load(&path) {
+            Ok(_) => panic!("{name}: loaded without error"),
+            Err(e) => e,
+        };
+        let text = err.to_string();
+        assert!(text.contains(&expected[0]), "{name}: error {text:?} lacks {:?}", expected[0]);
+        let file = header(&path, "file").pop().unwrap_or(name.clone());
+        assert!(err.path.ends_with(&file), "{name}: error names {} instead of {file}", err.path.display());
+        let line = header(&path, "line").pop().map(|l| l.parse::<usize>().unwrap());
+        if line.is_some() {
+            assert_eq!(err.line, line, "{name}: {text}");
+        }
+        assert!(text.starts_with(&err.path.display().to_string()), "{name}: the message does not start with the file");
+    }
+}
+
+#[test]
+fn survivable_problems_warn_and_still_load() {
+    for path in files(&data("warn"), &["obj"]) {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let loaded = obj::load_obj(&path, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for expected in header(&path, "warn") {
+            assert!(
+                loaded.warnings.iter().any(|w| w.contains(&expected)),
+                "{name}: no warning {expected:?} in {:?}",
+                loaded.warnings
+            );
+        }
+        assert_eq!(loaded.parts.len(), 1);
+        assert!(loaded.parts[0].texture.is_none());
+        loaded.parts[0].material.validate().unwrap();
+    }
+}
+
+#[test]
+fn an_obj_with_two_objects_and_materials_loads_as_written() {
+    let loaded = obj::load_obj(&data("obj").join("two_objects.obj"), None).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let names: Vec<_> = loaded.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["panel/red", "panel/brushed", "wedge"]);
+    let [quad, pentagon, wedge] = [&loaded.parts[0], &loaded.parts[1], &loaded.parts[2]];
+    assert_eq!((quad.mesh.vertices.len(), quad.mesh.triangle_count()), (4, 2), "a quad is two triangles");
+    assert_eq!(pentagon.mesh.triangle_count(), 3, "a pentagon is three triangles");
+    assert_eq!(wedge.mesh.triangle_count(), 1);
+
+    let red = &quad.material;
+    assert_eq!(
+        (red.ambient, red.diffuse, red.specular),
+        (Vec3::new(0.1, 0.0, 0.0), Vec3::new(0.8, 0.1, 0.1), Vec3::splat(0.5))
+    );
+    assert_eq!((red.shininess, red.ior, red.isotropy), (100.0, 1.45, 1.0));
+    assert!((red.roughness - (2.0f32 / 102.0).sqrt()).abs() < 1e-6, "roughness from Ns without Pr");
+    let brushed = &pentagon.material;
+    assert_eq!((brushed.ambient, brushed.roughness, brushed.isotropy), (Vec3::new(0.6, 0.6, 0.65), 0.35, 0.25));
+    let texture = pentagon.texture.as_ref().expect("map_Kd loads");
+    assert_eq!((texture.width, texture.height), (256, 256));
+    assert!(quad.texture.is_none());
+
+    assert!(!quad.had_normals && wedge.had_normals);
+    for v in &wedge.mesh.vertices {
+        assert_eq!(v.normal, [0.0, 0.0, 1.0], "file normals are renormalised");
+    }
+    for v in &quad.mesh.vertices {
+        assert_eq!(v.normal, [0.0, 0.0, 1.0], "missing normals come from the faces");
+        assert!((Vec3::from_slice(&v.tangent[..3]) - Vec3::X).length() < 1e-6, "tangent along +u");
+    }
+}
+
+#[test]
+fn scene_files_set_every_field() {
+    let text = r#"
+        name = "probe"
+        ambient = [0.1, 0.2, 0.3]
+        [camera]
+        position = [1.0, 2.0, 3.0]
+        target = [0.0, 0.5, 0.0]
+        fov = 30.0
+        [[light]]
+        type = "directional"
+        direction = [0.0, -2.0, 0.0]
+        diffuse = [0.5, 0.5, 0.5]
+        [[object]]
+        shape = "torus"
+        tessellation = 12
+        translate = [1.0, 0.0, 0.0]
+        rotate = [0.0, 90.0, 0.0]
+        scale = [2.0, 1.0, 1.0]
+        interp = "gouraud"
+        texture = "checker"
+        [object.material]
+        shininess = 7.0
+        [[object]]
+        obj = "../../assets/meshes/cube-1.obj"
+        reflect = "schlick"
+        normals = "flat"
+    "#;
+    let scene = scene::parse_scene(text, &Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/probe.toml")).unwrap();
+    assert_eq!(scene.name, "probe");
+    assert_eq!(scene.ambient, Vec3::new(0.1, 0.2, 0.3));
+    assert_eq!((scene.camera.fov_y_degrees, scene.camera.up), (30.0, Vec3::Y));
+    assert_eq!(scene.lights[0].homogeneous(), glam::Vec4::new(0.0, 1.0, 0.0, 0.0));
+    let torus = &scene.objects[0];
+    assert_eq!(torus.mesh.triangle_count(), Shape::Torus.mesh(Some(12)).triangle_count());
+    assert_eq!(torus.variant.interpolation, Some(Interpolation::Gouraud));
+    assert_eq!(torus.variant.reflection, None);
+    assert_eq!(torus.material.shininess, 7.0);
+    assert_eq!(torus.texture.as_deref(), Some(&Texture::builtin_checker()));
+    // Rotating +X by 90° about Y gives −Z; scale and translation follow.
+    let p = torus.transform.transform_point3(Vec3::X);
+    assert!((p - Vec3::new(1.0, 0.0, -2.0)).length() < 1e-5, "{p}");
+    let cube = &scene.objects[1];
+    assert_eq!(cube.variant.reflection, Some(Reflection::Schlick));
+    assert_eq!(cube.mesh.vertices.len(), 36, "flat normals split every corner");
+}
+
+#[test]
+fn the_default_scene_is_the_default_asset_file() {
+    let from_file = scene::load_scene(&asset("scenes/default.toml")).unwrap();
+    let embedded = scene::Scene::default_scene();
+    assert_eq!(from_file.objects.len(), embedded.objects.len());
+    for (a, b) in from_file.objects.iter().zip(&embedded.objects) {
+        assert_eq!((&a.name, &a.mesh, a.transform, a.material), (&b.name, &b.mesh, b.transform, b.material));
+    }
+}
+
+/// With SHADELAB_BLESS=1 the generators rewrite the assets instead.
+#[test]
+fn generated_assets_match_their_generators() {
+    let bless = std::env::var("SHADELAB_BLESS").is_ok_and(|v| v == "1");
+    let meshes = files(&asset("meshes"), &["obj"]);
+    assert!(meshes.len() >= 10, "assets/meshes holds {} meshes", meshes.len());
+    for path in meshes {
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let (shape, t) = stem.rsplit_once('-').expect("meshes are named <shape>-<tessellation>.obj");
+        let (shape, t): (Shape, u32) = (shape.parse().unwrap(), t.parse().unwrap());
+        let mesh = shape.mesh(Some(t));
+        let expected = obj_export::to_obj(&mesh, shape.name(), &format!("shadelab {} tessellation {t}", shape.name()));
+        if bless {
+            std::fs::write(&path, &expected).unwrap();
+        }
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), expected, "{stem}: run the test with SHADELAB_BLESS=1");
+        let loaded = obj::load_obj(&path, None).unwrap();
+        let part = &loaded.parts[0];
+        assert_eq!(part.mesh.triangle_count(), mesh.triangle_count());
+        for t in 0..mesh.triangle_count() {
+            for (a, b) in part.mesh.triangle(t).iter().zip(mesh.triangle(t)) {
+                assert_eq!(a.position, b.position, "{stem}: the OBJ round trip moved a vertex");
+                let (na, nb) = (Vec3::from(a.normal), Vec3::from(b.normal));
+                assert!((na - nb).length() < 1e-6, "{stem}: the OBJ round trip turned a normal: {na} vs {nb}");
+            }
+        }
+    }
+    let checker = Texture::builtin_checker();
+    let png = asset("textures/checker.png");
+    let image = Rgba8Image { width: checker.width, height: checker.height, pixels: checker.pixels.clone() };
+    if bless {
+        image.write_png(&png).unwrap();
+    }
+    assert_eq!(Rgba8Image::read_png(&png).unwrap(), image, "assets/textures/checker.png differs from the generator");
+}
