@@ -1,6 +1,7 @@
 #version 460
 // Flat interpolation exactly as the lecture defines it: the face's colour is the arithmetic mean of the
-// colours lit at its three vertices, C = (C1 + C2 + C3) / 3 (not the provoking vertex's colour).
+// colours lit at its three vertices, C = (C1 + C2 + C3) / 3 (not the provoking vertex's colour). The mean is
+// taken of both parts of the colour, so a texture modulates the face's mean ambient + diffuse.
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 
@@ -8,17 +9,21 @@ layout(location = 0) in vec3 g_position[];
 layout(location = 1) in vec3 g_normal[];
 layout(location = 2) in vec4 g_tangent[];
 layout(location = 3) in vec2 g_uv[];
-layout(location = 4) in vec3 g_color[];
+layout(location = 4) in vec3 g_base[];
+layout(location = 5) in vec3 g_specular[];
 
 layout(location = 0) out vec3 v_position;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec4 v_tangent;
 layout(location = 3) out vec2 v_uv;
-layout(location = 4) out vec3 v_color;
-layout(location = 5) flat out vec3 v_flat_color;
+layout(location = 4) out vec3 v_base;
+layout(location = 5) out vec3 v_specular;
+layout(location = 6) flat out vec3 v_flat_base;
+layout(location = 7) flat out vec3 v_flat_specular;
 
 void main() {
-    vec3 mean = (g_color[0] + g_color[1] + g_color[2]) / 3.0;
+    vec3 base = (g_base[0] + g_base[1] + g_base[2]) / 3.0;
+    vec3 specular = (g_specular[0] + g_specular[1] + g_specular[2]) / 3.0;
     for (int i = 0; i < 3; ++i) {
         gl_Position = gl_in[i].gl_Position;
         gl_PrimitiveID = gl_PrimitiveIDIn;
@@ -26,8 +31,10 @@ void main() {
         v_normal = g_normal[i];
         v_tangent = g_tangent[i];
         v_uv = g_uv[i];
-        v_color = g_color[i];
-        v_flat_color = mean;
+        v_base = g_base[i];
+        v_specular = g_specular[i];
+        v_flat_base = base;
+        v_flat_specular = specular;
         EmitVertex();
     }
     EndPrimitive();

@@ -1,6 +1,8 @@
 #version 460
 // Forward pass, fragment stage: Phong interpolation solves the illumination equation per pixel with the
-// renormalised interpolated normal; Gouraud and flat write the colour the earlier stages lit.
+// renormalised interpolated normal; Gouraud and flat take the parts the earlier stages lit. In every case the
+// diffuse texture modulates ambient + diffuse and the specular part is added on top:
+// i_tot = texture * (i_amb + sum i_diff) + sum i_spec.
 #include "variant.glsl"
 #include "scene.glsl"
 #include "illumination.glsl"
@@ -9,8 +11,10 @@ layout(location = 0) in vec3 v_position;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec4 v_tangent;
 layout(location = 3) in vec2 v_uv;
-layout(location = 4) in vec3 v_color;
-layout(location = 5) flat in vec3 v_flat_color;
+layout(location = 4) in vec3 v_base;
+layout(location = 5) in vec3 v_specular;
+layout(location = 6) flat in vec3 v_flat_base;
+layout(location = 7) flat in vec3 v_flat_specular;
 
 layout(location = 0) out vec4 o_color;
 
@@ -26,12 +30,18 @@ void main() {
         o_color = vec4(float(gl_PrimitiveID), id, 0.0, 1.0);
     } else if (OUTPUT == OUTPUT_UV) {
         o_color = vec4(v_uv, 0.0, id);
-    } else if (INTERPOLATION == INTERP_PHONG) {
-        Material m = objects[pc.object].material;
-        o_color = vec4(illuminate(v_position, v_normal, v_tangent, m, pc.terms), 1.0);
-    } else if (INTERPOLATION == INTERP_GOURAUD) {
-        o_color = vec4(v_color, 1.0);
+    } else if (OUTPUT == OUTPUT_TEXTURE) {
+        o_color = vec4(texture(diffuse_texture, v_uv).rgb, id);
     } else {
-        o_color = vec4(v_flat_color, 1.0);
+        Lit lit;
+        if (INTERPOLATION == INTERP_PHONG) {
+            lit = illuminate(v_position, v_normal, v_tangent, objects[pc.object].material, pc.terms);
+        } else if (INTERPOLATION == INTERP_GOURAUD) {
+            lit = Lit(v_base, v_specular);
+        } else {
+            lit = Lit(v_flat_base, v_flat_specular);
+        }
+        vec3 tex = texture(diffuse_texture, v_uv).rgb;
+        o_color = vec4(tex * lit.base + lit.specular, 1.0);
     }
 }

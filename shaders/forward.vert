@@ -14,8 +14,10 @@ layout(location = 0) out vec3 v_position;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec4 v_tangent;
 layout(location = 3) out vec2 v_uv;
-layout(location = 4) out vec3 v_color;
-layout(location = 5) flat out vec3 v_flat_color;
+layout(location = 4) out vec3 v_base;     // Gouraud: i_amb + sum i_diff, interpolated
+layout(location = 5) out vec3 v_specular; // Gouraud: sum i_spec, interpolated
+layout(location = 6) flat out vec3 v_flat_base;
+layout(location = 7) flat out vec3 v_flat_specular;
 
 // Every variant and AOV pipeline must rasterise exactly the same pixels: no contraction in gl_Position.
 precise gl_Position;
@@ -27,11 +29,13 @@ void main() {
     v_normal = mat3(o.normal_matrix) * a_normal;
     v_tangent = vec4(mat3(o.model) * a_tangent.xyz, a_tangent.w);
     v_uv = a_uv;
-    vec3 color = vec3(0.0);
+    Lit lit = Lit(vec3(0.0), vec3(0.0));
     if (INTERPOLATION != INTERP_PHONG && OUTPUT == OUTPUT_SHADE) {
-        color = illuminate(world.xyz, v_normal, v_tangent, o.material, pc.terms);
+        lit = illuminate(world.xyz, v_normal, v_tangent, o.material, pc.terms);
     }
-    v_color = color;
-    v_flat_color = color;
+    v_base = lit.base;
+    v_specular = lit.specular;
+    v_flat_base = lit.base;
+    v_flat_specular = lit.specular;
     gl_Position = frame.view_proj * world;
 }

@@ -100,8 +100,15 @@ float specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     return PI * s * d * nl;
 }
 
-// The illumination equation at one surface point. `normal` and `tangent` need not be unit length.
-vec3 illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms) {
+// The illumination equation at one surface point, split into the part a diffuse texture modulates
+// (i_amb + sum i_diff, linear in m_amb and m_diff) and the specular part it does not:
+// i_tot = texture * base + specular. `normal` and `tangent` need not be unit length.
+struct Lit {
+    vec3 base;
+    vec3 specular;
+};
+
+Lit illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms) {
     vec3 to_eye = frame.eye.xyz - position;
     float v2 = dot(to_eye, to_eye);
     float n2 = dot(normal, normal);
@@ -110,9 +117,9 @@ vec3 illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms
     if (n2 <= MIN_LENGTH2) {
         n = v; // zero-length normal: shade as if the surface faced the viewer
     }
-    vec3 color = vec3(0.0);
+    Lit lit = Lit(vec3(0.0), vec3(0.0));
     if ((terms & TERM_AMBIENT) != 0u) {
-        color += m.ambient.rgb * frame.ambient.rgb;
+        lit.base += m.ambient.rgb * frame.ambient.rgb;
     }
     vec3 t = REFLECTION == REFLECT_SCHLICK ? tangent_frame(n, tangent.xyz) : vec3(0.0);
     uint count = min(frame.counts.x, MAX_LIGHTS);
@@ -129,13 +136,13 @@ vec3 illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms
             continue; // light behind the surface: neither diffuse nor specular
         }
         if ((terms & TERM_DIFFUSE) != 0u) {
-            color += m.diffuse.rgb * light.diffuse.rgb * nl;
+            lit.base += m.diffuse.rgb * light.diffuse.rgb * nl;
         }
         if (REFLECTION != REFLECT_LAMBERT && (terms & TERM_SPECULAR) != 0u) {
-            color += m.specular.rgb * light.specular.rgb * specular_factor(n, v, l, nl, t, m.params);
+            lit.specular += m.specular.rgb * light.specular.rgb * specular_factor(n, v, l, nl, t, m.params);
         }
     }
-    return color;
+    return lit;
 }
 
 #endif

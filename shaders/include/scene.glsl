@@ -40,6 +40,9 @@ layout(set = 0, binding = 1, std430) readonly buffer Objects {
     Object objects[];
 };
 
+// Set 1: the object's diffuse texture (a 1x1 white one when it has none), sRGB, mipmapped.
+layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;
+
 layout(push_constant) uniform Push {
     uint object; // index into objects[]
     uint terms;  // TERM_* mask: a push constant so toggling terms never needs another pipeline

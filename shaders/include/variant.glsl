@@ -20,6 +20,7 @@ const uint OUTPUT_NORMAL = 2u;    // xyz interpolated normal before renormalisat
 const uint OUTPUT_TANGENT = 3u;   // xyzw interpolated tangent and handedness
 const uint OUTPUT_PRIMITIVE = 4u; // x primitive index, y object index + 1
 const uint OUTPUT_UV = 5u;        // xy texture coordinates
+const uint OUTPUT_TEXTURE = 6u;   // rgb the diffuse texture's linear colour at this pixel
 
 layout(constant_id = 0) const uint INTERPOLATION = INTERP_PHONG;
 layout(constant_id = 1) const uint REFLECTION = REFLECT_BLINN_PHONG;

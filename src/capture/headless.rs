@@ -50,7 +50,7 @@ impl HeadlessRenderer {
     /// Uploads `scene` and prepares the forward pass.
     pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Self> {
         let pass = ForwardPass::new(ctx)?;
-        let gpu = GpuScene::new(ctx, pass.set_layout(), &scene)?;
+        let gpu = GpuScene::new(ctx, pass.set_layouts(), &scene)?;
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);

@@ -60,6 +60,7 @@ pub struct ForwardPass {
     creation_time: Duration,
     layout: PipelineLayout,
     set_layout: DescriptorSetLayout,
+    texture_layout: DescriptorSetLayout,
     vert: ShaderModule,
     geom: ShaderModule,
     frag: ShaderModule,
@@ -82,8 +83,14 @@ impl ForwardPass {
                 .stage_flags(all),
         ];
         let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
+        let texture_binding = [vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
+        let texture_layout = DescriptorSetLayout::new(ctx, &texture_binding, "texture set layout")?;
         let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
-        let layout = PipelineLayout::new(ctx, &[set_layout.raw], &push, "forward pipeline layout")?;
+        let layout = PipelineLayout::new(ctx, &[set_layout.raw, texture_layout.raw], &push, "forward pipeline layout")?;
         Ok(Self {
             ctx: ctx.clone(),
             pipelines: HashMap::new(),
@@ -93,12 +100,13 @@ impl ForwardPass {
             frag: ShaderModule::new(ctx, spirv::FORWARD_FRAG, "forward.frag")?,
             layout,
             set_layout,
+            texture_layout,
         })
     }
 
-    /// The descriptor-set layout a [`GpuScene`] must be created with.
-    pub fn set_layout(&self) -> vk::DescriptorSetLayout {
-        self.set_layout.raw
+    /// The descriptor-set layouts a [`GpuScene`] must be created with: scene (set 0) and texture (set 1).
+    pub fn set_layouts(&self) -> [vk::DescriptorSetLayout; 2] {
+        [self.set_layout.raw, self.texture_layout.raw]
     }
 
     /// Total time spent creating pipelines so far.
@@ -177,13 +185,25 @@ impl ForwardPass {
             device.cmd_set_viewport(cmd, 0, &[vp]);
             device.cmd_set_scissor(cmd, 0, &[viewport]);
             device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[gpu.set], &[]);
-            let mut bound = None;
+            let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
                 let key = settings.key_for(object.variant);
                 let pipeline = self.pipelines[&key].raw;
                 if bound != Some(pipeline) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
                     bound = Some(pipeline);
+                }
+                let texture = gpu.texture_set_of[index];
+                if bound_texture != Some(texture) {
+                    device.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.layout.raw,
+                        1,
+                        &[texture],
+                        &[],
+                    );
+                    bound_texture = Some(texture);
                 }
                 let mesh = &gpu.meshes[gpu.mesh_of[index]];
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);

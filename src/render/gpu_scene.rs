@@ -8,8 +8,9 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use super::gpu::{FrameUniforms, GpuObject};
-use crate::scene::{Mesh, Scene};
-use crate::vk::{Buffer, Context, DescriptorPool, Error, Result};
+use super::texture;
+use crate::scene::{Mesh, Scene, Texture};
+use crate::vk::{Buffer, Context, DescriptorPool, Error, Image, Result, Sampler};
 
 /// One mesh's buffers.
 pub struct GpuMesh {
@@ -27,16 +28,20 @@ pub struct GpuScene {
     pub meshes: Vec<GpuMesh>,
     /// For each object, its mesh in `meshes`.
     pub mesh_of: Vec<usize>,
+    /// For each object, its texture's set 1 (the white texture's when it has none).
+    pub texture_set_of: Vec<vk::DescriptorSet>,
     frame: Buffer,
     _objects: Buffer,
+    _textures: Vec<Image>,
+    _sampler: Sampler,
     _pool: DescriptorPool,
     /// Set 0 of the forward pass.
     pub set: vk::DescriptorSet,
 }
 
 impl GpuScene {
-    /// Uploads `scene` (validated first) and writes the descriptor set of `layout`.
-    pub fn new(ctx: &Arc<Context>, layout: vk::DescriptorSetLayout, scene: &Scene) -> Result<Self> {
+    /// Uploads `scene` (validated first) and writes the descriptor sets of `layouts` (scene, texture).
+    pub fn new(ctx: &Arc<Context>, layouts: [vk::DescriptorSetLayout; 2], scene: &Scene) -> Result<Self> {
         scene.validate().map_err(Error::Invalid)?;
         let mut meshes = Vec::new();
         let mut mesh_of = Vec::new();
@@ -63,12 +68,53 @@ impl GpuScene {
         let objects: Vec<GpuObject> = scene.objects.iter().map(GpuObject::from).collect();
         let objects =
             Buffer::device_local(ctx, bytemuck::cast_slice(&objects), vk::BufferUsageFlags::STORAGE_BUFFER, "objects")?;
+        // Textures shared between objects are uploaded once; index 0 is the 1x1 white stand-in.
+        let mut textures =
+            vec![texture::upload(ctx, &Texture { name: "white".into(), width: 1, height: 1, pixels: vec![255; 4] })?];
+        let mut texture_of = Vec::with_capacity(scene.objects.len());
+        let mut seen_textures: HashMap<*const Texture, usize> = HashMap::new();
+        for object in &scene.objects {
+            texture_of.push(match &object.texture {
+                None => 0,
+                Some(t) => match seen_textures.get(&Arc::as_ptr(t)) {
+                    Some(&i) => i,
+                    None => {
+                        textures.push(texture::upload(ctx, t)?);
+                        seen_textures.insert(Arc::as_ptr(t), textures.len() - 1);
+                        textures.len() - 1
+                    }
+                },
+            });
+        }
+        let sampler = Sampler::trilinear_repeat(ctx, "diffuse sampler")?;
         let sizes = [
             vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 1 },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                descriptor_count: textures.len() as u32,
+            },
         ];
-        let pool = DescriptorPool::new(ctx, 1, &sizes, "scene descriptor pool")?;
-        let set = pool.allocate(layout, "scene set")?;
+        let pool = DescriptorPool::new(ctx, 1 + textures.len() as u32, &sizes, "scene descriptor pool")?;
+        let set = pool.allocate(layouts[0], "scene set")?;
+        let mut texture_sets = Vec::with_capacity(textures.len());
+        for image in &textures {
+            let texture_set = pool.allocate(layouts[1], "texture set")?;
+            let info = [vk::DescriptorImageInfo {
+                sampler: sampler.raw,
+                image_view: image.view,
+                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            }];
+            let write = vk::WriteDescriptorSet::default()
+                .dst_set(texture_set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&info);
+            // SAFETY: the set, view and sampler are alive and the set is not in use yet.
+            unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
+            texture_sets.push(texture_set);
+        }
+        let texture_set_of = texture_of.iter().map(|&i| texture_sets[i]).collect();
         let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
         let object_info = [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: vk::WHOLE_SIZE }];
         let writes = [
@@ -85,7 +131,17 @@ impl GpuScene {
         ];
         // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
         unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
-        Ok(Self { meshes, mesh_of, frame, _objects: objects, _pool: pool, set })
+        Ok(Self {
+            meshes,
+            mesh_of,
+            texture_set_of,
+            frame,
+            _objects: objects,
+            _textures: textures,
+            _sampler: sampler,
+            _pool: pool,
+            set,
+        })
     }
 
     /// Writes the frame uniforms; call only while no submission that reads them is in flight.

@@ -23,7 +23,7 @@ pub use light::{Light, LightKind};
 pub use material::Material;
 pub use mesh::{Mesh, Vertex};
 pub use primitives::{MAX_TESSELLATION, Shape};
-pub use texture::{MAX_TEXTURE_SIDE, Texture};
+pub use texture::{MAX_TEXTURE_SIDE, MipLevel, Texture, srgb_to_linear};
 
 use crate::shading::VariantOverride;
 

@@ -55,3 +55,81 @@ impl Texture {
         Self { name: format!("checker-{size}-{squares}"), width: size, height: size, pixels }
     }
 }
+
+/// One level of a mip chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MipLevel {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// sRGB RGBA8 texels.
+    pub pixels: Vec<u8>,
+}
+
+impl Texture {
+    /// The full mip chain down to 1×1: each level averages 2×2 texels of the one above in linear light (colour
+    /// decoded from sRGB, averaged, re-encoded; alpha averaged directly). Odd sizes clamp at the edge.
+    pub fn mip_chain(&self) -> Vec<MipLevel> {
+        let mut levels = vec![MipLevel { width: self.width, height: self.height, pixels: self.pixels.clone() }];
+        while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
+            levels.push(downsample(last));
+        }
+        levels
+    }
+}
+
+fn downsample(src: &MipLevel) -> MipLevel {
+    let (w, h) = ((src.width / 2).max(1), (src.height / 2).max(1));
+    let decode = srgb_decode_table();
+    let mut pixels = Vec::with_capacity((4 * w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0.0f32; 4];
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let sx = (2 * x + dx).min(src.width - 1);
+                let sy = (2 * y + dy).min(src.height - 1);
+                let i = (4 * (sy * src.width + sx)) as usize;
+                for c in 0..3 {
+                    sum[c] += decode[src.pixels[i + c] as usize];
+                }
+                sum[3] += f32::from(src.pixels[i + 3]) / 255.0;
+            }
+            for c in 0..3 {
+                pixels.push((crate::capture::linear_to_srgb(sum[c] / 4.0) * 255.0).round() as u8);
+            }
+            pixels.push((sum[3] / 4.0 * 255.0).round() as u8);
+        }
+    }
+    MipLevel { width: w, height: h, pixels }
+}
+
+/// sRGB byte → linear value (IEC 61966-2-1).
+pub fn srgb_to_linear(byte: u8) -> f32 {
+    let c = f32::from(byte) / 255.0;
+    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+fn srgb_decode_table() -> [f32; 256] {
+    std::array::from_fn(|i| srgb_to_linear(i as u8))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mip_chain_halves_down_to_one_texel_and_averages_in_linear_light() {
+        let t = Texture::checker(16, 2, [255, 255, 255], [0, 0, 0]);
+        let chain = t.mip_chain();
+        assert_eq!(
+            chain.iter().map(|l| (l.width, l.height)).collect::<Vec<_>>(),
+            [(16, 16), (8, 8), (4, 4), (2, 2), (1, 1)]
+        );
+        // Half white, half black in linear light is 0.5, which sRGB encodes as 188.
+        assert_eq!(&chain[4].pixels[..], &[188, 188, 188, 255]);
+        let odd = Texture::checker(5, 5, [10, 20, 30], [10, 20, 30]).mip_chain();
+        assert_eq!(odd.iter().map(|l| (l.width, l.height)).collect::<Vec<_>>(), [(5, 5), (2, 2), (1, 1)]);
+        assert!(odd.iter().all(|l| l.pixels.chunks(4).all(|p| p == [10, 20, 30, 255])), "a flat colour stays flat");
+    }
+}

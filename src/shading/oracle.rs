@@ -152,6 +152,23 @@ pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl:
     PI * s * d * nl
 }
 
+/// The illumination equation split as the renderer splits it: `base` = i_amb + Σ i_diff (what a diffuse texture
+/// modulates), `specular` = Σ i_spec; i_tot = texture · base + specular.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Lit {
+    /// i_amb + Σ_k i_diff^k.
+    pub base: DVec3,
+    /// Σ_k i_spec^k.
+    pub specular: DVec3,
+}
+
+impl Lit {
+    /// i_tot under a texture of linear colour `texture` (white: the plain equation).
+    pub fn total(self, texture: DVec3) -> DVec3 {
+        texture * self.base + self.specular
+    }
+}
+
 /// The illumination equation i_tot = i_amb + Σ_k (i_diff^k + i_spec^k) at one surface point.
 pub fn illuminate(
     env: &Environment,
@@ -160,6 +177,11 @@ pub fn illuminate(
     reflection: Reflection,
     terms: Terms,
 ) -> DVec3 {
+    light(env, point, m, reflection, terms).total(DVec3::ONE)
+}
+
+/// The two parts of the equation at one surface point (see [`Lit`]).
+pub fn light(env: &Environment, point: &SurfacePoint, m: &Material, reflection: Reflection, terms: Terms) -> Lit {
     let to_eye = env.eye - point.position;
     let n_in = point.normal;
     let has_n = n_in.length_squared() > MIN_LENGTH2;
@@ -168,9 +190,9 @@ pub fn illuminate(
     if !has_n {
         n = v;
     }
-    let mut color = DVec3::ZERO;
+    let mut lit = Lit::default();
     if terms.contains(Terms::AMBIENT) {
-        color += m.ambient.as_dvec3() * env.ambient;
+        lit.base += m.ambient.as_dvec3() * env.ambient;
     }
     let t = if reflection == Reflection::Schlick { tangent_frame(n, point.tangent) } else { DVec3::ZERO };
     for light in &env.lights {
@@ -184,13 +206,13 @@ pub fn illuminate(
             continue;
         }
         if terms.contains(Terms::DIFFUSE) {
-            color += m.diffuse.as_dvec3() * light.diffuse * nl;
+            lit.base += m.diffuse.as_dvec3() * light.diffuse * nl;
         }
         if reflection != Reflection::Lambert && terms.contains(Terms::SPECULAR) {
-            color += m.specular.as_dvec3() * light.specular * specular_factor(reflection, n, v, l, nl, t, m);
+            lit.specular += m.specular.as_dvec3() * light.specular * specular_factor(reflection, n, v, l, nl, t, m);
         }
     }
-    color
+    lit
 }
 
 /// An object's vertex `i` in world space, transformed exactly as the vertex shader does.
@@ -205,11 +227,16 @@ pub fn world_vertex(object: &Object, i: usize) -> SurfacePoint {
     }
 }
 
-/// The colour Gouraud and flat interpolation light at each vertex of an object.
-pub fn vertex_colors(env: &Environment, object: &Object, reflection: Reflection, terms: Terms) -> Vec<DVec3> {
+/// What Gouraud and flat interpolation light at each vertex of an object.
+pub fn vertex_light(env: &Environment, object: &Object, reflection: Reflection, terms: Terms) -> Vec<Lit> {
     (0..object.mesh.vertices.len())
-        .map(|i| illuminate(env, &world_vertex(object, i), &object.material, reflection, terms))
+        .map(|i| light(env, &world_vertex(object, i), &object.material, reflection, terms))
         .collect()
+}
+
+/// The untextured colour Gouraud and flat interpolation light at each vertex of an object.
+pub fn vertex_colors(env: &Environment, object: &Object, reflection: Reflection, terms: Terms) -> Vec<DVec3> {
+    vertex_light(env, object, reflection, terms).into_iter().map(|l| l.total(DVec3::ONE)).collect()
 }
 
 #[cfg(test)]

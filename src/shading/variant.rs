@@ -108,6 +108,8 @@ named_enum!(
         Primitive = 4, "primitive";
         /// Texture coordinates; alpha is the object index + 1.
         Uv = 5, "uv";
+        /// The diffuse texture's linear colour as sampled at the pixel; alpha is the object index + 1.
+        Texture = 6, "texture";
     }
 );
 

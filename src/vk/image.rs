@@ -21,6 +21,8 @@ pub struct Image {
     pub format: vk::Format,
     /// Its size.
     pub extent: vk::Extent2D,
+    /// Number of mip levels.
+    pub mip_levels: u32,
 }
 
 impl Image {
@@ -33,11 +35,24 @@ impl Image {
         aspect: vk::ImageAspectFlags,
         name: &str,
     ) -> Result<Self> {
+        Self::with_mips(ctx, extent, format, usage, aspect, 1, name)
+    }
+
+    /// Creates a single-layer image with `mip_levels` levels and a view of all of them.
+    pub fn with_mips(
+        ctx: &Arc<Context>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        mip_levels: u32,
+        name: &str,
+    ) -> Result<Self> {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
             .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(mip_levels)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -55,8 +70,15 @@ impl Image {
                 return Err(e);
             }
         };
-        let mut image =
-            Self { ctx: ctx.clone(), raw, view: vk::ImageView::null(), allocation: Some(allocation), format, extent };
+        let mut image = Self {
+            ctx: ctx.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            allocation: Some(allocation),
+            format,
+            extent,
+            mip_levels,
+        };
         let a = image.allocation.as_ref().expect("set above");
         // SAFETY: the allocation satisfies the image's requirements.
         unsafe { ctx.device.bind_image_memory(raw, a.memory(), a.offset()) }.ctx("vkBindImageMemory")?;
@@ -64,7 +86,7 @@ impl Image {
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(format)
-            .subresource_range(subresource_range(aspect));
+            .subresource_range(vk::ImageSubresourceRange { level_count: mip_levels, ..subresource_range(aspect) });
         // SAFETY: the image is bound to memory.
         image.view = unsafe { ctx.device.create_image_view(&view_info, None) }.ctx("vkCreateImageView")?;
         ctx.name(raw, name);

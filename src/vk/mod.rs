@@ -9,6 +9,7 @@ mod image;
 mod instance;
 mod pipeline;
 pub mod pipeline_cache;
+mod sampler;
 mod shader;
 mod sync;
 
@@ -19,5 +20,6 @@ pub use error::{Error, Result, VkResultExt};
 pub use image::{Image, subresource_range};
 pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
 pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
+pub use sampler::Sampler;
 pub use shader::{ShaderModule, spirv};
 pub use sync::Fence;
