@@ -179,12 +179,17 @@ fn the_default_scene_is_the_default_asset_file() {
 #[test]
 fn generated_assets_match_their_generators() {
     let bless = std::env::var("SHADELAB_BLESS").is_ok_and(|v| v == "1");
-    let meshes = files(&asset("meshes"), &["obj"]);
-    assert!(meshes.len() >= 10, "assets/meshes holds {} meshes", meshes.len());
-    for path in meshes {
-        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-        let (shape, t) = stem.rsplit_once('-').expect("meshes are named <shape>-<tessellation>.obj");
-        let (shape, t): (Shape, u32) = (shape.parse().unwrap(), t.parse().unwrap());
+    // Generated meshes are named <shape>-<tessellation>.obj; others (textured-torus.obj) are written by hand.
+    let meshes: Vec<_> = files(&asset("meshes"), &["obj"])
+        .into_iter()
+        .filter_map(|path| {
+            let stem = path.file_stem()?.to_string_lossy().into_owned();
+            let (shape, t) = stem.rsplit_once('-')?;
+            Some((path.clone(), stem.clone(), shape.parse::<Shape>().ok()?, t.parse::<u32>().ok()?))
+        })
+        .collect();
+    assert!(meshes.len() >= 10, "assets/meshes holds {} generated meshes", meshes.len());
+    for (path, stem, shape, t) in meshes {
         let mesh = shape.mesh(Some(t));
         let expected = obj_export::to_obj(&mesh, shape.name(), &format!("shadelab {} tessellation {t}", shape.name()));
         if bless {
