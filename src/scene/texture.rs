@@ -95,8 +95,8 @@ fn downsample(src: &MipLevel) -> MipLevel {
                 }
                 sum[3] += f32::from(src.pixels[i + 3]) / 255.0;
             }
-            for c in 0..3 {
-                pixels.push((crate::capture::linear_to_srgb(sum[c] / 4.0) * 255.0).round() as u8);
+            for linear in &sum[..3] {
+                pixels.push((crate::capture::linear_to_srgb(linear / 4.0) * 255.0).round() as u8);
             }
             pixels.push((sum[3] / 4.0 * 255.0).round() as u8);
         }
