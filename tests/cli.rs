@@ -155,3 +155,39 @@ fn a_device_that_is_not_there_is_named_in_the_error() {
         stderr(&out)
     );
 }
+
+#[test]
+fn scene_files_render_and_bad_ones_are_located() {
+    let dir = temp_dir("scene-files");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let bad = root.join("tests/data/bad/unknown_key.toml");
+    let out = shadelab(&dir, &["render", "--scene", bad.to_str().unwrap(), "--size", "8x8"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("unknown_key.toml:8: unknown field `colour`"), "{}", stderr(&out));
+    let out = shadelab(&dir, &["render", "--scene", "missing.toml"]);
+    assert!(stderr(&out).contains("missing.toml: cannot read"), "{}", stderr(&out));
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "a failed render left a file");
+    if !has_device(&dir) {
+        return eprintln!("skipping the rendering half: no Vulkan device");
+    }
+    let scene = root.join("assets/scenes/textured.toml");
+    let out = shadelab(&dir, &["render", "--scene", scene.to_str().unwrap(), "--size", "64x48"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "textured-phong-blinn-phong.png");
+    assert!(stderr(&out).is_empty(), "warnings for a valid scene: {}", stderr(&out));
+}
+
+#[test]
+fn export_mesh_writes_an_obj_that_loads_back() {
+    let dir = temp_dir("export");
+    let out = shadelab(&dir, &["export-mesh", "torus", "--tessellation", "10", "--out", "t.obj"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "t.obj: 66 vertices, 100 triangles");
+    let loaded = shadelab::scene::obj::load_obj(&dir.join("t.obj"), None).unwrap();
+    assert_eq!(loaded.parts[0].mesh.triangle_count(), 100);
+    let out = shadelab(&dir, &["export-mesh", "teapot", "--out", "x.obj"]);
+    assert!(stderr(&out).contains("valid: sphere, plane, cube, torus, cylinder"), "{}", stderr(&out));
+    let out = shadelab(&dir, &["export-mesh", "sphere", "--tessellation", "0", "--out", "x.obj"]);
+    assert!(stderr(&out).contains("tessellation 0 must be 1 to 4096"), "{}", stderr(&out));
+    assert!(!dir.join("x.obj").exists());
+}

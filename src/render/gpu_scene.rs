@@ -9,8 +9,8 @@ use gpu_allocator::MemoryLocation;
 
 use super::gpu::{FrameUniforms, GpuObject};
 use super::texture;
-use crate::scene::{Mesh, Scene, Texture};
-use crate::vk::{Buffer, Context, DescriptorPool, Error, Image, Result, Sampler};
+use crate::scene::{Mesh, Scene, Texture, Vertex};
+use crate::vk::{Buffer, Context, DescriptorPool, DeviceLimits, Error, Image, Result, Sampler};
 
 /// One mesh's buffers.
 pub struct GpuMesh {
@@ -66,6 +66,14 @@ impl GpuScene {
             "frame uniforms",
         )?;
         let objects: Vec<GpuObject> = scene.objects.iter().map(GpuObject::from).collect();
+        let object_bytes = std::mem::size_of_val(objects.as_slice()) as u64;
+        if object_bytes > u64::from(ctx.limits.max_storage_range) {
+            return Err(Error::Invalid(format!(
+                "{} objects need {object_bytes} bytes of object data, more than the device's storage-buffer range {}",
+                objects.len(),
+                ctx.limits.max_storage_range
+            )));
+        }
         let objects =
             Buffer::device_local(ctx, bytemuck::cast_slice(&objects), vk::BufferUsageFlags::STORAGE_BUFFER, "objects")?;
         // Textures shared between objects are uploaded once; index 0 is the 1x1 white stand-in.
@@ -150,9 +158,33 @@ impl GpuScene {
     }
 }
 
+/// Checks a mesh against the device's limits; the message names the object and the limit.
+pub fn check_mesh_fits(limits: &DeviceLimits, vertices: usize, indices: usize, name: &str) -> Result<(), String> {
+    let vertex_bytes = vertices as u64 * size_of::<Vertex>() as u64;
+    let index_bytes = indices as u64 * 4;
+    if vertex_bytes.max(index_bytes) > limits.max_allocation {
+        return Err(format!(
+            "object {name:?}: its mesh needs {} MiB, more than the device's largest allocation ({} MiB) — use a \
+             lower tessellation or a smaller mesh",
+            vertex_bytes.max(index_bytes) >> 20,
+            limits.max_allocation >> 20
+        ));
+    }
+    if vertices > 0 && (vertices - 1) as u64 > u64::from(limits.max_index_value) {
+        return Err(format!(
+            "object {name:?}: {vertices} vertices exceed the device's largest index value {} — split the mesh",
+            limits.max_index_value
+        ));
+    }
+    if u32::try_from(indices).is_err() {
+        return Err(format!("object {name:?}: {indices} indices do not fit one 32-bit draw — split the mesh"));
+    }
+    Ok(())
+}
+
 fn upload_mesh(ctx: &Arc<Context>, mesh: &Mesh, name: &str) -> Result<GpuMesh> {
-    let index_count =
-        u32::try_from(mesh.indices.len()).map_err(|_| Error::Invalid(format!("{name}: too many indices")))?;
+    check_mesh_fits(&ctx.limits, mesh.vertices.len(), mesh.indices.len(), name).map_err(Error::Invalid)?;
+    let index_count = mesh.indices.len() as u32;
     Ok(GpuMesh {
         vertices: Buffer::device_local(
             ctx,
@@ -168,4 +200,24 @@ fn upload_mesh(ctx: &Arc<Context>, mesh: &Mesh, name: &str) -> Result<GpuMesh> {
         )?,
         index_count,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn meshes_beyond_the_device_limits_are_named_errors() {
+        let limits = DeviceLimits {
+            max_allocation: 1 << 20,
+            max_index_value: 999,
+            max_storage_range: 1 << 16,
+            max_image_side: 4096,
+        };
+        assert_eq!(check_mesh_fits(&limits, 1000, 3000, "ok"), Ok(()));
+        let err = check_mesh_fits(&limits, 30_000, 3, "big").unwrap_err();
+        assert!(err.contains("\"big\"") && err.contains("largest allocation (1 MiB)"), "{err}");
+        let err = check_mesh_fits(&limits, 1001, 3, "wide").unwrap_err();
+        assert!(err.contains("1001 vertices exceed the device's largest index value 999"), "{err}");
+    }
 }

@@ -6,4 +6,4 @@ mod gpu_scene;
 mod texture;
 
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
-pub use gpu_scene::{GpuMesh, GpuScene};
+pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};

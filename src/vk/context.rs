@@ -47,12 +47,28 @@ pub struct ContextOptions {
     pub pipeline_cache: Option<PathBuf>,
 }
 
+/// The limits that decide whether a scene fits this device (checked before upload, so an oversized mesh is a
+/// clear error rather than a failed allocation or a validation error).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DeviceLimits {
+    /// The largest single allocation (`maxMemoryAllocationSize`).
+    pub max_allocation: u64,
+    /// The largest index value an indexed draw may use (`maxDrawIndexedIndexValue`).
+    pub max_index_value: u32,
+    /// The largest storage-buffer range (`maxStorageBufferRange`).
+    pub max_storage_range: u32,
+    /// The largest 2D image side (`maxImageDimension2D`).
+    pub max_image_side: u32,
+}
+
 /// The shared device context. Hold it in an `Arc`; every GPU object keeps one.
 pub struct Context {
     /// The device this context drives.
     pub info: DeviceInfo,
     /// Its core properties (limits, timestamp period, pipeline-cache UUID).
     pub properties: vk::PhysicalDeviceProperties,
+    /// The limits scenes are checked against.
+    pub limits: DeviceLimits,
     pub(crate) physical: vk::PhysicalDevice,
     pub(crate) device: ash::Device,
     queue: Mutex<vk::Queue>,
@@ -76,6 +92,16 @@ impl Context {
         let (physical, info) = select(&devices, &options.device)?;
         // SAFETY: physical comes from this instance.
         let properties = unsafe { instance.raw.get_physical_device_properties(physical) };
+        let mut p11 = vk::PhysicalDeviceVulkan11Properties::default();
+        let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut p11);
+        // SAFETY: physical comes from this instance; the chain lives through the call.
+        unsafe { instance.raw.get_physical_device_properties2(physical, &mut p2) };
+        let limits = DeviceLimits {
+            max_allocation: p11.max_memory_allocation_size,
+            max_index_value: properties.limits.max_draw_indexed_index_value,
+            max_storage_range: properties.limits.max_storage_buffer_range,
+            max_image_side: properties.limits.max_image_dimension2_d,
+        };
         if properties.api_version < vk::API_VERSION_1_3 {
             return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.3".into() });
         }
@@ -130,6 +156,7 @@ impl Context {
         let ctx = Self {
             info,
             properties,
+            limits,
             physical,
             device,
             queue: Mutex::new(queue),

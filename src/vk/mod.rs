@@ -14,7 +14,7 @@ mod shader;
 mod sync;
 
 pub use buffer::Buffer;
-pub use context::{Context, ContextOptions, DeviceSelector};
+pub use context::{Context, ContextOptions, DeviceLimits, DeviceSelector};
 pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};
 pub use image::{Image, subresource_range};
