@@ -157,6 +157,13 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
         };
         return Err(SceneError::at(path, None, format!("the mesh is empty: {what}")));
     }
+    let skipped = text.lines().filter(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))).count();
+    if skipped > 0 {
+        warnings.push(format!(
+            "{}: {skipped} line and point statements skipped (shadelab draws triangles)",
+            path.display()
+        ));
+    }
     for w in &warnings {
         log::warn!("{w}");
     }
