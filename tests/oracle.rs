@@ -3,7 +3,9 @@
 
 mod common;
 
-use common::{TOLERANCE, default_renderer, display, display_error, object_at, render, with_gpu};
+use common::{
+    Aovs, TOLERANCE, barycentric, default_renderer, display, display_error, dvec3, object_at, render, with_gpu,
+};
 use glam::{DVec3, Vec4Swizzles};
 use shadelab::capture::FloatImage;
 use shadelab::scene::Scene;
@@ -12,40 +14,8 @@ use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 const SIZE: (u32, u32) = (200, 150);
 
-fn dvec3(p: [f32; 4]) -> DVec3 {
-    DVec3::new(p[0].into(), p[1].into(), p[2].into())
-}
-
-/// The AOVs that give each pixel's surface point under Phong interpolation.
-struct Aovs {
-    position: FloatImage,
-    normal: FloatImage,
-    tangent: FloatImage,
-    primitive: FloatImage,
-}
-
 fn aovs(r: &mut shadelab::capture::HeadlessRenderer) -> Aovs {
-    let v = Variant::default();
-    Aovs {
-        position: render(r, v, Output::Position, Terms::ALL, SIZE),
-        normal: render(r, v, Output::Normal, Terms::ALL, SIZE),
-        tangent: render(r, v, Output::Tangent, Terms::ALL, SIZE),
-        primitive: render(r, v, Output::Primitive, Terms::ALL, SIZE),
-    }
-}
-
-impl Aovs {
-    fn covered(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.position.pixels.iter().enumerate().filter_map(|(i, p)| object_at(p[3]).map(|o| (i, o)))
-    }
-
-    fn point(&self, i: usize) -> SurfacePoint {
-        SurfacePoint {
-            position: dvec3(self.position.pixels[i]),
-            normal: dvec3(self.normal.pixels[i]),
-            tangent: dvec3(self.tangent.pixels[i]),
-        }
-    }
+    Aovs::render(r, SIZE)
 }
 
 /// Whether the oracle itself is stable at this point: a 1e-4 nudge of the normal must not move the result by
@@ -162,15 +132,6 @@ fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
             }
         }
     });
-}
-
-/// Barycentric coordinates of `p` in triangle (a, b, c), by the ratio of sub-triangle areas.
-fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let n = (b - a).cross(c - a);
-    let area = n.length_squared();
-    let u = (c - b).cross(p - b).dot(n) / area;
-    let v = (a - c).cross(p - c).dot(n) / area;
-    DVec3::new(u, v, 1.0 - u - v)
 }
 
 #[test]

@@ -6,18 +6,14 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{TOLERANCE, display, display_error, object_at, render, with_gpu};
+use common::{Aovs, TOLERANCE, barycentric, display, display_error, dvec3, object_at, render, with_gpu};
 use glam::{DVec2, DVec3, Mat4, Vec3};
-use shadelab::capture::{FloatImage, HeadlessRenderer};
+use shadelab::capture::HeadlessRenderer;
 use shadelab::scene::{Material, Object, Scene, Shape, Texture, srgb_to_linear};
-use shadelab::shading::oracle::{self, Environment, SurfacePoint};
+use shadelab::shading::oracle::{self, Environment};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
-
-fn dvec3(p: [f32; 4]) -> DVec3 {
-    DVec3::new(p[0].into(), p[1].into(), p[2].into())
-}
 
 /// A 16² texture: a colour gradient under a 4 × 4 checker, so bilinear filtering is visible.
 fn gradient_checker() -> Texture {
@@ -59,26 +55,8 @@ fn textured_scene() -> Scene {
     scene
 }
 
-struct Aovs {
-    position: FloatImage,
-    normal: FloatImage,
-    tangent: FloatImage,
-    primitive: FloatImage,
-    uv: FloatImage,
-    texture: FloatImage,
-}
-
 fn aovs(r: &mut HeadlessRenderer) -> Aovs {
-    let v = Variant::default();
-    let mut get = |o| render(r, v, o, Terms::ALL, SIZE);
-    Aovs {
-        position: get(Output::Position),
-        normal: get(Output::Normal),
-        tangent: get(Output::Tangent),
-        primitive: get(Output::Primitive),
-        uv: get(Output::Uv),
-        texture: get(Output::Texture),
-    }
+    Aovs::render(r, SIZE)
 }
 
 #[test]
@@ -101,14 +79,7 @@ fn textured_renders_match_the_oracle_for_every_interpolation() {
                     let t = a.primitive.pixels[i][0] as usize;
                     let corners = [0, 1, 2].map(|k| o.mesh.indices[3 * t + k] as usize);
                     let lit = match interpolation {
-                        Interpolation::Phong => {
-                            let point = SurfacePoint {
-                                position: dvec3(*p),
-                                normal: dvec3(a.normal.pixels[i]),
-                                tangent: dvec3(a.tangent.pixels[i]),
-                            };
-                            oracle::light(&env, &point, &o.material, reflection, Terms::ALL)
-                        }
+                        Interpolation::Phong => oracle::light(&env, &a.point(i), &o.material, reflection, Terms::ALL),
                         Interpolation::Flat => {
                             let mean = |f: fn(&oracle::Lit) -> DVec3| {
                                 corners.iter().map(|&c| f(&lights[object][c])).sum::<DVec3>() / 3.0
@@ -137,13 +108,6 @@ fn textured_renders_match_the_oracle_for_every_interpolation() {
             }
         }
     });
-}
-
-fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let n = (b - a).cross(c - a);
-    let u = (c - b).cross(p - b).dot(n) / n.length_squared();
-    let v = (a - c).cross(p - c).dot(n) / n.length_squared();
-    DVec3::new(u, v, 1.0 - u - v)
 }
 
 /// Bilinear sample of level 0 with repeat addressing, on sRGB-decoded texels (Vulkan filters sRGB formats after

@@ -4,8 +4,10 @@
 
 use std::sync::Arc;
 
+use glam::DVec3;
 use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, linear_to_srgb};
 use shadelab::scene::Scene;
+use shadelab::shading::oracle::SurfacePoint;
 use shadelab::shading::{Output, Terms, Variant};
 use shadelab::vk::{Context, ContextOptions};
 
@@ -76,4 +78,69 @@ pub fn object_at(aov_alpha_or_y: f32) -> Option<usize> {
 /// The default scene at test size.
 pub fn default_renderer(ctx: &Arc<Context>) -> HeadlessRenderer {
     HeadlessRenderer::new(ctx, Scene::default_scene()).expect("default scene uploads")
+}
+
+/// The xyz of an AOV pixel in f64.
+pub fn dvec3(p: [f32; 4]) -> DVec3 {
+    DVec3::new(p[0].into(), p[1].into(), p[2].into())
+}
+
+/// Barycentric coordinates of `p` in triangle (a, b, c), by the ratio of sub-triangle areas.
+pub fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    let n = (b - a).cross(c - a);
+    let area = n.length_squared();
+    let u = (c - b).cross(p - b).dot(n) / area;
+    let v = (a - c).cross(p - c).dot(n) / area;
+    DVec3::new(u, v, 1.0 - u - v)
+}
+
+/// The float AOVs of one view: each pixel's surface point under Phong interpolation, its triangle, UVs and
+/// sampled texture.
+pub struct Aovs {
+    /// World position; alpha = object index + 1.
+    pub position: FloatImage,
+    /// Interpolated normal.
+    pub normal: FloatImage,
+    /// Interpolated tangent.
+    pub tangent: FloatImage,
+    /// Primitive index in x.
+    pub primitive: FloatImage,
+    /// Texture coordinates.
+    pub uv: FloatImage,
+    /// The sampled diffuse texture.
+    pub texture: FloatImage,
+}
+
+impl Aovs {
+    /// Renders every AOV at `size`.
+    pub fn render(r: &mut HeadlessRenderer, size: (u32, u32)) -> Self {
+        let mut get = |output| render(r, Variant::default(), output, Terms::ALL, size);
+        Self {
+            position: get(Output::Position),
+            normal: get(Output::Normal),
+            tangent: get(Output::Tangent),
+            primitive: get(Output::Primitive),
+            uv: get(Output::Uv),
+            texture: get(Output::Texture),
+        }
+    }
+
+    /// (pixel index, object index) of every pixel an object covers.
+    pub fn covered(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.position.pixels.iter().enumerate().filter_map(|(i, p)| object_at(p[3]).map(|o| (i, o)))
+    }
+
+    /// The surface point a pixel shows.
+    pub fn point(&self, i: usize) -> SurfacePoint {
+        SurfacePoint {
+            position: dvec3(self.position.pixels[i]),
+            normal: dvec3(self.normal.pixels[i]),
+            tangent: dvec3(self.tangent.pixels[i]),
+        }
+    }
+
+    /// The triangle index a pixel shows.
+    pub fn triangle(&self, i: usize) -> usize {
+        self.primitive.pixels[i][0] as usize
+    }
 }
