@@ -65,6 +65,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         validation: options.validation,
         device: options.device.clone(),
         pipeline_cache: default_pipeline_cache(),
+        window: None,
     })?;
     let mut renderer = HeadlessRenderer::new(&ctx, scene)?;
     let request = RenderRequest {
@@ -109,7 +110,7 @@ pub fn export_mesh(shape: Shape, tessellation: Option<u32>, out: &std::path::Pat
 
 /// Lists the Vulkan devices, marking the one `auto` would choose.
 pub fn devices() -> anyhow::Result<String> {
-    let instance = Instance::new(false)?;
+    let instance = Instance::new(false, &[])?;
     let devices = instance.physical_devices()?;
     if devices.is_empty() {
         return Err(crate::vk::Error::NoDevice.into());

@@ -50,7 +50,7 @@ impl HeadlessRenderer {
     /// Uploads `scene` and prepares the forward pass.
     pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Self> {
         let pass = ForwardPass::new(ctx)?;
-        let gpu = GpuScene::new(ctx, pass.set_layouts(), &scene)?;
+        let gpu = GpuScene::new(ctx, pass.set_layouts(), &scene, 1)?;
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
@@ -110,7 +110,7 @@ impl HeadlessRenderer {
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;
-        self.gpu.write_frame(&FrameUniforms::new(&self.scene, aspect))?;
+        self.gpu.write_frame(0, &FrameUniforms::new(&self.scene, aspect))?;
         let clear =
             if request.output == Output::Shade { self.scene.background.extend(1.0).to_array() } else { [0.0; 4] };
         let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
@@ -192,7 +192,7 @@ impl HeadlessRenderer {
             device
                 .cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
             device.cmd_begin_rendering(self.cmd, &rendering);
-            self.pass.record(self.cmd, &self.scene, &self.gpu, settings, area);
+            self.pass.record(self.cmd, &self.scene, &self.gpu, 0, settings, area);
             device.cmd_end_rendering(self.cmd);
             device.cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_transfer));
             device.cmd_copy_image_to_buffer(

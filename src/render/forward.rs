@@ -160,13 +160,15 @@ impl ForwardPass {
         Ok(())
     }
 
-    /// Records the draws of every object inside an active dynamic-rendering scope of size `extent`.
+    /// Records the draws of every object into `viewport` inside an active dynamic-rendering scope, reading the
+    /// frame uniforms of slot `frame`.
     /// [`ForwardPass::prepare`] must have run for these settings.
     pub fn record(
         &self,
         cmd: vk::CommandBuffer,
         scene: &Scene,
         gpu: &GpuScene,
+        frame: usize,
         settings: &DrawSettings,
         viewport: vk::Rect2D,
     ) {
@@ -184,7 +186,14 @@ impl ForwardPass {
         unsafe {
             device.cmd_set_viewport(cmd, 0, &[vp]);
             device.cmd_set_scissor(cmd, 0, &[viewport]);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[gpu.set], &[]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw,
+                0,
+                &[gpu.sets[frame]],
+                &[],
+            );
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
                 let key = settings.key_for(object.variant);

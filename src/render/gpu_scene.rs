@@ -30,18 +30,24 @@ pub struct GpuScene {
     pub mesh_of: Vec<usize>,
     /// For each object, its texture's set 1 (the white texture's when it has none).
     pub texture_set_of: Vec<vk::DescriptorSet>,
-    frame: Buffer,
+    frames: Vec<Buffer>,
     _objects: Buffer,
     _textures: Vec<Image>,
     _sampler: Sampler,
     _pool: DescriptorPool,
-    /// Set 0 of the forward pass.
-    pub set: vk::DescriptorSet,
+    /// Set 0 of the forward pass, one per frame slot.
+    pub sets: Vec<vk::DescriptorSet>,
 }
 
 impl GpuScene {
-    /// Uploads `scene` (validated first) and writes the descriptor sets of `layouts` (scene, texture).
-    pub fn new(ctx: &Arc<Context>, layouts: [vk::DescriptorSetLayout; 2], scene: &Scene) -> Result<Self> {
+    /// Uploads `scene` (validated first) with `frames_in_flight` uniform slots and writes the descriptor sets of
+    /// `layouts` (scene, texture).
+    pub fn new(
+        ctx: &Arc<Context>,
+        layouts: [vk::DescriptorSetLayout; 2],
+        scene: &Scene,
+        frames_in_flight: usize,
+    ) -> Result<Self> {
         scene.validate().map_err(Error::Invalid)?;
         let mut meshes = Vec::new();
         let mut mesh_of = Vec::new();
@@ -58,13 +64,18 @@ impl GpuScene {
             };
             mesh_of.push(index);
         }
-        let frame = Buffer::new(
-            ctx,
-            size_of::<FrameUniforms>() as u64,
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
-            MemoryLocation::CpuToGpu,
-            "frame uniforms",
-        )?;
+        // One uniform buffer per frame in flight, so the CPU never writes one the GPU may still read.
+        let frames = (0..frames_in_flight.max(1))
+            .map(|i| {
+                Buffer::new(
+                    ctx,
+                    size_of::<FrameUniforms>() as u64,
+                    vk::BufferUsageFlags::UNIFORM_BUFFER,
+                    MemoryLocation::CpuToGpu,
+                    &format!("frame uniforms {i}"),
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
         let objects: Vec<GpuObject> = scene.objects.iter().map(GpuObject::from).collect();
         let object_bytes = std::mem::size_of_val(objects.as_slice()) as u64;
         if object_bytes > u64::from(ctx.limits.max_storage_range) {
@@ -96,15 +107,14 @@ impl GpuScene {
         }
         let sampler = Sampler::trilinear_repeat(ctx, "diffuse sampler")?;
         let sizes = [
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 1 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: frames.len() as u32 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: frames.len() as u32 },
             vk::DescriptorPoolSize {
                 ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
                 descriptor_count: textures.len() as u32,
             },
         ];
-        let pool = DescriptorPool::new(ctx, 1 + textures.len() as u32, &sizes, "scene descriptor pool")?;
-        let set = pool.allocate(layouts[0], "scene set")?;
+        let pool = DescriptorPool::new(ctx, (frames.len() + textures.len()) as u32, &sizes, "scene descriptor pool")?;
         let mut texture_sets = Vec::with_capacity(textures.len());
         for image in &textures {
             let texture_set = pool.allocate(layouts[1], "texture set")?;
@@ -123,38 +133,43 @@ impl GpuScene {
             texture_sets.push(texture_set);
         }
         let texture_set_of = texture_of.iter().map(|&i| texture_sets[i]).collect();
-        let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
         let object_info = [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: vk::WHOLE_SIZE }];
-        let writes = [
-            vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .buffer_info(&frame_info),
-            vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(1)
-                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                .buffer_info(&object_info),
-        ];
-        // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
-        unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
+        let mut sets = Vec::with_capacity(frames.len());
+        for (i, frame) in frames.iter().enumerate() {
+            let set = pool.allocate(layouts[0], &format!("scene set {i}"))?;
+            let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
+            let writes = [
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(0)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&frame_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(1)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .buffer_info(&object_info),
+            ];
+            // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
+            unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
+            sets.push(set);
+        }
         Ok(Self {
             meshes,
             mesh_of,
             texture_set_of,
-            frame,
+            frames,
             _objects: objects,
             _textures: textures,
             _sampler: sampler,
             _pool: pool,
-            set,
+            sets,
         })
     }
 
-    /// Writes the frame uniforms; call only while no submission that reads them is in flight.
-    pub fn write_frame(&mut self, uniforms: &FrameUniforms) -> Result<()> {
-        self.frame.write(0, bytemuck::bytes_of(uniforms))
+    /// Writes the frame uniforms of slot `frame`; call only once that slot's last submission has completed.
+    pub fn write_frame(&mut self, frame: usize, uniforms: &FrameUniforms) -> Result<()> {
+        self.frames[frame].write(0, bytemuck::bytes_of(uniforms))
     }
 }
 

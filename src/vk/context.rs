@@ -13,6 +13,7 @@ use super::debug::{self, MessageCounts};
 use super::error::{Error, Result, VkResultExt};
 use super::instance::{DeviceInfo, Instance, kind_name, kind_rank};
 use super::pipeline_cache;
+use super::surface::{Surface, WindowHandles};
 
 /// Which physical device to use.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -45,6 +46,8 @@ pub struct ContextOptions {
     pub device: DeviceSelector,
     /// Where the pipeline cache is loaded from and saved to; `None` keeps it in memory.
     pub pipeline_cache: Option<PathBuf>,
+    /// A window to present to: adds its surface extensions, VK_KHR_swapchain, and requires a queue that presents.
+    pub window: Option<WindowHandles>,
 }
 
 /// The limits that decide whether a scene fits this device (checked before upload, so an oversized mesh is a
@@ -78,13 +81,19 @@ pub struct Context {
     pub(crate) pipeline_cache: vk::PipelineCache,
     cache_path: Option<PathBuf>,
     one_shot_pool: Mutex<vk::CommandPool>,
+    surface: Option<Surface>,
     instance: Instance,
 }
 
 impl Context {
     /// Opens the selected device with a graphics queue, the allocator and the pipeline cache.
     pub fn new(options: &ContextOptions) -> Result<Arc<Self>> {
-        let instance = Instance::new(options.validation)?;
+        let surface_extensions = match options.window {
+            Some(w) => Surface::required_extensions(w.display)?,
+            None => &[],
+        };
+        let instance = Instance::new(options.validation, surface_extensions)?;
+        let surface = options.window.map(|w| Surface::new(&instance, w)).transpose()?;
         let devices = instance.physical_devices()?;
         if devices.is_empty() {
             return Err(Error::NoDevice);
@@ -105,8 +114,11 @@ impl Context {
         if properties.api_version < vk::API_VERSION_1_3 {
             return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.3".into() });
         }
-        let queue_family = graphics_queue_family(&instance, physical)
-            .ok_or_else(|| Error::Unsupported { device: info.name.clone(), missing: "a graphics queue".into() })?;
+        let queue_family = graphics_queue_family(&instance, physical, surface.as_ref()).ok_or_else(|| {
+            let missing =
+                if surface.is_some() { "a graphics queue that presents to the window" } else { "a graphics queue" };
+            Error::Unsupported { device: info.name.clone(), missing: missing.into() }
+        })?;
         check_features(&instance, physical, &info)?;
 
         let priorities = [1.0];
@@ -119,8 +131,10 @@ impl Context {
             .dynamic_rendering(true)
             .synchronization2(true)
             .maintenance4(true);
+        let device_extensions = if surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { vec![] };
         let info_create = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queues)
+            .enabled_extension_names(&device_extensions)
             .enabled_features(&features)
             .push_next(&mut features13);
         // SAFETY: the queue family and features were checked above; pointers outlive the call.
@@ -166,6 +180,7 @@ impl Context {
             pipeline_cache,
             cache_path: options.pipeline_cache.clone(),
             one_shot_pool: Mutex::new(pool),
+            surface,
             instance,
         };
         ctx.name(ctx.pipeline_cache, "pipeline cache");
@@ -183,6 +198,11 @@ impl Context {
     /// The instance the device was made from.
     pub fn instance(&self) -> &Instance {
         &self.instance
+    }
+
+    /// The window surface, when the context was made for a window.
+    pub fn surface(&self) -> Option<&Surface> {
+        self.surface.as_ref()
     }
 
     /// The graphics queue family index.
@@ -276,6 +296,37 @@ impl Context {
         unsafe { self.device.queue_submit(*queue, &[submit], fence) }.ctx("vkQueueSubmit")
     }
 
+    /// Presents through the graphics queue (which this context owns and locks).
+    pub(crate) fn present(
+        &self,
+        loader: &ash::khr::swapchain::Device,
+        info: &vk::PresentInfoKHR,
+    ) -> Result<bool, vk::Result> {
+        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: the queue is externally synchronised by its mutex; the info's arrays outlive the call.
+        unsafe { loader.queue_present(*queue, info) }
+    }
+
+    /// Submits with semaphores: waits on `wait` at `wait_stage`, signals `signal` and `fence` when done.
+    pub fn submit_frame(
+        &self,
+        cmd: vk::CommandBuffer,
+        wait: vk::Semaphore,
+        wait_stage: vk::PipelineStageFlags,
+        signal: vk::Semaphore,
+        fence: vk::Fence,
+    ) -> Result<()> {
+        let (cmds, waits, stages, signals) = ([cmd], [wait], [wait_stage], [signal]);
+        let submit = vk::SubmitInfo::default()
+            .command_buffers(&cmds)
+            .wait_semaphores(&waits)
+            .wait_dst_stage_mask(&stages)
+            .signal_semaphores(&signals);
+        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: the queue is externally synchronised by its mutex; cmd is fully recorded.
+        unsafe { self.device.queue_submit(*queue, &[submit], fence) }.ctx("vkQueueSubmit")
+    }
+
     /// Writes the pipeline cache to its file (if it has one); failures are warnings.
     pub fn save_pipeline_cache(&self) {
         if let Some(path) = &self.cache_path {
@@ -296,6 +347,7 @@ impl Drop for Context {
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
         }
+        self.surface = None;
     }
 }
 
@@ -321,10 +373,13 @@ fn select(
     })
 }
 
-fn graphics_queue_family(instance: &Instance, physical: vk::PhysicalDevice) -> Option<u32> {
+fn graphics_queue_family(instance: &Instance, physical: vk::PhysicalDevice, surface: Option<&Surface>) -> Option<u32> {
     // SAFETY: physical comes from this instance.
     let families = unsafe { instance.raw.get_physical_device_queue_family_properties(physical) };
-    families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS)).map(|i| i as u32)
+    (0..families.len() as u32).find(|&i| {
+        families[i as usize].queue_flags.contains(vk::QueueFlags::GRAPHICS)
+            && surface.is_none_or(|s| s.supports(physical, i))
+    })
 }
 
 fn check_features(instance: &Instance, physical: vk::PhysicalDevice, info: &DeviceInfo) -> Result<()> {

@@ -38,8 +38,9 @@ pub struct DeviceInfo {
 }
 
 impl Instance {
-    /// Loads the Vulkan library and creates an instance; `validation` enables the Khronos layer when installed.
-    pub fn new(validation: bool) -> Result<Self> {
+    /// Loads the Vulkan library and creates an instance; `validation` enables the Khronos layer when installed,
+    /// `extensions` are further instance extensions (a window's surface extensions).
+    pub fn new(validation: bool, extensions: &[*const c_char]) -> Result<Self> {
         // SAFETY: loading the system Vulkan loader runs its initialisation; nothing else is loaded yet.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
         // SAFETY: entry is a valid loader.
@@ -52,9 +53,9 @@ impl Instance {
             unsafe { entry.enumerate_instance_layer_properties() }.ctx("vkEnumerateInstanceLayerProperties")?;
         let has_layer = layers.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
         // SAFETY: entry is valid.
-        let extensions = unsafe { entry.enumerate_instance_extension_properties(None) }
+        let available = unsafe { entry.enumerate_instance_extension_properties(None) }
             .ctx("vkEnumerateInstanceExtensionProperties")?;
-        let has_debug_utils = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+        let has_debug_utils = available.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
         if validation && !has_layer {
             log::warn!(
                 "VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers); running without it"
@@ -76,6 +77,7 @@ impl Instance {
         if sync_validation {
             ext_names.push(ash::ext::validation_features::NAME.as_ptr());
         }
+        ext_names.extend_from_slice(extensions);
         let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
         let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let counts = Arc::new(MessageCounts::default());

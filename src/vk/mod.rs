@@ -11,6 +11,8 @@ mod pipeline;
 pub mod pipeline_cache;
 mod sampler;
 mod shader;
+mod surface;
+mod swapchain;
 mod sync;
 
 pub use buffer::Buffer;
@@ -22,4 +24,6 @@ pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_r
 pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
 pub use sampler::Sampler;
 pub use shader::{ShaderModule, spirv};
+pub use surface::{Surface, WindowHandles};
+pub use swapchain::{Acquired, PresentMode, Swapchain};
 pub use sync::Fence;

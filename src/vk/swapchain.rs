@@ -1,0 +1,235 @@
+//! The swapchain: images and views of the window surface, a render-finished semaphore per image, acquire and
+//! present that report when the swapchain must be rebuilt (OUT_OF_DATE, SUBOPTIMAL).
+
+use std::str::FromStr;
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::context::Context;
+use super::error::{Error, Result, VkResultExt};
+
+/// How finished frames reach the display.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PresentMode {
+    /// Wait for vertical blank; always available.
+    #[default]
+    Fifo,
+    /// Replace the queued frame; no tearing, lowest latency where supported.
+    Mailbox,
+    /// Present at once; may tear.
+    Immediate,
+}
+
+impl PresentMode {
+    fn vk(self) -> vk::PresentModeKHR {
+        match self {
+            Self::Fifo => vk::PresentModeKHR::FIFO,
+            Self::Mailbox => vk::PresentModeKHR::MAILBOX,
+            Self::Immediate => vk::PresentModeKHR::IMMEDIATE,
+        }
+    }
+}
+
+impl FromStr for PresentMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "fifo" => Ok(Self::Fifo),
+            "mailbox" => Ok(Self::Mailbox),
+            "immediate" => Ok(Self::Immediate),
+            _ => Err(format!("unknown present mode {s:?}; valid: fifo, mailbox, immediate")),
+        }
+    }
+}
+
+/// What acquiring an image gave.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Acquired {
+    /// An image to render into; `suboptimal` asks for a rebuild after presenting it.
+    Image {
+        /// Its index in [`Swapchain::images`].
+        index: u32,
+        /// The surface changed; the image is still usable.
+        suboptimal: bool,
+    },
+    /// The swapchain no longer matches the surface and must be rebuilt before rendering.
+    OutOfDate,
+}
+
+/// A swapchain and everything sized by its image count.
+pub struct Swapchain {
+    ctx: Arc<Context>,
+    loader: ash::khr::swapchain::Device,
+    /// The raw handle.
+    pub raw: vk::SwapchainKHR,
+    /// The presentable images.
+    pub images: Vec<vk::Image>,
+    /// A view of each image.
+    pub views: Vec<vk::ImageView>,
+    /// Signalled when rendering into image i is done; presentation waits on it.
+    pub render_finished: Vec<vk::Semaphore>,
+    /// The images' format (an sRGB one where the surface offers it).
+    pub format: vk::Format,
+    /// The images' size.
+    pub extent: vk::Extent2D,
+    /// Whether the images can be copied from (screenshots).
+    pub copyable: bool,
+}
+
+impl Swapchain {
+    /// Creates a swapchain of about `wanted` pixels, reusing `old` (which the caller then drops, after the GPU
+    /// is done with it).
+    pub fn new(ctx: &Arc<Context>, wanted: vk::Extent2D, mode: PresentMode, old: Option<&Swapchain>) -> Result<Self> {
+        let surface = ctx.surface().ok_or_else(|| Error::Invalid("the context has no window surface".into()))?;
+        let pd = ctx.physical_device();
+        // SAFETY: the surface and the physical device come from the context's instance.
+        let (caps, formats, modes) = unsafe {
+            (
+                surface
+                    .loader
+                    .get_physical_device_surface_capabilities(pd, surface.raw)
+                    .ctx("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?,
+                surface
+                    .loader
+                    .get_physical_device_surface_formats(pd, surface.raw)
+                    .ctx("vkGetPhysicalDeviceSurfaceFormatsKHR")?,
+                surface
+                    .loader
+                    .get_physical_device_surface_present_modes(pd, surface.raw)
+                    .ctx("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
+            )
+        };
+        let format = formats
+            .iter()
+            .find(|f| {
+                matches!(f.format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB)
+                    && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR
+            })
+            .or(formats.first())
+            .copied()
+            .ok_or_else(|| Error::Invalid("the surface offers no formats".into()))?;
+        if !matches!(format.format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB) {
+            log::warn!(
+                "the surface has no sRGB format; using {:?}, so colours will look darker than in PNGs",
+                format.format
+            );
+        }
+        let present_mode = if modes.contains(&mode.vk()) {
+            mode.vk()
+        } else {
+            log::warn!("present mode {mode:?} is not supported by this surface; using fifo");
+            vk::PresentModeKHR::FIFO
+        };
+        let extent = if caps.current_extent.width != u32::MAX {
+            caps.current_extent
+        } else {
+            vk::Extent2D {
+                width: wanted.width.clamp(caps.min_image_extent.width, caps.max_image_extent.width),
+                height: wanted.height.clamp(caps.min_image_extent.height, caps.max_image_extent.height),
+            }
+        };
+        let mut count = caps.min_image_count + 1;
+        if caps.max_image_count > 0 {
+            count = count.min(caps.max_image_count);
+        }
+        let copyable = caps.supported_usage_flags.contains(vk::ImageUsageFlags::TRANSFER_SRC);
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | if copyable { vk::ImageUsageFlags::TRANSFER_SRC } else { vk::ImageUsageFlags::empty() };
+        let info = vk::SwapchainCreateInfoKHR::default()
+            .surface(surface.raw)
+            .min_image_count(count)
+            .image_format(format.format)
+            .image_color_space(format.color_space)
+            .image_extent(extent)
+            .image_array_layers(1)
+            .image_usage(usage)
+            .image_sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .pre_transform(caps.current_transform)
+            .composite_alpha(vk::CompositeAlphaFlagsKHR::OPAQUE)
+            .present_mode(present_mode)
+            .clipped(true)
+            .old_swapchain(old.map_or(vk::SwapchainKHR::null(), |o| o.raw));
+        let loader = ash::khr::swapchain::Device::new(ctx.instance().raw(), ctx.device());
+        // SAFETY: the surface is alive; `old` is retired by this call and destroyed by its owner afterwards.
+        let raw = unsafe { loader.create_swapchain(&info, None) }.ctx("vkCreateSwapchainKHR")?;
+        let mut swapchain = Self {
+            ctx: ctx.clone(),
+            loader,
+            raw,
+            images: Vec::new(),
+            views: Vec::new(),
+            render_finished: Vec::new(),
+            format: format.format,
+            extent,
+            copyable,
+        };
+        // SAFETY: raw was just created.
+        swapchain.images = unsafe { swapchain.loader.get_swapchain_images(raw) }.ctx("vkGetSwapchainImagesKHR")?;
+        for (i, &image) in swapchain.images.iter().enumerate() {
+            ctx.name(image, &format!("swapchain image {i}"));
+            let view_info = vk::ImageViewCreateInfo::default()
+                .image(image)
+                .view_type(vk::ImageViewType::TYPE_2D)
+                .format(format.format)
+                .subresource_range(super::subresource_range(vk::ImageAspectFlags::COLOR));
+            // SAFETY: the image belongs to this swapchain; the view is destroyed in Drop.
+            let view = unsafe { ctx.device().create_image_view(&view_info, None) }.ctx("vkCreateImageView")?;
+            ctx.name(view, &format!("swapchain view {i}"));
+            swapchain.views.push(view);
+            // SAFETY: the device is valid; the semaphore is destroyed in Drop.
+            let semaphore = unsafe { ctx.device().create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+                .ctx("vkCreateSemaphore")?;
+            ctx.name(semaphore, &format!("render finished {i}"));
+            swapchain.render_finished.push(semaphore);
+        }
+        log::info!(
+            "swapchain {}x{} {:?} {:?}, {} images",
+            extent.width,
+            extent.height,
+            format.format,
+            present_mode,
+            swapchain.images.len()
+        );
+        Ok(swapchain)
+    }
+
+    /// Acquires the next image, signalling `semaphore` when it is ready.
+    pub fn acquire(&self, semaphore: vk::Semaphore) -> Result<Acquired> {
+        // SAFETY: the semaphore is unsignalled and not waited on elsewhere.
+        match unsafe { self.loader.acquire_next_image(self.raw, u64::MAX, semaphore, vk::Fence::null()) } {
+            Ok((index, suboptimal)) => Ok(Acquired::Image { index, suboptimal }),
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
+            Err(e) => Err(e).ctx("vkAcquireNextImageKHR"),
+        }
+    }
+
+    /// Presents image `index` once its render-finished semaphore signals; `true` means "rebuild me".
+    pub fn present(&self, index: u32) -> Result<bool> {
+        let waits = [self.render_finished[index as usize]];
+        let swapchains = [self.raw];
+        let indices = [index];
+        let info =
+            vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
+        match self.ctx.present(&self.loader, &info) {
+            Ok(suboptimal) => Ok(suboptimal),
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(true),
+            Err(e) => Err(e).ctx("vkQueuePresentKHR"),
+        }
+    }
+}
+
+impl Drop for Swapchain {
+    fn drop(&mut self) {
+        // SAFETY: the owner waits for the GPU to finish with the swapchain before dropping it.
+        unsafe {
+            for &view in &self.views {
+                self.ctx.device().destroy_image_view(view, None);
+            }
+            for &semaphore in &self.render_finished {
+                self.ctx.device().destroy_semaphore(semaphore, None);
+            }
+            self.loader.destroy_swapchain(self.raw, None);
+        }
+    }
+}
