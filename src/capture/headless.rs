@@ -8,10 +8,11 @@ use ash::vk;
 use super::image::{FloatImage, Rgba8Image};
 use super::target::{Offscreen, TargetFormat};
 use crate::render::gpu::FrameUniforms;
+use crate::render::scope::{self, Attachments};
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{Output, Terms, Variant};
-use crate::vk::{Context, Error, Fence, Result, VkResultExt, subresource_range};
+use crate::vk::{Context, Error, Fence, Result, VkResultExt};
 
 /// What to render.
 #[derive(Debug, Clone, Copy)]
@@ -130,92 +131,23 @@ impl HeadlessRenderer {
             device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
             device.begin_command_buffer(self.cmd, &begin).ctx("vkBeginCommandBuffer")?;
         }
-        let to_attachment = [
-            image_barrier(target.color.raw, vk::ImageAspectFlags::COLOR)
-                .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
-                .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
-                .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
-            image_barrier(target.depth.raw, vk::ImageAspectFlags::DEPTH)
-                .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
-                .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
-                .dst_stage_mask(
-                    vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
-                )
-                .dst_access_mask(
-                    vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
-                )
-                .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
-        ];
-        let color_attachment = [vk::RenderingAttachmentInfo::default()
-            .image_view(target.color.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
-        let depth_attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(target.depth.view)
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } });
+        let attachments = Attachments {
+            color: target.color.raw,
+            color_view: target.color.view,
+            depth: target.depth.raw,
+            depth_view: target.depth.view,
+            extent,
+        };
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let rendering = vk::RenderingInfo::default()
-            .render_area(area)
-            .layer_count(1)
-            .color_attachments(&color_attachment)
-            .depth_attachment(&depth_attachment);
-        let to_transfer = [image_barrier(target.color.raw, vk::ImageAspectFlags::COLOR)
-            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
-            .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
-            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
-            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
-        let copy = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-        let to_host = [vk::BufferMemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COPY)
-            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)
-            .buffer(target.readback.raw)
-            .size(vk::WHOLE_SIZE)];
-        // SAFETY: cmd is recording; every image and buffer referenced lives in `target` or `self.gpu`, which stay
-        // alive until the fence of this submission has been waited on.
+        scope::begin(device, self.cmd, &attachments, clear);
+        self.pass.record(self.cmd, &self.scene, &self.gpu, 0, settings, area);
+        scope::end(device, self.cmd, &attachments, Some(target.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        // SAFETY: recording began above.
         unsafe {
-            device
-                .cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
-            device.cmd_begin_rendering(self.cmd, &rendering);
-            self.pass.record(self.cmd, &self.scene, &self.gpu, 0, settings, area);
-            device.cmd_end_rendering(self.cmd);
-            device.cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_transfer));
-            device.cmd_copy_image_to_buffer(
-                self.cmd,
-                target.color.raw,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                target.readback.raw,
-                &[copy],
-            );
-            device.cmd_pipeline_barrier2(self.cmd, &vk::DependencyInfo::default().buffer_memory_barriers(&to_host));
             device.end_command_buffer(self.cmd).ctx("vkEndCommandBuffer")?;
         }
         Ok(())
     }
-}
-
-fn image_barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
-    vk::ImageMemoryBarrier2::default()
-        .image(image)
-        .subresource_range(subresource_range(aspect))
-        .old_layout(vk::ImageLayout::UNDEFINED)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
 }
 
 impl Drop for HeadlessRenderer {

@@ -3,6 +3,7 @@
 pub mod forward;
 pub mod gpu;
 mod gpu_scene;
+pub mod scope;
 mod texture;
 
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};

@@ -186,6 +186,11 @@ impl Terms {
     const NAMED: [(&'static str, Self); 3] =
         [("ambient", Self::AMBIENT), ("diffuse", Self::DIFFUSE), ("specular", Self::SPECULAR)];
 
+    /// The mask of the shader's `TERM_*` bits (others are ignored).
+    pub const fn from_bits(bits: u32) -> Self {
+        Self(bits & Self::ALL.0)
+    }
+
     /// The mask as the shader's `TERM_*` bits.
     pub const fn bits(self) -> u32 {
         self.0

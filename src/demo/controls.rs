@@ -1,0 +1,301 @@
+//! What the demo's keys and mouse do, as plain state: the variants of up to four viewports, the term mask, the
+//! layout, the orbit camera. No window or GPU here, so it is tested directly.
+
+use glam::{Vec2, Vec3};
+
+use crate::scene::Camera;
+use crate::shading::{Interpolation, Reflection, Terms, Variant};
+
+/// How the window is split.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// One view.
+    Single,
+    /// Two views side by side.
+    Halves,
+    /// Three views side by side (flat, Gouraud, Phong by default).
+    Thirds,
+    /// Four views in a 2 × 2 grid.
+    Quarters,
+}
+
+impl Layout {
+    /// Number of views.
+    pub fn count(self) -> usize {
+        match self {
+            Self::Single => 1,
+            Self::Halves => 2,
+            Self::Thirds => 3,
+            Self::Quarters => 4,
+        }
+    }
+
+    /// The layout with `n` views.
+    pub fn with_count(n: usize) -> Option<Self> {
+        [Self::Single, Self::Halves, Self::Thirds, Self::Quarters].into_iter().find(|l| l.count() == n)
+    }
+
+    fn next(self) -> Self {
+        Self::with_count(self.count() % 4 + 1).expect("1 to 4 views")
+    }
+
+    /// Pixel rectangles (x, y, width, height) of the views in a `width` × `height` window. Views have equal
+    /// sizes, so one camera aspect fits them all.
+    pub fn viewports(self, width: u32, height: u32) -> Vec<[u32; 4]> {
+        let (cols, rows) = match self {
+            Self::Single => (1, 1),
+            Self::Halves => (2, 1),
+            Self::Thirds => (3, 1),
+            Self::Quarters => (2, 2),
+        };
+        let (w, h) = ((width / cols).max(1), (height / rows).max(1));
+        (0..rows).flat_map(|r| (0..cols).map(move |c| [c * w, r * h, w, h])).collect()
+    }
+}
+
+/// Something a key asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// Next interpolation in the focused view.
+    CycleInterpolation,
+    /// Next reflection model in the focused view.
+    CycleReflection,
+    /// Switch one term of the equation on or off.
+    ToggleTerm(Terms),
+    /// 1, 2, 3, 4 views.
+    CycleLayout,
+    /// Double (+1) or halve (−1) the tessellation of procedural shapes.
+    Tessellation(i32),
+    /// Multiply m_shi of every material.
+    Shininess(f32),
+    /// Add to the roughness of every material.
+    Roughness(f32),
+    /// Orbit the first light around the vertical axis (radians) or raise it (world units).
+    MoveLight {
+        /// Turn about +Y.
+        turn: f32,
+        /// Raise along +Y.
+        lift: f32,
+    },
+    /// Save the next frame as a PNG.
+    Screenshot,
+    /// Print the key bindings.
+    Help,
+    /// Close the window.
+    Quit,
+}
+
+/// The key bindings, as `shadelab demo` prints them.
+pub const HELP: &str = "\
+keys: I interpolation | R reflection | A D S ambient/diffuse/specular | V 1-2-3-4 views
+      + - tessellation | [ ] shininess | , . roughness | arrows move light 0
+      P screenshot | H help | Esc quit
+mouse: left-drag orbit | right-drag pan | wheel zoom (views: the one under the cursor takes I and R)";
+
+/// The action of a key, by its text (letters, digits, symbols) or a named key ("Left", "Escape").
+pub fn action_for_key(key: &str) -> Option<Action> {
+    Some(match key {
+        "i" | "I" => Action::CycleInterpolation,
+        "r" | "R" => Action::CycleReflection,
+        "a" | "A" => Action::ToggleTerm(Terms::AMBIENT),
+        "d" | "D" => Action::ToggleTerm(Terms::DIFFUSE),
+        "s" | "S" => Action::ToggleTerm(Terms::SPECULAR),
+        "v" | "V" => Action::CycleLayout,
+        "+" | "=" => Action::Tessellation(1),
+        "-" | "_" => Action::Tessellation(-1),
+        "]" => Action::Shininess(2.0),
+        "[" => Action::Shininess(0.5),
+        "." => Action::Roughness(0.05),
+        "," => Action::Roughness(-0.05),
+        "Left" => Action::MoveLight { turn: -0.2, lift: 0.0 },
+        "Right" => Action::MoveLight { turn: 0.2, lift: 0.0 },
+        "Up" => Action::MoveLight { turn: 0.0, lift: 0.5 },
+        "Down" => Action::MoveLight { turn: 0.0, lift: -0.5 },
+        "p" | "P" => Action::Screenshot,
+        "h" | "H" | "F1" => Action::Help,
+        "Escape" | "q" | "Q" => Action::Quit,
+        _ => return None,
+    })
+}
+
+fn next<T: Copy + PartialEq>(all: &[T], current: T) -> T {
+    let i = all.iter().position(|&v| v == current).unwrap_or(0);
+    all[(i + 1) % all.len()]
+}
+
+/// The orbit camera: the scene's camera until the user moves it.
+#[derive(Debug, Clone, Copy)]
+pub struct Orbit {
+    base: Camera,
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+    target: Vec3,
+    moved: bool,
+}
+
+impl Orbit {
+    /// An orbit around the camera's target that starts exactly at the camera.
+    pub fn new(camera: Camera) -> Self {
+        let offset = camera.position - camera.target;
+        let distance = offset.length().max(1e-3);
+        Self {
+            base: camera,
+            yaw: offset.x.atan2(offset.z),
+            pitch: (offset.y / distance).clamp(-1.0, 1.0).asin(),
+            distance,
+            target: camera.target,
+            moved: false,
+        }
+    }
+
+    /// Rotates by a mouse drag of `delta` pixels.
+    pub fn rotate(&mut self, delta: Vec2) {
+        self.yaw -= delta.x * 0.01;
+        self.pitch = (self.pitch + delta.y * 0.01).clamp(-1.5, 1.5);
+        self.moved = true;
+    }
+
+    /// Moves the target in the view plane by a drag of `delta` pixels.
+    pub fn pan(&mut self, delta: Vec2) {
+        let camera = self.camera();
+        let forward = (camera.target - camera.position).normalize();
+        let right = forward.cross(camera.up).normalize();
+        let up = right.cross(forward);
+        self.target += (-right * delta.x + up * delta.y) * self.distance * 0.002;
+        self.moved = true;
+    }
+
+    /// Zooms by wheel `steps` (positive: closer).
+    pub fn zoom(&mut self, steps: f32) {
+        self.distance = (self.distance * 0.9f32.powf(steps)).clamp(self.base.near * 2.0, self.base.far * 0.5);
+        self.moved = true;
+    }
+
+    /// The camera to render with.
+    pub fn camera(&self) -> Camera {
+        if !self.moved {
+            return self.base;
+        }
+        let direction = Vec3::new(self.pitch.cos() * self.yaw.sin(), self.pitch.sin(), self.pitch.cos() * self.yaw.cos());
+        Camera { position: self.target + direction * self.distance, target: self.target, ..self.base }
+    }
+}
+
+/// The demo's interactive state.
+#[derive(Debug, Clone)]
+pub struct Controls {
+    /// The variant of each of the four possible views.
+    pub variants: [Variant; 4],
+    /// Which terms are drawn.
+    pub terms: Terms,
+    /// How the window is split.
+    pub layout: Layout,
+    /// The view that takes interpolation and reflection keys.
+    pub focus: usize,
+}
+
+impl Controls {
+    /// Starts with `first` in view 0; further views compare interpolations (flat, Gouraud, Phong) and then a
+    /// physical model, unless `compare` names them.
+    pub fn new(first: Variant, compare: &[Variant]) -> Self {
+        let r = first.reflection;
+        let mut variants = [
+            first,
+            Variant::new(Interpolation::Gouraud, r),
+            Variant::new(Interpolation::Phong, r),
+            Variant::new(Interpolation::Phong, Reflection::CookTorrance),
+        ];
+        for (slot, v) in variants.iter_mut().zip(compare) {
+            *slot = *v;
+        }
+        let layout = Layout::with_count(compare.len().max(1)).unwrap_or(Layout::Quarters);
+        Self { variants, terms: Terms::ALL, layout, focus: 0 }
+    }
+
+    /// The variants of the visible views.
+    pub fn visible(&self) -> &[Variant] {
+        &self.variants[..self.layout.count()]
+    }
+
+    /// Applies the actions that only change this state; returns whether it handled `action`.
+    pub fn apply(&mut self, action: Action) -> bool {
+        let focus = self.focus.min(self.layout.count() - 1);
+        let v = &mut self.variants[focus];
+        match action {
+            Action::CycleInterpolation => v.interpolation = next(Interpolation::ALL, v.interpolation),
+            Action::CycleReflection => v.reflection = next(Reflection::ALL, v.reflection),
+            Action::ToggleTerm(t) => {
+                self.terms = Terms::from_bits(self.terms.bits() ^ t.bits());
+            }
+            Action::CycleLayout => {
+                self.layout = self.layout.next();
+                if self.layout == Layout::Thirds {
+                    let r = self.variants[0].reflection;
+                    self.variants[..3].copy_from_slice(&Interpolation::ALL.map(|i| Variant::new(i, r)));
+                }
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    /// A one-line description of the views for the window title.
+    pub fn describe(&self) -> String {
+        let views: Vec<String> = self.visible().iter().map(Variant::to_string).collect();
+        format!("{} [{}]", views.join(" | "), self.terms)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_cycle_every_variant_and_toggle_terms() {
+        let mut c = Controls::new(Variant::default(), &[]);
+        let mut seen = std::collections::HashSet::new();
+        for _ in 0..3 {
+            for _ in 0..5 {
+                seen.insert(c.visible()[0]);
+                assert!(c.apply(action_for_key("r").unwrap()));
+            }
+            c.apply(action_for_key("i").unwrap());
+        }
+        assert_eq!(seen.len(), 15, "I and R reach all 15 variants");
+        c.apply(action_for_key("s").unwrap());
+        assert_eq!(c.terms, Terms::AMBIENT.with(Terms::DIFFUSE));
+        c.apply(action_for_key("S").unwrap());
+        assert_eq!(c.terms, Terms::ALL);
+    }
+
+    #[test]
+    fn layouts_tile_the_window_with_equal_views() {
+        for layout in [Layout::Single, Layout::Halves, Layout::Thirds, Layout::Quarters] {
+            let views = layout.viewports(800, 600);
+            assert_eq!(views.len(), layout.count());
+            assert!(views.iter().all(|v| v[2] == views[0][2] && v[3] == views[0][3]));
+            assert!(views.iter().all(|v| v[0] + v[2] <= 800 && v[1] + v[3] <= 600));
+        }
+        let mut c = Controls::new(Variant::default(), &[]);
+        c.apply(Action::CycleLayout);
+        c.apply(Action::CycleLayout);
+        assert_eq!(c.layout, Layout::Thirds);
+        assert_eq!(c.visible().iter().map(|v| v.interpolation).collect::<Vec<_>>(), Interpolation::ALL);
+    }
+
+    #[test]
+    fn the_orbit_starts_exactly_at_the_scene_camera_and_keeps_its_distance() {
+        let camera = Camera::default();
+        let mut orbit = Orbit::new(camera);
+        assert_eq!(orbit.camera(), camera, "an untouched orbit must render exactly the scene's camera");
+        orbit.rotate(Vec2::new(0.0, 0.0));
+        let moved = orbit.camera();
+        assert!((moved.position - camera.position).length() < 1e-4, "a zero drag moved the camera");
+        orbit.rotate(Vec2::new(120.0, -40.0));
+        let d = (orbit.camera().position - camera.target).length();
+        assert!((d - (camera.position - camera.target).length()).abs() < 1e-4);
+        orbit.zoom(3.0);
+        assert!((orbit.camera().position - camera.target).length() < d);
+    }
+}

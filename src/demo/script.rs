@@ -1,0 +1,98 @@
+//! Scripted input for the demo (`--script FILE`), so behaviour can be tested without a person: one command a
+//! line, `#` starts a comment.
+//!
+//! ```text
+//! frames 3             render three frames
+//! key r                press a key (the names `shadelab demo` lists: letters, + - [ ] , . Left Right Up Down Escape)
+//! resize 640 480       ask for a new window size; `resize 0 0` minimises (X11 has no 0 × 0 window, so the
+//!                      demo is handed the 0 × 0 size a minimised window reports)
+//! drag 40 -10          orbit as a left-drag of that many pixels; `pan DX DY` right-drags; `zoom STEPS` wheels
+//! focus 2              make view 2 take interpolation and reflection keys
+//! screenshot out.png   save the next frame
+//! quit                 close the window
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec2;
+
+use super::controls::{Action, action_for_key};
+
+/// One scripted step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Step {
+    /// Render this many frames before the next step.
+    Frames(u32),
+    /// Ask for a window size in physical pixels.
+    Resize(u32, u32),
+    /// Press a key.
+    Key(String, Action),
+    /// Left-drag (orbit).
+    Drag(Vec2),
+    /// Right-drag (pan).
+    Pan(Vec2),
+    /// Wheel steps.
+    Zoom(f32),
+    /// Focus a view.
+    Focus(usize),
+    /// Save the next frame.
+    Screenshot(PathBuf),
+    /// Close.
+    Quit,
+}
+
+/// Parses a script; errors name the file and line.
+pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
+    let mut steps = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let Some(&command) = words.first() else { continue };
+        let at = |message: String| format!("{}:{}: {message}", path.display(), i + 1);
+        let number = |k: usize| -> Result<f32, String> {
+            let w = words.get(k).ok_or_else(|| at(format!("`{command}` needs {k} number(s)")))?;
+            w.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| at(format!("{w:?} is not a number")))
+        };
+        let count = |k: usize| -> Result<u32, String> {
+            let w = words.get(k).ok_or_else(|| at(format!("`{command}` needs a whole number")))?;
+            w.parse::<u32>().map_err(|_| at(format!("{w:?} is not a whole number")))
+        };
+        steps.push(match command {
+            "frames" => Step::Frames(count(1)?),
+            "resize" => Step::Resize(count(1)?, count(2)?),
+            "key" => {
+                let name = words.get(1).ok_or_else(|| at("`key` needs a key name".into()))?;
+                let action = action_for_key(name).ok_or_else(|| at(format!("key {name:?} does nothing (see the key list in `shadelab demo --help`)")))?;
+                Step::Key(name.to_string(), action)
+            }
+            "drag" => Step::Drag(Vec2::new(number(1)?, number(2)?)),
+            "pan" => Step::Pan(Vec2::new(number(1)?, number(2)?)),
+            "zoom" => Step::Zoom(number(1)?),
+            "focus" => Step::Focus(count(1)? as usize),
+            "screenshot" => Step::Screenshot(PathBuf::from(words.get(1).ok_or_else(|| at("`screenshot` needs a path".into()))?)),
+            "quit" => Step::Quit,
+            other => {
+                return Err(at(format!(
+                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, screenshot, quit"
+                )));
+            }
+        });
+    }
+    Ok(steps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scripts_parse_and_errors_name_the_line() {
+        let steps = parse(Path::new("s.txt"), "frames 2\n# comment\nkey r\nresize 0 0 # minimise\nscreenshot a.png\nquit\n").unwrap();
+        assert_eq!(steps.len(), 5);
+        assert_eq!(steps[1], Step::Key("r".into(), Action::CycleReflection));
+        assert_eq!(steps[2], Step::Resize(0, 0));
+        assert_eq!(parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(), "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, screenshot, quit");
+        assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
+        assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));
+    }
+}

@@ -1,0 +1,135 @@
+//! The recording around a forward pass that the offscreen and the window paths share: layout transitions into
+//! the attachment layouts, `vkCmdBeginRendering` with cleared colour and depth, and after the pass an optional
+//! copy of the colour image into a host-visible buffer, leaving the image in the layout its consumer wants.
+
+use ash::vk;
+
+use crate::vk::subresource_range;
+
+/// The images one pass draws into.
+#[derive(Debug, Clone, Copy)]
+pub struct Attachments {
+    /// Colour image.
+    pub color: vk::Image,
+    /// Its view.
+    pub color_view: vk::ImageView,
+    /// Depth image.
+    pub depth: vk::Image,
+    /// Its view.
+    pub depth_view: vk::ImageView,
+    /// Their size.
+    pub extent: vk::Extent2D,
+}
+
+fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
+    vk::ImageMemoryBarrier2::default()
+        .image(image)
+        .subresource_range(subresource_range(aspect))
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+}
+
+/// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
+/// The source stages order this after any earlier submission's use of the same images.
+pub fn begin(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, clear: [f32; 4]) {
+    let to_attachment = [
+        barrier(a.color, vk::ImageAspectFlags::COLOR)
+            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
+            .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .old_layout(vk::ImageLayout::UNDEFINED)
+            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+        barrier(a.depth, vk::ImageAspectFlags::DEPTH)
+            .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
+            .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
+            .dst_stage_mask(
+                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+            )
+            .dst_access_mask(
+                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
+            )
+            .old_layout(vk::ImageLayout::UNDEFINED)
+            .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
+    ];
+    let color_attachment = [vk::RenderingAttachmentInfo::default()
+        .image_view(a.color_view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::STORE)
+        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
+    let depth_attachment = vk::RenderingAttachmentInfo::default()
+        .image_view(a.depth_view)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::DONT_CARE)
+        .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } });
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
+        .layer_count(1)
+        .color_attachments(&color_attachment)
+        .depth_attachment(&depth_attachment);
+    // SAFETY: cmd is recording outside a rendering scope; the images outlive the submission.
+    unsafe {
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
+        device.cmd_begin_rendering(cmd, &rendering);
+    }
+}
+
+/// Ends rendering; copies the colour image into `readback` when given (tightly packed rows), and leaves the
+/// image in `final_layout` (TRANSFER_SRC_OPTIMAL for offscreen targets, PRESENT_SRC_KHR for a swapchain).
+pub fn end(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    a: &Attachments,
+    readback: Option<vk::Buffer>,
+    final_layout: vk::ImageLayout,
+) {
+    let color = barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL);
+    // SAFETY: cmd is recording inside the scope `begin` opened; images and buffer outlive the submission.
+    unsafe {
+        device.cmd_end_rendering(cmd);
+        let Some(buffer) = readback else {
+            let to_final = [color.new_layout(final_layout)];
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_final));
+            return;
+        };
+        let to_copy = [color
+            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        let copy = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D { width: a.extent.width, height: a.extent.height, depth: 1 });
+        device.cmd_copy_image_to_buffer(cmd, a.color, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[copy]);
+        let to_host = [vk::BufferMemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COPY)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)
+            .buffer(buffer)
+            .size(vk::WHOLE_SIZE)];
+        let mut images = Vec::new();
+        if final_layout != vk::ImageLayout::TRANSFER_SRC_OPTIMAL {
+            images.push(
+                barrier(a.color, vk::ImageAspectFlags::COLOR)
+                    .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                    .src_access_mask(vk::AccessFlags2::NONE)
+                    .old_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+                    .new_layout(final_layout),
+            );
+        }
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&to_host).image_memory_barriers(&images),
+        );
+    }
+}
