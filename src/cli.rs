@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 
 use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::demo::DemoOptions;
 use crate::scene::{Scene, Shape, obj_export};
 use crate::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, kind_name};
+use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, PresentMode, kind_name};
 
 /// Exit code for "no Vulkan device / loader": the user must install a driver.
 pub const EXIT_NO_DEVICE: i32 = 2;
@@ -106,6 +107,60 @@ pub fn export_mesh(shape: Shape, tessellation: Option<u32>, out: &std::path::Pat
     let text = obj_export::to_obj(&mesh, shape.name(), &format!("shadelab {} tessellation {t}", shape.name()));
     crate::util::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write {}", out.display()))?;
     Ok(format!("{}: {} vertices, {} triangles", out.display(), mesh.vertices.len(), mesh.triangle_count()))
+}
+
+/// The demo's command-line choices, before files are read.
+pub struct DemoRequest<'a> {
+    /// Scene name or file.
+    pub scene: &'a str,
+    /// First view's variant.
+    pub variant: Variant,
+    /// Split views.
+    pub compare: Vec<Variant>,
+    /// Presentation mode.
+    pub present_mode: PresentMode,
+    /// Window size.
+    pub size: (u32, u32),
+    /// Frames before exit.
+    pub frames: Option<u64>,
+    /// Last-frame screenshot.
+    pub screenshot: Option<PathBuf>,
+    /// Script file.
+    pub script: Option<&'a std::path::Path>,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Validation layer.
+    pub validation: bool,
+}
+
+/// Reads the scene and script and checks the choices, so the window opens only for a valid request.
+pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
+    if r.compare.len() == 1 || r.compare.len() > 4 {
+        anyhow::bail!("--compare takes 2 to 4 variants, got {}", r.compare.len());
+    }
+    if let Some(path) = &r.screenshot {
+        check_writable(path)?;
+    }
+    let script = match r.script {
+        Some(path) => {
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("cannot read script {}", path.display()))?;
+            crate::demo::script::parse(path, &text).map_err(anyhow::Error::msg)?
+        }
+        None => Vec::new(),
+    };
+    Ok(DemoOptions {
+        scene: Scene::open(r.scene)?,
+        variant: r.variant,
+        compare: r.compare,
+        present_mode: r.present_mode,
+        size: [r.size.0, r.size.1],
+        frames: r.frames,
+        screenshot: r.screenshot,
+        script,
+        validation: r.validation,
+        device: r.device,
+    })
 }
 
 /// Lists the Vulkan devices, marking the one `auto` would choose.

@@ -7,6 +7,7 @@
 
 pub mod capture;
 pub mod cli;
+pub mod demo;
 pub mod render;
 pub mod scene;
 pub mod shading;

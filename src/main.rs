@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use shadelab::cli::{self, RenderOptions};
 use shadelab::scene::Shape;
-use shadelab::shading::{Interpolation, Reflection, Terms};
-use shadelab::vk::DeviceSelector;
+use shadelab::shading::{Interpolation, Reflection, Terms, Variant};
+use shadelab::vk::{DeviceSelector, PresentMode};
 
 /// See and measure the classic illumination models side by side.
 #[derive(Parser)]
@@ -30,6 +30,8 @@ struct Cli {
 enum Command {
     /// Render a scene headlessly to a PNG (the default command).
     Render(RenderArgs),
+    /// Open a window: switch models live, compare variants side by side (keys: see --help-keys).
+    Demo(DemoArgs),
     /// List the Vulkan devices.
     Devices,
     /// Write a procedural shape as an OBJ file (how assets/meshes is made).
@@ -68,6 +70,40 @@ struct RenderArgs {
     out: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct DemoArgs {
+    /// A built-in scene (default) or the path of a .toml scene file.
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// Interpolation of the first view: flat, gouraud or phong.
+    #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
+    interp: Interpolation,
+    /// Reflection model of the first view: lambert, phong, blinn-phong, cook-torrance or schlick.
+    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
+    reflect: Reflection,
+    /// Split views, each INTERP/REFLECT, comma-separated (2 to 4), e.g. flat/phong,gouraud/phong,phong/phong.
+    #[arg(long, value_delimiter = ',', value_parser = parse::<Variant>)]
+    compare: Vec<Variant>,
+    /// fifo, mailbox or immediate (falls back to fifo where unsupported).
+    #[arg(long, default_value = "fifo", value_parser = parse::<PresentMode>)]
+    present_mode: PresentMode,
+    /// Window size in physical pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1024x768", value_parser = cli::parse_size)]
+    size: (u32, u32),
+    /// Render this many frames, then exit.
+    #[arg(long)]
+    frames: Option<u64>,
+    /// With --frames: save the last frame as a PNG.
+    #[arg(long, requires = "frames")]
+    screenshot: Option<PathBuf>,
+    /// Replay scripted input (see `shadelab::demo::script` for the commands); exits when it ends.
+    #[arg(long)]
+    script: Option<PathBuf>,
+    /// Print the key and mouse bindings and exit.
+    #[arg(long)]
+    help_keys: bool,
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum OnOff {
     On,
@@ -88,6 +124,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
+        Some(Command::Demo(args)) => demo(args, cli.device, validation),
         Some(Command::ExportMesh { shape, tessellation, out }) => {
             cli::export_mesh(shape, tessellation, &out).map(|line| println!("{line}"))
         }
@@ -116,5 +153,33 @@ fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow:
     };
     let path = cli::render(&options)?;
     println!("{}", path.display());
+    Ok(())
+}
+
+fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Result<()> {
+    if args.help_keys {
+        println!("{}", shadelab::demo::controls::HELP);
+        return Ok(());
+    }
+    let options = cli::demo_options(cli::DemoRequest {
+        scene: &args.scene,
+        variant: Variant::new(args.interp, args.reflect),
+        compare: args.compare,
+        present_mode: args.present_mode,
+        size: args.size,
+        frames: args.frames,
+        screenshot: args.screenshot,
+        script: args.script.as_deref(),
+        device,
+        validation,
+    })?;
+    let report = shadelab::demo::run(options)?;
+    println!(
+        "rendered {} frames ({} swapchain rebuilds, {} idle ticks while minimised), {} validation messages",
+        report.stats.frames, report.stats.rebuilds, report.idle_ticks, report.validation_messages
+    );
+    if report.validation_messages > 0 {
+        anyhow::bail!("the validation layer reported {} messages (see the log above)", report.validation_messages);
+    }
     Ok(())
 }

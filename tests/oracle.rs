@@ -221,6 +221,7 @@ fn transformed_scene() -> Scene {
             material,
             variant: Default::default(),
             texture: None,
+            shape: None,
         },
         Object {
             name: "squashed sphere".into(),
@@ -233,6 +234,7 @@ fn transformed_scene() -> Scene {
             material,
             variant: Default::default(),
             texture: None,
+            shape: None,
         },
     ];
     scene

@@ -42,6 +42,7 @@ fn textured_scene() -> Scene {
             material: Material { diffuse: Vec3::ONE, ambient: Vec3::ONE, ..material },
             variant: Default::default(),
             texture: Some(texture.clone()),
+            shape: None,
         },
         Object {
             name: "ball".into(),
@@ -50,6 +51,7 @@ fn textured_scene() -> Scene {
             material,
             variant: Default::default(),
             texture: Some(texture),
+            shape: None,
         },
     ];
     scene

@@ -96,6 +96,7 @@ fn hostile_scene() -> Scene {
             material: nasty,
             variant: Default::default(),
             texture: None,
+            shape: None,
         },
         Object {
             name: "sharp".into(),
@@ -104,6 +105,7 @@ fn hostile_scene() -> Scene {
             material: sharp,
             variant: Default::default(),
             texture: None,
+            shape: None,
         },
         Object {
             name: "zero normals".into(),
@@ -112,6 +114,7 @@ fn hostile_scene() -> Scene {
             material: nasty,
             variant: Default::default(),
             texture: None,
+            shape: None,
         },
     ];
     scene.camera.target = Vec3::ZERO;

@@ -177,7 +177,8 @@ impl Orbit {
         if !self.moved {
             return self.base;
         }
-        let direction = Vec3::new(self.pitch.cos() * self.yaw.sin(), self.pitch.sin(), self.pitch.cos() * self.yaw.cos());
+        let direction =
+            Vec3::new(self.pitch.cos() * self.yaw.sin(), self.pitch.sin(), self.pitch.cos() * self.yaw.cos());
         Camera { position: self.target + direction * self.distance, target: self.target, ..self.base }
     }
 }
@@ -232,7 +233,9 @@ impl Controls {
                 self.layout = self.layout.next();
                 if self.layout == Layout::Thirds {
                     let r = self.variants[0].reflection;
-                    self.variants[..3].copy_from_slice(&Interpolation::ALL.map(|i| Variant::new(i, r)));
+                    for (slot, &i) in self.variants.iter_mut().zip(Interpolation::ALL) {
+                        *slot = Variant::new(i, r);
+                    }
                 }
             }
             _ => return false,

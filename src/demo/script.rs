@@ -62,14 +62,18 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "resize" => Step::Resize(count(1)?, count(2)?),
             "key" => {
                 let name = words.get(1).ok_or_else(|| at("`key` needs a key name".into()))?;
-                let action = action_for_key(name).ok_or_else(|| at(format!("key {name:?} does nothing (see the key list in `shadelab demo --help`)")))?;
+                let action = action_for_key(name).ok_or_else(|| {
+                    at(format!("key {name:?} does nothing (see the key list in `shadelab demo --help`)"))
+                })?;
                 Step::Key(name.to_string(), action)
             }
             "drag" => Step::Drag(Vec2::new(number(1)?, number(2)?)),
             "pan" => Step::Pan(Vec2::new(number(1)?, number(2)?)),
             "zoom" => Step::Zoom(number(1)?),
             "focus" => Step::Focus(count(1)? as usize),
-            "screenshot" => Step::Screenshot(PathBuf::from(words.get(1).ok_or_else(|| at("`screenshot` needs a path".into()))?)),
+            "screenshot" => {
+                Step::Screenshot(PathBuf::from(words.get(1).ok_or_else(|| at("`screenshot` needs a path".into()))?))
+            }
             "quit" => Step::Quit,
             other => {
                 return Err(at(format!(
@@ -87,11 +91,16 @@ mod tests {
 
     #[test]
     fn scripts_parse_and_errors_name_the_line() {
-        let steps = parse(Path::new("s.txt"), "frames 2\n# comment\nkey r\nresize 0 0 # minimise\nscreenshot a.png\nquit\n").unwrap();
+        let steps =
+            parse(Path::new("s.txt"), "frames 2\n# comment\nkey r\nresize 0 0 # minimise\nscreenshot a.png\nquit\n")
+                .unwrap();
         assert_eq!(steps.len(), 5);
         assert_eq!(steps[1], Step::Key("r".into(), Action::CycleReflection));
         assert_eq!(steps[2], Step::Resize(0, 0));
-        assert_eq!(parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(), "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, screenshot, quit");
+        assert_eq!(
+            parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
+            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, screenshot, quit"
+        );
         assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
         assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));
     }

@@ -246,7 +246,8 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             }
             let material = overridden(Material::default(), &spec.material);
             let name = default_name(shape.name());
-            Ok(vec![Object { name, mesh: Arc::new(mesh), transform, material, variant, texture }])
+            let shape = Some((shape, t.unwrap_or(shape.default_tessellation())));
+            Ok(vec![Object { name, mesh: Arc::new(mesh), transform, material, variant, texture, shape }])
         }
         (None, Some(file)) => {
             if spec.tessellation.is_some() {
@@ -266,6 +267,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                     material: overridden(part.material, &spec.material),
                     variant,
                     texture: texture.clone().or(part.texture),
+                    shape: None,
                 })
                 .collect())
         }

@@ -77,6 +77,8 @@ pub struct Object {
     pub variant: VariantOverride,
     /// A diffuse texture modulating m_amb and m_diff.
     pub texture: Option<Arc<Texture>>,
+    /// The procedural shape and tessellation the mesh was made from (the demo re-tessellates these).
+    pub shape: Option<(Shape, u32)>,
 }
 
 impl Object {

@@ -146,6 +146,20 @@ impl fmt::Display for Variant {
     }
 }
 
+impl FromStr for Variant {
+    type Err = String;
+    /// `interpolation/reflection`, e.g. `gouraud/blinn-phong`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (i, r) = s
+            .split_once('/')
+            .ok_or_else(|| format!("variant {s:?} must be INTERPOLATION/REFLECTION, e.g. gouraud/phong"))?;
+        Ok(Self::new(
+            i.parse().map_err(|e: UnknownName| e.to_string())?,
+            r.parse().map_err(|e: UnknownName| e.to_string())?,
+        ))
+    }
+}
+
 /// What one object fixes of the variant a render asks for; unset parts follow the render.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct VariantOverride {

@@ -1,0 +1,292 @@
+//! Drawing into the window: two frames in flight, each with a fence, an acquire semaphore, a command buffer and a
+//! uniform slot; a render-finished semaphore per swapchain image (in [`Swapchain`]); the swapchain rebuilt on
+//! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time from timestamps read after the frame's fence; screenshots copied
+//! from the swapchain image itself, so they show exactly what the window shows.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::capture::Rgba8Image;
+use crate::render::gpu::FrameUniforms;
+use crate::render::scope::{self, Attachments};
+use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
+use crate::scene::Scene;
+use crate::shading::{Output, Terms, Variant};
+use crate::vk::{Acquired, Buffer, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt};
+
+use super::controls::Layout;
+
+/// Frames the CPU may record ahead of the GPU.
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+struct FrameSync {
+    fence: vk::Fence,
+    acquired: vk::Semaphore,
+    cmd: vk::CommandBuffer,
+}
+
+/// What one call to [`WindowRenderer::draw`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Drawn {
+    /// A frame was presented.
+    Frame,
+    /// The window has no area (minimised): nothing was drawn.
+    Minimised,
+    /// The swapchain was out of date and has been rebuilt; nothing was presented.
+    Rebuilt,
+}
+
+/// Counters the demo reports at exit.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Stats {
+    /// Frames presented.
+    pub frames: u64,
+    /// Swapchain rebuilds (the first creation not counted).
+    pub rebuilds: u32,
+    /// GPU time of the last timed frame.
+    pub gpu_ms: Option<f64>,
+}
+
+/// The scene on the GPU and everything needed to present it.
+pub struct WindowRenderer {
+    frames: Vec<FrameSync>,
+    pool: vk::CommandPool,
+    current: usize,
+    timestamps: Option<TimestampPool>,
+    depth: Option<Image>,
+    swapchain: Option<Swapchain>,
+    wanted: vk::Extent2D,
+    stale: bool,
+    present_mode: PresentMode,
+    gpu: GpuScene,
+    pass: ForwardPass,
+    /// Frame counters.
+    pub stats: Stats,
+    ctx: Arc<Context>,
+}
+
+impl WindowRenderer {
+    /// Uploads `scene` and creates the frame resources; the swapchain is made on the first draw.
+    pub fn new(ctx: &Arc<Context>, scene: &Scene, present_mode: PresentMode, size: [u32; 2]) -> Result<Self> {
+        let pass = ForwardPass::new(ctx)?;
+        let gpu = GpuScene::new(ctx, pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family())
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: the device is valid; the pool is destroyed in Drop after the device is idle.
+        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
+        ctx.name(pool, "frame command pool");
+        let mut renderer = Self {
+            frames: Vec::new(),
+            pool,
+            current: 0,
+            timestamps: TimestampPool::new(ctx, FRAMES_IN_FLIGHT)?,
+            depth: None,
+            swapchain: None,
+            wanted: vk::Extent2D { width: size[0], height: size[1] },
+            stale: true,
+            present_mode,
+            gpu,
+            pass,
+            stats: Stats::default(),
+            ctx: ctx.clone(),
+        };
+        for i in 0..FRAMES_IN_FLIGHT {
+            let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
+            let device = ctx.device();
+            // SAFETY: the pool is alive; all objects are destroyed in Drop.
+            let frame = unsafe {
+                FrameSync {
+                    cmd: device.allocate_command_buffers(&alloc).ctx("vkAllocateCommandBuffers")?[0],
+                    fence: device
+                        .create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None)
+                        .ctx("vkCreateFence")?,
+                    acquired: device
+                        .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+                        .ctx("vkCreateSemaphore")?,
+                }
+            };
+            ctx.name(frame.cmd, &format!("frame {i} commands"));
+            ctx.name(frame.fence, &format!("frame {i} fence"));
+            ctx.name(frame.acquired, &format!("frame {i} image acquired"));
+            renderer.frames.push(frame);
+        }
+        Ok(renderer)
+    }
+
+    /// Notes a new window size (physical pixels); the swapchain follows on the next draw.
+    pub fn resize(&mut self, size: [u32; 2]) {
+        self.wanted = vk::Extent2D { width: size[0], height: size[1] };
+        self.stale = true;
+    }
+
+    /// The current swapchain size (zero before the first draw).
+    pub fn extent(&self) -> vk::Extent2D {
+        self.swapchain.as_ref().map_or(vk::Extent2D::default(), |s| s.extent)
+    }
+
+    /// Re-uploads the scene (new meshes or materials); waits for the GPU first.
+    pub fn reupload(&mut self, scene: &Scene) -> Result<()> {
+        self.wait_idle();
+        self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
+        Ok(())
+    }
+
+    fn wait_idle(&self) {
+        // SAFETY: the device is valid; waiting has no other effect.
+        if let Err(e) = unsafe { self.ctx.device().device_wait_idle() } {
+            log::warn!("vkDeviceWaitIdle failed: {e}");
+        }
+    }
+
+    fn rebuild(&mut self) -> Result<()> {
+        self.wait_idle();
+        let old = self.swapchain.take();
+        let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
+        drop(old);
+        self.depth = None;
+        self.depth = Some(Image::new(
+            &self.ctx,
+            swapchain.extent,
+            DEPTH_FORMAT,
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+            "window depth",
+        )?);
+        if self.stats.frames > 0 || self.swapchain.is_some() {
+            self.stats.rebuilds += 1;
+        }
+        self.swapchain = Some(swapchain);
+        self.stale = false;
+        Ok(())
+    }
+
+    /// Draws one frame of `scene` with `views` laid out by `layout`; saves it to `screenshot` when given.
+    pub fn draw(
+        &mut self,
+        scene: &Scene,
+        views: &[Variant],
+        layout: Layout,
+        terms: Terms,
+        screenshot: Option<&PathBuf>,
+    ) -> Result<Drawn> {
+        if self.wanted.width == 0 || self.wanted.height == 0 {
+            return Ok(Drawn::Minimised);
+        }
+        if self.stale || self.swapchain.is_none() {
+            self.rebuild()?;
+        }
+        let slot = self.current;
+        let device = self.ctx.device().clone();
+        let (fence, acquired, cmd) = (self.frames[slot].fence, self.frames[slot].acquired, self.frames[slot].cmd);
+        // SAFETY: the fence belongs to this device.
+        unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
+        if let Some(ms) = self.timestamps.as_mut().and_then(|t| t.read_ms(slot)) {
+            self.stats.gpu_ms = Some(ms);
+        }
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        let (index, suboptimal) = match swapchain.acquire(acquired)? {
+            Acquired::Image { index, suboptimal } => (index, suboptimal),
+            Acquired::OutOfDate => {
+                self.rebuild()?;
+                return Ok(Drawn::Rebuilt);
+            }
+        };
+        // Reset only after a successful acquire, so a failed acquire never leaves the fence unsignalled.
+        // SAFETY: the fence's submission has completed (waited above).
+        unsafe { device.reset_fences(&[fence]) }.ctx("vkResetFences")?;
+
+        let extent = swapchain.extent;
+        let rects = layout.viewports(extent.width, extent.height);
+        let aspect = rects[0][2] as f32 / rects[0][3] as f32;
+        self.gpu.write_frame(slot, &FrameUniforms::new(scene, aspect))?;
+        let format = swapchain.format;
+        for &variant in views {
+            let settings = DrawSettings { variant, output: Output::Shade, terms, color_format: format };
+            self.pass.prepare(scene, &settings)?;
+        }
+        let readback = match screenshot {
+            Some(_) if !swapchain.copyable => {
+                return Err(Error::Invalid(
+                    "this surface's images cannot be copied, so no screenshot can be taken".into(),
+                ));
+            }
+            Some(_) => Some(Buffer::new(
+                &self.ctx,
+                u64::from(extent.width) * u64::from(extent.height) * 4,
+                vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+                "screenshot readback",
+            )?),
+            None => None,
+        };
+        let attachments = Attachments {
+            color: swapchain.images[index as usize],
+            color_view: swapchain.views[index as usize],
+            depth: self.depth.as_ref().expect("made with the swapchain").raw,
+            depth_view: self.depth.as_ref().expect("made with the swapchain").view,
+            extent,
+        };
+        // SAFETY: the fence wait above means this command buffer is no longer in use.
+        unsafe {
+            device.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
+            let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            device.begin_command_buffer(cmd, &begin).ctx("vkBeginCommandBuffer")?;
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.begin(cmd, slot);
+        }
+        scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
+        for (variant, rect) in views.iter().zip(&rects) {
+            let settings = DrawSettings { variant: *variant, output: Output::Shade, terms, color_format: format };
+            let area = vk::Rect2D {
+                offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
+                extent: vk::Extent2D { width: rect[2], height: rect[3] },
+            };
+            self.pass.record(cmd, scene, &self.gpu, slot, &settings, area);
+        }
+        scope::end(&device, cmd, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
+        if let Some(t) = self.timestamps.as_mut() {
+            t.end(cmd, slot);
+        }
+        // SAFETY: recording began above.
+        unsafe { device.end_command_buffer(cmd) }.ctx("vkEndCommandBuffer")?;
+        let finished = swapchain.render_finished[index as usize];
+        self.ctx.submit_frame(cmd, acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT, finished, fence)?;
+        let rebuild = swapchain.present(index)? || suboptimal;
+        self.stats.frames += 1;
+        self.current = (slot + 1) % FRAMES_IN_FLIGHT;
+        if let (Some(path), Some(buffer)) = (screenshot, readback) {
+            // SAFETY: the fence belongs to this device; waiting makes the copy visible to the host.
+            unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
+            let mut pixels = buffer.mapped()?.to_vec();
+            if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
+                pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+            }
+            let image = Rgba8Image { width: extent.width, height: extent.height, pixels };
+            image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
+        }
+        if rebuild {
+            self.stale = true;
+        }
+        Ok(Drawn::Frame)
+    }
+}
+
+impl Drop for WindowRenderer {
+    fn drop(&mut self) {
+        self.wait_idle();
+        let device = self.ctx.device();
+        // SAFETY: the device is idle, so no frame object is in use.
+        unsafe {
+            for f in &self.frames {
+                device.destroy_fence(f.fence, None);
+                device.destroy_semaphore(f.acquired, None);
+            }
+            device.destroy_command_pool(self.pool, None);
+        }
+    }
+}

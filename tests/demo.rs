@@ -1,0 +1,204 @@
+//! The windowed demo under X: it opens, renders, and exits by itself with zero validation messages; its
+//! screenshots equal headless renders (one view and split views); it survives a resize storm through 0 × 0; and
+//! it switches through all 15 variants by key. Without a display the tests start Xvfb; without Xvfb they skip,
+//! except under CI=true, where they fail.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
+use shadelab::scene::Scene;
+use shadelab::shading::{Interpolation, Reflection, Variant};
+
+/// An X display for the demo: the session's own, or an Xvfb started (and stopped) by the test.
+struct Display {
+    name: String,
+    server: Option<Child>,
+}
+
+impl Drop for Display {
+    fn drop(&mut self) {
+        if let Some(server) = self.server.as_mut() {
+            let _ = server.kill();
+            let _ = server.wait();
+        }
+    }
+}
+
+fn under_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+fn display() -> Option<Display> {
+    if let Some(name) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
+        return Some(Display { name, server: None });
+    }
+    for n in (200 + std::process::id() % 400..).step_by(7).take(20) {
+        if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+            continue;
+        }
+        let spawned = Command::new("Xvfb")
+            .args([
+                format!(":{n}"),
+                "-screen".into(),
+                "0".into(),
+                "1280x1024x24".into(),
+                "-nolisten".into(),
+                "tcp".into(),
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn();
+        let mut server = match spawned {
+            Ok(s) => s,
+            Err(e) => {
+                assert!(!under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
+                eprintln!("skipping: no DISPLAY and no Xvfb ({e})");
+                return None;
+            }
+        };
+        let socket = format!("/tmp/.X11-unix/X{n}");
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if Path::new(&socket).exists() {
+                return Some(Display { name: format!(":{n}"), server: Some(server) });
+            }
+            if server.try_wait().ok().flatten().is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let _ = server.kill();
+        let _ = server.wait();
+    }
+    assert!(!under_ci(), "CI=true but no Xvfb display could be started");
+    eprintln!("skipping: Xvfb did not start");
+    None
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-demo-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("demo")
+        .args(args)
+        .current_dir(dir)
+        .env("DISPLAY", &display.name)
+        .output()
+        .expect("the binary runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "demo {args:?} failed:\n{stdout}\n{stderr}");
+    assert!(stdout.contains(", 0 validation messages"), "{stdout}\n{stderr}");
+    out
+}
+
+/// The headless render of the default scene.
+fn headless(variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
+    let mut image = None;
+    common::with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
+        image = Some(r.render_srgb8(&RenderRequest::new(variant, size.0, size.1)).unwrap());
+    });
+    image
+}
+
+/// Largest per-channel difference; the window and headless paths share shaders and rasterisation.
+fn max_diff(a: &Rgba8Image, b: &Rgba8Image) -> u8 {
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    a.pixels.iter().zip(&b.pixels).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+fn crop(image: &Rgba8Image, x: u32, y: u32, w: u32, h: u32) -> Rgba8Image {
+    let pixels = (y..y + h).flat_map(|row| (x..x + w).flat_map(move |col| image.get(col, row))).collect();
+    Rgba8Image { width: w, height: h, pixels }
+}
+
+#[test]
+fn the_window_shows_what_the_headless_render_shows() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("single");
+    let out = demo(&display, &dir, &["--frames", "4", "--size", "320x240", "--screenshot", "window.png"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("rendered 4 frames"));
+    let window = Rgba8Image::read_png(&dir.join("window.png")).unwrap();
+    let Some(expected) = headless(Variant::default(), (320, 240)) else { return };
+    let diff = max_diff(&window, &expected);
+    assert!(diff <= 2, "window and headless differ by {diff} levels");
+}
+
+#[test]
+fn split_views_each_show_their_variant() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("split");
+    let views = [
+        Variant::new(Interpolation::Flat, Reflection::Phong),
+        Variant::new(Interpolation::Gouraud, Reflection::Phong),
+        Variant::new(Interpolation::Phong, Reflection::Phong),
+        Variant::new(Interpolation::Phong, Reflection::CookTorrance),
+    ];
+    let compare = views.map(|v| v.to_string()).join(",");
+    demo(&display, &dir, &["--compare", &compare, "--frames", "3", "--size", "480x360", "--screenshot", "quad.png"]);
+    let quad = Rgba8Image::read_png(&dir.join("quad.png")).unwrap();
+    for (i, variant) in views.iter().enumerate() {
+        let (x, y) = (240 * (i as u32 % 2), 180 * (i as u32 / 2));
+        let Some(expected) = headless(*variant, (240, 180)) else { return };
+        let diff = max_diff(&crop(&quad, x, y, 240, 180), &expected);
+        assert!(diff <= 2, "view {i} ({variant}) differs from its headless render by {diff} levels");
+    }
+}
+
+#[test]
+fn a_resize_storm_through_zero_size_leaves_a_correct_frame() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("resize");
+    let script = "frames 2\nresize 400 300\nframes 2\nresize 200 150\nresize 640 480\nframes 2\nresize 0 0\nframes 5\n\
+                  resize 330 250\nframes 1\nresize 320 240\nframes 3\nscreenshot final.png\nquit\n";
+    std::fs::write(dir.join("storm.txt"), script).unwrap();
+    let out = demo(&display, &dir, &["--script", "storm.txt", "--size", "256x256"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let numbers: Vec<u64> = stdout.split(|c: char| !c.is_ascii_digit()).filter_map(|w| w.parse().ok()).collect();
+    let (frames, rebuilds, idle) = (numbers[0], numbers[1], numbers[2]);
+    assert!(frames >= 10 && rebuilds >= 4 && idle >= 5, "{stdout}");
+    let last = Rgba8Image::read_png(&dir.join("final.png")).unwrap();
+    let Some(expected) = headless(Variant::default(), (320, 240)) else { return };
+    assert!(max_diff(&last, &expected) <= 2, "the frame after the storm is wrong");
+}
+
+#[test]
+fn keys_switch_through_all_fifteen_variants() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("keys");
+    let mut script = String::from("frames 1\n");
+    let mut expected = Vec::new();
+    for &i in Interpolation::ALL {
+        for &r in Reflection::ALL {
+            script += &format!("screenshot {i}-{r}.png\nkey r\n");
+            expected.push(Variant::new(i, r));
+        }
+        script += "key i\n";
+    }
+    script += "quit\n";
+    std::fs::write(dir.join("keys.txt"), script).unwrap();
+    demo(&display, &dir, &["--script", "keys.txt", "--size", "160x120", "--interp", "flat", "--reflect", "lambert"]);
+    let shots: Vec<_> = expected
+        .iter()
+        .map(|v| Rgba8Image::read_png(&dir.join(format!("{}-{}.png", v.interpolation, v.reflection))).unwrap())
+        .collect();
+    for (i, a) in shots.iter().enumerate() {
+        for b in &shots[i + 1..] {
+            assert!(max_diff(a, b) > 2, "two variants gave the same frame");
+        }
+    }
+    for (variant, shot) in expected.iter().zip(&shots) {
+        let Some(headless) = headless(*variant, (160, 120)) else { return };
+        assert!(max_diff(shot, &headless) <= 2, "{variant}: the window shows another variant");
+    }
+}
