@@ -174,9 +174,16 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         validation,
     })?;
     let report = shadelab::demo::run(options)?;
+    let s = report.stats;
     println!(
-        "rendered {} frames ({} swapchain rebuilds, {} idle ticks while minimised), {} validation messages",
-        report.stats.frames, report.stats.rebuilds, report.idle_ticks, report.validation_messages
+        "rendered {} frames ({} swapchain rebuilds, {} idle ticks while minimised), {} pipelines built up front, \
+         {} on demand, {} validation messages",
+        s.frames,
+        s.rebuilds,
+        report.idle_ticks,
+        s.pipelines_up_front,
+        s.pipelines_on_demand,
+        report.validation_messages
     );
     if report.validation_messages > 0 {
         anyhow::bail!("the validation layer reported {} messages (see the log above)", report.validation_messages);

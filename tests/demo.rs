@@ -187,7 +187,13 @@ fn keys_switch_through_all_fifteen_variants() {
     }
     script += "quit\n";
     std::fs::write(dir.join("keys.txt"), script).unwrap();
-    demo(&display, &dir, &["--script", "keys.txt", "--size", "160x120", "--interp", "flat", "--reflect", "lambert"]);
+    let out = demo(
+        &display,
+        &dir,
+        &["--script", "keys.txt", "--size", "160x120", "--interp", "flat", "--reflect", "lambert"],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("15 pipelines built up front, 0 on demand"), "switching compiled pipelines: {stdout}");
     let shots: Vec<_> = expected
         .iter()
         .map(|v| Rgba8Image::read_png(&dir.join(format!("{}-{}.png", v.interpolation, v.reflection))).unwrap())

@@ -48,6 +48,10 @@ pub struct Stats {
     pub rebuilds: u32,
     /// GPU time of the last timed frame.
     pub gpu_ms: Option<f64>,
+    /// Pipelines built when the swapchain format became known (all 15 variants).
+    pub pipelines_up_front: usize,
+    /// Pipelines built later, while frames were drawn (zero: switching never compiles).
+    pub pipelines_on_demand: usize,
 }
 
 /// The scene on the GPU and everything needed to present it.
@@ -159,6 +163,9 @@ impl WindowRenderer {
         if self.stats.frames > 0 || self.swapchain.is_some() {
             self.stats.rebuilds += 1;
         }
+        let before = self.pass.pipeline_count();
+        self.pass.prepare_all(swapchain.format)?;
+        self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
         self.swapchain = Some(swapchain);
         self.stale = false;
         Ok(())
@@ -204,10 +211,12 @@ impl WindowRenderer {
         let aspect = rects[0][2] as f32 / rects[0][3] as f32;
         self.gpu.write_frame(slot, &FrameUniforms::new(scene, aspect))?;
         let format = swapchain.format;
+        let before = self.pass.pipeline_count();
         for &variant in views {
             let settings = DrawSettings { variant, output: Output::Shade, terms, color_format: format };
             self.pass.prepare(scene, &settings)?;
         }
+        self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
         let readback = match screenshot {
             Some(_) if !swapchain.copyable => {
                 return Err(Error::Invalid(

@@ -152,6 +152,15 @@ impl ForwardPass {
         Ok(raw)
     }
 
+    /// Builds the shaded pipelines of all 15 variants for `color_format` (the interactive demo does this up front,
+    /// so switching models only binds a pipeline).
+    pub fn prepare_all(&mut self, color_format: vk::Format) -> Result<()> {
+        for variant in Variant::all() {
+            self.ensure(PipelineKey { variant, output: Output::Shade, color_format })?;
+        }
+        Ok(())
+    }
+
     /// Builds every pipeline the scene needs under `settings`.
     pub fn prepare(&mut self, scene: &Scene, settings: &DrawSettings) -> Result<()> {
         for object in &scene.objects {
