@@ -25,8 +25,14 @@ pub fn list(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// Compiles one stage; on failure returns shaderc's messages, one `file:line: error: …` per line.
-pub fn compile(compiler: &shaderc::Compiler, source: &Path, include_dir: &Path) -> Result<Vec<u8>, String> {
+/// Compiles one stage with `defines` (`NAME`, value) set; on failure returns shaderc's messages, one
+/// `file:line: error: …` per line.
+pub fn compile(
+    compiler: &shaderc::Compiler,
+    source: &Path,
+    include_dir: &Path,
+    defines: &[(&str, &str)],
+) -> Result<Vec<u8>, String> {
     let name = source.display().to_string();
     let text = std::fs::read_to_string(source).map_err(|e| format!("{name}: cannot read: {e}"))?;
     let kind = stage_of(source).ok_or_else(|| format!("{name}: not a shader stage (.vert, .frag, .geom, .comp)"))?;
@@ -36,6 +42,9 @@ pub fn compile(compiler: &shaderc::Compiler, source: &Path, include_dir: &Path) 
     options.set_warnings_as_errors();
     options.set_generate_debug_info();
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+    for (name, value) in defines {
+        options.add_macro_definition(name, Some(value));
+    }
     let include_dir = include_dir.to_path_buf();
     options.set_include_callback(move |requested, _kind, from, _depth| {
         let path = include_dir.join(requested);

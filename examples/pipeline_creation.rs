@@ -5,12 +5,17 @@ use std::time::Instant;
 
 use shadelab::capture::TargetFormat;
 use shadelab::render::{ForwardPass, PipelineKey};
-use shadelab::shading::{Output, Variant};
+use shadelab::shading::{Build, Output, Variant};
 use shadelab::vk::{Context, ContextOptions};
 
 fn main() -> anyhow::Result<()> {
     let ctx = Context::new(&ContextOptions::default())?;
-    let key = |variant| PipelineKey { variant, output: Output::Shade, color_format: TargetFormat::Srgb8.vk() };
+    let key = |variant| PipelineKey {
+        variant,
+        output: Output::Shade,
+        color_format: TargetFormat::Srgb8.vk(),
+        build: Build::Spec,
+    };
     let mut runs = Vec::new();
     for _ in 0..5 {
         let mut lazy = ForwardPass::new(&ctx)?;

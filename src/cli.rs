@@ -7,7 +7,7 @@ use anyhow::Context as _;
 use crate::capture::{HeadlessRenderer, RenderRequest};
 use crate::demo::DemoOptions;
 use crate::scene::{Scene, Shape, obj_export};
-use crate::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use crate::shading::{Build, Interpolation, Output, Reflection, Terms, Variant};
 use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, PresentMode, kind_name};
 
 /// Exit code for "no Vulkan device / loader": the user must install a driver.
@@ -75,6 +75,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         output: Output::Shade,
         width: options.size.0,
         height: options.size.1,
+        build: Build::Spec,
     };
     let image = renderer.render_srgb8(&request)?;
     image.write_png(&out)?;

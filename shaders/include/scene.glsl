@@ -46,6 +46,7 @@ layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;
 layout(push_constant) uniform Push {
     uint object; // index into objects[]
     uint terms;  // TERM_* mask: a push constant so toggling terms never needs another pipeline
+    uint variant; // the uber shader's interpolation (bits 0-7) and reflection (bits 8-15); unused otherwise
 } pc;
 
 #endif

@@ -22,8 +22,22 @@ const uint OUTPUT_PRIMITIVE = 4u; // x primitive index, y object index + 1
 const uint OUTPUT_UV = 5u;        // xy texture coordinates
 const uint OUTPUT_TEXTURE = 6u;   // rgb the diffuse texture's linear colour at this pixel
 
+#if defined(UBER)
+// The benchmark's uber shader: one pipeline for every variant, the choice read from the push constant at run
+// time (the shader branches; `pc` is declared in scene.glsl, before any use of these names).
+#define INTERPOLATION (pc.variant & 0xFFu)
+#define REFLECTION ((pc.variant >> 8u) & 0xFFu)
+const uint OUTPUT = OUTPUT_SHADE;
+#elif defined(SEPARATE_INTERPOLATION)
+// The benchmark's separate modules: the choice compiled in by #define, no specialization constants.
+const uint INTERPOLATION = SEPARATE_INTERPOLATION;
+const uint REFLECTION = SEPARATE_REFLECTION;
+const uint OUTPUT = OUTPUT_SHADE;
+#else
+// The design: specialization constants pick the variant when the pipeline is built.
 layout(constant_id = 0) const uint INTERPOLATION = INTERP_PHONG;
 layout(constant_id = 1) const uint REFLECTION = REFLECT_BLINN_PHONG;
 layout(constant_id = 2) const uint OUTPUT = OUTPUT_SHADE;
+#endif
 
 #endif

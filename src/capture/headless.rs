@@ -11,7 +11,7 @@ use crate::render::gpu::FrameUniforms;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
-use crate::shading::{Output, Terms, Variant};
+use crate::shading::{Build, Output, Terms, Variant};
 use crate::vk::{Context, Error, Fence, Result, VkResultExt};
 
 /// What to render.
@@ -27,12 +27,14 @@ pub struct RenderRequest {
     pub width: u32,
     /// Image height.
     pub height: u32,
+    /// How the pipelines pick the variant ([`Build::Spec`] unless comparing build ways).
+    pub build: Build,
 }
 
 impl RenderRequest {
     /// The full equation, shaded, at `width` × `height`.
     pub fn new(variant: Variant, width: u32, height: u32) -> Self {
-        Self { variant, terms: Terms::ALL, output: Output::Shade, width, height }
+        Self { variant, terms: Terms::ALL, output: Output::Shade, width, height, build: Build::Spec }
     }
 }
 
@@ -108,6 +110,7 @@ impl HeadlessRenderer {
             output: request.output,
             terms: request.terms,
             color_format: format.vk(),
+            build: request.build,
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;

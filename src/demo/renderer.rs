@@ -14,7 +14,7 @@ use crate::render::gpu::FrameUniforms;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
-use crate::shading::{Output, Terms, Variant};
+use crate::shading::{Terms, Variant};
 use crate::vk::{Acquired, Buffer, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt};
 
 use super::controls::Layout;
@@ -213,7 +213,7 @@ impl WindowRenderer {
         let format = swapchain.format;
         let before = self.pass.pipeline_count();
         for &variant in views {
-            let settings = DrawSettings { variant, output: Output::Shade, terms, color_format: format };
+            let settings = DrawSettings::shade(variant, terms, format);
             self.pass.prepare(scene, &settings)?;
         }
         self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
@@ -250,7 +250,7 @@ impl WindowRenderer {
         }
         scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
         for (variant, rect) in views.iter().zip(&rects) {
-            let settings = DrawSettings { variant: *variant, output: Output::Shade, terms, color_format: format };
+            let settings = DrawSettings::shade(*variant, terms, format);
             let area = vk::Rect2D {
                 offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                 extent: vk::Extent2D { width: rect[2], height: rect[3] },

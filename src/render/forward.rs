@@ -1,5 +1,7 @@
 //! The forward pass: colour + depth with dynamic rendering, one pipeline per (variant, output, colour format)
-//! built lazily from the specialization constants, drawing every object of a [`GpuScene`].
+//! built lazily from the specialization constants, drawing every object of a [`GpuScene`]. For the benchmark the
+//! same source can also be built as one uber pipeline, as separate modules per variant, or as the constant-colour
+//! floor ([`Build`]).
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -10,7 +12,7 @@ use ash::vk;
 use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
 use crate::scene::{Scene, Vertex};
-use crate::shading::{Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride};
+use crate::shading::{Build, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride};
 use crate::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
@@ -27,6 +29,18 @@ pub struct PipelineKey {
     pub output: Output,
     /// The colour attachment's format.
     pub color_format: vk::Format,
+    /// How the pipeline's shaders pick the variant.
+    pub build: Build,
+}
+
+impl PipelineKey {
+    /// The key of the pipeline that actually draws this: the uber and floor pipelines serve every variant.
+    fn canonical(self) -> Self {
+        match self.build {
+            Build::Spec | Build::Separate => self,
+            Build::Uber | Build::Floor => Self { variant: Variant::default(), output: Output::Shade, ..self },
+        }
+    }
 }
 
 /// Settings of one pass over the scene.
@@ -40,15 +54,23 @@ pub struct DrawSettings {
     pub terms: Terms,
     /// The colour attachment's format.
     pub color_format: vk::Format,
+    /// How the pipelines are built ([`Build::Spec`] but in benchmarks).
+    pub build: Build,
 }
 
 impl DrawSettings {
+    /// Shaded output of `variant` into `color_format`, built the designed way.
+    pub fn shade(variant: Variant, terms: Terms, color_format: vk::Format) -> Self {
+        Self { variant, output: Output::Shade, terms, color_format, build: Build::Spec }
+    }
+
     /// The pipeline `object` is drawn with.
     pub fn key_for(&self, object_variant: VariantOverride) -> PipelineKey {
         PipelineKey {
             variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
+            build: self.build,
         }
     }
 }
@@ -61,9 +83,7 @@ pub struct ForwardPass {
     layout: PipelineLayout,
     set_layout: DescriptorSetLayout,
     texture_layout: DescriptorSetLayout,
-    vert: ShaderModule,
-    geom: ShaderModule,
-    frag: ShaderModule,
+    modules: HashMap<String, ShaderModule>,
 }
 
 impl ForwardPass {
@@ -95,9 +115,7 @@ impl ForwardPass {
             ctx: ctx.clone(),
             pipelines: HashMap::new(),
             creation_time: Duration::ZERO,
-            vert: ShaderModule::new(ctx, spirv::FORWARD_VERT, "forward.vert")?,
-            geom: ShaderModule::new(ctx, spirv::FLAT_GEOM, "flat.geom")?,
-            frag: ShaderModule::new(ctx, spirv::FORWARD_FRAG, "forward.frag")?,
+            modules: HashMap::new(),
             layout,
             set_layout,
             texture_layout,
@@ -119,24 +137,69 @@ impl ForwardPass {
         self.pipelines.len()
     }
 
+    /// The shader module `name` with SPIR-V `bytes`, created on first use.
+    fn module(&mut self, name: String, bytes: &'static [u8]) -> Result<vk::ShaderModule> {
+        if let Some(m) = self.modules.get(&name) {
+            return Ok(m.raw);
+        }
+        let module = ShaderModule::new(&self.ctx, bytes, "forward-pass shader")?;
+        self.ctx.name(module.raw, &name);
+        let raw = module.raw;
+        self.modules.insert(name, module);
+        Ok(raw)
+    }
+
     /// Builds the pipeline for `key` unless it exists. Pipelines are built on first use, so a scene pays only
-    /// for the variants it draws; `shadelab bench` measures the cost against building all up front.
+    /// for the variants it draws (see the README for the measured cost of building all up front).
     pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
+        let key = key.canonical();
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.raw);
         }
         let start = Instant::now();
-        let spec = SpecConstants::new(key.variant, key.output);
-        let entries = SpecConstants::map_entries();
-        let mut stages = vec![Stage { stage: vk::ShaderStageFlags::VERTEX, module: self.vert.raw }];
-        if key.variant.interpolation == Interpolation::Flat {
-            stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module: self.geom.raw });
+        let flat = key.variant.interpolation == Interpolation::Flat;
+        let index = (key.variant.interpolation.value() * 5 + key.variant.reflection.value()) as usize;
+        let (vert, geom, frag) = match key.build {
+            Build::Spec => (
+                self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
+                flat,
+                self.module("forward.frag".into(), spirv::FORWARD_FRAG)?,
+            ),
+            Build::Uber => (
+                self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,
+                true,
+                self.module("forward.frag uber".into(), spirv::FORWARD_FRAG_UBER)?,
+            ),
+            Build::Separate => (
+                self.module(format!("forward.vert {}", key.variant), spirv::FORWARD_VERT_SEPARATE[index])?,
+                flat,
+                self.module(format!("forward.frag {}", key.variant), spirv::FORWARD_FRAG_SEPARATE[index])?,
+            ),
+            Build::Floor => (
+                self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
+                false,
+                self.module("floor.frag".into(), spirv::FLOOR_FRAG)?,
+            ),
+        };
+        let mut stages = vec![Stage { stage: vk::ShaderStageFlags::VERTEX, module: vert }];
+        if geom {
+            let module = self.module("flat.geom".into(), spirv::FLAT_GEOM)?;
+            stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module });
         }
-        stages.push(Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: self.frag.raw });
+        stages.push(Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: frag });
+        // The floor runs the vertex stage as Phong interpolation does: transform only, no lighting.
+        let spec_variant = if key.build == Build::Floor {
+            Variant::new(Interpolation::Phong, key.variant.reflection)
+        } else {
+            key.variant
+        };
+        let spec = SpecConstants::new(spec_variant, key.output);
+        let entries = SpecConstants::map_entries();
+        let uses_spec = matches!(key.build, Build::Spec | Build::Floor);
         let desc = GraphicsPipelineDesc {
             stages: &stages,
-            spec_data: bytemuck::bytes_of(&spec),
-            spec_entries: &entries,
+            spec_data: if uses_spec { bytemuck::bytes_of(&spec) } else { &[] },
+            spec_entries: if uses_spec { &entries } else { &[] },
             vertex_bindings: &Vertex::bindings(),
             vertex_attributes: &Vertex::attributes(),
             color_format: key.color_format,
@@ -144,7 +207,7 @@ impl ForwardPass {
             cull: vk::CullModeFlags::BACK,
             front_face: vk::FrontFace::COUNTER_CLOCKWISE,
         };
-        let name = format!("forward {} {} {:?}", key.variant, key.output, key.color_format);
+        let name = format!("forward {} {} {} {:?}", key.build, key.variant, key.output, key.color_format);
         let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
         self.creation_time += start.elapsed();
         let raw = pipeline.raw;
@@ -156,7 +219,7 @@ impl ForwardPass {
     /// so switching models only binds a pipeline).
     pub fn prepare_all(&mut self, color_format: vk::Format) -> Result<()> {
         for variant in Variant::all() {
-            self.ensure(PipelineKey { variant, output: Output::Shade, color_format })?;
+            self.ensure(PipelineKey { variant, output: Output::Shade, color_format, build: Build::Spec })?;
         }
         Ok(())
     }
@@ -206,7 +269,7 @@ impl ForwardPass {
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
                 let key = settings.key_for(object.variant);
-                let pipeline = self.pipelines[&key].raw;
+                let pipeline = self.pipelines[&key.canonical()].raw;
                 if bound != Some(pipeline) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
                     bound = Some(pipeline);
@@ -226,7 +289,8 @@ impl ForwardPass {
                 let mesh = &gpu.meshes[gpu.mesh_of[index]];
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 device.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                let push = PushConstants { object: index as u32, terms: settings.terms.bits() };
+                let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
+                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
                 let stages =
                     vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
                 device.cmd_push_constants(cmd, self.layout.raw, stages, 0, bytemuck::bytes_of(&push));

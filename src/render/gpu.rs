@@ -66,6 +66,8 @@ pub struct PushConstants {
     pub object: u32,
     /// `Terms` bits.
     pub terms: u32,
+    /// The uber shader's variant: interpolation in bits 0–7, reflection in bits 8–15.
+    pub variant: u32,
 }
 
 fn rgb(c: Vec3) -> [f32; 4] {
@@ -130,6 +132,6 @@ mod tests {
         assert_eq!(size_of::<GpuMaterial>(), 64);
         assert_eq!(offset_of!(GpuObject, material), 128);
         assert_eq!(size_of::<GpuObject>(), 192);
-        assert_eq!(size_of::<PushConstants>(), 8);
+        assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

@@ -4,4 +4,6 @@
 pub mod oracle;
 mod variant;
 
-pub use variant::{Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride};
+pub use variant::{
+    Build, Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride,
+};

@@ -113,6 +113,20 @@ named_enum!(
     }
 );
 
+named_enum!(
+    /// How a pipeline's shaders pick the variant (the benchmark compares them; renders use `spec`).
+    Build, "build", {
+        /// Specialization constants: one pipeline per variant, branches removed when it is built (the design).
+        Spec = 0, "spec";
+        /// One uber pipeline for all variants; the shader branches on a push constant at run time.
+        Uber = 1, "uber";
+        /// A shader module per variant with the choice compiled in by #define (no specialization constants).
+        Separate = 2, "separate";
+        /// The same geometry with a constant-colour fragment shader: the cost of rasterisation alone.
+        Floor = 3, "floor";
+    }
+);
+
 /// One interpolation × reflection combination: what a pipeline renders.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Variant {

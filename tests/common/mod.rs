@@ -55,7 +55,7 @@ pub fn render(
     terms: Terms,
     size: (u32, u32),
 ) -> FloatImage {
-    let request = RenderRequest { variant, terms, output, width: size.0, height: size.1 };
+    let request = RenderRequest { output, terms, ..RenderRequest::new(variant, size.0, size.1) };
     renderer.render_float(&request).expect("render")
 }
 
