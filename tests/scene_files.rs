@@ -213,5 +213,5 @@ fn generated_assets_match_their_generators() {
     if bless {
         image.write_png(&png).unwrap();
     }
-    assert_eq!(Rgba8Image::read_png(&png).unwrap(), image, "assets/textures/checker.png differs from the generator");
+    assert!(Rgba8Image::read_png(&png).unwrap() == image, "assets/textures/checker.png differs from the generator");
 }

@@ -48,7 +48,10 @@ fn the_same_render_twice_is_bit_identical() {
             let mut b = default_renderer(ctx);
             let other = b.render_float(&request).unwrap();
             assert!(first == again && first == other, "{variant}: renders differ");
-            assert_eq!(a.render_srgb8(&request).unwrap(), b.render_srgb8(&request).unwrap());
+            assert!(
+                a.render_srgb8(&request).unwrap() == b.render_srgb8(&request).unwrap(),
+                "{variant}: 8-bit renders differ"
+            );
         }
     });
 }

@@ -1,0 +1,59 @@
+//! The benchmark's three ways to build a variant — specialization constants, the uber shader, separate
+//! modules — render the same image from the same source; the floor draws the same coverage in one colour.
+
+mod common;
+
+use common::{default_renderer, object_at, with_gpu};
+use shadelab::capture::RenderRequest;
+use shadelab::shading::{Build, Output, Variant};
+
+#[test]
+fn spec_uber_and_separate_builds_render_the_same_image() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        for variant in Variant::all() {
+            let request = |build| RenderRequest { build, ..RenderRequest::new(variant, 120, 90) };
+            let spec = r.render_float(&request(Build::Spec)).unwrap();
+            let spec8 = r.render_srgb8(&request(Build::Spec)).unwrap();
+            for build in [Build::Uber, Build::Separate] {
+                let other = r.render_float(&request(build)).unwrap();
+                let worst = spec
+                    .pixels
+                    .iter()
+                    .zip(&other.pixels)
+                    .flat_map(|(a, b)| (0..4).map(move |c| (a[c] - b[c]).abs()))
+                    .fold(0.0, f32::max);
+                assert!(worst <= 1e-5, "{variant}: {build} differs from spec by {worst}");
+                // Float results agree to 1e-5; a value on an 8-bit rounding edge may still land one level apart.
+                let other8 = r.render_srgb8(&request(build)).unwrap();
+                let levels = spec8.pixels.iter().zip(&other8.pixels).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+                assert!(levels <= 1, "{variant}: {build} 8-bit output differs by {levels} levels");
+            }
+        }
+        // One uber pipeline serves all 15 variants; separate builds one per variant.
+        assert_eq!(r.pass().pipeline_count(), 2 * (15 + 1 + 15));
+    });
+}
+
+#[test]
+fn the_floor_covers_the_same_pixels_in_one_colour() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        let ids = r
+            .render_float(&RenderRequest {
+                output: Output::Position,
+                ..RenderRequest::new(Variant::default(), 120, 90)
+            })
+            .unwrap();
+        let floor = r
+            .render_float(&RenderRequest { build: Build::Floor, ..RenderRequest::new(Variant::default(), 120, 90) })
+            .unwrap();
+        for (id, p) in ids.pixels.iter().zip(&floor.pixels) {
+            if object_at(id[3]).is_some() {
+                assert_eq!(p, &[0.5, 0.5, 0.5, 1.0]);
+            } else {
+                assert_ne!(p, &[0.5, 0.5, 0.5, 1.0]);
+            }
+        }
+    });
+}
