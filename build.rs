@@ -88,4 +88,31 @@ fn main() {
         std::process::exit(1);
     }
     fs::write(out_dir.join("shaders.rs"), table).expect("cannot write shaders.rs");
+    git_revision(&root);
+}
+
+/// Passes the checkout's revision to the benchmark report (`unknown` outside a git checkout).
+fn git_revision(root: &std::path::Path) {
+    let git = root.join(".git");
+    if git.join("HEAD").exists() {
+        println!("cargo:rerun-if-changed={}", git.join("HEAD").display());
+        if let Ok(head) = fs::read_to_string(git.join("HEAD")) {
+            if let Some(reference) = head.trim().strip_prefix("ref: ") {
+                let path = git.join(reference);
+                if path.exists() {
+                    println!("cargo:rerun-if-changed={}", path.display());
+                }
+            }
+        }
+    }
+    let revision = std::process::Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .current_dir(root)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|r| !r.is_empty())
+        .unwrap_or_else(|| "unknown".into());
+    println!("cargo:rustc-env=SHADELAB_GIT_REVISION={revision}");
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 
+use crate::bench::BenchOptions;
 use crate::capture::{HeadlessRenderer, RenderRequest};
 use crate::demo::DemoOptions;
 use crate::scene::{Scene, Shape, obj_export};
@@ -161,6 +162,82 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         script,
         validation: r.validation,
         device: r.device,
+    })
+}
+
+/// The bench command's choices, before they are checked.
+pub struct BenchRequest<'a> {
+    /// Scene name or file.
+    pub scene: &'a str,
+    /// `all` or comma-separated variants.
+    pub variants: &'a str,
+    /// Build ways.
+    pub builds: Vec<Build>,
+    /// `scene` or numbers.
+    pub tessellations: &'a [String],
+    /// Image sizes.
+    pub sizes: Vec<(u32, u32)>,
+    /// Measured frames.
+    pub frames: u32,
+    /// Warm-up frames.
+    pub warmup: u32,
+    /// The small sweep.
+    pub quick: bool,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Validation layer.
+    pub validation: bool,
+}
+
+/// Checks the bench choices and reads the scene.
+pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
+    let mut variants = if r.variants == "all" {
+        Variant::all().collect()
+    } else {
+        r.variants
+            .split(',')
+            .map(|v| v.trim().parse::<Variant>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(anyhow::Error::msg)?
+    };
+    let mut tessellations = Vec::new();
+    for t in r.tessellations {
+        tessellations.push(match t.as_str() {
+            "scene" => None,
+            n => Some(n.parse::<u32>().ok().filter(|t| (1..=crate::scene::MAX_TESSELLATION).contains(t)).ok_or_else(
+                || anyhow::anyhow!("tessellation {n:?} must be `scene` or 1 to {}", crate::scene::MAX_TESSELLATION),
+            )?),
+        });
+    }
+    if r.frames == 0 {
+        anyhow::bail!("--frames must be at least 1");
+    }
+    if r.builds.is_empty() {
+        anyhow::bail!("--builds names no build way; valid: spec, uber, separate, floor");
+    }
+    let (mut sizes, mut frames, mut warmup) = (r.sizes, r.frames, r.warmup);
+    let mut capture_sizes = vec![(320, 240), (800, 600), (1920, 1080)];
+    if r.quick {
+        if r.variants == "all" {
+            variants = vec![Variant::default(), Variant::new(Interpolation::Flat, Reflection::Lambert)];
+        }
+        sizes = vec![(160, 120)];
+        (frames, warmup) = (3, 1);
+        capture_sizes = vec![(160, 120)];
+    }
+    Ok(BenchOptions {
+        scene: Scene::open(r.scene)?,
+        variants,
+        builds: r.builds,
+        tessellations,
+        sizes,
+        frames,
+        warmup,
+        creation: true,
+        capture_sizes,
+        device: r.device,
+        validation: r.validation,
+        progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
     })
 }
 

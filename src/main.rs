@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use shadelab::cli::{self, RenderOptions};
 use shadelab::scene::Shape;
-use shadelab::shading::{Interpolation, Reflection, Terms, Variant};
+use shadelab::shading::{Build, Interpolation, Reflection, Terms, Variant};
 use shadelab::vk::{DeviceSelector, PresentMode};
 
 /// See and measure the classic illumination models side by side.
@@ -32,6 +32,8 @@ enum Command {
     Render(RenderArgs),
     /// Open a window: switch models live, compare variants side by side (keys: see --help-keys).
     Demo(DemoArgs),
+    /// Time the variants, build ways, tessellations and sizes; write a table, CSV and JSON.
+    Bench(BenchArgs),
     /// List the Vulkan devices.
     Devices,
     /// Write a procedural shape as an OBJ file (how assets/meshes is made).
@@ -104,6 +106,40 @@ struct DemoArgs {
     help_keys: bool,
 }
 
+#[derive(Args)]
+struct BenchArgs {
+    /// A built-in scene (default) or the path of a .toml scene file.
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// `all` or comma-separated INTERP/REFLECT variants.
+    #[arg(long, default_value = "all")]
+    variants: String,
+    /// Build ways, comma-separated: spec, uber, separate, floor.
+    #[arg(long, value_delimiter = ',', default_value = "spec,uber,separate,floor", value_parser = parse::<Build>)]
+    builds: Vec<Build>,
+    /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
+    #[arg(long, value_delimiter = ',', default_value = "scene")]
+    tess: Vec<String>,
+    /// Image sizes, comma-separated WIDTHxHEIGHT.
+    #[arg(long, value_delimiter = ',', default_value = "800x600", value_parser = cli::parse_size)]
+    size: Vec<(u32, u32)>,
+    /// Frames measured per configuration.
+    #[arg(long, default_value_t = 30)]
+    frames: u32,
+    /// Frames rendered before measuring.
+    #[arg(long, default_value_t = 5)]
+    warmup: u32,
+    /// Folder for bench.json and bench.csv.
+    #[arg(long, default_value = "bench-results")]
+    out: PathBuf,
+    /// An earlier bench.json to print ratios against.
+    #[arg(long)]
+    compare: Option<PathBuf>,
+    /// A small, fast sweep (2 variants unless --variants names them, 160x120, 3 frames) to check the command.
+    #[arg(long)]
+    quick: bool,
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum OnOff {
     On,
@@ -125,6 +161,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
         Some(Command::Demo(args)) => demo(args, cli.device, validation),
+        Some(Command::Bench(args)) => bench(args, cli.device, cli.validation),
         Some(Command::ExportMesh { shape, tessellation, out }) => {
             cli::export_mesh(shape, tessellation, &out).map(|line| println!("{line}"))
         }
@@ -187,6 +224,34 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
     );
     if report.validation_messages > 0 {
         anyhow::bail!("the validation layer reported {} messages (see the log above)", report.validation_messages);
+    }
+    Ok(())
+}
+
+fn bench(args: BenchArgs, device: DeviceSelector, validation: Option<OnOff>) -> anyhow::Result<()> {
+    let options = cli::bench_options(cli::BenchRequest {
+        scene: &args.scene,
+        variants: &args.variants,
+        builds: args.builds,
+        tessellations: &args.tess,
+        sizes: args.size,
+        frames: args.frames,
+        warmup: args.warmup,
+        quick: args.quick,
+        device,
+        // Validation distorts timings: off unless asked for.
+        validation: matches!(validation, Some(OnOff::On)),
+    })?;
+    let baseline = args.compare.as_deref().map(shadelab::bench::read).transpose()?;
+    let (report, messages) = shadelab::bench::run(&options)?;
+    print!("{}", report.tables());
+    if let Some(baseline) = baseline {
+        print!("\n{}", report.compare(&baseline));
+    }
+    let [json, csv] = shadelab::bench::write(&report, &args.out)?;
+    println!("\nwrote {} and {}", json.display(), csv.display());
+    if messages > 0 {
+        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
     }
     Ok(())
 }

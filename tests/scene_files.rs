@@ -156,7 +156,7 @@ fn scene_files_set_every_field() {
     assert_eq!(torus.variant.interpolation, Some(Interpolation::Gouraud));
     assert_eq!(torus.variant.reflection, None);
     assert_eq!(torus.material.shininess, 7.0);
-    assert_eq!(torus.texture.as_deref(), Some(&Texture::builtin_checker()));
+    assert!(torus.texture.as_deref() == Some(&Texture::builtin_checker()), "the checker texture did not load");
     // Rotating +X by 90° about Y gives −Z; scale and translation follow.
     let p = torus.transform.transform_point3(Vec3::X);
     assert!((p - Vec3::new(1.0, 0.0, -2.0)).length() < 1e-5, "{p}");

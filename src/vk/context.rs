@@ -72,6 +72,8 @@ pub struct Context {
     pub properties: vk::PhysicalDeviceProperties,
     /// The limits scenes are checked against.
     pub limits: DeviceLimits,
+    /// Whether pipeline-statistics queries are enabled (an optional feature).
+    pub pipeline_statistics: bool,
     pub(crate) physical: vk::PhysicalDevice,
     pub(crate) device: ash::Device,
     queue: Mutex<vk::Queue>,
@@ -124,7 +126,11 @@ impl Context {
         let priorities = [1.0];
         let queues =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        let features = vk::PhysicalDeviceFeatures::default().geometry_shader(true);
+        // SAFETY: physical comes from this instance.
+        let supported = unsafe { instance.raw.get_physical_device_features(physical) };
+        let pipeline_statistics = supported.pipeline_statistics_query == vk::TRUE;
+        let features =
+            vk::PhysicalDeviceFeatures::default().geometry_shader(true).pipeline_statistics_query(pipeline_statistics);
         // maintenance4 (mandatory in 1.3) relaxes interface matching: the vertex stage hands the flat colour to a
         // geometry shader that does not read it.
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
@@ -171,6 +177,7 @@ impl Context {
             info,
             properties,
             limits,
+            pipeline_statistics,
             physical,
             device,
             queue: Mutex::new(queue),

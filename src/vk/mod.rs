@@ -23,7 +23,7 @@ pub use error::{Error, Result, VkResultExt};
 pub use image::{Image, subresource_range};
 pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
 pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
-pub use query::TimestampPool;
+pub use query::{PipelineStats, StatisticsQuery, TimestampPool};
 pub use sampler::Sampler;
 pub use shader::{ShaderModule, spirv};
 pub use surface::{Surface, WindowHandles};

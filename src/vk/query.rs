@@ -1,4 +1,4 @@
-//! GPU timestamps: a query pool with two timestamps per frame slot, read after the slot's fence, masked to the
+//! GPU timestamps and pipeline statistics. Timestamps: a query pool with two timestamps per frame slot, read after the slot's fence, masked to the
 //! queue's valid bits and scaled by `timestampPeriod`. On lavapipe timestamps are CPU wall-clock time, and a
 //! timestamp anywhere but TOP_OF_PIPE flushes the work recorded before it.
 
@@ -96,6 +96,98 @@ impl TimestampPool {
 impl Drop for TimestampPool {
     fn drop(&mut self) {
         // SAFETY: the owner waits for its frames' fences before dropping the pool.
+        unsafe { self.ctx.device().destroy_query_pool(self.raw, None) };
+    }
+}
+
+/// Counts from a pipeline-statistics query. On lavapipe fragment invocations are counted per 4 × 4 block.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct PipelineStats {
+    /// Primitives assembled.
+    pub input_primitives: u64,
+    /// Vertex-shader invocations.
+    pub vertex_invocations: u64,
+    /// Geometry-shader invocations (flat interpolation).
+    pub geometry_invocations: u64,
+    /// Primitives that reached clipping.
+    pub clipping_invocations: u64,
+    /// Primitives that left clipping.
+    pub clipping_primitives: u64,
+    /// Fragment-shader invocations.
+    pub fragment_invocations: u64,
+}
+
+const STATISTICS: [vk::QueryPipelineStatisticFlags; 6] = [
+    vk::QueryPipelineStatisticFlags::INPUT_ASSEMBLY_PRIMITIVES,
+    vk::QueryPipelineStatisticFlags::VERTEX_SHADER_INVOCATIONS,
+    vk::QueryPipelineStatisticFlags::GEOMETRY_SHADER_INVOCATIONS,
+    vk::QueryPipelineStatisticFlags::CLIPPING_INVOCATIONS,
+    vk::QueryPipelineStatisticFlags::CLIPPING_PRIMITIVES,
+    vk::QueryPipelineStatisticFlags::FRAGMENT_SHADER_INVOCATIONS,
+];
+
+/// One pipeline-statistics query.
+pub struct StatisticsQuery {
+    ctx: Arc<Context>,
+    raw: vk::QueryPool,
+}
+
+impl StatisticsQuery {
+    /// A query, or `None` where the device lacks pipeline statistics.
+    pub fn new(ctx: &Arc<Context>) -> Result<Option<Self>> {
+        if !ctx.pipeline_statistics {
+            return Ok(None);
+        }
+        let flags = STATISTICS.iter().fold(vk::QueryPipelineStatisticFlags::empty(), |a, &f| a | f);
+        let info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::PIPELINE_STATISTICS)
+            .query_count(1)
+            .pipeline_statistics(flags);
+        // SAFETY: the feature is enabled; the pool is destroyed in Drop.
+        let raw = unsafe { ctx.device().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
+        ctx.name(raw, "pipeline statistics");
+        Ok(Some(Self { ctx: ctx.clone(), raw }))
+    }
+
+    /// Resets and begins the query (outside a rendering scope).
+    pub fn begin(&self, cmd: vk::CommandBuffer) {
+        // SAFETY: cmd is recording; the previous result was read after its fence.
+        unsafe {
+            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, 0, 1);
+            self.ctx.device().cmd_begin_query(cmd, self.raw, 0, vk::QueryControlFlags::empty());
+        }
+    }
+
+    /// Ends the query.
+    pub fn end(&self, cmd: vk::CommandBuffer) {
+        // SAFETY: begin() was recorded earlier in this command buffer.
+        unsafe { self.ctx.device().cmd_end_query(cmd, self.raw, 0) };
+    }
+
+    /// The counts; call after the submission's fence.
+    pub fn read(&self) -> Option<PipelineStats> {
+        // One query whose result is six counters (ash takes one array element per query).
+        let mut results = [[0u64; 6]; 1];
+        // SAFETY: the query was ended by a submission whose fence has signalled.
+        let result = unsafe {
+            self.ctx.device().get_query_pool_results(self.raw, 0, &mut results, vk::QueryResultFlags::TYPE_64)
+        };
+        result.ok()?;
+        let v = results[0];
+        Some(PipelineStats {
+            input_primitives: v[0],
+            vertex_invocations: v[1],
+            geometry_invocations: v[2],
+            clipping_invocations: v[3],
+            clipping_primitives: v[4],
+            fragment_invocations: v[5],
+        })
+    }
+}
+
+impl Drop for StatisticsQuery {
+    fn drop(&mut self) {
+        // SAFETY: the owner waits for the fence of the last submission using the query.
         unsafe { self.ctx.device().destroy_query_pool(self.raw, None) };
     }
 }

@@ -1,0 +1,170 @@
+//! The timing loop: one offscreen target, one command buffer and fence, a timestamp pair and a statistics query
+//! around the forward pass. Each frame is recorded, submitted and waited on; the timestamps and statistics are
+//! read after its fence, never mid-frame.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use crate::capture::{Offscreen, TargetFormat};
+use crate::render::gpu::FrameUniforms;
+use crate::render::scope::{self, Attachments};
+use crate::render::{DrawSettings, ForwardPass, GpuScene};
+use crate::scene::Scene;
+use crate::vk::{Context, Fence, PipelineStats, Result, StatisticsQuery, TimestampPool, VkResultExt};
+
+/// What one measurement gave, per measured frame.
+#[derive(Debug, Clone, Default)]
+pub struct Sample {
+    /// GPU time of each frame (timestamps), milliseconds.
+    pub gpu_ms: Vec<f64>,
+    /// CPU time to record and submit each frame, milliseconds.
+    pub cpu_ms: Vec<f64>,
+    /// Wall time of each frame from recording to its fence, milliseconds.
+    pub wall_ms: Vec<f64>,
+    /// The pipeline statistics of the last frame, where supported.
+    pub stats: Option<PipelineStats>,
+}
+
+/// Renders frames offscreen and times them.
+pub struct Runner {
+    target: Option<Offscreen>,
+    gpu: Option<GpuScene>,
+    pass: ForwardPass,
+    timestamps: Option<TimestampPool>,
+    statistics: Option<StatisticsQuery>,
+    pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    ctx: Arc<Context>,
+}
+
+impl Runner {
+    /// A runner on `ctx`.
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family())
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: the device is valid; the pool is destroyed in Drop after the last fence wait.
+        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
+        // SAFETY: pool was just created.
+        let cmd = match unsafe { ctx.device().allocate_command_buffers(&alloc) } {
+            Ok(c) => c[0],
+            Err(e) => {
+                // SAFETY: nothing uses the pool yet.
+                unsafe { ctx.device().destroy_command_pool(pool, None) };
+                return Err(e).ctx("vkAllocateCommandBuffers");
+            }
+        };
+        ctx.name(pool, "bench command pool");
+        ctx.name(cmd, "bench command buffer");
+        Ok(Self {
+            target: None,
+            gpu: None,
+            pass: ForwardPass::new(ctx)?,
+            timestamps: TimestampPool::new(ctx, 1)?,
+            statistics: StatisticsQuery::new(ctx)?,
+            pool,
+            cmd,
+            ctx: ctx.clone(),
+        })
+    }
+
+    /// Whether GPU timestamps are available.
+    pub fn has_timestamps(&self) -> bool {
+        self.timestamps.is_some()
+    }
+
+    /// Uploads `scene` (replacing the previous one).
+    pub fn load(&mut self, scene: &Scene) -> Result<()> {
+        self.gpu = None;
+        self.gpu = Some(GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, 1)?);
+        Ok(())
+    }
+
+    /// Renders `warmup` + `frames` frames of the loaded `scene` at `size` and times the last `frames`.
+    pub fn measure(
+        &mut self,
+        scene: &Scene,
+        settings: &DrawSettings,
+        size: (u32, u32),
+        warmup: u32,
+        frames: u32,
+    ) -> Result<Sample> {
+        let extent = vk::Extent2D { width: size.0, height: size.1 };
+        if self.target.as_ref().is_none_or(|t| t.extent() != extent) {
+            self.target = None;
+            self.target = Some(Offscreen::new(&self.ctx, size.0, size.1, TargetFormat::Srgb8)?);
+        }
+        self.pass.prepare(scene, settings)?;
+        let gpu = self.gpu.as_mut().expect("load() before measure()");
+        gpu.write_frame(0, &FrameUniforms::new(scene, size.0 as f32 / size.1 as f32))?;
+        let mut sample = Sample::default();
+        for i in 0..warmup + frames {
+            let start = Instant::now();
+            self.record(scene, settings, extent)?;
+            let fence = Fence::new(&self.ctx, false, "bench fence")?;
+            self.ctx.submit(self.cmd, fence.raw)?;
+            let cpu = start.elapsed();
+            fence.wait()?;
+            let wall = start.elapsed();
+            let gpu_ms = self.timestamps.as_mut().and_then(|t| t.read_ms(0));
+            if i >= warmup {
+                sample.cpu_ms.push(cpu.as_secs_f64() * 1e3);
+                sample.wall_ms.push(wall.as_secs_f64() * 1e3);
+                sample.gpu_ms.extend(gpu_ms);
+            }
+        }
+        sample.stats = self.statistics.as_ref().and_then(StatisticsQuery::read);
+        Ok(sample)
+    }
+
+    fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {
+        let device = self.ctx.device().clone();
+        let target = self.target.as_ref().expect("made in measure()");
+        let gpu = self.gpu.as_ref().expect("load() before measure()");
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the previous submission of cmd was waited on.
+        unsafe {
+            device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
+            device.begin_command_buffer(self.cmd, &begin).ctx("vkBeginCommandBuffer")?;
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.begin(self.cmd, 0);
+        }
+        if let Some(q) = &self.statistics {
+            q.begin(self.cmd);
+        }
+        let attachments = Attachments {
+            color: target.color.raw,
+            color_view: target.color.view,
+            depth: target.depth.raw,
+            depth_view: target.depth.view,
+            extent,
+        };
+        scope::begin(&device, self.cmd, &attachments, scene.background.extend(1.0).to_array());
+        self.pass.record(self.cmd, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
+        scope::end(&device, self.cmd, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        if let Some(q) = &self.statistics {
+            q.end(self.cmd);
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.end(self.cmd, 0);
+        }
+        // SAFETY: recording began above.
+        unsafe { device.end_command_buffer(self.cmd) }.ctx("vkEndCommandBuffer")
+    }
+
+    /// The forward pass (its pipeline creation time).
+    pub fn pass(&self) -> &ForwardPass {
+        &self.pass
+    }
+}
+
+impl Drop for Runner {
+    fn drop(&mut self) {
+        // SAFETY: every submission was waited on in measure().
+        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
+    }
+}

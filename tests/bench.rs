@@ -1,0 +1,113 @@
+//! `shadelab bench --quick` end to end: its JSON has the schema, one row per requested variant and build,
+//! finite positive times, statistics where the device has them, creation and capture numbers; `--compare`
+//! reads it back. Timing values themselves are not asserted.
+
+use std::path::Path;
+use std::process::Command;
+
+use shadelab::bench::report::{Report, SCHEMA};
+
+fn shadelab(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
+}
+
+#[test]
+fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
+    let dir = std::env::temp_dir().join(format!("shadelab-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let devices = shadelab(&dir, &["devices"]);
+    if !devices.status.success() {
+        assert!(std::env::var("CI").is_err(), "CI=true but there is no Vulkan device");
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let variants = "phong/cook-torrance,gouraud/phong,flat/schlick";
+    let out = shadelab(
+        &dir,
+        &["bench", "--quick", "--validation", "on", "--variants", variants, "--tess", "scene,12", "--out", "run"],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("spec/separate") && stdout.contains("pipeline creation"), "{stdout}");
+
+    let text = std::fs::read_to_string(dir.join("run/bench.json")).unwrap();
+    let report: Report = serde_json::from_str(&text).unwrap();
+    assert_eq!(report.schema, SCHEMA);
+    assert!(!report.meta.device.is_empty() && !report.meta.driver.is_empty() && !report.meta.git_revision.is_empty());
+    assert_eq!((report.meta.frames, report.meta.warmup), (3, 1));
+    // 2 tessellations × (floor + 3 variants × 3 build ways).
+    assert_eq!(report.rows.len(), 2 * (1 + 3 * 3));
+    for variant in variants.split(',') {
+        for build in ["spec", "uber", "separate"] {
+            for tess in ["scene", "12"] {
+                let n = report
+                    .rows
+                    .iter()
+                    .filter(|r| r.variant == variant && r.build == build && r.tessellation == tess)
+                    .count();
+                assert_eq!(n, 1, "{variant} {build} tess {tess}");
+            }
+        }
+    }
+    let coarse = report.rows.iter().find(|r| r.tessellation == "12").unwrap().triangles;
+    let scene = report.rows.iter().find(|r| r.tessellation == "scene").unwrap().triangles;
+    assert!(coarse < scene, "tessellation 12 drew {coarse} triangles, the scene's own {scene}");
+    for r in &report.rows {
+        for t in [r.gpu_median_ms, r.gpu_p95_ms, r.cpu_median_ms, r.cpu_p95_ms] {
+            assert!(t.is_finite() && t > 0.0, "{r:?}");
+        }
+        assert!(r.gpu_p95_ms >= r.gpu_median_ms);
+        let stats = r.stats.expect("lavapipe supports pipeline statistics");
+        assert!(
+            stats.vertex_invocations > 0 && stats.fragment_invocations > 0 && stats.clipping_primitives > 0,
+            "{r:?}"
+        );
+        if r.variant.starts_with("flat/") && r.build != "floor" {
+            assert!(stats.geometry_invocations > 0, "flat runs a geometry shader: {r:?}");
+        }
+    }
+    assert_eq!(report.ratios.len(), 2 * 3);
+    assert!(report.ratios.iter().all(|r| {
+        [r.spec_over_separate, r.spec_over_uber, r.spec_over_floor].iter().all(|x| x.is_some_and(f64::is_finite))
+    }));
+    let creation = report.creation.as_ref().unwrap();
+    assert!(creation.pipelines == 15 && creation.cold_ms > 0.0 && creation.warm_ms > 0.0);
+    assert_eq!(report.capture.len(), 1);
+    assert!(report.capture[0].readback_fps > 0.0 && (0.0..=1.0).contains(&report.capture[0].readback_share));
+    let csv = std::fs::read_to_string(dir.join("run/bench.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + report.rows.len());
+
+    let again = shadelab(
+        &dir,
+        &[
+            "bench",
+            "--quick",
+            "--variants",
+            "gouraud/phong",
+            "--builds",
+            "spec",
+            "--out",
+            "run2",
+            "--compare",
+            "run/bench.json",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&again.stdout);
+    assert!(again.status.success() && stdout.contains("now/base") && stdout.contains("gouraud/phong"), "{stdout}");
+}
+
+#[test]
+fn bad_bench_arguments_are_named() {
+    let dir = std::env::temp_dir();
+    let cases: [(&[&str], &str); 4] = [
+        (&["bench", "--variants", "phong"], "must be INTERPOLATION/REFLECTION"),
+        (&["bench", "--builds", "jit"], "valid: spec, uber, separate, floor"),
+        (&["bench", "--tess", "0"], "must be `scene` or 1 to 4096"),
+        (&["bench", "--quick", "--compare", "/nonexistent/bench.json"], "cannot read baseline"),
+    ];
+    for (args, expected) in cases {
+        let out = shadelab(&dir, args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && stderr.contains(expected), "{args:?}: {stderr}");
+    }
+}
