@@ -81,36 +81,41 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
     let started = Instant::now();
     let mut runner = Runner::new(&ctx)?;
     let meta = meta(&ctx, options, runner.has_timestamps());
-    let per_place = options.variants.len() * options.builds.iter().filter(|b| **b != Build::Floor).count()
-        + usize::from(options.builds.contains(&Build::Floor));
-    let total = options.tessellations.len() * options.sizes.len() * per_place;
+    let total = options.tessellations.len() * options.sizes.len();
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({eta} left)").expect("a valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} places {msg} ({elapsed})").expect("a valid template"),
+    );
     let mut rows = Vec::new();
     for &t in &options.tessellations {
         let scene = retessellate(&options.scene, t);
         runner.load(&scene)?;
         let tess = t.map_or("scene".to_string(), |t| t.to_string());
         for &size in &options.sizes {
-            let mut measure = |variant: Variant, build: Build, label: String| -> anyhow::Result<()> {
-                bar.set_message(format!("{label} {build} tess {tess} {}x{}", size.0, size.1));
-                let settings = DrawSettings {
-                    build,
-                    ..DrawSettings::shade(variant, Terms::ALL, crate::capture::TargetFormat::Srgb8.vk())
-                };
-                let sample = runner.measure(&scene, &settings, size, options.warmup, options.frames)?;
-                rows.push(row(&sample, label, build, &tess, size, triangles(&scene)));
-                bar.inc(1);
-                Ok(())
-            };
+            // Every configuration of this place, measured round-robin.
+            let mut configs: Vec<(String, Build, Variant)> = Vec::new();
             if options.builds.contains(&Build::Floor) {
-                measure(Variant::default(), Build::Floor, "-".into())?;
+                configs.push(("-".into(), Build::Floor, Variant::default()));
             }
             for &variant in &options.variants {
                 for &build in options.builds.iter().filter(|b| **b != Build::Floor) {
-                    measure(variant, build, variant.to_string())?;
+                    configs.push((variant.to_string(), build, variant));
                 }
             }
+            let format = crate::capture::TargetFormat::Srgb8.vk();
+            let settings: Vec<DrawSettings> = configs
+                .iter()
+                .map(|(_, build, variant)| DrawSettings {
+                    build: *build,
+                    ..DrawSettings::shade(*variant, Terms::ALL, format)
+                })
+                .collect();
+            bar.set_message(format!("tess {tess} {}x{}", size.0, size.1));
+            let samples = runner.measure_many(&scene, &settings, size, options.warmup, options.frames)?;
+            for ((label, build, _), sample) in configs.into_iter().zip(&samples) {
+                rows.push(row(sample, label, build, &tess, size, triangles(&scene)));
+            }
+            bar.inc(1);
         }
     }
     bar.finish_and_clear();

@@ -92,32 +92,51 @@ impl Runner {
         warmup: u32,
         frames: u32,
     ) -> Result<Sample> {
+        Ok(self.measure_many(scene, std::slice::from_ref(settings), size, warmup, frames)?.remove(0))
+    }
+
+    /// Times several configurations round-robin — one frame of each per round — so that the machine's drift
+    /// (other load, clock changes) falls on all of them alike and their ratios stay fair.
+    pub fn measure_many(
+        &mut self,
+        scene: &Scene,
+        settings: &[DrawSettings],
+        size: (u32, u32),
+        warmup: u32,
+        frames: u32,
+    ) -> Result<Vec<Sample>> {
         let extent = vk::Extent2D { width: size.0, height: size.1 };
         if self.target.as_ref().is_none_or(|t| t.extent() != extent) {
             self.target = None;
             self.target = Some(Offscreen::new(&self.ctx, size.0, size.1, TargetFormat::Srgb8)?);
         }
-        self.pass.prepare(scene, settings)?;
+        for s in settings {
+            self.pass.prepare(scene, s)?;
+        }
         let gpu = self.gpu.as_mut().expect("load() before measure()");
         gpu.write_frame(0, &FrameUniforms::new(scene, size.0 as f32 / size.1 as f32))?;
-        let mut sample = Sample::default();
-        for i in 0..warmup + frames {
-            let start = Instant::now();
-            self.record(scene, settings, extent)?;
-            let fence = Fence::new(&self.ctx, false, "bench fence")?;
-            self.ctx.submit(self.cmd, fence.raw)?;
-            let cpu = start.elapsed();
-            fence.wait()?;
-            let wall = start.elapsed();
-            let gpu_ms = self.timestamps.as_mut().and_then(|t| t.read_ms(0));
-            if i >= warmup {
-                sample.cpu_ms.push(cpu.as_secs_f64() * 1e3);
-                sample.wall_ms.push(wall.as_secs_f64() * 1e3);
-                sample.gpu_ms.extend(gpu_ms);
+        let mut samples = vec![Sample::default(); settings.len()];
+        for round in 0..warmup + frames {
+            for (s, sample) in settings.iter().zip(&mut samples) {
+                let start = Instant::now();
+                self.record(scene, s, extent)?;
+                let fence = Fence::new(&self.ctx, false, "bench fence")?;
+                self.ctx.submit(self.cmd, fence.raw)?;
+                let cpu = start.elapsed();
+                fence.wait()?;
+                let wall = start.elapsed();
+                let gpu_ms = self.timestamps.as_mut().and_then(|t| t.read_ms(0));
+                if round >= warmup {
+                    sample.cpu_ms.push(cpu.as_secs_f64() * 1e3);
+                    sample.wall_ms.push(wall.as_secs_f64() * 1e3);
+                    sample.gpu_ms.extend(gpu_ms);
+                }
+                if round + 1 == warmup + frames {
+                    sample.stats = self.statistics.as_ref().and_then(StatisticsQuery::read);
+                }
             }
         }
-        sample.stats = self.statistics.as_ref().and_then(StatisticsQuery::read);
-        Ok(sample)
+        Ok(samples)
     }
 
     fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {

@@ -290,7 +290,8 @@ impl ForwardPass {
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 device.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
                 let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
-                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
+                let textured = u32::from(object.texture.is_some());
+                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant, textured };
                 let stages =
                     vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
                 device.cmd_push_constants(cmd, self.layout.raw, stages, 0, bytemuck::bytes_of(&push));
