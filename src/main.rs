@@ -50,8 +50,9 @@ enum Command {
     },
 }
 
+/// What to look at: shared by `render` and `demo`.
 #[derive(Args)]
-struct RenderArgs {
+struct ViewArgs {
     /// A built-in scene (default) or the path of a .toml scene file.
     #[arg(long, default_value = "default")]
     scene: String,
@@ -61,6 +62,12 @@ struct RenderArgs {
     /// Reflection model: lambert, phong, blinn-phong, cook-torrance or schlick.
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
     reflect: Reflection,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    view: ViewArgs,
     /// Terms of the equation, comma-separated: ambient,diffuse,specular (or all).
     #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
     terms: Terms,
@@ -74,15 +81,9 @@ struct RenderArgs {
 
 #[derive(Args)]
 struct DemoArgs {
-    /// A built-in scene (default) or the path of a .toml scene file.
-    #[arg(long, default_value = "default")]
-    scene: String,
-    /// Interpolation of the first view: flat, gouraud or phong.
-    #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
-    interp: Interpolation,
-    /// Reflection model of the first view: lambert, phong, blinn-phong, cook-torrance or schlick.
-    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
-    reflect: Reflection,
+    /// The scene and the first view's variant.
+    #[command(flatten)]
+    view: ViewArgs,
     /// Split views, each INTERP/REFLECT, comma-separated (2 to 4), e.g. flat/phong,gouraud/phong,phong/phong.
     #[arg(long, value_delimiter = ',', value_parser = parse::<Variant>)]
     compare: Vec<Variant>,
@@ -179,9 +180,9 @@ fn main() -> ExitCode {
 
 fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow::Result<()> {
     let options = RenderOptions {
-        scene: args.scene,
-        interpolation: args.interp,
-        reflection: args.reflect,
+        scene: args.view.scene,
+        interpolation: args.view.interp,
+        reflection: args.view.reflect,
         terms: args.terms,
         size: args.size,
         out: args.out,
@@ -199,8 +200,8 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         return Ok(());
     }
     let options = cli::demo_options(cli::DemoRequest {
-        scene: &args.scene,
-        variant: Variant::new(args.interp, args.reflect),
+        scene: &args.view.scene,
+        variant: Variant::new(args.view.interp, args.view.reflect),
         compare: args.compare,
         present_mode: args.present_mode,
         size: args.size,

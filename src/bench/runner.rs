@@ -12,7 +12,7 @@ use crate::render::gpu::FrameUniforms;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
-use crate::vk::{Context, Fence, PipelineStats, Result, StatisticsQuery, TimestampPool, VkResultExt};
+use crate::vk::{Commands, Context, Fence, PipelineStats, Result, StatisticsQuery, TimestampPool};
 
 /// What one measurement gave, per measured frame.
 #[derive(Debug, Clone, Default)]
@@ -34,39 +34,20 @@ pub struct Runner {
     pass: ForwardPass,
     timestamps: Option<TimestampPool>,
     statistics: Option<StatisticsQuery>,
-    pool: vk::CommandPool,
-    cmd: vk::CommandBuffer,
+    commands: Commands,
     ctx: Arc<Context>,
 }
 
 impl Runner {
     /// A runner on `ctx`.
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
-        let info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(ctx.queue_family())
-            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        // SAFETY: the device is valid; the pool is destroyed in Drop after the last fence wait.
-        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
-        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
-        // SAFETY: pool was just created.
-        let cmd = match unsafe { ctx.device().allocate_command_buffers(&alloc) } {
-            Ok(c) => c[0],
-            Err(e) => {
-                // SAFETY: nothing uses the pool yet.
-                unsafe { ctx.device().destroy_command_pool(pool, None) };
-                return Err(e).ctx("vkAllocateCommandBuffers");
-            }
-        };
-        ctx.name(pool, "bench command pool");
-        ctx.name(cmd, "bench command buffer");
         Ok(Self {
             target: None,
             gpu: None,
             pass: ForwardPass::new(ctx)?,
             timestamps: TimestampPool::new(ctx, 1)?,
             statistics: StatisticsQuery::new(ctx)?,
-            pool,
-            cmd,
+            commands: Commands::new(ctx, "bench commands")?,
             ctx: ctx.clone(),
         })
     }
@@ -121,7 +102,7 @@ impl Runner {
                 let start = Instant::now();
                 self.record(scene, s, extent)?;
                 let fence = Fence::new(&self.ctx, false, "bench fence")?;
-                self.ctx.submit(self.cmd, fence.raw)?;
+                self.ctx.submit(self.commands.raw, fence.raw)?;
                 let cpu = start.elapsed();
                 fence.wait()?;
                 let wall = start.elapsed();
@@ -143,17 +124,13 @@ impl Runner {
         let device = self.ctx.device().clone();
         let target = self.target.as_ref().expect("made in measure()");
         let gpu = self.gpu.as_ref().expect("load() before measure()");
-        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: the previous submission of cmd was waited on.
-        unsafe {
-            device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
-            device.begin_command_buffer(self.cmd, &begin).ctx("vkBeginCommandBuffer")?;
-        }
+        self.commands.begin()?;
+        let cmd = self.commands.raw;
         if let Some(t) = self.timestamps.as_mut() {
-            t.begin(self.cmd, 0);
+            t.begin(cmd, 0);
         }
         if let Some(q) = &self.statistics {
-            q.begin(self.cmd);
+            q.begin(cmd);
         }
         let attachments = Attachments {
             color: target.color.raw,
@@ -162,28 +139,20 @@ impl Runner {
             depth_view: target.depth.view,
             extent,
         };
-        scope::begin(&device, self.cmd, &attachments, scene.background.extend(1.0).to_array());
-        self.pass.record(self.cmd, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
-        scope::end(&device, self.cmd, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
+        self.pass.record(cmd, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
+        scope::end(&device, cmd, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         if let Some(q) = &self.statistics {
-            q.end(self.cmd);
+            q.end(cmd);
         }
         if let Some(t) = self.timestamps.as_mut() {
-            t.end(self.cmd, 0);
+            t.end(cmd, 0);
         }
-        // SAFETY: recording began above.
-        unsafe { device.end_command_buffer(self.cmd) }.ctx("vkEndCommandBuffer")
+        self.commands.end()
     }
 
     /// The forward pass (its pipeline creation time).
     pub fn pass(&self) -> &ForwardPass {
         &self.pass
-    }
-}
-
-impl Drop for Runner {
-    fn drop(&mut self) {
-        // SAFETY: every submission was waited on in measure().
-        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
     }
 }

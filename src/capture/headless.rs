@@ -12,7 +12,7 @@ use crate::render::scope::{self, Attachments};
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{Build, Output, Terms, Variant};
-use crate::vk::{Context, Error, Fence, Result, VkResultExt};
+use crate::vk::{Commands, Context, Error, Fence, Result};
 
 /// What to render.
 #[derive(Debug, Clone, Copy)]
@@ -43,8 +43,7 @@ pub struct HeadlessRenderer {
     target: Option<Offscreen>,
     gpu: GpuScene,
     pass: ForwardPass,
-    pool: vk::CommandPool,
-    cmd: vk::CommandBuffer,
+    commands: Commands,
     scene: Scene,
     ctx: Arc<Context>,
 }
@@ -54,24 +53,8 @@ impl HeadlessRenderer {
     pub fn new(ctx: &Arc<Context>, scene: Scene) -> Result<Self> {
         let pass = ForwardPass::new(ctx)?;
         let gpu = GpuScene::new(ctx, pass.set_layouts(), &scene, 1)?;
-        let info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(ctx.queue_family)
-            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        // SAFETY: the device is valid; the pool is destroyed in Drop after the last submission is waited on.
-        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
-        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
-        // SAFETY: pool was just created.
-        let cmd = match unsafe { ctx.device().allocate_command_buffers(&alloc) } {
-            Ok(c) => c[0],
-            Err(e) => {
-                // SAFETY: nothing uses the pool yet.
-                unsafe { ctx.device().destroy_command_pool(pool, None) };
-                return Err(e).ctx("vkAllocateCommandBuffers");
-            }
-        };
-        ctx.name(pool, "headless command pool");
-        ctx.name(cmd, "headless command buffer");
-        Ok(Self { target: None, gpu, pass, pool, cmd, scene, ctx: ctx.clone() })
+        let commands = Commands::new(ctx, "headless commands")?;
+        Ok(Self { target: None, gpu, pass, commands, scene, ctx: ctx.clone() })
     }
 
     /// The scene being rendered.
@@ -120,7 +103,7 @@ impl HeadlessRenderer {
         let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
         self.record(target, &settings, clear)?;
         let fence = Fence::new(&self.ctx, false, "headless fence")?;
-        self.ctx.submit(self.cmd, fence.raw)?;
+        self.ctx.submit(self.commands.raw, fence.raw)?;
         fence.wait()?;
         target.readback.mapped()
     }
@@ -128,12 +111,8 @@ impl HeadlessRenderer {
     fn record(&self, target: &Offscreen, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {
         let device = self.ctx.device();
         let extent = target.extent();
-        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: the previous submission of cmd was waited on, so it can be re-recorded.
-        unsafe {
-            device.reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
-            device.begin_command_buffer(self.cmd, &begin).ctx("vkBeginCommandBuffer")?;
-        }
+        self.commands.begin()?;
+        let cmd = self.commands.raw;
         let attachments = Attachments {
             color: target.color.raw,
             color_view: target.color.view,
@@ -142,20 +121,9 @@ impl HeadlessRenderer {
             extent,
         };
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        scope::begin(device, self.cmd, &attachments, clear);
-        self.pass.record(self.cmd, &self.scene, &self.gpu, 0, settings, area);
-        scope::end(device, self.cmd, &attachments, Some(target.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
-        // SAFETY: recording began above.
-        unsafe {
-            device.end_command_buffer(self.cmd).ctx("vkEndCommandBuffer")?;
-        }
-        Ok(())
-    }
-}
-
-impl Drop for HeadlessRenderer {
-    fn drop(&mut self) {
-        // SAFETY: every submission of cmd was waited on before render() returned.
-        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
+        scope::begin(device, cmd, &attachments, clear);
+        self.pass.record(cmd, &self.scene, &self.gpu, 0, settings, area);
+        scope::end(device, cmd, &attachments, Some(target.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        self.commands.end()
     }
 }

@@ -15,7 +15,9 @@ use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{Terms, Variant};
-use crate::vk::{Acquired, Buffer, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt};
+use crate::vk::{
+    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt,
+};
 
 use super::controls::Layout;
 
@@ -25,7 +27,7 @@ pub const FRAMES_IN_FLIGHT: usize = 2;
 struct FrameSync {
     fence: vk::Fence,
     acquired: vk::Semaphore,
-    cmd: vk::CommandBuffer,
+    commands: Commands,
 }
 
 /// What one call to [`WindowRenderer::draw`] did.
@@ -57,7 +59,6 @@ pub struct Stats {
 /// The scene on the GPU and everything needed to present it.
 pub struct WindowRenderer {
     frames: Vec<FrameSync>,
-    pool: vk::CommandPool,
     current: usize,
     timestamps: Option<TimestampPool>,
     depth: Option<Image>,
@@ -77,15 +78,8 @@ impl WindowRenderer {
     pub fn new(ctx: &Arc<Context>, scene: &Scene, present_mode: PresentMode, size: [u32; 2]) -> Result<Self> {
         let pass = ForwardPass::new(ctx)?;
         let gpu = GpuScene::new(ctx, pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
-        let info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(ctx.queue_family())
-            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        // SAFETY: the device is valid; the pool is destroyed in Drop after the device is idle.
-        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
-        ctx.name(pool, "frame command pool");
         let mut renderer = Self {
             frames: Vec::new(),
-            pool,
             current: 0,
             timestamps: TimestampPool::new(ctx, FRAMES_IN_FLIGHT)?,
             depth: None,
@@ -99,24 +93,20 @@ impl WindowRenderer {
             ctx: ctx.clone(),
         };
         for i in 0..FRAMES_IN_FLIGHT {
-            let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
             let device = ctx.device();
-            // SAFETY: the pool is alive; all objects are destroyed in Drop.
-            let frame = unsafe {
-                FrameSync {
-                    cmd: device.allocate_command_buffers(&alloc).ctx("vkAllocateCommandBuffers")?[0],
-                    fence: device
+            // SAFETY: the device is valid; the fence and semaphore are destroyed in Drop after the device is idle.
+            let (fence, acquired) = unsafe {
+                (
+                    device
                         .create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None)
                         .ctx("vkCreateFence")?,
-                    acquired: device
-                        .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
-                        .ctx("vkCreateSemaphore")?,
-                }
+                    device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None).ctx("vkCreateSemaphore")?,
+                )
             };
-            ctx.name(frame.cmd, &format!("frame {i} commands"));
-            ctx.name(frame.fence, &format!("frame {i} fence"));
-            ctx.name(frame.acquired, &format!("frame {i} image acquired"));
-            renderer.frames.push(frame);
+            ctx.name(fence, &format!("frame {i} fence"));
+            ctx.name(acquired, &format!("frame {i} image acquired"));
+            let commands = Commands::new(ctx, &format!("frame {i} commands"))?;
+            renderer.frames.push(FrameSync { fence, acquired, commands });
         }
         Ok(renderer)
     }
@@ -188,7 +178,8 @@ impl WindowRenderer {
         }
         let slot = self.current;
         let device = self.ctx.device().clone();
-        let (fence, acquired, cmd) = (self.frames[slot].fence, self.frames[slot].acquired, self.frames[slot].cmd);
+        let (fence, acquired, cmd) =
+            (self.frames[slot].fence, self.frames[slot].acquired, self.frames[slot].commands.raw);
         // SAFETY: the fence belongs to this device.
         unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
         if let Some(ms) = self.timestamps.as_mut().and_then(|t| t.read_ms(slot)) {
@@ -239,12 +230,7 @@ impl WindowRenderer {
             depth_view: self.depth.as_ref().expect("made with the swapchain").view,
             extent,
         };
-        // SAFETY: the fence wait above means this command buffer is no longer in use.
-        unsafe {
-            device.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty()).ctx("vkResetCommandBuffer")?;
-            let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-            device.begin_command_buffer(cmd, &begin).ctx("vkBeginCommandBuffer")?;
-        }
+        self.frames[slot].commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
             t.begin(cmd, slot);
         }
@@ -261,8 +247,7 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.end(cmd, slot);
         }
-        // SAFETY: recording began above.
-        unsafe { device.end_command_buffer(cmd) }.ctx("vkEndCommandBuffer")?;
+        self.frames[slot].commands.end()?;
         let finished = swapchain.render_finished[index as usize];
         self.ctx.submit_frame(cmd, acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT, finished, fence)?;
         let rebuild = swapchain.present(index)? || suboptimal;
@@ -295,7 +280,6 @@ impl Drop for WindowRenderer {
                 device.destroy_fence(f.fence, None);
                 device.destroy_semaphore(f.acquired, None);
             }
-            device.destroy_command_pool(self.pool, None);
         }
     }
 }

@@ -2,6 +2,7 @@
 //! pipelines, sync, debug messages and the pipeline cache. Everything frees itself in Drop.
 
 mod buffer;
+mod commands;
 mod context;
 mod debug;
 mod error;
@@ -17,6 +18,7 @@ mod swapchain;
 mod sync;
 
 pub use buffer::Buffer;
+pub use commands::Commands;
 pub use context::{Context, ContextOptions, DeviceLimits, DeviceSelector};
 pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};

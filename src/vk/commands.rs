@@ -1,0 +1,67 @@
+//! A command pool with one resettable primary command buffer: what a recorder that submits and then waits on
+//! its fence needs (the headless renderer, the benchmark, each frame in flight of the window).
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::context::Context;
+use super::error::{Result, VkResultExt};
+
+/// A pool and its one command buffer; the owner drops it only after the buffer's last submission completed.
+pub struct Commands {
+    ctx: Arc<Context>,
+    pool: vk::CommandPool,
+    /// The command buffer.
+    pub raw: vk::CommandBuffer,
+}
+
+impl Commands {
+    /// A pool on the graphics queue family with one primary buffer, both named after `name`.
+    pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Self> {
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family())
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: the device is valid; the pool is destroyed in Drop.
+        let pool = unsafe { ctx.device().create_command_pool(&info, None) }.ctx("vkCreateCommandPool")?;
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).command_buffer_count(1);
+        // SAFETY: pool was just created.
+        let raw = match unsafe { ctx.device().allocate_command_buffers(&alloc) } {
+            Ok(c) => c[0],
+            Err(e) => {
+                // SAFETY: nothing uses the pool yet.
+                unsafe { ctx.device().destroy_command_pool(pool, None) };
+                return Err(e).ctx("vkAllocateCommandBuffers");
+            }
+        };
+        ctx.name(pool, &format!("{name} pool"));
+        ctx.name(raw, name);
+        Ok(Self { ctx: ctx.clone(), pool, raw })
+    }
+
+    /// Resets the buffer and begins a one-time-submit recording; its previous submission must have completed.
+    pub fn begin(&self) -> Result<()> {
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the caller waited for the previous submission, so the buffer is not in use.
+        unsafe {
+            self.ctx
+                .device()
+                .reset_command_buffer(self.raw, vk::CommandBufferResetFlags::empty())
+                .ctx("vkResetCommandBuffer")?;
+            self.ctx.device().begin_command_buffer(self.raw, &begin).ctx("vkBeginCommandBuffer")
+        }
+    }
+
+    /// Ends the recording.
+    pub fn end(&self) -> Result<()> {
+        // SAFETY: begin() started the recording.
+        unsafe { self.ctx.device().end_command_buffer(self.raw) }.ctx("vkEndCommandBuffer")
+    }
+}
+
+impl Drop for Commands {
+    fn drop(&mut self) {
+        // SAFETY: owners drop this only after the buffer's submissions completed.
+        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
+    }
+}
