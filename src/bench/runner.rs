@@ -9,7 +9,7 @@ use ash::vk;
 
 use crate::capture::{Offscreen, TargetFormat};
 use crate::render::gpu::FrameUniforms;
-use crate::render::scope::{self, Attachments};
+use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::vk::{Commands, Context, Fence, PipelineStats, Result, StatisticsQuery, TimestampPool};
@@ -132,13 +132,7 @@ impl Runner {
         if let Some(q) = &self.statistics {
             q.begin(cmd);
         }
-        let attachments = Attachments {
-            color: target.color.raw,
-            color_view: target.color.view,
-            depth: target.depth.raw,
-            depth_view: target.depth.view,
-            extent,
-        };
+        let attachments = target.attachments();
         scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
         self.pass.record(cmd, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
         scope::end(&device, cmd, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);

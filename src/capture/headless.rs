@@ -8,7 +8,7 @@ use ash::vk;
 use super::image::{FloatImage, Rgba8Image};
 use super::target::{Offscreen, TargetFormat};
 use crate::render::gpu::FrameUniforms;
-use crate::render::scope::{self, Attachments};
+use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{Build, Output, Terms, Variant};
@@ -113,13 +113,7 @@ impl HeadlessRenderer {
         let extent = target.extent();
         self.commands.begin()?;
         let cmd = self.commands.raw;
-        let attachments = Attachments {
-            color: target.color.raw,
-            color_view: target.color.view,
-            depth: target.depth.raw,
-            depth_view: target.depth.view,
-            extent,
-        };
+        let attachments = target.attachments();
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         scope::begin(device, cmd, &attachments, clear);
         self.pass.record(cmd, &self.scene, &self.gpu, 0, settings, area);

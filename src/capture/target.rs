@@ -6,6 +6,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::render::DEPTH_FORMAT;
+use crate::render::scope::Attachments;
 use crate::vk::{Buffer, Context, Error, Image, Result};
 
 /// Formats an offscreen target can have.
@@ -83,5 +84,16 @@ impl Offscreen {
     /// Width and height.
     pub fn extent(&self) -> vk::Extent2D {
         self.color.extent
+    }
+
+    /// The images as the forward pass's recording scope takes them.
+    pub fn attachments(&self) -> Attachments {
+        Attachments {
+            color: self.color.raw,
+            color_view: self.color.view,
+            depth: self.depth.raw,
+            depth_view: self.depth.view,
+            extent: self.extent(),
+        }
     }
 }
