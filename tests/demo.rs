@@ -208,3 +208,35 @@ fn keys_switch_through_all_fifteen_variants() {
         assert!(max_diff(shot, &headless) <= 2, "{variant}: the window shows another variant");
     }
 }
+
+#[test]
+fn keys_retessellate_change_materials_and_move_the_light_like_the_scene_would() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("edit");
+    std::fs::write(dir.join("edit.txt"), "frames 1\nkey -\nkey ]\nkey Right\nframes 2\nscreenshot edited.png\nquit\n")
+        .unwrap();
+    demo(&display, &dir, &["--script", "edit.txt", "--size", "200x150", "--interp", "flat"]);
+    let shot = Rgba8Image::read_png(&dir.join("edited.png")).unwrap();
+    // The same edits made to the scene directly: tessellation halved, m_shi doubled, light 0 turned 0.2 rad.
+    let mut scene = Scene::default_scene();
+    for o in &mut scene.objects {
+        let (shape, t) = o.shape.expect("the default scene is made of shapes");
+        o.mesh = std::sync::Arc::new(shape.mesh(Some(t / 2)));
+        o.material.shininess *= 2.0;
+    }
+    if let shadelab::scene::LightKind::Point { position } = &mut scene.lights[0].kind {
+        *position = glam::Quat::from_rotation_y(0.2) * *position;
+    }
+    let mut expected = None;
+    common::with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+        let variant = Variant::new(Interpolation::Flat, Reflection::BlinnPhong);
+        expected = Some(r.render_srgb8(&RenderRequest::new(variant, 200, 150)).unwrap());
+    });
+    let Some(expected) = expected else { return };
+    let Some(unedited) = headless(Variant::new(Interpolation::Flat, Reflection::BlinnPhong), (200, 150)) else {
+        return;
+    };
+    assert!(max_diff(&shot, &unedited) > 2, "the keys changed nothing");
+    assert!(max_diff(&shot, &expected) <= 2, "the edited frame differs from the edited scene's render");
+}
