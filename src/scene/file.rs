@@ -147,10 +147,15 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let mut warnings = Vec::new();
     for (i, spanned) in file.objects.iter().enumerate() {
         let line = line_of(text, spanned.span().start);
+        let here = |message: String| SceneError::at(path, Some(line), format!("object {}: {message}", i + 1));
         let built = object(spanned.get_ref(), i, &dir, &mut warnings).map_err(|e| match e {
-            ObjectError::Here(message) => SceneError::at(path, Some(line), format!("object {}: {message}", i + 1)),
+            ObjectError::Here(message) => here(message),
             ObjectError::File(e) => e,
         })?;
+        // Material values are checked here too, so their errors point at the object's table.
+        for o in &built {
+            o.material.validate().map_err(here)?;
+        }
         objects.extend(built);
     }
     if objects.is_empty() {
