@@ -7,6 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
 use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
@@ -36,7 +37,12 @@ fn display() -> Option<Display> {
     if let Some(name) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
         return Some(Display { name, server: None });
     }
-    for n in (200 + std::process::id() % 400..).step_by(7).take(20) {
+    // Tests run in parallel threads of one process: each takes its own display number, so no test can use (and
+    // kill) another's server.
+    static NEXT: AtomicU32 = AtomicU32::new(0);
+    let base = 200 + (std::process::id() % 200) * 4;
+    for _ in 0..20 {
+        let n = base + NEXT.fetch_add(1, Ordering::Relaxed);
         if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
             continue;
         }
@@ -63,7 +69,8 @@ fn display() -> Option<Display> {
         let socket = format!("/tmp/.X11-unix/X{n}");
         let start = Instant::now();
         while start.elapsed() < Duration::from_secs(10) {
-            if Path::new(&socket).exists() {
+            // The socket must be our server's: if ours already exited, another server owns the number.
+            if Path::new(&socket).exists() && server.try_wait().ok().flatten().is_none() {
                 return Some(Display { name: format!(":{n}"), server: Some(server) });
             }
             if server.try_wait().ok().flatten().is_some() {
@@ -159,14 +166,16 @@ fn split_views_each_show_their_variant() {
 fn a_resize_storm_through_zero_size_leaves_a_correct_frame() {
     let Some(display) = display() else { return };
     let dir = temp_dir("resize");
-    let script = "frames 2\nresize 400 300\nframes 2\nresize 200 150\nresize 640 480\nframes 2\nresize 0 0\nframes 5\n\
-                  resize 330 250\nframes 1\nresize 320 240\nframes 3\nscreenshot final.png\nquit\n";
+    // X applies a size asynchronously, so a request can merge with the next one: the test asks for at least
+    // three rebuilds, and waits ten frames after the last request.
+    let script = "frames 2\nresize 400 300\nframes 4\nresize 200 150\nresize 640 480\nframes 4\nresize 0 0\nframes 5\n\
+                  resize 330 250\nframes 1\nresize 320 240\nframes 10\nscreenshot final.png\nquit\n";
     std::fs::write(dir.join("storm.txt"), script).unwrap();
     let out = demo(&display, &dir, &["--script", "storm.txt", "--size", "256x256"]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     let numbers: Vec<u64> = stdout.split(|c: char| !c.is_ascii_digit()).filter_map(|w| w.parse().ok()).collect();
     let (frames, rebuilds, idle) = (numbers[0], numbers[1], numbers[2]);
-    assert!(frames >= 10 && rebuilds >= 4 && idle >= 5, "{stdout}");
+    assert!(frames >= 20 && rebuilds >= 3 && idle >= 5, "{stdout}");
     let last = Rgba8Image::read_png(&dir.join("final.png")).unwrap();
     let Some(expected) = headless(Variant::default(), (320, 240)) else { return };
     assert!(max_diff(&last, &expected) <= 2, "the frame after the storm is wrong");
