@@ -7,7 +7,6 @@ mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
-use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
 use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
@@ -23,6 +22,12 @@ struct Display {
 impl Drop for Display {
     fn drop(&mut self) {
         if let Some(server) = self.server.as_mut() {
+            // SIGTERM lets Xvfb remove its lock file and socket; SIGKILL would leave them behind.
+            let _ = Command::new("kill").args(["-TERM", &server.id().to_string()]).status();
+            let start = Instant::now();
+            while server.try_wait().ok().flatten().is_none() && start.elapsed() < Duration::from_secs(5) {
+                std::thread::sleep(Duration::from_millis(20));
+            }
             let _ = server.kill();
             let _ = server.wait();
         }
@@ -33,57 +38,39 @@ fn under_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
 }
 
+/// The session's display, or a new Xvfb that picks a free display number itself (`-displayfd`), so parallel
+/// tests never share (and kill) one server.
 fn display() -> Option<Display> {
     if let Some(name) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
         return Some(Display { name, server: None });
     }
-    // Tests run in parallel threads of one process: each takes its own display number, so no test can use (and
-    // kill) another's server.
-    static NEXT: AtomicU32 = AtomicU32::new(0);
-    let base = 200 + (std::process::id() % 200) * 4;
-    for _ in 0..20 {
-        let n = base + NEXT.fetch_add(1, Ordering::Relaxed);
-        if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
-            continue;
+    let spawned = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut server = match spawned {
+        Ok(s) => s,
+        Err(e) => {
+            assert!(!under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
+            eprintln!("skipping: no DISPLAY and no Xvfb ({e})");
+            return None;
         }
-        let spawned = Command::new("Xvfb")
-            .args([
-                format!(":{n}"),
-                "-screen".into(),
-                "0".into(),
-                "1280x1024x24".into(),
-                "-nolisten".into(),
-                "tcp".into(),
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn();
-        let mut server = match spawned {
-            Ok(s) => s,
-            Err(e) => {
-                assert!(!under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
-                eprintln!("skipping: no DISPLAY and no Xvfb ({e})");
-                return None;
-            }
-        };
-        let socket = format!("/tmp/.X11-unix/X{n}");
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            // The socket must be our server's: if ours already exited, another server owns the number.
-            if Path::new(&socket).exists() && server.try_wait().ok().flatten().is_none() {
-                return Some(Display { name: format!(":{n}"), server: Some(server) });
-            }
-            if server.try_wait().ok().flatten().is_some() {
-                break;
-            }
-            std::thread::sleep(Duration::from_millis(50));
+    };
+    // Xvfb writes the display number once it accepts connections, and closes stdout if it fails.
+    let mut line = String::new();
+    let stdout = server.stdout.take().expect("piped");
+    let read = std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut line);
+    match read.ok().and_then(|_| line.trim().parse::<u32>().ok()) {
+        Some(n) => Some(Display { name: format!(":{n}"), server: Some(server) }),
+        None => {
+            let _ = server.kill();
+            let _ = server.wait();
+            assert!(!under_ci(), "CI=true but Xvfb did not start");
+            eprintln!("skipping: Xvfb did not start");
+            None
         }
-        let _ = server.kill();
-        let _ = server.wait();
     }
-    assert!(!under_ci(), "CI=true but no Xvfb display could be started");
-    eprintln!("skipping: Xvfb did not start");
-    None
 }
 
 fn temp_dir(name: &str) -> PathBuf {
