@@ -12,7 +12,7 @@ use crate::render::gpu::FrameUniforms;
 use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
-use crate::vk::{Commands, Context, Fence, PipelineStats, Result, StatisticsQuery, TimestampPool};
+use crate::vk::{Commands, Context, PipelineStats, Result, StatisticsQuery, TimestampPool};
 
 /// What one measurement gave, per measured frame.
 #[derive(Debug, Clone, Default)]
@@ -101,10 +101,9 @@ impl Runner {
             for (s, sample) in settings.iter().zip(&mut samples) {
                 let start = Instant::now();
                 self.record(scene, s, extent)?;
-                let fence = Fence::new(&self.ctx, false, "bench fence")?;
-                self.ctx.submit(self.commands.raw, fence.raw)?;
+                self.commands.submit()?;
                 let cpu = start.elapsed();
-                fence.wait()?;
+                self.commands.wait()?;
                 let wall = start.elapsed();
                 let gpu_ms = self.timestamps.as_mut().and_then(|t| t.read_ms(0));
                 if round >= warmup {

@@ -12,7 +12,7 @@ use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{Build, Output, Terms, Variant};
-use crate::vk::{Commands, Context, Error, Fence, Result};
+use crate::vk::{Commands, Context, Error, Result};
 
 /// What to render.
 #[derive(Debug, Clone, Copy)]
@@ -102,9 +102,8 @@ impl HeadlessRenderer {
             if request.output == Output::Shade { self.scene.background.extend(1.0).to_array() } else { [0.0; 4] };
         let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
         self.record(target, &settings, clear)?;
-        let fence = Fence::new(&self.ctx, false, "headless fence")?;
-        self.ctx.submit(self.commands.raw, fence.raw)?;
-        fence.wait()?;
+        self.commands.submit()?;
+        self.commands.wait()?;
         target.readback.mapped()
     }
 

@@ -25,8 +25,8 @@ use super::controls::Layout;
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
 struct FrameSync {
-    fence: vk::Fence,
     acquired: vk::Semaphore,
+    /// The frame's command buffer and its fence (created signalled: a slot never submitted is free).
     commands: Commands,
 }
 
@@ -93,20 +93,12 @@ impl WindowRenderer {
             ctx: ctx.clone(),
         };
         for i in 0..FRAMES_IN_FLIGHT {
-            let device = ctx.device();
-            // SAFETY: the device is valid; the fence and semaphore are destroyed in Drop after the device is idle.
-            let (fence, acquired) = unsafe {
-                (
-                    device
-                        .create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None)
-                        .ctx("vkCreateFence")?,
-                    device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None).ctx("vkCreateSemaphore")?,
-                )
-            };
-            ctx.name(fence, &format!("frame {i} fence"));
+            // SAFETY: the device is valid; the semaphore is destroyed in Drop after the device is idle.
+            let acquired = unsafe { ctx.device().create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+                .ctx("vkCreateSemaphore")?;
             ctx.name(acquired, &format!("frame {i} image acquired"));
-            let commands = Commands::new(ctx, &format!("frame {i} commands"))?;
-            renderer.frames.push(FrameSync { fence, acquired, commands });
+            let commands = Commands::with_fence(ctx, &format!("frame {i} commands"), true)?;
+            renderer.frames.push(FrameSync { acquired, commands });
         }
         Ok(renderer)
     }
@@ -178,8 +170,8 @@ impl WindowRenderer {
         }
         let slot = self.current;
         let device = self.ctx.device().clone();
-        let (fence, acquired, cmd) =
-            (self.frames[slot].fence, self.frames[slot].acquired, self.frames[slot].commands.raw);
+        let frame = &self.frames[slot];
+        let (fence, acquired, cmd) = (frame.commands.fence(), frame.acquired, frame.commands.raw);
         // SAFETY: the fence belongs to this device.
         unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
         if let Some(ms) = self.timestamps.as_mut().and_then(|t| t.read_ms(slot)) {
@@ -277,7 +269,6 @@ impl Drop for WindowRenderer {
         // SAFETY: the device is idle, so no frame object is in use.
         unsafe {
             for f in &self.frames {
-                device.destroy_fence(f.fence, None);
                 device.destroy_semaphore(f.acquired, None);
             }
         }

@@ -1,5 +1,5 @@
-//! A command pool with one resettable primary command buffer: what a recorder that submits and then waits on
-//! its fence needs (the headless renderer, the benchmark, each frame in flight of the window).
+//! A command pool with one resettable primary command buffer and a fence: what a recorder that submits and then
+//! waits needs (the headless renderer, the benchmark, each frame in flight of the window).
 
 use std::sync::Arc;
 
@@ -8,17 +8,25 @@ use ash::vk;
 use super::context::Context;
 use super::error::{Result, VkResultExt};
 
-/// A pool and its one command buffer; the owner drops it only after the buffer's last submission completed.
+/// A pool, its one command buffer and a fence for its submissions; the owner drops it only after the last
+/// submission completed.
 pub struct Commands {
     ctx: Arc<Context>,
     pool: vk::CommandPool,
+    fence: vk::Fence,
     /// The command buffer.
     pub raw: vk::CommandBuffer,
 }
 
 impl Commands {
-    /// A pool on the graphics queue family with one primary buffer, both named after `name`.
+    /// A pool on the graphics queue family with one primary buffer and an unsignalled fence, named after `name`.
     pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Self> {
+        Self::with_fence(ctx, name, false)
+    }
+
+    /// As [`Commands::new`], with the fence created signalled when `signaled` (a frame slot that has never been
+    /// submitted is ready).
+    pub fn with_fence(ctx: &Arc<Context>, name: &str, signaled: bool) -> Result<Self> {
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family())
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
@@ -34,9 +42,20 @@ impl Commands {
                 return Err(e).ctx("vkAllocateCommandBuffers");
             }
         };
+        // SAFETY: the device is valid; the fence is destroyed in Drop.
+        let flags = if signaled { vk::FenceCreateFlags::SIGNALED } else { vk::FenceCreateFlags::empty() };
+        let fence = match unsafe { ctx.device().create_fence(&vk::FenceCreateInfo::default().flags(flags), None) } {
+            Ok(f) => f,
+            Err(e) => {
+                // SAFETY: nothing uses the pool yet.
+                unsafe { ctx.device().destroy_command_pool(pool, None) };
+                return Err(e).ctx("vkCreateFence");
+            }
+        };
         ctx.name(pool, &format!("{name} pool"));
         ctx.name(raw, name);
-        Ok(Self { ctx: ctx.clone(), pool, raw })
+        ctx.name(fence, &format!("{name} fence"));
+        Ok(Self { ctx: ctx.clone(), pool, fence, raw })
     }
 
     /// Resets the buffer and begins a one-time-submit recording; its previous submission must have completed.
@@ -59,9 +78,33 @@ impl Commands {
     }
 }
 
+impl Commands {
+    /// The fence the buffer's submissions signal.
+    pub fn fence(&self) -> vk::Fence {
+        self.fence
+    }
+
+    /// Submits the recorded buffer; its fence signals when the GPU is done.
+    pub fn submit(&self) -> Result<()> {
+        self.ctx.submit(self.raw, self.fence)
+    }
+
+    /// Waits for the last submission and re-arms the fence.
+    pub fn wait(&self) -> Result<()> {
+        // SAFETY: the fence belongs to this device and was submitted by submit().
+        unsafe {
+            self.ctx.device().wait_for_fences(&[self.fence], true, u64::MAX).ctx("vkWaitForFences")?;
+            self.ctx.device().reset_fences(&[self.fence]).ctx("vkResetFences")
+        }
+    }
+}
+
 impl Drop for Commands {
     fn drop(&mut self) {
         // SAFETY: owners drop this only after the buffer's submissions completed.
-        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
+        unsafe {
+            self.ctx.device().destroy_fence(self.fence, None);
+            self.ctx.device().destroy_command_pool(self.pool, None);
+        }
     }
 }
