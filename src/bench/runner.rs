@@ -143,9 +143,4 @@ impl Runner {
         }
         self.commands.end()
     }
-
-    /// The forward pass (its pipeline creation time).
-    pub fn pass(&self) -> &ForwardPass {
-        &self.pass
-    }
 }

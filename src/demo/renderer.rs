@@ -109,11 +109,6 @@ impl WindowRenderer {
         self.stale = true;
     }
 
-    /// The current swapchain size (zero before the first draw).
-    pub fn extent(&self) -> vk::Extent2D {
-        self.swapchain.as_ref().map_or(vk::Extent2D::default(), |s| s.extent)
-    }
-
     /// Re-uploads the scene (new meshes or materials); waits for the GPU first.
     pub fn reupload(&mut self, scene: &Scene) -> Result<()> {
         self.wait_idle();
