@@ -5,6 +5,7 @@
 //! f64 ([`shading::oracle`]) evaluates the same equations so tests can check GPU pixels.
 #![warn(unsafe_op_in_unsafe_fn, missing_docs)]
 
+pub mod accuracy;
 pub mod bench;
 pub mod capture;
 pub mod cli;

@@ -34,6 +34,10 @@ enum Command {
     Demo(DemoArgs),
     /// Time the variants, build ways, tessellations and sizes; write a table, CSV and JSON.
     Bench(BenchArgs),
+    /// Render the exact reference of a scene on the CPU (ray cast, f64 equations) to a PNG or OpenEXR file.
+    Reference(ReferenceArgs),
+    /// Error metrics of two images (RMSE, PSNR, max, p99, FLIP), per object with --scene.
+    Compare(CompareArgs),
     /// List the Vulkan devices.
     Devices,
     /// Write a procedural shape as an OBJ file (how assets/meshes is made).
@@ -74,9 +78,58 @@ struct RenderArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
     size: (u32, u32),
-    /// Output PNG (default: <scene>-<interp>-<reflect>.png here).
+    /// Output .png (8-bit sRGB) or .exr (linear float) (default: <scene>-<interp>-<reflect>.png here).
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ReferenceArgs {
+    /// A built-in scene (default) or the path of a .toml scene file.
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance or schlick.
+    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
+    reflect: Reflection,
+    /// Terms of the equation, comma-separated: ambient,diffuse,specular (or all).
+    #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
+    terms: Terms,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
+    size: (u32, u32),
+    /// Samples per pixel, a square number: 1 = the pixel centre (what the rasteriser computes), 64 = a stratified
+    /// 8×8 grid (the antialiased truth).
+    #[arg(long, default_value_t = 1)]
+    samples: u32,
+    /// Output .png (8-bit sRGB) or .exr (linear float) (default: <scene>-reference-<reflect>.png here).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// The reference image (.png or .exr).
+    reference: PathBuf,
+    /// The image under test (.png or .exr), the same size.
+    test: PathBuf,
+    /// Write the FLIP error map here (.png, magma colours).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// A scene whose geometry says which object each pixel shows: adds interior, silhouette and per-object rows.
+    #[arg(long)]
+    scene: Option<String>,
+    /// With --scene: only these objects' rows (comma-separated names).
+    #[arg(long = "object", value_delimiter = ',')]
+    objects: Vec<String>,
+    /// Exit with status 1 when the whole image's FLIP mean is above this (a golden-image test).
+    #[arg(long)]
+    max_flip: Option<f64>,
+    /// Exit with status 1 when the whole image's linear RMSE is above this.
+    #[arg(long)]
+    max_rmse: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -167,6 +220,8 @@ fn main() -> ExitCode {
             cli::export_mesh(shape, tessellation, &out).map(|line| println!("{line}"))
         }
         Some(Command::Render(args)) => render(args, cli.device, validation),
+        Some(Command::Reference(args)) => reference(args),
+        Some(Command::Compare(args)) => compare(args),
         None => render(cli.render, cli.device, validation),
     };
     match result {
@@ -191,6 +246,35 @@ fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow:
     };
     let path = cli::render(&options)?;
     println!("{}", path.display());
+    Ok(())
+}
+
+fn reference(args: ReferenceArgs) -> anyhow::Result<()> {
+    let (path, took) = cli::reference(&cli::ReferenceOptions {
+        scene: args.scene,
+        reflection: args.reflect,
+        terms: args.terms,
+        size: args.size,
+        samples: args.samples,
+        out: args.out,
+    })?;
+    println!("{}", path.display());
+    eprintln!("ray cast in {:.3} s", took.as_secs_f64());
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> anyhow::Result<()> {
+    let text = cli::compare(&cli::CompareOptions {
+        reference: args.reference,
+        test: args.test,
+        map: args.map,
+        scene: args.scene,
+        objects: args.objects,
+        max_flip: args.max_flip,
+        max_rmse: args.max_rmse,
+        json: args.json,
+    })?;
+    print!("{text}");
     Ok(())
 }
 

@@ -1,11 +1,15 @@
-//! The commands behind the CLI: `render` and `devices`. `main.rs` only parses arguments and calls these.
+//! The commands behind the CLI. `main.rs` only parses arguments and calls these.
+
+mod accuracy;
+
+pub use accuracy::{CompareOptions, ReferenceOptions, compare, reference};
 
 use std::path::PathBuf;
 
 use anyhow::Context as _;
 
 use crate::bench::BenchOptions;
-use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::capture::{HeadlessRenderer, ImageKind, RenderRequest};
 use crate::demo::DemoOptions;
 use crate::scene::{Scene, Shape, obj_export};
 use crate::shading::{Build, Interpolation, Output, Reflection, Terms, Variant};
@@ -27,7 +31,7 @@ pub struct RenderOptions {
     pub terms: Terms,
     /// Width and height.
     pub size: (u32, u32),
-    /// Output PNG; `None` derives `<scene>-<interp>-<reflect>.png` in the current folder.
+    /// Output `.png` (8-bit sRGB) or `.exr` (linear float); `None` derives `<scene>-<interp>-<reflect>.png`.
     pub out: Option<PathBuf>,
     /// Device choice.
     pub device: DeviceSelector,
@@ -55,13 +59,14 @@ pub fn default_pipeline_cache() -> Option<PathBuf> {
     Some(base.join("shadelab").join("pipeline-cache.bin"))
 }
 
-/// Renders a scene to a PNG and returns the path written.
+/// Renders a scene to a PNG or OpenEXR file and returns the path written.
 pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     let scene = Scene::open(&options.scene)?;
     let variant = Variant::new(options.interpolation, options.reflection);
     let out = options.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!("{}-{}-{}.png", scene.name, options.interpolation, options.reflection))
     });
+    let kind = ImageKind::of(&out)?;
     check_writable(&out)?;
     let ctx = Context::new(&ContextOptions {
         validation: options.validation,
@@ -78,13 +83,15 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         height: options.size.1,
         build: Build::Spec,
     };
-    let image = renderer.render_srgb8(&request)?;
-    image.write_png(&out)?;
+    match kind {
+        ImageKind::Png => renderer.render_srgb8(&request)?.write_png(&out)?,
+        ImageKind::Exr => renderer.render_float(&request)?.write(&out)?,
+    }
     Ok(out)
 }
 
 /// Fails early, before any GPU work, when the output's folder is missing or the path is a folder.
-fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
+pub(crate) fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
     if out.is_dir() {
         anyhow::bail!("output {} is a folder — give a file name ending in .png", out.display());
     }

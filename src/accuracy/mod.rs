@@ -1,0 +1,14 @@
+//! Accuracy: an exact CPU reference renderer that shares no geometry with the rasteriser, image metrics
+//! (RMSE, PSNR, max and percentile error, FLIP) over whole images, objects, interiors and silhouettes, the
+//! speed-vs-accuracy chart and `auto`, which picks for each object the cheapest variant within a tolerance.
+
+mod bvh;
+pub mod metrics;
+mod polynomial;
+mod reference;
+mod shapes;
+
+pub use bvh::{MeshBvh, TriangleHit};
+pub use metrics::{Comparison, Difference, Metric, Metrics};
+pub use reference::{MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
+pub use shapes::{LocalHit, TORUS_RADII, intersect};
