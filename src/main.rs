@@ -38,6 +38,8 @@ enum Command {
     Reference(ReferenceArgs),
     /// Error metrics of two images (RMSE, PSNR, max, p99, FLIP), per object with --scene.
     Compare(CompareArgs),
+    /// Chart speed against accuracy: every variant and tessellation timed and measured against the exact reference.
+    Chart(ChartArgs),
     /// List the Vulkan devices.
     Devices,
     /// Write a procedural shape as an OBJ file (how assets/meshes is made).
@@ -133,6 +135,34 @@ struct CompareArgs {
 }
 
 #[derive(Args)]
+struct ChartArgs {
+    /// A built-in scene (default) or the path of a .toml scene file.
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
+    #[arg(long, value_delimiter = ',', default_value = "8,16,32,64,128,256,512")]
+    tess: Vec<String>,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
+    size: (u32, u32),
+    /// Samples per pixel of the reference (a square number).
+    #[arg(long, default_value_t = 64)]
+    samples: u32,
+    /// Timed frames per configuration.
+    #[arg(long, default_value_t = 20)]
+    frames: u32,
+    /// The error on the y axis and the frontier: flip or rmse.
+    #[arg(long, value_enum, default_value = "flip")]
+    metric: shadelab::accuracy::Metric,
+    /// Folder for chart.json, chart.csv, chart.svg/png and triangles.svg/png.
+    #[arg(long, default_value = "chart-results")]
+    out: PathBuf,
+    /// A small sweep (tessellations 8,32,128 at 320x240, 16-sample reference, 3 frames) to check the command.
+    #[arg(long)]
+    quick: bool,
+}
+
+#[derive(Args)]
 struct DemoArgs {
     /// The scene and the first view's variant.
     #[command(flatten)]
@@ -222,6 +252,7 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => render(args, cli.device, validation),
         Some(Command::Reference(args)) => reference(args),
         Some(Command::Compare(args)) => compare(args),
+        Some(Command::Chart(args)) => chart(args, cli.device, cli.validation),
         None => render(cli.render, cli.device, validation),
     };
     match result {
@@ -275,6 +306,29 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
         json: args.json,
     })?;
     print!("{text}");
+    Ok(())
+}
+
+fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> anyhow::Result<()> {
+    let options = cli::chart_options(cli::ChartRequest {
+        scene: &args.scene,
+        tessellations: &args.tess,
+        size: args.size,
+        samples: args.samples,
+        frames: args.frames,
+        metric: args.metric,
+        quick: args.quick,
+        device,
+        // Validation distorts timings: off unless asked for.
+        validation: matches!(validation, Some(OnOff::On)),
+    })?;
+    let (report, messages) = shadelab::accuracy::chart::run(&options)?;
+    print!("{}", report.summary());
+    let written = report.write(&args.out)?;
+    println!("\nwrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+    if messages > 0 {
+        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
+    }
     Ok(())
 }
 

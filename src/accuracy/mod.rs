@@ -3,7 +3,10 @@
 //! speed-vs-accuracy chart and `auto`, which picks for each object the cheapest variant within a tolerance.
 
 mod bvh;
+pub mod chart;
+pub mod matching;
 pub mod metrics;
+mod plot;
 mod polynomial;
 mod reference;
 mod shapes;

@@ -6,10 +6,12 @@ use std::path::PathBuf;
 use anyhow::bail;
 
 use super::check_writable;
-use crate::accuracy::{Comparison, Difference, ReferenceRenderer, ReferenceRequest};
+use crate::accuracy::chart::ChartOptions;
+use crate::accuracy::{Comparison, Difference, Metric, ReferenceRenderer, ReferenceRequest};
 use crate::capture::{FloatImage, ImageKind};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms};
+use crate::vk::DeviceSelector;
 
 /// Options of `shadelab reference`.
 #[derive(Debug, Clone)]
@@ -118,4 +120,54 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<String> {
         bail!("RMSE {:.6} is above --max-rmse {b}", all.rmse);
     }
     Ok(text)
+}
+
+/// The chart command's choices, before they are checked.
+pub struct ChartRequest<'a> {
+    /// Scene name or file.
+    pub scene: &'a str,
+    /// `scene` or numbers.
+    pub tessellations: &'a [String],
+    /// Image size.
+    pub size: (u32, u32),
+    /// Reference samples per pixel.
+    pub samples: u32,
+    /// Timed frames.
+    pub frames: u32,
+    /// The y-axis metric.
+    pub metric: Metric,
+    /// The small sweep.
+    pub quick: bool,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Validation layer.
+    pub validation: bool,
+}
+
+/// Checks the chart choices and reads the scene.
+pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
+    let mut tessellations = super::parse_tessellations(r.tessellations)?;
+    let mut samples_per_side = ReferenceRequest::samples_per_side_of(r.samples).map_err(anyhow::Error::msg)?;
+    if r.frames == 0 {
+        bail!("--frames must be at least 1");
+    }
+    let (mut size, mut frames, mut warmup) = (r.size, r.frames, 3);
+    if r.quick {
+        tessellations = vec![Some(8), Some(32), Some(128)];
+        size = (320, 240);
+        samples_per_side = samples_per_side.min(4);
+        (frames, warmup) = (3, 1);
+    }
+    Ok(ChartOptions {
+        scene: Scene::open(r.scene)?,
+        tessellations,
+        size,
+        samples_per_side,
+        frames,
+        warmup,
+        metric: r.metric,
+        device: r.device,
+        validation: r.validation,
+        progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    })
 }

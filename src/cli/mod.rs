@@ -2,7 +2,7 @@
 
 mod accuracy;
 
-pub use accuracy::{CompareOptions, ReferenceOptions, compare, reference};
+pub use accuracy::{ChartRequest, CompareOptions, ReferenceOptions, chart_options, compare, reference};
 
 use std::path::PathBuf;
 
@@ -207,15 +207,7 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
             .collect::<Result<Vec<_>, _>>()
             .map_err(anyhow::Error::msg)?
     };
-    let mut tessellations = Vec::new();
-    for t in r.tessellations {
-        tessellations.push(match t.as_str() {
-            "scene" => None,
-            n => Some(n.parse::<u32>().ok().filter(|t| (1..=crate::scene::MAX_TESSELLATION).contains(t)).ok_or_else(
-                || anyhow::anyhow!("tessellation {n:?} must be `scene` or 1 to {}", crate::scene::MAX_TESSELLATION),
-            )?),
-        });
-    }
+    let tessellations = parse_tessellations(r.tessellations)?;
     if r.frames == 0 {
         anyhow::bail!("--frames must be at least 1");
     }
@@ -246,6 +238,23 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         validation: r.validation,
         progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
     })
+}
+
+/// Parses `--tess` values: `scene` (the scene's own) or a tessellation in 1..=MAX_TESSELLATION.
+pub(crate) fn parse_tessellations(values: &[String]) -> anyhow::Result<Vec<Option<u32>>> {
+    let max = crate::scene::MAX_TESSELLATION;
+    values
+        .iter()
+        .map(|t| match t.trim() {
+            "scene" => Ok(None),
+            n => n
+                .parse::<u32>()
+                .ok()
+                .filter(|t| (1..=max).contains(t))
+                .map(Some)
+                .ok_or_else(|| anyhow::anyhow!("tessellation {n:?} must be `scene` or 1 to {max}")),
+        })
+        .collect()
 }
 
 /// Lists the Vulkan devices, marking the one `auto` would choose.

@@ -1,0 +1,319 @@
+//! `shadelab chart`: every interpolation × reflection × tessellation timed with the bench's round-robin runner
+//! and measured against the supersampled exact reference of its own reflection model; the Pareto frontier of
+//! time against error; and the model error of each cheaper model against Cook-Torrance, with and without the
+//! matched parameters of [`matching`].
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::matching;
+use super::metrics::{Difference, Metric, Metrics};
+use super::plot::{self, PlotPoint, PlotSpec};
+use super::{Reference, ReferenceRenderer, ReferenceRequest};
+use crate::bench::{Runner, retessellate};
+use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::render::DrawSettings;
+use crate::scene::Scene;
+use crate::shading::{Reflection, Terms, Variant};
+use crate::vk::{Context, ContextOptions, DeviceSelector};
+
+/// What to sweep.
+#[derive(Debug, Clone)]
+pub struct ChartOptions {
+    /// The scene.
+    pub scene: Scene,
+    /// Tessellations of its shapes (`None`: the scene's own).
+    pub tessellations: Vec<Option<u32>>,
+    /// Image size of renders and references.
+    pub size: (u32, u32),
+    /// Reference samples per pixel side.
+    pub samples_per_side: u32,
+    /// Timed frames per configuration (after `warmup`).
+    pub frames: u32,
+    /// Untimed frames first.
+    pub warmup: u32,
+    /// The metric on the charts' y axis.
+    pub metric: Metric,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Validation layer.
+    pub validation: bool,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+/// One configuration: how fast, how far from the truth.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ChartPoint {
+    /// `interpolation/reflection`.
+    pub variant: String,
+    /// The shapes' tessellation (`scene` for the scene's own).
+    pub tessellation: String,
+    /// Triangles drawn.
+    pub triangles: u64,
+    /// Median GPU time, ms.
+    pub gpu_ms: f64,
+    /// Errors against the reference of its own model.
+    pub error: Metrics,
+    /// Whether no other configuration is both faster and more accurate.
+    pub frontier: bool,
+    #[serde(skip)]
+    variant_value: Variant,
+}
+
+/// A cheaper model against Cook-Torrance, both rendered exactly.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ModelError {
+    /// The cheaper model.
+    pub reflection: String,
+    /// With the scene's material as written.
+    pub unmatched: Metrics,
+    /// With the parameters matched to Cook-Torrance's.
+    pub matched: Metrics,
+}
+
+/// The whole chart.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ChartReport {
+    /// `shadelab-chart/1`.
+    pub schema: &'static str,
+    /// The scene's name.
+    pub scene: String,
+    /// The device.
+    pub device: String,
+    /// Its driver.
+    pub driver: String,
+    /// Image size.
+    pub size: (u32, u32),
+    /// Reference samples per pixel.
+    pub reference_samples: u32,
+    /// Timed frames per configuration.
+    pub frames: u32,
+    /// The y-axis metric.
+    pub metric: Metric,
+    /// Every configuration.
+    pub points: Vec<ChartPoint>,
+    /// Model error against Cook-Torrance.
+    pub model_error: Vec<ModelError>,
+}
+
+/// The exact references of every reflection model of a scene, shared by `chart` and `auto`.
+pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec<(Reflection, Reference)> {
+    let renderer = ReferenceRenderer::new(scene);
+    Reflection::ALL
+        .iter()
+        .map(|&reflection| {
+            let request =
+                ReferenceRequest { reflection, terms: Terms::ALL, width: size.0, height: size.1, samples_per_side };
+            (reflection, renderer.render(&request))
+        })
+        .collect()
+}
+
+/// Runs the sweep.
+pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
+    let ctx = Context::new(&ContextOptions {
+        validation: options.validation,
+        device: options.device.clone(),
+        pipeline_cache: None,
+        window: None,
+    })?;
+    let messages = ctx.message_counts();
+    let total = options.tessellations.len() * Variant::all().count();
+    let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} configurations {msg} ({elapsed})")
+            .expect("a valid template"),
+    );
+    bar.set_message("ray casting the references");
+    let references = references(&options.scene, options.size, options.samples_per_side);
+    let mut runner = Runner::new(&ctx)?;
+    let mut points = Vec::new();
+    for &t in &options.tessellations {
+        let scene = retessellate(&options.scene, t);
+        let tessellation = t.map_or("scene".to_string(), |t| t.to_string());
+        bar.set_message(format!("tessellation {tessellation}"));
+        let triangles = scene.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();
+        let variants: Vec<Variant> = Variant::all().collect();
+        let settings: Vec<DrawSettings> = variants
+            .iter()
+            .map(|&v| DrawSettings::shade(v, Terms::ALL, crate::capture::TargetFormat::Srgb8.vk()))
+            .collect();
+        runner.load(&scene)?;
+        let samples = runner.measure_many(&scene, &settings, options.size, options.warmup, options.frames)?;
+        let mut renderer = HeadlessRenderer::new(&ctx, scene.clone())?;
+        for (&variant, sample) in variants.iter().zip(samples) {
+            let image = renderer.render_float(&RenderRequest::new(variant, options.size.0, options.size.1))?;
+            let reference = &references.iter().find(|(r, _)| *r == variant.reflection).expect("every model").1;
+            let error = Difference::new(&reference.image, &image)?.measure(None);
+            let gpu_ms = crate::bench::report::median_p95(&sample.gpu_ms).map_or(f64::NAN, |m| m.0);
+            points.push(ChartPoint {
+                variant: variant.to_string(),
+                tessellation: tessellation.clone(),
+                triangles,
+                gpu_ms,
+                error,
+                frontier: false,
+                variant_value: variant,
+            });
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    mark_frontier(&mut points, options.metric);
+    let model_error = model_error(&options.scene, options.size, options.samples_per_side, &references)?;
+    let report = ChartReport {
+        schema: "shadelab-chart/1",
+        scene: options.scene.name.clone(),
+        device: ctx.info.name.clone(),
+        driver: ctx.info.driver.clone(),
+        size: options.size,
+        reference_samples: options.samples_per_side * options.samples_per_side,
+        frames: options.frames,
+        metric: options.metric,
+        points,
+        model_error,
+    };
+    drop(runner);
+    drop(ctx);
+    Ok((report, messages.map_or(0, |m| m.total())))
+}
+
+/// Marks the points no other point beats in both time and error.
+fn mark_frontier(points: &mut [ChartPoint], metric: Metric) {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        points[a]
+            .gpu_ms
+            .total_cmp(&points[b].gpu_ms)
+            .then(points[a].error.get(metric).total_cmp(&points[b].error.get(metric)))
+    });
+    let mut best = f64::INFINITY;
+    for i in order {
+        let e = points[i].error.get(metric);
+        if e < best {
+            points[i].frontier = true;
+            best = e;
+        }
+    }
+}
+
+/// Each cheaper model against Cook-Torrance, all rendered exactly: with the scene's own materials, and with
+/// the materials matched to Cook-Torrance's roughness and Fresnel.
+fn model_error(
+    scene: &Scene,
+    size: (u32, u32),
+    samples_per_side: u32,
+    references: &[(Reflection, Reference)],
+) -> anyhow::Result<Vec<ModelError>> {
+    let truth = &references.iter().find(|(r, _)| *r == Reflection::CookTorrance).expect("every model").1;
+    let mut out = Vec::new();
+    for &(reflection, ref unmatched) in references.iter().filter(|(r, _)| *r != Reflection::CookTorrance) {
+        let mut matched_scene = scene.clone();
+        for o in &mut matched_scene.objects {
+            o.material = matching::matched(reflection, &o.material);
+        }
+        let request =
+            ReferenceRequest { reflection, terms: Terms::ALL, width: size.0, height: size.1, samples_per_side };
+        let matched = ReferenceRenderer::new(&matched_scene).render(&request);
+        out.push(ModelError {
+            reflection: reflection.to_string(),
+            unmatched: Difference::new(&truth.image, &unmatched.image)?.measure(None),
+            matched: Difference::new(&truth.image, &matched.image)?.measure(None),
+        });
+    }
+    Ok(out)
+}
+
+impl ChartReport {
+    /// The points as CSV.
+    pub fn csv(&self) -> String {
+        let mut out = String::from("variant,tessellation,triangles,gpu_ms,rmse,psnr,max_abs,p99,flip,frontier\n");
+        for p in &self.points {
+            let e = &p.error;
+            out += &format!(
+                "{},{},{},{:.4},{:.6},{:.3},{:.6},{:.6},{:.6},{}\n",
+                p.variant, p.tessellation, p.triangles, p.gpu_ms, e.rmse, e.psnr, e.max_abs, e.p99, e.flip, p.frontier
+            );
+        }
+        out
+    }
+
+    /// The frontier and the model error as text.
+    pub fn summary(&self) -> String {
+        let mut out = format!(
+            "Pareto frontier ({} of {} configurations; {} against the {}-sample reference of each model):\n",
+            self.points.iter().filter(|p| p.frontier).count(),
+            self.points.len(),
+            self.metric,
+            self.reference_samples
+        );
+        let mut frontier: Vec<&ChartPoint> = self.points.iter().filter(|p| p.frontier).collect();
+        frontier.sort_by(|a, b| a.gpu_ms.total_cmp(&b.gpu_ms));
+        out += &format!(
+            "{:<28} {:>6} {:>10} {:>9} {:>10} {:>10}\n",
+            "variant", "tess", "triangles", "GPU ms", "FLIP", "RMSE"
+        );
+        for p in frontier {
+            out += &format!(
+                "{:<28} {:>6} {:>10} {:>9.3} {:>10.5} {:>10.5}\n",
+                p.variant, p.tessellation, p.triangles, p.gpu_ms, p.error.flip, p.error.rmse
+            );
+        }
+        out += "\nModel error against Cook-Torrance (both exact), scene material vs matched parameters:\n";
+        out += &format!(
+            "{:<14} {:>12} {:>12} {:>12} {:>12}\n",
+            "model", "FLIP as is", "FLIP matched", "RMSE as is", "RMSE matched"
+        );
+        for m in &self.model_error {
+            out += &format!(
+                "{:<14} {:>12.5} {:>12.5} {:>12.5} {:>12.5}\n",
+                m.reflection, m.unmatched.flip, m.matched.flip, m.unmatched.rmse, m.matched.rmse
+            );
+        }
+        out
+    }
+
+    /// Writes chart.json, chart.csv, chart.svg/png (error vs time) and triangles.svg/png (error vs triangles).
+    pub fn write(&self, dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let json = dir.join("chart.json");
+        crate::util::write_atomic(&json, (serde_json::to_string_pretty(self)? + "\n").as_bytes())
+            .with_context(|| format!("cannot write {}", json.display()))?;
+        let csv = dir.join("chart.csv");
+        crate::util::write_atomic(&csv, self.csv().as_bytes())
+            .with_context(|| format!("cannot write {}", csv.display()))?;
+        let y_label = format!("{} against the exact reference", self.metric);
+        let plot_points = |x: &dyn Fn(&ChartPoint) -> f64| -> Vec<PlotPoint> {
+            self.points
+                .iter()
+                .map(|p| PlotPoint {
+                    x: x(p),
+                    y: p.error.get(self.metric),
+                    interpolation: p.variant_value.interpolation,
+                    reflection: p.variant_value.reflection,
+                    label: format!("{} {}", p.variant, p.tessellation),
+                    frontier: p.frontier,
+                })
+                .collect()
+        };
+        let time_points = plot_points(&|p| p.gpu_ms);
+        let title = format!("{}: error vs GPU time ({}, {}x{})", self.scene, self.device, self.size.0, self.size.1);
+        let spec = PlotSpec {
+            title: &title,
+            x_label: "GPU time per frame, ms (log)",
+            y_label: &y_label,
+            points: &time_points,
+        };
+        let mut written = vec![json, csv];
+        written.extend(plot::write(&spec, &dir.join("chart"), (1200, 800))?);
+        let mut triangle_points = plot_points(&|p| p.triangles as f64);
+        triangle_points.iter_mut().for_each(|p| p.frontier = false);
+        let title = format!("{}: error vs triangle count", self.scene);
+        let spec = PlotSpec { title: &title, x_label: "triangles (log)", y_label: &y_label, points: &triangle_points };
+        written.extend(plot::write(&spec, &dir.join("triangles"), (1200, 800))?);
+        Ok(written)
+    }
+}
