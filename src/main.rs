@@ -40,6 +40,8 @@ enum Command {
     Compare(CompareArgs),
     /// Chart speed against accuracy: every variant and tessellation timed and measured against the exact reference.
     Chart(ChartArgs),
+    /// Pick each object's cheapest variant whose error stays within a tolerance; write the plan as a scene file.
+    Auto(AutoArgs),
     /// List the Vulkan devices.
     Devices,
     /// Write a procedural shape as an OBJ file (how assets/meshes is made).
@@ -163,6 +165,41 @@ struct ChartArgs {
 }
 
 #[derive(Args)]
+struct AutoArgs {
+    /// A built-in scene (default) or the path of a .toml scene file.
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE).
+    #[arg(long)]
+    tolerance: f64,
+    /// The error measure: flip or rmse.
+    #[arg(long, value_enum, default_value = "flip")]
+    metric: shadelab::accuracy::Metric,
+    /// How an object's error is averaged: over its own pixels (object) or as its share of the image (image).
+    #[arg(long, value_enum, default_value = "object")]
+    weight: shadelab::accuracy::auto::Weight,
+    /// The declared reflection model of objects without their own `reflect`.
+    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
+    reflect: Reflection,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
+    size: (u32, u32),
+    /// Samples per pixel of the reference (a square number). 1 (pixel centres) by default: no variant removes
+    /// aliasing, so an antialiased reference would charge every candidate the same edge error.
+    #[arg(long, default_value_t = 1)]
+    samples: u32,
+    /// Timed frames per candidate.
+    #[arg(long, default_value_t = 10)]
+    frames: u32,
+    /// Write the plan as a scene file that `render --scene` accepts.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the plan as JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
 struct DemoArgs {
     /// The scene and the first view's variant.
     #[command(flatten)]
@@ -253,6 +290,7 @@ fn main() -> ExitCode {
         Some(Command::Reference(args)) => reference(args),
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Chart(args)) => chart(args, cli.device, cli.validation),
+        Some(Command::Auto(args)) => auto(args, cli.device, cli.validation),
         None => render(cli.render, cli.device, validation),
     };
     match result {
@@ -326,6 +364,35 @@ fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
     print!("{}", report.summary());
     let written = report.write(&args.out)?;
     println!("\nwrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+    if messages > 0 {
+        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
+    }
+    Ok(())
+}
+
+fn auto(args: AutoArgs, device: DeviceSelector, validation: Option<OnOff>) -> anyhow::Result<()> {
+    let (plan, written, messages) = cli::auto(cli::AutoRequest {
+        scene: &args.scene,
+        tolerance: args.tolerance,
+        metric: args.metric,
+        weight: args.weight,
+        reflection: args.reflect,
+        size: args.size,
+        samples: args.samples,
+        frames: args.frames,
+        out: args.out,
+        device,
+        // Validation distorts timings: off unless asked for.
+        validation: matches!(validation, Some(OnOff::On)),
+    })?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&plan)?);
+    } else {
+        print!("{}", plan.table());
+    }
+    if let Some(path) = written {
+        eprintln!("wrote {}", path.display());
+    }
     if messages > 0 {
         anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
     }

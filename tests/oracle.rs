@@ -222,6 +222,7 @@ fn transformed_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            entry: 0,
         },
         Object {
             name: "squashed sphere".into(),
@@ -235,6 +236,7 @@ fn transformed_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            entry: 0,
         },
     ];
     scene

@@ -43,6 +43,7 @@ fn textured_scene() -> Scene {
             variant: Default::default(),
             texture: Some(texture.clone()),
             shape: None,
+            entry: 0,
         },
         Object {
             name: "ball".into(),
@@ -52,6 +53,7 @@ fn textured_scene() -> Scene {
             variant: Default::default(),
             texture: Some(texture),
             shape: None,
+            entry: 0,
         },
     ];
     scene

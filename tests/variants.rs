@@ -100,6 +100,7 @@ fn hostile_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            entry: 0,
         },
         Object {
             name: "sharp".into(),
@@ -109,6 +110,7 @@ fn hostile_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            entry: 0,
         },
         Object {
             name: "zero normals".into(),
@@ -118,6 +120,7 @@ fn hostile_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            entry: 0,
         },
     ];
     scene.camera.target = Vec3::ZERO;

@@ -2,6 +2,7 @@
 //! (RMSE, PSNR, max and percentile error, FLIP) over whole images, objects, interiors and silhouettes, the
 //! speed-vs-accuracy chart and `auto`, which picks for each object the cheapest variant within a tolerance.
 
+pub mod auto;
 mod bvh;
 pub mod chart;
 pub mod matching;

@@ -171,3 +171,72 @@ pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
         progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
     })
 }
+
+/// The auto command's choices.
+pub struct AutoRequest<'a> {
+    /// Scene name or file.
+    pub scene: &'a str,
+    /// Largest error per object.
+    pub tolerance: f64,
+    /// Error measure.
+    pub metric: Metric,
+    /// How an object's error is averaged.
+    pub weight: crate::accuracy::auto::Weight,
+    /// Reflection model of objects that declare none.
+    pub reflection: Reflection,
+    /// Image size.
+    pub size: (u32, u32),
+    /// Reference samples per pixel.
+    pub samples: u32,
+    /// Timed frames per candidate.
+    pub frames: u32,
+    /// Where to write the plan as a scene file.
+    pub out: Option<PathBuf>,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Validation layer.
+    pub validation: bool,
+}
+
+/// Plans a scene; returns the plan, the plan file written (if any) and the validation message count.
+pub fn auto(r: AutoRequest<'_>) -> anyhow::Result<(crate::accuracy::auto::Plan, Option<PathBuf>, u32)> {
+    if !(r.tolerance.is_finite() && r.tolerance > 0.0) {
+        bail!("--tolerance {} must be a number above 0 (e.g. 0.02 for FLIP, 0.01 for RMSE)", r.tolerance);
+    }
+    if r.frames == 0 {
+        bail!("--frames must be at least 1");
+    }
+    let samples_per_side = ReferenceRequest::samples_per_side_of(r.samples).map_err(anyhow::Error::msg)?;
+    if let Some(out) = &r.out {
+        if out.extension().is_none_or(|e| e != "toml") {
+            bail!("--out {} must end in .toml (the plan is a scene file)", out.display());
+        }
+        check_writable(out)?;
+    }
+    let (path, text) = Scene::source(r.scene)?;
+    let scene = Scene::open(r.scene)?;
+    let (plan, messages) = crate::accuracy::auto::run(&crate::accuracy::auto::AutoOptions {
+        scene,
+        tolerance: r.tolerance,
+        metric: r.metric,
+        weight: r.weight,
+        reflection: r.reflection,
+        size: r.size,
+        samples_per_side,
+        frames: r.frames,
+        device: r.device,
+        validation: r.validation,
+        progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    })?;
+    let written = match &r.out {
+        Some(out) => {
+            let dir = path.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
+            let file = plan.apply_to_scene_file(&text, &dir)?;
+            crate::util::write_atomic(out, file.as_bytes())
+                .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", out.display()))?;
+            Some(out.clone())
+        }
+        None => None,
+    };
+    Ok((plan, written, messages))
+}

@@ -2,7 +2,9 @@
 
 mod accuracy;
 
-pub use accuracy::{ChartRequest, CompareOptions, ReferenceOptions, chart_options, compare, reference};
+pub use accuracy::{
+    AutoRequest, ChartRequest, CompareOptions, ReferenceOptions, auto, chart_options, compare, reference,
+};
 
 use std::path::PathBuf;
 

@@ -252,7 +252,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             let material = overridden(Material::default(), &spec.material);
             let name = default_name(shape.name());
             let shape = Some((shape, t.unwrap_or(shape.default_tessellation())));
-            Ok(vec![Object { name, mesh: Arc::new(mesh), transform, material, variant, texture, shape }])
+            Ok(vec![Object { name, mesh: Arc::new(mesh), transform, material, variant, texture, shape, entry: index }])
         }
         (None, Some(file)) => {
             if spec.tessellation.is_some() {
@@ -273,6 +273,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                     variant,
                     texture: texture.clone().or(part.texture),
                     shape: None,
+                    entry: index,
                 })
                 .collect())
         }

@@ -79,6 +79,8 @@ pub struct Object {
     pub texture: Option<Arc<Texture>>,
     /// The procedural shape and tessellation the mesh was made from (the demo re-tessellates these).
     pub shape: Option<(Shape, u32)>,
+    /// Which `[[object]]` table of the scene file it came from, counted from 0 (an OBJ file's parts share one).
+    pub entry: usize,
 }
 
 impl Object {
@@ -138,6 +140,16 @@ impl Scene {
             }
         }
         Ok(())
+    }
+
+    /// The path and text of a built-in scene (`default`) or a scene file: what [`Scene::open`] parses.
+    pub fn source(name_or_path: &str) -> Result<(PathBuf, String), SceneError> {
+        if name_or_path == "default" {
+            return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
+        }
+        let path = Path::new(name_or_path);
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
+        Ok((path.to_path_buf(), text))
     }
 
     /// A built-in scene by name (`default`), or a scene file by path.

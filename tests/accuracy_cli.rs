@@ -1,0 +1,189 @@
+//! `reference`, `compare`, `chart` and `auto` as a user runs them, including their bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use shadelab::capture::{FloatImage, Rgba8Image};
+
+fn shadelab(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-accuracy-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn under_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+fn has_device(dir: &Path) -> bool {
+    let ok = shadelab(dir, &["devices"]).status.success();
+    assert!(ok || !under_ci(), "CI=true but `shadelab devices` finds no Vulkan device");
+    ok
+}
+
+fn assets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes")
+}
+
+#[test]
+fn reference_writes_png_and_exr_and_compare_of_an_image_with_itself_is_zero() {
+    let dir = temp_dir("reference");
+    for out in ["r.png", "r.exr"] {
+        let o = shadelab(&dir, &["reference", "--size", "160x120", "--samples", "4", "--out", out]);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+    }
+    let exr = FloatImage::read(&dir.join("r.exr")).unwrap();
+    assert_eq!((exr.width, exr.height), (160, 120));
+    assert!(exr.pixels.iter().any(|p| p[0] > 1.0), "the default scene's highlight stays above 1 in the EXR");
+    let png = Rgba8Image::read_png(&dir.join("r.png")).unwrap();
+    assert_eq!(exr.to_srgb8(), png, "the PNG is the EXR encoded to sRGB");
+    let o = shadelab(&dir, &["compare", "r.exr", "r.exr", "--scene", "default", "--map", "map.png", "--json"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["all"]["rmse"], 0.0);
+    assert_eq!(report["all"]["flip"], 0.0);
+    assert_eq!(report["objects"].as_array().unwrap().len(), 2);
+    assert!(Rgba8Image::read_png(&dir.join("map.png")).is_ok());
+    // The PNG against the EXR: only the 8-bit rounding and the clamped highlight differ.
+    let o = shadelab(&dir, &["compare", "r.exr", "r.png", "--max-flip", "0.01"]);
+    assert!(o.status.success(), "{}{}", text(&o.stdout), text(&o.stderr));
+}
+
+#[test]
+fn compare_bad_input_gets_clear_errors() {
+    let dir = temp_dir("compare-bad");
+    let small = FloatImage { width: 2, height: 2, pixels: vec![[0.5, 0.5, 0.5, 1.0]; 4] };
+    let wide = FloatImage { width: 4, height: 1, pixels: vec![[0.5, 0.5, 0.5, 1.0]; 4] };
+    small.write(&dir.join("a.png")).unwrap();
+    wide.write(&dir.join("b.exr")).unwrap();
+    std::fs::write(dir.join("garbage.png"), b"not a png").unwrap();
+    let cases: [(&[&str], &str); 6] = [
+        (&["compare", "a.png", "b.exr"], "differ in size"),
+        (&["compare", "a.png", "missing.png"], "cannot read"),
+        (&["compare", "a.png", "garbage.png"], "not a readable PNG"),
+        (&["compare", "a.png", "a.jpg"], ".png"),
+        (&["compare", "a.png", "a.png", "--object", "ball"], "needs --scene"),
+        (&["compare", "a.png", "a.png", "--max-flip", "NaN"], "finite"),
+    ];
+    for (args, expected) in cases {
+        let o = shadelab(&dir, args);
+        assert_eq!(o.status.code(), Some(1), "{args:?} should fail: {}", text(&o.stdout));
+        let e = text(&o.stderr);
+        assert!(e.contains(expected), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{args:?}: {e}");
+    }
+    let o = shadelab(&dir, &["compare", "a.png", "a.png", "--scene", "default", "--object", "ball"]);
+    assert!(text(&o.stderr).contains("no object \"ball\"") && text(&o.stderr).contains("sphere"));
+    let o = shadelab(&dir, &["reference", "--samples", "5"]);
+    assert!(text(&o.stderr).contains("square number"), "{}", text(&o.stderr));
+}
+
+#[test]
+fn auto_rejects_a_tolerance_that_is_not_positive() {
+    let dir = temp_dir("auto-bad");
+    for t in ["0", "-1", "NaN", "inf"] {
+        let o = shadelab(&dir, &["auto", &format!("--tolerance={t}")]);
+        assert_eq!(o.status.code(), Some(1), "{t}");
+        assert!(text(&o.stderr).contains("--tolerance"), "{t}: {}", text(&o.stderr));
+    }
+    let o = shadelab(&dir, &["auto", "--tolerance", "0.02", "--out", "plan.txt"]);
+    assert!(text(&o.stderr).contains(".toml"), "{}", text(&o.stderr));
+}
+
+#[test]
+fn chart_quick_runs_end_to_end_and_writes_its_files() {
+    let dir = temp_dir("chart");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let o = shadelab(&dir, &["chart", "--quick", "--out", "out"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for f in ["chart.json", "chart.csv", "chart.svg", "chart.png", "triangles.svg", "triangles.png"] {
+        let meta = std::fs::metadata(dir.join("out").join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(meta.len() > 100, "{f} is nearly empty");
+    }
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("out/chart.json")).unwrap()).unwrap();
+    let points = report["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3 * 15, "3 tessellations × 15 variants");
+    assert!(points.iter().any(|p| p["frontier"] == true));
+    let flip = |variant: &str, tess: &str| {
+        points.iter().find(|p| p["variant"] == variant && p["tessellation"] == tess).unwrap()["error"]["flip"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(flip("phong/blinn-phong", "128") < flip("phong/blinn-phong", "8"));
+    // Matching the parameters brings Blinn-Phong closer to Cook-Torrance.
+    let model = report["model_error"].as_array().unwrap();
+    let blinn = model.iter().find(|m| m["reflection"] == "blinn-phong").unwrap();
+    assert!(blinn["matched"]["rmse"].as_f64().unwrap() < blinn["unmatched"]["rmse"].as_f64().unwrap());
+    assert!(text(&o.stdout).contains("Pareto frontier"));
+}
+
+/// One plan: (object name → (variant, tessellation)), the plan and baseline times.
+fn plan(dir: &Path, weight: &str, tolerance: &str) -> (serde_json::Value, String) {
+    let scene = assets().join("auto-fixture.toml");
+    let args = [
+        "auto",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--tolerance",
+        tolerance,
+        "--weight",
+        weight,
+        "--size",
+        "400x300",
+        "--frames",
+        "5",
+        "--out",
+        "plan.toml",
+        "--json",
+    ];
+    let o = shadelab(dir, &args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let json = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    (json, std::fs::read_to_string(dir.join("plan.toml")).unwrap())
+}
+
+fn choice<'a>(plan: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    plan["choices"].as_array().unwrap().iter().find(|c| c["name"] == name).unwrap()
+}
+
+#[test]
+fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
+    let dir = temp_dir("auto");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let (p, file) = plan(&dir, "object", "0.02");
+    for c in p["choices"].as_array().unwrap() {
+        assert_eq!(c["within_tolerance"], true, "{c}");
+        assert!(c["error"].as_f64().unwrap() <= 0.02, "{c}");
+    }
+    let tess = |name: &str| choice(&p, name)["tessellation"].as_u64().unwrap();
+    assert_eq!(tess("matte cube"), 1, "the cube's faces are exact at one subdivision");
+    let glossy = choice(&p, "glossy sphere")["variant"].as_str().unwrap();
+    assert!(glossy.starts_with("phong/"), "the glossy highlight needs per-pixel shading, got {glossy}");
+    let matte = choice(&p, "matte sphere")["variant"].as_str().unwrap();
+    assert!(!matte.starts_with("flat/"), "flat shading of a smooth sphere is visibly faceted, got {matte}");
+    assert!(p["plan_ms"].as_f64().unwrap() < p["baseline_ms"].as_f64().unwrap());
+    assert!(file.contains("interp = ") && file.contains("reflect = "), "{file}");
+    let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
+    assert!(o.status.success(), "the plan is a scene file render accepts: {}", text(&o.stderr));
+
+    let (p, _) = plan(&dir, "image", "0.004");
+    let (near, far) = (choice(&p, "matte sphere"), choice(&p, "distant sphere"));
+    assert!(
+        far["triangles"].as_u64().unwrap() < near["triangles"].as_u64().unwrap(),
+        "the small distant sphere gets fewer triangles: {far} vs {near}"
+    );
+}
