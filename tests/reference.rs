@@ -106,8 +106,8 @@ fn phong_interpolation_of_a_fine_sphere_matches_the_reference_in_display_and_lin
             let (display_worst, linear_worst, n) = interior_errors(&exact, &image);
             assert!(n > 10_000, "{n} interior pixels");
             assert!(display_worst <= 1.0 / 255.0, "{reflection}: display error {:.2}/255", display_worst * 255.0);
-            // Linear light, unclamped: within 1 % of the value (or of 1 below 1), highlights above 1 included.
-            assert!(linear_worst <= 0.01, "{reflection}: relative linear error {linear_worst:.5}");
+            // Linear light, unclamped: within 0.2 % of the value (of 1 below 1), highlights above 1 included.
+            assert!(linear_worst <= 0.002, "{reflection}: relative linear error {linear_worst:.5}");
             eprintln!("{reflection}: {n} px, display {:.3}/255, linear {linear_worst:.5}", display_worst * 255.0);
         }
     });

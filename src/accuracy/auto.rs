@@ -240,8 +240,11 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             let best = errors[u].iter().copied().min_by(|a, b| a.2.total_cmp(&b.2)).expect("candidates");
             feasible.push(best);
         }
+        // Two passes over the levels, the second in reverse, keeping each candidate's lower median: drift
+        // between the per-level batches then falls on every level alike.
         let mut timed: Vec<(Variant, usize, f64, f64, f64)> = Vec::new();
-        for level in 0..levels {
+        let order: Vec<usize> = (0..levels).chain((0..levels).rev()).collect();
+        for level in order {
             let at: Vec<&(Variant, usize, f64)> = feasible.iter().filter(|c| c.1 == level).collect();
             if at.is_empty() {
                 continue;
@@ -255,7 +258,11 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             for (c, s) in at.iter().zip(samples) {
                 let (median, p95) =
                     crate::bench::report::median_p95(&s.gpu_ms).unwrap_or((f64::INFINITY, f64::INFINITY));
-                timed.push((c.0, c.1, c.2, median, p95));
+                match timed.iter_mut().find(|t| t.0 == c.0 && t.1 == c.1) {
+                    Some(t) if median < t.3 => (t.3, t.4) = (median, p95),
+                    Some(_) => {}
+                    None => timed.push((c.0, c.1, c.2, median, p95)),
+                }
             }
         }
         for c in &timed {
