@@ -38,8 +38,8 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}-reference-{}.png", scene.name, options.reflection)));
-    ImageKind::of(&out)?;
     check_writable(&out)?;
+    ImageKind::of(&out)?;
     let start = std::time::Instant::now();
     let renderer = ReferenceRenderer::new(&scene);
     let request = ReferenceRequest {

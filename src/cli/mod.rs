@@ -68,8 +68,8 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     let out = options.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!("{}-{}-{}.png", scene.name, options.interpolation, options.reflection))
     });
-    let kind = ImageKind::of(&out)?;
     check_writable(&out)?;
+    let kind = ImageKind::of(&out)?;
     let ctx = Context::new(&ContextOptions {
         validation: options.validation,
         device: options.device.clone(),
