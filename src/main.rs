@@ -333,7 +333,7 @@ fn reference(args: ReferenceArgs) -> anyhow::Result<()> {
 }
 
 fn compare(args: CompareArgs) -> anyhow::Result<()> {
-    let text = cli::compare(&cli::CompareOptions {
+    let (text, exceeded) = cli::compare(&cli::CompareOptions {
         reference: args.reference,
         test: args.test,
         map: args.map,
@@ -344,7 +344,10 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
         json: args.json,
     })?;
     print!("{text}");
-    Ok(())
+    match exceeded {
+        Some(bound) => anyhow::bail!(bound),
+        None => Ok(()),
+    }
 }
 
 fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> anyhow::Result<()> {

@@ -129,7 +129,7 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
     assert!(text(&o.stdout).contains("Pareto frontier"));
 }
 
-/// One plan: (object name → (variant, tessellation)), the plan and baseline times.
+/// `auto` on the fixture: its JSON report and the plan file it wrote.
 fn plan(dir: &Path, weight: &str, tolerance: &str) -> (serde_json::Value, String) {
     let scene = assets().join("auto-fixture.toml");
     let args = [

@@ -141,7 +141,8 @@ fn simplicity(v: Variant) -> (u32, u32) {
     (v.interpolation.value(), if v.reflection == Reflection::Lambert { 0 } else { 1 + v.reflection.value() })
 }
 
-/// `scene` with every shape of the objects `which` accepts at `level`, and their variants set by `variant`.
+/// `scene` with each object's shape at the tessellation level `level` gives it (none: as it is) and its variant
+/// fixed to what `variant` gives (none: the render's).
 fn configured(
     scene: &Scene,
     level: impl Fn(usize) -> Option<usize>,
@@ -150,9 +151,7 @@ fn configured(
     let mut scene = scene.clone();
     for (i, o) in scene.objects.iter_mut().enumerate() {
         if let (Some((shape, _)), Some(l)) = (o.shape, level(i)) {
-            let t = level_tessellation(shape, l);
-            o.mesh = std::sync::Arc::new(shape.mesh(Some(t)));
-            o.shape = Some((shape, t));
+            o.retessellate(level_tessellation(shape, l));
         }
         o.variant = variant(i).map_or(VariantOverride::default(), VariantOverride::from);
     }
@@ -164,12 +163,7 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
         bail!("--tolerance {} must be a number above 0 (e.g. 0.02 for FLIP)", options.tolerance);
     }
-    let ctx = Context::new(&ContextOptions {
-        validation: options.validation,
-        device: options.device.clone(),
-        pipeline_cache: None,
-        window: None,
-    })?;
+    let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let messages = ctx.message_counts();
     let scene = &options.scene;
     let mut units: Vec<Unit> = Vec::new();
@@ -215,9 +209,13 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     };
     // errors[unit] = (variant, level, error)
     let mut errors: Vec<Vec<(Variant, usize, f64)>> = vec![Vec::new(); units.len()];
+    // triangles[level][object]
+    let mut triangles: Vec<Vec<u64>> = Vec::new();
     bar.set_message("measuring the candidates' errors");
     for level in 0..levels {
-        let mut renderer = HeadlessRenderer::new(&ctx, configured(scene, |_| Some(level), |_| None))?;
+        let at_level = configured(scene, |_| Some(level), |_| None);
+        triangles.push(at_level.objects.iter().map(|o| o.mesh.triangle_count() as u64).collect());
+        let mut renderer = HeadlessRenderer::new(&ctx, at_level)?;
         for &variant in &variants {
             let image = renderer.render_float(&RenderRequest::new(variant, w, h))?;
             let difference = Difference::new(&reference.image, &image)?;
@@ -278,14 +276,7 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             .expect("at least one candidate");
         let first = &scene.objects[unit.objects[0]];
         let tessellation = first.shape.map(|(shape, _)| level_tessellation(shape, pick.1));
-        let triangles = unit
-            .objects
-            .iter()
-            .map(|&o| match scene.objects[o].shape {
-                Some((shape, _)) => shape.mesh(Some(level_tessellation(shape, pick.1))).triangle_count() as u64,
-                None => scene.objects[o].mesh.triangle_count() as u64,
-            })
-            .sum();
+        let triangles = unit.objects.iter().map(|&o| triangles[pick.1][o]).sum();
         choices.push(Choice {
             entry: unit.entry,
             name: first.name.clone(),

@@ -114,12 +114,7 @@ pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec
 
 /// Runs the sweep.
 pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
-    let ctx = Context::new(&ContextOptions {
-        validation: options.validation,
-        device: options.device.clone(),
-        pipeline_cache: None,
-        window: None,
-    })?;
+    let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let messages = ctx.message_counts();
     let total = options.tessellations.len() * Variant::all().count();
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };

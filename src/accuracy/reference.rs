@@ -184,11 +184,6 @@ impl ReferenceRenderer {
         Self { scene: scene.clone(), casters, env: Environment::of(scene) }
     }
 
-    /// The scene being rendered.
-    pub fn scene(&self) -> &Scene {
-        &self.scene
-    }
-
     /// Renders the scene.
     pub fn render(&self, request: &ReferenceRequest) -> Reference {
         let (w, h) = (request.width as usize, request.height as usize);

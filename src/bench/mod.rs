@@ -9,7 +9,6 @@ pub mod report;
 mod runner;
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::{Instant, SystemTime};
 
 use anyhow::Context as _;
@@ -57,10 +56,7 @@ pub fn retessellate(scene: &Scene, t: Option<u32>) -> Scene {
     let mut scene = scene.clone();
     if let Some(t) = t {
         for o in &mut scene.objects {
-            if let Some((shape, _)) = o.shape {
-                o.mesh = Arc::new(shape.mesh(Some(t)));
-                o.shape = Some((shape, t));
-            }
+            o.retessellate(t);
         }
     }
     scene
@@ -72,12 +68,7 @@ fn triangles(scene: &Scene) -> u64 {
 
 /// Runs the sweep and returns the report (the validation message count is checked by the caller).
 pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
-    let ctx = Context::new(&ContextOptions {
-        validation: options.validation,
-        device: options.device.clone(),
-        pipeline_cache: None,
-        window: None,
-    })?;
+    let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let started = Instant::now();
     let mut runner = Runner::new(&ctx)?;
     let meta = meta(&ctx, options, runner.has_timestamps());

@@ -76,8 +76,8 @@ pub struct CompareOptions {
     pub json: bool,
 }
 
-/// Compares two image files; returns the report text, and an error when a `--max-*` bound is exceeded.
-pub fn compare(options: &CompareOptions) -> anyhow::Result<String> {
+/// Compares two image files; returns the report text and, when a `--max-*` bound is exceeded, what was exceeded.
+pub fn compare(options: &CompareOptions) -> anyhow::Result<(String, Option<String>)> {
     for (name, bound) in [("--max-flip", options.max_flip), ("--max-rmse", options.max_rmse)] {
         if let Some(b) = bound.filter(|b| !b.is_finite() || *b < 0.0) {
             bail!("{name} {b} must be a finite number ≥ 0");
@@ -111,15 +111,12 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<String> {
     }
     let text = if options.json { serde_json::to_string_pretty(&comparison)? + "\n" } else { comparison.table() };
     let all = &comparison.all;
-    if let Some(b) = options.max_flip.filter(|b| all.flip > *b) {
-        print!("{text}");
-        bail!("FLIP mean {:.6} is above --max-flip {b}", all.flip);
-    }
-    if let Some(b) = options.max_rmse.filter(|b| all.rmse > *b) {
-        print!("{text}");
-        bail!("RMSE {:.6} is above --max-rmse {b}", all.rmse);
-    }
-    Ok(text)
+    let exceeded = if let Some(b) = options.max_flip.filter(|b| all.flip > *b) {
+        Some(format!("FLIP mean {:.6} is above --max-flip {b}", all.flip))
+    } else {
+        options.max_rmse.filter(|b| all.rmse > *b).map(|b| format!("RMSE {:.6} is above --max-rmse {b}", all.rmse))
+    };
+    Ok((text, exceeded))
 }
 
 /// The chart command's choices, before they are checked.

@@ -95,7 +95,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
 /// Fails early, before any GPU work, when the output's folder is missing or the path is a folder.
 pub(crate) fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
     if out.is_dir() {
-        anyhow::bail!("output {} is a folder — give a file name ending in .png", out.display());
+        anyhow::bail!("output {} is a folder — give a file name", out.display());
     }
     let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     let meta = std::fs::metadata(parent).with_context(|| {

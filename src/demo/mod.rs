@@ -213,12 +213,8 @@ impl App {
             Action::Tessellation(step) => {
                 let mut changed = false;
                 for o in &mut self.scene.objects {
-                    if let Some((shape, t)) = o.shape {
-                        let t =
-                            if step > 0 { t.saturating_mul(2) } else { t / 2 }.clamp(1, crate::scene::MAX_TESSELLATION);
-                        o.shape = Some((shape, t));
-                        o.mesh = Arc::new(shape.mesh(Some(t)));
-                        changed = true;
+                    if let Some((_, t)) = o.shape {
+                        changed |= o.retessellate(if step > 0 { t.saturating_mul(2) } else { t / 2 });
                     }
                 }
                 if changed {

@@ -88,6 +88,16 @@ impl Object {
     pub fn normal_matrix(&self) -> Mat3 {
         Mat3::from_mat4(self.transform).inverse().transpose()
     }
+
+    /// Rebuilds a procedural shape's mesh at tessellation `t` (clamped to 1..=[`MAX_TESSELLATION`]); returns
+    /// false, changing nothing, for meshes from files.
+    pub fn retessellate(&mut self, t: u32) -> bool {
+        let Some((shape, _)) = self.shape else { return false };
+        let t = t.clamp(1, MAX_TESSELLATION);
+        self.mesh = Arc::new(shape.mesh(Some(t)));
+        self.shape = Some((shape, t));
+        true
+    }
 }
 
 /// A complete scene.

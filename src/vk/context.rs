@@ -50,6 +50,14 @@ pub struct ContextOptions {
     pub window: Option<WindowHandles>,
 }
 
+impl ContextOptions {
+    /// A context without a window or a pipeline-cache file (benchmarks and sweeps, where the cache would only
+    /// blur timings).
+    pub fn headless(validation: bool, device: DeviceSelector) -> Self {
+        Self { validation, device, pipeline_cache: None, window: None }
+    }
+}
+
 /// The limits that decide whether a scene fits this device (checked before upload, so an oversized mesh is a
 /// clear error rather than a failed allocation or a validation error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
