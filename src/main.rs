@@ -82,6 +82,10 @@ struct RenderArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = cli::parse_size)]
     size: (u32, u32),
+    /// Samples per pixel (MSAA, averaged): 1 = off, or a count the device offers (lavapipe: 4). Default: the
+    /// scene's `msaa`, else 1.
+    #[arg(long, value_parser = parse::<shadelab::render::Samples>)]
+    msaa: Option<shadelab::render::Samples>,
     /// Output .png (8-bit sRGB) or .exr (linear float) (default: <scene>-<interp>-<reflect>.png here).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -259,6 +263,10 @@ struct BenchArgs {
     /// A small, fast sweep (2 variants unless --variants names them, 160x120, 3 frames) to check the command.
     #[arg(long)]
     quick: bool,
+    /// Sections to run, comma-separated: draw (the timed sweep), creation (pipeline building), capture
+    /// (readback and PNG cost). `--only draw` makes a sweep of draws fast.
+    #[arg(long, value_delimiter = ',', default_value = "draw,creation,capture", value_enum)]
+    only: Vec<shadelab::bench::Section>,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -309,6 +317,7 @@ fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow:
         reflection: args.view.reflect,
         terms: args.terms,
         size: args.size,
+        msaa: args.msaa,
         out: args.out,
         device,
         validation,
@@ -447,6 +456,7 @@ fn bench(args: BenchArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
         frames: args.frames,
         warmup: args.warmup,
         quick: args.quick,
+        sections: args.only,
         device,
         // Validation distorts timings: off unless asked for.
         validation: matches!(validation, Some(OnOff::On)),

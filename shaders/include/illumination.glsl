@@ -122,7 +122,9 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms)
         lit.base += m.ambient.rgb * frame.ambient.rgb;
     }
     vec3 t = REFLECTION == REFLECT_SCHLICK ? tangent_frame(n, tangent.xyz) : vec3(0.0);
-    uint count = min(frame.counts.x, MAX_LIGHTS);
+    // A constant trip count: the loop unrolls when the pipeline is built. (A count read from the uniform block
+    // made lavapipe re-inline and recompile the vertex-lit pipelines at every bind; docs/models.md.)
+    uint count = min(LIGHT_COUNT, MAX_LIGHTS);
     for (uint k = 0u; k < count; ++k) {
         Light light = frame.lights[k];
         vec3 lv = light.position.xyz - light.position.w * position;

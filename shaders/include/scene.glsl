@@ -32,7 +32,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 view_proj;
     vec4 eye;       // xyz camera position
     vec4 ambient;   // rgb S_amb
-    uvec4 counts;   // x number of lights in use
+    uvec4 counts;   // x number of lights in use (the shaders take it as LIGHT_COUNT; kept for layout and tools)
     Light lights[MAX_LIGHTS];
 } frame;
 

@@ -40,4 +40,8 @@ layout(constant_id = 1) const uint REFLECTION = REFLECT_BLINN_PHONG;
 layout(constant_id = 2) const uint OUTPUT = OUTPUT_SHADE;
 #endif
 
+// The number of lights the scene has (0 to MAX_LIGHTS): a specialization constant in every build way, so no
+// loop bound is read from memory at draw time.
+layout(constant_id = 3) const uint LIGHT_COUNT = 1u;
+
 #endif

@@ -39,6 +39,8 @@ pub struct BenchOptions {
     pub frames: u32,
     /// Frames rendered first, unmeasured.
     pub warmup: u32,
+    /// Run the timed sweep of draws.
+    pub draw: bool,
     /// Measure pipeline creation (cold and warm cache).
     pub creation: bool,
     /// Sizes for the capture-cost measurement (empty: skip).
@@ -49,6 +51,17 @@ pub struct BenchOptions {
     pub validation: bool,
     /// Show a progress bar on stderr.
     pub progress: bool,
+}
+
+/// The parts of a bench run (`--only`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Section {
+    /// The timed sweep of draws.
+    Draw,
+    /// Pipeline creation with a cold and a warm cache.
+    Creation,
+    /// Frames per second with readback and PNG encoding.
+    Capture,
 }
 
 /// The scene with every procedural shape at tessellation `t`.
@@ -72,13 +85,13 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
     let started = Instant::now();
     let mut runner = Runner::new(&ctx)?;
     let meta = meta(&ctx, options, runner.has_timestamps());
-    let total = options.tessellations.len() * options.sizes.len();
+    let total = if options.draw { options.tessellations.len() * options.sizes.len() } else { 0 };
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} places {msg} ({elapsed})").expect("a valid template"),
     );
     let mut rows = Vec::new();
-    for &t in &options.tessellations {
+    for &t in options.tessellations.iter().filter(|_| options.draw) {
         let scene = retessellate(&options.scene, t);
         runner.load(&scene)?;
         let tess = t.map_or("scene".to_string(), |t| t.to_string());
@@ -185,7 +198,7 @@ fn creation(options: &BenchOptions) -> anyhow::Result<Creation> {
             window: None,
         })?;
         let mut pass = crate::render::ForwardPass::new(&ctx)?;
-        pass.prepare_all(crate::capture::TargetFormat::Srgb8.vk())?;
+        pass.prepare_all(&options.scene, crate::capture::TargetFormat::Srgb8.vk())?;
         Ok((pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count()))
     };
     let (cold_ms, pipelines) = build(&path)?;

@@ -29,7 +29,8 @@ pub struct Sample {
 
 /// Renders frames offscreen and times them.
 pub struct Runner {
-    target: Option<Offscreen>,
+    /// One target per sample count in use, all of the last measured size.
+    targets: Vec<Offscreen>,
     gpu: Option<GpuScene>,
     pass: ForwardPass,
     timestamps: Option<TimestampPool>,
@@ -42,7 +43,7 @@ impl Runner {
     /// A runner on `ctx`.
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
         Ok(Self {
-            target: None,
+            targets: Vec::new(),
             gpu: None,
             pass: ForwardPass::new(ctx)?,
             timestamps: TimestampPool::new(ctx, 1)?,
@@ -87,11 +88,11 @@ impl Runner {
         frames: u32,
     ) -> Result<Vec<Sample>> {
         let extent = vk::Extent2D { width: size.0, height: size.1 };
-        if self.target.as_ref().is_none_or(|t| t.extent() != extent) {
-            self.target = None;
-            self.target = Some(Offscreen::new(&self.ctx, size.0, size.1, TargetFormat::Srgb8)?);
-        }
+        self.targets.retain(|t| t.extent() == extent);
         for s in settings {
+            if !self.targets.iter().any(|t| t.samples == s.samples) {
+                self.targets.push(Offscreen::new(&self.ctx, size.0, size.1, TargetFormat::Srgb8, s.samples)?);
+            }
             self.pass.prepare(scene, s)?;
         }
         let gpu = self.gpu.as_mut().expect("load() before measure()");
@@ -121,7 +122,7 @@ impl Runner {
 
     fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {
         let device = self.ctx.device().clone();
-        let target = self.target.as_ref().expect("made in measure()");
+        let target = self.targets.iter().find(|t| t.samples == settings.samples).expect("made in measure_many()");
         let gpu = self.gpu.as_ref().expect("load() before measure()");
         self.commands.begin()?;
         let cmd = self.commands.raw;

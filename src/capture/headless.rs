@@ -9,7 +9,7 @@ use super::image::{FloatImage, Rgba8Image};
 use super::target::{Offscreen, TargetFormat};
 use crate::render::gpu::FrameUniforms;
 use crate::render::scope;
-use crate::render::{DrawSettings, ForwardPass, GpuScene};
+use crate::render::{DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
 use crate::shading::{Build, Output, Terms, Variant};
 use crate::vk::{Commands, Context, Error, Result};
@@ -29,12 +29,22 @@ pub struct RenderRequest {
     pub height: u32,
     /// How the pipelines pick the variant ([`Build::Spec`] unless comparing build ways).
     pub build: Build,
+    /// Samples per pixel (MSAA, resolved by averaging).
+    pub samples: Samples,
 }
 
 impl RenderRequest {
-    /// The full equation, shaded, at `width` × `height`.
+    /// The full equation, shaded, at `width` × `height`, one sample per pixel.
     pub fn new(variant: Variant, width: u32, height: u32) -> Self {
-        Self { variant, terms: Terms::ALL, output: Output::Shade, width, height, build: Build::Spec }
+        Self {
+            variant,
+            terms: Terms::ALL,
+            output: Output::Shade,
+            width,
+            height,
+            build: Build::Spec,
+            samples: Samples::ONE,
+        }
     }
 }
 
@@ -82,11 +92,13 @@ impl HeadlessRenderer {
 
     fn render(&mut self, request: &RenderRequest, format: TargetFormat) -> Result<&[u8]> {
         let reuse = self.target.as_ref().is_some_and(|t| {
-            t.format == format && t.extent() == vk::Extent2D { width: request.width, height: request.height }
+            t.format == format
+                && t.samples == request.samples
+                && t.extent() == vk::Extent2D { width: request.width, height: request.height }
         });
         if !reuse {
             self.target = None;
-            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, format)?);
+            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, format, request.samples)?);
         }
         let settings = DrawSettings {
             variant: request.variant,
@@ -94,6 +106,7 @@ impl HeadlessRenderer {
             terms: request.terms,
             color_format: format.vk(),
             build: request.build,
+            samples: request.samples,
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;

@@ -5,8 +5,8 @@ use std::sync::Arc;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::render::DEPTH_FORMAT;
 use crate::render::scope::Attachments;
+use crate::render::{DEPTH_FORMAT, Samples};
 use crate::vk::{Buffer, Context, Error, Image, Result};
 
 /// Formats an offscreen target can have.
@@ -36,21 +36,26 @@ impl TargetFormat {
     }
 }
 
-/// Images and readback buffer of one size and format.
+/// Images and readback buffer of one size, format and sample count.
 pub struct Offscreen {
-    /// Colour attachment, copied out after rendering.
+    /// Colour attachment (with MSAA the resolve target), copied out after rendering.
     pub color: Image,
-    /// Depth attachment.
+    /// With MSAA: the multisampled colour attachment drawn into.
+    pub multisampled: Option<Image>,
+    /// Depth attachment, with the target's sample count.
     pub depth: Image,
     /// Where the colour lands for the CPU.
     pub readback: Buffer,
     /// The colour format.
     pub format: TargetFormat,
+    /// Samples per pixel.
+    pub samples: Samples,
 }
 
 impl Offscreen {
-    /// Creates a target; sizes beyond the device's `maxImageDimension2D` are an error, not a validation failure.
-    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, format: TargetFormat) -> Result<Self> {
+    /// Creates a target; sizes beyond the device's `maxImageDimension2D` and sample counts it does not offer
+    /// are an error, not a validation failure.
+    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, format: TargetFormat, samples: Samples) -> Result<Self> {
         let max = ctx.properties.limits.max_image_dimension2_d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(Error::Invalid(format!(
@@ -58,6 +63,7 @@ impl Offscreen {
                 ctx.info.name
             )));
         }
+        samples.check(ctx, format.vk()).map_err(Error::Invalid)?;
         let extent = vk::Extent2D { width, height };
         let color = Image::new(
             ctx,
@@ -67,10 +73,18 @@ impl Offscreen {
             vk::ImageAspectFlags::COLOR,
             "offscreen colour",
         )?;
-        let depth = Image::new(
+        let multisampled = if samples.is_multisampled() {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
+            let aspect = vk::ImageAspectFlags::COLOR;
+            Some(Image::multisampled(ctx, extent, format.vk(), samples.vk(), usage, aspect, "offscreen MSAA colour")?)
+        } else {
+            None
+        };
+        let depth = Image::multisampled(
             ctx,
             extent,
             DEPTH_FORMAT,
+            samples.vk(),
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             vk::ImageAspectFlags::DEPTH,
             "offscreen depth",
@@ -78,7 +92,7 @@ impl Offscreen {
         let size = u64::from(width) * u64::from(height) * format.bytes_per_pixel();
         let readback =
             Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu, "readback")?;
-        Ok(Self { color, depth, readback, format })
+        Ok(Self { color, multisampled, depth, readback, format, samples })
     }
 
     /// Width and height.
@@ -93,6 +107,7 @@ impl Offscreen {
             color_view: self.color.view,
             depth: self.depth.raw,
             depth_view: self.depth.view,
+            multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
             extent: self.extent(),
         }
     }

@@ -33,6 +33,8 @@ pub struct RenderOptions {
     pub terms: Terms,
     /// Width and height.
     pub size: (u32, u32),
+    /// Samples per pixel; `None` takes the scene's `msaa` (1 unless it names one).
+    pub msaa: Option<crate::render::Samples>,
     /// Output `.png` (8-bit sRGB) or `.exr` (linear float); `None` derives `<scene>-<interp>-<reflect>.png`.
     pub out: Option<PathBuf>,
     /// Device choice.
@@ -76,6 +78,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         pipeline_cache: default_pipeline_cache(),
         window: None,
     })?;
+    let samples = options.msaa.unwrap_or(scene.msaa);
     let mut renderer = HeadlessRenderer::new(&ctx, scene)?;
     let request = RenderRequest {
         variant,
@@ -84,6 +87,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         width: options.size.0,
         height: options.size.1,
         build: Build::Spec,
+        samples,
     };
     match kind {
         ImageKind::Png => renderer.render_srgb8(&request)?.write_png(&out)?,
@@ -192,6 +196,8 @@ pub struct BenchRequest<'a> {
     pub warmup: u32,
     /// The small sweep.
     pub quick: bool,
+    /// Which sections run.
+    pub sections: Vec<crate::bench::Section>,
     /// Device choice.
     pub device: DeviceSelector,
     /// Validation layer.
@@ -226,6 +232,14 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         (frames, warmup) = (3, 1);
         capture_sizes = vec![(160, 120)];
     }
+    use crate::bench::Section;
+    if r.sections.is_empty() {
+        anyhow::bail!("--only names no section; valid: draw, creation, capture");
+    }
+    if !r.sections.contains(&Section::Capture) {
+        capture_sizes.clear();
+    }
+    let draw = r.sections.contains(&Section::Draw);
     Ok(BenchOptions {
         scene: Scene::open(r.scene)?,
         variants,
@@ -234,7 +248,8 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         sizes,
         frames,
         warmup,
-        creation: true,
+        creation: r.sections.contains(&Section::Creation),
+        draw,
         capture_sizes,
         device: r.device,
         validation: r.validation,

@@ -123,7 +123,7 @@ impl WindowRenderer {
         }
     }
 
-    fn rebuild(&mut self) -> Result<()> {
+    fn rebuild(&mut self, scene: &Scene) -> Result<()> {
         self.wait_idle();
         let old = self.swapchain.take();
         let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
@@ -141,7 +141,7 @@ impl WindowRenderer {
             self.stats.rebuilds += 1;
         }
         let before = self.pass.pipeline_count();
-        self.pass.prepare_all(swapchain.format)?;
+        self.pass.prepare_all(scene, swapchain.format)?;
         self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
         self.swapchain = Some(swapchain);
         self.stale = false;
@@ -161,7 +161,7 @@ impl WindowRenderer {
             return Ok(Drawn::Minimised);
         }
         if self.stale || self.swapchain.is_none() {
-            self.rebuild()?;
+            self.rebuild(scene)?;
         }
         let slot = self.current;
         let device = self.ctx.device().clone();
@@ -176,7 +176,7 @@ impl WindowRenderer {
         let (index, suboptimal) = match swapchain.acquire(acquired)? {
             Acquired::Image { index, suboptimal } => (index, suboptimal),
             Acquired::OutOfDate => {
-                self.rebuild()?;
+                self.rebuild(scene)?;
                 return Ok(Drawn::Rebuilt);
             }
         };
@@ -215,6 +215,7 @@ impl WindowRenderer {
             color_view: swapchain.views[index as usize],
             depth: self.depth.as_ref().expect("made with the swapchain").raw,
             depth_view: self.depth.as_ref().expect("made with the swapchain").view,
+            multisampled: None,
             extent,
         };
         self.frames[slot].commands.begin()?;

@@ -11,6 +11,7 @@ use ash::vk;
 
 use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
+use super::samples::Samples;
 use crate::scene::{Scene, Vertex};
 use crate::shading::{Build, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride};
 use crate::vk::{
@@ -31,6 +32,10 @@ pub struct PipelineKey {
     pub color_format: vk::Format,
     /// How the pipeline's shaders pick the variant.
     pub build: Build,
+    /// The scene's light count (LIGHT_COUNT).
+    pub lights: u32,
+    /// Samples per pixel of the attachments.
+    pub samples: Samples,
 }
 
 impl PipelineKey {
@@ -56,21 +61,25 @@ pub struct DrawSettings {
     pub color_format: vk::Format,
     /// How the pipelines are built ([`Build::Spec`] but in benchmarks).
     pub build: Build,
+    /// Samples per pixel of the target.
+    pub samples: Samples,
 }
 
 impl DrawSettings {
-    /// Shaded output of `variant` into `color_format`, built the designed way.
+    /// Shaded output of `variant` into a one-sample `color_format` target, built the designed way.
     pub fn shade(variant: Variant, terms: Terms, color_format: vk::Format) -> Self {
-        Self { variant, output: Output::Shade, terms, color_format, build: Build::Spec }
+        Self { variant, output: Output::Shade, terms, color_format, build: Build::Spec, samples: Samples::ONE }
     }
 
-    /// The pipeline `object` is drawn with.
-    pub fn key_for(&self, object_variant: VariantOverride) -> PipelineKey {
+    /// The pipeline an object with `object_variant` is drawn with in `scene`.
+    pub fn key_for(&self, scene: &Scene, object_variant: VariantOverride) -> PipelineKey {
         PipelineKey {
             variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
             build: self.build,
+            lights: scene.lights.len().min(crate::scene::MAX_LIGHTS) as u32,
+            samples: self.samples,
         }
     }
 }
@@ -193,21 +202,26 @@ impl ForwardPass {
         } else {
             key.variant
         };
-        let spec = SpecConstants::new(spec_variant, key.output);
+        // Every build way takes LIGHT_COUNT; the uber and separate modules declare no other constant, and map
+        // entries for constants a module does not declare have no effect.
+        let spec = SpecConstants::new(spec_variant, key.output, key.lights);
         let entries = SpecConstants::map_entries();
-        let uses_spec = matches!(key.build, Build::Spec | Build::Floor);
         let desc = GraphicsPipelineDesc {
             stages: &stages,
-            spec_data: if uses_spec { bytemuck::bytes_of(&spec) } else { &[] },
-            spec_entries: if uses_spec { &entries } else { &[] },
+            spec_data: bytemuck::bytes_of(&spec),
+            spec_entries: &entries,
             vertex_bindings: &Vertex::bindings(),
             vertex_attributes: &Vertex::attributes(),
             color_format: key.color_format,
             depth_format: DEPTH_FORMAT,
             cull: vk::CullModeFlags::BACK,
             front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+            samples: key.samples.vk(),
         };
-        let name = format!("forward {} {} {} {:?}", key.build, key.variant, key.output, key.color_format);
+        let name = format!(
+            "forward {} {} {} {:?} {} lights {}x",
+            key.build, key.variant, key.output, key.color_format, key.lights, key.samples
+        );
         let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
         self.creation_time += start.elapsed();
         let raw = pipeline.raw;
@@ -215,11 +229,12 @@ impl ForwardPass {
         Ok(raw)
     }
 
-    /// Builds the shaded pipelines of all 15 variants for `color_format` (the interactive demo does this up front,
-    /// so switching models only binds a pipeline).
-    pub fn prepare_all(&mut self, color_format: vk::Format) -> Result<()> {
+    /// Builds the shaded pipelines of all 15 variants for `scene` into one-sample `color_format` targets (the
+    /// interactive demo does this up front, so switching models only binds a pipeline).
+    pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format) -> Result<()> {
         for variant in Variant::all() {
-            self.ensure(PipelineKey { variant, output: Output::Shade, color_format, build: Build::Spec })?;
+            let settings = DrawSettings::shade(variant, Terms::ALL, color_format);
+            self.ensure(settings.key_for(scene, VariantOverride::default()))?;
         }
         Ok(())
     }
@@ -227,7 +242,7 @@ impl ForwardPass {
     /// Builds every pipeline the scene needs under `settings`.
     pub fn prepare(&mut self, scene: &Scene, settings: &DrawSettings) -> Result<()> {
         for object in &scene.objects {
-            self.ensure(settings.key_for(object.variant))?;
+            self.ensure(settings.key_for(scene, object.variant))?;
         }
         Ok(())
     }
@@ -268,7 +283,7 @@ impl ForwardPass {
             );
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
-                let key = settings.key_for(object.variant);
+                let key = settings.key_for(scene, object.variant);
                 let pipeline = self.pipelines[&key.canonical()].raw;
                 if bound != Some(pipeline) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);

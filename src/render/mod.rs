@@ -3,8 +3,10 @@
 pub mod forward;
 pub mod gpu;
 mod gpu_scene;
+mod samples;
 pub mod scope;
 mod texture;
 
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
+pub use samples::Samples;

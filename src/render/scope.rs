@@ -1,6 +1,8 @@
 //! The recording around a forward pass that the offscreen and the window paths share: layout transitions into
-//! the attachment layouts, `vkCmdBeginRendering` with cleared colour and depth, and after the pass an optional
-//! copy of the colour image into a host-visible buffer, leaving the image in the layout its consumer wants.
+//! the attachment layouts, `vkCmdBeginRendering` with cleared colour and depth (with MSAA, the pass draws into a
+//! multisampled colour image that the end of rendering resolves into the single-sample one), and after the
+//! pass an optional copy of the colour image into a host-visible buffer, leaving the image in the layout its
+//! consumer wants.
 
 use ash::vk;
 
@@ -9,14 +11,16 @@ use crate::vk::subresource_range;
 /// The images one pass draws into.
 #[derive(Debug, Clone, Copy)]
 pub struct Attachments {
-    /// Colour image.
+    /// The single-sample colour image the result lands in (read back or presented).
     pub color: vk::Image,
     /// Its view.
     pub color_view: vk::ImageView,
-    /// Depth image.
+    /// Depth image, with the pass's sample count.
     pub depth: vk::Image,
     /// Its view.
     pub depth_view: vk::ImageView,
+    /// With MSAA: the multisampled colour image and view drawn into, resolved (averaged) into `color`.
+    pub multisampled: Option<(vk::Image, vk::ImageView)>,
     /// Their size.
     pub extent: vk::Extent2D,
 }
@@ -32,13 +36,16 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 /// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
 /// The source stages order this after any earlier submission's use of the same images.
 pub fn begin(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, clear: [f32; 4]) {
-    let to_attachment = [
-        barrier(a.color, vk::ImageAspectFlags::COLOR)
+    let color_barrier = |image| {
+        barrier(image, vk::ImageAspectFlags::COLOR)
             .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
             .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
             .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
             .old_layout(vk::ImageLayout::UNDEFINED)
-            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+    };
+    let mut to_attachment = vec![
+        color_barrier(a.color),
         barrier(a.depth, vk::ImageAspectFlags::DEPTH)
             .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
             .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
@@ -51,12 +58,24 @@ pub fn begin(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, clea
             .old_layout(vk::ImageLayout::UNDEFINED)
             .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
     ];
-    let color_attachment = [vk::RenderingAttachmentInfo::default()
-        .image_view(a.color_view)
+    let color = vk::RenderingAttachmentInfo::default()
         .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
         .load_op(vk::AttachmentLoadOp::CLEAR)
-        .store_op(vk::AttachmentStoreOp::STORE)
-        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
+        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } });
+    let color = match a.multisampled {
+        // The samples are only needed until the resolve at the end of rendering.
+        Some((image, view)) => {
+            to_attachment.push(color_barrier(image));
+            color
+                .image_view(view)
+                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+                .resolve_image_view(a.color_view)
+                .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        }
+        None => color.image_view(a.color_view).store_op(vk::AttachmentStoreOp::STORE),
+    };
+    let color_attachment = [color];
     let depth_attachment = vk::RenderingAttachmentInfo::default()
         .image_view(a.depth_view)
         .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)

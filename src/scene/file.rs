@@ -20,6 +20,7 @@ struct SceneFile {
     name: Option<String>,
     ambient: Option<[f32; 3]>,
     background: Option<[f32; 3]>,
+    msaa: Option<crate::render::Samples>,
     camera: CameraSpec,
     #[serde(default, rename = "light")]
     lights: Vec<toml::Spanned<LightSpec>>,
@@ -171,6 +172,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         camera,
         ambient: file.ambient.map_or(Vec3::ZERO, Vec3::from),
         background: file.background.map_or(Vec3::ZERO, Vec3::from),
+        msaa: file.msaa.unwrap_or_default(),
         lights,
         objects,
     };

@@ -111,6 +111,8 @@ pub struct Scene {
     pub ambient: Vec3,
     /// Linear colour behind everything.
     pub background: Vec3,
+    /// Samples per pixel the scene asks to be rendered with (`msaa = 4`; `render --msaa` overrides it).
+    pub msaa: crate::render::Samples,
     /// Up to [`MAX_LIGHTS`] lights.
     pub lights: Vec<Light>,
     /// What to draw.

@@ -278,25 +278,29 @@ pub struct SpecConstants {
     pub reflection: u32,
     /// `constant_id = 2`: OUTPUT.
     pub output: u32,
+    /// `constant_id = 3`: LIGHT_COUNT, the number of lights the scene has (the loop over lights unrolls).
+    pub lights: u32,
 }
 
 impl SpecConstants {
-    /// The constants that select `variant` writing `output`.
-    pub const fn new(variant: Variant, output: Output) -> Self {
+    /// The constants that select `variant` writing `output` for a scene with `lights` lights.
+    pub const fn new(variant: Variant, output: Output, lights: u32) -> Self {
         Self {
             interpolation: variant.interpolation.value(),
             reflection: variant.reflection.value(),
             output: output.value(),
+            lights,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 3] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 4] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
             entry(1, offset_of!(Self, reflection), size_of::<u32>()),
             entry(2, offset_of!(Self, output), size_of::<u32>()),
+            entry(3, offset_of!(Self, lights), size_of::<u32>()),
         ]
     }
 }
@@ -317,13 +321,14 @@ mod tests {
             }
         }
         assert!(covered.iter().all(|&c| c), "every byte of SpecConstants is a constant");
-        let c = SpecConstants::new(Variant::new(Interpolation::Gouraud, Reflection::Schlick), Output::Normal);
+        let c = SpecConstants::new(Variant::new(Interpolation::Gouraud, Reflection::Schlick), Output::Normal, 7);
         let bytes = bytemuck::bytes_of(&c);
         let read =
             |e: &vk::SpecializationMapEntry| u32::from_ne_bytes(bytes[e.offset as usize..][..4].try_into().unwrap());
         assert_eq!(read(&entries[0]), 1);
         assert_eq!(read(&entries[1]), 4);
         assert_eq!(read(&entries[2]), 2);
+        assert_eq!(read(&entries[3]), 7);
     }
 
     #[test]

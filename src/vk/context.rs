@@ -210,6 +210,22 @@ impl Context {
         self.physical
     }
 
+    /// The sample counts an optimally tiled 2D image of `format` with `usage` may have on this device.
+    pub fn sample_counts(&self, format: vk::Format, usage: vk::ImageUsageFlags) -> vk::SampleCountFlags {
+        // SAFETY: the physical device belongs to this instance.
+        let properties = unsafe {
+            self.instance.raw.get_physical_device_image_format_properties(
+                self.physical,
+                format,
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::OPTIMAL,
+                usage,
+                vk::ImageCreateFlags::empty(),
+            )
+        };
+        properties.map_or(vk::SampleCountFlags::TYPE_1, |p| p.sample_counts)
+    }
+
     /// The instance the device was made from.
     pub fn instance(&self) -> &Instance {
         &self.instance

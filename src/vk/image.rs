@@ -48,13 +48,39 @@ impl Image {
         mip_levels: u32,
         name: &str,
     ) -> Result<Self> {
+        let shape = Shape { extent, format, mip_levels, samples: vk::SampleCountFlags::TYPE_1 };
+        Self::create(ctx, shape, usage, aspect, name)
+    }
+
+    /// Creates a single-mip attachment with `samples` samples per pixel (the caller checks the device offers
+    /// them for `format`).
+    pub fn multisampled(
+        ctx: &Arc<Context>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        samples: vk::SampleCountFlags,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        name: &str,
+    ) -> Result<Self> {
+        Self::create(ctx, Shape { extent, format, mip_levels: 1, samples }, usage, aspect, name)
+    }
+
+    fn create(
+        ctx: &Arc<Context>,
+        shape: Shape,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        name: &str,
+    ) -> Result<Self> {
+        let Shape { extent, format, mip_levels, samples } = shape;
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
             .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
             .mip_levels(mip_levels)
             .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
+            .samples(samples)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(usage)
             .initial_layout(vk::ImageLayout::UNDEFINED);
@@ -93,6 +119,15 @@ impl Image {
         ctx.name(image.view, &format!("{name} view"));
         Ok(image)
     }
+}
+
+/// Size, format, mip count and sample count of an image to create.
+#[derive(Clone, Copy)]
+struct Shape {
+    extent: vk::Extent2D,
+    format: vk::Format,
+    mip_levels: u32,
+    samples: vk::SampleCountFlags,
 }
 
 /// The whole single-mip, single-layer range of `aspect`.

@@ -38,6 +38,8 @@ pub struct GraphicsPipelineDesc<'a> {
     pub cull: vk::CullModeFlags,
     /// Which winding is front facing.
     pub front_face: vk::FrontFace,
+    /// Rasterisation samples per pixel (the attachments' sample count).
+    pub samples: vk::SampleCountFlags,
 }
 
 /// A pipeline, destroyed in Drop.
@@ -80,8 +82,7 @@ impl Pipeline {
             .cull_mode(desc.cull)
             .front_face(desc.front_face)
             .line_width(1.0);
-        let multisample =
-            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(desc.samples);
         let has_depth = desc.depth_format != vk::Format::UNDEFINED;
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(has_depth)

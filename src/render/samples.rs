@@ -1,0 +1,120 @@
+//! Samples per pixel of the forward pass's attachments (MSAA), and which counts a device offers.
+
+use std::fmt;
+use std::str::FromStr;
+
+use ash::vk;
+
+use super::DEPTH_FORMAT;
+use crate::vk::Context;
+
+/// Samples per pixel: 1 (no MSAA) or a power of two up to 64 that the device offers for the target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "u32", into = "u32")]
+pub struct Samples(u32);
+
+impl Samples {
+    /// One sample per pixel: no multisampling.
+    pub const ONE: Self = Self(1);
+
+    /// `count` samples per pixel; an error unless it is a power of two from 1 to 64.
+    pub fn new(count: u32) -> Result<Self, String> {
+        if count.is_power_of_two() && count <= 64 {
+            Ok(Self(count))
+        } else {
+            Err(format!("{count} samples per pixel: MSAA takes 1, 2, 4, 8, 16, 32 or 64 (1 = off)"))
+        }
+    }
+
+    /// Samples per pixel.
+    pub fn count(self) -> u32 {
+        self.0
+    }
+
+    /// Whether more than one sample is taken (a resolve follows the pass).
+    pub fn is_multisampled(self) -> bool {
+        self.0 > 1
+    }
+
+    /// The Vulkan flag (`TYPE_n` has the raw value n).
+    pub fn vk(self) -> vk::SampleCountFlags {
+        vk::SampleCountFlags::from_raw(self.0)
+    }
+
+    /// The counts `ctx` offers for a colour attachment of `color` together with the depth attachment,
+    /// ascending (1 always).
+    pub fn supported(ctx: &Context, color: vk::Format) -> Vec<Self> {
+        let limits = &ctx.properties.limits;
+        let flags = limits.framebuffer_color_sample_counts
+            & limits.framebuffer_depth_sample_counts
+            & ctx.sample_counts(color, vk::ImageUsageFlags::COLOR_ATTACHMENT)
+            & ctx.sample_counts(DEPTH_FORMAT, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT);
+        (0..7).map(|bit| Self(1 << bit)).filter(|s| s.0 == 1 || flags.contains(s.vk())).collect()
+    }
+
+    /// An error naming the offered counts unless `ctx` offers `self` for `color`.
+    pub fn check(self, ctx: &Context, color: vk::Format) -> Result<(), String> {
+        let offered = Self::supported(ctx, color);
+        if offered.contains(&self) {
+            return Ok(());
+        }
+        let list: Vec<String> = offered.iter().map(ToString::to_string).collect();
+        Err(format!(
+            "{} does not offer {self} samples per pixel for {color:?}; it offers {} (use --msaa with one of them)",
+            ctx.info.name,
+            list.join(", ")
+        ))
+    }
+}
+
+impl Default for Samples {
+    fn default() -> Self {
+        Self::ONE
+    }
+}
+
+impl fmt::Display for Samples {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+impl FromStr for Samples {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let count: u32 = s.trim().parse().map_err(|_| format!("{s:?} is not a sample count (1, 4, …)"))?;
+        Self::new(count)
+    }
+}
+
+impl TryFrom<u32> for Samples {
+    type Error = String;
+
+    fn try_from(count: u32) -> Result<Self, String> {
+        Self::new(count)
+    }
+}
+
+impl From<Samples> for u32 {
+    fn from(s: Samples) -> u32 {
+        s.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn powers_of_two_up_to_64_only() {
+        for n in [1, 2, 4, 8, 16, 32, 64] {
+            assert_eq!(Samples::new(n).unwrap().vk().as_raw(), n);
+        }
+        for n in [0, 3, 5, 6, 128, u32::MAX] {
+            assert!(Samples::new(n).is_err(), "{n}");
+        }
+        assert!("four".parse::<Samples>().is_err());
+        assert_eq!(" 4".parse::<Samples>().unwrap().count(), 4);
+    }
+}
