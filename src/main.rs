@@ -154,6 +154,9 @@ struct ChartArgs {
     /// Samples per pixel of the reference (a square number).
     #[arg(long, default_value_t = 64)]
     samples: u32,
+    /// MSAA sample counts to sweep, comma-separated (default: 1 and, where the device offers it, 4).
+    #[arg(long, value_delimiter = ',', value_parser = parse::<shadelab::render::Samples>)]
+    msaa: Option<Vec<shadelab::render::Samples>>,
     /// Timed frames per configuration.
     #[arg(long, default_value_t = 20)]
     frames: u32,
@@ -192,6 +195,10 @@ struct AutoArgs {
     /// aliasing, so an antialiased reference would charge every candidate the same edge error.
     #[arg(long, default_value_t = 1)]
     samples: u32,
+    /// MSAA sample counts to plan for, comma-separated (default: 1 and, where offered, 4 against an
+    /// antialiased reference, `--samples` > 1; only 1 against pixel centres, where MSAA can only add error).
+    #[arg(long, value_delimiter = ',', value_parser = parse::<shadelab::render::Samples>)]
+    msaa: Option<Vec<shadelab::render::Samples>>,
     /// Timed frames per candidate.
     #[arg(long, default_value_t = 10)]
     frames: u32,
@@ -365,6 +372,7 @@ fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
         tessellations: &args.tess,
         size: args.size,
         samples: args.samples,
+        msaa: args.msaa,
         frames: args.frames,
         metric: args.metric,
         quick: args.quick,
@@ -391,6 +399,7 @@ fn auto(args: AutoArgs, device: DeviceSelector, validation: Option<OnOff>) -> an
         reflection: args.reflect,
         size: args.size,
         samples: args.samples,
+        msaa: args.msaa,
         frames: args.frames,
         out: args.out,
         device,

@@ -114,14 +114,18 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("out/chart.json")).unwrap()).unwrap();
     let points = report["points"].as_array().unwrap();
-    assert_eq!(points.len(), 3 * 15, "3 tessellations × 15 variants");
+    // lavapipe offers 4 samples, so the sweep has 1 and 4 per pixel.
+    assert_eq!(points.len(), 3 * 15 * 2, "3 tessellations × 15 variants × 2 sample counts");
     assert!(points.iter().any(|p| p["frontier"] == true));
-    let flip = |variant: &str, tess: &str| {
-        points.iter().find(|p| p["variant"] == variant && p["tessellation"] == tess).unwrap()["error"]["flip"]
+    let flip = |variant: &str, tess: &str, samples: u64| {
+        points.iter().find(|p| p["variant"] == variant && p["tessellation"] == tess && p["samples"] == samples).unwrap()
+            ["error"]["flip"]
             .as_f64()
             .unwrap()
     };
-    assert!(flip("phong/blinn-phong", "128") < flip("phong/blinn-phong", "8"));
+    assert!(flip("phong/blinn-phong", "128", 1) < flip("phong/blinn-phong", "8", 1));
+    // Against the antialiased reference, 4 samples per pixel are closer than 1 once the shape is smooth.
+    assert!(flip("phong/blinn-phong", "128", 4) < flip("phong/blinn-phong", "128", 1));
     // Matching the parameters brings Blinn-Phong closer to Cook-Torrance.
     let model = report["model_error"].as_array().unwrap();
     let blinn = model.iter().find(|m| m["reflection"] == "blinn-phong").unwrap();
@@ -129,10 +133,10 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
     assert!(text(&o.stdout).contains("Pareto frontier"));
 }
 
-/// `auto` on the fixture: its JSON report and the plan file it wrote.
-fn plan(dir: &Path, weight: &str, tolerance: &str) -> (serde_json::Value, String) {
+/// `auto` on the fixture with `extra` arguments: its JSON report and the plan file it wrote.
+fn plan(dir: &Path, weight: &str, tolerance: &str, extra: &[&str]) -> (serde_json::Value, String) {
     let scene = assets().join("auto-fixture.toml");
-    let args = [
+    let mut args = vec![
         "auto",
         "--scene",
         scene.to_str().unwrap(),
@@ -148,6 +152,7 @@ fn plan(dir: &Path, weight: &str, tolerance: &str) -> (serde_json::Value, String
         "plan.toml",
         "--json",
     ];
+    args.extend_from_slice(extra);
     let o = shadelab(dir, &args);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let json = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
@@ -164,7 +169,7 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let (p, file) = plan(&dir, "object", "0.02");
+    let (p, file) = plan(&dir, "object", "0.02", &[]);
     for c in p["choices"].as_array().unwrap() {
         assert_eq!(c["within_tolerance"], true, "{c}");
         assert!(c["error"].as_f64().unwrap() <= 0.02, "{c}");
@@ -173,17 +178,49 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     assert_eq!(tess("matte cube"), 1, "the cube's faces are exact at one subdivision");
     let glossy = choice(&p, "glossy sphere")["variant"].as_str().unwrap();
     assert!(glossy.starts_with("phong/"), "the glossy highlight needs per-pixel shading, got {glossy}");
-    let matte = choice(&p, "matte sphere")["variant"].as_str().unwrap();
+    let variant = |name: &str| choice(&p, name)["variant"].as_str().unwrap().to_string();
+    let cube = variant("matte cube");
+    assert!(cube.starts_with("flat/"), "flat shading is exact on the cube's faces and cheapest, got {cube}");
+    let matte = variant("matte sphere");
     assert!(!matte.starts_with("flat/"), "flat shading of a smooth sphere is visibly faceted, got {matte}");
+    for name in ["matte cube", "matte sphere"] {
+        let v = variant(name);
+        assert!(v.ends_with("/lambert"), "{name} has no specular term, so Lambert is exact and cheapest: {v}");
+    }
+    assert_eq!(p["samples"], 1, "against pixel centres MSAA is no candidate");
+    assert!(!file.contains("msaa"), "{file}");
     assert!(p["plan_ms"].as_f64().unwrap() < p["baseline_ms"].as_f64().unwrap());
     assert!(file.contains("interp = ") && file.contains("reflect = "), "{file}");
     let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
     assert!(o.status.success(), "the plan is a scene file render accepts: {}", text(&o.stderr));
 
-    let (p, _) = plan(&dir, "image", "0.004");
+    let (p, _) = plan(&dir, "image", "0.004", &[]);
     let (near, far) = (choice(&p, "matte sphere"), choice(&p, "distant sphere"));
     assert!(
         far["triangles"].as_u64().unwrap() < near["triangles"].as_u64().unwrap(),
         "the small distant sphere gets fewer triangles: {far} vs {near}"
     );
+}
+
+#[test]
+fn auto_plans_4x_msaa_when_one_sample_cannot_meet_the_tolerance_against_the_antialiased_truth() {
+    let dir = temp_dir("auto-msaa");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    // At 400x300 the distant sphere's silhouette keeps its 1-sample FLIP above 0.03 against a 16-sample
+    // reference whatever its tessellation; 4 samples bring it near 0.02.
+    let (p, file) = plan(&dir, "object", "0.025", &["--samples", "16", "--msaa", "1,4"]);
+    let alternatives = p["alternatives"].as_array().unwrap();
+    assert_eq!(alternatives.len(), 2, "{p}");
+    let at = |n: u64| alternatives.iter().find(|a| a["samples"] == n).unwrap();
+    assert_eq!(at(1)["within_tolerance"], false, "{p}");
+    assert_eq!(at(4)["within_tolerance"], true, "{p}");
+    assert_eq!(p["samples"], 4, "{p}");
+    for c in p["choices"].as_array().unwrap() {
+        assert!(c["error"].as_f64().unwrap() <= 0.025, "{c}");
+    }
+    assert!(file.contains("msaa = 4"), "the plan file asks render for 4 samples: {file}");
+    let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
 }

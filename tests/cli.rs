@@ -75,15 +75,60 @@ fn render_writes_the_requested_size_and_variant() {
 }
 
 #[test]
+fn msaa_changes_only_edge_pixels_and_unoffered_counts_are_named() {
+    let dir = temp_dir("msaa");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let run = |extra: &[&str], name: &str| {
+        let mut args = vec!["render", "--validation", "on", "--size", "160x120", "--out", name];
+        args.extend_from_slice(extra);
+        let out = shadelab(&dir, &args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert!(stderr(&out).is_empty(), "unexpected messages: {}", stderr(&out));
+        Rgba8Image::read_png(&dir.join(name)).unwrap()
+    };
+    let one = run(&[], "one.png");
+    let four = run(&["--msaa", "4"], "four.png");
+    let changed: Vec<usize> =
+        (0..one.pixels.len() / 4).filter(|&i| one.pixels[4 * i..][..3] != four.pixels[4 * i..][..3]).collect();
+    assert!(!changed.is_empty(), "4 samples changed nothing");
+    assert!(
+        changed.len() * 20 < one.pixels.len() / 4,
+        "MSAA changed {} of {} pixels, not just edges",
+        changed.len(),
+        one.pixels.len() / 4
+    );
+    // A scene file's msaa key is what render uses unless --msaa says otherwise.
+    let scene =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/default.toml")).unwrap();
+    std::fs::write(dir.join("msaa.toml"), format!("msaa = 4\n{scene}")).unwrap();
+    assert_eq!(run(&["--scene", "msaa.toml"], "scene.png"), four);
+    assert_eq!(run(&["--scene", "msaa.toml", "--msaa", "1"], "override.png"), one);
+    let out = shadelab(&dir, &["render", "--msaa", "64", "--out", "never.png"]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("does not offer 64 samples") && stderr(&out).contains("offers 1"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!dir.join("never.png").exists());
+    std::fs::write(dir.join("bad.toml"), format!("msaa = 3\n{scene}")).unwrap();
+    let out = shadelab(&dir, &["render", "--scene", "bad.toml", "--out", "never.png"]);
+    assert!(stderr(&out).contains("MSAA takes 1, 2, 4"), "{}", stderr(&out));
+}
+
+#[test]
 fn unknown_values_are_rejected_with_the_valid_ones_listed() {
     let dir = temp_dir("bad-values");
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["render", "--interp", "gooraud"], "flat, gouraud, phong"),
         (&["render", "--reflect", "ward"], "lambert, phong, blinn-phong, cook-torrance, schlick"),
         (&["render", "--terms", "ambient,glow"], "ambient, diffuse, specular"),
         (&["render", "--size", "800by600"], "WIDTHxHEIGHT"),
         (&["render", "--size", "0x600"], "from 1 to 16384"),
         (&["render", "--scene", "castle"], "neither a built-in scene (default) nor a scene file"),
+        (&["render", "--msaa", "3"], "MSAA takes 1, 2, 4, 8, 16, 32 or 64"),
     ];
     for (args, expected) in cases {
         let out = shadelab(&dir, args);

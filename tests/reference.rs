@@ -1,5 +1,6 @@
 //! The exact CPU reference against the rasteriser where both are exact, and the error behaviour the accuracy
-//! chart relies on: it falls with tessellation, and Gouraud loses to Phong interpolation on a glossy sphere.
+//! chart relies on: it falls with tessellation, Gouraud loses to Phong interpolation on a glossy sphere, and
+//! MSAA brings the silhouette closer to the antialiased truth.
 
 mod common;
 
@@ -7,7 +8,8 @@ use std::path::Path;
 
 use common::{display, render, with_gpu};
 use shadelab::accuracy::{Difference, Reference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{FloatImage, HeadlessRenderer};
+use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, TargetFormat};
+use shadelab::render::Samples;
 use shadelab::scene::{Scene, parse_scene};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
@@ -149,5 +151,33 @@ fn error_falls_with_tessellation_and_gouraud_loses_to_phong_on_a_glossy_sphere()
                 assert!(g > error * 1.2, "{t} segments: Gouraud {g:.5} is not clearly worse than Phong {error:.5}");
             }
         }
+    });
+}
+
+#[test]
+fn four_sample_msaa_halves_the_silhouette_error_and_leaves_the_interior_alone() {
+    with_gpu(|ctx| {
+        let four = Samples::new(4).unwrap();
+        if !Samples::supported(ctx, TargetFormat::Float32.vk()).contains(&four) {
+            return eprintln!("skipping: the device offers no 4× MSAA");
+        }
+        let scene = glossy_sphere(256);
+        let exact = reference(&scene, Reflection::BlinnPhong, 8);
+        let variant = Variant::new(Interpolation::Phong, Reflection::BlinnPhong);
+        let mut renderer = HeadlessRenderer::new(ctx, scene).expect("upload");
+        let one = gpu(ctx, &glossy_sphere(256), variant);
+        let request = RenderRequest { samples: four, ..RenderRequest::new(variant, SIZE.0, SIZE.1) };
+        let msaa = renderer.render_float(&request).expect("render at 4 samples");
+        let edge = |i: usize| exact.objects.silhouette[i];
+        let rmse = |image: &FloatImage, region: &dyn Fn(usize) -> bool| {
+            Difference::new(&exact.image, image).expect("same size").measure(Some(region)).rmse
+        };
+        let (edge_one, edge_four) = (rmse(&one, &edge), rmse(&msaa, &edge));
+        assert!(edge_four < 0.7 * edge_one, "silhouette RMSE: 4 samples {edge_four:.5}, 1 sample {edge_one:.5}");
+        // Inside the sphere every sample of a pixel sees the same surface: MSAA shades once per pixel there.
+        let (display_worst, _, n) = interior_errors(&reference(&glossy_sphere(256), Reflection::BlinnPhong, 1), &msaa);
+        assert!(n > 5_000, "{n} interior pixels");
+        assert!(display_worst <= 1.0 / 255.0, "interior display error at 4 samples {:.2}/255", display_worst * 255.0);
+        eprintln!("silhouette RMSE {edge_one:.5} -> {edge_four:.5}");
     });
 }

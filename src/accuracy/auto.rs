@@ -1,15 +1,19 @@
 //! `shadelab auto`: for each `[[object]]` of a scene, the cheapest variant — interpolation × reflection ×
 //! tessellation for shapes — whose error against the exact reference of the object's declared material and
-//! model, over the object's own pixels, stays within a tolerance.
+//! model, over the object's own pixels, stays within a tolerance; and for the frame, the cheapest MSAA sample
+//! count at which every object does.
 //!
-//! How: one supersampled reference of the scene as declared. Every candidate is rendered for the whole scene at
-//! once (an object's pixels depend only on its own variant), and each object's error is measured over the
-//! pixels the reference says it covers. The candidates within tolerance are then timed with the bench's
-//! round-robin runner on a scene holding only that object, and the fastest wins; times within
-//! [`TIME_MARGIN`] of the fastest, or within its own p95 − median spread, count as equal (timing noise), and among those the fewest
-//! triangles win, then the simpler variant (flat before Gouraud before Phong interpolation, Lambert before the
-//! specular models). Finally the plan and the most expensive choice (Phong interpolation of the declared
-//! model at the finest tessellation) are rendered and timed in alternation for the report.
+//! How: one reference of the scene as declared (pixel centres, or supersampled). At each sample count, every
+//! candidate is rendered for the whole scene at once (an object's pixels depend only on its own variant), and
+//! each object's error is measured over the pixels the reference says it covers. The candidates within
+//! tolerance are then timed with the bench's round-robin runner on a scene holding only that object, and the
+//! fastest wins; times within [`TIME_MARGIN`] of the fastest, or within its own p95 − median spread, count as
+//! equal (timing noise), and among those the fewest triangles win, then the simpler variant (flat before
+//! Gouraud before Phong interpolation, Lambert before the specular models). Samples per pixel belong to the
+//! frame, not to an object, so the per-object plans at each count are timed whole, and the fastest plan that
+//! meets the tolerance everywhere is kept (fewer samples on a tie). Finally the plan and the most expensive
+//! choice (Phong interpolation of the declared model at the finest tessellation and the most samples) are
+//! timed in alternation for the report.
 
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -18,7 +22,7 @@ use super::metrics::{Difference, Metric, Metrics};
 use super::{ReferenceRenderer, ReferenceRequest};
 use crate::bench::Runner;
 use crate::capture::{HeadlessRenderer, RenderRequest, TargetFormat};
-use crate::render::DrawSettings;
+use crate::render::{DrawSettings, Samples, sample_sweep};
 use crate::scene::{Scene, Shape};
 use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride};
 use crate::vk::{Context, ContextOptions, DeviceSelector};
@@ -26,6 +30,10 @@ use crate::vk::{Context, ContextOptions, DeviceSelector};
 /// Times within this fraction of the fastest candidate's, or within its own frame-to-frame spread (p95 − median)
 /// where that is larger, are treated as a tie.
 pub const TIME_MARGIN: f64 = 0.08;
+
+/// Where no candidate meets the tolerance, those within this fraction of the smallest error count as most
+/// accurate, and the fastest of them is taken.
+pub const NEAR_BEST: f64 = 0.05;
 
 /// Tessellation levels of round shapes (segments around).
 const ROUND_LEVELS: [u32; 6] = [8, 16, 32, 64, 128, 256];
@@ -57,6 +65,9 @@ pub struct AutoOptions {
     pub size: (u32, u32),
     /// Reference samples per pixel side.
     pub samples_per_side: u32,
+    /// MSAA sample counts to plan for (`None`: 1 and 4 where offered against an antialiased reference, 1
+    /// against pixel centres).
+    pub msaa: Option<Vec<Samples>>,
     /// Timed frames per candidate.
     pub frames: u32,
     /// Device.
@@ -99,7 +110,8 @@ pub struct Choice {
     pub gpu_ms: f64,
     /// Its error over its own pixels.
     pub error: f64,
-    /// Whether the tolerance is met (if not, the most accurate candidate was taken).
+    /// Whether the tolerance is met (if not, the fastest of the candidates within [`NEAR_BEST`] of the smallest
+    /// error was taken).
     pub within_tolerance: bool,
     /// How many candidates were within the tolerance.
     pub feasible: usize,
@@ -118,16 +130,35 @@ pub struct Plan {
     pub metric: Metric,
     /// How each object's error was averaged.
     pub weight: Weight,
-    /// Per `[[object]]`.
+    /// Samples per pixel of the plan (a property of the frame, not of one object).
+    pub samples: Samples,
+    /// Per `[[object]]`, at `samples`.
     pub choices: Vec<Choice>,
     /// GPU time of the whole scene under the plan, ms.
     pub plan_ms: f64,
     /// GPU time with every object at the most expensive variant, ms.
     pub baseline_ms: f64,
+    /// The sample count of that most expensive rendering (the most swept).
+    pub baseline_samples: Samples,
+    /// The best plan at each sample count swept.
+    pub alternatives: Vec<Alternative>,
     /// The plan's errors over the whole image.
     pub plan_error: Metrics,
     /// The most expensive variant's errors over the whole image.
     pub baseline_error: Metrics,
+}
+
+/// The best plan at one sample count.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Alternative {
+    /// Samples per pixel.
+    pub samples: Samples,
+    /// GPU time of the whole scene under that plan, ms.
+    pub plan_ms: f64,
+    /// Whether every object met the tolerance.
+    pub within_tolerance: bool,
+    /// The largest object error.
+    pub worst_error: f64,
 }
 
 struct Unit {
@@ -158,6 +189,15 @@ fn configured(
     scene
 }
 
+/// Per `[[object]]`: every candidate's (variant, level, error) at one sample count.
+type Errors = Vec<Vec<(Variant, usize, f64)>>;
+
+/// The per-object choices at one sample count.
+struct SamplePlan {
+    samples: Samples,
+    choices: Vec<Choice>,
+}
+
 /// Plans the scene.
 pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
@@ -178,9 +218,21 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             }),
         }
     }
+    let format = TargetFormat::Srgb8.vk();
+    // Against pixel-centre truth MSAA can only add edge error, so it is a candidate only against an
+    // antialiased reference unless asked for.
+    let msaa = match &options.msaa {
+        Some(wanted) => sample_sweep(&ctx, format, Some(wanted)),
+        None if options.samples_per_side > 1 => sample_sweep(&ctx, format, None),
+        None => Ok(vec![Samples::ONE]),
+    }
+    .map_err(anyhow::Error::msg)?;
     let levels = if units.iter().any(|u| u.has_shape) { ROUND_LEVELS.len() } else { 1 };
-    let variants: Vec<Variant> = Variant::all().collect();
-    let bar = if options.progress { ProgressBar::new((levels * variants.len()) as u64) } else { ProgressBar::hidden() };
+    let bar = if options.progress {
+        ProgressBar::new((msaa.len() * levels * Variant::all().count()) as u64)
+    } else {
+        ProgressBar::hidden()
+    };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));
     bar.set_message("ray casting the reference");
     let (w, h) = options.size;
@@ -207,125 +259,185 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             })
             .fold(0.0f64, f64::max)
     };
-    // errors[unit] = (variant, level, error)
-    let mut errors: Vec<Vec<(Variant, usize, f64)>> = vec![Vec::new(); units.len()];
     // triangles[level][object]
-    let mut triangles: Vec<Vec<u64>> = Vec::new();
-    bar.set_message("measuring the candidates' errors");
-    for level in 0..levels {
-        let at_level = configured(scene, |_| Some(level), |_| None);
-        triangles.push(at_level.objects.iter().map(|o| o.mesh.triangle_count() as u64).collect());
-        let mut renderer = HeadlessRenderer::new(&ctx, at_level)?;
-        for &variant in &variants {
-            let image = renderer.render_float(&RenderRequest::new(variant, w, h))?;
-            let difference = Difference::new(&reference.image, &image)?;
-            for (u, unit) in units.iter().enumerate() {
-                if unit.has_shape || level == 0 {
-                    errors[u].push((variant, level, error_of(&difference, unit)));
-                }
-            }
-            bar.inc(1);
-        }
-    }
-    bar.set_message("timing the candidates within tolerance");
+    let triangles: Vec<Vec<u64>> = (0..levels)
+        .map(|l| {
+            configured(scene, |_| Some(l), |_| None).objects.iter().map(|o| o.mesh.triangle_count() as u64).collect()
+        })
+        .collect();
     let mut runner = Runner::new(&ctx)?;
-    let mut choices = Vec::new();
-    for (u, unit) in units.iter().enumerate() {
-        let mut feasible: Vec<(Variant, usize, f64)> =
-            errors[u].iter().copied().filter(|c| c.2 <= options.tolerance).collect();
-        let within = !feasible.is_empty();
-        if !within {
-            let best = errors[u].iter().copied().min_by(|a, b| a.2.total_cmp(&b.2)).expect("candidates");
-            feasible.push(best);
-        }
-        // Two passes over the levels, the second in reverse, keeping each candidate's lower median: drift
-        // between the per-level batches then falls on every level alike.
-        let mut timed: Vec<(Variant, usize, f64, f64, f64)> = Vec::new();
-        let order: Vec<usize> = (0..levels).chain((0..levels).rev()).collect();
-        for level in order {
-            let at: Vec<&(Variant, usize, f64)> = feasible.iter().filter(|c| c.1 == level).collect();
-            if at.is_empty() {
-                continue;
-            }
-            let mut alone = configured(scene, |_| Some(level), |_| None);
-            alone.objects = unit.objects.iter().map(|&o| alone.objects[o].clone()).collect();
-            runner.load(&alone)?;
-            let settings: Vec<DrawSettings> =
-                at.iter().map(|c| DrawSettings::shade(c.0, Terms::ALL, TargetFormat::Srgb8.vk())).collect();
-            let samples = runner.measure_many(&alone, &settings, options.size, 2, options.frames)?;
-            for (c, s) in at.iter().zip(samples) {
-                let (median, p95) =
-                    crate::bench::report::median_p95(&s.gpu_ms).unwrap_or((f64::INFINITY, f64::INFINITY));
-                match timed.iter_mut().find(|t| t.0 == c.0 && t.1 == c.1) {
-                    Some(t) if median < t.3 => (t.3, t.4) = (median, p95),
-                    Some(_) => {}
-                    None => timed.push((c.0, c.1, c.2, median, p95)),
+    let mut plans = Vec::new();
+    for &samples in &msaa {
+        bar.set_message(format!("measuring the candidates' errors at {samples} sample(s)"));
+        let mut errors: Errors = vec![Vec::new(); units.len()];
+        for level in 0..levels {
+            let mut renderer = HeadlessRenderer::new(&ctx, configured(scene, |_| Some(level), |_| None))?;
+            for variant in Variant::all() {
+                let image = renderer.render_float(&RenderRequest { samples, ..RenderRequest::new(variant, w, h) })?;
+                let difference = Difference::new(&reference.image, &image)?;
+                for (u, unit) in units.iter().enumerate() {
+                    if unit.has_shape || level == 0 {
+                        errors[u].push((variant, level, error_of(&difference, unit)));
+                    }
                 }
+                bar.inc(1);
             }
         }
-        for c in &timed {
-            log::info!("{}: {} level {} error {:.5} {:.3} ms", scene.objects[unit.objects[0]].name, c.0, c.1, c.2, c.3);
+        bar.set_message(format!("timing the candidates within tolerance at {samples} sample(s)"));
+        let mut choices = Vec::new();
+        for (unit, candidates) in units.iter().zip(&errors) {
+            choices.push(choose(&mut runner, options, unit, candidates, samples, levels, &triangles)?);
         }
-        let fastest = timed.iter().min_by(|a, b| a.3.total_cmp(&b.3)).expect("at least one candidate");
-        let tie = fastest.3 + (fastest.3 * TIME_MARGIN).max(fastest.4 - fastest.3);
-        let pick = timed
-            .iter()
-            .filter(|c| c.3 <= tie)
-            .min_by_key(|c| (c.1, simplicity(c.0)))
-            .copied()
-            .expect("at least one candidate");
-        let first = &scene.objects[unit.objects[0]];
-        let tessellation = first.shape.map(|(shape, _)| level_tessellation(shape, pick.1));
-        let triangles = unit.objects.iter().map(|&o| triangles[pick.1][o]).sum();
-        choices.push(Choice {
-            entry: unit.entry,
-            name: first.name.clone(),
-            declared: unit.declared.to_string(),
-            variant: pick.0.to_string(),
-            tessellation,
-            triangles,
-            gpu_ms: pick.3,
-            error: pick.2,
-            within_tolerance: within,
-            feasible: if within { feasible.len() } else { 0 },
-            chosen: pick.0,
-            level: pick.1,
-        });
+        plans.push(SamplePlan { samples, choices });
     }
     let unit_of = |o: usize| units.iter().position(|u| u.objects.contains(&o)).expect("every object has a unit");
-    let plan_scene = configured(scene, |o| Some(choices[unit_of(o)].level), |o| Some(choices[unit_of(o)].chosen));
+    let plan_scenes: Vec<Scene> = plans
+        .iter()
+        .map(|p| configured(scene, |o| Some(p.choices[unit_of(o)].level), |o| Some(p.choices[unit_of(o)].chosen)))
+        .collect();
     let finest = levels - 1;
+    let most = *msaa.last().expect("at least one sample count");
     let baseline_scene =
         configured(scene, |_| Some(finest), |o| Some(Variant::new(Interpolation::Phong, units[unit_of(o)].declared)));
-    bar.set_message("timing the plan against the most expensive variant");
-    let mut times = [Vec::new(), Vec::new()];
-    let settings = DrawSettings::shade(Variant::default(), Terms::ALL, TargetFormat::Srgb8.vk());
+    bar.set_message("timing the plans against the most expensive variant");
+    let mut timed: Vec<(&Scene, Samples)> = plan_scenes.iter().zip(&plans).map(|(s, p)| (s, p.samples)).collect();
+    timed.push((&baseline_scene, most));
+    let mut times = vec![Vec::new(); timed.len()];
+    let settings = DrawSettings::shade(Variant::default(), Terms::ALL, format);
     for _round in 0..2 {
-        for (k, s) in [&plan_scene, &baseline_scene].into_iter().enumerate() {
+        for (k, &(s, samples)) in timed.iter().enumerate() {
             runner.load(s)?;
+            let settings = DrawSettings { samples, ..settings };
             times[k].extend(runner.measure(s, &settings, options.size, 2, options.frames)?.gpu_ms);
         }
     }
     let median = |v: &[f64]| crate::bench::report::median_p95(v).map_or(f64::NAN, |m| m.0);
-    let whole = |s: &Scene| -> anyhow::Result<Metrics> {
-        let image =
-            HeadlessRenderer::new(&ctx, s.clone())?.render_float(&RenderRequest::new(Variant::default(), w, h))?;
+    let alternatives: Vec<Alternative> = plans
+        .iter()
+        .zip(&times)
+        .map(|(p, t)| Alternative {
+            samples: p.samples,
+            plan_ms: median(t),
+            within_tolerance: p.choices.iter().all(|c| c.within_tolerance),
+            worst_error: p.choices.iter().map(|c| c.error).fold(0.0, f64::max),
+        })
+        .collect();
+    let pick = pick_sample_count(&alternatives);
+    let whole = |s: &Scene, samples: Samples| -> anyhow::Result<Metrics> {
+        let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), w, h) };
+        let image = HeadlessRenderer::new(&ctx, s.clone())?.render_float(&request)?;
         Ok(Difference::new(&reference.image, &image)?.measure(None))
     };
+    let chosen = plans.swap_remove(pick);
     let plan = Plan {
         tolerance: options.tolerance,
         metric: options.metric,
         weight: options.weight,
-        plan_error: whole(&plan_scene)?,
-        baseline_error: whole(&baseline_scene)?,
-        choices,
-        plan_ms: median(&times[0]),
-        baseline_ms: median(&times[1]),
+        samples: chosen.samples,
+        plan_error: whole(&plan_scenes[pick], chosen.samples)?,
+        baseline_error: whole(&baseline_scene, most)?,
+        choices: chosen.choices,
+        plan_ms: alternatives[pick].plan_ms,
+        baseline_ms: median(times.last().expect("the baseline")),
+        baseline_samples: most,
+        alternatives,
     };
     bar.finish_and_clear();
     drop(runner);
     drop(ctx);
     Ok((plan, messages.map_or(0, |m| m.total())))
+}
+
+/// The plan to keep: among the sample counts whose every object meets the tolerance, the fastest (times within
+/// [`TIME_MARGIN`] tie, and the fewer samples win); if none does, the one with the smallest worst error.
+fn pick_sample_count(alternatives: &[Alternative]) -> usize {
+    let feasible: Vec<usize> = (0..alternatives.len()).filter(|&i| alternatives[i].within_tolerance).collect();
+    if feasible.is_empty() {
+        return (0..alternatives.len())
+            .min_by(|&a, &b| alternatives[a].worst_error.total_cmp(&alternatives[b].worst_error))
+            .expect("at least one sample count");
+    }
+    let fastest = feasible.iter().map(|&i| alternatives[i].plan_ms).fold(f64::INFINITY, f64::min);
+    feasible
+        .into_iter()
+        .filter(|&i| alternatives[i].plan_ms <= fastest * (1.0 + TIME_MARGIN))
+        .min_by_key(|&i| alternatives[i].samples)
+        .expect("the fastest is within its own margin")
+}
+
+/// One object's choice at `samples`: its candidates within tolerance (or its most accurate ones) timed alone, the
+/// fastest kept with ties broken towards fewer triangles and simpler variants.
+fn choose(
+    runner: &mut Runner,
+    options: &AutoOptions,
+    unit: &Unit,
+    candidates: &[(Variant, usize, f64)],
+    samples: Samples,
+    levels: usize,
+    triangles: &[Vec<u64>],
+) -> anyhow::Result<Choice> {
+    let scene = &options.scene;
+    let mut feasible: Vec<(Variant, usize, f64)> =
+        candidates.iter().copied().filter(|c| c.2 <= options.tolerance).collect();
+    let within = !feasible.is_empty();
+    if !within {
+        // Nothing meets the tolerance: the candidates within NEAR_BEST of the smallest error compete on time,
+        // so a hair's breadth of accuracy is not bought with the finest tessellation.
+        let best = candidates.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
+        feasible = candidates.iter().copied().filter(|c| c.2 <= best * (1.0 + NEAR_BEST)).collect();
+    }
+    // Two passes over the levels, the second in reverse, keeping each candidate's lower median: drift
+    // between the per-level batches then falls on every level alike.
+    let mut timed: Vec<(Variant, usize, f64, f64, f64)> = Vec::new();
+    let order: Vec<usize> = (0..levels).chain((0..levels).rev()).collect();
+    for level in order {
+        let at: Vec<&(Variant, usize, f64)> = feasible.iter().filter(|c| c.1 == level).collect();
+        if at.is_empty() {
+            continue;
+        }
+        let mut alone = configured(scene, |_| Some(level), |_| None);
+        alone.objects = unit.objects.iter().map(|&o| alone.objects[o].clone()).collect();
+        runner.load(&alone)?;
+        let settings: Vec<DrawSettings> = at
+            .iter()
+            .map(|c| DrawSettings { samples, ..DrawSettings::shade(c.0, Terms::ALL, TargetFormat::Srgb8.vk()) })
+            .collect();
+        let measured = runner.measure_many(&alone, &settings, options.size, 2, options.frames)?;
+        for (c, s) in at.iter().zip(measured) {
+            let (median, p95) = crate::bench::report::median_p95(&s.gpu_ms).unwrap_or((f64::INFINITY, f64::INFINITY));
+            match timed.iter_mut().find(|t| t.0 == c.0 && t.1 == c.1) {
+                Some(t) if median < t.3 => (t.3, t.4) = (median, p95),
+                Some(_) => {}
+                None => timed.push((c.0, c.1, c.2, median, p95)),
+            }
+        }
+    }
+    let first = &scene.objects[unit.objects[0]];
+    for c in &timed {
+        log::info!("{} at {samples}x: {} level {} error {:.5} {:.3} ms", first.name, c.0, c.1, c.2, c.3);
+    }
+    let fastest = timed.iter().min_by(|a, b| a.3.total_cmp(&b.3)).expect("at least one candidate");
+    let tie = fastest.3 + (fastest.3 * TIME_MARGIN).max(fastest.4 - fastest.3);
+    let pick = timed
+        .iter()
+        .filter(|c| c.3 <= tie)
+        .min_by_key(|c| (c.1, simplicity(c.0)))
+        .copied()
+        .expect("at least one candidate");
+    Ok(Choice {
+        entry: unit.entry,
+        name: first.name.clone(),
+        declared: unit.declared.to_string(),
+        variant: pick.0.to_string(),
+        tessellation: first.shape.map(|(shape, _)| level_tessellation(shape, pick.1)),
+        triangles: unit.objects.iter().map(|&o| triangles[pick.1][o]).sum(),
+        gpu_ms: pick.3,
+        error: pick.2,
+        within_tolerance: within,
+        feasible: if within { feasible.len() } else { 0 },
+        chosen: pick.0,
+        level: pick.1,
+    })
 }
 
 impl Plan {
@@ -337,18 +449,31 @@ impl Plan {
         );
         for c in &self.choices {
             let tess = c.tessellation.map_or("-".into(), |t| t.to_string());
-            let note = if c.within_tolerance { "" } else { "  (tolerance not met: most accurate)" };
+            let note = if c.within_tolerance { "" } else { "  (tolerance not met: the fastest of the most accurate)" };
             out += &format!(
                 "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>8.3} {:>10.5}{note}\n",
                 c.name, c.declared, c.variant, c.triangles, c.gpu_ms, c.error
             );
         }
+        if self.alternatives.len() > 1 {
+            out += "\nsample counts (MSAA is a property of the frame; each row is the best plan at that count):\n";
+            for a in &self.alternatives {
+                let mark = if a.samples == self.samples { "  <- chosen" } else { "" };
+                let met = if a.within_tolerance { "every object within tolerance" } else { "tolerance not met" };
+                out += &format!(
+                    "  {}x: {:.3} ms, worst object {} {:.5}, {met}{mark}\n",
+                    a.samples, a.plan_ms, self.metric, a.worst_error
+                );
+            }
+        }
         out += &format!(
-            "\nwhole scene: plan {:.3} ms ({} {:.5}), every object at Phong interpolation of its model and the finest \
-             tessellation {:.3} ms ({} {:.5}): plan / most expensive = {:.3}\n",
+            "\nwhole scene: plan at {}x {:.3} ms ({} {:.5}), every object at Phong interpolation of its model, the \
+             finest tessellation and {}x {:.3} ms ({} {:.5}): plan / most expensive = {:.3}\n",
+            self.samples,
             self.plan_ms,
             self.metric,
             self.plan_error.get(self.metric),
+            self.baseline_samples,
             self.baseline_ms,
             self.metric,
             self.baseline_error.get(self.metric),
@@ -382,14 +507,39 @@ impl Plan {
                 }
             }
         }
+        if self.samples.is_multisampled() {
+            doc.insert("msaa".into(), i64::from(self.samples.count()).into());
+        } else {
+            doc.remove("msaa");
+        }
         let mut header = format!(
             "# shadelab auto plan: each object's cheapest variant within {} {} (per {:?}) of the exact reference.\n",
             self.metric, self.tolerance, self.weight
         );
         header += &format!(
-            "# Measured: {:.3} ms against {:.3} ms for Phong interpolation at the finest tessellation.\n",
-            self.plan_ms, self.baseline_ms
+            "# Measured: {:.3} ms at {}x against {:.3} ms for Phong interpolation at the finest tessellation and {}x.\n",
+            self.plan_ms, self.samples, self.baseline_ms, self.baseline_samples
         );
         Ok(header + &toml::to_string(&doc)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn alt(samples: u32, plan_ms: f64, within_tolerance: bool, worst_error: f64) -> Alternative {
+        Alternative { samples: Samples::new(samples).unwrap(), plan_ms, within_tolerance, worst_error }
+    }
+
+    #[test]
+    fn the_fastest_plan_within_tolerance_wins_and_fewer_samples_break_ties() {
+        assert_eq!(pick_sample_count(&[alt(1, 5.0, true, 0.01), alt(4, 12.0, true, 0.005)]), 0);
+        assert_eq!(pick_sample_count(&[alt(1, 5.0, false, 0.03), alt(4, 12.0, true, 0.02)]), 1);
+        // Within the timing margin the fewer samples win even when measured a little slower.
+        assert_eq!(pick_sample_count(&[alt(1, 5.2, true, 0.01), alt(4, 5.0, true, 0.01)]), 0);
+        assert_eq!(pick_sample_count(&[alt(1, 9.0, true, 0.01), alt(4, 5.0, true, 0.01)]), 1);
+        // Nothing meets the tolerance: the smallest worst error.
+        assert_eq!(pick_sample_count(&[alt(1, 5.0, false, 0.03), alt(4, 12.0, false, 0.02)]), 1);
     }
 }

@@ -1,4 +1,4 @@
-//! `shadelab chart`: every interpolation × reflection × tessellation timed with the bench's round-robin runner
+//! `shadelab chart`: every interpolation × reflection × tessellation × MSAA sample count timed with the bench's round-robin runner
 //! and measured against the supersampled exact reference of its own reflection model; the Pareto frontier of
 //! time against error; and the model error of each cheaper model against Cook-Torrance, with and without the
 //! matched parameters of [`matching`].
@@ -14,7 +14,7 @@ use super::plot::{self, PlotPoint, PlotSpec};
 use super::{Reference, ReferenceRenderer, ReferenceRequest};
 use crate::bench::{Runner, retessellate};
 use crate::capture::{HeadlessRenderer, RenderRequest};
-use crate::render::DrawSettings;
+use crate::render::{DrawSettings, Samples};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms, Variant};
 use crate::vk::{Context, ContextOptions, DeviceSelector};
@@ -26,6 +26,8 @@ pub struct ChartOptions {
     pub scene: Scene,
     /// Tessellations of its shapes (`None`: the scene's own).
     pub tessellations: Vec<Option<u32>>,
+    /// Samples per pixel to sweep (MSAA); `None`: 1 and, where the device offers it, 4.
+    pub msaa: Option<Vec<Samples>>,
     /// Image size of renders and references.
     pub size: (u32, u32),
     /// Reference samples per pixel side.
@@ -53,6 +55,8 @@ pub struct ChartPoint {
     pub tessellation: String,
     /// Triangles drawn.
     pub triangles: u64,
+    /// Samples per pixel (MSAA).
+    pub samples: Samples,
     /// Median GPU time, ms.
     pub gpu_ms: f64,
     /// Errors against the reference of its own model.
@@ -77,7 +81,7 @@ pub struct ModelError {
 /// The whole chart.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ChartReport {
-    /// `shadelab-chart/1`.
+    /// `shadelab-chart/2` (2 added `samples`).
     pub schema: &'static str,
     /// The scene's name.
     pub scene: String,
@@ -116,7 +120,9 @@ pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec
 pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let messages = ctx.message_counts();
-    let total = options.tessellations.len() * Variant::all().count();
+    let format = crate::capture::TargetFormat::Srgb8.vk();
+    let msaa = crate::render::sample_sweep(&ctx, format, options.msaa.as_deref()).map_err(anyhow::Error::msg)?;
+    let total = options.tessellations.len() * msaa.len() * Variant::all().count();
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} configurations {msg} ({elapsed})")
@@ -131,23 +137,26 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
         let tessellation = t.map_or("scene".to_string(), |t| t.to_string());
         bar.set_message(format!("tessellation {tessellation}"));
         let triangles = scene.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();
-        let variants: Vec<Variant> = Variant::all().collect();
-        let settings: Vec<DrawSettings> = variants
+        // Every variant at every sample count of this tessellation, timed round-robin.
+        let configs: Vec<(Variant, Samples)> = msaa.iter().flat_map(|&s| Variant::all().map(move |v| (v, s))).collect();
+        let settings: Vec<DrawSettings> = configs
             .iter()
-            .map(|&v| DrawSettings::shade(v, Terms::ALL, crate::capture::TargetFormat::Srgb8.vk()))
+            .map(|&(v, samples)| DrawSettings { samples, ..DrawSettings::shade(v, Terms::ALL, format) })
             .collect();
         runner.load(&scene)?;
-        let samples = runner.measure_many(&scene, &settings, options.size, options.warmup, options.frames)?;
+        let timings = runner.measure_many(&scene, &settings, options.size, options.warmup, options.frames)?;
         let mut renderer = HeadlessRenderer::new(&ctx, scene.clone())?;
-        for (&variant, sample) in variants.iter().zip(samples) {
-            let image = renderer.render_float(&RenderRequest::new(variant, options.size.0, options.size.1))?;
+        for (&(variant, samples), timing) in configs.iter().zip(timings) {
+            let request = RenderRequest { samples, ..RenderRequest::new(variant, options.size.0, options.size.1) };
+            let image = renderer.render_float(&request)?;
             let reference = &references.iter().find(|(r, _)| *r == variant.reflection).expect("every model").1;
             let error = Difference::new(&reference.image, &image)?.measure(None);
-            let gpu_ms = crate::bench::report::median_p95(&sample.gpu_ms).map_or(f64::NAN, |m| m.0);
+            let gpu_ms = crate::bench::report::median_p95(&timing.gpu_ms).map_or(f64::NAN, |m| m.0);
             points.push(ChartPoint {
                 variant: variant.to_string(),
                 tessellation: tessellation.clone(),
                 triangles,
+                samples,
                 gpu_ms,
                 error,
                 frontier: false,
@@ -160,7 +169,7 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     mark_frontier(&mut points, options.metric);
     let model_error = model_error(&options.scene, options.size, options.samples_per_side, &references)?;
     let report = ChartReport {
-        schema: "shadelab-chart/1",
+        schema: "shadelab-chart/2",
         scene: options.scene.name.clone(),
         device: ctx.info.name.clone(),
         driver: ctx.info.driver.clone(),
@@ -225,12 +234,23 @@ fn model_error(
 impl ChartReport {
     /// The points as CSV.
     pub fn csv(&self) -> String {
-        let mut out = String::from("variant,tessellation,triangles,gpu_ms,rmse,psnr,max_abs,p99,flip,frontier\n");
+        let mut out =
+            String::from("variant,tessellation,triangles,samples,gpu_ms,rmse,psnr,max_abs,p99,flip,frontier\n");
         for p in &self.points {
             let e = &p.error;
             out += &format!(
-                "{},{},{},{:.4},{:.6},{:.3},{:.6},{:.6},{:.6},{}\n",
-                p.variant, p.tessellation, p.triangles, p.gpu_ms, e.rmse, e.psnr, e.max_abs, e.p99, e.flip, p.frontier
+                "{},{},{},{},{:.4},{:.6},{:.3},{:.6},{:.6},{:.6},{}\n",
+                p.variant,
+                p.tessellation,
+                p.triangles,
+                p.samples,
+                p.gpu_ms,
+                e.rmse,
+                e.psnr,
+                e.max_abs,
+                e.p99,
+                e.flip,
+                p.frontier
             );
         }
         out
@@ -248,13 +268,13 @@ impl ChartReport {
         let mut frontier: Vec<&ChartPoint> = self.points.iter().filter(|p| p.frontier).collect();
         frontier.sort_by(|a, b| a.gpu_ms.total_cmp(&b.gpu_ms));
         out += &format!(
-            "{:<28} {:>6} {:>10} {:>9} {:>10} {:>10}\n",
-            "variant", "tess", "triangles", "GPU ms", "FLIP", "RMSE"
+            "{:<28} {:>6} {:>10} {:>7} {:>9} {:>10} {:>10}\n",
+            "variant", "tess", "triangles", "samples", "GPU ms", "FLIP", "RMSE"
         );
         for p in frontier {
             out += &format!(
-                "{:<28} {:>6} {:>10} {:>9.3} {:>10.5} {:>10.5}\n",
-                p.variant, p.tessellation, p.triangles, p.gpu_ms, p.error.flip, p.error.rmse
+                "{:<28} {:>6} {:>10} {:>7} {:>9.3} {:>10.5} {:>10.5}\n",
+                p.variant, p.tessellation, p.triangles, p.samples, p.gpu_ms, p.error.flip, p.error.rmse
             );
         }
         out += "\nModel error against Cook-Torrance (both exact), scene material vs matched parameters:\n";
@@ -289,8 +309,13 @@ impl ChartReport {
                     y: p.error.get(self.metric),
                     interpolation: p.variant_value.interpolation,
                     reflection: p.variant_value.reflection,
-                    label: format!("{} {}", p.variant, p.tessellation),
+                    label: if p.samples.is_multisampled() {
+                        format!("{} {} {}x", p.variant, p.tessellation, p.samples)
+                    } else {
+                        format!("{} {}", p.variant, p.tessellation)
+                    },
                     frontier: p.frontier,
+                    multisampled: p.samples.is_multisampled(),
                 })
                 .collect()
         };

@@ -33,6 +33,8 @@ pub struct PlotPoint {
     pub label: String,
     /// On the Pareto frontier (drawn joined and labelled).
     pub frontier: bool,
+    /// Rendered with more than one sample per pixel (drawn ringed).
+    pub multisampled: bool,
 }
 
 /// What a chart shows.
@@ -164,6 +166,15 @@ fn draw<DB: DrawingBackend>(
                 Interpolation::Phong => Circle::new((x + 8, y), 4, style).into_dyn(),
             });
         }
+    }
+    let rings: Vec<(f64, f64)> =
+        spec.points.iter().filter(|p| p.multisampled && p.x > 0.0 && p.y > 0.0).map(|p| (p.x, p.y)).collect();
+    if !rings.is_empty() {
+        let ring = BLACK.stroke_width(1);
+        chart
+            .draw_series(rings.iter().map(|&c| Circle::new(c, 9, ring)))?
+            .label("ringed: MSAA")
+            .legend(move |(x, y)| Circle::new((x + 8, y), 7, ring).into_dyn());
     }
     for p in &frontier {
         chart.draw_series(std::iter::once(Text::new(p.label.clone(), (p.x, p.y), ("sans-serif", 11))))?;

@@ -129,6 +129,8 @@ pub struct ChartRequest<'a> {
     pub size: (u32, u32),
     /// Reference samples per pixel.
     pub samples: u32,
+    /// MSAA sample counts to sweep (`None`: 1 and 4 where offered).
+    pub msaa: Option<Vec<crate::render::Samples>>,
     /// Timed frames.
     pub frames: u32,
     /// The y-axis metric.
@@ -158,6 +160,7 @@ pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
     Ok(ChartOptions {
         scene: Scene::open(r.scene)?,
         tessellations,
+        msaa: r.msaa,
         size,
         samples_per_side,
         frames,
@@ -185,6 +188,8 @@ pub struct AutoRequest<'a> {
     pub size: (u32, u32),
     /// Reference samples per pixel.
     pub samples: u32,
+    /// MSAA sample counts to plan for (`None`: by the reference's sampling).
+    pub msaa: Option<Vec<crate::render::Samples>>,
     /// Timed frames per candidate.
     pub frames: u32,
     /// Where to write the plan as a scene file.
@@ -220,6 +225,7 @@ pub fn auto(r: AutoRequest<'_>) -> anyhow::Result<(crate::accuracy::auto::Plan, 
         reflection: r.reflection,
         size: r.size,
         samples_per_side,
+        msaa: r.msaa,
         frames: r.frames,
         device: r.device,
         validation: r.validation,

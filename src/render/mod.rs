@@ -9,4 +9,4 @@ mod texture;
 
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
-pub use samples::Samples;
+pub use samples::{Samples, sweep as sample_sweep};

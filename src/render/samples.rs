@@ -67,6 +67,30 @@ impl Samples {
     }
 }
 
+/// The sample counts a sweep over MSAA covers: the `wanted` ones (each checked against the device), or by
+/// default 1 and, where the device offers it for `color`, 4. Sorted, without repeats.
+pub fn sweep(ctx: &Context, color: vk::Format, wanted: Option<&[Samples]>) -> Result<Vec<Samples>, String> {
+    let mut counts = match wanted {
+        Some(wanted) => {
+            for s in wanted {
+                s.check(ctx, color)?;
+            }
+            wanted.to_vec()
+        }
+        None => {
+            let four = Samples(4);
+            let offered = Samples::supported(ctx, color);
+            if offered.contains(&four) { vec![Samples::ONE, four] } else { vec![Samples::ONE] }
+        }
+    };
+    counts.sort();
+    counts.dedup();
+    if counts.is_empty() {
+        return Err("--msaa names no sample count".into());
+    }
+    Ok(counts)
+}
+
 impl Default for Samples {
     fn default() -> Self {
         Self::ONE
@@ -75,7 +99,7 @@ impl Default for Samples {
 
 impl fmt::Display for Samples {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.0)
+        fmt::Display::fmt(&self.0, f)
     }
 }
 
