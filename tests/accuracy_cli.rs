@@ -5,6 +5,13 @@ use std::process::{Command, Output};
 
 use shadelab::capture::{FloatImage, Rgba8Image};
 
+/// The commands that time frames run one at a time, so that they do not time each other.
+static TIMING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn timing() -> std::sync::MutexGuard<'static, ()> {
+    TIMING.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 fn shadelab(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
 }
@@ -105,6 +112,7 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
+    let _one_at_a_time = timing();
     let o = shadelab(&dir, &["chart", "--quick", "--out", "out"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     for f in ["chart.json", "chart.csv", "chart.svg", "chart.png", "triangles.svg", "triangles.png"] {
@@ -169,6 +177,7 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
+    let _one_at_a_time = timing();
     let (p, file) = plan(&dir, "object", "0.02", &[]);
     for c in p["choices"].as_array().unwrap() {
         assert_eq!(c["within_tolerance"], true, "{c}");
@@ -208,6 +217,7 @@ fn auto_plans_4x_msaa_when_one_sample_cannot_meet_the_tolerance_against_the_anti
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
+    let _one_at_a_time = timing();
     // At 400x300 the distant sphere's silhouette keeps its 1-sample FLIP above 0.03 against a 16-sample
     // reference whatever its tessellation; 4 samples bring it near 0.02.
     let (p, file) = plan(&dir, "object", "0.025", &["--samples", "16", "--msaa", "1,4"]);

@@ -7,8 +7,8 @@
 //! candidate is rendered for the whole scene at once (an object's pixels depend only on its own variant), and
 //! each object's error is measured over the pixels the reference says it covers. The candidates within
 //! tolerance are then timed with the bench's round-robin runner on a scene holding only that object, and the
-//! fastest wins; times within [`TIME_MARGIN`] of the fastest, or within its own p95 − median spread, count as
-//! equal (timing noise), and among those the fewest triangles win, then the simpler variant (flat before
+//! fastest wins; times within [`TIME_MARGIN`] of the fastest, or within its or the candidate's own p95 − median
+//! spread, count as equal (timing noise), and among those the fewest triangles win, then the simpler variant (flat before
 //! Gouraud before Phong interpolation, Lambert before the specular models). Samples per pixel belong to the
 //! frame, not to an object, so the per-object plans at each count are timed whole, and the fastest plan that
 //! meets the tolerance everywhere is kept (fewer samples on a tie). Finally the plan and the most expensive
@@ -27,8 +27,8 @@ use crate::scene::{Scene, Shape};
 use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride};
 use crate::vk::{Context, ContextOptions, DeviceSelector};
 
-/// Times within this fraction of the fastest candidate's, or within its own frame-to-frame spread (p95 − median)
-/// where that is larger, are treated as a tie.
+/// Times within this fraction of the fastest candidate's, or within its or the candidate's own frame-to-frame
+/// spread (p95 − median) where that is larger, are treated as a tie.
 pub const TIME_MARGIN: f64 = 0.08;
 
 /// Where no candidate meets the tolerance, those within this fraction of the smallest error count as most
@@ -417,10 +417,12 @@ fn choose(
         log::info!("{} at {samples}x: {} level {} error {:.5} {:.3} ms", first.name, c.0, c.1, c.2, c.3);
     }
     let fastest = timed.iter().min_by(|a, b| a.3.total_cmp(&b.3)).expect("at least one candidate");
-    let tie = fastest.3 + (fastest.3 * TIME_MARGIN).max(fastest.4 - fastest.3);
+    // A candidate ties with the fastest when the gap is within the margin or within either one's own spread.
+    let margin =
+        |c: &(Variant, usize, f64, f64, f64)| (fastest.3 * TIME_MARGIN).max(fastest.4 - fastest.3).max(c.4 - c.3);
     let pick = timed
         .iter()
-        .filter(|c| c.3 <= tie)
+        .filter(|c| c.3 <= fastest.3 + margin(c))
         .min_by_key(|c| (c.1, simplicity(c.0)))
         .copied()
         .expect("at least one candidate");
