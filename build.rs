@@ -47,12 +47,15 @@ fn main() {
     }
     // The benchmark's other two ways to build the same variants from the same source: one uber shader that
     // branches on a push constant, and one module per variant with the choice compiled in by #define.
-    for stage in ["forward.vert", "forward.frag"] {
+    for stage in ["forward.vert", "forward.frag", "flat.geom"] {
         let source = shader_dir.join(stage);
         let ident = stage.to_uppercase().replace('.', "_");
         match glsl::compile(&compiler, &source, &include_dir, &[("UBER", "1")]) {
             Ok(words) => table += &embed(&out_dir, &format!("{stage}.uber"), &format!("{ident}_UBER"), &words),
             Err(message) => failures.push(message),
+        }
+        if stage == "flat.geom" {
+            continue; // the separate modules share the specialised geometry stage
         }
         let mut separate = Vec::new();
         for interpolation in 0..3 {

@@ -2,6 +2,9 @@
 // Flat interpolation exactly as the lecture defines it: the face's colour is the arithmetic mean of the
 // colours lit at its three vertices, C = (C1 + C2 + C3) / 3 (not the provoking vertex's colour). The mean is
 // taken of both parts of the colour, so a texture modulates the face's mean ambient + diffuse.
+#include "variant.glsl"
+
+
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 
@@ -27,12 +30,29 @@ void main() {
     for (int i = 0; i < 3; ++i) {
         gl_Position = gl_in[i].gl_Position;
         gl_PrimitiveID = gl_PrimitiveIDIn;
+#if defined(UBER)
+        // The uber fragment shader picks the interpolation at run time: it may read every varying.
         v_position = g_position[i];
         v_normal = g_normal[i];
         v_tangent = g_tangent[i];
         v_uv = g_uv[i];
         v_base = g_base[i];
         v_specular = g_specular[i];
+#else
+        // Only what the fragment stage of a flat pipeline reads.
+        if (OUTPUT == OUTPUT_POSITION) {
+            v_position = g_position[i];
+        }
+        if (OUTPUT == OUTPUT_NORMAL) {
+            v_normal = g_normal[i];
+        }
+        if (OUTPUT == OUTPUT_TANGENT) {
+            v_tangent = g_tangent[i];
+        }
+        if (OUTPUT == OUTPUT_UV || OUTPUT == OUTPUT_TEXTURE || (OUTPUT == OUTPUT_SHADE && TEXTURED != 0u)) {
+            v_uv = g_uv[i];
+        }
+#endif
         v_flat_base = base;
         v_flat_specular = specular;
         EmitVertex();

@@ -41,7 +41,7 @@ void main() {
         } else {
             lit = Lit(v_flat_base, v_flat_specular);
         }
-        vec3 tex = pc.textured != 0u ? texture(diffuse_texture, v_uv).rgb : vec3(1.0);
+        vec3 tex = TEXTURED != 0u ? texture(diffuse_texture, v_uv).rgb : vec3(1.0);
         o_color = vec4(tex * lit.base + lit.specular, 1.0);
     }
 }

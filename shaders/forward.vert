@@ -16,7 +16,7 @@ layout(location = 2) out vec4 v_tangent;
 layout(location = 3) out vec2 v_uv;
 layout(location = 4) out vec3 v_base;     // Gouraud: i_amb + sum i_diff, interpolated
 layout(location = 5) out vec3 v_specular; // Gouraud: sum i_spec, interpolated
-layout(location = 6) flat out vec3 v_flat_base;
+layout(location = 6) flat out vec3 v_flat_base;     // written by flat.geom, declared to match the interface
 layout(location = 7) flat out vec3 v_flat_specular;
 
 // Every variant and AOV pipeline must rasterise exactly the same pixels: no contraction in gl_Position.
@@ -25,17 +25,27 @@ precise gl_Position;
 void main() {
     Object o = objects[pc.object];
     vec4 world = o.model * vec4(a_position, 1.0);
-    v_position = world.xyz;
-    v_normal = mat3(o.normal_matrix) * a_normal;
-    v_tangent = vec4(mat3(o.model) * a_tangent.xyz, a_tangent.w);
-    v_uv = a_uv;
-    Lit lit = Lit(vec3(0.0), vec3(0.0));
-    if (INTERPOLATION != INTERP_PHONG && OUTPUT == OUTPUT_SHADE) {
-        lit = illuminate(world.xyz, v_normal, v_tangent, o.material, pc.terms);
+    vec3 normal = mat3(o.normal_matrix) * a_normal;
+    vec4 tangent = vec4(mat3(o.model) * a_tangent.xyz, a_tangent.w);
+    // Each varying is written only where a later stage reads it, so a pipeline interpolates no more than its
+    // variant needs (the flat colours come from the geometry stage).
+    if ((OUTPUT == OUTPUT_SHADE && INTERPOLATION == INTERP_PHONG) || OUTPUT == OUTPUT_POSITION) {
+        v_position = world.xyz;
     }
-    v_base = lit.base;
-    v_specular = lit.specular;
-    v_flat_base = lit.base;
-    v_flat_specular = lit.specular;
+    if ((OUTPUT == OUTPUT_SHADE && INTERPOLATION == INTERP_PHONG) || OUTPUT == OUTPUT_NORMAL) {
+        v_normal = normal;
+    }
+    if ((OUTPUT == OUTPUT_SHADE && INTERPOLATION == INTERP_PHONG && REFLECTION == REFLECT_SCHLICK) ||
+        OUTPUT == OUTPUT_TANGENT) {
+        v_tangent = tangent;
+    }
+    if ((OUTPUT == OUTPUT_SHADE && TEXTURED != 0u) || OUTPUT == OUTPUT_UV || OUTPUT == OUTPUT_TEXTURE) {
+        v_uv = a_uv;
+    }
+    if (OUTPUT == OUTPUT_SHADE && INTERPOLATION != INTERP_PHONG) {
+        Lit lit = illuminate(world.xyz, normal, tangent, o.material, pc.terms);
+        v_base = lit.base;
+        v_specular = lit.specular;
+    }
     gl_Position = frame.view_proj * world;
 }

@@ -47,7 +47,6 @@ layout(push_constant) uniform Push {
     uint object; // index into objects[]
     uint terms;  // TERM_* mask: a push constant so toggling terms never needs another pipeline
     uint variant; // the uber shader's interpolation (bits 0-7) and reflection (bits 8-15); unused otherwise
-    uint textured; // 1 when the object has a diffuse texture: untextured objects skip the sample
 } pc;
 
 #endif

@@ -44,4 +44,7 @@ layout(constant_id = 2) const uint OUTPUT = OUTPUT_SHADE;
 // loop bound is read from memory at draw time.
 layout(constant_id = 3) const uint LIGHT_COUNT = 1u;
 
+// 1 when the object has a diffuse texture: untextured objects' pipelines carry no sample and no UV varying.
+layout(constant_id = 4) const uint TEXTURED = 0u;
+
 #endif

@@ -12,8 +12,8 @@ use ash::vk;
 use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
 use super::samples::Samples;
-use crate::scene::{Scene, Vertex};
-use crate::shading::{Build, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride};
+use crate::scene::{Object, Scene, Vertex};
+use crate::shading::{Build, Interpolation, Output, Reflection, SpecConstants, Terms, Variant, VariantOverride};
 use crate::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
@@ -36,6 +36,8 @@ pub struct PipelineKey {
     pub lights: u32,
     /// Samples per pixel of the attachments.
     pub samples: Samples,
+    /// Whether the object has a diffuse texture (TEXTURED).
+    pub textured: bool,
 }
 
 impl PipelineKey {
@@ -71,15 +73,16 @@ impl DrawSettings {
         Self { variant, output: Output::Shade, terms, color_format, build: Build::Spec, samples: Samples::ONE }
     }
 
-    /// The pipeline an object with `object_variant` is drawn with in `scene`.
-    pub fn key_for(&self, scene: &Scene, object_variant: VariantOverride) -> PipelineKey {
+    /// The pipeline `object` of `scene` is drawn with.
+    pub fn key_for(&self, scene: &Scene, object: &Object) -> PipelineKey {
         PipelineKey {
-            variant: object_variant.apply(self.variant),
+            variant: object.variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
             build: self.build,
             lights: scene.lights.len().min(crate::scene::MAX_LIGHTS) as u32,
             samples: self.samples,
+            textured: object.texture.is_some(),
         }
     }
 }
@@ -192,7 +195,11 @@ impl ForwardPass {
         };
         let mut stages = vec![Stage { stage: vk::ShaderStageFlags::VERTEX, module: vert }];
         if geom {
-            let module = self.module("flat.geom".into(), spirv::FLAT_GEOM)?;
+            let module = if key.build == Build::Uber {
+                self.module("flat.geom uber".into(), spirv::FLAT_GEOM_UBER)?
+            } else {
+                self.module("flat.geom".into(), spirv::FLAT_GEOM)?
+            };
             stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module });
         }
         stages.push(Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: frag });
@@ -202,16 +209,23 @@ impl ForwardPass {
         } else {
             key.variant
         };
-        // Every build way takes LIGHT_COUNT; the uber and separate modules declare no other constant, and map
+        // Every build way takes LIGHT_COUNT and TEXTURED; the uber and separate modules declare no other constant, and map
         // entries for constants a module does not declare have no effect.
-        let spec = SpecConstants::new(spec_variant, key.output, key.lights);
+        // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
+        let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
+        let spec = SpecConstants::new(spec_variant, spec_output, key.lights, key.textured);
         let entries = SpecConstants::map_entries();
+        // A module compiled for one variant drops the tangent input unless Schlick's anisotropy reads it; the
+        // specialised modules keep it declared, so they are given it.
+        let tangent_unread = key.build == Build::Separate && key.variant.reflection != Reflection::Schlick;
+        let attributes: Vec<_> =
+            Vertex::attributes().into_iter().filter(|a| !(tangent_unread && a.location == 3)).collect();
         let desc = GraphicsPipelineDesc {
             stages: &stages,
             spec_data: bytemuck::bytes_of(&spec),
             spec_entries: &entries,
             vertex_bindings: &Vertex::bindings(),
-            vertex_attributes: &Vertex::attributes(),
+            vertex_attributes: &attributes,
             color_format: key.color_format,
             depth_format: DEPTH_FORMAT,
             cull: vk::CullModeFlags::BACK,
@@ -219,8 +233,14 @@ impl ForwardPass {
             samples: key.samples.vk(),
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights {}x",
-            key.build, key.variant, key.output, key.color_format, key.lights, key.samples
+            "forward {} {} {} {:?} {} lights {}x{}",
+            key.build,
+            key.variant,
+            key.output,
+            key.color_format,
+            key.lights,
+            key.samples,
+            if key.textured { " textured" } else { "" }
         );
         let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
         self.creation_time += start.elapsed();
@@ -234,7 +254,10 @@ impl ForwardPass {
     pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format) -> Result<()> {
         for variant in Variant::all() {
             let settings = DrawSettings::shade(variant, Terms::ALL, color_format);
-            self.ensure(settings.key_for(scene, VariantOverride::default()))?;
+            for object in &scene.objects {
+                let object = Object { variant: VariantOverride::default(), ..object.clone() };
+                self.ensure(settings.key_for(scene, &object))?;
+            }
         }
         Ok(())
     }
@@ -242,7 +265,7 @@ impl ForwardPass {
     /// Builds every pipeline the scene needs under `settings`.
     pub fn prepare(&mut self, scene: &Scene, settings: &DrawSettings) -> Result<()> {
         for object in &scene.objects {
-            self.ensure(settings.key_for(scene, object.variant))?;
+            self.ensure(settings.key_for(scene, object))?;
         }
         Ok(())
     }
@@ -283,7 +306,7 @@ impl ForwardPass {
             );
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
-                let key = settings.key_for(scene, object.variant);
+                let key = settings.key_for(scene, object);
                 let pipeline = self.pipelines[&key.canonical()].raw;
                 if bound != Some(pipeline) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
@@ -305,8 +328,7 @@ impl ForwardPass {
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 device.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
                 let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
-                let textured = u32::from(object.texture.is_some());
-                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant, textured };
+                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
                 let stages =
                     vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
                 device.cmd_push_constants(cmd, self.layout.raw, stages, 0, bytemuck::bytes_of(&push));

@@ -68,8 +68,6 @@ pub struct PushConstants {
     pub terms: u32,
     /// The uber shader's variant: interpolation in bits 0–7, reflection in bits 8–15.
     pub variant: u32,
-    /// 1 when the object has a diffuse texture (the shader skips the sample otherwise).
-    pub textured: u32,
 }
 
 fn rgb(c: Vec3) -> [f32; 4] {
@@ -134,6 +132,6 @@ mod tests {
         assert_eq!(size_of::<GpuMaterial>(), 64);
         assert_eq!(offset_of!(GpuObject, material), 128);
         assert_eq!(size_of::<GpuObject>(), 192);
-        assert_eq!(size_of::<PushConstants>(), 16);
+        assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

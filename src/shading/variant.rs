@@ -280,27 +280,32 @@ pub struct SpecConstants {
     pub output: u32,
     /// `constant_id = 3`: LIGHT_COUNT, the number of lights the scene has (the loop over lights unrolls).
     pub lights: u32,
+    /// `constant_id = 4`: TEXTURED, 1 when the object has a diffuse texture.
+    pub textured: u32,
 }
 
 impl SpecConstants {
-    /// The constants that select `variant` writing `output` for a scene with `lights` lights.
-    pub const fn new(variant: Variant, output: Output, lights: u32) -> Self {
+    /// The constants that select `variant` writing `output` for a scene with `lights` lights, for an object
+    /// with or without a texture.
+    pub const fn new(variant: Variant, output: Output, lights: u32, textured: bool) -> Self {
         Self {
             interpolation: variant.interpolation.value(),
             reflection: variant.reflection.value(),
             output: output.value(),
             lights,
+            textured: textured as u32,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 4] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 5] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
             entry(1, offset_of!(Self, reflection), size_of::<u32>()),
             entry(2, offset_of!(Self, output), size_of::<u32>()),
             entry(3, offset_of!(Self, lights), size_of::<u32>()),
+            entry(4, offset_of!(Self, textured), size_of::<u32>()),
         ]
     }
 }
@@ -321,7 +326,7 @@ mod tests {
             }
         }
         assert!(covered.iter().all(|&c| c), "every byte of SpecConstants is a constant");
-        let c = SpecConstants::new(Variant::new(Interpolation::Gouraud, Reflection::Schlick), Output::Normal, 7);
+        let c = SpecConstants::new(Variant::new(Interpolation::Gouraud, Reflection::Schlick), Output::Normal, 7, true);
         let bytes = bytemuck::bytes_of(&c);
         let read =
             |e: &vk::SpecializationMapEntry| u32::from_ne_bytes(bytes[e.offset as usize..][..4].try_into().unwrap());
@@ -329,6 +334,7 @@ mod tests {
         assert_eq!(read(&entries[1]), 4);
         assert_eq!(read(&entries[2]), 2);
         assert_eq!(read(&entries[3]), 7);
+        assert_eq!(read(&entries[4]), 1);
     }
 
     #[test]
