@@ -57,6 +57,15 @@ fn main() {
         if stage == "flat.geom" {
             continue; // the separate modules share the specialised geometry stage
         }
+        if stage == "forward.frag" {
+            // The primitive-id AOV in a module of its own (see forward.frag).
+            match glsl::compile(&compiler, &source, &include_dir, &[("PRIMITIVE_AOV", "1")]) {
+                Ok(words) => {
+                    table += &embed(&out_dir, "forward.frag.primitive", "FORWARD_FRAG_PRIMITIVE", &words);
+                }
+                Err(message) => failures.push(message),
+            }
+        }
         let mut separate = Vec::new();
         for interpolation in 0..3 {
             for reflection in 0..5 {

@@ -27,7 +27,11 @@ void main() {
     } else if (OUTPUT == OUTPUT_TANGENT) {
         o_color = v_tangent;
     } else if (OUTPUT == OUTPUT_PRIMITIVE) {
+#if defined(PRIMITIVE_AOV)
+        // Only in its own module (build.rs): a fragment shader that reads gl_PrimitiveID anywhere, even in a
+        // branch specialisation removes, sends every draw through lavapipe's slow primitive-id path.
         o_color = vec4(float(gl_PrimitiveID), id, 0.0, 1.0);
+#endif
     } else if (OUTPUT == OUTPUT_UV) {
         o_color = vec4(v_uv, 0.0, id);
     } else if (OUTPUT == OUTPUT_TEXTURE) {

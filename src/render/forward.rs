@@ -172,6 +172,11 @@ impl ForwardPass {
         let flat = key.variant.interpolation == Interpolation::Flat;
         let index = (key.variant.interpolation.value() * 5 + key.variant.reflection.value()) as usize;
         let (vert, geom, frag) = match key.build {
+            Build::Spec if key.output == Output::Primitive => (
+                self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
+                flat,
+                self.module("forward.frag primitive".into(), spirv::FORWARD_FRAG_PRIMITIVE)?,
+            ),
             Build::Spec => (
                 self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
                 flat,
