@@ -287,6 +287,7 @@ fn parse<T: std::str::FromStr<Err: std::fmt::Display>>(s: &str) -> Result<T, Str
 }
 
 fn main() -> ExitCode {
+    shadelab::util::keep_freed_memory();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).format_timestamp(None).init();
     let cli = Cli::parse();
     let validation = match cli.validation {
