@@ -23,7 +23,7 @@ layout(location = 7) flat out vec3 v_flat_specular;
 precise gl_Position;
 
 void main() {
-    Object o = objects[pc.object];
+    Object o = current.object;
     vec4 world = o.model * vec4(a_position, 1.0);
     vec3 normal = mat3(o.normal_matrix) * a_normal;
     vec4 tangent = vec4(mat3(o.model) * a_tangent.xyz, a_tangent.w);

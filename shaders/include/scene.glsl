@@ -1,5 +1,5 @@
-// Resources of the forward pass: the per-frame uniform block, the per-object storage buffer and the push
-// constants. Layouts mirror `shadelab::render::gpu` (std140 / std430); tests check the Rust sizes.
+// Resources of the forward pass: the per-frame uniform block, the per-object uniform block and the push
+// constants. Layouts mirror `shadelab::render::gpu` (std140); tests check the Rust sizes.
 #ifndef SCENE_GLSL
 #define SCENE_GLSL
 
@@ -36,9 +36,10 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     Light lights[MAX_LIGHTS];
 } frame;
 
-layout(set = 0, binding = 1, std430) readonly buffer Objects {
-    Object objects[];
-};
+// The drawn object's block, bound at a dynamic offset per draw (a uniform block: scalar loads on lavapipe).
+layout(set = 0, binding = 1, std140) uniform ObjectBlock {
+    Object object;
+} current;
 
 // Set 1: the object's diffuse texture (a 1x1 white one when it has none), sRGB, mipmapped.
 layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;

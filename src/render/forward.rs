@@ -110,7 +110,7 @@ impl ForwardPass {
                 .stage_flags(all),
             vk::DescriptorSetLayoutBinding::default()
                 .binding(1)
-                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
                 .descriptor_count(1)
                 .stage_flags(all),
         ];
@@ -301,16 +301,17 @@ impl ForwardPass {
         unsafe {
             device.cmd_set_viewport(cmd, 0, &[vp]);
             device.cmd_set_scissor(cmd, 0, &[viewport]);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw,
-                0,
-                &[gpu.sets[frame]],
-                &[],
-            );
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
+                let offset = [(index as u64 * gpu.object_stride) as u32];
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.layout.raw,
+                    0,
+                    &[gpu.sets[frame]],
+                    &offset,
+                );
                 let key = settings.key_for(scene, object);
                 let pipeline = self.pipelines[&key.canonical()].raw;
                 if bound != Some(pipeline) {

@@ -1,4 +1,4 @@
-//! The forward pass's GPU data layouts, mirroring `shaders/include/scene.glsl` (std140 / std430).
+//! The forward pass's GPU data layouts, mirroring `shaders/include/scene.glsl` (std140).
 
 use glam::{Mat4, Vec3};
 
@@ -32,7 +32,7 @@ pub struct FrameUniforms {
     pub lights: [GpuLight; MAX_LIGHTS],
 }
 
-/// A material (std430: four vec4).
+/// A material (four vec4).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GpuMaterial {
@@ -46,7 +46,7 @@ pub struct GpuMaterial {
     pub params: [f32; 4],
 }
 
-/// One entry of the `Objects` storage buffer.
+/// One object's uniform block (`ObjectBlock`, bound at a dynamic offset per draw).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GpuObject {

@@ -32,6 +32,8 @@ pub struct GpuScene {
     pub texture_set_of: Vec<vk::DescriptorSet>,
     frames: Vec<Buffer>,
     _objects: Buffer,
+    /// Bytes between consecutive objects' blocks: object `i` is bound at dynamic offset `i * object_stride`.
+    pub object_stride: u64,
     _textures: Vec<Image>,
     _sampler: Sampler,
     _pool: DescriptorPool,
@@ -76,17 +78,15 @@ impl GpuScene {
                 )
             })
             .collect::<Result<Vec<_>>>()?;
-        let objects: Vec<GpuObject> = scene.objects.iter().map(GpuObject::from).collect();
-        let object_bytes = std::mem::size_of_val(objects.as_slice()) as u64;
-        if object_bytes > u64::from(ctx.limits.max_storage_range) {
-            return Err(Error::Invalid(format!(
-                "{} objects need {object_bytes} bytes of object data, more than the device's storage-buffer range {}",
-                objects.len(),
-                ctx.limits.max_storage_range
-            )));
+        // One uniform block per object at a dynamic offset: the shaders read it with scalar loads, where a
+        // storage buffer indexed per draw cost lavapipe a gather per pixel (a quarter of a per-pixel frame).
+        let alignment = ctx.properties.limits.min_uniform_buffer_offset_alignment.max(1);
+        let object_stride = (size_of::<GpuObject>() as u64).div_ceil(alignment) * alignment;
+        let mut object_bytes = vec![0u8; object_stride as usize * scene.objects.len()];
+        for (object, slot) in scene.objects.iter().zip(object_bytes.chunks_exact_mut(object_stride as usize)) {
+            slot[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(&GpuObject::from(object)));
         }
-        let objects =
-            Buffer::device_local(ctx, bytemuck::cast_slice(&objects), vk::BufferUsageFlags::STORAGE_BUFFER, "objects")?;
+        let objects = Buffer::device_local(ctx, &object_bytes, vk::BufferUsageFlags::UNIFORM_BUFFER, "objects")?;
         // Textures shared between objects are uploaded once; index 0 is the 1x1 white stand-in.
         let mut textures =
             vec![texture::upload(ctx, &Texture { name: "white".into(), width: 1, height: 1, pixels: vec![255; 4] })?];
@@ -108,7 +108,10 @@ impl GpuScene {
         let sampler = Sampler::trilinear_repeat(ctx, "diffuse sampler")?;
         let sizes = [
             vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: frames.len() as u32 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: frames.len() as u32 },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                descriptor_count: frames.len() as u32,
+            },
             vk::DescriptorPoolSize {
                 ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
                 descriptor_count: textures.len() as u32,
@@ -133,7 +136,8 @@ impl GpuScene {
             texture_sets.push(texture_set);
         }
         let texture_set_of = texture_of.iter().map(|&i| texture_sets[i]).collect();
-        let object_info = [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: vk::WHOLE_SIZE }];
+        let object_info =
+            [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: size_of::<GpuObject>() as u64 }];
         let mut sets = Vec::with_capacity(frames.len());
         for (i, frame) in frames.iter().enumerate() {
             let set = pool.allocate(layouts[0], &format!("scene set {i}"))?;
@@ -147,7 +151,7 @@ impl GpuScene {
                 vk::WriteDescriptorSet::default()
                     .dst_set(set)
                     .dst_binding(1)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
                     .buffer_info(&object_info),
             ];
             // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
@@ -160,6 +164,7 @@ impl GpuScene {
             texture_set_of,
             frames,
             _objects: objects,
+            object_stride,
             _textures: textures,
             _sampler: sampler,
             _pool: pool,
