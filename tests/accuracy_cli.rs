@@ -155,7 +155,7 @@ fn plan(dir: &Path, weight: &str, tolerance: &str, extra: &[&str]) -> (serde_jso
         "--size",
         "400x300",
         "--frames",
-        "5",
+        "8",
         "--out",
         "plan.toml",
         "--json",

@@ -28,8 +28,9 @@ use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride}
 use crate::vk::{Context, ContextOptions, DeviceSelector};
 
 /// Times within this fraction of the fastest candidate's, or within its or the candidate's own frame-to-frame
-/// spread (p95 − median) where that is larger, are treated as a tie.
-pub const TIME_MARGIN: f64 = 0.08;
+/// spread (p95 − median) where that is larger, are treated as a tie. 15 %: on a shared machine, repeated timings
+/// of one pipeline drift by about that much, and a tie falls to the fewer triangles and the simpler variant.
+pub const TIME_MARGIN: f64 = 0.15;
 
 /// Where no candidate meets the tolerance, those within this fraction of the smallest error count as most
 /// accurate, and the fastest of them is taken.
