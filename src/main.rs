@@ -224,6 +224,9 @@ struct DemoArgs {
     /// Window size in physical pixels, WIDTHxHEIGHT.
     #[arg(long, default_value = "1024x768", value_parser = cli::parse_size)]
     size: (u32, u32),
+    /// Samples per pixel (MSAA): 1 = off, or a count the device offers. Default: the scene's `msaa`, else 1.
+    #[arg(long, value_parser = parse::<shadelab::render::Samples>)]
+    msaa: Option<shadelab::render::Samples>,
     /// Render this many frames, then exit.
     #[arg(long)]
     frames: Option<u64>,
@@ -434,6 +437,7 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         size: args.size,
         frames: args.frames,
         screenshot: args.screenshot,
+        msaa: args.msaa,
         script: args.script.as_deref(),
         device,
         validation,

@@ -129,6 +129,32 @@ fn the_window_shows_what_the_headless_render_shows() {
 }
 
 #[test]
+fn the_window_with_msaa_shows_what_the_headless_msaa_render_shows_across_a_resize() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("msaa");
+    // The resize rebuilds the swapchain, and with it the multisampled colour and depth images.
+    std::fs::write(
+        dir.join("resize.txt"),
+        "frames 2\nresize 200 150\nframes 4\nresize 320 240\nframes 6\nscreenshot msaa.png\nquit\n",
+    )
+    .unwrap();
+    demo(&display, &dir, &["--msaa", "4", "--size", "320x240", "--script", "resize.txt"]);
+    let window = Rgba8Image::read_png(&dir.join("msaa.png")).unwrap();
+    let mut expected = None;
+    common::with_gpu(|ctx| {
+        let four = shadelab::render::Samples::new(4).unwrap();
+        let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
+        let request = RenderRequest { samples: four, ..RenderRequest::new(Variant::default(), 320, 240) };
+        expected = Some(r.render_srgb8(&request).unwrap());
+    });
+    let Some(expected) = expected else { return };
+    let diff = max_diff(&window, &expected);
+    assert!(diff <= 2, "window and headless at 4 samples differ by {diff} levels");
+    let Some(one) = headless(Variant::default(), (320, 240)) else { return };
+    assert!(max_diff(&window, &one) > 2, "the window did not antialias");
+}
+
+#[test]
 fn split_views_each_show_their_variant() {
     let Some(display) = display() else { return };
     let dir = temp_dir("split");

@@ -198,7 +198,7 @@ fn creation(options: &BenchOptions) -> anyhow::Result<Creation> {
             window: None,
         })?;
         let mut pass = crate::render::ForwardPass::new(&ctx)?;
-        pass.prepare_all(&options.scene, crate::capture::TargetFormat::Srgb8.vk())?;
+        pass.prepare_all(&options.scene, crate::capture::TargetFormat::Srgb8.vk(), crate::render::Samples::ONE)?;
         Ok((pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count()))
     };
     let (cold_ms, pipelines) = build(&path)?;

@@ -140,6 +140,8 @@ pub struct DemoRequest<'a> {
     pub frames: Option<u64>,
     /// Last-frame screenshot.
     pub screenshot: Option<PathBuf>,
+    /// Samples per pixel (`None`: the scene's `msaa`).
+    pub msaa: Option<crate::render::Samples>,
     /// Script file.
     pub script: Option<&'a std::path::Path>,
     /// Device choice.
@@ -164,8 +166,10 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         }
         None => Vec::new(),
     };
+    let scene = Scene::open(r.scene)?;
     Ok(DemoOptions {
-        scene: Scene::open(r.scene)?,
+        msaa: r.msaa.unwrap_or(scene.msaa),
+        scene,
         variant: r.variant,
         compare: r.compare,
         present_mode: r.present_mode,

@@ -39,6 +39,8 @@ pub struct DemoOptions {
     pub present_mode: PresentMode,
     /// Window size in physical pixels.
     pub size: [u32; 2],
+    /// Samples per pixel (MSAA).
+    pub msaa: crate::render::Samples,
     /// Exit after this many frames.
     pub frames: Option<u64>,
     /// Save the last frame here (with `frames`) before exiting.
@@ -147,7 +149,7 @@ impl App {
         })?;
         let size = window.inner_size();
         self.size = [size.width, size.height];
-        let renderer = WindowRenderer::new(&ctx, &self.scene, self.options.present_mode, self.size)?;
+        let renderer = WindowRenderer::new(&ctx, &self.scene, self.options.present_mode, self.size, self.options.msaa)?;
         self.running = Some(Running { renderer, ctx, window });
         Ok(())
     }

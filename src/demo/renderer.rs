@@ -12,7 +12,7 @@ use gpu_allocator::MemoryLocation;
 use crate::capture::Rgba8Image;
 use crate::render::gpu::FrameUniforms;
 use crate::render::scope::{self, Attachments};
-use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
+use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
 use crate::shading::{Terms, Variant};
 use crate::vk::{
@@ -62,6 +62,9 @@ pub struct WindowRenderer {
     current: usize,
     timestamps: Option<TimestampPool>,
     depth: Option<Image>,
+    /// With MSAA: the multisampled colour image drawn into and resolved into the swapchain image.
+    multisampled: Option<Image>,
+    samples: Samples,
     swapchain: Option<Swapchain>,
     wanted: vk::Extent2D,
     stale: bool,
@@ -75,7 +78,13 @@ pub struct WindowRenderer {
 
 impl WindowRenderer {
     /// Uploads `scene` and creates the frame resources; the swapchain is made on the first draw.
-    pub fn new(ctx: &Arc<Context>, scene: &Scene, present_mode: PresentMode, size: [u32; 2]) -> Result<Self> {
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        present_mode: PresentMode,
+        size: [u32; 2],
+        samples: Samples,
+    ) -> Result<Self> {
         let pass = ForwardPass::new(ctx)?;
         let gpu = GpuScene::new(ctx, pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
         let mut renderer = Self {
@@ -83,6 +92,8 @@ impl WindowRenderer {
             current: 0,
             timestamps: TimestampPool::new(ctx, FRAMES_IN_FLIGHT)?,
             depth: None,
+            multisampled: None,
+            samples,
             swapchain: None,
             wanted: vk::Extent2D { width: size[0], height: size[1] },
             stale: true,
@@ -116,6 +127,11 @@ impl WindowRenderer {
         Ok(())
     }
 
+    /// How a view of `variant` is drawn into this window.
+    fn settings(&self, variant: Variant, terms: Terms, format: vk::Format) -> DrawSettings {
+        DrawSettings { samples: self.samples, ..DrawSettings::shade(variant, terms, format) }
+    }
+
     fn wait_idle(&self) {
         // SAFETY: the device is valid; waiting has no other effect.
         if let Err(e) = unsafe { self.ctx.device().device_wait_idle() } {
@@ -128,20 +144,34 @@ impl WindowRenderer {
         let old = self.swapchain.take();
         let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
         drop(old);
+        self.samples.check(&self.ctx, swapchain.format).map_err(Error::Invalid)?;
         self.depth = None;
-        self.depth = Some(Image::new(
+        self.multisampled = None;
+        self.depth = Some(Image::multisampled(
             &self.ctx,
             swapchain.extent,
             DEPTH_FORMAT,
+            self.samples.vk(),
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             vk::ImageAspectFlags::DEPTH,
             "window depth",
         )?);
+        if self.samples.is_multisampled() {
+            self.multisampled = Some(Image::multisampled(
+                &self.ctx,
+                swapchain.extent,
+                swapchain.format,
+                self.samples.vk(),
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
+                vk::ImageAspectFlags::COLOR,
+                "window MSAA colour",
+            )?);
+        }
         if self.stats.frames > 0 || self.swapchain.is_some() {
             self.stats.rebuilds += 1;
         }
         let before = self.pass.pipeline_count();
-        self.pass.prepare_all(scene, swapchain.format)?;
+        self.pass.prepare_all(scene, swapchain.format, self.samples)?;
         self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
         self.swapchain = Some(swapchain);
         self.stale = false;
@@ -191,7 +221,7 @@ impl WindowRenderer {
         let format = swapchain.format;
         let before = self.pass.pipeline_count();
         for &variant in views {
-            let settings = DrawSettings::shade(variant, terms, format);
+            let settings = self.settings(variant, terms, format);
             self.pass.prepare(scene, &settings)?;
         }
         self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
@@ -215,7 +245,7 @@ impl WindowRenderer {
             color_view: swapchain.views[index as usize],
             depth: self.depth.as_ref().expect("made with the swapchain").raw,
             depth_view: self.depth.as_ref().expect("made with the swapchain").view,
-            multisampled: None,
+            multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
             extent,
         };
         self.frames[slot].commands.begin()?;
@@ -224,7 +254,7 @@ impl WindowRenderer {
         }
         scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
         for (variant, rect) in views.iter().zip(&rects) {
-            let settings = DrawSettings::shade(*variant, terms, format);
+            let settings = self.settings(*variant, terms, format);
             let area = vk::Rect2D {
                 offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                 extent: vk::Extent2D { width: rect[2], height: rect[3] },

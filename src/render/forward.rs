@@ -254,11 +254,11 @@ impl ForwardPass {
         Ok(raw)
     }
 
-    /// Builds the shaded pipelines of all 15 variants for `scene` into one-sample `color_format` targets (the
-    /// interactive demo does this up front, so switching models only binds a pipeline).
-    pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format) -> Result<()> {
+    /// Builds the shaded pipelines of all 15 variants for `scene` into `samples`-sample `color_format` targets
+    /// (the interactive demo does this up front, so switching models only binds a pipeline).
+    pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format, samples: Samples) -> Result<()> {
         for variant in Variant::all() {
-            let settings = DrawSettings::shade(variant, Terms::ALL, color_format);
+            let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
             for object in &scene.objects {
                 let object = Object { variant: VariantOverride::default(), ..object.clone() };
                 self.ensure(settings.key_for(scene, &object))?;
