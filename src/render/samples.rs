@@ -9,8 +9,8 @@ use super::DEPTH_FORMAT;
 use crate::vk::Context;
 
 /// Samples per pixel: 1 (no MSAA) or a power of two up to 64 that the device offers for the target.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
-#[serde(try_from = "u32", into = "u32")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(into = "u32")]
 pub struct Samples(u32);
 
 impl Samples {
@@ -22,7 +22,7 @@ impl Samples {
         if count.is_power_of_two() && count <= 64 {
             Ok(Self(count))
         } else {
-            Err(format!("{count} samples per pixel: MSAA takes 1, 2, 4, 8, 16, 32 or 64 (1 = off)"))
+            Err(format!("{count} samples per pixel: {MSAA_COUNTS}"))
         }
     }
 
@@ -112,6 +112,38 @@ impl FromStr for Samples {
     }
 }
 
+/// Reads a scene file's `msaa = N`: anything but one of the offered powers of two gets the same message as
+/// `--msaa`.
+impl<'de> serde::Deserialize<'de> for Samples {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Count;
+        impl serde::de::Visitor<'_> for Count {
+            type Value = Samples;
+
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a sample count: 1, 2, 4, 8, 16, 32 or 64 (1 = off)")
+            }
+
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Samples, E> {
+                u32::try_from(v)
+                    .map_err(|_| E::custom(format!("{v} samples per pixel: {}", MSAA_COUNTS)))?
+                    .try_into()
+                    .map_err(E::custom)
+            }
+
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Samples, E> {
+                u32::try_from(v)
+                    .map_err(|_| E::custom(format!("{v} samples per pixel: {}", MSAA_COUNTS)))?
+                    .try_into()
+                    .map_err(E::custom)
+            }
+        }
+        deserializer.deserialize_u32(Count)
+    }
+}
+
+const MSAA_COUNTS: &str = "MSAA takes 1, 2, 4, 8, 16, 32 or 64 (1 = off)";
+
 impl TryFrom<u32> for Samples {
     type Error = String;
 
@@ -140,5 +172,19 @@ mod tests {
         }
         assert!("four".parse::<Samples>().is_err());
         assert_eq!(" 4".parse::<Samples>().unwrap().count(), 4);
+    }
+
+    #[test]
+    fn a_scene_files_msaa_accepts_the_counts_and_names_them_otherwise() {
+        #[derive(serde::Deserialize)]
+        struct File {
+            #[allow(dead_code)]
+            msaa: Samples,
+        }
+        assert_eq!(toml::from_str::<File>("msaa = 4").unwrap().msaa.count(), 4);
+        for bad in ["msaa = 3", "msaa = -1", "msaa = 99999999999", "msaa = \"four\"", "msaa = 4.0"] {
+            let e = toml::from_str::<File>(bad).err().unwrap().to_string();
+            assert!(e.contains("1, 2, 4, 8, 16, 32 or 64"), "{bad}: {e}");
+        }
     }
 }
