@@ -4,7 +4,6 @@
 // taken of both parts of the colour, so a texture modulates the face's mean ambient + diffuse.
 #include "variant.glsl"
 
-
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 

@@ -45,7 +45,7 @@ layout(set = 0, binding = 1, std140) uniform ObjectBlock {
 layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;
 
 layout(push_constant) uniform Push {
-    uint object; // index into objects[]
+    uint object; // the object's index (written by the AOVs, whose w holds index + 1)
     uint terms;  // TERM_* mask: a push constant so toggling terms never needs another pipeline
     uint variant; // the uber shader's interpolation (bits 0-7) and reflection (bits 8-15); unused otherwise
 } pc;

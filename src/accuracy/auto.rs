@@ -260,34 +260,34 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             })
             .fold(0.0f64, f64::max)
     };
-    // triangles[level][object]
-    let triangles: Vec<Vec<u64>> = (0..levels)
-        .map(|l| {
-            configured(scene, |_| Some(l), |_| None).objects.iter().map(|o| o.mesh.triangle_count() as u64).collect()
-        })
-        .collect();
-    let mut runner = Runner::new(&ctx)?;
-    let mut plans = Vec::new();
-    for &samples in &msaa {
-        bar.set_message(format!("measuring the candidates' errors at {samples} sample(s)"));
-        let mut errors: Errors = vec![Vec::new(); units.len()];
-        for level in 0..levels {
-            let mut renderer = HeadlessRenderer::new(&ctx, configured(scene, |_| Some(level), |_| None))?;
+    // The scene at each tessellation level, built once: every sample count renders it, and the timing scenes
+    // are cut from it.
+    let level_scenes: Vec<Scene> = (0..levels).map(|l| configured(scene, |_| Some(l), |_| None)).collect();
+    // errors[sample count][unit] = (variant, level, error)
+    let mut errors: Vec<Errors> = vec![vec![Vec::new(); units.len()]; msaa.len()];
+    bar.set_message("measuring the candidates' errors");
+    for (level, at_level) in level_scenes.iter().enumerate() {
+        let mut renderer = HeadlessRenderer::new(&ctx, at_level.clone())?;
+        for (at_samples, &samples) in errors.iter_mut().zip(&msaa) {
             for variant in Variant::all() {
                 let image = renderer.render_float(&RenderRequest { samples, ..RenderRequest::new(variant, w, h) })?;
                 let difference = Difference::new(&reference.image, &image)?;
                 for (u, unit) in units.iter().enumerate() {
                     if unit.has_shape || level == 0 {
-                        errors[u].push((variant, level, error_of(&difference, unit)));
+                        at_samples[u].push((variant, level, error_of(&difference, unit)));
                     }
                 }
                 bar.inc(1);
             }
         }
+    }
+    let mut runner = Runner::new(&ctx)?;
+    let mut plans = Vec::new();
+    for (at_samples, &samples) in errors.iter().zip(&msaa) {
         bar.set_message(format!("timing the candidates within tolerance at {samples} sample(s)"));
         let mut choices = Vec::new();
-        for (unit, candidates) in units.iter().zip(&errors) {
-            choices.push(choose(&mut runner, options, unit, candidates, samples, levels, &triangles)?);
+        for (unit, candidates) in units.iter().zip(at_samples) {
+            choices.push(choose(&mut runner, options, unit, candidates, samples, &level_scenes)?);
         }
         plans.push(SamplePlan { samples, choices });
     }
@@ -374,9 +374,9 @@ fn choose(
     unit: &Unit,
     candidates: &[(Variant, usize, f64)],
     samples: Samples,
-    levels: usize,
-    triangles: &[Vec<u64>],
+    level_scenes: &[Scene],
 ) -> anyhow::Result<Choice> {
+    let levels = level_scenes.len();
     let scene = &options.scene;
     let mut feasible: Vec<(Variant, usize, f64)> =
         candidates.iter().copied().filter(|c| c.2 <= options.tolerance).collect();
@@ -396,8 +396,9 @@ fn choose(
         if at.is_empty() {
             continue;
         }
-        let mut alone = configured(scene, |_| Some(level), |_| None);
-        alone.objects = unit.objects.iter().map(|&o| alone.objects[o].clone()).collect();
+        let at_level = &level_scenes[level];
+        let mut alone = at_level.clone();
+        alone.objects = unit.objects.iter().map(|&o| at_level.objects[o].clone()).collect();
         runner.load(&alone)?;
         let settings: Vec<DrawSettings> = at
             .iter()
@@ -433,7 +434,7 @@ fn choose(
         declared: unit.declared.to_string(),
         variant: pick.0.to_string(),
         tessellation: first.shape.map(|(shape, _)| level_tessellation(shape, pick.1)),
-        triangles: unit.objects.iter().map(|&o| triangles[pick.1][o]).sum(),
+        triangles: unit.objects.iter().map(|&o| level_scenes[pick.1].objects[o].mesh.triangle_count() as u64).sum(),
         gpu_ms: pick.3,
         error: pick.2,
         within_tolerance: within,

@@ -75,14 +75,19 @@ impl DrawSettings {
 
     /// The pipeline `object` of `scene` is drawn with.
     pub fn key_for(&self, scene: &Scene, object: &Object) -> PipelineKey {
+        self.key(scene, object.variant, object.texture.is_some())
+    }
+
+    /// The pipeline of an object with `object_variant` and, if `textured`, a texture in `scene`.
+    fn key(&self, scene: &Scene, object_variant: VariantOverride, textured: bool) -> PipelineKey {
         PipelineKey {
-            variant: object.variant.apply(self.variant),
+            variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
             build: self.build,
             lights: scene.lights.len().min(crate::scene::MAX_LIGHTS) as u32,
             samples: self.samples,
-            textured: object.texture.is_some(),
+            textured,
         }
     }
 }
@@ -260,8 +265,7 @@ impl ForwardPass {
         for variant in Variant::all() {
             let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
             for object in &scene.objects {
-                let object = Object { variant: VariantOverride::default(), ..object.clone() };
-                self.ensure(settings.key_for(scene, &object))?;
+                self.ensure(settings.key(scene, VariantOverride::default(), object.texture.is_some()))?;
             }
         }
         Ok(())

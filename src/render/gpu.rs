@@ -62,7 +62,7 @@ pub struct GpuObject {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct PushConstants {
-    /// Index into the objects buffer.
+    /// The object's index (the AOVs write index + 1; its data is bound at a dynamic offset).
     pub object: u32,
     /// `Terms` bits.
     pub terms: u32,

@@ -125,17 +125,15 @@ impl<'de> serde::Deserialize<'de> for Samples {
             }
 
             fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Samples, E> {
-                u32::try_from(v)
-                    .map_err(|_| E::custom(format!("{v} samples per pixel: {}", MSAA_COUNTS)))?
-                    .try_into()
-                    .map_err(E::custom)
+                u64::try_from(v).map_or_else(
+                    |_| Err(E::custom(format!("{v} samples per pixel: {MSAA_COUNTS}"))),
+                    |v| self.visit_u64(v),
+                )
             }
 
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Samples, E> {
-                u32::try_from(v)
-                    .map_err(|_| E::custom(format!("{v} samples per pixel: {}", MSAA_COUNTS)))?
-                    .try_into()
-                    .map_err(E::custom)
+                let count = u32::try_from(v).map_err(|_| E::custom(format!("{v} samples per pixel: {MSAA_COUNTS}")))?;
+                Samples::new(count).map_err(E::custom)
             }
         }
         deserializer.deserialize_u32(Count)
