@@ -8,6 +8,11 @@ use std::{env, fs};
 
 #[path = "build/glsl.rs"]
 mod glsl;
+#[path = "src/shading/varyings.rs"]
+#[allow(dead_code)] // build.rs uses only part of it
+mod varyings;
+
+use varyings::{VALUE_COUNTS, Varyings};
 
 /// Writes one module and returns its line of the table.
 fn embed(out_dir: &std::path::Path, file: &str, ident: &str, words: &[u8]) -> String {
@@ -19,6 +24,61 @@ fn embed(out_dir: &std::path::Path, file: &str, ident: &str, words: &[u8]) -> St
     )
 }
 
+/// The `VARYINGS` define of a set (shaders/include/varyings.glsl).
+fn set_define(set: Varyings) -> (&'static str, String) {
+    ("VARYINGS", set.0.to_string())
+}
+
+/// The Rust name of a stage's modules: `forward.vert` → `FORWARD_VERT`.
+fn ident(stage: &str) -> String {
+    stage.to_uppercase().replace(['.', '-'], "_")
+}
+
+/// Compiles variants of the stages into OUT_DIR, collecting failures.
+struct Modules<'a> {
+    compiler: &'a shaderc::Compiler,
+    shader_dir: &'a std::path::Path,
+    out_dir: &'a std::path::Path,
+    failures: &'a mut Vec<String>,
+}
+
+impl Modules<'_> {
+    /// Compiles `stage` with `defines` to `OUT_DIR/{stage}.{tag}.spv` and returns the expression that embeds it
+    /// (an empty slice when it failed; the failure is kept).
+    fn compile(&mut self, stage: &str, tag: &str, defines: &[(&str, String)]) -> String {
+        let defines: Vec<(&str, &str)> = defines.iter().map(|(k, v)| (*k, v.as_str())).collect();
+        let include_dir = self.shader_dir.join("include");
+        match glsl::compile(self.compiler, &self.shader_dir.join(stage), &include_dir, &defines) {
+            Ok(words) => {
+                let path = self.out_dir.join(format!("{stage}.{tag}.spv"));
+                fs::write(&path, words).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+                format!("include_bytes!({:?})", path.display().to_string())
+            }
+            Err(message) => {
+                self.failures.push(message);
+                "&[]".into()
+            }
+        }
+    }
+
+    /// `stage` once per set, as the table `{STAGE}_SETS` of (bits, module). The fragment stage has no module
+    /// for the empty set: the primitive-id AOV, the only output that reads nothing, has its own.
+    fn by_set(&mut self, stage: &str, sets: &[Varyings]) -> String {
+        let entries: Vec<String> = sets
+            .iter()
+            .filter(|set| !(stage == "forward.frag" && **set == Varyings::NONE))
+            .map(|&set| {
+                format!("({}, {})", set.0, self.compile(stage, &format!("varyings-{}", set.0), &[set_define(set)]))
+            })
+            .collect();
+        format!(
+            "/// `shaders/{stage}` per set of varyings (`VARYINGS`, src/shading/varyings.rs).\npub const {}_SETS: &[(u32, &[u8])] = &[{}];\n",
+            ident(stage),
+            entries.join(", ")
+        )
+    }
+}
+
 fn main() {
     let root = PathBuf::from(env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     let shader_dir = root.join("shaders");
@@ -26,6 +86,7 @@ fn main() {
     let out_dir = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed={}", shader_dir.display());
     println!("cargo:rerun-if-changed=build/glsl.rs");
+    println!("cargo:rerun-if-changed=src/shading/varyings.rs");
     for include in glsl::list(&include_dir) {
         println!("cargo:rerun-if-changed={}", include.display());
     }
@@ -43,50 +104,51 @@ fn main() {
             }
         };
         let file = source.file_name().expect("listed files have names").to_string_lossy().into_owned();
-        table += &embed(&out_dir, &file, &file.to_uppercase().replace(['.', '-'], "_"), &words);
+        table += &embed(&out_dir, &file, &ident(&file), &words);
     }
-    // The benchmark's other two ways to build the same variants from the same source: one uber shader that
-    // branches on a push constant, and one module per variant with the choice compiled in by #define.
-    for stage in ["forward.vert", "forward.frag", "flat.geom"] {
-        let source = shader_dir.join(stage);
-        let ident = stage.to_uppercase().replace('.', "_");
-        match glsl::compile(&compiler, &source, &include_dir, &[("UBER", "1")]) {
-            Ok(words) => table += &embed(&out_dir, &format!("{stage}.uber"), &format!("{ident}_UBER"), &words),
-            Err(message) => failures.push(message),
-        }
-        if stage == "flat.geom" {
-            continue; // the separate modules share the specialised geometry stage
-        }
-        if stage == "forward.frag" {
-            // The primitive-id AOV in a module of its own (see forward.frag).
-            match glsl::compile(&compiler, &source, &include_dir, &[("PRIMITIVE_AOV", "1")]) {
-                Ok(words) => {
-                    table += &embed(&out_dir, "forward.frag.primitive", "FORWARD_FRAG_PRIMITIVE", &words);
-                }
-                Err(message) => failures.push(message),
-            }
-        }
+    // The forward pass's stages once per set of varyings a pipeline can take (src/shading/varyings.rs says which
+    // and why), the primitive-id AOV's fragment module, the benchmark's uber shader (one pipeline branching on a
+    // push constant, every varying) and its separate modules (the variant compiled in by #define, with the
+    // varyings of the variant and of a textured or untextured object).
+    let mut modules =
+        Modules { compiler: &compiler, shader_dir: &shader_dir, out_dir: &out_dir, failures: &mut failures };
+    let (fragment_sets, vertex_sets) = Varyings::every_set();
+    table += &modules.by_set("forward.vert", &vertex_sets);
+    table += &modules.by_set("forward.frag", &fragment_sets);
+    table += &modules.by_set("flat.geom", &fragment_sets);
+    // The primitive-id AOV reads no varying and has a module of its own (see forward.frag).
+    let primitive =
+        modules.compile("forward.frag", "primitive", &[set_define(Varyings::NONE), ("PRIMITIVE_AOV", "1".into())]);
+    table += &format!(
+        "/// The primitive-id AOV's fragment module.\npub const FORWARD_FRAG_PRIMITIVE: &[u8] = {primitive};\n"
+    );
+    for stage in ["forward.vert", "forward.frag"] {
+        let ident = ident(stage);
+        let uber = modules.compile(stage, "uber", &[("UBER", "1".into())]);
+        table += &format!("/// `shaders/{stage}` as the uber shader.\npub const {ident}_UBER: &[u8] = {uber};\n");
         let mut separate = Vec::new();
-        for interpolation in 0..3 {
-            for reflection in 0..5 {
-                let defines = [
-                    ("SEPARATE_INTERPOLATION", format!("{interpolation}u")),
-                    ("SEPARATE_REFLECTION", format!("{reflection}u")),
-                ];
-                let defines: Vec<(&str, &str)> = defines.iter().map(|(k, v)| (*k, v.as_str())).collect();
-                match glsl::compile(&compiler, &source, &include_dir, &defines) {
-                    Ok(words) => {
-                        let file = format!("{stage}.separate-{interpolation}-{reflection}.spv");
-                        fs::write(out_dir.join(&file), words).unwrap_or_else(|e| panic!("cannot write {file}: {e}"));
-                        separate.push(format!("include_bytes!({:?})", out_dir.join(&file).display().to_string()));
-                    }
-                    Err(message) => failures.push(message),
-                }
+        for interpolation in 0..VALUE_COUNTS[0] {
+            for reflection in 0..VALUE_COUNTS[1] {
+                let pair: Vec<String> = [false, true]
+                    .into_iter()
+                    .map(|textured| {
+                        let fragment = Varyings::fragment(interpolation, reflection, 0, textured);
+                        let set = if stage == "forward.vert" { fragment.vertex(reflection) } else { fragment };
+                        let defines = [
+                            ("SEPARATE_INTERPOLATION", format!("{interpolation}u")),
+                            ("SEPARATE_REFLECTION", format!("{reflection}u")),
+                            set_define(set),
+                        ];
+                        let tag = format!("separate-{interpolation}-{reflection}-{}", textured as u8);
+                        modules.compile(stage, &tag, &defines)
+                    })
+                    .collect();
+                separate.push(format!("[{}]", pair.join(", ")));
             }
         }
         writeln!(
             table,
-            "/// `shaders/{stage}` per variant (index interpolation * 5 + reflection), chosen by #define.\npub const {ident}_SEPARATE: [&[u8]; 15] = [{}];",
+            "/// `shaders/{stage}` per variant (index interpolation * 5 + reflection) and untextured / textured object, chosen by #define.\npub const {ident}_SEPARATE: [[&[u8]; 2]; 15] = [{}];",
             separate.join(", ")
         )
         .expect("writing to a String cannot fail");

@@ -6,15 +6,40 @@
 #include "variant.glsl"
 #include "scene.glsl"
 #include "illumination.glsl"
+#include "varyings.glsl"
 
+// Only the inputs of the module's VARYINGS set are declared (varyings.glsl).
+#if DECLARES(VARY_SURFACE)
 layout(location = 0) in vec3 v_position;
 layout(location = 1) in vec3 v_normal;
+#else
+const vec3 v_position = vec3(0.0);
+const vec3 v_normal = vec3(0.0);
+#endif
+#if DECLARES(VARY_TANGENT)
 layout(location = 2) in vec4 v_tangent;
+#else
+const vec4 v_tangent = vec4(0.0);
+#endif
+#if DECLARES(VARY_UV)
 layout(location = 3) in vec2 v_uv;
+#else
+const vec2 v_uv = vec2(0.0);
+#endif
+#if DECLARES(VARY_LIT)
 layout(location = 4) in vec3 v_base;
 layout(location = 5) in vec3 v_specular;
+#else
+const vec3 v_base = vec3(0.0);
+const vec3 v_specular = vec3(0.0);
+#endif
+#if DECLARES(VARY_FLAT)
 layout(location = 6) flat in vec3 v_flat_base;
 layout(location = 7) flat in vec3 v_flat_specular;
+#else
+const vec3 v_flat_base = vec3(0.0);
+const vec3 v_flat_specular = vec3(0.0);
+#endif
 
 layout(location = 0) out vec4 o_color;
 

@@ -4,20 +4,47 @@
 #include "variant.glsl"
 #include "scene.glsl"
 #include "illumination.glsl"
+#include "varyings.glsl"
 
+// Attributes and varyings as the module's VARYINGS set declares them (varyings.glsl); the pipeline provides
+// exactly the attributes declared here (src/render/forward.rs).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
+#if DECLARES(VARY_UV)
 layout(location = 2) in vec2 a_uv;
+#else
+const vec2 a_uv = vec2(0.0);
+#endif
+#if DECLARES(VARY_TANGENT | VARY_TANGENT_ATTRIBUTE)
 layout(location = 3) in vec4 a_tangent;
+#else
+const vec4 a_tangent = vec4(0.0);
+#endif
 
+#if DECLARES(VARY_SURFACE)
 layout(location = 0) out vec3 v_position;
 layout(location = 1) out vec3 v_normal;
+#else
+vec3 v_position;
+vec3 v_normal;
+#endif
+#if DECLARES(VARY_TANGENT)
 layout(location = 2) out vec4 v_tangent;
+#else
+vec4 v_tangent;
+#endif
+#if DECLARES(VARY_UV)
 layout(location = 3) out vec2 v_uv;
-layout(location = 4) out vec3 v_base;     // Gouraud: i_amb + sum i_diff, interpolated
+#else
+vec2 v_uv;
+#endif
+#if DECLARES(VARY_LIT)
+layout(location = 4) out vec3 v_base;     // Gouraud: i_amb + sum i_diff, interpolated (flat: to flat.geom)
 layout(location = 5) out vec3 v_specular; // Gouraud: sum i_spec, interpolated
-layout(location = 6) flat out vec3 v_flat_base;     // written by flat.geom, declared to match the interface
-layout(location = 7) flat out vec3 v_flat_specular;
+#else
+vec3 v_base;
+vec3 v_specular;
+#endif
 
 // Every variant and AOV pipeline must rasterise exactly the same pixels: no contraction in gl_Position.
 precise gl_Position;

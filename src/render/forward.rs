@@ -13,7 +13,7 @@ use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
 use super::samples::Samples;
 use crate::scene::{Object, Scene, Vertex};
-use crate::shading::{Build, Interpolation, Output, Reflection, SpecConstants, Terms, Variant, VariantOverride};
+use crate::shading::{Build, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride, Varyings};
 use crate::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
@@ -41,6 +41,19 @@ pub struct PipelineKey {
 }
 
 impl PipelineKey {
+    /// The varyings the fragment stage reads and the vertex stage declares (src/shading/varyings.rs).
+    pub fn varyings(&self) -> (Varyings, Varyings) {
+        match self.build {
+            Build::Uber => (Varyings::ALL, Varyings::ALL),
+            Build::Floor => (Varyings::NONE, Varyings::NONE),
+            Build::Spec | Build::Separate => {
+                let (v, r) = (self.variant.interpolation.value(), self.variant.reflection.value());
+                let fragment = Varyings::fragment(v, r, self.output.value(), self.textured);
+                (fragment, fragment.vertex(r))
+            }
+        }
+    }
+
     /// The key of the pipeline that actually draws this: the uber and floor pipelines serve every variant.
     fn canonical(self) -> Self {
         match self.build {
@@ -166,6 +179,21 @@ impl ForwardPass {
         Ok(raw)
     }
 
+    /// The module of `stage` compiled for the varyings `set`.
+    fn module_of_set(
+        &mut self,
+        stage: &str,
+        table: &'static [(u32, &'static [u8])],
+        set: Varyings,
+    ) -> Result<vk::ShaderModule> {
+        let Some((_, bytes)) = table.iter().find(|(bits, _)| *bits == set.0) else {
+            return Err(crate::vk::Error::Invalid(format!(
+                "no {stage} module for varyings {set:?}: build.rs compiles the sets of src/shading/varyings.rs"
+            )));
+        };
+        self.module(format!("{stage} varyings {}", set.0), bytes)
+    }
+
     /// Builds the pipeline for `key` unless it exists. Pipelines are built on first use, so a scene pays only
     /// for the variants it draws (see the README for the measured cost of building all up front).
     pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
@@ -175,41 +203,37 @@ impl ForwardPass {
         }
         let start = Instant::now();
         let flat = key.variant.interpolation == Interpolation::Flat;
+        let (fragment_set, vertex_set) = key.varyings();
         let index = (key.variant.interpolation.value() * 5 + key.variant.reflection.value()) as usize;
-        let (vert, geom, frag) = match key.build {
-            Build::Spec if key.output == Output::Primitive => (
-                self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
-                flat,
-                self.module("forward.frag primitive".into(), spirv::FORWARD_FRAG_PRIMITIVE)?,
-            ),
-            Build::Spec => (
-                self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
-                flat,
-                self.module("forward.frag".into(), spirv::FORWARD_FRAG)?,
-            ),
-            Build::Uber => (
-                self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,
-                true,
-                self.module("forward.frag uber".into(), spirv::FORWARD_FRAG_UBER)?,
-            ),
-            Build::Separate => (
-                self.module(format!("forward.vert {}", key.variant), spirv::FORWARD_VERT_SEPARATE[index])?,
-                flat,
-                self.module(format!("forward.frag {}", key.variant), spirv::FORWARD_FRAG_SEPARATE[index])?,
-            ),
-            Build::Floor => (
-                self.module("forward.vert".into(), spirv::FORWARD_VERT)?,
-                false,
-                self.module("floor.frag".into(), spirv::FLOOR_FRAG)?,
-            ),
+        let textured = key.textured as usize;
+        let vert = match key.build {
+            Build::Uber => self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,
+            Build::Separate => self.module(
+                format!("forward.vert {} varyings {}", key.variant, vertex_set.0),
+                spirv::FORWARD_VERT_SEPARATE[index][textured],
+            )?,
+            Build::Spec | Build::Floor => self.module_of_set("forward.vert", spirv::FORWARD_VERT_SETS, vertex_set)?,
+        };
+        let frag = match key.build {
+            Build::Spec if key.output == Output::Primitive => {
+                self.module("forward.frag primitive".into(), spirv::FORWARD_FRAG_PRIMITIVE)?
+            }
+            Build::Spec => self.module_of_set("forward.frag", spirv::FORWARD_FRAG_SETS, fragment_set)?,
+            Build::Uber => self.module("forward.frag uber".into(), spirv::FORWARD_FRAG_UBER)?,
+            Build::Separate => self.module(
+                format!("forward.frag {} varyings {}", key.variant, fragment_set.0),
+                spirv::FORWARD_FRAG_SEPARATE[index][textured],
+            )?,
+            Build::Floor => self.module("floor.frag".into(), spirv::FLOOR_FRAG)?,
         };
         let mut stages = vec![Stage { stage: vk::ShaderStageFlags::VERTEX, module: vert }];
-        if geom {
-            let module = if key.build == Build::Uber {
-                self.module("flat.geom uber".into(), spirv::FLAT_GEOM_UBER)?
-            } else {
-                self.module("flat.geom".into(), spirv::FLAT_GEOM)?
-            };
+        // The uber pipeline always has the geometry stage (its interpolation is chosen at run time); it passes
+        // every varying on, as the default build of flat.geom does.
+        if key.build == Build::Uber {
+            let module = self.module("flat.geom".into(), spirv::FLAT_GEOM)?;
+            stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module });
+        } else if flat && key.build != Build::Floor {
+            let module = self.module_of_set("flat.geom", spirv::FLAT_GEOM_SETS, fragment_set)?;
             stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module });
         }
         stages.push(Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: frag });
@@ -225,11 +249,15 @@ impl ForwardPass {
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let spec = SpecConstants::new(spec_variant, spec_output, key.lights, key.textured);
         let entries = SpecConstants::map_entries();
-        // A module compiled for one variant drops the tangent input unless Schlick's anisotropy reads it; the
-        // specialised modules keep it declared, so they are given it.
-        let tangent_unread = key.build == Build::Separate && key.variant.reflection != Reflection::Schlick;
-        let attributes: Vec<_> =
-            Vertex::attributes().into_iter().filter(|a| !(tangent_unread && a.location == 3)).collect();
+        // Exactly the attributes the vertex module declares.
+        let attributes: Vec<_> = Vertex::attributes()
+            .into_iter()
+            .filter(|a| match a.location {
+                2 => vertex_set.contains(Varyings::UV),
+                3 => vertex_set.contains(Varyings::TANGENT) || vertex_set.contains(Varyings::TANGENT_ATTRIBUTE),
+                _ => true,
+            })
+            .collect();
         let desc = GraphicsPipelineDesc {
             stages: &stages,
             spec_data: bytemuck::bytes_of(&spec),

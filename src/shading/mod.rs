@@ -3,7 +3,9 @@
 
 pub mod oracle;
 mod variant;
+mod varyings;
 
 pub use variant::{
     Build, Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride,
 };
+pub use varyings::Varyings;

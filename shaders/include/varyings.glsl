@@ -1,0 +1,21 @@
+// Which varyings a module declares: the bits of VARYINGS, set by build.rs per module (src/shading/varyings.rs
+// says which set a pipeline takes, and why: lavapipe sets up every declared fragment input of every triangle,
+// read or not). Without VARYINGS (the uber shader) a module declares them all. An input a set leaves out reads
+// as zero in the fragment stage; an output it leaves out is a private variable nothing reads.
+#ifndef VARYINGS_GLSL
+#define VARYINGS_GLSL
+
+#define VARY_SURFACE 1            // world position and normal
+#define VARY_TANGENT 2            // tangent and handedness
+#define VARY_UV 4                 // texture coordinates
+#define VARY_LIT 8                // Gouraud's lit colours (base, specular), interpolated
+#define VARY_FLAT 16              // flat's lit colours, one per face
+#define VARY_TANGENT_ATTRIBUTE 32 // vertex stage: the tangent attribute, for Schlick's model lit per vertex
+
+#ifndef VARYINGS
+#define VARYINGS 63
+#endif
+
+#define DECLARES(bits) ((VARYINGS & (bits)) != 0)
+
+#endif
