@@ -23,23 +23,32 @@ layout(location = 2) out vec4 v_tangent;
 layout(location = 3) in vec2 g_uv[];
 layout(location = 3) out vec2 v_uv;
 #endif
+// The lit colour: i_tot, or with a texture its two parts (VARY_SPLIT).
 #if DECLARES(VARY_FLAT | VARY_LIT)
 layout(location = 4) in vec3 g_base[];
+#endif
+#if DECLARES(VARY_FLAT | VARY_LIT) && DECLARES(VARY_SPLIT)
 layout(location = 5) in vec3 g_specular[];
 #endif
 #if DECLARES(VARY_FLAT)
 layout(location = 6) flat out vec3 v_flat_base;
+#endif
+#if DECLARES(VARY_FLAT) && DECLARES(VARY_SPLIT)
 layout(location = 7) flat out vec3 v_flat_specular;
 #endif
-#if DECLARES(VARY_LIT)
 // Only in the uber build (every varying): its fragment stage picks the interpolation at run time.
+#if DECLARES(VARY_LIT)
 layout(location = 4) out vec3 v_base;
+#endif
+#if DECLARES(VARY_LIT) && DECLARES(VARY_SPLIT)
 layout(location = 5) out vec3 v_specular;
 #endif
 
 void main() {
 #if DECLARES(VARY_FLAT)
     vec3 base = (g_base[0] + g_base[1] + g_base[2]) / 3.0;
+#endif
+#if DECLARES(VARY_FLAT) && DECLARES(VARY_SPLIT)
     vec3 specular = (g_specular[0] + g_specular[1] + g_specular[2]) / 3.0;
 #endif
     for (int i = 0; i < 3; ++i) {
@@ -58,10 +67,14 @@ void main() {
 #endif
 #if DECLARES(VARY_FLAT)
         v_flat_base = base;
+#endif
+#if DECLARES(VARY_FLAT) && DECLARES(VARY_SPLIT)
         v_flat_specular = specular;
 #endif
 #if DECLARES(VARY_LIT)
         v_base = g_base[i];
+#endif
+#if DECLARES(VARY_LIT) && DECLARES(VARY_SPLIT)
         v_specular = g_specular[i];
 #endif
         EmitVertex();

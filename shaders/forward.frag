@@ -26,18 +26,25 @@ layout(location = 3) in vec2 v_uv;
 #else
 const vec2 v_uv = vec2(0.0);
 #endif
+// Gouraud's and flat's colour is i_tot in v_base (specular zero) unless split for a texture to modulate.
 #if DECLARES(VARY_LIT)
 layout(location = 4) in vec3 v_base;
-layout(location = 5) in vec3 v_specular;
 #else
 const vec3 v_base = vec3(0.0);
+#endif
+#if DECLARES(VARY_LIT) && DECLARES(VARY_SPLIT)
+layout(location = 5) in vec3 v_specular;
+#else
 const vec3 v_specular = vec3(0.0);
 #endif
 #if DECLARES(VARY_FLAT)
 layout(location = 6) flat in vec3 v_flat_base;
-layout(location = 7) flat in vec3 v_flat_specular;
 #else
 const vec3 v_flat_base = vec3(0.0);
+#endif
+#if DECLARES(VARY_FLAT) && DECLARES(VARY_SPLIT)
+layout(location = 7) flat in vec3 v_flat_specular;
+#else
 const vec3 v_flat_specular = vec3(0.0);
 #endif
 

@@ -38,11 +38,15 @@ layout(location = 3) out vec2 v_uv;
 #else
 vec2 v_uv;
 #endif
+// Gouraud's colour, interpolated (flat: handed to flat.geom): i_tot, or with a texture its two parts.
 #if DECLARES(VARY_LIT)
-layout(location = 4) out vec3 v_base;     // Gouraud: i_amb + sum i_diff, interpolated (flat: to flat.geom)
-layout(location = 5) out vec3 v_specular; // Gouraud: sum i_spec, interpolated
+layout(location = 4) out vec3 v_base; // i_tot; split: i_amb + sum i_diff, which the texture modulates
 #else
 vec3 v_base;
+#endif
+#if DECLARES(VARY_LIT) && DECLARES(VARY_SPLIT)
+layout(location = 5) out vec3 v_specular; // split: sum i_spec
+#else
 vec3 v_specular;
 #endif
 
@@ -71,8 +75,12 @@ void main() {
     }
     if (OUTPUT == OUTPUT_SHADE && INTERPOLATION != INTERP_PHONG) {
         Lit lit = illuminate(world.xyz, normal, tangent, o.material, pc.terms);
+#if DECLARES(VARY_SPLIT)
         v_base = lit.base;
         v_specular = lit.specular;
+#else
+        v_base = lit.base + lit.specular; // no texture: the lecture's one colour per vertex
+#endif
     }
     gl_Position = frame.view_proj * world;
 }

@@ -8,12 +8,13 @@
 #define VARY_SURFACE 1            // world position and normal
 #define VARY_TANGENT 2            // tangent and handedness
 #define VARY_UV 4                 // texture coordinates
-#define VARY_LIT 8                // Gouraud's lit colours (base, specular), interpolated
-#define VARY_FLAT 16              // flat's lit colours, one per face
+#define VARY_LIT 8                // Gouraud's lit colour, interpolated
+#define VARY_FLAT 16              // flat's lit colour, one per face
 #define VARY_TANGENT_ATTRIBUTE 32 // vertex stage: the tangent attribute, for Schlick's model lit per vertex
+#define VARY_SPLIT 64             // the lit colour in two parts, base and specular, for a texture to modulate
 
 #ifndef VARYINGS
-#define VARYINGS 63
+#define VARYINGS 127
 #endif
 
 #define DECLARES(bits) ((VARYINGS & (bits)) != 0)

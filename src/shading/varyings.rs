@@ -37,14 +37,17 @@ impl Varyings {
     pub const TANGENT: Self = Self(2);
     /// Texture coordinates: a textured object; the UV and texture AOVs.
     pub const UV: Self = Self(4);
-    /// Gouraud's lit colours (ambient + diffuse, specular), interpolated.
+    /// Gouraud's lit colour i_tot, interpolated.
     pub const LIT: Self = Self(8);
-    /// Flat's lit colours, one per face (made by the geometry stage from the vertices' `LIT`).
+    /// Flat's lit colour, one per face (the geometry stage's mean of the vertices' `LIT`).
     pub const FLAT: Self = Self(16);
     /// Vertex stage only: the tangent attribute, read to light the vertices with Schlick's model.
     pub const TANGENT_ATTRIBUTE: Self = Self(32);
+    /// `LIT` and `FLAT` in two parts, i_amb + Σ i_diff and Σ i_spec, so that a texture modulates the first.
+    /// Untextured, the one colour is the lecture's: C = α C3 + (1 − α) C2 …, with C the vertex's i_tot.
+    pub const SPLIT: Self = Self(64);
     /// Everything: the uber shader, which picks the variant at run time.
-    pub const ALL: Self = Self(63);
+    pub const ALL: Self = Self(127);
 
     /// Whether every bit of `other` is in the set.
     pub const fn contains(self, other: Self) -> bool {
@@ -67,7 +70,11 @@ impl Varyings {
                     INTERP_FLAT => Self::FLAT,
                     _ => Self::NONE,
                 };
-                if textured { lit.with(Self::UV) } else { lit }
+                match (textured, interpolation) {
+                    (false, _) => lit,
+                    (true, INTERP_PHONG) => lit.with(Self::UV),
+                    (true, _) => lit.with(Self::UV).with(Self::SPLIT),
+                }
             }
             OUTPUT_POSITION | OUTPUT_NORMAL => Self::SURFACE,
             OUTPUT_TANGENT => Self::TANGENT,
@@ -144,6 +151,7 @@ mod tests {
         assert_eq!(define("VARY_LIT"), Varyings::LIT.0);
         assert_eq!(define("VARY_FLAT"), Varyings::FLAT.0);
         assert_eq!(define("VARY_TANGENT_ATTRIBUTE"), Varyings::TANGENT_ATTRIBUTE.0);
+        assert_eq!(define("VARY_SPLIT"), Varyings::SPLIT.0);
         assert_eq!(define("VARYINGS"), Varyings::ALL.0, "a module without VARYINGS declares everything");
     }
 
@@ -159,12 +167,14 @@ mod tests {
         assert_eq!(shade(Phong, Reflection::Schlick, false), Varyings::SURFACE.with(Varyings::TANGENT));
         assert_eq!(shade(Phong, Reflection::Lambert, true), Varyings::SURFACE.with(Varyings::UV));
         assert_eq!(shade(Gouraud, Reflection::Schlick, false), Varyings::LIT);
-        assert_eq!(shade(Flat, Reflection::Phong, true), Varyings::FLAT.with(Varyings::UV));
+        let split_uv = Varyings::UV.with(Varyings::SPLIT);
+        assert_eq!(shade(Flat, Reflection::Phong, true), Varyings::FLAT.with(split_uv));
+        assert_eq!(shade(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv));
         // The vertex stage of a flat pipeline hands Gouraud's colours to the geometry stage; Schlick's model
         // lit per vertex needs the tangent attribute but no tangent varying.
         assert_eq!(
             shade(Flat, Reflection::Phong, true).vertex(Reflection::Phong.value()),
-            Varyings::LIT.with(Varyings::UV)
+            Varyings::LIT.with(split_uv)
         );
         let schlick = shade(Gouraud, Reflection::Schlick, false).vertex(Reflection::Schlick.value());
         assert_eq!(schlick, Varyings::LIT.with(Varyings::TANGENT_ATTRIBUTE));
