@@ -71,7 +71,7 @@ void main() {
     } else {
         Lit lit;
         if (INTERPOLATION == INTERP_PHONG) {
-            lit = illuminate(v_position, v_normal, v_tangent, current.object.material, pc.terms);
+            lit = illuminate(v_position, v_normal, v_tangent, pc.terms);
         } else if (INTERPOLATION == INTERP_GOURAUD) {
             lit = Lit(v_base, v_specular);
         } else {

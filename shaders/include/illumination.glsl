@@ -108,7 +108,9 @@ struct Lit {
     vec3 specular;
 };
 
-Lit illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms) {
+// The material and its products with the lights are the drawn object's (`current`).
+Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
+    vec4 params = current.object.material.params;
     vec3 to_eye = frame.eye.xyz - position;
     float v2 = dot(to_eye, to_eye);
     float n2 = dot(normal, normal);
@@ -119,15 +121,17 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms)
     }
     Lit lit = Lit(vec3(0.0), vec3(0.0));
     if ((terms & TERM_AMBIENT) != 0u) {
-        lit.base += m.ambient.rgb * frame.ambient.rgb;
+        lit.base += current.object.ambient.rgb; // m_amb S_amb
     }
     vec3 t = REFLECTION == REFLECT_SCHLICK ? tangent_frame(n, tangent.xyz) : vec3(0.0);
     // A constant trip count: the loop unrolls when the pipeline is built. (A count read from the uniform block
     // made lavapipe re-inline and recompile the vertex-lit pipelines at every bind; docs/models.md.)
     uint count = min(LIGHT_COUNT, MAX_LIGHTS);
     for (uint k = 0u; k < count; ++k) {
-        Light light = frame.lights[k];
-        vec3 lv = light.position.xyz - light.position.w * position;
+        vec4 light_position = frame.lights[k].position;
+        LightProducts products = current.object.lights[k];
+        // Directional (xyz towards the light) or point (xyz its position), fixed per pipeline.
+        vec3 lv = (DIRECTIONAL_LIGHTS & (1u << k)) != 0u ? light_position.xyz : light_position.xyz - position;
         float l2 = dot(lv, lv);
         if (l2 <= MIN_LENGTH2) {
             continue; // a point light on the surface has no direction
@@ -138,10 +142,10 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, Material m, uint terms)
             continue; // light behind the surface: neither diffuse nor specular
         }
         if ((terms & TERM_DIFFUSE) != 0u) {
-            lit.base += m.diffuse.rgb * light.diffuse.rgb * nl;
+            lit.base += products.diffuse.rgb * nl; // m_diff S_diff (n.l)
         }
         if (REFLECTION != REFLECT_LAMBERT && (terms & TERM_SPECULAR) != 0u) {
-            lit.specular += m.specular.rgb * light.specular.rgb * specular_factor(n, v, l, nl, t, m.params);
+            lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, params);
         }
     }
     return lit;

@@ -22,10 +22,19 @@ struct Material {
     vec4 params;   // x m_shi, y roughness, z index of refraction, w Schlick isotropy p
 };
 
+// The material's colours times one light's: products of uniforms, formed once on the CPU (in f32, as the shader
+// would) rather than per pixel.
+struct LightProducts {
+    vec4 diffuse;  // rgb m_diff S_diff
+    vec4 specular; // rgb m_spec S_spec
+};
+
 struct Object {
     mat4 model;
     mat4 normal_matrix; // inverse transpose of the model matrix's upper 3x3, in a mat4 for alignment
     Material material;
+    vec4 ambient;       // rgb m_amb S_amb
+    LightProducts lights[MAX_LIGHTS];
 };
 
 layout(set = 0, binding = 0, std140) uniform Frame {

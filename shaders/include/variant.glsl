@@ -47,4 +47,7 @@ layout(constant_id = 3) const uint LIGHT_COUNT = 1u;
 // 1 when the object has a diffuse texture: untextured objects' pipelines carry no sample and no UV varying.
 layout(constant_id = 4) const uint TEXTURED = 0u;
 
+// Bit k set when light k is directional (its position's xyz points towards it), clear for a point light.
+layout(constant_id = 5) const uint DIRECTIONAL_LIGHTS = 0u;
+
 #endif

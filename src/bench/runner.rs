@@ -8,7 +8,6 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::capture::{Offscreen, TargetFormat};
-use crate::render::gpu::FrameUniforms;
 use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
@@ -96,7 +95,7 @@ impl Runner {
             self.pass.prepare(scene, s)?;
         }
         let gpu = self.gpu.as_mut().expect("load() before measure()");
-        gpu.write_frame(0, &FrameUniforms::new(scene, size.0 as f32 / size.1 as f32))?;
+        gpu.write_frame(0, scene, size.0 as f32 / size.1 as f32)?;
         let mut samples = vec![Sample::default(); settings.len()];
         for round in 0..warmup + frames {
             for (s, sample) in settings.iter().zip(&mut samples) {

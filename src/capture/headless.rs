@@ -7,7 +7,6 @@ use ash::vk;
 
 use super::image::{FloatImage, Rgba8Image};
 use super::target::{Offscreen, TargetFormat};
-use crate::render::gpu::FrameUniforms;
 use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
@@ -110,7 +109,7 @@ impl HeadlessRenderer {
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;
-        self.gpu.write_frame(0, &FrameUniforms::new(&self.scene, aspect))?;
+        self.gpu.write_frame(0, &self.scene, aspect)?;
         let clear =
             if request.output == Output::Shade { self.scene.background.extend(1.0).to_array() } else { [0.0; 4] };
         let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;

@@ -10,7 +10,6 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::capture::Rgba8Image;
-use crate::render::gpu::FrameUniforms;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
@@ -217,7 +216,7 @@ impl WindowRenderer {
         let extent = swapchain.extent;
         let rects = layout.viewports(extent.width, extent.height);
         let aspect = rects[0][2] as f32 / rects[0][3] as f32;
-        self.gpu.write_frame(slot, &FrameUniforms::new(scene, aspect))?;
+        self.gpu.write_frame(slot, scene, aspect)?;
         let format = swapchain.format;
         let before = self.pass.pipeline_count();
         for &variant in views {

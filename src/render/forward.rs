@@ -34,6 +34,8 @@ pub struct PipelineKey {
     pub build: Build,
     /// The scene's light count (LIGHT_COUNT).
     pub lights: u32,
+    /// Bit k set when the scene's light k is directional (DIRECTIONAL_LIGHTS).
+    pub directional_lights: u32,
     /// Samples per pixel of the attachments.
     pub samples: Samples,
     /// Whether the object has a diffuse texture (TEXTURED).
@@ -99,6 +101,7 @@ impl DrawSettings {
             color_format: self.color_format,
             build: self.build,
             lights: scene.lights.len().min(crate::scene::MAX_LIGHTS) as u32,
+            directional_lights: scene.directional_lights(),
             samples: self.samples,
             textured,
         }
@@ -247,7 +250,7 @@ impl ForwardPass {
         // entries for constants a module does not declare have no effect.
         // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
-        let spec = SpecConstants::new(spec_variant, spec_output, key.lights, key.textured);
+        let spec = SpecConstants::new(spec_variant, spec_output, key.lights, key.directional_lights, key.textured);
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares.
         let attributes: Vec<_> = Vertex::attributes()
@@ -271,12 +274,13 @@ impl ForwardPass {
             samples: key.samples.vk(),
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights {}x{}",
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}",
             key.build,
             key.variant,
             key.output,
             key.color_format,
             key.lights,
+            key.directional_lights,
             key.samples,
             if key.textured { " textured" } else { "" }
         );

@@ -46,6 +46,16 @@ pub struct GpuMaterial {
     pub params: [f32; 4],
 }
 
+/// The material's colours times one light's (two vec4).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GpuLightProducts {
+    /// m_diff S_diff.
+    pub diffuse: [f32; 4],
+    /// m_spec S_spec.
+    pub specular: [f32; 4],
+}
+
 /// One object's uniform block (`ObjectBlock`, bound at a dynamic offset per draw).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -56,6 +66,10 @@ pub struct GpuObject {
     pub normal_matrix: [[f32; 4]; 4],
     /// The surface.
     pub material: GpuMaterial,
+    /// m_amb S_amb.
+    pub ambient: [f32; 4],
+    /// The material's colours times each light's; only the scene's lights are read.
+    pub lights: [GpuLightProducts; MAX_LIGHTS],
 }
 
 /// The push constants of one draw.
@@ -106,12 +120,25 @@ impl From<&Material> for GpuMaterial {
     }
 }
 
-impl From<&Object> for GpuObject {
-    fn from(o: &Object) -> Self {
+impl GpuObject {
+    /// The block of `object` lit by `scene`'s lights. The products of material and light colours are formed
+    /// here, in f32 as the shader did, so that the shader reads one colour per term instead of two (on lavapipe
+    /// every uniform a fragment shader reads is loaded again for each block of pixels; docs/models.md).
+    pub fn new(object: &Object, scene: &Scene) -> Self {
+        let m = &object.material;
+        let mut lights = [GpuLightProducts { diffuse: [0.0; 4], specular: [0.0; 4] }; MAX_LIGHTS];
+        for (slot, light) in lights.iter_mut().zip(&scene.lights) {
+            *slot = GpuLightProducts {
+                diffuse: rgb(m.diffuse * light.diffuse),
+                specular: rgb(m.specular * light.specular),
+            };
+        }
         Self {
-            model: o.transform.to_cols_array_2d(),
-            normal_matrix: Mat4::from_mat3(o.normal_matrix()).to_cols_array_2d(),
-            material: (&o.material).into(),
+            model: object.transform.to_cols_array_2d(),
+            normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
+            material: m.into(),
+            ambient: rgb(m.ambient * scene.ambient),
+            lights,
         }
     }
 }
@@ -131,7 +158,9 @@ mod tests {
         assert_eq!(size_of::<FrameUniforms>(), 112 + 48 * MAX_LIGHTS);
         assert_eq!(size_of::<GpuMaterial>(), 64);
         assert_eq!(offset_of!(GpuObject, material), 128);
-        assert_eq!(size_of::<GpuObject>(), 192);
+        assert_eq!(offset_of!(GpuObject, ambient), 192);
+        assert_eq!(offset_of!(GpuObject, lights), 208);
+        assert_eq!(size_of::<GpuObject>(), 208 + 32 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

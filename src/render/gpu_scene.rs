@@ -1,5 +1,5 @@
-//! A scene uploaded to the GPU: one vertex and index buffer per mesh, the frame uniforms, the object buffer
-//! and the descriptor set that binds them.
+//! A scene uploaded to the GPU: one vertex and index buffer per mesh, the frame uniforms and object blocks of
+//! each frame slot, and the descriptor sets that bind them.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -31,7 +31,7 @@ pub struct GpuScene {
     /// For each object, its texture's set 1 (the white texture's when it has none).
     pub texture_set_of: Vec<vk::DescriptorSet>,
     frames: Vec<Buffer>,
-    _objects: Buffer,
+    objects: Vec<Buffer>,
     /// Bytes between consecutive objects' blocks: object `i` is bound at dynamic offset `i * object_stride`.
     pub object_stride: u64,
     _textures: Vec<Image>,
@@ -80,13 +80,21 @@ impl GpuScene {
             .collect::<Result<Vec<_>>>()?;
         // One uniform block per object at a dynamic offset: the shaders read it with scalar loads, where a
         // storage buffer indexed per draw cost lavapipe a gather per pixel (a quarter of a per-pixel frame).
+        // The blocks hold products of material and light colours, so they are written with each frame's uniforms,
+        // one buffer per frame slot.
         let alignment = ctx.properties.limits.min_uniform_buffer_offset_alignment.max(1);
         let object_stride = (size_of::<GpuObject>() as u64).div_ceil(alignment) * alignment;
-        let mut object_bytes = vec![0u8; object_stride as usize * scene.objects.len()];
-        for (object, slot) in scene.objects.iter().zip(object_bytes.chunks_exact_mut(object_stride as usize)) {
-            slot[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(&GpuObject::from(object)));
-        }
-        let objects = Buffer::device_local(ctx, &object_bytes, vk::BufferUsageFlags::UNIFORM_BUFFER, "objects")?;
+        let objects = (0..frames.len())
+            .map(|i| {
+                Buffer::new(
+                    ctx,
+                    object_stride * scene.objects.len().max(1) as u64,
+                    vk::BufferUsageFlags::UNIFORM_BUFFER,
+                    MemoryLocation::CpuToGpu,
+                    &format!("objects {i}"),
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
         // Textures shared between objects are uploaded once; index 0 is the 1x1 white stand-in.
         let mut textures =
             vec![texture::upload(ctx, &Texture { name: "white".into(), width: 1, height: 1, pixels: vec![255; 4] })?];
@@ -136,12 +144,12 @@ impl GpuScene {
             texture_sets.push(texture_set);
         }
         let texture_set_of = texture_of.iter().map(|&i| texture_sets[i]).collect();
-        let object_info =
-            [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: size_of::<GpuObject>() as u64 }];
         let mut sets = Vec::with_capacity(frames.len());
-        for (i, frame) in frames.iter().enumerate() {
+        for (i, (frame, objects)) in frames.iter().zip(&objects).enumerate() {
             let set = pool.allocate(layouts[0], &format!("scene set {i}"))?;
             let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
+            let object_info =
+                [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: size_of::<GpuObject>() as u64 }];
             let writes = [
                 vk::WriteDescriptorSet::default()
                     .dst_set(set)
@@ -163,7 +171,7 @@ impl GpuScene {
             mesh_of,
             texture_set_of,
             frames,
-            _objects: objects,
+            objects,
             object_stride,
             _textures: textures,
             _sampler: sampler,
@@ -172,9 +180,24 @@ impl GpuScene {
         })
     }
 
-    /// Writes the frame uniforms of slot `frame`; call only once that slot's last submission has completed.
-    pub fn write_frame(&mut self, frame: usize, uniforms: &FrameUniforms) -> Result<()> {
-        self.frames[frame].write(0, bytemuck::bytes_of(uniforms))
+    /// Writes the frame uniforms and object blocks of slot `frame` for `scene` (the scene uploaded, or the same
+    /// objects with other transforms, materials or lights) seen at `aspect` (width / height); call only once
+    /// that slot's last submission has completed.
+    pub fn write_frame(&mut self, frame: usize, scene: &Scene, aspect: f32) -> Result<()> {
+        if scene.objects.len() != self.mesh_of.len() {
+            return Err(Error::Invalid(format!(
+                "the scene has {} objects but {} were uploaded — upload it again",
+                scene.objects.len(),
+                self.mesh_of.len()
+            )));
+        }
+        self.frames[frame].write(0, bytemuck::bytes_of(&FrameUniforms::new(scene, aspect)))?;
+        let stride = self.object_stride as usize;
+        let mut bytes = vec![0u8; stride * scene.objects.len()];
+        for (object, slot) in scene.objects.iter().zip(bytes.chunks_exact_mut(stride)) {
+            slot[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(&GpuObject::new(object, scene)));
+        }
+        self.objects[frame].write(0, &bytes)
     }
 }
 

@@ -127,6 +127,16 @@ impl Scene {
             .expect("the embedded default scene is valid")
     }
 
+    /// Bit k set when light k (of the first [`MAX_LIGHTS`]) is directional: the shaders' DIRECTIONAL_LIGHTS.
+    pub fn directional_lights(&self) -> u32 {
+        self.lights
+            .iter()
+            .take(MAX_LIGHTS)
+            .enumerate()
+            .filter(|(_, l)| matches!(l.kind, LightKind::Directional { .. }))
+            .fold(0, |mask, (k, _)| mask | 1 << k)
+    }
+
     /// Checks everything the GPU will read; the message names the object or light at fault.
     pub fn validate(&self) -> Result<(), String> {
         self.camera.validate()?;

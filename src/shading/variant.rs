@@ -282,23 +282,26 @@ pub struct SpecConstants {
     pub lights: u32,
     /// `constant_id = 4`: TEXTURED, 1 when the object has a diffuse texture.
     pub textured: u32,
+    /// `constant_id = 5`: DIRECTIONAL_LIGHTS, bit k set when light k is directional (else a point light).
+    pub directional_lights: u32,
 }
 
 impl SpecConstants {
-    /// The constants that select `variant` writing `output` for a scene with `lights` lights, for an object
-    /// with or without a texture.
-    pub const fn new(variant: Variant, output: Output, lights: u32, textured: bool) -> Self {
+    /// The constants that select `variant` writing `output` for a scene with `lights` lights of which those
+    /// in the bit mask `directional_lights` are directional, for an object with or without a texture.
+    pub const fn new(variant: Variant, output: Output, lights: u32, directional_lights: u32, textured: bool) -> Self {
         Self {
             interpolation: variant.interpolation.value(),
             reflection: variant.reflection.value(),
             output: output.value(),
             lights,
             textured: textured as u32,
+            directional_lights,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 5] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 6] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -306,6 +309,7 @@ impl SpecConstants {
             entry(2, offset_of!(Self, output), size_of::<u32>()),
             entry(3, offset_of!(Self, lights), size_of::<u32>()),
             entry(4, offset_of!(Self, textured), size_of::<u32>()),
+            entry(5, offset_of!(Self, directional_lights), size_of::<u32>()),
         ]
     }
 }
@@ -326,7 +330,13 @@ mod tests {
             }
         }
         assert!(covered.iter().all(|&c| c), "every byte of SpecConstants is a constant");
-        let c = SpecConstants::new(Variant::new(Interpolation::Gouraud, Reflection::Schlick), Output::Normal, 7, true);
+        let c = SpecConstants::new(
+            Variant::new(Interpolation::Gouraud, Reflection::Schlick),
+            Output::Normal,
+            7,
+            0b101,
+            true,
+        );
         let bytes = bytemuck::bytes_of(&c);
         let read =
             |e: &vk::SpecializationMapEntry| u32::from_ne_bytes(bytes[e.offset as usize..][..4].try_into().unwrap());
@@ -335,6 +345,7 @@ mod tests {
         assert_eq!(read(&entries[2]), 2);
         assert_eq!(read(&entries[3]), 7);
         assert_eq!(read(&entries[4]), 1);
+        assert_eq!(read(&entries[5]), 0b101);
     }
 
     #[test]
