@@ -130,11 +130,15 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
     for (uint k = 0u; k < count; ++k) {
         vec4 light_position = frame.lights[k].position;
         LightProducts products = current.object.lights[k];
-        // Directional (xyz towards the light) or point (xyz its position), fixed per pipeline.
-        vec3 lv = (DIRECTIONAL_LIGHTS & (1u << k)) != 0u ? light_position.xyz : light_position.xyz - position;
+        // Directional (xyz towards the light, a unit vector) or point (xyz its position), fixed per pipeline.
+        bool directional = (DIRECTIONAL_LIGHTS & (1u << k)) != 0u;
+        vec3 lv = directional ? light_position.xyz : light_position.xyz - position;
         float l2 = dot(lv, lv);
-        if (l2 <= MIN_LENGTH2) {
-            continue; // a point light on the surface has no direction
+        // A point light on the surface has no direction. (A directional light's never vanishes: scenes reject a
+        // zero direction. Testing it anyway would branch on uniforms alone, which makes lavapipe re-inline and
+        // recompile a small vertex shader at every bind: docs/models.md.)
+        if (!directional && l2 <= MIN_LENGTH2) {
+            continue;
         }
         vec3 l = lv * inversesqrt(l2);
         float nl = dot(n, l);

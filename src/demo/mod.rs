@@ -246,7 +246,8 @@ impl App {
                         }
                         LightKind::Directional { direction } => {
                             let d = glam::Quat::from_rotation_y(turn) * direction - Vec3::Y * lift * 0.2;
-                            LightKind::Directional { direction: d }
+                            // A direction must not vanish (Light::validate; the shaders rely on it).
+                            LightKind::Directional { direction: if d.length_squared() < 1e-12 { direction } else { d } }
                         }
                     };
                 }

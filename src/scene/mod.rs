@@ -6,6 +6,7 @@ pub mod geometry;
 mod light;
 mod material;
 mod mesh;
+pub mod mesh_order;
 pub mod obj;
 pub mod obj_export;
 pub mod primitives;
@@ -94,7 +95,7 @@ impl Object {
     pub fn retessellate(&mut self, t: u32) -> bool {
         let Some((shape, _)) = self.shape else { return false };
         let t = t.clamp(1, MAX_TESSELLATION);
-        self.mesh = Arc::new(shape.mesh(Some(t)));
+        self.mesh = Arc::new(mesh_order::optimize_vertex_order(&shape.mesh(Some(t))));
         self.shape = Some((shape, t));
         true
     }
