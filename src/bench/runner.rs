@@ -76,8 +76,9 @@ impl Runner {
         Ok(self.measure_many(scene, std::slice::from_ref(settings), size, warmup, frames)?.remove(0))
     }
 
-    /// Times several configurations round-robin — one frame of each per round — so that the machine's drift
-    /// (other load, clock changes) falls on all of them alike and their ratios stay fair.
+    /// Times several configurations round-robin — one frame of each per round, in a new order each round — so
+    /// that the machine's drift (other load, clock changes) and the cost of following another configuration
+    /// fall on all of them alike and their ratios stay fair.
     pub fn measure_many(
         &mut self,
         scene: &Scene,
@@ -98,7 +99,11 @@ impl Runner {
         gpu.write_frame(0, scene, size.0 as f32 / size.1 as f32)?;
         let mut samples = vec![Sample::default(); settings.len()];
         for round in 0..warmup + frames {
-            for (s, sample) in settings.iter().zip(&mut samples) {
+            // A new order every round: what a configuration costs can depend on the one drawn just before it
+            // (measured: separate modules drawn after the uber pipelines, which lavapipe recompiles at each draw,
+            // timed 5-10 % slower than the same code drawn elsewhere), so no configuration keeps one neighbour.
+            for i in round_order(settings.len(), round) {
+                let (s, sample) = (&settings[i], &mut samples[i]);
                 let start = Instant::now();
                 self.record(scene, s, extent)?;
                 self.commands.submit()?;
@@ -142,5 +147,47 @@ impl Runner {
             t.end(cmd, 0);
         }
         self.commands.end()
+    }
+}
+
+/// A permutation of `0..n` for round `round`: deterministic, different from round to round (a Fisher-Yates
+/// shuffle driven by SplitMix64 seeded with the round).
+fn round_order(n: usize, round: u32) -> Vec<usize> {
+    let mut state = u64::from(round).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0xD1B5_4A32_D192_ED03;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        order.swap(i, (next() % (i as u64 + 1)) as usize);
+    }
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_order;
+
+    #[test]
+    fn each_round_draws_every_configuration_once_in_a_new_order() {
+        let orders: Vec<Vec<usize>> = (0..20).map(|r| round_order(46, r)).collect();
+        for order in &orders {
+            let mut sorted = order.clone();
+            sorted.sort();
+            assert_eq!(sorted, (0..46).collect::<Vec<_>>());
+        }
+        assert_eq!(round_order(46, 3), orders[3], "deterministic");
+        // Configuration 0 is preceded by many different configurations over the rounds.
+        let before: std::collections::HashSet<_> = orders
+            .iter()
+            .filter_map(|o| o.iter().position(|&c| c == 0).and_then(|p| p.checked_sub(1)).map(|p| o[p]))
+            .collect();
+        assert!(before.len() >= 10, "{before:?}");
+        assert_eq!(round_order(1, 5), vec![0]);
+        assert!(round_order(0, 5).is_empty());
     }
 }
