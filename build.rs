@@ -112,10 +112,10 @@ fn main() {
     // varyings of the variant and of a textured or untextured object).
     let mut modules =
         Modules { compiler: &compiler, shader_dir: &shader_dir, out_dir: &out_dir, failures: &mut failures };
-    let (fragment_sets, vertex_sets) = Varyings::every_set();
-    table += &modules.by_set("forward.vert", &vertex_sets);
-    table += &modules.by_set("forward.frag", &fragment_sets);
-    table += &modules.by_set("flat.geom", &fragment_sets);
+    let sets = Varyings::every_set();
+    table += &modules.by_set("forward.vert", &sets.vertex);
+    table += &modules.by_set("forward.frag", &sets.fragment);
+    table += &modules.by_set("flat.geom", &sets.geometry);
     // The primitive-id AOV reads no varying and has a module of its own (see forward.frag).
     let primitive =
         modules.compile("forward.frag", "primitive", &[set_define(Varyings::NONE), ("PRIMITIVE_AOV", "1".into())]);

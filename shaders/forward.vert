@@ -58,21 +58,11 @@ void main() {
     vec4 world = o.model * vec4(a_position, 1.0);
     vec3 normal = mat3(o.normal_matrix) * a_normal;
     vec4 tangent = vec4(mat3(o.model) * a_tangent.xyz, a_tangent.w);
-    // Each varying is written only where a later stage reads it, so a pipeline interpolates no more than its
-    // variant needs (the flat colours come from the geometry stage).
-    if ((OUTPUT == OUTPUT_SHADE && INTERPOLATION == INTERP_PHONG) || OUTPUT == OUTPUT_POSITION) {
-        v_position = world.xyz;
-    }
-    if ((OUTPUT == OUTPUT_SHADE && INTERPOLATION == INTERP_PHONG) || OUTPUT == OUTPUT_NORMAL) {
-        v_normal = normal;
-    }
-    if ((OUTPUT == OUTPUT_SHADE && INTERPOLATION == INTERP_PHONG && REFLECTION == REFLECT_SCHLICK) ||
-        OUTPUT == OUTPUT_TANGENT) {
-        v_tangent = tangent;
-    }
-    if ((OUTPUT == OUTPUT_SHADE && TEXTURED != 0u) || OUTPUT == OUTPUT_UV || OUTPUT == OUTPUT_TEXTURE) {
-        v_uv = a_uv;
-    }
+    // The module's set decides which of these are outputs (varyings.glsl); the rest are private and removed.
+    v_position = world.xyz;
+    v_normal = normal;
+    v_tangent = tangent;
+    v_uv = a_uv;
     if (OUTPUT == OUTPUT_SHADE && INTERPOLATION != INTERP_PHONG) {
         Lit lit = illuminate(world.xyz, normal, tangent, pc.terms);
 #if DECLARES(VARY_SPLIT)

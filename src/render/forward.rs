@@ -246,13 +246,13 @@ impl ForwardPass {
         } else {
             key.variant
         };
-        // Every build way takes LIGHT_COUNT and TEXTURED; the uber and separate modules declare no other constant, and map
-        // entries for constants a module does not declare have no effect.
+        // Every build way takes LIGHT_COUNT, TEXTURED and DIRECTIONAL_LIGHTS; the uber and separate modules declare
+        // no other constant, and map entries for constants a module does not declare have no effect.
         // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let spec = SpecConstants::new(spec_variant, spec_output, key.lights, key.directional_lights, key.textured);
         let entries = SpecConstants::map_entries();
-        // Exactly the attributes the vertex module declares.
+        // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
         let attributes: Vec<_> = Vertex::attributes()
             .into_iter()
             .filter(|a| match a.location {

@@ -32,6 +32,8 @@ pub struct GpuScene {
     pub texture_set_of: Vec<vk::DescriptorSet>,
     frames: Vec<Buffer>,
     objects: Vec<Buffer>,
+    /// The object blocks of one frame, kept between frames so that writing them allocates nothing.
+    object_bytes: Vec<u8>,
     /// Bytes between consecutive objects' blocks: object `i` is bound at dynamic offset `i * object_stride`.
     pub object_stride: u64,
     _textures: Vec<Image>,
@@ -172,6 +174,7 @@ impl GpuScene {
             texture_set_of,
             frames,
             objects,
+            object_bytes: Vec::new(),
             object_stride,
             _textures: textures,
             _sampler: sampler,
@@ -193,11 +196,11 @@ impl GpuScene {
         }
         self.frames[frame].write(0, bytemuck::bytes_of(&FrameUniforms::new(scene, aspect)))?;
         let stride = self.object_stride as usize;
-        let mut bytes = vec![0u8; stride * scene.objects.len()];
-        for (object, slot) in scene.objects.iter().zip(bytes.chunks_exact_mut(stride)) {
+        self.object_bytes.resize(stride * scene.objects.len(), 0);
+        for (object, slot) in scene.objects.iter().zip(self.object_bytes.chunks_exact_mut(stride)) {
             slot[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(&GpuObject::new(object, scene)));
         }
-        self.objects[frame].write(0, &bytes)
+        self.objects[frame].write(0, &self.object_bytes)
     }
 }
 

@@ -25,6 +25,17 @@ const OUTPUT_TANGENT: u32 = 3;
 const OUTPUT_UV: u32 = 5;
 const OUTPUT_TEXTURE: u32 = 6;
 
+/// The sets of [`Varyings::every_set`], per stage.
+#[derive(Debug, Default)]
+pub struct EverySet {
+    /// Fragment stages.
+    pub fragment: Vec<Varyings>,
+    /// Vertex stages.
+    pub vertex: Vec<Varyings>,
+    /// Flat's geometry stage, by the fragment set it feeds.
+    pub geometry: Vec<Varyings>,
+}
+
 /// How many values INTERPOLATION, REFLECTION and OUTPUT take (checked against the enums by a test).
 pub const VALUE_COUNTS: [u32; 3] = [3, 5, 7];
 
@@ -94,25 +105,29 @@ impl Varyings {
         set
     }
 
-    /// Every (fragment set, vertex set) a pipeline can take, sorted, without repeats: what build.rs compiles.
-    pub fn every_set() -> (Vec<Self>, Vec<Self>) {
-        let (mut fragment, mut vertex) = (Vec::new(), Vec::new());
+    /// Every set a pipeline's fragment, vertex and geometry stage can take (the geometry stage, flat's only, is
+    /// keyed by its fragment set), sorted, without repeats: what build.rs compiles.
+    pub fn every_set() -> EverySet {
+        let mut all = EverySet::default();
         for interpolation in 0..VALUE_COUNTS[0] {
             for reflection in 0..VALUE_COUNTS[1] {
                 for output in 0..VALUE_COUNTS[2] {
                     for textured in [false, true] {
                         let set = Self::fragment(interpolation, reflection, output, textured);
-                        fragment.push(set);
-                        vertex.push(set.vertex(reflection));
+                        all.fragment.push(set);
+                        all.vertex.push(set.vertex(reflection));
+                        if interpolation == INTERP_FLAT {
+                            all.geometry.push(set);
+                        }
                     }
                 }
             }
         }
-        for sets in [&mut fragment, &mut vertex] {
+        for sets in [&mut all.fragment, &mut all.vertex, &mut all.geometry] {
             sets.sort();
             sets.dedup();
         }
-        (fragment, vertex)
+        all
     }
 }
 
@@ -199,7 +214,7 @@ mod tests {
                 }
             }
         }
-        let (fragment_sets, vertex_sets) = Varyings::every_set();
-        assert!(fragment_sets.len() <= 12 && vertex_sets.len() <= 12, "{fragment_sets:?} {vertex_sets:?}");
+        let sets = Varyings::every_set();
+        assert!(sets.fragment.len() <= 12 && sets.vertex.len() <= 12 && sets.geometry.len() <= 6, "{sets:?}");
     }
 }
