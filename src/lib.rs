@@ -13,5 +13,6 @@ pub mod demo;
 pub mod render;
 pub mod scene;
 pub mod shading;
+pub mod stability;
 pub mod util;
 pub mod vk;

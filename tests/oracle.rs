@@ -99,6 +99,27 @@ fn phong_interpolation_matches_the_oracle_per_pixel_for_every_model_and_term_mas
 }
 
 #[test]
+fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
+    with_gpu(|ctx| {
+        let mut scene = Scene::default_scene();
+        for o in &mut scene.objects {
+            o.material.normalized = true;
+        }
+        let mut plain = default_renderer(ctx);
+        let mut r = shadelab::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
+        let a = aovs(&mut r);
+        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+            let variant = Variant::new(Interpolation::Phong, reflection);
+            let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
+            check_phong(&scene, &a, &img, reflection, Terms::ALL);
+            let unnormalised = render(&mut plain, variant, Output::Shade, Terms::ALL, SIZE);
+            let changed = img.pixels.iter().zip(&unnormalised.pixels).filter(|(x, y)| (x[0] - y[0]).abs() > 0.01);
+            assert!(changed.count() > 500, "{reflection}: normalising the lobe left the image as it was");
+        }
+    });
+}
+
+#[test]
 fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
     with_gpu(|ctx| {
         let mut r = default_renderer(ctx);

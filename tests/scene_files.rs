@@ -141,6 +141,7 @@ fn scene_files_set_every_field() {
         texture = "checker"
         [object.material]
         shininess = 7.0
+        normalized = true
         [[object]]
         obj = "../../assets/meshes/cube-1.obj"
         reflect = "schlick"
@@ -156,6 +157,7 @@ fn scene_files_set_every_field() {
     assert_eq!(torus.variant.interpolation, Some(Interpolation::Gouraud));
     assert_eq!(torus.variant.reflection, None);
     assert_eq!(torus.material.shininess, 7.0);
+    assert!(torus.material.normalized && !scene.objects[1].material.normalized);
     assert!(torus.texture.as_deref() == Some(&Texture::builtin_checker()), "the checker texture did not load");
     // Rotating +X by 90° about Y gives −Z; scale and translation follow.
     let p = torus.transform.transform_point3(Vec3::X);

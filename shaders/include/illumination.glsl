@@ -46,9 +46,12 @@ vec3 tangent_frame(vec3 n, vec3 t) {
 // lecture's scale, in which a white Lambertian surface gives i_diff = S_diff (n.l).
 float specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     float shininess = max(params.x, 0.0);
+    // Energy normalisation of the two lecture lobes, arithmetic rather than a branch on the uniform flag (which
+    // lavapipe re-inlines at every bind): times 1 exactly when unnormalised.
+    Material material = current.object.material;
     if (REFLECTION == REFLECT_PHONG) {
         vec3 r = 2.0 * nl * n - l;
-        return safe_pow(max(dot(v, r), 0.0), shininess);
+        return safe_pow(max(dot(v, r), 0.0), shininess) * material.ambient.w * mix(1.0, nl, material.specular.w);
     }
     vec3 hv = l + v;
     float h2 = dot(hv, hv);
@@ -58,7 +61,7 @@ float specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     vec3 h = hv * inversesqrt(h2);
     float nh = dot(n, h);
     if (REFLECTION == REFLECT_BLINN_PHONG) {
-        return safe_pow(max(nh, 0.0), shininess);
+        return safe_pow(max(nh, 0.0), shininess) * material.diffuse.w * mix(1.0, nl, material.specular.w);
     }
     float nv = dot(n, v);
     if (nv <= 0.0) {

@@ -16,9 +16,9 @@ struct Light {
 };
 
 struct Material {
-    vec4 ambient;  // rgb m_amb
-    vec4 diffuse;  // rgb m_diff
-    vec4 specular; // rgb m_spec
+    vec4 ambient;  // rgb m_amb, w Phong's lobe scale (1, or (n + 2) / 2 when normalised)
+    vec4 diffuse;  // rgb m_diff, w Blinn-Phong's lobe scale (1, or its normalisation factor)
+    vec4 specular; // rgb m_spec, w 1 when the Phong and Blinn-Phong lobes are normalised (times n.l), else 0
     vec4 params;   // x m_shi, y roughness, z index of refraction, w Schlick isotropy p
 };
 

@@ -28,8 +28,12 @@ pub fn matched(reflection: Reflection, material: &Material) -> Material {
     let scale = (f0 / (4.0 * m * m)) as f32;
     let s = blinn_exponent(m);
     match reflection {
-        Reflection::BlinnPhong => Material { shininess: s as f32, specular: material.specular * scale, ..*material },
-        Reflection::Phong => Material { shininess: (s / 4.0) as f32, specular: material.specular * scale, ..*material },
+        Reflection::BlinnPhong => {
+            Material { shininess: s as f32, specular: material.specular * scale, normalized: false, ..*material }
+        }
+        Reflection::Phong => {
+            Material { shininess: (s / 4.0) as f32, specular: material.specular * scale, normalized: false, ..*material }
+        }
         Reflection::Lambert | Reflection::CookTorrance | Reflection::Schlick => *material,
     }
 }

@@ -36,11 +36,11 @@ pub struct FrameUniforms {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GpuMaterial {
-    /// m_amb.
+    /// m_amb; w Phong's lobe scale ([`Material::lobe_scale`]).
     pub ambient: [f32; 4],
-    /// m_diff.
+    /// m_diff; w Blinn-Phong's lobe scale.
     pub diffuse: [f32; 4],
-    /// m_spec.
+    /// m_spec; w 1 for a normalised lobe (multiplied by n·l), else 0.
     pub specular: [f32; 4],
     /// m_shi, roughness, ior, isotropy.
     pub params: [f32; 4],
@@ -110,11 +110,16 @@ impl FrameUniforms {
 }
 
 impl From<&Material> for GpuMaterial {
+    /// The w components carry the energy normalisation: Phong's and Blinn-Phong's lobe scales, and 1 where the
+    /// lobe is multiplied by (n·l) (`Material::normalized`).
     fn from(m: &Material) -> Self {
+        use crate::shading::Reflection;
+        let [phong, blinn] = [Reflection::Phong, Reflection::BlinnPhong].map(|r| m.lobe_scale(r) as f32);
+        let with = |c: Vec3, w: f32| [c.x, c.y, c.z, w];
         Self {
-            ambient: rgb(m.ambient),
-            diffuse: rgb(m.diffuse),
-            specular: rgb(m.specular),
+            ambient: with(m.ambient, phong),
+            diffuse: with(m.diffuse, blinn),
+            specular: with(m.specular, if m.normalized { 1.0 } else { 0.0 }),
             params: [m.shininess, m.roughness, m.ior, m.isotropy],
         }
     }

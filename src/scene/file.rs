@@ -83,6 +83,7 @@ struct MaterialSpec {
     roughness: Option<f32>,
     ior: Option<f32>,
     isotropy: Option<f32>,
+    normalized: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -318,5 +319,6 @@ fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
     m.roughness = spec.roughness.unwrap_or(m.roughness);
     m.ior = spec.ior.unwrap_or(m.ior);
     m.isotropy = spec.isotropy.unwrap_or(m.isotropy);
+    m.normalized = spec.normalized.unwrap_or(m.normalized);
     m
 }

@@ -20,6 +20,9 @@ pub struct Material {
     pub ior: f32,
     /// Schlick's isotropy p in [0, 1]: 1 isotropic, towards 0 stretched along the tangent.
     pub isotropy: f32,
+    /// Energy-normalised Phong and Blinn-Phong lobes (the physical models are normalised already): the lobe
+    /// times `(n·l)` and [`Material::lobe_scale`], so that a white lobe reflects all the light at normal incidence.
+    pub normalized: bool,
 }
 
 impl Default for Material {
@@ -32,11 +35,27 @@ impl Default for Material {
             roughness: 0.3,
             ior: 1.5,
             isotropy: 1.0,
+            normalized: false,
         }
     }
 }
 
 impl Material {
+    /// What a normalised lobe (`normalized`) is multiplied by besides `(n·l)`, in the lecture's scale (π times the
+    /// BRDF's factor): Phong (n + 2) / 2, the modified Phong BRDF's (n + 2) / 2π; Blinn-Phong the exact factor
+    /// (n + 2)(n + 4) / (8 (2^(−n/2) + n)), whose large-n form is the common (n + 8) / 8π (that one reflects up to
+    /// 6 % more than it receives at normal incidence for 1 ≤ n ≤ 100; docs/models.md). 1 for every other model and
+    /// for unnormalised lobes.
+    pub fn lobe_scale(&self, reflection: crate::shading::Reflection) -> f64 {
+        use crate::shading::Reflection;
+        let n = f64::from(self.shininess).max(0.0);
+        match reflection {
+            Reflection::Phong if self.normalized => (n + 2.0) / 2.0,
+            Reflection::BlinnPhong if self.normalized => (n + 2.0) * (n + 4.0) / (8.0 * ((-n / 2.0).exp2() + n)),
+            _ => 1.0,
+        }
+    }
+
     /// Checks every parameter is finite and in range; the message names the parameter and the valid range.
     pub fn validate(&self) -> Result<(), String> {
         for (name, c) in [("m_amb", self.ambient), ("m_diff", self.diffuse), ("m_spec", self.specular)] {

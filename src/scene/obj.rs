@@ -203,6 +203,7 @@ fn map_material(path: &Path, mtl: &tobj::Material, warnings: &mut Vec<String>) -
         roughness: number("Pr").unwrap_or_else(|| (2.0 / (shininess.max(0.0) + 2.0)).sqrt()),
         ior: mtl.optical_density.unwrap_or(defaults.ior),
         isotropy: number("aniso").map_or(defaults.isotropy, |a| 1.0 - a),
+        normalized: defaults.normalized,
     };
     if !(1.0..=10.0).contains(&m.ior) {
         warn(format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));

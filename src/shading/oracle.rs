@@ -96,6 +96,18 @@ fn tangent_frame(n: DVec3, t: DVec3) -> DVec3 {
     (a - n * n.dot(a)).normalize()
 }
 
+/// Beckmann's distribution of microfacet normals, D = exp(−tan²α / m²) / (π m² cos⁴α) with cos α = `nh` > 0.
+pub fn beckmann(nh: f64, m: f64) -> f64 {
+    let m2 = m * m;
+    let nh2 = nh * nh;
+    ((nh2 - 1.0) / (nh2 * m2)).exp() / (PI * m2 * nh2 * nh2)
+}
+
+/// What an energy-normalised Phong or Blinn-Phong lobe is multiplied by: its scale times `(n·l)` (1 unnormalised).
+fn normalization(reflection: Reflection, nl: f64, m: &Material) -> f64 {
+    if m.normalized { m.lobe_scale(reflection) * nl } else { 1.0 }
+}
+
 /// The specular factor of one light, `i_spec = m_spec · S_spec · factor`; `n`, `v`, `l` unit, `nl > 0`.
 pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl: f64, t: DVec3, m: &Material) -> f64 {
     let shininess = f64::from(m.shininess).max(0.0);
@@ -103,7 +115,7 @@ pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl:
         Reflection::Lambert => return 0.0,
         Reflection::Phong => {
             let r = 2.0 * nl * n - l;
-            return safe_pow(v.dot(r).max(0.0), shininess);
+            return safe_pow(v.dot(r).max(0.0), shininess) * normalization(reflection, nl, m);
         }
         _ => {}
     }
@@ -114,7 +126,7 @@ pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl:
     let h = hv.normalize();
     let nh = n.dot(h);
     if reflection == Reflection::BlinnPhong {
-        return safe_pow(nh.max(0.0), shininess);
+        return safe_pow(nh.max(0.0), shininess) * normalization(reflection, nl, m);
     }
     let nv = n.dot(v);
     if nv <= 0.0 {
@@ -126,9 +138,7 @@ pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl:
     let roughness = f64::from(m.roughness).clamp(MIN_ROUGHNESS, 1.0);
     let eta = f64::from(m.ior).max(1.0);
     if reflection == Reflection::CookTorrance {
-        let m2 = roughness * roughness;
-        let nh2 = nh * nh;
-        let d = ((nh2 - 1.0) / (nh2 * m2)).exp() / (PI * m2 * nh2 * nh2);
+        let d = beckmann(nh, roughness);
         let g = (2.0 * nh * nv / vh).min(2.0 * nh * nl / vh).min(1.0);
         let f = fresnel_dielectric(vh, eta);
         return PI * d * f * g / (4.0 * nv);

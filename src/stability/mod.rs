@@ -1,0 +1,5 @@
+//! Where each method fails: `shadelab stability` sweeps every variant over hostile inputs, measures the
+//! highlight a tessellation loses and how much it crawls from frame to frame, and checks the models' energy
+//! and symmetry on the CPU.
+
+pub mod energy;
