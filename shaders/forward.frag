@@ -10,32 +10,32 @@
 
 // Only the inputs of the module's VARYINGS set are declared (varyings.glsl).
 #if DECLARES(VARY_SURFACE)
-layout(location = 0) in vec3 v_position;
-layout(location = 1) in vec3 v_normal;
+layout(location = 0) in vec3 i_position;
+layout(location = 1) in vec3 i_normal;
 #else
-const vec3 v_position = vec3(0.0);
-const vec3 v_normal = vec3(0.0);
+const vec3 i_position = vec3(0.0);
+const vec3 i_normal = vec3(0.0);
 #endif
 #if DECLARES(VARY_TANGENT)
-layout(location = 2) in vec4 v_tangent;
+layout(location = 2) in vec4 i_tangent;
 #else
-const vec4 v_tangent = vec4(0.0);
+const vec4 i_tangent = vec4(0.0);
 #endif
 #if DECLARES(VARY_UV)
-layout(location = 3) in vec2 v_uv;
+layout(location = 3) in vec2 i_uv;
 #else
-const vec2 v_uv = vec2(0.0);
+const vec2 i_uv = vec2(0.0);
 #endif
 // Gouraud's and flat's colour is i_tot in v_base (specular zero) unless split for a texture to modulate.
 #if DECLARES(VARY_LIT)
-layout(location = 4) in vec3 v_base;
+layout(location = 4) in vec3 i_base;
 #else
-const vec3 v_base = vec3(0.0);
+const vec3 i_base = vec3(0.0);
 #endif
 #if DECLARES(VARY_LIT) && DECLARES(VARY_SPLIT)
-layout(location = 5) in vec3 v_specular;
+layout(location = 5) in vec3 i_specular;
 #else
-const vec3 v_specular = vec3(0.0);
+const vec3 i_specular = vec3(0.0);
 #endif
 #if DECLARES(VARY_FLAT)
 layout(location = 6) flat in vec3 v_flat_base;
@@ -51,6 +51,14 @@ const vec3 v_flat_specular = vec3(0.0);
 layout(location = 0) out vec4 o_color;
 
 void main() {
+    // Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
+    float unw = INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
+    vec3 v_position = i_position * unw;
+    vec3 v_normal = i_normal * unw;
+    vec4 v_tangent = i_tangent * unw;
+    vec2 v_uv = i_uv * unw;
+    vec3 v_base = i_base * unw;
+    vec3 v_specular = i_specular * unw;
     float id = float(pc.object + 1u);
     if (OUTPUT == OUTPUT_POSITION) {
         o_color = vec4(v_position, id);

@@ -73,4 +73,15 @@ void main() {
 #endif
     }
     gl_Position = frame.view_proj * world;
+    if (INTERP_SPACE == SPACE_SCREEN) {
+        float w = gl_Position.w; // undone per pixel by gl_FragCoord.w (variant.glsl)
+        v_position *= w;
+        v_normal *= w;
+        v_tangent *= w;
+        v_uv *= w;
+        if (INTERPOLATION == INTERP_GOURAUD) { // flat.geom averages the vertex colours as they are
+            v_base *= w;
+            v_specular *= w;
+        }
+    }
 }

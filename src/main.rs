@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use shadelab::cli::{self, RenderOptions};
 use shadelab::scene::Shape;
-use shadelab::shading::{Build, Interpolation, Reflection, Terms, Variant};
+use shadelab::shading::{Build, InterpSpace, Interpolation, Reflection, Terms, Variant};
 use shadelab::vk::{DeviceSelector, PresentMode};
 
 /// See and measure the classic illumination models side by side.
@@ -70,6 +70,10 @@ struct ViewArgs {
     /// Reflection model: lambert, phong, blinn-phong, cook-torrance or schlick.
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
     reflect: Reflection,
+    /// Where Gouraud's colours and Phong's normals are interpolated: perspective (correct, the GPU's way) or
+    /// screen (linear on the screen, the lecture's scanline formulas).
+    #[arg(long, default_value = "perspective", value_parser = parse::<InterpSpace>)]
+    interp_space: InterpSpace,
 }
 
 #[derive(Args)]
@@ -327,6 +331,7 @@ fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow:
         interpolation: args.view.interp,
         reflection: args.view.reflect,
         terms: args.terms,
+        space: args.view.interp_space,
         size: args.size,
         msaa: args.msaa,
         out: args.out,
@@ -432,6 +437,7 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
     let options = cli::demo_options(cli::DemoRequest {
         scene: &args.view.scene,
         variant: Variant::new(args.view.interp, args.view.reflect),
+        space: args.view.interp_space,
         compare: args.compare,
         present_mode: args.present_mode,
         size: args.size,

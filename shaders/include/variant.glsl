@@ -50,4 +50,13 @@ layout(constant_id = 4) const uint TEXTURED = 0u;
 // Bit k set when light k is directional (its position's xyz points towards it), clear for a point light.
 layout(constant_id = 5) const uint DIRECTIONAL_LIGHTS = 0u;
 
+// Where varyings are interpolated linearly. Screen space is the lecture's scanline interpolation; GLSL's
+// `noperspective` is a declaration a constant cannot choose, so the same arithmetic is done by hand: the vertex
+// stage multiplies each varying by its clip w and the fragment stage by gl_FragCoord.w = 1 / w, which the
+// rasteriser interpolates linearly on the screen. Perspective-correct interpolation of a_i w_i divided by the
+// interpolated 1 / w is then the screen-linear sum of the a_i (docs/models.md).
+const uint SPACE_PERSPECTIVE = 0u;
+const uint SPACE_SCREEN = 1u;
+layout(constant_id = 6) const uint INTERP_SPACE = SPACE_PERSPECTIVE;
+
 #endif

@@ -31,9 +31,12 @@ pub fn matched(reflection: Reflection, material: &Material) -> Material {
         Reflection::BlinnPhong => {
             Material { shininess: s as f32, specular: material.specular * scale, normalized: false, ..*material }
         }
-        Reflection::Phong => {
-            Material { shininess: (s / 4.0) as f32, specular: material.specular * scale, normalized: false, ..*material }
-        }
+        Reflection::Phong => Material {
+            shininess: (s / 4.0) as f32,
+            specular: material.specular * scale,
+            normalized: false,
+            ..*material
+        },
         Reflection::Lambert | Reflection::CookTorrance | Reflection::Schlick => *material,
     }
 }

@@ -10,7 +10,7 @@ use super::target::{Offscreen, TargetFormat};
 use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
-use crate::shading::{Build, Output, Terms, Variant};
+use crate::shading::{Build, InterpSpace, Output, Terms, Variant};
 use crate::vk::{Commands, Context, Error, Result};
 
 /// What to render.
@@ -30,6 +30,8 @@ pub struct RenderRequest {
     pub build: Build,
     /// Samples per pixel (MSAA, resolved by averaging).
     pub samples: Samples,
+    /// Where varyings are interpolated linearly (perspective-correct unless showing the lecture's scanline form).
+    pub space: InterpSpace,
 }
 
 impl RenderRequest {
@@ -43,6 +45,7 @@ impl RenderRequest {
             height,
             build: Build::Spec,
             samples: Samples::ONE,
+            space: InterpSpace::Perspective,
         }
     }
 }
@@ -106,6 +109,7 @@ impl HeadlessRenderer {
             color_format: format.vk(),
             build: request.build,
             samples: request.samples,
+            space: request.space,
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;

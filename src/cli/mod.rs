@@ -14,7 +14,7 @@ use crate::bench::BenchOptions;
 use crate::capture::{HeadlessRenderer, ImageKind, RenderRequest};
 use crate::demo::DemoOptions;
 use crate::scene::{Scene, Shape, obj_export};
-use crate::shading::{Build, Interpolation, Output, Reflection, Terms, Variant};
+use crate::shading::{Build, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
 use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, PresentMode, kind_name};
 
 /// Exit code for "no Vulkan device / loader": the user must install a driver.
@@ -31,6 +31,8 @@ pub struct RenderOptions {
     pub reflection: Reflection,
     /// Term mask.
     pub terms: Terms,
+    /// Where varyings are interpolated linearly.
+    pub space: InterpSpace,
     /// Width and height.
     pub size: (u32, u32),
     /// Samples per pixel; `None` takes the scene's `msaa` (1 unless it names one).
@@ -88,6 +90,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         height: options.size.1,
         build: Build::Spec,
         samples,
+        space: options.space,
     };
     match kind {
         ImageKind::Png => renderer.render_srgb8(&request)?.write_png(&out)?,
@@ -130,6 +133,8 @@ pub struct DemoRequest<'a> {
     pub scene: &'a str,
     /// First view's variant.
     pub variant: Variant,
+    /// Where the views interpolate at the start.
+    pub space: InterpSpace,
     /// Split views.
     pub compare: Vec<Variant>,
     /// Presentation mode.
@@ -171,6 +176,7 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         msaa: r.msaa.unwrap_or(scene.msaa),
         scene,
         variant: r.variant,
+        space: r.space,
         compare: r.compare,
         present_mode: r.present_mode,
         size: [r.size.0, r.size.1],

@@ -4,7 +4,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::scene::Camera;
-use crate::shading::{Interpolation, Reflection, Terms, Variant};
+use crate::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
 
 /// How the window is split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -62,6 +62,8 @@ pub enum Action {
     CycleReflection,
     /// Switch one term of the equation on or off.
     ToggleTerm(Terms),
+    /// Interpolate in screen space (the lecture's scanline formulas) or perspective-correctly.
+    ToggleSpace,
     /// 1, 2, 3, 4 views.
     CycleLayout,
     /// Double (+1) or halve (−1) the tessellation of procedural shapes.
@@ -88,6 +90,7 @@ pub enum Action {
 /// The key bindings, as `shadelab demo` prints them.
 pub const HELP: &str = "\
 keys: I interpolation | R reflection | A D S ambient/diffuse/specular | V 1-2-3-4 views
+      N screen-space / perspective-correct interpolation
       + - tessellation | [ ] shininess | , . roughness | arrows move light 0
       P screenshot | H help | Esc quit
 mouse: left-drag orbit | right-drag pan | wheel zoom (views: the one under the cursor takes I and R)";
@@ -101,6 +104,7 @@ pub fn action_for_key(key: &str) -> Option<Action> {
         "d" | "D" => Action::ToggleTerm(Terms::DIFFUSE),
         "s" | "S" => Action::ToggleTerm(Terms::SPECULAR),
         "v" | "V" => Action::CycleLayout,
+        "n" | "N" => Action::ToggleSpace,
         "+" | "=" => Action::Tessellation(1),
         "-" | "_" => Action::Tessellation(-1),
         "]" => Action::Shininess(2.0),
@@ -190,6 +194,8 @@ pub struct Controls {
     pub variants: [Variant; 4],
     /// Which terms are drawn.
     pub terms: Terms,
+    /// Where every view interpolates.
+    pub space: InterpSpace,
     /// How the window is split.
     pub layout: Layout,
     /// The view that takes interpolation and reflection keys.
@@ -211,7 +217,7 @@ impl Controls {
             *slot = *v;
         }
         let layout = Layout::with_count(compare.len().max(1)).unwrap_or(Layout::Quarters);
-        Self { variants, terms: Terms::ALL, layout, focus: 0 }
+        Self { variants, terms: Terms::ALL, space: InterpSpace::Perspective, layout, focus: 0 }
     }
 
     /// The variants of the visible views.
@@ -228,6 +234,12 @@ impl Controls {
             Action::CycleReflection => v.reflection = next(Reflection::ALL, v.reflection),
             Action::ToggleTerm(t) => {
                 self.terms = Terms::from_bits(self.terms.bits() ^ t.bits());
+            }
+            Action::ToggleSpace => {
+                self.space = match self.space {
+                    InterpSpace::Perspective => InterpSpace::Screen,
+                    InterpSpace::Screen => InterpSpace::Perspective,
+                }
             }
             Action::CycleLayout => {
                 self.layout = self.layout.next();
@@ -246,7 +258,8 @@ impl Controls {
     /// A one-line description of the views for the window title.
     pub fn describe(&self) -> String {
         let views: Vec<String> = self.visible().iter().map(Variant::to_string).collect();
-        format!("{} [{}]", views.join(" | "), self.terms)
+        let space = if self.space == InterpSpace::Screen { " screen-space" } else { "" };
+        format!("{} [{}]{space}", views.join(" | "), self.terms)
     }
 }
 
@@ -270,6 +283,11 @@ mod tests {
         assert_eq!(c.terms, Terms::AMBIENT.with(Terms::DIFFUSE));
         c.apply(action_for_key("S").unwrap());
         assert_eq!(c.terms, Terms::ALL);
+        c.apply(action_for_key("n").unwrap());
+        assert_eq!(c.space, InterpSpace::Screen);
+        assert!(c.describe().ends_with("screen-space"), "{}", c.describe());
+        c.apply(action_for_key("N").unwrap());
+        assert_eq!(c.space, InterpSpace::Perspective);
     }
 
     #[test]

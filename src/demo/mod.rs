@@ -33,6 +33,8 @@ pub struct DemoOptions {
     pub scene: Scene,
     /// The first view's variant.
     pub variant: Variant,
+    /// Where the views interpolate at the start (N switches).
+    pub space: crate::shading::InterpSpace,
     /// Variants of split views (empty: one view).
     pub compare: Vec<Variant>,
     /// Presentation mode.
@@ -107,7 +109,8 @@ struct App {
 
 impl App {
     fn new(options: DemoOptions) -> Self {
-        let controls = Controls::new(options.variant, &options.compare);
+        let mut controls = Controls::new(options.variant, &options.compare);
+        controls.space = options.space;
         Self {
             scene: options.scene.clone(),
             orbit: Orbit::new(options.scene.camera),
@@ -275,6 +278,7 @@ impl App {
             self.controls.visible(),
             self.controls.layout,
             self.controls.terms,
+            self.controls.space,
             screenshot.as_ref(),
         )?;
         match drawn {

@@ -13,7 +13,7 @@ use crate::capture::Rgba8Image;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
-use crate::shading::{Terms, Variant};
+use crate::shading::{InterpSpace, Terms, Variant};
 use crate::vk::{
     Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt,
 };
@@ -127,8 +127,8 @@ impl WindowRenderer {
     }
 
     /// How a view of `variant` is drawn into this window.
-    fn settings(&self, variant: Variant, terms: Terms, format: vk::Format) -> DrawSettings {
-        DrawSettings { samples: self.samples, ..DrawSettings::shade(variant, terms, format) }
+    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace, format: vk::Format) -> DrawSettings {
+        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, format) }
     }
 
     fn wait_idle(&self) {
@@ -184,6 +184,7 @@ impl WindowRenderer {
         views: &[Variant],
         layout: Layout,
         terms: Terms,
+        space: InterpSpace,
         screenshot: Option<&PathBuf>,
     ) -> Result<Drawn> {
         if self.wanted.width == 0 || self.wanted.height == 0 {
@@ -220,7 +221,7 @@ impl WindowRenderer {
         let format = swapchain.format;
         let before = self.pass.pipeline_count();
         for &variant in views {
-            let settings = self.settings(variant, terms, format);
+            let settings = self.settings(variant, terms, space, format);
             self.pass.prepare(scene, &settings)?;
         }
         self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
@@ -253,7 +254,7 @@ impl WindowRenderer {
         }
         scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
         for (variant, rect) in views.iter().zip(&rects) {
-            let settings = self.settings(*variant, terms, format);
+            let settings = self.settings(*variant, terms, space, format);
             let area = vk::Rect2D {
                 offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                 extent: vk::Extent2D { width: rect[2], height: rect[3] },

@@ -13,7 +13,9 @@ use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
 use super::samples::Samples;
 use crate::scene::{Object, Scene, Vertex};
-use crate::shading::{Build, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride, Varyings};
+use crate::shading::{
+    Build, InterpSpace, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride, Varyings,
+};
 use crate::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
@@ -40,6 +42,8 @@ pub struct PipelineKey {
     pub samples: Samples,
     /// Whether the object has a diffuse texture (TEXTURED).
     pub textured: bool,
+    /// Where varyings are interpolated linearly (INTERP_SPACE).
+    pub space: InterpSpace,
 }
 
 impl PipelineKey {
@@ -60,7 +64,11 @@ impl PipelineKey {
     fn canonical(self) -> Self {
         match self.build {
             Build::Spec | Build::Separate => self,
-            Build::Uber | Build::Floor => Self { variant: Variant::default(), output: Output::Shade, ..self },
+            Build::Uber => Self { variant: Variant::default(), output: Output::Shade, ..self },
+            // The floor writes no varying: one pipeline whatever the space.
+            Build::Floor => {
+                Self { variant: Variant::default(), output: Output::Shade, space: InterpSpace::Perspective, ..self }
+            }
         }
     }
 }
@@ -80,12 +88,23 @@ pub struct DrawSettings {
     pub build: Build,
     /// Samples per pixel of the target.
     pub samples: Samples,
+    /// Where varyings are interpolated linearly.
+    pub space: InterpSpace,
 }
 
 impl DrawSettings {
-    /// Shaded output of `variant` into a one-sample `color_format` target, built the designed way.
+    /// Shaded output of `variant` into a one-sample `color_format` target, built the designed way and
+    /// interpolated perspective-correctly.
     pub fn shade(variant: Variant, terms: Terms, color_format: vk::Format) -> Self {
-        Self { variant, output: Output::Shade, terms, color_format, build: Build::Spec, samples: Samples::ONE }
+        Self {
+            variant,
+            output: Output::Shade,
+            terms,
+            color_format,
+            build: Build::Spec,
+            samples: Samples::ONE,
+            space: InterpSpace::Perspective,
+        }
     }
 
     /// The pipeline `object` of `scene` is drawn with.
@@ -104,6 +123,7 @@ impl DrawSettings {
             directional_lights: scene.directional_lights(),
             samples: self.samples,
             textured,
+            space: self.space,
         }
     }
 }
@@ -250,7 +270,8 @@ impl ForwardPass {
         // no other constant, and map entries for constants a module does not declare have no effect.
         // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
-        let spec = SpecConstants::new(spec_variant, spec_output, key.lights, key.directional_lights, key.textured);
+        let spec =
+            SpecConstants::new(spec_variant, spec_output, key.space, key.lights, key.directional_lights, key.textured);
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
         let attributes: Vec<_> = Vertex::attributes()

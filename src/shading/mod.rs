@@ -2,10 +2,11 @@
 //! specialization constants they become, and the f64 CPU oracle that evaluates the same equations.
 
 pub mod oracle;
+pub mod scanline;
 mod variant;
 mod varyings;
 
 pub use variant::{
-    Build, Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride,
+    Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride,
 };
 pub use varyings::Varyings;

@@ -120,6 +120,18 @@ named_enum!(
 );
 
 named_enum!(
+    /// Where Gouraud's colours and Phong's normals are interpolated linearly: across the projected triangle in
+    /// 3-D (perspective-correct, what the GPU does by default) or across the screen, as the lecture's scanline
+    /// formulas C_A = α C3 + (1 − α) C2, C_B = β C3 + (1 − β) C1, C = φ C_A + (1 − φ) C_B write it.
+    InterpSpace, "interpolation space", {
+        /// Perspective-correct: linear on the triangle in the world.
+        Perspective = 0, "perspective";
+        /// Linear in screen space (`noperspective`): the lecture's scanline interpolation.
+        Screen = 1, "screen";
+    }
+);
+
+named_enum!(
     /// How a pipeline's shaders pick the variant (the benchmark compares them; renders use `spec`).
     Build, "build", {
         /// Specialization constants: one pipeline per variant, branches removed when it is built (the design).
@@ -290,12 +302,22 @@ pub struct SpecConstants {
     pub textured: u32,
     /// `constant_id = 5`: DIRECTIONAL_LIGHTS, bit k set when light k is directional (else a point light).
     pub directional_lights: u32,
+    /// `constant_id = 6`: INTERP_SPACE, 0 perspective-correct, 1 screen-space interpolation.
+    pub space: u32,
 }
 
 impl SpecConstants {
-    /// The constants that select `variant` writing `output` for a scene with `lights` lights of which those
-    /// in the bit mask `directional_lights` are directional, for an object with or without a texture.
-    pub const fn new(variant: Variant, output: Output, lights: u32, directional_lights: u32, textured: bool) -> Self {
+    /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
+    /// lights of which those in the bit mask `directional_lights` are directional, for an object with or without
+    /// a texture.
+    pub const fn new(
+        variant: Variant,
+        output: Output,
+        space: InterpSpace,
+        lights: u32,
+        directional_lights: u32,
+        textured: bool,
+    ) -> Self {
         Self {
             interpolation: variant.interpolation.value(),
             reflection: variant.reflection.value(),
@@ -303,11 +325,12 @@ impl SpecConstants {
             lights,
             textured: textured as u32,
             directional_lights,
+            space: space.value(),
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 6] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 7] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -316,6 +339,7 @@ impl SpecConstants {
             entry(3, offset_of!(Self, lights), size_of::<u32>()),
             entry(4, offset_of!(Self, textured), size_of::<u32>()),
             entry(5, offset_of!(Self, directional_lights), size_of::<u32>()),
+            entry(6, offset_of!(Self, space), size_of::<u32>()),
         ]
     }
 }
@@ -339,6 +363,7 @@ mod tests {
         let c = SpecConstants::new(
             Variant::new(Interpolation::Gouraud, Reflection::Schlick),
             Output::Normal,
+            InterpSpace::Screen,
             7,
             0b101,
             true,
@@ -352,6 +377,7 @@ mod tests {
         assert_eq!(read(&entries[3]), 7);
         assert_eq!(read(&entries[4]), 1);
         assert_eq!(read(&entries[5]), 0b101);
+        assert_eq!(read(&entries[6]), 1);
     }
 
     #[test]
