@@ -39,13 +39,8 @@ impl Light {
 
     /// Checks colours and geometry are finite and a direction is not zero.
     pub fn validate(&self) -> Result<(), String> {
-        if !self.diffuse.is_finite()
-            || !self.specular.is_finite()
-            || self.diffuse.min_element() < 0.0
-            || self.specular.min_element() < 0.0
-        {
-            return Err("light colours S_diff and S_spec must be finite and ≥ 0".into());
-        }
+        super::check_colour("light colour S_diff", self.diffuse)?;
+        super::check_colour("light colour S_spec", self.specular)?;
         match self.kind {
             LightKind::Point { position } if !position.is_finite() => {
                 Err(format!("light position {position} is not finite"))

@@ -59,9 +59,7 @@ impl Material {
     /// Checks every parameter is finite and in range; the message names the parameter and the valid range.
     pub fn validate(&self) -> Result<(), String> {
         for (name, c) in [("m_amb", self.ambient), ("m_diff", self.diffuse), ("m_spec", self.specular)] {
-            if !c.is_finite() || c.min_element() < 0.0 {
-                return Err(format!("{name} = {c} must be finite and ≥ 0"));
-            }
+            super::check_colour(name, c)?;
         }
         let ranges = [
             ("m_shi (shininess)", self.shininess, 0.0, 1.0e4),

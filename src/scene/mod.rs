@@ -31,6 +31,20 @@ use crate::shading::VariantOverride;
 /// The text of the default scene, compiled into the binary.
 const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
 
+/// The largest colour component a scene may give (S_amb, S_diff, S_spec, m_amb, m_diff, m_spec, background):
+/// with the models' largest factors (Schlick's ~2.5e9) and 16 lights, the equation stays far below f32's range,
+/// so no pixel overflows to infinity.
+pub const MAX_COLOUR: f32 = 1.0e6;
+
+/// Checks a colour is finite, ≥ 0 and at most [`MAX_COLOUR`]; the message names it.
+pub fn check_colour(name: &str, c: Vec3) -> Result<(), String> {
+    if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > MAX_COLOUR {
+        let c = format!("[{:?}, {:?}, {:?}]", c.x, c.y, c.z); // Debug keeps 1e30 short
+        return Err(format!("{name} = {c} must be finite, ≥ 0 and at most {MAX_COLOUR:e}"));
+    }
+    Ok(())
+}
+
 /// The most lights the forward pass takes (the size of the uniform array in `shaders/include/scene.glsl`).
 pub const MAX_LIGHTS: usize = 16;
 
@@ -144,10 +158,8 @@ impl Scene {
         if self.lights.len() > MAX_LIGHTS {
             return Err(format!("{} lights: at most {MAX_LIGHTS} are supported", self.lights.len()));
         }
-        for (i, c) in [("ambient", self.ambient), ("background", self.background)] {
-            if !c.is_finite() || c.min_element() < 0.0 {
-                return Err(format!("scene {i} {c} must be finite and ≥ 0"));
-            }
+        for (name, c) in [("scene ambient", self.ambient), ("scene background", self.background)] {
+            check_colour(name, c)?;
         }
         for (i, light) in self.lights.iter().enumerate() {
             light.validate().map_err(|e| format!("light {i}: {e}"))?;
