@@ -69,6 +69,14 @@ impl HeadlessRenderer {
         Ok(Self { target: None, gpu, pass, commands, scene, ctx: ctx.clone() })
     }
 
+    /// Renders `scene` from now on, keeping the pipelines built so far (they depend on the light count and kinds,
+    /// not on the scene's data): for sweeps over many scenes.
+    pub fn replace_scene(&mut self, scene: Scene) -> Result<()> {
+        self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), &scene, 1)?;
+        self.scene = scene;
+        Ok(())
+    }
+
     /// The scene being rendered.
     pub fn scene(&self) -> &Scene {
         &self.scene

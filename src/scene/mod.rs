@@ -45,6 +45,15 @@ pub fn check_colour(name: &str, c: Vec3) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether a transform is finite and its 3×3 part invertible at any scale: the determinant relative to the
+/// product of the column lengths (1 for any rotation and uniform scale, 0 for a flattened axis), and a finite
+/// inverse for the normal matrix. (An absolute determinant bound would reject a model scaled by 1e-4.)
+fn invertible(transform: Mat4) -> bool {
+    let m = Mat3::from_mat4(transform);
+    let lengths = m.x_axis.length() * m.y_axis.length() * m.z_axis.length();
+    transform.is_finite() && lengths > 0.0 && (m.determinant() / lengths).abs() > 1e-6 && m.inverse().is_finite()
+}
+
 /// The most lights the forward pass takes (the size of the uniform array in `shaders/include/scene.glsl`).
 pub const MAX_LIGHTS: usize = 16;
 
@@ -170,7 +179,7 @@ impl Scene {
         for o in &self.objects {
             o.mesh.validate().map_err(|e| format!("object {:?}: {e}", o.name))?;
             o.material.validate().map_err(|e| format!("object {:?}: {e}", o.name))?;
-            if !o.transform.is_finite() || o.transform.determinant().abs() < 1e-12 {
+            if !invertible(o.transform) {
                 return Err(format!("object {:?}: its transform is not finite or not invertible", o.name));
             }
         }

@@ -2,4 +2,6 @@
 //! highlight a tessellation loses and how much it crawls from frame to frame, and checks the models' energy
 //! and symmetry on the CPU.
 
+pub mod cases;
 pub mod energy;
+pub mod sweep;
