@@ -27,3 +27,48 @@ fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_
         assert!(results.iter().any(|r| r.max_value > 1.0e5), "no case lit anything brightly");
     });
 }
+
+#[test]
+fn gouraud_gains_the_highlight_with_tessellation_and_phong_interpolation_keeps_it_at_every_level() {
+    use shadelab::shading::Interpolation;
+    with_gpu(|ctx| {
+        let points = shadelab::stability::highlight::peaks(ctx, false, (160, 120), || {}).expect("renders");
+        for surface in ["glossy sphere", "two-triangle floor"] {
+            let of = |i: Interpolation| -> Vec<(u32, f64)> {
+                points
+                    .iter()
+                    .filter(|p| p.surface == surface && p.interpolation == i)
+                    .map(|p| (p.tessellation, p.ratio))
+                    .collect()
+            };
+            let phong = of(Interpolation::Phong);
+            let gouraud = of(Interpolation::Gouraud);
+            eprintln!("{surface}: gouraud {gouraud:?}\n  phong {phong:?}\n  flat {:?}", of(Interpolation::Flat));
+            assert!(phong.iter().all(|&(_, r)| r >= 0.98), "{surface}: Phong interpolation lost the peak: {phong:?}");
+            for w in gouraud.windows(2) {
+                assert!(w[1].1 >= w[0].1 - 0.02, "{surface}: Gouraud's peak fell from {w:?}");
+            }
+            let (first, last) = (gouraud[0].1, gouraud[gouraud.len() - 1].1);
+            assert!(last > first + 0.2, "{surface}: Gouraud's peak rose only from {first} to {last}");
+        }
+    });
+}
+
+#[test]
+fn gouraud_highlights_crawl_as_the_sphere_turns_and_per_pixel_ones_stay_put() {
+    use shadelab::shading::Interpolation;
+    with_gpu(|ctx| {
+        let points = shadelab::stability::highlight::crawl(ctx, true, (160, 120), || {}).expect("renders");
+        for p in &points {
+            eprintln!("{:?} {} change {:.5} pulse {:.4}", p.interpolation, p.tessellation, p.change, p.peak_pulse);
+        }
+        let at = |i: Option<Interpolation>, t: u32| {
+            points.iter().find(|p| p.interpolation == i && p.tessellation == t).expect("measured")
+        };
+        let exact = at(None, 0);
+        let (gouraud, phong) = (at(Some(Interpolation::Gouraud), 32), at(Some(Interpolation::Phong), 32));
+        assert!(gouraud.change > 5.0 * phong.change, "change: Gouraud {gouraud:?}, Phong {phong:?} at 32 segments");
+        assert!(gouraud.peak_pulse > 0.1 && phong.peak_pulse < 0.01, "pulse: Gouraud {gouraud:?}, Phong {phong:?}");
+        assert!(exact.change < 1e-4 && exact.peak_pulse < 1e-3, "the exact sphere's highlight moved: {exact:?}");
+    });
+}

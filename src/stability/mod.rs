@@ -4,4 +4,5 @@
 
 pub mod cases;
 pub mod energy;
+pub mod highlight;
 pub mod sweep;

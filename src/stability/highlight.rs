@@ -1,0 +1,222 @@
+//! Highlight loss and crawl: how much of the specular peak each interpolation keeps as the tessellation falls,
+//! and how much the highlight moves from frame to frame while the object turns in small steps — Gouraud's
+//! lost and crawling highlights, measured against the exact reference (which needs no tessellation).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+
+use crate::accuracy::{ReferenceRenderer, ReferenceRequest};
+use crate::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use crate::scene::{Scene, parse_scene};
+use crate::shading::{Interpolation, Reflection, Terms, Variant};
+use crate::vk::Context;
+
+/// The model the highlight studies use: the lecture's Blinn-Phong.
+pub const REFLECTION: Reflection = Reflection::BlinnPhong;
+
+/// A glossy sphere lit from the upper right.
+const SPHERE: &str = r#"
+name = "glossy sphere"
+ambient = [0.05, 0.05, 0.05]
+[camera]
+position = [0.0, 0.0, 4.0]
+target = [0.0, 0.0, 0.0]
+[[light]]
+type = "point"
+position = [3.0, 3.0, 4.0]
+[[object]]
+name = "sphere"
+shape = "sphere"
+tessellation = 64
+[object.material]
+shininess = 64.0
+"#;
+
+/// A floor of two triangles under a point light close above: the highlight falls inside one triangle, far
+/// from every vertex.
+const FLOOR: &str = r#"
+name = "two-triangle floor"
+ambient = [0.05, 0.05, 0.05]
+[camera]
+position = [0.0, 2.5, 3.5]
+target = [0.0, 0.0, 0.0]
+[[light]]
+type = "point"
+position = [0.3, 0.8, 0.4]
+[[object]]
+name = "floor"
+shape = "plane"
+tessellation = 1
+scale = 2.0
+[object.material]
+shininess = 64.0
+"#;
+
+/// The two surfaces: name, scene, and the tessellations swept (each doubling the last, so vertices nest).
+pub fn surfaces(quick: bool) -> Vec<(Scene, Vec<u32>)> {
+    let parse = |text: &str| parse_scene(text, Path::new("highlight.toml")).expect("embedded scene is valid");
+    let (sphere, floor): (Vec<u32>, Vec<u32>) = if quick {
+        (vec![8, 32, 128], vec![1, 4, 16])
+    } else {
+        (vec![8, 16, 32, 64, 128, 256], vec![1, 2, 4, 8, 16, 32, 64])
+    };
+    vec![(parse(SPHERE), sphere), (parse(FLOOR), floor)]
+}
+
+/// The largest channel of any pixel.
+fn peak(image: &FloatImage) -> f64 {
+    image.pixels.iter().flat_map(|p| &p[..3]).map(|&c| f64::from(c)).fold(0.0, f64::max)
+}
+
+/// `scene` with its procedural shapes at tessellation `t`.
+fn tessellated(scene: &Scene, t: u32) -> Scene {
+    let mut scene = scene.clone();
+    scene.objects.iter_mut().for_each(|o| {
+        o.retessellate(t);
+    });
+    scene
+}
+
+fn specular(variant: Variant, size: (u32, u32)) -> RenderRequest {
+    RenderRequest { terms: Terms::SPECULAR, ..RenderRequest::new(variant, size.0, size.1) }
+}
+
+fn exact_specular(scene: &Scene, size: (u32, u32)) -> FloatImage {
+    let request = ReferenceRequest {
+        reflection: REFLECTION,
+        terms: Terms::SPECULAR,
+        width: size.0,
+        height: size.1,
+        samples_per_side: 1,
+    };
+    ReferenceRenderer::new(scene).render(&request).image
+}
+
+/// The specular peak one interpolation keeps at one tessellation.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PeakPoint {
+    /// The surface's scene name.
+    pub surface: String,
+    /// The interpolation.
+    pub interpolation: Interpolation,
+    /// The shape's tessellation.
+    pub tessellation: u32,
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// The rendered specular image's largest value.
+    pub rendered: f64,
+    /// The exact reference's, at the same pixel centres.
+    pub exact: f64,
+    /// rendered ÷ exact.
+    pub ratio: f64,
+}
+
+/// Renders the specular term alone of every surface at every tessellation with each interpolation.
+pub fn peaks(
+    ctx: &Arc<Context>,
+    quick: bool,
+    size: (u32, u32),
+    mut progress: impl FnMut(),
+) -> anyhow::Result<Vec<PeakPoint>> {
+    let mut points = Vec::new();
+    for (scene, tessellations) in surfaces(quick) {
+        let exact = peak(&exact_specular(&scene, size));
+        let mut renderer = HeadlessRenderer::new(ctx, scene.clone())?;
+        for &t in &tessellations {
+            let scene_t = tessellated(&scene, t);
+            let triangles = scene_t.objects.iter().map(|o| o.mesh.triangle_count()).sum();
+            renderer.replace_scene(scene_t)?;
+            for &interpolation in Interpolation::ALL {
+                let image = renderer.render_float(&specular(Variant::new(interpolation, REFLECTION), size))?;
+                let rendered = peak(&image);
+                points.push(PeakPoint {
+                    surface: scene.name.clone(),
+                    interpolation,
+                    tessellation: t,
+                    triangles,
+                    rendered,
+                    exact,
+                    ratio: rendered / exact,
+                });
+                progress();
+            }
+        }
+    }
+    Ok(points)
+}
+
+/// How much the highlight moves between frames for one interpolation and tessellation.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CrawlPoint {
+    /// The interpolation, or `None` for the exact reference.
+    pub interpolation: Option<Interpolation>,
+    /// The sphere's tessellation (0 for the reference).
+    pub tessellation: u32,
+    /// Mean over frame pairs of the mean |change| in the highlight region, ÷ the exact peak.
+    pub change: f64,
+    /// (largest − smallest) ÷ mean of the per-frame peak: how much the highlight's brightness pulses.
+    pub peak_pulse: f64,
+}
+
+/// The turn between frames, degrees.
+pub const STEP_DEGREES: f32 = 0.25;
+
+/// Turns the glossy sphere about the vertical axis by [`STEP_DEGREES`] a frame and measures the highlight's
+/// frame-to-frame change for each interpolation and tessellation, and the reference's own.
+pub fn crawl(
+    ctx: &Arc<Context>,
+    quick: bool,
+    size: (u32, u32),
+    mut progress: impl FnMut(),
+) -> anyhow::Result<Vec<CrawlPoint>> {
+    let frames = if quick { 24 } else { 120 };
+    let tessellations: &[u32] = if quick { &[8, 32] } else { &[8, 16, 32, 64, 128] };
+    let (base, _) = surfaces(quick).swap_remove(0);
+    let turned = |scene: &Scene, frame: u32| {
+        let mut scene = scene.clone();
+        let turn = Mat4::from_axis_angle(Vec3::Y, (STEP_DEGREES * frame as f32).to_radians());
+        scene.objects.iter_mut().for_each(|o| o.transform = turn * o.transform);
+        scene
+    };
+    let exact: Vec<FloatImage> = (0..frames).map(|f| exact_specular(&turned(&base, f), size)).collect();
+    let exact_peak = exact.iter().map(peak).fold(0.0, f64::max);
+    // The highlight region: where the exact highlight reaches a tenth of its peak in the first frame.
+    let region: Vec<usize> = exact[0]
+        .pixels
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| f64::from(p[0]) >= 0.1 * exact_peak)
+        .map(|(i, _)| i)
+        .collect();
+    let measure = |images: &[FloatImage]| {
+        let pairs = images.windows(2);
+        let change = pairs
+            .map(|w| region.iter().map(|&i| f64::from((w[1].pixels[i][0] - w[0].pixels[i][0]).abs())).sum::<f64>())
+            .sum::<f64>()
+            / ((images.len() - 1) as f64 * region.len().max(1) as f64 * exact_peak);
+        let peaks: Vec<f64> = images.iter().map(peak).collect();
+        let (lo, hi) = peaks.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let mean = peaks.iter().sum::<f64>() / peaks.len() as f64;
+        (change, if mean > 0.0 { (hi - lo) / mean } else { 0.0 })
+    };
+    let (change, peak_pulse) = measure(&exact);
+    let mut points = vec![CrawlPoint { interpolation: None, tessellation: 0, change, peak_pulse }];
+    let mut renderer = HeadlessRenderer::new(ctx, base.clone())?;
+    for &t in tessellations {
+        let scene_t = tessellated(&base, t);
+        for &interpolation in Interpolation::ALL {
+            let variant = Variant::new(interpolation, REFLECTION);
+            let mut images = Vec::with_capacity(frames as usize);
+            for f in 0..frames {
+                renderer.replace_scene(turned(&scene_t, f))?;
+                images.push(renderer.render_float(&specular(variant, size))?);
+            }
+            let (change, peak_pulse) = measure(&images);
+            points.push(CrawlPoint { interpolation: Some(interpolation), tessellation: t, change, peak_pulse });
+            progress();
+        }
+    }
+    Ok(points)
+}
