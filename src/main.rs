@@ -40,6 +40,8 @@ enum Command {
     Compare(CompareArgs),
     /// Chart speed against accuracy: every variant and tessellation timed and measured against the exact reference.
     Chart(ChartArgs),
+    /// Where each method fails: NaN sweep, highlight loss and crawl, energy, screen-space interpolation (a report).
+    Stability(StabilityArgs),
     /// Pick each object's cheapest variant whose error stays within a tolerance; write the plan as a scene file.
     Auto(AutoArgs),
     /// List the Vulkan devices.
@@ -171,6 +173,16 @@ struct ChartArgs {
     #[arg(long, default_value = "chart-results")]
     out: PathBuf,
     /// A small sweep (tessellations 8,32,128 at 320x240, 16-sample reference, 3 frames) to check the command.
+    #[arg(long)]
+    quick: bool,
+}
+
+#[derive(Args)]
+struct StabilityArgs {
+    /// Folder for report.md, index.html, the CSV files and charts.
+    #[arg(long, default_value = "stability-report")]
+    out: PathBuf,
+    /// Fewer cases, tessellations and frames at smaller sizes (seconds): a check that everything runs.
     #[arg(long)]
     quick: bool,
 }
@@ -314,6 +326,12 @@ fn main() -> ExitCode {
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Chart(args)) => chart(args, cli.device, cli.validation),
         Some(Command::Auto(args)) => auto(args, cli.device, cli.validation),
+        Some(Command::Stability(args)) => {
+            cli::stability(&args.out, args.quick, cli.device, validation).map(|(findings, written)| {
+                findings.iter().for_each(|f| println!("- {}", f.replace("**", "")));
+                println!("\nwrote {} files in {}", written.len(), args.out.display());
+            })
+        }
         None => render(cli.render, cli.device, validation),
     };
     match result {

@@ -72,3 +72,39 @@ fn gouraud_highlights_crawl_as_the_sphere_turns_and_per_pixel_ones_stay_put() {
         assert!(exact.change < 1e-4 && exact.peak_pulse < 1e-3, "the exact sphere's highlight moved: {exact:?}");
     });
 }
+
+#[test]
+fn the_quick_report_runs_end_to_end_and_links_everything_it_writes() {
+    let dir = std::env::temp_dir().join(format!("shadelab-stability-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).output().expect("the binary runs")
+    };
+    if !run(&["devices"]).status.success() {
+        assert!(!common::under_ci(), "CI=true but no Vulkan device");
+        return;
+    }
+    let out = run(&["stability", "--quick", "--out", dir.to_str().expect("utf-8 temp path")]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "stability --quick failed: {}\n{stdout}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("Numeric sweep") && stdout.contains("no non-finite pixel"), "{stdout}");
+    let html = std::fs::read_to_string(dir.join("index.html")).expect("index.html");
+    let markdown = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    for file in ["highlight.svg", "crawl.svg", "albedo.svg", "lobes.svg", "space-screen.png", "space-difference.png"] {
+        assert!(dir.join(file).is_file(), "{file} missing");
+        assert!(
+            html.contains(&format!("src=\"{file}\"")) && markdown.contains(&format!("({file})")),
+            "{file} not linked"
+        );
+    }
+    for csv in ["sweep.csv", "highlight.csv", "crawl.csv", "albedo.csv", "reciprocity.csv"] {
+        let text = std::fs::read_to_string(dir.join(csv)).expect(csv);
+        let columns = text.lines().next().expect("a header").split(',').count();
+        assert!(text.lines().count() > 2 && columns > 1, "{csv} is empty");
+    }
+    // A file where the folder should be is refused before any work.
+    let file = dir.join("report.md");
+    let refused = run(&["stability", "--quick", "--out", file.to_str().expect("utf-8")]);
+    assert!(!refused.status.success() && String::from_utf8_lossy(&refused.stderr).contains("is a file, not a folder"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,9 +5,10 @@
 pub mod auto;
 mod bvh;
 pub mod chart;
+pub mod lines;
 pub mod matching;
 pub mod metrics;
-mod plot;
+pub mod plot;
 mod polynomial;
 mod reference;
 mod shapes;

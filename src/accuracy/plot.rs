@@ -74,10 +74,33 @@ pub fn colour(r: Reflection) -> RGBColor {
     }
 }
 
+/// A chart that can draw itself on any plotters backend.
+pub trait Chart {
+    /// Draws onto `root`.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+    /// Whether there is anything to draw.
+    fn is_empty(&self) -> bool;
+}
+
+impl Chart for PlotSpec<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw(root, self)
+    }
+    fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+}
+
 /// Writes the chart as `stem.svg` and `stem.png`, each `size` pixels.
-pub fn write(spec: &PlotSpec<'_>, stem: &Path, size: (u32, u32)) -> anyhow::Result<[std::path::PathBuf; 2]> {
+pub fn write(chart: &impl Chart, stem: &Path, size: (u32, u32)) -> anyhow::Result<[std::path::PathBuf; 2]> {
     register_font()?;
-    if spec.points.is_empty() {
+    if chart.is_empty() {
         bail!("nothing to chart");
     }
     let svg_path = stem.with_extension("svg");
@@ -85,13 +108,13 @@ pub fn write(spec: &PlotSpec<'_>, stem: &Path, size: (u32, u32)) -> anyhow::Resu
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw(&root, spec).map_err(|e| anyhow::anyhow!("drawing {}: {e}", svg_path.display()))?;
+        chart.draw(&root).map_err(|e| anyhow::anyhow!("drawing {}: {e}", svg_path.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("drawing {}: {e}", svg_path.display()))?;
     }
     let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        draw(&root, spec).map_err(|e| anyhow::anyhow!("drawing {}: {e}", png_path.display()))?;
+        chart.draw(&root).map_err(|e| anyhow::anyhow!("drawing {}: {e}", png_path.display()))?;
         root.present().map_err(|e| anyhow::anyhow!("drawing {}: {e}", png_path.display()))?;
     }
     crate::util::write_atomic(&svg_path, svg.as_bytes())
@@ -109,7 +132,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// A number with three significant digits and no trailing zeros.
-fn short(v: f64) -> String {
+pub fn short(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }

@@ -1,10 +1,13 @@
 //! The commands behind the CLI. `main.rs` only parses arguments and calls these.
 
 mod accuracy;
+mod stability;
 
 pub use accuracy::{
     AutoRequest, ChartRequest, CompareOptions, ReferenceOptions, auto, chart_options, compare, reference,
 };
+
+pub use stability::{check_folder, stability};
 
 use std::path::PathBuf;
 

@@ -3,6 +3,18 @@
 //! and symmetry on the CPU.
 
 pub mod cases;
+pub mod document;
 pub mod energy;
 pub mod highlight;
+pub mod report;
+pub mod space;
 pub mod sweep;
+
+/// One CSV line (RFC 4180): fields with a comma, quote or line break are quoted, quotes doubled.
+pub fn csv_line(fields: &[&str]) -> String {
+    let quoted: Vec<String> = fields
+        .iter()
+        .map(|f| if f.contains([',', '"', '\n']) { format!("\"{}\"", f.replace('"', "\"\"")) } else { f.to_string() })
+        .collect();
+    quoted.join(",") + "\n"
+}

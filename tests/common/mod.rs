@@ -14,7 +14,8 @@ use shadelab::vk::{Context, ContextOptions};
 /// Tolerance of GPU-vs-oracle comparisons: 2/255 per channel after sRGB encoding.
 pub const TOLERANCE: f64 = 2.0 / 255.0;
 
-fn under_ci() -> bool {
+/// Whether this is a CI run (`CI` set to anything but empty, 0 or false): a missing device fails there.
+pub fn under_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
 }
 
