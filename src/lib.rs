@@ -10,6 +10,7 @@ pub mod bench;
 pub mod capture;
 pub mod cli;
 pub mod demo;
+pub mod gallery;
 pub mod render;
 pub mod scene;
 pub mod shading;

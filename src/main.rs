@@ -42,6 +42,12 @@ enum Command {
     Chart(ChartArgs),
     /// Where each method fails: NaN sweep, highlight loss and crawl, energy, screen-space interpolation (a report).
     Stability(StabilityArgs),
+    /// Regenerate every figure of the lecture as PNGs with an index.html.
+    Gallery {
+        /// Folder for the PNGs, index.html and README.md.
+        #[arg(long, default_value = "gallery")]
+        out: PathBuf,
+    },
     /// Pick each object's cheapest variant whose error stays within a tolerance; write the plan as a scene file.
     Auto(AutoArgs),
     /// List the Vulkan devices.
@@ -326,6 +332,9 @@ fn main() -> ExitCode {
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Chart(args)) => chart(args, cli.device, cli.validation),
         Some(Command::Auto(args)) => auto(args, cli.device, cli.validation),
+        Some(Command::Gallery { out }) => cli::gallery(&out, cli.device, validation).map(|written| {
+            println!("wrote {} files in {}", written.len(), out.display());
+        }),
         Some(Command::Stability(args)) => {
             cli::stability(&args.out, args.quick, cli.device, validation).map(|(findings, written)| {
                 findings.iter().for_each(|f| println!("- {}", f.replace("**", "")));

@@ -5,6 +5,7 @@
 pub mod auto;
 mod bvh;
 pub mod chart;
+pub mod golden;
 pub mod lines;
 pub mod matching;
 pub mod metrics;

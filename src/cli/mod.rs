@@ -7,7 +7,7 @@ pub use accuracy::{
     AutoRequest, ChartRequest, CompareOptions, ReferenceOptions, auto, chart_options, compare, reference,
 };
 
-pub use stability::{check_folder, stability};
+pub use stability::{check_folder, gallery, stability};
 
 use std::path::PathBuf;
 

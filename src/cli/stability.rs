@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::stability::report::{self, StabilityOptions};
-use crate::vk::DeviceSelector;
+use crate::vk::{Context, ContextOptions, DeviceSelector};
 
 /// Fails before any work when `out` exists and is not a folder.
 pub fn check_folder(out: &Path) -> anyhow::Result<()> {
@@ -28,4 +28,18 @@ pub fn stability(
         anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
     }
     Ok((stability.findings(), written))
+}
+
+/// Renders the lecture's figures into `out`; returns the files written.
+pub fn gallery(out: &Path, device: DeviceSelector, validation: bool) -> anyhow::Result<Vec<PathBuf>> {
+    check_folder(out)?;
+    let ctx = Context::new(&ContextOptions::headless(validation, device))?;
+    let messages = ctx.message_counts();
+    let written = crate::gallery::write(&ctx, out)?;
+    drop(ctx);
+    let count = messages.map_or(0, |m| m.total());
+    if count > 0 {
+        anyhow::bail!("the validation layer reported {count} messages (see the log above)");
+    }
+    Ok(written)
 }

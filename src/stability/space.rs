@@ -10,22 +10,23 @@ use crate::scene::{Scene, parse_scene};
 use crate::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
 use crate::vk::Context;
 
-/// A checkered plane 16 units long, from just above it, lit by a point light near the far end.
+/// A checkered plane 12 units long seen from low above its near edge: its far corners are several times as deep
+/// as its near ones, which is what bends screen-space interpolation.
 const GRAZING: &str = r#"
 name = "grazing plane"
-ambient = [0.15, 0.15, 0.15]
+ambient = [0.25, 0.25, 0.25]
 [camera]
-position = [0.0, 0.6, 4.0]
-target = [0.0, 0.0, -4.0]
+position = [0.0, 1.3, 5.0]
+target = [0.0, -0.4, -2.0]
 [[light]]
 type = "point"
-position = [1.0, 2.0, 1.5]
+position = [1.0, 2.0, 1.0]
 [[object]]
 name = "plane"
 shape = "plane"
 tessellation = 1
-scale = 8.0
-translate = [0.0, 0.0, -4.5]
+scale = 6.0
+translate = [0.0, 0.0, -3.5]
 texture = "checker"
 [object.material]
 ambient = [1.0, 1.0, 1.0]
