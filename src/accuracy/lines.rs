@@ -110,7 +110,10 @@ impl Chart for LineChart {
                     PathElement::new(vec![(x, y), (x + 18, y)], legend_style).into_dyn()
                 }
             });
-            chart.draw_series(points.iter().map(|&p| Circle::new(p, 2, s.colour.filled())))?;
+            // Markers show where the samples are; a dense curve (a lobe) is its line alone.
+            if points.len() <= 40 {
+                chart.draw_series(points.iter().map(|&p| Circle::new(p, 2, s.colour.filled())))?;
+            }
         }
         chart
             .configure_series_labels()

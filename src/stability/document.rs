@@ -141,12 +141,19 @@ pub fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// Escaped text with `code` spans.
+/// Escaped text with `code` spans and **bold** runs (bold is not looked for inside code).
 fn inline(text: &str) -> String {
+    let alternate = |text: &str, mark: &str, tag: &str, inner: &dyn Fn(&str) -> String| -> String {
+        text.split(mark)
+            .enumerate()
+            .map(|(i, part)| if i % 2 == 1 { format!("<{tag}>{}</{tag}>", inner(part)) } else { inner(part) })
+            .collect()
+    };
+    let bold = |part: &str| alternate(part, "**", "strong", &|p: &str| p.to_string());
     escape(text)
         .split('`')
         .enumerate()
-        .map(|(i, part)| if i % 2 == 1 { format!("<code>{part}</code>") } else { part.to_string() })
+        .map(|(i, part)| if i % 2 == 1 { format!("<code>{part}</code>") } else { bold(part) })
         .collect()
 }
 
@@ -158,7 +165,7 @@ mod tests {
     fn markdown_and_html_carry_the_same_content_escaped() {
         let mut d = Document::default();
         d.heading(1, "Report <1>");
-        d.paragraph("uses `x < y` & more");
+        d.paragraph("uses `x < y` & **more** `a**b`");
         d.table(&["a", "b|c"], vec![vec!["1".into(), "<2>".into()]]);
         d.images(vec![("a.png".into(), "first \"one\"".into())]);
         let md = d.markdown();
@@ -167,7 +174,7 @@ mod tests {
         );
         let html = d.html();
         assert!(html.contains("<title>Report &lt;1&gt;</title>"));
-        assert!(html.contains("uses <code>x &lt; y</code> &amp; more"));
+        assert!(html.contains("uses <code>x &lt; y</code> &amp; <strong>more</strong> <code>a**b</code>"));
         assert!(html.contains("<td>&lt;2&gt;</td>") && html.contains("alt=\"first &quot;one&quot;\""));
         assert!(!html.contains("<2>"));
     }
