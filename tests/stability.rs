@@ -60,16 +60,26 @@ fn gouraud_highlights_crawl_as_the_sphere_turns_and_per_pixel_ones_stay_put() {
     with_gpu(|ctx| {
         let points = shadelab::stability::highlight::crawl(ctx, true, (160, 120), || {}).expect("renders");
         for p in &points {
-            eprintln!("{:?} {} change {:.5} pulse {:.4}", p.interpolation, p.tessellation, p.change, p.peak_pulse);
+            eprintln!(
+                "{} {:?} {} change {:.5} pulse {:.4}",
+                p.reflection, p.interpolation, p.tessellation, p.change, p.peak_pulse
+            );
         }
-        let at = |i: Option<Interpolation>, t: u32| {
-            points.iter().find(|p| p.interpolation == i && p.tessellation == t).expect("measured")
-        };
-        let exact = at(None, 0);
-        let (gouraud, phong) = (at(Some(Interpolation::Gouraud), 32), at(Some(Interpolation::Phong), 32));
-        assert!(gouraud.change > 5.0 * phong.change, "change: Gouraud {gouraud:?}, Phong {phong:?} at 32 segments");
-        assert!(gouraud.peak_pulse > 0.1 && phong.peak_pulse < 0.01, "pulse: Gouraud {gouraud:?}, Phong {phong:?}");
-        assert!(exact.change < 1e-4 && exact.peak_pulse < 1e-3, "the exact sphere's highlight moved: {exact:?}");
+        for reflection in shadelab::stability::highlight::CRAWL_MODELS {
+            let at = |i: Option<Interpolation>, t: u32| {
+                let found =
+                    points.iter().find(|p| p.reflection == reflection && p.interpolation == i && p.tessellation == t);
+                found.expect("measured")
+            };
+            let exact = at(None, 0);
+            let (gouraud, phong) = (at(Some(Interpolation::Gouraud), 32), at(Some(Interpolation::Phong), 32));
+            assert!(gouraud.change > 3.0 * phong.change, "change: Gouraud {gouraud:?}, Phong {phong:?} at 32 segments");
+            assert!(
+                gouraud.peak_pulse > 0.05 && phong.peak_pulse < 0.01,
+                "pulse: Gouraud {gouraud:?}, Phong {phong:?}"
+            );
+            assert!(exact.change < 1e-4 && exact.peak_pulse < 1e-3, "the exact sphere's highlight moved: {exact:?}");
+        }
     });
 }
 

@@ -83,14 +83,9 @@ fn specular(variant: Variant, size: (u32, u32)) -> RenderRequest {
     RenderRequest { terms: Terms::SPECULAR, ..RenderRequest::new(variant, size.0, size.1) }
 }
 
-fn exact_specular(scene: &Scene, size: (u32, u32)) -> FloatImage {
-    let request = ReferenceRequest {
-        reflection: REFLECTION,
-        terms: Terms::SPECULAR,
-        width: size.0,
-        height: size.1,
-        samples_per_side: 1,
-    };
+fn exact_specular(scene: &Scene, reflection: Reflection, size: (u32, u32)) -> FloatImage {
+    let request =
+        ReferenceRequest { reflection, terms: Terms::SPECULAR, width: size.0, height: size.1, samples_per_side: 1 };
     ReferenceRenderer::new(scene).render(&request).image
 }
 
@@ -122,7 +117,7 @@ pub fn peaks(
 ) -> anyhow::Result<Vec<PeakPoint>> {
     let mut points = Vec::new();
     for (scene, tessellations) in surfaces(quick) {
-        let exact = peak(&exact_specular(&scene, size));
+        let exact = peak(&exact_specular(&scene, REFLECTION, size));
         let mut renderer = HeadlessRenderer::new(ctx, scene.clone())?;
         for &t in &tessellations {
             let scene_t = tessellated(&scene, t);
@@ -147,9 +142,11 @@ pub fn peaks(
     Ok(points)
 }
 
-/// How much the highlight moves between frames for one interpolation and tessellation.
+/// How much the highlight moves between frames for one variant and tessellation.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct CrawlPoint {
+    /// The reflection model.
+    pub reflection: Reflection,
     /// The interpolation, or `None` for the exact reference.
     pub interpolation: Option<Interpolation>,
     /// The sphere's tessellation (0 for the reference).
@@ -163,8 +160,18 @@ pub struct CrawlPoint {
 /// The turn between frames, degrees.
 pub const STEP_DEGREES: f32 = 0.25;
 
+/// The models whose highlights are followed: every one with a specular term.
+pub const CRAWL_MODELS: [Reflection; 4] =
+    [Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance, Reflection::Schlick];
+
+/// The tessellations the crawl study follows.
+pub fn crawl_tessellations(quick: bool) -> &'static [u32] {
+    if quick { &[8, 32] } else { &[8, 16, 32, 64, 128] }
+}
+
 /// Turns the glossy sphere about the vertical axis by [`STEP_DEGREES`] a frame and measures the highlight's
-/// frame-to-frame change for each interpolation and tessellation, and the reference's own.
+/// frame-to-frame change for every model of [`CRAWL_MODELS`], interpolation and tessellation, and the exact
+/// reference's own.
 pub fn crawl(
     ctx: &Arc<Context>,
     quick: bool,
@@ -172,7 +179,6 @@ pub fn crawl(
     mut progress: impl FnMut(),
 ) -> anyhow::Result<Vec<CrawlPoint>> {
     let frames = if quick { 24 } else { 120 };
-    let tessellations: &[u32] = if quick { &[8, 32] } else { &[8, 16, 32, 64, 128] };
     let (base, _) = surfaces(quick).swap_remove(0);
     let turned = |scene: &Scene, frame: u32| {
         let mut scene = scene.clone();
@@ -180,42 +186,51 @@ pub fn crawl(
         scene.objects.iter_mut().for_each(|o| o.transform = turn * o.transform);
         scene
     };
-    let exact: Vec<FloatImage> = (0..frames).map(|f| exact_specular(&turned(&base, f), size)).collect();
-    let exact_peak = exact.iter().map(peak).fold(0.0, f64::max);
-    // The highlight region: where the exact highlight reaches a tenth of its peak in the first frame.
-    let region: Vec<usize> = exact[0]
-        .pixels
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| f64::from(p[0]) >= 0.1 * exact_peak)
-        .map(|(i, _)| i)
-        .collect();
-    let measure = |images: &[FloatImage]| {
-        let pairs = images.windows(2);
-        let change = pairs
-            .map(|w| region.iter().map(|&i| f64::from((w[1].pixels[i][0] - w[0].pixels[i][0]).abs())).sum::<f64>())
-            .sum::<f64>()
-            / ((images.len() - 1) as f64 * region.len().max(1) as f64 * exact_peak);
-        let peaks: Vec<f64> = images.iter().map(peak).collect();
-        let (lo, hi) = peaks.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-        let mean = peaks.iter().sum::<f64>() / peaks.len() as f64;
-        (change, if mean > 0.0 { (hi - lo) / mean } else { 0.0 })
-    };
-    let (change, peak_pulse) = measure(&exact);
-    let mut points = vec![CrawlPoint { interpolation: None, tessellation: 0, change, peak_pulse }];
     let mut renderer = HeadlessRenderer::new(ctx, base.clone())?;
-    for &t in tessellations {
-        let scene_t = tessellated(&base, t);
-        for &interpolation in Interpolation::ALL {
-            let variant = Variant::new(interpolation, REFLECTION);
-            let mut images = Vec::with_capacity(frames as usize);
-            for f in 0..frames {
-                renderer.replace_scene(turned(&scene_t, f))?;
-                images.push(renderer.render_float(&specular(variant, size))?);
+    let mut points = Vec::new();
+    for reflection in CRAWL_MODELS {
+        let exact: Vec<FloatImage> = (0..frames).map(|f| exact_specular(&turned(&base, f), reflection, size)).collect();
+        let exact_peak = exact.iter().map(peak).fold(0.0, f64::max);
+        // The highlight region: where the exact highlight reaches a tenth of its peak in the first frame.
+        let region: Vec<usize> = exact[0]
+            .pixels
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| f64::from(p[0]) >= 0.1 * exact_peak)
+            .map(|(i, _)| i)
+            .collect();
+        let measure = |images: &[FloatImage]| {
+            let pairs = images.windows(2);
+            let change = pairs
+                .map(|w| region.iter().map(|&i| f64::from((w[1].pixels[i][0] - w[0].pixels[i][0]).abs())).sum::<f64>())
+                .sum::<f64>()
+                / ((images.len() - 1) as f64 * region.len().max(1) as f64 * exact_peak);
+            let peaks: Vec<f64> = images.iter().map(peak).collect();
+            let (lo, hi) = peaks.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+            let mean = peaks.iter().sum::<f64>() / peaks.len() as f64;
+            (change, if mean > 0.0 { (hi - lo) / mean } else { 0.0 })
+        };
+        let (change, peak_pulse) = measure(&exact);
+        points.push(CrawlPoint { reflection, interpolation: None, tessellation: 0, change, peak_pulse });
+        for &t in crawl_tessellations(quick) {
+            let scene_t = tessellated(&base, t);
+            for &interpolation in Interpolation::ALL {
+                let variant = Variant::new(interpolation, reflection);
+                let mut images = Vec::with_capacity(frames as usize);
+                for f in 0..frames {
+                    renderer.replace_scene(turned(&scene_t, f))?;
+                    images.push(renderer.render_float(&specular(variant, size))?);
+                }
+                let (change, peak_pulse) = measure(&images);
+                points.push(CrawlPoint {
+                    reflection,
+                    interpolation: Some(interpolation),
+                    tessellation: t,
+                    change,
+                    peak_pulse,
+                });
+                progress();
             }
-            let (change, peak_pulse) = measure(&images);
-            points.push(CrawlPoint { interpolation: Some(interpolation), tessellation: t, change, peak_pulse });
-            progress();
         }
     }
     Ok(points)

@@ -66,7 +66,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
     let quick = options.quick;
     let cases = cases::cases(quick);
     let surfaces: usize = highlight::surfaces(quick).iter().map(|(_, t)| t.len() * 3).sum();
-    let crawl_steps = if quick { 2 * 3 } else { 5 * 3 };
+    let crawl_steps = highlight::crawl_tessellations(quick).len() * 3 * highlight::CRAWL_MODELS.len();
     let total = cases.len() * 15 + surfaces + crawl_steps;
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));
@@ -202,14 +202,20 @@ impl Stability {
                 .collect();
             out.push(format!("**Highlight kept** on the {surface} (of the exact peak): {}.", text.join("; ")));
         }
-        let crawl = |i: Interpolation| self.crawl.iter().filter(|c| c.interpolation == Some(i)).collect::<Vec<_>>();
+        let crawl = |i: Interpolation| {
+            self.crawl
+                .iter()
+                .filter(|c| c.interpolation == Some(i) && c.reflection == highlight::REFLECTION)
+                .collect::<Vec<_>>()
+        };
         let worst = crawl(Interpolation::Gouraud).into_iter().max_by(|a, b| a.change.total_cmp(&b.change));
         let phong_at = |t| crawl(Interpolation::Phong).into_iter().find(|c| c.tessellation == t);
         if let Some((g, p)) = worst.and_then(|g| Some((g, phong_at(g.tessellation)?))) {
             out.push(format!(
-                "**Crawl:** turning the sphere {}° a frame, Gouraud's highlight moves most at {} segments: {:.1}× \
+                "**Crawl:** turning the sphere {}° a frame, Gouraud's {} highlight moves most at {} segments: {:.1}× \
                  Phong interpolation's change per frame, its peak pulsing by {:.0} % (Phong {:.2} %).",
                 highlight::STEP_DEGREES,
+                highlight::REFLECTION,
                 g.tessellation,
                 g.change / p.change.max(1e-12),
                 100.0 * g.peak_pulse,
@@ -373,44 +379,71 @@ impl Stability {
             "The glossy sphere turns about its vertical axis by {}° a frame. Change: the mean |difference| of the \
              specular term between consecutive frames over the exact highlight (where it reaches a tenth of its \
              peak), ÷ the exact peak. Pulse: (largest − smallest) ÷ mean of each frame's peak. The exact sphere is \
-             round, so its highlight does not move; what a tessellated one shows is artefact.",
+             round, so its highlight does not move (the `exact` rows); what a tessellated one shows is artefact.",
             highlight::STEP_DEGREES
         ));
-        let exact = self.crawl.iter().find(|c| c.interpolation.is_none());
+        let find = |r: Reflection, i: Option<Interpolation>, t: u32| {
+            self.crawl.iter().find(|c| c.reflection == r && c.interpolation == i && c.tessellation == t)
+        };
         let mut rows = Vec::new();
         let mut series = Vec::new();
-        let mut csv = csv_line(&["interpolation", "tessellation", "change", "peak_pulse"]);
+        let mut csv = csv_line(&["reflection", "interpolation", "tessellation", "change", "peak_pulse"]);
         for c in &self.crawl {
             let name = c.interpolation.map_or("exact", |i| i.name());
-            csv += &csv_line(&[name, &c.tessellation.to_string(), &c.change.to_string(), &c.peak_pulse.to_string()]);
-            rows.push(vec![
-                name.to_string(),
-                if c.tessellation == 0 { "—".into() } else { c.tessellation.to_string() },
-                format!("{:.2e}", c.change),
-                format!("{:.1} %", 100.0 * c.peak_pulse),
-            ]);
+            let t = c.tessellation.to_string();
+            csv += &csv_line(&[c.reflection.name(), name, &t, &c.change.to_string(), &c.peak_pulse.to_string()]);
         }
-        for &i in Interpolation::ALL {
-            let points = self.crawl.iter().filter(|c| c.interpolation == Some(i));
-            series.push(Series {
-                label: format!("{i}: change"),
-                colour: interpolation_colour(i),
-                dashed: false,
-                points: points.map(|c| (f64::from(c.tessellation).log2(), c.change)).collect(),
-            });
+        for reflection in highlight::CRAWL_MODELS {
+            if let Some(e) = find(reflection, None, 0) {
+                let exact = format!("{:.1e}", e.change);
+                let pulse = format!("{:.2} %", 100.0 * e.peak_pulse);
+                rows.push(vec![
+                    reflection.to_string(),
+                    "exact".into(),
+                    exact.clone(),
+                    exact.clone(),
+                    exact,
+                    pulse.clone(),
+                    pulse,
+                ]);
+            }
+            let tessellations: Vec<u32> = self
+                .crawl
+                .iter()
+                .filter(|c| c.reflection == reflection && c.interpolation == Some(Interpolation::Phong))
+                .map(|c| c.tessellation)
+                .collect();
+            for &t in &tessellations {
+                let at = |i| find(reflection, Some(i), t);
+                let change = |i| at(i).map_or("—".into(), |c| format!("{:.2e}", c.change));
+                let pulse = |i| at(i).map_or("—".into(), |c| format!("{:.1} %", 100.0 * c.peak_pulse));
+                rows.push(vec![
+                    reflection.to_string(),
+                    t.to_string(),
+                    change(Interpolation::Flat),
+                    change(Interpolation::Gouraud),
+                    change(Interpolation::Phong),
+                    pulse(Interpolation::Gouraud),
+                    pulse(Interpolation::Phong),
+                ]);
+            }
+            for (interpolation, dashed) in [(Interpolation::Gouraud, false), (Interpolation::Phong, true)] {
+                let points = tessellations.iter().filter_map(|&t| find(reflection, Some(interpolation), t));
+                series.push(Series {
+                    label: format!("{reflection}, {interpolation}"),
+                    colour: colour(reflection),
+                    dashed,
+                    points: points.map(|c| (f64::from(c.tessellation).log2(), c.change)).collect(),
+                });
+            }
         }
-        if let (Some(e), Some(first), Some(last)) = (exact, series[0].points.first(), series[0].points.last()) {
-            series.push(Series {
-                label: "exact sphere".into(),
-                colour: plotters::style::RGBColor(0, 0, 0),
-                dashed: true,
-                points: vec![(first.0, e.change), (last.0, e.change)],
-            });
-        }
-        doc.table(&["interpolation", "tessellation", "change per frame", "peak pulse"], rows);
+        doc.table(
+            &["model", "tessellation", "flat change", "Gouraud change", "Phong change", "Gouraud pulse", "Phong pulse"],
+            rows,
+        );
         let chart = LineChart {
             title: format!(
-                "Frame-to-frame change of the highlight, sphere turning {}° a frame",
+                "Frame-to-frame change of the highlight, sphere turning {}° a frame (solid Gouraud, dashed Phong)",
                 highlight::STEP_DEGREES
             ),
             x_label: "segments around".into(),
