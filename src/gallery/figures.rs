@@ -8,6 +8,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use crate::scene::geometry::face_normal;
 use crate::scene::{Material, Mesh, Object, Scene, Vertex, parse_scene};
 use crate::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
+use crate::stability::highlight::two_triangle_floor;
 
 /// One render of a figure.
 #[derive(Debug, Clone)]
@@ -37,59 +38,10 @@ pub struct Figure {
     pub panels: Vec<Panel>,
 }
 
-/// A red glossy sphere under a white light above right of the viewer.
-const SPHERE: &str = r#"
-name = "sphere"
-ambient = [0.25, 0.25, 0.25]
-background = [0.02, 0.022, 0.03]
-[camera]
-position = [0.0, 0.0, 3.6]
-target = [0.0, 0.0, 0.0]
-fov = 40.0
-[[light]]
-type = "point"
-position = [3.0, 3.0, 4.0]
-[[object]]
-name = "sphere"
-shape = "sphere"
-tessellation = 64
-[object.material]
-ambient = [0.75, 0.14, 0.08]
-diffuse = [0.75, 0.14, 0.08]
-specular = [1.0, 1.0, 1.0]
-shininess = 32.0
-roughness = 0.25
-isotropy = 1.0
-"#;
-
-/// A two-triangle floor under a point light close above it.
-const FLOOR: &str = r#"
-name = "floor"
-ambient = [0.1, 0.1, 0.1]
-background = [0.02, 0.022, 0.03]
-[camera]
-position = [0.0, 2.5, 3.5]
-target = [0.0, 0.0, 0.0]
-[[light]]
-type = "point"
-position = [0.3, 0.8, 0.4]
-[[object]]
-name = "floor"
-shape = "plane"
-tessellation = 1
-scale = 2.0
-[object.material]
-ambient = [0.3, 0.35, 0.5]
-diffuse = [0.3, 0.35, 0.5]
-shininess = 64.0
-"#;
-
-fn parse(text: &str) -> Scene {
-    parse_scene(text, Path::new("gallery.toml")).expect("the gallery's embedded scenes are valid")
-}
-
+/// The red glossy sphere (`assets/scenes/glossy-sphere.toml`, m_shi = 32).
 fn sphere() -> Scene {
-    parse(SPHERE)
+    let text = include_str!("../../assets/scenes/glossy-sphere.toml");
+    parse_scene(text, Path::new("assets/scenes/glossy-sphere.toml")).expect("the asset is valid")
 }
 
 fn with_sphere(change: impl FnOnce(&mut Scene)) -> Scene {
@@ -121,6 +73,12 @@ fn tessellated(mut scene: Scene, t: u32) -> Scene {
 
 fn material(scene: &mut Scene, change: impl Fn(&mut Material)) {
     scene.objects.iter_mut().for_each(|o| change(&mut o.material));
+}
+
+/// The sphere per pixel with one material parameter set to each of `values`.
+fn series(values: &[f32], label: &str, reflection: Reflection, set: fn(&mut Material, f32)) -> Vec<Panel> {
+    let with = |v: f32| with_sphere(|s| material(s, |m| set(m, v)));
+    values.iter().map(|&v| phong(format!("{label} = {v}"), with(v), reflection)).collect()
 }
 
 /// Thin square needles from each face's centroid along the lecture's N = (P2 − P1) × (P3 − P1), normalised to
@@ -230,12 +188,7 @@ pub fn figures() -> Vec<Figure> {
             title: "Shininess m_shi",
             caption: "Phong's (v · r)^m_shi for m_shi = 1, 4, 16, 64 and 256: the exponent narrows the highlight \
                       (unnormalised, so the peak stays 1 and the lobe's energy falls).",
-            panels: [1.0f32, 4.0, 16.0, 64.0, 256.0]
-                .iter()
-                .map(|&m| {
-                    phong(format!("m_shi = {m}"), with_sphere(|s| material(s, |x| x.shininess = m)), Reflection::Phong)
-                })
-                .collect(),
+            panels: series(&[1.0, 4.0, 16.0, 64.0, 256.0], "m_shi", Reflection::Phong, |m, v| m.shininess = v),
         },
         Figure {
             name: "phong-blinn",
@@ -257,28 +210,14 @@ pub fn figures() -> Vec<Figure> {
             title: "Cook-Torrance",
             caption: "Beckmann roughness m = 0.1, 0.25 and 0.5 (ior 1.5): a rougher surface spreads and dims the \
                       highlight; Fresnel brightens it towards the silhouette.",
-            panels: [0.1f32, 0.25, 0.5]
-                .iter()
-                .map(|&m| {
-                    phong(
-                        format!("m = {m}"),
-                        with_sphere(|s| material(s, |x| x.roughness = m)),
-                        Reflection::CookTorrance,
-                    )
-                })
-                .collect(),
+            panels: series(&[0.1, 0.25, 0.5], "m", Reflection::CookTorrance, |m, v| m.roughness = v),
         },
         Figure {
             name: "schlick",
             title: "Schlick's model: isotropic and anisotropic",
             caption: "Isotropy p = 1, 0.3 and 0.08 (roughness 0.25): the highlight stretches along the tangent \
                       (around the sphere), and at small p the azimuth term A(w) gives it a cusp at its peak.",
-            panels: [1.0f32, 0.3, 0.08]
-                .iter()
-                .map(|&p| {
-                    phong(format!("p = {p}"), with_sphere(|s| material(s, |x| x.isotropy = p)), Reflection::Schlick)
-                })
-                .collect(),
+            panels: series(&[1.0, 0.3, 0.08], "p", Reflection::Schlick, |m, v| m.isotropy = v),
         },
         Figure {
             name: "flat-gouraud",
@@ -296,8 +235,8 @@ pub fn figures() -> Vec<Figure> {
             caption: "A floor of two triangles under a light close above it: the highlight falls between the \
                       vertices, so Gouraud (lit at the vertices) never sees it; Phong interpolation does.",
             panels: vec![
-                panel("Gouraud", parse(FLOOR), Interpolation::Gouraud, Reflection::BlinnPhong),
-                panel("Phong interpolation", parse(FLOOR), Interpolation::Phong, Reflection::BlinnPhong),
+                panel("Gouraud", two_triangle_floor(), Interpolation::Gouraud, Reflection::BlinnPhong),
+                panel("Phong interpolation", two_triangle_floor(), Interpolation::Phong, Reflection::BlinnPhong),
             ],
         },
         Figure {

@@ -2,12 +2,11 @@
 //! limits of the equations, degenerate geometry and extreme scales. Every scene passes validation — these are
 //! inputs a user may give, and every variant must shade them without a NaN, an infinity or a negative value.
 
-use std::path::Path;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::scene::{Light, LightKind, MAX_COLOUR, Material, Mesh, Object, Scene, Shape, Vertex, parse_scene};
+use crate::scene::{Light, LightKind, MAX_COLOUR, Material, Mesh, Object, Scene, Shape, Vertex};
 
 /// One input of the sweep.
 #[derive(Debug, Clone)]
@@ -20,36 +19,9 @@ pub struct Case {
     pub scene: Scene,
 }
 
-/// A glossy sphere on a floor under a point and a directional light: the scene the parameter cases vary.
-const BASE: &str = r#"
-name = "stability"
-ambient = [0.1, 0.1, 0.1]
-[camera]
-position = [0.0, 2.0, 5.0]
-target = [0.0, 0.8, 0.0]
-[[light]]
-type = "point"
-position = [3.0, 4.5, 3.5]
-[[light]]
-type = "directional"
-direction = [0.7, -0.6, 0.2]
-diffuse = [0.3, 0.3, 0.4]
-specular = [0.3, 0.3, 0.4]
-[[object]]
-name = "sphere"
-shape = "sphere"
-tessellation = 24
-translate = [0.0, 1.0, 0.0]
-[[object]]
-name = "floor"
-shape = "plane"
-tessellation = 4
-scale = 3.0
-"#;
-
-/// The base scene.
+/// The base scene: the default scene (a glossy sphere on a floor under a point and a directional light).
 pub fn base() -> Scene {
-    parse_scene(BASE, Path::new("stability.toml")).expect("the embedded stability scene is valid")
+    Scene::default_scene()
 }
 
 fn with_material(name: String, group: &'static str, change: impl Fn(&mut Material)) -> Case {

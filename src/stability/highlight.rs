@@ -16,53 +16,29 @@ use crate::vk::Context;
 /// The model the highlight studies use: the lecture's Blinn-Phong.
 pub const REFLECTION: Reflection = Reflection::BlinnPhong;
 
-/// A glossy sphere lit from the upper right.
-const SPHERE: &str = r#"
-name = "glossy sphere"
-ambient = [0.05, 0.05, 0.05]
-[camera]
-position = [0.0, 0.0, 4.0]
-target = [0.0, 0.0, 0.0]
-[[light]]
-type = "point"
-position = [3.0, 3.0, 4.0]
-[[object]]
-name = "sphere"
-shape = "sphere"
-tessellation = 64
-[object.material]
-shininess = 64.0
-"#;
+/// The glossy sphere of the lecture's figures (`assets/scenes/glossy-sphere.toml`) with m_shi = 64.
+pub fn glossy_sphere() -> Scene {
+    let text = include_str!("../../assets/scenes/glossy-sphere.toml");
+    let mut scene = parse_scene(text, Path::new("assets/scenes/glossy-sphere.toml")).expect("the asset is valid");
+    scene.objects.iter_mut().for_each(|o| o.material.shininess = 64.0);
+    scene
+}
 
-/// A floor of two triangles under a point light close above: the highlight falls inside one triangle, far
-/// from every vertex.
-const FLOOR: &str = r#"
-name = "two-triangle floor"
-ambient = [0.05, 0.05, 0.05]
-[camera]
-position = [0.0, 2.5, 3.5]
-target = [0.0, 0.0, 0.0]
-[[light]]
-type = "point"
-position = [0.3, 0.8, 0.4]
-[[object]]
-name = "floor"
-shape = "plane"
-tessellation = 1
-scale = 2.0
-[object.material]
-shininess = 64.0
-"#;
+/// A floor of two triangles under a light whose mirror point falls far from every vertex
+/// (`assets/scenes/gouraud-highlight-loss.toml`).
+pub fn two_triangle_floor() -> Scene {
+    let text = include_str!("../../assets/scenes/gouraud-highlight-loss.toml");
+    parse_scene(text, Path::new("assets/scenes/gouraud-highlight-loss.toml")).expect("the asset is valid")
+}
 
-/// The two surfaces: name, scene, and the tessellations swept (each doubling the last, so vertices nest).
-pub fn surfaces(quick: bool) -> Vec<(Scene, Vec<u32>)> {
-    let parse = |text: &str| parse_scene(text, Path::new("highlight.toml")).expect("embedded scene is valid");
+/// The two surfaces — label, scene, and the tessellations swept (each doubling the last, so vertices nest).
+pub fn surfaces(quick: bool) -> Vec<(&'static str, Scene, Vec<u32>)> {
     let (sphere, floor): (Vec<u32>, Vec<u32>) = if quick {
         (vec![8, 32, 128], vec![1, 4, 16])
     } else {
         (vec![8, 16, 32, 64, 128, 256], vec![1, 2, 4, 8, 16, 32, 64])
     };
-    vec![(parse(SPHERE), sphere), (parse(FLOOR), floor)]
+    vec![("glossy sphere", glossy_sphere(), sphere), ("two-triangle floor", two_triangle_floor(), floor)]
 }
 
 /// The largest channel of any pixel.
@@ -116,7 +92,7 @@ pub fn peaks(
     mut progress: impl FnMut(),
 ) -> anyhow::Result<Vec<PeakPoint>> {
     let mut points = Vec::new();
-    for (scene, tessellations) in surfaces(quick) {
+    for (surface, scene, tessellations) in surfaces(quick) {
         let exact = peak(&exact_specular(&scene, REFLECTION, size));
         let mut renderer = HeadlessRenderer::new(ctx, scene.clone())?;
         for &t in &tessellations {
@@ -127,7 +103,7 @@ pub fn peaks(
                 let image = renderer.render_float(&specular(Variant::new(interpolation, REFLECTION), size))?;
                 let rendered = peak(&image);
                 points.push(PeakPoint {
-                    surface: scene.name.clone(),
+                    surface: surface.to_string(),
                     interpolation,
                     tessellation: t,
                     triangles,
@@ -179,7 +155,7 @@ pub fn crawl(
     mut progress: impl FnMut(),
 ) -> anyhow::Result<Vec<CrawlPoint>> {
     let frames = if quick { 24 } else { 120 };
-    let (base, _) = surfaces(quick).swap_remove(0);
+    let base = glossy_sphere();
     let turned = |scene: &Scene, frame: u32| {
         let mut scene = scene.clone();
         let turn = Mat4::from_axis_angle(Vec3::Y, (STEP_DEGREES * frame as f32).to_radians());

@@ -65,7 +65,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
     let messages = ctx.message_counts();
     let quick = options.quick;
     let cases = cases::cases(quick);
-    let surfaces: usize = highlight::surfaces(quick).iter().map(|(_, t)| t.len() * 3).sum();
+    let surfaces: usize = highlight::surfaces(quick).iter().map(|(_, _, t)| t.len() * 3).sum();
     let crawl_steps = highlight::crawl_tessellations(quick).len() * 3 * highlight::CRAWL_MODELS.len();
     let total = cases.len() * 15 + surfaces + crawl_steps;
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };

@@ -10,34 +10,10 @@ use crate::scene::{Scene, parse_scene};
 use crate::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
 use crate::vk::Context;
 
-/// A checkered plane 12 units long seen from low above its near edge: its far corners are several times as deep
-/// as its near ones, which is what bends screen-space interpolation.
-const GRAZING: &str = r#"
-name = "grazing plane"
-ambient = [0.25, 0.25, 0.25]
-[camera]
-position = [0.0, 1.3, 5.0]
-target = [0.0, -0.4, -2.0]
-[[light]]
-type = "point"
-position = [1.0, 2.0, 1.0]
-[[object]]
-name = "plane"
-shape = "plane"
-tessellation = 1
-scale = 6.0
-translate = [0.0, 0.0, -3.5]
-texture = "checker"
-[object.material]
-ambient = [1.0, 1.0, 1.0]
-diffuse = [0.9, 0.9, 0.9]
-specular = [0.6, 0.6, 0.6]
-shininess = 24.0
-"#;
-
-/// The grazing plane scene.
+/// A checkered plane of two triangles at a grazing angle (`assets/scenes/grazing-plane.toml`).
 pub fn grazing_scene() -> Scene {
-    parse_scene(GRAZING, Path::new("grazing.toml")).expect("the embedded grazing scene is valid")
+    let text = include_str!("../../assets/scenes/grazing-plane.toml");
+    parse_scene(text, Path::new("assets/scenes/grazing-plane.toml")).expect("the asset is valid")
 }
 
 /// One interpolation in one space against the exact image.
