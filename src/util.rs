@@ -3,9 +3,32 @@
 use std::io::Write;
 use std::path::Path;
 
+/// Fails unless `path` is absent or a regular file: shadelab never replaces a device node, FIFO, socket, folder
+/// or symbolic link (renaming over a link would replace the link, not what it points to; following it could
+/// write anywhere). The message names what is there and what to do.
+pub fn check_replaceable(path: &Path) -> std::io::Result<()> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        other => other?,
+    };
+    let kind = meta.file_type();
+    let what = if kind.is_file() {
+        return Ok(());
+    } else if kind.is_symlink() {
+        "a symbolic link (shadelab writes regular files only: give the link's target or another path)"
+    } else if kind.is_dir() {
+        "a folder (give a file name)"
+    } else {
+        "not a regular file (a device, FIFO or socket): shadelab refuses to replace it — give another path"
+    };
+    Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("{} is {what}", path.display())))
+}
+
 /// Writes `data` to a temporary file beside `path`, then renames it over `path`: readers see the old file or
-/// the new one, never a partial write. Creates missing parent folders.
+/// the new one, never a partial write. Creates missing parent folders. Refuses to replace anything but a
+/// regular file ([`check_replaceable`]).
 pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
+    check_replaceable(path)?;
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
     let name = path.file_name().ok_or_else(|| std::io::Error::other("the path names no file"))?;
@@ -41,5 +64,104 @@ pub fn keep_freed_memory() {
         unsafe {
             mallopt(M_TRIM_THRESHOLD, 1 << 30);
         }
+    }
+}
+
+/// How much shadelab reads of each kind of input file at most (a file larger than this is an error that says so).
+pub mod limits {
+    /// A scene file (TOML).
+    pub const SCENE: u64 = 4 << 20;
+    /// A demo script.
+    pub const SCRIPT: u64 = 1 << 20;
+    /// An OBJ mesh.
+    pub const OBJ: u64 = 512 << 20;
+    /// An MTL material library.
+    pub const MTL: u64 = 16 << 20;
+    /// An image (PNG texture, or an image `compare` reads).
+    pub const IMAGE: u64 = 1 << 30;
+}
+
+/// Reads at most `limit` bytes of the regular file at `path` (a symbolic link to one is followed): a device, FIFO
+/// or folder, or a file larger than `limit`, is an error naming the problem — so `/dev/zero` cannot grow memory.
+/// `what` names the kind of file for the message ("scene file", "texture").
+pub fn read_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let invalid = |message: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, message);
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() { "a folder" } else { "not a regular file (a device, FIFO or socket)" };
+        return Err(invalid(format!("it is {kind}; a {what} must be a file")));
+    }
+    let too_big = || invalid(format!("it is larger than the {} MiB a {what} may have", limit >> 20));
+    if meta.len() > limit {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_big()); // it grew while being read
+    }
+    Ok(bytes)
+}
+
+/// [`read_limited`] as UTF-8 text.
+pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<String> {
+    String::from_utf8(read_limited(path, limit, what)?).map_err(|_| {
+        std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text; a {what} must be"))
+    })
+}
+
+/// A scene's name made safe as the start of a file name in the current folder: letters, digits, `-`, `_` and
+/// `.` kept, anything else (path separators included) replaced by `_`, no leading dot; `scene` if nothing is left.
+pub fn file_stem(name: &str) -> String {
+    let kept: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
+    let kept = kept.trim_start_matches('.').to_string();
+    if kept.chars().all(|c| c == '_') { "scene".into() } else { kept }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_become_plain_file_names() {
+        assert_eq!(file_stem("default"), "default");
+        assert_eq!(file_stem("../../escaped"), "_.._escaped");
+        assert_eq!(file_stem("/abs/x"), "_abs_x");
+        assert_eq!(file_stem(".hidden"), "hidden");
+        assert_eq!(file_stem(""), "scene");
+        assert_eq!(file_stem("//"), "scene");
+        assert_eq!(file_stem("glossy sphere é"), "glossy_sphere__");
+        for name in ["../../escaped", "/abs/x", "a/../../b"] {
+            let stem = file_stem(name);
+            assert!(!stem.contains('/') && !stem.starts_with('.'), "{name} → {stem}");
+        }
+    }
+
+    #[test]
+    fn only_regular_files_are_replaced_or_read() {
+        let dir = std::env::temp_dir().join(format!("shadelab-util-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("f.txt");
+        write_atomic(&file, b"one").unwrap();
+        write_atomic(&file, b"two").unwrap();
+        assert_eq!(std::fs::read(&file).unwrap(), b"two");
+        let link = dir.join("link.txt");
+        std::os::unix::fs::symlink(&file, &link).unwrap();
+        let e = write_atomic(&link, b"three").unwrap_err().to_string();
+        assert!(e.contains("symbolic link"), "{e}");
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link is untouched");
+        assert_eq!(std::fs::read(&file).unwrap(), b"two");
+        assert!(write_atomic(&dir, b"x").unwrap_err().to_string().contains("folder"));
+        // A character device is refused without opening it (/dev/null exists on every Linux machine).
+        let e = check_replaceable(Path::new("/dev/null")).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+        let e = read_limited(Path::new("/dev/zero"), 1024, "scene file").unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+        assert!(read_limited(&file, 2, "scene file").unwrap_err().to_string().contains("larger than"));
+        assert_eq!(read_limited(&link, 16, "scene file").unwrap(), b"two", "links to files are read");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

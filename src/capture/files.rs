@@ -64,14 +64,8 @@ impl FloatImage {
     /// Reads a `.png` (decoded from sRGB to linear) or `.exr` (its first RGBA layer) into linear floats.
     pub fn read(path: &Path) -> anyhow::Result<Self> {
         let kind = ImageKind::of(path)?;
-        let meta = std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
-        if !meta.is_file() {
-            bail!("{} is not a regular file — give an image file", path.display());
-        }
-        if meta.len() > MAX_IMAGE_FILE_BYTES {
-            bail!("{} is {} bytes; images over {MAX_IMAGE_FILE_BYTES} bytes are refused", path.display(), meta.len());
-        }
-        let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes = crate::util::read_limited(path, MAX_IMAGE_FILE_BYTES, "image")
+            .with_context(|| format!("cannot read {}", path.display()))?;
         let image = match kind {
             ImageKind::Png => {
                 let image =

@@ -79,7 +79,8 @@ impl Rgba8Image {
     /// Reads a PNG of any colour type and bit depth, converted to 8-bit RGBA.
     pub fn read_png(path: &Path) -> anyhow::Result<Self> {
         use anyhow::Context as _;
-        let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "PNG image")
+            .with_context(|| format!("cannot read {}", path.display()))?;
         decode_png(&bytes).with_context(|| format!("{} is not a readable PNG", path.display()))
     }
 }

@@ -34,10 +34,9 @@ pub struct ReferenceOptions {
 pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::time::Duration)> {
     let samples_per_side = ReferenceRequest::samples_per_side_of(options.samples).map_err(anyhow::Error::msg)?;
     let scene = Scene::open(&options.scene)?;
-    let out = options
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}-reference-{}.png", scene.name, options.reflection)));
+    let out = options.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!("{}-reference-{}.png", crate::util::file_stem(&scene.name), options.reflection))
+    });
     check_writable(&out)?;
     ImageKind::of(&out)?;
     let start = std::time::Instant::now();

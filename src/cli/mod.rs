@@ -73,7 +73,8 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     let scene = Scene::open(&options.scene)?;
     let variant = Variant::new(options.interpolation, options.reflection);
     let out = options.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!("{}-{}-{}.png", scene.name, options.interpolation, options.reflection))
+        let stem = crate::util::file_stem(&scene.name);
+        PathBuf::from(format!("{stem}-{}-{}.png", options.interpolation, options.reflection))
     });
     check_writable(&out)?;
     let kind = ImageKind::of(&out)?;
@@ -102,11 +103,10 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     Ok(out)
 }
 
-/// Fails early, before any GPU work, when the output's folder is missing or the path is a folder.
+/// Fails early, before any GPU work, when the output's folder is missing or the path holds anything but a regular
+/// file (a folder, a device, a FIFO, a symbolic link).
 pub(crate) fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
-    if out.is_dir() {
-        anyhow::bail!("output {} is a folder — give a file name", out.display());
-    }
+    crate::util::check_replaceable(out).map_err(|e| anyhow::anyhow!("output {e}"))?;
     let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     let meta = std::fs::metadata(parent).with_context(|| {
         format!("output folder {} does not exist — create it or choose another --out", parent.display())
@@ -168,8 +168,8 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
     }
     let script = match r.script {
         Some(path) => {
-            let text =
-                std::fs::read_to_string(path).with_context(|| format!("cannot read script {}", path.display()))?;
+            let text = crate::util::read_text_limited(path, crate::util::limits::SCRIPT, "demo script")
+                .with_context(|| format!("cannot read script {}", path.display()))?;
             crate::demo::script::parse(path, &text).map_err(anyhow::Error::msg)?
         }
         None => Vec::new(),

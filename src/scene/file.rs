@@ -106,7 +106,8 @@ struct ObjectSpec {
 
 /// Reads and builds the scene file at `path`. Paths inside it are relative to its folder.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
+    let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
+        .map_err(|e| SceneError::io(path, &e))?;
     parse_scene(&text, path)
 }
 

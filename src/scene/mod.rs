@@ -192,7 +192,8 @@ impl Scene {
             return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
         }
         let path = Path::new(name_or_path);
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
+        let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
+            .map_err(|e| SceneError::io(path, &e))?;
         Ok((path.to_path_buf(), text))
     }
 

@@ -51,7 +51,8 @@ pub struct LoadedObj {
 /// Loads `path`. `normals` overrides the normal source; `None` keeps the file's normals where it has them and
 /// computes [`NormalMode::AUTO`] normals elsewhere.
 pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, &e))?;
+    let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
+        .map_err(|e| SceneError::io(path, &e))?;
     scan_obj(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
@@ -60,7 +61,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
     let mtl_dirs = std::cell::RefCell::new(HashMap::new());
     let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
         let mtl_path = dir.join(mtl);
-        match std::fs::read_to_string(&mtl_path) {
+        match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
             Ok(mtl_text) => {
                 if let Err(e) = scan_mtl(&mtl_path, &mtl_text) {
                     mtl_errors.borrow_mut().push(e);

@@ -21,7 +21,8 @@ pub struct Texture {
 impl Texture {
     /// Loads a PNG (any colour type; converted to RGBA8, colour taken as sRGB).
     pub fn load_png(path: &Path) -> Result<Self, String> {
-        let bytes = std::fs::read(path).map_err(|e| format!("cannot read texture {}: {e}", path.display()))?;
+        let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
+            .map_err(|e| format!("cannot read texture {}: {e}", path.display()))?;
         let image = crate::capture::decode_png(&bytes)
             .map_err(|e| format!("texture {} is not a readable PNG: {e}", path.display()))?;
         if image.width == 0 || image.height == 0 || image.width.max(image.height) > MAX_TEXTURE_SIDE {
