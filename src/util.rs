@@ -7,10 +7,8 @@ use std::path::Path;
 /// or symbolic link (renaming over a link would replace the link, not what it points to; following it could
 /// write anywhere). The message names what is there and what to do.
 pub fn check_replaceable(path: &Path) -> std::io::Result<()> {
-    let meta = match std::fs::symlink_metadata(path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        other => other?,
-    };
+    // Nothing there (or a parent that is not a folder): nothing to replace; creating the file reports the rest.
+    let Ok(meta) = std::fs::symlink_metadata(path) else { return Ok(()) };
     let kind = meta.file_type();
     let what = if kind.is_file() {
         return Ok(());

@@ -85,6 +85,13 @@ impl Rgba8Image {
     }
 }
 
+/// The width and height a PNG's header declares, read without decoding any pixel.
+pub fn png_size(bytes: &[u8]) -> Result<(u32, u32), png::DecodingError> {
+    let reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info()?;
+    let info = reader.info();
+    Ok((info.width, info.height))
+}
+
 /// Decodes PNG bytes to 8-bit RGBA: palettes expanded, 16-bit stripped, grey and grey-alpha widened.
 pub fn decode_png(bytes: &[u8]) -> Result<Rgba8Image, png::DecodingError> {
     let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));

@@ -7,5 +7,5 @@ mod target;
 
 pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE};
 pub use headless::{HeadlessRenderer, RenderRequest};
-pub use image::{FloatImage, Rgba8Image, decode_png, linear_to_srgb};
+pub use image::{FloatImage, Rgba8Image, decode_png, linear_to_srgb, png_size};
 pub use target::{Offscreen, TargetFormat};

@@ -156,8 +156,10 @@ pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
         samples_per_side = samples_per_side.min(4);
         (frames, warmup) = (3, 1);
     }
+    let scene = Scene::open(r.scene)?;
+    super::check_tessellations(&scene, &tessellations)?;
     Ok(ChartOptions {
-        scene: Scene::open(r.scene)?,
+        scene,
         tessellations,
         msaa: r.msaa,
         size,

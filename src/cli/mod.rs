@@ -124,6 +124,7 @@ pub fn export_mesh(shape: Shape, tessellation: Option<u32>, out: &std::path::Pat
     }
     check_writable(out)?;
     let t = tessellation.unwrap_or(shape.default_tessellation());
+    shape.check_budget(t).map_err(anyhow::Error::msg)?;
     let mesh = shape.mesh(Some(t));
     let text = obj_export::to_obj(&mesh, shape.name(), &format!("shadelab {} tessellation {t}", shape.name()));
     crate::util::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write {}", out.display()))?;
@@ -253,8 +254,10 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         capture_sizes.clear();
     }
     let draw = r.sections.contains(&Section::Draw);
+    let scene = Scene::open(r.scene)?;
+    check_tessellations(&scene, &tessellations)?;
     Ok(BenchOptions {
-        scene: Scene::open(r.scene)?,
+        scene,
         variants,
         builds: r.builds,
         tessellations,
@@ -268,6 +271,19 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         validation: r.validation,
         progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
     })
+}
+
+/// Fails, before any mesh is built, when a `--tess` value would make one of the scene's shapes larger than a mesh
+/// may be ([`crate::scene::MAX_MESH_BYTES`]).
+pub(crate) fn check_tessellations(scene: &Scene, tessellations: &[Option<u32>]) -> anyhow::Result<()> {
+    for t in tessellations.iter().flatten() {
+        for o in &scene.objects {
+            if let Some((shape, _)) = o.shape {
+                shape.check_budget(*t).map_err(|e| anyhow::anyhow!("--tess {t}: object {:?}: {e}", o.name))?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Parses `--tess` values: `scene` (the scene's own) or a tessellation in 1..=MAX_TESSELLATION.

@@ -218,8 +218,19 @@ impl App {
             Action::Tessellation(step) => {
                 let mut changed = false;
                 for o in &mut self.scene.objects {
-                    if let Some((_, t)) = o.shape {
-                        changed |= o.retessellate(if step > 0 { t.saturating_mul(2) } else { t / 2 });
+                    if let Some((shape, t)) = o.shape {
+                        let wanted = if step > 0 { t.saturating_mul(2) } else { t / 2 };
+                        let now = o.retessellate(wanted);
+                        changed |= now != Some(t);
+                        if now.is_some_and(|n| n < wanted) {
+                            println!(
+                                "{}: tessellation stays at {} — a finer {} would take more than the {} MiB a mesh may",
+                                o.name,
+                                now.unwrap_or(t),
+                                shape.name(),
+                                crate::scene::MAX_MESH_BYTES >> 20
+                            );
+                        }
                     }
                 }
                 if changed {

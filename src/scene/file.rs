@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::geometry::NormalMode;
 use super::primitives::Shape;
-use super::{Camera, Light, LightKind, Material, Object, Scene, SceneError, Texture, obj};
+use super::{Camera, Light, LightKind, Material, Object, Scene, SceneError, Texture, TextureError, obj};
 use crate::shading::{Interpolation, Reflection, VariantOverride};
 
 #[derive(Deserialize)]
@@ -235,7 +235,8 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             let p = dir.join(file);
             match Texture::load_png(&p) {
                 Ok(t) => Some(Arc::new(t)),
-                Err(e) => {
+                Err(TextureError::TooLarge(e)) => return Err(e.into()),
+                Err(TextureError::Unreadable(e)) => {
                     warnings.push(format!("object {}: {e}; using m_diff", index + 1));
                     None
                 }
@@ -249,6 +250,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             if let Some(t) = t.filter(|&t| t == 0 || t > super::MAX_TESSELLATION) {
                 return Err(format!("tessellation {t} must be 1 to {}", super::MAX_TESSELLATION).into());
             }
+            shape.check_budget(t.unwrap_or(shape.default_tessellation()))?;
             let mut mesh = shape.mesh(t);
             if let Some(mode) = normals {
                 mesh = super::geometry::apply_normals(&mesh, mode);

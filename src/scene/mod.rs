@@ -23,8 +23,8 @@ pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use material::Material;
 pub use mesh::{Mesh, Vertex};
-pub use primitives::{MAX_TESSELLATION, Shape};
-pub use texture::{MAX_TEXTURE_SIDE, MipLevel, Texture, srgb_to_linear};
+pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
+pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, Texture, TextureError, srgb_to_linear};
 
 use crate::shading::VariantOverride;
 
@@ -113,14 +113,17 @@ impl Object {
         Mat3::from_mat4(self.transform).inverse().transpose()
     }
 
-    /// Rebuilds a procedural shape's mesh at tessellation `t` (clamped to 1..=[`MAX_TESSELLATION`]); returns
-    /// false, changing nothing, for meshes from files.
-    pub fn retessellate(&mut self, t: u32) -> bool {
-        let Some((shape, _)) = self.shape else { return false };
-        let t = t.clamp(1, MAX_TESSELLATION);
-        self.mesh = Arc::new(mesh_order::optimize_vertex_order(&shape.mesh(Some(t))));
-        self.shape = Some((shape, t));
-        true
+    /// Rebuilds a procedural shape's mesh at tessellation `t`, clamped to 1..=[`MAX_TESSELLATION`] and to the
+    /// largest whose mesh fits [`MAX_MESH_BYTES`] (checked before building); returns the tessellation it has now,
+    /// or `None`, changing nothing, for meshes from files.
+    pub fn retessellate(&mut self, t: u32) -> Option<u32> {
+        let (shape, current) = self.shape?;
+        let t = t.clamp(1, MAX_TESSELLATION.min(shape.largest_tessellation()));
+        if t != current || self.mesh.triangle_count() as u64 * 3 != shape.counts(Some(t)).1 {
+            self.mesh = Arc::new(mesh_order::optimize_vertex_order(&shape.mesh(Some(t))));
+            self.shape = Some((shape, t));
+        }
+        Some(t)
     }
 }
 

@@ -22,7 +22,7 @@ use super::SceneError;
 use super::geometry::{NormalMode, apply_normals, compute_tangents};
 use super::material::Material;
 use super::mesh::{Mesh, Vertex};
-use super::texture::Texture;
+use super::texture::{Texture, TextureError};
 
 /// One drawable piece of an OBJ file.
 #[derive(Debug, Clone)]
@@ -116,23 +116,29 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
             Some(mtl) => {
                 let base = mtl_dirs.get(&mtl.name).cloned().unwrap_or_else(|| dir.clone());
                 let material = map_material(path, mtl, &mut warnings);
-                let texture = mtl.diffuse_texture.as_ref().and_then(|t| {
-                    let tex_path = base.join(t.trim());
-                    textures
-                        .entry(tex_path.clone())
-                        .or_insert_with(|| match Texture::load_png(&tex_path) {
-                            Ok(t) => Some(Arc::new(t)),
-                            Err(e) => {
-                                warnings.push(format!(
-                                    "{}: material {:?}: {e}; using m_diff",
-                                    path.display(),
-                                    mtl.name
-                                ));
-                                None
-                            }
-                        })
-                        .clone()
-                });
+                let texture = match mtl.diffuse_texture.as_ref() {
+                    None => None,
+                    Some(t) => {
+                        let tex_path = base.join(t.trim());
+                        if let Some(cached) = textures.get(&tex_path) {
+                            cached.clone()
+                        } else {
+                            let loaded = match Texture::load_png(&tex_path) {
+                                Ok(t) => Some(Arc::new(t)),
+                                Err(TextureError::TooLarge(e)) => {
+                                    return Err(SceneError::at(path, None, format!("material {:?}: {e}", mtl.name)));
+                                }
+                                Err(TextureError::Unreadable(e)) => {
+                                    let at = path.display();
+                                    warnings.push(format!("{at}: material {:?}: {e}; using m_diff", mtl.name));
+                                    None
+                                }
+                            };
+                            textures.insert(tex_path, loaded.clone());
+                            loaded
+                        }
+                    }
+                };
                 (material, texture)
             }
             None => (Material::default(), None),

@@ -11,6 +11,10 @@ use super::mesh::{Mesh, Vertex};
 /// The largest tessellation a procedural shape takes (a 4096-segment sphere has 16 million triangles).
 pub const MAX_TESSELLATION: u32 = 4096;
 
+/// The most a procedural mesh may take (vertices and indices, 1 GiB): checked from the tessellation before the
+/// mesh is built, so a request for a 7 GB cube fails at once instead of after filling memory.
+pub const MAX_MESH_BYTES: u64 = 1 << 30;
+
 /// The procedural shapes scene files and `shadelab export-mesh` name. Each fits the cube [−1, 1]³.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -48,6 +52,63 @@ impl Shape {
             Self::Plane | Self::Cube => 1,
             Self::Sphere | Self::Torus | Self::Cylinder => 32,
         }
+    }
+
+    /// How many vertices and indices [`Shape::mesh`] makes at `tessellation` (clamped alike), from the formulas
+    /// alone: to check a size before any memory is spent on it.
+    pub fn counts(self, tessellation: Option<u32>) -> (u64, u64) {
+        let t = u64::from(tessellation.unwrap_or(self.default_tessellation()).clamp(1, MAX_TESSELLATION));
+        let grid = |rows: u64, cols: u64| ((rows + 1) * (cols + 1), 6 * rows * cols);
+        match self {
+            Self::Sphere => {
+                let (segments, rings) = (t.max(3), (t / 2).max(2));
+                ((rings + 1) * (segments + 1), 3 * segments * (2 * rings - 2))
+            }
+            Self::Plane => grid(t, t),
+            Self::Cube => {
+                let (v, i) = grid(t, t);
+                (6 * v, 6 * i)
+            }
+            Self::Torus => grid((t / 2).max(3), t.max(3)),
+            Self::Cylinder => {
+                let segments = t.max(3);
+                let (v, i) = grid((segments / 4).max(1), segments);
+                (v + 2 * (segments + 2), i + 6 * segments)
+            }
+        }
+    }
+
+    /// The bytes a mesh of these counts takes on the CPU and the GPU (vertices and 32-bit indices).
+    pub fn mesh_bytes((vertices, indices): (u64, u64)) -> u64 {
+        vertices * std::mem::size_of::<Vertex>() as u64 + indices * 4
+    }
+
+    /// Fails, naming the largest tessellation that fits, when the mesh at `tessellation` would need more than
+    /// [`MAX_MESH_BYTES`].
+    pub fn check_budget(self, tessellation: u32) -> Result<(), String> {
+        let bytes = Self::mesh_bytes(self.counts(Some(tessellation)));
+        if bytes <= MAX_MESH_BYTES {
+            return Ok(());
+        }
+        Err(format!(
+            "a {} at tessellation {tessellation} needs {} MiB, more than the {} MiB a mesh may take — use at most \
+             {}",
+            self.name(),
+            bytes >> 20,
+            MAX_MESH_BYTES >> 20,
+            self.largest_tessellation()
+        ))
+    }
+
+    /// The largest tessellation whose mesh fits [`MAX_MESH_BYTES`].
+    pub fn largest_tessellation(self) -> u32 {
+        let fits = |t: u32| Self::mesh_bytes(self.counts(Some(t))) <= MAX_MESH_BYTES;
+        let (mut lo, mut hi) = (1, MAX_TESSELLATION);
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            if fits(mid) { lo = mid } else { hi = mid - 1 }
+        }
+        lo
     }
 
     /// The mesh at `tessellation` (the default when `None`), clamped to 1..=[`MAX_TESSELLATION`].
@@ -198,6 +259,28 @@ fn grid(mesh: &mut Mesh, rows: u32, cols: u32, at: impl Fn(f32, f32) -> (Vec3, V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_are_what_the_meshes_have_and_budgets_name_the_largest_that_fits() {
+        for shape in Shape::ALL {
+            for t in [1, 2, 3, 5, 8, 13, 32, 77] {
+                let mesh = shape.mesh(Some(t));
+                assert_eq!(
+                    shape.counts(Some(t)),
+                    (mesh.vertices.len() as u64, mesh.indices.len() as u64),
+                    "{shape:?} {t}"
+                );
+            }
+            let largest = shape.largest_tessellation();
+            assert!(shape.check_budget(largest).is_ok());
+            if largest < MAX_TESSELLATION {
+                let e = shape.check_budget(largest + 1).unwrap_err();
+                assert!(e.contains(&format!("use at most {largest}")), "{e}");
+            }
+        }
+        assert!(Shape::Cube.check_budget(4096).is_err() && Shape::Plane.check_budget(4096).is_err());
+        assert!(Shape::Sphere.check_budget(4096).is_ok(), "a 4096-segment sphere is 600 MB");
+    }
 
     /// Every triangle's geometric normal (P2−P1)×(P3−P1) agrees with its vertex normals: the winding is
     /// counter-clockwise seen from outside, which back-face culling relies on.

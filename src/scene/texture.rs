@@ -18,21 +18,42 @@ pub struct Texture {
     pub pixels: Vec<u8>,
 }
 
+/// Why a texture did not load: a file that cannot be read or decoded (the object falls back to m_diff, with a
+/// warning), or one too large to use (an error: it would not fit the budget or the device).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TextureError {
+    /// Missing, unreadable or not a PNG.
+    #[error("{0}")]
+    Unreadable(String),
+    /// Larger than [`MAX_TEXTURE_SIDE`] or [`MAX_TEXTURE_PIXELS`].
+    #[error("{0}")]
+    TooLarge(String),
+}
+
+/// The most texels a texture may have: 8192², 256 MiB as RGBA8 before its mip chain — checked from the PNG
+/// header, before any pixel is decoded.
+pub const MAX_TEXTURE_PIXELS: u64 = 8192 * 8192;
+
 impl Texture {
-    /// Loads a PNG (any colour type; converted to RGBA8, colour taken as sRGB).
-    pub fn load_png(path: &Path) -> Result<Self, String> {
+    /// Loads a PNG (any colour type; converted to RGBA8, colour taken as sRGB). Its size is checked from the
+    /// header before decoding.
+    pub fn load_png(path: &Path) -> Result<Self, TextureError> {
+        let unreadable = |e: String| TextureError::Unreadable(e);
         let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
-            .map_err(|e| format!("cannot read texture {}: {e}", path.display()))?;
-        let image = crate::capture::decode_png(&bytes)
-            .map_err(|e| format!("texture {} is not a readable PNG: {e}", path.display()))?;
-        if image.width == 0 || image.height == 0 || image.width.max(image.height) > MAX_TEXTURE_SIDE {
-            return Err(format!(
-                "texture {} is {}x{}; each side must be 1 to {MAX_TEXTURE_SIDE}",
+            .map_err(|e| unreadable(format!("cannot read texture {}: {e}", path.display())))?;
+        let (width, height) = crate::capture::png_size(&bytes)
+            .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
+        let pixels = u64::from(width) * u64::from(height);
+        if width == 0 || height == 0 || width.max(height) > MAX_TEXTURE_SIDE || pixels > MAX_TEXTURE_PIXELS {
+            return Err(TextureError::TooLarge(format!(
+                "texture {} is {width}x{height}; each side must be 1 to {MAX_TEXTURE_SIDE} and the whole at most \
+                 {} Mpixel (8192²) — scale it down",
                 path.display(),
-                image.width,
-                image.height
-            ));
+                MAX_TEXTURE_PIXELS >> 20
+            )));
         }
+        let image = crate::capture::decode_png(&bytes)
+            .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
         Ok(Self { name, width: image.width, height: image.height, pixels: image.pixels })
     }
