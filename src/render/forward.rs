@@ -44,6 +44,9 @@ pub struct PipelineKey {
     pub textured: bool,
     /// Where varyings are interpolated linearly (INTERP_SPACE).
     pub space: InterpSpace,
+    /// The object's transform mirrors (negative determinant): its triangles wind clockwise on screen when they
+    /// face the camera, so the front face is clockwise (as glTF viewers do).
+    pub mirrored: bool,
 }
 
 impl PipelineKey {
@@ -109,11 +112,12 @@ impl DrawSettings {
 
     /// The pipeline `object` of `scene` is drawn with.
     pub fn key_for(&self, scene: &Scene, object: &Object) -> PipelineKey {
-        self.key(scene, object.variant, object.texture.is_some())
+        let mirrored = glam::Mat3::from_mat4(object.transform).determinant() < 0.0;
+        self.key(scene, object.variant, object.texture.is_some(), mirrored)
     }
 
     /// The pipeline of an object with `object_variant` and, if `textured`, a texture in `scene`.
-    fn key(&self, scene: &Scene, object_variant: VariantOverride, textured: bool) -> PipelineKey {
+    fn key(&self, scene: &Scene, object_variant: VariantOverride, textured: bool, mirrored: bool) -> PipelineKey {
         PipelineKey {
             variant: object_variant.apply(self.variant),
             output: self.output,
@@ -124,6 +128,7 @@ impl DrawSettings {
             samples: self.samples,
             textured,
             space: self.space,
+            mirrored,
         }
     }
 }
@@ -291,7 +296,7 @@ impl ForwardPass {
             color_format: key.color_format,
             depth_format: DEPTH_FORMAT,
             cull: vk::CullModeFlags::BACK,
-            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+            front_face: if key.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE },
             samples: key.samples.vk(),
         };
         let name = format!(
@@ -318,7 +323,8 @@ impl ForwardPass {
         for variant in Variant::all() {
             let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
             for object in &scene.objects {
-                self.ensure(settings.key(scene, VariantOverride::default(), object.texture.is_some()))?;
+                let mirrored = settings.key_for(scene, object).mirrored;
+                self.ensure(settings.key(scene, VariantOverride::default(), object.texture.is_some(), mirrored))?;
             }
         }
         Ok(())

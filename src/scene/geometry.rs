@@ -35,6 +35,25 @@ pub fn face_normal(p1: Vec3, p2: Vec3, p3: Vec3) -> Vec3 {
     (p2 - p1).cross(p3 - p1).normalize_or_zero()
 }
 
+/// Makes every triangle wind counter-clockwise seen from the side its vertex normals point to (the side the
+/// renderer treats as the front): a triangle whose face normal N = (P2 − P1) × (P3 − P1) points away from the
+/// sum of its vertex normals has two indices swapped. Returns how many were turned. Degenerate triangles and
+/// triangles whose normals cancel are left as they are.
+pub fn wind_as_normals(mesh: &mut Mesh) -> usize {
+    let mut turned = 0;
+    for t in 0..mesh.triangle_count() {
+        let [a, b, c] = mesh.triangle(t);
+        let face =
+            (Vec3::from(b.position) - Vec3::from(a.position)).cross(Vec3::from(c.position) - Vec3::from(a.position));
+        let normals = Vec3::from(a.normal) + Vec3::from(b.normal) + Vec3::from(c.normal);
+        if face.dot(normals) < 0.0 {
+            mesh.indices.swap(3 * t + 1, 3 * t + 2);
+            turned += 1;
+        }
+    }
+    turned
+}
+
 /// Recomputes or renormalises the normals of `mesh` as `mode` says.
 pub fn apply_normals(mesh: &Mesh, mode: NormalMode) -> Mesh {
     match mode {

@@ -19,7 +19,7 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3, Vec4};
 
 use super::SceneError;
-use super::geometry::{NormalMode, apply_normals, compute_tangents};
+use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
 use super::material::Material;
 use super::mesh::{Mesh, Vertex};
 use super::texture::{Texture, TextureError};
@@ -110,6 +110,18 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
         let mesh = build_mesh(m);
         let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
         let mut mesh = apply_normals(&mesh, mode);
+        if mode == NormalMode::File {
+            let turned = wind_as_normals(&mut mesh);
+            if turned > 0 {
+                warnings.push(format!(
+                    "{}: {turned} of {} faces of {:?} wind clockwise seen from the side their normals (vn) face; \
+                     turned so that their front is where the normals point",
+                    path.display(),
+                    mesh.triangle_count(),
+                    model.name
+                ));
+            }
+        }
         compute_tangents(&mut mesh);
         let mtl = m.material_id.and_then(|i| materials.get(i));
         let (material, texture) = match mtl {
