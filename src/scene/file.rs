@@ -14,12 +14,44 @@ use super::primitives::Shape;
 use super::{Camera, Light, LightKind, Material, Object, Scene, SceneError, Texture, TextureError, obj};
 use crate::shading::{Interpolation, Reflection, VariantOverride};
 
+/// Three numbers `[x, y, z]`, exactly: serde's arrays would take `[0, 2, 5, 1]` and drop the 1.
+#[derive(Clone, Copy)]
+struct Xyz([f32; 3]);
+
+impl<'de> Deserialize<'de> for Xyz {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Numbers;
+        impl<'de> serde::de::Visitor<'de> for Numbers {
+            type Value = Xyz;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an array of 3 numbers [x, y, z]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Xyz, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element::<f32>()? {
+                    v.push(x);
+                }
+                <[f32; 3]>::try_from(v.as_slice()).map(Xyz).map_err(|_| {
+                    serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len()))
+                })
+            }
+        }
+        d.deserialize_seq(Numbers)
+    }
+}
+
+impl From<Xyz> for Vec3 {
+    fn from(v: Xyz) -> Self {
+        Vec3::from(v.0)
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SceneFile {
     name: Option<String>,
-    ambient: Option<[f32; 3]>,
-    background: Option<[f32; 3]>,
+    ambient: Option<Xyz>,
+    background: Option<Xyz>,
     msaa: Option<crate::render::Samples>,
     camera: CameraSpec,
     #[serde(default, rename = "light")]
@@ -31,9 +63,9 @@ struct SceneFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CameraSpec {
-    position: [f32; 3],
-    target: [f32; 3],
-    up: Option<[f32; 3]>,
+    position: Xyz,
+    target: Xyz,
+    up: Option<Xyz>,
     fov: Option<f32>,
     near: Option<f32>,
     far: Option<f32>,
@@ -51,10 +83,10 @@ enum LightType {
 struct LightSpec {
     #[serde(rename = "type")]
     kind: LightType,
-    position: Option<[f32; 3]>,
-    direction: Option<[f32; 3]>,
-    diffuse: Option<[f32; 3]>,
-    specular: Option<[f32; 3]>,
+    position: Option<Xyz>,
+    direction: Option<Xyz>,
+    diffuse: Option<Xyz>,
+    specular: Option<Xyz>,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -70,15 +102,15 @@ enum NormalSpec {
 #[serde(untagged)]
 enum ScaleSpec {
     Uniform(f32),
-    Axes([f32; 3]),
+    Axes(Xyz),
 }
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct MaterialSpec {
-    ambient: Option<[f32; 3]>,
-    diffuse: Option<[f32; 3]>,
-    specular: Option<[f32; 3]>,
+    ambient: Option<Xyz>,
+    diffuse: Option<Xyz>,
+    specular: Option<Xyz>,
     shininess: Option<f32>,
     roughness: Option<f32>,
     ior: Option<f32>,
@@ -94,8 +126,8 @@ struct ObjectSpec {
     tessellation: Option<u32>,
     obj: Option<String>,
     normals: Option<NormalSpec>,
-    translate: Option<[f32; 3]>,
-    rotate: Option<[f32; 3]>,
+    translate: Option<Xyz>,
+    rotate: Option<Xyz>,
     scale: Option<ScaleSpec>,
     interp: Option<Interpolation>,
     reflect: Option<Reflection>,
@@ -293,7 +325,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
 
 fn transform(spec: &ObjectSpec) -> Result<Mat4, String> {
     let translate = spec.translate.map_or(Vec3::ZERO, Vec3::from);
-    let [rx, ry, rz] = spec.rotate.unwrap_or([0.0; 3]).map(f32::to_radians);
+    let [rx, ry, rz] = spec.rotate.map_or([0.0; 3], |r| r.0).map(f32::to_radians);
     let scale = match spec.scale {
         None => Vec3::ONE,
         Some(ScaleSpec::Uniform(s)) => Vec3::splat(s),
@@ -310,7 +342,7 @@ fn transform(spec: &ObjectSpec) -> Result<Mat4, String> {
 }
 
 fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
-    let set = |dst: &mut Vec3, src: Option<[f32; 3]>| {
+    let set = |dst: &mut Vec3, src: Option<Xyz>| {
         if let Some(c) = src {
             *dst = c.into();
         }
