@@ -102,10 +102,14 @@ pub fn read_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<Vec<
     Ok(bytes)
 }
 
-/// [`read_limited`] as UTF-8 text.
+/// [`read_limited`] as UTF-8 text, without the byte-order mark some editors put first.
 pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<String> {
-    String::from_utf8(read_limited(path, limit, what)?).map_err(|_| {
+    let text = String::from_utf8(read_limited(path, limit, what)?).map_err(|_| {
         std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text; a {what} must be"))
+    })?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
     })
 }
 

@@ -217,3 +217,20 @@ fn generated_assets_match_their_generators() {
     }
     assert!(Rgba8Image::read_png(&png).unwrap() == image, "assets/textures/checker.png differs from the generator");
 }
+
+#[test]
+fn a_byte_order_mark_at_the_start_of_an_obj_or_scene_file_is_ignored() {
+    let dir = std::env::temp_dir().join(format!("shadelab-bom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj_text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
+    std::fs::write(dir.join("bom.obj"), format!("\u{feff}{obj_text}")).unwrap();
+    std::fs::write(dir.join("plain.obj"), obj_text).unwrap();
+    let with = obj::load_obj(&dir.join("bom.obj"), None).expect("an OBJ with a BOM loads");
+    let without = obj::load_obj(&dir.join("plain.obj"), None).unwrap();
+    assert_eq!(with.parts[0].mesh, without.parts[0].mesh);
+    let scene =
+        "\u{feff}[camera]\nposition = [0.0, 0.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nobj = \"bom.obj\"\n";
+    std::fs::write(dir.join("bom.toml"), scene).unwrap();
+    scene::load_scene(&dir.join("bom.toml")).expect("a scene file with a BOM loads");
+    let _ = std::fs::remove_dir_all(&dir);
+}

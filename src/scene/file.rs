@@ -31,9 +31,9 @@ impl<'de> Deserialize<'de> for Xyz {
                 while let Some(x) = seq.next_element::<f32>()? {
                     v.push(x);
                 }
-                <[f32; 3]>::try_from(v.as_slice()).map(Xyz).map_err(|_| {
-                    serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len()))
-                })
+                <[f32; 3]>::try_from(v.as_slice())
+                    .map(Xyz)
+                    .map_err(|_| serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len())))
             }
         }
         d.deserialize_seq(Numbers)

@@ -131,7 +131,16 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
                 let texture = match mtl.diffuse_texture.as_ref() {
                     None => None,
                     Some(t) => {
-                        let tex_path = base.join(t.trim());
+                        let (file, options) = texture_map(t);
+                        if !options.is_empty() {
+                            let at = path.display();
+                            warnings.push(format!(
+                                "{at}: material {:?}: map_Kd options {} are not supported and are ignored",
+                                mtl.name,
+                                options.join(" ")
+                            ));
+                        }
+                        let tex_path = base.join(file);
                         if let Some(cached) = textures.get(&tex_path) {
                             cached.clone()
                         } else {
@@ -318,6 +327,33 @@ fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
 }
 
 /// Checks the numeric statements of an MTL file line by line.
+/// A texture statement's file name and its options (`map_Kd -s 2 2 1 -bm 0.5 wood.png`): the options of the MTL
+/// format with their arguments are split off (`-o`, `-s`, `-t` take one to three numbers); what is left is the
+/// file name, spaces included.
+fn texture_map(statement: &str) -> (String, Vec<String>) {
+    let words: Vec<&str> = statement.split_whitespace().collect();
+    let mut options = Vec::new();
+    let mut i = 0;
+    while i < words.len() {
+        let fixed = match words[i] {
+            "-blendu" | "-blendv" | "-boost" | "-texres" | "-clamp" | "-bm" | "-imfchan" | "-type" | "-cc" => 1,
+            "-mm" => 2,
+            "-o" | "-s" | "-t" => 0,
+            _ => break,
+        };
+        let mut end = i + 1 + fixed;
+        if fixed == 0 {
+            while end < words.len() && end < i + 4 && words[end].parse::<f64>().is_ok() {
+                end += 1;
+            }
+        }
+        let end = end.min(words.len());
+        options.push(words[i..end].join(" "));
+        i = end;
+    }
+    (words[i..].join(" "), options)
+}
+
 fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
     let mut in_material = false;
     for (i, raw) in text.lines().enumerate() {
@@ -345,10 +381,26 @@ fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
             return Err(err(format!("`{keyword}` needs {count} number(s)")));
         }
         for v in values.iter().take(count) {
-            if !v.parse::<f32>().is_ok_and(f32::is_finite) {
+            // Read as f64: a value beyond f32's range (Ns 1e39) is a number, clamped later, not a broken file.
+            if !v.parse::<f64>().is_ok_and(f64::is_finite) {
                 return Err(err(format!("`{keyword}` value {v:?} is not a finite number")));
             }
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texture_statements_split_options_from_the_file_name() {
+        assert_eq!(texture_map("wood.png"), ("wood.png".into(), vec![]));
+        assert_eq!(texture_map("my wood.png"), ("my wood.png".into(), vec![]));
+        assert_eq!(texture_map("-s 2 2 1 wood.png"), ("wood.png".into(), vec!["-s 2 2 1".to_string()]));
+        let (file, options) = texture_map("-o 0.5 -bm 0.3 -mm 0 1 -clamp on w.png");
+        let expected: Vec<String> = ["-o 0.5", "-bm 0.3", "-mm 0 1", "-clamp on"].map(String::from).into();
+        assert_eq!((file.as_str(), options), ("w.png", expected));
+    }
 }
