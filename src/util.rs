@@ -113,6 +113,25 @@ pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> std::io::Result
     })
 }
 
+/// `path` with `.` parts dropped and each `name/..` pair removed, lexically (the file system is not asked, so a
+/// symbolic link in the path may make this name another file — it is for messages and joining relative paths):
+/// `scenes/../corpus/x.obj` becomes `corpus/x.obj`. A `..` at the start stays.
+pub fn tidy_path(path: &Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            Component::ParentDir if matches!(out.last(), Some(Component::RootDir | Component::Prefix(_))) => {}
+            other => out.push(other),
+        }
+    }
+    if out.is_empty() { ".".into() } else { out.iter().collect() }
+}
+
 /// A scene's name made safe as the start of a file name in the current folder: letters, digits, `-`, `_` and
 /// `.` kept, anything else (path separators included) replaced by `_`, no leading dot; `scene` if nothing is left.
 pub fn file_stem(name: &str) -> String {
@@ -138,6 +157,20 @@ mod tests {
         for name in ["../../escaped", "/abs/x", "a/../../b"] {
             let stem = file_stem(name);
             assert!(!stem.contains('/') && !stem.starts_with('.'), "{name} → {stem}");
+        }
+    }
+
+    #[test]
+    fn paths_are_tidied_lexically() {
+        for (given, tidy) in [
+            ("scenes/../corpus/x.obj", "corpus/x.obj"),
+            ("./a/./b/../c", "a/c"),
+            ("../up/x", "../up/x"),
+            ("/../x", "/x"),
+            ("a/..", "."),
+            ("a/../../b", "../b"),
+        ] {
+            assert_eq!(tidy_path(Path::new(given)), Path::new(tidy), "{given}");
         }
     }
 

@@ -109,3 +109,23 @@ fn devices_and_oversized_files_are_refused_as_inputs() {
 fn under_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
 }
+
+#[test]
+fn each_warning_is_printed_once_naming_the_tidied_file_and_line_that_holds_it() {
+    let dir = temp_dir("warnings");
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/warn");
+    std::fs::create_dir_all(dir.join("corpus")).unwrap();
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    for file in ["out_of_range_parameters.obj", "known.mtl"] {
+        std::fs::copy(data.join(file), dir.join("corpus").join(file)).unwrap();
+    }
+    let scene = "[camera]\nposition = [0.0, 0.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nobj = \"../corpus/out_of_range_parameters.obj\"\n";
+    std::fs::write(dir.join("scenes/s.toml"), scene).unwrap();
+    // Loading happens before the GPU is asked for, so the warnings appear with or without a device.
+    let o = shadelab(&dir, &["render", "--scene", "scenes/s.toml", "--size", "8x8", "--out", "x.png"]);
+    let err = stderr(&o);
+    assert_eq!(err.matches("Ni 0.2 is outside").count(), 1, "{err}");
+    assert!(err.contains("corpus/known.mtl:3: material \"plastic\": Ni 0.2"), "{err}");
+    assert!(!err.contains("scenes/../"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -68,8 +68,12 @@ pub struct DemoReport {
 
 /// Opens the window and runs until it is closed, the frame count is reached or the script ends.
 pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {
-    let event_loop = EventLoop::new()
-        .context("cannot open a window: no display (set DISPLAY, or run under Xvfb: `xvfb-run shadelab demo`)")?;
+    // winit's message ends with its own source location; keep only its reason.
+    let event_loop = EventLoop::new().map_err(|e| {
+        let text = e.to_string();
+        let reason = text.rsplit_once(": ").map_or(text.as_str(), |(_, r)| r).trim_end_matches('.');
+        anyhow::anyhow!("cannot open a window: {reason} — set DISPLAY, or run under Xvfb: `xvfb-run shadelab demo`")
+    })?;
     let mut app = App::new(options);
     event_loop.run_app(&mut app).context("the window's event loop failed")?;
     if let Some(e) = app.error.take() {

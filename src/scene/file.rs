@@ -264,7 +264,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
         None => None,
         Some(name) if name == "checker" => Some(Arc::new(Texture::builtin_checker())),
         Some(file) => {
-            let p = dir.join(file);
+            let p = crate::util::tidy_path(&dir.join(file));
             match Texture::load_png(&p) {
                 Ok(t) => Some(Arc::new(t)),
                 Err(TextureError::TooLarge(e)) => return Err(e.into()),
@@ -297,7 +297,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             if spec.tessellation.is_some() {
                 return Err("`tessellation` applies to shapes, not OBJ files".to_string().into());
             }
-            let loaded = obj::load_obj(&dir.join(file), normals).map_err(ObjectError::File)?;
+            let loaded = obj::load_obj(&crate::util::tidy_path(&dir.join(file)), normals).map_err(ObjectError::File)?;
             warnings.extend(loaded.warnings);
             let base = default_name(file);
             let many = loaded.parts.len() > 1;

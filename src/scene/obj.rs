@@ -58,19 +58,23 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let mut warnings = Vec::new();
     let mtl_errors = std::cell::RefCell::new(Vec::new());
-    let mtl_dirs = std::cell::RefCell::new(HashMap::new());
+    let mtl_sources = std::cell::RefCell::new(HashMap::new());
     let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
-        let mtl_path = dir.join(mtl);
+        let mtl_path = crate::util::tidy_path(&dir.join(mtl));
         match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
             Ok(mtl_text) => {
-                if let Err(e) = scan_mtl(&mtl_path, &mtl_text) {
-                    mtl_errors.borrow_mut().push(e);
-                    return Err(tobj::LoadError::MaterialParseError);
-                }
+                let lines = match scan_mtl(&mtl_path, &mtl_text) {
+                    Ok(lines) => lines,
+                    Err(e) => {
+                        mtl_errors.borrow_mut().push(e);
+                        return Err(tobj::LoadError::MaterialParseError);
+                    }
+                };
                 let result = tobj::load_mtl_buf(&mut mtl_text.as_bytes());
                 if let Ok((materials, _)) = &result {
                     for m in materials {
-                        mtl_dirs.borrow_mut().insert(m.name.clone(), mtl_path.parent().unwrap_or(&dir).to_path_buf());
+                        let lines = lines.get(&m.name).cloned().unwrap_or_default();
+                        mtl_sources.borrow_mut().insert(m.name.clone(), MtlSource { path: mtl_path.clone(), lines });
                     }
                 }
                 result
@@ -98,7 +102,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
     let materials = materials.unwrap_or_default();
     warnings.extend(unknown_materials(path, &text, &materials));
 
-    let mtl_dirs = mtl_dirs.into_inner();
+    let mtl_sources = mtl_sources.into_inner();
     let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
     let mut parts = Vec::new();
     for model in models {
@@ -126,21 +130,22 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
         let mtl = m.material_id.and_then(|i| materials.get(i));
         let (material, texture) = match mtl {
             Some(mtl) => {
-                let base = mtl_dirs.get(&mtl.name).cloned().unwrap_or_else(|| dir.clone());
-                let material = map_material(path, mtl, &mut warnings);
+                let source = mtl_sources.get(&mtl.name);
+                let base = source.and_then(|s| s.path.parent()).map_or_else(|| dir.clone(), Path::to_path_buf);
+                let material = map_material(source, path, mtl, &mut warnings);
                 let texture = match mtl.diffuse_texture.as_ref() {
                     None => None,
                     Some(t) => {
                         let (file, options) = texture_map(t);
                         if !options.is_empty() {
-                            let at = path.display();
+                            let at = source.map_or(path, |s| &s.path).display();
                             warnings.push(format!(
                                 "{at}: material {:?}: map_Kd options {} are not supported and are ignored",
                                 mtl.name,
                                 options.join(" ")
                             ));
                         }
-                        let tex_path = base.join(file);
+                        let tex_path = crate::util::tidy_path(&base.join(file));
                         if let Some(cached) = textures.get(&tex_path) {
                             cached.clone()
                         } else {
@@ -150,7 +155,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
                                     return Err(SceneError::at(path, None, format!("material {:?}: {e}", mtl.name)));
                                 }
                                 Err(TextureError::Unreadable(e)) => {
-                                    let at = path.display();
+                                    let at = source.map_or(path, |s| &s.path).display();
                                     warnings.push(format!("{at}: material {:?}: {e}; using m_diff", mtl.name));
                                     None
                                 }
@@ -192,9 +197,6 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
             path.display()
         ));
     }
-    for w in &warnings {
-        log::warn!("{w}");
-    }
     Ok(LoadedObj { parts, warnings })
 }
 
@@ -217,11 +219,27 @@ fn build_mesh(m: &tobj::Mesh) -> Mesh {
     Mesh { vertices, indices: m.indices.clone() }
 }
 
-fn map_material(path: &Path, mtl: &tobj::Material, warnings: &mut Vec<String>) -> Material {
+/// Where a material was defined: its MTL file and the line of each keyword in it.
+struct MtlSource {
+    path: PathBuf,
+    lines: HashMap<String, usize>,
+}
+
+fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, warnings: &mut Vec<String>) -> Material {
     let defaults = Material::default();
     let diffuse = mtl.diffuse.map(Vec3::from).unwrap_or(defaults.diffuse);
     let shininess = mtl.shininess.unwrap_or(defaults.shininess);
-    let mut warn = |what: String| warnings.push(format!("{}: material {:?}: {what}", path.display(), mtl.name));
+    // Each warning names the MTL file and the line of the value at fault.
+    let mut warn = |keyword: &str, what: String| {
+        let at = match source {
+            Some(s) => match s.lines.get(keyword) {
+                Some(line) => format!("{}:{line}", s.path.display()),
+                None => s.path.display().to_string(),
+            },
+            None => obj.display().to_string(),
+        };
+        warnings.push(format!("{at}: material {:?}: {what}", mtl.name));
+    };
     let number = |key: &str| mtl.unknown_param.get(key).and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());
     let mut m = Material {
         ambient: mtl.ambient.map(Vec3::from).unwrap_or(diffuse),
@@ -234,20 +252,20 @@ fn map_material(path: &Path, mtl: &tobj::Material, warnings: &mut Vec<String>) -
         normalized: defaults.normalized,
     };
     if !(1.0..=10.0).contains(&m.ior) {
-        warn(format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));
+        warn("Ni", format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));
         m.ior = defaults.ior;
     }
     for (name, value, lo, hi) in
         [("Ns", &mut m.shininess, 0.0, 1.0e4), ("Pr", &mut m.roughness, 0.0, 1.0), ("aniso", &mut m.isotropy, 0.0, 1.0)]
     {
         if !(lo..=hi).contains(value) {
-            warn(format!("{name} gives {value}, outside [{lo}, {hi}]; clamped"));
+            warn(name, format!("{name} gives {value}, outside [{lo}, {hi}]; clamped"));
             *value = value.clamp(lo, hi);
         }
     }
     for (name, c) in [("Ka", &mut m.ambient), ("Kd", &mut m.diffuse), ("Ks", &mut m.specular)] {
         if c.min_element() < 0.0 {
-            warn(format!("{name} {c} has negative components; clamped to 0"));
+            warn(name, format!("{name} {c} has negative components; clamped to 0"));
             *c = c.max(Vec3::ZERO);
         }
     }
@@ -354,7 +372,10 @@ fn texture_map(statement: &str) -> (String, Vec<String>) {
     (words[i..].join(" "), options)
 }
 
-fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
+/// Checks an MTL's numbers; returns, per material, the line of each keyword (for messages).
+fn scan_mtl(path: &Path, text: &str) -> Result<HashMap<String, HashMap<String, usize>>, SceneError> {
+    let mut lines: HashMap<String, HashMap<String, usize>> = HashMap::new();
+    let mut current: Option<String> = None;
     let mut in_material = false;
     for (i, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
@@ -363,9 +384,10 @@ fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
         let err = |message: String| SceneError::at(path, Some(i + 1), message);
         let count = match keyword {
             "newmtl" => {
-                if words.next().is_none() {
+                let Some(name) = words.next() else {
                     return Err(err("`newmtl` needs a material name".into()));
-                }
+                };
+                current = Some(name.to_string());
                 in_material = true;
                 continue;
             }
@@ -375,6 +397,9 @@ fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
         };
         if !in_material {
             return Err(err(format!("`{keyword}` before any `newmtl`")));
+        }
+        if let Some(name) = &current {
+            lines.entry(name.clone()).or_default().insert(keyword.to_string(), i + 1);
         }
         let values: Vec<&str> = words.collect();
         if values.len() < count.min(1) || (count == 3 && values.len() != 1 && values.len() < 3) {
@@ -387,7 +412,7 @@ fn scan_mtl(path: &Path, text: &str) -> Result<(), SceneError> {
             }
         }
     }
-    Ok(())
+    Ok(lines)
 }
 
 #[cfg(test)]
