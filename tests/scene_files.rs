@@ -234,3 +234,30 @@ fn a_byte_order_mark_at_the_start_of_an_obj_or_scene_file_is_ignored() {
     scene::load_scene(&dir.join("bom.toml")).expect("a scene file with a BOM loads");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn one_face_of_many_vertices_loads_in_linear_time() {
+    // A 50,000-gon: its fan triangulation shares one vertex among 49,998 triangles, which the smooth normals
+    // once visited for each of them (quadratic: minutes in a debug build). Linear, it takes well under a second.
+    let dir = std::env::temp_dir().join(format!("shadelab-polygon-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let n = 50_000;
+    let mut text: String = (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+            format!("v {} {} 0\n", a.cos(), a.sin())
+        })
+        .collect();
+    text += &format!("f {}\n", (1..=n).map(|i| i.to_string()).collect::<Vec<_>>().join(" "));
+    std::fs::write(dir.join("polygon.obj"), text).unwrap();
+    let start = std::time::Instant::now();
+    let loaded = obj::load_obj(&dir.join("polygon.obj"), None).expect("the polygon loads");
+    let took = start.elapsed();
+    assert_eq!(loaded.parts[0].mesh.triangle_count(), n as usize - 2);
+    // (Slivers next to vertex 1 are degenerate in f32 and may face either way; nearly all face +Z.)
+    let mesh = &loaded.parts[0].mesh;
+    let off = mesh.vertices.iter().filter(|v| (Vec3::from(v.normal) - Vec3::Z).length() > 1e-3).count();
+    assert!(off * 1000 < mesh.vertices.len(), "{off} of {} normals are not +Z", mesh.vertices.len());
+    assert!(took.as_secs() < 30, "took {took:?}: the normals are quadratic in a vertex's faces again");
+    let _ = std::fs::remove_dir_all(&dir);
+}

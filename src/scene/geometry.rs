@@ -113,17 +113,27 @@ fn smooth_normals(mesh: &Mesh, crease_degrees: f32) -> Mesh {
     let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
     let mut out = Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()) };
     let mut dedupe: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+    // A corner's normal depends only on its position and its own face's normal: computed once per such pair, so
+    // a position shared by many coplanar faces (the centre of a triangulated polygon) costs its corner count
+    // once, not squared. A position shared by more than MANY_CORNERS corners (a cone's apex of distinct faces)
+    // is smoothed over all of them, which bounds the work.
+    const MANY_CORNERS: usize = 1024;
+    let mut memo: HashMap<([u32; 3], [u32; 3]), Vec3> = HashMap::new();
     for t in 0..mesh.triangle_count() {
         for k in 0..3 {
             let index = mesh.indices[3 * t + k];
             let v = &mesh.vertices[index as usize];
+            let group = &corners[&key(v)];
+            let own = if group.len() > MANY_CORNERS { Vec3::ZERO } else { faces[t] };
+            let n = *memo.entry((key(v), own.to_array().map(f32::to_bits))).or_insert_with(|| {
+                group
+                    .iter()
+                    .filter(|(f, _)| own == Vec3::ZERO || faces[*f].dot(own) >= cos_crease - 1e-6)
+                    .map(|&(f, angle)| faces[f] * angle)
+                    .sum::<Vec3>()
+                    .normalize_or_zero()
+            });
             let own = faces[t];
-            let n: Vec3 = corners[&key(v)]
-                .iter()
-                .filter(|(f, _)| own == Vec3::ZERO || faces[*f].dot(own) >= cos_crease - 1e-6)
-                .map(|&(f, angle)| faces[f] * angle)
-                .sum::<Vec3>()
-                .normalize_or_zero();
             let n = if n == Vec3::ZERO { own } else { n };
             let id = *dedupe.entry((index, n.to_array().map(f32::to_bits))).or_insert_with(|| {
                 out.vertices.push(Vertex { normal: n.into(), ..*v });
