@@ -179,7 +179,7 @@ struct ChartArgs {
     #[arg(long, default_value = "chart-results")]
     out: PathBuf,
     /// A small sweep (tessellations 8,32,128 at 320x240, 16-sample reference, 3 frames) to check the command.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["tess", "size", "frames"])]
     quick: bool,
 }
 
@@ -249,8 +249,8 @@ struct DemoArgs {
     /// Samples per pixel (MSAA): 1 = off, or a count the device offers. Default: the scene's `msaa`, else 1.
     #[arg(long, value_parser = parse::<shadelab::render::Samples>)]
     msaa: Option<shadelab::render::Samples>,
-    /// Render this many frames, then exit.
-    #[arg(long)]
+    /// Render this many frames (at least 1), then exit.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     frames: Option<u64>,
     /// With --frames: save the last frame as a PNG.
     #[arg(long, requires = "frames")]
@@ -293,7 +293,7 @@ struct BenchArgs {
     #[arg(long)]
     compare: Option<PathBuf>,
     /// A small, fast sweep (2 variants unless --variants names them, 160x120, 3 frames) to check the command.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["size", "frames", "warmup"])]
     quick: bool,
     /// Sections to run, comma-separated: draw (the timed sweep), creation (pipeline building), capture
     /// (readback and PNG cost). `--only draw` makes a sweep of draws fast.

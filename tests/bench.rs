@@ -99,11 +99,16 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
 #[test]
 fn bad_bench_arguments_are_named() {
     let dir = std::env::temp_dir();
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["bench", "--variants", "phong"], "must be INTERPOLATION/REFLECTION"),
         (&["bench", "--builds", "jit"], "valid: spec, uber, separate, floor"),
         (&["bench", "--tess", "0"], "must be `scene` or 1 to 4096"),
         (&["bench", "--quick", "--compare", "/nonexistent/bench.json"], "cannot read baseline"),
+        // --quick chooses frames and sizes itself: naming them too is refused, not silently overridden.
+        (&["bench", "--quick", "--frames", "2000"], "'--quick' cannot be used with '--frames"),
+        (&["chart", "--quick", "--size", "64x64"], "'--quick' cannot be used with '--size"),
+        (&["demo", "--frames", "0"], "0 is not in 1.."),
+        (&["bench", "--tess", "4096"], "more than the 1024 MiB a mesh may take"),
     ];
     for (args, expected) in cases {
         let out = shadelab(&dir, args);
