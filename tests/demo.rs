@@ -262,3 +262,20 @@ fn keys_retessellate_change_materials_and_move_the_light_like_the_scene_would() 
     assert!(max_diff(&shot, &unedited) > 2, "the keys changed nothing");
     assert!(max_diff(&shot, &expected) <= 2, "the edited frame differs from the edited scene's render");
 }
+
+#[test]
+fn a_failed_start_with_a_resize_first_in_the_script_is_an_error_not_a_panic() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("failed-start");
+    std::fs::write(dir.join("resize.txt"), "resize 320 240\nframes 1\n").unwrap();
+    // No such device: the context fails when the window opens, before any frame; the script's resize follows.
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["demo", "--device", "no-such-gpu", "--script", "resize.txt"])
+        .current_dir(&dir)
+        .env("DISPLAY", &display.name)
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no-such-gpu") && !stderr.contains("panicked"), "{stderr}");
+}

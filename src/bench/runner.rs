@@ -128,25 +128,24 @@ impl Runner {
         let device = self.ctx.device().clone();
         let target = self.targets.iter().find(|t| t.samples == settings.samples).expect("made in measure_many()");
         let gpu = self.gpu.as_ref().expect("load() before measure()");
-        self.commands.begin()?;
-        let cmd = self.commands.raw;
+        let rec = self.commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
-            t.begin(cmd, 0);
+            t.begin(&rec, 0);
         }
         if let Some(q) = &self.statistics {
-            q.begin(cmd);
+            q.begin(&rec);
         }
         let attachments = target.attachments();
-        scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
-        self.pass.record(cmd, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
-        scope::end(&device, cmd, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        scope::begin(&device, &rec, &attachments, scene.background.extend(1.0).to_array());
+        self.pass.record(&rec, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
+        scope::end(&device, &rec, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         if let Some(q) = &self.statistics {
-            q.end(cmd);
+            q.end(&rec);
         }
         if let Some(t) = self.timestamps.as_mut() {
-            t.end(cmd, 0);
+            t.end(&rec, 0);
         }
-        self.commands.end()
+        rec.end()
     }
 }
 

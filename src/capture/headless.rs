@@ -134,13 +134,12 @@ impl HeadlessRenderer {
     fn record(&self, target: &Offscreen, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {
         let device = self.ctx.device();
         let extent = target.extent();
-        self.commands.begin()?;
-        let cmd = self.commands.raw;
+        let rec = self.commands.begin()?;
         let attachments = target.attachments();
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        scope::begin(device, cmd, &attachments, clear);
-        self.pass.record(cmd, &self.scene, &self.gpu, 0, settings, area);
-        scope::end(device, cmd, &attachments, Some(target.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
-        self.commands.end()
+        scope::begin(device, &rec, &attachments, clear);
+        self.pass.record(&rec, &self.scene, &self.gpu, 0, settings, area);
+        scope::end(device, &rec, &attachments, Some(target.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        rec.end()
     }
 }

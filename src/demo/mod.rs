@@ -144,10 +144,11 @@ impl App {
             .with_title("shadelab")
             .with_inner_size(PhysicalSize::new(self.size[0], self.size[1]));
         let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
-        let handles = WindowHandles {
-            display: window.display_handle().context("no display handle")?.as_raw(),
-            window: window.window_handle().context("no window handle")?.as_raw(),
-        };
+        let display = window.display_handle().context("no display handle")?.as_raw();
+        let raw_window = window.window_handle().context("no window handle")?.as_raw();
+        // SAFETY: `Running` keeps the window (its last field, dropped last) until the renderer and context — the
+        // only holders of the surface — are gone; nothing else keeps a clone of the context.
+        let handles = unsafe { WindowHandles::new(display, raw_window) };
         let ctx = Context::new(&ContextOptions {
             validation: self.options.validation,
             device: self.options.device.clone(),
@@ -173,7 +174,8 @@ impl App {
             match step {
                 Step::Frames(n) => self.wait_frames = n,
                 Step::Resize(w, h) => {
-                    let running = self.running.as_ref().expect("started");
+                    // The window may be missing when starting failed; the failure is reported, not this.
+                    let Some(running) = self.running.as_ref() else { return Ok(()) };
                     if w == 0 || h == 0 {
                         // X11 has no 0 × 0 window; hand the demo the size a minimised window reports.
                         self.resized([0, 0]);

@@ -196,7 +196,7 @@ impl WindowRenderer {
         let slot = self.current;
         let device = self.ctx.device().clone();
         let frame = &self.frames[slot];
-        let (fence, acquired, cmd) = (frame.commands.fence(), frame.acquired, frame.commands.raw);
+        let (fence, acquired, cmd) = (frame.commands.fence(), frame.acquired, frame.commands.raw());
         // SAFETY: the fence belongs to this device.
         unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
         if let Some(ms) = self.timestamps.as_mut().and_then(|t| t.read_ms(slot)) {
@@ -210,9 +210,6 @@ impl WindowRenderer {
                 return Ok(Drawn::Rebuilt);
             }
         };
-        // Reset only after a successful acquire, so a failed acquire never leaves the fence unsignalled.
-        // SAFETY: the fence's submission has completed (waited above).
-        unsafe { device.reset_fences(&[fence]) }.ctx("vkResetFences")?;
 
         let extent = swapchain.extent;
         let rects = layout.viewports(extent.width, extent.height);
@@ -248,25 +245,30 @@ impl WindowRenderer {
             multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
             extent,
         };
-        self.frames[slot].commands.begin()?;
+        let rec = self.frames[slot].commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
-            t.begin(cmd, slot);
+            t.begin(&rec, slot);
         }
-        scope::begin(&device, cmd, &attachments, scene.background.extend(1.0).to_array());
+        scope::begin(&device, &rec, &attachments, scene.background.extend(1.0).to_array());
         for (variant, rect) in views.iter().zip(&rects) {
             let settings = self.settings(*variant, terms, space, format);
             let area = vk::Rect2D {
                 offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                 extent: vk::Extent2D { width: rect[2], height: rect[3] },
             };
-            self.pass.record(cmd, scene, &self.gpu, slot, &settings, area);
+            self.pass.record(&rec, scene, &self.gpu, slot, &settings, area);
         }
-        scope::end(&device, cmd, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
+        scope::end(&device, &rec, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
         if let Some(t) = self.timestamps.as_mut() {
-            t.end(cmd, slot);
+            t.end(&rec, slot);
         }
-        self.frames[slot].commands.end()?;
+        rec.end()?;
         let finished = swapchain.render_finished[index as usize];
+        // Reset only now, just before the submit that signals it: a failure anywhere above (acquire, uniform
+        // writes, pipeline builds, the screenshot buffer) leaves it signalled, so the next draw() does not wait
+        // for ever.
+        // SAFETY: the fence's submission has completed (waited above).
+        unsafe { device.reset_fences(&[fence]) }.ctx("vkResetFences")?;
         self.ctx.submit_frame(cmd, acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT, finished, fence)?;
         let rebuild = swapchain.present(index)? || suboptimal;
         self.stats.frames += 1;

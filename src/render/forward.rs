@@ -17,7 +17,8 @@ use crate::shading::{
     Build, InterpSpace, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride, Varyings,
 };
 use crate::vk::{
-    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
+    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording, Result, ShaderModule,
+    Stage, spirv,
 };
 
 /// The depth format of every forward-pass target.
@@ -343,13 +344,14 @@ impl ForwardPass {
     /// [`ForwardPass::prepare`] must have run for these settings.
     pub fn record(
         &self,
-        cmd: vk::CommandBuffer,
+        rec: &Recording<'_>,
         scene: &Scene,
         gpu: &GpuScene,
         frame: usize,
         settings: &DrawSettings,
         viewport: vk::Rect2D,
     ) {
+        let cmd = rec.raw();
         let device = self.ctx.device();
         let vp = vk::Viewport {
             x: viewport.offset.x as f32,

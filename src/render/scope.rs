@@ -6,7 +6,7 @@
 
 use ash::vk;
 
-use crate::vk::subresource_range;
+use crate::vk::{Recording, subresource_range};
 
 /// The images one pass draws into.
 #[derive(Debug, Clone, Copy)]
@@ -35,7 +35,8 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 
 /// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
 /// The source stages order this after any earlier submission's use of the same images.
-pub fn begin(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, clear: [f32; 4]) {
+pub fn begin(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, clear: [f32; 4]) {
+    let cmd = rec.raw();
     let color_barrier = |image| {
         barrier(image, vk::ImageAspectFlags::COLOR)
             .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
@@ -98,11 +99,12 @@ pub fn begin(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, clea
 /// image in `final_layout` (TRANSFER_SRC_OPTIMAL for offscreen targets, PRESENT_SRC_KHR for a swapchain).
 pub fn end(
     device: &ash::Device,
-    cmd: vk::CommandBuffer,
+    rec: &Recording<'_>,
     a: &Attachments,
     readback: Option<vk::Buffer>,
     final_layout: vk::ImageLayout,
 ) {
+    let cmd = rec.raw();
     let color = barrier(a.color, vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
         .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)

@@ -14,8 +14,27 @@ pub struct Commands {
     ctx: Arc<Context>,
     pool: vk::CommandPool,
     fence: vk::Fence,
-    /// The command buffer.
-    pub raw: vk::CommandBuffer,
+    raw: vk::CommandBuffer,
+}
+
+/// Proof that a [`Commands`] buffer is recording: made by [`Commands::begin`], ended by [`Recording::end`]. The
+/// functions that record into a command buffer take one, so none can record into a buffer that is not begun,
+/// already ended, or gone.
+pub struct Recording<'a> {
+    commands: &'a Commands,
+}
+
+impl Recording<'_> {
+    /// The command buffer being recorded, for `vkCmd*` calls.
+    pub fn raw(&self) -> vk::CommandBuffer {
+        self.commands.raw
+    }
+
+    /// Ends the recording.
+    pub fn end(self) -> Result<()> {
+        // SAFETY: begin() started the recording and this token is its only handle, consumed here.
+        unsafe { self.commands.ctx.device().end_command_buffer(self.commands.raw) }.ctx("vkEndCommandBuffer")
+    }
 }
 
 impl Commands {
@@ -58,8 +77,9 @@ impl Commands {
         Ok(Self { ctx: ctx.clone(), pool, fence, raw })
     }
 
-    /// Resets the buffer and begins a one-time-submit recording; its previous submission must have completed.
-    pub fn begin(&self) -> Result<()> {
+    /// Resets the buffer and begins a one-time-submit recording; its previous submission must have completed
+    /// (the owner waits on [`Commands::fence`] first).
+    pub fn begin(&self) -> Result<Recording<'_>> {
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: the caller waited for the previous submission, so the buffer is not in use.
         unsafe {
@@ -67,14 +87,14 @@ impl Commands {
                 .device()
                 .reset_command_buffer(self.raw, vk::CommandBufferResetFlags::empty())
                 .ctx("vkResetCommandBuffer")?;
-            self.ctx.device().begin_command_buffer(self.raw, &begin).ctx("vkBeginCommandBuffer")
+            self.ctx.device().begin_command_buffer(self.raw, &begin).ctx("vkBeginCommandBuffer")?;
         }
+        Ok(Recording { commands: self })
     }
 
-    /// Ends the recording.
-    pub fn end(&self) -> Result<()> {
-        // SAFETY: begin() started the recording.
-        unsafe { self.ctx.device().end_command_buffer(self.raw) }.ctx("vkEndCommandBuffer")
+    /// The command buffer, to submit once its recording has ended.
+    pub fn raw(&self) -> vk::CommandBuffer {
+        self.raw
     }
 }
 

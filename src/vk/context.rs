@@ -99,7 +99,7 @@ impl Context {
     /// Opens the selected device with a graphics queue, the allocator and the pipeline cache.
     pub fn new(options: &ContextOptions) -> Result<Arc<Self>> {
         let surface_extensions = match options.window {
-            Some(w) => Surface::required_extensions(w.display)?,
+            Some(w) => Surface::required_extensions(w.display())?,
             None => &[],
         };
         let instance = Instance::new(options.validation, surface_extensions)?;
@@ -175,12 +175,35 @@ impl Context {
         };
         let cache_data =
             options.pipeline_cache.as_deref().map(|p| pipeline_cache::read(p, &properties)).unwrap_or_default();
-        let pipeline_cache = pipeline_cache::create(&device, &cache_data)?;
+        // From here a failure must undo what was made: the allocator, the cache, then the device (as Drop does).
+        let undo = |allocator: Allocator, cache: Option<vk::PipelineCache>| {
+            drop(allocator);
+            // SAFETY: nothing else was made from the device; the cache (if any) is unused.
+            unsafe {
+                if let Some(cache) = cache {
+                    device.destroy_pipeline_cache(cache, None);
+                }
+                device.destroy_device(None);
+            }
+        };
+        let pipeline_cache = match pipeline_cache::create(&device, &cache_data) {
+            Ok(c) => c,
+            Err(e) => {
+                undo(allocator, None);
+                return Err(e);
+            }
+        };
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
             .flags(vk::CommandPoolCreateFlags::TRANSIENT | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: device is valid.
-        let pool = unsafe { device.create_command_pool(&pool_info, None) }.ctx("vkCreateCommandPool")?;
+        let pool = match unsafe { device.create_command_pool(&pool_info, None) }.ctx("vkCreateCommandPool") {
+            Ok(p) => p,
+            Err(e) => {
+                undo(allocator, Some(pipeline_cache));
+                return Err(e);
+            }
+        };
         let ctx = Self {
             info,
             properties,

@@ -18,7 +18,7 @@ mod swapchain;
 mod sync;
 
 pub use buffer::Buffer;
-pub use commands::Commands;
+pub use commands::{Commands, Recording};
 pub use context::{Context, ContextOptions, DeviceLimits, DeviceSelector};
 pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};

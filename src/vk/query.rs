@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::commands::Recording;
 use super::context::Context;
 use super::error::{Result, VkResultExt};
 
@@ -45,7 +46,8 @@ impl TimestampPool {
     }
 
     /// Records the reset and the begin timestamp of `slot` (at the top of the pipe, which does not flush).
-    pub fn begin(&mut self, cmd: vk::CommandBuffer, slot: usize) {
+    pub fn begin(&mut self, rec: &Recording<'_>, slot: usize) {
+        let cmd = rec.raw();
         // SAFETY: cmd is recording outside a render pass; the slot's previous results were read after its fence.
         unsafe {
             self.ctx.device().cmd_reset_query_pool(cmd, self.raw, 2 * slot as u32, 2);
@@ -59,7 +61,8 @@ impl TimestampPool {
     }
 
     /// Records the end timestamp of `slot`, after all the frame's work.
-    pub fn end(&mut self, cmd: vk::CommandBuffer, slot: usize) {
+    pub fn end(&mut self, rec: &Recording<'_>, slot: usize) {
+        let cmd = rec.raw();
         // SAFETY: cmd is recording; begin() reset this query in the same command buffer.
         unsafe {
             self.ctx.device().cmd_write_timestamp2(
@@ -150,7 +153,8 @@ impl StatisticsQuery {
     }
 
     /// Resets and begins the query (outside a rendering scope).
-    pub fn begin(&self, cmd: vk::CommandBuffer) {
+    pub fn begin(&self, rec: &Recording<'_>) {
+        let cmd = rec.raw();
         // SAFETY: cmd is recording; the previous result was read after its fence.
         unsafe {
             self.ctx.device().cmd_reset_query_pool(cmd, self.raw, 0, 1);
@@ -159,7 +163,8 @@ impl StatisticsQuery {
     }
 
     /// Ends the query.
-    pub fn end(&self, cmd: vk::CommandBuffer) {
+    pub fn end(&self, rec: &Recording<'_>) {
+        let cmd = rec.raw();
         // SAFETY: begin() was recorded earlier in this command buffer.
         unsafe { self.ctx.device().cmd_end_query(cmd, self.raw, 0) };
     }

@@ -6,13 +6,29 @@ use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 use super::error::{Result, VkResultExt};
 use super::instance::Instance;
 
-/// The raw handles of a window to present to.
+/// The raw handles of a window to present to. Only [`WindowHandles::new`], which is unsafe, makes them: holding
+/// one is the promise that the window outlives every surface (and context) made from it, so the safe functions
+/// that take them need no further care.
 #[derive(Debug, Clone, Copy)]
 pub struct WindowHandles {
+    display: RawDisplayHandle,
+    window: RawWindowHandle,
+}
+
+impl WindowHandles {
+    /// Handles of a live window on `display`.
+    ///
+    /// # Safety
+    /// The window and its display connection must stay alive until every [`Surface`] and context made from these
+    /// handles has been dropped.
+    pub unsafe fn new(display: RawDisplayHandle, window: RawWindowHandle) -> Self {
+        Self { display, window }
+    }
+
     /// The display connection (X11, Wayland…).
-    pub display: RawDisplayHandle,
-    /// The window.
-    pub window: RawWindowHandle,
+    pub fn display(&self) -> RawDisplayHandle {
+        self.display
+    }
 }
 
 /// A `VkSurfaceKHR` and its loader.
@@ -29,9 +45,9 @@ impl Surface {
         ash_window::enumerate_required_extensions(display).ctx("vkEnumerateInstanceExtensionProperties (surface)")
     }
 
-    /// Creates the surface of `window`; the window must outlive it.
+    /// Creates the surface of `window` (which outlives it: [`WindowHandles::new`]).
     pub fn new(instance: &Instance, window: WindowHandles) -> Result<Self> {
-        // SAFETY: the handles come from a live winit window that the demo keeps until the context is dropped.
+        // SAFETY: WindowHandles::new's contract: the window outlives this surface.
         let raw = unsafe {
             ash_window::create_surface(instance.entry(), instance.raw(), window.display, window.window, None)
         }
