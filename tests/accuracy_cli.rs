@@ -1,5 +1,7 @@
 //! `reference`, `compare`, `chart` and `auto` as a user runs them, including their bad input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -27,13 +29,9 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-fn under_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
-}
-
 fn has_device(dir: &Path) -> bool {
     let ok = shadelab(dir, &["devices"]).status.success();
-    assert!(ok || !under_ci(), "CI=true but `shadelab devices` finds no Vulkan device");
+    assert!(ok || !common::under_ci(), "CI=true but `shadelab devices` finds no Vulkan device");
     ok
 }
 

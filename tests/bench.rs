@@ -2,6 +2,8 @@
 //! finite positive times, statistics where the device has them, creation and capture numbers; `--compare`
 //! reads it back. Timing values themselves are not asserted.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -18,7 +20,7 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
     std::fs::create_dir_all(&dir).unwrap();
     let devices = shadelab(&dir, &["devices"]);
     if !devices.status.success() {
-        assert!(std::env::var("CI").is_err(), "CI=true but there is no Vulkan device");
+        assert!(!common::under_ci(), "CI=true but there is no Vulkan device");
         return eprintln!("skipping: no Vulkan device");
     }
     let variants = "phong/cook-torrance,gouraud/phong,flat/schlick";

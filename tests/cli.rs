@@ -1,5 +1,7 @@
 //! The binary as a user runs it: defaults, bad arguments, unwritable outputs, a machine without Vulkan.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -23,7 +25,7 @@ fn stderr(o: &Output) -> String {
 /// Whether the machine has a Vulkan device (GPU-dependent checks are skipped without one outside CI).
 fn has_device(dir: &Path) -> bool {
     let ok = shadelab(dir, &["devices"]).status.success();
-    assert!(ok || std::env::var("CI").is_err(), "CI=true but `shadelab devices` finds no Vulkan device");
+    assert!(ok || !common::under_ci(), "CI=true but `shadelab devices` finds no Vulkan device");
     ok
 }
 

@@ -34,10 +34,6 @@ impl Drop for Display {
     }
 }
 
-fn under_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
-}
-
 /// The session's display, or a new Xvfb that picks a free display number itself (`-displayfd`), so parallel
 /// tests never share (and kill) one server.
 fn display() -> Option<Display> {
@@ -52,7 +48,7 @@ fn display() -> Option<Display> {
     let mut server = match spawned {
         Ok(s) => s,
         Err(e) => {
-            assert!(!under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
+            assert!(!common::under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
             eprintln!("skipping: no DISPLAY and no Xvfb ({e})");
             return None;
         }
@@ -66,7 +62,7 @@ fn display() -> Option<Display> {
         None => {
             let _ = server.kill();
             let _ = server.wait();
-            assert!(!under_ci(), "CI=true but Xvfb did not start");
+            assert!(!common::under_ci(), "CI=true but Xvfb did not start");
             eprintln!("skipping: Xvfb did not start");
             None
         }

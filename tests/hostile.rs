@@ -2,6 +2,8 @@
 //! files are refused and left as they were, a scene's name never leads outside the working folder, and devices
 //! or oversized files as inputs are errors rather than endless reads.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -64,7 +66,7 @@ fn a_scene_name_never_leads_outside_the_working_folder() {
     let work = dir.join("a").join("b");
     std::fs::create_dir_all(&work).unwrap();
     if !shadelab(&work, &["devices"]).status.success() {
-        assert!(!under_ci(), "CI=true but no Vulkan device");
+        assert!(!common::under_ci(), "CI=true but no Vulkan device");
         return;
     }
     for name in ["../../escaped", "/tmp/abs-x"] {
@@ -104,10 +106,6 @@ fn devices_and_oversized_files_are_refused_as_inputs() {
     big.set_len(5 << 20).unwrap();
     refused(&shadelab(&dir, &["render", "--scene", "big.toml", "--size", "8x8"]), "larger than the 4 MiB");
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-fn under_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! The zero-validation-messages check can fail: an invalid call is counted.
 
+mod common;
+
 use ash::vk;
 use shadelab::vk::{Context, ContextOptions};
 
@@ -7,11 +9,11 @@ use shadelab::vk::{Context, ContextOptions};
 fn an_invalid_call_is_counted_as_a_validation_error() {
     let ctx = match Context::new(&ContextOptions { validation: true, ..Default::default() }) {
         Ok(ctx) => ctx,
-        Err(e) if std::env::var("CI").is_ok() => panic!("CI=true but no Vulkan device: {e}"),
+        Err(e) if common::under_ci() => panic!("CI=true but no Vulkan device: {e}"),
         Err(e) => return eprintln!("skipping GPU test: {e}"),
     };
     let Some(counts) = ctx.message_counts() else {
-        assert!(std::env::var("CI").is_err(), "CI=true but the validation layer is missing");
+        assert!(!common::under_ci(), "CI=true but the validation layer is missing");
         return eprintln!("skipping: no validation layer");
     };
     assert_eq!(counts.total(), 0);

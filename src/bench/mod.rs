@@ -126,12 +126,21 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
     let counts = ctx.message_counts();
     drop(runner);
     drop(ctx);
-    let creation = if options.creation { Some(creation(options)?) } else { None };
-    let capture = capture(options)?;
+    // Each section has its own context; the validation messages of all three count.
+    let mut messages = counts.map_or(0, |c| c.total());
+    let creation = if options.creation {
+        let (creation, m) = creation(options)?;
+        messages += m;
+        Some(creation)
+    } else {
+        None
+    };
+    let (capture, m) = capture(options)?;
+    messages += m;
     log::info!("bench took {:.1} s", started.elapsed().as_secs_f64());
     let ratios = ratios(&rows);
     let report = Report { schema: SCHEMA.into(), meta, rows, ratios, creation, capture };
-    Ok((report, counts.map_or(0, |c| c.total())))
+    Ok((report, messages))
 }
 
 fn row(sample: &Sample, variant: String, build: Build, tess: &str, size: (u32, u32), triangles: u64) -> Row {
@@ -186,38 +195,45 @@ fn meta(ctx: &Context, options: &BenchOptions, timestamps: bool) -> Meta {
 }
 
 /// Builds the 15 spec pipelines with an empty cache, saves the cache, then builds them again in a new context
-/// that loads it.
-fn creation(options: &BenchOptions) -> anyhow::Result<Creation> {
+/// that loads it; returns the numbers and the validation messages of both contexts.
+fn creation(options: &BenchOptions) -> anyhow::Result<(Creation, u32)> {
     let path = std::env::temp_dir().join(format!("shadelab-bench-cache-{}.bin", std::process::id()));
     let _ = std::fs::remove_file(&path);
-    let build = |path: &Path| -> anyhow::Result<(f64, usize)> {
+    let build = |path: &Path| -> anyhow::Result<(f64, usize, u32)> {
         let ctx = Context::new(&ContextOptions {
             validation: options.validation,
             device: options.device.clone(),
             pipeline_cache: Some(path.to_path_buf()),
             window: None,
         })?;
+        let counts = ctx.message_counts();
         let mut pass = crate::render::ForwardPass::new(&ctx)?;
         pass.prepare_all(&options.scene, crate::capture::TargetFormat::Srgb8.vk(), crate::render::Samples::ONE)?;
-        Ok((pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count()))
+        let (ms, pipelines) = (pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count());
+        drop(pass);
+        drop(ctx);
+        Ok((ms, pipelines, counts.map_or(0, |c| c.total())))
     };
-    let (cold_ms, pipelines) = build(&path)?;
+    let (cold_ms, pipelines, cold_messages) = build(&path)?;
     let cache_bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
-    let (warm_ms, _) = build(&path)?;
+    let (warm_ms, _, warm_messages) = build(&path)?;
     let _ = std::fs::remove_file(&path);
-    Ok(Creation { pipelines, cold_ms, warm_ms, warm_over_cold: warm_ms / cold_ms, cache_bytes })
+    let creation = Creation { pipelines, cold_ms, warm_ms, warm_over_cold: warm_ms / cold_ms, cache_bytes };
+    Ok((creation, cold_messages + warm_messages))
 }
 
-/// Frames per second of rendering alone, with readback, and with PNG encoding too.
-fn capture(options: &BenchOptions) -> anyhow::Result<Vec<CaptureRow>> {
+/// Frames per second of rendering alone, with readback, and with PNG encoding too; and the context's validation
+/// messages.
+fn capture(options: &BenchOptions) -> anyhow::Result<(Vec<CaptureRow>, u32)> {
     if options.capture_sizes.is_empty() {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), 0));
     }
     let ctx = Context::new(&ContextOptions {
         validation: options.validation,
         device: options.device.clone(),
         ..Default::default()
     })?;
+    let counts = ctx.message_counts();
     let mut runner = Runner::new(&ctx)?;
     runner.load(&options.scene)?;
     let mut renderer = HeadlessRenderer::new(&ctx, options.scene.clone())?;
@@ -248,7 +264,10 @@ fn capture(options: &BenchOptions) -> anyhow::Result<Vec<CaptureRow>> {
             readback_share: ((readback_ms - render_ms) / readback_ms).max(0.0),
         });
     }
-    Ok(rows)
+    drop(renderer);
+    drop(runner);
+    drop(ctx);
+    Ok((rows, counts.map_or(0, |c| c.total())))
 }
 
 /// Writes `bench.json` and `bench.csv` into `dir` (atomically) and returns their paths.

@@ -110,14 +110,14 @@ impl Runner {
                 let cpu = start.elapsed();
                 self.commands.wait()?;
                 let wall = start.elapsed();
-                let gpu_ms = self.timestamps.as_mut().and_then(|t| t.read_ms(0));
+                let gpu_ms = self.timestamps.as_mut().map(|t| t.read_ms(0)).transpose()?.flatten();
                 if round >= warmup {
                     sample.cpu_ms.push(cpu.as_secs_f64() * 1e3);
                     sample.wall_ms.push(wall.as_secs_f64() * 1e3);
                     sample.gpu_ms.extend(gpu_ms);
                 }
                 if round + 1 == warmup + frames {
-                    sample.stats = self.statistics.as_ref().and_then(StatisticsQuery::read);
+                    sample.stats = self.statistics.as_ref().map(StatisticsQuery::read).transpose()?;
                 }
             }
         }

@@ -199,7 +199,7 @@ impl WindowRenderer {
         let (fence, acquired, cmd) = (frame.commands.fence(), frame.acquired, frame.commands.raw());
         // SAFETY: the fence belongs to this device.
         unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
-        if let Some(ms) = self.timestamps.as_mut().and_then(|t| t.read_ms(slot)) {
+        if let Some(ms) = self.timestamps.as_mut().map(|t| t.read_ms(slot)).transpose()?.flatten() {
             self.stats.gpu_ms = Some(ms);
         }
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");

@@ -124,7 +124,7 @@ impl Context {
         if properties.api_version < vk::API_VERSION_1_3 {
             return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.3".into() });
         }
-        let queue_family = graphics_queue_family(&instance, physical, surface.as_ref()).ok_or_else(|| {
+        let queue_family = graphics_queue_family(&instance, physical, surface.as_ref())?.ok_or_else(|| {
             let missing =
                 if surface.is_some() { "a graphics queue that presents to the window" } else { "a graphics queue" };
             Error::Unsupported { device: info.name.clone(), missing: missing.into() }
@@ -427,13 +427,23 @@ fn select(
     })
 }
 
-fn graphics_queue_family(instance: &Instance, physical: vk::PhysicalDevice, surface: Option<&Surface>) -> Option<u32> {
+fn graphics_queue_family(
+    instance: &Instance,
+    physical: vk::PhysicalDevice,
+    surface: Option<&Surface>,
+) -> Result<Option<u32>> {
     // SAFETY: physical comes from this instance.
     let families = unsafe { instance.raw.get_physical_device_queue_family_properties(physical) };
-    (0..families.len() as u32).find(|&i| {
-        families[i as usize].queue_flags.contains(vk::QueueFlags::GRAPHICS)
-            && surface.is_none_or(|s| s.supports(physical, i))
-    })
+    for i in 0..families.len() as u32 {
+        let presents = match surface {
+            Some(s) => s.supports(physical, i)?,
+            None => true,
+        };
+        if families[i as usize].queue_flags.contains(vk::QueueFlags::GRAPHICS) && presents {
+            return Ok(Some(i));
+        }
+    }
+    Ok(None)
 }
 
 fn check_features(instance: &Instance, physical: vk::PhysicalDevice, info: &DeviceInfo) -> Result<()> {

@@ -75,10 +75,11 @@ impl TimestampPool {
         self.written[slot] = true;
     }
 
-    /// The GPU time of `slot`'s last frame in milliseconds; call after its fence signalled.
-    pub fn read_ms(&mut self, slot: usize) -> Option<f64> {
+    /// The GPU time of `slot`'s last frame in milliseconds (`None` before the slot's first frame); call after its
+    /// fence signalled. A driver error is an error, not a missing time.
+    pub fn read_ms(&mut self, slot: usize) -> Result<Option<f64>> {
         if !self.written[slot] {
-            return None;
+            return Ok(None);
         }
         let mut ticks = [0u64; 2];
         // SAFETY: both queries were written by a submission whose fence has signalled.
@@ -90,9 +91,9 @@ impl TimestampPool {
                 vk::QueryResultFlags::TYPE_64,
             )
         };
-        result.ok()?;
+        result.ctx("vkGetQueryPoolResults (timestamps)")?;
         let elapsed = (ticks[1] & self.valid_mask).wrapping_sub(ticks[0] & self.valid_mask) & self.valid_mask;
-        Some(elapsed as f64 * self.period_ns / 1e6)
+        Ok(Some(elapsed as f64 * self.period_ns / 1e6))
     }
 }
 
@@ -169,17 +170,17 @@ impl StatisticsQuery {
         unsafe { self.ctx.device().cmd_end_query(cmd, self.raw, 0) };
     }
 
-    /// The counts; call after the submission's fence.
-    pub fn read(&self) -> Option<PipelineStats> {
+    /// The counts; call after the submission's fence. A driver error is an error, not missing counts.
+    pub fn read(&self) -> Result<PipelineStats> {
         // One query whose result is six counters (ash takes one array element per query).
         let mut results = [[0u64; 6]; 1];
         // SAFETY: the query was ended by a submission whose fence has signalled.
         let result = unsafe {
             self.ctx.device().get_query_pool_results(self.raw, 0, &mut results, vk::QueryResultFlags::TYPE_64)
         };
-        result.ok()?;
+        result.ctx("vkGetQueryPoolResults (pipeline statistics)")?;
         let v = results[0];
-        Some(PipelineStats {
+        Ok(PipelineStats {
             input_primitives: v[0],
             vertex_invocations: v[1],
             geometry_invocations: v[2],

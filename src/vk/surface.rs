@@ -55,10 +55,12 @@ impl Surface {
         Ok(Self { loader: ash::khr::surface::Instance::new(instance.entry(), instance.raw()), raw })
     }
 
-    /// Whether queue family `family` of `physical` can present to this surface.
-    pub fn supports(&self, physical: vk::PhysicalDevice, family: u32) -> bool {
+    /// Whether queue family `family` of `physical` can present to this surface (a driver error is an error, not
+    /// a "no").
+    pub fn supports(&self, physical: vk::PhysicalDevice, family: u32) -> Result<bool> {
         // SAFETY: physical and the surface come from the same instance.
-        unsafe { self.loader.get_physical_device_surface_support(physical, family, self.raw) }.unwrap_or(false)
+        unsafe { self.loader.get_physical_device_surface_support(physical, family, self.raw) }
+            .ctx("vkGetPhysicalDeviceSurfaceSupportKHR")
     }
 }
 
