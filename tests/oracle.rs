@@ -4,7 +4,8 @@
 mod common;
 
 use common::{
-    Aovs, TOLERANCE, barycentric, default_renderer, display, display_error, dvec3, object_at, render, with_gpu,
+    Aovs, LINEAR_TOLERANCE, TOLERANCE, barycentric, default_renderer, display, display_error, dvec3, linear_error,
+    object_at, render, with_gpu,
 };
 use glam::{DVec3, Vec4Swizzles};
 use shadelab::capture::FloatImage;
@@ -141,7 +142,9 @@ fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
                 );
             }
             assert!(faces.len() > 100, "{reflection}: only {} triangles visible", faces.len());
-            for ((object, t), gpu) in faces {
+            let mut brightest = 0.0f64;
+            for ((object, t), gpu) in &faces {
+                let (object, t, gpu) = (*object, *t, *gpu);
                 let mesh = &scene.objects[object].mesh;
                 let idx = &mesh.indices[3 * t..3 * t + 3];
                 let mean = idx.iter().map(|&v| colors[object][v as usize]).sum::<DVec3>() / 3.0;
@@ -150,6 +153,16 @@ fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
                     err <= TOLERANCE,
                     "{reflection}: triangle {t} of object {object} is {gpu:?}, mean {mean} (error {err:.4})"
                 );
+                let linear = linear_error(gpu, mean);
+                assert!(
+                    linear <= LINEAR_TOLERANCE,
+                    "{reflection}: triangle {t}: {gpu:?} vs {mean} unclamped ({linear:.4})"
+                );
+                brightest = brightest.max(mean.max_element());
+            }
+            // The unclamped check sees what the display check cannot: faces brighter than white.
+            if matches!(reflection, Reflection::Phong | Reflection::BlinnPhong) {
+                assert!(brightest > 1.0, "{reflection}: no face above 1.0 (brightest {brightest}) to check unclamped");
             }
         }
     });
@@ -166,7 +179,7 @@ fn gouraud_pixels_blend_the_oracle_vertex_colours_and_match_them_at_vertices() {
             let img = render(&mut r, Variant::new(Interpolation::Gouraud, reflection), Output::Shade, Terms::ALL, SIZE);
             let colors: Vec<_> =
                 scene.objects.iter().map(|o| oracle::vertex_colors(&env, o, reflection, Terms::ALL)).collect();
-            let (mut checked, mut near_vertex) = (0, 0);
+            let (mut checked, mut near_vertex, mut worst_linear, mut brightest) = (0, 0, 0.0f64, 0.0f64);
             for (i, object) in a.covered() {
                 let t = a.primitive.pixels[i][0] as usize;
                 let o = &scene.objects[object];
@@ -184,6 +197,14 @@ fn gouraud_pixels_blend_the_oracle_vertex_colours_and_match_them_at_vertices() {
                     "{reflection}: pixel {i} is {:?}, blend {expected} (error {err:.4})",
                     img.pixels[i]
                 );
+                let linear = linear_error(img.pixels[i], expected);
+                worst_linear = worst_linear.max(linear);
+                brightest = brightest.max(expected.max_element());
+                assert!(
+                    linear <= LINEAR_TOLERANCE,
+                    "{reflection}: pixel {i} is {:?}, blend {expected} unclamped (error {linear:.4})",
+                    img.pixels[i]
+                );
                 if b.max_element() > 0.97 {
                     let vertex = [ca, cb, cc][b.to_array().iter().position(|&w| w > 0.97).unwrap()];
                     let err = display_error(img.pixels[i], vertex);
@@ -197,6 +218,10 @@ fn gouraud_pixels_blend_the_oracle_vertex_colours_and_match_them_at_vertices() {
                 checked += 1;
             }
             assert!(checked > 5000 && near_vertex > 20, "{reflection}: {checked} pixels, {near_vertex} at vertices");
+            eprintln!("gouraud/{reflection}: worst unclamped error {worst_linear:.2e}, brightest {brightest:.3}");
+            if matches!(reflection, Reflection::Phong | Reflection::BlinnPhong) {
+                assert!(brightest > 1.0, "{reflection}: no pixel above 1.0 (brightest {brightest}) to check unclamped");
+            }
         }
     });
 }

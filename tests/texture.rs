@@ -6,7 +6,10 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{Aovs, TOLERANCE, barycentric, display, display_error, dvec3, object_at, render, with_gpu};
+use common::{
+    Aovs, LINEAR_TOLERANCE, TOLERANCE, barycentric, display, display_error, dvec3, linear_error, object_at, render,
+    with_gpu,
+};
 use glam::{DVec2, DVec3, Mat4, Vec3};
 use shadelab::capture::HeadlessRenderer;
 use shadelab::scene::{Material, Object, Scene, Shape, Texture, srgb_to_linear};
@@ -75,7 +78,7 @@ fn textured_renders_match_the_oracle_for_every_interpolation() {
                 scene.objects.iter().map(|o| oracle::vertex_light(&env, o, reflection, Terms::ALL)).collect();
             for &interpolation in Interpolation::ALL {
                 let img = render(&mut r, Variant::new(interpolation, reflection), Output::Shade, Terms::ALL, SIZE);
-                let mut checked = 0;
+                let (mut checked, mut worst, mut brightest) = (0, 0.0f64, 0.0f64);
                 for (i, p) in a.position.pixels.iter().enumerate() {
                     let Some(object) = object_at(p[3]) else { continue };
                     let o = &scene.objects[object];
@@ -106,9 +109,18 @@ fn textured_renders_match_the_oracle_for_every_interpolation() {
                         "{interpolation}/{reflection}: pixel {i} {:?}, oracle {expected}",
                         img.pixels[i]
                     );
+                    let linear = linear_error(img.pixels[i], expected);
+                    assert!(
+                        linear <= LINEAR_TOLERANCE,
+                        "{interpolation}/{reflection}: pixel {i} {:?}, oracle {expected} unclamped ({linear:.2e})",
+                        img.pixels[i]
+                    );
+                    worst = worst.max(linear);
+                    brightest = brightest.max(expected.max_element());
                     checked += 1;
                 }
                 assert!(checked > 3000, "{interpolation}/{reflection}: only {checked} pixels");
+                eprintln!("{interpolation}/{reflection}: worst unclamped {worst:.2e}, brightest {brightest:.3}");
             }
         }
     });

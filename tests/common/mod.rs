@@ -65,6 +65,16 @@ pub fn display(c: f64) -> f64 {
     f64::from(linear_to_srgb(c as f32))
 }
 
+/// Tolerance of the unclamped comparison: per channel, |GPU − oracle| ≤ this × max(1, |oracle|) in linear light
+/// (f32 against f64: the flat and Gouraud tests measure under 5e-6).
+pub const LINEAR_TOLERANCE: f64 = 1e-4;
+
+/// The largest per-channel difference in linear light, unclamped, relative above 1: what a display comparison
+/// cannot see in highlights brighter than white.
+pub fn linear_error(gpu: [f32; 4], oracle: DVec3) -> f64 {
+    (0..3).map(|i| (f64::from(gpu[i]) - oracle[i]).abs() / oracle[i].abs().max(1.0)).fold(0.0, f64::max)
+}
+
 /// The largest per-channel difference of two linear colours in the display domain.
 pub fn display_error(gpu: [f32; 4], oracle: glam::DVec3) -> f64 {
     (0..3).map(|i| (display(f64::from(gpu[i])) - display(oracle[i])).abs()).fold(0.0, f64::max)
