@@ -11,6 +11,7 @@ pub mod capture;
 pub mod cli;
 pub mod demo;
 pub mod gallery;
+pub mod image;
 pub mod render;
 pub mod scene;
 pub mod shading;

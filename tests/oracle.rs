@@ -129,8 +129,7 @@ fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
         let primitive = render(&mut r, Variant::default(), Output::Primitive, Terms::ALL, SIZE);
         for &reflection in Reflection::ALL {
             let img = render(&mut r, Variant::new(Interpolation::Flat, reflection), Output::Shade, Terms::ALL, SIZE);
-            let colors: Vec<_> =
-                scene.objects.iter().map(|o| oracle::vertex_colors(&env, o, reflection, Terms::ALL)).collect();
+            let colors: Vec<_> = scene.objects.iter().map(|o| o.vertex_colors(&env, reflection, Terms::ALL)).collect();
             let mut faces = std::collections::HashMap::new();
             for (i, p) in primitive.pixels.iter().enumerate() {
                 let Some(object) = object_at(p[1]) else { continue };
@@ -177,14 +176,13 @@ fn gouraud_pixels_blend_the_oracle_vertex_colours_and_match_them_at_vertices() {
         let a = aovs(&mut r);
         for &reflection in Reflection::ALL {
             let img = render(&mut r, Variant::new(Interpolation::Gouraud, reflection), Output::Shade, Terms::ALL, SIZE);
-            let colors: Vec<_> =
-                scene.objects.iter().map(|o| oracle::vertex_colors(&env, o, reflection, Terms::ALL)).collect();
+            let colors: Vec<_> = scene.objects.iter().map(|o| o.vertex_colors(&env, reflection, Terms::ALL)).collect();
             let (mut checked, mut near_vertex, mut worst_linear, mut brightest) = (0, 0, 0.0f64, 0.0f64);
             for (i, object) in a.covered() {
                 let t = a.primitive.pixels[i][0] as usize;
                 let o = &scene.objects[object];
                 let idx = &o.mesh.indices[3 * t..3 * t + 3];
-                let [pa, pb, pc] = [0, 1, 2].map(|k| oracle::world_vertex(o, idx[k] as usize).position);
+                let [pa, pb, pc] = [0, 1, 2].map(|k| o.world_vertex(idx[k] as usize).position);
                 let b = barycentric(dvec3(a.position.pixels[i]), pa, pb, pc);
                 // The interpolated position carries llvmpipe's f32 interpolation error (~1e-4 world units), a few
                 // thousandths in barycentrics on these small triangles.

@@ -74,8 +74,7 @@ fn textured_renders_match_the_oracle_for_every_interpolation() {
         let mut r = HeadlessRenderer::new(ctx, scene.clone()).unwrap();
         let a = aovs(&mut r);
         for &reflection in [Reflection::Phong, Reflection::CookTorrance].iter() {
-            let lights: Vec<_> =
-                scene.objects.iter().map(|o| oracle::vertex_light(&env, o, reflection, Terms::ALL)).collect();
+            let lights: Vec<_> = scene.objects.iter().map(|o| o.vertex_light(&env, reflection, Terms::ALL)).collect();
             for &interpolation in Interpolation::ALL {
                 let img = render(&mut r, Variant::new(interpolation, reflection), Output::Shade, Terms::ALL, SIZE);
                 let (mut checked, mut worst, mut brightest) = (0, 0.0f64, 0.0f64);
@@ -94,7 +93,7 @@ fn textured_renders_match_the_oracle_for_every_interpolation() {
                             oracle::Lit { base: mean(|l| l.base), specular: mean(|l| l.specular) }
                         }
                         Interpolation::Gouraud => {
-                            let [pa, pb, pc] = corners.map(|c| oracle::world_vertex(o, c).position);
+                            let [pa, pb, pc] = corners.map(|c| o.world_vertex(c).position);
                             let b = barycentric(dvec3(*p), pa, pb, pc);
                             let blend = |f: fn(&oracle::Lit) -> DVec3| {
                                 corners.iter().zip(b.to_array()).map(|(&c, w)| f(&lights[object][c]) * w).sum::<DVec3>()

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::Difference;
-use crate::capture::{FloatImage, Rgba8Image};
+use crate::image::{FloatImage, Rgba8Image};
 
 /// Compares `actual` with the PNG at `golden`; mean FLIP must be at most `max_flip`. On failure writes
 /// `<name>-actual.png` (and, when the sizes agree, `<name>-difference.png`) into `failures` and says what failed.

@@ -5,7 +5,7 @@
 use anyhow::bail;
 
 use super::ObjectMap;
-use crate::capture::{FloatImage, Rgba8Image};
+use crate::image::{FloatImage, Rgba8Image};
 
 /// The errors of one set of pixels.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

@@ -8,7 +8,7 @@ use anyhow::{Context as _, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::capture::Rgba8Image;
+use crate::image::Rgba8Image;
 use crate::shading::{Interpolation, Reflection};
 
 /// Where the chart font is looked for (Debian's fonts-dejavu-core, which the install script installs).

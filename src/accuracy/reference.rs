@@ -10,7 +10,7 @@ use rayon::prelude::*;
 
 use super::bvh::MeshBvh;
 use super::shapes;
-use crate::capture::FloatImage;
+use crate::image::FloatImage;
 use crate::scene::{Scene, Texture, srgb_to_linear};
 use crate::shading::oracle::{self, Environment, SurfacePoint};
 use crate::shading::{Reflection, Terms};

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::image::{FloatImage, Rgba8Image};
 use super::target::{Offscreen, TargetFormat};
+use crate::image::{FloatImage, Rgba8Image};
 use crate::render::scope;
 use crate::render::{DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;

@@ -1,11 +1,11 @@
-//! Headless capture: offscreen targets, readback, float and 8-bit sRGB images, PNG and OpenEXR files.
+//! Headless capture: offscreen targets and readback into the images of [`crate::image`] (re-exported here,
+//! where renders hand them out).
 
-mod files;
 mod headless;
-mod image;
 mod target;
 
-pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE};
+pub use crate::image::{
+    FloatImage, ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE, Rgba8Image, decode_png, linear_to_srgb, png_size,
+};
 pub use headless::{HeadlessRenderer, RenderRequest};
-pub use image::{FloatImage, Rgba8Image, decode_png, linear_to_srgb, png_size};
 pub use target::{Offscreen, TargetFormat};

@@ -189,6 +189,7 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         script,
         validation: r.validation,
         device: r.device,
+        pipeline_cache: default_pipeline_cache(),
     })
 }
 

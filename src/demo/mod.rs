@@ -53,6 +53,8 @@ pub struct DemoOptions {
     pub validation: bool,
     /// Device choice.
     pub device: DeviceSelector,
+    /// Where the pipeline cache is loaded from and saved to.
+    pub pipeline_cache: Option<PathBuf>,
 }
 
 /// What a finished run reports.
@@ -152,7 +154,7 @@ impl App {
         let ctx = Context::new(&ContextOptions {
             validation: self.options.validation,
             device: self.options.device.clone(),
-            pipeline_cache: crate::cli::default_pipeline_cache(),
+            pipeline_cache: self.options.pipeline_cache.clone(),
             window: Some(handles),
         })?;
         let size = window.inner_size();

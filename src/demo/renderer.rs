@@ -9,7 +9,7 @@ use std::sync::Arc;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::capture::Rgba8Image;
+use crate::image::Rgba8Image;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;

@@ -4,11 +4,11 @@ mod camera;
 mod file;
 pub mod geometry;
 mod light;
-mod material;
 mod mesh;
 pub mod mesh_order;
 pub mod obj;
 pub mod obj_export;
+mod oracle_input;
 pub mod primitives;
 mod texture;
 
@@ -18,32 +18,19 @@ use std::path::{Path, PathBuf};
 
 use glam::{Mat3, Mat4, Vec3};
 
+pub use crate::image::srgb_to_linear;
+pub use crate::shading::{MAX_COLOUR, Material, check_colour};
 pub use camera::Camera;
 pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
-pub use material::Material;
 pub use mesh::{Mesh, Vertex};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
-pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, Texture, TextureError, srgb_to_linear};
+pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, Texture, TextureError};
 
 use crate::shading::VariantOverride;
 
 /// The text of the default scene, compiled into the binary.
 const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
-
-/// The largest colour component a scene may give (S_amb, S_diff, S_spec, m_amb, m_diff, m_spec, background):
-/// with the models' largest factors (Schlick's ~2.5e9) and 16 lights, the equation stays far below f32's range,
-/// so no pixel overflows to infinity.
-pub const MAX_COLOUR: f32 = 1.0e6;
-
-/// Checks a colour is finite, ≥ 0 and at most [`MAX_COLOUR`]; the message names it.
-pub fn check_colour(name: &str, c: Vec3) -> Result<(), String> {
-    if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > MAX_COLOUR {
-        let c = format!("[{:?}, {:?}, {:?}]", c.x, c.y, c.z); // Debug keeps 1e30 short
-        return Err(format!("{name} = {c} must be finite, ≥ 0 and at most {MAX_COLOUR:e}"));
-    }
-    Ok(())
-}
 
 /// Whether a transform is finite and its 3×3 part invertible at any scale: the determinant relative to the
 /// product of the column lengths (1 for any rotation and uniform scale, 0 for a flattened axis), and a finite

@@ -2,6 +2,8 @@
 
 use std::path::Path;
 
+use crate::image::srgb_to_linear;
+
 /// The largest texture side accepted (the GPU's own limit is checked at upload).
 pub const MAX_TEXTURE_SIDE: u32 = 16384;
 
@@ -41,7 +43,7 @@ impl Texture {
         let unreadable = |e: String| TextureError::Unreadable(e);
         let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
             .map_err(|e| unreadable(format!("cannot read texture {}: {e}", path.display())))?;
-        let (width, height) = crate::capture::png_size(&bytes)
+        let (width, height) = crate::image::png_size(&bytes)
             .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
         let pixels = u64::from(width) * u64::from(height);
         if width == 0 || height == 0 || width.max(height) > MAX_TEXTURE_SIDE || pixels > MAX_TEXTURE_PIXELS {
@@ -52,7 +54,7 @@ impl Texture {
                 MAX_TEXTURE_PIXELS >> 20
             )));
         }
-        let image = crate::capture::decode_png(&bytes)
+        let image = crate::image::decode_png(&bytes)
             .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
         Ok(Self { name, width: image.width, height: image.height, pixels: image.pixels })
@@ -118,18 +120,12 @@ fn downsample(src: &MipLevel) -> MipLevel {
                 sum[3] += f32::from(src.pixels[i + 3]) / 255.0;
             }
             for linear in &sum[..3] {
-                pixels.push((crate::capture::linear_to_srgb(linear / 4.0) * 255.0).round() as u8);
+                pixels.push((crate::image::linear_to_srgb(linear / 4.0) * 255.0).round() as u8);
             }
             pixels.push((sum[3] / 4.0 * 255.0).round() as u8);
         }
     }
     MipLevel { width: w, height: h, pixels }
-}
-
-/// sRGB byte → linear value (IEC 61966-2-1).
-pub fn srgb_to_linear(byte: u8) -> f32 {
-    let c = f32::from(byte) / 255.0;
-    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }
 
 fn srgb_decode_table() -> [f32; 256] {

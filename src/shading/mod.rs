@@ -1,11 +1,13 @@
 //! The illumination models as data: interpolation, reflection model, term mask and AOV output, the
 //! specialization constants they become, and the f64 CPU oracle that evaluates the same equations.
 
+mod material;
 pub mod oracle;
 pub mod scanline;
 mod variant;
 mod varyings;
 
+pub use material::{MAX_COLOUR, Material, check_colour};
 pub use variant::{
     Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride,
 };

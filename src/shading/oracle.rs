@@ -4,10 +4,10 @@
 
 use std::f64::consts::PI;
 
-use glam::{DMat3, DMat4, DVec3, DVec4};
+use glam::{DVec3, DVec4};
 
+use super::Material;
 use super::{Reflection, Terms};
-use crate::scene::{Material, Object, Scene};
 
 /// Below this roughness the microfacet lobes are clamped (D would overflow; the highlight is sub-pixel anyway).
 pub const MIN_ROUGHNESS: f64 = 0.01;
@@ -38,25 +38,6 @@ pub struct Environment {
     pub ambient: DVec3,
     /// The lights.
     pub lights: Vec<OracleLight>,
-}
-
-impl Environment {
-    /// The environment of a scene.
-    pub fn of(scene: &Scene) -> Self {
-        Self {
-            eye: scene.camera.position.as_dvec3(),
-            ambient: scene.ambient.as_dvec3(),
-            lights: scene
-                .lights
-                .iter()
-                .map(|l| OracleLight {
-                    position: l.homogeneous().as_dvec4(),
-                    diffuse: l.diffuse.as_dvec3(),
-                    specular: l.specular.as_dvec3(),
-                })
-                .collect(),
-        }
-    }
 }
 
 /// A surface point: position, normal and tangent, none of which need be unit length.
@@ -223,30 +204,6 @@ pub fn light(env: &Environment, point: &SurfacePoint, m: &Material, reflection: 
         }
     }
     lit
-}
-
-/// An object's vertex `i` in world space, transformed exactly as the vertex shader does.
-pub fn world_vertex(object: &Object, i: usize) -> SurfacePoint {
-    let model: DMat4 = object.transform.as_dmat4();
-    let normal_matrix: DMat3 = object.normal_matrix().as_dmat3();
-    let v = &object.mesh.vertices[i];
-    SurfacePoint {
-        position: model.transform_point3(DVec3::from(v.position.map(f64::from))),
-        normal: normal_matrix * DVec3::from(v.normal.map(f64::from)),
-        tangent: DMat3::from_mat4(model) * DVec3::from([v.tangent[0], v.tangent[1], v.tangent[2]].map(f64::from)),
-    }
-}
-
-/// What Gouraud and flat interpolation light at each vertex of an object.
-pub fn vertex_light(env: &Environment, object: &Object, reflection: Reflection, terms: Terms) -> Vec<Lit> {
-    (0..object.mesh.vertices.len())
-        .map(|i| light(env, &world_vertex(object, i), &object.material, reflection, terms))
-        .collect()
-}
-
-/// The untextured colour Gouraud and flat interpolation light at each vertex of an object.
-pub fn vertex_colors(env: &Environment, object: &Object, reflection: Reflection, terms: Terms) -> Vec<DVec3> {
-    vertex_light(env, object, reflection, terms).into_iter().map(|l| l.total(DVec3::ONE)).collect()
 }
 
 #[cfg(test)]

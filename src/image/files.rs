@@ -6,8 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context as _, bail};
 
-use super::image::{FloatImage, Rgba8Image};
-use crate::scene::srgb_to_linear;
+use super::{FloatImage, Rgba8Image, srgb_to_linear};
 
 /// The largest image file read (1 GiB): a bound on memory for any path a user names.
 pub const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;

@@ -1,4 +1,10 @@
-//! CPU-side images read back from the GPU: RGBA32F for exact checks, 8-bit sRGB for PNG files.
+//! Images on the CPU and their encodings, a leaf module everything may use: RGBA32F for exact checks, 8-bit
+//! sRGB for PNG files, the sRGB ↔ linear conversions both directions, PNG decoding (textures, goldens,
+//! `compare`) and image files by extension (`files.rs`: PNG and OpenEXR).
+
+mod files;
+
+pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE};
 
 use std::path::Path;
 
@@ -119,4 +125,10 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 
 fn srgb_byte(c: f32) -> u8 {
     (linear_to_srgb(c) * 255.0).round() as u8
+}
+
+/// sRGB byte → linear value (IEC 61966-2-1).
+pub fn srgb_to_linear(byte: u8) -> f32 {
+    let c = f32::from(byte) / 255.0;
+    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }

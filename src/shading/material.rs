@@ -2,6 +2,8 @@
 
 use glam::Vec3;
 
+use super::Reflection;
+
 /// A material. Colours are linear RGB.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
@@ -46,8 +48,7 @@ impl Material {
     /// (n + 2)(n + 4) / (8 (2^(−n/2) + n)), whose large-n form is the common (n + 8) / 8π (that one reflects up to
     /// 6 % more than it receives at normal incidence for 1 ≤ n ≤ 100; docs/models.md). 1 for every other model and
     /// for unnormalised lobes.
-    pub fn lobe_scale(&self, reflection: crate::shading::Reflection) -> f64 {
-        use crate::shading::Reflection;
+    pub fn lobe_scale(&self, reflection: Reflection) -> f64 {
         let n = f64::from(self.shininess).max(0.0);
         match reflection {
             Reflection::Phong if self.normalized => (n + 2.0) / 2.0,
@@ -59,7 +60,7 @@ impl Material {
     /// Checks every parameter is finite and in range; the message names the parameter and the valid range.
     pub fn validate(&self) -> Result<(), String> {
         for (name, c) in [("m_amb", self.ambient), ("m_diff", self.diffuse), ("m_spec", self.specular)] {
-            super::check_colour(name, c)?;
+            check_colour(name, c)?;
         }
         let ranges = [
             ("m_shi (shininess)", self.shininess, 0.0, 1.0e4),
@@ -74,4 +75,18 @@ impl Material {
         }
         Ok(())
     }
+}
+
+/// The largest colour component a scene may give (S_amb, S_diff, S_spec, m_amb, m_diff, m_spec, background):
+/// with the models' largest factors (Schlick's ~2.5e9) and 16 lights, the equation stays far below f32's range,
+/// so no pixel overflows to infinity.
+pub const MAX_COLOUR: f32 = 1.0e6;
+
+/// Checks a colour is finite, ≥ 0 and at most [`MAX_COLOUR`]; the message names it.
+pub fn check_colour(name: &str, c: Vec3) -> Result<(), String> {
+    if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > MAX_COLOUR {
+        let c = format!("[{:?}, {:?}, {:?}]", c.x, c.y, c.z); // Debug keeps 1e30 short
+        return Err(format!("{name} = {c} must be finite, ≥ 0 and at most {MAX_COLOUR:e}"));
+    }
+    Ok(())
 }
