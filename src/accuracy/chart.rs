@@ -12,7 +12,7 @@ use super::matching;
 use super::metrics::{Difference, Metric, Metrics};
 use super::plot::{self, PlotPoint, PlotSpec};
 use super::{Reference, ReferenceRenderer, ReferenceRequest};
-use crate::bench::{Runner, retessellate};
+use crate::bench::Runner;
 use crate::capture::{HeadlessRenderer, RenderRequest};
 use crate::render::{DrawSettings, Samples};
 use crate::scene::Scene;
@@ -133,7 +133,7 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     let mut runner = Runner::new(&ctx)?;
     let mut points = Vec::new();
     for &t in &options.tessellations {
-        let scene = retessellate(&options.scene, t);
+        let scene = options.scene.retessellated(t);
         let tessellation = t.map_or("scene".to_string(), |t| t.to_string());
         bar.set_message(format!("tessellation {tessellation}"));
         let triangles = scene.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();

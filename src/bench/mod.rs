@@ -64,17 +64,6 @@ pub enum Section {
     Capture,
 }
 
-/// The scene with every procedural shape at tessellation `t`.
-pub fn retessellate(scene: &Scene, t: Option<u32>) -> Scene {
-    let mut scene = scene.clone();
-    if let Some(t) = t {
-        for o in &mut scene.objects {
-            o.retessellate(t);
-        }
-    }
-    scene
-}
-
 fn triangles(scene: &Scene) -> u64 {
     scene.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum()
 }
@@ -92,7 +81,7 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
     );
     let mut rows = Vec::new();
     for &t in options.tessellations.iter().filter(|_| options.draw) {
-        let scene = retessellate(&options.scene, t);
+        let scene = options.scene.retessellated(t);
         runner.load(&scene)?;
         let tess = t.map_or("scene".to_string(), |t| t.to_string());
         for &size in &options.sizes {

@@ -8,7 +8,7 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::capture::{Offscreen, TargetFormat};
-use crate::render::scope;
+use crate::render::Frame;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::vk::{Commands, Context, PipelineStats, Result, StatisticsQuery, TimestampPool};
@@ -136,9 +136,17 @@ impl Runner {
             q.begin(&rec);
         }
         let attachments = target.attachments();
-        scope::begin(&device, &rec, &attachments, scene.background.extend(1.0).to_array());
-        self.pass.record(&rec, scene, gpu, 0, settings, vk::Rect2D { offset: vk::Offset2D::default(), extent });
-        scope::end(&device, &rec, &attachments, None, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        let frame = Frame {
+            pass: &self.pass,
+            scene,
+            gpu,
+            slot: 0,
+            attachments: &attachments,
+            clear: scene.background.extend(1.0).to_array(),
+            readback: None,
+            final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        };
+        frame.record(&device, &rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
         if let Some(q) = &self.statistics {
             q.end(&rec);
         }

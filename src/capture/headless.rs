@@ -1,5 +1,6 @@
-//! The headless renderer: draws a scene into an offscreen target, copies it to a host-visible buffer,
-//! waits on a fence and hands back the pixels. Tests, `shadelab render` and later the benchmarks use it.
+//! The headless renderer: draws a scene into an offscreen target, copies it to a host-visible buffer, waits on
+//! a fence and hands back the pixels. `shadelab render`, the tests, `chart`, `auto`, `stability` and `gallery` use
+//! it; the benchmark's runner and the window record the same [`Frame`] with their own targets.
 
 use std::sync::Arc;
 
@@ -7,8 +8,7 @@ use ash::vk;
 
 use super::target::{Offscreen, TargetFormat};
 use crate::image::{FloatImage, Rgba8Image};
-use crate::render::scope;
-use crate::render::{DrawSettings, ForwardPass, GpuScene, Samples};
+use crate::render::{DrawSettings, ForwardPass, Frame, GpuScene, Samples};
 use crate::scene::Scene;
 use crate::shading::{Build, InterpSpace, Output, Terms, Variant};
 use crate::vk::{Commands, Context, Error, Result};
@@ -136,10 +136,17 @@ impl HeadlessRenderer {
         let extent = target.extent();
         let rec = self.commands.begin()?;
         let attachments = target.attachments();
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        scope::begin(device, &rec, &attachments, clear);
-        self.pass.record(&rec, &self.scene, &self.gpu, 0, settings, area);
-        scope::end(device, &rec, &attachments, Some(target.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        let frame = Frame {
+            pass: &self.pass,
+            scene: &self.scene,
+            gpu: &self.gpu,
+            slot: 0,
+            attachments: &attachments,
+            clear,
+            readback: Some(target.readback.raw),
+            final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        };
+        frame.record(device, &rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
         rec.end()
     }
 }

@@ -56,7 +56,7 @@ impl Offscreen {
     /// Creates a target; sizes beyond the device's `maxImageDimension2D` and sample counts it does not offer
     /// are an error, not a validation failure.
     pub fn new(ctx: &Arc<Context>, width: u32, height: u32, format: TargetFormat, samples: Samples) -> Result<Self> {
-        let max = ctx.properties.limits.max_image_dimension2_d;
+        let max = ctx.limits.max_image_side;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(Error::Invalid(format!(
                 "image size {width}x{height} is outside 1..={max} per side on {}",

@@ -10,7 +10,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::image::Rgba8Image;
-use crate::render::scope::{self, Attachments};
+use crate::render::scope::Attachments;
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
 use crate::shading::{InterpSpace, Terms, Variant};
@@ -196,9 +196,8 @@ impl WindowRenderer {
         let slot = self.current;
         let device = self.ctx.device().clone();
         let frame = &self.frames[slot];
-        let (fence, acquired, cmd) = (frame.commands.fence(), frame.acquired, frame.commands.raw());
-        // SAFETY: the fence belongs to this device.
-        unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
+        let (fence, acquired, cmd) = (frame.commands.fence().raw, frame.acquired, frame.commands.raw());
+        frame.commands.fence().wait()?;
         if let Some(ms) = self.timestamps.as_mut().map(|t| t.read_ms(slot)).transpose()?.flatten() {
             self.stats.gpu_ms = Some(ms);
         }
@@ -249,16 +248,28 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.begin(&rec, slot);
         }
-        scope::begin(&device, &rec, &attachments, scene.background.extend(1.0).to_array());
-        for (variant, rect) in views.iter().zip(&rects) {
-            let settings = self.settings(*variant, terms, space, format);
-            let area = vk::Rect2D {
-                offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
-                extent: vk::Extent2D { width: rect[2], height: rect[3] },
-            };
-            self.pass.record(&rec, scene, &self.gpu, slot, &settings, area);
-        }
-        scope::end(&device, &rec, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
+        let draws: Vec<(DrawSettings, vk::Rect2D)> = views
+            .iter()
+            .zip(&rects)
+            .map(|(variant, rect)| {
+                let area = vk::Rect2D {
+                    offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
+                    extent: vk::Extent2D { width: rect[2], height: rect[3] },
+                };
+                (self.settings(*variant, terms, space, format), area)
+            })
+            .collect();
+        let frame = crate::render::Frame {
+            pass: &self.pass,
+            scene,
+            gpu: &self.gpu,
+            slot,
+            attachments: &attachments,
+            clear: scene.background.extend(1.0).to_array(),
+            readback: readback.as_ref().map(|b| b.raw),
+            final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
+        };
+        frame.record(&device, &rec, &draws);
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }
@@ -267,15 +278,15 @@ impl WindowRenderer {
         // Reset only now, just before the submit that signals it: a failure anywhere above (acquire, uniform
         // writes, pipeline builds, the screenshot buffer) leaves it signalled, so the next draw() does not wait
         // for ever.
-        // SAFETY: the fence's submission has completed (waited above).
-        unsafe { device.reset_fences(&[fence]) }.ctx("vkResetFences")?;
-        self.ctx.submit_frame(cmd, acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT, finished, fence)?;
+        self.frames[slot].commands.fence().reset()?;
+        let wait = [(acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
+        self.ctx.submit(cmd, &wait, Some(finished), fence)?;
         let rebuild = swapchain.present(index)? || suboptimal;
         self.stats.frames += 1;
         self.current = (slot + 1) % FRAMES_IN_FLIGHT;
         if let (Some(path), Some(buffer)) = (screenshot, readback) {
-            // SAFETY: the fence belongs to this device; waiting makes the copy visible to the host.
-            unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")?;
+            // Waiting makes the copy visible to the host.
+            self.frames[slot].commands.fence().wait()?;
             let mut pixels = buffer.mapped()?.to_vec();
             if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
                 pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));

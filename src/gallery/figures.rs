@@ -64,13 +64,6 @@ fn phong(label: impl Into<String>, scene: Scene, reflection: Reflection) -> Pane
     panel(label, scene, Interpolation::Phong, reflection)
 }
 
-fn tessellated(mut scene: Scene, t: u32) -> Scene {
-    scene.objects.iter_mut().for_each(|o| {
-        o.retessellate(t);
-    });
-    scene
-}
-
 fn material(scene: &mut Scene, change: impl Fn(&mut Material)) {
     scene.objects.iter_mut().for_each(|o| change(&mut o.material));
 }
@@ -111,7 +104,7 @@ fn normal_needles(mesh: &Mesh, transform: Mat4, length: f32) -> Mesh {
 
 /// The face normals of a coarse sphere, drawn as needles.
 fn face_normals_scene() -> Scene {
-    let mut scene = tessellated(sphere(), 10);
+    let mut scene = sphere().retessellated(Some(10));
     let sphere_object = scene.objects[0].clone();
     let mesh = crate::scene::geometry::apply_normals(&sphere_object.mesh, crate::scene::geometry::NormalMode::Flat);
     let needles = normal_needles(&mesh, sphere_object.transform, 0.35);
@@ -225,8 +218,8 @@ pub fn figures() -> Vec<Figure> {
             caption: "A sphere of 16 segments: flat (each face the mean of its three vertex colours) and Gouraud \
                       (vertex colours interpolated).",
             panels: vec![
-                panel("flat", tessellated(sphere(), 16), Interpolation::Flat, Reflection::Phong),
-                panel("Gouraud", tessellated(sphere(), 16), Interpolation::Gouraud, Reflection::Phong),
+                panel("flat", sphere().retessellated(Some(16)), Interpolation::Flat, Reflection::Phong),
+                panel("Gouraud", sphere().retessellated(Some(16)), Interpolation::Gouraud, Reflection::Phong),
             ],
         },
         Figure {
@@ -251,7 +244,12 @@ pub fn figures() -> Vec<Figure> {
                 .chain([(0.0, Interpolation::Phong), (11.25, Interpolation::Phong)])
                 .map(|(deg, i)| {
                     let name = if i == Interpolation::Gouraud { "Gouraud" } else { "Phong" };
-                    panel(format!("{name}, {deg}°"), turned(tessellated(sphere(), 16), deg), i, Reflection::BlinnPhong)
+                    panel(
+                        format!("{name}, {deg}°"),
+                        turned(sphere().retessellated(Some(16)), deg),
+                        i,
+                        Reflection::BlinnPhong,
+                    )
                 })
                 .collect(),
         },
@@ -261,8 +259,18 @@ pub fn figures() -> Vec<Figure> {
             caption: "A sphere of 24 segments: interpolating the lit colours (Gouraud) against interpolating the \
                       normals and solving the equation per pixel (Phong).",
             panels: vec![
-                panel("colour interpolation", tessellated(sphere(), 24), Interpolation::Gouraud, Reflection::Phong),
-                panel("normal interpolation", tessellated(sphere(), 24), Interpolation::Phong, Reflection::Phong),
+                panel(
+                    "colour interpolation",
+                    sphere().retessellated(Some(24)),
+                    Interpolation::Gouraud,
+                    Reflection::Phong,
+                ),
+                panel(
+                    "normal interpolation",
+                    sphere().retessellated(Some(24)),
+                    Interpolation::Phong,
+                    Reflection::Phong,
+                ),
             ],
         },
         Figure {

@@ -1,5 +1,6 @@
-//! The forward pass: colour + depth with dynamic rendering, one pipeline per (variant, output, colour format)
-//! built lazily from the specialization constants, drawing every object of a [`GpuScene`]. For the benchmark the
+//! The forward pass: colour + depth with dynamic rendering, one pipeline per [`PipelineKey`] (variant, output,
+//! colour format, samples, the scene's lights, texture, interpolation space, mirroring) built lazily from the
+//! specialization constants, drawing every object of a [`GpuScene`]. For the benchmark the
 //! same source can also be built as one uber pipeline, as separate modules per variant, or as the constant-colour
 //! floor ([`Build`]).
 

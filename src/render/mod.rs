@@ -1,6 +1,7 @@
 //! The renderer: GPU data layouts, the uploaded scene and the forward pass.
 
 pub mod forward;
+mod frame;
 pub mod gpu;
 mod gpu_scene;
 mod samples;
@@ -8,5 +9,6 @@ pub mod scope;
 mod texture;
 
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
+pub use frame::Frame;
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
 pub use samples::{Samples, sweep as sample_sweep};

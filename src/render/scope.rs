@@ -6,7 +6,7 @@
 
 use ash::vk;
 
-use crate::vk::{Recording, subresource_range};
+use crate::vk::{Recording, image_barrier, subresource_range};
 
 /// The images one pass draws into.
 #[derive(Debug, Clone, Copy)]
@@ -26,11 +26,7 @@ pub struct Attachments {
 }
 
 fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
-    vk::ImageMemoryBarrier2::default()
-        .image(image)
-        .subresource_range(subresource_range(aspect))
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+    image_barrier(image, subresource_range(aspect))
 }
 
 /// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.

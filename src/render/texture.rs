@@ -6,11 +6,11 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::scene::Texture;
-use crate::vk::{Buffer, Context, Error, Image, Result, subresource_range};
+use crate::vk::{Buffer, Context, Error, Image, Result, image_barrier, subresource_range};
 
 /// Uploads `texture` with all its mip levels.
 pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
-    let max = ctx.properties.limits.max_image_dimension2_d;
+    let max = ctx.limits.max_image_side;
     if texture.width > max || texture.height > max {
         return Err(Error::Invalid(format!(
             "texture {} is {}x{}, larger than {}'s limit of {max} per side",
@@ -48,17 +48,13 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
     let range =
         vk::ImageSubresourceRange { level_count: chain.len() as u32, ..subresource_range(vk::ImageAspectFlags::COLOR) };
     let barrier = |old, new, src_stage, src_access, dst_stage, dst_access| {
-        vk::ImageMemoryBarrier2::default()
-            .image(image.raw)
-            .subresource_range(range)
+        image_barrier(image.raw, range)
             .old_layout(old)
             .new_layout(new)
             .src_stage_mask(src_stage)
             .src_access_mask(src_access)
             .dst_stage_mask(dst_stage)
             .dst_access_mask(dst_access)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
     };
     let to_copy = [barrier(
         vk::ImageLayout::UNDEFINED,

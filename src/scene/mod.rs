@@ -141,6 +141,18 @@ impl Scene {
             .expect("the embedded default scene is valid")
     }
 
+    /// This scene with every procedural shape at tessellation `t` (`None`: as it is), each clamped as
+    /// [`Object::retessellate`] clamps: the one scene-wide re-tessellation (bench, chart, stability, gallery).
+    pub fn retessellated(&self, t: Option<u32>) -> Self {
+        let mut scene = self.clone();
+        if let Some(t) = t {
+            scene.objects.iter_mut().for_each(|o| {
+                o.retessellate(t);
+            });
+        }
+        scene
+    }
+
     /// Bit k set when light k (of the first [`MAX_LIGHTS`]) is directional: the shaders' DIRECTIONAL_LIGHTS.
     pub fn directional_lights(&self) -> u32 {
         self.lights

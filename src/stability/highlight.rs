@@ -46,15 +46,6 @@ fn peak(image: &FloatImage) -> f64 {
     image.pixels.iter().flat_map(|p| &p[..3]).map(|&c| f64::from(c)).fold(0.0, f64::max)
 }
 
-/// `scene` with its procedural shapes at tessellation `t`.
-fn tessellated(scene: &Scene, t: u32) -> Scene {
-    let mut scene = scene.clone();
-    scene.objects.iter_mut().for_each(|o| {
-        o.retessellate(t);
-    });
-    scene
-}
-
 fn specular(variant: Variant, size: (u32, u32)) -> RenderRequest {
     RenderRequest { terms: Terms::SPECULAR, ..RenderRequest::new(variant, size.0, size.1) }
 }
@@ -96,7 +87,7 @@ pub fn peaks(
         let exact = peak(&exact_specular(&scene, REFLECTION, size));
         let mut renderer = HeadlessRenderer::new(ctx, scene.clone())?;
         for &t in &tessellations {
-            let scene_t = tessellated(&scene, t);
+            let scene_t = scene.retessellated(Some(t));
             let triangles = scene_t.objects.iter().map(|o| o.mesh.triangle_count()).sum();
             renderer.replace_scene(scene_t)?;
             for &interpolation in Interpolation::ALL {
@@ -189,7 +180,7 @@ pub fn crawl(
         let (change, peak_pulse) = measure(&exact);
         points.push(CrawlPoint { reflection, interpolation: None, tessellation: 0, change, peak_pulse });
         for &t in crawl_tessellations(quick) {
-            let scene_t = tessellated(&base, t);
+            let scene_t = base.retessellated(Some(t));
             for &interpolation in Interpolation::ALL {
                 let variant = Variant::new(interpolation, reflection);
                 let mut images = Vec::with_capacity(frames as usize);

@@ -7,14 +7,15 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Result, VkResultExt};
+use super::sync::Fence;
 
 /// A pool, its one command buffer and a fence for its submissions; the owner drops it only after the last
 /// submission completed.
 pub struct Commands {
-    ctx: Arc<Context>,
+    fence: Fence,
     pool: vk::CommandPool,
-    fence: vk::Fence,
     raw: vk::CommandBuffer,
+    ctx: Arc<Context>,
 }
 
 /// Proof that a [`Commands`] buffer is recording: made by [`Commands::begin`], ended by [`Recording::end`]. The
@@ -61,19 +62,16 @@ impl Commands {
                 return Err(e).ctx("vkAllocateCommandBuffers");
             }
         };
-        // SAFETY: the device is valid; the fence is destroyed in Drop.
-        let flags = if signaled { vk::FenceCreateFlags::SIGNALED } else { vk::FenceCreateFlags::empty() };
-        let fence = match unsafe { ctx.device().create_fence(&vk::FenceCreateInfo::default().flags(flags), None) } {
+        let fence = match Fence::new(ctx, signaled, &format!("{name} fence")) {
             Ok(f) => f,
             Err(e) => {
                 // SAFETY: nothing uses the pool yet.
                 unsafe { ctx.device().destroy_command_pool(pool, None) };
-                return Err(e).ctx("vkCreateFence");
+                return Err(e);
             }
         };
         ctx.name(pool, &format!("{name} pool"));
         ctx.name(raw, name);
-        ctx.name(fence, &format!("{name} fence"));
         Ok(Self { ctx: ctx.clone(), pool, fence, raw })
     }
 
@@ -100,31 +98,25 @@ impl Commands {
 
 impl Commands {
     /// The fence the buffer's submissions signal.
-    pub fn fence(&self) -> vk::Fence {
-        self.fence
+    pub fn fence(&self) -> &Fence {
+        &self.fence
     }
 
     /// Submits the recorded buffer; its fence signals when the GPU is done.
     pub fn submit(&self) -> Result<()> {
-        self.ctx.submit(self.raw, self.fence)
+        self.ctx.submit(self.raw, &[], None, self.fence.raw)
     }
 
     /// Waits for the last submission and re-arms the fence.
     pub fn wait(&self) -> Result<()> {
-        // SAFETY: the fence belongs to this device and was submitted by submit().
-        unsafe {
-            self.ctx.device().wait_for_fences(&[self.fence], true, u64::MAX).ctx("vkWaitForFences")?;
-            self.ctx.device().reset_fences(&[self.fence]).ctx("vkResetFences")
-        }
+        self.fence.wait()?;
+        self.fence.reset()
     }
 }
 
 impl Drop for Commands {
     fn drop(&mut self) {
-        // SAFETY: owners drop this only after the buffer's submissions completed.
-        unsafe {
-            self.ctx.device().destroy_fence(self.fence, None);
-            self.ctx.device().destroy_command_pool(self.pool, None);
-        }
+        // SAFETY: owners drop this only after the buffer's submissions completed (the fence follows, as a field).
+        unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
     }
 }

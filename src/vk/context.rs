@@ -337,14 +337,27 @@ impl Context {
         // SAFETY: recording started above.
         unsafe { self.device.end_command_buffer(cmd) }.ctx("vkEndCommandBuffer")?;
         let fence = super::sync::Fence::new(self, false, "one-shot fence")?;
-        self.submit(cmd, fence.raw)?;
+        self.submit(cmd, &[], None, fence.raw)?;
         fence.wait()
     }
 
-    /// Submits one recorded command buffer to the graphics queue, signalling `fence` when it completes.
-    pub fn submit(&self, cmd: vk::CommandBuffer, fence: vk::Fence) -> Result<()> {
+    /// Submits one recorded command buffer to the graphics queue — the one submit of the renderer: waiting on
+    /// each `(semaphore, stage)` of `wait`, signalling `signal` (if any) and `fence` when it completes.
+    pub fn submit(
+        &self,
+        cmd: vk::CommandBuffer,
+        wait: &[(vk::Semaphore, vk::PipelineStageFlags)],
+        signal: Option<vk::Semaphore>,
+        fence: vk::Fence,
+    ) -> Result<()> {
         let cmds = [cmd];
-        let submit = vk::SubmitInfo::default().command_buffers(&cmds);
+        let (waits, stages): (Vec<_>, Vec<_>) = wait.iter().copied().unzip();
+        let signals: Vec<_> = signal.into_iter().collect();
+        let submit = vk::SubmitInfo::default()
+            .command_buffers(&cmds)
+            .wait_semaphores(&waits)
+            .wait_dst_stage_mask(&stages)
+            .signal_semaphores(&signals);
         let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: the queue is externally synchronised by its mutex; cmd is fully recorded.
         unsafe { self.device.queue_submit(*queue, &[submit], fence) }.ctx("vkQueueSubmit")
@@ -359,26 +372,6 @@ impl Context {
         let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: the queue is externally synchronised by its mutex; the info's arrays outlive the call.
         unsafe { loader.queue_present(*queue, info) }
-    }
-
-    /// Submits with semaphores: waits on `wait` at `wait_stage`, signals `signal` and `fence` when done.
-    pub fn submit_frame(
-        &self,
-        cmd: vk::CommandBuffer,
-        wait: vk::Semaphore,
-        wait_stage: vk::PipelineStageFlags,
-        signal: vk::Semaphore,
-        fence: vk::Fence,
-    ) -> Result<()> {
-        let (cmds, waits, stages, signals) = ([cmd], [wait], [wait_stage], [signal]);
-        let submit = vk::SubmitInfo::default()
-            .command_buffers(&cmds)
-            .wait_semaphores(&waits)
-            .wait_dst_stage_mask(&stages)
-            .signal_semaphores(&signals);
-        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
-        // SAFETY: the queue is externally synchronised by its mutex; cmd is fully recorded.
-        unsafe { self.device.queue_submit(*queue, &[submit], fence) }.ctx("vkQueueSubmit")
     }
 
     /// Writes the pipeline cache to its file (if it has one); failures are warnings.

@@ -130,6 +130,16 @@ struct Shape {
     samples: vk::SampleCountFlags,
 }
 
+/// A layout-transition barrier for `range` of `image` on one queue family; the caller sets stages, accesses and
+/// layouts. The one image-barrier builder of the renderer (attachments, textures).
+pub fn image_barrier(image: vk::Image, range: vk::ImageSubresourceRange) -> vk::ImageMemoryBarrier2<'static> {
+    vk::ImageMemoryBarrier2::default()
+        .image(image)
+        .subresource_range(range)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+}
+
 /// The whole single-mip, single-layer range of `aspect`.
 pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange {

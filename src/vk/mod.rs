@@ -22,7 +22,7 @@ pub use commands::{Commands, Recording};
 pub use context::{Context, ContextOptions, DeviceLimits, DeviceSelector};
 pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};
-pub use image::{Image, subresource_range};
+pub use image::{Image, image_barrier, subresource_range};
 pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
 pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
 pub use query::{PipelineStats, StatisticsQuery, TimestampPool};

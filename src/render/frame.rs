@@ -1,0 +1,40 @@
+//! One frame's recording, written once for the headless renderer, the benchmark and the window: begin
+//! rendering into the attachments (clearing them), draw each view, end (copying the image out when asked).
+
+use ash::vk;
+
+use super::scope::{self, Attachments};
+use super::{DrawSettings, ForwardPass, GpuScene};
+use crate::scene::Scene;
+use crate::vk::Recording;
+
+/// What one frame draws and where.
+pub struct Frame<'a> {
+    /// The pipelines (prepared for every view's settings).
+    pub pass: &'a ForwardPass,
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Its uploaded data.
+    pub gpu: &'a GpuScene,
+    /// The frame slot whose uniforms the draws read.
+    pub slot: usize,
+    /// The images drawn into.
+    pub attachments: &'a Attachments,
+    /// The clear colour.
+    pub clear: [f32; 4],
+    /// Where to copy the colour image when the pass ends (tightly packed rows).
+    pub readback: Option<vk::Buffer>,
+    /// The colour image's layout afterwards.
+    pub final_layout: vk::ImageLayout,
+}
+
+impl Frame<'_> {
+    /// Records the frame into `rec`: each view is drawn with its settings into its rectangle.
+    pub fn record(&self, device: &ash::Device, rec: &Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
+        scope::begin(device, rec, self.attachments, self.clear);
+        for (settings, area) in views {
+            self.pass.record(rec, self.scene, self.gpu, self.slot, settings, *area);
+        }
+        scope::end(device, rec, self.attachments, self.readback, self.final_layout);
+    }
+}
