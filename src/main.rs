@@ -24,6 +24,9 @@ struct Cli {
     /// Turn the Khronos validation layer on (default in debug builds) or off.
     #[arg(long, global = true, value_name = "on|off")]
     validation: Option<OnOff>,
+    /// With an .obj as --scene: write the scene made for it to FILE (else it is printed on stderr).
+    #[arg(long, global = true, value_name = "FILE")]
+    save_scene: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -69,7 +72,7 @@ enum Command {
 /// What to look at: shared by `render` and `demo`.
 #[derive(Args)]
 struct ViewArgs {
-    /// A built-in scene (default) or the path of a .toml scene file.
+    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
     #[arg(long, default_value = "default")]
     scene: String,
     /// Interpolation: flat, gouraud or phong.
@@ -105,7 +108,7 @@ struct RenderArgs {
 
 #[derive(Args)]
 struct ReferenceArgs {
-    /// A built-in scene (default) or the path of a .toml scene file.
+    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
     #[arg(long, default_value = "default")]
     scene: String,
     /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance or schlick.
@@ -154,7 +157,7 @@ struct CompareArgs {
 
 #[derive(Args)]
 struct ChartArgs {
-    /// A built-in scene (default) or the path of a .toml scene file.
+    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
     #[arg(long, default_value = "default")]
     scene: String,
     /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
@@ -195,7 +198,7 @@ struct StabilityArgs {
 
 #[derive(Args)]
 struct AutoArgs {
-    /// A built-in scene (default) or the path of a .toml scene file.
+    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
     #[arg(long, default_value = "default")]
     scene: String,
     /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE).
@@ -265,7 +268,7 @@ struct DemoArgs {
 
 #[derive(Args)]
 struct BenchArgs {
-    /// A built-in scene (default) or the path of a .toml scene file.
+    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
     #[arg(long, default_value = "default")]
     scene: String,
     /// `all` or comma-separated INTERP/REFLECT variants.
@@ -320,6 +323,21 @@ fn main() -> ExitCode {
         Some(OnOff::Off) => false,
         None => cfg!(debug_assertions),
     };
+    let scene = match &cli.command {
+        None => Some(cli.render.view.scene.as_str()),
+        Some(Command::Render(a)) => Some(a.view.scene.as_str()),
+        Some(Command::Demo(a)) => Some(a.view.scene.as_str()),
+        Some(Command::Bench(a)) => Some(a.scene.as_str()),
+        Some(Command::Reference(a)) => Some(a.scene.as_str()),
+        Some(Command::Chart(a)) => Some(a.scene.as_str()),
+        Some(Command::Auto(a)) => Some(a.scene.as_str()),
+        Some(Command::Compare(a)) => a.scene.as_deref(),
+        _ => None,
+    };
+    if let Err(e) = cli::announce_scene(scene, cli.save_scene.as_deref()) {
+        eprintln!("error: {e:#}");
+        return ExitCode::from(1);
+    }
     let result = match cli.command {
         Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
         Some(Command::Demo(args)) => demo(args, cli.device, validation),

@@ -275,3 +275,23 @@ fn a_failed_start_with_a_resize_first_in_the_script_is_an_error_not_a_panic() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("no-such-gpu") && !stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn opening_a_model_shows_what_a_headless_render_of_the_model_shows() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("open");
+    let text = shadelab::scene::obj_export::to_obj(&shadelab::scene::Shape::Torus.mesh(Some(24)), "torus", "test");
+    std::fs::write(dir.join("torus.obj"), text).unwrap();
+    std::fs::write(dir.join("open.txt"), "frames 1\nopen torus.obj\nframes 2\nscreenshot shot.png\nquit\n").unwrap();
+    let out = demo(&display, &dir, &["--script", "open.txt", "--size", "320x240"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("opened torus.obj"));
+    let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
+    let mut expected = None;
+    common::with_gpu(|ctx| {
+        let scene = shadelab::scene::Scene::open(dir.join("torus.obj").to_str().unwrap()).unwrap();
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+        expected = Some(r.render_srgb8(&RenderRequest::new(Variant::default(), 320, 240)).unwrap());
+    });
+    let Some(expected) = expected else { return };
+    assert!(max_diff(&shot, &expected) <= 2, "the opened model differs from its headless render");
+}

@@ -103,6 +103,29 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     Ok(out)
 }
 
+/// With an OBJ model as `scene`, shows the scene made for it: written to `save` when given, else printed on
+/// stderr (so the user can edit from there). `--save-scene` without an OBJ scene is an error.
+pub fn announce_scene(scene: Option<&str>, save: Option<&std::path::Path>) -> anyhow::Result<()> {
+    let obj = scene.filter(|s| crate::scene::is_obj(std::path::Path::new(s)));
+    match (obj, save) {
+        (None, None) => Ok(()),
+        (None, Some(_)) => anyhow::bail!("--save-scene needs an .obj model as --scene (a scene file is already one)"),
+        (Some(obj), save) => {
+            let (_, text) = Scene::source(obj)?;
+            match save {
+                Some(path) => {
+                    check_writable(path)?;
+                    crate::util::write_atomic(path, text.as_bytes())
+                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    eprintln!("wrote the scene for {obj} to {}", path.display());
+                }
+                None => eprintln!("{text}"),
+            }
+            Ok(())
+        }
+    }
+}
+
 /// Fails early, before any GPU work, when the output's folder is missing or the path holds anything but a regular
 /// file (a folder, a device, a FIFO, a symbolic link).
 pub(crate) fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {

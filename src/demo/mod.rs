@@ -191,6 +191,7 @@ impl App {
                 Step::Pan(d) => self.orbit.pan(d),
                 Step::Zoom(s) => self.orbit.zoom(s),
                 Step::Focus(i) => self.controls.focus = i,
+                Step::Open(path) => self.open(&path)?,
                 Step::Screenshot(path) => {
                     self.pending_screenshot = Some(path);
                     self.wait_frames = 1;
@@ -279,6 +280,17 @@ impl App {
         Ok(())
     }
 
+    /// Replaces the scene with the scene file or OBJ model at `path` (an OBJ framed as `--scene` frames it) and
+    /// puts the camera where that scene's is.
+    fn open(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
+        let scene = Scene::open(&path.to_string_lossy())?;
+        scene.validate().map_err(anyhow::Error::msg)?;
+        println!("opened {} ({} objects)", path.display(), scene.objects.len());
+        self.orbit = Orbit::new(scene.camera);
+        self.scene = scene;
+        self.reupload()
+    }
+
     fn reupload(&mut self) -> anyhow::Result<()> {
         if let Some(r) = self.running.as_mut() {
             r.renderer.reupload(&self.scene)?;
@@ -364,6 +376,13 @@ impl ApplicationHandler for App {
                 Ok(())
             }
             WindowEvent::RedrawRequested => self.draw(event_loop),
+            // A dropped scene file or model replaces the scene; one that cannot be opened leaves it as it was.
+            WindowEvent::DroppedFile(path) => {
+                if let Err(e) = self.open(&path) {
+                    eprintln!("cannot open {}: {e:#}", path.display());
+                }
+                Ok(())
+            }
             WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed && !event.repeat => {
                 match key_name(&event.logical_key).as_deref().and_then(action_for_key) {
                     Some(action) => self.act(event_loop, action),

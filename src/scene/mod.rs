@@ -2,6 +2,7 @@
 
 mod camera;
 mod file;
+pub mod framing;
 pub mod geometry;
 mod light;
 mod mesh;
@@ -31,6 +32,11 @@ use crate::shading::VariantOverride;
 
 /// The text of the default scene, compiled into the binary.
 const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
+
+/// Whether `path` names an OBJ model (by its extension, any case).
+pub fn is_obj(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+}
 
 /// Whether a transform is finite and its 3×3 part invertible at any scale: the determinant relative to the
 /// product of the column lengths (1 for any rotation and uniform scale, 0 for a flattened axis), and a finite
@@ -188,27 +194,36 @@ impl Scene {
         Ok(())
     }
 
-    /// The path and text of a built-in scene (`default`) or a scene file: what [`Scene::open`] parses.
+    /// The path and text of a built-in scene (`default`), a scene file, or the scene that frames an OBJ file
+    /// ([`framing`]): what [`Scene::open`] parses.
     pub fn source(name_or_path: &str) -> Result<(PathBuf, String), SceneError> {
         if name_or_path == "default" {
             return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
         }
         let path = Path::new(name_or_path);
+        if is_obj(path) {
+            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_obj(path)?));
+        }
         let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
             .map_err(|e| SceneError::io(path, &e))?;
         Ok((path.to_path_buf(), text))
     }
 
-    /// A built-in scene by name (`default`), or a scene file by path.
+    /// A built-in scene by name (`default`), a scene file by path, or an OBJ file framed as [`framing`] says.
     pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
         let path = Path::new(name_or_path);
         match name_or_path {
             "default" => Ok(Self::default_scene()),
+            _ if is_obj(path) => {
+                let (scene_path, text) = Self::source(name_or_path)?;
+                parse_scene(&text, &scene_path)
+            }
             _ if path.exists() || path.extension().is_some_and(|e| e == "toml") => load_scene(path),
             _ => Err(SceneError::at(
                 path,
                 None,
-                "neither a built-in scene (default) nor a scene file — give the path of a .toml scene",
+                "neither a built-in scene (default), a scene file nor an OBJ file — give the path of a .toml scene \
+                 or an .obj model",
             )),
         }
     }

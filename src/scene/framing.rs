@@ -1,0 +1,79 @@
+//! Opening a model as it is: `--scene model.obj` becomes a scene file whose camera frames the mesh's bounding
+//! box (near and far from its extent, so a model in millimetres or kilometres is neither clipped nor lost) and
+//! whose lights are the default scene's, placed relative to the model's size. The text is what gets parsed, so
+//! printing or saving it gives the user a scene file that reproduces the render exactly.
+
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::{LightKind, Scene, SceneError, obj};
+
+/// The vertical field of view of the framing camera, degrees.
+const FOV_DEGREES: f32 = 45.0;
+/// Where the camera looks from, relative to the model's centre (above and in front, as the default scene).
+const VIEW_DIRECTION: Vec3 = Vec3::new(0.35, 0.45, 1.0);
+
+/// A TOML number that reads back as exactly `v`.
+fn number(v: f32) -> String {
+    format!("{v:?}")
+}
+
+fn triple(v: Vec3) -> String {
+    format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z))
+}
+
+/// The scene file text that frames the OBJ at `path`.
+pub fn scene_text_for_obj(path: &Path) -> Result<String, SceneError> {
+    let loaded = obj::load_obj(path, None)?;
+    let points = || loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| Vec3::from(v.position)));
+    let (lo, hi) = points()
+        .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    // The box's centre, and the sphere about it that holds every vertex (tighter than the box's half diagonal).
+    let centre = (lo + hi) / 2.0;
+    let radius = points().map(|p| (p - centre).length()).fold(0.0f32, f32::max);
+    if !radius.is_finite() || radius <= f32::MIN_POSITIVE * 1e6 {
+        return Err(SceneError::at(path, None, "the mesh has no extent (all its vertices are one point)"));
+    }
+    // The bounding sphere fits the vertical field of view with a margin; near and far bracket it.
+    let distance = radius / (FOV_DEGREES.to_radians() / 2.0).sin() * 1.15;
+    let eye = centre + VIEW_DIRECTION.normalize() * distance;
+    let (near, far) = ((distance - radius) * 0.5, (distance + radius) * 1.5);
+    let defaults = Scene::default_scene();
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let file = toml::Value::String(absolute.display().to_string()).to_string();
+    let mut text = format!(
+        "# The scene `shadelab --scene {name}` uses: the camera frames the mesh's bounds (centre {c}, radius {r}), \
+         the default scene's lights placed for its size. Edit and pass this file as --scene.\n\
+         name = {stem}\nambient = {ambient}\nbackground = {background}\n\n[camera]\nposition = {eye}\n\
+         target = {c}\nfov = {fov}\nnear = {near}\nfar = {far}\n",
+        name = path.display(),
+        c = triple(centre),
+        r = number(radius),
+        stem = toml::Value::String(crate::util::file_stem(&path.file_stem().unwrap_or_default().to_string_lossy()))
+            .to_string(),
+        ambient = triple(defaults.ambient),
+        background = triple(defaults.background),
+        eye = triple(eye),
+        fov = number(FOV_DEGREES),
+        near = number(near),
+        far = number(far),
+    );
+    // The default scene's lights sit about two of its units from what its camera looks at; here, two radii.
+    let reach = radius / 2.0;
+    for light in &defaults.lights {
+        let (kind, place) = match light.kind {
+            LightKind::Point { position } => {
+                ("point", format!("position = {}", triple(centre + (position - defaults.camera.target) * reach)))
+            }
+            LightKind::Directional { direction } => ("directional", format!("direction = {}", triple(direction))),
+        };
+        text += &format!(
+            "\n[[light]]\ntype = \"{kind}\"\n{place}\ndiffuse = {}\nspecular = {}\n",
+            triple(light.diffuse),
+            triple(light.specular)
+        );
+    }
+    text += &format!("\n[[object]]\nobj = {file}\n");
+    Ok(text)
+}

@@ -1,0 +1,112 @@
+//! `--scene model.obj`: a model opens as it is, framed by a camera made for its size — millimetres or
+//! kilometres — neither clipped nor lost, and the scene made for it, saved, reproduces the render.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{object_at, with_gpu};
+use glam::Vec3;
+use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use shadelab::scene::{Scene, Shape, load_scene, obj_export};
+use shadelab::shading::{Output, Variant};
+
+const SIZE: (u32, u32) = (160, 120);
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-open-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A sphere of radius `scale` centred away from the origin, as an OBJ file.
+fn sphere_obj(dir: &Path, scale: f32) -> PathBuf {
+    let mut mesh = Shape::Sphere.mesh(Some(32));
+    for v in &mut mesh.vertices {
+        v.position = (Vec3::from(v.position) * scale + Vec3::new(5.0, -2.0, 3.0) * scale).into();
+    }
+    let path = dir.join(format!("sphere-{scale}.obj"));
+    std::fs::write(&path, obj_export::to_obj(&mesh, "sphere", "test")).unwrap();
+    path
+}
+
+fn coverage(ctx: &std::sync::Arc<shadelab::vk::Context>, scene: Scene) -> FloatImage {
+    let mut r = HeadlessRenderer::new(ctx, scene).expect("upload");
+    let request = RenderRequest { output: Output::Position, ..RenderRequest::new(Variant::default(), SIZE.0, SIZE.1) };
+    r.render_float(&request).expect("render")
+}
+
+fn covered(image: &FloatImage) -> usize {
+    image.pixels.iter().filter(|p| object_at(p[3]).is_some()).count()
+}
+
+#[test]
+fn models_at_any_scale_are_framed_whole() {
+    let dir = temp_dir("scales");
+    with_gpu(|ctx| {
+        for scale in [1e-3f32, 1.0, 1e3] {
+            let path = sphere_obj(&dir, scale);
+            let scene = Scene::open(path.to_str().unwrap()).expect("an OBJ opens as a scene");
+            let image = coverage(ctx, scene.clone());
+            let share = covered(&image) as f64 / image.pixels.len() as f64;
+            assert!(
+                (0.2..=0.8).contains(&share),
+                "scale {scale}: the model covers {:.0} % of the image",
+                100.0 * share
+            );
+            let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+            let on_border = (0..w).any(|x| object_at(image.pixels[x][3]).is_some())
+                || (0..w).any(|x| object_at(image.pixels[(h - 1) * w + x][3]).is_some())
+                || (0..h).any(|y| {
+                    object_at(image.pixels[y * w][3]).is_some() || object_at(image.pixels[y * w + w - 1][3]).is_some()
+                });
+            assert!(!on_border, "scale {scale}: the model touches the image's edge");
+            // Nothing is cut by the near or far plane: opening them wide changes no pixel's coverage.
+            let mut wide = scene;
+            wide.camera.near *= 1e-3;
+            wide.camera.far *= 1e3;
+            assert_eq!(covered(&coverage(ctx, wide)), covered(&image), "scale {scale}: near or far clips the model");
+        }
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_scene_made_for_a_model_saved_and_loaded_renders_the_same() {
+    let dir = temp_dir("round-trip");
+    let path = sphere_obj(&dir, 2.0);
+    let (_, text) = Scene::source(path.to_str().unwrap()).unwrap();
+    assert!(text.contains("[camera]") && text.contains("obj = "), "{text}");
+    let saved = dir.join("saved.toml");
+    std::fs::write(&saved, &text).unwrap();
+    let opened = Scene::open(path.to_str().unwrap()).unwrap();
+    let loaded = load_scene(&saved).unwrap();
+    with_gpu(|ctx| {
+        let render = |scene: Scene| {
+            let mut r = HeadlessRenderer::new(ctx, scene).expect("upload");
+            r.render_float(&RenderRequest::new(Variant::default(), SIZE.0, SIZE.1)).expect("render").pixels
+        };
+        assert!(render(opened) == render(loaded), "the saved scene renders differently");
+    });
+    // The CLI writes the same text with --save-scene, and refuses the flag without a model.
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(&dir).output().unwrap()
+    };
+    let out = run(&["export-mesh", "cube", "--out", "cube.obj", "--save-scene", "cube.toml"]);
+    assert!(!out.status.success(), "--save-scene without a model as --scene is accepted");
+    let out = run(&[
+        "reference",
+        "--scene",
+        path.to_str().unwrap(),
+        "--size",
+        "16x12",
+        "--out",
+        "r.png",
+        "--save-scene",
+        "s.toml",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_to_string(dir.join("s.toml")).unwrap(), text);
+    let _ = std::fs::remove_dir_all(&dir);
+}
