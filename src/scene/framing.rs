@@ -50,8 +50,7 @@ pub fn scene_text_for_obj(path: &Path) -> Result<String, SceneError> {
         name = path.display(),
         c = triple(centre),
         r = number(radius),
-        stem = toml::Value::String(crate::util::file_stem(&path.file_stem().unwrap_or_default().to_string_lossy()))
-            .to_string(),
+        stem = toml::Value::String(crate::util::file_stem(&path.file_stem().unwrap_or_default().to_string_lossy())),
         ambient = triple(defaults.ambient),
         background = triple(defaults.background),
         eye = triple(eye),
