@@ -295,3 +295,25 @@ fn opening_a_model_shows_what_a_headless_render_of_the_model_shows() {
     let Some(expected) = expected else { return };
     assert!(max_diff(&shot, &expected) <= 2, "the opened model differs from its headless render");
 }
+
+#[test]
+fn a_scene_saved_after_edits_renders_what_the_window_showed() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("save");
+    // Shininess, roughness, the light and the camera change; the saved file must carry all of them.
+    let script = "frames 1\nkey ]\nkey .\nkey Right\nkey Up\ndrag 40 -15\nframes 2\nsave edited.toml\nscreenshot shot.png\nquit\n";
+    std::fs::write(dir.join("edit.txt"), script).unwrap();
+    let out = demo(&display, &dir, &["--script", "edit.txt", "--size", "320x240"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("saved the scene as edited.toml"));
+    let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
+    let mut expected = None;
+    common::with_gpu(|ctx| {
+        let scene = shadelab::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+        expected = Some(r.render_srgb8(&RenderRequest::new(Variant::default(), 320, 240)).unwrap());
+    });
+    let Some(expected) = expected else { return };
+    let unedited = headless(Variant::default(), (320, 240)).expect("renders");
+    assert!(max_diff(&shot, &unedited) > 20, "the edits changed nothing visible");
+    assert!(max_diff(&shot, &expected) <= 2, "the saved scene renders differently from the window");
+}

@@ -261,3 +261,51 @@ fn one_face_of_many_vertices_loads_in_linear_time() {
     assert!(took.as_secs() < 30, "took {took:?}: the normals are quadratic in a vertex's faces again");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_edited_scene_saves_to_a_file_that_loads_back_the_same() {
+    let dir = std::env::temp_dir().join(format!("shadelab-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for source in ["default", "../../assets/scenes/textured.toml", "../../assets/scenes/multi-light.toml"] {
+        let source = if source == "default" {
+            source.to_string()
+        } else {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(source).display().to_string()
+        };
+        let (path, text) = scene::Scene::source(&source).unwrap();
+        let mut scene = scene::Scene::open(&source).unwrap();
+        // Edits a user makes: a material, a light, the ambient, the camera, a tessellation, a variant.
+        scene.objects[0].material.shininess = 77.5;
+        scene.objects[0].material.diffuse = Vec3::new(0.1, 0.2, 0.3);
+        scene.objects[0].material.normalized = true;
+        scene.objects[0].variant.reflection = Some(Reflection::Schlick);
+        scene.objects.iter_mut().for_each(|o| {
+            o.retessellate(20);
+        });
+        scene.ambient = Vec3::splat(0.3);
+        scene.camera.position += Vec3::new(0.1, 0.2, 0.3);
+        if let Some(light) = scene.lights.first_mut() {
+            light.diffuse = Vec3::new(0.9, 0.8, 0.7);
+        }
+        scene.lights.push(scene::Light {
+            kind: scene::LightKind::Directional { direction: Vec3::new(0.0, -1.0, 0.5) },
+            diffuse: Vec3::splat(0.25),
+            specular: Vec3::ZERO,
+        });
+        let dir_of = path.parent().unwrap_or(Path::new("."));
+        let saved = scene::save::edited_scene_text(&text, dir_of, &scene).unwrap();
+        let file = dir.join("saved.toml");
+        std::fs::write(&file, &saved).unwrap();
+        let back = scene::load_scene(&file).unwrap_or_else(|e| panic!("{source}: the saved scene does not load: {e}"));
+        assert_eq!(back.camera, scene.camera, "{source}");
+        assert_eq!((back.ambient, back.background, back.msaa), (scene.ambient, scene.background, scene.msaa));
+        assert_eq!(back.lights, scene.lights, "{source}");
+        assert_eq!(back.objects.len(), scene.objects.len());
+        for (a, b) in back.objects.iter().zip(&scene.objects) {
+            assert_eq!((a.material, a.variant, a.shape, a.transform), (b.material, b.variant, b.shape, b.transform));
+            assert_eq!(a.mesh.vertices, b.mesh.vertices, "{source}: object {:?}", b.name);
+            assert_eq!(a.texture.is_some(), b.texture.is_some());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -198,10 +198,12 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         }
         None => Vec::new(),
     };
-    let scene = Scene::open(r.scene)?;
+    let source = Scene::source(r.scene)?;
+    let scene = crate::scene::parse_scene(&source.1, &source.0)?;
     Ok(DemoOptions {
         msaa: r.msaa.unwrap_or(scene.msaa),
         scene,
+        source,
         variant: r.variant,
         space: r.space,
         compare: r.compare,

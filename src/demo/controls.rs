@@ -81,6 +81,8 @@ pub enum Action {
     },
     /// Save the next frame as a PNG.
     Screenshot,
+    /// Save the scene as it is now as a scene file.
+    SaveScene,
     /// Print the key bindings.
     Help,
     /// Close the window.
@@ -92,7 +94,7 @@ pub const HELP: &str = "\
 keys: I interpolation | R reflection | A D S ambient/diffuse/specular | V 1-2-3-4 views
       N screen-space / perspective-correct interpolation
       + - tessellation | [ ] shininess | , . roughness | arrows move light 0
-      P screenshot | H help | Esc quit
+      P screenshot | W save the edited scene | H help | Esc quit
 mouse: left-drag orbit | right-drag pan | wheel zoom (views: the one under the cursor takes I and R)";
 
 /// The action of a key, by its text (letters, digits, symbols) or a named key ("Left", "Escape").
@@ -116,6 +118,7 @@ pub fn action_for_key(key: &str) -> Option<Action> {
         "Up" => Action::MoveLight { turn: 0.0, lift: 0.5 },
         "Down" => Action::MoveLight { turn: 0.0, lift: -0.5 },
         "p" | "P" => Action::Screenshot,
+        "w" | "W" => Action::SaveScene,
         "h" | "H" | "F1" => Action::Help,
         "Escape" | "q" | "Q" => Action::Quit,
         _ => return None,

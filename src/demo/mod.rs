@@ -31,6 +31,8 @@ use script::Step;
 pub struct DemoOptions {
     /// What to show.
     pub scene: Scene,
+    /// The scene file's path and text (for saving the edited scene).
+    pub source: (PathBuf, String),
     /// The first view's variant.
     pub variant: Variant,
     /// Where the views interpolate at the start (N switches).
@@ -192,6 +194,7 @@ impl App {
                 Step::Zoom(s) => self.orbit.zoom(s),
                 Step::Focus(i) => self.controls.focus = i,
                 Step::Open(path) => self.open(&path)?,
+                Step::Save(path) => self.save(&path)?,
                 Step::Screenshot(path) => {
                     self.pending_screenshot = Some(path);
                     self.wait_frames = 1;
@@ -216,6 +219,12 @@ impl App {
         match action {
             Action::Quit => event_loop.exit(),
             Action::Help => println!("{HELP}"),
+            Action::SaveScene => {
+                let path = PathBuf::from(format!("{}-edited.toml", crate::util::file_stem(&self.scene.name)));
+                if let Err(e) = self.save(&path) {
+                    eprintln!("cannot save the scene: {e:#}");
+                }
+            }
             Action::Screenshot => {
                 let path = PathBuf::from(format!(
                     "shadelab-demo-{}.png",
@@ -283,12 +292,27 @@ impl App {
     /// Replaces the scene with the scene file or OBJ model at `path` (an OBJ framed as `--scene` frames it) and
     /// puts the camera where that scene's is.
     fn open(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
-        let scene = Scene::open(&path.to_string_lossy())?;
+        let source = Scene::source(&path.to_string_lossy())?;
+        let scene = crate::scene::parse_scene(&source.1, &source.0)?;
+        self.options.source = source;
         scene.validate().map_err(anyhow::Error::msg)?;
         println!("opened {} ({} objects)", path.display(), scene.objects.len());
         self.orbit = Orbit::new(scene.camera);
         self.scene = scene;
         self.reupload()
+    }
+
+    /// Writes the scene as it is now (camera included) as a scene file that reproduces it.
+    fn save(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
+        crate::cli::check_writable(path)?;
+        self.scene.camera = self.orbit.camera();
+        let (source, text) = &self.options.source;
+        let dir = source.parent().unwrap_or(std::path::Path::new("."));
+        let saved = crate::scene::save::edited_scene_text(text, dir, &self.scene).map_err(anyhow::Error::msg)?;
+        crate::util::write_atomic(path, saved.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("saved the scene as {}", path.display());
+        Ok(())
     }
 
     fn reupload(&mut self) -> anyhow::Result<()> {

@@ -9,6 +9,7 @@
 //! drag 40 -10          orbit as a left-drag of that many pixels; `pan DX DY` right-drags; `zoom STEPS` wheels
 //! focus 2              make view 2 take interpolation and reflection keys
 //! open model.obj       open a scene file or an OBJ model (framed as `--scene model.obj` frames it), as a drop does
+//! save edited.toml     save the scene as it is now (materials, lights, camera, variants) as a scene file
 //! screenshot out.png   save the next frame
 //! quit                 close the window
 //! ```
@@ -38,6 +39,8 @@ pub enum Step {
     Focus(usize),
     /// Open a scene file or an OBJ model in place of the current scene.
     Open(PathBuf),
+    /// Save the scene as it is now.
+    Save(PathBuf),
     /// Save the next frame.
     Screenshot(PathBuf),
     /// Close.
@@ -75,13 +78,14 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "zoom" => Step::Zoom(number(1)?),
             "focus" => Step::Focus(count(1)? as usize),
             "open" => Step::Open(PathBuf::from(words.get(1).ok_or_else(|| at("`open` needs a path".into()))?)),
+            "save" => Step::Save(PathBuf::from(words.get(1).ok_or_else(|| at("`save` needs a path".into()))?)),
             "screenshot" => {
                 Step::Screenshot(PathBuf::from(words.get(1).ok_or_else(|| at("`screenshot` needs a path".into()))?))
             }
             "quit" => Step::Quit,
             other => {
                 return Err(at(format!(
-                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, open, screenshot, quit"
+                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, open, save, screenshot, quit"
                 )));
             }
         });
@@ -103,7 +107,7 @@ mod tests {
         assert_eq!(steps[2], Step::Resize(0, 0));
         assert_eq!(
             parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
-            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, open, screenshot, quit"
+            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, open, save, screenshot, quit"
         );
         assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
         assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));

@@ -11,6 +11,7 @@ pub mod obj;
 pub mod obj_export;
 mod oracle_input;
 pub mod primitives;
+pub mod save;
 mod texture;
 
 use std::sync::Arc;

@@ -1,0 +1,115 @@
+//! Saving an edited scene: the scene file it was loaded from with everything an edit can change written back —
+//! name, S_amb, background, samples, the camera, every light, and per `[[object]]` its material, variant and
+//! tessellation. Transforms and paths stay as the file has them (paths made absolute, so the saved file works
+//! from any folder), so loading the result gives back the same scene, number for number.
+
+use std::path::Path;
+
+use glam::Vec3;
+use toml::{Table, Value};
+
+use super::{LightKind, Scene};
+
+/// An f32 as the TOML float that reads back as exactly it (its shortest decimal form, not the f64 widening).
+fn float(v: f32) -> Value {
+    Value::Float(format!("{v:?}").parse().unwrap_or(f64::from(v)))
+}
+
+fn triple(v: Vec3) -> Value {
+    Value::Array(v.to_array().into_iter().map(float).collect())
+}
+
+fn table<'a>(doc: &'a mut Table, key: &str) -> Result<&'a mut Table, String> {
+    doc.entry(key)
+        .or_insert_with(|| Value::Table(Table::new()))
+        .as_table_mut()
+        .ok_or_else(|| format!("`{key}` is not a table"))
+}
+
+/// `text` (the scene file `scene` was loaded from, in folder `dir`) with `scene`'s current values written in.
+pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String, String> {
+    let mut doc: Table = text.parse().map_err(|e| format!("the scene file does not parse: {e}"))?;
+    doc.insert("name".into(), Value::String(scene.name.clone()));
+    doc.insert("ambient".into(), triple(scene.ambient));
+    doc.insert("background".into(), triple(scene.background));
+    if scene.msaa.is_multisampled() {
+        doc.insert("msaa".into(), Value::Integer(i64::from(scene.msaa.count())));
+    } else {
+        doc.remove("msaa");
+    }
+    let c = &scene.camera;
+    let camera = table(&mut doc, "camera")?;
+    for (key, v) in [("position", c.position), ("target", c.target), ("up", c.up)] {
+        camera.insert(key.into(), triple(v));
+    }
+    for (key, v) in [("fov", c.fov_y_degrees), ("near", c.near), ("far", c.far)] {
+        camera.insert(key.into(), float(v));
+    }
+    let lights = scene
+        .lights
+        .iter()
+        .map(|l| {
+            let mut t = Table::new();
+            match l.kind {
+                LightKind::Point { position } => {
+                    t.insert("type".into(), "point".into());
+                    t.insert("position".into(), triple(position));
+                }
+                LightKind::Directional { direction } => {
+                    t.insert("type".into(), "directional".into());
+                    t.insert("direction".into(), triple(direction));
+                }
+            }
+            t.insert("diffuse".into(), triple(l.diffuse));
+            t.insert("specular".into(), triple(l.specular));
+            Value::Table(t)
+        })
+        .collect();
+    doc.insert("light".into(), Value::Array(lights));
+    let objects =
+        doc.get_mut("object").and_then(Value::as_array_mut).ok_or("the scene file has no [[object]] tables")?;
+    for (entry, spec) in objects.iter_mut().enumerate() {
+        let spec = spec.as_table_mut().ok_or_else(|| format!("[[object]] number {} is not a table", entry + 1))?;
+        let parts: Vec<_> = scene.objects.iter().filter(|o| o.entry == entry).collect();
+        let Some(first) = parts.first() else { continue };
+        let v = first.variant;
+        for (key, value) in [("interp", v.interpolation.map(|i| i.name())), ("reflect", v.reflection.map(|r| r.name()))]
+        {
+            match value {
+                Some(name) => spec.insert(key.into(), name.into()),
+                None => spec.remove(key),
+            };
+        }
+        if let Some((_, t)) = first.shape {
+            spec.insert("tessellation".into(), Value::Integer(i64::from(t)));
+        }
+        // One material table per entry: written when every part of it has the same material (an OBJ's parts
+        // with their own MTL materials keep them unless all were edited alike).
+        if parts.iter().all(|p| p.material == first.material) {
+            let m = &first.material;
+            let mut t = Table::new();
+            t.insert("ambient".into(), triple(m.ambient));
+            t.insert("diffuse".into(), triple(m.diffuse));
+            t.insert("specular".into(), triple(m.specular));
+            for (key, value) in
+                [("shininess", m.shininess), ("roughness", m.roughness), ("ior", m.ior), ("isotropy", m.isotropy)]
+            {
+                t.insert(key.into(), float(value));
+            }
+            t.insert("normalized".into(), Value::Boolean(m.normalized));
+            spec.insert("material".into(), Value::Table(t));
+        }
+        for key in ["obj", "texture"] {
+            if let Some(Value::String(p)) = spec.get(key)
+                && !(key == "texture" && p == "checker")
+                && Path::new(p).is_relative()
+            {
+                let joined = dir.join(p);
+                let absolute = std::fs::canonicalize(&joined).unwrap_or(joined);
+                spec.insert(key.into(), Value::String(absolute.display().to_string()));
+            }
+        }
+    }
+    let header = "# Saved by shadelab from an edited scene; `shadelab render --scene` this file reproduces it.\n";
+    Ok(header.to_string() + &toml::to_string(&doc).map_err(|e| e.to_string())?)
+}
