@@ -317,3 +317,37 @@ fn a_scene_saved_after_edits_renders_what_the_window_showed() {
     assert!(max_diff(&shot, &unedited) > 20, "the edits changed nothing visible");
     assert!(max_diff(&shot, &expected) <= 2, "the saved scene renders differently from the window");
 }
+
+#[test]
+fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("set");
+    let script = "frames 1\nset object.sphere.material.shininess 128\nset object.sphere.material.diffuse 0.1 0.5 0.2\n\
+                  set light.0.position 1 4 2\nset camera.fov 35\nset object.floor.reflect cook-torrance\nframes 2\n\
+                  save edited.toml\nscreenshot shot.png\nquit\n";
+    std::fs::write(dir.join("set.txt"), script).unwrap();
+    demo(&display, &dir, &["--script", "set.txt", "--size", "320x240"]);
+    let saved = std::fs::read_to_string(dir.join("edited.toml")).unwrap();
+    let scene = shadelab::scene::parse_scene(&saved, &dir.join("edited.toml")).expect("the saved scene loads");
+    assert_eq!(scene.objects[0].material.shininess, 128.0);
+    assert_eq!(scene.lights[0].kind, shadelab::scene::LightKind::Point { position: glam::Vec3::new(1.0, 4.0, 2.0) });
+    assert_eq!(scene.camera.fov_y_degrees, 35.0);
+    let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
+    let mut expected = None;
+    common::with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+        expected = Some(r.render_srgb8(&RenderRequest::new(Variant::default(), 320, 240)).unwrap());
+    });
+    let Some(expected) = expected else { return };
+    assert!(max_diff(&shot, &expected) <= 2, "the window after `set` differs from the saved scene's render");
+    // A setting that names nothing stops the script with an error naming it.
+    std::fs::write(dir.join("bad.txt"), "set object.teapot.material.ior 1.5\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["demo", "--script", "bad.txt"])
+        .current_dir(&dir)
+        .env("DISPLAY", &display.name)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("no object \"teapot\""), "{stderr}");
+}

@@ -195,6 +195,16 @@ impl App {
                 Step::Focus(i) => self.controls.focus = i,
                 Step::Open(path) => self.open(&path)?,
                 Step::Save(path) => self.save(&path)?,
+                Step::Set(path, values) => {
+                    self.scene.camera = self.orbit.camera();
+                    let values: Vec<&str> = values.iter().map(String::as_str).collect();
+                    let touched = crate::scene::edit::apply(&mut self.scene, &path, &values)
+                        .map_err(|e| anyhow::anyhow!("script: set {path}: {e}"))?;
+                    if touched == crate::scene::edit::Touched::Camera {
+                        self.orbit = Orbit::new(self.scene.camera);
+                    }
+                    self.reupload()?;
+                }
                 Step::Screenshot(path) => {
                     self.pending_screenshot = Some(path);
                     self.wait_frames = 1;

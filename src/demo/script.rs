@@ -9,6 +9,8 @@
 //! drag 40 -10          orbit as a left-drag of that many pixels; `pan DX DY` right-drags; `zoom STEPS` wheels
 //! focus 2              make view 2 take interpolation and reflection keys
 //! open model.obj       open a scene file or an OBJ model (framed as `--scene model.obj` frames it), as a drop does
+//! set light.0.position 1 4 2    change one setting by name (scene::edit: materials, lights, camera, variants,
+//!                      tessellation), e.g. `set object.ball.material.shininess 128`
 //! save edited.toml     save the scene as it is now (materials, lights, camera, variants) as a scene file
 //! screenshot out.png   save the next frame
 //! quit                 close the window
@@ -39,6 +41,8 @@ pub enum Step {
     Focus(usize),
     /// Open a scene file or an OBJ model in place of the current scene.
     Open(PathBuf),
+    /// Change one setting by name (`scene::edit`).
+    Set(String, Vec<String>),
     /// Save the scene as it is now.
     Save(PathBuf),
     /// Save the next frame.
@@ -78,6 +82,13 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "zoom" => Step::Zoom(number(1)?),
             "focus" => Step::Focus(count(1)? as usize),
             "open" => Step::Open(PathBuf::from(words.get(1).ok_or_else(|| at("`open` needs a path".into()))?)),
+            "set" => {
+                let path = words.get(1).ok_or_else(|| at("`set` needs a setting and its value".into()))?;
+                if words.len() < 3 {
+                    return Err(at(format!("`set {path}` needs a value")));
+                }
+                Step::Set(path.to_string(), words[2..].iter().map(|w| w.to_string()).collect())
+            }
             "save" => Step::Save(PathBuf::from(words.get(1).ok_or_else(|| at("`save` needs a path".into()))?)),
             "screenshot" => {
                 Step::Screenshot(PathBuf::from(words.get(1).ok_or_else(|| at("`screenshot` needs a path".into()))?))
@@ -85,7 +96,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "quit" => Step::Quit,
             other => {
                 return Err(at(format!(
-                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, open, save, screenshot, quit"
+                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, open, set, save, screenshot, quit"
                 )));
             }
         });
@@ -107,7 +118,7 @@ mod tests {
         assert_eq!(steps[2], Step::Resize(0, 0));
         assert_eq!(
             parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
-            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, open, save, screenshot, quit"
+            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, open, set, save, screenshot, quit"
         );
         assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
         assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));

@@ -1,6 +1,7 @@
 //! What gets rendered: camera, global ambient S_amb, lights, and objects (mesh + transform + material).
 
 mod camera;
+pub mod edit;
 mod file;
 pub mod framing;
 pub mod geometry;

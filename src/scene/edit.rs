@@ -1,0 +1,172 @@
+//! Edits by name: `object.ball.material.shininess 128`, `light.0.position 1 4 2`, `camera.fov 30` — what the
+//! demo's script `set` command (and a panel) changes. An edit that names nothing, or gives a value the scene
+//! would reject, is an error that says so, and leaves the scene as it was.
+
+use glam::Vec3;
+
+use super::{LightKind, Scene};
+use crate::shading::{Interpolation, Reflection};
+
+/// What an edit touched, for the caller to refresh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Touched {
+    /// Materials, lights or colours: the uniforms.
+    Uniforms,
+    /// The camera.
+    Camera,
+    /// A mesh (tessellation).
+    Mesh,
+}
+
+fn numbers<const N: usize>(path: &str, values: &[&str]) -> Result<[f32; N], String> {
+    let parsed: Result<Vec<f32>, _> = values.iter().map(|v| v.parse::<f32>()).collect();
+    match parsed {
+        Ok(v) if v.len() == N && v.iter().all(|x| x.is_finite()) => Ok(v.try_into().expect("length checked")),
+        _ => Err(format!("`{path}` takes {N} finite number(s), got {values:?}")),
+    }
+}
+
+fn vec3(path: &str, values: &[&str]) -> Result<Vec3, String> {
+    numbers::<3>(path, values).map(Vec3::from)
+}
+
+fn scalar(path: &str, values: &[&str]) -> Result<f32, String> {
+    numbers::<1>(path, values).map(|[v]| v)
+}
+
+/// Applies `path = values` to `scene`; on error the scene is unchanged.
+pub fn apply(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, String> {
+    let mut edited = scene.clone();
+    let touched = apply_to(&mut edited, path, values)?;
+    edited.validate().map_err(|e| format!("`{path}`: {e}"))?;
+    *scene = edited;
+    Ok(touched)
+}
+
+fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, String> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let unknown = || {
+        format!(
+            "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
+             light.N.{{position,direction,diffuse,specular}}, object.NAME.{{interp,reflect,tessellation}}, \
+             object.NAME.material.{{ambient,diffuse,specular,shininess,roughness,ior,isotropy,normalized}}"
+        )
+    };
+    match parts.as_slice() {
+        ["ambient"] => scene.ambient = vec3(path, values)?,
+        ["background"] => scene.background = vec3(path, values)?,
+        ["camera", field] => {
+            let c = &mut scene.camera;
+            match *field {
+                "position" => c.position = vec3(path, values)?,
+                "target" => c.target = vec3(path, values)?,
+                "up" => c.up = vec3(path, values)?,
+                "fov" => c.fov_y_degrees = scalar(path, values)?,
+                "near" => c.near = scalar(path, values)?,
+                "far" => c.far = scalar(path, values)?,
+                _ => return Err(unknown()),
+            }
+            return Ok(Touched::Camera);
+        }
+        ["light", index, field] => {
+            let count = scene.lights.len();
+            let light = index
+                .parse::<usize>()
+                .ok()
+                .and_then(|i| scene.lights.get_mut(i))
+                .ok_or_else(|| format!("`{path}`: the scene has lights 0 to {}", count.saturating_sub(1)))?;
+            match (*field, &mut light.kind) {
+                ("position", LightKind::Point { position }) => *position = vec3(path, values)?,
+                ("direction", LightKind::Directional { direction }) => *direction = vec3(path, values)?,
+                ("position" | "direction", _) => {
+                    return Err(format!("`{path}`: a point light has a position, a directional light a direction"));
+                }
+                ("diffuse", _) => light.diffuse = vec3(path, values)?,
+                ("specular", _) => light.specular = vec3(path, values)?,
+                _ => return Err(unknown()),
+            }
+        }
+        ["object", name, rest @ ..] => {
+            let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
+            let object = match name.parse::<usize>() {
+                Ok(i) => scene.objects.get_mut(i),
+                Err(_) => scene.objects.iter_mut().find(|o| o.name == *name),
+            }
+            .ok_or_else(|| format!("`{path}`: no object {name:?}; the scene has {names:?} (or give an index)"))?;
+            let m = &mut object.material;
+            match rest {
+                ["interp"] => {
+                    let i = values.first().ok_or("`interp` needs a name")?.parse::<Interpolation>();
+                    object.variant.interpolation = Some(i.map_err(|e| e.to_string())?);
+                }
+                ["reflect"] => {
+                    let r = values.first().ok_or("`reflect` needs a name")?.parse::<Reflection>();
+                    object.variant.reflection = Some(r.map_err(|e| e.to_string())?);
+                }
+                ["tessellation"] => {
+                    let t = values
+                        .first()
+                        .and_then(|v| v.parse::<u32>().ok())
+                        .ok_or("`tessellation` takes a whole number")?;
+                    let (shape, _) = object.shape.ok_or(format!("`{path}`: object {name:?} is a mesh from a file"))?;
+                    shape.check_budget(t)?;
+                    object.retessellate(t);
+                    return Ok(Touched::Mesh);
+                }
+                ["material", "ambient"] => m.ambient = vec3(path, values)?,
+                ["material", "diffuse"] => m.diffuse = vec3(path, values)?,
+                ["material", "specular"] => m.specular = vec3(path, values)?,
+                ["material", "shininess"] => m.shininess = scalar(path, values)?,
+                ["material", "roughness"] => m.roughness = scalar(path, values)?,
+                ["material", "ior"] => m.ior = scalar(path, values)?,
+                ["material", "isotropy"] => m.isotropy = scalar(path, values)?,
+                ["material", "normalized"] => {
+                    m.normalized = match values {
+                        ["true"] => true,
+                        ["false"] => false,
+                        _ => return Err(format!("`{path}` takes true or false")),
+                    }
+                }
+                _ => return Err(unknown()),
+            }
+        }
+        _ => return Err(unknown()),
+    }
+    Ok(Touched::Uniforms)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_by_name_change_what_they_name_and_bad_ones_change_nothing() {
+        let mut scene = Scene::default_scene();
+        assert_eq!(apply(&mut scene, "object.sphere.material.shininess", &["128"]), Ok(Touched::Uniforms));
+        assert_eq!(scene.objects[0].material.shininess, 128.0);
+        apply(&mut scene, "light.0.position", &["1", "4", "2"]).unwrap();
+        assert_eq!(scene.lights[0].kind, LightKind::Point { position: Vec3::new(1.0, 4.0, 2.0) });
+        apply(&mut scene, "object.1.reflect", &["schlick"]).unwrap();
+        assert_eq!(scene.objects[1].variant.reflection, Some(Reflection::Schlick));
+        assert_eq!(apply(&mut scene, "object.floor.tessellation", &["3"]), Ok(Touched::Mesh));
+        assert_eq!(scene.objects[1].shape.map(|s| s.1), Some(3));
+        assert_eq!(apply(&mut scene, "camera.fov", &["30"]), Ok(Touched::Camera));
+        apply(&mut scene, "object.sphere.material.normalized", &["true"]).unwrap();
+        assert!(scene.objects[0].material.normalized);
+        let before = format!("{scene:?}");
+        for (path, values, says) in [
+            ("object.sphere.material.roughness", &["2"][..], "roughness = 2 must be in [0, 1]"),
+            ("object.teapot.material.ior", &["1.5"], "no object \"teapot\""),
+            ("light.7.diffuse", &["1", "1", "1"], "lights 0 to 1"),
+            ("light.1.position", &["0", "1", "0"], "a directional light a direction"),
+            ("ambient", &["1", "1"], "takes 3 finite number(s)"),
+            ("camera.zoom", &["2"], "unknown setting `camera.zoom`"),
+            ("object.floor.tessellation", &["4096"], "more than the 1024 MiB"),
+            ("camera.near", &["-1"], "near"),
+        ] {
+            let e = apply(&mut scene, path, values).unwrap_err();
+            assert!(e.contains(says), "{path}: {e}");
+        }
+        assert_eq!(format!("{scene:?}"), before, "a refused edit changed the scene");
+    }
+}
