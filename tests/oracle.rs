@@ -266,6 +266,7 @@ fn transformed_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            normals: None,
             entry: 0,
         },
         Object {
@@ -280,6 +281,7 @@ fn transformed_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            normals: None,
             entry: 0,
         },
     ];

@@ -309,3 +309,20 @@ fn an_edited_scene_saves_to_a_file_that_loads_back_the_same() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn re_tessellation_keeps_the_normals_the_scene_asked_for() {
+    let text = "[camera]\nposition = [0.0, 0.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nshape = \"sphere\"\ntessellation = 8\nnormals = \"flat\"\n";
+    let mut scene = scene::parse_scene(text, Path::new("flat.toml")).unwrap();
+    let flat = |mesh: &scene::Mesh| {
+        mesh.vertices.len() == mesh.indices.len()
+            && (0..mesh.triangle_count()).all(|t| {
+                let [a, b, c] = mesh.triangle(t);
+                a.normal == b.normal && b.normal == c.normal
+            })
+    };
+    assert!(flat(&scene.objects[0].mesh), "the scene's sphere is not flat-shaded");
+    assert_eq!(scene.objects[0].retessellate(16), Some(16));
+    assert!(flat(&scene.objects[0].mesh), "re-tessellating lost the flat normals");
+    assert_eq!(scene.objects[0].mesh.triangle_count(), Shape::Sphere.mesh(Some(16)).triangle_count());
+}

@@ -46,6 +46,7 @@ fn textured_scene() -> Scene {
             variant: Default::default(),
             texture: Some(texture.clone()),
             shape: None,
+            normals: None,
             entry: 0,
         },
         Object {
@@ -56,6 +57,7 @@ fn textured_scene() -> Scene {
             variant: Default::default(),
             texture: Some(texture),
             shape: None,
+            normals: None,
             entry: 0,
         },
     ];

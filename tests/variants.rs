@@ -100,6 +100,7 @@ fn hostile_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            normals: None,
             entry: 0,
         },
         Object {
@@ -110,6 +111,7 @@ fn hostile_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            normals: None,
             entry: 0,
         },
         Object {
@@ -120,6 +122,7 @@ fn hostile_scene() -> Scene {
             variant: Default::default(),
             texture: None,
             shape: None,
+            normals: None,
             entry: 0,
         },
     ];

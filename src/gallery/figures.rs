@@ -124,6 +124,7 @@ fn face_normals_scene() -> Scene {
         variant: Variant::new(Interpolation::Phong, Reflection::Lambert).into(),
         texture: None,
         shape: None,
+        normals: None,
         entry: 1,
     });
     scene.camera.position = Vec3::new(0.0, 0.6, 4.4);

@@ -291,7 +291,17 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             let material = overridden(Material::default(), &spec.material);
             let name = default_name(shape.name());
             let shape = Some((shape, t.unwrap_or(shape.default_tessellation())));
-            Ok(vec![Object { name, mesh: Arc::new(mesh), transform, material, variant, texture, shape, entry: index }])
+            Ok(vec![Object {
+                name,
+                mesh: Arc::new(mesh),
+                transform,
+                material,
+                variant,
+                texture,
+                shape,
+                normals,
+                entry: index,
+            }])
         }
         (None, Some(file)) => {
             if spec.tessellation.is_some() {
@@ -312,6 +322,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                     variant,
                     texture: texture.clone().or(part.texture),
                     shape: None,
+                    normals,
                     entry: index,
                 })
                 .collect())

@@ -98,6 +98,8 @@ pub struct Object {
     pub texture: Option<Arc<Texture>>,
     /// The procedural shape and tessellation the mesh was made from (the demo re-tessellates these).
     pub shape: Option<(Shape, u32)>,
+    /// The scene file's `normals` for this object, if it gave one: re-tessellation applies it again.
+    pub normals: Option<geometry::NormalMode>,
     /// Which `[[object]]` table of the scene file it came from, counted from 0 (an OBJ file's parts share one).
     pub entry: usize,
 }
@@ -115,7 +117,11 @@ impl Object {
         let (shape, current) = self.shape?;
         let t = t.clamp(1, MAX_TESSELLATION.min(shape.largest_tessellation()));
         if t != current || self.mesh.triangle_count() as u64 * 3 != shape.counts(Some(t)).1 {
-            self.mesh = Arc::new(mesh_order::optimize_vertex_order(&shape.mesh(Some(t))));
+            let mut mesh = shape.mesh(Some(t));
+            if let Some(mode) = self.normals {
+                mesh = geometry::apply_normals(&mesh, mode);
+            }
+            self.mesh = Arc::new(mesh_order::optimize_vertex_order(&mesh));
             self.shape = Some((shape, t));
         }
         Some(t)

@@ -49,6 +49,7 @@ fn object(name: &str, mesh: Mesh, transform: Mat4) -> Object {
         variant: Default::default(),
         texture: None,
         shape: None,
+        normals: None,
         entry: 0,
     }
 }
