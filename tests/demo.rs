@@ -323,7 +323,8 @@ fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
     let Some(display) = display() else { return };
     let dir = temp_dir("set");
     let script = "frames 1\nset object.sphere.material.shininess 128\nset object.sphere.material.diffuse 0.1 0.5 0.2\n\
-                  set light.0.position 1 4 2\nset camera.fov 35\nset object.floor.reflect cook-torrance\nframes 2\n\
+                  set light.0.position 1 4 2\nset camera.fov 35\nset object.floor.reflect cook-torrance\n\
+                  set lights.add point -3 2 1\nset lights.remove 1\nframes 2\n\
                   save edited.toml\nscreenshot shot.png\nquit\n";
     std::fs::write(dir.join("set.txt"), script).unwrap();
     demo(&display, &dir, &["--script", "set.txt", "--size", "320x240"]);
@@ -332,6 +333,8 @@ fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
     assert_eq!(scene.objects[0].material.shininess, 128.0);
     assert_eq!(scene.lights[0].kind, shadelab::scene::LightKind::Point { position: glam::Vec3::new(1.0, 4.0, 2.0) });
     assert_eq!(scene.camera.fov_y_degrees, 35.0);
+    assert_eq!(scene.lights.len(), 2, "one light added, the directional one removed");
+    assert_eq!(scene.lights[1].kind, shadelab::scene::LightKind::Point { position: glam::Vec3::new(-3.0, 2.0, 1.0) });
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
     let mut expected = None;
     common::with_gpu(|ctx| {

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use super::{LightKind, Scene};
+use super::{Light, LightKind, MAX_LIGHTS, Scene};
 use crate::shading::{Interpolation, Reflection};
 
 /// What an edit touched, for the caller to refresh.
@@ -48,7 +48,8 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
     let unknown = || {
         format!(
             "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
-             light.N.{{position,direction,diffuse,specular}}, object.NAME.{{interp,reflect,tessellation}}, \
+             light.N.{{position,direction,diffuse,specular}}, lights.add point|directional X Y Z, lights.remove N, \
+             object.NAME.{{interp,reflect,tessellation}}, \
              object.NAME.material.{{ambient,diffuse,specular,shininess,roughness,ior,isotropy,normalized}}"
         )
     };
@@ -67,6 +68,25 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 _ => return Err(unknown()),
             }
             return Ok(Touched::Camera);
+        }
+        ["lights", "add"] => {
+            if scene.lights.len() >= MAX_LIGHTS {
+                return Err(format!("`{path}`: the scene has {MAX_LIGHTS} lights, the most there can be"));
+            }
+            let (kind, rest) = values.split_first().ok_or(format!("`{path}` takes point|directional X Y Z"))?;
+            let v = vec3(path, rest)?;
+            let kind = match *kind {
+                "point" => LightKind::Point { position: v },
+                "directional" => LightKind::Directional { direction: v },
+                other => return Err(format!("`{path}`: unknown light type {other:?}; valid: point, directional")),
+            };
+            scene.lights.push(Light { kind, diffuse: Vec3::ONE, specular: Vec3::ONE });
+        }
+        ["lights", "remove"] => {
+            let count = scene.lights.len();
+            let i = values.first().and_then(|v| v.parse::<usize>().ok()).filter(|&i| i < count);
+            let i = i.ok_or_else(|| format!("`{path}` takes a light's index, 0 to {}", count.saturating_sub(1)))?;
+            scene.lights.remove(i);
         }
         ["light", index, field] => {
             let count = scene.lights.len();
@@ -168,5 +188,16 @@ mod tests {
             assert!(e.contains(says), "{path}: {e}");
         }
         assert_eq!(format!("{scene:?}"), before, "a refused edit changed the scene");
+        apply(&mut scene, "lights.add", &["directional", "0", "-1", "0"]).unwrap();
+        assert_eq!(scene.lights.len(), 3);
+        apply(&mut scene, "lights.remove", &["0"]).unwrap();
+        assert_eq!(scene.lights.len(), 2);
+        assert!(matches!(scene.lights[0].kind, LightKind::Directional { .. }));
+        assert!(apply(&mut scene, "lights.remove", &["5"]).unwrap_err().contains("0 to 1"));
+        assert!(apply(&mut scene, "lights.add", &["spot", "0", "1", "0"]).unwrap_err().contains("unknown light type"));
+        for _ in 2..MAX_LIGHTS {
+            apply(&mut scene, "lights.add", &["point", "0", "3", "0"]).unwrap();
+        }
+        assert!(apply(&mut scene, "lights.add", &["point", "0", "3", "0"]).unwrap_err().contains("the most"));
     }
 }
