@@ -7,9 +7,14 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Runs the binary with its address space capped at 2 GiB, so that a regression that reads an endless file fails
-/// fast instead of filling the machine's memory.
 fn shadelab(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
+}
+
+/// Runs the binary with its address space capped at 2 GiB, so that a regression that reads an endless file fails
+/// fast instead of filling the machine's memory. (Only for commands that fail before Vulkan starts: a driver may
+/// reserve more address space than that on a machine with many cores.)
+fn capped(dir: &Path, args: &[&str]) -> Output {
     Command::new("sh")
         .arg("-c")
         .arg("ulimit -v 2097152; exec \"$0\" \"$@\"")
@@ -91,20 +96,20 @@ fn a_scene_name_never_leads_outside_the_working_folder() {
 #[test]
 fn devices_and_oversized_files_are_refused_as_inputs() {
     let dir = temp_dir("inputs");
-    refused(&shadelab(&dir, &["render", "--scene", "/dev/zero", "--size", "8x8"]), "not a regular file");
+    refused(&capped(&dir, &["render", "--scene", "/dev/zero", "--size", "8x8"]), "not a regular file");
     let obj_scene = dir.join("obj.toml");
     let text = "[camera]\nposition = [0.0, 0.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nobj = \"/dev/zero\"\n";
     std::fs::write(&obj_scene, text).unwrap();
-    refused(&shadelab(&dir, &["render", "--scene", "obj.toml", "--size", "8x8"]), "not a regular file");
+    refused(&capped(&dir, &["render", "--scene", "obj.toml", "--size", "8x8"]), "not a regular file");
     // A FIFO named like an image: opening it would block for ever; it is refused without being opened.
     let fifo = dir.join("fifo.png");
     assert!(Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs").success());
-    refused(&shadelab(&dir, &["compare", "fifo.png", "fifo.png"]), "not a regular file");
-    refused(&shadelab(&dir, &["demo", "--script", "/dev/zero", "--frames", "1"]), "not a regular file");
+    refused(&capped(&dir, &["compare", "fifo.png", "fifo.png"]), "not a regular file");
+    refused(&capped(&dir, &["demo", "--script", "/dev/zero", "--frames", "1"]), "not a regular file");
     // A sparse 5 MiB scene file: larger than any scene, refused without reading it.
     let big = std::fs::File::create(dir.join("big.toml")).unwrap();
     big.set_len(5 << 20).unwrap();
-    refused(&shadelab(&dir, &["render", "--scene", "big.toml", "--size", "8x8"]), "larger than the 4 MiB");
+    refused(&capped(&dir, &["render", "--scene", "big.toml", "--size", "8x8"]), "larger than the 4 MiB");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
