@@ -11,7 +11,7 @@ fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_
     with_gpu(|ctx| {
         let all = cases::cases(false);
         let results = sweep::run(ctx, &all, (64, 48), || {}).expect("the sweep renders");
-        assert_eq!(results.len(), all.len() * 15);
+        assert_eq!(results.len(), all.len() * sweep::IMAGES_PER_CASE);
         let faults: Vec<String> = results
             .iter()
             .filter(|r| !r.clean())

@@ -82,6 +82,9 @@ fn integrate_about(axis: DVec3, rows: usize, g: &(dyn Fn(DVec3) -> f64 + Sync)) 
                 .sum::<f64>()
                 * weight
         })
+        // Collected in row order and summed in one thread, so the result is the same bits every run.
+        .collect::<Vec<f64>>()
+        .into_iter()
         .sum()
 }
 

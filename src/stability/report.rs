@@ -67,7 +67,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
     let cases = cases::cases(quick);
     let surfaces: usize = highlight::surfaces(quick).iter().map(|(_, _, t)| t.len() * 3).sum();
     let crawl_steps = highlight::crawl_tessellations(quick).len() * 3 * highlight::CRAWL_MODELS.len();
-    let total = cases.len() * 15 + surfaces + crawl_steps;
+    let total = cases.len() * sweep::IMAGES_PER_CASE + surfaces + crawl_steps;
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));
     let sizes = if quick {
@@ -176,10 +176,11 @@ impl Stability {
     pub fn findings(&self) -> Vec<String> {
         let mut out = Vec::new();
         let faults: Vec<&SweepResult> = self.sweep.iter().filter(|r| !r.clean()).collect();
-        let cases = self.sweep.len() / 15;
+        let cases = self.sweep.len() / sweep::IMAGES_PER_CASE;
         out.push(if faults.is_empty() {
             format!(
-                "**Numeric sweep:** {cases} hostile inputs × 15 variants: no non-finite pixel, no negative value, no \
+                "**Numeric sweep:** {cases} hostile inputs × 15 variants × both interpolation spaces: no non-finite \
+                 pixel, no negative value, no \
                  value above what the equation allows. The guards hold."
             )
         } else {

@@ -8,7 +8,7 @@ use super::cases::Case;
 use crate::capture::{HeadlessRenderer, RenderRequest};
 use crate::scene::{Material, Scene};
 use crate::shading::oracle::{MIN_COSINE, MIN_ISOTROPY, MIN_ROUGHNESS, beckmann};
-use crate::shading::{Reflection, Variant};
+use crate::shading::{InterpSpace, Reflection, Variant};
 use crate::vk::Context;
 
 /// The largest specular factor (i_spec = m_spec S_spec · factor) `reflection` can return for `material` under
@@ -83,7 +83,10 @@ impl SweepResult {
     }
 }
 
-/// Renders every case with every variant at `size` and counts the faults.
+/// How many images the sweep renders per case: every variant in both interpolation spaces.
+pub const IMAGES_PER_CASE: usize = 30;
+
+/// Renders every case with every variant, in both interpolation spaces, at `size` and counts the faults.
 pub fn run(
     ctx: &std::sync::Arc<Context>,
     cases: &[Case],
@@ -98,14 +101,18 @@ pub fn run(
             None => renderer = Some(HeadlessRenderer::new(ctx, case.scene.clone())?),
         }
         let r = renderer.as_mut().expect("set above");
-        for variant in Variant::all() {
-            let image = r.render_float(&RenderRequest::new(variant, size.0, size.1))?;
+        // Both interpolation spaces: screen space multiplies every varying by w and then by 1/w, a path of its own.
+        for (variant, space) in Variant::all().flat_map(|v| InterpSpace::ALL.iter().map(move |&s| (v, s))) {
+            let image = r.render_float(&RenderRequest { space, ..RenderRequest::new(variant, size.0, size.1) })?;
             let bound = largest_value(&case.scene, variant);
             let limit = bound * (1.0 + 1e-4) + 1e-6;
             let mut result = SweepResult {
                 group: case.group,
                 case: case.name.clone(),
-                variant: variant.to_string(),
+                variant: match space {
+                    InterpSpace::Perspective => variant.to_string(),
+                    InterpSpace::Screen => format!("{variant} (screen space)"),
+                },
                 pixels: image.pixels.len(),
                 non_finite: 0,
                 negative: 0,
