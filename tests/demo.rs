@@ -93,9 +93,14 @@ fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
 
 /// The headless render of the default scene.
 fn headless(variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
+    headless_of(Scene::default_scene(), variant, size)
+}
+
+/// The headless render of `scene` (`None` without a device outside CI).
+fn headless_of(scene: Scene, variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
     let mut image = None;
     common::with_gpu(|ctx| {
-        let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
         image = Some(r.render_srgb8(&RenderRequest::new(variant, size.0, size.1)).unwrap());
     });
     image
@@ -245,13 +250,10 @@ fn keys_retessellate_change_materials_and_move_the_light_like_the_scene_would() 
     if let shadelab::scene::LightKind::Point { position } = &mut scene.lights[0].kind {
         *position = glam::Quat::from_rotation_y(0.2) * *position;
     }
-    let mut expected = None;
-    common::with_gpu(|ctx| {
-        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
-        let variant = Variant::new(Interpolation::Flat, Reflection::BlinnPhong);
-        expected = Some(r.render_srgb8(&RenderRequest::new(variant, 200, 150)).unwrap());
-    });
-    let Some(expected) = expected else { return };
+    let Some(expected) = headless_of(scene, Variant::new(Interpolation::Flat, Reflection::BlinnPhong), (200, 150))
+    else {
+        return;
+    };
     let Some(unedited) = headless(Variant::new(Interpolation::Flat, Reflection::BlinnPhong), (200, 150)) else {
         return;
     };
@@ -286,13 +288,8 @@ fn opening_a_model_shows_what_a_headless_render_of_the_model_shows() {
     let out = demo(&display, &dir, &["--script", "open.txt", "--size", "320x240"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("opened torus.obj"));
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
-    let mut expected = None;
-    common::with_gpu(|ctx| {
-        let scene = shadelab::scene::Scene::open(dir.join("torus.obj").to_str().unwrap()).unwrap();
-        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
-        expected = Some(r.render_srgb8(&RenderRequest::new(Variant::default(), 320, 240)).unwrap());
-    });
-    let Some(expected) = expected else { return };
+    let scene = Scene::open(dir.join("torus.obj").to_str().unwrap()).unwrap();
+    let Some(expected) = headless_of(scene, Variant::default(), (320, 240)) else { return };
     assert!(max_diff(&shot, &expected) <= 2, "the opened model differs from its headless render");
 }
 
@@ -306,13 +303,8 @@ fn a_scene_saved_after_edits_renders_what_the_window_showed() {
     let out = demo(&display, &dir, &["--script", "edit.txt", "--size", "320x240"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("saved the scene as edited.toml"));
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
-    let mut expected = None;
-    common::with_gpu(|ctx| {
-        let scene = shadelab::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
-        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
-        expected = Some(r.render_srgb8(&RenderRequest::new(Variant::default(), 320, 240)).unwrap());
-    });
-    let Some(expected) = expected else { return };
+    let scene = shadelab::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
+    let Some(expected) = headless_of(scene, Variant::default(), (320, 240)) else { return };
     let unedited = headless(Variant::default(), (320, 240)).expect("renders");
     assert!(max_diff(&shot, &unedited) > 20, "the edits changed nothing visible");
     assert!(max_diff(&shot, &expected) <= 2, "the saved scene renders differently from the window");
@@ -336,12 +328,7 @@ fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
     assert_eq!(scene.lights.len(), 2, "one light added, the directional one removed");
     assert_eq!(scene.lights[1].kind, shadelab::scene::LightKind::Point { position: glam::Vec3::new(-3.0, 2.0, 1.0) });
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
-    let mut expected = None;
-    common::with_gpu(|ctx| {
-        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
-        expected = Some(r.render_srgb8(&RenderRequest::new(Variant::default(), 320, 240)).unwrap());
-    });
-    let Some(expected) = expected else { return };
+    let Some(expected) = headless_of(scene, Variant::default(), (320, 240)) else { return };
     assert!(max_diff(&shot, &expected) <= 2, "the window after `set` differs from the saved scene's render");
     // A setting that names nothing stops the script with an error naming it.
     std::fs::write(dir.join("bad.txt"), "set object.teapot.material.ior 1.5\n").unwrap();
