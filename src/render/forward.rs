@@ -12,11 +12,11 @@ use ash::vk;
 
 use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
-use super::samples::Samples;
 use crate::scene::{Object, Scene, Vertex};
 use crate::shading::{
     Build, InterpSpace, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride, Varyings,
 };
+use crate::vk::Samples;
 use crate::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording, Result, ShaderModule,
     Stage, spirv,

@@ -8,7 +8,8 @@ mod samples;
 pub mod scope;
 mod texture;
 
+pub use crate::vk::Samples;
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
 pub use frame::Frame;
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
-pub use samples::{Samples, sweep as sample_sweep};
+pub use samples::sweep as sample_sweep;

@@ -52,7 +52,7 @@ struct SceneFile {
     name: Option<String>,
     ambient: Option<Xyz>,
     background: Option<Xyz>,
-    msaa: Option<crate::render::Samples>,
+    msaa: Option<crate::vk::Samples>,
     camera: CameraSpec,
     #[serde(default, rename = "light")]
     lights: Vec<toml::Spanned<LightSpec>>,

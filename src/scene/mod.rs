@@ -140,7 +140,7 @@ pub struct Scene {
     /// Linear colour behind everything.
     pub background: Vec3,
     /// Samples per pixel the scene asks to be rendered with (`msaa = 4`; `render --msaa` overrides it).
-    pub msaa: crate::render::Samples,
+    pub msaa: crate::vk::Samples,
     /// Up to [`MAX_LIGHTS`] lights.
     pub lights: Vec<Light>,
     /// What to draw.

@@ -12,6 +12,7 @@ mod pipeline;
 pub mod pipeline_cache;
 mod query;
 mod sampler;
+mod samples;
 mod shader;
 mod surface;
 mod swapchain;
@@ -27,6 +28,7 @@ pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_r
 pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
 pub use query::{PipelineStats, StatisticsQuery, TimestampPool};
 pub use sampler::Sampler;
+pub use samples::Samples;
 pub use shader::{ShaderModule, spirv};
 pub use surface::{Surface, WindowHandles};
 pub use swapchain::{Acquired, PresentMode, Swapchain};
