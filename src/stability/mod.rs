@@ -5,6 +5,7 @@
 pub mod cases;
 pub mod document;
 pub mod energy;
+mod energy_report;
 pub mod highlight;
 pub mod report;
 pub mod space;
