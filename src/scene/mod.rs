@@ -116,7 +116,7 @@ impl Object {
     pub fn retessellate(&mut self, t: u32) -> Option<u32> {
         let (shape, current) = self.shape?;
         let t = t.clamp(1, MAX_TESSELLATION.min(shape.largest_tessellation()));
-        if t != current || self.mesh.triangle_count() as u64 * 3 != shape.counts(Some(t)).1 {
+        if t != current {
             let mut mesh = shape.mesh(Some(t));
             if let Some(mode) = self.normals {
                 mesh = geometry::apply_normals(&mesh, mode);

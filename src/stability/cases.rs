@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::scene::{Light, LightKind, MAX_COLOUR, Material, Mesh, Object, Scene, Shape, Vertex};
+use crate::scene::{Light, LightKind, MAX_COLOUR, Material, Mesh, Object, Scene, Vertex};
 
 /// One input of the sweep.
 #[derive(Debug, Clone)]
@@ -170,7 +170,7 @@ pub fn cases(quick: bool) -> Vec<Case> {
     all.extend(scales.iter().map(|&s| scaled(s)));
     if !quick {
         let mut coarse = base();
-        coarse.objects[0].mesh = Arc::new(Shape::Sphere.mesh(Some(8)));
+        coarse.objects[0].retessellate(8);
         all.push(Case { group: "geometry", name: "coarse sphere (8 segments)".into(), scene: coarse });
     }
     all
