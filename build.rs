@@ -170,12 +170,12 @@ fn git_revision(root: &std::path::Path) {
     let git = root.join(".git");
     if git.join("HEAD").exists() {
         println!("cargo:rerun-if-changed={}", git.join("HEAD").display());
-        if let Ok(head) = fs::read_to_string(git.join("HEAD")) {
-            if let Some(reference) = head.trim().strip_prefix("ref: ") {
-                let path = git.join(reference);
-                if path.exists() {
-                    println!("cargo:rerun-if-changed={}", path.display());
-                }
+        if let Ok(head) = fs::read_to_string(git.join("HEAD"))
+            && let Some(reference) = head.trim().strip_prefix("ref: ")
+        {
+            let path = git.join(reference);
+            if path.exists() {
+                println!("cargo:rerun-if-changed={}", path.display());
             }
         }
     }

@@ -261,6 +261,13 @@ struct DemoArgs {
     /// Replay scripted input (see `shadelab::demo::script` for the commands); exits when it ends.
     #[arg(long)]
     script: Option<PathBuf>,
+    /// Show each view's label (variant, tessellation, samples, GPU time, FLIP against the exact reference);
+    /// L switches. `off` gives frames with nothing drawn over the views.
+    #[arg(long, value_enum, default_value = "on")]
+    labels: OnOff,
+    /// Open the lab panel at the start (F1 shows and hides it).
+    #[arg(long)]
+    panel: bool,
     /// Print the key and mouse bindings and exit.
     #[arg(long)]
     help_keys: bool,
@@ -492,6 +499,8 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         script: args.script.as_deref(),
         device,
         validation,
+        labels: matches!(args.labels, OnOff::On),
+        panel: args.panel,
     })?;
     let report = shadelab::demo::run(options)?;
     let s = report.stats;
@@ -505,6 +514,24 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         s.pipelines_on_demand,
         report.validation_messages
     );
+    if s.ui_frames > 0 {
+        println!(
+            "UI overlay: {:.3} ms GPU a frame on average over {} timed frames (apart from the views' times)",
+            s.ui_ms_sum / s.ui_frames as f64,
+            s.ui_frames
+        );
+    }
+    if !report.label_boxes.is_empty() {
+        let boxes: Vec<String> =
+            report.label_boxes.iter().map(|b| format!("{},{} {}x{}", b[0], b[1], b[2], b[3])).collect();
+        println!("view labels at {}", boxes.join("; "));
+    }
+    if let Some(b) = report.panel_box {
+        println!("lab panel at {},{} {}x{}", b[0], b[1], b[2], b[3]);
+    }
+    if report.measurements > 0 {
+        println!("{} error measurements against the exact reference", report.measurements);
+    }
     if report.validation_messages > 0 {
         anyhow::bail!("the validation layer reported {} messages (see the log above)", report.validation_messages);
     }

@@ -180,6 +180,10 @@ pub struct DemoRequest<'a> {
     pub device: DeviceSelector,
     /// Validation layer.
     pub validation: bool,
+    /// Per-view labels at the start.
+    pub labels: bool,
+    /// Lab panel at the start.
+    pub panel: bool,
 }
 
 /// Reads the scene and script and checks the choices, so the window opens only for a valid request.
@@ -215,6 +219,8 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         validation: r.validation,
         device: r.device,
         pipeline_cache: default_pipeline_cache(),
+        labels: r.labels,
+        panel: r.panel,
     })
 }
 

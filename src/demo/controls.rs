@@ -53,6 +53,32 @@ impl Layout {
     }
 }
 
+/// What a view shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shows {
+    /// Its own render.
+    Image,
+    /// The FLIP error map of view N's render against the exact reference.
+    ErrorOf(usize),
+}
+
+/// One view: its variant, the terms it draws, and what it shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct View {
+    /// Interpolation and reflection model.
+    pub variant: Variant,
+    /// Which terms of the equation are drawn.
+    pub terms: Terms,
+    /// Its render or another view's error map.
+    pub shows: Shows,
+}
+
+impl View {
+    fn new(variant: Variant) -> Self {
+        Self { variant, terms: Terms::ALL, shows: Shows::Image }
+    }
+}
+
 /// Something a key asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Action {
@@ -60,8 +86,16 @@ pub enum Action {
     CycleInterpolation,
     /// Next reflection model in the focused view.
     CycleReflection,
-    /// Switch one term of the equation on or off.
+    /// Switch one term of the equation on or off in the focused view.
     ToggleTerm(Terms),
+    /// Show the focused view's render, or the error map of the next view in turn.
+    CycleShows,
+    /// Show or hide the per-view labels.
+    ToggleLabels,
+    /// Show or hide the lab panel.
+    TogglePanel,
+    /// Put the camera back where the scene's is.
+    ResetCamera,
     /// Interpolate in screen space (the lecture's scanline formulas) or perspective-correctly.
     ToggleSpace,
     /// 1, 2, 3, 4 views.
@@ -91,11 +125,13 @@ pub enum Action {
 
 /// The key bindings, as `shadelab demo` prints them.
 pub const HELP: &str = "\
-keys: I interpolation | R reflection | A D S ambient/diffuse/specular | V 1-2-3-4 views
-      N screen-space / perspective-correct interpolation
+keys: F1 lab panel | L labels | I interpolation | R reflection | A D S ambient/diffuse/specular terms
+      E error map (this view: its render, then each view's FLIP error in turn) | V 1-2-3-4 views
+      N screen-space / perspective-correct interpolation | C camera reset
       + - tessellation | [ ] shininess | , . roughness | arrows move light 0
       P screenshot | W save the edited scene | H help | Esc quit
-mouse: left-drag orbit | right-drag pan | wheel zoom (views: the one under the cursor takes I and R)";
+mouse: left-drag orbit | right-drag pan | wheel zoom | click an object: select it for the panel's material
+       editor (views: the one under the cursor takes I, R, A, D, S and E)";
 
 /// The action of a key, by its text (letters, digits, symbols) or a named key ("Left", "Escape").
 pub fn action_for_key(key: &str) -> Option<Action> {
@@ -106,6 +142,10 @@ pub fn action_for_key(key: &str) -> Option<Action> {
         "d" | "D" => Action::ToggleTerm(Terms::DIFFUSE),
         "s" | "S" => Action::ToggleTerm(Terms::SPECULAR),
         "v" | "V" => Action::CycleLayout,
+        "e" | "E" => Action::CycleShows,
+        "l" | "L" => Action::ToggleLabels,
+        "c" | "C" => Action::ResetCamera,
+        "F1" => Action::TogglePanel,
         "n" | "N" => Action::ToggleSpace,
         "+" | "=" => Action::Tessellation(1),
         "-" | "_" => Action::Tessellation(-1),
@@ -119,7 +159,7 @@ pub fn action_for_key(key: &str) -> Option<Action> {
         "Down" => Action::MoveLight { turn: 0.0, lift: -0.5 },
         "p" | "P" => Action::Screenshot,
         "w" | "W" => Action::SaveScene,
-        "h" | "H" | "F1" => Action::Help,
+        "h" | "H" => Action::Help,
         "Escape" | "q" | "Q" => Action::Quit,
         _ => return None,
     })
@@ -193,10 +233,8 @@ impl Orbit {
 /// The demo's interactive state.
 #[derive(Debug, Clone)]
 pub struct Controls {
-    /// The variant of each of the four possible views.
-    pub variants: [Variant; 4],
-    /// Which terms are drawn.
-    pub terms: Terms,
+    /// The four possible views (the layout shows the first 1 to 4).
+    pub views: [View; 4],
     /// Where every view interpolates.
     pub space: InterpSpace,
     /// How the window is split.
@@ -210,33 +248,45 @@ impl Controls {
     /// physical model, unless `compare` names them.
     pub fn new(first: Variant, compare: &[Variant]) -> Self {
         let r = first.reflection;
-        let mut variants = [
+        let mut views = [
             first,
             Variant::new(Interpolation::Gouraud, r),
             Variant::new(Interpolation::Phong, r),
             Variant::new(Interpolation::Phong, Reflection::CookTorrance),
-        ];
-        for (slot, v) in variants.iter_mut().zip(compare) {
-            *slot = *v;
+        ]
+        .map(View::new);
+        for (slot, v) in views.iter_mut().zip(compare) {
+            slot.variant = *v;
         }
         let layout = Layout::with_count(compare.len().max(1)).unwrap_or(Layout::Quarters);
-        Self { variants, terms: Terms::ALL, space: InterpSpace::Perspective, layout, focus: 0 }
+        Self { views, space: InterpSpace::Perspective, layout, focus: 0 }
     }
 
-    /// The variants of the visible views.
-    pub fn visible(&self) -> &[Variant] {
-        &self.variants[..self.layout.count()]
+    /// The visible views.
+    pub fn visible(&self) -> &[View] {
+        &self.views[..self.layout.count()]
+    }
+
+    /// The focused view's index (within the visible ones).
+    pub fn focused(&self) -> usize {
+        self.focus.min(self.layout.count() - 1)
     }
 
     /// Applies the actions that only change this state; returns whether it handled `action`.
     pub fn apply(&mut self, action: Action) -> bool {
-        let focus = self.focus.min(self.layout.count() - 1);
-        let v = &mut self.variants[focus];
+        let count = self.layout.count();
+        let view = &mut self.views[self.focused()];
+        let v = &mut view.variant;
         match action {
             Action::CycleInterpolation => v.interpolation = next(Interpolation::ALL, v.interpolation),
             Action::CycleReflection => v.reflection = next(Reflection::ALL, v.reflection),
-            Action::ToggleTerm(t) => {
-                self.terms = Terms::from_bits(self.terms.bits() ^ t.bits());
+            Action::ToggleTerm(t) => view.terms = Terms::from_bits(view.terms.bits() ^ t.bits()),
+            Action::CycleShows => {
+                view.shows = match view.shows {
+                    Shows::Image => Shows::ErrorOf(0),
+                    Shows::ErrorOf(i) if i + 1 < count => Shows::ErrorOf(i + 1),
+                    Shows::ErrorOf(_) => Shows::Image,
+                }
             }
             Action::ToggleSpace => {
                 self.space = match self.space {
@@ -247,9 +297,16 @@ impl Controls {
             Action::CycleLayout => {
                 self.layout = self.layout.next();
                 if self.layout == Layout::Thirds {
-                    let r = self.variants[0].reflection;
-                    for (slot, &i) in self.variants.iter_mut().zip(Interpolation::ALL) {
-                        *slot = Variant::new(i, r);
+                    let r = self.views[0].variant.reflection;
+                    for (slot, &i) in self.views.iter_mut().zip(Interpolation::ALL) {
+                        slot.variant = Variant::new(i, r);
+                    }
+                }
+                // A view cannot show the error of a view the layout hides.
+                let count = self.layout.count();
+                for view in &mut self.views {
+                    if matches!(view.shows, Shows::ErrorOf(i) if i >= count) {
+                        view.shows = Shows::Image;
                     }
                 }
             }
@@ -260,9 +317,69 @@ impl Controls {
 
     /// A one-line description of the views for the window title.
     pub fn describe(&self) -> String {
-        let views: Vec<String> = self.visible().iter().map(Variant::to_string).collect();
+        let views: Vec<String> = self
+            .visible()
+            .iter()
+            .map(|v| match v.shows {
+                Shows::Image if v.terms == Terms::ALL => v.variant.to_string(),
+                Shows::Image => format!("{} [{}]", v.variant, v.terms),
+                Shows::ErrorOf(i) => format!("error of view {i}"),
+            })
+            .collect();
         let space = if self.space == InterpSpace::Screen { " screen-space" } else { "" };
-        format!("{} [{}]{space}", views.join(" | "), self.terms)
+        format!("{}{space}", views.join(" | "))
+    }
+
+    /// Applies a view setting by name, as the panel and the script's `set view.N.…` make it:
+    /// `view.N.interp NAME`, `view.N.reflect NAME`, `view.N.terms all|ambient,diffuse,specular`,
+    /// `view.N.shows image|error M`, `views COUNT`, `space perspective|screen`.
+    pub fn set(&mut self, path: &str, values: &[&str]) -> Result<(), String> {
+        let one = || match values {
+            [v] => Ok(*v),
+            _ => Err(format!("`{path}` takes one value, got {values:?}")),
+        };
+        let parts: Vec<&str> = path.split('.').collect();
+        match parts.as_slice() {
+            ["views"] => {
+                let n = one()?.parse::<usize>().ok().and_then(Layout::with_count);
+                self.layout = n.ok_or(format!("`{path}` takes 1 to 4"))?;
+                for view in &mut self.views {
+                    if matches!(view.shows, Shows::ErrorOf(i) if i >= self.layout.count()) {
+                        view.shows = Shows::Image;
+                    }
+                }
+            }
+            ["space"] => self.space = one()?.parse().map_err(|e| format!("`{path}`: {e}"))?,
+            ["view", index, field] => {
+                let count = self.layout.count();
+                let i = index.parse::<usize>().ok().filter(|&i| i < count);
+                let i = i.ok_or(format!("`{path}`: the window shows views 0 to {}", count - 1))?;
+                let view = &mut self.views[i];
+                match *field {
+                    "interp" => view.variant.interpolation = one()?.parse().map_err(|e| format!("`{path}`: {e}"))?,
+                    "reflect" => view.variant.reflection = one()?.parse().map_err(|e| format!("`{path}`: {e}"))?,
+                    "terms" => view.terms = one()?.parse().map_err(|e| format!("`{path}`: {e}"))?,
+                    "shows" => {
+                        view.shows = match values {
+                            ["image"] => Shows::Image,
+                            ["error", j] => match j.parse::<usize>() {
+                                Ok(j) if j < count => Shows::ErrorOf(j),
+                                _ => return Err(format!("`{path} error N`: N is a view, 0 to {}", count - 1)),
+                            },
+                            _ => return Err(format!("`{path}` takes `image` or `error N`")),
+                        }
+                    }
+                    _ => return Err(format!("unknown view setting `{path}`; valid: interp, reflect, terms, shows")),
+                }
+            }
+            _ => return Err(format!("unknown setting `{path}`")),
+        }
+        Ok(())
+    }
+
+    /// Whether `path` names a view setting (for [`Controls::set`]) rather than a scene one.
+    pub fn is_view_setting(path: &str) -> bool {
+        path == "views" || path == "space" || path.starts_with("view.")
     }
 }
 
@@ -276,16 +393,16 @@ mod tests {
         let mut seen = std::collections::HashSet::new();
         for _ in 0..3 {
             for _ in 0..5 {
-                seen.insert(c.visible()[0]);
+                seen.insert(c.visible()[0].variant);
                 assert!(c.apply(action_for_key("r").unwrap()));
             }
             c.apply(action_for_key("i").unwrap());
         }
         assert_eq!(seen.len(), 15, "I and R reach all 15 variants");
         c.apply(action_for_key("s").unwrap());
-        assert_eq!(c.terms, Terms::AMBIENT.with(Terms::DIFFUSE));
+        assert_eq!(c.views[0].terms, Terms::AMBIENT.with(Terms::DIFFUSE));
         c.apply(action_for_key("S").unwrap());
-        assert_eq!(c.terms, Terms::ALL);
+        assert_eq!(c.views[0].terms, Terms::ALL);
         c.apply(action_for_key("n").unwrap());
         assert_eq!(c.space, InterpSpace::Screen);
         assert!(c.describe().ends_with("screen-space"), "{}", c.describe());
@@ -305,7 +422,41 @@ mod tests {
         c.apply(Action::CycleLayout);
         c.apply(Action::CycleLayout);
         assert_eq!(c.layout, Layout::Thirds);
-        assert_eq!(c.visible().iter().map(|v| v.interpolation).collect::<Vec<_>>(), Interpolation::ALL);
+        assert_eq!(c.visible().iter().map(|v| v.variant.interpolation).collect::<Vec<_>>(), Interpolation::ALL);
+    }
+
+    #[test]
+    fn view_settings_by_name_and_the_error_view_cycle() {
+        let mut c = Controls::new(Variant::default(), &[]);
+        c.set("views", &["3"]).unwrap();
+        c.set("view.2.reflect", &["cook-torrance"]).unwrap();
+        assert_eq!(c.views[2].variant.reflection, Reflection::CookTorrance);
+        c.set("view.1.terms", &["diffuse,specular"]).unwrap();
+        assert_eq!(c.views[1].terms, Terms::DIFFUSE.with(Terms::SPECULAR));
+        c.set("view.0.shows", &["error", "2"]).unwrap();
+        assert_eq!(c.views[0].shows, Shows::ErrorOf(2));
+        for (path, values, says) in [
+            ("view.3.interp", &["phong"][..], "views 0 to 2"),
+            ("view.0.shows", &["error", "3"], "0 to 2"),
+            ("views", &["5"], "1 to 4"),
+            ("view.0.reflect", &["mirror"], "view.0.reflect"),
+            ("view.0.zoom", &["1"], "unknown view setting"),
+        ] {
+            let e = c.set(path, values).unwrap_err();
+            assert!(e.contains(says), "{path}: {e}");
+        }
+        // Fewer views: an error view of a hidden view falls back to the render.
+        c.set("views", &["2"]).unwrap();
+        assert_eq!(c.views[0].shows, Shows::Image);
+        c.focus = 1;
+        let cycle: Vec<Shows> = (0..3)
+            .map(|_| {
+                c.apply(Action::CycleShows);
+                c.views[1].shows
+            })
+            .collect();
+        assert_eq!(cycle, [Shows::ErrorOf(0), Shows::ErrorOf(1), Shows::Image]);
+        assert!(Controls::is_view_setting("view.0.interp") && !Controls::is_view_setting("object.x.interp"));
     }
 
     #[test]

@@ -1,16 +1,18 @@
 //! Drawing into the window: two frames in flight, each with a fence, an acquire semaphore, a command buffer and a
 //! uniform slot; a render-finished semaphore per swapchain image (in [`Swapchain`]); the swapchain rebuilt on
-//! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time from timestamps read after the frame's fence; screenshots copied
-//! from the swapchain image itself, so they show exactly what the window shows.
+//! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time per view from timestamps read after the frame's fence (a mark
+//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart); the views copied
+//! out before the overlay when the error measurement asks; screenshots copied from the swapchain image itself,
+//! so they show exactly what the window shows.
 
-use std::path::PathBuf;
+use std::path::Path;
 use std::sync::Arc;
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::image::Rgba8Image;
-use crate::render::scope::Attachments;
+use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
 use crate::shading::{InterpSpace, Terms, Variant};
@@ -18,15 +20,37 @@ use crate::vk::{
     Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt,
 };
 
-use super::controls::Layout;
+use super::controls::{Layout, Shows, View};
+use super::overlay::{Overlay, UiFrame};
 
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
+
+/// Timestamp marks a frame: the start, one after each of up to four views, after the views' scope, after the UI.
+const MARKS: u32 = 7;
 
 struct FrameSync {
     acquired: vk::Semaphore,
     /// The frame's command buffer and its fence (created signalled: a slot never submitted is free).
     commands: Commands,
+    /// The views' pixels copied out for measuring, with the generation they show; read after the fence.
+    capture: Option<(Buffer, u64, vk::Extent2D, vk::Format)>,
+}
+
+/// One frame to draw.
+pub struct FrameRequest<'a> {
+    /// The visible views.
+    pub views: &'a [View],
+    /// How they tile the window.
+    pub layout: Layout,
+    /// Where they interpolate.
+    pub space: InterpSpace,
+    /// Save the frame (UI included) here.
+    pub screenshot: Option<&'a Path>,
+    /// Copy the views (before the UI) for the error measurement, tagged with this generation.
+    pub capture: Option<u64>,
+    /// The UI to draw over the views.
+    pub ui: Option<&'a UiFrame>,
 }
 
 /// What one call to [`WindowRenderer::draw`] did.
@@ -47,8 +71,16 @@ pub struct Stats {
     pub frames: u64,
     /// Swapchain rebuilds (the first creation not counted).
     pub rebuilds: u32,
-    /// GPU time of the last timed frame.
+    /// GPU time of the last timed frame's views (the UI excluded).
     pub gpu_ms: Option<f64>,
+    /// GPU time of each view in the last timed frame.
+    pub view_ms: [f64; 4],
+    /// GPU time of the last timed frame's UI overlay.
+    pub ui_ms: Option<f64>,
+    /// Sum of the UI overlay's GPU times over `ui_frames` timed frames that drew it.
+    pub ui_ms_sum: f64,
+    /// Timed frames that drew the UI.
+    pub ui_frames: u64,
     /// Pipelines built when the swapchain format became known (all 15 variants).
     pub pipelines_up_front: usize,
     /// Pipelines built later, while frames were drawn (zero: switching never compiles).
@@ -70,6 +102,13 @@ pub struct WindowRenderer {
     present_mode: PresentMode,
     gpu: GpuScene,
     pass: ForwardPass,
+    overlay: Option<Overlay>,
+    /// UI texture changes not yet uploaded (kept across frames that draw nothing).
+    ui_textures: egui::TexturesDelta,
+    /// Per slot: whether its last frame drew the UI (for the UI's time).
+    drew_ui: [bool; FRAMES_IN_FLIGHT],
+    /// The views' pixels of a finished frame and the generation they show.
+    captured: Option<(Rgba8Image, u64)>,
     /// Frame counters.
     pub stats: Stats,
     ctx: Arc<Context>,
@@ -89,7 +128,7 @@ impl WindowRenderer {
         let mut renderer = Self {
             frames: Vec::new(),
             current: 0,
-            timestamps: TimestampPool::new(ctx, FRAMES_IN_FLIGHT)?,
+            timestamps: TimestampPool::with_marks(ctx, FRAMES_IN_FLIGHT, MARKS)?,
             depth: None,
             multisampled: None,
             samples,
@@ -99,6 +138,10 @@ impl WindowRenderer {
             present_mode,
             gpu,
             pass,
+            overlay: None,
+            ui_textures: egui::TexturesDelta::default(),
+            drew_ui: [false; FRAMES_IN_FLIGHT],
+            captured: None,
             stats: Stats::default(),
             ctx: ctx.clone(),
         };
@@ -108,7 +151,7 @@ impl WindowRenderer {
                 .ctx("vkCreateSemaphore")?;
             ctx.name(acquired, &format!("frame {i} image acquired"));
             let commands = Commands::with_fence(ctx, &format!("frame {i} commands"), true)?;
-            renderer.frames.push(FrameSync { acquired, commands });
+            renderer.frames.push(FrameSync { acquired, commands, capture: None });
         }
         Ok(renderer)
     }
@@ -124,6 +167,16 @@ impl WindowRenderer {
         self.wait_idle();
         self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
         Ok(())
+    }
+
+    /// Queues the UI's texture changes; the next drawn frame uploads them.
+    pub fn queue_ui_textures(&mut self, delta: egui::TexturesDelta) {
+        self.ui_textures.append(delta);
+    }
+
+    /// The views' pixels (before the UI) of the latest finished frame that was asked to capture them.
+    pub fn take_capture(&mut self) -> Option<(Rgba8Image, u64)> {
+        self.captured.take()
     }
 
     /// How a view of `variant` is drawn into this window.
@@ -177,16 +230,27 @@ impl WindowRenderer {
         Ok(())
     }
 
-    /// Draws one frame of `scene` with `views` laid out by `layout`; saves it to `screenshot` when given.
-    pub fn draw(
-        &mut self,
-        scene: &Scene,
-        views: &[Variant],
-        layout: Layout,
-        terms: Terms,
-        space: InterpSpace,
-        screenshot: Option<&PathBuf>,
-    ) -> Result<Drawn> {
+    /// Reads what the slot's finished frame left: its timestamps and its captured views.
+    fn collect(&mut self, slot: usize) -> Result<()> {
+        if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
+            self.stats.view_ms.copy_from_slice(&marks[..4]);
+            self.stats.gpu_ms = Some(marks[..5].iter().sum());
+            if self.drew_ui[slot] {
+                self.stats.ui_ms = Some(marks[5]);
+                self.stats.ui_ms_sum += marks[5];
+                self.stats.ui_frames += 1;
+            } else {
+                self.stats.ui_ms = None;
+            }
+        }
+        if let Some((buffer, generation, extent, format)) = self.frames[slot].capture.take() {
+            self.captured = Some((read_pixels(&buffer, extent, format)?, generation));
+        }
+        Ok(())
+    }
+
+    /// Draws one frame of `scene`.
+    pub fn draw(&mut self, scene: &Scene, request: &FrameRequest<'_>) -> Result<Drawn> {
         if self.wanted.width == 0 || self.wanted.height == 0 {
             return Ok(Drawn::Minimised);
         }
@@ -198,8 +262,18 @@ impl WindowRenderer {
         let frame = &self.frames[slot];
         let (fence, acquired, cmd) = (frame.commands.fence().raw, frame.acquired, frame.commands.raw());
         frame.commands.fence().wait()?;
-        if let Some(ms) = self.timestamps.as_mut().map(|t| t.read_ms(slot)).transpose()?.flatten() {
-            self.stats.gpu_ms = Some(ms);
+        self.collect(slot)?;
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        let (format, extent) = (swapchain.format, swapchain.extent);
+        if request.ui.is_some() || !self.ui_textures.is_empty() {
+            if self.overlay.as_ref().is_none_or(|o| o.format() != format) {
+                if self.overlay.is_some() {
+                    log::warn!("the swapchain's format changed; the UI's textures are rebuilt as egui resends them");
+                }
+                self.overlay = None;
+                self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?);
+            }
+            self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)?;
         }
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (index, suboptimal) = match swapchain.acquire(acquired)? {
@@ -210,31 +284,43 @@ impl WindowRenderer {
             }
         };
 
-        let extent = swapchain.extent;
-        let rects = layout.viewports(extent.width, extent.height);
+        let rects = request.layout.viewports(extent.width, extent.height);
         let aspect = rects[0][2] as f32 / rects[0][3] as f32;
         self.gpu.write_frame(slot, scene, aspect)?;
-        let format = swapchain.format;
         let before = self.pass.pipeline_count();
-        for &variant in views {
-            let settings = self.settings(variant, terms, space, format);
-            self.pass.prepare(scene, &settings)?;
+        let draws: Vec<(DrawSettings, vk::Rect2D)> = request
+            .views
+            .iter()
+            .zip(&rects)
+            .map(|(view, rect)| {
+                let area = vk::Rect2D {
+                    offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
+                    extent: vk::Extent2D { width: rect[2], height: rect[3] },
+                };
+                (self.settings(view.variant, view.terms, request.space, format), area)
+            })
+            .collect();
+        for (settings, _) in &draws {
+            self.pass.prepare(scene, settings)?;
         }
         self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
-        let readback = match screenshot {
-            Some(_) if !swapchain.copyable => {
-                return Err(Error::Invalid(
-                    "this surface's images cannot be copied, so no screenshot can be taken".into(),
-                ));
-            }
-            Some(_) => Some(Buffer::new(
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        if request.screenshot.is_some() && !swapchain.copyable {
+            return Err(Error::Invalid("this surface's images cannot be copied, so no screenshot can be taken".into()));
+        }
+        let pixels_buffer = |name: &str| {
+            Buffer::new(
                 &self.ctx,
                 u64::from(extent.width) * u64::from(extent.height) * 4,
                 vk::BufferUsageFlags::TRANSFER_DST,
                 MemoryLocation::GpuToCpu,
-                "screenshot readback",
-            )?),
-            None => None,
+                name,
+            )
+        };
+        let readback = request.screenshot.map(|_| pixels_buffer("screenshot readback")).transpose()?;
+        let capture = match request.capture {
+            Some(generation) if swapchain.copyable => Some((pixels_buffer("views for measuring")?, generation)),
+            _ => None,
         };
         let attachments = Attachments {
             color: swapchain.images[index as usize],
@@ -248,17 +334,6 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.begin(&rec, slot);
         }
-        let draws: Vec<(DrawSettings, vk::Rect2D)> = views
-            .iter()
-            .zip(&rects)
-            .map(|(variant, rect)| {
-                let area = vk::Rect2D {
-                    offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
-                    extent: vk::Extent2D { width: rect[2], height: rect[3] },
-                };
-                (self.settings(*variant, terms, space, format), area)
-            })
-            .collect();
         let frame = crate::render::Frame {
             pass: &self.pass,
             scene,
@@ -269,11 +344,40 @@ impl WindowRenderer {
             readback: readback.as_ref().map(|b| b.raw),
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
-        frame.record(&device, &rec, &draws);
+        frame.begin(&device, &rec);
+        for (k, (settings, area)) in draws.iter().enumerate() {
+            // A view showing another's error map is painted by the UI; its own render is not drawn.
+            if request.views[k].shows == Shows::Image {
+                frame.view(&rec, settings, *area);
+            }
+            if let Some(t) = self.timestamps.as_mut() {
+                t.mark(&rec, slot);
+            }
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            for _ in draws.len()..4 {
+                t.mark(&rec, slot);
+            }
+        }
+        scope::end_rendering(&device, &rec);
+        if let Some((buffer, _)) = &capture {
+            scope::copy_between(&device, &rec, &attachments, buffer.raw);
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.mark(&rec, slot);
+        }
+        if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
+            scope::begin_overlay(&device, &rec, &attachments);
+            overlay.record(rec.raw(), extent, ui)?;
+            scope::end_rendering(&device, &rec);
+        }
+        self.drew_ui[slot] = request.ui.is_some();
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }
+        scope::finish(&device, &rec, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
         rec.end()?;
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let finished = swapchain.render_finished[index as usize];
         // Reset only now, just before the submit that signals it: a failure anywhere above (acquire, uniform
         // writes, pipeline builds, the screenshot buffer) leaves it signalled, so the next draw() does not wait
@@ -281,17 +385,14 @@ impl WindowRenderer {
         self.frames[slot].commands.fence().reset()?;
         let wait = [(acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
         self.ctx.submit(cmd, &wait, Some(finished), fence)?;
+        self.frames[slot].capture = capture.map(|(buffer, generation)| (buffer, generation, extent, format));
         let rebuild = swapchain.present(index)? || suboptimal;
         self.stats.frames += 1;
         self.current = (slot + 1) % FRAMES_IN_FLIGHT;
-        if let (Some(path), Some(buffer)) = (screenshot, readback) {
+        if let (Some(path), Some(buffer)) = (request.screenshot, readback) {
             // Waiting makes the copy visible to the host.
             self.frames[slot].commands.fence().wait()?;
-            let mut pixels = buffer.mapped()?.to_vec();
-            if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
-                pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
-            }
-            let image = Rgba8Image { width: extent.width, height: extent.height, pixels };
+            let image = read_pixels(&buffer, extent, format)?;
             image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
         }
         if rebuild {
@@ -301,9 +402,20 @@ impl WindowRenderer {
     }
 }
 
+/// The RGBA8 image in a finished readback of a swapchain image.
+fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format) -> Result<Rgba8Image> {
+    let mut pixels = buffer.mapped()?.to_vec();
+    if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
+        pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    Ok(Rgba8Image { width: extent.width, height: extent.height, pixels })
+}
+
 impl Drop for WindowRenderer {
     fn drop(&mut self) {
         self.wait_idle();
+        // Changes never uploaded die with the window (egui asserts a delta is not dropped unhandled).
+        self.ui_textures.clear();
         let device = self.ctx.device();
         // SAFETY: the device is idle, so no frame object is in use.
         unsafe {

@@ -8,9 +8,15 @@
 //!                      demo is handed the 0 × 0 size a minimised window reports)
 //! drag 40 -10          orbit as a left-drag of that many pixels; `pan DX DY` right-drags; `zoom STEPS` wheels
 //! focus 2              make view 2 take interpolation and reflection keys
+//! click 320 200        click at that window pixel: selects the object there for the panel's material editor
 //! open model.obj       open a scene file or an OBJ model (framed as `--scene model.obj` frames it), as a drop does
-//! set light.0.position 1 4 2    change one setting by name (scene::edit: materials, lights, camera, variants,
-//!                      tessellation), e.g. `set object.ball.material.shininess 128`
+//! set light.0.position 1 4 2    change one setting by name, as the panel does: the scene's (scene::edit:
+//!                      materials, lights, camera, objects' variants, tessellation), e.g.
+//!                      `set object.ball.material.shininess 128`, or the views' (`set view.1.reflect blinn`,
+//!                      `set view.0.terms diffuse,specular`, `set view.2.shows error 0`, `set views 3`,
+//!                      `set space screen`)
+//! settle               wait until the views' FLIP error against the exact reference is measured for the
+//!                      current state (labels and error views show it)
 //! save edited.toml     save the scene as it is now (materials, lights, camera, variants) as a scene file
 //! screenshot out.png   save the next frame
 //! quit                 close the window
@@ -39,6 +45,10 @@ pub enum Step {
     Zoom(f32),
     /// Focus a view.
     Focus(usize),
+    /// Click at a window pixel (picks an object).
+    Click(f32, f32),
+    /// Wait for the error measurement of the current state.
+    Settle,
     /// Open a scene file or an OBJ model in place of the current scene.
     Open(PathBuf),
     /// Change one setting by name (`scene::edit`).
@@ -81,6 +91,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "pan" => Step::Pan(Vec2::new(number(1)?, number(2)?)),
             "zoom" => Step::Zoom(number(1)?),
             "focus" => Step::Focus(count(1)? as usize),
+            "click" => Step::Click(number(1)?, number(2)?),
+            "settle" => Step::Settle,
             "open" => Step::Open(PathBuf::from(words.get(1).ok_or_else(|| at("`open` needs a path".into()))?)),
             "set" => {
                 let path = words.get(1).ok_or_else(|| at("`set` needs a setting and its value".into()))?;
@@ -96,7 +108,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "quit" => Step::Quit,
             other => {
                 return Err(at(format!(
-                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, open, set, save, screenshot, quit"
+                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, screenshot, quit"
                 )));
             }
         });
@@ -118,7 +130,7 @@ mod tests {
         assert_eq!(steps[2], Step::Resize(0, 0));
         assert_eq!(
             parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
-            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, open, set, save, screenshot, quit"
+            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, screenshot, quit"
         );
         assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
         assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));

@@ -31,10 +31,20 @@ pub struct Frame<'a> {
 impl Frame<'_> {
     /// Records the frame into `rec`: each view is drawn with its settings into its rectangle.
     pub fn record(&self, device: &ash::Device, rec: &Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
-        scope::begin(device, rec, self.attachments, self.clear);
+        self.begin(device, rec);
         for (settings, area) in views {
-            self.pass.record(rec, self.scene, self.gpu, self.slot, settings, *area);
+            self.view(rec, settings, *area);
         }
         scope::end(device, rec, self.attachments, self.readback, self.final_layout);
+    }
+
+    /// Opens the frame's rendering scope, clearing the attachments (what `record` does first).
+    pub fn begin(&self, device: &ash::Device, rec: &Recording<'_>) {
+        scope::begin(device, rec, self.attachments, self.clear);
+    }
+
+    /// Draws one view into `area` (inside the scope `begin` opened).
+    pub fn view(&self, rec: &Recording<'_>, settings: &DrawSettings, area: vk::Rect2D) {
+        self.pass.record(rec, self.scene, self.gpu, self.slot, settings, area);
     }
 }

@@ -100,14 +100,111 @@ pub fn end(
     readback: Option<vk::Buffer>,
     final_layout: vk::ImageLayout,
 ) {
+    end_rendering(device, rec);
+    finish(device, rec, a, readback, final_layout);
+}
+
+/// Ends the rendering scope `begin` (or `begin_overlay`) opened; the colour image stays an attachment.
+pub fn end_rendering(device: &ash::Device, rec: &Recording<'_>) {
+    // SAFETY: cmd is recording inside a rendering scope.
+    unsafe { device.cmd_end_rendering(rec.raw()) };
+}
+
+/// Copies the (single-sample, resolved) colour image into `buffer` between two rendering scopes and returns it
+/// to COLOR_ATTACHMENT_OPTIMAL for the next scope: what the views drew, before an overlay is drawn over them.
+pub fn copy_between(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, buffer: vk::Buffer) {
+    let cmd = rec.raw();
+    let to_copy = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+        .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+    let back = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COPY)
+        .src_access_mask(vk::AccessFlags2::NONE)
+        .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .old_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+        .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+    // SAFETY: cmd is recording outside a rendering scope; image and buffer outlive the submission.
+    unsafe {
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        copy_image(device, cmd, a, buffer);
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&[to_host(buffer)]).image_memory_barriers(&back),
+        );
+    }
+}
+
+/// Begins a rendering scope that draws over the single-sample colour image as it is (load, store; no depth):
+/// the window's UI overlay, after the views.
+pub fn begin_overlay(device: &ash::Device, rec: &Recording<'_>, a: &Attachments) {
+    let cmd = rec.raw();
+    let after_views = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+    let color = [vk::RenderingAttachmentInfo::default()
+        .image_view(a.color_view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::STORE)];
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
+        .layer_count(1)
+        .color_attachments(&color);
+    // SAFETY: cmd is recording outside a rendering scope; the image outlives the submission.
+    unsafe {
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after_views));
+        device.cmd_begin_rendering(cmd, &rendering);
+    }
+}
+
+fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buffer: vk::Buffer) {
+    let copy = vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D { width: a.extent.width, height: a.extent.height, depth: 1 });
+    // SAFETY: the caller records outside a rendering scope with the image in TRANSFER_SRC_OPTIMAL.
+    unsafe { device.cmd_copy_image_to_buffer(cmd, a.color, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[copy]) };
+}
+
+fn to_host(buffer: vk::Buffer) -> vk::BufferMemoryBarrier2<'static> {
+    vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(vk::PipelineStageFlags2::COPY)
+        .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+        .dst_access_mask(vk::AccessFlags2::HOST_READ)
+        .buffer(buffer)
+        .size(vk::WHOLE_SIZE)
+}
+
+/// After the last rendering scope: copies the colour image into `readback` when given and leaves it in
+/// `final_layout`.
+pub fn finish(
+    device: &ash::Device,
+    rec: &Recording<'_>,
+    a: &Attachments,
+    readback: Option<vk::Buffer>,
+    final_layout: vk::ImageLayout,
+) {
     let cmd = rec.raw();
     let color = barrier(a.color, vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
         .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
         .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL);
-    // SAFETY: cmd is recording inside the scope `begin` opened; images and buffer outlive the submission.
+    // SAFETY: cmd is recording outside a rendering scope; images and buffer outlive the submission.
     unsafe {
-        device.cmd_end_rendering(cmd);
         let Some(buffer) = readback else {
             let to_final = [color.new_layout(final_layout)];
             device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_final));
@@ -118,22 +215,8 @@ pub fn end(
             .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
             .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
         device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
-        let copy = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width: a.extent.width, height: a.extent.height, depth: 1 });
-        device.cmd_copy_image_to_buffer(cmd, a.color, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[copy]);
-        let to_host = [vk::BufferMemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COPY)
-            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)
-            .buffer(buffer)
-            .size(vk::WHOLE_SIZE)];
+        copy_image(device, cmd, a, buffer);
+        let to_host = [to_host(buffer)];
         let mut images = Vec::new();
         if final_layout != vk::ImageLayout::TRANSFER_SRC_OPTIMAL {
             images.push(

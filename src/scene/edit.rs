@@ -101,6 +101,21 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 ("position" | "direction", _) => {
                     return Err(format!("`{path}`: a point light has a position, a directional light a direction"));
                 }
+                ("kind", kind) => {
+                    // Switching keeps the light where it shines from: a point at P becomes a direction towards
+                    // the origin from P, a direction D a point 5 units back along it.
+                    *kind = match (values, *kind) {
+                        (["point"], LightKind::Directional { direction }) => {
+                            LightKind::Point { position: -direction.normalize_or(Vec3::NEG_Y) * 5.0 }
+                        }
+                        (["directional"], LightKind::Point { position }) => {
+                            LightKind::Directional { direction: -position.normalize_or(Vec3::Y) }
+                        }
+                        (["point"], k @ LightKind::Point { .. })
+                        | (["directional"], k @ LightKind::Directional { .. }) => k,
+                        _ => return Err(format!("`{path}` takes point or directional")),
+                    }
+                }
                 ("diffuse", _) => light.diffuse = vec3(path, values)?,
                 ("specular", _) => light.specular = vec3(path, values)?,
                 _ => return Err(unknown()),
@@ -188,6 +203,12 @@ mod tests {
             assert!(e.contains(says), "{path}: {e}");
         }
         assert_eq!(format!("{scene:?}"), before, "a refused edit changed the scene");
+        apply(&mut scene, "light.0.kind", &["directional"]).unwrap();
+        let LightKind::Directional { direction } = scene.lights[0].kind else { panic!("still a point light") };
+        assert!((direction + Vec3::new(1.0, 4.0, 2.0).normalize()).length() < 1e-6, "{direction}");
+        apply(&mut scene, "light.0.kind", &["point"]).unwrap();
+        assert!(matches!(scene.lights[0].kind, LightKind::Point { .. }));
+        assert!(apply(&mut scene, "light.0.kind", &["spot"]).unwrap_err().contains("point or directional"));
         apply(&mut scene, "lights.add", &["directional", "0", "-1", "0"]).unwrap();
         assert_eq!(scene.lights.len(), 3);
         apply(&mut scene, "lights.remove", &["0"]).unwrap();

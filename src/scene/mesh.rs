@@ -76,7 +76,7 @@ impl Mesh {
         if self.indices.is_empty() || self.vertices.is_empty() {
             return Err("the mesh has no triangles".into());
         }
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             return Err(format!("{} indices is not a whole number of triangles", self.indices.len()));
         }
         if let Some((i, &index)) = self.indices.iter().enumerate().find(|(_, v)| **v as usize >= self.vertices.len()) {

@@ -262,16 +262,21 @@ impl Default for Terms {
 impl fmt::Display for Terms {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let names: Vec<_> = Self::NAMED.iter().filter(|(_, t)| self.contains(*t)).map(|(n, _)| *n).collect();
+        if names.is_empty() {
+            return f.write_str("none");
+        }
         f.write_str(&names.join(","))
     }
 }
 
 impl FromStr for Terms {
     type Err = UnknownName;
-    /// Comma-separated term names, or `all`.
+    /// Comma-separated term names, `all` or `none`.
     fn from_str(s: &str) -> Result<Self, UnknownName> {
-        if s == "all" {
-            return Ok(Self::ALL);
+        match s {
+            "all" => return Ok(Self::ALL),
+            "none" => return Ok(Self(0)),
+            _ => {}
         }
         let mut terms = Self(0);
         for part in s.split(',').map(str::trim) {
@@ -279,7 +284,7 @@ impl FromStr for Terms {
             terms = terms.with(found.ok_or_else(|| UnknownName {
                 what: "term",
                 given: part.to_string(),
-                valid: "ambient, diffuse, specular (comma-separated), or all".into(),
+                valid: "ambient, diffuse, specular (comma-separated), all or none".into(),
             })?);
         }
         Ok(terms)

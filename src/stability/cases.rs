@@ -157,10 +157,10 @@ pub fn cases(quick: bool) -> Vec<Case> {
         "zero-length normals",
         object("zero normals", fan(|_| Vec3::ZERO, &[]), Mat4::IDENTITY),
     ));
-    let non_unit = |i: usize| Vec3::Y * if i % 2 == 0 { 1.0e3 } else { 1.0e-3 };
+    let non_unit = |i: usize| Vec3::Y * if i.is_multiple_of(2) { 1.0e3 } else { 1.0e-3 };
     all.push(with_object("geometry", "non-unit normals", object("non-unit", fan(non_unit, &[]), Mat4::IDENTITY)));
     // Normals that point opposite ways at a triangle's vertices interpolate through zero inside it.
-    let opposite = |i: usize| if i % 2 == 0 { Vec3::Y } else { -Vec3::Y };
+    let opposite = |i: usize| if i.is_multiple_of(2) { Vec3::Y } else { -Vec3::Y };
     all.push(with_object(
         "geometry",
         "opposite vertex normals",

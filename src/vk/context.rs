@@ -86,7 +86,8 @@ pub struct Context {
     pub(crate) device: ash::Device,
     queue: Mutex<vk::Queue>,
     pub(crate) queue_family: u32,
-    allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// Shared with a UI renderer that allocates through it; every holder is dropped before the context.
+    allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     debug: Option<ash::ext::debug_utils::Device>,
     pub(crate) pipeline_cache: vk::PipelineCache,
     cache_path: Option<PathBuf>,
@@ -213,7 +214,7 @@ impl Context {
             device,
             queue: Mutex::new(queue),
             queue_family,
-            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            allocator: ManuallyDrop::new(Arc::new(Mutex::new(allocator))),
             debug,
             pipeline_cache,
             cache_path: options.pipeline_cache.clone(),
@@ -279,6 +280,20 @@ impl Context {
         self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
+    /// The allocator itself, for a library that allocates through it (the demo's UI renderer). Whoever holds it
+    /// must drop it before this context: the context destroys the device after its allocator.
+    pub fn shared_allocator(&self) -> Arc<Mutex<Allocator>> {
+        Arc::clone(&self.allocator)
+    }
+
+    /// Runs `f` with the queue and the one-shot command pool locked, for a library that submits its own uploads
+    /// (the UI renderer's texture copies, which wait for themselves).
+    pub fn with_queue_and_pool<R>(&self, f: impl FnOnce(vk::Queue, vk::CommandPool) -> R) -> R {
+        let pool = self.one_shot_pool.lock().unwrap_or_else(|p| p.into_inner());
+        let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
+        f(*queue, *pool)
+    }
+
     /// Allocates memory for a resource with `requirements`; the caller binds it and later passes it to `free`.
     pub(crate) fn allocate(
         &self,
@@ -299,10 +314,10 @@ impl Context {
 
     /// Returns an allocation to the allocator (an `Allocation` does not free itself).
     pub(crate) fn free(&self, allocation: Option<gpu_allocator::vulkan::Allocation>) {
-        if let Some(a) = allocation {
-            if let Err(e) = self.allocator().free(a) {
-                log::warn!("freeing GPU memory failed: {e}");
-            }
+        if let Some(a) = allocation
+            && let Err(e) = self.allocator().free(a)
+        {
+            log::warn!("freeing GPU memory failed: {e}");
         }
     }
 
@@ -391,6 +406,7 @@ impl Drop for Context {
             self.save_pipeline_cache();
             self.device.destroy_pipeline_cache(self.pipeline_cache, None);
             self.device.destroy_command_pool(*self.one_shot_pool.get_mut().unwrap_or_else(|p| p.into_inner()), None);
+            debug_assert_eq!(Arc::strong_count(&self.allocator), 1, "an allocator holder outlived the context");
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
         }

@@ -1,5 +1,5 @@
-//! GPU timestamps and pipeline statistics. Timestamps: a query pool with two timestamps per frame slot, read after the slot's fence, masked to the
-//! queue's valid bits and scaled by `timestampPeriod`. On lavapipe timestamps are CPU wall-clock time, and a
+//! GPU timestamps and pipeline statistics. Timestamps: a query pool with two or more timestamps (marks) per
+//! frame slot, read after the slot's fence, masked to the queue's valid bits and scaled by `timestampPeriod`. On lavapipe timestamps are CPU wall-clock time, and a
 //! timestamp anywhere but TOP_OF_PIPE flushes the work recorded before it.
 
 use std::sync::Arc;
@@ -10,18 +10,26 @@ use super::commands::Recording;
 use super::context::Context;
 use super::error::{Result, VkResultExt};
 
-/// Begin / end timestamps for `slots` frames.
+/// Timestamps for `slots` frames: `marks` a frame (begin, end and any in between, e.g. one after each view).
 pub struct TimestampPool {
     ctx: Arc<Context>,
     raw: vk::QueryPool,
     valid_mask: u64,
     period_ns: f64,
-    written: Vec<bool>,
+    marks: u32,
+    /// Per slot: the marks its last recording wrote (all `marks` make a readable frame).
+    written: Vec<u32>,
 }
 
 impl TimestampPool {
-    /// A pool for `slots` frames, or `None` when the queue cannot time graphics work.
+    /// A pool with a begin and an end mark for `slots` frames, or `None` when the queue cannot time graphics work.
     pub fn new(ctx: &Arc<Context>, slots: usize) -> Result<Option<Self>> {
+        Self::with_marks(ctx, slots, 2)
+    }
+
+    /// A pool with `marks` (at least 2) timestamps for each of `slots` frames.
+    pub fn with_marks(ctx: &Arc<Context>, slots: usize, marks: u32) -> Result<Option<Self>> {
+        let marks = marks.max(2);
         // SAFETY: the physical device comes from the context's instance.
         let families =
             unsafe { ctx.instance().raw().get_physical_device_queue_family_properties(ctx.physical_device()) };
@@ -31,7 +39,7 @@ impl TimestampPool {
             return Ok(None);
         }
         let info =
-            vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * slots as u32);
+            vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(marks * slots as u32);
         // SAFETY: the device is valid; the pool is destroyed in Drop.
         let raw = unsafe { ctx.device().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
         ctx.name(raw, "frame timestamps");
@@ -41,59 +49,75 @@ impl TimestampPool {
             raw,
             valid_mask,
             period_ns: f64::from(ctx.properties.limits.timestamp_period),
-            written: vec![false; slots],
+            marks,
+            written: vec![0; slots],
         }))
     }
 
-    /// Records the reset and the begin timestamp of `slot` (at the top of the pipe, which does not flush).
+    /// Records the reset of `slot`'s queries and its first mark (at the top of the pipe, which does not flush).
+    /// Outside a rendering scope.
     pub fn begin(&mut self, rec: &Recording<'_>, slot: usize) {
         let cmd = rec.raw();
+        let first = self.marks * slot as u32;
         // SAFETY: cmd is recording outside a render pass; the slot's previous results were read after its fence.
         unsafe {
-            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, 2 * slot as u32, 2);
-            self.ctx.device().cmd_write_timestamp2(
-                cmd,
-                vk::PipelineStageFlags2::TOP_OF_PIPE,
-                self.raw,
-                2 * slot as u32,
-            );
+            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, first, self.marks);
+            self.ctx.device().cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, self.raw, first);
         }
+        self.written[slot] = 1;
     }
 
-    /// Records the end timestamp of `slot`, after all the frame's work.
-    pub fn end(&mut self, rec: &Recording<'_>, slot: usize) {
-        let cmd = rec.raw();
+    /// Records the next mark of `slot`, after all work recorded before it (inside or outside a rendering scope).
+    /// Marks beyond the pool's count are ignored.
+    pub fn mark(&mut self, rec: &Recording<'_>, slot: usize) {
+        let next = self.written[slot];
+        if next == 0 || next >= self.marks {
+            return;
+        }
         // SAFETY: cmd is recording; begin() reset this query in the same command buffer.
         unsafe {
             self.ctx.device().cmd_write_timestamp2(
-                cmd,
+                rec.raw(),
                 vk::PipelineStageFlags2::ALL_COMMANDS,
                 self.raw,
-                2 * slot as u32 + 1,
+                self.marks * slot as u32 + next,
             );
         }
-        self.written[slot] = true;
+        self.written[slot] = next + 1;
     }
 
-    /// The GPU time of `slot`'s last frame in milliseconds (`None` before the slot's first frame); call after its
-    /// fence signalled. A driver error is an error, not a missing time.
+    /// Records the last mark of `slot` (the marks between that were not written are written here too).
+    pub fn end(&mut self, rec: &Recording<'_>, slot: usize) {
+        while self.written[slot] != 0 && self.written[slot] < self.marks {
+            self.mark(rec, slot);
+        }
+    }
+
+    /// The GPU time of `slot`'s last frame in milliseconds, first mark to last (`None` before the slot's first
+    /// frame); call after its fence signalled. A driver error is an error, not a missing time.
     pub fn read_ms(&mut self, slot: usize) -> Result<Option<f64>> {
-        if !self.written[slot] {
+        Ok(self.read_intervals(slot)?.map(|v| v.iter().sum()))
+    }
+
+    /// The milliseconds between consecutive marks of `slot`'s last frame (`marks − 1` of them).
+    pub fn read_intervals(&mut self, slot: usize) -> Result<Option<Vec<f64>>> {
+        if self.written[slot] != self.marks {
             return Ok(None);
         }
-        let mut ticks = [0u64; 2];
-        // SAFETY: both queries were written by a submission whose fence has signalled.
+        let mut ticks = vec![0u64; self.marks as usize];
+        // SAFETY: all the slot's queries were written by a submission whose fence has signalled.
         let result = unsafe {
             self.ctx.device().get_query_pool_results(
                 self.raw,
-                2 * slot as u32,
+                self.marks * slot as u32,
                 &mut ticks,
                 vk::QueryResultFlags::TYPE_64,
             )
         };
         result.ctx("vkGetQueryPoolResults (timestamps)")?;
-        let elapsed = (ticks[1] & self.valid_mask).wrapping_sub(ticks[0] & self.valid_mask) & self.valid_mask;
-        Ok(Some(elapsed as f64 * self.period_ns / 1e6))
+        let mask = self.valid_mask;
+        let ms = |a: u64, b: u64| ((b & mask).wrapping_sub(a & mask) & mask) as f64 * self.period_ns / 1e6;
+        Ok(Some(ticks.windows(2).map(|w| ms(w[0], w[1])).collect()))
     }
 }
 

@@ -2,6 +2,8 @@
 //! none), the zero-validation-messages check, and colour comparison in the display (sRGB 8-bit) domain.
 #![allow(dead_code)]
 
+pub mod window;
+
 use std::sync::Arc;
 
 use glam::DVec3;

@@ -1,0 +1,500 @@
+//! The demo's state and what changes it: keys, script steps, the panel's edits (all settings by name through
+//! one [`App::set`]), picking, saving, and each frame's draw with its UI and error measurement.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::Context as _;
+use glam::{Vec2, Vec3};
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use winit::dpi::PhysicalSize;
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+
+use super::DemoOptions;
+use super::controls::{Action, Controls, HELP, Orbit};
+use super::lab::{Edit, Lab, LabInput};
+use super::measure::{Job, Measurer};
+use super::renderer::{Drawn, FrameRequest, WindowRenderer};
+use super::script::Step;
+use crate::accuracy::ReferenceRenderer;
+use crate::scene::edit::Touched;
+use crate::scene::{Camera, LightKind, Scene};
+use crate::vk::{Context, ContextOptions, WindowHandles};
+
+/// How long the state must stay unchanged before its error is measured (an orbit drag is not measured frame by
+/// frame).
+const SETTLE: Duration = Duration::from_millis(250);
+
+/// How long a script's `settle` waits for a measurement before it fails.
+const SETTLE_TIMEOUT: Duration = Duration::from_secs(120);
+
+pub(super) struct Running {
+    pub renderer: WindowRenderer,
+    pub lab: Lab,
+    pub ctx: Arc<Context>,
+    // Dropped last: the surface in `ctx` refers to it.
+    pub window: Arc<Window>,
+}
+
+pub(super) struct App {
+    pub options: DemoOptions,
+    pub scene: Scene,
+    /// The camera of the scene as opened, for the camera reset.
+    pub home: Camera,
+    pub controls: Controls,
+    pub orbit: Orbit,
+    pub running: Option<Running>,
+    pub error: Option<anyhow::Error>,
+    pub script: std::collections::VecDeque<Step>,
+    pub wait_frames: u32,
+    /// A script `settle` waiting since then for the current state's measurement.
+    pub settling: Option<Instant>,
+    pub pending_screenshot: Option<PathBuf>,
+    pub size: [u32; 2],
+    pub cursor: Vec2,
+    pub dragging: Option<winit::event::MouseButton>,
+    /// Where the left button went down (a release near it is a click, which picks).
+    pub pressed_at: Option<Vec2>,
+    pub idle_ticks: u64,
+    pub title_at: Instant,
+    pub frames_at_title: u64,
+    /// Bumped by every change that can change a view's pixels.
+    pub generation: u64,
+    pub changed_at: Instant,
+    pub measurer: Measurer,
+    /// The frame (counted) whose views were asked for and have not come back yet.
+    pub capture_pending: Option<u64>,
+    pub measurements: u64,
+    /// The scene prepared for ray casting (picking); rebuilt when meshes change.
+    pub picker: Option<ReferenceRenderer>,
+    pub status: String,
+}
+
+impl App {
+    pub fn new(options: DemoOptions) -> Self {
+        let mut controls = Controls::new(options.variant, &options.compare);
+        controls.space = options.space;
+        Self {
+            scene: options.scene.clone(),
+            home: options.scene.camera,
+            orbit: Orbit::new(options.scene.camera),
+            controls,
+            script: options.script.iter().cloned().collect(),
+            size: options.size,
+            options,
+            running: None,
+            error: None,
+            wait_frames: 0,
+            settling: None,
+            pending_screenshot: None,
+            cursor: Vec2::ZERO,
+            dragging: None,
+            pressed_at: None,
+            idle_ticks: 0,
+            title_at: Instant::now(),
+            frames_at_title: 0,
+            generation: 0,
+            changed_at: Instant::now(),
+            measurer: Measurer::new(),
+            capture_pending: None,
+            measurements: 0,
+            picker: None,
+            status: String::new(),
+        }
+    }
+
+    pub fn fail(&mut self, event_loop: &ActiveEventLoop, error: anyhow::Error) {
+        self.error.get_or_insert(error);
+        event_loop.exit();
+    }
+
+    /// Notes that the views' pixels may have changed: the error measurement starts again.
+    pub fn touch(&mut self) {
+        self.generation += 1;
+        self.changed_at = Instant::now();
+    }
+
+    pub fn start(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        let attributes = Window::default_attributes()
+            .with_title("shadelab")
+            .with_inner_size(PhysicalSize::new(self.size[0], self.size[1]));
+        let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
+        let display = window.display_handle().context("no display handle")?.as_raw();
+        let raw_window = window.window_handle().context("no window handle")?.as_raw();
+        // SAFETY: `Running` keeps the window (its last field, dropped last) until the renderer and context — the
+        // only holders of the surface — are gone; nothing else keeps a clone of the context.
+        let handles = unsafe { WindowHandles::new(display, raw_window) };
+        let ctx = Context::new(&ContextOptions {
+            validation: self.options.validation,
+            device: self.options.device.clone(),
+            pipeline_cache: self.options.pipeline_cache.clone(),
+            window: Some(handles),
+        })?;
+        let size = window.inner_size();
+        self.size = [size.width, size.height];
+        let renderer = WindowRenderer::new(&ctx, &self.scene, self.options.present_mode, self.size, self.options.msaa)?;
+        let lab = Lab::new(&window, self.options.panel, self.options.labels);
+        self.running = Some(Running { renderer, lab, ctx, window });
+        Ok(())
+    }
+
+    /// Runs script steps until one needs frames drawn (or a measurement).
+    pub fn advance_script(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        while self.wait_frames == 0 && self.settling.is_none() {
+            let Some(step) = self.script.pop_front() else {
+                if !self.options.script.is_empty() && self.options.frames.is_none() {
+                    event_loop.exit();
+                }
+                return Ok(());
+            };
+            match step {
+                Step::Frames(n) => self.wait_frames = n,
+                Step::Resize(w, h) => {
+                    // The window may be missing when starting failed; the failure is reported, not this.
+                    let Some(running) = self.running.as_ref() else { return Ok(()) };
+                    if w == 0 || h == 0 {
+                        // X11 has no 0 × 0 window; hand the demo the size a minimised window reports.
+                        self.resized([0, 0]);
+                    } else if let Some(now) = running.window.request_inner_size(PhysicalSize::new(w, h)) {
+                        // Applied at once (no Resized event follows when the size did not change).
+                        self.resized([now.width, now.height]);
+                    }
+                }
+                Step::Key(_, action) => self.act(event_loop, action)?,
+                Step::Drag(d) => self.orbit_by(|o| o.rotate(d)),
+                Step::Pan(d) => self.orbit_by(|o| o.pan(d)),
+                Step::Zoom(s) => self.orbit_by(|o| o.zoom(s)),
+                Step::Focus(i) => self.controls.focus = i,
+                Step::Click(x, y) => self.click(Vec2::new(x, y)),
+                Step::Open(path) => self.open(&path)?,
+                Step::Save(path) => self.save(&path)?,
+                Step::Set(path, values) => {
+                    let values: Vec<&str> = values.iter().map(String::as_str).collect();
+                    self.set(&path, &values).map_err(|e| anyhow::anyhow!("script: set {path}: {e}"))?;
+                }
+                Step::Settle => self.settling = Some(Instant::now()),
+                Step::Screenshot(path) => {
+                    self.pending_screenshot = Some(path);
+                    self.wait_frames = 1;
+                }
+                Step::Quit => event_loop.exit(),
+            }
+        }
+        Ok(())
+    }
+
+    pub fn orbit_by(&mut self, f: impl FnOnce(&mut Orbit)) {
+        f(&mut self.orbit);
+        self.touch();
+    }
+
+    pub fn resized(&mut self, size: [u32; 2]) {
+        self.size = size;
+        if let Some(r) = self.running.as_mut() {
+            r.renderer.resize(size);
+        }
+        self.touch();
+    }
+
+    /// Applies a setting by name: a view setting (`view.N.…`, `views`, `space`) or a scene one
+    /// (`scene::edit`). What the script's `set` and the panel do.
+    pub fn set(&mut self, path: &str, values: &[&str]) -> anyhow::Result<()> {
+        if Controls::is_view_setting(path) {
+            self.controls.set(path, values).map_err(anyhow::Error::msg)?;
+        } else {
+            self.scene.camera = self.orbit.camera();
+            match crate::scene::edit::apply(&mut self.scene, path, values).map_err(anyhow::Error::msg)? {
+                Touched::Camera => self.orbit = Orbit::new(self.scene.camera),
+                Touched::Mesh => self.reupload()?,
+                // Materials, lights and colours are written into the uniforms every frame.
+                Touched::Uniforms => {}
+            }
+        }
+        self.touch();
+        Ok(())
+    }
+
+    pub fn act(&mut self, event_loop: &ActiveEventLoop, action: Action) -> anyhow::Result<()> {
+        self.touch();
+        if self.controls.apply(action) {
+            return Ok(());
+        }
+        match action {
+            Action::Quit => event_loop.exit(),
+            Action::Help => println!("{HELP}"),
+            Action::TogglePanel | Action::ToggleLabels => {
+                if let Some(lab) = self.running.as_mut().map(|r| &mut r.lab) {
+                    let flag = if action == Action::TogglePanel { &mut lab.panel } else { &mut lab.labels };
+                    *flag = !*flag;
+                }
+            }
+            Action::ResetCamera => {
+                self.scene.camera = self.home;
+                self.orbit = Orbit::new(self.home);
+            }
+            Action::SaveScene => {
+                let path = PathBuf::from(format!("{}-edited.toml", crate::util::file_stem(&self.scene.name)));
+                if let Err(e) = self.save(&path) {
+                    self.status = format!("cannot save the scene: {e:#}");
+                    eprintln!("{}", self.status);
+                }
+            }
+            Action::Screenshot => {
+                let path = PathBuf::from(format!(
+                    "shadelab-demo-{}.png",
+                    self.running.as_ref().map_or(0, |r| r.renderer.stats.frames)
+                ));
+                println!("screenshot: {}", path.display());
+                self.status = format!("screenshot: {}", path.display());
+                self.pending_screenshot = Some(path);
+            }
+            Action::Tessellation(step) => self.retessellate(step)?,
+            Action::Shininess(factor) => {
+                self.scene
+                    .objects
+                    .iter_mut()
+                    .for_each(|o| o.material.shininess = (o.material.shininess * factor).clamp(0.0, 1e4));
+            }
+            Action::Roughness(delta) => {
+                self.scene
+                    .objects
+                    .iter_mut()
+                    .for_each(|o| o.material.roughness = (o.material.roughness + delta).clamp(0.0, 1.0));
+            }
+            Action::MoveLight { turn, lift } => {
+                if let Some(light) = self.scene.lights.first_mut() {
+                    light.kind = match light.kind {
+                        LightKind::Point { position } => {
+                            let p = glam::Quat::from_rotation_y(turn) * position + Vec3::Y * lift;
+                            LightKind::Point { position: p }
+                        }
+                        LightKind::Directional { direction } => {
+                            let d = glam::Quat::from_rotation_y(turn) * direction - Vec3::Y * lift * 0.2;
+                            // A direction must not vanish (Light::validate; the shaders rely on it).
+                            LightKind::Directional { direction: if d.length_squared() < 1e-12 { direction } else { d } }
+                        }
+                    };
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Doubles (`step` > 0) or halves every procedural shape's tessellation, within the mesh budget.
+    fn retessellate(&mut self, step: i32) -> anyhow::Result<()> {
+        let mut changed = false;
+        for o in &mut self.scene.objects {
+            if let Some((shape, t)) = o.shape {
+                let wanted = if step > 0 { t.saturating_mul(2) } else { t / 2 };
+                let now = o.retessellate(wanted);
+                changed |= now != Some(t);
+                if now.is_some_and(|n| n < wanted) {
+                    println!(
+                        "{}: tessellation stays at {} — a finer {} would take more than the {} MiB a mesh may",
+                        o.name,
+                        now.unwrap_or(t),
+                        shape.name(),
+                        crate::scene::MAX_MESH_BYTES >> 20
+                    );
+                }
+            }
+        }
+        if changed {
+            self.reupload()?;
+        }
+        Ok(())
+    }
+
+    /// Selects the object under window pixel `at` for the panel's material editor (nothing there: no change).
+    pub fn click(&mut self, at: Vec2) {
+        let rects = self.controls.layout.viewports(self.size[0], self.size[1]);
+        let Some((i, r)) = rects.iter().enumerate().find(|(_, r)| {
+            at.x >= r[0] as f32 && at.x < (r[0] + r[2]) as f32 && at.y >= r[1] as f32 && at.y < (r[1] + r[3]) as f32
+        }) else {
+            return;
+        };
+        self.controls.focus = i;
+        let picker = self.picker.get_or_insert_with(|| ReferenceRenderer::new(&self.scene));
+        let (x, y) = (f64::from(at.x) - f64::from(r[0]), f64::from(at.y) - f64::from(r[1]));
+        if let Some(object) = picker.object_at(&self.orbit.camera(), r[2], r[3], x, y) {
+            let name = &self.scene.objects[object].name;
+            println!("selected object {object} ({name})");
+            self.status = format!("selected {name}");
+            if let Some(r) = self.running.as_mut() {
+                r.lab.selected = object;
+            }
+        }
+    }
+
+    /// Replaces the scene with the scene file or OBJ model at `path` (an OBJ framed as `--scene` frames it) and
+    /// puts the camera where that scene's is.
+    pub fn open(&mut self, path: &Path) -> anyhow::Result<()> {
+        let source = Scene::source(&path.to_string_lossy())?;
+        let scene = crate::scene::parse_scene(&source.1, &source.0)?;
+        self.options.source = source;
+        scene.validate().map_err(anyhow::Error::msg)?;
+        println!("opened {} ({} objects)", path.display(), scene.objects.len());
+        self.orbit = Orbit::new(scene.camera);
+        self.home = scene.camera;
+        self.scene = scene;
+        if let Some(r) = self.running.as_mut() {
+            r.lab.selected = 0;
+        }
+        self.reupload()
+    }
+
+    /// Writes the scene as it is now (camera included) as a scene file that reproduces it.
+    pub fn save(&mut self, path: &Path) -> anyhow::Result<()> {
+        crate::cli::check_writable(path)?;
+        self.scene.camera = self.orbit.camera();
+        let (source, text) = &self.options.source;
+        let dir = source.parent().unwrap_or(Path::new("."));
+        let saved = crate::scene::save::edited_scene_text(text, dir, &self.scene).map_err(anyhow::Error::msg)?;
+        crate::util::write_atomic(path, saved.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("saved the scene as {}", path.display());
+        self.status = format!("saved {}", path.display());
+        Ok(())
+    }
+
+    /// Uploads the scene again after its meshes changed.
+    pub fn reupload(&mut self) -> anyhow::Result<()> {
+        self.picker = None;
+        self.touch();
+        if let Some(r) = self.running.as_mut() {
+            r.renderer.reupload(&self.scene)?;
+        }
+        Ok(())
+    }
+
+    /// Applies the panel's edits; a refused one is shown in the panel, not fatal.
+    fn apply_edits(&mut self, event_loop: &ActiveEventLoop, edits: Vec<Edit>) -> anyhow::Result<()> {
+        for edit in edits {
+            match edit {
+                Edit::Set(path, values) => {
+                    let values: Vec<&str> = values.iter().map(String::as_str).collect();
+                    if let Err(e) = self.set(&path, &values) {
+                        self.status = format!("{e:#}");
+                    }
+                }
+                Edit::Act(action) => self.act(event_loop, action)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// Picks up finished measurements and views captured for one, and starts the next when the state settled.
+    /// Returns whether this frame should capture its views.
+    fn measure(&mut self) -> bool {
+        let Some(running) = self.running.as_mut() else { return false };
+        if let Some(result) = self.measurer.poll() {
+            match result {
+                Ok(measured) => {
+                    self.measurements += 1;
+                    running.lab.set_measured(measured);
+                }
+                Err(e) => log::warn!("measuring the views' error failed: {e}"),
+            }
+        }
+        let frames = running.renderer.stats.frames;
+        // A capture comes back once its slot's fence is waited on; one that never does (a surface whose images
+        // cannot be copied) is given up after a few frames.
+        if self.capture_pending.is_some_and(|f| frames > f + super::FRAMES_IN_FLIGHT as u64 + 2) {
+            self.capture_pending = None;
+        }
+        if let Some((frame, generation)) = running.renderer.take_capture() {
+            self.capture_pending = None;
+            if generation == self.generation && !self.measurer.busy() {
+                let rects = self.controls.layout.viewports(frame.width, frame.height);
+                self.measurer.submit(Job {
+                    generation,
+                    scene: self.scene.clone(),
+                    views: self.controls.visible().iter().copied().zip(rects).collect(),
+                    frame,
+                    samples_per_side: if self.options.msaa.is_multisampled() { 2 } else { 1 },
+                });
+            }
+        }
+        let wanted = running.lab.needs_measurement(&self.controls) || self.settling.is_some();
+        let settled = self.changed_at.elapsed() >= SETTLE || self.settling.is_some();
+        wanted
+            && settled
+            && self.capture_pending.is_none()
+            && !self.measurer.busy()
+            && running.lab.measured_generation() != Some(self.generation)
+    }
+
+    pub fn draw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        if self.running.is_none() {
+            return Ok(());
+        }
+        self.scene.camera = self.orbit.camera();
+        let capture = self.measure();
+        if let Some(since) = self.settling {
+            let current = self.running.as_ref().and_then(|r| r.lab.measured_generation()) == Some(self.generation);
+            if current {
+                self.settling = None;
+            } else if since.elapsed() > SETTLE_TIMEOUT {
+                anyhow::bail!("script: settle: no error measurement within {} s", SETTLE_TIMEOUT.as_secs());
+            }
+        }
+        let running = self.running.as_mut().expect("checked above");
+        let last = self.options.frames.is_some_and(|n| running.renderer.stats.frames + 1 >= n);
+        let screenshot =
+            self.pending_screenshot.clone().or_else(|| if last { self.options.screenshot.clone() } else { None });
+        let rects = self.controls.layout.viewports(self.size[0], self.size[1]);
+        let (ui, edits) = if running.lab.active(&self.controls) {
+            let input = LabInput {
+                scene: &self.scene,
+                controls: &self.controls,
+                rects: &rects,
+                stats: &running.renderer.stats,
+                samples: self.options.msaa,
+                generation: self.generation,
+                status: &self.status,
+            };
+            let (ui, textures, edits) = running.lab.run(&running.window, &input);
+            running.renderer.queue_ui_textures(textures);
+            (Some(ui), edits)
+        } else {
+            (None, Vec::new())
+        };
+        let request = FrameRequest {
+            views: self.controls.visible(),
+            layout: self.controls.layout,
+            space: self.controls.space,
+            screenshot: screenshot.as_deref(),
+            capture: capture.then_some(self.generation),
+            ui: ui.as_ref(),
+        };
+        let drawn = running.renderer.draw(&self.scene, &request)?;
+        match drawn {
+            Drawn::Frame => {
+                if capture {
+                    self.capture_pending = Some(running.renderer.stats.frames);
+                }
+                if screenshot.is_some() {
+                    self.pending_screenshot = None;
+                }
+                self.wait_frames = self.wait_frames.saturating_sub(1);
+                running.lab.record_times(&running.renderer.stats, self.controls.visible().len());
+                if self.options.frames.is_some_and(|n| running.renderer.stats.frames >= n) {
+                    event_loop.exit();
+                }
+            }
+            Drawn::Minimised | Drawn::Rebuilt => {}
+        }
+        if self.title_at.elapsed() >= Duration::from_millis(500) || running.renderer.stats.frames == 1 {
+            let elapsed = self.title_at.elapsed().as_secs_f64().max(1e-3);
+            let fps = (running.renderer.stats.frames - self.frames_at_title) as f64 / elapsed;
+            let gpu = running.renderer.stats.gpu_ms.map_or("n/a".into(), |ms| format!("{ms:.2} ms"));
+            running.window.set_title(&format!("shadelab — {} — GPU {gpu} — {fps:.0} fps", self.controls.describe()));
+            self.title_at = Instant::now();
+            self.frames_at_title = running.renderer.stats.frames;
+        }
+        self.apply_edits(event_loop, edits)
+    }
+}

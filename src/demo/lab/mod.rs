@@ -1,0 +1,192 @@
+//! The demo as a lab: an egui side panel (F1) that edits every parameter, a label in each view (variant,
+//! tessellation, samples, GPU time, FLIP against the exact reference), error views (one view showing another's
+//! FLIP map) and picking. The UI only proposes [`Edit`]s; the demo applies them through the same code as the
+//! script's `set` commands, so what the panel does is what a script can do and test.
+
+mod labels;
+mod panel;
+
+use std::collections::VecDeque;
+use std::time::Instant;
+
+use winit::window::Window;
+
+use super::controls::{Action, Controls};
+use super::measure::Measured;
+use super::overlay::UiFrame;
+use super::renderer::Stats;
+use crate::render::Samples;
+use crate::scene::Scene;
+
+/// Seconds of GPU time the panel's plot shows.
+const HISTORY_SECONDS: f64 = 5.0;
+
+/// A change the UI asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit {
+    /// A setting by name, as the script's `set PATH VALUE…` (scene settings and `view.N.…`).
+    Set(String, Vec<String>),
+    /// What a key does.
+    Act(Action),
+}
+
+/// What the UI shows of the demo's state in one frame.
+pub struct LabInput<'a> {
+    /// The scene as drawn.
+    pub scene: &'a Scene,
+    /// Views, layout, interpolation space.
+    pub controls: &'a Controls,
+    /// The views' rectangles in physical pixels.
+    pub rects: &'a [[u32; 4]],
+    /// Frame counters and GPU times.
+    pub stats: &'a Stats,
+    /// Samples per pixel.
+    pub samples: Samples,
+    /// The demo's state generation (to tell a current measurement from a stale one).
+    pub generation: u64,
+    /// The last message (a refused edit, a saved file), shown in the panel.
+    pub status: &'a str,
+}
+
+/// One view's measured error, with its FLIP map as an egui texture.
+struct ShownError {
+    flip: f64,
+    map: egui::TextureHandle,
+}
+
+/// The UI's state.
+pub struct Lab {
+    ctx: egui::Context,
+    winit: egui_winit::State,
+    /// Whether the side panel is shown.
+    pub panel: bool,
+    /// Whether the per-view labels are shown.
+    pub labels: bool,
+    /// The object the material editor edits.
+    pub selected: usize,
+    /// The latest measurement: its generation, seconds taken and per view its error.
+    measured: Option<(u64, f64, Vec<Option<ShownError>>)>,
+    /// Per view: (seconds since start, GPU ms) of recent frames.
+    history: [VecDeque<(f64, f64)>; 4],
+    start: Instant,
+    /// Where the labels were drawn in the last frame, physical pixels (x, y, width, height).
+    pub label_boxes: Vec<[u32; 4]>,
+    /// Where the panel was drawn in the last frame (physical pixels), if it was.
+    pub panel_box: Option<[u32; 4]>,
+}
+
+impl Lab {
+    /// The UI for `window`.
+    pub fn new(window: &Window, panel: bool, labels: bool) -> Self {
+        let ctx = egui::Context::default();
+        let winit = egui_winit::State::new(
+            ctx.clone(),
+            egui::ViewportId::ROOT,
+            window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        Self {
+            ctx,
+            winit,
+            panel,
+            labels,
+            selected: 0,
+            measured: None,
+            history: Default::default(),
+            start: Instant::now(),
+            label_boxes: Vec::new(),
+            panel_box: None,
+        }
+    }
+
+    /// Passes a window event to egui; true when egui used it (the demo then ignores it).
+    pub fn on_event(&mut self, window: &Window, event: &winit::event::WindowEvent) -> bool {
+        self.winit.on_window_event(window, event).consumed
+    }
+
+    /// Whether the pointer is over the UI or the UI is dragging (a click there is not a pick or an orbit).
+    pub fn wants_pointer(&self) -> bool {
+        self.shown_anything() && (self.ctx.egui_wants_pointer_input() || self.ctx.is_pointer_over_egui())
+    }
+
+    /// Whether a text field has the keyboard (keys then do not reach the demo).
+    pub fn wants_keyboard(&self) -> bool {
+        self.ctx.egui_wants_keyboard_input()
+    }
+
+    fn shown_anything(&self) -> bool {
+        self.panel || self.labels
+    }
+
+    /// Whether anything of the UI is drawn this frame: the panel, the labels or an error view.
+    pub fn active(&self, controls: &Controls) -> bool {
+        self.shown_anything()
+            || controls.visible().iter().any(|v| matches!(v.shows, super::controls::Shows::ErrorOf(_)))
+    }
+
+    /// Whether labels or error views need the error measurement.
+    pub fn needs_measurement(&self, controls: &Controls) -> bool {
+        self.labels || self.active(controls)
+    }
+
+    /// The generation of the latest measurement.
+    pub fn measured_generation(&self) -> Option<u64> {
+        self.measured.as_ref().map(|m| m.0)
+    }
+
+    /// Takes a finished measurement (its maps become textures).
+    pub fn set_measured(&mut self, measured: Measured) {
+        let views = measured
+            .views
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| {
+                v.map(|e| {
+                    let size = [e.map.width as usize, e.map.height as usize];
+                    let image = egui::ColorImage::from_rgba_unmultiplied(size, &e.map.pixels);
+                    let map = self.ctx.load_texture(format!("error map {i}"), image, egui::TextureOptions::NEAREST);
+                    ShownError { flip: e.flip, map }
+                })
+            })
+            .collect();
+        self.measured = Some((measured.generation, measured.seconds, views));
+    }
+
+    /// Records the last frame's per-view GPU times for the plot.
+    pub fn record_times(&mut self, stats: &Stats, views: usize) {
+        let now = self.start.elapsed().as_secs_f64();
+        for (i, history) in self.history.iter_mut().enumerate() {
+            if i < views && stats.gpu_ms.is_some() {
+                history.push_back((now, stats.view_ms[i]));
+            }
+            while history.front().is_some_and(|(t, _)| now - t > HISTORY_SECONDS) {
+                history.pop_front();
+            }
+        }
+    }
+
+    /// Runs the UI for one frame: what to draw, the texture changes, and the edits asked for.
+    pub fn run(&mut self, window: &Window, input: &LabInput<'_>) -> (UiFrame, egui::TexturesDelta, Vec<Edit>) {
+        let raw = self.winit.take_egui_input(window);
+        let mut edits = Vec::new();
+        let mut boxes = Vec::new();
+        let mut panel_box = None;
+        let ctx = self.ctx.clone();
+        let output = ctx.run_ui(raw, |ui| {
+            let mut free = ui.ctx().content_rect();
+            if self.panel {
+                let panel = panel::show(ui, self, input, &mut edits);
+                free.max.x = free.max.x.min(panel.min.x);
+                panel_box = Some(labels::to_pixels(panel, ui.ctx().pixels_per_point()));
+            }
+            boxes = labels::show(ui.ctx(), self, input, free);
+        });
+        self.label_boxes = boxes;
+        self.panel_box = panel_box;
+        self.winit.handle_platform_output(window, output.platform_output);
+        let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
+        (UiFrame { primitives, pixels_per_point: output.pixels_per_point }, output.textures_delta, edits)
+    }
+}

@@ -1,0 +1,118 @@
+//! The demo under X: a display (the session's, or an Xvfb the test starts and stops), the demo run as a
+//! process with its exit summary checked, and headless renders to compare its screenshots with.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
+use shadelab::scene::Scene;
+use shadelab::shading::Variant;
+
+/// An X display for the demo: the session's own, or an Xvfb started (and stopped) by the test.
+pub struct Display {
+    /// The DISPLAY value.
+    pub name: String,
+    server: Option<Child>,
+}
+
+impl Drop for Display {
+    fn drop(&mut self) {
+        if let Some(server) = self.server.as_mut() {
+            // SIGTERM lets Xvfb remove its lock file and socket; SIGKILL would leave them behind.
+            let _ = Command::new("kill").args(["-TERM", &server.id().to_string()]).status();
+            let start = Instant::now();
+            while server.try_wait().ok().flatten().is_none() && start.elapsed() < Duration::from_secs(5) {
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            let _ = server.kill();
+            let _ = server.wait();
+        }
+    }
+}
+
+/// The session's display, or a new Xvfb that picks a free display number itself (`-displayfd`), so parallel
+/// tests never share (and kill) one server.
+pub fn display() -> Option<Display> {
+    if let Some(name) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
+        return Some(Display { name, server: None });
+    }
+    let spawned = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut server = match spawned {
+        Ok(s) => s,
+        Err(e) => {
+            assert!(!super::under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
+            eprintln!("skipping: no DISPLAY and no Xvfb ({e})");
+            return None;
+        }
+    };
+    // Xvfb writes the display number once it accepts connections, and closes stdout if it fails.
+    let mut line = String::new();
+    let stdout = server.stdout.take().expect("piped");
+    let read = std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut line);
+    match read.ok().and_then(|_| line.trim().parse::<u32>().ok()) {
+        Some(n) => Some(Display { name: format!(":{n}"), server: Some(server) }),
+        None => {
+            let _ = server.kill();
+            let _ = server.wait();
+            assert!(!super::under_ci(), "CI=true but Xvfb did not start");
+            eprintln!("skipping: Xvfb did not start");
+            None
+        }
+    }
+}
+
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-window-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the demo; without `--labels` in `args` the labels are off, so frames show only the views.
+pub fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
+    let labels: &[&str] = if args.contains(&"--labels") { &[] } else { &["--labels", "off"] };
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("demo")
+        .args(labels)
+        .args(args)
+        .current_dir(dir)
+        .env("DISPLAY", &display.name)
+        .output()
+        .expect("the binary runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "demo {args:?} failed:\n{stdout}\n{stderr}");
+    assert!(stdout.contains(", 0 validation messages"), "{stdout}\n{stderr}");
+    out
+}
+
+/// The headless render of the default scene.
+pub fn headless(variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
+    headless_of(Scene::default_scene(), variant, size)
+}
+
+/// The headless render of `scene` (`None` without a device outside CI).
+pub fn headless_of(scene: Scene, variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
+    let mut image = None;
+    super::with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+        image = Some(r.render_srgb8(&RenderRequest::new(variant, size.0, size.1)).unwrap());
+    });
+    image
+}
+
+/// Largest per-channel difference; the window and headless paths share shaders and rasterisation.
+pub fn max_diff(a: &Rgba8Image, b: &Rgba8Image) -> u8 {
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    a.pixels.iter().zip(&b.pixels).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+pub fn crop(image: &Rgba8Image, x: u32, y: u32, w: u32, h: u32) -> Rgba8Image {
+    let pixels = (y..y + h).flat_map(|row| (x..x + w).flat_map(move |col| image.get(col, row))).collect();
+    Rgba8Image { width: w, height: h, pixels }
+}

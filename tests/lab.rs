@@ -1,0 +1,163 @@
+//! The demo as a lab, under X: the panel draws only over its own area, labels only inside their boxes, an error
+//! view shows the FLIP map of another view against the exact reference, a click selects the object under it,
+//! and after edits made by name (what the panel makes) the window with the panel hidden equals a headless render
+//! of the saved scene, which saves back to the same file. Zero validation messages throughout (checked by
+//! `demo`).
+
+mod common;
+
+use common::window::{Display, crop, demo, display, headless_of, max_diff, temp_dir};
+use shadelab::accuracy::{Difference, ReferenceRenderer, ReferenceRequest};
+use shadelab::capture::{FloatImage, Rgba8Image};
+use shadelab::scene::Scene;
+use shadelab::shading::{Interpolation, Reflection, Terms, Variant};
+
+/// Parses `x,y WxH` boxes after `prefix` in the demo's exit summary.
+fn boxes(stdout: &str, prefix: &str) -> Vec<[u32; 4]> {
+    let line =
+        stdout.lines().find_map(|l| l.strip_prefix(prefix)).unwrap_or_else(|| panic!("no {prefix:?} in {stdout}"));
+    line.split("; ")
+        .map(|b| {
+            let (xy, wh) = b.trim().split_once(' ').expect("x,y WxH");
+            let (x, y) = xy.split_once(',').expect("x,y");
+            let (w, h) = wh.split_once('x').expect("WxH");
+            [x, y, w, h].map(|v| v.parse().expect("a number"))
+        })
+        .collect()
+}
+
+fn inside(b: &[u32; 4], x: u32, y: u32) -> bool {
+    x >= b[0] && x < b[0] + b[2] && y >= b[1] && y < b[1] + b[3]
+}
+
+/// Runs a script in `dir` and returns the demo's standard output.
+fn run(display: &Display, dir: &std::path::Path, script: &str, args: &[&str]) -> String {
+    std::fs::write(dir.join("script.txt"), script).unwrap();
+    let mut all = vec!["--script", "script.txt"];
+    all.extend_from_slice(args);
+    String::from_utf8_lossy(&demo(display, dir, &all).stdout).into_owned()
+}
+
+#[test]
+fn the_panel_draws_over_its_own_area_and_nowhere_else() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("panel");
+    let script = "frames 2\nscreenshot hidden.png\nkey F1\nframes 3\nscreenshot shown.png\nquit\n";
+    let stdout = run(&display, &dir, script, &["--size", "800x500"]);
+    let [panel] = boxes(&stdout, "lab panel at ")[..] else { panic!("one panel: {stdout}") };
+    assert!(panel[0] > 300 && panel[0] + panel[2] >= 799, "the panel sits on the right: {panel:?}");
+    assert!(stdout.contains("UI overlay: "), "the UI's own GPU cost is reported apart: {stdout}");
+    let (hidden, shown) =
+        (Rgba8Image::read_png(&dir.join("hidden.png")).unwrap(), Rgba8Image::read_png(&dir.join("shown.png")).unwrap());
+    let (mut changed_inside, mut pixels_inside) = (0, 0);
+    for y in 0..hidden.height {
+        for x in 0..hidden.width {
+            let same = hidden.get(x, y) == shown.get(x, y);
+            if inside(&panel, x, y) {
+                pixels_inside += 1;
+                changed_inside += usize::from(!same);
+            } else {
+                assert!(same, "pixel ({x}, {y}) outside the panel {panel:?} changed");
+            }
+        }
+    }
+    assert!(changed_inside * 2 > pixels_inside, "the panel changed only {changed_inside} of {pixels_inside} pixels");
+}
+
+#[test]
+fn labels_change_no_pixel_outside_their_boxes() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("labels");
+    let script = "frames 2\nscreenshot bare.png\nkey l\nframes 3\nscreenshot labelled.png\nquit\n";
+    let stdout = run(&display, &dir, script, &["--size", "640x240", "--compare", "flat/phong,phong/cook-torrance"]);
+    let labels = boxes(&stdout, "view labels at ");
+    assert_eq!(labels.len(), 2, "a label in each view: {stdout}");
+    assert!(labels[0][0] < 320 && labels[1][0] >= 320, "each label in its own view: {labels:?}");
+    let bare = Rgba8Image::read_png(&dir.join("bare.png")).unwrap();
+    let labelled = Rgba8Image::read_png(&dir.join("labelled.png")).unwrap();
+    let mut changed = [0usize; 2];
+    for y in 0..bare.height {
+        for x in 0..bare.width {
+            let same = bare.get(x, y) == labelled.get(x, y);
+            match labels.iter().position(|b| inside(b, x, y)) {
+                Some(i) => changed[i] += usize::from(!same),
+                None => assert!(same, "pixel ({x}, {y}) outside the labels {labels:?} changed"),
+            }
+        }
+    }
+    assert!(changed.iter().all(|&n| n > 100), "the labels drew too little: {changed:?}");
+}
+
+#[test]
+fn an_error_view_shows_the_flip_map_of_another_view_against_the_exact_reference() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("error-view");
+    let script = "set views 2\nset view.0.interp gouraud\nset view.1.shows error 0\nsettle\nframes 2\nscreenshot shot.png\nquit\n";
+    let stdout = run(&display, &dir, script, &["--size", "640x240"]);
+    assert!(stdout.contains("error measurements against the exact reference"), "{stdout}");
+    let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
+    let (view, map) = (crop(&shot, 0, 0, 320, 240), crop(&shot, 320, 0, 320, 240));
+    let request = ReferenceRequest {
+        reflection: Variant::default().reflection,
+        terms: Terms::ALL,
+        width: 320,
+        height: 240,
+        samples_per_side: 1,
+    };
+    let reference = ReferenceRenderer::new(&Scene::default_scene()).render(&request).image;
+    let rendered = FloatImage::from_srgb8(&view);
+    let expected = Difference::new(&reference, &rendered).unwrap().flip_map_png();
+    let near = expected
+        .pixels
+        .chunks(4)
+        .zip(map.pixels.chunks(4))
+        .filter(|(a, b)| a.iter().zip(b.iter()).take(3).all(|(x, y)| x.abs_diff(*y) <= 2));
+    let share = near.count() as f64 / (320.0 * 240.0);
+    assert!(share > 0.99, "only {:.1} % of the error view matches the FLIP map of view 0", 100.0 * share);
+    let lit = map.pixels.chunks(4).filter(|p| p[0] > 60).count();
+    assert!(lit > 50, "Gouraud's lost highlight shows in the map ({lit} bright pixels)");
+}
+
+#[test]
+fn a_click_selects_the_object_under_it() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("pick");
+    let Some(sphere_at) = sphere_pixel(320, 240) else { return };
+    let script = format!("frames 1\nclick {} {}\nclick 6 234\nclick 6 4\nframes 1\nquit\n", sphere_at.0, sphere_at.1);
+    let stdout = run(&display, &dir, &script, &["--size", "320x240"]);
+    let picks: Vec<&str> = stdout.lines().filter(|l| l.starts_with("selected object")).collect();
+    // The background (top left) selects nothing.
+    assert_eq!(picks, ["selected object 0 (sphere)", "selected object 1 (floor)"], "{stdout}");
+}
+
+/// A pixel the default scene's sphere covers, from the reference's object map.
+fn sphere_pixel(width: u32, height: u32) -> Option<(u32, u32)> {
+    let map = ReferenceRenderer::new(&Scene::default_scene()).object_map(width, height);
+    let i = (0..map.ids.len()).find(|&i| map.object(i) == Some(0) && !map.silhouette[i] && i as u32 % width > 20)?;
+    Some((i as u32 % width, i as u32 / width))
+}
+
+#[test]
+fn after_edits_by_name_the_window_equals_the_saved_scene_which_saves_back_the_same() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("round-trip");
+    let script = "key F1\nframes 1\nset object.sphere.material.shininess 128\nset object.sphere.material.specular 0.9 0.8 0.3\n\
+                  set light.0.kind directional\nset ambient 0.2 0.1 0.1\nset object.0.tessellation 24\n\
+                  set view.0.reflect cook-torrance\nset object.floor.material.roughness 0.6\nkey F1\nframes 2\n\
+                  save edited.toml\nscreenshot shot.png\nquit\n";
+    run(&display, &dir, script, &["--size", "320x240"]);
+    let scene = shadelab::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
+    assert_eq!(scene.objects[0].shape.map(|s| s.1), Some(24));
+    assert!(matches!(scene.lights[0].kind, shadelab::scene::LightKind::Directional { .. }));
+    let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
+    let variant = Variant::new(Interpolation::Phong, Reflection::CookTorrance);
+    let Some(expected) = headless_of(scene, variant, (320, 240)) else { return };
+    assert!(max_diff(&shot, &expected) <= 2, "the window with the panel hidden differs from the saved scene");
+    // Open the saved file and save it again: the same text.
+    run(&display, &dir, "frames 1\nsave again.toml\nquit\n", &["--scene", "edited.toml", "--size", "320x240"]);
+    let (first, again) = (
+        std::fs::read_to_string(dir.join("edited.toml")).unwrap(),
+        std::fs::read_to_string(dir.join("again.toml")).unwrap(),
+    );
+    assert_eq!(first, again, "a saved scene does not save back as itself");
+}
