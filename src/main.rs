@@ -514,6 +514,13 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         s.pipelines_on_demand,
         report.validation_messages
     );
+    if s.timed_frames > 0 {
+        println!(
+            "views: {:.3} ms GPU a frame on average over {} timed frames",
+            s.gpu_ms_sum / s.timed_frames as f64,
+            s.timed_frames
+        );
+    }
     if s.ui_frames > 0 {
         println!(
             "UI overlay: {:.3} ms GPU a frame on average over {} timed frames (apart from the views' times)",

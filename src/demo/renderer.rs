@@ -26,8 +26,9 @@ use super::overlay::{Overlay, UiFrame};
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// Timestamp marks a frame: the start, one after each of up to four views, after the views' scope, after the UI.
-const MARKS: u32 = 7;
+/// Timestamp marks a frame: the start, after the clear, after each of up to four views, after the views' scope
+/// (resolve and copies), after the UI.
+const MARKS: u32 = 8;
 
 struct FrameSync {
     acquired: vk::Semaphore,
@@ -77,6 +78,10 @@ pub struct Stats {
     pub view_ms: [f64; 4],
     /// GPU time of the last timed frame's UI overlay.
     pub ui_ms: Option<f64>,
+    /// Sum of the views' GPU times (UI excluded) over `timed_frames`.
+    pub gpu_ms_sum: f64,
+    /// Frames whose timestamps were read.
+    pub timed_frames: u64,
     /// Sum of the UI overlay's GPU times over `ui_frames` timed frames that drew it.
     pub ui_ms_sum: f64,
     /// Timed frames that drew the UI.
@@ -233,11 +238,14 @@ impl WindowRenderer {
     /// Reads what the slot's finished frame left: its timestamps and its captured views.
     fn collect(&mut self, slot: usize) -> Result<()> {
         if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
-            self.stats.view_ms.copy_from_slice(&marks[..4]);
-            self.stats.gpu_ms = Some(marks[..5].iter().sum());
+            self.stats.view_ms.copy_from_slice(&marks[1..5]);
+            let views: f64 = marks[..6].iter().sum();
+            self.stats.gpu_ms = Some(views);
+            self.stats.gpu_ms_sum += views;
+            self.stats.timed_frames += 1;
             if self.drew_ui[slot] {
-                self.stats.ui_ms = Some(marks[5]);
-                self.stats.ui_ms_sum += marks[5];
+                self.stats.ui_ms = Some(marks[6]);
+                self.stats.ui_ms_sum += marks[6];
                 self.stats.ui_frames += 1;
             } else {
                 self.stats.ui_ms = None;
@@ -345,6 +353,10 @@ impl WindowRenderer {
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
         frame.begin(&device, &rec);
+        // The clear is timed apart, so the first view's time is comparable with the others'.
+        if let Some(t) = self.timestamps.as_mut() {
+            t.mark(&rec, slot);
+        }
         for (k, (settings, area)) in draws.iter().enumerate() {
             // A view showing another's error map is painted by the UI; its own render is not drawn.
             if request.views[k].shows == Shows::Image {

@@ -39,7 +39,7 @@ impl TimestampPool {
             return Ok(None);
         }
         let info =
-            vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(marks * slots as u32);
+            vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * marks * slots as u32);
         // SAFETY: the device is valid; the pool is destroyed in Drop.
         let raw = unsafe { ctx.device().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
         ctx.name(raw, "frame timestamps");
@@ -58,11 +58,13 @@ impl TimestampPool {
     /// Outside a rendering scope.
     pub fn begin(&mut self, rec: &Recording<'_>, slot: usize) {
         let cmd = rec.raw();
-        let first = self.marks * slot as u32;
+        let first = 2 * self.marks * slot as u32;
         // SAFETY: cmd is recording outside a render pass; the slot's previous results were read after its fence.
         unsafe {
-            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, first, self.marks);
-            self.ctx.device().cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, self.raw, first);
+            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, first, 2 * self.marks);
+            for q in [first, first + 1] {
+                self.ctx.device().cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, self.raw, q);
+            }
         }
         self.written[slot] = 1;
     }
@@ -74,14 +76,16 @@ impl TimestampPool {
         if next == 0 || next >= self.marks {
             return;
         }
-        // SAFETY: cmd is recording; begin() reset this query in the same command buffer.
+        // Each mark is written twice and the first is read. lavapipe flushes the work recorded before a timestamp
+        // and then records the timestamp in the *next* batch of work, so a single write would be stamped only
+        // when the following view's work runs; the second write flushes that batch at once, stamping the first
+        // when the work before it is done. On other devices the second write costs nothing and is ignored.
+        let query = 2 * (self.marks * slot as u32 + next);
+        // SAFETY: cmd is recording; begin() reset these queries in the same command buffer.
         unsafe {
-            self.ctx.device().cmd_write_timestamp2(
-                rec.raw(),
-                vk::PipelineStageFlags2::ALL_COMMANDS,
-                self.raw,
-                self.marks * slot as u32 + next,
-            );
+            for q in [query, query + 1] {
+                self.ctx.device().cmd_write_timestamp2(rec.raw(), vk::PipelineStageFlags2::ALL_COMMANDS, self.raw, q);
+            }
         }
         self.written[slot] = next + 1;
     }
@@ -104,17 +108,18 @@ impl TimestampPool {
         if self.written[slot] != self.marks {
             return Ok(None);
         }
-        let mut ticks = vec![0u64; self.marks as usize];
+        let mut pairs = vec![0u64; 2 * self.marks as usize];
         // SAFETY: all the slot's queries were written by a submission whose fence has signalled.
         let result = unsafe {
             self.ctx.device().get_query_pool_results(
                 self.raw,
-                self.marks * slot as u32,
-                &mut ticks,
+                2 * self.marks * slot as u32,
+                &mut pairs,
                 vk::QueryResultFlags::TYPE_64,
             )
         };
         result.ctx("vkGetQueryPoolResults (timestamps)")?;
+        let ticks: Vec<u64> = pairs.iter().step_by(2).copied().collect();
         let mask = self.valid_mask;
         let ms = |a: u64, b: u64| ((b & mask).wrapping_sub(a & mask) & mask) as f64 * self.period_ns / 1e6;
         Ok(Some(ticks.windows(2).map(|w| ms(w[0], w[1])).collect()))

@@ -111,16 +111,17 @@ pub fn show(ctx: &egui::Context, lab: &Lab, input: &LabInput<'_>, free: Rect) ->
             });
         let r = response.response.rect.intersect(clip);
         if r.width() > 0.0 && r.height() > 0.0 {
-            boxes.push(to_pixels(r, ppp));
+            boxes.push(to_pixels(r, ctx.content_rect(), ppp));
         }
     }
     boxes
 }
 
 /// A rectangle in points as physical pixels (x, y, width, height), rounded outwards by one more pixel so the
-/// anti-aliased edges egui feathers are inside.
-pub fn to_pixels(r: Rect, ppp: f32) -> [u32; 4] {
-    let (x0, y0) = (((r.min.x * ppp).floor() - 1.0).max(0.0), ((r.min.y * ppp).floor() - 1.0).max(0.0));
-    let (x1, y1) = ((r.max.x * ppp).ceil() + 1.0, (r.max.y * ppp).ceil() + 1.0);
+/// anti-aliased edges egui feathers are inside, and kept within the `screen` (points).
+pub fn to_pixels(r: Rect, screen: Rect, ppp: f32) -> [u32; 4] {
+    let r = r.expand(1.0 / ppp).intersect(screen);
+    let (x0, y0) = ((r.min.x * ppp).floor().max(0.0), (r.min.y * ppp).floor().max(0.0));
+    let (x1, y1) = ((r.max.x * ppp).ceil().max(x0), (r.max.y * ppp).ceil().max(y0));
     [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
 }

@@ -179,7 +179,7 @@ impl Lab {
             if self.panel {
                 let panel = panel::show(ui, self, input, &mut edits);
                 free.max.x = free.max.x.min(panel.min.x);
-                panel_box = Some(labels::to_pixels(panel, ui.ctx().pixels_per_point()));
+                panel_box = Some(labels::to_pixels(panel, ui.ctx().content_rect(), ui.ctx().pixels_per_point()));
             }
             boxes = labels::show(ui.ctx(), self, input, free);
         });
