@@ -142,6 +142,9 @@ impl App {
 
     /// Runs script steps until one needs frames drawn (or a measurement).
     pub fn advance_script(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        if self.settling.is_some() && (self.size[0] == 0 || self.size[1] == 0) {
+            anyhow::bail!("script: settle: the window is minimised, so nothing is drawn to measure — resize it first");
+        }
         while self.wait_frames == 0 && self.settling.is_none() {
             let Some(step) = self.script.pop_front() else {
                 if !self.options.script.is_empty() && self.options.frames.is_none() {

@@ -23,8 +23,24 @@ fn triple(v: Vec3) -> String {
     format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z))
 }
 
-/// The scene file text that frames the OBJ at `path`.
+/// The scene file text that frames the OBJ at `path`. The last one made is kept (keyed by the file's path, size
+/// and modification time), so a command that prints the scene and then opens it reads a large model once less.
 pub fn scene_text_for_obj(path: &Path) -> Result<String, SceneError> {
+    type Key = (std::path::PathBuf, u64, Option<std::time::SystemTime>);
+    static LAST: std::sync::Mutex<Option<(Key, String)>> = std::sync::Mutex::new(None);
+    let key = std::fs::metadata(path).ok().map(|m| (path.to_path_buf(), m.len(), m.modified().ok()));
+    let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
+    if let (Some(key), Some((k, text))) = (&key, last.as_ref())
+        && key == k
+    {
+        return Ok(text.clone());
+    }
+    let text = frame(path)?;
+    *last = key.map(|k| (k, text.clone()));
+    Ok(text)
+}
+
+fn frame(path: &Path) -> Result<String, SceneError> {
     let loaded = obj::load_obj(path, None)?;
     let points = || loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| Vec3::from(v.position)));
     let (lo, hi) = points()

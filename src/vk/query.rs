@@ -38,8 +38,9 @@ impl TimestampPool {
             log::info!("{} cannot time graphics work; GPU times are not shown", ctx.info.name);
             return Ok(None);
         }
-        let info =
-            vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2 * marks * slots as u32);
+        let info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::TIMESTAMP)
+            .query_count(2 * marks * slots as u32);
         // SAFETY: the device is valid; the pool is destroyed in Drop.
         let raw = unsafe { ctx.device().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
         ctx.name(raw, "frame timestamps");
