@@ -208,9 +208,10 @@ impl App {
             self.controls.set(path, values).map_err(anyhow::Error::msg)?;
         } else {
             self.scene.camera = self.orbit.camera();
+            let before = self.scene.clone();
             match crate::scene::edit::apply(&mut self.scene, path, values).map_err(anyhow::Error::msg)? {
                 Touched::Camera => self.orbit = Orbit::new(self.scene.camera),
-                Touched::Mesh => self.reupload()?,
+                Touched::Mesh => self.upload_or_restore(before)?,
                 // Materials, lights and colours are written into the uniforms every frame.
                 Touched::Uniforms => {}
             }
@@ -253,7 +254,12 @@ impl App {
                 self.status = format!("screenshot: {}", path.display());
                 self.pending_screenshot = Some(path);
             }
-            Action::Tessellation(step) => self.retessellate(step)?,
+            Action::Tessellation(step) => {
+                if let Err(e) = self.retessellate(step) {
+                    self.status = format!("{e:#}");
+                    eprintln!("{}", self.status);
+                }
+            }
             Action::Shininess(factor) => {
                 self.scene
                     .objects
@@ -288,6 +294,7 @@ impl App {
 
     /// Doubles (`step` > 0) or halves every procedural shape's tessellation, within the mesh budget.
     fn retessellate(&mut self, step: i32) -> anyhow::Result<()> {
+        let before = self.scene.clone();
         let mut changed = false;
         for o in &mut self.scene.objects {
             if let Some((shape, t)) = o.shape {
@@ -306,7 +313,7 @@ impl App {
             }
         }
         if changed {
-            self.reupload()?;
+            self.upload_or_restore(before)?;
         }
         Ok(())
     }
@@ -337,16 +344,17 @@ impl App {
     pub fn open(&mut self, path: &Path) -> anyhow::Result<()> {
         let source = Scene::source(&path.to_string_lossy())?;
         let scene = crate::scene::parse_scene(&source.1, &source.0)?;
-        self.options.source = source;
         scene.validate().map_err(anyhow::Error::msg)?;
-        println!("opened {} ({} objects)", path.display(), scene.objects.len());
-        self.orbit = Orbit::new(scene.camera);
-        self.home = scene.camera;
-        self.scene = scene;
+        let before = std::mem::replace(&mut self.scene, scene);
+        self.upload_or_restore(before)?;
+        println!("opened {} ({} objects)", path.display(), self.scene.objects.len());
+        self.options.source = source;
+        self.orbit = Orbit::new(self.scene.camera);
+        self.home = self.scene.camera;
         if let Some(r) = self.running.as_mut() {
             r.lab.selected = 0;
         }
-        self.reupload()
+        Ok(())
     }
 
     /// Writes the scene as it is now (camera included) as a scene file that reproduces it.
@@ -363,12 +371,15 @@ impl App {
         Ok(())
     }
 
-    /// Uploads the scene again after its meshes changed.
-    pub fn reupload(&mut self) -> anyhow::Result<()> {
+    /// Uploads the scene again after its meshes changed; when the device refuses it (a mesh over its limits),
+    /// the scene goes back to `before`, which the GPU still holds, and the error says so.
+    pub fn upload_or_restore(&mut self, before: Scene) -> anyhow::Result<()> {
         self.picker = None;
         self.touch();
-        if let Some(r) = self.running.as_mut() {
-            r.renderer.reupload(&self.scene)?;
+        let Some(r) = self.running.as_mut() else { return Ok(()) };
+        if let Err(e) = r.renderer.reupload(&self.scene) {
+            self.scene = before;
+            return Err(anyhow::Error::new(e).context("the device cannot take the change; the scene is as it was"));
         }
         Ok(())
     }
