@@ -30,7 +30,11 @@ fn key_name(key: &Key) -> Option<String> {
 
 impl App {
     fn mouse(&mut self, event: &WindowEvent) {
-        let over_ui = self.running.as_ref().is_some_and(|r| r.lab.wants_pointer());
+        let cursor = match *event {
+            WindowEvent::CursorMoved { position: PhysicalPosition { x, y }, .. } => Vec2::new(x as f32, y as f32),
+            _ => self.cursor,
+        };
+        let over_ui = self.running.as_ref().is_some_and(|r| r.lab.owns_press(cursor));
         match *event {
             WindowEvent::CursorMoved { position: PhysicalPosition { x, y }, .. } => {
                 let now = Vec2::new(x as f32, y as f32);

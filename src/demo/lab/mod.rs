@@ -106,9 +106,25 @@ impl Lab {
         self.winit.on_window_event(window, event).consumed
     }
 
-    /// Whether the pointer is over the UI or the UI is dragging (a click there is not a pick or an orbit).
-    pub fn wants_pointer(&self) -> bool {
-        self.shown_anything() && (self.ctx.egui_wants_pointer_input() || self.ctx.is_pointer_over_egui())
+    /// Whether a press at window pixel `at` belongs to the UI (a click there is not a pick, a drag not an orbit):
+    /// the UI is dragging, or `at` is on the panel or on a popup (a combo box's list). Decided from `at` and last
+    /// frame's layout, not egui's idea of the pointer, which lags a frame behind a fast press.
+    pub fn owns_press(&self, at: glam::Vec2) -> bool {
+        if !self.shown_anything() {
+            return false;
+        }
+        if self.ctx.egui_is_using_pointer() {
+            return true;
+        }
+        let p = egui::Pos2::new(at.x, at.y) / self.ctx.pixels_per_point();
+        match self.ctx.layer_id_at(p) {
+            None => false,
+            // The root layer covers the window; of it only the panel is the UI's.
+            Some(layer) if layer.order == egui::Order::Background => self.panel_box.is_some_and(|b| {
+                at.x >= b[0] as f32 && at.x < (b[0] + b[2]) as f32 && at.y >= b[1] as f32 && at.y < (b[1] + b[3]) as f32
+            }),
+            Some(_) => true,
+        }
     }
 
     /// Whether a text field has the keyboard (keys then do not reach the demo).
