@@ -334,7 +334,7 @@ impl App {
             println!("selected object {object} ({name})");
             self.status = format!("selected {name}");
             if let Some(r) = self.running.as_mut() {
-                r.lab.selected = object;
+                r.lab.state.selected = object;
             }
         }
     }
@@ -352,7 +352,7 @@ impl App {
         self.orbit = Orbit::new(self.scene.camera);
         self.home = self.scene.camera;
         if let Some(r) = self.running.as_mut() {
-            r.lab.selected = 0;
+            r.lab.state.selected = 0;
         }
         Ok(())
     }

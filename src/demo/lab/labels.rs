@@ -3,7 +3,7 @@
 
 use egui::{Align2, Color32, FontId, Id, LayerId, Order, Pos2, Rect, Vec2};
 
-use super::{Lab, LabInput};
+use super::{LabInput, LabState};
 use crate::demo::controls::Shows;
 use crate::shading::Terms;
 
@@ -34,7 +34,7 @@ fn to_points(rect: [u32; 4], ppp: f32) -> Rect {
 }
 
 /// Draws the labels and error maps; returns the label boxes in physical pixels.
-pub fn show(ctx: &egui::Context, lab: &Lab, input: &LabInput<'_>, free: Rect) -> Vec<[u32; 4]> {
+pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<'_>, free: Rect) -> Vec<[u32; 4]> {
     let ppp = ctx.pixels_per_point();
     let current = lab.measured.as_ref().filter(|m| m.0 == input.generation);
     let latest = lab.measured.as_ref();
@@ -88,7 +88,7 @@ pub fn show(ctx: &egui::Context, lab: &Lab, input: &LabInput<'_>, free: Rect) ->
                 }
             }
         }
-        if !lab.labels {
+        if !labels {
             continue;
         }
         let response = egui::Area::new(Id::new(("view label", i)))

@@ -54,6 +54,23 @@ struct ShownError {
     map: egui::TextureHandle,
 }
 
+/// What the panel and labels show besides the demo's state: the selection, measurements, recent GPU times.
+pub struct LabState {
+    /// The object the material editor edits.
+    pub selected: usize,
+    /// The latest measurement: its generation, seconds taken and per view its error.
+    measured: Option<(u64, f64, Vec<Option<ShownError>>)>,
+    /// Per view: (seconds since start, GPU ms) of recent frames.
+    history: [VecDeque<(f64, f64)>; 4],
+    start: Instant,
+}
+
+impl Default for LabState {
+    fn default() -> Self {
+        Self { selected: 0, measured: None, history: Default::default(), start: Instant::now() }
+    }
+}
+
 /// The UI's state.
 pub struct Lab {
     ctx: egui::Context,
@@ -62,13 +79,8 @@ pub struct Lab {
     pub panel: bool,
     /// Whether the per-view labels are shown.
     pub labels: bool,
-    /// The object the material editor edits.
-    pub selected: usize,
-    /// The latest measurement: its generation, seconds taken and per view its error.
-    measured: Option<(u64, f64, Vec<Option<ShownError>>)>,
-    /// Per view: (seconds since start, GPU ms) of recent frames.
-    history: [VecDeque<(f64, f64)>; 4],
-    start: Instant,
+    /// Selection, measurements and GPU time history.
+    pub state: LabState,
     /// Where the labels were drawn in the last frame, physical pixels (x, y, width, height).
     pub label_boxes: Vec<[u32; 4]>,
     /// Where the panel was drawn in the last frame (physical pixels), if it was.
@@ -87,18 +99,7 @@ impl Lab {
             None,
             None,
         );
-        Self {
-            ctx,
-            winit,
-            panel,
-            labels,
-            selected: 0,
-            measured: None,
-            history: Default::default(),
-            start: Instant::now(),
-            label_boxes: Vec::new(),
-            panel_box: None,
-        }
+        Self { ctx, winit, panel, labels, state: LabState::default(), label_boxes: Vec::new(), panel_box: None }
     }
 
     /// Passes a window event to egui; true when egui used it (the demo then ignores it).
@@ -149,7 +150,7 @@ impl Lab {
 
     /// The generation of the latest measurement.
     pub fn measured_generation(&self) -> Option<u64> {
-        self.measured.as_ref().map(|m| m.0)
+        self.state.measured.as_ref().map(|m| m.0)
     }
 
     /// Takes a finished measurement (its maps become textures).
@@ -167,13 +168,13 @@ impl Lab {
                 })
             })
             .collect();
-        self.measured = Some((measured.generation, measured.seconds, views));
+        self.state.measured = Some((measured.generation, measured.seconds, views));
     }
 
     /// Records the last frame's per-view GPU times for the plot.
     pub fn record_times(&mut self, stats: &Stats, views: usize) {
-        let now = self.start.elapsed().as_secs_f64();
-        for (i, history) in self.history.iter_mut().enumerate() {
+        let now = self.state.start.elapsed().as_secs_f64();
+        for (i, history) in self.state.history.iter_mut().enumerate() {
             if i < views && stats.gpu_ms.is_some() {
                 history.push_back((now, stats.view_ms[i]));
             }
@@ -193,11 +194,11 @@ impl Lab {
         let output = ctx.run_ui(raw, |ui| {
             let mut free = ui.ctx().content_rect();
             if self.panel {
-                let panel = panel::show(ui, self, input, &mut edits);
+                let panel = panel::show(ui, &mut self.state, input, &mut edits);
                 free.max.x = free.max.x.min(panel.min.x);
                 panel_box = Some(labels::to_pixels(panel, ui.ctx().content_rect(), ui.ctx().pixels_per_point()));
             }
-            boxes = labels::show(ui.ctx(), self, input, free);
+            boxes = labels::show(ui.ctx(), &self.state, self.labels, input, free);
         });
         self.label_boxes = boxes;
         self.panel_box = panel_box;

@@ -5,7 +5,7 @@
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Ui, Vec2};
 use glam::Vec3;
 
-use super::{Edit, HISTORY_SECONDS, Lab, LabInput};
+use super::{Edit, HISTORY_SECONDS, LabInput, LabState};
 use crate::demo::controls::{Action, Shows};
 use crate::scene::{LightKind, MAX_LIGHTS, MAX_TESSELLATION};
 use crate::shading::{Interpolation, MAX_COLOUR, Reflection, Terms};
@@ -66,7 +66,7 @@ fn combo<T: Copy + PartialEq + std::fmt::Display>(ui: &mut Ui, id: (&str, usize)
 }
 
 /// Shows the panel on the right; returns its rectangle.
-pub fn show(ui: &mut Ui, lab: &mut Lab, input: &LabInput<'_>, edits: &mut Vec<Edit>) -> Rect {
+pub fn show(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec<Edit>) -> Rect {
     egui::Panel::right("lab panel")
         .resizable(true)
         .default_size(330.0)
@@ -159,7 +159,7 @@ fn views(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
     });
 }
 
-fn object(ui: &mut Ui, lab: &mut Lab, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
+fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
     let objects = &input.scene.objects;
     if objects.is_empty() {
         return;
@@ -285,7 +285,7 @@ fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
     });
 }
 
-fn timing(ui: &mut Ui, lab: &Lab, input: &LabInput<'_>) {
+fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
     egui::CollapsingHeader::new("GPU time").default_open(true).show(ui, |ui| {
         let s = input.stats;
         let views = input.controls.visible().len();
@@ -328,4 +328,105 @@ fn timing(ui: &mut Ui, lab: &Lab, input: &LabInput<'_>) {
             None => ui.label("FLIP: measuring…"),
         };
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable;
+
+    use super::*;
+    use crate::demo::controls::Controls;
+    use crate::demo::renderer::Stats;
+    use crate::scene::Scene;
+    use crate::shading::Variant;
+
+    /// Clicks the `nth` widget labelled `label` in the panel of `scene` (after opening the section `open_first`)
+    /// and returns the edits made.
+    fn click(scene: &Scene, label: &str, nth: usize, open_first: Option<&str>) -> Vec<Edit> {
+        let controls = Controls::new(Variant::default(), &[]);
+        let stats = Stats { gpu_ms: Some(1.0), ..Stats::default() };
+        let rects = [[0, 0, 800, 600]];
+        let input = LabInput {
+            scene,
+            controls: &controls,
+            rects: &rects,
+            stats: &stats,
+            samples: crate::render::Samples::default(),
+            generation: 0,
+            status: "",
+        };
+        let mut harness = Harness::builder().with_size(egui::Vec2::new(900.0, 1400.0)).build_ui_state(
+            |ui, state: &mut (LabState, Vec<Edit>)| {
+                show(ui, &mut state.0, &input, &mut state.1);
+            },
+            (LabState::default(), Vec::new()),
+        );
+        harness.run();
+        if let Some(header) = open_first {
+            harness.get_by_label(header).click();
+            harness.run();
+        }
+        assert!(harness.state().1.is_empty(), "showing the panel edited: {:?}", harness.state().1);
+        harness.get_all_by_label(label).nth(nth).unwrap_or_else(|| panic!("no {label:?} #{nth}")).click();
+        harness.run();
+        harness.state().1.clone()
+    }
+
+    fn set(path: &str, values: &[&str]) -> Edit {
+        Edit::Set(path.into(), values.iter().map(|v| v.to_string()).collect())
+    }
+
+    #[test]
+    fn each_widget_makes_the_edit_by_name_a_script_would() {
+        let scene = Scene::default_scene();
+        let eye = scene.camera.position;
+        let cases: Vec<(&str, usize, Option<&str>, Vec<Edit>)> = vec![
+            ("2", 0, None, vec![set("views", &["2"])]),
+            ("spec", 0, None, vec![set("view.0.terms", &["ambient,diffuse"])]),
+            ("×2", 0, None, vec![set("object.0.tessellation", &["96"])]),
+            ("½", 0, None, vec![set("object.0.tessellation", &["24"])]),
+            (
+                "normalized (energy-conserving Phong / Blinn)",
+                0,
+                None,
+                vec![set("object.0.material.normalized", &["true"])],
+            ),
+            ("directional", 0, None, vec![set("light.0.kind", &["directional"])]),
+            ("point", 1, None, vec![set("light.1.kind", &["point"])]),
+            ("remove", 1, None, vec![set("lights.remove", &["1"])]),
+            (
+                "add a point light at the eye",
+                0,
+                None,
+                vec![set("lights.add", &["point", &eye.x.to_string(), &eye.y.to_string(), &eye.z.to_string()])],
+            ),
+            ("reset the camera (C)", 0, Some("Camera"), vec![Edit::Act(Action::ResetCamera)]),
+            ("save scene (W)", 0, None, vec![Edit::Act(Action::SaveScene)]),
+        ];
+        for (label, nth, open, expected) in cases {
+            let edits = click(&scene, label, nth, open);
+            assert_eq!(edits, expected, "clicking {label:?}");
+            // Every edit the panel makes is one the demo's setting names accept.
+            for edit in edits {
+                if let Edit::Set(path, values) = edit {
+                    let values: Vec<&str> = values.iter().map(String::as_str).collect();
+                    if Controls::is_view_setting(&path) {
+                        Controls::new(Variant::default(), &[]).set(&path, &values).unwrap();
+                    } else {
+                        crate::scene::edit::apply(&mut scene.clone(), &path, &values).unwrap();
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_full_scene_offers_no_light_to_add() {
+        let mut scene = Scene::default_scene();
+        while scene.lights.len() < MAX_LIGHTS {
+            scene.lights.push(scene.lights[0]);
+        }
+        assert_eq!(click(&scene, "add a point light at the eye", 0, None), []);
+    }
 }
