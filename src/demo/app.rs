@@ -467,6 +467,7 @@ impl App {
                 rects: &rects,
                 stats: &running.renderer.stats,
                 samples: self.options.msaa,
+                mesh_budget: running.ctx.limits.mesh_budget(),
                 generation: self.generation,
                 status: &self.status,
             };

@@ -259,6 +259,7 @@ mod tests {
             max_index_value: 999,
             max_storage_range: 1 << 16,
             max_image_side: 4096,
+            device_heap: 1 << 30,
         };
         assert_eq!(check_mesh_fits(&limits, 1000, 3000, "ok"), Ok(()));
         let err = check_mesh_fits(&limits, 30_000, 3, "big").unwrap_err();

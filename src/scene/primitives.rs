@@ -102,7 +102,13 @@ impl Shape {
 
     /// The largest tessellation whose mesh fits [`MAX_MESH_BYTES`].
     pub fn largest_tessellation(self) -> u32 {
-        let fits = |t: u32| Self::mesh_bytes(self.counts(Some(t))) <= MAX_MESH_BYTES;
+        self.largest_tessellation_within(MAX_MESH_BYTES)
+    }
+
+    /// The largest tessellation whose mesh takes at most `bytes` (and [`MAX_MESH_BYTES`]); at least 1.
+    pub fn largest_tessellation_within(self, bytes: u64) -> u32 {
+        let budget = bytes.min(MAX_MESH_BYTES);
+        let fits = |t: u32| Self::mesh_bytes(self.counts(Some(t))) <= budget;
         let (mut lo, mut hi) = (1, MAX_TESSELLATION);
         while lo < hi {
             let mid = (lo + hi).div_ceil(2);
@@ -280,6 +286,16 @@ mod tests {
         }
         assert!(Shape::Cube.check_budget(4096).is_err() && Shape::Plane.check_budget(4096).is_err());
         assert!(Shape::Sphere.check_budget(4096).is_ok(), "a 4096-segment sphere is 600 MB");
+        // A smaller budget (a device's): the largest that fits it, and the next does not.
+        for shape in Shape::ALL {
+            for budget in [0u64, 1 << 20, 64 << 20] {
+                let t = shape.largest_tessellation_within(budget);
+                let bytes = |t| Shape::mesh_bytes(shape.counts(Some(t)));
+                assert!(t == 1 || bytes(t) <= budget, "{shape:?} {t} over {budget}");
+                assert!(t == MAX_TESSELLATION || bytes(t + 1) > budget, "{shape:?}: {} fits {budget} too", t + 1);
+            }
+            assert_eq!(shape.largest_tessellation_within(u64::MAX), shape.largest_tessellation());
+        }
     }
 
     /// Every triangle's geometric normal (P2−P1)×(P3−P1) agrees with its vertex normals: the winding is

@@ -70,6 +70,16 @@ pub struct DeviceLimits {
     pub max_storage_range: u32,
     /// The largest 2D image side (`maxImageDimension2D`).
     pub max_image_side: u32,
+    /// The largest device-local memory heap, bytes.
+    pub device_heap: u64,
+}
+
+impl DeviceLimits {
+    /// The most one mesh may take on this device: a quarter of its largest device-local heap (the rest is for
+    /// the other meshes, textures and images), and no more than one allocation may hold.
+    pub fn mesh_budget(&self) -> u64 {
+        (self.device_heap / 4).min(self.max_allocation.saturating_mul(2))
+    }
 }
 
 /// The shared device context. Hold it in an `Arc`; every GPU object keeps one.
@@ -116,11 +126,20 @@ impl Context {
         let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut p11);
         // SAFETY: physical comes from this instance; the chain lives through the call.
         unsafe { instance.raw.get_physical_device_properties2(physical, &mut p2) };
+        // SAFETY: physical comes from this instance.
+        let memory = unsafe { instance.raw.get_physical_device_memory_properties(physical) };
+        let device_heap = memory.memory_heaps[..memory.memory_heap_count as usize]
+            .iter()
+            .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0);
         let limits = DeviceLimits {
             max_allocation: p11.max_memory_allocation_size,
             max_index_value: properties.limits.max_draw_indexed_index_value,
             max_storage_range: properties.limits.max_storage_buffer_range,
             max_image_side: properties.limits.max_image_dimension2_d,
+            device_heap,
         };
         if properties.api_version < vk::API_VERSION_1_3 {
             return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.3".into() });

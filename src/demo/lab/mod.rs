@@ -42,6 +42,8 @@ pub struct LabInput<'a> {
     pub stats: &'a Stats,
     /// Samples per pixel.
     pub samples: Samples,
+    /// The most bytes one mesh may take on this device (bounds the tessellation the panel offers).
+    pub mesh_budget: u64,
     /// The demo's state generation (to tell a current measurement from a stale one).
     pub generation: u64,
     /// The last message (a refused edit, a saved file), shown in the panel.

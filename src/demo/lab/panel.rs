@@ -200,7 +200,7 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         if let Some((shape, t)) = o.shape {
             ui.horizontal(|ui| {
                 ui.label(format!("{} tessellation {t}", shape.name()));
-                let most = shape.largest_tessellation().min(MAX_TESSELLATION);
+                let most = shape.largest_tessellation_within(input.mesh_budget).min(MAX_TESSELLATION);
                 for (text, wanted) in [("½", t / 2), ("×2", t.saturating_mul(2))] {
                     let wanted = wanted.clamp(1, most);
                     if ui.add_enabled(wanted != t, egui::Button::new(text)).clicked() {
@@ -353,6 +353,7 @@ mod tests {
             rects: &rects,
             stats: &stats,
             samples: crate::render::Samples::default(),
+            mesh_budget: crate::scene::MAX_MESH_BYTES,
             generation: 0,
             status: "",
         };
