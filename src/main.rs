@@ -537,7 +537,11 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         println!("lab panel at {},{} {}x{}", b[0], b[1], b[2], b[3]);
     }
     if report.measurements > 0 {
-        println!("{} error measurements against the exact reference", report.measurements);
+        println!(
+            "{} error measurements against the exact reference, {:.2} s each on average (on their own thread)",
+            report.measurements,
+            report.measuring_seconds / report.measurements as f64
+        );
     }
     if report.validation_messages > 0 {
         anyhow::bail!("the validation layer reported {} messages (see the log above)", report.validation_messages);

@@ -67,6 +67,8 @@ pub(super) struct App {
     /// The frame (counted) whose views were asked for and have not come back yet.
     pub capture_pending: Option<u64>,
     pub measurements: u64,
+    /// Seconds the measurements took, summed.
+    pub measuring_seconds: f64,
     /// The scene prepared for ray casting (picking); rebuilt when meshes change.
     pub picker: Option<ReferenceRenderer>,
     pub status: String,
@@ -100,6 +102,7 @@ impl App {
             measurer: Measurer::new(),
             capture_pending: None,
             measurements: 0,
+            measuring_seconds: 0.0,
             picker: None,
             status: String::new(),
         }
@@ -408,6 +411,7 @@ impl App {
             match result {
                 Ok(measured) => {
                     self.measurements += 1;
+                    self.measuring_seconds += measured.seconds;
                     running.lab.set_measured(measured);
                 }
                 Err(e) => log::warn!("measuring the views' error failed: {e}"),

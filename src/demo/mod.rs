@@ -75,6 +75,8 @@ pub struct DemoReport {
     pub panel_box: Option<[u32; 4]>,
     /// Error measurements finished.
     pub measurements: u64,
+    /// Seconds they took, summed (on the measuring thread, not the frames').
+    pub measuring_seconds: f64,
 }
 
 /// Opens the window and runs until it is closed, the frame count is reached or the script ends.
@@ -103,5 +105,6 @@ pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {
         label_boxes,
         panel_box,
         measurements: app.measurements,
+        measuring_seconds: app.measuring_seconds,
     })
 }
