@@ -184,6 +184,18 @@ impl ReferenceRenderer {
         Self { scene: scene.clone(), casters, env: Environment::of(scene) }
     }
 
+    /// Takes `scene`'s camera, lights, materials and colours, keeping the prepared geometry: for a scene whose
+    /// objects, transforms, meshes and textures are those this renderer was made from (the caller knows; an
+    /// object count that differs prepares everything again).
+    pub fn restage(&mut self, scene: &Scene) {
+        if scene.objects.len() != self.casters.len() {
+            *self = Self::new(scene);
+            return;
+        }
+        self.scene = scene.clone();
+        self.env = Environment::of(scene);
+    }
+
     /// Renders the scene.
     pub fn render(&self, request: &ReferenceRequest) -> Reference {
         let (w, h) = (request.width as usize, request.height as usize);
@@ -353,4 +365,31 @@ fn jitter(x: u32, y: u32, k: u32) -> DVec2 {
         (z ^ (z >> 31)) as f64 / 2f64.powi(64)
     };
     DVec2::new(next(), next())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_restaged_renderer_renders_what_a_fresh_one_does() {
+        let scene = Scene::default_scene();
+        let mut edited = scene.clone();
+        edited.objects[0].material.shininess = 8.0;
+        edited.lights[0].diffuse *= 0.5;
+        edited.camera.fov_y_degrees = 30.0;
+        let request = ReferenceRequest {
+            reflection: Reflection::Phong,
+            terms: Terms::ALL,
+            width: 40,
+            height: 30,
+            samples_per_side: 1,
+        };
+        let mut restaged = ReferenceRenderer::new(&scene);
+        let before = restaged.render(&request).image;
+        restaged.restage(&edited);
+        let after = restaged.render(&request).image;
+        assert_eq!(after.pixels, ReferenceRenderer::new(&edited).render(&request).image.pixels);
+        assert_ne!(after.pixels, before.pixels, "the edits changed nothing");
+    }
 }

@@ -62,6 +62,8 @@ pub(super) struct App {
     pub frames_at_title: u64,
     /// Bumped by every change that can change a view's pixels.
     pub generation: u64,
+    /// Bumped by every upload of the scene's geometry (the measurement keeps its ray-casting structures until then).
+    pub geometry: u64,
     pub changed_at: Instant,
     pub measurer: Measurer,
     /// The frame (counted) whose views were asked for and have not come back yet.
@@ -98,6 +100,7 @@ impl App {
             title_at: Instant::now(),
             frames_at_title: 0,
             generation: 0,
+            geometry: 0,
             changed_at: Instant::now(),
             measurer: Measurer::new(),
             capture_pending: None,
@@ -378,6 +381,7 @@ impl App {
     /// the scene goes back to `before`, which the GPU still holds, and the error says so.
     pub fn upload_or_restore(&mut self, before: Scene) -> anyhow::Result<()> {
         self.picker = None;
+        self.geometry += 1;
         self.touch();
         let Some(r) = self.running.as_mut() else { return Ok(()) };
         if let Err(e) = r.renderer.reupload(&self.scene) {
@@ -429,6 +433,7 @@ impl App {
                 let rects = self.controls.layout.viewports(frame.width, frame.height);
                 self.measurer.submit(Job {
                     generation,
+                    geometry: self.geometry,
                     scene: self.scene.clone(),
                     views: self.controls.visible().iter().copied().zip(rects).collect(),
                     frame,

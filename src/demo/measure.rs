@@ -19,6 +19,9 @@ pub struct Job {
     pub generation: u64,
     /// The scene (camera included) the frame was drawn from.
     pub scene: Scene,
+    /// Bumped whenever the scene's geometry (objects, meshes, transforms, textures) changes: while it stays, the
+    /// worker keeps the geometry it prepared for ray casting.
+    pub geometry: u64,
     /// The visible views and their rectangles (x, y, width, height) in `frame`.
     pub views: Vec<(View, [u32; 4])>,
     /// The window's pixels before the UI overlay.
@@ -60,9 +63,21 @@ impl Measurer {
         let (outbox, results) = mpsc::channel();
         let spawned = std::thread::Builder::new().name("shadelab-measure".into()).spawn(move || {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+            let mut prepared: Option<(u64, ReferenceRenderer)> = None;
             while let Ok(job) = inbox.recv() {
                 let result = match &pool {
-                    Ok(pool) => pool.install(|| measure(&job)),
+                    Ok(pool) => pool.install(|| {
+                        let renderer = match prepared.take() {
+                            Some((geometry, mut r)) if geometry == job.geometry => {
+                                r.restage(&job.scene);
+                                r
+                            }
+                            _ => ReferenceRenderer::new(&job.scene),
+                        };
+                        let result = measure(&job, &renderer);
+                        prepared = Some((job.geometry, renderer));
+                        result
+                    }),
                     Err(e) => Err(format!("cannot start the measuring thread pool: {e}")),
                 };
                 if outbox.send(result).is_err() {
@@ -108,9 +123,8 @@ fn crop(image: &Rgba8Image, [x, y, w, h]: [u32; 4]) -> Rgba8Image {
 }
 
 /// Measures every view that shows its render; one reference per reflection model and term set.
-fn measure(job: &Job) -> Result<Measured, String> {
+fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> {
     let start = std::time::Instant::now();
-    let renderer = ReferenceRenderer::new(&job.scene);
     let mut references: Vec<((Variant, crate::shading::Terms), FloatImage)> = Vec::new();
     let mut views = Vec::new();
     for &(view, rect) in &job.views {
@@ -169,6 +183,7 @@ mod tests {
         };
         let job = Job {
             generation: 7,
+            geometry: 0,
             scene,
             views: vec![
                 (view, [0, 0, 48, 32]),
