@@ -77,6 +77,22 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             let w = words.get(k).ok_or_else(|| at(format!("`{command}` needs a whole number")))?;
             w.parse::<u32>().map_err(|_| at(format!("{w:?} is not a whole number")))
         };
+        // Each command takes this many words after it (`set` at least two): more is a mistake, not ignored.
+        let arity = match command {
+            "frames" | "key" | "zoom" | "focus" => Some(1),
+            "resize" | "drag" | "pan" | "click" => Some(2),
+            "settle" | "quit" => Some(0),
+            _ => None,
+        };
+        if let Some(n) = arity.filter(|&n| words.len() > n + 1) {
+            let extra = words[n + 1..].join(" ");
+            return Err(at(format!("`{command}` takes {n} value(s); remove {extra:?}")));
+        }
+        // A path is the rest of the line, spaces and all.
+        let path = || {
+            let rest = line[command.len()..].trim();
+            if rest.is_empty() { Err(at(format!("`{command}` needs a path"))) } else { Ok(PathBuf::from(rest)) }
+        };
         steps.push(match command {
             "frames" => Step::Frames(count(1)?),
             "resize" => Step::Resize(count(1)?, count(2)?),
@@ -93,7 +109,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             "focus" => Step::Focus(count(1)? as usize),
             "click" => Step::Click(number(1)?, number(2)?),
             "settle" => Step::Settle,
-            "open" => Step::Open(PathBuf::from(words.get(1).ok_or_else(|| at("`open` needs a path".into()))?)),
+            "open" => Step::Open(path()?),
             "set" => {
                 let path = words.get(1).ok_or_else(|| at("`set` needs a setting and its value".into()))?;
                 if words.len() < 3 {
@@ -101,10 +117,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
                 }
                 Step::Set(path.to_string(), words[2..].iter().map(|w| w.to_string()).collect())
             }
-            "save" => Step::Save(PathBuf::from(words.get(1).ok_or_else(|| at("`save` needs a path".into()))?)),
-            "screenshot" => {
-                Step::Screenshot(PathBuf::from(words.get(1).ok_or_else(|| at("`screenshot` needs a path".into()))?))
-            }
+            "save" => Step::Save(path()?),
+            "screenshot" => Step::Screenshot(path()?),
             "quit" => Step::Quit,
             other => {
                 return Err(at(format!(
@@ -134,5 +148,15 @@ mod tests {
         );
         assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
         assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));
+        assert!(
+            parse(Path::new("s.txt"), "settle 3\n").unwrap_err().contains("`settle` takes 0 value(s); remove \"3\"")
+        );
+        assert!(parse(Path::new("s.txt"), "click 1 2 3\n").unwrap_err().starts_with("s.txt:1: `click` takes 2"));
+        assert_eq!(parse(Path::new("s.txt"), "set lights.add point 1 2 3\n").unwrap().len(), 1);
+        assert_eq!(
+            parse(Path::new("s.txt"), "save my scenes/edited one.toml  # kept\n").unwrap(),
+            [Step::Save(PathBuf::from("my scenes/edited one.toml"))]
+        );
+        assert!(parse(Path::new("s.txt"), "screenshot\n").unwrap_err().contains("`screenshot` needs a path"));
     }
 }

@@ -144,6 +144,9 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                         .and_then(|v| v.parse::<u32>().ok())
                         .ok_or("`tessellation` takes a whole number")?;
                     let (shape, _) = object.shape.ok_or(format!("`{path}`: object {name:?} is a mesh from a file"))?;
+                    if !(1..=super::MAX_TESSELLATION).contains(&t) {
+                        return Err(format!("`{path}` = {t} must be 1 to {}", super::MAX_TESSELLATION));
+                    }
                     shape.check_budget(t)?;
                     object.retessellate(t);
                     return Ok(Touched::Mesh);
@@ -197,6 +200,8 @@ mod tests {
             ("ambient", &["1", "1"], "takes 3 finite number(s)"),
             ("camera.zoom", &["2"], "unknown setting `camera.zoom`"),
             ("object.floor.tessellation", &["4096"], "more than the 1024 MiB"),
+            ("object.sphere.tessellation", &["99999999"], "must be 1 to 4096"),
+            ("object.sphere.tessellation", &["0"], "must be 1 to 4096"),
             ("camera.near", &["-1"], "near"),
         ] {
             let e = apply(&mut scene, path, values).unwrap_err();
