@@ -67,6 +67,20 @@ pub struct LabState {
     start: Instant,
 }
 
+/// Seconds of recent frames a label's GPU time averages (a single frame's time jitters too much to read).
+const LABEL_AVERAGE_SECONDS: f64 = 0.5;
+
+impl LabState {
+    /// View `i`'s mean GPU time over the last [`LABEL_AVERAGE_SECONDS`] (`None` before a timed frame).
+    pub fn recent_ms(&self, i: usize) -> Option<f64> {
+        let history = self.history.get(i)?;
+        let (latest, _) = *history.back()?;
+        let recent: Vec<f64> =
+            history.iter().rev().take_while(|(t, _)| latest - t <= LABEL_AVERAGE_SECONDS).map(|p| p.1).collect();
+        Some(recent.iter().sum::<f64>() / recent.len() as f64)
+    }
+}
+
 impl Default for LabState {
     fn default() -> Self {
         Self { selected: 0, measured: None, history: Default::default(), start: Instant::now() }
@@ -207,5 +221,20 @@ impl Lab {
         self.winit.handle_platform_output(window, output.platform_output);
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
         (UiFrame { primitives, pixels_per_point: output.pixels_per_point }, output.textures_delta, edits)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_label_shows_the_mean_of_the_last_half_second() {
+        let mut state = LabState::default();
+        assert_eq!(state.recent_ms(0), None);
+        state.history[0].extend([(0.0, 100.0), (1.0, 2.0), (1.3, 4.0), (1.5, 6.0)]);
+        assert_eq!(state.recent_ms(0), Some(4.0), "the frame a second before is not averaged in");
+        assert_eq!(state.recent_ms(1), None);
+        assert_eq!(state.recent_ms(9), None);
     }
 }
