@@ -272,15 +272,37 @@ fn lights(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
 }
 
 fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
-    egui::CollapsingHeader::new("Camera").default_open(false).show(ui, |ui| {
+    egui::CollapsingHeader::new("Camera and background").default_open(false).show(ui, |ui| {
         let c = &input.scene.camera;
+        // Drag speeds in proportion to the scene's size, so a model in millimetres moves as one in metres.
+        let scale = (c.target - c.position).length().max(1e-6) * 0.01;
+        for (field, label, v) in [("position", "eye", c.position), ("target", "target", c.target)] {
+            if let Some(v) = vec3_edit(ui, label, v, scale) {
+                set(edits, format!("camera.{field}"), numbers(v));
+            }
+        }
         let mut fov = c.fov_y_degrees;
         if ui.add(egui::Slider::new(&mut fov, 1.0..=170.0).text("vertical fov°")).changed() {
             set(edits, "camera.fov", vec![fov.to_string()]);
         }
-        ui.label(format!("eye {:.2} {:.2} {:.2}", c.position.x, c.position.y, c.position.z));
+        ui.horizontal(|ui| {
+            let (mut near, mut far) = (c.near, c.far);
+            ui.label("near");
+            let speed = near.max(1e-6) * 0.01;
+            if ui.add(egui::DragValue::new(&mut near).speed(speed).range(1e-6..=far * 0.999)).changed() {
+                set(edits, "camera.near", vec![near.to_string()]);
+            }
+            ui.label("far");
+            let (speed, least) = (far * 0.01, near * 1.001);
+            if ui.add(egui::DragValue::new(&mut far).speed(speed).range(least..=f32::MAX)).changed() {
+                set(edits, "camera.far", vec![far.to_string()]);
+            }
+        });
         if ui.button("reset the camera (C)").clicked() {
             edits.push(Edit::Act(Action::ResetCamera));
+        }
+        if let Some(c) = colour_edit(ui, "background", input.scene.background) {
+            set(edits, "background", numbers(c));
         }
     });
 }
@@ -402,7 +424,7 @@ mod tests {
                 None,
                 vec![set("lights.add", &["point", &eye.x.to_string(), &eye.y.to_string(), &eye.z.to_string()])],
             ),
-            ("reset the camera (C)", 0, Some("Camera"), vec![Edit::Act(Action::ResetCamera)]),
+            ("reset the camera (C)", 0, Some("Camera and background"), vec![Edit::Act(Action::ResetCamera)]),
             ("save scene (W)", 0, None, vec![Edit::Act(Action::SaveScene)]),
         ];
         for (label, nth, open, expected) in cases {
