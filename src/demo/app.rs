@@ -227,7 +227,19 @@ impl App {
     }
 
     pub fn act(&mut self, event_loop: &ActiveEventLoop, action: Action) -> anyhow::Result<()> {
-        self.touch();
+        // What changes no view's pixels keeps the current measurement.
+        let keeps = matches!(
+            action,
+            Action::Help
+                | Action::Quit
+                | Action::Screenshot
+                | Action::SaveScene
+                | Action::TogglePanel
+                | Action::ToggleLabels
+        );
+        if !keeps {
+            self.touch();
+        }
         if self.controls.apply(action) {
             return Ok(());
         }
