@@ -8,9 +8,9 @@ mod common;
 
 use common::window::{Display, crop, demo, display, headless_of, max_diff, temp_dir};
 use shadelab::accuracy::{Difference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{FloatImage, Rgba8Image};
+use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, Rgba8Image};
 use shadelab::scene::Scene;
-use shadelab::shading::{Interpolation, Reflection, Terms, Variant};
+use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 /// Parses `x,y WxH` boxes after `prefix` in the demo's exit summary.
 fn boxes(stdout: &str, prefix: &str) -> Vec<[u32; 4]> {
@@ -119,22 +119,49 @@ fn an_error_view_shows_the_flip_map_of_another_view_against_the_exact_reference(
 }
 
 #[test]
-fn a_click_selects_the_object_under_it() {
+fn a_click_selects_the_object_its_pixel_shows() {
     let Some(display) = display() else { return };
     let dir = temp_dir("pick");
-    let Some(sphere_at) = sphere_pixel(320, 240) else { return };
-    let script = format!("frames 1\nclick {} {}\nclick 6 234\nclick 6 4\nframes 1\nquit\n", sphere_at.0, sphere_at.1);
+    // A coarse sphere: its polygons cover less than the exact sphere, and a click picks what the pixel shows.
+    let mut scene = Scene::default_scene();
+    scene.objects[0].retessellate(6);
+    let Some(ids) = aov_objects(&scene, 320, 240) else { return };
+    let exact = ReferenceRenderer::new(&scene).object_map(320, 240);
+    let pixel = |want: &dyn Fn(usize) -> bool| {
+        let i = (0..ids.len()).find(|&i| want(i)).expect("such a pixel");
+        (i as u32 % 320, i as u32 / 320)
+    };
+    let sphere = pixel(&|i| ids[i] == Some(0) && (i % 320) > 20);
+    let floor = pixel(&|i| ids[i] == Some(1));
+    let background = pixel(&|i| ids[i].is_none());
+    // Inside the exact sphere, outside its polygons: the floor or the background shows there.
+    let gap = pixel(&|i| exact.object(i) == Some(0) && ids[i] != Some(0));
+    let script = format!(
+        "set object.sphere.tessellation 6\nframes 1\nclick {} {}\nclick {} {}\nclick {} {}\nclick {} {}\nframes 1\nquit\n",
+        sphere.0, sphere.1, floor.0, floor.1, background.0, background.1, gap.0, gap.1
+    );
     let stdout = run(&display, &dir, &script, &["--size", "320x240"]);
     let picks: Vec<&str> = stdout.lines().filter(|l| l.starts_with("selected object")).collect();
-    // The background (top left) selects nothing.
-    assert_eq!(picks, ["selected object 0 (sphere)", "selected object 1 (floor)"], "{stdout}");
+    let gap_pick = match ids[(gap.1 * 320 + gap.0) as usize] {
+        Some(1) => vec!["selected object 1 (floor)"],
+        _ => vec![],
+    };
+    let mut expected = vec!["selected object 0 (sphere)", "selected object 1 (floor)"];
+    expected.extend(gap_pick);
+    assert_eq!(picks, expected, "{stdout}");
 }
 
-/// A pixel the default scene's sphere covers, from the reference's object map.
-fn sphere_pixel(width: u32, height: u32) -> Option<(u32, u32)> {
-    let map = ReferenceRenderer::new(&Scene::default_scene()).object_map(width, height);
-    let i = (0..map.ids.len()).find(|&i| map.object(i) == Some(0) && !map.silhouette[i] && i as u32 % width > 20)?;
-    Some((i as u32 % width, i as u32 / width))
+/// Which object each pixel of a headless render shows (the position AOV's alpha), `None` without a device.
+fn aov_objects(scene: &Scene, width: u32, height: u32) -> Option<Vec<Option<usize>>> {
+    let mut ids = None;
+    common::with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, scene.clone()).unwrap();
+        let request =
+            RenderRequest { output: Output::Position, ..RenderRequest::new(Variant::default(), width, height) };
+        let image = r.render_float(&request).unwrap();
+        ids = Some(image.pixels.iter().map(|p| common::object_at(p[3])).collect());
+    });
+    ids
 }
 
 #[test]

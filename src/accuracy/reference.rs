@@ -239,12 +239,6 @@ impl ReferenceRenderer {
         }
     }
 
-    /// The object seen through the point (`x`, `y`) of a `width` × `height` image taken with `camera` (which
-    /// may differ from the scene's): what a click in a view picks.
-    pub fn object_at(&self, camera: &crate::scene::Camera, width: u32, height: u32, x: f64, y: f64) -> Option<usize> {
-        self.cast(&CameraRays::of(camera, width.max(1), height.max(1)), x, y).map(|hit| hit.object)
-    }
-
     /// Only the object map (one ray per pixel centre, nothing shaded).
     pub fn object_map(&self, width: u32, height: u32) -> ObjectMap {
         let camera = CameraRays::new(&self.scene, width, height);
@@ -323,10 +317,7 @@ struct CameraRays {
 
 impl CameraRays {
     fn new(scene: &Scene, width: u32, height: u32) -> Self {
-        Self::of(&scene.camera, width, height)
-    }
-
-    fn of(c: &crate::scene::Camera, width: u32, height: u32) -> Self {
+        let c = &scene.camera;
         let origin = c.position.as_dvec3();
         let forward = (c.target.as_dvec3() - origin).normalize();
         let right = forward.cross(c.up.as_dvec3()).normalize();

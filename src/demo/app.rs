@@ -16,9 +16,9 @@ use super::DemoOptions;
 use super::controls::{Action, Controls, HELP, Orbit};
 use super::lab::{Edit, Lab, LabInput};
 use super::measure::{Job, Measurer};
+use super::pick::PickAt;
 use super::renderer::{Drawn, FrameRequest, WindowRenderer};
 use super::script::Step;
-use crate::accuracy::ReferenceRenderer;
 use crate::scene::edit::Touched;
 use crate::scene::{Camera, LightKind, Scene};
 use crate::vk::{Context, ContextOptions, WindowHandles};
@@ -71,8 +71,6 @@ pub(super) struct App {
     pub measurements: u64,
     /// Seconds the measurements took, summed.
     pub measuring_seconds: f64,
-    /// The scene prepared for ray casting (picking); rebuilt when meshes change.
-    pub picker: Option<ReferenceRenderer>,
     pub status: String,
 }
 
@@ -106,7 +104,6 @@ impl App {
             capture_pending: None,
             measurements: 0,
             measuring_seconds: 0.0,
-            picker: None,
             status: String::new(),
         }
     }
@@ -339,20 +336,32 @@ impl App {
     /// Selects the object under window pixel `at` for the panel's material editor (nothing there: no change).
     pub fn click(&mut self, at: Vec2) {
         let rects = self.controls.layout.viewports(self.size[0], self.size[1]);
-        let Some((i, r)) = rects.iter().enumerate().find(|(_, r)| {
+        let Some((i, &view)) = rects.iter().enumerate().find(|(_, r)| {
             at.x >= r[0] as f32 && at.x < (r[0] + r[2]) as f32 && at.y >= r[1] as f32 && at.y < (r[1] + r[3]) as f32
         }) else {
             return;
         };
         self.controls.focus = i;
-        let picker = self.picker.get_or_insert_with(|| ReferenceRenderer::new(&self.scene));
-        let (x, y) = (f64::from(at.x) - f64::from(r[0]), f64::from(at.y) - f64::from(r[1]));
-        if let Some(object) = picker.object_at(&self.orbit.camera(), r[2], r[3], x, y) {
-            let name = &self.scene.objects[object].name;
-            println!("selected object {object} ({name})");
-            self.status = format!("selected {name}");
-            if let Some(r) = self.running.as_mut() {
-                r.lab.state.selected = object;
+        let Some(running) = self.running.as_mut() else { return };
+        self.scene.camera = self.orbit.camera();
+        let pick = PickAt {
+            view,
+            aspect: rects[0][2] as f32 / rects[0][3] as f32,
+            variant: self.controls.visible()[i].variant,
+            space: self.controls.space,
+            pixel: [at.x as u32, at.y as u32],
+        };
+        match running.renderer.pick(&self.scene, &pick) {
+            Ok(Some(object)) => {
+                let name = &self.scene.objects[object].name;
+                println!("selected object {object} ({name})");
+                self.status = format!("selected {name}");
+                running.lab.state.selected = object;
+            }
+            Ok(None) => {}
+            Err(e) => {
+                self.status = format!("cannot pick: {e}");
+                eprintln!("{}", self.status);
             }
         }
     }
@@ -392,7 +401,6 @@ impl App {
     /// Uploads the scene again after its meshes changed; when the device refuses it (a mesh over its limits),
     /// the scene goes back to `before`, which the GPU still holds, and the error says so.
     pub fn upload_or_restore(&mut self, before: Scene) -> anyhow::Result<()> {
-        self.picker = None;
         self.geometry += 1;
         self.touch();
         let Some(r) = self.running.as_mut() else { return Ok(()) };

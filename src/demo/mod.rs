@@ -8,6 +8,7 @@ mod events;
 mod lab;
 pub mod measure;
 mod overlay;
+mod pick;
 mod renderer;
 pub mod script;
 

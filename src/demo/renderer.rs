@@ -22,6 +22,7 @@ use crate::vk::{
 
 use super::controls::{Layout, Shows, View};
 use super::overlay::{Overlay, UiFrame};
+use super::pick::{PickAt, Picker};
 
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
@@ -108,6 +109,8 @@ pub struct WindowRenderer {
     gpu: GpuScene,
     pass: ForwardPass,
     overlay: Option<Overlay>,
+    /// Made at the first click.
+    picker: Option<Picker>,
     /// UI texture changes not yet uploaded (kept across frames that draw nothing).
     ui_textures: egui::TexturesDelta,
     /// Per slot: whether its last frame drew the UI (for the UI's time).
@@ -144,6 +147,7 @@ impl WindowRenderer {
             gpu,
             pass,
             overlay: None,
+            picker: None,
             ui_textures: egui::TexturesDelta::default(),
             drew_ui: [false; FRAMES_IN_FLIGHT],
             captured: None,
@@ -172,6 +176,17 @@ impl WindowRenderer {
         self.wait_idle();
         self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
         Ok(())
+    }
+
+    /// The object the window pixel `at` shows in its view (`None`: background): the view drawn again with the
+    /// position AOV into one pixel. Waits for the frames in flight.
+    pub fn pick(&mut self, scene: &Scene, at: &PickAt) -> Result<Option<usize>> {
+        self.wait_idle();
+        if self.picker.is_none() {
+            self.picker = Some(Picker::new(&self.ctx)?);
+        }
+        let picker = self.picker.as_mut().expect("made above");
+        picker.pick(&self.ctx, &mut self.pass, &mut self.gpu, scene, at)
     }
 
     /// Queues the UI's texture changes; the next drawn frame uploads them.

@@ -352,6 +352,22 @@ impl ForwardPass {
         settings: &DrawSettings,
         viewport: vk::Rect2D,
     ) {
+        self.record_clipped(rec, scene, gpu, frame, settings, viewport, viewport);
+    }
+
+    /// [`ForwardPass::record`] into `viewport` (whose offset may be negative: a target smaller than the view)
+    /// with only `scissor` drawn.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_clipped(
+        &self,
+        rec: &Recording<'_>,
+        scene: &Scene,
+        gpu: &GpuScene,
+        frame: usize,
+        settings: &DrawSettings,
+        viewport: vk::Rect2D,
+        scissor: vk::Rect2D,
+    ) {
         let cmd = rec.raw();
         let device = self.ctx.device();
         let vp = vk::Viewport {
@@ -366,7 +382,7 @@ impl ForwardPass {
         // object lives in `gpu` or `self`, which the caller keeps alive until the submission completes.
         unsafe {
             device.cmd_set_viewport(cmd, 0, &[vp]);
-            device.cmd_set_scissor(cmd, 0, &[viewport]);
+            device.cmd_set_scissor(cmd, 0, &[scissor]);
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
                 let offset = [(index as u64 * gpu.object_stride) as u32];

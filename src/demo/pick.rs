@@ -1,0 +1,129 @@
+//! Picking what a pixel shows: the view is drawn again with the position AOV (object index + 1 in alpha) into a
+//! 1 × 1 target, its viewport shifted so that target is the clicked pixel and its scissor that one pixel — the
+//! tessellated geometry the window shows, not the exact surfaces, so a click picks what is under the cursor.
+
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::render::scope::{self, Attachments};
+use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, Frame, GpuScene};
+use crate::scene::Scene;
+use crate::shading::{InterpSpace, Output, Terms, Variant};
+use crate::vk::{Buffer, Commands, Context, Image, Result};
+
+/// The AOV target's format: exact floats, so the index survives.
+const FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+
+/// One pixel's worth of target, readback and commands, made at the first pick.
+pub struct Picker {
+    color: Image,
+    depth: Image,
+    readback: Buffer,
+    commands: Commands,
+}
+
+/// Where to pick: a view's rectangle and settings, and the window pixel.
+pub struct PickAt {
+    /// The view's rectangle (x, y, width, height) in window pixels.
+    pub view: [u32; 4],
+    /// The camera's aspect (width ÷ height of the views).
+    pub aspect: f32,
+    /// The view's variant (its interpolation decides flat shading's geometry shader, not the position).
+    pub variant: Variant,
+    /// Where the view interpolates.
+    pub space: InterpSpace,
+    /// The window pixel.
+    pub pixel: [u32; 2],
+}
+
+impl Picker {
+    /// The target and commands.
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let one = vk::Extent2D { width: 1, height: 1 };
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+        Ok(Self {
+            color: Image::new(ctx, one, FORMAT, usage, vk::ImageAspectFlags::COLOR, "pick colour")?,
+            depth: Image::new(
+                ctx,
+                one,
+                DEPTH_FORMAT,
+                vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                vk::ImageAspectFlags::DEPTH,
+                "pick depth",
+            )?,
+            readback: Buffer::new(
+                ctx,
+                16,
+                vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+                "pick readback",
+            )?,
+            commands: Commands::with_fence(ctx, "pick commands", false)?,
+        })
+    }
+
+    /// The object the pixel shows (`None`: background). The device must be idle: this writes uniform slot 0.
+    pub fn pick(
+        &mut self,
+        ctx: &Arc<Context>,
+        pass: &mut ForwardPass,
+        gpu: &mut GpuScene,
+        scene: &Scene,
+        at: &PickAt,
+    ) -> Result<Option<usize>> {
+        let settings = DrawSettings {
+            output: Output::Position,
+            space: at.space,
+            ..DrawSettings::shade(at.variant, Terms::ALL, FORMAT)
+        };
+        pass.prepare(scene, &settings)?;
+        gpu.write_frame(0, scene, at.aspect)?;
+        let one = vk::Extent2D { width: 1, height: 1 };
+        let attachments = Attachments {
+            color: self.color.raw,
+            color_view: self.color.view,
+            depth: self.depth.raw,
+            depth_view: self.depth.view,
+            multisampled: None,
+            extent: one,
+        };
+        let frame = Frame {
+            pass,
+            scene,
+            gpu,
+            slot: 0,
+            attachments: &attachments,
+            clear: [0.0; 4],
+            readback: Some(self.readback.raw),
+            final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        };
+        let [x, y, w, h] = at.view;
+        // The view's viewport moved so that the clicked pixel lands on the target's only pixel.
+        let viewport = vk::Rect2D {
+            offset: vk::Offset2D { x: x as i32 - at.pixel[0] as i32, y: y as i32 - at.pixel[1] as i32 },
+            extent: vk::Extent2D { width: w, height: h },
+        };
+        let rec = self.commands.begin()?;
+        frame.begin(ctx.device(), &rec);
+        pass.record_clipped(
+            &rec,
+            scene,
+            gpu,
+            0,
+            &settings,
+            viewport,
+            vk::Rect2D { offset: vk::Offset2D::default(), extent: one },
+        );
+        scope::end(ctx.device(), &rec, &attachments, Some(self.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        rec.end()?;
+        let fence = self.commands.fence();
+        fence.reset()?;
+        ctx.submit(self.commands.raw(), &[], None, fence.raw)?;
+        fence.wait()?;
+        let texel: [f32; 4] = bytemuck::pod_read_unaligned(&self.readback.mapped()?[..16]);
+        let id = texel[3].round();
+        Ok((id >= 1.0).then(|| id as usize - 1).filter(|&i| i < scene.objects.len()))
+    }
+}
