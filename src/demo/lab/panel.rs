@@ -79,6 +79,9 @@ pub fn show(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut V
                 lights(ui, input, edits);
                 camera(ui, input, edits);
                 timing(ui, lab, input);
+                egui::CollapsingHeader::new("Keys and mouse").default_open(false).show(ui, |ui| {
+                    ui.label(egui::RichText::new(crate::demo::controls::HELP).monospace().size(11.0));
+                });
                 ui.separator();
                 ui.horizontal(|ui| {
                     if ui.button("save scene (W)").clicked() {
