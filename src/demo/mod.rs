@@ -2,6 +2,7 @@
 //! views comparing variants side by side, an orbit camera, a lab panel and per-view labels (egui), error views
 //! measured in the background, and a scripted mode for tests and screenshots.
 
+mod actions;
 mod app;
 pub mod controls;
 mod events;
