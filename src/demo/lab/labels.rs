@@ -51,7 +51,7 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                 let terms = if view.terms == Terms::ALL { String::new() } else { format!(" [{}]", view.terms) };
                 lines.push(format!("view {i}: {}{terms}", view.variant));
                 lines.push(format!("{} · {} spp", tessellation(input), input.samples));
-                let gpu = lab.recent_ms(i).map_or("GPU n/a".into(), |ms| format!("GPU {ms:.2} ms"));
+                let gpu = lab.label_ms(i).map_or("GPU n/a".into(), |ms| format!("GPU {ms:.2} ms"));
                 let flip = match current.and_then(|m| m.2.get(i)).and_then(Option::as_ref) {
                     Some(e) => format!("FLIP {:.4}", e.flip),
                     None => "FLIP …".into(),

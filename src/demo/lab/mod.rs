@@ -64,11 +64,17 @@ pub struct LabState {
     measured: Option<(u64, f64, Vec<Option<ShownError>>)>,
     /// Per view: (seconds since start, GPU ms) of recent frames.
     history: [VecDeque<(f64, f64)>; 4],
+    /// The GPU times the labels show, refreshed a few times a second (digits changing every frame are unreadable),
+    /// and when they were.
+    label_ms: ([Option<f64>; 4], f64),
     start: Instant,
 }
 
 /// Seconds of recent frames a label's GPU time averages (a single frame's time jitters too much to read).
 const LABEL_AVERAGE_SECONDS: f64 = 0.5;
+
+/// Seconds between updates of the labels' GPU times.
+const LABEL_REFRESH_SECONDS: f64 = 0.25;
 
 impl LabState {
     /// View `i`'s mean GPU time over the last [`LABEL_AVERAGE_SECONDS`] (`None` before a timed frame).
@@ -79,11 +85,22 @@ impl LabState {
             history.iter().rev().take_while(|(t, _)| latest - t <= LABEL_AVERAGE_SECONDS).map(|p| p.1).collect();
         Some(recent.iter().sum::<f64>() / recent.len() as f64)
     }
+
+    /// View `i`'s GPU time as its label shows it.
+    pub fn label_ms(&self, i: usize) -> Option<f64> {
+        self.label_ms.0.get(i).copied().flatten()
+    }
 }
 
 impl Default for LabState {
     fn default() -> Self {
-        Self { selected: 0, measured: None, history: Default::default(), start: Instant::now() }
+        Self {
+            selected: 0,
+            measured: None,
+            history: Default::default(),
+            label_ms: ([None; 4], f64::NEG_INFINITY),
+            start: Instant::now(),
+        }
     }
 }
 
@@ -197,6 +214,10 @@ impl Lab {
             while history.front().is_some_and(|(t, _)| now - t > HISTORY_SECONDS) {
                 history.pop_front();
             }
+        }
+        let state = &mut self.state;
+        if now - state.label_ms.1 >= LABEL_REFRESH_SECONDS || (0..views).any(|i| state.label_ms.0[i].is_none()) {
+            state.label_ms = (std::array::from_fn(|i| state.recent_ms(i)), now);
         }
     }
 
