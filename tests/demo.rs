@@ -7,7 +7,7 @@ mod common;
 
 use std::process::Command;
 
-use common::window::{crop, demo, display, headless, headless_of, max_diff, temp_dir};
+use common::window::{demo, display, headless, headless_of, max_diff, temp_dir};
 use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
 use shadelab::scene::Scene;
 use shadelab::shading::{Interpolation, Reflection, Variant};
@@ -66,7 +66,7 @@ fn split_views_each_show_their_variant() {
     for (i, variant) in views.iter().enumerate() {
         let (x, y) = (240 * (i as u32 % 2), 180 * (i as u32 / 2));
         let Some(expected) = headless(*variant, (240, 180)) else { return };
-        let diff = max_diff(&crop(&quad, x, y, 240, 180), &expected);
+        let diff = max_diff(&quad.crop([x, y, 240, 180]), &expected);
         assert!(diff <= 2, "view {i} ({variant}) differs from its headless render by {diff} levels");
     }
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::window::{Display, crop, demo, display, headless_of, max_diff, temp_dir};
+use common::window::{Display, demo, display, headless_of, max_diff, temp_dir};
 use shadelab::accuracy::{Difference, ReferenceRenderer, ReferenceRequest};
 use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, Rgba8Image};
 use shadelab::scene::Scene;
@@ -96,7 +96,7 @@ fn an_error_view_shows_the_flip_map_of_another_view_against_the_exact_reference(
     let stdout = run(&display, &dir, script, &["--size", "640x240"]);
     assert!(stdout.contains("error measurements against the exact reference"), "{stdout}");
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
-    let (view, map) = (crop(&shot, 0, 0, 320, 240), crop(&shot, 320, 0, 320, 240));
+    let (view, map) = (shot.crop([0, 0, 320, 240]), shot.crop([320, 0, 320, 240]));
     let request = ReferenceRequest {
         reflection: Variant::default().reflection,
         terms: Terms::ALL,

@@ -147,18 +147,14 @@ impl App {
 
     /// Selects the object under window pixel `at` for the panel's material editor (nothing there: no change).
     pub fn click(&mut self, at: Vec2) {
-        let rects = self.controls.layout.viewports(self.size[0], self.size[1]);
-        let Some((i, &view)) = rects.iter().enumerate().find(|(_, r)| {
-            at.x >= r[0] as f32 && at.x < (r[0] + r[2]) as f32 && at.y >= r[1] as f32 && at.y < (r[1] + r[3]) as f32
-        }) else {
-            return;
-        };
+        let Some((i, view)) = self.controls.layout.view_at(self.size[0], self.size[1], at) else { return };
         self.controls.focus = i;
         let Some(running) = self.running.as_mut() else { return };
         self.scene.camera = self.orbit.camera();
         let pick = PickAt {
             view,
-            aspect: rects[0][2] as f32 / rects[0][3] as f32,
+            // Views have equal sizes: each one's aspect is the camera's.
+            aspect: view[2] as f32 / view[3] as f32,
             variant: self.controls.visible()[i].variant,
             space: self.controls.space,
             pixel: [at.x as u32, at.y as u32],

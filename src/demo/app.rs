@@ -236,7 +236,7 @@ impl App {
                 });
             }
         }
-        let wanted = running.lab.needs_measurement(&self.controls) || self.settling.is_some();
+        let wanted = running.lab.active(&self.controls) || self.settling.is_some();
         let settled = self.changed_at.elapsed() >= SETTLE || self.settling.is_some();
         wanted
             && settled

@@ -39,6 +39,11 @@ impl Layout {
         Self::with_count(self.count() % 4 + 1).expect("1 to 4 views")
     }
 
+    /// The view under window point `at` in a `width` × `height` window, with its rectangle.
+    pub fn view_at(self, width: u32, height: u32, at: Vec2) -> Option<(usize, [u32; 4])> {
+        self.viewports(width, height).into_iter().enumerate().find(|(_, r)| contains(*r, at))
+    }
+
     /// Pixel rectangles (x, y, width, height) of the views in a `width` × `height` window. Views have equal
     /// sizes, so one camera aspect fits them all.
     pub fn viewports(self, width: u32, height: u32) -> Vec<[u32; 4]> {
@@ -77,6 +82,11 @@ impl View {
     fn new(variant: Variant) -> Self {
         Self { variant, terms: Terms::ALL, shows: Shows::Image }
     }
+}
+
+/// Whether window point `at` lies in the pixel rectangle `r` (x, y, width, height).
+pub fn contains(r: [u32; 4], at: Vec2) -> bool {
+    at.x >= r[0] as f32 && at.x < (r[0] + r[2]) as f32 && at.y >= r[1] as f32 && at.y < (r[1] + r[3]) as f32
 }
 
 /// Something a key asks for.

@@ -44,11 +44,7 @@ impl App {
                     Some(MouseButton::Left) => self.orbit_by(|o| o.rotate(delta)),
                     Some(MouseButton::Right) => self.orbit_by(|o| o.pan(delta)),
                     _ => {
-                        let rects = self.controls.layout.viewports(self.size[0], self.size[1]);
-                        if let Some(i) = rects.iter().position(|r| {
-                            let (x, y) = (now.x as u32, now.y as u32);
-                            x >= r[0] && x < r[0] + r[2] && y >= r[1] && y < r[1] + r[3]
-                        }) {
+                        if let Some((i, _)) = self.controls.layout.view_at(self.size[0], self.size[1], now) {
                             self.controls.focus = i;
                         }
                     }

@@ -117,11 +117,6 @@ impl Default for Measurer {
     }
 }
 
-fn crop(image: &Rgba8Image, [x, y, w, h]: [u32; 4]) -> Rgba8Image {
-    let pixels = (y..y + h).flat_map(|row| (x..x + w).flat_map(move |col| image.get(col, row))).collect();
-    Rgba8Image { width: w, height: h, pixels }
-}
-
 /// Measures every view that shows its render; one reference per reflection model and term set.
 fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> {
     let start = std::time::Instant::now();
@@ -145,7 +140,7 @@ fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> 
             references.push((key, renderer.render(&request).image));
         }
         let reference = &references.iter().find(|(k, _)| *k == key).expect("rendered above").1;
-        let test = FloatImage::from_srgb8(&crop(&job.frame, rect));
+        let test = FloatImage::from_srgb8(&job.frame.crop(rect));
         let difference = Difference::new(reference, &test).map_err(|e| format!("{e:#}"))?;
         views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png() }));
     }

@@ -59,6 +59,20 @@ impl Overlay {
         self.format
     }
 
+    /// Draws into images of `format` from now on; the textures egui uploaded stay (egui would not send them
+    /// again to a new renderer). Whether it writes linear or sRGB-encoded colour stays as made.
+    pub fn set_format(&mut self, format: vk::Format) -> Result<()> {
+        self.renderer
+            .set_render_mode(RenderMode::DynamicRendering(DynamicRendering {
+                color_attachment_format: format,
+                depth_attachment_format: None,
+                stencil_attachment_format: None,
+            }))
+            .map_err(|e| ui_error("cannot rebuild its pipeline", e))?;
+        self.format = format;
+        Ok(())
+    }
+
     /// Uploads the pending new and changed textures (emptying `pending`) and frees those freed before. Any change
     /// waits for the device first: a frame in flight may still sample a texture being replaced.
     pub fn prepare(&mut self, pending: &mut egui::TexturesDelta) -> Result<()> {

@@ -289,12 +289,14 @@ impl WindowRenderer {
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (format, extent) = (swapchain.format, swapchain.extent);
         if request.ui.is_some() || !self.ui_textures.is_empty() {
-            if self.overlay.as_ref().is_none_or(|o| o.format() != format) {
-                if self.overlay.is_some() {
-                    log::warn!("the swapchain's format changed; the UI's textures are rebuilt as egui resends them");
+            match self.overlay.as_ref().map(Overlay::format) {
+                None => self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?),
+                Some(now) if now != format => {
+                    // The pipeline may be in use by a frame in flight.
+                    self.wait_idle();
+                    self.overlay.as_mut().expect("matched above").set_format(format)?;
                 }
-                self.overlay = None;
-                self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?);
+                Some(_) => {}
             }
             self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)?;
         }

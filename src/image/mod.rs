@@ -61,6 +61,12 @@ impl Rgba8Image {
         self.pixels[i..i + 4].try_into().expect("4 bytes")
     }
 
+    /// The rectangle (x, y, width, height) of this image, which must lie inside it.
+    pub fn crop(&self, [x, y, w, h]: [u32; 4]) -> Rgba8Image {
+        let pixels = (y..y + h).flat_map(|row| (x..x + w).flat_map(move |col| self.get(col, row))).collect();
+        Rgba8Image { width: w, height: h, pixels }
+    }
+
     /// Encodes a PNG (with the sRGB chunk) in memory.
     pub fn encode_png(&self) -> Result<Vec<u8>, png::EncodingError> {
         let mut out = Vec::new();

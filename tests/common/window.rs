@@ -111,8 +111,3 @@ pub fn max_diff(a: &Rgba8Image, b: &Rgba8Image) -> u8 {
     assert_eq!((a.width, a.height), (b.width, b.height));
     a.pixels.iter().zip(&b.pixels).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
 }
-
-pub fn crop(image: &Rgba8Image, x: u32, y: u32, w: u32, h: u32) -> Rgba8Image {
-    let pixels = (y..y + h).flat_map(|row| (x..x + w).flat_map(move |col| image.get(col, row))).collect();
-    Rgba8Image { width: w, height: h, pixels }
-}

@@ -154,9 +154,9 @@ impl Lab {
         match self.ctx.layer_id_at(p) {
             None => false,
             // The root layer covers the window; of it only the panel is the UI's.
-            Some(layer) if layer.order == egui::Order::Background => self.panel_box.is_some_and(|b| {
-                at.x >= b[0] as f32 && at.x < (b[0] + b[2]) as f32 && at.y >= b[1] as f32 && at.y < (b[1] + b[3]) as f32
-            }),
+            Some(layer) if layer.order == egui::Order::Background => {
+                self.panel_box.is_some_and(|b| super::controls::contains(b, at))
+            }
             Some(_) => true,
         }
     }
@@ -170,15 +170,11 @@ impl Lab {
         self.panel || self.labels
     }
 
-    /// Whether anything of the UI is drawn this frame: the panel, the labels or an error view.
+    /// Whether anything of the UI is drawn this frame: the panel, the labels or an error view — each of which
+    /// shows the error measurement, so this is also whether it is wanted.
     pub fn active(&self, controls: &Controls) -> bool {
         self.shown_anything()
             || controls.visible().iter().any(|v| matches!(v.shows, super::controls::Shows::ErrorOf(_)))
-    }
-
-    /// Whether labels or error views need the error measurement.
-    pub fn needs_measurement(&self, controls: &Controls) -> bool {
-        self.labels || self.active(controls)
     }
 
     /// The generation of the latest measurement.
