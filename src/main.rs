@@ -410,7 +410,7 @@ fn reference(args: ReferenceArgs) -> anyhow::Result<()> {
 }
 
 fn compare(args: CompareArgs) -> anyhow::Result<()> {
-    let (text, exceeded) = cli::compare(&cli::CompareOptions {
+    let outcome = cli::compare(&cli::CompareOptions {
         reference: args.reference,
         test: args.test,
         map: args.map,
@@ -420,8 +420,11 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
         max_rmse: args.max_rmse,
         json: args.json,
     })?;
-    print!("{text}");
-    match exceeded {
+    for warning in &outcome.warnings {
+        eprintln!("warning: {warning}");
+    }
+    print!("{}", outcome.text);
+    match outcome.exceeded {
         Some(bound) => anyhow::bail!(bound),
         None => Ok(()),
     }
@@ -469,6 +472,7 @@ fn auto(args: AutoArgs, device: DeviceSelector, validation: Option<OnOff>) -> an
     })?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&plan)?);
+        plan.warnings.iter().for_each(|w| eprintln!("warning: {w}"));
     } else {
         print!("{}", plan.table());
     }

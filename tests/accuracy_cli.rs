@@ -93,6 +93,53 @@ fn compare_bad_input_gets_clear_errors() {
 }
 
 #[test]
+fn compare_fails_images_with_nan_or_infinite_pixels_whatever_the_bounds() {
+    let dir = temp_dir("compare-nan");
+    let golden = FloatImage { width: 800, height: 600, pixels: vec![[0.0, 0.0, 0.0, 1.0]; 800 * 600] };
+    golden.write(&dir.join("golden.exr")).unwrap();
+    golden.write(&dir.join("golden.png")).unwrap();
+    FloatImage { pixels: vec![[f32::NAN; 4]; 800 * 600], ..golden.clone() }.write(&dir.join("nan.exr")).unwrap();
+    let mut mixed = FloatImage { width: 4, height: 4, pixels: vec![[0.5, 0.5, 0.5, 1.0]; 16] };
+    mixed.pixels[6][1] = f32::INFINITY;
+    mixed.pixels[9][0] = f32::NAN;
+    mixed.write(&dir.join("mixed.exr")).unwrap();
+    let small = FloatImage { pixels: vec![[0.5, 0.5, 0.5, 1.0]; 16], ..mixed.clone() };
+    small.write(&dir.join("small.exr")).unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (&["compare", "golden.exr", "nan.exr", "--max-flip", "1"], "nan.exr has 480000 of 480000 pixels"),
+        (&["compare", "golden.png", "nan.exr", "--max-rmse", "1e9"], "the first at x = 0, y = 0"),
+        (&["compare", "small.exr", "mixed.exr", "--max-flip", "1", "--max-rmse", "1e9"], "2 of 16 pixels"),
+        (&["compare", "mixed.exr", "small.exr", "--json"], "the first at x = 2, y = 1"),
+    ];
+    for (args, expected) in cases {
+        let o = shadelab(&dir, args);
+        assert_eq!(o.status.code(), Some(1), "{args:?} must fail: {}", text(&o.stdout));
+        assert!(text(&o.stderr).contains(expected), "{args:?}: {}", text(&o.stderr));
+        assert!(o.stdout.is_empty(), "{args:?} prints no report: {}", text(&o.stdout));
+    }
+}
+
+#[test]
+fn compare_says_which_encodings_it_compares_and_prints_an_infinite_psnr_as_inf_or_null() {
+    let dir = temp_dir("compare-kinds");
+    let image = FloatImage { width: 4, height: 4, pixels: vec![[0.25, 0.5, 0.75, 1.0]; 16] };
+    image.write(&dir.join("a.exr")).unwrap();
+    image.write(&dir.join("a.png")).unwrap();
+    let o = shadelab(&dir, &["compare", "a.exr", "a.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let e = text(&o.stderr);
+    assert!(e.contains("warning: comparing an 8-bit sRGB PNG (a.png) with a linear float EXR (a.exr)"), "{e}");
+    let o = shadelab(&dir, &["compare", "a.png", "a.png"]);
+    assert!(o.stderr.is_empty(), "two PNGs need no warning: {}", text(&o.stderr));
+    let all = text(&o.stdout).lines().find(|l| l.starts_with("all")).map(str::to_owned).expect("an 'all' row");
+    assert_eq!(all.split_whitespace().nth(3), Some("inf"), "{all}");
+    let o = shadelab(&dir, &["compare", "a.exr", "a.exr", "--json"]);
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(report["all"]["psnr"].is_null(), "{report}");
+    assert_eq!(report["all"]["rmse"], 0.0);
+}
+
+#[test]
 fn auto_rejects_a_tolerance_that_is_not_positive() {
     let dir = temp_dir("auto-bad");
     for t in ["0", "-1", "NaN", "inf"] {
@@ -196,7 +243,9 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     }
     assert_eq!(p["samples"], 1, "against pixel centres MSAA is no candidate");
     assert!(!file.contains("msaa"), "{file}");
-    assert!(p["plan_ms"].as_f64().unwrap() < p["baseline_ms"].as_f64().unwrap());
+    // Timing decides nothing here (the machine is shared): a plan no faster than the baseline must say so.
+    let slower = p["plan_ms"].as_f64().unwrap() >= p["baseline_ms"].as_f64().unwrap();
+    assert_eq!(slower, !p["warnings"].as_array().unwrap().is_empty(), "{p}");
     assert!(file.contains("interp = ") && file.contains("reflect = "), "{file}");
     let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
     assert!(o.status.success(), "the plan is a scene file render accepts: {}", text(&o.stderr));
@@ -231,4 +280,38 @@ fn auto_plans_4x_msaa_when_one_sample_cannot_meet_the_tolerance_against_the_anti
     assert!(file.contains("msaa = 4"), "the plan file asks render for 4 samples: {file}");
     let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
+}
+
+#[test]
+fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh() {
+    let dir = temp_dir("auto-fine");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let _one_at_a_time = timing();
+    // 160,000 triangles of one OBJ (no tessellation ladder): lavapipe runs flat's geometry stage per triangle,
+    // so flat shading, the simplest variant, measures among the slowest.
+    let o = shadelab(&dir, &["export-mesh", "sphere", "--tessellation", "400", "--out", "fine.obj"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let scene = "[camera]\nposition = [0.0, 0.0, 3.2]\ntarget = [0.0, 0.0, 0.0]\n\n[[light]]\ntype = \"point\"\n\
+                 position = [2.0, 3.0, 4.0]\n\n[[object]]\nname = \"fine\"\nobj = \"fine.obj\"\n";
+    std::fs::write(dir.join("fine.toml"), scene).unwrap();
+    let args = ["auto", "--scene", "fine.toml", "--tolerance", "0.5", "--size", "200x150", "--frames", "4", "--json"];
+    let o = shadelab(&dir, &args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let p: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = choice(&p, "fine");
+    let timed = c["timed"].as_array().unwrap();
+    assert_eq!(timed.len(), 15, "every variant meets FLIP 0.5 and is timed: {c}");
+    let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();
+    let fastest = timed.iter().map(ms).fold(f64::INFINITY, f64::min);
+    let chosen = c["gpu_ms"].as_f64().unwrap();
+    let tie = 1.0 + shadelab::accuracy::auto::TIE_MARGIN;
+    assert!(chosen <= fastest * tie, "chose {} at {chosen} ms, the fastest took {fastest} ms: {c}", c["variant"]);
+    let close = timed.iter().filter(|t| ms(t) <= fastest * (1.0 + shadelab::accuracy::auto::RETIME_MARGIN));
+    for t in close {
+        assert!(t["rounds"].as_u64().unwrap() > 2, "a candidate close to the fastest is timed again: {t}");
+    }
+    let flat = timed.iter().filter(|t| t["variant"].as_str().unwrap().starts_with("flat/")).map(ms);
+    eprintln!("flat shading measured {:.2}× the fastest candidate", flat.fold(0.0, f64::max) / fastest);
 }

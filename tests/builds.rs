@@ -30,8 +30,9 @@ fn spec_uber_and_separate_builds_render_the_same_image() {
                 assert!(levels <= 1, "{variant}: {build} 8-bit output differs by {levels} levels");
             }
         }
-        // One uber pipeline serves all 15 variants; separate builds one per variant.
-        assert_eq!(r.pass().pipeline_count(), 2 * (15 + 1 + 15));
+        // One uber pipeline serves all 15 variants; separate builds one per variant. 8-bit output is the float
+        // target's encoding, so no pipeline draws into another format.
+        assert_eq!(r.pass().pipeline_count(), 15 + 1 + 15);
     });
 }
 

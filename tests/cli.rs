@@ -76,6 +76,50 @@ fn render_writes_the_requested_size_and_variant() {
     assert!(sum(&full) > sum(&ambient), "adding diffuse and specular light made the image darker");
 }
 
+/// The nearest 8-bit code to a linear value's sRGB encoding, evaluated in f64 here (not by the library).
+fn exact_code(c: f32) -> u8 {
+    let c = f64::from(c).clamp(0.0, 1.0);
+    let s = if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0 + 0.5).floor() as u8
+}
+
+#[test]
+fn every_variants_png_is_the_exact_encoding_of_its_exr_code_for_code() {
+    let dir = temp_dir("exact-png");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let reflections = ["lambert", "phong", "blinn-phong", "cook-torrance", "schlick"];
+    let mut cases: Vec<(&str, &str, &str)> = ["flat", "gouraud", "phong"]
+        .into_iter()
+        .flat_map(|i| reflections.into_iter().map(move |r| (i, r, "1")))
+        .collect();
+    cases.extend([("gouraud", "schlick", "4"), ("phong", "blinn-phong", "4"), ("flat", "lambert", "4")]);
+    let mut boundary_pixels = 0;
+    for (interp, reflect, msaa) in cases {
+        let render = |out: &str| {
+            let args =
+                ["render", "--interp", interp, "--reflect", reflect, "--msaa", msaa, "--size", "120x90", "--out"];
+            let o = shadelab(&dir, &[&args[..], &[out]].concat());
+            assert!(o.status.success(), "{interp}/{reflect}: {}", stderr(&o));
+        };
+        render("v.png");
+        render("v.exr");
+        let png = Rgba8Image::read_png(&dir.join("v.png")).unwrap();
+        let exr = shadelab::capture::FloatImage::read(&dir.join("v.exr")).unwrap();
+        for (i, (p, codes)) in exr.pixels.iter().zip(png.pixels.chunks_exact(4)).enumerate() {
+            for c in 0..3 {
+                let exact = exact_code(p[c]);
+                assert_eq!(codes[c], exact, "{interp}/{reflect} ×{msaa}: pixel {i} channel {c}: {}", p[c]);
+                // How often the f32 formula with round() lands on the other code: where a driver's encoder errs.
+                let s = 255.0 * shadelab::capture::linear_to_srgb(p[c]);
+                boundary_pixels += usize::from((s - s.floor() - 0.5).abs() < 0.05);
+            }
+        }
+    }
+    assert!(boundary_pixels > 1000, "the renders exercise values near code boundaries ({boundary_pixels})");
+}
+
 #[test]
 fn msaa_changes_only_edge_pixels_and_unoffered_counts_are_named() {
     let dir = temp_dir("msaa");

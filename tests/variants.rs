@@ -56,18 +56,6 @@ fn the_same_render_twice_is_bit_identical() {
     });
 }
 
-#[test]
-fn srgb_target_matches_cpu_encoding_of_the_float_target() {
-    with_gpu(|ctx| {
-        let mut r = default_renderer(ctx);
-        let request = RenderRequest::new(Variant::default(), SIZE.0, SIZE.1);
-        let float = r.render_float(&request).unwrap().to_srgb8();
-        let gpu = r.render_srgb8(&request).unwrap();
-        let worst = float.pixels.iter().zip(&gpu.pixels).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
-        assert!(worst <= 1, "GPU and CPU sRGB encodings differ by {worst} levels");
-    });
-}
-
 /// A scene aimed at every guard: m_shi = 0, roughness = 0, isotropy = 0, ior = 1, zero-length and
 /// tangent-parallel normals, a point light exactly on a vertex, grazing views.
 fn hostile_scene() -> Scene {

@@ -7,13 +7,14 @@
 //! candidate is rendered for the whole scene at once (an object's pixels depend only on its own variant), and
 //! each object's error is measured over the pixels the reference says it covers. The candidates within
 //! tolerance are then timed with the bench's round-robin runner on a scene holding only that object, and the
-//! fastest wins; times within [`TIME_MARGIN`] of the fastest, or within its or the candidate's own p95 − median
-//! spread, count as equal (timing noise), and among those the fewest triangles win, then the simpler variant (flat before
-//! Gouraud before Phong interpolation, Lambert before the specular models). Samples per pixel belong to the
-//! frame, not to an object, so the per-object plans at each count are timed whole, and the fastest plan that
-//! meets the tolerance everywhere is kept (fewer samples on a tie). Finally the plan and the most expensive
-//! choice (Phong interpolation of the declared model at the finest tessellation and the most samples) are
-//! timed in alternation for the report.
+//! fastest wins. Those within [`RETIME_MARGIN`] of the fastest are timed again, [`RETIME_ROUNDS`] more rounds,
+//! before anything but time decides; then only those within [`TIE_MARGIN`] of the fastest tie, and among them the
+//! fewest triangles win, then the simpler variant (flat before Gouraud before Phong interpolation, Lambert before
+//! the specular models). A candidate measured slower than that is never preferred for being simpler. Samples
+//! per pixel belong to the frame, not to an object, so the per-object plans at each count are timed whole, and
+//! the fastest plan that meets the tolerance everywhere is kept (fewer samples on a tie). Finally the plan and the
+//! most expensive choice (Phong interpolation of the declared model at the finest tessellation and the most
+//! samples) are timed in alternation for the report, which warns when the plan is not the faster.
 
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -27,10 +28,17 @@ use crate::scene::{Scene, Shape};
 use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride};
 use crate::vk::{Context, ContextOptions, DeviceSelector};
 
-/// Times within this fraction of the fastest candidate's, or within its or the candidate's own frame-to-frame
-/// spread (p95 − median) where that is larger, are treated as a tie. 15 %: on a shared machine, repeated timings
-/// of one pipeline drift by about that much, and a tie falls to the fewer triangles and the simpler variant.
-pub const TIME_MARGIN: f64 = 0.15;
+/// Candidates timed within this fraction of the fastest are timed again before anything but time decides: on
+/// a shared machine, repeated timings of one pipeline drift by about 15 %.
+pub const RETIME_MARGIN: f64 = 0.15;
+
+/// How many more rounds the candidates within [`RETIME_MARGIN`] are timed (each keeps its lowest round median:
+/// noise only ever adds time).
+pub const RETIME_ROUNDS: usize = 3;
+
+/// After timing again, candidates within this fraction of the fastest tie, and the fewer triangles and the
+/// simpler variant win among them; the plans at each sample count tie the same way.
+pub const TIE_MARGIN: f64 = 0.05;
 
 /// Where no candidate meets the tolerance, those within this fraction of the smallest error count as most
 /// accurate, and the fastest of them is taken.
@@ -116,10 +124,48 @@ pub struct Choice {
     pub within_tolerance: bool,
     /// How many candidates were within the tolerance.
     pub feasible: usize,
+    /// Every candidate timed (those within the tolerance, or the most accurate), with its lowest median.
+    pub timed: Vec<TimedCandidate>,
     #[serde(skip)]
     chosen: Variant,
     #[serde(skip)]
     level: usize,
+}
+
+/// One candidate as `auto` timed it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TimedCandidate {
+    /// The variant.
+    #[serde(serialize_with = "variant_name")]
+    pub variant: Variant,
+    /// The tessellation level (index into the ladder).
+    pub level: usize,
+    /// Its error.
+    pub error: f64,
+    /// Its lowest median GPU time over the rounds, ms.
+    pub gpu_ms: f64,
+    /// How many rounds timed it.
+    pub rounds: usize,
+}
+
+fn variant_name<S: serde::Serializer>(v: &Variant, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(v)
+}
+
+/// The candidates within [`RETIME_MARGIN`] of the fastest, by index: those to time again when more than one.
+fn close_to_fastest(timed: &[TimedCandidate]) -> Vec<usize> {
+    let fastest = timed.iter().map(|c| c.gpu_ms).fold(f64::INFINITY, f64::min);
+    (0..timed.len()).filter(|&i| timed[i].gpu_ms <= fastest * (1.0 + RETIME_MARGIN)).collect()
+}
+
+/// The choice among timed candidates: the fastest, unless others within [`TIE_MARGIN`] of it have fewer
+/// triangles or are simpler. Nothing measured slower than that is taken.
+fn pick_candidate(timed: &[TimedCandidate]) -> usize {
+    let fastest = timed.iter().map(|c| c.gpu_ms).fold(f64::INFINITY, f64::min);
+    (0..timed.len())
+        .filter(|&i| timed[i].gpu_ms <= fastest * (1.0 + TIE_MARGIN))
+        .min_by_key(|&i| (timed[i].level, simplicity(timed[i].variant)))
+        .expect("the fastest ties with itself")
 }
 
 /// The plan and what it saves.
@@ -147,6 +193,8 @@ pub struct Plan {
     pub plan_error: Metrics,
     /// The most expensive variant's errors over the whole image.
     pub baseline_error: Metrics,
+    /// What the plan's user should know: that it measured no faster than the most expensive choice.
+    pub warnings: Vec<String>,
 }
 
 /// The best plan at one sample count.
@@ -330,6 +378,15 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
         Ok(Difference::new(&reference.image, &image)?.measure(None))
     };
     let chosen = plans.swap_remove(pick);
+    let (plan_ms, baseline_ms) = (alternatives[pick].plan_ms, median(times.last().expect("the baseline")));
+    let mut warnings = Vec::new();
+    if plan_ms.partial_cmp(&baseline_ms) != Some(std::cmp::Ordering::Less) {
+        warnings.push(format!(
+            "the plan measured {plan_ms:.3} ms, not below the {baseline_ms:.3} ms of the most expensive choice: on \
+             this device the cheaper variants save no time in this scene (or the machine was busy: run again, with \
+             more --frames)"
+        ));
+    }
     let plan = Plan {
         tolerance: options.tolerance,
         metric: options.metric,
@@ -338,10 +395,11 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
         plan_error: whole(&plan_scenes[pick], chosen.samples)?,
         baseline_error: whole(&baseline_scene, most)?,
         choices: chosen.choices,
-        plan_ms: alternatives[pick].plan_ms,
-        baseline_ms: median(times.last().expect("the baseline")),
+        plan_ms,
+        baseline_ms,
         baseline_samples: most,
         alternatives,
+        warnings,
     };
     bar.finish_and_clear();
     drop(runner);
@@ -350,7 +408,7 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
 }
 
 /// The plan to keep: among the sample counts whose every object meets the tolerance, the fastest (times within
-/// [`TIME_MARGIN`] tie, and the fewer samples win); if none does, the one with the smallest worst error.
+/// [`TIE_MARGIN`] tie, and the fewer samples win); if none does, the one with the smallest worst error.
 fn pick_sample_count(alternatives: &[Alternative]) -> usize {
     let feasible: Vec<usize> = (0..alternatives.len()).filter(|&i| alternatives[i].within_tolerance).collect();
     if feasible.is_empty() {
@@ -361,7 +419,7 @@ fn pick_sample_count(alternatives: &[Alternative]) -> usize {
     let fastest = feasible.iter().map(|&i| alternatives[i].plan_ms).fold(f64::INFINITY, f64::min);
     feasible
         .into_iter()
-        .filter(|&i| alternatives[i].plan_ms <= fastest * (1.0 + TIME_MARGIN))
+        .filter(|&i| alternatives[i].plan_ms <= fastest * (1.0 + TIE_MARGIN))
         .min_by_key(|&i| alternatives[i].samples)
         .expect("the fastest is within its own margin")
 }
@@ -387,60 +445,82 @@ fn choose(
         let best = candidates.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
         feasible = candidates.iter().copied().filter(|c| c.2 <= best * (1.0 + NEAR_BEST)).collect();
     }
-    // Two passes over the levels, the second in reverse, keeping each candidate's lower median: drift
-    // between the per-level batches then falls on every level alike.
-    let mut timed: Vec<(Variant, usize, f64, f64, f64)> = Vec::new();
-    let order: Vec<usize> = (0..levels).chain((0..levels).rev()).collect();
-    for level in order {
-        let at: Vec<&(Variant, usize, f64)> = feasible.iter().filter(|c| c.1 == level).collect();
-        if at.is_empty() {
-            continue;
-        }
+    // Two passes over the levels, the second in reverse, keeping each candidate's lowest median: drift between
+    // the per-level batches then falls on every level alike. The candidates close to the fastest are timed again.
+    let mut timed: Vec<TimedCandidate> = feasible
+        .iter()
+        .map(|&(variant, level, error)| TimedCandidate { variant, level, error, gpu_ms: f64::INFINITY, rounds: 0 })
+        .collect();
+    let all: Vec<usize> = (0..timed.len()).collect();
+    let alone = |level: usize| {
         let at_level = &level_scenes[level];
         let mut alone = at_level.clone();
         alone.objects = unit.objects.iter().map(|&o| at_level.objects[o].clone()).collect();
-        runner.load(&alone)?;
-        let settings: Vec<DrawSettings> = at
-            .iter()
-            .map(|c| DrawSettings { samples, ..DrawSettings::shade(c.0, Terms::ALL, TargetFormat::Srgb8.vk()) })
-            .collect();
-        let measured = runner.measure_many(&alone, &settings, options.size, 2, options.frames)?;
-        for (c, s) in at.iter().zip(measured) {
-            let (median, p95) = crate::bench::report::median_p95(&s.gpu_ms).unwrap_or((f64::INFINITY, f64::INFINITY));
-            match timed.iter_mut().find(|t| t.0 == c.0 && t.1 == c.1) {
-                Some(t) if median < t.3 => (t.3, t.4) = (median, p95),
-                Some(_) => {}
-                None => timed.push((c.0, c.1, c.2, median, p95)),
+        alone
+    };
+    let mut time_round = |timed: &mut [TimedCandidate], which: &[usize], reverse: bool| -> anyhow::Result<()> {
+        let mut order: Vec<usize> = (0..levels).collect();
+        if reverse {
+            order.reverse();
+        }
+        for level in order {
+            let at: Vec<usize> = which.iter().copied().filter(|&i| timed[i].level == level).collect();
+            if at.is_empty() {
+                continue;
             }
+            let scene = alone(level);
+            runner.load(&scene)?;
+            let settings: Vec<DrawSettings> = at
+                .iter()
+                .map(|&i| DrawSettings {
+                    samples,
+                    ..DrawSettings::shade(timed[i].variant, Terms::ALL, TargetFormat::Srgb8.vk())
+                })
+                .collect();
+            let measured = runner.measure_many(&scene, &settings, options.size, 2, options.frames)?;
+            for (&i, s) in at.iter().zip(measured) {
+                let median = crate::bench::report::median_p95(&s.gpu_ms).map_or(f64::INFINITY, |m| m.0);
+                timed[i].gpu_ms = timed[i].gpu_ms.min(median);
+                timed[i].rounds += 1;
+            }
+        }
+        Ok(())
+    };
+    time_round(&mut timed, &all, false)?;
+    time_round(&mut timed, &all, true)?;
+    let close = close_to_fastest(&timed);
+    if close.len() > 1 {
+        for round in 0..RETIME_ROUNDS {
+            time_round(&mut timed, &close, round % 2 == 0)?;
         }
     }
     let first = &scene.objects[unit.objects[0]];
     for c in &timed {
-        log::info!("{} at {samples}x: {} level {} error {:.5} {:.3} ms", first.name, c.0, c.1, c.2, c.3);
+        log::info!(
+            "{} at {samples}x: {} level {} error {:.5} {:.3} ms ({} rounds)",
+            first.name,
+            c.variant,
+            c.level,
+            c.error,
+            c.gpu_ms,
+            c.rounds
+        );
     }
-    let fastest = timed.iter().min_by(|a, b| a.3.total_cmp(&b.3)).expect("at least one candidate");
-    // A candidate ties with the fastest when the gap is within the margin or within either one's own spread.
-    let margin =
-        |c: &(Variant, usize, f64, f64, f64)| (fastest.3 * TIME_MARGIN).max(fastest.4 - fastest.3).max(c.4 - c.3);
-    let pick = timed
-        .iter()
-        .filter(|c| c.3 <= fastest.3 + margin(c))
-        .min_by_key(|c| (c.1, simplicity(c.0)))
-        .copied()
-        .expect("at least one candidate");
+    let pick = timed[pick_candidate(&timed)];
     Ok(Choice {
         entry: unit.entry,
         name: first.name.clone(),
         declared: unit.declared.to_string(),
-        variant: pick.0.to_string(),
-        tessellation: first.shape.map(|(shape, _)| level_tessellation(shape, pick.1)),
-        triangles: unit.objects.iter().map(|&o| level_scenes[pick.1].objects[o].mesh.triangle_count() as u64).sum(),
-        gpu_ms: pick.3,
-        error: pick.2,
+        variant: pick.variant.to_string(),
+        tessellation: first.shape.map(|(shape, _)| level_tessellation(shape, pick.level)),
+        triangles: unit.objects.iter().map(|&o| level_scenes[pick.level].objects[o].mesh.triangle_count() as u64).sum(),
+        gpu_ms: pick.gpu_ms,
+        error: pick.error,
         within_tolerance: within,
         feasible: if within { feasible.len() } else { 0 },
-        chosen: pick.0,
-        level: pick.1,
+        timed,
+        chosen: pick.variant,
+        level: pick.level,
     })
 }
 
@@ -469,6 +549,9 @@ impl Plan {
                     a.samples, a.plan_ms, self.metric, a.worst_error
                 );
             }
+        }
+        for w in &self.warnings {
+            out += &format!("\nwarning: {w}\n");
         }
         out += &format!(
             "\nwhole scene: plan at {}x {:.3} ms ({} {:.5}), every object at Phong interpolation of its model, the \
@@ -540,10 +623,37 @@ mod tests {
     fn the_fastest_plan_within_tolerance_wins_and_fewer_samples_break_ties() {
         assert_eq!(pick_sample_count(&[alt(1, 5.0, true, 0.01), alt(4, 12.0, true, 0.005)]), 0);
         assert_eq!(pick_sample_count(&[alt(1, 5.0, false, 0.03), alt(4, 12.0, true, 0.02)]), 1);
-        // Within the timing margin the fewer samples win even when measured a little slower.
+        // Within the tie margin the fewer samples win even when measured a little slower; past it, never.
         assert_eq!(pick_sample_count(&[alt(1, 5.2, true, 0.01), alt(4, 5.0, true, 0.01)]), 0);
+        assert_eq!(pick_sample_count(&[alt(1, 5.5, true, 0.01), alt(4, 5.0, true, 0.01)]), 1);
         assert_eq!(pick_sample_count(&[alt(1, 9.0, true, 0.01), alt(4, 5.0, true, 0.01)]), 1);
         // Nothing meets the tolerance: the smallest worst error.
         assert_eq!(pick_sample_count(&[alt(1, 5.0, false, 0.03), alt(4, 12.0, false, 0.02)]), 1);
+    }
+
+    fn timed(interpolation: Interpolation, level: usize, gpu_ms: f64) -> TimedCandidate {
+        TimedCandidate {
+            variant: Variant::new(interpolation, Reflection::BlinnPhong),
+            level,
+            error: 0.0,
+            gpu_ms,
+            rounds: 2,
+        }
+    }
+
+    #[test]
+    fn a_slower_candidate_is_never_chosen_for_being_simpler() {
+        use Interpolation::*;
+        // The 2.25 M-triangle sphere on lavapipe: flat shading, the simplest, is the slowest by far.
+        let sphere = [timed(Flat, 0, 526.0), timed(Gouraud, 0, 269.0), timed(Phong, 0, 388.0)];
+        assert_eq!(pick_candidate(&sphere), 1);
+        assert_eq!(close_to_fastest(&sphere), vec![1], "nothing else is close enough to time again");
+        // Within the tie margin the simpler variant and the fewer triangles win; past it the faster one does.
+        assert_eq!(pick_candidate(&[timed(Phong, 0, 1.00), timed(Gouraud, 0, 1.04)]), 1);
+        assert_eq!(pick_candidate(&[timed(Phong, 0, 1.00), timed(Gouraud, 0, 1.06)]), 0);
+        assert_eq!(pick_candidate(&[timed(Gouraud, 3, 1.00), timed(Phong, 1, 1.03)]), 1);
+        // Candidates within the re-timing margin are timed again, the rest not.
+        let close = [timed(Flat, 0, 1.14), timed(Gouraud, 0, 1.0), timed(Phong, 0, 1.2)];
+        assert_eq!(close_to_fastest(&close), vec![0, 1]);
     }
 }

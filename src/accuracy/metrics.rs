@@ -14,7 +14,8 @@ pub struct Metrics {
     pub pixels: usize,
     /// Root mean square error over the RGB channels, linear light.
     pub rmse: f64,
-    /// Peak signal-to-noise ratio of the 8-bit sRGB images, dB (infinite when they are equal).
+    /// Peak signal-to-noise ratio of the 8-bit sRGB images, dB: infinite when they are equal, which JSON
+    /// writes as `null` (the text table as `inf`).
     pub psnr: f64,
     /// Largest absolute channel error, linear.
     pub max_abs: f64,

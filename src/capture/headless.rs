@@ -94,10 +94,10 @@ impl HeadlessRenderer {
         Ok(FloatImage { width: request.width, height: request.height, pixels })
     }
 
-    /// Renders into an `R8G8B8A8_SRGB` target and returns its bytes.
+    /// Renders into an RGBA32F target and returns the exactly rounded 8-bit sRGB encoding of its floats
+    /// ([`FloatImage::to_srgb8`]), the same on every driver: never a driver's own sRGB encoder.
     pub fn render_srgb8(&mut self, request: &RenderRequest) -> Result<Rgba8Image> {
-        let pixels = self.render(request, TargetFormat::Srgb8)?.to_vec();
-        Ok(Rgba8Image { width: request.width, height: request.height, pixels })
+        Ok(self.render_float(request)?.to_srgb8())
     }
 
     fn render(&mut self, request: &RenderRequest, format: TargetFormat) -> Result<&[u8]> {

@@ -75,8 +75,19 @@ pub struct CompareOptions {
     pub json: bool,
 }
 
-/// Compares two image files; returns the report text and, when a `--max-*` bound is exceeded, what was exceeded.
-pub fn compare(options: &CompareOptions) -> anyhow::Result<(String, Option<String>)> {
+/// What `compare` found.
+#[derive(Debug, Clone)]
+pub struct CompareOutcome {
+    /// The report: a table, or JSON.
+    pub text: String,
+    /// When a `--max-*` bound is exceeded, which and by what.
+    pub exceeded: Option<String>,
+    /// What the user should know about how the images were compared (for standard error).
+    pub warnings: Vec<String>,
+}
+
+/// Compares two image files. NaN or infinite pixels in either are an error: no bound can pass them.
+pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
     for (name, bound) in [("--max-flip", options.max_flip), ("--max-rmse", options.max_rmse)] {
         if let Some(b) = bound.filter(|b| !b.is_finite() || *b < 0.0) {
             bail!("{name} {b} must be a finite number ≥ 0");
@@ -90,6 +101,33 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<(String, Option<Strin
     }
     let reference = FloatImage::read(&options.reference)?;
     let test = FloatImage::read(&options.test)?;
+    for (path, image) in [(&options.reference, &reference), (&options.test, &test)] {
+        if let Some((count, (x, y))) = image.non_finite() {
+            bail!(
+                "{} has {count} of {} pixels with a NaN or infinite channel (the first at x = {x}, y = {y}): \
+                 no error bound can pass such an image — find what made them (`shadelab stability` sweeps the \
+                 shaders' failure cases)",
+                path.display(),
+                image.pixels.len()
+            );
+        }
+    }
+    let mut warnings = Vec::new();
+    let (reference_kind, test_kind) = (ImageKind::of(&options.reference)?, ImageKind::of(&options.test)?);
+    if reference_kind != test_kind {
+        let (png, exr) = if reference_kind == ImageKind::Png {
+            (&options.reference, &options.test)
+        } else {
+            (&options.test, &options.reference)
+        };
+        warnings.push(format!(
+            "comparing an 8-bit sRGB PNG ({}) with a linear float EXR ({}): the PNG's codes are decoded to linear \
+             light, so its 8-bit rounding and its clamping at 1 count as error; compare two EXRs for the float \
+             images, or two PNGs for what a viewer shows",
+            png.display(),
+            exr.display()
+        ));
+    }
     let difference = Difference::new(&reference, &test)
         .map_err(|e| anyhow::anyhow!("{} vs {}: {e}", options.reference.display(), options.test.display()))?;
     let scene = options.scene.as_deref().map(Scene::open).transpose()?;
@@ -115,7 +153,7 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<(String, Option<Strin
     } else {
         options.max_rmse.filter(|b| all.rmse > *b).map(|b| format!("RMSE {:.6} is above --max-rmse {b}", all.rmse))
     };
-    Ok((text, exceeded))
+    Ok(CompareOutcome { text, exceeded, warnings })
 }
 
 /// The chart command's choices, before they are checked.

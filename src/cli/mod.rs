@@ -4,7 +4,8 @@ mod accuracy;
 mod stability;
 
 pub use accuracy::{
-    AutoRequest, ChartRequest, CompareOptions, ReferenceOptions, auto, chart_options, compare, reference,
+    AutoRequest, ChartRequest, CompareOptions, CompareOutcome, ReferenceOptions, auto, chart_options, compare,
+    reference,
 };
 
 pub use stability::{check_folder, gallery, stability};

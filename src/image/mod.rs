@@ -1,10 +1,12 @@
 //! Images on the CPU and their encodings, a leaf module everything may use: RGBA32F for exact checks, 8-bit
-//! sRGB for PNG files, the sRGB ↔ linear conversions both directions, PNG decoding (textures, goldens,
+//! sRGB for PNG files, the sRGB ↔ linear conversions and the exact 8-bit encoding (`srgb.rs`), PNG decoding (textures, goldens,
 //! `compare`) and image files by extension (`files.rs`: PNG and OpenEXR).
 
 mod files;
+mod srgb;
 
 pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE};
+pub use srgb::{encode_linear, encode_srgb, linear_to_srgb, srgb_thresholds, srgb_to_linear};
 
 use std::path::Path;
 
@@ -30,14 +32,21 @@ impl FloatImage {
         self.pixels.iter().flatten().all(|c| c.is_finite())
     }
 
-    /// Encodes to 8-bit sRGB (clamping to [0, 1]), as an `R8G8B8A8_SRGB` attachment would store it.
+    /// The pixels with a NaN or infinite channel: how many, and the first one's column and row.
+    pub fn non_finite(&self) -> Option<(usize, (u32, u32))> {
+        let bad = |p: &&[f32; 4]| !p.iter().all(|c| c.is_finite());
+        let first = self.pixels.iter().position(|p| bad(&p))?;
+        let count = self.pixels[first..].iter().filter(bad).count();
+        Some((count, (first as u32 % self.width, first as u32 / self.width)))
+    }
+
+    /// The exactly rounded 8-bit sRGB encoding (colour clamped to [0, 1], NaN as 0; alpha stored linearly):
+    /// what every 8-bit image shadelab writes is.
     pub fn to_srgb8(&self) -> Rgba8Image {
         let pixels = self
             .pixels
             .iter()
-            .flat_map(|p| {
-                [srgb_byte(p[0]), srgb_byte(p[1]), srgb_byte(p[2]), (p[3].clamp(0.0, 1.0) * 255.0).round() as u8]
-            })
+            .flat_map(|p| [encode_srgb(p[0]), encode_srgb(p[1]), encode_srgb(p[2]), encode_linear(p[3])])
             .collect();
         Rgba8Image { width: self.width, height: self.height, pixels }
     }
@@ -121,20 +130,4 @@ pub fn decode_png(bytes: &[u8]) -> Result<Rgba8Image, png::DecodingError> {
         png::ColorType::Indexed => unreachable!("EXPAND turns palettes into RGB(A)"),
     };
     Ok(Rgba8Image { width: info.width, height: info.height, pixels })
-}
-
-/// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
-pub fn linear_to_srgb(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
-}
-
-fn srgb_byte(c: f32) -> u8 {
-    (linear_to_srgb(c) * 255.0).round() as u8
-}
-
-/// sRGB byte → linear value (IEC 61966-2-1).
-pub fn srgb_to_linear(byte: u8) -> f32 {
-    let c = f32::from(byte) / 255.0;
-    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }

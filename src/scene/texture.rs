@@ -120,9 +120,9 @@ fn downsample(src: &MipLevel) -> MipLevel {
                 sum[3] += f32::from(src.pixels[i + 3]) / 255.0;
             }
             for linear in &sum[..3] {
-                pixels.push((crate::image::linear_to_srgb(linear / 4.0) * 255.0).round() as u8);
+                pixels.push(crate::image::encode_srgb(linear / 4.0));
             }
-            pixels.push((sum[3] / 4.0 * 255.0).round() as u8);
+            pixels.push(crate::image::encode_linear(sum[3] / 4.0));
         }
     }
     MipLevel { width: w, height: h, pixels }
