@@ -1,5 +1,5 @@
 //! GLSL → SPIR-V with shaderc, shared by build.rs and the tests of the shader build: Vulkan 1.3 target,
-//! `#include` resolved from one include folder, warnings treated as errors, every message kept with file:line.
+//! `#include` resolved from include folders searched in order, warnings treated as errors, every message kept with file:line.
 
 use std::path::{Path, PathBuf};
 
@@ -30,7 +30,7 @@ pub fn list(dir: &Path) -> Vec<PathBuf> {
 pub fn compile(
     compiler: &shaderc::Compiler,
     source: &Path,
-    include_dir: &Path,
+    include_dirs: &[&Path],
     defines: &[(&str, &str)],
 ) -> Result<Vec<u8>, String> {
     let name = source.display().to_string();
@@ -45,11 +45,14 @@ pub fn compile(
     for (name, value) in defines {
         options.add_macro_definition(name, Some(value));
     }
-    let include_dir = include_dir.to_path_buf();
+    let include_dirs: Vec<std::path::PathBuf> = include_dirs.iter().map(|d| d.to_path_buf()).collect();
     options.set_include_callback(move |requested, _kind, from, _depth| {
-        let path = include_dir.join(requested);
-        let content = std::fs::read_to_string(&path)
-            .map_err(|e| format!("{from}: cannot include {requested:?} (looked in {}): {e}", include_dir.display()))?;
+        let found = include_dirs.iter().map(|d| d.join(requested)).find(|p| p.is_file());
+        let Some(path) = found else {
+            let looked: Vec<String> = include_dirs.iter().map(|d| d.display().to_string()).collect();
+            return Err(format!("{from}: cannot include {requested:?} (looked in {})", looked.join(", ")));
+        };
+        let content = std::fs::read_to_string(&path).map_err(|e| format!("{from}: cannot read {requested:?}: {e}"))?;
         Ok(shaderc::ResolvedInclude { resolved_name: path.display().to_string(), content })
     });
     compiler.compile_into_spirv(&text, kind, &name, "main", Some(&options)).map(|a| a.as_binary_u8().to_vec()).map_err(

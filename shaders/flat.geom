@@ -36,6 +36,10 @@ layout(location = 6) flat out vec3 v_flat_base;
 #if DECLARES(VARY_FLAT) && DECLARES(VARY_SPLIT)
 layout(location = 7) flat out vec3 v_flat_specular;
 #endif
+#if DECLARES(VARY_SCREEN_W)
+layout(location = 8) in float g_w[];
+layout(location = 8) out float v_w;
+#endif
 // Only in the uber build (every varying): its fragment stage picks the interpolation at run time.
 #if DECLARES(VARY_LIT)
 layout(location = 4) out vec3 v_base;
@@ -70,6 +74,9 @@ void main() {
 #endif
 #if DECLARES(VARY_FLAT) && DECLARES(VARY_SPLIT)
         v_flat_specular = specular;
+#endif
+#if DECLARES(VARY_SCREEN_W)
+        v_w = g_w[i];
 #endif
 #if DECLARES(VARY_LIT)
         v_base = g_base[i];

@@ -8,7 +8,14 @@
 #include "illumination.glsl"
 #include "varyings.glsl"
 
-// Only the inputs of the module's VARYINGS set are declared (varyings.glsl).
+// Only the inputs of the module's VARYINGS set are declared (varyings.glsl). Under MSAA a pixel on an edge is
+// shaded once for the samples its triangle covers, and an input read at the pixel centre, outside the triangle,
+// is extrapolated past the vertices' values: Gouraud's colours went negative at silhouettes. So Gouraud's colours
+// are read at the centroid of the covered samples, inside the triangle (with one sample the centroid is the
+// centre: nothing changes). Positions, normals and tangents stay at the centre: lit per pixel, any of them gives
+// a valid colour, and read off-centre on the edges inside a mesh they would shade those pixels at other points
+// than the pixels around them (visibly, in a glossy highlight). Texture coordinates stay there too,
+// where their derivatives choose the mip level correctly; a texture's values cannot leave their range.
 #if DECLARES(VARY_SURFACE)
 layout(location = 0) in vec3 i_position;
 layout(location = 1) in vec3 i_normal;
@@ -28,12 +35,12 @@ const vec2 i_uv = vec2(0.0);
 #endif
 // Gouraud's and flat's colour is i_tot in v_base (specular zero) unless split for a texture to modulate.
 #if DECLARES(VARY_LIT)
-layout(location = 4) in vec3 i_base;
+layout(location = 4) centroid in vec3 i_base;
 #else
 const vec3 i_base = vec3(0.0);
 #endif
 #if DECLARES(VARY_LIT) && DECLARES(VARY_SPLIT)
-layout(location = 5) in vec3 i_specular;
+layout(location = 5) centroid in vec3 i_specular;
 #else
 const vec3 i_specular = vec3(0.0);
 #endif
@@ -47,18 +54,28 @@ layout(location = 7) flat in vec3 v_flat_specular;
 #else
 const vec3 v_flat_specular = vec3(0.0);
 #endif
+// Screen space under MSAA: the centroid's clip w, perspective-correctly interpolated (exactly the w there), to
+// undo the vertex stage's factor w in the centroid inputs; gl_FragCoord.w is the centre's.
+#if DECLARES(VARY_SCREEN_W)
+layout(location = 8) centroid in float i_w;
+#endif
 
 layout(location = 0) out vec4 o_color;
 
 void main() {
     // Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
     float unw = INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
+#if DECLARES(VARY_SCREEN_W)
+    float unw_centroid = 1.0 / i_w;
+#else
+    float unw_centroid = unw;
+#endif
     vec3 v_position = i_position * unw;
     vec3 v_normal = i_normal * unw;
     vec4 v_tangent = i_tangent * unw;
     vec2 v_uv = i_uv * unw;
-    vec3 v_base = i_base * unw;
-    vec3 v_specular = i_specular * unw;
+    vec3 v_base = i_base * unw_centroid;
+    vec3 v_specular = i_specular * unw_centroid;
     float id = float(pc.object + 1u);
     if (OUTPUT == OUTPUT_POSITION) {
         o_color = vec4(v_position, id);

@@ -49,6 +49,9 @@ layout(location = 5) out vec3 v_specular; // split: sum i_spec
 #else
 vec3 v_specular;
 #endif
+#if DECLARES(VARY_SCREEN_W)
+layout(location = 8) out float v_w; // screen space under MSAA: what the fragment stage divides by
+#endif
 
 // Every variant and AOV pipeline must rasterise exactly the same pixels: no contraction in gl_Position.
 precise gl_Position;
@@ -73,8 +76,11 @@ void main() {
 #endif
     }
     gl_Position = frame.view_proj * world;
+#if DECLARES(VARY_SCREEN_W)
+    v_w = gl_Position.w;
+#endif
     if (INTERP_SPACE == SPACE_SCREEN) {
-        float w = gl_Position.w; // undone per pixel by gl_FragCoord.w (variant.glsl)
+        float w = gl_Position.w; // undone per pixel by 1 / w (variant.glsl, forward.frag)
         v_position *= w;
         v_normal *= w;
         v_tangent *= w;

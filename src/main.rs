@@ -101,9 +101,13 @@ struct RenderArgs {
     /// scene's `msaa`, else 1.
     #[arg(long, value_parser = parse::<shadelab::render::Samples>)]
     msaa: Option<shadelab::render::Samples>,
-    /// Output .png (8-bit sRGB) or .exr (linear float) (default: <scene>-<interp>-<reflect>.png here).
+    /// Output .png (8-bit sRGB, exactly rounded) or .exr (linear float) (default: <scene>-<interp>-<reflect>.png
+    /// here).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Ordered (8x8 Bayer) dithering of the PNG instead of exact rounding: no banding in smooth gradients.
+    #[arg(long)]
+    dither: bool,
 }
 
 #[derive(Args)]
@@ -150,6 +154,10 @@ struct CompareArgs {
     /// Exit with status 1 when the whole image's linear RMSE is above this.
     #[arg(long)]
     max_rmse: Option<f64>,
+    /// Measure the float images as they are, or both as exact 8-bit sRGB (default: srgb8 when either file is
+    /// a PNG, float for two EXRs).
+    #[arg(long, value_enum)]
+    measure: Option<shadelab::accuracy::Measure>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -178,6 +186,9 @@ struct ChartArgs {
     /// The error on the y axis and the frontier: flip or rmse.
     #[arg(long, value_enum, default_value = "flip")]
     metric: shadelab::accuracy::Metric,
+    /// Measure renders and references as exact 8-bit sRGB, as PNGs and windows show them, or as floats.
+    #[arg(long, value_enum, default_value = "srgb8")]
+    measure: shadelab::accuracy::Measure,
     /// Folder for chart.json, chart.csv, chart.svg/png and triangles.svg/png.
     #[arg(long, default_value = "chart-results")]
     out: PathBuf,
@@ -207,6 +218,9 @@ struct AutoArgs {
     /// The error measure: flip or rmse.
     #[arg(long, value_enum, default_value = "flip")]
     metric: shadelab::accuracy::Metric,
+    /// Measure candidates and reference as exact 8-bit sRGB, as the plan's PNGs and windows show them, or as floats.
+    #[arg(long, value_enum, default_value = "srgb8")]
+    measure: shadelab::accuracy::Measure,
     /// How an object's error is averaged: over its own pixels (object) or as its share of the image (image).
     #[arg(long, value_enum, default_value = "object")]
     weight: shadelab::accuracy::auto::Weight,
@@ -268,6 +282,9 @@ struct DemoArgs {
     /// Open the lab panel at the start (F1 shows and hides it).
     #[arg(long)]
     panel: bool,
+    /// Ordered (8x8 Bayer) dithering of the window's 8-bit codes instead of exact rounding.
+    #[arg(long)]
+    dither: bool,
     /// Print the key and mouse bindings and exit.
     #[arg(long)]
     help_keys: bool,
@@ -387,6 +404,7 @@ fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow:
         size: args.size,
         msaa: args.msaa,
         out: args.out,
+        dither: args.dither,
         device,
         validation,
     };
@@ -418,6 +436,7 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
         objects: args.objects,
         max_flip: args.max_flip,
         max_rmse: args.max_rmse,
+        measure: args.measure,
         json: args.json,
     })?;
     for warning in &outcome.warnings {
@@ -439,6 +458,7 @@ fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
         msaa: args.msaa,
         frames: args.frames,
         metric: args.metric,
+        measure: args.measure,
         quick: args.quick,
         device,
         // Validation distorts timings: off unless asked for.
@@ -459,6 +479,7 @@ fn auto(args: AutoArgs, device: DeviceSelector, validation: Option<OnOff>) -> an
         scene: &args.scene,
         tolerance: args.tolerance,
         metric: args.metric,
+        measure: args.measure,
         weight: args.weight,
         reflection: args.reflect,
         size: args.size,
@@ -505,6 +526,7 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
         validation,
         labels: matches!(args.labels, OnOff::On),
         panel: args.panel,
+        dither: args.dither,
     })?;
     let report = shadelab::demo::run(options)?;
     let s = report.stats;

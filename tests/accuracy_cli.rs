@@ -140,6 +140,34 @@ fn compare_says_which_encodings_it_compares_and_prints_an_infinite_psnr_as_inf_o
 }
 
 #[test]
+fn compare_measures_in_the_encoding_asked_for_and_reports_the_8_bit_floor() {
+    let dir = temp_dir("compare-measure");
+    // A smooth ramp with values above 1: its PNG differs from it by the 8-bit rounding and the clipping alone.
+    let pixels = (0..64 * 16).map(|i| [i as f32 / 700.0, 0.3, (i % 64) as f32 / 63.0, 1.0]).collect();
+    let image = FloatImage { width: 64, height: 16, pixels };
+    image.write(&dir.join("ramp.exr")).unwrap();
+    image.write(&dir.join("ramp.png")).unwrap();
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = shadelab(&dir, &[&["compare", "ramp.exr", "ramp.png", "--json"], args].concat());
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let float = json(&["--measure", "float"]);
+    let (rmse, floor) = (float["all"]["rmse"].as_f64().unwrap(), float["floor"]["rmse"].as_f64().unwrap());
+    assert_eq!(float["measure"], "float");
+    assert!(rmse > 0.0 && (rmse - floor).abs() < 1e-12, "a perfect PNG is exactly at the floor: {rmse} vs {floor}");
+    let srgb8 = json(&[]);
+    assert_eq!(srgb8["measure"], "srgb8", "a PNG is measured as 8-bit unless asked otherwise");
+    assert_eq!((srgb8["all"]["rmse"].as_f64(), srgb8["all"]["flip"].as_f64()), (Some(0.0), Some(0.0)));
+    let o = shadelab(&dir, &["compare", "ramp.exr", "ramp.png", "--measure", "float", "--max-rmse", "1e-6"]);
+    let e = text(&o.stderr);
+    assert!(e.contains("--max-rmse 0.000001 is below the 8-bit floor"), "an unreachable bound is flagged: {e}");
+    assert_eq!(o.status.code(), Some(1), "and still fails");
+    let table = text(&o.stdout);
+    assert!(table.contains("measured: float") && table.contains("8-bit floor"), "{table}");
+}
+
+#[test]
 fn auto_rejects_a_tolerance_that_is_not_positive() {
     let dir = temp_dir("auto-bad");
     for t in ["0", "-1", "NaN", "inf"] {

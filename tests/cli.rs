@@ -121,6 +121,29 @@ fn every_variants_png_is_the_exact_encoding_of_its_exr_code_for_code() {
 }
 
 #[test]
+fn dither_moves_codes_by_at_most_one_and_only_applies_to_pngs() {
+    let dir = temp_dir("dither");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let render = |extra: &[&str], out: &str| {
+        let o = shadelab(&dir, &[&["render", "--size", "160x120", "--out", out], extra].concat());
+        assert!(o.status.success(), "{}", stderr(&o));
+        Rgba8Image::read_png(&dir.join(out)).unwrap()
+    };
+    let (exact, dithered) = (render(&[], "exact.png"), render(&["--dither"], "dithered.png"));
+    let moved = exact.pixels.iter().zip(&dithered.pixels).filter(|(a, b)| a != b).count();
+    let worst = exact.pixels.iter().zip(&dithered.pixels).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(worst == 1 && moved > 1000, "dithering moves many codes, each by one: {moved} moved, worst {worst}");
+    let mean = |img: &Rgba8Image| img.pixels.iter().map(|&b| f64::from(b)).sum::<f64>() / img.pixels.len() as f64;
+    assert!((mean(&exact) - mean(&dithered)).abs() < 0.05, "dithering keeps the mean level");
+    let o = shadelab(&dir, &["render", "--dither", "--out", "x.exr"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--dither applies to 8-bit output"), "{}", stderr(&o));
+    assert!(!dir.join("x.exr").exists(), "nothing is written");
+}
+
+#[test]
 fn msaa_changes_only_edge_pixels_and_unoffered_counts_are_named() {
     let dir = temp_dir("msaa");
     if !has_device(&dir) {

@@ -1,5 +1,5 @@
 //! The windowed demo under X: it opens, renders, and exits by itself with zero validation messages; its
-//! screenshots equal headless renders (one view and split views); it survives a resize storm through 0 × 0; and
+//! screenshots equal headless renders code for code (one view, MSAA and split views); it survives a resize storm through 0 × 0; and
 //! it switches through all 15 variants by key. Without a display the tests start Xvfb; without Xvfb they skip,
 //! except under CI=true, where they fail.
 
@@ -20,8 +20,29 @@ fn the_window_shows_what_the_headless_render_shows() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("rendered 4 frames"));
     let window = Rgba8Image::read_png(&dir.join("window.png")).unwrap();
     let Some(expected) = headless(Variant::default(), (320, 240)) else { return };
+    // The window's codes are the encode pass's, the PNG's the CPU's: the same exact encoding of the same floats.
     let diff = max_diff(&window, &expected);
-    assert!(diff <= 2, "window and headless differ by {diff} levels");
+    assert!(diff == 0, "window and headless differ by {diff} levels");
+}
+
+#[test]
+fn a_dithered_window_shows_the_dithered_png_of_the_same_render() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("dither");
+    demo(&display, &dir, &["--dither", "--frames", "3", "--size", "320x240", "--screenshot", "dithered.png"]);
+    let window = Rgba8Image::read_png(&dir.join("dithered.png")).unwrap();
+    let mut expected = None;
+    common::with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
+        let float = r.render_float(&RenderRequest::new(Variant::default(), 320, 240)).unwrap();
+        expected = Some(float.to_srgb8_dithered());
+    });
+    let Some(expected) = expected else { return };
+    // The window's transfer function is f32, the CPU's f64: a code may land one apart on a step.
+    assert!(max_diff(&window, &expected) <= 1, "the window's dither differs from the PNG's");
+    let Some(rounded) = headless(Variant::default(), (320, 240)) else { return };
+    let moved = window.pixels.iter().zip(&rounded.pixels).filter(|(a, b)| a != b).count();
+    assert!(moved > 1000, "--dither changed only {moved} codes of the exactly rounded frame");
 }
 
 #[test]
@@ -45,7 +66,7 @@ fn the_window_with_msaa_shows_what_the_headless_msaa_render_shows_across_a_resiz
     });
     let Some(expected) = expected else { return };
     let diff = max_diff(&window, &expected);
-    assert!(diff <= 2, "window and headless at 4 samples differ by {diff} levels");
+    assert!(diff == 0, "window and headless at 4 samples differ by {diff} levels");
     let Some(one) = headless(Variant::default(), (320, 240)) else { return };
     assert!(max_diff(&window, &one) > 2, "the window did not antialias");
 }
@@ -67,7 +88,9 @@ fn split_views_each_show_their_variant() {
         let (x, y) = (240 * (i as u32 % 2), 180 * (i as u32 / 2));
         let Some(expected) = headless(*variant, (240, 180)) else { return };
         let diff = max_diff(&quad.crop([x, y, 240, 180]), &expected);
-        assert!(diff <= 2, "view {i} ({variant}) differs from its headless render by {diff} levels");
+        // A view drawn at an offset into the window interpolates from other subpixel positions than a render of
+        // its own size: its floats differ in the last bits, and a value on a code boundary lands one code away.
+        assert!(diff <= 1, "view {i} ({variant}) differs from its headless render by {diff} levels");
     }
 }
 

@@ -111,3 +111,31 @@ fn screen_space_changes_gouraud_and_phong_images_but_not_flat_untextured_ones() 
         }
     });
 }
+
+#[test]
+fn under_msaa_screen_space_reads_every_input_at_the_centroid_with_the_centroids_w() {
+    // One colour at every vertex (ambient only) and the same background: every pixel, inside, on the plane's
+    // edges and beyond, must be exactly that colour. Screen space multiplies the colour by the clip w and
+    // divides it again; under MSAA an edge pixel's colour is read at the centroid, so the w divided by must be
+    // the centroid's too, not the pixel centre's (gl_FragCoord.w), or edge pixels are scaled by the ratio.
+    let mut scene = grazing_plane();
+    scene.ambient = Vec3::splat(0.5);
+    scene.objects[0].material.ambient = Vec3::splat(0.8);
+    scene.background = Vec3::splat(0.4);
+    let samples = shadelab::render::Samples::new(4).unwrap();
+    with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, scene).expect("renderer");
+        for interpolation in [Interpolation::Gouraud, Interpolation::Phong] {
+            let variant = Variant::new(interpolation, Reflection::Lambert);
+            let request = RenderRequest {
+                terms: shadelab::shading::Terms::AMBIENT,
+                space: InterpSpace::Screen,
+                samples,
+                ..RenderRequest::new(variant, SIZE.0, SIZE.1)
+            };
+            let image = r.render_float(&request).expect("render");
+            let worst = image.pixels.iter().map(|p| (p[0] - 0.4).abs()).fold(0.0f32, f32::max);
+            assert!(worst < 1e-5, "{interpolation}: a pixel is {worst} away from the one colour");
+        }
+    });
+}

@@ -23,7 +23,10 @@ fn every_project_shader_compiles_and_includes_resolve() {
     let sources: Vec<_> = glsl::list(&root).into_iter().filter(|p| glsl::stage_of(p).is_some()).collect();
     assert!(sources.len() >= 3, "forward.vert, forward.frag and flat.geom expected");
     for source in sources {
-        let spv = glsl::compile(&compiler, &source, &root.join("include"), &[]).unwrap_or_else(|e| panic!("{e}"));
+        // build.rs writes the sRGB threshold table into OUT_DIR/include, searched after shaders/include.
+        let generated = Path::new(env!("OUT_DIR")).join("include");
+        let spv = glsl::compile(&compiler, &source, &[&root.join("include"), &generated], &[])
+            .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(&spv[..4], &0x0723_0203u32.to_le_bytes(), "{}: not SPIR-V", source.display());
     }
 }
@@ -41,7 +44,7 @@ fn every_error_is_reported_with_file_and_line() {
         ],
     );
     let compiler = shaderc::Compiler::new().unwrap();
-    let err = glsl::compile(&compiler, &dir.join("bad.frag"), &dir.join("include"), &[]).unwrap_err();
+    let err = glsl::compile(&compiler, &dir.join("bad.frag"), &[&dir.join("include")], &[]).unwrap_err();
     let lib = format!("{}:2: error:", dir.join("include/lib.glsl").display());
     let bad = format!("{}:5: error:", dir.join("bad.frag").display());
     assert!(err.contains(&lib) && err.contains("undefined_a"), "include error not located:\n{err}");
@@ -58,8 +61,8 @@ fn a_missing_include_and_a_warning_fail_the_build() {
         ],
     );
     let compiler = shaderc::Compiler::new().unwrap();
-    let err = glsl::compile(&compiler, &dir.join("missing.vert"), &dir.join("include"), &[]).unwrap_err();
+    let err = glsl::compile(&compiler, &dir.join("missing.vert"), &[&dir.join("include")], &[]).unwrap_err();
     assert!(err.contains("nowhere.glsl") && err.contains("missing.vert:2"), "{err}");
-    let err = glsl::compile(&compiler, &dir.join("warn.vert"), &dir.join("include"), &[]).unwrap_err();
+    let err = glsl::compile(&compiler, &dir.join("warn.vert"), &[&dir.join("include")], &[]).unwrap_err();
     assert!(err.contains("warn.vert:2"), "a warning did not fail the compile: {err}");
 }

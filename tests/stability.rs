@@ -4,21 +4,26 @@
 mod common;
 
 use common::with_gpu;
+use shadelab::capture::TARGET_FORMAT;
+use shadelab::render::Samples;
 use shadelab::stability::{cases, sweep};
 
 #[test]
 fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_input() {
     with_gpu(|ctx| {
         let all = cases::cases(false);
-        let results = sweep::run(ctx, &all, (64, 48), || {}).expect("the sweep renders");
-        assert_eq!(results.len(), all.len() * sweep::IMAGES_PER_CASE);
+        let four = Samples::new(4).unwrap();
+        let samples = shadelab::render::sample_sweep(ctx, TARGET_FORMAT, Some(&[Samples::ONE, four]))
+            .expect("lavapipe and every GPU offer 4 samples for RGBA32F");
+        let results = sweep::run(ctx, &all, (64, 48), &samples, || {}).expect("the sweep renders");
+        assert_eq!(results.len(), all.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * 2);
         let faults: Vec<String> = results
             .iter()
             .filter(|r| !r.clean())
             .map(|r| {
                 format!(
-                    "{} {}: {} non-finite, {} negative, {} above {:.3e} (max {:.3e})",
-                    r.case, r.variant, r.non_finite, r.negative, r.above_bound, r.bound, r.max_value
+                    "{} {} ×{}: {} non-finite, {} negative, {} above {:.3e} (max {:.3e})",
+                    r.case, r.variant, r.samples, r.non_finite, r.negative, r.above_bound, r.bound, r.max_value
                 )
             })
             .collect();

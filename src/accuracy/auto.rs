@@ -8,7 +8,8 @@
 //! each object's error is measured over the pixels the reference says it covers. The candidates within
 //! tolerance are then timed with the bench's round-robin runner on a scene holding only that object, and the
 //! fastest wins. Those within [`RETIME_MARGIN`] of the fastest are timed again, [`RETIME_ROUNDS`] more rounds,
-//! before anything but time decides; then only those within [`TIE_MARGIN`] of the fastest tie, and among them the
+//! before anything but time decides; then only those within the fastest's own noise (the spread of its round
+//! medians, at least [`TIE_MARGIN`], at most [`RETIME_MARGIN`]) of it tie, and among them the
 //! fewest triangles win, then the simpler variant (flat before Gouraud before Phong interpolation, Lambert before
 //! the specular models). A candidate measured slower than that is never preferred for being simpler. Samples
 //! per pixel belong to the frame, not to an object, so the per-object plans at each count are timed whole, and
@@ -19,10 +20,10 @@
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::metrics::{Difference, Metric, Metrics};
+use super::metrics::{Difference, Measure, Metric, Metrics};
 use super::{ReferenceRenderer, ReferenceRequest};
 use crate::bench::Runner;
-use crate::capture::{HeadlessRenderer, RenderRequest, TargetFormat};
+use crate::capture::{HeadlessRenderer, RenderRequest, TARGET_FORMAT};
 use crate::render::{DrawSettings, Samples, sample_sweep};
 use crate::scene::{Scene, Shape};
 use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride};
@@ -36,8 +37,9 @@ pub const RETIME_MARGIN: f64 = 0.15;
 /// noise only ever adds time).
 pub const RETIME_ROUNDS: usize = 3;
 
-/// After timing again, candidates within this fraction of the fastest tie, and the fewer triangles and the
-/// simpler variant win among them; the plans at each sample count tie the same way.
+/// After timing again, candidates within this fraction of the fastest, or within the spread of the fastest's
+/// round medians up to [`RETIME_MARGIN`], tie, and the fewer triangles and the simpler variant win among them;
+/// the plans at each sample count tie within this fraction.
 pub const TIE_MARGIN: f64 = 0.05;
 
 /// Where no candidate meets the tolerance, those within this fraction of the smallest error count as most
@@ -66,6 +68,8 @@ pub struct AutoOptions {
     pub tolerance: f64,
     /// The error measure.
     pub metric: Metric,
+    /// The encoding candidates and reference are measured in.
+    pub measure: Measure,
     /// How an object's error is averaged.
     pub weight: Weight,
     /// The reflection model of objects that declare none.
@@ -119,6 +123,9 @@ pub struct Choice {
     pub gpu_ms: f64,
     /// Its error over its own pixels.
     pub error: f64,
+    /// The 8-bit floor of the same measure over the same pixels: the reference against its own exact 8-bit
+    /// encoding. A tolerance below it cannot be met by an 8-bit image measured as float.
+    pub floor: f64,
     /// Whether the tolerance is met (if not, the fastest of the candidates within [`NEAR_BEST`] of the smallest
     /// error was taken).
     pub within_tolerance: bool,
@@ -144,6 +151,8 @@ pub struct TimedCandidate {
     pub error: f64,
     /// Its lowest median GPU time over the rounds, ms.
     pub gpu_ms: f64,
+    /// The spread of its round medians, (highest − lowest) / lowest: how far timing noise moved it.
+    pub spread: f64,
     /// How many rounds timed it.
     pub rounds: usize,
 }
@@ -158,12 +167,15 @@ fn close_to_fastest(timed: &[TimedCandidate]) -> Vec<usize> {
     (0..timed.len()).filter(|&i| timed[i].gpu_ms <= fastest * (1.0 + RETIME_MARGIN)).collect()
 }
 
-/// The choice among timed candidates: the fastest, unless others within [`TIE_MARGIN`] of it have fewer
-/// triangles or are simpler. Nothing measured slower than that is taken.
+/// The choice among timed candidates: the fastest, unless others within its noise (its spread, at least
+/// [`TIE_MARGIN`], at most [`RETIME_MARGIN`]) have fewer triangles or are simpler. Nothing measured slower than
+/// that is taken, however noisy it was itself.
 fn pick_candidate(timed: &[TimedCandidate]) -> usize {
-    let fastest = timed.iter().map(|c| c.gpu_ms).fold(f64::INFINITY, f64::min);
+    let fastest = (0..timed.len()).min_by(|&a, &b| timed[a].gpu_ms.total_cmp(&timed[b].gpu_ms)).expect("candidates");
+    let margin = timed[fastest].spread.clamp(TIE_MARGIN, RETIME_MARGIN);
+    let fastest = timed[fastest].gpu_ms;
     (0..timed.len())
-        .filter(|&i| timed[i].gpu_ms <= fastest * (1.0 + TIE_MARGIN))
+        .filter(|&i| timed[i].gpu_ms <= fastest * (1.0 + margin))
         .min_by_key(|&i| (timed[i].level, simplicity(timed[i].variant)))
         .expect("the fastest ties with itself")
 }
@@ -175,6 +187,8 @@ pub struct Plan {
     pub tolerance: f64,
     /// The metric.
     pub metric: Metric,
+    /// The encoding measured.
+    pub measure: Measure,
     /// How each object's error was averaged.
     pub weight: Weight,
     /// Samples per pixel of the plan (a property of the frame, not of one object).
@@ -267,7 +281,7 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             }),
         }
     }
-    let format = TargetFormat::Srgb8.vk();
+    let format = TARGET_FORMAT;
     // Against pixel-centre truth MSAA can only add edge error, so it is a candidate only against an
     // antialiased reference unless asked for.
     let msaa = match &options.msaa {
@@ -294,6 +308,7 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     });
     let map = &reference.objects;
     let total = map.ids.len() as f64;
+    let measured_reference = options.measure.prepare(&reference.image);
     let error_of = |difference: &Difference<'_>, unit: &Unit| {
         unit.objects
             .iter()
@@ -319,7 +334,8 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
         for (at_samples, &samples) in errors.iter_mut().zip(&msaa) {
             for variant in Variant::all() {
                 let image = renderer.render_float(&RenderRequest { samples, ..RenderRequest::new(variant, w, h) })?;
-                let difference = Difference::new(&reference.image, &image)?;
+                let image = options.measure.prepare(&image);
+                let difference = Difference::new(&measured_reference, &image)?;
                 for (u, unit) in units.iter().enumerate() {
                     if unit.has_shape || level == 0 {
                         at_samples[u].push((variant, level, error_of(&difference, unit)));
@@ -329,13 +345,17 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             }
         }
     }
+    // Each unit's 8-bit floor: the reference against its own exact encoding, weighted as its errors are.
+    let encoded = Measure::Srgb8.prepare(&reference.image);
+    let quantised = Difference::new(&reference.image, &encoded)?;
+    let floors: Vec<f64> = units.iter().map(|unit| error_of(&quantised, unit)).collect();
     let mut runner = Runner::new(&ctx)?;
     let mut plans = Vec::new();
     for (at_samples, &samples) in errors.iter().zip(&msaa) {
         bar.set_message(format!("timing the candidates within tolerance at {samples} sample(s)"));
         let mut choices = Vec::new();
-        for (unit, candidates) in units.iter().zip(at_samples) {
-            choices.push(choose(&mut runner, options, unit, candidates, samples, &level_scenes)?);
+        for ((unit, candidates), &floor) in units.iter().zip(at_samples).zip(&floors) {
+            choices.push(choose(&mut runner, options, unit, (candidates, floor), samples, &level_scenes)?);
         }
         plans.push(SamplePlan { samples, choices });
     }
@@ -375,7 +395,8 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     let whole = |s: &Scene, samples: Samples| -> anyhow::Result<Metrics> {
         let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), w, h) };
         let image = HeadlessRenderer::new(&ctx, s.clone())?.render_float(&request)?;
-        Ok(Difference::new(&reference.image, &image)?.measure(None))
+        let image = options.measure.prepare(&image);
+        Ok(Difference::new(&measured_reference, &image)?.measure(None))
     };
     let chosen = plans.swap_remove(pick);
     let (plan_ms, baseline_ms) = (alternatives[pick].plan_ms, median(times.last().expect("the baseline")));
@@ -387,9 +408,19 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
              more --frames)"
         ));
     }
+    if options.measure == Measure::Float {
+        for c in chosen.choices.iter().filter(|c| options.tolerance < c.floor) {
+            warnings.push(format!(
+                "{}: the tolerance {} is below its 8-bit floor {:.5} ({} of the reference against its own exact \
+                 8-bit encoding): measured as float, no 8-bit image of it can meet the tolerance",
+                c.name, options.tolerance, c.floor, options.metric
+            ));
+        }
+    }
     let plan = Plan {
         tolerance: options.tolerance,
         metric: options.metric,
+        measure: options.measure,
         weight: options.weight,
         samples: chosen.samples,
         plan_error: whole(&plan_scenes[pick], chosen.samples)?,
@@ -425,12 +456,12 @@ fn pick_sample_count(alternatives: &[Alternative]) -> usize {
 }
 
 /// One object's choice at `samples`: its candidates within tolerance (or its most accurate ones) timed alone, the
-/// fastest kept with ties broken towards fewer triangles and simpler variants.
+/// fastest kept with ties broken towards fewer triangles and simpler variants. `floor` is the unit's 8-bit floor.
 fn choose(
     runner: &mut Runner,
     options: &AutoOptions,
     unit: &Unit,
-    candidates: &[(Variant, usize, f64)],
+    (candidates, floor): (&[(Variant, usize, f64)], f64),
     samples: Samples,
     level_scenes: &[Scene],
 ) -> anyhow::Result<Choice> {
@@ -449,8 +480,16 @@ fn choose(
     // the per-level batches then falls on every level alike. The candidates close to the fastest are timed again.
     let mut timed: Vec<TimedCandidate> = feasible
         .iter()
-        .map(|&(variant, level, error)| TimedCandidate { variant, level, error, gpu_ms: f64::INFINITY, rounds: 0 })
+        .map(|&(variant, level, error)| TimedCandidate {
+            variant,
+            level,
+            error,
+            gpu_ms: f64::INFINITY,
+            spread: 0.0,
+            rounds: 0,
+        })
         .collect();
+    let mut round_ms: Vec<Vec<f64>> = vec![Vec::new(); timed.len()];
     let all: Vec<usize> = (0..timed.len()).collect();
     let alone = |level: usize| {
         let at_level = &level_scenes[level];
@@ -472,16 +511,15 @@ fn choose(
             runner.load(&scene)?;
             let settings: Vec<DrawSettings> = at
                 .iter()
-                .map(|&i| DrawSettings {
-                    samples,
-                    ..DrawSettings::shade(timed[i].variant, Terms::ALL, TargetFormat::Srgb8.vk())
-                })
+                .map(|&i| DrawSettings { samples, ..DrawSettings::shade(timed[i].variant, Terms::ALL, TARGET_FORMAT) })
                 .collect();
             let measured = runner.measure_many(&scene, &settings, options.size, 2, options.frames)?;
             for (&i, s) in at.iter().zip(measured) {
                 let median = crate::bench::report::median_p95(&s.gpu_ms).map_or(f64::INFINITY, |m| m.0);
-                timed[i].gpu_ms = timed[i].gpu_ms.min(median);
-                timed[i].rounds += 1;
+                round_ms[i].push(median);
+                let rounds = &round_ms[i];
+                let (low, high) = rounds.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &m| (l.min(m), h.max(m)));
+                (timed[i].gpu_ms, timed[i].spread, timed[i].rounds) = (low, (high - low) / low, rounds.len());
             }
         }
         Ok(())
@@ -516,6 +554,7 @@ fn choose(
         triangles: unit.objects.iter().map(|&o| level_scenes[pick.level].objects[o].mesh.triangle_count() as u64).sum(),
         gpu_ms: pick.gpu_ms,
         error: pick.error,
+        floor,
         within_tolerance: within,
         feasible: if within { feasible.len() } else { 0 },
         timed,
@@ -527,16 +566,17 @@ fn choose(
 impl Plan {
     /// The plan as a table with the saving.
     pub fn table(&self) -> String {
-        let mut out = format!(
-            "{:<24} {:<14} {:<28} {:>6} {:>9} {:>8} {:>10}\n",
-            "object", "declared", "chosen", "tess", "triangles", "GPU ms", self.metric
+        let mut out = format!("measured: {}\n", self.measure.describe());
+        out += &format!(
+            "{:<24} {:<14} {:<28} {:>6} {:>9} {:>8} {:>10} {:>10}\n",
+            "object", "declared", "chosen", "tess", "triangles", "GPU ms", self.metric, "8-bit floor"
         );
         for c in &self.choices {
             let tess = c.tessellation.map_or("-".into(), |t| t.to_string());
             let note = if c.within_tolerance { "" } else { "  (tolerance not met: the fastest of the most accurate)" };
             out += &format!(
-                "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>8.3} {:>10.5}{note}\n",
-                c.name, c.declared, c.variant, c.triangles, c.gpu_ms, c.error
+                "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>8.3} {:>10.5} {:>10.5}{note}\n",
+                c.name, c.declared, c.variant, c.triangles, c.gpu_ms, c.error, c.floor
             );
         }
         if self.alternatives.len() > 1 {
@@ -600,8 +640,9 @@ impl Plan {
             doc.remove("msaa");
         }
         let mut header = format!(
-            "# shadelab auto plan: each object's cheapest variant within {} {} (per {:?}) of the exact reference.\n",
-            self.metric, self.tolerance, self.weight
+            "# shadelab auto plan: each object's cheapest variant within {} {} (per {:?}, measured {}) of the exact \
+             reference.\n",
+            self.metric, self.tolerance, self.weight, self.measure
         );
         header += &format!(
             "# Measured: {:.3} ms at {}x against {:.3} ms for Phong interpolation at the finest tessellation and {}x.\n",
@@ -637,6 +678,7 @@ mod tests {
             level,
             error: 0.0,
             gpu_ms,
+            spread: 0.01,
             rounds: 2,
         }
     }
@@ -652,6 +694,14 @@ mod tests {
         assert_eq!(pick_candidate(&[timed(Phong, 0, 1.00), timed(Gouraud, 0, 1.04)]), 1);
         assert_eq!(pick_candidate(&[timed(Phong, 0, 1.00), timed(Gouraud, 0, 1.06)]), 0);
         assert_eq!(pick_candidate(&[timed(Gouraud, 3, 1.00), timed(Phong, 1, 1.03)]), 1);
+        // A noisy fastest widens the tie up to the re-timing margin; a noisy slow candidate widens nothing.
+        let noisy = |c: TimedCandidate, spread| TimedCandidate { spread, ..c };
+        let wide = [noisy(timed(Phong, 0, 1.0), 0.12), timed(Gouraud, 0, 1.10)];
+        assert_eq!(pick_candidate(&wide), 1);
+        let wider = [noisy(timed(Phong, 0, 1.0), 0.9), timed(Gouraud, 0, 1.16)];
+        assert_eq!(pick_candidate(&wider), 0, "never past the re-timing margin");
+        let slow = [timed(Phong, 0, 1.0), noisy(timed(Gouraud, 0, 1.10), 0.9)];
+        assert_eq!(pick_candidate(&slow), 0);
         // Candidates within the re-timing margin are timed again, the rest not.
         let close = [timed(Flat, 0, 1.14), timed(Gouraud, 0, 1.0), timed(Phong, 0, 1.2)];
         assert_eq!(close_to_fastest(&close), vec![0, 1]);

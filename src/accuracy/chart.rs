@@ -9,11 +9,11 @@ use anyhow::Context as _;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::matching;
-use super::metrics::{Difference, Metric, Metrics};
+use super::metrics::{Difference, Measure, Metric, Metrics, quantisation_floor};
 use super::plot::{self, PlotPoint, PlotSpec};
 use super::{Reference, ReferenceRenderer, ReferenceRequest};
 use crate::bench::Runner;
-use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::capture::{FloatImage, HeadlessRenderer, RenderRequest};
 use crate::render::{DrawSettings, Samples};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms, Variant};
@@ -38,6 +38,8 @@ pub struct ChartOptions {
     pub warmup: u32,
     /// The metric on the charts' y axis.
     pub metric: Metric,
+    /// The encoding renders and references are measured in.
+    pub measure: Measure,
     /// Device choice.
     pub device: DeviceSelector,
     /// Validation layer.
@@ -78,10 +80,19 @@ pub struct ModelError {
     pub matched: Metrics,
 }
 
+/// A reference's 8-bit floor: its error against its own exact 8-bit encoding.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Floor {
+    /// The reflection model of the reference.
+    pub reflection: String,
+    /// [`quantisation_floor`] over the whole image.
+    pub floor: Metrics,
+}
+
 /// The whole chart.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ChartReport {
-    /// `shadelab-chart/2` (2 added `samples`).
+    /// `shadelab-chart/3` (2 added `samples`, 3 `measure` and `floors`).
     pub schema: &'static str,
     /// The scene's name.
     pub scene: String,
@@ -97,6 +108,10 @@ pub struct ChartReport {
     pub frames: u32,
     /// The y-axis metric.
     pub metric: Metric,
+    /// The encoding measured.
+    pub measure: Measure,
+    /// Each reference's 8-bit floor.
+    pub floors: Vec<Floor>,
     /// Every configuration.
     pub points: Vec<ChartPoint>,
     /// Model error against Cook-Torrance.
@@ -120,7 +135,7 @@ pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec
 pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let messages = ctx.message_counts();
-    let format = crate::capture::TargetFormat::Srgb8.vk();
+    let format = crate::capture::TARGET_FORMAT;
     let msaa = crate::render::sample_sweep(&ctx, format, options.msaa.as_deref()).map_err(anyhow::Error::msg)?;
     let total = options.tessellations.len() * msaa.len() * Variant::all().count();
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
@@ -130,6 +145,8 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     );
     bar.set_message("ray casting the references");
     let references = references(&options.scene, options.size, options.samples_per_side);
+    let measured: Vec<(Reflection, FloatImage)> =
+        references.iter().map(|(r, reference)| (*r, options.measure.prepare(&reference.image).into_owned())).collect();
     let mut runner = Runner::new(&ctx)?;
     let mut points = Vec::new();
     for &t in &options.tessellations {
@@ -149,8 +166,8 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
         for (&(variant, samples), timing) in configs.iter().zip(timings) {
             let request = RenderRequest { samples, ..RenderRequest::new(variant, options.size.0, options.size.1) };
             let image = renderer.render_float(&request)?;
-            let reference = &references.iter().find(|(r, _)| *r == variant.reflection).expect("every model").1;
-            let error = Difference::new(&reference.image, &image)?.measure(None);
+            let reference = &measured.iter().find(|(r, _)| *r == variant.reflection).expect("every model").1;
+            let error = Difference::new(reference, &options.measure.prepare(&image))?.measure(None);
             let gpu_ms = crate::bench::report::median_p95(&timing.gpu_ms).map_or(f64::NAN, |m| m.0);
             points.push(ChartPoint {
                 variant: variant.to_string(),
@@ -169,7 +186,7 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     mark_frontier(&mut points, options.metric);
     let model_error = model_error(&options.scene, options.size, options.samples_per_side, &references)?;
     let report = ChartReport {
-        schema: "shadelab-chart/2",
+        schema: "shadelab-chart/3",
         scene: options.scene.name.clone(),
         device: ctx.info.name.clone(),
         driver: ctx.info.driver.clone(),
@@ -177,6 +194,14 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
         reference_samples: options.samples_per_side * options.samples_per_side,
         frames: options.frames,
         metric: options.metric,
+        measure: options.measure,
+        floors: references
+            .iter()
+            .map(|(r, reference)| Floor {
+                reflection: r.to_string(),
+                floor: quantisation_floor(&reference.image, None),
+            })
+            .collect(),
         points,
         model_error,
     };
@@ -259,11 +284,13 @@ impl ChartReport {
     /// The frontier and the model error as text.
     pub fn summary(&self) -> String {
         let mut out = format!(
-            "Pareto frontier ({} of {} configurations; {} against the {}-sample reference of each model):\n",
+            "Pareto frontier ({} of {} configurations; {} against the {}-sample reference of each model, measured \
+             {}):\n",
             self.points.iter().filter(|p| p.frontier).count(),
             self.points.len(),
             self.metric,
-            self.reference_samples
+            self.reference_samples,
+            self.measure.describe()
         );
         let mut frontier: Vec<&ChartPoint> = self.points.iter().filter(|p| p.frontier).collect();
         frontier.sort_by(|a, b| a.gpu_ms.total_cmp(&b.gpu_ms));
@@ -277,7 +304,11 @@ impl ChartReport {
                 p.variant, p.tessellation, p.triangles, p.samples, p.gpu_ms, p.error.flip, p.error.rmse
             );
         }
-        out += "\nModel error against Cook-Torrance (both exact), scene material vs matched parameters:\n";
+        out += "\n8-bit floor of each reference (against its own exact 8-bit encoding):";
+        for f in &self.floors {
+            out += &format!(" {} RMSE {:.5} FLIP {:.5};", f.reflection, f.floor.rmse, f.floor.flip);
+        }
+        out += "\n\nModel error against Cook-Torrance (both exact, float), scene material vs matched parameters:\n";
         out += &format!(
             "{:<14} {:>12} {:>12} {:>12} {:>12}\n",
             "model", "FLIP as is", "FLIP matched", "RMSE as is", "RMSE matched"

@@ -57,6 +57,53 @@ impl std::fmt::Display for Metric {
     }
 }
 
+/// Which encoding two images are measured in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Measure {
+    /// The float images as they are (an 8-bit file decoded to linear light): RMSE, max and p99 of the floats,
+    /// PSNR and FLIP of their exact 8-bit encodings (FLIP is defined on display values in [0, 1]).
+    Float,
+    /// What a display shows: both images encoded to exact 8-bit sRGB first (values above 1 clip), every metric
+    /// of those codes. What shadelab's PNGs and windows hold.
+    Srgb8,
+}
+
+impl Measure {
+    /// `image` as this measure sees it: unchanged, or its exact 8-bit encoding decoded to linear light.
+    pub fn prepare(self, image: &FloatImage) -> std::borrow::Cow<'_, FloatImage> {
+        match self {
+            Self::Float => std::borrow::Cow::Borrowed(image),
+            Self::Srgb8 => std::borrow::Cow::Owned(FloatImage::from_srgb8(&image.to_srgb8())),
+        }
+    }
+
+    /// What it means, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Float => "float (the images' linear values; FLIP and PSNR of their exact 8-bit encodings)",
+            Self::Srgb8 => "srgb8 (both images as exact 8-bit sRGB codes, as a PNG or a window holds them)",
+        }
+    }
+}
+
+impl std::fmt::Display for Measure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Float => "float",
+            Self::Srgb8 => "srgb8",
+        })
+    }
+}
+
+/// The 8-bit floor of a reference: its float values against their own exact 8-bit encoding, over the pixels
+/// `keep` selects — the error exact quantisation alone leaves. An 8-bit image measured against the float
+/// reference cannot get below it (its FLIP part is 0, FLIP being taken of 8-bit encodings anyway).
+pub fn quantisation_floor(reference: &FloatImage, keep: Option<&dyn Fn(usize) -> bool>) -> Metrics {
+    let quantised = Measure::Srgb8.prepare(reference);
+    Difference::new(reference, &quantised).expect("an image and its encoding have one size").measure(keep)
+}
+
 /// Two images prepared for measuring: their sRGB bytes and the FLIP error map.
 pub struct Difference<'a> {
     reference: &'a FloatImage,

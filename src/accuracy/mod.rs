@@ -15,6 +15,6 @@ mod reference;
 mod shapes;
 
 pub use bvh::{MeshBvh, TriangleHit};
-pub use metrics::{Comparison, Difference, Metric, Metrics};
+pub use metrics::{Comparison, Difference, Measure, Metric, Metrics, quantisation_floor};
 pub use reference::{MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
 pub use shapes::{LocalHit, TORUS_RADII, intersect};

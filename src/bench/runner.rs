@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use ash::vk;
 
-use crate::capture::{Offscreen, TargetFormat};
+use crate::capture::Offscreen;
 use crate::render::Frame;
 use crate::render::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
@@ -91,7 +91,7 @@ impl Runner {
         self.targets.retain(|t| t.extent() == extent);
         for s in settings {
             if !self.targets.iter().any(|t| t.samples == s.samples) {
-                self.targets.push(Offscreen::new(&self.ctx, size.0, size.1, TargetFormat::Srgb8, s.samples)?);
+                self.targets.push(Offscreen::new(&self.ctx, size.0, size.1, s.samples)?);
             }
             self.pass.prepare(scene, s)?;
         }

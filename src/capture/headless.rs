@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::target::{Offscreen, TargetFormat};
+use super::target::{Offscreen, TARGET_FORMAT};
 use crate::image::{FloatImage, Rgba8Image};
 use crate::render::{DrawSettings, ForwardPass, Frame, GpuScene, Samples};
 use crate::scene::Scene;
@@ -89,7 +89,7 @@ impl HeadlessRenderer {
 
     /// Renders into an RGBA32F target and returns linear floats.
     pub fn render_float(&mut self, request: &RenderRequest) -> Result<FloatImage> {
-        let bytes = self.render(request, TargetFormat::Float32)?;
+        let bytes = self.render(request)?;
         let pixels = bytes.chunks_exact(16).map(bytemuck::pod_read_unaligned::<[f32; 4]>).collect();
         Ok(FloatImage { width: request.width, height: request.height, pixels })
     }
@@ -100,21 +100,19 @@ impl HeadlessRenderer {
         Ok(self.render_float(request)?.to_srgb8())
     }
 
-    fn render(&mut self, request: &RenderRequest, format: TargetFormat) -> Result<&[u8]> {
+    fn render(&mut self, request: &RenderRequest) -> Result<&[u8]> {
         let reuse = self.target.as_ref().is_some_and(|t| {
-            t.format == format
-                && t.samples == request.samples
-                && t.extent() == vk::Extent2D { width: request.width, height: request.height }
+            t.samples == request.samples && t.extent() == vk::Extent2D { width: request.width, height: request.height }
         });
         if !reuse {
             self.target = None;
-            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, format, request.samples)?);
+            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, request.samples)?);
         }
         let settings = DrawSettings {
             variant: request.variant,
             output: request.output,
             terms: request.terms,
-            color_format: format.vk(),
+            color_format: TARGET_FORMAT,
             build: request.build,
             samples: request.samples,
             space: request.space,

@@ -9,34 +9,14 @@ use crate::render::scope::Attachments;
 use crate::render::{DEPTH_FORMAT, Samples};
 use crate::vk::{Buffer, Context, Error, Image, Result};
 
-/// Formats an offscreen target can have.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum TargetFormat {
-    /// `R32G32B32A32_SFLOAT`: linear floats, exact values for tests and the CPU reference.
-    Float32,
-    /// `R8G8B8A8_SRGB`: what a PNG stores; the GPU does the sRGB encoding.
-    Srgb8,
-}
+/// The colour format of every offscreen target: linear RGBA32F, the exact values tests and the CPU reference
+/// read. 8-bit images are its exactly rounded encoding (`crate::image::encode_srgb`), never a driver's.
+pub const TARGET_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
-impl TargetFormat {
-    /// The Vulkan format.
-    pub fn vk(self) -> vk::Format {
-        match self {
-            Self::Float32 => vk::Format::R32G32B32A32_SFLOAT,
-            Self::Srgb8 => vk::Format::R8G8B8A8_SRGB,
-        }
-    }
+/// Bytes per pixel of [`TARGET_FORMAT`].
+const BYTES_PER_PIXEL: u64 = 16;
 
-    /// Bytes per pixel.
-    pub fn bytes_per_pixel(self) -> u64 {
-        match self {
-            Self::Float32 => 16,
-            Self::Srgb8 => 4,
-        }
-    }
-}
-
-/// Images and readback buffer of one size, format and sample count.
+/// Images and readback buffer of one size and sample count.
 pub struct Offscreen {
     /// Colour attachment (with MSAA the resolve target), copied out after rendering.
     pub color: Image,
@@ -46,8 +26,6 @@ pub struct Offscreen {
     pub depth: Image,
     /// Where the colour lands for the CPU.
     pub readback: Buffer,
-    /// The colour format.
-    pub format: TargetFormat,
     /// Samples per pixel.
     pub samples: Samples,
 }
@@ -55,7 +33,7 @@ pub struct Offscreen {
 impl Offscreen {
     /// Creates a target; sizes beyond the device's `maxImageDimension2D` and sample counts it does not offer
     /// are an error, not a validation failure.
-    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, format: TargetFormat, samples: Samples) -> Result<Self> {
+    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, samples: Samples) -> Result<Self> {
         let max = ctx.limits.max_image_side;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(Error::Invalid(format!(
@@ -63,12 +41,12 @@ impl Offscreen {
                 ctx.info.name
             )));
         }
-        samples.check(ctx, format.vk()).map_err(Error::Invalid)?;
+        samples.check(ctx, TARGET_FORMAT).map_err(Error::Invalid)?;
         let extent = vk::Extent2D { width, height };
         let color = Image::new(
             ctx,
             extent,
-            format.vk(),
+            TARGET_FORMAT,
             vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
             vk::ImageAspectFlags::COLOR,
             "offscreen colour",
@@ -76,7 +54,7 @@ impl Offscreen {
         let multisampled = if samples.is_multisampled() {
             let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
             let aspect = vk::ImageAspectFlags::COLOR;
-            Some(Image::multisampled(ctx, extent, format.vk(), samples.vk(), usage, aspect, "offscreen MSAA colour")?)
+            Some(Image::multisampled(ctx, extent, TARGET_FORMAT, samples.vk(), usage, aspect, "offscreen MSAA colour")?)
         } else {
             None
         };
@@ -89,10 +67,10 @@ impl Offscreen {
             vk::ImageAspectFlags::DEPTH,
             "offscreen depth",
         )?;
-        let size = u64::from(width) * u64::from(height) * format.bytes_per_pixel();
+        let size = u64::from(width) * u64::from(height) * BYTES_PER_PIXEL;
         let readback =
             Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu, "readback")?;
-        Ok(Self { color, multisampled, depth, readback, format, samples })
+        Ok(Self { color, multisampled, depth, readback, samples })
     }
 
     /// Width and height.

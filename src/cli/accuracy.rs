@@ -7,7 +7,9 @@ use anyhow::bail;
 
 use super::check_writable;
 use crate::accuracy::chart::ChartOptions;
-use crate::accuracy::{Comparison, Difference, Metric, ReferenceRenderer, ReferenceRequest};
+use crate::accuracy::{
+    Comparison, Difference, Measure, Metric, Metrics, ReferenceRenderer, ReferenceRequest, quantisation_floor,
+};
 use crate::capture::{FloatImage, ImageKind};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms};
@@ -71,8 +73,19 @@ pub struct CompareOptions {
     pub max_flip: Option<f64>,
     /// Fail when the whole image's RMSE is above this.
     pub max_rmse: Option<f64>,
+    /// The encoding measured (`None`: srgb8 when either file is a PNG, else float).
+    pub measure: Option<Measure>,
     /// Print JSON instead of a table.
     pub json: bool,
+}
+
+/// `compare`'s JSON: the comparison with the encoding it measured and the reference's 8-bit floor.
+#[derive(serde::Serialize)]
+struct CompareReport<'a> {
+    measure: Measure,
+    floor: Metrics,
+    #[serde(flatten)]
+    comparison: &'a Comparison,
 }
 
 /// What `compare` found.
@@ -114,21 +127,42 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
     }
     let mut warnings = Vec::new();
     let (reference_kind, test_kind) = (ImageKind::of(&options.reference)?, ImageKind::of(&options.test)?);
+    let any_png = reference_kind == ImageKind::Png || test_kind == ImageKind::Png;
+    let measure = options.measure.unwrap_or(if any_png { Measure::Srgb8 } else { Measure::Float });
     if reference_kind != test_kind {
         let (png, exr) = if reference_kind == ImageKind::Png {
             (&options.reference, &options.test)
         } else {
             (&options.test, &options.reference)
         };
+        let how = match measure {
+            Measure::Srgb8 => "the EXR is encoded to exact 8-bit sRGB first, so only what a display shows differs",
+            Measure::Float => {
+                "the PNG's codes are decoded to linear light, so its 8-bit rounding and its clipping at 1 count \
+                 as error (the floor below)"
+            }
+        };
         warnings.push(format!(
-            "comparing an 8-bit sRGB PNG ({}) with a linear float EXR ({}): the PNG's codes are decoded to linear \
-             light, so its 8-bit rounding and its clamping at 1 count as error; compare two EXRs for the float \
-             images, or two PNGs for what a viewer shows",
+            "comparing an 8-bit sRGB PNG ({}) with a linear float EXR ({}), measured {measure}: {how}",
             png.display(),
             exr.display()
         ));
     }
-    let difference = Difference::new(&reference, &test)
+    let floor = quantisation_floor(&reference, None);
+    if measure == Measure::Float && test_kind == ImageKind::Png {
+        for (name, bound, least) in
+            [("--max-flip", options.max_flip, floor.flip), ("--max-rmse", options.max_rmse, floor.rmse)]
+        {
+            if let Some(b) = bound.filter(|b| *b < least) {
+                warnings.push(format!(
+                    "{name} {b} is below the 8-bit floor {least:.6}: no 8-bit image can get that close to this float \
+                     reference (measure srgb8, or compare against an EXR of the test)"
+                ));
+            }
+        }
+    }
+    let (reference8, test8) = (measure.prepare(&reference), measure.prepare(&test));
+    let difference = Difference::new(&reference8, &test8)
         .map_err(|e| anyhow::anyhow!("{} vs {}: {e}", options.reference.display(), options.test.display()))?;
     let scene = options.scene.as_deref().map(Scene::open).transpose()?;
     let names: Vec<String> = scene.iter().flat_map(|s| s.objects.iter().map(|o| o.name.clone())).collect();
@@ -146,7 +180,17 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
     if let Some(path) = &options.map {
         difference.flip_map_png().write_png(path)?;
     }
-    let text = if options.json { serde_json::to_string_pretty(&comparison)? + "\n" } else { comparison.table() };
+    let text = if options.json {
+        serde_json::to_string_pretty(&CompareReport { measure, floor, comparison: &comparison })? + "\n"
+    } else {
+        format!(
+            "measured: {}\n{}8-bit floor (the reference against its own exact 8-bit encoding): RMSE {:.6}, FLIP {:.6}\n",
+            measure.describe(),
+            comparison.table(),
+            floor.rmse,
+            floor.flip
+        )
+    };
     let all = &comparison.all;
     let exceeded = if let Some(b) = options.max_flip.filter(|b| all.flip > *b) {
         Some(format!("FLIP mean {:.6} is above --max-flip {b}", all.flip))
@@ -172,6 +216,8 @@ pub struct ChartRequest<'a> {
     pub frames: u32,
     /// The y-axis metric.
     pub metric: Metric,
+    /// The encoding measured.
+    pub measure: Measure,
     /// The small sweep.
     pub quick: bool,
     /// Device choice.
@@ -205,6 +251,7 @@ pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
         frames,
         warmup,
         metric: r.metric,
+        measure: r.measure,
         device: r.device,
         validation: r.validation,
         progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
@@ -219,6 +266,8 @@ pub struct AutoRequest<'a> {
     pub tolerance: f64,
     /// Error measure.
     pub metric: Metric,
+    /// The encoding measured.
+    pub measure: Measure,
     /// How an object's error is averaged.
     pub weight: crate::accuracy::auto::Weight,
     /// Reflection model of objects that declare none.
@@ -260,6 +309,7 @@ pub fn auto(r: AutoRequest<'_>) -> anyhow::Result<(crate::accuracy::auto::Plan, 
         scene,
         tolerance: r.tolerance,
         metric: r.metric,
+        measure: r.measure,
         weight: r.weight,
         reflection: r.reflection,
         size: r.size,

@@ -43,6 +43,8 @@ pub struct RenderOptions {
     pub msaa: Option<crate::render::Samples>,
     /// Output `.png` (8-bit sRGB) or `.exr` (linear float); `None` derives `<scene>-<interp>-<reflect>.png`.
     pub out: Option<PathBuf>,
+    /// Ordered dithering of the 8-bit output instead of exact rounding (PNG only).
+    pub dither: bool,
     /// Device choice.
     pub device: DeviceSelector,
     /// Validation layer on or off.
@@ -79,6 +81,9 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
     });
     check_writable(&out)?;
     let kind = ImageKind::of(&out)?;
+    if options.dither && kind != ImageKind::Png {
+        anyhow::bail!("--dither applies to 8-bit output: give --out a .png name, or drop --dither for an EXR");
+    }
     let ctx = Context::new(&ContextOptions {
         validation: options.validation,
         device: options.device.clone(),
@@ -98,6 +103,7 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         space: options.space,
     };
     match kind {
+        ImageKind::Png if options.dither => renderer.render_float(&request)?.to_srgb8_dithered().write_png(&out)?,
         ImageKind::Png => renderer.render_srgb8(&request)?.write_png(&out)?,
         ImageKind::Exr => renderer.render_float(&request)?.write(&out)?,
     }
@@ -185,6 +191,8 @@ pub struct DemoRequest<'a> {
     pub labels: bool,
     /// Lab panel at the start.
     pub panel: bool,
+    /// Ordered dithering of the window's codes.
+    pub dither: bool,
 }
 
 /// Reads the scene and script and checks the choices, so the window opens only for a valid request.
@@ -222,6 +230,7 @@ pub fn demo_options(r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
         pipeline_cache: default_pipeline_cache(),
         labels: r.labels,
         panel: r.panel,
+        dither: r.dither,
     })
 }
 

@@ -135,7 +135,9 @@ impl App {
         })?;
         let size = window.inner_size();
         self.size = [size.width, size.height];
-        let renderer = WindowRenderer::new(&ctx, &self.scene, self.options.present_mode, self.size, self.options.msaa)?;
+        let mut renderer =
+            WindowRenderer::new(&ctx, &self.scene, self.options.present_mode, self.size, self.options.msaa)?;
+        renderer.set_dither(self.options.dither);
         let lab = Lab::new(&window, self.options.panel, self.options.labels);
         self.running = Some(Running { renderer, lab, ctx, window });
         Ok(())

@@ -60,6 +60,8 @@ pub struct DemoOptions {
     pub labels: bool,
     /// Start with the lab panel shown (F1 switches).
     pub panel: bool,
+    /// Ordered dithering of the window's 8-bit codes instead of exact rounding.
+    pub dither: bool,
 }
 
 /// What a finished run reports.

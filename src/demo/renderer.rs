@@ -1,9 +1,10 @@
 //! Drawing into the window: two frames in flight, each with a fence, an acquire semaphore, a command buffer and a
 //! uniform slot; a render-finished semaphore per swapchain image (in [`Swapchain`]); the swapchain rebuilt on
 //! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time per view from timestamps read after the frame's fence (a mark
-//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart); the views copied
-//! out before the overlay when the error measurement asks; screenshots copied from the swapchain image itself,
-//! so they show exactly what the window shows.
+//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart). The views draw
+//! into a float image, and the encode pass writes its exactly rounded sRGB codes into the swapchain image (the
+//! codes a PNG of the same render holds); the views are copied out after it, before the overlay, when the error
+//! measurement asks; screenshots are copied from the swapchain image itself, so they show what the window shows.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -12,6 +13,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::image::Rgba8Image;
+use crate::render::encode::EncodePass;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
@@ -99,8 +101,13 @@ pub struct WindowRenderer {
     current: usize,
     timestamps: Option<TimestampPool>,
     depth: Option<Image>,
-    /// With MSAA: the multisampled colour image drawn into and resolved into the swapchain image.
+    /// The views' linear float image (RGBA32F), which the encode pass writes into the swapchain image.
+    linear: Option<Image>,
+    /// With MSAA: the multisampled float image drawn into and resolved into `linear`.
     multisampled: Option<Image>,
+    encode: EncodePass,
+    /// Ordered dithering instead of exact rounding in the encode pass.
+    dither: bool,
     samples: Samples,
     swapchain: Option<Swapchain>,
     wanted: vk::Extent2D,
@@ -138,7 +145,10 @@ impl WindowRenderer {
             current: 0,
             timestamps: TimestampPool::with_marks(ctx, FRAMES_IN_FLIGHT, MARKS)?,
             depth: None,
+            linear: None,
             multisampled: None,
+            encode: EncodePass::new(ctx)?,
+            dither: false,
             samples,
             swapchain: None,
             wanted: vk::Extent2D { width: size[0], height: size[1] },
@@ -163,6 +173,12 @@ impl WindowRenderer {
             renderer.frames.push(FrameSync { acquired, commands, capture: None });
         }
         Ok(renderer)
+    }
+
+    /// Dithers the window's 8-bit codes (ordered, 8 × 8 Bayer) instead of rounding them exactly, from the next draw.
+    pub fn set_dither(&mut self, dither: bool) {
+        self.dither = dither;
+        self.stale = true;
     }
 
     /// Notes a new window size (physical pixels); the swapchain follows on the next draw.
@@ -199,9 +215,9 @@ impl WindowRenderer {
         self.captured.take()
     }
 
-    /// How a view of `variant` is drawn into this window.
-    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace, format: vk::Format) -> DrawSettings {
-        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, format) }
+    /// How a view of `variant` is drawn into this window's float image.
+    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace) -> DrawSettings {
+        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, LINEAR_FORMAT) }
     }
 
     fn wait_idle(&self) {
@@ -216,8 +232,9 @@ impl WindowRenderer {
         let old = self.swapchain.take();
         let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
         drop(old);
-        self.samples.check(&self.ctx, swapchain.format).map_err(Error::Invalid)?;
+        self.samples.check(&self.ctx, LINEAR_FORMAT).map_err(Error::Invalid)?;
         self.depth = None;
+        self.linear = None;
         self.multisampled = None;
         self.depth = Some(Image::multisampled(
             &self.ctx,
@@ -228,11 +245,23 @@ impl WindowRenderer {
             vk::ImageAspectFlags::DEPTH,
             "window depth",
         )?);
+        let linear = Image::new(
+            &self.ctx,
+            swapchain.extent,
+            LINEAR_FORMAT,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            vk::ImageAspectFlags::COLOR,
+            "window views (linear)",
+        )?;
+        // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
+        unsafe { self.encode.set_source(linear.view) };
+        self.linear = Some(linear);
+        self.encode.prepare(swapchain.format, self.dither)?;
         if self.samples.is_multisampled() {
             self.multisampled = Some(Image::multisampled(
                 &self.ctx,
                 swapchain.extent,
-                swapchain.format,
+                LINEAR_FORMAT,
                 self.samples.vk(),
                 vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
                 vk::ImageAspectFlags::COLOR,
@@ -243,7 +272,7 @@ impl WindowRenderer {
             self.stats.rebuilds += 1;
         }
         let before = self.pass.pipeline_count();
-        self.pass.prepare_all(scene, swapchain.format, self.samples)?;
+        self.pass.prepare_all(scene, LINEAR_FORMAT, self.samples)?;
         self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
         self.swapchain = Some(swapchain);
         self.stale = false;
@@ -322,7 +351,7 @@ impl WindowRenderer {
                     offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                     extent: vk::Extent2D { width: rect[2], height: rect[3] },
                 };
-                (self.settings(view.variant, view.terms, request.space, format), area)
+                (self.settings(view.variant, view.terms, request.space), area)
             })
             .collect();
         for (settings, _) in &draws {
@@ -347,13 +376,22 @@ impl WindowRenderer {
             Some(generation) if swapchain.copyable => Some((pixels_buffer("views for measuring")?, generation)),
             _ => None,
         };
+        let (depth, linear) = (self.depth.as_ref(), self.linear.as_ref());
+        let (depth, linear) = (depth.expect("made with the swapchain"), linear.expect("made with the swapchain"));
+        let views = Attachments {
+            color: linear.raw,
+            color_view: linear.view,
+            depth: depth.raw,
+            depth_view: depth.view,
+            multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
+            extent,
+        };
+        // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
         let attachments = Attachments {
             color: swapchain.images[index as usize],
             color_view: swapchain.views[index as usize],
-            depth: self.depth.as_ref().expect("made with the swapchain").raw,
-            depth_view: self.depth.as_ref().expect("made with the swapchain").view,
-            multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
-            extent,
+            multisampled: None,
+            ..views
         };
         let rec = self.frames[slot].commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
@@ -364,7 +402,7 @@ impl WindowRenderer {
             scene,
             gpu: &self.gpu,
             slot,
-            attachments: &attachments,
+            attachments: &views,
             clear: scene.background.extend(1.0).to_array(),
             readback: readback.as_ref().map(|b| b.raw),
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
@@ -389,6 +427,7 @@ impl WindowRenderer {
             }
         }
         scope::end_rendering(&device, &rec);
+        self.encode.record(&rec, linear.raw, &attachments, format, self.dither);
         if let Some((buffer, _)) = &capture {
             scope::copy_between(&device, &rec, &attachments, buffer.raw);
         }
@@ -430,6 +469,9 @@ impl WindowRenderer {
         Ok(Drawn::Frame)
     }
 }
+
+/// The format the views draw into: linear floats, encoded into the swapchain image by the encode pass.
+const LINEAR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
 /// The RGBA8 image in a finished readback of a swapchain image.
 fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format) -> Result<Rgba8Image> {

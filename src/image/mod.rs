@@ -6,7 +6,9 @@ mod files;
 mod srgb;
 
 pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE};
-pub use srgb::{encode_linear, encode_srgb, linear_to_srgb, srgb_thresholds, srgb_to_linear};
+pub use srgb::{
+    bayer8, encode_linear, encode_srgb, encode_srgb_dithered, linear_to_srgb, srgb_thresholds, srgb_to_linear,
+};
 
 use std::path::Path;
 
@@ -38,6 +40,23 @@ impl FloatImage {
         let first = self.pixels.iter().position(|p| bad(&p))?;
         let count = self.pixels[first..].iter().filter(bad).count();
         Some((count, (first as u32 % self.width, first as u32 / self.width)))
+    }
+
+    /// The 8-bit sRGB encoding with ordered dithering ([`encode_srgb_dithered`]; alpha rounded): no banding in
+    /// smooth gradients, at the cost of codes that are no longer each pixel's nearest.
+    pub fn to_srgb8_dithered(&self) -> Rgba8Image {
+        let width = self.width.max(1);
+        let pixels = self
+            .pixels
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| {
+                let (x, y) = (i as u32 % width, i as u32 / width);
+                let code = |c: f32| encode_srgb_dithered(c, x, y);
+                [code(p[0]), code(p[1]), code(p[2]), encode_linear(p[3])]
+            })
+            .collect();
+        Rgba8Image { width: self.width, height: self.height, pixels }
     }
 
     /// The exactly rounded 8-bit sRGB encoding (colour clamped to [0, 1], NaN as 0; alpha stored linearly):

@@ -1,8 +1,7 @@
 //! The sRGB transfer function (IEC 61966-2-1) both ways, and the exactly rounded 8-bit encoding.
 //!
-//! A driver's sRGB attachment encodes with its own approximation (lavapipe's differs from exact rounding by one
-//! code in ~14 % of pixels), so shadelab never lets a driver encode: every 8-bit image is [`encode_srgb`] of the float
-//! image. The encoding is a count of thresholds, found once in f64: code k + 1 starts at the smallest f32 whose
+//! A driver's sRGB attachment encodes with its own approximation (lavapipe's lands one code off exact rounding in
+//! many pixels), so shadelab never lets a driver encode: every 8-bit image is [`encode_srgb`] of the float image. The encoding is a count of thresholds, found once in f64: code k + 1 starts at the smallest f32 whose
 //! exact sRGB value is at least (k + ½) / 255. Comparisons are exact in IEEE arithmetic, so the same table gives the
 //! same codes on any CPU and in any shader.
 
@@ -50,9 +49,67 @@ pub fn srgb_thresholds() -> &'static [f32; 255] {
     })
 }
 
-/// The correctly rounded 8-bit sRGB code of a linear value (clamped to [0, 1]; NaN gives 0).
+/// How many f32 bit prefixes (the top 16 bits) values in (0, 1) have.
+const BUCKETS: usize = (0x3F80_0000 >> 16) as usize;
+
+/// For each top-16-bit prefix of a value in (0, 1), the code of its smallest value: a start from which at most
+/// two thresholds remain to compare (a prefix spans 2^-7 of relative range, under one code of the encoding).
+fn bucket_codes() -> &'static [u8; BUCKETS] {
+    static TABLE: OnceLock<Box<[u8; BUCKETS]>> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let thresholds = srgb_thresholds();
+        let codes: Vec<u8> = (0..BUCKETS as u32)
+            .map(|b| {
+                let start = f32::from_bits(b << 16);
+                thresholds.partition_point(|&t| start >= t) as u8
+            })
+            .collect();
+        codes.into_boxed_slice().try_into().expect("BUCKETS entries")
+    })
+}
+
+/// The correctly rounded 8-bit sRGB code of a linear value (clamped to [0, 1]; NaN gives 0): the number of
+/// [`srgb_thresholds`] at or below it.
 pub fn encode_srgb(c: f32) -> u8 {
-    srgb_thresholds().partition_point(|&t| c >= t) as u8
+    if c.is_nan() || c <= 0.0 {
+        return 0;
+    }
+    if c >= 1.0 {
+        return 255;
+    }
+    let thresholds = srgb_thresholds();
+    let mut code = usize::from(bucket_codes()[(c.to_bits() >> 16) as usize]);
+    while code < 255 && c >= thresholds[code] {
+        code += 1;
+    }
+    code as u8
+}
+
+/// The ordered-dither offset of pixel (x, y): the 8 × 8 Bayer matrix's entry, as (entry + ½) / 64 in (0, 1).
+pub fn bayer8(x: u32, y: u32) -> f64 {
+    // Built by the recursion M(2n) = [[4M, 4M + 2], [4M + 3, 4M + 1]], one bit of x and y per level.
+    let mut entry = 0u32;
+    for level in 0..3 {
+        let (bx, by) = ((x >> level) & 1, (y >> level) & 1);
+        let quadrant = match (by, bx) {
+            (0, 0) => 0,
+            (0, 1) => 2,
+            (1, 0) => 3,
+            _ => 1,
+        };
+        entry += quadrant << (2 * (2 - level));
+    }
+    (f64::from(entry) + 0.5) / 64.0
+}
+
+/// The 8-bit sRGB code of a linear value with ordered dithering at pixel (x, y): ⌊255 · sRGB(c) + offset⌋.
+/// An offset of ½ everywhere would be [`encode_srgb`]; the Bayer offsets keep a region's mean code at
+/// 255 · sRGB(c) (to 1/64) and turn banding in smooth gradients into a fine, even pattern.
+pub fn encode_srgb_dithered(c: f32, x: u32, y: u32) -> u8 {
+    if c.is_nan() || c <= 0.0 {
+        return 0;
+    }
+    (255.0 * encode_f64(f64::from(c).min(1.0)) + bayer8(x, y)).floor().min(255.0) as u8
 }
 
 /// An alpha (or any linear [0, 1] quantity stored without the transfer function) as a byte, correctly rounded.
@@ -91,6 +148,15 @@ mod tests {
     }
 
     #[test]
+    fn the_fast_path_counts_the_thresholds() {
+        let table = srgb_thresholds();
+        for bits in (0..=1.0f32.to_bits()).step_by(4099) {
+            let c = f32::from_bits(bits);
+            assert_eq!(usize::from(encode_srgb(c)), table.partition_point(|&t| c >= t), "{c:e}");
+        }
+    }
+
+    #[test]
     fn out_of_range_and_non_finite_values_clamp() {
         for (c, code) in
             [(-0.0, 0), (-1.0, 0), (f32::NAN, 0), (f32::NEG_INFINITY, 0), (1.0, 255), (7.5, 255), (f32::INFINITY, 255)]
@@ -98,6 +164,24 @@ mod tests {
             assert_eq!(encode_srgb(c), code, "{c}");
         }
         assert_eq!([encode_linear(0.5), encode_linear(f32::NAN), encode_linear(2.0)], [128, 0, 255]);
+    }
+
+    #[test]
+    fn the_bayer_offsets_are_64_distinct_levels_and_dithering_keeps_the_mean() {
+        let mut entries: Vec<u32> = (0..64).map(|i| (bayer8(i % 8, i / 8) * 64.0 - 0.5) as u32).collect();
+        entries.sort_unstable();
+        assert_eq!(entries, (0..64).collect::<Vec<_>>());
+        // Neighbours differ by at least 16 levels in 2 × 2 (the matrix spreads its levels evenly).
+        assert_eq!(
+            (bayer8(0, 0), bayer8(1, 0), bayer8(0, 1), bayer8(1, 1)),
+            (0.5 / 64.0, 32.5 / 64.0, 48.5 / 64.0, 16.5 / 64.0)
+        );
+        for c in [0.001f32, 0.02, 0.18, 0.5, 0.73, 0.999] {
+            let mean = (0..64).map(|i| f64::from(encode_srgb_dithered(c, i % 8, i / 8))).sum::<f64>() / 64.0;
+            let exact = 255.0 * encode_f64(f64::from(c));
+            assert!((mean - exact).abs() <= 1.0 / 64.0 + 1e-9, "{c}: mean code {mean} vs {exact}");
+        }
+        assert_eq!([encode_srgb_dithered(f32::NAN, 3, 3), encode_srgb_dithered(2.0, 7, 7)], [0, 255]);
     }
 
     #[test]

@@ -59,7 +59,11 @@ impl PipelineKey {
             Build::Floor => (Varyings::NONE, Varyings::NONE),
             Build::Spec | Build::Separate => {
                 let (v, r) = (self.variant.interpolation.value(), self.variant.reflection.value());
-                let fragment = Varyings::fragment(v, r, self.output.value(), self.textured);
+                let mut fragment = Varyings::fragment(v, r, self.output.value(), self.textured);
+                // The benchmark's separate modules exist for one set a variant; they are timed perspective-correct.
+                if self.build == Build::Spec && self.space == InterpSpace::Screen && self.samples.is_multisampled() {
+                    fragment = fragment.screen_multisampled();
+                }
                 (fragment, fragment.vertex(r))
             }
         }

@@ -1,5 +1,6 @@
 //! The renderer: GPU data layouts, the uploaded scene and the forward pass.
 
+pub mod encode;
 pub mod forward;
 mod frame;
 pub mod gpu;

@@ -30,12 +30,17 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 }
 
 /// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
-/// The source stages order this after any earlier submission's use of the same images.
+/// The source stages order this after any earlier submission's use of the same images (drawn into, copied, or
+/// read by the window's encode pass).
 pub fn begin(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, clear: [f32; 4]) {
     let cmd = rec.raw();
     let color_barrier = |image| {
         barrier(image, vk::ImageAspectFlags::COLOR)
-            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
+            .src_stage_mask(
+                vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT
+                    | vk::PipelineStageFlags2::COPY
+                    | vk::PipelineStageFlags2::FRAGMENT_SHADER,
+            )
             .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
             .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
             .old_layout(vk::ImageLayout::UNDEFINED)

@@ -57,7 +57,13 @@ impl Varyings {
     /// `LIT` and `FLAT` in two parts, i_amb + Σ i_diff and Σ i_spec, so that a texture modulates the first.
     /// Untextured, the one colour is the lecture's: C = α C3 + (1 − α) C2 …, with C the vertex's i_tot.
     pub const SPLIT: Self = Self(64);
-    /// Everything: the uber shader, which picks the variant at run time.
+    /// Screen space under MSAA: the clip w, read at the centroid, by which the fragment stage divides the inputs
+    /// it reads at the centroid (gl_FragCoord.w is the pixel centre's).
+    pub const SCREEN_W: Self = Self(128);
+    /// The inputs the fragment stage reads at the centroid of the covered samples, so that MSAA never
+    /// extrapolates them past the triangle's values (forward.frag): Gouraud's colours.
+    pub const CENTROID: Self = Self::LIT;
+    /// Everything but [`Self::SCREEN_W`]: the uber shader, which picks the variant at run time.
     pub const ALL: Self = Self(127);
 
     /// Whether every bit of `other` is in the set.
@@ -105,6 +111,12 @@ impl Varyings {
         set
     }
 
+    /// The set a pipeline in screen space with MSAA takes instead of `self`: with [`Self::SCREEN_W`] where it
+    /// reads an input at the centroid (Gouraud's colours; nothing of flat's or Phong interpolation's).
+    pub const fn screen_multisampled(self) -> Self {
+        if self.0 & Self::CENTROID.0 != 0 { self.with(Self::SCREEN_W) } else { self }
+    }
+
     /// Every set a pipeline's fragment, vertex and geometry stage can take (the geometry stage, flat's only, is
     /// keyed by its fragment set), sorted, without repeats: what build.rs compiles.
     pub fn every_set() -> EverySet {
@@ -114,10 +126,12 @@ impl Varyings {
                 for output in 0..VALUE_COUNTS[2] {
                     for textured in [false, true] {
                         let set = Self::fragment(interpolation, reflection, output, textured);
-                        all.fragment.push(set);
-                        all.vertex.push(set.vertex(reflection));
-                        if interpolation == INTERP_FLAT {
-                            all.geometry.push(set);
+                        for set in [set, set.screen_multisampled()] {
+                            all.fragment.push(set);
+                            all.vertex.push(set.vertex(reflection));
+                            if interpolation == INTERP_FLAT {
+                                all.geometry.push(set);
+                            }
                         }
                     }
                 }
@@ -167,6 +181,7 @@ mod tests {
         assert_eq!(define("VARY_FLAT"), Varyings::FLAT.0);
         assert_eq!(define("VARY_TANGENT_ATTRIBUTE"), Varyings::TANGENT_ATTRIBUTE.0);
         assert_eq!(define("VARY_SPLIT"), Varyings::SPLIT.0);
+        assert_eq!(define("VARY_SCREEN_W"), Varyings::SCREEN_W.0);
         assert_eq!(define("VARYINGS"), Varyings::ALL.0, "a module without VARYINGS declares everything");
     }
 
@@ -196,6 +211,11 @@ mod tests {
         assert_eq!(fragment(Flat, Reflection::Lambert, Output::Tangent, false), Varyings::TANGENT);
         assert_eq!(fragment(Gouraud, Reflection::Lambert, Output::Texture, false), Varyings::UV);
         assert_eq!(fragment(Phong, Reflection::Lambert, Output::Primitive, true), Varyings::NONE);
+        // Screen space under MSAA adds the centroid's w where an input is read at the centroid.
+        let screen = |i, r, t| shade(i, r, t).screen_multisampled();
+        assert_eq!(screen(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv).with(Varyings::SCREEN_W));
+        assert_eq!(screen(Phong, Reflection::Phong, false), Varyings::SURFACE, "nothing at the centroid");
+        assert_eq!(screen(Flat, Reflection::Phong, true), Varyings::FLAT.with(split_uv), "nothing at the centroid");
     }
 
     #[test]
@@ -206,15 +226,20 @@ mod tests {
             for &r in Reflection::ALL {
                 for &o in Output::ALL {
                     for textured in [false, true] {
-                        let set = fragment(i, r, o, textured);
-                        assert!(o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set), "{i}/{r} {o}: {set:?}");
-                        assert!(has(spirv::FORWARD_VERT_SETS, set.vertex(r.value())), "{i}/{r} {o}: {set:?}");
-                        assert!(i != Interpolation::Flat || has(spirv::FLAT_GEOM_SETS, set), "{i}/{r} {o}: {set:?}");
+                        let plain = fragment(i, r, o, textured);
+                        for set in [plain, plain.screen_multisampled()] {
+                            let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
+                            assert!(frag, "{i}/{r} {o}: {set:?}");
+                            assert!(has(spirv::FORWARD_VERT_SETS, set.vertex(r.value())), "{i}/{r} {o}: {set:?}");
+                            let geom = i != Interpolation::Flat || has(spirv::FLAT_GEOM_SETS, set);
+                            assert!(geom, "{i}/{r} {o}: {set:?}");
+                        }
                     }
                 }
             }
         }
         let sets = Varyings::every_set();
-        assert!(sets.fragment.len() <= 12 && sets.vertex.len() <= 12 && sets.geometry.len() <= 6, "{sets:?}");
+        // 11 fragment and 12 vertex sets, and the screen-space MSAA copies of Gouraud's.
+        assert!(sets.fragment.len() <= 13 && sets.vertex.len() <= 15 && sets.geometry.len() <= 6, "{sets:?}");
     }
 }

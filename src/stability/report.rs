@@ -66,7 +66,9 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
     let cases = cases::cases(quick);
     let surfaces: usize = highlight::surfaces(quick).iter().map(|(_, _, t)| t.len() * 3).sum();
     let crawl_steps = highlight::crawl_tessellations(quick).len() * 3 * highlight::CRAWL_MODELS.len();
-    let total = cases.len() * sweep::IMAGES_PER_CASE + surfaces + crawl_steps;
+    // The float target at 1 sample and, where the device offers it, 4: MSAA reads inputs off the pixel centre.
+    let samples = crate::render::sample_sweep(&ctx, crate::capture::TARGET_FORMAT, None).map_err(anyhow::Error::msg)?;
+    let total = cases.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * samples.len() + surfaces + crawl_steps;
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));
     let sizes = if quick {
@@ -75,7 +77,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
         [(96, 72), (320, 240), (160, 120), (480, 360)]
     };
     bar.set_message("numeric sweep");
-    let sweep = sweep::run(&ctx, &cases, sizes[0], || bar.inc(1))?;
+    let sweep = sweep::run(&ctx, &cases, sizes[0], &samples, || bar.inc(1))?;
     bar.set_message("highlight peaks");
     let peaks = highlight::peaks(&ctx, quick, sizes[1], || bar.inc(1))?;
     bar.set_message("highlight crawl");
@@ -175,12 +177,17 @@ impl Stability {
     pub fn findings(&self) -> Vec<String> {
         let mut out = Vec::new();
         let faults: Vec<&SweepResult> = self.sweep.iter().filter(|r| !r.clean()).collect();
-        let cases = self.sweep.len() / sweep::IMAGES_PER_CASE;
+        let mut counts: Vec<u32> = self.sweep.iter().map(|r| r.samples).collect();
+        counts.sort_unstable();
+        counts.dedup();
+        let cases = self.sweep.len() / (sweep::IMAGES_PER_CASE_AND_SAMPLES * counts.len().max(1));
+        let counts: Vec<String> = counts.iter().map(ToString::to_string).collect();
         out.push(if faults.is_empty() {
             format!(
-                "**Numeric sweep:** {cases} hostile inputs × 15 variants × both interpolation spaces: no non-finite \
-                 pixel, no negative value, no \
-                 value above what the equation allows. The guards hold."
+                "**Numeric sweep:** {cases} hostile inputs × 15 variants × both interpolation spaces, at {} \
+                 per pixel: no non-finite pixel, no negative value, no value above what the equation allows. The \
+                 guards hold, and MSAA extrapolates no input past its triangle.",
+                if counts == ["1"] { "1 sample".to_string() } else { format!("{} samples", counts.join(" and ")) }
             )
         } else {
             format!("**Numeric sweep:** {} of {} images have faults (table below).", faults.len(), self.sweep.len())
@@ -251,7 +258,8 @@ impl Stability {
     fn sweep_section(&self, dir: &Path, doc: &mut Document) -> anyhow::Result<Vec<PathBuf>> {
         doc.heading(2, "Numeric sweep");
         doc.paragraph(
-            "Every variant renders every case into the RGBA32F target. A fault is a pixel with a NaN or infinite \
+            "Every variant renders every case into the RGBA32F target, in both interpolation spaces, at one sample \
+             per pixel and with 4× MSAA where the device offers it. A fault is a pixel with a NaN or infinite \
              channel, a negative channel, or a channel above the largest value the equation can give for that scene \
              (S_amb m_amb + Σ (S_diff m_diff + S_spec m_spec × the model's largest factor under the shader's guards; \
              `src/stability/sweep.rs`). The last column is the largest value any variant wrote ÷ that bound.",
@@ -261,6 +269,7 @@ impl Stability {
             "group",
             "case",
             "variant",
+            "samples",
             "pixels",
             "non_finite",
             "negative",
@@ -291,6 +300,7 @@ impl Stability {
                     r.group,
                     &r.case,
                     &r.variant,
+                    &r.samples.to_string(),
                     &r.pixels.to_string(),
                     &r.non_finite.to_string(),
                     &r.negative.to_string(),

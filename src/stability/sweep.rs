@@ -1,11 +1,13 @@
-//! The numeric sweep: every variant renders every hostile case ([`cases`]) into the float target, and each
-//! image is searched for non-finite pixels, negative values and values above the largest the equation can give
-//! for that scene (from the models' largest factors under the shader's guards).
+//! The numeric sweep: every variant renders every hostile case ([`cases`]) into the float target, in both
+//! interpolation spaces, at one sample per pixel and under MSAA (where an input read outside its triangle would
+//! be extrapolated), and each image is searched for non-finite pixels, negative values and values above the
+//! largest the equation can give for that scene (from the models' largest factors under the shader's guards).
 
 use std::f64::consts::PI;
 
 use super::cases::Case;
 use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::render::Samples;
 use crate::scene::{Material, Scene};
 use crate::shading::oracle::{MIN_COSINE, MIN_ISOTROPY, MIN_ROUGHNESS, beckmann};
 use crate::shading::{InterpSpace, Reflection, Variant};
@@ -60,8 +62,10 @@ pub struct SweepResult {
     pub group: &'static str,
     /// The case.
     pub case: String,
-    /// `interpolation/reflection`.
+    /// `interpolation/reflection`, and the space when it is the screen.
     pub variant: String,
+    /// Samples per pixel.
+    pub samples: u32,
     /// Pixels in the image.
     pub pixels: usize,
     /// Pixels with a NaN or infinite channel.
@@ -83,14 +87,16 @@ impl SweepResult {
     }
 }
 
-/// How many images the sweep renders per case: every variant in both interpolation spaces.
-pub const IMAGES_PER_CASE: usize = 30;
+/// How many images the sweep renders per case and sample count: every variant in both interpolation spaces.
+pub const IMAGES_PER_CASE_AND_SAMPLES: usize = 30;
 
-/// Renders every case with every variant, in both interpolation spaces, at `size` and counts the faults.
+/// Renders every case with every variant, in both interpolation spaces and at each of `samples`, at `size`
+/// and counts the faults.
 pub fn run(
     ctx: &std::sync::Arc<Context>,
     cases: &[Case],
     size: (u32, u32),
+    samples: &[Samples],
     mut progress: impl FnMut(),
 ) -> anyhow::Result<Vec<SweepResult>> {
     let mut results = Vec::new();
@@ -102,8 +108,12 @@ pub fn run(
         }
         let r = renderer.as_mut().expect("set above");
         // Both interpolation spaces: screen space multiplies every varying by w and then by 1/w, a path of its own.
-        for (variant, space) in Variant::all().flat_map(|v| InterpSpace::ALL.iter().map(move |&s| (v, s))) {
-            let image = r.render_float(&RenderRequest { space, ..RenderRequest::new(variant, size.0, size.1) })?;
+        let configs = samples
+            .iter()
+            .flat_map(|&n| Variant::all().flat_map(move |v| InterpSpace::ALL.iter().map(move |&space| (v, space, n))));
+        for (variant, space, samples) in configs {
+            let request = RenderRequest { space, samples, ..RenderRequest::new(variant, size.0, size.1) };
+            let image = r.render_float(&request)?;
             let bound = largest_value(&case.scene, variant);
             let limit = bound * (1.0 + 1e-4) + 1e-6;
             let mut result = SweepResult {
@@ -113,6 +123,7 @@ pub fn run(
                     InterpSpace::Perspective => variant.to_string(),
                     InterpSpace::Screen => format!("{variant} (screen space)"),
                 },
+                samples: samples.count(),
                 pixels: image.pixels.len(),
                 non_finite: 0,
                 negative: 0,

@@ -100,18 +100,28 @@ impl Swapchain {
                     .ctx("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
             )
         };
-        let format = formats
-            .iter()
-            .find(|f| {
-                matches!(f.format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB)
-                    && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR
-            })
-            .or(formats.first())
-            .copied()
+        // An sRGB format first: the UI overlay blends in linear light there and its colours are exact. The encode
+        // pass writes each code's linear value, which the driver's encoder maps back to the code (render/encode.rs);
+        // a UNORM image, next, stores the codes as written (the overlay then approximates sRGB by gamma 2.2).
+        let offered = |wanted: &[vk::Format]| {
+            formats
+                .iter()
+                .find(|f| wanted.contains(&f.format) && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR)
+                .copied()
+        };
+        let format = offered(&[vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB])
+            .or_else(|| offered(&[vk::Format::B8G8R8A8_UNORM, vk::Format::R8G8B8A8_UNORM]))
+            .or(formats.first().copied())
             .ok_or_else(|| Error::Invalid("the surface offers no formats".into()))?;
-        if !matches!(format.format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB) {
+        if !matches!(
+            format.format,
+            vk::Format::B8G8R8A8_UNORM
+                | vk::Format::R8G8B8A8_UNORM
+                | vk::Format::B8G8R8A8_SRGB
+                | vk::Format::R8G8B8A8_SRGB
+        ) {
             log::warn!(
-                "the surface has no sRGB format; using {:?}, so colours will look darker than in PNGs",
+                "the surface has no 8-bit RGBA format; using {:?}, so the window may not show the exact codes PNGs hold",
                 format.format
             );
         }

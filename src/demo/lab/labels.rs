@@ -53,7 +53,7 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                 lines.push(format!("{} · {} spp", tessellation(input), input.samples));
                 let gpu = lab.label_ms(i).map_or("GPU n/a".into(), |ms| format!("GPU {ms:.2} ms"));
                 let flip = match current.and_then(|m| m.2.get(i)).and_then(Option::as_ref) {
-                    Some(e) => format!("FLIP {:.4}", e.flip),
+                    Some(e) => format!("FLIP {:.4} (8-bit)", e.flip),
                     None => "FLIP …".into(),
                 };
                 lines.push(format!("{gpu} · {flip}"));
