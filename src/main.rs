@@ -498,7 +498,7 @@ fn auto(args: AutoArgs, device: DeviceSelector, validation: Option<OnOff>) -> an
         print!("{}", plan.table());
     }
     if let Some(path) = written {
-        eprintln!("wrote {}", path.display());
+        eprintln!("wrote {} and {}", path.display(), path.with_extension("md").display());
     }
     if messages > 0 {
         anyhow::bail!("the validation layer reported {messages} messages (see the log above)");

@@ -188,7 +188,7 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
     let _one_at_a_time = timing();
     let o = shadelab(&dir, &["chart", "--quick", "--out", "out"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    for f in ["chart.json", "chart.csv", "chart.svg", "chart.png", "triangles.svg", "triangles.png"] {
+    for f in ["chart.json", "chart.csv", "summary.md", "chart.svg", "chart.png", "triangles.svg", "triangles.png"] {
         let meta = std::fs::metadata(dir.join("out").join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(meta.len() > 100, "{f} is nearly empty");
     }

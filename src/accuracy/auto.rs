@@ -609,6 +609,47 @@ impl Plan {
         out
     }
 
+    /// The plan as Markdown, the file written beside the plan (`PLAN.md`), which the README includes as it is.
+    pub fn markdown(&self) -> String {
+        let mut out = format!(
+            "`shadelab auto`, {} ≤ {} per object ({:?} weight), measured {}, revision {}:\n\n",
+            self.metric,
+            self.tolerance,
+            self.weight,
+            self.measure.describe(),
+            env!("SHADELAB_GIT_REVISION")
+        );
+        out += &format!(
+            "| object | chosen | tessellation | GPU ms alone | {} | 8-bit floor |\n|---|---|---|---|---|---|\n",
+            self.metric
+        );
+        for c in &self.choices {
+            let tess = c.tessellation.map_or("–".into(), |t| t.to_string());
+            let met = if c.within_tolerance { "" } else { " (tolerance not met)" };
+            out += &format!(
+                "| {} | {}{met} | {tess} | {:.2} | {:.4} | {:.4} |\n",
+                c.name, c.variant, c.gpu_ms, c.error, c.floor
+            );
+        }
+        out += &format!(
+            "\nThe whole scene takes **{:.2} ms** at {}× under the plan against **{:.2} ms** for the most expensive \
+             choice (every object at Phong interpolation of its model, the finest tessellation, {}×): {:.3}×, at a \
+             whole-image {} of {:.4} against {:.4}.\n",
+            self.plan_ms,
+            self.samples,
+            self.baseline_ms,
+            self.baseline_samples,
+            self.plan_ms / self.baseline_ms,
+            self.metric,
+            self.plan_error.get(self.metric),
+            self.baseline_error.get(self.metric)
+        );
+        for w in &self.warnings {
+            out += &format!("\nWarning: {w}\n");
+        }
+        out
+    }
+
     /// The scene file `text` with each `[[object]]` given its chosen `interp`, `reflect` and `tessellation`;
     /// relative paths inside are rewritten against `dir` (the scene file's folder) so the plan works anywhere.
     pub fn apply_to_scene_file(&self, text: &str, dir: &std::path::Path) -> anyhow::Result<String> {

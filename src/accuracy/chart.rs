@@ -92,8 +92,12 @@ pub struct Floor {
 /// The whole chart.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ChartReport {
-    /// `shadelab-chart/3` (2 added `samples`, 3 `measure` and `floors`).
+    /// `shadelab-chart/3` (2 added `samples`, 3 `measure`, `floors`, `revision` and `seconds`).
     pub schema: &'static str,
+    /// The git revision shadelab was built from.
+    pub revision: String,
+    /// How long the sweep took, seconds.
+    pub seconds: f64,
     /// The scene's name.
     pub scene: String,
     /// The device.
@@ -133,6 +137,7 @@ pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec
 
 /// Runs the sweep.
 pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
+    let start = std::time::Instant::now();
     let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let messages = ctx.message_counts();
     let format = crate::capture::TARGET_FORMAT;
@@ -187,6 +192,8 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     let model_error = model_error(&options.scene, options.size, options.samples_per_side, &references)?;
     let report = ChartReport {
         schema: "shadelab-chart/3",
+        revision: env!("SHADELAB_GIT_REVISION").into(),
+        seconds: start.elapsed().as_secs_f64(),
         scene: options.scene.name.clone(),
         device: ctx.info.name.clone(),
         driver: ctx.info.driver.clone(),
@@ -322,9 +329,58 @@ impl ChartReport {
         out
     }
 
-    /// Writes chart.json, chart.csv, chart.svg/png (error vs time) and triangles.svg/png (error vs triangles).
+    /// The run, the frontier, the floors and the model error as Markdown: `summary.md`, which the README
+    /// includes as it is (a test holds the two together).
+    pub fn markdown(&self) -> String {
+        let mut out = format!(
+            "`shadelab chart` on the {} scene, {} × {}, {} on {}, revision {}, {} configurations in {:.0} s; \
+             errors measured {} against the {}-sample reference of each model.\n\n",
+            self.scene,
+            self.size.0,
+            self.size.1,
+            self.device,
+            self.driver,
+            self.revision,
+            self.points.len(),
+            self.seconds,
+            self.measure.describe(),
+            self.reference_samples
+        );
+        out += "The Pareto frontier (no configuration is both faster and more accurate):\n\n";
+        out +=
+            "| variant | tessellation | triangles | samples | GPU ms | FLIP | RMSE |\n|---|---|---|---|---|---|---|\n";
+        let mut frontier: Vec<&ChartPoint> = self.points.iter().filter(|p| p.frontier).collect();
+        frontier.sort_by(|a, b| a.gpu_ms.total_cmp(&b.gpu_ms));
+        for p in frontier {
+            out += &format!(
+                "| {} | {} | {} | {} | {:.2} | {:.4} | {:.4} |\n",
+                p.variant, p.tessellation, p.triangles, p.samples, p.gpu_ms, p.error.flip, p.error.rmse
+            );
+        }
+        out += "\nThe 8-bit floor of each reference (its float values against their own exact 8-bit encoding):\n\n";
+        out += "| reference | RMSE | FLIP |\n|---|---|---|\n";
+        for f in &self.floors {
+            out += &format!("| {} | {:.5} | {:.4} |\n", f.reflection, f.floor.rmse, f.floor.flip);
+        }
+        out += "\nEach cheaper model against Cook-Torrance, both exact (float), with the scene's materials and with \
+                parameters matched to Cook-Torrance's:\n\n";
+        out += "| model | FLIP as written | FLIP matched | RMSE as written | RMSE matched |\n|---|---|---|---|---|\n";
+        for m in &self.model_error {
+            out += &format!(
+                "| {} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
+                m.reflection, m.unmatched.flip, m.matched.flip, m.unmatched.rmse, m.matched.rmse
+            );
+        }
+        out
+    }
+
+    /// Writes chart.json, chart.csv, summary.md, chart.svg/png (error vs time) and triangles.svg/png (error vs
+    /// triangles).
     pub fn write(&self, dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let summary = dir.join("summary.md");
+        crate::util::write_atomic(&summary, self.markdown().as_bytes())
+            .with_context(|| format!("cannot write {}", summary.display()))?;
         let json = dir.join("chart.json");
         crate::util::write_atomic(&json, (serde_json::to_string_pretty(self)? + "\n").as_bytes())
             .with_context(|| format!("cannot write {}", json.display()))?;
@@ -358,7 +414,7 @@ impl ChartReport {
             y_label: &y_label,
             points: &time_points,
         };
-        let mut written = vec![json, csv];
+        let mut written = vec![json, csv, summary];
         written.extend(plot::write(&spec, &dir.join("chart"), (1200, 800))?);
         let mut triangle_points = plot_points(&|p| p.triangles as f64);
         triangle_points.iter_mut().for_each(|p| p.frontier = false);

@@ -302,6 +302,7 @@ pub fn auto(r: AutoRequest<'_>) -> anyhow::Result<(crate::accuracy::auto::Plan, 
             bail!("--out {} must end in .toml (the plan is a scene file)", out.display());
         }
         check_writable(out)?;
+        check_writable(&out.with_extension("md"))?;
     }
     let (path, text) = Scene::source(r.scene)?;
     let scene = Scene::open(r.scene)?;
@@ -326,6 +327,9 @@ pub fn auto(r: AutoRequest<'_>) -> anyhow::Result<(crate::accuracy::auto::Plan, 
             let file = plan.apply_to_scene_file(&text, &dir)?;
             crate::util::write_atomic(out, file.as_bytes())
                 .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", out.display()))?;
+            let report = out.with_extension("md");
+            crate::util::write_atomic(&report, plan.markdown().as_bytes())
+                .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", report.display()))?;
             Some(out.clone())
         }
         None => None,

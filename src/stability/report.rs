@@ -151,6 +151,10 @@ impl Stability {
         ));
         doc.heading(2, "What fails where");
         doc.list(self.findings());
+        // The findings alone, which the README includes as they are.
+        let mut findings = Document::default();
+        findings.list(self.findings());
+        written.push(write(&dir.join("findings.md"), findings.markdown().as_bytes())?);
         written.extend(self.sweep_section(dir, &mut doc)?);
         written.extend(self.highlight_section(dir, &mut doc)?);
         written.extend(self.crawl_section(dir, &mut doc)?);

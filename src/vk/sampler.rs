@@ -18,32 +18,33 @@ impl Sampler {
     /// Trilinear filtering with repeat addressing over every mip level, no anisotropy (so CPU references can
     /// reproduce the filter).
     pub fn trilinear_repeat(ctx: &Arc<Context>, name: &str) -> Result<Self> {
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .address_mode_u(vk::SamplerAddressMode::REPEAT)
-            .address_mode_v(vk::SamplerAddressMode::REPEAT)
-            .address_mode_w(vk::SamplerAddressMode::REPEAT)
-            .max_lod(vk::LOD_CLAMP_NONE);
-        // SAFETY: the device is valid; the sampler is destroyed in Drop.
-        let raw = unsafe { ctx.device.create_sampler(&info, None) }.ctx("vkCreateSampler")?;
-        ctx.name(raw, name);
-        Ok(Self { ctx: ctx.clone(), raw })
+        let lod = vk::LOD_CLAMP_NONE;
+        Self::new(ctx, vk::Filter::LINEAR, vk::SamplerMipmapMode::LINEAR, vk::SamplerAddressMode::REPEAT, lod, name)
     }
-}
 
-impl Sampler {
     /// Nearest texel, clamped, one level: for reading an image texel by texel (`texelFetch` ignores the filter,
     /// but a combined image sampler needs one).
     pub fn nearest_clamp(ctx: &Arc<Context>, name: &str) -> Result<Self> {
+        let (mipmap, address) = (vk::SamplerMipmapMode::NEAREST, vk::SamplerAddressMode::CLAMP_TO_EDGE);
+        Self::new(ctx, vk::Filter::NEAREST, mipmap, address, 0.0, name)
+    }
+
+    fn new(
+        ctx: &Arc<Context>,
+        filter: vk::Filter,
+        mipmap: vk::SamplerMipmapMode,
+        address: vk::SamplerAddressMode,
+        max_lod: f32,
+        name: &str,
+    ) -> Result<Self> {
         let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE);
+            .mag_filter(filter)
+            .min_filter(filter)
+            .mipmap_mode(mipmap)
+            .address_mode_u(address)
+            .address_mode_v(address)
+            .address_mode_w(address)
+            .max_lod(max_lod);
         // SAFETY: the device is valid; the sampler is destroyed in Drop.
         let raw = unsafe { ctx.device.create_sampler(&info, None) }.ctx("vkCreateSampler")?;
         ctx.name(raw, name);
