@@ -596,8 +596,8 @@ fn bench(args: BenchArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
     if let Some(baseline) = baseline {
         print!("\n{}", report.compare(&baseline));
     }
-    let [json, csv] = shadelab::bench::write(&report, &args.out)?;
-    println!("\nwrote {} and {}", json.display(), csv.display());
+    let [json, csv, markdown] = shadelab::bench::write(&report, &args.out)?;
+    println!("\nwrote {}, {} and {}", json.display(), csv.display(), markdown.display());
     if messages > 0 {
         anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
     }

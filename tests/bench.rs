@@ -78,6 +78,11 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
     assert!(report.capture[0].readback_fps > 0.0 && (0.0..=1.0).contains(&report.capture[0].readback_share));
     let csv = std::fs::read_to_string(dir.join("run/bench.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + report.rows.len());
+    // bench.md, what the README includes: one table per tessellation with a row per variant, from the JSON.
+    let markdown = std::fs::read_to_string(dir.join("run/bench.md")).unwrap();
+    assert_eq!(markdown.matches("| spec ms |").count(), 2, "{markdown}");
+    let cook = report.rows.iter().find(|r| r.variant == "phong/cook-torrance" && r.build == "spec").unwrap();
+    assert!(markdown.contains(&format!("| phong/cook-torrance | {} | {:.2} |", cook.triangles, cook.gpu_median_ms)));
 
     let again = shadelab(
         &dir,

@@ -28,7 +28,9 @@ fn every_included_block_is_the_committed_file_it_names() {
     let readme_path = root.join("README.md");
     let readme = std::fs::read_to_string(&readme_path).expect("README.md");
     let found = blocks(&readme);
-    for wanted in ["docs/chart/summary.md", "docs/auto-fixture-plan.md", "docs/stability/findings.md"] {
+    let wanted =
+        ["docs/chart/summary.md", "docs/auto-fixture-plan.md", "docs/stability/findings.md", "docs/measure/example.md"];
+    for wanted in wanted {
         assert!(found.iter().any(|(p, _, _)| p == wanted), "the README includes no {wanted}");
     }
     let bless = std::env::var_os("SHADELAB_BLESS").is_some();

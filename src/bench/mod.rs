@@ -259,16 +259,19 @@ fn capture(options: &BenchOptions) -> anyhow::Result<(Vec<CaptureRow>, u32)> {
     Ok((rows, counts.map_or(0, |c| c.total())))
 }
 
-/// Writes `bench.json` and `bench.csv` into `dir` (atomically) and returns their paths.
-pub fn write(report: &Report, dir: &Path) -> anyhow::Result<[PathBuf; 2]> {
+/// Writes `bench.json`, `bench.csv` and `bench.md` into `dir` (atomically) and returns their paths.
+pub fn write(report: &Report, dir: &Path) -> anyhow::Result<[PathBuf; 3]> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let json = dir.join("bench.json");
     let csv = dir.join("bench.csv");
+    let markdown = dir.join("bench.md");
     let text = serde_json::to_string_pretty(report).context("cannot serialise the report")?;
     crate::util::write_atomic(&json, text.as_bytes()).with_context(|| format!("cannot write {}", json.display()))?;
     crate::util::write_atomic(&csv, report.csv().as_bytes())
         .with_context(|| format!("cannot write {}", csv.display()))?;
-    Ok([json, csv])
+    crate::util::write_atomic(&markdown, report.markdown().as_bytes())
+        .with_context(|| format!("cannot write {}", markdown.display()))?;
+    Ok([json, csv, markdown])
 }
 
 /// Reads a report written by an earlier run.

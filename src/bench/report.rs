@@ -270,6 +270,80 @@ impl Report {
         out
     }
 
+    /// The run as Markdown tables (`bench.md`, which the README includes as it is): per tessellation and size,
+    /// each variant's spec time and its ratios to the other builds, then the floor, pipeline creation and capture.
+    pub fn markdown(&self) -> String {
+        let m = &self.meta;
+        let mut out = format!(
+            "`shadelab bench` on the {} scene: {} ({}), CPU {}, LP_NUM_THREADS {}, revision {}, {} frames after {} \
+             warm-up, {}; times are medians in ms, ratios of medians from this run.\n",
+            m.scene,
+            m.device,
+            m.driver,
+            m.cpu,
+            m.lp_num_threads.as_deref().unwrap_or("unset"),
+            m.git_revision,
+            m.frames,
+            m.warmup,
+            if m.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" }
+        );
+        let mut places: Vec<(String, u32, u32)> =
+            self.ratios.iter().map(|r| (r.tessellation.clone(), r.width, r.height)).collect();
+        places.dedup();
+        for (tess, w, h) in places {
+            let spec = |variant: &str| {
+                self.rows.iter().find(|r| {
+                    r.variant == variant && r.build == "spec" && r.tessellation == tess && (r.width, r.height) == (w, h)
+                })
+            };
+            let _ = write!(
+                out,
+                "\nTessellation {tess}, {w} × {h}:\n\n| variant | triangles | spec ms | spec / separate | spec / uber | \
+                 spec / floor |\n|---|---|---|---|---|---|\n"
+            );
+            for r in self.ratios.iter().filter(|r| r.tessellation == tess && (r.width, r.height) == (w, h)) {
+                let Some(row) = spec(&r.variant) else { continue };
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {:.2} | {} | {} | {} |",
+                    r.variant,
+                    row.triangles,
+                    row.gpu_median_ms,
+                    opt(r.spec_over_separate),
+                    opt(r.spec_over_uber),
+                    opt(r.spec_over_floor)
+                );
+            }
+            let floor = self
+                .rows
+                .iter()
+                .find(|r| r.build == "floor" && r.tessellation == tess && (r.width, r.height) == (w, h));
+            if let Some(f) = floor {
+                let _ =
+                    writeln!(out, "\nThe floor (constant colour, the same geometry) took {:.2} ms.", f.gpu_median_ms);
+            }
+        }
+        if let Some(c) = &self.creation {
+            let _ = writeln!(
+                out,
+                "\nBuilding the {} pipelines: {:.0} ms with an empty cache, {:.0} ms with the cache file loaded (warm / \
+                 cold {:.2}; the cache file holds {} bytes).",
+                c.pipelines, c.cold_ms, c.warm_ms, c.warm_over_cold, c.cache_bytes
+            );
+        }
+        if !self.capture.is_empty() {
+            out += "\n| capture | render fps | + readback fps | + PNG fps |\n|---|---|---|---|\n";
+            for c in &self.capture {
+                let _ = writeln!(
+                    out,
+                    "| {} × {} | {:.0} | {:.0} | {:.0} |",
+                    c.width, c.height, c.render_fps, c.readback_fps, c.png_fps
+                );
+            }
+        }
+        out
+    }
+
     /// The rows as CSV (one line per row, with a header).
     pub fn csv(&self) -> String {
         let mut out = String::from(
