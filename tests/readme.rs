@@ -1,6 +1,7 @@
-//! The README's measured numbers are the committed files' own: each block between `<!-- include PATH -->` and
-//! `<!-- end include -->` must be exactly the file PATH (written by the command that measured it), and every
-//! included file must exist. `SHADELAB_BLESS=1 cargo test --test readme` copies the files into the README.
+//! The measured numbers of the README and docs/ are the committed files' own: each block between
+//! `<!-- include PATH -->` and `<!-- end include -->` (in README.md or any Markdown file under docs/) must be
+//! exactly the file PATH, written by the command that measured it, and every included file must exist.
+//! `SHADELAB_BLESS=1 cargo test --test readme` copies the files in.
 
 use std::path::Path;
 
@@ -22,35 +23,64 @@ fn blocks(readme: &str) -> Vec<(String, String, std::ops::Range<usize>)> {
     out
 }
 
+/// README.md and every Markdown file under docs/ that is not itself included somewhere.
+fn documents(root: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = vec![root.join("README.md")];
+    let mut folders = vec![root.join("docs")];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).expect("docs/ is readable") {
+            let path = entry.expect("an entry").path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "md") {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 #[test]
 fn every_included_block_is_the_committed_file_it_names() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let readme_path = root.join("README.md");
-    let readme = std::fs::read_to_string(&readme_path).expect("README.md");
-    let found = blocks(&readme);
-    let wanted =
-        ["docs/chart/summary.md", "docs/auto-fixture-plan.md", "docs/stability/findings.md", "docs/measure/example.md"];
-    for wanted in wanted {
-        assert!(found.iter().any(|(p, _, _)| p == wanted), "the README includes no {wanted}");
-    }
     let bless = std::env::var_os("SHADELAB_BLESS").is_some();
-    let mut blessed = readme.clone();
+    let mut included = Vec::new();
     let mut stale = Vec::new();
-    // From the last block back, so that earlier ranges stay valid while replacing.
-    for (path, copy, range) in found.iter().rev() {
-        let file = std::fs::read_to_string(root.join(path)).unwrap_or_else(|e| panic!("{path}: {e}"));
-        if copy != &file {
-            stale.push(path.clone());
-            blessed.replace_range(range.clone(), &file);
+    for document in documents(root) {
+        let text = std::fs::read_to_string(&document).expect("a readable document");
+        let found = blocks(&text);
+        let mut blessed = text.clone();
+        let mut changed = false;
+        // From the last block back, so that earlier ranges stay valid while replacing.
+        for (path, copy, range) in found.iter().rev() {
+            let file = std::fs::read_to_string(root.join(path)).unwrap_or_else(|e| panic!("{path}: {e}"));
+            included.push(path.clone());
+            if copy != &file {
+                stale.push(format!("{path} in {}", document.strip_prefix(root).unwrap_or(&document).display()));
+                blessed.replace_range(range.clone(), &file);
+                changed = true;
+            }
+        }
+        if bless && changed {
+            std::fs::write(&document, blessed).expect("the document is writable");
         }
     }
-    if bless && !stale.is_empty() {
-        std::fs::write(&readme_path, blessed).expect("README.md is writable");
-        return;
+    let wanted = [
+        "docs/chart/summary.md",
+        "docs/auto-fixture-plan.md",
+        "docs/stability/findings.md",
+        "docs/measure/example.md",
+        "docs/bench/bench.md",
+        "docs/peer/ratios.md",
+        "docs/peer/same-image.md",
+    ];
+    for wanted in wanted {
+        assert!(included.iter().any(|p| p == wanted), "nothing includes {wanted}");
     }
     assert!(
-        stale.is_empty(),
-        "the README's copies of {} differ from the files: run `SHADELAB_BLESS=1 cargo test --test readme` after \
+        bless || stale.is_empty(),
+        "these copies differ from their files: {} — run `SHADELAB_BLESS=1 cargo test --test readme` after \
          checking them",
         stale.join(", ")
     );

@@ -40,6 +40,18 @@ pub struct Meta {
     pub started_unix: u64,
 }
 
+impl Meta {
+    /// LP_NUM_THREADS as reported.
+    fn threads(&self) -> &str {
+        self.lp_num_threads.as_deref().unwrap_or("unset")
+    }
+
+    /// What the times are.
+    fn timing(&self) -> &'static str {
+        if self.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" }
+    }
+}
+
 /// One measured configuration.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Row {
@@ -193,11 +205,11 @@ impl Report {
             m.driver,
             m.vulkan,
             m.cpu,
-            m.lp_num_threads.as_deref().unwrap_or("unset"),
+            m.threads(),
             m.scene,
             m.frames,
             m.warmup,
-            if m.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" }
+            m.timing()
         );
         let _ = writeln!(
             out,
@@ -281,11 +293,11 @@ impl Report {
             m.device,
             m.driver,
             m.cpu,
-            m.lp_num_threads.as_deref().unwrap_or("unset"),
+            m.threads(),
             m.git_revision,
             m.frames,
             m.warmup,
-            if m.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" }
+            m.timing()
         );
         let mut places: Vec<(String, u32, u32)> =
             self.ratios.iter().map(|r| (r.tessellation.clone(), r.width, r.height)).collect();
