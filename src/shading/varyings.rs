@@ -239,7 +239,7 @@ mod tests {
             }
         }
         let sets = Varyings::every_set();
-        // 11 fragment and 12 vertex sets, and the screen-space MSAA copies of Gouraud's.
+        // 11 fragment and 11 vertex sets, and the screen-space MSAA copies of Gouraud's.
         assert!(sets.fragment.len() <= 13 && sets.vertex.len() <= 15 && sets.geometry.len() <= 6, "{sets:?}");
     }
 }
