@@ -177,6 +177,14 @@ fn auto_rejects_a_tolerance_that_is_not_positive() {
     }
     let o = shadelab(&dir, &["auto", "--tolerance", "0.02", "--out", "plan.txt"]);
     assert!(text(&o.stderr).contains(".toml"), "{}", text(&o.stderr));
+    // The plan never replaces the scene it plans (here reached by another spelling of its path).
+    let scene = std::fs::read_to_string(assets().join("auto-fixture.toml")).unwrap();
+    std::fs::write(dir.join("mine.toml"), &scene).unwrap();
+    let o = shadelab(&dir, &["auto", "--scene", "mine.toml", "--tolerance", "0.02", "--out", "./mine.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o.stderr).contains("is the scene being planned"), "{}", text(&o.stderr));
+    assert_eq!(std::fs::read_to_string(dir.join("mine.toml")).unwrap(), scene, "the scene is left as it was");
+    assert!(!dir.join("mine.md").exists(), "nothing is written");
 }
 
 #[test]

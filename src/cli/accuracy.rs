@@ -305,6 +305,14 @@ pub fn auto(r: AutoRequest<'_>) -> anyhow::Result<(crate::accuracy::auto::Plan, 
         check_writable(&out.with_extension("md"))?;
     }
     let (path, text) = Scene::source(r.scene)?;
+    if let Some(out) = &r.out {
+        let same = |a: &std::path::Path, b: &std::path::Path| {
+            std::fs::canonicalize(a).ok().is_some_and(|a| std::fs::canonicalize(b).ok() == Some(a))
+        };
+        if same(out, &path) {
+            bail!("--out {} is the scene being planned: give the plan another name", out.display());
+        }
+    }
     let scene = Scene::open(r.scene)?;
     let (plan, messages) = crate::accuracy::auto::run(&crate::accuracy::auto::AutoOptions {
         scene,
