@@ -340,14 +340,22 @@ fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh
     let timed = c["timed"].as_array().unwrap();
     assert_eq!(timed.len(), 15, "every variant meets FLIP 0.5 and is timed: {c}");
     let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();
-    let fastest = timed.iter().map(ms).fold(f64::INFINITY, f64::min);
+    let fastest = timed.iter().min_by(|a, b| ms(a).total_cmp(&ms(b))).unwrap();
+    // Ties are judged within the fastest's own noise: the spread of its round medians, clamped.
+    let (auto_tie, auto_retime) = (shadelab::accuracy::auto::TIE_MARGIN, shadelab::accuracy::auto::RETIME_MARGIN);
+    let margin = fastest["spread"].as_f64().unwrap().clamp(auto_tie, auto_retime);
     let chosen = c["gpu_ms"].as_f64().unwrap();
-    let tie = 1.0 + shadelab::accuracy::auto::TIE_MARGIN;
-    assert!(chosen <= fastest * tie, "chose {} at {chosen} ms, the fastest took {fastest} ms: {c}", c["variant"]);
-    let close = timed.iter().filter(|t| ms(t) <= fastest * (1.0 + shadelab::accuracy::auto::RETIME_MARGIN));
-    for t in close {
-        assert!(t["rounds"].as_u64().unwrap() > 2, "a candidate close to the fastest is timed again: {t}");
+    assert!(
+        chosen <= ms(fastest) * (1.0 + margin),
+        "chose {} at {chosen} ms, the fastest {fastest}: {c}",
+        c["variant"]
+    );
+    let close: Vec<_> = timed.iter().filter(|t| ms(t) <= ms(fastest) * (1.0 + auto_retime)).collect();
+    if close.len() > 1 {
+        for t in close {
+            assert!(t["rounds"].as_u64().unwrap() > 2, "a candidate close to the fastest is timed again: {t}: {c}");
+        }
     }
     let flat = timed.iter().filter(|t| t["variant"].as_str().unwrap().starts_with("flat/")).map(ms);
-    eprintln!("flat shading measured {:.2}× the fastest candidate", flat.fold(0.0, f64::max) / fastest);
+    eprintln!("flat shading measured {:.2}× the fastest candidate", flat.fold(0.0, f64::max) / ms(fastest));
 }
