@@ -4,7 +4,7 @@
 // threshold table build.rs writes into srgb_thresholds.glsl). A driver's sRGB attachment encodes with its own
 // approximation, which errs by a code near the codes' boundaries; at a code's own linear value it is half a code
 // from either boundary, so writing that value into an sRGB target, or the code into a UNORM one, stores the code.
-#include "srgb_thresholds.glsl"
+#include "srgb_encode.glsl"
 
 layout(set = 0, binding = 0) uniform sampler2D linear_image;
 
@@ -17,18 +17,6 @@ layout(constant_id = 0) const uint TARGET_SRGB = 0u;
 layout(constant_id = 1) const uint DITHER = 0u;
 
 layout(location = 0) out vec4 o_color;
-
-// The number of thresholds at or below c: the code (NaN and everything below the first give 0).
-uint encode(float c) {
-    uint code = 0u;
-    for (uint step = 128u; step > 0u; step >>= 1u) {
-        uint next = code + step;
-        if (next <= 255u && c >= uintBitsToFloat(SRGB_THRESHOLDS[next - 1u])) {
-            code = next;
-        }
-    }
-    return code;
-}
 
 // The Bayer matrix's offset at pixel p, (entry + 0.5) / 64: M(2n) = [[4M, 4M + 2], [4M + 3, 4M + 1]].
 float bayer8(uvec2 p) {
@@ -50,10 +38,6 @@ uint dithered(float c, float offset) {
     return uint(min(floor(255.0 * s + offset), 255.0));
 }
 
-float decoded(uint code) {
-    return uintBitsToFloat(SRGB_DECODED[code]);
-}
-
 void main() {
     vec3 linear = texelFetch(linear_image, ivec2(gl_FragCoord.xy), 0).rgb;
     uvec3 code;
@@ -61,11 +45,7 @@ void main() {
         float offset = bayer8(uvec2(gl_FragCoord.xy));
         code = uvec3(dithered(linear.r, offset), dithered(linear.g, offset), dithered(linear.b, offset));
     } else {
-        code = uvec3(encode(linear.r), encode(linear.g), encode(linear.b));
+        code = uvec3(srgb_code(linear.r), srgb_code(linear.g), srgb_code(linear.b));
     }
-    if (TARGET_SRGB != 0u) {
-        o_color = vec4(decoded(code.r), decoded(code.g), decoded(code.b), 1.0);
-    } else {
-        o_color = vec4(vec3(code) / 255.0, 1.0);
-    }
+    o_color = vec4(stored_codes(code, TARGET_SRGB != 0u ? STORE_SRGB_CODE : STORE_UNORM_CODE), 1.0);
 }

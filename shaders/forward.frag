@@ -7,6 +7,7 @@
 #include "scene.glsl"
 #include "illumination.glsl"
 #include "varyings.glsl"
+#include "srgb_encode.glsl"
 
 // Only the inputs of the module's VARYINGS set are declared (varyings.glsl). Under MSAA a pixel on an edge is
 // shaded once for the samples its triangle covers, and an input read at the pixel centre, outside the triangle,
@@ -62,7 +63,8 @@ layout(location = 8) centroid in float i_w;
 
 layout(location = 0) out vec4 o_color;
 
-void main() {
+// What the pass computes, before the attachment's encoding (STORE, variant.glsl).
+vec4 color() {
     // Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
     float unw = INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
 #if DECLARES(VARY_SCREEN_W)
@@ -78,21 +80,23 @@ void main() {
     vec3 v_specular = i_specular * unw_centroid;
     float id = float(pc.object + 1u);
     if (OUTPUT == OUTPUT_POSITION) {
-        o_color = vec4(v_position, id);
+        return vec4(v_position, id);
     } else if (OUTPUT == OUTPUT_NORMAL) {
-        o_color = vec4(v_normal, id);
+        return vec4(v_normal, id);
     } else if (OUTPUT == OUTPUT_TANGENT) {
-        o_color = v_tangent;
+        return v_tangent;
     } else if (OUTPUT == OUTPUT_PRIMITIVE) {
 #if defined(PRIMITIVE_AOV)
         // Only in its own module (build.rs): a fragment shader that reads gl_PrimitiveID anywhere, even in a
         // branch specialisation removes, sends every draw through lavapipe's slow primitive-id path.
-        o_color = vec4(float(gl_PrimitiveID), id, 0.0, 1.0);
+        return vec4(float(gl_PrimitiveID), id, 0.0, 1.0);
+#else
+        return vec4(0.0);
 #endif
     } else if (OUTPUT == OUTPUT_UV) {
-        o_color = vec4(v_uv, 0.0, id);
+        return vec4(v_uv, 0.0, id);
     } else if (OUTPUT == OUTPUT_TEXTURE) {
-        o_color = vec4(texture(diffuse_texture, v_uv).rgb, id);
+        return vec4(texture(diffuse_texture, v_uv).rgb, id);
     } else {
         Lit lit;
         if (INTERPOLATION == INTERP_PHONG) {
@@ -103,6 +107,10 @@ void main() {
             lit = Lit(v_flat_base, v_flat_specular);
         }
         vec3 tex = TEXTURED != 0u ? texture(diffuse_texture, v_uv).rgb : vec3(1.0);
-        o_color = vec4(tex * lit.base + lit.specular, 1.0);
+        return vec4(tex * lit.base + lit.specular, 1.0);
     }
+}
+
+void main() {
+    o_color = stored(color(), STORE);
 }

@@ -3,8 +3,9 @@
 
 mod common;
 
-use common::{default_renderer, object_at, with_gpu};
+use common::{assert_exact_8bit, default_renderer, object_at, with_gpu};
 use shadelab::capture::RenderRequest;
+use shadelab::render::Samples;
 use shadelab::shading::{Build, Output, Variant};
 
 #[test]
@@ -14,7 +15,7 @@ fn spec_uber_and_separate_builds_render_the_same_image() {
         for variant in Variant::all() {
             let request = |build| RenderRequest { build, ..RenderRequest::new(variant, 120, 90) };
             let spec = r.render_float(&request(Build::Spec)).unwrap();
-            let spec8 = r.render_srgb8(&request(Build::Spec)).unwrap();
+            let spec8 = assert_exact_8bit(&mut r, &request(Build::Spec), &format!("{variant} spec"));
             for build in [Build::Uber, Build::Separate] {
                 let other = r.render_float(&request(build)).unwrap();
                 let worst = spec
@@ -25,14 +26,14 @@ fn spec_uber_and_separate_builds_render_the_same_image() {
                     .fold(0.0, f32::max);
                 assert!(worst <= 1e-5, "{variant}: {build} differs from spec by {worst}");
                 // Float results agree to 1e-5; a value on an 8-bit rounding edge may still land one level apart.
-                let other8 = r.render_srgb8(&request(build)).unwrap();
+                let other8 = assert_exact_8bit(&mut r, &request(build), &format!("{variant} {build}"));
                 let levels = spec8.pixels.iter().zip(&other8.pixels).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
                 assert!(levels <= 1, "{variant}: {build} 8-bit output differs by {levels} levels");
             }
         }
-        // One uber pipeline serves all 15 variants; separate builds one per variant. 8-bit output is the float
-        // target's encoding, so no pipeline draws into another format.
-        assert_eq!(r.pass().pipeline_count(), 15 + 1 + 15);
+        // One uber pipeline serves all 15 variants; separate builds one per variant; each into the float target
+        // and the 8-bit one whose codes the pass's last step writes.
+        assert_eq!(r.pass().pipeline_count(), 2 * (15 + 1 + 15));
     });
 }
 
@@ -56,5 +57,26 @@ fn the_floor_covers_the_same_pixels_in_one_colour() {
                 assert_ne!(p, &[0.5, 0.5, 0.5, 1.0]);
             }
         }
+        let floor = RenderRequest { build: Build::Floor, ..RenderRequest::new(Variant::default(), 120, 90) };
+        assert_exact_8bit(&mut r, &floor, "floor");
+    });
+}
+
+#[test]
+fn every_output_renders_8_bit_as_the_exact_encoding_of_its_floats() {
+    with_gpu(|ctx| {
+        let mut r = default_renderer(ctx);
+        // The AOVs (values outside [0, 1] clip; alpha holds the object index) and the background's clear.
+        for output in [Output::Position, Output::Normal, Output::Tangent, Output::Uv, Output::Primitive] {
+            let request = RenderRequest { output, ..RenderRequest::new(Variant::default(), 120, 90) };
+            assert_exact_8bit(&mut r, &request, &format!("{output:?}"));
+        }
+        // Multisampled: the resolved floats, encoded after.
+        let four = Samples::new(4).unwrap();
+        if !Samples::supported(ctx, shadelab::capture::LINEAR_FORMAT).contains(&four) {
+            return eprintln!("no 4x MSAA on this device");
+        }
+        let request = RenderRequest { samples: four, ..RenderRequest::new(Variant::default(), 120, 90) };
+        assert_exact_8bit(&mut r, &request, "4x MSAA");
     });
 }

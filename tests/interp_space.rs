@@ -101,6 +101,8 @@ fn screen_space_changes_gouraud_and_phong_images_but_not_flat_untextured_ones() 
                 r.render_float(&request).expect("render")
             };
             let (a, b) = (shade(&mut r, InterpSpace::Perspective), shade(&mut r, InterpSpace::Screen));
+            let screen = RenderRequest { space: InterpSpace::Screen, ..RenderRequest::new(variant, SIZE.0, SIZE.1) };
+            common::assert_exact_8bit(&mut r, &screen, &format!("{variant} in screen space"));
             let differ = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| (x[0] - y[0]).abs() > 1e-3).count();
             assert!(b.pixels.iter().flatten().all(|v| v.is_finite()), "{interpolation}: non-finite pixels");
             if *interpolation == Interpolation::Flat {

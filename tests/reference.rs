@@ -8,7 +8,7 @@ use std::path::Path;
 
 use common::{display, render, with_gpu};
 use shadelab::accuracy::{Difference, Reference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, TARGET_FORMAT};
+use shadelab::capture::{FloatImage, HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
 use shadelab::render::Samples;
 use shadelab::scene::{Scene, parse_scene};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
@@ -158,7 +158,7 @@ fn error_falls_with_tessellation_and_gouraud_loses_to_phong_on_a_glossy_sphere()
 fn four_sample_msaa_halves_the_silhouette_error_and_leaves_the_interior_alone() {
     with_gpu(|ctx| {
         let four = Samples::new(4).unwrap();
-        if !Samples::supported(ctx, TARGET_FORMAT).contains(&four) {
+        if !Samples::supported(ctx, LINEAR_FORMAT).contains(&four) {
             return eprintln!("skipping: the device offers no 4× MSAA");
         }
         let scene = glossy_sphere(256);

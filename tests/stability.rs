@@ -4,7 +4,7 @@
 mod common;
 
 use common::with_gpu;
-use shadelab::capture::TARGET_FORMAT;
+use shadelab::capture::LINEAR_FORMAT;
 use shadelab::render::Samples;
 use shadelab::stability::{cases, sweep};
 
@@ -13,7 +13,7 @@ fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_
     with_gpu(|ctx| {
         let all = cases::cases(false);
         let four = Samples::new(4).unwrap();
-        let samples = shadelab::render::sample_sweep(ctx, TARGET_FORMAT, Some(&[Samples::ONE, four]))
+        let samples = shadelab::render::sample_sweep(ctx, LINEAR_FORMAT, Some(&[Samples::ONE, four]))
             .expect("lavapipe and every GPU offer 4 samples for RGBA32F");
         let results = sweep::run(ctx, &all, (64, 48), &samples, || {}).expect("the sweep renders");
         assert_eq!(results.len(), all.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * 2);

@@ -11,7 +11,7 @@ use common::{
     with_gpu,
 };
 use glam::{DVec2, DVec3, Mat4, Vec3};
-use shadelab::capture::HeadlessRenderer;
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::scene::{Material, Object, Scene, Shape, Texture, srgb_to_linear};
 use shadelab::shading::oracle::{self, Environment};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
@@ -183,5 +183,20 @@ fn an_untextured_object_samples_white() {
         let covered: Vec<_> = tex.pixels.iter().filter(|p| object_at(p[3]).is_some()).collect();
         assert!(covered.len() > 1000);
         assert!(covered.iter().all(|p| p[..3] == [1.0, 1.0, 1.0]), "the stand-in texture is not exactly white");
+    });
+}
+
+#[test]
+fn textured_renders_8_bit_as_the_exact_encoding_of_their_floats() {
+    with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, textured_scene()).unwrap();
+        for &interpolation in Interpolation::ALL {
+            let variant = Variant::new(interpolation, Reflection::BlinnPhong);
+            let request = RenderRequest::new(variant, SIZE.0, SIZE.1);
+            common::assert_exact_8bit(&mut r, &request, &format!("textured {variant}"));
+        }
+        let request =
+            RenderRequest { output: Output::Texture, ..RenderRequest::new(Variant::default(), SIZE.0, SIZE.1) };
+        common::assert_exact_8bit(&mut r, &request, "the texture AOV");
     });
 }

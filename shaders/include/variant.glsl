@@ -59,4 +59,9 @@ const uint SPACE_PERSPECTIVE = 0u;
 const uint SPACE_SCREEN = 1u;
 layout(constant_id = 6) const uint INTERP_SPACE = SPACE_PERSPECTIVE;
 
+// How the colour attachment stores what the pass writes (srgb_encode.glsl): STORE_LINEAR for a float target, or
+// the exact 8-bit sRGB code of each colour as the last step, for an 8-bit target at one sample (an average of
+// codes is no code, so multisampled targets stay linear and are encoded after the resolve).
+layout(constant_id = 7) const uint STORE = 0u;
+
 #endif

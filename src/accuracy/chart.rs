@@ -140,8 +140,8 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     let start = std::time::Instant::now();
     let ctx = Context::new(&ContextOptions::headless(options.validation, options.device.clone()))?;
     let messages = ctx.message_counts();
-    let format = crate::capture::TARGET_FORMAT;
-    let msaa = crate::render::sample_sweep(&ctx, format, options.msaa.as_deref()).map_err(anyhow::Error::msg)?;
+    let msaa = crate::render::sample_sweep(&ctx, crate::capture::LINEAR_FORMAT, options.msaa.as_deref())
+        .map_err(anyhow::Error::msg)?;
     let total = options.tessellations.len() * msaa.len() * Variant::all().count();
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(
@@ -163,7 +163,10 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
         let configs: Vec<(Variant, Samples)> = msaa.iter().flat_map(|&s| Variant::all().map(move |v| (v, s))).collect();
         let settings: Vec<DrawSettings> = configs
             .iter()
-            .map(|&(v, samples)| DrawSettings { samples, ..DrawSettings::shade(v, Terms::ALL, format) })
+            .map(|&(v, samples)| DrawSettings {
+                samples,
+                ..DrawSettings::shade(v, Terms::ALL, options.measure.target_format(samples))
+            })
             .collect();
         runner.load(&scene)?;
         let timings = runner.measure_many(&scene, &settings, options.size, options.warmup, options.frames)?;

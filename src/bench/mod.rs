@@ -95,7 +95,7 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
                     configs.push((variant.to_string(), build, variant));
                 }
             }
-            let format = crate::capture::TARGET_FORMAT;
+            let format = crate::capture::SRGB8_FORMAT;
             let settings: Vec<DrawSettings> = configs
                 .iter()
                 .map(|(_, build, variant)| DrawSettings {
@@ -197,7 +197,7 @@ fn creation(options: &BenchOptions) -> anyhow::Result<(Creation, u32)> {
         })?;
         let counts = ctx.message_counts();
         let mut pass = crate::render::ForwardPass::new(&ctx)?;
-        pass.prepare_all(&options.scene, crate::capture::TARGET_FORMAT, crate::render::Samples::ONE)?;
+        pass.prepare_all(&options.scene, crate::capture::SRGB8_FORMAT, crate::render::Samples::ONE)?;
         let (ms, pipelines) = (pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count());
         drop(pass);
         drop(ctx);
@@ -229,7 +229,7 @@ fn capture(options: &BenchOptions) -> anyhow::Result<(Vec<CaptureRow>, u32)> {
     let frames = options.frames.max(1);
     let mut rows = Vec::new();
     for &size in &options.capture_sizes {
-        let settings = DrawSettings::shade(Variant::default(), Terms::ALL, crate::capture::TARGET_FORMAT);
+        let settings = DrawSettings::shade(Variant::default(), Terms::ALL, crate::capture::SRGB8_FORMAT);
         let render = runner.measure(&options.scene, &settings, size, options.warmup, frames)?;
         let render_ms = median_p95(&render.wall_ms).map_or(f64::NAN, |m| m.0);
         let request = RenderRequest { output: Output::Shade, ..RenderRequest::new(Variant::default(), size.0, size.1) };

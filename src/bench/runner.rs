@@ -90,8 +90,8 @@ impl Runner {
         let extent = vk::Extent2D { width: size.0, height: size.1 };
         self.targets.retain(|t| t.extent() == extent);
         for s in settings {
-            if !self.targets.iter().any(|t| t.samples == s.samples) {
-                self.targets.push(Offscreen::new(&self.ctx, size.0, size.1, s.samples)?);
+            if !self.targets.iter().any(|t| t.samples == s.samples && t.format == s.color_format) {
+                self.targets.push(Offscreen::new(&self.ctx, size.0, size.1, s.samples, s.color_format)?);
             }
             self.pass.prepare(scene, s)?;
         }
@@ -126,7 +126,11 @@ impl Runner {
 
     fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {
         let device = self.ctx.device().clone();
-        let target = self.targets.iter().find(|t| t.samples == settings.samples).expect("made in measure_many()");
+        let target = self
+            .targets
+            .iter()
+            .find(|t| t.samples == settings.samples && t.format == settings.color_format)
+            .expect("made in measure_many()");
         let gpu = self.gpu.as_ref().expect("load() before measure()");
         let rec = self.commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::target::{Offscreen, TARGET_FORMAT};
+use super::target::{LINEAR_FORMAT, Offscreen, srgb8_format};
 use crate::image::{FloatImage, Rgba8Image};
 use crate::render::{DrawSettings, ForwardPass, Frame, GpuScene, Samples};
 use crate::scene::Scene;
@@ -89,30 +89,39 @@ impl HeadlessRenderer {
 
     /// Renders into an RGBA32F target and returns linear floats.
     pub fn render_float(&mut self, request: &RenderRequest) -> Result<FloatImage> {
-        let bytes = self.render(request)?;
+        let bytes = self.render(request, LINEAR_FORMAT)?;
         let pixels = bytes.chunks_exact(16).map(bytemuck::pod_read_unaligned::<[f32; 4]>).collect();
         Ok(FloatImage { width: request.width, height: request.height, pixels })
     }
 
-    /// Renders into an RGBA32F target and returns the exactly rounded 8-bit sRGB encoding of its floats
-    /// ([`FloatImage::to_srgb8`]), the same on every driver: never a driver's own sRGB encoder.
+    /// Renders the exactly rounded 8-bit sRGB encoding of the float image [`Self::render_float`] returns
+    /// ([`FloatImage::to_srgb8`]), the same on every driver, never a driver's own sRGB encoder: at one sample the
+    /// pass's last step writes the codes into an 8-bit target (a quarter of the memory traffic and readback);
+    /// multisampled, the resolved floats are encoded here.
     pub fn render_srgb8(&mut self, request: &RenderRequest) -> Result<Rgba8Image> {
-        Ok(self.render_float(request)?.to_srgb8())
+        let format = srgb8_format(request.samples);
+        if format == LINEAR_FORMAT {
+            return Ok(self.render_float(request)?.to_srgb8());
+        }
+        let pixels = self.render(request, format)?.to_vec();
+        Ok(Rgba8Image { width: request.width, height: request.height, pixels })
     }
 
-    fn render(&mut self, request: &RenderRequest) -> Result<&[u8]> {
-        let reuse = self.target.as_ref().is_some_and(|t| {
-            t.samples == request.samples && t.extent() == vk::Extent2D { width: request.width, height: request.height }
-        });
+    fn render(&mut self, request: &RenderRequest, format: vk::Format) -> Result<&[u8]> {
+        let extent = vk::Extent2D { width: request.width, height: request.height };
+        let reuse = self
+            .target
+            .as_ref()
+            .is_some_and(|t| t.samples == request.samples && t.format == format && t.extent() == extent);
         if !reuse {
             self.target = None;
-            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, request.samples)?);
+            self.target = Some(Offscreen::new(&self.ctx, request.width, request.height, request.samples, format)?);
         }
         let settings = DrawSettings {
             variant: request.variant,
             output: request.output,
             terms: request.terms,
-            color_format: TARGET_FORMAT,
+            color_format: format,
             build: request.build,
             samples: request.samples,
             space: request.space,
@@ -126,7 +135,9 @@ impl HeadlessRenderer {
         self.record(target, &settings, clear)?;
         self.commands.submit()?;
         self.commands.wait()?;
-        target.readback.mapped()
+        let bytes = target.readback.mapped()?;
+        let len = bytes.len().min(target.readback_len());
+        Ok(&bytes[..len])
     }
 
     fn record(&self, target: &Offscreen, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {

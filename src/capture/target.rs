@@ -9,12 +9,27 @@ use crate::render::scope::Attachments;
 use crate::render::{DEPTH_FORMAT, Samples};
 use crate::vk::{Buffer, Context, Error, Image, Result};
 
-/// The colour format of every offscreen target: linear RGBA32F, the exact values tests and the CPU reference
-/// read. 8-bit images are its exactly rounded encoding (`crate::image::encode_srgb`), never a driver's.
-pub const TARGET_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+/// The linear float format: the exact values tests and the CPU reference read, and every multisampled target.
+pub const LINEAR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
-/// Bytes per pixel of [`TARGET_FORMAT`].
-const BYTES_PER_PIXEL: u64 = 16;
+/// The 8-bit format a one-sample render for an 8-bit image is drawn into: the forward pass's last step writes
+/// each colour's exactly rounded sRGB code (`crate::shading::Store::UnormCode`), never a driver's encoding.
+pub const SRGB8_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The format a render for an 8-bit image is drawn into with `samples`: [`SRGB8_FORMAT`] at one sample;
+/// multisampled, [`LINEAR_FORMAT`], whose resolved floats are encoded after (an average of codes is no code).
+pub fn srgb8_format(samples: Samples) -> vk::Format {
+    if samples.is_multisampled() { LINEAR_FORMAT } else { SRGB8_FORMAT }
+}
+
+/// Bytes per pixel of an offscreen colour format.
+fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
+    match format {
+        LINEAR_FORMAT => Ok(16),
+        SRGB8_FORMAT => Ok(4),
+        other => Err(Error::Invalid(format!("{other:?} is not an offscreen format (RGBA32F or RGBA8 UNORM)"))),
+    }
+}
 
 /// Images and readback buffer of one size and sample count.
 pub struct Offscreen {
@@ -28,12 +43,14 @@ pub struct Offscreen {
     pub readback: Buffer,
     /// Samples per pixel.
     pub samples: Samples,
+    /// The colour format ([`LINEAR_FORMAT`] or, at one sample, [`SRGB8_FORMAT`]).
+    pub format: vk::Format,
 }
 
 impl Offscreen {
-    /// Creates a target; sizes beyond the device's `maxImageDimension2D` and sample counts it does not offer
-    /// are an error, not a validation failure.
-    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, samples: Samples) -> Result<Self> {
+    /// Creates a target of `format`; sizes beyond the device's `maxImageDimension2D`, sample counts it does not
+    /// offer and a multisampled 8-bit target are an error, not a validation failure.
+    pub fn new(ctx: &Arc<Context>, width: u32, height: u32, samples: Samples, format: vk::Format) -> Result<Self> {
         let max = ctx.limits.max_image_side;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(Error::Invalid(format!(
@@ -41,12 +58,16 @@ impl Offscreen {
                 ctx.info.name
             )));
         }
-        samples.check(ctx, TARGET_FORMAT).map_err(Error::Invalid)?;
+        let bytes_per_pixel = bytes_per_pixel(format)?;
+        if format != LINEAR_FORMAT && samples.is_multisampled() {
+            return Err(Error::Invalid(format!("an 8-bit target takes one sample, not {samples}: render float")));
+        }
+        samples.check(ctx, format).map_err(Error::Invalid)?;
         let extent = vk::Extent2D { width, height };
         let color = Image::new(
             ctx,
             extent,
-            TARGET_FORMAT,
+            format,
             vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
             vk::ImageAspectFlags::COLOR,
             "offscreen colour",
@@ -54,7 +75,7 @@ impl Offscreen {
         let multisampled = if samples.is_multisampled() {
             let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
             let aspect = vk::ImageAspectFlags::COLOR;
-            Some(Image::multisampled(ctx, extent, TARGET_FORMAT, samples.vk(), usage, aspect, "offscreen MSAA colour")?)
+            Some(Image::multisampled(ctx, extent, format, samples.vk(), usage, aspect, "offscreen MSAA colour")?)
         } else {
             None
         };
@@ -67,10 +88,16 @@ impl Offscreen {
             vk::ImageAspectFlags::DEPTH,
             "offscreen depth",
         )?;
-        let size = u64::from(width) * u64::from(height) * BYTES_PER_PIXEL;
+        let size = u64::from(width) * u64::from(height) * bytes_per_pixel;
         let readback =
             Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu, "readback")?;
-        Ok(Self { color, multisampled, depth, readback, samples })
+        Ok(Self { color, multisampled, depth, readback, samples, format })
+    }
+
+    /// How many bytes of the readback buffer the image fills (rows packed, no padding).
+    pub fn readback_len(&self) -> usize {
+        let e = self.extent();
+        e.width as usize * e.height as usize * bytes_per_pixel(self.format).unwrap_or(0) as usize
     }
 
     /// Width and height.
@@ -87,6 +114,7 @@ impl Offscreen {
             depth_view: self.depth.view,
             multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
             extent: self.extent(),
+            format: self.format,
         }
     }
 }

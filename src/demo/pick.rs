@@ -14,7 +14,7 @@ use crate::shading::{InterpSpace, Output, Terms, Variant};
 use crate::vk::{Buffer, Commands, Context, Image, Result};
 
 /// The AOV target's format: exact floats, so the index survives.
-const FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+const FORMAT: vk::Format = crate::capture::LINEAR_FORMAT;
 
 /// One pixel's worth of target, readback and commands, made at the first pick.
 pub struct Picker {
@@ -88,6 +88,7 @@ impl Picker {
             depth_view: self.depth.view,
             multisampled: None,
             extent: one,
+            format: FORMAT,
         };
         let frame = Frame {
             pass,

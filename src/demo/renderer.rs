@@ -12,6 +12,7 @@ use std::sync::Arc;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
+use crate::capture::LINEAR_FORMAT;
 use crate::image::Rgba8Image;
 use crate::render::encode::EncodePass;
 use crate::render::scope::{self, Attachments};
@@ -385,12 +386,14 @@ impl WindowRenderer {
             depth_view: depth.view,
             multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
             extent,
+            format: LINEAR_FORMAT,
         };
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
         let attachments = Attachments {
             color: swapchain.images[index as usize],
             color_view: swapchain.views[index as usize],
             multisampled: None,
+            format: swapchain.format,
             ..views
         };
         let rec = self.frames[slot].commands.begin()?;
@@ -469,9 +472,6 @@ impl WindowRenderer {
         Ok(Drawn::Frame)
     }
 }
-
-/// The format the views draw into: linear floats, encoded into the swapchain image by the encode pass.
-const LINEAR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
 /// The RGBA8 image in a finished readback of a swapchain image.
 fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format) -> Result<Rgba8Image> {

@@ -14,7 +14,7 @@ use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
 use crate::scene::{Object, Scene, Vertex};
 use crate::shading::{
-    Build, InterpSpace, Interpolation, Output, SpecConstants, Terms, Variant, VariantOverride, Varyings,
+    Build, InterpSpace, Interpolation, Output, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
 };
 use crate::vk::Samples;
 use crate::vk::{
@@ -281,8 +281,9 @@ impl ForwardPass {
         // no other constant, and map entries for constants a module does not declare have no effect.
         // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
-        let spec =
-            SpecConstants::new(spec_variant, spec_output, key.space, key.lights, key.directional_lights, key.textured);
+        let lights = (key.lights, key.directional_lights);
+        let store = Store::for_format(key.color_format);
+        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, key.textured, store);
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
         let attributes: Vec<_> = Vertex::attributes()

@@ -23,6 +23,9 @@ pub struct Attachments {
     pub multisampled: Option<(vk::Image, vk::ImageView)>,
     /// Their size.
     pub extent: vk::Extent2D,
+    /// The colour format: an 8-bit one holds sRGB codes, so its clear is the clear colour's code
+    /// ([`crate::shading::Store::clear`]).
+    pub format: vk::Format,
 }
 
 fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
@@ -33,6 +36,7 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 /// The source stages order this after any earlier submission's use of the same images (drawn into, copied, or
 /// read by the window's encode pass).
 pub fn begin(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, clear: [f32; 4]) {
+    let clear = crate::shading::Store::for_format(a.format).clear(clear);
     let cmd = rec.raw();
     let color_barrier = |image| {
         barrier(image, vk::ImageAspectFlags::COLOR)

@@ -9,6 +9,7 @@ mod varyings;
 
 pub use material::{MAX_COLOUR, Material, check_colour};
 pub use variant::{
-    Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Terms, UnknownName, Variant, VariantOverride,
+    Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Store, Terms, UnknownName, Variant,
+    VariantOverride,
 };
 pub use varyings::Varyings;

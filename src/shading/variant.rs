@@ -309,19 +309,73 @@ pub struct SpecConstants {
     pub directional_lights: u32,
     /// `constant_id = 6`: INTERP_SPACE, 0 perspective-correct, 1 screen-space interpolation.
     pub space: u32,
+    /// `constant_id = 7`: STORE, how the colour attachment stores what the pass writes ([`Store`]).
+    pub store: u32,
+}
+
+/// How a colour attachment stores what the forward pass writes, and so what its last step writes
+/// (shaders/include/srgb_encode.glsl): a float target the linear value, an 8-bit one the exactly rounded sRGB code
+/// of each colour (`crate::image::encode_srgb` on the GPU), never a driver's own encoding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Store {
+    /// A float target: the linear value.
+    Linear,
+    /// A UNORM target: the code / 255, which it stores as the code.
+    UnormCode,
+    /// An sRGB target: the code's own linear value, which the driver's encoder turns back into the code.
+    SrgbCode,
+}
+
+impl Store {
+    /// How a colour attachment of `format` stores the pass's output. 8-bit targets hold codes, so they take one
+    /// sample: an average of codes is no code (multisampled targets are float, encoded after the resolve).
+    pub fn for_format(format: vk::Format) -> Self {
+        match format {
+            vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_UNORM | vk::Format::A8B8G8R8_UNORM_PACK32 => {
+                Self::UnormCode
+            }
+            vk::Format::R8G8B8A8_SRGB | vk::Format::B8G8R8A8_SRGB | vk::Format::A8B8G8R8_SRGB_PACK32 => Self::SrgbCode,
+            _ => Self::Linear,
+        }
+    }
+
+    /// What clearing to the linear colour `linear` writes into a target that stores as this says: as the pass's
+    /// last step does, each colour's exact code (alpha rounded linearly).
+    pub fn clear(self, linear: [f32; 4]) -> [f32; 4] {
+        use crate::image::{encode_linear, encode_srgb, srgb_to_linear};
+        let alpha = f32::from(encode_linear(linear[3])) / 255.0;
+        let code = |c: f32| match self {
+            Self::Linear => c,
+            Self::UnormCode => f32::from(encode_srgb(c)) / 255.0,
+            Self::SrgbCode => srgb_to_linear(encode_srgb(c)),
+        };
+        match self {
+            Self::Linear => linear,
+            _ => [code(linear[0]), code(linear[1]), code(linear[2]), alpha],
+        }
+    }
+
+    /// The value of `STORE` (srgb_encode.glsl's STORE_*).
+    pub const fn value(self) -> u32 {
+        match self {
+            Self::Linear => 0,
+            Self::UnormCode => 1,
+            Self::SrgbCode => 2,
+        }
+    }
 }
 
 impl SpecConstants {
     /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
     /// lights of which those in the bit mask `directional_lights` are directional, for an object with or without
-    /// a texture.
+    /// a texture, into a target that stores what is written as `store` says.
     pub const fn new(
         variant: Variant,
         output: Output,
         space: InterpSpace,
-        lights: u32,
-        directional_lights: u32,
+        (lights, directional_lights): (u32, u32),
         textured: bool,
+        store: Store,
     ) -> Self {
         Self {
             interpolation: variant.interpolation.value(),
@@ -331,11 +385,12 @@ impl SpecConstants {
             textured: textured as u32,
             directional_lights,
             space: space.value(),
+            store: store.value(),
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 7] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 8] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -345,6 +400,7 @@ impl SpecConstants {
             entry(4, offset_of!(Self, textured), size_of::<u32>()),
             entry(5, offset_of!(Self, directional_lights), size_of::<u32>()),
             entry(6, offset_of!(Self, space), size_of::<u32>()),
+            entry(7, offset_of!(Self, store), size_of::<u32>()),
         ]
     }
 }
@@ -369,9 +425,9 @@ mod tests {
             Variant::new(Interpolation::Gouraud, Reflection::Schlick),
             Output::Normal,
             InterpSpace::Screen,
-            7,
-            0b101,
+            (7, 0b101),
             true,
+            Store::SrgbCode,
         );
         let bytes = bytemuck::bytes_of(&c);
         let read =
@@ -383,6 +439,7 @@ mod tests {
         assert_eq!(read(&entries[4]), 1);
         assert_eq!(read(&entries[5]), 0b101);
         assert_eq!(read(&entries[6]), 1);
+        assert_eq!(read(&entries[7]), 2);
     }
 
     #[test]

@@ -67,7 +67,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
     let surfaces: usize = highlight::surfaces(quick).iter().map(|(_, _, t)| t.len() * 3).sum();
     let crawl_steps = highlight::crawl_tessellations(quick).len() * 3 * highlight::CRAWL_MODELS.len();
     // The float target at 1 sample and, where the device offers it, 4: MSAA reads inputs off the pixel centre.
-    let samples = crate::render::sample_sweep(&ctx, crate::capture::TARGET_FORMAT, None).map_err(anyhow::Error::msg)?;
+    let samples = crate::render::sample_sweep(&ctx, crate::capture::LINEAR_FORMAT, None).map_err(anyhow::Error::msg)?;
     let total = cases.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * samples.len() + surfaces + crawl_steps;
     let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));

@@ -7,7 +7,7 @@ pub mod window;
 use std::sync::Arc;
 
 use glam::DVec3;
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, linear_to_srgb};
+use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, Rgba8Image, linear_to_srgb};
 use shadelab::scene::Scene;
 use shadelab::shading::oracle::SurfacePoint;
 use shadelab::shading::{Output, Terms, Variant};
@@ -156,4 +156,24 @@ impl Aovs {
     pub fn triangle(&self, i: usize) -> usize {
         self.primitive.pixels[i][0] as usize
     }
+}
+
+/// Renders `request` as float and as 8-bit and asserts the 8-bit image is the float image's exact encoding,
+/// code for code (the pass's last step encodes at one sample; multisampled, the resolved floats are encoded);
+/// returns the 8-bit image.
+pub fn assert_exact_8bit(r: &mut HeadlessRenderer, request: &RenderRequest, what: &str) -> Rgba8Image {
+    let float = r.render_float(request).expect("float render");
+    let codes = r.render_srgb8(request).expect("8-bit render");
+    let exact = float.to_srgb8();
+    if let Some(i) = (0..exact.pixels.len()).find(|&i| exact.pixels[i] != codes.pixels[i]) {
+        let p = float.pixels[i / 4];
+        panic!(
+            "{what}: pixel {} channel {}: code {} for {p:?}, exactly {}",
+            i / 4,
+            i % 4,
+            codes.pixels[i],
+            exact.pixels[i]
+        );
+    }
+    codes
 }

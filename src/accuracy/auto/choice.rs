@@ -3,7 +3,6 @@
 
 use super::{AutoOptions, Choice, NEAR_BEST, Unit, level_tessellation};
 use crate::bench::Runner;
-use crate::capture::TARGET_FORMAT;
 use crate::render::{DrawSettings, Samples};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms, Variant};
@@ -122,7 +121,10 @@ pub(super) fn choose(
             runner.load(&scene)?;
             let settings: Vec<DrawSettings> = at
                 .iter()
-                .map(|&i| DrawSettings { samples, ..DrawSettings::shade(timed[i].variant, Terms::ALL, TARGET_FORMAT) })
+                .map(|&i| DrawSettings {
+                    samples,
+                    ..DrawSettings::shade(timed[i].variant, Terms::ALL, options.measure.target_format(samples))
+                })
                 .collect();
             let measured = runner.measure_many(&scene, &settings, options.size, 2, options.frames)?;
             for (&i, s) in at.iter().zip(measured) {

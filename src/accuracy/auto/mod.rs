@@ -22,7 +22,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::metrics::{Difference, Measure, Metric, Metrics};
 use super::{ReferenceRenderer, ReferenceRequest};
 use crate::bench::Runner;
-use crate::capture::{HeadlessRenderer, RenderRequest, TARGET_FORMAT};
+use crate::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
 use crate::render::{DrawSettings, Samples, sample_sweep};
 use crate::scene::{Scene, Shape};
 use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride};
@@ -228,12 +228,11 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
             }),
         }
     }
-    let format = TARGET_FORMAT;
     // Against pixel-centre truth MSAA can only add edge error, so it is a candidate only against an
     // antialiased reference unless asked for.
     let msaa = match &options.msaa {
-        Some(wanted) => sample_sweep(&ctx, format, Some(wanted)),
-        None if options.samples_per_side > 1 => sample_sweep(&ctx, format, None),
+        Some(wanted) => sample_sweep(&ctx, LINEAR_FORMAT, Some(wanted)),
+        None if options.samples_per_side > 1 => sample_sweep(&ctx, LINEAR_FORMAT, None),
         None => Ok(vec![Samples::ONE]),
     }
     .map_err(anyhow::Error::msg)?;
@@ -319,11 +318,11 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     let mut timed: Vec<(&Scene, Samples)> = plan_scenes.iter().zip(&plans).map(|(s, p)| (s, p.samples)).collect();
     timed.push((&baseline_scene, most));
     let mut times = vec![Vec::new(); timed.len()];
-    let settings = DrawSettings::shade(Variant::default(), Terms::ALL, format);
     for _round in 0..2 {
         for (k, &(s, samples)) in timed.iter().enumerate() {
             runner.load(s)?;
-            let settings = DrawSettings { samples, ..settings };
+            let format = options.measure.target_format(samples);
+            let settings = DrawSettings { samples, ..DrawSettings::shade(Variant::default(), Terms::ALL, format) };
             times[k].extend(runner.measure(s, &settings, options.size, 2, options.frames)?.gpu_ms);
         }
     }
