@@ -4,6 +4,9 @@
 // threshold table build.rs writes into srgb_thresholds.glsl). A driver's sRGB attachment encodes with its own
 // approximation, which errs by a code near the codes' boundaries; at a code's own linear value it is half a code
 // from either boundary, so writing that value into an sRGB target, or the code into a UNORM one, stores the code.
+// The encoding table: set 0, binding 1 (src/render/srgb_table.rs).
+#define SRGB_TABLE_SET 0
+#define SRGB_TABLE_BINDING 1
 #include "srgb_encode.glsl"
 
 layout(set = 0, binding = 0) uniform sampler2D linear_image;

@@ -7,6 +7,9 @@
 #include "scene.glsl"
 #include "illumination.glsl"
 #include "varyings.glsl"
+// The encoding table: set 0, binding 2 (src/render/srgb_table.rs).
+#define SRGB_TABLE_SET 0
+#define SRGB_TABLE_BINDING 2
 #include "srgb_encode.glsl"
 
 // Only the inputs of the module's VARYINGS set are declared (varyings.glsl). Under MSAA a pixel on an edge is

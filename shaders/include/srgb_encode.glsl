@@ -1,10 +1,22 @@
 // The exact 8-bit sRGB encoding of src/image/srgb.rs on the GPU, shared by the encode pass and the forward
-// pass's last step: a linear value's code is the number of thresholds at or below it (build.rs writes the
-// table into srgb_thresholds.glsl as the bits of each f32, so GPU and CPU compare against the same floats).
+// pass's last step: a linear value's code is the number of thresholds at or below it. The table is a uniform
+// block the Rust side fills with the very f32s the CPU compares with (src/render/srgb_table.rs); the includer
+// says where it is bound with SRGB_TABLE_SET and SRGB_TABLE_BINDING.
 #ifndef SRGB_ENCODE_GLSL
 #define SRGB_ENCODE_GLSL
 
-#include "srgb_thresholds.glsl"
+layout(set = SRGB_TABLE_SET, binding = SRGB_TABLE_BINDING, std140) uniform SrgbTable {
+    vec4 thresholds[64]; // code k + 1 starts at thresholds[k / 4][k % 4]
+    vec4 decoded[64];    // code k's linear value
+} srgb_table;
+
+float srgb_threshold(uint k) {
+    return srgb_table.thresholds[k >> 2u][k & 3u];
+}
+
+float srgb_decoded(uint code) {
+    return srgb_table.decoded[code >> 2u][code & 3u];
+}
 
 // How a colour attachment stores what a fragment shader writes, and so what the shader writes for a code.
 const uint STORE_LINEAR = 0u;     // a float target: the linear value itself, no encoding
@@ -13,24 +25,27 @@ const uint STORE_UNORM_CODE = 1u; // a UNORM target: the code / 255, which the t
 // boundary, so that any encoder accurate to within half a code gives the code back.
 const uint STORE_SRGB_CODE = 2u;
 
-// The code of linear value c (NaN and everything below the first threshold give 0, 1 and above 255).
+// The code of linear value c (NaN and everything below the first threshold give 0, 1 and above 255). The f32
+// transfer function places c within a few millionths of a code of its exact place y = 255 sRGB(c), so of the
+// boundaries m + 1/2 between codes only the one nearest that estimate, m = floor(estimate), can lie between the
+// two; the threshold table decides that one: one look-up per channel.
 uint srgb_code(float c) {
-    uint code = 0u;
-    for (uint step = 128u; step > 0u; step >>= 1u) {
-        uint next = code + step;
-        if (next <= 255u && c >= uintBitsToFloat(SRGB_THRESHOLDS[next - 1u])) {
-            code = next;
-        }
+    if (!(c > 0.0)) {
+        return 0u;
     }
-    return code;
+    if (c >= 1.0) {
+        return 255u;
+    }
+    float s = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+    uint m = min(uint(255.0 * s), 254u);
+    return c >= srgb_threshold(m) ? m + 1u : m;
 }
 
 // What to write for the codes in a target that stores them as `store` says (STORE_UNORM_CODE or
 // STORE_SRGB_CODE).
 vec3 stored_codes(uvec3 code, uint store) {
     if (store == STORE_SRGB_CODE) {
-        return vec3(uintBitsToFloat(SRGB_DECODED[code.r]), uintBitsToFloat(SRGB_DECODED[code.g]),
-                    uintBitsToFloat(SRGB_DECODED[code.b]));
+        return vec3(srgb_decoded(code.r), srgb_decoded(code.g), srgb_decoded(code.b));
     }
     return vec3(code) / 255.0;
 }

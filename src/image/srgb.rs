@@ -184,6 +184,41 @@ mod tests {
         assert_eq!([encode_srgb_dithered(f32::NAN, 3, 3), encode_srgb_dithered(2.0, 7, 7)], [0, 255]);
     }
 
+    /// shaders/include/srgb_encode.glsl's `srgb_code` in f32, its transfer function scaled by `error` (a GPU's
+    /// pow is not Rust's): the estimate's floor and one threshold.
+    fn shader_code(c: f32, error: f32) -> u8 {
+        if !(c > 0.0) {
+            return 0;
+        }
+        if c >= 1.0 {
+            return 255;
+        }
+        let s = if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 } * error;
+        let m = ((255.0 * s) as u32).min(254) as usize;
+        (m + usize::from(c >= srgb_thresholds()[m])) as u8
+    }
+
+    #[test]
+    fn the_shaders_one_look_up_encoding_is_exact_even_with_an_inexact_pow() {
+        // The estimate only has to land within half a code of the exact place: a relative error of 1e-3 in the
+        // transfer function (a thousand times a GPU's pow's) still gives every code exactly.
+        let near_thresholds = srgb_thresholds().iter().flat_map(|&t| {
+            let mut around = vec![t];
+            (0..4).for_each(|_| around.push(around.last().unwrap().next_up()));
+            (0..4).fold(t, |x, _| {
+                around.push(x.next_down());
+                x.next_down()
+            });
+            around
+        });
+        let spread = (0..=1.0f32.to_bits()).step_by(1021).map(f32::from_bits);
+        for c in near_thresholds.chain(spread).chain([f32::NAN, -1.0, 0.0, 1.0, 2.0, f32::INFINITY]) {
+            for error in [1.0, 1.0 - 1e-3, 1.0 + 1e-3] {
+                assert_eq!(shader_code(c, error), encode_srgb(c), "{c:e} with error {error}");
+            }
+        }
+    }
+
     #[test]
     fn decoding_a_code_and_encoding_it_again_gives_the_code() {
         for byte in 0..=255u8 {

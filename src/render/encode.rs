@@ -1,5 +1,5 @@
 //! The encode pass: the forward pass's linear float image into an 8-bit target as the exactly rounded sRGB codes
-//! of `crate::image::encode_srgb` (`shaders/encode.frag` compares with the same thresholds), so that a window
+//! of `crate::image::encode_srgb` (`shaders/encode.frag` compares with the same thresholds, [`SrgbTable`]), so that a window
 //! shows code for code what a PNG of the same float image holds, on any driver. One full-screen triangle reads
 //! each texel; the target (a swapchain image) is left an attachment for an overlay, a copy or presentation.
 
@@ -7,10 +7,11 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::SrgbTable;
 use super::scope::Attachments;
 use crate::vk::{
-    Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording, Result,
-    Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
+    Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording,
+    Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
 };
 
 /// Whether `format` applies the sRGB transfer function itself when written: then the pass writes each code's
@@ -25,6 +26,7 @@ pub struct EncodePass {
     pipelines: Vec<((vk::Format, bool), Pipeline)>,
     layout: PipelineLayout,
     set: vk::DescriptorSet,
+    _table: Buffer,
     _pool: DescriptorPool,
     _set_layout: DescriptorSetLayout,
     sampler: Sampler,
@@ -36,20 +38,37 @@ pub struct EncodePass {
 impl EncodePass {
     /// The pass, without a source image yet ([`Self::set_source`]) or pipelines ([`Self::prepare`]).
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
-        let binding = [vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
-        let set_layout = DescriptorSetLayout::new(ctx, &binding, "encode set layout")?;
-        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }];
+        let binding = |binding, ty| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(binding)
+                .descriptor_type(ty)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::FRAGMENT)
+        };
+        let bindings =
+            [binding(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER), binding(1, vk::DescriptorType::UNIFORM_BUFFER)];
+        let set_layout = DescriptorSetLayout::new(ctx, &bindings, "encode set layout")?;
+        let sizes = [
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
+        ];
         let pool = DescriptorPool::new(ctx, 1, &sizes, "encode descriptor pool")?;
         let set = pool.allocate(set_layout.raw, "encode source")?;
+        let table = SrgbTable::upload(ctx, "encode sRGB table")?;
+        let info = [vk::DescriptorBufferInfo { buffer: table.raw, offset: 0, range: vk::WHOLE_SIZE }];
+        let write = vk::WriteDescriptorSet::default()
+            .dst_set(set)
+            .dst_binding(1)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+            .buffer_info(&info);
+        // SAFETY: the set and buffer are alive and the set is not in use yet.
+        unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
         let layout = PipelineLayout::new(ctx, &[set_layout.raw], &[], "encode pipeline layout")?;
         Ok(Self {
             pipelines: Vec::new(),
             layout,
             set,
+            _table: table,
             _pool: pool,
             _set_layout: set_layout,
             sampler: Sampler::nearest_clamp(ctx, "encode sampler")?,

@@ -165,6 +165,12 @@ impl ForwardPass {
                 .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
                 .descriptor_count(1)
                 .stage_flags(all),
+            // The exact sRGB encoding's table (SrgbTable), for the last step into 8-bit targets.
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(2)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::FRAGMENT),
         ];
         let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
         let texture_binding = [vk::DescriptorSetLayoutBinding::default()

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
+use super::SrgbTable;
 use super::gpu::{FrameUniforms, GpuObject};
 use super::texture;
 use crate::scene::{Mesh, Scene, Texture, Vertex};
@@ -37,6 +38,7 @@ pub struct GpuScene {
     /// Bytes between consecutive objects' blocks: object `i` is bound at dynamic offset `i * object_stride`.
     pub object_stride: u64,
     _textures: Vec<Image>,
+    _srgb_table: Buffer,
     _sampler: Sampler,
     _pool: DescriptorPool,
     /// Set 0 of the forward pass, one per frame slot.
@@ -116,8 +118,12 @@ impl GpuScene {
             });
         }
         let sampler = Sampler::trilinear_repeat(ctx, "diffuse sampler")?;
+        let srgb_table = SrgbTable::upload(ctx, "sRGB encoding table")?;
         let sizes = [
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: frames.len() as u32 },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER,
+                descriptor_count: 2 * frames.len() as u32,
+            },
             vk::DescriptorPoolSize {
                 ty: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
                 descriptor_count: frames.len() as u32,
@@ -152,6 +158,7 @@ impl GpuScene {
             let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
             let object_info =
                 [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: size_of::<GpuObject>() as u64 }];
+            let table_info = [vk::DescriptorBufferInfo { buffer: srgb_table.raw, offset: 0, range: vk::WHOLE_SIZE }];
             let writes = [
                 vk::WriteDescriptorSet::default()
                     .dst_set(set)
@@ -163,6 +170,11 @@ impl GpuScene {
                     .dst_binding(1)
                     .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
                     .buffer_info(&object_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(2)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&table_info),
             ];
             // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
             unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
@@ -177,6 +189,7 @@ impl GpuScene {
             object_bytes: Vec::new(),
             object_stride,
             _textures: textures,
+            _srgb_table: srgb_table,
             _sampler: sampler,
             _pool: pool,
             sets,

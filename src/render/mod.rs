@@ -7,6 +7,7 @@ pub mod gpu;
 mod gpu_scene;
 mod samples;
 pub mod scope;
+mod srgb_table;
 mod texture;
 
 pub use crate::vk::Samples;
@@ -14,3 +15,4 @@ pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
 pub use frame::Frame;
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
 pub use samples::sweep as sample_sweep;
+pub use srgb_table::SrgbTable;
