@@ -23,10 +23,7 @@ fn every_project_shader_compiles_and_includes_resolve() {
     let sources: Vec<_> = glsl::list(&root).into_iter().filter(|p| glsl::stage_of(p).is_some()).collect();
     assert!(sources.len() >= 3, "forward.vert, forward.frag and flat.geom expected");
     for source in sources {
-        // build.rs writes the sRGB threshold table into OUT_DIR/include, searched after shaders/include.
-        let generated = Path::new(env!("OUT_DIR")).join("include");
-        let spv = glsl::compile(&compiler, &source, &[&root.join("include"), &generated], &[])
-            .unwrap_or_else(|e| panic!("{e}"));
+        let spv = glsl::compile(&compiler, &source, &[&root.join("include")], &[]).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(&spv[..4], &0x0723_0203u32.to_le_bytes(), "{}: not SPIR-V", source.display());
     }
 }
