@@ -20,7 +20,8 @@ fn the_window_shows_what_the_headless_render_shows() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("rendered 4 frames"));
     let window = Rgba8Image::read_png(&dir.join("window.png")).unwrap();
     let Some(expected) = headless(Variant::default(), (320, 240)) else { return };
-    // The window's codes are the encode pass's, the PNG's the CPU's: the same exact encoding of the same floats.
+    // The window's codes are the forward pass's last step's (one sample, no dithering), the PNG's the offscreen
+    // pass's: the same exact encoding of the same floats.
     let diff = max_diff(&window, &expected);
     assert!(diff == 0, "window and headless differ by {diff} levels");
 }

@@ -18,7 +18,7 @@ use crate::render::encode::EncodePass;
 use crate::render::scope::{self, Attachments};
 use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
 use crate::scene::Scene;
-use crate::shading::{InterpSpace, Terms, Variant};
+use crate::shading::{InterpSpace, Store, Terms, Variant};
 use crate::vk::{
     Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt,
 };
@@ -102,7 +102,8 @@ pub struct WindowRenderer {
     current: usize,
     timestamps: Option<TimestampPool>,
     depth: Option<Image>,
-    /// The views' linear float image (RGBA32F), which the encode pass writes into the swapchain image.
+    /// The views' linear float image (RGBA32F), which the encode pass writes into the swapchain image; none
+    /// where the views draw into the swapchain image itself ([`Self::views_format`]).
     linear: Option<Image>,
     /// With MSAA: the multisampled float image drawn into and resolved into `linear`.
     multisampled: Option<Image>,
@@ -216,9 +217,18 @@ impl WindowRenderer {
         self.captured.take()
     }
 
-    /// How a view of `variant` is drawn into this window's float image.
-    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace) -> DrawSettings {
-        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, LINEAR_FORMAT) }
+    /// How a view of `variant` is drawn into a target of `format` ([`Self::views_format`]).
+    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace, format: vk::Format) -> DrawSettings {
+        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, format) }
+    }
+
+    /// What the views draw into for a swapchain of `swapchain_format`: at one sample, exactly rounded, into an
+    /// 8-bit swapchain image itself, the forward pass's last step writing each code (no float image, no encode
+    /// pass); multisampled (an average of codes is no code), dithered, or into another format, the float image
+    /// the encode pass writes into the swapchain image.
+    fn views_format(&self, swapchain_format: vk::Format) -> vk::Format {
+        let codes = Store::for_format(swapchain_format) != Store::Linear;
+        if codes && !self.samples.is_multisampled() && !self.dither { swapchain_format } else { LINEAR_FORMAT }
     }
 
     fn wait_idle(&self) {
@@ -246,18 +256,21 @@ impl WindowRenderer {
             vk::ImageAspectFlags::DEPTH,
             "window depth",
         )?);
-        let linear = Image::new(
-            &self.ctx,
-            swapchain.extent,
-            LINEAR_FORMAT,
-            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
-            vk::ImageAspectFlags::COLOR,
-            "window views (linear)",
-        )?;
-        // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
-        unsafe { self.encode.set_source(linear.view) };
-        self.linear = Some(linear);
-        self.encode.prepare(swapchain.format, self.dither)?;
+        let views_format = self.views_format(swapchain.format);
+        if views_format == LINEAR_FORMAT {
+            let linear = Image::new(
+                &self.ctx,
+                swapchain.extent,
+                LINEAR_FORMAT,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+                vk::ImageAspectFlags::COLOR,
+                "window views (linear)",
+            )?;
+            // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
+            unsafe { self.encode.set_source(linear.view) };
+            self.linear = Some(linear);
+            self.encode.prepare(swapchain.format, self.dither)?;
+        }
         if self.samples.is_multisampled() {
             self.multisampled = Some(Image::multisampled(
                 &self.ctx,
@@ -273,7 +286,7 @@ impl WindowRenderer {
             self.stats.rebuilds += 1;
         }
         let before = self.pass.pipeline_count();
-        self.pass.prepare_all(scene, LINEAR_FORMAT, self.samples)?;
+        self.pass.prepare_all(scene, views_format, self.samples)?;
         self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
         self.swapchain = Some(swapchain);
         self.stale = false;
@@ -352,7 +365,7 @@ impl WindowRenderer {
                     offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                     extent: vk::Extent2D { width: rect[2], height: rect[3] },
                 };
-                (self.settings(view.variant, view.terms, request.space), area)
+                (self.settings(view.variant, view.terms, request.space, self.views_format(format)), area)
             })
             .collect();
         for (settings, _) in &draws {
@@ -377,24 +390,27 @@ impl WindowRenderer {
             Some(generation) if swapchain.copyable => Some((pixels_buffer("views for measuring")?, generation)),
             _ => None,
         };
-        let (depth, linear) = (self.depth.as_ref(), self.linear.as_ref());
-        let (depth, linear) = (depth.expect("made with the swapchain"), linear.expect("made with the swapchain"));
-        let views = Attachments {
-            color: linear.raw,
-            color_view: linear.view,
-            depth: depth.raw,
-            depth_view: depth.view,
-            multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
-            extent,
-            format: LINEAR_FORMAT,
-        };
+        let depth = self.depth.as_ref().expect("made with the swapchain");
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
         let attachments = Attachments {
             color: swapchain.images[index as usize],
             color_view: swapchain.views[index as usize],
+            depth: depth.raw,
+            depth_view: depth.view,
             multisampled: None,
+            extent,
             format: swapchain.format,
-            ..views
+        };
+        // What the views draw into: the float image (encoded after), or the swapchain image itself.
+        let views = match self.linear.as_ref() {
+            Some(linear) => Attachments {
+                color: linear.raw,
+                color_view: linear.view,
+                multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
+                format: LINEAR_FORMAT,
+                ..attachments
+            },
+            None => attachments,
         };
         let rec = self.frames[slot].commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
@@ -430,7 +446,9 @@ impl WindowRenderer {
             }
         }
         scope::end_rendering(&device, &rec);
-        self.encode.record(&rec, linear.raw, &attachments, format, self.dither);
+        if let Some(linear) = self.linear.as_ref() {
+            self.encode.record(&rec, linear.raw, &attachments, format, self.dither);
+        }
         if let Some((buffer, _)) = &capture {
             scope::copy_between(&device, &rec, &attachments, buffer.raw);
         }

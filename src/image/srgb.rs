@@ -187,7 +187,7 @@ mod tests {
     /// shaders/include/srgb_encode.glsl's `srgb_code` in f32, its transfer function scaled by `error` (a GPU's
     /// pow is not Rust's): the estimate's floor and one threshold.
     fn shader_code(c: f32, error: f32) -> u8 {
-        if !(c > 0.0) {
+        if c.is_nan() || c <= 0.0 {
             return 0;
         }
         if c >= 1.0 {

@@ -1,7 +1,9 @@
 //! The encode pass: the forward pass's linear float image into an 8-bit target as the exactly rounded sRGB codes
-//! of `crate::image::encode_srgb` (`shaders/encode.frag` compares with the same thresholds, [`SrgbTable`]), so that a window
-//! shows code for code what a PNG of the same float image holds, on any driver. One full-screen triangle reads
-//! each texel; the target (a swapchain image) is left an attachment for an overlay, a copy or presentation.
+//! of `crate::image::encode_srgb` (`shaders/encode.frag` compares with the same thresholds, [`SrgbTable`]), so that
+//! a window shows code for code what a PNG of the same float image holds, on any driver. The window needs it where
+//! its views cannot write codes themselves: multisampled (codes cannot be averaged), dithered, or into a swapchain
+//! format that is not 8-bit. One full-screen triangle reads each texel; the target (a swapchain image) is left an
+//! attachment for an overlay, a copy or presentation.
 
 use std::sync::Arc;
 
