@@ -326,6 +326,10 @@ struct BenchArgs {
     /// (readback and PNG cost). `--only draw` makes a sweep of draws fast.
     #[arg(long, value_delimiter = ',', default_value = "draw,creation,capture", value_enum)]
     only: Vec<shadelab::bench::Section>,
+    /// What the draws are timed into: srgb8, the 8-bit target a PNG is drawn into (the pass writing each
+    /// colour's exact code), or float, the RGBA32F target an EXR is read from.
+    #[arg(long, default_value = "srgb8", value_enum)]
+    target: shadelab::capture::TargetKind,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -589,6 +593,7 @@ fn bench(args: BenchArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
         device,
         // Validation distorts timings: off unless asked for.
         validation: matches!(validation, Some(OnOff::On)),
+        target: args.target,
     })?;
     let baseline = args.compare.as_deref().map(shadelab::bench::read).transpose()?;
     let (report, messages) = shadelab::bench::run(&options)?;

@@ -25,10 +25,27 @@ const uint STORE_UNORM_CODE = 1u; // a UNORM target: the code / 255, which the t
 // boundary, so that any encoder accurate to within half a code gives the code back.
 const uint STORE_SRGB_CODE = 2u;
 
-// The code of linear value c (NaN and everything below the first threshold give 0, 1 and above 255). The f32
-// transfer function places c within a few millionths of a code of its exact place y = 255 sRGB(c), so of the
-// boundaries m + 1/2 between codes only the one nearest that estimate, m = floor(estimate), can lie between the
-// two; the threshold table decides that one: one look-up per channel.
+// Where 255 sRGB(c) lies, to within 0.013 of a code (c in (0, 1)): above the linear segment a polynomial in
+// c^(1/4) fitted at Chebyshev nodes (in code units, highest power first; src/image/srgb.rs's tests read these
+// numbers from this file), cheaper than pow on every device and far inside the half code the look-up allows.
+const float SRGB_FIT[5] = float[](19.505586624145508, -82.47508239746094, 283.5828552246094, 50.98817443847656,
+                                  -16.595733642578125);
+
+float srgb_estimate(float c) {
+    if (c <= 0.0031308) {
+        return 255.0 * 12.92 * c;
+    }
+    float u = sqrt(sqrt(c));
+    return (((SRGB_FIT[0] * u + SRGB_FIT[1]) * u + SRGB_FIT[2]) * u + SRGB_FIT[3]) * u + SRGB_FIT[4];
+}
+
+// How near a boundary between codes the estimate must be for the table to decide: more than twice the fit's error.
+const float SRGB_MARGIN = 0.03;
+
+// The code of linear value c (NaN and everything below the first threshold give 0, 1 and above 255): the
+// estimate rounded, unless it lies within SRGB_MARGIN of the boundary m + 1/2 nearest it (m = floor(estimate)),
+// the only boundary that can lie between it and c's exact place y = 255 sRGB(c). Then the threshold table decides:
+// a look-up for one channel value in about 17, where the estimate alone could be a code off.
 uint srgb_code(float c) {
     if (!(c > 0.0)) {
         return 0u;
@@ -36,9 +53,13 @@ uint srgb_code(float c) {
     if (c >= 1.0) {
         return 255u;
     }
-    float s = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-    uint m = min(uint(255.0 * s), 254u);
-    return c >= srgb_threshold(m) ? m + 1u : m;
+    float estimate = srgb_estimate(c);
+    uint code = uint(estimate + 0.5);
+    if (abs(fract(estimate) - 0.5) < SRGB_MARGIN) {
+        uint m = min(uint(estimate), 254u);
+        code = c >= srgb_threshold(m) ? m + 1u : m;
+    }
+    return min(code, 255u);
 }
 
 // What to write for the codes in a target that stores them as `store` says (STORE_UNORM_CODE or

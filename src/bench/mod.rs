@@ -51,6 +51,8 @@ pub struct BenchOptions {
     pub validation: bool,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// What the draws are timed into: the 8-bit target a PNG is drawn into, or the float target.
+    pub target: crate::capture::TargetKind,
 }
 
 /// The parts of a bench run (`--only`).
@@ -95,7 +97,7 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
                     configs.push((variant.to_string(), build, variant));
                 }
             }
-            let format = crate::capture::SRGB8_FORMAT;
+            let format = options.target.format(crate::render::Samples::ONE);
             let settings: Vec<DrawSettings> = configs
                 .iter()
                 .map(|(_, build, variant)| DrawSettings {
@@ -180,6 +182,7 @@ fn meta(ctx: &Context, options: &BenchOptions, timestamps: bool) -> Meta {
         warmup: options.warmup,
         timestamps,
         started_unix: SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
+        target: Some(options.target),
     }
 }
 
@@ -197,7 +200,11 @@ fn creation(options: &BenchOptions) -> anyhow::Result<(Creation, u32)> {
         })?;
         let counts = ctx.message_counts();
         let mut pass = crate::render::ForwardPass::new(&ctx)?;
-        pass.prepare_all(&options.scene, crate::capture::SRGB8_FORMAT, crate::render::Samples::ONE)?;
+        pass.prepare_all(
+            &options.scene,
+            options.target.format(crate::render::Samples::ONE),
+            crate::render::Samples::ONE,
+        )?;
         let (ms, pipelines) = (pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count());
         drop(pass);
         drop(ctx);

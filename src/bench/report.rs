@@ -2,6 +2,7 @@
 //! pipeline-creation and capture costs, and the metadata needed to compare runs. Written as JSON and CSV and
 //! printed as tables; `--compare` divides by an older report.
 
+use crate::capture::TargetKind;
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,9 @@ pub struct Meta {
     pub timestamps: bool,
     /// Seconds since the Unix epoch when the run started.
     pub started_unix: u64,
+    /// What the draws were timed into (`None` in files from before it was recorded).
+    #[serde(default)]
+    pub target: Option<crate::capture::TargetKind>,
 }
 
 impl Meta {
@@ -46,9 +50,14 @@ impl Meta {
         self.lp_num_threads.as_deref().unwrap_or("unset")
     }
 
-    /// What the times are.
-    fn timing(&self) -> &'static str {
-        if self.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" }
+    /// What the times are, and of what.
+    fn timing(&self) -> String {
+        let times = if self.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" };
+        match self.target {
+            Some(TargetKind::Srgb8) => format!("{times} of draws into the 8-bit target (the pass writing exact codes)"),
+            Some(TargetKind::Float) => format!("{times} of draws into the RGBA32F target"),
+            None => times.to_string(),
+        }
     }
 }
 
@@ -400,7 +409,18 @@ impl Report {
 
     /// Median GPU time of this run over `baseline`'s for every row both have.
     pub fn compare(&self, baseline: &Report) -> String {
-        let mut out = format!(
+        let mut out = String::new();
+        if baseline.meta.target != self.meta.target {
+            let name =
+                |t: Option<TargetKind>| t.map_or("an unrecorded target".to_string(), |t| format!("--target {t}"));
+            let _ = writeln!(
+                out,
+                "note: the baseline timed {}, this run {}: the ratios include that difference",
+                name(baseline.meta.target),
+                name(self.meta.target)
+            );
+        }
+        out += &format!(
             "against {} at {} ({}):\n{:<26} {:<9} {:>6} {:>10} {:>10} {:>10} {:>8}\n",
             baseline.meta.device,
             baseline.meta.git_revision,

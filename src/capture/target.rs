@@ -22,6 +22,35 @@ pub fn srgb8_format(samples: Samples) -> vk::Format {
     if samples.is_multisampled() { LINEAR_FORMAT } else { SRGB8_FORMAT }
 }
 
+/// What a render is drawn into, as the output it is for needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TargetKind {
+    /// An 8-bit image (a PNG, a window): the 8-bit target whose codes the pass writes, float where multisampled.
+    Srgb8,
+    /// A float image (an EXR, a measurement): the RGBA32F target.
+    Float,
+}
+
+impl TargetKind {
+    /// The colour format of such a target with `samples`.
+    pub fn format(self, samples: Samples) -> vk::Format {
+        match self {
+            Self::Srgb8 => srgb8_format(samples),
+            Self::Float => LINEAR_FORMAT,
+        }
+    }
+}
+
+impl std::fmt::Display for TargetKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Srgb8 => "srgb8",
+            Self::Float => "float",
+        })
+    }
+}
+
 /// Bytes per pixel of an offscreen colour format.
 fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
     match format {

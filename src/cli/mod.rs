@@ -258,6 +258,8 @@ pub struct BenchRequest<'a> {
     pub device: DeviceSelector,
     /// Validation layer.
     pub validation: bool,
+    /// What the draws are timed into.
+    pub target: crate::capture::TargetKind,
 }
 
 /// Checks the bench choices and reads the scene.
@@ -312,6 +314,7 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         device: r.device,
         validation: r.validation,
         progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+        target: r.target,
     })
 }
 

@@ -184,24 +184,52 @@ mod tests {
         assert_eq!([encode_srgb_dithered(f32::NAN, 3, 3), encode_srgb_dithered(2.0, 7, 7)], [0, 255]);
     }
 
-    /// shaders/include/srgb_encode.glsl's `srgb_code` in f32, its transfer function scaled by `error` (a GPU's
-    /// pow is not Rust's): the estimate's floor and one threshold.
-    fn shader_code(c: f32, error: f32) -> u8 {
+    /// The numbers of a `const float NAME...` declaration in shaders/include/srgb_encode.glsl.
+    fn shader_constants(name: &str) -> Vec<f32> {
+        let source = include_str!("../../shaders/include/srgb_encode.glsl");
+        let start = source.find(&format!("const float {name}")).expect("the constant is declared");
+        let declaration = &source[start..start + source[start..].find(';').expect("a declaration ends")];
+        let values = declaration.split_once('=').expect("it has a value").1;
+        let values = values.trim().trim_start_matches("float[](").trim_end_matches(')');
+        values.split(',').map(|v| v.trim().parse().expect("a number")).collect()
+    }
+
+    /// srgb_encode.glsl's `srgb_code` in f32, its estimate moved by `shift` codes (a GPU's sqrt and arithmetic
+    /// are not this machine's).
+    fn shader_code(c: f32, shift: f32, fit: &[f32], margin: f32) -> u8 {
         if c.is_nan() || c <= 0.0 {
             return 0;
         }
         if c >= 1.0 {
             return 255;
         }
-        let s = if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 } * error;
-        let m = ((255.0 * s) as u32).min(254) as usize;
-        (m + usize::from(c >= srgb_thresholds()[m])) as u8
+        let estimate = if c <= 0.0031308 {
+            255.0 * 12.92 * c
+        } else {
+            let u = c.sqrt().sqrt();
+            fit.iter().fold(0.0f32, |y, &k| y * u + k)
+        } + shift;
+        let mut code = (estimate + 0.5) as u32;
+        if (estimate.fract() - 0.5).abs() < margin {
+            let m = (estimate as u32).min(254) as usize;
+            code = (m + usize::from(c >= srgb_thresholds()[m])) as u32;
+        }
+        code.min(255) as u8
     }
 
     #[test]
-    fn the_shaders_one_look_up_encoding_is_exact_even_with_an_inexact_pow() {
-        // The estimate only has to land within half a code of the exact place: a relative error of 1e-3 in the
-        // transfer function (a thousand times a GPU's pow's) still gives every code exactly.
+    fn the_shaders_encoding_is_exact_with_its_estimate_off_by_a_hundredth_of_a_code() {
+        let (fit, margin) = (shader_constants("SRGB_FIT"), shader_constants("SRGB_MARGIN")[0]);
+        assert_eq!(fit.len(), 5);
+        // The estimate alone (no look-up) is within the fit's stated 0.013 of a code everywhere.
+        let place = |c: f32| 255.0 * encode_f64(f64::from(c));
+        let mut worst = 0.0f64;
+        for bits in (0.0031309f32.to_bits()..1.0f32.to_bits()).step_by(257) {
+            let c = f32::from_bits(bits);
+            let u = c.sqrt().sqrt();
+            worst = worst.max((f64::from(fit.iter().fold(0.0f32, |y, &k| y * u + k)) - place(c)).abs());
+        }
+        assert!(worst < 0.013 && 2.0 * worst < f64::from(margin), "the fit errs by {worst} codes");
         let near_thresholds = srgb_thresholds().iter().flat_map(|&t| {
             let mut around = vec![t];
             (0..4).for_each(|_| around.push(around.last().unwrap().next_up()));
@@ -212,11 +240,19 @@ mod tests {
             around
         });
         let spread = (0..=1.0f32.to_bits()).step_by(1021).map(f32::from_bits);
-        for c in near_thresholds.chain(spread).chain([f32::NAN, -1.0, 0.0, 1.0, 2.0, f32::INFINITY]) {
-            for error in [1.0, 1.0 - 1e-3, 1.0 + 1e-3] {
-                assert_eq!(shader_code(c, error), encode_srgb(c), "{c:e} with error {error}");
+        let mut looked_up = 0usize;
+        let mut total = 0usize;
+        for c in near_thresholds.chain(spread).chain([f32::NAN, -1.0, 0.0, 0.0031308, 1.0, 2.0, f32::INFINITY]) {
+            for shift in [0.0, -0.01, 0.01] {
+                assert_eq!(shader_code(c, shift, &fit, margin), encode_srgb(c), "{c:e} with the estimate {shift:+}");
+            }
+            if c > 0.0 && c < 1.0 {
+                let estimate = place(c) as f32;
+                looked_up += usize::from((estimate.fract() - 0.5).abs() < margin);
+                total += 1;
             }
         }
+        assert!(looked_up > 0 && looked_up < total / 2, "the table decides {looked_up} of {total}");
     }
 
     #[test]
