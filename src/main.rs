@@ -351,6 +351,8 @@ fn main() -> ExitCode {
         Some(OnOff::Off) => false,
         None => cfg!(debug_assertions),
     };
+    // From here on no file this run reads can be replaced by what it writes.
+    shadelab::util::protect_inputs();
     let scene = match &cli.command {
         None => Some(cli.render.view.scene.as_str()),
         Some(Command::Render(a)) => Some(a.view.scene.as_str()),
@@ -362,10 +364,13 @@ fn main() -> ExitCode {
         Some(Command::Compare(a)) => a.scene.as_deref(),
         _ => None,
     };
-    if let Err(e) = cli::announce_scene(scene, cli.save_scene.as_deref()) {
-        eprintln!("error: {e:#}");
-        return ExitCode::from(1);
-    }
+    let saved_scene = match cli::scene_for_model(scene, cli.save_scene.as_deref(), &named_outputs(&cli)) {
+        Ok(saved) => saved,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            return ExitCode::from(1);
+        }
+    };
     let result = match cli.command {
         Some(Command::Devices) => cli::devices().map(|text| print!("{text}")),
         Some(Command::Demo(args)) => demo(args, cli.device, validation),
@@ -389,6 +394,8 @@ fn main() -> ExitCode {
         }
         None => render(cli.render, cli.device, validation),
     };
+    // The model's scene is written only once the command has done its work.
+    let result = result.and_then(|()| saved_scene.as_ref().map_or(Ok(()), cli::save_scene));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -396,6 +403,26 @@ fn main() -> ExitCode {
             ExitCode::from(if cli::is_no_device(&e) { cli::EXIT_NO_DEVICE as u8 } else { 1 })
         }
     }
+}
+
+/// The files and folders the command names as its outputs (`--out`, `--map`, `--screenshot`; auto's report beside
+/// its plan): `--save-scene` may be none of them.
+fn named_outputs(cli: &Cli) -> Vec<PathBuf> {
+    let mut outputs: Vec<PathBuf> = match &cli.command {
+        None => cli.render.out.iter().cloned().collect(),
+        Some(Command::Render(a)) => a.out.iter().cloned().collect(),
+        Some(Command::Reference(a)) => a.out.iter().cloned().collect(),
+        Some(Command::Compare(a)) => a.map.iter().cloned().collect(),
+        Some(Command::Auto(a)) => a.out.iter().flat_map(|o| [o.clone(), o.with_extension("md")]).collect(),
+        Some(Command::Demo(a)) => a.screenshot.iter().cloned().collect(),
+        Some(Command::Bench(a)) => vec![a.out.clone()],
+        Some(Command::Chart(a)) => vec![a.out.clone()],
+        Some(Command::Stability(a)) => vec![a.out.clone()],
+        Some(Command::Gallery { out }) | Some(Command::ExportMesh { out, .. }) => vec![out.clone()],
+        Some(Command::Devices) => Vec::new(),
+    };
+    outputs.retain(|o| !o.as_os_str().is_empty());
+    outputs
 }
 
 fn render(args: RenderArgs, device: DeviceSelector, validation: bool) -> anyhow::Result<()> {
@@ -454,6 +481,7 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
 }
 
 fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> anyhow::Result<()> {
+    shadelab::util::check_folder(&args.out)?;
     let options = cli::chart_options(cli::ChartRequest {
         scene: &args.scene,
         tessellations: &args.tess,
@@ -472,9 +500,7 @@ fn chart(args: ChartArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
     print!("{}", report.summary());
     let written = report.write(&args.out)?;
     println!("\nwrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
-    if messages > 0 {
-        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
-    }
+    cli::fail_on_validation_messages(messages)?;
     Ok(())
 }
 
@@ -504,9 +530,7 @@ fn auto(args: AutoArgs, device: DeviceSelector, validation: Option<OnOff>) -> an
     if let Some(path) = written {
         eprintln!("wrote {} and {}", path.display(), path.with_extension("md").display());
     }
-    if messages > 0 {
-        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
-    }
+    cli::fail_on_validation_messages(messages)?;
     Ok(())
 }
 
@@ -573,13 +597,11 @@ fn demo(args: DemoArgs, device: DeviceSelector, validation: bool) -> anyhow::Res
             report.measuring_seconds / report.measurements as f64
         );
     }
-    if report.validation_messages > 0 {
-        anyhow::bail!("the validation layer reported {} messages (see the log above)", report.validation_messages);
-    }
-    Ok(())
+    cli::fail_on_validation_messages(report.validation_messages)
 }
 
 fn bench(args: BenchArgs, device: DeviceSelector, validation: Option<OnOff>) -> anyhow::Result<()> {
+    shadelab::util::check_folder(&args.out)?;
     let options = cli::bench_options(cli::BenchRequest {
         scene: &args.scene,
         variants: &args.variants,
@@ -603,8 +625,6 @@ fn bench(args: BenchArgs, device: DeviceSelector, validation: Option<OnOff>) -> 
     }
     let [json, csv, markdown] = shadelab::bench::write(&report, &args.out)?;
     println!("\nwrote {}, {} and {}", json.display(), csv.display(), markdown.display());
-    if messages > 0 {
-        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
-    }
+    cli::fail_on_validation_messages(messages)?;
     Ok(())
 }

@@ -3,6 +3,8 @@
 use std::io::Write;
 use std::path::Path;
 
+use anyhow::Context as _;
+
 /// Fails unless `path` is absent or a regular file: shadelab never replaces a device node, FIFO, socket, folder
 /// or symbolic link (renaming over a link would replace the link, not what it points to; following it could
 /// write anywhere). The message names what is there and what to do.
@@ -11,7 +13,11 @@ pub fn check_replaceable(path: &Path) -> std::io::Result<()> {
     let Ok(meta) = std::fs::symlink_metadata(path) else { return Ok(()) };
     let kind = meta.file_type();
     let what = if kind.is_file() {
-        return Ok(());
+        if !is_input(&meta) {
+            return Ok(());
+        }
+        "a file this run reads (its scene, model, material library, texture or image): writing there would \
+         replace one of its inputs — give another path"
     } else if kind.is_symlink() {
         "a symbolic link (shadelab writes regular files only: give the link's target or another path)"
     } else if kind.is_dir() {
@@ -20,6 +26,77 @@ pub fn check_replaceable(path: &Path) -> std::io::Result<()> {
         "not a regular file (a device, FIFO or socket): shadelab refuses to replace it — give another path"
     };
     Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("{} is {what}", path.display())))
+}
+
+/// The files this run has read, by device and inode, once [`protect_inputs`] was called (else `None`).
+static INPUTS: std::sync::Mutex<Option<Vec<(u64, u64)>>> = std::sync::Mutex::new(None);
+
+/// From now on every file [`read_limited`] reads is one this process may not replace: [`check_replaceable`], and
+/// so [`write_atomic`], refuse it, whatever path names it (a hard link or another spelling). The command line
+/// calls it first, so a run never writes onto its own scene, model, texture or images; a library user who wants
+/// to replace what it read does not call it.
+pub fn protect_inputs() {
+    let mut inputs = INPUTS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    inputs.get_or_insert_with(Vec::new);
+}
+
+fn record_input(meta: &std::fs::Metadata) {
+    use std::os::unix::fs::MetadataExt;
+    let mut inputs = INPUTS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(inputs) = inputs.as_mut() {
+        inputs.push((meta.dev(), meta.ino()));
+    }
+}
+
+fn is_input(meta: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let inputs = INPUTS.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    inputs.as_ref().is_some_and(|inputs| inputs.contains(&(meta.dev(), meta.ino())))
+}
+
+/// Whether `a` and `b` name one file: the same device and inode where both exist, else the same file name in the
+/// same folder (folders compared by their canonical paths), so `out.png` and `./x/../out.png` match.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+        return (x.dev(), x.ino()) == (y.dev(), y.ino());
+    }
+    let folder = |p: &Path| {
+        let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        std::fs::canonicalize(parent).ok()
+    };
+    a.file_name().is_some() && a.file_name() == b.file_name() && folder(a).is_some() && folder(a) == folder(b)
+}
+
+/// Fails early, before any GPU work, when the output's folder is missing or the path holds anything but a regular
+/// file (a folder, a device, a FIFO, a symbolic link).
+pub fn check_writable(out: &Path) -> anyhow::Result<()> {
+    check_replaceable(out).map_err(|e| anyhow::anyhow!("output {e}"))?;
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let meta = std::fs::metadata(parent).with_context(|| {
+        format!("output folder {} does not exist — create it or choose another --out", parent.display())
+    })?;
+    if !meta.is_dir() {
+        anyhow::bail!("output folder {} is not a folder — choose another --out", parent.display());
+    }
+    Ok(())
+}
+
+/// Fails early, before any work, unless the output folder `out` is absent (it is made) or a real folder: a
+/// symbolic link (which would send every file elsewhere), a file, a FIFO or a device is refused.
+pub fn check_folder(out: &Path) -> anyhow::Result<()> {
+    let Ok(meta) = std::fs::symlink_metadata(out) else { return Ok(()) };
+    let kind = meta.file_type();
+    let what = if kind.is_dir() {
+        return Ok(());
+    } else if kind.is_symlink() {
+        "a symbolic link: shadelab writes into real folders only — give the folder the link points to, or a new name"
+    } else if kind.is_file() {
+        "a file, not a folder — give a folder to write into (it is made when missing)"
+    } else {
+        "not a folder (a device, FIFO or socket) — give a folder to write into"
+    };
+    anyhow::bail!("--out {} is {what}", out.display())
 }
 
 /// Writes `data` to a temporary file beside `path`, then renames it over `path`: readers see the old file or
@@ -41,6 +118,15 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// The progress bar every long command shows on stderr (hidden unless `visible`): `len` steps of `unit`, the
+/// time so far and the estimated time left.
+pub fn progress_bar(len: u64, unit: &str, visible: bool) -> indicatif::ProgressBar {
+    let bar = if visible { indicatif::ProgressBar::new(len) } else { indicatif::ProgressBar::hidden() };
+    let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} {{msg}} ({{elapsed}}, about {{eta}} left)");
+    bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("a valid template"));
+    bar
 }
 
 /// Tells glibc's allocator to keep freed memory instead of handing it back to the kernel at once
@@ -77,6 +163,8 @@ pub mod limits {
     pub const MTL: u64 = 16 << 20;
     /// An image (PNG texture, or an image `compare` reads).
     pub const IMAGE: u64 = 1 << 30;
+    /// A bench report read as a baseline (JSON).
+    pub const BENCH_REPORT: u64 = 64 << 20;
 }
 
 /// Reads at most `limit` bytes of the regular file at `path` (a symbolic link to one is followed): a device, FIFO
@@ -94,6 +182,7 @@ pub fn read_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<Vec<
     if meta.len() > limit {
         return Err(too_big());
     }
+    record_input(&meta);
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {

@@ -45,6 +45,12 @@ fn reference_writes_png_and_exr_and_compare_of_an_image_with_itself_is_zero() {
     for out in ["r.png", "r.exr"] {
         let o = shadelab(&dir, &["reference", "--size", "160x120", "--samples", "4", "--out", out]);
         assert!(o.status.success(), "{}", text(&o.stderr));
+        // The cost is said before the work starts: rays, threads and an estimate of the time.
+        let said = text(&o.stderr);
+        assert!(
+            said.contains("ray casting 160x120 at 4 samples a pixel: 0.1 million rays") && said.contains(" s\n"),
+            "{said}"
+        );
     }
     let exr = FloatImage::read(&dir.join("r.exr")).unwrap();
     assert_eq!((exr.width, exr.height), (160, 120));
@@ -264,18 +270,25 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
         assert_eq!(c["within_tolerance"], true, "{c}");
         assert!(c["error"].as_f64().unwrap() <= 0.02, "{c}");
     }
-    let tess = |name: &str| choice(&p, name)["tessellation"].as_u64().unwrap();
-    assert_eq!(tess("matte cube"), 1, "the cube's faces are exact at one subdivision");
-    let glossy = choice(&p, "glossy sphere")["variant"].as_str().unwrap();
-    assert!(glossy.starts_with("phong/"), "the glossy highlight needs per-pixel shading, got {glossy}");
-    let variant = |name: &str| choice(&p, name)["variant"].as_str().unwrap().to_string();
-    let cube = variant("matte cube");
-    assert!(cube.starts_with("flat/"), "flat shading is exact on the cube's faces and cheapest, got {cube}");
-    let matte = variant("matte sphere");
-    assert!(!matte.starts_with("flat/"), "flat shading of a smooth sphere is visibly faceted, got {matte}");
+    // What accuracy decides is asserted on the candidates within tolerance (deterministic); what timing decides,
+    // only that the choice follows the rule (the fastest, or a simpler one within its noise).
+    let feasible = |name: &str| -> Vec<String> {
+        let timed = choice(&p, name)["timed"].as_array().unwrap().clone();
+        timed.iter().map(|t| t["variant"].as_str().unwrap().to_string()).collect()
+    };
+    for name in ["matte cube", "matte sphere", "glossy sphere", "distant sphere"] {
+        follows_the_rule(choice(&p, name));
+    }
+    assert_eq!(choice(&p, "matte cube")["tessellation"], 1, "the cube's faces are exact at one subdivision");
+    let glossy = feasible("glossy sphere");
+    assert!(glossy.iter().all(|v| v.starts_with("phong/")), "the glossy highlight needs per-pixel shading: {glossy:?}");
+    let cube = feasible("matte cube");
+    assert!(cube.iter().any(|v| v.starts_with("flat/")), "flat shading is exact on the cube's faces: {cube:?}");
+    let matte = feasible("matte sphere");
+    assert!(!matte.iter().any(|v| v.starts_with("flat/")), "flat shading of a smooth sphere is faceted: {matte:?}");
     for name in ["matte cube", "matte sphere"] {
-        let v = variant(name);
-        assert!(v.ends_with("/lambert"), "{name} has no specular term, so Lambert is exact and cheapest: {v}");
+        let v = feasible(name);
+        assert!(v.iter().any(|v| v.ends_with("/lambert")), "{name} has no specular term, so Lambert is exact: {v:?}");
     }
     assert_eq!(p["samples"], 1, "against pixel centres MSAA is no candidate");
     assert!(!file.contains("msaa"), "{file}");
@@ -287,11 +300,29 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     assert!(o.status.success(), "the plan is a scene file render accepts: {}", text(&o.stderr));
 
     let (p, _) = plan(&dir, "image", "0.004", &[]);
-    let (near, far) = (choice(&p, "matte sphere"), choice(&p, "distant sphere"));
-    assert!(
-        far["triangles"].as_u64().unwrap() < near["triangles"].as_u64().unwrap(),
-        "the small distant sphere gets fewer triangles: {far} vs {near}"
-    );
+    // Weighted by its share of the image, the small distant sphere meets the tolerance at a coarser level.
+    let coarsest = |name: &str| {
+        let timed = choice(&p, name)["timed"].as_array().unwrap().clone();
+        timed.iter().map(|t| t["level"].as_u64().unwrap()).min().unwrap()
+    };
+    assert!(coarsest("distant sphere") < coarsest("matte sphere"), "{p}");
+    follows_the_rule(choice(&p, "distant sphere"));
+}
+
+/// `auto`'s choice among its timed candidates: within the fastest's noise (its spread, clamped), and among those
+/// within it none at a coarser tessellation level.
+fn follows_the_rule(c: &serde_json::Value) {
+    let timed = c["timed"].as_array().unwrap();
+    let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();
+    let fastest = timed.iter().min_by(|a, b| ms(a).total_cmp(&ms(b))).unwrap();
+    let (tie, retime) = (shadelab::accuracy::auto::TIE_MARGIN, shadelab::accuracy::auto::RETIME_MARGIN);
+    let margin = 1.0 + fastest["spread"].as_f64().unwrap().clamp(tie, retime);
+    let chosen = c["gpu_ms"].as_f64().unwrap();
+    assert!(chosen <= ms(fastest) * margin, "chose {chosen} ms, the fastest {fastest}: {c}");
+    let level = c["timed"].as_array().unwrap().iter().find(|t| t["variant"] == c["variant"] && ms(t) == chosen);
+    let level = level.expect("the choice is one of the timed candidates")["level"].as_u64().unwrap();
+    let ties = timed.iter().filter(|t| ms(t) <= ms(fastest) * margin);
+    assert!(ties.map(|t| t["level"].as_u64().unwrap()).all(|l| l >= level), "a coarser level tied: {c}");
 }
 
 #[test]
@@ -339,18 +370,12 @@ fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh
     let c = choice(&p, "fine");
     let timed = c["timed"].as_array().unwrap();
     assert_eq!(timed.len(), 15, "every variant meets FLIP 0.5 and is timed: {c}");
+    // Never a candidate measured slower than the fastest's noise, however simple (flat is the slowest here).
+    follows_the_rule(c);
     let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();
     let fastest = timed.iter().min_by(|a, b| ms(a).total_cmp(&ms(b))).unwrap();
-    // Ties are judged within the fastest's own noise: the spread of its round medians, clamped.
-    let (auto_tie, auto_retime) = (shadelab::accuracy::auto::TIE_MARGIN, shadelab::accuracy::auto::RETIME_MARGIN);
-    let margin = fastest["spread"].as_f64().unwrap().clamp(auto_tie, auto_retime);
-    let chosen = c["gpu_ms"].as_f64().unwrap();
-    assert!(
-        chosen <= ms(fastest) * (1.0 + margin),
-        "chose {} at {chosen} ms, the fastest {fastest}: {c}",
-        c["variant"]
-    );
-    let close: Vec<_> = timed.iter().filter(|t| ms(t) <= ms(fastest) * (1.0 + auto_retime)).collect();
+    let retime = shadelab::accuracy::auto::RETIME_MARGIN;
+    let close: Vec<_> = timed.iter().filter(|t| ms(t) <= ms(fastest) * (1.0 + retime)).collect();
     if close.len() > 1 {
         for t in close {
             assert!(t["rounds"].as_u64().unwrap() > 2, "a candidate close to the fastest is timed again: {t}: {c}");

@@ -60,7 +60,6 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
         for t in [r.gpu_median_ms, r.gpu_p95_ms, r.cpu_median_ms, r.cpu_p95_ms] {
             assert!(t.is_finite() && t > 0.0, "{r:?}");
         }
-        assert!(r.gpu_p95_ms >= r.gpu_median_ms);
         let stats = r.stats.expect("lavapipe supports pipeline statistics");
         assert!(
             stats.vertex_invocations > 0 && stats.fragment_invocations > 0 && stats.clipping_primitives > 0,

@@ -8,7 +8,9 @@ use shadelab::scene::Scene;
 use shadelab::shading::Variant;
 use shadelab::vk::{Context, ContextOptions, pipeline_cache};
 
-fn render_with_cache(path: &std::path::Path) -> Option<ash::vk::PhysicalDeviceProperties> {
+/// Renders with the cache file at `path`; returns the device's properties and how many bytes of the file the
+/// context's cache started from.
+fn render_with_cache(path: &std::path::Path) -> Option<(ash::vk::PhysicalDeviceProperties, usize)> {
     let mut props = None;
     common::with_gpu(|_| {
         let ctx = Context::new(&ContextOptions {
@@ -20,7 +22,7 @@ fn render_with_cache(path: &std::path::Path) -> Option<ash::vk::PhysicalDevicePr
         let counts = ctx.message_counts();
         let mut r = HeadlessRenderer::new(&ctx, Scene::default_scene()).unwrap();
         r.render_float(&RenderRequest::new(Variant::default(), 32, 32)).unwrap();
-        props = Some(ctx.properties);
+        props = Some((ctx.properties, ctx.pipeline_cache_loaded()));
         drop(r);
         drop(ctx);
         assert_eq!(counts.map_or(0, |c| c.total()), 0);
@@ -35,7 +37,8 @@ fn corrupt_foreign_and_valid_cache_files() {
     let path = dir.join("pipelines.bin");
 
     std::fs::write(&path, b"definitely not a pipeline cache").unwrap();
-    let Some(props) = render_with_cache(&path) else { return };
+    let Some((props, loaded)) = render_with_cache(&path) else { return };
+    assert_eq!(loaded, 0, "a corrupt file is not handed to the driver");
     let saved = std::fs::read(&path).unwrap();
     assert_eq!(pipeline_cache::check_header(&saved, &props), Ok(()), "the corrupt file was replaced by a valid cache");
     // lavapipe's cache holds only the header (it caches nothing across runs); other drivers add pipelines.
@@ -45,12 +48,24 @@ fn corrupt_foreign_and_valid_cache_files() {
     foreign[16] ^= 0xff;
     assert!(pipeline_cache::check_header(&foreign, &props).unwrap_err().contains("another device"));
     std::fs::write(&path, &foreign).unwrap();
-    render_with_cache(&path);
+    let (_, loaded) = render_with_cache(&path).unwrap();
+    assert_eq!(loaded, 0, "another device's cache is not handed to the driver");
+    assert_eq!(
+        pipeline_cache::check_header(&std::fs::read(&path).unwrap(), &props),
+        Ok(()),
+        "it is replaced by this one's"
+    );
+
+    // The valid file is reused: the next context starts from all of it.
+    let valid = std::fs::read(&path).unwrap();
+    let (_, loaded) = render_with_cache(&path).unwrap();
+    assert_eq!(loaded, valid.len(), "a matching cache is loaded whole");
 
     let mut truncated = saved.clone();
     truncated.truncate(saved.len() / 2);
     std::fs::write(&path, &truncated).unwrap();
-    render_with_cache(&path);
+    let (_, loaded) = render_with_cache(&path).unwrap();
+    assert_eq!(loaded, 0, "a truncated cache is not handed to the driver");
     assert!(pipeline_cache::check_header(&std::fs::read(&path).unwrap(), &props).is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }

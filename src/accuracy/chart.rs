@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use super::matching;
 use super::metrics::{Difference, Measure, Metric, Metrics, quantisation_floor};
@@ -143,11 +142,7 @@ pub fn run(options: &ChartOptions) -> anyhow::Result<(ChartReport, u32)> {
     let msaa = crate::render::sample_sweep(&ctx, crate::capture::LINEAR_FORMAT, options.msaa.as_deref())
         .map_err(anyhow::Error::msg)?;
     let total = options.tessellations.len() * msaa.len() * Variant::all().count();
-    let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} configurations {msg} ({elapsed})")
-            .expect("a valid template"),
-    );
+    let bar = crate::util::progress_bar(total as u64, "configurations", options.progress);
     bar.set_message("ray casting the references");
     let references = references(&options.scene, options.size, options.samples_per_side);
     let measured: Vec<(Reflection, FloatImage)> =

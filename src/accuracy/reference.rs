@@ -198,13 +198,38 @@ impl ReferenceRenderer {
 
     /// Renders the scene.
     pub fn render(&self, request: &ReferenceRequest) -> Reference {
+        self.render_reporting(request, &|| {})
+    }
+
+    /// About how many seconds [`Self::render`] of `request` takes here: a sparse grid of `probes` samples timed on one
+    /// thread, scaled to every ray and divided among rayon's threads.
+    pub fn estimate_seconds(&self, request: &ReferenceRequest, probes: u32) -> f64 {
+        let camera = CameraRays::new(&self.scene, request.width, request.height);
+        let side = f64::from(probes.max(1)).sqrt().ceil() as u32;
+        let start = std::time::Instant::now();
+        for j in 0..side {
+            for i in 0..side {
+                let x = (f64::from(i) + 0.5) / f64::from(side) * f64::from(request.width);
+                let y = (f64::from(j) + 0.5) / f64::from(side) * f64::from(request.height);
+                std::hint::black_box(self.shade(self.cast(&camera, x, y), request));
+            }
+        }
+        let per_ray = start.elapsed().as_secs_f64() / f64::from(side * side);
+        let n = f64::from(request.samples_per_side.max(1));
+        // Each pixel casts its centre too when it takes several samples.
+        let rays = f64::from(request.width) * f64::from(request.height) * (n * n + if n > 1.0 { 1.0 } else { 0.0 });
+        per_ray * rays / rayon::current_num_threads() as f64
+    }
+
+    /// [`Self::render`], calling `row_done` as each row of pixels is finished (from the worker threads).
+    pub fn render_reporting(&self, request: &ReferenceRequest, row_done: &(dyn Fn() + Sync)) -> Reference {
         let (w, h) = (request.width as usize, request.height as usize);
         let camera = CameraRays::new(&self.scene, request.width, request.height);
         let n = request.samples_per_side.max(1);
         let rows: Vec<Vec<(DVec3, u32, bool)>> = (0..h)
             .into_par_iter()
             .map(|y| {
-                (0..w)
+                let row = (0..w)
                     .map(|x| {
                         let centre = self.cast(&camera, x as f64 + 0.5, y as f64 + 0.5);
                         let id = centre.as_ref().map_or(0, |hit| hit.object as u32 + 1);
@@ -223,7 +248,9 @@ impl ReferenceRenderer {
                         }
                         (sum / f64::from(n * n), id, mixed)
                     })
-                    .collect()
+                    .collect::<Vec<_>>();
+                row_done();
+                row
             })
             .collect();
         let mut pixels = Vec::with_capacity(w * h);

@@ -12,7 +12,6 @@ use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime};
 
 use anyhow::Context as _;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::capture::{HeadlessRenderer, RenderRequest};
 use crate::render::DrawSettings;
@@ -77,10 +76,7 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
     let mut runner = Runner::new(&ctx)?;
     let meta = meta(&ctx, options, runner.has_timestamps());
     let total = if options.draw { options.tessellations.len() * options.sizes.len() } else { 0 };
-    let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} places {msg} ({elapsed})").expect("a valid template"),
-    );
+    let bar = crate::util::progress_bar(total as u64, "places", options.progress);
     let mut rows = Vec::new();
     for &t in options.tessellations.iter().filter(|_| options.draw) {
         let scene = options.scene.retessellated(t);
@@ -283,11 +279,24 @@ pub fn write(report: &Report, dir: &Path) -> anyhow::Result<[PathBuf; 3]> {
 
 /// Reads a report written by an earlier run.
 pub fn read(path: &Path) -> anyhow::Result<Report> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read baseline {}", path.display()))?;
+    let text = crate::util::read_text_limited(path, crate::util::limits::BENCH_REPORT, "bench report")
+        .with_context(|| format!("cannot read baseline {}", path.display()))?;
     let report: Report =
         serde_json::from_str(&text).with_context(|| format!("{} is not a shadelab bench report", path.display()))?;
     if report.schema != SCHEMA {
         anyhow::bail!("{} has schema {:?}; this shadelab reads {SCHEMA:?}", path.display(), report.schema);
+    }
+    // A ratio against a time that is not a positive number would print as inf, NaN or a negative factor.
+    if let Some(r) = report.rows.iter().find(|r| !(r.gpu_median_ms.is_finite() && r.gpu_median_ms > 0.0)) {
+        anyhow::bail!(
+            "{}: the row {} {} at {}x{} has median GPU time {} ms; a baseline's times must be positive numbers              (was the file edited? run the baseline again)",
+            path.display(),
+            r.variant,
+            r.build,
+            r.width,
+            r.height,
+            r.gpu_median_ms
+        );
     }
     Ok(report)
 }

@@ -340,8 +340,11 @@ impl Report {
                 .iter()
                 .find(|r| r.build == "floor" && r.tessellation == tess && (r.width, r.height) == (w, h));
             if let Some(f) = floor {
-                let _ =
-                    writeln!(out, "\nThe floor (constant colour, the same geometry) took {:.2} ms.", f.gpu_median_ms);
+                let _ = writeln!(
+                    out,
+                    "\nThe floor (the same geometry unshaded: a grey a pixel, stored as the pass stores colours) took {:.2} ms.",
+                    f.gpu_median_ms
+                );
             }
         }
         if let Some(c) = &self.creation {

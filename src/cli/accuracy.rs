@@ -5,14 +5,15 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 
-use super::check_writable;
 use crate::accuracy::chart::ChartOptions;
 use crate::accuracy::{
     Comparison, Difference, Measure, Metric, Metrics, ReferenceRenderer, ReferenceRequest, quantisation_floor,
 };
 use crate::capture::{FloatImage, ImageKind};
+use crate::image::read_image_size;
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms};
+use crate::util::check_writable;
 use crate::vk::DeviceSelector;
 
 /// Options of `shadelab reference`.
@@ -50,7 +51,23 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
         height: options.size.1,
         samples_per_side,
     };
-    let reference = renderer.render(&request);
+    // The cost up front, then rows as they finish with the time left (a thousand samples a pixel takes minutes).
+    let rays = u64::from(options.size.0) * u64::from(options.size.1) * u64::from(samples_per_side).pow(2);
+    let visible = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    if samples_per_side > 1 || visible {
+        eprintln!(
+            "ray casting {}x{} at {} samples a pixel: {:.1} million rays on {} threads, about {:.0} s",
+            options.size.0,
+            options.size.1,
+            samples_per_side.pow(2),
+            rays as f64 / 1e6,
+            rayon::current_num_threads(),
+            renderer.estimate_seconds(&request, 4096).ceil()
+        );
+    }
+    let bar = crate::util::progress_bar(u64::from(options.size.1), "rows", visible);
+    let reference = renderer.render_reporting(&request, &|| bar.inc(1));
+    bar.finish_and_clear();
     let took = start.elapsed();
     reference.image.write(&out)?;
     Ok((out, took))
@@ -106,6 +123,20 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
             bail!("{name} {b} must be a finite number ≥ 0");
         }
     }
+    // Both sizes from the headers first: a mismatch or a size past the limits is found before any pixel is decoded.
+    let (a, b) = (read_image_size(&options.reference)?, read_image_size(&options.test)?);
+    if a != b {
+        bail!(
+            "the images differ in size: {} is {}x{}, {} is {}x{} — render both at the same --size",
+            options.reference.display(),
+            a.0,
+            a.1,
+            options.test.display(),
+            b.0,
+            b.1
+        );
+    }
+    // After the inputs were opened, so that a map onto one of them is refused here, before any work.
     if let Some(map) = &options.map {
         if ImageKind::of(map)? != ImageKind::Png {
             bail!("--map {} must end in .png", map.display());

@@ -8,7 +8,7 @@ pub use accuracy::{
     reference,
 };
 
-pub use stability::{check_folder, gallery, stability};
+pub use stability::{gallery, stability};
 
 use std::path::PathBuf;
 
@@ -19,6 +19,7 @@ use crate::capture::{HeadlessRenderer, ImageKind, RenderRequest};
 use crate::demo::DemoOptions;
 use crate::scene::{Scene, Shape, obj_export};
 use crate::shading::{Build, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
+use crate::util::check_writable;
 use crate::vk::{Context, ContextOptions, DeviceSelector, Instance, PresentMode, kind_name};
 
 /// Exit code for "no Vulkan device / loader": the user must install a driver.
@@ -49,6 +50,15 @@ pub struct RenderOptions {
     pub device: DeviceSelector,
     /// Validation layer on or off.
     pub validation: bool,
+}
+
+/// The rule every command that uses Vulkan ends with: a message from the validation layer fails the run (exit 1),
+/// whatever was written.
+pub fn fail_on_validation_messages(messages: u32) -> anyhow::Result<()> {
+    if messages > 0 {
+        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
+    }
+    Ok(())
 }
 
 /// Parses `WIDTHxHEIGHT` with each side in 1..=16384.
@@ -107,43 +117,57 @@ pub fn render(options: &RenderOptions) -> anyhow::Result<PathBuf> {
         ImageKind::Png => renderer.render_srgb8(&request)?.write_png(&out)?,
         ImageKind::Exr => renderer.render_float(&request)?.write(&out)?,
     }
+    let counts = ctx.message_counts();
+    drop(renderer);
+    drop(ctx);
+    fail_on_validation_messages(counts.map_or(0, |c| c.total()))?;
     Ok(out)
 }
 
-/// With an OBJ model as `scene`, shows the scene made for it: written to `save` when given, else printed on
-/// stderr (so the user can edit from there). `--save-scene` without an OBJ scene is an error.
-pub fn announce_scene(scene: Option<&str>, save: Option<&std::path::Path>) -> anyhow::Result<()> {
+/// With an OBJ model as `scene`, the scene made for it: printed on stderr when `save` is `None` (so the user can
+/// edit from there), else checked as an output — writable, not one of the run's inputs (the model itself) and
+/// none of `outputs`, the files the command itself writes — and returned, for [`save_scene`] to write once the
+/// command succeeded: a run that fails writes nothing. `--save-scene` without an OBJ scene is an error.
+pub fn scene_for_model(
+    scene: Option<&str>,
+    save: Option<&std::path::Path>,
+    outputs: &[PathBuf],
+) -> anyhow::Result<Option<(PathBuf, String)>> {
     let obj = scene.filter(|s| crate::scene::is_obj(std::path::Path::new(s)));
     match (obj, save) {
-        (None, None) => Ok(()),
+        (None, None) => Ok(None),
         (None, Some(_)) => anyhow::bail!("--save-scene needs an .obj model as --scene (a scene file is already one)"),
-        (Some(obj), save) => {
-            let (_, text) = Scene::source(obj)?;
-            match save {
-                Some(path) => {
-                    check_writable(path)?;
-                    crate::util::write_atomic(path, text.as_bytes())
-                        .with_context(|| format!("cannot write {}", path.display()))?;
-                    eprintln!("wrote the scene for {obj} to {}", path.display());
-                }
-                None => eprintln!("{text}"),
+        (Some(obj), None) => {
+            eprintln!("{}", Scene::source(obj)?.1);
+            Ok(None)
+        }
+        (Some(obj), Some(path)) => {
+            if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("toml")) {
+                anyhow::bail!(
+                    "--save-scene {} must end in .toml: it is a scene file (e.g. {})",
+                    path.display(),
+                    std::path::Path::new(obj).with_extension("toml").display()
+                );
             }
-            Ok(())
+            let (_, text) = Scene::source(obj)?;
+            check_writable(path).with_context(|| format!("--save-scene {}", path.display()))?;
+            if let Some(out) = outputs.iter().find(|o| crate::util::same_file(o, path)) {
+                anyhow::bail!(
+                    "--save-scene {} is also where this command writes {}: give the scene its own name (e.g. {})",
+                    path.display(),
+                    out.display(),
+                    std::path::Path::new(obj).with_extension("toml").display()
+                );
+            }
+            Ok(Some((path.to_path_buf(), text)))
         }
     }
 }
 
-/// Fails early, before any GPU work, when the output's folder is missing or the path holds anything but a regular
-/// file (a folder, a device, a FIFO, a symbolic link).
-pub(crate) fn check_writable(out: &std::path::Path) -> anyhow::Result<()> {
-    crate::util::check_replaceable(out).map_err(|e| anyhow::anyhow!("output {e}"))?;
-    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-    let meta = std::fs::metadata(parent).with_context(|| {
-        format!("output folder {} does not exist — create it or choose another --out", parent.display())
-    })?;
-    if !meta.is_dir() {
-        anyhow::bail!("output folder {} is not a folder — choose another --out", parent.display());
-    }
+/// Writes the scene [`scene_for_model`] returned.
+pub fn save_scene((path, text): &(PathBuf, String)) -> anyhow::Result<()> {
+    crate::util::write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
+    eprintln!("wrote the scene to {}", path.display());
     Ok(())
 }
 

@@ -3,15 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::stability::report::{self, StabilityOptions};
+use crate::util::check_folder;
 use crate::vk::{Context, ContextOptions, DeviceSelector};
-
-/// Fails before any work when `out` exists and is not a folder.
-pub fn check_folder(out: &Path) -> anyhow::Result<()> {
-    if out.exists() && !out.is_dir() {
-        anyhow::bail!("--out {} is a file, not a folder — give a folder to write the report into", out.display());
-    }
-    Ok(())
-}
 
 /// Runs the stability report into `out`; returns its reading and the files written.
 pub fn stability(
@@ -24,9 +17,7 @@ pub fn stability(
     let options = StabilityOptions { quick, device, validation, progress: true };
     let (stability, messages) = report::run(&options)?;
     let written = stability.write(out)?;
-    if messages > 0 {
-        anyhow::bail!("the validation layer reported {messages} messages (see the log above)");
-    }
+    super::fail_on_validation_messages(messages)?;
     Ok((stability.findings(), written))
 }
 
@@ -38,8 +29,6 @@ pub fn gallery(out: &Path, device: DeviceSelector, validation: bool) -> anyhow::
     let written = crate::gallery::write(&ctx, out)?;
     drop(ctx);
     let count = messages.map_or(0, |m| m.total());
-    if count > 0 {
-        anyhow::bail!("the validation layer reported {count} messages (see the log above)");
-    }
+    super::fail_on_validation_messages(count)?;
     Ok(written)
 }

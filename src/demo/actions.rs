@@ -194,7 +194,7 @@ impl App {
 
     /// Writes the scene as it is now (camera included) as a scene file that reproduces it.
     pub fn save(&mut self, path: &Path) -> anyhow::Result<()> {
-        crate::cli::check_writable(path)?;
+        crate::util::check_writable(path)?;
         self.scene.camera = self.orbit.camera();
         let (source, text) = &self.options.source;
         let dir = source.parent().unwrap_or(Path::new("."));

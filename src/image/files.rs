@@ -12,6 +12,52 @@ use super::{FloatImage, Rgba8Image, srgb_to_linear};
 pub const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
 /// The largest side of an image read.
 pub const MAX_IMAGE_SIDE: usize = 16384;
+/// The most pixels an image read may have: 8192² (1 GiB as linear floats, which `compare` holds twice, with
+/// FLIP's own images beside them).
+pub const MAX_IMAGE_PIXELS: u64 = 8192 * 8192;
+
+/// Refuses a size a header declares before any pixel is decoded: no pixels, a side over [`MAX_IMAGE_SIDE`] or more
+/// than [`MAX_IMAGE_PIXELS`] (a tiny file can declare 100000 × 100000).
+fn check_size(width: u64, height: u64) -> anyhow::Result<()> {
+    if width == 0 || height == 0 {
+        bail!("its header declares {width}x{height}: no pixels");
+    }
+    if width.max(height) > MAX_IMAGE_SIDE as u64 || width * height > MAX_IMAGE_PIXELS {
+        bail!(
+            "its header declares {width}x{height}; images read may have at most {MAX_IMAGE_SIDE} pixels a side and              {} Mpixel (8192²) in all — scale or crop it",
+            MAX_IMAGE_PIXELS >> 20
+        );
+    }
+    Ok(())
+}
+
+/// The width and height the header of the `.png` or `.exr` file at `path` declares, read without decoding a
+/// pixel and checked against the limits on images read.
+pub fn read_image_size(path: &Path) -> anyhow::Result<(u32, u32)> {
+    let kind = ImageKind::of(path)?;
+    let bytes = crate::util::read_limited(path, MAX_IMAGE_FILE_BYTES, "image")
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let size = header_size(kind, &bytes).with_context(|| format!("{}", path.display()))?;
+    Ok(size)
+}
+
+/// The checked size of an image file's bytes, from its header.
+pub(super) fn header_size(kind: ImageKind, bytes: &[u8]) -> anyhow::Result<(u32, u32)> {
+    let (width, height) = match kind {
+        ImageKind::Png => {
+            let (w, h) = super::png_size(bytes).context("it is not a readable PNG")?;
+            (u64::from(w), u64::from(h))
+        }
+        ImageKind::Exr => {
+            let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)
+                .context("it is not a readable OpenEXR file")?;
+            let size = meta.headers.first().context("the OpenEXR file has no layers")?.layer_size;
+            (size.width() as u64, size.height() as u64)
+        }
+    };
+    check_size(width, height)?;
+    Ok((width as u32, height as u32))
+}
 
 /// The image file kinds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,6 +111,7 @@ impl FloatImage {
         let kind = ImageKind::of(path)?;
         let bytes = crate::util::read_limited(path, MAX_IMAGE_FILE_BYTES, "image")
             .with_context(|| format!("cannot read {}", path.display()))?;
+        header_size(kind, &bytes).with_context(|| format!("{}", path.display()))?;
         let image = match kind {
             ImageKind::Png => {
                 let image =
@@ -87,9 +134,7 @@ impl FloatImage {
         let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)?;
         let header = meta.headers.first().context("the file has no layers")?;
         let size = header.layer_size;
-        if size.width() > MAX_IMAGE_SIDE || size.height() > MAX_IMAGE_SIDE {
-            bail!("its size {}x{} is over {MAX_IMAGE_SIDE} per side", size.width(), size.height());
-        }
+        check_size(size.width() as u64, size.height() as u64)?;
         let image = read()
             .no_deep_data()
             .largest_resolution_level()

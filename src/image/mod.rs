@@ -5,7 +5,7 @@
 mod files;
 mod srgb;
 
-pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_SIDE};
+pub use files::{ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, read_image_size};
 pub use srgb::{
     bayer8, encode_linear, encode_srgb, encode_srgb_dithered, linear_to_srgb, srgb_thresholds, srgb_to_linear,
 };
@@ -121,6 +121,7 @@ impl Rgba8Image {
         use anyhow::Context as _;
         let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "PNG image")
             .with_context(|| format!("cannot read {}", path.display()))?;
+        files::header_size(files::ImageKind::Png, &bytes).with_context(|| format!("{}", path.display()))?;
         decode_png(&bytes).with_context(|| format!("{} is not a readable PNG", path.display()))
     }
 }

@@ -194,6 +194,29 @@ pub fn lobes() -> Vec<Lobe> {
     lobes
 }
 
+/// The lobes the albedo chart follows over the view angle: the lecture's lobes where they fail (m_shi = 0.5)
+/// and where they are sharp, both forms, and the physical models at their brightest.
+pub fn chart_lobes() -> Vec<Lobe> {
+    let wanted: [(Reflection, bool, &str); 9] = [
+        (Reflection::Lambert, false, "m_diff = 1"),
+        (Reflection::Phong, false, "m_shi = 0.5"),
+        (Reflection::Phong, true, "m_shi = 0.5"),
+        (Reflection::BlinnPhong, false, "m_shi = 0.5"),
+        (Reflection::BlinnPhong, true, "m_shi = 0.5"),
+        (Reflection::BlinnPhong, false, "m_shi = 32"),
+        (Reflection::BlinnPhong, true, "m_shi = 32"),
+        (Reflection::CookTorrance, false, "m = 0.05, ior = 10"),
+        (Reflection::Schlick, false, "m = 0.05, p = 1, ior = 10"),
+    ];
+    let all = lobes();
+    wanted
+        .iter()
+        .filter_map(|&(r, n, p)| {
+            all.iter().find(|l| l.reflection == r && l.normalized == n && l.parameter == p).cloned()
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

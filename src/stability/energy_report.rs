@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use super::csv_line;
 use super::document::Document;
-use super::energy::{self, Lobe};
+use super::energy;
 use super::report::{Stability, VIEW_ANGLES, write};
 use crate::accuracy::lines::{LineChart, Series};
 use crate::accuracy::plot::{self, colour};
@@ -117,29 +117,6 @@ const PALETTE: [plotters::style::RGBColor; 10] = [
     plotters::style::RGBColor(23, 190, 207),
     plotters::style::RGBColor(188, 189, 34),
 ];
-
-/// The lobes the albedo chart follows over the view angle: the lecture's lobes where they fail (m_shi = 0.5)
-/// and where they are sharp, both forms, and the physical models at their brightest.
-pub(super) fn chart_lobes() -> Vec<Lobe> {
-    let wanted: [(Reflection, bool, &str); 9] = [
-        (Reflection::Lambert, false, "m_diff = 1"),
-        (Reflection::Phong, false, "m_shi = 0.5"),
-        (Reflection::Phong, true, "m_shi = 0.5"),
-        (Reflection::BlinnPhong, false, "m_shi = 0.5"),
-        (Reflection::BlinnPhong, true, "m_shi = 0.5"),
-        (Reflection::BlinnPhong, false, "m_shi = 32"),
-        (Reflection::BlinnPhong, true, "m_shi = 32"),
-        (Reflection::CookTorrance, false, "m = 0.05, ior = 10"),
-        (Reflection::Schlick, false, "m = 0.05, p = 1, ior = 10"),
-    ];
-    let all = energy::lobes();
-    wanted
-        .iter()
-        .filter_map(|&(r, n, p)| {
-            all.iter().find(|l| l.reflection == r && l.normalized == n && l.parameter == p).cloned()
-        })
-        .collect()
-}
 
 /// Lobes in the plane of incidence (BRDF Explorer's polar plot): light 45° from the normal, the viewer swept
 /// from −90° to 90°, radius π f (n·l) scaled to each lobe's peak.

@@ -4,11 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use super::document::Document;
 use super::energy::{self, Estimate, Lobe};
-use super::energy_report::chart_lobes;
 use super::highlight::{self, CrawlPoint, PeakPoint};
 use super::space::{self, SpaceStudy};
 use super::sweep::{self, SweepResult};
@@ -69,8 +67,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
     // The float target at 1 sample and, where the device offers it, 4: MSAA reads inputs off the pixel centre.
     let samples = crate::render::sample_sweep(&ctx, crate::capture::LINEAR_FORMAT, None).map_err(anyhow::Error::msg)?;
     let total = cases.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * samples.len() + surfaces + crawl_steps;
-    let bar = if options.progress { ProgressBar::new(total as u64) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));
+    let bar = crate::util::progress_bar(total as u64, "", options.progress);
     let sizes = if quick {
         [(48, 36), (160, 120), (96, 72), (240, 180)]
     } else {
@@ -98,7 +95,7 @@ pub fn run(options: &StabilityOptions) -> anyhow::Result<(Stability, u32)> {
             (l.clone(), energy::reciprocity_error(l.reflection, &l.material, if quick { 2_000 } else { 20_000 }, 0.05))
         })
         .collect();
-    let albedo_curves = chart_lobes()
+    let albedo_curves = energy::chart_lobes()
         .into_iter()
         .map(|l| {
             let angles = (0..18).map(|k| f64::from(k) * 5.0).chain([89.0]);

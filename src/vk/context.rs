@@ -101,6 +101,8 @@ pub struct Context {
     debug: Option<ash::ext::debug_utils::Device>,
     pub(crate) pipeline_cache: vk::PipelineCache,
     cache_path: Option<PathBuf>,
+    /// Bytes of a saved cache the pipeline cache started from (0: none, or one refused as corrupt or foreign).
+    cache_loaded: usize,
     one_shot_pool: Mutex<vk::CommandPool>,
     surface: Option<Surface>,
     instance: Instance,
@@ -237,6 +239,7 @@ impl Context {
             debug,
             pipeline_cache,
             cache_path: options.pipeline_cache.clone(),
+            cache_loaded: cache_data.len(),
             one_shot_pool: Mutex::new(pool),
             surface,
             instance,
@@ -370,9 +373,18 @@ impl Context {
         record(cmd);
         // SAFETY: recording started above.
         unsafe { self.device.end_command_buffer(cmd) }.ctx("vkEndCommandBuffer")?;
-        let fence = super::sync::Fence::new(self, false, "one-shot fence")?;
-        self.submit(cmd, &[], None, fence.raw)?;
-        fence.wait()
+        // A raw fence of its own (sync::Fence is built on the context, so the context does not use it).
+        // SAFETY: the device is valid; the fence is destroyed below, after the wait or a failed submit.
+        let fence = unsafe { self.device.create_fence(&vk::FenceCreateInfo::default(), None) }.ctx("vkCreateFence")?;
+        self.name(fence, "one-shot fence");
+        let result = self.submit(cmd, &[], None, fence).and_then(|()| {
+            // SAFETY: the fence belongs to this device and was just submitted.
+            unsafe { self.device.wait_for_fences(&[fence], true, u64::MAX) }.ctx("vkWaitForFences")
+        });
+        // SAFETY: the submission completed (waited above) or never started (the submit failed); on a failed wait
+        // the device is lost, and destroying the fence of a lost device is allowed.
+        unsafe { self.device.destroy_fence(fence, None) };
+        result
     }
 
     /// Submits one recorded command buffer to the graphics queue — the one submit of the renderer: waiting on
@@ -406,6 +418,12 @@ impl Context {
         let queue = self.queue.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: the queue is externally synchronised by its mutex; the info's arrays outlive the call.
         unsafe { loader.queue_present(*queue, info) }
+    }
+
+    /// How many bytes of a saved cache file this context's pipeline cache started from: the file's size when it
+    /// matched this device, 0 without one or when it was refused (corrupt, truncated, from another device).
+    pub fn pipeline_cache_loaded(&self) -> usize {
+        self.cache_loaded
     }
 
     /// Writes the pipeline cache to its file (if it has one); failures are warnings.

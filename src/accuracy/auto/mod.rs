@@ -17,7 +17,6 @@
 //! most expensive choice (Phong interpolation of the declared model at the finest tessellation and the most
 //! samples) are timed in alternation for the report, which warns when the plan is not the faster.
 use anyhow::bail;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use super::metrics::{Difference, Measure, Metric, Metrics};
 use super::{ReferenceRenderer, ReferenceRequest};
@@ -237,12 +236,7 @@ pub fn run(options: &AutoOptions) -> anyhow::Result<(Plan, u32)> {
     }
     .map_err(anyhow::Error::msg)?;
     let levels = if units.iter().any(|u| u.has_shape) { ROUND_LEVELS.len() } else { 1 };
-    let bar = if options.progress {
-        ProgressBar::new((msaa.len() * levels * Variant::all().count()) as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({elapsed})").expect("a valid template"));
+    let bar = crate::util::progress_bar((msaa.len() * levels * Variant::all().count()) as u64, "", options.progress);
     bar.set_message("ray casting the reference");
     let (w, h) = options.size;
     let reference = ReferenceRenderer::new(scene).render(&ReferenceRequest {
