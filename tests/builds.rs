@@ -1,5 +1,5 @@
 //! The benchmark's three ways to build a variant — specialization constants, the uber shader, separate
-//! modules — render the same image from the same source; the floor draws the same coverage in flat greys.
+//! modules — render the same image from the same source; the floor draws the same coverage unshaded.
 
 mod common;
 
@@ -38,7 +38,7 @@ fn spec_uber_and_separate_builds_render_the_same_image() {
 }
 
 #[test]
-fn the_floor_covers_the_same_pixels_in_flat_greys() {
+fn the_floor_covers_the_same_pixels_unshaded() {
     with_gpu(|ctx| {
         let mut r = default_renderer(ctx);
         let ids = r
@@ -57,21 +57,21 @@ fn the_floor_covers_the_same_pixels_in_flat_greys() {
                 assert_ne!(p, &[0.5, 0.5, 0.5, 1.0]);
             }
         }
-        // Into an 8-bit target the floor encodes a grey that changes per pixel (so the encoding is paid, not
-        // folded away), over the same coverage; the background is the clear colour's exact code.
+        // Into an 8-bit target the floor encodes a colour that changes per pixel and channel (so the encoding is
+        // paid, not folded away or shared), over the same coverage; the background is the clear colour's code.
         let request = RenderRequest { build: Build::Floor, ..RenderRequest::new(Variant::default(), 120, 90) };
         let codes = r.render_srgb8(&request).unwrap();
         let background = r.scene().background.extend(1.0).to_array().map(shadelab::image::encode_srgb);
         let mut greys = std::collections::BTreeSet::new();
         for (id, p) in ids.pixels.iter().zip(codes.pixels.chunks_exact(4)) {
             if object_at(id[3]).is_some() {
-                assert!(p[0] == p[1] && p[1] == p[2] && p[3] == 255, "{p:?}");
+                assert_eq!(p[3], 255, "{p:?}");
                 greys.insert(p[0]);
             } else {
                 assert_eq!(p[..3], background[..3]);
             }
         }
-        assert!(greys.len() > 100, "the floor's greys span the codes: {}", greys.len());
+        assert!(greys.len() > 100, "the floor's colours span the codes: {}", greys.len());
     });
 }
 

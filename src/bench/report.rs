@@ -342,7 +342,7 @@ impl Report {
             if let Some(f) = floor {
                 let _ = writeln!(
                     out,
-                    "\nThe floor (the same geometry unshaded: a grey a pixel, stored as the pass stores colours) took {:.2} ms.",
+                    "\nThe floor (the same geometry unshaded, its colour stored as the pass stores colours) took {:.2} ms.",
                     f.gpu_median_ms
                 );
             }
