@@ -279,13 +279,24 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     for name in ["matte cube", "matte sphere", "glossy sphere", "distant sphere"] {
         follows_the_rule(choice(&p, name));
     }
-    assert_eq!(choice(&p, "matte cube")["tessellation"], 1, "the cube's faces are exact at one subdivision");
-    let glossy = feasible("glossy sphere");
-    assert!(glossy.iter().all(|v| v.starts_with("phong/")), "the glossy highlight needs per-pixel shading: {glossy:?}");
-    let cube = feasible("matte cube");
-    assert!(cube.iter().any(|v| v.starts_with("flat/")), "flat shading is exact on the cube's faces: {cube:?}");
-    let matte = feasible("matte sphere");
-    assert!(!matte.iter().any(|v| v.starts_with("flat/")), "flat shading of a smooth sphere is faceted: {matte:?}");
+    // The coarsest tessellation level at which any of `name`'s candidates whose variant starts with `prefix` (or,
+    // with `!`, does not) meets the tolerance.
+    let coarsest = |name: &str, prefix: &str| {
+        let (prefix, wanted) = prefix.strip_prefix('!').map_or((prefix, true), |p| (p, false));
+        let timed = choice(&p, name)["timed"].as_array().unwrap().clone();
+        let of = timed.into_iter().filter(|t| t["variant"].as_str().unwrap().starts_with(prefix) == wanted);
+        of.map(|t| t["level"].as_u64().unwrap()).min().unwrap_or(u64::MAX)
+    };
+    assert!(
+        coarsest("glossy sphere", "phong/") < coarsest("glossy sphere", "!phong/"),
+        "per-pixel shading keeps the glossy highlight on fewer triangles than per-vertex shading can: {p}"
+    );
+    // Flat shading is exact on the cube's faces, at the coarsest level (one subdivision).
+    assert_eq!(coarsest("matte cube", "flat/"), 0, "{p}");
+    assert!(
+        coarsest("matte sphere", "!flat/") < coarsest("matte sphere", "flat/"),
+        "flat shading of a smooth sphere is faceted until its triangles are small: {p}"
+    );
     for name in ["matte cube", "matte sphere"] {
         let v = feasible(name);
         assert!(v.iter().any(|v| v.ends_with("/lambert")), "{name} has no specular term, so Lambert is exact: {v:?}");

@@ -190,13 +190,15 @@ fn output_folders_that_are_links_files_or_fifos_are_refused_before_any_work() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// A PNG whose header declares `width` × `height` but that holds no pixel data: a few dozen bytes.
+/// A PNG whose header declares `width` × `height` but whose one data chunk is an empty zlib stream: a few dozen
+/// bytes.
 fn png_header_only(path: &Path, width: u32, height: u32) {
     let mut bytes = Vec::new();
     {
         let mut encoder = png::Encoder::new(&mut bytes, width, height);
         encoder.set_color(png::ColorType::Rgba);
-        let writer = encoder.write_header().expect("a header");
+        let mut writer = encoder.write_header().expect("a header");
+        writer.write_chunk(png::chunk::IDAT, &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01]).expect("a chunk");
         drop(writer);
     }
     std::fs::write(path, bytes).unwrap();
