@@ -1,7 +1,13 @@
-//! The commands behind the CLI. `main.rs` only parses arguments and calls these.
+//! The command line: its schema ([`args`]), what each command does with it ([`commands`]), and the library calls
+//! behind them. `main.rs` only sets up logging, parses and runs.
 
 mod accuracy;
+pub mod args;
+mod commands;
 mod stability;
+
+pub use args::Cli;
+pub use commands::run;
 
 pub use accuracy::{
     AutoRequest, ChartRequest, CompareOptions, CompareOutcome, ReferenceOptions, auto, chart_options, compare,
