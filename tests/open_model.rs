@@ -72,6 +72,55 @@ fn models_at_any_scale_are_framed_whole() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A radius-1 sphere scaled by `scale` and moved by `offset`, as an OBJ file named `name`.
+fn placed_sphere(dir: &Path, name: &str, scale: f32, offset: Vec3) -> PathBuf {
+    let mut mesh = Shape::Sphere.mesh(Some(16));
+    for v in &mut mesh.vertices {
+        v.position = (Vec3::from(v.position) * scale + offset).into();
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, obj_export::to_obj(&mesh, "sphere", "test")).unwrap();
+    path
+}
+
+#[test]
+fn the_limits_on_a_models_extent_are_named_in_terms_of_the_mesh_and_within_them_it_renders_alike() {
+    let dir = temp_dir("extents");
+    // Outside the limits: each refused with its size, the range and the fix — not a camera that does not exist.
+    for (scale, offset, says) in [
+        (1e-9, Vec3::ZERO, "must be 2e-5 to 2e18 units across"),
+        (1e19, Vec3::ZERO, "must be 2e-5 to 2e18 units across"),
+        (1e21, Vec3::ZERO, "beyond f32's range"),
+        (1.0, Vec3::splat(1e6), "units from the origin"),
+    ] {
+        let path = placed_sphere(&dir, "out.obj", scale, offset);
+        let e = Scene::open(path.to_str().unwrap()).expect_err("refused").to_string();
+        assert!(e.contains(says) && e.contains("out.obj:") && !e.contains(".obj.toml"), "{scale} {offset}: {e}");
+    }
+    // Within them: the same picture at every scale (the equation has no length in it).
+    with_gpu(|ctx| {
+        let render = |scale: f32| {
+            let path = placed_sphere(&dir, &format!("in-{scale}.obj"), scale, Vec3::ZERO);
+            let scene = Scene::open(path.to_str().unwrap()).expect("within the limits");
+            let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+            r.render_float(&RenderRequest::new(Variant::default(), SIZE.0, SIZE.1)).unwrap()
+        };
+        let unit = render(1.0);
+        for scale in [1e-5, 1e17] {
+            let image = render(scale);
+            let worst =
+                unit.pixels.iter().zip(&image.pixels).flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()));
+            let worst = worst.fold(0.0f32, f32::max);
+            assert!(worst < 0.02, "scale {scale} renders {worst} away from scale 1");
+        }
+    });
+    // A file name with a newline (or quotes) still makes a scene that parses.
+    let odd = placed_sphere(&dir, "new\nline \"quoted\".obj", 1.0, Vec3::ZERO);
+    let (_, text) = Scene::source(odd.to_str().unwrap()).unwrap();
+    shadelab::scene::parse_scene(&text, &odd.with_extension("obj.toml")).expect("the scene for an odd name parses");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn the_scene_made_for_a_model_saved_and_loaded_renders_the_same() {
     let dir = temp_dir("round-trip");

@@ -57,7 +57,8 @@ impl Camera {
             return Err("camera position, target and up must be finite".into());
         }
         let forward = self.target - self.position;
-        if forward.length_squared() < 1e-12 {
+        // Any distance whose square is a normal f32 gives a view direction; a model's size is checked elsewhere.
+        if forward.length_squared() < f32::MIN_POSITIVE {
             return Err("camera target equals its position".into());
         }
         if forward.cross(self.up).length_squared()

@@ -14,6 +14,46 @@ const FOV_DEGREES: f32 = 45.0;
 /// Where the camera looks from, relative to the model's centre (above and in front, as the default scene).
 const VIEW_DIRECTION: Vec3 = Vec3::new(0.35, 0.45, 1.0);
 
+/// The smallest and largest bounding radius a model opened as it is may have. Below, the eye and the lights
+/// (placed a radius or more from the surface) come nearer than the shaders' guards allow a direction to be taken
+/// (a squared distance of 1e-12, `MIN_LENGTH2` in illumination.glsl and the oracle): the view and the lights would
+/// be dropped. Above, the squared distances the equation takes overflow f32 (the camera stands about three radii
+/// away).
+pub const MODEL_RADIUS: (f32, f32) = (1e-5, 1e18);
+/// How small a model may be against its distance from the origin: below, its f32 coordinates (about 7 digits)
+/// cannot place a camera a few radii away from its centre.
+pub const MODEL_RADIUS_PER_DISTANCE: f32 = 1e-5;
+
+/// Whether a mesh with this bounding sphere can be framed and lit in f32, or why not, in terms of the mesh.
+fn check_extent(centre: Vec3, radius: f32) -> Result<(), String> {
+    let (least, most) = MODEL_RADIUS;
+    let across = format!("{:e}", 2.0 * radius);
+    if !radius.is_finite() || !centre.is_finite() {
+        return Err("its vertices reach beyond f32's range (a coordinate is infinite or too large to subtract)".into());
+    }
+    if radius == 0.0 {
+        return Err("the mesh has no extent (all its vertices are one point)".into());
+    }
+    let fix = "scale its coordinates (or write a scene file with `scale =` for the object and a camera of your own)";
+    if radius < least || radius > most {
+        return Err(format!(
+            "the mesh is {across} units across; a model opened as it is must be {:e} to {:e} units across, so that \
+             the lighting's squared distances stay within what its f32 equation takes — {fix}",
+            2.0 * least,
+            2.0 * most
+        ));
+    }
+    if radius < centre.length() * MODEL_RADIUS_PER_DISTANCE {
+        return Err(format!(
+            "the mesh is {across} units across but {:e} units from the origin; f32 coordinates place a camera near a \
+             model only when it is at least {MODEL_RADIUS_PER_DISTANCE:e} of its distance across — move its \
+             vertices nearer the origin or {fix}",
+            centre.length()
+        ));
+    }
+    Ok(())
+}
+
 /// A TOML number that reads back as exactly `v`.
 fn number(v: f32) -> String {
     format!("{v:?}")
@@ -48,9 +88,7 @@ fn frame(path: &Path) -> Result<String, SceneError> {
     // The box's centre, and the sphere about it that holds every vertex (tighter than the box's half diagonal).
     let centre = (lo + hi) / 2.0;
     let radius = points().map(|p| (p - centre).length()).fold(0.0f32, f32::max);
-    if !radius.is_finite() || radius <= f32::MIN_POSITIVE * 1e6 {
-        return Err(SceneError::at(path, None, "the mesh has no extent (all its vertices are one point)"));
-    }
+    check_extent(centre, radius).map_err(|e| SceneError::at(path, None, e))?;
     // The bounding sphere fits the vertical field of view with a margin; near and far bracket it.
     let distance = radius / (FOV_DEGREES.to_radians() / 2.0).sin() * 1.15;
     let eye = centre + VIEW_DIRECTION.normalize() * distance;
@@ -63,7 +101,7 @@ fn frame(path: &Path) -> Result<String, SceneError> {
          the default scene's lights placed for its size. Edit and pass this file as --scene.\n\
          name = {stem}\nambient = {ambient}\nbackground = {background}\n\n[camera]\nposition = {eye}\n\
          target = {c}\nfov = {fov}\nnear = {near}\nfar = {far}\n",
-        name = path.display(),
+        name = path.display().to_string().escape_debug(),
         c = triple(centre),
         r = number(radius),
         stem = toml::Value::String(crate::util::file_stem(&path.file_stem().unwrap_or_default().to_string_lossy())),
