@@ -260,3 +260,62 @@ fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && stderr.contains("no object \"teapot\""), "{stderr}");
 }
+
+/// Runs a demo script that must fail; returns its stderr, after checking it failed cleanly and in time.
+fn failing_script(display: &common::window::Display, dir: &std::path::Path, script: &str) -> String {
+    std::fs::write(dir.join("s.txt"), script).unwrap();
+    let start = std::time::Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["demo", "--labels", "off", "--size", "320x240", "--script", "s.txt"])
+        .current_dir(dir)
+        .env("DISPLAY", &display.name)
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "{script:?} did not fail: {stderr}");
+    assert!(!stderr.contains("panicked") && start.elapsed().as_secs() < 60, "{script:?}: {stderr}");
+    stderr
+}
+
+#[test]
+fn script_steps_that_cannot_run_fail_at_once_naming_their_line() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("script-errors");
+    // Minimised, nothing is drawn: `settle` and `screenshot` fail instead of waiting for ever or doing nothing.
+    let e = failing_script(&display, &dir, "frames 1\nresize 0 0\nsettle\n");
+    assert!(e.contains("s.txt:3: settle: the window is minimised"), "{e}");
+    let e = failing_script(&display, &dir, "frames 1\nresize 0 0\nframes 2\nscreenshot shot.png\nquit\n");
+    assert!(e.contains("s.txt:4: screenshot shot.png: the window is minimised"), "{e}");
+    // A screenshot into a folder that does not exist: an error, no folder made.
+    let e = failing_script(&display, &dir, "frames 1\nscreenshot missing/shot.png\nquit\n");
+    assert!(e.contains("s.txt:2: screenshot: output folder missing does not exist"), "{e}");
+    assert!(!dir.join("missing").exists());
+    // A pan to infinity leaves the camera where it was and fails; nothing is saved.
+    let e = failing_script(&display, &dir, "frames 1\npan 1e38 1e38\nsave far.toml\nquit\n");
+    assert!(e.contains("s.txt:2: the camera stays where it is"), "{e}");
+    assert!(!dir.join("far.toml").exists());
+    // A `set` that fails names its line as a parse error does.
+    let e = failing_script(&display, &dir, "frames 1\nset object.teapot.interp flat\nquit\n");
+    assert!(e.contains("s.txt:2: set object.teapot.interp: `object.teapot.interp`: no object \"teapot\""), "{e}");
+}
+
+#[test]
+fn back_from_minimised_at_the_same_size_the_window_draws_again_and_tessellation_keys_stay_live() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("unminimise");
+    let script = "frames 1\nresize 0 0\nframes 2\nresize 320 240\nframes 2\nscreenshot back.png\nquit\n";
+    std::fs::write(dir.join("back.txt"), script).unwrap();
+    demo(&display, &dir, &["--script", "back.txt", "--size", "320x240"]);
+    let back = Rgba8Image::read_png(&dir.join("back.png")).unwrap();
+    let Some(expected) = headless(Variant::default(), (320, 240)) else { return };
+    assert_eq!(max_diff(&back, &expected), 0, "the frame after coming back is the headless render");
+    // Twelve presses of `+` double the tessellation past what the window rebuilds live: it stops at the live
+    // budget with a message, in seconds, not tens of seconds and gigabytes.
+    let script = format!("{}frames 1\nquit\n", "key +\n".repeat(12));
+    std::fs::write(dir.join("plus.txt"), script).unwrap();
+    let start = std::time::Instant::now();
+    let out = demo(&display, &dir, &["--script", "plus.txt", "--size", "160x120"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("while the window redraws live"), "{stdout}");
+    eprintln!("twelve `+` presses took {:.1} s", start.elapsed().as_secs_f64());
+}

@@ -17,7 +17,7 @@ use super::controls::{Controls, Orbit};
 use super::lab::{Lab, LabInput};
 use super::measure::{Job, Measurer};
 use super::renderer::{Drawn, FrameRequest, WindowRenderer};
-use super::script::Step;
+use super::script::{Line, Step};
 use crate::scene::{Camera, Scene};
 use crate::vk::{Context, ContextOptions, WindowHandles};
 
@@ -45,7 +45,7 @@ pub(super) struct App {
     pub orbit: Orbit,
     pub running: Option<Running>,
     pub error: Option<anyhow::Error>,
-    pub script: std::collections::VecDeque<Step>,
+    pub script: std::collections::VecDeque<Line>,
     pub wait_frames: u32,
     /// A script `settle` waiting since then for the current state's measurement.
     pub settling: Option<Instant>,
@@ -143,57 +143,86 @@ impl App {
         Ok(())
     }
 
-    /// Runs script steps until one needs frames drawn (or a measurement).
+    /// Runs script steps until one needs frames drawn (or a measurement). A step that fails names its line.
     pub fn advance_script(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
-        if self.settling.is_some() && (self.size[0] == 0 || self.size[1] == 0) {
-            anyhow::bail!("script: settle: the window is minimised, so nothing is drawn to measure — resize it first");
-        }
         while self.wait_frames == 0 && self.settling.is_none() {
-            let Some(step) = self.script.pop_front() else {
+            let Some(Line { at, step }) = self.script.pop_front() else {
                 if !self.options.script.is_empty() && self.options.frames.is_none() {
                     event_loop.exit();
                 }
                 return Ok(());
             };
-            match step {
-                Step::Frames(n) => self.wait_frames = n,
-                Step::Resize(w, h) => {
-                    // The window may be missing when starting failed; the failure is reported, not this.
-                    let Some(running) = self.running.as_ref() else { return Ok(()) };
-                    if w == 0 || h == 0 {
-                        // X11 has no 0 × 0 window; hand the demo the size a minimised window reports.
-                        self.resized([0, 0]);
-                    } else if let Some(now) = running.window.request_inner_size(PhysicalSize::new(w, h)) {
-                        // Applied at once (no Resized event follows when the size did not change).
-                        self.resized([now.width, now.height]);
-                    }
-                }
-                Step::Key(_, action) => self.act(event_loop, action)?,
-                Step::Drag(d) => self.orbit_by(|o| o.rotate(d)),
-                Step::Pan(d) => self.orbit_by(|o| o.pan(d)),
-                Step::Zoom(s) => self.orbit_by(|o| o.zoom(s)),
-                Step::Focus(i) => self.controls.focus = i,
-                Step::Click(x, y) => self.click(Vec2::new(x, y)),
-                Step::Open(path) => self.open(&path)?,
-                Step::Save(path) => self.save(&path)?,
-                Step::Set(path, values) => {
-                    let values: Vec<&str> = values.iter().map(String::as_str).collect();
-                    self.set(&path, &values).map_err(|e| anyhow::anyhow!("script: set {path}: {e}"))?;
-                }
-                Step::Settle => self.settling = Some(Instant::now()),
-                Step::Screenshot(path) => {
-                    self.pending_screenshot = Some(path);
-                    self.wait_frames = 1;
-                }
-                Step::Quit => event_loop.exit(),
-            }
+            self.run_step(event_loop, step).map_err(|e| anyhow::anyhow!("{at}: {e:#}"))?;
         }
         Ok(())
     }
 
-    pub fn orbit_by(&mut self, f: impl FnOnce(&mut Orbit)) {
+    fn minimised(&self) -> bool {
+        self.size[0] == 0 || self.size[1] == 0
+    }
+
+    fn run_step(&mut self, event_loop: &ActiveEventLoop, step: Step) -> anyhow::Result<()> {
+        match step {
+            Step::Frames(n) => self.wait_frames = n,
+            Step::Resize(w, h) => {
+                // The window may be missing when starting failed; the failure is reported, not this.
+                let Some(running) = self.running.as_ref() else { return Ok(()) };
+                if w == 0 || h == 0 {
+                    // X11 has no 0 × 0 window; hand the demo the size a minimised window reports.
+                    self.resized([0, 0]);
+                } else if running.window.inner_size() == PhysicalSize::new(w, h) {
+                    // The window kept this size (a `resize 0 0` only told the demo it was minimised): no Resized
+                    // event will come, so the size is taken back here.
+                    self.resized([w, h]);
+                } else if let Some(now) = running.window.request_inner_size(PhysicalSize::new(w, h)) {
+                    // Applied at once (no Resized event follows when the size did not change).
+                    self.resized([now.width, now.height]);
+                }
+            }
+            Step::Key(_, action) => self.act(event_loop, action)?,
+            Step::Drag(d) => self.orbit_by(|o| o.rotate(d))?,
+            Step::Pan(d) => self.orbit_by(|o| o.pan(d))?,
+            Step::Zoom(s) => self.orbit_by(|o| o.zoom(s))?,
+            Step::Focus(i) => self.controls.focus = i,
+            Step::Click(x, y) => self.click(Vec2::new(x, y)),
+            Step::Open(path) => self.open(&path)?,
+            Step::Save(path) => self.save(&path)?,
+            Step::Set(path, values) => {
+                let values: Vec<&str> = values.iter().map(String::as_str).collect();
+                self.set(&path, &values).map_err(|e| anyhow::anyhow!("set {path}: {e}"))?;
+            }
+            Step::Settle if self.minimised() => {
+                anyhow::bail!("settle: the window is minimised, so nothing is drawn to measure — resize it first")
+            }
+            Step::Settle => self.settling = Some(Instant::now()),
+            Step::Screenshot(path) => {
+                if self.minimised() {
+                    anyhow::bail!(
+                        "screenshot {}: the window is minimised, so there is no frame to save — resize it first",
+                        path.display()
+                    );
+                }
+                crate::util::check_writable(&path).map_err(|e| anyhow::anyhow!("screenshot: {e:#}"))?;
+                self.pending_screenshot = Some(path);
+                self.wait_frames = 1;
+            }
+            Step::Quit => event_loop.exit(),
+        }
+        Ok(())
+    }
+
+    /// Moves the camera as `f` moves the orbit, unless that would leave a camera no scene file can hold (at
+    /// infinity, or at its own target): then the camera stays and the error says why.
+    pub fn orbit_by(&mut self, f: impl FnOnce(&mut Orbit)) -> anyhow::Result<()> {
+        let before = self.orbit;
         f(&mut self.orbit);
+        if let Err(e) = self.orbit.camera().validate() {
+            self.orbit = before;
+            self.status = format!("the camera stays where it is: moved so far it would be invalid ({e})");
+            anyhow::bail!("{}", self.status);
+        }
         self.touch();
+        Ok(())
     }
 
     pub fn resized(&mut self, size: [u32; 2]) {

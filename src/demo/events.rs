@@ -41,8 +41,13 @@ impl App {
                 let delta = now - self.cursor;
                 self.cursor = now;
                 match self.dragging {
-                    Some(MouseButton::Left) => self.orbit_by(|o| o.rotate(delta)),
-                    Some(MouseButton::Right) => self.orbit_by(|o| o.pan(delta)),
+                    // A drag that would leave no valid camera is refused (the status says so), never fatal.
+                    Some(MouseButton::Left) => {
+                        let _ = self.orbit_by(|o| o.rotate(delta));
+                    }
+                    Some(MouseButton::Right) => {
+                        let _ = self.orbit_by(|o| o.pan(delta));
+                    }
                     _ => {
                         if let Some((i, _)) = self.controls.layout.view_at(self.size[0], self.size[1], now) {
                             self.controls.focus = i;
@@ -68,7 +73,7 @@ impl App {
                     MouseScrollDelta::LineDelta(_, y) => y,
                     MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
                 };
-                self.orbit_by(|o| o.zoom(steps));
+                let _ = self.orbit_by(|o| o.zoom(steps));
             }
             _ => {}
         }
@@ -139,7 +144,7 @@ impl ApplicationHandler for App {
         if minimised {
             // Nothing to draw: sleep until an event, or (scripted) until the next script tick.
             self.idle_ticks += 1;
-            if !self.script.is_empty() || self.wait_frames > 0 {
+            if !self.script.is_empty() || self.wait_frames > 0 || self.settling.is_some() {
                 if self.wait_frames > 0 {
                     self.wait_frames -= 1;
                 }

@@ -23,7 +23,7 @@ use crate::shading::Variant;
 use crate::vk::{DeviceSelector, PresentMode};
 use app::App;
 pub use renderer::{Drawn, FRAMES_IN_FLIGHT, Stats, WindowRenderer};
-use script::Step;
+use script::Line;
 
 /// How to run the demo.
 #[derive(Debug, Clone)]
@@ -49,7 +49,7 @@ pub struct DemoOptions {
     /// Save the last frame here (with `frames`) before exiting.
     pub screenshot: Option<PathBuf>,
     /// Scripted input.
-    pub script: Vec<Step>,
+    pub script: Vec<Line>,
     /// Validation layer.
     pub validation: bool,
     /// Device choice.

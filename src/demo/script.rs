@@ -61,13 +61,24 @@ pub enum Step {
     Quit,
 }
 
+/// One step and where the script says it, so that a step failing while it runs names its file and line as a
+/// parse error does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    /// `FILE:LINE`.
+    pub at: String,
+    /// The step.
+    pub step: Step,
+}
+
 /// Parses a script; errors name the file and line.
-pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
+pub fn parse(path: &Path, text: &str) -> Result<Vec<Line>, String> {
     let mut steps = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
         let words: Vec<&str> = line.split_whitespace().collect();
         let Some(&command) = words.first() else { continue };
+        let here = format!("{}:{}", path.display(), i + 1);
         let at = |message: String| format!("{}:{}: {message}", path.display(), i + 1);
         let number = |k: usize| -> Result<f32, String> {
             let w = words.get(k).ok_or_else(|| at(format!("`{command}` needs {k} number(s)")))?;
@@ -93,7 +104,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
             let rest = line[command.len()..].trim();
             if rest.is_empty() { Err(at(format!("`{command}` needs a path"))) } else { Ok(PathBuf::from(rest)) }
         };
-        steps.push(match command {
+        let step = match command {
             "frames" => Step::Frames(count(1)?),
             "resize" => Step::Resize(count(1)?, count(2)?),
             "key" => {
@@ -125,7 +136,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
                     "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, screenshot, quit"
                 )));
             }
-        });
+        };
+        steps.push(Line { at: here, step });
     }
     Ok(steps)
 }
@@ -134,29 +146,40 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Step>, String> {
 mod tests {
     use super::*;
 
+    fn parse_steps(path: &Path, text: &str) -> Result<Vec<Step>, String> {
+        parse(path, text).map(|lines| lines.into_iter().map(|l| l.step).collect())
+    }
+
     #[test]
     fn scripts_parse_and_errors_name_the_line() {
-        let steps =
-            parse(Path::new("s.txt"), "frames 2\n# comment\nkey r\nresize 0 0 # minimise\nscreenshot a.png\nquit\n")
-                .unwrap();
+        let steps = parse_steps(
+            Path::new("s.txt"),
+            "frames 2\n# comment\nkey r\nresize 0 0 # minimise\nscreenshot a.png\nquit\n",
+        )
+        .unwrap();
         assert_eq!(steps.len(), 5);
+        assert_eq!(parse(Path::new("s.txt"), "frames 2\n# comment\nkey r\n").unwrap()[1].at, "s.txt:3");
         assert_eq!(steps[1], Step::Key("r".into(), Action::CycleReflection));
         assert_eq!(steps[2], Step::Resize(0, 0));
         assert_eq!(
-            parse(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
+            parse_steps(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
             "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, screenshot, quit"
         );
-        assert!(parse(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing"));
-        assert!(parse(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));
         assert!(
-            parse(Path::new("s.txt"), "settle 3\n").unwrap_err().contains("`settle` takes 0 value(s); remove \"3\"")
+            parse_steps(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing")
         );
-        assert!(parse(Path::new("s.txt"), "click 1 2 3\n").unwrap_err().starts_with("s.txt:1: `click` takes 2"));
-        assert_eq!(parse(Path::new("s.txt"), "set lights.add point 1 2 3\n").unwrap().len(), 1);
+        assert!(parse_steps(Path::new("s.txt"), "frames -1\n").unwrap_err().contains("not a whole number"));
+        assert!(
+            parse_steps(Path::new("s.txt"), "settle 3\n")
+                .unwrap_err()
+                .contains("`settle` takes 0 value(s); remove \"3\"")
+        );
+        assert!(parse_steps(Path::new("s.txt"), "click 1 2 3\n").unwrap_err().starts_with("s.txt:1: `click` takes 2"));
+        assert_eq!(parse_steps(Path::new("s.txt"), "set lights.add point 1 2 3\n").unwrap().len(), 1);
         assert_eq!(
-            parse(Path::new("s.txt"), "save my scenes/edited one.toml  # kept\n").unwrap(),
+            parse_steps(Path::new("s.txt"), "save my scenes/edited one.toml  # kept\n").unwrap(),
             [Step::Save(PathBuf::from("my scenes/edited one.toml"))]
         );
-        assert!(parse(Path::new("s.txt"), "screenshot\n").unwrap_err().contains("`screenshot` needs a path"));
+        assert!(parse_steps(Path::new("s.txt"), "screenshot\n").unwrap_err().contains("`screenshot` needs a path"));
     }
 }

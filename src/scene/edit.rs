@@ -43,8 +43,22 @@ pub fn apply(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, 
     Ok(touched)
 }
 
+/// `NAME` and the fields after it in `object.NAME.FIELD…`, read from the end, so that a name may hold dots.
+fn object_parts(rest: &str) -> Option<(&str, Vec<&str>)> {
+    for field in ["interp", "reflect", "tessellation"] {
+        if let Some(name) = rest.strip_suffix(field).and_then(|r| r.strip_suffix('.')) {
+            return Some((name, vec![field]));
+        }
+    }
+    let at = rest.rfind(".material.")?;
+    Some((&rest[..at], vec!["material", &rest[at + ".material.".len()..]]))
+}
+
 fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, String> {
-    let parts: Vec<&str> = path.split('.').collect();
+    let parts: Vec<&str> = match path.strip_prefix("object.").and_then(object_parts) {
+        Some((name, fields)) => [vec!["object", name], fields].concat(),
+        None => path.split('.').collect(),
+    };
     let unknown = || {
         format!(
             "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
@@ -123,11 +137,14 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
         }
         ["object", name, rest @ ..] => {
             let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
-            let object = match name.parse::<usize>() {
-                Ok(i) => scene.objects.get_mut(i),
-                Err(_) => scene.objects.iter_mut().find(|o| o.name == *name),
-            }
-            .ok_or_else(|| format!("`{path}`: no object {name:?}; the scene has {names:?} (or give an index)"))?;
+            // A name first (objects may be called `7`), then an index.
+            let index = match scene.objects.iter().position(|o| o.name == *name) {
+                Some(i) => Some(i),
+                None => name.parse::<usize>().ok().filter(|&i| i < scene.objects.len()),
+            };
+            let object = index
+                .map(|i| &mut scene.objects[i])
+                .ok_or_else(|| format!("`{path}`: no object {name:?}; the scene has {names:?} (or give an index)"))?;
             let m = &mut object.material;
             match rest {
                 ["interp"] => {
@@ -176,6 +193,24 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn objects_are_addressed_by_any_name_dots_and_digits_included_then_by_index() {
+        let mut scene = Scene::default_scene();
+        scene.objects[0].name = "a.b".into();
+        scene.objects[1].name = "0".into();
+        apply(&mut scene, "object.a.b.material.shininess", &["7"]).unwrap();
+        assert_eq!(scene.objects[0].material.shininess, 7.0);
+        // `0` is the second object's name, which wins over the first object's index.
+        apply(&mut scene, "object.0.reflect", &["schlick"]).unwrap();
+        assert_eq!(
+            (scene.objects[0].variant.reflection, scene.objects[1].variant.reflection),
+            (None, Some(Reflection::Schlick))
+        );
+        apply(&mut scene, "object.1.interp", &["flat"]).unwrap();
+        assert_eq!(scene.objects[1].variant.interpolation, Some(Interpolation::Flat));
+        assert!(apply(&mut scene, "object.a.c.interp", &["flat"]).unwrap_err().contains("no object \"a.c\""));
+    }
 
     #[test]
     fn settings_by_name_change_what_they_name_and_bad_ones_change_nothing() {

@@ -114,8 +114,13 @@ impl Object {
     /// largest whose mesh fits [`MAX_MESH_BYTES`] (checked before building); returns the tessellation it has now,
     /// or `None`, changing nothing, for meshes from files.
     pub fn retessellate(&mut self, t: u32) -> Option<u32> {
+        self.retessellate_within(t, MAX_MESH_BYTES)
+    }
+
+    /// [`Self::retessellate`] with the mesh held to `bytes` (and [`MAX_MESH_BYTES`]).
+    pub fn retessellate_within(&mut self, t: u32, bytes: u64) -> Option<u32> {
         let (shape, current) = self.shape?;
-        let t = t.clamp(1, MAX_TESSELLATION.min(shape.largest_tessellation()));
+        let t = t.clamp(1, MAX_TESSELLATION.min(shape.largest_tessellation_within(bytes)));
         if t != current {
             let mut mesh = shape.mesh(Some(t));
             if let Some(mode) = self.normals {
