@@ -106,7 +106,6 @@ impl Runner {
                 let (s, sample) = (&settings[i], &mut samples[i]);
                 let start = Instant::now();
                 self.record(scene, s, extent)?;
-                self.commands.submit()?;
                 let cpu = start.elapsed();
                 self.commands.wait()?;
                 let wall = start.elapsed();
@@ -124,6 +123,7 @@ impl Runner {
         Ok(samples)
     }
 
+    /// Records one frame of `settings` and submits it (the caller waits).
     fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {
         let device = self.ctx.device().clone();
         let target = self
@@ -157,7 +157,7 @@ impl Runner {
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, 0);
         }
-        rec.end()
+        rec.end()?.submit()
     }
 }
 

@@ -131,19 +131,18 @@ impl HeadlessRenderer {
         self.gpu.write_frame(0, &self.scene, aspect)?;
         let clear =
             if request.output == Output::Shade { self.scene.background.extend(1.0).to_array() } else { [0.0; 4] };
-        let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
-        self.record(target, &settings, clear)?;
-        self.commands.submit()?;
+        self.record(&settings, clear)?;
         self.commands.wait()?;
+        let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
         let bytes = target.readback.mapped()?;
         let len = bytes.len().min(target.readback_len());
         Ok(&bytes[..len])
     }
 
-    fn record(&self, target: &Offscreen, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {
-        let device = self.ctx.device();
+    /// Records the frame into `target` and submits it (the caller waits).
+    fn record(&mut self, settings: &DrawSettings, clear: [f32; 4]) -> Result<()> {
+        let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
         let extent = target.extent();
-        let rec = self.commands.begin()?;
         let attachments = target.attachments();
         let frame = Frame {
             pass: &self.pass,
@@ -155,7 +154,8 @@ impl HeadlessRenderer {
             readback: Some(target.readback.raw),
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
-        frame.record(device, &rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
-        rec.end()
+        let rec = self.commands.begin()?;
+        frame.record(self.ctx.device(), &rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
+        rec.end()?.submit()
     }
 }

@@ -60,7 +60,7 @@ impl Picker {
                 MemoryLocation::GpuToCpu,
                 "pick readback",
             )?,
-            commands: Commands::with_fence(ctx, "pick commands", false)?,
+            commands: Commands::new(ctx, "pick commands")?,
         })
     }
 
@@ -118,11 +118,8 @@ impl Picker {
             vk::Rect2D { offset: vk::Offset2D::default(), extent: one },
         );
         scope::end(ctx.device(), &rec, &attachments, Some(self.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
-        rec.end()?;
-        let fence = self.commands.fence();
-        fence.reset()?;
-        ctx.submit(self.commands.raw(), &[], None, fence.raw)?;
-        fence.wait()?;
+        rec.end()?.submit()?;
+        self.commands.wait()?;
         let texel: [f32; 4] = bytemuck::pod_read_unaligned(&self.readback.mapped()?[..16]);
         let id = texel[3].round();
         Ok((id >= 1.0).then(|| id as usize - 1).filter(|&i| i < scene.objects.len()))

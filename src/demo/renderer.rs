@@ -171,7 +171,7 @@ impl WindowRenderer {
             let acquired = unsafe { ctx.device().create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                 .ctx("vkCreateSemaphore")?;
             ctx.name(acquired, &format!("frame {i} image acquired"));
-            let commands = Commands::with_fence(ctx, &format!("frame {i} commands"), true)?;
+            let commands = Commands::new(ctx, &format!("frame {i} commands"))?;
             renderer.frames.push(FrameSync { acquired, commands, capture: None });
         }
         Ok(renderer)
@@ -325,9 +325,8 @@ impl WindowRenderer {
         }
         let slot = self.current;
         let device = self.ctx.device().clone();
-        let frame = &self.frames[slot];
-        let (fence, acquired, cmd) = (frame.commands.fence().raw, frame.acquired, frame.commands.raw());
-        frame.commands.fence().wait()?;
+        let acquired = self.frames[slot].acquired;
+        self.frames[slot].commands.wait()?;
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (format, extent) = (swapchain.format, swapchain.extent);
@@ -465,22 +464,19 @@ impl WindowRenderer {
             t.end(&rec, slot);
         }
         scope::finish(&device, &rec, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
-        rec.end()?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let finished = swapchain.render_finished[index as usize];
-        // Reset only now, just before the submit that signals it: a failure anywhere above (acquire, uniform
-        // writes, pipeline builds, the screenshot buffer) leaves it signalled, so the next draw() does not wait
-        // for ever.
-        self.frames[slot].commands.fence().reset()?;
+        // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline
+        // builds, the screenshot buffer) leaves nothing pending, so the next draw() does not wait for ever.
         let wait = [(acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
-        self.ctx.submit(cmd, &wait, Some(finished), fence)?;
+        rec.end()?.submit_with(&wait, Some(finished))?;
         self.frames[slot].capture = capture.map(|(buffer, generation)| (buffer, generation, extent, format));
         let rebuild = swapchain.present(index)? || suboptimal;
         self.stats.frames += 1;
         self.current = (slot + 1) % FRAMES_IN_FLIGHT;
         if let (Some(path), Some(buffer)) = (request.screenshot, readback) {
             // Waiting makes the copy visible to the host.
-            self.frames[slot].commands.fence().wait()?;
+            self.frames[slot].commands.wait()?;
             let image = read_pixels(&buffer, extent, format)?;
             image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
         }

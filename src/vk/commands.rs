@@ -1,5 +1,8 @@
-//! A command pool with one resettable primary command buffer and a fence: what a recorder that submits and then
-//! waits needs (the headless renderer, the benchmark, each frame in flight of the window).
+//! A command pool with one resettable primary command buffer and its fence — the renderer's one fence protocol
+//! (the headless renderer, the benchmark, picking, each frame in flight of the window) — as a typestate:
+//! [`Commands::begin`] gives a [`Recording`], whose `end` gives a [`Recorded`] buffer, whose `submit` consumes it.
+//! The buffer knows whether a submission may still be running, and waits for it before it is reset, re-recorded
+//! or destroyed, so safe code cannot reset a pending buffer, submit one twice or while it records.
 
 use std::sync::Arc;
 
@@ -9,44 +12,67 @@ use super::context::Context;
 use super::error::{Result, VkResultExt};
 use super::sync::Fence;
 
-/// A pool, its one command buffer and a fence for its submissions; the owner drops it only after the last
-/// submission completed.
+/// A pool, its one command buffer and the fence its submissions signal.
 pub struct Commands {
     fence: Fence,
     pool: vk::CommandPool,
     raw: vk::CommandBuffer,
+    /// Whether a submission may still be running (submitted, not yet waited for).
+    pending: bool,
     ctx: Arc<Context>,
 }
 
 /// Proof that a [`Commands`] buffer is recording: made by [`Commands::begin`], ended by [`Recording::end`]. The
 /// functions that record into a command buffer take one, so none can record into a buffer that is not begun,
-/// already ended, or gone.
+/// already ended, or gone; it borrows the buffer mutably, so nothing submits or begins it meanwhile.
 pub struct Recording<'a> {
-    commands: &'a Commands,
+    commands: &'a mut Commands,
 }
 
-impl Recording<'_> {
+/// A buffer whose recording has ended, ready to be submitted once.
+pub struct Recorded<'a> {
+    commands: &'a mut Commands,
+}
+
+impl<'a> Recording<'a> {
     /// The command buffer being recorded, for `vkCmd*` calls.
     pub fn raw(&self) -> vk::CommandBuffer {
         self.commands.raw
     }
 
     /// Ends the recording.
-    pub fn end(self) -> Result<()> {
+    pub fn end(self) -> Result<Recorded<'a>> {
         // SAFETY: begin() started the recording and this token is its only handle, consumed here.
-        unsafe { self.commands.ctx.device().end_command_buffer(self.commands.raw) }.ctx("vkEndCommandBuffer")
+        unsafe { self.commands.ctx.device().end_command_buffer(self.commands.raw) }.ctx("vkEndCommandBuffer")?;
+        Ok(Recorded { commands: self.commands })
+    }
+}
+
+impl Recorded<'_> {
+    /// Submits the buffer; its fence signals when the GPU is done ([`Commands::wait`]).
+    pub fn submit(self) -> Result<()> {
+        self.submit_with(&[], None)
+    }
+
+    /// Submits the buffer waiting on each `(semaphore, stage)` of `wait` and signalling `signal` (if any) too.
+    pub fn submit_with(
+        self,
+        wait: &[(vk::Semaphore, vk::PipelineStageFlags)],
+        signal: Option<vk::Semaphore>,
+    ) -> Result<()> {
+        let c = self.commands;
+        // Not pending (begin() waited), so the fence is not in use: re-armed just before the submit, so that a
+        // failure anywhere before leaves nothing to wait for.
+        c.fence.reset()?;
+        c.ctx.submit(c.raw, wait, signal, c.fence.raw)?;
+        c.pending = true;
+        Ok(())
     }
 }
 
 impl Commands {
-    /// A pool on the graphics queue family with one primary buffer and an unsignalled fence, named after `name`.
+    /// A pool on the graphics queue family with one primary buffer and its fence, named after `name`.
     pub fn new(ctx: &Arc<Context>, name: &str) -> Result<Self> {
-        Self::with_fence(ctx, name, false)
-    }
-
-    /// As [`Commands::new`], with the fence created signalled when `signaled` (a frame slot that has never been
-    /// submitted is ready).
-    pub fn with_fence(ctx: &Arc<Context>, name: &str, signaled: bool) -> Result<Self> {
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family())
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
@@ -62,7 +88,7 @@ impl Commands {
                 return Err(e).ctx("vkAllocateCommandBuffers");
             }
         };
-        let fence = match Fence::new(ctx, signaled, &format!("{name} fence")) {
+        let fence = match Fence::new(ctx, false, &format!("{name} fence")) {
             Ok(f) => f,
             Err(e) => {
                 // SAFETY: nothing uses the pool yet.
@@ -72,14 +98,31 @@ impl Commands {
         };
         ctx.name(pool, &format!("{name} pool"));
         ctx.name(raw, name);
-        Ok(Self { ctx: ctx.clone(), pool, fence, raw })
+        Ok(Self { ctx: ctx.clone(), pool, fence, raw, pending: false })
     }
 
-    /// Resets the buffer and begins a one-time-submit recording; its previous submission must have completed
-    /// (the owner waits on [`Commands::fence`] first).
-    pub fn begin(&self) -> Result<Recording<'_>> {
+    /// Waits for the buffer's last submission, if one may still be running: afterwards the GPU is done with the
+    /// buffer and with everything its commands used (what they wrote is visible to the host).
+    pub fn wait(&mut self) -> Result<()> {
+        if self.pending {
+            self.fence.wait()?;
+            self.pending = false;
+        }
+        Ok(())
+    }
+
+    /// Whether a submission may still be running.
+    pub fn is_pending(&self) -> bool {
+        self.pending
+    }
+
+    /// Waits for a pending submission ([`Self::wait`]), then resets the buffer and begins a one-time-submit
+    /// recording.
+    pub fn begin(&mut self) -> Result<Recording<'_>> {
+        self.wait()?;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: the caller waited for the previous submission, so the buffer is not in use.
+        // SAFETY: no submission is pending (waited above), so the buffer is not in use; `&mut self` makes this the
+        // only recording.
         unsafe {
             self.ctx
                 .device()
@@ -89,34 +132,15 @@ impl Commands {
         }
         Ok(Recording { commands: self })
     }
-
-    /// The command buffer, to submit once its recording has ended.
-    pub fn raw(&self) -> vk::CommandBuffer {
-        self.raw
-    }
-}
-
-impl Commands {
-    /// The fence the buffer's submissions signal.
-    pub fn fence(&self) -> &Fence {
-        &self.fence
-    }
-
-    /// Submits the recorded buffer; its fence signals when the GPU is done.
-    pub fn submit(&self) -> Result<()> {
-        self.ctx.submit(self.raw, &[], None, self.fence.raw)
-    }
-
-    /// Waits for the last submission and re-arms the fence.
-    pub fn wait(&self) -> Result<()> {
-        self.fence.wait()?;
-        self.fence.reset()
-    }
 }
 
 impl Drop for Commands {
     fn drop(&mut self) {
-        // SAFETY: owners drop this only after the buffer's submissions completed (the fence follows, as a field).
+        // A submission still running would use the pool's buffer: wait for it (a lost device ends the wait).
+        if let Err(e) = self.wait() {
+            log::warn!("waiting for a command buffer before destroying it failed: {e}");
+        }
+        // SAFETY: no submission is pending (waited above, or the device is lost); the fence follows, as a field.
         unsafe { self.ctx.device().destroy_command_pool(self.pool, None) };
     }
 }

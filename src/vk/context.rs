@@ -387,9 +387,10 @@ impl Context {
         result
     }
 
-    /// Submits one recorded command buffer to the graphics queue — the one submit of the renderer: waiting on
-    /// each `(semaphore, stage)` of `wait`, signalling `signal` (if any) and `fence` when it completes.
-    pub fn submit(
+    /// Submits one recorded command buffer to the graphics queue — the one submit of the renderer, reached only
+    /// through [`super::Recorded`], which keeps the buffer's and the fence's states: waiting on each
+    /// `(semaphore, stage)` of `wait`, signalling `signal` (if any) and `fence` when it completes.
+    pub(crate) fn submit(
         &self,
         cmd: vk::CommandBuffer,
         wait: &[(vk::Semaphore, vk::PipelineStageFlags)],

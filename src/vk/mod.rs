@@ -19,7 +19,7 @@ mod swapchain;
 mod sync;
 
 pub use buffer::Buffer;
-pub use commands::{Commands, Recording};
+pub use commands::{Commands, Recorded, Recording};
 pub use context::{Context, ContextOptions, DeviceLimits, DeviceSelector};
 pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};
@@ -32,4 +32,3 @@ pub use samples::Samples;
 pub use shader::{ShaderModule, spirv};
 pub use surface::{Surface, WindowHandles};
 pub use swapchain::{Acquired, PresentMode, Swapchain};
-pub use sync::Fence;

@@ -1,45 +1,45 @@
-//! Fences: the one fence type of the renderer (command buffers, the demo's frames, one-shot uploads).
+//! The fence [`super::Commands`] owns: its only user, which keeps the rule that a fence is reset and destroyed only
+//! when no submission that signals it is pending.
 
 use ash::vk;
 
 use super::context::Context;
 use super::error::{Result, VkResultExt};
 
-/// A fence that destroys itself. It keeps a copy of the device's function table; its owner keeps the device
-/// alive longer (every owner holds the context, or is the context).
-pub struct Fence {
-    device: ash::Device,
+/// A fence that destroys itself. It holds the context, so the device outlives it.
+pub(crate) struct Fence {
+    ctx: std::sync::Arc<Context>,
     /// The raw handle.
-    pub raw: vk::Fence,
+    pub(crate) raw: vk::Fence,
 }
 
 impl Fence {
     /// Creates a fence, signalled or not, named `name`.
-    pub fn new(ctx: &Context, signaled: bool, name: &str) -> Result<Self> {
+    pub(crate) fn new(ctx: &std::sync::Arc<Context>, signaled: bool, name: &str) -> Result<Self> {
         let flags = if signaled { vk::FenceCreateFlags::SIGNALED } else { vk::FenceCreateFlags::empty() };
         // SAFETY: the device is valid; the fence is destroyed in Drop, before the device (see the type's doc).
         let raw = unsafe { ctx.device().create_fence(&vk::FenceCreateInfo::default().flags(flags), None) }
             .ctx("vkCreateFence")?;
         ctx.name(raw, name);
-        Ok(Self { device: ctx.device().clone(), raw })
+        Ok(Self { ctx: ctx.clone(), raw })
     }
 
     /// Blocks until the fence signals.
-    pub fn wait(&self) -> Result<()> {
+    pub(crate) fn wait(&self) -> Result<()> {
         // SAFETY: the fence belongs to this device.
-        unsafe { self.device.wait_for_fences(&[self.raw], true, u64::MAX) }.ctx("vkWaitForFences")
+        unsafe { self.ctx.device().wait_for_fences(&[self.raw], true, u64::MAX) }.ctx("vkWaitForFences")
     }
 
-    /// Unsignals the fence; its last submission must have completed.
-    pub fn reset(&self) -> Result<()> {
-        // SAFETY: the fence belongs to this device and is not in use by a pending submission.
-        unsafe { self.device.reset_fences(&[self.raw]) }.ctx("vkResetFences")
+    /// Unsignals the fence; no submission that signals it may be pending ([`super::Commands`] keeps that).
+    pub(crate) fn reset(&self) -> Result<()> {
+        // SAFETY: the fence belongs to this device and, as the caller keeps, no pending submission signals it.
+        unsafe { self.ctx.device().reset_fences(&[self.raw]) }.ctx("vkResetFences")
     }
 }
 
 impl Drop for Fence {
     fn drop(&mut self) {
         // SAFETY: a fence is only dropped after its submission was waited on (or was never submitted).
-        unsafe { self.device.destroy_fence(self.raw, None) };
+        unsafe { self.ctx.device().destroy_fence(self.raw, None) };
     }
 }
