@@ -3,6 +3,32 @@
 //! [`Commands::begin`] gives a [`Recording`], whose `end` gives a [`Recorded`] buffer, whose `submit` consumes it.
 //! The buffer knows whether a submission may still be running, and waits for it before it is reset, re-recorded
 //! or destroyed, so safe code cannot reset a pending buffer, submit one twice or while it records.
+//!
+//! ```no_run
+//! # fn frame(commands: &mut shadelab::vk::Commands) -> shadelab::vk::Result<()> {
+//! let rec = commands.begin()?; // waits for the last submission first
+//! // … record with `rec` …
+//! rec.end()?.submit()?;
+//! commands.wait()?; // the GPU is done: what it wrote can be read
+//! # Ok(()) }
+//! ```
+//!
+//! A recorded buffer is submitted once:
+//! ```compile_fail
+//! # fn frame(commands: &mut shadelab::vk::Commands) -> shadelab::vk::Result<()> {
+//! let recorded = commands.begin()?.end()?;
+//! recorded.submit()?;
+//! recorded.submit()?;
+//! # Ok(()) }
+//! ```
+//! and nothing begins, waits for or drops a buffer while it records:
+//! ```compile_fail
+//! # fn frame(commands: &mut shadelab::vk::Commands) -> shadelab::vk::Result<()> {
+//! let rec = commands.begin()?;
+//! commands.wait()?;
+//! rec.end()?.submit()?;
+//! # Ok(()) }
+//! ```
 
 use std::sync::Arc;
 
