@@ -151,7 +151,7 @@ impl HeadlessRenderer {
             slot: 0,
             attachments: &attachments,
             clear,
-            readback: Some(target.readback.raw),
+            readback: Some(target.readback.raw()),
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         let rec = self.commands.begin()?;

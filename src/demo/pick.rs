@@ -82,10 +82,10 @@ impl Picker {
         gpu.write_frame(0, scene, at.aspect)?;
         let one = vk::Extent2D { width: 1, height: 1 };
         let attachments = Attachments {
-            color: self.color.raw,
-            color_view: self.color.view,
-            depth: self.depth.raw,
-            depth_view: self.depth.view,
+            color: self.color.raw(),
+            color_view: self.color.view(),
+            depth: self.depth.raw(),
+            depth_view: self.depth.view(),
             multisampled: None,
             extent: one,
             format: FORMAT,
@@ -97,7 +97,7 @@ impl Picker {
             slot: 0,
             attachments: &attachments,
             clear: [0.0; 4],
-            readback: Some(self.readback.raw),
+            readback: Some(self.readback.raw()),
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         let [x, y, w, h] = at.view;
@@ -117,7 +117,7 @@ impl Picker {
             viewport,
             vk::Rect2D { offset: vk::Offset2D::default(), extent: one },
         );
-        scope::end(ctx.device(), &rec, &attachments, Some(self.readback.raw), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        scope::end(ctx.device(), &rec, &attachments, Some(self.readback.raw()), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         rec.end()?.submit()?;
         self.commands.wait()?;
         let texel: [f32; 4] = bytemuck::pod_read_unaligned(&self.readback.mapped()?[..16]);

@@ -267,7 +267,7 @@ impl WindowRenderer {
                 "window views (linear)",
             )?;
             // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
-            unsafe { self.encode.set_source(linear.view) };
+            unsafe { self.encode.set_source(linear.view()) };
             self.linear = Some(linear);
             self.encode.prepare(swapchain.format, self.dither)?;
         }
@@ -392,10 +392,10 @@ impl WindowRenderer {
         let depth = self.depth.as_ref().expect("made with the swapchain");
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
         let attachments = Attachments {
-            color: swapchain.images[index as usize],
-            color_view: swapchain.views[index as usize],
-            depth: depth.raw,
-            depth_view: depth.view,
+            color: swapchain.images()[index as usize],
+            color_view: swapchain.views()[index as usize],
+            depth: depth.raw(),
+            depth_view: depth.view(),
             multisampled: None,
             extent,
             format: swapchain.format,
@@ -403,9 +403,9 @@ impl WindowRenderer {
         // What the views draw into: the float image (encoded after), or the swapchain image itself.
         let views = match self.linear.as_ref() {
             Some(linear) => Attachments {
-                color: linear.raw,
-                color_view: linear.view,
-                multisampled: self.multisampled.as_ref().map(|m| (m.raw, m.view)),
+                color: linear.raw(),
+                color_view: linear.view(),
+                multisampled: self.multisampled.as_ref().map(|m| (m.raw(), m.view())),
                 format: LINEAR_FORMAT,
                 ..attachments
             },
@@ -422,7 +422,7 @@ impl WindowRenderer {
             slot,
             attachments: &views,
             clear: scene.background.extend(1.0).to_array(),
-            readback: readback.as_ref().map(|b| b.raw),
+            readback: readback.as_ref().map(|b| b.raw()),
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
         frame.begin(&device, &rec);
@@ -446,10 +446,10 @@ impl WindowRenderer {
         }
         scope::end_rendering(&device, &rec);
         if let Some(linear) = self.linear.as_ref() {
-            self.encode.record(&rec, linear.raw, &attachments, format, self.dither);
+            self.encode.record(&rec, linear.raw(), &attachments, format, self.dither);
         }
         if let Some((buffer, _)) = &capture {
-            scope::copy_between(&device, &rec, &attachments, buffer.raw);
+            scope::copy_between(&device, &rec, &attachments, buffer.raw());
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(&rec, slot);
@@ -463,9 +463,15 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }
-        scope::finish(&device, &rec, &attachments, readback.as_ref().map(|b| b.raw), vk::ImageLayout::PRESENT_SRC_KHR);
+        scope::finish(
+            &device,
+            &rec,
+            &attachments,
+            readback.as_ref().map(|b| b.raw()),
+            vk::ImageLayout::PRESENT_SRC_KHR,
+        );
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
-        let finished = swapchain.render_finished[index as usize];
+        let finished = swapchain.render_finished()[index as usize];
         // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline
         // builds, the screenshot buffer) leaves nothing pending, so the next draw() does not wait for ever.
         let wait = [(acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];

@@ -55,9 +55,9 @@ impl EncodePass {
             vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
         ];
         let pool = DescriptorPool::new(ctx, 1, &sizes, "encode descriptor pool")?;
-        let set = pool.allocate(set_layout.raw, "encode source")?;
+        let set = pool.allocate(set_layout.raw(), "encode source")?;
         let table = SrgbTable::upload(ctx, "encode sRGB table")?;
-        let info = [vk::DescriptorBufferInfo { buffer: table.raw, offset: 0, range: vk::WHOLE_SIZE }];
+        let info = [vk::DescriptorBufferInfo { buffer: table.raw(), offset: 0, range: vk::WHOLE_SIZE }];
         let write = vk::WriteDescriptorSet::default()
             .dst_set(set)
             .dst_binding(1)
@@ -65,7 +65,7 @@ impl EncodePass {
             .buffer_info(&info);
         // SAFETY: the set and buffer are alive and the set is not in use yet.
         unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
-        let layout = PipelineLayout::new(ctx, &[set_layout.raw], &[], "encode pipeline layout")?;
+        let layout = PipelineLayout::new(ctx, &[set_layout.raw()], &[], "encode pipeline layout")?;
         Ok(Self {
             pipelines: Vec::new(),
             layout,
@@ -87,7 +87,7 @@ impl EncodePass {
     /// rewritten in place (the window calls it after waiting for the device).
     pub unsafe fn set_source(&self, view: vk::ImageView) {
         let info = [vk::DescriptorImageInfo {
-            sampler: self.sampler.raw,
+            sampler: self.sampler.raw(),
             image_view: view,
             image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
         }];
@@ -107,8 +107,8 @@ impl EncodePass {
             return Ok(());
         }
         let stages = [
-            Stage { stage: vk::ShaderStageFlags::VERTEX, module: self.vert.raw },
-            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: self.frag.raw },
+            Stage { stage: vk::ShaderStageFlags::VERTEX, module: self.vert.raw() },
+            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: self.frag.raw() },
         ];
         let constants = [u32::from(encodes_itself(format)), u32::from(dither)];
         let entries = [
@@ -128,7 +128,7 @@ impl EncodePass {
             samples: vk::SampleCountFlags::TYPE_1,
         };
         let name = format!("encode into {format:?}{}", if dither { " dithered" } else { "" });
-        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
+        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw(), &desc, &name)?;
         self.pipelines.push(((format, dither), pipeline));
         Ok(())
     }
@@ -184,8 +184,15 @@ impl EncodePass {
         unsafe {
             device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&barriers));
             device.cmd_begin_rendering(cmd, &rendering);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[self.set], &[]);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw());
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw(),
+                0,
+                &[self.set],
+                &[],
+            );
             device.cmd_set_viewport(cmd, 0, &[viewport]);
             device.cmd_set_scissor(cmd, 0, &[area]);
             device.cmd_draw(cmd, 3, 1, 0, 0);

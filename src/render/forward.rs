@@ -180,7 +180,8 @@ impl ForwardPass {
             .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
         let texture_layout = DescriptorSetLayout::new(ctx, &texture_binding, "texture set layout")?;
         let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
-        let layout = PipelineLayout::new(ctx, &[set_layout.raw, texture_layout.raw], &push, "forward pipeline layout")?;
+        let layout =
+            PipelineLayout::new(ctx, &[set_layout.raw(), texture_layout.raw()], &push, "forward pipeline layout")?;
         Ok(Self {
             ctx: ctx.clone(),
             pipelines: HashMap::new(),
@@ -194,7 +195,7 @@ impl ForwardPass {
 
     /// The descriptor-set layouts a [`GpuScene`] must be created with: scene (set 0) and texture (set 1).
     pub fn set_layouts(&self) -> [vk::DescriptorSetLayout; 2] {
-        [self.set_layout.raw, self.texture_layout.raw]
+        [self.set_layout.raw(), self.texture_layout.raw()]
     }
 
     /// Total time spent creating pipelines so far.
@@ -210,11 +211,11 @@ impl ForwardPass {
     /// The shader module `name` with SPIR-V `bytes`, created on first use.
     fn module(&mut self, name: String, bytes: &'static [u8]) -> Result<vk::ShaderModule> {
         if let Some(m) = self.modules.get(&name) {
-            return Ok(m.raw);
+            return Ok(m.raw());
         }
         let module = ShaderModule::new(&self.ctx, bytes, "forward-pass shader")?;
-        self.ctx.name(module.raw, &name);
-        let raw = module.raw;
+        self.ctx.name(module.raw(), &name);
+        let raw = module.raw();
         self.modules.insert(name, module);
         Ok(raw)
     }
@@ -239,7 +240,7 @@ impl ForwardPass {
     pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
         let key = key.canonical();
         if let Some(p) = self.pipelines.get(&key) {
-            return Ok(p.raw);
+            return Ok(p.raw());
         }
         let start = Instant::now();
         let flat = key.variant.interpolation == Interpolation::Flat;
@@ -323,9 +324,9 @@ impl ForwardPass {
             key.samples,
             if key.textured { " textured" } else { "" }
         );
-        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw, &desc, &name)?;
+        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw(), &desc, &name)?;
         self.creation_time += start.elapsed();
-        let raw = pipeline.raw;
+        let raw = pipeline.raw();
         self.pipelines.insert(key, pipeline);
         Ok(raw)
     }
@@ -400,13 +401,13 @@ impl ForwardPass {
                 device.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
-                    self.layout.raw,
+                    self.layout.raw(),
                     0,
                     &[gpu.sets[frame]],
                     &offset,
                 );
                 let key = settings.key_for(scene, object);
-                let pipeline = self.pipelines[&key.canonical()].raw;
+                let pipeline = self.pipelines[&key.canonical()].raw();
                 if bound != Some(pipeline) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
                     bound = Some(pipeline);
@@ -416,7 +417,7 @@ impl ForwardPass {
                     device.cmd_bind_descriptor_sets(
                         cmd,
                         vk::PipelineBindPoint::GRAPHICS,
-                        self.layout.raw,
+                        self.layout.raw(),
                         1,
                         &[texture],
                         &[],
@@ -424,13 +425,13 @@ impl ForwardPass {
                     bound_texture = Some(texture);
                 }
                 let mesh = &gpu.meshes[gpu.mesh_of[index]];
-                device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                device.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw()], &[0]);
+                device.cmd_bind_index_buffer(cmd, mesh.indices.raw(), 0, vk::IndexType::UINT32);
                 let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
                 let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
                 let stages =
                     vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
-                device.cmd_push_constants(cmd, self.layout.raw, stages, 0, bytemuck::bytes_of(&push));
+                device.cmd_push_constants(cmd, self.layout.raw(), stages, 0, bytemuck::bytes_of(&push));
                 device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
             }
         }

@@ -138,8 +138,8 @@ impl GpuScene {
         for image in &textures {
             let texture_set = pool.allocate(layouts[1], "texture set")?;
             let info = [vk::DescriptorImageInfo {
-                sampler: sampler.raw,
-                image_view: image.view,
+                sampler: sampler.raw(),
+                image_view: image.view(),
                 image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             }];
             let write = vk::WriteDescriptorSet::default()
@@ -155,10 +155,10 @@ impl GpuScene {
         let mut sets = Vec::with_capacity(frames.len());
         for (i, (frame, objects)) in frames.iter().zip(&objects).enumerate() {
             let set = pool.allocate(layouts[0], &format!("scene set {i}"))?;
-            let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw, offset: 0, range: vk::WHOLE_SIZE }];
+            let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw(), offset: 0, range: vk::WHOLE_SIZE }];
             let object_info =
-                [vk::DescriptorBufferInfo { buffer: objects.raw, offset: 0, range: size_of::<GpuObject>() as u64 }];
-            let table_info = [vk::DescriptorBufferInfo { buffer: srgb_table.raw, offset: 0, range: vk::WHOLE_SIZE }];
+                [vk::DescriptorBufferInfo { buffer: objects.raw(), offset: 0, range: size_of::<GpuObject>() as u64 }];
+            let table_info = [vk::DescriptorBufferInfo { buffer: srgb_table.raw(), offset: 0, range: vk::WHOLE_SIZE }];
             let writes = [
                 vk::WriteDescriptorSet::default()
                     .dst_set(set)

@@ -48,7 +48,7 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
     let range =
         vk::ImageSubresourceRange { level_count: chain.len() as u32, ..subresource_range(vk::ImageAspectFlags::COLOR) };
     let barrier = |old, new, src_stage, src_access, dst_stage, dst_access| {
-        image_barrier(image.raw, range)
+        image_barrier(image.raw(), range)
             .old_layout(old)
             .new_layout(new)
             .src_stage_mask(src_stage)
@@ -79,8 +79,8 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
             device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
             device.cmd_copy_buffer_to_image(
                 cmd,
-                staging.raw,
-                image.raw,
+                staging.raw(),
+                image.raw(),
                 vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                 &regions,
             );

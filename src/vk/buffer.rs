@@ -13,10 +13,17 @@ use super::error::{Error, Result, VkResultExt};
 pub struct Buffer {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::Buffer,
+    raw: vk::Buffer,
     allocation: Option<Allocation>,
     /// Size in bytes.
     pub size: vk::DeviceSize,
+}
+
+impl Buffer {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
 }
 
 impl Buffer {

@@ -13,9 +13,9 @@ use super::error::{Result, VkResultExt};
 pub struct Image {
     ctx: Arc<Context>,
     /// The raw image.
-    pub raw: vk::Image,
+    raw: vk::Image,
     /// A view of the whole image.
-    pub view: vk::ImageView,
+    view: vk::ImageView,
     allocation: Option<Allocation>,
     /// Its format.
     pub format: vk::Format,
@@ -23,6 +23,18 @@ pub struct Image {
     pub extent: vk::Extent2D,
     /// Number of mip levels.
     pub mip_levels: u32,
+}
+
+impl Image {
+    /// The raw image.
+    pub fn raw(&self) -> vk::Image {
+        self.raw
+    }
+
+    /// A view of the whole image.
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
 }
 
 impl Image {

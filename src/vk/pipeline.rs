@@ -46,7 +46,14 @@ pub struct GraphicsPipelineDesc<'a> {
 pub struct Pipeline {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::Pipeline,
+    raw: vk::Pipeline,
+}
+
+impl Pipeline {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::Pipeline {
+        self.raw
+    }
 }
 
 const MAIN: &CStr = c"main";
@@ -129,7 +136,14 @@ impl Drop for Pipeline {
 pub struct PipelineLayout {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::PipelineLayout,
+    raw: vk::PipelineLayout,
+}
+
+impl PipelineLayout {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::PipelineLayout {
+        self.raw
+    }
 }
 
 impl PipelineLayout {
@@ -159,7 +173,14 @@ impl Drop for PipelineLayout {
 pub struct DescriptorSetLayout {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::DescriptorSetLayout,
+    raw: vk::DescriptorSetLayout,
+}
+
+impl DescriptorSetLayout {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::DescriptorSetLayout {
+        self.raw
+    }
 }
 
 impl DescriptorSetLayout {
@@ -184,7 +205,14 @@ impl Drop for DescriptorSetLayout {
 pub struct DescriptorPool {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::DescriptorPool,
+    raw: vk::DescriptorPool,
+}
+
+impl DescriptorPool {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::DescriptorPool {
+        self.raw
+    }
 }
 
 impl DescriptorPool {

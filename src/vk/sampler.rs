@@ -11,7 +11,14 @@ use super::error::{Result, VkResultExt};
 pub struct Sampler {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::Sampler,
+    raw: vk::Sampler,
+}
+
+impl Sampler {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::Sampler {
+        self.raw
+    }
 }
 
 impl Sampler {

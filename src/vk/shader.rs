@@ -16,7 +16,14 @@ pub mod spirv {
 pub struct ShaderModule {
     ctx: Arc<Context>,
     /// The raw handle.
-    pub raw: vk::ShaderModule,
+    raw: vk::ShaderModule,
+}
+
+impl ShaderModule {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::ShaderModule {
+        self.raw
+    }
 }
 
 impl ShaderModule {

@@ -36,7 +36,14 @@ pub struct Surface {
     /// VK_KHR_surface entry points.
     pub loader: ash::khr::surface::Instance,
     /// The raw handle.
-    pub raw: vk::SurfaceKHR,
+    raw: vk::SurfaceKHR,
+}
+
+impl Surface {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::SurfaceKHR {
+        self.raw
+    }
 }
 
 impl Surface {

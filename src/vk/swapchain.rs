@@ -62,19 +62,41 @@ pub struct Swapchain {
     ctx: Arc<Context>,
     loader: ash::khr::swapchain::Device,
     /// The raw handle.
-    pub raw: vk::SwapchainKHR,
+    raw: vk::SwapchainKHR,
     /// The presentable images.
-    pub images: Vec<vk::Image>,
+    images: Vec<vk::Image>,
     /// A view of each image.
-    pub views: Vec<vk::ImageView>,
+    views: Vec<vk::ImageView>,
     /// Signalled when rendering into image i is done; presentation waits on it.
-    pub render_finished: Vec<vk::Semaphore>,
+    render_finished: Vec<vk::Semaphore>,
     /// The images' format (an sRGB one where the surface offers it).
     pub format: vk::Format,
     /// The images' size.
     pub extent: vk::Extent2D,
     /// Whether the images can be copied from (screenshots).
     pub copyable: bool,
+}
+
+impl Swapchain {
+    /// The raw handle.
+    pub fn raw(&self) -> vk::SwapchainKHR {
+        self.raw
+    }
+
+    /// The presentable images.
+    pub fn images(&self) -> &[vk::Image] {
+        &self.images
+    }
+
+    /// A view of each image.
+    pub fn views(&self) -> &[vk::ImageView] {
+        &self.views
+    }
+
+    /// Signalled when rendering into image i is done; presentation waits on it.
+    pub fn render_finished(&self) -> &[vk::Semaphore] {
+        &self.render_finished
+    }
 }
 
 impl Swapchain {
@@ -88,15 +110,15 @@ impl Swapchain {
             (
                 surface
                     .loader
-                    .get_physical_device_surface_capabilities(pd, surface.raw)
+                    .get_physical_device_surface_capabilities(pd, surface.raw())
                     .ctx("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?,
                 surface
                     .loader
-                    .get_physical_device_surface_formats(pd, surface.raw)
+                    .get_physical_device_surface_formats(pd, surface.raw())
                     .ctx("vkGetPhysicalDeviceSurfaceFormatsKHR")?,
                 surface
                     .loader
-                    .get_physical_device_surface_present_modes(pd, surface.raw)
+                    .get_physical_device_surface_present_modes(pd, surface.raw())
                     .ctx("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
             )
         };
@@ -147,7 +169,7 @@ impl Swapchain {
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
             | if copyable { vk::ImageUsageFlags::TRANSFER_SRC } else { vk::ImageUsageFlags::empty() };
         let info = vk::SwapchainCreateInfoKHR::default()
-            .surface(surface.raw)
+            .surface(surface.raw())
             .min_image_count(count)
             .image_format(format.format)
             .image_color_space(format.color_space)
