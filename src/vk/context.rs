@@ -105,7 +105,8 @@ pub struct Context {
     cache_loaded: usize,
     one_shot_pool: Mutex<vk::CommandPool>,
     surface: Option<Surface>,
-    instance: Instance,
+    /// Dropped by hand, last, so that a context whose device is leaked leaks its instance too.
+    instance: ManuallyDrop<Instance>,
 }
 
 impl Context {
@@ -242,7 +243,7 @@ impl Context {
             cache_loaded: cache_data.len(),
             one_shot_pool: Mutex::new(pool),
             surface,
-            instance,
+            instance: ManuallyDrop::new(instance),
         };
         ctx.name(ctx.pipeline_cache, "pipeline cache");
         ctx.name(pool, "one-shot command pool");
@@ -444,11 +445,20 @@ impl Drop for Context {
             self.save_pipeline_cache();
             self.device.destroy_pipeline_cache(self.pipeline_cache, None);
             self.device.destroy_command_pool(*self.one_shot_pool.get_mut().unwrap_or_else(|p| p.into_inner()), None);
-            debug_assert_eq!(Arc::strong_count(&self.allocator), 1, "an allocator holder outlived the context");
+            if Arc::strong_count(&self.allocator) > 1 {
+                // Someone still holds the allocator (`shared_allocator`) and may free through it: destroying the
+                // device would make that use-after-free. Leaking the device, its surface and its instance (never
+                // destroyed under a live device) is the sound choice.
+                log::error!("a holder of the shared allocator outlived the Vulkan context: the device is leaked");
+                std::mem::forget(self.surface.take());
+                return;
+            }
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
         }
         self.surface = None;
+        // SAFETY: the device made from it is destroyed above and the instance is not used again.
+        unsafe { ManuallyDrop::drop(&mut self.instance) };
     }
 }
 
