@@ -134,7 +134,8 @@ impl HeadlessRenderer {
         self.record(&settings, clear)?;
         self.commands.wait()?;
         let target = self.target.as_ref().ok_or_else(|| Error::Invalid("no target".into()))?;
-        let bytes = target.readback.mapped()?;
+        // SAFETY: the submission that wrote the readback buffer was waited for above.
+        let bytes = unsafe { target.readback.mapped() }?;
         let len = bytes.len().min(target.readback_len());
         Ok(&bytes[..len])
     }

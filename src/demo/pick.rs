@@ -120,7 +120,8 @@ impl Picker {
         scope::end(ctx.device(), &rec, &attachments, Some(self.readback.raw()), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         rec.end()?.submit()?;
         self.commands.wait()?;
-        let texel: [f32; 4] = bytemuck::pod_read_unaligned(&self.readback.mapped()?[..16]);
+        // SAFETY: the submission that wrote the readback buffer was waited for above.
+        let texel: [f32; 4] = bytemuck::pod_read_unaligned(&unsafe { self.readback.mapped() }?[..16]);
         let id = texel[3].round();
         Ok((id >= 1.0).then(|| id as usize - 1).filter(|&i| i < scene.objects.len()))
     }

@@ -295,6 +295,8 @@ impl WindowRenderer {
 
     /// Reads what the slot's finished frame left: its timestamps and its captured views.
     fn collect(&mut self, slot: usize) -> Result<()> {
+        // A no-op when draw() waited already; it makes the reads below sound whoever calls this.
+        self.frames[slot].commands.wait()?;
         if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
             self.stats.view_ms.copy_from_slice(&marks[1..5]);
             let views: f64 = marks[..6].iter().sum();
@@ -310,7 +312,8 @@ impl WindowRenderer {
             }
         }
         if let Some((buffer, generation, extent, format)) = self.frames[slot].capture.take() {
-            self.captured = Some((read_pixels(&buffer, extent, format)?, generation));
+            // SAFETY: the slot's commands were waited for at the top of this function.
+            self.captured = Some((unsafe { read_pixels(&buffer, extent, format) }?, generation));
         }
         Ok(())
     }
@@ -483,7 +486,8 @@ impl WindowRenderer {
         if let (Some(path), Some(buffer)) = (request.screenshot, readback) {
             // Waiting makes the copy visible to the host.
             self.frames[slot].commands.wait()?;
-            let image = read_pixels(&buffer, extent, format)?;
+            // SAFETY: waited for just above.
+            let image = unsafe { read_pixels(&buffer, extent, format) }?;
             image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
         }
         if rebuild {
@@ -494,8 +498,12 @@ impl WindowRenderer {
 }
 
 /// The RGBA8 image in a finished readback of a swapchain image.
-fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format) -> Result<Rgba8Image> {
-    let mut pixels = buffer.mapped()?.to_vec();
+///
+/// # Safety
+/// The submission that copied into `buffer` was waited for.
+unsafe fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format) -> Result<Rgba8Image> {
+    // SAFETY: the caller waited for the copy.
+    let mut pixels = unsafe { buffer.mapped() }?.to_vec();
     if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
         pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
     }

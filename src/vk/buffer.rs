@@ -97,8 +97,12 @@ impl Buffer {
         Ok(())
     }
 
-    /// The host-visible contents (the caller waits for the GPU's writes first).
-    pub fn mapped(&self) -> Result<&[u8]> {
+    /// The host-visible contents.
+    ///
+    /// # Safety
+    /// No submission that writes the buffer may be pending: the caller waited for it (`Commands::wait`), or the
+    /// bytes could change under the returned slice.
+    pub unsafe fn mapped(&self) -> Result<&[u8]> {
         self.allocation
             .as_ref()
             .and_then(Allocation::mapped_slice)

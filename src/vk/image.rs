@@ -7,7 +7,7 @@ use gpu_allocator::MemoryLocation;
 use gpu_allocator::vulkan::Allocation;
 
 use super::context::Context;
-use super::error::{Result, VkResultExt};
+use super::error::{Error, Result, VkResultExt};
 
 /// A device-local 2D image and its view.
 pub struct Image {
@@ -86,6 +86,35 @@ impl Image {
         name: &str,
     ) -> Result<Self> {
         let Shape { extent, format, mip_levels, samples } = shape;
+        // What the device offers for this format and use, asked before creating: a sample count, size or mip
+        // count beyond it is an error here, never an invalid vkCreateImage.
+        // SAFETY: the physical device comes from the context's instance.
+        let offered = unsafe {
+            ctx.instance().raw().get_physical_device_image_format_properties(
+                ctx.physical_device(),
+                format,
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::OPTIMAL,
+                usage,
+                vk::ImageCreateFlags::empty(),
+            )
+        }
+        .map_err(|e| Error::Invalid(format!("{name}: {format:?} images for {usage:?} are not offered ({e})")))?;
+        let too_big = extent.width > offered.max_extent.width || extent.height > offered.max_extent.height;
+        if !offered.sample_counts.contains(samples) || too_big || mip_levels > offered.max_mip_levels {
+            return Err(Error::Invalid(format!(
+                "{name}: {}x{} with {} mip levels and {samples:?} is beyond what {} offers for {format:?} (up to \
+                 {}x{}, {} mip levels, {:?})",
+                extent.width,
+                extent.height,
+                mip_levels,
+                ctx.info.name,
+                offered.max_extent.width,
+                offered.max_extent.height,
+                offered.max_mip_levels,
+                offered.sample_counts
+            )));
+        }
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)

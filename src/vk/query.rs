@@ -58,6 +58,8 @@ impl TimestampPool {
     /// Records the reset of `slot`'s queries and its first mark (at the top of the pipe, which does not flush).
     /// Outside a rendering scope.
     pub fn begin(&mut self, rec: &Recording<'_>, slot: usize) {
+        // Checked before anything is recorded: a reset of queries past the pool is invalid usage.
+        assert!(slot < self.written.len(), "timestamp slot {slot} of {}", self.written.len());
         let cmd = rec.raw();
         let first = 2 * self.marks * slot as u32;
         // SAFETY: cmd is recording outside a render pass; the slot's previous results were read after its fence.

@@ -27,12 +27,14 @@ impl ShaderModule {
 }
 
 impl ShaderModule {
-    /// Creates a module from SPIR-V bytes (read with `ash::util::read_spv`, which handles alignment).
-    pub fn new(ctx: &Arc<Context>, bytes: &[u8], name: &'static str) -> Result<Self> {
+    /// Creates a module from the crate's own SPIR-V (a module of [`spirv`], compiled by build.rs with shaderc;
+    /// read with `ash::util::read_spv`, which handles alignment). Crate-private: the driver trusts a module's
+    /// code, so no other bytes may reach it.
+    pub(crate) fn new(ctx: &Arc<Context>, bytes: &'static [u8], name: &'static str) -> Result<Self> {
         let words =
             ash::util::read_spv(&mut std::io::Cursor::new(bytes)).map_err(|source| Error::Spirv { name, source })?;
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
-        // SAFETY: words is valid SPIR-V produced by shaderc.
+        // SAFETY: words is one of the crate's embedded modules, valid SPIR-V produced by shaderc.
         let raw = unsafe { ctx.device.create_shader_module(&info, None) }.ctx("vkCreateShaderModule")?;
         ctx.name(raw, name);
         Ok(Self { ctx: ctx.clone(), raw })
