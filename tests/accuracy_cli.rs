@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use shadelab::capture::{FloatImage, Rgba8Image};
+use shadelab::image::{FloatImage, Rgba8Image};
 
 /// The commands that time frames run one at a time, so that they do not time each other.
 static TIMING: std::sync::Mutex<()> = std::sync::Mutex::new(());

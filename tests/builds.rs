@@ -5,8 +5,8 @@ mod common;
 
 use common::{assert_exact_8bit, default_renderer, object_at, with_gpu};
 use shadelab::capture::RenderRequest;
-use shadelab::render::Samples;
 use shadelab::shading::{Build, Output, Variant};
+use shadelab::vk::Samples;
 
 #[test]
 fn spec_uber_and_separate_builds_render_the_same_image() {

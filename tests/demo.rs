@@ -8,7 +8,8 @@ mod common;
 use std::process::Command;
 
 use common::window::{demo, display, headless, headless_of, max_diff, temp_dir};
-use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::image::Rgba8Image;
 use shadelab::scene::Scene;
 use shadelab::shading::{Interpolation, Reflection, Variant};
 
@@ -60,7 +61,7 @@ fn the_window_with_msaa_shows_what_the_headless_msaa_render_shows_across_a_resiz
     let window = Rgba8Image::read_png(&dir.join("msaa.png")).unwrap();
     let mut expected = None;
     common::with_gpu(|ctx| {
-        let four = shadelab::render::Samples::new(4).unwrap();
+        let four = shadelab::vk::Samples::new(4).unwrap();
         let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
         let request = RenderRequest { samples: four, ..RenderRequest::new(Variant::default(), 320, 240) };
         expected = Some(r.render_srgb8(&request).unwrap());

@@ -5,7 +5,8 @@ mod common;
 
 use common::{object_at, with_gpu};
 use glam::{DVec2, DVec3, Vec3};
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::image::FloatImage;
 use shadelab::scene::{Scene, parse_scene};
 use shadelab::shading::scanline::ScreenTriangle;
 use shadelab::shading::{InterpSpace, Interpolation, Output, Reflection, Variant};
@@ -124,7 +125,7 @@ fn under_msaa_screen_space_reads_every_input_at_the_centroid_with_the_centroids_
     scene.ambient = Vec3::splat(0.5);
     scene.objects[0].material.ambient = Vec3::splat(0.8);
     scene.background = Vec3::splat(0.4);
-    let samples = shadelab::render::Samples::new(4).unwrap();
+    let samples = shadelab::vk::Samples::new(4).unwrap();
     with_gpu(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, scene).expect("renderer");
         for interpolation in [Interpolation::Gouraud, Interpolation::Phong] {

@@ -8,7 +8,8 @@ mod common;
 
 use common::window::{Display, demo, display, headless_of, max_diff, temp_dir};
 use shadelab::accuracy::{Difference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, Rgba8Image};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::image::{FloatImage, Rgba8Image};
 use shadelab::scene::Scene;
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 

@@ -163,3 +163,24 @@ fn no_module_cycle_at_any_level() {
     }
     assert!(failures.is_empty(), "module cycles:\n{}", failures.join("\n"));
 }
+
+#[test]
+fn each_item_has_one_public_path() {
+    // A module re-exports its own children's items (`pub use sub::Item`), never another top-level module's: a type
+    // reachable as both `render::Samples` and `vk::Samples` has two names for one thing.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = BTreeMap::new();
+    modules(&root, &[], &mut files);
+    let mut found = Vec::new();
+    for (module, text) in &files {
+        for line in code(text).lines().map(str::trim).filter(|l| l.starts_with("pub use ")) {
+            let path = line.trim_start_matches("pub use ");
+            let foreign = path.starts_with("crate::")
+                && module.first().is_none_or(|top| !path.starts_with(&format!("crate::{top}::")));
+            if foreign {
+                found.push(format!("{}: {line}", module.join("::")));
+            }
+        }
+    }
+    assert!(found.is_empty(), "re-exports of another module's items:\n{}", found.join("\n"));
+}

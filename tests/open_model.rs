@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use common::{object_at, with_gpu};
 use glam::Vec3;
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::image::FloatImage;
 use shadelab::scene::{Scene, Shape, load_scene, obj_export};
 use shadelab::shading::{Output, Variant};
 

@@ -8,7 +8,7 @@ use common::{
     object_at, render, with_gpu,
 };
 use glam::{DVec3, Vec4Swizzles};
-use shadelab::capture::FloatImage;
+use shadelab::image::FloatImage;
 use shadelab::scene::Scene;
 use shadelab::shading::oracle::{self, Environment, SurfacePoint};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};

@@ -5,7 +5,8 @@ mod common;
 
 use common::with_gpu;
 use glam::Vec3;
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::image::FloatImage;
 use shadelab::scene::{Scene, Shape, load_scene, obj, obj_export};
 use shadelab::shading::{Interpolation, Reflection, Variant};
 

@@ -8,10 +8,11 @@ use std::path::Path;
 
 use common::{display, render, with_gpu};
 use shadelab::accuracy::{Difference, Reference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{FloatImage, HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
-use shadelab::render::Samples;
+use shadelab::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
+use shadelab::image::FloatImage;
 use shadelab::scene::{Scene, parse_scene};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::vk::Samples;
 
 const SIZE: (u32, u32) = (240, 180);
 

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use shadelab::capture::Rgba8Image;
+use shadelab::image::Rgba8Image;
 use shadelab::scene::{self, SceneError, Shape, Texture, obj, obj_export};
 use shadelab::shading::{Interpolation, Reflection};
 

@@ -5,8 +5,8 @@ mod common;
 
 use common::with_gpu;
 use shadelab::capture::LINEAR_FORMAT;
-use shadelab::render::Samples;
 use shadelab::stability::{cases, sweep};
+use shadelab::vk::Samples;
 
 #[test]
 fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_input() {

@@ -12,7 +12,9 @@ use common::{
 };
 use glam::{DVec2, DVec3, Mat4, Vec3};
 use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::scene::{Material, Object, Scene, Shape, Texture, srgb_to_linear};
+use shadelab::image::srgb_to_linear;
+use shadelab::scene::{Object, Scene, Shape, Texture};
+use shadelab::shading::Material;
 use shadelab::shading::oracle::{self, Environment};
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 

@@ -7,7 +7,8 @@ use std::sync::Arc;
 use common::{default_renderer, render, with_gpu};
 use glam::{Mat4, Vec3};
 use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::scene::{Light, LightKind, Material, Mesh, Object, Scene, Vertex, primitives};
+use shadelab::scene::{Light, LightKind, Mesh, Object, Scene, Vertex, primitives};
+use shadelab::shading::Material;
 use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 const SIZE: (u32, u32) = (160, 120);

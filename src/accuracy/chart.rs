@@ -12,10 +12,12 @@ use super::metrics::{Difference, Measure, Metric, Metrics, quantisation_floor};
 use super::plot::{self, PlotPoint, PlotSpec};
 use super::{Reference, ReferenceRenderer, ReferenceRequest};
 use crate::bench::Runner;
-use crate::capture::{FloatImage, HeadlessRenderer, RenderRequest};
-use crate::render::{DrawSettings, Samples};
+use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::image::FloatImage;
+use crate::render::DrawSettings;
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms, Variant};
+use crate::vk::Samples;
 use crate::vk::{Context, ContextOptions, DeviceSelector};
 
 /// What to sweep.

@@ -9,7 +9,7 @@
 //! What matching cannot remove — Fresnel's rise and G's fall towards grazing angles, the 1 / (n·v) term — is the
 //! model error the chart reports.
 
-use crate::scene::Material;
+use crate::shading::Material;
 use crate::shading::Reflection;
 use crate::shading::oracle::MIN_ROUGHNESS;
 

@@ -80,7 +80,7 @@ impl Measure {
 
     /// The colour format a render of this measure's output is timed into with `samples`: the 8-bit target a PNG
     /// is drawn into (float where multisampled, encoded after the resolve), or the float target an EXR is read from.
-    pub fn target_format(self, samples: crate::render::Samples) -> ash::vk::Format {
+    pub fn target_format(self, samples: crate::vk::Samples) -> ash::vk::Format {
         use crate::capture::TargetKind;
         match self {
             Self::Float => TargetKind::Float,

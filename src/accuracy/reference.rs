@@ -11,7 +11,8 @@ use rayon::prelude::*;
 use super::bvh::MeshBvh;
 use super::shapes;
 use crate::image::FloatImage;
-use crate::scene::{Scene, Texture, srgb_to_linear};
+use crate::image::srgb_to_linear;
+use crate::scene::{Scene, Texture};
 use crate::shading::oracle::{self, Environment, SurfacePoint};
 use crate::shading::{Reflection, Terms};
 

@@ -93,7 +93,7 @@ pub fn run(options: &BenchOptions) -> anyhow::Result<(Report, u32)> {
                     configs.push((variant.to_string(), build, variant));
                 }
             }
-            let format = options.target.format(crate::render::Samples::ONE);
+            let format = options.target.format(crate::vk::Samples::ONE);
             let settings: Vec<DrawSettings> = configs
                 .iter()
                 .map(|(_, build, variant)| DrawSettings {
@@ -196,11 +196,7 @@ fn creation(options: &BenchOptions) -> anyhow::Result<(Creation, u32)> {
         })?;
         let counts = ctx.message_counts();
         let mut pass = crate::render::ForwardPass::new(&ctx)?;
-        pass.prepare_all(
-            &options.scene,
-            options.target.format(crate::render::Samples::ONE),
-            crate::render::Samples::ONE,
-        )?;
+        pass.prepare_all(&options.scene, options.target.format(crate::vk::Samples::ONE), crate::vk::Samples::ONE)?;
         let (ms, pipelines) = (pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count());
         drop(pass);
         drop(ctx);

@@ -8,9 +8,10 @@ use ash::vk;
 
 use super::target::{LINEAR_FORMAT, Offscreen, srgb8_format};
 use crate::image::{FloatImage, Rgba8Image};
-use crate::render::{DrawSettings, ForwardPass, Frame, GpuScene, Samples};
+use crate::render::{DrawSettings, ForwardPass, Frame, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{Build, InterpSpace, Output, Terms, Variant};
+use crate::vk::Samples;
 use crate::vk::{Commands, Context, Error, Result};
 
 /// What to render.

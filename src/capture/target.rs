@@ -5,8 +5,9 @@ use std::sync::Arc;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
+use crate::render::DEPTH_FORMAT;
 use crate::render::scope::Attachments;
-use crate::render::{DEPTH_FORMAT, Samples};
+use crate::vk::Samples;
 use crate::vk::{Buffer, Context, Error, Image, Result};
 
 /// The linear float format: the exact values tests and the CPU reference read, and every multisampled target.

@@ -9,8 +9,8 @@ use crate::accuracy::chart::ChartOptions;
 use crate::accuracy::{
     Comparison, Difference, Measure, Metric, Metrics, ReferenceRenderer, ReferenceRequest, quantisation_floor,
 };
-use crate::capture::{FloatImage, ImageKind};
 use crate::image::read_image_size;
+use crate::image::{FloatImage, ImageKind};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms};
 use crate::util::check_writable;
@@ -242,7 +242,7 @@ pub struct ChartRequest<'a> {
     /// Reference samples per pixel.
     pub samples: u32,
     /// MSAA sample counts to sweep (`None`: 1 and 4 where offered).
-    pub msaa: Option<Vec<crate::render::Samples>>,
+    pub msaa: Option<Vec<crate::vk::Samples>>,
     /// Timed frames.
     pub frames: u32,
     /// The y-axis metric.
@@ -308,7 +308,7 @@ pub struct AutoRequest<'a> {
     /// Reference samples per pixel.
     pub samples: u32,
     /// MSAA sample counts to plan for (`None`: by the reference's sampling).
-    pub msaa: Option<Vec<crate::render::Samples>>,
+    pub msaa: Option<Vec<crate::vk::Samples>>,
     /// Timed frames per candidate.
     pub frames: u32,
     /// Where to write the plan as a scene file.

@@ -103,8 +103,8 @@ pub struct RenderArgs {
     pub size: (u32, u32),
     /// Samples per pixel (MSAA, averaged): 1 = off, or a count the device offers (lavapipe: 4). Default: the
     /// scene's `msaa`, else 1.
-    #[arg(long, value_parser = parse::<crate::render::Samples>)]
-    pub msaa: Option<crate::render::Samples>,
+    #[arg(long, value_parser = parse::<crate::vk::Samples>)]
+    pub msaa: Option<crate::vk::Samples>,
     /// Output .png (8-bit sRGB, exactly rounded) or .exr (linear float) (default: <scene>-<interp>-<reflect>.png
     /// here).
     #[arg(long)]
@@ -185,8 +185,8 @@ pub struct ChartArgs {
     #[arg(long, default_value_t = 64)]
     pub samples: u32,
     /// MSAA sample counts to sweep, comma-separated (default: 1 and, where the device offers it, 4).
-    #[arg(long, value_delimiter = ',', value_parser = parse::<crate::render::Samples>)]
-    pub msaa: Option<Vec<crate::render::Samples>>,
+    #[arg(long, value_delimiter = ',', value_parser = parse::<crate::vk::Samples>)]
+    pub msaa: Option<Vec<crate::vk::Samples>>,
     /// Timed frames per configuration.
     #[arg(long, default_value_t = 20)]
     pub frames: u32,
@@ -245,8 +245,8 @@ pub struct AutoArgs {
     pub samples: u32,
     /// MSAA sample counts to plan for, comma-separated (default: 1 and, where offered, 4 against an
     /// antialiased reference, `--samples` > 1; only 1 against pixel centres, where MSAA can only add error).
-    #[arg(long, value_delimiter = ',', value_parser = parse::<crate::render::Samples>)]
-    pub msaa: Option<Vec<crate::render::Samples>>,
+    #[arg(long, value_delimiter = ',', value_parser = parse::<crate::vk::Samples>)]
+    pub msaa: Option<Vec<crate::vk::Samples>>,
     /// Timed frames per candidate.
     #[arg(long, default_value_t = 10)]
     pub frames: u32,
@@ -274,8 +274,8 @@ pub struct DemoArgs {
     #[arg(long, default_value = "1024x768", value_parser = super::parse_size)]
     pub size: (u32, u32),
     /// Samples per pixel (MSAA): 1 = off, or a count the device offers. Default: the scene's `msaa`, else 1.
-    #[arg(long, value_parser = parse::<crate::render::Samples>)]
-    pub msaa: Option<crate::render::Samples>,
+    #[arg(long, value_parser = parse::<crate::vk::Samples>)]
+    pub msaa: Option<crate::vk::Samples>,
     /// Render this many frames (at least 1), then exit.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub frames: Option<u64>,

@@ -21,8 +21,9 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 
 use crate::bench::BenchOptions;
-use crate::capture::{HeadlessRenderer, ImageKind, RenderRequest};
+use crate::capture::{HeadlessRenderer, RenderRequest};
 use crate::demo::DemoOptions;
+use crate::image::ImageKind;
 use crate::scene::{Scene, Shape, obj_export};
 use crate::shading::{Build, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
 use crate::util::check_writable;
@@ -47,7 +48,7 @@ pub struct RenderOptions {
     /// Width and height.
     pub size: (u32, u32),
     /// Samples per pixel; `None` takes the scene's `msaa` (1 unless it names one).
-    pub msaa: Option<crate::render::Samples>,
+    pub msaa: Option<crate::vk::Samples>,
     /// Output `.png` (8-bit sRGB) or `.exr` (linear float); `None` derives `<scene>-<interp>-<reflect>.png`.
     pub out: Option<PathBuf>,
     /// Ordered dithering of the 8-bit output instead of exact rounding (PNG only).
@@ -210,7 +211,7 @@ pub struct DemoRequest<'a> {
     /// Last-frame screenshot.
     pub screenshot: Option<PathBuf>,
     /// Samples per pixel (`None`: the scene's `msaa`).
-    pub msaa: Option<crate::render::Samples>,
+    pub msaa: Option<crate::vk::Samples>,
     /// Script file.
     pub script: Option<&'a std::path::Path>,
     /// Device choice.

@@ -43,7 +43,7 @@ pub struct DemoOptions {
     /// Window size in physical pixels.
     pub size: [u32; 2],
     /// Samples per pixel (MSAA).
-    pub msaa: crate::render::Samples,
+    pub msaa: crate::vk::Samples,
     /// Exit after this many frames.
     pub frames: Option<u64>,
     /// Save the last frame here (with `frames`) before exiting.

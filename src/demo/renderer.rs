@@ -16,9 +16,10 @@ use crate::capture::LINEAR_FORMAT;
 use crate::image::Rgba8Image;
 use crate::render::encode::EncodePass;
 use crate::render::scope::{self, Attachments};
-use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene, Samples};
+use crate::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::shading::{InterpSpace, Store, Terms, Variant};
+use crate::vk::Samples;
 use crate::vk::{
     Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt,
 };

@@ -6,7 +6,8 @@ use std::sync::Arc;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use crate::scene::geometry::face_normal;
-use crate::scene::{Material, Mesh, Object, Scene, Vertex, parse_scene};
+use crate::scene::{Mesh, Object, Scene, Vertex, parse_scene};
+use crate::shading::Material;
 use crate::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
 use crate::stability::highlight::two_triangle_floor;
 

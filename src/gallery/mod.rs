@@ -10,7 +10,9 @@ use anyhow::Context as _;
 
 pub use figures::{Figure, Panel, figures};
 
-use crate::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
+use crate::capture::{HeadlessRenderer, RenderRequest};
+
+use crate::image::Rgba8Image;
 use crate::stability::document::Document;
 use crate::vk::Context;
 
@@ -37,7 +39,7 @@ pub fn render_figure(
         let request = RenderRequest {
             terms: panel.terms,
             space: panel.space,
-            samples: crate::render::Samples::ONE,
+            samples: crate::vk::Samples::ONE,
             ..RenderRequest::new(panel.variant, PANEL.0, PANEL.1)
         };
         let image = r.render_srgb8(&request)?;

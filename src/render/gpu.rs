@@ -2,7 +2,9 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::scene::{MAX_LIGHTS, Material, Object, Scene};
+use crate::scene::{MAX_LIGHTS, Object, Scene};
+
+use crate::shading::Material;
 
 /// One light (std140: three vec4).
 #[repr(C)]

@@ -10,7 +10,6 @@ pub mod scope;
 mod srgb_table;
 mod texture;
 
-pub use crate::vk::Samples;
 pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
 pub use frame::Frame;
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};

@@ -11,7 +11,8 @@ use serde::Deserialize;
 
 use super::geometry::NormalMode;
 use super::primitives::Shape;
-use super::{Camera, Light, LightKind, Material, Object, Scene, SceneError, Texture, TextureError, obj};
+use super::{Camera, Light, LightKind, Object, Scene, SceneError, Texture, TextureError, obj};
+use crate::shading::Material;
 use crate::shading::{Interpolation, Reflection, VariantOverride};
 
 /// Three numbers `[x, y, z]`, exactly: serde's arrays would take `[0, 2, 5, 1]` and drop the 1.

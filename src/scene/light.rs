@@ -39,8 +39,8 @@ impl Light {
 
     /// Checks colours and geometry are finite and a direction is not zero.
     pub fn validate(&self) -> Result<(), String> {
-        super::check_colour("light colour S_diff", self.diffuse)?;
-        super::check_colour("light colour S_spec", self.specular)?;
+        crate::shading::check_colour("light colour S_diff", self.diffuse)?;
+        crate::shading::check_colour("light colour S_spec", self.specular)?;
         match self.kind {
             LightKind::Point { position } if !position.is_finite() => {
                 Err(format!("light position {position} is not finite"))

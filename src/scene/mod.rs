@@ -15,14 +15,13 @@ pub mod primitives;
 pub mod save;
 mod texture;
 
-use std::sync::Arc;
-
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec3};
 
-pub use crate::image::srgb_to_linear;
-pub use crate::shading::{MAX_COLOUR, Material, check_colour};
+use crate::shading::{Material, check_colour};
+
 pub use camera::Camera;
 pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};

@@ -18,11 +18,11 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3, Vec4};
 
-use super::Material;
 use super::SceneError;
 use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
 use super::mesh::{Mesh, Vertex};
 use super::texture::{Texture, TextureError};
+use crate::shading::Material;
 
 /// One drawable piece of an OBJ file.
 #[derive(Debug, Clone)]

@@ -6,7 +6,9 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::scene::{Light, LightKind, MAX_COLOUR, Material, Mesh, Object, Scene, Vertex};
+use crate::scene::{Light, LightKind, Mesh, Object, Scene, Vertex};
+
+use crate::shading::{MAX_COLOUR, Material};
 
 /// One input of the sweep.
 #[derive(Debug, Clone)]

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::scene::Material;
+use crate::shading::Material;
 use crate::shading::Reflection;
 use crate::shading::oracle::{beckmann, specular_factor};
 

@@ -11,7 +11,7 @@ use super::energy;
 use super::report::{Stability, VIEW_ANGLES, write};
 use crate::accuracy::lines::{LineChart, Series};
 use crate::accuracy::plot::{self, colour};
-use crate::scene::Material;
+use crate::shading::Material;
 use crate::shading::Reflection;
 
 impl Stability {

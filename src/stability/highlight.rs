@@ -8,7 +8,8 @@ use std::sync::Arc;
 use glam::{Mat4, Vec3};
 
 use crate::accuracy::{ReferenceRenderer, ReferenceRequest};
-use crate::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::image::FloatImage;
 use crate::scene::{Scene, parse_scene};
 use crate::shading::{Interpolation, Reflection, Terms, Variant};
 use crate::vk::Context;

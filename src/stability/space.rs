@@ -5,7 +5,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 use crate::accuracy::{Difference, Metrics, ReferenceRenderer, ReferenceRequest};
-use crate::capture::{FloatImage, HeadlessRenderer, RenderRequest};
+use crate::capture::{HeadlessRenderer, RenderRequest};
+use crate::image::FloatImage;
 use crate::scene::{Scene, parse_scene};
 use crate::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
 use crate::vk::Context;
@@ -36,7 +37,7 @@ pub struct SpaceStudy {
     /// Mean FLIP between the two Gouraud images.
     pub flip_between: f64,
     /// FLIP map of screen space against perspective (Gouraud).
-    pub map: crate::capture::Rgba8Image,
+    pub map: crate::image::Rgba8Image,
 }
 
 /// Renders the grazing plane with each interpolation in both spaces.

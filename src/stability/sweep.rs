@@ -7,11 +7,12 @@ use std::f64::consts::PI;
 
 use super::cases::Case;
 use crate::capture::{HeadlessRenderer, RenderRequest};
-use crate::render::Samples;
-use crate::scene::{Material, Scene};
+use crate::scene::Scene;
+use crate::shading::Material;
 use crate::shading::oracle::{MIN_COSINE, MIN_ISOTROPY, MIN_ROUGHNESS, beckmann};
 use crate::shading::{InterpSpace, Reflection, Variant};
 use crate::vk::Context;
+use crate::vk::Samples;
 
 /// The largest specular factor (i_spec = m_spec S_spec · factor) `reflection` can return for `material` under
 /// the guards of `shaders/include/illumination.glsl`: n·v ≥ MIN_COSINE, roughness ≥ MIN_ROUGHNESS, isotropy ≥

@@ -7,7 +7,8 @@ pub mod window;
 use std::sync::Arc;
 
 use glam::DVec3;
-use shadelab::capture::{FloatImage, HeadlessRenderer, RenderRequest, Rgba8Image, linear_to_srgb};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::image::{FloatImage, Rgba8Image, linear_to_srgb};
 use shadelab::scene::Scene;
 use shadelab::shading::oracle::SurfacePoint;
 use shadelab::shading::{Output, Terms, Variant};

@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use shadelab::capture::{HeadlessRenderer, RenderRequest, Rgba8Image};
+use shadelab::capture::{HeadlessRenderer, RenderRequest};
+
+use shadelab::image::Rgba8Image;
 use shadelab::scene::Scene;
 use shadelab::shading::Variant;
 

@@ -3,9 +3,10 @@
 
 use super::{AutoOptions, Choice, NEAR_BEST, Unit, level_tessellation};
 use crate::bench::Runner;
-use crate::render::{DrawSettings, Samples};
+use crate::render::DrawSettings;
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms, Variant};
+use crate::vk::Samples;
 
 /// Candidates timed within this fraction of the fastest are timed again before anything but time decides: on
 /// a shared machine, repeated timings of one pipeline drift by about 15 %.

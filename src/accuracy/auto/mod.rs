@@ -22,9 +22,10 @@ use super::metrics::{Difference, Measure, Metric, Metrics};
 use super::{ReferenceRenderer, ReferenceRequest};
 use crate::bench::Runner;
 use crate::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
-use crate::render::{DrawSettings, Samples, sample_sweep};
+use crate::render::{DrawSettings, sample_sweep};
 use crate::scene::{Scene, Shape};
 use crate::shading::{Interpolation, Reflection, Terms, Variant, VariantOverride};
+use crate::vk::Samples;
 use crate::vk::{Context, ContextOptions, DeviceSelector};
 
 mod choice;

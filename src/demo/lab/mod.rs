@@ -15,8 +15,8 @@ use super::controls::{Action, Controls};
 use super::measure::Measured;
 use super::overlay::UiFrame;
 use super::renderer::Stats;
-use crate::render::Samples;
 use crate::scene::Scene;
+use crate::vk::Samples;
 
 /// Seconds of GPU time the panel's plot shows.
 const HISTORY_SECONDS: f64 = 5.0;

@@ -377,7 +377,7 @@ mod tests {
             controls: &controls,
             rects: &rects,
             stats: &stats,
-            samples: crate::render::Samples::default(),
+            samples: crate::vk::Samples::default(),
             mesh_budget: crate::scene::MAX_MESH_BYTES,
             generation: 0,
             status: "",
