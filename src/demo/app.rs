@@ -302,7 +302,7 @@ impl App {
                 rects: &rects,
                 stats: &running.renderer.stats,
                 samples: self.options.msaa,
-                mesh_budget: running.ctx.limits.mesh_budget(),
+                mesh_budget: running.ctx.limits.mesh_budget().min(super::actions::LIVE_MESH_BYTES),
                 generation: self.generation,
                 status: &self.status,
             };

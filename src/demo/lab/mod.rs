@@ -42,7 +42,8 @@ pub struct LabInput<'a> {
     pub stats: &'a Stats,
     /// Samples per pixel.
     pub samples: Samples,
-    /// The most bytes one mesh may take on this device (bounds the tessellation the panel offers).
+    /// The most bytes one mesh may take live (the device's budget and the demo's 64 MiB): bounds the tessellation the
+    /// panel offers.
     pub mesh_budget: u64,
     /// The demo's state generation (to tell a current measurement from a stale one).
     pub generation: u64,
