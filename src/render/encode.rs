@@ -55,7 +55,7 @@ impl EncodePass {
             vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
         ];
         let pool = DescriptorPool::new(ctx, 1, &sizes, "encode descriptor pool")?;
-        let set = pool.allocate(set_layout.raw(), "encode source")?;
+        let set = pool.allocate(&set_layout, "encode source")?;
         let table = SrgbTable::upload(ctx, "encode sRGB table")?;
         let info = [vk::DescriptorBufferInfo { buffer: table.raw(), offset: 0, range: vk::WHOLE_SIZE }];
         let write = vk::WriteDescriptorSet::default()
@@ -65,7 +65,7 @@ impl EncodePass {
             .buffer_info(&info);
         // SAFETY: the set and buffer are alive and the set is not in use yet.
         unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
-        let layout = PipelineLayout::new(ctx, &[set_layout.raw()], &[], "encode pipeline layout")?;
+        let layout = PipelineLayout::new(ctx, &[&set_layout], &[], "encode pipeline layout")?;
         Ok(Self {
             pipelines: Vec::new(),
             layout,
@@ -107,8 +107,8 @@ impl EncodePass {
             return Ok(());
         }
         let stages = [
-            Stage { stage: vk::ShaderStageFlags::VERTEX, module: self.vert.raw() },
-            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: self.frag.raw() },
+            Stage { stage: vk::ShaderStageFlags::VERTEX, module: &self.vert },
+            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: &self.frag },
         ];
         let constants = [u32::from(encodes_itself(format)), u32::from(dither)];
         let entries = [
@@ -128,7 +128,7 @@ impl EncodePass {
             samples: vk::SampleCountFlags::TYPE_1,
         };
         let name = format!("encode into {format:?}{}", if dither { " dithered" } else { "" });
-        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw(), &desc, &name)?;
+        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.pipelines.push(((format, dither), pipeline));
         Ok(())
     }

@@ -180,8 +180,7 @@ impl ForwardPass {
             .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
         let texture_layout = DescriptorSetLayout::new(ctx, &texture_binding, "texture set layout")?;
         let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
-        let layout =
-            PipelineLayout::new(ctx, &[set_layout.raw(), texture_layout.raw()], &push, "forward pipeline layout")?;
+        let layout = PipelineLayout::new(ctx, &[&set_layout, &texture_layout], &push, "forward pipeline layout")?;
         Ok(Self {
             ctx: ctx.clone(),
             pipelines: HashMap::new(),
@@ -194,8 +193,8 @@ impl ForwardPass {
     }
 
     /// The descriptor-set layouts a [`GpuScene`] must be created with: scene (set 0) and texture (set 1).
-    pub fn set_layouts(&self) -> [vk::DescriptorSetLayout; 2] {
-        [self.set_layout.raw(), self.texture_layout.raw()]
+    pub fn set_layouts(&self) -> [&DescriptorSetLayout; 2] {
+        [&self.set_layout, &self.texture_layout]
     }
 
     /// Total time spent creating pipelines so far.
@@ -209,24 +208,18 @@ impl ForwardPass {
     }
 
     /// The shader module `name` with SPIR-V `bytes`, created on first use.
-    fn module(&mut self, name: String, bytes: &'static [u8]) -> Result<vk::ShaderModule> {
-        if let Some(m) = self.modules.get(&name) {
-            return Ok(m.raw());
+    /// Makes the module `name` from `bytes` unless it exists; returns its key in `modules`.
+    fn module(&mut self, name: String, bytes: &'static [u8]) -> Result<String> {
+        if !self.modules.contains_key(&name) {
+            let module = ShaderModule::new(&self.ctx, bytes, "forward-pass shader")?;
+            self.ctx.name(module.raw(), &name);
+            self.modules.insert(name.clone(), module);
         }
-        let module = ShaderModule::new(&self.ctx, bytes, "forward-pass shader")?;
-        self.ctx.name(module.raw(), &name);
-        let raw = module.raw();
-        self.modules.insert(name, module);
-        Ok(raw)
+        Ok(name)
     }
 
     /// The module of `stage` compiled for the varyings `set`.
-    fn module_of_set(
-        &mut self,
-        stage: &str,
-        table: &'static [(u32, &'static [u8])],
-        set: Varyings,
-    ) -> Result<vk::ShaderModule> {
+    fn module_of_set(&mut self, stage: &str, table: &'static [(u32, &'static [u8])], set: Varyings) -> Result<String> {
         let Some((_, bytes)) = table.iter().find(|(bits, _)| *bits == set.0) else {
             return Err(crate::vk::Error::Invalid(format!(
                 "no {stage} module for varyings {set:?}: build.rs compiles the sets of src/shading/varyings.rs"
@@ -267,17 +260,21 @@ impl ForwardPass {
             )?,
             Build::Floor => self.module("floor.frag".into(), spirv::FLOOR_FRAG)?,
         };
-        let mut stages = vec![Stage { stage: vk::ShaderStageFlags::VERTEX, module: vert }];
         // The uber pipeline always has the geometry stage (its interpolation is chosen at run time); it passes
         // every varying on, as the default build of flat.geom does.
-        if key.build == Build::Uber {
-            let module = self.module("flat.geom".into(), spirv::FLAT_GEOM)?;
-            stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module });
+        let geom = if key.build == Build::Uber {
+            Some(self.module("flat.geom".into(), spirv::FLAT_GEOM)?)
         } else if flat && key.build != Build::Floor {
-            let module = self.module_of_set("flat.geom", spirv::FLAT_GEOM_SETS, fragment_set)?;
-            stages.push(Stage { stage: vk::ShaderStageFlags::GEOMETRY, module });
+            Some(self.module_of_set("flat.geom", spirv::FLAT_GEOM_SETS, fragment_set)?)
+        } else {
+            None
+        };
+        let stage = |stage, name: &String| Stage { stage, module: &self.modules[name] };
+        let mut stages = vec![stage(vk::ShaderStageFlags::VERTEX, &vert)];
+        if let Some(geom) = &geom {
+            stages.push(stage(vk::ShaderStageFlags::GEOMETRY, geom));
         }
-        stages.push(Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: frag });
+        stages.push(stage(vk::ShaderStageFlags::FRAGMENT, &frag));
         // The floor runs the vertex stage as Phong interpolation does: transform only, no lighting.
         let spec_variant = if key.build == Build::Floor {
             Variant::new(Interpolation::Phong, key.variant.reflection)
@@ -324,7 +321,7 @@ impl ForwardPass {
             key.samples,
             if key.textured { " textured" } else { "" }
         );
-        let pipeline = Pipeline::graphics(&self.ctx, self.layout.raw(), &desc, &name)?;
+        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();
         let raw = pipeline.raw();
         self.pipelines.insert(key, pipeline);

@@ -11,7 +11,7 @@ use super::SrgbTable;
 use super::gpu::{FrameUniforms, GpuObject};
 use super::texture;
 use crate::scene::{Mesh, Scene, Texture, Vertex};
-use crate::vk::{Buffer, Context, DescriptorPool, DeviceLimits, Error, Image, Result, Sampler};
+use crate::vk::{Buffer, Context, DescriptorPool, DescriptorSetLayout, DeviceLimits, Error, Image, Result, Sampler};
 
 /// One mesh's buffers.
 pub struct GpuMesh {
@@ -50,7 +50,7 @@ impl GpuScene {
     /// `layouts` (scene, texture).
     pub fn new(
         ctx: &Arc<Context>,
-        layouts: [vk::DescriptorSetLayout; 2],
+        layouts: [&DescriptorSetLayout; 2],
         scene: &Scene,
         frames_in_flight: usize,
     ) -> Result<Self> {

@@ -9,19 +9,19 @@ use ash::vk;
 use super::context::Context;
 use super::error::{Result, VkResultExt};
 
-/// One shader stage of a pipeline.
+/// One shader stage of a pipeline: its module borrowed from its owner, so it outlives the pipeline's creation.
 #[derive(Clone, Copy)]
-pub struct Stage {
+pub struct Stage<'a> {
     /// Which stage.
     pub stage: vk::ShaderStageFlags,
     /// The module.
-    pub module: vk::ShaderModule,
+    pub module: &'a super::ShaderModule,
 }
 
 /// Everything that defines a graphics pipeline for dynamic rendering.
 pub struct GraphicsPipelineDesc<'a> {
     /// Stages, entry point `main`.
-    pub stages: &'a [Stage],
+    pub stages: &'a [Stage<'a>],
     /// Specialization data shared by every stage.
     pub spec_data: &'a [u8],
     /// Where each constant id sits in `spec_data`.
@@ -62,7 +62,7 @@ impl Pipeline {
     /// Builds a graphics pipeline (viewport and scissor are dynamic).
     pub fn graphics(
         ctx: &Arc<Context>,
-        layout: vk::PipelineLayout,
+        layout: &PipelineLayout,
         desc: &GraphicsPipelineDesc,
         name: &str,
     ) -> Result<Self> {
@@ -73,7 +73,7 @@ impl Pipeline {
             .map(|s| {
                 vk::PipelineShaderStageCreateInfo::default()
                     .stage(s.stage)
-                    .module(s.module)
+                    .module(s.module.raw())
                     .name(MAIN)
                     .specialization_info(&spec)
             })
@@ -114,7 +114,7 @@ impl Pipeline {
             .depth_stencil_state(&depth)
             .color_blend_state(&blend)
             .dynamic_state(&dynamic)
-            .layout(layout)
+            .layout(layout.raw())
             .push_next(&mut rendering);
         // SAFETY: every pointer in `info` refers to locals that outlive the call; modules and layout are alive.
         let raw = unsafe { ctx.device.create_graphics_pipelines(ctx.pipeline_cache, &[info], None) }
@@ -150,12 +150,13 @@ impl PipelineLayout {
     /// A layout over descriptor-set layouts and push-constant ranges.
     pub fn new(
         ctx: &Arc<Context>,
-        sets: &[vk::DescriptorSetLayout],
+        sets: &[&DescriptorSetLayout],
         push: &[vk::PushConstantRange],
         name: &str,
     ) -> Result<Self> {
-        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets).push_constant_ranges(push);
-        // SAFETY: the set layouts are alive.
+        let sets: Vec<vk::DescriptorSetLayout> = sets.iter().map(|s| s.raw()).collect();
+        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&sets).push_constant_ranges(push);
+        // SAFETY: the set layouts are alive (borrowed for the call).
         let raw = unsafe { ctx.device.create_pipeline_layout(&info, None) }.ctx("vkCreatePipelineLayout")?;
         ctx.name(raw, name);
         Ok(Self { ctx: ctx.clone(), raw })
@@ -226,8 +227,8 @@ impl DescriptorPool {
     }
 
     /// Allocates one set of `layout`.
-    pub fn allocate(&self, layout: vk::DescriptorSetLayout, name: &str) -> Result<vk::DescriptorSet> {
-        let layouts = [layout];
+    pub fn allocate(&self, layout: &DescriptorSetLayout, name: &str) -> Result<vk::DescriptorSet> {
+        let layouts = [layout.raw()];
         let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(self.raw).set_layouts(&layouts);
         // SAFETY: pool and layout are alive.
         let set = unsafe { self.ctx.device.allocate_descriptor_sets(&info) }.ctx("vkAllocateDescriptorSets")?[0];
