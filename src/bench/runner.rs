@@ -132,9 +132,9 @@ impl Runner {
             .find(|t| t.samples == settings.samples && t.format == settings.color_format)
             .expect("made in measure_many()");
         let gpu = self.gpu.as_ref().expect("load() before measure()");
-        let rec = self.commands.begin()?;
+        let mut rec = self.commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
-            t.begin(&rec, 0);
+            t.begin(&mut rec, 0);
         }
         if let Some(q) = &self.statistics {
             q.begin(&rec);
@@ -150,7 +150,7 @@ impl Runner {
             readback: None,
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
-        frame.record(&device, &rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
+        frame.record(&device, &mut rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
         if let Some(q) = &self.statistics {
             q.end(&rec);
         }

@@ -156,8 +156,12 @@ impl HeadlessRenderer {
             readback: Some(target.readback.raw()),
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
-        let rec = self.commands.begin()?;
-        frame.record(self.ctx.device(), &rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
+        let mut rec = self.commands.begin()?;
+        frame.record(
+            self.ctx.device(),
+            &mut rec,
+            &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })],
+        );
         rec.end()?.submit()
     }
 }

@@ -106,10 +106,10 @@ impl Picker {
             offset: vk::Offset2D { x: x as i32 - at.pixel[0] as i32, y: y as i32 - at.pixel[1] as i32 },
             extent: vk::Extent2D { width: w, height: h },
         };
-        let rec = self.commands.begin()?;
-        frame.begin(ctx.device(), &rec);
+        let mut rec = self.commands.begin()?;
+        let scope = frame.begin(ctx.device(), &mut rec);
         pass.record_clipped(
-            &rec,
+            &scope,
             scene,
             gpu,
             0,
@@ -117,7 +117,7 @@ impl Picker {
             viewport,
             vk::Rect2D { offset: vk::Offset2D::default(), extent: one },
         );
-        scope::end(ctx.device(), &rec, &attachments, Some(self.readback.raw()), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        scope::end(ctx.device(), scope, &attachments, Some(self.readback.raw()), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         rec.end()?.submit()?;
         self.commands.wait()?;
         // SAFETY: the submission that wrote the readback buffer was waited for above.

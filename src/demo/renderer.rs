@@ -415,9 +415,9 @@ impl WindowRenderer {
             },
             None => attachments,
         };
-        let rec = self.frames[slot].commands.begin()?;
+        let mut rec = self.frames[slot].commands.begin()?;
         if let Some(t) = self.timestamps.as_mut() {
-            t.begin(&rec, slot);
+            t.begin(&mut rec, slot);
         }
         let frame = crate::render::Frame {
             pass: &self.pass,
@@ -429,39 +429,39 @@ impl WindowRenderer {
             readback: readback.as_ref().map(|b| b.raw()),
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
-        frame.begin(&device, &rec);
+        let scope = frame.begin(&device, &mut rec);
         // The clear is timed apart, so the first view's time is comparable with the others'.
         if let Some(t) = self.timestamps.as_mut() {
-            t.mark(&rec, slot);
+            t.mark(scope.recording(), slot);
         }
         for (k, (settings, area)) in draws.iter().enumerate() {
             // A view showing another's error map is painted by the UI; its own render is not drawn.
             if request.views[k].shows == Shows::Image {
-                frame.view(&rec, settings, *area);
+                frame.view(&scope, settings, *area);
             }
             if let Some(t) = self.timestamps.as_mut() {
-                t.mark(&rec, slot);
+                t.mark(scope.recording(), slot);
             }
         }
         if let Some(t) = self.timestamps.as_mut() {
             for _ in draws.len()..4 {
-                t.mark(&rec, slot);
+                t.mark(scope.recording(), slot);
             }
         }
-        scope::end_rendering(&device, &rec);
+        scope::end_rendering(&device, scope);
         if let Some(linear) = self.linear.as_ref() {
-            self.encode.record(&rec, linear.raw(), &attachments, format, self.dither);
+            self.encode.record(&mut rec, linear.raw(), &attachments, format, self.dither);
         }
         if let Some((buffer, _)) = &capture {
-            scope::copy_between(&device, &rec, &attachments, buffer.raw());
+            scope::copy_between(&device, &mut rec, &attachments, buffer.raw());
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(&rec, slot);
         }
         if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
-            scope::begin_overlay(&device, &rec, &attachments);
-            overlay.record(rec.raw(), extent, ui)?;
-            scope::end_rendering(&device, &rec);
+            let scope = scope::begin_overlay(&device, &mut rec, &attachments);
+            overlay.record(scope.raw(), extent, ui)?;
+            scope::end_rendering(&device, scope);
         }
         self.drew_ui[slot] = request.ui.is_some();
         if let Some(t) = self.timestamps.as_mut() {
@@ -469,7 +469,7 @@ impl WindowRenderer {
         }
         scope::finish(
             &device,
-            &rec,
+            &mut rec,
             &attachments,
             readback.as_ref().map(|b| b.raw()),
             vk::ImageLayout::PRESENT_SRC_KHR,

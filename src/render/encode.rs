@@ -138,7 +138,7 @@ impl EncodePass {
     /// left in COLOR_ATTACHMENT_OPTIMAL. The pipeline for `format` and `dither` must be prepared.
     pub fn record(
         &self,
-        rec: &Recording<'_>,
+        rec: &mut Recording<'_>,
         source: vk::Image,
         target: &Attachments,
         format: vk::Format,

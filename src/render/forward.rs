@@ -12,14 +12,14 @@ use ash::vk;
 
 use super::gpu::PushConstants;
 use super::gpu_scene::GpuScene;
+use super::scope::Scope;
 use crate::scene::{Object, Scene, Vertex};
 use crate::shading::{
     Build, InterpSpace, Interpolation, Output, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
 };
 use crate::vk::Samples;
 use crate::vk::{
-    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording, Result, ShaderModule,
-    Stage, spirv,
+    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
 };
 
 /// The depth format of every forward-pass target.
@@ -354,14 +354,14 @@ impl ForwardPass {
     /// [`ForwardPass::prepare`] must have run for these settings.
     pub fn record(
         &self,
-        rec: &Recording<'_>,
+        scope: &Scope<'_, '_>,
         scene: &Scene,
         gpu: &GpuScene,
         frame: usize,
         settings: &DrawSettings,
         viewport: vk::Rect2D,
     ) {
-        self.record_clipped(rec, scene, gpu, frame, settings, viewport, viewport);
+        self.record_clipped(scope, scene, gpu, frame, settings, viewport, viewport);
     }
 
     /// [`ForwardPass::record`] into `viewport` (whose offset may be negative: a target smaller than the view)
@@ -369,7 +369,7 @@ impl ForwardPass {
     #[allow(clippy::too_many_arguments)]
     pub fn record_clipped(
         &self,
-        rec: &Recording<'_>,
+        scope: &Scope<'_, '_>,
         scene: &Scene,
         gpu: &GpuScene,
         frame: usize,
@@ -377,7 +377,7 @@ impl ForwardPass {
         viewport: vk::Rect2D,
         scissor: vk::Rect2D,
     ) {
-        let cmd = rec.raw();
+        let cmd = scope.raw();
         let device = self.ctx.device();
         let vp = vk::Viewport {
             x: viewport.offset.x as f32,

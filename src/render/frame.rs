@@ -3,7 +3,7 @@
 
 use ash::vk;
 
-use super::scope::{self, Attachments};
+use super::scope::{self, Attachments, Scope};
 use super::{DrawSettings, ForwardPass, GpuScene};
 use crate::scene::Scene;
 use crate::vk::Recording;
@@ -30,21 +30,21 @@ pub struct Frame<'a> {
 
 impl Frame<'_> {
     /// Records the frame into `rec`: each view is drawn with its settings into its rectangle.
-    pub fn record(&self, device: &ash::Device, rec: &Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
-        self.begin(device, rec);
+    pub fn record(&self, device: &ash::Device, rec: &mut Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
+        let scope = self.begin(device, rec);
         for (settings, area) in views {
-            self.view(rec, settings, *area);
+            self.view(&scope, settings, *area);
         }
-        scope::end(device, rec, self.attachments, self.readback, self.final_layout);
+        scope::end(device, scope, self.attachments, self.readback, self.final_layout);
     }
 
     /// Opens the frame's rendering scope, clearing the attachments (what `record` does first).
-    pub fn begin(&self, device: &ash::Device, rec: &Recording<'_>) {
-        scope::begin(device, rec, self.attachments, self.clear);
+    pub fn begin<'s, 'r>(&self, device: &ash::Device, rec: &'s mut Recording<'r>) -> Scope<'s, 'r> {
+        scope::begin(device, rec, self.attachments, self.clear)
     }
 
-    /// Draws one view into `area` (inside the scope `begin` opened).
-    pub fn view(&self, rec: &Recording<'_>, settings: &DrawSettings, area: vk::Rect2D) {
-        self.pass.record(rec, self.scene, self.gpu, self.slot, settings, area);
+    /// Draws one view into `area` inside the frame's scope.
+    pub fn view(&self, scope: &Scope<'_, '_>, settings: &DrawSettings, area: vk::Rect2D) {
+        self.pass.record(scope, self.scene, self.gpu, self.slot, settings, area);
     }
 }

@@ -28,6 +28,45 @@ pub struct Attachments {
     pub format: vk::Format,
 }
 
+/// Proof that a rendering scope is open: made by [`begin`] and [`begin_overlay`], closed by [`end_rendering`]
+/// (or [`end`]). Draws take it. It holds the recording exclusively, so what must happen outside a scope — the
+/// barriers, copies and query resets that take `&mut Recording` — cannot be recorded while it is open; what may
+/// happen on either side (timestamps) takes the `&Recording` it lends.
+///
+/// ```no_run
+/// # use shadelab::render::scope::{self, Attachments};
+/// # fn f(device: &ash::Device, rec: &mut shadelab::vk::Recording<'_>, a: &Attachments) {
+/// let open = scope::begin(device, rec, a, [0.0; 4]);
+/// // … draws take `&open` …
+/// scope::end_rendering(device, open);
+/// scope::copy_between(device, rec, a, ash::vk::Buffer::null());
+/// # }
+/// ```
+/// A copy while the scope is open does not compile:
+/// ```compile_fail
+/// # use shadelab::render::scope::{self, Attachments};
+/// # fn f(device: &ash::Device, rec: &mut shadelab::vk::Recording<'_>, a: &Attachments) {
+/// let open = scope::begin(device, rec, a, [0.0; 4]);
+/// scope::copy_between(device, rec, a, ash::vk::Buffer::null());
+/// scope::end_rendering(device, open);
+/// # }
+/// ```
+pub struct Scope<'s, 'r> {
+    rec: &'s mut Recording<'r>,
+}
+
+impl<'r> Scope<'_, 'r> {
+    /// The command buffer, for `vkCmd*` calls valid inside a rendering scope.
+    pub fn raw(&self) -> vk::CommandBuffer {
+        self.rec.raw()
+    }
+
+    /// The recording, for commands valid inside a scope as well as outside (timestamps).
+    pub fn recording(&self) -> &Recording<'r> {
+        self.rec
+    }
+}
+
 fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
     image_barrier(image, subresource_range(aspect))
 }
@@ -35,7 +74,12 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 /// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
 /// The source stages order this after any earlier submission's use of the same images (drawn into, copied, or
 /// read by the window's encode pass).
-pub fn begin(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, clear: [f32; 4]) {
+pub fn begin<'s, 'r>(
+    device: &ash::Device,
+    rec: &'s mut Recording<'r>,
+    a: &Attachments,
+    clear: [f32; 4],
+) -> Scope<'s, 'r> {
     let clear = crate::shading::Store::for_format(a.format).clear(clear);
     let cmd = rec.raw();
     let color_barrier = |image| {
@@ -93,35 +137,39 @@ pub fn begin(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, clear: 
         .layer_count(1)
         .color_attachments(&color_attachment)
         .depth_attachment(&depth_attachment);
-    // SAFETY: cmd is recording outside a rendering scope; the images outlive the submission.
+    // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the images outlive the
+    // submission.
     unsafe {
         device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
         device.cmd_begin_rendering(cmd, &rendering);
     }
+    Scope { rec }
 }
 
 /// Ends rendering; copies the colour image into `readback` when given (tightly packed rows), and leaves the
 /// image in `final_layout` (TRANSFER_SRC_OPTIMAL for offscreen targets, PRESENT_SRC_KHR for a swapchain).
 pub fn end(
     device: &ash::Device,
-    rec: &Recording<'_>,
+    scope: Scope<'_, '_>,
     a: &Attachments,
     readback: Option<vk::Buffer>,
     final_layout: vk::ImageLayout,
 ) {
-    end_rendering(device, rec);
+    let rec = end_rendering(device, scope);
     finish(device, rec, a, readback, final_layout);
 }
 
-/// Ends the rendering scope `begin` (or `begin_overlay`) opened; the colour image stays an attachment.
-pub fn end_rendering(device: &ash::Device, rec: &Recording<'_>) {
-    // SAFETY: cmd is recording inside a rendering scope.
-    unsafe { device.cmd_end_rendering(rec.raw()) };
+/// Ends the rendering scope `begin` (or `begin_overlay`) opened and hands the recording back; the colour image
+/// stays an attachment.
+pub fn end_rendering<'s, 'r>(device: &ash::Device, scope: Scope<'s, 'r>) -> &'s mut Recording<'r> {
+    // SAFETY: the scope proves cmd is recording inside a rendering scope, which this closes.
+    unsafe { device.cmd_end_rendering(scope.rec.raw()) };
+    scope.rec
 }
 
 /// Copies the (single-sample, resolved) colour image into `buffer` between two rendering scopes and returns it
 /// to COLOR_ATTACHMENT_OPTIMAL for the next scope: what the views drew, before an overlay is drawn over them.
-pub fn copy_between(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, buffer: vk::Buffer) {
+pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachments, buffer: vk::Buffer) {
     let cmd = rec.raw();
     let to_copy = [barrier(a.color, vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -150,7 +198,7 @@ pub fn copy_between(device: &ash::Device, rec: &Recording<'_>, a: &Attachments, 
 
 /// Begins a rendering scope that draws over the single-sample colour image as it is (load, store; no depth):
 /// the window's UI overlay, after the views.
-pub fn begin_overlay(device: &ash::Device, rec: &Recording<'_>, a: &Attachments) {
+pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a: &Attachments) -> Scope<'s, 'r> {
     let cmd = rec.raw();
     let after_views = [barrier(a.color, vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -168,11 +216,13 @@ pub fn begin_overlay(device: &ash::Device, rec: &Recording<'_>, a: &Attachments)
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
         .layer_count(1)
         .color_attachments(&color);
-    // SAFETY: cmd is recording outside a rendering scope; the image outlives the submission.
+    // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the image outlives the
+    // submission.
     unsafe {
         device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after_views));
         device.cmd_begin_rendering(cmd, &rendering);
     }
+    Scope { rec }
 }
 
 fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buffer: vk::Buffer) {
@@ -202,7 +252,7 @@ fn to_host(buffer: vk::Buffer) -> vk::BufferMemoryBarrier2<'static> {
 /// `final_layout`.
 pub fn finish(
     device: &ash::Device,
-    rec: &Recording<'_>,
+    rec: &mut Recording<'_>,
     a: &Attachments,
     readback: Option<vk::Buffer>,
     final_layout: vk::ImageLayout,

@@ -57,7 +57,7 @@ impl TimestampPool {
 
     /// Records the reset of `slot`'s queries and its first mark (at the top of the pipe, which does not flush).
     /// Outside a rendering scope.
-    pub fn begin(&mut self, rec: &Recording<'_>, slot: usize) {
+    pub fn begin(&mut self, rec: &mut Recording<'_>, slot: usize) {
         // Checked before anything is recorded: a reset of queries past the pool is invalid usage.
         assert!(slot < self.written.len(), "timestamp slot {slot} of {}", self.written.len());
         let cmd = rec.raw();
