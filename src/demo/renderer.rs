@@ -21,7 +21,7 @@ use crate::scene::Scene;
 use crate::shading::{InterpSpace, Store, Terms, Variant};
 use crate::vk::Samples;
 use crate::vk::{
-    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Swapchain, TimestampPool, VkResultExt,
+    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Semaphore, Swapchain, TimestampPool,
 };
 
 use super::controls::{Layout, Shows, View};
@@ -36,8 +36,7 @@ pub const FRAMES_IN_FLIGHT: usize = 2;
 const MARKS: u32 = 8;
 
 struct FrameSync {
-    acquired: vk::Semaphore,
-    /// The frame's command buffer and its fence (created signalled: a slot never submitted is free).
+    /// The frame's command buffer and its fence (a slot never submitted is free).
     commands: Commands,
     /// The views' pixels copied out for measuring, with the generation they show; read after the fence.
     capture: Option<(Buffer, u64, vk::Extent2D, vk::Format)>,
@@ -100,6 +99,9 @@ pub struct Stats {
 /// The scene on the GPU and everything needed to present it.
 pub struct WindowRenderer {
     frames: Vec<FrameSync>,
+    /// Per frame slot: signalled when its swapchain image is acquired (apart from `frames`, so that a submit can
+    /// borrow it while the slot's commands are recording).
+    acquired: Vec<Semaphore>,
     current: usize,
     timestamps: Option<TimestampPool>,
     depth: Option<Image>,
@@ -145,6 +147,7 @@ impl WindowRenderer {
         let gpu = GpuScene::new(ctx, pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
         let mut renderer = Self {
             frames: Vec::new(),
+            acquired: Vec::new(),
             current: 0,
             timestamps: TimestampPool::with_marks(ctx, FRAMES_IN_FLIGHT, MARKS)?,
             depth: None,
@@ -168,12 +171,9 @@ impl WindowRenderer {
             ctx: ctx.clone(),
         };
         for i in 0..FRAMES_IN_FLIGHT {
-            // SAFETY: the device is valid; the semaphore is destroyed in Drop after the device is idle.
-            let acquired = unsafe { ctx.device().create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
-                .ctx("vkCreateSemaphore")?;
-            ctx.name(acquired, &format!("frame {i} image acquired"));
+            renderer.acquired.push(Semaphore::new(ctx, &format!("frame {i} image acquired"))?);
             let commands = Commands::new(ctx, &format!("frame {i} commands"))?;
-            renderer.frames.push(FrameSync { acquired, commands, capture: None });
+            renderer.frames.push(FrameSync { commands, capture: None });
         }
         Ok(renderer)
     }
@@ -329,7 +329,6 @@ impl WindowRenderer {
         }
         let slot = self.current;
         let device = self.ctx.device().clone();
-        let acquired = self.frames[slot].acquired;
         self.frames[slot].commands.wait()?;
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
@@ -347,7 +346,7 @@ impl WindowRenderer {
             self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)?;
         }
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
-        let (index, suboptimal) = match swapchain.acquire(acquired)? {
+        let (index, suboptimal) = match swapchain.acquire(&self.acquired[slot])? {
             Acquired::Image { index, suboptimal } => (index, suboptimal),
             Acquired::OutOfDate => {
                 self.rebuild(scene)?;
@@ -475,10 +474,10 @@ impl WindowRenderer {
             vk::ImageLayout::PRESENT_SRC_KHR,
         );
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
-        let finished = swapchain.render_finished()[index as usize];
+        let finished = &swapchain.render_finished()[index as usize];
         // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline
         // builds, the screenshot buffer) leaves nothing pending, so the next draw() does not wait for ever.
-        let wait = [(acquired, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
+        let wait = [(&self.acquired[slot], vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
         rec.end()?.submit_with(&wait, Some(finished))?;
         self.frames[slot].capture = capture.map(|(buffer, generation)| (buffer, generation, extent, format));
         let rebuild = swapchain.present(index)? || suboptimal;
@@ -516,12 +515,6 @@ impl Drop for WindowRenderer {
         self.wait_idle();
         // Changes never uploaded die with the window (egui asserts a delta is not dropped unhandled).
         self.ui_textures.clear();
-        let device = self.ctx.device();
-        // SAFETY: the device is idle, so no frame object is in use.
-        unsafe {
-            for f in &self.frames {
-                device.destroy_semaphore(f.acquired, None);
-            }
-        }
+        // The semaphores, command buffers and images go with the fields, the device idle.
     }
 }

@@ -83,14 +83,16 @@ impl Recorded<'_> {
     /// Submits the buffer waiting on each `(semaphore, stage)` of `wait` and signalling `signal` (if any) too.
     pub fn submit_with(
         self,
-        wait: &[(vk::Semaphore, vk::PipelineStageFlags)],
-        signal: Option<vk::Semaphore>,
+        wait: &[(&super::Semaphore, vk::PipelineStageFlags)],
+        signal: Option<&super::Semaphore>,
     ) -> Result<()> {
         let c = self.commands;
+        let wait: Vec<(vk::Semaphore, vk::PipelineStageFlags)> = wait.iter().map(|(s, at)| (s.raw(), *at)).collect();
+        let signal = signal.map(super::Semaphore::raw);
         // Not pending (begin() waited), so the fence is not in use: re-armed just before the submit, so that a
         // failure anywhere before leaves nothing to wait for.
         c.fence.reset()?;
-        c.ctx.submit(c.raw, wait, signal, c.fence.raw)?;
+        c.ctx.submit(c.raw, &wait, signal, c.fence.raw)?;
         c.pending = true;
         Ok(())
     }

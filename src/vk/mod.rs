@@ -32,3 +32,4 @@ pub use samples::Samples;
 pub use shader::{ShaderModule, spirv};
 pub use surface::{Surface, WindowHandles};
 pub use swapchain::{Acquired, PresentMode, Swapchain};
+pub use sync::Semaphore;

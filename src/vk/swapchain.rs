@@ -68,7 +68,7 @@ pub struct Swapchain {
     /// A view of each image.
     views: Vec<vk::ImageView>,
     /// Signalled when rendering into image i is done; presentation waits on it.
-    render_finished: Vec<vk::Semaphore>,
+    render_finished: Vec<super::Semaphore>,
     /// The images' format (an sRGB one where the surface offers it).
     pub format: vk::Format,
     /// The images' size.
@@ -94,7 +94,7 @@ impl Swapchain {
     }
 
     /// Signalled when rendering into image i is done; presentation waits on it.
-    pub fn render_finished(&self) -> &[vk::Semaphore] {
+    pub fn render_finished(&self) -> &[super::Semaphore] {
         &self.render_finished
     }
 }
@@ -209,11 +209,7 @@ impl Swapchain {
             let view = unsafe { ctx.device().create_image_view(&view_info, None) }.ctx("vkCreateImageView")?;
             ctx.name(view, &format!("swapchain view {i}"));
             swapchain.views.push(view);
-            // SAFETY: the device is valid; the semaphore is destroyed in Drop.
-            let semaphore = unsafe { ctx.device().create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
-                .ctx("vkCreateSemaphore")?;
-            ctx.name(semaphore, &format!("render finished {i}"));
-            swapchain.render_finished.push(semaphore);
+            swapchain.render_finished.push(super::Semaphore::new(ctx, &format!("render finished {i}"))?);
         }
         log::info!(
             "swapchain {}x{} {:?} {:?}, {} images",
@@ -227,9 +223,9 @@ impl Swapchain {
     }
 
     /// Acquires the next image, signalling `semaphore` when it is ready.
-    pub fn acquire(&self, semaphore: vk::Semaphore) -> Result<Acquired> {
-        // SAFETY: the semaphore is unsignalled and not waited on elsewhere.
-        match unsafe { self.loader.acquire_next_image(self.raw, u64::MAX, semaphore, vk::Fence::null()) } {
+    pub fn acquire(&self, semaphore: &super::Semaphore) -> Result<Acquired> {
+        // SAFETY: the semaphore is alive (borrowed), unsignalled and not waited on elsewhere.
+        match unsafe { self.loader.acquire_next_image(self.raw, u64::MAX, semaphore.raw(), vk::Fence::null()) } {
             Ok((index, suboptimal)) => Ok(Acquired::Image { index, suboptimal }),
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
             Err(e) => Err(e).ctx("vkAcquireNextImageKHR"),
@@ -238,7 +234,7 @@ impl Swapchain {
 
     /// Presents image `index` once its render-finished semaphore signals; `true` means "rebuild me".
     pub fn present(&self, index: u32) -> Result<bool> {
-        let waits = [self.render_finished[index as usize]];
+        let waits = [self.render_finished[index as usize].raw()];
         let swapchains = [self.raw];
         let indices = [index];
         let info =
@@ -257,9 +253,6 @@ impl Drop for Swapchain {
         unsafe {
             for &view in &self.views {
                 self.ctx.device().destroy_image_view(view, None);
-            }
-            for &semaphore in &self.render_finished {
-                self.ctx.device().destroy_semaphore(semaphore, None);
             }
             self.loader.destroy_swapchain(self.raw, None);
         }

@@ -1,5 +1,6 @@
-//! The fence [`super::Commands`] owns: its only user, which keeps the rule that a fence is reset and destroyed only
-//! when no submission that signals it is pending.
+//! Synchronisation objects. The fence [`super::Commands`] owns (its only user, which keeps the rule that a fence is
+//! reset and destroyed only when no submission that signals it is pending), and binary semaphores, passed to
+//! acquire, submit and present by reference to their owner.
 
 use ash::vk;
 
@@ -41,5 +42,35 @@ impl Drop for Fence {
     fn drop(&mut self) {
         // SAFETY: a fence is only dropped after its submission was waited on (or was never submitted).
         unsafe { self.ctx.device().destroy_fence(self.raw, None) };
+    }
+}
+
+/// A binary semaphore that destroys itself; it holds the context, so the device outlives it. Its owner drops it
+/// only when no submission or presentation waits on it or signals it (the window waits for the device first).
+pub struct Semaphore {
+    ctx: std::sync::Arc<Context>,
+    raw: vk::Semaphore,
+}
+
+impl Semaphore {
+    /// Creates an unsignalled semaphore named `name`.
+    pub fn new(ctx: &std::sync::Arc<Context>, name: &str) -> Result<Self> {
+        // SAFETY: the device is valid; the semaphore is destroyed in Drop.
+        let raw = unsafe { ctx.device().create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+            .ctx("vkCreateSemaphore")?;
+        ctx.name(raw, name);
+        Ok(Self { ctx: ctx.clone(), raw })
+    }
+
+    /// The raw handle.
+    pub fn raw(&self) -> vk::Semaphore {
+        self.raw
+    }
+}
+
+impl Drop for Semaphore {
+    fn drop(&mut self) {
+        // SAFETY: owners drop a semaphore only when nothing pending uses it (see the type's doc).
+        unsafe { self.ctx.device().destroy_semaphore(self.raw, None) };
     }
 }
