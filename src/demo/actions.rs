@@ -15,11 +15,6 @@ use super::pick::PickAt;
 use crate::scene::edit::Touched;
 use crate::scene::{LightKind, Scene};
 
-/// The most one mesh may take when the demo re-tessellates live (the mesh is rebuilt, its normals and vertex order
-/// made again, and uploaded while the window waits): 64 MiB. At the 1 GiB a mesh may take, a few key presses froze
-/// the window for tens of seconds and took gigabytes. Scene files and `render` may still ask for `MAX_MESH_BYTES`.
-pub const LIVE_MESH_BYTES: u64 = 64 << 20;
-
 impl App {
     /// Applies a setting by name: a view setting (`view.N.…`, `views`, `space`) or a scene one
     /// (`scene::edit`). What the script's `set` and the panel do.
@@ -124,12 +119,12 @@ impl App {
         Ok(())
     }
 
-    /// Doubles (`step` > 0) or halves every procedural shape's tessellation, within [`LIVE_MESH_BYTES`] (and the
-    /// device's mesh budget).
+    /// Doubles (`step` > 0) or halves every procedural shape's tessellation, within
+    /// [`super::LIVE_MESH_BYTES`] (and the device's mesh budget).
     fn retessellate(&mut self, step: i32) -> anyhow::Result<()> {
         let before = self.scene.clone();
         let mut changed = false;
-        let budget = LIVE_MESH_BYTES.min(self.running.as_ref().map_or(u64::MAX, |r| r.ctx.limits.mesh_budget()));
+        let budget = super::LIVE_MESH_BYTES.min(self.running.as_ref().map_or(u64::MAX, |r| r.ctx.limits.mesh_budget()));
         for o in &mut self.scene.objects {
             if let Some((shape, t)) = o.shape {
                 let wanted = if step > 0 { t.saturating_mul(2) } else { t / 2 };

@@ -50,6 +50,9 @@ pub(super) struct App {
     /// A script `settle` waiting since then for the current state's measurement.
     pub settling: Option<Instant>,
     pub pending_screenshot: Option<PathBuf>,
+    /// Where a script's `resize` not yet followed by a drawn frame is (the swapchain is rebuilt at that draw, and
+    /// its failure names this line).
+    pub resize_at: Option<String>,
     pub size: [u32; 2],
     pub cursor: Vec2,
     pub dragging: Option<winit::event::MouseButton>,
@@ -87,6 +90,7 @@ impl App {
             running: None,
             error: None,
             wait_frames: 0,
+            resize_at: None,
             settling: None,
             pending_screenshot: None,
             cursor: Vec2::ZERO,
@@ -152,6 +156,9 @@ impl App {
                 }
                 return Ok(());
             };
+            if matches!(step, Step::Resize(..)) {
+                self.resize_at = Some(at.clone());
+            }
             self.run_step(event_loop, step).map_err(|e| anyhow::anyhow!("{at}: {e:#}"))?;
         }
         Ok(())
@@ -302,7 +309,7 @@ impl App {
                 rects: &rects,
                 stats: &running.renderer.stats,
                 samples: self.options.msaa,
-                mesh_budget: running.ctx.limits.mesh_budget().min(super::actions::LIVE_MESH_BYTES),
+                mesh_budget: running.ctx.limits.mesh_budget().min(super::LIVE_MESH_BYTES),
                 generation: self.generation,
                 status: &self.status,
             };
@@ -320,9 +327,17 @@ impl App {
             capture: capture.then_some(self.generation),
             ui: ui.as_ref(),
         };
-        let drawn = running.renderer.draw(&self.scene, &request)?;
+        let drawn = match running.renderer.draw(&self.scene, &request) {
+            Ok(drawn) => drawn,
+            // The swapchain a script's resize asked for is made here: its failure names the script's line.
+            Err(e) => match self.resize_at.take() {
+                Some(at) => return Err(anyhow::anyhow!("{at}: resize: {e}")),
+                None => return Err(e.into()),
+            },
+        };
         match drawn {
             Drawn::Frame => {
+                self.resize_at = None;
                 if capture {
                     self.capture_pending = Some(running.renderer.stats.frames);
                 }

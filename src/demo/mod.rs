@@ -25,6 +25,11 @@ use app::App;
 pub use renderer::{Drawn, FRAMES_IN_FLIGHT, Stats, WindowRenderer};
 use script::Line;
 
+/// The most one mesh may take when the demo re-tessellates live (the mesh is rebuilt, its normals and vertex order
+/// made again, and uploaded while the window waits): 64 MiB. At the 1 GiB a mesh may take, a few key presses froze
+/// the window for tens of seconds and took gigabytes. Scene files and `render` may still ask for `MAX_MESH_BYTES`.
+pub const LIVE_MESH_BYTES: u64 = 64 << 20;
+
 /// How to run the demo.
 #[derive(Debug, Clone)]
 pub struct DemoOptions {
