@@ -320,3 +320,36 @@ fn back_from_minimised_at_the_same_size_the_window_draws_again_and_tessellation_
     assert!(stdout.contains("while the window redraws live"), "{stdout}");
     eprintln!("twelve `+` presses took {:.1} s", start.elapsed().as_secs_f64());
 }
+
+#[test]
+fn on_a_unorm_swapchain_the_window_shows_the_headless_codes_too() {
+    // A surface without sRGB formats gets a UNORM swapchain: the pass writes each code / 255 (one sample) or the
+    // encode pass does (MSAA). SHADELAB_SWAPCHAIN=unorm takes that path where the surface offers both.
+    let Some(display) = display() else { return };
+    let dir = temp_dir("unorm");
+    for msaa in [1u32, 4] {
+        let shot = format!("unorm-{msaa}.png");
+        let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .args(["demo", "--labels", "off", "--frames", "3", "--size", "320x240", "--msaa", &msaa.to_string()])
+            .args(["--screenshot", &shot])
+            .current_dir(&dir)
+            .env("DISPLAY", &display.name)
+            .env("SHADELAB_SWAPCHAIN", "unorm")
+            .env("RUST_LOG", "shadelab=info")
+            .output()
+            .expect("the binary runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{stderr}");
+        assert!(stderr.contains("8A8_UNORM"), "the swapchain is UNORM: {stderr}");
+        let window = Rgba8Image::read_png(&dir.join(&shot)).unwrap();
+        let mut expected = None;
+        common::with_gpu(|ctx| {
+            let samples = shadelab::vk::Samples::new(msaa).unwrap();
+            let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
+            let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), 320, 240) };
+            expected = Some(r.render_srgb8(&request).unwrap());
+        });
+        let Some(expected) = expected else { return };
+        assert_eq!(max_diff(&window, &expected), 0, "{msaa}x: the UNORM window differs from the headless PNG");
+    }
+}

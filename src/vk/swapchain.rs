@@ -131,8 +131,14 @@ impl Swapchain {
                 .find(|f| wanted.contains(&f.format) && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR)
                 .copied()
         };
-        let format = offered(&[vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB])
-            .or_else(|| offered(&[vk::Format::B8G8R8A8_UNORM, vk::Format::R8G8B8A8_UNORM]))
+        // SHADELAB_SWAPCHAIN=unorm takes the UNORM format first, as on a surface that offers no sRGB one: how
+        // that path is tested on a machine whose surface offers both.
+        let srgb = [vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB];
+        let unorm = [vk::Format::B8G8R8A8_UNORM, vk::Format::R8G8B8A8_UNORM];
+        let (first, second) =
+            if std::env::var("SHADELAB_SWAPCHAIN").is_ok_and(|v| v == "unorm") { (unorm, srgb) } else { (srgb, unorm) };
+        let format = offered(&first)
+            .or_else(|| offered(&second))
             .or(formats.first().copied())
             .ok_or_else(|| Error::Invalid("the surface offers no formats".into()))?;
         if !matches!(
