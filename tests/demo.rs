@@ -7,7 +7,7 @@ mod common;
 
 use std::process::Command;
 
-use common::window::{demo, display, headless, headless_of, max_diff, temp_dir};
+use common::window::{demo, display, headless, headless_msaa, headless_of, max_diff, temp_dir};
 use shadelab::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::image::Rgba8Image;
 use shadelab::scene::Scene;
@@ -59,14 +59,7 @@ fn the_window_with_msaa_shows_what_the_headless_msaa_render_shows_across_a_resiz
     .unwrap();
     demo(&display, &dir, &["--msaa", "4", "--size", "320x240", "--script", "resize.txt"]);
     let window = Rgba8Image::read_png(&dir.join("msaa.png")).unwrap();
-    let mut expected = None;
-    common::with_gpu(|ctx| {
-        let four = shadelab::vk::Samples::new(4).unwrap();
-        let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
-        let request = RenderRequest { samples: four, ..RenderRequest::new(Variant::default(), 320, 240) };
-        expected = Some(r.render_srgb8(&request).unwrap());
-    });
-    let Some(expected) = expected else { return };
+    let Some(expected) = headless_msaa(4, (320, 240)) else { return };
     let diff = max_diff(&window, &expected);
     assert!(diff == 0, "window and headless at 4 samples differ by {diff} levels");
     let Some(one) = headless(Variant::default(), (320, 240)) else { return };
@@ -342,14 +335,7 @@ fn on_a_unorm_swapchain_the_window_shows_the_headless_codes_too() {
         assert!(out.status.success(), "{stderr}");
         assert!(stderr.contains("8A8_UNORM"), "the swapchain is UNORM: {stderr}");
         let window = Rgba8Image::read_png(&dir.join(&shot)).unwrap();
-        let mut expected = None;
-        common::with_gpu(|ctx| {
-            let samples = shadelab::vk::Samples::new(msaa).unwrap();
-            let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
-            let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), 320, 240) };
-            expected = Some(r.render_srgb8(&request).unwrap());
-        });
-        let Some(expected) = expected else { return };
+        let Some(expected) = headless_msaa(msaa, (320, 240)) else { return };
         assert_eq!(max_diff(&window, &expected), 0, "{msaa}x: the UNORM window differs from the headless PNG");
     }
 }

@@ -100,10 +100,21 @@ pub fn headless(variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
 
 /// The headless render of `scene` (`None` without a device outside CI).
 pub fn headless_of(scene: Scene, variant: Variant, size: (u32, u32)) -> Option<Rgba8Image> {
+    headless_request(scene, &RenderRequest::new(variant, size.0, size.1))
+}
+
+/// The headless render of the default scene's default variant at `samples` per pixel.
+pub fn headless_msaa(samples: u32, size: (u32, u32)) -> Option<Rgba8Image> {
+    let samples = shadelab::vk::Samples::new(samples).unwrap();
+    let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), size.0, size.1) };
+    headless_request(Scene::default_scene(), &request)
+}
+
+fn headless_request(scene: Scene, request: &RenderRequest) -> Option<Rgba8Image> {
     let mut image = None;
     super::with_gpu(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
-        image = Some(r.render_srgb8(&RenderRequest::new(variant, size.0, size.1)).unwrap());
+        image = Some(r.render_srgb8(request).unwrap());
     });
     image
 }
