@@ -9,8 +9,7 @@ use crate::accuracy::chart::ChartOptions;
 use crate::accuracy::{
     Comparison, Difference, Measure, Metric, Metrics, ReferenceRenderer, ReferenceRequest, quantisation_floor,
 };
-use crate::image::read_image_size;
-use crate::image::{FloatImage, ImageKind};
+use crate::image::{ImageFile, ImageKind};
 use crate::scene::Scene;
 use crate::shading::{Reflection, Terms};
 use crate::util::check_writable;
@@ -124,7 +123,8 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
         }
     }
     // Both sizes from the headers first: a mismatch or a size past the limits is found before any pixel is decoded.
-    let (a, b) = (read_image_size(&options.reference)?, read_image_size(&options.test)?);
+    let (reference, test) = (ImageFile::open(&options.reference)?, ImageFile::open(&options.test)?);
+    let (a, b) = (reference.size, test.size);
     if a != b {
         bail!(
             "the images differ in size: {} is {}x{}, {} is {}x{} — render both at the same --size",
@@ -143,8 +143,7 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
         }
         check_writable(map)?;
     }
-    let reference = FloatImage::read(&options.reference)?;
-    let test = FloatImage::read(&options.test)?;
+    let (reference, test) = (reference.decode()?, test.decode()?);
     for (path, image) in [(&options.reference, &reference), (&options.test, &test)] {
         if let Some((count, (x, y))) = image.non_finite() {
             bail!(

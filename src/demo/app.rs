@@ -164,7 +164,8 @@ impl App {
         Ok(())
     }
 
-    fn minimised(&self) -> bool {
+    /// Whether the window is minimised (0 × 0): nothing is drawn.
+    pub fn minimised(&self) -> bool {
         self.size[0] == 0 || self.size[1] == 0
     }
 

@@ -140,8 +140,7 @@ impl ApplicationHandler for App {
         if let Err(e) = self.advance_script(event_loop) {
             return self.fail(event_loop, e);
         }
-        let minimised = self.size[0] == 0 || self.size[1] == 0;
-        if minimised {
+        if self.minimised() {
             // Nothing to draw: sleep until an event, or (scripted) until the next script tick.
             self.idle_ticks += 1;
             if !self.script.is_empty() || self.wait_frames > 0 || self.settling.is_some() {

@@ -31,14 +31,43 @@ fn check_size(width: u64, height: u64) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The width and height the header of the `.png` or `.exr` file at `path` declares, read without decoding a
-/// pixel and checked against the limits on images read.
-pub fn read_image_size(path: &Path) -> anyhow::Result<(u32, u32)> {
-    let kind = ImageKind::of(path)?;
-    let bytes = crate::util::read_limited(path, MAX_IMAGE_FILE_BYTES, "image")
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let size = header_size(kind, &bytes).with_context(|| format!("{}", path.display()))?;
-    Ok(size)
+/// A `.png` or `.exr` file read (bounded) but not yet decoded: its size, from the header and checked against the
+/// limits on images read, is known before any pixel is, so two images can be matched first.
+pub struct ImageFile {
+    path: std::path::PathBuf,
+    kind: ImageKind,
+    bytes: Vec<u8>,
+    /// Width and height, as the header declares them.
+    pub size: (u32, u32),
+}
+
+impl ImageFile {
+    /// Reads the file at `path` and checks its header.
+    pub fn open(path: &Path) -> anyhow::Result<Self> {
+        let kind = ImageKind::of(path)?;
+        let bytes = crate::util::read_limited(path, MAX_IMAGE_FILE_BYTES, "image")
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let size = header_size(kind, &bytes).with_context(|| format!("{}", path.display()))?;
+        Ok(Self { path: path.to_path_buf(), kind, bytes, size })
+    }
+
+    /// Decodes it into linear floats: a PNG decoded from sRGB, an EXR's first RGBA layer.
+    pub fn decode(&self) -> anyhow::Result<FloatImage> {
+        let path = self.path.display();
+        let image = match self.kind {
+            ImageKind::Png => {
+                let image = super::decode_png(&self.bytes).with_context(|| format!("{path} is not a readable PNG"))?;
+                FloatImage::from_srgb8(&image)
+            }
+            ImageKind::Exr => {
+                FloatImage::decode_exr(&self.bytes).with_context(|| format!("{path} is not a readable OpenEXR file"))?
+            }
+        };
+        if image.width == 0 || image.height == 0 {
+            bail!("{path} has no pixels");
+        }
+        Ok(image)
+    }
 }
 
 /// The checked size of an image file's bytes, from its header.
@@ -108,23 +137,7 @@ impl FloatImage {
 
     /// Reads a `.png` (decoded from sRGB to linear) or `.exr` (its first RGBA layer) into linear floats.
     pub fn read(path: &Path) -> anyhow::Result<Self> {
-        let kind = ImageKind::of(path)?;
-        let bytes = crate::util::read_limited(path, MAX_IMAGE_FILE_BYTES, "image")
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        header_size(kind, &bytes).with_context(|| format!("{}", path.display()))?;
-        let image = match kind {
-            ImageKind::Png => {
-                let image =
-                    super::decode_png(&bytes).with_context(|| format!("{} is not a readable PNG", path.display()))?;
-                Self::from_srgb8(&image)
-            }
-            ImageKind::Exr => Self::decode_exr(&bytes)
-                .with_context(|| format!("{} is not a readable OpenEXR file", path.display()))?,
-        };
-        if image.width == 0 || image.height == 0 {
-            bail!("{} has no pixels", path.display());
-        }
-        Ok(image)
+        ImageFile::open(path)?.decode()
     }
 
     /// Decodes the first RGBA layer of an OpenEXR file (alpha 1 where it has none), refusing huge sizes before
