@@ -8,7 +8,7 @@ use std::{env, fs};
 
 #[path = "build/glsl.rs"]
 mod glsl;
-#[path = "src/shading/varyings.rs"]
+#[path = "src/model/shading/varyings.rs"]
 #[allow(dead_code)] // build.rs uses only part of it
 mod varyings;
 
@@ -72,7 +72,7 @@ impl Modules<'_> {
             })
             .collect();
         format!(
-            "/// `shaders/{stage}` per set of varyings (`VARYINGS`, src/shading/varyings.rs).\npub const {}_SETS: &[(u32, &[u8])] = &[{}];\n",
+            "/// `shaders/{stage}` per set of varyings (`VARYINGS`, src/model/shading/varyings.rs).\npub const {}_SETS: &[(u32, &[u8])] = &[{}];\n",
             ident(stage),
             entries.join(", ")
         )
@@ -86,7 +86,7 @@ fn main() {
     let out_dir = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed={}", shader_dir.display());
     println!("cargo:rerun-if-changed=build/glsl.rs");
-    println!("cargo:rerun-if-changed=src/shading/varyings.rs");
+    println!("cargo:rerun-if-changed=src/model/shading/varyings.rs");
     for include in glsl::list(&include_dir) {
         println!("cargo:rerun-if-changed={}", include.display());
     }
@@ -106,7 +106,7 @@ fn main() {
         let file = source.file_name().expect("listed files have names").to_string_lossy().into_owned();
         table += &embed(&out_dir, &file, &ident(&file), &words);
     }
-    // The forward pass's stages once per set of varyings a pipeline can take (src/shading/varyings.rs says which
+    // The forward pass's stages once per set of varyings a pipeline can take (src/model/shading/varyings.rs says which
     // and why), the primitive-id AOV's fragment module, the benchmark's uber shader (one pipeline branching on a
     // push constant, every varying) and its separate modules (the variant compiled in by #define, with the
     // varyings of the variant and of a textured or untextured object).

@@ -1,10 +1,10 @@
 #version 460
 // The encode pass: the forward pass's linear float image to 8-bit sRGB, exactly rounded, so that what a window
-// shows is code for code what a PNG of the same float image holds, on any driver (src/image/srgb.rs, whose
+// shows is code for code what a PNG of the same float image holds, on any driver (src/model/image/srgb.rs, whose
 // threshold table build.rs writes into srgb_thresholds.glsl). A driver's sRGB attachment encodes with its own
 // approximation, which errs by a code near the codes' boundaries; at a code's own linear value it is half a code
 // from either boundary, so writing that value into an sRGB target, or the code into a UNORM one, stores the code.
-// The encoding table: set 0, binding 1 (src/render/srgb_table.rs).
+// The encoding table: set 0, binding 1 (src/gpu/render/srgb_table.rs).
 #define SRGB_TABLE_SET 0
 #define SRGB_TABLE_BINDING 1
 #include "srgb_encode.glsl"
@@ -16,7 +16,7 @@ layout(set = 0, binding = 0) uniform sampler2D linear_image;
 layout(constant_id = 0) const uint TARGET_SRGB = 0u;
 
 // 1: ordered dithering (8 x 8 Bayer) instead of exact rounding, as `shadelab render --dither` does on the CPU
-// (src/image/srgb.rs; the transfer function here is f32, so a code may differ where the CPU's f64 lands on a step).
+// (src/model/image/srgb.rs; the transfer function here is f32, so a code may differ where the CPU's f64 lands on a step).
 layout(constant_id = 1) const uint DITHER = 0u;
 
 layout(location = 0) out vec4 o_color;

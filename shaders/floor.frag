@@ -4,7 +4,7 @@
 // stores its colours (STORE), its exact code, and of a value that changes from pixel to pixel across the range of
 // codes, a different one in each channel, so that the encoding is neither folded away nor shared between the
 // channels and is paid as a shaded pixel pays it.
-// The encoding table: set 0, binding 2 (src/render/srgb_table.rs).
+// The encoding table: set 0, binding 2 (src/gpu/render/srgb_table.rs).
 #define SRGB_TABLE_SET 0
 #define SRGB_TABLE_BINDING 2
 #include "variant.glsl"

@@ -7,7 +7,7 @@
 #include "scene.glsl"
 #include "illumination.glsl"
 #include "varyings.glsl"
-// The encoding table: set 0, binding 2 (src/render/srgb_table.rs).
+// The encoding table: set 0, binding 2 (src/gpu/render/srgb_table.rs).
 #define SRGB_TABLE_SET 0
 #define SRGB_TABLE_BINDING 2
 #include "srgb_encode.glsl"

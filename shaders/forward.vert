@@ -7,7 +7,7 @@
 #include "varyings.glsl"
 
 // Attributes and varyings as the module's VARYINGS set declares them (varyings.glsl); the pipeline provides
-// exactly the attributes declared here (src/render/forward.rs).
+// exactly the attributes declared here (src/gpu/render/forward.rs).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 #if DECLARES(VARY_UV)

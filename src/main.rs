@@ -1,4 +1,4 @@
-//! The `shadelab` command line: logging, then the command `shadelab::cli` parses and runs.
+//! The `shadelab` command line: logging, then the command `shadelab::app::cli` parses and runs.
 
 use std::process::ExitCode;
 
@@ -7,5 +7,5 @@ use clap::Parser;
 fn main() -> ExitCode {
     shadelab::util::keep_freed_memory();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).format_timestamp(None).init();
-    shadelab::cli::run(shadelab::cli::Cli::parse())
+    shadelab::app::cli::run(shadelab::app::cli::Cli::parse())
 }

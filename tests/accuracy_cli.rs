@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use shadelab::image::{FloatImage, Rgba8Image};
+use shadelab::model::image::{FloatImage, Rgba8Image};
 
 /// The commands that time frames run one at a time, so that they do not time each other.
 static TIMING: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -326,7 +326,7 @@ fn follows_the_rule(c: &serde_json::Value) {
     let timed = c["timed"].as_array().unwrap();
     let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();
     let fastest = timed.iter().min_by(|a, b| ms(a).total_cmp(&ms(b))).unwrap();
-    let (tie, retime) = (shadelab::accuracy::auto::TIE_MARGIN, shadelab::accuracy::auto::RETIME_MARGIN);
+    let (tie, retime) = (shadelab::studies::auto::TIE_MARGIN, shadelab::studies::auto::RETIME_MARGIN);
     let margin = 1.0 + fastest["spread"].as_f64().unwrap().clamp(tie, retime);
     let chosen = c["gpu_ms"].as_f64().unwrap();
     assert!(chosen <= ms(fastest) * margin, "chose {chosen} ms, the fastest {fastest}: {c}");
@@ -385,7 +385,7 @@ fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh
     follows_the_rule(c);
     let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();
     let fastest = timed.iter().min_by(|a, b| ms(a).total_cmp(&ms(b))).unwrap();
-    let retime = shadelab::accuracy::auto::RETIME_MARGIN;
+    let retime = shadelab::studies::auto::RETIME_MARGIN;
     let close: Vec<_> = timed.iter().filter(|t| ms(t) <= ms(fastest) * (1.0 + retime)).collect();
     if close.len() > 1 {
         for t in close {

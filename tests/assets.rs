@@ -6,9 +6,9 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{object_at, render, with_gpu};
-use shadelab::capture::HeadlessRenderer;
-use shadelab::scene::{Scene, load_scene};
-use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::gpu::capture::HeadlessRenderer;
+use shadelab::model::scene::{Scene, load_scene};
+use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 fn scenes() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");

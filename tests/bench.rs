@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use shadelab::bench::report::{Report, SCHEMA};
+use shadelab::studies::bench::report::{Report, SCHEMA};
 
 fn shadelab(dir: &Path, args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
@@ -37,7 +37,7 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
     assert_eq!(report.schema, SCHEMA);
     assert!(!report.meta.device.is_empty() && !report.meta.driver.is_empty() && !report.meta.git_revision.is_empty());
     assert_eq!((report.meta.frames, report.meta.warmup), (3, 1));
-    assert_eq!(report.meta.target, Some(shadelab::capture::TargetKind::Srgb8), "8-bit draws unless asked");
+    assert_eq!(report.meta.target, Some(shadelab::gpu::capture::TargetKind::Srgb8), "8-bit draws unless asked");
     assert!(markdown_header(&dir.join("run/bench.md")).contains("into the 8-bit target"));
     // 2 tessellations × (floor + 3 variants × 3 build ways).
     assert_eq!(report.rows.len(), 2 * (1 + 3 * 3));
@@ -107,7 +107,7 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
     // Against a baseline timed into another target, the comparison says so.
     assert!(stdout.contains("the baseline timed --target srgb8, this run --target float"), "{stdout}");
     let float: Report = serde_json::from_str(&std::fs::read_to_string(dir.join("run2/bench.json")).unwrap()).unwrap();
-    assert_eq!(float.meta.target, Some(shadelab::capture::TargetKind::Float));
+    assert_eq!(float.meta.target, Some(shadelab::gpu::capture::TargetKind::Float));
     assert!(markdown_header(&dir.join("run2/bench.md")).contains("into the RGBA32F target"));
 }
 

@@ -4,9 +4,9 @@
 mod common;
 
 use common::{assert_exact_8bit, default_renderer, object_at, with_gpu};
-use shadelab::capture::RenderRequest;
-use shadelab::shading::{Build, Output, Variant};
-use shadelab::vk::Samples;
+use shadelab::gpu::capture::RenderRequest;
+use shadelab::model::Samples;
+use shadelab::model::shading::{Build, Output, Variant};
 
 #[test]
 fn spec_uber_and_separate_builds_render_the_same_image() {
@@ -61,7 +61,7 @@ fn the_floor_covers_the_same_pixels_unshaded() {
         // paid, not folded away or shared), over the same coverage; the background is the clear colour's code.
         let request = RenderRequest { build: Build::Floor, ..RenderRequest::new(Variant::default(), 120, 90) };
         let codes = r.render_srgb8(&request).unwrap();
-        let background = r.scene().background.extend(1.0).to_array().map(shadelab::image::encode_srgb);
+        let background = r.scene().background.extend(1.0).to_array().map(shadelab::model::image::encode_srgb);
         let mut greys = std::collections::BTreeSet::new();
         for (id, p) in ids.pixels.iter().zip(codes.pixels.chunks_exact(4)) {
             if object_at(id[3]).is_some() {
@@ -86,7 +86,7 @@ fn every_output_renders_8_bit_as_the_exact_encoding_of_its_floats() {
         }
         // Multisampled: the resolved floats, encoded after.
         let four = Samples::new(4).unwrap();
-        if !Samples::supported(ctx, shadelab::capture::LINEAR_FORMAT).contains(&four) {
+        if !Samples::supported(ctx, shadelab::gpu::capture::LINEAR_FORMAT).contains(&four) {
             return eprintln!("no 4x MSAA on this device");
         }
         let request = RenderRequest { samples: four, ..RenderRequest::new(Variant::default(), 120, 90) };

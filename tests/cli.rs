@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use shadelab::image::Rgba8Image;
+use shadelab::model::image::Rgba8Image;
 
 fn shadelab(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
@@ -106,13 +106,13 @@ fn every_variants_png_is_the_exact_encoding_of_its_exr_code_for_code() {
         render("v.png");
         render("v.exr");
         let png = Rgba8Image::read_png(&dir.join("v.png")).unwrap();
-        let exr = shadelab::image::FloatImage::read(&dir.join("v.exr")).unwrap();
+        let exr = shadelab::model::image::FloatImage::read(&dir.join("v.exr")).unwrap();
         for (i, (p, codes)) in exr.pixels.iter().zip(png.pixels.chunks_exact(4)).enumerate() {
             for c in 0..3 {
                 let exact = exact_code(p[c]);
                 assert_eq!(codes[c], exact, "{interp}/{reflect} ×{msaa}: pixel {i} channel {c}: {}", p[c]);
                 // How often the f32 formula with round() lands on the other code: where a driver's encoder errs.
-                let s = 255.0 * shadelab::image::linear_to_srgb(p[c]);
+                let s = 255.0 * shadelab::model::image::linear_to_srgb(p[c]);
                 boundary_pixels += usize::from((s - s.floor() - 0.5).abs() < 0.05);
             }
         }
@@ -297,7 +297,7 @@ fn export_mesh_writes_an_obj_that_loads_back() {
     let out = shadelab(&dir, &["export-mesh", "torus", "--tessellation", "10", "--out", "t.obj"]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "t.obj: 66 vertices, 100 triangles");
-    let loaded = shadelab::scene::obj::load_obj(&dir.join("t.obj"), None).unwrap();
+    let loaded = shadelab::model::scene::obj::load_obj(&dir.join("t.obj"), None).unwrap();
     assert_eq!(loaded.parts[0].mesh.triangle_count(), 100);
     let out = shadelab(&dir, &["export-mesh", "teapot", "--out", "x.obj"]);
     assert!(stderr(&out).contains("valid: sphere, plane, cube, torus, cylinder"), "{}", stderr(&out));

@@ -8,10 +8,10 @@ mod common;
 use std::process::Command;
 
 use common::window::{demo, display, headless, headless_msaa, headless_of, max_diff, temp_dir};
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::Rgba8Image;
-use shadelab::scene::Scene;
-use shadelab::shading::{Interpolation, Reflection, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::image::Rgba8Image;
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::{Interpolation, Reflection, Variant};
 
 #[test]
 fn the_window_shows_what_the_headless_render_shows() {
@@ -160,7 +160,7 @@ fn keys_retessellate_change_materials_and_move_the_light_like_the_scene_would() 
         o.mesh = std::sync::Arc::new(shape.mesh(Some(t / 2)));
         o.material.shininess *= 2.0;
     }
-    if let shadelab::scene::LightKind::Point { position } = &mut scene.lights[0].kind {
+    if let shadelab::model::scene::LightKind::Point { position } = &mut scene.lights[0].kind {
         *position = glam::Quat::from_rotation_y(0.2) * *position;
     }
     let Some(expected) = headless_of(scene, Variant::new(Interpolation::Flat, Reflection::BlinnPhong), (200, 150))
@@ -195,7 +195,11 @@ fn a_failed_start_with_a_resize_first_in_the_script_is_an_error_not_a_panic() {
 fn opening_a_model_shows_what_a_headless_render_of_the_model_shows() {
     let Some(display) = display() else { return };
     let dir = temp_dir("open");
-    let text = shadelab::scene::obj_export::to_obj(&shadelab::scene::Shape::Torus.mesh(Some(24)), "torus", "test");
+    let text = shadelab::model::scene::obj_export::to_obj(
+        &shadelab::model::scene::Shape::Torus.mesh(Some(24)),
+        "torus",
+        "test",
+    );
     std::fs::write(dir.join("torus.obj"), text).unwrap();
     std::fs::write(dir.join("open.txt"), "frames 1\nopen torus.obj\nframes 2\nscreenshot shot.png\nquit\n").unwrap();
     let out = demo(&display, &dir, &["--script", "open.txt", "--size", "320x240"]);
@@ -216,7 +220,7 @@ fn a_scene_saved_after_edits_renders_what_the_window_showed() {
     let out = demo(&display, &dir, &["--script", "edit.txt", "--size", "320x240"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("saved the scene as edited.toml"));
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
-    let scene = shadelab::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
+    let scene = shadelab::model::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
     let Some(expected) = headless_of(scene, Variant::default(), (320, 240)) else { return };
     let unedited = headless(Variant::default(), (320, 240)).expect("renders");
     assert!(max_diff(&shot, &unedited) > 20, "the edits changed nothing visible");
@@ -234,12 +238,18 @@ fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
     std::fs::write(dir.join("set.txt"), script).unwrap();
     demo(&display, &dir, &["--script", "set.txt", "--size", "320x240"]);
     let saved = std::fs::read_to_string(dir.join("edited.toml")).unwrap();
-    let scene = shadelab::scene::parse_scene(&saved, &dir.join("edited.toml")).expect("the saved scene loads");
+    let scene = shadelab::model::scene::parse_scene(&saved, &dir.join("edited.toml")).expect("the saved scene loads");
     assert_eq!(scene.objects[0].material.shininess, 128.0);
-    assert_eq!(scene.lights[0].kind, shadelab::scene::LightKind::Point { position: glam::Vec3::new(1.0, 4.0, 2.0) });
+    assert_eq!(
+        scene.lights[0].kind,
+        shadelab::model::scene::LightKind::Point { position: glam::Vec3::new(1.0, 4.0, 2.0) }
+    );
     assert_eq!(scene.camera.fov_y_degrees, 35.0);
     assert_eq!(scene.lights.len(), 2, "one light added, the directional one removed");
-    assert_eq!(scene.lights[1].kind, shadelab::scene::LightKind::Point { position: glam::Vec3::new(-3.0, 2.0, 1.0) });
+    assert_eq!(
+        scene.lights[1].kind,
+        shadelab::model::scene::LightKind::Point { position: glam::Vec3::new(-3.0, 2.0, 1.0) }
+    );
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
     let Some(expected) = headless_of(scene, Variant::default(), (320, 240)) else { return };
     assert!(max_diff(&shot, &expected) <= 2, "the window after `set` differs from the saved scene's render");

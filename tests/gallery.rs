@@ -18,11 +18,11 @@ fn every_figure_matches_its_committed_golden() {
     let _ = std::fs::remove_dir_all(&failures);
     std::fs::create_dir_all(&failures).expect("a folder for failures");
     with_gpu(|ctx| {
-        let rendered = shadelab::gallery::render_all(ctx).expect("the gallery renders");
+        let rendered = shadelab::studies::gallery::render_all(ctx).expect("the gallery renders");
         let mut problems = Vec::new();
         for (figure, image) in &rendered {
             let golden = goldens.join(format!("{}.png", figure.name));
-            if let Err(e) = shadelab::accuracy::golden::check(&golden, image, MAX_FLIP, &failures) {
+            if let Err(e) = shadelab::studies::truth::golden::check(&golden, image, MAX_FLIP, &failures) {
                 problems.push(e);
             }
         }

@@ -5,11 +5,11 @@ mod common;
 
 use common::{object_at, with_gpu};
 use glam::{DVec2, DVec3, Vec3};
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::FloatImage;
-use shadelab::scene::{Scene, parse_scene};
-use shadelab::shading::scanline::ScreenTriangle;
-use shadelab::shading::{InterpSpace, Interpolation, Output, Reflection, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::image::FloatImage;
+use shadelab::model::scene::{Scene, parse_scene};
+use shadelab::model::shading::scanline::ScreenTriangle;
+use shadelab::model::shading::{InterpSpace, Interpolation, Output, Reflection, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -125,13 +125,13 @@ fn under_msaa_screen_space_reads_every_input_at_the_centroid_with_the_centroids_
     scene.ambient = Vec3::splat(0.5);
     scene.objects[0].material.ambient = Vec3::splat(0.8);
     scene.background = Vec3::splat(0.4);
-    let samples = shadelab::vk::Samples::new(4).unwrap();
+    let samples = shadelab::model::Samples::new(4).unwrap();
     with_gpu(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, scene).expect("renderer");
         for interpolation in [Interpolation::Gouraud, Interpolation::Phong] {
             let variant = Variant::new(interpolation, Reflection::Lambert);
             let request = RenderRequest {
-                terms: shadelab::shading::Terms::AMBIENT,
+                terms: shadelab::model::shading::Terms::AMBIENT,
                 space: InterpSpace::Screen,
                 samples,
                 ..RenderRequest::new(variant, SIZE.0, SIZE.1)

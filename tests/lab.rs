@@ -7,11 +7,11 @@
 mod common;
 
 use common::window::{Display, demo, display, headless_of, max_diff, temp_dir};
-use shadelab::accuracy::{Difference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::{FloatImage, Rgba8Image};
-use shadelab::scene::Scene;
-use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::image::{FloatImage, Rgba8Image};
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::studies::truth::{Difference, ReferenceRenderer, ReferenceRequest};
 
 /// Parses `x,y WxH` boxes after `prefix` in the demo's exit summary.
 fn boxes(stdout: &str, prefix: &str) -> Vec<[u32; 4]> {
@@ -174,9 +174,9 @@ fn after_edits_by_name_the_window_equals_the_saved_scene_which_saves_back_the_sa
                   set view.0.reflect cook-torrance\nset object.floor.material.roughness 0.6\nkey F1\nframes 2\n\
                   save edited.toml\nscreenshot shot.png\nquit\n";
     run(&display, &dir, script, &["--size", "320x240"]);
-    let scene = shadelab::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
+    let scene = shadelab::model::scene::load_scene(&dir.join("edited.toml")).expect("the saved scene loads");
     assert_eq!(scene.objects[0].shape.map(|s| s.1), Some(24));
-    assert!(matches!(scene.lights[0].kind, shadelab::scene::LightKind::Directional { .. }));
+    assert!(matches!(scene.lights[0].kind, shadelab::model::scene::LightKind::Directional { .. }));
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
     let variant = Variant::new(Interpolation::Phong, Reflection::CookTorrance);
     let Some(expected) = headless_of(scene, variant, (320, 240)) else { return };

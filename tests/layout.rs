@@ -131,16 +131,43 @@ fn cycle(edges: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     None
 }
 
-#[test]
-fn no_module_cycle_at_any_level() {
+/// Each source module and the modules its code names.
+fn module_graph() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = BTreeMap::new();
     modules(&root, &[], &mut files);
     let known: BTreeSet<Vec<String>> = files.keys().cloned().collect();
+    files.iter().map(|(m, text)| (m.clone(), references(m, text, &known))).collect()
+}
+
+/// The crate's top-level modules, lowest layer first: each may use only itself and those before it (lib.rs says
+/// what each holds).
+const LAYERS: [&str; 6] = ["util", "model", "gpu", "report", "studies", "app"];
+
+#[test]
+fn each_layer_uses_only_the_layers_below_it() {
+    let graph = module_graph();
+    let layer = |m: &[String]| m.first().and_then(|top| LAYERS.iter().position(|l| l == top));
+    let mut found = Vec::new();
+    for (from, targets) in &graph {
+        let Some(own) = layer(from) else {
+            assert!(from.is_empty(), "{} is in no layer: add it to LAYERS or move it into one", from.join("::"));
+            continue;
+        };
+        for to in targets.iter().filter(|to| layer(to).is_some_and(|l| l > own)) {
+            found.push(format!("{} ({}) uses {} ({})", from.join("::"), LAYERS[own], to.join("::"), to[0]));
+        }
+    }
+    assert!(graph.keys().any(|m| m.len() == 1 && m[0] == "util"), "the scan found no util module");
+    assert!(found.is_empty(), "uses of a higher layer:\n{}", found.join("\n"));
+}
+
+#[test]
+fn no_module_cycle_at_any_level() {
+    let graph = module_graph();
+    let known: BTreeSet<Vec<String>> = graph.keys().cloned().collect();
     let folders: BTreeSet<Vec<String>> =
         known.iter().filter(|m| known.iter().any(|k| k.len() > m.len() && k.starts_with(m))).cloned().collect();
-    let graph: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> =
-        files.iter().map(|(m, text)| (m.clone(), references(m, text, &known))).collect();
     assert!(graph.len() > 40, "the scan found {} modules", graph.len());
     let mut failures = Vec::new();
     for folder in &folders {
@@ -166,8 +193,8 @@ fn no_module_cycle_at_any_level() {
 
 #[test]
 fn each_item_has_one_public_path() {
-    // A module re-exports its own children's items (`pub use sub::Item`), never another top-level module's: a type
-    // reachable as both `render::Samples` and `vk::Samples` has two names for one thing.
+    // A module re-exports its own children's items (`pub use sub::Item`), never another module's: a type reachable
+    // as both `gpu::render::Samples` and `model::Samples` has two names for one thing.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = BTreeMap::new();
     modules(&root, &[], &mut files);
@@ -175,8 +202,7 @@ fn each_item_has_one_public_path() {
     for (module, text) in &files {
         for line in code(text).lines().map(str::trim).filter(|l| l.starts_with("pub use ")) {
             let path = line.trim_start_matches("pub use ");
-            let foreign = path.starts_with("crate::")
-                && module.first().is_none_or(|top| !path.starts_with(&format!("crate::{top}::")));
+            let foreign = path.starts_with("crate::") && !path.starts_with(&format!("crate::{}::", module.join("::")));
             if foreign {
                 found.push(format!("{}: {line}", module.join("::")));
             }

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 
 use common::{object_at, with_gpu};
 use glam::Vec3;
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::FloatImage;
-use shadelab::scene::{Scene, Shape, load_scene, obj_export};
-use shadelab::shading::{Output, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::image::FloatImage;
+use shadelab::model::scene::{Scene, Shape, load_scene, obj_export};
+use shadelab::model::shading::{Output, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -32,7 +32,7 @@ fn sphere_obj(dir: &Path, scale: f32) -> PathBuf {
     path
 }
 
-fn coverage(ctx: &std::sync::Arc<shadelab::vk::Context>, scene: Scene) -> FloatImage {
+fn coverage(ctx: &std::sync::Arc<shadelab::gpu::vk::Context>, scene: Scene) -> FloatImage {
     let mut r = HeadlessRenderer::new(ctx, scene).expect("upload");
     let request = RenderRequest { output: Output::Position, ..RenderRequest::new(Variant::default(), SIZE.0, SIZE.1) };
     r.render_float(&request).expect("render")
@@ -118,7 +118,8 @@ fn the_limits_on_a_models_extent_are_named_in_terms_of_the_mesh_and_within_them_
     // A file name with a newline (or quotes) still makes a scene that parses.
     let odd = placed_sphere(&dir, "new\nline \"quoted\".obj", 1.0, Vec3::ZERO);
     let (_, text) = Scene::source(odd.to_str().unwrap()).unwrap();
-    shadelab::scene::parse_scene(&text, &odd.with_extension("obj.toml")).expect("the scene for an odd name parses");
+    shadelab::model::scene::parse_scene(&text, &odd.with_extension("obj.toml"))
+        .expect("the scene for an odd name parses");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -8,14 +8,14 @@ use common::{
     object_at, render, with_gpu,
 };
 use glam::{DVec3, Vec4Swizzles};
-use shadelab::image::FloatImage;
-use shadelab::scene::Scene;
-use shadelab::shading::oracle::{self, Environment, SurfacePoint};
-use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::model::image::FloatImage;
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::oracle::{self, Environment, SurfacePoint};
+use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 const SIZE: (u32, u32) = (200, 150);
 
-fn aovs(r: &mut shadelab::capture::HeadlessRenderer) -> Aovs {
+fn aovs(r: &mut shadelab::gpu::capture::HeadlessRenderer) -> Aovs {
     Aovs::render(r, SIZE)
 }
 
@@ -107,7 +107,7 @@ fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
             o.material.normalized = true;
         }
         let mut plain = default_renderer(ctx);
-        let mut r = shadelab::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
+        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
         let a = aovs(&mut r);
         for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
             let variant = Variant::new(Interpolation::Phong, reflection);
@@ -249,7 +249,7 @@ fn the_sphere_shows_its_near_side_and_faces_the_camera() {
 /// through the inverse transpose, tangents through the model matrix.
 fn transformed_scene() -> Scene {
     use glam::{Mat4, Quat, Vec3};
-    use shadelab::scene::{Object, primitives};
+    use shadelab::model::scene::{Object, primitives};
     use std::sync::Arc;
     let mut scene = Scene::default_scene();
     let material = scene.objects[0].material;
@@ -292,7 +292,7 @@ fn transformed_scene() -> Scene {
 fn transformed_objects_match_the_oracle() {
     with_gpu(|ctx| {
         let scene = transformed_scene();
-        let mut r = shadelab::capture::HeadlessRenderer::new(ctx, scene.clone()).unwrap();
+        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).unwrap();
         let a = aovs(&mut r);
         for &reflection in Reflection::ALL {
             let img = render(&mut r, Variant::new(Interpolation::Phong, reflection), Output::Shade, Terms::ALL, SIZE);

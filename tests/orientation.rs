@@ -5,14 +5,14 @@ mod common;
 
 use common::with_gpu;
 use glam::Vec3;
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::FloatImage;
-use shadelab::scene::{Scene, Shape, load_scene, obj, obj_export};
-use shadelab::shading::{Interpolation, Reflection, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::image::FloatImage;
+use shadelab::model::scene::{Scene, Shape, load_scene, obj, obj_export};
+use shadelab::model::shading::{Interpolation, Reflection, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
 
-fn render(ctx: &std::sync::Arc<shadelab::vk::Context>, scene: Scene) -> FloatImage {
+fn render(ctx: &std::sync::Arc<shadelab::gpu::vk::Context>, scene: Scene) -> FloatImage {
     let mut r = HeadlessRenderer::new(ctx, scene).expect("upload");
     let variant = Variant::new(Interpolation::Phong, Reflection::BlinnPhong);
     r.render_float(&RenderRequest::new(variant, SIZE.0, SIZE.1)).expect("render")

@@ -3,10 +3,10 @@
 
 mod common;
 
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::scene::Scene;
-use shadelab::shading::Variant;
-use shadelab::vk::{Context, ContextOptions, pipeline_cache};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::gpu::vk::{Context, ContextOptions, pipeline_cache};
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::Variant;
 
 /// Renders with the cache file at `path`; returns the device's properties and how many bytes of the file the
 /// context's cache started from.

@@ -7,12 +7,12 @@ mod common;
 use std::path::Path;
 
 use common::{display, render, with_gpu};
-use shadelab::accuracy::{Difference, Reference, ReferenceRenderer, ReferenceRequest};
-use shadelab::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
-use shadelab::image::FloatImage;
-use shadelab::scene::{Scene, parse_scene};
-use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use shadelab::vk::Samples;
+use shadelab::gpu::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
+use shadelab::model::Samples;
+use shadelab::model::image::FloatImage;
+use shadelab::model::scene::{Scene, parse_scene};
+use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::studies::truth::{Difference, Reference, ReferenceRenderer, ReferenceRequest};
 
 const SIZE: (u32, u32) = (240, 180);
 
@@ -74,7 +74,7 @@ fn reference(scene: &Scene, reflection: Reflection, samples_per_side: u32) -> Re
     })
 }
 
-fn gpu(ctx: &std::sync::Arc<shadelab::vk::Context>, scene: &Scene, variant: Variant) -> FloatImage {
+fn gpu(ctx: &std::sync::Arc<shadelab::gpu::vk::Context>, scene: &Scene, variant: Variant) -> FloatImage {
     let mut r = HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
     render(&mut r, variant, Output::Shade, Terms::ALL, SIZE)
 }

@@ -5,9 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use shadelab::image::Rgba8Image;
-use shadelab::scene::{self, SceneError, Shape, Texture, obj, obj_export};
-use shadelab::shading::{Interpolation, Reflection};
+use shadelab::model::image::Rgba8Image;
+use shadelab::model::scene::{self, SceneError, Shape, Texture, obj, obj_export};
+use shadelab::model::shading::{Interpolation, Reflection};
 
 fn data(dir: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(dir)

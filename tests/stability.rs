@@ -4,16 +4,16 @@
 mod common;
 
 use common::with_gpu;
-use shadelab::capture::LINEAR_FORMAT;
-use shadelab::stability::{cases, sweep};
-use shadelab::vk::Samples;
+use shadelab::gpu::capture::LINEAR_FORMAT;
+use shadelab::model::Samples;
+use shadelab::studies::stability::{cases, sweep};
 
 #[test]
 fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_input() {
     with_gpu(|ctx| {
         let all = cases::cases(false);
         let four = Samples::new(4).unwrap();
-        let samples = shadelab::render::sample_sweep(ctx, LINEAR_FORMAT, Some(&[Samples::ONE, four]))
+        let samples = shadelab::gpu::render::sample_sweep(ctx, LINEAR_FORMAT, Some(&[Samples::ONE, four]))
             .expect("lavapipe and every GPU offer 4 samples for RGBA32F");
         let results = sweep::run(ctx, &all, (64, 48), &samples, || {}).expect("the sweep renders");
         assert_eq!(results.len(), all.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * 2);
@@ -35,9 +35,9 @@ fn no_variant_produces_a_non_finite_negative_or_impossible_pixel_on_any_hostile_
 
 #[test]
 fn gouraud_gains_the_highlight_with_tessellation_and_phong_interpolation_keeps_it_at_every_level() {
-    use shadelab::shading::Interpolation;
+    use shadelab::model::shading::Interpolation;
     with_gpu(|ctx| {
-        let points = shadelab::stability::highlight::peaks(ctx, false, (160, 120), || {}).expect("renders");
+        let points = shadelab::studies::stability::highlight::peaks(ctx, false, (160, 120), || {}).expect("renders");
         for surface in ["glossy sphere", "two-triangle floor"] {
             let of = |i: Interpolation| -> Vec<(u32, f64)> {
                 points
@@ -61,16 +61,16 @@ fn gouraud_gains_the_highlight_with_tessellation_and_phong_interpolation_keeps_i
 
 #[test]
 fn gouraud_highlights_crawl_as_the_sphere_turns_and_per_pixel_ones_stay_put() {
-    use shadelab::shading::Interpolation;
+    use shadelab::model::shading::Interpolation;
     with_gpu(|ctx| {
-        let points = shadelab::stability::highlight::crawl(ctx, true, (160, 120), || {}).expect("renders");
+        let points = shadelab::studies::stability::highlight::crawl(ctx, true, (160, 120), || {}).expect("renders");
         for p in &points {
             eprintln!(
                 "{} {:?} {} change {:.5} pulse {:.4}",
                 p.reflection, p.interpolation, p.tessellation, p.change, p.peak_pulse
             );
         }
-        for reflection in shadelab::stability::highlight::CRAWL_MODELS {
+        for reflection in shadelab::studies::stability::highlight::CRAWL_MODELS {
             let at = |i: Option<Interpolation>, t: u32| {
                 let found =
                     points.iter().find(|p| p.reflection == reflection && p.interpolation == i && p.tessellation == t);

@@ -11,12 +11,12 @@ use common::{
     with_gpu,
 };
 use glam::{DVec2, DVec3, Mat4, Vec3};
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::srgb_to_linear;
-use shadelab::scene::{Object, Scene, Shape, Texture};
-use shadelab::shading::Material;
-use shadelab::shading::oracle::{self, Environment};
-use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::image::srgb_to_linear;
+use shadelab::model::scene::{Object, Scene, Shape, Texture};
+use shadelab::model::shading::Material;
+use shadelab::model::shading::oracle::{self, Environment};
+use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
 

@@ -3,7 +3,7 @@
 mod common;
 
 use ash::vk;
-use shadelab::vk::{Context, ContextOptions};
+use shadelab::gpu::vk::{Context, ContextOptions};
 
 #[test]
 fn an_invalid_call_is_counted_as_a_validation_error() {

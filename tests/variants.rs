@@ -6,10 +6,10 @@ use std::sync::Arc;
 
 use common::{default_renderer, render, with_gpu};
 use glam::{Mat4, Vec3};
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::scene::{Light, LightKind, Mesh, Object, Scene, Vertex, primitives};
-use shadelab::shading::Material;
-use shadelab::shading::{Interpolation, Output, Reflection, Terms, Variant};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::model::scene::{Light, LightKind, Mesh, Object, Scene, Vertex, primitives};
+use shadelab::model::shading::Material;
+use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
 

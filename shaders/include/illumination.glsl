@@ -1,5 +1,5 @@
 // The illumination equation i_tot = i_amb + sum_k (i_diff^k + i_spec^k) with the five reflection models.
-// Formulas and sources: docs/models.md. src/shading/oracle.rs is the same code in f64; keep them in step,
+// Formulas and sources: docs/models.md. src/model/shading/oracle.rs is the same code in f64; keep them in step,
 // including every guard below (each is listed with its reason in docs/models.md).
 #ifndef ILLUMINATION_GLSL
 #define ILLUMINATION_GLSL

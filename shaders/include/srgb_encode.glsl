@@ -1,6 +1,6 @@
-// The exact 8-bit sRGB encoding of src/image/srgb.rs on the GPU, shared by the encode pass and the forward
+// The exact 8-bit sRGB encoding of src/model/image/srgb.rs on the GPU, shared by the encode pass and the forward
 // pass's last step: a linear value's code is the number of thresholds at or below it. The table is a uniform
-// block the Rust side fills with the very f32s the CPU compares with (src/render/srgb_table.rs); the includer
+// block the Rust side fills with the very f32s the CPU compares with (src/gpu/render/srgb_table.rs); the includer
 // says where it is bound with SRGB_TABLE_SET and SRGB_TABLE_BINDING.
 #ifndef SRGB_ENCODE_GLSL
 #define SRGB_ENCODE_GLSL
@@ -26,7 +26,7 @@ const uint STORE_UNORM_CODE = 1u; // a UNORM target: the code / 255, which the t
 const uint STORE_SRGB_CODE = 2u;
 
 // Where 255 sRGB(c) lies, to within 0.013 of a code (c in (0, 1)): above the linear segment a polynomial in
-// c^(1/4) fitted at Chebyshev nodes (in code units, highest power first; src/image/srgb.rs's tests read these
+// c^(1/4) fitted at Chebyshev nodes (in code units, highest power first; src/model/image/srgb.rs's tests read these
 // numbers from this file), cheaper than pow on every device and far inside the half code the look-up allows.
 const float SRGB_FIT[5] = float[](19.505586624145508, -82.47508239746094, 283.5828552246094, 50.98817443847656,
                                   -16.595733642578125);
@@ -72,7 +72,7 @@ vec3 stored_codes(uvec3 code, uint store) {
 }
 
 // A linear colour as a target that stores it as `store` says holds it: colour exactly encoded, alpha stored
-// linearly and rounded to the nearest byte as src/image/srgb.rs's encode_linear does.
+// linearly and rounded to the nearest byte as src/model/image/srgb.rs's encode_linear does.
 vec4 stored(vec4 linear, uint store) {
     if (store == STORE_LINEAR) {
         return linear;

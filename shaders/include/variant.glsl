@@ -1,5 +1,5 @@
 // Specialization constants shared by every stage of the forward pass. Their ids and meanings mirror
-// `shadelab::shading::SpecConstants` (src/shading/variant.rs); a test checks the Rust side's layout.
+// `shadelab::shading::SpecConstants` (src/model/shading/variant.rs); a test checks the Rust side's layout.
 #ifndef VARIANT_GLSL
 #define VARIANT_GLSL
 

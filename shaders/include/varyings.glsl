@@ -1,4 +1,4 @@
-// Which varyings a module declares: the bits of VARYINGS, set by build.rs per module (src/shading/varyings.rs
+// Which varyings a module declares: the bits of VARYINGS, set by build.rs per module (src/model/shading/varyings.rs
 // says which set a pipeline takes, and why: lavapipe sets up every declared fragment input of every triangle,
 // read or not). Without VARYINGS (the uber shader) a module declares them all. An input a set leaves out reads
 // as zero in the fragment stage; an output it leaves out is a private variable nothing reads. The uber shader

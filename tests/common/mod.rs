@@ -7,12 +7,12 @@ pub mod window;
 use std::sync::Arc;
 
 use glam::DVec3;
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::image::{FloatImage, Rgba8Image, linear_to_srgb};
-use shadelab::scene::Scene;
-use shadelab::shading::oracle::SurfacePoint;
-use shadelab::shading::{Output, Terms, Variant};
-use shadelab::vk::{Context, ContextOptions};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::gpu::vk::{Context, ContextOptions};
+use shadelab::model::image::{FloatImage, Rgba8Image, linear_to_srgb};
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::oracle::SurfacePoint;
+use shadelab::model::shading::{Output, Terms, Variant};
 
 /// Tolerance of GPU-vs-oracle comparisons: 2/255 per channel after sRGB encoding.
 pub const TOLERANCE: f64 = 2.0 / 255.0;

@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use shadelab::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 
-use shadelab::image::Rgba8Image;
-use shadelab::scene::Scene;
-use shadelab::shading::Variant;
+use shadelab::model::image::Rgba8Image;
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::Variant;
 
 /// An X display for the demo: the session's own, or an Xvfb started (and stopped) by the test.
 pub struct Display {
@@ -105,7 +105,7 @@ pub fn headless_of(scene: Scene, variant: Variant, size: (u32, u32)) -> Option<R
 
 /// The headless render of the default scene's default variant at `samples` per pixel.
 pub fn headless_msaa(samples: u32, size: (u32, u32)) -> Option<Rgba8Image> {
-    let samples = shadelab::vk::Samples::new(samples).unwrap();
+    let samples = shadelab::model::Samples::new(samples).unwrap();
     let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), size.0, size.1) };
     headless_request(Scene::default_scene(), &request)
 }

@@ -1,0 +1,82 @@
+//! `shadelab bench`'s choices checked and its scene read.
+
+use crate::model::scene::Scene;
+use crate::model::shading::{Build, Interpolation, Reflection, Variant};
+use crate::studies::bench::BenchOptions;
+
+/// The bench command's choices, before they are checked.
+pub struct BenchRequest<'a> {
+    /// Scene name or file.
+    pub scene: &'a str,
+    /// `all` or comma-separated variants.
+    pub variants: &'a str,
+    /// Build ways.
+    pub builds: Vec<Build>,
+    /// `scene` or numbers.
+    pub tessellations: &'a [String],
+    /// Image sizes.
+    pub sizes: Vec<(u32, u32)>,
+    /// Measured frames.
+    pub frames: u32,
+    /// Warm-up frames.
+    pub warmup: u32,
+    /// The small sweep.
+    pub quick: bool,
+    /// Which sections run.
+    pub sections: Vec<crate::studies::bench::Section>,
+    /// What the draws are timed into.
+    pub target: crate::gpu::capture::TargetKind,
+}
+
+/// Checks the bench choices and reads the scene.
+pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
+    let mut variants = if r.variants == "all" {
+        Variant::all().collect()
+    } else {
+        r.variants
+            .split(',')
+            .map(|v| v.trim().parse::<Variant>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(anyhow::Error::msg)?
+    };
+    let tessellations = super::tessellation::parse(r.tessellations)?;
+    if r.frames == 0 {
+        anyhow::bail!("--frames must be at least 1");
+    }
+    if r.builds.is_empty() {
+        anyhow::bail!("--builds names no build way; valid: spec, uber, separate, floor");
+    }
+    let (mut sizes, mut frames, mut warmup) = (r.sizes, r.frames, r.warmup);
+    let mut capture_sizes = vec![(320, 240), (800, 600), (1920, 1080)];
+    if r.quick {
+        if r.variants == "all" {
+            variants = vec![Variant::default(), Variant::new(Interpolation::Flat, Reflection::Lambert)];
+        }
+        sizes = vec![(160, 120)];
+        (frames, warmup) = (3, 1);
+        capture_sizes = vec![(160, 120)];
+    }
+    use crate::studies::bench::Section;
+    if r.sections.is_empty() {
+        anyhow::bail!("--only names no section; valid: draw, creation, capture");
+    }
+    if !r.sections.contains(&Section::Capture) {
+        capture_sizes.clear();
+    }
+    let draw = r.sections.contains(&Section::Draw);
+    let scene = Scene::open(r.scene)?;
+    super::tessellation::check(&scene, &tessellations)?;
+    Ok(BenchOptions {
+        scene,
+        variants,
+        builds: r.builds,
+        tessellations,
+        sizes,
+        frames,
+        warmup,
+        creation: r.sections.contains(&Section::Creation),
+        draw,
+        capture_sizes,
+        target: r.target,
+    })
+}

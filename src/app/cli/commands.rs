@@ -1,0 +1,287 @@
+//! What each command does with its arguments: the shared steps (the harness with the device and validation
+//! policy, the model's scene, the outputs a run may not write onto) and each command's call into the library and
+//! its printed summary.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use super::args::{
+    AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, OnOff, ReferenceArgs, RenderArgs,
+};
+use super::render::RenderOptions;
+use crate::model::shading::Variant;
+use crate::studies::harness::{Harness, Timing, fail_on_validation_messages};
+
+/// Runs the command `cli` names and says how it ended: errors on stderr, the exit status returned.
+pub fn run(cli: Cli) -> ExitCode {
+    let validation = cli.validation.map(|v| matches!(v, OnOff::On));
+    let harness = |timing| Harness::new(cli.device.clone(), validation, timing);
+    // From here on no file this run reads can be replaced by what it writes.
+    crate::util::protect_inputs();
+    let scene = match &cli.command {
+        None => Some(cli.render.view.scene.as_str()),
+        Some(Command::Render(a)) => Some(a.view.scene.as_str()),
+        Some(Command::Demo(a)) => Some(a.view.scene.as_str()),
+        Some(Command::Bench(a)) => Some(a.scene.as_str()),
+        Some(Command::Reference(a)) => Some(a.scene.as_str()),
+        Some(Command::Chart(a)) => Some(a.scene.as_str()),
+        Some(Command::Auto(a)) => Some(a.scene.as_str()),
+        Some(Command::Compare(a)) => a.scene.as_deref(),
+        _ => None,
+    };
+    let saved_scene = match super::saved_scene::scene_for_model(scene, cli.save_scene.as_deref(), &named_outputs(&cli))
+    {
+        Ok(saved) => saved,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            return ExitCode::from(1);
+        }
+    };
+    let result = match cli.command {
+        Some(Command::Devices) => super::devices().map(|text| print!("{text}")),
+        Some(Command::Demo(args)) => demo(&harness(Timing::Untimed), args),
+        Some(Command::Bench(args)) => bench(&harness(Timing::Timed), args),
+        Some(Command::ExportMesh { shape, tessellation, out }) => {
+            super::render::export_mesh(shape, tessellation, &out).map(|line| println!("{line}"))
+        }
+        Some(Command::Render(args)) => render(&harness(Timing::Untimed), args),
+        Some(Command::Reference(args)) => reference(args),
+        Some(Command::Compare(args)) => compare(args),
+        Some(Command::Chart(args)) => chart(&harness(Timing::Timed), args),
+        Some(Command::Auto(args)) => auto(&harness(Timing::Timed), args),
+        Some(Command::Gallery { out }) => super::stability::gallery(&harness(Timing::Untimed), &out).map(|written| {
+            println!("wrote {} files in {}", written.len(), out.display());
+        }),
+        Some(Command::Stability(args)) => super::stability::stability(&harness(Timing::Untimed), &args.out, args.quick)
+            .map(|(findings, written)| {
+                findings.iter().for_each(|f| println!("- {}", f.replace("**", "")));
+                println!("\nwrote {} files in {}", written.len(), args.out.display());
+            }),
+        None => render(&harness(Timing::Untimed), cli.render),
+    };
+    // The model's scene is written only once the command has done its work.
+    let result = result.and_then(|()| saved_scene.as_ref().map_or(Ok(()), super::saved_scene::save_scene));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(if super::is_no_device(&e) { super::EXIT_NO_DEVICE as u8 } else { 1 })
+        }
+    }
+}
+
+/// The files and folders the command names as its outputs (`--out`, `--map`, `--screenshot`; auto's report beside
+/// its plan): `--save-scene` may be none of them.
+fn named_outputs(cli: &Cli) -> Vec<PathBuf> {
+    let mut outputs: Vec<PathBuf> = match &cli.command {
+        None => cli.render.out.iter().cloned().collect(),
+        Some(Command::Render(a)) => a.out.iter().cloned().collect(),
+        Some(Command::Reference(a)) => a.out.iter().cloned().collect(),
+        Some(Command::Compare(a)) => a.map.iter().cloned().collect(),
+        Some(Command::Auto(a)) => a.out.iter().flat_map(|o| [o.clone(), o.with_extension("md")]).collect(),
+        Some(Command::Demo(a)) => a.screenshot.iter().cloned().collect(),
+        Some(Command::Bench(a)) => vec![a.out.clone()],
+        Some(Command::Chart(a)) => vec![a.out.clone()],
+        Some(Command::Stability(a)) => vec![a.out.clone()],
+        Some(Command::Gallery { out }) | Some(Command::ExportMesh { out, .. }) => vec![out.clone()],
+        Some(Command::Devices) => Vec::new(),
+    };
+    outputs.retain(|o| !o.as_os_str().is_empty());
+    outputs
+}
+
+fn render(harness: &Harness, args: RenderArgs) -> anyhow::Result<()> {
+    let options = RenderOptions {
+        scene: args.view.scene,
+        interpolation: args.view.interp,
+        reflection: args.view.reflect,
+        terms: args.terms,
+        space: args.view.interp_space,
+        size: args.size,
+        msaa: args.msaa,
+        out: args.out,
+        dither: args.dither,
+    };
+    let path = super::render::render(harness, &options)?;
+    println!("{}", path.display());
+    Ok(())
+}
+
+fn reference(args: ReferenceArgs) -> anyhow::Result<()> {
+    let (path, took) = super::accuracy::reference(&super::accuracy::ReferenceOptions {
+        scene: args.scene,
+        reflection: args.reflect,
+        terms: args.terms,
+        size: args.size,
+        samples: args.samples,
+        out: args.out,
+    })?;
+    println!("{}", path.display());
+    eprintln!("ray cast in {:.3} s", took.as_secs_f64());
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> anyhow::Result<()> {
+    let outcome = super::accuracy::compare(&super::accuracy::CompareOptions {
+        reference: args.reference,
+        test: args.test,
+        map: args.map,
+        scene: args.scene,
+        objects: args.objects,
+        max_flip: args.max_flip,
+        max_rmse: args.max_rmse,
+        measure: args.measure,
+        json: args.json,
+    })?;
+    for warning in &outcome.warnings {
+        eprintln!("warning: {warning}");
+    }
+    print!("{}", outcome.text);
+    match outcome.exceeded {
+        Some(bound) => anyhow::bail!(bound),
+        None => Ok(()),
+    }
+}
+
+fn chart(harness: &Harness, args: ChartArgs) -> anyhow::Result<()> {
+    let options = super::accuracy::chart_options(super::accuracy::ChartRequest {
+        scene: &args.scene,
+        tessellations: &args.tess,
+        size: args.size,
+        samples: args.samples,
+        msaa: args.msaa,
+        frames: args.frames,
+        metric: args.metric,
+        measure: args.measure,
+        quick: args.quick,
+    })?;
+    harness.run_into(&args.out, |h| {
+        let report = crate::studies::chart::run(h, &options)?;
+        print!("{}", report.summary());
+        let written = report.write(&args.out)?;
+        println!("\nwrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+        Ok(())
+    })
+}
+
+fn auto(harness: &Harness, args: AutoArgs) -> anyhow::Result<()> {
+    let (plan, written) = super::accuracy::auto(
+        harness,
+        super::accuracy::AutoRequest {
+            scene: &args.scene,
+            tolerance: args.tolerance,
+            metric: args.metric,
+            measure: args.measure,
+            weight: args.weight,
+            reflection: args.reflect,
+            size: args.size,
+            samples: args.samples,
+            msaa: args.msaa,
+            frames: args.frames,
+            out: args.out,
+        },
+    )?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&plan)?);
+        plan.warnings.iter().for_each(|w| eprintln!("warning: {w}"));
+    } else {
+        print!("{}", plan.table());
+    }
+    if let Some(path) = written {
+        eprintln!("wrote {} and {}", path.display(), path.with_extension("md").display());
+    }
+    Ok(())
+}
+
+fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
+    if args.help_keys {
+        println!("{}", crate::app::demo::controls::HELP);
+        return Ok(());
+    }
+    let options = super::demo::demo_options(
+        harness,
+        super::demo::DemoRequest {
+            scene: &args.view.scene,
+            variant: Variant::new(args.view.interp, args.view.reflect),
+            space: args.view.interp_space,
+            compare: args.compare,
+            present_mode: args.present_mode,
+            size: args.size,
+            frames: args.frames,
+            screenshot: args.screenshot,
+            msaa: args.msaa,
+            script: args.script.as_deref(),
+            labels: matches!(args.labels, OnOff::On),
+            panel: args.panel,
+            dither: args.dither,
+        },
+    )?;
+    let report = crate::app::demo::run(options)?;
+    let s = report.stats;
+    println!(
+        "rendered {} frames ({} swapchain rebuilds, {} idle ticks while minimised), {} pipelines built up front, \
+         {} on demand, {} validation messages",
+        s.frames,
+        s.rebuilds,
+        report.idle_ticks,
+        s.pipelines_up_front,
+        s.pipelines_on_demand,
+        report.validation_messages
+    );
+    if s.timed_frames > 0 {
+        println!(
+            "views: {:.3} ms GPU a frame on average over {} timed frames",
+            s.gpu_ms_sum / s.timed_frames as f64,
+            s.timed_frames
+        );
+    }
+    if s.ui_frames > 0 {
+        println!(
+            "UI overlay: {:.3} ms GPU a frame on average over {} timed frames (apart from the views' times)",
+            s.ui_ms_sum / s.ui_frames as f64,
+            s.ui_frames
+        );
+    }
+    if !report.label_boxes.is_empty() {
+        let boxes: Vec<String> =
+            report.label_boxes.iter().map(|b| format!("{},{} {}x{}", b[0], b[1], b[2], b[3])).collect();
+        println!("view labels at {}", boxes.join("; "));
+    }
+    if let Some(b) = report.panel_box {
+        println!("lab panel at {},{} {}x{}", b[0], b[1], b[2], b[3]);
+    }
+    if report.measurements > 0 {
+        println!(
+            "{} error measurements against the exact reference, {:.2} s each on average (on their own thread)",
+            report.measurements,
+            report.measuring_seconds / report.measurements as f64
+        );
+    }
+    fail_on_validation_messages(report.validation_messages)
+}
+
+fn bench(harness: &Harness, args: BenchArgs) -> anyhow::Result<()> {
+    let options = super::bench::bench_options(super::bench::BenchRequest {
+        scene: &args.scene,
+        variants: &args.variants,
+        builds: args.builds,
+        tessellations: &args.tess,
+        sizes: args.size,
+        frames: args.frames,
+        warmup: args.warmup,
+        quick: args.quick,
+        sections: args.only,
+        target: args.target,
+    })?;
+    let baseline = args.compare.as_deref().map(crate::studies::bench::read).transpose()?;
+    harness.run_into(&args.out, |h| {
+        let report = crate::studies::bench::run(h, &options)?;
+        print!("{}", report.tables());
+        if let Some(baseline) = baseline {
+            print!("\n{}", report.compare(&baseline));
+        }
+        let [json, csv, markdown] = crate::studies::bench::write(&report, &args.out)?;
+        println!("\nwrote {}, {} and {}", json.display(), csv.display(), markdown.display());
+        Ok(())
+    })
+}

@@ -1,0 +1,81 @@
+//! `shadelab demo`'s choices checked and its files read before the window opens.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+
+use crate::app::demo::DemoOptions;
+use crate::gpu::vk::PresentMode;
+use crate::model::scene::Scene;
+use crate::model::shading::{InterpSpace, Variant};
+use crate::studies::harness::Harness;
+use crate::util::check_writable;
+
+/// The demo's command-line choices, before files are read.
+pub struct DemoRequest<'a> {
+    /// Scene name or file.
+    pub scene: &'a str,
+    /// First view's variant.
+    pub variant: Variant,
+    /// Where the views interpolate at the start.
+    pub space: InterpSpace,
+    /// Split views.
+    pub compare: Vec<Variant>,
+    /// Presentation mode.
+    pub present_mode: PresentMode,
+    /// Window size.
+    pub size: (u32, u32),
+    /// Frames before exit.
+    pub frames: Option<u64>,
+    /// Last-frame screenshot.
+    pub screenshot: Option<PathBuf>,
+    /// Samples per pixel (`None`: the scene's `msaa`).
+    pub msaa: Option<crate::model::Samples>,
+    /// Script file.
+    pub script: Option<&'a std::path::Path>,
+    /// Per-view labels at the start.
+    pub labels: bool,
+    /// Lab panel at the start.
+    pub panel: bool,
+    /// Ordered dithering of the window's codes.
+    pub dither: bool,
+}
+
+/// Reads the scene and script and checks the choices, so the window opens only for a valid request.
+pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
+    if r.compare.len() == 1 || r.compare.len() > 4 {
+        anyhow::bail!("--compare takes 2 to 4 variants, got {}", r.compare.len());
+    }
+    if let Some(path) = &r.screenshot {
+        check_writable(path)?;
+    }
+    let script = match r.script {
+        Some(path) => {
+            let text = crate::util::read_text_limited(path, crate::util::limits::SCRIPT, "demo script")
+                .with_context(|| format!("cannot read script {}", path.display()))?;
+            crate::app::demo::script::parse(path, &text).map_err(anyhow::Error::msg)?
+        }
+        None => Vec::new(),
+    };
+    let source = Scene::source(r.scene)?;
+    let scene = crate::model::scene::parse_scene(&source.1, &source.0)?;
+    Ok(DemoOptions {
+        msaa: r.msaa.unwrap_or(scene.msaa),
+        scene,
+        source,
+        variant: r.variant,
+        space: r.space,
+        compare: r.compare,
+        present_mode: r.present_mode,
+        size: [r.size.0, r.size.1],
+        frames: r.frames,
+        screenshot: r.screenshot,
+        script,
+        validation: harness.validation(),
+        device: harness.device().clone(),
+        pipeline_cache: super::default_pipeline_cache(),
+        labels: r.labels,
+        panel: r.panel,
+        dither: r.dither,
+    })
+}

@@ -1,0 +1,86 @@
+//! `shadelab render` and `shadelab export-mesh`: one image of a scene, and a procedural shape as an OBJ file.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+
+use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
+use crate::model::image::ImageKind;
+use crate::model::scene::{Scene, Shape, obj_export};
+use crate::model::shading::{Build, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
+use crate::studies::harness::Harness;
+use crate::util::check_writable;
+
+/// Options of `shadelab render`.
+#[derive(Debug, Clone)]
+pub struct RenderOptions {
+    /// A built-in scene name.
+    pub scene: String,
+    /// Interpolation.
+    pub interpolation: Interpolation,
+    /// Reflection model.
+    pub reflection: Reflection,
+    /// Term mask.
+    pub terms: Terms,
+    /// Where varyings are interpolated linearly.
+    pub space: InterpSpace,
+    /// Width and height.
+    pub size: (u32, u32),
+    /// Samples per pixel; `None` takes the scene's `msaa` (1 unless it names one).
+    pub msaa: Option<crate::model::Samples>,
+    /// Output `.png` (8-bit sRGB) or `.exr` (linear float); `None` derives `<scene>-<interp>-<reflect>.png`.
+    pub out: Option<PathBuf>,
+    /// Ordered dithering of the 8-bit output instead of exact rounding (PNG only).
+    pub dither: bool,
+}
+
+/// Renders a scene to a PNG or OpenEXR file and returns the path written.
+pub fn render(harness: &Harness, options: &RenderOptions) -> anyhow::Result<PathBuf> {
+    let scene = Scene::open(&options.scene)?;
+    let variant = Variant::new(options.interpolation, options.reflection);
+    let out = options.out.clone().unwrap_or_else(|| {
+        let stem = crate::util::file_stem(&scene.name);
+        PathBuf::from(format!("{stem}-{}-{}.png", options.interpolation, options.reflection))
+    });
+    check_writable(&out)?;
+    let kind = ImageKind::of(&out)?;
+    if options.dither && kind != ImageKind::Png {
+        anyhow::bail!("--dither applies to 8-bit output: give --out a .png name, or drop --dither for an EXR");
+    }
+    let samples = options.msaa.unwrap_or(scene.msaa);
+    harness.run(|h| {
+        let ctx = h.context_with_cache(super::default_pipeline_cache())?;
+        let mut renderer = HeadlessRenderer::new(&ctx, scene)?;
+        let request = RenderRequest {
+            variant,
+            terms: options.terms,
+            output: Output::Shade,
+            width: options.size.0,
+            height: options.size.1,
+            build: Build::Spec,
+            samples,
+            space: options.space,
+        };
+        match kind {
+            ImageKind::Png if options.dither => renderer.render_float(&request)?.to_srgb8_dithered().write_png(&out)?,
+            ImageKind::Png => renderer.render_srgb8(&request)?.write_png(&out)?,
+            ImageKind::Exr => renderer.render_float(&request)?.write(&out)?,
+        }
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Writes a procedural shape as an OBJ file and returns a one-line summary.
+pub fn export_mesh(shape: Shape, tessellation: Option<u32>, out: &std::path::Path) -> anyhow::Result<String> {
+    if let Some(t) = tessellation.filter(|&t| t == 0 || t > crate::model::scene::MAX_TESSELLATION) {
+        anyhow::bail!("tessellation {t} must be 1 to {}", crate::model::scene::MAX_TESSELLATION);
+    }
+    check_writable(out)?;
+    let t = tessellation.unwrap_or(shape.default_tessellation());
+    shape.check_budget(t).map_err(anyhow::Error::msg)?;
+    let mesh = shape.mesh(Some(t));
+    let text = obj_export::to_obj(&mesh, shape.name(), &format!("shadelab {} tessellation {t}", shape.name()));
+    crate::util::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write {}", out.display()))?;
+    Ok(format!("{}: {} vertices, {} triangles", out.display(), mesh.vertices.len(), mesh.triangle_count()))
+}

@@ -1,0 +1,458 @@
+//! The side panel: views (interpolation, reflection, terms, what each shows), the selected object's material and
+//! tessellation, the lights and S_amb, the camera, a plot of the last seconds of GPU time per view, and save.
+//! Widgets edit copies of the values; a change becomes an [`Edit`] by name, applied by the demo.
+
+use egui::{Color32, Pos2, Rect, Sense, Stroke, Ui, Vec2};
+use glam::Vec3;
+
+use super::{Edit, HISTORY_SECONDS, LabInput, LabState};
+use crate::app::demo::controls::{Action, Shows};
+use crate::model::scene::{LightKind, MAX_LIGHTS, MAX_TESSELLATION};
+use crate::model::shading::{Interpolation, MAX_COLOUR, Reflection, Terms};
+
+/// Colours of the views' lines in the plot.
+const VIEW_COLOURS: [Color32; 4] = [
+    Color32::from_rgb(240, 200, 80),
+    Color32::from_rgb(100, 180, 255),
+    Color32::from_rgb(120, 220, 120),
+    Color32::from_rgb(240, 110, 160),
+];
+
+fn set(edits: &mut Vec<Edit>, path: impl Into<String>, values: Vec<String>) {
+    edits.push(Edit::Set(path.into(), values));
+}
+
+fn numbers(v: Vec3) -> Vec<String> {
+    v.to_array().iter().map(|x| x.to_string()).collect()
+}
+
+/// Three drag values; the new vector when one changed.
+fn vec3_edit(ui: &mut Ui, label: &str, v: Vec3, speed: f32) -> Option<Vec3> {
+    let mut a = v.to_array();
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(label);
+        for x in &mut a {
+            changed |= ui.add(egui::DragValue::new(x).speed(speed).max_decimals(3)).changed();
+        }
+    });
+    changed.then(|| Vec3::from(a))
+}
+
+/// A colour: a picker for colours within [0, 1] and drag values for any (up to the largest a scene may give).
+fn colour_edit(ui: &mut Ui, label: &str, c: Vec3) -> Option<Vec3> {
+    let mut a = c.to_array();
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(label);
+        if c.max_element() <= 1.0 {
+            changed |= ui.color_edit_button_rgb(&mut a).changed();
+        }
+        for x in &mut a {
+            changed |= ui.add(egui::DragValue::new(x).speed(0.005).range(0.0..=MAX_COLOUR).max_decimals(3)).changed();
+        }
+    });
+    changed.then(|| Vec3::from(a))
+}
+
+fn combo<T: Copy + PartialEq + std::fmt::Display>(ui: &mut Ui, id: (&str, usize), all: &[T], now: T) -> Option<T> {
+    let mut chosen = now;
+    egui::ComboBox::from_id_salt(id).selected_text(now.to_string()).show_ui(ui, |ui| {
+        for &v in all {
+            ui.selectable_value(&mut chosen, v, v.to_string());
+        }
+    });
+    (chosen != now).then_some(chosen)
+}
+
+/// Shows the panel on the right; returns its rectangle.
+pub fn show(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec<Edit>) -> Rect {
+    egui::Panel::right("lab panel")
+        .resizable(true)
+        .default_size(330.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.heading("shadelab lab");
+                ui.label("F1 hides this panel; the keys keep working (H lists them).");
+                views(ui, input, edits);
+                object(ui, lab, input, edits);
+                lights(ui, input, edits);
+                camera(ui, input, edits);
+                timing(ui, lab, input);
+                egui::CollapsingHeader::new("Keys and mouse").default_open(false).show(ui, |ui| {
+                    ui.label(egui::RichText::new(crate::app::demo::controls::HELP).monospace().size(11.0));
+                });
+                ui.separator();
+                ui.horizontal(|ui| {
+                    if ui.button("save scene (W)").clicked() {
+                        edits.push(Edit::Act(Action::SaveScene));
+                    }
+                    if ui.button("screenshot (P)").clicked() {
+                        edits.push(Edit::Act(Action::Screenshot));
+                    }
+                });
+                if !input.status.is_empty() {
+                    ui.label(input.status);
+                }
+            });
+        })
+        .response
+        .rect
+}
+
+fn views(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
+    egui::CollapsingHeader::new("Views").default_open(true).show(ui, |ui| {
+        let controls = input.controls;
+        ui.horizontal(|ui| {
+            ui.label("views");
+            let count = controls.layout.count();
+            for n in 1..=4 {
+                if ui.selectable_label(count == n, n.to_string()).clicked() && count != n {
+                    set(edits, "views", vec![n.to_string()]);
+                }
+            }
+            let mut screen = controls.space == crate::model::shading::InterpSpace::Screen;
+            if ui.checkbox(&mut screen, "screen-space (N)").changed() {
+                set(edits, "space", vec![if screen { "screen" } else { "perspective" }.into()]);
+            }
+        });
+        let count = controls.visible().len();
+        for (i, view) in controls.visible().iter().enumerate() {
+            ui.horizontal(|ui| {
+                ui.label(format!("{i}"));
+                if let Some(v) = combo(ui, ("interp", i), Interpolation::ALL, view.variant.interpolation) {
+                    set(edits, format!("view.{i}.interp"), vec![v.to_string()]);
+                }
+                if let Some(v) = combo(ui, ("reflect", i), Reflection::ALL, view.variant.reflection) {
+                    set(edits, format!("view.{i}.reflect"), vec![v.to_string()]);
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.add_space(14.0);
+                let mut terms = view.terms;
+                for (name, t) in [("amb", Terms::AMBIENT), ("diff", Terms::DIFFUSE), ("spec", Terms::SPECULAR)] {
+                    let mut on = terms.contains(t);
+                    if ui.checkbox(&mut on, name).changed() {
+                        terms = Terms::from_bits(terms.bits() ^ t.bits());
+                    }
+                }
+                if terms != view.terms {
+                    set(edits, format!("view.{i}.terms"), vec![terms.to_string()]);
+                }
+                let text = |s: Shows| match s {
+                    Shows::Image => "render".to_string(),
+                    Shows::ErrorOf(j) => format!("error of {j}"),
+                };
+                let mut shows = view.shows;
+                egui::ComboBox::from_id_salt(("shows", i)).selected_text(text(shows)).show_ui(ui, |ui| {
+                    ui.selectable_value(&mut shows, Shows::Image, text(Shows::Image));
+                    for j in 0..count {
+                        ui.selectable_value(&mut shows, Shows::ErrorOf(j), text(Shows::ErrorOf(j)));
+                    }
+                });
+                if shows != view.shows {
+                    let values = match shows {
+                        Shows::Image => vec!["image".into()],
+                        Shows::ErrorOf(j) => vec!["error".into(), j.to_string()],
+                    };
+                    set(edits, format!("view.{i}.shows"), values);
+                }
+            });
+        }
+    });
+}
+
+fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
+    let objects = &input.scene.objects;
+    if objects.is_empty() {
+        return;
+    }
+    lab.selected = lab.selected.min(objects.len() - 1);
+    egui::CollapsingHeader::new("Material (click an object to select it)").default_open(true).show(ui, |ui| {
+        egui::ComboBox::from_id_salt("object").selected_text(&objects[lab.selected].name).show_ui(ui, |ui| {
+            for (i, o) in objects.iter().enumerate() {
+                ui.selectable_value(&mut lab.selected, i, &o.name);
+            }
+        });
+        let o = &objects[lab.selected];
+        // By index: names need not be unique or free of dots.
+        let path = |field: &str| format!("object.{}.{field}", lab.selected);
+        let m = &o.material;
+        for (field, label, c) in
+            [("ambient", "m_amb", m.ambient), ("diffuse", "m_diff", m.diffuse), ("specular", "m_spec", m.specular)]
+        {
+            if let Some(c) = colour_edit(ui, label, c) {
+                set(edits, path(&format!("material.{field}")), numbers(c));
+            }
+        }
+        let mut slider =
+            |ui: &mut Ui, field: &str, label: &str, value: f32, range: std::ops::RangeInclusive<f32>, log: bool| {
+                let mut v = value;
+                if ui.add(egui::Slider::new(&mut v, range).logarithmic(log).text(label)).changed() {
+                    set(edits, path(&format!("material.{field}")), vec![v.to_string()]);
+                }
+            };
+        slider(ui, "shininess", "m_shi", m.shininess, 0.0..=1.0e4, true);
+        slider(ui, "roughness", "roughness", m.roughness, 0.0..=1.0, false);
+        slider(ui, "ior", "ior", m.ior, 1.0..=10.0, false);
+        slider(ui, "isotropy", "isotropy", m.isotropy, 0.0..=1.0, false);
+        let mut normalized = m.normalized;
+        if ui.checkbox(&mut normalized, "normalized (energy-conserving Phong / Blinn)").changed() {
+            set(edits, path("material.normalized"), vec![normalized.to_string()]);
+        }
+        if let Some((shape, t)) = o.shape {
+            ui.horizontal(|ui| {
+                ui.label(format!("{} tessellation {t}", shape.name()));
+                let most = shape.largest_tessellation_within(input.mesh_budget).min(MAX_TESSELLATION);
+                for (text, wanted) in [("½", t / 2), ("×2", t.saturating_mul(2))] {
+                    let wanted = wanted.clamp(1, most);
+                    if ui.add_enabled(wanted != t, egui::Button::new(text)).clicked() {
+                        set(edits, path("tessellation"), vec![wanted.to_string()]);
+                    }
+                }
+                ui.label(format!("(1 to {most})"));
+            });
+        } else {
+            ui.label("a mesh from a file: its tessellation is its own");
+        }
+        if let Some(i) = o.variant.interpolation {
+            ui.label(format!("this object always uses {i} interpolation"));
+        }
+        if let Some(r) = o.variant.reflection {
+            ui.label(format!("this object always uses the {r} model"));
+        }
+    });
+}
+
+fn lights(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
+    let scene = input.scene;
+    egui::CollapsingHeader::new(format!("Lights ({} of at most {MAX_LIGHTS})", scene.lights.len()))
+        .default_open(true)
+        .show(ui, |ui| {
+            if let Some(c) = colour_edit(ui, "S_amb", scene.ambient) {
+                set(edits, "ambient", numbers(c));
+            }
+            for (k, light) in scene.lights.iter().enumerate() {
+                ui.separator();
+                ui.horizontal(|ui| {
+                    ui.label(format!("light {k}"));
+                    let point = matches!(light.kind, LightKind::Point { .. });
+                    let mut chosen = point;
+                    ui.selectable_value(&mut chosen, true, "point");
+                    ui.selectable_value(&mut chosen, false, "directional");
+                    if chosen != point {
+                        set(
+                            edits,
+                            format!("light.{k}.kind"),
+                            vec![if chosen { "point" } else { "directional" }.into()],
+                        );
+                    }
+                    if ui.button("remove").clicked() {
+                        set(edits, "lights.remove", vec![k.to_string()]);
+                    }
+                });
+                let (field, label, v) = match light.kind {
+                    LightKind::Point { position } => ("position", "position", position),
+                    LightKind::Directional { direction } => ("direction", "direction", direction),
+                };
+                if let Some(v) = vec3_edit(ui, label, v, 0.05) {
+                    set(edits, format!("light.{k}.{field}"), numbers(v));
+                }
+                if let Some(c) = colour_edit(ui, "S_diff", light.diffuse) {
+                    set(edits, format!("light.{k}.diffuse"), numbers(c));
+                }
+                if let Some(c) = colour_edit(ui, "S_spec", light.specular) {
+                    set(edits, format!("light.{k}.specular"), numbers(c));
+                }
+            }
+            let room = scene.lights.len() < MAX_LIGHTS;
+            if ui.add_enabled(room, egui::Button::new("add a point light at the eye")).clicked() {
+                let mut values = vec!["point".to_string()];
+                values.extend(numbers(scene.camera.position));
+                set(edits, "lights.add", values);
+            }
+        });
+}
+
+fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
+    egui::CollapsingHeader::new("Camera and background").default_open(false).show(ui, |ui| {
+        let c = &input.scene.camera;
+        // Drag speeds in proportion to the scene's size, so a model in millimetres moves as one in metres.
+        let scale = (c.target - c.position).length().max(1e-6) * 0.01;
+        for (field, label, v) in [("position", "eye", c.position), ("target", "target", c.target)] {
+            if let Some(v) = vec3_edit(ui, label, v, scale) {
+                set(edits, format!("camera.{field}"), numbers(v));
+            }
+        }
+        let mut fov = c.fov_y_degrees;
+        if ui.add(egui::Slider::new(&mut fov, 1.0..=170.0).text("vertical fov°")).changed() {
+            set(edits, "camera.fov", vec![fov.to_string()]);
+        }
+        ui.horizontal(|ui| {
+            let (mut near, mut far) = (c.near, c.far);
+            ui.label("near");
+            let speed = near.max(1e-6) * 0.01;
+            if ui.add(egui::DragValue::new(&mut near).speed(speed).range(1e-6..=far * 0.999)).changed() {
+                set(edits, "camera.near", vec![near.to_string()]);
+            }
+            ui.label("far");
+            let (speed, least) = (far * 0.01, near * 1.001);
+            if ui.add(egui::DragValue::new(&mut far).speed(speed).range(least..=f32::MAX)).changed() {
+                set(edits, "camera.far", vec![far.to_string()]);
+            }
+        });
+        if ui.button("reset the camera (C)").clicked() {
+            edits.push(Edit::Act(Action::ResetCamera));
+        }
+        if let Some(c) = colour_edit(ui, "background", input.scene.background) {
+            set(edits, "background", numbers(c));
+        }
+    });
+}
+
+fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
+    egui::CollapsingHeader::new("GPU time").default_open(true).show(ui, |ui| {
+        let s = input.stats;
+        let views = input.controls.visible().len();
+        if s.gpu_ms.is_none() {
+            ui.label("this device has no timestamps");
+            return;
+        }
+        let (rect, _) = ui.allocate_exact_size(Vec2::new(ui.available_width(), 90.0), Sense::hover());
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 2.0, Color32::from_gray(20));
+        let now = lab.start.elapsed().as_secs_f64();
+        let top = lab.history[..views].iter().flatten().map(|p| p.1).fold(0.0f64, f64::max).max(1e-3) * 1.15;
+        for (i, history) in lab.history[..views].iter().enumerate() {
+            let points: Vec<Pos2> = history
+                .iter()
+                .map(|&(t, ms)| {
+                    let x = rect.max.x - ((now - t) / HISTORY_SECONDS) as f32 * rect.width();
+                    Pos2::new(x, rect.max.y - (ms / top) as f32 * rect.height())
+                })
+                .collect();
+            painter.line(points, Stroke::new(1.5, VIEW_COLOURS[i]));
+        }
+        painter.text(
+            rect.min + Vec2::new(4.0, 2.0),
+            egui::Align2::LEFT_TOP,
+            format!("{top:.2} ms · last {HISTORY_SECONDS:.0} s"),
+            egui::FontId::monospace(11.0),
+            Color32::GRAY,
+        );
+        for (i, ms) in s.view_ms[..views].iter().enumerate() {
+            ui.colored_label(VIEW_COLOURS[i], format!("view {i}: {ms:.2} ms"));
+        }
+        let ui_ms = s.ui_ms.map_or("—".into(), |ms| format!("{ms:.2} ms"));
+        ui.label(format!("UI overlay: {ui_ms} (not in the views' times)"));
+        match &lab.measured {
+            Some((generation, seconds, _)) => ui.label(format!(
+                "FLIP measured in {seconds:.1} s{}",
+                if *generation == input.generation { "" } else { " — measuring the new state…" }
+            )),
+            None => ui.label("FLIP: measuring…"),
+        };
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable;
+
+    use super::*;
+    use crate::app::demo::controls::Controls;
+    use crate::app::demo::renderer::Stats;
+    use crate::model::scene::Scene;
+    use crate::model::shading::Variant;
+
+    /// Clicks the `nth` widget labelled `label` in the panel of `scene` (after opening the section `open_first`)
+    /// and returns the edits made.
+    fn click(scene: &Scene, label: &str, nth: usize, open_first: Option<&str>) -> Vec<Edit> {
+        let controls = Controls::new(Variant::default(), &[]);
+        let stats = Stats { gpu_ms: Some(1.0), ..Stats::default() };
+        let rects = [[0, 0, 800, 600]];
+        let input = LabInput {
+            scene,
+            controls: &controls,
+            rects: &rects,
+            stats: &stats,
+            samples: crate::model::Samples::default(),
+            mesh_budget: crate::model::scene::MAX_MESH_BYTES,
+            generation: 0,
+            status: "",
+        };
+        let mut harness = Harness::builder().with_size(egui::Vec2::new(900.0, 1400.0)).build_ui_state(
+            |ui, state: &mut (LabState, Vec<Edit>)| {
+                show(ui, &mut state.0, &input, &mut state.1);
+            },
+            (LabState::default(), Vec::new()),
+        );
+        harness.run();
+        if let Some(header) = open_first {
+            harness.get_by_label(header).click();
+            harness.run();
+        }
+        assert!(harness.state().1.is_empty(), "showing the panel edited: {:?}", harness.state().1);
+        harness.get_all_by_label(label).nth(nth).unwrap_or_else(|| panic!("no {label:?} #{nth}")).click();
+        harness.run();
+        harness.state().1.clone()
+    }
+
+    fn set(path: &str, values: &[&str]) -> Edit {
+        Edit::Set(path.into(), values.iter().map(|v| v.to_string()).collect())
+    }
+
+    #[test]
+    fn each_widget_makes_the_edit_by_name_a_script_would() {
+        let scene = Scene::default_scene();
+        let eye = scene.camera.position;
+        let cases: Vec<(&str, usize, Option<&str>, Vec<Edit>)> = vec![
+            ("2", 0, None, vec![set("views", &["2"])]),
+            ("spec", 0, None, vec![set("view.0.terms", &["ambient,diffuse"])]),
+            ("×2", 0, None, vec![set("object.0.tessellation", &["96"])]),
+            ("½", 0, None, vec![set("object.0.tessellation", &["24"])]),
+            (
+                "normalized (energy-conserving Phong / Blinn)",
+                0,
+                None,
+                vec![set("object.0.material.normalized", &["true"])],
+            ),
+            ("directional", 0, None, vec![set("light.0.kind", &["directional"])]),
+            ("point", 1, None, vec![set("light.1.kind", &["point"])]),
+            ("remove", 1, None, vec![set("lights.remove", &["1"])]),
+            (
+                "add a point light at the eye",
+                0,
+                None,
+                vec![set("lights.add", &["point", &eye.x.to_string(), &eye.y.to_string(), &eye.z.to_string()])],
+            ),
+            ("reset the camera (C)", 0, Some("Camera and background"), vec![Edit::Act(Action::ResetCamera)]),
+            ("save scene (W)", 0, None, vec![Edit::Act(Action::SaveScene)]),
+        ];
+        for (label, nth, open, expected) in cases {
+            let edits = click(&scene, label, nth, open);
+            assert_eq!(edits, expected, "clicking {label:?}");
+            // Every edit the panel makes is one the demo's setting names accept.
+            for edit in edits {
+                if let Edit::Set(path, values) = edit {
+                    let values: Vec<&str> = values.iter().map(String::as_str).collect();
+                    if Controls::is_view_setting(&path) {
+                        Controls::new(Variant::default(), &[]).set(&path, &values).unwrap();
+                    } else {
+                        crate::model::scene::edit::apply(&mut scene.clone(), &path, &values).unwrap();
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_full_scene_offers_no_light_to_add() {
+        let mut scene = Scene::default_scene();
+        while scene.lights.len() < MAX_LIGHTS {
+            scene.lights.push(scene.lights[0]);
+        }
+        assert_eq!(click(&scene, "add a point light at the eye", 0, None), []);
+    }
+}

@@ -1,0 +1,209 @@
+//! Each view's error against the exact reference, measured off the frame loop: the window hands over what its
+//! views drew (before the UI is drawn over them) with the scene as it was, a worker thread renders the exact
+//! reference for each view's reflection model and terms and compares with FLIP, and the window picks the result
+//! up when it is ready. The worker runs its ray casting on one thread of its own, so frames keep their cores.
+
+use std::sync::mpsc::{self, Receiver, Sender};
+
+use crate::model::image::{FloatImage, Rgba8Image};
+use crate::model::scene::Scene;
+use crate::model::shading::Variant;
+use crate::studies::truth::Difference;
+use crate::studies::truth::{ReferenceRenderer, ReferenceRequest};
+
+use super::controls::{Shows, View};
+
+/// What to measure: the frame's views as the window drew them.
+pub struct Job {
+    /// The demo's state generation the frame shows.
+    pub generation: u64,
+    /// The scene (camera included) the frame was drawn from.
+    pub scene: Scene,
+    /// Bumped whenever the scene's geometry (objects, meshes, transforms, textures) changes: while it stays, the
+    /// worker keeps the geometry it prepared for ray casting.
+    pub geometry: u64,
+    /// The visible views and their rectangles (x, y, width, height) in `frame`.
+    pub views: Vec<(View, [u32; 4])>,
+    /// The window's pixels before the UI overlay.
+    pub frame: Rgba8Image,
+    /// Reference samples per pixel side: 1 (pixel centres) without MSAA, 2 with it.
+    pub samples_per_side: u32,
+}
+
+/// One view's error.
+#[derive(Clone)]
+pub struct ViewError {
+    /// Mean FLIP over the view.
+    pub flip: f64,
+    /// The FLIP map (magma: black no error, yellow-white 1), the view's size.
+    pub map: Rgba8Image,
+}
+
+/// The errors of one frame's views (`None` for a view that showed an error map, not a render).
+pub struct Measured {
+    /// The generation measured.
+    pub generation: u64,
+    /// Per visible view.
+    pub views: Vec<Option<ViewError>>,
+    /// Seconds the measurement took.
+    pub seconds: f64,
+}
+
+/// The worker thread and its channels.
+pub struct Measurer {
+    jobs: Option<Sender<Job>>,
+    results: Receiver<Result<Measured, String>>,
+    busy: bool,
+}
+
+impl Measurer {
+    /// Starts the worker (a thread that sleeps until a job comes).
+    pub fn new() -> Self {
+        let (jobs, inbox) = mpsc::channel::<Job>();
+        let (outbox, results) = mpsc::channel();
+        let spawned = std::thread::Builder::new().name("shadelab-measure".into()).spawn(move || {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+            let mut prepared: Option<(u64, ReferenceRenderer)> = None;
+            while let Ok(job) = inbox.recv() {
+                let result = match &pool {
+                    Ok(pool) => pool.install(|| {
+                        let renderer = match prepared.take() {
+                            Some((geometry, mut r)) if geometry == job.geometry => {
+                                r.restage(&job.scene);
+                                r
+                            }
+                            _ => ReferenceRenderer::new(&job.scene),
+                        };
+                        let result = measure(&job, &renderer);
+                        prepared = Some((job.geometry, renderer));
+                        result
+                    }),
+                    Err(e) => Err(format!("cannot start the measuring thread pool: {e}")),
+                };
+                if outbox.send(result).is_err() {
+                    break;
+                }
+            }
+        });
+        if let Err(e) = &spawned {
+            log::warn!("cannot start the error measurement thread ({e}); views show no FLIP");
+        }
+        Self { jobs: spawned.ok().map(|_| jobs), results, busy: false }
+    }
+
+    /// Whether a job is being measured.
+    pub fn busy(&self) -> bool {
+        self.busy
+    }
+
+    /// Hands over a job (call only when not busy).
+    pub fn submit(&mut self, job: Job) {
+        if let Some(jobs) = &self.jobs {
+            self.busy = jobs.send(job).is_ok();
+        }
+    }
+
+    /// The finished job's result, if one finished.
+    pub fn poll(&mut self) -> Option<Result<Measured, String>> {
+        let result = self.results.try_recv().ok()?;
+        self.busy = false;
+        Some(result)
+    }
+}
+
+impl Default for Measurer {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Measures every view that shows its render; one reference per reflection model and term set.
+fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> {
+    let start = std::time::Instant::now();
+    let mut references: Vec<((Variant, crate::model::shading::Terms), FloatImage)> = Vec::new();
+    let mut views = Vec::new();
+    for &(view, rect) in &job.views {
+        if view.shows != Shows::Image || rect[0] + rect[2] > job.frame.width || rect[1] + rect[3] > job.frame.height {
+            views.push(None);
+            continue;
+        }
+        // The reference does not depend on the interpolation: key it by the model alone.
+        let key = (Variant::new(crate::model::shading::Interpolation::Phong, view.variant.reflection), view.terms);
+        if !references.iter().any(|(k, _)| *k == key) {
+            let request = ReferenceRequest {
+                reflection: view.variant.reflection,
+                terms: view.terms,
+                width: rect[2],
+                height: rect[3],
+                samples_per_side: job.samples_per_side,
+            };
+            references.push((key, renderer.render(&request).image));
+        }
+        let reference = &references.iter().find(|(k, _)| *k == key).expect("rendered above").1;
+        let test = FloatImage::from_srgb8(&job.frame.crop(rect));
+        let difference = Difference::new(reference, &test).map_err(|e| format!("{e:#}"))?;
+        views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png() }));
+    }
+    Ok(Measured { generation: job.generation, views, seconds: start.elapsed().as_secs_f64() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::shading::{Interpolation, Reflection, Terms};
+
+    #[test]
+    fn a_view_equal_to_its_reference_measures_zero_and_a_black_one_does_not() {
+        let scene = Scene::default_scene();
+        let request = ReferenceRequest {
+            reflection: Reflection::Phong,
+            terms: Terms::ALL,
+            width: 48,
+            height: 32,
+            samples_per_side: 1,
+        };
+        let exact = ReferenceRenderer::new(&scene).render(&request).image.to_srgb8();
+        // Two views side by side: the exact image, then black.
+        let mut frame = Rgba8Image { width: 96, height: 32, pixels: vec![0; 96 * 32 * 4] };
+        for y in 0..32 {
+            for x in 0..48 {
+                let i = 4 * (y * 96 + x) as usize;
+                frame.pixels[i..i + 4].copy_from_slice(&exact.get(x, y));
+            }
+        }
+        let view = View {
+            variant: Variant::new(Interpolation::Phong, Reflection::Phong),
+            terms: Terms::ALL,
+            shows: Shows::Image,
+        };
+        let job = Job {
+            generation: 7,
+            geometry: 0,
+            scene,
+            views: vec![
+                (view, [0, 0, 48, 32]),
+                (view, [48, 0, 48, 32]),
+                (View { shows: Shows::ErrorOf(0), ..view }, [0, 0, 48, 32]),
+            ],
+            frame,
+            samples_per_side: 1,
+        };
+        let mut measurer = Measurer::new();
+        measurer.submit(job);
+        assert!(measurer.busy());
+        let measured = loop {
+            if let Some(r) = measurer.poll() {
+                break r.unwrap();
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        };
+        assert!(!measurer.busy());
+        assert_eq!(measured.generation, 7);
+        let exact = measured.views[0].as_ref().unwrap();
+        let black = measured.views[1].as_ref().unwrap();
+        assert!(exact.flip < 0.01, "the reference against itself: {}", exact.flip);
+        assert!(black.flip > 0.1, "black against the reference: {}", black.flip);
+        assert_eq!((black.map.width, black.map.height), (48, 32));
+        assert!(measured.views[2].is_none(), "an error view is not measured");
+    }
+}

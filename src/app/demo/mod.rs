@@ -1,0 +1,119 @@
+//! `shadelab demo`: a winit window with a swapchain, live switching between the 15 prebuilt variants, split
+//! views comparing variants side by side, an orbit camera, a lab panel and per-view labels (egui), error views
+//! measured in the background, and a scripted mode for tests and screenshots.
+
+mod actions;
+mod app;
+pub mod controls;
+mod events;
+mod lab;
+pub mod measure;
+mod overlay;
+mod pick;
+mod renderer;
+pub mod script;
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use winit::event_loop::EventLoop;
+
+use crate::gpu::vk::{DeviceSelector, PresentMode};
+use crate::model::scene::Scene;
+use crate::model::shading::Variant;
+use app::App;
+pub use renderer::{Drawn, FRAMES_IN_FLIGHT, Stats, WindowRenderer};
+use script::Line;
+
+/// The most one mesh may take when the demo re-tessellates live (the mesh is rebuilt, its normals and vertex order
+/// made again, and uploaded while the window waits): 64 MiB. At the 1 GiB a mesh may take, a few key presses froze
+/// the window for tens of seconds and took gigabytes. Scene files and `render` may still ask for `MAX_MESH_BYTES`.
+pub const LIVE_MESH_BYTES: u64 = 64 << 20;
+
+/// How to run the demo.
+#[derive(Debug, Clone)]
+pub struct DemoOptions {
+    /// What to show.
+    pub scene: Scene,
+    /// The scene file's path and text (for saving the edited scene).
+    pub source: (PathBuf, String),
+    /// The first view's variant.
+    pub variant: Variant,
+    /// Where the views interpolate at the start (N switches).
+    pub space: crate::model::shading::InterpSpace,
+    /// Variants of split views (empty: one view).
+    pub compare: Vec<Variant>,
+    /// Presentation mode.
+    pub present_mode: PresentMode,
+    /// Window size in physical pixels.
+    pub size: [u32; 2],
+    /// Samples per pixel (MSAA).
+    pub msaa: crate::model::Samples,
+    /// Exit after this many frames.
+    pub frames: Option<u64>,
+    /// Save the last frame here (with `frames`) before exiting.
+    pub screenshot: Option<PathBuf>,
+    /// Scripted input.
+    pub script: Vec<Line>,
+    /// Validation layer.
+    pub validation: bool,
+    /// Device choice.
+    pub device: DeviceSelector,
+    /// Where the pipeline cache is loaded from and saved to.
+    pub pipeline_cache: Option<PathBuf>,
+    /// Start with the per-view labels shown (L switches).
+    pub labels: bool,
+    /// Start with the lab panel shown (F1 switches).
+    pub panel: bool,
+    /// Ordered dithering of the window's 8-bit codes instead of exact rounding.
+    pub dither: bool,
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone)]
+pub struct DemoReport {
+    /// Frame counters.
+    pub stats: Stats,
+    /// Validation errors and warnings seen (zero when the layer is off).
+    pub validation_messages: u32,
+    /// Event-loop wake-ups that drew nothing because the window had no area.
+    pub idle_ticks: u64,
+    /// Where the labels were in the last frame, physical pixels (x, y, width, height).
+    pub label_boxes: Vec<[u32; 4]>,
+    /// Where the lab panel was in the last frame, if shown.
+    pub panel_box: Option<[u32; 4]>,
+    /// Error measurements finished.
+    pub measurements: u64,
+    /// Seconds they took, summed (on the measuring thread, not the frames').
+    pub measuring_seconds: f64,
+}
+
+/// Opens the window and runs until it is closed, the frame count is reached or the script ends.
+pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {
+    // winit's message ends with its own source location; keep only its reason.
+    let event_loop = EventLoop::new().map_err(|e| {
+        let text = e.to_string();
+        let reason = text.rsplit_once(": ").map_or(text.as_str(), |(_, r)| r).trim_end_matches('.');
+        anyhow::anyhow!("cannot open a window: {reason} — set DISPLAY, or run under Xvfb: `xvfb-run shadelab demo`")
+    })?;
+    let mut app = App::new(options);
+    event_loop.run_app(&mut app).context("the window's event loop failed")?;
+    if let Some(e) = app.error.take() {
+        return Err(e);
+    }
+    let running = app.running.take();
+    let stats = running.as_ref().map(|r| r.renderer.stats).unwrap_or_default();
+    let counts = running.as_ref().and_then(|r| r.ctx.message_counts());
+    let label_boxes = running.as_ref().map(|r| r.lab.label_boxes.clone()).unwrap_or_default();
+    let panel_box = running.as_ref().and_then(|r| r.lab.panel_box);
+    drop(running);
+    Ok(DemoReport {
+        stats,
+        validation_messages: counts.map_or(0, |c| c.total()),
+        idle_ticks: app.idle_ticks,
+        label_boxes,
+        panel_box,
+        measurements: app.measurements,
+        measuring_seconds: app.measuring_seconds,
+    })
+}

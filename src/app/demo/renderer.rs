@@ -1,0 +1,520 @@
+//! Drawing into the window: two frames in flight, each with a fence, an acquire semaphore, a command buffer and a
+//! uniform slot; a render-finished semaphore per swapchain image (in [`Swapchain`]); the swapchain rebuilt on
+//! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time per view from timestamps read after the frame's fence (a mark
+//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart). The views draw
+//! into a float image, and the encode pass writes its exactly rounded sRGB codes into the swapchain image (the
+//! codes a PNG of the same render holds); the views are copied out after it, before the overlay, when the error
+//! measurement asks; screenshots are copied from the swapchain image itself, so they show what the window shows.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::gpu::capture::LINEAR_FORMAT;
+use crate::gpu::render::encode::EncodePass;
+use crate::gpu::render::scope::{self, Attachments};
+use crate::gpu::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
+use crate::gpu::vk::{
+    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Semaphore, Swapchain, TimestampPool,
+};
+use crate::model::Samples;
+use crate::model::image::Rgba8Image;
+use crate::model::scene::Scene;
+use crate::model::shading::{InterpSpace, Store, Terms, Variant};
+
+use super::controls::{Layout, Shows, View};
+use super::overlay::{Overlay, UiFrame};
+use super::pick::{PickAt, Picker};
+
+/// Frames the CPU may record ahead of the GPU.
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+/// Timestamp marks a frame: the start, after the clear, after each of up to four views, after the views' scope
+/// (resolve and copies), after the UI.
+const MARKS: u32 = 8;
+
+struct FrameSync {
+    /// The frame's command buffer and its fence (a slot never submitted is free).
+    commands: Commands,
+    /// The views' pixels copied out for measuring, with the generation they show; read after the fence.
+    capture: Option<(Buffer, u64, vk::Extent2D, vk::Format)>,
+}
+
+/// One frame to draw.
+pub struct FrameRequest<'a> {
+    /// The visible views.
+    pub views: &'a [View],
+    /// How they tile the window.
+    pub layout: Layout,
+    /// Where they interpolate.
+    pub space: InterpSpace,
+    /// Save the frame (UI included) here.
+    pub screenshot: Option<&'a Path>,
+    /// Copy the views (before the UI) for the error measurement, tagged with this generation.
+    pub capture: Option<u64>,
+    /// The UI to draw over the views.
+    pub ui: Option<&'a UiFrame>,
+}
+
+/// What one call to [`WindowRenderer::draw`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Drawn {
+    /// A frame was presented.
+    Frame,
+    /// The window has no area (minimised): nothing was drawn.
+    Minimised,
+    /// The swapchain was out of date and has been rebuilt; nothing was presented.
+    Rebuilt,
+}
+
+/// Counters the demo reports at exit.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Stats {
+    /// Frames presented.
+    pub frames: u64,
+    /// Swapchain rebuilds (the first creation not counted).
+    pub rebuilds: u32,
+    /// GPU time of the last timed frame's views (the UI excluded).
+    pub gpu_ms: Option<f64>,
+    /// GPU time of each view in the last timed frame.
+    pub view_ms: [f64; 4],
+    /// GPU time of the last timed frame's UI overlay.
+    pub ui_ms: Option<f64>,
+    /// Sum of the views' GPU times (UI excluded) over `timed_frames`.
+    pub gpu_ms_sum: f64,
+    /// Frames whose timestamps were read.
+    pub timed_frames: u64,
+    /// Sum of the UI overlay's GPU times over `ui_frames` timed frames that drew it.
+    pub ui_ms_sum: f64,
+    /// Timed frames that drew the UI.
+    pub ui_frames: u64,
+    /// Pipelines built when the swapchain format became known (all 15 variants).
+    pub pipelines_up_front: usize,
+    /// Pipelines built later, while frames were drawn (zero: switching never compiles).
+    pub pipelines_on_demand: usize,
+}
+
+/// The scene on the GPU and everything needed to present it.
+pub struct WindowRenderer {
+    frames: Vec<FrameSync>,
+    /// Per frame slot: signalled when its swapchain image is acquired (apart from `frames`, so that a submit can
+    /// borrow it while the slot's commands are recording).
+    acquired: Vec<Semaphore>,
+    current: usize,
+    timestamps: Option<TimestampPool>,
+    depth: Option<Image>,
+    /// The views' linear float image (RGBA32F), which the encode pass writes into the swapchain image; none
+    /// where the views draw into the swapchain image itself ([`Self::views_format`]).
+    linear: Option<Image>,
+    /// With MSAA: the multisampled float image drawn into and resolved into `linear`.
+    multisampled: Option<Image>,
+    encode: EncodePass,
+    /// Ordered dithering instead of exact rounding in the encode pass.
+    dither: bool,
+    samples: Samples,
+    swapchain: Option<Swapchain>,
+    wanted: vk::Extent2D,
+    stale: bool,
+    present_mode: PresentMode,
+    gpu: GpuScene,
+    pass: ForwardPass,
+    overlay: Option<Overlay>,
+    /// Made at the first click.
+    picker: Option<Picker>,
+    /// UI texture changes not yet uploaded (kept across frames that draw nothing).
+    ui_textures: egui::TexturesDelta,
+    /// Per slot: whether its last frame drew the UI (for the UI's time).
+    drew_ui: [bool; FRAMES_IN_FLIGHT],
+    /// The views' pixels of a finished frame and the generation they show.
+    captured: Option<(Rgba8Image, u64)>,
+    /// Frame counters.
+    pub stats: Stats,
+    ctx: Arc<Context>,
+}
+
+impl WindowRenderer {
+    /// Uploads `scene` and creates the frame resources; the swapchain is made on the first draw.
+    pub fn new(
+        ctx: &Arc<Context>,
+        scene: &Scene,
+        present_mode: PresentMode,
+        size: [u32; 2],
+        samples: Samples,
+    ) -> Result<Self> {
+        let pass = ForwardPass::new(ctx)?;
+        let gpu = GpuScene::new(ctx, pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
+        let mut renderer = Self {
+            frames: Vec::new(),
+            acquired: Vec::new(),
+            current: 0,
+            timestamps: TimestampPool::with_marks(ctx, FRAMES_IN_FLIGHT, MARKS)?,
+            depth: None,
+            linear: None,
+            multisampled: None,
+            encode: EncodePass::new(ctx)?,
+            dither: false,
+            samples,
+            swapchain: None,
+            wanted: vk::Extent2D { width: size[0], height: size[1] },
+            stale: true,
+            present_mode,
+            gpu,
+            pass,
+            overlay: None,
+            picker: None,
+            ui_textures: egui::TexturesDelta::default(),
+            drew_ui: [false; FRAMES_IN_FLIGHT],
+            captured: None,
+            stats: Stats::default(),
+            ctx: ctx.clone(),
+        };
+        for i in 0..FRAMES_IN_FLIGHT {
+            renderer.acquired.push(Semaphore::new(ctx, &format!("frame {i} image acquired"))?);
+            let commands = Commands::new(ctx, &format!("frame {i} commands"))?;
+            renderer.frames.push(FrameSync { commands, capture: None });
+        }
+        Ok(renderer)
+    }
+
+    /// Dithers the window's 8-bit codes (ordered, 8 × 8 Bayer) instead of rounding them exactly, from the next draw.
+    pub fn set_dither(&mut self, dither: bool) {
+        self.dither = dither;
+        self.stale = true;
+    }
+
+    /// Notes a new window size (physical pixels); the swapchain follows on the next draw.
+    pub fn resize(&mut self, size: [u32; 2]) {
+        self.wanted = vk::Extent2D { width: size[0], height: size[1] };
+        self.stale = true;
+    }
+
+    /// Re-uploads the scene (new meshes or materials); waits for the GPU first.
+    pub fn reupload(&mut self, scene: &Scene) -> Result<()> {
+        self.wait_idle();
+        self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
+        Ok(())
+    }
+
+    /// The object the window pixel `at` shows in its view (`None`: background): the view drawn again with the
+    /// position AOV into one pixel. Waits for the frames in flight.
+    pub fn pick(&mut self, scene: &Scene, at: &PickAt) -> Result<Option<usize>> {
+        self.wait_idle();
+        if self.picker.is_none() {
+            self.picker = Some(Picker::new(&self.ctx)?);
+        }
+        let picker = self.picker.as_mut().expect("made above");
+        picker.pick(&self.ctx, &mut self.pass, &mut self.gpu, scene, at)
+    }
+
+    /// Queues the UI's texture changes; the next drawn frame uploads them.
+    pub fn queue_ui_textures(&mut self, delta: egui::TexturesDelta) {
+        self.ui_textures.append(delta);
+    }
+
+    /// The views' pixels (before the UI) of the latest finished frame that was asked to capture them.
+    pub fn take_capture(&mut self) -> Option<(Rgba8Image, u64)> {
+        self.captured.take()
+    }
+
+    /// How a view of `variant` is drawn into a target of `format` ([`Self::views_format`]).
+    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace, format: vk::Format) -> DrawSettings {
+        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, format) }
+    }
+
+    /// What the views draw into for a swapchain of `swapchain_format`: at one sample, exactly rounded, into an
+    /// 8-bit swapchain image itself, the forward pass's last step writing each code (no float image, no encode
+    /// pass); multisampled (an average of codes is no code), dithered, or into another format, the float image
+    /// the encode pass writes into the swapchain image.
+    fn views_format(&self, swapchain_format: vk::Format) -> vk::Format {
+        let codes = Store::for_format(swapchain_format) != Store::Linear;
+        if codes && !self.samples.is_multisampled() && !self.dither { swapchain_format } else { LINEAR_FORMAT }
+    }
+
+    fn wait_idle(&self) {
+        // SAFETY: the device is valid; waiting has no other effect.
+        if let Err(e) = unsafe { self.ctx.device().device_wait_idle() } {
+            log::warn!("vkDeviceWaitIdle failed: {e}");
+        }
+    }
+
+    fn rebuild(&mut self, scene: &Scene) -> Result<()> {
+        self.wait_idle();
+        let old = self.swapchain.take();
+        let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
+        drop(old);
+        self.samples.check(&self.ctx, LINEAR_FORMAT).map_err(Error::Invalid)?;
+        self.depth = None;
+        self.linear = None;
+        self.multisampled = None;
+        self.depth = Some(Image::multisampled(
+            &self.ctx,
+            swapchain.extent,
+            DEPTH_FORMAT,
+            self.samples.vk(),
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+            "window depth",
+        )?);
+        let views_format = self.views_format(swapchain.format);
+        if views_format == LINEAR_FORMAT {
+            let linear = Image::new(
+                &self.ctx,
+                swapchain.extent,
+                LINEAR_FORMAT,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+                vk::ImageAspectFlags::COLOR,
+                "window views (linear)",
+            )?;
+            // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
+            unsafe { self.encode.set_source(linear.view()) };
+            self.linear = Some(linear);
+            self.encode.prepare(swapchain.format, self.dither)?;
+        }
+        if self.samples.is_multisampled() {
+            self.multisampled = Some(Image::multisampled(
+                &self.ctx,
+                swapchain.extent,
+                LINEAR_FORMAT,
+                self.samples.vk(),
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
+                vk::ImageAspectFlags::COLOR,
+                "window MSAA colour",
+            )?);
+        }
+        if self.stats.frames > 0 || self.swapchain.is_some() {
+            self.stats.rebuilds += 1;
+        }
+        let before = self.pass.pipeline_count();
+        self.pass.prepare_all(scene, views_format, self.samples)?;
+        self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
+        self.swapchain = Some(swapchain);
+        self.stale = false;
+        Ok(())
+    }
+
+    /// Reads what the slot's finished frame left: its timestamps and its captured views.
+    fn collect(&mut self, slot: usize) -> Result<()> {
+        // A no-op when draw() waited already; it makes the reads below sound whoever calls this.
+        self.frames[slot].commands.wait()?;
+        if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
+            self.stats.view_ms.copy_from_slice(&marks[1..5]);
+            let views: f64 = marks[..6].iter().sum();
+            self.stats.gpu_ms = Some(views);
+            self.stats.gpu_ms_sum += views;
+            self.stats.timed_frames += 1;
+            if self.drew_ui[slot] {
+                self.stats.ui_ms = Some(marks[6]);
+                self.stats.ui_ms_sum += marks[6];
+                self.stats.ui_frames += 1;
+            } else {
+                self.stats.ui_ms = None;
+            }
+        }
+        if let Some((buffer, generation, extent, format)) = self.frames[slot].capture.take() {
+            // SAFETY: the slot's commands were waited for at the top of this function.
+            self.captured = Some((unsafe { read_pixels(&buffer, extent, format) }?, generation));
+        }
+        Ok(())
+    }
+
+    /// Draws one frame of `scene`.
+    pub fn draw(&mut self, scene: &Scene, request: &FrameRequest<'_>) -> Result<Drawn> {
+        if self.wanted.width == 0 || self.wanted.height == 0 {
+            return Ok(Drawn::Minimised);
+        }
+        if self.stale || self.swapchain.is_none() {
+            self.rebuild(scene)?;
+        }
+        let slot = self.current;
+        let device = self.ctx.device().clone();
+        self.frames[slot].commands.wait()?;
+        self.collect(slot)?;
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        let (format, extent) = (swapchain.format, swapchain.extent);
+        if request.ui.is_some() || !self.ui_textures.is_empty() {
+            match self.overlay.as_ref().map(Overlay::format) {
+                None => self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?),
+                Some(now) if now != format => {
+                    // The pipeline may be in use by a frame in flight.
+                    self.wait_idle();
+                    self.overlay.as_mut().expect("matched above").set_format(format)?;
+                }
+                Some(_) => {}
+            }
+            self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)?;
+        }
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        let (index, suboptimal) = match swapchain.acquire(&self.acquired[slot])? {
+            Acquired::Image { index, suboptimal } => (index, suboptimal),
+            Acquired::OutOfDate => {
+                self.rebuild(scene)?;
+                return Ok(Drawn::Rebuilt);
+            }
+        };
+
+        let rects = request.layout.viewports(extent.width, extent.height);
+        let aspect = rects[0][2] as f32 / rects[0][3] as f32;
+        self.gpu.write_frame(slot, scene, aspect)?;
+        let before = self.pass.pipeline_count();
+        let draws: Vec<(DrawSettings, vk::Rect2D)> = request
+            .views
+            .iter()
+            .zip(&rects)
+            .map(|(view, rect)| {
+                let area = vk::Rect2D {
+                    offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
+                    extent: vk::Extent2D { width: rect[2], height: rect[3] },
+                };
+                (self.settings(view.variant, view.terms, request.space, self.views_format(format)), area)
+            })
+            .collect();
+        for (settings, _) in &draws {
+            self.pass.prepare(scene, settings)?;
+        }
+        self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        if request.screenshot.is_some() && !swapchain.copyable {
+            return Err(Error::Invalid("this surface's images cannot be copied, so no screenshot can be taken".into()));
+        }
+        let pixels_buffer = |name: &str| {
+            Buffer::new(
+                &self.ctx,
+                u64::from(extent.width) * u64::from(extent.height) * 4,
+                vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+                name,
+            )
+        };
+        let readback = request.screenshot.map(|_| pixels_buffer("screenshot readback")).transpose()?;
+        let capture = match request.capture {
+            Some(generation) if swapchain.copyable => Some((pixels_buffer("views for measuring")?, generation)),
+            _ => None,
+        };
+        let depth = self.depth.as_ref().expect("made with the swapchain");
+        // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
+        let attachments = Attachments {
+            color: swapchain.images()[index as usize],
+            color_view: swapchain.views()[index as usize],
+            depth: depth.raw(),
+            depth_view: depth.view(),
+            multisampled: None,
+            extent,
+            format: swapchain.format,
+        };
+        // What the views draw into: the float image (encoded after), or the swapchain image itself.
+        let views = match self.linear.as_ref() {
+            Some(linear) => Attachments {
+                color: linear.raw(),
+                color_view: linear.view(),
+                multisampled: self.multisampled.as_ref().map(|m| (m.raw(), m.view())),
+                format: LINEAR_FORMAT,
+                ..attachments
+            },
+            None => attachments,
+        };
+        let mut rec = self.frames[slot].commands.begin()?;
+        if let Some(t) = self.timestamps.as_mut() {
+            t.begin(&mut rec, slot);
+        }
+        let frame = crate::gpu::render::Frame {
+            pass: &self.pass,
+            scene,
+            gpu: &self.gpu,
+            slot,
+            attachments: &views,
+            clear: scene.background.extend(1.0).to_array(),
+            readback: readback.as_ref().map(|b| b.raw()),
+            final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
+        };
+        let scope = frame.begin(&device, &mut rec);
+        // The clear is timed apart, so the first view's time is comparable with the others'.
+        if let Some(t) = self.timestamps.as_mut() {
+            t.mark(scope.recording(), slot);
+        }
+        for (k, (settings, area)) in draws.iter().enumerate() {
+            // A view showing another's error map is painted by the UI; its own render is not drawn.
+            if request.views[k].shows == Shows::Image {
+                frame.view(&scope, settings, *area);
+            }
+            if let Some(t) = self.timestamps.as_mut() {
+                t.mark(scope.recording(), slot);
+            }
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            for _ in draws.len()..4 {
+                t.mark(scope.recording(), slot);
+            }
+        }
+        scope::end_rendering(&device, scope);
+        if let Some(linear) = self.linear.as_ref() {
+            self.encode.record(&mut rec, linear.raw(), &attachments, format, self.dither);
+        }
+        if let Some((buffer, _)) = &capture {
+            scope::copy_between(&device, &mut rec, &attachments, buffer.raw());
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.mark(&rec, slot);
+        }
+        if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
+            let scope = scope::begin_overlay(&device, &mut rec, &attachments);
+            overlay.record(scope.raw(), extent, ui)?;
+            scope::end_rendering(&device, scope);
+        }
+        self.drew_ui[slot] = request.ui.is_some();
+        if let Some(t) = self.timestamps.as_mut() {
+            t.end(&rec, slot);
+        }
+        scope::finish(
+            &device,
+            &mut rec,
+            &attachments,
+            readback.as_ref().map(|b| b.raw()),
+            vk::ImageLayout::PRESENT_SRC_KHR,
+        );
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        let finished = &swapchain.render_finished()[index as usize];
+        // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline
+        // builds, the screenshot buffer) leaves nothing pending, so the next draw() does not wait for ever.
+        let wait = [(&self.acquired[slot], vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
+        rec.end()?.submit_with(&wait, Some(finished))?;
+        self.frames[slot].capture = capture.map(|(buffer, generation)| (buffer, generation, extent, format));
+        let rebuild = swapchain.present(index)? || suboptimal;
+        self.stats.frames += 1;
+        self.current = (slot + 1) % FRAMES_IN_FLIGHT;
+        if let (Some(path), Some(buffer)) = (request.screenshot, readback) {
+            // Waiting makes the copy visible to the host.
+            self.frames[slot].commands.wait()?;
+            // SAFETY: waited for just above.
+            let image = unsafe { read_pixels(&buffer, extent, format) }?;
+            image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
+        }
+        if rebuild {
+            self.stale = true;
+        }
+        Ok(Drawn::Frame)
+    }
+}
+
+/// The RGBA8 image in a finished readback of a swapchain image.
+///
+/// # Safety
+/// The submission that copied into `buffer` was waited for.
+unsafe fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format) -> Result<Rgba8Image> {
+    // SAFETY: the caller waited for the copy.
+    let mut pixels = unsafe { buffer.mapped() }?.to_vec();
+    if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
+        pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    Ok(Rgba8Image { width: extent.width, height: extent.height, pixels })
+}
+
+impl Drop for WindowRenderer {
+    fn drop(&mut self) {
+        self.wait_idle();
+        // Changes never uploaded die with the window (egui asserts a delta is not dropped unhandled).
+        self.ui_textures.clear();
+        // The semaphores, command buffers and images go with the fields, the device idle.
+    }
+}

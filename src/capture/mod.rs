@@ -1,7 +1,0 @@
-//! Headless capture: offscreen targets and readback into the images of [`crate::image`].
-
-mod headless;
-mod target;
-
-pub use headless::{HeadlessRenderer, RenderRequest};
-pub use target::{LINEAR_FORMAT, Offscreen, SRGB8_FORMAT, TargetKind, srgb8_format};

@@ -1,0 +1,202 @@
+//! The encode pass: the forward pass's linear float image into an 8-bit target as the exactly rounded sRGB codes
+//! of `crate::model::image::encode_srgb` (`shaders/encode.frag` compares with the same thresholds, [`SrgbTable`]), so that
+//! a window shows code for code what a PNG of the same float image holds, on any driver. The window needs it where
+//! its views cannot write codes themselves: multisampled (codes cannot be averaged), dithered, or into a swapchain
+//! format that is not 8-bit. One full-screen triangle reads each texel; the target (a swapchain image) is left an
+//! attachment for an overlay, a copy or presentation.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::SrgbTable;
+use super::scope::Attachments;
+use crate::gpu::vk::{
+    Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording,
+    Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
+};
+
+/// Whether `format` applies the sRGB transfer function itself when written: then the pass writes each code's
+/// linear value, half a code from either boundary, which the driver's encoder maps back to the code.
+pub fn encodes_itself(format: vk::Format) -> bool {
+    matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB | vk::Format::A8B8G8R8_SRGB_PACK32)
+}
+
+/// The pipelines (one per target format and dithering), the descriptor set pointing at the float image, and the
+/// shaders.
+pub struct EncodePass {
+    pipelines: Vec<((vk::Format, bool), Pipeline)>,
+    layout: PipelineLayout,
+    set: vk::DescriptorSet,
+    _table: Buffer,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+    sampler: Sampler,
+    vert: ShaderModule,
+    frag: ShaderModule,
+    ctx: Arc<Context>,
+}
+
+impl EncodePass {
+    /// The pass, without a source image yet ([`Self::set_source`]) or pipelines ([`Self::prepare`]).
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let binding = |binding, ty| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(binding)
+                .descriptor_type(ty)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::FRAGMENT)
+        };
+        let bindings =
+            [binding(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER), binding(1, vk::DescriptorType::UNIFORM_BUFFER)];
+        let set_layout = DescriptorSetLayout::new(ctx, &bindings, "encode set layout")?;
+        let sizes = [
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
+        ];
+        let pool = DescriptorPool::new(ctx, 1, &sizes, "encode descriptor pool")?;
+        let set = pool.allocate(&set_layout, "encode source")?;
+        let table = SrgbTable::upload(ctx, "encode sRGB table")?;
+        let info = [vk::DescriptorBufferInfo { buffer: table.raw(), offset: 0, range: vk::WHOLE_SIZE }];
+        let write = vk::WriteDescriptorSet::default()
+            .dst_set(set)
+            .dst_binding(1)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+            .buffer_info(&info);
+        // SAFETY: the set and buffer are alive and the set is not in use yet.
+        unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
+        let layout = PipelineLayout::new(ctx, &[&set_layout], &[], "encode pipeline layout")?;
+        Ok(Self {
+            pipelines: Vec::new(),
+            layout,
+            set,
+            _table: table,
+            _pool: pool,
+            _set_layout: set_layout,
+            sampler: Sampler::nearest_clamp(ctx, "encode sampler")?,
+            vert: ShaderModule::new(ctx, spirv::ENCODE_VERT, "encode.vert")?,
+            frag: ShaderModule::new(ctx, spirv::ENCODE_FRAG, "encode.frag")?,
+            ctx: ctx.clone(),
+        })
+    }
+
+    /// Reads from `view` (an RGBA32F image) from now on.
+    ///
+    /// # Safety
+    /// No submitted command buffer that records this pass may still be pending: the descriptor set is
+    /// rewritten in place (the window calls it after waiting for the device).
+    pub unsafe fn set_source(&self, view: vk::ImageView) {
+        let info = [vk::DescriptorImageInfo {
+            sampler: self.sampler.raw(),
+            image_view: view,
+            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        }];
+        let write = vk::WriteDescriptorSet::default()
+            .dst_set(self.set)
+            .dst_binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .image_info(&info);
+        // SAFETY: the caller guarantees no pending use of the set; sampler and view are alive.
+        unsafe { self.ctx.device().update_descriptor_sets(&[write], &[]) };
+    }
+
+    /// Builds the pipeline for a target of `format`, exactly rounded or with ordered dithering (`dither`),
+    /// unless it exists.
+    pub fn prepare(&mut self, format: vk::Format, dither: bool) -> Result<()> {
+        if self.pipelines.iter().any(|(key, _)| *key == (format, dither)) {
+            return Ok(());
+        }
+        let stages = [
+            Stage { stage: vk::ShaderStageFlags::VERTEX, module: &self.vert },
+            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: &self.frag },
+        ];
+        let constants = [u32::from(encodes_itself(format)), u32::from(dither)];
+        let entries = [
+            vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
+            vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
+        ];
+        let desc = GraphicsPipelineDesc {
+            stages: &stages,
+            spec_data: bytemuck::cast_slice(&constants),
+            spec_entries: &entries,
+            vertex_bindings: &[],
+            vertex_attributes: &[],
+            color_format: format,
+            depth_format: vk::Format::UNDEFINED,
+            cull: vk::CullModeFlags::NONE,
+            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+            samples: vk::SampleCountFlags::TYPE_1,
+        };
+        let name = format!("encode into {format:?}{}", if dither { " dithered" } else { "" });
+        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
+        self.pipelines.push(((format, dither), pipeline));
+        Ok(())
+    }
+
+    /// Records the pass: `source` (the float image [`Self::set_source`] named, just drawn as a colour
+    /// attachment) becomes shader-readable, the target's colour image (discarded) is written whole, and is
+    /// left in COLOR_ATTACHMENT_OPTIMAL. The pipeline for `format` and `dither` must be prepared.
+    pub fn record(
+        &self,
+        rec: &mut Recording<'_>,
+        source: vk::Image,
+        target: &Attachments,
+        format: vk::Format,
+        dither: bool,
+    ) {
+        let device = self.ctx.device();
+        let cmd = rec.raw();
+        let color = subresource_range(vk::ImageAspectFlags::COLOR);
+        let barriers = [
+            image_barrier(source, color)
+                .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+                .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER)
+                .dst_access_mask(vk::AccessFlags2::SHADER_SAMPLED_READ)
+                .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                .new_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
+            image_barrier(target.color, color)
+                .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
+                .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+                .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+                .old_layout(vk::ImageLayout::UNDEFINED)
+                .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+        ];
+        let attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(target.color_view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .store_op(vk::AttachmentStoreOp::STORE)];
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: target.extent };
+        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&attachment);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: target.extent.width as f32,
+            height: target.extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let pipeline =
+            self.pipelines.iter().find(|(key, _)| *key == (format, dither)).expect("EncodePass::prepare first");
+        // SAFETY: cmd is recording outside a rendering scope; the images, the set and the pipeline outlive the
+        // submission (the window waits for the device before replacing any of them).
+        unsafe {
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&barriers));
+            device.cmd_begin_rendering(cmd, &rendering);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw());
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw(),
+                0,
+                &[self.set],
+                &[],
+            );
+            device.cmd_set_viewport(cmd, 0, &[viewport]);
+            device.cmd_set_scissor(cmd, 0, &[area]);
+            device.cmd_draw(cmd, 3, 1, 0, 0);
+            device.cmd_end_rendering(cmd);
+        }
+    }
+}

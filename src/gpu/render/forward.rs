@@ -1,0 +1,436 @@
+//! The forward pass: colour + depth with dynamic rendering, one pipeline per [`PipelineKey`] (variant, output,
+//! colour format, samples, the scene's lights, texture, interpolation space, mirroring) built lazily from the
+//! specialization constants, drawing every object of a [`GpuScene`]. For the benchmark the
+//! same source can also be built as one uber pipeline, as separate modules per variant, or as the constant-colour
+//! floor ([`Build`]).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use ash::vk;
+
+use super::gpu::PushConstants;
+use super::gpu_scene::GpuScene;
+use super::scope::Scope;
+use crate::gpu::vk::{
+    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
+};
+use crate::model::Samples;
+use crate::model::scene::{Object, Scene, Vertex};
+use crate::model::shading::{
+    Build, InterpSpace, Interpolation, Output, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
+};
+
+/// The depth format of every forward-pass target.
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// What identifies one forward-pass pipeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// Interpolation × reflection.
+    pub variant: Variant,
+    /// Shaded colour or an AOV.
+    pub output: Output,
+    /// The colour attachment's format.
+    pub color_format: vk::Format,
+    /// How the pipeline's shaders pick the variant.
+    pub build: Build,
+    /// The scene's light count (LIGHT_COUNT).
+    pub lights: u32,
+    /// Bit k set when the scene's light k is directional (DIRECTIONAL_LIGHTS).
+    pub directional_lights: u32,
+    /// Samples per pixel of the attachments.
+    pub samples: Samples,
+    /// Whether the object has a diffuse texture (TEXTURED).
+    pub textured: bool,
+    /// Where varyings are interpolated linearly (INTERP_SPACE).
+    pub space: InterpSpace,
+    /// The object's transform mirrors (negative determinant): its triangles wind clockwise on screen when they
+    /// face the camera, so the front face is clockwise (as glTF viewers do).
+    pub mirrored: bool,
+}
+
+impl PipelineKey {
+    /// The varyings the fragment stage reads and the vertex stage declares (src/model/shading/varyings.rs).
+    pub fn varyings(&self) -> (Varyings, Varyings) {
+        match self.build {
+            Build::Uber => (Varyings::ALL, Varyings::ALL),
+            Build::Floor => (Varyings::NONE, Varyings::NONE),
+            Build::Spec | Build::Separate => {
+                let (v, r) = (self.variant.interpolation.value(), self.variant.reflection.value());
+                let mut fragment = Varyings::fragment(v, r, self.output.value(), self.textured);
+                // The benchmark's separate modules exist for one set a variant; they are timed perspective-correct.
+                if self.build == Build::Spec && self.space == InterpSpace::Screen && self.samples.is_multisampled() {
+                    fragment = fragment.screen_multisampled();
+                }
+                (fragment, fragment.vertex(r))
+            }
+        }
+    }
+
+    /// The key of the pipeline that actually draws this: the uber and floor pipelines serve every variant.
+    fn canonical(self) -> Self {
+        match self.build {
+            Build::Spec | Build::Separate => self,
+            Build::Uber => Self { variant: Variant::default(), output: Output::Shade, ..self },
+            // The floor writes no varying: one pipeline whatever the space.
+            Build::Floor => {
+                Self { variant: Variant::default(), output: Output::Shade, space: InterpSpace::Perspective, ..self }
+            }
+        }
+    }
+}
+
+/// Settings of one pass over the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct DrawSettings {
+    /// The variant for objects without their own.
+    pub variant: Variant,
+    /// What the fragment shader writes.
+    pub output: Output,
+    /// Which terms of the equation are on.
+    pub terms: Terms,
+    /// The colour attachment's format.
+    pub color_format: vk::Format,
+    /// How the pipelines are built ([`Build::Spec`] but in benchmarks).
+    pub build: Build,
+    /// Samples per pixel of the target.
+    pub samples: Samples,
+    /// Where varyings are interpolated linearly.
+    pub space: InterpSpace,
+}
+
+impl DrawSettings {
+    /// Shaded output of `variant` into a one-sample `color_format` target, built the designed way and
+    /// interpolated perspective-correctly.
+    pub fn shade(variant: Variant, terms: Terms, color_format: vk::Format) -> Self {
+        Self {
+            variant,
+            output: Output::Shade,
+            terms,
+            color_format,
+            build: Build::Spec,
+            samples: Samples::ONE,
+            space: InterpSpace::Perspective,
+        }
+    }
+
+    /// The pipeline `object` of `scene` is drawn with.
+    pub fn key_for(&self, scene: &Scene, object: &Object) -> PipelineKey {
+        let mirrored = glam::Mat3::from_mat4(object.transform).determinant() < 0.0;
+        self.key(scene, object.variant, object.texture.is_some(), mirrored)
+    }
+
+    /// The pipeline of an object with `object_variant` and, if `textured`, a texture in `scene`.
+    fn key(&self, scene: &Scene, object_variant: VariantOverride, textured: bool, mirrored: bool) -> PipelineKey {
+        PipelineKey {
+            variant: object_variant.apply(self.variant),
+            output: self.output,
+            color_format: self.color_format,
+            build: self.build,
+            lights: scene.lights.len().min(crate::model::scene::MAX_LIGHTS) as u32,
+            directional_lights: scene.directional_lights(),
+            samples: self.samples,
+            textured,
+            space: self.space,
+            mirrored,
+        }
+    }
+}
+
+/// Shaders, layouts and the lazily filled pipeline table of the forward pass.
+pub struct ForwardPass {
+    ctx: Arc<Context>,
+    pipelines: HashMap<PipelineKey, Pipeline>,
+    creation_time: Duration,
+    layout: PipelineLayout,
+    set_layout: DescriptorSetLayout,
+    texture_layout: DescriptorSetLayout,
+    modules: HashMap<String, ShaderModule>,
+}
+
+impl ForwardPass {
+    /// Loads the shaders and creates the layouts; no pipeline is built yet.
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
+        let bindings = [
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(all),
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(1)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+                .descriptor_count(1)
+                .stage_flags(all),
+            // The exact sRGB encoding's table (SrgbTable), for the last step into 8-bit targets.
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(2)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::FRAGMENT),
+        ];
+        let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
+        let texture_binding = [vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
+        let texture_layout = DescriptorSetLayout::new(ctx, &texture_binding, "texture set layout")?;
+        let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
+        let layout = PipelineLayout::new(ctx, &[&set_layout, &texture_layout], &push, "forward pipeline layout")?;
+        Ok(Self {
+            ctx: ctx.clone(),
+            pipelines: HashMap::new(),
+            creation_time: Duration::ZERO,
+            modules: HashMap::new(),
+            layout,
+            set_layout,
+            texture_layout,
+        })
+    }
+
+    /// The descriptor-set layouts a [`GpuScene`] must be created with: scene (set 0) and texture (set 1).
+    pub fn set_layouts(&self) -> [&DescriptorSetLayout; 2] {
+        [&self.set_layout, &self.texture_layout]
+    }
+
+    /// Total time spent creating pipelines so far.
+    pub fn creation_time(&self) -> Duration {
+        self.creation_time
+    }
+
+    /// Number of pipelines built so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    /// The shader module `name` with SPIR-V `bytes`, created on first use.
+    /// Makes the module `name` from `bytes` unless it exists; returns its key in `modules`.
+    fn module(&mut self, name: String, bytes: &'static [u8]) -> Result<String> {
+        if !self.modules.contains_key(&name) {
+            let module = ShaderModule::new(&self.ctx, bytes, "forward-pass shader")?;
+            self.ctx.name(module.raw(), &name);
+            self.modules.insert(name.clone(), module);
+        }
+        Ok(name)
+    }
+
+    /// The module of `stage` compiled for the varyings `set`.
+    fn module_of_set(&mut self, stage: &str, table: &'static [(u32, &'static [u8])], set: Varyings) -> Result<String> {
+        let Some((_, bytes)) = table.iter().find(|(bits, _)| *bits == set.0) else {
+            return Err(crate::gpu::vk::Error::Invalid(format!(
+                "no {stage} module for varyings {set:?}: build.rs compiles the sets of src/model/shading/varyings.rs"
+            )));
+        };
+        self.module(format!("{stage} varyings {}", set.0), bytes)
+    }
+
+    /// Builds the pipeline for `key` unless it exists. Pipelines are built on first use, so a scene pays only
+    /// for the variants it draws (see the README for the measured cost of building all up front).
+    pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
+        let key = key.canonical();
+        if let Some(p) = self.pipelines.get(&key) {
+            return Ok(p.raw());
+        }
+        let start = Instant::now();
+        let flat = key.variant.interpolation == Interpolation::Flat;
+        let (fragment_set, vertex_set) = key.varyings();
+        let index = (key.variant.interpolation.value() * 5 + key.variant.reflection.value()) as usize;
+        let textured = key.textured as usize;
+        let vert = match key.build {
+            Build::Uber => self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,
+            Build::Separate => self.module(
+                format!("forward.vert {} varyings {}", key.variant, vertex_set.0),
+                spirv::FORWARD_VERT_SEPARATE[index][textured],
+            )?,
+            Build::Spec | Build::Floor => self.module_of_set("forward.vert", spirv::FORWARD_VERT_SETS, vertex_set)?,
+        };
+        let frag = match key.build {
+            Build::Spec if key.output == Output::Primitive => {
+                self.module("forward.frag primitive".into(), spirv::FORWARD_FRAG_PRIMITIVE)?
+            }
+            Build::Spec => self.module_of_set("forward.frag", spirv::FORWARD_FRAG_SETS, fragment_set)?,
+            Build::Uber => self.module("forward.frag uber".into(), spirv::FORWARD_FRAG_UBER)?,
+            Build::Separate => self.module(
+                format!("forward.frag {} varyings {}", key.variant, fragment_set.0),
+                spirv::FORWARD_FRAG_SEPARATE[index][textured],
+            )?,
+            Build::Floor => self.module("floor.frag".into(), spirv::FLOOR_FRAG)?,
+        };
+        // The uber pipeline always has the geometry stage (its interpolation is chosen at run time); it passes
+        // every varying on, as the default build of flat.geom does.
+        let geom = if key.build == Build::Uber {
+            Some(self.module("flat.geom".into(), spirv::FLAT_GEOM)?)
+        } else if flat && key.build != Build::Floor {
+            Some(self.module_of_set("flat.geom", spirv::FLAT_GEOM_SETS, fragment_set)?)
+        } else {
+            None
+        };
+        let stage = |stage, name: &String| Stage { stage, module: &self.modules[name] };
+        let mut stages = vec![stage(vk::ShaderStageFlags::VERTEX, &vert)];
+        if let Some(geom) = &geom {
+            stages.push(stage(vk::ShaderStageFlags::GEOMETRY, geom));
+        }
+        stages.push(stage(vk::ShaderStageFlags::FRAGMENT, &frag));
+        // The floor runs the vertex stage as Phong interpolation does: transform only, no lighting.
+        let spec_variant = if key.build == Build::Floor {
+            Variant::new(Interpolation::Phong, key.variant.reflection)
+        } else {
+            key.variant
+        };
+        // Every build way takes LIGHT_COUNT, TEXTURED and DIRECTIONAL_LIGHTS; the uber and separate modules declare
+        // no other constant, and map entries for constants a module does not declare have no effect.
+        // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
+        let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
+        let lights = (key.lights, key.directional_lights);
+        let store = Store::for_format(key.color_format);
+        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, key.textured, store);
+        let entries = SpecConstants::map_entries();
+        // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
+        let attributes: Vec<_> = Vertex::attributes()
+            .into_iter()
+            .filter(|a| match a.location {
+                2 => vertex_set.contains(Varyings::UV),
+                3 => vertex_set.contains(Varyings::TANGENT) || vertex_set.contains(Varyings::TANGENT_ATTRIBUTE),
+                _ => true,
+            })
+            .collect();
+        let desc = GraphicsPipelineDesc {
+            stages: &stages,
+            spec_data: bytemuck::bytes_of(&spec),
+            spec_entries: &entries,
+            vertex_bindings: &Vertex::bindings(),
+            vertex_attributes: &attributes,
+            color_format: key.color_format,
+            depth_format: DEPTH_FORMAT,
+            cull: vk::CullModeFlags::BACK,
+            front_face: if key.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE },
+            samples: key.samples.vk(),
+        };
+        let name = format!(
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}",
+            key.build,
+            key.variant,
+            key.output,
+            key.color_format,
+            key.lights,
+            key.directional_lights,
+            key.samples,
+            if key.textured { " textured" } else { "" }
+        );
+        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
+        self.creation_time += start.elapsed();
+        let raw = pipeline.raw();
+        self.pipelines.insert(key, pipeline);
+        Ok(raw)
+    }
+
+    /// Builds the shaded pipelines of all 15 variants for `scene` into `samples`-sample `color_format` targets
+    /// (the interactive demo does this up front, so switching models only binds a pipeline).
+    pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format, samples: Samples) -> Result<()> {
+        for variant in Variant::all() {
+            let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
+            for object in &scene.objects {
+                let mirrored = settings.key_for(scene, object).mirrored;
+                self.ensure(settings.key(scene, VariantOverride::default(), object.texture.is_some(), mirrored))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Builds every pipeline the scene needs under `settings`.
+    pub fn prepare(&mut self, scene: &Scene, settings: &DrawSettings) -> Result<()> {
+        for object in &scene.objects {
+            self.ensure(settings.key_for(scene, object))?;
+        }
+        Ok(())
+    }
+
+    /// Records the draws of every object into `viewport` inside an active dynamic-rendering scope, reading the
+    /// frame uniforms of slot `frame`.
+    /// [`ForwardPass::prepare`] must have run for these settings.
+    pub fn record(
+        &self,
+        scope: &Scope<'_, '_>,
+        scene: &Scene,
+        gpu: &GpuScene,
+        frame: usize,
+        settings: &DrawSettings,
+        viewport: vk::Rect2D,
+    ) {
+        self.record_clipped(scope, scene, gpu, frame, settings, viewport, viewport);
+    }
+
+    /// [`ForwardPass::record`] into `viewport` (whose offset may be negative: a target smaller than the view)
+    /// with only `scissor` drawn.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_clipped(
+        &self,
+        scope: &Scope<'_, '_>,
+        scene: &Scene,
+        gpu: &GpuScene,
+        frame: usize,
+        settings: &DrawSettings,
+        viewport: vk::Rect2D,
+        scissor: vk::Rect2D,
+    ) {
+        let cmd = scope.raw();
+        let device = self.ctx.device();
+        let vp = vk::Viewport {
+            x: viewport.offset.x as f32,
+            y: viewport.offset.y as f32,
+            width: viewport.extent.width as f32,
+            height: viewport.extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        // SAFETY: cmd is recording inside a rendering scope whose formats match the pipelines; every bound
+        // object lives in `gpu` or `self`, which the caller keeps alive until the submission completes.
+        unsafe {
+            device.cmd_set_viewport(cmd, 0, &[vp]);
+            device.cmd_set_scissor(cmd, 0, &[scissor]);
+            let (mut bound, mut bound_texture) = (None, None);
+            for (index, object) in scene.objects.iter().enumerate() {
+                let offset = [(index as u64 * gpu.object_stride) as u32];
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.layout.raw(),
+                    0,
+                    &[gpu.sets[frame]],
+                    &offset,
+                );
+                let key = settings.key_for(scene, object);
+                let pipeline = self.pipelines[&key.canonical()].raw();
+                if bound != Some(pipeline) {
+                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                    bound = Some(pipeline);
+                }
+                let texture = gpu.texture_set_of[index];
+                if bound_texture != Some(texture) {
+                    device.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.layout.raw(),
+                        1,
+                        &[texture],
+                        &[],
+                    );
+                    bound_texture = Some(texture);
+                }
+                let mesh = &gpu.meshes[gpu.mesh_of[index]];
+                device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw()], &[0]);
+                device.cmd_bind_index_buffer(cmd, mesh.indices.raw(), 0, vk::IndexType::UINT32);
+                let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
+                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
+                let stages =
+                    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
+                device.cmd_push_constants(cmd, self.layout.raw(), stages, 0, bytemuck::bytes_of(&push));
+                device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+            }
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! One frame's recording, written once for the headless renderer, the benchmark and the window: begin
+//! rendering into the attachments (clearing them), draw each view, end (copying the image out when asked).
+
+use ash::vk;
+
+use super::scope::{self, Attachments, Scope};
+use super::{DrawSettings, ForwardPass, GpuScene};
+use crate::gpu::vk::Recording;
+use crate::model::scene::Scene;
+
+/// What one frame draws and where.
+pub struct Frame<'a> {
+    /// The pipelines (prepared for every view's settings).
+    pub pass: &'a ForwardPass,
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Its uploaded data.
+    pub gpu: &'a GpuScene,
+    /// The frame slot whose uniforms the draws read.
+    pub slot: usize,
+    /// The images drawn into.
+    pub attachments: &'a Attachments,
+    /// The clear colour.
+    pub clear: [f32; 4],
+    /// Where to copy the colour image when the pass ends (tightly packed rows).
+    pub readback: Option<vk::Buffer>,
+    /// The colour image's layout afterwards.
+    pub final_layout: vk::ImageLayout,
+}
+
+impl Frame<'_> {
+    /// Records the frame into `rec`: each view is drawn with its settings into its rectangle.
+    pub fn record(&self, device: &ash::Device, rec: &mut Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
+        let scope = self.begin(device, rec);
+        for (settings, area) in views {
+            self.view(&scope, settings, *area);
+        }
+        scope::end(device, scope, self.attachments, self.readback, self.final_layout);
+    }
+
+    /// Opens the frame's rendering scope, clearing the attachments (what `record` does first).
+    pub fn begin<'s, 'r>(&self, device: &ash::Device, rec: &'s mut Recording<'r>) -> Scope<'s, 'r> {
+        scope::begin(device, rec, self.attachments, self.clear)
+    }
+
+    /// Draws one view into `area` inside the frame's scope.
+    pub fn view(&self, scope: &Scope<'_, '_>, settings: &DrawSettings, area: vk::Rect2D) {
+        self.pass.record(scope, self.scene, self.gpu, self.slot, settings, area);
+    }
+}

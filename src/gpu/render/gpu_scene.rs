@@ -1,0 +1,285 @@
+//! A scene uploaded to the GPU: one vertex and index buffer per mesh, the frame uniforms and object blocks of
+//! each frame slot, and the descriptor sets that bind them.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::SrgbTable;
+use super::gpu::{FrameUniforms, GpuObject};
+use super::texture;
+use crate::gpu::vk::{
+    Buffer, Context, DescriptorPool, DescriptorSetLayout, DeviceLimits, Error, Image, Result, Sampler,
+};
+use crate::model::scene::{Mesh, Scene, Texture, Vertex};
+
+/// One mesh's buffers.
+pub struct GpuMesh {
+    /// Vertex buffer (binding 0).
+    pub vertices: Buffer,
+    /// 32-bit index buffer.
+    pub indices: Buffer,
+    /// Number of indices.
+    pub index_count: u32,
+}
+
+/// The uploaded scene. Meshes shared between objects are uploaded once.
+pub struct GpuScene {
+    /// Meshes, indexed by `mesh_of`.
+    pub meshes: Vec<GpuMesh>,
+    /// For each object, its mesh in `meshes`.
+    pub mesh_of: Vec<usize>,
+    /// For each object, its texture's set 1 (the white texture's when it has none).
+    pub texture_set_of: Vec<vk::DescriptorSet>,
+    frames: Vec<Buffer>,
+    objects: Vec<Buffer>,
+    /// The object blocks of one frame, kept between frames so that writing them allocates nothing.
+    object_bytes: Vec<u8>,
+    /// Bytes between consecutive objects' blocks: object `i` is bound at dynamic offset `i * object_stride`.
+    pub object_stride: u64,
+    _textures: Vec<Image>,
+    _srgb_table: Buffer,
+    _sampler: Sampler,
+    _pool: DescriptorPool,
+    /// Set 0 of the forward pass, one per frame slot.
+    pub sets: Vec<vk::DescriptorSet>,
+}
+
+impl GpuScene {
+    /// Uploads `scene` (validated first) with `frames_in_flight` uniform slots and writes the descriptor sets of
+    /// `layouts` (scene, texture).
+    pub fn new(
+        ctx: &Arc<Context>,
+        layouts: [&DescriptorSetLayout; 2],
+        scene: &Scene,
+        frames_in_flight: usize,
+    ) -> Result<Self> {
+        scene.validate().map_err(Error::Invalid)?;
+        let mut meshes = Vec::new();
+        let mut mesh_of = Vec::new();
+        let mut seen: HashMap<*const Mesh, usize> = HashMap::new();
+        for object in &scene.objects {
+            let key = Arc::as_ptr(&object.mesh);
+            let index = match seen.get(&key) {
+                Some(&i) => i,
+                None => {
+                    meshes.push(upload_mesh(ctx, &object.mesh, &object.name)?);
+                    seen.insert(key, meshes.len() - 1);
+                    meshes.len() - 1
+                }
+            };
+            mesh_of.push(index);
+        }
+        // One uniform buffer per frame in flight, so the CPU never writes one the GPU may still read.
+        let frames = (0..frames_in_flight.max(1))
+            .map(|i| {
+                Buffer::new(
+                    ctx,
+                    size_of::<FrameUniforms>() as u64,
+                    vk::BufferUsageFlags::UNIFORM_BUFFER,
+                    MemoryLocation::CpuToGpu,
+                    &format!("frame uniforms {i}"),
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        // One uniform block per object at a dynamic offset: the shaders read it with scalar loads, where a
+        // storage buffer indexed per draw cost lavapipe a gather per pixel (a quarter of a per-pixel frame).
+        // The blocks hold products of material and light colours, so they are written with each frame's uniforms,
+        // one buffer per frame slot.
+        let alignment = ctx.properties.limits.min_uniform_buffer_offset_alignment.max(1);
+        let object_stride = (size_of::<GpuObject>() as u64).div_ceil(alignment) * alignment;
+        let objects = (0..frames.len())
+            .map(|i| {
+                Buffer::new(
+                    ctx,
+                    object_stride * scene.objects.len().max(1) as u64,
+                    vk::BufferUsageFlags::UNIFORM_BUFFER,
+                    MemoryLocation::CpuToGpu,
+                    &format!("objects {i}"),
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        // Textures shared between objects are uploaded once; index 0 is the 1x1 white stand-in.
+        let mut textures =
+            vec![texture::upload(ctx, &Texture { name: "white".into(), width: 1, height: 1, pixels: vec![255; 4] })?];
+        let mut texture_of = Vec::with_capacity(scene.objects.len());
+        let mut seen_textures: HashMap<*const Texture, usize> = HashMap::new();
+        for object in &scene.objects {
+            texture_of.push(match &object.texture {
+                None => 0,
+                Some(t) => match seen_textures.get(&Arc::as_ptr(t)) {
+                    Some(&i) => i,
+                    None => {
+                        textures.push(texture::upload(ctx, t)?);
+                        seen_textures.insert(Arc::as_ptr(t), textures.len() - 1);
+                        textures.len() - 1
+                    }
+                },
+            });
+        }
+        let sampler = Sampler::trilinear_repeat(ctx, "diffuse sampler")?;
+        let srgb_table = SrgbTable::upload(ctx, "sRGB encoding table")?;
+        let sizes = [
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER,
+                descriptor_count: 2 * frames.len() as u32,
+            },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                descriptor_count: frames.len() as u32,
+            },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                descriptor_count: textures.len() as u32,
+            },
+        ];
+        let pool = DescriptorPool::new(ctx, (frames.len() + textures.len()) as u32, &sizes, "scene descriptor pool")?;
+        let mut texture_sets = Vec::with_capacity(textures.len());
+        for image in &textures {
+            let texture_set = pool.allocate(layouts[1], "texture set")?;
+            let info = [vk::DescriptorImageInfo {
+                sampler: sampler.raw(),
+                image_view: image.view(),
+                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            }];
+            let write = vk::WriteDescriptorSet::default()
+                .dst_set(texture_set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&info);
+            // SAFETY: the set, view and sampler are alive and the set is not in use yet.
+            unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
+            texture_sets.push(texture_set);
+        }
+        let texture_set_of = texture_of.iter().map(|&i| texture_sets[i]).collect();
+        let mut sets = Vec::with_capacity(frames.len());
+        for (i, (frame, objects)) in frames.iter().zip(&objects).enumerate() {
+            let set = pool.allocate(layouts[0], &format!("scene set {i}"))?;
+            let frame_info = [vk::DescriptorBufferInfo { buffer: frame.raw(), offset: 0, range: vk::WHOLE_SIZE }];
+            let object_info =
+                [vk::DescriptorBufferInfo { buffer: objects.raw(), offset: 0, range: size_of::<GpuObject>() as u64 }];
+            let table_info = [vk::DescriptorBufferInfo { buffer: srgb_table.raw(), offset: 0, range: vk::WHOLE_SIZE }];
+            let writes = [
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(0)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&frame_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(1)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+                    .buffer_info(&object_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(2)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&table_info),
+            ];
+            // SAFETY: the set and buffers are alive and the set is not in use by any command buffer yet.
+            unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
+            sets.push(set);
+        }
+        Ok(Self {
+            meshes,
+            mesh_of,
+            texture_set_of,
+            frames,
+            objects,
+            object_bytes: Vec::new(),
+            object_stride,
+            _textures: textures,
+            _srgb_table: srgb_table,
+            _sampler: sampler,
+            _pool: pool,
+            sets,
+        })
+    }
+
+    /// Writes the frame uniforms and object blocks of slot `frame` for `scene` (the scene uploaded, or the same
+    /// objects with other transforms, materials or lights) seen at `aspect` (width / height); call only once
+    /// that slot's last submission has completed.
+    pub fn write_frame(&mut self, frame: usize, scene: &Scene, aspect: f32) -> Result<()> {
+        if scene.objects.len() != self.mesh_of.len() {
+            return Err(Error::Invalid(format!(
+                "the scene has {} objects but {} were uploaded — upload it again",
+                scene.objects.len(),
+                self.mesh_of.len()
+            )));
+        }
+        self.frames[frame].write(0, bytemuck::bytes_of(&FrameUniforms::new(scene, aspect)))?;
+        let stride = self.object_stride as usize;
+        self.object_bytes.resize(stride * scene.objects.len(), 0);
+        for (object, slot) in scene.objects.iter().zip(self.object_bytes.chunks_exact_mut(stride)) {
+            slot[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(&GpuObject::new(object, scene)));
+        }
+        self.objects[frame].write(0, &self.object_bytes)
+    }
+}
+
+/// Checks a mesh against the device's limits; the message names the object and the limit.
+pub fn check_mesh_fits(limits: &DeviceLimits, vertices: usize, indices: usize, name: &str) -> Result<(), String> {
+    let vertex_bytes = vertices as u64 * size_of::<Vertex>() as u64;
+    let index_bytes = indices as u64 * 4;
+    if vertex_bytes.max(index_bytes) > limits.max_allocation {
+        return Err(format!(
+            "object {name:?}: its mesh needs {} MiB, more than the device's largest allocation ({} MiB) — use a \
+             lower tessellation or a smaller mesh",
+            vertex_bytes.max(index_bytes) >> 20,
+            limits.max_allocation >> 20
+        ));
+    }
+    if vertices > 0 && (vertices - 1) as u64 > u64::from(limits.max_index_value) {
+        return Err(format!(
+            "object {name:?}: {vertices} vertices exceed the device's largest index value {} — split the mesh",
+            limits.max_index_value
+        ));
+    }
+    if u32::try_from(indices).is_err() {
+        return Err(format!("object {name:?}: {indices} indices do not fit one 32-bit draw — split the mesh"));
+    }
+    Ok(())
+}
+
+fn upload_mesh(ctx: &Arc<Context>, mesh: &Mesh, name: &str) -> Result<GpuMesh> {
+    check_mesh_fits(&ctx.limits, mesh.vertices.len(), mesh.indices.len(), name).map_err(Error::Invalid)?;
+    let index_count = mesh.indices.len() as u32;
+    Ok(GpuMesh {
+        vertices: Buffer::device_local(
+            ctx,
+            bytemuck::cast_slice(&mesh.vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            &format!("{name} vertices"),
+        )?,
+        indices: Buffer::device_local(
+            ctx,
+            bytemuck::cast_slice(&mesh.indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            &format!("{name} indices"),
+        )?,
+        index_count,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn meshes_beyond_the_device_limits_are_named_errors() {
+        let limits = DeviceLimits {
+            max_allocation: 1 << 20,
+            max_index_value: 999,
+            max_storage_range: 1 << 16,
+            max_image_side: 4096,
+            device_heap: 1 << 30,
+        };
+        assert_eq!(check_mesh_fits(&limits, 1000, 3000, "ok"), Ok(()));
+        let err = check_mesh_fits(&limits, 30_000, 3, "big").unwrap_err();
+        assert!(err.contains("\"big\"") && err.contains("largest allocation (1 MiB)"), "{err}");
+        let err = check_mesh_fits(&limits, 1001, 3, "wide").unwrap_err();
+        assert!(err.contains("1001 vertices exceed the device's largest index value 999"), "{err}");
+    }
+}

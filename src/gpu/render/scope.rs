@@ -1,0 +1,294 @@
+//! The recording around a forward pass that the offscreen and the window paths share: layout transitions into
+//! the attachment layouts, `vkCmdBeginRendering` with cleared colour and depth (with MSAA, the pass draws into a
+//! multisampled colour image that the end of rendering resolves into the single-sample one), and after the
+//! pass an optional copy of the colour image into a host-visible buffer, leaving the image in the layout its
+//! consumer wants.
+
+use ash::vk;
+
+use crate::gpu::vk::{Recording, image_barrier, subresource_range};
+
+/// The images one pass draws into.
+#[derive(Debug, Clone, Copy)]
+pub struct Attachments {
+    /// The single-sample colour image the result lands in (read back or presented).
+    pub color: vk::Image,
+    /// Its view.
+    pub color_view: vk::ImageView,
+    /// Depth image, with the pass's sample count.
+    pub depth: vk::Image,
+    /// Its view.
+    pub depth_view: vk::ImageView,
+    /// With MSAA: the multisampled colour image and view drawn into, resolved (averaged) into `color`.
+    pub multisampled: Option<(vk::Image, vk::ImageView)>,
+    /// Their size.
+    pub extent: vk::Extent2D,
+    /// The colour format: an 8-bit one holds sRGB codes, so its clear is the clear colour's code
+    /// ([`crate::model::shading::Store::clear`]).
+    pub format: vk::Format,
+}
+
+/// Proof that a rendering scope is open: made by [`begin`] and [`begin_overlay`], closed by [`end_rendering`]
+/// (or [`end`]). Draws take it. It holds the recording exclusively, so what must happen outside a scope — the
+/// barriers, copies and query resets that take `&mut Recording` — cannot be recorded while it is open; what may
+/// happen on either side (timestamps) takes the `&Recording` it lends.
+///
+/// ```no_run
+/// # use shadelab::gpu::render::scope::{self, Attachments};
+/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments) {
+/// let open = scope::begin(device, rec, a, [0.0; 4]);
+/// // … draws take `&open` …
+/// scope::end_rendering(device, open);
+/// scope::copy_between(device, rec, a, ash::vk::Buffer::null());
+/// # }
+/// ```
+/// A copy while the scope is open does not compile:
+/// ```compile_fail
+/// # use shadelab::gpu::render::scope::{self, Attachments};
+/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments) {
+/// let open = scope::begin(device, rec, a, [0.0; 4]);
+/// scope::copy_between(device, rec, a, ash::vk::Buffer::null());
+/// scope::end_rendering(device, open);
+/// # }
+/// ```
+pub struct Scope<'s, 'r> {
+    rec: &'s mut Recording<'r>,
+}
+
+impl<'r> Scope<'_, 'r> {
+    /// The command buffer, for `vkCmd*` calls valid inside a rendering scope.
+    pub fn raw(&self) -> vk::CommandBuffer {
+        self.rec.raw()
+    }
+
+    /// The recording, for commands valid inside a scope as well as outside (timestamps).
+    pub fn recording(&self) -> &Recording<'r> {
+        self.rec
+    }
+}
+
+fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier(image, subresource_range(aspect))
+}
+
+/// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
+/// The source stages order this after any earlier submission's use of the same images (drawn into, copied, or
+/// read by the window's encode pass).
+pub fn begin<'s, 'r>(
+    device: &ash::Device,
+    rec: &'s mut Recording<'r>,
+    a: &Attachments,
+    clear: [f32; 4],
+) -> Scope<'s, 'r> {
+    let clear = crate::model::shading::Store::for_format(a.format).clear(clear);
+    let cmd = rec.raw();
+    let color_barrier = |image| {
+        barrier(image, vk::ImageAspectFlags::COLOR)
+            .src_stage_mask(
+                vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT
+                    | vk::PipelineStageFlags2::COPY
+                    | vk::PipelineStageFlags2::FRAGMENT_SHADER,
+            )
+            .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .old_layout(vk::ImageLayout::UNDEFINED)
+            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+    };
+    let mut to_attachment = vec![
+        color_barrier(a.color),
+        barrier(a.depth, vk::ImageAspectFlags::DEPTH)
+            .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
+            .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
+            .dst_stage_mask(
+                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+            )
+            .dst_access_mask(
+                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ,
+            )
+            .old_layout(vk::ImageLayout::UNDEFINED)
+            .new_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
+    ];
+    let color = vk::RenderingAttachmentInfo::default()
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } });
+    let color = match a.multisampled {
+        // The samples are only needed until the resolve at the end of rendering.
+        Some((image, view)) => {
+            to_attachment.push(color_barrier(image));
+            color
+                .image_view(view)
+                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+                .resolve_image_view(a.color_view)
+                .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        }
+        None => color.image_view(a.color_view).store_op(vk::AttachmentStoreOp::STORE),
+    };
+    let color_attachment = [color];
+    let depth_attachment = vk::RenderingAttachmentInfo::default()
+        .image_view(a.depth_view)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::DONT_CARE)
+        .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } });
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
+        .layer_count(1)
+        .color_attachments(&color_attachment)
+        .depth_attachment(&depth_attachment);
+    // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the images outlive the
+    // submission.
+    unsafe {
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
+        device.cmd_begin_rendering(cmd, &rendering);
+    }
+    Scope { rec }
+}
+
+/// Ends rendering; copies the colour image into `readback` when given (tightly packed rows), and leaves the
+/// image in `final_layout` (TRANSFER_SRC_OPTIMAL for offscreen targets, PRESENT_SRC_KHR for a swapchain).
+pub fn end(
+    device: &ash::Device,
+    scope: Scope<'_, '_>,
+    a: &Attachments,
+    readback: Option<vk::Buffer>,
+    final_layout: vk::ImageLayout,
+) {
+    let rec = end_rendering(device, scope);
+    finish(device, rec, a, readback, final_layout);
+}
+
+/// Ends the rendering scope `begin` (or `begin_overlay`) opened and hands the recording back; the colour image
+/// stays an attachment.
+pub fn end_rendering<'s, 'r>(device: &ash::Device, scope: Scope<'s, 'r>) -> &'s mut Recording<'r> {
+    // SAFETY: the scope proves cmd is recording inside a rendering scope, which this closes.
+    unsafe { device.cmd_end_rendering(scope.rec.raw()) };
+    scope.rec
+}
+
+/// Copies the (single-sample, resolved) colour image into `buffer` between two rendering scopes and returns it
+/// to COLOR_ATTACHMENT_OPTIMAL for the next scope: what the views drew, before an overlay is drawn over them.
+pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachments, buffer: vk::Buffer) {
+    let cmd = rec.raw();
+    let to_copy = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+        .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+    let back = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COPY)
+        .src_access_mask(vk::AccessFlags2::NONE)
+        .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .old_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+        .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+    // SAFETY: cmd is recording outside a rendering scope; image and buffer outlive the submission.
+    unsafe {
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        copy_image(device, cmd, a, buffer);
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&[to_host(buffer)]).image_memory_barriers(&back),
+        );
+    }
+}
+
+/// Begins a rendering scope that draws over the single-sample colour image as it is (load, store; no depth):
+/// the window's UI overlay, after the views.
+pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a: &Attachments) -> Scope<'s, 'r> {
+    let cmd = rec.raw();
+    let after_views = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+    let color = [vk::RenderingAttachmentInfo::default()
+        .image_view(a.color_view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::STORE)];
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
+        .layer_count(1)
+        .color_attachments(&color);
+    // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the image outlives the
+    // submission.
+    unsafe {
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after_views));
+        device.cmd_begin_rendering(cmd, &rendering);
+    }
+    Scope { rec }
+}
+
+fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buffer: vk::Buffer) {
+    let copy = vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D { width: a.extent.width, height: a.extent.height, depth: 1 });
+    // SAFETY: the caller records outside a rendering scope with the image in TRANSFER_SRC_OPTIMAL.
+    unsafe { device.cmd_copy_image_to_buffer(cmd, a.color, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[copy]) };
+}
+
+fn to_host(buffer: vk::Buffer) -> vk::BufferMemoryBarrier2<'static> {
+    vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(vk::PipelineStageFlags2::COPY)
+        .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+        .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+        .dst_access_mask(vk::AccessFlags2::HOST_READ)
+        .buffer(buffer)
+        .size(vk::WHOLE_SIZE)
+}
+
+/// After the last rendering scope: copies the colour image into `readback` when given and leaves it in
+/// `final_layout`.
+pub fn finish(
+    device: &ash::Device,
+    rec: &mut Recording<'_>,
+    a: &Attachments,
+    readback: Option<vk::Buffer>,
+    final_layout: vk::ImageLayout,
+) {
+    let cmd = rec.raw();
+    let color = barrier(a.color, vk::ImageAspectFlags::COLOR)
+        .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+        .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+        .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL);
+    // SAFETY: cmd is recording outside a rendering scope; images and buffer outlive the submission.
+    unsafe {
+        let Some(buffer) = readback else {
+            let to_final = [color.new_layout(final_layout)];
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_final));
+            return;
+        };
+        let to_copy = [color
+            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        copy_image(device, cmd, a, buffer);
+        let to_host = [to_host(buffer)];
+        let mut images = Vec::new();
+        if final_layout != vk::ImageLayout::TRANSFER_SRC_OPTIMAL {
+            images.push(
+                barrier(a.color, vk::ImageAspectFlags::COLOR)
+                    .src_stage_mask(vk::PipelineStageFlags2::COPY)
+                    .src_access_mask(vk::AccessFlags2::NONE)
+                    .old_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+                    .new_layout(final_layout),
+            );
+        }
+        device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&to_host).image_memory_barriers(&images),
+        );
+    }
+}

@@ -1,0 +1,33 @@
+//! Thin Vulkan wrappers with no scene knowledge: instance, device context, buffers, images, shaders,
+//! pipelines, sync, debug messages and the pipeline cache. Everything frees itself in Drop.
+
+mod buffer;
+mod commands;
+mod context;
+mod debug;
+mod error;
+mod image;
+mod instance;
+mod pipeline;
+pub mod pipeline_cache;
+mod query;
+mod sampler;
+mod shader;
+mod surface;
+mod swapchain;
+mod sync;
+
+pub use buffer::Buffer;
+pub use commands::{Commands, Recorded, Recording};
+pub use context::{Context, ContextOptions, DeviceLimits, DeviceSelector};
+pub use debug::MessageCounts;
+pub use error::{Error, Result, VkResultExt};
+pub use image::{Image, image_barrier, subresource_range};
+pub use instance::{DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
+pub use pipeline::{DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
+pub use query::{PipelineStats, StatisticsQuery, TimestampPool};
+pub use sampler::Sampler;
+pub use shader::{ShaderModule, spirv};
+pub use surface::{Surface, WindowHandles};
+pub use swapchain::{Acquired, PresentMode, Swapchain};
+pub use sync::Semaphore;

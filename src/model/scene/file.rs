@@ -1,0 +1,371 @@
+//! Scene files (TOML): camera, global ambient, lights, objects (a procedural shape or an OBJ file) with a
+//! transform, material overrides, a texture and per-object `interp` / `reflect`. The format is documented in
+//! the README; `assets/scenes/default.toml` is the embedded default scene. Unknown keys are errors, and every
+//! error names the file and line.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{EulerRot, Mat4, Quat, Vec3};
+use serde::Deserialize;
+
+use super::geometry::NormalMode;
+use super::primitives::Shape;
+use super::{Camera, Light, LightKind, Object, Scene, SceneError, Texture, TextureError, obj};
+use crate::model::shading::Material;
+use crate::model::shading::{Interpolation, Reflection, VariantOverride};
+
+/// Three numbers `[x, y, z]`, exactly: serde's arrays would take `[0, 2, 5, 1]` and drop the 1.
+#[derive(Clone, Copy)]
+struct Xyz([f32; 3]);
+
+impl<'de> Deserialize<'de> for Xyz {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Numbers;
+        impl<'de> serde::de::Visitor<'de> for Numbers {
+            type Value = Xyz;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an array of 3 numbers [x, y, z]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Xyz, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element::<f32>()? {
+                    v.push(x);
+                }
+                <[f32; 3]>::try_from(v.as_slice())
+                    .map(Xyz)
+                    .map_err(|_| serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len())))
+            }
+        }
+        d.deserialize_seq(Numbers)
+    }
+}
+
+impl From<Xyz> for Vec3 {
+    fn from(v: Xyz) -> Self {
+        Vec3::from(v.0)
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    name: Option<String>,
+    ambient: Option<Xyz>,
+    background: Option<Xyz>,
+    msaa: Option<crate::model::Samples>,
+    camera: CameraSpec,
+    #[serde(default, rename = "light")]
+    lights: Vec<toml::Spanned<LightSpec>>,
+    #[serde(default, rename = "object")]
+    objects: Vec<toml::Spanned<ObjectSpec>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraSpec {
+    position: Xyz,
+    target: Xyz,
+    up: Option<Xyz>,
+    fov: Option<f32>,
+    near: Option<f32>,
+    far: Option<f32>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "lowercase")]
+enum LightType {
+    Point,
+    Directional,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightSpec {
+    #[serde(rename = "type")]
+    kind: LightType,
+    position: Option<Xyz>,
+    direction: Option<Xyz>,
+    diffuse: Option<Xyz>,
+    specular: Option<Xyz>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum NormalSpec {
+    File,
+    Flat,
+    Smooth,
+    Auto,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ScaleSpec {
+    Uniform(f32),
+    Axes(Xyz),
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct MaterialSpec {
+    ambient: Option<Xyz>,
+    diffuse: Option<Xyz>,
+    specular: Option<Xyz>,
+    shininess: Option<f32>,
+    roughness: Option<f32>,
+    ior: Option<f32>,
+    isotropy: Option<f32>,
+    normalized: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectSpec {
+    name: Option<String>,
+    shape: Option<Shape>,
+    tessellation: Option<u32>,
+    obj: Option<String>,
+    normals: Option<NormalSpec>,
+    translate: Option<Xyz>,
+    rotate: Option<Xyz>,
+    scale: Option<ScaleSpec>,
+    interp: Option<Interpolation>,
+    reflect: Option<Reflection>,
+    texture: Option<String>,
+    #[serde(default)]
+    material: MaterialSpec,
+}
+
+/// Reads and builds the scene file at `path`. Paths inside it are relative to its folder.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
+        .map_err(|e| SceneError::io(path, &e))?;
+    parse_scene(&text, path)
+}
+
+/// Builds a scene from TOML `text`; `path` names it in errors and anchors its relative paths.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let file: SceneFile = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| line_of(text, s.start));
+        SceneError::at(path, line, e.message().trim().to_string())
+    })?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let c = file.camera;
+    let defaults = Camera::default();
+    let camera = Camera {
+        position: c.position.into(),
+        target: c.target.into(),
+        up: c.up.map_or(defaults.up, Vec3::from),
+        fov_y_degrees: c.fov.unwrap_or(defaults.fov_y_degrees),
+        near: c.near.unwrap_or(defaults.near),
+        far: c.far.unwrap_or(defaults.far),
+    };
+    let camera_line = text.lines().position(|l| l.trim() == "[camera]").map(|i| i + 1);
+    camera.validate().map_err(|e| SceneError::at(path, camera_line, e))?;
+
+    let mut lights = Vec::new();
+    for (i, spanned) in file.lights.iter().enumerate() {
+        let at = |message: String| {
+            SceneError::at(path, Some(line_of(text, spanned.span().start)), format!("light {}: {message}", i + 1))
+        };
+        lights.push(light(spanned.get_ref()).map_err(at)?);
+    }
+    if lights.len() > super::MAX_LIGHTS {
+        return Err(SceneError::at(
+            path,
+            None,
+            format!("{} lights; at most {} are supported", lights.len(), super::MAX_LIGHTS),
+        ));
+    }
+
+    let mut objects = Vec::new();
+    let mut warnings = Vec::new();
+    for (i, spanned) in file.objects.iter().enumerate() {
+        let line = line_of(text, spanned.span().start);
+        let here = |message: String| SceneError::at(path, Some(line), format!("object {}: {message}", i + 1));
+        let built = object(spanned.get_ref(), i, &dir, &mut warnings).map_err(|e| match e {
+            ObjectError::Here(message) => here(message),
+            ObjectError::File(e) => e,
+        })?;
+        // Material values are checked here too, so their errors point at the object's table.
+        for o in &built {
+            o.material.validate().map_err(here)?;
+        }
+        objects.extend(built);
+    }
+    if objects.is_empty() {
+        return Err(SceneError::at(path, None, "the scene has no objects — add an [[object]] table"));
+    }
+    for w in warnings {
+        log::warn!("{w}");
+    }
+    let name =
+        file.name.unwrap_or_else(|| path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned()));
+    let scene = Scene {
+        name,
+        camera,
+        ambient: file.ambient.map_or(Vec3::ZERO, Vec3::from),
+        background: file.background.map_or(Vec3::ZERO, Vec3::from),
+        msaa: file.msaa.unwrap_or_default(),
+        lights,
+        objects,
+    };
+    scene.validate().map_err(|e| SceneError::at(path, None, e))?;
+    Ok(scene)
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+fn light(spec: &LightSpec) -> Result<Light, String> {
+    let kind = match (spec.kind, spec.position, spec.direction) {
+        (LightType::Point, Some(p), None) => LightKind::Point { position: p.into() },
+        (LightType::Directional, None, Some(d)) => LightKind::Directional { direction: d.into() },
+        (LightType::Point, _, _) => return Err("a point light takes `position = [x, y, z]` and no `direction`".into()),
+        (LightType::Directional, _, _) => {
+            return Err(
+                "a directional light takes `direction = [x, y, z]` (where the light travels) and no `position`".into(),
+            );
+        }
+    };
+    let light = Light {
+        kind,
+        diffuse: spec.diffuse.map_or(Vec3::ONE, Vec3::from),
+        specular: spec.specular.map_or(Vec3::ONE, Vec3::from),
+    };
+    light.validate()?;
+    Ok(light)
+}
+
+/// Why an `[[object]]` failed: something in its own table, or an error in the OBJ file it names.
+enum ObjectError {
+    Here(String),
+    File(SceneError),
+}
+
+impl From<String> for ObjectError {
+    fn from(message: String) -> Self {
+        Self::Here(message)
+    }
+}
+
+/// Builds the objects of one `[[object]]` (an OBJ file gives one per part).
+fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String>) -> Result<Vec<Object>, ObjectError> {
+    let transform = transform(spec)?;
+    let variant = VariantOverride { interpolation: spec.interp, reflection: spec.reflect };
+    let normals = spec.normals.map(|n| match n {
+        NormalSpec::File => NormalMode::File,
+        NormalSpec::Flat => NormalMode::Flat,
+        NormalSpec::Smooth => NormalMode::Smooth { crease_degrees: 180.0 },
+        NormalSpec::Auto => NormalMode::AUTO,
+    });
+    let texture = match &spec.texture {
+        None => None,
+        Some(name) if name == "checker" => Some(Arc::new(Texture::builtin_checker())),
+        Some(file) => {
+            let p = crate::util::tidy_path(&dir.join(file));
+            match Texture::load_png(&p) {
+                Ok(t) => Some(Arc::new(t)),
+                Err(TextureError::TooLarge(e)) => return Err(e.into()),
+                Err(TextureError::Unreadable(e)) => {
+                    warnings.push(format!("object {}: {e}; using m_diff", index + 1));
+                    None
+                }
+            }
+        }
+    };
+    let default_name = |what: &str| spec.name.clone().unwrap_or_else(|| format!("{what} {}", index + 1));
+    match (spec.shape, &spec.obj) {
+        (Some(shape), None) => {
+            let t = spec.tessellation;
+            if let Some(t) = t.filter(|&t| t == 0 || t > super::MAX_TESSELLATION) {
+                return Err(format!("tessellation {t} must be 1 to {}", super::MAX_TESSELLATION).into());
+            }
+            shape.check_budget(t.unwrap_or(shape.default_tessellation()))?;
+            let mut mesh = shape.mesh(t);
+            if let Some(mode) = normals {
+                mesh = super::geometry::apply_normals(&mesh, mode);
+            }
+            let mesh = super::mesh_order::optimize_vertex_order(&mesh);
+            let material = overridden(Material::default(), &spec.material);
+            let name = default_name(shape.name());
+            let shape = Some((shape, t.unwrap_or(shape.default_tessellation())));
+            Ok(vec![Object {
+                name,
+                mesh: Arc::new(mesh),
+                transform,
+                material,
+                variant,
+                texture,
+                shape,
+                normals,
+                entry: index,
+            }])
+        }
+        (None, Some(file)) => {
+            if spec.tessellation.is_some() {
+                return Err("`tessellation` applies to shapes, not OBJ files".to_string().into());
+            }
+            let loaded = obj::load_obj(&crate::util::tidy_path(&dir.join(file)), normals).map_err(ObjectError::File)?;
+            warnings.extend(loaded.warnings);
+            let base = default_name(file);
+            let many = loaded.parts.len() > 1;
+            Ok(loaded
+                .parts
+                .into_iter()
+                .map(|part| Object {
+                    name: if many { format!("{base}/{}", part.name) } else { base.clone() },
+                    mesh: Arc::new(super::mesh_order::optimize_vertex_order(&part.mesh)),
+                    transform,
+                    material: overridden(part.material, &spec.material),
+                    variant,
+                    texture: texture.clone().or(part.texture),
+                    shape: None,
+                    normals,
+                    entry: index,
+                })
+                .collect())
+        }
+        (Some(_), Some(_)) => Err("give either `shape` or `obj`, not both".to_string().into()),
+        (None, None) => Err("needs `shape = \"sphere\"` (or plane, cube, torus, cylinder) or `obj = \"file.obj\"`"
+            .to_string()
+            .into()),
+    }
+}
+
+fn transform(spec: &ObjectSpec) -> Result<Mat4, String> {
+    let translate = spec.translate.map_or(Vec3::ZERO, Vec3::from);
+    let [rx, ry, rz] = spec.rotate.map_or([0.0; 3], |r| r.0).map(f32::to_radians);
+    let scale = match spec.scale {
+        None => Vec3::ONE,
+        Some(ScaleSpec::Uniform(s)) => Vec3::splat(s),
+        Some(ScaleSpec::Axes(a)) => a.into(),
+    };
+    if !(translate.is_finite() && scale.is_finite() && rx.is_finite() && ry.is_finite() && rz.is_finite()) {
+        return Err("translate, rotate and scale must be finite".into());
+    }
+    if scale.abs().min_element() < 1e-6 {
+        return Err(format!("scale {scale} has a zero axis; the object would be flat and its normals undefined"));
+    }
+    let rotation = Quat::from_euler(EulerRot::ZYX, rz, ry, rx);
+    Ok(Mat4::from_scale_rotation_translation(scale, rotation, translate))
+}
+
+fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
+    let set = |dst: &mut Vec3, src: Option<Xyz>| {
+        if let Some(c) = src {
+            *dst = c.into();
+        }
+    };
+    set(&mut m.ambient, spec.ambient);
+    set(&mut m.diffuse, spec.diffuse);
+    set(&mut m.specular, spec.specular);
+    m.shininess = spec.shininess.unwrap_or(m.shininess);
+    m.roughness = spec.roughness.unwrap_or(m.roughness);
+    m.ior = spec.ior.unwrap_or(m.ior);
+    m.isotropy = spec.isotropy.unwrap_or(m.isotropy);
+    m.normalized = spec.normalized.unwrap_or(m.normalized);
+    m
+}

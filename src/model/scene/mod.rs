@@ -1,0 +1,242 @@
+//! What gets rendered: camera, global ambient S_amb, lights, and objects (mesh + transform + material).
+
+mod camera;
+pub mod edit;
+mod file;
+pub mod framing;
+pub mod geometry;
+mod light;
+mod mesh;
+pub mod mesh_order;
+pub mod obj;
+pub mod obj_export;
+mod oracle_input;
+pub mod primitives;
+pub mod save;
+mod texture;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, Vec3};
+
+use crate::model::shading::{Material, check_colour};
+
+pub use camera::Camera;
+pub use file::{load_scene, parse_scene};
+pub use light::{Light, LightKind};
+pub use mesh::{Mesh, Vertex};
+pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
+pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, Texture, TextureError};
+
+use crate::model::shading::VariantOverride;
+
+/// The text of the default scene, compiled into the binary.
+const DEFAULT_SCENE: &str = include_str!("../../../assets/scenes/default.toml");
+
+/// Whether `path` names an OBJ model (by its extension, any case).
+pub fn is_obj(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+}
+
+/// Whether a transform is finite and its 3×3 part invertible at any scale: the determinant relative to the
+/// product of the column lengths (1 for any rotation and uniform scale, 0 for a flattened axis), and a finite
+/// inverse for the normal matrix. (An absolute determinant bound would reject a model scaled by 1e-4.)
+fn invertible(transform: Mat4) -> bool {
+    let m = Mat3::from_mat4(transform);
+    let lengths = m.x_axis.length() * m.y_axis.length() * m.z_axis.length();
+    transform.is_finite() && lengths > 0.0 && (m.determinant() / lengths).abs() > 1e-6 && m.inverse().is_finite()
+}
+
+/// The most lights the forward pass takes (the size of the uniform array in `shaders/include/scene.glsl`).
+pub const MAX_LIGHTS: usize = 16;
+
+/// A problem with a scene, mesh, material or texture file: the file, the line where it is known, what to fix.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct SceneError {
+    /// The file at fault.
+    pub path: PathBuf,
+    /// 1-based line, where the parser knows it.
+    pub line: Option<usize>,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+impl SceneError {
+    /// An error at `path` (and `line`).
+    pub fn at(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
+        Self { path: path.to_path_buf(), line, message: message.into() }
+    }
+
+    /// A file that cannot be read.
+    pub fn io(path: &Path, e: &std::io::Error) -> Self {
+        let hint = if e.kind() == std::io::ErrorKind::NotFound {
+            " — check the path (paths in a scene file are relative to the scene file)"
+        } else {
+            ""
+        };
+        Self::at(path, None, format!("cannot read: {e}{hint}"))
+    }
+}
+
+/// One drawable: a mesh placed in the world with a material.
+#[derive(Debug, Clone)]
+pub struct Object {
+    /// Name for messages and debug labels.
+    pub name: String,
+    /// The triangles (shared between objects that use the same mesh).
+    pub mesh: Arc<Mesh>,
+    /// Object to world.
+    pub transform: Mat4,
+    /// Surface parameters.
+    pub material: Material,
+    /// The parts of the variant this object always uses, whatever the render asks for.
+    pub variant: VariantOverride,
+    /// A diffuse texture modulating m_amb and m_diff.
+    pub texture: Option<Arc<Texture>>,
+    /// The procedural shape and tessellation the mesh was made from (the demo re-tessellates these).
+    pub shape: Option<(Shape, u32)>,
+    /// The scene file's `normals` for this object, if it gave one: re-tessellation applies it again.
+    pub normals: Option<geometry::NormalMode>,
+    /// Which `[[object]]` table of the scene file it came from, counted from 0 (an OBJ file's parts share one).
+    pub entry: usize,
+}
+
+impl Object {
+    /// The matrix normals are transformed by: the inverse transpose of the transform's upper 3×3.
+    pub fn normal_matrix(&self) -> Mat3 {
+        Mat3::from_mat4(self.transform).inverse().transpose()
+    }
+
+    /// Rebuilds a procedural shape's mesh at tessellation `t`, clamped to 1..=[`MAX_TESSELLATION`] and to the
+    /// largest whose mesh fits [`MAX_MESH_BYTES`] (checked before building); returns the tessellation it has now,
+    /// or `None`, changing nothing, for meshes from files.
+    pub fn retessellate(&mut self, t: u32) -> Option<u32> {
+        self.retessellate_within(t, MAX_MESH_BYTES)
+    }
+
+    /// [`Self::retessellate`] with the mesh held to `bytes` (and [`MAX_MESH_BYTES`]).
+    pub fn retessellate_within(&mut self, t: u32, bytes: u64) -> Option<u32> {
+        let (shape, current) = self.shape?;
+        let t = t.clamp(1, MAX_TESSELLATION.min(shape.largest_tessellation_within(bytes)));
+        if t != current {
+            let mut mesh = shape.mesh(Some(t));
+            if let Some(mode) = self.normals {
+                mesh = geometry::apply_normals(&mesh, mode);
+            }
+            self.mesh = Arc::new(mesh_order::optimize_vertex_order(&mesh));
+            self.shape = Some((shape, t));
+        }
+        Some(t)
+    }
+}
+
+/// A complete scene.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// Short name (used in output file names).
+    pub name: String,
+    /// The observer.
+    pub camera: Camera,
+    /// S_amb, the global ambient light.
+    pub ambient: Vec3,
+    /// Linear colour behind everything.
+    pub background: Vec3,
+    /// Samples per pixel the scene asks to be rendered with (`msaa = 4`; `render --msaa` overrides it).
+    pub msaa: crate::model::Samples,
+    /// Up to [`MAX_LIGHTS`] lights.
+    pub lights: Vec<Light>,
+    /// What to draw.
+    pub objects: Vec<Object>,
+}
+
+impl Scene {
+    /// The embedded default scene (`assets/scenes/default.toml`): a glossy sphere on a plane under a point and
+    /// a directional light.
+    pub fn default_scene() -> Self {
+        parse_scene(DEFAULT_SCENE, Path::new("assets/scenes/default.toml"))
+            .expect("the embedded default scene is valid")
+    }
+
+    /// This scene with every procedural shape at tessellation `t` (`None`: as it is), each clamped as
+    /// [`Object::retessellate`] clamps: the one scene-wide re-tessellation (bench, chart, stability, gallery).
+    pub fn retessellated(&self, t: Option<u32>) -> Self {
+        let mut scene = self.clone();
+        if let Some(t) = t {
+            scene.objects.iter_mut().for_each(|o| {
+                o.retessellate(t);
+            });
+        }
+        scene
+    }
+
+    /// Bit k set when light k (of the first [`MAX_LIGHTS`]) is directional: the shaders' DIRECTIONAL_LIGHTS.
+    pub fn directional_lights(&self) -> u32 {
+        self.lights
+            .iter()
+            .take(MAX_LIGHTS)
+            .enumerate()
+            .filter(|(_, l)| matches!(l.kind, LightKind::Directional { .. }))
+            .fold(0, |mask, (k, _)| mask | 1 << k)
+    }
+
+    /// Checks everything the GPU will read; the message names the object or light at fault.
+    pub fn validate(&self) -> Result<(), String> {
+        self.camera.validate()?;
+        if self.lights.len() > MAX_LIGHTS {
+            return Err(format!("{} lights: at most {MAX_LIGHTS} are supported", self.lights.len()));
+        }
+        for (name, c) in [("scene ambient", self.ambient), ("scene background", self.background)] {
+            check_colour(name, c)?;
+        }
+        for (i, light) in self.lights.iter().enumerate() {
+            light.validate().map_err(|e| format!("light {i}: {e}"))?;
+        }
+        if self.objects.is_empty() {
+            return Err("the scene has no objects".into());
+        }
+        for o in &self.objects {
+            o.mesh.validate().map_err(|e| format!("object {:?}: {e}", o.name))?;
+            o.material.validate().map_err(|e| format!("object {:?}: {e}", o.name))?;
+            if !invertible(o.transform) {
+                return Err(format!("object {:?}: its transform is not finite or not invertible", o.name));
+            }
+        }
+        Ok(())
+    }
+
+    /// The path and text of a built-in scene (`default`), a scene file, or the scene that frames an OBJ file
+    /// ([`framing`]): what [`Scene::open`] parses.
+    pub fn source(name_or_path: &str) -> Result<(PathBuf, String), SceneError> {
+        if name_or_path == "default" {
+            return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
+        }
+        let path = Path::new(name_or_path);
+        if is_obj(path) {
+            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_obj(path)?));
+        }
+        let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
+            .map_err(|e| SceneError::io(path, &e))?;
+        Ok((path.to_path_buf(), text))
+    }
+
+    /// A built-in scene by name (`default`), a scene file by path, or an OBJ file framed as [`framing`] says.
+    pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
+        let path = Path::new(name_or_path);
+        match name_or_path {
+            "default" => Ok(Self::default_scene()),
+            _ if is_obj(path) => {
+                let (scene_path, text) = Self::source(name_or_path)?;
+                parse_scene(&text, &scene_path)
+            }
+            _ if path.exists() || path.extension().is_some_and(|e| e == "toml") => load_scene(path),
+            _ => Err(SceneError::at(
+                path,
+                None,
+                "neither a built-in scene (default), a scene file nor an OBJ file — give the path of a .toml scene \
+                 or an .obj model",
+            )),
+        }
+    }
+}

@@ -1,0 +1,431 @@
+//! OBJ + MTL loading through tobj: triangulated, single-indexed meshes, one object per (OBJ object, material),
+//! MTL parameters mapped onto the model's. Before tobj parses a file, a line scanner checks what tobj reports
+//! without a line number — unparsable or non-finite numbers, out-of-range face indices, short faces — so every
+//! error names the file and the line.
+//!
+//! MTL mapping: Ka → m_amb (Kd when absent), Kd → m_diff, Ks → m_spec, Ns → m_shi, map_Kd → diffuse texture,
+//! Ni → index of refraction, Pr (PBR extension) → roughness, aniso (PBR extension) → Schlick isotropy 1 − aniso.
+//! Without Pr, roughness is derived from Ns as √(2 / (Ns + 2)), the Beckmann width that matches a Blinn-Phong
+//! exponent (Walter et al. 2007), so the physical models look like the Phong ones by default.
+//!
+//! What warns and continues (collected in [`LoadedObj::warnings`] and logged): a missing MTL file, a `usemtl`
+//! naming no material, a missing or unreadable texture (the object falls back to m_diff), parameters outside
+//! the model's range (clamped), lines and points (skipped). Everything else is an error.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3, Vec4};
+
+use super::SceneError;
+use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
+use super::mesh::{Mesh, Vertex};
+use super::texture::{Texture, TextureError};
+use crate::model::shading::Material;
+
+/// One drawable piece of an OBJ file.
+#[derive(Debug, Clone)]
+pub struct ObjPart {
+    /// `object name` or `object name/material name` when an object uses several materials.
+    pub name: String,
+    /// Triangles with normals and tangents.
+    pub mesh: Mesh,
+    /// The mapped MTL material (or the default one).
+    pub material: Material,
+    /// The MTL's `map_Kd`, when it loaded.
+    pub texture: Option<Arc<Texture>>,
+    /// Whether the file had normals for this part (else they were computed).
+    pub had_normals: bool,
+}
+
+/// A loaded OBJ file.
+#[derive(Debug, Clone)]
+pub struct LoadedObj {
+    /// Its parts, in file order.
+    pub parts: Vec<ObjPart>,
+    /// What was wrong but survivable, each naming the file (and line where known).
+    pub warnings: Vec<String>,
+}
+
+/// Loads `path`. `normals` overrides the normal source; `None` keeps the file's normals where it has them and
+/// computes [`NormalMode::AUTO`] normals elsewhere.
+pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, SceneError> {
+    let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
+        .map_err(|e| SceneError::io(path, &e))?;
+    scan_obj(path, &text)?;
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
+    let mut warnings = Vec::new();
+    let mtl_errors = std::cell::RefCell::new(Vec::new());
+    let mtl_sources = std::cell::RefCell::new(HashMap::new());
+    let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
+        let mtl_path = crate::util::tidy_path(&dir.join(mtl));
+        match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
+            Ok(mtl_text) => {
+                let lines = match scan_mtl(&mtl_path, &mtl_text) {
+                    Ok(lines) => lines,
+                    Err(e) => {
+                        mtl_errors.borrow_mut().push(e);
+                        return Err(tobj::LoadError::MaterialParseError);
+                    }
+                };
+                let result = tobj::load_mtl_buf(&mut mtl_text.as_bytes());
+                if let Ok((materials, _)) = &result {
+                    for m in materials {
+                        let lines = lines.get(&m.name).cloned().unwrap_or_default();
+                        mtl_sources.borrow_mut().insert(m.name.clone(), MtlSource { path: mtl_path.clone(), lines });
+                    }
+                }
+                result
+            }
+            Err(e) => {
+                mtl_errors.borrow_mut().push(SceneError::at(
+                    path,
+                    None,
+                    format!("material library {} cannot be read ({e}); using the default material", mtl_path.display()),
+                ));
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+        }
+    });
+    let (models, materials) = match loaded {
+        Ok(r) => r,
+        Err(e) => return Err(SceneError::at(path, None, format!("not a valid OBJ file: {e}"))),
+    };
+    // A broken MTL is an error; an unreadable one a warning (tobj reports both only as "no materials").
+    let mut mtl_errors = mtl_errors.into_inner();
+    if let Some(pos) = mtl_errors.iter().position(|e| e.line.is_some()) {
+        return Err(mtl_errors.swap_remove(pos));
+    }
+    warnings.extend(mtl_errors.into_iter().map(|e| e.to_string()));
+    let materials = materials.unwrap_or_default();
+    warnings.extend(unknown_materials(path, &text, &materials));
+
+    let mtl_sources = mtl_sources.into_inner();
+    let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
+    let mut parts = Vec::new();
+    for model in models {
+        let m = &model.mesh;
+        if m.indices.is_empty() {
+            continue;
+        }
+        let had_normals = !m.normals.is_empty();
+        let mesh = build_mesh(m);
+        let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
+        let mut mesh = apply_normals(&mesh, mode);
+        if mode == NormalMode::File {
+            let turned = wind_as_normals(&mut mesh);
+            if turned > 0 {
+                warnings.push(format!(
+                    "{}: {turned} of {} faces of {:?} wind clockwise seen from the side their normals (vn) face; \
+                     turned so that their front is where the normals point",
+                    path.display(),
+                    mesh.triangle_count(),
+                    model.name
+                ));
+            }
+        }
+        compute_tangents(&mut mesh);
+        let mtl = m.material_id.and_then(|i| materials.get(i));
+        let (material, texture) = match mtl {
+            Some(mtl) => {
+                let source = mtl_sources.get(&mtl.name);
+                let base = source.and_then(|s| s.path.parent()).map_or_else(|| dir.clone(), Path::to_path_buf);
+                let material = map_material(source, path, mtl, &mut warnings);
+                let texture = match mtl.diffuse_texture.as_ref() {
+                    None => None,
+                    Some(t) => {
+                        let (file, options) = texture_map(t);
+                        if !options.is_empty() {
+                            let at = source.map_or(path, |s| &s.path).display();
+                            warnings.push(format!(
+                                "{at}: material {:?}: map_Kd options {} are not supported and are ignored",
+                                mtl.name,
+                                options.join(" ")
+                            ));
+                        }
+                        let tex_path = crate::util::tidy_path(&base.join(file));
+                        if let Some(cached) = textures.get(&tex_path) {
+                            cached.clone()
+                        } else {
+                            let loaded = match Texture::load_png(&tex_path) {
+                                Ok(t) => Some(Arc::new(t)),
+                                Err(TextureError::TooLarge(e)) => {
+                                    return Err(SceneError::at(path, None, format!("material {:?}: {e}", mtl.name)));
+                                }
+                                Err(TextureError::Unreadable(e)) => {
+                                    let at = source.map_or(path, |s| &s.path).display();
+                                    warnings.push(format!("{at}: material {:?}: {e}; using m_diff", mtl.name));
+                                    None
+                                }
+                            };
+                            textures.insert(tex_path, loaded.clone());
+                            loaded
+                        }
+                    }
+                };
+                (material, texture)
+            }
+            None => (Material::default(), None),
+        };
+        let name = match mtl {
+            Some(mtl) => format!("{}/{}", model.name, mtl.name),
+            None => model.name.clone(),
+        };
+        parts.push(ObjPart { name, mesh, material, texture, had_normals });
+    }
+    // Parts are named `object/material`; an object with a single material keeps its plain name.
+    let objects: Vec<String> = parts.iter().map(|p| p.name.split('/').next().unwrap_or("").to_string()).collect();
+    for (i, part) in parts.iter_mut().enumerate() {
+        if objects.iter().filter(|o| **o == objects[i]).count() == 1 {
+            part.name = objects[i].clone();
+        }
+    }
+    if parts.is_empty() {
+        let what = if text.lines().any(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))) {
+            "it has only lines or points — shadelab draws triangles (faces `f` with 3 or more vertices)"
+        } else {
+            "it has no faces — add `f` statements with 3 or more vertices"
+        };
+        return Err(SceneError::at(path, None, format!("the mesh is empty: {what}")));
+    }
+    let skipped = text.lines().filter(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))).count();
+    if skipped > 0 {
+        warnings.push(format!(
+            "{}: {skipped} line and point statements skipped (shadelab draws triangles)",
+            path.display()
+        ));
+    }
+    Ok(LoadedObj { parts, warnings })
+}
+
+fn build_mesh(m: &tobj::Mesh) -> Mesh {
+    let count = m.positions.len() / 3;
+    let vertices = (0..count)
+        .map(|i| {
+            let p = Vec3::from_slice(&m.positions[3 * i..3 * i + 3]);
+            let n =
+                if m.normals.len() >= 3 * count { Vec3::from_slice(&m.normals[3 * i..3 * i + 3]) } else { Vec3::ZERO };
+            // OBJ's v runs upwards; image rows run downwards.
+            let uv = if m.texcoords.len() >= 2 * count {
+                Vec2::new(m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1])
+            } else {
+                Vec2::ZERO
+            };
+            Vertex::new(p, n, uv, Vec4::ZERO)
+        })
+        .collect();
+    Mesh { vertices, indices: m.indices.clone() }
+}
+
+/// Where a material was defined: its MTL file and the line of each keyword in it.
+struct MtlSource {
+    path: PathBuf,
+    lines: HashMap<String, usize>,
+}
+
+fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, warnings: &mut Vec<String>) -> Material {
+    let defaults = Material::default();
+    let diffuse = mtl.diffuse.map(Vec3::from).unwrap_or(defaults.diffuse);
+    let shininess = mtl.shininess.unwrap_or(defaults.shininess);
+    // Each warning names the MTL file and the line of the value at fault.
+    let mut warn = |keyword: &str, what: String| {
+        let at = match source {
+            Some(s) => match s.lines.get(keyword) {
+                Some(line) => format!("{}:{line}", s.path.display()),
+                None => s.path.display().to_string(),
+            },
+            None => obj.display().to_string(),
+        };
+        warnings.push(format!("{at}: material {:?}: {what}", mtl.name));
+    };
+    let number = |key: &str| mtl.unknown_param.get(key).and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());
+    let mut m = Material {
+        ambient: mtl.ambient.map(Vec3::from).unwrap_or(diffuse),
+        diffuse,
+        specular: mtl.specular.map(Vec3::from).unwrap_or(Vec3::ZERO),
+        shininess,
+        roughness: number("Pr").unwrap_or_else(|| (2.0 / (shininess.max(0.0) + 2.0)).sqrt()),
+        ior: mtl.optical_density.unwrap_or(defaults.ior),
+        isotropy: number("aniso").map_or(defaults.isotropy, |a| 1.0 - a),
+        normalized: defaults.normalized,
+    };
+    if !(1.0..=10.0).contains(&m.ior) {
+        warn("Ni", format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));
+        m.ior = defaults.ior;
+    }
+    for (name, value, lo, hi) in
+        [("Ns", &mut m.shininess, 0.0, 1.0e4), ("Pr", &mut m.roughness, 0.0, 1.0), ("aniso", &mut m.isotropy, 0.0, 1.0)]
+    {
+        if !(lo..=hi).contains(value) {
+            warn(name, format!("{name} gives {value}, outside [{lo}, {hi}]; clamped"));
+            *value = value.clamp(lo, hi);
+        }
+    }
+    for (name, c) in [("Ka", &mut m.ambient), ("Kd", &mut m.diffuse), ("Ks", &mut m.specular)] {
+        if c.min_element() < 0.0 {
+            warn(name, format!("{name} {c} has negative components; clamped to 0"));
+            *c = c.max(Vec3::ZERO);
+        }
+    }
+    m
+}
+
+/// `usemtl` names that no loaded material has.
+fn unknown_materials(path: &Path, text: &str, materials: &[tobj::Material]) -> Vec<String> {
+    text.lines()
+        .enumerate()
+        .filter_map(|(i, line)| {
+            let name = line.trim().strip_prefix("usemtl")?.trim();
+            (!name.is_empty() && !materials.iter().any(|m| m.name == name)).then(|| {
+                format!("{}:{}: material {name:?} is not defined; using the default material", path.display(), i + 1)
+            })
+        })
+        .collect()
+}
+
+/// Checks numbers and face indices line by line, so errors carry a line number.
+fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
+    let mut counts = [0usize; 3]; // v, vt, vn
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let mut words = line.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        let err = |message: String| SceneError::at(path, Some(i + 1), message);
+        match keyword {
+            "v" | "vt" | "vn" => {
+                let slot = ["v", "vt", "vn"].iter().position(|k| *k == keyword).expect("matched above");
+                let needed = if keyword == "vt" { 1 } else { 3 };
+                let values: Vec<&str> = words.collect();
+                if values.len() < needed {
+                    return Err(err(format!("`{keyword}` needs {needed} numbers, found {}", values.len())));
+                }
+                for v in values.iter().take(if keyword == "vt" { 2 } else { 3 }) {
+                    match v.parse::<f32>() {
+                        Ok(x) if x.is_finite() => {}
+                        Ok(_) => return Err(err(format!("coordinate {v:?} is not a finite number"))),
+                        Err(_) => return Err(err(format!("coordinate {v:?} is not a number"))),
+                    }
+                }
+                counts[slot] += 1;
+            }
+            "f" => {
+                let corners: Vec<&str> = words.collect();
+                if corners.len() < 3 {
+                    return Err(err(format!("a face needs at least 3 vertices, this one has {}", corners.len())));
+                }
+                for corner in corners {
+                    for (k, index) in corner.split('/').enumerate().take(3) {
+                        if index.is_empty() && k > 0 {
+                            continue;
+                        }
+                        let (what, plural) = [
+                            ("vertex", "vertices"),
+                            ("texture coordinate", "texture coordinates"),
+                            ("normal", "normals"),
+                        ][k];
+                        let n: i64 =
+                            index.parse().map_err(|_| err(format!("face index {index:?} is not an integer")))?;
+                        let available = counts[k] as i64;
+                        let resolved = if n < 0 { available + n + 1 } else { n };
+                        if n == 0 || resolved < 1 || resolved > available {
+                            return Err(err(format!(
+                                "face {what} index {n} is out of range: {available} {plural} are defined above this line \
+                                 (indices start at 1; negative ones count back from the last)"
+                            )));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Checks the numeric statements of an MTL file line by line.
+/// A texture statement's file name and its options (`map_Kd -s 2 2 1 -bm 0.5 wood.png`): the options of the MTL
+/// format with their arguments are split off (`-o`, `-s`, `-t` take one to three numbers); what is left is the
+/// file name, spaces included.
+fn texture_map(statement: &str) -> (String, Vec<String>) {
+    let words: Vec<&str> = statement.split_whitespace().collect();
+    let mut options = Vec::new();
+    let mut i = 0;
+    while i < words.len() {
+        let fixed = match words[i] {
+            "-blendu" | "-blendv" | "-boost" | "-texres" | "-clamp" | "-bm" | "-imfchan" | "-type" | "-cc" => 1,
+            "-mm" => 2,
+            "-o" | "-s" | "-t" => 0,
+            _ => break,
+        };
+        let mut end = i + 1 + fixed;
+        if fixed == 0 {
+            while end < words.len() && end < i + 4 && words[end].parse::<f64>().is_ok() {
+                end += 1;
+            }
+        }
+        let end = end.min(words.len());
+        options.push(words[i..end].join(" "));
+        i = end;
+    }
+    (words[i..].join(" "), options)
+}
+
+/// Checks an MTL's numbers; returns, per material, the line of each keyword (for messages).
+fn scan_mtl(path: &Path, text: &str) -> Result<HashMap<String, HashMap<String, usize>>, SceneError> {
+    let mut lines: HashMap<String, HashMap<String, usize>> = HashMap::new();
+    let mut current: Option<String> = None;
+    let mut in_material = false;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let mut words = line.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        let err = |message: String| SceneError::at(path, Some(i + 1), message);
+        let count = match keyword {
+            "newmtl" => {
+                let Some(name) = words.next() else {
+                    return Err(err("`newmtl` needs a material name".into()));
+                };
+                current = Some(name.to_string());
+                in_material = true;
+                continue;
+            }
+            "Ka" | "Kd" | "Ks" | "Ke" | "Tf" => 3,
+            "Ns" | "Ni" | "d" | "Tr" | "Pr" | "Pm" | "aniso" | "illum" => 1,
+            _ => continue,
+        };
+        if !in_material {
+            return Err(err(format!("`{keyword}` before any `newmtl`")));
+        }
+        if let Some(name) = &current {
+            lines.entry(name.clone()).or_default().insert(keyword.to_string(), i + 1);
+        }
+        let values: Vec<&str> = words.collect();
+        if values.len() < count.min(1) || (count == 3 && values.len() != 1 && values.len() < 3) {
+            return Err(err(format!("`{keyword}` needs {count} number(s)")));
+        }
+        for v in values.iter().take(count) {
+            // Read as f64: a value beyond f32's range (Ns 1e39) is a number, clamped later, not a broken file.
+            if !v.parse::<f64>().is_ok_and(f64::is_finite) {
+                return Err(err(format!("`{keyword}` value {v:?} is not a finite number")));
+            }
+        }
+    }
+    Ok(lines)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texture_statements_split_options_from_the_file_name() {
+        assert_eq!(texture_map("wood.png"), ("wood.png".into(), vec![]));
+        assert_eq!(texture_map("my wood.png"), ("my wood.png".into(), vec![]));
+        assert_eq!(texture_map("-s 2 2 1 wood.png"), ("wood.png".into(), vec!["-s 2 2 1".to_string()]));
+        let (file, options) = texture_map("-o 0.5 -bm 0.3 -mm 0 1 -clamp on w.png");
+        let expected: Vec<String> = ["-o 0.5", "-bm 0.3", "-mm 0 1", "-clamp on"].map(String::from).into();
+        assert_eq!((file.as_str(), options), ("w.png", expected));
+    }
+}

@@ -1,0 +1,153 @@
+//! Diffuse textures on the CPU: 8-bit sRGB RGBA pixels from PNG files or generated (the checker used by tests).
+
+use std::path::Path;
+
+use crate::model::image::srgb_to_linear;
+
+/// The largest texture side accepted (the GPU's own limit is checked at upload).
+pub const MAX_TEXTURE_SIDE: u32 = 16384;
+
+/// An sRGB-encoded RGBA8 image used as a diffuse map (rows top to bottom, v = 0 at the top).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Texture {
+    /// File name or generator name, for messages and debug labels.
+    pub name: String,
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// `4 * width * height` bytes, sRGB colour, linear alpha.
+    pub pixels: Vec<u8>,
+}
+
+/// Why a texture did not load: a file that cannot be read or decoded (the object falls back to m_diff, with a
+/// warning), or one too large to use (an error: it would not fit the budget or the device).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TextureError {
+    /// Missing, unreadable or not a PNG.
+    #[error("{0}")]
+    Unreadable(String),
+    /// Larger than [`MAX_TEXTURE_SIDE`] or [`MAX_TEXTURE_PIXELS`].
+    #[error("{0}")]
+    TooLarge(String),
+}
+
+/// The most texels a texture may have: 8192², 256 MiB as RGBA8 before its mip chain — checked from the PNG
+/// header, before any pixel is decoded.
+pub const MAX_TEXTURE_PIXELS: u64 = 8192 * 8192;
+
+impl Texture {
+    /// Loads a PNG (any colour type; converted to RGBA8, colour taken as sRGB). Its size is checked from the
+    /// header before decoding.
+    pub fn load_png(path: &Path) -> Result<Self, TextureError> {
+        let unreadable = |e: String| TextureError::Unreadable(e);
+        let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
+            .map_err(|e| unreadable(format!("cannot read texture {}: {e}", path.display())))?;
+        let (width, height) = crate::model::image::png_size(&bytes)
+            .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
+        let pixels = u64::from(width) * u64::from(height);
+        if width == 0 || height == 0 || width.max(height) > MAX_TEXTURE_SIDE || pixels > MAX_TEXTURE_PIXELS {
+            return Err(TextureError::TooLarge(format!(
+                "texture {} is {width}x{height}; each side must be 1 to {MAX_TEXTURE_SIDE} and the whole at most \
+                 {} Mpixel (8192²) — scale it down",
+                path.display(),
+                MAX_TEXTURE_PIXELS >> 20
+            )));
+        }
+        let image = crate::model::image::decode_png(&bytes)
+            .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
+        let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        Ok(Self { name, width: image.width, height: image.height, pixels: image.pixels })
+    }
+
+    /// The checker scene files name as `texture = "checker"`, also saved as `assets/textures/checker.png`:
+    /// 256² texels, 8 × 8 squares of light and dark grey.
+    pub fn builtin_checker() -> Self {
+        Self { name: "checker".into(), ..Self::checker(256, 8, [230, 230, 230], [40, 40, 40]) }
+    }
+
+    /// A `size`² checkerboard of `squares`² squares alternating sRGB colours `a` and `b`.
+    pub fn checker(size: u32, squares: u32, a: [u8; 3], b: [u8; 3]) -> Self {
+        let cell = (size / squares.max(1)).max(1);
+        let pixels = (0..size * size)
+            .flat_map(|i| {
+                let (x, y) = (i % size, i / size);
+                let c = if (x / cell + y / cell).is_multiple_of(2) { a } else { b };
+                [c[0], c[1], c[2], 255]
+            })
+            .collect();
+        Self { name: format!("checker-{size}-{squares}"), width: size, height: size, pixels }
+    }
+}
+
+/// One level of a mip chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MipLevel {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// sRGB RGBA8 texels.
+    pub pixels: Vec<u8>,
+}
+
+impl Texture {
+    /// The full mip chain down to 1×1: each level averages 2×2 texels of the one above in linear light (colour
+    /// decoded from sRGB, averaged, re-encoded; alpha averaged directly). Odd sizes clamp at the edge.
+    pub fn mip_chain(&self) -> Vec<MipLevel> {
+        let mut levels = vec![MipLevel { width: self.width, height: self.height, pixels: self.pixels.clone() }];
+        while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
+            levels.push(downsample(last));
+        }
+        levels
+    }
+}
+
+fn downsample(src: &MipLevel) -> MipLevel {
+    let (w, h) = ((src.width / 2).max(1), (src.height / 2).max(1));
+    let decode = srgb_decode_table();
+    let mut pixels = Vec::with_capacity((4 * w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0.0f32; 4];
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let sx = (2 * x + dx).min(src.width - 1);
+                let sy = (2 * y + dy).min(src.height - 1);
+                let i = (4 * (sy * src.width + sx)) as usize;
+                for c in 0..3 {
+                    sum[c] += decode[src.pixels[i + c] as usize];
+                }
+                sum[3] += f32::from(src.pixels[i + 3]) / 255.0;
+            }
+            for linear in &sum[..3] {
+                pixels.push(crate::model::image::encode_srgb(linear / 4.0));
+            }
+            pixels.push(crate::model::image::encode_linear(sum[3] / 4.0));
+        }
+    }
+    MipLevel { width: w, height: h, pixels }
+}
+
+fn srgb_decode_table() -> [f32; 256] {
+    std::array::from_fn(|i| srgb_to_linear(i as u8))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mip_chain_halves_down_to_one_texel_and_averages_in_linear_light() {
+        let t = Texture::checker(16, 2, [255, 255, 255], [0, 0, 0]);
+        let chain = t.mip_chain();
+        assert_eq!(
+            chain.iter().map(|l| (l.width, l.height)).collect::<Vec<_>>(),
+            [(16, 16), (8, 8), (4, 4), (2, 2), (1, 1)]
+        );
+        // Half white, half black in linear light is 0.5, which sRGB encodes as 188.
+        assert_eq!(&chain[4].pixels[..], &[188, 188, 188, 255]);
+        let odd = Texture::checker(5, 5, [10, 20, 30], [10, 20, 30]).mip_chain();
+        assert_eq!(odd.iter().map(|l| (l.width, l.height)).collect::<Vec<_>>(), [(5, 5), (2, 2), (1, 1)]);
+        assert!(odd.iter().all(|l| l.pixels.chunks(4).all(|p| p == [10, 20, 30, 255])), "a flat colour stays flat");
+    }
+}

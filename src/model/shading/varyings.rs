@@ -1,0 +1,245 @@
+//! Which varyings (and vertex attributes) the forward pass's stages declare for a pipeline.
+//!
+//! lavapipe (Mesa 22.3) sets up plane equations, for every triangle, for every input a fragment module declares,
+//! whether or not the specialised shader still reads it: specialization removes the reads, not the declarations.
+//! On the peer's sphere at 512 segments the eight inputs declared for all variants made Phong interpolation 21 %
+//! slower than the two it reads (docs/models.md). So build.rs compiles each stage once per set of varyings a
+//! variant can read (the `VARYINGS` define of `shaders/include/varyings.glsl`) and a pipeline takes the modules of
+//! its set; the specialization constants still pick the variant's code inside them.
+//!
+//! build.rs compiles this file too (`#[path]`), so it names no crate item: it works on the GLSL values of
+//! INTERPOLATION, REFLECTION and OUTPUT (`shaders/include/variant.glsl`), and tests check them against the enums.
+
+/// A set of varyings: the bits of the GLSL `VARYINGS` define.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Varyings(pub u32);
+
+const INTERP_FLAT: u32 = 0;
+const INTERP_GOURAUD: u32 = 1;
+const INTERP_PHONG: u32 = 2;
+const REFLECT_SCHLICK: u32 = 4;
+const OUTPUT_SHADE: u32 = 0;
+const OUTPUT_POSITION: u32 = 1;
+const OUTPUT_NORMAL: u32 = 2;
+const OUTPUT_TANGENT: u32 = 3;
+const OUTPUT_UV: u32 = 5;
+const OUTPUT_TEXTURE: u32 = 6;
+
+/// The sets of [`Varyings::every_set`], per stage.
+#[derive(Debug, Default)]
+pub struct EverySet {
+    /// Fragment stages.
+    pub fragment: Vec<Varyings>,
+    /// Vertex stages.
+    pub vertex: Vec<Varyings>,
+    /// Flat's geometry stage, by the fragment set it feeds.
+    pub geometry: Vec<Varyings>,
+}
+
+/// How many values INTERPOLATION, REFLECTION and OUTPUT take (checked against the enums by a test).
+pub const VALUE_COUNTS: [u32; 3] = [3, 5, 7];
+
+impl Varyings {
+    /// Nothing: the primitive-id AOV and the floor.
+    pub const NONE: Self = Self(0);
+    /// World position and normal: what Phong interpolation lights with; the position and normal AOVs.
+    pub const SURFACE: Self = Self(1);
+    /// The tangent and its handedness: Schlick's anisotropy per pixel; the tangent AOV.
+    pub const TANGENT: Self = Self(2);
+    /// Texture coordinates: a textured object; the UV and texture AOVs.
+    pub const UV: Self = Self(4);
+    /// Gouraud's lit colour i_tot, interpolated.
+    pub const LIT: Self = Self(8);
+    /// Flat's lit colour, one per face (the geometry stage's mean of the vertices' `LIT`).
+    pub const FLAT: Self = Self(16);
+    /// Vertex stage only: the tangent attribute, read to light the vertices with Schlick's model.
+    pub const TANGENT_ATTRIBUTE: Self = Self(32);
+    /// `LIT` and `FLAT` in two parts, i_amb + Σ i_diff and Σ i_spec, so that a texture modulates the first.
+    /// Untextured, the one colour is the lecture's: C = α C3 + (1 − α) C2 …, with C the vertex's i_tot.
+    pub const SPLIT: Self = Self(64);
+    /// Screen space under MSAA: the clip w, read at the centroid, by which the fragment stage divides the inputs
+    /// it reads at the centroid (gl_FragCoord.w is the pixel centre's).
+    pub const SCREEN_W: Self = Self(128);
+    /// The inputs the fragment stage reads at the centroid of the covered samples, so that MSAA never
+    /// extrapolates them past the triangle's values (forward.frag): Gouraud's colours.
+    pub const CENTROID: Self = Self::LIT;
+    /// Everything but [`Self::SCREEN_W`]: the uber shader, which picks the variant at run time.
+    pub const ALL: Self = Self(127);
+
+    /// Whether every bit of `other` is in the set.
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// The union of two sets.
+    pub const fn with(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+
+    /// What the fragment stage reads for the GLSL values of INTERPOLATION, REFLECTION and OUTPUT, and TEXTURED.
+    pub const fn fragment(interpolation: u32, reflection: u32, output: u32, textured: bool) -> Self {
+        match output {
+            OUTPUT_SHADE => {
+                let lit = match interpolation {
+                    INTERP_PHONG if reflection == REFLECT_SCHLICK => Self::SURFACE.with(Self::TANGENT),
+                    INTERP_PHONG => Self::SURFACE,
+                    INTERP_GOURAUD => Self::LIT,
+                    INTERP_FLAT => Self::FLAT,
+                    _ => Self::NONE,
+                };
+                match (textured, interpolation) {
+                    (false, _) => lit,
+                    (true, INTERP_PHONG) => lit.with(Self::UV),
+                    (true, _) => lit.with(Self::UV).with(Self::SPLIT),
+                }
+            }
+            OUTPUT_POSITION | OUTPUT_NORMAL => Self::SURFACE,
+            OUTPUT_TANGENT => Self::TANGENT,
+            OUTPUT_UV | OUTPUT_TEXTURE => Self::UV,
+            _ => Self::NONE,
+        }
+    }
+
+    /// What the vertex stage declares when the fragment stage reads `self` (a set from [`Self::fragment`]):
+    /// flat's face colours come from the geometry stage, which averages the vertices' `LIT` colours; vertices
+    /// lit with Schlick's model read the tangent attribute.
+    pub const fn vertex(self, reflection: u32) -> Self {
+        let mut set = if self.contains(Self::FLAT) { Self(self.0 & !Self::FLAT.0).with(Self::LIT) } else { self };
+        if set.contains(Self::LIT) && reflection == REFLECT_SCHLICK {
+            set = set.with(Self::TANGENT_ATTRIBUTE);
+        }
+        set
+    }
+
+    /// The set a pipeline in screen space with MSAA takes instead of `self`: with [`Self::SCREEN_W`] where it
+    /// reads an input at the centroid (Gouraud's colours; nothing of flat's or Phong interpolation's).
+    pub const fn screen_multisampled(self) -> Self {
+        if self.0 & Self::CENTROID.0 != 0 { self.with(Self::SCREEN_W) } else { self }
+    }
+
+    /// Every set a pipeline's fragment, vertex and geometry stage can take (the geometry stage, flat's only, is
+    /// keyed by its fragment set), sorted, without repeats: what build.rs compiles.
+    pub fn every_set() -> EverySet {
+        let mut all = EverySet::default();
+        for interpolation in 0..VALUE_COUNTS[0] {
+            for reflection in 0..VALUE_COUNTS[1] {
+                for output in 0..VALUE_COUNTS[2] {
+                    for textured in [false, true] {
+                        let set = Self::fragment(interpolation, reflection, output, textured);
+                        for set in [set, set.screen_multisampled()] {
+                            all.fragment.push(set);
+                            all.vertex.push(set.vertex(reflection));
+                            if interpolation == INTERP_FLAT {
+                                all.geometry.push(set);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for sets in [&mut all.fragment, &mut all.vertex, &mut all.geometry] {
+            sets.sort();
+            sets.dedup();
+        }
+        all
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::shading::{Interpolation, Output, Reflection};
+
+    #[test]
+    fn values_mirror_the_enums() {
+        assert_eq!(
+            VALUE_COUNTS,
+            [Interpolation::ALL.len(), Reflection::ALL.len(), Output::ALL.len()].map(|n| n as u32)
+        );
+        assert_eq!(
+            [INTERP_FLAT, INTERP_GOURAUD, INTERP_PHONG],
+            [Interpolation::Flat, Interpolation::Gouraud, Interpolation::Phong].map(|i| i.value())
+        );
+        assert_eq!(REFLECT_SCHLICK, Reflection::Schlick.value());
+        let outputs = [OUTPUT_SHADE, OUTPUT_POSITION, OUTPUT_NORMAL, OUTPUT_TANGENT, OUTPUT_UV, OUTPUT_TEXTURE];
+        let named = [Output::Shade, Output::Position, Output::Normal, Output::Tangent, Output::Uv, Output::Texture];
+        assert_eq!(outputs, named.map(|o| o.value()));
+    }
+
+    #[test]
+    fn bits_mirror_the_glsl_defines() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/include/varyings.glsl");
+        let text = std::fs::read_to_string(path).unwrap();
+        let define = |name: &str| -> u32 {
+            let line = text.lines().find(|l| l.starts_with(&format!("#define {name} "))).unwrap();
+            line.split_whitespace().nth(2).unwrap().parse().unwrap()
+        };
+        assert_eq!(define("VARY_SURFACE"), Varyings::SURFACE.0);
+        assert_eq!(define("VARY_TANGENT"), Varyings::TANGENT.0);
+        assert_eq!(define("VARY_UV"), Varyings::UV.0);
+        assert_eq!(define("VARY_LIT"), Varyings::LIT.0);
+        assert_eq!(define("VARY_FLAT"), Varyings::FLAT.0);
+        assert_eq!(define("VARY_TANGENT_ATTRIBUTE"), Varyings::TANGENT_ATTRIBUTE.0);
+        assert_eq!(define("VARY_SPLIT"), Varyings::SPLIT.0);
+        assert_eq!(define("VARY_SCREEN_W"), Varyings::SCREEN_W.0);
+        assert_eq!(define("VARYINGS"), Varyings::ALL.0, "a module without VARYINGS declares everything");
+    }
+
+    fn fragment(i: Interpolation, r: Reflection, o: Output, textured: bool) -> Varyings {
+        Varyings::fragment(i.value(), r.value(), o.value(), textured)
+    }
+
+    #[test]
+    fn each_variant_reads_only_what_it_lights_with() {
+        use Interpolation::*;
+        let shade = |i, r, t| fragment(i, r, Output::Shade, t);
+        assert_eq!(shade(Phong, Reflection::BlinnPhong, false), Varyings::SURFACE);
+        assert_eq!(shade(Phong, Reflection::Schlick, false), Varyings::SURFACE.with(Varyings::TANGENT));
+        assert_eq!(shade(Phong, Reflection::Lambert, true), Varyings::SURFACE.with(Varyings::UV));
+        assert_eq!(shade(Gouraud, Reflection::Schlick, false), Varyings::LIT);
+        let split_uv = Varyings::UV.with(Varyings::SPLIT);
+        assert_eq!(shade(Flat, Reflection::Phong, true), Varyings::FLAT.with(split_uv));
+        assert_eq!(shade(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv));
+        // The vertex stage of a flat pipeline hands Gouraud's colours to the geometry stage; Schlick's model
+        // lit per vertex needs the tangent attribute but no tangent varying.
+        assert_eq!(
+            shade(Flat, Reflection::Phong, true).vertex(Reflection::Phong.value()),
+            Varyings::LIT.with(split_uv)
+        );
+        let schlick = shade(Gouraud, Reflection::Schlick, false).vertex(Reflection::Schlick.value());
+        assert_eq!(schlick, Varyings::LIT.with(Varyings::TANGENT_ATTRIBUTE));
+        assert_eq!(fragment(Flat, Reflection::Lambert, Output::Tangent, false), Varyings::TANGENT);
+        assert_eq!(fragment(Gouraud, Reflection::Lambert, Output::Texture, false), Varyings::UV);
+        assert_eq!(fragment(Phong, Reflection::Lambert, Output::Primitive, true), Varyings::NONE);
+        // Screen space under MSAA adds the centroid's w where an input is read at the centroid.
+        let screen = |i, r, t| shade(i, r, t).screen_multisampled();
+        assert_eq!(screen(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv).with(Varyings::SCREEN_W));
+        assert_eq!(screen(Phong, Reflection::Phong, false), Varyings::SURFACE, "nothing at the centroid");
+        assert_eq!(screen(Flat, Reflection::Phong, true), Varyings::FLAT.with(split_uv), "nothing at the centroid");
+    }
+
+    #[test]
+    fn every_pipeline_finds_its_modules() {
+        use crate::gpu::vk::spirv;
+        let has = |table: &[(u32, &[u8])], set: Varyings| table.iter().any(|(bits, b)| *bits == set.0 && !b.is_empty());
+        for &i in Interpolation::ALL {
+            for &r in Reflection::ALL {
+                for &o in Output::ALL {
+                    for textured in [false, true] {
+                        let plain = fragment(i, r, o, textured);
+                        for set in [plain, plain.screen_multisampled()] {
+                            let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
+                            assert!(frag, "{i}/{r} {o}: {set:?}");
+                            assert!(has(spirv::FORWARD_VERT_SETS, set.vertex(r.value())), "{i}/{r} {o}: {set:?}");
+                            let geom = i != Interpolation::Flat || has(spirv::FLAT_GEOM_SETS, set);
+                            assert!(geom, "{i}/{r} {o}: {set:?}");
+                        }
+                    }
+                }
+            }
+        }
+        let sets = Varyings::every_set();
+        // 11 fragment and 11 vertex sets, and the screen-space MSAA copies of Gouraud's.
+        assert!(sets.fragment.len() <= 13 && sets.vertex.len() <= 15 && sets.geometry.len() <= 6, "{sets:?}");
+    }
+}

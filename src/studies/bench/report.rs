@@ -1,0 +1,502 @@
+//! The benchmark's report: rows per (variant, build, tessellation, size), the ratios the targets are stated in,
+//! pipeline-creation and capture costs, and the metadata needed to compare runs. Written as JSON and CSV and
+//! printed as tables; `--compare` divides by an older report.
+
+use crate::gpu::capture::TargetKind;
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use crate::gpu::vk::PipelineStats;
+
+/// The JSON schema name; bumped when fields change meaning.
+pub const SCHEMA: &str = "shadelab-bench/1";
+
+/// Where and how the run was made.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Meta {
+    /// shadelab's version.
+    pub shadelab: String,
+    /// The git revision it was built from ("unknown" outside a checkout).
+    pub git_revision: String,
+    /// Vulkan device name.
+    pub device: String,
+    /// Driver name and version.
+    pub driver: String,
+    /// Device API version.
+    pub vulkan: String,
+    /// CPU model (from /proc/cpuinfo where available).
+    pub cpu: String,
+    /// LP_NUM_THREADS (lavapipe's rasteriser threads), when set.
+    pub lp_num_threads: Option<String>,
+    /// Scene name.
+    pub scene: String,
+    /// Frames measured per row.
+    pub frames: u32,
+    /// Frames rendered first and not measured.
+    pub warmup: u32,
+    /// Whether GPU timestamps were available (else times are wall-clock per frame).
+    pub timestamps: bool,
+    /// Seconds since the Unix epoch when the run started.
+    pub started_unix: u64,
+    /// What the draws were timed into (`None` in files from before it was recorded).
+    #[serde(default)]
+    pub target: Option<crate::gpu::capture::TargetKind>,
+}
+
+impl Meta {
+    /// LP_NUM_THREADS as reported.
+    fn threads(&self) -> &str {
+        self.lp_num_threads.as_deref().unwrap_or("unset")
+    }
+
+    /// What the times are, and of what.
+    fn timing(&self) -> String {
+        let times = if self.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" };
+        match self.target {
+            Some(TargetKind::Srgb8) => format!("{times} of draws into the 8-bit target (the pass writing exact codes)"),
+            Some(TargetKind::Float) => format!("{times} of draws into the RGBA32F target"),
+            None => times.to_string(),
+        }
+    }
+}
+
+/// One measured configuration.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Row {
+    /// `interpolation/reflection`, or `-` for the floor.
+    pub variant: String,
+    /// `spec`, `uber`, `separate` or `floor`.
+    pub build: String,
+    /// `scene` (the scene's own) or the shapes' tessellation.
+    pub tessellation: String,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Triangles drawn per frame.
+    pub triangles: u64,
+    /// Median GPU time, ms (wall time when timestamps are missing).
+    pub gpu_median_ms: f64,
+    /// 95th-percentile GPU time, ms.
+    pub gpu_p95_ms: f64,
+    /// Median CPU time to record and submit, ms.
+    pub cpu_median_ms: f64,
+    /// 95th-percentile CPU record + submit time, ms.
+    pub cpu_p95_ms: f64,
+    /// Pipeline statistics of one frame, where supported.
+    pub stats: Option<PipelineStats>,
+}
+
+impl Row {
+    /// What identifies the row across runs.
+    pub fn key(&self) -> (String, String, String, u32, u32) {
+        (self.variant.clone(), self.build.clone(), self.tessellation.clone(), self.width, self.height)
+    }
+}
+
+/// The ratios the targets are stated in, per variant, tessellation and size.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Ratio {
+    /// `interpolation/reflection`.
+    pub variant: String,
+    /// As in [`Row::tessellation`].
+    pub tessellation: String,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// time(spec) / time(separate); the target is 0.98–1.02.
+    pub spec_over_separate: Option<f64>,
+    /// time(spec) / time(uber); the target is ≤ 1 (≤ 0.95 for the heaviest variant).
+    pub spec_over_uber: Option<f64>,
+    /// time(spec) / time(floor); the target for flat and Gouraud is ≤ 1.15.
+    pub spec_over_floor: Option<f64>,
+}
+
+/// Building all 15 spec pipelines with an empty and with a warm pipeline cache.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Creation {
+    /// Pipelines built each time.
+    pub pipelines: usize,
+    /// With an empty cache, ms.
+    pub cold_ms: f64,
+    /// With the cache saved by the cold run loaded from disk, ms.
+    pub warm_ms: f64,
+    /// warm / cold; the target is ≤ 0.2.
+    pub warm_over_cold: f64,
+    /// Size of the saved cache file.
+    pub cache_bytes: u64,
+}
+
+/// Frames per second of getting pixels to the CPU, at one size.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct CaptureRow {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Render only (wall clock to the fence).
+    pub render_fps: f64,
+    /// Render + copy to a host-visible buffer + map.
+    pub readback_fps: f64,
+    /// Render + readback + PNG encode (in memory).
+    pub png_fps: f64,
+    /// Share of the readback in render + readback time.
+    pub readback_share: f64,
+}
+
+/// A whole run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Report {
+    /// [`SCHEMA`].
+    pub schema: String,
+    /// Where and how.
+    pub meta: Meta,
+    /// Every measured configuration.
+    pub rows: Vec<Row>,
+    /// The targets' ratios.
+    pub ratios: Vec<Ratio>,
+    /// Pipeline creation cost.
+    pub creation: Option<Creation>,
+    /// Capture cost.
+    pub capture: Vec<CaptureRow>,
+}
+
+/// The median and 95th percentile of `values` (nearest rank); `None` when empty.
+pub fn median_p95(values: &[f64]) -> Option<(f64, f64)> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let rank = |p: f64| sorted[((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1];
+    Some((rank(0.5), rank(0.95)))
+}
+
+/// The ratio rows of `rows`: every spec row against the separate, uber and floor rows of the same place.
+pub fn ratios(rows: &[Row]) -> Vec<Ratio> {
+    let find = |variant: &str, build: &str, spec: &Row| {
+        rows.iter()
+            .find(|r| {
+                r.variant == variant
+                    && r.build == build
+                    && r.tessellation == spec.tessellation
+                    && (r.width, r.height) == (spec.width, spec.height)
+            })
+            .map(|r| spec.gpu_median_ms / r.gpu_median_ms)
+    };
+    rows.iter()
+        .filter(|r| r.build == "spec")
+        .map(|spec| Ratio {
+            variant: spec.variant.clone(),
+            tessellation: spec.tessellation.clone(),
+            width: spec.width,
+            height: spec.height,
+            spec_over_separate: find(&spec.variant, "separate", spec),
+            spec_over_uber: find(&spec.variant, "uber", spec),
+            spec_over_floor: find("-", "floor", spec),
+        })
+        .collect()
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.3}"))
+}
+
+impl Report {
+    /// The tables printed on stdout.
+    pub fn tables(&self) -> String {
+        let m = &self.meta;
+        let mut out = format!(
+            "{} ({}, Vulkan {}), CPU {}, LP_NUM_THREADS={}, scene {}, {} frames after {} warm-up, {}\n\n",
+            m.device,
+            m.driver,
+            m.vulkan,
+            m.cpu,
+            m.threads(),
+            m.scene,
+            m.frames,
+            m.warmup,
+            m.timing()
+        );
+        let _ = writeln!(
+            out,
+            "{:<26} {:<9} {:>6} {:>10} {:>8} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            "variant", "build", "tess", "size", "tris", "GPU ms", "GPU p95", "CPU ms", "VS inv", "FS inv"
+        );
+        for r in &self.rows {
+            let (vs, fs) = r.stats.map_or(("-".into(), "-".into()), |s| {
+                (s.vertex_invocations.to_string(), s.fragment_invocations.to_string())
+            });
+            let _ = writeln!(
+                out,
+                "{:<26} {:<9} {:>6} {:>10} {:>8} {:>9.3} {:>9.3} {:>9.3} {:>10} {:>10}",
+                r.variant,
+                r.build,
+                r.tessellation,
+                format!("{}x{}", r.width, r.height),
+                r.triangles,
+                r.gpu_median_ms,
+                r.gpu_p95_ms,
+                r.cpu_median_ms,
+                vs,
+                fs
+            );
+        }
+        if !self.ratios.is_empty() {
+            let _ = writeln!(
+                out,
+                "\n{:<26} {:>6} {:>10} {:>12} {:>12} {:>12}",
+                "variant", "tess", "size", "spec/separate", "spec/uber", "spec/floor"
+            );
+            for r in &self.ratios {
+                let _ = writeln!(
+                    out,
+                    "{:<26} {:>6} {:>10} {:>12} {:>12} {:>12}",
+                    r.variant,
+                    r.tessellation,
+                    format!("{}x{}", r.width, r.height),
+                    opt(r.spec_over_separate),
+                    opt(r.spec_over_uber),
+                    opt(r.spec_over_floor)
+                );
+            }
+        }
+        if let Some(c) = &self.creation {
+            let _ = writeln!(
+                out,
+                "\npipeline creation, {} pipelines: cold {:.1} ms, warm cache {:.1} ms, warm/cold {:.3} (cache file {} bytes)",
+                c.pipelines, c.cold_ms, c.warm_ms, c.warm_over_cold, c.cache_bytes
+            );
+        }
+        if !self.capture.is_empty() {
+            let _ = writeln!(
+                out,
+                "\n{:>10} {:>11} {:>13} {:>11} {:>15}",
+                "size", "render fps", "+readback fps", "+PNG fps", "readback share"
+            );
+            for c in &self.capture {
+                let _ = writeln!(
+                    out,
+                    "{:>10} {:>11.1} {:>13.1} {:>11.1} {:>14.0}%",
+                    format!("{}x{}", c.width, c.height),
+                    c.render_fps,
+                    c.readback_fps,
+                    c.png_fps,
+                    c.readback_share * 100.0
+                );
+            }
+        }
+        out
+    }
+
+    /// The run as Markdown tables (`bench.md`, which the README includes as it is): per tessellation and size,
+    /// each variant's spec time and its ratios to the other builds, then the floor, pipeline creation and capture.
+    pub fn markdown(&self) -> String {
+        let m = &self.meta;
+        let mut out = format!(
+            "`shadelab bench` on the {} scene: {} ({}), CPU {}, LP_NUM_THREADS {}, revision {}, {} frames after {} \
+             warm-up, {}; times are medians in ms, ratios of medians from this run.\n",
+            m.scene,
+            m.device,
+            m.driver,
+            m.cpu,
+            m.threads(),
+            m.git_revision,
+            m.frames,
+            m.warmup,
+            m.timing()
+        );
+        let mut places: Vec<(String, u32, u32)> =
+            self.ratios.iter().map(|r| (r.tessellation.clone(), r.width, r.height)).collect();
+        places.dedup();
+        for (tess, w, h) in places {
+            let spec = |variant: &str| {
+                self.rows.iter().find(|r| {
+                    r.variant == variant && r.build == "spec" && r.tessellation == tess && (r.width, r.height) == (w, h)
+                })
+            };
+            let _ = write!(
+                out,
+                "\nTessellation {tess}, {w} × {h}:\n\n| variant | triangles | spec ms | spec / separate | spec / uber | \
+                 spec / floor |\n|---|---|---|---|---|---|\n"
+            );
+            for r in self.ratios.iter().filter(|r| r.tessellation == tess && (r.width, r.height) == (w, h)) {
+                let Some(row) = spec(&r.variant) else { continue };
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {:.2} | {} | {} | {} |",
+                    r.variant,
+                    row.triangles,
+                    row.gpu_median_ms,
+                    opt(r.spec_over_separate),
+                    opt(r.spec_over_uber),
+                    opt(r.spec_over_floor)
+                );
+            }
+            let floor = self
+                .rows
+                .iter()
+                .find(|r| r.build == "floor" && r.tessellation == tess && (r.width, r.height) == (w, h));
+            if let Some(f) = floor {
+                let _ = writeln!(
+                    out,
+                    "\nThe floor (the same geometry unshaded, its colour stored as the pass stores colours) took {:.2} ms.",
+                    f.gpu_median_ms
+                );
+            }
+        }
+        if let Some(c) = &self.creation {
+            let _ = writeln!(
+                out,
+                "\nBuilding the {} pipelines: {:.0} ms with an empty cache, {:.0} ms with the cache file loaded (warm / \
+                 cold {:.2}; the cache file holds {} bytes).",
+                c.pipelines, c.cold_ms, c.warm_ms, c.warm_over_cold, c.cache_bytes
+            );
+        }
+        if !self.capture.is_empty() {
+            out += "\n| capture | render fps | + readback fps | + PNG fps |\n|---|---|---|---|\n";
+            for c in &self.capture {
+                let _ = writeln!(
+                    out,
+                    "| {} × {} | {:.0} | {:.0} | {:.0} |",
+                    c.width, c.height, c.render_fps, c.readback_fps, c.png_fps
+                );
+            }
+        }
+        out
+    }
+
+    /// The rows as CSV (one line per row, with a header).
+    pub fn csv(&self) -> String {
+        let mut out = String::from(
+            "variant,build,tessellation,width,height,triangles,gpu_median_ms,gpu_p95_ms,cpu_median_ms,cpu_p95_ms,\
+             input_primitives,vertex_invocations,geometry_invocations,clipping_invocations,clipping_primitives,\
+             fragment_invocations,device,driver,git_revision\n",
+        );
+        for r in &self.rows {
+            let s = r.stats.map_or(vec![String::new(); 6], |s| {
+                [
+                    s.input_primitives,
+                    s.vertex_invocations,
+                    s.geometry_invocations,
+                    s.clipping_invocations,
+                    s.clipping_primitives,
+                    s.fragment_invocations,
+                ]
+                .map(|v| v.to_string())
+                .to_vec()
+            });
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},\"{}\",\"{}\",{}",
+                r.variant,
+                r.build,
+                r.tessellation,
+                r.width,
+                r.height,
+                r.triangles,
+                r.gpu_median_ms,
+                r.gpu_p95_ms,
+                r.cpu_median_ms,
+                r.cpu_p95_ms,
+                s.join(","),
+                self.meta.device.replace('"', "'"),
+                self.meta.driver.replace('"', "'"),
+                self.meta.git_revision
+            );
+        }
+        out
+    }
+
+    /// Median GPU time of this run over `baseline`'s for every row both have.
+    pub fn compare(&self, baseline: &Report) -> String {
+        let mut out = String::new();
+        if baseline.meta.target != self.meta.target {
+            let name =
+                |t: Option<TargetKind>| t.map_or("an unrecorded target".to_string(), |t| format!("--target {t}"));
+            let _ = writeln!(
+                out,
+                "note: the baseline timed {}, this run {}: the ratios include that difference",
+                name(baseline.meta.target),
+                name(self.meta.target)
+            );
+        }
+        out += &format!(
+            "against {} at {} ({}):\n{:<26} {:<9} {:>6} {:>10} {:>10} {:>10} {:>8}\n",
+            baseline.meta.device,
+            baseline.meta.git_revision,
+            baseline.meta.driver,
+            "variant",
+            "build",
+            "tess",
+            "size",
+            "base ms",
+            "now ms",
+            "now/base"
+        );
+        let mut matched = 0;
+        for r in &self.rows {
+            if let Some(b) = baseline.rows.iter().find(|b| b.key() == r.key()) {
+                matched += 1;
+                let _ = writeln!(
+                    out,
+                    "{:<26} {:<9} {:>6} {:>10} {:>10.3} {:>10.3} {:>8.3}",
+                    r.variant,
+                    r.build,
+                    r.tessellation,
+                    format!("{}x{}", r.width, r.height),
+                    b.gpu_median_ms,
+                    r.gpu_median_ms,
+                    r.gpu_median_ms / b.gpu_median_ms
+                );
+            }
+        }
+        if matched == 0 {
+            out += "no row of this run matches the baseline (different variants, builds, tessellations or sizes)\n";
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(variant: &str, build: &str, ms: f64) -> Row {
+        Row {
+            variant: variant.into(),
+            build: build.into(),
+            tessellation: "scene".into(),
+            width: 10,
+            height: 10,
+            triangles: 1,
+            gpu_median_ms: ms,
+            gpu_p95_ms: ms,
+            cpu_median_ms: 0.1,
+            cpu_p95_ms: 0.1,
+            stats: None,
+        }
+    }
+
+    #[test]
+    fn percentiles_use_nearest_rank() {
+        assert_eq!(median_p95(&[]), None);
+        assert_eq!(median_p95(&[3.0]), Some((3.0, 3.0)));
+        let v: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(median_p95(&v), Some((10.0, 19.0)));
+    }
+
+    #[test]
+    fn ratios_pair_each_spec_row_with_its_peers() {
+        let rows =
+            vec![row("-", "floor", 1.0), row("a/b", "spec", 2.0), row("a/b", "uber", 4.0), row("a/b", "separate", 2.0)];
+        let r = ratios(&rows);
+        assert_eq!(r.len(), 1);
+        assert_eq!(
+            (r[0].spec_over_separate, r[0].spec_over_uber, r[0].spec_over_floor),
+            (Some(1.0), Some(0.5), Some(2.0))
+        );
+    }
+}

@@ -1,0 +1,303 @@
+//! Energy and symmetry of the reflection models, integrated on the CPU from the oracle's own formulas: the
+//! directional albedo of every lobe (the white furnace: how much of the light arriving from all directions a
+//! white surface sends towards one viewer), Helmholtz reciprocity f(l, v) = f(v, l) and the normalisation of
+//! Beckmann's D. Each integral comes with an error estimate from the same rule at half the resolution, so a test
+//! can say "at most 1 + the integration error".
+
+use std::f64::consts::PI;
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::model::shading::Material;
+use crate::model::shading::Reflection;
+use crate::model::shading::oracle::{beckmann, specular_factor};
+
+/// An integral and how far it may be from the exact value.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Estimate {
+    /// The integral at the full resolution.
+    pub value: f64,
+    /// |value − the same rule at half the resolution|: an upper estimate of the error.
+    pub error: f64,
+}
+
+/// The BRDF f(l, v) per unit m_spec (Lambert: the diffuse lobe of a white m_diff), about the normal +Z with the
+/// tangent +X; 0 when either direction is below the horizon. The renderer's specular term is π f (n·l).
+pub fn brdf(reflection: Reflection, material: &Material, l: DVec3, v: DVec3) -> f64 {
+    let (nl, nv) = (l.z, v.z);
+    if nl <= 0.0 || nv <= 0.0 {
+        return 0.0;
+    }
+    if reflection == Reflection::Lambert {
+        return 1.0 / PI;
+    }
+    specular_factor(reflection, DVec3::Z, v, l, nl, DVec3::X, material) / (PI * nl)
+}
+
+/// A unit vector at polar angle `theta` from +Z and azimuth `phi` from +X.
+pub fn direction(theta: f64, phi: f64) -> DVec3 {
+    DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+}
+
+/// ∫ g(ω) dω over the upper hemisphere (z > 0), by the midpoint rule in polar coordinates about `axis` with the
+/// polar angle α = α_max u² (u uniform), so that samples crowd where the lobes peak; `rows` rings of 2·`rows`
+/// samples. α_max is where the rings leave the hemisphere and each ring is clipped to it exactly (its arc above
+/// the horizon is found analytically), so a lobe cut by the horizon costs no accuracy: the integrand is only
+/// evaluated where it is defined.
+fn integrate_about(axis: DVec3, rows: usize, g: &(dyn Fn(DVec3) -> f64 + Sync)) -> f64 {
+    let axis = axis.normalize();
+    let (b1, b2) = axis.any_orthonormal_pair();
+    let columns = 2 * rows;
+    let du = 1.0 / rows as f64;
+    // On the ring at polar angle α, z(φ) = axis.z cos α + sin α · radius · cos(φ − centre).
+    let radius = b1.z.hypot(b2.z);
+    let centre = b2.z.atan2(b1.z);
+    let alpha_max = PI / 2.0 + axis.z.clamp(-1.0, 1.0).acos();
+    (0..rows)
+        .into_par_iter()
+        .map(|i| {
+            let u = (i as f64 + 0.5) * du;
+            let alpha = alpha_max * u * u;
+            let (a, r) = (axis.z * alpha.cos(), alpha.sin() * radius);
+            // The arc where z > 0: |φ − centre| < half.
+            let half = if r <= 1e-15 || a >= r {
+                if a > 0.0 { PI } else { 0.0 }
+            } else if a <= -r {
+                0.0
+            } else {
+                (-a / r).acos()
+            };
+            if half == 0.0 {
+                return 0.0;
+            }
+            let dphi = 2.0 * half / columns as f64;
+            let weight = alpha.sin() * 2.0 * alpha_max * u * du * dphi;
+            (0..columns)
+                .map(|j| {
+                    let phi = centre - half + (j as f64 + 0.5) * dphi;
+                    let w = axis * alpha.cos() + (b1 * phi.cos() + b2 * phi.sin()) * alpha.sin();
+                    if w.z > 0.0 { g(w) } else { 0.0 }
+                })
+                .sum::<f64>()
+                * weight
+        })
+        // Collected in row order and summed in one thread, so the result is the same bits every run.
+        .collect::<Vec<f64>>()
+        .into_iter()
+        .sum()
+}
+
+/// [`integrate_about`] at `rows` and `rows / 2`, as an [`Estimate`].
+fn estimate(axis: DVec3, rows: usize, g: &(dyn Fn(DVec3) -> f64 + Sync)) -> Estimate {
+    let value = integrate_about(axis, rows, g);
+    let coarse = integrate_about(axis, rows / 2, g);
+    Estimate { value, error: (value - coarse).abs() }
+}
+
+/// The directional albedo a(v) = ∫ f(l, v) (n·l) dω_l towards a viewer `theta_v` from the normal (in the plane
+/// of the tangent): what fraction of uniform white light a white surface reflects towards it. At most 1 for a
+/// model that conserves energy.
+pub fn albedo(reflection: Reflection, material: &Material, theta_v: f64, rows: usize) -> Estimate {
+    let v = direction(theta_v, 0.0);
+    let mirror = DVec3::new(-v.x, -v.y, v.z);
+    estimate(mirror, rows, &|l| brdf(reflection, material, l, v) * l.z)
+}
+
+/// ∫ D(h) (n·h) dω_h for Beckmann's D of roughness `m`: 1 when D is normalised.
+pub fn beckmann_integral(m: f64, rows: usize) -> Estimate {
+    estimate(DVec3::Z, rows, &|h| beckmann(h.z, m) * h.z)
+}
+
+/// The largest |f(l, v) − f(v, l)| relative to the larger of the two, over `pairs` pseudo-random pairs of
+/// directions at least `min_cos` above the horizon (fixed seed: the same pairs every run). Values below 1e-9 are
+/// left out: far in a lobe's tail both are subnormal and their relative difference is rounding.
+pub fn reciprocity_error(reflection: Reflection, material: &Material, pairs: usize, min_cos: f64) -> f64 {
+    let mut state = 0x5eed_u64;
+    let mut unit = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    let mut worst = 0.0f64;
+    for _ in 0..pairs {
+        let mut pick = || {
+            let z = min_cos + (1.0 - min_cos) * unit();
+            direction(z.acos(), 2.0 * PI * unit())
+        };
+        let (l, v) = (pick(), pick());
+        let (a, b) = (brdf(reflection, material, l, v), brdf(reflection, material, v, l));
+        let scale = a.abs().max(b.abs());
+        if scale > 1e-9 {
+            worst = worst.max((a - b).abs() / scale);
+        }
+    }
+    worst
+}
+
+/// One lobe of the energy table: a model with one material.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Lobe {
+    /// The model's CLI name.
+    pub reflection: Reflection,
+    /// The parameter that varies, as text (`m_shi = 32`, `m = 0.3, ior = 1.5`).
+    pub parameter: String,
+    /// Energy-normalised (Phong and Blinn-Phong only).
+    pub normalized: bool,
+    /// The material.
+    #[serde(skip)]
+    pub material: Material,
+}
+
+impl Lobe {
+    /// The row's label, e.g. `blinn-phong normalised, m_shi = 32`.
+    pub fn label(&self) -> String {
+        let norm = if self.normalized { " normalised" } else { "" };
+        format!("{}{norm}, {}", self.reflection, self.parameter)
+    }
+}
+
+/// Every lobe the report integrates: the lecture's Phong and Blinn-Phong unnormalised and normalised over the
+/// exponents where they fail (below 1) and where they are sharp, the physical models over roughness and ior.
+pub fn lobes() -> Vec<Lobe> {
+    let base = Material { specular: glam::Vec3::ONE, ..Material::default() };
+    let mut lobes = vec![Lobe {
+        reflection: Reflection::Lambert,
+        parameter: "m_diff = 1".into(),
+        normalized: false,
+        material: base,
+    }];
+    for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+        for normalized in [false, true] {
+            for shininess in [0.0f32, 0.5, 1.0, 4.0, 32.0, 1000.0] {
+                let material = Material { shininess, normalized, ..base };
+                lobes.push(Lobe { reflection, parameter: format!("m_shi = {shininess}"), normalized, material });
+            }
+        }
+    }
+    for ior in [1.5f32, 10.0] {
+        for roughness in [0.05f32, 0.3, 1.0] {
+            let material = Material { roughness, ior, ..base };
+            let parameter = format!("m = {roughness}, ior = {ior}");
+            lobes.push(Lobe { reflection: Reflection::CookTorrance, parameter, normalized: false, material });
+        }
+    }
+    for (roughness, isotropy) in [(0.05f32, 1.0f32), (0.3, 1.0), (1.0, 1.0), (0.3, 0.1)] {
+        for ior in [1.5f32, 10.0] {
+            let material = Material { roughness, ior, isotropy, ..base };
+            let parameter = format!("m = {roughness}, p = {isotropy}, ior = {ior}");
+            lobes.push(Lobe { reflection: Reflection::Schlick, parameter, normalized: false, material });
+        }
+    }
+    lobes
+}
+
+/// The lobes the albedo chart follows over the view angle: the lecture's lobes where they fail (m_shi = 0.5)
+/// and where they are sharp, both forms, and the physical models at their brightest.
+pub fn chart_lobes() -> Vec<Lobe> {
+    let wanted: [(Reflection, bool, &str); 9] = [
+        (Reflection::Lambert, false, "m_diff = 1"),
+        (Reflection::Phong, false, "m_shi = 0.5"),
+        (Reflection::Phong, true, "m_shi = 0.5"),
+        (Reflection::BlinnPhong, false, "m_shi = 0.5"),
+        (Reflection::BlinnPhong, true, "m_shi = 0.5"),
+        (Reflection::BlinnPhong, false, "m_shi = 32"),
+        (Reflection::BlinnPhong, true, "m_shi = 32"),
+        (Reflection::CookTorrance, false, "m = 0.05, ior = 10"),
+        (Reflection::Schlick, false, "m = 0.05, p = 1, ior = 10"),
+    ];
+    let all = lobes();
+    wanted
+        .iter()
+        .filter_map(|&(r, n, p)| {
+            all.iter().find(|l| l.reflection == r && l.normalized == n && l.parameter == p).cloned()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ROWS: usize = 384;
+
+    fn material(shininess: f32, normalized: bool) -> Material {
+        Material { shininess, normalized, ..Material::default() }
+    }
+
+    #[test]
+    fn a_white_lambertian_surface_reflects_everything() {
+        for deg in [0.0f64, 45.0, 85.0] {
+            let a = albedo(Reflection::Lambert, &Material::default(), deg.to_radians(), ROWS);
+            assert!((a.value - 1.0).abs() < 1e-3 + a.error, "{deg}°: {a:?}");
+        }
+    }
+
+    #[test]
+    fn normalised_phong_reflects_everything_at_normal_incidence_and_never_more() {
+        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+            for shininess in [0.0f32, 1.0, 4.0, 32.0, 1000.0] {
+                let m = material(shininess, true);
+                let normal = albedo(reflection, &m, 0.0, ROWS);
+                assert!((normal.value - 1.0).abs() < 2e-3 + normal.error, "{reflection} {shininess}: {normal:?}");
+                for deg in [30.0f64, 60.0, 80.0, 89.0] {
+                    let a = albedo(reflection, &m, deg.to_radians(), ROWS);
+                    assert!(a.value <= 1.0 + 2e-3 + a.error, "{reflection} {shininess} at {deg}°: {a:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_lectures_unnormalised_lobes_create_energy_at_small_exponents() {
+        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+            let a = albedo(reflection, &material(0.5, false), 0.0, ROWS);
+            assert!(a.value > 1.2, "{reflection}: {a:?}");
+        }
+    }
+
+    #[test]
+    fn beckmann_is_normalised() {
+        for m in [0.01f64, 0.05, 0.3, 0.6, 1.0] {
+            let e = beckmann_integral(m, 512);
+            assert!((e.value - 1.0).abs() < 1e-3, "m = {m}: {e:?}");
+        }
+    }
+
+    #[test]
+    fn the_symmetric_models_are_reciprocal_and_the_lectures_are_not() {
+        let m = Material { roughness: 0.3, isotropy: 0.2, ..material(20.0, true) };
+        for reflection in [Reflection::Lambert, Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance] {
+            let e = reciprocity_error(reflection, &m, 20_000, 0.05);
+            assert!(e < 1e-6, "{reflection}: {e}");
+        }
+        let schlick = reciprocity_error(Reflection::Schlick, &m, 20_000, 0.05);
+        assert!(schlick < 1e-6, "schlick: {schlick}");
+        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+            let e = reciprocity_error(reflection, &material(20.0, false), 2_000, 0.05);
+            assert!(e > 0.1, "unnormalised {reflection} should not be reciprocal: {e}");
+        }
+    }
+
+    #[test]
+    fn cook_torrance_conserves_energy_and_schlick_only_away_from_grazing() {
+        let physical = lobes();
+        let albedo_at = |lobe: &Lobe, deg: f64| albedo(lobe.reflection, &lobe.material, deg.to_radians(), ROWS);
+        let mut schlick_grazing = 0.0f64;
+        for lobe in physical.iter().filter(|l| matches!(l.reflection, Reflection::CookTorrance | Reflection::Schlick)) {
+            for deg in [0.0f64, 45.0, 80.0, 89.0] {
+                let a = albedo_at(lobe, deg);
+                if lobe.reflection == Reflection::Schlick && deg > 85.0 {
+                    schlick_grazing = schlick_grazing.max(a.value);
+                } else {
+                    assert!(a.value <= 1.0 + 2e-3 + a.error, "{} at {deg}°: {a:?}", lobe.label());
+                }
+            }
+        }
+        // Schlick's G(v) = v / (r − r v + v) stays near 1 at grazing views where Smith's masking of his Z lobe
+        // falls to a half: the lobe reflects more than arrives (docs/models.md, Energy).
+        assert!(schlick_grazing > 1.4, "Schlick at 89°: {schlick_grazing}");
+    }
+}

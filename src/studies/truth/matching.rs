@@ -1,0 +1,67 @@
+//! Parameters of the cheaper models matched to a Cook-Torrance material, for the question "how far is each
+//! model from the physically based one?" (docs/models.md derives the mapping).
+//!
+//! Near its peak the Beckmann distribution of width m behaves as a Blinn-Phong lobe (n·h)^s with
+//! s = 2 / m² − 2, and Cook-Torrance's specular factor there is π D F G / (4 n·v) ≈ F0 / (4 m²) at normal
+//! incidence (D(1) = 1 / (π m²), G = 1). So the matched Blinn-Phong material has m_shi = 2 / m² − 2 and its
+//! m_spec scaled by F0 / (4 m²). Phong's (v·r)^s' narrows twice as fast in the half-angle, so s' = s / 4 with the
+//! same scale. Schlick's model already takes its r as m² from the same roughness, so it keeps the material.
+//! What matching cannot remove — Fresnel's rise and G's fall towards grazing angles, the 1 / (n·v) term — is the
+//! model error the chart reports.
+
+use crate::model::shading::Material;
+use crate::model::shading::Reflection;
+use crate::model::shading::oracle::MIN_ROUGHNESS;
+
+/// The Blinn-Phong exponent whose lobe matches a Beckmann distribution of roughness `m`.
+pub fn blinn_exponent(m: f64) -> f64 {
+    let m = m.max(MIN_ROUGHNESS);
+    (2.0 / (m * m) - 2.0).clamp(0.0, 1.0e4)
+}
+
+/// `material` re-expressed for `reflection` so that its highlight matches the Cook-Torrance highlight of the
+/// same material: exponent from the roughness, peak height from Fresnel at normal incidence.
+pub fn matched(reflection: Reflection, material: &Material) -> Material {
+    let m = f64::from(material.roughness).max(MIN_ROUGHNESS);
+    let eta = f64::from(material.ior).max(1.0);
+    let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
+    let scale = (f0 / (4.0 * m * m)) as f32;
+    let s = blinn_exponent(m);
+    match reflection {
+        Reflection::BlinnPhong => {
+            Material { shininess: s as f32, specular: material.specular * scale, normalized: false, ..*material }
+        }
+        Reflection::Phong => Material {
+            shininess: (s / 4.0) as f32,
+            specular: material.specular * scale,
+            normalized: false,
+            ..*material
+        },
+        Reflection::Lambert | Reflection::CookTorrance | Reflection::Schlick => *material,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::shading::oracle::specular_factor;
+    use glam::DVec3;
+
+    #[test]
+    fn matched_blinn_phong_meets_cook_torrance_at_the_peak_and_follows_its_lobe() {
+        let material = Material { roughness: 0.2, ior: 1.5, shininess: 8.0, ..Material::default() };
+        let blinn = matched(Reflection::BlinnPhong, &material);
+        assert!((blinn.shininess - 48.0).abs() < 1e-3);
+        let n = DVec3::Z;
+        let ct = |v: DVec3, l: DVec3| specular_factor(Reflection::CookTorrance, n, v, l, n.dot(l), DVec3::X, &material);
+        let bp = |v: DVec3, l: DVec3| {
+            f64::from(blinn.specular.x) * specular_factor(Reflection::BlinnPhong, n, v, l, n.dot(l), DVec3::X, &blinn)
+        };
+        let v = DVec3::Z;
+        assert!((ct(v, v) - bp(v, v)).abs() < 0.02 * ct(v, v), "peak {} vs {}", ct(v, v), bp(v, v));
+        // 0.1 rad off the mirror direction both fall to the same fraction within 15 %.
+        let l = DVec3::new(0.2f64.sin(), 0.0, 0.2f64.cos());
+        let (a, b) = (ct(v, l) / ct(v, v), bp(v, l) / bp(v, v));
+        assert!((a - b).abs() < 0.15 * a, "lobe {a} vs {b}");
+    }
+}

@@ -1,0 +1,16 @@
+//! The truth the studies measure against: an exact CPU reference renderer that shares no geometry with the
+//! rasteriser, and image metrics (RMSE, PSNR, max and percentile error, FLIP) over whole images, objects,
+//! interiors and silhouettes.
+
+mod bvh;
+pub mod golden;
+pub mod matching;
+pub mod metrics;
+mod polynomial;
+mod reference;
+mod shapes;
+
+pub use bvh::{MeshBvh, TriangleHit};
+pub use metrics::{Comparison, Difference, Measure, Metric, Metrics, quantisation_floor};
+pub use reference::{MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
+pub use shapes::{LocalHit, TORUS_RADII, intersect};

@@ -1,0 +1,414 @@
+//! The exact reference renderer: casts a ray through every pixel (or a stratified grid of points in it) with
+//! the rasteriser's camera and shades what it hits with the f64 equations of [`oracle`]. Its geometry shares
+//! nothing with the rasteriser: procedural shapes are intersected as the analytic surfaces they approximate,
+//! with exact normals, tangents and UVs; meshes from files are ray-cast with their interpolated normals and UVs,
+//! the best truth a mesh file holds. Textures are sampled bilinearly at the exact UV from the full-resolution
+//! image in linear light.
+
+use glam::{DMat3, DMat4, DVec2, DVec3};
+use rayon::prelude::*;
+
+use super::bvh::MeshBvh;
+use super::shapes;
+use crate::model::image::FloatImage;
+use crate::model::image::srgb_to_linear;
+use crate::model::scene::{Scene, Texture};
+use crate::model::shading::oracle::{self, Environment, SurfacePoint};
+use crate::model::shading::{Reflection, Terms};
+
+/// The most samples per pixel side (`--samples` takes up to this squared).
+pub const MAX_SAMPLES_PER_SIDE: u32 = 32;
+
+/// What to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceRequest {
+    /// The reflection model of objects that do not fix their own.
+    pub reflection: Reflection,
+    /// Which terms of the equation.
+    pub terms: Terms,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel side: 1 is the pixel centre (what the rasteriser computes), n is an n × n stratified grid
+    /// with one jittered sample per cell (the antialiased truth).
+    pub samples_per_side: u32,
+}
+
+impl ReferenceRequest {
+    /// Parses a total sample count that must be a square: 1, 4, 9, 16, … up to 32².
+    pub fn samples_per_side_of(total: u32) -> Result<u32, String> {
+        let side = (f64::from(total).sqrt().round()) as u32;
+        if total == 0 || side * side != total || side > MAX_SAMPLES_PER_SIDE {
+            return Err(format!(
+                "--samples {total} must be a square number from 1 to {} (1 = pixel centres, 64 = an 8×8 grid)",
+                MAX_SAMPLES_PER_SIDE * MAX_SAMPLES_PER_SIDE
+            ));
+        }
+        Ok(side)
+    }
+}
+
+/// Which object each pixel sees, from the reference's own geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectMap {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Per pixel: 0 for background, else the object index + 1, as seen through the pixel centre.
+    pub ids: Vec<u32>,
+    /// Per pixel: whether the pixel straddles an edge: its samples saw more than one object (or background),
+    /// or a neighbour's centre sees something else.
+    pub silhouette: Vec<bool>,
+}
+
+impl ObjectMap {
+    /// The object a pixel's centre sees.
+    pub fn object(&self, pixel: usize) -> Option<usize> {
+        self.ids[pixel].checked_sub(1).map(|i| i as usize)
+    }
+
+    fn new(width: u32, height: u32, ids: Vec<u32>, mixed: Vec<bool>) -> Self {
+        let (w, h) = (width as i64, height as i64);
+        let silhouette = (0..ids.len())
+            .map(|i| {
+                let (x, y) = (i as i64 % w, i as i64 / w);
+                mixed[i]
+                    || (-1..=1).any(|dy| {
+                        (-1..=1).any(|dx| {
+                            let (nx, ny) = (x + dx, y + dy);
+                            nx >= 0 && ny >= 0 && nx < w && ny < h && ids[(ny * w + nx) as usize] != ids[i]
+                        })
+                    })
+            })
+            .collect();
+        Self { width, height, ids, silhouette }
+    }
+}
+
+/// A reference image and the object map that goes with it.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    /// Linear radiance, unclamped; alpha 1.
+    pub image: FloatImage,
+    /// Which object each pixel sees.
+    pub objects: ObjectMap,
+}
+
+enum Surface {
+    Analytic(crate::model::scene::Shape),
+    Mesh(MeshBvh, std::sync::Arc<crate::model::scene::Mesh>),
+}
+
+struct Caster {
+    surface: Surface,
+    inverse: DMat4,
+    model: DMat3,
+    normal_matrix: DMat3,
+    texture: Option<LinearTexture>,
+}
+
+struct LinearTexture {
+    width: usize,
+    height: usize,
+    texels: Vec<DVec3>,
+}
+
+impl LinearTexture {
+    fn new(t: &Texture) -> Self {
+        let decode: [f64; 256] = std::array::from_fn(|i| f64::from(srgb_to_linear(i as u8)));
+        let texels = t
+            .pixels
+            .chunks_exact(4)
+            .map(|p| DVec3::new(decode[p[0] as usize], decode[p[1] as usize], decode[p[2] as usize]))
+            .collect();
+        Self { width: t.width as usize, height: t.height as usize, texels }
+    }
+
+    /// Bilinear filtering with repeat addressing, texel centres at half-integers (Vulkan's convention).
+    fn sample(&self, uv: DVec2) -> DVec3 {
+        let x = uv.x * self.width as f64 - 0.5;
+        let y = uv.y * self.height as f64 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let at = |xi: f64, yi: f64| {
+            let xi = (xi as i64).rem_euclid(self.width as i64) as usize;
+            let yi = (yi as i64).rem_euclid(self.height as i64) as usize;
+            self.texels[yi * self.width + xi]
+        };
+        let top = at(x0, y0).lerp(at(x0 + 1.0, y0), fx);
+        let bottom = at(x0, y0 + 1.0).lerp(at(x0 + 1.0, y0 + 1.0), fx);
+        top.lerp(bottom, fy)
+    }
+}
+
+/// What a ray sees on an object.
+struct Hit {
+    object: usize,
+    t: f64,
+    position: DVec3,
+    normal: DVec3,
+    tangent: DVec3,
+    uv: DVec2,
+}
+
+/// A scene prepared for ray casting: hierarchies built, transforms inverted, textures decoded. Build it once
+/// and render it under as many models and sizes as needed.
+pub struct ReferenceRenderer {
+    scene: Scene,
+    casters: Vec<Caster>,
+    env: Environment,
+}
+
+impl ReferenceRenderer {
+    /// Prepares `scene`.
+    pub fn new(scene: &Scene) -> Self {
+        let casters = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let model = o.transform.as_dmat4();
+                let surface = match o.shape {
+                    Some((shape, _)) => Surface::Analytic(shape),
+                    None => Surface::Mesh(MeshBvh::new(&o.mesh), o.mesh.clone()),
+                };
+                Caster {
+                    surface,
+                    inverse: model.inverse(),
+                    model: DMat3::from_mat4(model),
+                    normal_matrix: DMat3::from_mat4(model).inverse().transpose(),
+                    texture: o.texture.as_deref().map(LinearTexture::new),
+                }
+            })
+            .collect();
+        Self { scene: scene.clone(), casters, env: Environment::of(scene) }
+    }
+
+    /// Takes `scene`'s camera, lights, materials and colours, keeping the prepared geometry: for a scene whose
+    /// objects, transforms, meshes and textures are those this renderer was made from (the caller knows; an
+    /// object count that differs prepares everything again).
+    pub fn restage(&mut self, scene: &Scene) {
+        if scene.objects.len() != self.casters.len() {
+            *self = Self::new(scene);
+            return;
+        }
+        self.scene = scene.clone();
+        self.env = Environment::of(scene);
+    }
+
+    /// Renders the scene.
+    pub fn render(&self, request: &ReferenceRequest) -> Reference {
+        self.render_reporting(request, &|| {})
+    }
+
+    /// About how many seconds [`Self::render`] of `request` takes here: a sparse grid of `probes` samples timed on one
+    /// thread, scaled to every ray and divided among rayon's threads.
+    pub fn estimate_seconds(&self, request: &ReferenceRequest, probes: u32) -> f64 {
+        let camera = CameraRays::new(&self.scene, request.width, request.height);
+        let side = f64::from(probes.max(1)).sqrt().ceil() as u32;
+        let start = std::time::Instant::now();
+        for j in 0..side {
+            for i in 0..side {
+                let x = (f64::from(i) + 0.5) / f64::from(side) * f64::from(request.width);
+                let y = (f64::from(j) + 0.5) / f64::from(side) * f64::from(request.height);
+                std::hint::black_box(self.shade(self.cast(&camera, x, y), request));
+            }
+        }
+        let per_ray = start.elapsed().as_secs_f64() / f64::from(side * side);
+        let n = f64::from(request.samples_per_side.max(1));
+        // Each pixel casts its centre too when it takes several samples.
+        let rays = f64::from(request.width) * f64::from(request.height) * (n * n + if n > 1.0 { 1.0 } else { 0.0 });
+        per_ray * rays / rayon::current_num_threads() as f64
+    }
+
+    /// [`Self::render`], calling `row_done` as each row of pixels is finished (from the worker threads).
+    pub fn render_reporting(&self, request: &ReferenceRequest, row_done: &(dyn Fn() + Sync)) -> Reference {
+        let (w, h) = (request.width as usize, request.height as usize);
+        let camera = CameraRays::new(&self.scene, request.width, request.height);
+        let n = request.samples_per_side.max(1);
+        let rows: Vec<Vec<(DVec3, u32, bool)>> = (0..h)
+            .into_par_iter()
+            .map(|y| {
+                let row = (0..w)
+                    .map(|x| {
+                        let centre = self.cast(&camera, x as f64 + 0.5, y as f64 + 0.5);
+                        let id = centre.as_ref().map_or(0, |hit| hit.object as u32 + 1);
+                        if n == 1 {
+                            return (self.shade(centre, request), id, false);
+                        }
+                        let mut sum = DVec3::ZERO;
+                        let mut mixed = false;
+                        for k in 0..n * n {
+                            let jitter = jitter(x as u32, y as u32, k);
+                            let sx = x as f64 + (f64::from(k % n) + jitter.x) / f64::from(n);
+                            let sy = y as f64 + (f64::from(k / n) + jitter.y) / f64::from(n);
+                            let hit = self.cast(&camera, sx, sy);
+                            mixed |= hit.as_ref().map_or(0, |h| h.object as u32 + 1) != id;
+                            sum += self.shade(hit, request);
+                        }
+                        (sum / f64::from(n * n), id, mixed)
+                    })
+                    .collect::<Vec<_>>();
+                row_done();
+                row
+            })
+            .collect();
+        let mut pixels = Vec::with_capacity(w * h);
+        let (mut ids, mut mixed) = (Vec::with_capacity(w * h), Vec::with_capacity(w * h));
+        for (c, id, m) in rows.into_iter().flatten() {
+            pixels.push([c.x as f32, c.y as f32, c.z as f32, 1.0]);
+            ids.push(id);
+            mixed.push(m);
+        }
+        Reference {
+            image: FloatImage { width: request.width, height: request.height, pixels },
+            objects: ObjectMap::new(request.width, request.height, ids, mixed),
+        }
+    }
+
+    /// Only the object map (one ray per pixel centre, nothing shaded).
+    pub fn object_map(&self, width: u32, height: u32) -> ObjectMap {
+        let camera = CameraRays::new(&self.scene, width, height);
+        let ids: Vec<u32> = (0..height as usize)
+            .into_par_iter()
+            .flat_map_iter(|y| {
+                let camera = &camera;
+                (0..width as usize)
+                    .map(move |x| self.cast(camera, x as f64 + 0.5, y as f64 + 0.5).map_or(0, |h| h.object as u32 + 1))
+            })
+            .collect();
+        let mixed = vec![false; ids.len()];
+        ObjectMap::new(width, height, ids, mixed)
+    }
+
+    fn cast(&self, camera: &CameraRays, sx: f64, sy: f64) -> Option<Hit> {
+        let d = camera.direction(sx, sy);
+        let o = camera.origin;
+        let mut best: Option<Hit> = None;
+        for (index, c) in self.casters.iter().enumerate() {
+            let far = best.as_ref().map_or(camera.far, |b| b.t);
+            let (lo, ld) = (c.inverse.transform_point3(o), c.inverse.transform_vector3(d));
+            let hit = match &c.surface {
+                Surface::Analytic(shape) => {
+                    shapes::intersect(*shape, lo, ld, camera.near, far).map(|h| (h.t, h.normal, h.tangent, h.uv))
+                }
+                Surface::Mesh(bvh, mesh) => bvh.intersect(lo, ld, camera.near, far, |g| g.dot(ld) < 0.0).map(|h| {
+                    let [a, b, cc] = mesh.triangle(h.triangle);
+                    let w = h.weights;
+                    let mix = |f: &dyn Fn(&crate::model::scene::Vertex) -> DVec3| f(a) * w.x + f(b) * w.y + f(cc) * w.z;
+                    let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
+                    let tangent = mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
+                    let uv = mix(&|v| DVec3::new(v.uv[0].into(), v.uv[1].into(), 0.0));
+                    (h.t, normal, tangent, uv.truncate())
+                }),
+            };
+            if let Some((t, normal, tangent, uv)) = hit {
+                best = Some(Hit {
+                    object: index,
+                    t,
+                    position: o + t * d,
+                    normal: c.normal_matrix * normal,
+                    tangent: c.model * tangent,
+                    uv,
+                });
+            }
+        }
+        best
+    }
+
+    fn shade(&self, hit: Option<Hit>, request: &ReferenceRequest) -> DVec3 {
+        let Some(hit) = hit else { return self.scene.background.as_dvec3() };
+        let object = &self.scene.objects[hit.object];
+        let reflection = object.variant.reflection.unwrap_or(request.reflection);
+        let point = SurfacePoint { position: hit.position, normal: hit.normal, tangent: hit.tangent };
+        let lit = oracle::light(&self.env, &point, &object.material, reflection, request.terms);
+        let texture = self.casters[hit.object].texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv));
+        lit.total(texture)
+    }
+}
+
+/// Rays through the image plane of the scene's camera, as the rasteriser's projection maps pixels: a ray's
+/// parameter is its view-space depth, so near and far clip it where they clip the rasteriser.
+struct CameraRays {
+    origin: DVec3,
+    forward: DVec3,
+    right: DVec3,
+    up: DVec3,
+    half_height: f64,
+    aspect: f64,
+    width: f64,
+    height: f64,
+    near: f64,
+    far: f64,
+}
+
+impl CameraRays {
+    fn new(scene: &Scene, width: u32, height: u32) -> Self {
+        let c = &scene.camera;
+        let origin = c.position.as_dvec3();
+        let forward = (c.target.as_dvec3() - origin).normalize();
+        let right = forward.cross(c.up.as_dvec3()).normalize();
+        let up = right.cross(forward);
+        Self {
+            origin,
+            forward,
+            right,
+            up,
+            half_height: (0.5 * f64::from(c.fov_y_degrees).to_radians()).tan(),
+            aspect: f64::from(width as f32 / height as f32),
+            width: f64::from(width),
+            height: f64::from(height),
+            near: f64::from(c.near),
+            far: f64::from(c.far),
+        }
+    }
+
+    /// The direction through image point (`sx`, `sy`) in pixels (y down), scaled to unit view depth.
+    fn direction(&self, sx: f64, sy: f64) -> DVec3 {
+        let ndc_x = 2.0 * sx / self.width - 1.0;
+        let ndc_y = 2.0 * sy / self.height - 1.0;
+        self.forward + self.right * (ndc_x * self.aspect * self.half_height) - self.up * (ndc_y * self.half_height)
+    }
+}
+
+/// A fixed pseudo-random offset in [0, 1)² for sample `k` of pixel (`x`, `y`): the same image every run.
+fn jitter(x: u32, y: u32, k: u32) -> DVec2 {
+    let mut h = (u64::from(x) << 40) ^ (u64::from(y) << 20) ^ u64::from(k);
+    let mut next = || {
+        // splitmix64
+        h = h.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = h;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+    };
+    DVec2::new(next(), next())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_restaged_renderer_renders_what_a_fresh_one_does() {
+        let scene = Scene::default_scene();
+        let mut edited = scene.clone();
+        edited.objects[0].material.shininess = 8.0;
+        edited.lights[0].diffuse *= 0.5;
+        edited.camera.fov_y_degrees = 30.0;
+        let request = ReferenceRequest {
+            reflection: Reflection::Phong,
+            terms: Terms::ALL,
+            width: 40,
+            height: 30,
+            samples_per_side: 1,
+        };
+        let mut restaged = ReferenceRenderer::new(&scene);
+        let before = restaged.render(&request).image;
+        restaged.restage(&edited);
+        let after = restaged.render(&request).image;
+        assert_eq!(after.pixels, ReferenceRenderer::new(&edited).render(&request).image.pixels);
+        assert_ne!(after.pixels, before.pixels, "the edits changed nothing");
+    }
+}
