@@ -64,8 +64,11 @@ impl Picker {
         })
     }
 
-    /// The object the pixel shows (`None`: background). The device must be idle: this writes uniform slot 0.
-    pub fn pick(
+    /// The object the pixel shows (`None`: background).
+    ///
+    /// # Safety
+    /// No submission that reads `gpu`'s uniform slot 0 may be pending: this writes it.
+    pub unsafe fn pick(
         &mut self,
         ctx: &Arc<Context>,
         pass: &mut ForwardPass,
@@ -79,17 +82,10 @@ impl Picker {
             ..DrawSettings::shade(at.variant, Terms::ALL, FORMAT)
         };
         pass.prepare(scene, &settings)?;
-        gpu.write_frame(0, scene, at.aspect)?;
+        // SAFETY: no submission reading slot 0 is pending (this function's contract).
+        unsafe { gpu.write_frame(0, scene, at.aspect) }?;
         let one = vk::Extent2D { width: 1, height: 1 };
-        let attachments = Attachments {
-            color: self.color.raw(),
-            color_view: self.color.view(),
-            depth: self.depth.raw(),
-            depth_view: self.depth.view(),
-            multisampled: None,
-            extent: one,
-            format: FORMAT,
-        };
+        let attachments = Attachments::new(self.color.target(), self.depth.target(), None);
         let frame = Frame {
             pass,
             scene,
@@ -97,7 +93,7 @@ impl Picker {
             slot: 0,
             attachments: &attachments,
             clear: [0.0; 4],
-            readback: Some(self.readback.raw()),
+            readback: Some(&self.readback),
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         let [x, y, w, h] = at.view;
@@ -117,7 +113,7 @@ impl Picker {
             viewport,
             vk::Rect2D { offset: vk::Offset2D::default(), extent: one },
         );
-        scope::end(ctx.device(), scope, &attachments, Some(self.readback.raw()), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        scope::end(ctx.device(), scope, &attachments, Some(&self.readback), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         rec.end()?.submit()?;
         self.commands.wait()?;
         // SAFETY: the submission that wrote the readback buffer was waited for above.

@@ -17,7 +17,8 @@ use crate::gpu::render::encode::EncodePass;
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::gpu::vk::{
-    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Semaphore, Swapchain, TimestampPool,
+    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Retired, Semaphore, Swapchain,
+    TimestampPool,
 };
 use crate::model::Samples;
 use crate::model::image::Rgba8Image;
@@ -119,6 +120,8 @@ pub struct WindowRenderer {
     stale: bool,
     present_mode: PresentMode,
     gpu: GpuScene,
+    /// Scenes replaced while frames in flight read them, destroyed as those frames finish.
+    retired: Retired,
     pass: ForwardPass,
     overlay: Option<Overlay>,
     /// Made at the first click.
@@ -161,6 +164,7 @@ impl WindowRenderer {
             stale: true,
             present_mode,
             gpu,
+            retired: Retired::default(),
             pass,
             overlay: None,
             picker: None,
@@ -190,11 +194,19 @@ impl WindowRenderer {
         self.stale = true;
     }
 
-    /// Re-uploads the scene (new meshes or materials); waits for the GPU first.
+    /// Re-uploads the scene (new meshes or materials) without waiting for the GPU: the frames in flight keep
+    /// reading the scene they were recorded with, which is destroyed once they are done.
     pub fn reupload(&mut self, scene: &Scene) -> Result<()> {
-        self.wait_idle();
-        self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
+        let gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
+        let pending = (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending());
+        let pending: Vec<usize> = pending.collect();
+        self.retired.keep(std::mem::replace(&mut self.gpu, gpu), pending);
         Ok(())
+    }
+
+    /// How many replaced scenes are kept for frames in flight.
+    pub fn retired(&self) -> usize {
+        self.retired.len()
     }
 
     /// The object the window pixel `at` shows in its view (`None`: background): the view drawn again with the
@@ -205,7 +217,8 @@ impl WindowRenderer {
             self.picker = Some(Picker::new(&self.ctx)?);
         }
         let picker = self.picker.as_mut().expect("made above");
-        picker.pick(&self.ctx, &mut self.pass, &mut self.gpu, scene, at)
+        // SAFETY: the device is idle (waited above).
+        unsafe { picker.pick(&self.ctx, &mut self.pass, &mut self.gpu, scene, at) }
     }
 
     /// Queues the UI's texture changes; the next drawn frame uploads them.
@@ -232,10 +245,11 @@ impl WindowRenderer {
         if codes && !self.samples.is_multisampled() && !self.dither { swapchain_format } else { LINEAR_FORMAT }
     }
 
-    fn wait_idle(&self) {
+    fn wait_idle(&mut self) {
         // SAFETY: the device is valid; waiting has no other effect.
-        if let Err(e) = unsafe { self.ctx.device().device_wait_idle() } {
-            log::warn!("vkDeviceWaitIdle failed: {e}");
+        match unsafe { self.ctx.device().device_wait_idle() } {
+            Ok(()) => self.retired.all_done(),
+            Err(e) => log::warn!("vkDeviceWaitIdle failed: {e}"),
         }
     }
 
@@ -268,7 +282,7 @@ impl WindowRenderer {
                 "window views (linear)",
             )?;
             // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
-            unsafe { self.encode.set_source(linear.view()) };
+            unsafe { self.encode.set_source(&linear) };
             self.linear = Some(linear);
             self.encode.prepare(swapchain.format, self.dither)?;
         }
@@ -298,6 +312,7 @@ impl WindowRenderer {
     fn collect(&mut self, slot: usize) -> Result<()> {
         // A no-op when draw() waited already; it makes the reads below sound whoever calls this.
         self.frames[slot].commands.wait()?;
+        self.retired.done(slot);
         if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
             self.stats.view_ms.copy_from_slice(&marks[1..5]);
             let views: f64 = marks[..6].iter().sum();
@@ -330,6 +345,7 @@ impl WindowRenderer {
         let slot = self.current;
         let device = self.ctx.device().clone();
         self.frames[slot].commands.wait()?;
+        self.retired.done(slot);
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (format, extent) = (swapchain.format, swapchain.extent);
@@ -356,7 +372,8 @@ impl WindowRenderer {
 
         let rects = request.layout.viewports(extent.width, extent.height);
         let aspect = rects[0][2] as f32 / rects[0][3] as f32;
-        self.gpu.write_frame(slot, scene, aspect)?;
+        // SAFETY: the slot's last submission was waited for at the top of this function.
+        unsafe { self.gpu.write_frame(slot, scene, aspect) }?;
         let before = self.pass.pipeline_count();
         let draws: Vec<(DrawSettings, vk::Rect2D)> = request
             .views
@@ -394,24 +411,10 @@ impl WindowRenderer {
         };
         let depth = self.depth.as_ref().expect("made with the swapchain");
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
-        let attachments = Attachments {
-            color: swapchain.images()[index as usize],
-            color_view: swapchain.views()[index as usize],
-            depth: depth.raw(),
-            depth_view: depth.view(),
-            multisampled: None,
-            extent,
-            format: swapchain.format,
-        };
+        let attachments = Attachments::new(swapchain.image(index), depth.target(), None);
         // What the views draw into: the float image (encoded after), or the swapchain image itself.
         let views = match self.linear.as_ref() {
-            Some(linear) => Attachments {
-                color: linear.raw(),
-                color_view: linear.view(),
-                multisampled: self.multisampled.as_ref().map(|m| (m.raw(), m.view())),
-                format: LINEAR_FORMAT,
-                ..attachments
-            },
+            Some(linear) => attachments.with_color(linear.target(), self.multisampled.as_ref().map(Image::target)),
             None => attachments,
         };
         let mut rec = self.frames[slot].commands.begin()?;
@@ -425,7 +428,7 @@ impl WindowRenderer {
             slot,
             attachments: &views,
             clear: scene.background.extend(1.0).to_array(),
-            readback: readback.as_ref().map(|b| b.raw()),
+            readback: readback.as_ref(),
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
         let scope = frame.begin(&device, &mut rec);
@@ -449,10 +452,10 @@ impl WindowRenderer {
         }
         scope::end_rendering(&device, scope);
         if let Some(linear) = self.linear.as_ref() {
-            self.encode.record(&mut rec, linear.raw(), &attachments, format, self.dither);
+            self.encode.record(&mut rec, linear, &attachments, self.dither);
         }
         if let Some((buffer, _)) = &capture {
-            scope::copy_between(&device, &mut rec, &attachments, buffer.raw());
+            scope::copy_between(&device, &mut rec, &attachments, buffer);
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(&rec, slot);
@@ -466,13 +469,7 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }
-        scope::finish(
-            &device,
-            &mut rec,
-            &attachments,
-            readback.as_ref().map(|b| b.raw()),
-            vk::ImageLayout::PRESENT_SRC_KHR,
-        );
+        scope::finish(&device, &mut rec, &attachments, readback.as_ref(), vk::ImageLayout::PRESENT_SRC_KHR);
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let finished = &swapchain.render_finished()[index as usize];
         // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline

@@ -129,7 +129,9 @@ impl HeadlessRenderer {
         };
         self.pass.prepare(&self.scene, &settings)?;
         let aspect = request.width as f32 / request.height as f32;
-        self.gpu.write_frame(0, &self.scene, aspect)?;
+        self.commands.wait()?;
+        // SAFETY: slot 0's only submissions are this renderer's, all waited for (just above).
+        unsafe { self.gpu.write_frame(0, &self.scene, aspect) }?;
         let clear =
             if request.output == Output::Shade { self.scene.background.extend(1.0).to_array() } else { [0.0; 4] };
         self.record(&settings, clear)?;
@@ -153,7 +155,7 @@ impl HeadlessRenderer {
             slot: 0,
             attachments: &attachments,
             clear,
-            readback: Some(target.readback.raw()),
+            readback: Some(&target.readback),
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         let mut rec = self.commands.begin()?;

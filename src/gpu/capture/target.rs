@@ -136,15 +136,7 @@ impl Offscreen {
     }
 
     /// The images as the forward pass's recording scope takes them.
-    pub fn attachments(&self) -> Attachments {
-        Attachments {
-            color: self.color.raw(),
-            color_view: self.color.view(),
-            depth: self.depth.raw(),
-            depth_view: self.depth.view(),
-            multisampled: self.multisampled.as_ref().map(|m| (m.raw(), m.view())),
-            extent: self.extent(),
-            format: self.format,
-        }
+    pub fn attachments(&self) -> Attachments<'_> {
+        Attachments::new(self.color.target(), self.depth.target(), self.multisampled.as_ref().map(Image::target))
     }
 }

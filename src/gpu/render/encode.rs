@@ -12,8 +12,8 @@ use ash::vk;
 use super::SrgbTable;
 use super::scope::Attachments;
 use crate::gpu::vk::{
-    Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Recording,
-    Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
+    Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
+    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
 };
 
 /// Whether `format` applies the sRGB transfer function itself when written: then the pass writes each code's
@@ -28,6 +28,8 @@ pub struct EncodePass {
     pipelines: Vec<((vk::Format, bool), Pipeline)>,
     layout: PipelineLayout,
     set: vk::DescriptorSet,
+    /// The image the set reads ([`Self::set_source`]).
+    source: std::cell::Cell<vk::Image>,
     _table: Buffer,
     _pool: DescriptorPool,
     _set_layout: DescriptorSetLayout,
@@ -70,6 +72,7 @@ impl EncodePass {
             pipelines: Vec::new(),
             layout,
             set,
+            source: std::cell::Cell::new(vk::Image::null()),
             _table: table,
             _pool: pool,
             _set_layout: set_layout,
@@ -80,15 +83,16 @@ impl EncodePass {
         })
     }
 
-    /// Reads from `view` (an RGBA32F image) from now on.
+    /// Reads from `source` (an RGBA32F image) from now on.
     ///
     /// # Safety
     /// No submitted command buffer that records this pass may still be pending: the descriptor set is
     /// rewritten in place (the window calls it after waiting for the device).
-    pub unsafe fn set_source(&self, view: vk::ImageView) {
+    pub unsafe fn set_source(&self, source: &Image) {
+        self.source.set(source.raw());
         let info = [vk::DescriptorImageInfo {
             sampler: self.sampler.raw(),
-            image_view: view,
+            image_view: source.view(),
             image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
         }];
         let write = vk::WriteDescriptorSet::default()
@@ -136,14 +140,12 @@ impl EncodePass {
     /// Records the pass: `source` (the float image [`Self::set_source`] named, just drawn as a colour
     /// attachment) becomes shader-readable, the target's colour image (discarded) is written whole, and is
     /// left in COLOR_ATTACHMENT_OPTIMAL. The pipeline for `format` and `dither` must be prepared.
-    pub fn record(
-        &self,
-        rec: &mut Recording<'_>,
-        source: vk::Image,
-        target: &Attachments,
-        format: vk::Format,
-        dither: bool,
-    ) {
+    ///
+    /// # Panics
+    /// When `source` is not the image [`Self::set_source`] named.
+    pub fn record(&self, rec: &mut Recording<'_>, source: &Image, target: &Attachments, dither: bool) {
+        assert!(source.raw() == self.source.get(), "the encode pass reads another image: set_source first");
+        let (source, format) = (source.raw(), target.format());
         let device = self.ctx.device();
         let cmd = rec.raw();
         let color = subresource_range(vk::ImageAspectFlags::COLOR);
@@ -155,7 +157,7 @@ impl EncodePass {
                 .dst_access_mask(vk::AccessFlags2::SHADER_SAMPLED_READ)
                 .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
                 .new_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-            image_barrier(target.color, color)
+            image_barrier(target.color().raw(), color)
                 .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
                 .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
                 .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
@@ -163,17 +165,17 @@ impl EncodePass {
                 .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
         ];
         let attachment = [vk::RenderingAttachmentInfo::default()
-            .image_view(target.color_view)
+            .image_view(target.color().view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::DONT_CARE)
             .store_op(vk::AttachmentStoreOp::STORE)];
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: target.extent };
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: target.extent() };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&attachment);
         let viewport = vk::Viewport {
             x: 0.0,
             y: 0.0,
-            width: target.extent.width as f32,
-            height: target.extent.height as f32,
+            width: area.extent.width as f32,
+            height: area.extent.height as f32,
             min_depth: 0.0,
             max_depth: 1.0,
         };

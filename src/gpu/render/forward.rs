@@ -400,7 +400,7 @@ impl ForwardPass {
                     vk::PipelineBindPoint::GRAPHICS,
                     self.layout.raw(),
                     0,
-                    &[gpu.sets[frame]],
+                    &[gpu.scene_set(frame)],
                     &offset,
                 );
                 let key = settings.key_for(scene, object);
@@ -409,7 +409,7 @@ impl ForwardPass {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
                     bound = Some(pipeline);
                 }
-                let texture = gpu.texture_set_of[index];
+                let texture = gpu.texture_set(index);
                 if bound_texture != Some(texture) {
                     device.cmd_bind_descriptor_sets(
                         cmd,

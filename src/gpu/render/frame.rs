@@ -5,7 +5,7 @@ use ash::vk;
 
 use super::scope::{self, Attachments, Scope};
 use super::{DrawSettings, ForwardPass, GpuScene};
-use crate::gpu::vk::Recording;
+use crate::gpu::vk::{Buffer, Recording};
 use crate::model::scene::Scene;
 
 /// What one frame draws and where.
@@ -19,11 +19,11 @@ pub struct Frame<'a> {
     /// The frame slot whose uniforms the draws read.
     pub slot: usize,
     /// The images drawn into.
-    pub attachments: &'a Attachments,
+    pub attachments: &'a Attachments<'a>,
     /// The clear colour.
     pub clear: [f32; 4],
     /// Where to copy the colour image when the pass ends (tightly packed rows).
-    pub readback: Option<vk::Buffer>,
+    pub readback: Option<&'a Buffer>,
     /// The colour image's layout afterwards.
     pub final_layout: vk::ImageLayout,
 }

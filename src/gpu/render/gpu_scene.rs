@@ -32,7 +32,7 @@ pub struct GpuScene {
     /// For each object, its mesh in `meshes`.
     pub mesh_of: Vec<usize>,
     /// For each object, its texture's set 1 (the white texture's when it has none).
-    pub texture_set_of: Vec<vk::DescriptorSet>,
+    texture_set_of: Vec<vk::DescriptorSet>,
     frames: Vec<Buffer>,
     objects: Vec<Buffer>,
     /// The object blocks of one frame, kept between frames so that writing them allocates nothing.
@@ -44,10 +44,20 @@ pub struct GpuScene {
     _sampler: Sampler,
     _pool: DescriptorPool,
     /// Set 0 of the forward pass, one per frame slot.
-    pub sets: Vec<vk::DescriptorSet>,
+    sets: Vec<vk::DescriptorSet>,
 }
 
 impl GpuScene {
+    /// Set 0 (frame and object uniforms, the sRGB table) of frame slot `frame`, valid while `self` lives.
+    pub fn scene_set(&self, frame: usize) -> vk::DescriptorSet {
+        self.sets[frame]
+    }
+
+    /// Set 1 (its texture) of object `object`, valid while `self` lives.
+    pub fn texture_set(&self, object: usize) -> vk::DescriptorSet {
+        self.texture_set_of[object]
+    }
+
     /// Uploads `scene` (validated first) with `frames_in_flight` uniform slots and writes the descriptor sets of
     /// `layouts` (scene, texture).
     pub fn new(
@@ -199,9 +209,11 @@ impl GpuScene {
     }
 
     /// Writes the frame uniforms and object blocks of slot `frame` for `scene` (the scene uploaded, or the same
-    /// objects with other transforms, materials or lights) seen at `aspect` (width / height); call only once
-    /// that slot's last submission has completed.
-    pub fn write_frame(&mut self, frame: usize, scene: &Scene, aspect: f32) -> Result<()> {
+    /// objects with other transforms, materials or lights) seen at `aspect` (width / height).
+    ///
+    /// # Safety
+    /// No pending submission may read slot `frame`'s uniforms: wait for the last one recorded with that slot.
+    pub unsafe fn write_frame(&mut self, frame: usize, scene: &Scene, aspect: f32) -> Result<()> {
         if scene.objects.len() != self.mesh_of.len() {
             return Err(Error::Invalid(format!(
                 "the scene has {} objects but {} were uploaded — upload it again",
@@ -209,13 +221,15 @@ impl GpuScene {
                 self.mesh_of.len()
             )));
         }
-        self.frames[frame].write(0, bytemuck::bytes_of(&FrameUniforms::new(scene, aspect)))?;
+        // SAFETY: the caller waited for the slot's submissions (this function's contract).
+        unsafe { self.frames[frame].write(0, bytemuck::bytes_of(&FrameUniforms::new(scene, aspect))) }?;
         let stride = self.object_stride as usize;
         self.object_bytes.resize(stride * scene.objects.len(), 0);
         for (object, slot) in scene.objects.iter().zip(self.object_bytes.chunks_exact_mut(stride)) {
             slot[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(&GpuObject::new(object, scene)));
         }
-        self.objects[frame].write(0, &self.object_bytes)
+        // SAFETY: as above.
+        unsafe { self.objects[frame].write(0, &self.object_bytes) }
     }
 }
 

@@ -6,26 +6,52 @@
 
 use ash::vk;
 
-use crate::gpu::vk::{Recording, image_barrier, subresource_range};
+use crate::gpu::vk::{Buffer, ImageRef, Recording, image_barrier, subresource_range, texel_bytes};
 
-/// The images one pass draws into.
+/// The images one pass draws into, borrowed from their owners for as long as the recording's inputs live.
 #[derive(Debug, Clone, Copy)]
-pub struct Attachments {
-    /// The single-sample colour image the result lands in (read back or presented).
-    pub color: vk::Image,
-    /// Its view.
-    pub color_view: vk::ImageView,
-    /// Depth image, with the pass's sample count.
-    pub depth: vk::Image,
-    /// Its view.
-    pub depth_view: vk::ImageView,
-    /// With MSAA: the multisampled colour image and view drawn into, resolved (averaged) into `color`.
-    pub multisampled: Option<(vk::Image, vk::ImageView)>,
+pub struct Attachments<'a> {
+    color: ImageRef<'a>,
+    depth: ImageRef<'a>,
+    multisampled: Option<ImageRef<'a>>,
+}
+
+impl<'a> Attachments<'a> {
+    /// `color` (single-sample: the result lands there, read back or presented), `depth` with the pass's sample
+    /// count, and with MSAA the `multisampled` colour image drawn into and resolved (averaged) into `color`.
+    ///
+    /// # Panics
+    /// When the images differ in size: a pass draws into one area.
+    pub fn new(color: ImageRef<'a>, depth: ImageRef<'a>, multisampled: Option<ImageRef<'a>>) -> Self {
+        let extent = color.extent();
+        assert!(
+            depth.extent() == extent && multisampled.is_none_or(|m| m.extent() == extent),
+            "attachments of one pass differ in size"
+        );
+        Self { color, depth, multisampled }
+    }
+
+    /// The same depth image with another colour image (and multisampled one): what the window's views draw into
+    /// before the encode pass writes the swapchain image.
+    pub fn with_color(self, color: ImageRef<'a>, multisampled: Option<ImageRef<'a>>) -> Self {
+        Self::new(color, self.depth, multisampled)
+    }
+
+    /// The single-sample colour image.
+    pub fn color(&self) -> ImageRef<'a> {
+        self.color
+    }
+
     /// Their size.
-    pub extent: vk::Extent2D,
+    pub fn extent(&self) -> vk::Extent2D {
+        self.color.extent()
+    }
+
     /// The colour format: an 8-bit one holds sRGB codes, so its clear is the clear colour's code
     /// ([`crate::model::shading::Store::clear`]).
-    pub format: vk::Format,
+    pub fn format(&self) -> vk::Format {
+        self.color.format()
+    }
 }
 
 /// Proof that a rendering scope is open: made by [`begin`] and [`begin_overlay`], closed by [`end_rendering`]
@@ -35,19 +61,19 @@ pub struct Attachments {
 ///
 /// ```no_run
 /// # use shadelab::gpu::render::scope::{self, Attachments};
-/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments) {
+/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments, b: &shadelab::gpu::vk::Buffer) {
 /// let open = scope::begin(device, rec, a, [0.0; 4]);
 /// // … draws take `&open` …
 /// scope::end_rendering(device, open);
-/// scope::copy_between(device, rec, a, ash::vk::Buffer::null());
+/// scope::copy_between(device, rec, a, b);
 /// # }
 /// ```
 /// A copy while the scope is open does not compile:
 /// ```compile_fail
 /// # use shadelab::gpu::render::scope::{self, Attachments};
-/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments) {
+/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments, b: &shadelab::gpu::vk::Buffer) {
 /// let open = scope::begin(device, rec, a, [0.0; 4]);
-/// scope::copy_between(device, rec, a, ash::vk::Buffer::null());
+/// scope::copy_between(device, rec, a, b);
 /// scope::end_rendering(device, open);
 /// # }
 /// ```
@@ -80,7 +106,7 @@ pub fn begin<'s, 'r>(
     a: &Attachments,
     clear: [f32; 4],
 ) -> Scope<'s, 'r> {
-    let clear = crate::model::shading::Store::for_format(a.format).clear(clear);
+    let clear = crate::model::shading::Store::for_format(a.format()).clear(clear);
     let cmd = rec.raw();
     let color_barrier = |image| {
         barrier(image, vk::ImageAspectFlags::COLOR)
@@ -95,8 +121,8 @@ pub fn begin<'s, 'r>(
             .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
     };
     let mut to_attachment = vec![
-        color_barrier(a.color),
-        barrier(a.depth, vk::ImageAspectFlags::DEPTH)
+        color_barrier(a.color.raw()),
+        barrier(a.depth.raw(), vk::ImageAspectFlags::DEPTH)
             .src_stage_mask(vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS)
             .src_access_mask(vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE)
             .dst_stage_mask(
@@ -114,26 +140,26 @@ pub fn begin<'s, 'r>(
         .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } });
     let color = match a.multisampled {
         // The samples are only needed until the resolve at the end of rendering.
-        Some((image, view)) => {
-            to_attachment.push(color_barrier(image));
+        Some(samples) => {
+            to_attachment.push(color_barrier(samples.raw()));
             color
-                .image_view(view)
+                .image_view(samples.view())
                 .store_op(vk::AttachmentStoreOp::DONT_CARE)
                 .resolve_mode(vk::ResolveModeFlags::AVERAGE)
-                .resolve_image_view(a.color_view)
+                .resolve_image_view(a.color.view())
                 .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
         }
-        None => color.image_view(a.color_view).store_op(vk::AttachmentStoreOp::STORE),
+        None => color.image_view(a.color.view()).store_op(vk::AttachmentStoreOp::STORE),
     };
     let color_attachment = [color];
     let depth_attachment = vk::RenderingAttachmentInfo::default()
-        .image_view(a.depth_view)
+        .image_view(a.depth.view())
         .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
         .load_op(vk::AttachmentLoadOp::CLEAR)
         .store_op(vk::AttachmentStoreOp::DONT_CARE)
         .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } });
     let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent() })
         .layer_count(1)
         .color_attachments(&color_attachment)
         .depth_attachment(&depth_attachment);
@@ -152,7 +178,7 @@ pub fn end(
     device: &ash::Device,
     scope: Scope<'_, '_>,
     a: &Attachments,
-    readback: Option<vk::Buffer>,
+    readback: Option<&Buffer>,
     final_layout: vk::ImageLayout,
 ) {
     let rec = end_rendering(device, scope);
@@ -169,16 +195,16 @@ pub fn end_rendering<'s, 'r>(device: &ash::Device, scope: Scope<'s, 'r>) -> &'s 
 
 /// Copies the (single-sample, resolved) colour image into `buffer` between two rendering scopes and returns it
 /// to COLOR_ATTACHMENT_OPTIMAL for the next scope: what the views drew, before an overlay is drawn over them.
-pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachments, buffer: vk::Buffer) {
+pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachments, buffer: &Buffer) {
     let cmd = rec.raw();
-    let to_copy = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+    let to_copy = [barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
         .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
         .dst_stage_mask(vk::PipelineStageFlags2::COPY)
         .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
         .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
         .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
-    let back = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+    let back = [barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COPY)
         .src_access_mask(vk::AccessFlags2::NONE)
         .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -200,7 +226,7 @@ pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachmen
 /// the window's UI overlay, after the views.
 pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a: &Attachments) -> Scope<'s, 'r> {
     let cmd = rec.raw();
-    let after_views = [barrier(a.color, vk::ImageAspectFlags::COLOR)
+    let after_views = [barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
         .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
         .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -208,12 +234,12 @@ pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a
         .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
         .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
     let color = [vk::RenderingAttachmentInfo::default()
-        .image_view(a.color_view)
+        .image_view(a.color.view())
         .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
         .load_op(vk::AttachmentLoadOp::LOAD)
         .store_op(vk::AttachmentStoreOp::STORE)];
     let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent })
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent() })
         .layer_count(1)
         .color_attachments(&color);
     // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the image outlives the
@@ -225,7 +251,17 @@ pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a
     Scope { rec }
 }
 
-fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buffer: vk::Buffer) {
+/// # Panics
+/// When `buffer` is smaller than the colour image's tightly packed rows.
+fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buffer: &Buffer) {
+    let extent = a.extent();
+    let needed = texel_bytes(a.format()).map(|t| u64::from(extent.width) * u64::from(extent.height) * t);
+    assert!(
+        needed.is_some_and(|n| buffer.size >= n),
+        "a readback buffer of {} bytes for {needed:?} bytes of {:?}",
+        buffer.size,
+        a.format()
+    );
     let copy = vk::BufferImageCopy::default()
         .image_subresource(vk::ImageSubresourceLayers {
             aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -233,18 +269,20 @@ fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buf
             base_array_layer: 0,
             layer_count: 1,
         })
-        .image_extent(vk::Extent3D { width: a.extent.width, height: a.extent.height, depth: 1 });
-    // SAFETY: the caller records outside a rendering scope with the image in TRANSFER_SRC_OPTIMAL.
-    unsafe { device.cmd_copy_image_to_buffer(cmd, a.color, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[copy]) };
+        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    let (image, layout) = (a.color.raw(), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+    // SAFETY: the caller records outside a rendering scope with the image in TRANSFER_SRC_OPTIMAL; the buffer
+    // holds the rows (checked above).
+    unsafe { device.cmd_copy_image_to_buffer(cmd, image, layout, buffer.raw(), &[copy]) };
 }
 
-fn to_host(buffer: vk::Buffer) -> vk::BufferMemoryBarrier2<'static> {
+fn to_host(buffer: &Buffer) -> vk::BufferMemoryBarrier2<'static> {
     vk::BufferMemoryBarrier2::default()
         .src_stage_mask(vk::PipelineStageFlags2::COPY)
         .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
         .dst_stage_mask(vk::PipelineStageFlags2::HOST)
         .dst_access_mask(vk::AccessFlags2::HOST_READ)
-        .buffer(buffer)
+        .buffer(buffer.raw())
         .size(vk::WHOLE_SIZE)
 }
 
@@ -254,11 +292,11 @@ pub fn finish(
     device: &ash::Device,
     rec: &mut Recording<'_>,
     a: &Attachments,
-    readback: Option<vk::Buffer>,
+    readback: Option<&Buffer>,
     final_layout: vk::ImageLayout,
 ) {
     let cmd = rec.raw();
-    let color = barrier(a.color, vk::ImageAspectFlags::COLOR)
+    let color = barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
         .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
         .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL);
@@ -279,7 +317,7 @@ pub fn finish(
         let mut images = Vec::new();
         if final_layout != vk::ImageLayout::TRANSFER_SRC_OPTIMAL {
             images.push(
-                barrier(a.color, vk::ImageAspectFlags::COLOR)
+                barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
                     .src_stage_mask(vk::PipelineStageFlags2::COPY)
                     .src_access_mask(vk::AccessFlags2::NONE)
                     .old_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)

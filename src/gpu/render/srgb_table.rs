@@ -38,7 +38,8 @@ impl SrgbTable {
             MemoryLocation::CpuToGpu,
             name,
         )?;
-        buffer.write(0, bytemuck::bytes_of(&Self::new()))?;
+        // SAFETY: the buffer was just made: no submission reads it.
+        unsafe { buffer.write(0, bytemuck::bytes_of(&Self::new())) }?;
         Ok(buffer)
     }
 }

@@ -60,7 +60,8 @@ impl Buffer {
     /// A host-visible buffer filled with `data`.
     pub fn with_data(ctx: &Arc<Context>, data: &[u8], usage: vk::BufferUsageFlags, name: &str) -> Result<Self> {
         let mut buffer = Self::new(ctx, data.len() as u64, usage, MemoryLocation::CpuToGpu, name)?;
-        buffer.write(0, data)?;
+        // SAFETY: the buffer was just made: no submission reads it.
+        unsafe { buffer.write(0, data) }?;
         Ok(buffer)
     }
 
@@ -83,7 +84,10 @@ impl Buffer {
     }
 
     /// Copies `data` into host-visible memory at `offset`.
-    pub fn write(&mut self, offset: usize, data: &[u8]) -> Result<()> {
+    ///
+    /// # Safety
+    /// No pending submission may read the buffer: the GPU would see the bytes half written.
+    pub unsafe fn write(&mut self, offset: usize, data: &[u8]) -> Result<()> {
         let mapped = self.mapped_mut()?;
         let end = offset.checked_add(data.len()).filter(|&e| e <= mapped.len());
         let Some(end) = end else {

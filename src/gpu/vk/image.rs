@@ -35,6 +35,63 @@ impl Image {
     pub fn view(&self) -> vk::ImageView {
         self.view
     }
+
+    /// The image as recordings name it, borrowed from it.
+    pub fn target(&self) -> ImageRef<'_> {
+        ImageRef::new(self.raw, self.view, self.extent, self.format)
+    }
+}
+
+/// Bytes per texel of the colour formats shadelab draws into, copies or presents (`None` for any other).
+pub fn texel_bytes(format: vk::Format) -> Option<u64> {
+    use vk::Format as F;
+    match format {
+        F::R8G8B8A8_UNORM | F::R8G8B8A8_SRGB | F::B8G8R8A8_UNORM | F::B8G8R8A8_SRGB | F::A8B8G8R8_SRGB_PACK32 => {
+            Some(4)
+        }
+        F::A8B8G8R8_UNORM_PACK32 | F::A2B10G10R10_UNORM_PACK32 | F::A2R10G10B10_UNORM_PACK32 => Some(4),
+        F::R16G16B16A16_SFLOAT | F::R16G16B16A16_UNORM => Some(8),
+        F::R32G32B32A32_SFLOAT => Some(16),
+        _ => None,
+    }
+}
+
+/// An image, its view, size and format as a recording names them, borrowed from the owner that destroys them (an
+/// [`Image`], or one of a [`super::Swapchain`]'s images): while a recording's inputs hold one, the owner can be
+/// neither dropped nor replaced. Only owners make them.
+#[derive(Debug, Clone, Copy)]
+pub struct ImageRef<'a> {
+    raw: vk::Image,
+    view: vk::ImageView,
+    extent: vk::Extent2D,
+    format: vk::Format,
+    owner: std::marker::PhantomData<&'a ()>,
+}
+
+impl ImageRef<'_> {
+    pub(super) fn new(raw: vk::Image, view: vk::ImageView, extent: vk::Extent2D, format: vk::Format) -> Self {
+        Self { raw, view, extent, format, owner: std::marker::PhantomData }
+    }
+
+    /// The raw image.
+    pub fn raw(&self) -> vk::Image {
+        self.raw
+    }
+
+    /// Its view.
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
+
+    /// Its size.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.extent
+    }
+
+    /// Its format.
+    pub fn format(&self) -> vk::Format {
+        self.format
+    }
 }
 
 impl Image {

@@ -48,7 +48,7 @@ impl FromStr for PresentMode {
 pub enum Acquired {
     /// An image to render into; `suboptimal` asks for a rebuild after presenting it.
     Image {
-        /// Its index in [`Swapchain::images`].
+        /// Its index, for [`Swapchain::image`].
         index: u32,
         /// The surface changed; the image is still usable.
         suboptimal: bool,
@@ -83,14 +83,10 @@ impl Swapchain {
         self.raw
     }
 
-    /// The presentable images.
-    pub fn images(&self) -> &[vk::Image] {
-        &self.images
-    }
-
-    /// A view of each image.
-    pub fn views(&self) -> &[vk::ImageView] {
-        &self.views
+    /// The presentable image `index` (from [`Swapchain::acquire`]) as recordings name it.
+    pub fn image(&self, index: u32) -> super::ImageRef<'_> {
+        let i = index as usize;
+        super::ImageRef::new(self.images[i], self.views[i], self.extent, self.format)
     }
 
     /// Signalled when rendering into image i is done; presentation waits on it.

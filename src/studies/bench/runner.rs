@@ -96,7 +96,9 @@ impl Runner {
             self.pass.prepare(scene, s)?;
         }
         let gpu = self.gpu.as_mut().expect("load() before measure()");
-        gpu.write_frame(0, scene, size.0 as f32 / size.1 as f32)?;
+        self.commands.wait()?;
+        // SAFETY: slot 0's only submissions are this runner's, all waited for (just above).
+        unsafe { gpu.write_frame(0, scene, size.0 as f32 / size.1 as f32) }?;
         let mut samples = vec![Sample::default(); settings.len()];
         for round in 0..warmup + frames {
             // A new order every round: what a configuration costs can depend on the one drawn just before it
