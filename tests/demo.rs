@@ -192,6 +192,23 @@ fn a_failed_start_with_a_resize_first_in_the_script_is_an_error_not_a_panic() {
 }
 
 #[test]
+fn a_resize_past_the_devices_image_size_names_its_script_line() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("huge-resize");
+    std::fs::write(dir.join("resize.txt"), "frames 1\nresize 30000 200\nframes 1\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["demo", "--script", "resize.txt", "--size", "160x120"])
+        .current_dir(&dir)
+        .env("DISPLAY", &display.name)
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("resize.txt:2: resize 30000 200") && stderr.contains("at most"), "{stderr}");
+    assert!(!stderr.contains("panicked") && !stderr.contains("vkCreateSwapchainKHR"), "{stderr}");
+}
+
+#[test]
 fn opening_a_model_shows_what_a_headless_render_of_the_model_shows() {
     let Some(display) = display() else { return };
     let dir = temp_dir("open");

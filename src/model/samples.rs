@@ -1,5 +1,5 @@
 //! Samples per pixel (MSAA): the count, its Vulkan flag, its names in the CLI and scene files. Which counts a
-//! device offers is `render::samples`, which knows the attachments' formats.
+//! device offers is `gpu::render::samples`, which knows the attachments' formats.
 
 use std::fmt;
 use std::str::FromStr;

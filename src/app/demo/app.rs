@@ -175,6 +175,10 @@ impl App {
             Step::Resize(w, h) => {
                 // The window may be missing when starting failed; the failure is reported, not this.
                 let Some(running) = self.running.as_ref() else { return Ok(()) };
+                let max = running.renderer.max_image_side();
+                if w > max || h > max {
+                    anyhow::bail!("resize {w} {h}: this device's images are at most {max} pixels a side");
+                }
                 if w == 0 || h == 0 {
                     // X11 has no 0 × 0 window; hand the demo the size a minimised window reports.
                     self.resized([0, 0]);

@@ -204,9 +204,9 @@ impl WindowRenderer {
         Ok(())
     }
 
-    /// How many replaced scenes are kept for frames in flight.
-    pub fn retired(&self) -> usize {
-        self.retired.len()
+    /// The largest window side the device's images can take.
+    pub fn max_image_side(&self) -> u32 {
+        self.ctx.limits.max_image_side
     }
 
     /// The object the window pixel `at` shows in its view (`None`: background): the view drawn again with the
@@ -264,18 +264,18 @@ impl WindowRenderer {
         self.multisampled = None;
         self.depth = Some(Image::multisampled(
             &self.ctx,
-            swapchain.extent,
+            swapchain.extent(),
             DEPTH_FORMAT,
             self.samples.vk(),
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             vk::ImageAspectFlags::DEPTH,
             "window depth",
         )?);
-        let views_format = self.views_format(swapchain.format);
+        let views_format = self.views_format(swapchain.format());
         if views_format == LINEAR_FORMAT {
             let linear = Image::new(
                 &self.ctx,
-                swapchain.extent,
+                swapchain.extent(),
                 LINEAR_FORMAT,
                 vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
                 vk::ImageAspectFlags::COLOR,
@@ -284,12 +284,12 @@ impl WindowRenderer {
             // SAFETY: the device is idle (waited above), so no frame that reads the encode pass's set is pending.
             unsafe { self.encode.set_source(&linear) };
             self.linear = Some(linear);
-            self.encode.prepare(swapchain.format, self.dither)?;
+            self.encode.prepare(swapchain.format(), self.dither)?;
         }
         if self.samples.is_multisampled() {
             self.multisampled = Some(Image::multisampled(
                 &self.ctx,
-                swapchain.extent,
+                swapchain.extent(),
                 LINEAR_FORMAT,
                 self.samples.vk(),
                 vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
@@ -348,7 +348,7 @@ impl WindowRenderer {
         self.retired.done(slot);
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
-        let (format, extent) = (swapchain.format, swapchain.extent);
+        let (format, extent) = (swapchain.format(), swapchain.extent());
         if request.ui.is_some() || !self.ui_textures.is_empty() {
             match self.overlay.as_ref().map(Overlay::format) {
                 None => self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?),
@@ -392,7 +392,7 @@ impl WindowRenderer {
         }
         self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
-        if request.screenshot.is_some() && !swapchain.copyable {
+        if request.screenshot.is_some() && !swapchain.copyable() {
             return Err(Error::Invalid("this surface's images cannot be copied, so no screenshot can be taken".into()));
         }
         let pixels_buffer = |name: &str| {
@@ -406,7 +406,7 @@ impl WindowRenderer {
         };
         let readback = request.screenshot.map(|_| pixels_buffer("screenshot readback")).transpose()?;
         let capture = match request.capture {
-            Some(generation) if swapchain.copyable => Some((pixels_buffer("views for measuring")?, generation)),
+            Some(generation) if swapchain.copyable() => Some((pixels_buffer("views for measuring")?, generation)),
             _ => None,
         };
         let depth = self.depth.as_ref().expect("made with the swapchain");

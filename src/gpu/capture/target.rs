@@ -132,7 +132,7 @@ impl Offscreen {
 
     /// Width and height.
     pub fn extent(&self) -> vk::Extent2D {
-        self.color.extent
+        self.color.extent()
     }
 
     /// The images as the forward pass's recording scope takes them.

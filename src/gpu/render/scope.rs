@@ -257,9 +257,9 @@ fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buf
     let extent = a.extent();
     let needed = texel_bytes(a.format()).map(|t| u64::from(extent.width) * u64::from(extent.height) * t);
     assert!(
-        needed.is_some_and(|n| buffer.size >= n),
+        needed.is_some_and(|n| buffer.size() >= n),
         "a readback buffer of {} bytes for {needed:?} bytes of {:?}",
-        buffer.size,
+        buffer.size(),
         a.format()
     );
     let copy = vk::BufferImageCopy::default()

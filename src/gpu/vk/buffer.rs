@@ -15,14 +15,18 @@ pub struct Buffer {
     /// The raw handle.
     raw: vk::Buffer,
     allocation: Option<Allocation>,
-    /// Size in bytes.
-    pub size: vk::DeviceSize,
+    size: vk::DeviceSize,
 }
 
 impl Buffer {
     /// The raw handle.
     pub fn raw(&self) -> vk::Buffer {
         self.raw
+    }
+
+    /// Size in bytes.
+    pub fn size(&self) -> vk::DeviceSize {
+        self.size
     }
 }
 

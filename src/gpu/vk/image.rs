@@ -17,12 +17,9 @@ pub struct Image {
     /// A view of the whole image.
     view: vk::ImageView,
     allocation: Option<Allocation>,
-    /// Its format.
-    pub format: vk::Format,
-    /// Its size.
-    pub extent: vk::Extent2D,
-    /// Number of mip levels.
-    pub mip_levels: u32,
+    format: vk::Format,
+    extent: vk::Extent2D,
+    mip_levels: u32,
 }
 
 impl Image {
@@ -34,6 +31,21 @@ impl Image {
     /// A view of the whole image.
     pub fn view(&self) -> vk::ImageView {
         self.view
+    }
+
+    /// Its format.
+    pub fn format(&self) -> vk::Format {
+        self.format
+    }
+
+    /// Its size.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.extent
+    }
+
+    /// Number of mip levels.
+    pub fn mip_levels(&self) -> u32 {
+        self.mip_levels
     }
 
     /// The image as recordings name it, borrowed from it.

@@ -69,12 +69,9 @@ pub struct Swapchain {
     views: Vec<vk::ImageView>,
     /// Signalled when rendering into image i is done; presentation waits on it.
     render_finished: Vec<super::Semaphore>,
-    /// The images' format (an sRGB one where the surface offers it).
-    pub format: vk::Format,
-    /// The images' size.
-    pub extent: vk::Extent2D,
-    /// Whether the images can be copied from (screenshots).
-    pub copyable: bool,
+    format: vk::Format,
+    extent: vk::Extent2D,
+    copyable: bool,
 }
 
 impl Swapchain {
@@ -87,6 +84,21 @@ impl Swapchain {
     pub fn image(&self, index: u32) -> super::ImageRef<'_> {
         let i = index as usize;
         super::ImageRef::new(self.images[i], self.views[i], self.extent, self.format)
+    }
+
+    /// The images' format (an sRGB one where the surface offers it).
+    pub fn format(&self) -> vk::Format {
+        self.format
+    }
+
+    /// The images' size.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.extent
+    }
+
+    /// Whether the images can be copied from (screenshots).
+    pub fn copyable(&self) -> bool {
+        self.copyable
     }
 
     /// Signalled when rendering into image i is done; presentation waits on it.
