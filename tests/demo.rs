@@ -178,34 +178,18 @@ fn keys_retessellate_change_materials_and_move_the_light_like_the_scene_would() 
 fn a_failed_start_with_a_resize_first_in_the_script_is_an_error_not_a_panic() {
     let Some(display) = display() else { return };
     let dir = temp_dir("failed-start");
-    std::fs::write(dir.join("resize.txt"), "resize 320 240\nframes 1\n").unwrap();
     // No such device: the context fails when the window opens, before any frame; the script's resize follows.
-    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .args(["demo", "--device", "no-such-gpu", "--script", "resize.txt"])
-        .current_dir(&dir)
-        .env("DISPLAY", &display.name)
-        .output()
-        .expect("the binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("no-such-gpu") && !stderr.contains("panicked"), "{stderr}");
+    let stderr = failing_script_with(&display, &dir, "resize 320 240\nframes 1\n", &["--device", "no-such-gpu"]);
+    assert!(stderr.contains("no-such-gpu"), "{stderr}");
 }
 
 #[test]
 fn a_resize_past_the_devices_image_size_names_its_script_line() {
     let Some(display) = display() else { return };
     let dir = temp_dir("huge-resize");
-    std::fs::write(dir.join("resize.txt"), "frames 1\nresize 30000 200\nframes 1\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .args(["demo", "--script", "resize.txt", "--size", "160x120"])
-        .current_dir(&dir)
-        .env("DISPLAY", &display.name)
-        .output()
-        .expect("the binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("resize.txt:2: resize 30000 200") && stderr.contains("at most"), "{stderr}");
-    assert!(!stderr.contains("panicked") && !stderr.contains("vkCreateSwapchainKHR"), "{stderr}");
+    let stderr = failing_script(&display, &dir, "frames 1\nresize 30000 200\nframes 1\n");
+    assert!(stderr.contains("s.txt:2: resize 30000 200") && stderr.contains("at most"), "{stderr}");
+    assert!(!stderr.contains("vkCreateSwapchainKHR"), "{stderr}");
 }
 
 #[test]
@@ -271,23 +255,27 @@ fn set_commands_edit_the_scene_and_the_saved_file_reproduces_them() {
     let Some(expected) = headless_of(scene, Variant::default(), (320, 240)) else { return };
     assert!(max_diff(&shot, &expected) <= 2, "the window after `set` differs from the saved scene's render");
     // A setting that names nothing stops the script with an error naming it.
-    std::fs::write(dir.join("bad.txt"), "set object.teapot.material.ior 1.5\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .args(["demo", "--script", "bad.txt"])
-        .current_dir(&dir)
-        .env("DISPLAY", &display.name)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && stderr.contains("no object \"teapot\""), "{stderr}");
+    let stderr = failing_script(&display, &dir, "set object.teapot.material.ior 1.5\n");
+    assert!(stderr.contains("no object \"teapot\""), "{stderr}");
 }
 
 /// Runs a demo script that must fail; returns its stderr, after checking it failed cleanly and in time.
 fn failing_script(display: &common::window::Display, dir: &std::path::Path, script: &str) -> String {
+    failing_script_with(display, dir, script, &[])
+}
+
+/// [`failing_script`] with more demo arguments.
+fn failing_script_with(
+    display: &common::window::Display,
+    dir: &std::path::Path,
+    script: &str,
+    args: &[&str],
+) -> String {
     std::fs::write(dir.join("s.txt"), script).unwrap();
     let start = std::time::Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
         .args(["demo", "--labels", "off", "--size", "320x240", "--script", "s.txt"])
+        .args(args)
         .current_dir(dir)
         .env("DISPLAY", &display.name)
         .output()
