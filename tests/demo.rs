@@ -354,3 +354,36 @@ fn on_a_unorm_swapchain_the_window_shows_the_headless_codes_too() {
         assert_eq!(max_diff(&window, &expected), 0, "{msaa}x: the UNORM window differs from the headless PNG");
     }
 }
+
+#[test]
+fn an_opened_model_is_framed_whole_in_each_of_three_narrow_views() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("narrow-views");
+    let obj = shadelab::model::scene::obj_export::to_obj(
+        &shadelab::model::scene::Shape::Sphere.mesh(Some(32)),
+        "sphere",
+        "test",
+    );
+    std::fs::write(dir.join("ball.obj"), obj).unwrap();
+    // Three views side by side in a 480 × 240 window: each 160 × 240, taller than wide.
+    let compare = "phong/blinn-phong,gouraud/phong,flat/lambert";
+    demo(
+        &display,
+        &dir,
+        &["--scene", "ball.obj", "--compare", compare, "--frames", "3", "--size", "480x240"]
+            .into_iter()
+            .chain(["--screenshot", "three.png"])
+            .collect::<Vec<_>>(),
+    );
+    let shot = Rgba8Image::read_png(&dir.join("three.png")).unwrap();
+    let pixel = |x: u32, y: u32| &shot.pixels[(4 * (y * shot.width + x)) as usize..][..4];
+    for view in 0..3 {
+        let (x0, x1) = (view * 160, view * 160 + 159);
+        let background = pixel(x0, 0).to_vec();
+        let edge = (x0..=x1).flat_map(|x| [(x, 0), (x, 239)]).chain((0..240).flat_map(|y| [(x0, y), (x1, y)]));
+        let touching: Vec<(u32, u32)> = edge.filter(|&(x, y)| pixel(x, y) != background.as_slice()).collect();
+        assert!(touching.is_empty(), "view {view}: the model reaches the view's edge at {:?}", &touching[..1]);
+        let centre = pixel(x0 + 80, 120);
+        assert_ne!(centre, background.as_slice(), "view {view} shows the model");
+    }
+}

@@ -33,9 +33,20 @@ fn sphere_obj(dir: &Path, scale: f32) -> PathBuf {
 }
 
 fn coverage(ctx: &std::sync::Arc<shadelab::gpu::vk::Context>, scene: Scene) -> FloatImage {
+    coverage_at(ctx, scene, SIZE)
+}
+
+fn coverage_at(ctx: &std::sync::Arc<shadelab::gpu::vk::Context>, scene: Scene, size: (u32, u32)) -> FloatImage {
     let mut r = HeadlessRenderer::new(ctx, scene).expect("upload");
-    let request = RenderRequest { output: Output::Position, ..RenderRequest::new(Variant::default(), SIZE.0, SIZE.1) };
+    let request = RenderRequest { output: Output::Position, ..RenderRequest::new(Variant::default(), size.0, size.1) };
     r.render_float(&request).expect("render")
+}
+
+/// Whether a pixel on the image's edge shows an object.
+fn touches_border(image: &FloatImage) -> bool {
+    let (w, h) = (image.width as usize, image.height as usize);
+    let at = |x: usize, y: usize| object_at(image.pixels[y * w + x][3]).is_some();
+    (0..w).any(|x| at(x, 0) || at(x, h - 1)) || (0..h).any(|y| at(0, y) || at(w - 1, y))
 }
 
 fn covered(image: &FloatImage) -> usize {
@@ -56,18 +67,40 @@ fn models_at_any_scale_are_framed_whole() {
                 "scale {scale}: the model covers {:.0} % of the image",
                 100.0 * share
             );
-            let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
-            let on_border = (0..w).any(|x| object_at(image.pixels[x][3]).is_some())
-                || (0..w).any(|x| object_at(image.pixels[(h - 1) * w + x][3]).is_some())
-                || (0..h).any(|y| {
-                    object_at(image.pixels[y * w][3]).is_some() || object_at(image.pixels[y * w + w - 1][3]).is_some()
-                });
-            assert!(!on_border, "scale {scale}: the model touches the image's edge");
+            assert!(!touches_border(&image), "scale {scale}: the model touches the image's edge");
             // Nothing is cut by the near or far plane: opening them wide changes no pixel's coverage.
             let mut wide = scene;
             wide.camera.near *= 1e-3;
             wide.camera.far *= 1e3;
             assert_eq!(covered(&coverage(ctx, wide)), covered(&image), "scale {scale}: near or far clips the model");
+        }
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_model_is_framed_whole_in_portrait_landscape_and_narrow_images_as_the_reference_sees_it() {
+    let dir = temp_dir("aspects");
+    let path = sphere_obj(&dir, 1.0);
+    let scene = Scene::open(path.to_str().unwrap()).expect("an OBJ opens as a scene");
+    with_gpu(|ctx| {
+        for size in [(300, 800), (800, 300), (60, 480), (160, 120)] {
+            let image = coverage_at(ctx, scene.clone(), size);
+            assert!(!touches_border(&image), "{size:?}: the model touches the image's edge");
+            // It still fills the shorter side: the field of view spans it, whichever it is.
+            let rows = (0..size.1).filter(|&y| (0..size.0).any(|x| object_at(image.get(x, y)[3]).is_some())).count();
+            let cols = (0..size.0).filter(|&x| (0..size.1).any(|y| object_at(image.get(x, y)[3]).is_some())).count();
+            let shorter = size.0.min(size.1) as f64;
+            assert!(rows.min(cols) as f64 > 0.5 * shorter, "{size:?}: the model spans {cols}x{rows} pixels");
+            // The exact reference projects the same way: its object map covers the same pixels but at the edge.
+            let map = shadelab::studies::truth::ReferenceRenderer::new(&scene).object_map(size.0, size.1);
+            let differ = (0..size.0 * size.1)
+                .filter(|&i| {
+                    let (x, y) = (i % size.0, i / size.0);
+                    object_at(image.get(x, y)[3]).is_some() != map.object(i as usize).is_some()
+                })
+                .count();
+            assert!((differ as f64) < 0.01 * f64::from(size.0 * size.1), "{size:?}: {differ} pixels differ");
         }
     });
     let _ = std::fs::remove_dir_all(&dir);
@@ -159,5 +192,33 @@ fn the_scene_made_for_a_model_saved_and_loaded_renders_the_same() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(std::fs::read_to_string(dir.join("s.toml")).unwrap(), text);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn opening_a_model_says_what_it_holds_in_one_line_and_names_objects_by_the_files_stem() {
+    let dir = temp_dir("summary");
+    let path = sphere_obj(&dir, 1.0);
+    let scene = Scene::open(path.to_str().unwrap()).unwrap();
+    assert_eq!(scene.objects[0].name, "sphere-1", "named by the file's stem, not its path");
+    let run = |extra: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .args(["render", "--scene", path.to_str().unwrap(), "--size", "64x48", "--out", "s.png"])
+            .args(extra)
+            .current_dir(&dir)
+            .output()
+            .expect("the binary runs");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        if common::under_ci() {
+            assert!(out.status.success(), "{stderr}");
+        }
+        stderr
+    };
+    let quiet = run(&[]);
+    let line = quiet.lines().find(|l| l.contains("sphere-1.obj")).expect("a summary line");
+    assert!(line.contains(" triangles in 1 part"), "{quiet}");
+    assert!(!quiet.contains("[camera]"), "the scene is not dumped without -v: {quiet}");
+    let verbose = run(&["-v"]);
+    assert!(verbose.contains("[camera]") && verbose.contains("fov_axis = \"shorter\""), "{verbose}");
     let _ = std::fs::remove_dir_all(&dir);
 }

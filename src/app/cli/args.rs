@@ -26,9 +26,12 @@ pub struct Cli {
     /// chart and auto).
     #[arg(long, global = true, value_name = "on|off")]
     pub validation: Option<OnOff>,
-    /// With an .obj as --scene: write the scene made for it to FILE (else it is printed on stderr).
+    /// With an .obj as --scene: write the scene made for it to FILE (-v prints it).
     #[arg(long, global = true, value_name = "FILE")]
     pub save_scene: Option<PathBuf>,
+    /// Say more: the scene made for an opened model, and the log at level info (RUST_LOG overrides).
+    #[arg(short, long, global = true)]
+    pub verbose: bool,
 }
 
 /// The commands.

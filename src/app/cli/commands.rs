@@ -29,8 +29,12 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Compare(a)) => a.scene.as_deref(),
         _ => None,
     };
-    let saved_scene = match super::saved_scene::scene_for_model(scene, cli.save_scene.as_deref(), &named_outputs(&cli))
-    {
+    let saved_scene = match super::saved_scene::scene_for_model(
+        scene,
+        cli.save_scene.as_deref(),
+        &named_outputs(&cli),
+        cli.verbose,
+    ) {
         Ok(saved) => saved,
         Err(e) => {
             eprintln!("error: {e:#}");

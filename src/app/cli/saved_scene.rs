@@ -1,51 +1,52 @@
 //! `--save-scene`: the scene made for an OBJ model, checked as an output before the command runs and written
 //! only after it succeeded.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 
 use crate::model::scene::Scene;
 use crate::util::check_writable;
 
-/// With an OBJ model as `scene`, the scene made for it: printed on stderr when `save` is `None` (so the user can
-/// edit from there), else checked as an output — writable, not one of the run's inputs (the model itself) and
-/// none of `outputs`, the files the command itself writes — and returned, for [`save_scene`] to write once the
-/// command succeeded: a run that fails writes nothing. `--save-scene` without an OBJ scene is an error.
+/// With an OBJ model as `scene`: says on stderr what the model holds in one line (with `verbose`, the whole scene
+/// made for it, for the user to edit from), and with `save` checks that path as an output — a `.toml`, writable,
+/// not one of the run's inputs (the model itself) and none of `outputs`, the files the command itself writes — and
+/// returns it with the scene, for [`save_scene`] to write once the command succeeded: a run that fails writes
+/// nothing. `--save-scene` without an OBJ scene is an error.
 pub fn scene_for_model(
     scene: Option<&str>,
-    save: Option<&std::path::Path>,
+    save: Option<&Path>,
     outputs: &[PathBuf],
+    verbose: bool,
 ) -> anyhow::Result<Option<(PathBuf, String)>> {
-    let obj = scene.filter(|s| crate::model::scene::is_obj(std::path::Path::new(s)));
-    match (obj, save) {
-        (None, None) => Ok(None),
-        (None, Some(_)) => anyhow::bail!("--save-scene needs an .obj model as --scene (a scene file is already one)"),
-        (Some(obj), None) => {
-            eprintln!("{}", Scene::source(obj)?.1);
-            Ok(None)
+    let Some(obj) = scene.filter(|s| crate::model::scene::is_obj(Path::new(s))) else {
+        if save.is_some() {
+            anyhow::bail!("--save-scene needs an .obj model as --scene (a scene file is already one)");
         }
-        (Some(obj), Some(path)) => {
-            if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("toml")) {
-                anyhow::bail!(
-                    "--save-scene {} must end in .toml: it is a scene file (e.g. {})",
-                    path.display(),
-                    std::path::Path::new(obj).with_extension("toml").display()
-                );
-            }
-            let (_, text) = Scene::source(obj)?;
-            check_writable(path).with_context(|| format!("--save-scene {}", path.display()))?;
-            if let Some(out) = outputs.iter().find(|o| crate::util::same_file(o, path)) {
-                anyhow::bail!(
-                    "--save-scene {} is also where this command writes {}: give the scene its own name (e.g. {})",
-                    path.display(),
-                    out.display(),
-                    std::path::Path::new(obj).with_extension("toml").display()
-                );
-            }
-            Ok(Some((path.to_path_buf(), text)))
-        }
+        return Ok(None);
+    };
+    let example = || Path::new(obj).with_extension("toml").display().to_string();
+    if let Some(path) = save.filter(|p| p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("toml"))) {
+        anyhow::bail!("--save-scene {} must end in .toml: it is a scene file (e.g. {})", path.display(), example());
     }
+    let (_, text) = Scene::source(obj)?;
+    if verbose {
+        eprintln!("{text}");
+    } else {
+        let hint = if save.is_some() { "" } else { " (-v prints the scene made for it, --save-scene FILE writes it)" };
+        eprintln!("{}{hint}", Scene::model_summary(Path::new(obj))?);
+    }
+    let Some(path) = save else { return Ok(None) };
+    check_writable(path).with_context(|| format!("--save-scene {}", path.display()))?;
+    if let Some(out) = outputs.iter().find(|o| crate::util::same_file(o, path)) {
+        anyhow::bail!(
+            "--save-scene {} is also where this command writes {}: give the scene its own name (e.g. {})",
+            path.display(),
+            out.display(),
+            example()
+        );
+    }
+    Ok(Some((path.to_path_buf(), text)))
 }
 
 /// Writes the scene [`scene_for_model`] returned.

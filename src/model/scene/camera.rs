@@ -1,6 +1,19 @@
-//! The camera: position, target, up, vertical field of view, near and far planes.
+//! The camera: position, target, up, field of view (vertical, or across the image's shorter side), near and far
+//! planes.
 
 use glam::{Mat4, Vec3, Vec4};
+
+/// Which side of the image the field of view spans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FovAxis {
+    /// The height, whatever the aspect: a portrait image shows less at the sides.
+    #[default]
+    Vertical,
+    /// The shorter side: a sphere framed for the field of view fits a portrait image as it fits a landscape one
+    /// (what a model opened as it is uses).
+    Shorter,
+}
 
 /// A perspective camera.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,8 +24,10 @@ pub struct Camera {
     pub target: Vec3,
     /// World up.
     pub up: Vec3,
-    /// Vertical field of view in degrees, in (0, 180).
+    /// Field of view in degrees, in (0, 180), across the side `fov_axis` names.
     pub fov_y_degrees: f32,
+    /// Which side of the image the field of view spans.
+    pub fov_axis: FovAxis,
     /// Near plane distance, > 0.
     pub near: f32,
     /// Far plane distance, > near.
@@ -34,9 +49,22 @@ impl Camera {
         )
     }
 
+    /// tan(half the vertical field of view) for a target of `aspect` (width / height), in f64 (the reference's
+    /// rays), from which the f32 projection is rounded.
+    pub fn tan_half_height(&self, aspect: f64) -> f64 {
+        let t = (0.5 * f64::from(self.fov_y_degrees).to_radians()).tan();
+        match self.fov_axis {
+            FovAxis::Shorter if aspect < 1.0 => t / aspect,
+            _ => t,
+        }
+    }
+
     /// View to Vulkan clip space: depth in [0, 1], y flipped so +y is up on screen.
     pub fn projection(&self, aspect: f32) -> Mat4 {
-        let f = 1.0 / (0.5 * self.fov_y_degrees.to_radians()).tan();
+        let f = match self.fov_axis {
+            FovAxis::Vertical => 1.0 / (0.5 * self.fov_y_degrees.to_radians()).tan(),
+            FovAxis::Shorter => (1.0 / self.tan_half_height(f64::from(aspect))) as f32,
+        };
         let (n, far) = (self.near, self.far);
         Mat4::from_cols(
             Vec4::new(f / aspect, 0.0, 0.0, 0.0),
@@ -83,6 +111,7 @@ impl Default for Camera {
             target: Vec3::new(0.0, 0.9, 0.0),
             up: Vec3::Y,
             fov_y_degrees: 45.0,
+            fov_axis: FovAxis::Vertical,
             near: 0.1,
             far: 100.0,
         }

@@ -68,6 +68,7 @@ struct CameraSpec {
     target: Xyz,
     up: Option<Xyz>,
     fov: Option<f32>,
+    fov_axis: Option<super::FovAxis>,
     near: Option<f32>,
     far: Option<f32>,
 }
@@ -158,6 +159,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         target: c.target.into(),
         up: c.up.map_or(defaults.up, Vec3::from),
         fov_y_degrees: c.fov.unwrap_or(defaults.fov_y_degrees),
+        fov_axis: c.fov_axis.unwrap_or_default(),
         near: c.near.unwrap_or(defaults.near),
         far: c.far.unwrap_or(defaults.far),
     };
@@ -266,12 +268,12 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
         Some(name) if name == "checker" => Some(Arc::new(Texture::builtin_checker())),
         Some(file) => {
             let p = crate::util::tidy_path(&dir.join(file));
-            match Texture::load_png(&p) {
+            match Texture::load(&p) {
                 Ok(t) => Some(Arc::new(t)),
                 Err(TextureError::TooLarge(e)) => return Err(e.into()),
+                // The scene names this file itself: rendering without it would not be what the file asks for.
                 Err(TextureError::Unreadable(e)) => {
-                    warnings.push(format!("object {}: {e}; using m_diff", index + 1));
-                    None
+                    return Err(format!("{e} — fix the file, or change or remove the object's `texture` key").into());
                 }
             }
         }
@@ -310,7 +312,9 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             }
             let loaded = obj::load_obj(&crate::util::tidy_path(&dir.join(file)), normals).map_err(ObjectError::File)?;
             warnings.extend(loaded.warnings);
-            let base = default_name(file);
+            // Named by the file's stem, never its path: names head tables and address objects in scripts.
+            let stem = Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned());
+            let base = spec.name.clone().unwrap_or_else(|| stem.unwrap_or_else(|| format!("obj {}", index + 1)));
             let many = loaded.parts.len() > 1;
             Ok(loaded
                 .parts

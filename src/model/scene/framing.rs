@@ -63,25 +63,70 @@ fn triple(v: Vec3) -> String {
     format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z))
 }
 
-/// The scene file text that frames the OBJ at `path`. The last one made is kept (keyed by the file's path, size
-/// and modification time), so a command that prints the scene and then opens it reads a large model once less.
-pub fn scene_text_for_obj(path: &Path) -> Result<String, SceneError> {
-    type Key = (std::path::PathBuf, u64, Option<std::time::SystemTime>);
-    static LAST: std::sync::Mutex<Option<(Key, String)>> = std::sync::Mutex::new(None);
-    let key = std::fs::metadata(path).ok().map(|m| (path.to_path_buf(), m.len(), m.modified().ok()));
-    let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
-    if let (Some(key), Some((k, text))) = (&key, last.as_ref())
-        && key == k
-    {
-        return Ok(text.clone());
-    }
-    let text = frame(path)?;
-    *last = key.map(|k| (k, text.clone()));
-    Ok(text)
+/// What an opened model holds, in one line for the user.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelSummary {
+    /// The file's name.
+    pub file: String,
+    /// Triangles in all parts.
+    pub triangles: u64,
+    /// Parts (an object, or one material of an object).
+    pub parts: usize,
+    /// Parts with a material from the MTL file.
+    pub materials: usize,
+    /// Parts with a texture that loaded.
+    pub textures: usize,
+    /// Parts whose normals were computed (the file had none).
+    pub computed_normals: usize,
 }
 
-fn frame(path: &Path) -> Result<String, SceneError> {
+impl std::fmt::Display for ModelSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let count = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+        write!(
+            f,
+            "{}: {} triangles in {}, {}, {}",
+            self.file,
+            self.triangles,
+            count(self.parts, "part", "parts"),
+            count(self.materials, "with a material", "with materials"),
+            count(self.textures, "textured", "textured"),
+        )?;
+        if self.computed_normals > 0 {
+            write!(f, ", normals computed for {}", count(self.computed_normals, "part", "parts"))?;
+        }
+        Ok(())
+    }
+}
+
+/// The scene file text that frames the OBJ at `path`, and what the model holds. The last one made is kept (keyed
+/// by the file's path, size and modification time), so a command that prints the summary and then opens the scene
+/// frames it once.
+pub fn scene_text_for_obj(path: &Path) -> Result<(String, ModelSummary), SceneError> {
+    type Key = (std::path::PathBuf, u64, Option<std::time::SystemTime>);
+    static LAST: std::sync::Mutex<Option<(Key, String, ModelSummary)>> = std::sync::Mutex::new(None);
+    let key = std::fs::metadata(path).ok().map(|m| (path.to_path_buf(), m.len(), m.modified().ok()));
+    let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
+    if let (Some(key), Some((k, text, summary))) = (&key, last.as_ref())
+        && key == k
+    {
+        return Ok((text.clone(), summary.clone()));
+    }
+    let (text, summary) = frame(path)?;
+    *last = key.map(|k| (k, text.clone(), summary.clone()));
+    Ok((text, summary))
+}
+
+fn frame(path: &Path) -> Result<(String, ModelSummary), SceneError> {
     let loaded = obj::load_obj(path, None)?;
+    let summary = ModelSummary {
+        file: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
+        triangles: loaded.parts.iter().map(|p| p.mesh.triangle_count() as u64).sum(),
+        parts: loaded.parts.len(),
+        materials: loaded.parts.iter().filter(|p| p.material != crate::model::shading::Material::default()).count(),
+        textures: loaded.parts.iter().filter(|p| p.texture.is_some()).count(),
+        computed_normals: loaded.parts.iter().filter(|p| !p.had_normals).count(),
+    };
     let points = || loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| Vec3::from(v.position)));
     let (lo, hi) = points()
         .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)));
@@ -89,7 +134,8 @@ fn frame(path: &Path) -> Result<String, SceneError> {
     let centre = (lo + hi) / 2.0;
     let radius = points().map(|p| (p - centre).length()).fold(0.0f32, f32::max);
     check_extent(centre, radius).map_err(|e| SceneError::at(path, None, e))?;
-    // The bounding sphere fits the vertical field of view with a margin; near and far bracket it.
+    // The bounding sphere fits the field of view with a margin, which spans the image's shorter side, so it fits
+    // both ways whatever the aspect; near and far bracket it.
     let distance = radius / (FOV_DEGREES.to_radians() / 2.0).sin() * 1.15;
     let eye = centre + VIEW_DIRECTION.normalize() * distance;
     let (near, far) = ((distance - radius) * 0.5, (distance + radius) * 1.5);
@@ -100,7 +146,7 @@ fn frame(path: &Path) -> Result<String, SceneError> {
         "# The scene `shadelab --scene {name}` uses: the camera frames the mesh's bounds (centre {c}, radius {r}), \
          the default scene's lights placed for its size. Edit and pass this file as --scene.\n\
          name = {stem}\nambient = {ambient}\nbackground = {background}\n\n[camera]\nposition = {eye}\n\
-         target = {c}\nfov = {fov}\nnear = {near}\nfar = {far}\n",
+         target = {c}\nfov = {fov}\nfov_axis = \"shorter\"\nnear = {near}\nfar = {far}\n",
         name = path.display().to_string().escape_debug(),
         c = triple(centre),
         r = number(radius),
@@ -128,5 +174,7 @@ fn frame(path: &Path) -> Result<String, SceneError> {
         );
     }
     text += &format!("\n[[object]]\nobj = {file}\n");
-    Ok(text)
+    // The scene this text makes opens the same file with the same normals: it takes this read.
+    obj::keep(path, None, loaded);
+    Ok((text, summary))
 }

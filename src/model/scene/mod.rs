@@ -22,7 +22,7 @@ use glam::{Mat3, Mat4, Vec3};
 
 use crate::model::shading::{Material, check_colour};
 
-pub use camera::Camera;
+pub use camera::{Camera, FovAxis};
 pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use mesh::{Mesh, Vertex};
@@ -214,11 +214,16 @@ impl Scene {
         }
         let path = Path::new(name_or_path);
         if is_obj(path) {
-            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_obj(path)?));
+            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_obj(path)?.0));
         }
         let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
             .map_err(|e| SceneError::io(path, &e))?;
         Ok((path.to_path_buf(), text))
+    }
+
+    /// What the model file `path` holds, in one line ([`framing::ModelSummary`]).
+    pub fn model_summary(path: &Path) -> Result<framing::ModelSummary, SceneError> {
+        framing::scene_text_for_obj(path).map(|(_, summary)| summary)
     }
 
     /// A built-in scene by name (`default`), a scene file by path, or an OBJ file framed as [`framing`] says.

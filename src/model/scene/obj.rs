@@ -48,9 +48,34 @@ pub struct LoadedObj {
     pub warnings: Vec<String>,
 }
 
-/// Loads `path`. `normals` overrides the normal source; `None` keeps the file's normals where it has them and
-/// computes [`NormalMode::AUTO`] normals elsewhere.
+/// Which file, as it is now, and which normals: what a kept model must match to be taken instead of a read.
+type KeptKey = (PathBuf, u64, Option<std::time::SystemTime>, Option<NormalMode>);
+
+/// The model framing read, kept for the scene that opens it next ([`keep`]).
+static KEPT: std::sync::Mutex<Option<(KeptKey, LoadedObj)>> = std::sync::Mutex::new(None);
+
+fn kept_key(path: &Path, normals: Option<NormalMode>) -> Option<KeptKey> {
+    let meta = std::fs::metadata(path).ok()?;
+    Some((std::fs::canonicalize(path).ok()?, meta.len(), meta.modified().ok(), normals))
+}
+
+/// Leaves `loaded`, what `load_obj(path, normals)` returned, for the next such call to take instead of reading
+/// and parsing the file again: opening a model frames it and then builds its scene, reading it once.
+pub fn keep(path: &Path, normals: Option<NormalMode>, loaded: LoadedObj) {
+    if let Some(key) = kept_key(path, normals) {
+        *KEPT.lock().unwrap_or_else(|p| p.into_inner()) = Some((key, loaded));
+    }
+}
+
+/// Loads `path` (or takes what [`keep`] left for it). `normals` overrides the normal source; `None` keeps the
+/// file's normals where it has them and computes [`NormalMode::AUTO`] normals elsewhere.
 pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, SceneError> {
+    if let Some(key) = kept_key(path, normals) {
+        let mut kept = KEPT.lock().unwrap_or_else(|p| p.into_inner());
+        if kept.as_ref().is_some_and(|(k, _)| *k == key) {
+            return Ok(kept.take().expect("matched above").1);
+        }
+    }
     let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
         .map_err(|e| SceneError::io(path, &e))?;
     scan_obj(path, &text)?;
@@ -149,7 +174,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
                         if let Some(cached) = textures.get(&tex_path) {
                             cached.clone()
                         } else {
-                            let loaded = match Texture::load_png(&tex_path) {
+                            let loaded = match Texture::load(&tex_path) {
                                 Ok(t) => Some(Arc::new(t)),
                                 Err(TextureError::TooLarge(e)) => {
                                     return Err(SceneError::at(path, None, format!("material {:?}: {e}", mtl.name)));

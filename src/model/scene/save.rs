@@ -45,6 +45,10 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
     for (key, v) in [("fov", c.fov_y_degrees), ("near", c.near), ("far", c.far)] {
         camera.insert(key.into(), float(v));
     }
+    match c.fov_axis {
+        super::FovAxis::Vertical => camera.remove("fov_axis"),
+        super::FovAxis::Shorter => camera.insert("fov_axis".into(), "shorter".into()),
+    };
     let lights = scene
         .lights
         .iter()

@@ -1,4 +1,5 @@
-//! Diffuse textures on the CPU: 8-bit sRGB RGBA pixels from PNG files or generated (the checker used by tests).
+//! Diffuse textures on the CPU: 8-bit sRGB RGBA pixels from PNG, JPEG, TGA or BMP files, or generated (the
+//! checker used by tests).
 
 use std::path::Path;
 
@@ -24,7 +25,7 @@ pub struct Texture {
 /// warning), or one too large to use (an error: it would not fit the budget or the device).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TextureError {
-    /// Missing, unreadable or not a PNG.
+    /// Missing, unreadable or in no format this reads.
     #[error("{0}")]
     Unreadable(String),
     /// Larger than [`MAX_TEXTURE_SIDE`] or [`MAX_TEXTURE_PIXELS`].
@@ -32,19 +33,39 @@ pub enum TextureError {
     TooLarge(String),
 }
 
-/// The most texels a texture may have: 8192², 256 MiB as RGBA8 before its mip chain — checked from the PNG
+/// The most texels a texture may have: 8192², 256 MiB as RGBA8 before its mip chain — checked from the file's
 /// header, before any pixel is decoded.
 pub const MAX_TEXTURE_PIXELS: u64 = 8192 * 8192;
 
 impl Texture {
-    /// Loads a PNG (any colour type; converted to RGBA8, colour taken as sRGB). Its size is checked from the
-    /// header before decoding.
-    pub fn load_png(path: &Path) -> Result<Self, TextureError> {
+    /// Loads a PNG (8 or 16 bits, grey, palette, alpha), JPEG, TGA or BMP file, by its content (a TGA, which has no
+    /// signature, by its extension), converted to RGBA8; colour is taken as sRGB, alpha as linear. Its size is
+    /// checked from the header before any pixel is decoded, and the decoder's memory is bounded by the same limit.
+    pub fn load(path: &Path) -> Result<Self, TextureError> {
         let unreadable = |e: String| TextureError::Unreadable(e);
         let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
             .map_err(|e| unreadable(format!("cannot read texture {}: {e}", path.display())))?;
-        let (width, height) = crate::model::image::png_size(&bytes)
-            .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
+        let not_an_image = |e: &dyn std::fmt::Display| {
+            unreadable(format!("texture {} is not a readable PNG, JPEG, TGA or BMP image: {e}", path.display()))
+        };
+        let reader = || {
+            let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+                .with_guessed_format()
+                .map_err(|e| not_an_image(&e))?;
+            if reader.format().is_none() {
+                let by_name = image::ImageFormat::from_path(path).ok();
+                reader
+                    .set_format(by_name.ok_or_else(|| not_an_image(&"its content and its extension name no format"))?);
+            }
+            let mut limits = image::Limits::default();
+            limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+            limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+            // The decoded image at 16 bits a channel, and as much again for the conversion to RGBA8.
+            limits.max_alloc = Some(MAX_TEXTURE_PIXELS * 8 * 2);
+            reader.limits(limits);
+            Ok::<_, TextureError>(reader)
+        };
+        let (width, height) = reader()?.into_dimensions().map_err(|e| not_an_image(&e))?;
         let pixels = u64::from(width) * u64::from(height);
         if width == 0 || height == 0 || width.max(height) > MAX_TEXTURE_SIDE || pixels > MAX_TEXTURE_PIXELS {
             return Err(TextureError::TooLarge(format!(
@@ -54,10 +75,9 @@ impl Texture {
                 MAX_TEXTURE_PIXELS >> 20
             )));
         }
-        let image = crate::model::image::decode_png(&bytes)
-            .map_err(|e| unreadable(format!("texture {} is not a readable PNG: {e}", path.display())))?;
+        let image = reader()?.decode().map_err(|e| not_an_image(&e))?.into_rgba8();
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-        Ok(Self { name, width: image.width, height: image.height, pixels: image.pixels })
+        Ok(Self { name, width: image.width(), height: image.height(), pixels: image.into_raw() })
     }
 
     /// The checker scene files name as `texture = "checker"`, also saved as `assets/textures/checker.png`:

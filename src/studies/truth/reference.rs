@@ -355,7 +355,7 @@ impl CameraRays {
             forward,
             right,
             up,
-            half_height: (0.5 * f64::from(c.fov_y_degrees).to_radians()).tan(),
+            half_height: c.tan_half_height(f64::from(width as f32 / height as f32)),
             aspect: f64::from(width as f32 / height as f32),
             width: f64::from(width),
             height: f64::from(height),

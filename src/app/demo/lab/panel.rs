@@ -285,7 +285,11 @@ fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
             }
         }
         let mut fov = c.fov_y_degrees;
-        if ui.add(egui::Slider::new(&mut fov, 1.0..=170.0).text("vertical fov°")).changed() {
+        let label = match c.fov_axis {
+            crate::model::scene::FovAxis::Vertical => "vertical fov°",
+            crate::model::scene::FovAxis::Shorter => "fov° (shorter side)",
+        };
+        if ui.add(egui::Slider::new(&mut fov, 1.0..=170.0).text(label)).changed() {
             set(edits, "camera.fov", vec![fov.to_string()]);
         }
         ui.horizontal(|ui| {

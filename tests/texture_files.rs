@@ -1,0 +1,120 @@
+//! Textures in the formats users have: PNG (8 and 16 bits, grey, alpha), JPEG, TGA and BMP load as the texels
+//! they hold; a file a scene names that cannot be read is an error, one an MTL names a warning; broken and
+//! oversized files are refused with the file's name, sizes before any pixel is decoded.
+
+use std::path::{Path, PathBuf};
+
+use shadelab::model::scene::{Texture, TextureError, load_scene};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-texfiles-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A 37 × 23 gradient with an alpha ramp: every texel different, odd sizes.
+fn source() -> image::RgbaImage {
+    image::RgbaImage::from_fn(37, 23, |x, y| image::Rgba([(x * 7) as u8, (y * 11) as u8, (x * y) as u8, 255 - x as u8]))
+}
+
+fn save(dir: &Path, name: &str, image: impl Into<image::DynamicImage>) -> PathBuf {
+    let path = dir.join(name);
+    image.into().save(&path).unwrap();
+    path
+}
+
+#[test]
+fn png_jpeg_tga_and_bmp_textures_load_as_their_texels() {
+    let dir = temp_dir("formats");
+    let rgba = source();
+    let rgb = image::DynamicImage::ImageRgba8(rgba.clone()).to_rgb8();
+    let opaque = |p: &image::Rgba<u8>| [p[0], p[1], p[2], 255];
+    let smooth = image::RgbImage::from_fn(37, 23, |x, y| image::Rgb([(x * 6) as u8, (y * 10) as u8, 128]));
+    let cases: Vec<(PathBuf, Vec<u8>, u8)> = vec![
+        (save(&dir, "a.png", rgba.clone()), rgba.as_raw().clone(), 0),
+        (save(&dir, "a.tga", rgba.clone()), rgba.as_raw().clone(), 0),
+        (save(&dir, "a.bmp", rgb.clone()), rgba.pixels().flat_map(opaque).collect(), 0),
+        // JPEG is lossy (and has no alpha): within a few codes of a smooth gradient.
+        (save(&dir, "a.jpg", smooth.clone()), smooth.pixels().flat_map(|p| [p[0], p[1], p[2], 255]).collect(), 8),
+    ];
+    for (path, expected, tolerance) in cases {
+        let t = Texture::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!((t.width, t.height), (37, 23), "{}", path.display());
+        let worst = t.pixels.iter().zip(&expected).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+        assert!(worst <= tolerance, "{}: texels differ by up to {worst}", path.display());
+    }
+    // 16-bit and grey PNGs: the nearest 8-bit code of each sample.
+    let wide = image::ImageBuffer::<image::Rgba<u16>, _>::from_fn(5, 3, |x, y| {
+        image::Rgba([(x * 13000) as u16, (y * 30000) as u16, 257 * 7 + 128, 65535])
+    });
+    let t = Texture::load(&save(&dir, "wide.png", wide)).unwrap();
+    assert_eq!(&t.pixels[4 * 4..4 * 5], &[(4 * 13000 + 128) as u16 / 257, 0, 7, 255].map(|v| v as u8));
+    let grey = image::GrayImage::from_fn(4, 4, |x, _| image::Luma([x as u8 * 60]));
+    let t = Texture::load(&save(&dir, "grey.png", grey)).unwrap();
+    assert_eq!(&t.pixels[12..16], &[180, 180, 180, 255]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn broken_and_oversized_texture_files_are_refused_naming_the_file() {
+    let dir = temp_dir("broken");
+    let rgba = source();
+    for name in ["t.png", "t.jpg", "t.tga", "t.bmp"] {
+        let path = if name.ends_with("jpg") {
+            save(&dir, name, image::DynamicImage::ImageRgba8(rgba.clone()).to_rgb8())
+        } else {
+            save(&dir, name, rgba.clone())
+        };
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::write(&path, &bytes[..bytes.len() / 3]).unwrap();
+        match Texture::load(&path) {
+            Err(TextureError::Unreadable(e)) => assert!(e.contains(name), "{e}"),
+            other => panic!("{name} cut short: {other:?}"),
+        }
+    }
+    std::fs::write(dir.join("text.png"), "not an image").unwrap();
+    assert!(matches!(Texture::load(&dir.join("text.png")), Err(TextureError::Unreadable(e)) if e.contains("text.png")));
+    // A TGA header declaring 60000 × 60000 texels (18 bytes and nothing else): refused from the header.
+    let mut header = [0u8; 18];
+    header[2] = 2; // uncompressed true colour
+    header[12..14].copy_from_slice(&60000u16.to_le_bytes());
+    header[14..16].copy_from_slice(&60000u16.to_le_bytes());
+    header[16] = 32;
+    std::fs::write(dir.join("huge.tga"), header).unwrap();
+    match Texture::load(&dir.join("huge.tga")) {
+        Err(TextureError::TooLarge(e)) => assert!(e.contains("huge.tga") && e.contains("60000x60000"), "{e}"),
+        Err(TextureError::Unreadable(e)) => assert!(e.contains("huge.tga"), "{e}"),
+        Ok(_) => panic!("a 60000² texture loaded"),
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_texture_the_scene_names_must_load_and_one_an_mtl_names_warns() {
+    let dir = temp_dir("named");
+    save(&dir, "bricks.jpg", image::DynamicImage::ImageRgba8(source()).to_rgb8());
+    let scene = |texture: &str| {
+        format!(
+            "[camera]\nposition = [0.0, 0.0, 4.0]\ntarget = [0.0, 0.0, 0.0]\n\n[[object]]\nshape = \"plane\"\n\
+             texture = \"{texture}\"\n"
+        )
+    };
+    std::fs::write(dir.join("good.toml"), scene("bricks.jpg")).unwrap();
+    let loaded = load_scene(&dir.join("good.toml")).expect("a JPEG texture loads");
+    assert_eq!(loaded.objects[0].texture.as_ref().map(|t| t.width), Some(37));
+    std::fs::write(dir.join("missing.toml"), scene("nowhere.tga")).unwrap();
+    let e = load_scene(&dir.join("missing.toml")).expect_err("a missing texture the scene names is an error");
+    assert!(e.to_string().contains("nowhere.tga") && e.to_string().contains("texture"), "{e}");
+    // An MTL's map_Kd that cannot be read: the model renders with m_diff, and the warning names the file.
+    std::fs::write(dir.join("m.mtl"), "newmtl skin\nKd 0.8 0.6 0.5\nmap_Kd gone.tga\n").unwrap();
+    std::fs::write(
+        dir.join("m.obj"),
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl skin\nf 1/1 2/2 3/3\n",
+    )
+    .unwrap();
+    let loaded = shadelab::model::scene::obj::load_obj(&dir.join("m.obj"), None).expect("the model loads");
+    assert!(loaded.parts[0].texture.is_none());
+    assert!(loaded.warnings.iter().any(|w| w.contains("gone.tga")), "{:?}", loaded.warnings);
+    let _ = std::fs::remove_dir_all(&dir);
+}
