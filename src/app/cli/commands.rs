@@ -29,6 +29,16 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Compare(a)) => a.scene.as_deref(),
         _ => None,
     };
+    let view = crate::model::scene::ModelView { up: cli.up.unwrap_or_default(), side: cli.view, orbit: cli.orbit };
+    let viewed = cli.up.is_some() || cli.view.is_some() || cli.orbit.is_some();
+    if viewed && !scene.is_some_and(|s| crate::model::scene::is_obj(std::path::Path::new(s))) {
+        eprintln!(
+            "error: --up, --view and --orbit turn a model opened as it is (--scene model.obj); a scene file has \
+             its own camera (edit its [camera], or save a model's scene with --save-scene)"
+        );
+        return ExitCode::from(1);
+    }
+    crate::model::scene::framing::set_model_view(view);
     let saved_scene = match super::saved_scene::scene_for_model(
         scene,
         cli.save_scene.as_deref(),

@@ -32,10 +32,9 @@ pub fn scene_for_model(
     let (_, text) = Scene::source(obj)?;
     if verbose {
         eprintln!("{text}");
-    } else {
-        let hint = if save.is_some() { "" } else { " (-v prints the scene made for it, --save-scene FILE writes it)" };
-        eprintln!("{}{hint}", Scene::model_summary(Path::new(obj))?);
     }
+    let hint = if save.is_some() || verbose { "" } else { " (-v prints the scene made for it)" };
+    eprintln!("{}{hint}", Scene::model_summary(Path::new(obj))?);
     let Some(path) = save else { return Ok(None) };
     check_writable(path).with_context(|| format!("--save-scene {}", path.display()))?;
     if let Some(out) = outputs.iter().find(|o| crate::util::same_file(o, path)) {

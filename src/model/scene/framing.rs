@@ -7,12 +7,23 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::{LightKind, Scene, SceneError, obj};
+use super::{LightKind, ModelView, Scene, SceneError, obj};
 
-/// The vertical field of view of the framing camera, degrees.
+/// The field of view of the framing camera across the image's shorter side, degrees.
 const FOV_DEGREES: f32 = 45.0;
-/// Where the camera looks from, relative to the model's centre (above and in front, as the default scene).
-const VIEW_DIRECTION: Vec3 = Vec3::new(0.35, 0.45, 1.0);
+
+/// How models opened from now on are seen (the command line's `--up`, `--view` and `--orbit`).
+static MODEL_VIEW: std::sync::Mutex<ModelView> =
+    std::sync::Mutex::new(ModelView { up: super::Axis::Y, side: None, orbit: None });
+
+/// Sets how models opened from now on are seen: the command line does so once, before it opens one.
+pub fn set_model_view(view: ModelView) {
+    *MODEL_VIEW.lock().unwrap_or_else(|p| p.into_inner()) = view;
+}
+
+fn model_view() -> ModelView {
+    *MODEL_VIEW.lock().unwrap_or_else(|p| p.into_inner())
+}
 
 /// The smallest and largest bounding radius a model opened as it is may have. Below, the eye and the lights
 /// (placed a radius or more from the surface) come nearer than the shaders' guards allow a direction to be taken
@@ -78,6 +89,8 @@ pub struct ModelSummary {
     pub textures: usize,
     /// Parts whose normals were computed (the file had none).
     pub computed_normals: usize,
+    /// The up axis the model was seen with.
+    pub up: super::Axis,
 }
 
 impl std::fmt::Display for ModelSummary {
@@ -95,7 +108,7 @@ impl std::fmt::Display for ModelSummary {
         if self.computed_normals > 0 {
             write!(f, ", normals computed for {}", count(self.computed_normals, "part", "parts"))?;
         }
-        Ok(())
+        write!(f, "; up {}", self.up)
     }
 }
 
@@ -103,21 +116,22 @@ impl std::fmt::Display for ModelSummary {
 /// by the file's path, size and modification time), so a command that prints the summary and then opens the scene
 /// frames it once.
 pub fn scene_text_for_obj(path: &Path) -> Result<(String, ModelSummary), SceneError> {
-    type Key = (std::path::PathBuf, u64, Option<std::time::SystemTime>);
+    type Key = (std::path::PathBuf, u64, Option<std::time::SystemTime>, ModelView);
     static LAST: std::sync::Mutex<Option<(Key, String, ModelSummary)>> = std::sync::Mutex::new(None);
-    let key = std::fs::metadata(path).ok().map(|m| (path.to_path_buf(), m.len(), m.modified().ok()));
+    let view = model_view();
+    let key = std::fs::metadata(path).ok().map(|m| (path.to_path_buf(), m.len(), m.modified().ok(), view));
     let mut last = LAST.lock().unwrap_or_else(|p| p.into_inner());
     if let (Some(key), Some((k, text, summary))) = (&key, last.as_ref())
         && key == k
     {
         return Ok((text.clone(), summary.clone()));
     }
-    let (text, summary) = frame(path)?;
+    let (text, summary) = frame(path, &view)?;
     *last = key.map(|k| (k, text.clone(), summary.clone()));
     Ok((text, summary))
 }
 
-fn frame(path: &Path) -> Result<(String, ModelSummary), SceneError> {
+fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneError> {
     let loaded = obj::load_obj(path, None)?;
     let summary = ModelSummary {
         file: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
@@ -126,6 +140,7 @@ fn frame(path: &Path) -> Result<(String, ModelSummary), SceneError> {
         materials: loaded.parts.iter().filter(|p| p.material != crate::model::shading::Material::default()).count(),
         textures: loaded.parts.iter().filter(|p| p.texture.is_some()).count(),
         computed_normals: loaded.parts.iter().filter(|p| !p.had_normals).count(),
+        up: view.up,
     };
     let points = || loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| Vec3::from(v.position)));
     let (lo, hi) = points()
@@ -137,17 +152,20 @@ fn frame(path: &Path) -> Result<(String, ModelSummary), SceneError> {
     // The bounding sphere fits the field of view with a margin, which spans the image's shorter side, so it fits
     // both ways whatever the aspect; near and far bracket it.
     let distance = radius / (FOV_DEGREES.to_radians() / 2.0).sin() * 1.15;
-    let eye = centre + VIEW_DIRECTION.normalize() * distance;
+    let (direction, up) = view.direction_and_up();
+    let eye = centre + direction * distance;
     let (near, far) = ((distance - radius) * 0.5, (distance + radius) * 1.5);
     let defaults = Scene::default_scene();
     let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     let file = toml::Value::String(absolute.display().to_string()).to_string();
     let mut text = format!(
-        "# The scene `shadelab --scene {name}` uses: the camera frames the mesh's bounds (centre {c}, radius {r}), \
-         the default scene's lights placed for its size. Edit and pass this file as --scene.\n\
+        "# The scene `shadelab --scene {name}{flags}` uses: the camera frames the mesh's bounds (centre {c}, radius \
+         {r}), the default scene's lights placed for its size. Edit and pass this file as --scene.\n\
          name = {stem}\nambient = {ambient}\nbackground = {background}\n\n[camera]\nposition = {eye}\n\
-         target = {c}\nfov = {fov}\nfov_axis = \"shorter\"\nnear = {near}\nfar = {far}\n",
+         target = {c}\nup = {up}\nfov = {fov}\nfov_axis = \"shorter\"\nnear = {near}\nfar = {far}\n",
         name = path.display().to_string().escape_debug(),
+        flags = Some(view.flags()).filter(|f| !f.is_empty()).map_or(String::new(), |f| format!(" {f}")),
+        up = triple(up),
         c = triple(centre),
         r = number(radius),
         stem = toml::Value::String(crate::util::file_stem(&path.file_stem().unwrap_or_default().to_string_lossy())),
@@ -163,9 +181,12 @@ fn frame(path: &Path) -> Result<(String, ModelSummary), SceneError> {
     for light in &defaults.lights {
         let (kind, place) = match light.kind {
             LightKind::Point { position } => {
-                ("point", format!("position = {}", triple(centre + (position - defaults.camera.target) * reach)))
+                let offset = view.place(position - defaults.camera.target);
+                ("point", format!("position = {}", triple(centre + offset * reach)))
             }
-            LightKind::Directional { direction } => ("directional", format!("direction = {}", triple(direction))),
+            LightKind::Directional { direction } => {
+                ("directional", format!("direction = {}", triple(view.place(direction))))
+            }
         };
         text += &format!(
             "\n[[light]]\ntype = \"{kind}\"\n{place}\ndiffuse = {}\nspecular = {}\n",

@@ -11,6 +11,7 @@ pub mod mesh_order;
 pub mod obj;
 pub mod obj_export;
 mod oracle_input;
+mod orientation;
 pub mod primitives;
 pub mod save;
 mod texture;
@@ -26,6 +27,7 @@ pub use camera::{Camera, FovAxis};
 pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use mesh::{Mesh, Vertex};
+pub use orientation::{Axis, ModelView, Side, parse_orbit};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
 pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, Texture, TextureError};
 
