@@ -161,7 +161,7 @@ fn the_scene_made_for_a_model_saved_and_loaded_renders_the_same() {
     let dir = temp_dir("round-trip");
     let path = sphere_obj(&dir, 2.0);
     let (_, text) = Scene::source(path.to_str().unwrap()).unwrap();
-    assert!(text.contains("[camera]") && text.contains("obj = "), "{text}");
+    assert!(text.contains("[camera]") && text.contains("mesh = "), "{text}");
     let saved = dir.join("saved.toml");
     std::fs::write(&saved, &text).unwrap();
     let opened = Scene::open(path.to_str().unwrap()).unwrap();

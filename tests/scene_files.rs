@@ -17,9 +17,10 @@ fn asset(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(path)
 }
 
-/// The values of `# key: value` header lines.
+/// The values of `# key: value` header lines: in the file, or for a binary file in `<file>.expect` beside it.
 fn header(path: &Path, key: &str) -> Vec<String> {
-    let text = std::fs::read_to_string(path).unwrap();
+    let sidecar = PathBuf::from(format!("{}.expect", path.display()));
+    let text = std::fs::read_to_string(if sidecar.exists() { &sidecar } else { path }).unwrap();
     let prefix = format!("# {key}: ");
     text.lines().filter_map(|l| l.strip_prefix(&prefix).map(str::to_string)).collect()
 }
@@ -35,8 +36,8 @@ fn files(dir: &Path, extensions: &[&str]) -> Vec<PathBuf> {
 }
 
 fn load(path: &Path) -> Result<Vec<String>, SceneError> {
-    if path.extension().is_some_and(|e| e == "obj") {
-        obj::load_obj(path, None).map(|o| o.warnings)
+    if path.extension().is_none_or(|e| e != "toml") {
+        shadelab::model::scene::model_file::load(path, None).map(|o| o.warnings)
     } else {
         scene::load_scene(path).map(|_| Vec::new())
     }
@@ -44,7 +45,7 @@ fn load(path: &Path) -> Result<Vec<String>, SceneError> {
 
 #[test]
 fn every_malformed_file_gets_its_own_error_with_file_and_line() {
-    let cases = files(&data("bad"), &["obj", "toml"]);
+    let cases = files(&data("bad"), &["obj", "ply", "stl", "fbx", "toml"]);
     assert!(cases.len() >= 25, "the corpus has only {} files", cases.len());
     for path in cases {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();

@@ -26,7 +26,7 @@ pub struct Cli {
     /// chart and auto).
     #[arg(long, global = true, value_name = "on|off")]
     pub validation: Option<OnOff>,
-    /// With an .obj as --scene: write the scene made for it to FILE (-v prints it).
+    /// With a model file as --scene: write the scene made for it to FILE (-v prints it).
     #[arg(long, global = true, value_name = "FILE")]
     pub save_scene: Option<PathBuf>,
     /// With a model as --scene: its up axis (Y for most OBJ and glTF files, Z for many scans and CAD models).
@@ -89,7 +89,7 @@ pub enum Command {
 /// What to look at: shared by `render` and `demo`.
 #[derive(Args)]
 pub struct ViewArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Interpolation: flat, gouraud or phong.
@@ -132,7 +132,7 @@ pub struct RenderArgs {
 /// `reference`'s arguments.
 #[derive(Args)]
 pub struct ReferenceArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance or schlick.
@@ -187,7 +187,7 @@ pub struct CompareArgs {
 /// `chart`'s arguments.
 #[derive(Args)]
 pub struct ChartArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
@@ -233,7 +233,7 @@ pub struct StabilityArgs {
 /// `auto`'s arguments.
 #[derive(Args)]
 pub struct AutoArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE).
@@ -318,7 +318,7 @@ pub struct DemoArgs {
 /// `bench`'s arguments.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or an .obj model (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// `all` or comma-separated INTERP/REFLECT variants.

@@ -31,7 +31,7 @@ pub fn run(cli: Cli) -> ExitCode {
     };
     let view = crate::model::scene::ModelView { up: cli.up.unwrap_or_default(), side: cli.view, orbit: cli.orbit };
     let viewed = cli.up.is_some() || cli.view.is_some() || cli.orbit.is_some();
-    if viewed && !scene.is_some_and(|s| crate::model::scene::is_obj(std::path::Path::new(s))) {
+    if viewed && !scene.is_some_and(|s| crate::model::scene::is_model(std::path::Path::new(s))) {
         eprintln!(
             "error: --up, --view and --orbit turn a model opened as it is (--scene model.obj); a scene file has \
              its own camera (edit its [camera], or save a model's scene with --save-scene)"

@@ -19,9 +19,11 @@ pub fn scene_for_model(
     outputs: &[PathBuf],
     verbose: bool,
 ) -> anyhow::Result<Option<(PathBuf, String)>> {
-    let Some(obj) = scene.filter(|s| crate::model::scene::is_obj(Path::new(s))) else {
+    let Some(obj) = scene.filter(|s| crate::model::scene::is_model(Path::new(s))) else {
         if save.is_some() {
-            anyhow::bail!("--save-scene needs an .obj model as --scene (a scene file is already one)");
+            anyhow::bail!(
+                "--save-scene needs a model file (.obj, .ply, .stl) as --scene (a scene file is already one)"
+            );
         }
         return Ok(None);
     };

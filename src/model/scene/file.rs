@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::geometry::NormalMode;
 use super::primitives::Shape;
-use super::{Camera, Light, LightKind, Object, Scene, SceneError, Texture, TextureError, obj};
+use super::{Camera, Light, LightKind, Object, Scene, SceneError, Texture, TextureError};
 use crate::model::shading::Material;
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 
@@ -126,6 +126,8 @@ struct ObjectSpec {
     name: Option<String>,
     shape: Option<Shape>,
     tessellation: Option<u32>,
+    /// The model file (`mesh =`, or `obj =` as older scene files say).
+    #[serde(alias = "mesh")]
     obj: Option<String>,
     normals: Option<NormalSpec>,
     translate: Option<Xyz>,
@@ -308,9 +310,10 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
         }
         (None, Some(file)) => {
             if spec.tessellation.is_some() {
-                return Err("`tessellation` applies to shapes, not OBJ files".to_string().into());
+                return Err("`tessellation` applies to shapes, not model files".to_string().into());
             }
-            let loaded = obj::load_obj(&crate::util::tidy_path(&dir.join(file)), normals).map_err(ObjectError::File)?;
+            let loaded = super::model_file::load(&crate::util::tidy_path(&dir.join(file)), normals)
+                .map_err(ObjectError::File)?;
             warnings.extend(loaded.warnings);
             // Named by the file's stem, never its path: names head tables and address objects in scripts.
             let stem = Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned());
@@ -332,10 +335,12 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                 })
                 .collect())
         }
-        (Some(_), Some(_)) => Err("give either `shape` or `obj`, not both".to_string().into()),
-        (None, None) => Err("needs `shape = \"sphere\"` (or plane, cube, torus, cylinder) or `obj = \"file.obj\"`"
-            .to_string()
-            .into()),
+        (Some(_), Some(_)) => Err("give either `shape` or `mesh`, not both".to_string().into()),
+        (None, None) => Err(
+            "needs `shape = \"sphere\"` (or plane, cube, torus, cylinder) or `mesh = \"model.obj\"` (.obj, .ply, .stl)"
+                .to_string()
+                .into(),
+        ),
     }
 }
 

@@ -1,4 +1,4 @@
-//! Opening a model as it is: `--scene model.obj` becomes a scene file whose camera frames the mesh's bounding
+//! Opening a model as it is: `--scene model.obj` (or .ply, .stl) becomes a scene file whose camera frames the mesh's bounding
 //! box (near and far from its extent, so a model in millimetres or kilometres is neither clipped nor lost) and
 //! whose lights are the default scene's, placed relative to the model's size. The text is what gets parsed, so
 //! printing or saving it gives the user a scene file that reproduces the render exactly.
@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::{LightKind, ModelView, Scene, SceneError, obj};
+use super::{LightKind, ModelView, Scene, SceneError, model_file};
 
 /// The field of view of the framing camera across the image's shorter side, degrees.
 const FOV_DEGREES: f32 = 45.0;
@@ -112,10 +112,10 @@ impl std::fmt::Display for ModelSummary {
     }
 }
 
-/// The scene file text that frames the OBJ at `path`, and what the model holds. The last one made is kept (keyed
+/// The scene file text that frames the model file at `path`, and what the model holds. The last one made is kept (keyed
 /// by the file's path, size and modification time), so a command that prints the summary and then opens the scene
 /// frames it once.
-pub fn scene_text_for_obj(path: &Path) -> Result<(String, ModelSummary), SceneError> {
+pub fn scene_text_for_model(path: &Path) -> Result<(String, ModelSummary), SceneError> {
     type Key = (std::path::PathBuf, u64, Option<std::time::SystemTime>, ModelView);
     static LAST: std::sync::Mutex<Option<(Key, String, ModelSummary)>> = std::sync::Mutex::new(None);
     let view = model_view();
@@ -132,7 +132,7 @@ pub fn scene_text_for_obj(path: &Path) -> Result<(String, ModelSummary), SceneEr
 }
 
 fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneError> {
-    let loaded = obj::load_obj(path, None)?;
+    let loaded = model_file::load(path, None)?;
     let summary = ModelSummary {
         file: path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
         triangles: loaded.parts.iter().map(|p| p.mesh.triangle_count() as u64).sum(),
@@ -194,8 +194,8 @@ fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneE
             triple(light.specular)
         );
     }
-    text += &format!("\n[[object]]\nobj = {file}\n");
+    text += &format!("\n[[object]]\nmesh = {file}\n");
     // The scene this text makes opens the same file with the same normals: it takes this read.
-    obj::keep(path, None, loaded);
+    model_file::keep(path, None, loaded);
     Ok((text, summary))
 }

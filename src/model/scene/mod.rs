@@ -8,12 +8,16 @@ pub mod geometry;
 mod light;
 mod mesh;
 pub mod mesh_order;
+pub mod model_file;
 pub mod obj;
 pub mod obj_export;
 mod oracle_input;
 mod orientation;
+mod part;
+mod ply;
 pub mod primitives;
 pub mod save;
+mod stl;
 mod texture;
 
 use std::path::{Path, PathBuf};
@@ -27,6 +31,7 @@ pub use camera::{Camera, FovAxis};
 pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use mesh::{Mesh, Vertex};
+pub use model_file::is_model;
 pub use orientation::{Axis, ModelView, Side, parse_orbit};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
 pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, Texture, TextureError};
@@ -35,11 +40,6 @@ use crate::model::shading::VariantOverride;
 
 /// The text of the default scene, compiled into the binary.
 const DEFAULT_SCENE: &str = include_str!("../../../assets/scenes/default.toml");
-
-/// Whether `path` names an OBJ model (by its extension, any case).
-pub fn is_obj(path: &Path) -> bool {
-    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"))
-}
 
 /// Whether a transform is finite and its 3×3 part invertible at any scale: the determinant relative to the
 /// product of the column lengths (1 for any rotation and uniform scale, 0 for a flattened axis), and a finite
@@ -208,15 +208,15 @@ impl Scene {
         Ok(())
     }
 
-    /// The path and text of a built-in scene (`default`), a scene file, or the scene that frames an OBJ file
+    /// The path and text of a built-in scene (`default`), a scene file, or the scene that frames a model file
     /// ([`framing`]): what [`Scene::open`] parses.
     pub fn source(name_or_path: &str) -> Result<(PathBuf, String), SceneError> {
         if name_or_path == "default" {
             return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
         }
         let path = Path::new(name_or_path);
-        if is_obj(path) {
-            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_obj(path)?.0));
+        if is_model(path) {
+            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_model(path)?.0));
         }
         let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
             .map_err(|e| SceneError::io(path, &e))?;
@@ -225,24 +225,28 @@ impl Scene {
 
     /// What the model file `path` holds, in one line ([`framing::ModelSummary`]).
     pub fn model_summary(path: &Path) -> Result<framing::ModelSummary, SceneError> {
-        framing::scene_text_for_obj(path).map(|(_, summary)| summary)
+        framing::scene_text_for_model(path).map(|(_, summary)| summary)
     }
 
-    /// A built-in scene by name (`default`), a scene file by path, or an OBJ file framed as [`framing`] says.
+    /// A built-in scene by name (`default`), a scene file by path (`.toml`), or a model file framed as
+    /// [`framing`] says; any other extension is an error that lists the ones read.
     pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
         let path = Path::new(name_or_path);
         match name_or_path {
             "default" => Ok(Self::default_scene()),
-            _ if is_obj(path) => {
+            _ if is_model(path) => {
                 let (scene_path, text) = Self::source(name_or_path)?;
                 parse_scene(&text, &scene_path)
             }
-            _ if path.exists() || path.extension().is_some_and(|e| e == "toml") => load_scene(path),
+            _ if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => load_scene(path),
             _ => Err(SceneError::at(
                 path,
                 None,
-                "neither a built-in scene (default), a scene file nor an OBJ file — give the path of a .toml scene \
-                 or an .obj model",
+                format!(
+                    "neither a built-in scene (default), a scene file (.toml) nor a model file ({}) — give one of \
+                     those",
+                    model_file::MODEL_EXTENSIONS
+                ),
             )),
         }
     }

@@ -8,7 +8,7 @@
 //! Without Pr, roughness is derived from Ns as √(2 / (Ns + 2)), the Beckmann width that matches a Blinn-Phong
 //! exponent (Walter et al. 2007), so the physical models look like the Phong ones by default.
 //!
-//! What warns and continues (collected in [`LoadedObj::warnings`] and logged): a missing MTL file, a `usemtl`
+//! What warns and continues (collected in [`LoadedModel::warnings`] and logged): a missing MTL file, a `usemtl`
 //! naming no material, a missing or unreadable texture (the object falls back to m_diff), parameters outside
 //! the model's range (clamped), lines and points (skipped). Everything else is an error.
 
@@ -19,63 +19,15 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3, Vec4};
 
 use super::SceneError;
-use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
+use super::geometry::NormalMode;
 use super::mesh::{Mesh, Vertex};
+use super::part::{LoadedModel, ModelPart, finish_mesh};
 use super::texture::{Texture, TextureError};
 use crate::model::shading::Material;
 
-/// One drawable piece of an OBJ file.
-#[derive(Debug, Clone)]
-pub struct ObjPart {
-    /// `object name` or `object name/material name` when an object uses several materials.
-    pub name: String,
-    /// Triangles with normals and tangents.
-    pub mesh: Mesh,
-    /// The mapped MTL material (or the default one).
-    pub material: Material,
-    /// The MTL's `map_Kd`, when it loaded.
-    pub texture: Option<Arc<Texture>>,
-    /// Whether the file had normals for this part (else they were computed).
-    pub had_normals: bool,
-}
-
-/// A loaded OBJ file.
-#[derive(Debug, Clone)]
-pub struct LoadedObj {
-    /// Its parts, in file order.
-    pub parts: Vec<ObjPart>,
-    /// What was wrong but survivable, each naming the file (and line where known).
-    pub warnings: Vec<String>,
-}
-
-/// Which file, as it is now, and which normals: what a kept model must match to be taken instead of a read.
-type KeptKey = (PathBuf, u64, Option<std::time::SystemTime>, Option<NormalMode>);
-
-/// The model framing read, kept for the scene that opens it next ([`keep`]).
-static KEPT: std::sync::Mutex<Option<(KeptKey, LoadedObj)>> = std::sync::Mutex::new(None);
-
-fn kept_key(path: &Path, normals: Option<NormalMode>) -> Option<KeptKey> {
-    let meta = std::fs::metadata(path).ok()?;
-    Some((std::fs::canonicalize(path).ok()?, meta.len(), meta.modified().ok(), normals))
-}
-
-/// Leaves `loaded`, what `load_obj(path, normals)` returned, for the next such call to take instead of reading
-/// and parsing the file again: opening a model frames it and then builds its scene, reading it once.
-pub fn keep(path: &Path, normals: Option<NormalMode>, loaded: LoadedObj) {
-    if let Some(key) = kept_key(path, normals) {
-        *KEPT.lock().unwrap_or_else(|p| p.into_inner()) = Some((key, loaded));
-    }
-}
-
-/// Loads `path` (or takes what [`keep`] left for it). `normals` overrides the normal source; `None` keeps the
-/// file's normals where it has them and computes [`NormalMode::AUTO`] normals elsewhere.
-pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, SceneError> {
-    if let Some(key) = kept_key(path, normals) {
-        let mut kept = KEPT.lock().unwrap_or_else(|p| p.into_inner());
-        if kept.as_ref().is_some_and(|(k, _)| *k == key) {
-            return Ok(kept.take().expect("matched above").1);
-        }
-    }
+/// Loads the OBJ file `path` with its MTL materials and textures. `normals` overrides the normal source; `None`
+/// keeps the file's normals where it has them and computes [`NormalMode::AUTO`] normals elsewhere.
+pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
     let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
         .map_err(|e| SceneError::io(path, &e))?;
     scan_obj(path, &text)?;
@@ -136,22 +88,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
             continue;
         }
         let had_normals = !m.normals.is_empty();
-        let mesh = build_mesh(m);
-        let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
-        let mut mesh = apply_normals(&mesh, mode);
-        if mode == NormalMode::File {
-            let turned = wind_as_normals(&mut mesh);
-            if turned > 0 {
-                warnings.push(format!(
-                    "{}: {turned} of {} faces of {:?} wind clockwise seen from the side their normals (vn) face; \
-                     turned so that their front is where the normals point",
-                    path.display(),
-                    mesh.triangle_count(),
-                    model.name
-                ));
-            }
-        }
-        compute_tangents(&mut mesh);
+        let mesh = finish_mesh(path, &model.name, &build_mesh(m), had_normals, normals, &mut warnings);
         let mtl = m.material_id.and_then(|i| materials.get(i));
         let (material, texture) = match mtl {
             Some(mtl) => {
@@ -198,7 +135,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
             Some(mtl) => format!("{}/{}", model.name, mtl.name),
             None => model.name.clone(),
         };
-        parts.push(ObjPart { name, mesh, material, texture, had_normals });
+        parts.push(ModelPart { name, mesh, material, texture, had_normals });
     }
     // Parts are named `object/material`; an object with a single material keeps its plain name.
     let objects: Vec<String> = parts.iter().map(|p| p.name.split('/').next().unwrap_or("").to_string()).collect();
@@ -222,7 +159,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedObj, S
             path.display()
         ));
     }
-    Ok(LoadedObj { parts, warnings })
+    Ok(LoadedModel { parts, warnings })
 }
 
 fn build_mesh(m: &tobj::Mesh) -> Mesh {

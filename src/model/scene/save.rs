@@ -103,17 +103,23 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
             t.insert("normalized".into(), Value::Boolean(m.normalized));
             spec.insert("material".into(), Value::Table(t));
         }
-        for key in ["obj", "texture"] {
-            if let Some(Value::String(p)) = spec.get(key)
-                && !(key == "texture" && p == "checker")
-                && Path::new(p).is_relative()
-            {
-                let joined = dir.join(p);
-                let absolute = std::fs::canonicalize(&joined).unwrap_or(joined);
-                spec.insert(key.into(), Value::String(absolute.display().to_string()));
-            }
-        }
+        absolute_paths(spec, dir);
     }
     let header = "# Saved by shadelab from an edited scene; `shadelab render --scene` this file reproduces it.\n";
     Ok(header.to_string() + &toml::to_string(&doc).map_err(|e| e.to_string())?)
+}
+
+/// Makes the file paths of an `[[object]]` table (`mesh`, `obj`, `texture`; not the built-in `checker`) absolute,
+/// relative to `dir`, the folder of the scene file they came from: a scene saved elsewhere still finds them.
+pub fn absolute_paths(object: &mut toml::Table, dir: &Path) {
+    for key in ["mesh", "obj", "texture"] {
+        if let Some(Value::String(p)) = object.get(key)
+            && !(key == "texture" && p == "checker")
+            && Path::new(p).is_relative()
+        {
+            let joined = dir.join(p);
+            let absolute = std::fs::canonicalize(&joined).unwrap_or(joined);
+            object.insert(key.into(), Value::String(absolute.display().to_string()));
+        }
+    }
 }

@@ -106,16 +106,7 @@ impl Plan {
             if let Some(t) = c.tessellation {
                 table.insert("tessellation".into(), i64::from(t).into());
             }
-            for key in ["obj", "texture"] {
-                if let Some(toml::Value::String(p)) = table.get(key)
-                    && !(key == "texture" && p == "checker")
-                    && std::path::Path::new(p).is_relative()
-                {
-                    let joined = dir.join(p);
-                    let absolute = std::fs::canonicalize(&joined).unwrap_or(joined);
-                    table.insert(key.into(), absolute.display().to_string().into());
-                }
-            }
+            crate::model::scene::save::absolute_paths(table, dir);
         }
         if self.samples.is_multisampled() {
             doc.insert("msaa".into(), i64::from(self.samples.count()).into());

@@ -1,0 +1,75 @@
+//! What a model file loads into, whatever its format: named parts with normals, tangents, a material and a
+//! texture, and the warnings met on the way.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
+use super::mesh::Mesh;
+use super::texture::Texture;
+use crate::model::shading::Material;
+
+/// One drawable piece of a model file.
+#[derive(Debug, Clone)]
+pub struct ModelPart {
+    /// The part's name in the file (`object/material` where an OBJ object uses several materials).
+    pub name: String,
+    /// Triangles with normals and tangents.
+    pub mesh: Mesh,
+    /// Its material, mapped from the file's (or the default one).
+    pub material: Material,
+    /// Its colour texture (an MTL's `map_Kd`, glTF's base colour), when it loaded.
+    pub texture: Option<Arc<Texture>>,
+    /// Whether the file had normals for this part (else they were computed).
+    pub had_normals: bool,
+}
+
+/// A loaded model file.
+#[derive(Debug, Clone)]
+pub struct LoadedModel {
+    /// Its parts, in file order.
+    pub parts: Vec<ModelPart>,
+    /// What was wrong but survivable, each naming the file (and line where known).
+    pub warnings: Vec<String>,
+}
+
+/// A model part's mesh with its normals (the file's, `normals` overriding; computed where it has none) and
+/// tangents; faces that wind against the file's normals are turned, with a warning.
+pub(super) fn finish_mesh(
+    path: &Path,
+    part: &str,
+    mesh: &Mesh,
+    had_normals: bool,
+    normals: Option<NormalMode>,
+    warnings: &mut Vec<String>,
+) -> Mesh {
+    let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
+    let mut mesh = apply_normals(mesh, mode);
+    if mode == NormalMode::File {
+        let turned = wind_as_normals(&mut mesh);
+        if turned > 0 {
+            warnings.push(format!(
+                "{}: {turned} of {} faces of {part:?} wind clockwise seen from the side their normals face; turned \
+                 so that their front is where the normals point",
+                path.display(),
+                mesh.triangle_count(),
+            ));
+        }
+    }
+    compute_tangents(&mut mesh);
+    mesh
+}
+
+/// One part named after the file's stem, from a mesh read without materials (PLY, STL).
+pub(super) fn single_part(
+    path: &Path,
+    mesh: &Mesh,
+    had_normals: bool,
+    normals: Option<NormalMode>,
+    mut warnings: Vec<String>,
+) -> LoadedModel {
+    let name = path.file_stem().map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());
+    let mesh = finish_mesh(path, &name, mesh, had_normals, normals, &mut warnings);
+    let part = ModelPart { name, mesh, material: Material::default(), texture: None, had_normals };
+    LoadedModel { parts: vec![part], warnings }
+}
