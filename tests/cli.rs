@@ -196,7 +196,10 @@ fn unknown_values_are_rejected_with_the_valid_ones_listed() {
         (&["render", "--terms", "ambient,glow"], "ambient, diffuse, specular"),
         (&["render", "--size", "800by600"], "WIDTHxHEIGHT"),
         (&["render", "--size", "0x600"], "from 1 to 16384"),
-        (&["render", "--scene", "castle"], "neither a built-in scene (default), a scene file nor an OBJ file"),
+        (
+            &["render", "--scene", "castle"],
+            "neither a built-in scene (default), a scene file (.toml) nor a model file (.obj, .gltf",
+        ),
         (&["render", "--msaa", "3"], "MSAA takes 1, 2, 4, 8, 16, 32 or 64"),
     ];
     for (args, expected) in cases {

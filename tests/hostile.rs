@@ -100,7 +100,12 @@ fn devices_and_oversized_files_are_refused_as_inputs() {
     let obj_scene = dir.join("obj.toml");
     let text = "[camera]\nposition = [0.0, 0.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nobj = \"/dev/zero\"\n";
     std::fs::write(&obj_scene, text).unwrap();
+    refused(&capped(&dir, &["render", "--scene", "obj.toml", "--size", "8x8"]), "the extension must be one of");
+    // A device behind a model file's name: refused without being read.
+    std::os::unix::fs::symlink("/dev/zero", dir.join("zero.obj")).unwrap();
+    std::fs::write(&obj_scene, text.replace("/dev/zero", "zero.obj")).unwrap();
     refused(&capped(&dir, &["render", "--scene", "obj.toml", "--size", "8x8"]), "not a regular file");
+    refused(&capped(&dir, &["render", "--scene", "zero.obj", "--size", "8x8"]), "not a regular file");
     // A FIFO named like an image: opening it would block for ever; it is refused without being opened.
     let fifo = dir.join("fifo.png");
     assert!(Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs").success());

@@ -133,3 +133,102 @@ fn ply_and_stl_files_open_as_the_obj_of_the_same_mesh() {
     assert_eq!(s.objects.iter().map(|o| o.name.as_str()).collect::<Vec<_>>(), ["ball", "ball"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The mesh as glTF JSON: one buffer (positions, normals, u32 indices) as a `data:` URI, one node with `matrix`
+/// (column-major), a material with `base` colour and `metallic`.
+fn gltf_json(mesh: &Mesh, matrix: [f32; 16], base: [f32; 4], metallic: f32) -> (String, Vec<u8>) {
+    let mut bin = Vec::new();
+    mesh.vertices.iter().for_each(|v| v.position.iter().for_each(|c| bin.extend(c.to_le_bytes())));
+    let normals_at = bin.len();
+    mesh.vertices.iter().for_each(|v| v.normal.iter().for_each(|c| bin.extend(c.to_le_bytes())));
+    let indices_at = bin.len();
+    mesh.indices.iter().for_each(|i| bin.extend(i.to_le_bytes()));
+    let n = mesh.vertices.len();
+    let (lo, hi) = mesh.vertices.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), v| {
+        (std::array::from_fn(|k| lo[k].min(v.position[k])), std::array::from_fn(|k| hi[k].max(v.position[k])))
+    });
+    let json = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0, "matrix": matrix }],
+        "meshes": [{ "name": "ball", "primitives": [{
+            "attributes": { "POSITION": 0, "NORMAL": 1 }, "indices": 2, "material": 0 }] }],
+        "materials": [{ "pbrMetallicRoughness": { "baseColorFactor": base, "metallicFactor": metallic,
+            "roughnessFactor": 0.5 } }],
+        "buffers": [{ "byteLength": bin.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": normals_at },
+            { "buffer": 0, "byteOffset": normals_at, "byteLength": indices_at - normals_at },
+            { "buffer": 0, "byteOffset": indices_at, "byteLength": bin.len() - indices_at }],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3", "min": lo, "max": hi },
+            { "bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5125, "count": mesh.indices.len(), "type": "SCALAR" }]
+    });
+    (json.to_string(), bin)
+}
+
+/// The same as a `.gltf` whose buffer is a `data:` URI.
+fn gltf_embedded(json: &str, bin: &[u8]) -> String {
+    use base64::Engine as _;
+    let uri = format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(bin));
+    let mut doc: serde_json::Value = serde_json::from_str(json).unwrap();
+    doc["buffers"][0]["uri"] = serde_json::Value::String(uri);
+    doc.to_string()
+}
+
+/// The same as a `.glb`: the JSON chunk and the binary chunk, each padded to 4 bytes.
+fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
+    let mut j = json.as_bytes().to_vec();
+    j.resize(j.len().div_ceil(4) * 4, b' ');
+    let mut b = bin.to_vec();
+    b.resize(b.len().div_ceil(4) * 4, 0);
+    let total = 12 + 8 + j.len() + 8 + b.len();
+    let mut out = Vec::new();
+    out.extend(b"glTF");
+    out.extend(2u32.to_le_bytes());
+    out.extend((total as u32).to_le_bytes());
+    out.extend((j.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(j);
+    out.extend((b.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(b);
+    out
+}
+
+#[test]
+fn gltf_and_glb_open_with_their_node_transforms_and_materials() {
+    let dir = temp_dir("gltf");
+    let mesh = Shape::Sphere.mesh(Some(32));
+    std::fs::write(dir.join("ball.obj"), obj_export::to_obj(&mesh, "ball", "test")).unwrap();
+    let identity = glam::Mat4::IDENTITY.to_cols_array();
+    let (json, bin) = gltf_json(&mesh, identity, [0.8, 0.2, 0.1, 1.0], 0.0);
+    std::fs::write(dir.join("ball.gltf"), gltf_embedded(&json, &bin)).unwrap();
+    // Moved, scaled and mirrored by its node: framed as it is, the same sphere.
+    let placed = glam::Mat4::from_scale_rotation_translation(
+        glam::Vec3::new(-2.0, 2.0, 2.0),
+        glam::Quat::IDENTITY,
+        glam::Vec3::new(5.0, 1.0, -3.0),
+    );
+    let (json, bin) = gltf_json(&mesh, placed.to_cols_array(), [0.9, 0.9, 0.9, 1.0], 1.0);
+    std::fs::write(dir.join("placed.glb"), glb(&json, &bin)).unwrap();
+    let scene = Scene::open(dir.join("ball.gltf").to_str().unwrap()).unwrap();
+    assert_eq!(scene.objects[0].name, "ball");
+    let m = scene.objects[0].material;
+    assert_eq!((m.diffuse, m.ior, m.roughness), (glam::Vec3::new(0.8, 0.2, 0.1), 1.5, 0.25), "dielectric: {m:?}");
+    let metal = Scene::open(dir.join("placed.glb").to_str().unwrap()).unwrap().objects[0].material;
+    assert!(metal.diffuse == glam::Vec3::ZERO && (metal.specular - 0.9).abs().max_element() < 1e-6, "metal: {metal:?}");
+    with_gpu(|ctx| {
+        let obj = render(ctx, &dir.join("ball.obj"));
+        let gltf = render(ctx, &dir.join("ball.gltf"));
+        let coverage = |i: &Rgba8Image| i.pixels.chunks(4).filter(|p| p[..3] != i.pixels[..3]).count();
+        let (a, b) = (coverage(&obj), coverage(&gltf));
+        assert!(a.abs_diff(b) * 100 < a, "the glTF sphere covers {b} pixels, the OBJ {a}");
+        let placed = render(ctx, &dir.join("placed.glb"));
+        let c = coverage(&placed);
+        assert!(a.abs_diff(c) * 100 < a, "moved, scaled and mirrored it still frames alike: {c} vs {a}");
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}

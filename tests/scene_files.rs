@@ -45,7 +45,7 @@ fn load(path: &Path) -> Result<Vec<String>, SceneError> {
 
 #[test]
 fn every_malformed_file_gets_its_own_error_with_file_and_line() {
-    let cases = files(&data("bad"), &["obj", "ply", "stl", "fbx", "toml"]);
+    let cases = files(&data("bad"), &["obj", "gltf", "glb", "ply", "stl", "fbx", "toml"]);
     assert!(cases.len() >= 25, "the corpus has only {} files", cases.len());
     for path in cases {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();

@@ -89,7 +89,8 @@ pub enum Command {
 /// What to look at: shared by `render` and `demo`.
 #[derive(Args)]
 pub struct ViewArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .gltf, .glb, .ply, .stl
+    /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Interpolation: flat, gouraud or phong.
@@ -132,7 +133,8 @@ pub struct RenderArgs {
 /// `reference`'s arguments.
 #[derive(Args)]
 pub struct ReferenceArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .gltf, .glb, .ply, .stl
+    /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance or schlick.
@@ -187,7 +189,8 @@ pub struct CompareArgs {
 /// `chart`'s arguments.
 #[derive(Args)]
 pub struct ChartArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .gltf, .glb, .ply, .stl
+    /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
@@ -233,7 +236,8 @@ pub struct StabilityArgs {
 /// `auto`'s arguments.
 #[derive(Args)]
 pub struct AutoArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .gltf, .glb, .ply, .stl
+    /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE).
@@ -318,7 +322,8 @@ pub struct DemoArgs {
 /// `bench`'s arguments.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .ply, .stl (framed automatically).
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .gltf, .glb, .ply, .stl
+    /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// `all` or comma-separated INTERP/REFLECT variants.

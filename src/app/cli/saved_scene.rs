@@ -22,7 +22,7 @@ pub fn scene_for_model(
     let Some(obj) = scene.filter(|s| crate::model::scene::is_model(Path::new(s))) else {
         if save.is_some() {
             anyhow::bail!(
-                "--save-scene needs a model file (.obj, .ply, .stl) as --scene (a scene file is already one)"
+                "--save-scene needs a model file (.obj, .gltf, .glb, .ply, .stl) as --scene (a scene file is already one)"
             );
         }
         return Ok(None);

@@ -5,6 +5,7 @@ pub mod edit;
 mod file;
 pub mod framing;
 pub mod geometry;
+mod gltf_file;
 mod light;
 mod mesh;
 pub mod mesh_order;
@@ -228,8 +229,8 @@ impl Scene {
         framing::scene_text_for_model(path).map(|(_, summary)| summary)
     }
 
-    /// A built-in scene by name (`default`), a scene file by path (`.toml`), or a model file framed as
-    /// [`framing`] says; any other extension is an error that lists the ones read.
+    /// A built-in scene by name (`default`), a scene file by path (`.toml`, or no extension), or a model file
+    /// framed as [`framing`] says; any other extension is an error that lists the ones read.
     pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
         let path = Path::new(name_or_path);
         match name_or_path {
@@ -239,6 +240,8 @@ impl Scene {
                 parse_scene(&text, &scene_path)
             }
             _ if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => load_scene(path),
+            // A scene file may lack an extension; a name that is no file, or has another extension, is neither.
+            _ if path.extension().is_none() && path.exists() => load_scene(path),
             _ => Err(SceneError::at(
                 path,
                 None,

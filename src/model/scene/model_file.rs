@@ -1,17 +1,20 @@
-//! Model files by extension — OBJ with its MTL (`obj.rs`, through tobj), PLY (`ply.rs`) and STL (`stl.rs`) — each
-//! loaded into parts with normals and tangents, the extension checked before anything is parsed.
+//! Model files by extension — OBJ with its MTL (`obj.rs`, through tobj), glTF (`gltf_file.rs`, through the gltf
+//! crate), PLY (`ply.rs`) and STL (`stl.rs`) — each loaded into parts with normals and tangents, the extension
+//! checked before anything is parsed.
 
 use std::path::{Path, PathBuf};
 
 use super::geometry::NormalMode;
 pub use super::part::{LoadedModel, ModelPart};
-use super::{SceneError, obj, ply, stl};
+use super::{SceneError, gltf_file, obj, ply, stl};
 
 /// The model formats, by file extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelFormat {
     /// Wavefront OBJ (with MTL materials).
     Obj,
+    /// glTF 2.0, JSON (`.gltf`) or binary (`.glb`).
+    Gltf,
     /// Stanford PLY, ASCII or binary.
     Ply,
     /// STL, ASCII or binary.
@@ -19,7 +22,7 @@ pub enum ModelFormat {
 }
 
 /// The extensions [`ModelFormat::of`] knows, for messages.
-pub const MODEL_EXTENSIONS: &str = ".obj, .ply, .stl";
+pub const MODEL_EXTENSIONS: &str = ".obj, .gltf, .glb, .ply, .stl";
 
 impl ModelFormat {
     /// The format `path`'s extension names (any case), if it names one.
@@ -27,6 +30,7 @@ impl ModelFormat {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "obj" => Some(Self::Obj),
+            "gltf" | "glb" => Some(Self::Gltf),
             "ply" => Some(Self::Ply),
             "stl" => Some(Self::Stl),
             _ => None,
@@ -70,6 +74,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     }
     match ModelFormat::of(path) {
         Some(ModelFormat::Obj) => obj::load_obj(path, normals),
+        Some(ModelFormat::Gltf) => gltf_file::load(path, normals),
         Some(ModelFormat::Ply) => ply::load(path, normals),
         Some(ModelFormat::Stl) => stl::load(path, normals),
         None => Err(SceneError::at(

@@ -42,14 +42,20 @@ impl Texture {
     /// signature, by its extension), converted to RGBA8; colour is taken as sRGB, alpha as linear. Its size is
     /// checked from the header before any pixel is decoded, and the decoder's memory is bounded by the same limit.
     pub fn load(path: &Path) -> Result<Self, TextureError> {
-        let unreadable = |e: String| TextureError::Unreadable(e);
         let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
-            .map_err(|e| unreadable(format!("cannot read texture {}: {e}", path.display())))?;
+            .map_err(|e| TextureError::Unreadable(format!("cannot read texture {}: {e}", path.display())))?;
+        Self::decode(&bytes, path)
+    }
+
+    /// [`Texture::load`] of a file's bytes already read (or an image a model file embeds); `path` names it in
+    /// messages and gives the format by extension where the content does not.
+    pub fn decode(bytes: &[u8], path: &Path) -> Result<Self, TextureError> {
+        let unreadable = |e: String| TextureError::Unreadable(e);
         let not_an_image = |e: &dyn std::fmt::Display| {
             unreadable(format!("texture {} is not a readable PNG, JPEG, TGA or BMP image: {e}", path.display()))
         };
         let reader = || {
-            let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+            let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
                 .with_guessed_format()
                 .map_err(|e| not_an_image(&e))?;
             if reader.format().is_none() {

@@ -1,0 +1,298 @@
+//! glTF 2.0, `.gltf` (JSON with external or `data:` buffers) and `.glb` (binary), through the gltf crate: the
+//! default scene's node tree with its transforms, each triangle primitive a part with its positions, normals and
+//! texture coordinates, and its material's base colour (factor and texture). Metallic-roughness is mapped to the
+//! lecture's parameters (README, "glTF"). Every accessor's byte range is checked against its buffer before it is
+//! read, and buffers and images are read within the same limits as every other file.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use base64::Engine as _;
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+use super::SceneError;
+use super::geometry::NormalMode;
+use super::mesh::{Mesh, Vertex};
+use super::part::{LoadedModel, ModelPart, finish_mesh};
+use super::texture::{Texture, TextureError};
+use crate::model::shading::Material;
+
+/// Loads the glTF or GLB file `path`.
+pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
+    let at = |e: String| SceneError::at(path, None, e);
+    let bytes =
+        crate::util::read_limited(path, crate::util::limits::OBJ, "glTF file").map_err(|e| SceneError::io(path, &e))?;
+    let gltf = ::gltf::Gltf::from_slice(&bytes).map_err(|e| at(format!("not a valid glTF file: {e}")))?;
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let mut buffers = Vec::new();
+    for buffer in gltf.document.buffers() {
+        let data = match buffer.source() {
+            ::gltf::buffer::Source::Bin => {
+                gltf.blob.clone().ok_or_else(|| at("a buffer is the GLB's binary chunk, which it lacks".into()))?
+            }
+            ::gltf::buffer::Source::Uri(uri) => read_uri(&dir, uri).map_err(|e| at(format!("buffer {uri:?}: {e}")))?,
+        };
+        if data.len() < buffer.length() {
+            return Err(at(format!(
+                "buffer {} declares {} bytes but holds {}",
+                buffer.index(),
+                buffer.length(),
+                data.len()
+            )));
+        }
+        buffers.push(data);
+    }
+    let mut warnings = Vec::new();
+    let mut textures: Vec<Option<Option<Arc<Texture>>>> = vec![None; gltf.document.images().len()];
+    let mut parts = Vec::new();
+    let scene = gltf.document.default_scene().or_else(|| gltf.document.scenes().next());
+    let roots: Vec<::gltf::Node> = match &scene {
+        Some(s) => s.nodes().collect(),
+        None => gltf.document.nodes().collect(),
+    };
+    let mut stack: Vec<(::gltf::Node, Mat4, usize)> = roots.into_iter().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > 256 {
+            return Err(at("the node tree is deeper than 256 levels (a cycle?)".into()));
+        }
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        stack.extend(node.children().map(|c| (c, world, depth + 1)));
+        let Some(mesh) = node.mesh() else { continue };
+        let mesh_name = mesh.name().map_or_else(|| format!("mesh {}", mesh.index()), str::to_string);
+        let count = mesh.primitives().len();
+        for (k, primitive) in mesh.primitives().enumerate() {
+            let name = if count > 1 { format!("{mesh_name}/{k}") } else { mesh_name.clone() };
+            if primitive.mode() != ::gltf::mesh::Mode::Triangles {
+                warnings.push(format!(
+                    "{}: {name}: {:?} primitives are skipped (triangles only)",
+                    path.display(),
+                    primitive.mode()
+                ));
+                continue;
+            }
+            let (raw, had_normals) = read_primitive(&primitive, &buffers).map_err(|e| at(format!("{name}: {e}")))?;
+            let placed = transformed(&raw, world);
+            let (material, texture) =
+                material(path, &dir, &buffers, &primitive.material(), &mut textures, &mut warnings)
+                    .map_err(|e| at(format!("{name}: {e}")))?;
+            let mesh = finish_mesh(path, &name, &placed, had_normals, normals, &mut warnings);
+            parts.push(ModelPart { name, mesh, material, texture, had_normals });
+        }
+    }
+    if parts.is_empty() {
+        return Err(at("the file has no triangle meshes in its scene".into()));
+    }
+    Ok(LoadedModel { parts, warnings })
+}
+
+/// A buffer's or image's bytes: a `data:` URI (base64) or a file beside the model.
+fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>, String> {
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let (_, data) = rest.split_once(";base64,").ok_or("a data: URI that is not base64")?;
+        if data.len() as u64 > crate::util::limits::OBJ * 4 / 3 {
+            return Err("a data: URI larger than a model may be".into());
+        }
+        return base64::engine::general_purpose::STANDARD.decode(data).map_err(|e| format!("bad base64: {e}"));
+    }
+    if uri.contains("://") {
+        return Err("only files beside the model and data: URIs are read".into());
+    }
+    let file = percent_decoded(uri).ok_or("a file name with a bad %-escape")?;
+    let path = crate::util::tidy_path(&dir.join(file));
+    crate::util::read_limited(&path, crate::util::limits::OBJ, "glTF buffer")
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// `%20` and the like, as URIs write them.
+fn percent_decoded(s: &str) -> Option<PathBuf> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok().map(PathBuf::from)
+}
+
+/// Checks that `accessor` lies inside its buffer, has the `dimensions` and one of the `types` expected, and is
+/// not sparse (which this reader does not take).
+fn check_accessor(
+    accessor: &::gltf::Accessor,
+    buffers: &[Vec<u8>],
+    what: &str,
+    dimensions: ::gltf::accessor::Dimensions,
+    types: &[::gltf::accessor::DataType],
+) -> Result<(), String> {
+    if accessor.sparse().is_some() {
+        return Err(format!("its {what} accessor is sparse, which shadelab does not read"));
+    }
+    if accessor.dimensions() != dimensions || !types.contains(&accessor.data_type()) {
+        return Err(format!(
+            "its {what} accessor is {:?} {:?}; expected {dimensions:?} of {types:?}",
+            accessor.dimensions(),
+            accessor.data_type()
+        ));
+    }
+    let view = accessor.view().ok_or_else(|| format!("its {what} accessor has no buffer view"))?;
+    let buffer = &buffers[view.buffer().index()];
+    let view_end = view.offset().checked_add(view.length()).filter(|&e| e <= buffer.len());
+    let view_end = view_end.ok_or_else(|| format!("its {what} buffer view reaches past its buffer's end"))?;
+    let size = accessor.size();
+    let stride = view.stride().unwrap_or(size);
+    let count = accessor.count();
+    let end = (count.checked_sub(1))
+        .and_then(|n| n.checked_mul(stride))
+        .and_then(|n| n.checked_add(size))
+        .and_then(|n| n.checked_add(accessor.offset()));
+    match end {
+        Some(end) if count > 0 && stride >= size && end <= view_end - view.offset() => Ok(()),
+        _ => Err(format!(
+            "its {what} accessor ({count} items of {size} bytes, stride {stride}, from byte {}) reaches past its \
+             buffer view ({} bytes)",
+            accessor.offset(),
+            view.length()
+        )),
+    }
+}
+
+/// The primitive's vertices and triangles in its own space, and whether it had normals.
+fn read_primitive(primitive: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<(Mesh, bool), String> {
+    use ::gltf::Semantic;
+    use ::gltf::accessor::{DataType as T, Dimensions as D};
+    let float = [T::F32];
+    for (semantic, accessor) in primitive.attributes() {
+        match semantic {
+            Semantic::Positions => check_accessor(&accessor, buffers, "POSITION", D::Vec3, &float)?,
+            Semantic::Normals => check_accessor(&accessor, buffers, "NORMAL", D::Vec3, &float)?,
+            Semantic::TexCoords(0) => {
+                check_accessor(&accessor, buffers, "TEXCOORD_0", D::Vec2, &[T::F32, T::U8, T::U16])?
+            }
+            _ => {}
+        }
+    }
+    if let Some(indices) = primitive.indices() {
+        check_accessor(&indices, buffers, "indices", D::Scalar, &[T::U8, T::U16, T::U32])?;
+    }
+    let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("it has no POSITION attribute")?.collect();
+    let normals: Option<Vec<[f32; 3]>> = reader.read_normals().map(Iterator::collect);
+    let uvs: Option<Vec<[f32; 2]>> = reader.read_tex_coords(0).map(|t| t.into_f32().collect());
+    if normals.as_ref().is_some_and(|n| n.len() != positions.len())
+        || uvs.as_ref().is_some_and(|t| t.len() != positions.len())
+    {
+        return Err("its attributes have different counts".into());
+    }
+    let vertices: Vec<Vertex> = positions
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let n = normals.as_ref().map_or(Vec3::ZERO, |n| Vec3::from(n[i]));
+            let uv = uvs.as_ref().map_or(Vec2::ZERO, |t| Vec2::from(t[i]));
+            Vertex::new(Vec3::from(p), n, uv, Vec4::ZERO)
+        })
+        .collect();
+    if let Some(i) = vertices.iter().position(|v| !Vec3::from(v.position).is_finite()) {
+        return Err(format!("vertex {i} has a coordinate that is not a finite number"));
+    }
+    let indices: Vec<u32> = match reader.read_indices() {
+        Some(i) => i.into_u32().collect(),
+        None => (0..vertices.len() as u32).collect(),
+    };
+    if let Some(&bad) = indices.iter().find(|&&i| i as usize >= vertices.len()) {
+        return Err(format!("an index names vertex {bad}; it has {} vertices", vertices.len()));
+    }
+    let whole = indices.len() / 3 * 3;
+    if whole == 0 {
+        return Err("it has no triangles".into());
+    }
+    Ok((Mesh { vertices, indices: indices[..whole].to_vec() }, normals.is_some()))
+}
+
+/// The mesh placed by its node's world matrix: positions by it, normals by its inverse transpose; a mirroring
+/// matrix turns the faces so that their front stays where the normals point.
+fn transformed(mesh: &Mesh, world: Mat4) -> Mesh {
+    let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
+    let mut out = mesh.clone();
+    for v in &mut out.vertices {
+        v.position = world.transform_point3(Vec3::from(v.position)).into();
+        v.normal = (normal_matrix * Vec3::from(v.normal)).normalize_or_zero().into();
+    }
+    if Mat3::from_mat4(world).determinant() < 0.0 {
+        out.indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    }
+    out
+}
+
+type Textures = Vec<Option<Option<Arc<Texture>>>>;
+
+/// The lecture's material for glTF's metallic-roughness one, and its base colour texture (read once per image;
+/// one that cannot be read is a warning, the part taking the colour factor).
+fn material(
+    path: &Path,
+    dir: &Path,
+    buffers: &[Vec<u8>],
+    m: &::gltf::Material,
+    textures: &mut Textures,
+    warnings: &mut Vec<String>,
+) -> Result<(Material, Option<Arc<Texture>>), String> {
+    let pbr = m.pbr_metallic_roughness();
+    let [r, g, b, _] = pbr.base_color_factor();
+    let base = Vec3::new(r, g, b);
+    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
+    let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
+    // Dielectrics reflect 4 % at normal incidence (ior 1.5); metals their base colour and no diffuse light.
+    // glTF's roughness is perceptual: α = roughness², taken as Beckmann's m; m_shi is the Blinn-Phong exponent of
+    // that width (the inverse of the OBJ mapping m = √(2 / (m_shi + 2))).
+    let m_beckmann = (roughness * roughness).max(0.01);
+    let material = Material {
+        ambient: base * (1.0 - metallic),
+        diffuse: base * (1.0 - metallic),
+        specular: Vec3::ONE.lerp(base, metallic),
+        shininess: (2.0 / (m_beckmann * m_beckmann) - 2.0).clamp(0.0, 1.0e4),
+        roughness: m_beckmann,
+        ior: 1.5,
+        ..Material::default()
+    };
+    if m.alpha_mode() != ::gltf::material::AlphaMode::Opaque {
+        warnings.push(format!(
+            "{}: material {:?}: alpha mode {:?} is drawn opaque",
+            path.display(),
+            m.name().unwrap_or("(unnamed)"),
+            m.alpha_mode()
+        ));
+    }
+    let Some(info) = pbr.base_color_texture() else { return Ok((material, None)) };
+    let image = info.texture().source();
+    let slot = &mut textures[image.index()];
+    if let Some(t) = slot {
+        return Ok((material, t.clone()));
+    }
+    let name = PathBuf::from(format!("{}#image{}", path.display(), image.index()));
+    let bytes = match image.source() {
+        ::gltf::image::Source::View { view, .. } => {
+            let buffer = &buffers[view.buffer().index()];
+            buffer
+                .get(view.offset()..view.offset().saturating_add(view.length()))
+                .map(<[u8]>::to_vec)
+                .ok_or_else(|| format!("image {} lies past its buffer's end", image.index()))
+        }
+        ::gltf::image::Source::Uri { uri, .. } => read_uri(dir, uri),
+    };
+    let loaded = match bytes.map_err(TextureError::Unreadable).and_then(|b| Texture::decode(&b, &name)) {
+        Ok(t) => Some(Arc::new(t)),
+        Err(TextureError::TooLarge(e)) => return Err(e),
+        Err(TextureError::Unreadable(e)) => {
+            warnings.push(format!("{}: base colour texture: {e}; using the colour factor", path.display()));
+            None
+        }
+    };
+    *slot = Some(loaded.clone());
+    Ok((material, loaded))
+}
