@@ -92,55 +92,122 @@ fn corner_angle(at: Vec3, p: Vec3, q: Vec3) -> f32 {
     u.dot(v).clamp(-1.0, 1.0).acos()
 }
 
+/// Smooth normals: each corner's is the angle-weighted sum of the face normals at its position (bitwise, −0 as +0,
+/// so vertices a file splits for UVs still share one) within `crease_degrees` of its own face's; corners of one
+/// vertex with one normal stay one vertex. The positions' corner lists are built once (counted, then filled in
+/// corner order, so sums add in the same order whatever the thread count) and the groups are summed in parallel.
 fn smooth_normals(mesh: &Mesh, crease_degrees: f32) -> Mesh {
-    let faces: Vec<Vec3> = (0..mesh.triangle_count())
+    use rayon::prelude::*;
+    let triangles = mesh.triangle_count();
+    let corner_count = 3 * triangles;
+    let corner_position = |c: usize| Vec3::from(mesh.vertices[mesh.indices[c] as usize].position);
+    // Per face: its normal; per corner: its angle.
+    let faces: Vec<Vec3> = (0..triangles)
+        .into_par_iter()
         .map(|t| {
             let [a, b, c] = positions(mesh, t);
             face_normal(a, b, c)
         })
         .collect();
-    // Corners grouped by position (bitwise, with −0 as +0), so vertices that a file splits for UVs but that
-    // share one `v` line still share one smooth normal.
-    let key = |v: &Vertex| v.position.map(|c| (c + 0.0).to_bits());
-    let mut corners: HashMap<[u32; 3], Vec<(usize, f32)>> = HashMap::new();
-    for t in 0..mesh.triangle_count() {
-        let p = positions(mesh, t);
-        for k in 0..3 {
-            let angle = corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-            corners.entry(key(mesh.triangle(t)[k])).or_default().push((t, angle));
-        }
+    let angles: Vec<f32> = (0..corner_count)
+        .into_par_iter()
+        .map(|c| {
+            let (t, k) = (c / 3, c % 3);
+            let p = positions(mesh, t);
+            corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3])
+        })
+        .collect();
+    // Each corner's position group, numbered in order of first appearance.
+    let key = |c: usize| corner_position(c).to_array().map(|x| (x + 0.0).to_bits());
+    let mut group_of_key: HashMap<[u32; 3], u32> = HashMap::with_capacity(mesh.vertices.len());
+    let group: Vec<u32> = (0..corner_count)
+        .map(|c| {
+            let next = group_of_key.len() as u32;
+            *group_of_key.entry(key(c)).or_insert(next)
+        })
+        .collect();
+    let groups = group_of_key.len();
+    drop(group_of_key);
+    // The corners of each group, in corner order (compressed rows).
+    let mut start = vec![0u32; groups + 1];
+    for &g in &group {
+        start[g as usize + 1] += 1;
     }
-    let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
-    let mut out = Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()) };
-    let mut dedupe: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
-    // A corner's normal depends only on its position and its own face's normal: computed once per such pair, so
-    // a position shared by many coplanar faces (the centre of a triangulated polygon) costs its corner count
-    // once, not squared. A position shared by more than MANY_CORNERS corners (a cone's apex of distinct faces)
-    // is smoothed over all of them, which bounds the work.
+    for g in 0..groups {
+        start[g + 1] += start[g];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0u32; corner_count];
+    for (c, &g) in group.iter().enumerate() {
+        members[fill[g as usize] as usize] = c as u32;
+        fill[g as usize] += 1;
+    }
+    drop(fill);
+    // A corner's normal depends only on its group and its own face's normal: summed once per such pair, so a
+    // position shared by many coplanar faces (the centre of a triangulated polygon) costs its corner count once,
+    // not squared. A group of more than MANY_CORNERS corners (a cone's apex of distinct faces) is smoothed over
+    // all of them, which bounds the work.
     const MANY_CORNERS: usize = 1024;
-    let mut memo: HashMap<([u32; 3], [u32; 3]), Vec3> = HashMap::new();
-    for t in 0..mesh.triangle_count() {
-        for k in 0..3 {
-            let index = mesh.indices[3 * t + k];
-            let v = &mesh.vertices[index as usize];
-            let group = &corners[&key(v)];
-            let own = if group.len() > MANY_CORNERS { Vec3::ZERO } else { faces[t] };
-            let n = *memo.entry((key(v), own.to_array().map(f32::to_bits))).or_insert_with(|| {
-                group
-                    .iter()
-                    .filter(|(f, _)| own == Vec3::ZERO || faces[*f].dot(own) >= cos_crease - 1e-6)
-                    .map(|&(f, angle)| faces[f] * angle)
-                    .sum::<Vec3>()
-                    .normalize_or_zero()
-            });
-            let own = faces[t];
-            let n = if n == Vec3::ZERO { own } else { n };
-            let id = *dedupe.entry((index, n.to_array().map(f32::to_bits))).or_insert_with(|| {
+    let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
+    let per_group: Vec<Vec<(u32, Vec3)>> = (0..groups)
+        .into_par_iter()
+        .map(|g| {
+            let corners = &members[start[g] as usize..start[g + 1] as usize];
+            let many = corners.len() > MANY_CORNERS;
+            let mut memo: Vec<(Vec3, Vec3)> = Vec::new();
+            corners
+                .iter()
+                .map(|&c| {
+                    let own = if many { Vec3::ZERO } else { faces[c as usize / 3] };
+                    let n = match memo
+                        .iter()
+                        .find(|(o, _)| o.to_array().map(f32::to_bits) == own.to_array().map(f32::to_bits))
+                    {
+                        Some(&(_, n)) => n,
+                        None => {
+                            let n = corners
+                                .iter()
+                                .filter(|&&o| own == Vec3::ZERO || faces[o as usize / 3].dot(own) >= cos_crease - 1e-6)
+                                .map(|&o| faces[o as usize / 3] * angles[o as usize])
+                                .sum::<Vec3>()
+                                .normalize_or_zero();
+                            memo.push((own, n));
+                            n
+                        }
+                    };
+                    (c, n)
+                })
+                .collect()
+        })
+        .collect();
+    let mut normal = vec![Vec3::ZERO; corner_count];
+    for (c, n) in per_group.into_iter().flatten() {
+        normal[c as usize] = n;
+    }
+    // One output vertex per (vertex, normal), in corner order; most vertices have one normal, looked up without
+    // hashing.
+    let mut out = Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()) };
+    let mut first: Vec<Option<(u32, [u32; 3])>> = vec![None; mesh.vertices.len()];
+    let mut more: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+    for c in 0..corner_count {
+        let index = mesh.indices[c];
+        let v = &mesh.vertices[index as usize];
+        let n = if normal[c] == Vec3::ZERO { faces[c / 3] } else { normal[c] };
+        let bits = n.to_array().map(f32::to_bits);
+        let id = match first[index as usize] {
+            Some((id, b)) if b == bits => id,
+            None => {
+                out.vertices.push(Vertex { normal: n.into(), ..*v });
+                let id = (out.vertices.len() - 1) as u32;
+                first[index as usize] = Some((id, bits));
+                id
+            }
+            Some(_) => *more.entry((index, bits)).or_insert_with(|| {
                 out.vertices.push(Vertex { normal: n.into(), ..*v });
                 (out.vertices.len() - 1) as u32
-            });
-            out.indices.push(id);
-        }
+            }),
+        };
+        out.indices.push(id);
     }
     out
 }
@@ -186,6 +253,61 @@ pub fn perpendicular(n: Vec3) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The first implementation (hash maps, one thread): the one above must give the same bits.
+    #[allow(clippy::type_complexity)]
+    fn smooth_normals_by_maps(mesh: &Mesh, crease_degrees: f32) -> Mesh {
+        let faces: Vec<Vec3> = (0..mesh.triangle_count())
+            .map(|t| {
+                let [a, b, c] = positions(mesh, t);
+                face_normal(a, b, c)
+            })
+            .collect();
+        // Corners grouped by position (bitwise, with −0 as +0), so vertices that a file splits for UVs but that
+        // share one `v` line still share one smooth normal.
+        let key = |v: &Vertex| v.position.map(|c| (c + 0.0).to_bits());
+        let mut corners: HashMap<[u32; 3], Vec<(usize, f32)>> = HashMap::new();
+        for t in 0..mesh.triangle_count() {
+            let p = positions(mesh, t);
+            for k in 0..3 {
+                let angle = corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+                corners.entry(key(mesh.triangle(t)[k])).or_default().push((t, angle));
+            }
+        }
+        let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
+        let mut out = Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()) };
+        let mut dedupe: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+        // A corner's normal depends only on its position and its own face's normal: computed once per such pair, so
+        // a position shared by many coplanar faces (the centre of a triangulated polygon) costs its corner count
+        // once, not squared. A position shared by more than MANY_CORNERS corners (a cone's apex of distinct faces)
+        // is smoothed over all of them, which bounds the work.
+        const MANY_CORNERS: usize = 1024;
+        let mut memo: HashMap<([u32; 3], [u32; 3]), Vec3> = HashMap::new();
+        for t in 0..mesh.triangle_count() {
+            for k in 0..3 {
+                let index = mesh.indices[3 * t + k];
+                let v = &mesh.vertices[index as usize];
+                let group = &corners[&key(v)];
+                let own = if group.len() > MANY_CORNERS { Vec3::ZERO } else { faces[t] };
+                let n = *memo.entry((key(v), own.to_array().map(f32::to_bits))).or_insert_with(|| {
+                    group
+                        .iter()
+                        .filter(|(f, _)| own == Vec3::ZERO || faces[*f].dot(own) >= cos_crease - 1e-6)
+                        .map(|&(f, angle)| faces[f] * angle)
+                        .sum::<Vec3>()
+                        .normalize_or_zero()
+                });
+                let own = faces[t];
+                let n = if n == Vec3::ZERO { own } else { n };
+                let id = *dedupe.entry((index, n.to_array().map(f32::to_bits))).or_insert_with(|| {
+                    out.vertices.push(Vertex { normal: n.into(), ..*v });
+                    (out.vertices.len() - 1) as u32
+                });
+                out.indices.push(id);
+            }
+        }
+        out
+    }
     use crate::model::scene::primitives;
 
     fn strip_normals(mesh: &Mesh) -> Mesh {
@@ -194,6 +316,36 @@ mod tests {
             v.normal = [0.0; 3];
         }
         m
+    }
+
+    /// A fan of `n` triangles around the origin, its rim raised by `lift` (0: coplanar, like a polygon's centre;
+    /// above 0: a cone's apex of distinct faces).
+    fn fan(n: u32, lift: f32) -> Mesh {
+        let mut vertices = vec![Vertex::new(Vec3::ZERO, Vec3::ZERO, Vec2::ZERO, glam::Vec4::ZERO)];
+        for k in 0..n {
+            let a = k as f32 / n as f32 * std::f32::consts::TAU;
+            vertices.push(Vertex::new(Vec3::new(a.cos(), a.sin(), -lift), Vec3::ZERO, Vec2::ZERO, glam::Vec4::ZERO));
+        }
+        let indices = (0..n).flat_map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect();
+        Mesh { vertices, indices }
+    }
+
+    #[test]
+    fn smooth_normals_are_the_bits_the_hash_map_version_gave() {
+        let meshes = [
+            strip_normals(&primitives::uv_sphere(1.0, 24, 12)),
+            strip_normals(&primitives::cylinder(1.0, 2.0, 16)),
+            strip_normals(&primitives::cube(1.0, 3)),
+            strip_normals(&primitives::torus(1.0, 0.3, 12, 8)),
+            fan(64, 0.0),
+            fan(2000, 0.5),
+            fan(300, 0.2),
+        ];
+        for (i, mesh) in meshes.iter().enumerate() {
+            for crease in [60.0, 180.0, 0.0] {
+                assert_eq!(smooth_normals(mesh, crease), smooth_normals_by_maps(mesh, crease), "mesh {i} at {crease}°");
+            }
+        }
     }
 
     #[test]

@@ -20,6 +20,7 @@ const CACHE_SIZE: u32 = 32;
 /// `mesh` with its triangles reordered for vertex locality and its vertices renumbered in first-use order
 /// (vertices no triangle uses keep their relative order after the used ones).
 pub fn optimize_vertex_order(mesh: &Mesh) -> Mesh {
+    let start = std::time::Instant::now();
     let order = tipsify(&mesh.indices, mesh.vertices.len(), CACHE_SIZE);
     let mut new_index = vec![u32::MAX; mesh.vertices.len()];
     let mut vertices = Vec::with_capacity(mesh.vertices.len());
@@ -39,6 +40,11 @@ pub fn optimize_vertex_order(mesh: &Mesh) -> Mesh {
             vertices.push(mesh.vertices[v]);
         }
     }
+    log::debug!(
+        "{} triangles ordered for the vertex cache in {:.2} s",
+        mesh.triangle_count(),
+        start.elapsed().as_secs_f64()
+    );
     Mesh { vertices, indices }
 }
 

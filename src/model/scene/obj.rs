@@ -28,48 +28,55 @@ use crate::model::shading::Material;
 /// Loads the OBJ file `path` with its MTL materials and textures. `normals` overrides the normal source; `None`
 /// keeps the file's normals where it has them and computes [`NormalMode::AUTO`] normals elsewhere.
 pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
+    let start = std::time::Instant::now();
     let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
         .map_err(|e| SceneError::io(path, &e))?;
-    scan_obj(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let mut warnings = Vec::new();
     let mtl_errors = std::cell::RefCell::new(Vec::new());
     let mtl_sources = std::cell::RefCell::new(HashMap::new());
-    let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
-        let mtl_path = crate::util::tidy_path(&dir.join(mtl));
-        match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
-            Ok(mtl_text) => {
-                let lines = match scan_mtl(&mtl_path, &mtl_text) {
-                    Ok(lines) => lines,
-                    Err(e) => {
-                        mtl_errors.borrow_mut().push(e);
-                        return Err(tobj::LoadError::MaterialParseError);
+    // The checks that name a line run on a thread of their own beside tobj's parse; their error comes first.
+    let (scanned, loaded) = std::thread::scope(|scope| {
+        let scan = scope.spawn(|| scan_obj(path, &text));
+        let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
+            let mtl_path = crate::util::tidy_path(&dir.join(mtl));
+            match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
+                Ok(mtl_text) => {
+                    let lines = match scan_mtl(&mtl_path, &mtl_text) {
+                        Ok(lines) => lines,
+                        Err(e) => {
+                            mtl_errors.borrow_mut().push(e);
+                            return Err(tobj::LoadError::MaterialParseError);
+                        }
+                    };
+                    let result = tobj::load_mtl_buf(&mut mtl_text.as_bytes());
+                    if let Ok((materials, _)) = &result {
+                        for m in materials {
+                            let lines = lines.get(&m.name).cloned().unwrap_or_default();
+                            mtl_sources.borrow_mut().insert(m.name.clone(), MtlSource { path: mtl_path.clone(), lines });
+                        }
                     }
-                };
-                let result = tobj::load_mtl_buf(&mut mtl_text.as_bytes());
-                if let Ok((materials, _)) = &result {
-                    for m in materials {
-                        let lines = lines.get(&m.name).cloned().unwrap_or_default();
-                        mtl_sources.borrow_mut().insert(m.name.clone(), MtlSource { path: mtl_path.clone(), lines });
-                    }
+                    result
                 }
-                result
+                Err(e) => {
+                    mtl_errors.borrow_mut().push(SceneError::at(
+                        path,
+                        None,
+                        format!("material library {} cannot be read ({e}); using the default material", mtl_path.display()),
+                    ));
+                    Err(tobj::LoadError::OpenFileFailed)
+                }
             }
-            Err(e) => {
-                mtl_errors.borrow_mut().push(SceneError::at(
-                    path,
-                    None,
-                    format!("material library {} cannot be read ({e}); using the default material", mtl_path.display()),
-                ));
-                Err(tobj::LoadError::OpenFileFailed)
-            }
-        }
+        });
+        (scan.join().unwrap_or_else(|p| std::panic::resume_unwind(p)), loaded)
     });
+    scanned?;
     let (models, materials) = match loaded {
         Ok(r) => r,
         Err(e) => return Err(SceneError::at(path, None, format!("not a valid OBJ file: {e}"))),
     };
+    log::info!("{}: read and parsed in {:.2} s", path.display(), start.elapsed().as_secs_f64());
     // A broken MTL is an error; an unreadable one a warning (tobj reports both only as "no materials").
     let mut mtl_errors = mtl_errors.into_inner();
     if let Some(pos) = mtl_errors.iter().position(|e| e.line.is_some()) {
@@ -273,11 +280,11 @@ fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
                 counts[slot] += 1;
             }
             "f" => {
-                let corners: Vec<&str> = words.collect();
-                if corners.len() < 3 {
-                    return Err(err(format!("a face needs at least 3 vertices, this one has {}", corners.len())));
+                let count = words.clone().count();
+                if count < 3 {
+                    return Err(err(format!("a face needs at least 3 vertices, this one has {count}")));
                 }
-                for corner in corners {
+                for corner in words {
                     for (k, index) in corner.split('/').enumerate().take(3) {
                         if index.is_empty() && k > 0 {
                             continue;

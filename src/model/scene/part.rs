@@ -43,6 +43,7 @@ pub(super) fn finish_mesh(
     normals: Option<NormalMode>,
     warnings: &mut Vec<String>,
 ) -> Mesh {
+    let start = std::time::Instant::now();
     let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
     let mut mesh = apply_normals(mesh, mode);
     if mode == NormalMode::File {
@@ -57,6 +58,7 @@ pub(super) fn finish_mesh(
         }
     }
     compute_tangents(&mut mesh);
+    log::info!("{}: {part}: {mode:?} normals and tangents in {:.2} s", path.display(), start.elapsed().as_secs_f64());
     mesh
 }
 
