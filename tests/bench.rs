@@ -135,3 +135,35 @@ fn bad_bench_arguments_are_named() {
         assert!(!out.status.success() && stderr.contains(expected), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn the_load_section_times_opening_a_model_against_parsing_it() {
+    let dir = std::env::temp_dir().join(format!("shadelab-bench-load-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mesh = shadelab::model::scene::Shape::Torus.mesh(Some(48));
+    std::fs::write(dir.join("ring.obj"), shadelab::model::scene::obj_export::to_obj(&mesh, "ring", "test")).unwrap();
+    // A scene file has no model file to open: refused before any work.
+    let out = shadelab(&dir, &["bench", "--only", "load", "--out", "refused"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--only load times opening a model file"), "{out:?}");
+    assert!(!dir.join("refused").exists());
+    let out = shadelab(&dir, &["bench", "--only", "load", "--quick", "--scene", "ring.obj", "--out", "run"]);
+    if !out.status.success() && !common::under_ci() {
+        return eprintln!("skipping: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: Report = serde_json::from_str(&std::fs::read_to_string(dir.join("run/bench.json")).unwrap()).unwrap();
+    let load = report.load.expect("a load section");
+    assert_eq!((load.file.as_str(), load.triangles, load.repeats), ("ring.obj", mesh.triangle_count() as u64, 1));
+    for t in [load.floor_ms, load.open_ms, load.first_frame_ms] {
+        assert!(t.is_finite() && t > 0.0, "{load:?}");
+    }
+    assert!((load.frame_over_floor - load.first_frame_ms / load.floor_ms).abs() < 1e-9 * load.frame_over_floor);
+    assert!(std::fs::read_to_string(dir.join("run/bench.md")).unwrap().contains("Opening ring.obj"));
+    // An older report without the section still reads.
+    let mut old: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run/bench.json")).unwrap()).unwrap();
+    old.as_object_mut().unwrap().remove("load");
+    assert!(serde_json::from_value::<Report>(old).unwrap().load.is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -354,7 +354,8 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with_all = ["size", "frames", "warmup"])]
     pub quick: bool,
     /// Sections to run, comma-separated: draw (the timed sweep), creation (pipeline building), capture
-    /// (readback and PNG cost). `--only draw` makes a sweep of draws fast.
+    /// (readback and PNG cost), load (opening the model file --scene names, against parsing it with its format's
+    /// crate). `--only draw` makes a sweep of draws fast.
     #[arg(long, value_delimiter = ',', default_value = "draw,creation,capture", value_enum)]
     pub only: Vec<crate::studies::bench::Section>,
     /// What the draws are timed into: srgb8, the 8-bit target a PNG is drawn into (the pass writing each

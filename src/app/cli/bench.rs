@@ -58,12 +58,22 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
     }
     use crate::studies::bench::Section;
     if r.sections.is_empty() {
-        anyhow::bail!("--only names no section; valid: draw, creation, capture");
+        anyhow::bail!("--only names no section; valid: draw, creation, capture, load");
     }
     if !r.sections.contains(&Section::Capture) {
         capture_sizes.clear();
     }
     let draw = r.sections.contains(&Section::Draw);
+    let load = match r.sections.contains(&Section::Load) {
+        true if crate::model::scene::is_model(std::path::Path::new(r.scene)) => {
+            Some((std::path::PathBuf::from(r.scene), if r.quick { 1 } else { 3 }))
+        }
+        true => anyhow::bail!(
+            "--only load times opening a model file: give one as --scene ({})",
+            crate::model::scene::model_file::MODEL_EXTENSIONS
+        ),
+        false => None,
+    };
     let scene = Scene::open(r.scene)?;
     super::tessellation::check(&scene, &tessellations)?;
     Ok(BenchOptions {
@@ -78,5 +88,6 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         draw,
         capture_sizes,
         target: r.target,
+        load,
     })
 }

@@ -54,7 +54,9 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
                     if let Ok((materials, _)) = &result {
                         for m in materials {
                             let lines = lines.get(&m.name).cloned().unwrap_or_default();
-                            mtl_sources.borrow_mut().insert(m.name.clone(), MtlSource { path: mtl_path.clone(), lines });
+                            mtl_sources
+                                .borrow_mut()
+                                .insert(m.name.clone(), MtlSource { path: mtl_path.clone(), lines });
                         }
                     }
                     result
@@ -63,7 +65,10 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
                     mtl_errors.borrow_mut().push(SceneError::at(
                         path,
                         None,
-                        format!("material library {} cannot be read ({e}); using the default material", mtl_path.display()),
+                        format!(
+                            "material library {} cannot be read ({e}); using the default material",
+                            mtl_path.display()
+                        ),
                     ));
                     Err(tobj::LoadError::OpenFileFailed)
                 }

@@ -5,6 +5,7 @@
 //! TOP_OF_PIPE flushes the work recorded before it (the end timestamp is written last, so it only ends the
 //! frame), and fragment-shader invocations are counted per 4 × 4 block rather than per pixel.
 
+pub mod load;
 pub mod report;
 mod runner;
 
@@ -47,6 +48,8 @@ pub struct BenchOptions {
     pub capture_sizes: Vec<(u32, u32)>,
     /// What the draws are timed into: the 8-bit target a PNG is drawn into, or the float target.
     pub target: crate::gpu::capture::TargetKind,
+    /// The model file whose opening is timed (`--only load`), and how many times.
+    pub load: Option<(PathBuf, u32)>,
 }
 
 /// The parts of a bench run (`--only`).
@@ -58,6 +61,8 @@ pub enum Section {
     Creation,
     /// Frames per second with readback and PNG encoding.
     Capture,
+    /// Opening a model file (`--scene model`) against parsing it with its format's crate.
+    Load,
 }
 
 fn triangles(scene: &Scene) -> u64 {
@@ -109,9 +114,13 @@ pub fn run(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Report> 
     drop(ctx);
     let creation = if options.creation { Some(creation(harness, options)?) } else { None };
     let capture = capture(harness, options)?;
+    let load = match &options.load {
+        Some((path, repeats)) => Some(load::measure(harness, path, (800, 600), *repeats)?),
+        None => None,
+    };
     log::info!("bench took {:.1} s", started.elapsed().as_secs_f64());
     let ratios = ratios(&rows);
-    let report = Report { schema: SCHEMA.into(), meta, rows, ratios, creation, capture };
+    let report = Report { schema: SCHEMA.into(), meta, rows, ratios, creation, capture, load };
     Ok(report)
 }
 

@@ -161,6 +161,9 @@ pub struct Report {
     pub creation: Option<Creation>,
     /// Capture cost.
     pub capture: Vec<CaptureRow>,
+    /// Opening a model (`--only load`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load: Option<super::load::Load>,
 }
 
 /// The median and 95th percentile of `values` (nearest rank); `None` when empty.
@@ -288,6 +291,9 @@ impl Report {
                 );
             }
         }
+        if let Some(load) = &self.load {
+            let _ = writeln!(out, "\n{}", load.summary());
+        }
         out
     }
 
@@ -364,6 +370,9 @@ impl Report {
                     c.width, c.height, c.render_fps, c.readback_fps, c.png_fps
                 );
             }
+        }
+        if let Some(load) = &self.load {
+            let _ = writeln!(out, "\n{}", load.summary());
         }
         out
     }

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The README's large-model numbers: a 2.09 M-triangle sphere written as OBJ by export-mesh, with its normals and
+# without them (normals computed on load), opened by `bench --only load` against tobj's parse of the same file,
+# and the peak memory of rendering each once. Run from the repository root after `cargo build --release`
+# (SHADELAB names another binary); writes docs/load/{normals,bare}/bench.* and docs/load/summary.md, which the
+# README includes. Takes about a minute.
+set -euo pipefail
+bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
+out="$(realpath docs/load)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+"$bin" export-mesh sphere --tessellation 1448 --out normals.obj >/dev/null
+# The same file without its `vn` lines and the normal indices of its faces.
+grep -v '^vn' normals.obj | sed -E '/^f /s#/([0-9]+)/[0-9]+#/\1#g' > bare.obj
+for kind in normals bare; do
+    "$bin" bench --only load --scene "$kind.obj" --out "$out/$kind" >/dev/null
+done
+peak() { # the model's file; prints its peak resident memory rendering it once, in MB
+    /usr/bin/time -f '%M' "$bin" render --scene "$1" --size 800x600 --out "$work/frame.png" 2>&1 >/dev/null | tail -1 |
+        awk '{ printf "%.0f", $1 / 1024 }'
+}
+vertices=$(grep -c '^v ' normals.obj)
+triangles=$(grep -c '^f ' normals.obj)
+# Vertex (48 bytes: position, normal, UV, tangent) and index (3 × 4 bytes a triangle) data as uploaded.
+data=$(( (vertices * 48 + triangles * 12) / 1000000 ))
+{
+    echo "A sphere of $triangles triangles as an OBJ file, by \`docs/load/make.sh\` (\`bench --only load\`, medians of"
+    echo "3 runs; the parse is tobj's alone, reading the file included):"
+    echo
+    for kind in normals bare; do
+        echo "- $(grep '^Opening' "$out/$kind/bench.md")"
+    done
+    echo
+    echo "Peak resident memory rendering it once (\`render\`, the whole process: driver and device memory"
+    echo "included, which lavapipe keeps in host memory): $(peak normals.obj) MB with normals in the file"
+    echo "($(( $(stat -c %s normals.obj) / 1000000 )) MB), $(peak bare.obj) MB without ($(( $(stat -c %s bare.obj) / 1000000 )) MB); its vertex and"
+    echo "index data are $data MB."
+} > "$out/summary.md"

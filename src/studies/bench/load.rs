@@ -1,0 +1,133 @@
+//! `bench --only load`: what opening a model costs against the floor of merely parsing its file with the format's
+//! crate (tobj for OBJ, gltf for glTF; reading the bytes for PLY and STL, which shadelab parses itself). Opening
+//! is what `--scene model` does before the GPU: framing, loading, normals, tangents and the vertex order; the
+//! first frame adds the upload and one render.
+
+use std::path::Path;
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use super::report::median_p95;
+use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
+use crate::model::scene::Scene;
+use crate::model::scene::model_file::ModelFormat;
+use crate::model::shading::Variant;
+use crate::studies::harness::Harness;
+
+/// The load section's numbers (medians of `repeats` runs, ms).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Load {
+    /// The model file's name.
+    pub file: String,
+    /// Its size in bytes.
+    pub bytes: u64,
+    /// Triangles in the opened scene.
+    pub triangles: u64,
+    /// Parts whose normals were computed (the file had none).
+    pub computed_normals: usize,
+    /// Reading and parsing with the format's crate.
+    pub floor_ms: f64,
+    /// `Scene::open`: framing, loading, normals, tangents, vertex order.
+    pub open_ms: f64,
+    /// Opening, uploading and rendering one frame at `size`.
+    pub first_frame_ms: f64,
+    /// The frame's size.
+    pub size: (u32, u32),
+    /// open / floor.
+    pub open_over_floor: f64,
+    /// first frame / floor; the targets are ≤ 2 with normals in the file, ≤ 3 without.
+    pub frame_over_floor: f64,
+    /// Runs each median is of.
+    pub repeats: u32,
+}
+
+/// Reads and parses `path` with its format's crate, keeping nothing.
+fn floor(path: &Path) -> anyhow::Result<()> {
+    let limit = crate::util::limits::OBJ;
+    match ModelFormat::of(path) {
+        Some(ModelFormat::Obj) => {
+            let text = crate::util::read_text_limited(path, limit, "OBJ file")?;
+            let options =
+                tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
+            let _parsed = tobj::load_obj_buf(&mut text.as_bytes(), &options, |_| Err(tobj::LoadError::OpenFileFailed))?;
+        }
+        Some(ModelFormat::Gltf) => {
+            ::gltf::Gltf::from_slice(&crate::util::read_limited(path, limit, "glTF file")?)?;
+        }
+        Some(ModelFormat::Ply | ModelFormat::Stl) => {
+            crate::util::read_limited(path, limit, "model file")?;
+        }
+        None => anyhow::bail!("{} is not a model file", path.display()),
+    }
+    Ok(())
+}
+
+/// Times the floor, the opening and the first frame of the model at `path`, `repeats` times each.
+pub fn measure(harness: &Harness, path: &Path, size: (u32, u32), repeats: u32) -> anyhow::Result<Load> {
+    let ctx = harness.context()?;
+    let name = path.to_str().ok_or_else(|| anyhow::anyhow!("{} is not a UTF-8 path", path.display()))?;
+    let bar = harness.progress_bar(u64::from(3 * repeats), "steps");
+    let time = |f: &mut dyn FnMut() -> anyhow::Result<()>| -> anyhow::Result<f64> {
+        let start = Instant::now();
+        f()?;
+        bar.inc(1);
+        Ok(start.elapsed().as_secs_f64() * 1e3)
+    };
+    let (mut floors, mut opens, mut frames) = (Vec::new(), Vec::new(), Vec::new());
+    let mut triangles = 0;
+    for _ in 0..repeats {
+        bar.set_message("parsing with the format's crate");
+        floors.push(time(&mut || floor(path))?);
+        bar.set_message("opening");
+        opens.push(time(&mut || {
+            triangles = Scene::open(name)?.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();
+            Ok(())
+        })?);
+        bar.set_message("opening and rendering");
+        frames.push(time(&mut || {
+            let mut renderer = HeadlessRenderer::new(&ctx, Scene::open(name)?)?;
+            renderer.render_srgb8(&RenderRequest::new(Variant::default(), size.0, size.1))?;
+            Ok(())
+        })?);
+    }
+    bar.finish_and_clear();
+    let median = |v: &[f64]| median_p95(v).map_or(f64::NAN, |m| m.0);
+    let (floor_ms, open_ms, first_frame_ms) = (median(&floors), median(&opens), median(&frames));
+    Ok(Load {
+        file: path.file_name().map_or_else(|| name.to_string(), |n| n.to_string_lossy().into_owned()),
+        bytes: std::fs::metadata(path).map_or(0, |m| m.len()),
+        triangles,
+        computed_normals: Scene::model_summary(path)?.computed_normals,
+        floor_ms,
+        open_ms,
+        first_frame_ms,
+        size,
+        open_over_floor: open_ms / floor_ms,
+        frame_over_floor: first_frame_ms / floor_ms,
+        repeats,
+    })
+}
+
+impl Load {
+    /// One paragraph for `bench.md` and the terminal.
+    pub fn summary(&self) -> String {
+        let normals = if self.computed_normals > 0 { "normals computed" } else { "normals from the file" };
+        format!(
+            "Opening {} ({:.0} MB, {} triangles, {normals}): parsing it with its format's crate took {:.0} ms, \
+             opening it as a scene {:.0} ms ({:.2} × the parse), and opening, uploading and rendering one {}×{} \
+             frame {:.0} ms ({:.2} × the parse); medians of {} runs.",
+            self.file,
+            self.bytes as f64 / 1e6,
+            self.triangles,
+            self.floor_ms,
+            self.open_ms,
+            self.open_over_floor,
+            self.size.0,
+            self.size.1,
+            self.first_frame_ms,
+            self.frame_over_floor,
+            self.repeats
+        )
+    }
+}
