@@ -126,6 +126,9 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
     if ((terms & TERM_AMBIENT) != 0u) {
         lit.base += current.object.ambient.rgb; // m_amb S_amb
     }
+    if ((terms & TERM_EMISSION) != 0u) {
+        lit.specular += current.object.emission.rgb; // m_emi: emitted, so no texture modulates it
+    }
     vec3 t = REFLECTION == REFLECT_SCHLICK ? tangent_frame(n, tangent.xyz) : vec3(0.0);
     // A constant trip count: the loop unrolls when the pipeline is built. (A count read from the uniform block
     // made lavapipe re-inline and recompile the vertex-lit pipelines at every bind; docs/models.md.)

@@ -8,6 +8,7 @@ const uint MAX_LIGHTS = 16u;
 const uint TERM_AMBIENT = 1u;
 const uint TERM_DIFFUSE = 2u;
 const uint TERM_SPECULAR = 4u;
+const uint TERM_EMISSION = 8u;
 
 struct Light {
     vec4 position; // w = 1: point light at xyz; w = 0: directional, xyz points towards the light
@@ -34,6 +35,7 @@ struct Object {
     mat4 normal_matrix; // inverse transpose of the model matrix's upper 3x3, in a mat4 for alignment
     Material material;
     vec4 ambient;       // rgb m_amb S_amb
+    vec4 emission;      // rgb m_emi
     LightProducts lights[MAX_LIGHTS];
 };
 

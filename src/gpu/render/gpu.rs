@@ -70,6 +70,8 @@ pub struct GpuObject {
     pub material: GpuMaterial,
     /// m_amb S_amb.
     pub ambient: [f32; 4],
+    /// m_emi: the light the surface emits.
+    pub emission: [f32; 4],
     /// The material's colours times each light's; only the scene's lights are read.
     pub lights: [GpuLightProducts; MAX_LIGHTS],
 }
@@ -145,6 +147,7 @@ impl GpuObject {
             normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
             material: m.into(),
             ambient: rgb(m.ambient * scene.ambient),
+            emission: rgb(m.emission),
             lights,
         }
     }
@@ -166,8 +169,9 @@ mod tests {
         assert_eq!(size_of::<GpuMaterial>(), 64);
         assert_eq!(offset_of!(GpuObject, material), 128);
         assert_eq!(offset_of!(GpuObject, ambient), 192);
-        assert_eq!(offset_of!(GpuObject, lights), 208);
-        assert_eq!(size_of::<GpuObject>(), 208 + 32 * MAX_LIGHTS);
+        assert_eq!(offset_of!(GpuObject, emission), 208);
+        assert_eq!(offset_of!(GpuObject, lights), 224);
+        assert_eq!(size_of::<GpuObject>(), 224 + 32 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

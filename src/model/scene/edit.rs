@@ -64,7 +64,7 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
             "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
              light.N.{{position,direction,diffuse,specular}}, lights.add point|directional X Y Z, lights.remove N, \
              object.NAME.{{interp,reflect,tessellation}}, \
-             object.NAME.material.{{ambient,diffuse,specular,shininess,roughness,ior,isotropy,normalized}}"
+             object.NAME.material.{{ambient,diffuse,specular,emission,shininess,roughness,ior,isotropy,normalized}}"
         )
     };
     match parts.as_slice() {
@@ -171,6 +171,7 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 ["material", "ambient"] => m.ambient = vec3(path, values)?,
                 ["material", "diffuse"] => m.diffuse = vec3(path, values)?,
                 ["material", "specular"] => m.specular = vec3(path, values)?,
+                ["material", "emission"] => m.emission = vec3(path, values)?,
                 ["material", "shininess"] => m.shininess = scalar(path, values)?,
                 ["material", "roughness"] => m.roughness = scalar(path, values)?,
                 ["material", "ior"] => m.ior = scalar(path, values)?,

@@ -113,6 +113,7 @@ struct MaterialSpec {
     ambient: Option<Xyz>,
     diffuse: Option<Xyz>,
     specular: Option<Xyz>,
+    emission: Option<Xyz>,
     shininess: Option<f32>,
     roughness: Option<f32>,
     ior: Option<f32>,
@@ -371,6 +372,7 @@ fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
     set(&mut m.ambient, spec.ambient);
     set(&mut m.diffuse, spec.diffuse);
     set(&mut m.specular, spec.specular);
+    set(&mut m.emission, spec.emission);
     m.shininess = spec.shininess.unwrap_or(m.shininess);
     m.roughness = spec.roughness.unwrap_or(m.roughness);
     m.ior = spec.ior.unwrap_or(m.ior);

@@ -258,6 +258,7 @@ fn material(
         shininess: (2.0 / (m_beckmann * m_beckmann) - 2.0).clamp(0.0, 1.0e4),
         roughness: m_beckmann,
         ior: 1.5,
+        emission: Vec3::from(m.emissive_factor()).clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR)),
         ..Material::default()
     };
     if m.alpha_mode() != ::gltf::material::AlphaMode::Opaque {

@@ -50,7 +50,8 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
                             return Err(tobj::LoadError::MaterialParseError);
                         }
                     };
-                    let result = tobj::load_mtl_buf(&mut mtl_text.as_bytes());
+                    // tobj takes colours as three numbers (it fails on one): `Kd 0.5` is handed on as a grey.
+                    let result = tobj::load_mtl_buf(&mut greys_as_triples(&mtl_text).as_bytes());
                     if let Ok((materials, _)) = &result {
                         for m in materials {
                             let lines = lines.get(&m.name).cloned().unwrap_or_default();
@@ -223,6 +224,7 @@ fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, wa
         roughness: number("Pr").unwrap_or_else(|| (2.0 / (shininess.max(0.0) + 2.0)).sqrt()),
         ior: mtl.optical_density.unwrap_or(defaults.ior),
         isotropy: number("aniso").map_or(defaults.isotropy, |a| 1.0 - a),
+        emission: mtl.emissive.map(Vec3::from).unwrap_or(Vec3::ZERO),
         normalized: defaults.normalized,
     };
     if !(1.0..=10.0).contains(&m.ior) {
@@ -237,10 +239,15 @@ fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, wa
             *value = value.clamp(lo, hi);
         }
     }
-    for (name, c) in [("Ka", &mut m.ambient), ("Kd", &mut m.diffuse), ("Ks", &mut m.specular)] {
+    for (name, c) in [("Ka", &mut m.ambient), ("Kd", &mut m.diffuse), ("Ks", &mut m.specular), ("Ke", &mut m.emission)]
+    {
         if c.min_element() < 0.0 {
             warn(name, format!("{name} {c} has negative components; clamped to 0"));
             *c = c.max(Vec3::ZERO);
+        }
+        if c.max_element() > crate::model::shading::MAX_COLOUR {
+            warn(name, format!("{name} {c} is above {:e}; clamped", crate::model::shading::MAX_COLOUR));
+            *c = c.min(Vec3::splat(crate::model::shading::MAX_COLOUR));
         }
     }
     m
@@ -344,6 +351,30 @@ fn texture_map(statement: &str) -> (String, Vec<String>) {
         i = end;
     }
     (words[i..].join(" "), options)
+}
+
+/// The MTL text with each colour statement of one number (`Kd 0.5`, a grey as the format allows) written as
+/// three.
+fn greys_as_triples(text: &str) -> std::borrow::Cow<'_, str> {
+    let colour = |l: &str| {
+        let mut words = l.split('#').next().unwrap_or("").split_whitespace();
+        matches!(words.next(), Some("Ka" | "Kd" | "Ks" | "Ke" | "Tf")) && words.count() == 1
+    };
+    if !text.lines().any(colour) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if !colour(l) {
+                return l.to_string();
+            }
+            let mut words = l.split('#').next().unwrap_or("").split_whitespace();
+            let (keyword, v) = (words.next().unwrap_or(""), words.next().unwrap_or(""));
+            format!("{keyword} {v} {v} {v}")
+        })
+        .collect();
+    std::borrow::Cow::Owned(lines.join("\n") + "\n")
 }
 
 /// Checks an MTL's numbers; returns, per material, the line of each keyword (for messages).

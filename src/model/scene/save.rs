@@ -95,6 +95,9 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
             t.insert("ambient".into(), triple(m.ambient));
             t.insert("diffuse".into(), triple(m.diffuse));
             t.insert("specular".into(), triple(m.specular));
+            if m.emission != glam::Vec3::ZERO {
+                t.insert("emission".into(), triple(m.emission));
+            }
             for (key, value) in
                 [("shininess", m.shininess), ("roughness", m.roughness), ("ior", m.ior), ("isotropy", m.isotropy)]
             {

@@ -22,6 +22,8 @@ pub struct Material {
     pub ior: f32,
     /// Schlick's isotropy p in [0, 1]: 1 isotropic, towards 0 stretched along the tangent.
     pub isotropy: f32,
+    /// m_emi: the light the surface emits, whatever lights it (the lecture's emission parameter).
+    pub emission: Vec3,
     /// Energy-normalised Phong and Blinn-Phong lobes (the physical models are normalised already): the lobe
     /// times `(n·l)` and [`Material::lobe_scale`], so that a white lobe reflects all the light at normal incidence.
     pub normalized: bool,
@@ -37,6 +39,7 @@ impl Default for Material {
             roughness: 0.3,
             ior: 1.5,
             isotropy: 1.0,
+            emission: Vec3::ZERO,
             normalized: false,
         }
     }
@@ -59,7 +62,9 @@ impl Material {
 
     /// Checks every parameter is finite and in range; the message names the parameter and the valid range.
     pub fn validate(&self) -> Result<(), String> {
-        for (name, c) in [("m_amb", self.ambient), ("m_diff", self.diffuse), ("m_spec", self.specular)] {
+        let colours =
+            [("m_amb", self.ambient), ("m_diff", self.diffuse), ("m_spec", self.specular), ("m_emi", self.emission)];
+        for (name, c) in colours {
             check_colour(name, c)?;
         }
         let ranges = [

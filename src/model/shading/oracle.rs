@@ -149,7 +149,7 @@ pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl:
 pub struct Lit {
     /// i_amb + Σ_k i_diff^k.
     pub base: DVec3,
-    /// Σ_k i_spec^k.
+    /// Σ_k i_spec^k, and m_emi: what no texture modulates.
     pub specular: DVec3,
 }
 
@@ -184,6 +184,9 @@ pub fn light(env: &Environment, point: &SurfacePoint, m: &Material, reflection: 
     let mut lit = Lit::default();
     if terms.contains(Terms::AMBIENT) {
         lit.base += m.ambient.as_dvec3() * env.ambient;
+    }
+    if terms.contains(Terms::EMISSION) {
+        lit.specular += m.emission.as_dvec3();
     }
     let t = if reflection == Reflection::Schlick { tangent_frame(n, point.tangent) } else { DVec3::ZERO };
     for light in &env.lights {

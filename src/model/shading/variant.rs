@@ -227,10 +227,16 @@ impl Terms {
     pub const DIFFUSE: Self = Self(2);
     /// Σ i_spec.
     pub const SPECULAR: Self = Self(4);
-    /// All three terms: the full equation.
-    pub const ALL: Self = Self(7);
-    const NAMED: [(&'static str, Self); 3] =
-        [("ambient", Self::AMBIENT), ("diffuse", Self::DIFFUSE), ("specular", Self::SPECULAR)];
+    /// m_emi, the light the surface emits.
+    pub const EMISSION: Self = Self(8);
+    /// Every term: the full equation i_tot = m_emi + i_amb + Σ (i_diff + i_spec).
+    pub const ALL: Self = Self(15);
+    const NAMED: [(&'static str, Self); 4] = [
+        ("ambient", Self::AMBIENT),
+        ("diffuse", Self::DIFFUSE),
+        ("specular", Self::SPECULAR),
+        ("emission", Self::EMISSION),
+    ];
 
     /// The mask of the shader's `TERM_*` bits (others are ignored).
     pub const fn from_bits(bits: u32) -> Self {
@@ -245,6 +251,11 @@ impl Terms {
     /// Whether every term of `other` is on.
     pub const fn contains(self, other: Self) -> bool {
         self.0 & other.0 == other.0
+    }
+
+    /// This mask without the terms of `other`.
+    pub const fn without(self, other: Self) -> Self {
+        Self(self.0 & !other.0)
     }
 
     /// The union of two masks.
@@ -284,7 +295,7 @@ impl FromStr for Terms {
             terms = terms.with(found.ok_or_else(|| UnknownName {
                 what: "term",
                 given: part.to_string(),
-                valid: "ambient, diffuse, specular (comma-separated), all or none".into(),
+                valid: "ambient, diffuse, specular, emission (comma-separated), all or none".into(),
             })?);
         }
         Ok(terms)

@@ -39,14 +39,15 @@ pub fn largest_factor(reflection: Reflection, material: &Material) -> f64 {
 }
 
 /// The largest value any channel of any pixel of `scene` can take under `variant`: the background, or an
-/// object's m_amb S_amb + Σ_k (m_diff S_diff^k + m_spec S_spec^k · largest factor), texture ≤ 1.
+/// object's m_emi + m_amb S_amb + Σ_k (m_diff S_diff^k + m_spec S_spec^k · largest factor), texture ≤ 1.
 pub fn largest_value(scene: &Scene, variant: Variant) -> f64 {
     let max = |v: glam::Vec3| f64::from(v.max_element());
     let object = |o: &crate::model::scene::Object| {
         let m = &o.material;
         let reflection = o.variant.apply(variant).reflection;
         let factor = largest_factor(reflection, m);
-        max(m.ambient * scene.ambient)
+        max(m.emission)
+            + max(m.ambient * scene.ambient)
             + scene
                 .lights
                 .iter()
