@@ -129,6 +129,18 @@ pub fn progress_bar(len: u64, unit: &str, visible: bool) -> indicatif::ProgressB
     bar
 }
 
+/// A spinner with `message` and the time so far on stderr, for a step of unknown length (reading a large model),
+/// shown only when stderr is a terminal.
+pub fn spinner(message: String) -> indicatif::ProgressBar {
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner().with_message(message);
+    bar.set_style(indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})").expect("a valid template"));
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}
+
 /// Tells glibc's allocator to keep freed memory instead of handing it back to the kernel at once
 /// (`M_TRIM_THRESHOLD` 1 GiB). Lavapipe allocates and frees tens of megabytes of vertex and bin memory every
 /// frame; with the default threshold each frame's free trims the heap and the next frame faults every page back
@@ -149,6 +161,25 @@ pub fn keep_freed_memory() {
             mallopt(M_TRIM_THRESHOLD, 1 << 30);
         }
     }
+}
+
+/// What was wrong with a run's input files but survivable (a texture that did not load, an MTL value clamped):
+/// collected while the files are read and said once, counted, when the command ends
+/// ([`take_notices`]), where the user sees them rather than scrolled away above the command's output.
+static NOTICES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Adds a notice; one already given (a file read twice) is not repeated.
+pub fn notice(message: String) {
+    let mut notices = NOTICES.lock().unwrap_or_else(|p| p.into_inner());
+    if !notices.contains(&message) {
+        log::info!("{message}");
+        notices.push(message);
+    }
+}
+
+/// The notices given so far, in order, leaving none.
+pub fn take_notices() -> Vec<String> {
+    std::mem::take(&mut *NOTICES.lock().unwrap_or_else(|p| p.into_inner()))
 }
 
 /// How much shadelab reads of each kind of input file at most (a file larger than this is an error that says so).

@@ -274,5 +274,8 @@ fn each_warning_is_printed_once_naming_the_tidied_file_and_line_that_holds_it() 
     assert_eq!(err.matches("Ni 0.2 is outside").count(), 1, "{err}");
     assert!(err.contains("corpus/known.mtl:3: material \"plastic\": Ni 0.2"), "{err}");
     assert!(!err.contains("scenes/../"), "{err}");
+    // Said together and counted when the command ends, after what the command printed.
+    let tail = err.rsplit("in the files this run read, each worked around as it says:").next().unwrap();
+    assert!(err.contains("problems in the files this run read") && tail.contains("Ni 0.2 is outside"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

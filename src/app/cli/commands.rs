@@ -75,6 +75,12 @@ pub fn run(cli: Cli) -> ExitCode {
     };
     // The model's scene is written only once the command has done its work.
     let result = result.and_then(|()| saved_scene.as_ref().map_or(Ok(()), super::saved_scene::save_scene));
+    let notices = crate::util::take_notices();
+    if !notices.is_empty() {
+        let count = if notices.len() == 1 { "1 problem".to_string() } else { format!("{} problems", notices.len()) };
+        eprintln!("warning: {count} in the files this run read, each worked around as it says:");
+        notices.iter().for_each(|n| eprintln!("  - {n}"));
+    }
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -31,7 +31,9 @@ pub fn scene_for_model(
     if let Some(path) = save.filter(|p| p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("toml"))) {
         anyhow::bail!("--save-scene {} must end in .toml: it is a scene file (e.g. {})", path.display(), example());
     }
+    let opening = crate::util::spinner(format!("opening {obj}"));
     let (_, text) = Scene::source(obj)?;
+    opening.finish_and_clear();
     if verbose {
         eprintln!("{text}");
     }

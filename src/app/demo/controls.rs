@@ -410,7 +410,7 @@ mod tests {
         }
         assert_eq!(seen.len(), 15, "I and R reach all 15 variants");
         c.apply(action_for_key("s").unwrap());
-        assert_eq!(c.views[0].terms, Terms::AMBIENT.with(Terms::DIFFUSE));
+        assert_eq!(c.views[0].terms, Terms::ALL.without(Terms::SPECULAR));
         c.apply(action_for_key("S").unwrap());
         assert_eq!(c.views[0].terms, Terms::ALL);
         c.apply(action_for_key("n").unwrap());

@@ -202,9 +202,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     if objects.is_empty() {
         return Err(SceneError::at(path, None, "the scene has no objects — add an [[object]] table"));
     }
-    for w in warnings {
-        log::warn!("{w}");
-    }
+    warnings.into_iter().for_each(crate::util::notice);
     let name =
         file.name.unwrap_or_else(|| path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned()));
     let scene = Scene {

@@ -473,6 +473,6 @@ mod tests {
         assert_eq!("ambient,specular".parse::<Terms>().unwrap().bits(), 5);
         assert_eq!("all".parse::<Terms>().unwrap(), Terms::ALL);
         assert!("ambient,glow".parse::<Terms>().unwrap_err().to_string().contains("\"glow\""));
-        assert_eq!(Terms::ALL.to_string(), "ambient,diffuse,specular");
+        assert_eq!(Terms::ALL.to_string(), "ambient,diffuse,specular,emission");
     }
 }

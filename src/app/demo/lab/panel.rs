@@ -413,7 +413,7 @@ mod tests {
         let eye = scene.camera.position;
         let cases: Vec<(&str, usize, Option<&str>, Vec<Edit>)> = vec![
             ("2", 0, None, vec![set("views", &["2"])]),
-            ("spec", 0, None, vec![set("view.0.terms", &["ambient,diffuse"])]),
+            ("spec", 0, None, vec![set("view.0.terms", &["ambient,diffuse,emission"])]),
             ("×2", 0, None, vec![set("object.0.tessellation", &["96"])]),
             ("½", 0, None, vec![set("object.0.tessellation", &["24"])]),
             (
