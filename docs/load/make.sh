@@ -3,7 +3,7 @@
 # without them (normals computed on load), opened by `bench --only load` against tobj's parse of the same file,
 # and the peak memory of rendering each once. Run from the repository root after `cargo build --release`
 # (SHADELAB names another binary); writes docs/load/{normals,bare}/bench.* and docs/load/summary.md, which the
-# README includes. Takes about a minute.
+# README includes. Takes about two minutes.
 set -euo pipefail
 bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
 out="$(realpath docs/load)"
@@ -20,6 +20,12 @@ peak() { # the model's file; prints its peak resident memory rendering it once, 
     /usr/bin/time -f '%M' "$bin" render --scene "$1" --size 800x600 --out "$work/frame.png" 2>&1 >/dev/null | tail -1 |
         awk '{ printf "%.0f", $1 / 1024 }'
 }
+wall() { # a command; prints the seconds it took
+    /usr/bin/time -f '%e' "$@" 2>&1 >/dev/null | tail -1
+}
+render_s=$(wall "$bin" render --scene normals.obj --size 800x600 --out "$work/render.png")
+reference_s=$(wall "$bin" reference --scene normals.obj --size 800x600 --samples 1 --out "$work/reference.png")
+"$bin" auto --scene normals.obj --tolerance 0.02 --size 400x300 --frames 3 --out "$work/plan.toml" > "$work/auto.txt" 2>/dev/null
 vertices=$(grep -c '^v ' normals.obj)
 triangles=$(grep -c '^f ' normals.obj)
 # Vertex (48 bytes: position, normal, UV, tangent) and index (3 × 4 bytes a triangle) data as uploaded.
@@ -36,4 +42,12 @@ data=$(( (vertices * 48 + triangles * 12) / 1000000 ))
     echo "included, which lavapipe keeps in host memory): $(peak normals.obj) MB with normals in the file"
     echo "($(( $(stat -c %s normals.obj) / 1000000 )) MB), $(peak bare.obj) MB without ($(( $(stat -c %s bare.obj) / 1000000 )) MB); its vertex and"
     echo "index data are $data MB."
+    echo
+    echo "The exact reference of the model with normals at 800 × 600, one sample a pixel (\`reference --samples 1\`),"
+    echo "took ${reference_s} s against ${render_s} s for \`render\` (both the whole command, opening the model"
+    echo "included): $(python3 -c "print(round($reference_s / $render_s, 2))") × (the target is ≤ 2 ×)."
+    echo
+    echo "\`auto --tolerance 0.02 --size 400x300 --frames 3\` on it ends with:"
+    echo
+    echo "    $(grep '^whole scene' "$work/auto.txt")"
 } > "$out/summary.md"

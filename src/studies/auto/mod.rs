@@ -333,9 +333,25 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         Ok(Difference::new(&measured_reference, &image)?.measure(None))
     };
     let chosen = plans.swap_remove(pick);
-    let (plan_ms, baseline_ms) = (alternatives[pick].plan_ms, median(times.last().expect("the baseline")));
+    let (mut plan_ms, mut baseline_ms) = (alternatives[pick].plan_ms, median(times.last().expect("the baseline")));
+    // A plan that is the most expensive choice itself (nothing cheaper met the tolerance, or a mesh has no
+    // tessellation to choose) was timed twice: one configuration, one time, taken from both measurements.
+    let is_baseline = chosen.samples == most
+        && chosen.choices.iter().zip(&units).all(|(c, u)| {
+            c.chosen == Variant::new(Interpolation::Phong, u.declared) && (c.level == finest || !u.has_shape)
+        });
+    if is_baseline {
+        let both: Vec<f64> = times[pick].iter().chain(times.last().expect("the baseline")).copied().collect();
+        (plan_ms, baseline_ms) = (median(&both), median(&both));
+    }
     let mut warnings = Vec::new();
-    if plan_ms.partial_cmp(&baseline_ms) != Some(std::cmp::Ordering::Less) {
+    if is_baseline {
+        warnings.push(
+            "the plan is the most expensive choice itself: no cheaper variant or tessellation meets the tolerance \
+             in this scene"
+                .to_string(),
+        );
+    } else if plan_ms.partial_cmp(&baseline_ms) != Some(std::cmp::Ordering::Less) {
         warnings.push(format!(
             "the plan measured {plan_ms:.3} ms, not below the {baseline_ms:.3} ms of the most expensive choice: on \
              this device the cheaper variants save no time in this scene (or the machine was busy: run again, with \
