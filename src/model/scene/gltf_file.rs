@@ -75,7 +75,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
             let (material, texture) =
                 material(path, &dir, &buffers, &primitive.material(), &mut textures, &mut warnings)
                     .map_err(|e| at(format!("{name}: {e}")))?;
-            let mesh = finish_mesh(path, &name, &placed, had_normals, normals, &mut warnings);
+            let mesh = finish_mesh(path, &name, placed, had_normals, normals, &mut warnings);
             parts.push(ModelPart { name, mesh, material, texture, had_normals });
         }
     }

@@ -91,6 +91,10 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
     warnings.extend(mtl_errors.into_iter().map(|e| e.to_string()));
     let materials = materials.unwrap_or_default();
     warnings.extend(unknown_materials(path, &text, &materials));
+    // The text is the largest thing read (hundreds of MB for millions of triangles): what is needed of it is
+    // taken now and it is freed before the meshes are built.
+    let skipped = text.lines().filter(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))).count();
+    drop(text);
 
     let mtl_sources = mtl_sources.into_inner();
     let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
@@ -101,7 +105,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
             continue;
         }
         let had_normals = !m.normals.is_empty();
-        let mesh = finish_mesh(path, &model.name, &build_mesh(m), had_normals, normals, &mut warnings);
+        let mesh = finish_mesh(path, &model.name, build_mesh(m), had_normals, normals, &mut warnings);
         let mtl = m.material_id.and_then(|i| materials.get(i));
         let (material, texture) = match mtl {
             Some(mtl) => {
@@ -158,14 +162,13 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
         }
     }
     if parts.is_empty() {
-        let what = if text.lines().any(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))) {
+        let what = if skipped > 0 {
             "it has only lines or points — shadelab draws triangles (faces `f` with 3 or more vertices)"
         } else {
             "it has no faces — add `f` statements with 3 or more vertices"
         };
         return Err(SceneError::at(path, None, format!("the mesh is empty: {what}")));
     }
-    let skipped = text.lines().filter(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))).count();
     if skipped > 0 {
         warnings.push(format!(
             "{}: {skipped} line and point statements skipped (shadelab draws triangles)",

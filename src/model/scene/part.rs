@@ -38,14 +38,24 @@ pub struct LoadedModel {
 pub(super) fn finish_mesh(
     path: &Path,
     part: &str,
-    mesh: &Mesh,
+    mesh: Mesh,
     had_normals: bool,
     normals: Option<NormalMode>,
     warnings: &mut Vec<String>,
 ) -> Mesh {
     let start = std::time::Instant::now();
     let mode = normals.unwrap_or(if had_normals { NormalMode::File } else { NormalMode::AUTO });
-    let mut mesh = apply_normals(mesh, mode);
+    // The file's normals are renormalised in place: a model of millions of triangles is not copied for it.
+    let mut mesh = match mode {
+        NormalMode::File => {
+            let mut mesh = mesh;
+            for v in &mut mesh.vertices {
+                v.normal = glam::Vec3::from(v.normal).normalize_or_zero().into();
+            }
+            mesh
+        }
+        _ => apply_normals(&mesh, mode),
+    };
     if mode == NormalMode::File {
         let turned = wind_as_normals(&mut mesh);
         if turned > 0 {
@@ -65,7 +75,7 @@ pub(super) fn finish_mesh(
 /// One part named after the file's stem, from a mesh read without materials (PLY, STL).
 pub(super) fn single_part(
     path: &Path,
-    mesh: &Mesh,
+    mesh: Mesh,
     had_normals: bool,
     normals: Option<NormalMode>,
     mut warnings: Vec<String>,

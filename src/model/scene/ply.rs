@@ -216,7 +216,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     let bytes =
         crate::util::read_limited(path, crate::util::limits::OBJ, "PLY file").map_err(|e| SceneError::io(path, &e))?;
     let (mesh, had_normals, warnings) = read(path, &bytes).map_err(|e| SceneError::at(path, None, e))?;
-    Ok(single_part(path, &mesh, had_normals, normals, warnings))
+    Ok(single_part(path, mesh, had_normals, normals, warnings))
 }
 
 fn read(path: &Path, bytes: &[u8]) -> Result<(Mesh, bool, Vec<String>), String> {
