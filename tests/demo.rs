@@ -192,16 +192,17 @@ fn a_resize_past_the_devices_image_size_names_its_script_line() {
     assert!(!stderr.contains("vkCreateSwapchainKHR"), "{stderr}");
 }
 
+/// Writes `shape` at `tessellation` as the OBJ file `name` in `dir`.
+fn write_obj(dir: &std::path::Path, name: &str, shape: shadelab::model::scene::Shape, tessellation: u32) {
+    let text = shadelab::model::scene::obj_export::to_obj(&shape.mesh(Some(tessellation)), shape.name(), "test");
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
 #[test]
 fn opening_a_model_shows_what_a_headless_render_of_the_model_shows() {
     let Some(display) = display() else { return };
     let dir = temp_dir("open");
-    let text = shadelab::model::scene::obj_export::to_obj(
-        &shadelab::model::scene::Shape::Torus.mesh(Some(24)),
-        "torus",
-        "test",
-    );
-    std::fs::write(dir.join("torus.obj"), text).unwrap();
+    write_obj(&dir, "torus.obj", shadelab::model::scene::Shape::Torus, 24);
     std::fs::write(dir.join("open.txt"), "frames 1\nopen torus.obj\nframes 2\nscreenshot shot.png\nquit\n").unwrap();
     let out = demo(&display, &dir, &["--script", "open.txt", "--size", "320x240"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("opened torus.obj"));
@@ -359,12 +360,7 @@ fn on_a_unorm_swapchain_the_window_shows_the_headless_codes_too() {
 fn an_opened_model_is_framed_whole_in_each_of_three_narrow_views() {
     let Some(display) = display() else { return };
     let dir = temp_dir("narrow-views");
-    let obj = shadelab::model::scene::obj_export::to_obj(
-        &shadelab::model::scene::Shape::Sphere.mesh(Some(32)),
-        "sphere",
-        "test",
-    );
-    std::fs::write(dir.join("ball.obj"), obj).unwrap();
+    write_obj(&dir, "ball.obj", shadelab::model::scene::Shape::Sphere, 32);
     // Three views side by side in a 480 × 240 window: each 160 × 240, taller than wide.
     let compare = "phong/blinn-phong,gouraud/phong,flat/lambert";
     demo(

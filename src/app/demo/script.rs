@@ -9,7 +9,7 @@
 //! drag 40 -10          orbit as a left-drag of that many pixels; `pan DX DY` right-drags; `zoom STEPS` wheels
 //! focus 2              make view 2 take interpolation and reflection keys
 //! click 320 200        click at that window pixel: selects the object there for the panel's material editor
-//! open model.obj       open a scene file or an OBJ model (framed as `--scene model.obj` frames it), as a drop does
+//! open model.obj       open a scene file or a model file (framed as `--scene model.obj` frames it), as a drop does
 //! set light.0.position 1 4 2    change one setting by name, as the panel does: the scene's (scene::edit:
 //!                      materials, lights, camera, objects' variants, tessellation), e.g.
 //!                      `set object.ball.material.shininess 128`, or the views' (`set view.1.reflect blinn`,

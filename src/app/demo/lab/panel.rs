@@ -178,9 +178,13 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         // By index: names need not be unique or free of dots.
         let path = |field: &str| format!("object.{}.{field}", lab.selected);
         let m = &o.material;
-        for (field, label, c) in
-            [("ambient", "m_amb", m.ambient), ("diffuse", "m_diff", m.diffuse), ("specular", "m_spec", m.specular)]
-        {
+        let colours = [
+            ("ambient", "m_amb", m.ambient),
+            ("diffuse", "m_diff", m.diffuse),
+            ("specular", "m_spec", m.specular),
+            ("emission", "m_emi", m.emission),
+        ];
+        for (field, label, c) in colours {
             if let Some(c) = colour_edit(ui, label, c) {
                 set(edits, path(&format!("material.{field}")), numbers(c));
             }
