@@ -29,7 +29,13 @@ fn gradient_checker() -> Texture {
             [255 - dark - (x * 8) as u8, 60 + (y * 10) as u8, 20 + (x * y / 2) as u8, 255]
         })
         .collect();
-    Texture { name: "gradient-checker".into(), width: 16, height: 16, pixels }
+    Texture {
+        name: "gradient-checker".into(),
+        width: 16,
+        height: 16,
+        pixels,
+        encoding: shadelab::model::scene::TexelEncoding::Srgb8,
+    }
 }
 
 /// A textured plane facing the camera and a textured sphere beside it, in the default lighting.

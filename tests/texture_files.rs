@@ -2,6 +2,8 @@
 //! they hold; a file a scene names that cannot be read is an error, one an MTL names a warning; broken and
 //! oversized files are refused with the file's name, sizes before any pixel is decoded.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use shadelab::model::scene::{Texture, TextureError, load_scene};
@@ -49,10 +51,53 @@ fn png_jpeg_tga_and_bmp_textures_load_as_their_texels() {
         image::Rgba([(x * 13000) as u16, (y * 30000) as u16, 257 * 7 + 128, 65535])
     });
     let t = Texture::load(&save(&dir, "wide.png", wide)).unwrap();
-    assert_eq!(&t.pixels[4 * 4..4 * 5], &[(4 * 13000 + 128) as u16 / 257, 0, 7, 255].map(|v| v as u8));
+    assert_eq!(t.encoding, shadelab::model::scene::TexelEncoding::LinearHalf, "16 bits keep their precision");
+    let [r, g, b, a] = t.linear(4);
+    assert!((f64::from(r) - srgb_decode(52000.0 / 65535.0)).abs() < 1e-3 * srgb_decode(52000.0 / 65535.0), "{r}");
+    assert_eq!((g, a), (0.0, 1.0));
+    assert!((f64::from(b) - srgb_decode(1927.0 / 65535.0)).abs() < 1e-6, "{b}");
+    // Three samples within one 8-bit code stay three values.
+    let close = image::ImageBuffer::<image::Rgba<u16>, _>::from_fn(3, 1, |x, _| {
+        image::Rgba([30000 + 10 * x as u16, 0, 0, 65535])
+    });
+    let t = Texture::load(&save(&dir, "close.png", close)).unwrap();
+    let reds: Vec<f32> = (0..3).map(|i| t.linear(i)[0]).collect();
+    assert!(reds[0] < reds[1] && reds[1] < reds[2], "{reds:?}");
     let grey = image::GrayImage::from_fn(4, 4, |x, _| image::Luma([x as u8 * 60]));
     let t = Texture::load(&save(&dir, "grey.png", grey)).unwrap();
     assert_eq!(&t.pixels[12..16], &[180, 180, 180, 255]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The sRGB transfer function's inverse in f64.
+fn srgb_decode(c: f64) -> f64 {
+    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+#[test]
+fn a_16_bit_texture_reaches_the_gpu_finer_than_any_8_bit_code() {
+    let dir = temp_dir("wide-gpu");
+    // Every texel halfway between the 8-bit codes 117 and 118: its 8-bit rounding is half a code off.
+    let value = 117 * 257 + 128;
+    let wide = image::ImageBuffer::<image::Rgba<u16>, _>::from_pixel(4, 4, image::Rgba([value, value, value, 65535]));
+    save(&dir, "wide.png", wide);
+    let text = "[camera]\nposition = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nshape = \"cube\"\n\
+                texture = \"wide.png\"\n";
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let scene = load_scene(&dir.join("s.toml")).unwrap();
+    let exact = srgb_decode(f64::from(value) / 65535.0);
+    let as_8_bit = f64::from(shadelab::model::image::srgb_to_linear(118));
+    common::with_gpu(|ctx| {
+        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene).unwrap();
+        let request = shadelab::gpu::capture::RenderRequest {
+            output: shadelab::model::shading::Output::Texture,
+            ..shadelab::gpu::capture::RenderRequest::new(shadelab::model::shading::Variant::default(), 32, 32)
+        };
+        let image = r.render_float(&request).unwrap();
+        let centre = f64::from(image.get(16, 16)[0]);
+        assert!((centre - exact).abs() < 3e-4, "sampled {centre}, the file holds {exact}");
+        assert!((as_8_bit - exact).abs() > 1e-3, "an 8-bit code would be {as_8_bit}");
+    });
     let _ = std::fs::remove_dir_all(&dir);
 }
 

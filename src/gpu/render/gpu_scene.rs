@@ -112,8 +112,16 @@ impl GpuScene {
             })
             .collect::<Result<Vec<_>>>()?;
         // Textures shared between objects are uploaded once; index 0 is the 1x1 white stand-in.
-        let mut textures =
-            vec![texture::upload(ctx, &Texture { name: "white".into(), width: 1, height: 1, pixels: vec![255; 4] })?];
+        let mut textures = vec![texture::upload(
+            ctx,
+            &Texture {
+                name: "white".into(),
+                width: 1,
+                height: 1,
+                pixels: vec![255; 4],
+                encoding: crate::model::scene::TexelEncoding::Srgb8,
+            },
+        )?];
         let mut texture_of = Vec::with_capacity(scene.objects.len());
         let mut seen_textures: HashMap<*const Texture, usize> = HashMap::new();
         for object in &scene.objects {

@@ -1,12 +1,13 @@
-//! Diffuse textures on the GPU: an `R8G8B8A8_SRGB` image with the CPU-built mip chain, uploaded through a
-//! staging buffer and left in `SHADER_READ_ONLY_OPTIMAL`.
+//! Diffuse textures on the GPU: an `R8G8B8A8_SRGB` image (8-bit files) or an `R16G16B16A16_SFLOAT` one of
+//! linear values (16-bit files) with the CPU-built mip chain, uploaded through a staging buffer and left in
+//! `SHADER_READ_ONLY_OPTIMAL`. Sampling either gives linear light.
 
 use std::sync::Arc;
 
 use ash::vk;
 
 use crate::gpu::vk::{Buffer, Context, Error, Image, Result, image_barrier, subresource_range};
-use crate::model::scene::Texture;
+use crate::model::scene::{TexelEncoding, Texture};
 
 /// Uploads `texture` with all its mip levels.
 pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
@@ -39,7 +40,10 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
     let image = Image::with_mips(
         ctx,
         vk::Extent2D { width: texture.width, height: texture.height },
-        vk::Format::R8G8B8A8_SRGB,
+        match texture.encoding {
+            TexelEncoding::Srgb8 => vk::Format::R8G8B8A8_SRGB,
+            TexelEncoding::LinearHalf => vk::Format::R16G16B16A16_SFLOAT,
+        },
         vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
         vk::ImageAspectFlags::COLOR,
         chain.len() as u32,

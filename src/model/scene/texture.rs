@@ -1,5 +1,5 @@
-//! Diffuse textures on the CPU: 8-bit sRGB RGBA pixels from PNG, JPEG, TGA or BMP files, or generated (the
-//! checker used by tests).
+//! Diffuse textures on the CPU: from PNG, JPEG, TGA or BMP files, or generated (the checker used by tests). 8-bit
+//! files keep their sRGB codes; 16-bit PNGs keep their precision as linear half floats.
 
 use std::path::Path;
 
@@ -8,7 +8,27 @@ use crate::model::image::srgb_to_linear;
 /// The largest texture side accepted (the GPU's own limit is checked at upload).
 pub const MAX_TEXTURE_SIDE: u32 = 16384;
 
-/// An sRGB-encoded RGBA8 image used as a diffuse map (rows top to bottom, v = 0 at the top).
+/// How a texture's bytes hold its texels (RGBA, rows top to bottom).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TexelEncoding {
+    /// 4 bytes a texel: sRGB colour codes, linear alpha (8-bit files; the GPU decodes sRGB when it samples).
+    Srgb8,
+    /// 8 bytes a texel: linear colour and alpha as little-endian half floats (16-bit files: 11 significant bits
+    /// in linear light, finer than any 8-bit code wherever it matters).
+    LinearHalf,
+}
+
+impl TexelEncoding {
+    /// Bytes a texel.
+    pub fn bytes(self) -> usize {
+        match self {
+            Self::Srgb8 => 4,
+            Self::LinearHalf => 8,
+        }
+    }
+}
+
+/// An image used as a diffuse map (rows top to bottom, v = 0 at the top).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Texture {
     /// File name or generator name, for messages and debug labels.
@@ -17,8 +37,10 @@ pub struct Texture {
     pub width: u32,
     /// Height in texels.
     pub height: u32,
-    /// `4 * width * height` bytes, sRGB colour, linear alpha.
+    /// `width * height` texels in `encoding`.
     pub pixels: Vec<u8>,
+    /// How `pixels` holds them.
+    pub encoding: TexelEncoding,
 }
 
 /// Why a texture did not load: a file that cannot be read or decoded (the object falls back to m_diff, with a
@@ -81,9 +103,46 @@ impl Texture {
                 MAX_TEXTURE_PIXELS >> 20
             )));
         }
-        let image = reader()?.decode().map_err(|e| not_an_image(&e))?.into_rgba8();
+        let image = reader()?.decode().map_err(|e| not_an_image(&e))?;
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-        Ok(Self { name, width: image.width(), height: image.height(), pixels: image.into_raw() })
+        let (width, height) = (image.width(), image.height());
+        let wide = matches!(
+            image.color(),
+            image::ColorType::L16 | image::ColorType::La16 | image::ColorType::Rgb16 | image::ColorType::Rgba16
+        );
+        if !wide {
+            let pixels = image.into_rgba8().into_raw();
+            return Ok(Self { name, width, height, pixels, encoding: TexelEncoding::Srgb8 });
+        }
+        // 16 bits a channel: colour decoded from sRGB in f64, kept as linear half floats; alpha as it is.
+        let decode = |v: u16| {
+            let c = f64::from(v) / 65535.0;
+            if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+        };
+        let pixels = image
+            .into_rgba16()
+            .pixels()
+            .flat_map(|p| {
+                let [r, g, b, a] = p.0;
+                [decode(r), decode(g), decode(b), f64::from(a) / 65535.0]
+            })
+            .flat_map(|c| half::f16::from_f64(c).to_le_bytes())
+            .collect();
+        Ok(Self { name, width, height, pixels, encoding: TexelEncoding::LinearHalf })
+    }
+
+    /// Texel `i` (row-major) in linear light: RGB and alpha.
+    pub fn linear(&self, i: usize) -> [f32; 4] {
+        let n = self.encoding.bytes();
+        let t = &self.pixels[i * n..(i + 1) * n];
+        match self.encoding {
+            TexelEncoding::Srgb8 => {
+                [srgb_to_linear(t[0]), srgb_to_linear(t[1]), srgb_to_linear(t[2]), f32::from(t[3]) / 255.0]
+            }
+            TexelEncoding::LinearHalf => {
+                std::array::from_fn(|c| half::f16::from_le_bytes([t[2 * c], t[2 * c + 1]]).to_f32())
+            }
+        }
     }
 
     /// The checker scene files name as `texture = "checker"`, also saved as `assets/textures/checker.png`:
@@ -102,7 +161,13 @@ impl Texture {
                 [c[0], c[1], c[2], 255]
             })
             .collect();
-        Self { name: format!("checker-{size}-{squares}"), width: size, height: size, pixels }
+        Self {
+            name: format!("checker-{size}-{squares}"),
+            width: size,
+            height: size,
+            pixels,
+            encoding: TexelEncoding::Srgb8,
+        }
     }
 }
 
@@ -113,7 +178,7 @@ pub struct MipLevel {
     pub width: u32,
     /// Height in texels.
     pub height: u32,
-    /// sRGB RGBA8 texels.
+    /// Texels in the texture's encoding.
     pub pixels: Vec<u8>,
 }
 
@@ -123,7 +188,10 @@ impl Texture {
     pub fn mip_chain(&self) -> Vec<MipLevel> {
         let mut levels = vec![MipLevel { width: self.width, height: self.height, pixels: self.pixels.clone() }];
         while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
-            levels.push(downsample(last));
+            levels.push(match self.encoding {
+                TexelEncoding::Srgb8 => downsample(last),
+                TexelEncoding::LinearHalf => downsample_half(last),
+            });
         }
         levels
     }
@@ -149,6 +217,28 @@ fn downsample(src: &MipLevel) -> MipLevel {
                 pixels.push(crate::model::image::encode_srgb(linear / 4.0));
             }
             pixels.push(crate::model::image::encode_linear(sum[3] / 4.0));
+        }
+    }
+    MipLevel { width: w, height: h, pixels }
+}
+
+/// [`downsample`] of linear half-float texels: the four averaged as they are.
+fn downsample_half(src: &MipLevel) -> MipLevel {
+    let (w, h) = ((src.width / 2).max(1), (src.height / 2).max(1));
+    let at = |x: u32, y: u32, c: usize| {
+        let i = (8 * (y * src.width + x)) as usize + 2 * c;
+        half::f16::from_le_bytes([src.pixels[i], src.pixels[i + 1]]).to_f32()
+    };
+    let mut pixels = Vec::with_capacity((8 * w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            for c in 0..4 {
+                let mut sum = 0.0;
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    sum += at((2 * x + dx).min(src.width - 1), (2 * y + dy).min(src.height - 1), c);
+                }
+                pixels.extend(half::f16::from_f32(sum / 4.0).to_le_bytes());
+            }
         }
     }
     MipLevel { width: w, height: h, pixels }

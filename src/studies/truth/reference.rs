@@ -11,7 +11,6 @@ use rayon::prelude::*;
 use super::bvh::MeshBvh;
 use super::shapes;
 use crate::model::image::FloatImage;
-use crate::model::image::srgb_to_linear;
 use crate::model::scene::{Scene, Texture};
 use crate::model::shading::oracle::{self, Environment, SurfacePoint};
 use crate::model::shading::{Reflection, Terms};
@@ -117,11 +116,11 @@ struct LinearTexture {
 
 impl LinearTexture {
     fn new(t: &Texture) -> Self {
-        let decode: [f64; 256] = std::array::from_fn(|i| f64::from(srgb_to_linear(i as u8)));
-        let texels = t
-            .pixels
-            .chunks_exact(4)
-            .map(|p| DVec3::new(decode[p[0] as usize], decode[p[1] as usize], decode[p[2] as usize]))
+        let texels = (0..(t.width * t.height) as usize)
+            .map(|i| {
+                let [r, g, b, _] = t.linear(i);
+                DVec3::new(r.into(), g.into(), b.into())
+            })
             .collect();
         Self { width: t.width as usize, height: t.height as usize, texels }
     }
