@@ -22,7 +22,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     let at = |e: String| SceneError::at(path, None, e);
     let bytes =
         crate::util::read_limited(path, crate::util::limits::OBJ, "glTF file").map_err(|e| SceneError::io(path, &e))?;
-    let gltf = ::gltf::Gltf::from_slice(&bytes).map_err(|e| at(format!("not a valid glTF file: {e}")))?;
+    let gltf = parse(&bytes).map_err(|e| at(format!("not a valid glTF file: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut buffers = Vec::new();
     for buffer in gltf.document.buffers() {
@@ -83,6 +83,84 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         return Err(at("the file has no triangle meshes in its scene".into()));
     }
     Ok(LoadedModel { parts, warnings })
+}
+
+/// The document and binary chunk of a `.gltf` or `.glb` file. Every index the JSON holds is checked against the
+/// array it names before the gltf crate validates the rest: its validation indexes some arrays unchecked.
+fn parse(bytes: &[u8]) -> Result<::gltf::Gltf, String> {
+    let (json, blob) = if bytes.starts_with(b"glTF") {
+        let glb = ::gltf::binary::Glb::from_slice(bytes).map_err(|e| e.to_string())?;
+        (glb.json.into_owned(), glb.bin.map(std::borrow::Cow::into_owned))
+    } else {
+        (bytes.to_vec(), None)
+    };
+    let value: serde_json::Value = serde_json::from_slice(&json).map_err(|e| e.to_string())?;
+    check_indices(&value, &value, "")?;
+    let root: ::gltf::json::Root = serde_json::from_value(value).map_err(|e| e.to_string())?;
+    let document = ::gltf::Document::from_json(root).map_err(|e| e.to_string())?;
+    Ok(::gltf::Gltf { document, blob })
+}
+
+/// The top-level array an index under `key` names (at `parent`, the key holding the object it is in).
+fn indexed_array(parent: &str, key: &str) -> Option<&'static str> {
+    Some(match (parent, key) {
+        (_, "bufferView") => "bufferViews",
+        (_, "buffer") => "buffers",
+        (_, "mesh") => "meshes",
+        (_, "skin") => "skins",
+        (_, "camera") => "cameras",
+        (_, "material") => "materials",
+        (_, "children" | "joints" | "skeleton" | "node") => "nodes",
+        ("scenes", "nodes") => "nodes",
+        ("", "scene") => "scenes",
+        ("textures", "source") => "images",
+        ("textures", "sampler") => "samplers",
+        (_, "index") => "textures",
+        ("primitives", "indices") => "accessors",
+        (_, "attributes" | "targets" | "input" | "output" | "inverseBindMatrices") => "accessors",
+        _ => return None,
+    })
+}
+
+/// Fails on an index in `value` (found under `parent`) past the end of the array of `root` it names.
+fn check_indices(root: &serde_json::Value, value: &serde_json::Value, parent: &str) -> Result<(), String> {
+    use serde_json::Value;
+    match value {
+        Value::Array(items) => items.iter().try_for_each(|v| check_indices(root, v, parent)),
+        Value::Object(fields) => {
+            for (key, v) in fields {
+                // Animation samplers index their own animation's samplers: not a top-level array.
+                let target = if parent == "channels" && key == "sampler" { None } else { indexed_array(parent, key) };
+                if let Some(array) = target {
+                    let len = root.get(array).and_then(Value::as_array).map_or(0, Vec::len);
+                    let mut indices: Vec<&Value> = match v {
+                        Value::Array(a) => a.iter().collect(),
+                        Value::Object(o) => o.values().collect(),
+                        other => vec![other],
+                    };
+                    if let Value::Array(targets) = v {
+                        // Morph targets: an array of objects of accessor indices.
+                        if targets.iter().all(Value::is_object) {
+                            indices = targets
+                                .iter()
+                                .flat_map(|t| t.as_object().into_iter().flat_map(|o| o.values()))
+                                .collect();
+                        }
+                    }
+                    for i in indices {
+                        if let Some(n) = i.as_u64().filter(|&n| n >= len as u64) {
+                            return Err(format!("`{key}` names {array} {n}, but the file has {len}"));
+                        } else if i.is_number() && i.as_u64().is_none() {
+                            return Err(format!("`{key}` is {i}, not an index"));
+                        }
+                    }
+                }
+                check_indices(root, v, key)?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
 }
 
 /// A buffer's or image's bytes: a `data:` URI (base64) or a file beside the model.
