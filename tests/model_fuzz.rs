@@ -1,5 +1,5 @@
-//! Hostile model files: valid PLY, STL, glTF and GLB files cut short, with bytes changed and with numbers
-//! replaced by large, negative and zero ones. Every one either loads or is refused with an error naming the file
+//! Hostile model files: valid PLY, STL and glTF files cut short, with bytes changed and with numbers
+//! replaced by large, negative and zero ones; OBJ and MTL files with broken statements added. Every one either loads or is refused with an error naming the file
 //! — never a panic. Deterministic (a fixed seed), so a failure names a case that can be run again.
 
 use std::path::{Path, PathBuf};
@@ -81,7 +81,10 @@ fn survives(dir: &Path, name: &str, bytes: &[u8], case: &str) {
     let result = std::panic::catch_unwind(|| model_file::load(&path, None).map(|m| m.parts.len()));
     match result {
         Ok(Ok(_)) => {}
-        Ok(Err(e)) => assert!(e.to_string().contains(name), "{case}: the error does not name the file: {e}"),
+        Ok(Err(e)) => assert!(
+            e.to_string().contains(name) || e.to_string().contains(".mtl"),
+            "{case}: the error does not name the file: {e}"
+        ),
         Err(_) => panic!("{case}: loading panicked (the bytes are in {})", path.display()),
     }
 }
@@ -111,6 +114,53 @@ fn cut_and_changed_model_files_load_or_are_refused_but_never_panic() {
             }
             survives(&dir, name, &bytes, &format!("{name} case {k}"));
         }
+    }
+    // OBJ statements with their MTL beside them: the OBJ and the MTL changed in turn (tobj parses both, after
+    // shadelab's own line checks).
+    let obj = shadelab::model::scene::obj_export::to_obj(&mesh, "cube", "fuzz")
+        .replace("o cube", "mtllib m.mtl\no cube\nusemtl skin");
+    let mtl = "newmtl skin\nKa 0.1 0.1 0.1\nKd 0.5\nKs 0.3 0.3 0.3\nKe 0.2 0.1 0\nNs 32\nNi 1.5\nd 1\nillum 2\n";
+    std::fs::write(dir.join("m.mtl"), mtl).unwrap();
+    survives(&dir, "m.obj", obj.as_bytes(), "m.obj as written");
+    let statements = [
+        "v 1 2",
+        "vt",
+        "vn 0 0",
+        "f 1",
+        "f 1/2/3/4 2 3",
+        "f -99 1 2",
+        "f 0 1 2",
+        "usemtl",
+        "mtllib",
+        "o",
+        "g",
+        "s off",
+        "l 1 2",
+        "p 1",
+    ];
+    for (k, statement) in statements.iter().enumerate() {
+        let at = rng.next(obj.lines().count());
+        let mut lines: Vec<&str> = obj.lines().collect();
+        lines.insert(at, statement);
+        survives(&dir, "m.obj", (lines.join("\n") + "\n").as_bytes(), &format!("OBJ statement {k} {statement:?}"));
+    }
+    let mtl_statements = [
+        "Kd",
+        "Kd 1 2",
+        "Ka 1 2 3 4",
+        "Ns",
+        "Ni x",
+        "d",
+        "map_Kd",
+        "map_Kd -s 1",
+        "newmtl",
+        "Ke 1e40 0 0",
+        "Tf 1",
+        "illum",
+    ];
+    for (k, statement) in mtl_statements.iter().enumerate() {
+        std::fs::write(dir.join("m.mtl"), format!("{mtl}{statement}\n")).unwrap();
+        survives(&dir, "m.obj", obj.as_bytes(), &format!("MTL statement {k} {statement:?}"));
     }
     // glTF's numbers one at a time: every count, offset, length and index made large, zero or negative.
     let text = gltf(&mesh);
