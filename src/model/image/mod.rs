@@ -8,6 +8,7 @@ mod srgb;
 pub use files::{ImageFile, ImageKind, MAX_IMAGE_FILE_BYTES, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 pub use srgb::{
     bayer8, encode_linear, encode_srgb, encode_srgb_dithered, linear_to_srgb, srgb_thresholds, srgb_to_linear,
+    srgb_to_linear_f64,
 };
 
 use std::path::Path;

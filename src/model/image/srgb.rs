@@ -24,8 +24,9 @@ fn encode_f64(c: f64) -> f64 {
     if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }
 
-/// Its inverse in f64, for a starting guess.
-fn decode_f64(s: f64) -> f64 {
+/// The sRGB transfer function's inverse in f64: an sRGB value in [0, 1] to linear light (the thresholds' starting
+/// guesses, and 16-bit textures' decoding).
+pub fn srgb_to_linear_f64(s: f64) -> f64 {
     if s <= 0.040_45 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) }
 }
 
@@ -37,7 +38,7 @@ pub fn srgb_thresholds() -> &'static [f32; 255] {
         std::array::from_fn(|k| {
             let boundary = (k as f64 + 0.5) / 255.0;
             let reaches = |t: f32| encode_f64(f64::from(t)) >= boundary;
-            let mut t = decode_f64(boundary) as f32;
+            let mut t = srgb_to_linear_f64(boundary) as f32;
             while !reaches(t) {
                 t = t.next_up();
             }

@@ -32,14 +32,13 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
     let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
         .map_err(|e| SceneError::io(path, &e))?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let mut warnings = Vec::new();
     let mtl_errors = std::cell::RefCell::new(Vec::new());
     let mtl_sources = std::cell::RefCell::new(HashMap::new());
     // The checks that name a line run on a thread of their own beside tobj's parse; their error comes first.
     let (scanned, loaded) = std::thread::scope(|scope| {
         let scan = scope.spawn(|| scan_obj(path, &text));
-        let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl| {
+        let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &LOAD_OPTIONS, |mtl| {
             let mtl_path = crate::util::tidy_path(&dir.join(mtl));
             match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
                 Ok(mtl_text) => {
@@ -356,12 +355,20 @@ fn texture_map(statement: &str) -> (String, Vec<String>) {
     (words[i..].join(" "), options)
 }
 
+/// How tobj parses an OBJ for shadelab (and for `bench --only load`'s floor): one index a corner, polygons
+/// triangulated, points and lines skipped.
+pub const LOAD_OPTIONS: tobj::LoadOptions =
+    tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
+
+/// The MTL statements that take a colour: three numbers, or one for a grey.
+const COLOUR_KEYWORDS: [&str; 5] = ["Ka", "Kd", "Ks", "Ke", "Tf"];
+
 /// The MTL text with each colour statement of one number (`Kd 0.5`, a grey as the format allows) written as
 /// three.
 fn greys_as_triples(text: &str) -> std::borrow::Cow<'_, str> {
     let colour = |l: &str| {
         let mut words = l.split('#').next().unwrap_or("").split_whitespace();
-        matches!(words.next(), Some("Ka" | "Kd" | "Ks" | "Ke" | "Tf")) && words.count() == 1
+        words.next().is_some_and(|k| COLOUR_KEYWORDS.contains(&k)) && words.count() == 1
     };
     if !text.lines().any(colour) {
         return std::borrow::Cow::Borrowed(text);
@@ -399,7 +406,7 @@ fn scan_mtl(path: &Path, text: &str) -> Result<HashMap<String, HashMap<String, u
                 in_material = true;
                 continue;
             }
-            "Ka" | "Kd" | "Ks" | "Ke" | "Tf" => 3,
+            k if COLOUR_KEYWORDS.contains(&k) => 3,
             "Ns" | "Ni" | "d" | "Tr" | "Pr" | "Pm" | "aniso" | "illum" => 1,
             _ => continue,
         };

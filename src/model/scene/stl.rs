@@ -30,8 +30,8 @@ fn read(bytes: &[u8]) -> Result<Vec<[Vec3; 3]>, String> {
     if binary_size == Some(bytes.len() as u64) {
         return binary(bytes, count.unwrap_or(0));
     }
-    if bytes.starts_with(b"solid") && std::str::from_utf8(bytes).is_ok() {
-        return ascii(std::str::from_utf8(bytes).unwrap_or(""));
+    if let Some(text) = bytes.starts_with(b"solid").then(|| std::str::from_utf8(bytes).ok()).flatten() {
+        return ascii(text);
     }
     match count {
         Some(n) => Err(format!(

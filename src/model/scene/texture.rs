@@ -115,10 +115,7 @@ impl Texture {
             return Ok(Self { name, width, height, pixels, encoding: TexelEncoding::Srgb8 });
         }
         // 16 bits a channel: colour decoded from sRGB in f64, kept as linear half floats; alpha as it is.
-        let decode = |v: u16| {
-            let c = f64::from(v) / 65535.0;
-            if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
-        };
+        let decode = |v: u16| crate::model::image::srgb_to_linear_f64(f64::from(v) / 65535.0);
         let pixels = image
             .into_rgba16()
             .pixels()

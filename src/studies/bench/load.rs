@@ -19,9 +19,9 @@ fn floor(path: &Path) -> anyhow::Result<()> {
     match ModelFormat::of(path) {
         Some(ModelFormat::Obj) => {
             let text = crate::util::read_text_limited(path, limit, "OBJ file")?;
-            let options =
-                tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-            let _parsed = tobj::load_obj_buf(&mut text.as_bytes(), &options, |_| Err(tobj::LoadError::OpenFileFailed))?;
+            let _parsed = tobj::load_obj_buf(&mut text.as_bytes(), &crate::model::scene::obj::LOAD_OPTIONS, |_| {
+                Err(tobj::LoadError::OpenFileFailed)
+            })?;
         }
         Some(ModelFormat::Gltf) => {
             ::gltf::Gltf::from_slice(&crate::util::read_limited(path, limit, "glTF file")?)?;
