@@ -132,7 +132,7 @@ fn main() {
                 let pair: Vec<String> = [false, true]
                     .into_iter()
                     .map(|textured| {
-                        let fragment = Varyings::fragment(interpolation, reflection, 0, textured);
+                        let fragment = Varyings::fragment(interpolation, reflection, 0, textured, false);
                         let set = if stage == "forward.vert" { fragment.vertex(reflection) } else { fragment };
                         let defines = [
                             ("SEPARATE_INTERPOLATION", format!("{interpolation}u")),

@@ -66,10 +66,15 @@ layout(location = 8) centroid in float i_w;
 
 layout(location = 0) out vec4 o_color;
 
-// What the pass computes, before the attachment's encoding (STORE, variant.glsl).
-vec4 color() {
-    // Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
-    float unw = INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
+// Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
+float unw() {
+    return INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
+}
+
+// What the pass computes, before the attachment's encoding (STORE, variant.glsl), with the diffuse texture's
+// sample `tex` at this pixel.
+vec4 color(vec4 tex) {
+    float unw = unw();
 #if DECLARES(VARY_SCREEN_W)
     float unw_centroid = 1.0 / i_w;
 #else
@@ -99,7 +104,7 @@ vec4 color() {
     } else if (OUTPUT == OUTPUT_UV) {
         return vec4(v_uv, 0.0, id);
     } else if (OUTPUT == OUTPUT_TEXTURE) {
-        return vec4(texture(diffuse_texture, v_uv).rgb, id);
+        return vec4(tex.rgb, id);
     } else {
         Lit lit;
         if (INTERPOLATION == INTERP_PHONG) {
@@ -109,11 +114,15 @@ vec4 color() {
         } else {
             lit = Lit(v_flat_base, v_flat_specular);
         }
-        vec3 tex = TEXTURED != 0u ? texture(diffuse_texture, v_uv).rgb : vec3(1.0);
-        return vec4(tex * lit.base + lit.specular, 1.0);
+        return vec4(tex.rgb * lit.base + lit.specular, 1.0);
     }
 }
 
 void main() {
-    o_color = stored(color(), STORE);
+    // Sampled before any discard, in uniform control flow, so its derivatives are defined on every pixel.
+    vec4 tex = TEXTURED != 0u ? texture(diffuse_texture, i_uv * unw()) : vec4(1.0);
+    if (CUTOUT != 0u && current.object.coverage.x * tex.a < current.object.coverage.y) {
+        discard; // cut out: nothing written, not even depth (every output, the AOVs included)
+    }
+    o_color = stored(color(tex), STORE);
 }

@@ -232,3 +232,26 @@ fn gltf_and_glb_open_with_their_node_transforms_and_materials() {
     });
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn gltf_alpha_modes_become_the_alpha_test() {
+    let dir = temp_dir("gltf-alpha");
+    let mesh = Shape::Sphere.mesh(Some(8));
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [0.8, 0.2, 0.1, 0.8], 0.0);
+    let cases = [(None, None, (0.0, 1.0)), (Some("MASK"), Some(0.3), (0.3, 0.8)), (Some("MASK"), None, (0.5, 0.8))];
+    let blend = [(Some("BLEND"), None, (0.5, 0.8)), (Some("OPAQUE"), Some(0.3), (0.0, 1.0))];
+    for (i, (mode, cutoff, (want_cutoff, want_opacity))) in cases.into_iter().chain(blend).enumerate() {
+        let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+        if let Some(mode) = mode {
+            doc["materials"][0]["alphaMode"] = mode.into();
+        }
+        if let Some(cutoff) = cutoff {
+            doc["materials"][0]["alphaCutoff"] = cutoff.into();
+        }
+        let path = dir.join(format!("a{i}.gltf"));
+        std::fs::write(&path, doc.to_string()).unwrap();
+        let m = Scene::open(path.to_str().unwrap()).unwrap().objects[0].material;
+        assert_eq!((m.alpha_cutoff, m.opacity), (want_cutoff, want_opacity), "{mode:?} {cutoff:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -36,6 +36,7 @@ struct Object {
     Material material;
     vec4 ambient;       // rgb m_amb S_amb
     vec4 emission;      // rgb m_emi
+    vec4 coverage;      // x opacity, y alpha cutoff (read where CUTOUT is 1)
     LightProducts lights[MAX_LIGHTS];
 };
 

@@ -64,4 +64,9 @@ layout(constant_id = 6) const uint INTERP_SPACE = SPACE_PERSPECTIVE;
 // codes is no code, so multisampled targets stay linear and are encoded after the resolve).
 layout(constant_id = 7) const uint STORE = 0u;
 
+// 1 when the object's material has an alpha test (a cut-out: leaves, fences): a fragment whose coverage, the
+// material's opacity times the diffuse texture's alpha, is below the cutoff is discarded. Opaque objects'
+// pipelines carry no discard, so their early depth test stays on.
+layout(constant_id = 8) const uint CUTOUT = 0u;
+
 #endif

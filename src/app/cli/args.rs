@@ -111,7 +111,7 @@ pub struct RenderArgs {
     /// What to look at.
     #[command(flatten)]
     pub view: ViewArgs,
-    /// Terms of the equation, comma-separated: ambient,diffuse,specular (or all).
+    /// Terms of the equation, comma-separated: ambient,diffuse,specular,emission (or all).
     #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
     pub terms: Terms,
     /// Image size, WIDTHxHEIGHT.
@@ -140,7 +140,7 @@ pub struct ReferenceArgs {
     /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance or schlick.
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
     pub reflect: Reflection,
-    /// Terms of the equation, comma-separated: ambient,diffuse,specular (or all).
+    /// Terms of the equation, comma-separated: ambient,diffuse,specular,emission (or all).
     #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
     pub terms: Terms,
     /// Image size, WIDTHxHEIGHT.

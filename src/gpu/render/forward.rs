@@ -44,6 +44,8 @@ pub struct PipelineKey {
     pub samples: Samples,
     /// Whether the object has a diffuse texture (TEXTURED).
     pub textured: bool,
+    /// Whether the object's material has an alpha test (CUTOUT).
+    pub cutout: bool,
     /// Where varyings are interpolated linearly (INTERP_SPACE).
     pub space: InterpSpace,
     /// The object's transform mirrors (negative determinant): its triangles wind clockwise on screen when they
@@ -59,7 +61,7 @@ impl PipelineKey {
             Build::Floor => (Varyings::NONE, Varyings::NONE),
             Build::Spec | Build::Separate => {
                 let (v, r) = (self.variant.interpolation.value(), self.variant.reflection.value());
-                let mut fragment = Varyings::fragment(v, r, self.output.value(), self.textured);
+                let mut fragment = Varyings::fragment(v, r, self.output.value(), self.textured, self.cutout);
                 // The benchmark's separate modules exist for one set a variant; they are timed perspective-correct.
                 if self.build == Build::Spec && self.space == InterpSpace::Screen && self.samples.is_multisampled() {
                     fragment = fragment.screen_multisampled();
@@ -118,12 +120,12 @@ impl DrawSettings {
 
     /// The pipeline `object` of `scene` is drawn with.
     pub fn key_for(&self, scene: &Scene, object: &Object) -> PipelineKey {
-        let mirrored = glam::Mat3::from_mat4(object.transform).determinant() < 0.0;
-        self.key(scene, object.variant, object.texture.is_some(), mirrored)
+        self.key(scene, object, object.variant)
     }
 
-    /// The pipeline of an object with `object_variant` and, if `textured`, a texture in `scene`.
-    fn key(&self, scene: &Scene, object_variant: VariantOverride, textured: bool, mirrored: bool) -> PipelineKey {
+    /// The pipeline of `object` drawn with `object_variant` in `scene`.
+    fn key(&self, scene: &Scene, object: &Object, object_variant: VariantOverride) -> PipelineKey {
+        let mirrored = glam::Mat3::from_mat4(object.transform).determinant() < 0.0;
         PipelineKey {
             variant: object_variant.apply(self.variant),
             output: self.output,
@@ -132,7 +134,8 @@ impl DrawSettings {
             lights: scene.lights.len().min(crate::model::scene::MAX_LIGHTS) as u32,
             directional_lights: scene.directional_lights(),
             samples: self.samples,
-            textured,
+            textured: object.texture.is_some(),
+            cutout: object.material.is_cutout(),
             space: self.space,
             mirrored,
         }
@@ -287,7 +290,8 @@ impl ForwardPass {
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let lights = (key.lights, key.directional_lights);
         let store = Store::for_format(key.color_format);
-        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, key.textured, store);
+        let surface = (key.textured, key.cutout);
+        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, surface, store);
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
         let attributes: Vec<_> = Vertex::attributes()
@@ -311,7 +315,7 @@ impl ForwardPass {
             samples: key.samples.vk(),
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}",
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{}",
             key.build,
             key.variant,
             key.output,
@@ -319,7 +323,8 @@ impl ForwardPass {
             key.lights,
             key.directional_lights,
             key.samples,
-            if key.textured { " textured" } else { "" }
+            if key.textured { " textured" } else { "" },
+            if key.cutout { " cut-out" } else { "" }
         );
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();
@@ -334,8 +339,7 @@ impl ForwardPass {
         for variant in Variant::all() {
             let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
             for object in &scene.objects {
-                let mirrored = settings.key_for(scene, object).mirrored;
-                self.ensure(settings.key(scene, VariantOverride::default(), object.texture.is_some(), mirrored))?;
+                self.ensure(settings.key(scene, object, VariantOverride::default()))?;
             }
         }
         Ok(())

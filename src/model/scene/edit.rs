@@ -64,7 +64,7 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
             "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
              light.N.{{position,direction,diffuse,specular}}, lights.add point|directional X Y Z, lights.remove N, \
              object.NAME.{{interp,reflect,tessellation}}, \
-             object.NAME.material.{{ambient,diffuse,specular,emission,shininess,roughness,ior,isotropy,normalized}}"
+             object.NAME.material.{{ambient,diffuse,specular,emission,shininess,roughness,ior,isotropy,opacity,alpha_cutoff,normalized}}"
         )
     };
     match parts.as_slice() {
@@ -176,6 +176,8 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 ["material", "roughness"] => m.roughness = scalar(path, values)?,
                 ["material", "ior"] => m.ior = scalar(path, values)?,
                 ["material", "isotropy"] => m.isotropy = scalar(path, values)?,
+                ["material", "opacity"] => m.opacity = scalar(path, values)?,
+                ["material", "alpha_cutoff"] => m.alpha_cutoff = scalar(path, values)?,
                 ["material", "normalized"] => {
                     m.normalized = match values {
                         ["true"] => true,

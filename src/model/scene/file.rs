@@ -118,6 +118,8 @@ struct MaterialSpec {
     roughness: Option<f32>,
     ior: Option<f32>,
     isotropy: Option<f32>,
+    opacity: Option<f32>,
+    alpha_cutoff: Option<f32>,
     normalized: Option<bool>,
 }
 
@@ -375,6 +377,8 @@ fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
     m.roughness = spec.roughness.unwrap_or(m.roughness);
     m.ior = spec.ior.unwrap_or(m.ior);
     m.isotropy = spec.isotropy.unwrap_or(m.isotropy);
+    m.opacity = spec.opacity.unwrap_or(m.opacity);
+    m.alpha_cutoff = spec.alpha_cutoff.unwrap_or(m.alpha_cutoff);
     m.normalized = spec.normalized.unwrap_or(m.normalized);
     m
 }

@@ -87,6 +87,8 @@ pub struct ModelSummary {
     pub materials: usize,
     /// Parts with a texture that loaded.
     pub textures: usize,
+    /// Parts drawn as cut-outs (alpha-tested).
+    pub cutouts: usize,
     /// Parts whose normals were computed (the file had none).
     pub computed_normals: usize,
     /// The up axis the model was seen with.
@@ -105,6 +107,9 @@ impl std::fmt::Display for ModelSummary {
             count(self.materials, "with a material", "with materials"),
             count(self.textures, "textured", "textured"),
         )?;
+        if self.cutouts > 0 {
+            write!(f, " ({} cut out)", self.cutouts)?;
+        }
         if self.computed_normals > 0 {
             write!(f, ", normals computed for {}", count(self.computed_normals, "part", "parts"))?;
         }
@@ -139,6 +144,7 @@ fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneE
         parts: loaded.parts.len(),
         materials: loaded.parts.iter().filter(|p| p.material != crate::model::shading::Material::default()).count(),
         textures: loaded.parts.iter().filter(|p| p.texture.is_some()).count(),
+        cutouts: loaded.parts.iter().filter(|p| p.material.is_cutout()).count(),
         computed_normals: loaded.parts.iter().filter(|p| !p.had_normals).count(),
         up: view.up,
     };

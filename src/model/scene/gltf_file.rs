@@ -339,13 +339,25 @@ fn material(
         emission: Vec3::from(m.emissive_factor()).clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR)),
         ..Material::default()
     };
-    if m.alpha_mode() != ::gltf::material::AlphaMode::Opaque {
-        warnings.push(format!(
-            "{}: material {:?}: alpha mode {:?} is drawn opaque",
-            path.display(),
-            m.name().unwrap_or("(unnamed)"),
-            m.alpha_mode()
-        ));
+    // MASK is the alpha test (coverage = the factor's alpha × the texture's); BLEND, which shadelab does not
+    // draw, is cut out at glTF's default cutoff rather than drawn opaque; OPAQUE ignores alpha.
+    let [.., alpha] = pbr.base_color_factor();
+    let mut material = material;
+    let name = m.name().unwrap_or("(unnamed)");
+    match m.alpha_mode() {
+        ::gltf::material::AlphaMode::Opaque => {}
+        ::gltf::material::AlphaMode::Mask => {
+            material.opacity = alpha.clamp(0.0, 1.0);
+            material.alpha_cutoff = m.alpha_cutoff().unwrap_or(0.5).clamp(0.0, 1.0);
+        }
+        ::gltf::material::AlphaMode::Blend => {
+            material.opacity = alpha.clamp(0.0, 1.0);
+            material.alpha_cutoff = 0.5;
+            warnings.push(format!(
+                "{}: material {name:?}: alpha mode BLEND is drawn as a cut-out at alpha 0.5 (shadelab does not blend)",
+                path.display()
+            ));
+        }
     }
     let Some(info) = pbr.base_color_texture() else { return Ok((material, None)) };
     let image = info.texture().source();

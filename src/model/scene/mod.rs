@@ -10,6 +10,7 @@ mod light;
 mod mesh;
 pub mod mesh_order;
 pub mod model_file;
+mod mtl_maps;
 pub mod obj;
 pub mod obj_export;
 mod oracle_input;

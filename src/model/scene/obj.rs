@@ -3,8 +3,8 @@
 //! without a line number — unparsable or non-finite numbers, out-of-range face indices, short faces — so every
 //! error names the file and the line.
 //!
-//! MTL mapping: Ka → m_amb (Kd when absent), Kd → m_diff, Ks → m_spec, Ns → m_shi, map_Kd → diffuse texture,
-//! Ni → index of refraction, Pr (PBR extension) → roughness, aniso (PBR extension) → Schlick isotropy 1 − aniso.
+//! MTL mapping: Ka → m_amb (Kd when absent), Kd → m_diff, Ks → m_spec, Ke → m_emi, Ns → m_shi, map_Kd → diffuse
+//! texture, map_d and map_Kd's alpha → a cut-out ([`super::mtl_maps`]), Ni → index of refraction, Pr (PBR extension) → roughness, aniso (PBR extension) → Schlick isotropy 1 − aniso.
 //! Without Pr, roughness is derived from Ns as √(2 / (Ns + 2)), the Beckmann width that matches a Blinn-Phong
 //! exponent (Walter et al. 2007), so the physical models look like the Phong ones by default.
 //!
@@ -14,15 +14,14 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use glam::{Vec2, Vec3, Vec4};
 
 use super::SceneError;
 use super::geometry::NormalMode;
 use super::mesh::{Mesh, Vertex};
+use super::mtl_maps::{MtlMaps, Statements};
 use super::part::{LoadedModel, ModelPart, finish_mesh};
-use super::texture::{Texture, TextureError};
 use crate::model::shading::Material;
 
 /// Loads the OBJ file `path` with its MTL materials and textures. `normals` overrides the normal source; `None`
@@ -96,7 +95,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
     drop(text);
 
     let mtl_sources = mtl_sources.into_inner();
-    let mut textures: HashMap<PathBuf, Option<Arc<Texture>>> = HashMap::new();
+    let mut maps = MtlMaps::default();
     let mut parts = Vec::new();
     for model in models {
         let m = &model.mesh;
@@ -109,41 +108,14 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
         let (material, texture) = match mtl {
             Some(mtl) => {
                 let source = mtl_sources.get(&mtl.name);
-                let base = source.and_then(|s| s.path.parent()).map_or_else(|| dir.clone(), Path::to_path_buf);
-                let material = map_material(source, path, mtl, &mut warnings);
-                let texture = match mtl.diffuse_texture.as_ref() {
-                    None => None,
-                    Some(t) => {
-                        let (file, options) = texture_map(t);
-                        if !options.is_empty() {
-                            let at = source.map_or(path, |s| &s.path).display();
-                            warnings.push(format!(
-                                "{at}: material {:?}: map_Kd options {} are not supported and are ignored",
-                                mtl.name,
-                                options.join(" ")
-                            ));
-                        }
-                        let tex_path = crate::util::tidy_path(&base.join(file));
-                        if let Some(cached) = textures.get(&tex_path) {
-                            cached.clone()
-                        } else {
-                            let loaded = match Texture::load(&tex_path) {
-                                Ok(t) => Some(Arc::new(t)),
-                                Err(TextureError::TooLarge(e)) => {
-                                    return Err(SceneError::at(path, None, format!("material {:?}: {e}", mtl.name)));
-                                }
-                                Err(TextureError::Unreadable(e)) => {
-                                    let at = source.map_or(path, |s| &s.path).display();
-                                    warnings.push(format!("{at}: material {:?}: {e}; using m_diff", mtl.name));
-                                    None
-                                }
-                            };
-                            textures.insert(tex_path, loaded.clone());
-                            loaded
-                        }
-                    }
+                let at = Statements {
+                    file: source.map_or(path, |s| &s.path),
+                    dir: source.and_then(|s| s.path.parent()).unwrap_or(&dir),
+                    lines: source.map(|s| &s.lines),
+                    material: &mtl.name,
                 };
-                (material, texture)
+                let material = map_material(source, path, mtl, &mut warnings);
+                maps.resolve(mtl, material, &at, &mut warnings)?
             }
             None => (Material::default(), None),
         };
@@ -227,7 +199,7 @@ fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, wa
         ior: mtl.optical_density.unwrap_or(defaults.ior),
         isotropy: number("aniso").map_or(defaults.isotropy, |a| 1.0 - a),
         emission: mtl.emissive.map(Vec3::from).unwrap_or(Vec3::ZERO),
-        normalized: defaults.normalized,
+        ..defaults
     };
     if !(1.0..=10.0).contains(&m.ior) {
         warn("Ni", format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));
@@ -327,34 +299,6 @@ fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
     Ok(())
 }
 
-/// Checks the numeric statements of an MTL file line by line.
-/// A texture statement's file name and its options (`map_Kd -s 2 2 1 -bm 0.5 wood.png`): the options of the MTL
-/// format with their arguments are split off (`-o`, `-s`, `-t` take one to three numbers); what is left is the
-/// file name, spaces included.
-fn texture_map(statement: &str) -> (String, Vec<String>) {
-    let words: Vec<&str> = statement.split_whitespace().collect();
-    let mut options = Vec::new();
-    let mut i = 0;
-    while i < words.len() {
-        let fixed = match words[i] {
-            "-blendu" | "-blendv" | "-boost" | "-texres" | "-clamp" | "-bm" | "-imfchan" | "-type" | "-cc" => 1,
-            "-mm" => 2,
-            "-o" | "-s" | "-t" => 0,
-            _ => break,
-        };
-        let mut end = i + 1 + fixed;
-        if fixed == 0 {
-            while end < words.len() && end < i + 4 && words[end].parse::<f64>().is_ok() {
-                end += 1;
-            }
-        }
-        let end = end.min(words.len());
-        options.push(words[i..end].join(" "));
-        i = end;
-    }
-    (words[i..].join(" "), options)
-}
-
 /// How tobj parses an OBJ for shadelab (and for `bench --only load`'s floor): one index a corner, polygons
 /// triangulated, points and lines skipped.
 pub const LOAD_OPTIONS: tobj::LoadOptions =
@@ -408,13 +352,16 @@ fn scan_mtl(path: &Path, text: &str) -> Result<HashMap<String, HashMap<String, u
             }
             k if COLOUR_KEYWORDS.contains(&k) => 3,
             "Ns" | "Ni" | "d" | "Tr" | "Pr" | "Pm" | "aniso" | "illum" => 1,
-            _ => continue,
+            _ => 0,
         };
+        if let Some(name) = current.as_ref().filter(|_| in_material) {
+            lines.entry(name.clone()).or_default().insert(keyword.to_string(), i + 1);
+        }
+        if count == 0 {
+            continue; // a texture or other statement: its line is kept for messages
+        }
         if !in_material {
             return Err(err(format!("`{keyword}` before any `newmtl`")));
-        }
-        if let Some(name) = &current {
-            lines.entry(name.clone()).or_default().insert(keyword.to_string(), i + 1);
         }
         let values: Vec<&str> = words.collect();
         if values.len() < count.min(1) || (count == 3 && values.len() != 1 && values.len() < 3) {
@@ -428,19 +375,4 @@ fn scan_mtl(path: &Path, text: &str) -> Result<HashMap<String, HashMap<String, u
         }
     }
     Ok(lines)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn texture_statements_split_options_from_the_file_name() {
-        assert_eq!(texture_map("wood.png"), ("wood.png".into(), vec![]));
-        assert_eq!(texture_map("my wood.png"), ("my wood.png".into(), vec![]));
-        assert_eq!(texture_map("-s 2 2 1 wood.png"), ("wood.png".into(), vec!["-s 2 2 1".to_string()]));
-        let (file, options) = texture_map("-o 0.5 -bm 0.3 -mm 0 1 -clamp on w.png");
-        let expected: Vec<String> = ["-o 0.5", "-bm 0.3", "-mm 0 1", "-clamp on"].map(String::from).into();
-        assert_eq!((file.as_str(), options), ("w.png", expected));
-    }
 }

@@ -103,6 +103,10 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
             {
                 t.insert(key.into(), float(value));
             }
+            if m.is_cutout() || m.opacity != 1.0 {
+                t.insert("opacity".into(), float(m.opacity));
+                t.insert("alpha_cutoff".into(), float(m.alpha_cutoff));
+            }
             t.insert("normalized".into(), Value::Boolean(m.normalized));
             spec.insert("material".into(), Value::Table(t));
         }

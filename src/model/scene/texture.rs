@@ -142,6 +142,71 @@ impl Texture {
         }
     }
 
+    /// Whether any texel is less than opaque: a colour map with such an alpha cuts its object out.
+    pub fn has_alpha(&self) -> bool {
+        match self.encoding {
+            TexelEncoding::Srgb8 => self.pixels.chunks_exact(4).any(|t| t[3] < 255),
+            TexelEncoding::LinearHalf => (0..self.texel_count()).any(|i| self.linear(i)[3] < 1.0),
+        }
+    }
+
+    fn texel_count(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+
+    /// The values of this image read as a mask (MTL's `map_d`), one a texel in [0, 1]: its alpha where it has
+    /// one, else its grey level — the mean of its colour channels as the file stores them (a mask is data, not
+    /// colour, so an 8-bit grey of 128 is 128 / 255).
+    fn mask(&self) -> Vec<f32> {
+        let alpha = self.has_alpha();
+        (0..self.texel_count())
+            .map(|i| match (alpha, self.encoding) {
+                (true, _) => self.linear(i)[3],
+                (false, TexelEncoding::Srgb8) => {
+                    let t = &self.pixels[4 * i..4 * i + 3];
+                    t.iter().map(|&c| f32::from(c)).sum::<f32>() / (3.0 * 255.0)
+                }
+                (false, TexelEncoding::LinearHalf) => {
+                    let [r, g, b, _] = self.linear(i);
+                    [r, g, b].map(crate::model::image::linear_to_srgb).iter().sum::<f32>() / 3.0
+                }
+            })
+            .collect()
+    }
+
+    /// This texture with its alpha taken from `mask` read as [`Self::mask`] does, at the nearest texel where the
+    /// two sizes differ: a colour map joined with its MTL `map_d`.
+    pub fn with_alpha_from(&self, mask: &Texture) -> Texture {
+        let values = mask.mask();
+        let mut out = Texture { name: format!("{} + {}", self.name, mask.name), ..self.clone() };
+        let bytes = self.encoding.bytes();
+        for i in 0..self.texel_count() {
+            let (x, y) = ((i % self.width as usize) as u64, (i / self.width as usize) as u64);
+            let mx = (x * u64::from(mask.width) / u64::from(self.width)) as usize;
+            let my = (y * u64::from(mask.height) / u64::from(self.height)) as usize;
+            let a = values[my * mask.width as usize + mx];
+            let texel = &mut out.pixels[i * bytes..(i + 1) * bytes];
+            match self.encoding {
+                TexelEncoding::Srgb8 => texel[3] = crate::model::image::encode_linear(a),
+                TexelEncoding::LinearHalf => texel[6..8].copy_from_slice(&half::f16::from_f32(a).to_le_bytes()),
+            }
+        }
+        out
+    }
+
+    /// A white texture of `mask`'s size with `mask`'s values as its alpha: a mask (`map_d`) without a colour map.
+    pub fn white_with_alpha(mask: &Texture) -> Texture {
+        let texels = mask.texel_count();
+        let white = Texture {
+            name: "white".into(),
+            width: mask.width,
+            height: mask.height,
+            pixels: vec![255; 4 * texels],
+            encoding: TexelEncoding::Srgb8,
+        };
+        Texture { name: mask.name.clone(), ..white.with_alpha_from(mask) }
+    }
+
     /// The checker scene files name as `texture = "checker"`, also saved as `assets/textures/checker.png`:
     /// 256² texels, 8 × 8 squares of light and dark grey.
     pub fn builtin_checker() -> Self {

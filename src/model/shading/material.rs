@@ -24,6 +24,13 @@ pub struct Material {
     pub isotropy: f32,
     /// m_emi: the light the surface emits, whatever lights it (the lecture's emission parameter).
     pub emission: Vec3,
+    /// Opacity in [0, 1] (MTL `d`, glTF's base colour alpha): multiplies the texture's alpha into the coverage
+    /// the alpha test compares with [`Material::alpha_cutoff`].
+    pub opacity: f32,
+    /// The alpha test in [0, 1]: a point whose coverage (opacity × the texture's alpha) is below it is cut out,
+    /// not drawn and not seen by the reference. 0, the default, cuts nothing: the object is opaque and its
+    /// pipelines carry no test.
+    pub alpha_cutoff: f32,
     /// Energy-normalised Phong and Blinn-Phong lobes (the physical models are normalised already): the lobe
     /// times `(n·l)` and [`Material::lobe_scale`], so that a white lobe reflects all the light at normal incidence.
     pub normalized: bool,
@@ -40,6 +47,8 @@ impl Default for Material {
             ior: 1.5,
             isotropy: 1.0,
             emission: Vec3::ZERO,
+            opacity: 1.0,
+            alpha_cutoff: 0.0,
             normalized: false,
         }
     }
@@ -60,6 +69,17 @@ impl Material {
         }
     }
 
+    /// Whether the alpha test can cut anything out (its pipelines carry the test).
+    pub fn is_cutout(&self) -> bool {
+        self.alpha_cutoff > 0.0
+    }
+
+    /// Whether a point of texture alpha `alpha` (1 untextured) is drawn: its coverage, opacity × alpha, is at
+    /// least the cutoff (the shader's test, in f32 as the shader computes it).
+    pub fn covers(&self, alpha: f32) -> bool {
+        self.opacity * alpha >= self.alpha_cutoff
+    }
+
     /// Checks every parameter is finite and in range; the message names the parameter and the valid range.
     pub fn validate(&self) -> Result<(), String> {
         let colours =
@@ -72,6 +92,8 @@ impl Material {
             ("roughness", self.roughness, 0.0, 1.0),
             ("ior", self.ior, 1.0, 10.0),
             ("isotropy", self.isotropy, 0.0, 1.0),
+            ("opacity", self.opacity, 0.0, 1.0),
+            ("alpha_cutoff", self.alpha_cutoff, 0.0, 1.0),
         ];
         for (name, value, lo, hi) in ranges {
             if !value.is_finite() || !(lo..=hi).contains(&value) {

@@ -322,6 +322,8 @@ pub struct SpecConstants {
     pub space: u32,
     /// `constant_id = 7`: STORE, how the colour attachment stores what the pass writes ([`Store`]).
     pub store: u32,
+    /// `constant_id = 8`: CUTOUT, 1 when the object's material has an alpha test.
+    pub cutout: u32,
 }
 
 /// How a colour attachment stores what the forward pass writes, and so what its last step writes
@@ -379,13 +381,14 @@ impl Store {
 impl SpecConstants {
     /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
     /// lights of which those in the bit mask `directional_lights` are directional, for an object with or without
-    /// a texture, into a target that stores what is written as `store` says.
+    /// a texture and an alpha test (`(textured, cutout)`), into a target that stores what is written as `store`
+    /// says.
     pub const fn new(
         variant: Variant,
         output: Output,
         space: InterpSpace,
         (lights, directional_lights): (u32, u32),
-        textured: bool,
+        (textured, cutout): (bool, bool),
         store: Store,
     ) -> Self {
         Self {
@@ -397,11 +400,12 @@ impl SpecConstants {
             directional_lights,
             space: space.value(),
             store: store.value(),
+            cutout: cutout as u32,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 8] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 9] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -412,6 +416,7 @@ impl SpecConstants {
             entry(5, offset_of!(Self, directional_lights), size_of::<u32>()),
             entry(6, offset_of!(Self, space), size_of::<u32>()),
             entry(7, offset_of!(Self, store), size_of::<u32>()),
+            entry(8, offset_of!(Self, cutout), size_of::<u32>()),
         ]
     }
 }
@@ -437,7 +442,7 @@ mod tests {
             Output::Normal,
             InterpSpace::Screen,
             (7, 0b101),
-            true,
+            (true, true),
             Store::SrgbCode,
         );
         let bytes = bytemuck::bytes_of(&c);
@@ -451,6 +456,7 @@ mod tests {
         assert_eq!(read(&entries[5]), 0b101);
         assert_eq!(read(&entries[6]), 1);
         assert_eq!(read(&entries[7]), 2);
+        assert_eq!(read(&entries[8]), 1);
     }
 
     #[test]

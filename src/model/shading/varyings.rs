@@ -22,6 +22,7 @@ const OUTPUT_SHADE: u32 = 0;
 const OUTPUT_POSITION: u32 = 1;
 const OUTPUT_NORMAL: u32 = 2;
 const OUTPUT_TANGENT: u32 = 3;
+const OUTPUT_PRIMITIVE: u32 = 4;
 const OUTPUT_UV: u32 = 5;
 const OUTPUT_TEXTURE: u32 = 6;
 
@@ -76,8 +77,16 @@ impl Varyings {
         Self(self.0 | other.0)
     }
 
-    /// What the fragment stage reads for the GLSL values of INTERPOLATION, REFLECTION and OUTPUT, and TEXTURED.
-    pub const fn fragment(interpolation: u32, reflection: u32, output: u32, textured: bool) -> Self {
+    /// What the fragment stage reads for the GLSL values of INTERPOLATION, REFLECTION and OUTPUT, TEXTURED and
+    /// CUTOUT: a textured cut-out reads its texture coordinates for the alpha test whatever it writes (but the
+    /// primitive-id AOV, which declares no input and cuts nothing out).
+    pub const fn fragment(interpolation: u32, reflection: u32, output: u32, textured: bool, cutout: bool) -> Self {
+        let set = Self::written(interpolation, reflection, output, textured);
+        if textured && cutout && output != OUTPUT_PRIMITIVE { set.with(Self::UV) } else { set }
+    }
+
+    /// What the fragment stage reads to compute what it writes.
+    const fn written(interpolation: u32, reflection: u32, output: u32, textured: bool) -> Self {
         match output {
             OUTPUT_SHADE => {
                 let lit = match interpolation {
@@ -124,8 +133,8 @@ impl Varyings {
         for interpolation in 0..VALUE_COUNTS[0] {
             for reflection in 0..VALUE_COUNTS[1] {
                 for output in 0..VALUE_COUNTS[2] {
-                    for textured in [false, true] {
-                        let set = Self::fragment(interpolation, reflection, output, textured);
+                    for (textured, cutout) in [(false, false), (true, false), (true, true)] {
+                        let set = Self::fragment(interpolation, reflection, output, textured, cutout);
                         for set in [set, set.screen_multisampled()] {
                             all.fragment.push(set);
                             all.vertex.push(set.vertex(reflection));
@@ -186,7 +195,7 @@ mod tests {
     }
 
     fn fragment(i: Interpolation, r: Reflection, o: Output, textured: bool) -> Varyings {
-        Varyings::fragment(i.value(), r.value(), o.value(), textured)
+        Varyings::fragment(i.value(), r.value(), o.value(), textured, false)
     }
 
     #[test]
@@ -211,6 +220,12 @@ mod tests {
         assert_eq!(fragment(Flat, Reflection::Lambert, Output::Tangent, false), Varyings::TANGENT);
         assert_eq!(fragment(Gouraud, Reflection::Lambert, Output::Texture, false), Varyings::UV);
         assert_eq!(fragment(Phong, Reflection::Lambert, Output::Primitive, true), Varyings::NONE);
+        // A textured cut-out reads its texture coordinates for the alpha test, whatever it writes.
+        let cutout = |o: Output, textured| Varyings::fragment(Phong.value(), 0, o.value(), textured, true);
+        assert_eq!(cutout(Output::Position, true), Varyings::SURFACE.with(Varyings::UV));
+        assert_eq!(cutout(Output::Tangent, true), Varyings::TANGENT.with(Varyings::UV));
+        assert_eq!(cutout(Output::Position, false), Varyings::SURFACE, "untextured: opacity alone");
+        assert_eq!(cutout(Output::Primitive, true), Varyings::NONE);
         // Screen space under MSAA adds the centroid's w where an input is read at the centroid.
         let screen = |i, r, t| shade(i, r, t).screen_multisampled();
         assert_eq!(screen(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv).with(Varyings::SCREEN_W));
@@ -225,8 +240,8 @@ mod tests {
         for &i in Interpolation::ALL {
             for &r in Reflection::ALL {
                 for &o in Output::ALL {
-                    for textured in [false, true] {
-                        let plain = fragment(i, r, o, textured);
+                    for (textured, cutout) in [(false, false), (true, false), (true, true)] {
+                        let plain = Varyings::fragment(i.value(), r.value(), o.value(), textured, cutout);
                         for set in [plain, plain.screen_multisampled()] {
                             let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
                             assert!(frag, "{i}/{r} {o}: {set:?}");
@@ -239,7 +254,8 @@ mod tests {
             }
         }
         let sets = Varyings::every_set();
-        // 11 fragment and 11 vertex sets, and the screen-space MSAA copies of Gouraud's.
-        assert!(sets.fragment.len() <= 13 && sets.vertex.len() <= 15 && sets.geometry.len() <= 6, "{sets:?}");
+        // 12 fragment and 12 vertex sets (a cut-out's AOVs add its UVs), and the screen-space MSAA copies of
+        // Gouraud's.
+        assert!(sets.fragment.len() <= 14 && sets.vertex.len() <= 16 && sets.geometry.len() <= 8, "{sets:?}");
     }
 }

@@ -86,15 +86,16 @@ impl MeshBvh {
         Self { corners, nodes, order }
     }
 
-    /// The nearest hit of `origin + t · direction` for t in `[t_min, t_max]` with a triangle that `accept`s
-    /// its geometric normal (P2 − P1) × (P3 − P1) (the caller culls back faces with it).
+    /// The nearest hit of `origin + t · direction` for t in `[t_min, t_max]` that `accept`s, given the
+    /// triangle's geometric normal (P2 − P1) × (P3 − P1) and the hit (the caller culls back faces with the first
+    /// and cut-out texels with the second).
     pub fn intersect(
         &self,
         origin: DVec3,
         direction: DVec3,
         t_min: f64,
         t_max: f64,
-        accept: impl Fn(DVec3) -> bool,
+        accept: impl Fn(DVec3, &TriangleHit) -> bool,
     ) -> Option<TriangleHit> {
         if self.corners.is_empty() {
             return None;
@@ -116,10 +117,11 @@ impl MeshBvh {
             for &t in &self.order[node.start as usize..(node.start + node.count) as usize] {
                 let [a, b, c] = self.corners[t as usize];
                 let far = best.map_or(t_max, |b| b.t);
-                if let Some((hit_t, weights)) = triangle(origin, direction, a, b, c, t_min, far)
-                    && accept((b - a).cross(c - a))
-                {
-                    best = Some(TriangleHit { t: hit_t, triangle: t as usize, weights });
+                if let Some((hit_t, weights)) = triangle(origin, direction, a, b, c, t_min, far) {
+                    let hit = TriangleHit { t: hit_t, triangle: t as usize, weights };
+                    if accept((b - a).cross(c - a), &hit) {
+                        best = Some(hit);
+                    }
                 }
             }
         }
@@ -191,7 +193,7 @@ mod tests {
                 })
                 .min_by(f64::total_cmp);
             // Compared by distance: a ray through a shared edge hits two triangles at the same t.
-            let fast = bvh.intersect(o, d, 0.0, 1e9, |_| true);
+            let fast = bvh.intersect(o, d, 0.0, 1e9, |_, _| true);
             assert_eq!(brute, fast.map(|f| f.t), "ray {i}");
             hits += usize::from(fast.is_some());
         }
@@ -203,7 +205,7 @@ mod tests {
         let mesh = Shape::Sphere.mesh(Some(16));
         let bvh = MeshBvh::new(&mesh);
         let (o, d) = (DVec3::new(0.1, 0.2, 5.0), DVec3::new(0.0, 0.0, -1.0));
-        let hit = bvh.intersect(o, d, 0.0, 100.0, |n| n.dot(d) < 0.0).expect("hits the sphere");
+        let hit = bvh.intersect(o, d, 0.0, 100.0, |n, _| n.dot(d) < 0.0).expect("hits the sphere");
         let [a, b, c] = bvh.corners[hit.triangle];
         let p = a * hit.weights.x + b * hit.weights.y + c * hit.weights.z;
         assert!((p - (o + hit.t * d)).length() < 1e-12);

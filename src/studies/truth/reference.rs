@@ -3,12 +3,13 @@
 //! nothing with the rasteriser: procedural shapes are intersected as the analytic surfaces they approximate,
 //! with exact normals, tangents and UVs; meshes from files are ray-cast with their interpolated normals and UVs,
 //! the best truth a mesh file holds. Textures are sampled bilinearly at the exact UV from the full-resolution
-//! image in linear light.
+//! image in linear light; a cut-out's alpha is tested so at each candidate hit, and a ray passes through a hole
+//! to what lies behind it.
 
-use glam::{DMat3, DMat4, DVec2, DVec3};
+use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
-use super::bvh::MeshBvh;
+use super::bvh::{MeshBvh, TriangleHit};
 use super::shapes;
 use crate::model::image::FloatImage;
 use crate::model::scene::{Scene, Texture};
@@ -106,27 +107,35 @@ struct Caster {
     model: DMat3,
     normal_matrix: DMat3,
     texture: Option<LinearTexture>,
+    /// The material's alpha test (opacity, cutoff), for a cut-out.
+    cutout: Option<(f64, f64)>,
+}
+
+impl Caster {
+    /// Whether the surface is there at texture coordinates `uv`: not cut out by the material's alpha test
+    /// (opacity × the texture's alpha, bilinear at the exact UV, against the cutoff).
+    fn covers(&self, uv: DVec2) -> bool {
+        let Some((opacity, cutoff)) = self.cutout else { return true };
+        let alpha = self.texture.as_ref().map_or(1.0, |t| t.sample(uv).w);
+        opacity * alpha >= cutoff
+    }
 }
 
 struct LinearTexture {
     width: usize,
     height: usize,
-    texels: Vec<DVec3>,
+    texels: Vec<DVec4>,
 }
 
 impl LinearTexture {
     fn new(t: &Texture) -> Self {
-        let texels = (0..(t.width * t.height) as usize)
-            .map(|i| {
-                let [r, g, b, _] = t.linear(i);
-                DVec3::new(r.into(), g.into(), b.into())
-            })
-            .collect();
+        let texels = (0..(t.width * t.height) as usize).map(|i| DVec4::from(t.linear(i).map(f64::from))).collect();
         Self { width: t.width as usize, height: t.height as usize, texels }
     }
 
-    /// Bilinear filtering with repeat addressing, texel centres at half-integers (Vulkan's convention).
-    fn sample(&self, uv: DVec2) -> DVec3 {
+    /// Bilinear filtering with repeat addressing, texel centres at half-integers (Vulkan's convention): linear
+    /// colour and alpha.
+    fn sample(&self, uv: DVec2) -> DVec4 {
         let x = uv.x * self.width as f64 - 0.5;
         let y = uv.y * self.height as f64 - 0.5;
         let (x0, y0) = (x.floor(), y.floor());
@@ -178,6 +187,10 @@ impl ReferenceRenderer {
                     model: DMat3::from_mat4(model),
                     normal_matrix: DMat3::from_mat4(model).inverse().transpose(),
                     texture: o.texture.as_deref().map(LinearTexture::new),
+                    cutout: o
+                        .material
+                        .is_cutout()
+                        .then(|| (f64::from(o.material.opacity), f64::from(o.material.alpha_cutoff))),
                 }
             })
             .collect();
@@ -289,18 +302,27 @@ impl ReferenceRenderer {
             let far = best.as_ref().map_or(camera.far, |b| b.t);
             let (lo, ld) = (c.inverse.transform_point3(o), c.inverse.transform_vector3(d));
             let hit = match &c.surface {
-                Surface::Analytic(shape) => {
-                    shapes::intersect(*shape, lo, ld, camera.near, far).map(|h| (h.t, h.normal, h.tangent, h.uv))
+                Surface::Analytic(shape) => shapes::intersect(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
+                    .map(|h| (h.t, h.normal, h.tangent, h.uv)),
+                Surface::Mesh(bvh, mesh) => {
+                    let uv_at = |h: &TriangleHit| {
+                        let [a, b, cc] = mesh.triangle(h.triangle);
+                        let w = h.weights;
+                        let uv = |v: &crate::model::scene::Vertex| DVec2::new(v.uv[0].into(), v.uv[1].into());
+                        uv(a) * w.x + uv(b) * w.y + uv(cc) * w.z
+                    };
+                    let front_and_covered = |g: DVec3, h: &TriangleHit| g.dot(ld) < 0.0 && c.covers(uv_at(h));
+                    bvh.intersect(lo, ld, camera.near, far, front_and_covered).map(|h| {
+                        let [a, b, cc] = mesh.triangle(h.triangle);
+                        let w = h.weights;
+                        let mix =
+                            |f: &dyn Fn(&crate::model::scene::Vertex) -> DVec3| f(a) * w.x + f(b) * w.y + f(cc) * w.z;
+                        let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
+                        let tangent =
+                            mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
+                        (h.t, normal, tangent, uv_at(&h))
+                    })
                 }
-                Surface::Mesh(bvh, mesh) => bvh.intersect(lo, ld, camera.near, far, |g| g.dot(ld) < 0.0).map(|h| {
-                    let [a, b, cc] = mesh.triangle(h.triangle);
-                    let w = h.weights;
-                    let mix = |f: &dyn Fn(&crate::model::scene::Vertex) -> DVec3| f(a) * w.x + f(b) * w.y + f(cc) * w.z;
-                    let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
-                    let tangent = mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
-                    let uv = mix(&|v| DVec3::new(v.uv[0].into(), v.uv[1].into(), 0.0));
-                    (h.t, normal, tangent, uv.truncate())
-                }),
             };
             if let Some((t, normal, tangent, uv)) = hit {
                 best = Some(Hit {
@@ -322,7 +344,7 @@ impl ReferenceRenderer {
         let reflection = object.variant.reflection.unwrap_or(request.reflection);
         let point = SurfacePoint { position: hit.position, normal: hit.normal, tangent: hit.tangent };
         let lit = oracle::light(&self.env, &point, &object.material, reflection, request.terms);
-        let texture = self.casters[hit.object].texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv));
+        let texture = self.casters[hit.object].texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate());
         lit.total(texture)
     }
 }

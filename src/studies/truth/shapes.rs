@@ -25,9 +25,16 @@ pub struct LocalHit {
     pub uv: DVec2,
 }
 
-/// The nearest front-facing hit of `origin + t * direction` with `shape` for t in `[t_min, t_max]`.
+/// The nearest front-facing hit of `origin + t * direction` with `shape` for t in `[t_min, t_max]` that
+/// `accept`s (the caller skips cut-out texels with it).
 /// `direction` need not be unit length; `t` is in its units.
-pub fn intersect(shape: Shape, origin: DVec3, direction: DVec3, t_min: f64, t_max: f64) -> Option<LocalHit> {
+pub fn intersect(
+    shape: Shape,
+    origin: DVec3,
+    direction: DVec3,
+    (t_min, t_max): (f64, f64),
+    accept: impl Fn(&LocalHit) -> bool,
+) -> Option<LocalHit> {
     let mut candidates = match shape {
         Shape::Sphere => sphere(origin, direction),
         Shape::Plane => plane(origin, direction),
@@ -35,7 +42,7 @@ pub fn intersect(shape: Shape, origin: DVec3, direction: DVec3, t_min: f64, t_ma
         Shape::Cylinder => cylinder(origin, direction),
         Shape::Torus => torus(origin, direction),
     };
-    candidates.retain(|h| h.t >= t_min && h.t <= t_max && h.normal.dot(direction) < 0.0);
+    candidates.retain(|h| h.t >= t_min && h.t <= t_max && h.normal.dot(direction) < 0.0 && accept(h));
     candidates.into_iter().min_by(|a, b| a.t.total_cmp(&b.t))
 }
 
@@ -199,7 +206,8 @@ mod tests {
             (Shape::Torus, down(0.0, -0.9), 5.0 - (0.09f64 - 0.04).sqrt(), DVec3::new(0.0, 0.05f64.sqrt(), -0.2) / 0.3),
         ];
         for (shape, (o, d), t, n) in cases {
-            let hit = intersect(shape, o, d, 0.0, 100.0).unwrap_or_else(|| panic!("{shape:?} from {o} misses"));
+            let hit =
+                intersect(shape, o, d, (0.0, 100.0), |_| true).unwrap_or_else(|| panic!("{shape:?} from {o} misses"));
             assert!((hit.t - t).abs() < 1e-12, "{shape:?} from {o}: t = {} (expected {t})", hit.t);
             assert!(close(hit.normal, n), "{shape:?} from {o}: normal {} (expected {n})", hit.normal);
         }
@@ -207,11 +215,17 @@ mod tests {
 
     #[test]
     fn rays_through_the_hole_and_back_faces_miss() {
-        assert!(intersect(Shape::Torus, DVec3::new(0.0, 5.0, 0.0), DVec3::NEG_Y, 0.0, 100.0).is_none());
-        assert!(intersect(Shape::Plane, DVec3::new(0.0, -5.0, 0.0), DVec3::Y, 0.0, 100.0).is_none(), "back face");
-        assert!(intersect(Shape::Sphere, DVec3::ZERO, DVec3::X, 0.0, 100.0).is_none(), "inside a sphere");
-        assert!(intersect(Shape::Sphere, DVec3::new(0.0, 0.0, 5.0), DVec3::NEG_Z, 0.0, 3.9).is_none(), "beyond far");
-        assert!(intersect(Shape::Cube, DVec3::new(3.0, 1.5, 0.0), DVec3::NEG_X, 0.0, 100.0).is_none());
+        assert!(intersect(Shape::Torus, DVec3::new(0.0, 5.0, 0.0), DVec3::NEG_Y, (0.0, 100.0), |_| true).is_none());
+        assert!(
+            intersect(Shape::Plane, DVec3::new(0.0, -5.0, 0.0), DVec3::Y, (0.0, 100.0), |_| true).is_none(),
+            "back face"
+        );
+        assert!(intersect(Shape::Sphere, DVec3::ZERO, DVec3::X, (0.0, 100.0), |_| true).is_none(), "inside a sphere");
+        assert!(
+            intersect(Shape::Sphere, DVec3::new(0.0, 0.0, 5.0), DVec3::NEG_Z, (0.0, 3.9), |_| true).is_none(),
+            "beyond far"
+        );
+        assert!(intersect(Shape::Cube, DVec3::new(3.0, 1.5, 0.0), DVec3::NEG_X, (0.0, 100.0), |_| true).is_none());
     }
 
     #[test]
@@ -222,7 +236,7 @@ mod tests {
             let a = i as f64 * 0.7368;
             let o = DVec3::new(4.0 * a.cos(), 0.31 * (a * 3.1).sin(), 4.0 * a.sin());
             let target = DVec3::new(0.9 * (a * 1.7).cos(), 0.29 * (a * 2.3).cos(), 0.9 * (a * 1.3).sin());
-            if let Some(h) = intersect(Shape::Torus, o, (target - o) * 0.37, 0.0, 1e9) {
+            if let Some(h) = intersect(Shape::Torus, o, (target - o) * 0.37, (0.0, 1e9), |_| true) {
                 let p = o + h.t * (target - o) * 0.37;
                 let ring = DVec3::new(p.x, 0.0, p.z).normalize();
                 assert!(((p - big * ring).length() - small).abs() < 1e-12, "off the surface at {p}");
@@ -238,7 +252,7 @@ mod tests {
         for v in mesh.vertices.iter().step_by(37) {
             let p = DVec3::from(v.position.map(f64::from));
             let n = DVec3::from(v.normal.map(f64::from));
-            let Some(hit) = intersect(Shape::Torus, p + n * 0.01, -n, 0.0, 10.0) else { continue };
+            let Some(hit) = intersect(Shape::Torus, p + n * 0.01, -n, (0.0, 10.0), |_| true) else { continue };
             let uv = DVec2::new(v.uv[0].into(), v.uv[1].into());
             let wrapped = (hit.uv - uv).abs().fract();
             let off = wrapped.min(DVec2::ONE - wrapped);
@@ -246,7 +260,7 @@ mod tests {
             let t = DVec3::from([v.tangent[0], v.tangent[1], v.tangent[2]].map(f64::from));
             assert!(hit.tangent.dot(t) > 0.999);
         }
-        let sphere = intersect(Shape::Sphere, DVec3::new(0.0, 0.0, 5.0), DVec3::NEG_Z, 0.0, 10.0).unwrap();
+        let sphere = intersect(Shape::Sphere, DVec3::new(0.0, 0.0, 5.0), DVec3::NEG_Z, (0.0, 10.0), |_| true).unwrap();
         assert!((sphere.uv - DVec2::new(0.25, 0.5)).length() < 1e-12);
     }
 }

@@ -200,6 +200,11 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         slider(ui, "roughness", "roughness", m.roughness, 0.0..=1.0, false);
         slider(ui, "ior", "ior", m.ior, 1.0..=10.0, false);
         slider(ui, "isotropy", "isotropy", m.isotropy, 0.0..=1.0, false);
+        // The alpha test: 0 opaque (no test in its pipelines); a texture's alpha is what it cuts.
+        slider(ui, "alpha_cutoff", "alpha cutoff (0 opaque)", m.alpha_cutoff, 0.0..=1.0, false);
+        if m.is_cutout() {
+            slider(ui, "opacity", "opacity", m.opacity, 0.0..=1.0, false);
+        }
         let mut normalized = m.normalized;
         if ui.checkbox(&mut normalized, "normalized (energy-conserving Phong / Blinn)").changed() {
             set(edits, path("material.normalized"), vec![normalized.to_string()]);

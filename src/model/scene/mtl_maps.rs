@@ -1,0 +1,172 @@
+//! An MTL material's texture statements: `map_Kd` (the colour map) and `map_d` (its mask), each read once per
+//! file whatever number of materials name it, joined into the one texture a part samples. A colour map with
+//! an alpha channel, or any mask, makes the part a cut-out (alpha-tested at 0.5, `d` scaling the coverage);
+//! `d` below 1 without either is translucency, which is drawn opaque with a warning.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::SceneError;
+use super::texture::{Texture, TextureError};
+use crate::model::shading::Material;
+
+/// The alpha test of MTL cut-outs: MTL gives none; 0.5 is what viewers and glTF's default use.
+pub const MTL_ALPHA_CUTOFF: f32 = 0.5;
+
+/// Where an MTL statement is, for messages: the file (the MTL's, or the OBJ's when no MTL was read) and the
+/// line of each keyword of the material.
+pub struct Statements<'a> {
+    /// The file the material's statements are in.
+    pub file: &'a Path,
+    /// The folder texture names are relative to.
+    pub dir: &'a Path,
+    /// The line of each keyword of the material, where known.
+    pub lines: Option<&'a HashMap<String, usize>>,
+    /// The material's name.
+    pub material: &'a str,
+}
+
+impl Statements<'_> {
+    /// `file:line: material "name": what`.
+    fn at(&self, keyword: &str, what: &str) -> String {
+        let line = self.lines.and_then(|l| l.get(keyword)).map(|l| format!(":{l}")).unwrap_or_default();
+        format!("{}{line}: material {:?}: {what}", self.file.display(), self.material)
+    }
+}
+
+/// The textures of one OBJ's materials, each file read once.
+#[derive(Default)]
+pub struct MtlMaps {
+    files: HashMap<PathBuf, Option<Arc<Texture>>>,
+    joined: HashMap<(Option<PathBuf>, PathBuf), Arc<Texture>>,
+}
+
+impl MtlMaps {
+    /// The texture of material `mtl` and its material with the alpha test set where it cuts out; a map that
+    /// cannot be read is a warning (the part falls back to m_diff or to no mask), one too large an error.
+    pub fn resolve(
+        &mut self,
+        mtl: &tobj::Material,
+        mut material: Material,
+        at: &Statements<'_>,
+        warnings: &mut Vec<String>,
+    ) -> Result<(Material, Option<Arc<Texture>>), SceneError> {
+        let colour = self.map(mtl.diffuse_texture.as_deref(), "map_Kd", at, warnings)?;
+        let mask = self.map(mtl.dissolve_texture.as_deref(), "map_d", at, warnings)?;
+        let transparency = mtl.unknown_param.get("Tr").and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());
+        let (d, keyword) = match (mtl.dissolve, transparency) {
+            (Some(d), _) => (d, "d"),
+            (None, Some(tr)) => (1.0 - tr, "Tr"),
+            (None, None) => (1.0, "d"),
+        };
+        if !(0.0..=1.0).contains(&d) {
+            warnings.push(at.at(keyword, &format!("{keyword} gives an opacity of {d}, outside [0, 1]; clamped")));
+        }
+        let d = d.clamp(0.0, 1.0);
+        let texture = match (colour, mask) {
+            (colour, Some((mask_path, mask))) => {
+                let key = (colour.as_ref().map(|(p, _)| p.clone()), mask_path);
+                let joined = self.joined.entry(key).or_insert_with(|| {
+                    Arc::new(match &colour {
+                        Some((_, c)) => c.with_alpha_from(&mask),
+                        None => Texture::white_with_alpha(&mask),
+                    })
+                });
+                Some(joined.clone())
+            }
+            (colour, None) => colour.map(|(_, c)| c),
+        };
+        if texture.as_ref().is_some_and(|t| t.has_alpha()) {
+            material.alpha_cutoff = MTL_ALPHA_CUTOFF;
+            material.opacity = d;
+            if d < MTL_ALPHA_CUTOFF {
+                let what =
+                    format!("{keyword} {d} is below the alpha test's {MTL_ALPHA_CUTOFF}: the part is cut out whole");
+                warnings.push(at.at(keyword, &what));
+            }
+        } else if d < 1.0 {
+            let what = format!(
+                "{keyword} {d} (translucency) is drawn opaque: shadelab draws cut-outs (a map_d mask or a map_Kd \
+                 with alpha), not blending"
+            );
+            warnings.push(at.at(keyword, &what));
+        }
+        Ok((material, texture))
+    }
+
+    /// The texture a map statement names (its path and the image), read once per file.
+    fn map(
+        &mut self,
+        statement: Option<&str>,
+        keyword: &str,
+        at: &Statements<'_>,
+        warnings: &mut Vec<String>,
+    ) -> Result<Option<(PathBuf, Arc<Texture>)>, SceneError> {
+        let Some(statement) = statement else { return Ok(None) };
+        let (file, options) = texture_map(statement);
+        if !options.is_empty() {
+            let what = format!("{keyword} options {} are not supported and are ignored", options.join(" "));
+            warnings.push(at.at(keyword, &what));
+        }
+        let path = crate::util::tidy_path(&at.dir.join(file));
+        if let Some(cached) = self.files.get(&path) {
+            return Ok(cached.clone().map(|t| (path, t)));
+        }
+        let loaded = match Texture::load(&path) {
+            Ok(t) => Some(Arc::new(t)),
+            Err(TextureError::TooLarge(e)) => {
+                return Err(SceneError::at(at.file, None, format!("material {:?}: {e}", at.material)));
+            }
+            Err(TextureError::Unreadable(e)) => {
+                let fallback = if keyword == "map_d" { "drawn without the mask" } else { "using m_diff" };
+                warnings.push(at.at(keyword, &format!("{e}; {fallback}")));
+                None
+            }
+        };
+        self.files.insert(path.clone(), loaded.clone());
+        Ok(loaded.map(|t| (path, t)))
+    }
+}
+
+/// A texture statement's file name and its options (`map_Kd -s 2 2 1 -bm 0.5 wood.png`): the options of the MTL
+/// format with their arguments are split off (`-o`, `-s`, `-t` take one to three numbers); what is left is the
+/// file name, spaces included.
+fn texture_map(statement: &str) -> (String, Vec<String>) {
+    let words: Vec<&str> = statement.split_whitespace().collect();
+    let mut options = Vec::new();
+    let mut i = 0;
+    while i < words.len() {
+        let fixed = match words[i] {
+            "-blendu" | "-blendv" | "-boost" | "-texres" | "-clamp" | "-bm" | "-imfchan" | "-type" | "-cc" => 1,
+            "-mm" => 2,
+            "-o" | "-s" | "-t" => 0,
+            _ => break,
+        };
+        let mut end = i + 1 + fixed;
+        if fixed == 0 {
+            while end < words.len() && end < i + 4 && words[end].parse::<f64>().is_ok() {
+                end += 1;
+            }
+        }
+        let end = end.min(words.len());
+        options.push(words[i..end].join(" "));
+        i = end;
+    }
+    (words[i..].join(" "), options)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texture_statements_split_options_from_the_file_name() {
+        assert_eq!(texture_map("wood.png"), ("wood.png".into(), vec![]));
+        assert_eq!(texture_map("my wood.png"), ("my wood.png".into(), vec![]));
+        assert_eq!(texture_map("-s 2 2 1 wood.png"), ("wood.png".into(), vec!["-s 2 2 1".to_string()]));
+        let (file, options) = texture_map("-o 0.5 -bm 0.3 -mm 0 1 -clamp on w.png");
+        let expected: Vec<String> = ["-o 0.5", "-bm 0.3", "-mm 0 1", "-clamp on"].map(String::from).into();
+        assert_eq!((file.as_str(), options), ("w.png", expected));
+    }
+}
