@@ -12,7 +12,7 @@ mod glsl;
 #[allow(dead_code)] // build.rs uses only part of it
 mod varyings;
 
-use varyings::{VALUE_COUNTS, Varyings};
+use varyings::{SurfaceInputs, VALUE_COUNTS, Varyings};
 
 /// Writes one module and returns its line of the table.
 fn embed(out_dir: &std::path::Path, file: &str, ident: &str, words: &[u8]) -> String {
@@ -132,7 +132,12 @@ fn main() {
                 let pair: Vec<String> = [false, true]
                     .into_iter()
                     .map(|textured| {
-                        let fragment = Varyings::fragment(interpolation, reflection, 0, textured, false);
+                        let fragment = Varyings::fragment(
+                            interpolation,
+                            reflection,
+                            0,
+                            SurfaceInputs { textured, ..SurfaceInputs::PLAIN },
+                        );
                         let set = if stage == "forward.vert" { fragment.vertex(reflection) } else { fragment };
                         let defines = [
                             ("SEPARATE_INTERPOLATION", format!("{interpolation}u")),

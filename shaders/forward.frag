@@ -2,7 +2,8 @@
 // Forward pass, fragment stage: Phong interpolation solves the illumination equation per pixel with the
 // renormalised interpolated normal; Gouraud and flat take the parts the earlier stages lit. In every case the
 // diffuse texture modulates ambient + diffuse and the specular part is added on top:
-// i_tot = texture * (i_amb + sum i_diff) + sum i_spec.
+// i_tot = m_emi + texture * (i_amb + sum i_diff) + sum i_spec, where an ambient map scales i_amb instead of the
+// texture and an emission map scales m_emi.
 #include "variant.glsl"
 #include "scene.glsl"
 #include "illumination.glsl"
@@ -108,13 +109,23 @@ vec4 color(vec4 tex) {
     } else {
         Lit lit;
         if (INTERPOLATION == INTERP_PHONG) {
-            lit = illuminate(v_position, v_normal, v_tangent, pc.terms);
+            lit = illuminate(v_position, v_normal, v_tangent, lit_terms());
         } else if (INTERPOLATION == INTERP_GOURAUD) {
             lit = Lit(v_base, v_specular);
         } else {
             lit = Lit(v_flat_base, v_flat_specular);
         }
-        return vec4(tex.rgb * lit.base + lit.specular, 1.0);
+        // The terms with maps of their own (lit_terms left them out), each scaled by its map's texel.
+        vec3 mapped = vec3(0.0);
+        if ((MAPS & MAP_AMBIENT) != 0u) {
+            vec3 a = texture(ambient_map, v_uv).rgb;
+            mapped += (pc.terms & TERM_AMBIENT) != 0u ? a * current.object.ambient.rgb : vec3(0.0);
+        }
+        if ((MAPS & MAP_EMISSION) != 0u) {
+            vec3 e = texture(emission_map, v_uv).rgb;
+            mapped += (pc.terms & TERM_EMISSION) != 0u ? e * current.object.emission.rgb : vec3(0.0);
+        }
+        return vec4(tex.rgb * lit.base + lit.specular + mapped, 1.0);
     }
 }
 

@@ -67,7 +67,7 @@ void main() {
     v_tangent = tangent;
     v_uv = a_uv;
     if (OUTPUT == OUTPUT_SHADE && INTERPOLATION != INTERP_PHONG) {
-        Lit lit = illuminate(world.xyz, normal, tangent, pc.terms);
+        Lit lit = illuminate(world.xyz, normal, tangent, lit_terms());
 #if DECLARES(VARY_SPLIT)
         v_base = lit.base;
         v_specular = lit.specular;

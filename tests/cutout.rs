@@ -77,11 +77,11 @@ fn a_mask_and_a_texture_alpha_make_cut_outs_and_opaque_objects_stay_opaque() {
     assert!(plane.material.is_cutout() && !sphere.material.is_cutout());
     // Only cut-outs get the test; a texture with alpha that the scene does not cut stays opaque.
     let settings = DrawSettings::shade(Variant::default(), Terms::ALL, shadelab::gpu::capture::LINEAR_FORMAT);
-    let keys: Vec<bool> = scene.objects.iter().map(|o| settings.key_for(&scene, o).cutout).collect();
+    let keys: Vec<bool> = scene.objects.iter().map(|o| settings.key_for(&scene, o).surface.cutout).collect();
     assert_eq!(keys, [true, true, false]);
     let mut opaque = scene.clone();
     opaque.objects[1].material.alpha_cutoff = 0.0;
-    assert!(!settings.key_for(&opaque, &opaque.objects[1]).cutout);
+    assert!(!settings.key_for(&opaque, &opaque.objects[1]).surface.cutout);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -255,3 +255,37 @@ fn gltf_alpha_modes_become_the_alpha_test() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A PNG of `w` × `h` texels of one colour, as a `data:` URI.
+fn png_uri(w: u32, h: u32, rgb: [u8; 3]) -> String {
+    use base64::Engine as _;
+    let mut bytes = Vec::new();
+    image::RgbImage::from_pixel(w, h, image::Rgb(rgb))
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .unwrap();
+    format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes))
+}
+
+#[test]
+fn gltf_base_colour_and_emissive_textures_become_the_texture_and_the_emission_map() {
+    let dir = temp_dir("gltf-textures");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
+    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+    doc["images"] =
+        serde_json::json!([{ "uri": png_uri(4, 2, [200, 100, 50]) }, { "uri": png_uri(2, 2, [0, 255, 0]) }]);
+    doc["textures"] = serde_json::json!([{ "source": 0 }, { "source": 1 }]);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = serde_json::json!({ "index": 0 });
+    doc["materials"][0]["emissiveTexture"] = serde_json::json!({ "index": 1 });
+    doc["materials"][0]["emissiveFactor"] = serde_json::json!([0.5, 0.5, 0.5]);
+    let path = dir.join("lit.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let object = &Scene::open(path.to_str().unwrap()).unwrap().objects[0];
+    let colour = object.texture.as_ref().expect("the base colour texture");
+    assert_eq!((colour.width, colour.height, &colour.pixels[..4]), (4, 2, &[200, 100, 50, 255][..]));
+    let emission = object.maps.emission.as_ref().expect("the emissive texture as the emission map");
+    assert_eq!(&emission.pixels[..4], &[0, 255, 0, 255]);
+    assert_eq!(object.material.emission, glam::Vec3::splat(0.5), "the factor the map scales");
+    assert!(object.maps.ambient.is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}

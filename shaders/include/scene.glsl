@@ -53,13 +53,22 @@ layout(set = 0, binding = 1, std140) uniform ObjectBlock {
     Object object;
 } current;
 
-// Set 1: the object's diffuse texture (a 1x1 white one when it has none), sRGB, mipmapped.
+// Set 1: the object's diffuse texture, ambient map and emission map (a 1x1 white one for each it lacks), mipmapped.
 layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;
+layout(set = 1, binding = 1) uniform sampler2D ambient_map;
+layout(set = 1, binding = 2) uniform sampler2D emission_map;
 
 layout(push_constant) uniform Push {
     uint object; // the object's index (written by the AOVs, whose w holds index + 1)
     uint terms;  // TERM_* mask: a push constant so toggling terms never needs another pipeline
     uint variant; // the uber shader's interpolation (bits 0-7) and reflection (bits 8-15); unused otherwise
 } pc;
+
+// The terms the lighting carries through the interpolation: a term with a map of its own (MAPS, variant.glsl) is
+// added per pixel by the fragment stage instead.
+uint lit_terms() {
+    uint mapped = ((MAPS & MAP_AMBIENT) != 0u ? TERM_AMBIENT : 0u) | ((MAPS & MAP_EMISSION) != 0u ? TERM_EMISSION : 0u);
+    return pc.terms & ~mapped;
+}
 
 #endif

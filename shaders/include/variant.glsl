@@ -69,4 +69,10 @@ layout(constant_id = 7) const uint STORE = 0u;
 // pipelines carry no discard, so their early depth test stays on.
 layout(constant_id = 8) const uint CUTOUT = 0u;
 
+// The object's maps of the terms constant over it (`scene::TermMaps`): each scales its term per texel in the
+// fragment stage, and the interpolated lighting leaves that term out (lit_terms, scene.glsl).
+const uint MAP_AMBIENT = 1u;  // scales i_amb instead of the diffuse texture
+const uint MAP_EMISSION = 2u; // scales m_emi
+layout(constant_id = 9) const uint MAPS = 0u;
+
 #endif

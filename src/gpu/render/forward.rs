@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use ash::vk;
 
 use super::gpu::PushConstants;
-use super::gpu_scene::GpuScene;
+use super::gpu_scene::{GpuScene, TEXTURE_BINDINGS};
 use super::scope::Scope;
 use crate::gpu::vk::{
     Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
@@ -19,7 +19,8 @@ use crate::gpu::vk::{
 use crate::model::Samples;
 use crate::model::scene::{Object, Scene, Vertex};
 use crate::model::shading::{
-    Build, InterpSpace, Interpolation, Output, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
+    Build, InterpSpace, Interpolation, Output, SpecConstants, Store, SurfaceInputs, Terms, Variant, VariantOverride,
+    Varyings,
 };
 
 /// The depth format of every forward-pass target.
@@ -42,10 +43,8 @@ pub struct PipelineKey {
     pub directional_lights: u32,
     /// Samples per pixel of the attachments.
     pub samples: Samples,
-    /// Whether the object has a diffuse texture (TEXTURED).
-    pub textured: bool,
-    /// Whether the object's material has an alpha test (CUTOUT).
-    pub cutout: bool,
+    /// The object's texture, alpha test and term maps (TEXTURED, CUTOUT, MAPS).
+    pub surface: SurfaceInputs,
     /// Where varyings are interpolated linearly (INTERP_SPACE).
     pub space: InterpSpace,
     /// The object's transform mirrors (negative determinant): its triangles wind clockwise on screen when they
@@ -61,7 +60,7 @@ impl PipelineKey {
             Build::Floor => (Varyings::NONE, Varyings::NONE),
             Build::Spec | Build::Separate => {
                 let (v, r) = (self.variant.interpolation.value(), self.variant.reflection.value());
-                let mut fragment = Varyings::fragment(v, r, self.output.value(), self.textured, self.cutout);
+                let mut fragment = Varyings::fragment(v, r, self.output.value(), self.surface);
                 // The benchmark's separate modules exist for one set a variant; they are timed perspective-correct.
                 if self.build == Build::Spec && self.space == InterpSpace::Screen && self.samples.is_multisampled() {
                     fragment = fragment.screen_multisampled();
@@ -134,8 +133,11 @@ impl DrawSettings {
             lights: scene.lights.len().min(crate::model::scene::MAX_LIGHTS) as u32,
             directional_lights: scene.directional_lights(),
             samples: self.samples,
-            textured: object.texture.is_some(),
-            cutout: object.material.is_cutout(),
+            surface: SurfaceInputs {
+                textured: object.texture.is_some(),
+                cutout: object.material.is_cutout(),
+                maps: object.maps.bits(),
+            },
             space: self.space,
             mirrored,
         }
@@ -176,11 +178,14 @@ impl ForwardPass {
                 .stage_flags(vk::ShaderStageFlags::FRAGMENT),
         ];
         let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
-        let texture_binding = [vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
+        // Set 1: the diffuse texture, the ambient map and the emission map (TEXTURE_BINDINGS).
+        let texture_binding = std::array::from_fn::<_, { TEXTURE_BINDINGS as usize }, _>(|i| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(i as u32)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::FRAGMENT)
+        });
         let texture_layout = DescriptorSetLayout::new(ctx, &texture_binding, "texture set layout")?;
         let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
         let layout = PipelineLayout::new(ctx, &[&set_layout, &texture_layout], &push, "forward pipeline layout")?;
@@ -242,7 +247,7 @@ impl ForwardPass {
         let flat = key.variant.interpolation == Interpolation::Flat;
         let (fragment_set, vertex_set) = key.varyings();
         let index = (key.variant.interpolation.value() * 5 + key.variant.reflection.value()) as usize;
-        let textured = key.textured as usize;
+        let textured = key.surface.textured as usize;
         let vert = match key.build {
             Build::Uber => self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,
             Build::Separate => self.module(
@@ -290,8 +295,7 @@ impl ForwardPass {
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let lights = (key.lights, key.directional_lights);
         let store = Store::for_format(key.color_format);
-        let surface = (key.textured, key.cutout);
-        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, surface, store);
+        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, key.surface, store);
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
         let attributes: Vec<_> = Vertex::attributes()
@@ -315,7 +319,7 @@ impl ForwardPass {
             samples: key.samples.vk(),
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{}",
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}",
             key.build,
             key.variant,
             key.output,
@@ -323,8 +327,9 @@ impl ForwardPass {
             key.lights,
             key.directional_lights,
             key.samples,
-            if key.textured { " textured" } else { "" },
-            if key.cutout { " cut-out" } else { "" }
+            if key.surface.textured { " textured" } else { "" },
+            if key.surface.cutout { " cut-out" } else { "" },
+            key.surface.maps
         );
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();

@@ -15,6 +15,9 @@ use crate::gpu::vk::{
 };
 use crate::model::scene::{Mesh, Scene, Texture, Vertex};
 
+/// The textures of set 1 (scene.glsl): the diffuse texture, the ambient map, the emission map.
+pub const TEXTURE_BINDINGS: u32 = 3;
+
 /// One mesh's buffers.
 pub struct GpuMesh {
     /// Vertex buffer (binding 0).
@@ -122,20 +125,31 @@ impl GpuScene {
                 encoding: crate::model::scene::TexelEncoding::Srgb8,
             },
         )?];
-        let mut texture_of = Vec::with_capacity(scene.objects.len());
+        // Each object's set 1 holds its diffuse texture and term maps (the white one where it has none); objects
+        // with the same three share a set.
         let mut seen_textures: HashMap<*const Texture, usize> = HashMap::new();
+        let mut upload = |t: Option<&Arc<Texture>>, textures: &mut Vec<Image>| -> Result<usize> {
+            let Some(t) = t else { return Ok(0) };
+            if let Some(&i) = seen_textures.get(&Arc::as_ptr(t)) {
+                return Ok(i);
+            }
+            textures.push(texture::upload(ctx, t)?);
+            seen_textures.insert(Arc::as_ptr(t), textures.len() - 1);
+            Ok(textures.len() - 1)
+        };
+        let mut combinations: Vec<[usize; TEXTURE_BINDINGS as usize]> = Vec::new();
+        let mut texture_of = Vec::with_capacity(scene.objects.len());
         for object in &scene.objects {
-            texture_of.push(match &object.texture {
-                None => 0,
-                Some(t) => match seen_textures.get(&Arc::as_ptr(t)) {
-                    Some(&i) => i,
-                    None => {
-                        textures.push(texture::upload(ctx, t)?);
-                        seen_textures.insert(Arc::as_ptr(t), textures.len() - 1);
-                        textures.len() - 1
-                    }
-                },
-            });
+            let [ambient, emission] = object.maps.each();
+            let images = [
+                upload(object.texture.as_ref(), &mut textures)?,
+                upload(ambient, &mut textures)?,
+                upload(emission, &mut textures)?,
+            ];
+            texture_of.push(combinations.iter().position(|c| *c == images).unwrap_or_else(|| {
+                combinations.push(images);
+                combinations.len() - 1
+            }));
         }
         let sampler = Sampler::trilinear_repeat(ctx, "diffuse sampler")?;
         let srgb_table = SrgbTable::upload(ctx, "sRGB encoding table")?;
@@ -150,25 +164,34 @@ impl GpuScene {
             },
             vk::DescriptorPoolSize {
                 ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                descriptor_count: textures.len() as u32,
+                descriptor_count: TEXTURE_BINDINGS * combinations.len() as u32,
             },
         ];
-        let pool = DescriptorPool::new(ctx, (frames.len() + textures.len()) as u32, &sizes, "scene descriptor pool")?;
-        let mut texture_sets = Vec::with_capacity(textures.len());
-        for image in &textures {
+        let pool =
+            DescriptorPool::new(ctx, (frames.len() + combinations.len()) as u32, &sizes, "scene descriptor pool")?;
+        let mut texture_sets = Vec::with_capacity(combinations.len());
+        for images in &combinations {
             let texture_set = pool.allocate(layouts[1], "texture set")?;
-            let info = [vk::DescriptorImageInfo {
-                sampler: sampler.raw(),
-                image_view: image.view(),
-                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            }];
-            let write = vk::WriteDescriptorSet::default()
-                .dst_set(texture_set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&info);
-            // SAFETY: the set, view and sampler are alive and the set is not in use yet.
-            unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
+            let infos = images.map(|i| {
+                [vk::DescriptorImageInfo {
+                    sampler: sampler.raw(),
+                    image_view: textures[i].view(),
+                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                }]
+            });
+            let writes: Vec<_> = infos
+                .iter()
+                .enumerate()
+                .map(|(binding, info)| {
+                    vk::WriteDescriptorSet::default()
+                        .dst_set(texture_set)
+                        .dst_binding(binding as u32)
+                        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                        .image_info(info)
+                })
+                .collect();
+            // SAFETY: the set, views and sampler are alive and the set is not in use yet.
+            unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
             texture_sets.push(texture_set);
         }
         let texture_set_of = texture_of.iter().map(|&i| texture_sets[i]).collect();

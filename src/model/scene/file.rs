@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::geometry::NormalMode;
 use super::primitives::Shape;
-use super::{Camera, Light, LightKind, Object, Scene, SceneError, Texture, TextureError};
+use super::{Camera, Light, LightKind, Object, Scene, SceneError, TermMaps, Texture, TextureError};
 use crate::model::shading::Material;
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 
@@ -139,6 +139,8 @@ struct ObjectSpec {
     interp: Option<Interpolation>,
     reflect: Option<Reflection>,
     texture: Option<String>,
+    ambient_texture: Option<String>,
+    emission_texture: Option<String>,
     #[serde(default)]
     material: MaterialSpec,
 }
@@ -266,20 +268,12 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
         NormalSpec::Smooth => NormalMode::Smooth { crease_degrees: 180.0 },
         NormalSpec::Auto => NormalMode::AUTO,
     });
-    let texture = match &spec.texture {
-        None => None,
-        Some(name) if name == "checker" => Some(Arc::new(Texture::builtin_checker())),
-        Some(file) => {
-            let p = crate::util::tidy_path(&dir.join(file));
-            match Texture::load(&p) {
-                Ok(t) => Some(Arc::new(t)),
-                Err(TextureError::TooLarge(e)) => return Err(e.into()),
-                // The scene names this file itself: rendering without it would not be what the file asks for.
-                Err(TextureError::Unreadable(e)) => {
-                    return Err(format!("{e} — fix the file, or change or remove the object's `texture` key").into());
-                }
-            }
-        }
+    let texture = scene_texture(dir, "texture", spec.texture.as_deref())?;
+    let ambient_map = scene_texture(dir, "ambient_texture", spec.ambient_texture.as_deref())?;
+    let emission_map = scene_texture(dir, "emission_texture", spec.emission_texture.as_deref())?;
+    let maps = |file: TermMaps| TermMaps {
+        ambient: ambient_map.clone().or(file.ambient),
+        emission: emission_map.clone().or(file.emission),
     };
     let default_name = |what: &str| spec.name.clone().unwrap_or_else(|| format!("{what} {}", index + 1));
     match (spec.shape, &spec.obj) {
@@ -304,6 +298,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                 material,
                 variant,
                 texture,
+                maps: maps(TermMaps::default()),
                 shape,
                 normals,
                 entry: index,
@@ -330,6 +325,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                     material: overridden(part.material, &spec.material),
                     variant,
                     texture: texture.clone().or(part.texture),
+                    maps: maps(part.maps),
                     shape: None,
                     normals,
                     entry: index,
@@ -361,6 +357,22 @@ fn transform(spec: &ObjectSpec) -> Result<Mat4, String> {
     }
     let rotation = Quat::from_euler(EulerRot::ZYX, rz, ry, rx);
     Ok(Mat4::from_scale_rotation_translation(scale, rotation, translate))
+}
+
+/// The texture a scene's `key` names: `checker` (built in) or a file, which must be readable — the scene names it
+/// itself, and rendering without it would not be what the file asks for.
+fn scene_texture(dir: &Path, key: &str, name: Option<&str>) -> Result<Option<Arc<Texture>>, ObjectError> {
+    let Some(name) = name else { return Ok(None) };
+    if name == "checker" {
+        return Ok(Some(Arc::new(Texture::builtin_checker())));
+    }
+    match Texture::load(&crate::util::tidy_path(&dir.join(name))) {
+        Ok(t) => Ok(Some(Arc::new(t))),
+        Err(TextureError::TooLarge(e)) => Err(e.into()),
+        Err(TextureError::Unreadable(e)) => {
+            Err(format!("{e} — fix the file, or change or remove the object's `{key}` key").into())
+        }
+    }
 }
 
 fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {

@@ -14,7 +14,7 @@ use super::SceneError;
 use super::geometry::NormalMode;
 use super::mesh::{Mesh, Vertex};
 use super::part::{LoadedModel, ModelPart, finish_mesh};
-use super::texture::{Texture, TextureError};
+use super::texture::{TermMaps, Texture, TextureError};
 use crate::model::shading::Material;
 
 /// Loads the glTF or GLB file `path`.
@@ -72,11 +72,11 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
             }
             let (raw, had_normals) = read_primitive(&primitive, &buffers).map_err(|e| at(format!("{name}: {e}")))?;
             let placed = transformed(&raw, world);
-            let (material, texture) =
+            let (material, texture, maps) =
                 material(path, &dir, &buffers, &primitive.material(), &mut textures, &mut warnings)
                     .map_err(|e| at(format!("{name}: {e}")))?;
             let mesh = finish_mesh(path, &name, placed, had_normals, normals, &mut warnings);
-            parts.push(ModelPart { name, mesh, material, texture, had_normals });
+            parts.push(ModelPart { name, mesh, material, texture, maps, had_normals });
         }
     }
     if parts.is_empty() {
@@ -310,8 +310,8 @@ fn transformed(mesh: &Mesh, world: Mat4) -> Mesh {
 
 type Textures = Vec<Option<Option<Arc<Texture>>>>;
 
-/// The lecture's material for glTF's metallic-roughness one, and its base colour texture (read once per image;
-/// one that cannot be read is a warning, the part taking the colour factor).
+/// The lecture's material for glTF's metallic-roughness one, its base colour texture and its emissive texture as
+/// the emission map (each image read once; one that cannot be read is a warning, the part going without it).
 fn material(
     path: &Path,
     dir: &Path,
@@ -319,7 +319,7 @@ fn material(
     m: &::gltf::Material,
     textures: &mut Textures,
     warnings: &mut Vec<String>,
-) -> Result<(Material, Option<Arc<Texture>>), String> {
+) -> Result<(Material, Option<Arc<Texture>>, TermMaps), String> {
     let pbr = m.pbr_metallic_roughness();
     let [r, g, b, _] = pbr.base_color_factor();
     let base = Vec3::new(r, g, b);
@@ -359,11 +359,30 @@ fn material(
             ));
         }
     }
-    let Some(info) = pbr.base_color_texture() else { return Ok((material, None)) };
-    let image = info.texture().source();
+    let mut read = |texture: Option<::gltf::Texture>, what: &str| match texture {
+        Some(t) => image(path, dir, buffers, &t.source(), textures, warnings, what),
+        None => Ok(None),
+    };
+    let colour = read(pbr.base_color_texture().map(|i| i.texture()), "base colour texture; using the colour factor")?;
+    // The emissive texture scales the emissive factor (glTF's emission = factor × texture).
+    let emission = read(m.emissive_texture().map(|i| i.texture()), "emissive texture; emitting the factor")?;
+    Ok((material, colour, TermMaps { ambient: None, emission }))
+}
+
+/// The texture of one glTF image (read once however many materials use it); one that cannot be read is a warning
+/// ending `what`, the material going without it.
+fn image(
+    path: &Path,
+    dir: &Path,
+    buffers: &[Vec<u8>],
+    image: &::gltf::Image,
+    textures: &mut Textures,
+    warnings: &mut Vec<String>,
+    what: &str,
+) -> Result<Option<Arc<Texture>>, String> {
     let slot = &mut textures[image.index()];
     if let Some(t) = slot {
-        return Ok((material, t.clone()));
+        return Ok(t.clone());
     }
     let name = PathBuf::from(format!("{}#image{}", path.display(), image.index()));
     let bytes = match image.source() {
@@ -380,10 +399,11 @@ fn material(
         Ok(t) => Some(Arc::new(t)),
         Err(TextureError::TooLarge(e)) => return Err(e),
         Err(TextureError::Unreadable(e)) => {
-            warnings.push(format!("{}: base colour texture: {e}; using the colour factor", path.display()));
+            let (file, tail) = what.split_once("; ").unwrap_or((what, ""));
+            warnings.push(format!("{}: {file}: {e}; {tail}", path.display()));
             None
         }
     };
     *slot = Some(loaded.clone());
-    Ok((material, loaded))
+    Ok(loaded)
 }

@@ -36,7 +36,7 @@ pub use mesh::{Mesh, Vertex};
 pub use model_file::is_model;
 pub use orientation::{Axis, ModelView, Side, parse_orbit};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
-pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, TexelEncoding, Texture, TextureError};
+pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, TermMaps, TexelEncoding, Texture, TextureError};
 
 use crate::model::shading::VariantOverride;
 
@@ -99,6 +99,8 @@ pub struct Object {
     pub variant: VariantOverride,
     /// A diffuse texture modulating m_amb and m_diff.
     pub texture: Option<Arc<Texture>>,
+    /// Maps of the ambient and emission terms.
+    pub maps: TermMaps,
     /// The procedural shape and tessellation the mesh was made from (the demo re-tessellates these).
     pub shape: Option<(Shape, u32)>,
     /// The scene file's `normals` for this object, if it gave one: re-tessellation applies it again.

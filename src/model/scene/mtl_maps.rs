@@ -1,14 +1,15 @@
-//! An MTL material's texture statements: `map_Kd` (the colour map) and `map_d` (its mask), each read once per
-//! file whatever number of materials name it, joined into the one texture a part samples. A colour map with
-//! an alpha channel, or any mask, makes the part a cut-out (alpha-tested at 0.5, `d` scaling the coverage);
-//! `d` below 1 without either is translucency, which is drawn opaque with a warning.
+//! An MTL material's texture statements, each file read once whatever number of materials name it: `map_Kd`
+//! (the colour map) and `map_d` (its mask), joined into the one texture a part samples; `map_Ka` (the ambient
+//! map, where it is not the colour map, which scales the ambient term already) and `map_Ke` (the emission map).
+//! A colour map with an alpha channel, or any mask, makes the part a cut-out (alpha-tested at 0.5, `d` scaling
+//! the coverage); `d` below 1 without either is translucency, which is drawn opaque with a warning.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::SceneError;
-use super::texture::{Texture, TextureError};
+use super::texture::{TermMaps, Texture, TextureError};
 use crate::model::shading::Material;
 
 /// The alpha test of MTL cut-outs: MTL gives none; 0.5 is what viewers and glTF's default use.
@@ -43,16 +44,23 @@ pub struct MtlMaps {
 }
 
 impl MtlMaps {
-    /// The texture of material `mtl` and its material with the alpha test set where it cuts out; a map that
-    /// cannot be read is a warning (the part falls back to m_diff or to no mask), one too large an error.
+    /// The texture and term maps of material `mtl`, and its material with the alpha test set where it cuts out;
+    /// a map that cannot be read is a warning (the part goes without it), one too large an error.
     pub fn resolve(
         &mut self,
         mtl: &tobj::Material,
         mut material: Material,
         at: &Statements<'_>,
         warnings: &mut Vec<String>,
-    ) -> Result<(Material, Option<Arc<Texture>>), SceneError> {
+    ) -> Result<(Material, Option<Arc<Texture>>, TermMaps), SceneError> {
         let colour = self.map(mtl.diffuse_texture.as_deref(), "map_Kd", at, warnings)?;
+        let ambient = self.map(mtl.ambient_texture.as_deref(), "map_Ka", at, warnings)?;
+        let emission = self.map(mtl.unknown_param.get("map_Ke").map(String::as_str), "map_Ke", at, warnings)?;
+        let maps = TermMaps {
+            // The colour map scales the ambient term already: the same file again is no map of its own.
+            ambient: ambient.filter(|(p, _)| colour.as_ref().is_none_or(|(c, _)| c != p)).map(|(_, t)| t),
+            emission: emission.map(|(_, t)| t),
+        };
         let mask = self.map(mtl.dissolve_texture.as_deref(), "map_d", at, warnings)?;
         let transparency = mtl.unknown_param.get("Tr").and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());
         let (d, keyword) = match (mtl.dissolve, transparency) {
@@ -92,7 +100,7 @@ impl MtlMaps {
             );
             warnings.push(at.at(keyword, &what));
         }
-        Ok((material, texture))
+        Ok((material, texture, maps))
     }
 
     /// The texture a map statement names (its path and the image), read once per file.
@@ -119,7 +127,11 @@ impl MtlMaps {
                 return Err(SceneError::at(at.file, None, format!("material {:?}: {e}", at.material)));
             }
             Err(TextureError::Unreadable(e)) => {
-                let fallback = if keyword == "map_d" { "drawn without the mask" } else { "using m_diff" };
+                let fallback = match keyword {
+                    "map_d" => "drawn without the mask",
+                    "map_Kd" => "using m_diff",
+                    _ => "drawn without the map",
+                };
                 warnings.push(at.at(keyword, &format!("{e}; {fallback}")));
                 None
             }

@@ -4,7 +4,9 @@
 //! error names the file and the line.
 //!
 //! MTL mapping: Ka → m_amb (Kd when absent), Kd → m_diff, Ks → m_spec, Ke → m_emi, Ns → m_shi, map_Kd → diffuse
-//! texture, map_d and map_Kd's alpha → a cut-out ([`super::mtl_maps`]), Ni → index of refraction, Pr (PBR extension) → roughness, aniso (PBR extension) → Schlick isotropy 1 − aniso.
+//! texture, map_d and map_Kd's alpha → a cut-out, map_Ka → ambient map, map_Ke → emission map
+//! ([`super::mtl_maps`]), Ni → index of refraction, Pr (PBR extension) → roughness, aniso (PBR extension) →
+//! Schlick isotropy 1 − aniso.
 //! Without Pr, roughness is derived from Ns as √(2 / (Ns + 2)), the Beckmann width that matches a Blinn-Phong
 //! exponent (Walter et al. 2007), so the physical models look like the Phong ones by default.
 //!
@@ -105,7 +107,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
         let had_normals = !m.normals.is_empty();
         let mesh = finish_mesh(path, &model.name, build_mesh(m), had_normals, normals, &mut warnings);
         let mtl = m.material_id.and_then(|i| materials.get(i));
-        let (material, texture) = match mtl {
+        let (material, texture, maps) = match mtl {
             Some(mtl) => {
                 let source = mtl_sources.get(&mtl.name);
                 let at = Statements {
@@ -117,13 +119,13 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
                 let material = map_material(source, path, mtl, &mut warnings);
                 maps.resolve(mtl, material, &at, &mut warnings)?
             }
-            None => (Material::default(), None),
+            None => (Material::default(), None, Default::default()),
         };
         let name = match mtl {
             Some(mtl) => format!("{}/{}", model.name, mtl.name),
             None => model.name.clone(),
         };
-        parts.push(ModelPart { name, mesh, material, texture, had_normals });
+        parts.push(ModelPart { name, mesh, material, texture, maps, had_normals });
     }
     // Parts are named `object/material`; an object with a single material keeps its plain name.
     let objects: Vec<String> = parts.iter().map(|p| p.name.split('/').next().unwrap_or("").to_string()).collect();

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
 use super::mesh::Mesh;
-use super::texture::Texture;
+use super::texture::{TermMaps, Texture};
 use crate::model::shading::Material;
 
 /// One drawable piece of a model file.
@@ -20,6 +20,8 @@ pub struct ModelPart {
     pub material: Material,
     /// Its colour texture (an MTL's `map_Kd`, glTF's base colour), when it loaded.
     pub texture: Option<Arc<Texture>>,
+    /// Its ambient and emission maps (an MTL's `map_Ka` and `map_Ke`, glTF's emissive texture).
+    pub maps: TermMaps,
     /// Whether the file had normals for this part (else they were computed).
     pub had_normals: bool,
 }
@@ -82,6 +84,7 @@ pub(super) fn single_part(
 ) -> LoadedModel {
     let name = path.file_stem().map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());
     let mesh = finish_mesh(path, &name, mesh, had_normals, normals, &mut warnings);
-    let part = ModelPart { name, mesh, material: Material::default(), texture: None, had_normals };
+    let part =
+        ModelPart { name, mesh, material: Material::default(), texture: None, maps: TermMaps::default(), had_normals };
     LoadedModel { parts: vec![part], warnings }
 }

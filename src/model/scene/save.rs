@@ -116,12 +116,12 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
     Ok(header.to_string() + &toml::to_string(&doc).map_err(|e| e.to_string())?)
 }
 
-/// Makes the file paths of an `[[object]]` table (`mesh`, `obj`, `texture`; not the built-in `checker`) absolute,
+/// Makes the file paths of an `[[object]]` table (`mesh`, `obj`, the textures; not the built-in `checker`) absolute,
 /// relative to `dir`, the folder of the scene file they came from: a scene saved elsewhere still finds them.
 pub fn absolute_paths(object: &mut toml::Table, dir: &Path) {
-    for key in ["mesh", "obj", "texture"] {
+    for key in ["mesh", "obj", "texture", "ambient_texture", "emission_texture"] {
         if let Some(Value::String(p)) = object.get(key)
-            && !(key == "texture" && p == "checker")
+            && !(key.ends_with("texture") && p == "checker")
             && Path::new(p).is_relative()
         {
             let joined = dir.join(p);

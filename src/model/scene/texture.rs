@@ -2,6 +2,7 @@
 //! files keep their sRGB codes; 16-bit PNGs keep their precision as linear half floats.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::model::image::srgb_to_linear;
 
@@ -25,6 +26,29 @@ impl TexelEncoding {
             Self::Srgb8 => 4,
             Self::LinearHalf => 8,
         }
+    }
+}
+
+/// Maps of the equation's terms that are constant over an object: each scales its term per texel, where the
+/// diffuse texture would scale the ambient term (and nothing the emission).
+#[derive(Debug, Clone, Default)]
+pub struct TermMaps {
+    /// Scales i_amb = m_amb S_amb instead of the diffuse texture: an MTL's `map_Ka` (where it differs from its
+    /// `map_Kd`), a scene's `ambient_texture`.
+    pub ambient: Option<Arc<Texture>>,
+    /// Scales m_emi: an MTL's `map_Ke`, glTF's emissive texture, a scene's `emission_texture`.
+    pub emission: Option<Arc<Texture>>,
+}
+
+impl TermMaps {
+    /// The MAPS specialization constant's bits: 1 an ambient map, 2 an emission map.
+    pub fn bits(&self) -> u32 {
+        u32::from(self.ambient.is_some()) | (u32::from(self.emission.is_some()) << 1)
+    }
+
+    /// The maps in binding order (ambient, emission), `None` where absent.
+    pub fn each(&self) -> [Option<&Arc<Texture>>; 2] {
+        [self.ambient.as_ref(), self.emission.as_ref()]
     }
 }
 

@@ -12,4 +12,4 @@ pub use variant::{
     Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Store, Terms, UnknownName, Variant,
     VariantOverride,
 };
-pub use varyings::Varyings;
+pub use varyings::{SurfaceInputs, Varyings};

@@ -324,6 +324,8 @@ pub struct SpecConstants {
     pub store: u32,
     /// `constant_id = 8`: CUTOUT, 1 when the object's material has an alpha test.
     pub cutout: u32,
+    /// `constant_id = 9`: MAPS, the object's term maps (1 ambient, 2 emission).
+    pub maps: u32,
 }
 
 /// How a colour attachment stores what the forward pass writes, and so what its last step writes
@@ -380,15 +382,14 @@ impl Store {
 
 impl SpecConstants {
     /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
-    /// lights of which those in the bit mask `directional_lights` are directional, for an object with or without
-    /// a texture and an alpha test (`(textured, cutout)`), into a target that stores what is written as `store`
-    /// says.
+    /// lights of which those in the bit mask `directional_lights` are directional, for an object of `surface`,
+    /// into a target that stores what is written as `store` says.
     pub const fn new(
         variant: Variant,
         output: Output,
         space: InterpSpace,
         (lights, directional_lights): (u32, u32),
-        (textured, cutout): (bool, bool),
+        surface: super::SurfaceInputs,
         store: Store,
     ) -> Self {
         Self {
@@ -396,16 +397,17 @@ impl SpecConstants {
             reflection: variant.reflection.value(),
             output: output.value(),
             lights,
-            textured: textured as u32,
+            textured: surface.textured as u32,
             directional_lights,
             space: space.value(),
             store: store.value(),
-            cutout: cutout as u32,
+            cutout: surface.cutout as u32,
+            maps: surface.maps,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 9] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 10] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -417,6 +419,7 @@ impl SpecConstants {
             entry(6, offset_of!(Self, space), size_of::<u32>()),
             entry(7, offset_of!(Self, store), size_of::<u32>()),
             entry(8, offset_of!(Self, cutout), size_of::<u32>()),
+            entry(9, offset_of!(Self, maps), size_of::<u32>()),
         ]
     }
 }
@@ -442,7 +445,7 @@ mod tests {
             Output::Normal,
             InterpSpace::Screen,
             (7, 0b101),
-            (true, true),
+            super::super::SurfaceInputs { textured: true, cutout: true, maps: 3 },
             Store::SrgbCode,
         );
         let bytes = bytemuck::bytes_of(&c);
@@ -457,6 +460,7 @@ mod tests {
         assert_eq!(read(&entries[6]), 1);
         assert_eq!(read(&entries[7]), 2);
         assert_eq!(read(&entries[8]), 1);
+        assert_eq!(read(&entries[9]), 3);
     }
 
     #[test]

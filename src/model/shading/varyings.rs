@@ -26,6 +26,33 @@ const OUTPUT_PRIMITIVE: u32 = 4;
 const OUTPUT_UV: u32 = 5;
 const OUTPUT_TEXTURE: u32 = 6;
 
+/// What an object's surface adds to the inputs of its pipeline: a diffuse texture (TEXTURED), an alpha test
+/// (CUTOUT) and maps of the terms constant over it (MAPS' bits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct SurfaceInputs {
+    /// A diffuse texture.
+    pub textured: bool,
+    /// An alpha test.
+    pub cutout: bool,
+    /// The MAPS bits: 1 an ambient map, 2 an emission map.
+    pub maps: u32,
+}
+
+impl SurfaceInputs {
+    /// An untextured, opaque surface.
+    pub const PLAIN: Self = Self { textured: false, cutout: false, maps: 0 };
+    /// Every kind of surface a pipeline can draw, for what build.rs compiles.
+    const KINDS: [Self; 8] = {
+        let mut kinds = [Self::PLAIN; 8];
+        let mut i = 0;
+        while i < 8 {
+            kinds[i] = Self { textured: i & 1 != 0, cutout: i & 2 != 0, maps: (i as u32 >> 2) & 1 };
+            i += 1;
+        }
+        kinds
+    };
+}
+
 /// The sets of [`Varyings::every_set`], per stage.
 #[derive(Debug, Default)]
 pub struct EverySet {
@@ -77,12 +104,14 @@ impl Varyings {
         Self(self.0 | other.0)
     }
 
-    /// What the fragment stage reads for the GLSL values of INTERPOLATION, REFLECTION and OUTPUT, TEXTURED and
-    /// CUTOUT: a textured cut-out reads its texture coordinates for the alpha test whatever it writes (but the
-    /// primitive-id AOV, which declares no input and cuts nothing out).
-    pub const fn fragment(interpolation: u32, reflection: u32, output: u32, textured: bool, cutout: bool) -> Self {
-        let set = Self::written(interpolation, reflection, output, textured);
-        if textured && cutout && output != OUTPUT_PRIMITIVE { set.with(Self::UV) } else { set }
+    /// What the fragment stage reads for the GLSL values of INTERPOLATION, REFLECTION and OUTPUT on `surface`: a
+    /// textured cut-out reads its texture coordinates for the alpha test whatever it writes (but the primitive-id
+    /// AOV, which declares no input and cuts nothing out), and term maps are sampled where the shade is written.
+    pub const fn fragment(interpolation: u32, reflection: u32, output: u32, surface: SurfaceInputs) -> Self {
+        let set = Self::written(interpolation, reflection, output, surface.textured);
+        let cut = surface.textured && surface.cutout && output != OUTPUT_PRIMITIVE;
+        let mapped = surface.maps != 0 && output == OUTPUT_SHADE;
+        if cut || mapped { set.with(Self::UV) } else { set }
     }
 
     /// What the fragment stage reads to compute what it writes.
@@ -133,8 +162,8 @@ impl Varyings {
         for interpolation in 0..VALUE_COUNTS[0] {
             for reflection in 0..VALUE_COUNTS[1] {
                 for output in 0..VALUE_COUNTS[2] {
-                    for (textured, cutout) in [(false, false), (true, false), (true, true)] {
-                        let set = Self::fragment(interpolation, reflection, output, textured, cutout);
+                    for surface in SurfaceInputs::KINDS {
+                        let set = Self::fragment(interpolation, reflection, output, surface);
                         for set in [set, set.screen_multisampled()] {
                             all.fragment.push(set);
                             all.vertex.push(set.vertex(reflection));
@@ -195,7 +224,7 @@ mod tests {
     }
 
     fn fragment(i: Interpolation, r: Reflection, o: Output, textured: bool) -> Varyings {
-        Varyings::fragment(i.value(), r.value(), o.value(), textured, false)
+        Varyings::fragment(i.value(), r.value(), o.value(), SurfaceInputs { textured, ..SurfaceInputs::PLAIN })
     }
 
     #[test]
@@ -221,11 +250,19 @@ mod tests {
         assert_eq!(fragment(Gouraud, Reflection::Lambert, Output::Texture, false), Varyings::UV);
         assert_eq!(fragment(Phong, Reflection::Lambert, Output::Primitive, true), Varyings::NONE);
         // A textured cut-out reads its texture coordinates for the alpha test, whatever it writes.
-        let cutout = |o: Output, textured| Varyings::fragment(Phong.value(), 0, o.value(), textured, true);
+        let cutout = |o: Output, textured| {
+            Varyings::fragment(Phong.value(), 0, o.value(), SurfaceInputs { textured, cutout: true, maps: 0 })
+        };
         assert_eq!(cutout(Output::Position, true), Varyings::SURFACE.with(Varyings::UV));
         assert_eq!(cutout(Output::Tangent, true), Varyings::TANGENT.with(Varyings::UV));
         assert_eq!(cutout(Output::Position, false), Varyings::SURFACE, "untextured: opacity alone");
         assert_eq!(cutout(Output::Primitive, true), Varyings::NONE);
+        // Term maps are sampled where the shade is written: an untextured Gouraud object reads UVs, not two parts.
+        let mapped = |o: Output| {
+            Varyings::fragment(Gouraud.value(), 0, o.value(), SurfaceInputs { maps: 2, ..SurfaceInputs::PLAIN })
+        };
+        assert_eq!(mapped(Output::Shade), Varyings::LIT.with(Varyings::UV));
+        assert_eq!(mapped(Output::Normal), Varyings::SURFACE);
         // Screen space under MSAA adds the centroid's w where an input is read at the centroid.
         let screen = |i, r, t| shade(i, r, t).screen_multisampled();
         assert_eq!(screen(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv).with(Varyings::SCREEN_W));
@@ -240,8 +277,8 @@ mod tests {
         for &i in Interpolation::ALL {
             for &r in Reflection::ALL {
                 for &o in Output::ALL {
-                    for (textured, cutout) in [(false, false), (true, false), (true, true)] {
-                        let plain = Varyings::fragment(i.value(), r.value(), o.value(), textured, cutout);
+                    for surface in SurfaceInputs::KINDS {
+                        let plain = Varyings::fragment(i.value(), r.value(), o.value(), surface);
                         for set in [plain, plain.screen_multisampled()] {
                             let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
                             assert!(frag, "{i}/{r} {o}: {set:?}");
@@ -254,8 +291,8 @@ mod tests {
             }
         }
         let sets = Varyings::every_set();
-        // 12 fragment and 12 vertex sets (a cut-out's AOVs add its UVs), and the screen-space MSAA copies of
-        // Gouraud's.
-        assert!(sets.fragment.len() <= 14 && sets.vertex.len() <= 16 && sets.geometry.len() <= 8, "{sets:?}");
+        // 14 fragment and 14 vertex sets (a cut-out's AOVs and untextured term maps add UVs), and the screen-space
+        // MSAA copies of Gouraud's.
+        assert!(sets.fragment.len() <= 17 && sets.vertex.len() <= 20 && sets.geometry.len() <= 9, "{sets:?}");
     }
 }

@@ -127,6 +127,7 @@ fn face_normals_scene() -> Scene {
         material: yellow,
         variant: Variant::new(Interpolation::Phong, Reflection::Lambert).into(),
         texture: None,
+        maps: Default::default(),
         shape: None,
         normals: None,
         entry: 1,

@@ -50,6 +50,7 @@ fn object(name: &str, mesh: Mesh, transform: Mat4) -> Object {
         material: Material::default(),
         variant: Default::default(),
         texture: None,
+        maps: Default::default(),
         shape: None,
         normals: None,
         entry: 0,

@@ -107,6 +107,8 @@ struct Caster {
     model: DMat3,
     normal_matrix: DMat3,
     texture: Option<LinearTexture>,
+    /// The ambient and emission maps.
+    maps: [Option<LinearTexture>; 2],
     /// The material's alpha test (opacity, cutoff), for a cut-out.
     cutout: Option<(f64, f64)>,
 }
@@ -187,6 +189,7 @@ impl ReferenceRenderer {
                     model: DMat3::from_mat4(model),
                     normal_matrix: DMat3::from_mat4(model).inverse().transpose(),
                     texture: o.texture.as_deref().map(LinearTexture::new),
+                    maps: o.maps.each().map(|m| m.map(|t| LinearTexture::new(t))),
                     cutout: o
                         .material
                         .is_cutout()
@@ -343,9 +346,27 @@ impl ReferenceRenderer {
         let object = &self.scene.objects[hit.object];
         let reflection = object.variant.reflection.unwrap_or(request.reflection);
         let point = SurfacePoint { position: hit.position, normal: hit.normal, tangent: hit.tangent };
-        let lit = oracle::light(&self.env, &point, &object.material, reflection, request.terms);
-        let texture = self.casters[hit.object].texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate());
-        lit.total(texture)
+        let caster = &self.casters[hit.object];
+        let m = &object.material;
+        // A term with a map of its own is scaled by the map's texel, outside what the diffuse texture scales.
+        let [ambient_map, emission_map] = &caster.maps;
+        let mapped = [
+            (ambient_map, Terms::AMBIENT, m.ambient.as_dvec3() * self.env.ambient),
+            (emission_map, Terms::EMISSION, m.emission.as_dvec3()),
+        ];
+        let mut terms = request.terms;
+        let mut extra = DVec3::ZERO;
+        for (map, term, value) in mapped {
+            if let Some(map) = map {
+                terms = terms.without(term);
+                if request.terms.contains(term) {
+                    extra += map.sample(hit.uv).truncate() * value;
+                }
+            }
+        }
+        let lit = oracle::light(&self.env, &point, m, reflection, terms);
+        let texture = caster.texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate());
+        lit.total(texture) + extra
     }
 }
 
