@@ -124,27 +124,31 @@ impl GpuScene {
                 pixels: vec![255; 4],
                 encoding: crate::model::scene::TexelEncoding::Srgb8,
             },
+            None,
         )?];
         // Each object's set 1 holds its diffuse texture and term maps (the white one where it has none); objects
-        // with the same three share a set.
-        let mut seen_textures: HashMap<*const Texture, usize> = HashMap::new();
-        let mut upload = |t: Option<&Arc<Texture>>, textures: &mut Vec<Image>| -> Result<usize> {
+        // with the same three share a set. A cut-out's diffuse texture has its own mip chain (its alpha keeps the
+        // coverage at the cutoff).
+        let mut seen_textures: HashMap<(*const Texture, Option<u32>), usize> = HashMap::new();
+        let mut upload = |t: Option<&Arc<Texture>>, cutoff: Option<f32>, textures: &mut Vec<Image>| -> Result<usize> {
             let Some(t) = t else { return Ok(0) };
-            if let Some(&i) = seen_textures.get(&Arc::as_ptr(t)) {
+            let key = (Arc::as_ptr(t), cutoff.map(f32::to_bits));
+            if let Some(&i) = seen_textures.get(&key) {
                 return Ok(i);
             }
-            textures.push(texture::upload(ctx, t)?);
-            seen_textures.insert(Arc::as_ptr(t), textures.len() - 1);
+            textures.push(texture::upload(ctx, t, cutoff)?);
+            seen_textures.insert(key, textures.len() - 1);
             Ok(textures.len() - 1)
         };
         let mut combinations: Vec<[usize; TEXTURE_BINDINGS as usize]> = Vec::new();
         let mut texture_of = Vec::with_capacity(scene.objects.len());
         for object in &scene.objects {
             let [ambient, emission] = object.maps.each();
+            let cutoff = object.material.is_cutout().then_some(object.material.alpha_cutoff);
             let images = [
-                upload(object.texture.as_ref(), &mut textures)?,
-                upload(ambient, &mut textures)?,
-                upload(emission, &mut textures)?,
+                upload(object.texture.as_ref(), cutoff, &mut textures)?,
+                upload(ambient, None, &mut textures)?,
+                upload(emission, None, &mut textures)?,
             ];
             texture_of.push(combinations.iter().position(|c| *c == images).unwrap_or_else(|| {
                 combinations.push(images);

@@ -9,8 +9,9 @@ use ash::vk;
 use crate::gpu::vk::{Buffer, Context, Error, Image, Result, image_barrier, subresource_range};
 use crate::model::scene::{TexelEncoding, Texture};
 
-/// Uploads `texture` with all its mip levels.
-pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
+/// Uploads `texture` with all its mip levels: those of a cut-out alpha-tested at `cutoff` keep its coverage
+/// ([`Texture::mip_chain_for_cutoff`]).
+pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Result<Image> {
     let max = ctx.limits.max_image_side;
     if texture.width > max || texture.height > max {
         return Err(Error::Invalid(format!(
@@ -18,7 +19,10 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture) -> Result<Image> {
             texture.name, texture.width, texture.height, ctx.info.name
         )));
     }
-    let chain = texture.mip_chain();
+    let chain = match cutoff {
+        Some(cutoff) => texture.mip_chain_for_cutoff(cutoff),
+        None => texture.mip_chain(),
+    };
     let mut bytes = Vec::with_capacity(chain.iter().map(|l| l.pixels.len()).sum());
     let mut regions = Vec::with_capacity(chain.len());
     for (level, mip) in chain.iter().enumerate() {

@@ -203,17 +203,11 @@ impl Texture {
     pub fn with_alpha_from(&self, mask: &Texture) -> Texture {
         let values = mask.mask();
         let mut out = Texture { name: format!("{} + {}", self.name, mask.name), ..self.clone() };
-        let bytes = self.encoding.bytes();
         for i in 0..self.texel_count() {
             let (x, y) = ((i % self.width as usize) as u64, (i / self.width as usize) as u64);
             let mx = (x * u64::from(mask.width) / u64::from(self.width)) as usize;
             let my = (y * u64::from(mask.height) / u64::from(self.height)) as usize;
-            let a = values[my * mask.width as usize + mx];
-            let texel = &mut out.pixels[i * bytes..(i + 1) * bytes];
-            match self.encoding {
-                TexelEncoding::Srgb8 => texel[3] = crate::model::image::encode_linear(a),
-                TexelEncoding::LinearHalf => texel[6..8].copy_from_slice(&half::f16::from_f32(a).to_le_bytes()),
-            }
+            set_alpha(self.encoding, &mut out.pixels, i, values[my * mask.width as usize + mx]);
         }
         out
     }
@@ -283,6 +277,67 @@ impl Texture {
     }
 }
 
+impl Texture {
+    /// [`Self::mip_chain`] for a cut-out alpha-tested at `cutoff`: each level's alpha is scaled so that the share
+    /// of its texels at or above the cutoff is the full-resolution level's (Castaño 2010). Averaged alone, thin
+    /// features (leaves, chain links, grass) fade below the cutoff level by level and vanish with distance.
+    pub fn mip_chain_for_cutoff(&self, cutoff: f32) -> Vec<MipLevel> {
+        let mut chain = self.mip_chain();
+        let encoding = self.encoding;
+        let alphas = |l: &MipLevel| -> Vec<f32> {
+            (0..(l.width * l.height) as usize).map(|i| alpha_of(encoding, &l.pixels, i)).collect()
+        };
+        let full = alphas(&chain[0]);
+        let share = full.iter().filter(|&&a| a >= cutoff).count() as f64 / full.len() as f64;
+        for level in &mut chain[1..] {
+            let values = alphas(level);
+            let Some(threshold) = coverage_threshold(&values, share) else { continue };
+            let scale = f64::from(cutoff) / f64::from(threshold);
+            for (i, a) in values.into_iter().enumerate() {
+                set_alpha(encoding, &mut level.pixels, i, (f64::from(a) * scale).min(1.0) as f32);
+            }
+        }
+        chain
+    }
+}
+
+/// The alpha value that as many of `values` as `share` of them reach: of the two values around that rank,
+/// the one whose count of values at or above it is nearer the share (ties make a count jump). `None` when no
+/// positive value would do (nothing to scale).
+fn coverage_threshold(values: &[f32], share: f64) -> Option<f32> {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(|a, b| b.total_cmp(a)); // largest first
+    let wanted = (share * sorted.len() as f64).round() as usize;
+    if wanted == 0 {
+        return None;
+    }
+    let at = sorted[wanted.min(sorted.len()) - 1];
+    let reaching = |t: f32| sorted.iter().filter(|&&a| a >= t).count();
+    // The next larger distinct value, where ties at `at` would let too many through.
+    let above = sorted.iter().rev().copied().find(|&a| a > at);
+    let best = match above {
+        Some(b) if reaching(b).abs_diff(wanted) < reaching(at).abs_diff(wanted) => b,
+        _ => at,
+    };
+    (best > 0.0).then_some(best)
+}
+
+fn alpha_of(encoding: TexelEncoding, pixels: &[u8], i: usize) -> f32 {
+    match encoding {
+        TexelEncoding::Srgb8 => f32::from(pixels[4 * i + 3]) / 255.0,
+        TexelEncoding::LinearHalf => half::f16::from_le_bytes([pixels[8 * i + 6], pixels[8 * i + 7]]).to_f32(),
+    }
+}
+
+fn set_alpha(encoding: TexelEncoding, pixels: &mut [u8], i: usize, a: f32) {
+    match encoding {
+        TexelEncoding::Srgb8 => pixels[4 * i + 3] = crate::model::image::encode_linear(a),
+        TexelEncoding::LinearHalf => {
+            pixels[8 * i + 6..8 * i + 8].copy_from_slice(&half::f16::from_f32(a).to_le_bytes())
+        }
+    }
+}
+
 fn downsample(src: &MipLevel) -> MipLevel {
     let (w, h) = ((src.width / 2).max(1), (src.height / 2).max(1));
     let decode = srgb_decode_table();
@@ -337,6 +392,40 @@ fn srgb_decode_table() -> [f32; 256] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cut_outs_mip_chain_keeps_its_coverage_where_plain_averaging_loses_it() {
+        // Blobs of 3 × 5 texels, 30 % of them opaque: averaged, most mixed texels fall below 0.5.
+        let pixels = (0..64 * 64)
+            .flat_map(|i: u32| {
+                let cell = (i % 64 / 3).wrapping_mul(2_654_435_761) ^ (i / 64 / 5).wrapping_mul(40_503);
+                [200, 180, 90, if cell.wrapping_mul(2_246_822_519) >> 16 & 0xFF < 77 { 255 } else { 0 }]
+            })
+            .collect();
+        let t = Texture { name: "blobs".into(), width: 64, height: 64, pixels, encoding: TexelEncoding::Srgb8 };
+        let share = |l: &MipLevel| {
+            (0..(l.width * l.height) as usize).filter(|&i| alpha_of(t.encoding, &l.pixels, i) >= 0.5).count() as f64
+                / f64::from(l.width * l.height)
+        };
+        let (plain, kept) = (t.mip_chain(), t.mip_chain_for_cutoff(0.5));
+        let full = share(&kept[0]);
+        assert!((0.2..0.4).contains(&full), "{full}");
+        // Measured: plain 0.29, 0.38, 0.32, 0.16, 0, 0 for levels 0 to 5; kept 0.29, 0.38, 0.32, 0.30, 0.31, 0.25.
+        // Level 1's texels take five values only (the mean of four 0s and 1s): no scale splits them finer.
+        for (level, mip) in kept.iter().enumerate().take(6).skip(2) {
+            assert!((share(mip) - full).abs() < 0.05, "level {level}: {} of {full}", share(mip));
+        }
+        assert_eq!(share(&kept[1]), share(&plain[1]));
+        assert_eq!(share(&plain[4]), 0.0, "plain averaging loses the blobs");
+        // The colour is the plain chain's: only alpha is scaled.
+        assert!(
+            plain.iter().zip(&kept).all(|(p, k)| p
+                .pixels
+                .chunks(4)
+                .zip(k.pixels.chunks(4))
+                .all(|(a, b)| a[..3] == b[..3]))
+        );
+    }
 
     #[test]
     fn mip_chain_halves_down_to_one_texel_and_averages_in_linear_light() {
