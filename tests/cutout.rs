@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 
 use common::{display_error, object_at, render, with_gpu};
@@ -13,13 +15,6 @@ use shadelab::model::shading::{Output, Reflection, Terms, Variant};
 use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
 
 const SIZE: (u32, u32) = (200, 120);
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-cutout-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Two cut-outs in front of a sphere: an OBJ quad whose MTL joins an opaque colour map with a grey `map_d`
 /// mask of stripes, and a plane whose scene-file texture has a checker of holes in its alpha.

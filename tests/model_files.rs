@@ -3,20 +3,15 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use common::temp_dir;
+
+use std::path::Path;
 
 use common::with_gpu;
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::image::Rgba8Image;
 use shadelab::model::scene::{Mesh, Scene, Shape, obj_export};
 use shadelab::model::shading::Variant;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-models-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn ply_binary(mesh: &Mesh, normals: bool) -> Vec<u8> {
     let normal_props = if normals { "property float nx\nproperty float ny\nproperty float nz\n" } else { "" };

@@ -2,17 +2,14 @@
 //! replaced by large, negative and zero ones; OBJ and MTL files with broken statements added. Every one either loads or is refused with an error naming the file
 //! — never a panic. Deterministic (a fixed seed), so a failure names a case that can be run again.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::temp_dir;
+
+use std::path::Path;
 
 use shadelab::model::scene::model_file;
 use shadelab::model::scene::{Mesh, Shape};
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-fuzz-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A small linear congruential generator: the same cases on every run.
 struct Lcg(u64);

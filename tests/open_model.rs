@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 
 use common::{object_at, with_gpu};
@@ -13,13 +15,6 @@ use shadelab::model::scene::{Scene, Shape, load_scene, obj_export};
 use shadelab::model::shading::{Output, Variant};
 
 const SIZE: (u32, u32) = (160, 120);
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-open-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A sphere of radius `scale` centred away from the origin, as an OBJ file.
 fn sphere_obj(dir: &Path, scale: f32) -> PathBuf {

@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 
 use common::{display_error, object_at, render, with_gpu};
@@ -13,13 +15,6 @@ use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant
 use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
 
 const SIZE: (u32, u32) = (96, 72);
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-maps-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A quad facing the camera whose MTL names a colour map, a different ambient map and an emission map (8² each,
 /// so every texel spans several pixels), and `same.obj`, whose ambient map is its colour map.

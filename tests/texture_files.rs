@@ -4,16 +4,11 @@
 
 mod common;
 
+use common::temp_dir;
+
 use std::path::{Path, PathBuf};
 
 use shadelab::model::scene::{Texture, TextureError, load_scene};
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-texfiles-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A 37 × 23 gradient with an alpha ramp: every texel different, odd sizes.
 fn source() -> image::RgbaImage {

@@ -14,6 +14,15 @@ use shadelab::model::scene::Scene;
 use shadelab::model::shading::oracle::SurfacePoint;
 use shadelab::model::shading::{Output, Terms, Variant};
 
+/// An empty folder for test `name` of this test binary, under the system's temporary folder (named with the
+/// process id, so runs side by side do not share it). The test removes it when it is done.
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-{}-{name}-{}", env!("CARGO_CRATE_NAME"), std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// Tolerance of GPU-vs-oracle comparisons: 2/255 per channel after sRGB encoding.
 pub const TOLERANCE: f64 = 2.0 / 255.0;
 
