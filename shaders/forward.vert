@@ -59,7 +59,7 @@ precise gl_Position;
 void main() {
     Object o = current.object;
     vec4 world = o.model * vec4(a_position, 1.0);
-    vec3 normal = mat3(o.normal_matrix) * a_normal;
+    vec3 normal = mat3(o.normal_matrix) * a_normal * (BACK_FACES != 0u ? -1.0 : 1.0);
     vec4 tangent = vec4(mat3(o.model) * a_tangent.xyz, a_tangent.w);
     // The module's set decides which of these are outputs (varyings.glsl); the rest are private and removed.
     v_position = world.xyz;

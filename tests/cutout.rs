@@ -70,6 +70,8 @@ fn a_mask_and_a_texture_alpha_make_cut_outs_and_opaque_objects_stay_opaque() {
     assert_eq!(&colour[..3], &[120, 90, 60], "the colour map's texel");
     assert_eq!(alpha, [255, 0], "the mask's stripes");
     assert!(plane.material.is_cutout() && !sphere.material.is_cutout());
+    assert!(quad.material.double_sided, "an MTL cut-out (a leaf, a fence) is seen from both sides");
+    assert!(!plane.material.double_sided, "a scene's cut-out is double-sided only when it says so");
     // Only cut-outs get the test; a texture with alpha that the scene does not cut stays opaque.
     let settings = DrawSettings::shade(Variant::default(), Terms::ALL, shadelab::gpu::capture::LINEAR_FORMAT);
     let keys: Vec<bool> = scene.objects.iter().map(|o| settings.key_for(&scene, o).surface.cutout).collect();

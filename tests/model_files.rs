@@ -273,6 +273,7 @@ fn gltf_base_colour_and_emissive_textures_become_the_texture_and_the_emission_ma
     doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = serde_json::json!({ "index": 0 });
     doc["materials"][0]["emissiveTexture"] = serde_json::json!({ "index": 1 });
     doc["materials"][0]["emissiveFactor"] = serde_json::json!([0.5, 0.5, 0.5]);
+    doc["materials"][0]["doubleSided"] = true.into();
     let path = dir.join("lit.gltf");
     std::fs::write(&path, doc.to_string()).unwrap();
     let object = &Scene::open(path.to_str().unwrap()).unwrap().objects[0];
@@ -282,5 +283,6 @@ fn gltf_base_colour_and_emissive_textures_become_the_texture_and_the_emission_ma
     assert_eq!(&emission.pixels[..4], &[0, 255, 0, 255]);
     assert_eq!(object.material.emission, glam::Vec3::splat(0.5), "the factor the map scales");
     assert!(object.maps.ambient.is_none());
+    assert!(object.material.double_sided, "glTF's doubleSided");
     let _ = std::fs::remove_dir_all(&dir);
 }

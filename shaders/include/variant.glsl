@@ -75,4 +75,8 @@ const uint MAP_AMBIENT = 1u;  // scales i_amb instead of the diffuse texture
 const uint MAP_EMISSION = 2u; // scales m_emi
 layout(constant_id = 9) const uint MAPS = 0u;
 
+// 1 for the second draw of a double-sided object: it culls the front faces and turns the normal around, so the
+// back faces are lit as the side the viewer sees.
+layout(constant_id = 10) const uint BACK_FACES = 0u;
+
 #endif

@@ -50,6 +50,8 @@ pub struct PipelineKey {
     /// The object's transform mirrors (negative determinant): its triangles wind clockwise on screen when they
     /// face the camera, so the front face is clockwise (as glTF viewers do).
     pub mirrored: bool,
+    /// The draw of a double-sided object's back faces: front faces culled, the normal turned (BACK_FACES).
+    pub back: bool,
 }
 
 impl PipelineKey {
@@ -117,9 +119,16 @@ impl DrawSettings {
         }
     }
 
-    /// The pipeline `object` of `scene` is drawn with.
+    /// The pipeline `object` of `scene` is drawn with (its front faces).
     pub fn key_for(&self, scene: &Scene, object: &Object) -> PipelineKey {
         self.key(scene, object, object.variant)
+    }
+
+    /// The pipelines of `object`'s draws: its front faces, and a double-sided object's back faces after them.
+    pub fn keys_for(&self, scene: &Scene, object: &Object) -> impl Iterator<Item = PipelineKey> {
+        let front = self.key_for(scene, object);
+        let back = object.material.double_sided.then_some(PipelineKey { back: true, ..front });
+        std::iter::once(front).chain(back)
     }
 
     /// The pipeline of `object` drawn with `object_variant` in `scene`.
@@ -140,6 +149,7 @@ impl DrawSettings {
             },
             space: self.space,
             mirrored,
+            back: false,
         }
     }
 }
@@ -295,7 +305,7 @@ impl ForwardPass {
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let lights = (key.lights, key.directional_lights);
         let store = Store::for_format(key.color_format);
-        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, key.surface, store);
+        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, (key.surface, key.back), store);
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
         let attributes: Vec<_> = Vertex::attributes()
@@ -314,12 +324,12 @@ impl ForwardPass {
             vertex_attributes: &attributes,
             color_format: key.color_format,
             depth_format: DEPTH_FORMAT,
-            cull: vk::CullModeFlags::BACK,
+            cull: if key.back { vk::CullModeFlags::FRONT } else { vk::CullModeFlags::BACK },
             front_face: if key.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE },
             samples: key.samples.vk(),
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}",
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}{}",
             key.build,
             key.variant,
             key.output,
@@ -329,7 +339,8 @@ impl ForwardPass {
             key.samples,
             if key.surface.textured { " textured" } else { "" },
             if key.surface.cutout { " cut-out" } else { "" },
-            key.surface.maps
+            key.surface.maps,
+            if key.back { " back faces" } else { "" }
         );
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();
@@ -344,7 +355,11 @@ impl ForwardPass {
         for variant in Variant::all() {
             let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
             for object in &scene.objects {
-                self.ensure(settings.key(scene, object, VariantOverride::default()))?;
+                let front = settings.key(scene, object, VariantOverride::default());
+                self.ensure(front)?;
+                if object.material.double_sided {
+                    self.ensure(PipelineKey { back: true, ..front })?;
+                }
             }
         }
         Ok(())
@@ -353,7 +368,9 @@ impl ForwardPass {
     /// Builds every pipeline the scene needs under `settings`.
     pub fn prepare(&mut self, scene: &Scene, settings: &DrawSettings) -> Result<()> {
         for object in &scene.objects {
-            self.ensure(settings.key_for(scene, object))?;
+            for key in settings.keys_for(scene, object) {
+                self.ensure(key)?;
+            }
         }
         Ok(())
     }
@@ -412,12 +429,6 @@ impl ForwardPass {
                     &[gpu.scene_set(frame)],
                     &offset,
                 );
-                let key = settings.key_for(scene, object);
-                let pipeline = self.pipelines[&key.canonical()].raw();
-                if bound != Some(pipeline) {
-                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
-                    bound = Some(pipeline);
-                }
                 let texture = gpu.texture_set(index);
                 if bound_texture != Some(texture) {
                     device.cmd_bind_descriptor_sets(
@@ -433,12 +444,19 @@ impl ForwardPass {
                 let mesh = &gpu.meshes[gpu.mesh_of[index]];
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw()], &[0]);
                 device.cmd_bind_index_buffer(cmd, mesh.indices.raw(), 0, vk::IndexType::UINT32);
-                let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
-                let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
-                let stages =
-                    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
-                device.cmd_push_constants(cmd, self.layout.raw(), stages, 0, bytemuck::bytes_of(&push));
-                device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                for key in settings.keys_for(scene, object) {
+                    let pipeline = self.pipelines[&key.canonical()].raw();
+                    if bound != Some(pipeline) {
+                        device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                        bound = Some(pipeline);
+                    }
+                    let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
+                    let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
+                    let stages =
+                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
+                    device.cmd_push_constants(cmd, self.layout.raw(), stages, 0, bytemuck::bytes_of(&push));
+                    device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                }
             }
         }
     }

@@ -120,6 +120,7 @@ struct MaterialSpec {
     isotropy: Option<f32>,
     opacity: Option<f32>,
     alpha_cutoff: Option<f32>,
+    double_sided: Option<bool>,
     normalized: Option<bool>,
 }
 
@@ -391,6 +392,7 @@ fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
     m.isotropy = spec.isotropy.unwrap_or(m.isotropy);
     m.opacity = spec.opacity.unwrap_or(m.opacity);
     m.alpha_cutoff = spec.alpha_cutoff.unwrap_or(m.alpha_cutoff);
+    m.double_sided = spec.double_sided.unwrap_or(m.double_sided);
     m.normalized = spec.normalized.unwrap_or(m.normalized);
     m
 }

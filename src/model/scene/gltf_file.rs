@@ -342,7 +342,7 @@ fn material(
     // MASK is the alpha test (coverage = the factor's alpha × the texture's); BLEND, which shadelab does not
     // draw, is cut out at glTF's default cutoff rather than drawn opaque; OPAQUE ignores alpha.
     let [.., alpha] = pbr.base_color_factor();
-    let mut material = material;
+    let mut material = Material { double_sided: m.double_sided(), ..material };
     let name = m.name().unwrap_or("(unnamed)");
     match m.alpha_mode() {
         ::gltf::material::AlphaMode::Opaque => {}

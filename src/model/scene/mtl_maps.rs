@@ -2,7 +2,7 @@
 //! (the colour map) and `map_d` (its mask), joined into the one texture a part samples; `map_Ka` (the ambient
 //! map, where it is not the colour map, which scales the ambient term already) and `map_Ke` (the emission map).
 //! A colour map with an alpha channel, or any mask, makes the part a cut-out (alpha-tested at 0.5, `d` scaling
-//! the coverage); `d` below 1 without either is translucency, which is drawn opaque with a warning.
+//! the coverage, double-sided); `d` below 1 without either is translucency, which is drawn opaque with a warning.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -88,6 +88,8 @@ impl MtlMaps {
         if texture.as_ref().is_some_and(|t| t.has_alpha()) {
             material.alpha_cutoff = MTL_ALPHA_CUTOFF;
             material.opacity = d;
+            // Cut-outs are leaves, fences, chains: thin sheets seen from both sides (MTL has no flag for it).
+            material.double_sided = true;
             if d < MTL_ALPHA_CUTOFF {
                 let what =
                     format!("{keyword} {d} is below the alpha test's {MTL_ALPHA_CUTOFF}: the part is cut out whole");

@@ -107,6 +107,9 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
                 t.insert("opacity".into(), float(m.opacity));
                 t.insert("alpha_cutoff".into(), float(m.alpha_cutoff));
             }
+            if m.double_sided {
+                t.insert("double_sided".into(), Value::Boolean(true));
+            }
             t.insert("normalized".into(), Value::Boolean(m.normalized));
             spec.insert("material".into(), Value::Table(t));
         }

@@ -31,6 +31,9 @@ pub struct Material {
     /// not drawn and not seen by the reference. 0, the default, cuts nothing: the object is opaque and its
     /// pipelines carry no test.
     pub alpha_cutoff: f32,
+    /// Seen from both sides (glTF's `doubleSided`, leaves and other thin cut-outs): a back face is drawn with
+    /// the normal turned towards the viewer instead of being culled.
+    pub double_sided: bool,
     /// Energy-normalised Phong and Blinn-Phong lobes (the physical models are normalised already): the lobe
     /// times `(n·l)` and [`Material::lobe_scale`], so that a white lobe reflects all the light at normal incidence.
     pub normalized: bool,
@@ -49,6 +52,7 @@ impl Default for Material {
             emission: Vec3::ZERO,
             opacity: 1.0,
             alpha_cutoff: 0.0,
+            double_sided: false,
             normalized: false,
         }
     }

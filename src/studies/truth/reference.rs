@@ -111,6 +111,8 @@ struct Caster {
     maps: [Option<LinearTexture>; 2],
     /// The material's alpha test (opacity, cutoff), for a cut-out.
     cutout: Option<(f64, f64)>,
+    /// Back faces are seen too, lit with the normal turned towards the viewer.
+    double_sided: bool,
 }
 
 impl Caster {
@@ -194,6 +196,7 @@ impl ReferenceRenderer {
                         .material
                         .is_cutout()
                         .then(|| (f64::from(o.material.opacity), f64::from(o.material.alpha_cutoff))),
+                    double_sided: o.material.double_sided,
                 }
             })
             .collect();
@@ -304,9 +307,16 @@ impl ReferenceRenderer {
         for (index, c) in self.casters.iter().enumerate() {
             let far = best.as_ref().map_or(camera.far, |b| b.t);
             let (lo, ld) = (c.inverse.transform_point3(o), c.inverse.transform_vector3(d));
+            // Each hit with whether it is a back face (seen only on a double-sided object, its normal turned).
             let hit = match &c.surface {
-                Surface::Analytic(shape) => shapes::intersect(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
-                    .map(|h| (h.t, h.normal, h.tangent, h.uv)),
+                Surface::Analytic(shape) => {
+                    let hit = if c.double_sided {
+                        shapes::intersect_both_sides(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
+                    } else {
+                        shapes::intersect(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
+                    };
+                    hit.map(|h| (h.t, h.normal, h.tangent, h.uv, h.normal.dot(ld) > 0.0))
+                }
                 Surface::Mesh(bvh, mesh) => {
                     let uv_at = |h: &TriangleHit| {
                         let [a, b, cc] = mesh.triangle(h.triangle);
@@ -314,8 +324,8 @@ impl ReferenceRenderer {
                         let uv = |v: &crate::model::scene::Vertex| DVec2::new(v.uv[0].into(), v.uv[1].into());
                         uv(a) * w.x + uv(b) * w.y + uv(cc) * w.z
                     };
-                    let front_and_covered = |g: DVec3, h: &TriangleHit| g.dot(ld) < 0.0 && c.covers(uv_at(h));
-                    bvh.intersect(lo, ld, camera.near, far, front_and_covered).map(|h| {
+                    let seen = |g: DVec3, h: &TriangleHit| (c.double_sided || g.dot(ld) < 0.0) && c.covers(uv_at(h));
+                    bvh.intersect(lo, ld, camera.near, far, seen).map(|h| {
                         let [a, b, cc] = mesh.triangle(h.triangle);
                         let w = h.weights;
                         let mix =
@@ -323,16 +333,18 @@ impl ReferenceRenderer {
                         let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
                         let tangent =
                             mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
-                        (h.t, normal, tangent, uv_at(&h))
+                        let p = |v: &crate::model::scene::Vertex| DVec3::from(v.position.map(f64::from));
+                        let back = (p(b) - p(a)).cross(p(cc) - p(a)).dot(ld) > 0.0;
+                        (h.t, normal, tangent, uv_at(&h), back)
                     })
                 }
             };
-            if let Some((t, normal, tangent, uv)) = hit {
+            if let Some((t, normal, tangent, uv, back)) = hit {
                 best = Some(Hit {
                     object: index,
                     t,
                     position: o + t * d,
-                    normal: c.normal_matrix * normal,
+                    normal: c.normal_matrix * if back { -normal } else { normal },
                     tangent: c.model * tangent,
                     uv,
                 });

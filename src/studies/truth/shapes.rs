@@ -1,6 +1,7 @@
 //! Exact ray intersections with the procedural shapes in object space (`scene::primitives` describes them):
 //! the analytic surfaces the meshes approximate, with their exact normals, tangents and texture coordinates
-//! laid out as the meshes lay theirs. Only front faces count, as the rasteriser culls back faces.
+//! laid out as the meshes lay theirs. Only front faces count, as the rasteriser culls back faces, but for
+//! double-sided surfaces.
 
 use std::f64::consts::PI;
 
@@ -32,6 +33,17 @@ pub fn intersect(
     shape: Shape,
     origin: DVec3,
     direction: DVec3,
+    range: (f64, f64),
+    accept: impl Fn(&LocalHit) -> bool,
+) -> Option<LocalHit> {
+    intersect_both_sides(shape, origin, direction, range, |h| h.normal.dot(direction) < 0.0 && accept(h))
+}
+
+/// [`intersect`] with back faces too (a double-sided surface): the hit's normal is still the outward one.
+pub fn intersect_both_sides(
+    shape: Shape,
+    origin: DVec3,
+    direction: DVec3,
     (t_min, t_max): (f64, f64),
     accept: impl Fn(&LocalHit) -> bool,
 ) -> Option<LocalHit> {
@@ -42,7 +54,7 @@ pub fn intersect(
         Shape::Cylinder => cylinder(origin, direction),
         Shape::Torus => torus(origin, direction),
     };
-    candidates.retain(|h| h.t >= t_min && h.t <= t_max && h.normal.dot(direction) < 0.0 && accept(h));
+    candidates.retain(|h| h.t >= t_min && h.t <= t_max && accept(h));
     candidates.into_iter().min_by(|a, b| a.t.total_cmp(&b.t))
 }
 

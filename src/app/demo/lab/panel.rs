@@ -209,6 +209,10 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         if ui.checkbox(&mut normalized, "normalized (energy-conserving Phong / Blinn)").changed() {
             set(edits, path("material.normalized"), vec![normalized.to_string()]);
         }
+        let mut double_sided = m.double_sided;
+        if ui.checkbox(&mut double_sided, "double-sided (back faces drawn, not culled)").changed() {
+            set(edits, path("material.double_sided"), vec![double_sided.to_string()]);
+        }
         if let Some((shape, t)) = o.shape {
             ui.horizontal(|ui| {
                 ui.label(format!("{} tessellation {t}", shape.name()));
