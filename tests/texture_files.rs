@@ -158,3 +158,28 @@ fn a_texture_the_scene_names_must_load_and_one_an_mtl_names_warns() {
     assert!(loaded.warnings.iter().any(|w| w.contains("gone.tga")), "{:?}", loaded.warnings);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_photos_exif_orientation_turns_the_texture_upright() {
+    let dir = temp_dir("exif");
+    // Stored 32 × 16, left half red, right half blue; Exif orientation 6: shown turned 90° clockwise, so the
+    // left edge is the top one.
+    let stored =
+        image::RgbImage::from_fn(32, 16, |x, _| image::Rgb(if x < 16 { [220, 20, 20] } else { [20, 20, 220] }));
+    let mut jpeg = Vec::new();
+    image::DynamicImage::ImageRgb8(stored)
+        .write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
+        .unwrap();
+    // An APP1 Exif segment: a big-endian TIFF header and one IFD entry, Orientation (0x0112) = 6.
+    let mut app1 = vec![0xFF, 0xE1, 0, 34];
+    app1.extend(b"Exif\0\0MM\0\x2A\0\0\0\x08\0\x01\x01\x12\0\x03\0\0\0\x01\0\x06\0\0\0\0\0\0");
+    jpeg.splice(2..2, app1);
+    let path = dir.join("phone.jpg");
+    std::fs::write(&path, &jpeg).unwrap();
+    let t = Texture::load(&path).unwrap();
+    assert_eq!((t.width, t.height), (16, 32), "turned upright");
+    let at = |x: u32, y: u32| &t.pixels[(4 * (y * t.width + x)) as usize..][..3];
+    assert!(at(8, 4)[0] > 180 && at(8, 4)[2] < 60, "the top is the stored left half: {:?}", at(8, 4));
+    assert!(at(8, 28)[2] > 180 && at(8, 28)[0] < 60, "the bottom is the stored right half: {:?}", at(8, 28));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -127,7 +127,13 @@ impl Texture {
                 MAX_TEXTURE_PIXELS >> 20
             )));
         }
-        let image = reader()?.decode().map_err(|e| not_an_image(&e))?;
+        // A photo's Exif orientation says how to turn the stored pixels upright (a phone's portrait shot is
+        // stored sideways): applied, so the texture is the picture its viewer shows.
+        let mut decoder = reader()?.into_decoder().map_err(|e| not_an_image(&e))?;
+        let orientation =
+            image::ImageDecoder::orientation(&mut decoder).unwrap_or(image::metadata::Orientation::NoTransforms);
+        let mut image = image::DynamicImage::from_decoder(decoder).map_err(|e| not_an_image(&e))?;
+        image.apply_orientation(orientation);
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
         let (width, height) = (image.width(), image.height());
         let wide = matches!(
