@@ -67,6 +67,22 @@ layout(location = 8) centroid in float i_w;
 
 layout(location = 0) out vec4 o_color;
 
+// The normal a tangent-space normal map gives at `uv`: its texel m = 2 code - 1, x and y scaled by the
+// material's normal scale, in the frame of the interpolated normal n, the tangent t orthogonalised against it
+// and the bitangent b = w (n x t), which runs down the image (v grows downwards): OpenGL's maps point +y up it.
+vec3 mapped_normal(vec3 normal, vec4 tangent, vec2 uv) {
+    float n2 = dot(normal, normal);
+    if (n2 <= MIN_LENGTH2) {
+        return normal;
+    }
+    vec3 n = normal * inversesqrt(n2);
+    vec3 t = tangent_frame(n, tangent.xyz);
+    vec3 b = cross(n, t) * (tangent.w < 0.0 ? -1.0 : 1.0);
+    vec3 m = texture(normal_map, uv).xyz * 2.0 - 1.0;
+    float scale = current.object.surface.z;
+    return t * (m.x * scale) - b * (m.y * scale) + n * m.z;
+}
+
 // Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
 float unw() {
     return INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
@@ -109,7 +125,8 @@ vec4 color(vec4 tex) {
     } else {
         Lit lit;
         if (INTERPOLATION == INTERP_PHONG) {
-            lit = illuminate(v_position, v_normal, v_tangent, lit_terms());
+            vec3 n = (MAPS & MAP_NORMAL) != 0u ? mapped_normal(v_normal, v_tangent, v_uv) : v_normal;
+            lit = illuminate(v_position, n, v_tangent, lit_terms());
         } else if (INTERPOLATION == INTERP_GOURAUD) {
             lit = Lit(v_base, v_specular);
         } else {
@@ -132,7 +149,7 @@ vec4 color(vec4 tex) {
 void main() {
     // Sampled before any discard, in uniform control flow, so its derivatives are defined on every pixel.
     vec4 tex = TEXTURED != 0u ? texture(diffuse_texture, i_uv * unw()) : vec4(1.0);
-    if (CUTOUT != 0u && current.object.coverage.x * tex.a < current.object.coverage.y) {
+    if (CUTOUT != 0u && current.object.surface.x * tex.a < current.object.surface.y) {
         discard; // cut out: nothing written, not even depth (every output, the AOVs included)
     }
     o_color = stored(color(tex), STORE);

@@ -262,14 +262,15 @@ fn png_uri(w: u32, h: u32, rgb: [u8; 3]) -> String {
 }
 
 #[test]
-fn gltf_base_colour_and_emissive_textures_become_the_texture_and_the_emission_map() {
+fn gltf_base_colour_emissive_and_normal_textures_become_the_texture_and_maps() {
     let dir = temp_dir("gltf-textures");
     let mesh = Shape::Plane.mesh(Some(1));
     let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
     let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
-    doc["images"] =
-        serde_json::json!([{ "uri": png_uri(4, 2, [200, 100, 50]) }, { "uri": png_uri(2, 2, [0, 255, 0]) }]);
-    doc["textures"] = serde_json::json!([{ "source": 0 }, { "source": 1 }]);
+    let images = [png_uri(4, 2, [200, 100, 50]), png_uri(2, 2, [0, 255, 0]), png_uri(2, 2, [128, 140, 250])];
+    doc["images"] = serde_json::json!(images.map(|uri| serde_json::json!({ "uri": uri })));
+    doc["textures"] = serde_json::json!([{ "source": 0 }, { "source": 1 }, { "source": 2 }]);
+    doc["materials"][0]["normalTexture"] = serde_json::json!({ "index": 2, "scale": 0.5 });
     doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = serde_json::json!({ "index": 0 });
     doc["materials"][0]["emissiveTexture"] = serde_json::json!({ "index": 1 });
     doc["materials"][0]["emissiveFactor"] = serde_json::json!([0.5, 0.5, 0.5]);
@@ -284,5 +285,8 @@ fn gltf_base_colour_and_emissive_textures_become_the_texture_and_the_emission_ma
     assert_eq!(object.material.emission, glam::Vec3::splat(0.5), "the factor the map scales");
     assert!(object.maps.ambient.is_none());
     assert!(object.material.double_sided, "glTF's doubleSided");
+    let normal = object.maps.normal.as_ref().expect("the normal texture");
+    assert_eq!(normal.encoding, shadelab::model::scene::TexelEncoding::Unorm8, "a normal map is data, not sRGB");
+    assert_eq!((&normal.pixels[..3], object.material.normal_scale), (&[128, 140, 250][..], 0.5));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -36,7 +36,7 @@ struct Object {
     Material material;
     vec4 ambient;       // rgb m_amb S_amb
     vec4 emission;      // rgb m_emi
-    vec4 coverage;      // x opacity, y alpha cutoff (read where CUTOUT is 1)
+    vec4 surface;       // x opacity, y alpha cutoff (read where CUTOUT is 1), z the normal map's scale
     LightProducts lights[MAX_LIGHTS];
 };
 
@@ -53,10 +53,12 @@ layout(set = 0, binding = 1, std140) uniform ObjectBlock {
     Object object;
 } current;
 
-// Set 1: the object's diffuse texture, ambient map and emission map (a 1x1 white one for each it lacks), mipmapped.
+// Set 1: the object's diffuse texture, ambient map, emission map and normal map (a 1x1 white one for each it
+// lacks), mipmapped.
 layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;
 layout(set = 1, binding = 1) uniform sampler2D ambient_map;
 layout(set = 1, binding = 2) uniform sampler2D emission_map;
+layout(set = 1, binding = 3) uniform sampler2D normal_map;
 
 layout(push_constant) uniform Push {
     uint object; // the object's index (written by the AOVs, whose w holds index + 1)

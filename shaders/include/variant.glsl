@@ -69,10 +69,12 @@ layout(constant_id = 7) const uint STORE = 0u;
 // pipelines carry no discard, so their early depth test stays on.
 layout(constant_id = 8) const uint CUTOUT = 0u;
 
-// The object's maps of the terms constant over it (`scene::TermMaps`): each scales its term per texel in the
-// fragment stage, and the interpolated lighting leaves that term out (lit_terms, scene.glsl).
+// The object's maps (`scene::TermMaps`): those of the terms constant over it each scale their term per texel
+// in the fragment stage, and the interpolated lighting leaves that term out (lit_terms, scene.glsl); a normal
+// map bends the normal where the equation is solved per pixel.
 const uint MAP_AMBIENT = 1u;  // scales i_amb instead of the diffuse texture
 const uint MAP_EMISSION = 2u; // scales m_emi
+const uint MAP_NORMAL = 4u;   // bends the normal per pixel (Phong interpolation: the others light vertices)
 layout(constant_id = 9) const uint MAPS = 0u;
 
 // 1 for the second draw of a double-sided object: it culls the front faces and turns the normal around, so the

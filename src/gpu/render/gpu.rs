@@ -72,8 +72,8 @@ pub struct GpuObject {
     pub ambient: [f32; 4],
     /// m_emi: the light the surface emits.
     pub emission: [f32; 4],
-    /// x opacity, y alpha cutoff: the alpha test of a cut-out (CUTOUT).
-    pub coverage: [f32; 4],
+    /// x opacity, y alpha cutoff: the alpha test of a cut-out (CUTOUT); z the normal map's scale.
+    pub surface: [f32; 4],
     /// The material's colours times each light's; only the scene's lights are read.
     pub lights: [GpuLightProducts; MAX_LIGHTS],
 }
@@ -150,7 +150,7 @@ impl GpuObject {
             material: m.into(),
             ambient: rgb(m.ambient * scene.ambient),
             emission: rgb(m.emission),
-            coverage: [m.opacity, m.alpha_cutoff, 0.0, 0.0],
+            surface: [m.opacity, m.alpha_cutoff, m.normal_scale, 0.0],
             lights,
         }
     }
@@ -173,7 +173,7 @@ mod tests {
         assert_eq!(offset_of!(GpuObject, material), 128);
         assert_eq!(offset_of!(GpuObject, ambient), 192);
         assert_eq!(offset_of!(GpuObject, emission), 208);
-        assert_eq!(offset_of!(GpuObject, coverage), 224);
+        assert_eq!(offset_of!(GpuObject, surface), 224);
         assert_eq!(offset_of!(GpuObject, lights), 240);
         assert_eq!(size_of::<GpuObject>(), 240 + 32 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);

@@ -47,6 +47,7 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Res
         match texture.encoding {
             TexelEncoding::Srgb8 => vk::Format::R8G8B8A8_SRGB,
             TexelEncoding::LinearHalf => vk::Format::R16G16B16A16_SFLOAT,
+            TexelEncoding::Unorm8 => vk::Format::R8G8B8A8_UNORM,
         },
         vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
         vk::ImageAspectFlags::COLOR,

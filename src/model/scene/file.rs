@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::geometry::NormalMode;
 use super::primitives::Shape;
-use super::{Camera, Light, LightKind, Object, Scene, SceneError, TermMaps, Texture, TextureError};
+use super::{Camera, Light, LightKind, Object, Scene, SceneError, TermMaps, Texels, Texture, TextureError};
 use crate::model::shading::Material;
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 
@@ -121,6 +121,7 @@ struct MaterialSpec {
     opacity: Option<f32>,
     alpha_cutoff: Option<f32>,
     double_sided: Option<bool>,
+    normal_scale: Option<f32>,
     normalized: Option<bool>,
 }
 
@@ -142,6 +143,7 @@ struct ObjectSpec {
     texture: Option<String>,
     ambient_texture: Option<String>,
     emission_texture: Option<String>,
+    normal_texture: Option<String>,
     #[serde(default)]
     material: MaterialSpec,
 }
@@ -272,9 +274,11 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
     let texture = scene_texture(dir, "texture", spec.texture.as_deref())?;
     let ambient_map = scene_texture(dir, "ambient_texture", spec.ambient_texture.as_deref())?;
     let emission_map = scene_texture(dir, "emission_texture", spec.emission_texture.as_deref())?;
+    let normal_map = scene_texture_as(dir, "normal_texture", spec.normal_texture.as_deref(), Texels::Data)?;
     let maps = |file: TermMaps| TermMaps {
         ambient: ambient_map.clone().or(file.ambient),
         emission: emission_map.clone().or(file.emission),
+        normal: normal_map.clone().or(file.normal),
     };
     let default_name = |what: &str| spec.name.clone().unwrap_or_else(|| format!("{what} {}", index + 1));
     match (spec.shape, &spec.obj) {
@@ -363,11 +367,21 @@ fn transform(spec: &ObjectSpec) -> Result<Mat4, String> {
 /// The texture a scene's `key` names: `checker` (built in) or a file, which must be readable — the scene names it
 /// itself, and rendering without it would not be what the file asks for.
 fn scene_texture(dir: &Path, key: &str, name: Option<&str>) -> Result<Option<Arc<Texture>>, ObjectError> {
+    scene_texture_as(dir, key, name, Texels::Colour)
+}
+
+/// [`scene_texture`] of a colour map or a data map (a normal map).
+fn scene_texture_as(
+    dir: &Path,
+    key: &str,
+    name: Option<&str>,
+    texels: Texels,
+) -> Result<Option<Arc<Texture>>, ObjectError> {
     let Some(name) = name else { return Ok(None) };
-    if name == "checker" {
+    if name == "checker" && texels == Texels::Colour {
         return Ok(Some(Arc::new(Texture::builtin_checker())));
     }
-    match Texture::load(&crate::util::tidy_path(&dir.join(name))) {
+    match Texture::load_as(&crate::util::tidy_path(&dir.join(name)), texels) {
         Ok(t) => Ok(Some(Arc::new(t))),
         Err(TextureError::TooLarge(e)) => Err(e.into()),
         Err(TextureError::Unreadable(e)) => {
@@ -393,6 +407,7 @@ fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
     m.opacity = spec.opacity.unwrap_or(m.opacity);
     m.alpha_cutoff = spec.alpha_cutoff.unwrap_or(m.alpha_cutoff);
     m.double_sided = spec.double_sided.unwrap_or(m.double_sided);
+    m.normal_scale = spec.normal_scale.unwrap_or(m.normal_scale);
     m.normalized = spec.normalized.unwrap_or(m.normalized);
     m
 }

@@ -14,7 +14,7 @@ use super::SceneError;
 use super::geometry::NormalMode;
 use super::mesh::{Mesh, Vertex};
 use super::part::{LoadedModel, ModelPart, finish_mesh};
-use super::texture::{TermMaps, Texture, TextureError};
+use super::texture::{TermMaps, Texels, Texture, TextureError};
 use crate::model::shading::Material;
 
 /// Loads the glTF or GLB file `path`.
@@ -43,7 +43,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         buffers.push(data);
     }
     let mut warnings = Vec::new();
-    let mut textures: Vec<Option<Option<Arc<Texture>>>> = vec![None; gltf.document.images().len()];
+    let mut textures = Textures::new();
     let mut parts = Vec::new();
     let scene = gltf.document.default_scene().or_else(|| gltf.document.scenes().next());
     let roots: Vec<::gltf::Node> = match &scene {
@@ -308,7 +308,8 @@ fn transformed(mesh: &Mesh, world: Mat4) -> Mesh {
     out
 }
 
-type Textures = Vec<Option<Option<Arc<Texture>>>>;
+/// Each image's texture as it was read (`None` where it could not be), as colour or as data.
+type Textures = std::collections::HashMap<(usize, Texels), Option<Arc<Texture>>>;
 
 /// The lecture's material for glTF's metallic-roughness one, its base colour texture and its emissive texture as
 /// the emission map (each image read once; one that cannot be read is a warning, the part going without it).
@@ -359,14 +360,21 @@ fn material(
             ));
         }
     }
-    let mut read = |texture: Option<::gltf::Texture>, what: &str| match texture {
-        Some(t) => image(path, dir, buffers, &t.source(), textures, warnings, what),
+    let mut read = |texture: Option<::gltf::Texture>, texels, what: &str| match texture {
+        Some(t) => image(path, dir, buffers, (&t.source(), texels), textures, warnings, what),
         None => Ok(None),
     };
-    let colour = read(pbr.base_color_texture().map(|i| i.texture()), "base colour texture; using the colour factor")?;
+    let base = pbr.base_color_texture().map(|i| i.texture());
+    let colour = read(base, Texels::Colour, "base colour texture; using the colour factor")?;
     // The emissive texture scales the emissive factor (glTF's emission = factor × texture).
-    let emission = read(m.emissive_texture().map(|i| i.texture()), "emissive texture; emitting the factor")?;
-    Ok((material, colour, TermMaps { ambient: None, emission }))
+    let emissive = m.emissive_texture().map(|i| i.texture());
+    let emission = read(emissive, Texels::Colour, "emissive texture; emitting the factor")?;
+    let normal_texture = m.normal_texture();
+    if let Some(n) = &normal_texture {
+        material.normal_scale = n.scale().clamp(-10.0, 10.0);
+    }
+    let normal = read(normal_texture.map(|n| n.texture()), Texels::Data, "normal texture; drawn without it")?;
+    Ok((material, colour, TermMaps { ambient: None, emission, normal }))
 }
 
 /// The texture of one glTF image (read once however many materials use it); one that cannot be read is a warning
@@ -375,13 +383,12 @@ fn image(
     path: &Path,
     dir: &Path,
     buffers: &[Vec<u8>],
-    image: &::gltf::Image,
+    (image, texels): (&::gltf::Image, Texels),
     textures: &mut Textures,
     warnings: &mut Vec<String>,
     what: &str,
 ) -> Result<Option<Arc<Texture>>, String> {
-    let slot = &mut textures[image.index()];
-    if let Some(t) = slot {
+    if let Some(t) = textures.get(&(image.index(), texels)) {
         return Ok(t.clone());
     }
     let name = PathBuf::from(format!("{}#image{}", path.display(), image.index()));
@@ -395,7 +402,7 @@ fn image(
         }
         ::gltf::image::Source::Uri { uri, .. } => read_uri(dir, uri),
     };
-    let loaded = match bytes.map_err(TextureError::Unreadable).and_then(|b| Texture::decode(&b, &name)) {
+    let loaded = match bytes.map_err(TextureError::Unreadable).and_then(|b| Texture::decode_as(&b, &name, texels)) {
         Ok(t) => Some(Arc::new(t)),
         Err(TextureError::TooLarge(e)) => return Err(e),
         Err(TextureError::Unreadable(e)) => {
@@ -404,6 +411,6 @@ fn image(
             None
         }
     };
-    *slot = Some(loaded.clone());
+    textures.insert((image.index(), texels), loaded.clone());
     Ok(loaded)
 }

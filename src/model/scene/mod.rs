@@ -36,7 +36,9 @@ pub use mesh::{Mesh, Vertex};
 pub use model_file::is_model;
 pub use orientation::{Axis, ModelView, Side, parse_orbit};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
-pub use texture::{MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, TermMaps, TexelEncoding, Texture, TextureError};
+pub use texture::{
+    MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, TermMaps, TexelEncoding, Texels, Texture, TextureError,
+};
 
 use crate::model::shading::VariantOverride;
 

@@ -1,6 +1,7 @@
 //! An MTL material's texture statements, each file read once whatever number of materials name it: `map_Kd`
 //! (the colour map) and `map_d` (its mask), joined into the one texture a part samples; `map_Ka` (the ambient
-//! map, where it is not the colour map, which scales the ambient term already) and `map_Ke` (the emission map).
+//! map, where it is not the colour map, which scales the ambient term already), `map_Ke` (the emission map) and
+//! `norm` or a `map_Bump` holding a normal map (a grey `map_Bump` is a height map, not drawn, with a warning).
 //! A colour map with an alpha channel, or any mask, makes the part a cut-out (alpha-tested at 0.5, `d` scaling
 //! the coverage, double-sided); `d` below 1 without either is translucency, which is drawn opaque with a warning.
 
@@ -9,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::SceneError;
-use super::texture::{TermMaps, Texture, TextureError};
+use super::texture::{TermMaps, Texels, Texture, TextureError};
 use crate::model::shading::Material;
 
 /// The alpha test of MTL cut-outs: MTL gives none; 0.5 is what viewers and glTF's default use.
@@ -39,7 +40,7 @@ impl Statements<'_> {
 /// The textures of one OBJ's materials, each file read once.
 #[derive(Default)]
 pub struct MtlMaps {
-    files: HashMap<PathBuf, Option<Arc<Texture>>>,
+    files: HashMap<(PathBuf, Texels), Option<Arc<Texture>>>,
     joined: HashMap<(Option<PathBuf>, PathBuf), Arc<Texture>>,
 }
 
@@ -53,15 +54,18 @@ impl MtlMaps {
         at: &Statements<'_>,
         warnings: &mut Vec<String>,
     ) -> Result<(Material, Option<Arc<Texture>>, TermMaps), SceneError> {
-        let colour = self.map(mtl.diffuse_texture.as_deref(), "map_Kd", at, warnings)?;
-        let ambient = self.map(mtl.ambient_texture.as_deref(), "map_Ka", at, warnings)?;
-        let emission = self.map(mtl.unknown_param.get("map_Ke").map(String::as_str), "map_Ke", at, warnings)?;
+        let colour = self.map(mtl.diffuse_texture.as_deref(), "map_Kd", Texels::Colour, at, warnings)?;
+        let ambient = self.map(mtl.ambient_texture.as_deref(), "map_Ka", Texels::Colour, at, warnings)?;
+        let ke = mtl.unknown_param.get("map_Ke").map(String::as_str);
+        let emission = self.map(ke, "map_Ke", Texels::Colour, at, warnings)?;
+        let normal = self.normal_map(mtl, &mut material, at, warnings)?;
         let maps = TermMaps {
             // The colour map scales the ambient term already: the same file again is no map of its own.
             ambient: ambient.filter(|(p, _)| colour.as_ref().is_none_or(|(c, _)| c != p)).map(|(_, t)| t),
             emission: emission.map(|(_, t)| t),
+            normal,
         };
-        let mask = self.map(mtl.dissolve_texture.as_deref(), "map_d", at, warnings)?;
+        let mask = self.map(mtl.dissolve_texture.as_deref(), "map_d", Texels::Colour, at, warnings)?;
         let transparency = mtl.unknown_param.get("Tr").and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());
         let (d, keyword) = match (mtl.dissolve, transparency) {
             (Some(d), _) => (d, "d"),
@@ -105,25 +109,65 @@ impl MtlMaps {
         Ok((material, texture, maps))
     }
 
-    /// The texture a map statement names (its path and the image), read once per file.
+    /// The normal map of `mtl`: its `norm` statement (the PBR extension's normal map) or a `map_Bump` / `bump`
+    /// that holds one — a grey `map_Bump` is a height map, which is not drawn (a warning says so); `-bm` scales
+    /// the map's bend.
+    fn normal_map(
+        &mut self,
+        mtl: &tobj::Material,
+        material: &mut Material,
+        at: &Statements<'_>,
+        warnings: &mut Vec<String>,
+    ) -> Result<Option<Arc<Texture>>, SceneError> {
+        let (statement, keyword) = match (mtl.unknown_param.get("norm"), &mtl.normal_texture) {
+            (Some(norm), _) => (norm.as_str(), "norm"),
+            (None, Some(bump)) => {
+                // tobj reads all three spellings into one field; the one the file uses names it in messages.
+                let spelling = ["bump", "map_bump"].into_iter().find(|k| at.lines.is_some_and(|l| l.contains_key(*k)));
+                (bump.as_str(), spelling.unwrap_or("map_Bump"))
+            }
+            (None, None) => return Ok(None),
+        };
+        let Some((_, map)) = self.map(Some(statement), keyword, Texels::Data, at, warnings)? else { return Ok(None) };
+        let (_, options) = texture_map(statement);
+        if let Some(bm) = options.iter().find_map(|o| o.strip_prefix("-bm ")).and_then(|v| v.parse::<f32>().ok()) {
+            material.normal_scale = bm.clamp(-10.0, 10.0);
+        }
+        if keyword != "norm" && map.is_grey() {
+            let what = format!(
+                "{keyword} is a grey height map, which shadelab does not draw (it draws normal maps: `norm`, or a \
+                 {keyword} of one)"
+            );
+            warnings.push(at.at(keyword, &what));
+            return Ok(None);
+        }
+        Ok(Some(map))
+    }
+
+    /// The texture a map statement names (its path and the image), read once per file (as colour or as data).
     fn map(
         &mut self,
         statement: Option<&str>,
         keyword: &str,
+        texels: Texels,
         at: &Statements<'_>,
         warnings: &mut Vec<String>,
     ) -> Result<Option<(PathBuf, Arc<Texture>)>, SceneError> {
         let Some(statement) = statement else { return Ok(None) };
         let (file, options) = texture_map(statement);
-        if !options.is_empty() {
-            let what = format!("{keyword} options {} are not supported and are ignored", options.join(" "));
+        // A normal map's -bm is its scale (normal_map reads it); every other option is ignored.
+        let ignored: Vec<&String> =
+            options.iter().filter(|o| !(texels == Texels::Data && o.starts_with("-bm "))).collect();
+        if !ignored.is_empty() {
+            let list: Vec<&str> = ignored.iter().map(|o| o.as_str()).collect();
+            let what = format!("{keyword} options {} are not supported and are ignored", list.join(" "));
             warnings.push(at.at(keyword, &what));
         }
         let path = crate::util::tidy_path(&at.dir.join(file));
-        if let Some(cached) = self.files.get(&path) {
+        if let Some(cached) = self.files.get(&(path.clone(), texels)) {
             return Ok(cached.clone().map(|t| (path, t)));
         }
-        let loaded = match Texture::load(&path) {
+        let loaded = match Texture::load_as(&path, texels) {
             Ok(t) => Some(Arc::new(t)),
             Err(TextureError::TooLarge(e)) => {
                 return Err(SceneError::at(at.file, None, format!("material {:?}: {e}", at.material)));
@@ -138,7 +182,7 @@ impl MtlMaps {
                 None
             }
         };
-        self.files.insert(path.clone(), loaded.clone());
+        self.files.insert((path.clone(), texels), loaded.clone());
         Ok(loaded.map(|t| (path, t)))
     }
 }

@@ -110,6 +110,9 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
             if m.double_sided {
                 t.insert("double_sided".into(), Value::Boolean(true));
             }
+            if m.normal_scale != 1.0 {
+                t.insert("normal_scale".into(), float(m.normal_scale));
+            }
             t.insert("normalized".into(), Value::Boolean(m.normalized));
             spec.insert("material".into(), Value::Table(t));
         }
@@ -122,7 +125,7 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
 /// Makes the file paths of an `[[object]]` table (`mesh`, `obj`, the textures; not the built-in `checker`) absolute,
 /// relative to `dir`, the folder of the scene file they came from: a scene saved elsewhere still finds them.
 pub fn absolute_paths(object: &mut toml::Table, dir: &Path) {
-    for key in ["mesh", "obj", "texture", "ambient_texture", "emission_texture"] {
+    for key in ["mesh", "obj", "texture", "ambient_texture", "emission_texture", "normal_texture"] {
         if let Some(Value::String(p)) = object.get(key)
             && !(key.ends_with("texture") && p == "checker")
             && Path::new(p).is_relative()

@@ -15,22 +15,25 @@ pub enum TexelEncoding {
     /// 4 bytes a texel: sRGB colour codes, linear alpha (8-bit files; the GPU decodes sRGB when it samples).
     Srgb8,
     /// 8 bytes a texel: linear colour and alpha as little-endian half floats (16-bit files: 11 significant bits
-    /// in linear light, finer than any 8-bit code wherever it matters).
+    /// in linear light, finer than any 8-bit code wherever it matters), or a 16-bit data map's values.
     LinearHalf,
+    /// 4 bytes a texel: values, not colours (a normal map's codes, read as code / 255).
+    Unorm8,
 }
 
 impl TexelEncoding {
     /// Bytes a texel.
     pub fn bytes(self) -> usize {
         match self {
-            Self::Srgb8 => 4,
+            Self::Srgb8 | Self::Unorm8 => 4,
             Self::LinearHalf => 8,
         }
     }
 }
 
-/// Maps of the equation's terms that are constant over an object: each scales its term per texel, where the
-/// diffuse texture would scale the ambient term (and nothing the emission).
+/// An object's maps besides its diffuse texture: of the equation's terms that are constant over it, each
+/// scaling its term per texel (where the diffuse texture would scale the ambient term, and nothing the
+/// emission), and of its normals.
 #[derive(Debug, Clone, Default)]
 pub struct TermMaps {
     /// Scales i_amb = m_amb S_amb instead of the diffuse texture: an MTL's `map_Ka` (where it differs from its
@@ -38,18 +41,33 @@ pub struct TermMaps {
     pub ambient: Option<Arc<Texture>>,
     /// Scales m_emi: an MTL's `map_Ke`, glTF's emissive texture, a scene's `emission_texture`.
     pub emission: Option<Arc<Texture>>,
+    /// A tangent-space normal map (data, OpenGL's convention: +y up the image), bending the normal per pixel
+    /// under Phong interpolation: an MTL's `norm` or a `map_Bump` that is not a grey height map, glTF's normal
+    /// texture, a scene's `normal_texture`.
+    pub normal: Option<Arc<Texture>>,
 }
 
 impl TermMaps {
-    /// The MAPS specialization constant's bits: 1 an ambient map, 2 an emission map.
+    /// The MAPS specialization constant's bits: 1 an ambient map, 2 an emission map, 4 a normal map.
     pub fn bits(&self) -> u32 {
-        u32::from(self.ambient.is_some()) | (u32::from(self.emission.is_some()) << 1)
+        u32::from(self.ambient.is_some())
+            | (u32::from(self.emission.is_some()) << 1)
+            | (u32::from(self.normal.is_some()) << 2)
     }
 
-    /// The maps in binding order (ambient, emission), `None` where absent.
-    pub fn each(&self) -> [Option<&Arc<Texture>>; 2] {
-        [self.ambient.as_ref(), self.emission.as_ref()]
+    /// The maps in binding order (ambient, emission, normal), `None` where absent.
+    pub fn each(&self) -> [Option<&Arc<Texture>>; 3] {
+        [self.ambient.as_ref(), self.emission.as_ref(), self.normal.as_ref()]
     }
+}
+
+/// What a texture file's texels are: colours (sRGB, decoded to linear light) or data (a normal map's vectors).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Texels {
+    /// sRGB colour, linear alpha.
+    Colour,
+    /// Values as the file stores them, / 255 (or / 65535).
+    Data,
 }
 
 /// An image used as a diffuse map (rows top to bottom, v = 0 at the top).
@@ -88,14 +106,24 @@ impl Texture {
     /// signature, by its extension), converted to RGBA8; colour is taken as sRGB, alpha as linear. Its size is
     /// checked from the header before any pixel is decoded, and the decoder's memory is bounded by the same limit.
     pub fn load(path: &Path) -> Result<Self, TextureError> {
+        Self::load_as(path, Texels::Colour)
+    }
+
+    /// [`Texture::load`] of a colour map or of a data map (a normal map: its codes are values, not sRGB).
+    pub fn load_as(path: &Path, texels: Texels) -> Result<Self, TextureError> {
         let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "texture")
             .map_err(|e| TextureError::Unreadable(format!("cannot read texture {}: {e}", path.display())))?;
-        Self::decode(&bytes, path)
+        Self::decode_as(&bytes, path, texels)
     }
 
     /// [`Texture::load`] of a file's bytes already read (or an image a model file embeds); `path` names it in
     /// messages and gives the format by extension where the content does not.
     pub fn decode(bytes: &[u8], path: &Path) -> Result<Self, TextureError> {
+        Self::decode_as(bytes, path, Texels::Colour)
+    }
+
+    /// [`Texture::decode`] of a colour map or of a data map.
+    pub fn decode_as(bytes: &[u8], path: &Path, texels: Texels) -> Result<Self, TextureError> {
         let unreadable = |e: String| TextureError::Unreadable(e);
         let not_an_image = |e: &dyn std::fmt::Display| {
             unreadable(format!("texture {} is not a readable PNG, JPEG, TGA or BMP image: {e}", path.display()))
@@ -142,10 +170,15 @@ impl Texture {
         );
         if !wide {
             let pixels = image.into_rgba8().into_raw();
-            return Ok(Self { name, width, height, pixels, encoding: TexelEncoding::Srgb8 });
+            let encoding = if texels == Texels::Data { TexelEncoding::Unorm8 } else { TexelEncoding::Srgb8 };
+            return Ok(Self { name, width, height, pixels, encoding });
         }
-        // 16 bits a channel: colour decoded from sRGB in f64, kept as linear half floats; alpha as it is.
-        let decode = |v: u16| crate::model::image::srgb_to_linear_f64(f64::from(v) / 65535.0);
+        // 16 bits a channel: colour decoded from sRGB in f64, kept as linear half floats (a data map's values as
+        // they are); alpha as it is.
+        let decode = |v: u16| match texels {
+            Texels::Colour => crate::model::image::srgb_to_linear_f64(f64::from(v) / 65535.0),
+            Texels::Data => f64::from(v) / 65535.0,
+        };
         let pixels = image
             .into_rgba16()
             .pixels()
@@ -158,11 +191,12 @@ impl Texture {
         Ok(Self { name, width, height, pixels, encoding: TexelEncoding::LinearHalf })
     }
 
-    /// Texel `i` (row-major) in linear light: RGB and alpha.
+    /// Texel `i` (row-major) in linear light: RGB and alpha (a data map's values).
     pub fn linear(&self, i: usize) -> [f32; 4] {
         let n = self.encoding.bytes();
         let t = &self.pixels[i * n..(i + 1) * n];
         match self.encoding {
+            TexelEncoding::Unorm8 => std::array::from_fn(|c| f32::from(t[c]) / 255.0),
             TexelEncoding::Srgb8 => {
                 [srgb_to_linear(t[0]), srgb_to_linear(t[1]), srgb_to_linear(t[2]), f32::from(t[3]) / 255.0]
             }
@@ -175,9 +209,18 @@ impl Texture {
     /// Whether any texel is less than opaque: a colour map with such an alpha cuts its object out.
     pub fn has_alpha(&self) -> bool {
         match self.encoding {
-            TexelEncoding::Srgb8 => self.pixels.chunks_exact(4).any(|t| t[3] < 255),
+            TexelEncoding::Srgb8 | TexelEncoding::Unorm8 => self.pixels.chunks_exact(4).any(|t| t[3] < 255),
             TexelEncoding::LinearHalf => (0..self.texel_count()).any(|i| self.linear(i)[3] < 1.0),
         }
+    }
+
+    /// Whether every texel is a grey (its three colour codes equal): a `map_Bump` that is a height map, not a
+    /// normal map.
+    pub fn is_grey(&self) -> bool {
+        (0..self.texel_count()).all(|i| {
+            let [r, g, b, _] = self.linear(i);
+            r == g && g == b
+        })
     }
 
     fn texel_count(&self) -> usize {
@@ -192,7 +235,7 @@ impl Texture {
         (0..self.texel_count())
             .map(|i| match (alpha, self.encoding) {
                 (true, _) => self.linear(i)[3],
-                (false, TexelEncoding::Srgb8) => {
+                (false, TexelEncoding::Srgb8 | TexelEncoding::Unorm8) => {
                     let t = &self.pixels[4 * i..4 * i + 3];
                     t.iter().map(|&c| f32::from(c)).sum::<f32>() / (3.0 * 255.0)
                 }
@@ -277,6 +320,7 @@ impl Texture {
             levels.push(match self.encoding {
                 TexelEncoding::Srgb8 => downsample(last),
                 TexelEncoding::LinearHalf => downsample_half(last),
+                TexelEncoding::Unorm8 => downsample_codes(last),
             });
         }
         levels
@@ -330,14 +374,14 @@ fn coverage_threshold(values: &[f32], share: f64) -> Option<f32> {
 
 fn alpha_of(encoding: TexelEncoding, pixels: &[u8], i: usize) -> f32 {
     match encoding {
-        TexelEncoding::Srgb8 => f32::from(pixels[4 * i + 3]) / 255.0,
+        TexelEncoding::Srgb8 | TexelEncoding::Unorm8 => f32::from(pixels[4 * i + 3]) / 255.0,
         TexelEncoding::LinearHalf => half::f16::from_le_bytes([pixels[8 * i + 6], pixels[8 * i + 7]]).to_f32(),
     }
 }
 
 fn set_alpha(encoding: TexelEncoding, pixels: &mut [u8], i: usize, a: f32) {
     match encoding {
-        TexelEncoding::Srgb8 => pixels[4 * i + 3] = crate::model::image::encode_linear(a),
+        TexelEncoding::Srgb8 | TexelEncoding::Unorm8 => pixels[4 * i + 3] = crate::model::image::encode_linear(a),
         TexelEncoding::LinearHalf => {
             pixels[8 * i + 6..8 * i + 8].copy_from_slice(&half::f16::from_f32(a).to_le_bytes())
         }
@@ -364,6 +408,25 @@ fn downsample(src: &MipLevel) -> MipLevel {
                 pixels.push(crate::model::image::encode_srgb(linear / 4.0));
             }
             pixels.push(crate::model::image::encode_linear(sum[3] / 4.0));
+        }
+    }
+    MipLevel { width: w, height: h, pixels }
+}
+
+/// [`downsample`] of a data map's codes: the four averaged as they are, rounded.
+fn downsample_codes(src: &MipLevel) -> MipLevel {
+    let (w, h) = ((src.width / 2).max(1), (src.height / 2).max(1));
+    let mut pixels = Vec::with_capacity((4 * w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            for c in 0..4 {
+                let mut sum = 0u32;
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    let (sx, sy) = ((2 * x + dx).min(src.width - 1), (2 * y + dy).min(src.height - 1));
+                    sum += u32::from(src.pixels[(4 * (sy * src.width + sx)) as usize + c]);
+                }
+                pixels.push(((sum + 2) / 4) as u8);
+            }
         }
     }
     MipLevel { width: w, height: h, pixels }

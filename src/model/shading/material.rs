@@ -34,6 +34,8 @@ pub struct Material {
     /// Seen from both sides (glTF's `doubleSided`, leaves and other thin cut-outs): a back face is drawn with
     /// the normal turned towards the viewer instead of being culled.
     pub double_sided: bool,
+    /// How far a normal map bends the normal: its x and y times this (glTF's normal texture scale, MTL `-bm`).
+    pub normal_scale: f32,
     /// Energy-normalised Phong and Blinn-Phong lobes (the physical models are normalised already): the lobe
     /// times `(n·l)` and [`Material::lobe_scale`], so that a white lobe reflects all the light at normal incidence.
     pub normalized: bool,
@@ -53,6 +55,7 @@ impl Default for Material {
             opacity: 1.0,
             alpha_cutoff: 0.0,
             double_sided: false,
+            normal_scale: 1.0,
             normalized: false,
         }
     }
@@ -98,6 +101,7 @@ impl Material {
             ("isotropy", self.isotropy, 0.0, 1.0),
             ("opacity", self.opacity, 0.0, 1.0),
             ("alpha_cutoff", self.alpha_cutoff, 0.0, 1.0),
+            ("normal_scale", self.normal_scale, -10.0, 10.0),
         ];
         for (name, value, lo, hi) in ranges {
             if !value.is_finite() || !(lo..=hi).contains(&value) {

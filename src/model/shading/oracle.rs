@@ -68,7 +68,9 @@ pub fn fresnel_dielectric(c: f64, eta: f64) -> f64 {
     0.5 * a * a * (1.0 + b * b)
 }
 
-fn tangent_frame(n: DVec3, t: DVec3) -> DVec3 {
+/// The tangent `t` orthogonalised against the unit normal `n` (Gram-Schmidt); any perpendicular when `t` is
+/// missing or parallel (illumination.glsl's `tangent_frame`).
+pub fn tangent_frame(n: DVec3, t: DVec3) -> DVec3 {
     let o = t - n * n.dot(t);
     if o.length_squared() > MIN_LENGTH2 {
         return o.normalize();

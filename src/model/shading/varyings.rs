@@ -23,6 +23,7 @@ const OUTPUT_POSITION: u32 = 1;
 const OUTPUT_NORMAL: u32 = 2;
 const OUTPUT_TANGENT: u32 = 3;
 const OUTPUT_PRIMITIVE: u32 = 4;
+const MAP_NORMAL: u32 = 4;
 const OUTPUT_UV: u32 = 5;
 const OUTPUT_TEXTURE: u32 = 6;
 
@@ -34,7 +35,7 @@ pub struct SurfaceInputs {
     pub textured: bool,
     /// An alpha test.
     pub cutout: bool,
-    /// The MAPS bits: 1 an ambient map, 2 an emission map.
+    /// The MAPS bits: 1 an ambient map, 2 an emission map, 4 a normal map.
     pub maps: u32,
 }
 
@@ -42,11 +43,12 @@ impl SurfaceInputs {
     /// An untextured, opaque surface.
     pub const PLAIN: Self = Self { textured: false, cutout: false, maps: 0 };
     /// Every kind of surface a pipeline can draw, for what build.rs compiles.
-    const KINDS: [Self; 8] = {
-        let mut kinds = [Self::PLAIN; 8];
+    const KINDS: [Self; 16] = {
+        let mut kinds = [Self::PLAIN; 16];
         let mut i = 0;
-        while i < 8 {
-            kinds[i] = Self { textured: i & 1 != 0, cutout: i & 2 != 0, maps: (i as u32 >> 2) & 1 };
+        while i < 16 {
+            let maps = ((i as u32 >> 2) & 1) | (((i as u32 >> 3) & 1) * MAP_NORMAL);
+            kinds[i] = Self { textured: i & 1 != 0, cutout: i & 2 != 0, maps };
             i += 1;
         }
         kinds
@@ -111,7 +113,10 @@ impl Varyings {
         let set = Self::written(interpolation, reflection, output, surface.textured);
         let cut = surface.textured && surface.cutout && output != OUTPUT_PRIMITIVE;
         let mapped = surface.maps != 0 && output == OUTPUT_SHADE;
-        if cut || mapped { set.with(Self::UV) } else { set }
+        let set = if cut || mapped { set.with(Self::UV) } else { set };
+        // A normal map bends the normal in its tangent frame where the equation is solved per pixel.
+        let bent = surface.maps & MAP_NORMAL != 0 && output == OUTPUT_SHADE && interpolation == INTERP_PHONG;
+        if bent { set.with(Self::TANGENT) } else { set }
     }
 
     /// What the fragment stage reads to compute what it writes.
@@ -263,6 +268,10 @@ mod tests {
         };
         assert_eq!(mapped(Output::Shade), Varyings::LIT.with(Varyings::UV));
         assert_eq!(mapped(Output::Normal), Varyings::SURFACE);
+        let bent =
+            |i: Interpolation| Varyings::fragment(i.value(), 0, 0, SurfaceInputs { maps: 4, ..SurfaceInputs::PLAIN });
+        assert_eq!(bent(Phong), Varyings::SURFACE.with(Varyings::UV).with(Varyings::TANGENT), "a normal map's frame");
+        assert_eq!(bent(Gouraud), Varyings::LIT.with(Varyings::UV), "vertices are lit with their own normals");
         // Screen space under MSAA adds the centroid's w where an input is read at the centroid.
         let screen = |i, r, t| shade(i, r, t).screen_multisampled();
         assert_eq!(screen(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv).with(Varyings::SCREEN_W));

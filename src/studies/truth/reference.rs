@@ -107,8 +107,8 @@ struct Caster {
     model: DMat3,
     normal_matrix: DMat3,
     texture: Option<LinearTexture>,
-    /// The ambient and emission maps.
-    maps: [Option<LinearTexture>; 2],
+    /// The ambient, emission and normal maps.
+    maps: [Option<LinearTexture>; 3],
     /// The material's alpha test (opacity, cutoff), for a cut-out.
     cutout: Option<(f64, f64)>,
     /// Back faces are seen too, lit with the normal turned towards the viewer.
@@ -162,6 +162,8 @@ struct Hit {
     position: DVec3,
     normal: DVec3,
     tangent: DVec3,
+    /// The bitangent's sign, w in w (n × t).
+    handedness: f64,
     uv: DVec2,
 }
 
@@ -315,7 +317,7 @@ impl ReferenceRenderer {
                     } else {
                         shapes::intersect(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
                     };
-                    hit.map(|h| (h.t, h.normal, h.tangent, h.uv, h.normal.dot(ld) > 0.0))
+                    hit.map(|h| (h.t, h.normal, h.tangent.extend(h.handedness), h.uv, h.normal.dot(ld) > 0.0))
                 }
                 Surface::Mesh(bvh, mesh) => {
                     let uv_at = |h: &TriangleHit| {
@@ -333,6 +335,8 @@ impl ReferenceRenderer {
                         let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
                         let tangent =
                             mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
+                        let w = mix(&|v| DVec3::splat(v.tangent[3].into())).x;
+                        let tangent = tangent.extend(if w < 0.0 { -1.0 } else { 1.0 });
                         let p = |v: &crate::model::scene::Vertex| DVec3::from(v.position.map(f64::from));
                         let back = (p(b) - p(a)).cross(p(cc) - p(a)).dot(ld) > 0.0;
                         (h.t, normal, tangent, uv_at(&h), back)
@@ -345,7 +349,8 @@ impl ReferenceRenderer {
                     t,
                     position: o + t * d,
                     normal: c.normal_matrix * if back { -normal } else { normal },
-                    tangent: c.model * tangent,
+                    tangent: c.model * tangent.truncate(),
+                    handedness: tangent.w,
                     uv,
                 });
             }
@@ -357,11 +362,15 @@ impl ReferenceRenderer {
         let Some(hit) = hit else { return self.scene.background.as_dvec3() };
         let object = &self.scene.objects[hit.object];
         let reflection = object.variant.reflection.unwrap_or(request.reflection);
-        let point = SurfacePoint { position: hit.position, normal: hit.normal, tangent: hit.tangent };
         let caster = &self.casters[hit.object];
         let m = &object.material;
+        let [ambient_map, emission_map, normal_map] = &caster.maps;
+        let normal = match normal_map {
+            Some(map) => bent_normal(hit.normal, hit.tangent, hit.handedness, map.sample(hit.uv), m.normal_scale),
+            None => hit.normal,
+        };
+        let point = SurfacePoint { position: hit.position, normal, tangent: hit.tangent };
         // A term with a map of its own is scaled by the map's texel, outside what the diffuse texture scales.
-        let [ambient_map, emission_map] = &caster.maps;
         let mapped = [
             (ambient_map, Terms::AMBIENT, m.ambient.as_dvec3() * self.env.ambient),
             (emission_map, Terms::EMISSION, m.emission.as_dvec3()),
@@ -380,6 +389,21 @@ impl ReferenceRenderer {
         let texture = caster.texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate());
         lit.total(texture) + extra
     }
+}
+
+/// The normal a tangent-space normal map's texel `texel` gives (forward.frag's `mapped_normal` in f64): m =
+/// 2 texel − 1, x and y times `scale`, in the frame of the normal, the tangent orthogonalised against it and the
+/// bitangent w (n × t), which runs down the image (OpenGL's maps point +y up it).
+fn bent_normal(normal: DVec3, tangent: DVec3, handedness: f64, texel: DVec4, scale: f32) -> DVec3 {
+    if normal.length_squared() <= oracle::MIN_LENGTH2 {
+        return normal;
+    }
+    let n = normal.normalize();
+    let t = oracle::tangent_frame(n, tangent);
+    let b = n.cross(t) * if handedness < 0.0 { -1.0 } else { 1.0 };
+    let m = texel.truncate() * 2.0 - DVec3::ONE;
+    let scale = f64::from(scale);
+    t * (m.x * scale) - b * (m.y * scale) + n * m.z
 }
 
 /// Rays through the image plane of the scene's camera, as the rasteriser's projection maps pixels: a ray's

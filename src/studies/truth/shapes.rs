@@ -24,6 +24,8 @@ pub struct LocalHit {
     pub tangent: DVec3,
     /// Texture coordinates as the mesh generator assigns them.
     pub uv: DVec2,
+    /// The sign w of the bitangent w (n × t), which runs along increasing v: the meshes' tangent w.
+    pub handedness: f64,
 }
 
 /// The nearest front-facing hit of `origin + t * direction` with `shape` for t in `[t_min, t_max]` that
@@ -87,7 +89,8 @@ fn sphere(o: DVec3, d: DVec3) -> Vec<LocalHit> {
             let n = (o + t * d).normalize();
             let phi = longitude(n);
             let theta = n.y.clamp(-1.0, 1.0).acos();
-            LocalHit { t, normal: n, tangent: around_y_tangent(phi), uv: DVec2::new(phi / (2.0 * PI), theta / PI) }
+            let uv = DVec2::new(phi / (2.0 * PI), theta / PI);
+            LocalHit { t, normal: n, tangent: around_y_tangent(phi), uv, handedness: 1.0 }
         })
         .collect()
 }
@@ -101,7 +104,8 @@ fn plane(o: DVec3, d: DVec3) -> Vec<LocalHit> {
     if p.x.abs() > 1.0 || p.z.abs() > 1.0 {
         return Vec::new();
     }
-    vec![LocalHit { t, normal: DVec3::Y, tangent: DVec3::X, uv: DVec2::new(0.5 * p.x + 0.5, 0.5 * p.z + 0.5) }]
+    let uv = DVec2::new(0.5 * p.x + 0.5, 0.5 * p.z + 0.5);
+    vec![LocalHit { t, normal: DVec3::Y, tangent: DVec3::X, uv, handedness: -1.0 }]
 }
 
 /// The cube's faces as `primitives::cube` lays them out: (normal, tangent); the bitangent is tangent × normal.
@@ -126,7 +130,13 @@ fn cube(o: DVec3, d: DVec3) -> Vec<LocalHit> {
         let b = tangent.cross(n);
         let (u, v) = (p.dot(tangent), p.dot(b));
         if u.abs() <= 1.0 && v.abs() <= 1.0 {
-            hits.push(LocalHit { t, normal: n, tangent, uv: DVec2::new(0.5 * u + 0.5, 0.5 * v + 0.5) });
+            hits.push(LocalHit {
+                t,
+                normal: n,
+                tangent,
+                uv: DVec2::new(0.5 * u + 0.5, 0.5 * v + 0.5),
+                handedness: -1.0,
+            });
         }
     }
     hits
@@ -140,7 +150,7 @@ fn cylinder(o: DVec3, d: DVec3) -> Vec<LocalHit> {
             let n = DVec3::new(p.x, 0.0, p.z).normalize();
             let phi = longitude(n);
             let uv = DVec2::new(phi / (2.0 * PI), 0.5 * p.y + 0.5);
-            hits.push(LocalHit { t, normal: n, tangent: around_y_tangent(phi), uv });
+            hits.push(LocalHit { t, normal: n, tangent: around_y_tangent(phi), uv, handedness: -1.0 });
         }
     }
     if d.y != 0.0 {
@@ -149,7 +159,7 @@ fn cylinder(o: DVec3, d: DVec3) -> Vec<LocalHit> {
             let p = o + t * d;
             if p.x * p.x + p.z * p.z <= 1.0 {
                 let uv = DVec2::new(0.5 + 0.5 * p.x, 0.5 + 0.5 * p.z);
-                hits.push(LocalHit { t, normal: DVec3::new(0.0, y, 0.0), tangent: DVec3::X, uv });
+                hits.push(LocalHit { t, normal: DVec3::new(0.0, y, 0.0), tangent: DVec3::X, uv, handedness: -y });
             }
         }
     }
@@ -189,7 +199,7 @@ fn torus(o: DVec3, d: DVec3) -> Vec<LocalHit> {
             let theta = n.y.atan2(n.dot(ring));
             let theta = if theta < 0.0 { theta + 2.0 * PI } else { theta };
             let uv = DVec2::new(phi / (2.0 * PI), theta / (2.0 * PI));
-            LocalHit { t: (s + shift) / len, normal: n, tangent: around_y_tangent(phi), uv }
+            LocalHit { t: (s + shift) / len, normal: n, tangent: around_y_tangent(phi), uv, handedness: -1.0 }
         })
         .collect()
 }
@@ -197,6 +207,22 @@ fn torus(o: DVec3, d: DVec3) -> Vec<LocalHit> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_surfaces_handedness_is_its_meshs_tangent_w() {
+        for shape in Shape::ALL {
+            let mesh = shape.mesh(Some(12));
+            let mut checked = 0;
+            for v in &mesh.vertices {
+                let (p, n) = (DVec3::from(v.position.map(f64::from)), DVec3::from(v.normal.map(f64::from)));
+                // From just outside the vertex, inwards: the analytic surface at (nearly) the same point.
+                let Some(hit) = intersect(shape, p + n * 1e-3, -n, (0.0, 1e-2), |_| true) else { continue };
+                assert_eq!(hit.handedness, f64::from(v.tangent[3]), "{shape:?} at {p}");
+                checked += 1;
+            }
+            assert!(checked > 20, "{shape:?}: {checked}");
+        }
+    }
 
     fn close(a: DVec3, b: DVec3) -> bool {
         (a - b).length() < 1e-12

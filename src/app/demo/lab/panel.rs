@@ -205,6 +205,9 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         if m.is_cutout() {
             slider(ui, "opacity", "opacity", m.opacity, 0.0..=1.0, false);
         }
+        if o.maps.normal.is_some() {
+            slider(ui, "normal_scale", "normal map scale", m.normal_scale, -10.0..=10.0, false);
+        }
         let mut normalized = m.normalized;
         if ui.checkbox(&mut normalized, "normalized (energy-conserving Phong / Blinn)").changed() {
             set(edits, path("material.normalized"), vec![normalized.to_string()]);
