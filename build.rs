@@ -138,7 +138,7 @@ fn main() {
                             0,
                             SurfaceInputs { textured, ..SurfaceInputs::PLAIN },
                         );
-                        let set = if stage == "forward.vert" { fragment.vertex(reflection) } else { fragment };
+                        let set = if stage == "forward.vert" { fragment.vertex(reflection, false) } else { fragment };
                         let defines = [
                             ("SEPARATE_INTERPOLATION", format!("{interpolation}u")),
                             ("SEPARATE_REFLECTION", format!("{reflection}u")),

@@ -64,6 +64,9 @@ const vec3 v_flat_specular = vec3(0.0);
 #if DECLARES(VARY_SCREEN_W)
 layout(location = 8) centroid in float i_w;
 #endif
+#if DECLARES(VARY_COLOUR)
+layout(location = 9) in vec3 i_colour;
+#endif
 
 layout(location = 0) out vec4 o_color;
 
@@ -127,6 +130,9 @@ vec4 color(vec4 tex) {
         if (INTERPOLATION == INTERP_PHONG) {
             vec3 n = (MAPS & MAP_NORMAL) != 0u ? mapped_normal(v_normal, v_tangent, v_uv) : v_normal;
             lit = illuminate(v_position, n, v_tangent, lit_terms());
+#if DECLARES(VARY_COLOUR)
+            lit.base *= i_colour * unw; // the interpolated vertex colour scales m_amb and m_diff
+#endif
         } else if (INTERPOLATION == INTERP_GOURAUD) {
             lit = Lit(v_base, v_specular);
         } else {

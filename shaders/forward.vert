@@ -20,6 +20,18 @@ layout(location = 3) in vec4 a_tangent;
 #else
 const vec4 a_tangent = vec4(0.0);
 #endif
+#if DECLARES(VARY_COLOUR | VARY_COLOUR_ATTRIBUTE)
+layout(location = 4) in vec4 a_colour; // sRGB codes / 255 (UNORM)
+// The vertex colour in linear light: its codes decoded exactly (IEC 61966-2-1), as the reference decodes them.
+vec3 vertex_colour() {
+    vec3 c = a_colour.rgb;
+    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
+}
+#else
+vec3 vertex_colour() {
+    return vec3(1.0);
+}
+#endif
 
 #if DECLARES(VARY_SURFACE)
 layout(location = 0) out vec3 v_position;
@@ -52,6 +64,11 @@ vec3 v_specular;
 #if DECLARES(VARY_SCREEN_W)
 layout(location = 8) out float v_w; // screen space under MSAA: what the fragment stage divides by
 #endif
+#if DECLARES(VARY_COLOUR)
+layout(location = 9) out vec3 v_colour; // Phong: scales ambient + diffuse per pixel
+#else
+vec3 v_colour;
+#endif
 
 // Every variant and AOV pipeline must rasterise exactly the same pixels: no contraction in gl_Position.
 precise gl_Position;
@@ -66,8 +83,10 @@ void main() {
     v_normal = normal;
     v_tangent = tangent;
     v_uv = a_uv;
+    v_colour = vertex_colour();
     if (OUTPUT == OUTPUT_SHADE && INTERPOLATION != INTERP_PHONG) {
         Lit lit = illuminate(world.xyz, normal, tangent, lit_terms());
+        lit.base *= vertex_colour(); // a vertex colour scales m_amb and m_diff, as a texture does
 #if DECLARES(VARY_SPLIT)
         v_base = lit.base;
         v_specular = lit.specular;
@@ -85,6 +104,7 @@ void main() {
         v_normal *= w;
         v_tangent *= w;
         v_uv *= w;
+        v_colour *= w;
         if (INTERPOLATION == INTERP_GOURAUD) { // flat.geom averages the vertex colours as they are
             v_base *= w;
             v_specular *= w;

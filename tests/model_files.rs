@@ -290,3 +290,35 @@ fn gltf_base_colour_emissive_and_normal_textures_become_the_texture_and_maps() {
     assert_eq!((&normal.pixels[..3], object.material.normal_scale), (&[128, 140, 250][..], 0.5));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn gltf_colour_0_becomes_the_vertex_colours_as_srgb_codes() {
+    let dir = temp_dir("gltf-colours");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let (json, mut bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
+    let n = mesh.vertices.len();
+    // Floats (VEC3) and normalised bytes (VEC4), both linear as glTF defines COLOR_0.
+    let floats_at = bin.len();
+    (0..n).for_each(|_| [0.0f32, 0.5, 1.0].iter().for_each(|c| bin.extend(c.to_le_bytes())));
+    let bytes_at = bin.len();
+    (0..n).for_each(|_| bin.extend([128u8, 0, 255, 255]));
+    for (i, (view, kind, component)) in
+        [((floats_at, 12 * n), "VEC3", 5126), ((bytes_at, 4 * n), "VEC4", 5121)].into_iter().enumerate()
+    {
+        let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+        doc["buffers"][0]["byteLength"] = bin.len().into();
+        doc["bufferViews"].as_array_mut().unwrap().push(serde_json::json!(
+            { "buffer": 0, "byteOffset": view.0, "byteLength": view.1 }));
+        doc["accessors"].as_array_mut().unwrap().push(serde_json::json!(
+            { "bufferView": 3, "componentType": component, "normalized": component != 5126, "count": n, "type": kind }));
+        doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 3.into();
+        let path = dir.join(format!("c{i}.gltf"));
+        std::fs::write(&path, doc.to_string()).unwrap();
+        let mesh = &Scene::open(path.to_str().unwrap()).unwrap().objects[0].mesh;
+        assert!(mesh.coloured, "{kind}");
+        // Linear 0.5 (or 128/255) is sRGB code 188.
+        let want = if component == 5126 { [0, 188, 255, 255] } else { [188, 0, 255, 255] };
+        assert!(mesh.vertices.iter().all(|v| v.colour == want), "{kind}: {:?}", mesh.vertices[0].colour);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -76,6 +76,7 @@ fn hostile_scene() -> Scene {
             Vertex::new(Vec3::new(1.0, 0.0, -1.0), Vec3::ZERO, glam::Vec2::X, glam::Vec4::ZERO),
         ],
         indices: vec![0, 1, 2],
+        coloured: false,
     };
     let nasty = Material { shininess: 0.0, roughness: 0.0, isotropy: 0.0, ior: 1.0, ..Material::default() };
     let sharp = Material { shininess: 10_000.0, roughness: 0.0, isotropy: 0.0, ior: 10.0, ..Material::default() };

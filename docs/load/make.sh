@@ -28,8 +28,8 @@ reference_s=$(wall "$bin" reference --scene normals.obj --size 800x600 --samples
 "$bin" auto --scene normals.obj --tolerance 0.02 --size 400x300 --frames 3 --out "$work/plan.toml" > "$work/auto.txt" 2>/dev/null
 vertices=$(grep -c '^v ' normals.obj)
 triangles=$(grep -c '^f ' normals.obj)
-# Vertex (48 bytes: position, normal, UV, tangent) and index (3 × 4 bytes a triangle) data as uploaded.
-data=$(( (vertices * 48 + triangles * 12) / 1000000 ))
+# Vertex (52 bytes: position, normal, UV, tangent, colour) and index (3 × 4 bytes a triangle) data as uploaded.
+data=$(( (vertices * 52 + triangles * 12) / 1000000 ))
 {
     echo "A sphere of $triangles triangles as an OBJ file, by \`docs/load/make.sh\` (\`bench --only load\`, medians of"
     echo "3 runs; the parse is tobj's alone, reading the file included):"

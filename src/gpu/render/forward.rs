@@ -67,7 +67,7 @@ impl PipelineKey {
                 if self.build == Build::Spec && self.space == InterpSpace::Screen && self.samples.is_multisampled() {
                     fragment = fragment.screen_multisampled();
                 }
-                (fragment, fragment.vertex(r))
+                (fragment, fragment.vertex(r, self.surface.coloured))
             }
         }
     }
@@ -146,6 +146,7 @@ impl DrawSettings {
                 textured: object.texture.is_some(),
                 cutout: object.material.is_cutout(),
                 maps: object.maps.bits(),
+                coloured: object.mesh.coloured,
             },
             space: self.space,
             mirrored,
@@ -307,12 +308,13 @@ impl ForwardPass {
         let store = Store::for_format(key.color_format);
         let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, (key.surface, key.back), store);
         let entries = SpecConstants::map_entries();
-        // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3).
+        // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3, a_colour at 4).
         let attributes: Vec<_> = Vertex::attributes()
             .into_iter()
             .filter(|a| match a.location {
                 2 => vertex_set.contains(Varyings::UV),
                 3 => vertex_set.contains(Varyings::TANGENT) || vertex_set.contains(Varyings::TANGENT_ATTRIBUTE),
+                4 => vertex_set.contains(Varyings::COLOUR) || vertex_set.contains(Varyings::COLOUR_ATTRIBUTE),
                 _ => true,
             })
             .collect();

@@ -74,7 +74,7 @@ fn positions(mesh: &Mesh, t: usize) -> [Vec3; 3] {
 }
 
 fn flat_normals(mesh: &Mesh) -> Mesh {
-    let mut out = Mesh::default();
+    let mut out = Mesh { coloured: mesh.coloured, ..Mesh::default() };
     for t in 0..mesh.triangle_count() {
         let [a, b, c] = positions(mesh, t);
         let n = face_normal(a, b, c);
@@ -186,7 +186,8 @@ fn smooth_normals(mesh: &Mesh, crease_degrees: f32) -> Mesh {
     }
     // One output vertex per (vertex, normal), in corner order; most vertices have one normal, looked up without
     // hashing.
-    let mut out = Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()) };
+    let mut out =
+        Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()), coloured: mesh.coloured };
     let mut first: Vec<Option<(u32, [u32; 3])>> = vec![None; mesh.vertices.len()];
     let mut more: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
     for c in 0..corner_count {
@@ -275,7 +276,8 @@ mod tests {
             }
         }
         let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
-        let mut out = Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()) };
+        let mut out =
+            Mesh { vertices: Vec::new(), indices: Vec::with_capacity(mesh.indices.len()), coloured: mesh.coloured };
         let mut dedupe: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
         // A corner's normal depends only on its position and its own face's normal: computed once per such pair, so
         // a position shared by many coplanar faces (the centre of a triangulated polygon) costs its corner count
@@ -327,7 +329,7 @@ mod tests {
             vertices.push(Vertex::new(Vec3::new(a.cos(), a.sin(), -lift), Vec3::ZERO, Vec2::ZERO, glam::Vec4::ZERO));
         }
         let indices = (0..n).flat_map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect();
-        Mesh { vertices, indices }
+        Mesh::new(vertices, indices)
     }
 
     #[test]
@@ -389,10 +391,10 @@ mod tests {
     #[test]
     fn degenerate_triangles_give_finite_normals() {
         let p = |x, y, z| Vertex::new(Vec3::new(x, y, z), Vec3::ZERO, Vec2::ZERO, glam::Vec4::ZERO);
-        let mesh = Mesh {
-            vertices: vec![p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(2.0, 0.0, 0.0), p(0.0, 0.0, 0.0), p(0.0, 1.0, 0.0)],
-            indices: vec![0, 1, 2, 0, 3, 3, 0, 1, 4],
-        };
+        let mesh = Mesh::new(
+            vec![p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(2.0, 0.0, 0.0), p(0.0, 0.0, 0.0), p(0.0, 1.0, 0.0)],
+            vec![0, 1, 2, 0, 3, 3, 0, 1, 4],
+        );
         for mode in [NormalMode::Flat, NormalMode::AUTO, NormalMode::Smooth { crease_degrees: 180.0 }, NormalMode::File]
         {
             let mut out = apply_normals(&mesh, mode);

@@ -252,6 +252,12 @@ fn read_primitive(primitive: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<
             Semantic::TexCoords(0) => {
                 check_accessor(&accessor, buffers, "TEXCOORD_0", D::Vec2, &[T::F32, T::U8, T::U16])?
             }
+            Semantic::Colors(0) => {
+                let dimensions = accessor.dimensions();
+                let ok = [D::Vec3, D::Vec4].contains(&dimensions);
+                let dims = if ok { dimensions } else { D::Vec4 };
+                check_accessor(&accessor, buffers, "COLOR_0", dims, &[T::F32, T::U8, T::U16])?
+            }
             _ => {}
         }
     }
@@ -262,8 +268,11 @@ fn read_primitive(primitive: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<
     let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("it has no POSITION attribute")?.collect();
     let normals: Option<Vec<[f32; 3]>> = reader.read_normals().map(Iterator::collect);
     let uvs: Option<Vec<[f32; 2]>> = reader.read_tex_coords(0).map(|t| t.into_f32().collect());
+    // COLOR_0 is linear and scales the base colour: kept as the sRGB codes a vertex colour is.
+    let colours: Option<Vec<[f32; 4]>> = reader.read_colors(0).map(|c| c.into_rgba_f32().collect());
     if normals.as_ref().is_some_and(|n| n.len() != positions.len())
         || uvs.as_ref().is_some_and(|t| t.len() != positions.len())
+        || colours.as_ref().is_some_and(|c| c.len() != positions.len())
     {
         return Err("its attributes have different counts".into());
     }
@@ -273,7 +282,12 @@ fn read_primitive(primitive: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<
         .map(|(i, &p)| {
             let n = normals.as_ref().map_or(Vec3::ZERO, |n| Vec3::from(n[i]));
             let uv = uvs.as_ref().map_or(Vec2::ZERO, |t| Vec2::from(t[i]));
-            Vertex::new(Vec3::from(p), n, uv, Vec4::ZERO)
+            let mut vertex = Vertex::new(Vec3::from(p), n, uv, Vec4::ZERO);
+            if let Some(c) = &colours {
+                let [r, g, b, _] = c[i].map(|v| crate::model::image::encode_srgb(v.clamp(0.0, 1.0)));
+                vertex.colour = [r, g, b, 255];
+            }
+            vertex
         })
         .collect();
     if let Some(i) = vertices.iter().position(|v| !Vec3::from(v.position).is_finite()) {
@@ -290,7 +304,7 @@ fn read_primitive(primitive: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<
     if whole == 0 {
         return Err("it has no triangles".into());
     }
-    Ok((Mesh { vertices, indices: indices[..whole].to_vec() }, normals.is_some()))
+    Ok((Mesh::new(vertices, indices[..whole].to_vec()), normals.is_some()))
 }
 
 /// The mesh placed by its node's world matrix: positions by it, normals by its inverse transpose; a mirroring

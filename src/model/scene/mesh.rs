@@ -16,12 +16,30 @@ pub struct Vertex {
     pub uv: [f32; 2],
     /// Object-space tangent (xyz) and bitangent sign (w), for the anisotropic model.
     pub tangent: [f32; 4],
+    /// The vertex's colour as 8-bit sRGB codes (alpha unused), scaling m_amb and m_diff as a diffuse texture
+    /// does: a PLY's or glTF's vertex colours; white where the file has none.
+    pub colour: [u8; 4],
 }
 
 impl Vertex {
     /// A vertex from glam values.
     pub fn new(position: Vec3, normal: Vec3, uv: Vec2, tangent: Vec4) -> Self {
-        Self { position: position.into(), normal: normal.into(), uv: uv.into(), tangent: tangent.into() }
+        Self {
+            position: position.into(),
+            normal: normal.into(),
+            uv: uv.into(),
+            tangent: tangent.into(),
+            colour: Self::WHITE,
+        }
+    }
+
+    /// The colour of a vertex without one.
+    pub const WHITE: [u8; 4] = [255; 4];
+
+    /// The vertex's colour in linear light (sRGB-decoded, as the vertex stage decodes it).
+    pub fn linear_colour(&self) -> [f32; 3] {
+        let [r, g, b, _] = self.colour;
+        [r, g, b].map(crate::model::image::srgb_to_linear)
     }
 
     /// The vertex buffer binding.
@@ -34,7 +52,7 @@ impl Vertex {
     }
 
     /// Attribute locations, formats and offsets from the struct layout.
-    pub fn attributes() -> [vk::VertexInputAttributeDescription; 4] {
+    pub fn attributes() -> [vk::VertexInputAttributeDescription; 5] {
         let attr = |location, format, offset: usize| vk::VertexInputAttributeDescription {
             location,
             binding: 0,
@@ -46,6 +64,7 @@ impl Vertex {
             attr(1, vk::Format::R32G32B32_SFLOAT, offset_of!(Self, normal)),
             attr(2, vk::Format::R32G32_SFLOAT, offset_of!(Self, uv)),
             attr(3, vk::Format::R32G32B32A32_SFLOAT, offset_of!(Self, tangent)),
+            attr(4, vk::Format::R8G8B8A8_UNORM, offset_of!(Self, colour)),
         ]
     }
 }
@@ -57,9 +76,17 @@ pub struct Mesh {
     pub vertices: Vec<Vertex>,
     /// Three indices a triangle, counter-clockwise seen from the front.
     pub indices: Vec<u32>,
+    /// Whether any vertex's colour is not white (its pipelines read the colour attribute).
+    pub coloured: bool,
 }
 
 impl Mesh {
+    /// A mesh of `vertices` and `indices`, [`Mesh::coloured`] where any vertex colour is not white.
+    pub fn new(vertices: Vec<Vertex>, indices: Vec<u32>) -> Self {
+        let coloured = vertices.iter().any(|v| v.colour != Vertex::WHITE);
+        Self { vertices, indices, coloured }
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3

@@ -45,7 +45,7 @@ pub fn optimize_vertex_order(mesh: &Mesh) -> Mesh {
         mesh.triangle_count(),
         start.elapsed().as_secs_f64()
     );
-    Mesh { vertices, indices }
+    Mesh { vertices, indices, coloured: mesh.coloured }
 }
 
 /// Tipsify's triangle order for a FIFO cache of `cache` vertices: fan out around one vertex at a time, next

@@ -167,7 +167,7 @@ fn build_mesh(m: &tobj::Mesh) -> Mesh {
             Vertex::new(p, n, uv, Vec4::ZERO)
         })
         .collect();
-    Mesh { vertices, indices: m.indices.clone() }
+    Mesh::new(vertices, m.indices.clone())
 }
 
 /// Where a material was defined: its MTL file and the line of each keyword in it.

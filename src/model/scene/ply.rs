@@ -1,5 +1,5 @@
-//! Stanford PLY, ASCII and binary (either byte order): vertex positions, and normals and texture coordinates
-//! where the file has them; faces as index lists, polygons fanned into triangles; other elements skipped. The
+//! Stanford PLY, ASCII and binary (either byte order): vertex positions, and normals, texture coordinates and
+//! colours where the file has them; faces as index lists, polygons fanned into triangles; other elements skipped. The
 //! counts the header declares are checked against the bytes that follow before anything is allocated.
 
 use std::path::Path;
@@ -215,13 +215,12 @@ fn least_bytes(e: &Element, encoding: Encoding) -> usize {
 pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
     let bytes =
         crate::util::read_limited(path, crate::util::limits::OBJ, "PLY file").map_err(|e| SceneError::io(path, &e))?;
-    let (mesh, had_normals, warnings) = read(path, &bytes).map_err(|e| SceneError::at(path, None, e))?;
-    Ok(single_part(path, mesh, had_normals, normals, warnings))
+    let (mesh, had_normals) = read(&bytes).map_err(|e| SceneError::at(path, None, e))?;
+    Ok(single_part(path, mesh, had_normals, normals, Vec::new()))
 }
 
-fn read(path: &Path, bytes: &[u8]) -> Result<(Mesh, bool, Vec<String>), String> {
+fn read(bytes: &[u8]) -> Result<(Mesh, bool), String> {
     let header = parse_header(bytes)?;
-    let mut warnings = Vec::new();
     let mut left = bytes.len() - header.body;
     for e in &header.elements {
         let least = e.count.saturating_mul(least_bytes(e, header.encoding));
@@ -246,9 +245,20 @@ fn read(path: &Path, bytes: &[u8]) -> Result<(Mesh, bool, Vec<String>), String> 
         [Some(u), Some(v)] => Some([u, v]),
         _ => None,
     };
-    if find(&["red", "r", "diffuse_red"]).is_some() {
-        warnings.push(format!("{}: vertex colours are not drawn; the material's m_diff is", path.display()));
-    }
+    // Vertex colours: 8-bit codes, or floats in [0, 1] (scaled to codes), taken as sRGB.
+    let colour = match [
+        find(&["red", "r", "diffuse_red"]),
+        find(&["green", "g", "diffuse_green"]),
+        find(&["blue", "b", "diffuse_blue"]),
+    ] {
+        [Some(r), Some(g), Some(b)] => Some([r, g, b]),
+        _ => None,
+    };
+    let colour_scale = |k: usize| match vertex_element.properties[k].ty {
+        Scalar::F32 | Scalar::F64 => 255.0,
+        Scalar::U16 | Scalar::I16 => 255.0 / 65535.0,
+        _ => 1.0,
+    };
     let mut values = Values { bytes, at: header.body, encoding: header.encoding, line: header.body_line };
     let mut vertices: Vec<Vertex> = Vec::new();
     let mut indices: Vec<u32> = Vec::new();
@@ -295,7 +305,12 @@ fn read(path: &Path, bytes: &[u8]) -> Result<(Mesh, bool, Vec<String>), String> 
                 if !p.is_finite() {
                     return Err(format!("vertex {} has a coordinate that is not a finite number", vertices.len()));
                 }
-                vertices.push(Vertex::new(p, n, t, Vec4::ZERO));
+                let mut vertex = Vertex::new(p, n, t, Vec4::ZERO);
+                if let Some(rgb) = colour {
+                    let code = |k: usize| (row[k] * colour_scale(k)).round().clamp(0.0, 255.0) as u8;
+                    vertex.colour = [code(rgb[0]), code(rgb[1]), code(rgb[2]), 255];
+                }
+                vertices.push(vertex);
             }
         }
     }
@@ -306,7 +321,7 @@ fn read(path: &Path, bytes: &[u8]) -> Result<(Mesh, bool, Vec<String>), String> 
         let bad = if bad == u32::MAX { "a negative or fractional".to_string() } else { bad.to_string() };
         return Err(format!("a face names vertex {bad}; the file has {} vertices (0 to n − 1)", vertices.len()));
     }
-    Ok((Mesh { vertices, indices }, normal.is_some(), warnings))
+    Ok((Mesh::new(vertices, indices), normal.is_some()))
 }
 
 #[cfg(test)]
@@ -340,10 +355,10 @@ mod tests {
 
     #[test]
     fn ascii_polygons_are_fanned_and_binary_reads_either_byte_order() {
-        let (mesh, normals, _) = read(Path::new("s.ply"), SQUARE.as_bytes()).unwrap();
+        let (mesh, normals) = read(SQUARE.as_bytes()).unwrap();
         assert_eq!((mesh.vertices.len(), mesh.indices.as_slice(), normals), (4, &[0, 1, 2, 0, 2, 3][..], false));
         for little in [true, false] {
-            let (mesh, normals, _) = read(Path::new("t.ply"), &binary(little)).unwrap();
+            let (mesh, normals) = read(&binary(little)).unwrap();
             assert!(normals);
             assert_eq!(mesh.vertices[1].position, [1.0, 0.0, 0.0], "little endian: {little}");
             assert_eq!(mesh.vertices[2].normal, [0.0, 0.0, 1.0]);
@@ -353,7 +368,7 @@ mod tests {
 
     #[test]
     fn lying_headers_cut_bodies_and_bad_indices_are_named() {
-        let err = |bytes: &[u8]| read(Path::new("x.ply"), bytes).unwrap_err();
+        let err = |bytes: &[u8]| read(bytes).unwrap_err();
         let e = err(SQUARE.replace("element vertex 4", "element vertex 4000000000").as_bytes());
         assert!(e.contains("4000000000 vertex elements") && e.contains("cut short"), "{e}");
         let b = binary(true);

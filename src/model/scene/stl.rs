@@ -19,7 +19,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     let vertices: Vec<Vertex> =
         triangles.iter().flatten().map(|&p| Vertex::new(p, Vec3::ZERO, Vec2::ZERO, Vec4::ZERO)).collect();
     let indices = (0..vertices.len() as u32).collect();
-    Ok(single_part(path, Mesh { vertices, indices }, false, normals, Vec::new()))
+    Ok(single_part(path, Mesh::new(vertices, indices), false, normals, Vec::new()))
 }
 
 /// A binary file is 80 bytes of header, a triangle count and 50 bytes a triangle; anything else that starts with

@@ -450,7 +450,7 @@ mod tests {
             Output::Normal,
             InterpSpace::Screen,
             (7, 0b101),
-            (super::super::SurfaceInputs { textured: true, cutout: true, maps: 3 }, true),
+            (super::super::SurfaceInputs { textured: true, cutout: true, maps: 3, coloured: false }, true),
             Store::SrgbCode,
         );
         let bytes = bytemuck::bytes_of(&c);

@@ -37,18 +37,20 @@ pub struct SurfaceInputs {
     pub cutout: bool,
     /// The MAPS bits: 1 an ambient map, 2 an emission map, 4 a normal map.
     pub maps: u32,
+    /// Vertex colours (VERTEX_COLOURS).
+    pub coloured: bool,
 }
 
 impl SurfaceInputs {
     /// An untextured, opaque surface.
-    pub const PLAIN: Self = Self { textured: false, cutout: false, maps: 0 };
+    pub const PLAIN: Self = Self { textured: false, cutout: false, maps: 0, coloured: false };
     /// Every kind of surface a pipeline can draw, for what build.rs compiles.
-    const KINDS: [Self; 16] = {
-        let mut kinds = [Self::PLAIN; 16];
+    const KINDS: [Self; 32] = {
+        let mut kinds = [Self::PLAIN; 32];
         let mut i = 0;
-        while i < 16 {
+        while i < 32 {
             let maps = ((i as u32 >> 2) & 1) | (((i as u32 >> 3) & 1) * MAP_NORMAL);
-            kinds[i] = Self { textured: i & 1 != 0, cutout: i & 2 != 0, maps };
+            kinds[i] = Self { textured: i & 1 != 0, cutout: i & 2 != 0, maps, coloured: i & 16 != 0 };
             i += 1;
         }
         kinds
@@ -90,6 +92,10 @@ impl Varyings {
     /// Screen space under MSAA: the clip w, read at the centroid, by which the fragment stage divides the inputs
     /// it reads at the centroid (gl_FragCoord.w is the pixel centre's).
     pub const SCREEN_W: Self = Self(128);
+    /// The vertex colour, interpolated for Phong interpolation to scale ambient + diffuse per pixel.
+    pub const COLOUR: Self = Self(256);
+    /// Vertex stage only: the colour attribute, read to light coloured vertices (Gouraud, flat).
+    pub const COLOUR_ATTRIBUTE: Self = Self(512);
     /// The inputs the fragment stage reads at the centroid of the covered samples, so that MSAA never
     /// extrapolates them past the triangle's values (forward.frag): Gouraud's colours.
     pub const CENTROID: Self = Self::LIT;
@@ -115,8 +121,10 @@ impl Varyings {
         let mapped = surface.maps != 0 && output == OUTPUT_SHADE;
         let set = if cut || mapped { set.with(Self::UV) } else { set };
         // A normal map bends the normal in its tangent frame where the equation is solved per pixel.
-        let bent = surface.maps & MAP_NORMAL != 0 && output == OUTPUT_SHADE && interpolation == INTERP_PHONG;
-        if bent { set.with(Self::TANGENT) } else { set }
+        let per_pixel = output == OUTPUT_SHADE && interpolation == INTERP_PHONG;
+        let set = if surface.maps & MAP_NORMAL != 0 && per_pixel { set.with(Self::TANGENT) } else { set };
+        // Vertex colours scale ambient + diffuse where the equation is solved: per pixel, interpolated.
+        if surface.coloured && per_pixel { set.with(Self::COLOUR) } else { set }
     }
 
     /// What the fragment stage reads to compute what it writes.
@@ -145,11 +153,14 @@ impl Varyings {
 
     /// What the vertex stage declares when the fragment stage reads `self` (a set from [`Self::fragment`]):
     /// flat's face colours come from the geometry stage, which averages the vertices' `LIT` colours; vertices
-    /// lit with Schlick's model read the tangent attribute.
-    pub const fn vertex(self, reflection: u32) -> Self {
+    /// lit with Schlick's model read the tangent attribute, `coloured` vertices lit here their colour.
+    pub const fn vertex(self, reflection: u32, coloured: bool) -> Self {
         let mut set = if self.contains(Self::FLAT) { Self(self.0 & !Self::FLAT.0).with(Self::LIT) } else { self };
         if set.contains(Self::LIT) && reflection == REFLECT_SCHLICK {
             set = set.with(Self::TANGENT_ATTRIBUTE);
+        }
+        if set.contains(Self::LIT) && coloured {
+            set = set.with(Self::COLOUR_ATTRIBUTE);
         }
         set
     }
@@ -171,7 +182,7 @@ impl Varyings {
                         let set = Self::fragment(interpolation, reflection, output, surface);
                         for set in [set, set.screen_multisampled()] {
                             all.fragment.push(set);
-                            all.vertex.push(set.vertex(reflection));
+                            all.vertex.push(set.vertex(reflection, surface.coloured));
                             if interpolation == INTERP_FLAT {
                                 all.geometry.push(set);
                             }
@@ -225,6 +236,8 @@ mod tests {
         assert_eq!(define("VARY_TANGENT_ATTRIBUTE"), Varyings::TANGENT_ATTRIBUTE.0);
         assert_eq!(define("VARY_SPLIT"), Varyings::SPLIT.0);
         assert_eq!(define("VARY_SCREEN_W"), Varyings::SCREEN_W.0);
+        assert_eq!(define("VARY_COLOUR"), Varyings::COLOUR.0);
+        assert_eq!(define("VARY_COLOUR_ATTRIBUTE"), Varyings::COLOUR_ATTRIBUTE.0);
         assert_eq!(define("VARYINGS"), Varyings::ALL.0, "a module without VARYINGS declares everything");
     }
 
@@ -246,17 +259,22 @@ mod tests {
         // The vertex stage of a flat pipeline hands Gouraud's colours to the geometry stage; Schlick's model
         // lit per vertex needs the tangent attribute but no tangent varying.
         assert_eq!(
-            shade(Flat, Reflection::Phong, true).vertex(Reflection::Phong.value()),
+            shade(Flat, Reflection::Phong, true).vertex(Reflection::Phong.value(), false),
             Varyings::LIT.with(split_uv)
         );
-        let schlick = shade(Gouraud, Reflection::Schlick, false).vertex(Reflection::Schlick.value());
+        let schlick = shade(Gouraud, Reflection::Schlick, false).vertex(Reflection::Schlick.value(), false);
         assert_eq!(schlick, Varyings::LIT.with(Varyings::TANGENT_ATTRIBUTE));
         assert_eq!(fragment(Flat, Reflection::Lambert, Output::Tangent, false), Varyings::TANGENT);
         assert_eq!(fragment(Gouraud, Reflection::Lambert, Output::Texture, false), Varyings::UV);
         assert_eq!(fragment(Phong, Reflection::Lambert, Output::Primitive, true), Varyings::NONE);
         // A textured cut-out reads its texture coordinates for the alpha test, whatever it writes.
         let cutout = |o: Output, textured| {
-            Varyings::fragment(Phong.value(), 0, o.value(), SurfaceInputs { textured, cutout: true, maps: 0 })
+            Varyings::fragment(
+                Phong.value(),
+                0,
+                o.value(),
+                SurfaceInputs { textured, cutout: true, ..SurfaceInputs::PLAIN },
+            )
         };
         assert_eq!(cutout(Output::Position, true), Varyings::SURFACE.with(Varyings::UV));
         assert_eq!(cutout(Output::Tangent, true), Varyings::TANGENT.with(Varyings::UV));
@@ -272,6 +290,12 @@ mod tests {
             |i: Interpolation| Varyings::fragment(i.value(), 0, 0, SurfaceInputs { maps: 4, ..SurfaceInputs::PLAIN });
         assert_eq!(bent(Phong), Varyings::SURFACE.with(Varyings::UV).with(Varyings::TANGENT), "a normal map's frame");
         assert_eq!(bent(Gouraud), Varyings::LIT.with(Varyings::UV), "vertices are lit with their own normals");
+        // Vertex colours: interpolated for Phong, read by the vertex stage that lights Gouraud's and flat's.
+        let coloured = SurfaceInputs { coloured: true, ..SurfaceInputs::PLAIN };
+        let phong = Varyings::fragment(Phong.value(), 0, 0, coloured);
+        assert_eq!(phong, Varyings::SURFACE.with(Varyings::COLOUR));
+        let flat = Varyings::fragment(Flat.value(), 0, 0, coloured);
+        assert_eq!(flat.vertex(0, true), Varyings::LIT.with(Varyings::COLOUR_ATTRIBUTE));
         // Screen space under MSAA adds the centroid's w where an input is read at the centroid.
         let screen = |i, r, t| shade(i, r, t).screen_multisampled();
         assert_eq!(screen(Gouraud, Reflection::Phong, true), Varyings::LIT.with(split_uv).with(Varyings::SCREEN_W));
@@ -291,7 +315,8 @@ mod tests {
                         for set in [plain, plain.screen_multisampled()] {
                             let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
                             assert!(frag, "{i}/{r} {o}: {set:?}");
-                            assert!(has(spirv::FORWARD_VERT_SETS, set.vertex(r.value())), "{i}/{r} {o}: {set:?}");
+                            let vertex = set.vertex(r.value(), surface.coloured);
+                            assert!(has(spirv::FORWARD_VERT_SETS, vertex), "{i}/{r} {o}: {set:?}");
                             let geom = i != Interpolation::Flat || has(spirv::FLAT_GEOM_SETS, set);
                             assert!(geom, "{i}/{r} {o}: {set:?}");
                         }
@@ -300,8 +325,8 @@ mod tests {
             }
         }
         let sets = Varyings::every_set();
-        // 14 fragment and 14 vertex sets (a cut-out's AOVs and untextured term maps add UVs), and the screen-space
-        // MSAA copies of Gouraud's.
-        assert!(sets.fragment.len() <= 17 && sets.vertex.len() <= 20 && sets.geometry.len() <= 9, "{sets:?}");
+        // 18 fragment and 18 vertex sets (a cut-out's AOVs and untextured term maps add UVs, vertex colours their
+        // varying), the vertex stages that light coloured vertices, and the screen-space MSAA copies of Gouraud's.
+        assert!(sets.fragment.len() <= 21 && sets.vertex.len() <= 36 && sets.geometry.len() <= 9, "{sets:?}");
     }
 }

@@ -72,7 +72,7 @@ fn fan(normal: impl Fn(usize) -> Vec3, extra: &[[Vec3; 3]]) -> Mesh {
         vertices.extend(tri.iter().map(|&p| Vertex::new(p, Vec3::Y, Vec2::ZERO, Vec4::new(1.0, 0.0, 0.0, 1.0))));
         indices.extend([first, first + 1, first + 2]);
     }
-    Mesh { vertices, indices }
+    Mesh::new(vertices, indices)
 }
 
 fn with_object(group: &'static str, name: &str, object: Object) -> Case {

@@ -165,6 +165,8 @@ struct Hit {
     /// The bitangent's sign, w in w (n × t).
     handedness: f64,
     uv: DVec2,
+    /// The interpolated vertex colour in linear light (white on analytic surfaces).
+    colour: DVec3,
 }
 
 /// A scene prepared for ray casting: hierarchies built, transforms inverted, textures decoded. Build it once
@@ -317,7 +319,9 @@ impl ReferenceRenderer {
                     } else {
                         shapes::intersect(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
                     };
-                    hit.map(|h| (h.t, h.normal, h.tangent.extend(h.handedness), h.uv, h.normal.dot(ld) > 0.0))
+                    hit.map(|h| {
+                        (h.t, h.normal, h.tangent.extend(h.handedness), h.uv, h.normal.dot(ld) > 0.0, DVec3::ONE)
+                    })
                 }
                 Surface::Mesh(bvh, mesh) => {
                     let uv_at = |h: &TriangleHit| {
@@ -339,11 +343,12 @@ impl ReferenceRenderer {
                         let tangent = tangent.extend(if w < 0.0 { -1.0 } else { 1.0 });
                         let p = |v: &crate::model::scene::Vertex| DVec3::from(v.position.map(f64::from));
                         let back = (p(b) - p(a)).cross(p(cc) - p(a)).dot(ld) > 0.0;
-                        (h.t, normal, tangent, uv_at(&h), back)
+                        let colour = mix(&|v| DVec3::from(v.linear_colour().map(f64::from)));
+                        (h.t, normal, tangent, uv_at(&h), back, colour)
                     })
                 }
             };
-            if let Some((t, normal, tangent, uv, back)) = hit {
+            if let Some((t, normal, tangent, uv, back, colour)) = hit {
                 best = Some(Hit {
                     object: index,
                     t,
@@ -351,6 +356,7 @@ impl ReferenceRenderer {
                     normal: c.normal_matrix * if back { -normal } else { normal },
                     tangent: c.model * tangent.truncate(),
                     handedness: tangent.w,
+                    colour,
                     uv,
                 });
             }
@@ -386,7 +392,8 @@ impl ReferenceRenderer {
             }
         }
         let lit = oracle::light(&self.env, &point, m, reflection, terms);
-        let texture = caster.texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate());
+        // The vertex colour scales what the texture scales: m_amb and m_diff.
+        let texture = caster.texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate()) * hit.colour;
         lit.total(texture) + extra
     }
 }
