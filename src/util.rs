@@ -198,39 +198,77 @@ pub mod limits {
     pub const BENCH_REPORT: u64 = 64 << 20;
 }
 
-/// Reads at most `limit` bytes of the regular file at `path` (a symbolic link to one is followed): a device, FIFO
-/// or folder, or a file larger than `limit`, is an error naming the problem — so `/dev/zero` cannot grow memory.
-/// `what` names the kind of file for the message ("scene file", "texture").
-pub fn read_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<Vec<u8>> {
+/// Opens the regular file at `path` (a symbolic link to one is followed) to read at most `limit` bytes of it: a
+/// device, FIFO or folder, or a file larger than `limit`, is an error naming the problem — so `/dev/zero` cannot
+/// grow memory. `what` names the kind of file for the message ("scene file", "texture"). Returns the reader
+/// and the file's size.
+pub fn open_limited(
+    path: &Path,
+    limit: u64,
+    what: &str,
+) -> std::io::Result<(std::io::BufReader<std::io::Take<std::fs::File>>, u64)> {
     use std::io::Read;
-    let invalid = |message: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, message);
     let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         let kind = if meta.is_dir() { "a folder" } else { "not a regular file (a device, FIFO or socket)" };
-        return Err(invalid(format!("it is {kind}; a {what} must be a file")));
+        return Err(invalid_input(format!("it is {kind}; a {what} must be a file")));
     }
-    let too_big = || invalid(format!("it is larger than the {} MiB a {what} may have", limit >> 20));
     if meta.len() > limit {
-        return Err(too_big());
+        return Err(too_big(limit, what));
     }
     record_input(&meta);
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    let file = std::fs::File::open(path)?;
+    Ok((std::io::BufReader::with_capacity(1 << 16, file.take(limit + 1)), meta.len()))
+}
+
+fn invalid_input(message: String) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, message)
+}
+
+fn too_big(limit: u64, what: &str) -> std::io::Error {
+    invalid_input(format!("it is larger than the {} MiB a {what} may have", limit >> 20))
+}
+
+/// Reads at most `limit` bytes of the regular file at `path`, as [`open_limited`] checks it.
+pub fn read_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let (mut reader, len) = open_limited(path, limit, what)?;
+    let mut bytes = Vec::with_capacity(len as usize);
+    reader.read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
-        return Err(too_big()); // it grew while being read
+        return Err(too_big(limit, what)); // it grew while being read
     }
     Ok(bytes)
 }
 
+/// The error a text file that is not UTF-8 gets.
+pub fn not_utf8(what: &str) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text; a {what} must be"))
+}
+
 /// [`read_limited`] as UTF-8 text, without the byte-order mark some editors put first.
 pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> std::io::Result<String> {
-    let text = String::from_utf8(read_limited(path, limit, what)?).map_err(|_| {
-        std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text; a {what} must be"))
-    })?;
+    let text = String::from_utf8(read_limited(path, limit, what)?).map_err(|_| not_utf8(what))?;
     Ok(match text.strip_prefix('\u{feff}') {
         Some(rest) => rest.to_string(),
         None => text,
     })
+}
+
+/// [`open_limited`] for a text file read line by line (a model of hundreds of MB is then never held whole),
+/// past the byte-order mark some editors put first. The reader does not check UTF-8; its lines do, as they are
+/// read into `String`s (map the error with [`not_utf8`]).
+pub fn open_text_limited(
+    path: &Path,
+    limit: u64,
+    what: &str,
+) -> std::io::Result<std::io::BufReader<std::io::Take<std::fs::File>>> {
+    use std::io::BufRead;
+    let (mut reader, _) = open_limited(path, limit, what)?;
+    if reader.fill_buf()?.starts_with("\u{feff}".as_bytes()) {
+        reader.consume(3);
+    }
+    Ok(reader)
 }
 
 /// `path` with `.` parts dropped and each `name/..` pair removed, lexically (the file system is not asked, so a

@@ -233,6 +233,14 @@ fn a_byte_order_mark_at_the_start_of_an_obj_or_scene_file_is_ignored() {
         "\u{feff}[camera]\nposition = [0.0, 0.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\n[[object]]\nobj = \"bom.obj\"\n";
     std::fs::write(dir.join("bom.toml"), scene).unwrap();
     scene::load_scene(&dir.join("bom.toml")).expect("a scene file with a BOM loads");
+    // The OBJ is read as a stream: bytes that are not UTF-8 deep in it are still refused by name, with what it
+    // must be.
+    let mut latin1 = obj_text.repeat(4000).into_bytes();
+    latin1.extend(b"# caf\xe9\n");
+    latin1.extend(obj_text.as_bytes());
+    std::fs::write(dir.join("latin1.obj"), latin1).unwrap();
+    let err = obj::load_obj(&dir.join("latin1.obj"), None).unwrap_err().to_string();
+    assert!(err.contains("latin1.obj") && err.contains("not UTF-8"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

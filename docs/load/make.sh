@@ -16,8 +16,8 @@ grep -v '^vn' normals.obj | sed -E '/^f /s#/([0-9]+)/[0-9]+#/\1#g' > bare.obj
 for kind in normals bare; do
     "$bin" bench --only load --scene "$kind.obj" --out "$out/$kind" >/dev/null
 done
-peak() { # the model's file; prints its peak resident memory rendering it once, in MB
-    /usr/bin/time -f '%M' "$bin" render --scene "$1" --size 800x600 --out "$work/frame.png" 2>&1 >/dev/null | tail -1 |
+peak() { # render's arguments (none: the default scene); prints its peak resident memory rendering once, in MB
+    /usr/bin/time -f '%M' "$bin" render "$@" --size 800x600 --out "$work/frame.png" 2>&1 >/dev/null | tail -1 |
         awk '{ printf "%.0f", $1 / 1024 }'
 }
 wall() { # a command; prints the seconds it took
@@ -39,9 +39,23 @@ data=$(( (vertices * 52 + triangles * 12) / 1000000 ))
     done
     echo
     echo "Peak resident memory rendering it once (\`render\`, the whole process: driver and device memory"
-    echo "included, which lavapipe keeps in host memory): $(peak normals.obj) MB with normals in the file"
-    echo "($(( $(stat -c %s normals.obj) / 1000000 )) MB), $(peak bare.obj) MB without ($(( $(stat -c %s bare.obj) / 1000000 )) MB); its vertex and"
-    echo "index data are $data MB."
+    echo "included, which lavapipe keeps in host memory), against the target of twice the vertex and index data"
+    echo "($data MB) plus the file:"
+    echo
+    for kind in normals bare; do
+        file_mb=$(( $(stat -c %s "$kind.obj") / 1000000 ))
+        target=$(( 2 * data + file_mb ))
+        peak_mb=$(peak --scene "$kind.obj")
+        verdict="above"
+        if (( peak_mb <= target )); then verdict="within"; fi
+        parse_mb=$(grep -o 'raised the resident memory by [0-9]* MB' "$out/$kind/bench.md" | grep -o '[0-9]*' || echo '?')
+        echo "- $kind.obj ($file_mb MB): $peak_mb MB, $verdict the target of $target MB; parsing it with tobj alone"
+        echo "  raised the resident memory by $parse_mb MB."
+    done
+    echo
+    echo "tobj's parse holds its faces, its vertex map and the mesh it returns (the file is streamed, never held"
+    echo "whole); rendering the default scene, without a model, peaks at $(peak) MB (the driver, the device and the"
+    echo "pipelines)."
     echo
     echo "The exact reference of the model with normals at 800 × 600, one sample a pixel (\`reference --samples 1\`),"
     echo "took ${reference_s} s against ${render_s} s for \`render\` (both the whole command, opening the model"

@@ -69,8 +69,12 @@ impl Buffer {
         Ok(buffer)
     }
 
-    /// A device-local buffer filled with `data` through a staging copy.
+    /// A device-local buffer filled with `data`: written in place where the device's memory is the host's
+    /// ([`Context::unified_memory`]; a model's buffers are then never held twice), else through a staging copy.
     pub fn device_local(ctx: &Arc<Context>, data: &[u8], usage: vk::BufferUsageFlags, name: &str) -> Result<Self> {
+        if ctx.unified_memory() {
+            return Self::with_data(ctx, data, usage, name);
+        }
         let staging = Self::with_data(ctx, data, vk::BufferUsageFlags::TRANSFER_SRC, &format!("{name} (staging)"))?;
         let buffer = Self::new(
             ctx,

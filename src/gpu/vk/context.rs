@@ -335,6 +335,13 @@ impl Context {
         Ok(self.allocator().allocate(&desc)?)
     }
 
+    /// Whether the device's memory is the host's (an integrated GPU, a CPU device such as lavapipe), as its
+    /// reported type says: there a host-visible buffer is as near the device as any, and a staging copy would
+    /// only hold the data twice.
+    pub fn unified_memory(&self) -> bool {
+        matches!(self.properties.device_type, vk::PhysicalDeviceType::INTEGRATED_GPU | vk::PhysicalDeviceType::CPU)
+    }
+
     /// Returns an allocation to the allocator (an `Allocation` does not free itself).
     pub(crate) fn free(&self, allocation: Option<gpu_allocator::vulkan::Allocation>) {
         if let Some(a) = allocation

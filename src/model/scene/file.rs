@@ -292,7 +292,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             if let Some(mode) = normals {
                 mesh = super::geometry::apply_normals(&mesh, mode);
             }
-            let mesh = super::mesh_order::optimize_vertex_order(&mesh);
+            let mesh = super::mesh_order::optimize_vertex_order(mesh);
             let material = overridden(Material::default(), &spec.material);
             let name = default_name(shape.name());
             let shape = Some((shape, t.unwrap_or(shape.default_tessellation())));
@@ -325,7 +325,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                 .into_iter()
                 .map(|part| Object {
                     name: if many { format!("{base}/{}", part.name) } else { base.clone() },
-                    mesh: Arc::new(super::mesh_order::optimize_vertex_order(&part.mesh)),
+                    mesh: Arc::new(super::mesh_order::optimize_vertex_order(part.mesh)),
                     transform,
                     material: overridden(part.material, &spec.material),
                     variant,

@@ -142,48 +142,48 @@ fn smooth_normals(mesh: &Mesh, crease_degrees: f32) -> Mesh {
         members[fill[g as usize] as usize] = c as u32;
         fill[g as usize] += 1;
     }
-    drop(fill);
+    drop((fill, group));
     // A corner's normal depends only on its group and its own face's normal: summed once per such pair, so a
     // position shared by many coplanar faces (the centre of a triangulated polygon) costs its corner count once,
     // not squared. A group of more than MANY_CORNERS corners (a cone's apex of distinct faces) is smoothed over
     // all of them, which bounds the work.
     const MANY_CORNERS: usize = 1024;
     let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
-    let per_group: Vec<Vec<(u32, Vec3)>> = (0..groups)
-        .into_par_iter()
-        .map(|g| {
-            let corners = &members[start[g] as usize..start[g + 1] as usize];
-            let many = corners.len() > MANY_CORNERS;
-            let mut memo: Vec<(Vec3, Vec3)> = Vec::new();
-            corners
-                .iter()
-                .map(|&c| {
-                    let own = if many { Vec3::ZERO } else { faces[c as usize / 3] };
-                    let n = match memo
-                        .iter()
-                        .find(|(o, _)| o.to_array().map(f32::to_bits) == own.to_array().map(f32::to_bits))
-                    {
-                        Some(&(_, n)) => n,
-                        None => {
-                            let n = corners
-                                .iter()
-                                .filter(|&&o| own == Vec3::ZERO || faces[o as usize / 3].dot(own) >= cos_crease - 1e-6)
-                                .map(|&o| faces[o as usize / 3] * angles[o as usize])
-                                .sum::<Vec3>()
-                                .normalize_or_zero();
-                            memo.push((own, n));
-                            n
-                        }
-                    };
-                    (c, n)
-                })
-                .collect()
-        })
-        .collect();
+    // Each group's corners are one run of `members`: their normals are written into the same runs of `normal`,
+    // the groups in parallel, and then moved into corner order in place.
     let mut normal = vec![Vec3::ZERO; corner_count];
-    for (c, n) in per_group.into_iter().flatten() {
-        normal[c as usize] = n;
+    let mut runs: Vec<&mut [Vec3]> = Vec::with_capacity(groups);
+    let mut rest = normal.as_mut_slice();
+    for g in 0..groups {
+        let (run, tail) = std::mem::take(&mut rest).split_at_mut((start[g + 1] - start[g]) as usize);
+        runs.push(run);
+        rest = tail;
     }
+    runs.into_par_iter().enumerate().for_each(|(g, run)| {
+        let corners = &members[start[g] as usize..start[g + 1] as usize];
+        let many = corners.len() > MANY_CORNERS;
+        let mut memo: Vec<(Vec3, Vec3)> = Vec::new();
+        for (slot, &c) in run.iter_mut().zip(corners) {
+            let own = if many { Vec3::ZERO } else { faces[c as usize / 3] };
+            *slot = match memo.iter().find(|(o, _)| o.to_array().map(f32::to_bits) == own.to_array().map(f32::to_bits))
+            {
+                Some(&(_, n)) => n,
+                None => {
+                    let n = corners
+                        .iter()
+                        .filter(|&&o| own == Vec3::ZERO || faces[o as usize / 3].dot(own) >= cos_crease - 1e-6)
+                        .map(|&o| faces[o as usize / 3] * angles[o as usize])
+                        .sum::<Vec3>()
+                        .normalize_or_zero();
+                    memo.push((own, n));
+                    n
+                }
+            };
+        }
+    });
+    drop((angles, start));
+    super::mesh_order::scatter(&mut members, |a, b| normal.swap(a, b));
+    drop(members);
     // One output vertex per (vertex, normal), in corner order; most vertices have one normal, looked up without
     // hashing.
     let mut out =

@@ -18,34 +18,59 @@ use super::mesh::Mesh;
 const CACHE_SIZE: u32 = 32;
 
 /// `mesh` with its triangles reordered for vertex locality and its vertices renumbered in first-use order
-/// (vertices no triangle uses keep their relative order after the used ones).
-pub fn optimize_vertex_order(mesh: &Mesh) -> Mesh {
+/// (vertices no triangle uses keep their relative order after the used ones). Both are permuted in place: a
+/// model of millions of triangles is not held twice.
+pub fn optimize_vertex_order(mut mesh: Mesh) -> Mesh {
     let start = std::time::Instant::now();
     let order = tipsify(&mesh.indices, mesh.vertices.len(), CACHE_SIZE);
     let mut new_index = vec![u32::MAX; mesh.vertices.len()];
-    let mut vertices = Vec::with_capacity(mesh.vertices.len());
-    let mut indices = Vec::with_capacity(mesh.indices.len());
+    let mut next = 0u32;
     for &t in &order {
         for &v in &mesh.indices[3 * t as usize..3 * t as usize + 3] {
             let slot = &mut new_index[v as usize];
             if *slot == u32::MAX {
-                *slot = vertices.len() as u32;
-                vertices.push(mesh.vertices[v as usize]);
+                *slot = next;
+                next += 1;
             }
-            indices.push(*slot);
         }
     }
-    for (v, slot) in new_index.iter().enumerate() {
-        if *slot == u32::MAX {
-            vertices.push(mesh.vertices[v]);
-        }
+    for slot in new_index.iter_mut().filter(|s| **s == u32::MAX) {
+        *slot = next;
+        next += 1;
     }
+    for i in &mut mesh.indices {
+        *i = new_index[*i as usize];
+    }
+    // Triangle t moves to the place it has in the order.
+    let mut place = vec![0u32; order.len()];
+    for (p, &t) in order.iter().enumerate() {
+        place[t as usize] = p as u32;
+    }
+    drop(order);
+    scatter(&mut place, |a, b| {
+        for k in 0..3 {
+            mesh.indices.swap(3 * a + k, 3 * b + k);
+        }
+    });
+    scatter(&mut new_index, |a, b| mesh.vertices.swap(a, b));
     log::debug!(
         "{} triangles ordered for the vertex cache in {:.2} s",
         mesh.triangle_count(),
         start.elapsed().as_secs_f64()
     );
-    Mesh { vertices, indices, coloured: mesh.coloured }
+    mesh
+}
+
+/// Moves element i to `destination[i]` for every i, in place, by following the permutation's cycles with
+/// `swap`; `destination` is used up (it ends as the identity).
+pub(super) fn scatter(destination: &mut [u32], mut swap: impl FnMut(usize, usize)) {
+    for i in 0..destination.len() {
+        while destination[i] as usize != i {
+            let j = destination[i] as usize;
+            swap(i, j);
+            destination.swap(i, j);
+        }
+    }
 }
 
 /// Tipsify's triangle order for a FIFO cache of `cache` vertices: fan out around one vertex at a time, next
@@ -148,7 +173,7 @@ mod tests {
     #[test]
     fn the_same_triangles_in_the_same_winding() {
         for mesh in [primitives::uv_sphere(1.0, 24, 12), primitives::torus(0.7, 0.3, 16, 8), primitives::cube(2.0, 3)] {
-            let optimized = optimize_vertex_order(&mesh);
+            let optimized = optimize_vertex_order(mesh.clone());
             assert_eq!(optimized.vertices.len(), mesh.vertices.len());
             assert_eq!(optimized.indices.len(), mesh.indices.len());
             // Each triangle keeps its corners in order (so its winding): compare corner positions as a multiset.
@@ -161,7 +186,7 @@ mod tests {
     fn a_sphere_at_512_segments_shades_each_vertex_about_once() {
         let mesh = primitives::uv_sphere(1.0, 512, 256);
         let before = direct_mapped_misses(&mesh.indices, 1024) as f64 / mesh.triangle_count() as f64;
-        let optimized = optimize_vertex_order(&mesh);
+        let optimized = optimize_vertex_order(mesh.clone());
         let after = direct_mapped_misses(&optimized.indices, 1024) as f64 / optimized.triangle_count() as f64;
         assert!(before > 2.9, "the row stride of 513 defeats the cache: {before:.2} runs per triangle");
         assert!(after < 1.0, "{after:.2} vertex shader runs per triangle after reordering");
@@ -175,7 +200,7 @@ mod tests {
         for i in &mut mesh.indices {
             *i += 1;
         }
-        let optimized = optimize_vertex_order(&mesh);
+        let optimized = optimize_vertex_order(mesh.clone());
         assert_eq!(optimized.vertices.len(), mesh.vertices.len());
         assert_eq!(optimized.vertices.last(), Some(&extra));
         assert!(optimized.indices.iter().all(|&i| (i as usize) < mesh.vertices.len() - 1));

@@ -133,7 +133,7 @@ impl Object {
             if let Some(mode) = self.normals {
                 mesh = geometry::apply_normals(&mesh, mode);
             }
-            self.mesh = Arc::new(mesh_order::optimize_vertex_order(&mesh));
+            self.mesh = Arc::new(mesh_order::optimize_vertex_order(mesh));
             self.shape = Some((shape, t));
         }
         Some(t)

@@ -30,16 +30,21 @@ use crate::model::shading::Material;
 /// keeps the file's normals where it has them and computes [`NormalMode::AUTO`] normals elsewhere.
 pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
     let start = std::time::Instant::now();
-    let text = crate::util::read_text_limited(path, crate::util::limits::OBJ, "OBJ file")
-        .map_err(|e| SceneError::io(path, &e))?;
+    // Read as a stream, twice at once (by tobj and by the checks), never held whole: the text of millions of
+    // triangles is hundreds of MB, more than the mesh made of it.
+    let open = || {
+        crate::util::open_text_limited(path, crate::util::limits::OBJ, "OBJ file").map_err(|e| SceneError::io(path, &e))
+    };
+    let mut reader = open()?;
+    let scan_reader = open()?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut warnings = Vec::new();
     let mtl_errors = std::cell::RefCell::new(Vec::new());
     let mtl_sources = std::cell::RefCell::new(HashMap::new());
     // The checks that name a line run on a thread of their own beside tobj's parse; their error comes first.
     let (scanned, loaded) = std::thread::scope(|scope| {
-        let scan = scope.spawn(|| scan_obj(path, &text));
-        let loaded = tobj::load_obj_buf(&mut text.as_bytes(), &LOAD_OPTIONS, |mtl| {
+        let scan = scope.spawn(|| scan_obj(path, scan_reader));
+        let loaded = tobj::load_obj_buf(&mut reader, &LOAD_OPTIONS, |mtl| {
             let mtl_path = crate::util::tidy_path(&dir.join(mtl));
             match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
                 Ok(mtl_text) => {
@@ -77,7 +82,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
         });
         (scan.join().unwrap_or_else(|p| std::panic::resume_unwind(p)), loaded)
     });
-    scanned?;
+    let scanned = scanned?;
     let (models, materials) = match loaded {
         Ok(r) => r,
         Err(e) => return Err(SceneError::at(path, None, format!("not a valid OBJ file: {e}"))),
@@ -90,11 +95,8 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
     }
     warnings.extend(mtl_errors.into_iter().map(|e| e.to_string()));
     let materials = materials.unwrap_or_default();
-    warnings.extend(unknown_materials(path, &text, &materials));
-    // The text is the largest thing read (hundreds of MB for millions of triangles): what is needed of it is
-    // taken now and it is freed before the meshes are built.
-    let skipped = text.lines().filter(|l| matches!(l.split_whitespace().next(), Some("l" | "p"))).count();
-    drop(text);
+    warnings.extend(unknown_materials(path, &scanned.materials, &materials));
+    let skipped = scanned.skipped;
 
     let mtl_sources = mtl_sources.into_inner();
     let mut maps = MtlMaps::default();
@@ -229,23 +231,43 @@ fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, wa
     m
 }
 
-/// `usemtl` names that no loaded material has.
-fn unknown_materials(path: &Path, text: &str, materials: &[tobj::Material]) -> Vec<String> {
-    text.lines()
-        .enumerate()
-        .filter_map(|(i, line)| {
-            let name = line.trim().strip_prefix("usemtl")?.trim();
-            (!name.is_empty() && !materials.iter().any(|m| m.name == name)).then(|| {
-                format!("{}:{}: material {name:?} is not defined; using the default material", path.display(), i + 1)
-            })
+/// `usemtl` names (with their lines) that no loaded material has.
+fn unknown_materials(path: &Path, used: &[(usize, String)], materials: &[tobj::Material]) -> Vec<String> {
+    used.iter()
+        .filter(|(_, name)| !materials.iter().any(|m| m.name == *name))
+        .map(|(line, name)| {
+            format!("{}:{line}: material {name:?} is not defined; using the default material", path.display())
         })
         .collect()
 }
 
-/// Checks numbers and face indices line by line, so errors carry a line number.
-fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
+/// What the checks gather beside tobj's parse.
+struct Scanned {
+    /// Line and point statements (`l`, `p`), which tobj skips.
+    skipped: usize,
+    /// Each `usemtl`'s line and name.
+    materials: Vec<(usize, String)>,
+}
+
+/// Checks numbers and face indices line by line, so errors carry a line number; counts the statements tobj
+/// skips and notes the materials used.
+fn scan_obj(path: &Path, mut reader: impl std::io::BufRead) -> Result<Scanned, SceneError> {
     let mut counts = [0usize; 3]; // v, vt, vn
-    for (i, raw) in text.lines().enumerate() {
+    let mut scanned = Scanned { skipped: 0, materials: Vec::new() };
+    let mut raw = String::new();
+    for i in 0.. {
+        raw.clear();
+        match reader.read_line(&mut raw) {
+            Ok(0) => break,
+            Ok(_) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
+                return Err(SceneError::io(path, &crate::util::not_utf8("OBJ file")));
+            }
+            Err(e) => return Err(SceneError::io(path, &e)),
+        }
+        if let Some(name) = raw.trim().strip_prefix("usemtl").map(str::trim).filter(|n| !n.is_empty()) {
+            scanned.materials.push((i + 1, name.to_string()));
+        }
         let line = raw.split('#').next().unwrap_or("").trim();
         let mut words = line.split_whitespace();
         let Some(keyword) = words.next() else { continue };
@@ -295,10 +317,11 @@ fn scan_obj(path: &Path, text: &str) -> Result<(), SceneError> {
                     }
                 }
             }
+            "l" | "p" => scanned.skipped += 1,
             _ => {}
         }
     }
-    Ok(())
+    Ok(scanned)
 }
 
 /// How tobj parses an OBJ for shadelab (and for `bench --only load`'s floor): one index a corner, polygons

@@ -18,8 +18,9 @@ fn floor(path: &Path) -> anyhow::Result<()> {
     let limit = crate::util::limits::OBJ;
     match ModelFormat::of(path) {
         Some(ModelFormat::Obj) => {
-            let text = crate::util::read_text_limited(path, limit, "OBJ file")?;
-            let _parsed = tobj::load_obj_buf(&mut text.as_bytes(), &crate::model::scene::obj::LOAD_OPTIONS, |_| {
+            // Streamed from the file, as tobj's own `load_obj` reads it.
+            let mut reader = crate::util::open_text_limited(path, limit, "OBJ file")?;
+            let _parsed = tobj::load_obj_buf(&mut reader, &crate::model::scene::obj::LOAD_OPTIONS, |_| {
                 Err(tobj::LoadError::OpenFileFailed)
             })?;
         }
@@ -47,9 +48,12 @@ pub fn measure(harness: &Harness, path: &Path, size: (u32, u32), repeats: u32) -
     };
     let (mut floors, mut opens, mut frames) = (Vec::new(), Vec::new(), Vec::new());
     let mut triangles = 0;
+    let mut parse_peak_mb = None;
     for _ in 0..repeats {
         bar.set_message("parsing with the format's crate");
+        let before = resident::reset_peak();
         floors.push(time(&mut || floor(path))?);
+        parse_peak_mb = parse_peak_mb.or(before.zip(resident::peak()).map(|(b, p)| p.saturating_sub(b) as f64 / 1e6));
         bar.set_message("opening");
         opens.push(time(&mut || {
             triangles = Scene::open(name)?.objects.iter().map(|o| o.mesh.triangle_count() as u64).sum();
@@ -77,5 +81,28 @@ pub fn measure(harness: &Harness, path: &Path, size: (u32, u32), repeats: u32) -
         open_over_floor: open_ms / floor_ms,
         frame_over_floor: first_frame_ms / floor_ms,
         repeats,
+        parse_peak_mb,
     })
+}
+
+/// The process's resident memory and its high-water mark, from Linux's /proc/self (`None` elsewhere).
+mod resident {
+    /// Resets the high-water mark to the resident memory now and returns that, in bytes.
+    pub fn reset_peak() -> Option<u64> {
+        // "5" resets the peak resident set size of the process (proc(5), clear_refs); nothing else changes.
+        std::fs::write("/proc/self/clear_refs", "5").ok()?;
+        field("VmRSS:")
+    }
+
+    /// The high-water mark of the resident memory since the last reset, in bytes.
+    pub fn peak() -> Option<u64> {
+        field("VmHWM:")
+    }
+
+    fn field(name: &str) -> Option<u64> {
+        let status = std::fs::read_to_string("/proc/self/status").ok()?;
+        let line = status.lines().find(|l| l.starts_with(name))?;
+        let kb: u64 = line[name.len()..].trim().trim_end_matches("kB").trim().parse().ok()?;
+        Some(kb * 1024)
+    }
 }

@@ -494,6 +494,10 @@ pub struct Load {
     pub frame_over_floor: f64,
     /// Runs each median is of.
     pub repeats: u32,
+    /// How far the first parse raised the process's resident memory at its peak, in MB (Linux only): what the
+    /// format's crate alone needs, against which opening's peak is judged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parse_peak_mb: Option<f64>,
 }
 
 impl Load {
@@ -515,7 +519,9 @@ impl Load {
             self.first_frame_ms,
             self.frame_over_floor,
             self.repeats
-        )
+        ) + &self.parse_peak_mb.map_or(String::new(), |mb| {
+            format!(" The first parse raised the resident memory by {mb:.0} MB at its peak.")
+        })
     }
 }
 
