@@ -64,15 +64,23 @@ impl Modules<'_> {
     /// `stage` once per set, as the table `{STAGE}_SETS` of (bits, module). The fragment stage has no module
     /// for the empty set: the primitive-id AOV, the only output that reads nothing, has its own.
     fn by_set(&mut self, stage: &str, sets: &[Varyings]) -> String {
+        self.by_set_as(stage, sets, "", &[])
+    }
+
+    /// [`Self::by_set`] with `defines` added, as the table `{STAGE}{suffix}_SETS`.
+    fn by_set_as(&mut self, stage: &str, sets: &[Varyings], suffix: &str, defines: &[(&str, String)]) -> String {
         let entries: Vec<String> = sets
             .iter()
             .filter(|set| !(stage == "forward.frag" && **set == Varyings::NONE))
             .map(|&set| {
-                format!("({}, {})", set.0, self.compile(stage, &format!("varyings-{}", set.0), &[set_define(set)]))
+                let tag = format!("varyings-{}{}", set.0, suffix.to_lowercase().replace('_', "-"));
+                let all: Vec<(&str, String)> = [set_define(set)].into_iter().chain(defines.iter().cloned()).collect();
+                format!("({}, {})", set.0, self.compile(stage, &tag, &all))
             })
             .collect();
         format!(
-            "/// `shaders/{stage}` per set of varyings (`VARYINGS`, src/model/shading/varyings.rs).\npub const {}_SETS: &[(u32, &[u8])] = &[{}];\n",
+            "/// `shaders/{stage}` per set of varyings (`VARYINGS`, src/model/shading/varyings.rs){}.\npub const {}{suffix}_SETS: &[(u32, &[u8])] = &[{}];\n",
+            if defines.is_empty() { "" } else { ", with the defines of its name" },
             ident(stage),
             entries.join(", ")
         )
@@ -116,11 +124,21 @@ fn main() {
     table += &modules.by_set("forward.vert", &sets.vertex);
     table += &modules.by_set("forward.frag", &sets.fragment);
     table += &modules.by_set("flat.geom", &sets.geometry);
+    // Flat's vertex stage for devices without geometry shaders: it reads the mesh and averages the face itself.
+    table += &modules.by_set_as("forward.vert", &sets.pulled, "_PULLED", &[("PULLED", "1".into())]);
     // The primitive-id AOV reads no varying and has a module of its own (see forward.frag).
     let primitive =
         modules.compile("forward.frag", "primitive", &[set_define(Varyings::NONE), ("PRIMITIVE_AOV", "1".into())]);
     table += &format!(
         "/// The primitive-id AOV's fragment module.\npub const FORWARD_FRAG_PRIMITIVE: &[u8] = {primitive};\n"
+    );
+    // Without geometry shaders no fragment stage reads gl_PrimitiveID: a pulled vertex stage hands it on.
+    let pulled = [set_define(Varyings::NONE), ("PRIMITIVE_AOV", "1".into()), ("PULLED", "1".into())];
+    let vert = modules.compile("forward.vert", "primitive-pulled", &pulled);
+    let pulled = [set_define(Varyings::NONE), ("PRIMITIVE_AOV", "1".into()), ("PULLED_PRIMITIVE", "1".into())];
+    let frag = modules.compile("forward.frag", "primitive-pulled", &pulled);
+    table += &format!(
+        "/// The primitive-id AOV's vertex module without geometry shaders.\npub const FORWARD_VERT_PRIMITIVE_PULLED: &[u8] = {vert};\n/// The primitive-id AOV's fragment module without geometry shaders.\npub const FORWARD_FRAG_PRIMITIVE_PULLED: &[u8] = {frag};\n"
     );
     for stage in ["forward.vert", "forward.frag"] {
         let ident = ident(stage);

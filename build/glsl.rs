@@ -37,7 +37,8 @@ pub fn compile(
     let text = std::fs::read_to_string(source).map_err(|e| format!("{name}: cannot read: {e}"))?;
     let kind = stage_of(source).ok_or_else(|| format!("{name}: not a shader stage (.vert, .frag, .geom, .comp)"))?;
     let mut options = shaderc::CompileOptions::new().map_err(|e| format!("shaderc options: {e}"))?;
-    options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);
+    // Vulkan 1.2 (SPIR-V 1.5): the oldest version shadelab runs on takes the same modules.
+    options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_2 as u32);
     options.set_source_language(shaderc::SourceLanguage::GLSL);
     options.set_warnings_as_errors();
     options.set_generate_debug_info();

@@ -21,6 +21,14 @@
 // a valid colour, and read off-centre on the edges inside a mesh they would shade those pixels at other points
 // than the pixels around them (visibly, in a glossy highlight). Texture coordinates stay there too,
 // where their derivatives choose the mip level correctly; a texture's values cannot leave their range.
+// The primitive-id AOV without geometry shaders, where a fragment shader cannot read gl_PrimitiveID (its SPIR-V
+// needs the Geometry capability): the pulled vertex stage hands its triangle on (forward.vert).
+#ifndef PULLED_PRIMITIVE
+#define PULLED_PRIMITIVE 0
+#endif
+#if defined(PRIMITIVE_AOV) && PULLED_PRIMITIVE
+layout(location = 10) flat in uint i_primitive;
+#endif
 #if DECLARES(VARY_SURFACE)
 layout(location = 0) in vec3 i_position;
 layout(location = 1) in vec3 i_normal;
@@ -114,7 +122,9 @@ vec4 color(vec4 tex) {
     } else if (OUTPUT == OUTPUT_TANGENT) {
         return v_tangent;
     } else if (OUTPUT == OUTPUT_PRIMITIVE) {
-#if defined(PRIMITIVE_AOV)
+#if defined(PRIMITIVE_AOV) && PULLED_PRIMITIVE
+        return vec4(float(i_primitive), id, 0.0, 1.0);
+#elif defined(PRIMITIVE_AOV)
         // Only in its own module (build.rs): a fragment shader that reads gl_PrimitiveID anywhere, even in a
         // branch specialisation removes, sends every draw through lavapipe's slow primitive-id path.
         return vec4(float(gl_PrimitiveID), id, 0.0, 1.0);

@@ -39,8 +39,8 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
     assert_eq!((report.meta.frames, report.meta.warmup), (3, 1));
     assert_eq!(report.meta.target, Some(shadelab::gpu::capture::TargetKind::Srgb8), "8-bit draws unless asked");
     assert!(markdown_header(&dir.join("run/bench.md")).contains("into the 8-bit target"));
-    // 2 tessellations × (floor + 3 variants × 3 build ways).
-    assert_eq!(report.rows.len(), 2 * (1 + 3 * 3));
+    // 2 tessellations × (floor + 3 variants × 3 build ways + flat's pulled path).
+    assert_eq!(report.rows.len(), 2 * (1 + 3 * 3 + 1));
     for variant in variants.split(',') {
         for build in ["spec", "uber", "separate"] {
             for tess in ["scene", "12"] {
@@ -66,9 +66,13 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
             "{r:?}"
         );
         if r.variant.starts_with("flat/") && r.build != "floor" {
-            assert!(stats.geometry_invocations > 0, "flat runs a geometry shader: {r:?}");
+            // The pulled path has no geometry stage: it lights three corners a vertex invocation instead.
+            assert_eq!(stats.geometry_invocations > 0, r.build != "pulled", "flat's geometry shader: {r:?}");
         }
     }
+    let pulled: Vec<_> =
+        report.ratios.iter().filter_map(|r| r.spec_over_pulled.map(|x| (r.variant.as_str(), x))).collect();
+    assert!(pulled.len() == 2 && pulled.iter().all(|(v, x)| *v == "flat/schlick" && x.is_finite()), "{pulled:?}");
     assert_eq!(report.ratios.len(), 2 * 3);
     assert!(report.ratios.iter().all(|r| {
         [r.spec_over_separate, r.spec_over_uber, r.spec_over_floor].iter().all(|x| x.is_some_and(f64::is_finite))

@@ -11,8 +11,8 @@ use common::{display_error, object_at, render, with_gpu};
 use shadelab::gpu::capture::HeadlessRenderer;
 use shadelab::gpu::render::DrawSettings;
 use shadelab::model::scene::{Scene, load_scene};
-use shadelab::model::shading::{Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use shadelab::model::shading::{Output, Terms, Variant};
+use shadelab::studies::truth::ReferenceRenderer;
 
 const SIZE: (u32, u32) = (200, 120);
 
@@ -86,13 +86,7 @@ fn a_mask_and_a_texture_alpha_make_cut_outs_and_opaque_objects_stay_opaque() {
 fn the_rasteriser_cuts_out_what_the_reference_sees_through() {
     let dir = temp_dir("render");
     let scene: Scene = load_scene(&write_scene(&dir)).unwrap();
-    let reference = ReferenceRenderer::new(&scene).render(&ReferenceRequest {
-        reflection: Reflection::BlinnPhong,
-        terms: Terms::ALL,
-        width: SIZE.0,
-        height: SIZE.1,
-        samples_per_side: 1,
-    });
+    let reference = common::blinn_phong_reference(&ReferenceRenderer::new(&scene), Terms::ALL, SIZE);
     with_gpu(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, scene.clone()).unwrap();
         let position = render(&mut r, Variant::default(), Output::Position, Terms::ALL, SIZE);

@@ -5,12 +5,11 @@ mod common;
 
 use std::path::Path;
 
-use common::{display_error, object_at, render, with_gpu};
-use glam::DVec3;
+use common::{blinn_phong_reference, object_at, render, with_gpu, worst_display_error};
 use shadelab::gpu::capture::HeadlessRenderer;
 use shadelab::model::scene::parse_scene;
 use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use shadelab::studies::truth::ReferenceRenderer;
 
 const SIZE: (u32, u32) = (120, 72);
 
@@ -41,15 +40,7 @@ const SCENE: &str = r#"
 fn a_double_sided_back_face_is_lit_as_the_side_the_viewer_sees() {
     let scene = parse_scene(SCENE, Path::new("two-planes.toml")).unwrap();
     let reference = ReferenceRenderer::new(&scene);
-    let truth = |terms| {
-        reference.render(&ReferenceRequest {
-            reflection: Reflection::BlinnPhong,
-            terms,
-            width: SIZE.0,
-            height: SIZE.1,
-            samples_per_side: 1,
-        })
-    };
+    let truth = |terms| blinn_phong_reference(&reference, terms, SIZE);
     // A directional light on a plane: ambient + diffuse is constant over it, exact in every interpolation.
     let matte = Terms::AMBIENT.with(Terms::DIFFUSE);
     let (matte_truth, all_truth) = (truth(matte), truth(Terms::ALL));
@@ -72,13 +63,7 @@ fn a_double_sided_back_face_is_lit_as_the_side_the_viewer_sees() {
             .filter(|&i| object_at(ids.pixels[i][3]) == Some(1) && !matte_truth.objects.silhouette[i])
             .collect();
         let compare = |image: &shadelab::model::image::FloatImage, truth: &shadelab::studies::truth::Reference| {
-            inside
-                .iter()
-                .map(|&i| {
-                    let [r, g, b, _] = truth.image.pixels[i].map(f64::from);
-                    display_error(image.pixels[i], DVec3::new(r, g, b))
-                })
-                .fold(0.0, f64::max)
+            worst_display_error(image, truth, &inside)
         };
         for &interpolation in Interpolation::ALL {
             let image = render(&mut r, Variant::new(interpolation, Reflection::BlinnPhong), Output::Shade, matte, SIZE);

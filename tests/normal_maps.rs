@@ -10,8 +10,8 @@ use common::{display_error, object_at, render, temp_dir, with_gpu};
 use glam::DVec3;
 use shadelab::gpu::capture::HeadlessRenderer;
 use shadelab::model::scene::{Scene, load_scene, obj};
-use shadelab::model::shading::{Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use shadelab::model::shading::{Output, Terms, Variant};
+use shadelab::studies::truth::ReferenceRenderer;
 
 const SIZE: (u32, u32) = (96, 72);
 
@@ -47,13 +47,7 @@ fn write_scene(dir: &Path, map: &dyn Fn(u32, u32) -> [u8; 3]) -> PathBuf {
 }
 
 fn reference(scene: &Scene) -> shadelab::studies::truth::Reference {
-    ReferenceRenderer::new(scene).render(&ReferenceRequest {
-        reflection: Reflection::BlinnPhong,
-        terms: Terms::ALL,
-        width: SIZE.0,
-        height: SIZE.1,
-        samples_per_side: 1,
-    })
+    common::blinn_phong_reference(&ReferenceRenderer::new(scene), Terms::ALL, SIZE)
 }
 
 #[test]

@@ -5,7 +5,7 @@ mod common;
 
 use common::{
     Aovs, LINEAR_TOLERANCE, TOLERANCE, barycentric, default_renderer, display, display_error, dvec3, linear_error,
-    object_at, render, with_gpu,
+    object_at, render, with_each_device, with_gpu,
 };
 use glam::{DVec3, Vec4Swizzles};
 use shadelab::model::image::FloatImage;
@@ -66,7 +66,7 @@ fn check_phong(scene: &Scene, a: &Aovs, img: &FloatImage, reflection: Reflection
 
 #[test]
 fn phong_interpolation_matches_the_oracle_per_pixel_for_every_model_and_term_mask() {
-    with_gpu(|ctx| {
+    with_each_device(|ctx| {
         let mut r = default_renderer(ctx);
         let a = aovs(&mut r);
         let scene = r.scene().clone();
@@ -122,7 +122,7 @@ fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
 
 #[test]
 fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
-    with_gpu(|ctx| {
+    with_each_device(|ctx| {
         let mut r = default_renderer(ctx);
         let scene = r.scene().clone();
         let env = Environment::of(&scene);
@@ -169,7 +169,7 @@ fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
 
 #[test]
 fn gouraud_pixels_blend_the_oracle_vertex_colours_and_match_them_at_vertices() {
-    with_gpu(|ctx| {
+    with_each_device(|ctx| {
         let mut r = default_renderer(ctx);
         let scene = r.scene().clone();
         let env = Environment::of(&scene);

@@ -7,12 +7,11 @@ use common::temp_dir;
 
 use std::path::{Path, PathBuf};
 
-use common::{display_error, object_at, render, with_gpu};
-use glam::DVec3;
+use common::{blinn_phong_reference, object_at, render, with_gpu, worst_display_error};
 use shadelab::gpu::capture::HeadlessRenderer;
 use shadelab::model::scene::{Scene, load_scene};
 use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use shadelab::studies::truth::ReferenceRenderer;
 
 const SIZE: (u32, u32) = (96, 72);
 
@@ -72,15 +71,7 @@ fn maps_scale_their_terms_per_pixel_under_every_interpolation_as_the_reference_d
     let dir = temp_dir("render");
     let scene = load_scene(&write_scene(&dir)).unwrap();
     let reference = ReferenceRenderer::new(&scene);
-    let truth = |terms: Terms| {
-        reference.render(&ReferenceRequest {
-            reflection: Reflection::BlinnPhong,
-            terms,
-            width: SIZE.0,
-            height: SIZE.1,
-            samples_per_side: 1,
-        })
-    };
+    let truth = |terms: Terms| blinn_phong_reference(&reference, terms, SIZE);
     let constant = Terms::AMBIENT.with(Terms::EMISSION);
     let (ambient_only, constant_only, all) = (truth(Terms::AMBIENT), truth(constant), truth(Terms::ALL));
     with_gpu(|ctx| {
@@ -98,13 +89,7 @@ fn maps_scale_their_terms_per_pixel_under_every_interpolation_as_the_reference_d
         assert!((least - 0.289).abs() < 0.01, "the ambient map's green, not the checker's dark grey: {least}");
         let compare =
             |image: &shadelab::model::image::FloatImage, truth: &shadelab::studies::truth::Reference, what: &str| {
-                let worst = inside
-                    .iter()
-                    .map(|&i| {
-                        let [r, g, b, _] = truth.image.pixels[i].map(f64::from);
-                        display_error(image.pixels[i], DVec3::new(r, g, b))
-                    })
-                    .fold(0.0, f64::max);
+                let worst = worst_display_error(image, truth, &inside);
                 assert!(worst <= 2.0 / 255.0, "{what}: {worst}");
             };
         compare(&ambient, &ambient_only, "ambient");

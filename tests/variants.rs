@@ -4,7 +4,7 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{default_renderer, render, with_gpu};
+use common::{default_renderer, render, with_each_device, with_gpu};
 use glam::{Mat4, Vec3};
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::scene::{Light, LightKind, Mesh, Object, Scene, Vertex, primitives};
@@ -15,7 +15,7 @@ const SIZE: (u32, u32) = (160, 120);
 
 #[test]
 fn all_fifteen_variants_render_finite_and_distinct() {
-    with_gpu(|ctx| {
+    with_each_device(|ctx| {
         let mut r = default_renderer(ctx);
         let background = r.scene().background;
         let mut images = Vec::new();
@@ -135,7 +135,7 @@ fn hostile_scene() -> Scene {
 
 #[test]
 fn no_variant_produces_nan_or_inf_where_the_equations_break() {
-    with_gpu(|ctx| {
+    with_each_device(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, hostile_scene()).unwrap();
         for variant in Variant::all() {
             let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);

@@ -3,12 +3,11 @@
 
 mod common;
 
-use common::{display_error, object_at, render, temp_dir, with_gpu};
-use glam::DVec3;
+use common::{blinn_phong_reference, object_at, render, temp_dir, with_gpu, worst_display_error};
 use shadelab::gpu::capture::HeadlessRenderer;
 use shadelab::model::scene::load_scene;
 use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use shadelab::studies::truth::ReferenceRenderer;
 
 const SIZE: (u32, u32) = (96, 72);
 
@@ -28,13 +27,7 @@ fn vertex_colours_scale_ambient_and_diffuse_as_the_reference_does() {
     assert!(scene.objects[0].mesh.coloured, "the PLY's colours are read");
     // A directional light on a plane: ambient + diffuse is constant over it, so the colour alone varies.
     let matte = Terms::AMBIENT.with(Terms::DIFFUSE);
-    let truth = ReferenceRenderer::new(&scene).render(&ReferenceRequest {
-        reflection: Reflection::BlinnPhong,
-        terms: matte,
-        width: SIZE.0,
-        height: SIZE.1,
-        samples_per_side: 1,
-    });
+    let truth = blinn_phong_reference(&ReferenceRenderer::new(&scene), matte, SIZE);
     with_gpu(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, scene.clone()).unwrap();
         let ids = render(&mut r, Variant::default(), Output::Position, Terms::ALL, SIZE);
@@ -45,13 +38,7 @@ fn vertex_colours_scale_ambient_and_diffuse_as_the_reference_does() {
         // Phong and Gouraud interpolate the colour perspective-correctly, as the reference's barycentric mix is.
         for interpolation in [Interpolation::Phong, Interpolation::Gouraud] {
             let image = render(&mut r, Variant::new(interpolation, Reflection::BlinnPhong), Output::Shade, matte, SIZE);
-            let worst = inside
-                .iter()
-                .map(|&i| {
-                    let [r, g, b, _] = truth.image.pixels[i].map(f64::from);
-                    display_error(image.pixels[i], DVec3::new(r, g, b))
-                })
-                .fold(0.0, f64::max);
+            let worst = worst_display_error(&image, &truth, &inside);
             assert!(worst <= 2.0 / 255.0, "{interpolation}: {worst}");
         }
         // Flat: each triangle one colour, the mean of its three vertices' — two different colours in all.

@@ -34,8 +34,29 @@ pub fn under_ci() -> bool {
 /// Runs `test` with a validated context, then drops everything and asserts the layer reported nothing.
 /// Without a device: a failure under CI=true, a skip (with a message) elsewhere.
 pub fn with_gpu(test: impl FnOnce(&Arc<Context>)) {
+    with_gpu_as(None, test);
+}
+
+/// The masks the variant and oracle tests also run under (`SHADELAB_DEVICE_MASK`'s names): the paths of a device
+/// without geometry shaders on Vulkan 1.2, which this machine's device does not take by itself.
+pub const OTHER_DEVICES: [&str; 1] = ["geometry-shader,vulkan-1.3"];
+
+/// [`with_gpu`] on the device as it is, then as each of [`OTHER_DEVICES`].
+pub fn with_each_device(test: impl Fn(&Arc<Context>)) {
+    with_gpu(&test);
+    for mask in OTHER_DEVICES {
+        let mask = shadelab::gpu::vk::DeviceMask::parse(mask).expect("a valid mask");
+        with_gpu_as(Some(mask), |ctx| {
+            assert!(!ctx.geometry_shader && ctx.api_version < ash::vk::API_VERSION_1_3, "{mask}");
+            test(ctx)
+        });
+    }
+}
+
+/// [`with_gpu`] with the device made to lack what `mask` names (`None`: as `SHADELAB_DEVICE_MASK` says).
+pub fn with_gpu_as(mask: Option<shadelab::gpu::vk::DeviceMask>, test: impl FnOnce(&Arc<Context>)) {
     let _ = env_logger::builder().is_test(true).try_init();
-    let ctx = match Context::new(&ContextOptions { validation: true, ..Default::default() }) {
+    let ctx = match Context::new(&ContextOptions { validation: true, mask, ..Default::default() }) {
         Ok(ctx) => ctx,
         Err(e) if under_ci() => panic!("CI=true but no usable Vulkan device: {e}"),
         Err(e) => {
@@ -90,6 +111,31 @@ pub fn linear_error(gpu: [f32; 4], oracle: DVec3) -> f64 {
 /// The largest per-channel difference of two linear colours in the display domain.
 pub fn display_error(gpu: [f32; 4], oracle: glam::DVec3) -> f64 {
     (0..3).map(|i| (display(f64::from(gpu[i])) - display(oracle[i])).abs()).fold(0.0, f64::max)
+}
+
+/// The exact reference of `scene` at `size` under Blinn-Phong with `terms`, one sample a pixel.
+pub fn blinn_phong_reference(
+    reference: &shadelab::studies::truth::ReferenceRenderer,
+    terms: Terms,
+    size: (u32, u32),
+) -> shadelab::studies::truth::Reference {
+    reference.render(&shadelab::studies::truth::ReferenceRequest {
+        reflection: shadelab::model::shading::Reflection::BlinnPhong,
+        terms,
+        width: size.0,
+        height: size.1,
+        samples_per_side: 1,
+    })
+}
+
+/// The largest [`display_error`] of `image` against the reference's image over the pixels `at`.
+pub fn worst_display_error(image: &FloatImage, truth: &shadelab::studies::truth::Reference, at: &[usize]) -> f64 {
+    at.iter()
+        .map(|&i| {
+            let [r, g, b, _] = truth.image.pixels[i].map(f64::from);
+            display_error(image.pixels[i], DVec3::new(r, g, b))
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The object index a pixel of a position / normal / primitive AOV belongs to (`None` for background).

@@ -329,8 +329,8 @@ pub struct BenchArgs {
     /// `all` or comma-separated INTERP/REFLECT variants.
     #[arg(long, default_value = "all")]
     pub variants: String,
-    /// Build ways, comma-separated: spec, uber, separate, floor.
-    #[arg(long, value_delimiter = ',', default_value = "spec,uber,separate,floor", value_parser = parse::<Build>)]
+    /// Build ways, comma-separated: spec, pulled (flat without a geometry stage), uber, separate, floor.
+    #[arg(long, value_delimiter = ',', default_value = "spec,pulled,uber,separate,floor", value_parser = parse::<Build>)]
     pub builds: Vec<Build>,
     /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
     #[arg(long, value_delimiter = ',', default_value = "scene")]

@@ -44,7 +44,7 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         anyhow::bail!("--frames must be at least 1");
     }
     if r.builds.is_empty() {
-        anyhow::bail!("--builds names no build way; valid: spec, uber, separate, floor");
+        anyhow::bail!("--builds names no build way; valid: spec, pulled, uber, separate, floor");
     }
     let (mut sizes, mut frames, mut warmup) = (r.sizes, r.frames, r.warmup);
     let mut capture_sizes = vec![(320, 240), (800, 600), (1920, 1080)];

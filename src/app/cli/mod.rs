@@ -31,7 +31,9 @@ pub fn default_pipeline_cache() -> Option<PathBuf> {
 
 /// Lists the Vulkan devices, marking the one `auto` would choose.
 pub fn devices() -> anyhow::Result<String> {
-    let instance = Instance::new(false, &[])?;
+    let mask = crate::gpu::vk::DeviceMask::from_env()?;
+    let api = if mask.vulkan_1_3 { ash::vk::API_VERSION_1_2 } else { ash::vk::API_VERSION_1_3 };
+    let instance = Instance::new(false, &[], api)?;
     let devices = instance.physical_devices()?;
     if devices.is_empty() {
         return Err(crate::gpu::vk::Error::NoDevice.into());
@@ -46,15 +48,49 @@ pub fn devices() -> anyhow::Result<String> {
             ash::vk::api_version_minor(d.api_version),
             ash::vk::api_version_patch(d.api_version),
         );
+        // The version it is used at: no more than the instance's.
+        let used = d.api_version.min(api);
+        let at = if used < d.api_version {
+            format!(" (used at {}.{})", ash::vk::api_version_major(used), ash::vk::api_version_minor(used))
+        } else {
+            String::new()
+        };
         text += &format!(
-            "{}: {} [{}] Vulkan {major}.{minor}.{patch}, {}{mark}\n",
+            "{}: {} [{}] Vulkan {major}.{minor}.{patch}{at}, {}{mark}\n",
             d.index,
             d.name,
             kind_name(d.kind),
             d.driver
         );
+        text += &features_line(&d.features, &mask);
+    }
+    if mask.any() {
+        text += &format!("(as if lacking what {} names: {mask})\n", crate::gpu::vk::mask_variable());
     }
     Ok(text)
+}
+
+/// The features and limits of a device that shadelab adapts to, and the paths it takes there, on one line.
+fn features_line(f: &crate::gpu::vk::DeviceFeatures, mask: &crate::gpu::vk::DeviceMask) -> String {
+    let geometry = f.geometry_shader && !mask.geometry_shader;
+    let samples: Vec<String> = (0..7)
+        .map(|k| 1u32 << k)
+        .filter(|&n| n == 1 || (!mask.msaa && f.sample_counts.contains(ash::vk::SampleCountFlags::from_raw(n))))
+        .map(|n| n.to_string())
+        .collect();
+    let timestamps = if f.timestamp_bits == 0 || mask.timestamps {
+        "none (bench reports CPU wall time)".to_string()
+    } else {
+        format!("{} bits, {} ns a tick", f.timestamp_bits, f.timestamp_period)
+    };
+    format!(
+        "   geometry shaders: {} (flat interpolation by {}); MSAA samples: {}; timestamps: {timestamps}; pipeline \
+         statistics: {}\n",
+        if geometry { "yes" } else { "no" },
+        if geometry { "the geometry shader" } else { "vertex pulling" },
+        samples.join(", "),
+        if f.pipeline_statistics && !mask.pipeline_statistics { "yes" } else { "no" },
+    )
 }
 
 /// Whether an error means "no Vulkan available" (exit code [`EXIT_NO_DEVICE`]).

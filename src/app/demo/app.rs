@@ -136,6 +136,7 @@ impl App {
             device: self.options.device.clone(),
             pipeline_cache: self.options.pipeline_cache.clone(),
             window: Some(handles),
+            mask: None,
         })?;
         let size = window.inner_size();
         self.size = [size.width, size.height];

@@ -103,7 +103,7 @@ impl Picker {
             extent: vk::Extent2D { width: w, height: h },
         };
         let mut rec = self.commands.begin()?;
-        let scope = frame.begin(ctx.device(), &mut rec);
+        let scope = frame.begin(ctx, &mut rec);
         pass.record_clipped(
             &scope,
             scene,
@@ -113,7 +113,7 @@ impl Picker {
             viewport,
             vk::Rect2D { offset: vk::Offset2D::default(), extent: one },
         );
-        scope::end(ctx.device(), scope, &attachments, Some(&self.readback), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        scope::end(ctx, scope, &attachments, Some(&self.readback), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
         rec.end()?.submit()?;
         self.commands.wait()?;
         // SAFETY: the submission that wrote the readback buffer was waited for above.

@@ -343,7 +343,7 @@ impl WindowRenderer {
             self.rebuild(scene)?;
         }
         let slot = self.current;
-        let device = self.ctx.device().clone();
+        let ctx = self.ctx.clone();
         self.frames[slot].commands.wait()?;
         self.retired.done(slot);
         self.collect(slot)?;
@@ -431,7 +431,7 @@ impl WindowRenderer {
             readback: readback.as_ref(),
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
-        let scope = frame.begin(&device, &mut rec);
+        let scope = frame.begin(&ctx, &mut rec);
         // The clear is timed apart, so the first view's time is comparable with the others'.
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(scope.recording(), slot);
@@ -450,26 +450,26 @@ impl WindowRenderer {
                 t.mark(scope.recording(), slot);
             }
         }
-        scope::end_rendering(&device, scope);
+        scope::end_rendering(&ctx, scope);
         if let Some(linear) = self.linear.as_ref() {
             self.encode.record(&mut rec, linear, &attachments, self.dither);
         }
         if let Some((buffer, _)) = &capture {
-            scope::copy_between(&device, &mut rec, &attachments, buffer);
+            scope::copy_between(&ctx, &mut rec, &attachments, buffer);
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(&rec, slot);
         }
         if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
-            let scope = scope::begin_overlay(&device, &mut rec, &attachments);
+            let scope = scope::begin_overlay(&ctx, &mut rec, &attachments);
             overlay.record(scope.raw(), extent, ui)?;
-            scope::end_rendering(&device, scope);
+            scope::end_rendering(&ctx, scope);
         }
         self.drew_ui[slot] = request.ui.is_some();
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }
-        scope::finish(&device, &mut rec, &attachments, readback.as_ref(), vk::ImageLayout::PRESENT_SRC_KHR);
+        scope::finish(&ctx, &mut rec, &attachments, readback.as_ref(), vk::ImageLayout::PRESENT_SRC_KHR);
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let finished = &swapchain.render_finished()[index as usize];
         // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline

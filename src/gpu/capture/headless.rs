@@ -88,6 +88,11 @@ impl HeadlessRenderer {
         &self.pass
     }
 
+    /// Makes flat interpolation take `path` ([`ForwardPass::set_flat_path`]).
+    pub fn set_flat_path(&mut self, path: crate::gpu::render::FlatPath) -> Result<()> {
+        self.pass.set_flat_path(path)
+    }
+
     /// Renders into an RGBA32F target and returns linear floats.
     pub fn render_float(&mut self, request: &RenderRequest) -> Result<FloatImage> {
         let bytes = self.render(request, LINEAR_FORMAT)?;
@@ -159,11 +164,7 @@ impl HeadlessRenderer {
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         let mut rec = self.commands.begin()?;
-        frame.record(
-            self.ctx.device(),
-            &mut rec,
-            &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })],
-        );
+        frame.record(&self.ctx, &mut rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
         rec.end()?.submit()
     }
 }

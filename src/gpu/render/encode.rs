@@ -184,8 +184,8 @@ impl EncodePass {
         // SAFETY: cmd is recording outside a rendering scope; the images, the set and the pipeline outlive the
         // submission (the window waits for the device before replacing any of them).
         unsafe {
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&barriers));
-            device.cmd_begin_rendering(cmd, &rendering);
+            self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&barriers));
+            self.ctx.cmd_begin_rendering(cmd, &rendering);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw());
             device.cmd_bind_descriptor_sets(
                 cmd,
@@ -198,7 +198,7 @@ impl EncodePass {
             device.cmd_set_viewport(cmd, 0, &[viewport]);
             device.cmd_set_scissor(cmd, 0, &[area]);
             device.cmd_draw(cmd, 3, 1, 0, 0);
-            device.cmd_end_rendering(cmd);
+            self.ctx.cmd_end_rendering(cmd);
         }
     }
 }

@@ -52,6 +52,38 @@ pub struct PipelineKey {
     pub mirrored: bool,
     /// The draw of a double-sided object's back faces: front faces culled, the normal turned (BACK_FACES).
     pub back: bool,
+    /// Flat's face colour made without a geometry stage ([`FlatPath::Pulled`]); set by the pass, which knows
+    /// the path.
+    pub pulled: bool,
+}
+
+/// How flat interpolation makes a face's colour, the mean of its three lit vertices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum FlatPath {
+    /// An indexed draw whose geometry stage averages the three vertices the vertex stage lit (flat.geom).
+    #[default]
+    Geometry,
+    /// A non-indexed draw of three vertices a triangle, each of which reads and lights all three corners from
+    /// the mesh's buffers (forward.vert's PULLED): for devices without geometry shaders.
+    Pulled,
+}
+
+impl FlatPath {
+    /// Both paths, as `bench` names them.
+    pub const ALL: [Self; 2] = [Self::Geometry, Self::Pulled];
+
+    /// The path a device takes: the geometry stage where it has one.
+    pub fn for_device(ctx: &Context) -> Self {
+        if ctx.geometry_shader { Self::Geometry } else { Self::Pulled }
+    }
+
+    /// The name `bench` and `devices` print.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Geometry => "geometry shader",
+            Self::Pulled => "vertex pulling",
+        }
+    }
 }
 
 impl PipelineKey {
@@ -60,11 +92,12 @@ impl PipelineKey {
         match self.build {
             Build::Uber => (Varyings::ALL, Varyings::ALL),
             Build::Floor => (Varyings::NONE, Varyings::NONE),
-            Build::Spec | Build::Separate => {
+            Build::Spec | Build::Pulled | Build::Separate => {
                 let (v, r) = (self.variant.interpolation.value(), self.variant.reflection.value());
                 let mut fragment = Varyings::fragment(v, r, self.output.value(), self.surface);
                 // The benchmark's separate modules exist for one set a variant; they are timed perspective-correct.
-                if self.build == Build::Spec && self.space == InterpSpace::Screen && self.samples.is_multisampled() {
+                if self.build != Build::Separate && self.space == InterpSpace::Screen && self.samples.is_multisampled()
+                {
                     fragment = fragment.screen_multisampled();
                 }
                 (fragment, fragment.vertex(r, self.surface.coloured))
@@ -75,7 +108,7 @@ impl PipelineKey {
     /// The key of the pipeline that actually draws this: the uber and floor pipelines serve every variant.
     fn canonical(self) -> Self {
         match self.build {
-            Build::Spec | Build::Separate => self,
+            Build::Spec | Build::Pulled | Build::Separate => self,
             Build::Uber => Self { variant: Variant::default(), output: Output::Shade, ..self },
             // The floor writes no varying: one pipeline whatever the space.
             Build::Floor => {
@@ -151,6 +184,7 @@ impl DrawSettings {
             space: self.space,
             mirrored,
             back: false,
+            pulled: false,
         }
     }
 }
@@ -163,13 +197,20 @@ pub struct ForwardPass {
     layout: PipelineLayout,
     set_layout: DescriptorSetLayout,
     texture_layout: DescriptorSetLayout,
+    mesh_layout: DescriptorSetLayout,
     modules: HashMap<String, ShaderModule>,
+    flat_path: FlatPath,
+    /// The stages the layouts and push constants name: the geometry stage only where the device has it.
+    stages: vk::ShaderStageFlags,
 }
 
 impl ForwardPass {
     /// Loads the shaders and creates the layouts; no pipeline is built yet.
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
-        let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
+        let mut all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        if ctx.geometry_shader {
+            all |= vk::ShaderStageFlags::GEOMETRY;
+        }
         let bindings = [
             vk::DescriptorSetLayoutBinding::default()
                 .binding(0)
@@ -198,8 +239,18 @@ impl ForwardPass {
                 .stage_flags(vk::ShaderStageFlags::FRAGMENT)
         });
         let texture_layout = DescriptorSetLayout::new(ctx, &texture_binding, "texture set layout")?;
+        // Set 2: the mesh's vertices and indices, which flat's vertex stage reads without a geometry stage.
+        let mesh_binding = [0, 1].map(|binding| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(binding)
+                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::VERTEX)
+        });
+        let mesh_layout = DescriptorSetLayout::new(ctx, &mesh_binding, "mesh set layout")?;
         let push = [vk::PushConstantRange { stage_flags: all, offset: 0, size: size_of::<PushConstants>() as u32 }];
-        let layout = PipelineLayout::new(ctx, &[&set_layout, &texture_layout], &push, "forward pipeline layout")?;
+        let layout =
+            PipelineLayout::new(ctx, &[&set_layout, &texture_layout, &mesh_layout], &push, "forward pipeline layout")?;
         Ok(Self {
             ctx: ctx.clone(),
             pipelines: HashMap::new(),
@@ -208,12 +259,48 @@ impl ForwardPass {
             layout,
             set_layout,
             texture_layout,
+            mesh_layout,
+            flat_path: FlatPath::for_device(ctx),
+            stages: all,
         })
     }
 
-    /// The descriptor-set layouts a [`GpuScene`] must be created with: scene (set 0) and texture (set 1).
-    pub fn set_layouts(&self) -> [&DescriptorSetLayout; 2] {
-        [&self.set_layout, &self.texture_layout]
+    /// The descriptor-set layouts a [`GpuScene`] must be created with: scene (set 0), texture (set 1) and mesh
+    /// (set 2).
+    pub fn set_layouts(&self) -> [&DescriptorSetLayout; 3] {
+        [&self.set_layout, &self.texture_layout, &self.mesh_layout]
+    }
+
+    /// The path flat interpolation takes ([`FlatPath::for_device`] unless set).
+    pub fn flat_path(&self) -> FlatPath {
+        self.flat_path
+    }
+
+    /// Makes flat interpolation take `path` (to test and time both where both exist); the geometry stage is
+    /// refused on a device without geometry shaders.
+    pub fn set_flat_path(&mut self, path: FlatPath) -> Result<()> {
+        if path == FlatPath::Geometry && !self.ctx.geometry_shader {
+            return Err(crate::gpu::vk::Error::Unsupported {
+                device: self.ctx.info.name.clone(),
+                missing: "geometry shaders (flat interpolation takes its vertex-pulling path here)".into(),
+            });
+        }
+        self.flat_path = path;
+        Ok(())
+    }
+
+    /// `key` as this pass draws it: the pipeline that serves it, and whether flat's colour is pulled.
+    fn resolve(&self, key: PipelineKey) -> PipelineKey {
+        let key = key.canonical();
+        let by_path = match key.build {
+            Build::Pulled => true,
+            Build::Spec => self.flat_path == FlatPath::Pulled,
+            Build::Uber | Build::Separate | Build::Floor => return key,
+        };
+        // Without geometry shaders no fragment stage reads gl_PrimitiveID: the primitive-id AOV is pulled too.
+        let primitive = key.output == Output::Primitive && !self.ctx.geometry_shader;
+        let pulled = (by_path && key.varyings().0.contains(Varyings::FLAT)) || primitive;
+        PipelineKey { build: Build::Spec, pulled, ..key }
     }
 
     /// Total time spent creating pipelines so far.
@@ -250,7 +337,7 @@ impl ForwardPass {
     /// Builds the pipeline for `key` unless it exists. Pipelines are built on first use, so a scene pays only
     /// for the variants it draws (see the README for the measured cost of building all up front).
     pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
-        let key = key.canonical();
+        let key = self.resolve(key);
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.raw());
         }
@@ -265,13 +352,27 @@ impl ForwardPass {
                 format!("forward.vert {} varyings {}", key.variant, vertex_set.0),
                 spirv::FORWARD_VERT_SEPARATE[index][textured],
             )?,
-            Build::Spec | Build::Floor => self.module_of_set("forward.vert", spirv::FORWARD_VERT_SETS, vertex_set)?,
+            Build::Spec | Build::Pulled if key.pulled && key.output == Output::Primitive => {
+                self.module("forward.vert primitive pulled".into(), spirv::FORWARD_VERT_PRIMITIVE_PULLED)?
+            }
+            Build::Spec | Build::Pulled if key.pulled => {
+                let set = fragment_set.pulled(key.variant.reflection.value(), key.surface.coloured);
+                self.module_of_set("forward.vert pulled", spirv::FORWARD_VERT_PULLED_SETS, set)?
+            }
+            Build::Spec | Build::Pulled | Build::Floor => {
+                self.module_of_set("forward.vert", spirv::FORWARD_VERT_SETS, vertex_set)?
+            }
         };
         let frag = match key.build {
-            Build::Spec if key.output == Output::Primitive => {
+            Build::Spec | Build::Pulled if key.output == Output::Primitive && key.pulled => {
+                self.module("forward.frag primitive pulled".into(), spirv::FORWARD_FRAG_PRIMITIVE_PULLED)?
+            }
+            Build::Spec | Build::Pulled if key.output == Output::Primitive => {
                 self.module("forward.frag primitive".into(), spirv::FORWARD_FRAG_PRIMITIVE)?
             }
-            Build::Spec => self.module_of_set("forward.frag", spirv::FORWARD_FRAG_SETS, fragment_set)?,
+            Build::Spec | Build::Pulled => {
+                self.module_of_set("forward.frag", spirv::FORWARD_FRAG_SETS, fragment_set)?
+            }
             Build::Uber => self.module("forward.frag uber".into(), spirv::FORWARD_FRAG_UBER)?,
             Build::Separate => self.module(
                 format!("forward.frag {} varyings {}", key.variant, fragment_set.0),
@@ -281,9 +382,17 @@ impl ForwardPass {
         };
         // The uber pipeline always has the geometry stage (its interpolation is chosen at run time); it passes
         // every varying on, as the default build of flat.geom does.
+        // Only flat's face colour needs the geometry stage (its AOVs would pass through it unchanged).
+        let averages = flat && key.build != Build::Floor && !key.pulled && fragment_set.contains(Varyings::FLAT);
+        if (key.build == Build::Uber || averages) && !self.ctx.geometry_shader {
+            return Err(crate::gpu::vk::Error::Unsupported {
+                device: self.ctx.info.name.clone(),
+                missing: format!("geometry shaders, which the {} build's flat interpolation needs", key.build),
+            });
+        }
         let geom = if key.build == Build::Uber {
             Some(self.module("flat.geom".into(), spirv::FLAT_GEOM)?)
-        } else if flat && key.build != Build::Floor {
+        } else if averages {
             Some(self.module_of_set("flat.geom", spirv::FLAT_GEOM_SETS, fragment_set)?)
         } else {
             None
@@ -312,17 +421,19 @@ impl ForwardPass {
         let attributes: Vec<_> = Vertex::attributes()
             .into_iter()
             .filter(|a| match a.location {
+                _ if key.pulled => false, // read from the mesh's buffers
                 2 => vertex_set.contains(Varyings::UV),
                 3 => vertex_set.contains(Varyings::TANGENT) || vertex_set.contains(Varyings::TANGENT_ATTRIBUTE),
                 4 => vertex_set.contains(Varyings::COLOUR) || vertex_set.contains(Varyings::COLOUR_ATTRIBUTE),
                 _ => true,
             })
             .collect();
+        let bindings = if key.pulled { Vec::new() } else { Vertex::bindings().to_vec() };
         let desc = GraphicsPipelineDesc {
             stages: &stages,
             spec_data: bytemuck::bytes_of(&spec),
             spec_entries: &entries,
-            vertex_bindings: &Vertex::bindings(),
+            vertex_bindings: &bindings,
             vertex_attributes: &attributes,
             color_format: key.color_format,
             depth_format: DEPTH_FORMAT,
@@ -342,8 +453,8 @@ impl ForwardPass {
             if key.surface.textured { " textured" } else { "" },
             if key.surface.cutout { " cut-out" } else { "" },
             key.surface.maps,
-            if key.back { " back faces" } else { "" }
-        );
+            if key.back { " back faces" } else { "" },
+        ) + if key.pulled { " pulled" } else { "" };
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();
         let raw = pipeline.raw();
@@ -446,18 +557,36 @@ impl ForwardPass {
                 let mesh = &gpu.meshes[gpu.mesh_of[index]];
                 device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw()], &[0]);
                 device.cmd_bind_index_buffer(cmd, mesh.indices.raw(), 0, vk::IndexType::UINT32);
-                for key in settings.keys_for(scene, object) {
-                    let pipeline = self.pipelines[&key.canonical()].raw();
+                for asked in settings.keys_for(scene, object) {
+                    // The pipeline drawing it (one uber pipeline serves every variant: the push constant picks).
+                    let key = self.resolve(asked);
+                    if key.pulled && mesh.mesh_set == vk::DescriptorSet::null() {
+                        // Only where the path was chosen by hand on a device with geometry shaders (GpuScene).
+                        log::error!("{}: its mesh is too large to draw flat without a geometry stage", object.name);
+                        continue;
+                    }
+                    let pipeline = self.pipelines[&key].raw();
                     if bound != Some(pipeline) {
                         device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
                         bound = Some(pipeline);
                     }
-                    let variant = key.variant.interpolation.value() | key.variant.reflection.value() << 8;
+                    let variant = asked.variant.interpolation.value() | asked.variant.reflection.value() << 8;
                     let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
-                    let stages =
-                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::GEOMETRY | vk::ShaderStageFlags::FRAGMENT;
-                    device.cmd_push_constants(cmd, self.layout.raw(), stages, 0, bytemuck::bytes_of(&push));
-                    device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                    device.cmd_push_constants(cmd, self.layout.raw(), self.stages, 0, bytemuck::bytes_of(&push));
+                    if key.pulled {
+                        // Three vertices a triangle, each reading its corners through set 2 (forward.vert).
+                        device.cmd_bind_descriptor_sets(
+                            cmd,
+                            vk::PipelineBindPoint::GRAPHICS,
+                            self.layout.raw(),
+                            2,
+                            &[mesh.mesh_set],
+                            &[],
+                        );
+                        device.cmd_draw(cmd, mesh.index_count, 1, 0, 0);
+                    } else {
+                        device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                    }
                 }
             }
         }

@@ -5,7 +5,7 @@ use ash::vk;
 
 use super::scope::{self, Attachments, Scope};
 use super::{DrawSettings, ForwardPass, GpuScene};
-use crate::gpu::vk::{Buffer, Recording};
+use crate::gpu::vk::{Buffer, Context, Recording};
 use crate::model::scene::Scene;
 
 /// What one frame draws and where.
@@ -30,17 +30,17 @@ pub struct Frame<'a> {
 
 impl Frame<'_> {
     /// Records the frame into `rec`: each view is drawn with its settings into its rectangle.
-    pub fn record(&self, device: &ash::Device, rec: &mut Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
-        let scope = self.begin(device, rec);
+    pub fn record(&self, ctx: &Context, rec: &mut Recording<'_>, views: &[(DrawSettings, vk::Rect2D)]) {
+        let scope = self.begin(ctx, rec);
         for (settings, area) in views {
             self.view(&scope, settings, *area);
         }
-        scope::end(device, scope, self.attachments, self.readback, self.final_layout);
+        scope::end(ctx, scope, self.attachments, self.readback, self.final_layout);
     }
 
     /// Opens the frame's rendering scope, clearing the attachments (what `record` does first).
-    pub fn begin<'s, 'r>(&self, device: &ash::Device, rec: &'s mut Recording<'r>) -> Scope<'s, 'r> {
-        scope::begin(device, rec, self.attachments, self.clear)
+    pub fn begin<'s, 'r>(&self, ctx: &Context, rec: &'s mut Recording<'r>) -> Scope<'s, 'r> {
+        scope::begin(ctx, rec, self.attachments, self.clear)
     }
 
     /// Draws one view into `area` inside the frame's scope.

@@ -26,6 +26,9 @@ pub struct GpuMesh {
     pub indices: Buffer,
     /// Number of indices.
     pub index_count: u32,
+    /// Set 2: the two buffers as storage buffers, for flat's vertex stage without a geometry stage (null for a
+    /// mesh beyond the device's storage-buffer range, which only a device with geometry shaders draws).
+    pub mesh_set: vk::DescriptorSet,
 }
 
 /// The uploaded scene. Meshes shared between objects are uploaded once.
@@ -62,15 +65,15 @@ impl GpuScene {
     }
 
     /// Uploads `scene` (validated first) with `frames_in_flight` uniform slots and writes the descriptor sets of
-    /// `layouts` (scene, texture).
+    /// `layouts` (scene, texture, mesh).
     pub fn new(
         ctx: &Arc<Context>,
-        layouts: [&DescriptorSetLayout; 2],
+        layouts: [&DescriptorSetLayout; 3],
         scene: &Scene,
         frames_in_flight: usize,
     ) -> Result<Self> {
         scene.validate().map_err(Error::Invalid)?;
-        let mut meshes = Vec::new();
+        let mut meshes: Vec<GpuMesh> = Vec::new();
         let mut mesh_of = Vec::new();
         let mut seen: HashMap<*const Mesh, usize> = HashMap::new();
         for object in &scene.objects {
@@ -171,9 +174,42 @@ impl GpuScene {
                 ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
                 descriptor_count: TEXTURE_BINDINGS * combinations.len() as u32,
             },
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::STORAGE_BUFFER,
+                descriptor_count: 2 * meshes.len() as u32,
+            },
         ];
-        let pool =
-            DescriptorPool::new(ctx, (frames.len() + combinations.len()) as u32, &sizes, "scene descriptor pool")?;
+        let set_count = frames.len() + combinations.len() + meshes.len();
+        let pool = DescriptorPool::new(ctx, set_count as u32, &sizes, "scene descriptor pool")?;
+        for (i, mesh) in meshes.iter_mut().enumerate() {
+            // Flat's vertex stage without a geometry stage reads both buffers as storage buffers, within the
+            // device's range; where the geometry stage exists a mesh beyond it is drawn that way.
+            let bytes = mesh.vertices.size().max(mesh.indices.size());
+            if bytes > u64::from(ctx.limits.max_storage_range) {
+                if !ctx.geometry_shader {
+                    return Err(Error::Invalid(format!(
+                        "a mesh of {} MiB is more than the device's largest storage-buffer range ({} MiB), through \
+                         which flat interpolation reads it on a device without geometry shaders — use a lower \
+                         tessellation or a smaller mesh",
+                        bytes >> 20,
+                        ctx.limits.max_storage_range >> 20
+                    )));
+                }
+                continue;
+            }
+            mesh.mesh_set = pool.allocate(layouts[2], &format!("mesh set {i}"))?;
+            let infos = [&mesh.vertices, &mesh.indices]
+                .map(|b| [vk::DescriptorBufferInfo { buffer: b.raw(), offset: 0, range: vk::WHOLE_SIZE }]);
+            let writes = [0, 1].map(|binding| {
+                vk::WriteDescriptorSet::default()
+                    .dst_set(mesh.mesh_set)
+                    .dst_binding(binding)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .buffer_info(&infos[binding as usize])
+            });
+            // SAFETY: the set and buffers are alive and the set is not in use yet.
+            unsafe { ctx.device().update_descriptor_sets(&writes, &[]) };
+        }
         let mut texture_sets = Vec::with_capacity(combinations.len());
         for images in &combinations {
             let texture_set = pool.allocate(layouts[1], "texture set")?;
@@ -300,16 +336,17 @@ fn upload_mesh(ctx: &Arc<Context>, mesh: &Mesh, name: &str) -> Result<GpuMesh> {
         vertices: Buffer::device_local(
             ctx,
             bytemuck::cast_slice(&mesh.vertices),
-            vk::BufferUsageFlags::VERTEX_BUFFER,
+            vk::BufferUsageFlags::VERTEX_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
             &format!("{name} vertices"),
         )?,
         indices: Buffer::device_local(
             ctx,
             bytemuck::cast_slice(&mesh.indices),
-            vk::BufferUsageFlags::INDEX_BUFFER,
+            vk::BufferUsageFlags::INDEX_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
             &format!("{name} indices"),
         )?,
         index_count,
+        mesh_set: vk::DescriptorSet::null(),
     })
 }
 

@@ -10,7 +10,7 @@ pub mod scope;
 mod srgb_table;
 mod texture;
 
-pub use forward::{DEPTH_FORMAT, DrawSettings, ForwardPass, PipelineKey};
+pub use forward::{DEPTH_FORMAT, DrawSettings, FlatPath, ForwardPass, PipelineKey};
 pub use frame::Frame;
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
 pub use samples::sweep as sample_sweep;

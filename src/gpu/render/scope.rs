@@ -6,7 +6,7 @@
 
 use ash::vk;
 
-use crate::gpu::vk::{Buffer, ImageRef, Recording, image_barrier, subresource_range, texel_bytes};
+use crate::gpu::vk::{Buffer, Context, ImageRef, Recording, image_barrier, subresource_range, texel_bytes};
 
 /// The images one pass draws into, borrowed from their owners for as long as the recording's inputs live.
 #[derive(Debug, Clone, Copy)]
@@ -61,20 +61,20 @@ impl<'a> Attachments<'a> {
 ///
 /// ```no_run
 /// # use shadelab::gpu::render::scope::{self, Attachments};
-/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments, b: &shadelab::gpu::vk::Buffer) {
-/// let open = scope::begin(device, rec, a, [0.0; 4]);
+/// # fn f(ctx: &shadelab::gpu::vk::Context, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments, b: &shadelab::gpu::vk::Buffer) {
+/// let open = scope::begin(ctx, rec, a, [0.0; 4]);
 /// // … draws take `&open` …
-/// scope::end_rendering(device, open);
-/// scope::copy_between(device, rec, a, b);
+/// scope::end_rendering(ctx, open);
+/// scope::copy_between(ctx, rec, a, b);
 /// # }
 /// ```
 /// A copy while the scope is open does not compile:
 /// ```compile_fail
 /// # use shadelab::gpu::render::scope::{self, Attachments};
-/// # fn f(device: &ash::Device, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments, b: &shadelab::gpu::vk::Buffer) {
-/// let open = scope::begin(device, rec, a, [0.0; 4]);
-/// scope::copy_between(device, rec, a, b);
-/// scope::end_rendering(device, open);
+/// # fn f(ctx: &shadelab::gpu::vk::Context, rec: &mut shadelab::gpu::vk::Recording<'_>, a: &Attachments, b: &shadelab::gpu::vk::Buffer) {
+/// let open = scope::begin(ctx, rec, a, [0.0; 4]);
+/// scope::copy_between(ctx, rec, a, b);
+/// scope::end_rendering(ctx, open);
 /// # }
 /// ```
 pub struct Scope<'s, 'r> {
@@ -100,12 +100,7 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 /// Transitions both images (discarding their contents) and begins rendering with `clear` colour and depth 1.
 /// The source stages order this after any earlier submission's use of the same images (drawn into, copied, or
 /// read by the window's encode pass).
-pub fn begin<'s, 'r>(
-    device: &ash::Device,
-    rec: &'s mut Recording<'r>,
-    a: &Attachments,
-    clear: [f32; 4],
-) -> Scope<'s, 'r> {
+pub fn begin<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Attachments, clear: [f32; 4]) -> Scope<'s, 'r> {
     let clear = crate::model::shading::Store::for_format(a.format()).clear(clear);
     let cmd = rec.raw();
     let color_barrier = |image| {
@@ -166,8 +161,8 @@ pub fn begin<'s, 'r>(
     // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the images outlive the
     // submission.
     unsafe {
-        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
-        device.cmd_begin_rendering(cmd, &rendering);
+        ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
+        ctx.cmd_begin_rendering(cmd, &rendering);
     }
     Scope { rec }
 }
@@ -175,27 +170,27 @@ pub fn begin<'s, 'r>(
 /// Ends rendering; copies the colour image into `readback` when given (tightly packed rows), and leaves the
 /// image in `final_layout` (TRANSFER_SRC_OPTIMAL for offscreen targets, PRESENT_SRC_KHR for a swapchain).
 pub fn end(
-    device: &ash::Device,
+    ctx: &Context,
     scope: Scope<'_, '_>,
     a: &Attachments,
     readback: Option<&Buffer>,
     final_layout: vk::ImageLayout,
 ) {
-    let rec = end_rendering(device, scope);
-    finish(device, rec, a, readback, final_layout);
+    let rec = end_rendering(ctx, scope);
+    finish(ctx, rec, a, readback, final_layout);
 }
 
 /// Ends the rendering scope `begin` (or `begin_overlay`) opened and hands the recording back; the colour image
 /// stays an attachment.
-pub fn end_rendering<'s, 'r>(device: &ash::Device, scope: Scope<'s, 'r>) -> &'s mut Recording<'r> {
+pub fn end_rendering<'s, 'r>(ctx: &Context, scope: Scope<'s, 'r>) -> &'s mut Recording<'r> {
     // SAFETY: the scope proves cmd is recording inside a rendering scope, which this closes.
-    unsafe { device.cmd_end_rendering(scope.rec.raw()) };
+    unsafe { ctx.cmd_end_rendering(scope.rec.raw()) };
     scope.rec
 }
 
 /// Copies the (single-sample, resolved) colour image into `buffer` between two rendering scopes and returns it
 /// to COLOR_ATTACHMENT_OPTIMAL for the next scope: what the views drew, before an overlay is drawn over them.
-pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachments, buffer: &Buffer) {
+pub fn copy_between(ctx: &Context, rec: &mut Recording<'_>, a: &Attachments, buffer: &Buffer) {
     let cmd = rec.raw();
     let to_copy = [barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -213,9 +208,9 @@ pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachmen
         .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
     // SAFETY: cmd is recording outside a rendering scope; image and buffer outlive the submission.
     unsafe {
-        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
-        copy_image(device, cmd, a, buffer);
-        device.cmd_pipeline_barrier2(
+        ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        copy_image(ctx, cmd, a, buffer);
+        ctx.cmd_pipeline_barrier2(
             cmd,
             &vk::DependencyInfo::default().buffer_memory_barriers(&[to_host(buffer)]).image_memory_barriers(&back),
         );
@@ -224,7 +219,7 @@ pub fn copy_between(device: &ash::Device, rec: &mut Recording<'_>, a: &Attachmen
 
 /// Begins a rendering scope that draws over the single-sample colour image as it is (load, store; no depth):
 /// the window's UI overlay, after the views.
-pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a: &Attachments) -> Scope<'s, 'r> {
+pub fn begin_overlay<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Attachments) -> Scope<'s, 'r> {
     let cmd = rec.raw();
     let after_views = [barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -245,15 +240,15 @@ pub fn begin_overlay<'s, 'r>(device: &ash::Device, rec: &'s mut Recording<'r>, a
     // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the image outlives the
     // submission.
     unsafe {
-        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after_views));
-        device.cmd_begin_rendering(cmd, &rendering);
+        ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after_views));
+        ctx.cmd_begin_rendering(cmd, &rendering);
     }
     Scope { rec }
 }
 
 /// # Panics
 /// When `buffer` is smaller than the colour image's tightly packed rows.
-fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buffer: &Buffer) {
+fn copy_image(ctx: &Context, cmd: vk::CommandBuffer, a: &Attachments, buffer: &Buffer) {
     let extent = a.extent();
     let needed = texel_bytes(a.format()).map(|t| u64::from(extent.width) * u64::from(extent.height) * t);
     assert!(
@@ -273,7 +268,7 @@ fn copy_image(device: &ash::Device, cmd: vk::CommandBuffer, a: &Attachments, buf
     let (image, layout) = (a.color.raw(), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
     // SAFETY: the caller records outside a rendering scope with the image in TRANSFER_SRC_OPTIMAL; the buffer
     // holds the rows (checked above).
-    unsafe { device.cmd_copy_image_to_buffer(cmd, image, layout, buffer.raw(), &[copy]) };
+    unsafe { ctx.device().cmd_copy_image_to_buffer(cmd, image, layout, buffer.raw(), &[copy]) };
 }
 
 fn to_host(buffer: &Buffer) -> vk::BufferMemoryBarrier2<'static> {
@@ -289,7 +284,7 @@ fn to_host(buffer: &Buffer) -> vk::BufferMemoryBarrier2<'static> {
 /// After the last rendering scope: copies the colour image into `readback` when given and leaves it in
 /// `final_layout`.
 pub fn finish(
-    device: &ash::Device,
+    ctx: &Context,
     rec: &mut Recording<'_>,
     a: &Attachments,
     readback: Option<&Buffer>,
@@ -304,15 +299,15 @@ pub fn finish(
     unsafe {
         let Some(buffer) = readback else {
             let to_final = [color.new_layout(final_layout)];
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_final));
+            ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_final));
             return;
         };
         let to_copy = [color
             .dst_stage_mask(vk::PipelineStageFlags2::COPY)
             .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
             .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
-        device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
-        copy_image(device, cmd, a, buffer);
+        ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        copy_image(ctx, cmd, a, buffer);
         let to_host = [to_host(buffer)];
         let mut images = Vec::new();
         if final_layout != vk::ImageLayout::TRANSFER_SRC_OPTIMAL {
@@ -324,7 +319,7 @@ pub fn finish(
                     .new_layout(final_layout),
             );
         }
-        device.cmd_pipeline_barrier2(
+        ctx.cmd_pipeline_barrier2(
             cmd,
             &vk::DependencyInfo::default().buffer_memory_barriers(&to_host).image_memory_barriers(&images),
         );

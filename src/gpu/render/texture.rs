@@ -85,7 +85,7 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Res
         // SAFETY: staging and image live until the one-shot submission has completed.
         unsafe {
             let device = ctx.device();
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+            ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
             device.cmd_copy_buffer_to_image(
                 cmd,
                 staging.raw(),
@@ -93,7 +93,7 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Res
                 vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                 &regions,
             );
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_read));
+            ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_read));
         }
     })?;
     Ok(image)

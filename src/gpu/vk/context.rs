@@ -12,6 +12,7 @@ use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use super::debug::{self, MessageCounts};
 use super::error::{Error, Result, VkResultExt};
 use super::instance::{DeviceInfo, Instance, kind_name, kind_rank};
+use super::mask::DeviceMask;
 use super::pipeline_cache;
 use super::surface::{Surface, WindowHandles};
 
@@ -48,13 +49,15 @@ pub struct ContextOptions {
     pub pipeline_cache: Option<PathBuf>,
     /// A window to present to: adds its surface extensions, VK_KHR_swapchain, and requires a queue that presents.
     pub window: Option<WindowHandles>,
+    /// What the device is made to lack; `None` reads `SHADELAB_DEVICE_MASK`.
+    pub mask: Option<DeviceMask>,
 }
 
 impl ContextOptions {
     /// A context without a window or a pipeline-cache file (benchmarks and sweeps, where the cache would only
     /// blur timings).
     pub fn headless(validation: bool, device: DeviceSelector) -> Self {
-        Self { validation, device, pipeline_cache: None, window: None }
+        Self { validation, device, pipeline_cache: None, window: None, mask: None }
     }
 }
 
@@ -92,6 +95,14 @@ pub struct Context {
     pub limits: DeviceLimits,
     /// Whether pipeline-statistics queries are enabled (an optional feature).
     pub pipeline_statistics: bool,
+    /// Whether geometry shaders are enabled (an optional feature: without it flat interpolation reads the mesh in
+    /// its vertex stage instead).
+    pub geometry_shader: bool,
+    /// What `SHADELAB_DEVICE_MASK` makes the device lack.
+    pub mask: DeviceMask,
+    /// The Vulkan version the device is used at (1.2: dynamic rendering and synchronization2 are extensions).
+    pub api_version: u32,
+    pub(crate) commands13: super::core13::Commands13,
     pub(crate) physical: vk::PhysicalDevice,
     pub(crate) device: ash::Device,
     queue: Mutex<vk::Queue>,
@@ -116,7 +127,12 @@ impl Context {
             Some(w) => Surface::required_extensions(w.display())?,
             None => &[],
         };
-        let instance = Instance::new(options.validation, surface_extensions)?;
+        let mask = match options.mask {
+            Some(mask) => mask,
+            None => DeviceMask::from_env().map_err(|e| Error::Invalid(e.to_string()))?,
+        };
+        let api = if mask.vulkan_1_3 { vk::API_VERSION_1_2 } else { vk::API_VERSION_1_3 };
+        let instance = Instance::new(options.validation, surface_extensions, api)?;
         let surface = options.window.map(|w| Surface::new(&instance, w)).transpose()?;
         let devices = instance.physical_devices()?;
         if devices.is_empty() {
@@ -144,41 +160,71 @@ impl Context {
             max_image_side: properties.limits.max_image_dimension2_d,
             device_heap,
         };
-        if properties.api_version < vk::API_VERSION_1_3 {
-            return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.3".into() });
+        // The version the device is used at: its own, but no more than the instance's.
+        let api = properties.api_version.min(instance.api_version);
+        if api < vk::API_VERSION_1_2 {
+            return Err(Error::Unsupported { device: info.name.clone(), missing: "Vulkan 1.2 or newer".into() });
         }
+        // SAFETY: physical comes from this instance.
+        let extensions = unsafe { instance.raw.enumerate_device_extension_properties(physical) }
+            .ctx("vkEnumerateDeviceExtensionProperties")?;
+        let has = |name: &std::ffi::CStr| extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
         let queue_family = graphics_queue_family(&instance, physical, surface.as_ref())?.ok_or_else(|| {
             let missing =
                 if surface.is_some() { "a graphics queue that presents to the window" } else { "a graphics queue" };
             Error::Unsupported { device: info.name.clone(), missing: missing.into() }
         })?;
-        check_features(&instance, physical, &info)?;
+        check_features(&instance, physical, &info, api, &extensions)?;
 
         let priorities = [1.0];
         let queues =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // SAFETY: physical comes from this instance.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
-        let pipeline_statistics = supported.pipeline_statistics_query == vk::TRUE;
-        let features =
-            vk::PhysicalDeviceFeatures::default().geometry_shader(true).pipeline_statistics_query(pipeline_statistics);
+        let pipeline_statistics = supported.pipeline_statistics_query == vk::TRUE && !mask.pipeline_statistics;
+        let geometry_shader = supported.geometry_shader == vk::TRUE && !mask.geometry_shader;
+        if mask.any() {
+            log::warn!("{}: the device is treated as lacking {mask}", super::mask::VARIABLE);
+        }
+        let features = vk::PhysicalDeviceFeatures::default()
+            .geometry_shader(geometry_shader)
+            .pipeline_statistics_query(pipeline_statistics);
         // maintenance4 (mandatory in 1.3) relaxes interface matching: the vertex stage hands the flat colour to a
         // geometry shader that does not read it.
+        // On a 1.2 device the same features come from their extensions (core13.rs).
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true)
             .maintenance4(true);
-        let device_extensions = if surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { vec![] };
-        let info_create = vk::DeviceCreateInfo::default()
+        let mut rendering = vk::PhysicalDeviceDynamicRenderingFeatures::default().dynamic_rendering(true);
+        let mut sync2 = vk::PhysicalDeviceSynchronization2Features::default().synchronization2(true);
+        let mut maintenance4 = vk::PhysicalDeviceMaintenance4Features::default().maintenance4(true);
+        // Depth attachments are in DEPTH_ATTACHMENT_OPTIMAL (no stencil).
+        let mut features12 = vk::PhysicalDeviceVulkan12Features::default().separate_depth_stencil_layouts(true);
+        let mut device_extensions = if surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { vec![] };
+        if api < vk::API_VERSION_1_3 {
+            device_extensions.extend(super::core13::EXTENSIONS_1_2.map(std::ffi::CStr::as_ptr));
+        }
+        // A portability implementation (MoltenVK) must have its subset enabled; shadelab uses nothing it leaves out.
+        if has(ash::khr::portability_subset::NAME) {
+            device_extensions.push(ash::khr::portability_subset::NAME.as_ptr());
+        }
+        let mut info_create = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queues)
             .enabled_extension_names(&device_extensions)
             .enabled_features(&features)
-            .push_next(&mut features13);
+            .push_next(&mut features12);
+        info_create = if api >= vk::API_VERSION_1_3 {
+            info_create.push_next(&mut features13)
+        } else {
+            info_create.push_next(&mut rendering).push_next(&mut sync2).push_next(&mut maintenance4)
+        };
         // SAFETY: the queue family and features were checked above; pointers outlive the call.
         let device = unsafe { instance.raw.create_device(physical, &info_create, None) }.ctx("vkCreateDevice")?;
         // SAFETY: queue 0 of this family was requested.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let debug = instance.debug_utils().then(|| ash::ext::debug_utils::Device::new(&instance.raw, &device));
+        let commands13 = super::core13::Commands13::new(&instance.raw, &device, api);
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.raw.clone(),
@@ -232,6 +278,10 @@ impl Context {
             properties,
             limits,
             pipeline_statistics,
+            geometry_shader,
+            mask,
+            api_version: api,
+            commands13,
             physical,
             device,
             queue: Mutex::new(queue),
@@ -259,6 +309,9 @@ impl Context {
 
     /// The sample counts an optimally tiled 2D image of `format` with `usage` may have on this device.
     pub fn sample_counts(&self, format: vk::Format, usage: vk::ImageUsageFlags) -> vk::SampleCountFlags {
+        if self.mask.msaa {
+            return vk::SampleCountFlags::TYPE_1;
+        }
         // SAFETY: the physical device belongs to this instance.
         let properties = unsafe {
             self.instance.raw.get_physical_device_image_format_properties(
@@ -340,6 +393,49 @@ impl Context {
     /// only hold the data twice.
     pub fn unified_memory(&self) -> bool {
         matches!(self.properties.device_type, vk::PhysicalDeviceType::INTEGRATED_GPU | vk::PhysicalDeviceType::CPU)
+    }
+
+    /// `vkCmdBeginRendering` (core 1.3, or VK_KHR_dynamic_rendering on a 1.2 device).
+    ///
+    /// # Safety
+    /// As the command's: `cmd` is recording outside a rendering scope and everything `info` names outlives the
+    /// submission.
+    pub unsafe fn cmd_begin_rendering(&self, cmd: vk::CommandBuffer, info: &vk::RenderingInfo<'_>) {
+        // SAFETY: the caller's contract.
+        unsafe { self.commands13.begin_rendering(&self.device, cmd, info) }
+    }
+
+    /// `vkCmdEndRendering` (core 1.3, or VK_KHR_dynamic_rendering).
+    ///
+    /// # Safety
+    /// `cmd` is recording inside a rendering scope.
+    pub unsafe fn cmd_end_rendering(&self, cmd: vk::CommandBuffer) {
+        // SAFETY: the caller's contract.
+        unsafe { self.commands13.end_rendering(&self.device, cmd) }
+    }
+
+    /// `vkCmdPipelineBarrier2` (core 1.3, or VK_KHR_synchronization2).
+    ///
+    /// # Safety
+    /// `cmd` is recording and every resource the barriers name outlives the submission.
+    pub unsafe fn cmd_pipeline_barrier2(&self, cmd: vk::CommandBuffer, info: &vk::DependencyInfo<'_>) {
+        // SAFETY: the caller's contract.
+        unsafe { self.commands13.pipeline_barrier2(&self.device, cmd, info) }
+    }
+
+    /// `vkCmdWriteTimestamp2` (core 1.3, or VK_KHR_synchronization2).
+    ///
+    /// # Safety
+    /// `cmd` is recording and query `query` of `pool` was reset and is not yet written.
+    pub unsafe fn cmd_write_timestamp2(
+        &self,
+        cmd: vk::CommandBuffer,
+        stage: vk::PipelineStageFlags2,
+        pool: vk::QueryPool,
+        query: u32,
+    ) {
+        // SAFETY: the caller's contract.
+        unsafe { self.commands13.write_timestamp2(&self.device, cmd, stage, pool, query) }
     }
 
     /// Returns an allocation to the allocator (an `Allocation` does not free itself).
@@ -510,25 +606,45 @@ fn graphics_queue_family(
     Ok(None)
 }
 
-fn check_features(instance: &Instance, physical: vk::PhysicalDevice, info: &DeviceInfo) -> Result<()> {
+fn check_features(
+    instance: &Instance,
+    physical: vk::PhysicalDevice,
+    info: &DeviceInfo,
+    api: u32,
+    extensions: &[vk::ExtensionProperties],
+) -> Result<()> {
+    let mut f12 = vk::PhysicalDeviceVulkan12Features::default();
     let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
-    let mut f = vk::PhysicalDeviceFeatures2::default().push_next(&mut f13);
+    let mut rendering = vk::PhysicalDeviceDynamicRenderingFeatures::default();
+    let mut sync2 = vk::PhysicalDeviceSynchronization2Features::default();
+    let mut missing = super::core13::required(api, extensions);
+    let mut f = vk::PhysicalDeviceFeatures2::default().push_next(&mut f12);
+    if api >= vk::API_VERSION_1_3 {
+        f = f.push_next(&mut f13);
+    } else if missing.is_empty() {
+        // The extensions' feature structures, queried only where the device has the extensions.
+        f = f.push_next(&mut rendering).push_next(&mut sync2);
+    }
     // SAFETY: physical comes from this instance; the chain lives through the call.
     unsafe { instance.raw.get_physical_device_features2(physical, &mut f) };
-    let core = f.features;
-    let mut missing = Vec::new();
-    if core.geometry_shader == vk::FALSE {
-        missing.push("geometryShader (flat interpolation averages the three vertex colours in a geometry shader)");
+    let (dynamic_rendering, synchronization2) = if api >= vk::API_VERSION_1_3 {
+        (f13.dynamic_rendering, f13.synchronization2)
+    } else {
+        (rendering.dynamic_rendering, sync2.synchronization2)
+    };
+    if missing.is_empty() && dynamic_rendering == vk::FALSE {
+        missing.push("dynamicRendering".into());
     }
-    if f13.dynamic_rendering == vk::FALSE {
-        missing.push("dynamicRendering");
+    if missing.is_empty() && synchronization2 == vk::FALSE {
+        missing.push("synchronization2".into());
     }
-    if f13.synchronization2 == vk::FALSE {
-        missing.push("synchronization2");
+    if f12.separate_depth_stencil_layouts == vk::FALSE {
+        missing.push("separateDepthStencilLayouts".into());
     }
     if missing.is_empty() {
         Ok(())
     } else {
-        Err(Error::Unsupported { device: info.name.clone(), missing: missing.join(", ") })
+        let version = if api >= vk::API_VERSION_1_3 { "Vulkan 1.3" } else { "Vulkan 1.2" };
+        Err(Error::Unsupported { device: info.name.clone(), missing: format!("{} (at {version})", missing.join(", ")) })
     }
 }

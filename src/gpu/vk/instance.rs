@@ -20,6 +20,8 @@ pub struct Instance {
     counts: Arc<MessageCounts>,
     /// Whether VK_LAYER_KHRONOS_validation is active.
     pub validation: bool,
+    /// The API version the instance was created for: no device is used past it.
+    pub api_version: u32,
 }
 
 /// One physical device as `shadelab devices` lists it.
@@ -35,18 +37,37 @@ pub struct DeviceInfo {
     pub api_version: u32,
     /// Driver name and version string (VK_KHR_driver_properties).
     pub driver: String,
+    /// What shadelab uses that a device may lack, as the device reports it.
+    pub features: DeviceFeatures,
+}
+
+/// The optional features and the limits shadelab adapts to, as a device reports them (before any mask).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeviceFeatures {
+    /// `geometryShader`: flat interpolation's geometry stage.
+    pub geometry_shader: bool,
+    /// `pipelineStatisticsQuery`: `bench`'s invocation counts.
+    pub pipeline_statistics: bool,
+    /// The sample counts both colour and depth framebuffers offer.
+    pub sample_counts: vk::SampleCountFlags,
+    /// `timestampValidBits` of the first graphics queue family (0: no timestamps there).
+    pub timestamp_bits: u32,
+    /// `timestampPeriod`: nanoseconds a timestamp tick.
+    pub timestamp_period: f32,
 }
 
 impl Instance {
-    /// Loads the Vulkan library and creates an instance; `validation` enables the Khronos layer when installed,
-    /// `extensions` are further instance extensions (a window's surface extensions).
-    pub fn new(validation: bool, extensions: &[*const c_char]) -> Result<Self> {
+    /// Loads the Vulkan library and creates an instance for Vulkan 1.3 (or 1.2: `api_version`, which makes
+    /// every device a 1.2 device); `validation` enables the Khronos layer when installed, `extensions` are further
+    /// instance extensions (a window's surface extensions). Portability devices (MoltenVK) are enumerated where
+    /// the loader offers VK_KHR_portability_enumeration.
+    pub fn new(validation: bool, extensions: &[*const c_char], api_version: u32) -> Result<Self> {
         // SAFETY: loading the system Vulkan loader runs its initialisation; nothing else is loaded yet.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
         // SAFETY: entry is a valid loader.
         let api = unsafe { entry.try_enumerate_instance_version() }.ctx("vkEnumerateInstanceVersion")?;
-        if api.unwrap_or(vk::API_VERSION_1_0) < vk::API_VERSION_1_3 {
-            return Err(Error::Loader("the Vulkan loader is older than 1.3".into()));
+        if api.unwrap_or(vk::API_VERSION_1_0) < vk::API_VERSION_1_2 {
+            return Err(Error::Loader("the Vulkan loader is older than 1.2".into()));
         }
         // SAFETY: entry is valid.
         let layers =
@@ -55,7 +76,9 @@ impl Instance {
         // SAFETY: entry is valid.
         let available = unsafe { entry.enumerate_instance_extension_properties(None) }
             .ctx("vkEnumerateInstanceExtensionProperties")?;
-        let has_debug_utils = available.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+        let has = |name: &CStr| available.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
+        let has_debug_utils = has(ash::ext::debug_utils::NAME);
+        let portability = has(ash::khr::portability_enumeration::NAME);
         if validation && !has_layer {
             log::warn!(
                 "VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers); running without it"
@@ -68,7 +91,7 @@ impl Instance {
             .application_name(c"shadelab")
             .application_version(1)
             .engine_name(c"shadelab")
-            .api_version(vk::API_VERSION_1_3);
+            .api_version(api_version);
         let layer_names: Vec<*const c_char> = if use_layer { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
         let mut ext_names: Vec<*const c_char> =
             if use_debug { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
@@ -77,12 +100,21 @@ impl Instance {
         if sync_validation {
             ext_names.push(ash::ext::validation_features::NAME.as_ptr());
         }
+        if portability {
+            ext_names.push(ash::khr::portability_enumeration::NAME.as_ptr());
+        }
         ext_names.extend_from_slice(extensions);
         let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
         let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let counts = Arc::new(MessageCounts::default());
         let mut debug_info = super::debug::create_info(&counts);
+        let flags = if portability {
+            vk::InstanceCreateFlags::ENUMERATE_PORTABILITY_KHR
+        } else {
+            vk::InstanceCreateFlags::empty()
+        };
         let mut info = vk::InstanceCreateInfo::default()
+            .flags(flags)
             .application_info(&app)
             .enabled_layer_names(&layer_names)
             .enabled_extension_names(&ext_names);
@@ -113,7 +145,7 @@ impl Instance {
         } else {
             None
         };
-        Ok(Self { entry, raw, messenger, counts, validation: use_layer })
+        Ok(Self { entry, raw, messenger, counts, validation: use_layer, api_version })
     }
 
     /// The loader entry points (surface creation needs them).
@@ -154,12 +186,25 @@ impl Instance {
             driver.driver_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
             driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
         );
+        // SAFETY: pd comes from this instance.
+        let (supported, families) = unsafe {
+            (self.raw.get_physical_device_features(pd), self.raw.get_physical_device_queue_family_properties(pd))
+        };
+        let graphics = families.iter().find(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS));
+        let features = DeviceFeatures {
+            geometry_shader: supported.geometry_shader == vk::TRUE,
+            pipeline_statistics: supported.pipeline_statistics_query == vk::TRUE,
+            sample_counts: p.limits.framebuffer_color_sample_counts & p.limits.framebuffer_depth_sample_counts,
+            timestamp_bits: graphics.map_or(0, |f| f.timestamp_valid_bits),
+            timestamp_period: p.limits.timestamp_period,
+        };
         DeviceInfo {
             index,
             name: p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
             kind: p.device_type,
             api_version: p.api_version,
             driver: driver_text.trim().to_string(),
+            features,
         }
     }
 }

@@ -34,7 +34,7 @@ impl TimestampPool {
         let families =
             unsafe { ctx.instance().raw().get_physical_device_queue_family_properties(ctx.physical_device()) };
         let bits = families[ctx.queue_family() as usize].timestamp_valid_bits;
-        if bits == 0 || ctx.properties.limits.timestamp_compute_and_graphics == vk::FALSE {
+        if bits == 0 || ctx.properties.limits.timestamp_compute_and_graphics == vk::FALSE || ctx.mask.timestamps {
             log::info!("{} cannot time graphics work; GPU times are not shown", ctx.info.name);
             return Ok(None);
         }
@@ -66,7 +66,7 @@ impl TimestampPool {
         unsafe {
             self.ctx.device().cmd_reset_query_pool(cmd, self.raw, first, 2 * self.marks);
             for q in [first, first + 1] {
-                self.ctx.device().cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, self.raw, q);
+                self.ctx.cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, self.raw, q);
             }
         }
         self.written[slot] = 1;
@@ -87,7 +87,7 @@ impl TimestampPool {
         // SAFETY: cmd is recording; begin() reset these queries in the same command buffer.
         unsafe {
             for q in [query, query + 1] {
-                self.ctx.device().cmd_write_timestamp2(rec.raw(), vk::PipelineStageFlags2::ALL_COMMANDS, self.raw, q);
+                self.ctx.cmd_write_timestamp2(rec.raw(), vk::PipelineStageFlags2::ALL_COMMANDS, self.raw, q);
             }
         }
         self.written[slot] = next + 1;

@@ -142,6 +142,10 @@ named_enum!(
         Separate = 2, "separate";
         /// The same geometry with a constant-colour fragment shader: the cost of rasterisation alone.
         Floor = 3, "floor";
+        /// `spec` with flat's face colour made in the vertex stage, which reads the triangle's three corners
+        /// itself (the path of devices without geometry shaders); the same pipelines as `spec` for the other
+        /// interpolations.
+        Pulled = 4, "pulled";
     }
 );
 

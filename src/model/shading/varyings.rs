@@ -66,6 +66,8 @@ pub struct EverySet {
     pub vertex: Vec<Varyings>,
     /// Flat's geometry stage, by the fragment set it feeds.
     pub geometry: Vec<Varyings>,
+    /// Flat's vertex stage without a geometry stage ([`Varyings::pulled`]).
+    pub pulled: Vec<Varyings>,
 }
 
 /// How many values INTERPOLATION, REFLECTION and OUTPUT take (checked against the enums by a test).
@@ -165,6 +167,14 @@ impl Varyings {
         set
     }
 
+    /// The set of flat's vertex stage on a device without geometry shaders, when the fragment stage reads `self`
+    /// (a set with [`Self::FLAT`]): it reads the mesh itself and writes the face colour the fragment stage reads,
+    /// so it declares `self` and the attributes its lighting needs, as [`Self::vertex`] says.
+    pub const fn pulled(self, reflection: u32, coloured: bool) -> Self {
+        let attributes = Self::TANGENT_ATTRIBUTE.0 | Self::COLOUR_ATTRIBUTE.0;
+        Self(self.0 | (self.vertex(reflection, coloured).0 & attributes))
+    }
+
     /// The set a pipeline in screen space with MSAA takes instead of `self`: with [`Self::SCREEN_W`] where it
     /// reads an input at the centroid (Gouraud's colours; nothing of flat's or Phong interpolation's).
     pub const fn screen_multisampled(self) -> Self {
@@ -183,15 +193,17 @@ impl Varyings {
                         for set in [set, set.screen_multisampled()] {
                             all.fragment.push(set);
                             all.vertex.push(set.vertex(reflection, surface.coloured));
-                            if interpolation == INTERP_FLAT {
+                            // Only flat's face colour has a geometry stage (or, without one, a pulled vertex stage).
+                            if interpolation == INTERP_FLAT && set.contains(Self::FLAT) {
                                 all.geometry.push(set);
+                                all.pulled.push(set.pulled(reflection, surface.coloured));
                             }
                         }
                     }
                 }
             }
         }
-        for sets in [&mut all.fragment, &mut all.vertex, &mut all.geometry] {
+        for sets in [&mut all.fragment, &mut all.vertex, &mut all.geometry, &mut all.pulled] {
             sets.sort();
             sets.dedup();
         }
@@ -317,8 +329,12 @@ mod tests {
                             assert!(frag, "{i}/{r} {o}: {set:?}");
                             let vertex = set.vertex(r.value(), surface.coloured);
                             assert!(has(spirv::FORWARD_VERT_SETS, vertex), "{i}/{r} {o}: {set:?}");
-                            let geom = i != Interpolation::Flat || has(spirv::FLAT_GEOM_SETS, set);
-                            assert!(geom, "{i}/{r} {o}: {set:?}");
+                            // Flat's face colour: a geometry stage, or without one a vertex stage that pulls.
+                            if i == Interpolation::Flat && set.contains(Varyings::FLAT) {
+                                assert!(has(spirv::FLAT_GEOM_SETS, set), "{i}/{r} {o}: {set:?}");
+                                let pulled = set.pulled(r.value(), surface.coloured);
+                                assert!(has(spirv::FORWARD_VERT_PULLED_SETS, pulled), "{i}/{r} {o}: {pulled:?}");
+                            }
                         }
                     }
                 }
@@ -327,6 +343,9 @@ mod tests {
         let sets = Varyings::every_set();
         // 18 fragment and 18 vertex sets (a cut-out's AOVs and untextured term maps add UVs, vertex colours their
         // varying), the vertex stages that light coloured vertices, and the screen-space MSAA copies of Gouraud's.
-        assert!(sets.fragment.len() <= 21 && sets.vertex.len() <= 36 && sets.geometry.len() <= 9, "{sets:?}");
+        // Flat's geometry stage only for its face colour (3 sets); the pulled vertex stage per such set with or
+        // without the tangent and the colour attributes.
+        assert!(sets.fragment.len() <= 21 && sets.vertex.len() <= 36 && sets.geometry.len() <= 3, "{sets:?}");
+        assert!(sets.pulled.len() <= 4 * sets.geometry.len(), "{sets:?}");
     }
 }

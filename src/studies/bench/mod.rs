@@ -90,7 +90,9 @@ pub fn run(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Report> 
             }
             for &variant in &options.variants {
                 for &build in options.builds.iter().filter(|b| **b != Build::Floor) {
-                    configs.push((variant.to_string(), build, variant));
+                    if runs(&ctx, build, variant) {
+                        configs.push((variant.to_string(), build, variant));
+                    }
                 }
             }
             let format = options.target.format(crate::model::Samples::ONE);
@@ -122,6 +124,19 @@ pub fn run(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Report> 
     let ratios = ratios(&rows);
     let report = Report { schema: SCHEMA.into(), meta, rows, ratios, creation, capture, load };
     Ok(report)
+}
+
+/// Whether `build` of `variant` is a configuration of its own on this device: `pulled` differs from `spec`
+/// only for flat interpolation; a device without geometry shaders has no uber pipeline and no separate flat
+/// modules (both have a geometry stage), and its `spec` flat is the pulled path.
+fn runs(ctx: &crate::gpu::vk::Context, build: Build, variant: Variant) -> bool {
+    let flat = variant.interpolation == crate::model::shading::Interpolation::Flat;
+    match build {
+        Build::Pulled => flat && ctx.geometry_shader,
+        Build::Uber => ctx.geometry_shader,
+        Build::Separate => ctx.geometry_shader || !flat,
+        Build::Spec | Build::Floor => true,
+    }
 }
 
 fn row(sample: &Sample, variant: String, build: Build, tess: &str, size: (u32, u32), triangles: u64) -> Row {

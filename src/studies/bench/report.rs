@@ -112,6 +112,9 @@ pub struct Ratio {
     pub spec_over_uber: Option<f64>,
     /// time(spec) / time(floor); the target for flat and Gouraud is ≤ 1.15.
     pub spec_over_floor: Option<f64>,
+    /// time(spec) / time(pulled): flat's geometry stage against its vertex-pulling path, where both exist.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec_over_pulled: Option<f64>,
 }
 
 /// Building all 15 spec pipelines with an empty and with a warm pipeline cache.
@@ -199,6 +202,7 @@ pub fn ratios(rows: &[Row]) -> Vec<Ratio> {
             spec_over_separate: find(&spec.variant, "separate", spec),
             spec_over_uber: find(&spec.variant, "uber", spec),
             spec_over_floor: find("-", "floor", spec),
+            spec_over_pulled: find(&spec.variant, "pulled", spec),
         })
         .collect()
 }
@@ -250,19 +254,20 @@ impl Report {
         if !self.ratios.is_empty() {
             let _ = writeln!(
                 out,
-                "\n{:<26} {:>6} {:>10} {:>12} {:>12} {:>12}",
-                "variant", "tess", "size", "spec/separate", "spec/uber", "spec/floor"
+                "\n{:<26} {:>6} {:>10} {:>12} {:>12} {:>12} {:>12}",
+                "variant", "tess", "size", "spec/separate", "spec/uber", "spec/floor", "spec/pulled"
             );
             for r in &self.ratios {
                 let _ = writeln!(
                     out,
-                    "{:<26} {:>6} {:>10} {:>12} {:>12} {:>12}",
+                    "{:<26} {:>6} {:>10} {:>12} {:>12} {:>12} {:>12}",
                     r.variant,
                     r.tessellation,
                     format!("{}x{}", r.width, r.height),
                     opt(r.spec_over_separate),
                     opt(r.spec_over_uber),
-                    opt(r.spec_over_floor)
+                    opt(r.spec_over_floor),
+                    opt(r.spec_over_pulled)
                 );
             }
         }
@@ -326,19 +331,20 @@ impl Report {
             let _ = write!(
                 out,
                 "\nTessellation {tess}, {w} × {h}:\n\n| variant | triangles | spec ms | spec / separate | spec / uber | \
-                 spec / floor |\n|---|---|---|---|---|---|\n"
+                 spec / floor | spec / pulled |\n|---|---|---|---|---|---|---|\n"
             );
             for r in self.ratios.iter().filter(|r| r.tessellation == tess && (r.width, r.height) == (w, h)) {
                 let Some(row) = spec(&r.variant) else { continue };
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {:.2} | {} | {} | {} |",
+                    "| {} | {} | {:.2} | {} | {} | {} | {} |",
                     r.variant,
                     row.triangles,
                     row.gpu_median_ms,
                     opt(r.spec_over_separate),
                     opt(r.spec_over_uber),
-                    opt(r.spec_over_floor)
+                    opt(r.spec_over_floor),
+                    opt(r.spec_over_pulled)
                 );
             }
             let floor = self

@@ -127,7 +127,6 @@ impl Runner {
 
     /// Records one frame of `settings` and submits it (the caller waits).
     fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {
-        let device = self.ctx.device().clone();
         let target = self
             .targets
             .iter()
@@ -152,7 +151,7 @@ impl Runner {
             readback: None,
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
-        frame.record(&device, &mut rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
+        frame.record(&self.ctx, &mut rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
         if let Some(q) = &self.statistics {
             q.end(&rec);
         }

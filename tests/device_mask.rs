@@ -1,0 +1,98 @@
+//! `SHADELAB_DEVICE_MASK` makes the device behave as if it lacked what the variable names: here geometry
+//! shaders and MSAA, so that the paths other devices take run on this one. One test, so that setting the
+//! variable races with nothing.
+
+mod common;
+
+use common::with_gpu;
+use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::gpu::render::FlatPath;
+use shadelab::gpu::vk::{Context, ContextOptions};
+use shadelab::model::Samples;
+use shadelab::model::scene::Scene;
+use shadelab::model::shading::{Build, Interpolation, Reflection, Variant};
+
+const SIZE: (u32, u32) = (96, 72);
+
+fn flat_images(r: &mut HeadlessRenderer) -> Vec<Vec<u8>> {
+    Reflection::ALL
+        .iter()
+        .map(|&reflection| {
+            let request = RenderRequest::new(Variant::new(Interpolation::Flat, reflection), SIZE.0, SIZE.1);
+            r.render_srgb8(&request).unwrap().pixels
+        })
+        .collect()
+}
+
+#[test]
+fn a_device_masked_of_geometry_shaders_draws_every_variant_and_refuses_only_what_needs_them() {
+    // The unmasked device's flat images, by whichever path it takes.
+    let mut unmasked = Vec::new();
+    with_gpu(|ctx| unmasked = flat_images(&mut HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap()));
+    // SAFETY: this binary's only test; no other thread reads the environment.
+    unsafe { std::env::set_var("SHADELAB_DEVICE_MASK", "geometry-shader,msaa") };
+    with_gpu(|ctx| {
+        assert!(!ctx.geometry_shader && ctx.mask.geometry_shader);
+        let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
+        assert_eq!(r.pass().flat_path(), FlatPath::Pulled);
+        let err = r.set_flat_path(FlatPath::Geometry).unwrap_err().to_string();
+        assert!(err.contains("geometry shaders"), "{err}");
+        let masked = flat_images(&mut r);
+        for (i, (a, b)) in unmasked.iter().zip(&masked).enumerate() {
+            let worst = a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
+            assert!(worst <= 1, "{}: {worst} codes apart", Reflection::ALL[i]);
+        }
+        // Every other variant draws as it did.
+        for variant in Variant::all().filter(|v| v.interpolation != Interpolation::Flat) {
+            r.render_srgb8(&RenderRequest::new(variant, SIZE.0, SIZE.1)).unwrap();
+        }
+        // The uber build always has a geometry stage: refused by name, not a validation error.
+        let uber = RenderRequest { build: Build::Uber, ..RenderRequest::new(Variant::default(), SIZE.0, SIZE.1) };
+        let err = r.render_srgb8(&uber).unwrap_err().to_string();
+        assert!(err.contains("geometry shaders") && err.contains("uber"), "{err}");
+        // MSAA masked: one sample a pixel is all there is.
+        let offered = Samples::supported(ctx, ash::vk::Format::R8G8B8A8_UNORM);
+        assert_eq!(offered, vec![Samples::ONE], "{offered:?}");
+        let err = Samples::new(4).unwrap().check(ctx, ash::vk::Format::R8G8B8A8_UNORM).unwrap_err();
+        assert!(err.contains('1'), "{err}");
+    });
+    // Vulkan 1.2: the same images, dynamic rendering and synchronization2 taken from their extensions.
+    // SAFETY: as above.
+    unsafe { std::env::set_var("SHADELAB_DEVICE_MASK", "vulkan-1.3") };
+    with_gpu(|ctx| {
+        assert_eq!(ctx.api_version, ash::vk::API_VERSION_1_2);
+        let masked = flat_images(&mut HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap());
+        assert!(masked == unmasked, "the same commands under other names draw the same pixels");
+    });
+    // `bench` on a device without timestamps, statistics or geometry shaders still runs, on wall-clock times and
+    // without the configurations that need a geometry stage; `devices` says what it takes.
+    let dir = common::temp_dir("bench");
+    let mask = "geometry-shader,vulkan-1.3,pipeline-statistics,timestamps";
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .args(args)
+            .env("SHADELAB_DEVICE_MASK", mask)
+            .output()
+            .expect("the binary runs")
+    };
+    let out = dir.join("bench");
+    let bench =
+        run(&["bench", "--quick", "--only", "draw", "--variants", "flat/lambert", "--out", out.to_str().unwrap()]);
+    assert!(bench.status.success(), "{}", String::from_utf8_lossy(&bench.stderr));
+    let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
+    assert!(md.contains("wall-clock times (no timestamps)") && md.contains("| flat/lambert |"), "{md}");
+    let devices = String::from_utf8_lossy(&run(&["devices"]).stdout).into_owned();
+    assert!(
+        devices.contains("flat interpolation by vertex pulling") && devices.contains("timestamps: none"),
+        "{devices}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // A name the mask does not know is an error that lists the ones it does.
+    // SAFETY: as above.
+    unsafe { std::env::set_var("SHADELAB_DEVICE_MASK", "geometry-shaders") };
+    let err = Context::new(&ContextOptions::default()).err().expect("an unknown name is refused").to_string();
+    assert!(
+        err.contains("\"geometry-shaders\"") && err.contains("geometry-shader, vulkan-1.3, pipeline-statistics"),
+        "{err}"
+    );
+}
