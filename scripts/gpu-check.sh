@@ -43,9 +43,12 @@ step devices "$bin" devices
 # The GPU tests take the device `auto` picks (SHADELAB_DEVICE_MASK applies to them as well).
 step tests cargo test --release --locked --test variants --test oracle --test flat_paths --test builds \
     --test reference --test interp_space --test cutout --test device_mask
-"$bin" render --device "$device" --out "$out/render.png" > /dev/null 2>&1 &&
-    "$bin" reference --out "$out/reference.exr" > /dev/null 2>&1 &&
-    step compare "$bin" compare "$out/render.png" "$out/reference.exr" --json
+accuracy() { # the default scene rendered, its exact reference, and the difference of the two
+    "$bin" render --device "$device" --out "$out/render.exr" &&
+        "$bin" reference --out "$out/reference.exr" &&
+        "$bin" compare "$out/render.exr" "$out/reference.exr" --scene default --json
+}
+step accuracy accuracy
 step bench "$bin" bench --quick --device "$device" --out "$out/bench"
 step chart "$bin" chart --quick --device "$device" --out "$out/chart"
 peer="${PEER_COMPARE:-../shared/peers/compare/run.sh}"
