@@ -7,7 +7,7 @@ mod common;
 
 use std::process::Command;
 
-use common::window::{demo, display, headless, headless_msaa, headless_of, max_diff, temp_dir};
+use common::window::{demo, demo_as, display, headless, headless_msaa, headless_of, max_diff, temp_dir};
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::image::Rgba8Image;
 use shadelab::model::scene::Scene;
@@ -110,8 +110,18 @@ fn a_resize_storm_through_zero_size_leaves_a_correct_frame() {
 
 #[test]
 fn keys_switch_through_all_fifteen_variants() {
+    keys_switch_through_all_fifteen_variants_as(None);
+}
+
+#[test]
+fn keys_switch_through_all_fifteen_variants_without_geometry_shaders_on_vulkan_1_2() {
+    // Flat by vertex pulling: within one code of the headless geometry stage's image.
+    keys_switch_through_all_fifteen_variants_as(Some(common::OTHER_DEVICES[0]));
+}
+
+fn keys_switch_through_all_fifteen_variants_as(mask: Option<&str>) {
     let Some(display) = display() else { return };
-    let dir = temp_dir("keys");
+    let dir = temp_dir(if mask.is_some() { "keys-masked" } else { "keys" });
     let mut script = String::from("frames 1\n");
     let mut expected = Vec::new();
     for &i in Interpolation::ALL {
@@ -123,10 +133,11 @@ fn keys_switch_through_all_fifteen_variants() {
     }
     script += "quit\n";
     std::fs::write(dir.join("keys.txt"), script).unwrap();
-    let out = demo(
+    let out = demo_as(
         &display,
         &dir,
         &["--script", "keys.txt", "--size", "160x120", "--interp", "flat", "--reflect", "lambert"],
+        mask,
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("15 pipelines built up front, 0 on demand"), "switching compiled pipelines: {stdout}");

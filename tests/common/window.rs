@@ -77,15 +77,19 @@ pub fn temp_dir(name: &str) -> PathBuf {
 
 /// Runs the demo; without `--labels` in `args` the labels are off, so frames show only the views.
 pub fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
+    demo_as(display, dir, args, None)
+}
+
+/// [`demo`] with the device made to lack what `mask` names (`SHADELAB_DEVICE_MASK`).
+pub fn demo_as(display: &Display, dir: &Path, args: &[&str], mask: Option<&str>) -> Output {
     let labels: &[&str] = if args.contains(&"--labels") { &[] } else { &["--labels", "off"] };
-    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .arg("demo")
-        .args(labels)
-        .args(args)
-        .current_dir(dir)
-        .env("DISPLAY", &display.name)
-        .output()
-        .expect("the binary runs");
+    let mut command = Command::new(env!("CARGO_BIN_EXE_shadelab"));
+    command.arg("demo").args(labels).args(args).current_dir(dir).env("DISPLAY", &display.name);
+    match mask {
+        Some(mask) => command.env("SHADELAB_DEVICE_MASK", mask),
+        None => command.env_remove("SHADELAB_DEVICE_MASK"),
+    };
+    let out = command.output().expect("the binary runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "demo {args:?} failed:\n{stdout}\n{stderr}");
