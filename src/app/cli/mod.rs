@@ -49,8 +49,9 @@ pub fn devices() -> anyhow::Result<String> {
             ash::vk::api_version_patch(d.api_version),
         );
         // The version it is used at: no more than the instance's.
+        // Versions compared without their patch numbers: the instance asks for x.y.0.
         let used = d.api_version.min(api);
-        let at = if used < d.api_version {
+        let at = if ash::vk::make_api_version(0, major, minor, 0) > api {
             format!(" (used at {}.{})", ash::vk::api_version_major(used), ash::vk::api_version_minor(used))
         } else {
             String::new()
@@ -62,34 +63,36 @@ pub fn devices() -> anyhow::Result<String> {
             kind_name(d.kind),
             d.driver
         );
-        text += &features_line(&d.features, &mask);
+        text += &features_line(&d.features.masked(&mask));
     }
     if mask.any() {
-        text += &format!("(as if lacking what {} names: {mask})\n", crate::gpu::vk::mask_variable());
+        text += &format!("(as if lacking what {} names: {mask})\n", crate::gpu::vk::MASK_VARIABLE);
     }
     Ok(text)
 }
 
-/// The features and limits of a device that shadelab adapts to, and the paths it takes there, on one line.
-fn features_line(f: &crate::gpu::vk::DeviceFeatures, mask: &crate::gpu::vk::DeviceMask) -> String {
-    let geometry = f.geometry_shader && !mask.geometry_shader;
+/// The features and limits of a device that shadelab adapts to (as masked), and the paths it takes there, on one
+/// line.
+fn features_line(f: &crate::gpu::vk::DeviceFeatures) -> String {
+    use crate::gpu::render::FlatPath;
     let samples: Vec<String> = (0..7)
         .map(|k| 1u32 << k)
-        .filter(|&n| n == 1 || (!mask.msaa && f.sample_counts.contains(ash::vk::SampleCountFlags::from_raw(n))))
+        .filter(|&n| f.sample_counts.contains(ash::vk::SampleCountFlags::from_raw(n)))
         .map(|n| n.to_string())
         .collect();
-    let timestamps = if f.timestamp_bits == 0 || mask.timestamps {
+    let timestamps = if f.timestamp_bits == 0 {
         "none (bench reports CPU wall time)".to_string()
     } else {
         format!("{} bits, {} ns a tick", f.timestamp_bits, f.timestamp_period)
     };
+    let flat = if f.geometry_shader { FlatPath::Geometry } else { FlatPath::Pulled };
     format!(
         "   geometry shaders: {} (flat interpolation by {}); MSAA samples: {}; timestamps: {timestamps}; pipeline \
          statistics: {}\n",
-        if geometry { "yes" } else { "no" },
-        if geometry { "the geometry shader" } else { "vertex pulling" },
+        if f.geometry_shader { "yes" } else { "no" },
+        flat.name(),
         samples.join(", "),
-        if f.pipeline_statistics && !mask.pipeline_statistics { "yes" } else { "no" },
+        if f.pipeline_statistics { "yes" } else { "no" },
     )
 }
 

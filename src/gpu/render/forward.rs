@@ -77,7 +77,7 @@ impl FlatPath {
         if ctx.geometry_shader { Self::Geometry } else { Self::Pulled }
     }
 
-    /// The name `bench` and `devices` print.
+    /// The name `devices` prints.
     pub fn name(self) -> &'static str {
         match self {
             Self::Geometry => "geometry shader",

@@ -5,13 +5,12 @@
 
 use std::fmt;
 
+use ash::vk;
+
+use super::instance::DeviceFeatures;
+
 /// The variable that holds the mask: names separated by commas.
 pub const VARIABLE: &str = "SHADELAB_DEVICE_MASK";
-
-/// [`VARIABLE`], for messages outside this module.
-pub fn variable() -> &'static str {
-    VARIABLE
-}
 
 /// What a device is made to lack.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -79,6 +78,19 @@ impl DeviceMask {
             &mut self.msaa,
             &mut self.timestamps,
         ]
+    }
+}
+
+impl DeviceFeatures {
+    /// The features as a device lacking what `mask` names offers them: what every check uses.
+    pub fn masked(self, mask: &DeviceMask) -> Self {
+        Self {
+            geometry_shader: self.geometry_shader && !mask.geometry_shader,
+            pipeline_statistics: self.pipeline_statistics && !mask.pipeline_statistics,
+            sample_counts: if mask.msaa { vk::SampleCountFlags::TYPE_1 } else { self.sample_counts },
+            timestamp_bits: if mask.timestamps { 0 } else { self.timestamp_bits },
+            ..self
+        }
     }
 }
 
