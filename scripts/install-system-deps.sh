@@ -12,7 +12,7 @@ prefix=${SHADERC_PREFIX:-/usr/local/lib/shadelab-shaderc}
 packages=(
   mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers vulkan-tools
   libshaderc-dev glslang-dev spirv-tools
-  xvfb fonts-dejavu-core g++
+  xvfb weston fonts-dejavu-core g++
 )
 
 sudo=""

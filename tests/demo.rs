@@ -1,13 +1,16 @@
-//! The windowed demo under X: it opens, renders, and exits by itself with zero validation messages; its
-//! screenshots equal headless renders code for code (one view, MSAA and split views); it survives a resize storm through 0 × 0; and
-//! it switches through all 15 variants by key. Without a display the tests start Xvfb; without Xvfb they skip,
-//! except under CI=true, where they fail.
+//! The windowed demo under X and as a native Wayland client: it opens, renders, and exits by itself with zero
+//! validation messages; its screenshots equal headless renders code for code (one view, MSAA and split views); it
+//! survives a resize storm through 0 × 0; and it switches through all 15 variants by key — also as a device
+//! without geometry shaders on Vulkan 1.2. Without a display the tests start Xvfb (weston for Wayland); without
+//! them they skip, except under CI=true, where they fail.
 
 mod common;
 
 use std::process::Command;
 
-use common::window::{demo, demo_as, display, headless, headless_msaa, headless_of, max_diff, temp_dir};
+use common::window::{
+    Display, demo, demo_as, display, headless, headless_msaa, headless_of, max_diff, temp_dir, wayland,
+};
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::image::Rgba8Image;
 use shadelab::model::scene::Scene;
@@ -15,8 +18,17 @@ use shadelab::model::shading::{Interpolation, Reflection, Variant};
 
 #[test]
 fn the_window_shows_what_the_headless_render_shows() {
-    let Some(display) = display() else { return };
-    let dir = temp_dir("single");
+    the_window_shows_the_headless_render(display(), "single");
+}
+
+#[test]
+fn a_native_wayland_window_shows_what_the_headless_render_shows() {
+    the_window_shows_the_headless_render(wayland(), "single-wayland");
+}
+
+fn the_window_shows_the_headless_render(display: Option<Display>, name: &str) {
+    let Some(display) = display else { return };
+    let dir = temp_dir(name);
     let out = demo(&display, &dir, &["--frames", "4", "--size", "320x240", "--screenshot", "window.png"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("rendered 4 frames"));
     let window = Rgba8Image::read_png(&dir.join("window.png")).unwrap();
@@ -49,15 +61,31 @@ fn a_dithered_window_shows_the_dithered_png_of_the_same_render() {
 
 #[test]
 fn the_window_with_msaa_shows_what_the_headless_msaa_render_shows_across_a_resize() {
-    let Some(display) = display() else { return };
-    let dir = temp_dir("msaa");
+    msaa_across_a_resize(display(), "msaa", None);
+}
+
+#[test]
+fn a_native_wayland_window_with_msaa_shows_the_headless_msaa_render_across_a_resize() {
+    msaa_across_a_resize(wayland(), "msaa-wayland", None);
+}
+
+#[test]
+fn the_window_with_msaa_across_a_resize_without_geometry_shaders_on_vulkan_1_2() {
+    msaa_across_a_resize(display(), "msaa-masked", Some(common::OTHER_DEVICES[0]));
+}
+
+fn msaa_across_a_resize(display: Option<Display>, name: &str, mask: Option<&str>) {
+    let Some(display) = display else { return };
+    let dir = temp_dir(name);
     // The resize rebuilds the swapchain, and with it the multisampled colour and depth images.
     std::fs::write(
         dir.join("resize.txt"),
         "frames 2\nresize 200 150\nframes 4\nresize 320 240\nframes 6\nscreenshot msaa.png\nquit\n",
     )
     .unwrap();
-    demo(&display, &dir, &["--msaa", "4", "--size", "320x240", "--script", "resize.txt"]);
+    let out = demo_as(&display, &dir, &["--msaa", "4", "--size", "320x240", "--script", "resize.txt"], mask);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(!stdout.contains(" 0 swapchain rebuilds"), "the resizes rebuilt nothing: {stdout}");
     let window = Rgba8Image::read_png(&dir.join("msaa.png")).unwrap();
     let Some(expected) = headless_msaa(4, (320, 240)) else { return };
     let diff = max_diff(&window, &expected);
@@ -68,8 +96,18 @@ fn the_window_with_msaa_shows_what_the_headless_msaa_render_shows_across_a_resiz
 
 #[test]
 fn split_views_each_show_their_variant() {
-    let Some(display) = display() else { return };
-    let dir = temp_dir("split");
+    split_views(display(), "split", None);
+}
+
+#[test]
+fn split_views_each_show_their_variant_without_geometry_shaders_on_vulkan_1_2() {
+    // The flat view draws by vertex pulling.
+    split_views(display(), "split-masked", Some(common::OTHER_DEVICES[0]));
+}
+
+fn split_views(display: Option<Display>, name: &str, mask: Option<&str>) {
+    let Some(display) = display else { return };
+    let dir = temp_dir(name);
     let views = [
         Variant::new(Interpolation::Flat, Reflection::Phong),
         Variant::new(Interpolation::Gouraud, Reflection::Phong),
@@ -77,7 +115,8 @@ fn split_views_each_show_their_variant() {
         Variant::new(Interpolation::Phong, Reflection::CookTorrance),
     ];
     let compare = views.map(|v| v.to_string()).join(",");
-    demo(&display, &dir, &["--compare", &compare, "--frames", "3", "--size", "480x360", "--screenshot", "quad.png"]);
+    let args = ["--compare", &compare, "--frames", "3", "--size", "480x360", "--screenshot", "quad.png"];
+    demo_as(&display, &dir, &args, mask);
     let quad = Rgba8Image::read_png(&dir.join("quad.png")).unwrap();
     for (i, variant) in views.iter().enumerate() {
         let (x, y) = (240 * (i as u32 % 2), 180 * (i as u32 / 2));
@@ -85,14 +124,24 @@ fn split_views_each_show_their_variant() {
         let diff = max_diff(&quad.crop([x, y, 240, 180]), &expected);
         // A view drawn at an offset into the window interpolates from other subpixel positions than a render of
         // its own size: its floats differ in the last bits, and a value on a code boundary lands one code away.
+        // The pulled flat path differs from the geometry stage by as much (its mean is summed in another order).
         assert!(diff <= 1, "view {i} ({variant}) differs from its headless render by {diff} levels");
     }
 }
 
 #[test]
 fn a_resize_storm_through_zero_size_leaves_a_correct_frame() {
-    let Some(display) = display() else { return };
-    let dir = temp_dir("resize");
+    resize_storm(display(), "resize");
+}
+
+#[test]
+fn a_resize_storm_through_zero_size_leaves_a_correct_frame_on_wayland() {
+    resize_storm(wayland(), "resize-wayland");
+}
+
+fn resize_storm(display: Option<Display>, name: &str) {
+    let Some(display) = display else { return };
+    let dir = temp_dir(name);
     // X applies a size asynchronously, so a request can merge with the next one: the test asks for at least
     // three rebuilds, and waits ten frames after the last request.
     let script = "frames 2\nresize 400 300\nframes 4\nresize 200 150\nresize 640 480\nframes 4\nresize 0 0\nframes 5\n\
@@ -285,11 +334,11 @@ fn failing_script_with(
 ) -> String {
     std::fs::write(dir.join("s.txt"), script).unwrap();
     let start = std::time::Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .args(["demo", "--labels", "off", "--size", "320x240", "--script", "s.txt"])
+    let out = display
+        .apply(Command::new(env!("CARGO_BIN_EXE_shadelab")).args(["demo", "--labels", "off", "--size", "320x240"]))
+        .args(["--script", "s.txt"])
         .args(args)
         .current_dir(dir)
-        .env("DISPLAY", &display.name)
         .output()
         .expect("the binary runs");
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
@@ -349,11 +398,10 @@ fn on_a_unorm_swapchain_the_window_shows_the_headless_codes_too() {
     let dir = temp_dir("unorm");
     for msaa in [1u32, 4] {
         let shot = format!("unorm-{msaa}.png");
-        let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-            .args(["demo", "--labels", "off", "--frames", "3", "--size", "320x240", "--msaa", &msaa.to_string()])
-            .args(["--screenshot", &shot])
+        let out = display
+            .apply(Command::new(env!("CARGO_BIN_EXE_shadelab")).args(["demo", "--labels", "off", "--frames", "3"]))
+            .args(["--size", "320x240", "--msaa", &msaa.to_string(), "--screenshot", &shot])
             .current_dir(&dir)
-            .env("DISPLAY", &display.name)
             .env("SHADELAB_SWAPCHAIN", "unorm")
             .env("RUST_LOG", "shadelab=info")
             .output()
@@ -393,4 +441,20 @@ fn an_opened_model_is_framed_whole_in_each_of_three_narrow_views() {
         let centre = pixel(x0 + 80, 120);
         assert_ne!(centre, background.as_slice(), "view {view} shows the model");
     }
+}
+
+#[test]
+fn without_any_display_the_demo_says_which_variables_to_set() {
+    let dir = temp_dir("no-display");
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["demo", "--frames", "1"])
+        .current_dir(&dir)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("DISPLAY (X11) or WAYLAND_DISPLAY (Wayland)") && !stderr.contains("panicked"), "{stderr}");
 }

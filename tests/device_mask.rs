@@ -14,6 +14,16 @@ use shadelab::model::shading::{Build, Interpolation, Reflection, Variant};
 
 const SIZE: (u32, u32) = (96, 72);
 
+/// `shadelab devices` with `SHADELAB_DEVICE_MASK` set to `mask`.
+fn devices_as(mask: &str) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("devices")
+        .env("SHADELAB_DEVICE_MASK", mask)
+        .output()
+        .expect("the binary runs");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 fn flat_images(r: &mut HeadlessRenderer) -> Vec<Vec<u8>> {
     Reflection::ALL
         .iter()
@@ -86,6 +96,21 @@ fn a_device_masked_of_geometry_shaders_draws_every_variant_and_refuses_only_what
         devices.contains("flat interpolation by vertex pulling") && devices.contains("timestamps: none"),
         "{devices}"
     );
+    // Without lavapipe's measures (`driver`), on its timestamps written once: GPU times, and `devices` says so.
+    let lavapipe = devices_as("").contains("(each written twice, lavapipe)");
+    let once = dir.join("once");
+    let bench = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["bench", "--quick", "--only", "draw", "--variants", "phong/phong", "--out", once.to_str().unwrap()])
+        .env("SHADELAB_DEVICE_MASK", "driver")
+        .output()
+        .expect("the binary runs");
+    assert!(bench.status.success(), "{}", String::from_utf8_lossy(&bench.stderr));
+    let md = std::fs::read_to_string(once.join("bench.md")).unwrap();
+    assert!(!md.contains("wall-clock times") && md.contains("| phong/phong |"), "{md}");
+    assert!(devices_as("driver").contains("(each written once)"), "{}", devices_as("driver"));
+    let mut seen = false;
+    with_gpu(|ctx| seen = ctx.features.lavapipe());
+    assert_eq!(lavapipe, seen, "devices and the context agree on the driver");
     let _ = std::fs::remove_dir_all(&dir);
     // A name the mask does not know is an error that lists the ones it does.
     // SAFETY: as above.

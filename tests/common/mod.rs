@@ -37,9 +37,10 @@ pub fn with_gpu(test: impl FnOnce(&Arc<Context>)) {
     with_gpu_as(None, test);
 }
 
-/// The masks the variant and oracle tests also run under (`SHADELAB_DEVICE_MASK`'s names): the paths of a device
-/// without geometry shaders on Vulkan 1.2, which this machine's device does not take by itself.
-pub const OTHER_DEVICES: [&str; 1] = ["geometry-shader,vulkan-1.3"];
+/// The masks the variant, oracle and window tests also run under (`SHADELAB_DEVICE_MASK`'s names): the paths of
+/// a device without geometry shaders on Vulkan 1.2 whose driver has no measures of its own (one write a
+/// timestamp, the allocator as it is), which this machine's device does not take by itself.
+pub const OTHER_DEVICES: [&str; 1] = ["geometry-shader,vulkan-1.3,driver"];
 
 /// [`with_gpu`] on the device as it is, then as each of [`OTHER_DEVICES`].
 pub fn with_each_device(test: impl Fn(&Arc<Context>)) {
@@ -47,7 +48,10 @@ pub fn with_each_device(test: impl Fn(&Arc<Context>)) {
     for mask in OTHER_DEVICES {
         let mask = shadelab::gpu::vk::DeviceMask::parse(mask).expect("a valid mask");
         with_gpu_as(Some(mask), |ctx| {
-            assert!(!ctx.geometry_shader && ctx.api_version < ash::vk::API_VERSION_1_3, "{mask}");
+            assert!(
+                !ctx.geometry_shader && ctx.api_version < ash::vk::API_VERSION_1_3 && !ctx.features.lavapipe(),
+                "{mask}"
+            );
             test(ctx)
         });
     }

@@ -1,5 +1,6 @@
-//! The demo under X: a display (the session's, or an Xvfb the test starts and stops), the demo run as a
-//! process with its exit summary checked, and headless renders to compare its screenshots with.
+//! The demo on a display — X (the session's, or an Xvfb the test starts and stops) or Wayland (a headless weston
+//! the test starts) — run as a process with its exit summary checked, and headless renders to compare its
+//! screenshots with.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -11,17 +12,33 @@ use shadelab::model::image::Rgba8Image;
 use shadelab::model::scene::Scene;
 use shadelab::model::shading::Variant;
 
-/// An X display for the demo: the session's own, or an Xvfb started (and stopped) by the test.
+/// A display for the demo: an X display (the session's own or an Xvfb) or a Wayland compositor (a headless
+/// weston), stopped when dropped if the test started it.
 pub struct Display {
-    /// The DISPLAY value.
+    /// The DISPLAY value, or the WAYLAND_DISPLAY socket's name.
     pub name: String,
+    /// The Wayland compositor's XDG_RUNTIME_DIR (where its socket is); `None` on X.
+    wayland: Option<PathBuf>,
     server: Option<Child>,
+}
+
+impl Display {
+    /// Points `command` at this display, and away from any other (a session with both DISPLAY and WAYLAND_DISPLAY
+    /// would otherwise open its windows on Wayland whichever the test meant).
+    pub fn apply<'a>(&self, command: &'a mut Command) -> &'a mut Command {
+        match &self.wayland {
+            Some(runtime) => {
+                command.env_remove("DISPLAY").env("WAYLAND_DISPLAY", &self.name).env("XDG_RUNTIME_DIR", runtime)
+            }
+            None => command.env_remove("WAYLAND_DISPLAY").env("DISPLAY", &self.name),
+        }
+    }
 }
 
 impl Drop for Display {
     fn drop(&mut self) {
         if let Some(server) = self.server.as_mut() {
-            // SIGTERM lets Xvfb remove its lock file and socket; SIGKILL would leave them behind.
+            // SIGTERM lets Xvfb (weston) remove its lock file and socket; SIGKILL would leave them behind.
             let _ = Command::new("kill").args(["-TERM", &server.id().to_string()]).status();
             let start = Instant::now();
             while server.try_wait().ok().flatten().is_none() && start.elapsed() < Duration::from_secs(5) {
@@ -30,14 +47,24 @@ impl Drop for Display {
             let _ = server.kill();
             let _ = server.wait();
         }
+        if let Some(runtime) = &self.wayland {
+            let _ = std::fs::remove_dir_all(runtime);
+        }
     }
 }
 
-/// The session's display, or a new Xvfb that picks a free display number itself (`-displayfd`), so parallel
+/// Skips the test outside CI when `what` cannot start; under CI=true that is a failure.
+fn unavailable(what: &str, fix: &str) -> Option<Display> {
+    assert!(!super::under_ci(), "CI=true but {what}; {fix}");
+    eprintln!("skipping: {what}");
+    None
+}
+
+/// The session's X display, or a new Xvfb that picks a free display number itself (`-displayfd`), so parallel
 /// tests never share (and kill) one server.
 pub fn display() -> Option<Display> {
     if let Some(name) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
-        return Some(Display { name, server: None });
+        return Some(Display { name, wayland: None, server: None });
     }
     let spawned = Command::new("Xvfb")
         .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
@@ -46,26 +73,60 @@ pub fn display() -> Option<Display> {
         .spawn();
     let mut server = match spawned {
         Ok(s) => s,
-        Err(e) => {
-            assert!(!super::under_ci(), "CI=true but Xvfb cannot start ({e}); install xvfb");
-            eprintln!("skipping: no DISPLAY and no Xvfb ({e})");
-            return None;
-        }
+        Err(e) => return unavailable(&format!("no DISPLAY and Xvfb cannot start ({e})"), "install xvfb"),
     };
     // Xvfb writes the display number once it accepts connections, and closes stdout if it fails.
     let mut line = String::new();
     let stdout = server.stdout.take().expect("piped");
     let read = std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut line);
     match read.ok().and_then(|_| line.trim().parse::<u32>().ok()) {
-        Some(n) => Some(Display { name: format!(":{n}"), server: Some(server) }),
+        Some(n) => Some(Display { name: format!(":{n}"), wayland: None, server: Some(server) }),
         None => {
             let _ = server.kill();
             let _ = server.wait();
-            assert!(!super::under_ci(), "CI=true but Xvfb did not start");
-            eprintln!("skipping: Xvfb did not start");
-            None
+            unavailable("Xvfb did not start", "see `Xvfb -displayfd 1`")
         }
     }
+}
+
+/// A new headless weston (its own runtime folder and socket, so parallel tests never share one), for the demo as
+/// a native Wayland client.
+pub fn wayland() -> Option<Display> {
+    let runtime = temp_dir(&format!("wayland-{}", unique()));
+    // The compositor refuses a runtime folder others can read.
+    std::fs::set_permissions(&runtime, std::os::unix::fs::PermissionsExt::from_mode(0o700)).unwrap();
+    let name = "wayland-shadelab".to_string();
+    let spawned = Command::new("weston")
+        .args(["--backend=headless-backend.so", "--idle-time=0", "--width=1280", "--height=1024"])
+        .arg(format!("--socket={name}"))
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut server = match spawned {
+        Ok(s) => s,
+        Err(e) => return unavailable(&format!("weston cannot start ({e})"), "install weston"),
+    };
+    // weston binds its socket once it is set up; clients that connect then are served.
+    let socket = runtime.join(&name);
+    let start = Instant::now();
+    while !socket.exists() {
+        if server.try_wait().ok().flatten().is_some() || start.elapsed() > Duration::from_secs(20) {
+            let _ = server.kill();
+            let _ = server.wait();
+            return unavailable("weston did not start", "see `weston --backend=headless-backend.so`");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Some(Display { name, wayland: Some(runtime), server: Some(server) })
+}
+
+/// A number no other call in this process gets.
+fn unique() -> usize {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 pub fn temp_dir(name: &str) -> PathBuf {
@@ -84,7 +145,7 @@ pub fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
 pub fn demo_as(display: &Display, dir: &Path, args: &[&str], mask: Option<&str>) -> Output {
     let labels: &[&str] = if args.contains(&"--labels") { &[] } else { &["--labels", "off"] };
     let mut command = Command::new(env!("CARGO_BIN_EXE_shadelab"));
-    command.arg("demo").args(labels).args(args).current_dir(dir).env("DISPLAY", &display.name);
+    display.apply(command.arg("demo").args(labels).args(args).current_dir(dir));
     match mask {
         Some(mask) => command.env("SHADELAB_DEVICE_MASK", mask),
         None => command.env_remove("SHADELAB_DEVICE_MASK"),

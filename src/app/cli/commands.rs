@@ -249,8 +249,13 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
         report.validation_messages
     );
     if s.timed_frames > 0 {
+        let per_view: Vec<String> = (s.view_ms_sum.iter().zip(s.view_frames))
+            .filter(|(_, n)| *n > 0)
+            .map(|(sum, n)| format!("{:.3}", sum / n as f64))
+            .collect();
+        let each = if per_view.len() > 1 { format!(" (each view: {} ms)", per_view.join(", ")) } else { String::new() };
         println!(
-            "views: {:.3} ms GPU a frame on average over {} timed frames",
+            "views: {:.3} ms GPU a frame on average over {} timed frames{each}",
             s.gpu_ms_sum / s.timed_frames as f64,
             s.timed_frames
         );

@@ -83,12 +83,17 @@ fn features_line(f: &crate::gpu::vk::DeviceFeatures) -> String {
     let timestamps = if f.timestamp_bits == 0 {
         "none (bench reports CPU wall time)".to_string()
     } else {
-        format!("{} bits, {} ns a tick", f.timestamp_bits, f.timestamp_period)
+        let writes = if f.lavapipe() { "each written twice, lavapipe" } else { "each written once" };
+        format!("{} bits, {} ns a tick ({writes})", f.timestamp_bits, f.timestamp_period)
     };
     let flat = if f.geometry_shader { FlatPath::Geometry } else { FlatPath::Pulled };
+    let portability = match f.portability_stride_alignment {
+        Some(align) => format!("yes (vertex strides a multiple of {align})"),
+        None => "no".to_string(),
+    };
     format!(
         "   geometry shaders: {} (flat interpolation by {}); MSAA samples: {}; timestamps: {timestamps}; pipeline \
-         statistics: {}\n",
+         statistics: {}; portability subset: {portability}\n",
         if f.geometry_shader { "yes" } else { "no" },
         flat.name(),
         samples.join(", "),

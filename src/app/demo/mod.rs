@@ -94,7 +94,10 @@ pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {
     let event_loop = EventLoop::new().map_err(|e| {
         let text = e.to_string();
         let reason = text.rsplit_once(": ").map_or(text.as_str(), |(_, r)| r).trim_end_matches('.');
-        anyhow::anyhow!("cannot open a window: {reason} — set DISPLAY, or run under Xvfb: `xvfb-run shadelab demo`")
+        anyhow::anyhow!(
+            "cannot open a window: {reason} — set DISPLAY (X11) or WAYLAND_DISPLAY (Wayland), or run under Xvfb: \
+             `xvfb-run shadelab demo`"
+        )
     })?;
     let mut app = App::new(options);
     event_loop.run_app(&mut app).context("the window's event loop failed")?;

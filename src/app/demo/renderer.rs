@@ -81,6 +81,10 @@ pub struct Stats {
     pub gpu_ms: Option<f64>,
     /// GPU time of each view in the last timed frame.
     pub view_ms: [f64; 4],
+    /// Per view: the sum of its GPU times over `view_frames` timed frames that drew it.
+    pub view_ms_sum: [f64; 4],
+    /// Per view: timed frames that drew it.
+    pub view_frames: [u64; 4],
     /// GPU time of the last timed frame's UI overlay.
     pub ui_ms: Option<f64>,
     /// Sum of the views' GPU times (UI excluded) over `timed_frames`.
@@ -130,6 +134,8 @@ pub struct WindowRenderer {
     ui_textures: egui::TexturesDelta,
     /// Per slot: whether its last frame drew the UI (for the UI's time).
     drew_ui: [bool; FRAMES_IN_FLIGHT],
+    /// Per slot: how many views its last frame drew.
+    drew_views: [usize; FRAMES_IN_FLIGHT],
     /// The views' pixels of a finished frame and the generation they show.
     captured: Option<(Rgba8Image, u64)>,
     /// Frame counters.
@@ -170,6 +176,7 @@ impl WindowRenderer {
             picker: None,
             ui_textures: egui::TexturesDelta::default(),
             drew_ui: [false; FRAMES_IN_FLIGHT],
+            drew_views: [0; FRAMES_IN_FLIGHT],
             captured: None,
             stats: Stats::default(),
             ctx: ctx.clone(),
@@ -315,6 +322,10 @@ impl WindowRenderer {
         self.retired.done(slot);
         if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
             self.stats.view_ms.copy_from_slice(&marks[1..5]);
+            for v in 0..self.drew_views[slot] {
+                self.stats.view_ms_sum[v] += marks[1 + v];
+                self.stats.view_frames[v] += 1;
+            }
             let views: f64 = marks[..6].iter().sum();
             self.stats.gpu_ms = Some(views);
             self.stats.gpu_ms_sum += views;
@@ -466,6 +477,7 @@ impl WindowRenderer {
             scope::end_rendering(&ctx, scope);
         }
         self.drew_ui[slot] = request.ui.is_some();
+        self.drew_views[slot] = draws.len();
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }

@@ -78,6 +78,8 @@ pub struct Context {
     pub geometry_shader: bool,
     /// What `SHADELAB_DEVICE_MASK` makes the device lack.
     pub mask: DeviceMask,
+    /// The optional features, limits and driver shadelab adapts to, as masked: what every check reads.
+    pub features: super::instance::DeviceFeatures,
     /// The Vulkan version the device is used at (1.2: dynamic rendering and synchronization2 are extensions).
     pub api_version: u32,
     pub(crate) commands13: super::core13::Commands13,
@@ -161,6 +163,10 @@ impl Context {
         let (pipeline_statistics, geometry_shader) = (offered.pipeline_statistics, offered.geometry_shader);
         if mask.any() {
             log::warn!("{}: the device is treated as lacking {mask}", super::mask::VARIABLE);
+        }
+        if offered.lavapipe() {
+            // lavapipe draws in this process's heap: measured to help there (util::keep_freed_memory).
+            crate::util::keep_freed_memory();
         }
         let features = vk::PhysicalDeviceFeatures::default()
             .geometry_shader(geometry_shader)
@@ -256,6 +262,7 @@ impl Context {
             pipeline_statistics,
             geometry_shader,
             mask,
+            features: offered,
             api_version: api,
             commands13,
             physical,

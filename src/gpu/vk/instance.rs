@@ -54,6 +54,19 @@ pub struct DeviceFeatures {
     pub timestamp_bits: u32,
     /// `timestampPeriod`: nanoseconds a timestamp tick.
     pub timestamp_period: f32,
+    /// The driver (VK_KHR_driver_properties' `driverID`): what the driver-specific measures are chosen by.
+    pub driver_id: vk::DriverId,
+    /// VK_KHR_portability_subset's `minVertexInputBindingStrideAlignment` on a portability implementation
+    /// (MoltenVK); `None` on a full Vulkan implementation.
+    pub portability_stride_alignment: Option<u32>,
+}
+
+impl DeviceFeatures {
+    /// Whether the driver is lavapipe (Mesa's llvmpipe): the measures tuned to how it runs (a CPU rasteriser in
+    /// the process) are taken there only.
+    pub fn lavapipe(&self) -> bool {
+        self.driver_id == vk::DriverId::MESA_LLVMPIPE
+    }
 }
 
 impl Instance {
@@ -176,9 +189,17 @@ impl Instance {
     }
 
     fn describe(&self, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
+        // SAFETY: pd comes from this instance. A device whose extensions cannot be listed is taken to have none.
+        let extensions = unsafe { self.raw.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+        let subset = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::portability_subset::NAME));
         let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        let mut portability = vk::PhysicalDevicePortabilitySubsetPropertiesKHR::default();
         let mut props = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
-        // SAFETY: pd comes from this instance; the chained struct lives through the call.
+        if subset {
+            props = props.push_next(&mut portability);
+        }
+        // SAFETY: pd comes from this instance; the chained structs live through the call, and the portability
+        // one is chained only where the device has its extension.
         unsafe { self.raw.get_physical_device_properties2(pd, &mut props) };
         let p = props.properties;
         let driver_text = format!(
@@ -197,6 +218,9 @@ impl Instance {
             sample_counts: p.limits.framebuffer_color_sample_counts & p.limits.framebuffer_depth_sample_counts,
             timestamp_bits: graphics.map_or(0, |f| f.timestamp_valid_bits),
             timestamp_period: p.limits.timestamp_period,
+            driver_id: driver.driver_id,
+            portability_stride_alignment: subset
+                .then_some(portability.min_vertex_input_binding_stride_alignment.max(1)),
         };
         DeviceInfo {
             index,

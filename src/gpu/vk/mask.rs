@@ -1,7 +1,7 @@
 //! `SHADELAB_DEVICE_MASK`: a testing aid that makes device selection and every feature check behave as if the
 //! device lacked what it names, so that the paths other devices take (no geometry shaders, Vulkan 1.2 with
-//! extensions, one sample a pixel, no timestamps or pipeline statistics) run and are tested on the one device a
-//! machine has.
+//! extensions, one sample a pixel, no timestamps or pipeline statistics, a driver without lavapipe's measures)
+//! run and are tested on the one device a machine has.
 
 use std::fmt;
 
@@ -26,10 +26,13 @@ pub struct DeviceMask {
     pub msaa: bool,
     /// `timestamps`: the device cannot time graphics work (`bench` reports wall-clock times).
     pub timestamps: bool,
+    /// `driver`: the driver is one shadelab has no measures for, so the lavapipe-specific ones (each timestamp
+    /// written twice, the allocator's trim threshold) are not taken.
+    pub driver: bool,
 }
 
 /// The names the mask takes, in the order of [`DeviceMask::flags`].
-const NAMES: [&str; 5] = ["geometry-shader", "vulkan-1.3", "pipeline-statistics", "msaa", "timestamps"];
+const NAMES: [&str; 6] = ["geometry-shader", "vulkan-1.3", "pipeline-statistics", "msaa", "timestamps", "driver"];
 
 /// A mask that names something unknown.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -70,13 +73,14 @@ impl DeviceMask {
     }
 
     /// The fields in the order of [`NAMES`].
-    fn flags(&mut self) -> [&mut bool; 5] {
+    fn flags(&mut self) -> [&mut bool; 6] {
         [
             &mut self.geometry_shader,
             &mut self.vulkan_1_3,
             &mut self.pipeline_statistics,
             &mut self.msaa,
             &mut self.timestamps,
+            &mut self.driver,
         ]
     }
 }
@@ -89,6 +93,7 @@ impl DeviceFeatures {
             pipeline_statistics: self.pipeline_statistics && !mask.pipeline_statistics,
             sample_counts: if mask.msaa { vk::SampleCountFlags::TYPE_1 } else { self.sample_counts },
             timestamp_bits: if mask.timestamps { 0 } else { self.timestamp_bits },
+            driver_id: if mask.driver { vk::DriverId::from_raw(0) } else { self.driver_id },
             ..self
         }
     }

@@ -66,6 +66,17 @@ impl Pipeline {
         desc: &GraphicsPipelineDesc,
         name: &str,
     ) -> Result<Self> {
+        if let Some(align) = ctx.features.portability_stride_alignment
+            && let Some(b) = desc.vertex_bindings.iter().find(|b| b.stride % align != 0)
+        {
+            return Err(super::error::Error::Unsupported {
+                device: ctx.info.name.clone(),
+                missing: format!(
+                    "vertex strides of {} bytes for {name} (VK_KHR_portability_subset: strides a multiple of {align})",
+                    b.stride
+                ),
+            });
+        }
         let spec = vk::SpecializationInfo::default().map_entries(desc.spec_entries).data(desc.spec_data);
         let stages: Vec<_> = desc
             .stages

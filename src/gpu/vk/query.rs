@@ -1,6 +1,7 @@
 //! GPU timestamps and pipeline statistics. Timestamps: a query pool with two or more timestamps (marks) per
-//! frame slot, read after the slot's fence, masked to the queue's valid bits and scaled by `timestampPeriod`. On lavapipe timestamps are CPU wall-clock time, and a
-//! timestamp anywhere but TOP_OF_PIPE flushes the work recorded before it.
+//! frame slot, read after the slot's fence, masked to the queue family's valid bits and scaled by
+//! `timestampPeriod`. On lavapipe timestamps are CPU wall-clock time, and a timestamp anywhere but TOP_OF_PIPE
+//! flushes the work recorded before it.
 
 use std::sync::Arc;
 
@@ -17,6 +18,8 @@ pub struct TimestampPool {
     valid_mask: u64,
     period_ns: f64,
     marks: u32,
+    /// Queries written for each mark: 2 on lavapipe ([`TimestampPool::mark`]), 1 elsewhere.
+    writes: u32,
     /// Per slot: the marks its last recording wrote (all `marks` make a readable frame).
     written: Vec<u32>,
 }
@@ -33,14 +36,17 @@ impl TimestampPool {
         // SAFETY: the physical device comes from the context's instance.
         let families =
             unsafe { ctx.instance().raw().get_physical_device_queue_family_properties(ctx.physical_device()) };
+        // The family's own valid bits decide (timestampComputeAndGraphics only says whether *every* graphics
+        // and compute family has them).
         let bits = families[ctx.queue_family() as usize].timestamp_valid_bits;
-        if bits == 0 || ctx.properties.limits.timestamp_compute_and_graphics == vk::FALSE || ctx.mask.timestamps {
+        if bits == 0 || ctx.mask.timestamps {
             log::info!("{} cannot time graphics work; GPU times are not shown", ctx.info.name);
             return Ok(None);
         }
+        let writes = if ctx.features.lavapipe() { 2 } else { 1 };
         let info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)
-            .query_count(2 * marks * slots as u32);
+            .query_count(writes * marks * slots as u32);
         // SAFETY: the device is valid; the pool is destroyed in Drop.
         let raw = unsafe { ctx.device().create_query_pool(&info, None) }.ctx("vkCreateQueryPool")?;
         ctx.name(raw, "frame timestamps");
@@ -51,6 +57,7 @@ impl TimestampPool {
             valid_mask,
             period_ns: f64::from(ctx.properties.limits.timestamp_period),
             marks,
+            writes,
             written: vec![0; slots],
         }))
     }
@@ -61,11 +68,11 @@ impl TimestampPool {
         // Checked before anything is recorded: a reset of queries past the pool is invalid usage.
         assert!(slot < self.written.len(), "timestamp slot {slot} of {}", self.written.len());
         let cmd = rec.raw();
-        let first = 2 * self.marks * slot as u32;
+        let first = self.writes * self.marks * slot as u32;
         // SAFETY: cmd is recording outside a render pass; the slot's previous results were read after its fence.
         unsafe {
-            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, first, 2 * self.marks);
-            for q in [first, first + 1] {
+            self.ctx.device().cmd_reset_query_pool(cmd, self.raw, first, self.writes * self.marks);
+            for q in first..first + self.writes {
                 self.ctx.cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::TOP_OF_PIPE, self.raw, q);
             }
         }
@@ -79,14 +86,15 @@ impl TimestampPool {
         if next == 0 || next >= self.marks {
             return;
         }
-        // Each mark is written twice and the first is read. lavapipe flushes the work recorded before a timestamp
-        // and then records the timestamp in the *next* batch of work, so a single write would be stamped only
-        // when the following view's work runs; the second write flushes that batch at once, stamping the first
-        // when the work before it is done. On other devices the second write costs nothing and is ignored.
-        let query = 2 * (self.marks * slot as u32 + next);
+        // On lavapipe each mark is written twice and the first is read. lavapipe flushes the work recorded before
+        // a timestamp and then records the timestamp in the *next* batch of work, so a single write would be
+        // stamped only when the following view's work runs; the second write flushes that batch at once, stamping
+        // the first when the work before it is done. A GPU stamps a timestamp when the work before it is done, so
+        // there one write is enough (a second would cost a query and, on a tiler, a flush).
+        let query = self.writes * (self.marks * slot as u32 + next);
         // SAFETY: cmd is recording; begin() reset these queries in the same command buffer.
         unsafe {
-            for q in [query, query + 1] {
+            for q in query..query + self.writes {
                 self.ctx.cmd_write_timestamp2(rec.raw(), vk::PipelineStageFlags2::ALL_COMMANDS, self.raw, q);
             }
         }
@@ -111,18 +119,18 @@ impl TimestampPool {
         if self.written[slot] != self.marks {
             return Ok(None);
         }
-        let mut pairs = vec![0u64; 2 * self.marks as usize];
+        let mut written = vec![0u64; (self.writes * self.marks) as usize];
         // SAFETY: all the slot's queries were written by a submission whose fence has signalled.
         let result = unsafe {
             self.ctx.device().get_query_pool_results(
                 self.raw,
-                2 * self.marks * slot as u32,
-                &mut pairs,
+                self.writes * self.marks * slot as u32,
+                &mut written,
                 vk::QueryResultFlags::TYPE_64,
             )
         };
         result.ctx("vkGetQueryPoolResults (timestamps)")?;
-        let ticks: Vec<u64> = pairs.iter().step_by(2).copied().collect();
+        let ticks: Vec<u64> = written.iter().step_by(self.writes as usize).copied().collect();
         let mask = self.valid_mask;
         let ms = |a: u64, b: u64| ((b & mask).wrapping_sub(a & mask) & mask) as f64 * self.period_ns / 1e6;
         Ok(Some(ticks.windows(2).map(|w| ms(w[0], w[1])).collect()))
