@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
+    shadelab::util::keep_freed_memory();
     let cli = shadelab::app::cli::Cli::parse();
     // Wayland's title-bar theme asks the desktop portal for the colour scheme and logs an error where there is
     // none (a bare compositor), then draws the light theme: not the user's concern.

@@ -144,9 +144,12 @@ pub fn spinner(message: String) -> indicatif::ProgressBar {
 /// Tells glibc's allocator to keep freed memory instead of handing it back to the kernel at once
 /// (`M_TRIM_THRESHOLD` 1 GiB). Lavapipe allocates and frees tens of megabytes of vertex and bin memory every
 /// frame; with the default threshold each frame's free trims the heap and the next frame faults every page back
-/// in, which measured 25–30 % of a 261k-triangle frame. The cost is that the process keeps its peak heap, so the
-/// context calls this only on lavapipe (a GPU driver's frames do not live in the process heap).
-/// `GLIBC_TUNABLES=glibc.malloc.trim_threshold=…` set by the user wins. Does nothing on other C libraries.
+/// in, which measured 25–30 % of a 261k-triangle frame. Setting it also fixes the threshold above which glibc
+/// maps large blocks on their own (instead of raising it after each large free), so a large model's parse
+/// returns its big buffers whole: called at start on every device, the peak memory of opening a 2 M-triangle
+/// OBJ was measured lower than with the call moved to the context, after the model is read. The cost is that the
+/// process keeps its peak heap. `GLIBC_TUNABLES=glibc.malloc.trim_threshold=…` set by the user wins. Does nothing
+/// on other C libraries.
 pub fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {
@@ -157,8 +160,7 @@ pub fn keep_freed_memory() {
         unsafe extern "C" {
             fn mallopt(param: std::ffi::c_int, value: std::ffi::c_int) -> std::ffi::c_int;
         }
-        // SAFETY: mallopt only changes the allocator's parameters, under the main arena's lock; the threshold is
-        // one word that other threads' frees read, and they see the old value or the new one.
+        // SAFETY: mallopt only changes the allocator's parameters; it is called before any other thread starts.
         unsafe {
             mallopt(M_TRIM_THRESHOLD, 1 << 30);
         }

@@ -39,7 +39,7 @@ pub fn with_gpu(test: impl FnOnce(&Arc<Context>)) {
 
 /// The masks the variant, oracle and window tests also run under (`SHADELAB_DEVICE_MASK`'s names): the paths of
 /// a device without geometry shaders on Vulkan 1.2 whose driver has no measures of its own (one write a
-/// timestamp, the allocator as it is), which this machine's device does not take by itself.
+/// timestamp), which this machine's device does not take by itself.
 pub const OTHER_DEVICES: [&str; 1] = ["geometry-shader,vulkan-1.3,driver"];
 
 /// [`with_gpu`] on the device as it is, then as each of [`OTHER_DEVICES`].

@@ -164,10 +164,6 @@ impl Context {
         if mask.any() {
             log::warn!("{}: the device is treated as lacking {mask}", super::mask::VARIABLE);
         }
-        if offered.lavapipe() {
-            // lavapipe draws in this process's heap: measured to help there (util::keep_freed_memory).
-            crate::util::keep_freed_memory();
-        }
         let features = vk::PhysicalDeviceFeatures::default()
             .geometry_shader(geometry_shader)
             .pipeline_statistics_query(pipeline_statistics);

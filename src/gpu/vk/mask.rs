@@ -26,8 +26,8 @@ pub struct DeviceMask {
     pub msaa: bool,
     /// `timestamps`: the device cannot time graphics work (`bench` reports wall-clock times).
     pub timestamps: bool,
-    /// `driver`: the driver is one shadelab has no measures for, so the lavapipe-specific ones (each timestamp
-    /// written twice, the allocator's trim threshold) are not taken.
+    /// `driver`: the driver is one shadelab has no measures for, so the lavapipe-specific one (each timestamp
+    /// written twice) is not taken.
     pub driver: bool,
 }
 
