@@ -1,12 +1,12 @@
 //! The demo as a lab, under X: the panel draws only over its own area, labels only inside their boxes, an error
 //! view shows the FLIP map of another view against the exact reference, a click selects the object under it,
 //! and after edits made by name (what the panel makes) the window with the panel hidden equals a headless render
-//! of the saved scene, which saves back to the same file. Zero validation messages throughout (checked by
-//! `demo`).
+//! of the saved scene, which saves back to the same file; a UI that stays the same is not drawn again, and the
+//! window shows it unchanged. Zero validation messages throughout (checked by `demo`).
 
 mod common;
 
-use common::window::{Display, demo, display, headless_of, max_diff, temp_dir};
+use common::window::{Display, demo, demo_as, display, headless_of, max_diff, temp_dir};
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::image::{FloatImage, Rgba8Image};
 use shadelab::model::scene::Scene;
@@ -63,6 +63,29 @@ fn the_panel_draws_over_its_own_area_and_nowhere_else() {
         }
     }
     assert!(changed_inside * 2 > pixels_inside, "the panel changed only {changed_inside} of {pixels_inside} pixels");
+}
+
+#[test]
+fn a_panel_that_stays_the_same_is_drawn_once_and_shown_from_its_image_after() {
+    // Without timestamps no GPU time moves in the panel or the labels: once the error is measured the UI stays
+    // the same, so it is not drawn again, and what the window shows stays what it showed when it was drawn.
+    let Some(display) = display() else { return };
+    let dir = temp_dir("panel-cached");
+    let script = "key F1\nsettle\nframes 3\nscreenshot drawn.png\nframes 25\nscreenshot kept.png\nquit\n";
+    std::fs::write(dir.join("script.txt"), script).unwrap();
+    let out =
+        demo_as(&display, &dir, &["--script", "script.txt", "--size", "800x500", "--labels", "on"], Some("timestamps"));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let line = stdout.lines().find(|l| l.starts_with("UI drawn anew on")).unwrap_or_else(|| panic!("{stdout}"));
+    let numbers: Vec<u64> = line.split(|c: char| !c.is_ascii_digit()).filter_map(|w| w.parse().ok()).collect();
+    let [redraws, shown] = numbers[..] else { panic!("{line}") };
+    assert!(shown >= 28 && redraws * 4 < shown, "a still UI was drawn anew on {redraws} of {shown} frames: {line}");
+    let drawn = Rgba8Image::read_png(&dir.join("drawn.png")).unwrap();
+    let kept = Rgba8Image::read_png(&dir.join("kept.png")).unwrap();
+    assert!(drawn.pixels == kept.pixels, "the UI shown from its image differs from the UI as drawn");
+    let [panel] = boxes(&stdout, "lab panel at ")[..] else { panic!("one panel: {stdout}") };
+    let dark = (panel[1]..panel[1] + panel[3]).filter(|&y| kept.get(panel[0] + panel[2] / 2, y)[0] < 60).count();
+    assert!(dark * 2 > panel[3] as usize, "the panel's dark background shows in the window");
 }
 
 #[test]

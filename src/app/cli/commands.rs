@@ -267,6 +267,9 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
             s.ui_frames
         );
     }
+    if s.ui_shown > 0 {
+        println!("UI drawn anew on {} of the {} frames that showed it", s.ui_redraws, s.ui_shown);
+    }
     if !report.label_boxes.is_empty() {
         let boxes: Vec<String> =
             report.label_boxes.iter().map(|b| format!("{},{} {}x{}", b[0], b[1], b[2], b[3])).collect();

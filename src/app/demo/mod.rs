@@ -12,6 +12,7 @@ mod overlay;
 mod pick;
 mod renderer;
 pub mod script;
+mod ui_cache;
 
 use std::path::PathBuf;
 

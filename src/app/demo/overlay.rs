@@ -1,6 +1,5 @@
-//! The UI overlay on the GPU: egui's triangles drawn by `egui-ash-renderer` over the views, in a rendering scope
-//! of its own after them (so the views' timestamps do not include it), with egui's textures uploaded between
-//! frames.
+//! The UI overlay on the GPU: egui's triangles drawn by `egui-ash-renderer` into the UI's own image (of the
+//! window's format, which [`super::ui_cache`] lays over the views), with egui's textures uploaded between frames.
 
 use std::sync::Arc;
 
@@ -16,6 +15,9 @@ pub struct UiFrame {
     pub primitives: Vec<egui::ClippedPrimitive>,
     /// Physical pixels per egui point.
     pub pixels_per_point: f32,
+    /// A box (x, y, width, height, physical pixels) the UI covers opaquely — the side panel — whose pixels are
+    /// therefore the UI's alone.
+    pub opaque: Option<[u32; 4]>,
 }
 
 /// The egui renderer for one swapchain format.
@@ -74,12 +76,14 @@ impl Overlay {
     }
 
     /// Uploads the pending new and changed textures (emptying `pending`) and frees those freed before. Any change
-    /// waits for the device first: a frame in flight may still sample a texture being replaced.
-    pub fn prepare(&mut self, pending: &mut egui::TexturesDelta) -> Result<()> {
+    /// waits for the device first: a frame in flight may still sample a texture being replaced. Returns whether
+    /// a texture was set (what the UI's triangles read changed).
+    pub fn prepare(&mut self, pending: &mut egui::TexturesDelta) -> Result<bool> {
         if pending.set.is_empty() && self.to_free.is_empty() {
             self.to_free.extend(pending.free.drain());
-            return Ok(());
+            return Ok(false);
         }
+        let set = !pending.set.is_empty();
         // SAFETY: the device is valid; waiting has no other effect.
         unsafe { self.ctx.device().device_wait_idle() }.map_err(|e| ui_error("vkDeviceWaitIdle", e))?;
         for id in self.to_free.drain(..) {
@@ -94,7 +98,7 @@ impl Overlay {
             }
         }
         self.to_free.extend(pending.free.drain());
-        Ok(())
+        Ok(set)
     }
 
     /// Records the UI's draws (inside a rendering scope on an image of this overlay's format).

@@ -28,6 +28,7 @@ use crate::model::shading::{InterpSpace, Store, Terms, Variant};
 use super::controls::{Layout, Shows, View};
 use super::overlay::{Overlay, UiFrame};
 use super::pick::{PickAt, Picker};
+use super::ui_cache::UiCache;
 
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
@@ -95,6 +96,10 @@ pub struct Stats {
     pub ui_ms_sum: f64,
     /// Timed frames that drew the UI.
     pub ui_frames: u64,
+    /// Frames that showed the UI.
+    pub ui_shown: u64,
+    /// Of those, the frames that drew it anew (the others laid the image of the last over the views).
+    pub ui_redraws: u64,
     /// Pipelines built when the swapchain format became known (all 15 variants).
     pub pipelines_up_front: usize,
     /// Pipelines built later, while frames were drawn (zero: switching never compiles).
@@ -128,6 +133,8 @@ pub struct WindowRenderer {
     retired: Retired,
     pass: ForwardPass,
     overlay: Option<Overlay>,
+    /// The UI as last drawn, laid over the views every frame.
+    ui_cache: UiCache,
     /// Made at the first click.
     picker: Option<Picker>,
     /// UI texture changes not yet uploaded (kept across frames that draw nothing).
@@ -173,6 +180,7 @@ impl WindowRenderer {
             retired: Retired::default(),
             pass,
             overlay: None,
+            ui_cache: UiCache::new(ctx)?,
             picker: None,
             ui_textures: egui::TexturesDelta::default(),
             drew_ui: [false; FRAMES_IN_FLIGHT],
@@ -269,6 +277,8 @@ impl WindowRenderer {
         self.depth = None;
         self.linear = None;
         self.multisampled = None;
+        // SAFETY: the device is idle (waited above): no frame that reads the UI's image is pending.
+        unsafe { self.ui_cache.forget() };
         self.depth = Some(Image::multisampled(
             &self.ctx,
             swapchain.extent(),
@@ -370,7 +380,10 @@ impl WindowRenderer {
                 }
                 Some(_) => {}
             }
-            self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)?;
+            if self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)? {
+                self.ui_cache.textures_changed();
+            }
+            self.ui_cache.prepare(format)?;
         }
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (index, suboptimal) = match swapchain.acquire(&self.acquired[slot])? {
@@ -420,6 +433,7 @@ impl WindowRenderer {
             Some(generation) if swapchain.copyable() => Some((pixels_buffer("views for measuring")?, generation)),
             _ => None,
         };
+        let swapchain_copy_target = swapchain.writable();
         let depth = self.depth.as_ref().expect("made with the swapchain");
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
         let attachments = Attachments::new(swapchain.image(index), depth.target(), None);
@@ -472,9 +486,13 @@ impl WindowRenderer {
             t.mark(&rec, slot);
         }
         if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
-            let scope = scope::begin_overlay(&ctx, &mut rec, &attachments);
-            overlay.record(scope.raw(), extent, ui)?;
-            scope::end_rendering(&ctx, scope);
+            if self.ui_cache.needs_redraw(ui) {
+                self.ui_cache.redraw(&mut rec, overlay, ui, extent, format)?;
+                self.stats.ui_redraws += 1;
+                log::debug!("the UI is drawn anew on frame {}", self.stats.frames);
+            }
+            self.ui_cache.composite(&mut rec, &attachments, swapchain_copy_target);
+            self.stats.ui_shown += 1;
         }
         self.drew_ui[slot] = request.ui.is_some();
         self.drew_views[slot] = draws.len();

@@ -12,7 +12,7 @@ use ash::vk;
 use super::SrgbTable;
 use super::scope::Attachments;
 use crate::gpu::vk::{
-    Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
+    Blend, Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
     Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
 };
 
@@ -130,6 +130,7 @@ impl EncodePass {
             cull: vk::CullModeFlags::NONE,
             front_face: vk::FrontFace::COUNTER_CLOCKWISE,
             samples: vk::SampleCountFlags::TYPE_1,
+            blend: Blend::Replace,
         };
         let name = format!("encode into {format:?}{}", if dither { " dithered" } else { "" });
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;

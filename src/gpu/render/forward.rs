@@ -14,7 +14,8 @@ use super::gpu::PushConstants;
 use super::gpu_scene::{GpuScene, TEXTURE_BINDINGS};
 use super::scope::Scope;
 use crate::gpu::vk::{
-    Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage, spirv,
+    Blend, Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage,
+    spirv,
 };
 use crate::model::Samples;
 use crate::model::scene::{Object, Scene, Vertex};
@@ -440,6 +441,7 @@ impl ForwardPass {
             cull: if key.back { vk::CullModeFlags::FRONT } else { vk::CullModeFlags::BACK },
             front_face: if key.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE },
             samples: key.samples.vk(),
+            blend: Blend::Replace,
         };
         let name = format!(
             "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}{}",

@@ -18,6 +18,15 @@ pub struct Stage<'a> {
     pub module: &'a super::ShaderModule,
 }
 
+/// How a pipeline's colour output is combined with what the attachment holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Blend {
+    /// The output replaces it.
+    Replace,
+    /// Premultiplied "over": `src + (1 − src.a) · dst`, alpha alike.
+    PremultipliedOver,
+}
+
 /// Everything that defines a graphics pipeline for dynamic rendering.
 pub struct GraphicsPipelineDesc<'a> {
     /// Stages, entry point `main`.
@@ -40,6 +49,8 @@ pub struct GraphicsPipelineDesc<'a> {
     pub front_face: vk::FrontFace,
     /// Rasterisation samples per pixel (the attachments' sample count).
     pub samples: vk::SampleCountFlags,
+    /// How the colour is written.
+    pub blend: Blend,
 }
 
 /// A pipeline, destroyed in Drop.
@@ -106,8 +117,19 @@ impl Pipeline {
             .depth_test_enable(has_depth)
             .depth_write_enable(has_depth)
             .depth_compare_op(vk::CompareOp::LESS);
-        let blend_attachments =
-            [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let attachment =
+            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+        let blend_attachments = [match desc.blend {
+            Blend::Replace => attachment,
+            Blend::PremultipliedOver => attachment
+                .blend_enable(true)
+                .src_color_blend_factor(vk::BlendFactor::ONE)
+                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .color_blend_op(vk::BlendOp::ADD)
+                .src_alpha_blend_factor(vk::BlendFactor::ONE)
+                .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .alpha_blend_op(vk::BlendOp::ADD),
+        }];
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);

@@ -72,6 +72,7 @@ pub struct Swapchain {
     format: vk::Format,
     extent: vk::Extent2D,
     copyable: bool,
+    writable: bool,
 }
 
 impl Swapchain {
@@ -99,6 +100,11 @@ impl Swapchain {
     /// Whether the images can be copied from (screenshots).
     pub fn copyable(&self) -> bool {
         self.copyable
+    }
+
+    /// Whether its images can be copied into (the UI's panel is).
+    pub fn writable(&self) -> bool {
+        self.writable
     }
 
     /// Signalled when rendering into image i is done; presentation waits on it.
@@ -180,8 +186,10 @@ impl Swapchain {
             count = count.min(caps.max_image_count);
         }
         let copyable = caps.supported_usage_flags.contains(vk::ImageUsageFlags::TRANSFER_SRC);
+        let writable = caps.supported_usage_flags.contains(vk::ImageUsageFlags::TRANSFER_DST);
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
-            | if copyable { vk::ImageUsageFlags::TRANSFER_SRC } else { vk::ImageUsageFlags::empty() };
+            | if copyable { vk::ImageUsageFlags::TRANSFER_SRC } else { vk::ImageUsageFlags::empty() }
+            | if writable { vk::ImageUsageFlags::TRANSFER_DST } else { vk::ImageUsageFlags::empty() };
         let info = vk::SwapchainCreateInfoKHR::default()
             .surface(surface.raw())
             .min_image_count(count)
@@ -209,6 +217,7 @@ impl Swapchain {
             format: format.format,
             extent,
             copyable,
+            writable,
         };
         // SAFETY: raw was just created.
         swapchain.images = unsafe { swapchain.loader.get_swapchain_images(raw) }.ctx("vkGetSwapchainImagesKHR")?;

@@ -124,3 +124,12 @@ pub fn to_pixels(r: Rect, screen: Rect, ppp: f32) -> [u32; 4] {
     let (x1, y1) = ((r.max.x * ppp).ceil().max(x0), (r.max.y * ppp).ceil().max(y0));
     [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
 }
+
+/// The pixels wholly inside `r` (points) and `screen`, less a pixel's border (where a filled shape's edge is
+/// anti-aliased): (x, y, width, height).
+pub fn inner_pixels(r: Rect, screen: Rect, ppp: f32) -> [u32; 4] {
+    let r = r.shrink(1.0 / ppp).intersect(screen);
+    let (x0, y0) = ((r.min.x * ppp).ceil().max(0.0), (r.min.y * ppp).ceil().max(0.0));
+    let (x1, y1) = ((r.max.x * ppp).floor().max(x0), (r.max.y * ppp).floor().max(y0));
+    [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
+}

@@ -68,14 +68,17 @@ pub struct LabState {
     /// The GPU times the labels show, refreshed a few times a second (digits changing every frame are unreadable),
     /// and when they were.
     label_ms: ([Option<f64>; 4], f64),
+    /// The UI overlay's GPU time as the panel shows it, refreshed with the labels.
+    ui_ms: Option<f64>,
     start: Instant,
 }
 
 /// Seconds of recent frames a label's GPU time averages (a single frame's time jitters too much to read).
-const LABEL_AVERAGE_SECONDS: f64 = 0.5;
+const LABEL_AVERAGE_SECONDS: f64 = 1.0;
 
-/// Seconds between updates of the labels' GPU times.
-const LABEL_REFRESH_SECONDS: f64 = 0.25;
+/// Seconds between updates of the labels' GPU times (and the panel's plot): the UI is drawn anew only when
+/// something in it changes, so this also sets how often it is.
+const LABEL_REFRESH_SECONDS: f64 = 1.0;
 
 impl LabState {
     /// View `i`'s mean GPU time over the last [`LABEL_AVERAGE_SECONDS`] (`None` before a timed frame).
@@ -100,6 +103,7 @@ impl Default for LabState {
             measured: None,
             history: Default::default(),
             label_ms: ([None; 4], f64::NEG_INFINITY),
+            ui_ms: None,
             start: Instant::now(),
         }
     }
@@ -208,13 +212,15 @@ impl Lab {
             if i < views && stats.gpu_ms.is_some() {
                 history.push_back((now, stats.view_ms[i]));
             }
-            while history.front().is_some_and(|(t, _)| now - t > HISTORY_SECONDS) {
+            // Kept a refresh longer than the plot shows: the plot draws up to the last refresh.
+            while history.front().is_some_and(|(t, _)| now - t > HISTORY_SECONDS + LABEL_REFRESH_SECONDS) {
                 history.pop_front();
             }
         }
         let state = &mut self.state;
         if now - state.label_ms.1 >= LABEL_REFRESH_SECONDS || (0..views).any(|i| state.label_ms.0[i].is_none()) {
             state.label_ms = (std::array::from_fn(|i| state.recent_ms(i)), now);
+            state.ui_ms = stats.ui_ms.or(state.ui_ms);
         }
     }
 
@@ -224,6 +230,7 @@ impl Lab {
         let mut edits = Vec::new();
         let mut boxes = Vec::new();
         let mut panel_box = None;
+        let mut opaque = None;
         let ctx = self.ctx.clone();
         let output = ctx.run_ui(raw, |ui| {
             let mut free = ui.ctx().content_rect();
@@ -231,6 +238,7 @@ impl Lab {
                 let panel = panel::show(ui, &mut self.state, input, &mut edits);
                 free.max.x = free.max.x.min(panel.min.x);
                 panel_box = Some(labels::to_pixels(panel, ui.ctx().content_rect(), ui.ctx().pixels_per_point()));
+                opaque = Some(labels::inner_pixels(panel, ui.ctx().content_rect(), ui.ctx().pixels_per_point()));
             }
             boxes = labels::show(ui.ctx(), &self.state, self.labels, input, free);
         });
@@ -238,7 +246,7 @@ impl Lab {
         self.panel_box = panel_box;
         self.winit.handle_platform_output(window, output.platform_output);
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
-        (UiFrame { primitives, pixels_per_point: output.pixels_per_point }, output.textures_delta, edits)
+        (UiFrame { primitives, pixels_per_point: output.pixels_per_point, opaque }, output.textures_delta, edits)
     }
 }
 
@@ -247,11 +255,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_label_shows_the_mean_of_the_last_half_second() {
+    fn a_label_shows_the_mean_of_the_last_second() {
         let mut state = LabState::default();
         assert_eq!(state.recent_ms(0), None);
         state.history[0].extend([(0.0, 100.0), (1.0, 2.0), (1.3, 4.0), (1.5, 6.0)]);
-        assert_eq!(state.recent_ms(0), Some(4.0), "the frame a second before is not averaged in");
+        assert_eq!(state.recent_ms(0), Some(4.0), "the frame a second and a half before is not averaged in");
         assert_eq!(state.recent_ms(1), None);
         assert_eq!(state.recent_ms(9), None);
     }

@@ -341,12 +341,17 @@ fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
         let (rect, _) = ui.allocate_exact_size(Vec2::new(ui.available_width(), 90.0), Sense::hover());
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 2.0, Color32::from_gray(20));
-        let now = lab.start.elapsed().as_secs_f64();
-        let top = lab.history[..views].iter().flatten().map(|p| p.1).fold(0.0f64, f64::max).max(1e-3) * 1.15;
+        // The plot moves on when the labels do (a few times a second), not every frame: a UI that stays the same
+        // is not drawn again (ui_cache.rs).
+        let now = lab.label_ms.1;
+        let shown = |history: &'_ std::collections::VecDeque<(f64, f64)>| {
+            history.iter().copied().filter(move |&(t, _)| t <= now && now - t <= HISTORY_SECONDS).collect::<Vec<_>>()
+        };
+        let top = lab.history[..views].iter().flat_map(shown).map(|p| p.1).fold(0.0f64, f64::max).max(1e-3) * 1.15;
         for (i, history) in lab.history[..views].iter().enumerate() {
-            let points: Vec<Pos2> = history
-                .iter()
-                .map(|&(t, ms)| {
+            let points: Vec<Pos2> = shown(history)
+                .into_iter()
+                .map(|(t, ms)| {
                     let x = rect.max.x - ((now - t) / HISTORY_SECONDS) as f32 * rect.width();
                     Pos2::new(x, rect.max.y - (ms / top) as f32 * rect.height())
                 })
@@ -360,10 +365,11 @@ fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
             egui::FontId::monospace(11.0),
             Color32::GRAY,
         );
-        for (i, ms) in s.view_ms[..views].iter().enumerate() {
-            ui.colored_label(VIEW_COLOURS[i], format!("view {i}: {ms:.2} ms"));
+        for (i, colour) in VIEW_COLOURS.iter().enumerate().take(views) {
+            let ms = lab.label_ms(i).map_or("—".into(), |ms| format!("{ms:.2} ms"));
+            ui.colored_label(*colour, format!("view {i}: {ms}"));
         }
-        let ui_ms = s.ui_ms.map_or("—".into(), |ms| format!("{ms:.2} ms"));
+        let ui_ms = lab.ui_ms.map_or("—".into(), |ms| format!("{ms:.2} ms"));
         ui.label(format!("UI overlay: {ui_ms} (not in the views' times)"));
         match &lab.measured {
             Some((generation, seconds, _)) => ui.label(format!(

@@ -1,0 +1,516 @@
+//! The UI drawn only when it changes: egui's triangles go into an image of the window's size and format
+//! (premultiplied colour over transparent black) on the frames whose UI differs from the last, and every frame
+//! lays that image over the views. The side panel is opaque, so its pixels in the image are the window's pixels
+//! exactly (the same blending into the same format): they are copied. The rest of the UI (labels, popups) is laid
+//! over the views by premultiplied "over" blending (`shaders/ui_composite.frag`), which is what drawing it onto
+//! them gives ("over" is associative; the image holds 8 bits a channel, so a translucent pixel may land a code
+//! away). A driver that draws on the CPU pays per pixel written: a copy costs a fraction of a blended draw.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::overlay::{Overlay, UiFrame};
+use crate::gpu::render::scope::{self, Attachments};
+use crate::gpu::vk::{
+    Blend, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
+    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
+};
+
+/// The UI's image, what it holds, and the composite pass.
+pub struct UiCache {
+    /// The UI as last drawn (`None` until the first UI frame after a swapchain rebuild).
+    image: Option<Image>,
+    /// Whether `image` holds the UI as last drawn (and has been made shader-readable).
+    drawn: bool,
+    /// The triangles last drawn, to tell whether a frame's UI differs.
+    last: Vec<egui::ClippedPrimitive>,
+    /// The image's layout as the commands recorded so far leave it (a frame's commands run in the order they are
+    /// recorded, after the last frame's).
+    image_layout: vk::ImageLayout,
+    /// Whether a texture the UI reads changed since it was last drawn.
+    textures_changed: bool,
+    /// The opaque box of the UI last drawn, copied (physical pixels: x, y, width, height).
+    copied: [u32; 4],
+    /// The boxes the rest of its triangles cover (outside `copied`), blended.
+    blended: Vec<[u32; 4]>,
+    pipelines: Vec<(vk::Format, Pipeline)>,
+    layout: PipelineLayout,
+    set: vk::DescriptorSet,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+    sampler: Sampler,
+    vert: ShaderModule,
+    frag: ShaderModule,
+    ctx: Arc<Context>,
+}
+
+impl UiCache {
+    /// The pass, with no image yet.
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let bindings = [vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
+        let set_layout = DescriptorSetLayout::new(ctx, &bindings, "UI composite set layout")?;
+        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }];
+        let pool = DescriptorPool::new(ctx, 1, &sizes, "UI composite descriptor pool")?;
+        let set = pool.allocate(&set_layout, "UI image")?;
+        let layout = PipelineLayout::new(ctx, &[&set_layout], &[], "UI composite pipeline layout")?;
+        Ok(Self {
+            image: None,
+            drawn: false,
+            last: Vec::new(),
+            image_layout: vk::ImageLayout::UNDEFINED,
+            textures_changed: false,
+            copied: [0; 4],
+            blended: Vec::new(),
+            pipelines: Vec::new(),
+            layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+            sampler: Sampler::nearest_clamp(ctx, "UI composite sampler")?,
+            vert: ShaderModule::new(ctx, spirv::ENCODE_VERT, "encode.vert")?,
+            frag: ShaderModule::new(ctx, spirv::UI_COMPOSITE_FRAG, "ui_composite.frag")?,
+            ctx: ctx.clone(),
+        })
+    }
+
+    /// Forgets the image (the swapchain is being rebuilt, at another size); the next UI frame makes a new one.
+    ///
+    /// # Safety
+    /// No submitted frame that reads the image may still be pending (the window calls it after waiting for the
+    /// device).
+    pub unsafe fn forget(&mut self) {
+        self.image = None;
+        self.image_layout = vk::ImageLayout::UNDEFINED;
+        self.drawn = false;
+    }
+
+    /// Notes that a texture the UI reads was uploaded: the UI is drawn again on the next frame.
+    pub fn textures_changed(&mut self) {
+        self.textures_changed = true;
+    }
+
+    /// Whether `ui` must be drawn: the image does not hold it (its triangles or a texture they read differ from
+    /// what was last drawn, or nothing is drawn yet). Otherwise [`Self::composite`] alone shows it.
+    pub fn needs_redraw(&self, ui: &UiFrame) -> bool {
+        !self.drawn
+            || self.textures_changed
+            || ui.primitives.len() != self.last.len()
+            || ui.primitives.iter().zip(&self.last).any(|(a, b)| !same(a, b))
+    }
+
+    /// Records drawing `ui` into the image (made at `extent` and `format`, the window's, if there is none),
+    /// which is then readable by the composite (copied from, then sampled). Outside a rendering
+    /// scope. The image is made only after [`Self::forget`] (which the caller makes sure no pending frame still
+    /// needs), so rewriting the descriptor set then is sound.
+    pub fn redraw(
+        &mut self,
+        rec: &mut Recording<'_>,
+        overlay: &mut Overlay,
+        ui: &UiFrame,
+        extent: vk::Extent2D,
+        format: vk::Format,
+    ) -> Result<()> {
+        if self.image.as_ref().is_some_and(|i| i.format() != format) {
+            return Err(crate::gpu::vk::Error::Invalid("the UI's image is of another format than the window's".into()));
+        }
+        if self.image.is_none() {
+            let image = Image::new(
+                &self.ctx,
+                extent,
+                format,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT
+                    | vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_SRC,
+                vk::ImageAspectFlags::COLOR,
+                "window UI",
+            )?;
+            let info = [vk::DescriptorImageInfo {
+                sampler: self.sampler.raw(),
+                image_view: image.view(),
+                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            }];
+            let write = vk::WriteDescriptorSet::default()
+                .dst_set(self.set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .image_info(&info);
+            // SAFETY: no pending frame uses the set (the image was forgotten after a wait for the device, or
+            // never made); sampler and view are alive.
+            unsafe { self.ctx.device().update_descriptor_sets(&[write], &[]) };
+            self.image = Some(image);
+        }
+        let image = self.image.as_ref().expect("made above");
+        let extent = image.extent();
+        let color = subresource_range(vk::ImageAspectFlags::COLOR);
+        // The last frames' composites read the image: their reads come before this frame's writes.
+        let to_attachment = [image_barrier(image.raw(), color)
+            .src_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COPY)
+            .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .old_layout(vk::ImageLayout::UNDEFINED)
+            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+        let to_read = [image_barrier(image.raw(), color)
+            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+        let attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(image.view())
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } })];
+        // Only what the composite reads is drawn (and cleared): the opaque box and the boxes the rest covers.
+        let within = |b: [u32; 4]| vk::Extent2D { width: b[0].saturating_add(b[2]), height: b[1].saturating_add(b[3]) };
+        self.copied = ui.opaque.map_or([0; 4], |b| {
+            let end = within(b);
+            let (x, y) = (b[0].min(extent.width), b[1].min(extent.height));
+            [x, y, end.width.min(extent.width) - x, end.height.min(extent.height) - y]
+        });
+        self.blended = covered(&ui.primitives, ui.pixels_per_point, extent, self.copied);
+        let drawn = self.blended.iter().fold(self.copied, |a, b| union(a, *b));
+        let area = vk::Rect2D {
+            offset: vk::Offset2D { x: drawn[0] as i32, y: drawn[1] as i32 },
+            extent: vk::Extent2D { width: drawn[2].max(1), height: drawn[3].max(1) },
+        };
+        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&attachment);
+        let cmd = rec.raw();
+        // Marked undrawn until the draws are recorded: a failure leaves nothing to composite.
+        self.drawn = false;
+        // SAFETY: cmd is recording outside a rendering scope; the image outlives the submission (it is forgotten
+        // only after a wait for the device).
+        unsafe {
+            self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
+            self.ctx.cmd_begin_rendering(cmd, &rendering);
+        }
+        let recorded = overlay.record(cmd, extent, ui);
+        // SAFETY: the rendering scope begun above is open, and is closed before the barrier.
+        unsafe {
+            self.ctx.cmd_end_rendering(cmd);
+            self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_read));
+        }
+        self.image_layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
+        recorded?;
+        self.drawn = true;
+        self.textures_changed = false;
+        self.last.clone_from(&ui.primitives);
+        Ok(())
+    }
+
+    /// Builds the composite's pipeline for targets of `format`, unless it exists.
+    pub fn prepare(&mut self, format: vk::Format) -> Result<()> {
+        if self.pipelines.iter().any(|(f, _)| *f == format) {
+            return Ok(());
+        }
+        let stages = [
+            Stage { stage: vk::ShaderStageFlags::VERTEX, module: &self.vert },
+            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: &self.frag },
+        ];
+        let desc = GraphicsPipelineDesc {
+            stages: &stages,
+            spec_data: &[],
+            spec_entries: &[],
+            vertex_bindings: &[],
+            vertex_attributes: &[],
+            color_format: format,
+            depth_format: vk::Format::UNDEFINED,
+            cull: vk::CullModeFlags::NONE,
+            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+            samples: vk::SampleCountFlags::TYPE_1,
+            blend: Blend::PremultipliedOver,
+        };
+        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &format!("UI composite into {format:?}"))?;
+        self.pipelines.push((format, pipeline));
+        Ok(())
+    }
+
+    /// Records laying the UI as last drawn over `target`: its opaque box copied (where `writable`: the target
+    /// can be copied into; else blended with the rest), the box the rest covers blended, in a rendering scope of
+    /// its own. Nothing is recorded before the UI is drawn. The target is in COLOR_ATTACHMENT_OPTIMAL before and
+    /// after. The pipeline for the target's format must be prepared.
+    pub fn composite(&mut self, rec: &mut Recording<'_>, target: &Attachments, writable: bool) {
+        if !self.drawn {
+            return;
+        }
+        let mut blended = self.blended.clone();
+        if writable {
+            if !empty(self.copied) {
+                self.transition(rec, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+                self.copy(rec, target);
+            }
+        } else {
+            blended.push(self.copied);
+        }
+        let scissors: Vec<vk::Rect2D> = blended
+            .iter()
+            .filter(|b| !empty(**b))
+            .map(|b| vk::Rect2D {
+                offset: vk::Offset2D { x: b[0] as i32, y: b[1] as i32 },
+                extent: vk::Extent2D { width: b[2], height: b[3] },
+            })
+            .collect();
+        if scissors.is_empty() {
+            return;
+        }
+        self.transition(rec, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+        let image = self.image.as_ref().expect("drawn");
+        let pipeline = self.pipelines.iter().find(|(f, _)| *f == target.format()).expect("UiCache::prepare first");
+        let extent = image.extent();
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let ctx = self.ctx.clone();
+        let scope = scope::begin_overlay(&ctx, rec, target);
+        let cmd = scope.raw();
+        let device = ctx.device();
+        // SAFETY: cmd is recording inside the overlay's rendering scope; the pipeline, set and image outlive the
+        // submission (the image was made readable by the redraw that drew it).
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw());
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw(),
+                0,
+                &[self.set],
+                &[],
+            );
+            device.cmd_set_viewport(cmd, 0, &[viewport]);
+            for scissor in &scissors {
+                device.cmd_set_scissor(cmd, 0, &[*scissor]);
+                device.cmd_draw(cmd, 3, 1, 0, 0);
+            }
+        }
+        scope::end_rendering(&ctx, scope);
+    }
+
+    /// Records the copy of the opaque box from the image into the target (which goes through TRANSFER_DST and
+    /// back to COLOR_ATTACHMENT_OPTIMAL).
+    fn copy(&self, rec: &mut Recording<'_>, target: &Attachments) {
+        let image = self.image.as_ref().expect("drawn");
+        let color = subresource_range(vk::ImageAspectFlags::COLOR);
+        let target_image = target.color().raw();
+        let before = [image_barrier(target_image, color)
+            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .new_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)];
+        let after = [image_barrier(target_image, color)
+            .src_stage_mask(vk::PipelineStageFlags2::COPY)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(
+                vk::AccessFlags2::COLOR_ATTACHMENT_READ
+                    | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE
+                    | vk::AccessFlags2::TRANSFER_READ,
+            )
+            .old_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)
+            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+        let layers = vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        };
+        let b = self.copied;
+        let offset = vk::Offset3D { x: b[0] as i32, y: b[1] as i32, z: 0 };
+        let region = vk::ImageCopy {
+            src_subresource: layers,
+            src_offset: offset,
+            dst_subresource: layers,
+            dst_offset: offset,
+            extent: vk::Extent3D { width: b[2], height: b[3], depth: 1 },
+        };
+        let cmd = rec.raw();
+        // SAFETY: cmd is recording outside a rendering scope; both images outlive the submission, and the box lies
+        // within both (it was cut to the image's extent, which is the target's).
+        unsafe {
+            self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&before));
+            self.ctx.device().cmd_copy_image(
+                cmd,
+                image.raw(),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                target_image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[region],
+            );
+            self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after));
+        }
+    }
+}
+
+impl UiCache {
+    /// Records the image's move to `layout` (from the copy's or the composite's), unless it is there.
+    fn transition(&mut self, rec: &mut Recording<'_>, layout: vk::ImageLayout) {
+        if self.image_layout == layout {
+            return;
+        }
+        let image = self.image.as_ref().expect("drawn");
+        let stage_access = |l| match l {
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL => (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
+            _ => (vk::PipelineStageFlags2::FRAGMENT_SHADER, vk::AccessFlags2::SHADER_SAMPLED_READ),
+        };
+        let ((src_stage, _), (dst_stage, dst_access)) = (stage_access(self.image_layout), stage_access(layout));
+        // Reads before reads: an execution dependency and the layout change.
+        let barrier = [image_barrier(image.raw(), subresource_range(vk::ImageAspectFlags::COLOR))
+            .src_stage_mask(src_stage)
+            .dst_stage_mask(dst_stage)
+            .dst_access_mask(dst_access)
+            .old_layout(self.image_layout)
+            .new_layout(layout)];
+        // SAFETY: cmd is recording outside a rendering scope; the image outlives the submission.
+        unsafe {
+            self.ctx.cmd_pipeline_barrier2(rec.raw(), &vk::DependencyInfo::default().image_memory_barriers(&barrier))
+        };
+        self.image_layout = layout;
+    }
+}
+
+/// Whether a box (x, y, width, height) holds no pixel.
+fn empty(b: [u32; 4]) -> bool {
+    b[2] == 0 || b[3] == 0
+}
+
+/// The smallest box holding both (an empty box holds nothing).
+fn union(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
+    if empty(a) {
+        return b;
+    }
+    if empty(b) {
+        return a;
+    }
+    let (x0, y0) = (a[0].min(b[0]), a[1].min(b[1]));
+    let (x1, y1) = ((a[0] + a[2]).max(b[0] + b[2]), (a[1] + a[3]).max(b[1] + b[3]));
+    [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// Whether two boxes share a pixel.
+fn overlap(a: [u32; 4], b: [u32; 4]) -> bool {
+    !empty(a) && !empty(b) && a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3]
+}
+
+/// `b` without `hole`: up to four boxes (the rows above and below the hole, then the columns beside it).
+fn subtract(b: [u32; 4], hole: [u32; 4]) -> Vec<[u32; 4]> {
+    if !overlap(b, hole) {
+        return vec![b];
+    }
+    let (bx1, by1, hx1, hy1) = (b[0] + b[2], b[1] + b[3], hole[0] + hole[2], hole[1] + hole[3]);
+    let (top, bottom) = (hole[1].max(b[1]), hy1.min(by1));
+    let pieces = [
+        [b[0], b[1], b[2], top - b[1]],
+        [b[0], bottom, b[2], by1 - bottom],
+        [b[0], top, hole[0].max(b[0]) - b[0], bottom - top],
+        [hx1.min(bx1), top, bx1 - hx1.min(bx1), bottom - top],
+    ];
+    pieces.into_iter().filter(|p| !empty(*p)).collect()
+}
+
+/// Adds `b` to `boxes`, merging it with any it overlaps (and those with any they then overlap).
+fn add_box(boxes: &mut Vec<[u32; 4]>, mut b: [u32; 4]) {
+    while let Some(i) = boxes.iter().position(|o| overlap(*o, b)) {
+        b = union(b, boxes.swap_remove(i));
+    }
+    boxes.push(b);
+}
+
+/// Whether two clipped primitives draw the same (a paint callback never counts as the same: what it draws is
+/// not known here).
+fn same(a: &egui::ClippedPrimitive, b: &egui::ClippedPrimitive) -> bool {
+    use egui::epaint::Primitive;
+    a.clip_rect == b.clip_rect
+        && match (&a.primitive, &b.primitive) {
+            (Primitive::Mesh(a), Primitive::Mesh(b)) => a == b,
+            _ => false,
+        }
+}
+
+/// The boxes (x, y, width, height, physical pixels, within `extent`) that `primitives` cover outside `hole`: each
+/// mesh's bounds within its clip rectangle, rounded outwards to pixels, less the hole, overlapping ones merged.
+fn covered(
+    primitives: &[egui::ClippedPrimitive],
+    pixels_per_point: f32,
+    extent: vk::Extent2D,
+    hole: [u32; 4],
+) -> Vec<[u32; 4]> {
+    let floor = |v: f32, limit: u32| ((v * pixels_per_point).floor().max(0.0) as u32).min(limit);
+    let ceil = |v: f32, limit: u32| ((v * pixels_per_point).ceil().max(0.0) as u32).min(limit);
+    let mut boxes = Vec::new();
+    for p in primitives {
+        let bounds = match &p.primitive {
+            egui::epaint::Primitive::Mesh(mesh) => mesh.calc_bounds(),
+            egui::epaint::Primitive::Callback(callback) => callback.rect,
+        };
+        let shown = bounds.intersect(p.clip_rect);
+        if !shown.is_positive() {
+            continue;
+        }
+        let (x0, y0) = (floor(shown.min.x, extent.width), floor(shown.min.y, extent.height));
+        let (x1, y1) = (ceil(shown.max.x, extent.width), ceil(shown.max.y, extent.height));
+        for piece in subtract([x0, y0, x1.saturating_sub(x0), y1.saturating_sub(y0)], hole) {
+            add_box(&mut boxes, piece);
+        }
+    }
+    boxes.retain(|b| !empty(*b));
+    boxes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_covered_box_holds_every_clipped_mesh_in_pixels() {
+        let mut mesh = egui::epaint::Mesh::default();
+        mesh.add_colored_rect(
+            egui::Rect::from_min_max(egui::pos2(10.2, 20.0), egui::pos2(30.0, 40.7)),
+            egui::Color32::RED,
+        );
+        let clipped = |clip: egui::Rect| egui::ClippedPrimitive {
+            clip_rect: clip,
+            primitive: egui::epaint::Primitive::Mesh(mesh.clone()),
+        };
+        let extent = vk::Extent2D { width: 100, height: 100 };
+        let everywhere = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1000.0, 1000.0));
+        // At 2 pixels a point: x from 20.4 down to 20, to 60; y from 40 to 81.4 up to 82 (within 100).
+        let none = [0; 4];
+        assert_eq!(covered(&[clipped(everywhere)], 2.0, extent, none), vec![[20, 40, 40, 42]]);
+        // Clipped to the left half of the mesh, and cut at the image's edge.
+        let left = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(20.0, 1000.0));
+        assert_eq!(covered(&[clipped(left)], 1.0, extent, none), vec![[10, 20, 10, 21]]);
+        assert_eq!(covered(&[clipped(everywhere)], 4.0, extent, none), vec![[40, 80, 60, 20]]);
+        assert!(covered(&[], 1.0, extent, none).is_empty());
+        // The opaque (copied) box is left out: wholly, or as a hole cut from a mesh's box.
+        assert!(covered(&[clipped(everywhere)], 1.0, extent, [0, 0, 50, 50]).is_empty());
+        assert_eq!(covered(&[clipped(everywhere)], 1.0, extent, [0, 0, 20, 50]), vec![[20, 20, 10, 21]]);
+        let mut ring = covered(&[clipped(everywhere)], 1.0, extent, [12, 22, 10, 10]);
+        ring.sort();
+        assert_eq!(ring, vec![[10, 20, 20, 2], [10, 22, 2, 10], [10, 32, 20, 9], [22, 22, 8, 10]]);
+        assert_eq!(
+            ring.iter().map(|b| b[2] * b[3]).sum::<u32>(),
+            20 * 21 - 10 * 10,
+            "the ring is the box less the hole"
+        );
+        assert_eq!(union([0, 0, 10, 10], [20, 5, 5, 10]), [0, 0, 25, 15]);
+        assert_eq!(union(none, [20, 5, 5, 10]), [20, 5, 5, 10]);
+        let mut boxes = vec![[0, 0, 10, 10], [50, 50, 5, 5]];
+        add_box(&mut boxes, [8, 8, 50, 2]);
+        boxes.sort();
+        assert_eq!(boxes, vec![[0, 0, 58, 10], [50, 50, 5, 5]], "merged with what it overlaps, the rest kept");
+        let a = clipped(everywhere);
+        assert!(same(&a, &a.clone()) && !same(&a, &clipped(left)));
+    }
+}
