@@ -1,4 +1,5 @@
-//! The demo as a lab, under X: the panel draws only over its own area, labels only inside their boxes, an error
+//! The demo as a lab, under X: the panel takes its side of the window and the views tile the rest, labels draw
+//! only inside their boxes, an error
 //! view shows the FLIP map of another view against the exact reference, a click selects the object under it,
 //! and after edits made by name (what the panel makes) the window with the panel hidden equals a headless render
 //! of the saved scene, which saves back to the same file; a UI that stays the same is not drawn again, and the
@@ -40,29 +41,28 @@ fn run(display: &Display, dir: &std::path::Path, script: &str, args: &[&str]) ->
 }
 
 #[test]
-fn the_panel_draws_over_its_own_area_and_nowhere_else() {
+fn the_panel_takes_its_side_of_the_window_and_the_views_tile_the_rest() {
     let Some(display) = display() else { return };
     let dir = temp_dir("panel");
-    let script = "frames 2\nscreenshot hidden.png\nkey F1\nframes 3\nscreenshot shown.png\nquit\n";
+    let script = "frames 2\nscreenshot hidden.png\nkey F1\nframes 3\nscreenshot shown.png\nkey F1\nframes 3\n\
+                  screenshot hidden-again.png\nquit\n";
     let stdout = run(&display, &dir, script, &["--size", "800x500"]);
     let [panel] = boxes(&stdout, "lab panel at ")[..] else { panic!("one panel: {stdout}") };
     assert!(panel[0] > 300 && panel[0] + panel[2] >= 799, "the panel sits on the right: {panel:?}");
     assert!(stdout.contains("UI overlay: "), "the UI's own GPU cost is reported apart: {stdout}");
-    let (hidden, shown) =
-        (Rgba8Image::read_png(&dir.join("hidden.png")).unwrap(), Rgba8Image::read_png(&dir.join("shown.png")).unwrap());
-    let (mut changed_inside, mut pixels_inside) = (0, 0);
-    for y in 0..hidden.height {
-        for x in 0..hidden.width {
-            let same = hidden.get(x, y) == shown.get(x, y);
-            if inside(&panel, x, y) {
-                pixels_inside += 1;
-                changed_inside += usize::from(!same);
-            } else {
-                assert!(same, "pixel ({x}, {y}) outside the panel {panel:?} changed");
-            }
-        }
-    }
-    assert!(changed_inside * 2 > pixels_inside, "the panel changed only {changed_inside} of {pixels_inside} pixels");
+    let read = |name: &str| Rgba8Image::read_png(&dir.join(name)).unwrap();
+    let (hidden, shown, again) = (read("hidden.png"), read("shown.png"), read("hidden-again.png"));
+    let Some(whole) = common::window::headless(Variant::default(), (800, 500)) else { return };
+    assert_eq!(max_diff(&hidden, &whole), 0, "without the panel the view fills the window");
+    assert_eq!(max_diff(&again, &whole), 0, "with the panel closed again the view fills the window again");
+    // With it, the view is drawn whole in the space beside it: what a render of that size shows.
+    let Some(beside) = common::window::headless(Variant::default(), (panel[0], 500)) else { return };
+    assert_eq!(max_diff(&shown.crop([0, 0, panel[0], 500]), &beside), 0, "the view beside the panel");
+    let changed = (panel[1]..panel[1] + panel[3])
+        .flat_map(|y| (panel[0]..panel[0] + panel[2]).map(move |x| (x, y)))
+        .filter(|&(x, y)| hidden.get(x, y) != shown.get(x, y))
+        .count();
+    assert!(changed * 2 > (panel[2] * panel[3]) as usize, "the panel changed only {changed} of its pixels");
 }
 
 #[test]

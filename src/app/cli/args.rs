@@ -289,9 +289,9 @@ pub struct DemoArgs {
     /// fifo, mailbox or immediate (falls back to fifo where unsupported).
     #[arg(long, default_value = "fifo", value_parser = parse::<PresentMode>)]
     pub present_mode: PresentMode,
-    /// Window size in physical pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1024x768", value_parser = parse_size)]
-    pub size: (u32, u32),
+    /// Window size in physical pixels, WIDTHxHEIGHT. Default: 1024x768, or less where the screen is smaller
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
     /// Samples per pixel (MSAA): 1 = off, or a count the device offers. Default: the scene's `msaa`, else 1.
     #[arg(long, value_parser = parse::<crate::model::Samples>)]
     pub msaa: Option<crate::model::Samples>,

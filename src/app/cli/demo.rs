@@ -23,8 +23,8 @@ pub struct DemoRequest<'a> {
     pub compare: Vec<Variant>,
     /// Presentation mode.
     pub present_mode: PresentMode,
-    /// Window size.
-    pub size: (u32, u32),
+    /// Window size (`None`: the default, fitted to the screen).
+    pub size: Option<(u32, u32)>,
     /// Frames before exit.
     pub frames: Option<u64>,
     /// Last-frame screenshot.
@@ -67,7 +67,7 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
         space: r.space,
         compare: r.compare,
         present_mode: r.present_mode,
-        size: [r.size.0, r.size.1],
+        size: r.size.map(|(w, h)| [w, h]),
         frames: r.frames,
         screenshot: r.screenshot,
         script,

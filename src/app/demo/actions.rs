@@ -152,7 +152,7 @@ impl App {
 
     /// Selects the object under window pixel `at` for the panel's material editor (nothing there: no change).
     pub fn click(&mut self, at: Vec2) {
-        let Some((i, view)) = self.controls.layout.view_at(self.size[0], self.size[1], at) else { return };
+        let Some((i, view)) = self.controls.layout.view_at(self.views_size[0], self.views_size[1], at) else { return };
         self.controls.focus = i;
         let Some(running) = self.running.as_mut() else { return };
         self.scene.camera = self.orbit.camera();

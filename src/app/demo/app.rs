@@ -54,6 +54,8 @@ pub(super) struct App {
     /// its failure names this line).
     pub resize_at: Option<String>,
     pub size: [u32; 2],
+    /// The area the views tiled in the last frame (the window less the lab panel).
+    pub views_size: [u32; 2],
     pub cursor: Vec2,
     pub dragging: Option<winit::event::MouseButton>,
     /// Where the left button went down (a release near it is a click, which picks).
@@ -85,7 +87,8 @@ impl App {
             orbit: Orbit::new(options.scene.camera),
             controls,
             script: options.script.iter().cloned().collect(),
-            size: options.size,
+            size: options.size.unwrap_or(super::DEFAULT_SIZE),
+            views_size: options.size.unwrap_or(super::DEFAULT_SIZE),
             options,
             running: None,
             error: None,
@@ -115,6 +118,16 @@ impl App {
         event_loop.exit();
     }
 
+    /// The area the views tile: the window, less the lab panel where it is shown (as last drawn), so the panel
+    /// never covers a view.
+    pub fn views_area(&self) -> [u32; 2] {
+        let panel = self.running.as_ref().and_then(|r| r.lab.panel.then_some(r.lab.panel_box).flatten());
+        match panel {
+            Some(b) if b[0] > 0 => [b[0].min(self.size[0]), self.size[1]],
+            _ => self.size,
+        }
+    }
+
     /// Notes that the views' pixels may have changed: the error measurement starts again.
     pub fn touch(&mut self) {
         self.generation += 1;
@@ -122,6 +135,11 @@ impl App {
     }
 
     pub fn start(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        if self.options.size.is_none()
+            && let Some(screen) = event_loop.primary_monitor().map(|m| m.size())
+        {
+            self.size = fit_to_screen(super::DEFAULT_SIZE, [screen.width, screen.height]);
+        }
         let attributes = Window::default_attributes()
             .with_title("shadelab")
             .with_inner_size(PhysicalSize::new(self.size[0], self.size[1]));
@@ -269,7 +287,7 @@ impl App {
         if let Some((frame, generation)) = running.renderer.take_capture() {
             self.capture_pending = None;
             if generation == self.generation && !self.measurer.busy() {
-                let rects = self.controls.layout.viewports(frame.width, frame.height);
+                let rects = self.controls.layout.viewports(self.views_size[0], self.views_size[1]);
                 self.measurer.submit(Job {
                     generation,
                     geometry: self.geometry,
@@ -303,11 +321,17 @@ impl App {
                 anyhow::bail!("script: settle: no error measurement within {} s", SETTLE_TIMEOUT.as_secs());
             }
         }
+        // The views resize with the panel (opened, closed, dragged wider): another generation to measure.
+        let area = self.views_area();
+        if area != self.views_size {
+            self.views_size = area;
+            self.touch();
+        }
         let running = self.running.as_mut().expect("checked above");
         let last = self.options.frames.is_some_and(|n| running.renderer.stats.frames + 1 >= n);
         let screenshot =
             self.pending_screenshot.clone().or_else(|| if last { self.options.screenshot.clone() } else { None });
-        let rects = self.controls.layout.viewports(self.size[0], self.size[1]);
+        let rects = self.controls.layout.viewports(area[0], area[1]);
         let (ui, edits) = if running.lab.active(&self.controls) {
             let input = LabInput {
                 scene: &self.scene,
@@ -332,6 +356,7 @@ impl App {
             screenshot: screenshot.as_deref(),
             capture: capture.then_some(self.generation),
             ui: ui.as_ref(),
+            views_area: self.views_size,
         };
         let drawn = match running.renderer.draw(&self.scene, &request) {
             Ok(drawn) => drawn,
@@ -367,5 +392,29 @@ impl App {
             self.frames_at_title = running.renderer.stats.frames;
         }
         self.apply_edits(event_loop, edits)
+    }
+}
+
+/// `wanted` made to fit a `screen` with room for the desktop's bars and the window's frame (nine tenths of each
+/// side at most), keeping its aspect; a screen reported as 0 × 0 leaves it as it is.
+fn fit_to_screen(wanted: [u32; 2], screen: [u32; 2]) -> [u32; 2] {
+    if screen[0] == 0 || screen[1] == 0 {
+        return wanted;
+    }
+    let room = [screen[0] as f64 * 0.9, screen[1] as f64 * 0.9];
+    let scale = (room[0] / wanted[0] as f64).min(room[1] / wanted[1] as f64).min(1.0);
+    [((wanted[0] as f64 * scale) as u32).max(1), ((wanted[1] as f64 * scale) as u32).max(1)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fit_to_screen;
+
+    #[test]
+    fn the_default_window_fits_a_small_screen_and_keeps_its_aspect() {
+        assert_eq!(fit_to_screen([1024, 768], [1920, 1080]), [1024, 768], "a large screen takes it as it is");
+        assert_eq!(fit_to_screen([1024, 768], [1280, 720]), [864, 648], "a 720p screen: nine tenths of its height");
+        assert_eq!(fit_to_screen([1024, 768], [800, 1280]), [720, 540], "a portrait screen: nine tenths of its width");
+        assert_eq!(fit_to_screen([1024, 768], [0, 0]), [1024, 768]);
     }
 }

@@ -49,7 +49,7 @@ impl App {
                         let _ = self.orbit_by(|o| o.pan(delta));
                     }
                     _ => {
-                        if let Some((i, _)) = self.controls.layout.view_at(self.size[0], self.size[1], now) {
+                        if let Some((i, _)) = self.controls.layout.view_at(self.views_size[0], self.views_size[1], now) {
                             self.controls.focus = i;
                         }
                     }

@@ -46,8 +46,8 @@ pub struct DemoOptions {
     pub compare: Vec<Variant>,
     /// Presentation mode.
     pub present_mode: PresentMode,
-    /// Window size in physical pixels.
-    pub size: [u32; 2],
+    /// Window size in physical pixels (`None`: [`DEFAULT_SIZE`], or less on a smaller screen).
+    pub size: Option<[u32; 2]>,
     /// Samples per pixel (MSAA).
     pub msaa: crate::model::Samples,
     /// Exit after this many frames.
@@ -88,6 +88,9 @@ pub struct DemoReport {
     /// Seconds they took, summed (on the measuring thread, not the frames').
     pub measuring_seconds: f64,
 }
+
+/// The window's size when none is asked for, on a screen large enough (physical pixels).
+pub const DEFAULT_SIZE: [u32; 2] = [1024, 768];
 
 /// Opens the window and runs until it is closed, the frame count is reached or the script ends.
 pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {

@@ -58,6 +58,8 @@ pub struct FrameRequest<'a> {
     pub capture: Option<u64>,
     /// The UI to draw over the views.
     pub ui: Option<&'a UiFrame>,
+    /// The area (from the window's top left, physical pixels) the views tile: the window less the lab panel.
+    pub views_area: [u32; 2],
 }
 
 /// What one call to [`WindowRenderer::draw`] did.
@@ -394,7 +396,8 @@ impl WindowRenderer {
             }
         };
 
-        let rects = request.layout.viewports(extent.width, extent.height);
+        let (w, h) = (request.views_area[0].clamp(1, extent.width), request.views_area[1].clamp(1, extent.height));
+        let rects = request.layout.viewports(w, h);
         let aspect = rects[0][2] as f32 / rects[0][3] as f32;
         // SAFETY: the slot's last submission was waited for at the top of this function.
         unsafe { self.gpu.write_frame(slot, scene, aspect) }?;
