@@ -280,7 +280,7 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
     }
     if report.measurements > 0 {
         println!(
-            "{} error measurements against the exact reference, {:.2} s each on average (on their own thread)",
+            "{} error measurements against the exact reference, {:.2} s each on average (off the frame loop, on every core)",
             report.measurements,
             report.measuring_seconds / report.measurements as f64
         );

@@ -68,6 +68,10 @@ pub(super) struct App {
     /// Bumped by every upload of the scene's geometry (the measurement keeps its ray-casting structures until then).
     pub geometry: u64,
     pub changed_at: Instant,
+    /// The last input event (a key, the mouse): the UI may answer it, so frames are drawn.
+    pub input_at: Instant,
+    /// When the measurement in progress started.
+    pub measuring_since: Instant,
     pub measurer: Measurer,
     /// The frame (counted) whose views were asked for and have not come back yet.
     pub capture_pending: Option<u64>,
@@ -105,6 +109,8 @@ impl App {
             generation: 0,
             geometry: 0,
             changed_at: Instant::now(),
+            input_at: Instant::now(),
+            measuring_since: Instant::now(),
             measurer: Measurer::new(),
             capture_pending: None,
             measurements: 0,
@@ -116,6 +122,16 @@ impl App {
     pub fn fail(&mut self, event_loop: &ActiveEventLoop, error: anyhow::Error) {
         self.error.get_or_insert(error);
         event_loop.exit();
+    }
+
+    /// Whether frames wait while the views' error is measured: nothing has changed or been touched since it
+    /// started (and no script step counts frames), so the measurement gets every core and the window shows what
+    /// it showed.
+    pub fn paused_for_measuring(&mut self) -> bool {
+        self.wait_frames == 0
+            && self.changed_at < self.measuring_since
+            && self.input_at < self.measuring_since
+            && self.measurer.busy()
     }
 
     /// The area the views tile: the window, less the lab panel where it is shown (as last drawn), so the panel
@@ -288,6 +304,7 @@ impl App {
             self.capture_pending = None;
             if generation == self.generation && !self.measurer.busy() {
                 let rects = self.controls.layout.viewports(self.views_size[0], self.views_size[1]);
+                self.measuring_since = Instant::now();
                 self.measurer.submit(Job {
                     generation,
                     geometry: self.geometry,

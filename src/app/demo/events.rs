@@ -94,6 +94,15 @@ impl ApplicationHandler for App {
             Some(r) if r.lab.active(&self.controls) => r.lab.on_event(&r.window, &event),
             _ => false,
         };
+        if matches!(
+            event,
+            WindowEvent::KeyboardInput { .. }
+                | WindowEvent::CursorMoved { .. }
+                | WindowEvent::MouseInput { .. }
+                | WindowEvent::MouseWheel { .. }
+        ) {
+            self.input_at = std::time::Instant::now();
+        }
         let result = match event {
             WindowEvent::CloseRequested => {
                 event_loop.exit();
@@ -153,6 +162,11 @@ impl ApplicationHandler for App {
             } else {
                 event_loop.set_control_flow(ControlFlow::Wait);
             }
+        } else if self.paused_for_measuring() {
+            // Still views: the measurement takes the cores until its result (or an input) arrives.
+            event_loop.set_control_flow(ControlFlow::WaitUntil(
+                std::time::Instant::now() + std::time::Duration::from_millis(10),
+            ));
         } else {
             event_loop.set_control_flow(ControlFlow::Poll);
             if let Some(r) = self.running.as_ref() {

@@ -1,7 +1,9 @@
 //! Each view's error against the exact reference, measured off the frame loop: the window hands over what its
 //! views drew (before the UI is drawn over them) with the scene as it was, a worker thread renders the exact
 //! reference for each view's reflection model and terms and compares with FLIP, and the window picks the result
-//! up when it is ready. The worker runs its ray casting on one thread of its own, so frames keep their cores.
+//! up when it is ready. A measurement starts only once the views have been still for a moment, so the worker
+//! then takes every core (ray casting by rows, FLIP by tiles): the window is idle, and the label's number
+//! arrives in a fraction of the time one core would take.
 
 use std::sync::mpsc::{self, Receiver, Sender};
 
@@ -53,6 +55,8 @@ pub struct Measured {
 pub struct Measurer {
     jobs: Option<Sender<Job>>,
     results: Receiver<Result<Measured, String>>,
+    /// A result taken off the channel by [`Measurer::busy`], not yet handed out by [`Measurer::poll`].
+    arrived: Option<Result<Measured, String>>,
     busy: bool,
 }
 
@@ -62,7 +66,11 @@ impl Measurer {
         let (jobs, inbox) = mpsc::channel::<Job>();
         let (outbox, results) = mpsc::channel();
         let spawned = std::thread::Builder::new().name("shadelab-measure".into()).spawn(move || {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+            let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(cores)
+                .thread_name(|i| format!("shadelab-measure-{i}"))
+                .build();
             let mut prepared: Option<(u64, ReferenceRenderer)> = None;
             while let Ok(job) = inbox.recv() {
                 let result = match &pool {
@@ -88,12 +96,15 @@ impl Measurer {
         if let Err(e) = &spawned {
             log::warn!("cannot start the error measurement thread ({e}); views show no FLIP");
         }
-        Self { jobs: spawned.ok().map(|_| jobs), results, busy: false }
+        Self { jobs: spawned.ok().map(|_| jobs), results, arrived: None, busy: false }
     }
 
-    /// Whether a job is being measured.
-    pub fn busy(&self) -> bool {
-        self.busy
+    /// Whether a job is being measured (one whose result has arrived is not).
+    pub fn busy(&mut self) -> bool {
+        if self.busy && self.arrived.is_none() {
+            self.arrived = self.results.try_recv().ok();
+        }
+        self.busy && self.arrived.is_none()
     }
 
     /// Hands over a job (call only when not busy).
@@ -105,7 +116,7 @@ impl Measurer {
 
     /// The finished job's result, if one finished.
     pub fn poll(&mut self) -> Option<Result<Measured, String>> {
-        let result = self.results.try_recv().ok()?;
+        let result = self.arrived.take().or_else(|| self.results.try_recv().ok())?;
         self.busy = false;
         Some(result)
     }
@@ -137,12 +148,16 @@ fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> 
                 height: rect[3],
                 samples_per_side: job.samples_per_side,
             };
+            let began = std::time::Instant::now();
             references.push((key, renderer.render(&request).image));
+            log::debug!("the exact reference of view {} took {:.3} s", views.len(), began.elapsed().as_secs_f64());
         }
         let reference = &references.iter().find(|(k, _)| *k == key).expect("rendered above").1;
         let test = FloatImage::from_srgb8(&job.frame.crop(rect));
+        let began = std::time::Instant::now();
         let difference = Difference::new(reference, &test).map_err(|e| format!("{e:#}"))?;
         views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png() }));
+        log::debug!("FLIP of view {} took {:.3} s", views.len() - 1, began.elapsed().as_secs_f64());
     }
     Ok(Measured { generation: job.generation, views, seconds: start.elapsed().as_secs_f64() })
 }

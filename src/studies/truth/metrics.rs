@@ -138,12 +138,9 @@ impl<'a> Difference<'a> {
             );
         }
         let (reference8, test8) = (reference.to_srgb8(), test.to_srgb8());
-        let rgb = |image: &Rgba8Image| {
-            let bytes: Vec<u8> = image.pixels.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-            nv_flip::FlipImageRgb8::with_data(image.width, image.height, &bytes)
-        };
-        let map = nv_flip::flip(rgb(&reference8), rgb(&test8), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-        Ok(Self { reference, test, reference8, test8, flip: map.to_vec() })
+        // By tiles on every core of the calling pool: the whole image's map, value for value (flip_tiles.rs).
+        let flip = super::flip_tiles::flip_map(&reference8, &test8);
+        Ok(Self { reference, test, reference8, test8, flip })
     }
 
     /// The metrics over the pixels `keep` selects (all pixels when `None`).
