@@ -89,6 +89,25 @@ fn a_panel_that_stays_the_same_is_drawn_once_and_shown_from_its_image_after() {
 }
 
 #[test]
+fn in_narrow_views_labels_wrap_and_stay_whole_inside_their_views() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("narrow-labels");
+    let compare = "flat/cook-torrance,gouraud/cook-torrance,phong/cook-torrance";
+    let stdout =
+        run(&display, &dir, "frames 4\nquit\n", &["--size", "420x300", "--compare", compare, "--labels", "on"]);
+    let labels = boxes(&stdout, "view labels at ");
+    assert_eq!(labels.len(), 3, "{stdout}");
+    for (i, b) in labels.iter().enumerate() {
+        let view = [140 * i as u32, 0, 140, 300];
+        assert!(
+            b[0] >= view[0] && b[0] + b[2] <= view[0] + view[2] + 1 && b[1] + b[3] <= view[3],
+            "label {i} at {b:?} is cut off by its view {view:?}: {stdout}"
+        );
+        assert!(b[3] > 60, "label {i} wrapped onto more lines in a narrow view: {b:?}");
+    }
+}
+
+#[test]
 fn labels_change_no_pixel_outside_their_boxes() {
     let Some(display) = display() else { return };
     let dir = temp_dir("labels");

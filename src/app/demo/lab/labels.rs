@@ -96,7 +96,10 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
             .interactable(false)
             .show(ctx, |ui| {
                 ui.set_clip_rect(clip);
-                ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+                // Lines wrap to the view's width (less the inset and the frame's margins), so a narrow view's
+                // label is taller, never cut off at its edge.
+                ui.set_max_width((clip.max.x - area.min.x - 2.0 * INSET - 10.0).max(1.0));
+                ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Wrap);
                 // No shadow or stroke: the label changes no pixel outside its box.
                 let frame = egui::Frame::NONE
                     .fill(Color32::from_black_alpha(200))
@@ -108,7 +111,8 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                     }
                 });
             });
-        let r = response.response.rect.intersect(clip);
+        // The whole label: a part cut off by its view would show as a box reaching out of the view.
+        let r = response.response.rect;
         if r.width() > 0.0 && r.height() > 0.0 {
             boxes.push(to_pixels(r, ctx.content_rect(), ppp));
         }
