@@ -14,7 +14,7 @@ use super::overlay::{Overlay, UiFrame};
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::vk::{
     Blend, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
-    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
+    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range, write_sampled_image,
 };
 
 /// The UI's image, what it holds, and the composite pass.
@@ -129,19 +129,10 @@ impl UiCache {
                 vk::ImageAspectFlags::COLOR,
                 "window UI",
             )?;
-            let info = [vk::DescriptorImageInfo {
-                sampler: self.sampler.raw(),
-                image_view: image.view(),
-                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            }];
-            let write = vk::WriteDescriptorSet::default()
-                .dst_set(self.set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&info);
+            let (sampler, layout) = (self.sampler.raw(), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
             // SAFETY: no pending frame uses the set (the image was forgotten after a wait for the device, or
             // never made); sampler and view are alive.
-            unsafe { self.ctx.device().update_descriptor_sets(&[write], &[]) };
+            unsafe { write_sampled_image(&self.ctx, self.set, 0, sampler, image.view(), layout) };
             self.image = Some(image);
         }
         let image = self.image.as_ref().expect("made above");

@@ -13,7 +13,7 @@ use super::SrgbTable;
 use super::scope::Attachments;
 use crate::gpu::vk::{
     Blend, Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
-    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range,
+    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range, write_sampled_image,
 };
 
 /// Whether `format` applies the sRGB transfer function itself when written: then the pass writes each code's
@@ -90,18 +90,9 @@ impl EncodePass {
     /// rewritten in place (the window calls it after waiting for the device).
     pub unsafe fn set_source(&self, source: &Image) {
         self.source.set(source.raw());
-        let info = [vk::DescriptorImageInfo {
-            sampler: self.sampler.raw(),
-            image_view: source.view(),
-            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        }];
-        let write = vk::WriteDescriptorSet::default()
-            .dst_set(self.set)
-            .dst_binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .image_info(&info);
+        let (sampler, layout) = (self.sampler.raw(), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
         // SAFETY: the caller guarantees no pending use of the set; sampler and view are alive.
-        unsafe { self.ctx.device().update_descriptor_sets(&[write], &[]) };
+        unsafe { write_sampled_image(&self.ctx, self.set, 0, sampler, source.view(), layout) };
     }
 
     /// Builds the pipeline for a target of `format`, exactly rounded or with ordered dithering (`dither`),

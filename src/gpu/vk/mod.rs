@@ -29,7 +29,10 @@ pub use error::{Error, Result, VkResultExt};
 pub use image::{Image, ImageRef, image_barrier, subresource_range, texel_bytes};
 pub use instance::{DeviceFeatures, DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
 pub use mask::{DeviceMask, MaskError, VARIABLE as MASK_VARIABLE};
-pub use pipeline::{Blend, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage};
+pub use pipeline::{
+    Blend, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Stage,
+    write_sampled_image,
+};
 pub use query::{PipelineStats, StatisticsQuery, TimestampPool};
 pub use retired::Retired;
 pub use sampler::Sampler;

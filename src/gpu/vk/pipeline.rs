@@ -276,3 +276,26 @@ impl Drop for DescriptorPool {
         unsafe { self.ctx.device.destroy_descriptor_pool(self.raw, None) };
     }
 }
+
+/// Points binding `binding` of `set`, a combined image sampler, at `view` (in `layout`) sampled by `sampler`.
+///
+/// # Safety
+/// No submitted command buffer that uses `set` may still be pending (it is rewritten in place); the sampler and
+/// the view must be alive.
+pub unsafe fn write_sampled_image(
+    ctx: &Context,
+    set: vk::DescriptorSet,
+    binding: u32,
+    sampler: vk::Sampler,
+    view: vk::ImageView,
+    layout: vk::ImageLayout,
+) {
+    let info = [vk::DescriptorImageInfo { sampler, image_view: view, image_layout: layout }];
+    let write = vk::WriteDescriptorSet::default()
+        .dst_set(set)
+        .dst_binding(binding)
+        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+        .image_info(&info);
+    // SAFETY: the caller's contract: no pending use of the set; sampler and view are alive.
+    unsafe { ctx.device().update_descriptor_sets(&[write], &[]) };
+}
