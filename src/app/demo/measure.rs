@@ -11,6 +11,7 @@ use crate::model::image::{FloatImage, Rgba8Image};
 use crate::model::scene::Scene;
 use crate::model::shading::Variant;
 use crate::studies::truth::Difference;
+use crate::studies::truth::flip_tiles::FlipMemory;
 use crate::studies::truth::{ReferenceRenderer, ReferenceRequest};
 
 use super::controls::{Shows, View};
@@ -72,6 +73,8 @@ impl Measurer {
                 .thread_name(|i| format!("shadelab-measure-{i}"))
                 .build();
             let mut prepared: Option<(u64, ReferenceRenderer)> = None;
+            // Per visible view: its last measurement, whose unchanged tiles keep their FLIP.
+            let mut memories = Vec::new();
             while let Ok(job) = inbox.recv() {
                 let result = match &pool {
                     Ok(pool) => pool.install(|| {
@@ -82,7 +85,7 @@ impl Measurer {
                             }
                             _ => ReferenceRenderer::new(&job.scene),
                         };
-                        let result = measure(&job, &renderer);
+                        let result = measure(&job, &renderer, &mut memories);
                         prepared = Some((job.geometry, renderer));
                         result
                     }),
@@ -128,8 +131,14 @@ impl Default for Measurer {
     }
 }
 
-/// Measures every view that shows its render; one reference per reflection model and term set.
-fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> {
+/// Measures every view that shows its render; one reference per reflection model and term set. `memories` holds
+/// each view's last measurement (and takes this one's): only what changed in a view is measured again.
+fn measure(
+    job: &Job,
+    renderer: &ReferenceRenderer,
+    memories: &mut Vec<Option<FlipMemory>>,
+) -> Result<Measured, String> {
+    memories.resize_with(job.views.len(), || None);
     let start = std::time::Instant::now();
     let mut references: Vec<((Variant, crate::model::shading::Terms), FloatImage)> = Vec::new();
     let mut views = Vec::new();
@@ -155,9 +164,12 @@ fn measure(job: &Job, renderer: &ReferenceRenderer) -> Result<Measured, String> 
         let reference = &references.iter().find(|(k, _)| *k == key).expect("rendered above").1;
         let test = FloatImage::from_srgb8(&job.frame.crop(rect));
         let began = std::time::Instant::now();
-        let difference = Difference::new(reference, &test).map_err(|e| format!("{e:#}"))?;
+        let i = views.len();
+        let (difference, kept) =
+            Difference::reusing(reference, &test, memories[i].as_ref()).map_err(|e| format!("{e:#}"))?;
+        memories[i] = Some(difference.memory());
         views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png() }));
-        log::debug!("FLIP of view {} took {:.3} s", views.len() - 1, began.elapsed().as_secs_f64());
+        log::debug!("FLIP of view {i} took {:.3} s ({kept} tiles unchanged)", began.elapsed().as_secs_f64());
     }
     Ok(Measured { generation: job.generation, views, seconds: start.elapsed().as_secs_f64() })
 }

@@ -128,6 +128,16 @@ pub struct Difference<'a> {
 impl<'a> Difference<'a> {
     /// Compares `test` with `reference`; they must have the same size.
     pub fn new(reference: &'a FloatImage, test: &'a FloatImage) -> anyhow::Result<Self> {
+        Ok(Self::reusing(reference, test, None)?.0)
+    }
+
+    /// [`Difference::new`], taking from `memory` (the last measurement of the same view) the FLIP of the tiles
+    /// that did not change; also returns how many tiles it took.
+    pub fn reusing(
+        reference: &'a FloatImage,
+        test: &'a FloatImage,
+        memory: Option<&super::flip_tiles::FlipMemory>,
+    ) -> anyhow::Result<(Self, usize)> {
         if (reference.width, reference.height) != (test.width, test.height) {
             bail!(
                 "the images differ in size: {}x{} and {}x{} — render both at the same --size",
@@ -139,8 +149,13 @@ impl<'a> Difference<'a> {
         }
         let (reference8, test8) = (reference.to_srgb8(), test.to_srgb8());
         // By tiles on every core of the calling pool: the whole image's map, value for value (flip_tiles.rs).
-        let flip = super::flip_tiles::flip_map(&reference8, &test8);
-        Ok(Self { reference, test, reference8, test8, flip })
+        let (flip, reused) = super::flip_tiles::flip_map_reusing(&reference8, &test8, memory);
+        Ok((Self { reference, test, reference8, test8, flip }, reused))
+    }
+
+    /// What a later measurement of the same view can reuse.
+    pub fn memory(&self) -> super::flip_tiles::FlipMemory {
+        super::flip_tiles::FlipMemory::new(self.reference8.clone(), self.test8.clone(), self.flip.clone())
     }
 
     /// The metrics over the pixels `keep` selects (all pixels when `None`).
