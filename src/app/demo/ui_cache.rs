@@ -11,6 +11,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::overlay::{Overlay, UiFrame};
+use crate::gpu::render::encode::draw_covering_triangle;
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::vk::{
     Blend, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
@@ -253,37 +254,13 @@ impl UiCache {
         self.transition(rec, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
         let image = self.image.as_ref().expect("drawn");
         let pipeline = self.pipelines.iter().find(|(f, _)| *f == target.format()).expect("UiCache::prepare first");
-        let extent = image.extent();
-        let viewport = vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: extent.width as f32,
-            height: extent.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        };
         let ctx = self.ctx.clone();
         let scope = scope::begin_overlay(&ctx, rec, target);
-        let cmd = scope.raw();
-        let device = ctx.device();
-        // SAFETY: cmd is recording inside the overlay's rendering scope; the pipeline, set and image outlive the
-        // submission (the image was made readable by the redraw that drew it).
+        // SAFETY: the overlay's rendering scope is open on the target, of the image's size; the pipeline, set and
+        // image outlive the submission (the image was made readable above).
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw());
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw(),
-                0,
-                &[self.set],
-                &[],
-            );
-            device.cmd_set_viewport(cmd, 0, &[viewport]);
-            for scissor in &scissors {
-                device.cmd_set_scissor(cmd, 0, &[*scissor]);
-                device.cmd_draw(cmd, 3, 1, 0, 0);
-            }
-        }
+            draw_covering_triangle(&ctx, scope.raw(), &pipeline.1, &self.layout, self.set, image.extent(), &scissors)
+        };
         scope::end_rendering(&ctx, scope);
     }
 

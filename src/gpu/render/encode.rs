@@ -22,6 +22,42 @@ pub fn encodes_itself(format: vk::Format) -> bool {
     matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB | vk::Format::A8B8G8R8_SRGB_PACK32)
 }
 
+/// Records, inside a rendering scope, the triangle `encode.vert` makes to cover an `extent` target, drawn with
+/// `pipeline` and descriptor set `set` once within each of `scissors`.
+///
+/// # Safety
+/// `cmd` is recording inside a rendering scope on a target of `extent`; the pipeline, layout and set (and what
+/// it points at) outlive the submission.
+pub unsafe fn draw_covering_triangle(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    pipeline: &Pipeline,
+    layout: &PipelineLayout,
+    set: vk::DescriptorSet,
+    extent: vk::Extent2D,
+    scissors: &[vk::Rect2D],
+) {
+    let viewport = vk::Viewport {
+        x: 0.0,
+        y: 0.0,
+        width: extent.width as f32,
+        height: extent.height as f32,
+        min_depth: 0.0,
+        max_depth: 1.0,
+    };
+    let device = ctx.device();
+    // SAFETY: the caller's contract.
+    unsafe {
+        device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw());
+        device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw(), 0, &[set], &[]);
+        device.cmd_set_viewport(cmd, 0, &[viewport]);
+        for scissor in scissors {
+            device.cmd_set_scissor(cmd, 0, std::slice::from_ref(scissor));
+            device.cmd_draw(cmd, 3, 1, 0, 0);
+        }
+    }
+}
+
 /// The pipelines (one per target format and dithering), the descriptor set pointing at the float image, and the
 /// shaders.
 pub struct EncodePass {
@@ -138,7 +174,6 @@ impl EncodePass {
     pub fn record(&self, rec: &mut Recording<'_>, source: &Image, target: &Attachments, dither: bool) {
         assert!(source.raw() == self.source.get(), "the encode pass reads another image: set_source first");
         let (source, format) = (source.raw(), target.format());
-        let device = self.ctx.device();
         let cmd = rec.raw();
         let color = subresource_range(vk::ImageAspectFlags::COLOR);
         let barriers = [
@@ -163,14 +198,6 @@ impl EncodePass {
             .store_op(vk::AttachmentStoreOp::STORE)];
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: target.extent() };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&attachment);
-        let viewport = vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: area.extent.width as f32,
-            height: area.extent.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        };
         let pipeline =
             self.pipelines.iter().find(|(key, _)| *key == (format, dither)).expect("EncodePass::prepare first");
         // SAFETY: cmd is recording outside a rendering scope; the images, the set and the pipeline outlive the
@@ -178,18 +205,7 @@ impl EncodePass {
         unsafe {
             self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&barriers));
             self.ctx.cmd_begin_rendering(cmd, &rendering);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.1.raw());
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw(),
-                0,
-                &[self.set],
-                &[],
-            );
-            device.cmd_set_viewport(cmd, 0, &[viewport]);
-            device.cmd_set_scissor(cmd, 0, &[area]);
-            device.cmd_draw(cmd, 3, 1, 0, 0);
+            draw_covering_triangle(&self.ctx, cmd, &pipeline.1, &self.layout, self.set, area.extent, &[area]);
             self.ctx.cmd_end_rendering(cmd);
         }
     }
