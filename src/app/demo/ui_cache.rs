@@ -11,11 +11,11 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::overlay::{Overlay, UiFrame};
-use crate::gpu::render::encode::draw_covering_triangle;
+use crate::gpu::render::encode::{covering_pipeline, draw_covering_triangle};
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::vk::{
-    Blend, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
-    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range, write_sampled_image,
+    Blend, Context, DescriptorPool, DescriptorSetLayout, Image, Pipeline, PipelineLayout, Recording, Result, Sampler,
+    ShaderModule, image_barrier, spirv, subresource_range, write_sampled_image,
 };
 
 /// The UI's image, what it holds, and the composite pass.
@@ -201,24 +201,10 @@ impl UiCache {
         if self.pipelines.iter().any(|(f, _)| *f == format) {
             return Ok(());
         }
-        let stages = [
-            Stage { stage: vk::ShaderStageFlags::VERTEX, module: &self.vert },
-            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: &self.frag },
-        ];
-        let desc = GraphicsPipelineDesc {
-            stages: &stages,
-            spec_data: &[],
-            spec_entries: &[],
-            vertex_bindings: &[],
-            vertex_attributes: &[],
-            color_format: format,
-            depth_format: vk::Format::UNDEFINED,
-            cull: vk::CullModeFlags::NONE,
-            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-            samples: vk::SampleCountFlags::TYPE_1,
-            blend: Blend::PremultipliedOver,
-        };
-        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &format!("UI composite into {format:?}"))?;
+        let name = format!("UI composite into {format:?}");
+        let shaders = [&self.vert, &self.frag];
+        let blend = Blend::PremultipliedOver;
+        let pipeline = covering_pipeline(&self.ctx, &self.layout, shaders, (&[], &[]), format, blend, &name)?;
         self.pipelines.push((format, pipeline));
         Ok(())
     }

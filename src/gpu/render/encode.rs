@@ -22,6 +22,38 @@ pub fn encodes_itself(format: vk::Format) -> bool {
     matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB | vk::Format::A8B8G8R8_SRGB_PACK32)
 }
 
+/// The pipeline of a covering-triangle pass ([`draw_covering_triangle`]): `encode.vert` and the fragment stage
+/// `frag` specialised by `spec_data`/`spec_entries`, into a single-sample `format` target without depth,
+/// writing by `blend`.
+pub fn covering_pipeline(
+    ctx: &Arc<Context>,
+    layout: &PipelineLayout,
+    shaders: [&ShaderModule; 2],
+    spec: (&[u8], &[vk::SpecializationMapEntry]),
+    format: vk::Format,
+    blend: Blend,
+    name: &str,
+) -> Result<Pipeline> {
+    let stages = [
+        Stage { stage: vk::ShaderStageFlags::VERTEX, module: shaders[0] },
+        Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: shaders[1] },
+    ];
+    let desc = GraphicsPipelineDesc {
+        stages: &stages,
+        spec_data: spec.0,
+        spec_entries: spec.1,
+        vertex_bindings: &[],
+        vertex_attributes: &[],
+        color_format: format,
+        depth_format: vk::Format::UNDEFINED,
+        cull: vk::CullModeFlags::NONE,
+        front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+        samples: vk::SampleCountFlags::TYPE_1,
+        blend,
+    };
+    Pipeline::graphics(ctx, layout, &desc, name)
+}
+
 /// Records, inside a rendering scope, the triangle `encode.vert` makes to cover an `extent` target, drawn with
 /// `pipeline` and descriptor set `set` once within each of `scissors`.
 ///
@@ -137,30 +169,15 @@ impl EncodePass {
         if self.pipelines.iter().any(|(key, _)| *key == (format, dither)) {
             return Ok(());
         }
-        let stages = [
-            Stage { stage: vk::ShaderStageFlags::VERTEX, module: &self.vert },
-            Stage { stage: vk::ShaderStageFlags::FRAGMENT, module: &self.frag },
-        ];
         let constants = [u32::from(encodes_itself(format)), u32::from(dither)];
         let entries = [
             vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
             vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
         ];
-        let desc = GraphicsPipelineDesc {
-            stages: &stages,
-            spec_data: bytemuck::cast_slice(&constants),
-            spec_entries: &entries,
-            vertex_bindings: &[],
-            vertex_attributes: &[],
-            color_format: format,
-            depth_format: vk::Format::UNDEFINED,
-            cull: vk::CullModeFlags::NONE,
-            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-            samples: vk::SampleCountFlags::TYPE_1,
-            blend: Blend::Replace,
-        };
         let name = format!("encode into {format:?}{}", if dither { " dithered" } else { "" });
-        let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
+        let spec = (bytemuck::cast_slice(&constants), &entries[..]);
+        let shaders = [&self.vert, &self.frag];
+        let pipeline = covering_pipeline(&self.ctx, &self.layout, shaders, spec, format, Blend::Replace, &name)?;
         self.pipelines.push(((format, dither), pipeline));
         Ok(())
     }
