@@ -186,6 +186,27 @@ fn main() {
     }
     fs::write(out_dir.join("shaders.rs"), table).expect("cannot write shaders.rs");
     git_revision(&root);
+    truth_digest(&root, &shader_dir);
+}
+
+/// A digest of what a measured error depends on in the source — the shaders and the exact reference's code — for
+/// caches of measurements (the live planner's error models): FNV-1a over the files' bytes.
+fn truth_digest(root: &std::path::Path, shader_dir: &std::path::Path) {
+    let mut files = glsl::list(shader_dir);
+    files.extend(glsl::list(&shader_dir.join("include")));
+    for file in ["src/model/shading/oracle.rs", "src/studies/truth/reference.rs", "src/studies/truth/shapes.rs"] {
+        let path = root.join(file);
+        println!("cargo:rerun-if-changed={}", path.display());
+        files.push(path);
+    }
+    files.sort();
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for file in &files {
+        for &b in fs::read(file).unwrap_or_default().iter() {
+            hash = (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    println!("cargo:rustc-env=SHADELAB_TRUTH_DIGEST={hash:016x}");
 }
 
 /// Passes the checkout's revision to the benchmark report (`unknown` outside a git checkout).

@@ -7,5 +7,6 @@ pub mod bench;
 pub mod chart;
 pub mod gallery;
 pub mod harness;
+pub mod live;
 pub mod stability;
 pub mod truth;

@@ -70,6 +70,9 @@ pub enum Command {
     },
     /// Pick each object's cheapest variant whose error stays within a tolerance; write the plan as a scene file.
     Auto(AutoArgs),
+    /// Fit (or load from the cache) each object's error model for live planning (`demo --auto`); with --check,
+    /// measure how well it predicts from views the fit did not use.
+    ErrorModel(ErrorModelArgs),
     /// List the Vulkan devices.
     Devices,
     /// Write a procedural shape as an OBJ file (how assets/meshes is made).
@@ -277,6 +280,33 @@ pub struct AutoArgs {
     pub json: bool,
 }
 
+/// `error-model`'s arguments.
+#[derive(Args)]
+pub struct ErrorModelArgs {
+    /// A built-in scene (default), the path of a .toml scene file, or a model file: .obj, .gltf, .glb, .ply, .stl
+    /// (framed automatically).
+    #[arg(long, default_value = "default")]
+    pub scene: String,
+    /// The declared reflection model of objects without their own `reflect` (the demo's first view's).
+    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
+    pub reflect: Reflection,
+    /// Samples per pixel the frames are drawn with (as the demo's --msaa). Default: the scene's `msaa`, else 1.
+    #[arg(long, value_parser = parse::<crate::model::Samples>)]
+    pub msaa: Option<crate::model::Samples>,
+    /// A small fit (three sizes, one direction): for tests, not for planning.
+    #[arg(long)]
+    pub quick: bool,
+    /// Also measure every candidate from held-back views and report predicted against measured.
+    #[arg(long)]
+    pub check: bool,
+    /// Write the models (and the check) as JSON here, a Markdown summary beside it.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Where models are cached (default: ~/.cache/shadelab/error-models); `none` fits without reading or writing it.
+    #[arg(long)]
+    pub cache: Option<PathBuf>,
+}
+
 /// `demo`'s arguments.
 #[derive(Args)]
 pub struct DemoArgs {
@@ -314,6 +344,17 @@ pub struct DemoArgs {
     /// Ordered (8x8 Bayer) dithering of the window's 8-bit codes instead of exact rounding.
     #[arg(long)]
     pub dither: bool,
+    /// Live planning: every frame, each object drawn with the cheapest variant and tessellation its error model
+    /// predicts within its share of TOLERANCE, the largest mean FLIP a view may have (e.g. 0.02). Models are
+    /// fitted once per material and device (`shadelab error-model` does it ahead) and cached.
+    #[arg(long, value_name = "TOLERANCE")]
+    pub auto: Option<f64>,
+    /// Fit error models with a small ladder (three sizes, one direction): quicker and coarser, for tests.
+    #[arg(long)]
+    pub quick_fit: bool,
+    /// Where error models are cached (default: ~/.cache/shadelab/error-models); `none`: fitted every time.
+    #[arg(long, value_name = "DIR")]
+    pub model_cache: Option<PathBuf>,
     /// Print the key and mouse bindings and exit.
     #[arg(long)]
     pub help_keys: bool,

@@ -26,6 +26,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Reference(a)) => Some(a.scene.as_str()),
         Some(Command::Chart(a)) => Some(a.scene.as_str()),
         Some(Command::Auto(a)) => Some(a.scene.as_str()),
+        Some(Command::ErrorModel(a)) => Some(a.scene.as_str()),
         Some(Command::Compare(a)) => a.scene.as_deref(),
         _ => None,
     };
@@ -63,6 +64,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Chart(args)) => chart(&harness(Timing::Timed), args),
         Some(Command::Auto(args)) => auto(&harness(Timing::Timed), args),
+        Some(Command::ErrorModel(args)) => super::live::error_model(&harness(Timing::Timed), args),
         Some(Command::Gallery { out }) => super::stability::gallery(&harness(Timing::Untimed), &out).map(|written| {
             println!("wrote {} files in {}", written.len(), out.display());
         }),
@@ -99,6 +101,7 @@ fn named_outputs(cli: &Cli) -> Vec<PathBuf> {
         Some(Command::Reference(a)) => a.out.iter().cloned().collect(),
         Some(Command::Compare(a)) => a.map.iter().cloned().collect(),
         Some(Command::Auto(a)) => a.out.iter().flat_map(|o| [o.clone(), o.with_extension("md")]).collect(),
+        Some(Command::ErrorModel(a)) => a.out.iter().flat_map(|o| [o.clone(), o.with_extension("md")]).collect(),
         Some(Command::Demo(a)) => a.screenshot.iter().cloned().collect(),
         Some(Command::Bench(a)) => vec![a.out.clone()],
         Some(Command::Chart(a)) => vec![a.out.clone()],
@@ -234,6 +237,9 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
             labels: matches!(args.labels, OnOff::On),
             panel: args.panel,
             dither: args.dither,
+            auto: args.auto,
+            quick_fit: args.quick_fit,
+            model_cache: args.model_cache.as_deref(),
         },
     )?;
     let report = crate::app::demo::run(options)?;
@@ -275,6 +281,7 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
             report.label_boxes.iter().map(|b| format!("{},{} {}x{}", b[0], b[1], b[2], b[3])).collect();
         println!("view labels at {}", boxes.join("; "));
     }
+    report.planning.iter().for_each(|l| println!("{l}"));
     if let Some(b) = report.panel_box {
         println!("lab panel at {},{} {}x{}", b[0], b[1], b[2], b[3]);
     }

@@ -39,10 +39,21 @@ pub struct DemoRequest<'a> {
     pub panel: bool,
     /// Ordered dithering of the window's codes.
     pub dither: bool,
+    /// Live planning's tolerance.
+    pub auto: Option<f64>,
+    /// Small fits.
+    pub quick_fit: bool,
+    /// The error-model cache (`none`: no cache).
+    pub model_cache: Option<&'a std::path::Path>,
 }
 
 /// Reads the scene and script and checks the choices, so the window opens only for a valid request.
 pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
+    if let Some(t) = r.auto
+        && !(t.is_finite() && t > 0.0 && t <= 1.0)
+    {
+        anyhow::bail!("--auto {t} must be above 0 and at most 1: the largest mean FLIP a view may have, e.g. 0.02");
+    }
     if r.compare.len() == 1 || r.compare.len() > 4 {
         anyhow::bail!("--compare takes 2 to 4 variants, got {}", r.compare.len());
     }
@@ -77,5 +88,8 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
         labels: r.labels,
         panel: r.panel,
         dither: r.dither,
+        auto: r.auto,
+        quick_fit: r.quick_fit,
+        model_cache: super::live::cache_folder(r.model_cache),
     })
 }

@@ -6,6 +6,7 @@ pub mod args;
 mod bench;
 mod commands;
 mod demo;
+mod live;
 mod render;
 mod saved_scene;
 mod stability;

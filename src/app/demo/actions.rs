@@ -19,16 +19,36 @@ impl App {
     /// Applies a setting by name: a view setting (`view.N.…`, `views`, `space`) or a scene one
     /// (`scene::edit`). What the script's `set` and the panel do.
     pub fn set(&mut self, path: &str, values: &[&str]) -> anyhow::Result<()> {
+        if path == "plan" || path.starts_with("plan.") {
+            return self.set_plan(path, values);
+        }
         if Controls::is_view_setting(path) {
             self.controls.set(path, values).map_err(anyhow::Error::msg)?;
         } else {
             self.scene.camera = self.orbit.camera();
             let before = self.scene.clone();
-            match crate::model::scene::edit::apply(&mut self.scene, path, values).map_err(anyhow::Error::msg)? {
+            // The edit applies to the scene as declared; the planner plans it again.
+            if let Some(p) = &self.planning {
+                p.restore(&mut self.scene);
+            }
+            let touched = crate::model::scene::edit::apply(&mut self.scene, path, values);
+            let touched = match touched {
+                Ok(t) => t,
+                Err(e) => {
+                    self.scene = before;
+                    anyhow::bail!("{e}");
+                }
+            };
+            match touched {
                 Touched::Camera => self.orbit = Orbit::new(self.scene.camera),
                 Touched::Mesh => self.upload_or_restore(before)?,
                 // Materials, lights and colours are written into the uniforms every frame.
                 Touched::Uniforms => {}
+            }
+            if touched != Touched::Camera
+                && let Some(p) = self.planning.as_mut()
+            {
+                p.restage(&self.scene);
             }
         }
         self.touch();
@@ -188,6 +208,10 @@ impl App {
         let before = std::mem::replace(&mut self.scene, scene);
         self.upload_or_restore(before)?;
         println!("opened {} ({} objects)", path.display(), self.scene.objects.len());
+        if let Some(p) = self.planning.as_mut() {
+            p.forget();
+            p.restage(&self.scene);
+        }
         self.options.source = source;
         self.orbit = Orbit::new(self.scene.camera);
         self.home = self.scene.camera;
@@ -221,6 +245,48 @@ impl App {
             self.scene = before;
             return Err(anyhow::Error::new(e).context("the device cannot take the change; the scene is as it was"));
         }
+        Ok(())
+    }
+
+    /// Live planning's settings: `plan on|off`, `plan.tolerance T` (a view's mean FLIP, above 0 and at most 1),
+    /// `plan.pin NAME on|off` (the planner leaves a pinned object as it is).
+    fn set_plan(&mut self, path: &str, values: &[&str]) -> anyhow::Result<()> {
+        let on_off = |v: &str| match v {
+            "on" | "true" => Ok(true),
+            "off" | "false" => Ok(false),
+            _ => Err(anyhow::anyhow!("{v:?} must be on or off")),
+        };
+        match (path, values) {
+            ("plan", [v]) => self.set_planning(on_off(v)?),
+            ("plan.tolerance", [v]) => {
+                let t: f64 = v.parse().map_err(|_| anyhow::anyhow!("{v:?} is not a number"))?;
+                if !(t.is_finite() && t > 0.0 && t <= 1.0) {
+                    anyhow::bail!("{t} must be above 0 and at most 1 (a view's mean FLIP, e.g. 0.02)");
+                }
+                if self.planning.is_none() {
+                    self.set_planning(true);
+                }
+                if let Some(p) = self.planning.as_mut() {
+                    p.tolerance = t;
+                }
+            }
+            ("plan.pin", [name, v]) => {
+                let pin = on_off(v)?;
+                let p = self
+                    .planning
+                    .as_mut()
+                    .ok_or_else(|| anyhow::anyhow!("live planning is off: `set plan on` first"))?;
+                let unit =
+                    p.units.iter_mut().find(|u| u.name == *name).ok_or_else(|| {
+                        anyhow::anyhow!("no object {name:?} (the objects are named in the scene file)")
+                    })?;
+                unit.pinned = pin;
+            }
+            _ => {
+                anyhow::bail!("live planning takes `plan on|off`, `plan.tolerance VALUE` and `plan.pin OBJECT on|off`")
+            }
+        }
+        self.touch();
         Ok(())
     }
 

@@ -16,6 +16,7 @@ use super::DemoOptions;
 use super::controls::{Controls, Orbit};
 use super::lab::{Lab, LabInput};
 use super::measure::{Job, Measurer};
+use super::planning::Planning;
 use super::renderer::{Drawn, FrameRequest, WindowRenderer};
 use super::script::{Line, Step};
 use crate::gpu::vk::{Context, ContextOptions, WindowHandles};
@@ -79,13 +80,20 @@ pub(super) struct App {
     /// Seconds the measurements took, summed.
     pub measuring_seconds: f64,
     pub status: String,
+    /// Live planning, once asked for (`--auto`, the panel).
+    pub planning: Option<Planning>,
+    /// What the last verification of the plan said (a script's `settle` prints it).
+    pub plan_check: Vec<String>,
 }
 
 impl App {
     pub fn new(options: DemoOptions) -> Self {
         let mut controls = Controls::new(options.variant, &options.compare);
         controls.space = options.space;
+        let planning = options.auto.map(|tolerance| new_planning(&options, &options.scene, tolerance));
         Self {
+            planning,
+            plan_check: Vec::new(),
             scene: options.scene.clone(),
             home: options.scene.camera,
             orbit: Orbit::new(options.scene.camera),
@@ -289,6 +297,12 @@ impl App {
                 Ok(measured) => {
                     self.measurements += 1;
                     self.measuring_seconds += measured.seconds;
+                    if let Some(p) = self.planning.as_mut().filter(|p| p.on && measured.generation == self.generation)
+                        && let Some(Some(view)) = measured.views.first()
+                    {
+                        self.plan_check = p.verify(&view.shares, self.options.model_cache.as_deref());
+                        self.plan_check.iter().for_each(|l| log::info!("{l}"));
+                    }
                     running.lab.set_measured(measured);
                 }
                 Err(e) => log::warn!("measuring the views' error failed: {e}"),
@@ -308,14 +322,15 @@ impl App {
                 self.measurer.submit(Job {
                     generation,
                     geometry: self.geometry,
-                    scene: self.scene.clone(),
+                    scene: self.planning.as_ref().map_or_else(|| self.scene.clone(), |p| p.declared(&self.scene)),
                     views: self.controls.visible().iter().copied().zip(rects).collect(),
                     frame,
                     samples_per_side: if self.options.msaa.is_multisampled() { 2 } else { 1 },
+                    per_object: self.planning.as_ref().is_some_and(|p| p.on),
                 });
             }
         }
-        let wanted = running.lab.active(&self.controls) || self.settling.is_some();
+        let wanted = running.lab.active(&self.controls) || self.settling.is_some() || self.planning.is_some();
         let settled = self.changed_at.elapsed() >= SETTLE || self.settling.is_some();
         wanted
             && settled
@@ -329,11 +344,24 @@ impl App {
             return Ok(());
         }
         self.scene.camera = self.orbit.camera();
+        self.plan_frame()?;
         let capture = self.measure();
+        let plan_lines = self.planning.as_ref().map(|p| {
+            let mut lines = p.label_lines();
+            lines.extend(p.progress());
+            lines
+        });
+        let plan_lines = plan_lines.unwrap_or_default();
+        let tolerance = self.planning.as_ref().filter(|p| p.on).map(|p| p.tolerance);
         if let Some(since) = self.settling {
             let current = self.running.as_ref().and_then(|r| r.lab.measured_generation()) == Some(self.generation);
-            if current {
+            let planning = self.planning.as_ref().is_some_and(|p| p.busy());
+            if planning {
+                // Fitting a model takes its time once per material and device: the timeout counts from its end.
+                self.settling = Some(Instant::now());
+            } else if current {
                 self.settling = None;
+                self.plan_check.drain(..).for_each(|l| println!("{l}"));
             } else if since.elapsed() > SETTLE_TIMEOUT {
                 anyhow::bail!("script: settle: no error measurement within {} s", SETTLE_TIMEOUT.as_secs());
             }
@@ -359,6 +387,10 @@ impl App {
                 mesh_budget: running.ctx.limits.mesh_budget().min(super::LIVE_MESH_BYTES),
                 generation: self.generation,
                 status: &self.status,
+                plan: &plan_lines,
+                tolerance,
+                planning: self.planning.as_ref().map(|p| (p.on, p.tolerance)),
+                units: self.planning.as_ref().map_or(&[][..], |p| &p.units[..]),
             };
             let (ui, textures, edits) = running.lab.run(&running.window, &input);
             running.renderer.queue_ui_textures(textures);
@@ -410,6 +442,53 @@ impl App {
         }
         self.apply_edits(event_loop, edits)
     }
+}
+
+impl App {
+    /// One frame's live planning: each planned object's variant set for its size in view 0, arrived meshes
+    /// uploaded; a change starts the error measurement again.
+    fn plan_frame(&mut self) -> anyhow::Result<()> {
+        let Some(planning) = self.planning.as_mut() else { return Ok(()) };
+        let rects = self.controls.layout.viewports(self.views_size[0], self.views_size[1]);
+        let view = rects.first().map_or(self.views_size, |r| [r[2], r[3]]);
+        let budget = super::LIVE_MESH_BYTES.min(self.running.as_ref().map_or(u64::MAX, |r| r.ctx.limits.mesh_budget()));
+        let changed = planning.plan(&mut self.scene, view, budget);
+        if changed.meshes {
+            let before = self.scene.clone();
+            if let Err(e) = self.upload_or_restore(before) {
+                self.status = format!("live planning: {e:#}");
+                log::warn!("{}", self.status);
+            }
+        } else if changed.variants {
+            self.touch();
+        }
+        Ok(())
+    }
+
+    /// Turns live planning on (made at the default tolerance the first time) or off.
+    pub fn set_planning(&mut self, on: bool) {
+        match self.planning.as_mut() {
+            Some(p) => p.on = on,
+            None if on => self.planning = Some(new_planning(&self.options, &self.scene, DEFAULT_TOLERANCE)),
+            None => {}
+        }
+        self.touch();
+    }
+}
+
+/// The tolerance live planning starts at when the panel turns it on.
+pub const DEFAULT_TOLERANCE: f64 = 0.02;
+
+/// Live planning of `scene` as the demo's options say (its device, sampling, cache and fit).
+fn new_planning(options: &DemoOptions, scene: &Scene, tolerance: f64) -> Planning {
+    use crate::studies::live::fit::FitOptions;
+    let reflection = options.variant.reflection;
+    let fit = if options.quick_fit {
+        FitOptions::quick(reflection, options.msaa)
+    } else {
+        FitOptions::standard(reflection, options.msaa)
+    };
+    Planning::new(scene, tolerance, fit, options.validation, options.device.clone(), options.model_cache.clone())
 }
 
 /// `wanted` made to fit a `screen` with room for the desktop's bars and the window's frame (nine tenths of each

@@ -31,6 +31,8 @@ pub struct Job {
     pub frame: Rgba8Image,
     /// Reference samples per pixel side: 1 (pixel centres) without MSAA, 2 with it.
     pub samples_per_side: u32,
+    /// Measure each object's share of each view's FLIP too (for live planning's verification).
+    pub per_object: bool,
 }
 
 /// One view's error.
@@ -40,6 +42,9 @@ pub struct ViewError {
     pub flip: f64,
     /// The FLIP map (magma: black no error, yellow-white 1), the view's size.
     pub map: Rgba8Image,
+    /// Per object of the scene: its share of `flip` (its mean FLIP times the share of the view it covers in the
+    /// reference), 0 where it covers none.
+    pub shares: Vec<f64>,
 }
 
 /// The errors of one frame's views (`None` for a view that showed an error map, not a render).
@@ -140,7 +145,7 @@ fn measure(
 ) -> Result<Measured, String> {
     memories.resize_with(job.views.len(), || None);
     let start = std::time::Instant::now();
-    let mut references: Vec<((Variant, crate::model::shading::Terms), FloatImage)> = Vec::new();
+    let mut references: Vec<((Variant, crate::model::shading::Terms), crate::studies::truth::Reference)> = Vec::new();
     let mut views = Vec::new();
     for &(view, rect) in &job.views {
         if view.shows != Shows::Image || rect[0] + rect[2] > job.frame.width || rect[1] + rect[3] > job.frame.height {
@@ -158,7 +163,7 @@ fn measure(
                 samples_per_side: job.samples_per_side,
             };
             let began = std::time::Instant::now();
-            references.push((key, renderer.render(&request).image));
+            references.push((key, renderer.render(&request)));
             log::debug!("the exact reference of view {} took {:.3} s", views.len(), began.elapsed().as_secs_f64());
         }
         let reference = &references.iter().find(|(k, _)| *k == key).expect("rendered above").1;
@@ -166,9 +171,18 @@ fn measure(
         let began = std::time::Instant::now();
         let i = views.len();
         let (difference, kept) =
-            Difference::reusing(reference, &test, memories[i].as_ref()).map_err(|e| format!("{e:#}"))?;
+            Difference::reusing(&reference.image, &test, memories[i].as_ref()).map_err(|e| format!("{e:#}"))?;
         memories[i] = Some(difference.memory());
-        views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png() }));
+        let map = &reference.objects;
+        let total = map.ids.len().max(1) as f64;
+        let objects = if job.per_object { job.scene.objects.len() } else { 0 };
+        let shares = (0..objects)
+            .map(|o| {
+                let m = difference.measure(Some(&|p: usize| map.object(p) == Some(o)));
+                m.flip * m.pixels as f64 / total
+            })
+            .collect();
+        views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png(), shares }));
         log::debug!("FLIP of view {i} took {:.3} s ({kept} tiles unchanged)", began.elapsed().as_secs_f64());
     }
     Ok(Measured { generation: job.generation, views, seconds: start.elapsed().as_secs_f64() })
@@ -214,6 +228,7 @@ mod tests {
             ],
             frame,
             samples_per_side: 1,
+            per_object: true,
         };
         let mut measurer = Measurer::new();
         measurer.submit(job);
@@ -232,5 +247,11 @@ mod tests {
         assert!(black.flip > 0.1, "black against the reference: {}", black.flip);
         assert_eq!((black.map.width, black.map.height), (48, 32));
         assert!(measured.views[2].is_none(), "an error view is not measured");
+        // Each object's share: the sphere's and the floor's add up to the black view's FLIP less the background's
+        // (black against the scene's near-black background, a third of this small view).
+        let shares: f64 = black.shares.iter().sum();
+        assert!(shares > 0.5 * black.flip && shares < black.flip, "{shares} of {}", black.flip);
+        assert!(black.shares.iter().all(|&s| s > 0.05), "both objects cover some of it: {:?}", black.shares);
+        assert!(exact.shares.iter().all(|&s| s < 0.01));
     }
 }

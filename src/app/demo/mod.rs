@@ -3,13 +3,14 @@
 //! measured in the background, and a scripted mode for tests and screenshots.
 
 mod actions;
-mod app;
+pub(crate) mod app;
 pub mod controls;
 mod events;
 mod lab;
 pub mod measure;
 mod overlay;
 mod pick;
+pub(crate) mod planning;
 mod renderer;
 pub mod script;
 mod ui_cache;
@@ -68,6 +69,12 @@ pub struct DemoOptions {
     pub panel: bool,
     /// Ordered dithering of the window's 8-bit codes instead of exact rounding.
     pub dither: bool,
+    /// Live planning from the start, at this tolerance of each view's mean FLIP.
+    pub auto: Option<f64>,
+    /// Fit error models with the small ladder (for tests: quicker, coarser).
+    pub quick_fit: bool,
+    /// Where error models are cached (`None`: not at all).
+    pub model_cache: Option<PathBuf>,
 }
 
 /// What a finished run reports.
@@ -87,6 +94,8 @@ pub struct DemoReport {
     pub measurements: u64,
     /// Seconds they took, summed (on the measuring thread, not the frames').
     pub measuring_seconds: f64,
+    /// Live planning's choices and checks, per object (empty when it was never on).
+    pub planning: Vec<String>,
 }
 
 /// The window's size when none is asked for, on a screen large enough (physical pixels).
@@ -114,13 +123,16 @@ pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {
     let label_boxes = running.as_ref().map(|r| r.lab.label_boxes.clone()).unwrap_or_default();
     let panel_box = running.as_ref().and_then(|r| r.lab.panel_box);
     drop(running);
+    let planning = app.planning.as_ref().map(|p| p.summary()).unwrap_or_default();
+    let fitter_messages = app.planning.as_ref().map_or(0, |p| p.validation_messages());
     Ok(DemoReport {
         stats,
-        validation_messages: counts.map_or(0, |c| c.total()),
+        validation_messages: counts.map_or(0, |c| c.total()) + fitter_messages,
         idle_ticks: app.idle_ticks,
         label_boxes,
         panel_box,
         measurements: app.measurements,
         measuring_seconds: app.measuring_seconds,
+        planning,
     })
 }

@@ -53,10 +53,16 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                 lines.push(format!("{} · {} spp", tessellation(input), input.samples));
                 let gpu = lab.label_ms(i).map_or("GPU n/a".into(), |ms| format!("GPU {ms:.2} ms"));
                 let flip = match current.and_then(|m| m.2.get(i)).and_then(Option::as_ref) {
+                    Some(e) if input.tolerance.is_some_and(|t| e.flip > t) => {
+                        format!("FLIP {:.4} (8-bit) OVER {}", e.flip, input.tolerance.unwrap_or_default())
+                    }
                     Some(e) => format!("FLIP {:.4} (8-bit)", e.flip),
                     None => "FLIP …".into(),
                 };
                 lines.push(format!("{gpu} · {flip}"));
+                if i == 0 {
+                    lines.extend(input.plan.iter().cloned());
+                }
             }
             Shows::ErrorOf(j) => {
                 let painter = ctx.layer_painter(LayerId::new(Order::Background, Id::new(("error view", i))));

@@ -49,6 +49,14 @@ pub struct LabInput<'a> {
     pub generation: u64,
     /// The last message (a refused edit, a saved file), shown in the panel.
     pub status: &'a str,
+    /// Live planning's lines for view 0's label (empty when off).
+    pub plan: &'a [String],
+    /// The tolerance of a view's FLIP under live planning (a view over it is marked).
+    pub tolerance: Option<f64>,
+    /// Live planning: whether on and its tolerance (`None`: never turned on).
+    pub planning: Option<(bool, f64)>,
+    /// Live planning's tables.
+    pub units: &'a [crate::app::demo::planning::Unit],
 }
 
 /// One view's measured error, with its FLIP map as an egui texture.

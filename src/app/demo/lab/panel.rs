@@ -75,6 +75,7 @@ pub fn show(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut V
                 ui.heading("shadelab lab");
                 ui.label("F1 hides this panel; the keys keep working (H lists them).");
                 views(ui, input, edits);
+                planning(ui, input, edits);
                 object(ui, lab, input, edits);
                 lights(ui, input, edits);
                 camera(ui, input, edits);
@@ -330,6 +331,41 @@ fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
     });
 }
 
+/// Live planning: on or off, the tolerance of a view's FLIP, and per object its choice and a pin.
+fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
+    egui::CollapsingHeader::new("Live planning").default_open(input.planning.is_some()).show(ui, |ui| {
+        let (on, tolerance) = input.planning.unwrap_or((false, crate::app::demo::app::DEFAULT_TOLERANCE));
+        let mut wanted = on;
+        ui.checkbox(&mut wanted, "plan each object's variant and tessellation for its size on screen");
+        if wanted != on {
+            set(edits, "plan", vec![if wanted { "on" } else { "off" }.into()]);
+        }
+        let mut t = tolerance;
+        let slider = egui::Slider::new(&mut t, 0.002..=0.2).logarithmic(true).text("view FLIP at most");
+        if ui.add(slider).changed() {
+            set(edits, "plan.tolerance", vec![t.to_string()]);
+        }
+        for u in input.units {
+            ui.horizontal(|ui| {
+                let mut pinned = u.pinned;
+                if ui.checkbox(&mut pinned, "pin").changed() {
+                    set(edits, "plan.pin", vec![u.name.clone(), if pinned { "on" } else { "off" }.into()]);
+                }
+                let choice = match (&u.model, u.decision) {
+                    (Some(m), Some(d)) => {
+                        let c = &m.curves[d.curve];
+                        let t = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
+                        format!("{}: {}{t} at {:.0} px", u.name, c.variant, u.size.min(1e5))
+                    }
+                    (_, _) if u.failed.is_some() => format!("{}: no error model", u.name),
+                    _ => format!("{}: fitting its error model…", u.name),
+                };
+                ui.label(choice);
+            });
+        }
+    });
+}
+
 fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
     egui::CollapsingHeader::new("GPU time").default_open(true).show(ui, |ui| {
         let s = input.stats;
@@ -407,6 +443,10 @@ mod tests {
             mesh_budget: crate::model::scene::MAX_MESH_BYTES,
             generation: 0,
             status: "",
+            plan: &[],
+            tolerance: None,
+            planning: None,
+            units: &[],
         };
         let mut harness = Harness::builder().with_size(egui::Vec2::new(900.0, 1400.0)).build_ui_state(
             |ui, state: &mut (LabState, Vec<Edit>)| {

@@ -1,0 +1,138 @@
+//! `shadelab error-model`: each object's error model for live planning, fitted or loaded from the cache, what the
+//! planner would choose from it at each fitted size, and with `--check` how well it predicts held-back views.
+
+use std::path::{Path, PathBuf};
+
+use super::args::ErrorModelArgs;
+use crate::model::scene::Scene;
+use crate::studies::harness::Harness;
+use crate::studies::live::check::{Holdout, ObjectCheck, check};
+use crate::studies::live::fit::FitOptions;
+use crate::studies::live::{ErrorModel, cache, planner};
+
+/// The tolerance the summary shows the planner's choices at.
+const SHOWN_TOLERANCE: f64 = 0.02;
+
+/// What `error-model --out` writes.
+#[derive(serde::Serialize)]
+struct Written<'a> {
+    schema: &'static str,
+    revision: &'static str,
+    scene: &'a str,
+    models: &'a [ErrorModel],
+    checks: &'a [ObjectCheck],
+}
+
+/// The cache folder `--cache` names (`none`: no cache), else the default.
+pub fn cache_folder(asked: Option<&Path>) -> Option<PathBuf> {
+    match asked {
+        Some(p) if p == Path::new("none") => None,
+        Some(p) => Some(p.to_path_buf()),
+        None => cache::default_folder(),
+    }
+}
+
+/// One model in a few lines: where it came from and the planner's choice at each fitted size.
+fn describe(model: &ErrorModel, cached: bool) -> String {
+    let source = if cached { "cached".to_string() } else { format!("fitted in {:.1} s", model.seconds) };
+    let mut out = format!(
+        "{} (against {}, {} candidates, {source}; on {})\n",
+        model.object,
+        model.declared,
+        model.curves.len(),
+        model.device
+    );
+    let finest = model.finest();
+    for &size in &model.sizes {
+        let Some(d) = planner::decide(model, size, SHOWN_TOLERANCE, None) else { continue };
+        let c = &model.curves[d.curve];
+        let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
+        let saving = finest.map_or(String::new(), |f| format!(", finest {:.3} ms", model.gpu_ms(f, size)));
+        let note = if d.within { "" } else { " (nothing predicted within: the most accurate)" };
+        out += &format!(
+            "  {size:>5.0} px: {}{tess} predicted {:.4} at {:.3} ms{saving}{note}\n",
+            c.variant, d.error, d.gpu_ms
+        );
+    }
+    out
+}
+
+fn check_lines(c: &ObjectCheck) -> String {
+    let s = &c.spread;
+    format!(
+        "  held back: {} points, |measured - predicted| median {:.4}, p90 {:.4}; measured / predicted median {:.2} \
+         (p10 {:.2}, p90 {:.2}); planner choices within their tolerance as measured: {} of {}\n",
+        s.points,
+        s.median_abs,
+        s.p90_abs,
+        s.median_ratio,
+        s.ratio_p10_p90.0,
+        s.ratio_p10_p90.1,
+        s.choices_within,
+        s.choices
+    )
+}
+
+/// Runs `error-model`.
+pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()> {
+    if let Some(out) = &args.out {
+        crate::util::check_writable(out)?;
+        crate::util::check_writable(&out.with_extension("md"))?;
+    }
+    let scene = Scene::open(&args.scene)?;
+    scene.validate().map_err(anyhow::Error::msg)?;
+    let samples = args.msaa.unwrap_or(scene.msaa);
+    let options =
+        if args.quick { FitOptions::quick(args.reflect, samples) } else { FitOptions::standard(args.reflect, samples) };
+    let folder = cache_folder(args.cache.as_deref());
+    harness.run(|h| {
+        let ctx = h.context()?;
+        let mut entries: Vec<usize> = scene.objects.iter().map(|o| o.entry).collect();
+        entries.dedup();
+        let mut models = Vec::new();
+        let mut checks = Vec::new();
+        let mut text = String::new();
+        for entry in entries {
+            let bar = h.progress_bar(0, "steps");
+            let name = &scene.objects.iter().find(|o| o.entry == entry).expect("listed").name;
+            bar.set_message(format!("fitting {name}"));
+            let progress = |done: usize, total: usize| {
+                bar.set_length(total as u64);
+                bar.set_position(done as u64);
+            };
+            let (model, cached) = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &progress)?;
+            let mut lines = describe(&model, cached);
+            if args.check {
+                bar.set_message(format!("checking {name} on held-back views"));
+                let checked = check(&ctx, &scene, entry, &model, &options, &Holdout::standard(), &progress)?;
+                lines += &check_lines(&checked);
+                checks.push(checked);
+            }
+            bar.finish_and_clear();
+            print!("{lines}");
+            text += &lines;
+            models.push(model);
+        }
+        if let Some(out) = &args.out {
+            let written = Written {
+                schema: "shadelab-error-models/1",
+                revision: env!("SHADELAB_GIT_REVISION"),
+                scene: &scene.name,
+                models: &models,
+                checks: &checks,
+            };
+            crate::util::write_atomic(out, serde_json::to_string_pretty(&written)?.as_bytes())?;
+            let md = format!(
+                "# Error models of scene `{}`\n\nWritten by `shadelab error-model{}{}` (revision {}). The planner's \
+                 choice at tolerance {SHOWN_TOLERANCE} at each fitted size:\n\n```text\n{text}```\n",
+                scene.name,
+                if args.quick { " --quick" } else { "" },
+                if args.check { " --check" } else { "" },
+                env!("SHADELAB_GIT_REVISION")
+            );
+            crate::util::write_atomic(&out.with_extension("md"), md.as_bytes())?;
+            eprintln!("wrote {} and {}", out.display(), out.with_extension("md").display());
+        }
+        Ok(())
+    })
+}

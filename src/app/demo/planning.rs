@@ -1,0 +1,455 @@
+//! Live planning in the demo (`--auto TOLERANCE`, the panel's "Live planning"): every frame each `[[object]]`
+//! table gets the cheapest variant and tessellation its [`ErrorModel`] predicts within its share of the
+//! tolerance at its current size on screen. The tolerance bounds a view's mean FLIP, which is the sum over objects
+//! of their mean FLIP times the share of the view they cover, so each of the n objects is given a share of 1/n.
+//!
+//! Off the frame path: the models are fitted (or read from the cache) by a thread with its own headless device,
+//! and new tessellations are built by another; until a mesh arrives the old one is drawn. When the views settle,
+//! the lab's measurement checks the plan: each object's measured share beside its prediction, a view over the
+//! tolerance marked, and a model that predicted less than was measured corrected (and stored so).
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::{Arc, Mutex};
+
+use glam::Vec3;
+
+use crate::gpu::vk::{Context, ContextOptions, DeviceSelector, MessageCounts};
+use crate::model::scene::{Mesh, Object, Scene};
+use crate::model::shading::{Reflection, VariantOverride};
+use crate::studies::live::fit::FitOptions;
+use crate::studies::live::planner::{self, Decision};
+use crate::studies::live::{ErrorModel, bounding_sphere, cache, projected_diameter};
+
+/// A model fitted for one `[[object]]` table.
+struct Fitted {
+    epoch: u64,
+    entry: usize,
+    model: Result<ErrorModel, String>,
+}
+
+/// The thread that fits (or loads) models, one table at a time.
+struct Fitter {
+    jobs: Sender<(u64, Scene, usize)>,
+    results: Receiver<Fitted>,
+    /// Steps done and total of the fit in progress.
+    progress: Arc<(AtomicUsize, AtomicUsize)>,
+    /// The validation messages of the fitter's device.
+    counts: Arc<Mutex<Option<Arc<MessageCounts>>>>,
+}
+
+impl Fitter {
+    fn new(validation: bool, device: DeviceSelector, options: FitOptions, folder: Option<PathBuf>) -> Self {
+        let (jobs, inbox) = mpsc::channel::<(u64, Scene, usize)>();
+        let (outbox, results) = mpsc::channel();
+        let progress = Arc::new((AtomicUsize::new(0), AtomicUsize::new(0)));
+        let counts = Arc::new(Mutex::new(None));
+        let (shared, shared_counts) = (progress.clone(), counts.clone());
+        let spawned = std::thread::Builder::new().name("shadelab-fit".into()).spawn(move || {
+            let ctx = match Context::new(&ContextOptions::headless(validation, device)) {
+                Ok(ctx) => ctx,
+                Err(e) => {
+                    while let Ok((epoch, _, entry)) = inbox.recv() {
+                        let _ = outbox.send(Fitted { epoch, entry, model: Err(format!("no device to fit on: {e}")) });
+                    }
+                    return;
+                }
+            };
+            *shared_counts.lock().unwrap_or_else(|p| p.into_inner()) = ctx.message_counts();
+            while let Ok((epoch, scene, entry)) = inbox.recv() {
+                let report = |done: usize, total: usize| {
+                    shared.0.store(done, Ordering::Relaxed);
+                    shared.1.store(total, Ordering::Relaxed);
+                };
+                report(0, 0);
+                let model = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report)
+                    .map(|(m, _)| m)
+                    .map_err(|e| format!("{e:#}"));
+                if outbox.send(Fitted { epoch, entry, model }).is_err() {
+                    break;
+                }
+            }
+        });
+        if let Err(e) = spawned {
+            log::warn!("cannot start the error-model thread ({e}); live planning stays off");
+        }
+        Self { jobs, results, progress, counts }
+    }
+}
+
+/// A tessellation built off the frame path.
+struct Built {
+    object: usize,
+    tessellation: u32,
+    mesh: Arc<Mesh>,
+}
+
+/// The thread that builds tessellations.
+struct Tessellator {
+    jobs: Sender<(usize, Object, u32, u64)>,
+    results: Receiver<Built>,
+}
+
+impl Tessellator {
+    fn new() -> Self {
+        let (jobs, inbox) = mpsc::channel::<(usize, Object, u32, u64)>();
+        let (outbox, results) = mpsc::channel();
+        let spawned = std::thread::Builder::new().name("shadelab-tessellate".into()).spawn(move || {
+            while let Ok((object, mut o, t, budget)) = inbox.recv() {
+                let tessellation = o.retessellate_within(t, budget).unwrap_or(t);
+                if outbox.send(Built { object, tessellation, mesh: o.mesh }).is_err() {
+                    break;
+                }
+            }
+        });
+        if let Err(e) = spawned {
+            log::warn!("cannot start the tessellation thread ({e}); tessellations stay as they are");
+        }
+        Self { jobs, results }
+    }
+}
+
+/// One `[[object]]` table under planning.
+pub struct Unit {
+    /// Its index in the scene file.
+    pub entry: usize,
+    /// Its (first part's) name.
+    pub name: String,
+    /// Its objects' indices.
+    pub objects: Vec<usize>,
+    /// Each object's variant as the scene declares it.
+    declared: Vec<VariantOverride>,
+    /// Each object's variant as measured: declared, its reflection the model's truth where it declares none.
+    truth: Vec<VariantOverride>,
+    sphere: (Vec3, f32),
+    /// The model, once fitted.
+    pub model: Option<ErrorModel>,
+    /// Why fitting failed.
+    pub failed: Option<String>,
+    /// The current choice.
+    pub decision: Option<Decision>,
+    /// The projected diameter it was made at.
+    pub size: f64,
+    /// Its predicted share of the view's mean FLIP.
+    pub predicted_share: f64,
+    /// Held by the user: the planner leaves it as it is.
+    pub pinned: bool,
+    /// The tessellation asked of the builder and not yet arrived.
+    pending: Option<u32>,
+    /// Choices made so far.
+    pub switches: u64,
+    /// The last verification: predicted and measured share of view 0's mean FLIP.
+    pub verified: Option<(f64, f64)>,
+}
+
+/// The planning state.
+pub struct Planning {
+    /// Whether the planner decides (off: every object as the scene declares).
+    pub on: bool,
+    /// The largest mean FLIP a view may have.
+    pub tolerance: f64,
+    /// The reflection model of objects that declare none (the truth the models are fitted against).
+    reflection: Reflection,
+    /// The tables.
+    pub units: Vec<Unit>,
+    /// Finished tessellations, by object and tessellation (zooming back needs no rebuild).
+    meshes: Vec<(usize, u32, Arc<Mesh>)>,
+    fitter: Fitter,
+    tessellator: Tessellator,
+    /// Tables sent to the fitter, not yet back.
+    fitting: usize,
+    /// Bumped at each restage: a model fitted for an earlier one is dropped.
+    epoch: u64,
+}
+
+/// How many built meshes are kept for reuse.
+const KEPT_MESHES: usize = 24;
+
+/// What one frame's planning changed.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct Changed {
+    /// A variant changed (the view's pixels change).
+    pub variants: bool,
+    /// A mesh arrived (the scene must be uploaded again).
+    pub meshes: bool,
+}
+
+impl Planning {
+    /// Planning of `scene` at `tolerance`, fitting on `device` with `samples` against `reflection` where an
+    /// object declares none.
+    pub fn new(
+        scene: &Scene,
+        tolerance: f64,
+        options: FitOptions,
+        validation: bool,
+        device: DeviceSelector,
+        folder: Option<PathBuf>,
+    ) -> Self {
+        let mut planning = Self {
+            on: true,
+            tolerance,
+            reflection: options.reflection,
+            units: Vec::new(),
+            meshes: Vec::new(),
+            fitter: Fitter::new(validation, device, options, folder),
+            tessellator: Tessellator::new(),
+            fitting: 0,
+            epoch: 0,
+        };
+        planning.restage(scene);
+        planning
+    }
+
+    /// Forgets the tables of a scene that was replaced (their indices name other objects now).
+    pub fn forget(&mut self) {
+        self.units.clear();
+    }
+
+    /// Starts again for a scene opened or edited: the tables, their bounds, and their models fitted (or loaded).
+    pub fn restage(&mut self, scene: &Scene) {
+        let pins: Vec<(usize, bool)> = self.units.iter().map(|u| (u.entry, u.pinned)).collect();
+        let reflection = self.reflection;
+        let truth = |v: VariantOverride| VariantOverride { reflection: v.reflection.or(Some(reflection)), ..v };
+        self.units.clear();
+        self.meshes.clear();
+        for (i, o) in scene.objects.iter().enumerate() {
+            match self.units.iter_mut().find(|u| u.entry == o.entry) {
+                Some(u) => {
+                    u.objects.push(i);
+                    u.declared.push(o.variant);
+                    u.truth.push(truth(o.variant));
+                }
+                None => self.units.push(Unit {
+                    entry: o.entry,
+                    name: o.name.clone(),
+                    objects: vec![i],
+                    declared: vec![o.variant],
+                    truth: vec![truth(o.variant)],
+                    sphere: (Vec3::ZERO, 0.0),
+                    model: None,
+                    failed: None,
+                    decision: None,
+                    size: 0.0,
+                    predicted_share: 0.0,
+                    pinned: pins.iter().any(|&(e, p)| e == o.entry && p),
+                    pending: None,
+                    switches: 0,
+                    verified: None,
+                }),
+            }
+        }
+        let declared = self.declared(scene);
+        self.epoch += 1;
+        for u in &mut self.units {
+            let objects: Vec<&Object> = u.objects.iter().map(|&i| &scene.objects[i]).collect();
+            u.sphere = bounding_sphere(&objects);
+            if self.fitter.jobs.send((self.epoch, declared.clone(), u.entry)).is_ok() {
+                self.fitting += 1;
+            }
+        }
+    }
+
+    /// Puts every object's variant back as the scene declares it (before the scene is edited and planned again).
+    pub fn restore(&self, scene: &mut Scene) {
+        for u in &self.units {
+            for (&i, &v) in u.objects.iter().zip(&u.declared) {
+                if let Some(o) = scene.objects.get_mut(i) {
+                    o.variant = v;
+                }
+            }
+        }
+    }
+
+    /// The scene as measured: each object's variant as declared, its reflection the models' truth where it
+    /// declares none; the meshes as drawn now.
+    pub fn declared(&self, scene: &Scene) -> Scene {
+        let mut s = scene.clone();
+        for u in &self.units {
+            for (&i, &v) in u.objects.iter().zip(&u.truth) {
+                if let Some(o) = s.objects.get_mut(i) {
+                    o.variant = v;
+                }
+            }
+        }
+        s
+    }
+
+    /// What the fitter is doing, for the panel: `None` when every model is in.
+    pub fn progress(&self) -> Option<String> {
+        if self.fitting == 0 {
+            return None;
+        }
+        let (done, total) =
+            (self.fitter.progress.0.load(Ordering::Relaxed), self.fitter.progress.1.load(Ordering::Relaxed));
+        let name = self.units.iter().find(|u| u.model.is_none() && u.failed.is_none()).map_or("", |u| &u.name);
+        Some(format!("fitting the error model of {name}: step {done} of {total} (once per material and device)"))
+    }
+
+    /// The validation messages of the fitter's device so far.
+    pub fn validation_messages(&self) -> u32 {
+        self.fitter.counts.lock().unwrap_or_else(|p| p.into_inner()).as_ref().map_or(0, |c| c.total())
+    }
+
+    /// One frame's planning for `scene` seen in views of `view` pixels (width, height); `budget` bounds a new
+    /// mesh's bytes. Sets each planned object's variant, asks for meshes, and takes the ones that arrived.
+    pub fn plan(&mut self, scene: &mut Scene, view: [u32; 2], budget: u64) -> Changed {
+        let mut changed = Changed::default();
+        while let Ok(fitted) = self.fitter.results.try_recv() {
+            self.fitting = self.fitting.saturating_sub(1);
+            if fitted.epoch != self.epoch {
+                continue;
+            }
+            if let Some(u) = self.units.iter_mut().find(|u| u.entry == fitted.entry) {
+                match fitted.model {
+                    Ok(model) => u.model = Some(model),
+                    Err(e) => {
+                        log::warn!("no error model for {}: {e}", u.name);
+                        u.failed = Some(e);
+                    }
+                }
+            }
+        }
+        while let Ok(built) = self.tessellator.results.try_recv() {
+            if let Some(o) = scene.objects.get_mut(built.object)
+                && let Some((shape, _)) = o.shape
+            {
+                o.mesh = built.mesh.clone();
+                o.shape = Some((shape, built.tessellation));
+                changed.meshes = true;
+            }
+            for u in &mut self.units {
+                if u.objects.contains(&built.object) {
+                    u.pending = None;
+                }
+            }
+            self.meshes.push((built.object, built.tessellation, built.mesh));
+            if self.meshes.len() > KEPT_MESHES {
+                self.meshes.remove(0);
+            }
+        }
+        if !self.on {
+            let before: Vec<VariantOverride> = scene.objects.iter().map(|o| o.variant).collect();
+            self.restore(scene);
+            changed.variants = scene.objects.iter().zip(before).any(|(o, v)| o.variant != v);
+            return changed;
+        }
+        let pixels = f64::from(view[0]) * f64::from(view[1]);
+        let aspect = f64::from(view[0].max(1)) / f64::from(view[1].max(1));
+        let share = self.tolerance / self.units.len().max(1) as f64;
+        for u in &mut self.units {
+            let Some(model) = u.model.as_ref() else { continue };
+            if u.pinned {
+                continue;
+            }
+            let size = projected_diameter(&scene.camera, u.sphere, view[1], aspect);
+            let allowed = model.mean_allowed(share, size, pixels);
+            let Some(d) = planner::decide(model, size, allowed, u.decision.map(|d| d.curve)) else { continue };
+            if u.decision.map(|d| d.curve) != Some(d.curve) {
+                u.switches += 1;
+            }
+            u.decision = Some(d);
+            u.size = size;
+            u.predicted_share = d.error * model.pixels(size, pixels) / pixels;
+            let curve = &model.curves[d.curve];
+            for &i in &u.objects {
+                let o = &mut scene.objects[i];
+                let v = VariantOverride::from(curve.variant);
+                changed.variants |= o.variant != v;
+                o.variant = v;
+                let (Some(t), Some((_, now))) = (curve.tessellation, o.shape) else { continue };
+                if t == now || u.pending == Some(t) {
+                    continue;
+                }
+                if let Some((_, _, mesh)) = self.meshes.iter().find(|m| m.0 == i && m.1 == t) {
+                    o.mesh = mesh.clone();
+                    o.shape = o.shape.map(|(s, _)| (s, t));
+                    changed.meshes = true;
+                } else if self.tessellator.jobs.send((i, o.clone(), t, budget)).is_ok() {
+                    u.pending = Some(t);
+                }
+            }
+        }
+        changed
+    }
+
+    /// Checks the plan against a measurement of view 0: per table, its measured share of the view's mean FLIP
+    /// (`shares[object]`) beside the prediction; a model that predicted less than was measured is corrected
+    /// and stored so in `folder`. Returns the lines a script's `settle` prints.
+    pub fn verify(&mut self, shares: &[f64], folder: Option<&std::path::Path>) -> Vec<String> {
+        let mut lines = Vec::new();
+        for u in &mut self.units {
+            let (Some(model), Some(d)) = (u.model.as_mut(), u.decision) else { continue };
+            let measured: f64 = u.objects.iter().filter_map(|&i| shares.get(i)).sum();
+            let predicted = u.predicted_share;
+            u.verified = Some((predicted, measured));
+            let curve = &model.curves[d.curve];
+            lines.push(format!(
+                "plan: {} {}{} at {:.0} px: predicted {:.5}, measured {:.5} of the view's FLIP",
+                u.name,
+                curve.variant,
+                curve.tessellation.map_or(String::new(), |t| format!(" {t}")),
+                u.size.min(1e6),
+                predicted,
+                measured
+            ));
+            // Corrected only where the prediction was short by more than the 8-bit noise of a small object.
+            if measured > predicted * 1.1 && measured - predicted > 1e-4 && predicted > 0.0 {
+                model.correction = (model.correction * measured / predicted).min(100.0);
+                lines.push(format!("plan: {}'s model corrected by {:.2}", u.name, model.correction));
+                if let Some(folder) = folder
+                    && let Err(e) = cache::save(folder, model)
+                {
+                    log::warn!("{e:#}");
+                }
+            }
+        }
+        lines
+    }
+
+    /// The labels' lines: per table its choice and, once verified, prediction against measurement.
+    pub fn label_lines(&self) -> Vec<String> {
+        if !self.on {
+            return Vec::new();
+        }
+        let mut lines = vec![format!("live planning: view FLIP <= {}", self.tolerance)];
+        for u in &self.units {
+            let Some((model, d)) = u.model.as_ref().zip(u.decision) else { continue };
+            let c = &model.curves[d.curve];
+            let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
+            let pin = if u.pinned { " (pinned)" } else { "" };
+            let check = u.verified.map_or(String::new(), |(_, m)| format!(" · meas {m:.4}"));
+            lines.push(format!("{}: {}{tess}{pin} · pred {:.4}{check}", u.name, c.variant, u.predicted_share));
+        }
+        lines
+    }
+
+    /// What the exit summary prints.
+    pub fn summary(&self) -> Vec<String> {
+        self.units
+            .iter()
+            .map(|u| match (&u.model, u.decision, &u.failed) {
+                (Some(model), Some(d), _) => {
+                    let c = &model.curves[d.curve];
+                    let check = u.verified.map_or("not verified".to_string(), |(p, m)| {
+                        format!("predicted {p:.5}, measured {m:.5} of the view's FLIP")
+                    });
+                    format!(
+                        "plan: {} ended at {}{} ({} choices made; {check})",
+                        u.name,
+                        c.variant,
+                        c.tessellation.map_or(String::new(), |t| format!(" {t}")),
+                        u.switches
+                    )
+                }
+                (_, _, Some(e)) => format!("plan: {}: no error model ({e})", u.name),
+                _ => format!("plan: {}: its error model was not ready", u.name),
+            })
+            .collect()
+    }
+
+    /// Whether a tessellation or a model is still on its way (a script's `settle` waits for them).
+    pub fn busy(&self) -> bool {
+        self.fitting > 0 || self.units.iter().any(|u| u.pending.is_some())
+    }
+}

@@ -1,0 +1,126 @@
+//! Error models on disk: one JSON file per model, named by a key that hashes everything the fit's numbers depend
+//! on — the object's material, declared model, shape (or its mesh's data), textures and placement, the scene's
+//! lights and ambient, the sampling, the fit's ladder, the device and its driver, and shadelab's revision of the
+//! shaders. A change to any of them names another file, so a stale model is never read; the lab's corrections are
+//! written back into the file they correct.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::fit::FitOptions;
+use super::{ErrorModel, SCHEMA};
+use crate::gpu::vk::Context;
+use crate::model::scene::Scene;
+
+/// FNV-1a, 64 bits: stable across builds and platforms (the standard library's hasher is not promised to be).
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+
+    fn bytes(&mut self, data: &[u8]) {
+        for &b in data {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+/// What an error model of `scene`'s `[[object]]` table `entry` depends on, hashed: the name of its file.
+pub fn key(ctx: &Context, scene: &Scene, entry: usize, options: &FitOptions) -> String {
+    let mut text = String::new();
+    let _ = write!(
+        text,
+        "{SCHEMA}|{}|{}|{}|{:?}|{:?}|{:?}|{}|{}|{:?}|{:?}",
+        env!("SHADELAB_TRUTH_DIGEST"),
+        ctx.info.name,
+        ctx.info.driver,
+        options.sizes,
+        options.directions,
+        options.reflection,
+        options.samples,
+        options.frames,
+        scene.ambient,
+        scene.background
+    );
+    for light in &scene.lights {
+        let _ = write!(text, "|{light:?}");
+    }
+    let mut hash = Fnv::new();
+    for o in scene.objects.iter().filter(|o| o.entry == entry) {
+        let _ = write!(
+            text,
+            "|{:?}|{:?}|{:?}|{:?}|{:?}",
+            o.material,
+            o.variant.reflection,
+            o.transform,
+            o.shape.map(|s| s.0),
+            o.normals
+        );
+        if o.shape.is_none() {
+            hash.bytes(bytemuck::cast_slice(&o.mesh.vertices));
+            hash.bytes(bytemuck::cast_slice(&o.mesh.indices));
+        }
+        for texture in std::iter::once(o.texture.as_ref()).chain(o.maps.each()).flatten() {
+            let _ = write!(text, "|{}x{}", texture.width, texture.height);
+            hash.bytes(&texture.pixels);
+        }
+    }
+    hash.bytes(text.as_bytes());
+    format!("{:016x}", hash.0)
+}
+
+/// Where error models are kept: `$XDG_CACHE_HOME/shadelab/error-models` or `~/.cache/shadelab/error-models`.
+pub fn default_folder() -> Option<PathBuf> {
+    crate::app::cli::default_pipeline_cache().and_then(|p| p.parent().map(|d| d.join("error-models")))
+}
+
+/// The file of the model with `key` in `folder`.
+pub fn path(folder: &Path, key: &str) -> PathBuf {
+    folder.join(format!("{key}.json"))
+}
+
+/// The stored model with `key`, if there is a readable one of this schema (a damaged file is fitted again).
+pub fn load(folder: &Path, key: &str) -> Option<ErrorModel> {
+    let text = std::fs::read_to_string(path(folder, key)).ok()?;
+    match serde_json::from_str::<ErrorModel>(&text) {
+        Ok(model) if model.schema == SCHEMA && model.key == key && !model.curves.is_empty() => Some(model),
+        Ok(_) => None,
+        Err(e) => {
+            log::warn!("ignoring the damaged error model {}: {e}", path(folder, key).display());
+            None
+        }
+    }
+}
+
+/// Stores `model` under its key (atomically: a reader sees the old file or the new one).
+pub fn save(folder: &Path, model: &ErrorModel) -> anyhow::Result<()> {
+    let file = path(folder, &model.key);
+    let text = serde_json::to_string_pretty(model)?;
+    crate::util::write_atomic(&file, text.as_bytes())
+        .map_err(|e| anyhow::anyhow!("cannot write the error model {}: {e}", file.display()))
+}
+
+/// The model of `[[object]]` table `entry`: from `folder` when stored, else fitted on `ctx` and stored there.
+pub fn load_or_fit(
+    ctx: &Arc<Context>,
+    folder: Option<&Path>,
+    scene: &Scene,
+    entry: usize,
+    options: &FitOptions,
+    progress: &dyn Fn(usize, usize),
+) -> anyhow::Result<(ErrorModel, bool)> {
+    let key = key(ctx, scene, entry, options);
+    if let Some(model) = folder.and_then(|f| load(f, &key)) {
+        return Ok((model, true));
+    }
+    let model = super::fit::fit(ctx, scene, entry, options, progress)?;
+    if let Some(folder) = folder
+        && let Err(e) = save(folder, &model)
+    {
+        log::warn!("{e:#}: the model is used but fitted again next time");
+    }
+    Ok((model, false))
+}

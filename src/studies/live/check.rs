@@ -1,0 +1,184 @@
+//! How well an [`ErrorModel`] predicts: the object measured again from view directions and at sizes the fit did
+//! not use (held back), every candidate's measured error set beside its prediction, and for a few tolerances
+//! whether the candidate the planner would choose there is within the tolerance as measured.
+
+use std::sync::Arc;
+
+use super::fit::{Direction, FitOptions, alone, framing_camera, image_side, level_scenes, measure_errors};
+use super::{ErrorModel, bounding_sphere, planner};
+use crate::gpu::vk::Context;
+use crate::model::scene::Scene;
+
+/// The held-back views.
+#[derive(Debug, Clone)]
+pub struct Holdout {
+    /// Directions the fit did not use.
+    pub directions: Vec<Direction>,
+    /// Projected diameters, pixels (between and beyond the fitted ones).
+    pub sizes: Vec<u32>,
+    /// Tolerances at which the planner's choices are checked.
+    pub tolerances: Vec<f64>,
+}
+
+impl Holdout {
+    /// Two directions off the fitted plane, four sizes half way (in log) between the standard fit's and one past
+    /// its largest.
+    pub fn standard() -> Self {
+        Self {
+            directions: vec![
+                Direction { azimuth: 90.0, elevation: 25.0 },
+                Direction { azimuth: 250.0, elevation: 40.0 },
+            ],
+            sizes: vec![45, 91, 181, 362, 724],
+            tolerances: vec![0.01, 0.02, 0.05],
+        }
+    }
+}
+
+/// One candidate at one held-back view.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Point {
+    /// The candidate, `interpolation/reflection`.
+    pub variant: String,
+    /// Its tessellation.
+    pub tessellation: Option<u32>,
+    /// The view direction.
+    pub direction: Direction,
+    /// Projected diameter, pixels.
+    pub size: u32,
+    /// The model's prediction.
+    pub predicted: f64,
+    /// What was measured.
+    pub measured: f64,
+}
+
+/// The planner's choice at one held-back view and tolerance.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Planned {
+    /// The tolerance.
+    pub tolerance: f64,
+    /// The view direction.
+    pub direction: Direction,
+    /// Projected diameter, pixels.
+    pub size: u32,
+    /// The chosen candidate.
+    pub variant: String,
+    /// Its tessellation.
+    pub tessellation: Option<u32>,
+    /// Its predicted error.
+    pub predicted: f64,
+    /// Its measured error.
+    pub measured: f64,
+}
+
+/// How far predictions were from measurements for one object.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Spread {
+    /// Candidates × held-back views.
+    pub points: usize,
+    /// Median of |measured − predicted|.
+    pub median_abs: f64,
+    /// 90th percentile of |measured − predicted|.
+    pub p90_abs: f64,
+    /// Median of measured / predicted (candidates predicted above 0.001).
+    pub median_ratio: f64,
+    /// 10th and 90th percentiles of that ratio.
+    pub ratio_p10_p90: (f64, f64),
+    /// Planner choices checked, and how many measured within their tolerance.
+    pub choices: usize,
+    /// Of those, within the tolerance as measured.
+    pub choices_within: usize,
+}
+
+/// The check of one object's model.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ObjectCheck {
+    /// The object.
+    pub object: String,
+    /// Its declared model.
+    pub declared: String,
+    /// The fitted sizes.
+    pub fitted_sizes: Vec<f64>,
+    /// The summary.
+    pub spread: Spread,
+    /// Every point.
+    pub points: Vec<Point>,
+    /// Every planner choice checked.
+    pub planned: Vec<Planned>,
+}
+
+fn percentile(values: &[f64], q: f64) -> f64 {
+    let mut v = values.to_vec();
+    crate::studies::truth::metrics::percentile(&mut v, q)
+}
+
+/// Measures `model` (of `scene`'s table `entry`, fitted with `options`) at the `holdout` views.
+pub fn check(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    entry: usize,
+    model: &ErrorModel,
+    options: &FitOptions,
+    holdout: &Holdout,
+    progress: &dyn Fn(usize, usize),
+) -> anyhow::Result<ObjectCheck> {
+    let alone = alone(scene, entry);
+    let objects: Vec<&_> = alone.objects.iter().collect();
+    let sphere = bounding_sphere(&objects);
+    let levels = level_scenes(&alone);
+    let mut points = Vec::new();
+    let mut planned = Vec::new();
+    let mut renderer = None;
+    let total = holdout.directions.len() * holdout.sizes.len();
+    for (d, &direction) in holdout.directions.iter().enumerate() {
+        let camera = framing_camera(scene, sphere, direction);
+        for (k, &size) in holdout.sizes.iter().enumerate() {
+            let measured = measure_errors(ctx, &levels, camera, image_side(size), options, &mut renderer)?;
+            let measured: Vec<f64> = measured.errors.into_iter().flatten().collect();
+            for (curve, &m) in model.curves.iter().zip(&measured) {
+                points.push(Point {
+                    variant: curve.variant.to_string(),
+                    tessellation: curve.tessellation,
+                    direction,
+                    size,
+                    predicted: model.error(curve, f64::from(size)),
+                    measured: m,
+                });
+            }
+            for &tolerance in &holdout.tolerances {
+                if let Some(choice) = planner::decide(model, f64::from(size), tolerance, None) {
+                    let curve = &model.curves[choice.curve];
+                    planned.push(Planned {
+                        tolerance,
+                        direction,
+                        size,
+                        variant: curve.variant.to_string(),
+                        tessellation: curve.tessellation,
+                        predicted: choice.error,
+                        measured: measured[choice.curve],
+                    });
+                }
+            }
+            progress(d * holdout.sizes.len() + k + 1, total);
+        }
+    }
+    let abs: Vec<f64> = points.iter().map(|p| (p.measured - p.predicted).abs()).collect();
+    let ratios: Vec<f64> = points.iter().filter(|p| p.predicted > 1e-3).map(|p| p.measured / p.predicted).collect();
+    let spread = Spread {
+        points: points.len(),
+        median_abs: percentile(&abs, 0.5),
+        p90_abs: percentile(&abs, 0.9),
+        median_ratio: percentile(&ratios, 0.5),
+        ratio_p10_p90: (percentile(&ratios, 0.1), percentile(&ratios, 0.9)),
+        choices: planned.len(),
+        choices_within: planned.iter().filter(|p| p.measured <= p.tolerance).count(),
+    };
+    Ok(ObjectCheck {
+        object: model.object.clone(),
+        declared: model.declared.clone(),
+        fitted_sizes: model.sizes.clone(),
+        spread,
+        points,
+        planned,
+    })
+}

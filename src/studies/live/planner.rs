@@ -1,0 +1,163 @@
+//! The live planner's choice for one object at one projected size: the cheapest candidate (predicted GPU time)
+//! whose predicted error is within the tolerance, with hysteresis both ways so a choice does not flicker while
+//! the size hovers about a boundary or two timings are close: a candidate is *taken* only when predicted within
+//! [`ENTER`] × the tolerance, but *kept* while within the tolerance itself; and a kept choice is left for a
+//! cheaper one only when that saves more than [`SAVING`] of its time.
+
+use super::{Curve, ErrorModel};
+
+/// A candidate is taken only when predicted within this share of the tolerance.
+pub const ENTER: f64 = 0.85;
+
+/// A kept choice is left for a cheaper one only when that is predicted to save more than this share of its time.
+pub const SAVING: f64 = 0.10;
+
+/// Predicted times within this share of the cheapest tie, and the fewer triangles and simpler variant win.
+pub const TIE: f64 = 0.05;
+
+/// What the planner decided for one object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// Index into the model's curves.
+    pub curve: usize,
+    /// Its predicted error at the size (correction applied).
+    pub error: f64,
+    /// Its predicted GPU time, ms.
+    pub gpu_ms: f64,
+    /// Whether it is predicted within the tolerance (else nothing was: it is the most accurate).
+    pub within: bool,
+}
+
+fn simplicity(c: &Curve) -> (Option<u32>, u32, u32) {
+    use crate::model::shading::Reflection;
+    let r = c.variant.reflection;
+    (c.tessellation, c.variant.interpolation.value(), if r == Reflection::Lambert { 0 } else { 1 + r.value() })
+}
+
+/// The cheapest of `candidates` by predicted time at `size`, ties broken towards fewer triangles and simpler.
+fn cheapest(model: &ErrorModel, candidates: &[usize], size: f64) -> Option<usize> {
+    let ms = |i: usize| model.gpu_ms(&model.curves[i], size);
+    let fastest = candidates.iter().map(|&i| ms(i)).fold(f64::INFINITY, f64::min);
+    candidates
+        .iter()
+        .copied()
+        .filter(|&i| ms(i) <= fastest * (1.0 + TIE) || !fastest.is_finite())
+        .min_by_key(|&i| simplicity(&model.curves[i]))
+}
+
+/// The choice at projected diameter `size` for `tolerance`, given the `current` one (`None` at the start).
+pub fn decide(model: &ErrorModel, size: f64, tolerance: f64, current: Option<usize>) -> Option<Decision> {
+    if model.curves.is_empty() {
+        return None;
+    }
+    let error = |i: usize| model.error(&model.curves[i], size);
+    let decision = |curve: usize| Decision {
+        curve,
+        error: error(curve),
+        gpu_ms: model.gpu_ms(&model.curves[curve], size),
+        within: error(curve) <= tolerance,
+    };
+    let all: Vec<usize> = (0..model.curves.len()).collect();
+    let entering: Vec<usize> = all.iter().copied().filter(|&i| error(i) <= tolerance * ENTER).collect();
+    let best = cheapest(model, &entering, size);
+    if let Some(c) = current.filter(|&c| c < model.curves.len() && error(c) <= tolerance) {
+        // Kept while within the tolerance, unless a candidate well inside it saves enough.
+        return Some(match best {
+            Some(b) if model.gpu_ms(&model.curves[b], size) < model.gpu_ms(&model.curves[c], size) * (1.0 - SAVING) => {
+                decision(b)
+            }
+            _ => decision(c),
+        });
+    }
+    if let Some(b) = best {
+        return Some(decision(b));
+    }
+    // None well inside: the cheapest within the tolerance at all, else the most accurate.
+    let within: Vec<usize> = all.iter().copied().filter(|&i| error(i) <= tolerance).collect();
+    if let Some(b) = cheapest(model, &within, size) {
+        return Some(decision(b));
+    }
+    let least = all.iter().map(|&i| error(i)).fold(f64::INFINITY, f64::min);
+    let near: Vec<usize> = all.iter().copied().filter(|&i| error(i) <= least * (1.0 + TIE)).collect();
+    cheapest(model, &near, size).map(decision)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::shading::{Interpolation, Reflection, Variant};
+
+    fn curve(interpolation: Interpolation, tessellation: u32, error: [f64; 3], gpu_ms: [f64; 3]) -> Curve {
+        Curve {
+            variant: Variant::new(interpolation, Reflection::BlinnPhong),
+            tessellation: Some(tessellation),
+            triangles: u64::from(tessellation * tessellation),
+            error: error.to_vec(),
+            gpu_ms: gpu_ms.to_vec(),
+        }
+    }
+
+    fn model() -> ErrorModel {
+        use Interpolation::*;
+        ErrorModel {
+            schema: super::super::SCHEMA.into(),
+            key: String::new(),
+            object: "sphere".into(),
+            declared: "blinn-phong".into(),
+            device: String::new(),
+            sizes: vec![32.0, 128.0, 512.0],
+            coverage: vec![0.6; 3],
+            curves: vec![
+                // Coarse Gouraud: fine when small, wrong when large; cheapest.
+                curve(Gouraud, 16, [0.005, 0.02, 0.06], [1.0, 1.5, 3.0]),
+                // Fine Phong: right at every size, dearest.
+                curve(Phong, 64, [0.002, 0.004, 0.008], [2.0, 3.0, 6.0]),
+                // In between.
+                curve(Phong, 16, [0.004, 0.008, 0.03], [1.2, 1.8, 4.0]),
+            ],
+            correction: 1.0,
+            seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_choice_coarsens_as_the_object_shrinks_and_refines_as_it_grows() {
+        let m = model();
+        let at = |size, current| decide(&m, size, 0.02, current).unwrap();
+        assert_eq!(at(32.0, None).curve, 0, "small: coarse Gouraud");
+        assert_eq!(at(128.0, None).curve, 2, "mid: Gouraud at 0.02 is not well inside, Phong 16 is");
+        assert_eq!(at(512.0, None).curve, 1, "large: only fine Phong is within");
+        assert!(at(512.0, None).within);
+    }
+
+    #[test]
+    fn choices_do_not_flicker_about_a_boundary() {
+        let m = model();
+        let tolerance = 0.02;
+        // Coarse Gouraud reaches 0.85 of the tolerance at about 96 px and the tolerance at 128 px.
+        let mut current = decide(&m, 90.0, tolerance, None).map(|d| d.curve);
+        assert_eq!(current, Some(0));
+        // Growing past the entering bound keeps it while within the tolerance...
+        for size in [110.0, 120.0, 127.0, 120.0, 115.0] {
+            current = decide(&m, size, tolerance, current).map(|d| d.curve);
+            assert_eq!(current, Some(0), "at {size}");
+        }
+        // ...and leaves it past the tolerance; shrinking back a little does not take it again at once.
+        current = decide(&m, 140.0, tolerance, current).map(|d| d.curve);
+        assert_eq!(current, Some(2));
+        current = decide(&m, 120.0, tolerance, current).map(|d| d.curve);
+        assert_eq!(current, Some(2), "Gouraud 16 is within the tolerance but not well inside it: Phong 16 is kept");
+        current = decide(&m, 40.0, tolerance, current).map(|d| d.curve);
+        assert_eq!(current, Some(0), "well inside and cheaper by more than the saving margin");
+    }
+
+    #[test]
+    fn nothing_within_tolerance_takes_the_most_accurate() {
+        let d = decide(&model(), 512.0, 0.001, None).unwrap();
+        assert_eq!(d.curve, 1);
+        assert!(!d.within);
+        let mut m = model();
+        m.correction = 10.0;
+        assert_eq!(decide(&m, 32.0, 0.02, Some(0)).unwrap().curve, 1, "a correction raises every prediction");
+    }
+}
