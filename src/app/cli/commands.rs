@@ -282,6 +282,16 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
         println!("view labels at {}", boxes.join("; "));
     }
     report.planning.iter().for_each(|l| println!("{l}"));
+    if s.baseline_frames > 0 {
+        let (planned, finest) =
+            (s.planned_ms_sum / s.baseline_frames as f64, s.baseline_ms_sum / s.baseline_frames as f64);
+        println!(
+            "live planning: view 0 {planned:.3} ms GPU against {finest:.3} ms for the all-finest choice, timed in the \
+             same {} frames (planned / all-finest = {:.3})",
+            s.baseline_frames,
+            planned / finest
+        );
+    }
     if let Some(b) = report.panel_box {
         println!("lab panel at {},{} {}x{}", b[0], b[1], b[2], b[3]);
     }

@@ -26,6 +26,9 @@ use crate::model::scene::{Camera, Scene};
 /// frame).
 const SETTLE: Duration = Duration::from_millis(250);
 
+/// Live planning times its all-finest baseline once in this many frames.
+const BASELINE_EVERY: u64 = 30;
+
 /// How long a script's `settle` waits for a measurement before it fails.
 const SETTLE_TIMEOUT: Duration = Duration::from_secs(120);
 
@@ -300,7 +303,7 @@ impl App {
                     if let Some(p) = self.planning.as_mut().filter(|p| p.on && measured.generation == self.generation)
                         && let Some(Some(view)) = measured.views.first()
                     {
-                        self.plan_check = p.verify(&view.shares, self.options.model_cache.as_deref());
+                        self.plan_check = p.verify(view.flip, &view.shares, self.options.model_cache.as_deref());
                         self.plan_check.iter().for_each(|l| log::info!("{l}"));
                     }
                     running.lab.set_measured(measured);
@@ -351,8 +354,19 @@ impl App {
             lines.extend(p.progress());
             lines
         });
-        let plan_lines = plan_lines.unwrap_or_default();
+        let mut plan_lines = plan_lines.unwrap_or_default();
+        if let Some((planned, finest)) = self.running.as_ref().and_then(|r| r.renderer.stats.baseline_ms)
+            && self.planning.as_ref().is_some_and(|p| p.on)
+        {
+            plan_lines.push(format!("GPU {planned:.2} ms planned, {finest:.2} ms all-finest"));
+        }
         let tolerance = self.planning.as_ref().filter(|p| p.on).map(|p| p.tolerance);
+        // Every so many frames the plan's all-finest baseline is drawn and timed too (then wiped).
+        let frames = self.running.as_ref().map_or(0, |r| r.renderer.stats.frames);
+        let baseline = match self.planning.as_ref() {
+            Some(p) if p.on && frames % BASELINE_EVERY == BASELINE_EVERY - 1 => p.baseline(&self.scene),
+            _ => None,
+        };
         if let Some(since) = self.settling {
             let current = self.running.as_ref().and_then(|r| r.lab.measured_generation()) == Some(self.generation);
             let planning = self.planning.as_ref().is_some_and(|p| p.busy());
@@ -406,6 +420,7 @@ impl App {
             capture: capture.then_some(self.generation),
             ui: ui.as_ref(),
             views_area: self.views_size,
+            baseline: baseline.as_ref(),
         };
         let drawn = match running.renderer.draw(&self.scene, &request) {
             Ok(drawn) => drawn,
@@ -453,6 +468,14 @@ impl App {
         let view = rects.first().map_or(self.views_size, |r| [r[2], r[3]]);
         let budget = super::LIVE_MESH_BYTES.min(self.running.as_ref().map_or(u64::MAX, |r| r.ctx.limits.mesh_budget()));
         let changed = planning.plan(&mut self.scene, view, budget);
+        if changed.baseline
+            && let Some(r) = self.running.as_mut()
+        {
+            let baseline = planning.baseline(&self.scene);
+            if let Err(e) = r.renderer.set_baseline(baseline.as_ref()) {
+                log::warn!("live planning's baseline cannot be uploaded ({e}); it is not timed");
+            }
+        }
         if changed.meshes {
             let before = self.scene.clone();
             if let Err(e) = self.upload_or_restore(before) {
@@ -488,7 +511,9 @@ fn new_planning(options: &DemoOptions, scene: &Scene, tolerance: f64) -> Plannin
     } else {
         FitOptions::standard(reflection, options.msaa)
     };
-    Planning::new(scene, tolerance, fit, options.validation, options.device.clone(), options.model_cache.clone())
+    // The fit is timed work, which the validation layer distorts: its device runs without the layer, as bench,
+    // chart and auto do unless asked (the same rendering is validated in the window and the tests).
+    Planning::new(scene, tolerance, fit, false, options.device.clone(), options.model_cache.clone())
 }
 
 /// `wanted` made to fit a `screen` with room for the desktop's bars and the window's frame (nine tenths of each

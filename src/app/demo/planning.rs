@@ -78,6 +78,11 @@ impl Fitter {
     }
 }
 
+/// A projected diameter as the lines show it.
+pub fn size_text(size: f64) -> String {
+    if size.is_finite() { format!("{size:.0} px") } else { "the eye within its bounds".into() }
+}
+
 /// A tessellation built off the frame path.
 struct Built {
     object: usize,
@@ -161,6 +166,11 @@ pub struct Planning {
     fitting: usize,
     /// Bumped at each restage: a model fitted for an earlier one is dropped.
     epoch: u64,
+    /// The baseline's meshes (each shape at the top of its ladder), built off the frame path after a restage.
+    finest: Option<Vec<(usize, Arc<Mesh>, u32)>>,
+    finest_rx: Option<Receiver<(u64, Vec<(usize, Arc<Mesh>, u32)>)>>,
+    /// The baseline's meshes changed (arrived, or dropped by a restage) since the last frame.
+    finest_changed: bool,
 }
 
 /// How many built meshes are kept for reuse.
@@ -173,6 +183,8 @@ pub struct Changed {
     pub variants: bool,
     /// A mesh arrived (the scene must be uploaded again).
     pub meshes: bool,
+    /// The baseline's meshes arrived or were dropped ([`Planning::baseline`] changed: upload it again).
+    pub baseline: bool,
 }
 
 impl Planning {
@@ -196,6 +208,9 @@ impl Planning {
             tessellator: Tessellator::new(),
             fitting: 0,
             epoch: 0,
+            finest: None,
+            finest_rx: None,
+            finest_changed: false,
         };
         planning.restage(scene);
         planning
@@ -241,6 +256,22 @@ impl Planning {
         }
         let declared = self.declared(scene);
         self.epoch += 1;
+        self.finest = None;
+        self.finest_changed = true;
+        let (tx, rx) = mpsc::channel();
+        let (epoch, shapes) = (self.epoch, scene.objects.iter().cloned().enumerate().collect::<Vec<_>>());
+        let spawned = std::thread::Builder::new().name("shadelab-baseline".into()).spawn(move || {
+            let finest = shapes
+                .into_iter()
+                .filter_map(|(i, mut o)| {
+                    let top = *crate::studies::live::tessellations(o.shape?.0).last()?;
+                    let t = o.retessellate_within(top, super::LIVE_MESH_BYTES)?;
+                    Some((i, o.mesh, t))
+                })
+                .collect();
+            let _ = tx.send((epoch, finest));
+        });
+        self.finest_rx = spawned.ok().map(|_| rx);
         for u in &mut self.units {
             let objects: Vec<&Object> = u.objects.iter().map(|&i| &scene.objects[i]).collect();
             u.sphere = bounding_sphere(&objects);
@@ -273,6 +304,26 @@ impl Planning {
             }
         }
         s
+    }
+
+    /// The baseline the plan is timed against, as `scene` is now: every object as declared at Phong
+    /// interpolation of its truth, every shape at the top of its ladder (`None` until those meshes are built).
+    pub fn baseline(&self, scene: &Scene) -> Option<Scene> {
+        let finest = self.finest.as_ref()?;
+        let mut s = self.declared(scene);
+        for o in &mut s.objects {
+            o.variant.interpolation = Some(crate::model::shading::Interpolation::Phong);
+            o.variant.reflection = o.variant.reflection.or(Some(self.reflection));
+        }
+        for (i, mesh, t) in finest {
+            if let Some(o) = s.objects.get_mut(*i)
+                && let Some((shape, _)) = o.shape
+            {
+                o.mesh = mesh.clone();
+                o.shape = Some((shape, *t));
+            }
+        }
+        Some(s)
     }
 
     /// What the fitter is doing, for the panel: `None` when every model is in.
@@ -328,6 +379,14 @@ impl Planning {
                 self.meshes.remove(0);
             }
         }
+        if let Some(rx) = &self.finest_rx
+            && let Ok((epoch, finest)) = rx.try_recv()
+            && epoch == self.epoch
+        {
+            self.finest = Some(finest);
+            self.finest_changed = true;
+        }
+        changed.baseline = std::mem::take(&mut self.finest_changed);
         if !self.on {
             let before: Vec<VariantOverride> = scene.objects.iter().map(|o| o.variant).collect();
             self.restore(scene);
@@ -373,11 +432,12 @@ impl Planning {
         changed
     }
 
-    /// Checks the plan against a measurement of view 0: per table, its measured share of the view's mean FLIP
+    /// Checks the plan against a measurement of view 0 (mean FLIP `flip`): per table, its measured share of it
     /// (`shares[object]`) beside the prediction; a model that predicted less than was measured is corrected
     /// and stored so in `folder`. Returns the lines a script's `settle` prints.
-    pub fn verify(&mut self, shares: &[f64], folder: Option<&std::path::Path>) -> Vec<String> {
-        let mut lines = Vec::new();
+    pub fn verify(&mut self, flip: f64, shares: &[f64], folder: Option<&std::path::Path>) -> Vec<String> {
+        let within = if flip <= self.tolerance { "within" } else { "OVER" };
+        let mut lines = vec![format!("plan: view 0 FLIP {flip:.5}, {within} the tolerance {}", self.tolerance)];
         for u in &mut self.units {
             let (Some(model), Some(d)) = (u.model.as_mut(), u.decision) else { continue };
             let measured: f64 = u.objects.iter().filter_map(|&i| shares.get(i)).sum();
@@ -385,11 +445,11 @@ impl Planning {
             u.verified = Some((predicted, measured));
             let curve = &model.curves[d.curve];
             lines.push(format!(
-                "plan: {} {}{} at {:.0} px: predicted {:.5}, measured {:.5} of the view's FLIP",
+                "plan: {} {}{} at {}: predicted {:.5}, measured {:.5} of the view's FLIP",
                 u.name,
                 curve.variant,
                 curve.tessellation.map_or(String::new(), |t| format!(" {t}")),
-                u.size.min(1e6),
+                size_text(u.size),
                 predicted,
                 measured
             ));

@@ -33,9 +33,17 @@ use super::ui_cache::UiCache;
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// Timestamp marks a frame: the start, after the clear, after each of up to four views, after the views' scope
-/// (resolve and copies), after the UI.
-const MARKS: u32 = 8;
+/// Timestamp marks a frame: the start, after the clear, after the baseline's draw and after its wiping (both
+/// at once on frames without one), after each of up to four views, after the views' scope (resolve and copies),
+/// after the UI.
+const MARKS: u32 = 10;
+
+/// The intervals between marks: the clear, the baseline, its wiping, the first view, the views' scope, the UI.
+const CLEAR: usize = 0;
+const BASELINE: usize = 1;
+const FIRST_VIEW: usize = 3;
+const VIEWS_SCOPE: usize = 7;
+const UI: usize = 8;
 
 struct FrameSync {
     /// The frame's command buffer and its fence (a slot never submitted is free).
@@ -60,6 +68,9 @@ pub struct FrameRequest<'a> {
     pub ui: Option<&'a UiFrame>,
     /// The area (from the window's top left, physical pixels) the views tile: the window less the lab panel.
     pub views_area: [u32; 2],
+    /// Draw this baseline (the scene [`WindowRenderer::set_baseline`] uploaded, as it is now) into view 0's area
+    /// first, timed, and wipe it.
+    pub baseline: Option<&'a Scene>,
 }
 
 /// What one call to [`WindowRenderer::draw`] did.
@@ -102,6 +113,15 @@ pub struct Stats {
     pub ui_shown: u64,
     /// Of those, the frames that drew it anew (the others laid the image of the last over the views).
     pub ui_redraws: u64,
+    /// The last frame that drew the baseline (live planning's all-finest choice in view 0's area): view 0's GPU
+    /// time and the baseline's.
+    pub baseline_ms: Option<(f64, f64)>,
+    /// Sums over the timed frames that drew the baseline: its times, and view 0's on the same frames.
+    pub baseline_ms_sum: f64,
+    /// View 0's time summed over the frames that drew the baseline.
+    pub planned_ms_sum: f64,
+    /// Timed frames that drew the baseline.
+    pub baseline_frames: u64,
     /// Pipelines built when the swapchain format became known (all 15 variants).
     pub pipelines_up_front: usize,
     /// Pipelines built later, while frames were drawn (zero: switching never compiles).
@@ -147,6 +167,10 @@ pub struct WindowRenderer {
     drew_views: [usize; FRAMES_IN_FLIGHT],
     /// The views' pixels of a finished frame and the generation they show.
     captured: Option<(Rgba8Image, u64)>,
+    /// Live planning's baseline: the scene with every object at its finest choice, uploaded.
+    baseline: Option<GpuScene>,
+    /// Per slot: whether its last frame drew the baseline.
+    drew_baseline: [bool; FRAMES_IN_FLIGHT],
     /// Frame counters.
     pub stats: Stats,
     ctx: Arc<Context>,
@@ -188,6 +212,8 @@ impl WindowRenderer {
             drew_ui: [false; FRAMES_IN_FLIGHT],
             drew_views: [0; FRAMES_IN_FLIGHT],
             captured: None,
+            baseline: None,
+            drew_baseline: [false; FRAMES_IN_FLIGHT],
             stats: Stats::default(),
             ctx: ctx.clone(),
         };
@@ -218,6 +244,19 @@ impl WindowRenderer {
         let pending = (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending());
         let pending: Vec<usize> = pending.collect();
         self.retired.keep(std::mem::replace(&mut self.gpu, gpu), pending);
+        Ok(())
+    }
+
+    /// Uploads live planning's baseline (`None`: none), without waiting, as [`Self::reupload`] does: frames that
+    /// ask draw it (with its uniforms as their request's baseline scene has them) into view 0's area before the
+    /// views, timed, then wipe it.
+    pub fn set_baseline(&mut self, scene: Option<&Scene>) -> Result<()> {
+        let next = scene.map(|s| GpuScene::new(&self.ctx, self.pass.set_layouts(), s, FRAMES_IN_FLIGHT)).transpose()?;
+        if let Some(old) = std::mem::replace(&mut self.baseline, next) {
+            let pending: Vec<usize> =
+                (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending()).collect();
+            self.retired.keep(old, pending);
+        }
         Ok(())
     }
 
@@ -333,18 +372,24 @@ impl WindowRenderer {
         self.frames[slot].commands.wait()?;
         self.retired.done(slot);
         if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
-            self.stats.view_ms.copy_from_slice(&marks[1..5]);
+            self.stats.view_ms.copy_from_slice(&marks[FIRST_VIEW..FIRST_VIEW + 4]);
             for v in 0..self.drew_views[slot] {
-                self.stats.view_ms_sum[v] += marks[1 + v];
+                self.stats.view_ms_sum[v] += marks[FIRST_VIEW + v];
                 self.stats.view_frames[v] += 1;
             }
-            let views: f64 = marks[..6].iter().sum();
+            let views: f64 = marks[CLEAR] + marks[FIRST_VIEW..=VIEWS_SCOPE].iter().sum::<f64>();
             self.stats.gpu_ms = Some(views);
             self.stats.gpu_ms_sum += views;
             self.stats.timed_frames += 1;
+            if self.drew_baseline[slot] {
+                self.stats.baseline_ms = Some((marks[FIRST_VIEW], marks[BASELINE]));
+                self.stats.baseline_ms_sum += marks[BASELINE];
+                self.stats.planned_ms_sum += marks[FIRST_VIEW];
+                self.stats.baseline_frames += 1;
+            }
             if self.drew_ui[slot] {
-                self.stats.ui_ms = Some(marks[6]);
-                self.stats.ui_ms_sum += marks[6];
+                self.stats.ui_ms = Some(marks[UI]);
+                self.stats.ui_ms_sum += marks[UI];
                 self.stats.ui_frames += 1;
             } else {
                 self.stats.ui_ms = None;
@@ -417,6 +462,15 @@ impl WindowRenderer {
         for (settings, _) in &draws {
             self.pass.prepare(scene, settings)?;
         }
+        let baseline = match (&mut self.baseline, draws.first(), request.baseline) {
+            (Some(gpu), Some((settings, area)), Some(baseline)) => {
+                // SAFETY: the slot's last submission was waited for at the top of this function.
+                unsafe { gpu.write_frame(slot, baseline, aspect) }?;
+                self.pass.prepare(baseline, settings)?;
+                Some((*settings, *area))
+            }
+            _ => None,
+        };
         self.stats.pipelines_on_demand += self.pass.pipeline_count() - before;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         if request.screenshot.is_some() && !swapchain.copyable() {
@@ -464,6 +518,18 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(scope.recording(), slot);
         }
+        if let (Some((settings, area)), Some(gpu), Some(b)) = (baseline, self.baseline.as_ref(), request.baseline) {
+            self.pass.record(&scope, b, gpu, slot, &settings, area);
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.mark(scope.recording(), slot);
+        }
+        if let Some((_, area)) = baseline {
+            scope::clear_area(&ctx, &scope, views.format(), scene.background.extend(1.0).to_array(), area);
+        }
+        if let Some(t) = self.timestamps.as_mut() {
+            t.mark(scope.recording(), slot);
+        }
         for (k, (settings, area)) in draws.iter().enumerate() {
             // A view showing another's error map is painted by the UI; its own render is not drawn.
             if request.views[k].shows == Shows::Image {
@@ -498,6 +564,7 @@ impl WindowRenderer {
             self.stats.ui_shown += 1;
         }
         self.drew_ui[slot] = request.ui.is_some();
+        self.drew_baseline[slot] = baseline.is_some();
         self.drew_views[slot] = draws.len();
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);

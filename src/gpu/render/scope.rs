@@ -167,6 +167,27 @@ pub fn begin<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Attachments,
     Scope { rec }
 }
 
+/// Clears `area` of the colour attachment (of `format`) to `clear` and of the depth attachment to 1, inside the
+/// scope: a view drawn there for timing only is wiped before the view that is shown.
+pub fn clear_area(ctx: &Context, scope: &Scope<'_, '_>, format: vk::Format, clear: [f32; 4], area: vk::Rect2D) {
+    let clear = crate::model::shading::Store::for_format(format).clear(clear);
+    let attachments = [
+        vk::ClearAttachment {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            color_attachment: 0,
+            clear_value: vk::ClearValue { color: vk::ClearColorValue { float32: clear } },
+        },
+        vk::ClearAttachment {
+            aspect_mask: vk::ImageAspectFlags::DEPTH,
+            color_attachment: 0,
+            clear_value: vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } },
+        },
+    ];
+    let rects = [vk::ClearRect { rect: area, base_array_layer: 0, layer_count: 1 }];
+    // SAFETY: the scope proves cmd is recording inside a rendering scope with a colour attachment 0 and depth.
+    unsafe { ctx.device().cmd_clear_attachments(scope.raw(), &attachments, &rects) };
+}
+
 /// Ends rendering; copies the colour image into `readback` when given (tightly packed rows), and leaves the
 /// image in `final_layout` (TRANSFER_SRC_OPTIMAL for offscreen targets, PRESENT_SRC_KHR for a swapchain).
 pub fn end(

@@ -64,7 +64,7 @@ impl FitOptions {
     /// A small fit for tests: three sizes, one direction, three timed frames.
     pub fn quick(reflection: Reflection, samples: Samples) -> Self {
         Self {
-            sizes: vec![32, 128, 512],
+            sizes: vec![32, 128, 384],
             directions: vec![Direction { azimuth: 0.0, elevation: 0.0 }],
             frames: 3,
             ..Self::standard(reflection, samples)

@@ -355,7 +355,8 @@ fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
                     (Some(m), Some(d)) => {
                         let c = &m.curves[d.curve];
                         let t = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
-                        format!("{}: {}{t} at {:.0} px", u.name, c.variant, u.size.min(1e5))
+                        let size = crate::app::demo::planning::size_text(u.size);
+                        format!("{}: {}{t} at {size}", u.name, c.variant)
                     }
                     (_, _) if u.failed.is_some() => format!("{}: no error model", u.name),
                     _ => format!("{}: fitting its error model…", u.name),
