@@ -167,11 +167,14 @@ pub struct Planning {
     /// Bumped at each restage: a model fitted for an earlier one is dropped.
     epoch: u64,
     /// The baseline's meshes (each shape at the top of its ladder), built off the frame path after a restage.
-    finest: Option<Vec<(usize, Arc<Mesh>, u32)>>,
-    finest_rx: Option<Receiver<(u64, Vec<(usize, Arc<Mesh>, u32)>)>>,
+    finest: Option<Vec<Finest>>,
+    finest_rx: Option<Receiver<(u64, Vec<Finest>)>>,
     /// The baseline's meshes changed (arrived, or dropped by a restage) since the last frame.
     finest_changed: bool,
 }
+
+/// One object's finest mesh for the baseline: the object, its mesh and tessellation.
+type Finest = (usize, Arc<Mesh>, u32);
 
 /// How many built meshes are kept for reuse.
 const KEPT_MESHES: usize = 24;
