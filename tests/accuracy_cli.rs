@@ -390,3 +390,45 @@ fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh
     let flat = timed.iter().filter(|t| t["variant"].as_str().unwrap().starts_with("flat/")).map(ms);
     eprintln!("flat shading measured {:.2}× the fastest candidate", flat.fold(0.0, f64::max) / ms(fastest));
 }
+
+#[test]
+fn auto_drops_a_light_that_cannot_reach_an_object_from_its_plan() {
+    let dir = temp_dir("auto-lights");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    let _one_at_a_time = timing();
+    // A floor and a sphere above it; light 1 shines from under the floor, so it reaches the sphere only.
+    let scene = "name = \"under\"\n[camera]\nposition = [0, 2, 5]\ntarget = [0, 0.5, 0]\n\
+                 [[light]]\ntype = \"point\"\nposition = [2, 4, 3]\n\
+                 [[light]]\ntype = \"point\"\nposition = [0.5, -3, 0.5]\n\
+                 [[object]]\nname = \"floor\"\nshape = \"plane\"\nscale = 3.0\n\
+                 [[object]]\nname = \"ball\"\nshape = \"sphere\"\ntranslate = [0, 1, 0]\nscale = 0.6\n";
+    std::fs::write(dir.join("under.toml"), scene).unwrap();
+    let args = [
+        "auto",
+        "--scene",
+        "under.toml",
+        "--tolerance",
+        "0.05",
+        "--size",
+        "160x120",
+        "--frames",
+        "3",
+        "--out",
+        "plan.toml",
+        "--json",
+    ];
+    let o = shadelab(&dir, &args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let p: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(choice(&p, "floor")["lights"], 1, "{p}");
+    assert_eq!(choice(&p, "ball")["lights"], 2, "{p}");
+    let plan = std::fs::read_to_string(dir.join("plan.toml")).unwrap();
+    let floor = plan.split("[[object]]").find(|t| t.contains("\"floor\"")).unwrap();
+    assert!(floor.contains("lights = [0]"), "{plan}");
+    let ball = plan.split("[[object]]").find(|t| t.contains("\"ball\"")).unwrap();
+    assert!(!ball.contains("lights ="), "every light: no key: {plan}");
+    let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
+    assert!(o.status.success(), "the plan renders: {}", text(&o.stderr));
+}

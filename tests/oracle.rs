@@ -269,6 +269,7 @@ fn transformed_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
         Object {
             name: "squashed sphere".into(),
@@ -285,6 +286,7 @@ fn transformed_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
     ];
     scene

@@ -57,6 +57,7 @@ fn textured_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
         Object {
             name: "ball".into(),
@@ -69,6 +70,7 @@ fn textured_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
     ];
     scene

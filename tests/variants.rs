@@ -93,6 +93,7 @@ fn hostile_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
         Object {
             name: "sharp".into(),
@@ -105,6 +106,7 @@ fn hostile_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
         Object {
             name: "zero normals".into(),
@@ -117,6 +119,7 @@ fn hostile_scene() -> Scene {
             shape: None,
             normals: None,
             entry: 0,
+            raster_lights: shadelab::model::scene::ALL_LIGHTS,
         },
     ];
     scene.camera.target = Vec3::ZERO;

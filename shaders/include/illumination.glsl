@@ -134,8 +134,8 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
     // made lavapipe re-inline and recompile the vertex-lit pipelines at every bind; docs/models.md.)
     uint count = min(LIGHT_COUNT, MAX_LIGHTS);
     for (uint k = 0u; k < count; ++k) {
-        vec4 light_position = frame.lights[k].position;
         LightProducts products = current.object.lights[k];
+        vec4 light_position = products.position;
         // Directional (xyz towards the light, a unit vector) or point (xyz its position), fixed per pipeline.
         bool directional = (DIRECTIONAL_LIGHTS & (1u << k)) != 0u;
         vec3 lv = directional ? light_position.xyz : light_position.xyz - position;

@@ -23,9 +23,11 @@ struct Material {
     vec4 params;   // x m_shi, y roughness, z index of refraction, w Schlick isotropy p
 };
 
-// The material's colours times one light's: products of uniforms, formed once on the CPU (in f32, as the shader
-// would) rather than per pixel.
+// One light as the drawn object sees it: where it is, and the material's colours times the light's (products of
+// uniforms, formed once on the CPU in f32, as the shader would, rather than per pixel). An object's lights are the
+// scene's less those dropped from it (Object::raster_lights), in order.
 struct LightProducts {
+    vec4 position; // w = 1: point light at xyz; w = 0: directional, xyz points towards the light
     vec4 diffuse;  // rgb m_diff S_diff
     vec4 specular; // rgb m_spec S_spec
 };

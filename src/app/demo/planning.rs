@@ -20,7 +20,7 @@ use crate::model::scene::{Mesh, Object, Scene};
 use crate::model::shading::{Reflection, VariantOverride};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
-use crate::studies::live::{ErrorModel, bounding_sphere, cache, projected_diameter};
+use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
 
 /// A model fitted for one `[[object]]` table.
 struct Fitted {
@@ -127,6 +127,10 @@ pub struct Unit {
     declared: Vec<VariantOverride>,
     /// Each object's variant as measured: declared, its reflection the model's truth where it declares none.
     truth: Vec<VariantOverride>,
+    /// Each object's lights as declared ([`Object::raster_lights`]).
+    declared_lights: Vec<u32>,
+    /// Per object, per light: a bound on what the light adds to its pixels (0: it cannot reach it).
+    light_bounds: Vec<Vec<f64>>,
     sphere: (Vec3, f32),
     /// The model, once fitted.
     pub model: Option<ErrorModel>,
@@ -144,6 +148,8 @@ pub struct Unit {
     pending: Option<u32>,
     /// Choices made so far.
     pub switches: u64,
+    /// Lights dropped from its objects (summed over them) by the current plan.
+    pub dropped_lights: u32,
     /// The last verification: predicted and measured share of view 0's mean FLIP.
     pub verified: Option<(f64, f64)>,
 }
@@ -237,6 +243,7 @@ impl Planning {
                     u.objects.push(i);
                     u.declared.push(o.variant);
                     u.truth.push(truth(o.variant));
+                    u.declared_lights.push(o.raster_lights);
                 }
                 None => self.units.push(Unit {
                     entry: o.entry,
@@ -244,6 +251,8 @@ impl Planning {
                     objects: vec![i],
                     declared: vec![o.variant],
                     truth: vec![truth(o.variant)],
+                    declared_lights: vec![o.raster_lights],
+                    light_bounds: Vec::new(),
                     sphere: (Vec3::ZERO, 0.0),
                     model: None,
                     failed: None,
@@ -253,6 +262,7 @@ impl Planning {
                     pinned: pins.iter().any(|&(e, p)| e == o.entry && p),
                     pending: None,
                     switches: 0,
+                    dropped_lights: 0,
                     verified: None,
                 }),
             }
@@ -278,6 +288,7 @@ impl Planning {
         for u in &mut self.units {
             let objects: Vec<&Object> = u.objects.iter().map(|&i| &scene.objects[i]).collect();
             u.sphere = bounding_sphere(&objects);
+            u.light_bounds = objects.iter().map(|o| lights::bounds(&scene.lights, o, self.reflection)).collect();
             if self.fitter.jobs.send((self.epoch, declared.clone(), u.entry)).is_ok() {
                 self.fitting += 1;
             }
@@ -287,9 +298,10 @@ impl Planning {
     /// Puts every object's variant back as the scene declares it (before the scene is edited and planned again).
     pub fn restore(&self, scene: &mut Scene) {
         for u in &self.units {
-            for (&i, &v) in u.objects.iter().zip(&u.declared) {
+            for ((&i, &v), &lights) in u.objects.iter().zip(&u.declared).zip(&u.declared_lights) {
                 if let Some(o) = scene.objects.get_mut(i) {
                     o.variant = v;
+                    o.raster_lights = lights;
                 }
             }
         }
@@ -391,9 +403,10 @@ impl Planning {
         }
         changed.baseline = std::mem::take(&mut self.finest_changed);
         if !self.on {
-            let before: Vec<VariantOverride> = scene.objects.iter().map(|o| o.variant).collect();
+            let before: Vec<(VariantOverride, u32)> =
+                scene.objects.iter().map(|o| (o.variant, o.raster_lights)).collect();
             self.restore(scene);
-            changed.variants = scene.objects.iter().zip(before).any(|(o, v)| o.variant != v);
+            changed.variants = scene.objects.iter().zip(before).any(|(o, b)| (o.variant, o.raster_lights) != b);
             return changed;
         }
         let pixels = f64::from(view[0]) * f64::from(view[1]);
@@ -414,11 +427,17 @@ impl Planning {
             u.size = size;
             u.predicted_share = d.error * model.pixels(size, pixels) / pixels;
             let curve = &model.curves[d.curve];
-            for &i in &u.objects {
+            u.dropped_lights = 0;
+            for (k, &i) in u.objects.iter().enumerate() {
                 let o = &mut scene.objects[i];
                 let v = VariantOverride::from(curve.variant);
-                changed.variants |= o.variant != v;
+                // Only lights the scene gives it: a light it declares none of stays dropped.
+                let lights = lights::mask(&u.light_bounds[k], self.tolerance) & u.declared_lights[k];
+                changed.variants |= o.variant != v || o.raster_lights != lights;
                 o.variant = v;
+                o.raster_lights = lights;
+                u.dropped_lights += (u.declared_lights[k] & ((1u32 << scene.lights.len().min(16)) - 1)).count_ones()
+                    - lights.count_ones();
                 let (Some(t), Some((_, now))) = (curve.tessellation, o.shape) else { continue };
                 if t == now || u.pending == Some(t) {
                     continue;
@@ -482,7 +501,9 @@ impl Planning {
             let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
             let pin = if u.pinned { " (pinned)" } else { "" };
             let check = u.verified.map_or(String::new(), |(_, m)| format!(" · meas {m:.4}"));
-            lines.push(format!("{}: {}{tess}{pin} · pred {:.4}{check}", u.name, c.variant, u.predicted_share));
+            let dropped = u.dropped_lights;
+            let lit = if dropped > 0 { format!(" · {dropped} light(s) dropped") } else { String::new() };
+            lines.push(format!("{}: {}{tess}{pin}{lit} · pred {:.4}{check}", u.name, c.variant, u.predicted_share));
         }
         lines
     }

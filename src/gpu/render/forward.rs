@@ -38,9 +38,9 @@ pub struct PipelineKey {
     pub color_format: vk::Format,
     /// How the pipeline's shaders pick the variant.
     pub build: Build,
-    /// The scene's light count (LIGHT_COUNT).
+    /// How many lights the object is lit by (LIGHT_COUNT: the scene's, less those dropped from it).
     pub lights: u32,
-    /// Bit k set when the scene's light k is directional (DIRECTIONAL_LIGHTS).
+    /// Bit k set when the object's light k is directional (DIRECTIONAL_LIGHTS).
     pub directional_lights: u32,
     /// Samples per pixel of the attachments.
     pub samples: Samples,
@@ -168,13 +168,14 @@ impl DrawSettings {
     /// The pipeline of `object` drawn with `object_variant` in `scene`.
     fn key(&self, scene: &Scene, object: &Object, object_variant: VariantOverride) -> PipelineKey {
         let mirrored = glam::Mat3::from_mat4(object.transform).determinant() < 0.0;
+        let (lights, directional_lights) = scene.light_constants(object);
         PipelineKey {
             variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
             build: self.build,
-            lights: scene.lights.len().min(crate::model::scene::MAX_LIGHTS) as u32,
-            directional_lights: scene.directional_lights(),
+            lights,
+            directional_lights,
             samples: self.samples,
             surface: SurfaceInputs {
                 textured: object.texture.is_some(),

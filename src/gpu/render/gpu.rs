@@ -48,10 +48,12 @@ pub struct GpuMaterial {
     pub params: [f32; 4],
 }
 
-/// The material's colours times one light's (two vec4).
+/// One light as one object sees it: where it is, and the material's colours times the light's (three vec4).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GpuLightProducts {
+    /// w = 1: a point light at xyz; w = 0: directional, xyz towards the light.
+    pub position: [f32; 4],
     /// m_diff S_diff.
     pub diffuse: [f32; 4],
     /// m_spec S_spec.
@@ -74,7 +76,8 @@ pub struct GpuObject {
     pub emission: [f32; 4],
     /// x opacity, y alpha cutoff: the alpha test of a cut-out (CUTOUT); z the normal map's scale.
     pub surface: [f32; 4],
-    /// The material's colours times each light's; only the scene's lights are read.
+    /// The lights the object is lit by ([`Object::raster_lights`]), in order, with the material's colours
+    /// times each light's; only the first LIGHT_COUNT are read.
     pub lights: [GpuLightProducts; MAX_LIGHTS],
 }
 
@@ -137,9 +140,10 @@ impl GpuObject {
     /// every uniform a fragment shader reads is loaded again for each block of pixels; docs/models.md).
     pub fn new(object: &Object, scene: &Scene) -> Self {
         let m = &object.material;
-        let mut lights = [GpuLightProducts { diffuse: [0.0; 4], specular: [0.0; 4] }; MAX_LIGHTS];
-        for (slot, light) in lights.iter_mut().zip(&scene.lights) {
+        let mut lights = [GpuLightProducts { position: [0.0; 4], diffuse: [0.0; 4], specular: [0.0; 4] }; MAX_LIGHTS];
+        for (slot, light) in lights.iter_mut().zip(scene.raster_lights(object)) {
             *slot = GpuLightProducts {
+                position: light.homogeneous().to_array(),
                 diffuse: rgb(m.diffuse * light.diffuse),
                 specular: rgb(m.specular * light.specular),
             };
@@ -175,7 +179,7 @@ mod tests {
         assert_eq!(offset_of!(GpuObject, emission), 208);
         assert_eq!(offset_of!(GpuObject, surface), 224);
         assert_eq!(offset_of!(GpuObject, lights), 240);
-        assert_eq!(size_of::<GpuObject>(), 240 + 32 * MAX_LIGHTS);
+        assert_eq!(size_of::<GpuObject>(), 240 + 48 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

@@ -144,8 +144,29 @@ struct ObjectSpec {
     ambient_texture: Option<String>,
     emission_texture: Option<String>,
     normal_texture: Option<String>,
+    /// The `[[light]]` tables (counted from 0) the rasteriser lights it with; all when missing.
+    lights: Option<Vec<i64>>,
     #[serde(default)]
     material: MaterialSpec,
+}
+
+/// The [`Object::raster_lights`] mask of `lights = [...]` in a scene of `count` lights.
+fn raster_lights(lights: Option<&[i64]>, count: usize) -> Result<u32, String> {
+    let Some(lights) = lights else { return Ok(super::ALL_LIGHTS) };
+    let mut mask = 0u32;
+    for &k in lights {
+        if k < 0 || k as usize >= count {
+            return Err(format!(
+                "lights = {lights:?}: {k} is no light of this scene — give the [[light]] tables by number, counted \
+                 from 0 (this scene has {count})"
+            ));
+        }
+        if mask & (1 << k) != 0 {
+            return Err(format!("lights = {lights:?} names light {k} twice — give each once"));
+        }
+        mask |= 1 << k;
+    }
+    Ok(mask)
 }
 
 /// Reads and builds the scene file at `path`. Paths inside it are relative to its folder.
@@ -196,10 +217,12 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     for (i, spanned) in file.objects.iter().enumerate() {
         let line = line_of(text, spanned.span().start);
         let here = |message: String| SceneError::at(path, Some(line), format!("object {}: {message}", i + 1));
-        let built = object(spanned.get_ref(), i, &dir, &mut warnings).map_err(|e| match e {
+        let mut built = object(spanned.get_ref(), i, &dir, &mut warnings).map_err(|e| match e {
             ObjectError::Here(message) => here(message),
             ObjectError::File(e) => e,
         })?;
+        let mask = raster_lights(spanned.get_ref().lights.as_deref(), lights.len()).map_err(here)?;
+        built.iter_mut().for_each(|o| o.raster_lights = mask);
         // Material values are checked here too, so their errors point at the object's table.
         for o in &built {
             o.material.validate().map_err(here)?;
@@ -307,6 +330,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                 shape,
                 normals,
                 entry: index,
+                raster_lights: crate::model::scene::ALL_LIGHTS,
             }])
         }
         (None, Some(file)) => {
@@ -334,6 +358,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                     shape: None,
                     normals,
                     entry: index,
+                    raster_lights: crate::model::scene::ALL_LIGHTS,
                 })
                 .collect())
         }

@@ -109,7 +109,14 @@ pub struct Object {
     pub normals: Option<geometry::NormalMode>,
     /// Which `[[object]]` table of the scene file it came from, counted from 0 (an OBJ file's parts share one).
     pub entry: usize,
+    /// Which of the scene's lights the rasteriser lights it with: bit k for light k, every light by default
+    /// ([`ALL_LIGHTS`]; a scene file's `lights = [0, 2]`). Live planning and `auto` drop the lights that cannot
+    /// reach it enough to matter (studies::live::lights); the exact reference always uses every light.
+    pub raster_lights: u32,
 }
+
+/// [`Object::raster_lights`] of an object lit by every light.
+pub const ALL_LIGHTS: u32 = u32::MAX;
 
 impl Object {
     /// The matrix normals are transformed by: the inverse transpose of the transform's upper 3×3.
@@ -138,6 +145,11 @@ impl Object {
         }
         Some(t)
     }
+}
+
+/// Bit k set when the k-th of `lights` is directional.
+fn directional_mask<'a>(lights: impl Iterator<Item = &'a Light>) -> u32 {
+    lights.enumerate().filter(|(_, l)| matches!(l.kind, LightKind::Directional { .. })).fold(0, |m, (k, _)| m | 1 << k)
 }
 
 /// A complete scene.
@@ -181,12 +193,19 @@ impl Scene {
 
     /// Bit k set when light k (of the first [`MAX_LIGHTS`]) is directional: the shaders' DIRECTIONAL_LIGHTS.
     pub fn directional_lights(&self) -> u32 {
-        self.lights
-            .iter()
-            .take(MAX_LIGHTS)
-            .enumerate()
-            .filter(|(_, l)| matches!(l.kind, LightKind::Directional { .. }))
-            .fold(0, |mask, (k, _)| mask | 1 << k)
+        directional_mask(self.lights.iter().take(MAX_LIGHTS))
+    }
+
+    /// The lights the rasteriser lights `object` with, in order ([`Object::raster_lights`]).
+    pub fn raster_lights<'a>(&'a self, object: &Object) -> impl Iterator<Item = &'a Light> + use<'a> {
+        let mask = object.raster_lights;
+        self.lights.iter().take(MAX_LIGHTS).enumerate().filter(move |(k, _)| mask & (1 << k) != 0).map(|(_, l)| l)
+    }
+
+    /// How many lights `object`'s pipeline loops over (LIGHT_COUNT) and which of them are directional
+    /// (DIRECTIONAL_LIGHTS, bit k for its k-th light).
+    pub fn light_constants(&self, object: &Object) -> (u32, u32) {
+        (self.raster_lights(object).count() as u32, directional_mask(self.raster_lights(object)))
     }
 
     /// Checks everything the GPU will read; the message names the object or light at fault.

@@ -87,6 +87,10 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
         if let Some((_, t)) = first.shape {
             spec.insert("tessellation".into(), Value::Integer(i64::from(t)));
         }
+        match light_numbers(scene.lights.len(), first.raster_lights) {
+            Some(numbers) => spec.insert("lights".into(), Value::Array(numbers)),
+            None => spec.remove("lights"),
+        };
         // One material table per entry: written when every part of it has the same material (an OBJ's parts
         // with their own MTL materials keep them unless all were edited alike).
         if parts.iter().all(|p| p.material == first.material) {
@@ -135,4 +139,11 @@ pub fn absolute_paths(object: &mut toml::Table, dir: &Path) {
             object.insert(key.into(), Value::String(absolute.display().to_string()));
         }
     }
+}
+/// An object's `lights = [...]` in a scene of `count` lights: the numbers of those in `mask`, or `None` when it
+/// has every light.
+pub fn light_numbers(count: usize, mask: u32) -> Option<Vec<Value>> {
+    let count = count.min(super::MAX_LIGHTS);
+    let numbers: Vec<Value> = (0..count).filter(|k| mask & (1 << k) != 0).map(|k| Value::Integer(k as i64)).collect();
+    (numbers.len() < count).then_some(numbers)
 }

@@ -172,6 +172,8 @@ pub(super) fn choose(
         within_tolerance: within,
         feasible: if within { feasible.len() } else { 0 },
         timed,
+        lights: scene.lights.len(),
+        raster_lights: crate::model::scene::ALL_LIGHTS,
         chosen: pick.variant,
         level: pick.level,
     })

@@ -119,6 +119,12 @@ pub struct Choice {
     pub feasible: usize,
     /// Every candidate timed (those within the tolerance, or the most accurate), with its lowest median.
     pub timed: Vec<TimedCandidate>,
+    /// How many of the scene's lights the plan lights it with (those that cannot reach it enough to matter are
+    /// dropped: studies::live::lights).
+    pub lights: usize,
+    /// Those lights as [`crate::model::scene::Object::raster_lights`].
+    #[serde(skip)]
+    pub raster_lights: u32,
     #[serde(skip)]
     chosen: Variant,
     #[serde(skip)]
@@ -294,10 +300,25 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         plans.push(SamplePlan { samples, choices });
     }
     let unit_of = |o: usize| units.iter().position(|u| u.objects.contains(&o)).expect("every object has a unit");
-    let plan_scenes: Vec<Scene> = plans
+    let mut plan_scenes: Vec<Scene> = plans
         .iter()
         .map(|p| configured(scene, |o| Some(p.choices[unit_of(o)].level), |o| Some(p.choices[unit_of(o)].chosen)))
         .collect();
+    // Lights that cannot reach an object enough to matter are dropped from it (one set per [[object]] table, as
+    // its scene file holds it), in the plan's timings and errors alike.
+    for (plan, s) in plans.iter_mut().zip(&mut plan_scenes) {
+        for (unit, choice) in units.iter().zip(&mut plan.choices) {
+            let kept = unit.objects.iter().fold(0u32, |m, &o| {
+                m | super::live::lights::mask(
+                    &super::live::lights::bounds(&s.lights, &s.objects[o], options.reflection),
+                    options.tolerance,
+                )
+            });
+            unit.objects.iter().for_each(|&o| s.objects[o].raster_lights = kept & scene.objects[o].raster_lights);
+            choice.raster_lights = kept & scene.objects[unit.objects[0]].raster_lights;
+            choice.lights = (0..s.lights.len()).filter(|k| choice.raster_lights & (1 << k) != 0).count();
+        }
+    }
     let finest = levels - 1;
     let most = *msaa.last().expect("at least one sample count");
     let baseline_scene =

@@ -10,15 +10,15 @@ impl Plan {
     pub fn table(&self) -> String {
         let mut out = format!("measured: {}\n", self.measure.describe());
         out += &format!(
-            "{:<24} {:<14} {:<28} {:>6} {:>9} {:>8} {:>10} {:>10}\n",
-            "object", "declared", "chosen", "tess", "triangles", "GPU ms", self.metric, "8-bit floor"
+            "{:<24} {:<14} {:<28} {:>6} {:>9} {:>6} {:>8} {:>10} {:>10}\n",
+            "object", "declared", "chosen", "tess", "triangles", "lights", "GPU ms", self.metric, "8-bit floor"
         );
         for c in &self.choices {
             let tess = c.tessellation.map_or("-".into(), |t| t.to_string());
             let note = if c.within_tolerance { "" } else { "  (tolerance not met: the fastest of the most accurate)" };
             out += &format!(
-                "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>8.3} {:>10.5} {:>10.5}{note}\n",
-                c.name, c.declared, c.variant, c.triangles, c.gpu_ms, c.error, c.floor
+                "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>6} {:>8.3} {:>10.5} {:>10.5}{note}\n",
+                c.name, c.declared, c.variant, c.triangles, c.lights, c.gpu_ms, c.error, c.floor
             );
         }
         if self.alternatives.len() > 1 {
@@ -62,15 +62,15 @@ impl Plan {
             env!("SHADELAB_GIT_REVISION")
         );
         out += &format!(
-            "| object | chosen | tessellation | GPU ms alone | {} | 8-bit floor |\n|---|---|---|---|---|---|\n",
+            "| object | chosen | tessellation | lights | GPU ms alone | {} | 8-bit floor |\n|---|---|---|---|---|---|---|\n",
             self.metric
         );
         for c in &self.choices {
             let tess = c.tessellation.map_or("–".into(), |t| t.to_string());
             let met = if c.within_tolerance { "" } else { " (tolerance not met)" };
             out += &format!(
-                "| {} | {}{met} | {tess} | {:.2} | {:.4} | {:.4} |\n",
-                c.name, c.variant, c.gpu_ms, c.error, c.floor
+                "| {} | {}{met} | {tess} | {} | {:.2} | {:.4} | {:.4} |\n",
+                c.name, c.variant, c.lights, c.gpu_ms, c.error, c.floor
             );
         }
         out += &format!(
@@ -92,10 +92,12 @@ impl Plan {
         out
     }
 
-    /// The scene file `text` with each `[[object]]` given its chosen `interp`, `reflect` and `tessellation`;
-    /// relative paths inside are rewritten against `dir` (the scene file's folder) so the plan works anywhere.
+    /// The scene file `text` with each `[[object]]` given its chosen `interp`, `reflect`, `tessellation` and
+    /// `lights`; relative paths inside are rewritten against `dir` (the scene file's folder) so the plan works
+    /// anywhere.
     pub fn apply_to_scene_file(&self, text: &str, dir: &std::path::Path) -> anyhow::Result<String> {
         let mut doc: toml::Table = text.parse().map_err(|e| anyhow::anyhow!("the scene file does not parse: {e}"))?;
+        let lights = doc.get("light").and_then(|l| l.as_array()).map_or(0, Vec::len);
         let objects = doc.get_mut("object").and_then(|o| o.as_array_mut());
         let Some(objects) = objects else { bail!("the scene file has no [[object]] tables") };
         for c in &self.choices {
@@ -106,6 +108,10 @@ impl Plan {
             if let Some(t) = c.tessellation {
                 table.insert("tessellation".into(), i64::from(t).into());
             }
+            match crate::model::scene::save::light_numbers(lights, c.raster_lights) {
+                Some(numbers) => table.insert("lights".into(), toml::Value::Array(numbers)),
+                None => table.remove("lights"),
+            };
             crate::model::scene::save::absolute_paths(table, dir);
         }
         if self.samples.is_multisampled() {

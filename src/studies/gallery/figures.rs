@@ -131,6 +131,7 @@ fn face_normals_scene() -> Scene {
         shape: None,
         normals: None,
         entry: 1,
+        raster_lights: crate::model::scene::ALL_LIGHTS,
     });
     scene.camera.position = Vec3::new(0.0, 0.6, 4.4);
     scene

@@ -63,19 +63,24 @@ fn behind(light: &Light, object: &Object) -> bool {
         .all(|t| t.iter().all(|&i| t.iter().all(|&j| corners[i as usize].1.dot(towards(corners[j as usize].0)) < 0.0)))
 }
 
-/// Per light of `lights`: whether it may change a pixel of `objects` (one `[[object]]` table, drawn with
-/// `reflection` where they declare none) by more than [`threshold`] of `tolerance`.
-pub fn reaching(lights: &[Light], objects: &[&Object], reflection: Reflection, tolerance: f64) -> Vec<bool> {
+/// Per light of `lights`: a bound on what it adds to any pixel of `object` (drawn with `reflection` where it
+/// declares none), 0 where the object faces away from it everywhere.
+pub fn bounds(lights: &[Light], object: &Object, reflection: Reflection) -> Vec<f64> {
+    let r = object.variant.reflection.unwrap_or(reflection);
+    lights.iter().map(|light| if behind(light, object) { 0.0 } else { bound(light, object, r) }).collect()
+}
+
+/// The [`Object::raster_lights`] mask that keeps the lights whose `bounds` exceed [`threshold`] of `tolerance`.
+pub fn mask(bounds: &[f64], tolerance: f64) -> u32 {
     let limit = threshold(tolerance);
-    lights
-        .iter()
-        .map(|light| {
-            objects.iter().any(|o| {
-                let r = o.variant.reflection.unwrap_or(reflection);
-                bound(light, o, r) > limit && !behind(light, o)
-            })
-        })
-        .collect()
+    bounds.iter().enumerate().filter(|(_, b)| **b > limit).fold(0, |m, (k, _)| m | 1 << k)
+}
+
+/// Per light of `lights`: whether it may change a pixel of any of `objects` (drawn with `reflection` where they
+/// declare none) by more than [`threshold`] of `tolerance`.
+pub fn reaching(lights: &[Light], objects: &[&Object], reflection: Reflection, tolerance: f64) -> Vec<bool> {
+    let masks: Vec<u32> = objects.iter().map(|o| mask(&bounds(lights, o, reflection), tolerance)).collect();
+    (0..lights.len()).map(|k| masks.iter().any(|m| m & (1 << k) != 0)).collect()
 }
 
 #[cfg(test)]

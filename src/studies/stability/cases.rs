@@ -54,6 +54,7 @@ fn object(name: &str, mesh: Mesh, transform: Mat4) -> Object {
         shape: None,
         normals: None,
         entry: 0,
+        raster_lights: crate::model::scene::ALL_LIGHTS,
     }
 }
 
