@@ -99,6 +99,14 @@ pub fn check_folder(out: &Path) -> anyhow::Result<()> {
     anyhow::bail!("--out {} is {what}", out.display())
 }
 
+/// shadelab's cache folder: `$XDG_CACHE_HOME/shadelab` or `~/.cache/shadelab` (`None` without either variable).
+pub fn cache_dir() -> Option<std::path::PathBuf> {
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .map(std::path::PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| std::path::PathBuf::from(h).join(".cache")))?;
+    Some(base.join("shadelab"))
+}
+
 /// Writes `data` to a temporary file beside `path`, then renames it over `path`: readers see the old file or
 /// the new one, never a partial write. Creates missing parent folders. Refuses to replace anything but a
 /// regular file ([`check_replaceable`]).

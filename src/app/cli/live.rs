@@ -73,6 +73,64 @@ fn check_lines(c: &ObjectCheck) -> String {
     )
 }
 
+/// The Markdown summary `--out` writes beside the JSON: per object the planner's choice at each fitted size,
+/// and with `--check` how far predictions were from measurements on the held-back views.
+fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: bool) -> String {
+    let device = models.first().map_or("", |m| m.device.as_str());
+    let mut md = format!(
+        "Error models of the `{scene}` scene on {device}, by `shadelab error-model{}{}` (revision {}). Each \
+         object alone, its error the mean FLIP over its own pixels against the exact reference of its declared \
+         model (the largest over the fitted view directions), at projected diameters {}.\n\n",
+        if quick { " --quick" } else { "" },
+        if checks.is_empty() { "" } else { " --check" },
+        env!("SHADELAB_GIT_REVISION"),
+        models.first().map_or(String::new(), |m| {
+            m.sizes.iter().map(|s| format!("{s:.0}")).collect::<Vec<_>>().join(", ") + " px"
+        })
+    );
+    md += &format!(
+        "The cheapest candidate predicted within an object-mean FLIP of {SHOWN_TOLERANCE} at each size, against \
+         Phong interpolation of the declared model at the finest tessellation:\n\n| object | size (px) | choice | \
+         predicted FLIP | GPU ms | finest GPU ms |\n|---|---|---|---|---|---|\n"
+    );
+    for m in models {
+        let finest = m.finest();
+        for &size in &m.sizes {
+            let Some(d) = planner::decide(m, size, SHOWN_TOLERANCE, None) else { continue };
+            let c = &m.curves[d.curve];
+            let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
+            let f = finest.map_or(f64::NAN, |f| m.gpu_ms(f, size));
+            md += &format!(
+                "| {} | {size:.0} | {}{tess} | {:.4} | {:.3} | {f:.3} |\n",
+                m.object, c.variant, d.error, d.gpu_ms
+            );
+        }
+    }
+    if !checks.is_empty() {
+        md += "\nHow well they predict, on views the fit did not use (two other directions, sizes between the \
+               fitted ones and one past the largest): every candidate's measured error against its prediction, and \
+               the planner's choice at object-mean tolerances 0.01, 0.02 and 0.05 checked by measurement:\n\n\
+               | object | points | abs(measured - predicted): median | p90 | measured / predicted: median | p10 - p90 | \
+               choices within their tolerance as measured |\n|---|---|---|---|---|---|---|\n";
+        for c in checks {
+            let s = &c.spread;
+            md += &format!(
+                "| {} | {} | {:.4} | {:.4} | {:.2} | {:.2} - {:.2} | {} of {} |\n",
+                c.object,
+                s.points,
+                s.median_abs,
+                s.p90_abs,
+                s.median_ratio,
+                s.ratio_p10_p90.0,
+                s.ratio_p10_p90.1,
+                s.choices_within,
+                s.choices
+            );
+        }
+    }
+    md
+}
+
 /// Runs `error-model`.
 pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
@@ -91,7 +149,6 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
         entries.dedup();
         let mut models = Vec::new();
         let mut checks = Vec::new();
-        let mut text = String::new();
         for entry in entries {
             let bar = h.progress_bar(0, "steps");
             let name = &scene.objects.iter().find(|o| o.entry == entry).expect("listed").name;
@@ -110,7 +167,6 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
             }
             bar.finish_and_clear();
             print!("{lines}");
-            text += &lines;
             models.push(model);
         }
         if let Some(out) = &args.out {
@@ -122,14 +178,7 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
                 checks: &checks,
             };
             crate::util::write_atomic(out, serde_json::to_string_pretty(&written)?.as_bytes())?;
-            let md = format!(
-                "# Error models of scene `{}`\n\nWritten by `shadelab error-model{}{}` (revision {}). The planner's \
-                 choice at tolerance {SHOWN_TOLERANCE} at each fitted size:\n\n```text\n{text}```\n",
-                scene.name,
-                if args.quick { " --quick" } else { "" },
-                if args.check { " --check" } else { "" },
-                env!("SHADELAB_GIT_REVISION")
-            );
+            let md = markdown(&scene.name, &models, &checks, args.quick);
             crate::util::write_atomic(&out.with_extension("md"), md.as_bytes())?;
             eprintln!("wrote {} and {}", out.display(), out.with_extension("md").display());
         }

@@ -24,10 +24,7 @@ pub const EXIT_NO_DEVICE: i32 = 2;
 
 /// Where the pipeline cache lives: `$XDG_CACHE_HOME/shadelab` or `~/.cache/shadelab`.
 pub fn default_pipeline_cache() -> Option<PathBuf> {
-    let base = std::env::var_os("XDG_CACHE_HOME")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
-    Some(base.join("shadelab").join("pipeline-cache.bin"))
+    crate::util::cache_dir().map(|d| d.join("pipeline-cache.bin"))
 }
 
 /// Lists the Vulkan devices, marking the one `auto` would choose.

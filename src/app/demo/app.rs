@@ -492,15 +492,12 @@ impl App {
     pub fn set_planning(&mut self, on: bool) {
         match self.planning.as_mut() {
             Some(p) => p.on = on,
-            None if on => self.planning = Some(new_planning(&self.options, &self.scene, DEFAULT_TOLERANCE)),
+            None if on => self.planning = Some(new_planning(&self.options, &self.scene, super::planning::DEFAULT_TOLERANCE)),
             None => {}
         }
         self.touch();
     }
 }
-
-/// The tolerance live planning starts at when the panel turns it on.
-pub const DEFAULT_TOLERANCE: f64 = 0.02;
 
 /// Live planning of `scene` as the demo's options say (its device, sampling, cache and fit).
 fn new_planning(options: &DemoOptions, scene: &Scene, tolerance: f64) -> Planning {

@@ -3,7 +3,7 @@
 //! measured in the background, and a scripted mode for tests and screenshots.
 
 mod actions;
-pub(crate) mod app;
+mod app;
 pub mod controls;
 mod events;
 mod lab;

@@ -22,6 +22,9 @@ use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
 
+/// The tolerance live planning starts at when the panel turns it on.
+pub const DEFAULT_TOLERANCE: f64 = 0.02;
+
 /// A model fitted for one `[[object]]` table.
 struct Fitted {
     epoch: u64,
@@ -86,6 +89,9 @@ pub fn size_text(size: f64) -> String {
 /// A tessellation built off the frame path.
 struct Built {
     object: usize,
+    /// The tessellation asked for.
+    requested: u32,
+    /// The one built (less where the mesh budget holds it back).
     tessellation: u32,
     mesh: Arc<Mesh>,
 }
@@ -103,7 +109,7 @@ impl Tessellator {
         let spawned = std::thread::Builder::new().name("shadelab-tessellate".into()).spawn(move || {
             while let Ok((object, mut o, t, budget)) = inbox.recv() {
                 let tessellation = o.retessellate_within(t, budget).unwrap_or(t);
-                if outbox.send(Built { object, tessellation, mesh: o.mesh }).is_err() {
+                if outbox.send(Built { object, requested: t, tessellation, mesh: o.mesh }).is_err() {
                     break;
                 }
             }
@@ -146,6 +152,8 @@ pub struct Unit {
     pub pinned: bool,
     /// The tessellation asked of the builder and not yet arrived.
     pending: Option<u32>,
+    /// Per object: the tessellation asked for whose mesh it has now (the one built may be less).
+    asked: Vec<Option<u32>>,
     /// Choices made so far.
     pub switches: u64,
     /// Lights dropped from its objects (summed over them) by the current plan.
@@ -164,8 +172,9 @@ pub struct Planning {
     reflection: Reflection,
     /// The tables.
     pub units: Vec<Unit>,
-    /// Finished tessellations, by object and tessellation (zooming back needs no rebuild).
-    meshes: Vec<(usize, u32, Arc<Mesh>)>,
+    /// Finished tessellations: the object, the tessellation asked for, the one built and its mesh (zooming back
+    /// needs no rebuild).
+    meshes: Vec<(usize, u32, u32, Arc<Mesh>)>,
     fitter: Fitter,
     tessellator: Tessellator,
     /// Tables sent to the fitter, not yet back.
@@ -244,6 +253,7 @@ impl Planning {
                     u.declared.push(o.variant);
                     u.truth.push(truth(o.variant));
                     u.declared_lights.push(o.raster_lights);
+                    u.asked.push(None);
                 }
                 None => self.units.push(Unit {
                     entry: o.entry,
@@ -261,6 +271,7 @@ impl Planning {
                     predicted_share: 0.0,
                     pinned: pins.iter().any(|&(e, p)| e == o.entry && p),
                     pending: None,
+                    asked: vec![None],
                     switches: 0,
                     dropped_lights: 0,
                     verified: None,
@@ -385,11 +396,12 @@ impl Planning {
                 changed.meshes = true;
             }
             for u in &mut self.units {
-                if u.objects.contains(&built.object) {
+                if let Some(k) = u.objects.iter().position(|&i| i == built.object) {
                     u.pending = None;
+                    u.asked[k] = Some(built.requested);
                 }
             }
-            self.meshes.push((built.object, built.tessellation, built.mesh));
+            self.meshes.push((built.object, built.requested, built.tessellation, built.mesh));
             if self.meshes.len() > KEPT_MESHES {
                 self.meshes.remove(0);
             }
@@ -439,12 +451,13 @@ impl Planning {
                 u.dropped_lights += (u.declared_lights[k] & ((1u32 << scene.lights.len().min(16)) - 1)).count_ones()
                     - lights.count_ones();
                 let (Some(t), Some((_, now))) = (curve.tessellation, o.shape) else { continue };
-                if t == now || u.pending == Some(t) {
+                if t == now || u.asked[k] == Some(t) || u.pending == Some(t) {
                     continue;
                 }
-                if let Some((_, _, mesh)) = self.meshes.iter().find(|m| m.0 == i && m.1 == t) {
+                if let Some((_, _, built, mesh)) = self.meshes.iter().find(|m| m.0 == i && m.1 == t) {
                     o.mesh = mesh.clone();
-                    o.shape = o.shape.map(|(s, _)| (s, t));
+                    o.shape = o.shape.map(|(s, _)| (s, *built));
+                    u.asked[k] = Some(t);
                     changed.meshes = true;
                 } else if self.tessellator.jobs.send((i, o.clone(), t, budget)).is_ok() {
                     u.pending = Some(t);

@@ -35,6 +35,18 @@ impl Shape {
     /// Every shape.
     pub const ALL: [Self; 5] = [Self::Sphere, Self::Plane, Self::Cube, Self::Torus, Self::Cylinder];
 
+    /// How many tessellations [`Shape::ladder`] holds.
+    pub const LADDER: usize = 6;
+
+    /// The tessellations `auto` and live planning choose from, coarsest first: segments around for round
+    /// shapes (8 to 256), subdivisions per side for plane and cube (1 to 32).
+    pub fn ladder(self) -> [u32; Self::LADDER] {
+        match self {
+            Self::Plane | Self::Cube => [1, 2, 4, 8, 16, 32],
+            Self::Sphere | Self::Torus | Self::Cylinder => [8, 16, 32, 64, 128, 256],
+        }
+    }
+
     /// Its name in scene files and on the command line.
     pub fn name(self) -> &'static str {
         match self {

@@ -38,17 +38,9 @@ pub use choice::{RETIME_MARGIN, RETIME_ROUNDS, TIE_MARGIN, TimedCandidate};
 /// accurate, and the fastest of them is taken.
 pub const NEAR_BEST: f64 = 0.05;
 
-/// Tessellation levels of round shapes (segments around).
-const ROUND_LEVELS: [u32; 6] = [8, 16, 32, 64, 128, 256];
-/// Tessellation levels of plane and cube (subdivisions per side).
-const FLAT_LEVELS: [u32; 6] = [1, 2, 4, 8, 16, 32];
-
-/// The tessellation of `shape` at level `level` of the ladder auto searches.
+/// The tessellation of `shape` at level `level` of the ladder auto searches ([`Shape::LADDER`]).
 pub fn level_tessellation(shape: Shape, level: usize) -> u32 {
-    match shape {
-        Shape::Plane | Shape::Cube => FLAT_LEVELS[level],
-        Shape::Sphere | Shape::Torus | Shape::Cylinder => ROUND_LEVELS[level],
-    }
+    shape.ladder()[level]
 }
 
 /// What to plan.
@@ -235,7 +227,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         None => Ok(vec![Samples::ONE]),
     }
     .map_err(anyhow::Error::msg)?;
-    let levels = if units.iter().any(|u| u.has_shape) { ROUND_LEVELS.len() } else { 1 };
+    let levels = if units.iter().any(|u| u.has_shape) { Shape::LADDER } else { 1 };
     let bar = harness.progress_bar((msaa.len() * levels * Variant::all().count()) as u64, "");
     bar.set_message("ray casting the reference");
     let (w, h) = options.size;

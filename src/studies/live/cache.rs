@@ -74,7 +74,7 @@ pub fn key(ctx: &Context, scene: &Scene, entry: usize, options: &FitOptions) -> 
 
 /// Where error models are kept: `$XDG_CACHE_HOME/shadelab/error-models` or `~/.cache/shadelab/error-models`.
 pub fn default_folder() -> Option<PathBuf> {
-    crate::app::cli::default_pipeline_cache().and_then(|p| p.parent().map(|d| d.join("error-models")))
+    crate::util::cache_dir().map(|d| d.join("error-models"))
 }
 
 /// The file of the model with `key` in `folder`.
@@ -116,7 +116,8 @@ pub fn load_or_fit(
     if let Some(model) = folder.and_then(|f| load(f, &key)) {
         return Ok((model, true));
     }
-    let model = super::fit::fit(ctx, scene, entry, options, progress)?;
+    let mut model = super::fit::fit(ctx, scene, entry, options, progress)?;
+    model.key = key;
     if let Some(folder) = folder
         && let Err(e) = save(folder, &model)
     {

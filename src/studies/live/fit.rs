@@ -262,7 +262,8 @@ pub fn fit(
     }
     Ok(ErrorModel {
         schema: SCHEMA.into(),
-        key: super::cache::key(ctx, scene, entry, options),
+        // Named by the cache, which knows what the numbers depend on (cache::load_or_fit).
+        key: String::new(),
         object: alone.objects[0].name.clone(),
         declared: declared.to_string(),
         device: ctx.info.name.clone(),

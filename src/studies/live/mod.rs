@@ -154,7 +154,7 @@ pub fn projected_diameter(camera: &Camera, (centre, radius): (Vec3, f32), height
 
 /// The shape ladder the live planner chooses tessellations from (`auto`'s).
 pub fn tessellations(shape: Shape) -> Vec<u32> {
-    (0..6).map(|l| crate::studies::auto::level_tessellation(shape, l)).collect()
+    shape.ladder().to_vec()
 }
 
 mod variant_text {

@@ -334,7 +334,7 @@ fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
 /// Live planning: on or off, the tolerance of a view's FLIP, and per object its choice and a pin.
 fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
     egui::CollapsingHeader::new("Live planning").default_open(input.planning.is_some()).show(ui, |ui| {
-        let (on, tolerance) = input.planning.unwrap_or((false, crate::app::demo::app::DEFAULT_TOLERANCE));
+        let (on, tolerance) = input.planning.unwrap_or((false, crate::app::demo::planning::DEFAULT_TOLERANCE));
         let mut wanted = on;
         ui.checkbox(&mut wanted, "plan each object's variant and tessellation for its size on screen");
         if wanted != on {
