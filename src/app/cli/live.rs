@@ -57,19 +57,25 @@ fn describe(model: &ErrorModel, cached: bool) -> String {
     out
 }
 
-fn check_lines(c: &ObjectCheck) -> String {
+/// A check's numbers as printed: points, |measured − predicted| median and p90, measured / predicted median and
+/// p10 – p90, and the planner's choices within their tolerance as measured.
+fn spread_cells(c: &ObjectCheck) -> [String; 6] {
     let s = &c.spread;
+    [
+        s.points.to_string(),
+        format!("{:.4}", s.median_abs),
+        format!("{:.4}", s.p90_abs),
+        format!("{:.2}", s.median_ratio),
+        format!("{:.2} - {:.2}", s.ratio_p10_p90.0, s.ratio_p10_p90.1),
+        format!("{} of {}", s.choices_within, s.choices),
+    ]
+}
+
+fn check_lines(c: &ObjectCheck) -> String {
+    let [points, median, p90, ratio, range, choices] = spread_cells(c);
     format!(
-        "  held back: {} points, |measured - predicted| median {:.4}, p90 {:.4}; measured / predicted median {:.2} \
-         (p10 {:.2}, p90 {:.2}); planner choices within their tolerance as measured: {} of {}\n",
-        s.points,
-        s.median_abs,
-        s.p90_abs,
-        s.median_ratio,
-        s.ratio_p10_p90.0,
-        s.ratio_p10_p90.1,
-        s.choices_within,
-        s.choices
+        "  held back: {points} points, |measured - predicted| median {median}, p90 {p90}; measured / predicted \
+         median {ratio} (p10 - p90 {range}); planner choices within their tolerance as measured: {choices}\n"
     )
 }
 
@@ -113,19 +119,7 @@ fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: b
                | object | points | abs(measured - predicted): median | p90 | measured / predicted: median | p10 - p90 | \
                choices within their tolerance as measured |\n|---|---|---|---|---|---|---|\n";
         for c in checks {
-            let s = &c.spread;
-            md += &format!(
-                "| {} | {} | {:.4} | {:.4} | {:.2} | {:.2} - {:.2} | {} of {} |\n",
-                c.object,
-                s.points,
-                s.median_abs,
-                s.p90_abs,
-                s.median_ratio,
-                s.ratio_p10_p90.0,
-                s.ratio_p10_p90.1,
-                s.choices_within,
-                s.choices
-            );
+            md += &format!("| {} | {} |\n", c.object, spread_cells(c).join(" | "));
         }
     }
     md

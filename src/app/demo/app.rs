@@ -492,7 +492,9 @@ impl App {
     pub fn set_planning(&mut self, on: bool) {
         match self.planning.as_mut() {
             Some(p) => p.on = on,
-            None if on => self.planning = Some(new_planning(&self.options, &self.scene, super::planning::DEFAULT_TOLERANCE)),
+            None if on => {
+                self.planning = Some(new_planning(&self.options, &self.scene, super::planning::DEFAULT_TOLERANCE))
+            }
             None => {}
         }
         self.touch();
