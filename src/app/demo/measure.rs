@@ -9,7 +9,6 @@ use std::sync::mpsc::{self, Receiver, Sender};
 
 use crate::model::image::{FloatImage, Rgba8Image};
 use crate::model::scene::Scene;
-use crate::model::shading::Variant;
 use crate::studies::truth::Difference;
 use crate::studies::truth::flip_tiles::FlipMemory;
 use crate::studies::truth::{ReferenceRenderer, ReferenceRequest};
@@ -78,6 +77,9 @@ impl Measurer {
                 .thread_name(|i| format!("shadelab-measure-{i}"))
                 .build();
             let mut prepared: Option<(u64, ReferenceRenderer)> = None;
+            // The last references rendered, by what they depend on: a view whose scene and model did not change
+            // (another view's variant did, or its own interpolation) is measured against the one it had.
+            let mut rendered = Rendered::default();
             // Per visible view: its last measurement, whose unchanged tiles keep their FLIP.
             let mut memories = Vec::new();
             while let Ok(job) = inbox.recv() {
@@ -90,7 +92,7 @@ impl Measurer {
                             }
                             _ => ReferenceRenderer::new(&job.scene),
                         };
-                        let result = measure(&job, &renderer, &mut memories);
+                        let result = measure(&job, &renderer, &mut memories, &mut rendered);
                         prepared = Some((job.geometry, renderer));
                         result
                     }),
@@ -136,16 +138,96 @@ impl Default for Measurer {
     }
 }
 
+/// What an exact reference of a scene depends on: everything but the rasteriser's own choices (variants'
+/// interpolations, tessellations of shapes, which are ray cast as the surfaces they approximate, and the lights
+/// dropped for the rasteriser). Meshes from files and textures are compared by identity, held so that no other
+/// can take their address.
+#[derive(Clone)]
+struct SceneKey {
+    text: String,
+    meshes: Vec<Option<std::sync::Arc<crate::model::scene::Mesh>>>,
+    textures: Vec<std::sync::Arc<crate::model::scene::Texture>>,
+}
+
+impl SceneKey {
+    fn of(scene: &Scene) -> Self {
+        use std::fmt::Write as _;
+        let mut text = format!("{:?}|{:?}|{:?}|{:?}", scene.camera, scene.ambient, scene.background, scene.lights);
+        let mut meshes = Vec::new();
+        let mut textures = Vec::new();
+        for o in &scene.objects {
+            let _ = write!(
+                text,
+                "|{:?}|{:?}|{:?}|{:?}|{:?}",
+                o.transform,
+                o.material,
+                o.variant.reflection,
+                o.shape.map(|s| s.0),
+                o.normals
+            );
+            meshes.push(o.shape.is_none().then(|| o.mesh.clone()));
+            for t in [&o.texture, &o.maps.ambient, &o.maps.emission, &o.maps.normal] {
+                let _ = write!(text, "|{}", t.is_some());
+                textures.extend(t.iter().cloned());
+            }
+        }
+        Self { text, meshes, textures }
+    }
+
+    fn same(&self, other: &Self) -> bool {
+        use std::sync::Arc;
+        self.text == other.text
+            && self.meshes.len() == other.meshes.len()
+            && self.meshes.iter().zip(&other.meshes).all(|(a, b)| match (a, b) {
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            })
+            && self.textures.len() == other.textures.len()
+            && self.textures.iter().zip(&other.textures).all(|(a, b)| Arc::ptr_eq(a, b))
+    }
+}
+
+/// References kept between measurements (the most recent few).
+#[derive(Default)]
+struct Rendered {
+    kept: Vec<(SceneKey, ReferenceRequest, std::sync::Arc<crate::studies::truth::Reference>)>,
+}
+
+/// How many references are kept.
+const KEPT_REFERENCES: usize = 4;
+
+impl Rendered {
+    /// The reference of `scene` for `request`: the one kept, or `render`'s (then kept).
+    fn get(
+        &mut self,
+        scene: &SceneKey,
+        request: ReferenceRequest,
+        render: impl FnOnce() -> crate::studies::truth::Reference,
+    ) -> std::sync::Arc<crate::studies::truth::Reference> {
+        if let Some((_, _, r)) = self.kept.iter().find(|(k, q, _)| *q == request && k.same(scene)) {
+            return r.clone();
+        }
+        let r = std::sync::Arc::new(render());
+        self.kept.push((scene.clone(), request, r.clone()));
+        if self.kept.len() > KEPT_REFERENCES {
+            self.kept.remove(0);
+        }
+        r
+    }
+}
+
 /// Measures every view that shows its render; one reference per reflection model and term set. `memories` holds
 /// each view's last measurement (and takes this one's): only what changed in a view is measured again.
 fn measure(
     job: &Job,
     renderer: &ReferenceRenderer,
     memories: &mut Vec<Option<FlipMemory>>,
+    rendered: &mut Rendered,
 ) -> Result<Measured, String> {
     memories.resize_with(job.views.len(), || None);
     let start = std::time::Instant::now();
-    let mut references: Vec<((Variant, crate::model::shading::Terms), crate::studies::truth::Reference)> = Vec::new();
+    let scene = SceneKey::of(&job.scene);
     let mut views = Vec::new();
     for &(view, rect) in &job.views {
         if view.shows != Shows::Image || rect[0] + rect[2] > job.frame.width || rect[1] + rect[3] > job.frame.height {
@@ -153,20 +235,19 @@ fn measure(
             continue;
         }
         // The reference does not depend on the interpolation: key it by the model alone.
-        let key = (Variant::new(crate::model::shading::Interpolation::Phong, view.variant.reflection), view.terms);
-        if !references.iter().any(|(k, _)| *k == key) {
-            let request = ReferenceRequest {
-                reflection: view.variant.reflection,
-                terms: view.terms,
-                width: rect[2],
-                height: rect[3],
-                samples_per_side: job.samples_per_side,
-            };
+        let request = ReferenceRequest {
+            reflection: view.variant.reflection,
+            terms: view.terms,
+            width: rect[2],
+            height: rect[3],
+            samples_per_side: job.samples_per_side,
+        };
+        let reference = rendered.get(&scene, request, || {
             let began = std::time::Instant::now();
-            references.push((key, renderer.render(&request)));
+            let r = renderer.render(&request);
             log::debug!("the exact reference of view {} took {:.3} s", views.len(), began.elapsed().as_secs_f64());
-        }
-        let reference = &references.iter().find(|(k, _)| *k == key).expect("rendered above").1;
+            r
+        });
         let test = FloatImage::from_srgb8(&job.frame.crop(rect));
         let began = std::time::Instant::now();
         let i = views.len();
@@ -191,7 +272,7 @@ fn measure(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::shading::{Interpolation, Reflection, Terms};
+    use crate::model::shading::{Interpolation, Reflection, Terms, Variant};
 
     #[test]
     fn a_view_equal_to_its_reference_measures_zero_and_a_black_one_does_not() {
@@ -253,5 +334,48 @@ mod tests {
         assert!(shares > 0.5 * black.flip && shares < black.flip, "{shares} of {}", black.flip);
         assert!(black.shares.iter().all(|&s| s > 0.05), "both objects cover some of it: {:?}", black.shares);
         assert!(exact.shares.iter().all(|&s| s < 0.01));
+    }
+
+    #[test]
+    fn a_reference_is_rendered_again_only_when_what_it_depends_on_changed() {
+        let scene = Scene::default_scene();
+        let request = ReferenceRequest {
+            reflection: Reflection::Phong,
+            terms: Terms::ALL,
+            width: 8,
+            height: 6,
+            samples_per_side: 1,
+        };
+        let renderer = ReferenceRenderer::new(&scene);
+        let mut rendered = Rendered::default();
+        let renders = std::cell::Cell::new(0);
+        let mut get = |scene: &Scene, request: ReferenceRequest| {
+            rendered.get(&SceneKey::of(scene), request, || {
+                renders.set(renders.get() + 1);
+                renderer.render(&request)
+            });
+            renders.get()
+        };
+        assert_eq!(get(&scene, request), 1);
+        assert_eq!(get(&scene, request), 1, "the same scene and request: kept");
+        let mut planned = scene.clone();
+        planned.objects[0].variant.interpolation = Some(Interpolation::Gouraud);
+        planned.objects[0].retessellate(16);
+        planned.objects[0].raster_lights = 1;
+        assert_eq!(get(&planned, request), 1, "interpolation, a shape's tessellation, dropped lights: kept");
+        assert_eq!(get(&scene, ReferenceRequest { reflection: Reflection::BlinnPhong, ..request }), 2);
+        let mut moved = scene.clone();
+        moved.camera.position.x += 0.01;
+        assert_eq!(get(&moved, request), 3, "the camera moved");
+        let mut tinted = scene.clone();
+        tinted.objects[1].material.diffuse.x *= 0.5;
+        assert_eq!(get(&tinted, request), 4, "a material changed");
+        let mut modelled = scene.clone();
+        modelled.objects[0].shape = None;
+        let copy = std::sync::Arc::new((*modelled.objects[0].mesh).clone());
+        assert_eq!(get(&modelled, request), 5, "a mesh from a file");
+        assert_eq!(get(&modelled, request), 5);
+        modelled.objects[0].mesh = copy;
+        assert_eq!(get(&modelled, request), 6, "another mesh, however alike, is another mesh");
     }
 }
