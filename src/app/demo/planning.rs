@@ -36,8 +36,8 @@ struct Fitted {
 struct Fitter {
     jobs: Sender<(u64, Scene, usize)>,
     results: Receiver<Fitted>,
-    /// Steps done and total of the fit in progress.
-    progress: Arc<(AtomicUsize, AtomicUsize)>,
+    /// Steps done and total of the fit in progress, and the `[[object]]` table it fits.
+    progress: Arc<(AtomicUsize, AtomicUsize, AtomicUsize)>,
     /// The validation messages of the fitter's device.
     counts: Arc<Mutex<Option<Arc<MessageCounts>>>>,
 }
@@ -46,7 +46,7 @@ impl Fitter {
     fn new(validation: bool, device: DeviceSelector, options: FitOptions, folder: Option<PathBuf>) -> Self {
         let (jobs, inbox) = mpsc::channel::<(u64, Scene, usize)>();
         let (outbox, results) = mpsc::channel();
-        let progress = Arc::new((AtomicUsize::new(0), AtomicUsize::new(0)));
+        let progress = Arc::new((AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0)));
         let counts = Arc::new(Mutex::new(None));
         let (shared, shared_counts) = (progress.clone(), counts.clone());
         let spawned = std::thread::Builder::new().name("shadelab-fit".into()).spawn(move || {
@@ -66,6 +66,7 @@ impl Fitter {
                     shared.1.store(total, Ordering::Relaxed);
                 };
                 report(0, 0);
+                shared.2.store(entry, Ordering::Relaxed);
                 let model = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report)
                     .map(|(m, _)| m)
                     .map_err(|e| format!("{e:#}"));
@@ -300,7 +301,14 @@ impl Planning {
             let objects: Vec<&Object> = u.objects.iter().map(|&i| &scene.objects[i]).collect();
             u.sphere = bounding_sphere(&objects);
             u.light_bounds = objects.iter().map(|o| lights::bounds(&scene.lights, o, self.reflection)).collect();
-            if self.fitter.jobs.send((self.epoch, declared.clone(), u.entry)).is_ok() {
+        }
+        // The objects largest on screen first: their models save the most, and a scene of many materials is
+        // planned where it matters while the rest are fitted.
+        let mut order: Vec<(f64, usize)> =
+            self.units.iter().map(|u| (projected_diameter(&scene.camera, u.sphere, 1000, 1.0), u.entry)).collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (_, entry) in order {
+            if self.fitter.jobs.send((self.epoch, declared.clone(), entry)).is_ok() {
                 self.fitting += 1;
             }
         }
@@ -359,7 +367,8 @@ impl Planning {
         }
         let (done, total) =
             (self.fitter.progress.0.load(Ordering::Relaxed), self.fitter.progress.1.load(Ordering::Relaxed));
-        let name = self.units.iter().find(|u| u.model.is_none() && u.failed.is_none()).map_or("", |u| &u.name);
+        let entry = self.fitter.progress.2.load(Ordering::Relaxed);
+        let name = self.units.iter().find(|u| u.entry == entry).map_or("", |u| &u.name);
         Some(format!("fitting the error model of {name}: step {done} of {total} (once per material and device)"))
     }
 
