@@ -13,6 +13,7 @@ mod pick;
 pub(crate) mod planning;
 mod renderer;
 pub mod script;
+mod stats;
 mod ui_cache;
 
 use std::path::PathBuf;
@@ -24,8 +25,9 @@ use crate::gpu::vk::{DeviceSelector, PresentMode};
 use crate::model::scene::Scene;
 use crate::model::shading::Variant;
 use app::App;
-pub use renderer::{Drawn, FRAMES_IN_FLIGHT, Stats, WindowRenderer};
+pub use renderer::{Drawn, FRAMES_IN_FLIGHT, WindowRenderer};
 use script::Line;
+pub use stats::Stats;
 
 /// The most one mesh may take when the demo re-tessellates live (the mesh is rebuilt, its normals and vertex order
 /// made again, and uploaded while the window waits): 64 MiB. At the 1 GiB a mesh may take, a few key presses froze

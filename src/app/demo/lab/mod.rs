@@ -14,7 +14,7 @@ use winit::window::Window;
 use super::controls::{Action, Controls};
 use super::measure::Measured;
 use super::overlay::UiFrame;
-use super::renderer::Stats;
+use super::stats::Stats;
 use crate::model::Samples;
 use crate::model::scene::Scene;
 

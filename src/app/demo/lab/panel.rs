@@ -425,7 +425,7 @@ mod tests {
 
     use super::*;
     use crate::app::demo::controls::Controls;
-    use crate::app::demo::renderer::Stats;
+    use crate::app::demo::stats::Stats;
     use crate::model::scene::Scene;
     use crate::model::shading::Variant;
 
