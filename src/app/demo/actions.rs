@@ -28,9 +28,7 @@ impl App {
             self.scene.camera = self.orbit.camera();
             let before = self.scene.clone();
             // The edit applies to the scene as declared; the planner plans it again.
-            if let Some(p) = &self.planning {
-                p.restore(&mut self.scene);
-            }
+            let restored = self.planning.as_mut().is_some_and(|p| p.restore(&mut self.scene));
             let touched = crate::model::scene::edit::apply(&mut self.scene, path, values);
             let touched = match touched {
                 Ok(t) => t,
@@ -40,11 +38,15 @@ impl App {
                 }
             };
             match touched {
-                Touched::Camera => self.orbit = Orbit::new(self.scene.camera),
                 Touched::Mesh => self.upload_or_restore(before)?,
-                // Materials, lights and colours are written into the uniforms every frame.
-                Touched::Uniforms => {}
+                // The declared meshes are back: the GPU takes them too.
+                _ if restored => self.upload_or_restore(before)?,
+                _ => {}
             }
+            if touched == Touched::Camera {
+                self.orbit = Orbit::new(self.scene.camera);
+            }
+            // Materials, lights and colours are written into the uniforms every frame.
             if touched != Touched::Camera
                 && let Some(p) = self.planning.as_mut()
             {

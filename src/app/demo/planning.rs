@@ -89,6 +89,8 @@ pub fn size_text(size: f64) -> String {
 
 /// A tessellation built off the frame path.
 struct Built {
+    /// The restage it was asked in (a mesh for an earlier scene is dropped).
+    epoch: u64,
     object: usize,
     /// The tessellation asked for.
     requested: u32,
@@ -99,18 +101,18 @@ struct Built {
 
 /// The thread that builds tessellations.
 struct Tessellator {
-    jobs: Sender<(usize, Object, u32, u64)>,
+    jobs: Sender<(u64, usize, Object, u32, u64)>,
     results: Receiver<Built>,
 }
 
 impl Tessellator {
     fn new() -> Self {
-        let (jobs, inbox) = mpsc::channel::<(usize, Object, u32, u64)>();
+        let (jobs, inbox) = mpsc::channel::<(u64, usize, Object, u32, u64)>();
         let (outbox, results) = mpsc::channel();
         let spawned = std::thread::Builder::new().name("shadelab-tessellate".into()).spawn(move || {
-            while let Ok((object, mut o, t, budget)) = inbox.recv() {
+            while let Ok((epoch, object, mut o, t, budget)) = inbox.recv() {
                 let tessellation = o.retessellate_within(t, budget).unwrap_or(t);
-                if outbox.send(Built { object, requested: t, tessellation, mesh: o.mesh }).is_err() {
+                if outbox.send(Built { epoch, object, requested: t, tessellation, mesh: o.mesh }).is_err() {
                     break;
                 }
             }
@@ -136,6 +138,8 @@ pub struct Unit {
     truth: Vec<VariantOverride>,
     /// Each object's lights as declared ([`Object::raster_lights`]).
     declared_lights: Vec<u32>,
+    /// Each object's mesh and shape as declared (what it is drawn with when planning is off).
+    declared_meshes: Vec<DeclaredMesh>,
     /// Per object, per light: a bound on what the light adds to its pixels (0: it cannot reach it).
     light_bounds: Vec<Vec<f64>>,
     sphere: (Vec3, f32),
@@ -188,6 +192,9 @@ pub struct Planning {
     /// The baseline's meshes changed (arrived, or dropped by a restage) since the last frame.
     finest_changed: bool,
 }
+
+/// An object's mesh and shape (with its tessellation) as the scene declares them.
+type DeclaredMesh = (Arc<Mesh>, Option<(crate::model::scene::Shape, u32)>);
 
 /// One object's finest mesh for the baseline: the object, its mesh and tessellation.
 type Finest = (usize, Arc<Mesh>, u32);
@@ -254,6 +261,7 @@ impl Planning {
                     u.declared.push(o.variant);
                     u.truth.push(truth(o.variant));
                     u.declared_lights.push(o.raster_lights);
+                    u.declared_meshes.push((o.mesh.clone(), o.shape));
                     u.asked.push(None);
                 }
                 None => self.units.push(Unit {
@@ -263,6 +271,7 @@ impl Planning {
                     declared: vec![o.variant],
                     truth: vec![truth(o.variant)],
                     declared_lights: vec![o.raster_lights],
+                    declared_meshes: vec![(o.mesh.clone(), o.shape)],
                     light_bounds: Vec::new(),
                     sphere: (Vec3::ZERO, 0.0),
                     model: None,
@@ -314,16 +323,26 @@ impl Planning {
         }
     }
 
-    /// Puts every object's variant back as the scene declares it (before the scene is edited and planned again).
-    pub fn restore(&self, scene: &mut Scene) {
-        for u in &self.units {
-            for ((&i, &v), &lights) in u.objects.iter().zip(&u.declared).zip(&u.declared_lights) {
+    /// Puts every object back as the scene declares it — variant, lights, mesh and tessellation — before the
+    /// scene is edited and planned again, or when planning is off. Returns whether a mesh changed (the scene must
+    /// be uploaded again).
+    pub fn restore(&mut self, scene: &mut Scene) -> bool {
+        let mut meshes = false;
+        for u in &mut self.units {
+            // The planned meshes are gone from the scene: the next plan asks for them again.
+            u.asked.iter_mut().for_each(|a| *a = None);
+            let declared = u.declared.iter().zip(&u.declared_lights).zip(&u.declared_meshes);
+            for (&i, ((&v, &lights), (mesh, shape))) in u.objects.iter().zip(declared) {
                 if let Some(o) = scene.objects.get_mut(i) {
                     o.variant = v;
                     o.raster_lights = lights;
+                    meshes |= !Arc::ptr_eq(&o.mesh, mesh);
+                    o.mesh = mesh.clone();
+                    o.shape = *shape;
                 }
             }
         }
+        meshes
     }
 
     /// The scene as measured: each object's variant as declared, its reflection the models' truth where it
@@ -397,6 +416,9 @@ impl Planning {
             }
         }
         while let Ok(built) = self.tessellator.results.try_recv() {
+            if built.epoch != self.epoch {
+                continue;
+            }
             if let Some(o) = scene.objects.get_mut(built.object)
                 && let Some((shape, _)) = o.shape
             {
@@ -426,7 +448,7 @@ impl Planning {
         if !self.on {
             let before: Vec<(VariantOverride, u32)> =
                 scene.objects.iter().map(|o| (o.variant, o.raster_lights)).collect();
-            self.restore(scene);
+            changed.meshes |= self.restore(scene);
             changed.variants = scene.objects.iter().zip(before).any(|(o, b)| (o.variant, o.raster_lights) != b);
             return changed;
         }
@@ -468,7 +490,7 @@ impl Planning {
                     o.shape = o.shape.map(|(s, _)| (s, *built));
                     u.asked[k] = Some(t);
                     changed.meshes = true;
-                } else if self.tessellator.jobs.send((i, o.clone(), t, budget)).is_ok() {
+                } else if self.tessellator.jobs.send((self.epoch, i, o.clone(), t, budget)).is_ok() {
                     u.pending = Some(t);
                 }
             }
