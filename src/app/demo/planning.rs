@@ -186,6 +186,8 @@ pub struct Planning {
     fitting: usize,
     /// Bumped at each restage: a model fitted for an earlier one is dropped.
     epoch: u64,
+    /// Which lights each object's geometry faces, kept across restages (a material edit changes none of it).
+    facing: Facing,
     /// The baseline's meshes (each shape at the top of its ladder), built off the frame path after a restage.
     finest: Option<Vec<Finest>>,
     finest_rx: Option<Receiver<(u64, Vec<Finest>)>>,
@@ -198,6 +200,57 @@ type DeclaredMesh = (Arc<Mesh>, Option<(crate::model::scene::Shape, u32)>);
 
 /// One object's finest mesh for the baseline: the object, its mesh and tessellation.
 type Finest = (usize, Arc<Mesh>, u32);
+
+/// [`lights::facing`] of each object, by what it depends on: the mesh (held, so no other takes its address),
+/// the transform, whether the object faces every light anyway, and the lights' places. It walks every triangle,
+/// so a restage after a colour edit (a slider dragged) takes it from here instead.
+#[derive(Default)]
+struct Facing {
+    kept: Vec<(FacingKey, Vec<bool>)>,
+}
+
+struct FacingKey {
+    mesh: Arc<Mesh>,
+    transform: glam::Mat4,
+    always: bool,
+    places: Vec<crate::model::scene::LightKind>,
+}
+
+impl FacingKey {
+    fn of(lights: &[crate::model::scene::Light], o: &Object) -> Self {
+        Self {
+            mesh: o.mesh.clone(),
+            transform: o.transform,
+            always: o.material.double_sided || o.maps.normal.is_some(),
+            places: lights.iter().map(|l| l.kind).collect(),
+        }
+    }
+
+    fn same(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.mesh, &other.mesh)
+            && self.transform == other.transform
+            && self.always == other.always
+            && self.places == other.places
+    }
+}
+
+impl Facing {
+    /// [`lights::facing`] of `o` under `lights`: kept, or worked out (then kept).
+    fn facing(&mut self, lights: &[crate::model::scene::Light], o: &Object) -> Vec<bool> {
+        let key = FacingKey::of(lights, o);
+        if let Some((_, f)) = self.kept.iter().find(|(k, _)| k.same(&key)) {
+            return f.clone();
+        }
+        let f = lights::facing(lights, o);
+        self.kept.push((key, f.clone()));
+        f
+    }
+
+    /// Forgets what no object of `scene` uses now (so replaced meshes are freed).
+    fn keep_only(&mut self, scene: &Scene) {
+        self.kept.retain(|(k, _)| scene.objects.iter().any(|o| k.same(&FacingKey::of(&scene.lights, o))));
+    }
+}
 
 /// How many built meshes are kept for reuse.
 const KEPT_MESHES: usize = 24;
@@ -234,6 +287,7 @@ impl Planning {
             tessellator: Tessellator::new(),
             fitting: 0,
             epoch: 0,
+            facing: Facing::default(),
             finest: None,
             finest_rx: None,
             finest_changed: false,
@@ -309,8 +363,17 @@ impl Planning {
         for u in &mut self.units {
             let objects: Vec<&Object> = u.objects.iter().map(|&i| &scene.objects[i]).collect();
             u.sphere = bounding_sphere(&objects);
-            u.light_bounds = objects.iter().map(|o| lights::bounds(&scene.lights, o, self.reflection)).collect();
+            u.light_bounds = u
+                .objects
+                .iter()
+                .map(|&i| {
+                    let o = &scene.objects[i];
+                    let facing = self.facing.facing(&scene.lights, o);
+                    lights::bounds_facing(&scene.lights, o, self.reflection, &facing)
+                })
+                .collect();
         }
+        self.facing.keep_only(scene);
         // The objects largest on screen first: their models save the most, and a scene of many materials is
         // planned where it matters while the rest are fitted.
         let mut order: Vec<(f64, usize)> =

@@ -37,13 +37,15 @@ fn bound(light: &Light, object: &Object, reflection: Reflection) -> f64 {
     diffuse + lobe
 }
 
-/// Whether every point of `object` faces away from `light`: in each triangle, every corner's normal faces away
-/// from the light seen from every corner. Then n·l < 0 at every point the rasteriser or the reference shades,
-/// whatever the interpolation: n·(L − p) over a triangle is a combination, with positive weights, of those nine
-/// products. Double-sided and normal-mapped objects are never behind.
-fn behind(light: &Light, object: &Object) -> bool {
+/// Per light of `lights`: whether some point of `object` may face it. A light is faced by no point when, in
+/// each triangle, every corner's normal faces away from it seen from every corner: then n·l < 0 at every point
+/// the rasteriser or the reference shades, whatever the interpolation, since n·(L − p) over a triangle is a
+/// combination, with positive weights, of those nine products. Double-sided and normal-mapped objects face every
+/// light. This depends on the mesh, the transform and the lights' places only (not on any colour), and walks
+/// every triangle once for all the lights.
+pub fn facing(lights: &[Light], object: &Object) -> Vec<bool> {
     if object.material.double_sided || object.maps.normal.is_some() {
-        return false;
+        return vec![true; lights.len()];
     }
     let normals = object.normal_matrix();
     let corners: Vec<(Vec3, Vec3)> = object
@@ -52,22 +54,30 @@ fn behind(light: &Light, object: &Object) -> bool {
         .iter()
         .map(|v| (object.transform.transform_point3(v.position.into()), normals * Vec3::from(v.normal)))
         .collect();
-    let towards = |p: Vec3| match light.kind {
-        LightKind::Point { position } => position - p,
-        LightKind::Directional { direction } => -direction,
-    };
-    object
-        .mesh
-        .indices
-        .chunks_exact(3)
-        .all(|t| t.iter().all(|&i| t.iter().all(|&j| corners[i as usize].1.dot(towards(corners[j as usize].0)) < 0.0)))
+    lights
+        .iter()
+        .map(|light| {
+            let towards = |p: Vec3| match light.kind {
+                LightKind::Point { position } => position - p,
+                LightKind::Directional { direction } => -direction,
+            };
+            !object.mesh.indices.chunks_exact(3).all(|t| {
+                t.iter().all(|&i| t.iter().all(|&j| corners[i as usize].1.dot(towards(corners[j as usize].0)) < 0.0))
+            })
+        })
+        .collect()
 }
 
 /// Per light of `lights`: a bound on what it adds to any pixel of `object` (drawn with `reflection` where it
-/// declares none), 0 where the object faces away from it everywhere.
-pub fn bounds(lights: &[Light], object: &Object, reflection: Reflection) -> Vec<f64> {
+/// declares none), 0 where no point of the object faces it (`facing`, as [`facing`] gives it).
+pub fn bounds_facing(lights: &[Light], object: &Object, reflection: Reflection, facing: &[bool]) -> Vec<f64> {
     let r = object.variant.reflection.unwrap_or(reflection);
-    lights.iter().map(|light| if behind(light, object) { 0.0 } else { bound(light, object, r) }).collect()
+    lights.iter().zip(facing).map(|(light, &faced)| if faced { bound(light, object, r) } else { 0.0 }).collect()
+}
+
+/// [`bounds_facing`] with [`facing`] worked out here.
+pub fn bounds(lights: &[Light], object: &Object, reflection: Reflection) -> Vec<f64> {
+    bounds_facing(lights, object, reflection, &facing(lights, object))
 }
 
 /// The [`Object::raster_lights`] mask that keeps the lights whose `bounds` exceed [`threshold`] of `tolerance`.
