@@ -138,6 +138,11 @@ fn an_error_view_shows_the_flip_map_of_another_view_against_the_exact_reference(
     let script = "set views 2\nset view.0.interp gouraud\nset view.1.shows error 0\nsettle\nframes 2\nscreenshot shot.png\nquit\n";
     let stdout = run(&display, &dir, script, &["--size", "640x240"]);
     assert!(stdout.contains("error measurements against the exact reference"), "{stdout}");
+    // The map is the lab's own texture, copied in a frame's commands: egui's uploads (which wait) carry none.
+    let maps: u32 = (stdout.split(" error maps uploaded in frames").next())
+        .and_then(|before| before.rsplit(' ').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no count of error maps uploaded: {stdout}"));
+    assert!(maps >= 1, "{stdout}");
     let shot = Rgba8Image::read_png(&dir.join("shot.png")).unwrap();
     let (view, map) = (shot.crop([0, 0, 320, 240]), shot.crop([320, 0, 320, 240]));
     let request = ReferenceRequest {

@@ -275,6 +275,11 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
     }
     if s.ui_shown > 0 {
         println!("UI drawn anew on {} of the {} frames that showed it", s.ui_redraws, s.ui_shown);
+        println!(
+            "UI textures: egui's (the font atlas) waited for the device {} times; {} error maps uploaded in frames \
+             (none waits)",
+            s.ui_texture_waits, s.error_maps
+        );
     }
     if !report.label_boxes.is_empty() {
         let boxes: Vec<String> =

@@ -137,12 +137,13 @@ impl App {
 
     /// Whether frames wait while the views' error is measured: nothing has changed or been touched since it
     /// started (and no script step counts frames), so the measurement gets every core and the window shows what
-    /// it showed.
+    /// it showed — but for a frame that shows a view measured ahead of the rest.
     pub fn paused_for_measuring(&mut self) -> bool {
         self.wait_frames == 0
             && self.changed_at < self.measuring_since
             && self.input_at < self.measuring_since
             && self.measurer.busy()
+            && !self.measurer.has_views()
     }
 
     /// The area the views tile: the window, less the lab panel where it is shown (as last drawn), so the panel
@@ -293,8 +294,12 @@ impl App {
 
     /// Picks up finished measurements and views captured for one, and starts the next when the state settled.
     /// Returns whether this frame should capture its views.
-    fn measure(&mut self) -> bool {
-        let Some(running) = self.running.as_mut() else { return false };
+    fn measure(&mut self) -> anyhow::Result<bool> {
+        let Some(running) = self.running.as_mut() else { return Ok(false) };
+        for v in self.measurer.take_views() {
+            let map = running.renderer.set_error_map(v.view, &v.error.map)?;
+            running.lab.set_view_error(v.generation, v.view, v.error.flip, map);
+        }
         if let Some(result) = self.measurer.poll() {
             match result {
                 Ok(measured) => {
@@ -306,7 +311,7 @@ impl App {
                         self.plan_check = p.verify(view.flip, &view.shares, self.options.model_cache.as_deref());
                         self.plan_check.iter().for_each(|l| log::info!("{l}"));
                     }
-                    running.lab.set_measured(measured);
+                    running.lab.set_measured(measured.generation, measured.seconds);
                 }
                 Err(e) => log::warn!("measuring the views' error failed: {e}"),
             }
@@ -335,11 +340,11 @@ impl App {
         }
         let wanted = running.lab.active(&self.controls) || self.settling.is_some() || self.planning.is_some();
         let settled = self.changed_at.elapsed() >= SETTLE || self.settling.is_some();
-        wanted
+        Ok(wanted
             && settled
             && self.capture_pending.is_none()
             && !self.measurer.busy()
-            && running.lab.measured_generation() != Some(self.generation)
+            && running.lab.measured_generation() != Some(self.generation))
     }
 
     pub fn draw(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
@@ -348,7 +353,7 @@ impl App {
         }
         self.scene.camera = self.orbit.camera();
         self.plan_frame()?;
-        let capture = self.measure();
+        let capture = self.measure()?;
         let plan_lines = self.planning.as_ref().map(|p| {
             let mut lines = p.label_lines();
             lines.extend(p.progress());

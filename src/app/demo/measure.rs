@@ -3,7 +3,8 @@
 //! reference for each view's reflection model and terms and compares with FLIP, and the window picks the result
 //! up when it is ready. A measurement starts only once the views have been still for a moment, so the worker
 //! then takes every core (ray casting by rows, FLIP by tiles): the window is idle, and the label's number
-//! arrives in a fraction of the time one core would take.
+//! arrives in a fraction of the time one core would take. Each view's result is sent as soon as it is measured,
+//! so a label shows its number while the next view is measured.
 
 use std::sync::mpsc::{self, Receiver, Sender};
 
@@ -56,11 +57,30 @@ pub struct Measured {
     pub seconds: f64,
 }
 
+/// What the worker sends: each view's error as soon as it is measured (so a label shows it while the next view
+/// is measured), then the whole measurement.
+enum Report {
+    View(PartialView),
+    Done(Result<Measured, String>),
+}
+
+/// One view's error, measured before the rest of its frame's views.
+pub struct PartialView {
+    /// The generation measured.
+    pub generation: u64,
+    /// Which visible view.
+    pub view: usize,
+    /// Its error.
+    pub error: ViewError,
+}
+
 /// The worker thread and its channels.
 pub struct Measurer {
     jobs: Option<Sender<Job>>,
-    results: Receiver<Result<Measured, String>>,
-    /// A result taken off the channel by [`Measurer::busy`], not yet handed out by [`Measurer::poll`].
+    reports: Receiver<Report>,
+    /// Views measured, taken off the channel, not yet handed out by [`Measurer::take_views`].
+    views: Vec<PartialView>,
+    /// A result taken off the channel, not yet handed out by [`Measurer::poll`].
     arrived: Option<Result<Measured, String>>,
     busy: bool,
 }
@@ -69,7 +89,7 @@ impl Measurer {
     /// Starts the worker (a thread that sleeps until a job comes).
     pub fn new() -> Self {
         let (jobs, inbox) = mpsc::channel::<Job>();
-        let (outbox, results) = mpsc::channel();
+        let (outbox, reports) = mpsc::channel();
         let spawned = std::thread::Builder::new().name("shadelab-measure".into()).spawn(move || {
             let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
             let pool = rayon::ThreadPoolBuilder::new()
@@ -83,6 +103,11 @@ impl Measurer {
             // Per visible view: its last measurement, whose unchanged tiles keep their FLIP.
             let mut memories = Vec::new();
             while let Ok(job) = inbox.recv() {
+                let report = |view: usize, error: &ViewError| {
+                    let partial = PartialView { generation: job.generation, view, error: error.clone() };
+                    // A window gone is seen by the send below.
+                    let _ = outbox.send(Report::View(partial));
+                };
                 let result = match &pool {
                     Ok(pool) => pool.install(|| {
                         let renderer = match prepared.take() {
@@ -92,13 +117,13 @@ impl Measurer {
                             }
                             _ => ReferenceRenderer::new(&job.scene),
                         };
-                        let result = measure(&job, &renderer, &mut memories, &mut rendered);
+                        let result = measure(&job, &renderer, &mut memories, &mut rendered, &report);
                         prepared = Some((job.geometry, renderer));
                         result
                     }),
                     Err(e) => Err(format!("cannot start the measuring thread pool: {e}")),
                 };
-                if outbox.send(result).is_err() {
+                if outbox.send(Report::Done(result)).is_err() {
                     break;
                 }
             }
@@ -106,15 +131,37 @@ impl Measurer {
         if let Err(e) = &spawned {
             log::warn!("cannot start the error measurement thread ({e}); views show no FLIP");
         }
-        Self { jobs: spawned.ok().map(|_| jobs), results, arrived: None, busy: false }
+        Self { jobs: spawned.ok().map(|_| jobs), reports, views: Vec::new(), arrived: None, busy: false }
+    }
+
+    /// Takes what the worker has sent off the channel.
+    fn receive(&mut self) {
+        while let Ok(report) = self.reports.try_recv() {
+            match report {
+                Report::View(v) => self.views.push(v),
+                Report::Done(result) => self.arrived = Some(result),
+            }
+        }
     }
 
     /// Whether a job is being measured (one whose result has arrived is not).
     pub fn busy(&mut self) -> bool {
-        if self.busy && self.arrived.is_none() {
-            self.arrived = self.results.try_recv().ok();
+        if self.busy {
+            self.receive();
         }
         self.busy && self.arrived.is_none()
+    }
+
+    /// Whether views measured ahead of their job's end wait to be taken (a frame should show them).
+    pub fn has_views(&mut self) -> bool {
+        self.receive();
+        !self.views.is_empty()
+    }
+
+    /// The views measured since the last call, each as soon as it was (before its job's result).
+    pub fn take_views(&mut self) -> Vec<PartialView> {
+        self.receive();
+        std::mem::take(&mut self.views)
     }
 
     /// Hands over a job (call only when not busy).
@@ -124,9 +171,10 @@ impl Measurer {
         }
     }
 
-    /// The finished job's result, if one finished.
+    /// The finished job's result, if one finished (take its views first: they were sent before it).
     pub fn poll(&mut self) -> Option<Result<Measured, String>> {
-        let result = self.arrived.take().or_else(|| self.results.try_recv().ok())?;
+        self.receive();
+        let result = self.arrived.take()?;
         self.busy = false;
         Some(result)
     }
@@ -218,12 +266,14 @@ impl Rendered {
 }
 
 /// Measures every view that shows its render; one reference per reflection model and term set. `memories` holds
-/// each view's last measurement (and takes this one's): only what changed in a view is measured again.
+/// each view's last measurement (and takes this one's): only what changed in a view is measured again. Each
+/// view's error goes to `report` as soon as it is measured.
 fn measure(
     job: &Job,
     renderer: &ReferenceRenderer,
     memories: &mut Vec<Option<FlipMemory>>,
     rendered: &mut Rendered,
+    report: &dyn Fn(usize, &ViewError),
 ) -> Result<Measured, String> {
     memories.resize_with(job.views.len(), || None);
     let start = std::time::Instant::now();
@@ -263,7 +313,9 @@ fn measure(
                 m.flip * m.pixels as f64 / total
             })
             .collect();
-        views.push(Some(ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png(), shares }));
+        let error = ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png(), shares };
+        report(i, &error);
+        views.push(Some(error));
         log::debug!("FLIP of view {i} took {:.3} s ({kept} tiles unchanged)", began.elapsed().as_secs_f64());
     }
     Ok(Measured { generation: job.generation, views, seconds: start.elapsed().as_secs_f64() })
@@ -322,6 +374,13 @@ mod tests {
         };
         assert!(!measurer.busy());
         assert_eq!(measured.generation, 7);
+        // Each measured view was sent ahead of the whole result, as it was measured.
+        let ahead = measurer.take_views();
+        assert_eq!(ahead.iter().map(|v| (v.generation, v.view)).collect::<Vec<_>>(), [(7, 0), (7, 1)]);
+        for v in &ahead {
+            assert_eq!(Some(v.error.flip), measured.views[v.view].as_ref().map(|e| e.flip));
+        }
+        assert!(!measurer.has_views(), "taken");
         let exact = measured.views[0].as_ref().unwrap();
         let black = measured.views[1].as_ref().unwrap();
         assert!(exact.flip < 0.01, "the reference against itself: {}", exact.flip);

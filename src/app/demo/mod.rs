@@ -5,6 +5,7 @@
 mod actions;
 mod app;
 pub mod controls;
+mod error_maps;
 mod events;
 mod lab;
 pub mod measure;

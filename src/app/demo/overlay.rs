@@ -1,5 +1,6 @@
 //! The UI overlay on the GPU: egui's triangles drawn by `egui-ash-renderer` into the UI's own image (of the
-//! window's format, which [`super::ui_cache`] lays over the views), with egui's textures uploaded between frames.
+//! window's format, which [`super::ui_cache`] lays over the views), with egui's textures uploaded between
+//! frames (the font atlas; the error maps are the lab's own textures, [`super::error_maps`]).
 
 use std::sync::Arc;
 
@@ -26,6 +27,8 @@ pub struct Overlay {
     format: vk::Format,
     /// Textures freed by the last frame, freed before the next (when no frame uses them).
     to_free: Vec<egui::TextureId>,
+    /// How many times [`Self::prepare`] waited for the device.
+    pub waits: u64,
     ctx: Arc<Context>,
 }
 
@@ -53,7 +56,7 @@ impl Overlay {
             },
         )
         .map_err(|e| ui_error("cannot create its renderer", e))?;
-        Ok(Self { renderer, format, to_free: Vec::new(), ctx: ctx.clone() })
+        Ok(Self { renderer, format, to_free: Vec::new(), waits: 0, ctx: ctx.clone() })
     }
 
     /// The format it draws into.
@@ -86,6 +89,7 @@ impl Overlay {
         let set = !pending.set.is_empty();
         // SAFETY: the device is valid; waiting has no other effect.
         unsafe { self.ctx.device().device_wait_idle() }.map_err(|e| ui_error("vkDeviceWaitIdle", e))?;
+        self.waits += 1;
         for id in self.to_free.drain(..) {
             self.renderer.free_texture(id).map_err(|e| ui_error("cannot free a texture", e))?;
         }
@@ -99,6 +103,17 @@ impl Overlay {
         }
         self.to_free.extend(pending.free.drain());
         Ok(set)
+    }
+
+    /// Registers a texture of the caller's (a descriptor set of a layout defined as egui's: binding 0, a combined
+    /// image sampler for fragment shaders) for the UI to draw with.
+    pub fn add_user_texture(&mut self, set: vk::DescriptorSet) -> egui::TextureId {
+        self.renderer.add_user_texture(set)
+    }
+
+    /// Forgets a texture of the caller's (which frees it once no frame in flight samples it).
+    pub fn remove_user_texture(&mut self, id: egui::TextureId) {
+        self.renderer.remove_user_texture(id);
     }
 
     /// Records the UI's draws (inside a rendering scope on an image of this overlay's format).

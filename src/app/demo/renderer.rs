@@ -26,6 +26,7 @@ use crate::model::scene::Scene;
 use crate::model::shading::{InterpSpace, Store, Terms, Variant};
 
 use super::controls::{Layout, Shows, View};
+use super::error_maps::ErrorMaps;
 use super::overlay::{Overlay, UiFrame};
 use super::pick::{PickAt, Picker};
 use super::stats::Stats;
@@ -112,6 +113,8 @@ pub struct WindowRenderer {
     retired: Retired,
     pass: ForwardPass,
     overlay: Option<Overlay>,
+    /// The views' FLIP maps as the UI's textures (made with the first).
+    error_maps: Option<ErrorMaps>,
     /// The UI as last drawn, laid over the views every frame.
     ui_cache: UiCache,
     /// Made at the first click.
@@ -163,6 +166,7 @@ impl WindowRenderer {
             retired: Retired::default(),
             pass,
             overlay: None,
+            error_maps: None,
             ui_cache: UiCache::new(ctx)?,
             picker: None,
             ui_textures: egui::TexturesDelta::default(),
@@ -198,8 +202,7 @@ impl WindowRenderer {
     /// reading the scene they were recorded with, which is destroyed once they are done.
     pub fn reupload(&mut self, scene: &Scene) -> Result<()> {
         let gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
-        let pending = (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending());
-        let pending: Vec<usize> = pending.collect();
+        let pending = self.pending_slots();
         self.retired.keep(std::mem::replace(&mut self.gpu, gpu), pending);
         Ok(())
     }
@@ -210,8 +213,7 @@ impl WindowRenderer {
     pub fn set_baseline(&mut self, scene: Option<&Scene>) -> Result<()> {
         let next = scene.map(|s| GpuScene::new(&self.ctx, self.pass.set_layouts(), s, FRAMES_IN_FLIGHT)).transpose()?;
         if let Some(old) = std::mem::replace(&mut self.baseline, next) {
-            let pending: Vec<usize> =
-                (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending()).collect();
+            let pending = self.pending_slots();
             self.retired.keep(old, pending);
         }
         Ok(())
@@ -232,6 +234,44 @@ impl WindowRenderer {
         let picker = self.picker.as_mut().expect("made above");
         // SAFETY: the device is idle (waited above).
         unsafe { picker.pick(&self.ctx, &mut self.pass, &mut self.gpu, scene, at) }
+    }
+
+    /// The UI's renderer, drawing into images of `format` (made, or its pipeline remade, if it is not).
+    fn overlay(&mut self, format: vk::Format) -> Result<&mut Overlay> {
+        match self.overlay.as_ref().map(Overlay::format) {
+            None => self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?),
+            Some(now) if now != format => {
+                // The pipeline may be in use by a frame in flight.
+                self.wait_idle();
+                self.overlay.as_mut().expect("matched above").set_format(format)?;
+            }
+            Some(_) => {}
+        }
+        Ok(self.overlay.as_mut().expect("made above"))
+    }
+
+    /// Makes `map` view `view`'s FLIP map, a texture the UI can draw (its id), replacing the view's last one.
+    /// Nothing waits: the next frame copies its pixels in before the UI is drawn, and the map it replaces lives
+    /// until the frames in flight that may sample it are done.
+    pub fn set_error_map(&mut self, view: usize, map: &Rgba8Image) -> Result<egui::TextureId> {
+        // Before the first frame the overlay is made for the usual window format; the first frame of another
+        // remakes its pipeline, keeping its textures.
+        let format = self.swapchain.as_ref().map_or(vk::Format::B8G8R8A8_SRGB, Swapchain::format);
+        if self.error_maps.is_none() {
+            self.error_maps = Some(ErrorMaps::new(&self.ctx)?);
+        }
+        let pending = self.pending_slots();
+        self.overlay(format)?;
+        let overlay = self.overlay.as_mut().expect("made above");
+        let maps = self.error_maps.as_mut().expect("made above");
+        let id = maps.set(overlay, view, map, &mut self.retired, &pending)?;
+        self.stats.error_maps += 1;
+        Ok(id)
+    }
+
+    /// The frame slots whose submissions may still be running (what they use must outlive them).
+    fn pending_slots(&self) -> Vec<usize> {
+        (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending()).collect()
     }
 
     /// Queues the UI's texture changes; the next drawn frame uploads them.
@@ -375,16 +415,13 @@ impl WindowRenderer {
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (format, extent) = (swapchain.format(), swapchain.extent());
         if request.ui.is_some() || !self.ui_textures.is_empty() {
-            match self.overlay.as_ref().map(Overlay::format) {
-                None => self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?),
-                Some(now) if now != format => {
-                    // The pipeline may be in use by a frame in flight.
-                    self.wait_idle();
-                    self.overlay.as_mut().expect("matched above").set_format(format)?;
-                }
-                Some(_) => {}
-            }
-            if self.overlay.as_mut().expect("made above").prepare(&mut self.ui_textures)? {
+            let mut textures = std::mem::take(&mut self.ui_textures);
+            let overlay = self.overlay(format)?;
+            let changed = overlay.prepare(&mut textures);
+            self.stats.ui_texture_waits = overlay.waits;
+            // What `prepare` left (all of it, had it failed) is kept for the next frame.
+            self.ui_textures.append(textures);
+            if changed? {
                 self.ui_cache.textures_changed();
             }
             self.ui_cache.prepare(format)?;
@@ -457,6 +494,9 @@ impl WindowRenderer {
             None => attachments,
         };
         let mut rec = self.frames[slot].commands.begin()?;
+        if let Some(maps) = self.error_maps.as_mut() {
+            maps.record_uploads(&rec, &mut self.retired, slot);
+        }
         if let Some(t) = self.timestamps.as_mut() {
             t.begin(&mut rec, slot);
         }

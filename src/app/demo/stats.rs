@@ -30,6 +30,10 @@ pub struct Stats {
     pub ui_shown: u64,
     /// Of those, the frames that drew it anew (the others laid the image of the last over the views).
     pub ui_redraws: u64,
+    /// Times the UI's texture changes (egui's own: the font atlas) waited for the device.
+    pub ui_texture_waits: u64,
+    /// Error maps uploaded in a frame's command buffer (none waits for the device).
+    pub error_maps: u64,
     /// The last frame that drew the baseline (live planning's all-finest choice in view 0's area): view 0's GPU
     /// time and the baseline's.
     pub baseline_ms: Option<(f64, f64)>,

@@ -241,7 +241,14 @@ impl UiCache {
         let image = self.image.as_ref().expect("drawn");
         let pipeline = self.pipelines.iter().find(|(f, _)| *f == target.format()).expect("UiCache::prepare first");
         let ctx = self.ctx.clone();
-        let scope = scope::begin_overlay(&ctx, rec, target);
+        // The scope covers only the boxes drawn: a driver that loads and stores a scope's area tile by tile
+        // touches no more pixels than the blend writes.
+        let b = blended.iter().fold([0; 4], |a, b| union(a, *b));
+        let area = vk::Rect2D {
+            offset: vk::Offset2D { x: b[0] as i32, y: b[1] as i32 },
+            extent: vk::Extent2D { width: b[2], height: b[3] },
+        };
+        let scope = scope::begin_overlay(&ctx, rec, target, area);
         // SAFETY: the overlay's rendering scope is open on the target, of the image's size; the pipeline, set and
         // image outlive the submission (the image was made readable above).
         unsafe {

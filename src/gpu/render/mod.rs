@@ -15,3 +15,4 @@ pub use frame::Frame;
 pub use gpu_scene::{GpuMesh, GpuScene, check_mesh_fits};
 pub use samples::sweep as sample_sweep;
 pub use srgb_table::SrgbTable;
+pub use texture::record_staged_copy;

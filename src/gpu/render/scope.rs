@@ -238,9 +238,15 @@ pub fn copy_between(ctx: &Context, rec: &mut Recording<'_>, a: &Attachments, buf
     }
 }
 
-/// Begins a rendering scope that draws over the single-sample colour image as it is (load, store; no depth):
-/// the window's UI overlay, after the views.
-pub fn begin_overlay<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Attachments) -> Scope<'s, 'r> {
+/// Begins a rendering scope that draws over the single-sample colour image as it is (load, store; no depth)
+/// within `area` (inside the image; loads and stores touch no pixel outside it): the window's UI overlay, after
+/// the views.
+pub fn begin_overlay<'s, 'r>(
+    ctx: &Context,
+    rec: &'s mut Recording<'r>,
+    a: &Attachments,
+    area: vk::Rect2D,
+) -> Scope<'s, 'r> {
     let cmd = rec.raw();
     let after_views = [barrier(a.color.raw(), vk::ImageAspectFlags::COLOR)
         .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
@@ -254,10 +260,7 @@ pub fn begin_overlay<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Atta
         .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
         .load_op(vk::AttachmentLoadOp::LOAD)
         .store_op(vk::AttachmentStoreOp::STORE)];
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: a.extent() })
-        .layer_count(1)
-        .color_attachments(&color);
+    let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
     // SAFETY: cmd is recording outside a rendering scope (`rec` is not lent to a Scope); the image outlives the
     // submission.
     unsafe {

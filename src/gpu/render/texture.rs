@@ -54,8 +54,28 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Res
         chain.len() as u32,
         &name,
     )?;
+    ctx.one_shot(|cmd| {
+        // SAFETY: staging and image live until the one-shot submission has completed; the image is new.
+        unsafe { record_staged_copy(ctx, cmd, &staging, &image, &regions) }
+    })?;
+    Ok(image)
+}
+
+/// Records copying `regions` of `staging` into `image` (all its mip levels, whose contents are discarded) and
+/// leaving it in `SHADER_READ_ONLY_OPTIMAL` for fragment shaders to sample.
+///
+/// # Safety
+/// `cmd` is recording outside a rendering scope; `staging` and `image` live until its submission has completed,
+/// and no other pending submission uses `image`.
+pub unsafe fn record_staged_copy(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    staging: &Buffer,
+    image: &Image,
+    regions: &[vk::BufferImageCopy],
+) {
     let range =
-        vk::ImageSubresourceRange { level_count: chain.len() as u32, ..subresource_range(vk::ImageAspectFlags::COLOR) };
+        vk::ImageSubresourceRange { level_count: image.mip_levels(), ..subresource_range(vk::ImageAspectFlags::COLOR) };
     let barrier = |old, new, src_stage, src_access, dst_stage, dst_access| {
         image_barrier(image.raw(), range)
             .old_layout(old)
@@ -81,20 +101,16 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Res
         vk::PipelineStageFlags2::FRAGMENT_SHADER,
         vk::AccessFlags2::SHADER_SAMPLED_READ,
     )];
-    ctx.one_shot(|cmd| {
-        // SAFETY: staging and image live until the one-shot submission has completed.
-        unsafe {
-            let device = ctx.device();
-            ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
-            device.cmd_copy_buffer_to_image(
-                cmd,
-                staging.raw(),
-                image.raw(),
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &regions,
-            );
-            ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_read));
-        }
-    })?;
-    Ok(image)
+    // SAFETY: the caller's contract.
+    unsafe {
+        ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_copy));
+        ctx.device().cmd_copy_buffer_to_image(
+            cmd,
+            staging.raw(),
+            image.raw(),
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            regions,
+        );
+        ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_read));
+    }
 }

@@ -36,8 +36,8 @@ fn to_points(rect: [u32; 4], ppp: f32) -> Rect {
 /// Draws the labels and error maps; returns the label boxes in physical pixels.
 pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<'_>, free: Rect) -> Vec<[u32; 4]> {
     let ppp = ctx.pixels_per_point();
-    let current = lab.measured.as_ref().filter(|m| m.0 == input.generation);
-    let latest = lab.measured.as_ref();
+    let latest = |i: usize| lab.errors.get(i).and_then(Option::as_ref);
+    let current = |i: usize| latest(i).filter(|e| e.generation == input.generation);
     let mut boxes = Vec::new();
     for (i, (view, &rect)) in input.controls.visible().iter().zip(input.rects).enumerate() {
         let area = to_points(rect, ppp);
@@ -55,7 +55,7 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                 lines.push(format!("view {i}: {}{terms}{planned}", view.variant));
                 lines.push(format!("{} · {} spp", tessellation(input), input.samples));
                 let gpu = lab.label_ms(i).map_or("GPU n/a".into(), |ms| format!("GPU {ms:.2} ms"));
-                let flip = match current.and_then(|m| m.2.get(i)).and_then(Option::as_ref) {
+                let flip = match current(i) {
                     Some(e) if input.tolerance.is_some_and(|t| e.flip > t) => {
                         format!("FLIP {:.4} (8-bit) OVER {}", e.flip, input.tolerance.unwrap_or_default())
                     }
@@ -71,11 +71,11 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                 let painter = ctx.layer_painter(LayerId::new(Order::Background, Id::new(("error view", i))));
                 let painter = painter.with_clip_rect(clip);
                 painter.rect_filled(area, 0.0, Color32::BLACK);
-                match latest.and_then(|m| m.2.get(j)).and_then(Option::as_ref) {
+                match latest(j) {
                     Some(e) => {
                         let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
-                        painter.image(e.map.id(), area, uv, Color32::WHITE);
-                        let stale = if current.is_some() { "" } else { " (updating)" };
+                        painter.image(e.map, area, uv, Color32::WHITE);
+                        let stale = if current(j).is_some() { "" } else { " (updating)" };
                         lines.push(format!("view {i}: FLIP error of view {j}{stale}"));
                         lines.push(format!("mean {:.4} · black 0, yellow 1", e.flip));
                     }

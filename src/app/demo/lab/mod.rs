@@ -12,7 +12,6 @@ use std::time::Instant;
 use winit::window::Window;
 
 use super::controls::{Action, Controls};
-use super::measure::Measured;
 use super::overlay::UiFrame;
 use super::stats::Stats;
 use crate::model::Samples;
@@ -59,18 +58,22 @@ pub struct LabInput<'a> {
     pub units: &'a [crate::app::demo::planning::Unit],
 }
 
-/// One view's measured error, with its FLIP map as an egui texture.
+/// One view's measured error: the generation measured, the mean FLIP and the map as the UI's texture.
 struct ShownError {
+    generation: u64,
     flip: f64,
-    map: egui::TextureHandle,
+    map: egui::TextureId,
 }
 
 /// What the panel and labels show besides the demo's state: the selection, measurements, recent GPU times.
 pub struct LabState {
     /// The object the material editor edits.
     pub selected: usize,
-    /// The latest measurement: its generation, seconds taken and per view its error.
-    measured: Option<(u64, f64, Vec<Option<ShownError>>)>,
+    /// Per view: its latest measured error (a view of a measurement under way has its new one as soon as it
+    /// is measured, the others keep their last).
+    errors: Vec<Option<ShownError>>,
+    /// The latest whole measurement: its generation and seconds taken.
+    measured: Option<(u64, f64)>,
     /// Per view: (seconds since start, GPU ms) of recent frames.
     history: [VecDeque<(f64, f64)>; 4],
     /// The GPU times the labels show, refreshed a few times a second (digits changing every frame are unreadable),
@@ -108,6 +111,7 @@ impl Default for LabState {
     fn default() -> Self {
         Self {
             selected: 0,
+            errors: Vec::new(),
             measured: None,
             history: Default::default(),
             label_ms: ([None; 4], f64::NEG_INFINITY),
@@ -195,22 +199,18 @@ impl Lab {
         self.state.measured.as_ref().map(|m| m.0)
     }
 
-    /// Takes a finished measurement (its maps become textures).
-    pub fn set_measured(&mut self, measured: Measured) {
-        let views = measured
-            .views
-            .into_iter()
-            .enumerate()
-            .map(|(i, v)| {
-                v.map(|e| {
-                    let size = [e.map.width as usize, e.map.height as usize];
-                    let image = egui::ColorImage::from_rgba_unmultiplied(size, &e.map.pixels);
-                    let map = self.ctx.load_texture(format!("error map {i}"), image, egui::TextureOptions::NEAREST);
-                    ShownError { flip: e.flip, map }
-                })
-            })
-            .collect();
-        self.state.measured = Some((measured.generation, measured.seconds, views));
+    /// Takes view `view`'s error as measured for `generation`, with its FLIP map as the texture `map`.
+    pub fn set_view_error(&mut self, generation: u64, view: usize, flip: f64, map: egui::TextureId) {
+        let errors = &mut self.state.errors;
+        if errors.len() <= view {
+            errors.resize_with(view + 1, || None);
+        }
+        errors[view] = Some(ShownError { generation, flip, map });
+    }
+
+    /// Takes the end of a measurement (its views were set before).
+    pub fn set_measured(&mut self, generation: u64, seconds: f64) {
+        self.state.measured = Some((generation, seconds));
     }
 
     /// Records the last frame's per-view GPU times for the plot.

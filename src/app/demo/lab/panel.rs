@@ -409,7 +409,7 @@ fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
         let ui_ms = lab.ui_ms.map_or("—".into(), |ms| format!("{ms:.2} ms"));
         ui.label(format!("UI overlay: {ui_ms} (not in the views' times)"));
         match &lab.measured {
-            Some((generation, seconds, _)) => ui.label(format!(
+            Some((generation, seconds)) => ui.label(format!(
                 "FLIP measured in {seconds:.1} s{}",
                 if *generation == input.generation { "" } else { " — measuring the new state…" }
             )),

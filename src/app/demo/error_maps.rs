@@ -1,0 +1,134 @@
+//! The FLIP maps the lab shows, as the UI's own textures: one per view, each an sRGB image uploaded through a
+//! staging buffer in the next frame's command buffer and sampled by egui through a descriptor set of a layout
+//! defined as egui's is. Nothing waits for the device: a map replaced while a frame in flight may still sample
+//! it is kept until that frame is done, and its staging buffer until the frame that copied it is.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::overlay::Overlay;
+use crate::gpu::render::record_staged_copy;
+use crate::gpu::vk::{
+    Buffer, Context, DescriptorPool, DescriptorSetLayout, Error, Image, Recording, Result, Retired, Sampler,
+    write_sampled_image,
+};
+use crate::model::image::Rgba8Image;
+
+/// One uploaded map: its image and the descriptor set (of its own pool) egui samples it through.
+struct Map {
+    id: egui::TextureId,
+    image: Image,
+    _pool: DescriptorPool,
+}
+
+/// The views' maps and what uploading them takes.
+pub struct ErrorMaps {
+    layout: DescriptorSetLayout,
+    sampler: Sampler,
+    /// Per view: its map, if it has one.
+    maps: Vec<Option<Map>>,
+    /// Maps whose pixels are not yet copied into their image, with their staging buffers: recorded into the next
+    /// frame (view index).
+    pending: Vec<(usize, Buffer)>,
+    ctx: Arc<Context>,
+}
+
+impl ErrorMaps {
+    /// The set layout (binding 0, a combined image sampler read by fragment shaders: egui's) and a sampler.
+    pub fn new(ctx: &Arc<Context>) -> Result<Self> {
+        let bindings = [vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
+        Ok(Self {
+            layout: DescriptorSetLayout::new(ctx, &bindings, "error map set layout")?,
+            // Each map pixel is a FLIP value: shown as is, never blended with its neighbours.
+            sampler: Sampler::nearest_clamp(ctx, "error map sampler")?,
+            maps: Vec::new(),
+            pending: Vec::new(),
+            ctx: ctx.clone(),
+        })
+    }
+
+    /// Makes `map` view `view`'s texture (registered with `overlay`) and returns its id; its pixels are copied in
+    /// by the next [`Self::record_uploads`]. The map it replaces is forgotten by `overlay` and kept in `retired`
+    /// until the frame slots in `pending` (those whose submissions may sample it) are done.
+    pub fn set(
+        &mut self,
+        overlay: &mut Overlay,
+        view: usize,
+        map: &Rgba8Image,
+        retired: &mut Retired,
+        pending: &[usize],
+    ) -> Result<egui::TextureId> {
+        let name = format!("error map of view {view}");
+        if map.width == 0 || map.height == 0 {
+            return Err(Error::Invalid(format!("{name} is empty ({}x{})", map.width, map.height)));
+        }
+        let extent = vk::Extent2D { width: map.width, height: map.height };
+        let staging = Buffer::with_data(
+            &self.ctx,
+            &map.pixels,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            &format!("{name} (staging)"),
+        )?;
+        let image = Image::new(
+            &self.ctx,
+            extent,
+            vk::Format::R8G8B8A8_SRGB,
+            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+            vk::ImageAspectFlags::COLOR,
+            &name,
+        )?;
+        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }];
+        let pool = DescriptorPool::new(&self.ctx, 1, &sizes, &format!("{name} pool"))?;
+        let set = pool.allocate(&self.layout, &name)?;
+        // SAFETY: the set is new (no submission uses it); sampler and view live as long as it does.
+        unsafe {
+            write_sampled_image(
+                &self.ctx,
+                set,
+                0,
+                self.sampler.raw(),
+                image.view(),
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            );
+        }
+        let id = overlay.add_user_texture(set);
+        if self.maps.len() <= view {
+            self.maps.resize_with(view + 1, || None);
+        }
+        if let Some(old) = self.maps[view].replace(Map { id, image, _pool: pool }) {
+            overlay.remove_user_texture(old.id);
+            retired.keep(old, pending.iter().copied());
+        }
+        // A copy of the replaced map not yet recorded is dropped with it: nothing samples that image any more.
+        self.pending.retain(|(v, _)| *v != view);
+        self.pending.push((view, staging));
+        Ok(id)
+    }
+
+    /// Records the copies of the maps set since the last frame into `rec` (outside a rendering scope, before
+    /// the UI is drawn); their staging buffers are kept in `retired` until frame slot `slot` is done.
+    pub fn record_uploads(&mut self, rec: &Recording<'_>, retired: &mut Retired, slot: usize) {
+        for (view, staging) in self.pending.drain(..) {
+            let Some(map) = self.maps.get(view).and_then(Option::as_ref) else { continue };
+            let extent = map.image.extent();
+            let region = vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+            // SAFETY: outside a rendering scope (the caller's contract); the image is new, so no other
+            // submission uses it, and it lives in `maps` or `retired` until this slot is done, as the staging
+            // buffer does.
+            unsafe { record_staged_copy(&self.ctx, rec.raw(), &staging, &map.image, &[region]) };
+            retired.keep(staging, [slot]);
+        }
+    }
+}
