@@ -78,7 +78,7 @@ fn a_panel_that_stays_the_same_is_drawn_once_and_shown_from_its_image_after() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let line = stdout.lines().find(|l| l.starts_with("UI drawn anew on")).unwrap_or_else(|| panic!("{stdout}"));
     let numbers: Vec<u64> = line.split(|c: char| !c.is_ascii_digit()).filter_map(|w| w.parse().ok()).collect();
-    let [redraws, shown] = numbers[..] else { panic!("{line}") };
+    let [redraws, shown, _in_part] = numbers[..] else { panic!("{line}") };
     assert!(shown >= 28 && redraws * 4 < shown, "a still UI was drawn anew on {redraws} of {shown} frames: {line}");
     let drawn = Rgba8Image::read_png(&dir.join("drawn.png")).unwrap();
     let kept = Rgba8Image::read_png(&dir.join("kept.png")).unwrap();

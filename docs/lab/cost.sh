@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What the lab costs: the demo with the panel open on the bunny and on the default scene at 1024x768, 300 frames
-# each, its exit summary's GPU times of the views and of the UI overlay and how often the UI was drawn anew (the
-# rest of the frames lay the image of the last over the views); and a `settle` (the exact reference and FLIP of
+# each, its exit summary's GPU times of the views and of the UI overlay and how often the UI was drawn anew (whole,
+# or only where it changed; the rest of the frames lay the image of the last over the views); and a `settle` (the exact reference and FLIP of
 # the still view, the label's number) on each, three times. Run from the repository root after `cargo build
 # --release` (SHADELAB names another binary); needs an X display or xvfb-run. Writes docs/lab/cost.md, which
 # the README includes. Takes about a minute.
@@ -24,7 +24,7 @@ device=$("$bin" devices | sed -n '1s/^0: \(.*\) \[.*$/\1/p')
         summary=$("${x[@]}" "$bin" demo --scene "$scene" --panel --size 1024x768 --frames 300 2>/dev/null)
         views=$(sed -n 's/^views: \([0-9.]*\) ms.*/\1/p' <<< "$summary")
         ui=$(sed -n 's/^UI overlay: \([0-9.]*\) ms.*/\1/p' <<< "$summary")
-        anew=$(sed -n 's/^UI drawn anew on \([0-9]*\) of the \([0-9]*\) frames.*/\1 of \2 frames/p' <<< "$summary")
+        anew=$(sed -n 's/^UI drawn anew on \([0-9]*\) of the \([0-9]*\) frames.*(\([0-9]*\) of them.*/\1 of \2 frames (\3 only where it changed)/p' <<< "$summary")
         ratio=$(awk -v u="$ui" -v v="$views" 'BEGIN { printf "%.3f", u / v }')
         echo "| $(basename "$scene" .toml) | $views | $ui | $ratio | $anew |"
     done

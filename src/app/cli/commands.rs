@@ -274,7 +274,10 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
         );
     }
     if s.ui_shown > 0 {
-        println!("UI drawn anew on {} of the {} frames that showed it", s.ui_redraws, s.ui_shown);
+        println!(
+            "UI drawn anew on {} of the {} frames that showed it ({} of them only where it changed)",
+            s.ui_redraws, s.ui_shown, s.ui_partial_redraws
+        );
         println!(
             "UI textures: egui's (the font atlas) waited for the device {} times; {} error maps uploaded in frames \
              (none waits)",

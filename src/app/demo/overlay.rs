@@ -80,13 +80,15 @@ impl Overlay {
 
     /// Uploads the pending new and changed textures (emptying `pending`) and frees those freed before. Any change
     /// waits for the device first: a frame in flight may still sample a texture being replaced. Returns whether
-    /// a texture was set (what the UI's triangles read changed).
+    /// a texture was set whole (what drawn triangles read may have changed).
     pub fn prepare(&mut self, pending: &mut egui::TexturesDelta) -> Result<bool> {
         if pending.set.is_empty() && self.to_free.is_empty() {
             self.to_free.extend(pending.free.drain());
             return Ok(false);
         }
-        let set = !pending.set.is_empty();
+        // A texture set whole may change what drawn triangles read; a part set (egui's font atlas gaining glyphs,
+        // always in texels no glyph used) changes only what triangles that use the new part read.
+        let set = pending.set.values().flatten().any(|d| d.pos.is_none());
         // SAFETY: the device is valid; waiting has no other effect.
         unsafe { self.ctx.device().device_wait_idle() }.map_err(|e| ui_error("vkDeviceWaitIdle", e))?;
         self.waits += 1;

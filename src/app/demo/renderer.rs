@@ -553,8 +553,9 @@ impl WindowRenderer {
         }
         if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
             if self.ui_cache.needs_redraw(ui) {
-                self.ui_cache.redraw(&mut rec, overlay, ui, extent, format)?;
+                let partial = self.ui_cache.redraw(&mut rec, overlay, ui, extent, format)?;
                 self.stats.ui_redraws += 1;
+                self.stats.ui_partial_redraws += u64::from(partial);
                 log::debug!("the UI is drawn anew on frame {}", self.stats.frames);
             }
             self.ui_cache.composite(&mut rec, &attachments, swapchain_copy_target);

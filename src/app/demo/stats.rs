@@ -30,6 +30,8 @@ pub struct Stats {
     pub ui_shown: u64,
     /// Of those, the frames that drew it anew (the others laid the image of the last over the views).
     pub ui_redraws: u64,
+    /// Of those, the frames that drew it anew only where it changed.
+    pub ui_partial_redraws: u64,
     /// Times the UI's texture changes (egui's own: the font atlas) waited for the device.
     pub ui_texture_waits: u64,
     /// Error maps uploaded in a frame's command buffer (none waits for the device).

@@ -24,8 +24,10 @@ pub struct UiCache {
     image: Option<Image>,
     /// Whether `image` holds the UI as last drawn (and has been made shader-readable).
     drawn: bool,
-    /// The triangles last drawn, to tell whether a frame's UI differs.
-    last: Vec<egui::ClippedPrimitive>,
+    /// The triangles last drawn and their pixels per point, to tell whether a frame's UI differs and where.
+    last: (Vec<egui::ClippedPrimitive>, f32),
+    /// The box the last whole drawing cleared: every pixel in it holds the UI as last drawn.
+    cleared: [u32; 4],
     /// The image's layout as the commands recorded so far leave it (a frame's commands run in the order they are
     /// recorded, after the last frame's).
     image_layout: vk::ImageLayout,
@@ -62,7 +64,8 @@ impl UiCache {
         Ok(Self {
             image: None,
             drawn: false,
-            last: Vec::new(),
+            last: (Vec::new(), 0.0),
+            cleared: [0; 4],
             image_layout: vk::ImageLayout::UNDEFINED,
             textures_changed: false,
             copied: [0; 4],
@@ -90,7 +93,7 @@ impl UiCache {
         self.drawn = false;
     }
 
-    /// Notes that a texture the UI reads was uploaded: the UI is drawn again on the next frame.
+    /// Notes that a texture the UI reads was set whole: the UI is drawn again, whole, on the next frame.
     pub fn textures_changed(&mut self) {
         self.textures_changed = true;
     }
@@ -100,14 +103,15 @@ impl UiCache {
     pub fn needs_redraw(&self, ui: &UiFrame) -> bool {
         !self.drawn
             || self.textures_changed
-            || ui.primitives.len() != self.last.len()
-            || ui.primitives.iter().zip(&self.last).any(|(a, b)| !same(a, b))
+            || ui.primitives.len() != self.last.0.len()
+            || ui.primitives.iter().zip(&self.last.0).any(|(a, b)| !same(a, b))
     }
 
     /// Records drawing `ui` into the image (made at `extent` and `format`, the window's, if there is none),
     /// which is then readable by the composite (copied from, then sampled). Outside a rendering
     /// scope. The image is made only after [`Self::forget`] (which the caller makes sure no pending frame still
-    /// needs), so rewriting the descriptor set then is sound.
+    /// needs), so rewriting the descriptor set then is sound. Returns whether it was drawn in part (only where
+    /// it changed).
     pub fn redraw(
         &mut self,
         rec: &mut Recording<'_>,
@@ -115,7 +119,7 @@ impl UiCache {
         ui: &UiFrame,
         extent: vk::Extent2D,
         format: vk::Format,
-    ) -> Result<()> {
+    ) -> Result<bool> {
         if self.image.as_ref().is_some_and(|i| i.format() != format) {
             return Err(crate::gpu::vk::Error::Invalid("the UI's image is of another format than the window's".into()));
         }
@@ -138,27 +142,6 @@ impl UiCache {
         }
         let image = self.image.as_ref().expect("made above");
         let extent = image.extent();
-        let color = subresource_range(vk::ImageAspectFlags::COLOR);
-        // The last frames' composites read the image: their reads come before this frame's writes.
-        let to_attachment = [image_barrier(image.raw(), color)
-            .src_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COPY)
-            .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
-            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
-            .old_layout(vk::ImageLayout::UNDEFINED)
-            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
-        let to_read = [image_barrier(image.raw(), color)
-            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
-            .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
-            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
-            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
-        let attachment = [vk::RenderingAttachmentInfo::default()
-            .image_view(image.view())
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } })];
         // Only what the composite reads is drawn (and cleared): the opaque box and the boxes the rest covers.
         let within = |b: [u32; 4]| vk::Extent2D { width: b[0].saturating_add(b[2]), height: b[1].saturating_add(b[3]) };
         self.copied = ui.opaque.map_or([0; 4], |b| {
@@ -168,11 +151,40 @@ impl UiCache {
         });
         self.blended = covered(&ui.primitives, ui.pixels_per_point, extent, self.copied);
         let drawn = self.blended.iter().fold(self.copied, |a, b| union(a, *b));
-        let area = vk::Rect2D {
-            offset: vk::Offset2D { x: drawn[0] as i32, y: drawn[1] as i32 },
-            extent: vk::Extent2D { width: drawn[2].max(1), height: drawn[3].max(1) },
+        // Drawn again in part where only some triangles changed and the whole UI lies where the image was last
+        // cleared: the boxes those triangles cover, before and after, are cleared and everything in them drawn
+        // again, each triangle under the scissor it has when all is drawn, cut to the box. A driver that draws on
+        // the CPU pays per pixel: a changed number costs its box, not the panel's.
+        let partial = self.changed_boxes(ui, extent).filter(|_| intersect(drawn, self.cleared) == drawn);
+        let (area, primitives) = match &partial {
+            Some(boxes) => (boxes.iter().fold([0; 4], |a, b| union(a, *b)), clipped_to(ui, boxes, extent)),
+            None => (drawn, ui.primitives.clone()),
         };
-        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&attachment);
+        let color = subresource_range(vk::ImageAspectFlags::COLOR);
+        // The last frames' composites read the image: their reads come before this frame's writes (and a whole
+        // drawing discards what it held).
+        let to_attachment = [image_barrier(image.raw(), color)
+            .src_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COPY)
+            .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .old_layout(if partial.is_some() { self.image_layout } else { vk::ImageLayout::UNDEFINED })
+            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+        let to_read = [image_barrier(image.raw(), color)
+            .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
+            .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::COPY)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
+            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+        let transparent = vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } };
+        let attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(image.view())
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(if partial.is_some() { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR })
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(transparent)];
+        let rendering =
+            vk::RenderingInfo::default().render_area(rect(area)).layer_count(1).color_attachments(&attachment);
         let cmd = rec.raw();
         // Marked undrawn until the draws are recorded: a failure leaves nothing to composite.
         self.drawn = false;
@@ -181,8 +193,21 @@ impl UiCache {
         unsafe {
             self.ctx.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_attachment));
             self.ctx.cmd_begin_rendering(cmd, &rendering);
+            if let Some(boxes) = &partial {
+                let clear = [vk::ClearAttachment {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    color_attachment: 0,
+                    clear_value: transparent,
+                }];
+                let rects: Vec<vk::ClearRect> = boxes
+                    .iter()
+                    .map(|b| vk::ClearRect { rect: rect(*b), base_array_layer: 0, layer_count: 1 })
+                    .collect();
+                self.ctx.device().cmd_clear_attachments(cmd, &clear, &rects);
+            }
         }
-        let recorded = overlay.record(cmd, extent, ui);
+        let frame = UiFrame { primitives, pixels_per_point: ui.pixels_per_point, opaque: ui.opaque };
+        let recorded = overlay.record(cmd, extent, &frame);
         // SAFETY: the rendering scope begun above is open, and is closed before the barrier.
         unsafe {
             self.ctx.cmd_end_rendering(cmd);
@@ -190,10 +215,33 @@ impl UiCache {
         }
         self.image_layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
         recorded?;
+        if partial.is_none() {
+            self.cleared = drawn;
+        }
         self.drawn = true;
         self.textures_changed = false;
-        self.last.clone_from(&ui.primitives);
-        Ok(())
+        self.last = (ui.primitives.clone(), ui.pixels_per_point);
+        Ok(partial.is_some())
+    }
+
+    /// The boxes (physical pixels, disjoint) where `ui` differs from the UI last drawn: those its changed
+    /// triangles cover and those they covered. `None` when it must be drawn whole: nothing drawn yet, a texture
+    /// changed, or triangles were added or removed (or the scale changed), so that no two can be matched.
+    fn changed_boxes(&self, ui: &UiFrame, extent: vk::Extent2D) -> Option<Vec<[u32; 4]>> {
+        let (last, last_ppp) = &self.last;
+        if !self.drawn || self.textures_changed || ui.primitives.len() != last.len() || ui.pixels_per_point != *last_ppp
+        {
+            return None;
+        }
+        let mut boxes = Vec::new();
+        for (now, before) in ui.primitives.iter().zip(last).filter(|(a, b)| !same(a, b)) {
+            for p in [now, before] {
+                for b in covered(std::slice::from_ref(p), ui.pixels_per_point, extent, [0; 4]) {
+                    add_box(&mut boxes, b);
+                }
+            }
+        }
+        Some(boxes)
     }
 
     /// Builds the composite's pipeline for targets of `format`, unless it exists.
@@ -359,6 +407,61 @@ fn union(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
     [x0, y0, x1 - x0, y1 - y0]
 }
 
+/// The pixels two boxes share (an empty box where none).
+fn intersect(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
+    let (x0, y0) = (a[0].max(b[0]), a[1].max(b[1]));
+    let (x1, y1) = ((a[0] + a[2]).min(b[0] + b[2]), (a[1] + a[3]).min(b[1] + b[3]));
+    if x1 <= x0 || y1 <= y0 { [0; 4] } else { [x0, y0, x1 - x0, y1 - y0] }
+}
+
+/// A box as a Vulkan rectangle.
+fn rect(b: [u32; 4]) -> vk::Rect2D {
+    vk::Rect2D {
+        offset: vk::Offset2D { x: b[0] as i32, y: b[1] as i32 },
+        extent: vk::Extent2D { width: b[2], height: b[3] },
+    }
+}
+
+/// The scissor (x, y, width, height, pixels) egui-ash-renderer sets for a primitive clipped to `clip` (points):
+/// its arithmetic, truncations included.
+fn renderer_scissor(clip: egui::Rect, ppp: f32, extent: vk::Extent2D) -> [u32; 4] {
+    let (x, y) = (clip.min.x * ppp, clip.min.y * ppp);
+    let (w, h) = (clip.max.x * ppp - x, clip.max.y * ppp - y);
+    [
+        (x as i32).max(0) as u32,
+        (y as i32).max(0) as u32,
+        w.min(extent.width as f32) as u32,
+        h.min(extent.height as f32) as u32,
+    ]
+}
+
+/// A clip rectangle (points) for which egui-ash-renderer sets the scissor `b` (pixels) exactly: its corners a
+/// quarter of a pixel inside `b`'s first pixel and half a pixel beyond its last, so that no rounding of the
+/// points' scale moves an edge.
+fn clip_for(b: [u32; 4], ppp: f32) -> egui::Rect {
+    let min = egui::pos2(b[0] as f32 + 0.25, b[1] as f32 + 0.25) / ppp;
+    let max = egui::pos2((b[0] + b[2]) as f32 + 0.5, (b[1] + b[3]) as f32 + 0.5) / ppp;
+    egui::Rect::from_min_max(min, max)
+}
+
+/// `ui`'s triangles drawn within `boxes` only: per box, in order, each primitive that reaches into it, under its
+/// own scissor cut to the box (so every pixel in a box is drawn as a whole drawing draws it, none outside).
+fn clipped_to(ui: &UiFrame, boxes: &[[u32; 4]], extent: vk::Extent2D) -> Vec<egui::ClippedPrimitive> {
+    let ppp = ui.pixels_per_point;
+    let mut out = Vec::new();
+    for &b in boxes {
+        for p in &ui.primitives {
+            let reaches =
+                covered(std::slice::from_ref(p), ppp, extent, [0; 4]).iter().any(|c| !empty(intersect(*c, b)));
+            let scissor = intersect(renderer_scissor(p.clip_rect, ppp, extent), b);
+            if reaches && !empty(scissor) {
+                out.push(egui::ClippedPrimitive { clip_rect: clip_for(scissor, ppp), primitive: p.primitive.clone() });
+            }
+        }
+    }
+    out
+}
+
 /// Whether two boxes share a pixel.
 fn overlap(a: [u32; 4], b: [u32; 4]) -> bool {
     !empty(a) && !empty(b) && a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3]
@@ -431,7 +534,156 @@ fn covered(
 
 #[cfg(test)]
 mod tests {
+    use super::same as same_primitive;
     use super::*;
+    use crate::gpu::vk::{Buffer, Commands, ContextOptions, DeviceSelector};
+
+    /// Two translucent labels over an opaque backdrop, each in an area with a clip rectangle of its own (so each is
+    /// a primitive of its own), the second saying `text`; 320x200 points at `ppp` pixels a point.
+    fn labels(egui_ctx: &egui::Context, text: &str, ppp: f32) -> (UiFrame, egui::TexturesDelta) {
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+            ..Default::default()
+        };
+        egui_ctx.set_pixels_per_point(ppp);
+        let output = egui_ctx.run_ui(input, |ui| {
+            // An opaque backdrop under both, so the edges of a box drawn again cut through drawn pixels.
+            let backdrop = egui::Rect::from_min_size(egui::pos2(2.0, 2.0), egui::vec2(316.0, 196.0));
+            ui.ctx().layer_painter(egui::LayerId::background()).rect_filled(
+                backdrop,
+                0.0,
+                egui::Color32::from_gray(40),
+            );
+            for (name, y, line) in [("fixed", 10.0, "GPU 1.25 ms · FLIP 0.0123"), ("moving", 90.0, text)] {
+                egui::Area::new(egui::Id::new(name)).fade_in(false).fixed_pos(egui::pos2(10.3, y)).show(
+                    ui.ctx(),
+                    |ui| {
+                        ui.set_clip_rect(egui::Rect::from_min_size(egui::pos2(5.0, y - 5.0), egui::vec2(300.0, 70.0)));
+                        egui::Frame::NONE.fill(egui::Color32::from_black_alpha(200)).inner_margin(5).show(ui, |ui| {
+                            ui.label(line);
+                            ui.label("a second line that stays");
+                        });
+                    },
+                );
+            }
+        });
+        let primitives = egui_ctx.tessellate(output.shapes, output.pixels_per_point);
+        (UiFrame { primitives, pixels_per_point: output.pixels_per_point, opaque: None }, output.textures_delta)
+    }
+
+    /// The UI image's pixels in `boxes` (row by row, box after box).
+    fn pixels_in(ctx: &Arc<Context>, cache: &UiCache, boxes: &[[u32; 4]]) -> Vec<u8> {
+        let image = cache.image.as_ref().expect("drawn");
+        let extent = image.extent();
+        let size = u64::from(extent.width) * u64::from(extent.height) * 4;
+        let buffer =
+            Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, gpu_allocator::MemoryLocation::GpuToCpu, "read")
+                .unwrap();
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+        // SAFETY: the image (left in TRANSFER_SRC_OPTIMAL by the redraw) and the buffer outlive the submission.
+        ctx.one_shot(|cmd| unsafe {
+            ctx.device().cmd_copy_image_to_buffer(
+                cmd,
+                image.raw(),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.raw(),
+                &[region],
+            )
+        })
+        .unwrap();
+        // SAFETY: the one-shot submission was waited for.
+        let all = unsafe { buffer.mapped() }.unwrap();
+        let mut out = Vec::new();
+        for b in boxes {
+            for y in b[1]..b[1] + b[3] {
+                let row = 4 * (y * extent.width) as usize;
+                out.extend_from_slice(&all[row + 4 * b[0] as usize..row + 4 * (b[0] + b[2]) as usize]);
+            }
+        }
+        out
+    }
+
+    /// Uploads `delta` and draws `ui` into `cache`; returns whether it was drawn in part.
+    fn draw(
+        ctx: &Arc<Context>,
+        cache: &mut UiCache,
+        overlay: &mut Overlay,
+        ui: &UiFrame,
+        mut delta: egui::TexturesDelta,
+    ) -> bool {
+        if overlay.prepare(&mut delta).unwrap() {
+            cache.textures_changed();
+        }
+        let mut commands = Commands::new(ctx, "UI test").unwrap();
+        let mut rec = commands.begin().unwrap();
+        let format = overlay.format();
+        let partial = cache.redraw(&mut rec, overlay, ui, vk::Extent2D { width: 400, height: 300 }, format).unwrap();
+        rec.end().unwrap().submit().unwrap();
+        commands.wait().unwrap();
+        partial
+    }
+
+    #[test]
+    fn a_ui_drawn_again_where_it_changed_equals_it_drawn_whole() {
+        let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false");
+        let ctx = match Context::new(&ContextOptions::headless(true, DeviceSelector::default())) {
+            Ok(ctx) => ctx,
+            Err(e) if ci => panic!("CI=true but no usable Vulkan device: {e}"),
+            Err(e) => return eprintln!("skipping a GPU test: {e}"),
+        };
+        let counts = ctx.message_counts();
+        // Scales whose points fall between pixels too: the boxes' edges must land where a whole drawing's do.
+        for ppp in [1.0, 1.25] {
+            let format = vk::Format::B8G8R8A8_SRGB;
+            let mut overlay = Overlay::new(&ctx, format, 2).unwrap();
+            let (egui_ctx, whole_ctx) = (egui::Context::default(), egui::Context::default());
+            let mut cache = UiCache::new(&ctx).unwrap();
+            // egui lays areas out unseen on their first frame: the second is what the window shows (no fading in).
+            let (_, mut delta) = labels(&egui_ctx, "GPU 3.14 ms", ppp);
+            let (before, more) = labels(&egui_ctx, "GPU 3.14 ms", ppp);
+            delta.append(more);
+            assert!(!draw(&ctx, &mut cache, &mut overlay, &before, delta), "the first drawing is whole");
+            // New digits: new glyphs in the font atlas (set in part) and the second label's triangles changed.
+            let (after, delta) = labels(&egui_ctx, "GPU 27.98 ms", ppp);
+            let changed = cache.changed_boxes(&after, vk::Extent2D { width: 400, height: 300 });
+            let changed = changed
+                .unwrap_or_else(|| panic!("{} primitives, {} before", after.primitives.len(), before.primitives.len()));
+            assert_eq!(changed.len(), 1, "only the second label changed: {changed:?}");
+            assert!(cache.blended.len() == 1, "the backdrop holds all: {:?}", cache.blended);
+            assert!(changed[0][1] as f32 >= 80.0 * ppp, "{changed:?}");
+            assert!(draw(&ctx, &mut cache, &mut overlay, &after, delta), "drawn in part");
+            let shown: Vec<[u32; 4]> = cache.blended.clone();
+            let in_part = pixels_in(&ctx, &cache, &shown);
+            // The same UI drawn whole by another cache (and egui context, with its own atlas of the same glyphs).
+            let mut whole = UiCache::new(&ctx).unwrap();
+            let mut whole_overlay = Overlay::new(&ctx, format, 2).unwrap();
+            // Its atlas made as the first's was (the same glyphs in the same places), then uploaded at once.
+            let mut atlas = egui::TexturesDelta::default();
+            for text in ["GPU 3.14 ms", "GPU 3.14 ms"] {
+                atlas.append(labels(&whole_ctx, text, ppp).1);
+            }
+            let (same, more) = labels(&whole_ctx, "GPU 27.98 ms", ppp);
+            atlas.append(more);
+            assert!(same.primitives.iter().zip(&after.primitives).all(|(a, b)| same_primitive(a, b)));
+            assert!(!draw(&ctx, &mut whole, &mut whole_overlay, &same, atlas));
+            assert_eq!(whole.blended, shown, "the same boxes");
+            let drawn_whole = pixels_in(&ctx, &whole, &shown);
+            let differing = in_part.chunks(4).zip(drawn_whole.chunks(4)).filter(|(a, b)| a != b).count();
+            assert_eq!(differing, 0, "at {ppp} pixels a point, {differing} pixels differ from the UI drawn whole");
+            assert!(in_part.chunks(4).filter(|p| p[3] > 0).count() > 1000, "the labels were drawn");
+        }
+        drop(ctx);
+        if let Some(counts) = counts {
+            assert_eq!(counts.total(), 0, "validation messages");
+        }
+    }
 
     #[test]
     fn the_covered_box_holds_every_clipped_mesh_in_pixels() {

@@ -369,6 +369,11 @@ fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
 
 fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
     egui::CollapsingHeader::new("GPU time").default_open(true).show(ui, |ui| {
+        // A clip rectangle of its own (the panel's, less what lies above): egui keeps what changes every refresh
+        // here (the plot, the times) in meshes of their own, so the UI is drawn again only where they lie
+        // (ui_cache.rs), not the whole panel.
+        let own = ui.clip_rect().intersect(ui.max_rect().with_max_y(ui.clip_rect().max.y));
+        ui.set_clip_rect(own);
         let s = input.stats;
         let views = input.controls.visible().len();
         if s.gpu_ms.is_none() {
