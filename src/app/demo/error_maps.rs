@@ -11,7 +11,7 @@ use super::overlay::Overlay;
 use crate::gpu::render::record_staged_copy;
 use crate::gpu::vk::{
     Buffer, Context, DescriptorPool, DescriptorSetLayout, Error, Image, Recording, Result, Retired, Sampler,
-    write_sampled_image,
+    whole_image_copy, write_sampled_image,
 };
 use crate::model::image::Rgba8Image;
 
@@ -37,13 +37,8 @@ pub struct ErrorMaps {
 impl ErrorMaps {
     /// The set layout (binding 0, a combined image sampler read by fragment shaders: egui's) and a sampler.
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
-        let bindings = [vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
         Ok(Self {
-            layout: DescriptorSetLayout::new(ctx, &bindings, "error map set layout")?,
+            layout: DescriptorSetLayout::one_sampled_image(ctx, "error map set layout")?,
             // Each map pixel is a FLIP value: shown as is, never blended with its neighbours.
             sampler: Sampler::nearest_clamp(ctx, "error map sampler")?,
             maps: Vec::new(),
@@ -115,15 +110,7 @@ impl ErrorMaps {
     pub fn record_uploads(&mut self, rec: &Recording<'_>, retired: &mut Retired, slot: usize) {
         for (view, staging) in self.pending.drain(..) {
             let Some(map) = self.maps.get(view).and_then(Option::as_ref) else { continue };
-            let extent = map.image.extent();
-            let region = vk::BufferImageCopy::default()
-                .image_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                })
-                .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+            let region = whole_image_copy(map.image.extent());
             // SAFETY: outside a rendering scope (the caller's contract); the image is new, so no other
             // submission uses it, and it lives in `maps` or `retired` until this slot is done, as the staging
             // buffer does.

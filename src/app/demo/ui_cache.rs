@@ -51,12 +51,7 @@ pub struct UiCache {
 impl UiCache {
     /// The pass, with no image yet.
     pub fn new(ctx: &Arc<Context>) -> Result<Self> {
-        let bindings = [vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
-        let set_layout = DescriptorSetLayout::new(ctx, &bindings, "UI composite set layout")?;
+        let set_layout = DescriptorSetLayout::one_sampled_image(ctx, "UI composite set layout")?;
         let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }];
         let pool = DescriptorPool::new(ctx, 1, &sizes, "UI composite descriptor pool")?;
         let set = pool.allocate(&set_layout, "UI image")?;
@@ -579,14 +574,7 @@ mod tests {
         let buffer =
             Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, gpu_allocator::MemoryLocation::GpuToCpu, "read")
                 .unwrap();
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+        let region = crate::gpu::vk::whole_image_copy(extent);
         // SAFETY: the image (left in TRANSFER_SRC_OPTIMAL by the redraw) and the buffer outlive the submission.
         ctx.one_shot(|cmd| unsafe {
             ctx.device().cmd_copy_image_to_buffer(

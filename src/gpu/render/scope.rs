@@ -281,14 +281,7 @@ fn copy_image(ctx: &Context, cmd: vk::CommandBuffer, a: &Attachments, buffer: &B
         buffer.size(),
         a.format()
     );
-    let copy = vk::BufferImageCopy::default()
-        .image_subresource(vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    let copy = crate::gpu::vk::whole_image_copy(extent);
     let (image, layout) = (a.color.raw(), vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
     // SAFETY: the caller records outside a rendering scope with the image in TRANSFER_SRC_OPTIMAL; the buffer
     // holds the rows (checked above).

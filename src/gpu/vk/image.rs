@@ -240,6 +240,18 @@ struct Shape {
     samples: vk::SampleCountFlags,
 }
 
+/// The copy of a whole single-level colour image of `extent` to or from tightly packed rows at a buffer's start.
+pub fn whole_image_copy(extent: vk::Extent2D) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
+}
+
 /// A layout-transition barrier for `range` of `image` on one queue family; the caller sets stages, accesses and
 /// layouts. The one image-barrier builder of the renderer (attachments, textures).
 pub fn image_barrier(image: vk::Image, range: vk::ImageSubresourceRange) -> vk::ImageMemoryBarrier2<'static> {

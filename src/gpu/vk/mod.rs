@@ -26,7 +26,7 @@ pub use commands::{Commands, Recorded, Recording};
 pub use context::{Context, ContextOptions, DeviceLimits};
 pub use debug::MessageCounts;
 pub use error::{Error, Result, VkResultExt};
-pub use image::{Image, ImageRef, image_barrier, subresource_range, texel_bytes};
+pub use image::{Image, ImageRef, image_barrier, subresource_range, texel_bytes, whole_image_copy};
 pub use instance::{DeviceFeatures, DeviceInfo, Instance, kind_name, kind_rank as instance_kind_rank};
 pub use mask::{DeviceMask, MaskError, VARIABLE as MASK_VARIABLE};
 pub use pipeline::{

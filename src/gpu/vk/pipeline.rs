@@ -228,6 +228,19 @@ impl DescriptorSetLayout {
     }
 }
 
+impl DescriptorSetLayout {
+    /// A layout of one combined image sampler at binding 0, read by fragment shaders (the UI's textures: the
+    /// layout egui-ash-renderer's pipeline is made with).
+    pub fn one_sampled_image(ctx: &Arc<Context>, name: &str) -> Result<Self> {
+        let bindings = [vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::FRAGMENT)];
+        Self::new(ctx, &bindings, name)
+    }
+}
+
 impl Drop for DescriptorSetLayout {
     fn drop(&mut self) {
         // SAFETY: dropped after the pipeline layouts and pools that use it.
