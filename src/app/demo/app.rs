@@ -87,6 +87,8 @@ pub(super) struct App {
     pub planning: Option<Planning>,
     /// What the last verification of the plan said (a script's `settle` prints it).
     pub plan_check: Vec<String>,
+    /// How many frames that timed live planning's baseline have been handed to it.
+    pub baseline_seen: u64,
 }
 
 impl App {
@@ -97,6 +99,7 @@ impl App {
         Self {
             planning,
             plan_check: Vec::new(),
+            baseline_seen: 0,
             scene: options.scene.clone(),
             home: options.scene.camera,
             orbit: Orbit::new(options.scene.camera),
@@ -469,6 +472,14 @@ impl App {
     /// uploaded; a change starts the error measurement again.
     fn plan_frame(&mut self) -> anyhow::Result<()> {
         let Some(planning) = self.planning.as_mut() else { return Ok(()) };
+        if let Some(stats) = self.running.as_ref().map(|r| r.renderer.stats)
+            && stats.baseline_frames > self.baseline_seen
+        {
+            self.baseline_seen = stats.baseline_frames;
+            if let Some((planned, finest)) = stats.baseline_ms {
+                planning.timed(planned, finest);
+            }
+        }
         let rects = self.controls.layout.viewports(self.views_size[0], self.views_size[1]);
         let view = rects.first().map_or(self.views_size, |r| [r[2], r[3]]);
         let budget = super::LIVE_MESH_BYTES.min(self.running.as_ref().map_or(u64::MAX, |r| r.ctx.limits.mesh_budget()));

@@ -82,6 +82,31 @@ pub fn decide(model: &ErrorModel, size: f64, tolerance: f64, current: Option<usi
     cheapest(model, &near, size).map(decision)
 }
 
+/// Timings of a plan against the all-finest choice it must beat, each taken in the same frame, that must be in
+/// before the plan is judged by them.
+pub const JUDGED_AFTER: usize = 5;
+
+/// A plan is given up for the all-finest choice when, over the frames that timed both, its median time exceeds
+/// the all-finest median by more than this share (the models' timings do not hold on this machine now: taken
+/// while it was loaded, or on another device).
+pub const SLOWER: f64 = 0.05;
+
+/// The medians (plan, all-finest) of `timings` ((plan ms, all-finest ms) in the same frames) when the plan is
+/// measured slower than the all-finest choice: at least [`JUDGED_AFTER`] of them, the plan's median above the
+/// other's by more than [`SLOWER`].
+pub fn measured_slower(timings: &[(f64, f64)]) -> Option<(f64, f64)> {
+    if timings.len() < JUDGED_AFTER {
+        return None;
+    }
+    let median = |pick: fn(&(f64, f64)) -> f64| {
+        let mut v: Vec<f64> = timings.iter().map(pick).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (plan, finest) = (median(|t| t.0), median(|t| t.1));
+    (plan > finest * (1.0 + SLOWER)).then_some((plan, finest))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,5 +184,17 @@ mod tests {
         let mut m = model();
         m.correction = 10.0;
         assert_eq!(decide(&m, 32.0, 0.02, Some(0)).unwrap().curve, 1, "a correction raises every prediction");
+    }
+
+    #[test]
+    fn a_plan_is_judged_slower_only_by_enough_frames_and_a_clear_margin() {
+        let slow = [(12.0, 10.0); JUDGED_AFTER];
+        assert_eq!(measured_slower(&slow[..JUDGED_AFTER - 1]), None, "too few frames to judge");
+        assert_eq!(measured_slower(&slow), Some((12.0, 10.0)));
+        assert_eq!(measured_slower(&[(10.4, 10.0); JUDGED_AFTER]), None, "within the margin");
+        assert_eq!(measured_slower(&[(5.0, 10.0); JUDGED_AFTER]), None, "faster");
+        // One frame's spike does not decide: medians, not means.
+        let spiky = [(9.0, 10.0), (9.0, 10.0), (90.0, 10.0), (9.0, 10.0), (9.0, 10.0)];
+        assert_eq!(measured_slower(&spiky), None);
     }
 }

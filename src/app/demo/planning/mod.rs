@@ -8,120 +8,29 @@
 //! the lab's measurement checks the plan: each object's measured share beside its prediction, a view over the
 //! tolerance marked, and a model that predicted less than was measured corrected (and stored so).
 
+mod workers;
+
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{self, Receiver};
 
 use glam::Vec3;
 
-use crate::gpu::vk::{Context, ContextOptions, DeviceSelector, MessageCounts};
+use crate::gpu::vk::DeviceSelector;
 use crate::model::scene::{Mesh, Object, Scene};
-use crate::model::shading::{Reflection, VariantOverride};
+use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
+use workers::{Fitter, Tessellator};
 
 /// The tolerance live planning starts at when the panel turns it on.
 pub const DEFAULT_TOLERANCE: f64 = 0.02;
 
-/// A model fitted for one `[[object]]` table.
-struct Fitted {
-    epoch: u64,
-    entry: usize,
-    model: Result<ErrorModel, String>,
-}
-
-/// The thread that fits (or loads) models, one table at a time.
-struct Fitter {
-    jobs: Sender<(u64, Scene, usize)>,
-    results: Receiver<Fitted>,
-    /// Steps done and total of the fit in progress, and the `[[object]]` table it fits.
-    progress: Arc<(AtomicUsize, AtomicUsize, AtomicUsize)>,
-    /// The validation messages of the fitter's device.
-    counts: Arc<Mutex<Option<Arc<MessageCounts>>>>,
-}
-
-impl Fitter {
-    fn new(validation: bool, device: DeviceSelector, options: FitOptions, folder: Option<PathBuf>) -> Self {
-        let (jobs, inbox) = mpsc::channel::<(u64, Scene, usize)>();
-        let (outbox, results) = mpsc::channel();
-        let progress = Arc::new((AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0)));
-        let counts = Arc::new(Mutex::new(None));
-        let (shared, shared_counts) = (progress.clone(), counts.clone());
-        let spawned = std::thread::Builder::new().name("shadelab-fit".into()).spawn(move || {
-            let ctx = match Context::new(&ContextOptions::headless(validation, device)) {
-                Ok(ctx) => ctx,
-                Err(e) => {
-                    while let Ok((epoch, _, entry)) = inbox.recv() {
-                        let _ = outbox.send(Fitted { epoch, entry, model: Err(format!("no device to fit on: {e}")) });
-                    }
-                    return;
-                }
-            };
-            *shared_counts.lock().unwrap_or_else(|p| p.into_inner()) = ctx.message_counts();
-            while let Ok((epoch, scene, entry)) = inbox.recv() {
-                let report = |done: usize, total: usize| {
-                    shared.0.store(done, Ordering::Relaxed);
-                    shared.1.store(total, Ordering::Relaxed);
-                };
-                report(0, 0);
-                shared.2.store(entry, Ordering::Relaxed);
-                let model = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report)
-                    .map(|(m, _)| m)
-                    .map_err(|e| format!("{e:#}"));
-                if outbox.send(Fitted { epoch, entry, model }).is_err() {
-                    break;
-                }
-            }
-        });
-        if let Err(e) = spawned {
-            log::warn!("cannot start the error-model thread ({e}); live planning stays off");
-        }
-        Self { jobs, results, progress, counts }
-    }
-}
-
 /// A projected diameter as the lines show it.
 pub fn size_text(size: f64) -> String {
     if size.is_finite() { format!("{size:.0} px") } else { "the eye within its bounds".into() }
-}
-
-/// A tessellation built off the frame path.
-struct Built {
-    /// The restage it was asked in (a mesh for an earlier scene is dropped).
-    epoch: u64,
-    object: usize,
-    /// The tessellation asked for.
-    requested: u32,
-    /// The one built (less where the mesh budget holds it back).
-    tessellation: u32,
-    mesh: Arc<Mesh>,
-}
-
-/// The thread that builds tessellations.
-struct Tessellator {
-    jobs: Sender<(u64, usize, Object, u32, u64)>,
-    results: Receiver<Built>,
-}
-
-impl Tessellator {
-    fn new() -> Self {
-        let (jobs, inbox) = mpsc::channel::<(u64, usize, Object, u32, u64)>();
-        let (outbox, results) = mpsc::channel();
-        let spawned = std::thread::Builder::new().name("shadelab-tessellate".into()).spawn(move || {
-            while let Ok((epoch, object, mut o, t, budget)) = inbox.recv() {
-                let tessellation = o.retessellate_within(t, budget).unwrap_or(t);
-                if outbox.send(Built { epoch, object, requested: t, tessellation, mesh: o.mesh }).is_err() {
-                    break;
-                }
-            }
-        });
-        if let Err(e) = spawned {
-            log::warn!("cannot start the tessellation thread ({e}); tessellations stay as they are");
-        }
-        Self { jobs, results }
-    }
 }
 
 /// One `[[object]]` table under planning.
@@ -193,6 +102,13 @@ pub struct Planning {
     finest_rx: Option<Receiver<(u64, Vec<Finest>)>>,
     /// The baseline's meshes changed (arrived, or dropped by a restage) since the last frame.
     finest_changed: bool,
+    /// The current plan's GPU time in view 0 beside the all-finest choice's, each pair from one frame.
+    timings: Vec<(f64, f64)>,
+    /// The medians (plan, all-finest) that showed the current plan slower: the all-finest choice is drawn until
+    /// the plan changes.
+    fallen_back: Option<(f64, f64)>,
+    /// How many times a plan was given up so.
+    pub fallbacks: u32,
 }
 
 /// An object's mesh and shape (with its tessellation) as the scene declares them.
@@ -291,6 +207,9 @@ impl Planning {
             finest: None,
             finest_rx: None,
             finest_changed: false,
+            timings: Vec::new(),
+            fallen_back: None,
+            fallbacks: 0,
         };
         planning.restage(scene);
         planning
@@ -303,6 +222,8 @@ impl Planning {
 
     /// Starts again for a scene opened or edited: the tables, their bounds, and their models fitted (or loaded).
     pub fn restage(&mut self, scene: &Scene) {
+        self.timings.clear();
+        self.fallen_back = None;
         let pins: Vec<(usize, bool)> = self.units.iter().map(|u| (u.entry, u.pinned)).collect();
         let reflection = self.reflection;
         let truth = |v: VariantOverride| VariantOverride { reflection: v.reflection.or(Some(reflection)), ..v };
@@ -518,6 +439,7 @@ impl Planning {
         let pixels = f64::from(view[0]) * f64::from(view[1]);
         let aspect = f64::from(view[0].max(1)) / f64::from(view[1].max(1));
         let share = self.tolerance / self.units.len().max(1) as f64;
+        let mut decided_anew = false;
         for u in &mut self.units {
             let Some(model) = u.model.as_ref() else { continue };
             if u.pinned {
@@ -528,15 +450,32 @@ impl Planning {
             let Some(d) = planner::decide(model, size, allowed, u.decision.map(|d| d.curve)) else { continue };
             if u.decision.map(|d| d.curve) != Some(d.curve) {
                 u.switches += 1;
+                decided_anew = true;
             }
             u.decision = Some(d);
             u.size = size;
             u.predicted_share = d.error * model.pixels(size, pixels) / pixels;
+        }
+        if decided_anew {
+            // Another plan: it is timed afresh, and drawn unless it measures slower too.
+            self.timings.clear();
+            self.fallen_back = None;
+        }
+        let finest = if self.fallen_back.is_some() { self.finest.as_deref() } else { None };
+        for u in &mut self.units {
+            let (Some(model), Some(d)) = (u.model.as_ref(), u.decision) else { continue };
+            if u.pinned {
+                continue;
+            }
             let curve = &model.curves[d.curve];
             u.dropped_lights = 0;
             for (k, &i) in u.objects.iter().enumerate() {
                 let o = &mut scene.objects[i];
-                let v = VariantOverride::from(curve.variant);
+                // Fallen back: as the baseline draws it, Phong interpolation of its truth at its finest mesh.
+                let v = match finest {
+                    Some(_) => VariantOverride { interpolation: Some(Interpolation::Phong), ..u.truth[k] },
+                    None => VariantOverride::from(curve.variant),
+                };
                 // Only lights the scene gives it: a light it declares none of stays dropped.
                 let lights = lights::mask(&u.light_bounds[k], self.tolerance) & u.declared_lights[k];
                 changed.variants |= o.variant != v || o.raster_lights != lights;
@@ -544,6 +483,18 @@ impl Planning {
                 o.raster_lights = lights;
                 u.dropped_lights += (u.declared_lights[k] & ((1u32 << scene.lights.len().min(16)) - 1)).count_ones()
                     - lights.count_ones();
+                if let Some((_, mesh, t)) = finest.and_then(|f| f.iter().find(|f| f.0 == i)) {
+                    if let Some((shape, _)) = o.shape
+                        && !Arc::ptr_eq(&o.mesh, mesh)
+                    {
+                        o.mesh = mesh.clone();
+                        o.shape = Some((shape, *t));
+                        // The planned mesh is gone from the scene: asked for again once the plan is drawn.
+                        u.asked[k] = None;
+                        changed.meshes = true;
+                    }
+                    continue;
+                }
                 let (Some(t), Some((_, now))) = (curve.tessellation, o.shape) else { continue };
                 if t == now || u.asked[k] == Some(t) || u.pending == Some(t) {
                     continue;
@@ -561,12 +512,43 @@ impl Planning {
         changed
     }
 
+    /// Takes one frame's GPU times of view 0 as planned and of the all-finest choice (drawn in the same frame):
+    /// a plan measured slower than the choice it is meant to beat ([`planner::measured_slower`]) is given up for
+    /// it until the plan changes.
+    pub fn timed(&mut self, planned_ms: f64, finest_ms: f64) {
+        if !self.on || self.fallen_back.is_some() {
+            return;
+        }
+        self.timings.push((planned_ms, finest_ms));
+        if let Some((plan, finest)) = planner::measured_slower(&self.timings) {
+            log::warn!(
+                "live planning: the plan measured {plan:.2} ms a frame against {finest:.2} ms for the all-finest \
+                 choice over {} frames (its error models' timings do not hold here now); the all-finest choice is \
+                 drawn until the plan changes",
+                self.timings.len()
+            );
+            self.fallen_back = Some((plan, finest));
+            self.fallbacks += 1;
+        }
+    }
+
+    /// The line saying the plan was given up, while it is.
+    fn fallback_line(&self) -> Option<String> {
+        self.fallen_back
+            .map(|(plan, finest)| format!("plan measured slower ({plan:.2} ms against {finest:.2}): all-finest drawn"))
+    }
+
     /// Checks the plan against a measurement of view 0 (mean FLIP `flip`): per table, its measured share of it
     /// (`shares[object]`) beside the prediction; a model that predicted less than was measured is corrected
     /// and stored so in `folder`. Returns the lines a script's `settle` prints.
     pub fn verify(&mut self, flip: f64, shares: &[f64], folder: Option<&std::path::Path>) -> Vec<String> {
         let within = if flip <= self.tolerance { "within" } else { "OVER" };
         let mut lines = vec![format!("plan: view 0 FLIP {flip:.5}, {within} the tolerance {}", self.tolerance)];
+        if let Some(line) = self.fallback_line() {
+            // What is drawn is not the plan: nothing of it to check.
+            lines.push(format!("plan: {line}"));
+            return lines;
+        }
         for u in &mut self.units {
             let (Some(model), Some(d)) = (u.model.as_mut(), u.decision) else { continue };
             let measured: f64 = u.objects.iter().filter_map(|&i| shares.get(i)).sum();
@@ -602,6 +584,7 @@ impl Planning {
             return Vec::new();
         }
         let mut lines = vec![format!("live planning: view FLIP <= {}", self.tolerance)];
+        lines.extend(self.fallback_line());
         for u in &self.units {
             let Some((model, d)) = u.model.as_ref().zip(u.decision) else { continue };
             let c = &model.curves[d.curve];
@@ -617,6 +600,12 @@ impl Planning {
 
     /// What the exit summary prints.
     pub fn summary(&self) -> Vec<String> {
+        let fallbacks = (self.fallbacks > 0).then(|| {
+            format!(
+                "plan: given up for the all-finest choice {} time(s), measured slower in the window",
+                self.fallbacks
+            )
+        });
         self.units
             .iter()
             .map(|u| match (&u.model, u.decision, &u.failed) {
@@ -636,6 +625,7 @@ impl Planning {
                 (_, _, Some(e)) => format!("plan: {}: no error model ({e})", u.name),
                 _ => format!("plan: {}: its error model was not ready", u.name),
             })
+            .chain(fallbacks)
             .collect()
     }
 

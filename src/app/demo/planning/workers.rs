@@ -1,0 +1,117 @@
+//! Live planning's workers, off the frame path: the thread that fits (or loads from the cache) each table's error
+//! model on a headless device of its own, and the thread that builds tessellations.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::{Arc, Mutex};
+
+use crate::gpu::vk::{Context, ContextOptions, DeviceSelector, MessageCounts};
+use crate::model::scene::{Mesh, Object, Scene};
+use crate::studies::live::fit::FitOptions;
+use crate::studies::live::{ErrorModel, cache};
+
+/// A model fitted for one `[[object]]` table.
+pub struct Fitted {
+    /// The restage it was asked in (a model for an earlier scene is dropped).
+    pub epoch: u64,
+    /// The `[[object]]` table.
+    pub entry: usize,
+    /// The model, or why there is none.
+    pub model: Result<ErrorModel, String>,
+}
+
+/// The thread that fits (or loads) models, one table at a time.
+pub struct Fitter {
+    /// Jobs: the restage, the scene, the `[[object]]` table.
+    pub jobs: Sender<(u64, Scene, usize)>,
+    /// Fitted models.
+    pub results: Receiver<Fitted>,
+    /// Steps done and total of the fit in progress, and the `[[object]]` table it fits.
+    pub progress: Arc<(AtomicUsize, AtomicUsize, AtomicUsize)>,
+    /// The validation messages of the fitter's device.
+    pub counts: Arc<Mutex<Option<Arc<MessageCounts>>>>,
+}
+
+impl Fitter {
+    /// Starts the thread (it opens its device at once and fits as tables are sent).
+    pub fn new(validation: bool, device: DeviceSelector, options: FitOptions, folder: Option<PathBuf>) -> Self {
+        let (jobs, inbox) = mpsc::channel::<(u64, Scene, usize)>();
+        let (outbox, results) = mpsc::channel();
+        let progress = Arc::new((AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0)));
+        let counts = Arc::new(Mutex::new(None));
+        let (shared, shared_counts) = (progress.clone(), counts.clone());
+        let spawned = std::thread::Builder::new().name("shadelab-fit".into()).spawn(move || {
+            let ctx = match Context::new(&ContextOptions::headless(validation, device)) {
+                Ok(ctx) => ctx,
+                Err(e) => {
+                    while let Ok((epoch, _, entry)) = inbox.recv() {
+                        let _ = outbox.send(Fitted { epoch, entry, model: Err(format!("no device to fit on: {e}")) });
+                    }
+                    return;
+                }
+            };
+            *shared_counts.lock().unwrap_or_else(|p| p.into_inner()) = ctx.message_counts();
+            while let Ok((epoch, scene, entry)) = inbox.recv() {
+                let report = |done: usize, total: usize| {
+                    shared.0.store(done, Ordering::Relaxed);
+                    shared.1.store(total, Ordering::Relaxed);
+                };
+                report(0, 0);
+                shared.2.store(entry, Ordering::Relaxed);
+                let model = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report)
+                    .map(|(m, _)| m)
+                    .map_err(|e| format!("{e:#}"));
+                if outbox.send(Fitted { epoch, entry, model }).is_err() {
+                    break;
+                }
+            }
+        });
+        if let Err(e) = spawned {
+            log::warn!("cannot start the error-model thread ({e}); live planning stays off");
+        }
+        Self { jobs, results, progress, counts }
+    }
+}
+
+/// A tessellation built off the frame path.
+pub struct Built {
+    /// The restage it was asked in (a mesh for an earlier scene is dropped).
+    pub epoch: u64,
+    /// The object it is for.
+    pub object: usize,
+    /// The tessellation asked for.
+    pub requested: u32,
+    /// The one built (less where the mesh budget holds it back).
+    pub tessellation: u32,
+    /// The mesh.
+    pub mesh: Arc<Mesh>,
+}
+
+/// The thread that builds tessellations.
+pub struct Tessellator {
+    /// Jobs: the restage, the object's index, the object, the tessellation asked for, the mesh budget.
+    pub jobs: Sender<(u64, usize, Object, u32, u64)>,
+    /// Built meshes.
+    pub results: Receiver<Built>,
+}
+
+impl Tessellator {
+    /// Starts the thread.
+    pub fn new() -> Self {
+        let (jobs, inbox) = mpsc::channel::<(u64, usize, Object, u32, u64)>();
+        let (outbox, results) = mpsc::channel();
+        let spawned = std::thread::Builder::new().name("shadelab-tessellate".into()).spawn(move || {
+            while let Ok((epoch, object, mut o, t, budget)) = inbox.recv() {
+                let tessellation = o.retessellate_within(t, budget).unwrap_or(t);
+                if outbox.send(Built { epoch, object, requested: t, tessellation, mesh: o.mesh }).is_err() {
+                    break;
+                }
+            }
+        });
+        if let Err(e) = spawned {
+            log::warn!("cannot start the tessellation thread ({e}); tessellations stay as they are");
+        }
+        Self { jobs, results }
+    }
+}
