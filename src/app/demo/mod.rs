@@ -15,6 +15,7 @@ pub(crate) mod planning;
 mod renderer;
 pub mod script;
 mod stats;
+mod ui_boxes;
 mod ui_cache;
 
 use std::path::PathBuf;

@@ -8,6 +8,7 @@
 //! the lab's measurement checks the plan: each object's measured share beside its prediction, a view over the
 //! tolerance marked, and a model that predicted less than was measured corrected (and stored so).
 
+mod facing;
 mod workers;
 
 use std::path::PathBuf;
@@ -23,6 +24,7 @@ use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
+use facing::Facing;
 use workers::{Fitter, Tessellator};
 
 /// The tolerance live planning starts at when the panel turns it on.
@@ -116,57 +118,6 @@ type DeclaredMesh = (Arc<Mesh>, Option<(crate::model::scene::Shape, u32)>);
 
 /// One object's finest mesh for the baseline: the object, its mesh and tessellation.
 type Finest = (usize, Arc<Mesh>, u32);
-
-/// [`lights::facing`] of each object, by what it depends on: the mesh (held, so no other takes its address),
-/// the transform, whether the object faces every light anyway, and the lights' places. It walks every triangle,
-/// so a restage after a colour edit (a slider dragged) takes it from here instead.
-#[derive(Default)]
-struct Facing {
-    kept: Vec<(FacingKey, Vec<bool>)>,
-}
-
-struct FacingKey {
-    mesh: Arc<Mesh>,
-    transform: glam::Mat4,
-    always: bool,
-    places: Vec<crate::model::scene::LightKind>,
-}
-
-impl FacingKey {
-    fn of(lights: &[crate::model::scene::Light], o: &Object) -> Self {
-        Self {
-            mesh: o.mesh.clone(),
-            transform: o.transform,
-            always: o.material.double_sided || o.maps.normal.is_some(),
-            places: lights.iter().map(|l| l.kind).collect(),
-        }
-    }
-
-    fn same(&self, other: &Self) -> bool {
-        Arc::ptr_eq(&self.mesh, &other.mesh)
-            && self.transform == other.transform
-            && self.always == other.always
-            && self.places == other.places
-    }
-}
-
-impl Facing {
-    /// [`lights::facing`] of `o` under `lights`: kept, or worked out (then kept).
-    fn facing(&mut self, lights: &[crate::model::scene::Light], o: &Object) -> Vec<bool> {
-        let key = FacingKey::of(lights, o);
-        if let Some((_, f)) = self.kept.iter().find(|(k, _)| k.same(&key)) {
-            return f.clone();
-        }
-        let f = lights::facing(lights, o);
-        self.kept.push((key, f.clone()));
-        f
-    }
-
-    /// Forgets what no object of `scene` uses now (so replaced meshes are freed).
-    fn keep_only(&mut self, scene: &Scene) {
-        self.kept.retain(|(k, _)| scene.objects.iter().any(|o| k.same(&FacingKey::of(&scene.lights, o))));
-    }
-}
 
 /// How many built meshes are kept for reuse.
 const KEPT_MESHES: usize = 24;
