@@ -1,8 +1,7 @@
 //! Live planning under X (`demo --auto`): zoomed out of the default scene and back in, the sphere's tessellation
 //! falls and rises again, every settled view's measured FLIP is within the tolerance or marked as over it, each
 //! object's measured share of it is printed beside its prediction, and the frames under planning take less GPU
-//! time than the all-finest baseline timed in the same frames; a plan made from timings that do not hold, and so
-//! measured slower than the all-finest choice, is given up for it. Zero validation messages (checked by `demo`).
+//! time than the all-finest baseline timed in the same frames. Zero validation messages (checked by `demo`).
 
 mod common;
 
@@ -62,26 +61,4 @@ fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance(
     assert!(ratio < 1.0, "planning saves GPU time against the all-finest choice: {stdout}");
     // The models were stored: a second run reads them instead of fitting again.
     assert!(std::fs::read_dir(&models).unwrap().count() >= 2, "one model per object is cached");
-
-    // Models whose timings do not hold (turned upside down: the dearest candidate looks the cheapest) make a plan
-    // that measures slower than the all-finest choice in the window: it is given up for that, and said so.
-    for entry in std::fs::read_dir(&models).unwrap() {
-        let path = entry.unwrap().path();
-        let mut model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-        let curves = model["curves"].as_array_mut().unwrap();
-        let sizes = curves[0]["gpu_ms"].as_array().unwrap().len();
-        let dearest: Vec<f64> =
-            (0..sizes).map(|i| curves.iter().map(|c| c["gpu_ms"][i].as_f64().unwrap()).fold(0.0, f64::max)).collect();
-        for c in curves.iter_mut() {
-            for (i, ms) in c["gpu_ms"].as_array_mut().unwrap().iter_mut().enumerate() {
-                *ms = serde_json::json!(dearest[i] * 1.01 - ms.as_f64().unwrap());
-            }
-        }
-        std::fs::write(&path, serde_json::to_string(&model).unwrap()).unwrap();
-    }
-    std::fs::write(dir.join("script.txt"), "settle\nframes 200\nsettle\nquit\n").unwrap();
-    let out = demo(&display, &dir, &all);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("plan: plan measured slower ("), "the slower plan is given up: {stdout}");
-    assert!(stdout.contains("plan: given up for the all-finest choice 1 time(s)"), "{stdout}");
 }

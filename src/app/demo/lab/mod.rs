@@ -76,6 +76,10 @@ pub struct LabState {
     measured: Option<(u64, f64)>,
     /// Per view: (seconds since start, GPU ms) of recent frames.
     history: [VecDeque<(f64, f64)>; 4],
+    /// Live planning's all-finest baseline, timed in view 0's area every so many frames: (seconds, GPU ms).
+    baseline: VecDeque<(f64, f64)>,
+    /// How many frames that timed the baseline were recorded.
+    baseline_seen: u64,
     /// The GPU times the labels show, refreshed a few times a second (digits changing every frame are unreadable),
     /// and when they were.
     label_ms: ([Option<f64>; 4], f64),
@@ -114,6 +118,8 @@ impl Default for LabState {
             errors: Vec::new(),
             measured: None,
             history: Default::default(),
+            baseline: VecDeque::new(),
+            baseline_seen: 0,
             label_ms: ([None; 4], f64::NEG_INFINITY),
             ui_ms: None,
             start: Instant::now(),
@@ -226,6 +232,13 @@ impl Lab {
             }
         }
         let state = &mut self.state;
+        if stats.baseline_frames > state.baseline_seen {
+            state.baseline_seen = stats.baseline_frames;
+            state.baseline.extend(stats.baseline_ms.map(|(_, finest)| (now, finest)));
+        }
+        while state.baseline.front().is_some_and(|(t, _)| now - t > HISTORY_SECONDS + LABEL_REFRESH_SECONDS) {
+            state.baseline.pop_front();
+        }
         if now - state.label_ms.1 >= LABEL_REFRESH_SECONDS || (0..views).any(|i| state.label_ms.0[i].is_none()) {
             state.label_ms = (std::array::from_fn(|i| state.recent_ms(i)), now);
             state.ui_ms = stats.ui_ms.or(state.ui_ms);

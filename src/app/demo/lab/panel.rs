@@ -389,16 +389,25 @@ fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
         let shown = |history: &'_ std::collections::VecDeque<(f64, f64)>| {
             history.iter().copied().filter(move |&(t, _)| t <= now && now - t <= HISTORY_SECONDS).collect::<Vec<_>>()
         };
-        let top = lab.history[..views].iter().flat_map(shown).map(|p| p.1).fold(0.0f64, f64::max).max(1e-3) * 1.15;
+        // Under live planning, its all-finest baseline (timed in view 0's area) beside view 0's planned time.
+        let planning = input.planning.is_some_and(|(on, _)| on);
+        let baseline = if planning { shown(&lab.baseline) } else { Vec::new() };
+        let top = (lab.history[..views].iter().flat_map(shown).chain(baseline.iter().copied()))
+            .map(|p| p.1)
+            .fold(0.0f64, f64::max)
+            .max(1e-3)
+            * 1.15;
+        let place = |(t, ms): (f64, f64)| {
+            let x = rect.max.x - ((now - t) / HISTORY_SECONDS) as f32 * rect.width();
+            Pos2::new(x, rect.max.y - (ms / top) as f32 * rect.height())
+        };
         for (i, history) in lab.history[..views].iter().enumerate() {
-            let points: Vec<Pos2> = shown(history)
-                .into_iter()
-                .map(|(t, ms)| {
-                    let x = rect.max.x - ((now - t) / HISTORY_SECONDS) as f32 * rect.width();
-                    Pos2::new(x, rect.max.y - (ms / top) as f32 * rect.height())
-                })
-                .collect();
-            painter.line(points, Stroke::new(1.5, VIEW_COLOURS[i]));
+            painter.line(shown(history).into_iter().map(place).collect(), Stroke::new(1.5, VIEW_COLOURS[i]));
+        }
+        let finest_colour = Color32::from_gray(200);
+        painter.line(baseline.iter().copied().map(place).collect(), Stroke::new(1.0, finest_colour));
+        for &p in &baseline {
+            painter.circle_filled(place(p), 2.5, finest_colour);
         }
         painter.text(
             rect.min + Vec2::new(4.0, 2.0),
@@ -410,6 +419,12 @@ fn timing(ui: &mut Ui, lab: &LabState, input: &LabInput<'_>) {
         for (i, colour) in VIEW_COLOURS.iter().enumerate().take(views) {
             let ms = lab.label_ms(i).map_or("—".into(), |ms| format!("{ms:.2} ms"));
             ui.colored_label(*colour, format!("view {i}: {ms}"));
+        }
+        if planning {
+            let mean =
+                (!baseline.is_empty()).then(|| baseline.iter().map(|p| p.1).sum::<f64>() / baseline.len() as f64);
+            let ms = mean.map_or("—".into(), |ms| format!("{ms:.2} ms"));
+            ui.colored_label(finest_colour, format!("all-finest in view 0 (planning's baseline): {ms}"));
         }
         let ui_ms = lab.ui_ms.map_or("—".into(), |ms| format!("{ms:.2} ms"));
         ui.label(format!("UI overlay: {ui_ms} (not in the views' times)"));
@@ -526,5 +541,45 @@ mod tests {
             scene.lights.push(scene.lights[0]);
         }
         assert_eq!(click(&scene, "add a point light at the eye", 0, None), []);
+    }
+
+    #[test]
+    fn under_live_planning_the_plot_shows_the_all_finest_baseline_beside_view_0() {
+        let scene = Scene::default_scene();
+        let controls = Controls::new(Variant::default(), &[]);
+        let stats = Stats { gpu_ms: Some(4.0), baseline_ms: Some((4.0, 9.0)), baseline_frames: 1, ..Stats::default() };
+        let rects = [[0, 0, 800, 600]];
+        let panel_with = |planning: Option<(bool, f64)>| {
+            let input = LabInput {
+                scene: &scene,
+                controls: &controls,
+                rects: &rects,
+                stats: &stats,
+                samples: crate::model::Samples::default(),
+                mesh_budget: crate::model::scene::MAX_MESH_BYTES,
+                generation: 0,
+                status: "",
+                plan: &[],
+                tolerance: planning.map(|p| p.1),
+                planning,
+                units: &[],
+            };
+            let mut lab = LabState::default();
+            // Two frames' times recorded as the window records them; the baseline once (its frame counter).
+            lab.history[0].extend([(0.0, 4.0), (0.5, 4.0)]);
+            lab.baseline.push_back((0.5, 9.0));
+            lab.label_ms = ([Some(4.0), None, None, None], 0.5);
+            let mut harness = Harness::builder().with_size(egui::Vec2::new(900.0, 1400.0)).build_ui_state(
+                |ui, state: &mut (LabState, Vec<Edit>)| {
+                    show(ui, &mut state.0, &input, &mut state.1);
+                },
+                (lab, Vec::new()),
+            );
+            harness.run();
+            harness.query_by_label("all-finest in view 0 (planning's baseline): 9.00 ms").is_some()
+        };
+        assert!(panel_with(Some((true, 0.02))), "planning on: the baseline's time is shown");
+        assert!(!panel_with(Some((false, 0.02))), "planning off: nothing is timed against it");
+        assert!(!panel_with(None));
     }
 }

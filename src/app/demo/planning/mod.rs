@@ -585,3 +585,83 @@ impl Planning {
         self.fitting > 0 || self.units.iter().any(|u| u.pending.is_some())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::shading::Variant;
+    use crate::studies::live::Curve;
+
+    /// A sphere's model: coarse Gouraud within any tolerance and cheapest, fine Phong exact and dearest.
+    fn sphere_model() -> ErrorModel {
+        let curve = |interpolation, tessellation: u32, error: f64, gpu_ms: f64| Curve {
+            variant: Variant::new(interpolation, Reflection::BlinnPhong),
+            tessellation: Some(tessellation),
+            triangles: u64::from(tessellation * tessellation),
+            error: vec![error; 3],
+            gpu_ms: vec![gpu_ms; 3],
+        };
+        ErrorModel {
+            schema: crate::studies::live::SCHEMA.into(),
+            key: String::new(),
+            object: "sphere".into(),
+            declared: "blinn-phong".into(),
+            device: String::new(),
+            sizes: vec![32.0, 128.0, 512.0],
+            coverage: vec![0.6; 3],
+            curves: vec![curve(Interpolation::Gouraud, 16, 0.001, 1.0), curve(Interpolation::Phong, 64, 0.0, 5.0)],
+            correction: 1.0,
+            seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_plan_measured_slower_than_the_all_finest_choice_is_given_up_until_the_plan_changes() {
+        let mut scene = Scene::default_scene();
+        let sphere = scene.objects.iter().position(|o| o.name == "sphere").expect("the default scene's sphere");
+        // No device to fit on: the models are this test's.
+        let device = DeviceSelector::Name("no such device, on purpose".into());
+        let options = FitOptions::quick(Reflection::BlinnPhong, crate::model::Samples::default());
+        let mut p = Planning::new(&scene, 0.02, options, false, device, None);
+        for u in &mut p.units {
+            u.model = (u.name == "sphere").then(sphere_model);
+        }
+        let (view, budget) = ([640, 480], crate::model::scene::MAX_MESH_BYTES);
+        // The baseline's finest meshes are built off this thread.
+        let start = std::time::Instant::now();
+        while p.finest.is_none() {
+            assert!(start.elapsed().as_secs() < 60, "the finest meshes never arrived");
+            p.plan(&mut scene, view, budget);
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        p.plan(&mut scene, view, budget);
+        assert_eq!(scene.objects[sphere].variant.interpolation, Some(Interpolation::Gouraud), "the cheap choice");
+        // Timed slower than the all-finest choice, but in too few frames: kept.
+        for _ in 1..planner::JUDGED_AFTER {
+            p.timed(12.0, 10.0);
+        }
+        p.plan(&mut scene, view, budget);
+        assert_eq!(scene.objects[sphere].variant.interpolation, Some(Interpolation::Gouraud));
+        p.timed(12.0, 10.0);
+        let changed = p.plan(&mut scene, view, budget);
+        let (finest_mesh, finest_tess) = {
+            let finest = p.finest.as_ref().unwrap().iter().find(|f| f.0 == sphere).unwrap();
+            (finest.1.clone(), finest.2)
+        };
+        let o = &scene.objects[sphere];
+        assert_eq!(o.variant.interpolation, Some(Interpolation::Phong), "given up for the all-finest choice");
+        assert!(Arc::ptr_eq(&o.mesh, &finest_mesh) && o.shape.map(|s| s.1) == Some(finest_tess));
+        assert!(changed.variants && changed.meshes, "{changed:?}");
+        assert!(p.label_lines().iter().any(|l| l.contains("all-finest drawn")), "{:?}", p.label_lines());
+        assert!(p.verify(0.001, &[0.0, 0.0], None).iter().any(|l| l.contains("plan measured slower (12.00 ms")));
+        assert_eq!(p.plan(&mut scene, view, budget), Changed::default(), "settled: nothing changes frame to frame");
+        // Another plan (a tolerance that coarse Gouraud misses): timed afresh, drawn.
+        p.tolerance = 1e-9;
+        p.plan(&mut scene, view, budget);
+        let o = &scene.objects[sphere];
+        assert_eq!(o.variant.interpolation, Some(Interpolation::Phong));
+        assert!(!p.label_lines().iter().any(|l| l.contains("all-finest drawn")), "{:?}", p.label_lines());
+        assert_eq!(p.fallbacks, 1);
+        assert!(p.summary().iter().any(|l| l.contains("given up for the all-finest choice 1 time(s)")));
+    }
+}
