@@ -1,10 +1,12 @@
 //! Spectra: a quantity that varies with wavelength (a reflectance, a light's spectral power), as samples at
 //! wavelengths in nanometres, linear between them. A spectrum the project uses covers the visible band
 //! ([`VISIBLE`]) that the colour-matching functions weigh ([`cie`]: the CIE 1931 observer, XYZ to linear sRGB).
-//! [`csv`] reads one from a file of wavelength,value pairs, each fault an error naming its line.
+//! [`csv`] reads one from a file of wavelength,value pairs, each fault an error naming its line; [`illuminants`]
+//! holds the named lights.
 
 pub mod cie;
 pub mod csv;
+pub mod illuminants;
 
 use std::fmt;
 
