@@ -108,11 +108,12 @@ pub fn measured_slower(timings: &[(f64, f64)]) -> Option<(f64, f64)> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::model::shading::{Interpolation, Reflection, Variant};
 
-    fn curve(interpolation: Interpolation, tessellation: u32, error: [f64; 3], gpu_ms: [f64; 3]) -> Curve {
+    /// A Blinn-Phong candidate's curve at the three sizes of [`model_of`].
+    pub fn curve(interpolation: Interpolation, tessellation: u32, error: [f64; 3], gpu_ms: [f64; 3]) -> Curve {
         Curve {
             variant: Variant::new(interpolation, Reflection::BlinnPhong),
             tessellation: Some(tessellation),
@@ -122,8 +123,8 @@ mod tests {
         }
     }
 
-    fn model() -> ErrorModel {
-        use Interpolation::*;
+    /// A sphere's model of `curves`, fitted at 32, 128 and 512 pixels.
+    pub fn model_of(curves: Vec<Curve>) -> ErrorModel {
         ErrorModel {
             schema: super::super::SCHEMA.into(),
             key: String::new(),
@@ -132,17 +133,22 @@ mod tests {
             device: String::new(),
             sizes: vec![32.0, 128.0, 512.0],
             coverage: vec![0.6; 3],
-            curves: vec![
-                // Coarse Gouraud: fine when small, wrong when large; cheapest.
-                curve(Gouraud, 16, [0.005, 0.02, 0.06], [1.0, 1.5, 3.0]),
-                // Fine Phong: right at every size, dearest.
-                curve(Phong, 64, [0.002, 0.004, 0.008], [2.0, 3.0, 6.0]),
-                // In between.
-                curve(Phong, 16, [0.004, 0.008, 0.03], [1.2, 1.8, 4.0]),
-            ],
+            curves,
             correction: 1.0,
             seconds: 0.0,
         }
+    }
+
+    fn model() -> ErrorModel {
+        use Interpolation::*;
+        model_of(vec![
+            // Coarse Gouraud: fine when small, wrong when large; cheapest.
+            curve(Gouraud, 16, [0.005, 0.02, 0.06], [1.0, 1.5, 3.0]),
+            // Fine Phong: right at every size, dearest.
+            curve(Phong, 64, [0.002, 0.004, 0.008], [2.0, 3.0, 6.0]),
+            // In between.
+            curve(Phong, 16, [0.004, 0.008, 0.03], [1.2, 1.8, 4.0]),
+        ])
     }
 
     #[test]

@@ -449,26 +449,37 @@ mod tests {
     use crate::model::scene::Scene;
     use crate::model::shading::Variant;
 
+    /// What the panel shows of `scene`, with live planning as `planning` says.
+    fn input<'a>(
+        scene: &'a Scene,
+        controls: &'a Controls,
+        rects: &'a [[u32; 4]],
+        stats: &'a Stats,
+        planning: Option<(bool, f64)>,
+    ) -> LabInput<'a> {
+        LabInput {
+            scene,
+            controls,
+            rects,
+            stats,
+            samples: crate::model::Samples::default(),
+            mesh_budget: crate::model::scene::MAX_MESH_BYTES,
+            generation: 0,
+            status: "",
+            plan: &[],
+            tolerance: planning.map(|p| p.1),
+            planning,
+            units: &[],
+        }
+    }
+
     /// Clicks the `nth` widget labelled `label` in the panel of `scene` (after opening the section `open_first`)
     /// and returns the edits made.
     fn click(scene: &Scene, label: &str, nth: usize, open_first: Option<&str>) -> Vec<Edit> {
         let controls = Controls::new(Variant::default(), &[]);
         let stats = Stats { gpu_ms: Some(1.0), ..Stats::default() };
         let rects = [[0, 0, 800, 600]];
-        let input = LabInput {
-            scene,
-            controls: &controls,
-            rects: &rects,
-            stats: &stats,
-            samples: crate::model::Samples::default(),
-            mesh_budget: crate::model::scene::MAX_MESH_BYTES,
-            generation: 0,
-            status: "",
-            plan: &[],
-            tolerance: None,
-            planning: None,
-            units: &[],
-        };
+        let input = input(scene, &controls, &rects, &stats, None);
         let mut harness = Harness::builder().with_size(egui::Vec2::new(900.0, 1400.0)).build_ui_state(
             |ui, state: &mut (LabState, Vec<Edit>)| {
                 show(ui, &mut state.0, &input, &mut state.1);
@@ -550,20 +561,7 @@ mod tests {
         let stats = Stats { gpu_ms: Some(4.0), baseline_ms: Some((4.0, 9.0)), baseline_frames: 1, ..Stats::default() };
         let rects = [[0, 0, 800, 600]];
         let panel_with = |planning: Option<(bool, f64)>| {
-            let input = LabInput {
-                scene: &scene,
-                controls: &controls,
-                rects: &rects,
-                stats: &stats,
-                samples: crate::model::Samples::default(),
-                mesh_budget: crate::model::scene::MAX_MESH_BYTES,
-                generation: 0,
-                status: "",
-                plan: &[],
-                tolerance: planning.map(|p| p.1),
-                planning,
-                units: &[],
-            };
+            let input = input(&scene, &controls, &rects, &stats, planning);
             let mut lab = LabState::default();
             // Two frames' times recorded as the window records them; the baseline once (its frame counter).
             lab.history[0].extend([(0.0, 4.0), (0.5, 4.0)]);

@@ -589,30 +589,14 @@ impl Planning {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::shading::Variant;
-    use crate::studies::live::Curve;
+    use crate::studies::live::planner::tests::{curve, model_of};
 
     /// A sphere's model: coarse Gouraud within any tolerance and cheapest, fine Phong exact and dearest.
     fn sphere_model() -> ErrorModel {
-        let curve = |interpolation, tessellation: u32, error: f64, gpu_ms: f64| Curve {
-            variant: Variant::new(interpolation, Reflection::BlinnPhong),
-            tessellation: Some(tessellation),
-            triangles: u64::from(tessellation * tessellation),
-            error: vec![error; 3],
-            gpu_ms: vec![gpu_ms; 3],
-        };
-        ErrorModel {
-            schema: crate::studies::live::SCHEMA.into(),
-            key: String::new(),
-            object: "sphere".into(),
-            declared: "blinn-phong".into(),
-            device: String::new(),
-            sizes: vec![32.0, 128.0, 512.0],
-            coverage: vec![0.6; 3],
-            curves: vec![curve(Interpolation::Gouraud, 16, 0.001, 1.0), curve(Interpolation::Phong, 64, 0.0, 5.0)],
-            correction: 1.0,
-            seconds: 0.0,
-        }
+        model_of(vec![
+            curve(Interpolation::Gouraud, 16, [0.001; 3], [1.0; 3]),
+            curve(Interpolation::Phong, 64, [0.0; 3], [5.0; 3]),
+        ])
     }
 
     #[test]
