@@ -9,6 +9,7 @@
 //! tolerance marked, and a model that predicted less than was measured corrected (and stored so).
 
 mod facing;
+mod judge;
 mod workers;
 
 use std::path::PathBuf;
@@ -25,6 +26,7 @@ use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
 use facing::Facing;
+use judge::Judge;
 use workers::{Fitter, Tessellator};
 
 /// The tolerance live planning starts at when the panel turns it on.
@@ -104,13 +106,8 @@ pub struct Planning {
     finest_rx: Option<Receiver<(u64, Vec<Finest>)>>,
     /// The baseline's meshes changed (arrived, or dropped by a restage) since the last frame.
     finest_changed: bool,
-    /// The current plan's GPU time in view 0 beside the all-finest choice's, each pair from one frame.
-    timings: Vec<(f64, f64)>,
-    /// The medians (plan, all-finest) that showed the current plan slower: the all-finest choice is drawn until
-    /// the plan changes.
-    fallen_back: Option<(f64, f64)>,
-    /// How many times a plan was given up so.
-    pub fallbacks: u32,
+    /// The plan judged by the window's timings against the all-finest choice.
+    judge: Judge,
 }
 
 /// An object's mesh and shape (with its tessellation) as the scene declares them.
@@ -158,9 +155,7 @@ impl Planning {
             finest: None,
             finest_rx: None,
             finest_changed: false,
-            timings: Vec::new(),
-            fallen_back: None,
-            fallbacks: 0,
+            judge: Judge::default(),
         };
         planning.restage(scene);
         planning
@@ -173,8 +168,7 @@ impl Planning {
 
     /// Starts again for a scene opened or edited: the tables, their bounds, and their models fitted (or loaded).
     pub fn restage(&mut self, scene: &Scene) {
-        self.timings.clear();
-        self.fallen_back = None;
+        self.judge.reset();
         let pins: Vec<(usize, bool)> = self.units.iter().map(|u| (u.entry, u.pinned)).collect();
         let reflection = self.reflection;
         let truth = |v: VariantOverride| VariantOverride { reflection: v.reflection.or(Some(reflection)), ..v };
@@ -408,11 +402,9 @@ impl Planning {
             u.predicted_share = d.error * model.pixels(size, pixels) / pixels;
         }
         if decided_anew {
-            // Another plan: it is timed afresh, and drawn unless it measures slower too.
-            self.timings.clear();
-            self.fallen_back = None;
+            self.judge.reset();
         }
-        let finest = if self.fallen_back.is_some() { self.finest.as_deref() } else { None };
+        let finest = if self.judge.given_up() { self.finest.as_deref() } else { None };
         for u in &mut self.units {
             let (Some(model), Some(d)) = (u.model.as_ref(), u.decision) else { continue };
             if u.pinned {
@@ -464,29 +456,11 @@ impl Planning {
     }
 
     /// Takes one frame's GPU times of view 0 as planned and of the all-finest choice (drawn in the same frame):
-    /// a plan measured slower than the choice it is meant to beat ([`planner::measured_slower`]) is given up for
-    /// it until the plan changes.
+    /// a plan measured slower is given up for the all-finest choice until the plan changes ([`Judge`]).
     pub fn timed(&mut self, planned_ms: f64, finest_ms: f64) {
-        if !self.on || self.fallen_back.is_some() {
-            return;
+        if self.on {
+            self.judge.timed(planned_ms, finest_ms);
         }
-        self.timings.push((planned_ms, finest_ms));
-        if let Some((plan, finest)) = planner::measured_slower(&self.timings) {
-            log::warn!(
-                "live planning: the plan measured {plan:.2} ms a frame against {finest:.2} ms for the all-finest \
-                 choice over {} frames (its error models' timings do not hold here now); the all-finest choice is \
-                 drawn until the plan changes",
-                self.timings.len()
-            );
-            self.fallen_back = Some((plan, finest));
-            self.fallbacks += 1;
-        }
-    }
-
-    /// The line saying the plan was given up, while it is.
-    fn fallback_line(&self) -> Option<String> {
-        self.fallen_back
-            .map(|(plan, finest)| format!("plan measured slower ({plan:.2} ms against {finest:.2}): all-finest drawn"))
     }
 
     /// Checks the plan against a measurement of view 0 (mean FLIP `flip`): per table, its measured share of it
@@ -495,7 +469,7 @@ impl Planning {
     pub fn verify(&mut self, flip: f64, shares: &[f64], folder: Option<&std::path::Path>) -> Vec<String> {
         let within = if flip <= self.tolerance { "within" } else { "OVER" };
         let mut lines = vec![format!("plan: view 0 FLIP {flip:.5}, {within} the tolerance {}", self.tolerance)];
-        if let Some(line) = self.fallback_line() {
+        if let Some(line) = self.judge.line() {
             // What is drawn is not the plan: nothing of it to check.
             lines.push(format!("plan: {line}"));
             return lines;
@@ -535,7 +509,7 @@ impl Planning {
             return Vec::new();
         }
         let mut lines = vec![format!("live planning: view FLIP <= {}", self.tolerance)];
-        lines.extend(self.fallback_line());
+        lines.extend(self.judge.line());
         for u in &self.units {
             let Some((model, d)) = u.model.as_ref().zip(u.decision) else { continue };
             let c = &model.curves[d.curve];
@@ -551,12 +525,6 @@ impl Planning {
 
     /// What the exit summary prints.
     pub fn summary(&self) -> Vec<String> {
-        let fallbacks = (self.fallbacks > 0).then(|| {
-            format!(
-                "plan: given up for the all-finest choice {} time(s), measured slower in the window",
-                self.fallbacks
-            )
-        });
         self.units
             .iter()
             .map(|u| match (&u.model, u.decision, &u.failed) {
@@ -576,7 +544,7 @@ impl Planning {
                 (_, _, Some(e)) => format!("plan: {}: no error model ({e})", u.name),
                 _ => format!("plan: {}: its error model was not ready", u.name),
             })
-            .chain(fallbacks)
+            .chain(self.judge.summary())
             .collect()
     }
 
@@ -645,7 +613,7 @@ mod tests {
         let o = &scene.objects[sphere];
         assert_eq!(o.variant.interpolation, Some(Interpolation::Phong));
         assert!(!p.label_lines().iter().any(|l| l.contains("all-finest drawn")), "{:?}", p.label_lines());
-        assert_eq!(p.fallbacks, 1);
+        assert_eq!(p.judge.times, 1);
         assert!(p.summary().iter().any(|l| l.contains("given up for the all-finest choice 1 time(s)")));
     }
 }
