@@ -3,7 +3,8 @@
 //! CIE's F2 (cool white fluorescent), F11 (narrow three-band fluorescent) and LED-B3 (a blue LED under a yellow
 //! phosphor, a white LED of about 4100 K) as CIE 015:2018 tabulates them at 5 nm, relative.
 
-use super::{Spectrum, VISIBLE, cie::STEP_NM};
+use super::Spectrum;
+use super::cie::wavelengths;
 
 /// The names [`named`] knows, as a scene file gives them.
 pub const NAMES: [&str; 5] = ["D65", "A", "F2", "F11", "LED-B3"];
@@ -11,7 +12,7 @@ pub const NAMES: [&str; 5] = ["D65", "A", "F2", "F11", "LED-B3"];
 /// The light spectrum called `name` (any case), relative power; an unknown name is an error listing the known.
 pub fn named(name: &str) -> Result<Spectrum, String> {
     let table = |values: &[f64; 81]| {
-        let samples = values.iter().enumerate().map(|(i, &v)| (VISIBLE.0 + STEP_NM * i as f64, v)).collect();
+        let samples = wavelengths().zip(values.iter().copied()).collect();
         Spectrum::new(samples).expect("the tables are spectra")
     };
     match name.to_ascii_uppercase().as_str() {
@@ -30,7 +31,7 @@ fn illuminant_a() -> Spectrum {
     let c2: f64 = 1.435e7;
     let at =
         |nm: f64| 100.0 * (560.0 / nm).powi(5) * ((c2 / (2848.0 * 560.0)).exp_m1() / (c2 / (2848.0 * nm)).exp_m1());
-    let samples = (0..81).map(|i| VISIBLE.0 + STEP_NM * f64::from(i)).map(|nm| (nm, at(nm))).collect();
+    let samples = wavelengths().map(|nm| (nm, at(nm))).collect();
     Spectrum::new(samples).expect("A is a spectrum")
 }
 
