@@ -1,5 +1,6 @@
-//! A spectrum from a text file of wavelength,value pairs, one a line: wavelengths in nanometres, ascending;
-//! fields separated by a comma, a semicolon, a tab or spaces. Empty lines and lines starting with `#` are skipped,
+//! A spectrum from a text file of wavelength,value pairs, one a line (or several spectra sharing wavelengths, a
+//! column each: a metal's n and k): wavelengths in nanometres, ascending; fields separated by a comma, a
+//! semicolon, a tab or spaces. Empty lines and lines starting with `#` are skipped,
 //! and so is a first line that is not numbers (a header such as `nm,reflectance`). Every fault is an error naming
 //! its line and what to do.
 
@@ -9,7 +10,13 @@ use super::{Spectrum, SpectrumError};
 
 /// The spectrum `text` holds.
 pub fn parse(text: &str) -> Result<Spectrum, SpectrumError> {
-    let mut samples = Vec::new();
+    let [spectrum] = parse_columns(text, ["value"])?;
+    Ok(spectrum)
+}
+
+/// The spectra of `text`'s columns after the wavelength, named `names` in errors.
+pub fn parse_columns<const N: usize>(text: &str, names: [&str; N]) -> Result<[Spectrum; N], SpectrumError> {
+    let mut columns: [Vec<(f64, f64)>; N] = std::array::from_fn(|_| Vec::new());
     let mut lines = Vec::new();
     let mut header_allowed = true;
     for (i, raw) in text.lines().enumerate() {
@@ -23,28 +30,40 @@ pub fn parse(text: &str) -> Result<Spectrum, SpectrumError> {
         if std::mem::take(&mut header_allowed) && numbers.iter().all(Option::is_none) {
             continue;
         }
-        match numbers[..] {
-            [Some(nm), Some(value)] => {
-                samples.push((nm, value));
-                lines.push(Some(line));
-            }
-            _ => {
-                return Err(SpectrumError::at(
-                    Some(line),
-                    format!("expected two numbers, wavelength (nm) and value, found {content:?}"),
-                ));
-            }
+        let Some(numbers) = numbers.iter().copied().collect::<Option<Vec<f64>>>().filter(|n| n.len() == N + 1) else {
+            let expected = match N {
+                1 => "two numbers, wavelength (nm) and value".to_string(),
+                _ => format!("{} numbers, wavelength (nm) and {}", N + 1, names.join(", ")),
+            };
+            return Err(SpectrumError::at(Some(line), format!("expected {expected}, found {content:?}")));
+        };
+        for (column, value) in columns.iter_mut().zip(&numbers[1..]) {
+            column.push((numbers[0], *value));
         }
+        lines.push(Some(line));
     }
-    Spectrum::from_lines(samples, &lines)
+    let mut spectra = Vec::with_capacity(N);
+    for (column, name) in columns.into_iter().zip(names) {
+        spectra.push(Spectrum::from_lines(column, &lines).map_err(|e| match N {
+            1 => e,
+            _ => SpectrumError::at(e.line, format!("{name}: {}", e.message)),
+        })?);
+    }
+    Ok(spectra.try_into().expect("one spectrum a column"))
 }
 
 /// The spectrum in the file at `path` (at most 16 MiB); an error names the file and, where there is one, the line.
 pub fn load(path: &Path) -> Result<Spectrum, String> {
+    let [spectrum] = load_columns(path, ["value"])?;
+    Ok(spectrum)
+}
+
+/// [`parse_columns`] of the file at `path`, as [`load`] reads it.
+pub fn load_columns<const N: usize>(path: &Path, names: [&str; N]) -> Result<[Spectrum; N], String> {
     let bytes = crate::util::read_limited(path, 16 << 20, "spectrum file")
         .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     let text = std::str::from_utf8(&bytes).map_err(|e| format!("{}: not UTF-8 text ({e})", path.display()))?;
-    parse(text).map_err(|e| match e.line {
+    parse_columns(text, names).map_err(|e| match e.line {
         Some(line) => format!("{}:{line}: {}", path.display(), e.message),
         None => format!("{}: {}", path.display(), e.message),
     })
@@ -87,6 +106,17 @@ mod tests {
             (None, "the samples cover 400-700 nm, not the visible band 380-780 nm: add samples out to its ends".into())
         );
         assert_eq!(line_of("# nothing\n").0, None);
+    }
+
+    #[test]
+    fn columns_share_the_wavelengths_and_name_themselves_in_errors() {
+        let [n, k] = parse_columns("nm n k\n380 0.2 3\n780 0.3 4\n", ["n", "k"]).unwrap();
+        assert_eq!((n.at(580.0), k.at(580.0)), (0.25, 3.5));
+        let e = parse_columns("380 0.2 3\n780 0.3\n", ["n", "k"]).unwrap_err();
+        assert_eq!(e.line, Some(2));
+        assert!(e.message.contains("expected 3 numbers, wavelength (nm) and n, k"), "{}", e.message);
+        let e = parse_columns("380 0.2 3\n780 0.3 -4\n", ["n", "k"]).unwrap_err();
+        assert!(e.line == Some(2) && e.message.starts_with("k: value -4"), "{e}");
     }
 
     #[test]

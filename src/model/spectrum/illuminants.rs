@@ -1,13 +1,15 @@
 //! Named light spectra, every 5 nm from 380 to 780 nm: the CIE standard illuminants D65 (daylight; the CIE's
 //! 1 nm table, CIE 015:2018, at every fifth nanometre) and A (a tungsten filament, from its definition), and the
 //! CIE's F2 (cool white fluorescent), F11 (narrow three-band fluorescent) and LED-B3 (a blue LED under a yellow
-//! phosphor, a white LED of about 4100 K) as CIE 015:2018 tabulates them at 5 nm, relative.
+//! phosphor, a white LED of about 4100 K) as CIE 015:2018 tabulates them at 5 nm, relative; and a low-pressure
+//! sodium lamp: its two D lines, 588.995 and 589.592 nm (NIST's Atomic Spectra Database), in their 2 : 1 ratio of
+//! statistical weights, the lamp's other lines (below 1 % of its light) left out.
 
 use super::Spectrum;
 use super::cie::wavelengths;
 
 /// The names [`named`] knows, as a scene file gives them.
-pub const NAMES: [&str; 5] = ["D65", "A", "F2", "F11", "LED-B3"];
+pub const NAMES: [&str; 6] = ["D65", "A", "F2", "F11", "LED-B3", "sodium"];
 
 /// The light spectrum called `name` (any case), relative power; an unknown name is an error listing the known.
 pub fn named(name: &str) -> Result<Spectrum, String> {
@@ -21,6 +23,9 @@ pub fn named(name: &str) -> Result<Spectrum, String> {
         "F2" => Ok(table(&F2)),
         "F11" => Ok(table(&F11)),
         "LED-B3" => Ok(table(&LED_B3)),
+        "SODIUM" => {
+            Ok(Spectrum::constant(0.0).with_lines(&[(588.995, 2.0), (589.592, 1.0)]).expect("lines are visible"))
+        }
         _ => Err(format!("no light spectrum is named {name:?}: the names are {}", NAMES.join(", "))),
     }
 }
@@ -114,6 +119,17 @@ mod tests {
             assert!((x - published.0).abs() < 4e-4 && (y - published.1).abs() < 4e-4, "{name}: ({x}, {y})");
         }
         assert_eq!(named("a").unwrap().at(560.0), 100.0);
+    }
+
+    #[test]
+    fn sodium_light_is_the_yellow_of_the_spectral_locus_at_589_nm() {
+        // The locus (CIE 015:2018) at 585 nm is (0.5448, 0.4544), at 590 nm (0.5752, 0.4242): the D lines lie
+        // 0.80 and 0.92 of the way.
+        let [x, y, z] = crate::model::spectrum::Sampled::of(&named("Sodium").unwrap()).xyz();
+        let (x, y) = (x / (x + y + z), y / (x + y + z));
+        let f = (2.0 * 0.799 + 0.9184) / 3.0;
+        let (ex, ey) = (0.5448 + f * (0.5752 - 0.5448), 0.4544 + f * (0.4242 - 0.4544));
+        assert!((x - ex).abs() < 2e-3 && (y - ey).abs() < 2e-3, "({x}, {y}) against ({ex}, {ey})");
     }
 
     #[test]

@@ -5,8 +5,15 @@
 //! holds the named lights.
 
 pub mod cie;
+pub mod colorchecker;
 pub mod csv;
 pub mod illuminants;
+pub mod metals;
+mod sampled;
+mod upsampling;
+
+pub use sampled::{Sampled, WAVELENGTHS};
+pub use upsampling::{Colorimetry, colorimetry};
 
 use std::fmt;
 
@@ -41,10 +48,11 @@ impl fmt::Display for SpectrumError {
 impl std::error::Error for SpectrumError {}
 
 /// Samples (wavelength nm, value), strictly increasing in wavelength, at least two, values finite and not
-/// negative, covering [`VISIBLE`].
+/// negative, covering [`VISIBLE`]; and spectral lines, each all its power at one wavelength (a sodium lamp's).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spectrum {
     samples: Vec<(f64, f64)>,
+    lines: Vec<(f64, f64)>,
 }
 
 impl Spectrum {
@@ -101,12 +109,34 @@ impl Spectrum {
                 ),
             ));
         }
-        Ok(Self { samples })
+        Ok(Self { samples, lines: Vec::new() })
     }
 
     /// The same value at every wavelength.
     pub fn constant(value: f64) -> Self {
-        Self { samples: vec![(VISIBLE.0, value), (VISIBLE.1, value)] }
+        Self { samples: vec![(VISIBLE.0, value), (VISIBLE.1, value)], lines: Vec::new() }
+    }
+
+    /// This spectrum with spectral lines added: (wavelength nm, power), each within [`VISIBLE`] (a line outside is
+    /// invisible), power finite and not negative: the power a line carries, where a sample's value is power per
+    /// nanometre.
+    pub fn with_lines(mut self, lines: &[(f64, f64)]) -> Result<Self, SpectrumError> {
+        for &(nm, power) in lines {
+            if !(VISIBLE.0..=VISIBLE.1).contains(&nm) || !power.is_finite() || power < 0.0 {
+                let (lo, hi) = VISIBLE;
+                return Err(SpectrumError::at(
+                    None,
+                    format!("a line of {power} at {nm} nm: lines lie in {lo}-{hi} nm, power 0 or more"),
+                ));
+            }
+        }
+        self.lines.extend_from_slice(lines);
+        Ok(self)
+    }
+
+    /// The spectral lines (wavelength nm, power).
+    pub fn lines(&self) -> &[(f64, f64)] {
+        &self.lines
     }
 
     /// The samples (wavelength nm, value).
@@ -114,7 +144,7 @@ impl Spectrum {
         &self.samples
     }
 
-    /// The value at `nm`: linear between samples, the end samples' values beyond them.
+    /// The value at `nm` of the continuous part: linear between samples, the end samples' values beyond them.
     pub fn at(&self, nm: f64) -> f64 {
         let s = &self.samples;
         let i = s.partition_point(|&(w, _)| w <= nm);
