@@ -12,7 +12,7 @@ use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::image::{FloatImage, Rgba8Image};
 use shadelab::model::scene::Scene;
 use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{Difference, ReferenceRenderer, ReferenceRequest};
+use shadelab::studies::truth::{ColourModel, Difference, ReferenceRenderer, ReferenceRequest};
 
 /// Parses `x,y WxH` boxes after `prefix` in the demo's exit summary.
 fn boxes(stdout: &str, prefix: &str) -> Vec<[u32; 4]> {
@@ -151,6 +151,7 @@ fn an_error_view_shows_the_flip_map_of_another_view_against_the_exact_reference(
         width: 320,
         height: 240,
         samples_per_side: 1,
+        colour: ColourModel::Rgb,
     };
     let reference = ReferenceRenderer::new(&Scene::default_scene()).render(&request).image;
     let rendered = FloatImage::from_srgb8(&view);

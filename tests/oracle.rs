@@ -270,6 +270,7 @@ fn transformed_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
         Object {
             name: "squashed sphere".into(),
@@ -287,6 +288,7 @@ fn transformed_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
     ];
     scene

@@ -18,6 +18,7 @@ fn lit_from_below() -> Scene {
         kind: LightKind::Point { position: Vec3::new(0.5, -3.0, 0.5) },
         diffuse: Vec3::splat(0.9),
         specular: Vec3::ONE,
+        spectra: None,
     });
     scene
 }

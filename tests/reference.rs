@@ -12,7 +12,7 @@ use shadelab::model::Samples;
 use shadelab::model::image::FloatImage;
 use shadelab::model::scene::{Scene, parse_scene};
 use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant};
-use shadelab::studies::truth::{Difference, Reference, ReferenceRenderer, ReferenceRequest};
+use shadelab::studies::truth::{ColourModel, Difference, Reference, ReferenceRenderer, ReferenceRequest};
 
 const SIZE: (u32, u32) = (240, 180);
 
@@ -71,6 +71,7 @@ fn reference(scene: &Scene, reflection: Reflection, samples_per_side: u32) -> Re
         width: SIZE.0,
         height: SIZE.1,
         samples_per_side,
+        colour: ColourModel::Rgb,
     })
 }
 

@@ -300,6 +300,7 @@ fn an_edited_scene_saves_to_a_file_that_loads_back_the_same() {
             kind: scene::LightKind::Directional { direction: Vec3::new(0.0, -1.0, 0.5) },
             diffuse: Vec3::splat(0.25),
             specular: Vec3::ZERO,
+            spectra: None,
         });
         let dir_of = path.parent().unwrap_or(Path::new("."));
         let saved = scene::save::edited_scene_text(&text, dir_of, &scene).unwrap();

@@ -58,6 +58,7 @@ fn textured_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
         Object {
             name: "ball".into(),
@@ -71,6 +72,7 @@ fn textured_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
     ];
     scene

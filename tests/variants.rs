@@ -94,6 +94,7 @@ fn hostile_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
         Object {
             name: "sharp".into(),
@@ -107,6 +108,7 @@ fn hostile_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
         Object {
             name: "zero normals".into(),
@@ -120,6 +122,7 @@ fn hostile_scene() -> Scene {
             normals: None,
             entry: 0,
             raster_lights: shadelab::model::scene::ALL_LIGHTS,
+            spectra: None,
         },
     ];
     scene.camera.target = Vec3::ZERO;
@@ -127,11 +130,13 @@ fn hostile_scene() -> Scene {
         kind: LightKind::Point { position: Vec3::new(0.0, 1.0, 0.0) },
         diffuse: Vec3::ONE,
         specular: Vec3::ONE,
+        spectra: None,
     });
     scene.lights.push(Light {
         kind: LightKind::Directional { direction: scene.camera.position },
         diffuse: Vec3::ONE,
         specular: Vec3::ONE,
+        spectra: None,
     });
     scene
 }

@@ -11,7 +11,7 @@ use super::bench::Runner;
 use super::harness::Harness;
 use super::truth::matching;
 use super::truth::metrics::{Difference, Measure, Metric, Metrics, quantisation_floor};
-use super::truth::{Reference, ReferenceRenderer, ReferenceRequest};
+use super::truth::{ColourModel, Reference, ReferenceRenderer, ReferenceRequest};
 use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
 use crate::gpu::render::DrawSettings;
 use crate::model::Samples;
@@ -123,8 +123,14 @@ pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec
     Reflection::ALL
         .iter()
         .map(|&reflection| {
-            let request =
-                ReferenceRequest { reflection, terms: Terms::ALL, width: size.0, height: size.1, samples_per_side };
+            let request = ReferenceRequest {
+                reflection,
+                terms: Terms::ALL,
+                width: size.0,
+                height: size.1,
+                samples_per_side,
+                colour: ColourModel::Rgb,
+            };
             (reflection, renderer.render(&request))
         })
         .collect()
@@ -242,8 +248,14 @@ fn model_error(
         for o in &mut matched_scene.objects {
             o.material = matching::matched(reflection, &o.material);
         }
-        let request =
-            ReferenceRequest { reflection, terms: Terms::ALL, width: size.0, height: size.1, samples_per_side };
+        let request = ReferenceRequest {
+            reflection,
+            terms: Terms::ALL,
+            width: size.0,
+            height: size.1,
+            samples_per_side,
+            colour: ColourModel::Rgb,
+        };
         let matched = ReferenceRenderer::new(&matched_scene).render(&request);
         out.push(ModelError {
             reflection: reflection.to_string(),

@@ -129,6 +129,7 @@ pub fn blinn_phong_reference(
         width: size.0,
         height: size.1,
         samples_per_side: 1,
+        colour: shadelab::studies::truth::ColourModel::Rgb,
     })
 }
 

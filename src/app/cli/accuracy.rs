@@ -11,7 +11,8 @@ use crate::model::shading::{Reflection, Terms};
 use crate::studies::chart::ChartOptions;
 use crate::studies::harness::Harness;
 use crate::studies::truth::{
-    Comparison, Difference, Measure, Metric, Metrics, ReferenceRenderer, ReferenceRequest, quantisation_floor,
+    ColourModel, Comparison, Difference, Measure, Metric, Metrics, ReferenceRenderer, ReferenceRequest,
+    quantisation_floor,
 };
 use crate::util::check_writable;
 
@@ -49,6 +50,7 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
         width: options.size.0,
         height: options.size.1,
         samples_per_side,
+        colour: ColourModel::Rgb,
     };
     // The cost up front, then rows as they finish with the time left (a thousand samples a pixel takes minutes).
     let rays = u64::from(options.size.0) * u64::from(options.size.1) * u64::from(samples_per_side).pow(2);

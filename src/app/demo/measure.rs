@@ -12,7 +12,7 @@ use crate::model::image::{FloatImage, Rgba8Image};
 use crate::model::scene::Scene;
 use crate::studies::truth::Difference;
 use crate::studies::truth::flip_tiles::FlipMemory;
-use crate::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use crate::studies::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 
 use super::controls::{Shows, View};
 
@@ -291,6 +291,7 @@ fn measure(
             width: rect[2],
             height: rect[3],
             samples_per_side: job.samples_per_side,
+            colour: ColourModel::Rgb,
         };
         let reference = rendered.get(&scene, request, || {
             let began = std::time::Instant::now();
@@ -335,6 +336,7 @@ mod tests {
             width: 48,
             height: 32,
             samples_per_side: 1,
+            colour: ColourModel::Rgb,
         };
         let exact = ReferenceRenderer::new(&scene).render(&request).image.to_srgb8();
         // Two views side by side: the exact image, then black.
@@ -404,6 +406,7 @@ mod tests {
             width: 8,
             height: 6,
             samples_per_side: 1,
+            colour: ColourModel::Rgb,
         };
         let renderer = ReferenceRenderer::new(&scene);
         let mut rendered = Rendered::default();

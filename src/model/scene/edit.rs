@@ -94,7 +94,7 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 "directional" => LightKind::Directional { direction: v },
                 other => return Err(format!("`{path}`: unknown light type {other:?}; valid: point, directional")),
             };
-            scene.lights.push(Light { kind, diffuse: Vec3::ONE, specular: Vec3::ONE });
+            scene.lights.push(Light::rgb(kind, Vec3::ONE, Vec3::ONE));
         }
         ["lights", "remove"] => {
             let count = scene.lights.len();

@@ -9,9 +9,13 @@ use std::sync::Arc;
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 
+use super::file_colours::{ColourSpec, Role, metal, resolve};
 use super::geometry::NormalMode;
 use super::primitives::Shape;
-use super::{Camera, Light, LightKind, Object, Scene, SceneError, TermMaps, Texels, Texture, TextureError};
+use super::{
+    Camera, Light, LightKind, LightSpectra, Object, Scene, SceneError, SceneSpectra, SurfaceSpectra, TermMaps, Texels,
+    Texture, TextureError,
+};
 use crate::model::shading::Material;
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 
@@ -51,8 +55,8 @@ impl From<Xyz> for Vec3 {
 #[serde(deny_unknown_fields)]
 struct SceneFile {
     name: Option<String>,
-    ambient: Option<Xyz>,
-    background: Option<Xyz>,
+    ambient: Option<toml::Spanned<ColourSpec>>,
+    background: Option<toml::Spanned<ColourSpec>>,
     msaa: Option<crate::model::Samples>,
     camera: CameraSpec,
     #[serde(default, rename = "light")]
@@ -87,8 +91,8 @@ struct LightSpec {
     kind: LightType,
     position: Option<Xyz>,
     direction: Option<Xyz>,
-    diffuse: Option<Xyz>,
-    specular: Option<Xyz>,
+    diffuse: Option<ColourSpec>,
+    specular: Option<ColourSpec>,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -110,10 +114,12 @@ enum ScaleSpec {
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct MaterialSpec {
-    ambient: Option<Xyz>,
-    diffuse: Option<Xyz>,
-    specular: Option<Xyz>,
-    emission: Option<Xyz>,
+    ambient: Option<ColourSpec>,
+    diffuse: Option<ColourSpec>,
+    specular: Option<ColourSpec>,
+    emission: Option<ColourSpec>,
+    /// A metal: a name or a file of wavelength, n, k rows.
+    metal: Option<String>,
     shininess: Option<f32>,
     roughness: Option<f32>,
     ior: Option<f32>,
@@ -183,6 +189,13 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         SceneError::at(path, line, e.message().trim().to_string())
     })?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let global = |spec: &Option<toml::Spanned<ColourSpec>>, key: &str| match spec {
+        None => Ok((Vec3::ZERO, None)),
+        Some(s) => resolve(s.get_ref(), Role::Light, &dir, key)
+            .map_err(|e| SceneError::at(path, Some(line_of(text, s.span().start)), e)),
+    };
+    let (ambient, ambient_spectrum) = global(&file.ambient, "ambient")?;
+    let (background, background_spectrum) = global(&file.background, "background")?;
     let c = file.camera;
     let defaults = Camera::default();
     let camera = Camera {
@@ -202,7 +215,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let at = |message: String| {
             SceneError::at(path, Some(line_of(text, spanned.span().start)), format!("light {}: {message}", i + 1))
         };
-        lights.push(light(spanned.get_ref()).map_err(at)?);
+        lights.push(light(spanned.get_ref(), &dir).map_err(at)?);
     }
     if lights.len() > super::MAX_LIGHTS {
         return Err(SceneError::at(
@@ -238,11 +251,12 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let scene = Scene {
         name,
         camera,
-        ambient: file.ambient.map_or(Vec3::ZERO, Vec3::from),
-        background: file.background.map_or(Vec3::ZERO, Vec3::from),
+        ambient,
+        background,
         msaa: file.msaa.unwrap_or_default(),
         lights,
         objects,
+        spectra: SceneSpectra { ambient: ambient_spectrum, background: background_spectrum },
     };
     scene.validate().map_err(|e| SceneError::at(path, None, e))?;
     Ok(scene)
@@ -252,7 +266,7 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
-fn light(spec: &LightSpec) -> Result<Light, String> {
+fn light(spec: &LightSpec, dir: &Path) -> Result<Light, String> {
     let kind = match (spec.kind, spec.position, spec.direction) {
         (LightType::Point, Some(p), None) => LightKind::Point { position: p.into() },
         (LightType::Directional, None, Some(d)) => LightKind::Directional { direction: d.into() },
@@ -263,11 +277,15 @@ fn light(spec: &LightSpec) -> Result<Light, String> {
             );
         }
     };
-    let light = Light {
-        kind,
-        diffuse: spec.diffuse.map_or(Vec3::ONE, Vec3::from),
-        specular: spec.specular.map_or(Vec3::ONE, Vec3::from),
+    let colour = |c: &Option<ColourSpec>, key: &str| match c {
+        None => Ok((Vec3::ONE, None)),
+        Some(c) => resolve(c, Role::Light, dir, key),
     };
+    let (diffuse, diffuse_spectrum) = colour(&spec.diffuse, "diffuse")?;
+    let (specular, specular_spectrum) = colour(&spec.specular, "specular")?;
+    let spectra = LightSpectra { diffuse: diffuse_spectrum, specular: specular_spectrum };
+    let spectra = (spectra != LightSpectra::default()).then(|| Arc::new(spectra));
+    let light = Light { kind, diffuse, specular, spectra };
     light.validate()?;
     Ok(light)
 }
@@ -316,7 +334,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                 mesh = super::geometry::apply_normals(&mesh, mode);
             }
             let mesh = super::mesh_order::optimize_vertex_order(mesh);
-            let material = overridden(Material::default(), &spec.material);
+            let (material, spectra) = overridden(Material::default(), &spec.material, dir)?;
             let name = default_name(shape.name());
             let shape = Some((shape, t.unwrap_or(shape.default_tessellation())));
             Ok(vec![Object {
@@ -331,6 +349,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
                 normals,
                 entry: index,
                 raster_lights: crate::model::scene::ALL_LIGHTS,
+                spectra,
             }])
         }
         (None, Some(file)) => {
@@ -344,23 +363,27 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
             let stem = Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned());
             let base = spec.name.clone().unwrap_or_else(|| stem.unwrap_or_else(|| format!("obj {}", index + 1)));
             let many = loaded.parts.len() > 1;
-            Ok(loaded
+            loaded
                 .parts
                 .into_iter()
-                .map(|part| Object {
-                    name: if many { format!("{base}/{}", part.name) } else { base.clone() },
-                    mesh: Arc::new(super::mesh_order::optimize_vertex_order(part.mesh)),
-                    transform,
-                    material: overridden(part.material, &spec.material),
-                    variant,
-                    texture: texture.clone().or(part.texture),
-                    maps: maps(part.maps),
-                    shape: None,
-                    normals,
-                    entry: index,
-                    raster_lights: crate::model::scene::ALL_LIGHTS,
+                .map(|part| {
+                    let (material, spectra) = overridden(part.material, &spec.material, dir)?;
+                    Ok(Object {
+                        name: if many { format!("{base}/{}", part.name) } else { base.clone() },
+                        mesh: Arc::new(super::mesh_order::optimize_vertex_order(part.mesh)),
+                        transform,
+                        material,
+                        variant,
+                        texture: texture.clone().or(part.texture),
+                        maps: maps(part.maps),
+                        shape: None,
+                        normals,
+                        entry: index,
+                        raster_lights: crate::model::scene::ALL_LIGHTS,
+                        spectra,
+                    })
                 })
-                .collect())
+                .collect()
         }
         (Some(_), Some(_)) => Err("give either `shape` or `mesh`, not both".to_string().into()),
         (None, None) => Err(
@@ -415,16 +438,33 @@ fn scene_texture_as(
     }
 }
 
-fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
-    let set = |dst: &mut Vec3, src: Option<Xyz>| {
-        if let Some(c) = src {
-            *dst = c.into();
+/// `m` with the scene file's overrides, and the spectra given among them. A metal reflects by its Fresnel term
+/// alone: its m_amb and m_diff are 0 unless the table gives them.
+fn overridden(
+    mut m: Material,
+    spec: &MaterialSpec,
+    dir: &Path,
+) -> Result<(Material, Option<Arc<SurfaceSpectra>>), String> {
+    let mut spectra = SurfaceSpectra::default();
+    if let Some(source) = &spec.metal {
+        let given = metal(source, dir, "material.metal")?;
+        m.conductor = Some(given.rgb);
+        m.ambient = Vec3::ZERO;
+        m.diffuse = Vec3::ZERO;
+        spectra.metal = Some(given);
+    }
+    type Colour<'a> = (&'a mut Vec3, &'a mut Option<super::Given>, &'a Option<ColourSpec>, Role, &'a str);
+    let colours: [Colour; 4] = [
+        (&mut m.ambient, &mut spectra.ambient, &spec.ambient, Role::Reflectance, "material.ambient"),
+        (&mut m.diffuse, &mut spectra.diffuse, &spec.diffuse, Role::Reflectance, "material.diffuse"),
+        (&mut m.specular, &mut spectra.specular, &spec.specular, Role::Reflectance, "material.specular"),
+        (&mut m.emission, &mut spectra.emission, &spec.emission, Role::Light, "material.emission"),
+    ];
+    for (rgb, given, colour, role, key) in colours {
+        if let Some(colour) = colour {
+            (*rgb, *given) = resolve(colour, role, dir, key)?;
         }
-    };
-    set(&mut m.ambient, spec.ambient);
-    set(&mut m.diffuse, spec.diffuse);
-    set(&mut m.specular, spec.specular);
-    set(&mut m.emission, spec.emission);
+    }
     m.shininess = spec.shininess.unwrap_or(m.shininess);
     m.roughness = spec.roughness.unwrap_or(m.roughness);
     m.ior = spec.ior.unwrap_or(m.ior);
@@ -434,5 +474,5 @@ fn overridden(mut m: Material, spec: &MaterialSpec) -> Material {
     m.double_sided = spec.double_sided.unwrap_or(m.double_sided);
     m.normal_scale = spec.normal_scale.unwrap_or(m.normal_scale);
     m.normalized = spec.normalized.unwrap_or(m.normalized);
-    m
+    Ok((m, (!spectra.is_empty()).then(|| Arc::new(spectra))))
 }

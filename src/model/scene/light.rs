@@ -1,6 +1,10 @@
 //! Light sources: point and directional, each with S_diff and S_spec.
 
+use std::sync::Arc;
+
 use glam::{Vec3, Vec4};
+
+use super::LightSpectra;
 
 /// Where light comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,7 +22,7 @@ pub enum LightKind {
 }
 
 /// A light source.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Light {
     /// Point or directional.
     pub kind: LightKind,
@@ -26,9 +30,16 @@ pub struct Light {
     pub diffuse: Vec3,
     /// S_spec: colour reaching the specular term.
     pub specular: Vec3,
+    /// The spectra the scene file gave for its colours (none for RGB colours).
+    pub spectra: Option<Arc<LightSpectra>>,
 }
 
 impl Light {
+    /// A light of RGB colours `diffuse` and `specular`.
+    pub fn rgb(kind: LightKind, diffuse: Vec3, specular: Vec3) -> Self {
+        Self { kind, diffuse, specular, spectra: None }
+    }
+
     /// The shader's homogeneous form: w = 1 a point at xyz, w = 0 a direction towards the light.
     pub fn homogeneous(&self) -> Vec4 {
         match self.kind {

@@ -3,6 +3,7 @@
 mod camera;
 pub mod edit;
 mod file;
+mod file_colours;
 pub mod framing;
 pub mod geometry;
 mod gltf_file;
@@ -19,6 +20,7 @@ mod part;
 mod ply;
 pub mod primitives;
 pub mod save;
+mod spectra;
 mod stl;
 mod texture;
 
@@ -36,6 +38,7 @@ pub use mesh::{Mesh, Vertex};
 pub use model_file::is_model;
 pub use orientation::{Axis, ModelView, Side, parse_orbit};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
+pub use spectra::{Given, GivenMetal, LightSpectra, SceneSpectra, SurfaceSpectra};
 pub use texture::{
     MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, TermMaps, TexelEncoding, Texels, Texture, TextureError,
 };
@@ -113,6 +116,8 @@ pub struct Object {
     /// ([`ALL_LIGHTS`]; a scene file's `lights = [0, 2]`). Live planning and `auto` drop the lights that cannot
     /// reach it enough to matter (studies::live::lights); the exact reference always uses every light.
     pub raster_lights: u32,
+    /// The spectra the scene file gave for its material's colours (none for RGB colours).
+    pub spectra: Option<Arc<SurfaceSpectra>>,
 }
 
 /// [`Object::raster_lights`] of an object lit by every light.
@@ -169,6 +174,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// What to draw.
     pub objects: Vec<Object>,
+    /// The spectra the scene file gave for S_amb and the background.
+    pub spectra: SceneSpectra,
 }
 
 impl Scene {

@@ -8,7 +8,7 @@ use std::path::Path;
 use glam::Vec3;
 use toml::{Table, Value};
 
-use super::{LightKind, Scene};
+use super::{Given, LightKind, Scene};
 
 /// An f32 as the TOML float that reads back as exactly it (its shortest decimal form, not the f64 widening).
 fn float(v: f32) -> Value {
@@ -17,6 +17,20 @@ fn float(v: f32) -> Value {
 
 fn triple(v: Vec3) -> Value {
     Value::Array(v.to_array().into_iter().map(float).collect())
+}
+
+/// A colour as the scene file gave it while it stands (a spectrum's name or file and scale), else its RGB.
+fn colour(rgb: Vec3, given: Option<&Given>) -> Value {
+    match super::Given::standing(given, rgb).and_then(|g| g.source.as_ref()) {
+        Some((source, scale)) if *scale == 1.0 => Value::String(source.clone()),
+        Some((source, scale)) => {
+            let mut t = Table::new();
+            t.insert("spectrum".into(), Value::String(source.clone()));
+            t.insert("scale".into(), float(*scale));
+            Value::Table(t)
+        }
+        None => triple(rgb),
+    }
 }
 
 fn table<'a>(doc: &'a mut Table, key: &str) -> Result<&'a mut Table, String> {
@@ -30,8 +44,8 @@ fn table<'a>(doc: &'a mut Table, key: &str) -> Result<&'a mut Table, String> {
 pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String, String> {
     let mut doc: Table = text.parse().map_err(|e| format!("the scene file does not parse: {e}"))?;
     doc.insert("name".into(), Value::String(scene.name.clone()));
-    doc.insert("ambient".into(), triple(scene.ambient));
-    doc.insert("background".into(), triple(scene.background));
+    doc.insert("ambient".into(), colour(scene.ambient, scene.spectra.ambient.as_ref()));
+    doc.insert("background".into(), colour(scene.background, scene.spectra.background.as_ref()));
     if scene.msaa.is_multisampled() {
         doc.insert("msaa".into(), Value::Integer(i64::from(scene.msaa.count())));
     } else {
@@ -64,8 +78,9 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
                     t.insert("direction".into(), triple(direction));
                 }
             }
-            t.insert("diffuse".into(), triple(l.diffuse));
-            t.insert("specular".into(), triple(l.specular));
+            let given = l.spectra.as_deref();
+            t.insert("diffuse".into(), colour(l.diffuse, given.and_then(|g| g.diffuse.as_ref())));
+            t.insert("specular".into(), colour(l.specular, given.and_then(|g| g.specular.as_ref())));
             Value::Table(t)
         })
         .collect();
@@ -95,12 +110,23 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
         // with their own MTL materials keep them unless all were edited alike).
         if parts.iter().all(|p| p.material == first.material) {
             let m = &first.material;
+            let given = first.spectra.as_deref();
+            let part = |f: fn(&super::SurfaceSpectra) -> Option<&Given>| given.and_then(f);
             let mut t = Table::new();
-            t.insert("ambient".into(), triple(m.ambient));
-            t.insert("diffuse".into(), triple(m.diffuse));
-            t.insert("specular".into(), triple(m.specular));
+            t.insert("ambient".into(), colour(m.ambient, part(|g| g.ambient.as_ref())));
+            t.insert("diffuse".into(), colour(m.diffuse, part(|g| g.diffuse.as_ref())));
+            t.insert("specular".into(), colour(m.specular, part(|g| g.specular.as_ref())));
             if m.emission != glam::Vec3::ZERO {
-                t.insert("emission".into(), triple(m.emission));
+                t.insert("emission".into(), colour(m.emission, part(|g| g.emission.as_ref())));
+            }
+            let metal = given.and_then(|g| g.metal.as_ref()).filter(|g| Some(g.rgb) == m.conductor);
+            if let Some(source) = metal.and_then(|g| g.source.clone()) {
+                t.insert("metal".into(), Value::String(source));
+            } else if m.conductor.is_some() {
+                return Err(format!(
+                    "[[object]] number {}: its metal's n and k were changed and a scene file cannot say so",
+                    entry + 1
+                ));
             }
             for (key, value) in
                 [("shininess", m.shininess), ("roughness", m.roughness), ("ior", m.ior), ("isotropy", m.isotropy)]

@@ -1,8 +1,21 @@
 //! Surface materials: the lecture's m_amb, m_diff, m_spec, m_shi plus what the physical models need.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
-use super::Reflection;
+use super::{Fresnel, Reflection};
+
+/// A metal's complex index of refraction n + i k, per RGB channel: what the physical models' Fresnel term is of
+/// instead of `ior` (the spectral reference takes it per wavelength; docs/models.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Conductor {
+    /// The real part n, > 0.
+    pub n: Vec3,
+    /// The extinction coefficient k, ≥ 0.
+    pub k: Vec3,
+}
+
+/// The largest n or k a conductor may have (measured metals' k in the visible stays below 10).
+pub const MAX_CONDUCTOR_INDEX: f32 = 100.0;
 
 /// A material. Colours are linear RGB.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,6 +33,8 @@ pub struct Material {
     pub roughness: f32,
     /// Index of refraction ≥ 1: Cook-Torrance's Fresnel and Schlick's f0 = ((n − 1) / (n + 1))².
     pub ior: f32,
+    /// A metal: the Fresnel term of Cook-Torrance and Schlick is a conductor's, of this index, not `ior`'s.
+    pub conductor: Option<Conductor>,
     /// Schlick's isotropy p in [0, 1]: 1 isotropic, towards 0 stretched along the tangent.
     pub isotropy: f32,
     /// m_emi: the light the surface emits, whatever lights it (the lecture's emission parameter).
@@ -50,6 +65,7 @@ impl Default for Material {
             shininess: 32.0,
             roughness: 0.3,
             ior: 1.5,
+            conductor: None,
             isotropy: 1.0,
             emission: Vec3::ZERO,
             opacity: 1.0,
@@ -73,6 +89,14 @@ impl Material {
             Reflection::Phong if self.normalized => (n + 2.0) / 2.0,
             Reflection::BlinnPhong if self.normalized => (n + 2.0) * (n + 4.0) / (8.0 * ((-n / 2.0).exp2() + n)),
             _ => 1.0,
+        }
+    }
+
+    /// The Fresnel term of the physical models in RGB: the conductor's, or the dielectric's of `ior` (≥ 1).
+    pub fn fresnel(&self) -> Fresnel<DVec3> {
+        match self.conductor {
+            Some(c) => Fresnel::Conductor { n: c.n.as_dvec3(), k: c.k.as_dvec3() },
+            None => Fresnel::Dielectric(f64::from(self.ior).max(1.0)),
         }
     }
 
@@ -106,6 +130,16 @@ impl Material {
         for (name, value, lo, hi) in ranges {
             if !value.is_finite() || !(lo..=hi).contains(&value) {
                 return Err(format!("{name} = {value} must be in [{lo}, {hi}]"));
+            }
+        }
+        if let Some(Conductor { n, k }) = self.conductor {
+            let fine =
+                |v: Vec3, lo: f32| v.is_finite() && v.min_element() >= lo && v.max_element() <= MAX_CONDUCTOR_INDEX;
+            if !fine(n, f32::MIN_POSITIVE) || n.min_element() <= 0.0 || !fine(k, 0.0) {
+                return Err(format!(
+                    "the metal's index n = {n}, k = {k} must be finite, n above 0 and k 0 or more, both at most \
+                     {MAX_CONDUCTOR_INDEX}"
+                ));
             }
         }
         Ok(())

@@ -3,11 +3,13 @@
 
 mod material;
 pub mod oracle;
+mod radiance;
 pub mod scanline;
 mod variant;
 mod varyings;
 
-pub use material::{MAX_COLOUR, Material, check_colour};
+pub use material::{Conductor, MAX_COLOUR, MAX_CONDUCTOR_INDEX, Material, check_colour};
+pub use radiance::{Channels, Fresnel, fresnel_conductor, fresnel_dielectric};
 pub use variant::{
     Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Store, Terms, UnknownName, Variant,
     VariantOverride,

@@ -7,7 +7,8 @@ use std::f64::consts::PI;
 use glam::{DVec3, DVec4};
 
 use super::Material;
-use super::{Reflection, Terms};
+pub use super::fresnel_dielectric;
+use super::{Channels, Fresnel, Reflection, Terms};
 
 /// Below this roughness the microfacet lobes are clamped (D would overflow; the highlight is sub-pixel anyway).
 pub const MIN_ROUGHNESS: f64 = 0.01;
@@ -18,26 +19,55 @@ pub const MIN_COSINE: f64 = 1e-4;
 /// Squared lengths at or below this are treated as zero vectors.
 pub const MIN_LENGTH2: f64 = 1e-12;
 
-/// A light in the shader's form: `position.w` = 1 point at xyz, 0 direction towards the light.
+/// A light in the shader's form: `position.w` = 1 point at xyz, 0 direction towards the light. Its colours are
+/// RGB, or spectra in the spectral reference.
 #[derive(Debug, Clone, Copy)]
-pub struct OracleLight {
+pub struct OracleLight<C = DVec3> {
     /// Homogeneous position or direction.
     pub position: DVec4,
     /// S_diff.
-    pub diffuse: DVec3,
+    pub diffuse: C,
     /// S_spec.
-    pub specular: DVec3,
+    pub specular: C,
 }
 
 /// Everything about a scene the equation reads besides the surface point and material.
 #[derive(Debug, Clone)]
-pub struct Environment {
+pub struct Environment<C = DVec3> {
     /// The observer's position.
     pub eye: DVec3,
     /// S_amb.
-    pub ambient: DVec3,
+    pub ambient: C,
     /// The lights.
-    pub lights: Vec<OracleLight>,
+    pub lights: Vec<OracleLight<C>>,
+}
+
+/// A material's colours, in the channels the equation carries (RGB, or spectra), and its Fresnel term.
+#[derive(Debug, Clone, Copy)]
+pub struct Palette<C> {
+    /// m_amb.
+    pub ambient: C,
+    /// m_diff.
+    pub diffuse: C,
+    /// m_spec.
+    pub specular: C,
+    /// m_emi.
+    pub emission: C,
+    /// The physical models' Fresnel term: a dielectric's or a metal's.
+    pub fresnel: Fresnel<C>,
+}
+
+impl Palette<DVec3> {
+    /// The RGB colours of `m`.
+    pub fn of(m: &Material) -> Self {
+        Self {
+            ambient: m.ambient.as_dvec3(),
+            diffuse: m.diffuse.as_dvec3(),
+            specular: m.specular.as_dvec3(),
+            emission: m.emission.as_dvec3(),
+            fresnel: m.fresnel(),
+        }
+    }
 }
 
 /// A surface point: position, normal and tangent, none of which need be unit length.
@@ -54,18 +84,6 @@ pub struct SurfacePoint {
 /// `x^e` for `x ≥ 0` with `0^0 = 1`.
 pub fn safe_pow(x: f64, e: f64) -> f64 {
     if x <= 0.0 { if e <= 0.0 { 1.0 } else { 0.0 } } else { x.powf(e) }
-}
-
-/// Unpolarised Fresnel reflectance of a dielectric with relative index `eta` at `c` = cos θ (Cook & Torrance 1982).
-pub fn fresnel_dielectric(c: f64, eta: f64) -> f64 {
-    let g2 = eta * eta + c * c - 1.0;
-    if g2 <= 0.0 {
-        return 1.0;
-    }
-    let g = g2.sqrt();
-    let a = (g - c) / (g + c);
-    let b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
-    0.5 * a * a * (1.0 + b * b)
 }
 
 /// The tangent `t` orthogonalised against the unit normal `n` (Gram-Schmidt); any perpendicular when `t` is
@@ -91,45 +109,59 @@ fn normalization(reflection: Reflection, nl: f64, m: &Material) -> f64 {
     if m.normalized { m.lobe_scale(reflection) * nl } else { 1.0 }
 }
 
-/// The specular factor of one light, `i_spec = m_spec · S_spec · factor`; `n`, `v`, `l` unit, `nl > 0`.
+/// The specular factor of one light, `i_spec = m_spec · S_spec · factor`, of a dielectric of the material's `ior`
+/// (whatever its `conductor`); `n`, `v`, `l` unit, `nl > 0`.
 pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl: f64, t: DVec3, m: &Material) -> f64 {
+    let fresnel = Fresnel::Dielectric(f64::from(m.ior).max(1.0));
+    specular(reflection, n, v, l, nl, t, m, &fresnel)
+}
+
+/// [`specular_factor`] with the Fresnel term `fresnel`, in its channels (a metal's colour is its Fresnel term's).
+#[allow(clippy::too_many_arguments)] // the geometry of one light at one point, as the shader takes it
+pub fn specular<C: Channels>(
+    reflection: Reflection,
+    n: DVec3,
+    v: DVec3,
+    l: DVec3,
+    nl: f64,
+    t: DVec3,
+    m: &Material,
+    fresnel: &Fresnel<C>,
+) -> C {
     let shininess = f64::from(m.shininess).max(0.0);
+    let zero = C::splat(0.0);
     match reflection {
-        Reflection::Lambert => return 0.0,
+        Reflection::Lambert => return zero,
         Reflection::Phong => {
             let r = 2.0 * nl * n - l;
-            return safe_pow(v.dot(r).max(0.0), shininess) * normalization(reflection, nl, m);
+            return C::splat(safe_pow(v.dot(r).max(0.0), shininess) * normalization(reflection, nl, m));
         }
         _ => {}
     }
     let hv = l + v;
     if hv.length_squared() <= MIN_LENGTH2 {
-        return 0.0;
+        return zero;
     }
     let h = hv.normalize();
     let nh = n.dot(h);
     if reflection == Reflection::BlinnPhong {
-        return safe_pow(nh.max(0.0), shininess) * normalization(reflection, nl, m);
+        return C::splat(safe_pow(nh.max(0.0), shininess) * normalization(reflection, nl, m));
     }
     let nv = n.dot(v);
     if nv <= 0.0 {
-        return 0.0;
+        return zero;
     }
     let nv = nv.clamp(MIN_COSINE, 1.0);
     let nh = nh.clamp(MIN_COSINE, 1.0);
     let vh = v.dot(h).clamp(MIN_COSINE, 1.0);
     let roughness = f64::from(m.roughness).clamp(MIN_ROUGHNESS, 1.0);
-    let eta = f64::from(m.ior).max(1.0);
     if reflection == Reflection::CookTorrance {
         let d = beckmann(nh, roughness);
         let g = (2.0 * nh * nv / vh).min(2.0 * nh * nl / vh).min(1.0);
-        let f = fresnel_dielectric(vh, eta);
-        return PI * d * f * g / (4.0 * nv);
+        return fresnel.exact(vh) * (PI * d * g / (4.0 * nv));
     }
     let r = roughness * roughness;
     let p = f64::from(m.isotropy).clamp(MIN_ISOTROPY, 1.0);
-    let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
-    let s = f0 + (1.0 - f0) * (1.0 - vh).max(0.0).powi(5);
     let zd = 1.0 + r * nh * nh - nh * nh;
     let z = r / (zd * zd);
     let hp = h - n * nh;
@@ -142,22 +174,22 @@ pub fn specular_factor(reflection: Reflection, n: DVec3, v: DVec3, l: DVec3, nl:
     let gv = nv / (r - r * nv + nv);
     let gl = nl / (r - r * nl + nl);
     let d = gv * gl * z * a / (4.0 * PI * nv * nl) + (1.0 - gv * gl) / PI;
-    PI * s * d * nl
+    fresnel.schlick(vh) * (PI * d * nl)
 }
 
 /// The illumination equation split as the renderer splits it: `base` = i_amb + Σ i_diff (what a diffuse texture
 /// modulates), `specular` = Σ i_spec; i_tot = texture · base + specular.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Lit {
+pub struct Lit<C = DVec3> {
     /// i_amb + Σ_k i_diff^k.
-    pub base: DVec3,
+    pub base: C,
     /// Σ_k i_spec^k, and m_emi: what no texture modulates.
-    pub specular: DVec3,
+    pub specular: C,
 }
 
-impl Lit {
+impl<C: Channels> Lit<C> {
     /// i_tot under a texture of linear colour `texture` (white: the plain equation).
-    pub fn total(self, texture: DVec3) -> DVec3 {
+    pub fn total(self, texture: C) -> C {
         texture * self.base + self.specular
     }
 }
@@ -175,6 +207,19 @@ pub fn illuminate(
 
 /// The two parts of the equation at one surface point (see [`Lit`]).
 pub fn light(env: &Environment, point: &SurfacePoint, m: &Material, reflection: Reflection, terms: Terms) -> Lit {
+    light_with(env, point, m, &Palette::of(m), reflection, terms)
+}
+
+/// [`light`] in the channels of `env` and `palette` (RGB, or spectra): `m` gives every parameter but colours and
+/// the Fresnel term, which are the palette's.
+pub fn light_with<C: Channels>(
+    env: &Environment<C>,
+    point: &SurfacePoint,
+    m: &Material,
+    palette: &Palette<C>,
+    reflection: Reflection,
+    terms: Terms,
+) -> Lit<C> {
     let to_eye = env.eye - point.position;
     let n_in = point.normal;
     let has_n = n_in.length_squared() > MIN_LENGTH2;
@@ -183,12 +228,12 @@ pub fn light(env: &Environment, point: &SurfacePoint, m: &Material, reflection: 
     if !has_n {
         n = v;
     }
-    let mut lit = Lit::default();
+    let mut lit = Lit { base: C::splat(0.0), specular: C::splat(0.0) };
     if terms.contains(Terms::AMBIENT) {
-        lit.base += m.ambient.as_dvec3() * env.ambient;
+        lit.base += palette.ambient * env.ambient;
     }
     if terms.contains(Terms::EMISSION) {
-        lit.specular += m.emission.as_dvec3();
+        lit.specular += palette.emission;
     }
     let t = if reflection == Reflection::Schlick { tangent_frame(n, point.tangent) } else { DVec3::ZERO };
     for light in &env.lights {
@@ -202,10 +247,11 @@ pub fn light(env: &Environment, point: &SurfacePoint, m: &Material, reflection: 
             continue;
         }
         if terms.contains(Terms::DIFFUSE) {
-            lit.base += m.diffuse.as_dvec3() * light.diffuse * nl;
+            lit.base += palette.diffuse * light.diffuse * nl;
         }
         if reflection != Reflection::Lambert && terms.contains(Terms::SPECULAR) {
-            lit.specular += m.specular.as_dvec3() * light.specular * specular_factor(reflection, n, v, l, nl, t, m);
+            let factor = specular(reflection, n, v, l, nl, t, m, &palette.fresnel);
+            lit.specular += palette.specular * light.specular * factor;
         }
     }
     lit

@@ -33,6 +33,7 @@ pub const NAMES: [&str; 24] = [
 
 /// The patches' reflectances at 380, 385, …, 780 nm, in [`NAMES`]' order.
 #[rustfmt::skip]
+#[allow(clippy::approx_constant)] // measurements that happen to be 0.318
 pub const REFLECTANCES: [[f64; 81]; 24] = [
     // dark skin
     [

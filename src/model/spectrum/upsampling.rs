@@ -71,7 +71,11 @@ impl Colorimetry {
     }
 
     /// The spectrum of an RGB reflectance (or factor), exact under D65: its [`Self::reflectance_rgb`] is `rgb`.
+    /// A grey is exactly flat (the basis sums to 1 within 1e-5 only), so white light stays D65 to the last bit.
     pub fn reflectance(&self, rgb: DVec3) -> Sampled {
+        if rgb.x == rgb.y && rgb.y == rgb.z {
+            return Sampled::splat(rgb.x);
+        }
         self.basis[0] * rgb.x + self.basis[1] * rgb.y + self.basis[2] * rgb.z
     }
 
@@ -85,7 +89,7 @@ impl Colorimetry {
     /// light from a file is as bright as white (1, 1, 1), whatever its table's units.
     pub fn normalised_light(&self, power: &Sampled) -> Result<Sampled, String> {
         let y = power.xyz()[1];
-        if !(y > 0.0) {
+        if y.is_nan() || y <= 0.0 {
             return Err("the light's spectrum is dark (0 wherever the eye sees): give it power in 380-780 nm".into());
         }
         Ok(*power * (self.white_y / y))
@@ -195,8 +199,9 @@ mod tests {
             assert!((light - rgb).abs().max_element() < 1e-13 * rgb.max_element().max(1.0), "{rgb} → {light}");
         }
         // White is flat; the primaries are reflectances: in [0, 1] everywhere.
-        let flat = c.reflectance(DVec3::ONE);
-        assert!((flat.max_element() - 1.0).abs() < 1e-4 && (flat.min_element() - 1.0).abs() < 1e-4);
+        assert_eq!(c.reflectance(DVec3::splat(0.3)), Sampled::splat(0.3));
+        let sum = c.basis[0] + c.basis[1] + c.basis[2];
+        assert!((sum.max_element() - 1.0).abs() < 1e-4 && (sum.min_element() - 1.0).abs() < 1e-4);
         for b in c.basis {
             assert!(b.min_element() > 0.0 && b.max_element() < 1.0);
         }

@@ -21,7 +21,7 @@ use anyhow::bail;
 use super::bench::Runner;
 use super::harness::Harness;
 use super::truth::metrics::{Difference, Measure, Metric, Metrics};
-use super::truth::{ReferenceRenderer, ReferenceRequest};
+use super::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 use crate::gpu::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
 use crate::gpu::render::{DrawSettings, sample_sweep};
 use crate::model::Samples;
@@ -237,6 +237,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         width: w,
         height: h,
         samples_per_side: options.samples_per_side,
+        colour: ColourModel::Rgb,
     });
     let map = &reference.objects;
     let total = map.ids.len() as f64;

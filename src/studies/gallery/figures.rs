@@ -132,6 +132,7 @@ fn face_normals_scene() -> Scene {
         normals: None,
         entry: 1,
         raster_lights: crate::model::scene::ALL_LIGHTS,
+        spectra: None,
     });
     scene.camera.position = Vec3::new(0.0, 0.6, 4.4);
     scene

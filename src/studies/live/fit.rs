@@ -19,7 +19,7 @@ use crate::model::scene::{Camera, FovAxis, Scene};
 use crate::model::shading::{Reflection, Terms, Variant, VariantOverride};
 use crate::studies::bench::Runner;
 use crate::studies::truth::metrics::{Difference, Measure};
-use crate::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use crate::studies::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 
 /// The share of the image's height the object's bounding sphere spans in the fit's images.
 pub const FILL: f64 = 0.8;
@@ -137,6 +137,7 @@ pub fn measure_errors(
         width: side,
         height: side,
         samples_per_side: if options.samples.is_multisampled() { 2 } else { 1 },
+        colour: ColourModel::Rgb,
     });
     let mask = |i: usize| reference.objects.object(i).is_some();
     let pixels = (0..reference.objects.ids.len()).filter(|&i| mask(i)).count();

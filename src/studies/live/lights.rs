@@ -99,7 +99,7 @@ mod tests {
     use crate::model::scene::Scene;
 
     fn light(kind: LightKind, colour: f32) -> Light {
-        Light { kind, diffuse: Vec3::splat(colour), specular: Vec3::splat(colour) }
+        Light::rgb(kind, Vec3::splat(colour), Vec3::splat(colour))
     }
 
     #[test]
@@ -127,8 +127,16 @@ mod tests {
         let ball: Vec<&Object> = scene.objects.iter().filter(|o| o.name == "sphere").collect();
         let mut dim = light(LightKind::Point { position: Vec3::new(0.0, 5.0, 0.0) }, 0.0);
         dim.specular = Vec3::splat(1e-6);
-        assert_eq!(reaching(&[dim], &ball, Reflection::Phong, 0.02), [false]);
-        assert_eq!(reaching(&[dim], &ball, Reflection::CookTorrance, 0.02), [true], "the microfacet peak is unbounded");
-        assert_eq!(reaching(&[dim], &ball, Reflection::Lambert, 0.02), [false], "Lambert has no lobe");
+        assert_eq!(reaching(std::slice::from_ref(&dim), &ball, Reflection::Phong, 0.02), [false]);
+        assert_eq!(
+            reaching(std::slice::from_ref(&dim), &ball, Reflection::CookTorrance, 0.02),
+            [true],
+            "the microfacet peak is unbounded"
+        );
+        assert_eq!(
+            reaching(std::slice::from_ref(&dim), &ball, Reflection::Lambert, 0.02),
+            [false],
+            "Lambert has no lobe"
+        );
     }
 }

@@ -39,7 +39,7 @@ fn with_lights(group: &'static str, name: &str, lights: Vec<Light>) -> Case {
 }
 
 fn point(position: Vec3, colour: f32) -> Light {
-    Light { kind: LightKind::Point { position }, diffuse: Vec3::splat(colour), specular: Vec3::splat(colour) }
+    Light::rgb(LightKind::Point { position }, Vec3::splat(colour), Vec3::splat(colour))
 }
 
 fn object(name: &str, mesh: Mesh, transform: Mat4) -> Object {
@@ -55,6 +55,7 @@ fn object(name: &str, mesh: Mesh, transform: Mat4) -> Object {
         normals: None,
         entry: 0,
         raster_lights: crate::model::scene::ALL_LIGHTS,
+        spectra: None,
     }
 }
 
@@ -132,7 +133,7 @@ pub fn cases(quick: bool) -> Vec<Case> {
     all.push(with_lights(
         "light",
         "directional from below",
-        vec![Light { kind: LightKind::Directional { direction: Vec3::Y }, diffuse: Vec3::ONE, specular: Vec3::ONE }],
+        vec![Light::rgb(LightKind::Directional { direction: Vec3::Y }, Vec3::ONE, Vec3::ONE)],
     ));
     // The sphere's top pole is a vertex at (0, 2, 0): the light sits exactly on it; the floor's centre too.
     all.push(with_lights(

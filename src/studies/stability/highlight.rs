@@ -12,7 +12,7 @@ use crate::gpu::vk::Context;
 use crate::model::image::FloatImage;
 use crate::model::scene::{Scene, parse_scene};
 use crate::model::shading::{Interpolation, Reflection, Terms, Variant};
-use crate::studies::truth::{ReferenceRenderer, ReferenceRequest};
+use crate::studies::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 
 /// The model the highlight studies use: the lecture's Blinn-Phong.
 pub const REFLECTION: Reflection = Reflection::BlinnPhong;
@@ -52,8 +52,14 @@ fn specular(variant: Variant, size: (u32, u32)) -> RenderRequest {
 }
 
 fn exact_specular(scene: &Scene, reflection: Reflection, size: (u32, u32)) -> FloatImage {
-    let request =
-        ReferenceRequest { reflection, terms: Terms::SPECULAR, width: size.0, height: size.1, samples_per_side: 1 };
+    let request = ReferenceRequest {
+        reflection,
+        terms: Terms::SPECULAR,
+        width: size.0,
+        height: size.1,
+        samples_per_side: 1,
+        colour: ColourModel::Rgb,
+    };
     ReferenceRenderer::new(scene).render(&request).image
 }
 

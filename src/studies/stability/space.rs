@@ -9,7 +9,7 @@ use crate::gpu::vk::Context;
 use crate::model::image::FloatImage;
 use crate::model::scene::{Scene, parse_scene};
 use crate::model::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
-use crate::studies::truth::{Difference, Metrics, ReferenceRenderer, ReferenceRequest};
+use crate::studies::truth::{ColourModel, Difference, Metrics, ReferenceRenderer, ReferenceRequest};
 
 /// A checkered plane of two triangles at a grazing angle (`assets/scenes/grazing-plane.toml`).
 pub fn grazing_scene() -> Scene {
@@ -46,8 +46,14 @@ pub fn study(ctx: &Arc<Context>, size: (u32, u32)) -> anyhow::Result<SpaceStudy>
     let reflection = Reflection::BlinnPhong;
     // 4 × 4 samples a pixel: the checker's far squares are smaller than a pixel, and the GPU's mipmaps average
     // them; a one-sample reference would alias where both interpolations are right.
-    let request =
-        ReferenceRequest { reflection, terms: Terms::ALL, width: size.0, height: size.1, samples_per_side: 4 };
+    let request = ReferenceRequest {
+        reflection,
+        terms: Terms::ALL,
+        width: size.0,
+        height: size.1,
+        samples_per_side: 4,
+        colour: ColourModel::Rgb,
+    };
     let exact = ReferenceRenderer::new(&scene).render(&request).image;
     let mut renderer = HeadlessRenderer::new(ctx, scene)?;
     let mut rows = Vec::new();

@@ -13,5 +13,5 @@ mod shapes;
 
 pub use bvh::{MeshBvh, TriangleHit};
 pub use metrics::{Comparison, Difference, Measure, Metric, Metrics, quantisation_floor};
-pub use reference::{MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
+pub use reference::{ColourModel, MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
 pub use shapes::{LocalHit, TORUS_RADII, intersect};

@@ -13,8 +13,9 @@ use super::bvh::{MeshBvh, TriangleHit};
 use super::shapes;
 use crate::model::image::FloatImage;
 use crate::model::scene::{Scene, Texture};
-use crate::model::shading::oracle::{self, Environment, SurfacePoint};
-use crate::model::shading::{Reflection, Terms};
+use crate::model::shading::oracle::{self, Environment, Palette, SurfacePoint};
+use crate::model::shading::{Channels, Reflection, Terms};
+use crate::model::spectrum::{Sampled, colorimetry};
 
 /// The most samples per pixel side (`--samples` takes up to this squared).
 pub const MAX_SAMPLES_PER_SIDE: u32 = 32;
@@ -33,6 +34,85 @@ pub struct ReferenceRequest {
     /// Samples per pixel side: 1 is the pixel centre (what the rasteriser computes), n is an n × n stratified grid
     /// with one jittered sample per cell (the antialiased truth).
     pub samples_per_side: u32,
+    /// Whether light is carried as RGB (as the rasteriser does) or per wavelength.
+    pub colour: ColourModel,
+}
+
+/// How the reference carries light: three RGB numbers, as the rasteriser does, or a spectrum — 81 samples, every
+/// 5 nm over 380-780 nm, the observer table's own wavelengths, so that no colour-matching function is resampled
+/// and a smooth spectrum's sums are the CIE's — reduced to linear sRGB through the CIE 1931 observer at the end.
+/// Spectra a scene gives are used as given; RGB colours are upsampled (model::spectrum's upsampling module:
+/// exact under D65, so a scene of RGB colours under white light renders as the RGB reference does).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ColourModel {
+    /// Linear RGB.
+    #[default]
+    Rgb,
+    /// Spectral radiance, 5 nm bins over 380-780 nm.
+    Spectral,
+}
+
+impl ColourModel {
+    /// Both, RGB first.
+    pub const ALL: [ColourModel; 2] = [ColourModel::Rgb, ColourModel::Spectral];
+
+    /// The name the command line and reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            ColourModel::Rgb => "rgb",
+            ColourModel::Spectral => "spectral",
+        }
+    }
+}
+
+impl std::fmt::Display for ColourModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What the reference's colour carriers take from the RGB of a texel or a vertex colour (a factor on light).
+trait Carrier: Channels {
+    fn factor(rgb: DVec3) -> Self;
+}
+
+impl Carrier for DVec3 {
+    fn factor(rgb: DVec3) -> Self {
+        rgb
+    }
+}
+
+impl Carrier for Sampled {
+    fn factor(rgb: DVec3) -> Self {
+        colorimetry().reflectance(rgb)
+    }
+}
+
+/// A scene's colours in one carrier: the lights, each object's material, the background.
+struct Colours<C> {
+    env: Environment<C>,
+    palettes: Vec<Palette<C>>,
+    background: C,
+}
+
+impl Colours<DVec3> {
+    fn rgb(scene: &Scene) -> Self {
+        Self {
+            env: Environment::of(scene),
+            palettes: scene.objects.iter().map(|o| Palette::of(&o.material)).collect(),
+            background: scene.background.as_dvec3(),
+        }
+    }
+}
+
+impl Colours<Sampled> {
+    fn spectral(scene: &Scene) -> Self {
+        Self {
+            env: scene.spectral_environment(),
+            palettes: scene.objects.iter().map(|o| o.spectral_palette()).collect(),
+            background: scene.spectral_background(),
+        }
+    }
 }
 
 impl ReferenceRequest {
@@ -174,7 +254,8 @@ struct Hit {
 pub struct ReferenceRenderer {
     scene: Scene,
     casters: Vec<Caster>,
-    env: Environment,
+    rgb: Colours<DVec3>,
+    spectral: Colours<Sampled>,
 }
 
 impl ReferenceRenderer {
@@ -204,7 +285,7 @@ impl ReferenceRenderer {
                 }
             })
             .collect();
-        Self { scene: scene.clone(), casters, env: Environment::of(scene) }
+        Self { scene: scene.clone(), casters, rgb: Colours::rgb(scene), spectral: Colours::spectral(scene) }
     }
 
     /// Takes `scene`'s camera, lights, materials and colours, keeping the prepared geometry: for a scene whose
@@ -216,7 +297,8 @@ impl ReferenceRenderer {
             return;
         }
         self.scene = scene.clone();
-        self.env = Environment::of(scene);
+        self.rgb = Colours::rgb(scene);
+        self.spectral = Colours::spectral(scene);
     }
 
     /// Renders the scene.
@@ -364,9 +446,18 @@ impl ReferenceRenderer {
         best
     }
 
+    /// The linear sRGB the ray `hit` brings back, carried as `request.colour` says.
     fn shade(&self, hit: Option<Hit>, request: &ReferenceRequest) -> DVec3 {
-        let Some(hit) = hit else { return self.scene.background.as_dvec3() };
+        match request.colour {
+            ColourModel::Rgb => self.shade_in(hit, request, &self.rgb),
+            ColourModel::Spectral => colorimetry().rgb(&self.shade_in(hit, request, &self.spectral)),
+        }
+    }
+
+    fn shade_in<C: Carrier>(&self, hit: Option<Hit>, request: &ReferenceRequest, colours: &Colours<C>) -> C {
+        let Some(hit) = hit else { return colours.background };
         let object = &self.scene.objects[hit.object];
+        let palette = &colours.palettes[hit.object];
         let reflection = object.variant.reflection.unwrap_or(request.reflection);
         let caster = &self.casters[hit.object];
         let m = &object.material;
@@ -378,23 +469,23 @@ impl ReferenceRenderer {
         let point = SurfacePoint { position: hit.position, normal, tangent: hit.tangent };
         // A term with a map of its own is scaled by the map's texel, outside what the diffuse texture scales.
         let mapped = [
-            (ambient_map, Terms::AMBIENT, m.ambient.as_dvec3() * self.env.ambient),
-            (emission_map, Terms::EMISSION, m.emission.as_dvec3()),
+            (ambient_map, Terms::AMBIENT, palette.ambient * colours.env.ambient),
+            (emission_map, Terms::EMISSION, palette.emission),
         ];
         let mut terms = request.terms;
-        let mut extra = DVec3::ZERO;
+        let mut extra = C::splat(0.0);
         for (map, term, value) in mapped {
             if let Some(map) = map {
                 terms = terms.without(term);
                 if request.terms.contains(term) {
-                    extra += map.sample(hit.uv).truncate() * value;
+                    extra += C::factor(map.sample(hit.uv).truncate()) * value;
                 }
             }
         }
-        let lit = oracle::light(&self.env, &point, m, reflection, terms);
+        let lit = oracle::light_with(&colours.env, &point, m, palette, reflection, terms);
         // The vertex colour scales what the texture scales: m_amb and m_diff.
         let texture = caster.texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate()) * hit.colour;
-        lit.total(texture) + extra
+        lit.total(C::factor(texture)) + extra
     }
 }
 
@@ -488,6 +579,7 @@ mod tests {
             width: 40,
             height: 30,
             samples_per_side: 1,
+            colour: ColourModel::Rgb,
         };
         let mut restaged = ReferenceRenderer::new(&scene);
         let before = restaged.render(&request).image;

@@ -549,7 +549,7 @@ mod tests {
     fn a_full_scene_offers_no_light_to_add() {
         let mut scene = Scene::default_scene();
         while scene.lights.len() < MAX_LIGHTS {
-            scene.lights.push(scene.lights[0]);
+            scene.lights.push(scene.lights[0].clone());
         }
         assert_eq!(click(&scene, "add a point light at the eye", 0, None), []);
     }

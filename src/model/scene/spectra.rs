@@ -1,0 +1,176 @@
+//! Colours a scene file gives as spectra. The rasteriser renders RGB, so each such colour is reduced to the RGB a
+//! real-time renderer would use — a reflectance (or a metal's n and k) under D65, the white that sRGB colours are
+//! authored under; a light or emitted radiance by its own colour — and the spectrum is kept beside it for the
+//! spectral reference. A kept spectrum stands for its colour only while the colour is still the RGB it was reduced
+//! to: once an edit (the lab's, a script's) changes the RGB, the reference upsamples the new RGB instead.
+
+use glam::{DVec3, Vec3};
+
+use crate::model::shading::oracle::{Environment, OracleLight, Palette};
+use crate::model::shading::{Conductor, Fresnel};
+use crate::model::spectrum::{Sampled, colorimetry};
+
+use super::{Light, Object, Scene};
+
+/// A colour given as a spectrum, and the RGB the rasteriser takes for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Given {
+    /// The spectrum at the observer's wavelengths.
+    pub spectrum: Sampled,
+    /// Its RGB, gamut-clipped (no channel below 0).
+    pub rgb: Vec3,
+    /// Where it came from, as a scene file names it: a name or an absolute path, and the scale (saving writes it).
+    pub source: Option<(String, f32)>,
+}
+
+impl Given {
+    /// A reflectance: its RGB is its colour under D65.
+    pub fn reflectance(spectrum: Sampled) -> Self {
+        Self::with_rgb(spectrum, colorimetry().reflectance_rgb(&spectrum))
+    }
+
+    /// A light or an emitted radiance: its RGB is its own colour.
+    pub fn light(spectrum: Sampled) -> Self {
+        Self::with_rgb(spectrum, colorimetry().rgb(&spectrum))
+    }
+
+    fn with_rgb(spectrum: Sampled, rgb: DVec3) -> Self {
+        Self { spectrum, rgb: rgb.max(DVec3::ZERO).as_vec3(), source: None }
+    }
+
+    /// The spectrum, while `rgb` is still the colour it was reduced to.
+    fn current(given: Option<&Self>, rgb: Vec3) -> Option<Sampled> {
+        Self::standing(given, rgb).map(|g| g.spectrum)
+    }
+
+    /// `given`, while `rgb` is still the colour it was reduced to.
+    pub fn standing(given: Option<&Self>, rgb: Vec3) -> Option<&Self> {
+        given.filter(|g| g.rgb == rgb)
+    }
+}
+
+/// A metal given by spectra of n and k, and the RGB conductor the rasteriser takes for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GivenMetal {
+    /// n(λ).
+    pub n: Sampled,
+    /// k(λ).
+    pub k: Sampled,
+    /// n and k reduced as reflectances are (under D65; n kept above 0).
+    pub rgb: Conductor,
+    /// The name or absolute path a scene file gave (saving writes it).
+    pub source: Option<String>,
+}
+
+impl GivenMetal {
+    /// The metal of index spectra `n` and `k`.
+    pub fn new(n: Sampled, k: Sampled) -> Self {
+        let c = colorimetry();
+        let reduce = |s: &Sampled, floor: f64| c.reflectance_rgb(s).max(DVec3::splat(floor)).as_vec3();
+        Self { n, k, rgb: Conductor { n: reduce(&n, 1e-3), k: reduce(&k, 0.0) }, source: None }
+    }
+}
+
+/// The spectra given for an object's material.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SurfaceSpectra {
+    /// m_amb.
+    pub ambient: Option<Given>,
+    /// m_diff.
+    pub diffuse: Option<Given>,
+    /// m_spec.
+    pub specular: Option<Given>,
+    /// m_emi.
+    pub emission: Option<Given>,
+    /// The metal's n and k.
+    pub metal: Option<GivenMetal>,
+}
+
+impl SurfaceSpectra {
+    /// Whether nothing is given.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// The spectra given for a light.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LightSpectra {
+    /// S_diff.
+    pub diffuse: Option<Given>,
+    /// S_spec.
+    pub specular: Option<Given>,
+}
+
+/// The spectra given for the scene's global colours.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SceneSpectra {
+    /// S_amb.
+    pub ambient: Option<Given>,
+    /// The background's radiance.
+    pub background: Option<Given>,
+}
+
+/// An RGB light's spectrum, or its given one.
+fn light_spectrum(given: Option<&Given>, rgb: Vec3) -> Sampled {
+    Given::current(given, rgb).unwrap_or_else(|| colorimetry().light(rgb.as_dvec3()))
+}
+
+/// An RGB reflectance's spectrum, or its given one.
+fn reflectance_spectrum(given: Option<&Given>, rgb: Vec3) -> Sampled {
+    Given::current(given, rgb).unwrap_or_else(|| colorimetry().reflectance(rgb.as_dvec3()))
+}
+
+impl Scene {
+    /// What the spectral reference lights the scene with: given spectra, RGB lights as D65 times their
+    /// upsampled colour.
+    pub fn spectral_environment(&self) -> Environment<Sampled> {
+        let rgb = Environment::of(self);
+        let lights = self.lights.iter().zip(&rgb.lights).map(|(l, o)| l.spectral(o.position)).collect();
+        Environment { eye: rgb.eye, ambient: light_spectrum(self.spectra.ambient.as_ref(), self.ambient), lights }
+    }
+
+    /// The background's spectral radiance.
+    pub fn spectral_background(&self) -> Sampled {
+        light_spectrum(self.spectra.background.as_ref(), self.background)
+    }
+}
+
+impl Light {
+    fn spectral(&self, position: glam::DVec4) -> OracleLight<Sampled> {
+        let given = self.spectra.as_deref();
+        OracleLight {
+            position,
+            diffuse: light_spectrum(given.and_then(|s| s.diffuse.as_ref()), self.diffuse),
+            specular: light_spectrum(given.and_then(|s| s.specular.as_ref()), self.specular),
+        }
+    }
+}
+
+impl Object {
+    /// The object's material in spectra: given ones, RGB reflectances upsampled, m_emi as a light is; a metal
+    /// of given n and k takes them, one of RGB n and k takes them upsampled as reflectances.
+    pub fn spectral_palette(&self) -> Palette<Sampled> {
+        let m = &self.material;
+        let given = self.spectra.as_deref();
+        let part = |f: fn(&SurfaceSpectra) -> Option<&Given>| given.and_then(f);
+        let c = colorimetry();
+        let fresnel = match m.conductor {
+            Some(rgb) => match given.and_then(|s| s.metal.as_ref()).filter(|g| g.rgb == rgb) {
+                Some(g) => Fresnel::Conductor { n: g.n, k: g.k },
+                None => Fresnel::Conductor {
+                    n: c.reflectance(rgb.n.as_dvec3()).map(|n| n.max(1e-3)),
+                    k: c.reflectance(rgb.k.as_dvec3()).map(|k| k.max(0.0)),
+                },
+            },
+            None => Fresnel::Dielectric(f64::from(m.ior).max(1.0)),
+        };
+        Palette {
+            ambient: reflectance_spectrum(part(|s| s.ambient.as_ref()), m.ambient),
+            diffuse: reflectance_spectrum(part(|s| s.diffuse.as_ref()), m.diffuse),
+            specular: reflectance_spectrum(part(|s| s.specular.as_ref()), m.specular),
+            emission: light_spectrum(part(|s| s.emission.as_ref()), m.emission),
+            fresnel,
+        }
+    }
+}
