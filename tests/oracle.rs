@@ -121,6 +121,32 @@ fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
 }
 
 #[test]
+fn metals_match_the_oracle_per_pixel_and_take_their_colour_from_n_and_k() {
+    with_gpu(|ctx| {
+        let mut scene = Scene::default_scene();
+        let c = shadelab::model::spectrum::colorimetry();
+        for (o, name) in scene.objects.iter_mut().zip(["copper", "gold"]) {
+            let metal = shadelab::model::spectrum::metals::named(name).unwrap();
+            let n = shadelab::model::spectrum::Sampled::of(&metal.n);
+            let k = shadelab::model::spectrum::Sampled::of(&metal.k);
+            o.material.conductor = Some(shadelab::model::scene::GivenMetal::new(n, k).rgb);
+            assert!(c.band_average(&n).min_element() > 0.0);
+        }
+        let mut plain = default_renderer(ctx);
+        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
+        let a = aovs(&mut r);
+        for reflection in [Reflection::CookTorrance, Reflection::Schlick] {
+            let variant = Variant::new(Interpolation::Phong, reflection);
+            let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
+            check_phong(&scene, &a, &img, reflection, Terms::ALL);
+            let dielectric = render(&mut plain, variant, Output::Shade, Terms::ALL, SIZE);
+            let changed = img.pixels.iter().zip(&dielectric.pixels).filter(|(x, y)| (x[0] - y[0]).abs() > 0.01);
+            assert!(changed.count() > 500, "{reflection}: the metal looks as the dielectric did");
+        }
+    });
+}
+
+#[test]
 fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
     with_each_device(|ctx| {
         let mut r = default_renderer(ctx);

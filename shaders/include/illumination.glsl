@@ -30,6 +30,20 @@ float fresnel_dielectric(float c, float eta) {
     return 0.5 * a * a * (1.0 + b * b);
 }
 
+// Unpolarised Fresnel reflectance of a conductor of complex index n + i k seen from air at c = cos(theta), per
+// channel (Born & Wolf, Principles of Optics, section 14.2; radiance.rs's fresnel_conductor in f64).
+vec3 fresnel_conductor(float c, vec3 n, vec3 k) {
+    float c2 = c * c;
+    float s2 = 1.0 - c2;
+    vec3 t0 = n * n - k * k - s2;
+    vec3 a2b2 = sqrt(t0 * t0 + 4.0 * n * n * k * k);
+    vec3 a = sqrt(max(0.5 * (a2b2 + t0), 0.0));
+    vec3 rs = (a2b2 - 2.0 * a * c + c2) / (a2b2 + 2.0 * a * c + c2);
+    // R_p's s t and s^2 t^2 multiplied through by c^2, so grazing incidence divides by nothing.
+    vec3 rp = rs * (a2b2 * c2 - 2.0 * a * s2 * c + s2 * s2) / (a2b2 * c2 + 2.0 * a * s2 * c + s2 * s2);
+    return 0.5 * (rs + rp);
+}
+
 // Tangent orthogonalised against n (Gram-Schmidt); any perpendicular when the tangent is missing or parallel.
 vec3 tangent_frame(vec3 n, vec3 t) {
     vec3 o = t - n * dot(n, t);
@@ -41,31 +55,32 @@ vec3 tangent_frame(vec3 n, vec3 t) {
     return normalize(a - n * dot(n, a));
 }
 
-// The specular factor of one light: i_spec = m_spec * S_spec * specular_factor(...).
+// The specular factor of one light: i_spec = m_spec * S_spec * specular_factor(...), a colour for a metal (its
+// Fresnel term's), grey otherwise.
 // n, v, l are unit vectors with n.l > 0; physical models return pi * f_spec * (n.l) so that they share the
 // lecture's scale, in which a white Lambertian surface gives i_diff = S_diff (n.l).
-float specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
+vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     float shininess = max(params.x, 0.0);
     // Energy normalisation of the two lecture lobes, arithmetic rather than a branch on the uniform flag (which
     // lavapipe re-inlines at every bind): times 1 exactly when unnormalised.
     Material material = current.object.material;
     if (REFLECTION == REFLECT_PHONG) {
         vec3 r = 2.0 * nl * n - l;
-        return safe_pow(max(dot(v, r), 0.0), shininess) * material.ambient.w * mix(1.0, nl, material.specular.w);
+        return vec3(safe_pow(max(dot(v, r), 0.0), shininess) * material.ambient.w * mix(1.0, nl, material.specular.w));
     }
     vec3 hv = l + v;
     float h2 = dot(hv, hv);
     if (h2 <= MIN_LENGTH2) {
-        return 0.0; // l = -v: the half vector is undefined (viewer looks into the light from behind)
+        return vec3(0.0); // l = -v: the half vector is undefined (viewer looks into the light from behind)
     }
     vec3 h = hv * inversesqrt(h2);
     float nh = dot(n, h);
     if (REFLECTION == REFLECT_BLINN_PHONG) {
-        return safe_pow(max(nh, 0.0), shininess) * material.diffuse.w * mix(1.0, nl, material.specular.w);
+        return vec3(safe_pow(max(nh, 0.0), shininess) * material.diffuse.w * mix(1.0, nl, material.specular.w));
     }
     float nv = dot(n, v);
     if (nv <= 0.0) {
-        return 0.0; // viewer below the shading horizon (interpolated normals at silhouettes)
+        return vec3(0.0); // viewer below the shading horizon (interpolated normals at silhouettes)
     }
     nv = min(max(nv, MIN_COSINE), 1.0);
     nh = clamp(nh, MIN_COSINE, 1.0);
@@ -77,16 +92,21 @@ float specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
         float nh2 = nh * nh;
         float d = exp((nh2 - 1.0) / (nh2 * m2)) / (PI * m2 * nh2 * nh2);
         float g = min(1.0, min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh));
-        float f = fresnel_dielectric(vh, eta);
+        vec3 n_k = current.object.conductor_n.rgb;
+        vec3 f = CONDUCTOR != 0u ? fresnel_conductor(vh, n_k, current.object.conductor_k.rgb)
+                                 : vec3(fresnel_dielectric(vh, eta));
         // pi * D F G / (4 (n.l)(n.v)) * (n.l)
-        return PI * d * f * g / (4.0 * nv);
+        return f * (PI * d * g / (4.0 * nv));
     }
     // Schlick 1994: rational zenith Z(t), azimuth A(w), Smith-like G, Fresnel approximation.
     float r = roughness * roughness;
     float p = clamp(params.w, MIN_ISOTROPY, 1.0);
-    float f0 = (eta - 1.0) / (eta + 1.0);
-    f0 *= f0;
-    float s = f0 + (1.0 - f0) * pow(max(1.0 - vh, 0.0), 5.0);
+    float e = (eta - 1.0) / (eta + 1.0);
+    vec3 cn = current.object.conductor_n.rgb;
+    vec3 ck = current.object.conductor_k.rgb;
+    // A metal's normal-incidence reflectance ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2), a dielectric's with k = 0.
+    vec3 f0 = CONDUCTOR != 0u ? ((cn - 1.0) * (cn - 1.0) + ck * ck) / ((cn + 1.0) * (cn + 1.0) + ck * ck) : vec3(e * e);
+    vec3 s = f0 + (1.0 - f0) * pow(max(1.0 - vh, 0.0), 5.0);
     float zd = 1.0 + r * nh * nh - nh * nh;
     float z = r / (zd * zd);
     vec3 hp = h - n * nh;

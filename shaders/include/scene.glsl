@@ -39,6 +39,8 @@ struct Object {
     vec4 ambient;       // rgb m_amb S_amb
     vec4 emission;      // rgb m_emi
     vec4 surface;       // x opacity, y alpha cutoff (read where CUTOUT is 1), z the normal map's scale
+    vec4 conductor_n;   // rgb a metal's n (read where CONDUCTOR is 1)
+    vec4 conductor_k;   // rgb a metal's k
     LightProducts lights[MAX_LIGHTS];
 };
 

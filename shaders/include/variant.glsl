@@ -81,4 +81,9 @@ layout(constant_id = 9) const uint MAPS = 0u;
 // back faces are lit as the side the viewer sees.
 layout(constant_id = 10) const uint BACK_FACES = 0u;
 
+// 1 when the object is a metal: the physical models' Fresnel term is a conductor's, of the complex index
+// n + i k in the object block's conductor_n and conductor_k (per RGB channel), instead of the dielectric's of
+// the material's index of refraction.
+layout(constant_id = 11) const uint CONDUCTOR = 0u;
+
 #endif

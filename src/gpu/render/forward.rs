@@ -53,6 +53,8 @@ pub struct PipelineKey {
     pub mirrored: bool,
     /// The draw of a double-sided object's back faces: front faces culled, the normal turned (BACK_FACES).
     pub back: bool,
+    /// A metal: the physical models' Fresnel term is a conductor's (CONDUCTOR).
+    pub conductor: bool,
     /// Flat's face colour made without a geometry stage ([`FlatPath::Pulled`]); set by the pass, which knows
     /// the path.
     pub pulled: bool,
@@ -186,6 +188,7 @@ impl DrawSettings {
             space: self.space,
             mirrored,
             back: false,
+            conductor: object.material.conductor.is_some(),
             pulled: false,
         }
     }
@@ -417,7 +420,14 @@ impl ForwardPass {
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let lights = (key.lights, key.directional_lights);
         let store = Store::for_format(key.color_format);
-        let spec = SpecConstants::new(spec_variant, spec_output, key.space, lights, (key.surface, key.back), store);
+        let spec = SpecConstants::new(
+            spec_variant,
+            spec_output,
+            key.space,
+            lights,
+            (key.surface, key.back, key.conductor),
+            store,
+        );
         let entries = SpecConstants::map_entries();
         // Exactly the attributes the vertex module declares (forward.vert: a_uv at 2, a_tangent at 3, a_colour at 4).
         let attributes: Vec<_> = Vertex::attributes()
@@ -445,7 +455,7 @@ impl ForwardPass {
             blend: Blend::Replace,
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}{}",
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}{}{}",
             key.build,
             key.variant,
             key.output,
@@ -457,6 +467,7 @@ impl ForwardPass {
             if key.surface.cutout { " cut-out" } else { "" },
             key.surface.maps,
             if key.back { " back faces" } else { "" },
+            if key.conductor { " metal" } else { "" },
         ) + if key.pulled { " pulled" } else { "" };
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();

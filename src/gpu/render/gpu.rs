@@ -76,6 +76,10 @@ pub struct GpuObject {
     pub emission: [f32; 4],
     /// x opacity, y alpha cutoff: the alpha test of a cut-out (CUTOUT); z the normal map's scale.
     pub surface: [f32; 4],
+    /// A metal's n per RGB channel (read where CONDUCTOR is 1).
+    pub conductor_n: [f32; 4],
+    /// A metal's k per RGB channel.
+    pub conductor_k: [f32; 4],
     /// The lights the object is lit by ([`Object::raster_lights`]), in order, with the material's colours
     /// times each light's; only the first LIGHT_COUNT are read.
     pub lights: [GpuLightProducts; MAX_LIGHTS],
@@ -155,6 +159,8 @@ impl GpuObject {
             ambient: rgb(m.ambient * scene.ambient),
             emission: rgb(m.emission),
             surface: [m.opacity, m.alpha_cutoff, m.normal_scale, 0.0],
+            conductor_n: m.conductor.map_or([1.0, 1.0, 1.0, 0.0], |c| rgb(c.n)),
+            conductor_k: m.conductor.map_or([0.0; 4], |c| rgb(c.k)),
             lights,
         }
     }
@@ -178,8 +184,10 @@ mod tests {
         assert_eq!(offset_of!(GpuObject, ambient), 192);
         assert_eq!(offset_of!(GpuObject, emission), 208);
         assert_eq!(offset_of!(GpuObject, surface), 224);
-        assert_eq!(offset_of!(GpuObject, lights), 240);
-        assert_eq!(size_of::<GpuObject>(), 240 + 48 * MAX_LIGHTS);
+        assert_eq!(offset_of!(GpuObject, conductor_n), 240);
+        assert_eq!(offset_of!(GpuObject, conductor_k), 256);
+        assert_eq!(offset_of!(GpuObject, lights), 272);
+        assert_eq!(size_of::<GpuObject>(), 272 + 48 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

@@ -56,7 +56,7 @@ pub struct GivenMetal {
     pub n: Sampled,
     /// k(λ).
     pub k: Sampled,
-    /// n and k reduced as reflectances are (under D65; n kept above 0).
+    /// n and k reduced to RGB: each channel's average of them, weighed by its sensitivity under D65.
     pub rgb: Conductor,
     /// The name or absolute path a scene file gave (saving writes it).
     pub source: Option<String>,
@@ -65,9 +65,8 @@ pub struct GivenMetal {
 impl GivenMetal {
     /// The metal of index spectra `n` and `k`.
     pub fn new(n: Sampled, k: Sampled) -> Self {
-        let c = colorimetry();
-        let reduce = |s: &Sampled, floor: f64| c.reflectance_rgb(s).max(DVec3::splat(floor)).as_vec3();
-        Self { n, k, rgb: Conductor { n: reduce(&n, 1e-3), k: reduce(&k, 0.0) }, source: None }
+        let reduce = |s: &Sampled| colorimetry().band_average(s).as_vec3();
+        Self { n, k, rgb: Conductor { n: reduce(&n), k: reduce(&k) }, source: None }
     }
 }
 

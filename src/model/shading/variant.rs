@@ -332,6 +332,8 @@ pub struct SpecConstants {
     pub maps: u32,
     /// `constant_id = 10`: BACK_FACES, 1 for the draw of a double-sided object's back faces.
     pub back_faces: u32,
+    /// `constant_id = 11`: CONDUCTOR, 1 when the object is a metal (its Fresnel term a conductor's).
+    pub conductor: u32,
 }
 
 /// How a colour attachment stores what the forward pass writes, and so what its last step writes
@@ -389,14 +391,14 @@ impl Store {
 impl SpecConstants {
     /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
     /// lights of which those in the bit mask `directional_lights` are directional, for an object of `surface`
-    /// (its front faces, or with `back_faces` a double-sided object's back ones), into a target that stores what
-    /// is written as `store` says.
+    /// (its front faces, or with `back_faces` a double-sided object's back ones; a metal with `conductor`), into a
+    /// target that stores what is written as `store` says.
     pub const fn new(
         variant: Variant,
         output: Output,
         space: InterpSpace,
         (lights, directional_lights): (u32, u32),
-        (surface, back_faces): (super::SurfaceInputs, bool),
+        (surface, back_faces, conductor): (super::SurfaceInputs, bool, bool),
         store: Store,
     ) -> Self {
         Self {
@@ -411,11 +413,12 @@ impl SpecConstants {
             cutout: surface.cutout as u32,
             maps: surface.maps,
             back_faces: back_faces as u32,
+            conductor: conductor as u32,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 11] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 12] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -429,6 +432,7 @@ impl SpecConstants {
             entry(8, offset_of!(Self, cutout), size_of::<u32>()),
             entry(9, offset_of!(Self, maps), size_of::<u32>()),
             entry(10, offset_of!(Self, back_faces), size_of::<u32>()),
+            entry(11, offset_of!(Self, conductor), size_of::<u32>()),
         ]
     }
 }
@@ -454,7 +458,7 @@ mod tests {
             Output::Normal,
             InterpSpace::Screen,
             (7, 0b101),
-            (super::super::SurfaceInputs { textured: true, cutout: true, maps: 3, coloured: false }, true),
+            (super::super::SurfaceInputs { textured: true, cutout: true, maps: 3, coloured: false }, true, true),
             Store::SrgbCode,
         );
         let bytes = bytemuck::bytes_of(&c);
@@ -471,6 +475,7 @@ mod tests {
         assert_eq!(read(&entries[8]), 1);
         assert_eq!(read(&entries[9]), 3);
         assert_eq!(read(&entries[10]), 1);
+        assert_eq!(read(&entries[11]), 1);
     }
 
     #[test]

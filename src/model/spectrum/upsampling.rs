@@ -12,6 +12,7 @@ use std::sync::OnceLock;
 
 use glam::{DMat3, DVec3};
 
+use super::cie::CMF;
 use super::{Sampled, illuminants};
 
 /// The spectral tables and matrices colour conversion needs, derived once.
@@ -24,6 +25,8 @@ pub struct Colorimetry {
     d65: Sampled,
     /// The basis reflectances, made exact under this observer.
     basis: [Sampled; 3],
+    /// Each channel's weight over wavelength under D65: the positive part of its colour-matching function.
+    bands: [Sampled; 3],
 }
 
 /// The conversions, derived on first use.
@@ -42,7 +45,11 @@ impl Colorimetry {
         let p = DMat3::from_cols(primary(0.64, 0.33), primary(0.30, 0.60), primary(0.15, 0.06));
         let s = p.inverse() * (white / white_y);
         let rgb_to_xyz = p * DMat3::from_diagonal(s);
-        let mut c = Self { xyz_to_rgb: rgb_to_xyz.inverse(), white_y, d65, basis: [Sampled::splat(0.0); 3] };
+        let xyz_to_rgb = rgb_to_xyz.inverse();
+        let bands = std::array::from_fn(|c| {
+            Sampled(std::array::from_fn(|i| (xyz_to_rgb.row(c).dot(DVec3::from(CMF[i])) * d65.0[i]).max(0.0)))
+        });
+        let mut c = Self { xyz_to_rgb, white_y, d65, basis: [Sampled::splat(0.0); 3], bands };
         let published = std::array::from_fn(|j| Sampled(std::array::from_fn(|i| PUBLISHED[i][j])));
         // Column j: what basis j comes back as under D65; the exact basis is the published one times its inverse.
         let round_trip = DMat3::from_cols_array_2d(&published.map(|b| c.rgb(&(b * d65)).to_array()));
@@ -68,6 +75,16 @@ impl Colorimetry {
     /// D65, as a real-time renderer's RGB stands for it.
     pub fn reflectance_rgb(&self, reflectance: &Sampled) -> DVec3 {
         self.rgb(&(*reflectance * self.d65))
+    }
+
+    /// Each channel's average of `s` over wavelength, weighed by the channel's sensitivity under D65 (the positive
+    /// part of its colour-matching function): a quantity that is no colour — a metal's n or k — reduced to RGB
+    /// within its own range (a flat spectrum gives its value).
+    pub fn band_average(&self, s: &Sampled) -> DVec3 {
+        DVec3::from_array(std::array::from_fn(|c| {
+            let w = &self.bands[c];
+            w.0.iter().zip(s.0).map(|(w, s)| w * s).sum::<f64>() / w.0.iter().sum::<f64>()
+        }))
     }
 
     /// The spectrum of an RGB reflectance (or factor), exact under D65: its [`Self::reflectance_rgb`] is `rgb`.
@@ -205,6 +222,16 @@ mod tests {
         for b in c.basis {
             assert!(b.min_element() > 0.0 && b.max_element() < 1.0);
         }
+    }
+
+    #[test]
+    fn a_band_average_stays_within_the_spectrum() {
+        let c = colorimetry();
+        assert!((c.band_average(&Sampled::splat(0.7)) - DVec3::splat(0.7)).abs().max_element() < 1e-12);
+        // A rising spectrum: red averages the long wavelengths, blue the short.
+        let ramp = Sampled(std::array::from_fn(|i| i as f64));
+        let avg = c.band_average(&ramp);
+        assert!(avg.x > avg.y && avg.y > avg.z && avg.z > 0.0 && avg.x < 80.0, "{avg}");
     }
 
     #[test]
