@@ -41,6 +41,9 @@ pub struct ChartOptions {
     pub metric: Metric,
     /// The encoding renders and references are measured in.
     pub measure: Measure,
+    /// How the references carry light: RGB, as the rasteriser, or spectra (then the chart shows what the RGB
+    /// renderer's colour model costs besides its geometry and shading).
+    pub colour: ColourModel,
 }
 
 /// One configuration: how fast, how far from the truth.
@@ -103,6 +106,8 @@ pub struct ChartReport {
     pub size: (u32, u32),
     /// Reference samples per pixel.
     pub reference_samples: u32,
+    /// How the references carried light.
+    pub colour: ColourModel,
     /// Timed frames per configuration.
     pub frames: u32,
     /// The y-axis metric.
@@ -118,7 +123,12 @@ pub struct ChartReport {
 }
 
 /// The exact references of every reflection model of a scene, shared by `chart` and `auto`.
-pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec<(Reflection, Reference)> {
+pub fn references(
+    scene: &Scene,
+    size: (u32, u32),
+    samples_per_side: u32,
+    colour: ColourModel,
+) -> Vec<(Reflection, Reference)> {
     let renderer = ReferenceRenderer::new(scene);
     Reflection::ALL
         .iter()
@@ -129,7 +139,7 @@ pub fn references(scene: &Scene, size: (u32, u32), samples_per_side: u32) -> Vec
                 width: size.0,
                 height: size.1,
                 samples_per_side,
-                colour: ColourModel::Rgb,
+                colour,
             };
             (reflection, renderer.render(&request))
         })
@@ -145,7 +155,7 @@ pub fn run(harness: &Harness, options: &ChartOptions) -> anyhow::Result<ChartRep
     let total = options.tessellations.len() * msaa.len() * Variant::all().count();
     let bar = harness.progress_bar(total as u64, "configurations");
     bar.set_message("ray casting the references");
-    let references = references(&options.scene, options.size, options.samples_per_side);
+    let references = references(&options.scene, options.size, options.samples_per_side, options.colour);
     let measured: Vec<(Reflection, FloatImage)> =
         references.iter().map(|(r, reference)| (*r, options.measure.prepare(&reference.image).into_owned())).collect();
     let mut runner = Runner::new(&ctx)?;
@@ -188,7 +198,8 @@ pub fn run(harness: &Harness, options: &ChartOptions) -> anyhow::Result<ChartRep
     }
     bar.finish_and_clear();
     mark_frontier(&mut points, options.metric);
-    let model_error = model_error(&options.scene, options.size, options.samples_per_side, &references)?;
+    let sweep = (options.size, options.samples_per_side, options.colour);
+    let model_error = model_error(&options.scene, sweep, &references)?;
     let report = ChartReport {
         schema: "shadelab-chart/3",
         revision: env!("SHADELAB_GIT_REVISION").into(),
@@ -198,6 +209,7 @@ pub fn run(harness: &Harness, options: &ChartOptions) -> anyhow::Result<ChartRep
         driver: ctx.info.driver.clone(),
         size: options.size,
         reference_samples: options.samples_per_side * options.samples_per_side,
+        colour: options.colour,
         frames: options.frames,
         metric: options.metric,
         measure: options.measure,
@@ -237,8 +249,7 @@ fn mark_frontier(points: &mut [ChartPoint], metric: Metric) {
 /// the materials matched to Cook-Torrance's roughness and Fresnel.
 fn model_error(
     scene: &Scene,
-    size: (u32, u32),
-    samples_per_side: u32,
+    (size, samples_per_side, colour): ((u32, u32), u32, ColourModel),
     references: &[(Reflection, Reference)],
 ) -> anyhow::Result<Vec<ModelError>> {
     let truth = &references.iter().find(|(r, _)| *r == Reflection::CookTorrance).expect("every model").1;
@@ -248,14 +259,8 @@ fn model_error(
         for o in &mut matched_scene.objects {
             o.material = matching::matched(reflection, &o.material);
         }
-        let request = ReferenceRequest {
-            reflection,
-            terms: Terms::ALL,
-            width: size.0,
-            height: size.1,
-            samples_per_side,
-            colour: ColourModel::Rgb,
-        };
+        let request =
+            ReferenceRequest { reflection, terms: Terms::ALL, width: size.0, height: size.1, samples_per_side, colour };
         let matched = ReferenceRenderer::new(&matched_scene).render(&request);
         out.push(ModelError {
             reflection: reflection.to_string(),
@@ -294,12 +299,13 @@ impl ChartReport {
     /// The frontier and the model error as text.
     pub fn summary(&self) -> String {
         let mut out = format!(
-            "Pareto frontier ({} of {} configurations; {} against the {}-sample reference of each model, measured \
-             {}):\n",
+            "Pareto frontier ({} of {} configurations; {} against the {}-sample {} reference of each model, \
+             measured {}):\n",
             self.points.iter().filter(|p| p.frontier).count(),
             self.points.len(),
             self.metric,
             self.reference_samples,
+            self.colour,
             self.measure.describe()
         );
         let mut frontier: Vec<&ChartPoint> = self.points.iter().filter(|p| p.frontier).collect();

@@ -29,7 +29,9 @@ pub struct ReferenceOptions {
     pub size: (u32, u32),
     /// Samples per pixel (a square number).
     pub samples: u32,
-    /// Output `.png` or `.exr`; `None` derives `<scene>-reference-<reflect>.png`.
+    /// RGB or spectral.
+    pub colour: ColourModel,
+    /// Output `.png` or `.exr`; `None` derives `<scene>-reference-<reflect>.png` (`-spectral.png`).
     pub out: Option<PathBuf>,
 }
 
@@ -38,7 +40,8 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
     let samples_per_side = ReferenceRequest::samples_per_side_of(options.samples).map_err(anyhow::Error::msg)?;
     let scene = Scene::open(&options.scene)?;
     let out = options.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!("{}-reference-{}.png", crate::util::file_stem(&scene.name), options.reflection))
+        let spectral = if options.colour == ColourModel::Spectral { "-spectral" } else { "" };
+        PathBuf::from(format!("{}-reference-{}{spectral}.png", crate::util::file_stem(&scene.name), options.reflection))
     });
     check_writable(&out)?;
     ImageKind::of(&out)?;
@@ -50,7 +53,7 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
         width: options.size.0,
         height: options.size.1,
         samples_per_side,
-        colour: ColourModel::Rgb,
+        colour: options.colour,
     };
     // The cost up front, then rows as they finish with the time left (a thousand samples a pixel takes minutes).
     let rays = u64::from(options.size.0) * u64::from(options.size.1) * u64::from(samples_per_side).pow(2);
@@ -252,6 +255,8 @@ pub struct ChartRequest<'a> {
     pub measure: Measure,
     /// The small sweep.
     pub quick: bool,
+    /// RGB or spectral references.
+    pub colour: ColourModel,
 }
 
 /// Checks the chart choices and reads the scene.
@@ -280,6 +285,7 @@ pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
         warmup,
         metric: r.metric,
         measure: r.measure,
+        colour: r.colour,
     })
 }
 
@@ -307,6 +313,8 @@ pub struct AutoRequest<'a> {
     pub frames: u32,
     /// Where to write the plan as a scene file.
     pub out: Option<PathBuf>,
+    /// RGB or spectral reference.
+    pub colour: ColourModel,
 }
 
 /// Plans a scene and writes the plan (when `out` names a file); returns the plan and the file written.
@@ -341,6 +349,7 @@ pub fn auto(harness: &Harness, r: AutoRequest<'_>) -> anyhow::Result<(crate::stu
         samples_per_side,
         msaa: r.msaa,
         frames: r.frames,
+        colour: r.colour,
     };
     harness.run(|h| {
         let plan = crate::studies::auto::run(h, &options)?;

@@ -153,7 +153,12 @@ pub struct ReferenceArgs {
     /// 8×8 grid (the antialiased truth).
     #[arg(long, default_value_t = 1)]
     pub samples: u32,
-    /// Output .png (8-bit sRGB) or .exr (linear float) (default: <scene>-reference-<reflect>.png here).
+    /// Carry light per wavelength (81 samples, 5 nm apart over 380-780 nm) instead of as RGB: the truth about
+    /// coloured light on coloured surfaces, fluorescent and LED lamps, and metals.
+    #[arg(long)]
+    pub spectral: bool,
+    /// Output .png (8-bit sRGB) or .exr (linear float) (default: <scene>-reference-<reflect>.png here, with
+    /// -spectral before .png for a spectral one).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -223,6 +228,10 @@ pub struct ChartArgs {
     /// A small sweep (tessellations 8,32,128 at 320x240, 16-sample reference, 3 frames) to check the command.
     #[arg(long, conflicts_with_all = ["tess", "size", "frames"])]
     pub quick: bool,
+    /// Measure against the spectral reference (light carried per wavelength) instead of the RGB one: the colour
+    /// model becomes part of what the scene needs.
+    #[arg(long)]
+    pub spectral: bool,
 }
 
 /// `stability`'s arguments.
@@ -278,6 +287,10 @@ pub struct AutoArgs {
     /// Print the plan as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Measure against the spectral reference (light carried per wavelength): the plan then says which
+    /// objects no RGB rendering gets within the tolerance.
+    #[arg(long)]
+    pub spectral: bool,
 }
 
 /// `error-model`'s arguments.

@@ -11,6 +11,7 @@ use super::args::{
 use super::render::RenderOptions;
 use crate::model::shading::Variant;
 use crate::studies::harness::{Harness, Timing, fail_on_validation_messages};
+use crate::studies::truth::ColourModel;
 
 /// Runs the command `cli` names and says how it ended: errors on stderr, the exit status returned.
 pub fn run(cli: Cli) -> ExitCode {
@@ -137,6 +138,7 @@ fn reference(args: ReferenceArgs) -> anyhow::Result<()> {
         terms: args.terms,
         size: args.size,
         samples: args.samples,
+        colour: if args.spectral { ColourModel::Spectral } else { ColourModel::Rgb },
         out: args.out,
     })?;
     println!("{}", path.display());
@@ -177,6 +179,7 @@ fn chart(harness: &Harness, args: ChartArgs) -> anyhow::Result<()> {
         metric: args.metric,
         measure: args.measure,
         quick: args.quick,
+        colour: if args.spectral { ColourModel::Spectral } else { ColourModel::Rgb },
     })?;
     harness.run_into(&args.out, |h| {
         let report = crate::studies::chart::run(h, &options)?;
@@ -202,6 +205,7 @@ fn auto(harness: &Harness, args: AutoArgs) -> anyhow::Result<()> {
             msaa: args.msaa,
             frames: args.frames,
             out: args.out,
+            colour: if args.spectral { ColourModel::Spectral } else { ColourModel::Rgb },
         },
     )?;
     if args.json {

@@ -67,6 +67,9 @@ pub struct AutoOptions {
     pub msaa: Option<Vec<Samples>>,
     /// Timed frames per candidate.
     pub frames: u32,
+    /// How the reference carries light: against the spectral truth the plan also says where no RGB rendering
+    /// meets the tolerance.
+    pub colour: ColourModel,
 }
 
 /// How an object's error is averaged.
@@ -128,6 +131,8 @@ pub struct Choice {
 pub struct Plan {
     /// The tolerance.
     pub tolerance: f64,
+    /// What the reference carried light as.
+    pub colour: ColourModel,
     /// The metric.
     pub metric: Metric,
     /// The encoding measured.
@@ -237,7 +242,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         width: w,
         height: h,
         samples_per_side: options.samples_per_side,
-        colour: ColourModel::Rgb,
+        colour: options.colour,
     });
     let map = &reference.objects;
     let total = map.ids.len() as f64;
@@ -372,6 +377,15 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
              more --frames)"
         ));
     }
+    if options.colour == ColourModel::Spectral {
+        for c in chosen.choices.iter().filter(|c| !c.within_tolerance) {
+            warnings.push(format!(
+                "{}: no RGB rendering meets the tolerance {} against the spectral truth (the most accurate is {:.5}): \
+                 its colours need light carried per wavelength — RGB is not enough here",
+                c.name, options.tolerance, c.error
+            ));
+        }
+    }
     if options.measure == Measure::Float {
         for c in chosen.choices.iter().filter(|c| options.tolerance < c.floor) {
             warnings.push(format!(
@@ -383,6 +397,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
     }
     let plan = Plan {
         tolerance: options.tolerance,
+        colour: options.colour,
         metric: options.metric,
         measure: options.measure,
         weight: options.weight,

@@ -8,7 +8,7 @@ use super::Plan;
 impl Plan {
     /// The plan as a table with the saving.
     pub fn table(&self) -> String {
-        let mut out = format!("measured: {}\n", self.measure.describe());
+        let mut out = format!("measured: {} against the {} reference\n", self.measure.describe(), self.colour);
         out += &format!(
             "{:<24} {:<14} {:<28} {:>6} {:>9} {:>6} {:>8} {:>10} {:>10}\n",
             "object", "declared", "chosen", "tess", "triangles", "lights", "GPU ms", self.metric, "8-bit floor"

@@ -3,6 +3,7 @@
 //! interiors and silhouettes.
 
 mod bvh;
+pub mod delta_e;
 pub mod flip_tiles;
 pub mod golden;
 pub mod matching;

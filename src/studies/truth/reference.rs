@@ -43,7 +43,8 @@ pub struct ReferenceRequest {
 /// and a smooth spectrum's sums are the CIE's — reduced to linear sRGB through the CIE 1931 observer at the end.
 /// Spectra a scene gives are used as given; RGB colours are upsampled (model::spectrum's upsampling module:
 /// exact under D65, so a scene of RGB colours under white light renders as the RGB reference does).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ColourModel {
     /// Linear RGB.
     #[default]
