@@ -1,6 +1,7 @@
 //! What studies write for people to read: charts as SVG and PNG ([`plot`], [`lines`]), reports as Markdown and
 //! HTML ([`document`]) and CSV lines.
 
+pub mod bars;
 pub mod document;
 pub mod lines;
 pub mod plot;

@@ -253,6 +253,24 @@ pub fn cylinder(radius: f32, height: f32, segments: u32) -> Mesh {
     mesh
 }
 
+/// A surface of revolution about the y axis (a vase, a bowl): `profile(v)` for v ∈ [0, 1] gives the radius and
+/// height of the curve turned, `rows` steps along it and `segments` around. Normals are the profile's, from
+/// its slope; the ends are left open.
+pub fn lathe(rows: u32, segments: u32, profile: impl Fn(f32) -> (f32, f32)) -> Mesh {
+    let mut mesh = Mesh::default();
+    let dv = 1e-3;
+    grid(&mut mesh, rows.max(1), segments.max(3), |u, v| {
+        let phi = 2.0 * PI * u;
+        let (radius, y) = profile(v);
+        let (before, after) = (profile((v - dv).max(0.0)), profile((v + dv).min(1.0)));
+        let (dr, dy) = (after.0 - before.0, after.1 - before.1);
+        let out = Vec3::new(phi.cos(), 0.0, phi.sin());
+        let normal = (out * dy - Vec3::Y * dr).normalize_or_zero();
+        (out * radius + Vec3::Y * y, normal, Vec3::new(-phi.sin(), 0.0, phi.cos()))
+    });
+    mesh
+}
+
 /// Appends a (`cols` + 1) × (`rows` + 1) vertex grid over u, v ∈ [0, 1]: `at(u, v)` gives position, normal and
 /// tangent, and ∂P/∂v × ∂P/∂u must point along the normal for the triangles to wind outward.
 fn grid(mesh: &mut Mesh, rows: u32, cols: u32, at: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3)) {

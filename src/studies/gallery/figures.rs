@@ -24,6 +24,8 @@ pub struct Panel {
     pub terms: Terms,
     /// Interpolation space.
     pub space: InterpSpace,
+    /// `None`: the rasteriser's render; a colour model: the exact reference's image, light carried so.
+    pub truth: Option<crate::studies::truth::ColourModel>,
 }
 
 /// One figure of the lecture.
@@ -58,6 +60,7 @@ fn panel(label: impl Into<String>, scene: Scene, interpolation: Interpolation, r
         variant: Variant::new(interpolation, reflection),
         terms: Terms::ALL,
         space: InterpSpace::Perspective,
+        truth: None,
     }
 }
 
@@ -299,6 +302,23 @@ pub fn figures() -> Vec<Figure> {
         space,
         ..panel(label, grazing.clone(), interpolation, Reflection::BlinnPhong)
     };
+    let vase = crate::studies::stability::colour::copper_vase();
+    figures.push(Figure {
+        name: "copper-vase",
+        title: "A copper vase, in RGB and in wavelengths",
+        caption: "Cook and Torrance's copper vase: Cook-Torrance with the Fresnel term of copper's measured complex \
+                  index of refraction, under a white and a warm light. Left, as a real-time renderer computes it: n \
+                  and k reduced to three channels, the lights' colours multiplied as RGB. Right, the exact reference \
+                  carrying 81 wavelengths, n and k at each. The highlights' hue and the body's saturation differ \
+                  (`shadelab stability`'s \"When is RGB enough\" measures by how much).",
+        panels: vec![
+            phong("RGB (the rasteriser)", vase.clone(), Reflection::CookTorrance),
+            Panel {
+                truth: Some(crate::studies::truth::ColourModel::Spectral),
+                ..phong("spectral (the exact reference)", vase, Reflection::CookTorrance)
+            },
+        ],
+    });
     figures.push(Figure {
         name: "interpolation-space",
         title: "Screen-space and perspective-correct interpolation",

@@ -31,18 +31,33 @@ pub fn render_figure(
     let width = count * PANEL.0 + (count - 1) * GAP;
     let mut out = Rgba8Image { width, height: PANEL.1, pixels: vec![255; (width * PANEL.1 * 4) as usize] };
     for (k, panel) in figure.panels.iter().enumerate() {
-        match renderer.as_mut() {
-            Some(r) => r.replace_scene(panel.scene.clone())?,
-            None => *renderer = Some(HeadlessRenderer::new(ctx, panel.scene.clone())?),
-        }
-        let r = renderer.as_mut().expect("set above");
-        let request = RenderRequest {
-            terms: panel.terms,
-            space: panel.space,
-            samples: crate::model::Samples::ONE,
-            ..RenderRequest::new(panel.variant, PANEL.0, PANEL.1)
+        let image = match panel.truth {
+            Some(colour) => crate::studies::truth::ReferenceRenderer::new(&panel.scene)
+                .render(&crate::studies::truth::ReferenceRequest {
+                    reflection: panel.variant.reflection,
+                    terms: panel.terms,
+                    width: PANEL.0,
+                    height: PANEL.1,
+                    samples_per_side: 1,
+                    colour,
+                })
+                .image
+                .to_srgb8(),
+            None => {
+                match renderer.as_mut() {
+                    Some(r) => r.replace_scene(panel.scene.clone())?,
+                    None => *renderer = Some(HeadlessRenderer::new(ctx, panel.scene.clone())?),
+                }
+                let r = renderer.as_mut().expect("set above");
+                let request = RenderRequest {
+                    terms: panel.terms,
+                    space: panel.space,
+                    samples: crate::model::Samples::ONE,
+                    ..RenderRequest::new(panel.variant, PANEL.0, PANEL.1)
+                };
+                r.render_srgb8(&request)?
+            }
         };
-        let image = r.render_srgb8(&request)?;
         let x0 = k as u32 * (PANEL.0 + GAP);
         for y in 0..PANEL.1 {
             let src = &image.pixels[(y * PANEL.0 * 4) as usize..((y + 1) * PANEL.0 * 4) as usize];

@@ -3,6 +3,8 @@
 //! and symmetry on the CPU.
 
 pub mod cases;
+pub mod colour;
+mod colour_report;
 pub mod energy;
 mod energy_report;
 pub mod highlight;

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 
 use super::cases;
+use super::colour::{self, ColourStudy};
 use super::energy::{self, Estimate, Lobe};
 use super::highlight::{self, CrawlPoint, PeakPoint};
 use super::space::{self, SpaceStudy};
@@ -42,6 +43,8 @@ pub struct Stability {
     pub beckmann: Vec<(f64, Estimate)>,
     /// Screen space against perspective.
     pub space: SpaceStudy,
+    /// RGB against spectra.
+    pub colour: ColourStudy,
 }
 
 /// Runs every study on a context from `harness`; `quick` takes fewer cases, levels and frames at smaller sizes
@@ -54,7 +57,10 @@ pub fn run(harness: &Harness, quick: bool) -> anyhow::Result<Stability> {
     // The float target at 1 sample and, where the device offers it, 4: MSAA reads inputs off the pixel centre.
     let samples =
         crate::gpu::render::sample_sweep(&ctx, crate::gpu::capture::LINEAR_FORMAT, None).map_err(anyhow::Error::msg)?;
-    let total = cases.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * samples.len() + surfaces + crawl_steps;
+    let total = cases.len() * sweep::IMAGES_PER_CASE_AND_SAMPLES * samples.len()
+        + surfaces
+        + crawl_steps
+        + colour::cases().len();
     let bar = harness.progress_bar(total as u64, "");
     let sizes = if quick {
         [(48, 36), (160, 120), (96, 72), (240, 180)]
@@ -95,9 +101,11 @@ pub fn run(harness: &Harness, quick: bool) -> anyhow::Result<Stability> {
         [0.01, 0.05, 0.1, 0.3, 0.6, 1.0].iter().map(|&m| (m, energy::beckmann_integral(m, 2 * rows))).collect();
     bar.set_message("interpolation space");
     let space = space::study(&ctx, sizes[3])?;
+    bar.set_message("RGB against spectra");
+    let colour = colour::study(&ctx, sizes[1], || bar.inc(1))?;
     bar.finish_and_clear();
     let device = format!("{} ({})", ctx.info.name, ctx.info.driver);
-    Ok(Stability { device, quick, sweep, peaks, crawl, albedo, albedo_curves, reciprocity, beckmann, space })
+    Ok(Stability { device, quick, sweep, peaks, crawl, albedo, albedo_curves, reciprocity, beckmann, space, colour })
 }
 
 pub(super) fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<PathBuf> {
@@ -142,6 +150,7 @@ impl Stability {
         written.extend(self.crawl_section(dir, &mut doc)?);
         written.extend(self.energy_section(dir, &mut doc)?);
         written.extend(self.space_section(dir, &mut doc)?);
+        written.extend(self.colour_section(dir, &mut doc)?);
         written.push(write(&dir.join("report.md"), doc.markdown().as_bytes())?);
         written.push(write(&dir.join("index.html"), doc.html().as_bytes())?);
         Ok(written)
@@ -238,6 +247,7 @@ impl Stability {
                 self.space.flip_between
             ));
         }
+        out.push(self.colour_finding());
         out
     }
 
