@@ -337,6 +337,7 @@ impl App {
                     views: self.controls.visible().iter().copied().zip(rects).collect(),
                     frame,
                     samples_per_side: if self.options.msaa.is_multisampled() { 2 } else { 1 },
+                    colour: self.controls.truth,
                     per_object: self.planning.as_ref().is_some_and(|p| p.on),
                 });
             }

@@ -5,6 +5,7 @@ use glam::{Vec2, Vec3};
 
 use crate::model::scene::Camera;
 use crate::model::shading::{InterpSpace, Interpolation, Reflection, Terms, Variant};
+use crate::studies::truth::ColourModel;
 
 /// How the window is split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,6 +109,8 @@ pub enum Action {
     ResetCamera,
     /// Interpolate in screen space (the lecture's scanline formulas) or perspective-correctly.
     ToggleSpace,
+    /// Measure the views against the RGB or the spectral reference.
+    ToggleTruth,
     /// 1, 2, 3, 4 views.
     CycleLayout,
     /// Double (+1) or halve (−1) the tessellation of procedural shapes.
@@ -137,7 +140,7 @@ pub enum Action {
 pub const HELP: &str = "\
 keys: F1 lab panel | L labels | I interpolation | R reflection | A D S ambient/diffuse/specular terms
       E error map (this view: its render, then each view's FLIP error in turn) | V 1-2-3-4 views
-      N screen-space / perspective-correct interpolation | C camera reset
+      N screen-space / perspective-correct interpolation | T RGB / spectral truth | C camera reset
       + - tessellation | [ ] shininess | , . roughness | arrows move light 0
       P screenshot | W save the edited scene | H help | Esc quit
 mouse: left-drag orbit | right-drag pan | wheel zoom | click an object: select it for the panel's material
@@ -157,6 +160,7 @@ pub fn action_for_key(key: &str) -> Option<Action> {
         "c" | "C" => Action::ResetCamera,
         "F1" => Action::TogglePanel,
         "n" | "N" => Action::ToggleSpace,
+        "t" | "T" => Action::ToggleTruth,
         "+" | "=" => Action::Tessellation(1),
         "-" | "_" => Action::Tessellation(-1),
         "]" => Action::Shininess(2.0),
@@ -247,6 +251,9 @@ pub struct Controls {
     pub views: [View; 4],
     /// Where every view interpolates.
     pub space: InterpSpace,
+    /// What the views' errors are measured against: the RGB reference, or the spectral one (light carried per
+    /// wavelength, so the error includes what RGB itself costs).
+    pub truth: ColourModel,
     /// How the window is split.
     pub layout: Layout,
     /// The view that takes interpolation and reflection keys.
@@ -269,7 +276,7 @@ impl Controls {
             slot.variant = *v;
         }
         let layout = Layout::with_count(compare.len().max(1)).unwrap_or(Layout::Quarters);
-        Self { views, space: InterpSpace::Perspective, layout, focus: 0 }
+        Self { views, space: InterpSpace::Perspective, truth: ColourModel::Rgb, layout, focus: 0 }
     }
 
     /// The visible views.
@@ -302,6 +309,12 @@ impl Controls {
                 self.space = match self.space {
                     InterpSpace::Perspective => InterpSpace::Screen,
                     InterpSpace::Screen => InterpSpace::Perspective,
+                }
+            }
+            Action::ToggleTruth => {
+                self.truth = match self.truth {
+                    ColourModel::Rgb => ColourModel::Spectral,
+                    ColourModel::Spectral => ColourModel::Rgb,
                 }
             }
             Action::CycleLayout => {
@@ -337,12 +350,13 @@ impl Controls {
             })
             .collect();
         let space = if self.space == InterpSpace::Screen { " screen-space" } else { "" };
-        format!("{}{space}", views.join(" | "))
+        let truth = if self.truth == ColourModel::Spectral { " (against the spectral truth)" } else { "" };
+        format!("{}{space}{truth}", views.join(" | "))
     }
 
     /// Applies a view setting by name, as the panel and the script's `set view.N.…` make it:
     /// `view.N.interp NAME`, `view.N.reflect NAME`, `view.N.terms all|ambient,diffuse,specular`,
-    /// `view.N.shows image|error M`, `views COUNT`, `space perspective|screen`.
+    /// `view.N.shows image|error M`, `views COUNT`, `space perspective|screen`, `truth rgb|spectral`.
     pub fn set(&mut self, path: &str, values: &[&str]) -> Result<(), String> {
         let one = || match values {
             [v] => Ok(*v),
@@ -360,6 +374,7 @@ impl Controls {
                 }
             }
             ["space"] => self.space = one()?.parse().map_err(|e| format!("`{path}`: {e}"))?,
+            ["truth"] => self.truth = one()?.parse().map_err(|e| format!("`{path}`: {e}"))?,
             ["view", index, field] => {
                 let count = self.layout.count();
                 let i = index.parse::<usize>().ok().filter(|&i| i < count);
@@ -389,7 +404,7 @@ impl Controls {
 
     /// Whether `path` names a view setting (for [`Controls::set`]) rather than a scene one.
     pub fn is_view_setting(path: &str) -> bool {
-        path == "views" || path == "space" || path.starts_with("view.")
+        path == "views" || path == "space" || path == "truth" || path.starts_with("view.")
     }
 }
 
@@ -418,6 +433,13 @@ mod tests {
         assert!(c.describe().ends_with("screen-space"), "{}", c.describe());
         c.apply(action_for_key("N").unwrap());
         assert_eq!(c.space, InterpSpace::Perspective);
+        c.apply(action_for_key("t").unwrap());
+        assert_eq!(c.truth, ColourModel::Spectral);
+        assert!(c.describe().ends_with("(against the spectral truth)"), "{}", c.describe());
+        c.set("truth", &["rgb"]).unwrap();
+        assert_eq!(c.truth, ColourModel::Rgb);
+        assert!(c.set("truth", &["cmyk"]).unwrap_err().contains("give rgb or spectral"));
+        assert!(Controls::is_view_setting("truth"));
     }
 
     #[test]

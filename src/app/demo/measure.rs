@@ -31,6 +31,8 @@ pub struct Job {
     pub frame: Rgba8Image,
     /// Reference samples per pixel side: 1 (pixel centres) without MSAA, 2 with it.
     pub samples_per_side: u32,
+    /// The reference's colour model (the lab's truth).
+    pub colour: ColourModel,
     /// Measure each object's share of each view's FLIP too (for live planning's verification).
     pub per_object: bool,
 }
@@ -291,7 +293,7 @@ fn measure(
             width: rect[2],
             height: rect[3],
             samples_per_side: job.samples_per_side,
-            colour: ColourModel::Rgb,
+            colour: job.colour,
         };
         let reference = rendered.get(&scene, request, || {
             let began = std::time::Instant::now();
@@ -363,7 +365,16 @@ mod tests {
             ],
             frame,
             samples_per_side: 1,
+            colour: ColourModel::Rgb,
             per_object: true,
+        };
+        let spectral = Job {
+            colour: ColourModel::Spectral,
+            generation: 8,
+            frame: job.frame.clone(),
+            scene: job.scene.clone(),
+            views: job.views.clone(),
+            ..job
         };
         let mut measurer = Measurer::new();
         measurer.submit(job);
@@ -395,6 +406,17 @@ mod tests {
         assert!(shares > 0.5 * black.flip && shares < black.flip, "{shares} of {}", black.flip);
         assert!(black.shares.iter().all(|&s| s > 0.05), "both objects cover some of it: {:?}", black.shares);
         assert!(exact.shares.iter().all(|&s| s < 0.01));
+        // Against the spectral truth the RGB reference itself has an error: the default scene's blue light on its
+        // red sphere is a product RGB only approximates.
+        measurer.submit(spectral);
+        let measured = loop {
+            if let Some(r) = measurer.poll() {
+                break r.unwrap();
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        };
+        let rgb_exact = measured.views[0].as_ref().unwrap().flip;
+        assert!(rgb_exact > exact.flip && rgb_exact < 0.05, "{rgb_exact} against {}", exact.flip);
     }
 
     #[test]

@@ -66,6 +66,16 @@ impl ColourModel {
     }
 }
 
+impl std::str::FromStr for ColourModel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|c| c.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| format!("unknown colour model {s:?}: give rgb or spectral"))
+    }
+}
+
 impl std::fmt::Display for ColourModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

@@ -116,6 +116,12 @@ fn views(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
             if ui.checkbox(&mut screen, "screen-space (N)").changed() {
                 set(edits, "space", vec![if screen { "screen" } else { "perspective" }.into()]);
             }
+            let mut spectral = controls.truth == crate::studies::truth::ColourModel::Spectral;
+            let tip = "measure the views against the spectral reference: light carried per wavelength, so the \
+                       error includes what RGB costs";
+            if ui.checkbox(&mut spectral, "spectral truth (T)").on_hover_text(tip).changed() {
+                set(edits, "truth", vec![if spectral { "spectral" } else { "rgb" }.into()]);
+            }
         });
         let count = controls.visible().len();
         for (i, view) in controls.visible().iter().enumerate() {
