@@ -432,3 +432,56 @@ fn auto_drops_a_light_that_cannot_reach_an_object_from_its_plan() {
     let o = shadelab(&dir, &["render", "--scene", "plan.toml", "--size", "160x120", "--out", "plan.png"]);
     assert!(o.status.success(), "the plan renders: {}", text(&o.stderr));
 }
+
+#[test]
+fn spectral_reference_and_auto_say_where_rgb_is_not_enough() {
+    let dir = temp_dir("spectral");
+    let o = shadelab(&dir, &["reference", "--size", "80x60", "--spectral"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let written = dir.join("default-reference-blinn-phong-spectral.png");
+    assert!(written.exists(), "{}", text(&o.stdout));
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    // Under a sodium lamp: a patch, which RGB renders in the patch's hue, and a grey ball, which it renders exactly
+    // (a flat reflectance keeps any light's colour, in RGB as in spectra).
+    std::fs::write(
+        dir.join("lamps.toml"),
+        r#"
+        [camera]
+        position = [0.0, 0.0, 4.0]
+        target = [0.0, 0.0, 0.0]
+        [[light]]
+        type = "directional"
+        direction = [0.0, 0.0, -1.0]
+        diffuse = "sodium"
+        specular = [0.0, 0.0, 0.0]
+        [[object]]
+        name = "patch"
+        shape = "plane"
+        scale = 0.6
+        rotate = [90.0, 0.0, 0.0]
+        translate = [-0.8, 0.0, 0.0]
+        material.diffuse = "purplish blue"
+        material.ambient = [0.0, 0.0, 0.0]
+        [[object]]
+        name = "ball"
+        shape = "sphere"
+        scale = 0.6
+        translate = [0.8, 0.0, 0.0]
+        material.diffuse = [0.5, 0.5, 0.5]
+        material.ambient = [0.0, 0.0, 0.0]
+        "#,
+    )
+    .unwrap();
+    let _one_at_a_time = timing();
+    let args = ["auto", "--scene", "lamps.toml", "--tolerance", "0.05", "--size", "160x120", "--frames", "2"];
+    let o = shadelab(&dir, &[&args[..], &["--spectral", "--json"]].concat());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let plan: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(plan["colour"], "spectral");
+    let warned = text(&o.stderr);
+    assert!(warned.contains("patch: no RGB rendering meets the tolerance 0.05 against the spectral truth"), "{warned}");
+    assert!(!warned.contains("ball:"), "{warned}");
+    assert_eq!(choice(&plan, "patch")["within_tolerance"], false);
+}
