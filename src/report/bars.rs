@@ -76,14 +76,7 @@ impl Chart for BarChart {
                 .label(label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], style));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()?;
-        Ok(())
+        super::plot::legend(&mut chart, SeriesLabelPosition::LowerRight, 12)
     }
 
     fn is_empty(&self) -> bool {

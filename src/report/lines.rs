@@ -115,14 +115,7 @@ impl Chart for LineChart {
                 chart.draw_series(points.iter().map(|&p| Circle::new(p, 2, s.colour.filled())))?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(self.legend.clone())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()?;
-        Ok(())
+        super::plot::legend(&mut chart, self.legend.clone(), 12)
     }
 
     fn is_empty(&self) -> bool {

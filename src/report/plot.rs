@@ -202,12 +202,20 @@ fn draw<DB: DrawingBackend>(
     for p in &frontier {
         chart.draw_series(std::iter::once(Text::new(p.label.clone(), (p.x, p.y), ("sans-serif", 11))))?;
     }
+    legend(&mut chart, SeriesLabelPosition::UpperRight, 11)
+}
+
+/// Draws the series' legend at `position` in the charts' one style, its text `size` pixels high.
+pub fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    size: u32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(("sans-serif", 11))
-        .draw()?;
-    Ok(())
+        .label_font(("sans-serif", size))
+        .draw()
 }
