@@ -19,9 +19,15 @@ shim=$(mktemp -d)
 trap 'rm -rf "$shim"' EXIT
 cat > "$shim/cc" <<'SHIM'
 #!/bin/sh
-# Stands in for a macOS C/C++ compiler: writes an empty object where one was asked for.
+# Stands in for a macOS C/C++ compiler: writes an empty object where one was asked for (`-o FILE`, or `-FoFILE`
+# should the build take it for MSVC), and says it is clang when asked to preprocess cc-rs's family probe, so the
+# build passes it clang's flags.
 while [ $# -gt 0 ]; do
-  if [ "$1" = -o ]; then : > "$2"; fi
+  case "$1" in
+    -E) echo clang ;;
+    -o) : > "$2" ;;
+    -Fo*) : > "${1#-Fo}" ;;
+  esac
   shift
 done
 SHIM

@@ -3,6 +3,7 @@
 //! interiors and silhouettes.
 
 mod bvh;
+mod colour_model;
 pub mod delta_e;
 pub mod flip_tiles;
 pub mod golden;
@@ -13,6 +14,7 @@ mod reference;
 mod shapes;
 
 pub use bvh::{MeshBvh, TriangleHit};
+pub use colour_model::ColourModel;
 pub use metrics::{Comparison, Difference, Measure, Metric, Metrics, quantisation_floor};
-pub use reference::{ColourModel, MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
+pub use reference::{MAX_SAMPLES_PER_SIDE, ObjectMap, Reference, ReferenceRenderer, ReferenceRequest};
 pub use shapes::{LocalHit, TORUS_RADII, intersect};
