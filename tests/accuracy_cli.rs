@@ -57,6 +57,7 @@ fn reference_writes_png_and_exr_and_compare_of_an_image_with_itself_is_zero() {
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(report["all"]["rmse"], 0.0);
     assert_eq!(report["all"]["flip"], 0.0);
+    assert_eq!((report["delta_e"]["mean"].as_f64(), report["delta_e"]["max"].as_f64()), (Some(0.0), Some(0.0)));
     assert_eq!(report["objects"].as_array().unwrap().len(), 2);
     assert!(Rgba8Image::read_png(&dir.join("map.png")).is_ok());
     // The PNG against the EXR: only the 8-bit rounding and the clamped highlight differ.
@@ -440,6 +441,14 @@ fn spectral_reference_and_auto_say_where_rgb_is_not_enough() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let written = dir.join("default-reference-blinn-phong-spectral.png");
     assert!(written.exists(), "{}", text(&o.stdout));
+    // The default scene's blue light on its red sphere: RGB and spectra differ, visibly only a little.
+    let o = shadelab(&dir, &["reference", "--size", "80x60", "--out", "rgb.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let o = shadelab(&dir, &["compare", "rgb.png", "default-reference-blinn-phong-spectral.png"]);
+    let said = text(&o.stdout);
+    let mean: f64 =
+        said.split("whole image): mean ").nth(1).and_then(|r| r.split(',').next()).unwrap().parse().unwrap();
+    assert!(mean > 0.0 && mean < 1.0, "{said}");
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }

@@ -105,8 +105,17 @@ pub struct CompareOptions {
 struct CompareReport<'a> {
     measure: Measure,
     floor: Metrics,
+    /// CIEDE2000 of the displayed colours over the whole image: mean and largest.
+    delta_e: DeltaE,
     #[serde(flatten)]
     comparison: &'a Comparison,
+}
+
+/// CIEDE2000 over an image.
+#[derive(serde::Serialize)]
+struct DeltaE {
+    mean: f64,
+    max: f64,
 }
 
 /// What `compare` found.
@@ -215,11 +224,15 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
     if let Some(path) = &options.map {
         difference.flip_map_png().write_png(path)?;
     }
+    // Colour difference as seen: of the displayed colours, whatever the measure (a colour model's error shows here).
+    let (mean, max) = crate::studies::truth::delta_e::image_delta_e(&reference, &test, &|_| true).unwrap_or_default();
+    let delta_e = DeltaE { mean, max };
     let text = if options.json {
-        serde_json::to_string_pretty(&CompareReport { measure, floor, comparison: &comparison })? + "\n"
+        serde_json::to_string_pretty(&CompareReport { measure, floor, delta_e, comparison: &comparison })? + "\n"
     } else {
         format!(
-            "measured: {}\n{}8-bit floor (the reference against its own exact 8-bit encoding): RMSE {:.6}, FLIP {:.6}\n",
+            "measured: {}\n{}8-bit floor (the reference against its own exact 8-bit encoding): RMSE {:.6}, FLIP {:.6}\n\
+             colour difference (CIEDE2000 of the displayed colours, whole image): mean {mean:.3}, max {max:.3}\n",
             measure.describe(),
             comparison.table(),
             floor.rmse,
