@@ -44,7 +44,7 @@ impl Stability {
              ray cast twice by the exact reference — light carried as RGB, and per wavelength (81 samples, 5 nm \
              apart over 380-780 nm, reduced through the CIE 1931 observer) — and rendered by the rasteriser (Phong \
              interpolation). The colour model's own error is the RGB reference against the spectral one; the \
-             render's adds its geometry and 8-bit-free float shading. ΔE₀₀ is CIEDE2000 of the displayed colours \
+             render's adds the rasteriser's own (meshes, interpolation). ΔE₀₀ is CIEDE2000 of the displayed colours \
              (clamped to [0, 1]), over the objects' pixels: about 1 is the smallest difference seen side by side, \
              above 2-3 plainly visible. Spectra are the scene's (ColorChecker patches measured by N. Ohta, the \
              CIE's illuminants, McPeak et al.'s n and k); RGB colours were upsampled by Mallett and Yuksel's \
