@@ -114,7 +114,14 @@ pub fn resolve(spec: &ColourSpec, role: Role, dir: &Path, key: &str) -> Result<(
         }
     };
     if given.spectrum.max_element() > f64::from(MAX_COLOUR) {
-        return Err(format!("{key} ({source}): values above {MAX_COLOUR:e}: scale it down"));
+        let fix = match role {
+            Role::Reflectance => "give a smaller `scale`",
+            Role::Light => {
+                "a light is scaled to RGB white's luminance, so one that is nearly invisible (its power where the \
+                 eye hardly sees) grows huge: give it power in the visible band, or a smaller `scale`"
+            }
+        };
+        return Err(format!("{key} ({source}): values above {MAX_COLOUR:e} — {fix}"));
     }
     given.source = Some((origin, scale));
     Ok((given.rgb, Some(given)))
