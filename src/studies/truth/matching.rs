@@ -20,12 +20,12 @@ pub fn blinn_exponent(m: f64) -> f64 {
 }
 
 /// `material` re-expressed for `reflection` so that its highlight matches the Cook-Torrance highlight of the
-/// same material: exponent from the roughness, peak height from Fresnel at normal incidence.
+/// same material: exponent from the roughness, peak height from Fresnel at normal incidence — a dielectric's
+/// ((η − 1)/(η + 1))², a metal's ((n − 1)² + k²)/((n + 1)² + k²) per channel, so a matched metal keeps its colour.
 pub fn matched(reflection: Reflection, material: &Material) -> Material {
     let m = f64::from(material.roughness).max(MIN_ROUGHNESS);
-    let eta = f64::from(material.ior).max(1.0);
-    let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
-    let scale = (f0 / (4.0 * m * m)) as f32;
+    let f0 = material.fresnel().exact(1.0);
+    let scale = (f0 / (4.0 * m * m)).as_vec3();
     let s = blinn_exponent(m);
     match reflection {
         Reflection::BlinnPhong => {
@@ -63,5 +63,28 @@ mod tests {
         let l = DVec3::new(0.2f64.sin(), 0.0, 0.2f64.cos());
         let (a, b) = (ct(v, l) / ct(v, v), bp(v, l) / bp(v, v));
         assert!((a - b).abs() < 0.15 * a, "lobe {a} vs {b}");
+    }
+
+    #[test]
+    fn a_matched_metal_keeps_its_colour_at_the_peak() {
+        let conductor =
+            crate::model::shading::Conductor { n: glam::Vec3::new(0.27, 0.9, 1.1), k: glam::Vec3::new(3.4, 2.6, 2.3) };
+        let material = Material { roughness: 0.2, conductor: Some(conductor), ..Material::default() };
+        let blinn = matched(Reflection::BlinnPhong, &material);
+        let (n, v) = (DVec3::Z, DVec3::Z);
+        let fresnel = material.fresnel();
+        let ct = crate::model::shading::oracle::specular(
+            Reflection::CookTorrance,
+            n,
+            v,
+            v,
+            1.0,
+            DVec3::X,
+            &material,
+            &fresnel,
+        );
+        let bp = blinn.specular.as_dvec3() * specular_factor(Reflection::BlinnPhong, n, v, v, 1.0, DVec3::X, &blinn);
+        assert!((ct - bp).abs().max_element() < 0.02 * ct.max_element(), "peak {ct} vs {bp}");
+        assert!(bp.x > bp.y && bp.y > bp.z, "copper's red stays the strongest: {bp}");
     }
 }
