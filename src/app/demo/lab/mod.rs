@@ -5,6 +5,7 @@
 
 mod labels;
 mod panel;
+mod widgets;
 
 use std::collections::VecDeque;
 use std::time::Instant;

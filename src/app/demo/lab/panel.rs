@@ -5,10 +5,11 @@
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Ui, Vec2};
 use glam::Vec3;
 
+use super::widgets::{colour_edit, combo, vec3_edit};
 use super::{Edit, HISTORY_SECONDS, LabInput, LabState};
 use crate::app::demo::controls::{Action, Shows};
-use crate::model::scene::{LightKind, MAX_LIGHTS, MAX_TESSELLATION};
-use crate::model::shading::{Interpolation, MAX_COLOUR, Reflection, Terms};
+use crate::model::scene::{Given, LightKind, MAX_LIGHTS, MAX_TESSELLATION};
+use crate::model::shading::{Interpolation, Reflection, Terms};
 
 /// Colours of the views' lines in the plot.
 const VIEW_COLOURS: [Color32; 4] = [
@@ -24,45 +25,6 @@ fn set(edits: &mut Vec<Edit>, path: impl Into<String>, values: Vec<String>) {
 
 fn numbers(v: Vec3) -> Vec<String> {
     v.to_array().iter().map(|x| x.to_string()).collect()
-}
-
-/// Three drag values; the new vector when one changed.
-fn vec3_edit(ui: &mut Ui, label: &str, v: Vec3, speed: f32) -> Option<Vec3> {
-    let mut a = v.to_array();
-    let mut changed = false;
-    ui.horizontal(|ui| {
-        ui.label(label);
-        for x in &mut a {
-            changed |= ui.add(egui::DragValue::new(x).speed(speed).max_decimals(3)).changed();
-        }
-    });
-    changed.then(|| Vec3::from(a))
-}
-
-/// A colour: a picker for colours within [0, 1] and drag values for any (up to the largest a scene may give).
-fn colour_edit(ui: &mut Ui, label: &str, c: Vec3) -> Option<Vec3> {
-    let mut a = c.to_array();
-    let mut changed = false;
-    ui.horizontal(|ui| {
-        ui.label(label);
-        if c.max_element() <= 1.0 {
-            changed |= ui.color_edit_button_rgb(&mut a).changed();
-        }
-        for x in &mut a {
-            changed |= ui.add(egui::DragValue::new(x).speed(0.005).range(0.0..=MAX_COLOUR).max_decimals(3)).changed();
-        }
-    });
-    changed.then(|| Vec3::from(a))
-}
-
-fn combo<T: Copy + PartialEq + std::fmt::Display>(ui: &mut Ui, id: (&str, usize), all: &[T], now: T) -> Option<T> {
-    let mut chosen = now;
-    egui::ComboBox::from_id_salt(id).selected_text(now.to_string()).show_ui(ui, |ui| {
-        for &v in all {
-            ui.selectable_value(&mut chosen, v, v.to_string());
-        }
-    });
-    (chosen != now).then_some(chosen)
 }
 
 /// Shows the panel on the right; returns its rectangle.
@@ -116,6 +78,8 @@ fn views(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
             if ui.checkbox(&mut screen, "screen-space (N)").changed() {
                 set(edits, "space", vec![if screen { "screen" } else { "perspective" }.into()]);
             }
+        });
+        ui.horizontal(|ui| {
             let mut spectral = controls.truth == crate::studies::truth::ColourModel::Spectral;
             let tip = "measure the views against the spectral reference: light carried per wavelength, so the \
                        error includes what RGB costs";
@@ -185,16 +149,24 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         // By index: names need not be unique or free of dots.
         let path = |field: &str| format!("object.{}.{field}", lab.selected);
         let m = &o.material;
+        let given = o.spectra.as_deref();
+        let part = |f: fn(&crate::model::scene::SurfaceSpectra) -> Option<&Given>| given.and_then(f);
         let colours = [
-            ("ambient", "m_amb", m.ambient),
-            ("diffuse", "m_diff", m.diffuse),
-            ("specular", "m_spec", m.specular),
-            ("emission", "m_emi", m.emission),
+            ("ambient", "m_amb", m.ambient, part(|g| g.ambient.as_ref())),
+            ("diffuse", "m_diff", m.diffuse, part(|g| g.diffuse.as_ref())),
+            ("specular", "m_spec", m.specular, part(|g| g.specular.as_ref())),
+            ("emission", "m_emi", m.emission, part(|g| g.emission.as_ref())),
         ];
-        for (field, label, c) in colours {
-            if let Some(c) = colour_edit(ui, label, c) {
+        for (field, label, c, given) in colours {
+            if let Some(c) = colour_edit(ui, label, c, given) {
                 set(edits, path(&format!("material.{field}")), numbers(c));
             }
+        }
+        if let Some(metal) = given.and_then(|g| g.metal.as_ref()).filter(|g| Some(g.rgb) == m.conductor) {
+            let name = metal.source.as_deref().map_or("given n and k".into(), |s| {
+                std::path::Path::new(s).file_name().map_or(s.to_string(), |f| f.to_string_lossy().into_owned())
+            });
+            ui.label(format!("metal: {name} (its Fresnel term, for Cook-Torrance and Schlick)"));
         }
         let mut slider =
             |ui: &mut Ui, field: &str, label: &str, value: f32, range: std::ops::RangeInclusive<f32>, log: bool| {
@@ -252,7 +224,7 @@ fn lights(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
     egui::CollapsingHeader::new(format!("Lights ({} of at most {MAX_LIGHTS})", scene.lights.len()))
         .default_open(true)
         .show(ui, |ui| {
-            if let Some(c) = colour_edit(ui, "S_amb", scene.ambient) {
+            if let Some(c) = colour_edit(ui, "S_amb", scene.ambient, scene.spectra.ambient.as_ref()) {
                 set(edits, "ambient", numbers(c));
             }
             for (k, light) in scene.lights.iter().enumerate() {
@@ -281,10 +253,11 @@ fn lights(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
                 if let Some(v) = vec3_edit(ui, label, v, 0.05) {
                     set(edits, format!("light.{k}.{field}"), numbers(v));
                 }
-                if let Some(c) = colour_edit(ui, "S_diff", light.diffuse) {
+                let given = light.spectra.as_deref();
+                if let Some(c) = colour_edit(ui, "S_diff", light.diffuse, given.and_then(|g| g.diffuse.as_ref())) {
                     set(edits, format!("light.{k}.diffuse"), numbers(c));
                 }
-                if let Some(c) = colour_edit(ui, "S_spec", light.specular) {
+                if let Some(c) = colour_edit(ui, "S_spec", light.specular, given.and_then(|g| g.specular.as_ref())) {
                     set(edits, format!("light.{k}.specular"), numbers(c));
                 }
             }
@@ -331,7 +304,8 @@ fn camera(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
         if ui.button("reset the camera (C)").clicked() {
             edits.push(Edit::Act(Action::ResetCamera));
         }
-        if let Some(c) = colour_edit(ui, "background", input.scene.background) {
+        if let Some(c) = colour_edit(ui, "background", input.scene.background, input.scene.spectra.background.as_ref())
+        {
             set(edits, "background", numbers(c));
         }
     });
