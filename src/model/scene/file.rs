@@ -21,7 +21,7 @@ use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 
 /// Three numbers `[x, y, z]`, exactly: serde's arrays would take `[0, 2, 5, 1]` and drop the 1.
 #[derive(Clone, Copy)]
-struct Xyz([f32; 3]);
+pub(super) struct Xyz([f32; 3]);
 
 impl<'de> Deserialize<'de> for Xyz {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {

@@ -47,14 +47,10 @@ impl<'de> Deserialize<'de> for ColourSpec {
                      { spectrum = \"...\", scale = 1.0 }",
                 )
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<ColourSpec, A::Error> {
-                let mut v = Vec::new();
-                while let Some(x) = seq.next_element::<f32>()? {
-                    v.push(x);
-                }
-                <[f32; 3]>::try_from(v.as_slice())
-                    .map(|c| ColourSpec::Rgb(Vec3::from(c)))
-                    .map_err(|_| serde::de::Error::custom(format!("expected 3 numbers [r, g, b], found {}", v.len())))
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<ColourSpec, A::Error> {
+                // Exactly three numbers, as every `[x, y, z]` of a scene file.
+                let xyz = super::file::Xyz::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
+                Ok(ColourSpec::Rgb(xyz.into()))
             }
             fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<ColourSpec, E> {
                 Ok(ColourSpec::Spectrum { source: name.to_string(), scale: 1.0 })
