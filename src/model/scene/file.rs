@@ -9,7 +9,7 @@ use std::sync::Arc;
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 
-use super::file_colours::{ColourSpec, Role, metal, resolve};
+use super::file_colours::{ColourSpec, Role, Xyz, metal, resolve};
 use super::geometry::NormalMode;
 use super::primitives::Shape;
 use super::{
@@ -18,38 +18,6 @@ use super::{
 };
 use crate::model::shading::Material;
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
-
-/// Three numbers `[x, y, z]`, exactly: serde's arrays would take `[0, 2, 5, 1]` and drop the 1.
-#[derive(Clone, Copy)]
-pub(super) struct Xyz([f32; 3]);
-
-impl<'de> Deserialize<'de> for Xyz {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Numbers;
-        impl<'de> serde::de::Visitor<'de> for Numbers {
-            type Value = Xyz;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("an array of 3 numbers [x, y, z]")
-            }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Xyz, A::Error> {
-                let mut v = Vec::new();
-                while let Some(x) = seq.next_element::<f32>()? {
-                    v.push(x);
-                }
-                <[f32; 3]>::try_from(v.as_slice())
-                    .map(Xyz)
-                    .map_err(|_| serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len())))
-            }
-        }
-        d.deserialize_seq(Numbers)
-    }
-}
-
-impl From<Xyz> for Vec3 {
-    fn from(v: Xyz) -> Self {
-        Vec3::from(v.0)
-    }
-}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]

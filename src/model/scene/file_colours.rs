@@ -1,7 +1,7 @@
-//! Colours in scene files: `[r, g, b]` (linear RGB), or a spectrum — by name (`"D65"`, `"sodium"`,
-//! `"dark skin"`, `"ColorChecker 13"`) or a file of wavelength,value rows (`"lamp.csv"`), either alone or as
-//! `{ spectrum = "...", scale = 0.8 }` — and a material's `metal` (`"copper"`, or a file of wavelength, n, k
-//! rows). A light's spectrum (a light's colours, S_amb, m_emi, the background) is scaled to the luminance of RGB
+//! Values in scene files: three numbers `[x, y, z]` exactly, and colours — `[r, g, b]` (linear RGB), or a
+//! spectrum by name (`"D65"`, `"sodium"`, `"dark skin"`, `"ColorChecker 13"`) or a file of wavelength,value rows
+//! (`"lamp.csv"`), either alone or as `{ spectrum = "...", scale = 0.8 }` — and a material's `metal` (`"copper"`,
+//! or a file of wavelength, n, k rows). A light's spectrum (a light's colours, S_amb, m_emi, the background) is scaled to the luminance of RGB
 //! white, then by `scale`; a reflectance's is taken as it is, times `scale`.
 
 use std::path::Path;
@@ -12,6 +12,38 @@ use serde::Deserialize;
 use super::{Given, GivenMetal};
 use crate::model::shading::MAX_COLOUR;
 use crate::model::spectrum::{Sampled, Spectrum, colorchecker, colorimetry, csv, illuminants, metals};
+
+/// Three numbers `[x, y, z]`, exactly: serde's arrays would take `[0, 2, 5, 1]` and drop the 1.
+#[derive(Clone, Copy)]
+pub struct Xyz(pub [f32; 3]);
+
+impl<'de> Deserialize<'de> for Xyz {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Numbers;
+        impl<'de> serde::de::Visitor<'de> for Numbers {
+            type Value = Xyz;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an array of 3 numbers [x, y, z]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Xyz, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element::<f32>()? {
+                    v.push(x);
+                }
+                <[f32; 3]>::try_from(v.as_slice())
+                    .map(Xyz)
+                    .map_err(|_| serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len())))
+            }
+        }
+        d.deserialize_seq(Numbers)
+    }
+}
+
+impl From<Xyz> for Vec3 {
+    fn from(v: Xyz) -> Self {
+        Vec3::from(v.0)
+    }
+}
 
 /// A colour as a scene file gives it.
 #[derive(Debug, Clone)]
@@ -49,7 +81,7 @@ impl<'de> Deserialize<'de> for ColourSpec {
             }
             fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<ColourSpec, A::Error> {
                 // Exactly three numbers, as every `[x, y, z]` of a scene file.
-                let xyz = super::file::Xyz::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
+                let xyz = Xyz::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
                 Ok(ColourSpec::Rgb(xyz.into()))
             }
             fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<ColourSpec, E> {
