@@ -1,32 +1,48 @@
 //! Live planning under X (`demo --auto`): zoomed out of the default scene and back in, the sphere's tessellation
-//! falls and rises again, every settled view's measured FLIP is within the tolerance or marked as over it, each
-//! object's measured share of it is printed beside its prediction, and the frames under planning take less GPU
-//! time than the all-finest baseline timed in the same frames. Zero validation messages (checked by `demo`).
+//! falls and rises again, at every settle each object's measured FLIP mean and 99th percentile over its own pixels
+//! are printed beside the prediction and are within the bound (or marked OVER, which an object of 200 pixels or
+//! more must not be), and the frames under planning take less GPU time than the all-finest baseline timed in the
+//! same frames. Zero validation messages (checked by `demo`).
 
 mod common;
 
 use common::window::{demo, display, temp_dir};
 
-/// The sphere's tessellation and the view's FLIP at each `settle`, from the demo's output.
-struct Settled {
-    sphere: u32,
-    flip: f64,
-    within: bool,
+/// One object's verification at a `settle`, from the demo's output.
+#[derive(Debug)]
+struct Checked {
+    object: String,
+    tessellation: Option<u32>,
+    mean: f64,
+    tail: f64,
+    pixels: usize,
+    over: bool,
 }
 
-fn settled(stdout: &str) -> Vec<Settled> {
-    let mut out: Vec<Settled> = Vec::new();
+/// Per `settle`, each object's verification: "plan: sphere gouraud/blinn-phong 64 at 290 px: predicted 0.0040 /
+/// 0.120, measured 0.0045 / 0.130 over its 1234 px (mean / p99): within 0.0200 / 0.200".
+fn settled(stdout: &str) -> Vec<Vec<Checked>> {
+    let mut out: Vec<Vec<Checked>> = Vec::new();
     for line in stdout.lines() {
-        if let Some(rest) = line.strip_prefix("plan: view 0 FLIP ") {
-            let flip = rest.split(',').next().unwrap().parse().unwrap();
-            out.push(Settled { sphere: 0, flip, within: rest.contains(", within the tolerance") });
-        } else if let Some(rest) = line.strip_prefix("plan: sphere ")
+        if line.starts_with("plan: view 0 FLIP ") {
+            out.push(Vec::new());
+        } else if let Some(rest) = line.strip_prefix("plan: ")
+            && let Some((head, numbers)) = rest.split_once(": predicted ")
             && let Some(last) = out.last_mut()
-            && rest.contains(": predicted ")
-            && !rest.starts_with("ended at")
         {
-            // "gouraud/blinn-phong 64 at 290 px: predicted …"
-            last.sphere = rest.split_whitespace().nth(1).unwrap().parse().unwrap();
+            let (choice, _size) = head.split_once(" at ").unwrap();
+            let words: Vec<&str> = choice.split_whitespace().collect();
+            let variant = words.iter().position(|w| w.contains('/')).unwrap();
+            let object = words[..variant].join(" ");
+            let tessellation = words.get(variant + 1).and_then(|t| t.parse().ok());
+            let measured = numbers.split("measured ").nth(1).unwrap();
+            let mut it = measured.split_whitespace();
+            let mean = it.next().unwrap().parse().unwrap();
+            it.next(); // "/"
+            let tail = it.next().unwrap().parse().unwrap();
+            let pixels = measured.split("over its ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+            let over = measured.contains("): OVER");
+            last.push(Checked { object, tessellation, mean, tail, pixels, over });
         }
     }
     out
@@ -36,7 +52,8 @@ fn settled(stdout: &str) -> Vec<Settled> {
 fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance() {
     let Some(display) = display() else { return };
     let dir = temp_dir("live-planning");
-    let script = "frames 40\nsettle\nzoom -16\nframes 40\nsettle\nzoom 16\nframes 40\nsettle\nquit\n";
+    // Enough frames for the baseline (timed once in 30) to be measured in 20 of them.
+    let script = "frames 40\nsettle\nzoom -16\nframes 40\nsettle\nzoom 16\nframes 600\nsettle\nquit\n";
     std::fs::write(dir.join("script.txt"), script).unwrap();
     let args = ["--script", "script.txt", "--size", "640x480", "--auto", "0.02", "--quick-fit"];
     let models = dir.join("models");
@@ -46,18 +63,23 @@ fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance(
     let stdout = String::from_utf8_lossy(&out.stdout);
     let steps = settled(&stdout);
     assert_eq!(steps.len(), 3, "three settles verified: {stdout}");
-    let [near, far, back] = [&steps[0], &steps[1], &steps[2]];
-    assert!(far.sphere < near.sphere, "zoomed out, the sphere is tessellated less: {stdout}");
-    assert!(back.sphere > far.sphere, "zoomed back in, more again: {stdout}");
-    for s in &steps {
-        assert!(s.within == (s.flip <= 0.02), "a view over the tolerance is marked, one within is not: {stdout}");
+    let sphere = |step: &Vec<Checked>| {
+        step.iter().find(|c| c.object == "sphere").and_then(|c| c.tessellation).unwrap_or_else(|| panic!("{stdout}"))
+    };
+    let [near, far, back] = [sphere(&steps[0]), sphere(&steps[1]), sphere(&steps[2])];
+    assert!(far < near, "zoomed out, the sphere is tessellated less: {stdout}");
+    assert!(back > far, "zoomed back in, more again: {stdout}");
+    // Each object over its own pixels: FLIP mean <= 0.02 and p99 <= 0.2, or marked OVER.
+    for c in steps.iter().flatten() {
+        let within = c.mean <= 0.02 && c.tail <= 0.2;
+        assert_eq!(c.over, !within, "an object over its bound is marked, one within is not: {c:?}\n{stdout}");
+        assert!(c.pixels < 200 || within, "every object of 200 pixels or more is within its bound: {c:?}\n{stdout}");
     }
-    assert!(steps.iter().all(|s| s.within), "at 0.02 the default scene's plan holds as measured: {stdout}");
     let ratio: f64 = stdout
         .lines()
         .find_map(|l| l.split("planned / all-finest = ").nth(1))
         .and_then(|r| r.trim_end_matches(')').parse().ok())
-        .unwrap_or_else(|| panic!("the baseline is timed: {stdout}"));
+        .unwrap_or_else(|| panic!("the baseline is timed in enough frames: {stdout}"));
     assert!(ratio < 1.0, "planning saves GPU time against the all-finest choice: {stdout}");
     // The models were stored: a second run reads them instead of fitting again.
     assert!(std::fs::read_dir(&models).unwrap().count() >= 2, "one model per object is cached");

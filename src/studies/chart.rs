@@ -44,6 +44,8 @@ pub struct ChartOptions {
     /// How the references carry light: RGB, as the rasteriser, or spectra (then the chart shows what the RGB
     /// renderer's colour model costs besides its geometry and shading).
     pub colour: ColourModel,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
 }
 
 /// One configuration: how fast, how far from the truth.
@@ -181,7 +183,7 @@ pub fn run(harness: &Harness, options: &ChartOptions) -> anyhow::Result<ChartRep
             let request = RenderRequest { samples, ..RenderRequest::new(variant, options.size.0, options.size.1) };
             let image = renderer.render_float(&request)?;
             let reference = &measured.iter().find(|(r, _)| *r == variant.reflection).expect("every model").1;
-            let error = Difference::new(reference, &options.measure.prepare(&image))?.measure(None);
+            let error = Difference::seen_at(reference, &options.measure.prepare(&image), options.ppd)?.measure(None);
             let gpu_ms = super::bench::report::median_p95(&timing.gpu_ms).map_or(f64::NAN, |m| m.0);
             points.push(ChartPoint {
                 variant: variant.to_string(),
@@ -274,12 +276,13 @@ fn model_error(
 impl ChartReport {
     /// The points as CSV.
     pub fn csv(&self) -> String {
-        let mut out =
-            String::from("variant,tessellation,triangles,samples,gpu_ms,rmse,psnr,max_abs,p99,flip,frontier\n");
+        let mut out = String::from(
+            "variant,tessellation,triangles,samples,gpu_ms,rmse,psnr,max_abs,p99,flip,flip_p99,frontier\n",
+        );
         for p in &self.points {
             let e = &p.error;
             out += &format!(
-                "{},{},{},{},{:.4},{:.6},{:.3},{:.6},{:.6},{:.6},{}\n",
+                "{},{},{},{},{:.4},{:.6},{:.3},{:.6},{:.6},{:.6},{:.6},{}\n",
                 p.variant,
                 p.tessellation,
                 p.triangles,
@@ -290,6 +293,7 @@ impl ChartReport {
                 e.max_abs,
                 e.p99,
                 e.flip,
+                e.flip_tail,
                 p.frontier
             );
         }

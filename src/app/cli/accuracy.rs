@@ -98,6 +98,8 @@ pub struct CompareOptions {
     pub measure: Option<Measure>,
     /// Print JSON instead of a table.
     pub json: bool,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
 }
 
 /// `compare`'s JSON: the comparison with the encoding it measured and the reference's 8-bit floor.
@@ -206,7 +208,7 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
         }
     }
     let (reference8, test8) = (measure.prepare(&reference), measure.prepare(&test));
-    let difference = Difference::new(&reference8, &test8)
+    let difference = Difference::seen_at(&reference8, &test8, options.ppd)
         .map_err(|e| anyhow::anyhow!("{} vs {}: {e}", options.reference.display(), options.test.display()))?;
     let scene = options.scene.as_deref().map(Scene::open).transpose()?;
     let names: Vec<String> = scene.iter().flat_map(|s| s.objects.iter().map(|o| o.name.clone())).collect();
@@ -270,6 +272,8 @@ pub struct ChartRequest<'a> {
     pub quick: bool,
     /// RGB or spectral references.
     pub colour: ColourModel,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
 }
 
 /// Checks the chart choices and reads the scene.
@@ -299,6 +303,7 @@ pub fn chart_options(r: ChartRequest<'_>) -> anyhow::Result<ChartOptions> {
         metric: r.metric,
         measure: r.measure,
         colour: r.colour,
+        ppd: r.ppd,
     })
 }
 
@@ -313,7 +318,9 @@ pub struct AutoRequest<'a> {
     /// The encoding measured.
     pub measure: Measure,
     /// How an object's error is averaged.
-    pub weight: crate::studies::auto::Weight,
+    pub weight: crate::studies::truth::bound::Weight,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
     /// Reflection model of objects that declare none.
     pub reflection: Reflection,
     /// Image size.
@@ -357,6 +364,7 @@ pub fn auto(harness: &Harness, r: AutoRequest<'_>) -> anyhow::Result<(crate::stu
         metric: r.metric,
         measure: r.measure,
         weight: r.weight,
+        ppd: r.ppd,
         reflection: r.reflection,
         size: r.size,
         samples_per_side,

@@ -192,6 +192,10 @@ pub struct CompareArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// FLIP's viewing condition in pixels per degree of visual angle: 67 (FLIP's default) is a 0.7 m wide 4K
+    /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
+    #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
+    pub ppd: f64,
 }
 
 /// `chart`'s arguments.
@@ -232,6 +236,10 @@ pub struct ChartArgs {
     /// model becomes part of what the scene needs.
     #[arg(long)]
     pub spectral: bool,
+    /// FLIP's viewing condition in pixels per degree of visual angle: 67 (FLIP's default) is a 0.7 m wide 4K
+    /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
+    #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
+    pub ppd: f64,
 }
 
 /// `stability`'s arguments.
@@ -252,7 +260,8 @@ pub struct AutoArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
-    /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE).
+    /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE); with FLIP and
+    /// the object weight, the 99th percentile of the object's pixels' FLIP must also be within ten times it.
     #[arg(long)]
     pub tolerance: f64,
     /// The error measure: flip or rmse.
@@ -263,7 +272,7 @@ pub struct AutoArgs {
     pub measure: crate::studies::truth::Measure,
     /// How an object's error is averaged: over its own pixels (object) or as its share of the image (image).
     #[arg(long, value_enum, default_value = "object")]
-    pub weight: crate::studies::auto::Weight,
+    pub weight: crate::studies::truth::bound::Weight,
     /// The declared reflection model of objects without their own `reflect`.
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
     pub reflect: Reflection,
@@ -291,6 +300,10 @@ pub struct AutoArgs {
     /// objects no RGB rendering gets within the tolerance.
     #[arg(long)]
     pub spectral: bool,
+    /// FLIP's viewing condition in pixels per degree of visual angle: 67 (FLIP's default) is a 0.7 m wide 4K
+    /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
+    #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
+    pub ppd: f64,
 }
 
 /// `error-model`'s arguments.
@@ -318,6 +331,10 @@ pub struct ErrorModelArgs {
     /// Where models are cached (default: ~/.cache/shadelab/error-models); `none` fits without reading or writing it.
     #[arg(long)]
     pub cache: Option<PathBuf>,
+    /// FLIP's viewing condition in pixels per degree of visual angle: 67 (FLIP's default) is a 0.7 m wide 4K
+    /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
+    #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
+    pub ppd: f64,
 }
 
 /// `demo`'s arguments.
@@ -358,8 +375,9 @@ pub struct DemoArgs {
     #[arg(long)]
     pub dither: bool,
     /// Live planning: every frame, each object drawn with the cheapest variant and tessellation its error model
-    /// predicts within its share of TOLERANCE, the largest mean FLIP a view may have (e.g. 0.02). Models are
-    /// fitted once per material and device (`shadelab error-model` does it ahead) and cached.
+    /// predicts within TOLERANCE over the object's own pixels (its FLIP mean, e.g. 0.02, and its 99th percentile
+    /// within ten times that). Models are fitted once per material and device (`shadelab error-model` does it
+    /// ahead) and cached.
     #[arg(long, value_name = "TOLERANCE")]
     pub auto: Option<f64>,
     /// Fit error models with a small ladder (three sizes, one direction): quicker and coarser, for tests.
@@ -368,6 +386,15 @@ pub struct DemoArgs {
     /// Where error models are cached (default: ~/.cache/shadelab/error-models); `none`: fitted every time.
     #[arg(long, value_name = "DIR")]
     pub model_cache: Option<PathBuf>,
+    /// With --auto: how an object's error is bounded — over its own pixels, its FLIP mean within TOLERANCE and
+    /// its 99th percentile within ten times it (object), or its share of the view's mean FLIP (image).
+    #[arg(long, value_enum, default_value = "object")]
+    pub weight: crate::studies::truth::bound::Weight,
+    /// FLIP's viewing condition in pixels per degree of visual angle: 67 (FLIP's default) is a 0.7 m wide 4K
+    /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
+    #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
+    pub ppd: f64,
+
     /// Print the key and mouse bindings and exit.
     #[arg(long)]
     pub help_keys: bool,

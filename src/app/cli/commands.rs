@@ -157,6 +157,7 @@ fn compare(args: CompareArgs) -> anyhow::Result<()> {
         max_rmse: args.max_rmse,
         measure: args.measure,
         json: args.json,
+        ppd: args.ppd,
     })?;
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");
@@ -180,6 +181,7 @@ fn chart(harness: &Harness, args: ChartArgs) -> anyhow::Result<()> {
         measure: args.measure,
         quick: args.quick,
         colour: if args.spectral { ColourModel::Spectral } else { ColourModel::Rgb },
+        ppd: args.ppd,
     })?;
     harness.run_into(&args.out, |h| {
         let report = crate::studies::chart::run(h, &options)?;
@@ -199,6 +201,7 @@ fn auto(harness: &Harness, args: AutoArgs) -> anyhow::Result<()> {
             metric: args.metric,
             measure: args.measure,
             weight: args.weight,
+            ppd: args.ppd,
             reflection: args.reflect,
             size: args.size,
             samples: args.samples,
@@ -244,6 +247,8 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
             auto: args.auto,
             quick_fit: args.quick_fit,
             model_cache: args.model_cache.as_deref(),
+            weight: args.weight,
+            ppd: args.ppd,
         },
     )?;
     let report = crate::app::demo::run(options)?;
@@ -294,15 +299,8 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
         println!("view labels at {}", boxes.join("; "));
     }
     report.planning.iter().for_each(|l| println!("{l}"));
-    if s.baseline_frames > 0 {
-        let (planned, finest) =
-            (s.planned_ms_sum / s.baseline_frames as f64, s.baseline_ms_sum / s.baseline_frames as f64);
-        println!(
-            "live planning: view 0 {planned:.3} ms GPU against {finest:.3} ms for the all-finest choice, timed in the \
-             same {} frames (planned / all-finest = {:.3})",
-            s.baseline_frames,
-            planned / finest
-        );
+    if !report.planning.is_empty() {
+        println!("{}", crate::app::demo::planning::savings(s.baseline_frames, s.planned_ms_sum, s.baseline_ms_sum));
     }
     if let Some(b) = report.panel_box {
         println!("lab panel at {},{} {}x{}", b[0], b[1], b[2], b[3]);

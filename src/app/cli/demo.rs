@@ -45,6 +45,10 @@ pub struct DemoRequest<'a> {
     pub quick_fit: bool,
     /// The error-model cache (`none`: no cache).
     pub model_cache: Option<&'a std::path::Path>,
+    /// How live planning's tolerance bounds an object.
+    pub weight: crate::studies::truth::bound::Weight,
+    /// FLIP's viewing condition.
+    pub ppd: f64,
 }
 
 /// Reads the scene and script and checks the choices, so the window opens only for a valid request.
@@ -52,7 +56,10 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
     if let Some(t) = r.auto
         && !(t.is_finite() && t > 0.0 && t <= 1.0)
     {
-        anyhow::bail!("--auto {t} must be above 0 and at most 1: the largest mean FLIP a view may have, e.g. 0.02");
+        anyhow::bail!(
+            "--auto {t} must be above 0 and at most 1: the largest mean FLIP of an object over its own pixels, e.g. \
+             0.02"
+        );
     }
     if r.compare.len() == 1 || r.compare.len() > 4 {
         anyhow::bail!("--compare takes 2 to 4 variants, got {}", r.compare.len());
@@ -91,5 +98,7 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
         auto: r.auto,
         quick_fit: r.quick_fit,
         model_cache: super::live::cache_folder(r.model_cache),
+        weight: r.weight,
+        ppd: r.ppd,
     })
 }

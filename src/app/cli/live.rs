@@ -9,6 +9,7 @@ use crate::studies::harness::Harness;
 use crate::studies::live::check::{Holdout, ObjectCheck, check};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::{ErrorModel, cache, planner};
+use crate::studies::truth::bound::Bound;
 
 /// The tolerance the summary shows the planner's choices at.
 const SHOWN_TOLERANCE: f64 = 0.02;
@@ -44,38 +45,48 @@ fn describe(model: &ErrorModel, cached: bool) -> String {
     );
     let finest = model.finest();
     for &size in &model.sizes {
-        let Some(d) = planner::decide(model, size, SHOWN_TOLERANCE, None) else { continue };
+        let Some(d) = planner::decide(model, size, Bound::object(SHOWN_TOLERANCE), None) else { continue };
         let c = &model.curves[d.curve];
         let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
         let saving = finest.map_or(String::new(), |f| format!(", finest {:.3} ms", model.gpu_ms(f, size)));
         let note = if d.within { "" } else { " (nothing predicted within: the most accurate)" };
         out += &format!(
-            "  {size:>5.0} px: {}{tess} predicted {:.4} at {:.3} ms{saving}{note}\n",
-            c.variant, d.error, d.gpu_ms
+            "  {size:>5.0} px: {}{tess} predicted mean / p99 {} at {:.3} ms{saving}{note}\n",
+            c.variant,
+            d.error.text(),
+            d.gpu_ms
         );
     }
     out
 }
 
-/// A check's numbers as printed: points, |measured − predicted| median and p90, measured / predicted median and
-/// p10 – p90, and the planner's choices within their tolerance as measured.
-fn spread_cells(c: &ObjectCheck) -> [String; 6] {
-    let s = &c.spread;
+/// One statistic's spread as printed: |measured − predicted| median and p90, measured / predicted median and
+/// p10 – p90.
+fn spread_cells(s: &crate::studies::live::check::Spread) -> [String; 4] {
     [
-        s.points.to_string(),
         format!("{:.4}", s.median_abs),
         format!("{:.4}", s.p90_abs),
         format!("{:.2}", s.median_ratio),
         format!("{:.2} - {:.2}", s.ratio_p10_p90.0, s.ratio_p10_p90.1),
-        format!("{} of {}", s.choices_within, s.choices),
     ]
 }
 
 fn check_lines(c: &ObjectCheck) -> String {
-    let [points, median, p90, ratio, range, choices] = spread_cells(c);
+    let s = &c.spread;
+    let line = |name: &str, spread| {
+        let [median, p90, ratio, range] = spread_cells(spread);
+        format!(
+            "  held back, {name}: |measured - predicted| median {median}, p90 {p90}; measured / predicted median \
+             {ratio} (p10 - p90 {range})\n"
+        )
+    };
     format!(
-        "  held back: {points} points, |measured - predicted| median {median}, p90 {p90}; measured / predicted \
-         median {ratio} (p10 - p90 {range}); planner choices within their tolerance as measured: {choices}\n"
+        "  held back: {} points; planner choices within their bound as measured (mean and p99): {} of {}\n{}{}",
+        s.points,
+        s.choices_within,
+        s.choices,
+        line("mean", &s.mean),
+        line("p99", &s.tail)
     )
 }
 
@@ -85,8 +96,9 @@ fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: b
     let device = models.first().map_or("", |m| m.device.as_str());
     let mut md = format!(
         "Error models of the `{scene}` scene on {device}, by `shadelab error-model{}{}` (revision {}). Each \
-         object alone, its error the mean FLIP over its own pixels against the exact reference of its declared \
-         model (the largest over the fitted view directions), at projected diameters {}.\n\n",
+         object alone, its error the FLIP over its own pixels against the exact reference of its declared model — \
+         the mean and the 99th percentile, each the largest over the fitted view directions — at projected \
+         diameters {}.\n\n",
         if quick { " --quick" } else { "" },
         if checks.is_empty() { "" } else { " --check" },
         env!("SHADELAB_GIT_REVISION"),
@@ -94,32 +106,44 @@ fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: b
             m.sizes.iter().map(|s| format!("{s:.0}")).collect::<Vec<_>>().join(", ") + " px"
         })
     );
+    let bound = Bound::object(SHOWN_TOLERANCE);
     md += &format!(
-        "The cheapest candidate predicted within an object-mean FLIP of {SHOWN_TOLERANCE} at each size, against \
+        "The cheapest candidate predicted within FLIP mean / p99 {} over the object's pixels at each size, against \
          Phong interpolation of the declared model at the finest tessellation:\n\n| object | size (px) | choice | \
-         predicted FLIP | GPU ms | finest GPU ms |\n|---|---|---|---|---|---|\n"
+         predicted mean | predicted p99 | GPU ms | finest GPU ms |\n|---|---|---|---|---|---|---|\n",
+        bound.text()
     );
     for m in models {
         let finest = m.finest();
         for &size in &m.sizes {
-            let Some(d) = planner::decide(m, size, SHOWN_TOLERANCE, None) else { continue };
+            let Some(d) = planner::decide(m, size, bound, None) else { continue };
             let c = &m.curves[d.curve];
             let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
             let f = finest.map_or(f64::NAN, |f| m.gpu_ms(f, size));
             md += &format!(
-                "| {} | {size:.0} | {}{tess} | {:.4} | {:.3} | {f:.3} |\n",
-                m.object, c.variant, d.error, d.gpu_ms
+                "| {} | {size:.0} | {}{tess} | {:.4} | {:.3} | {:.3} | {f:.3} |\n",
+                m.object, c.variant, d.error.mean, d.error.tail, d.gpu_ms
             );
         }
     }
     if !checks.is_empty() {
         md += "\nHow well they predict, on views the fit did not use (two other directions, sizes between the \
-               fitted ones and one past the largest): every candidate's measured error against its prediction, and \
-               the planner's choice at object-mean tolerances 0.01, 0.02 and 0.05 checked by measurement:\n\n\
-               | object | points | abs(measured - predicted): median | p90 | measured / predicted: median | p10 - p90 | \
-               choices within their tolerance as measured |\n|---|---|---|---|---|---|---|\n";
+               fitted ones and one past the largest): every candidate's measured mean and p99 against their \
+               predictions, and the planner's choice at tolerances 0.01, 0.02 and 0.05 (the p99 within ten times \
+               each) checked by measurement:\n\n\
+               | object | statistic | points | abs(measured - predicted): median | p90 | measured / predicted: median \
+               | p10 - p90 | choices within their bound as measured |\n|---|---|---|---|---|---|---|---|\n";
         for c in checks {
-            md += &format!("| {} | {} |\n", c.object, spread_cells(c).join(" | "));
+            let s = &c.spread;
+            let choices = format!("{} of {}", s.choices_within, s.choices);
+            for (name, spread) in [("mean", &s.mean), ("p99", &s.tail)] {
+                md += &format!(
+                    "| {} | {name} | {} | {} | {choices} |\n",
+                    c.object,
+                    s.points,
+                    spread_cells(spread).join(" | ")
+                );
+            }
         }
     }
     md
@@ -134,8 +158,14 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
     let scene = Scene::open(&args.scene)?;
     scene.validate().map_err(anyhow::Error::msg)?;
     let samples = args.msaa.unwrap_or(scene.msaa);
-    let options =
-        if args.quick { FitOptions::quick(args.reflect, samples) } else { FitOptions::standard(args.reflect, samples) };
+    let options = FitOptions {
+        ppd: args.ppd,
+        ..if args.quick {
+            FitOptions::quick(args.reflect, samples)
+        } else {
+            FitOptions::standard(args.reflect, samples)
+        }
+    };
     let folder = cache_folder(args.cache.as_deref());
     harness.run(|h| {
         let ctx = h.context()?;

@@ -21,13 +21,14 @@ use super::renderer::{Drawn, FrameRequest, WindowRenderer};
 use super::script::{Line, Step};
 use crate::gpu::vk::{Context, ContextOptions, WindowHandles};
 use crate::model::scene::{Camera, Scene};
+use crate::studies::truth::bound::Weight;
 
 /// How long the state must stay unchanged before its error is measured (an orbit drag is not measured frame by
 /// frame).
 const SETTLE: Duration = Duration::from_millis(250);
 
 /// Live planning times its all-finest baseline once in this many frames.
-const BASELINE_EVERY: u64 = 30;
+pub(super) const BASELINE_EVERY: u64 = 30;
 
 /// How long a script's `settle` waits for a measurement before it fails.
 const SETTLE_TIMEOUT: Duration = Duration::from_secs(120);
@@ -311,7 +312,7 @@ impl App {
                     if let Some(p) = self.planning.as_mut().filter(|p| p.on && measured.generation == self.generation)
                         && let Some(Some(view)) = measured.views.first()
                     {
-                        self.plan_check = p.verify(view.flip, &view.shares, self.options.model_cache.as_deref());
+                        self.plan_check = p.verify(view.flip, &view.groups, self.options.model_cache.as_deref());
                         self.plan_check.iter().for_each(|l| log::info!("{l}"));
                     }
                     running.lab.set_measured(measured.generation, measured.seconds);
@@ -338,7 +339,8 @@ impl App {
                     frame,
                     samples_per_side: if self.options.msaa.is_multisampled() { 2 } else { 1 },
                     colour: self.controls.truth,
-                    per_object: self.planning.as_ref().is_some_and(|p| p.on),
+                    ppd: self.options.ppd,
+                    groups: self.planning.as_ref().filter(|p| p.on).map(Planning::groups).unwrap_or_default(),
                 });
             }
         }
@@ -369,7 +371,8 @@ impl App {
         {
             plan_lines.push(format!("GPU {planned:.2} ms planned, {finest:.2} ms all-finest"));
         }
-        let tolerance = self.planning.as_ref().filter(|p| p.on).map(|p| p.tolerance);
+        // A view's FLIP is bounded only under the view-share weight; otherwise each object's own (the plan's lines).
+        let tolerance = self.planning.as_ref().filter(|p| p.on && p.weight == Weight::Image).map(|p| p.tolerance);
         // Every so many frames the plan's all-finest baseline is drawn and timed too (then wiped).
         let frames = self.running.as_ref().map_or(0, |r| r.renderer.stats.frames);
         let baseline = match self.planning.as_ref() {
@@ -414,6 +417,7 @@ impl App {
                 tolerance,
                 planning: self.planning.as_ref().map(|p| (p.on, p.tolerance)),
                 units: self.planning.as_ref().map_or(&[][..], |p| &p.units[..]),
+                weight: self.planning.as_ref().map_or(self.options.weight, |p| p.weight),
             };
             let (ui, textures, edits) = running.lab.run(&running.window, &input);
             running.renderer.queue_ui_textures(textures);
@@ -529,7 +533,8 @@ fn new_planning(options: &DemoOptions, scene: &Scene, tolerance: f64) -> Plannin
     };
     // The fit is timed work, which the validation layer distorts: its device runs without the layer, as bench,
     // chart and auto do unless asked (the same rendering is validated in the window and the tests).
-    Planning::new(scene, tolerance, fit, false, options.device.clone(), options.model_cache.clone())
+    let fit = FitOptions { ppd: options.ppd, ..fit };
+    Planning::new(scene, (tolerance, options.weight), fit, false, options.device.clone(), options.model_cache.clone())
 }
 
 /// `wanted` made to fit a `screen` with room for the desktop's bars and the window's frame (nine tenths of each

@@ -11,6 +11,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use crate::model::image::{FloatImage, Rgba8Image};
 use crate::model::scene::Scene;
 use crate::studies::truth::Difference;
+use crate::studies::truth::bound::ObjectError;
 use crate::studies::truth::flip_tiles::FlipMemory;
 use crate::studies::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 
@@ -33,8 +34,20 @@ pub struct Job {
     pub samples_per_side: u32,
     /// The reference's colour model (the lab's truth).
     pub colour: ColourModel,
-    /// Measure each object's share of each view's FLIP too (for live planning's verification).
-    pub per_object: bool,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
+    /// Groups of the scene's objects (live planning's tables) to measure each over its own pixels too (for the
+    /// plan's verification); empty for none.
+    pub groups: Vec<Vec<usize>>,
+}
+
+/// One group of objects' error over its own pixels in a view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroupError {
+    /// FLIP mean and tail over the pixels the reference says the group's objects cover.
+    pub error: ObjectError,
+    /// How many pixels that is.
+    pub pixels: usize,
 }
 
 /// One view's error.
@@ -44,9 +57,8 @@ pub struct ViewError {
     pub flip: f64,
     /// The FLIP map (magma: black no error, yellow-white 1), the view's size.
     pub map: Rgba8Image,
-    /// Per object of the scene: its share of `flip` (its mean FLIP times the share of the view it covers in the
-    /// reference), 0 where it covers none.
-    pub shares: Vec<f64>,
+    /// Per group of the job's: its error over its own pixels (zero pixels where it covers none).
+    pub groups: Vec<GroupError>,
 }
 
 /// The errors of one frame's views (`None` for a view that showed an error map, not a render).
@@ -304,19 +316,19 @@ fn measure(
         let test = FloatImage::from_srgb8(&job.frame.crop(rect));
         let began = std::time::Instant::now();
         let i = views.len();
-        let (difference, kept) =
-            Difference::reusing(&reference.image, &test, memories[i].as_ref()).map_err(|e| format!("{e:#}"))?;
+        let (difference, kept) = Difference::reusing(&reference.image, &test, memories[i].as_ref(), job.ppd)
+            .map_err(|e| format!("{e:#}"))?;
         memories[i] = Some(difference.memory());
         let map = &reference.objects;
-        let total = map.ids.len().max(1) as f64;
-        let objects = if job.per_object { job.scene.objects.len() } else { 0 };
-        let shares = (0..objects)
-            .map(|o| {
-                let m = difference.measure(Some(&|p: usize| map.object(p) == Some(o)));
-                m.flip * m.pixels as f64 / total
+        let groups = job
+            .groups
+            .iter()
+            .map(|objects| {
+                let m = difference.measure(Some(&|p: usize| map.object(p).is_some_and(|o| objects.contains(&o))));
+                GroupError { error: m.object_error(), pixels: m.pixels }
             })
             .collect();
-        let error = ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png(), shares };
+        let error = ViewError { flip: difference.measure(None).flip, map: difference.flip_map_png(), groups };
         report(i, &error);
         views.push(Some(error));
         log::debug!("FLIP of view {i} took {:.3} s ({kept} tiles unchanged)", began.elapsed().as_secs_f64());
@@ -366,7 +378,8 @@ mod tests {
             frame,
             samples_per_side: 1,
             colour: ColourModel::Rgb,
-            per_object: true,
+            ppd: crate::studies::truth::bound::DEFAULT_PPD,
+            groups: vec![vec![0], vec![1], vec![0, 1]],
         };
         let spectral = Job {
             colour: ColourModel::Spectral,
@@ -374,6 +387,7 @@ mod tests {
             frame: job.frame.clone(),
             scene: job.scene.clone(),
             views: job.views.clone(),
+            groups: job.groups.clone(),
             ..job
         };
         let mut measurer = Measurer::new();
@@ -400,12 +414,16 @@ mod tests {
         assert!(black.flip > 0.1, "black against the reference: {}", black.flip);
         assert_eq!((black.map.width, black.map.height), (48, 32));
         assert!(measured.views[2].is_none(), "an error view is not measured");
-        // Each object's share: the sphere's and the floor's add up to the black view's FLIP less the background's
-        // (black against the scene's near-black background, a third of this small view).
-        let shares: f64 = black.shares.iter().sum();
-        assert!(shares > 0.5 * black.flip && shares < black.flip, "{shares} of {}", black.flip);
-        assert!(black.shares.iter().all(|&s| s > 0.05), "both objects cover some of it: {:?}", black.shares);
-        assert!(exact.shares.iter().all(|&s| s < 0.01));
+        // Each group over its own pixels: the sphere and the floor each cover some of the view, both together the
+        // two (their shares of the black view's FLIP add up to it less the background's, black against the
+        // scene's near-black background, a third of this small view).
+        let [sphere, floor, both] = black.groups[..] else { panic!("three groups: {:?}", black.groups) };
+        assert!(sphere.pixels > 0 && floor.pixels > 0 && both.pixels == sphere.pixels + floor.pixels);
+        let share = |g: GroupError| g.error.mean * g.pixels as f64 / (48.0 * 32.0);
+        assert!((share(both) - share(sphere) - share(floor)).abs() < 1e-9);
+        assert!(share(both) > 0.5 * black.flip && share(both) < black.flip, "{both:?} of {}", black.flip);
+        assert!(black.groups.iter().all(|g| g.error.mean > 0.1 && g.error.tail >= g.error.mean), "{:?}", black.groups);
+        assert!(exact.groups.iter().all(|g| g.error.mean < 0.01), "{:?}", exact.groups);
         // Against the spectral truth the RGB reference itself has an error: the default scene's blue light on its
         // red sphere is a product RGB only approximates.
         measurer.submit(spectral);

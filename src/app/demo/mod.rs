@@ -73,8 +73,13 @@ pub struct DemoOptions {
     pub panel: bool,
     /// Ordered dithering of the window's 8-bit codes instead of exact rounding.
     pub dither: bool,
-    /// Live planning from the start, at this tolerance of each view's mean FLIP.
+    /// Live planning from the start, at this tolerance (each object's mean FLIP over its own pixels, or under
+    /// the image weight a view's).
     pub auto: Option<f64>,
+    /// How live planning's tolerance bounds an object.
+    pub weight: crate::studies::truth::bound::Weight,
+    /// FLIP's viewing condition, pixels per degree (the lab's measurements and live planning's models).
+    pub ppd: f64,
     /// Fit error models with the small ladder (for tests: quicker, coarser).
     pub quick_fit: bool,
     /// Where error models are cached (`None`: not at all).

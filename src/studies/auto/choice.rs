@@ -7,6 +7,7 @@ use crate::model::Samples;
 use crate::model::scene::Scene;
 use crate::model::shading::{Reflection, Terms, Variant};
 use crate::studies::bench::Runner;
+use crate::studies::truth::bound::ObjectError;
 
 /// Candidates timed within this fraction of the fastest are timed again before anything but time decides: on
 /// a shared machine, repeated timings of one pipeline drift by about 15 %.
@@ -29,8 +30,10 @@ pub struct TimedCandidate {
     pub variant: Variant,
     /// The tessellation level (index into the ladder).
     pub level: usize,
-    /// Its error.
+    /// Its error (the metric's mean over the object's pixels).
     pub error: f64,
+    /// The 99th percentile of its pixels' FLIP.
+    pub tail: f64,
     /// Its lowest median GPU time over the rounds, ms.
     pub gpu_ms: f64,
     /// The spread of its round medians, (highest − lowest) / lowest: how far timing noise moved it.
@@ -72,20 +75,22 @@ pub(super) fn choose(
     runner: &mut Runner,
     options: &AutoOptions,
     unit: &Unit,
-    (candidates, floor): (&[(Variant, usize, f64)], f64),
+    (candidates, floor): (&[(Variant, usize, ObjectError)], f64),
     samples: Samples,
     level_scenes: &[Scene],
 ) -> anyhow::Result<Choice> {
     let levels = level_scenes.len();
     let scene = &options.scene;
-    let mut feasible: Vec<(Variant, usize, f64)> =
-        candidates.iter().copied().filter(|c| c.2 <= options.tolerance).collect();
+    let bound = options.bound();
+    let mut feasible: Vec<(Variant, usize, ObjectError)> =
+        candidates.iter().copied().filter(|c| bound.holds(c.2)).collect();
     let within = !feasible.is_empty();
     if !within {
-        // Nothing meets the tolerance: the candidates within NEAR_BEST of the smallest error compete on time,
-        // so a hair's breadth of accuracy is not bought with the finest tessellation.
-        let best = candidates.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
-        feasible = candidates.iter().copied().filter(|c| c.2 <= best * (1.0 + NEAR_BEST)).collect();
+        // Nothing meets the tolerance: the candidates within NEAR_BEST of the smallest error (how far past the
+        // bound, the worse of mean and tail) compete on time, so a hair's breadth of accuracy is not bought with
+        // the finest tessellation.
+        let best = candidates.iter().map(|c| bound.excess(c.2)).fold(f64::INFINITY, f64::min);
+        feasible = candidates.iter().copied().filter(|c| bound.excess(c.2) <= best * (1.0 + NEAR_BEST)).collect();
     }
     // Two passes over the levels, the second in reverse, keeping each candidate's lowest median: drift between
     // the per-level batches then falls on every level alike. The candidates close to the fastest are timed again.
@@ -94,7 +99,8 @@ pub(super) fn choose(
         .map(|&(variant, level, error)| TimedCandidate {
             variant,
             level,
-            error,
+            error: error.mean,
+            tail: error.tail,
             gpu_ms: f64::INFINITY,
             spread: 0.0,
             rounds: 0,
@@ -149,11 +155,12 @@ pub(super) fn choose(
     let first = &scene.objects[unit.objects[0]];
     for c in &timed {
         log::info!(
-            "{} at {samples}x: {} level {} error {:.5} {:.3} ms ({} rounds)",
+            "{} at {samples}x: {} level {} error {:.5} (tail {:.3}) {:.3} ms ({} rounds)",
             first.name,
             c.variant,
             c.level,
             c.error,
+            c.tail,
             c.gpu_ms,
             c.rounds
         );
@@ -168,6 +175,7 @@ pub(super) fn choose(
         triangles: unit.objects.iter().map(|&o| level_scenes[pick.level].objects[o].mesh.triangle_count() as u64).sum(),
         gpu_ms: pick.gpu_ms,
         error: pick.error,
+        tail: pick.tail,
         floor,
         within_tolerance: within,
         feasible: if within { feasible.len() } else { 0 },
@@ -189,6 +197,7 @@ mod tests {
             variant: Variant::new(interpolation, Reflection::BlinnPhong),
             level,
             error: 0.0,
+            tail: 0.0,
             gpu_ms,
             spread: 0.01,
             rounds: 2,

@@ -1,7 +1,7 @@
 //! `shadelab auto`: for each `[[object]]` of a scene, the cheapest variant — interpolation × reflection ×
 //! tessellation for shapes — whose error against the exact reference of the object's declared material and
-//! model, over the object's own pixels, stays within a tolerance; and for the frame, the cheapest MSAA sample
-//! count at which every object does.
+//! model, over the object's own pixels, stays within a tolerance (its FLIP mean and tail, [`Bound`]); and for the
+//! frame, the cheapest MSAA sample count at which every object does.
 //!
 //! How: one reference of the scene as declared (pixel centres, or supersampled). At each sample count, every
 //! candidate is rendered for the whole scene at once (an object's pixels depend only on its own variant), and
@@ -20,6 +20,7 @@ use anyhow::bail;
 
 use super::bench::Runner;
 use super::harness::Harness;
+use super::truth::bound::{Bound, ObjectError, Weight};
 use super::truth::metrics::{Difference, Measure, Metric, Metrics};
 use super::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 use crate::gpu::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
@@ -48,7 +49,7 @@ pub fn level_tessellation(shape: Shape, level: usize) -> u32 {
 pub struct AutoOptions {
     /// The scene as declared.
     pub scene: Scene,
-    /// The largest error allowed per object.
+    /// The largest error allowed per object (its mean; the tail bound is tied to it, [`Bound::object`]).
     pub tolerance: f64,
     /// The error measure.
     pub metric: Metric,
@@ -56,6 +57,8 @@ pub struct AutoOptions {
     pub measure: Measure,
     /// How an object's error is averaged.
     pub weight: Weight,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
     /// The reflection model of objects that declare none.
     pub reflection: Reflection,
     /// Image size.
@@ -70,19 +73,6 @@ pub struct AutoOptions {
     /// How the reference carries light: against the spectral truth the plan also says where no RGB rendering
     /// meets the tolerance.
     pub colour: ColourModel,
-}
-
-/// How an object's error is averaged.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Weight {
-    /// The mean over the object's own pixels: how wrong the object looks, whatever its size. A coarse silhouette
-    /// then costs the same share of a small object as of a large one, so the tessellation needed hardly
-    /// depends on size.
-    Object,
-    /// The object's summed error over the whole image's pixel count: its share of the image's mean error. A small
-    /// object can then be coarser; the tolerance bounds the image's error by (objects × tolerance).
-    Image,
 }
 
 /// The choice for one `[[object]]` table.
@@ -102,8 +92,10 @@ pub struct Choice {
     pub triangles: u64,
     /// Measured GPU time of the object alone, ms.
     pub gpu_ms: f64,
-    /// Its error over its own pixels.
+    /// Its error over its own pixels (the metric's mean).
     pub error: f64,
+    /// The 99th percentile of its pixels' FLIP (bounded with FLIP over the object's own pixels).
+    pub tail: f64,
     /// The 8-bit floor of the same measure over the same pixels: the reference against its own exact 8-bit
     /// encoding. A tolerance below it cannot be met by an 8-bit image measured as float.
     pub floor: f64,
@@ -139,6 +131,8 @@ pub struct Plan {
     pub measure: Measure,
     /// How each object's error was averaged.
     pub weight: Weight,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
     /// Samples per pixel of the plan (a property of the frame, not of one object).
     pub samples: Samples,
     /// Per `[[object]]`, at `samples`.
@@ -168,7 +162,7 @@ pub struct Alternative {
     pub plan_ms: f64,
     /// Whether every object met the tolerance.
     pub within_tolerance: bool,
-    /// The largest object error.
+    /// The largest object error as a share of its bound (the worse of mean and tail; at most 1 within).
     pub worst_error: f64,
 }
 
@@ -197,7 +191,18 @@ fn configured(
 }
 
 /// Per `[[object]]`: every candidate's (variant, level, error) at one sample count.
-type Errors = Vec<Vec<(Variant, usize, f64)>>;
+type Errors = Vec<Vec<(Variant, usize, ObjectError)>>;
+
+impl AutoOptions {
+    /// What "within the tolerance" means for one object: FLIP over its own pixels bounds its mean and tail; a
+    /// view-share weight or RMSE bounds the mean alone.
+    pub fn bound(&self) -> Bound {
+        match (self.weight, self.metric) {
+            (Weight::Object, Metric::Flip) => Bound::object(self.tolerance),
+            _ => Bound::mean_only(self.tolerance),
+        }
+    }
+}
 
 /// The per-object choices at one sample count.
 struct SamplePlan {
@@ -253,13 +258,14 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
             .map(|&o| {
                 let m = difference.measure(Some(&|i: usize| map.object(i) == Some(o)));
                 let share = m.pixels as f64 / total;
-                match (options.weight, options.metric) {
+                let mean = match (options.weight, options.metric) {
                     (Weight::Object, metric) => m.get(metric),
                     (Weight::Image, Metric::Flip) => m.flip * share,
                     (Weight::Image, Metric::Rmse) => m.rmse * share.sqrt(),
-                }
+                };
+                ObjectError { mean, tail: m.flip_tail }
             })
-            .fold(0.0f64, f64::max)
+            .fold(ObjectError::ZERO, ObjectError::max)
     };
     // The scene at each tessellation level, built once: every sample count renders it, and the timing scenes
     // are cut from it.
@@ -273,7 +279,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
             for variant in Variant::all() {
                 let image = renderer.render_float(&RenderRequest { samples, ..RenderRequest::new(variant, w, h) })?;
                 let image = options.measure.prepare(&image);
-                let difference = Difference::new(&measured_reference, &image)?;
+                let difference = Difference::seen_at(&measured_reference, &image, options.ppd)?;
                 for (u, unit) in units.iter().enumerate() {
                     if unit.has_shape || level == 0 {
                         at_samples[u].push((variant, level, error_of(&difference, unit)));
@@ -285,8 +291,8 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
     }
     // Each unit's 8-bit floor: the reference against its own exact encoding, weighted as its errors are.
     let encoded = Measure::Srgb8.prepare(&reference.image);
-    let quantised = Difference::new(&reference.image, &encoded)?;
-    let floors: Vec<f64> = units.iter().map(|unit| error_of(&quantised, unit)).collect();
+    let quantised = Difference::seen_at(&reference.image, &encoded, options.ppd)?;
+    let floors: Vec<f64> = units.iter().map(|unit| error_of(&quantised, unit).mean).collect();
     let mut runner = Runner::new(&ctx)?;
     let mut plans = Vec::new();
     for (at_samples, &samples) in errors.iter().zip(&msaa) {
@@ -341,7 +347,11 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
             samples: p.samples,
             plan_ms: median(t),
             within_tolerance: p.choices.iter().all(|c| c.within_tolerance),
-            worst_error: p.choices.iter().map(|c| c.error).fold(0.0, f64::max),
+            worst_error: p
+                .choices
+                .iter()
+                .map(|c| options.bound().excess(ObjectError { mean: c.error, tail: c.tail }))
+                .fold(0.0, f64::max),
         })
         .collect();
     let pick = pick_sample_count(&alternatives);
@@ -349,7 +359,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         let request = RenderRequest { samples, ..RenderRequest::new(Variant::default(), w, h) };
         let image = HeadlessRenderer::new(&ctx, s.clone())?.render_float(&request)?;
         let image = options.measure.prepare(&image);
-        Ok(Difference::new(&measured_reference, &image)?.measure(None))
+        Ok(Difference::seen_at(&measured_reference, &image, options.ppd)?.measure(None))
     };
     let chosen = plans.swap_remove(pick);
     let (mut plan_ms, mut baseline_ms) = (alternatives[pick].plan_ms, median(times.last().expect("the baseline")));
@@ -401,6 +411,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
         metric: options.metric,
         measure: options.measure,
         weight: options.weight,
+        ppd: options.ppd,
         samples: chosen.samples,
         plan_error: whole(&plan_scenes[pick], chosen.samples)?,
         baseline_error: whole(&baseline_scene, most)?,

@@ -4,21 +4,50 @@
 use anyhow::bail;
 
 use super::Plan;
+use crate::studies::truth::Metric;
+use crate::studies::truth::bound::Weight;
 
 impl Plan {
+    /// What "within" meant: the metric's mean per object and, for FLIP over each object's pixels, its tail.
+    pub fn bound_text(&self) -> String {
+        match (self.weight, self.metric) {
+            (Weight::Object, Metric::Flip) => format!(
+                "each object's FLIP mean <= {} and its 99th percentile <= {}",
+                self.tolerance,
+                crate::studies::truth::bound::tail_bound(self.tolerance)
+            ),
+            (Weight::Object, metric) => format!("each object's {metric} <= {}", self.tolerance),
+            (Weight::Image, metric) => format!("each object's share of the image's {metric} <= {}", self.tolerance),
+        }
+    }
+
     /// The plan as a table with the saving.
     pub fn table(&self) -> String {
-        let mut out = format!("measured: {} against the {} reference\n", self.measure.describe(), self.colour);
+        let mut out = format!(
+            "measured: {} against the {} reference; within: {}\n",
+            self.measure.describe(),
+            self.colour,
+            self.bound_text()
+        );
         out += &format!(
-            "{:<24} {:<14} {:<28} {:>6} {:>9} {:>6} {:>8} {:>10} {:>10}\n",
-            "object", "declared", "chosen", "tess", "triangles", "lights", "GPU ms", self.metric, "8-bit floor"
+            "{:<24} {:<14} {:<28} {:>6} {:>9} {:>6} {:>8} {:>10} {:>9} {:>10}\n",
+            "object",
+            "declared",
+            "chosen",
+            "tess",
+            "triangles",
+            "lights",
+            "GPU ms",
+            self.metric,
+            "FLIP p99",
+            "8-bit floor"
         );
         for c in &self.choices {
             let tess = c.tessellation.map_or("-".into(), |t| t.to_string());
             let note = if c.within_tolerance { "" } else { "  (tolerance not met: the fastest of the most accurate)" };
             out += &format!(
-                "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>6} {:>8.3} {:>10.5} {:>10.5}{note}\n",
-                c.name, c.declared, c.variant, c.triangles, c.lights, c.gpu_ms, c.error, c.floor
+                "{:<24} {:<14} {:<28} {tess:>6} {:>9} {:>6} {:>8.3} {:>10.5} {:>9.3} {:>10.5}{note}\n",
+                c.name, c.declared, c.variant, c.triangles, c.lights, c.gpu_ms, c.error, c.tail, c.floor
             );
         }
         if self.alternatives.len() > 1 {
@@ -27,8 +56,8 @@ impl Plan {
                 let mark = if a.samples == self.samples { "  <- chosen" } else { "" };
                 let met = if a.within_tolerance { "every object within tolerance" } else { "tolerance not met" };
                 out += &format!(
-                    "  {}x: {:.3} ms, worst object {} {:.5}, {met}{mark}\n",
-                    a.samples, a.plan_ms, self.metric, a.worst_error
+                    "  {}x: {:.3} ms, worst object at {:.2} of its bound, {met}{mark}\n",
+                    a.samples, a.plan_ms, a.worst_error
                 );
             }
         }
@@ -54,23 +83,24 @@ impl Plan {
     /// The plan as Markdown, the file written beside the plan (`PLAN.md`), which the README includes as it is.
     pub fn markdown(&self) -> String {
         let mut out = format!(
-            "`shadelab auto`, {} ≤ {} per object ({:?} weight), measured {}, revision {}:\n\n",
-            self.metric,
-            self.tolerance,
+            "`shadelab auto`, within {} ({} weight, {} pixels per degree), measured {}, revision {}:\n\n",
+            self.bound_text(),
             self.weight,
+            self.ppd,
             self.measure.describe(),
             env!("SHADELAB_GIT_REVISION")
         );
         out += &format!(
-            "| object | chosen | tessellation | lights | GPU ms alone | {} | 8-bit floor |\n|---|---|---|---|---|---|---|\n",
+            "| object | chosen | tessellation | lights | GPU ms alone | {} | FLIP p99 | 8-bit floor |\n\
+             |---|---|---|---|---|---|---|---|\n",
             self.metric
         );
         for c in &self.choices {
             let tess = c.tessellation.map_or("–".into(), |t| t.to_string());
             let met = if c.within_tolerance { "" } else { " (tolerance not met)" };
             out += &format!(
-                "| {} | {}{met} | {tess} | {} | {:.2} | {:.4} | {:.4} |\n",
-                c.name, c.variant, c.lights, c.gpu_ms, c.error, c.floor
+                "| {} | {}{met} | {tess} | {} | {:.2} | {:.4} | {:.3} | {:.4} |\n",
+                c.name, c.variant, c.lights, c.gpu_ms, c.error, c.tail, c.floor
             );
         }
         out += &format!(
@@ -120,9 +150,11 @@ impl Plan {
             doc.remove("msaa");
         }
         let mut header = format!(
-            "# shadelab auto plan: each object's cheapest variant within {} {} (per {:?}, measured {}) of the exact \
+            "# shadelab auto plan: each object's cheapest variant within {} (per {}, measured {}) of the exact \
              reference.\n",
-            self.metric, self.tolerance, self.weight, self.measure
+            self.bound_text(),
+            self.weight,
+            self.measure
         );
         header += &format!(
             "# Measured: {:.3} ms at {}x against {:.3} ms for Phong interpolation at the finest tessellation and {}x.\n",

@@ -33,7 +33,7 @@ pub fn key(ctx: &Context, scene: &Scene, entry: usize, options: &FitOptions) -> 
     let mut text = String::new();
     let _ = write!(
         text,
-        "{SCHEMA}|{}|{}|{}|{:?}|{:?}|{:?}|{}|{}|{:?}|{:?}",
+        "{SCHEMA}|{}|{}|{}|{:?}|{:?}|{:?}|{}|{}|{}|{:?}|{:?}",
         env!("SHADELAB_TRUTH_DIGEST"),
         ctx.info.name,
         ctx.info.driver,
@@ -42,6 +42,7 @@ pub fn key(ctx: &Context, scene: &Scene, entry: usize, options: &FitOptions) -> 
         options.reflection,
         options.samples,
         options.frames,
+        options.ppd,
         scene.ambient,
         scene.background
     );
@@ -54,7 +55,9 @@ pub fn key(ctx: &Context, scene: &Scene, entry: usize, options: &FitOptions) -> 
             text,
             "|{:?}|{:?}|{:?}|{:?}|{:?}",
             o.material,
-            o.variant.reflection,
+            // The model it is measured against, whether declared or the fallback (the demo declares the fallback
+            // where the scene gives none; `error-model` leaves it to the options): one key for both.
+            o.variant.reflection.unwrap_or(options.reflection),
             o.transform,
             o.shape.map(|s| s.0),
             o.normals

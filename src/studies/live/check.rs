@@ -1,6 +1,7 @@
 //! How well an [`ErrorModel`] predicts: the object measured again from view directions and at sizes the fit did
-//! not use (held back), every candidate's measured error set beside its prediction, and for a few tolerances
-//! whether the candidate the planner would choose there is within the tolerance as measured.
+//! not use (held back), every candidate's measured error — FLIP mean and tail over the object's pixels — set
+//! beside its prediction, and for a few tolerances whether the candidate the planner would choose there is within
+//! the bound as measured, both statistics.
 
 use std::sync::Arc;
 
@@ -8,6 +9,7 @@ use super::fit::{Direction, FitOptions, alone, framing_camera, image_side, level
 use super::{ErrorModel, bounding_sphere, planner};
 use crate::gpu::vk::Context;
 use crate::model::scene::Scene;
+use crate::studies::truth::bound::{Bound, ObjectError};
 
 /// The held-back views.
 #[derive(Debug, Clone)]
@@ -47,9 +49,9 @@ pub struct Point {
     /// Projected diameter, pixels.
     pub size: u32,
     /// The model's prediction.
-    pub predicted: f64,
+    pub predicted: ObjectError,
     /// What was measured.
-    pub measured: f64,
+    pub measured: ObjectError,
 }
 
 /// The planner's choice at one held-back view and tolerance.
@@ -66,16 +68,31 @@ pub struct Planned {
     /// Its tessellation.
     pub tessellation: Option<u32>,
     /// Its predicted error.
-    pub predicted: f64,
+    pub predicted: ObjectError,
     /// Its measured error.
-    pub measured: f64,
+    pub measured: ObjectError,
+    /// Whether that is within the bound of the tolerance.
+    pub within: bool,
 }
 
-/// How far predictions were from measurements for one object.
+/// How far predictions were from measurements for one object, of each statistic.
 #[derive(Debug, Clone, serde::Serialize)]
-pub struct Spread {
+pub struct Spreads {
     /// Candidates × held-back views.
     pub points: usize,
+    /// Of the mean.
+    pub mean: Spread,
+    /// Of the tail.
+    pub tail: Spread,
+    /// Planner choices checked.
+    pub choices: usize,
+    /// Of those, within their bound as measured (mean and tail).
+    pub choices_within: usize,
+}
+
+/// How far predictions of one statistic were from measurements.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Spread {
     /// Median of |measured − predicted|.
     pub median_abs: f64,
     /// 90th percentile of |measured − predicted|.
@@ -84,10 +101,20 @@ pub struct Spread {
     pub median_ratio: f64,
     /// 10th and 90th percentiles of that ratio.
     pub ratio_p10_p90: (f64, f64),
-    /// Planner choices checked, and how many measured within their tolerance.
-    pub choices: usize,
-    /// Of those, within the tolerance as measured.
-    pub choices_within: usize,
+}
+
+impl Spread {
+    /// The spread of `pairs` (predicted, measured); ratios of predictions above `least`.
+    fn of(pairs: &[(f64, f64)], least: f64) -> Self {
+        let abs: Vec<f64> = pairs.iter().map(|(p, m)| (m - p).abs()).collect();
+        let ratios: Vec<f64> = pairs.iter().filter(|(p, _)| *p > least).map(|(p, m)| m / p).collect();
+        Self {
+            median_abs: percentile(&abs, 0.5),
+            p90_abs: percentile(&abs, 0.9),
+            median_ratio: percentile(&ratios, 0.5),
+            ratio_p10_p90: (percentile(&ratios, 0.1), percentile(&ratios, 0.9)),
+        }
+    }
 }
 
 /// The check of one object's model.
@@ -100,7 +127,7 @@ pub struct ObjectCheck {
     /// The fitted sizes.
     pub fitted_sizes: Vec<f64>,
     /// The summary.
-    pub spread: Spread,
+    pub spread: Spreads,
     /// Every point.
     pub points: Vec<Point>,
     /// Every planner choice checked.
@@ -134,7 +161,7 @@ pub fn check(
         let camera = framing_camera(scene, sphere, direction);
         for (k, &size) in holdout.sizes.iter().enumerate() {
             let measured = measure_errors(ctx, &levels, camera, image_side(size), options, &mut renderer)?;
-            let measured: Vec<f64> = measured.errors.into_iter().flatten().collect();
+            let measured: Vec<ObjectError> = measured.errors.into_iter().flatten().collect();
             for (curve, &m) in model.curves.iter().zip(&measured) {
                 points.push(Point {
                     variant: curve.variant.to_string(),
@@ -146,7 +173,8 @@ pub fn check(
                 });
             }
             for &tolerance in &holdout.tolerances {
-                if let Some(choice) = planner::decide(model, f64::from(size), tolerance, None) {
+                let bound = Bound::object(tolerance);
+                if let Some(choice) = planner::decide(model, f64::from(size), bound, None) {
                     let curve = &model.curves[choice.curve];
                     planned.push(Planned {
                         tolerance,
@@ -156,22 +184,22 @@ pub fn check(
                         tessellation: curve.tessellation,
                         predicted: choice.error,
                         measured: measured[choice.curve],
+                        within: bound.holds(measured[choice.curve]),
                     });
                 }
             }
             progress(d * holdout.sizes.len() + k + 1, total);
         }
     }
-    let abs: Vec<f64> = points.iter().map(|p| (p.measured - p.predicted).abs()).collect();
-    let ratios: Vec<f64> = points.iter().filter(|p| p.predicted > 1e-3).map(|p| p.measured / p.predicted).collect();
-    let spread = Spread {
+    let pairs = |pick: fn(ObjectError) -> f64| -> Vec<(f64, f64)> {
+        points.iter().map(|p| (pick(p.predicted), pick(p.measured))).collect()
+    };
+    let spread = Spreads {
         points: points.len(),
-        median_abs: percentile(&abs, 0.5),
-        p90_abs: percentile(&abs, 0.9),
-        median_ratio: percentile(&ratios, 0.5),
-        ratio_p10_p90: (percentile(&ratios, 0.1), percentile(&ratios, 0.9)),
+        mean: Spread::of(&pairs(|e| e.mean), 1e-3),
+        tail: Spread::of(&pairs(|e| e.tail), 1e-2),
         choices: planned.len(),
-        choices_within: planned.iter().filter(|p| p.measured <= p.tolerance).count(),
+        choices_within: planned.iter().filter(|p| p.within).count(),
     };
     Ok(ObjectCheck {
         object: model.object.clone(),

@@ -2,7 +2,8 @@
 //! sphere spans a fixed share of a square image, rendered at a ladder of image sizes — so its projected size
 //! grows while the framing stays — from a few view directions about the scene camera's. At each size every
 //! candidate (15 variants × the shape's tessellation ladder) is measured against the exact reference of the
-//! object's declared model over the object's own pixels (mean FLIP, the largest over the directions) and timed
+//! object's declared model over the object's own pixels (FLIP's mean and 99th percentile at the viewing condition
+//! asked for, each the largest over the directions) and timed
 //! with the bench's round-robin runner. What the lab measures is what this measures: the 8-bit frame's FLIP
 //! against the float reference, sampled as the window samples.
 
@@ -18,6 +19,7 @@ use crate::model::Samples;
 use crate::model::scene::{Camera, FovAxis, Scene};
 use crate::model::shading::{Reflection, Terms, Variant, VariantOverride};
 use crate::studies::bench::Runner;
+use crate::studies::truth::bound::ObjectError;
 use crate::studies::truth::metrics::{Difference, Measure};
 use crate::studies::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 
@@ -46,6 +48,8 @@ pub struct FitOptions {
     pub samples: Samples,
     /// Timed frames per candidate and size.
     pub frames: u32,
+    /// FLIP's viewing condition, pixels per degree.
+    pub ppd: f64,
 }
 
 impl FitOptions {
@@ -58,6 +62,7 @@ impl FitOptions {
             reflection,
             samples,
             frames: 5,
+            ppd: crate::studies::truth::bound::DEFAULT_PPD,
         }
     }
 
@@ -111,10 +116,10 @@ pub fn declared(scene: &Scene, entry: usize, fallback: Reflection) -> Reflection
     scene.objects.iter().find(|o| o.entry == entry).and_then(|o| o.variant.reflection).unwrap_or(fallback)
 }
 
-/// One measured point: the object's mean FLIP seen from `camera` at `side` × `side` pixels, for every candidate.
+/// One measured point: the object's FLIP seen from `camera` at `side` × `side` pixels, for every candidate.
 pub struct Measured {
     /// Per level (index into the ladder, one for meshes), per variant: the error.
-    pub errors: Vec<Vec<f64>>,
+    pub errors: Vec<Vec<ObjectError>>,
     /// How many pixels the object covers (in the reference).
     pub pixels: usize,
 }
@@ -157,7 +162,8 @@ pub fn measure_errors(
         for variant in Variant::all() {
             let request = RenderRequest { samples: options.samples, ..RenderRequest::new(variant, side, side) };
             let image = Measure::Srgb8.prepare(&r.render_float(&request)?).into_owned();
-            at_level.push(Difference::new(&reference.image, &image)?.measure(Some(&mask)).flip);
+            let difference = Difference::seen_at(&reference.image, &image, options.ppd)?;
+            at_level.push(difference.measure(Some(&mask)).object_error());
         }
         errors.push(at_level);
     }
@@ -201,7 +207,7 @@ pub fn fit(
     let mut done = 0;
     let variants: Vec<Variant> = Variant::all().collect();
     // error[level][variant][size]
-    let mut error = vec![vec![vec![0.0f64; options.sizes.len()]; variants.len()]; levels.len()];
+    let mut error = vec![vec![vec![ObjectError::ZERO; options.sizes.len()]; variants.len()]; levels.len()];
     let mut coverage = vec![0.0f64; options.sizes.len()];
     let mut renderer = None;
     for &direction in &options.directions {
@@ -256,7 +262,8 @@ pub fn fit(
                 variant,
                 tessellation,
                 triangles,
-                error: error[l][v].clone(),
+                error: error[l][v].iter().map(|e| e.mean).collect(),
+                tail: error[l][v].iter().map(|e| e.tail).collect(),
                 gpu_ms: gpu_ms[l][v].clone(),
             });
         }
@@ -272,6 +279,7 @@ pub fn fit(
         coverage,
         curves,
         correction: 1.0,
+        tail_correction: 1.0,
         seconds: start.elapsed().as_secs_f64(),
     })
 }

@@ -1,6 +1,7 @@
 //! Live planning: "model no more than the scene needs" answered every frame while the camera moves. Each object
-//! gets an [`ErrorModel`] — how its error against its exact reference grows with its size on screen, per
-//! candidate variant and tessellation, with what each candidate costs — fitted once by measuring the object alone
+//! gets an [`ErrorModel`] — how its error against its exact reference grows with its size on screen (its FLIP
+//! mean and tail over its own pixels, [`crate::studies::truth::bound`]), per candidate variant and tessellation,
+//! with what each candidate costs — fitted once by measuring the object alone
 //! at a ladder of sizes ([`fit`]) and cached on disk by everything that can change it ([`cache`]); the
 //! [`planner`] then takes the cheapest candidate predicted within the tolerance at the object's current projected
 //! size, with hysteresis; [`lights`] drops the lights that cannot reach an object.
@@ -15,9 +16,10 @@ use glam::Vec3;
 
 use crate::model::scene::{Camera, Object, Shape};
 use crate::model::shading::Variant;
+use crate::studies::truth::bound::ObjectError;
 
 /// The schema of a stored error model; a file of another is fitted again.
-pub const SCHEMA: &str = "shadelab-error-model/2";
+pub const SCHEMA: &str = "shadelab-error-model/3";
 
 /// The error and cost of one candidate across the sizes of its [`ErrorModel`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -31,6 +33,8 @@ pub struct Curve {
     pub triangles: u64,
     /// Per size: the mean FLIP over the object's pixels, the largest over the fitted view directions.
     pub error: Vec<f64>,
+    /// Per size: the 99th percentile of the object's pixels' FLIP, the largest over the fitted view directions.
+    pub tail: Vec<f64>,
     /// Per size: the median GPU time of the object alone, ms.
     pub gpu_ms: Vec<f64>,
 }
@@ -55,8 +59,10 @@ pub struct ErrorModel {
     pub coverage: Vec<f64>,
     /// Every candidate.
     pub curves: Vec<Curve>,
-    /// Measured over predicted error, from the lab's verifications (1 until one measured more than predicted).
+    /// Measured over predicted mean, from the lab's verifications (1 until one measured more than predicted).
     pub correction: f64,
+    /// Measured over predicted tail, likewise.
+    pub tail_correction: f64,
     /// Seconds the fit took.
     pub seconds: f64,
 }
@@ -69,9 +75,10 @@ impl ErrorModel {
         interpolate(&self.sizes, values, size)
     }
 
-    /// The predicted error of `curve` at `size`, with the correction applied.
-    pub fn error(&self, curve: &Curve, size: f64) -> f64 {
-        self.at(&curve.error, size) * self.correction
+    /// The predicted error of `curve` at `size`, mean and tail, with the corrections applied.
+    pub fn error(&self, curve: &Curve, size: f64) -> ObjectError {
+        ObjectError { mean: self.at(&curve.error, size), tail: self.at(&curve.tail, size) }
+            .scaled(self.correction, self.tail_correction)
     }
 
     /// The predicted GPU time of `curve` at `size`, ms.

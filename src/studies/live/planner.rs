@@ -1,10 +1,11 @@
 //! The live planner's choice for one object at one projected size: the cheapest candidate (predicted GPU time)
-//! whose predicted error is within the tolerance, with hysteresis both ways so a choice does not flicker while
-//! the size hovers about a boundary or two timings are close: a candidate is *taken* only when predicted within
-//! [`ENTER`] × the tolerance, but *kept* while within the tolerance itself; and a kept choice is left for a
-//! cheaper one only when that saves more than [`SAVING`] of its time.
+//! whose predicted error — mean and tail both — is within the object's [`Bound`], with hysteresis both ways so a
+//! choice does not flicker while the size hovers about a boundary or two timings are close: a candidate is
+//! *taken* only when both are predicted within [`ENTER`] × their bounds, but *kept* while within the bounds
+//! themselves; and a kept choice is left for a cheaper one only when that saves more than [`SAVING`] of its time.
 
 use super::{Curve, ErrorModel};
+use crate::studies::truth::bound::{Bound, ObjectError};
 
 /// A candidate is taken only when predicted within this share of the tolerance.
 pub const ENTER: f64 = 0.85;
@@ -20,8 +21,8 @@ pub const TIE: f64 = 0.05;
 pub struct Decision {
     /// Index into the model's curves.
     pub curve: usize,
-    /// Its predicted error at the size (correction applied).
-    pub error: f64,
+    /// Its predicted error at the size (corrections applied).
+    pub error: ObjectError,
     /// Its predicted GPU time, ms.
     pub gpu_ms: f64,
     /// Whether it is predicted within the tolerance (else nothing was: it is the most accurate).
@@ -45,22 +46,27 @@ fn cheapest(model: &ErrorModel, candidates: &[usize], size: f64) -> Option<usize
         .min_by_key(|&i| simplicity(&model.curves[i]))
 }
 
-/// The choice at projected diameter `size` for `tolerance`, given the `current` one (`None` at the start).
-pub fn decide(model: &ErrorModel, size: f64, tolerance: f64, current: Option<usize>) -> Option<Decision> {
+/// The choice at projected diameter `size` within `bound`, given the `current` one (`None` at the start).
+pub fn decide(model: &ErrorModel, size: f64, bound: Bound, current: Option<usize>) -> Option<Decision> {
     if model.curves.is_empty() {
         return None;
     }
     let error = |i: usize| model.error(&model.curves[i], size);
+    // How far into the bound: at most 1 within it (a NaN, from a damaged model, is never within).
+    let excess = |i: usize| {
+        let e = bound.excess(error(i));
+        if e.is_nan() { f64::INFINITY } else { e }
+    };
     let decision = |curve: usize| Decision {
         curve,
         error: error(curve),
         gpu_ms: model.gpu_ms(&model.curves[curve], size),
-        within: error(curve) <= tolerance,
+        within: excess(curve) <= 1.0,
     };
     let all: Vec<usize> = (0..model.curves.len()).collect();
-    let entering: Vec<usize> = all.iter().copied().filter(|&i| error(i) <= tolerance * ENTER).collect();
+    let entering: Vec<usize> = all.iter().copied().filter(|&i| excess(i) <= ENTER).collect();
     let best = cheapest(model, &entering, size);
-    if let Some(c) = current.filter(|&c| c < model.curves.len() && error(c) <= tolerance) {
+    if let Some(c) = current.filter(|&c| c < model.curves.len() && excess(c) <= 1.0) {
         // Kept while within the tolerance, unless a candidate well inside it saves enough.
         return Some(match best {
             Some(b) if model.gpu_ms(&model.curves[b], size) < model.gpu_ms(&model.curves[c], size) * (1.0 - SAVING) => {
@@ -72,13 +78,13 @@ pub fn decide(model: &ErrorModel, size: f64, tolerance: f64, current: Option<usi
     if let Some(b) = best {
         return Some(decision(b));
     }
-    // None well inside: the cheapest within the tolerance at all, else the most accurate.
-    let within: Vec<usize> = all.iter().copied().filter(|&i| error(i) <= tolerance).collect();
+    // None well inside: the cheapest within the bound at all, else the most accurate (the least past it).
+    let within: Vec<usize> = all.iter().copied().filter(|&i| excess(i) <= 1.0).collect();
     if let Some(b) = cheapest(model, &within, size) {
         return Some(decision(b));
     }
-    let least = all.iter().map(|&i| error(i)).fold(f64::INFINITY, f64::min);
-    let near: Vec<usize> = all.iter().copied().filter(|&i| error(i) <= least * (1.0 + TIE)).collect();
+    let least = all.iter().map(|&i| excess(i)).fold(f64::INFINITY, f64::min);
+    let near: Vec<usize> = all.iter().copied().filter(|&i| excess(i) <= least * (1.0 + TIE)).collect();
     cheapest(model, &near, size).map(decision)
 }
 
@@ -112,13 +118,14 @@ pub(crate) mod tests {
     use super::*;
     use crate::model::shading::{Interpolation, Reflection, Variant};
 
-    /// A Blinn-Phong candidate's curve at the three sizes of [`model_of`].
+    /// A Blinn-Phong candidate's curve at the three sizes of [`model_of`], its tail five times its mean.
     pub fn curve(interpolation: Interpolation, tessellation: u32, error: [f64; 3], gpu_ms: [f64; 3]) -> Curve {
         Curve {
             variant: Variant::new(interpolation, Reflection::BlinnPhong),
             tessellation: Some(tessellation),
             triangles: u64::from(tessellation * tessellation),
             error: error.to_vec(),
+            tail: error.iter().map(|e| (5.0 * e).min(1.0)).collect(),
             gpu_ms: gpu_ms.to_vec(),
         }
     }
@@ -135,6 +142,7 @@ pub(crate) mod tests {
             coverage: vec![0.6; 3],
             curves,
             correction: 1.0,
+            tail_correction: 1.0,
             seconds: 0.0,
         }
     }
@@ -154,7 +162,7 @@ pub(crate) mod tests {
     #[test]
     fn the_choice_coarsens_as_the_object_shrinks_and_refines_as_it_grows() {
         let m = model();
-        let at = |size, current| decide(&m, size, 0.02, current).unwrap();
+        let at = |size, current| decide(&m, size, Bound::object(0.02), current).unwrap();
         assert_eq!(at(32.0, None).curve, 0, "small: coarse Gouraud");
         assert_eq!(at(128.0, None).curve, 2, "mid: Gouraud at 0.02 is not well inside, Phong 16 is");
         assert_eq!(at(512.0, None).curve, 1, "large: only fine Phong is within");
@@ -164,7 +172,7 @@ pub(crate) mod tests {
     #[test]
     fn choices_do_not_flicker_about_a_boundary() {
         let m = model();
-        let tolerance = 0.02;
+        let tolerance = Bound::object(0.02);
         // Coarse Gouraud reaches 0.85 of the tolerance at about 96 px and the tolerance at 128 px.
         let mut current = decide(&m, 90.0, tolerance, None).map(|d| d.curve);
         assert_eq!(current, Some(0));
@@ -184,12 +192,30 @@ pub(crate) mod tests {
 
     #[test]
     fn nothing_within_tolerance_takes_the_most_accurate() {
-        let d = decide(&model(), 512.0, 0.001, None).unwrap();
+        let d = decide(&model(), 512.0, Bound::object(0.001), None).unwrap();
         assert_eq!(d.curve, 1);
         assert!(!d.within);
         let mut m = model();
         m.correction = 10.0;
-        assert_eq!(decide(&m, 32.0, 0.02, Some(0)).unwrap().curve, 1, "a correction raises every prediction");
+        let bound = Bound::object(0.02);
+        assert_eq!(decide(&m, 32.0, bound, Some(0)).unwrap().curve, 1, "a correction raises every prediction");
+        m.correction = 1.0;
+        m.tail_correction = 10.0;
+        assert_eq!(decide(&m, 32.0, bound, Some(0)).unwrap().curve, 1, "so does a tail's");
+    }
+
+    #[test]
+    fn a_candidate_whose_tail_is_predicted_past_its_bound_is_not_taken_however_small_its_mean() {
+        let mut m = model();
+        // Coarse Gouraud loses the highlight: a small mean, its worst pixels at full error.
+        m.curves[0].tail = vec![0.9; 3];
+        let d = decide(&m, 32.0, Bound::object(0.02), None).unwrap();
+        assert_eq!(d.curve, 2, "{d:?}");
+        assert!(d.within);
+        assert_eq!(decide(&m, 32.0, Bound::mean_only(0.02), None).unwrap().curve, 0, "the mean alone takes it");
+        // A damaged prediction is never within.
+        m.curves[0].error = vec![f64::NAN; 3];
+        assert_ne!(decide(&m, 32.0, Bound::mean_only(0.02), None).unwrap().curve, 0);
     }
 
     #[test]

@@ -1,10 +1,12 @@
 //! Image error metrics between a reference and a test image: RMSE in linear light (unclamped), PSNR on 8-bit
 //! sRGB, the largest and the 99th-percentile absolute error (linear, the worst channel of each pixel), and the
-//! mean of NVIDIA's FLIP (LDR, on the sRGB images), each over any subset of pixels.
+//! mean and 99th percentile of NVIDIA's FLIP (LDR, on the sRGB images, at a viewing condition in pixels per
+//! degree), each over any subset of pixels.
 
 use anyhow::bail;
 
 use super::ObjectMap;
+use super::bound::{DEFAULT_PPD, ObjectError};
 use crate::model::image::{FloatImage, Rgba8Image};
 
 /// The errors of one set of pixels.
@@ -23,11 +25,19 @@ pub struct Metrics {
     pub p99: f64,
     /// Mean FLIP error in [0, 1].
     pub flip: f64,
+    /// 99th percentile of the pixels' FLIP (the tail of [`super::bound`]).
+    pub flip_tail: f64,
 }
 
 impl Metrics {
     /// The errors of no pixels: all zero.
-    pub const EMPTY: Self = Self { pixels: 0, rmse: 0.0, psnr: f64::INFINITY, max_abs: 0.0, p99: 0.0, flip: 0.0 };
+    pub const EMPTY: Self =
+        Self { pixels: 0, rmse: 0.0, psnr: f64::INFINITY, max_abs: 0.0, p99: 0.0, flip: 0.0, flip_tail: 0.0 };
+
+    /// The FLIP mean and tail, as [`super::bound`] judges an object.
+    pub fn object_error(&self) -> ObjectError {
+        ObjectError { mean: self.flip, tail: self.flip_tail }
+    }
 
     /// One metric by name.
     pub fn get(&self, metric: Metric) -> f64 {
@@ -123,20 +133,27 @@ pub struct Difference<'a> {
     test8: Rgba8Image,
     /// Per-pixel FLIP error.
     pub flip: Vec<f32>,
+    ppd: f64,
 }
 
 impl<'a> Difference<'a> {
-    /// Compares `test` with `reference`; they must have the same size.
+    /// Compares `test` with `reference` (the same size) at FLIP's default viewing condition.
     pub fn new(reference: &'a FloatImage, test: &'a FloatImage) -> anyhow::Result<Self> {
-        Ok(Self::reusing(reference, test, None)?.0)
+        Self::seen_at(reference, test, DEFAULT_PPD)
     }
 
-    /// [`Difference::new`], taking from `memory` (the last measurement of the same view) the FLIP of the tiles
-    /// that did not change; also returns how many tiles it took.
+    /// [`Difference::new`] seen at `ppd` pixels per degree.
+    pub fn seen_at(reference: &'a FloatImage, test: &'a FloatImage, ppd: f64) -> anyhow::Result<Self> {
+        Ok(Self::reusing(reference, test, None, ppd)?.0)
+    }
+
+    /// [`Difference::seen_at`], taking from `memory` (the last measurement of the same view) the FLIP of the
+    /// tiles that did not change; also returns how many tiles it took.
     pub fn reusing(
         reference: &'a FloatImage,
         test: &'a FloatImage,
         memory: Option<&super::flip_tiles::FlipMemory>,
+        ppd: f64,
     ) -> anyhow::Result<(Self, usize)> {
         if (reference.width, reference.height) != (test.width, test.height) {
             bail!(
@@ -149,13 +166,13 @@ impl<'a> Difference<'a> {
         }
         let (reference8, test8) = (reference.to_srgb8(), test.to_srgb8());
         // By tiles on every core of the calling pool: the whole image's map, value for value (flip_tiles.rs).
-        let (flip, reused) = super::flip_tiles::flip_map_reusing(&reference8, &test8, memory);
-        Ok((Self { reference, test, reference8, test8, flip }, reused))
+        let (flip, reused) = super::flip_tiles::flip_map_reusing(&reference8, &test8, memory, ppd);
+        Ok((Self { reference, test, reference8, test8, flip, ppd }, reused))
     }
 
     /// What a later measurement of the same view can reuse.
     pub fn memory(&self) -> super::flip_tiles::FlipMemory {
-        super::flip_tiles::FlipMemory::new(self.reference8.clone(), self.test8.clone(), self.flip.clone())
+        super::flip_tiles::FlipMemory::new(self.reference8.clone(), self.test8.clone(), self.flip.clone(), self.ppd)
     }
 
     /// The metrics over the pixels `keep` selects (all pixels when `None`).
@@ -163,6 +180,7 @@ impl<'a> Difference<'a> {
         let mut n = 0usize;
         let (mut sq, mut sq8, mut flip, mut max_abs) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         let mut worst = Vec::new();
+        let mut flips = Vec::new();
         for i in 0..self.reference.pixels.len() {
             if keep.is_some_and(|k| !k(i)) {
                 continue;
@@ -181,6 +199,7 @@ impl<'a> Difference<'a> {
             max_abs = max_abs.max(pixel_worst);
             worst.push(pixel_worst);
             flip += f64::from(self.flip[i]);
+            flips.push(f64::from(self.flip[i]));
         }
         if n == 0 {
             return Metrics::EMPTY;
@@ -193,6 +212,7 @@ impl<'a> Difference<'a> {
             max_abs,
             p99: percentile(&mut worst, 0.99),
             flip: flip / n as f64,
+            flip_tail: ObjectError::of(&mut flips).tail,
         }
     }
 
@@ -273,14 +293,14 @@ impl Comparison {
     /// A plain-text table, one row per region.
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{:<28} {:>8} {:>11} {:>9} {:>10} {:>10} {:>9}\n",
-            "region", "pixels", "RMSE", "PSNR dB", "max", "p99", "FLIP"
+            "{:<28} {:>8} {:>11} {:>9} {:>10} {:>10} {:>9} {:>9}\n",
+            "region", "pixels", "RMSE", "PSNR dB", "max", "p99", "FLIP", "FLIP p99"
         );
         let mut row = |name: &str, m: &Metrics| {
             let psnr = if m.psnr.is_finite() { format!("{:.2}", m.psnr) } else { "inf".into() };
             out += &format!(
-                "{name:<28} {:>8} {:>11.6} {psnr:>9} {:>10.6} {:>10.6} {:>9.6}\n",
-                m.pixels, m.rmse, m.max_abs, m.p99, m.flip
+                "{name:<28} {:>8} {:>11.6} {psnr:>9} {:>10.6} {:>10.6} {:>9.6} {:>9.6}\n",
+                m.pixels, m.rmse, m.max_abs, m.p99, m.flip, m.flip_tail
             );
         };
         row("all", &self.all);

@@ -1,7 +1,8 @@
 //! The truth the studies measure against: an exact CPU reference renderer that shares no geometry with the
-//! rasteriser, and image metrics (RMSE, PSNR, max and percentile error, FLIP) over whole images, objects,
-//! interiors and silhouettes.
+//! rasteriser, image metrics (RMSE, PSNR, max and percentile error, FLIP's mean and tail) over whole images,
+//! objects, interiors and silhouettes, and what "within the tolerance" means for an object ([`bound`]).
 
+pub mod bound;
 mod bvh;
 mod colour_model;
 pub mod delta_e;

@@ -51,7 +51,7 @@ pub fn show(ctx: &egui::Context, lab: &LabState, labels: bool, input: &LabInput<
                 let terms = if view.terms == Terms::ALL { String::new() } else { format!(" [{}]", view.terms) };
                 // Under live planning the planned objects take their own variants (the plan's lines say which);
                 // the view's applies to the others.
-                let planned = if input.tolerance.is_some() { " where not planned" } else { "" };
+                let planned = if input.planning.is_some_and(|p| p.0) { " where not planned" } else { "" };
                 lines.push(format!("view {i}: {}{terms}{planned}", view.variant));
                 lines.push(format!("{} · {} spp", tessellation(input), input.samples));
                 let gpu = lab.label_ms(i).map_or("GPU n/a".into(), |ms| format!("GPU {ms:.2} ms"));

@@ -51,12 +51,15 @@ pub struct LabInput<'a> {
     pub status: &'a str,
     /// Live planning's lines for view 0's label (empty when off).
     pub plan: &'a [String],
-    /// The tolerance of a view's FLIP under live planning (a view over it is marked).
+    /// The tolerance of a view's FLIP under live planning with the view-share weight (a view over it is marked;
+    /// under the object weight each object's own line says).
     pub tolerance: Option<f64>,
     /// Live planning: whether on and its tolerance (`None`: never turned on).
     pub planning: Option<(bool, f64)>,
     /// Live planning's tables.
     pub units: &'a [crate::app::demo::planning::Unit],
+    /// How live planning's tolerance bounds an object.
+    pub weight: crate::studies::truth::bound::Weight,
 }
 
 /// One view's measured error: the generation measured, the mean FLIP and the map as the UI's texture.

@@ -321,7 +321,11 @@ fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
             set(edits, "plan", vec![if wanted { "on" } else { "off" }.into()]);
         }
         let mut t = tolerance;
-        let slider = egui::Slider::new(&mut t, 0.002..=0.2).logarithmic(true).text("view FLIP at most");
+        let what = match input.weight {
+            crate::studies::truth::bound::Weight::Object => "each object's FLIP mean at most (p99: 10x)",
+            crate::studies::truth::bound::Weight::Image => "view FLIP at most",
+        };
+        let slider = egui::Slider::new(&mut t, 0.002..=0.2).logarithmic(true).text(what);
         if ui.add(slider).changed() {
             set(edits, "plan.tolerance", vec![t.to_string()]);
         }
@@ -336,7 +340,10 @@ fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
                         let c = &m.curves[d.curve];
                         let t = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
                         let size = crate::app::demo::planning::size_text(u.size);
-                        format!("{}: {}{t} at {size}", u.name, c.variant)
+                        let check = u
+                            .verified
+                            .map_or(String::new(), |v| format!(", measured {} {}", v.measured.text(), v.verdict()));
+                        format!("{}: {}{t} at {size}{check}", u.name, c.variant)
                     }
                     (_, _) if u.failed.is_some() => format!("{}: no error model", u.name),
                     _ => format!("{}: fitting its error model…", u.name),
@@ -450,6 +457,7 @@ mod tests {
             tolerance: planning.map(|p| p.1),
             planning,
             units: &[],
+            weight: crate::studies::truth::bound::Weight::Object,
         }
     }
 

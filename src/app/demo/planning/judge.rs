@@ -4,6 +4,28 @@
 
 use crate::studies::live::planner;
 
+/// Baseline frames that must be timed before the summary states what planning saved: fewer say nothing.
+pub const SAVINGS_AFTER: u64 = 20;
+
+/// The exit summary's saving line: view 0's mean GPU time planned against the all-finest baseline over the
+/// `frames` that timed both (`planned_sum`, `finest_sum` their sums, ms), or "not yet measured" under
+/// [`SAVINGS_AFTER`] of them — one or two frames are noise, not a measurement.
+pub fn savings(frames: u64, planned_sum: f64, finest_sum: f64) -> String {
+    if frames < SAVINGS_AFTER {
+        return format!(
+            "live planning: planned / all-finest not yet measured ({frames} of the {SAVINGS_AFTER} frames that must \
+             time both; the baseline is timed every {} frames)",
+            super::super::app::BASELINE_EVERY
+        );
+    }
+    let (planned, finest) = (planned_sum / frames as f64, finest_sum / frames as f64);
+    format!(
+        "live planning: view 0 {planned:.3} ms GPU against {finest:.3} ms for the all-finest choice, timed in the \
+         same {frames} frames (planned / all-finest = {:.3})",
+        planned / finest
+    )
+}
+
 /// The current plan's timings and whether it was given up.
 #[derive(Default)]
 pub struct Judge {

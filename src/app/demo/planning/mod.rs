@@ -1,12 +1,15 @@
 //! Live planning in the demo (`--auto TOLERANCE`, the panel's "Live planning"): every frame each `[[object]]`
-//! table gets the cheapest variant and tessellation its [`ErrorModel`] predicts within its share of the
-//! tolerance at its current size on screen. The tolerance bounds a view's mean FLIP, which is the sum over objects
-//! of their mean FLIP times the share of the view they cover, so each of the n objects is given a share of 1/n.
+//! table gets the cheapest variant and tessellation its [`ErrorModel`] predicts within its [`Bound`] at its
+//! current size on screen. The bound is each object's over its own pixels — its FLIP mean within the tolerance
+//! and its 99th percentile within the tail bound tied to it — so a small object is as right as a large one
+//! ([`crate::studies::truth::bound`]). The view-share meaning (`--weight image`: the tolerance bounds a view's mean
+//! FLIP, the sum over objects of their mean times the share of the view they cover, each of n objects given 1/n)
+//! stays as an explicit choice.
 //!
 //! Off the frame path: the models are fitted (or read from the cache) by a thread with its own headless device,
 //! and new tessellations are built by another; until a mesh arrives the old one is drawn. When the views settle,
-//! the lab's measurement checks the plan: each object's measured share beside its prediction, a view over the
-//! tolerance marked, and a model that predicted less than was measured corrected (and stored so).
+//! the lab's measurement checks the plan: each object's measured mean and tail beside its prediction, one over
+//! its bound marked `OVER`, and a model that predicted less than was measured corrected (and stored so).
 
 mod facing;
 mod judge;
@@ -19,14 +22,17 @@ use std::sync::mpsc::{self, Receiver};
 
 use glam::Vec3;
 
+use super::measure::GroupError;
 use crate::gpu::vk::DeviceSelector;
 use crate::model::scene::{Mesh, Object, Scene};
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
+use crate::studies::truth::bound::{Bound, ObjectError, Weight};
 use facing::Facing;
 use judge::Judge;
+pub use judge::savings;
 use workers::{Fitter, Tessellator};
 
 /// The tolerance live planning starts at when the panel turns it on.
@@ -64,8 +70,8 @@ pub struct Unit {
     pub decision: Option<Decision>,
     /// The projected diameter it was made at.
     pub size: f64,
-    /// Its predicted share of the view's mean FLIP.
-    pub predicted_share: f64,
+    /// The bound it was made for.
+    pub bound: Bound,
     /// Held by the user: the planner leaves it as it is.
     pub pinned: bool,
     /// The tessellation asked of the builder and not yet arrived.
@@ -76,16 +82,42 @@ pub struct Unit {
     pub switches: u64,
     /// Lights dropped from its objects (summed over them) by the current plan.
     pub dropped_lights: u32,
-    /// The last verification: predicted and measured share of view 0's mean FLIP.
-    pub verified: Option<(f64, f64)>,
+    /// The last verification in view 0: predicted and measured error over its own pixels, and how many.
+    pub verified: Option<Verified>,
 }
+
+/// A plan's choice for one table checked by measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verified {
+    /// What its model predicted.
+    pub predicted: ObjectError,
+    /// What was measured over its pixels in view 0.
+    pub measured: ObjectError,
+    /// How many pixels those were.
+    pub pixels: usize,
+    /// The bound it was checked against.
+    pub bound: Bound,
+}
+
+impl Verified {
+    /// `within` or `OVER` its bound, as measured.
+    pub fn verdict(&self) -> &'static str {
+        if self.bound.holds(self.measured) { "within" } else { "OVER" }
+    }
+}
+
+/// Fewer pixels than this say too little of a tail to correct a model by (one pixel is the 99th percentile).
+const TAIL_PIXELS: usize = 100;
 
 /// The planning state.
 pub struct Planning {
     /// Whether the planner decides (off: every object as the scene declares).
     pub on: bool,
-    /// The largest mean FLIP a view may have.
+    /// The tolerance: each object's largest mean FLIP over its own pixels (its tail bound tied to it), or under
+    /// [`Weight::Image`] a view's.
     pub tolerance: f64,
+    /// How the tolerance bounds an object.
+    pub weight: Weight,
     /// The reflection model of objects that declare none (the truth the models are fitted against).
     reflection: Reflection,
     /// The tables.
@@ -131,11 +163,11 @@ pub struct Changed {
 }
 
 impl Planning {
-    /// Planning of `scene` at `tolerance`, fitting on `device` with `samples` against `reflection` where an
-    /// object declares none.
+    /// Planning of `scene` at `tolerance` weighted by `weight`, fitting on `device` with `options` (against its
+    /// reflection model where an object declares none).
     pub fn new(
         scene: &Scene,
-        tolerance: f64,
+        (tolerance, weight): (f64, Weight),
         options: FitOptions,
         validation: bool,
         device: DeviceSelector,
@@ -144,6 +176,7 @@ impl Planning {
         let mut planning = Self {
             on: true,
             tolerance,
+            weight,
             reflection: options.reflection,
             units: Vec::new(),
             meshes: Vec::new(),
@@ -170,7 +203,7 @@ impl Planning {
     pub fn restage(&mut self, scene: &Scene) {
         self.judge.reset();
         let pins: Vec<(usize, bool)> = self.units.iter().map(|u| (u.entry, u.pinned)).collect();
-        let reflection = self.reflection;
+        let (reflection, tolerance) = (self.reflection, self.tolerance);
         let truth = |v: VariantOverride| VariantOverride { reflection: v.reflection.or(Some(reflection)), ..v };
         self.units.clear();
         self.meshes.clear();
@@ -198,7 +231,7 @@ impl Planning {
                     failed: None,
                     decision: None,
                     size: 0.0,
-                    predicted_share: 0.0,
+                    bound: Bound::object(tolerance),
                     pinned: pins.iter().any(|&(e, p)| e == o.entry && p),
                     pending: None,
                     asked: vec![None],
@@ -391,15 +424,18 @@ impl Planning {
                 continue;
             }
             let size = projected_diameter(&scene.camera, u.sphere, view[1], aspect);
-            let allowed = model.mean_allowed(share, size, pixels);
-            let Some(d) = planner::decide(model, size, allowed, u.decision.map(|d| d.curve)) else { continue };
+            let bound = match self.weight {
+                Weight::Object => Bound::object(self.tolerance),
+                Weight::Image => Bound::mean_only(model.mean_allowed(share, size, pixels)),
+            };
+            let Some(d) = planner::decide(model, size, bound, u.decision.map(|d| d.curve)) else { continue };
             if u.decision.map(|d| d.curve) != Some(d.curve) {
                 u.switches += 1;
                 decided_anew = true;
             }
             u.decision = Some(d);
             u.size = size;
-            u.predicted_share = d.error * model.pixels(size, pixels) / pixels;
+            u.bound = bound;
         }
         if decided_anew {
             self.judge.reset();
@@ -463,36 +499,78 @@ impl Planning {
         }
     }
 
-    /// Checks the plan against a measurement of view 0 (mean FLIP `flip`): per table, its measured share of it
-    /// (`shares[object]`) beside the prediction; a model that predicted less than was measured is corrected
-    /// and stored so in `folder`. Returns the lines a script's `settle` prints.
-    pub fn verify(&mut self, flip: f64, shares: &[f64], folder: Option<&std::path::Path>) -> Vec<String> {
-        let within = if flip <= self.tolerance { "within" } else { "OVER" };
-        let mut lines = vec![format!("plan: view 0 FLIP {flip:.5}, {within} the tolerance {}", self.tolerance)];
+    /// What "within" means now, for the lines.
+    fn bound_line(&self) -> String {
+        match self.weight {
+            Weight::Object => format!(
+                "each object over its own pixels: FLIP mean <= {}, p99 <= {}",
+                self.tolerance,
+                Bound::object(self.tolerance).tail
+            ),
+            Weight::Image => format!("view FLIP <= {} (each object its share of the view's mean)", self.tolerance),
+        }
+    }
+
+    /// Checks the plan against a measurement of view 0 (mean FLIP `flip`; `groups[k]` the error of table `k`'s
+    /// objects over their own pixels): each table's measured mean and tail beside its prediction and its bound,
+    /// `OVER` where either exceeds it; a model that predicted less than was measured is corrected and stored so in
+    /// `folder`. Returns the lines a script's `settle` prints.
+    pub fn verify(&mut self, flip: f64, groups: &[GroupError], folder: Option<&std::path::Path>) -> Vec<String> {
+        let mut lines = vec![match self.weight {
+            Weight::Object => format!("plan: view 0 FLIP {flip:.5}; {}", self.bound_line()),
+            Weight::Image => {
+                let within = if flip <= self.tolerance { "within" } else { "OVER" };
+                format!("plan: view 0 FLIP {flip:.5}, {within} the tolerance {}", self.tolerance)
+            }
+        }];
         if let Some(line) = self.judge.line() {
             // What is drawn is not the plan: nothing of it to check.
             lines.push(format!("plan: {line}"));
             return lines;
         }
-        for u in &mut self.units {
+        for (u, group) in self.units.iter_mut().zip(groups) {
             let (Some(model), Some(d)) = (u.model.as_mut(), u.decision) else { continue };
-            let measured: f64 = u.objects.iter().filter_map(|&i| shares.get(i)).sum();
-            let predicted = u.predicted_share;
-            u.verified = Some((predicted, measured));
+            if group.pixels == 0 {
+                u.verified = None;
+                continue;
+            }
+            // Under the view-share weight the bound is the mean its share allows at its size (mean only).
+            let (predicted, measured) = (d.error, group.error);
+            let checked = Verified { predicted, measured, pixels: group.pixels, bound: u.bound };
+            u.verified = Some(checked);
             let curve = &model.curves[d.curve];
             lines.push(format!(
-                "plan: {} {}{} at {}: predicted {:.5}, measured {:.5} of the view's FLIP",
+                "plan: {} {}{} at {}: predicted {}, measured {} over its {} px (mean / p99): {} {}",
                 u.name,
                 curve.variant,
                 curve.tessellation.map_or(String::new(), |t| format!(" {t}")),
                 size_text(u.size),
-                predicted,
-                measured
+                predicted.text(),
+                measured.text(),
+                group.pixels,
+                checked.verdict(),
+                u.bound.text()
             ));
-            // Corrected only where the prediction was short by more than the 8-bit noise of a small object.
-            if measured > predicted * 1.1 && measured - predicted > 1e-4 && predicted > 0.0 {
-                model.correction = (model.correction * measured / predicted).min(100.0);
-                lines.push(format!("plan: {}'s model corrected by {:.2}", u.name, model.correction));
+            // Corrected only where the prediction was short by more than the 8-bit noise of a small object (and, for
+            // the tail, over enough pixels for a 99th percentile to say something).
+            let mut corrected = false;
+            if measured.mean > predicted.mean * 1.1 && measured.mean - predicted.mean > 1e-4 && predicted.mean > 0.0 {
+                model.correction = (model.correction * measured.mean / predicted.mean).min(100.0);
+                corrected = true;
+            }
+            if group.pixels >= TAIL_PIXELS
+                && measured.tail > predicted.tail * 1.1
+                && measured.tail - predicted.tail > 0.01
+                && predicted.tail > 0.0
+            {
+                model.tail_correction = (model.tail_correction * measured.tail / predicted.tail).min(100.0);
+                corrected = true;
+            }
+            if corrected {
+                lines.push(format!(
+                    "plan: {}'s model corrected by {:.2} (mean) and {:.2} (p99)",
+                    u.name, model.correction, model.tail_correction
+                ));
                 if let Some(folder) = folder
                     && let Err(e) = cache::save(folder, model)
                 {
@@ -503,24 +581,30 @@ impl Planning {
         lines
     }
 
-    /// The labels' lines: per table its choice and, once verified, prediction against measurement.
+    /// The labels' lines: the bound, then per table its choice, its predicted mean / p99 and, once verified,
+    /// what was measured against its bound.
     pub fn label_lines(&self) -> Vec<String> {
         if !self.on {
             return Vec::new();
         }
-        let mut lines = vec![format!("live planning: view FLIP <= {}", self.tolerance)];
+        let mut lines = vec![format!("live planning: {}", self.bound_line())];
         lines.extend(self.judge.line());
         for u in &self.units {
             let Some((model, d)) = u.model.as_ref().zip(u.decision) else { continue };
             let c = &model.curves[d.curve];
             let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
             let pin = if u.pinned { " (pinned)" } else { "" };
-            let check = u.verified.map_or(String::new(), |(_, m)| format!(" · meas {m:.4}"));
+            let check = u.verified.map_or(String::new(), |v| format!(" · meas {} {}", v.measured.text(), v.verdict()));
             let dropped = u.dropped_lights;
             let lit = if dropped > 0 { format!(" · {dropped} light(s) dropped") } else { String::new() };
-            lines.push(format!("{}: {}{tess}{pin}{lit} · pred {:.4}{check}", u.name, c.variant, u.predicted_share));
+            lines.push(format!("{}: {}{tess}{pin}{lit} · pred {}{check}", u.name, c.variant, d.error.text()));
         }
         lines
+    }
+
+    /// The objects of each table, in order: what a measurement checks each table's choice over.
+    pub fn groups(&self) -> Vec<Vec<usize>> {
+        self.units.iter().map(|u| u.objects.clone()).collect()
     }
 
     /// What the exit summary prints.
@@ -530,8 +614,15 @@ impl Planning {
             .map(|u| match (&u.model, u.decision, &u.failed) {
                 (Some(model), Some(d), _) => {
                     let c = &model.curves[d.curve];
-                    let check = u.verified.map_or("not verified".to_string(), |(p, m)| {
-                        format!("predicted {p:.5}, measured {m:.5} of the view's FLIP")
+                    let check = u.verified.map_or("not verified".to_string(), |v| {
+                        format!(
+                            "predicted {}, measured {} over its {} px (mean / p99): {} {}",
+                            v.predicted.text(),
+                            v.measured.text(),
+                            v.pixels,
+                            v.verdict(),
+                            v.bound.text()
+                        )
                     });
                     format!(
                         "plan: {} ended at {}{} ({} choices made; {check})",
@@ -574,7 +665,7 @@ mod tests {
         // No device to fit on: the models are this test's.
         let device = DeviceSelector::Name("no such device, on purpose".into());
         let options = FitOptions::quick(Reflection::BlinnPhong, crate::model::Samples::default());
-        let mut p = Planning::new(&scene, 0.02, options, false, device, None);
+        let mut p = Planning::new(&scene, (0.02, Weight::Object), options, false, device, None);
         for u in &mut p.units {
             u.model = (u.name == "sphere").then(sphere_model);
         }
@@ -605,7 +696,7 @@ mod tests {
         assert!(Arc::ptr_eq(&o.mesh, &finest_mesh) && o.shape.map(|s| s.1) == Some(finest_tess));
         assert!(changed.variants && changed.meshes, "{changed:?}");
         assert!(p.label_lines().iter().any(|l| l.contains("all-finest drawn")), "{:?}", p.label_lines());
-        assert!(p.verify(0.001, &[0.0, 0.0], None).iter().any(|l| l.contains("plan measured slower (12.00 ms")));
+        assert!(p.verify(0.001, &[], None).iter().any(|l| l.contains("plan measured slower (12.00 ms")));
         assert_eq!(p.plan(&mut scene, view, budget), Changed::default(), "settled: nothing changes frame to frame");
         // Another plan (a tolerance that coarse Gouraud misses): timed afresh, drawn.
         p.tolerance = 1e-9;
