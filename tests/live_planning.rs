@@ -53,7 +53,9 @@ fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance(
     let Some(display) = display() else { return };
     let dir = temp_dir("live-planning");
     // Enough frames for the baseline (timed once in 30) to be measured in 20 of them.
-    let script = "frames 40\nsettle\nzoom -16\nframes 40\nsettle\nzoom 16\nframes 600\nsettle\nquit\n";
+    // Zoomed out, the scene is saved (the user's) and the plan too.
+    let script = "frames 40\nsettle\nzoom -16\nframes 40\nsettle\nsave declared.toml\nsave-plan plan.toml\nzoom 16\n\
+                  frames 600\nsettle\nquit\n";
     std::fs::write(dir.join("script.txt"), script).unwrap();
     let args = ["--script", "script.txt", "--size", "640x480", "--auto", "0.02", "--quick-fit"];
     let models = dir.join("models");
@@ -81,6 +83,19 @@ fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance(
         .and_then(|r| r.trim_end_matches(')').parse().ok())
         .unwrap_or_else(|| panic!("the baseline is timed in enough frames: {stdout}"));
     assert!(ratio < 1.0, "planning saves GPU time against the all-finest choice: {stdout}");
+    // Saving writes the declared scene, never the plan; the plan is saved by its own name, as drawn.
+    let sphere_of = |file: &str| -> toml::Table {
+        let text = std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}\n{stdout}"));
+        let doc: toml::Table = text.parse().unwrap();
+        let objects = doc["object"].as_array().unwrap();
+        objects.iter().find(|o| o["name"].as_str() == Some("sphere")).unwrap().as_table().unwrap().clone()
+    };
+    let declared = sphere_of("declared.toml");
+    assert_eq!(declared["tessellation"].as_integer(), Some(48), "the default scene's own: {declared:?}");
+    assert!(!declared.contains_key("interp") && !declared.contains_key("reflect"), "{declared:?}");
+    let plan = sphere_of("plan.toml");
+    assert_eq!(plan["tessellation"].as_integer(), Some(i64::from(far)), "the plan as drawn zoomed out: {plan:?}");
+    assert!(plan.contains_key("interp") && plan.contains_key("reflect"), "{plan:?}");
     // The models were stored: a second run reads them instead of fitting again.
     assert!(std::fs::read_dir(&models).unwrap().count() >= 2, "one model per object is cached");
 }

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Live planning, measured: the default scene's error models fitted (the standard ladder) and checked on held-back
-# views (`shadelab error-model --check`, writing docs/live/models.json and models.md), then the demo with
-# `--auto 0.02` on those models, zoomed out of the scene in two steps and back in past where it started, each
-# step settled (view 0's FLIP against the tolerance and each object's measured share of it beside its
-# prediction) and the all-finest baseline timed in the same frames (docs/live/zoom.md); and the README's
-# screenshot (docs/live/planning.png, by docs/live/planning.txt). Run from the repository root after `cargo build
-# --release` (SHADELAB names another binary); needs an X display or xvfb-run. Takes about ten minutes on 2 cores.
+# Live planning, measured and seen: the default scene's error models fitted (the standard ladder) and checked on
+# held-back views (`shadelab error-model --check`, writing docs/live/models.json and models.md); then, for the
+# default scene, the bunny and five objects at five distances, the demo with `--auto 0.02` zoomed out in steps and
+# back in, each step settled, its frame saved as drawn (the plan) and its scene as declared, whose exact reference
+# is rendered beside it (docs/live/zoom/*.png); each object's choice, size, predicted and measured FLIP mean and
+# 99th percentile over its own pixels and its verdict against the bound, and the GPU time against the all-finest
+# baseline timed in the same frames (docs/live/zoom.md); the faults the tail catches (docs/live/tail.sh); and the
+# README's screenshot (docs/live/planning.png, by docs/live/planning.txt). Run from the repository root after
+# `cargo build --release` (SHADELAB names another binary); needs an X display or xvfb-run. About half an hour on
+# 2 cores (the bunny's and the five objects' models are fitted by the demo as a user's would be).
 set -euo pipefail
 bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
 root="$(pwd)"
@@ -14,40 +17,72 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 x=(xvfb-run -a -s "-screen 0 1280x1024x24")
 if [ -n "${DISPLAY:-}" ]; then x=(); fi
+size=640x480
 models="$work/models"
 "$bin" error-model --check --cache "$models" --out "$out/models.json" > /dev/null
-cd "$work"
-printf 'frames 40\nsettle\nzoom -8\nframes 40\nsettle\nzoom -8\nframes 40\nsettle\nzoom 22\nframes 40\nsettle\nquit\n' > zoom.txt
-summary=$("${x[@]}" "$bin" demo --auto 0.02 --model-cache "$models" --size 1024x768 --script zoom.txt 2>/dev/null)
+rm -rf "$out/zoom"
+mkdir -p "$out/zoom"
 device=$("$bin" devices | sed -n '1s/^0: \(.*\) \[.*$/\1/p')
+
+# series NAME SCENE ZOOM... : one zoom series; each ZOOM is a wheel step count taken before a step (0: none).
+series() {
+    local name=$1 scene=$2 path=$2
+    shift 2
+    [ -f "$root/$scene" ] && path="$root/$scene"
+    local script="$work/$name.txt" k=0
+    : > "$script"
+    for z in "$@"; do
+        k=$((k + 1))
+        [ "$z" = 0 ] || echo "zoom $z" >> "$script"
+        printf 'frames 60\nsettle\nsave %s\nscreenshot %s\nframes 2\n' "$work/$name-$k.toml" "$out/zoom/$name-$k.png" \
+            >> "$script"
+    done
+    echo "quit" >> "$script"
+    (cd "$work" && "${x[@]}" "$bin" demo --scene "$path" --auto 0.02 --model-cache "$models" --size $size \
+        --labels off --script "$script" 2> /dev/null) > "$work/$name.out"
+    for k in $(seq 1 $#); do
+        "$bin" reference --scene "$work/$name-$k.toml" --size $size --out "$out/zoom/$name-$k-truth.png" > /dev/null
+    done
+    python3 - "$work/$name.out" "$name" "$scene" <<'EOF'
+import re, sys
+text, name, scene = open(sys.argv[1]).read(), sys.argv[2], sys.argv[3]
+steps = []
+for line in text.splitlines():
+    if line.startswith("plan: view 0 FLIP "):
+        steps.append([])
+    m = re.match(r"plan: (.+?) (\S+/\S+)( \d+)? at (.+?): predicted (\S+) / (\S+), measured (\S+) / (\S+) over its (\d+) px "
+                 r"\(mean / p99\): (within|OVER)", line)
+    if m and steps:
+        steps[-1].append(m.groups())
+print(f"**{name}** (`--scene {scene}`):\n")
+print("| step | planned (as drawn) | exact reference |\n|---|---|---|")
+for k in range(1, len(steps) + 1):
+    print(f"| {k} | ![planned, step {k}](zoom/{name}-{k}.png) | ![truth, step {k}](zoom/{name}-{k}-truth.png) |")
+print("\n| step | object | choice | size | pixels | predicted mean / p99 | measured mean / p99 | bound |")
+print("|---|---|---|---|---|---|---|---|")
+for k, step in enumerate(steps, 1):
+    for (obj, variant, tess, size, pm, pt, mm, mt, px, verdict) in step:
+        print(f"| {k} | {obj} | {variant}{tess or ''} | {size} | {px} | {pm} / {pt} | {mm} / {mt} | {verdict} |")
+for line in text.splitlines():
+    if line.startswith("live planning: "):
+        print("\n" + line[len("live planning: "):] + ".")
+print()
+EOF
+}
+
 {
-    echo "\`demo --auto 0.02\` on the default scene at 1024x768 on $device, by \`docs/live/make.sh\`: the camera"
-    echo "zoomed out in two steps (\`zoom -8\` each), then in past where it started (\`zoom 22\`), each step settled."
-    echo "Per step, each object's choice at its projected size (the diameter of its bounding sphere on screen), its"
-    echo "predicted and measured share of view 0's mean FLIP, and the view's FLIP against the tolerance:"
+    echo "\`demo --auto 0.02\` at $size on $device, by \`docs/live/make.sh\` (revision $(git rev-parse --short HEAD)):"
+    echo "each scene zoomed out in steps and back in, each step settled; per step the frame as planned beside the exact"
+    echo "reference of the scene as declared, and each object's choice at its projected size (the diameter of its"
+    echo "bounding sphere on screen), the FLIP mean and 99th percentile over its own pixels its model predicted and the"
+    echo "lab measured, and its verdict against the bound (mean <= 0.02, p99 <= 0.2; an object of a few pixels may be"
+    echo "over it, its 99th percentile being its worst pixel)."
     echo
-    echo "| step | object | choice | size | predicted share | measured share |"
-    echo "|---|---|---|---|---|---|"
-    awk '
-        /^plan: view 0 FLIP / { step++; flip[step] = $5; gsub(",", "", flip[step]); verdict[step] = $6 }
-        /^plan: [^ ]+ [a-z]+\/[a-z-]+/ && / predicted / && !/ ended at / {
-            line = $0; sub(/^plan: /, "", line)
-            split(line, parts, ": predicted ")
-            head = parts[1]; n = split(head, w, " ")
-            at = index(head, " at "); what = substr(head, 1, at - 1); size = substr(head, at + 4)
-            obj = w[1]; choice = substr(what, length(obj) + 2)
-            split(parts[2], p, ", measured "); measured = p[2]; sub(/ of the view.*/, "", measured)
-            printf "| %d | %s | %s | %s | %s | %s |\n", step, obj, choice, size, p[1], measured
-        }
-        END {
-            print ""
-            print "| step | view 0 FLIP | tolerance 0.02 |"
-            print "|---|---|---|"
-            for (i = 1; i <= step; i++) printf "| %d | %s | %s |\n", i, flip[i], verdict[i]
-        }' <<< "$summary"
-    echo
-    sed -n 's/^live planning: \(.*\)/Measured GPU time: \1./p' <<< "$summary"
+    series default default 0 -8 -8 22
+    series bunny assets/scenes/bunny.toml 0 -10 -10 20
+    series distances assets/scenes/distances.toml 0 -6 12
 } > "$out/zoom.md"
 cd "$root"
+./docs/live/tail.sh > /dev/null
 "${x[@]}" "$bin" demo --auto 0.02 --model-cache "$models" --size 1100x640 --script docs/live/planning.txt > /dev/null 2>&1
 cat "$out/models.md" "$out/zoom.md"

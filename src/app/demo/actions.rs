@@ -65,6 +65,7 @@ impl App {
                 | Action::Quit
                 | Action::Screenshot
                 | Action::SaveScene
+                | Action::SavePlan
                 | Action::TogglePanel
                 | Action::ToggleLabels
         );
@@ -87,10 +88,15 @@ impl App {
                 self.scene.camera = self.home;
                 self.orbit = Orbit::new(self.home);
             }
-            Action::SaveScene => {
-                let path = PathBuf::from(format!("{}-edited.toml", crate::util::file_stem(&self.scene.name)));
-                if let Err(e) = self.save(&path) {
-                    self.status = format!("cannot save the scene: {e:#}");
+            Action::SaveScene | Action::SavePlan => {
+                let stem = crate::util::file_stem(&self.scene.name);
+                let saved = if action == Action::SaveScene {
+                    self.save(&PathBuf::from(format!("{stem}-edited.toml")))
+                } else {
+                    self.save_plan(&PathBuf::from(format!("{stem}-plan.toml")))
+                };
+                if let Err(e) = saved {
+                    self.status = format!("cannot save: {e:#}");
                     eprintln!("{}", self.status);
                 }
             }
@@ -223,16 +229,37 @@ impl App {
         Ok(())
     }
 
-    /// Writes the scene as it is now (camera included) as a scene file that reproduces it.
+    /// Writes the scene as the user declared and edited it (camera included) as a scene file that reproduces it:
+    /// each object's own variant, lights, mesh and tessellation, never live planning's choices (whose truth would
+    /// be another scene).
     pub fn save(&mut self, path: &Path) -> anyhow::Result<()> {
-        crate::util::check_writable(path)?;
         self.scene.camera = self.orbit.camera();
+        let declared = match &self.planning {
+            Some(p) => p.as_declared(&self.scene),
+            None => self.scene.clone(),
+        };
+        self.write_scene(path, &declared, "the scene")
+    }
+
+    /// Writes live planning's plan — the scene as drawn now, each object at its planned variant, tessellation
+    /// and lights — as a scene file (`render --scene` draws it as the window does).
+    pub fn save_plan(&mut self, path: &Path) -> anyhow::Result<()> {
+        if !self.planning.as_ref().is_some_and(|p| p.on) {
+            anyhow::bail!("live planning is off: there is no plan to save (`set plan on`, or save the scene)");
+        }
+        self.scene.camera = self.orbit.camera();
+        let planned = self.scene.clone();
+        self.write_scene(path, &planned, "live planning's plan")
+    }
+
+    fn write_scene(&mut self, path: &Path, scene: &Scene, what: &str) -> anyhow::Result<()> {
+        crate::util::check_writable(path)?;
         let (source, text) = &self.options.source;
         let dir = source.parent().unwrap_or(Path::new("."));
-        let saved = crate::model::scene::save::edited_scene_text(text, dir, &self.scene).map_err(anyhow::Error::msg)?;
+        let saved = crate::model::scene::save::edited_scene_text(text, dir, scene).map_err(anyhow::Error::msg)?;
         crate::util::write_atomic(path, saved.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
-        println!("saved the scene as {}", path.display());
+        println!("saved {what} as {}", path.display());
         self.status = format!("saved {}", path.display());
         Ok(())
     }

@@ -250,6 +250,7 @@ impl App {
             Step::Click(x, y) => self.click(Vec2::new(x, y)),
             Step::Open(path) => self.open(&path)?,
             Step::Save(path) => self.save(&path)?,
+            Step::SavePlan(path) => self.save_plan(&path)?,
             Step::Set(path, values) => {
                 let values: Vec<&str> = values.iter().map(String::as_str).collect();
                 self.set(&path, &values).map_err(|e| anyhow::anyhow!("set {path}: {e}"))?;

@@ -128,8 +128,10 @@ pub enum Action {
     },
     /// Save the next frame as a PNG.
     Screenshot,
-    /// Save the scene as it is now as a scene file.
+    /// Save the scene as declared and edited (never live planning's choices) as a scene file.
     SaveScene,
+    /// Save live planning's plan (the scene as drawn) as a scene file.
+    SavePlan,
     /// Print the key bindings.
     Help,
     /// Close the window.

@@ -53,8 +53,11 @@ pub enum Step {
     Open(PathBuf),
     /// Change one setting by name (`scene::edit`).
     Set(String, Vec<String>),
-    /// Save the scene as it is now.
+    /// Save the scene as declared (the user's materials, models and tessellations; never live planning's).
     Save(PathBuf),
+    /// Save live planning's plan: the scene as it is drawn now, each object at its planned variant, tessellation
+    /// and lights.
+    SavePlan(PathBuf),
     /// Save the next frame.
     Screenshot(PathBuf),
     /// Close.
@@ -129,11 +132,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Vec<Line>, String> {
                 Step::Set(path.to_string(), words[2..].iter().map(|w| w.to_string()).collect())
             }
             "save" => Step::Save(path()?),
+            "save-plan" => Step::SavePlan(path()?),
             "screenshot" => Step::Screenshot(path()?),
             "quit" => Step::Quit,
             other => {
                 return Err(at(format!(
-                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, screenshot, quit"
+                    "unknown command {other:?}; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, save-plan, screenshot, quit"
                 )));
             }
         };
@@ -163,7 +167,7 @@ mod tests {
         assert_eq!(steps[2], Step::Resize(0, 0));
         assert_eq!(
             parse_steps(Path::new("s.txt"), "frames 1\njump 3\n").unwrap_err(),
-            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, screenshot, quit"
+            "s.txt:2: unknown command \"jump\"; valid: frames, resize, key, drag, pan, zoom, focus, click, open, set, settle, save, save-plan, screenshot, quit"
         );
         assert!(
             parse_steps(Path::new("s.txt"), "key F13\n").unwrap_err().starts_with("s.txt:1: key \"F13\" does nothing")

@@ -136,7 +136,7 @@ pub struct ObjectCheck {
 
 fn percentile(values: &[f64], q: f64) -> f64 {
     let mut v = values.to_vec();
-    crate::studies::truth::metrics::percentile(&mut v, q)
+    crate::studies::truth::bound::percentile(&mut v, q)
 }
 
 /// Measures `model` (of `scene`'s table `entry`, fitted with `options`) at the `holdout` views.

@@ -37,7 +37,7 @@ impl ObjectError {
             return Self::ZERO;
         }
         let mean = flip.iter().sum::<f64>() / flip.len() as f64;
-        Self { mean, tail: super::metrics::percentile(flip, 1.0 - TAIL_SHARE) }
+        Self { mean, tail: percentile(flip, 1.0 - TAIL_SHARE) }
     }
 
     /// Each statistic the larger of the two.
@@ -128,6 +128,16 @@ impl Bound {
     }
 }
 
+/// The `q` quantile (0..=1) by nearest rank; sorts `values`.
+pub fn percentile(values: &mut [f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
+    values[rank - 1]
+}
+
 /// The tail bound of tolerance `t`.
 pub fn tail_bound(t: f64) -> f64 {
     (TAIL_FACTOR * t).min(1.0)
@@ -167,6 +177,14 @@ mod tests {
             !bound.holds(ObjectError { mean: f64::NAN, tail: 0.0 })
                 && !bound.holds(ObjectError { mean: 0.0, tail: f64::NAN })
         );
+    }
+
+    #[test]
+    fn percentile_is_nearest_rank() {
+        let mut v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(percentile(&mut v, 0.99), 99.0);
+        assert_eq!(percentile(&mut v, 1.0), 100.0);
+        assert_eq!(percentile(&mut [5.0], 0.99), 5.0);
     }
 
     #[test]

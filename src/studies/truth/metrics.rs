@@ -6,7 +6,7 @@
 use anyhow::bail;
 
 use super::ObjectMap;
-use super::bound::{DEFAULT_PPD, ObjectError};
+use super::bound::{DEFAULT_PPD, ObjectError, percentile};
 use crate::model::image::{FloatImage, Rgba8Image};
 
 /// The errors of one set of pixels.
@@ -225,16 +225,6 @@ impl<'a> Difference<'a> {
     }
 }
 
-/// The `q` quantile (0..=1) by nearest rank; sorts `values`.
-pub fn percentile(values: &mut [f64], q: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    values.sort_by(f64::total_cmp);
-    let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
-    values[rank - 1]
-}
-
 /// Metrics over the whole image and, with an object map, over interior and silhouette pixels and per object.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Comparison {
@@ -360,13 +350,5 @@ mod tests {
         let (a, b) = (image(vec![[0.0; 4]; 4], 2), image(vec![[0.0; 4]; 4], 4));
         let e = Difference::new(&a, &b).err().expect("sizes differ").to_string();
         assert!(e.contains("2x2") && e.contains("4x1"), "{e}");
-    }
-
-    #[test]
-    fn percentile_is_nearest_rank() {
-        let mut v: Vec<f64> = (1..=100).map(f64::from).collect();
-        assert_eq!(percentile(&mut v, 0.99), 99.0);
-        assert_eq!(percentile(&mut v, 1.0), 100.0);
-        assert_eq!(percentile(&mut [5.0], 0.99), 5.0);
     }
 }

@@ -329,6 +329,9 @@ fn planning(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
         if ui.add(slider).changed() {
             set(edits, "plan.tolerance", vec![t.to_string()]);
         }
+        if on && ui.button("save the plan as a scene").clicked() {
+            edits.push(Edit::Act(Action::SavePlan));
+        }
         for u in input.units {
             ui.horizontal(|ui| {
                 let mut pinned = u.pinned;

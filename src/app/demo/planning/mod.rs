@@ -289,10 +289,25 @@ impl Planning {
     /// scene is edited and planned again, or when planning is off. Returns whether a mesh changed (the scene must
     /// be uploaded again).
     pub fn restore(&mut self, scene: &mut Scene) -> bool {
-        let mut meshes = false;
         for u in &mut self.units {
             // The planned meshes are gone from the scene: the next plan asks for them again.
             u.asked.iter_mut().for_each(|a| *a = None);
+        }
+        self.put_back(scene)
+    }
+
+    /// `scene` with every object as the scene declares it (what saving writes: the user's scene, not the plan).
+    pub fn as_declared(&self, scene: &Scene) -> Scene {
+        let mut s = scene.clone();
+        self.put_back(&mut s);
+        s
+    }
+
+    /// Sets each planned object's variant, lights, mesh and tessellation to the declared ones; whether a mesh
+    /// changed.
+    fn put_back(&self, scene: &mut Scene) -> bool {
+        let mut meshes = false;
+        for u in &self.units {
             let declared = u.declared.iter().zip(&u.declared_lights).zip(&u.declared_meshes);
             for (&i, ((&v, &lights), (mesh, shape))) in u.objects.iter().zip(declared) {
                 if let Some(o) = scene.objects.get_mut(i) {
