@@ -17,6 +17,8 @@ struct Checked {
     tail: f64,
     pixels: usize,
     over: bool,
+    /// Its model was corrected from this measurement.
+    corrected: bool,
 }
 
 /// Per `settle`, each object's verification: "plan: sphere gouraud/blinn-phong 64 at 290 px: predicted 0.0040 /
@@ -42,28 +44,51 @@ fn settled(stdout: &str) -> Vec<Vec<Checked>> {
             let tail = it.next().unwrap().parse().unwrap();
             let pixels = measured.split("over its ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
             let over = measured.contains("): OVER");
-            last.push(Checked { object, tessellation, mean, tail, pixels, over });
+            last.push(Checked { object, tessellation, mean, tail, pixels, over, corrected: false });
+        } else if let Some(rest) = line.strip_prefix("plan: ")
+            && let Some((object, _)) = rest.split_once("'s model corrected by ")
+            && let Some(c) = out.last_mut().and_then(|step| step.iter_mut().rev().find(|c| c.object == object))
+        {
+            c.corrected = true;
         }
     }
     out
 }
 
-#[test]
-fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance() {
-    let Some(display) = display() else { return };
-    let dir = temp_dir("live-planning");
-    // Enough frames for the baseline (timed once in 30) to be measured in 20 of them.
-    // Zoomed out, the scene is saved (the user's) and the plan too.
-    let script = "frames 40\nsettle\nzoom -16\nframes 40\nsettle\nsave declared.toml\nsave-plan plan.toml\nzoom 16\n\
-                  frames 600\nsettle\nquit\n";
+/// Runs the demo on `scene` under live planning at 0.02 with `script` (in a fresh folder, models fitted small);
+/// returns the folder, the output and the settles' verifications. Each object over its own pixels is within the
+/// bound (FLIP mean <= 0.02, p99 <= 0.2) or marked OVER; an object of 200 pixels or more is within, or OVER with
+/// its model corrected from that measurement (replanned from the next frame).
+fn zoom(name: &str, scene: &str, script: &str) -> Option<(std::path::PathBuf, String, Vec<Vec<Checked>>)> {
+    let display = display()?;
+    let dir = temp_dir(name);
     std::fs::write(dir.join("script.txt"), script).unwrap();
-    let args = ["--script", "script.txt", "--size", "640x480", "--auto", "0.02", "--quick-fit"];
     let models = dir.join("models");
+    let args = ["--scene", scene, "--script", "script.txt", "--size", "640x480", "--auto", "0.02", "--quick-fit"];
     let mut all = args.to_vec();
     all.extend(["--model-cache", models.to_str().unwrap()]);
     let out = demo(&display, &dir, &all);
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     let steps = settled(&stdout);
+    for c in steps.iter().flatten() {
+        let within = c.mean <= 0.02 && c.tail <= 0.2;
+        assert_eq!(c.over, !within, "an object over its bound is marked, one within is not: {c:?}\n{stdout}");
+        assert!(
+            c.pixels < 200 || within || c.corrected,
+            "an object of 200 pixels or more is within its bound or its model corrected: {c:?}\n{stdout}"
+        );
+    }
+    assert!(std::fs::read_dir(&models).unwrap().count() >= 1, "the models are cached");
+    Some((dir, stdout, steps))
+}
+
+#[test]
+fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance() {
+    // Enough frames for the baseline (timed once in 30) to be measured in 20 of them. Zoomed out, the scene is
+    // saved (the user's) and the plan too.
+    let script = "frames 40\nsettle\nzoom -16\nframes 40\nsettle\nsave declared.toml\nsave-plan plan.toml\nzoom 16\n\
+                  frames 600\nsettle\nquit\n";
+    let Some((dir, stdout, steps)) = zoom("live-planning", "default", script) else { return };
     assert_eq!(steps.len(), 3, "three settles verified: {stdout}");
     let sphere = |step: &Vec<Checked>| {
         step.iter().find(|c| c.object == "sphere").and_then(|c| c.tessellation).unwrap_or_else(|| panic!("{stdout}"))
@@ -71,12 +96,6 @@ fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance(
     let [near, far, back] = [sphere(&steps[0]), sphere(&steps[1]), sphere(&steps[2])];
     assert!(far < near, "zoomed out, the sphere is tessellated less: {stdout}");
     assert!(back > far, "zoomed back in, more again: {stdout}");
-    // Each object over its own pixels: FLIP mean <= 0.02 and p99 <= 0.2, or marked OVER.
-    for c in steps.iter().flatten() {
-        let within = c.mean <= 0.02 && c.tail <= 0.2;
-        assert_eq!(c.over, !within, "an object over its bound is marked, one within is not: {c:?}\n{stdout}");
-        assert!(c.pixels < 200 || within, "every object of 200 pixels or more is within its bound: {c:?}\n{stdout}");
-    }
     let ratio: f64 = stdout
         .lines()
         .find_map(|l| l.split("planned / all-finest = ").nth(1))
@@ -96,6 +115,18 @@ fn zooming_out_and_back_in_coarsens_and_refines_the_sphere_within_the_tolerance(
     let plan = sphere_of("plan.toml");
     assert_eq!(plan["tessellation"].as_integer(), Some(i64::from(far)), "the plan as drawn zoomed out: {plan:?}");
     assert!(plan.contains_key("interp") && plan.contains_key("reflect"), "{plan:?}");
-    // The models were stored: a second run reads them instead of fitting again.
-    assert!(std::fs::read_dir(&models).unwrap().count() >= 2, "one model per object is cached");
+    assert!(std::fs::read_dir(dir.join("models")).unwrap().count() >= 2, "one model per object is cached");
+}
+
+#[test]
+fn the_bunny_and_five_objects_at_five_distances_stay_within_their_bounds_as_they_shrink_and_grow() {
+    let zooms = "frames 20\nsettle\nzoom -10\nframes 20\nsettle\nzoom -10\nframes 20\nsettle\nzoom 20\nframes 20\n\
+                 settle\nquit\n";
+    let scenes = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes");
+    for (name, objects) in [("bunny", 1), ("distances", 6)] {
+        let scene = format!("{scenes}/{name}.toml");
+        let Some((_, stdout, steps)) = zoom(name, &scene, zooms) else { return };
+        assert_eq!(steps.len(), 4, "{name}: four settles verified: {stdout}");
+        assert!(steps[0].len() == objects, "{name}: every object verified at the start: {stdout}");
+    }
 }

@@ -20,6 +20,8 @@ if [ -n "${DISPLAY:-}" ]; then x=(); fi
 size=640x480
 models="$work/models"
 "$bin" error-model --check --cache "$models" --out "$out/models.json" > /dev/null
+# What a viewer twice as far away (134 pixels per degree) buys: the same fit seen there.
+"$bin" error-model --ppd 134 --cache "$models" --out "$out/models-far.json" > /dev/null
 rm -rf "$out/zoom"
 mkdir -p "$out/zoom"
 device=$("$bin" devices | sed -n '1s/^0: \(.*\) \[.*$/\1/p')
@@ -34,7 +36,7 @@ series() {
     for z in "$@"; do
         k=$((k + 1))
         [ "$z" = 0 ] || echo "zoom $z" >> "$script"
-        printf 'frames 60\nsettle\nsave %s\nscreenshot %s\nframes 2\n' "$work/$name-$k.toml" "$out/zoom/$name-$k.png" \
+        printf 'frames 200\nsettle\nsave %s\nscreenshot %s\nframes 2\n' "$work/$name-$k.toml" "$out/zoom/$name-$k.png" \
             >> "$script"
     done
     echo "quit" >> "$script"
@@ -55,9 +57,10 @@ for line in text.splitlines():
     if m and steps:
         steps[-1].append(m.groups())
 print(f"**{name}** (`--scene {scene}`):\n")
+# Paths from the repository's root: the README includes this file as it is.
 print("| step | planned (as drawn) | exact reference |\n|---|---|---|")
 for k in range(1, len(steps) + 1):
-    print(f"| {k} | ![planned, step {k}](zoom/{name}-{k}.png) | ![truth, step {k}](zoom/{name}-{k}-truth.png) |")
+    print(f"| {k} | ![planned, step {k}](/docs/live/zoom/{name}-{k}.png) | ![truth, step {k}](/docs/live/zoom/{name}-{k}-truth.png) |")
 print("\n| step | object | choice | size | pixels | predicted mean / p99 | measured mean / p99 | bound |")
 print("|---|---|---|---|---|---|---|---|")
 for k, step in enumerate(steps, 1):

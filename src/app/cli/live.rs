@@ -94,11 +94,13 @@ fn check_lines(c: &ObjectCheck) -> String {
 /// and with `--check` how far predictions were from measurements on the held-back views.
 fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: bool) -> String {
     let device = models.first().map_or("", |m| m.device.as_str());
+    let ppd = models.first().map_or(crate::studies::truth::bound::DEFAULT_PPD, |m| m.ppd);
+    let far = if ppd == crate::studies::truth::bound::DEFAULT_PPD { String::new() } else { format!(" --ppd {ppd}") };
     let mut md = format!(
-        "Error models of the `{scene}` scene on {device}, by `shadelab error-model{}{}` (revision {}). Each \
+        "Error models of the `{scene}` scene on {device}, by `shadelab error-model{}{}{far}` (revision {}). Each \
          object alone, its error the FLIP over its own pixels against the exact reference of its declared model — \
          the mean and the 99th percentile, each the largest over the fitted view directions — at projected \
-         diameters {}.\n\n",
+         diameters {}, seen at {ppd} pixels per degree.\n\n",
         if quick { " --quick" } else { "" },
         if checks.is_empty() { "" } else { " --check" },
         env!("SHADELAB_GIT_REVISION"),

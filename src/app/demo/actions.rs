@@ -277,7 +277,8 @@ impl App {
         Ok(())
     }
 
-    /// Live planning's settings: `plan on|off`, `plan.tolerance T` (a view's mean FLIP, above 0 and at most 1),
+    /// Live planning's settings: `plan on|off`, `plan.tolerance T` (each object's FLIP mean over its own pixels, its
+    /// tail bound tied to it; a view's mean under the image weight; above 0 and at most 1),
     /// `plan.pin NAME on|off` (the planner leaves a pinned object as it is).
     fn set_plan(&mut self, path: &str, values: &[&str]) -> anyhow::Result<()> {
         let on_off = |v: &str| match v {
@@ -290,7 +291,7 @@ impl App {
             ("plan.tolerance", [v]) => {
                 let t: f64 = v.parse().map_err(|_| anyhow::anyhow!("{v:?} is not a number"))?;
                 if !(t.is_finite() && t > 0.0 && t <= 1.0) {
-                    anyhow::bail!("{t} must be above 0 and at most 1 (a view's mean FLIP, e.g. 0.02)");
+                    anyhow::bail!("{t} must be above 0 and at most 1 (an object's mean FLIP, e.g. 0.02)");
                 }
                 if self.planning.is_none() {
                     self.set_planning(true);

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use super::fit::FitOptions;
 use super::{ErrorModel, SCHEMA};
-use crate::gpu::vk::Context;
+use crate::gpu::vk::{Context, DeviceInfo};
 use crate::model::scene::Scene;
 
 /// FNV-1a, 64 bits: stable across builds and platforms (the standard library's hasher is not promised to be).
@@ -28,15 +28,16 @@ impl Fnv {
     }
 }
 
-/// What an error model of `scene`'s `[[object]]` table `entry` depends on, hashed: the name of its file.
-pub fn key(ctx: &Context, scene: &Scene, entry: usize, options: &FitOptions) -> String {
+/// What an error model of `scene`'s `[[object]]` table `entry`, fitted on `device`, depends on, hashed: the name
+/// of its file.
+pub fn key(device: &DeviceInfo, scene: &Scene, entry: usize, options: &FitOptions) -> String {
     let mut text = String::new();
     let _ = write!(
         text,
         "{SCHEMA}|{}|{}|{}|{:?}|{:?}|{:?}|{}|{}|{}|{:?}|{:?}",
         env!("SHADELAB_TRUTH_DIGEST"),
-        ctx.info.name,
-        ctx.info.driver,
+        device.name,
+        device.driver,
         options.sizes,
         options.directions,
         options.reflection,
@@ -115,7 +116,7 @@ pub fn load_or_fit(
     options: &FitOptions,
     progress: &dyn Fn(usize, usize),
 ) -> anyhow::Result<(ErrorModel, bool)> {
-    let key = key(ctx, scene, entry, options);
+    let key = key(&ctx.info, scene, entry, options);
     if let Some(model) = folder.and_then(|f| load(f, &key)) {
         return Ok((model, true));
     }
@@ -127,4 +128,40 @@ pub fn load_or_fit(
         log::warn!("{e:#}: the model is used but fitted again next time");
     }
     Ok((model, false))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::shading::Reflection;
+
+    #[test]
+    fn a_model_is_keyed_by_the_model_it_is_measured_against_however_that_was_given() {
+        let device = DeviceInfo {
+            index: 0,
+            name: "a device".into(),
+            kind: ash::vk::PhysicalDeviceType::CPU,
+            api_version: 0,
+            driver: "a driver".into(),
+            features: crate::gpu::vk::DeviceFeatures {
+                geometry_shader: true,
+                pipeline_statistics: true,
+                sample_counts: ash::vk::SampleCountFlags::TYPE_1,
+                timestamp_bits: 64,
+                timestamp_period: 1.0,
+                driver_id: ash::vk::DriverId::MESA_LLVMPIPE,
+                portability_stride_alignment: None,
+            },
+        };
+        let options = FitOptions::quick(Reflection::BlinnPhong, crate::model::Samples::default());
+        let scene = Scene::default_scene();
+        // `error-model` leaves an undeclared model to the options; the demo declares the fallback.
+        let mut declared = scene.clone();
+        declared.objects.iter_mut().for_each(|o| o.variant.reflection = Some(Reflection::BlinnPhong));
+        assert_eq!(key(&device, &scene, 0, &options), key(&device, &declared, 0, &options));
+        declared.objects[0].variant.reflection = Some(Reflection::Phong);
+        assert_ne!(key(&device, &scene, 0, &options), key(&device, &declared, 0, &options), "another truth");
+        let far = FitOptions { ppd: 134.0, ..options.clone() };
+        assert_ne!(key(&device, &scene, 0, &options), key(&device, &scene, 0, &far), "another viewing condition");
+    }
 }

@@ -116,6 +116,15 @@ pub fn declared(scene: &Scene, entry: usize, fallback: Reflection) -> Reflection
     scene.objects.iter().find(|o| o.entry == entry).and_then(|o| o.variant.reflection).unwrap_or(fallback)
 }
 
+/// The variants worth fitting for the objects of `alone`: every variant, except that objects without a specular
+/// colour (m_spec = 0, so i_spec = 0 under every reflection model, which all share the Lambert diffuse term) look
+/// the same under all five models — only their Lambert variants, one per interpolation, are fitted: the same
+/// candidates' pixels at a fifth of the work, and none of them dearer than its Lambert twin.
+pub fn candidates(alone: &Scene) -> Vec<Variant> {
+    let matte = alone.objects.iter().all(|o| o.material.specular.max_element() <= 0.0);
+    Variant::all().filter(|v| !matte || v.reflection == Reflection::Lambert).collect()
+}
+
 /// One measured point: the object's FLIP seen from `camera` at `side` × `side` pixels, for every candidate.
 pub struct Measured {
     /// Per level (index into the ladder, one for meshes), per variant: the error.
@@ -159,7 +168,7 @@ pub fn measure_errors(
         }
         let r = renderer.as_mut().expect("made above");
         let mut at_level = Vec::new();
-        for variant in Variant::all() {
+        for variant in candidates(level) {
             let request = RenderRequest { samples: options.samples, ..RenderRequest::new(variant, side, side) };
             let image = Measure::Srgb8.prepare(&r.render_float(&request)?).into_owned();
             let difference = Difference::seen_at(&reference.image, &image, options.ppd)?;
@@ -205,7 +214,7 @@ pub fn fit(
     let levels = level_scenes(&alone);
     let total = options.sizes.len() * (options.directions.len() + 1);
     let mut done = 0;
-    let variants: Vec<Variant> = Variant::all().collect();
+    let variants = candidates(&alone);
     // error[level][variant][size]
     let mut error = vec![vec![vec![ObjectError::ZERO; options.sizes.len()]; variants.len()]; levels.len()];
     let mut coverage = vec![0.0f64; options.sizes.len()];
@@ -275,6 +284,7 @@ pub fn fit(
         object: alone.objects[0].name.clone(),
         declared: declared.to_string(),
         device: ctx.info.name.clone(),
+        ppd: options.ppd,
         sizes: options.sizes.iter().map(|&s| f64::from(s)).collect(),
         coverage,
         curves,
@@ -282,4 +292,20 @@ pub fn fit(
         tail_correction: 1.0,
         seconds: start.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_matte_object_is_fitted_with_its_lambert_variants_alone() {
+        let scene = Scene::default_scene();
+        assert_eq!(candidates(&alone(&scene, 0)).len(), Variant::all().count(), "the glossy sphere: every variant");
+        let mut matte = alone(&scene, 1);
+        matte.objects.iter_mut().for_each(|o| o.material.specular = glam::Vec3::ZERO);
+        let kept = candidates(&matte);
+        assert_eq!(kept.len(), 3, "{kept:?}");
+        assert!(kept.iter().all(|v| v.reflection == Reflection::Lambert));
+    }
 }

@@ -52,6 +52,8 @@ pub struct ErrorModel {
     pub declared: String,
     /// The device that timed it.
     pub device: String,
+    /// FLIP's viewing condition it was measured at, pixels per degree.
+    pub ppd: f64,
     /// Projected diameters of the object's bounding sphere the curves are measured at, pixels, ascending.
     pub sizes: Vec<f64>,
     /// Per size: the object's pixels over the size squared (the largest over the fitted directions), so that
@@ -101,14 +103,15 @@ impl ErrorModel {
         budget * view / self.pixels(size, view).max(1.0)
     }
 
-    /// The candidate drawn without planning: Phong interpolation of the declared model at the finest tessellation.
+    /// The candidate drawn without planning: Phong interpolation of the declared model at the finest tessellation
+    /// (of Lambert for a matte object, whose other models were not fitted: they draw the same pixels).
     pub fn finest(&self) -> Option<&Curve> {
+        let declared = |c: &&Curve| c.variant.reflection.to_string() == self.declared;
+        let fitted = self.curves.iter().any(|c| declared(&c));
         self.curves
             .iter()
-            .filter(|c| {
-                c.variant.interpolation == crate::model::shading::Interpolation::Phong
-                    && c.variant.reflection.to_string() == self.declared
-            })
+            .filter(|c| c.variant.interpolation == crate::model::shading::Interpolation::Phong)
+            .filter(|c| !fitted || declared(c))
             .max_by_key(|c| c.tessellation)
     }
 }

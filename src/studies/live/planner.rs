@@ -138,6 +138,7 @@ pub(crate) mod tests {
             object: "sphere".into(),
             declared: "blinn-phong".into(),
             device: String::new(),
+            ppd: crate::studies::truth::bound::DEFAULT_PPD,
             sizes: vec![32.0, 128.0, 512.0],
             coverage: vec![0.6; 3],
             curves,

@@ -13,6 +13,7 @@
 
 mod facing;
 mod judge;
+mod verification;
 mod workers;
 
 use std::path::PathBuf;
@@ -22,17 +23,17 @@ use std::sync::mpsc::{self, Receiver};
 
 use glam::Vec3;
 
-use super::measure::GroupError;
 use crate::gpu::vk::DeviceSelector;
 use crate::model::scene::{Mesh, Object, Scene};
 use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
-use crate::studies::live::{ErrorModel, bounding_sphere, cache, lights, projected_diameter};
-use crate::studies::truth::bound::{Bound, ObjectError, Weight};
+use crate::studies::live::{ErrorModel, bounding_sphere, lights, projected_diameter};
+use crate::studies::truth::bound::{Bound, Weight};
 use facing::Facing;
 use judge::Judge;
 pub use judge::savings;
+pub use verification::Verified;
 use workers::{Fitter, Tessellator};
 
 /// The tolerance live planning starts at when the panel turns it on.
@@ -85,29 +86,6 @@ pub struct Unit {
     /// The last verification in view 0: predicted and measured error over its own pixels, and how many.
     pub verified: Option<Verified>,
 }
-
-/// A plan's choice for one table checked by measurement.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Verified {
-    /// What its model predicted.
-    pub predicted: ObjectError,
-    /// What was measured over its pixels in view 0.
-    pub measured: ObjectError,
-    /// How many pixels those were.
-    pub pixels: usize,
-    /// The bound it was checked against.
-    pub bound: Bound,
-}
-
-impl Verified {
-    /// `within` or `OVER` its bound, as measured.
-    pub fn verdict(&self) -> &'static str {
-        if self.bound.holds(self.measured) { "within" } else { "OVER" }
-    }
-}
-
-/// Fewer pixels than this say too little of a tail to correct a model by (one pixel is the 99th percentile).
-const TAIL_PIXELS: usize = 100;
 
 /// The planning state.
 pub struct Planning {
@@ -507,151 +485,26 @@ impl Planning {
     }
 
     /// Takes one frame's GPU times of view 0 as planned and of the all-finest choice (drawn in the same frame):
-    /// a plan measured slower is given up for the all-finest choice until the plan changes ([`Judge`]).
+    /// a plan measured slower is given up for the all-finest choice until the plan changes ([`Judge`]). A plan
+    /// that is the all-finest choice itself (a model from a file whose declared variant is its only one within the
+    /// bound) is not judged: two timings of one drawing differ by noise alone.
     pub fn timed(&mut self, planned_ms: f64, finest_ms: f64) {
-        if self.on {
+        if self.on && !self.plan_is_finest() {
             self.judge.timed(planned_ms, finest_ms);
         }
     }
 
-    /// What "within" means now, for the lines.
-    fn bound_line(&self) -> String {
-        match self.weight {
-            Weight::Object => format!(
-                "each object over its own pixels: FLIP mean <= {}, p99 <= {}",
-                self.tolerance,
-                Bound::object(self.tolerance).tail
-            ),
-            Weight::Image => format!("view FLIP <= {} (each object its share of the view's mean)", self.tolerance),
-        }
-    }
-
-    /// Checks the plan against a measurement of view 0 (mean FLIP `flip`; `groups[k]` the error of table `k`'s
-    /// objects over their own pixels): each table's measured mean and tail beside its prediction and its bound,
-    /// `OVER` where either exceeds it; a model that predicted less than was measured is corrected and stored so in
-    /// `folder`. Returns the lines a script's `settle` prints.
-    pub fn verify(&mut self, flip: f64, groups: &[GroupError], folder: Option<&std::path::Path>) -> Vec<String> {
-        let mut lines = vec![match self.weight {
-            Weight::Object => format!("plan: view 0 FLIP {flip:.5}; {}", self.bound_line()),
-            Weight::Image => {
-                let within = if flip <= self.tolerance { "within" } else { "OVER" };
-                format!("plan: view 0 FLIP {flip:.5}, {within} the tolerance {}", self.tolerance)
-            }
-        }];
-        if let Some(line) = self.judge.line() {
-            // What is drawn is not the plan: nothing of it to check.
-            lines.push(format!("plan: {line}"));
-            return lines;
-        }
-        for (u, group) in self.units.iter_mut().zip(groups) {
-            let (Some(model), Some(d)) = (u.model.as_mut(), u.decision) else { continue };
-            if group.pixels == 0 {
-                u.verified = None;
-                continue;
-            }
-            // Under the view-share weight the bound is the mean its share allows at its size (mean only).
-            let (predicted, measured) = (d.error, group.error);
-            let checked = Verified { predicted, measured, pixels: group.pixels, bound: u.bound };
-            u.verified = Some(checked);
-            let curve = &model.curves[d.curve];
-            lines.push(format!(
-                "plan: {} {}{} at {}: predicted {}, measured {} over its {} px (mean / p99): {} {}",
-                u.name,
-                curve.variant,
-                curve.tessellation.map_or(String::new(), |t| format!(" {t}")),
-                size_text(u.size),
-                predicted.text(),
-                measured.text(),
-                group.pixels,
-                checked.verdict(),
-                u.bound.text()
-            ));
-            // Corrected only where the prediction was short by more than the 8-bit noise of a small object (and, for
-            // the tail, over enough pixels for a 99th percentile to say something).
-            let mut corrected = false;
-            if measured.mean > predicted.mean * 1.1 && measured.mean - predicted.mean > 1e-4 && predicted.mean > 0.0 {
-                model.correction = (model.correction * measured.mean / predicted.mean).min(100.0);
-                corrected = true;
-            }
-            if group.pixels >= TAIL_PIXELS
-                && measured.tail > predicted.tail * 1.1
-                && measured.tail - predicted.tail > 0.01
-                && predicted.tail > 0.0
-            {
-                model.tail_correction = (model.tail_correction * measured.tail / predicted.tail).min(100.0);
-                corrected = true;
-            }
-            if corrected {
-                lines.push(format!(
-                    "plan: {}'s model corrected by {:.2} (mean) and {:.2} (p99)",
-                    u.name, model.correction, model.tail_correction
-                ));
-                if let Some(folder) = folder
-                    && let Err(e) = cache::save(folder, model)
-                {
-                    log::warn!("{e:#}");
-                }
-            }
-        }
-        lines
-    }
-
-    /// The labels' lines: the bound, then per table its choice, its predicted mean / p99 and, once verified,
-    /// what was measured against its bound.
-    pub fn label_lines(&self) -> Vec<String> {
-        if !self.on {
-            return Vec::new();
-        }
-        let mut lines = vec![format!("live planning: {}", self.bound_line())];
-        lines.extend(self.judge.line());
-        for u in &self.units {
-            let Some((model, d)) = u.model.as_ref().zip(u.decision) else { continue };
-            let c = &model.curves[d.curve];
-            let tess = c.tessellation.map_or(String::new(), |t| format!(" {t}"));
-            let pin = if u.pinned { " (pinned)" } else { "" };
-            let check = u.verified.map_or(String::new(), |v| format!(" · meas {} {}", v.measured.text(), v.verdict()));
-            let dropped = u.dropped_lights;
-            let lit = if dropped > 0 { format!(" · {dropped} light(s) dropped") } else { String::new() };
-            lines.push(format!("{}: {}{tess}{pin}{lit} · pred {}{check}", u.name, c.variant, d.error.text()));
-        }
-        lines
+    /// Whether every table is drawn as the all-finest baseline draws it.
+    fn plan_is_finest(&self) -> bool {
+        self.units.iter().all(|u| match (&u.model, u.decision) {
+            (Some(m), Some(d)) => m.finest().is_some_and(|f| std::ptr::eq(f, &m.curves[d.curve])),
+            _ => false,
+        })
     }
 
     /// The objects of each table, in order: what a measurement checks each table's choice over.
     pub fn groups(&self) -> Vec<Vec<usize>> {
         self.units.iter().map(|u| u.objects.clone()).collect()
-    }
-
-    /// What the exit summary prints.
-    pub fn summary(&self) -> Vec<String> {
-        self.units
-            .iter()
-            .map(|u| match (&u.model, u.decision, &u.failed) {
-                (Some(model), Some(d), _) => {
-                    let c = &model.curves[d.curve];
-                    let check = u.verified.map_or("not verified".to_string(), |v| {
-                        format!(
-                            "predicted {}, measured {} over its {} px (mean / p99): {} {}",
-                            v.predicted.text(),
-                            v.measured.text(),
-                            v.pixels,
-                            v.verdict(),
-                            v.bound.text()
-                        )
-                    });
-                    format!(
-                        "plan: {} ended at {}{} ({} choices made; {check})",
-                        u.name,
-                        c.variant,
-                        c.tessellation.map_or(String::new(), |t| format!(" {t}")),
-                        u.switches
-                    )
-                }
-                (_, _, Some(e)) => format!("plan: {}: no error model ({e})", u.name),
-                _ => format!("plan: {}: its error model was not ready", u.name),
-            })
-            .chain(self.judge.summary())
-            .collect()
     }
 
     /// Whether a tessellation or a model is still on its way (a script's `settle` waits for them).
@@ -671,6 +524,27 @@ mod tests {
             curve(Interpolation::Gouraud, 16, [0.001; 3], [1.0; 3]),
             curve(Interpolation::Phong, 64, [0.0; 3], [5.0; 3]),
         ])
+    }
+
+    #[test]
+    fn a_plan_that_is_the_all_finest_choice_is_not_judged_against_itself() {
+        let mut scene = Scene::default_scene();
+        let device = DeviceSelector::Name("no such device, on purpose".into());
+        let options = FitOptions::quick(Reflection::BlinnPhong, crate::model::Samples::default());
+        let mut p = Planning::new(&scene, (0.02, Weight::Object), options, false, device, None);
+        for u in &mut p.units {
+            // The finest candidate is the only one: the plan is the baseline.
+            u.model = Some(model_of(vec![curve(Interpolation::Phong, 64, [0.0; 3], [5.0; 3])]));
+        }
+        p.plan(&mut scene, [640, 480], crate::model::scene::MAX_MESH_BYTES);
+        assert!(p.plan_is_finest());
+        for _ in 0..2 * planner::JUDGED_AFTER {
+            p.timed(12.0, 10.0);
+        }
+        assert!(!p.judge.given_up(), "noise between two timings of one drawing gives nothing up");
+        p.units[0].model = Some(sphere_model());
+        p.plan(&mut scene, [640, 480], crate::model::scene::MAX_MESH_BYTES);
+        assert!(!p.plan_is_finest(), "coarse Gouraud is not the baseline");
     }
 
     #[test]
