@@ -153,7 +153,7 @@ pub fn demo_as(display: &Display, dir: &Path, args: &[&str], mask: Option<&str>)
     let out = command.output().expect("the binary runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "demo {args:?} failed:\n{stdout}\n{stderr}");
+    assert!(out.status.success(), "demo {args:?} failed ({}):\n{stdout}\n{stderr}", out.status);
     assert!(stdout.contains(", 0 validation messages"), "{stdout}\n{stderr}");
     out
 }

@@ -84,16 +84,21 @@ impl Planning {
                 checked.verdict(),
                 u.bound.text()
             ));
-            // Corrected only where the prediction was short by more than the 8-bit noise of a small object (and, for
-            // the tail, over enough pixels for a 99th percentile to say something).
+            // Corrected only where the prediction was short by more than noise (and, for the tail, over enough pixels
+            // for a 99th percentile to say something).
             let mut corrected = false;
-            if measured.mean > predicted.mean * 1.1 && measured.mean - predicted.mean > 1e-4 && predicted.mean > 0.0 {
+            // Short by more than a twentieth of the bound: less is 8-bit noise on an error that does not matter.
+            let (mean_noise, tail_noise) = (0.05 * u.bound.mean, 0.05 * u.bound.tail.min(1.0));
+            if measured.mean > predicted.mean * 1.1
+                && measured.mean - predicted.mean > mean_noise
+                && predicted.mean > 0.0
+            {
                 model.correction = (model.correction * measured.mean / predicted.mean).min(100.0);
                 corrected = true;
             }
             if group.pixels >= TAIL_PIXELS
                 && measured.tail > predicted.tail * 1.1
-                && measured.tail - predicted.tail > 0.01
+                && measured.tail - predicted.tail > tail_noise
                 && predicted.tail > 0.0
             {
                 model.tail_correction = (model.tail_correction * measured.tail / predicted.tail).min(100.0);
