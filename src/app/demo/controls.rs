@@ -193,6 +193,8 @@ pub struct Orbit {
     yaw: f32,
     pitch: f32,
     distance: f32,
+    /// The distance it started at.
+    start: f32,
     target: Vec3,
     moved: bool,
 }
@@ -207,6 +209,7 @@ impl Orbit {
             yaw: offset.x.atan2(offset.z),
             pitch: (offset.y / distance).clamp(-1.0, 1.0).asin(),
             distance,
+            start: distance,
             target: camera.target,
             moved: false,
         }
@@ -230,8 +233,12 @@ impl Orbit {
     }
 
     /// Zooms by wheel `steps` (positive: closer).
+    /// Moves towards the target by `steps` wheel steps (out for negative ones): in to twice the near plane, out to
+    /// a hundred times the starting distance, however tight the scene's far plane (a model file's is framed just
+    /// past the model): the far plane moves out with the camera ([`Orbit::camera`]).
     pub fn zoom(&mut self, steps: f32) {
-        self.distance = (self.distance * 0.9f32.powf(steps)).clamp(self.base.near * 2.0, self.base.far * 0.5);
+        let farthest = (self.base.far * 0.5).max(self.start * 100.0);
+        self.distance = (self.distance * 0.9f32.powf(steps)).clamp(self.base.near * 2.0, farthest);
         self.moved = true;
     }
 
@@ -242,7 +249,9 @@ impl Orbit {
         }
         let direction =
             Vec3::new(self.pitch.cos() * self.yaw.sin(), self.pitch.sin(), self.pitch.cos() * self.yaw.cos());
-        Camera { position: self.target + direction * self.distance, target: self.target, ..self.base }
+        // Zoomed out past the start, the far plane keeps what it held there.
+        let far = self.base.far + (self.distance - self.start).max(0.0);
+        Camera { position: self.target + direction * self.distance, target: self.target, far, ..self.base }
     }
 }
 
@@ -506,5 +515,13 @@ mod tests {
         assert!((d - (camera.position - camera.target).length()).abs() < 1e-4);
         orbit.zoom(3.0);
         assert!((orbit.camera().position - camera.target).length() < d);
+        // A framed model's far plane lies just past it: zooming out still moves out, and the far plane follows.
+        let tight = Camera { far: (camera.position - camera.target).length() * 1.2, ..camera };
+        let mut orbit = Orbit::new(tight);
+        orbit.zoom(-20.0);
+        let out = orbit.camera();
+        let d = (out.position - out.target).length();
+        assert!(d > 5.0 * (camera.position - camera.target).length(), "zoomed out: {d}");
+        assert!(out.far - d >= tight.far - (camera.position - camera.target).length() - 1e-3, "{out:?}");
     }
 }
