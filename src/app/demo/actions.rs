@@ -247,6 +247,13 @@ impl App {
         if !self.planning.as_ref().is_some_and(|p| p.on) {
             anyhow::bail!("live planning is off: there is no plan to save (`set plan on`, or save the scene)");
         }
+        if crate::util::same_file(path, &self.options.source.0) {
+            anyhow::bail!(
+                "{} is the scene being planned: the plan would replace it with another scene — give the plan another \
+                 name",
+                path.display()
+            );
+        }
         self.scene.camera = self.orbit.camera();
         let planned = self.scene.clone();
         self.write_scene(path, &planned, "live planning's plan")
