@@ -84,23 +84,16 @@ impl Planning {
                 checked.verdict(),
                 u.bound.text()
             ));
-            // Corrected only where the prediction was short by more than noise (and, for the tail, over enough pixels
-            // for a 99th percentile to say something).
+            // Corrected only where the prediction was short by more than a tenth and by more than a twentieth of the
+            // bound (less is 8-bit noise on an error that does not matter) — the tail only over enough pixels for a
+            // 99th percentile to say something.
+            let short = |p: f64, m: f64, bound: f64| m > p * 1.1 && m - p > 0.05 * bound && p > 0.0;
             let mut corrected = false;
-            // Short by more than a twentieth of the bound: less is 8-bit noise on an error that does not matter.
-            let (mean_noise, tail_noise) = (0.05 * u.bound.mean, 0.05 * u.bound.tail.min(1.0));
-            if measured.mean > predicted.mean * 1.1
-                && measured.mean - predicted.mean > mean_noise
-                && predicted.mean > 0.0
-            {
+            if short(predicted.mean, measured.mean, u.bound.mean) {
                 model.correction = (model.correction * measured.mean / predicted.mean).min(100.0);
                 corrected = true;
             }
-            if group.pixels >= TAIL_PIXELS
-                && measured.tail > predicted.tail * 1.1
-                && measured.tail - predicted.tail > tail_noise
-                && predicted.tail > 0.0
-            {
+            if group.pixels >= TAIL_PIXELS && short(predicted.tail, measured.tail, u.bound.tail.min(1.0)) {
                 model.tail_correction = (model.tail_correction * measured.tail / predicted.tail).min(100.0);
                 corrected = true;
             }
