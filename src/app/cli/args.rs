@@ -375,9 +375,9 @@ pub struct DemoArgs {
     #[arg(long)]
     pub dither: bool,
     /// Live planning: every frame, each object drawn with the cheapest variant and tessellation its error model
-    /// predicts within TOLERANCE over the object's own pixels (its FLIP mean, e.g. 0.02, and its 99th percentile
-    /// within ten times that). Models are fitted once per material and device (`shadelab error-model` does it
-    /// ahead) and cached.
+    /// predicts within TOLERANCE over the object's own pixels (its FLIP mean, e.g. 0.02, at most 0.25, and its 99th
+    /// percentile within ten times that). Models are fitted once per material and device (`shadelab error-model`
+    /// does it ahead) and cached.
     #[arg(long, value_name = "TOLERANCE")]
     pub auto: Option<f64>,
     /// Fit error models with a small ladder (three sizes, one direction): quicker and coarser, for tests.

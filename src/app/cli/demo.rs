@@ -54,12 +54,9 @@ pub struct DemoRequest<'a> {
 /// Reads the scene and script and checks the choices, so the window opens only for a valid request.
 pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<DemoOptions> {
     if let Some(t) = r.auto
-        && !(t.is_finite() && t > 0.0 && t <= 1.0)
+        && let Err(e) = crate::studies::live::check_tolerance(t)
     {
-        anyhow::bail!(
-            "--auto {t} must be above 0 and at most 1: the largest mean FLIP of an object over its own pixels, e.g. \
-             0.02"
-        );
+        anyhow::bail!("--auto {e}");
     }
     if r.compare.len() == 1 || r.compare.len() > 4 {
         anyhow::bail!("--compare takes 2 to 4 variants, got {}", r.compare.len());

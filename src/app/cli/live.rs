@@ -81,8 +81,11 @@ fn check_lines(c: &ObjectCheck) -> String {
         )
     };
     format!(
-        "  held back: {} points; planner choices within their bound as measured (mean and p99): {} of {}\n{}{}",
+        "  held back: {} points ({} more predicted past {:.2}, not measured); planner choices within their bound \
+         as measured (mean and p99): {} of {}\n{}{}",
         s.points,
+        s.unmeasured,
+        crate::studies::live::fit::MEASURED_UP_TO,
         s.choices_within,
         s.choices,
         line("mean", &s.mean),
@@ -129,12 +132,15 @@ fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: b
         }
     }
     if !checks.is_empty() {
-        md += "\nHow well they predict, on views the fit did not use (two other directions, sizes between the \
-               fitted ones and one past the largest): every candidate's measured mean and p99 against their \
-               predictions, and the planner's choice at tolerances 0.01, 0.02 and 0.05 (the p99 within ten times \
-               each) checked by measurement:\n\n\
-               | object | statistic | points | abs(measured - predicted): median | p90 | measured / predicted: median \
-               | p10 - p90 | choices within their bound as measured |\n|---|---|---|---|---|---|---|---|\n";
+        md += &format!(
+            "\nHow well they predict, on views the fit did not use (two other directions, sizes between the fitted \
+             ones and one past the largest): every candidate's measured mean and p99 against their predictions (of \
+             those predicted within what the fit measures to, a mean of {:.2}), and the planner's choice at \
+             tolerances 0.01, 0.02 and 0.05 (the p99 within ten times each) checked by measurement:\n\n\
+             | object | statistic | points | abs(measured - predicted): median | p90 | measured / predicted: median \
+             | p10 - p90 | choices within their bound as measured |\n|---|---|---|---|---|---|---|---|\n",
+            crate::studies::live::fit::MEASURED_UP_TO
+        );
         for c in checks {
             let s = &c.spread;
             let choices = format!("{} of {}", s.choices_within, s.choices);

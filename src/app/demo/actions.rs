@@ -297,9 +297,7 @@ impl App {
             ("plan", [v]) => self.set_planning(on_off(v)?),
             ("plan.tolerance", [v]) => {
                 let t: f64 = v.parse().map_err(|_| anyhow::anyhow!("{v:?} is not a number"))?;
-                if !(t.is_finite() && t > 0.0 && t <= 1.0) {
-                    anyhow::bail!("{t} must be above 0 and at most 1 (an object's mean FLIP, e.g. 0.02)");
-                }
+                crate::studies::live::check_tolerance(t).map_err(anyhow::Error::msg)?;
                 if self.planning.is_none() {
                     self.set_planning(true);
                 }

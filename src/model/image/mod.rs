@@ -30,6 +30,12 @@ impl FloatImage {
         self.pixels[(y * self.width + x) as usize]
     }
 
+    /// The rectangle (x, y, width, height) of this image, which must lie inside it.
+    pub fn crop(&self, [x, y, w, h]: [u32; 4]) -> FloatImage {
+        let pixels = (y..y + h).flat_map(|row| (x..x + w).map(move |col| self.get(col, row))).collect();
+        FloatImage { width: w, height: h, pixels }
+    }
+
     /// Whether every channel of every pixel is finite.
     pub fn all_finite(&self) -> bool {
         self.pixels.iter().flatten().all(|c| c.is_finite())

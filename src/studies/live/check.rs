@@ -1,11 +1,12 @@
 //! How well an [`ErrorModel`] predicts: the object measured again from view directions and at sizes the fit did
 //! not use (held back), every candidate's measured error — FLIP mean and tail over the object's pixels — set
 //! beside its prediction, and for a few tolerances whether the candidate the planner would choose there is within
-//! the bound as measured, both statistics.
+//! the bound as measured, both statistics. A candidate predicted past what the fit measured to
+//! ([`ErrorModel::measured_up_to`]) holds no prediction to check, and is not measured (unless the planner chose it).
 
 use std::sync::Arc;
 
-use super::fit::{Direction, FitOptions, alone, framing_camera, image_side, level_scenes, measure_errors};
+use super::fit::{Candidate, Direction, FitOptions, alone, framing_camera, image_side, level_scenes, measure_errors};
 use super::{ErrorModel, bounding_sphere, planner};
 use crate::gpu::vk::Context;
 use crate::model::scene::Scene;
@@ -78,8 +79,10 @@ pub struct Planned {
 /// How far predictions were from measurements for one object, of each statistic.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Spreads {
-    /// Candidates × held-back views.
+    /// Candidates × held-back views measured.
     pub points: usize,
+    /// Candidates × held-back views not measured: predicted past what the fit measured to.
+    pub unmeasured: usize,
     /// Of the mean.
     pub mean: Spread,
     /// Of the tail.
@@ -153,40 +156,71 @@ pub fn check(
     let objects: Vec<&_> = alone.objects.iter().collect();
     let sphere = bounding_sphere(&objects);
     let levels = level_scenes(&alone);
+    // The model's curves as the fit's candidates: each at the level of its tessellation.
+    let candidates: Vec<Candidate> = model
+        .curves
+        .iter()
+        .map(|c| Candidate {
+            level: levels
+                .iter()
+                .position(|l| l.objects.iter().find_map(|o| o.shape.map(|s| s.1)) == c.tessellation)
+                .unwrap_or(0),
+            variant: c.variant,
+        })
+        .collect();
     let mut points = Vec::new();
     let mut planned = Vec::new();
+    let mut unmeasured = 0;
     let mut renderer = None;
     let total = holdout.directions.len() * holdout.sizes.len();
     for (d, &direction) in holdout.directions.iter().enumerate() {
         let camera = framing_camera(scene, sphere, direction);
         for (k, &size) in holdout.sizes.iter().enumerate() {
-            let measured = measure_errors(ctx, &levels, camera, image_side(size), options, &mut renderer)?;
-            let measured: Vec<ObjectError> = measured.errors.into_iter().flatten().collect();
-            for (curve, &m) in model.curves.iter().zip(&measured) {
+            let at = f64::from(size);
+            let choices: Vec<(f64, planner::Decision)> = holdout
+                .tolerances
+                .iter()
+                .filter_map(|&t| planner::decide(model, at, Bound::object(t), None).map(|c| (t, c)))
+                .collect();
+            let predicted = |c: usize| model.error(&model.curves[c], at);
+            let wanted = |c: usize| {
+                predicted(c).mean <= model.measured_up_to || choices.iter().any(|(_, choice)| choice.curve == c)
+            };
+            let measured = measure_errors(
+                ctx,
+                (&levels, &candidates),
+                &wanted,
+                (camera, image_side(size)),
+                options,
+                &mut renderer,
+            )?;
+            for (c, curve) in model.curves.iter().enumerate() {
+                let Some(m) = measured.errors[c] else {
+                    unmeasured += 1;
+                    continue;
+                };
                 points.push(Point {
                     variant: curve.variant.to_string(),
                     tessellation: curve.tessellation,
                     direction,
                     size,
-                    predicted: model.error(curve, f64::from(size)),
+                    predicted: predicted(c),
                     measured: m,
                 });
             }
-            for &tolerance in &holdout.tolerances {
-                let bound = Bound::object(tolerance);
-                if let Some(choice) = planner::decide(model, f64::from(size), bound, None) {
-                    let curve = &model.curves[choice.curve];
-                    planned.push(Planned {
-                        tolerance,
-                        direction,
-                        size,
-                        variant: curve.variant.to_string(),
-                        tessellation: curve.tessellation,
-                        predicted: choice.error,
-                        measured: measured[choice.curve],
-                        within: bound.holds(measured[choice.curve]),
-                    });
-                }
+            for (tolerance, choice) in choices {
+                let curve = &model.curves[choice.curve];
+                let m = measured.errors[choice.curve].expect("a choice is measured");
+                planned.push(Planned {
+                    tolerance,
+                    direction,
+                    size,
+                    variant: curve.variant.to_string(),
+                    tessellation: curve.tessellation,
+                    predicted: choice.error,
+                    measured: m,
+                    within: Bound::object(tolerance).holds(m),
+                });
             }
             progress(d * holdout.sizes.len() + k + 1, total);
         }
@@ -196,6 +230,7 @@ pub fn check(
     };
     let spread = Spreads {
         points: points.len(),
+        unmeasured,
         mean: Spread::of(&pairs(|e| e.mean), 1e-3),
         tail: Spread::of(&pairs(|e| e.tail), 1e-2),
         choices: planned.len(),

@@ -19,7 +19,19 @@ use crate::model::shading::Variant;
 use crate::studies::truth::bound::ObjectError;
 
 /// The schema of a stored error model; a file of another is fitted again.
-pub const SCHEMA: &str = "shadelab-error-model/3";
+pub const SCHEMA: &str = "shadelab-error-model/4";
+
+/// Checks a live planning tolerance: above 0 and at most what error models are measured to.
+pub fn check_tolerance(t: f64) -> Result<(), String> {
+    if t.is_finite() && t > 0.0 && t <= fit::MEASURED_UP_TO {
+        return Ok(());
+    }
+    Err(format!(
+        "{t} must be above 0 and at most {}: the largest mean FLIP of an object over its own pixels, e.g. 0.02 (past \
+         {0} an object is plainly wrong, and error models are measured no further)",
+        fit::MEASURED_UP_TO
+    ))
+}
 
 /// The error and cost of one candidate across the sizes of its [`ErrorModel`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -35,7 +47,8 @@ pub struct Curve {
     pub error: Vec<f64>,
     /// Per size: the 99th percentile of the object's pixels' FLIP, the largest over the fitted view directions.
     pub tail: Vec<f64>,
-    /// Per size: the median GPU time of the object alone, ms.
+    /// Per size: the median GPU time of the object alone, ms (NaN, written `null`, where it was not timed).
+    #[serde(with = "nan_as_null")]
     pub gpu_ms: Vec<f64>,
 }
 
@@ -61,6 +74,11 @@ pub struct ErrorModel {
     pub coverage: Vec<f64>,
     /// Every candidate.
     pub curves: Vec<Curve>,
+    /// The largest mean FLIP candidates were measured to ([`fit::MEASURED_UP_TO`]): a curve holds 1 (mean and
+    /// tail) at a size where it was not measured, having measured past this at a smaller size or from another
+    /// direction, and no time there. (Defaulted so that a model of an earlier schema reads, and is refitted.)
+    #[serde(default)]
+    pub measured_up_to: f64,
     /// Measured over predicted mean, from the lab's verifications (1 until one measured more than predicted).
     pub correction: f64,
     /// Measured over predicted tail, likewise.
@@ -167,6 +185,18 @@ pub fn tessellations(shape: Shape) -> Vec<u32> {
     shape.ladder().to_vec()
 }
 
+/// Numbers that may be NaN, which JSON cannot hold: written `null` and read back as NaN.
+mod nan_as_null {
+    pub fn serialize<S: serde::Serializer>(values: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(values.iter().map(|v| (!v.is_nan()).then_some(*v)))
+    }
+
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        let values: Vec<Option<f64>> = serde::Deserialize::deserialize(d)?;
+        Ok(values.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+    }
+}
+
 mod variant_text {
     use crate::model::shading::Variant;
 
@@ -193,6 +223,21 @@ mod tests {
         assert!((interpolate(&sizes, &values, 256.0) - 0.08).abs() < 1e-9, "the last segment's power law");
         assert_eq!(interpolate(&sizes, &[0.03, 0.02, 0.01], 512.0), 0.01, "a falling trend is not extrapolated");
         assert_eq!(interpolate(&sizes, &values, f64::INFINITY), 0.04, "inside the sphere: the largest size's");
+    }
+
+    #[test]
+    fn a_curve_not_timed_at_a_size_reads_back_as_it_was_written() {
+        let curve = super::planner::tests::curve(
+            crate::model::shading::Interpolation::Flat,
+            8,
+            [0.1, 0.3, 1.0],
+            [0.5, 0.9, f64::NAN],
+        );
+        let text = serde_json::to_string(&curve).expect("written");
+        assert!(text.contains("null"), "{text}");
+        let back: Curve = serde_json::from_str(&text).expect("read");
+        assert_eq!(back.gpu_ms[..2], curve.gpu_ms[..2]);
+        assert!(back.gpu_ms[2].is_nan());
     }
 
     #[test]

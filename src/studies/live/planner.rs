@@ -142,6 +142,7 @@ pub(crate) mod tests {
             sizes: vec![32.0, 128.0, 512.0],
             coverage: vec![0.6; 3],
             curves,
+            measured_up_to: crate::studies::live::fit::MEASURED_UP_TO,
             correction: 1.0,
             tail_correction: 1.0,
             seconds: 0.0,
@@ -217,6 +218,22 @@ pub(crate) mod tests {
         // A damaged prediction is never within.
         m.curves[0].error = vec![f64::NAN; 3];
         assert_ne!(decide(&m, 32.0, Bound::mean_only(0.02), None).unwrap().curve, 0);
+    }
+
+    #[test]
+    fn a_candidate_the_fit_stopped_measuring_is_not_taken_where_it_was_not_measured() {
+        let mut m = model();
+        // Coarse Gouraud past MEASURED_UP_TO at 128 px: not measured (nor timed) at 512.
+        m.curves[0].error = vec![0.005, 0.3, 1.0];
+        m.curves[0].tail = vec![0.02, 0.9, 1.0];
+        m.curves[0].gpu_ms[2] = f64::NAN;
+        let loose = Bound::object(m.measured_up_to);
+        assert_eq!(decide(&m, 32.0, loose, None).unwrap().curve, 0, "measured within there");
+        for size in [300.0, 512.0, 2000.0] {
+            let d = decide(&m, size, loose, Some(0)).unwrap();
+            assert_ne!(d.curve, 0, "at {size}: {d:?}");
+            assert!(d.gpu_ms.is_finite() && d.within, "{d:?}");
+        }
     }
 
     #[test]

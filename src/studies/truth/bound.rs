@@ -128,14 +128,14 @@ impl Bound {
     }
 }
 
-/// The `q` quantile (0..=1) by nearest rank; sorts `values`.
+/// The `q` quantile (0..=1) by nearest rank; reorders `values`.
 pub fn percentile(values: &mut [f64], q: f64) -> f64 {
     if values.is_empty() {
         return 0.0;
     }
-    values.sort_by(f64::total_cmp);
     let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
-    values[rank - 1]
+    // The rank-th smallest, found in linear time (the values are left partly ordered).
+    *values.select_nth_unstable_by(rank - 1, f64::total_cmp).1
 }
 
 /// The tail bound of tolerance `t`.

@@ -44,6 +44,13 @@ pub fn flip_map(reference: &Rgba8Image, test: &Rgba8Image, ppd: f64) -> Vec<f32>
     flip_map_reusing(reference, test, None, ppd).0
 }
 
+/// [`flip_map`] in one piece on the calling thread: for callers that measure many pairs in parallel themselves
+/// (tiles would repeat their margins' work for cores that are busy already).
+pub fn flip_map_untiled(reference: &Rgba8Image, test: &Rgba8Image, ppd: f64) -> Vec<f32> {
+    assert_eq!((reference.width, reference.height), (test.width, test.height), "FLIP compares equal sizes");
+    whole(reference, test, [0, 0, reference.width, reference.height], ppd)
+}
+
 /// [`flip_map`], taking from `memory` (a measurement of the same size and viewing condition) the tiles whose
 /// measured pixels are the same in both images; also returns how many tiles it took.
 pub fn flip_map_reusing(

@@ -147,14 +147,16 @@ impl<'a> Difference<'a> {
         Ok(Self::reusing(reference, test, None, ppd)?.0)
     }
 
-    /// [`Difference::seen_at`], taking from `memory` (the last measurement of the same view) the FLIP of the
-    /// tiles that did not change; also returns how many tiles it took.
-    pub fn reusing(
-        reference: &'a FloatImage,
-        test: &'a FloatImage,
-        memory: Option<&super::flip_tiles::FlipMemory>,
-        ppd: f64,
-    ) -> anyhow::Result<(Self, usize)> {
+    /// [`Difference::seen_at`] measured in one piece on the calling thread, for callers that compare many pairs
+    /// in parallel (the same map: `flip_tiles`).
+    pub fn untiled(reference: &'a FloatImage, test: &'a FloatImage, ppd: f64) -> anyhow::Result<Self> {
+        Self::check_sizes(reference, test)?;
+        let (reference8, test8) = (reference.to_srgb8(), test.to_srgb8());
+        let flip = super::flip_tiles::flip_map_untiled(&reference8, &test8, ppd);
+        Ok(Self { reference, test, reference8, test8, flip, ppd })
+    }
+
+    fn check_sizes(reference: &FloatImage, test: &FloatImage) -> anyhow::Result<()> {
         if (reference.width, reference.height) != (test.width, test.height) {
             bail!(
                 "the images differ in size: {}x{} and {}x{} — render both at the same --size",
@@ -164,6 +166,18 @@ impl<'a> Difference<'a> {
                 test.height
             );
         }
+        Ok(())
+    }
+
+    /// [`Difference::seen_at`], taking from `memory` (the last measurement of the same view) the FLIP of the
+    /// tiles that did not change; also returns how many tiles it took.
+    pub fn reusing(
+        reference: &'a FloatImage,
+        test: &'a FloatImage,
+        memory: Option<&super::flip_tiles::FlipMemory>,
+        ppd: f64,
+    ) -> anyhow::Result<(Self, usize)> {
+        Self::check_sizes(reference, test)?;
         let (reference8, test8) = (reference.to_srgb8(), test.to_srgb8());
         // By tiles on every core of the calling pool: the whole image's map, value for value (flip_tiles.rs).
         let (flip, reused) = super::flip_tiles::flip_map_reusing(&reference8, &test8, memory, ppd);
