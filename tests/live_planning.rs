@@ -1,9 +1,10 @@
 //! Live planning under X (`demo --auto`): the default scene, the bunny and five objects at five distances zoomed
-//! out and back in; at every settle each object's measured FLIP mean and 99th percentile over its own pixels are
-//! printed beside the prediction and are within the bound (or marked OVER, which an object of 200 pixels or more
-//! may be only with its model corrected from that measurement); on the default scene the frames under planning take
-//! less GPU time than the all-finest baseline timed in the same frames, and saving writes the declared scene while
-//! `save-plan` writes the plan. Zero validation messages (checked by `demo`).
+//! out and back in, and a scene of 27 tables whose repeated parts share their models; at every settle each
+//! object's measured FLIP mean and 99th percentile over its own pixels are printed beside the prediction and are
+//! within the bound (or marked OVER, which an object of 200 pixels or more may be only with its model corrected
+//! from that measurement); on the default scene the frames under planning take less GPU time than the all-finest
+//! baseline timed in the same frames, and saving writes the declared scene while `save-plan` writes the plan. Zero
+//! validation messages (checked by `demo`).
 
 mod common;
 
@@ -130,4 +131,25 @@ fn the_bunny_and_five_objects_at_five_distances_stay_within_their_bounds_as_they
         assert_eq!(steps.len(), 4, "{name}: four settles verified: {stdout}");
         assert!(steps[0].len() == objects, "{name}: every object verified at the start: {stdout}");
     }
+}
+
+#[test]
+fn twenty_seven_tables_of_eight_meshes_and_materials_are_fitted_eight_times_the_largest_first() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/parts.toml");
+    let Some((_, stdout, steps)) = zoom("parts", scene, "frames 20\nsettle\nquit\n") else { return };
+    let ready: Vec<(&str, &str)> = stdout
+        .lines()
+        .filter_map(|l| l.strip_prefix("planning: "))
+        .filter_map(|l| l.split_once("'s error model ready "))
+        .collect();
+    assert_eq!(ready.len(), 27, "every table planned: {stdout}");
+    let fitted: Vec<&str> = ready.iter().filter(|(_, how)| how.contains("(fitted in ")).map(|r| r.0).collect();
+    assert_eq!(fitted.len(), 8, "one fit per mesh and material: {fitted:?}\n{stdout}");
+    let shared = ready.iter().filter(|(_, how)| how.contains("another table's, of the same mesh and material")).count();
+    assert_eq!(shared, 19, "{stdout}");
+    let mut first: Vec<&str> = ready[..4].iter().map(|r| r.0).collect();
+    first.sort();
+    assert_eq!(first, ["ball", "block", "ring", "table"], "the largest on screen first: {stdout}");
+    assert_eq!(steps.len(), 1, "{stdout}");
+    assert!(steps[0].len() >= 20, "the tables in view verified: {stdout}");
 }

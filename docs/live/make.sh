@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Live planning, measured and seen: the default scene's error models fitted (the standard ladder) and checked on
 # held-back views (`shadelab error-model --check`, writing docs/live/models.json and models.md); then, for the
-# default scene, the bunny and five objects at five distances, the demo with `--auto 0.02` zoomed out in steps and
-# back in, each step settled, its frame saved as drawn (the plan) and its scene as declared, whose exact reference
-# is rendered beside it (docs/live/zoom/*.png); each object's choice, size, predicted and measured FLIP mean and
-# 99th percentile over its own pixels and its verdict against the bound, and the GPU time against the all-finest
-# baseline timed in the same frames (docs/live/zoom.md); the faults the tail catches (docs/live/tail.sh); and the
+# default scene, the bunny, five objects at five distances and fuze.ply (made elsewhere; where ../shared/content
+# holds it), the demo with `--auto 0.02` zoomed out in steps and back in, each step settled, its frame saved as
+# drawn (the plan) and its scene as declared, whose exact reference is rendered beside it (docs/live/zoom/*.png);
+# each object's choice, size, predicted and measured FLIP mean and 99th percentile over its own pixels and its
+# verdict against the bound, and the GPU time against the all-finest baseline timed in the same frames
+# (docs/live/zoom.md); the faults the tail catches (docs/live/tail.sh); and the
 # README's screenshot (docs/live/planning.png, by docs/live/planning.txt). Run from the repository root after
 # `cargo build --release` (SHADELAB names another binary); needs an X display or xvfb-run. About half an hour on
 # 2 cores (the bunny's and the five objects' models are fitted by the demo as a user's would be).
@@ -84,6 +85,12 @@ EOF
     series default default 0 -8 -8 22
     series bunny assets/scenes/bunny.toml 0 -10 -10 20
     series distances assets/scenes/distances.toml 0 -6 12
+    if [ -f "$root/../shared/content/fuze/fuze.ply" ]; then
+        echo "A model made elsewhere: fuze.ply (binary PLY with vertex colours and a texture) from the trimesh"
+        echo "repository (\`models/fuze.ply\`, MIT licence), as it is."
+        echo
+        series fuze ../shared/content/fuze/fuze.ply 0 -8 -8 16
+    fi
 } > "$out/zoom.md"
 cd "$root"
 ./docs/live/tail.sh > /dev/null

@@ -1,6 +1,6 @@
 //! Error models on disk: one JSON file per model, named by a key that hashes everything the fit's numbers depend
-//! on — the object's material, declared model, shape (or its mesh's data), textures and placement, the scene's
-//! lights and ambient, the sampling, the fit's ladder, the device and its driver, and shadelab's revision of the
+//! on — the object's material, declared model, shape (or its mesh's data), textures, its orientation and scale,
+//! the scene's lights (point lights where they stand from the object) and ambient, the sampling, the fit's ladder, the device and its driver, and shadelab's revision of the
 //! shaders. A change to any of them names another file, so a stale model is never read; the lab's corrections are
 //! written back into the file they correct.
 
@@ -8,10 +8,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use glam::Vec3;
+
 use super::fit::FitOptions;
 use super::{ErrorModel, SCHEMA};
 use crate::gpu::vk::{Context, DeviceInfo};
-use crate::model::scene::Scene;
+use crate::model::scene::{LightKind, Scene};
 
 /// FNV-1a, 64 bits: stable across builds and platforms (the standard library's hasher is not promised to be).
 struct Fnv(u64);
@@ -47,11 +49,22 @@ pub fn key(device: &DeviceInfo, scene: &Scene, entry: usize, options: &FitOption
         scene.ambient,
         scene.background
     );
+    // Where the table stands is no part of its model (the fit frames it alone): placements are hashed relative to
+    // its first object's, point lights too — so placements of one mesh and material share a model under
+    // directional lights, and under point lights where each stands where it stands from the other.
+    let table = || scene.objects.iter().filter(|o| o.entry == entry);
+    let origin = table().next().map_or(Vec3::ZERO, |o| o.transform.w_axis.truncate());
     for light in &scene.lights {
+        let mut light = light.clone();
+        if let LightKind::Point { position } = &mut light.kind {
+            *position -= origin;
+        }
         let _ = write!(text, "|{light:?}");
     }
     let mut hash = Fnv::new();
-    for o in scene.objects.iter().filter(|o| o.entry == entry) {
+    for o in table() {
+        let mut placement = o.transform;
+        placement.w_axis -= origin.extend(0.0);
         let _ = write!(
             text,
             "|{:?}|{:?}|{:?}|{:?}|{:?}",
@@ -59,7 +72,7 @@ pub fn key(device: &DeviceInfo, scene: &Scene, entry: usize, options: &FitOption
             // The model it is measured against, whether declared or the fallback (the demo declares the fallback
             // where the scene gives none; `error-model` leaves it to the options): one key for both.
             o.variant.reflection.unwrap_or(options.reflection),
-            o.transform,
+            placement,
             o.shape.map(|s| s.0),
             o.normals
         );
@@ -135,9 +148,8 @@ mod tests {
     use super::*;
     use crate::model::shading::Reflection;
 
-    #[test]
-    fn a_model_is_keyed_by_the_model_it_is_measured_against_however_that_was_given() {
-        let device = DeviceInfo {
+    fn device() -> DeviceInfo {
+        DeviceInfo {
             index: 0,
             name: "a device".into(),
             kind: ash::vk::PhysicalDeviceType::CPU,
@@ -152,7 +164,12 @@ mod tests {
                 driver_id: ash::vk::DriverId::MESA_LLVMPIPE,
                 portability_stride_alignment: None,
             },
-        };
+        }
+    }
+
+    #[test]
+    fn a_model_is_keyed_by_the_model_it_is_measured_against_however_that_was_given() {
+        let device = device();
         let options = FitOptions::quick(Reflection::BlinnPhong, crate::model::Samples::default());
         let scene = Scene::default_scene();
         // `error-model` leaves an undeclared model to the options; the demo declares the fallback.
@@ -163,5 +180,29 @@ mod tests {
         assert_ne!(key(&device, &scene, 0, &options), key(&device, &declared, 0, &options), "another truth");
         let far = FitOptions { ppd: 134.0, ..options.clone() };
         assert_ne!(key(&device, &scene, 0, &options), key(&device, &scene, 0, &far), "another viewing condition");
+    }
+
+    #[test]
+    fn placements_of_one_mesh_and_material_share_a_model_where_they_are_lit_alike() {
+        let device = device();
+        let options = FitOptions::quick(Reflection::BlinnPhong, crate::model::Samples::default());
+        let mut scene = Scene::default_scene();
+        scene.lights.retain(|l| matches!(l.kind, LightKind::Directional { .. }));
+        assert!(!scene.lights.is_empty(), "the default scene has a directional light");
+        let mut other = scene.objects[0].clone();
+        other.entry = 2;
+        other.transform = glam::Mat4::from_translation(Vec3::new(4.0, 0.0, -3.0)) * other.transform;
+        scene.objects.push(other.clone());
+        assert_eq!(key(&device, &scene, 0, &options), key(&device, &scene, 2, &options), "moved: the same model");
+        let mut turned = scene.clone();
+        turned.objects[2].transform = turned.objects[2].transform * glam::Mat4::from_rotation_x(0.5);
+        assert_ne!(key(&device, &turned, 0, &options), key(&device, &turned, 2, &options), "turned: another");
+        let mut lit = scene.clone();
+        lit.lights.push(crate::model::scene::Light::rgb(
+            LightKind::Point { position: Vec3::new(0.0, 3.0, 0.0) },
+            Vec3::ONE,
+            Vec3::ONE,
+        ));
+        assert_ne!(key(&device, &lit, 0, &options), key(&device, &lit, 2, &options), "lit from elsewhere: another");
     }
 }

@@ -109,6 +109,8 @@ pub struct Planning {
     fitting: usize,
     /// Bumped at each restage: a model fitted for an earlier one is dropped.
     epoch: u64,
+    /// When the last restage began fitting.
+    restaged: std::time::Instant,
     /// Which lights each object's geometry faces, kept across restages (a material edit changes none of it).
     facing: Facing,
     /// The baseline's meshes (each shape at the top of its ladder), built off the frame path after a restage.
@@ -162,6 +164,7 @@ impl Planning {
             tessellator: Tessellator::new(),
             fitting: 0,
             epoch: 0,
+            restaged: std::time::Instant::now(),
             facing: Facing::default(),
             finest: None,
             finest_rx: None,
@@ -221,6 +224,7 @@ impl Planning {
         }
         let declared = self.declared(scene);
         self.epoch += 1;
+        self.restaged = std::time::Instant::now();
         self.finest = None;
         self.finest_changed = true;
         let (tx, rx) = mpsc::channel();
@@ -343,7 +347,12 @@ impl Planning {
             (self.fitter.progress.0.load(Ordering::Relaxed), self.fitter.progress.1.load(Ordering::Relaxed));
         let entry = self.fitter.progress.2.load(Ordering::Relaxed);
         let name = self.units.iter().find(|u| u.entry == entry).map_or("", |u| &u.name);
-        Some(format!("fitting the error model of {name}: step {done} of {total} (once per material and device)"))
+        let ready = self.units.len().saturating_sub(self.fitting);
+        Some(format!(
+            "fitting the error model of {name}: step {done} of {total} (once per material and device); {ready} of {} \
+             tables ready",
+            self.units.len()
+        ))
     }
 
     /// The validation messages of the fitter's device so far.
@@ -360,9 +369,22 @@ impl Planning {
             if fitted.epoch != self.epoch {
                 continue;
             }
+            let (ready, tables) = (self.units.len() - self.fitting, self.units.len());
+            let after = self.restaged.elapsed().as_secs_f64();
             if let Some(u) = self.units.iter_mut().find(|u| u.entry == fitted.entry) {
                 match fitted.model {
-                    Ok(model) => u.model = Some(model),
+                    Ok(model) => {
+                        let how = match fitted.source {
+                            "fitted" => format!("fitted in {:.1} s", model.seconds),
+                            other => other.to_string(),
+                        };
+                        println!(
+                            "planning: {}'s error model ready {after:.1} s after planning began ({how}; {ready} of \
+                             {tables} tables)",
+                            u.name
+                        );
+                        u.model = Some(model);
+                    }
                     Err(e) => {
                         log::warn!("no error model for {}: {e}", u.name);
                         u.failed = Some(e);

@@ -1,6 +1,8 @@
 //! Live planning's workers, off the frame path: the thread that fits (or loads from the cache) each table's error
-//! model on a headless device of its own, and the thread that builds tessellations.
+//! model on a headless device of its own — once for tables that share one — and the thread that builds
+//! tessellations.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -19,6 +21,8 @@ pub struct Fitted {
     pub entry: usize,
     /// The model, or why there is none.
     pub model: Result<ErrorModel, String>,
+    /// Where it came from: fitted, read from the cache, or another table's.
+    pub source: &'static str,
 }
 
 /// The thread that fits (or loads) models, one table at a time.
@@ -46,12 +50,16 @@ impl Fitter {
                 Ok(ctx) => ctx,
                 Err(e) => {
                     while let Ok((epoch, _, entry)) = inbox.recv() {
-                        let _ = outbox.send(Fitted { epoch, entry, model: Err(format!("no device to fit on: {e}")) });
+                        let model = Err(format!("no device to fit on: {e}"));
+                        let _ = outbox.send(Fitted { epoch, entry, model, source: "none" });
                     }
                     return;
                 }
             };
             *shared_counts.lock().unwrap_or_else(|p| p.into_inner()) = ctx.message_counts();
+            // This session's models by key: tables of one mesh and material lit alike share one fit, with or
+            // without a cache folder (cache::key).
+            let mut fitted: HashMap<String, ErrorModel> = HashMap::new();
             while let Ok((epoch, scene, entry)) = inbox.recv() {
                 let report = |done: usize, total: usize| {
                     shared.0.store(done, Ordering::Relaxed);
@@ -59,10 +67,18 @@ impl Fitter {
                 };
                 report(0, 0);
                 shared.2.store(entry, Ordering::Relaxed);
-                let model = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report)
-                    .map(|(m, _)| m)
-                    .map_err(|e| format!("{e:#}"));
-                if outbox.send(Fitted { epoch, entry, model }).is_err() {
+                let key = cache::key(&ctx.info, &scene, entry, &options);
+                let (model, source) = match fitted.get(&key) {
+                    Some(model) => (Ok(model.clone()), "another table's, of the same mesh and material lit alike"),
+                    None => match cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report) {
+                        Ok((model, cached)) => {
+                            fitted.insert(key, model.clone());
+                            (Ok(model), if cached { "read from the cache" } else { "fitted" })
+                        }
+                        Err(e) => (Err(format!("{e:#}")), "none"),
+                    },
+                };
+                if outbox.send(Fitted { epoch, entry, model, source }).is_err() {
                     break;
                 }
             }
