@@ -213,8 +213,12 @@ fn gltf_and_glb_open_with_their_node_transforms_and_materials() {
     assert_eq!(scene.objects[0].name, "ball");
     let m = scene.objects[0].material;
     assert_eq!((m.diffuse, m.ior, m.roughness), (glam::Vec3::new(0.8, 0.2, 0.1), 1.5, 0.25), "dielectric: {m:?}");
+    assert!(m.physical && m.conductor.is_none(), "glTF's materials are physical, a dielectric's F0 its ior's: {m:?}");
     let metal = Scene::open(dir.join("placed.glb").to_str().unwrap()).unwrap().objects[0].material;
-    assert!(metal.diffuse == glam::Vec3::ZERO && (metal.specular - 0.9).abs().max_element() < 1e-6, "metal: {metal:?}");
+    // A metal reflects its base colour at normal incidence: F0 = 0.9, a conductor's of k = 0.
+    let f0 = metal.fresnel().normal();
+    assert!(metal.diffuse == glam::Vec3::ZERO && metal.physical, "metal: {metal:?}");
+    assert!((f0 - glam::DVec3::splat(0.9)).abs().max_element() < 1e-4, "metal's F0 {f0}: {metal:?}");
     with_gpu(|ctx| {
         let obj = render(ctx, &dir.join("ball.obj"));
         let gltf = render(ctx, &dir.join("ball.gltf"));
@@ -321,4 +325,34 @@ fn gltf_colour_0_becomes_the_vertex_colours_as_srgb_codes() {
         assert!(mesh.vertices.iter().all(|v| v.colour == want), "{kind}: {:?}", mesh.vertices[0].colour);
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_gltf_of_default_roughness_is_drawn_as_the_same_surface_under_every_reflection_model() {
+    // BoxTextured (Cesium, CC BY 4.0; tests/data/content/README.md) keeps glTF's default roughness 1: unmatched,
+    // Blinn-Phong's exponent was 0 and its lobe white everywhere, the box a white silhouette.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/content/BoxTextured/BoxTextured.gltf");
+    let scene = Scene::open(path).unwrap();
+    assert!(scene.objects.iter().all(|o| o.material.physical && o.material.roughness == 1.0));
+    with_gpu(|ctx| {
+        let mut r = HeadlessRenderer::new(ctx, scene.clone()).unwrap();
+        let background =
+            r.render_srgb8(&RenderRequest::new(Variant::default(), 200, 150)).unwrap().pixels[..3].to_vec();
+        let mut means = Vec::new();
+        for &reflection in shadelab::model::shading::Reflection::ALL {
+            let variant = Variant::new(shadelab::model::shading::Interpolation::Phong, reflection);
+            let image = r.render_srgb8(&RenderRequest::new(variant, 200, 150)).unwrap();
+            let object: Vec<&[u8]> = image.pixels.chunks(4).filter(|p| p[..3] != background[..]).collect();
+            assert!(object.len() > 3000, "{reflection}: the box covers {} pixels", object.len());
+            let white = object.iter().filter(|p| p[..3] == [255, 255, 255]).count();
+            assert!(white * 100 < object.len(), "{reflection}: {white} of {} pixels white", object.len());
+            let mean = object.iter().map(|p| p[..3].iter().map(|&c| f64::from(c)).sum::<f64>()).sum::<f64>();
+            means.push((reflection, mean / (3.0 * object.len() as f64)));
+        }
+        // The same surface: every model's mean code within a sixth of Cook-Torrance's.
+        let ct = means.iter().find(|m| m.0 == shadelab::model::shading::Reflection::CookTorrance).unwrap().1;
+        for (reflection, mean) in &means {
+            assert!((mean - ct).abs() < ct / 6.0, "{reflection}: mean code {mean:.1} against Cook-Torrance's {ct:.1}");
+        }
+    });
 }

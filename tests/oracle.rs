@@ -121,6 +121,32 @@ fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
 }
 
 #[test]
+fn physical_materials_draw_phong_and_blinn_matched_to_their_roughness_and_fresnel_as_the_oracle_does() {
+    with_gpu(|ctx| {
+        let mut scene = Scene::default_scene();
+        for (o, metal) in scene.objects.iter_mut().zip([false, true]) {
+            // Roughness 1, glTF's default: m_shi 0 unmatched, a white lobe everywhere (the white silhouette).
+            o.material.roughness = 1.0;
+            o.material.shininess = 0.0;
+            o.material.physical = true;
+            if metal {
+                let n = glam::Vec3::new(4.0, 2.0, 1.5);
+                o.material.conductor = Some(shadelab::model::shading::Conductor { n, k: glam::Vec3::ZERO });
+            }
+        }
+        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
+        let a = aovs(&mut r);
+        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+            let variant = Variant::new(Interpolation::Phong, reflection);
+            let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
+            check_phong(&scene, &a, &img, reflection, Terms::ALL);
+            let saturated = img.pixels.iter().filter(|p| p[..3].iter().all(|&c| c >= 1.0)).count();
+            assert!(saturated < 50, "{reflection}: {saturated} pixels white, as unmatched m_shi 0 draws them");
+        }
+    });
+}
+
+#[test]
 fn metals_match_the_oracle_per_pixel_and_take_their_colour_from_n_and_k() {
     with_gpu(|ctx| {
         let mut scene = Scene::default_scene();

@@ -44,6 +44,18 @@ vec3 fresnel_conductor(float c, vec3 n, vec3 k) {
     return 0.5 * (rs + rp);
 }
 
+// The physical models' Fresnel term at normal incidence, F0: a metal's ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2) per
+// channel, a dielectric's ((eta - 1) / (eta + 1))^2 (radiance.rs's Fresnel::normal).
+vec3 normal_reflectance(float eta) {
+    if (CONDUCTOR != 0u) {
+        vec3 cn = current.object.conductor_n.rgb;
+        vec3 ck = current.object.conductor_k.rgb;
+        return ((cn - 1.0) * (cn - 1.0) + ck * ck) / ((cn + 1.0) * (cn + 1.0) + ck * ck);
+    }
+    float e = (eta - 1.0) / (eta + 1.0);
+    return vec3(e * e);
+}
+
 // Tangent orthogonalised against n (Gram-Schmidt); any perpendicular when the tangent is missing or parallel.
 vec3 tangent_frame(vec3 n, vec3 t) {
     vec3 o = t - n * dot(n, t);
@@ -64,9 +76,12 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     // Energy normalisation of the two lecture lobes, arithmetic rather than a branch on the uniform flag (which
     // lavapipe re-inlines at every bind): times 1 exactly when unnormalised.
     Material material = current.object.material;
+    // A physical material's matched lobe: its height F0 / (4 m^2), the 1 / (4 m^2) being the lobe scale.
+    vec3 matched = PHYSICAL != 0u ? normal_reflectance(max(params.z, 1.0)) : vec3(1.0);
     if (REFLECTION == REFLECT_PHONG) {
         vec3 r = 2.0 * nl * n - l;
-        return vec3(safe_pow(max(dot(v, r), 0.0), shininess) * material.ambient.w * mix(1.0, nl, material.specular.w));
+        float e = PHYSICAL != 0u ? 0.25 * shininess : shininess;
+        return matched * (safe_pow(max(dot(v, r), 0.0), e) * material.ambient.w * mix(1.0, nl, material.specular.w));
     }
     vec3 hv = l + v;
     float h2 = dot(hv, hv);
@@ -76,7 +91,7 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     vec3 h = hv * inversesqrt(h2);
     float nh = dot(n, h);
     if (REFLECTION == REFLECT_BLINN_PHONG) {
-        return vec3(safe_pow(max(nh, 0.0), shininess) * material.diffuse.w * mix(1.0, nl, material.specular.w));
+        return matched * (safe_pow(max(nh, 0.0), shininess) * material.diffuse.w * mix(1.0, nl, material.specular.w));
     }
     float nv = dot(n, v);
     if (nv <= 0.0) {
@@ -101,11 +116,7 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     // Schlick 1994: rational zenith Z(t), azimuth A(w), Smith-like G, Fresnel approximation.
     float r = roughness * roughness;
     float p = clamp(params.w, MIN_ISOTROPY, 1.0);
-    float e = (eta - 1.0) / (eta + 1.0);
-    vec3 cn = current.object.conductor_n.rgb;
-    vec3 ck = current.object.conductor_k.rgb;
-    // A metal's normal-incidence reflectance ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2), a dielectric's with k = 0.
-    vec3 f0 = CONDUCTOR != 0u ? ((cn - 1.0) * (cn - 1.0) + ck * ck) / ((cn + 1.0) * (cn + 1.0) + ck * ck) : vec3(e * e);
+    vec3 f0 = normal_reflectance(eta);
     vec3 s = f0 + (1.0 - f0) * pow(max(1.0 - vh, 0.0), 5.0);
     float zd = 1.0 + r * nh * nh - nh * nh;
     float z = r / (zd * zd);

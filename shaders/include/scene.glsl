@@ -17,10 +17,10 @@ struct Light {
 };
 
 struct Material {
-    vec4 ambient;  // rgb m_amb, w Phong's lobe scale (1, or (n + 2) / 2 when normalised)
-    vec4 diffuse;  // rgb m_diff, w Blinn-Phong's lobe scale (1, or its normalisation factor)
+    vec4 ambient;  // rgb m_amb, w Phong's lobe scale (1, (n + 2) / 2 when normalised, 1 / (4 m^2) when PHYSICAL)
+    vec4 diffuse;  // rgb m_diff, w Blinn-Phong's lobe scale (likewise)
     vec4 specular; // rgb m_spec, w 1 when the Phong and Blinn-Phong lobes are normalised (times n.l), else 0
-    vec4 params;   // x m_shi, y roughness, z index of refraction, w Schlick isotropy p
+    vec4 params;   // x m_shi (PHYSICAL: matched to the roughness), y roughness, z index of refraction, w isotropy p
 };
 
 // One light as the drawn object sees it: where it is, and the material's colours times the light's (products of

@@ -86,4 +86,10 @@ layout(constant_id = 10) const uint BACK_FACES = 0u;
 // the material's index of refraction.
 layout(constant_id = 11) const uint CONDUCTOR = 0u;
 
+// 1 when the object's material is described physically (roughness and Fresnel, as glTF's): Phong and Blinn-Phong
+// draw it through the matched parameters, their exponent from the roughness (in the material's params.x:
+// Blinn-Phong's, Phong a quarter of it) and their height F0 / (4 m^2) (the lobe scales in ambient.w and diffuse.w
+// are the 1 / (4 m^2); F0, the Fresnel term at normal incidence, is formed here).
+layout(constant_id = 12) const uint PHYSICAL = 0u;
+
 #endif

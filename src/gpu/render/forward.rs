@@ -257,7 +257,7 @@ impl ForwardPass {
             spec_output,
             key.space,
             lights,
-            (key.surface, key.back, key.conductor),
+            (key.surface, key.back, key.conductor, key.physical),
             store,
         );
         let entries = SpecConstants::map_entries();
@@ -287,7 +287,7 @@ impl ForwardPass {
             blend: Blend::Replace,
         };
         let name = format!(
-            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}{}{}",
+            "forward {} {} {} {:?} {} lights (directional {:#b}) {}x{}{} maps {:#b}{}{}{}",
             key.build,
             key.variant,
             key.output,
@@ -300,6 +300,7 @@ impl ForwardPass {
             key.surface.maps,
             if key.back { " back faces" } else { "" },
             if key.conductor { " metal" } else { "" },
+            if key.physical { " physical" } else { "" },
         ) + if key.pulled { " pulled" } else { "" };
         let pipeline = Pipeline::graphics(&self.ctx, &self.layout, &desc, &name)?;
         self.creation_time += start.elapsed();

@@ -132,8 +132,9 @@ impl From<&Material> for GpuMaterial {
         Self {
             ambient: with(m.ambient, phong),
             diffuse: with(m.diffuse, blinn),
-            specular: with(m.specular, if m.normalized { 1.0 } else { 0.0 }),
-            params: [m.shininess, m.roughness, m.ior, m.isotropy],
+            specular: with(m.specular, if m.normalized && !m.physical { 1.0 } else { 0.0 }),
+            // The lobe's exponent: m_shi, or a physical material's matched to its roughness (Blinn-Phong's).
+            params: [m.lobe_exponent(Reflection::BlinnPhong) as f32, m.roughness, m.ior, m.isotropy],
         }
     }
 }

@@ -38,6 +38,8 @@ pub struct PipelineKey {
     pub back: bool,
     /// A metal: the physical models' Fresnel term is a conductor's (CONDUCTOR).
     pub conductor: bool,
+    /// A physically described material: Phong and Blinn-Phong draw it through the matched parameters (PHYSICAL).
+    pub physical: bool,
     /// Flat's face colour made without a geometry stage ([`FlatPath::Pulled`]); set by the pass, which knows
     /// the path.
     pub pulled: bool,
@@ -172,6 +174,7 @@ impl DrawSettings {
             mirrored,
             back: false,
             conductor: object.material.conductor.is_some(),
+            physical: object.material.physical,
             pulled: false,
         }
     }

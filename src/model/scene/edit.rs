@@ -64,7 +64,7 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
             "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
              light.N.{{position,direction,diffuse,specular}}, lights.add point|directional X Y Z, lights.remove N, \
              object.NAME.{{interp,reflect,tessellation}}, \
-             object.NAME.material.{{ambient,diffuse,specular,emission,shininess,roughness,ior,isotropy,opacity,alpha_cutoff,double_sided,normal_scale,normalized}}"
+             object.NAME.material.{{ambient,diffuse,specular,emission,shininess,roughness,ior,isotropy,opacity,alpha_cutoff,double_sided,normal_scale,normalized,physical}}"
         )
     };
     match parts.as_slice() {
@@ -179,13 +179,17 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 ["material", "opacity"] => m.opacity = scalar(path, values)?,
                 ["material", "alpha_cutoff"] => m.alpha_cutoff = scalar(path, values)?,
                 ["material", "normal_scale"] => m.normal_scale = scalar(path, values)?,
-                ["material", flag @ ("normalized" | "double_sided")] => {
+                ["material", flag @ ("normalized" | "double_sided" | "physical")] => {
                     let value = match values {
                         ["true"] => true,
                         ["false"] => false,
                         _ => return Err(format!("`{path}` takes true or false")),
                     };
-                    *if *flag == "normalized" { &mut m.normalized } else { &mut m.double_sided } = value;
+                    *match *flag {
+                        "normalized" => &mut m.normalized,
+                        "physical" => &mut m.physical,
+                        _ => &mut m.double_sided,
+                    } = value;
                 }
                 _ => return Err(unknown()),
             }

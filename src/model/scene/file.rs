@@ -97,6 +97,7 @@ struct MaterialSpec {
     double_sided: Option<bool>,
     normal_scale: Option<f32>,
     normalized: Option<bool>,
+    physical: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -442,5 +443,6 @@ fn overridden(
     m.double_sided = spec.double_sided.unwrap_or(m.double_sided);
     m.normal_scale = spec.normal_scale.unwrap_or(m.normal_scale);
     m.normalized = spec.normalized.unwrap_or(m.normalized);
+    m.physical = spec.physical.unwrap_or(m.physical);
     Ok((m, (!spectra.is_empty()).then(|| Arc::new(spectra))))
 }

@@ -340,17 +340,27 @@ fn material(
     let base = Vec3::new(r, g, b);
     let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
     let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
-    // Dielectrics reflect 4 % at normal incidence (ior 1.5); metals their base colour and no diffuse light.
-    // glTF's roughness is perceptual: α = roughness², taken as Beckmann's m; m_shi is the Blinn-Phong exponent of
-    // that width (the inverse of the OBJ mapping m = √(2 / (m_shi + 2))).
+    // glTF's reflectance at normal incidence is F0 = mix(0.04, base, metallic) (a dielectric's 4 %, ior 1.5; a
+    // metal's its base colour), and a metal has no diffuse light. Where metallic > 0, F0 per channel is that of a
+    // conductor of index n = (1 + √F0) / (1 − √F0) and k = 0, whose Fresnel term rises to 1 at grazing angles as
+    // glTF's Schlick term does. glTF's roughness is perceptual: α = roughness², taken as Beckmann's m. The
+    // material is physical: Phong and Blinn-Phong draw it matched to that roughness and F0 (m_shi, set here to
+    // the matched Blinn-Phong exponent, is shown but not read).
     let m_beckmann = (roughness * roughness).max(0.01);
+    let f0 = Vec3::splat(0.04).lerp(base, metallic);
+    let conductor = (metallic > 0.0).then(|| {
+        let root = f0.clamp(Vec3::ZERO, Vec3::ONE).powf(0.5).min(Vec3::splat(0.98));
+        crate::model::shading::Conductor { n: (Vec3::ONE + root) / (Vec3::ONE - root), k: Vec3::ZERO }
+    });
     let material = Material {
         ambient: base * (1.0 - metallic),
         diffuse: base * (1.0 - metallic),
-        specular: Vec3::ONE.lerp(base, metallic),
-        shininess: (2.0 / (m_beckmann * m_beckmann) - 2.0).clamp(0.0, 1.0e4),
+        specular: Vec3::ONE,
+        shininess: crate::model::shading::blinn_exponent(f64::from(m_beckmann)) as f32,
         roughness: m_beckmann,
         ior: 1.5,
+        conductor,
+        physical: true,
         emission: Vec3::from(m.emissive_factor()).clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR)),
         ..Material::default()
     };

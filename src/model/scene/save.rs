@@ -144,6 +144,9 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
                 t.insert("normal_scale".into(), float(m.normal_scale));
             }
             t.insert("normalized".into(), Value::Boolean(m.normalized));
+            if m.physical {
+                t.insert("physical".into(), Value::Boolean(true));
+            }
             spec.insert("material".into(), Value::Table(t));
         }
         absolute_paths(spec, dir);

@@ -54,6 +54,11 @@ pub struct Material {
     /// Energy-normalised Phong and Blinn-Phong lobes (the physical models are normalised already): the lobe
     /// times `(n·l)` and [`Material::lobe_scale`], so that a white lobe reflects all the light at normal incidence.
     pub normalized: bool,
+    /// Described physically — by its roughness and Fresnel term, as a glTF or PBR MTL material is: the lecture's
+    /// Phong and Blinn-Phong lobes draw it through the matched parameters (docs/models.md), their exponent from
+    /// the roughness ([`Material::lobe_exponent`]) and their height F0 / (4 m²), F0 its Fresnel term at normal
+    /// incidence, so that every model draws the same surface; m_shi is then not read.
+    pub physical: bool,
 }
 
 impl Default for Material {
@@ -73,8 +78,16 @@ impl Default for Material {
             double_sided: false,
             normal_scale: 1.0,
             normalized: false,
+            physical: false,
         }
     }
+}
+
+/// The Blinn-Phong exponent whose lobe matches a Beckmann distribution of roughness `m`: near its peak
+/// exp(−tan²α / m²) ≈ cos^s α with s = 2 / m² − 2 (Walter et al. 2007).
+pub fn blinn_exponent(m: f64) -> f64 {
+    let m = m.max(super::oracle::MIN_ROUGHNESS);
+    (2.0 / (m * m) - 2.0).clamp(0.0, 1.0e4)
 }
 
 impl Material {
@@ -83,13 +96,30 @@ impl Material {
     /// (n + 2)(n + 4) / (8 (2^(−n/2) + n)), whose large-n form is the common (n + 8) / 8π (that one reflects up to
     /// 6 % more than it receives at normal incidence for 1 ≤ n ≤ 100; docs/models.md). 1 for every other model and
     /// for unnormalised lobes.
+    /// For a [`Material::physical`] one, 1 / (4 m²) (the lobe's height at normal incidence over F0).
     pub fn lobe_scale(&self, reflection: Reflection) -> f64 {
         let n = f64::from(self.shininess).max(0.0);
+        let lobe = matches!(reflection, Reflection::Phong | Reflection::BlinnPhong);
+        if self.physical && lobe {
+            let m = f64::from(self.roughness).max(super::oracle::MIN_ROUGHNESS);
+            return 1.0 / (4.0 * m * m);
+        }
         match reflection {
             Reflection::Phong if self.normalized => (n + 2.0) / 2.0,
             Reflection::BlinnPhong if self.normalized => (n + 2.0) * (n + 4.0) / (8.0 * ((-n / 2.0).exp2() + n)),
             _ => 1.0,
         }
+    }
+
+    /// The exponent of the Phong or Blinn-Phong lobe: m_shi, or for a [`Material::physical`] one the exponent
+    /// matched to its roughness m — Blinn-Phong's 2 / m² − 2, Phong's a quarter of it ((v·r) falls twice as fast
+    /// in the half-angle as (n·h)).
+    pub fn lobe_exponent(&self, reflection: Reflection) -> f64 {
+        if !self.physical {
+            return f64::from(self.shininess).max(0.0);
+        }
+        let s = blinn_exponent(f64::from(self.roughness));
+        if reflection == Reflection::Phong { s / 4.0 } else { s }
     }
 
     /// The Fresnel term of the physical models in RGB: the conductor's, or the dielectric's of `ior` (≥ 1).

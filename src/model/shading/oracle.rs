@@ -104,9 +104,16 @@ pub fn beckmann(nh: f64, m: f64) -> f64 {
     ((nh2 - 1.0) / (nh2 * m2)).exp() / (PI * m2 * nh2 * nh2)
 }
 
-/// What an energy-normalised Phong or Blinn-Phong lobe is multiplied by: its scale times `(n·l)` (1 unnormalised).
-fn normalization(reflection: Reflection, nl: f64, m: &Material) -> f64 {
-    if m.normalized { m.lobe_scale(reflection) * nl } else { 1.0 }
+/// What a Phong or Blinn-Phong lobe is multiplied by: energy-normalised, its scale times `(n·l)`; physical, its
+/// matched height F0 / (4 m²) (`fresnel`'s F0); else 1.
+fn normalization<C: Channels>(reflection: Reflection, nl: f64, m: &Material, fresnel: &Fresnel<C>) -> C {
+    if m.physical {
+        fresnel.normal() * m.lobe_scale(reflection)
+    } else if m.normalized {
+        C::splat(m.lobe_scale(reflection) * nl)
+    } else {
+        C::splat(1.0)
+    }
 }
 
 /// The specular factor of one light, `i_spec = m_spec · S_spec · factor`, of a dielectric of the material's `ior`
@@ -128,13 +135,13 @@ pub fn specular<C: Channels>(
     m: &Material,
     fresnel: &Fresnel<C>,
 ) -> C {
-    let shininess = f64::from(m.shininess).max(0.0);
+    let shininess = m.lobe_exponent(reflection);
     let zero = C::splat(0.0);
     match reflection {
         Reflection::Lambert => return zero,
         Reflection::Phong => {
             let r = 2.0 * nl * n - l;
-            return C::splat(safe_pow(v.dot(r).max(0.0), shininess) * normalization(reflection, nl, m));
+            return normalization(reflection, nl, m, fresnel) * safe_pow(v.dot(r).max(0.0), shininess);
         }
         _ => {}
     }
@@ -145,7 +152,7 @@ pub fn specular<C: Channels>(
     let h = hv.normalize();
     let nh = n.dot(h);
     if reflection == Reflection::BlinnPhong {
-        return C::splat(safe_pow(nh.max(0.0), shininess) * normalization(reflection, nl, m));
+        return normalization(reflection, nl, m, fresnel) * safe_pow(nh.max(0.0), shininess);
     }
     let nv = n.dot(v);
     if nv <= 0.0 {

@@ -68,15 +68,21 @@ impl<C: Channels> Fresnel<C> {
         }
     }
 
-    /// Schlick's approximation f0 + (1 − f0)(1 − c)⁵, f0 the exact reflectance at normal incidence.
-    pub fn schlick(&self, c: f64) -> C {
-        let weight = (1.0 - c).max(0.0).powi(5);
-        let f0 = match *self {
+    /// The reflectance at normal incidence, F0: a dielectric's ((η − 1)/(η + 1))², a conductor's
+    /// ((n − 1)² + k²)/((n + 1)² + k²) per channel.
+    pub fn normal(&self) -> C {
+        match *self {
             Fresnel::Dielectric(eta) => C::splat(((eta - 1.0) / (eta + 1.0)).powi(2)),
             Fresnel::Conductor { n, k } => {
                 n.zip_map(k, |n, k| ((n - 1.0).powi(2) + k * k) / ((n + 1.0).powi(2) + k * k))
             }
-        };
+        }
+    }
+
+    /// Schlick's approximation f0 + (1 − f0)(1 − c)⁵, f0 the exact reflectance at normal incidence.
+    pub fn schlick(&self, c: f64) -> C {
+        let weight = (1.0 - c).max(0.0).powi(5);
+        let f0 = self.normal();
         f0 + (C::splat(1.0) + f0 * -1.0) * weight
     }
 }

@@ -334,6 +334,9 @@ pub struct SpecConstants {
     pub back_faces: u32,
     /// `constant_id = 11`: CONDUCTOR, 1 when the object is a metal (its Fresnel term a conductor's).
     pub conductor: u32,
+    /// `constant_id = 12`: PHYSICAL, 1 when the object's material is described physically
+    /// ([`super::Material::physical`]): Phong and Blinn-Phong draw it through the matched parameters.
+    pub physical: u32,
 }
 
 /// How a colour attachment stores what the forward pass writes, and so what its last step writes
@@ -391,14 +394,14 @@ impl Store {
 impl SpecConstants {
     /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
     /// lights of which those in the bit mask `directional_lights` are directional, for an object of `surface`
-    /// (its front faces, or with `back_faces` a double-sided object's back ones; a metal with `conductor`), into a
-    /// target that stores what is written as `store` says.
+    /// (its front faces, or with `back_faces` a double-sided object's back ones; a metal with `conductor`; a
+    /// physically described material with `physical`), into a target that stores what is written as `store` says.
     pub const fn new(
         variant: Variant,
         output: Output,
         space: InterpSpace,
         (lights, directional_lights): (u32, u32),
-        (surface, back_faces, conductor): (super::SurfaceInputs, bool, bool),
+        (surface, back_faces, conductor, physical): (super::SurfaceInputs, bool, bool, bool),
         store: Store,
     ) -> Self {
         Self {
@@ -414,11 +417,12 @@ impl SpecConstants {
             maps: surface.maps,
             back_faces: back_faces as u32,
             conductor: conductor as u32,
+            physical: physical as u32,
         }
     }
 
     /// Map entries built from the struct layout, so ids, offsets and sizes cannot drift from the fields.
-    pub fn map_entries() -> [vk::SpecializationMapEntry; 12] {
+    pub fn map_entries() -> [vk::SpecializationMapEntry; 13] {
         let entry = |id, offset, size| vk::SpecializationMapEntry { constant_id: id, offset: offset as u32, size };
         [
             entry(0, offset_of!(Self, interpolation), size_of::<u32>()),
@@ -433,6 +437,7 @@ impl SpecConstants {
             entry(9, offset_of!(Self, maps), size_of::<u32>()),
             entry(10, offset_of!(Self, back_faces), size_of::<u32>()),
             entry(11, offset_of!(Self, conductor), size_of::<u32>()),
+            entry(12, offset_of!(Self, physical), size_of::<u32>()),
         ]
     }
 }
@@ -458,7 +463,7 @@ mod tests {
             Output::Normal,
             InterpSpace::Screen,
             (7, 0b101),
-            (super::super::SurfaceInputs { textured: true, cutout: true, maps: 3, coloured: false }, true, true),
+            (super::super::SurfaceInputs { textured: true, cutout: true, maps: 3, coloured: false }, true, true, true),
             Store::SrgbCode,
         );
         let bytes = bytemuck::bytes_of(&c);
@@ -476,6 +481,7 @@ mod tests {
         assert_eq!(read(&entries[9]), 3);
         assert_eq!(read(&entries[10]), 1);
         assert_eq!(read(&entries[11]), 1);
+        assert_eq!(read(&entries[12]), 1);
     }
 
     #[test]

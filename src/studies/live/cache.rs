@@ -195,7 +195,7 @@ mod tests {
         scene.objects.push(other.clone());
         assert_eq!(key(&device, &scene, 0, &options), key(&device, &scene, 2, &options), "moved: the same model");
         let mut turned = scene.clone();
-        turned.objects[2].transform = turned.objects[2].transform * glam::Mat4::from_rotation_x(0.5);
+        turned.objects[2].transform *= glam::Mat4::from_rotation_x(0.5);
         assert_ne!(key(&device, &turned, 0, &options), key(&device, &turned, 2, &options), "turned: another");
         let mut lit = scene.clone();
         lit.lights.push(crate::model::scene::Light::rgb(

@@ -11,13 +11,8 @@
 
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
+pub use crate::model::shading::blinn_exponent;
 use crate::model::shading::oracle::MIN_ROUGHNESS;
-
-/// The Blinn-Phong exponent whose lobe matches a Beckmann distribution of roughness `m`.
-pub fn blinn_exponent(m: f64) -> f64 {
-    let m = m.max(MIN_ROUGHNESS);
-    (2.0 / (m * m) - 2.0).clamp(0.0, 1.0e4)
-}
 
 /// `material` re-expressed for `reflection` so that its highlight matches the Cook-Torrance highlight of the
 /// same material: exponent from the roughness, peak height from Fresnel at normal incidence — a dielectric's
@@ -63,6 +58,22 @@ mod tests {
         let l = DVec3::new(0.2f64.sin(), 0.0, 0.2f64.cos());
         let (a, b) = (ct(v, l) / ct(v, v), bp(v, l) / bp(v, v));
         assert!((a - b).abs() < 0.15 * a, "lobe {a} vs {b}");
+    }
+
+    #[test]
+    fn a_physical_material_draws_the_matched_lobes_of_the_same_rule() {
+        let material = Material { roughness: 0.35, ior: 1.7, shininess: 3.0, ..Material::default() };
+        let physical = Material { physical: true, ..material };
+        let (n, t) = (DVec3::Z, DVec3::X);
+        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+            let m = matched(reflection, &material);
+            for (v, l) in [(DVec3::Z, DVec3::Z), (DVec3::new(0.3, 0.0, 0.954), DVec3::new(-0.2, 0.1, 0.97))] {
+                let (v, l) = (v.normalize(), l.normalize());
+                let want = f64::from(m.specular.x) * specular_factor(reflection, n, v, l, n.dot(l), t, &m);
+                let got = specular_factor(reflection, n, v, l, n.dot(l), t, &physical);
+                assert!((want - got).abs() <= 1e-5 * want.max(1e-3), "{reflection}: {got} against {want}");
+            }
+        }
     }
 
     #[test]

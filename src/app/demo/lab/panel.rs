@@ -191,6 +191,10 @@ fn object(ui: &mut Ui, lab: &mut LabState, input: &LabInput<'_>, edits: &mut Vec
         if ui.checkbox(&mut normalized, "normalized (energy-conserving Phong / Blinn)").changed() {
             set(edits, path("material.normalized"), vec![normalized.to_string()]);
         }
+        let mut physical = m.physical;
+        if ui.checkbox(&mut physical, "physical (Phong / Blinn matched to roughness and Fresnel)").changed() {
+            set(edits, path("material.physical"), vec![physical.to_string()]);
+        }
         let mut double_sided = m.double_sided;
         if ui.checkbox(&mut double_sided, "double-sided (back faces drawn, not culled)").changed() {
             set(edits, path("material.double_sided"), vec![double_sided.to_string()]);
