@@ -356,3 +356,26 @@ fn a_gltf_of_default_roughness_is_drawn_as_the_same_surface_under_every_reflecti
         }
     });
 }
+
+#[test]
+fn a_ply_with_per_face_texture_coordinates_opens_with_the_texture_its_header_names() {
+    // fuze.ply (trimesh, MIT; tests/data/content/README.md): `comment TextureFile fuze uv.jpg` and a `texcoord`
+    // list per face, as MeshLab writes them.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/content/fuze/fuze.ply");
+    let scene = Scene::open(path).unwrap();
+    let o = &scene.objects[0];
+    let texture = o.texture.as_ref().expect("the texture the header names");
+    assert!(texture.width > 64 && texture.height > 64);
+    assert_eq!(o.mesh.vertices.len(), 3 * o.mesh.triangle_count(), "each face corner its own texture coordinates");
+    let spread = |f: fn(&[f32; 2]) -> f32| {
+        let values: Vec<f32> = o.mesh.vertices.iter().map(|v| f(&v.uv)).collect();
+        values.iter().copied().fold(f32::MIN, f32::max) - values.iter().copied().fold(f32::MAX, f32::min)
+    };
+    assert!(spread(|uv| uv[0]) > 0.5 && spread(|uv| uv[1]) > 0.5, "the coordinates span the texture");
+    with_gpu(|ctx| {
+        let image = render(ctx, Path::new(path));
+        // The label's reds: untextured, the bottle was grey.
+        let coloured = image.pixels.chunks(4).filter(|p| i32::from(p[0]) - i32::from(p[2]) > 40).count();
+        assert!(coloured > 300, "{coloured} red pixels");
+    });
+}

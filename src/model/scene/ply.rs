@@ -72,6 +72,8 @@ struct Element {
 struct Header {
     encoding: Encoding,
     elements: Vec<Element>,
+    /// The texture a `comment TextureFile NAME` line names (MeshLab's and VCG's convention), beside the file.
+    texture: Option<String>,
     /// Where the body starts, and the line it starts on (ASCII errors name lines).
     body: usize,
     body_line: usize,
@@ -96,10 +98,12 @@ fn parse_header(bytes: &[u8]) -> Result<Header, String> {
     }
     let mut encoding = None;
     let mut elements: Vec<Element> = Vec::new();
+    let mut texture = None;
     for (i, line) in lines.enumerate() {
         let at = |m: String| format!("header line {}: {m}", i + 2);
         let words: Vec<&str> = line.split_whitespace().collect();
         match words.as_slice() {
+            ["comment", "TextureFile", name @ ..] if !name.is_empty() => texture = Some(name.join(" ")),
             [] | ["comment", ..] | ["obj_info", ..] => {}
             ["format", kind, _version] => {
                 encoding = Some(match *kind {
@@ -132,7 +136,7 @@ fn parse_header(bytes: &[u8]) -> Result<Header, String> {
     // The body starts after the end_header line's newline.
     let body = bytes[end..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |p| end + p + 1);
     let body_line = text.lines().count() + 2;
-    Ok(Header { encoding, elements, body, body_line })
+    Ok(Header { encoding, elements, texture, body, body_line })
 }
 
 /// Reads the body's values in order, whatever the encoding.
@@ -211,15 +215,49 @@ fn least_bytes(e: &Element, encoding: Encoding) -> usize {
         .max(1)
 }
 
-/// Loads the PLY file `path` as one part named after the file.
+/// Loads the PLY file `path` as one part named after the file, with the texture its header names (one that
+/// cannot be read is a warning, the part going without it).
 pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
     let bytes =
         crate::util::read_limited(path, crate::util::limits::OBJ, "PLY file").map_err(|e| SceneError::io(path, &e))?;
-    let (mesh, had_normals) = read(&bytes).map_err(|e| SceneError::at(path, None, e))?;
-    Ok(single_part(path, mesh, had_normals, normals, Vec::new()))
+    let Read { mesh, had_normals, texture, textured } = read(&bytes).map_err(|e| SceneError::at(path, None, e))?;
+    let mut warnings = Vec::new();
+    let texture = texture.and_then(|name| {
+        let file = path.parent().unwrap_or(Path::new(".")).join(&name);
+        match super::texture::Texture::load(&file) {
+            Ok(t) if textured => Some(std::sync::Arc::new(t)),
+            Ok(_) => {
+                warnings.push(format!(
+                    "{}: names the texture {name:?} (comment TextureFile) but no texture coordinates; drawn without it",
+                    path.display()
+                ));
+                None
+            }
+            Err(e) => {
+                warnings.push(format!(
+                    "{}: the texture {name:?} its header names (comment TextureFile): {e}; drawn without it",
+                    path.display()
+                ));
+                None
+            }
+        }
+    });
+    let mut model = single_part(path, mesh, had_normals, normals, warnings);
+    model.parts[0].texture = texture;
+    Ok(model)
 }
 
-fn read(bytes: &[u8]) -> Result<(Mesh, bool), String> {
+/// What a PLY body holds.
+struct Read {
+    mesh: Mesh,
+    had_normals: bool,
+    /// The texture the header names.
+    texture: Option<String>,
+    /// Whether the vertices or the faces gave texture coordinates.
+    textured: bool,
+}
+
+fn read(bytes: &[u8]) -> Result<Read, String> {
     let header = parse_header(bytes)?;
     let mut left = bytes.len() - header.body;
     for e in &header.elements {
@@ -262,39 +300,61 @@ fn read(bytes: &[u8]) -> Result<(Mesh, bool), String> {
     let mut values = Values { bytes, at: header.body, encoding: header.encoding, line: header.body_line };
     let mut vertices: Vec<Vertex> = Vec::new();
     let mut indices: Vec<u32> = Vec::new();
+    // Per-face texture coordinates (MeshLab's `property list uchar float texcoord`: u, v for each corner), one
+    // per triangle corner as the faces are fanned.
+    let mut corner_uvs: Vec<Vec2> = Vec::new();
     let mut faces_seen = false;
     for e in &header.elements {
         let is_vertex = e.name == "vertex";
         let face_list = (e.name == "face")
             .then(|| e.properties.iter().position(|p| p.list.is_some() && p.name.starts_with("vertex_ind")))
             .flatten();
+        let uv_list = (e.name == "face")
+            .then(|| e.properties.iter().position(|p| p.list.is_some() && p.name == "texcoord"))
+            .flatten();
         faces_seen |= face_list.is_some();
         if is_vertex {
             vertices.reserve(e.count);
         }
         let mut row = vec![0.0f64; e.properties.len()];
-        let mut corners: Vec<u32> = Vec::new();
+        let mut list: Vec<f64> = Vec::new();
         for _ in 0..e.count {
+            let mut face: (Vec<u32>, Vec<Vec2>) = (Vec::new(), Vec::new());
             for (k, p) in e.properties.iter().enumerate() {
                 match p.list {
                     None => row[k] = values.next(p.ty)?,
                     Some(count) => {
                         let n = values.length(count, p.ty)?;
-                        corners.clear();
+                        list.clear();
                         for _ in 0..n {
-                            let i = values.next(p.ty)?;
-                            corners.push(if i >= 0.0 && i.fract() == 0.0 && i < u32::MAX as f64 {
-                                i as u32
-                            } else {
-                                u32::MAX
-                            });
+                            list.push(values.next(p.ty)?);
                         }
                         if Some(k) == face_list {
-                            for j in 1..corners.len().saturating_sub(1) {
-                                indices.extend([corners[0], corners[j], corners[j + 1]]);
-                            }
+                            let index = |i: f64| {
+                                if i >= 0.0 && i.fract() == 0.0 && i < u32::MAX as f64 { i as u32 } else { u32::MAX }
+                            };
+                            face.0 = list.iter().map(|&i| index(i)).collect();
+                        }
+                        if Some(k) == uv_list {
+                            // PLY's v runs upwards, shadelab's downwards (as OBJ's).
+                            face.1 = list.chunks_exact(2).map(|c| Vec2::new(c[0] as f32, 1.0 - c[1] as f32)).collect();
                         }
                     }
+                }
+            }
+            let corners = &face.0;
+            if uv_list.is_some() && face.1.len() != corners.len() {
+                return Err(format!(
+                    "face {} has {} corners but {} texture coordinate pairs",
+                    indices.len() / 3,
+                    corners.len(),
+                    face.1.len()
+                ));
+            }
+            for j in 1..corners.len().saturating_sub(1) {
+                indices.extend([corners[0], corners[j], corners[j + 1]]);
+                if uv_list.is_some() {
+                    corner_uvs.extend([face.1[0], face.1[j], face.1[j + 1]]);
                 }
             }
             if is_vertex {
@@ -321,7 +381,20 @@ fn read(bytes: &[u8]) -> Result<(Mesh, bool), String> {
         let bad = if bad == u32::MAX { "a negative or fractional".to_string() } else { bad.to_string() };
         return Err(format!("a face names vertex {bad}; the file has {} vertices (0 to n − 1)", vertices.len()));
     }
-    Ok((Mesh::new(vertices, indices), normal.is_some()))
+    let had_normals = normal.is_some();
+    let textured = uv.is_some() || !corner_uvs.is_empty();
+    if !corner_uvs.is_empty() {
+        // Texture coordinates per face corner: each corner its own vertex (the normals, if computed, are still
+        // smooth across a seam: they are made from positions).
+        let corners: Vec<Vertex> = indices
+            .iter()
+            .zip(&corner_uvs)
+            .map(|(&i, &t)| Vertex { uv: t.to_array(), ..vertices[i as usize] })
+            .collect();
+        indices = (0..corners.len() as u32).collect();
+        vertices = corners;
+    }
+    Ok(Read { mesh: Mesh::new(vertices, indices), had_normals, texture: header.texture, textured })
 }
 
 #[cfg(test)]
@@ -355,11 +428,11 @@ mod tests {
 
     #[test]
     fn ascii_polygons_are_fanned_and_binary_reads_either_byte_order() {
-        let (mesh, normals) = read(SQUARE.as_bytes()).unwrap();
-        assert_eq!((mesh.vertices.len(), mesh.indices.as_slice(), normals), (4, &[0, 1, 2, 0, 2, 3][..], false));
+        let Read { mesh, had_normals, .. } = read(SQUARE.as_bytes()).unwrap();
+        assert_eq!((mesh.vertices.len(), mesh.indices.as_slice(), had_normals), (4, &[0, 1, 2, 0, 2, 3][..], false));
         for little in [true, false] {
-            let (mesh, normals) = read(&binary(little)).unwrap();
-            assert!(normals);
+            let Read { mesh, had_normals, .. } = read(&binary(little)).unwrap();
+            assert!(had_normals);
             assert_eq!(mesh.vertices[1].position, [1.0, 0.0, 0.0], "little endian: {little}");
             assert_eq!(mesh.vertices[2].normal, [0.0, 0.0, 1.0]);
             assert_eq!(mesh.indices, [0, 1, 2]);
@@ -367,8 +440,30 @@ mod tests {
     }
 
     #[test]
+    fn per_face_texture_coordinates_and_the_texture_a_comment_names_are_read() {
+        let text = SQUARE
+            .replace("comment a unit square", "comment TextureFile my uv.jpg ")
+            .replace(
+                "property list uchar int vertex_indices",
+                "property list uchar int vertex_indices\nproperty list uchar float texcoord",
+            )
+            .replace("4 0 1 2 3", "4 0 1 2 3 8 0 0 1 0 1 1 0 1");
+        let Read { mesh, texture, textured, .. } = read(text.as_bytes()).unwrap();
+        assert_eq!(texture.as_deref(), Some("my uv.jpg"), "the name with its space, trailing spaces trimmed");
+        assert!(textured);
+        // Fanned into two triangles, each corner its own vertex with the face's (u, 1 - v).
+        assert_eq!(mesh.indices, [0, 1, 2, 3, 4, 5]);
+        let uvs: Vec<[f32; 2]> = mesh.vertices.iter().map(|v| v.uv).collect();
+        assert_eq!(uvs, [[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.0, 0.0]]);
+        assert_eq!(mesh.vertices[4].position, mesh.vertices[2].position, "corners keep their positions");
+        let short = text.replace("4 0 1 2 3 8 0 0 1 0 1 1 0 1", "4 0 1 2 3 6 0 0 1 0 1 1");
+        let e = read(short.as_bytes()).err().expect("an error");
+        assert!(e.contains("4 corners but 3 texture coordinate pairs"), "{e}");
+    }
+
+    #[test]
     fn lying_headers_cut_bodies_and_bad_indices_are_named() {
-        let err = |bytes: &[u8]| read(bytes).unwrap_err();
+        let err = |bytes: &[u8]| read(bytes).err().expect("an error");
         let e = err(SQUARE.replace("element vertex 4", "element vertex 4000000000").as_bytes());
         assert!(e.contains("4000000000 vertex elements") && e.contains("cut short"), "{e}");
         let b = binary(true);

@@ -11,7 +11,7 @@
 
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
-pub use crate::model::shading::blinn_exponent;
+use crate::model::shading::blinn_exponent;
 use crate::model::shading::oracle::MIN_ROUGHNESS;
 
 /// `material` re-expressed for `reflection` so that its highlight matches the Cook-Torrance highlight of the
