@@ -6,7 +6,8 @@
 
 use std::sync::Arc;
 
-use super::fit::{Candidate, Direction, FitOptions, alone, framing_camera, image_side, level_scenes, measure_errors};
+use super::candidates::Candidate;
+use super::fit::{Direction, FitOptions, alone, framing_camera, image_side, level_scenes, measure_errors};
 use super::{ErrorModel, bounding_sphere, planner};
 use crate::gpu::vk::Context;
 use crate::model::scene::Scene;

@@ -2,11 +2,12 @@
 //! gets an [`ErrorModel`] — how its error against its exact reference grows with its size on screen (its FLIP
 //! mean and tail over its own pixels, [`crate::studies::truth::bound`]), per candidate variant and tessellation,
 //! with what each candidate costs — fitted once by measuring the object alone
-//! at a ladder of sizes ([`fit`]) and cached on disk by everything that can change it ([`cache`]); the
+//! at a ladder of sizes ([`fit`], measuring the [`candidates`] it can need) and cached on disk by everything that can change it ([`cache`]); the
 //! [`planner`] then takes the cheapest candidate predicted within the tolerance at the object's current projected
 //! size, with hysteresis; [`lights`] drops the lights that cannot reach an object.
 
 pub mod cache;
+pub mod candidates;
 pub mod check;
 pub mod fit;
 pub mod lights;
