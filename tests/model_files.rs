@@ -379,3 +379,27 @@ fn a_ply_with_per_face_texture_coordinates_opens_with_the_texture_its_header_nam
         assert!(coloured > 300, "{coloured} red pixels");
     });
 }
+
+#[test]
+fn a_gltf_requiring_an_extension_is_refused_naming_it_and_an_optional_one_is_noticed() {
+    let dir = temp_dir("gltf-extensions");
+    let mesh = Shape::Sphere.mesh(Some(8));
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [0.8, 0.2, 0.1, 1.0], 0.0);
+    let with = |extensions: &str| json.replacen('{', &format!("{{{extensions},"), 1);
+    let draco = with(
+        r#""extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"]"#,
+    );
+    std::fs::write(dir.join("draco.glb"), glb(&draco, &bin)).unwrap();
+    let Err(e) = Scene::open(dir.join("draco.glb").to_str().unwrap()) else { panic!("a file requiring Draco opened") };
+    let e = e.to_string();
+    assert!(e.contains("requires the glTF extension KHR_draco_mesh_compression") && !e.contains("accessors"), "{e}");
+    let optional = with(r#""extensionsUsed": ["KHR_texture_transform", "KHR_materials_ior"]"#);
+    std::fs::write(dir.join("optional.gltf"), gltf_embedded(&optional, &bin)).unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&dir.join("optional.gltf"), None).unwrap();
+    let notices: Vec<&String> = loaded.warnings.iter().filter(|w| w.contains("KHR_")).collect();
+    assert_eq!(notices.len(), 1, "one notice: {:?}", loaded.warnings);
+    assert!(
+        notices[0].contains("KHR_texture_transform, KHR_materials_ior") && notices[0].contains("drawn without them")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

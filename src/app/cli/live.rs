@@ -188,6 +188,7 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
             let progress = |done: usize, total: usize| {
                 bar.set_length(total as u64);
                 bar.set_position(done as u64);
+                true
             };
             let (model, cached) = cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &progress)?;
             let mut lines = describe(&model, cached);

@@ -22,7 +22,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     let at = |e: String| SceneError::at(path, None, e);
     let bytes =
         crate::util::read_limited(path, crate::util::limits::OBJ, "glTF file").map_err(|e| SceneError::io(path, &e))?;
-    let gltf = parse(&bytes).map_err(|e| at(format!("not a valid glTF file: {e}")))?;
+    let gltf = parse(&bytes).map_err(|e| at(e.message()))?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut buffers = Vec::new();
     for buffer in gltf.document.buffers() {
@@ -43,6 +43,17 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         buffers.push(data);
     }
     let mut warnings = Vec::new();
+    // Optional extensions: the file reads without them, drawn as if they were not there (one notice).
+    let used: Vec<&str> = gltf.document.extensions_used().collect();
+    if !used.is_empty() {
+        warnings.push(format!(
+            "{}: uses the glTF extension{} {}, which shadelab does not implement: drawn without {}",
+            path.display(),
+            if used.len() > 1 { "s" } else { "" },
+            used.join(", "),
+            if used.len() > 1 { "them" } else { "it" }
+        ));
+    }
     let mut textures = Textures::new();
     let mut parts = Vec::new();
     let scene = gltf.document.default_scene().or_else(|| gltf.document.scenes().next());
@@ -85,9 +96,37 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     Ok(LoadedModel { parts, warnings })
 }
 
+/// Why a glTF file was not read.
+enum Unread {
+    /// It requires extensions shadelab does not implement.
+    Requires(Vec<String>),
+    /// It is not valid glTF.
+    Invalid(String),
+}
+
+impl From<String> for Unread {
+    fn from(e: String) -> Self {
+        Self::Invalid(e)
+    }
+}
+
+impl Unread {
+    fn message(self) -> String {
+        match self {
+            Self::Requires(names) => format!(
+                "requires the glTF extension{} {}, which shadelab does not implement; export the model without it \
+                 (in Blender's glTF export: Compression off)",
+                if names.len() > 1 { "s" } else { "" },
+                names.join(", ")
+            ),
+            Self::Invalid(e) => format!("not a valid glTF file: {e}"),
+        }
+    }
+}
+
 /// The document and binary chunk of a `.gltf` or `.glb` file. Every index the JSON holds is checked against the
 /// array it names before the gltf crate validates the rest: its validation indexes some arrays unchecked.
-fn parse(bytes: &[u8]) -> Result<::gltf::Gltf, String> {
+fn parse(bytes: &[u8]) -> Result<::gltf::Gltf, Unread> {
     let (json, blob) = if bytes.starts_with(b"glTF") {
         let glb = ::gltf::binary::Glb::from_slice(bytes).map_err(|e| e.to_string())?;
         (glb.json.into_owned(), glb.bin.map(std::borrow::Cow::into_owned))
@@ -95,10 +134,23 @@ fn parse(bytes: &[u8]) -> Result<::gltf::Gltf, String> {
         (bytes.to_vec(), None)
     };
     let value: serde_json::Value = serde_json::from_slice(&json).map_err(|e| e.to_string())?;
+    let required = extensions(&value, "extensionsRequired");
+    if !required.is_empty() {
+        // Checked first: a required extension changes how the file must be read (Draco's accessors have no
+        // buffer view), so whatever else would be said of it is beside the point.
+        return Err(Unread::Requires(required));
+    }
     check_indices(&value, &value, "")?;
     let root: ::gltf::json::Root = serde_json::from_value(value).map_err(|e| e.to_string())?;
     let document = ::gltf::Document::from_json(root).map_err(|e| e.to_string())?;
     Ok(::gltf::Gltf { document, blob })
+}
+
+/// The names in the top-level string array `key` (`extensionsRequired`, `extensionsUsed`) of a glTF document.
+fn extensions(value: &serde_json::Value, key: &str) -> Vec<String> {
+    value.get(key).and_then(|v| v.as_array()).map_or_else(Vec::new, |names| {
+        names.iter().map(|n| n.as_str().map_or_else(|| n.to_string(), str::to_string)).collect()
+    })
 }
 
 /// The top-level array an index under `key` names (at `parent`, the key holding the object it is in).

@@ -457,13 +457,16 @@ mod tests {
         assert_eq!(uvs, [[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.0, 0.0]]);
         assert_eq!(mesh.vertices[4].position, mesh.vertices[2].position, "corners keep their positions");
         let short = text.replace("4 0 1 2 3 8 0 0 1 0 1 1 0 1", "4 0 1 2 3 6 0 0 1 0 1 1");
-        let e = read(short.as_bytes()).err().expect("an error");
+        let Err(e) = read(short.as_bytes()) else { panic!("a count mismatch read") };
         assert!(e.contains("4 corners but 3 texture coordinate pairs"), "{e}");
     }
 
     #[test]
     fn lying_headers_cut_bodies_and_bad_indices_are_named() {
-        let err = |bytes: &[u8]| read(bytes).err().expect("an error");
+        let err = |bytes: &[u8]| match read(bytes) {
+            Ok(_) => panic!("read"),
+            Err(e) => e,
+        };
         let e = err(SQUARE.replace("element vertex 4", "element vertex 4000000000").as_bytes());
         assert!(e.contains("4000000000 vertex elements") && e.contains("cut short"), "{e}");
         let b = binary(true);

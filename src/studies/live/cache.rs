@@ -127,7 +127,7 @@ pub fn load_or_fit(
     scene: &Scene,
     entry: usize,
     options: &FitOptions,
-    progress: &dyn Fn(usize, usize),
+    progress: &dyn Fn(usize, usize) -> bool,
 ) -> anyhow::Result<(ErrorModel, bool)> {
     let key = key(&ctx.info, scene, entry, options);
     if let Some(model) = folder.and_then(|f| load(f, &key)) {

@@ -151,7 +151,7 @@ pub fn check(
     model: &ErrorModel,
     options: &FitOptions,
     holdout: &Holdout,
-    progress: &dyn Fn(usize, usize),
+    progress: &dyn Fn(usize, usize) -> bool,
 ) -> anyhow::Result<ObjectCheck> {
     let alone = alone(scene, entry);
     let objects: Vec<&_> = alone.objects.iter().collect();
@@ -223,7 +223,9 @@ pub fn check(
                     within: Bound::object(tolerance).holds(m),
                 });
             }
-            progress(d * holdout.sizes.len() + k + 1, total);
+            if !progress(d * holdout.sizes.len() + k + 1, total) {
+                anyhow::bail!("stopped");
+            }
         }
     }
     let pairs = |pick: fn(ObjectError) -> f64| -> Vec<(f64, f64)> {

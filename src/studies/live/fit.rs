@@ -256,13 +256,13 @@ fn draw_settings(variant: Variant, options: &FitOptions) -> DrawSettings {
 }
 
 /// Fits the error model of `scene`'s `[[object]]` table `entry` on `ctx`; `progress(done, total)` is called
-/// after each step.
+/// after each step, and the fit stops (an error) where it returns false.
 pub fn fit(
     ctx: &Arc<Context>,
     scene: &Scene,
     entry: usize,
     options: &FitOptions,
-    progress: &dyn Fn(usize, usize),
+    progress: &dyn Fn(usize, usize) -> bool,
 ) -> anyhow::Result<ErrorModel> {
     let start = std::time::Instant::now();
     let alone = alone(scene, entry);
@@ -302,7 +302,9 @@ pub fn fit(
             }
         }
         done += 1;
-        progress(done, total);
+        if !progress(done, total) {
+            anyhow::bail!("stopped");
+        }
         let dominated = dominated(&candidates, declared, |c| gpu_ms[c][k]);
         let mut skipped = vec![false; candidates.len()];
         for &direction in &options.directions {
@@ -327,7 +329,9 @@ pub fn fit(
                 }
             }
             done += 1;
-            progress(done, total);
+            if !progress(done, total) {
+                anyhow::bail!("stopped");
+            }
         }
         for c in (0..candidates.len()).filter(|&c| skipped[c]) {
             error[c][k] = NOT_MEASURED;

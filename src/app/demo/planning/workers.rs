@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 
@@ -35,6 +35,22 @@ pub struct Fitter {
     pub progress: Arc<(AtomicUsize, AtomicUsize, AtomicUsize)>,
     /// The validation messages of the fitter's device.
     pub counts: Arc<Mutex<Option<Arc<MessageCounts>>>>,
+    /// Set when the fitter is dropped: a fit in progress stops at its next step.
+    stop: Arc<AtomicBool>,
+    /// The thread, joined when the fitter is dropped: its device must be gone before the process exits (a
+    /// device destroyed by a thread while the process's exit tears the driver down crashed it).
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Fitter {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        // No more jobs: the thread's receive ends, and it drops its device.
+        self.jobs = mpsc::channel().0;
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
 }
 
 impl Fitter {
@@ -44,7 +60,8 @@ impl Fitter {
         let (outbox, results) = mpsc::channel();
         let progress = Arc::new((AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0)));
         let counts = Arc::new(Mutex::new(None));
-        let (shared, shared_counts) = (progress.clone(), counts.clone());
+        let stop = Arc::new(AtomicBool::new(false));
+        let (shared, shared_counts, stopped) = (progress.clone(), counts.clone(), stop.clone());
         let spawned = std::thread::Builder::new().name("shadelab-fit".into()).spawn(move || {
             let ctx = match Context::new(&ContextOptions::headless(validation, device)) {
                 Ok(ctx) => ctx,
@@ -61,9 +78,13 @@ impl Fitter {
             // without a cache folder (cache::key).
             let mut fitted: HashMap<String, ErrorModel> = HashMap::new();
             while let Ok((epoch, scene, entry)) = inbox.recv() {
+                if stopped.load(Ordering::Relaxed) {
+                    break; // the jobs still queued are for a window that closed
+                }
                 let report = |done: usize, total: usize| {
                     shared.0.store(done, Ordering::Relaxed);
                     shared.1.store(total, Ordering::Relaxed);
+                    !stopped.load(Ordering::Relaxed)
                 };
                 report(0, 0);
                 shared.2.store(entry, Ordering::Relaxed);
@@ -83,10 +104,9 @@ impl Fitter {
                 }
             }
         });
-        if let Err(e) = spawned {
-            log::warn!("cannot start the error-model thread ({e}); live planning stays off");
-        }
-        Self { jobs, results, progress, counts }
+        let thread =
+            spawned.map_err(|e| log::warn!("cannot start the error-model thread ({e}); live planning stays off")).ok();
+        Self { jobs, results, progress, counts, stop, thread }
     }
 }
 
