@@ -87,7 +87,10 @@ EOF
     series distances assets/scenes/distances.toml 0 -6 12
     if [ -f "$root/../shared/content/fuze/fuze.ply" ]; then
         echo "A model made elsewhere: fuze.ply (binary PLY with vertex colours and a texture) from the trimesh"
-        echo "repository (\`models/fuze.ply\`, MIT licence), as it is."
+        echo "repository (\`models/fuze.ply\`, MIT licence), as it is. Its label is a detailed texture seen minified:"
+        echo "the rasteriser samples its mipmaps, the exact reference the full texture at each pixel's centre (one"
+        echo "sample a pixel, as the window draws), so even the finest candidate measures over the bound, more so as"
+        echo "the bottle shrinks: the reference's aliasing, which the model predicts, not a candidate's fault."
         echo
         series fuze ../shared/content/fuze/fuze.ply 0 -8 -8 16
     fi
