@@ -99,6 +99,25 @@ fn phong_interpolation_matches_the_oracle_per_pixel_for_every_model_and_term_mas
     });
 }
 
+/// `scene` drawn under Phong interpolation with each of `reflections`, each image checked against the oracle per
+/// pixel ([`check_phong`]).
+fn drawn_as_the_oracle_says(
+    ctx: &std::sync::Arc<shadelab::gpu::vk::Context>,
+    scene: &Scene,
+    reflections: [Reflection; 2],
+) -> Vec<(Reflection, FloatImage)> {
+    let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
+    let a = aovs(&mut r);
+    reflections
+        .into_iter()
+        .map(|reflection| {
+            let img = render(&mut r, Variant::new(Interpolation::Phong, reflection), Output::Shade, Terms::ALL, SIZE);
+            check_phong(scene, &a, &img, reflection, Terms::ALL);
+            (reflection, img)
+        })
+        .collect()
+}
+
 #[test]
 fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
     with_gpu(|ctx| {
@@ -107,12 +126,8 @@ fn normalised_phong_and_blinn_lobes_match_the_oracle_and_change_the_image() {
             o.material.normalized = true;
         }
         let mut plain = default_renderer(ctx);
-        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
-        let a = aovs(&mut r);
-        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
+        for (reflection, img) in drawn_as_the_oracle_says(ctx, &scene, [Reflection::Phong, Reflection::BlinnPhong]) {
             let variant = Variant::new(Interpolation::Phong, reflection);
-            let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
-            check_phong(&scene, &a, &img, reflection, Terms::ALL);
             let unnormalised = render(&mut plain, variant, Output::Shade, Terms::ALL, SIZE);
             let changed = img.pixels.iter().zip(&unnormalised.pixels).filter(|(x, y)| (x[0] - y[0]).abs() > 0.01);
             assert!(changed.count() > 500, "{reflection}: normalising the lobe left the image as it was");
@@ -134,12 +149,7 @@ fn physical_materials_draw_phong_and_blinn_matched_to_their_roughness_and_fresne
                 o.material.conductor = Some(shadelab::model::shading::Conductor { n, k: glam::Vec3::ZERO });
             }
         }
-        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
-        let a = aovs(&mut r);
-        for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
-            let variant = Variant::new(Interpolation::Phong, reflection);
-            let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
-            check_phong(&scene, &a, &img, reflection, Terms::ALL);
+        for (reflection, img) in drawn_as_the_oracle_says(ctx, &scene, [Reflection::Phong, Reflection::BlinnPhong]) {
             let saturated = img.pixels.iter().filter(|p| p[..3].iter().all(|&c| c >= 1.0)).count();
             assert!(saturated < 50, "{reflection}: {saturated} pixels white, as unmatched m_shi 0 draws them");
         }
@@ -159,12 +169,9 @@ fn metals_match_the_oracle_per_pixel_and_take_their_colour_from_n_and_k() {
             assert!(c.band_average(&n).min_element() > 0.0);
         }
         let mut plain = default_renderer(ctx);
-        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).expect("upload");
-        let a = aovs(&mut r);
-        for reflection in [Reflection::CookTorrance, Reflection::Schlick] {
+        let physical = [Reflection::CookTorrance, Reflection::Schlick];
+        for (reflection, img) in drawn_as_the_oracle_says(ctx, &scene, physical) {
             let variant = Variant::new(Interpolation::Phong, reflection);
-            let img = render(&mut r, variant, Output::Shade, Terms::ALL, SIZE);
-            check_phong(&scene, &a, &img, reflection, Terms::ALL);
             let dielectric = render(&mut plain, variant, Output::Shade, Terms::ALL, SIZE);
             let changed = img.pixels.iter().zip(&dielectric.pixels).filter(|(x, y)| (x[0] - y[0]).abs() > 0.01);
             assert!(changed.count() > 500, "{reflection}: the metal looks as the dielectric did");
