@@ -311,8 +311,65 @@ pub fn file_stem(name: &str) -> String {
     if kept.chars().all(|c| c == '_') { "scene".into() } else { kept }
 }
 
+/// The file that a model file in `dir` names `name`, found as other tools find it: backslashes read as separators
+/// (a file written on Windows, `.\tex\Wood.jpg`); where no file has the name as written, the one whose name differs
+/// from it only in letter case (component by component); failing that, a file of its last component's name beside
+/// the model (an absolute path from the author's machine). Where none is found, the name as written (tidied), so
+/// that the message says what the file asked for.
+pub fn beside(dir: &Path, name: &str) -> std::path::PathBuf {
+    use std::path::Component;
+    let written = tidy_path(&dir.join(name.replace('\\', "/")));
+    if written.exists() {
+        return written;
+    }
+    let any_case = || {
+        let mut found = std::path::PathBuf::new();
+        for c in written.components() {
+            let next = found.join(c);
+            let Component::Normal(part) = c else {
+                found = next;
+                continue;
+            };
+            if next.exists() {
+                found = next;
+                continue;
+            }
+            let want = part.to_str()?.to_lowercase();
+            let parent = if found.as_os_str().is_empty() { Path::new(".") } else { found.as_path() };
+            let entry = std::fs::read_dir(parent)
+                .ok()?
+                .filter_map(Result::ok)
+                .find(|e| e.file_name().to_str().is_some_and(|n| n.to_lowercase() == want))?;
+            found.push(entry.file_name());
+        }
+        Some(found)
+    };
+    let last = || {
+        let file = Path::new(&name.replace('\\', "/")).file_name()?.to_owned();
+        let at = dir.join(file);
+        at.exists().then_some(at)
+    };
+    any_case().or_else(last).unwrap_or(written)
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn a_file_named_as_windows_writes_it_or_in_another_case_is_found_beside_the_model() {
+        let dir = std::env::temp_dir().join(format!("shadelab-beside-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("Textures")).unwrap();
+        std::fs::write(dir.join("Textures").join("Wood.JPG"), b"x").unwrap();
+        std::fs::write(dir.join("plain.png"), b"x").unwrap();
+        let found = dir.join("Textures").join("Wood.JPG");
+        assert_eq!(beside(&dir, ".\\Textures\\Wood.JPG"), found, "backslashes");
+        assert_eq!(beside(&dir, "textures/wood.jpg"), found, "another letter case");
+        assert_eq!(beside(&dir, "TEXTURES\\wood.jpg"), found, "both");
+        assert_eq!(beside(&dir, "C:\\Users\\me\\plain.png"), dir.join("plain.png"), "the author's absolute path");
+        assert_eq!(beside(&dir, "plain.png"), dir.join("plain.png"));
+        assert_eq!(beside(&dir, "missing.png"), dir.join("missing.png"), "none: the name as written");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
     use super::*;
 
     #[test]

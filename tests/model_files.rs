@@ -403,3 +403,19 @@ fn a_gltf_requiring_an_extension_is_refused_naming_it_and_an_optional_one_is_not
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_obj_written_on_windows_finds_its_material_library_and_textures_whatever_the_separators_and_case() {
+    let dir = temp_dir("windows-paths");
+    std::fs::create_dir_all(dir.join("textures")).unwrap();
+    let red = Rgba8Image { width: 2, height: 2, pixels: [200, 20, 20, 255].repeat(4) };
+    std::fs::write(dir.join("textures").join("brick.png"), red.encode_png().unwrap()).unwrap();
+    std::fs::write(dir.join("box.mtl"), "newmtl brick\nKd 1 1 1\nmap_Kd .\\Textures\\Brick.PNG\n").unwrap();
+    let mesh = Shape::Cube.mesh(Some(1));
+    let obj = obj_export::to_obj(&mesh, "box", "test").replace("o box", "mtllib Box.MTL\no box\nusemtl brick");
+    std::fs::write(dir.join("box.obj"), obj).unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&dir.join("box.obj"), None).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    assert!(loaded.parts.iter().all(|p| p.texture.is_some()), "the texture found");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -163,7 +163,7 @@ impl MtlMaps {
             let what = format!("{keyword} options {} are not supported and are ignored", list.join(" "));
             warnings.push(at.at(keyword, &what));
         }
-        let path = crate::util::tidy_path(&at.dir.join(file));
+        let path = crate::util::beside(at.dir, &file);
         if let Some(cached) = self.files.get(&(path.clone(), texels)) {
             return Ok(cached.clone().map(|t| (path, t)));
         }
