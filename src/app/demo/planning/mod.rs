@@ -12,13 +12,13 @@
 //! its bound marked `OVER`, and a model that predicted less than was measured corrected (and stored so).
 
 mod facing;
+mod fitting;
 mod judge;
 mod verification;
 mod workers;
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::Ordering;
 use std::sync::mpsc::{self, Receiver};
 
 use glam::Vec3;
@@ -338,60 +338,11 @@ impl Planning {
         Some(s)
     }
 
-    /// What the fitter is doing, for the panel: `None` when every model is in.
-    pub fn progress(&self) -> Option<String> {
-        if self.fitting == 0 {
-            return None;
-        }
-        let (done, total) =
-            (self.fitter.progress.0.load(Ordering::Relaxed), self.fitter.progress.1.load(Ordering::Relaxed));
-        let entry = self.fitter.progress.2.load(Ordering::Relaxed);
-        let name = self.units.iter().find(|u| u.entry == entry).map_or("", |u| &u.name);
-        let ready = self.units.len().saturating_sub(self.fitting);
-        Some(format!(
-            "fitting the error model of {name}: step {done} of {total} (once per material and device); {ready} of {} \
-             tables ready",
-            self.units.len()
-        ))
-    }
-
-    /// The validation messages of the fitter's device so far.
-    pub fn validation_messages(&self) -> u32 {
-        self.fitter.counts.lock().unwrap_or_else(|p| p.into_inner()).as_ref().map_or(0, |c| c.total())
-    }
-
     /// One frame's planning for `scene` seen in views of `view` pixels (width, height); `budget` bounds a new
     /// mesh's bytes. Sets each planned object's variant, asks for meshes, and takes the ones that arrived.
     pub fn plan(&mut self, scene: &mut Scene, view: [u32; 2], budget: u64) -> Changed {
         let mut changed = Changed::default();
-        while let Ok(fitted) = self.fitter.results.try_recv() {
-            self.fitting = self.fitting.saturating_sub(1);
-            if fitted.epoch != self.epoch {
-                continue;
-            }
-            let (ready, tables) = (self.units.len() - self.fitting, self.units.len());
-            let after = self.restaged.elapsed().as_secs_f64();
-            if let Some(u) = self.units.iter_mut().find(|u| u.entry == fitted.entry) {
-                match fitted.model {
-                    Ok(model) => {
-                        let how = match fitted.source {
-                            "fitted" => format!("fitted in {:.1} s", model.seconds),
-                            other => other.to_string(),
-                        };
-                        println!(
-                            "planning: {}'s error model ready {after:.1} s after planning began ({how}; {ready} of \
-                             {tables} tables)",
-                            u.name
-                        );
-                        u.model = Some(model);
-                    }
-                    Err(e) => {
-                        log::warn!("no error model for {}: {e}", u.name);
-                        u.failed = Some(e);
-                    }
-                }
-            }
-        }
+        self.take_models();
         while let Ok(built) = self.tessellator.results.try_recv() {
             if built.epoch != self.epoch {
                 continue;
