@@ -3,6 +3,7 @@
 use std::sync::atomic::Ordering;
 
 use super::Planning;
+use super::workers::Source;
 
 impl Planning {
     /// What the fitter is doing, for the panel: `None` when every model is in.
@@ -40,8 +41,9 @@ impl Planning {
                 match fitted.model {
                     Ok(model) => {
                         let how = match fitted.source {
-                            "fitted" => format!("fitted in {:.1} s", model.seconds),
-                            other => other.to_string(),
+                            Source::Fitted | Source::Failed => format!("fitted in {:.1} s", model.seconds),
+                            Source::Cache => "read from the cache".to_string(),
+                            Source::Shared => "another table's, of the same mesh and material lit alike".to_string(),
                         };
                         println!(
                             "planning: {}'s error model ready {after:.1} s after planning began ({how}; {ready} of \

@@ -21,8 +21,21 @@ pub struct Fitted {
     pub entry: usize,
     /// The model, or why there is none.
     pub model: Result<ErrorModel, String>,
-    /// Where it came from: fitted, read from the cache, or another table's.
-    pub source: &'static str,
+    /// Where it came from.
+    pub source: Source,
+}
+
+/// Where a table's model came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// Fitted now.
+    Fitted,
+    /// Read from the cache folder.
+    Cache,
+    /// Another table's of this session, of the same key.
+    Shared,
+    /// None: the fit failed.
+    Failed,
 }
 
 /// The thread that fits (or loads) models, one table at a time.
@@ -68,7 +81,7 @@ impl Fitter {
                 Err(e) => {
                     while let Ok((epoch, _, entry)) = inbox.recv() {
                         let model = Err(format!("no device to fit on: {e}"));
-                        let _ = outbox.send(Fitted { epoch, entry, model, source: "none" });
+                        let _ = outbox.send(Fitted { epoch, entry, model, source: Source::Failed });
                     }
                     return;
                 }
@@ -90,13 +103,13 @@ impl Fitter {
                 shared.2.store(entry, Ordering::Relaxed);
                 let key = cache::key(&ctx.info, &scene, entry, &options);
                 let (model, source) = match fitted.get(&key) {
-                    Some(model) => (Ok(model.clone()), "another table's, of the same mesh and material lit alike"),
+                    Some(model) => (Ok(model.clone()), Source::Shared),
                     None => match cache::load_or_fit(&ctx, folder.as_deref(), &scene, entry, &options, &report) {
                         Ok((model, cached)) => {
                             fitted.insert(key, model.clone());
-                            (Ok(model), if cached { "read from the cache" } else { "fitted" })
+                            (Ok(model), if cached { Source::Cache } else { Source::Fitted })
                         }
-                        Err(e) => (Err(format!("{e:#}")), "none"),
+                        Err(e) => (Err(format!("{e:#}")), Source::Failed),
                     },
                 };
                 if outbox.send(Fitted { epoch, entry, model, source }).is_err() {
