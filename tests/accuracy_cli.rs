@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use shadelab::model::image::{FloatImage, Rgba8Image};
+use shadelab::model::shading::Variant;
 
 /// The commands that time frames run one at a time, so that they do not time each other.
 static TIMING: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -206,7 +207,7 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
         serde_json::from_slice(&std::fs::read(dir.join("out/chart.json")).unwrap()).unwrap();
     let points = report["points"].as_array().unwrap();
     // lavapipe offers 4 samples, so the sweep has 1 and 4 per pixel.
-    assert_eq!(points.len(), 3 * 15 * 2, "3 tessellations × 15 variants × 2 sample counts");
+    assert_eq!(points.len(), 3 * Variant::all().count() * 2, "3 tessellations × every variant × 2 sample counts");
     assert!(points.iter().any(|p| p["frontier"] == true));
     let flip = |variant: &str, tess: &str, samples: u64| {
         points.iter().find(|p| p["variant"] == variant && p["tessellation"] == tess && p["samples"] == samples).unwrap()
@@ -376,7 +377,7 @@ fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh
     let p: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let c = choice(&p, "fine");
     let timed = c["timed"].as_array().unwrap();
-    assert_eq!(timed.len(), 15, "every variant meets FLIP 0.5 and is timed: {c}");
+    assert_eq!(timed.len(), Variant::all().count(), "every variant meets FLIP 0.5 and is timed: {c}");
     // Never a candidate measured slower than the fastest's noise, however simple (flat is the slowest here).
     follows_the_rule(c);
     let ms = |t: &serde_json::Value| t["gpu_ms"].as_f64().unwrap();

@@ -31,9 +31,10 @@ fn spec_uber_and_separate_builds_render_the_same_image() {
                 assert!(levels <= 1, "{variant}: {build} 8-bit output differs by {levels} levels");
             }
         }
-        // One uber pipeline serves all 15 variants; separate builds one per variant; each into the float target
+        // One uber pipeline serves every variant; separate builds one per variant; each into the float target
         // and the 8-bit one whose codes the pass's last step writes.
-        assert_eq!(r.pass().pipeline_count(), 2 * (15 + 1 + 15));
+        let variants = Variant::all().count();
+        assert_eq!(r.pass().pipeline_count(), 2 * (variants + 1 + variants));
     });
 }
 

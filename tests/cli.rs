@@ -8,6 +8,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use shadelab::model::image::Rgba8Image;
+use shadelab::model::shading::Reflection;
 
 fn shadelab(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
@@ -84,10 +85,10 @@ fn every_variants_png_is_the_exact_encoding_of_its_exr_code_for_code() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let reflections = ["lambert", "phong", "blinn-phong", "cook-torrance", "schlick"];
+    let reflections: Vec<&str> = Reflection::ALL.iter().map(|r| r.name()).collect();
     let mut cases: Vec<(&str, &str, &str)> = ["flat", "gouraud", "phong"]
         .into_iter()
-        .flat_map(|i| reflections.into_iter().map(move |r| (i, r, "1")))
+        .flat_map(|i| reflections.iter().map(move |r| (i, *r, "1")))
         .collect();
     cases.extend([("gouraud", "schlick", "4"), ("phong", "blinn-phong", "4"), ("flat", "lambert", "4")]);
     let mut boundary_pixels = 0;
@@ -187,7 +188,7 @@ fn unknown_values_are_rejected_with_the_valid_ones_listed() {
     let dir = temp_dir("bad-values");
     let cases: [(&[&str], &str); 7] = [
         (&["render", "--interp", "gooraud"], "flat, gouraud, phong"),
-        (&["render", "--reflect", "ward"], "lambert, phong, blinn-phong, cook-torrance, schlick"),
+        (&["render", "--reflect", "ward"], "lambert, phong, blinn-phong, cook-torrance, schlick, gltf"),
         (&["render", "--terms", "ambient,glow"], "ambient, diffuse, specular"),
         (&["render", "--size", "800by600"], "WIDTHxHEIGHT"),
         (&["render", "--size", "0x600"], "from 1 to 16384"),

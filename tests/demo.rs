@@ -1,6 +1,6 @@
 //! The windowed demo under X and as a native Wayland client: it opens, renders, and exits by itself with zero
 //! validation messages; its screenshots equal headless renders code for code (one view, MSAA and split views); it
-//! survives a resize storm through 0 × 0; and it switches through all 15 variants by key — also as a device
+//! survives a resize storm through 0 × 0; and it switches through every variant by key — also as a device
 //! without geometry shaders on Vulkan 1.2. Without a display the tests start Xvfb (weston for Wayland); without
 //! them they skip, except under CI=true, where they fail.
 
@@ -158,17 +158,17 @@ fn resize_storm(display: Option<Display>, name: &str) {
 }
 
 #[test]
-fn keys_switch_through_all_fifteen_variants() {
-    keys_switch_through_all_fifteen_variants_as(None);
+fn keys_switch_through_all_variants() {
+    keys_switch_through_all_variants_as(None);
 }
 
 #[test]
-fn keys_switch_through_all_fifteen_variants_without_geometry_shaders_on_vulkan_1_2() {
+fn keys_switch_through_all_variants_without_geometry_shaders_on_vulkan_1_2() {
     // Flat by vertex pulling: within one code of the headless geometry stage's image.
-    keys_switch_through_all_fifteen_variants_as(Some(common::OTHER_DEVICES[0]));
+    keys_switch_through_all_variants_as(Some(common::OTHER_DEVICES[0]));
 }
 
-fn keys_switch_through_all_fifteen_variants_as(mask: Option<&str>) {
+fn keys_switch_through_all_variants_as(mask: Option<&str>) {
     let Some(display) = display() else { return };
     let dir = temp_dir(if mask.is_some() { "keys-masked" } else { "keys" });
     let mut script = String::from("frames 1\n");
@@ -189,7 +189,7 @@ fn keys_switch_through_all_fifteen_variants_as(mask: Option<&str>) {
         mask,
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("15 pipelines built up front, 0 on demand"), "switching compiled pipelines: {stdout}");
+    assert!(stdout.contains(&format!("{} pipelines built up front, 0 on demand", Variant::all().count())), "switching compiled pipelines: {stdout}");
     let shots: Vec<_> = expected
         .iter()
         .map(|v| Rgba8Image::read_png(&dir.join(format!("{}-{}.png", v.interpolation, v.reflection))).unwrap())

@@ -14,7 +14,7 @@ use shadelab::model::shading::{Interpolation, Output, Reflection, Terms, Variant
 const SIZE: (u32, u32) = (160, 120);
 
 #[test]
-fn all_fifteen_variants_render_finite_and_distinct() {
+fn every_variant_renders_finite_and_distinct() {
     with_each_device(|ctx| {
         let mut r = default_renderer(ctx);
         let background = r.scene().background;
@@ -27,7 +27,7 @@ fn all_fifteen_variants_render_finite_and_distinct() {
             assert!(lit.count() > (SIZE.0 * SIZE.1 / 4) as usize, "{variant}: the scene barely covers the image");
             images.push((variant, img));
         }
-        assert_eq!(r.pass().pipeline_count(), 15);
+        assert_eq!(r.pass().pipeline_count(), Variant::all().count());
         // Models that differ must give different images (Lambert has no specular, the rest differ in it).
         for (i, (va, a)) in images.iter().enumerate() {
             for (vb, b) in &images[i + 1..] {

@@ -1,4 +1,4 @@
-// The illumination equation i_tot = i_amb + sum_k (i_diff^k + i_spec^k) with the five reflection models.
+// The illumination equation i_tot = i_amb + sum_k (i_diff^k + i_spec^k) with the six reflection models.
 // Formulas and sources: docs/models.md. src/model/shading/oracle.rs is the same code in f64; keep them in step,
 // including every guard below (each is listed with its reason in docs/models.md).
 #ifndef ILLUMINATION_GLSL
@@ -54,6 +54,25 @@ vec3 normal_reflectance(float eta) {
     }
     float e = (eta - 1.0) / (eta + 1.0);
     return vec3(e * e);
+}
+
+// Schlick's approximation of the Fresnel term, F0 + (1 - F0)(1 - cos)^5, F0 the material's (normal_reflectance).
+vec3 fresnel_schlick(float c, float eta) {
+    vec3 f0 = normal_reflectance(eta);
+    return f0 + (1.0 - f0) * pow(max(1.0 - c, 0.0), 5.0);
+}
+
+// The share of one light's diffuse term the model keeps: glTF's 1 - F(v.h), the light its specular lobe did not
+// reflect (the spec's mix of diffuse and specular); 1 for every other model (the lecture's i_diff). v and l unit.
+vec3 diffuse_weight(vec3 v, vec3 l, float eta) {
+    if (REFLECTION != REFLECT_GLTF) {
+        return vec3(1.0);
+    }
+    vec3 hv = l + v;
+    float h2 = dot(hv, hv);
+    // l = -v: no half vector, the weight at normal incidence
+    float vh = h2 > MIN_LENGTH2 ? clamp(dot(v, hv * inversesqrt(h2)), MIN_COSINE, 1.0) : 1.0;
+    return 1.0 - fresnel_schlick(vh, eta);
 }
 
 // Tangent orthogonalised against n (Gram-Schmidt); any perpendicular when the tangent is missing or parallel.
@@ -113,11 +132,19 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
         // pi * D F G / (4 (n.l)(n.v)) * (n.l)
         return f * (PI * d * g / (4.0 * nv));
     }
+    if (REFLECTION == REFLECT_GLTF) {
+        // glTF 2.0, Appendix B: GGX D of alpha = the roughness (glTF's perceptual roughness squared), the
+        // height-correlated Smith V = G / (4 (n.l)(n.v)), Schlick's F. pi * F D V * (n.l).
+        float a2 = roughness * roughness;
+        float dd = nh * nh * (a2 - 1.0) + 1.0;
+        float d = a2 / (PI * dd * dd);
+        float vis = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
+        return fresnel_schlick(vh, eta) * (PI * d * vis * nl);
+    }
     // Schlick 1994: rational zenith Z(t), azimuth A(w), Smith-like G, Fresnel approximation.
     float r = roughness * roughness;
     float p = clamp(params.w, MIN_ISOTROPY, 1.0);
-    vec3 f0 = normal_reflectance(eta);
-    vec3 s = f0 + (1.0 - f0) * pow(max(1.0 - vh, 0.0), 5.0);
+    vec3 s = fresnel_schlick(vh, eta);
     float zd = 1.0 + r * nh * nh - nh * nh;
     float z = r / (zd * zd);
     vec3 hp = h - n * nh;
@@ -183,7 +210,7 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
             continue; // light behind the surface: neither diffuse nor specular
         }
         if ((terms & TERM_DIFFUSE) != 0u) {
-            lit.base += products.diffuse.rgb * nl; // m_diff S_diff (n.l)
+            lit.base += products.diffuse.rgb * nl * diffuse_weight(v, l, max(params.z, 1.0)); // m_diff S_diff (n.l)
         }
         if (REFLECTION != REFLECT_LAMBERT && (terms & TERM_SPECULAR) != 0u) {
             lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, params);

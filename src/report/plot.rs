@@ -63,15 +63,19 @@ fn register_font() -> anyhow::Result<()> {
     .map_err(anyhow::Error::msg)
 }
 
-/// The colour of a reflection model.
+/// The colour of a reflection model: Lambert grey, then a categorical palette in the models' order.
 pub fn colour(r: Reflection) -> RGBColor {
-    match r {
-        Reflection::Lambert => RGBColor(120, 120, 120),
-        Reflection::Phong => RGBColor(31, 119, 180),
-        Reflection::BlinnPhong => RGBColor(44, 160, 44),
-        Reflection::CookTorrance => RGBColor(214, 39, 40),
-        Reflection::Schlick => RGBColor(148, 103, 189),
-    }
+    const PALETTE: [RGBColor; 8] = [
+        RGBColor(120, 120, 120),
+        RGBColor(31, 119, 180),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(140, 86, 75),
+        RGBColor(23, 190, 207),
+    ];
+    PALETTE[r.value() as usize % PALETTE.len()]
 }
 
 /// A chart that can draw itself on any plotters backend.

@@ -99,7 +99,7 @@ pub struct ViewArgs {
     /// Interpolation: flat, gouraud or phong.
     #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
     pub interp: Interpolation,
-    /// Reflection model: lambert, phong, blinn-phong, cook-torrance or schlick.
+    /// Reflection model: lambert, phong, blinn-phong, cook-torrance, schlick or gltf (glTF 2.0's metallic-roughness BRDF).
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
     pub reflect: Reflection,
     /// Where Gouraud's colours and Phong's normals are interpolated: perspective (correct, the GPU's way) or
@@ -140,7 +140,7 @@ pub struct ReferenceArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
-    /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance or schlick.
+    /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance, schlick or gltf.
     #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
     pub reflect: Reflection,
     /// Terms of the equation, comma-separated: ambient,diffuse,specular,emission (or all).

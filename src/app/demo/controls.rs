@@ -434,7 +434,7 @@ mod tests {
             }
             c.apply(action_for_key("i").unwrap());
         }
-        assert_eq!(seen.len(), 15, "I and R reach all 15 variants");
+        assert_eq!(seen.len(), Variant::all().count(), "I and R reach every variant");
         c.apply(action_for_key("s").unwrap());
         assert_eq!(c.views[0].terms, Terms::ALL.without(Terms::SPECULAR));
         c.apply(action_for_key("S").unwrap());

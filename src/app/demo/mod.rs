@@ -1,4 +1,4 @@
-//! `shadelab demo`: a winit window with a swapchain, live switching between the 15 prebuilt variants, split
+//! `shadelab demo`: a winit window with a swapchain, live switching between the prebuilt variants, split
 //! views comparing variants side by side, an orbit camera, a lab panel and per-view labels (egui), error views
 //! measured in the background, and a scripted mode for tests and screenshots.
 

@@ -45,7 +45,7 @@ pub struct Stats {
     pub planned_ms_sum: f64,
     /// Timed frames that drew the baseline.
     pub baseline_frames: u64,
-    /// Pipelines built when the swapchain format became known (all 15 variants).
+    /// Pipelines built when the swapchain format became known (every variant).
     pub pipelines_up_front: usize,
     /// Pipelines built later, while frames were drawn (zero: switching never compiles).
     pub pipelines_on_demand: usize,

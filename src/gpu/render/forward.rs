@@ -20,7 +20,7 @@ use crate::gpu::vk::{
 use crate::model::Samples;
 use crate::model::scene::{Scene, Vertex};
 use crate::model::shading::{
-    Build, Interpolation, Output, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
+    Build, Interpolation, Output, Reflection, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
 };
 
 /// The depth format of every forward-pass target.
@@ -181,7 +181,7 @@ impl ForwardPass {
         let start = Instant::now();
         let flat = key.variant.interpolation == Interpolation::Flat;
         let (fragment_set, vertex_set) = key.varyings();
-        let index = (key.variant.interpolation.value() * 5 + key.variant.reflection.value()) as usize;
+        let index = (key.variant.interpolation.value() as usize) * Reflection::ALL.len() + key.variant.reflection.value() as usize;
         let textured = key.surface.textured as usize;
         let vert = match key.build {
             Build::Uber => self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,
@@ -309,7 +309,7 @@ impl ForwardPass {
         Ok(raw)
     }
 
-    /// Builds the shaded pipelines of all 15 variants for `scene` into `samples`-sample `color_format` targets
+    /// Builds the shaded pipelines of every variant for `scene` into `samples`-sample `color_format` targets
     /// (the interactive demo does this up front, so switching models only binds a pipeline).
     pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format, samples: Samples) -> Result<()> {
         for variant in Variant::all() {

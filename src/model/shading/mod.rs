@@ -3,6 +3,8 @@
 
 mod material;
 pub mod oracle;
+#[allow(dead_code)] // its generators are build.rs's (OUT_DIR/choices.rs, choices.glsl)
+mod choices;
 mod radiance;
 pub mod scanline;
 mod variant;

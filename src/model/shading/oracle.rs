@@ -1,4 +1,4 @@
-//! The CPU shading oracle: the illumination equation and the five reflection models in f64, with the same
+//! The CPU shading oracle: the illumination equation and the six reflection models in f64, with the same
 //! guards as `shaders/include/illumination.glsl`. Tests check GPU pixels against it; the accuracy work uses
 //! it as the reference. Formulas and sources: docs/models.md.
 
@@ -104,6 +104,32 @@ pub fn beckmann(nh: f64, m: f64) -> f64 {
     ((nh2 - 1.0) / (nh2 * m2)).exp() / (PI * m2 * nh2 * nh2)
 }
 
+/// The GGX (Trowbridge-Reitz) distribution of microfacet normals, D = α² / (π ((n·h)² (α² − 1) + 1)²), with
+/// α = `alpha` (glTF 2.0, Appendix B).
+pub fn ggx(nh: f64, alpha: f64) -> f64 {
+    let a2 = alpha * alpha;
+    let d = nh * nh * (a2 - 1.0) + 1.0;
+    a2 / (PI * d * d)
+}
+
+/// The height-correlated Smith visibility of GGX, V = G / (4 (n·l)(n·v)) =
+/// 0.5 / ((n·l) √((n·v)² (1 − α²) + α²) + (n·v) √((n·l)² (1 − α²) + α²)) (glTF 2.0, Appendix B).
+pub fn smith_visibility(nl: f64, nv: f64, alpha: f64) -> f64 {
+    let a2 = alpha * alpha;
+    0.5 / (nl * (nv * nv * (1.0 - a2) + a2).sqrt() + nv * (nl * nl * (1.0 - a2) + a2).sqrt())
+}
+
+/// The share of one light's diffuse term `reflection` keeps: glTF's 1 − F(v·h), what its specular lobe did not
+/// reflect (F Schlick's, of `fresnel`'s F0); 1 for every other model, the lecture's i_diff. `v`, `l` unit.
+pub fn diffuse_weight<C: Channels>(reflection: Reflection, v: DVec3, l: DVec3, fresnel: &Fresnel<C>) -> C {
+    if reflection != Reflection::Gltf {
+        return C::splat(1.0);
+    }
+    let hv = l + v;
+    let vh = if hv.length_squared() > MIN_LENGTH2 { v.dot(hv.normalize()).clamp(MIN_COSINE, 1.0) } else { 1.0 };
+    C::splat(1.0) + fresnel.schlick(vh) * -1.0
+}
+
 /// What a Phong or Blinn-Phong lobe is multiplied by: energy-normalised, its scale times `(n·l)`; physical, its
 /// matched height F0 / (4 m²) (`fresnel`'s F0); else 1.
 fn normalization<C: Channels>(reflection: Reflection, nl: f64, m: &Material, fresnel: &Fresnel<C>) -> C {
@@ -166,6 +192,9 @@ pub fn specular<C: Channels>(
         let d = beckmann(nh, roughness);
         let g = (2.0 * nh * nv / vh).min(2.0 * nh * nl / vh).min(1.0);
         return fresnel.exact(vh) * (PI * d * g / (4.0 * nv));
+    }
+    if reflection == Reflection::Gltf {
+        return fresnel.schlick(vh) * (PI * ggx(nh, roughness) * smith_visibility(nl, nv, roughness) * nl);
     }
     let r = roughness * roughness;
     let p = f64::from(m.isotropy).clamp(MIN_ISOTROPY, 1.0);
@@ -254,7 +283,7 @@ pub fn light_with<C: Channels>(
             continue;
         }
         if terms.contains(Terms::DIFFUSE) {
-            lit.base += palette.diffuse * light.diffuse * nl;
+            lit.base += palette.diffuse * light.diffuse * diffuse_weight(reflection, v, l, &palette.fresnel) * nl;
         }
         if reflection != Reflection::Lambert && terms.contains(Terms::SPECULAR) {
             let factor = specular(reflection, n, v, l, nl, t, m, &palette.fresnel);

@@ -1,5 +1,6 @@
 //! Variants described as data, enumerated the same way by the renderer, the benchmarks and the tests.
-//! The numeric values are the GLSL constants in `shaders/include/variant.glsl`.
+//! The numeric values of interpolation, reflection and output are the rows of `choices.rs`, the GLSL constants
+//! that build.rs generates from it.
 
 use std::fmt;
 use std::mem::{offset_of, size_of};
@@ -71,53 +72,8 @@ macro_rules! named_enum {
     };
 }
 
-named_enum!(
-    /// Where the illumination equation is evaluated and how its result spreads over a triangle.
-    Interpolation, "interpolation", {
-        /// Lit at the three vertices; the face gets their mean, C = (C1 + C2 + C3) / 3.
-        Flat = 0, "flat";
-        /// Lit at the vertices; colours interpolated across the triangle.
-        Gouraud = 1, "gouraud";
-        /// Normals and positions interpolated; the equation solved per pixel.
-        Phong = 2, "phong";
-    }
-);
-
-named_enum!(
-    /// The reflection model: which specular term joins the Lambert diffuse term.
-    Reflection, "reflection model", {
-        /// Ambient + Lambert diffuse, no specular.
-        Lambert = 0, "lambert";
-        /// Phong specular (v . r)^m_shi, r = 2 (n . l) n - l.
-        Phong = 1, "phong";
-        /// Blinn specular (n . h)^m_shi.
-        BlinnPhong = 2, "blinn-phong";
-        /// Cook-Torrance: Beckmann D, the V-cavity G, unpolarised dielectric Fresnel.
-        CookTorrance = 3, "cook-torrance";
-        /// Schlick 1994: rational zenith and azimuth (anisotropic), Smith-like G, Fresnel approximation.
-        Schlick = 4, "schlick";
-    }
-);
-
-named_enum!(
-    /// What the fragment shader writes: the shaded colour or a float AOV.
-    Output, "output", {
-        /// The illumination equation's colour.
-        Shade = 0, "shade";
-        /// World position; alpha is the object index + 1 (0 = background).
-        Position = 1, "position";
-        /// Interpolated normal before renormalisation; alpha is the object index + 1.
-        Normal = 2, "normal";
-        /// Interpolated tangent (xyz) and handedness (w).
-        Tangent = 3, "tangent";
-        /// x = primitive index within the object's mesh, y = object index + 1.
-        Primitive = 4, "primitive";
-        /// Texture coordinates; alpha is the object index + 1.
-        Uv = 5, "uv";
-        /// The diffuse texture's linear colour as sampled at the pixel; alpha is the object index + 1.
-        Texture = 6, "texture";
-    }
-);
+// Interpolation, Reflection and Output, from the one table of their numbers and names (choices.rs).
+include!(concat!(env!("OUT_DIR"), "/choices.rs"));
 
 named_enum!(
     /// Where Gouraud's colours and Phong's normals are interpolated linearly: across the projected triangle in
@@ -164,7 +120,7 @@ impl Variant {
         Self { interpolation, reflection }
     }
 
-    /// All 3 × 5 variants, interpolation-major.
+    /// Every interpolation × reflection pair, interpolation-major.
     pub fn all() -> impl Iterator<Item = Self> {
         Interpolation::ALL.iter().flat_map(|&i| Reflection::ALL.iter().map(move |&r| Self::new(i, r)))
     }
@@ -219,7 +175,7 @@ impl From<Variant> for VariantOverride {
 }
 
 /// The ambient / diffuse / specular term mask. It is a push constant, not a specialization constant: toggling
-/// terms is a teaching switch that must not multiply the 15 pipelines by 8, and a branch on a push constant is
+/// terms is a teaching switch that must not multiply the variants' pipelines by 16, and a branch on a push constant is
 /// uniform across the draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Terms(u32);
@@ -485,13 +441,13 @@ mod tests {
     }
 
     #[test]
-    fn fifteen_distinct_variants() {
+    fn every_pair_is_a_distinct_variant() {
         let all: Vec<_> = Variant::all().collect();
-        assert_eq!(all.len(), 15);
+        assert_eq!(all.len(), 3 * 6);
         let mut unique = all.clone();
         unique.sort();
         unique.dedup();
-        assert_eq!(unique.len(), 15);
+        assert_eq!(unique.len(), all.len());
     }
 
     #[test]

@@ -7,25 +7,27 @@
 //! variant can read (the `VARYINGS` define of `shaders/include/varyings.glsl`) and a pipeline takes the modules of
 //! its set; the specialization constants still pick the variant's code inside them.
 //!
-//! build.rs compiles this file too (`#[path]`), so it names no crate item: it works on the GLSL values of
-//! INTERPOLATION, REFLECTION and OUTPUT (`shaders/include/variant.glsl`), and tests check them against the enums.
+//! build.rs compiles this file too (`#[path]`, beside `choices.rs`), so it names no crate item but the table: it
+//! works on the values of INTERPOLATION, REFLECTION and OUTPUT, the rows of `choices.rs`.
 
 /// A set of varyings: the bits of the GLSL `VARYINGS` define.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Varyings(pub u32);
 
-const INTERP_FLAT: u32 = 0;
-const INTERP_GOURAUD: u32 = 1;
-const INTERP_PHONG: u32 = 2;
-const REFLECT_SCHLICK: u32 = 4;
-const OUTPUT_SHADE: u32 = 0;
-const OUTPUT_POSITION: u32 = 1;
-const OUTPUT_NORMAL: u32 = 2;
-const OUTPUT_TANGENT: u32 = 3;
-const OUTPUT_PRIMITIVE: u32 = 4;
+use super::choices::{INTERPOLATION, OUTPUT, REFLECTION, value};
+
+const INTERP_FLAT: u32 = value(&INTERPOLATION, "INTERP_FLAT");
+const INTERP_GOURAUD: u32 = value(&INTERPOLATION, "INTERP_GOURAUD");
+const INTERP_PHONG: u32 = value(&INTERPOLATION, "INTERP_PHONG");
+const REFLECT_SCHLICK: u32 = value(&REFLECTION, "REFLECT_SCHLICK");
+const OUTPUT_SHADE: u32 = value(&OUTPUT, "OUTPUT_SHADE");
+const OUTPUT_POSITION: u32 = value(&OUTPUT, "OUTPUT_POSITION");
+const OUTPUT_NORMAL: u32 = value(&OUTPUT, "OUTPUT_NORMAL");
+const OUTPUT_TANGENT: u32 = value(&OUTPUT, "OUTPUT_TANGENT");
+const OUTPUT_PRIMITIVE: u32 = value(&OUTPUT, "OUTPUT_PRIMITIVE");
+const OUTPUT_UV: u32 = value(&OUTPUT, "OUTPUT_UV");
+const OUTPUT_TEXTURE: u32 = value(&OUTPUT, "OUTPUT_TEXTURE");
 const MAP_NORMAL: u32 = 4;
-const OUTPUT_UV: u32 = 5;
-const OUTPUT_TEXTURE: u32 = 6;
 
 /// What an object's surface adds to the inputs of its pipeline: a diffuse texture (TEXTURED), an alpha test
 /// (CUTOUT) and maps of the terms constant over it (MAPS' bits).
@@ -70,8 +72,9 @@ pub struct EverySet {
     pub pulled: Vec<Varyings>,
 }
 
-/// How many values INTERPOLATION, REFLECTION and OUTPUT take (checked against the enums by a test).
-pub const VALUE_COUNTS: [u32; 3] = [3, 5, 7];
+/// How many values INTERPOLATION, REFLECTION and OUTPUT take.
+pub const VALUE_COUNTS: [u32; 3] =
+    [INTERPOLATION.values.len() as u32, REFLECTION.values.len() as u32, OUTPUT.values.len() as u32];
 
 impl Varyings {
     /// Nothing: the primitive-id AOV and the floor.

@@ -217,6 +217,14 @@ pub fn figures() -> Vec<Figure> {
             panels: series(&[0.1, 0.25, 0.5], "m", Reflection::CookTorrance, |m, v| m.roughness = v),
         },
         Figure {
+            name: "gltf",
+            title: "glTF's metallic-roughness BRDF",
+            caption: "GGX with α = m = 0.1, 0.25 and 0.5 (glTF's perceptual roughness √m; F0 0.04): beside \
+                      Cook-Torrance's Beckmann lobes of the same m above, GGX's peak is as high and its tail longer, \
+                      a glow around the highlight; the diffuse term loses what Fresnel reflects.",
+            panels: series(&[0.1, 0.25, 0.5], "m", Reflection::Gltf, |m, v| m.roughness = v),
+        },
+        Figure {
             name: "schlick",
             title: "Schlick's model: isotropic and anisotropic",
             caption: "Isotropy p = 1, 0.3 and 0.08 (roughness 0.25): the highlight stretches along the tangent \
@@ -288,12 +296,13 @@ pub fn figures() -> Vec<Figure> {
             name: "per-pixel",
             title: "Per-pixel shading",
             caption: "The illumination equation solved for each pixel with the interpolated, renormalised normal: \
-                      Phong, Blinn-Phong, Cook-Torrance and Schlick on the same sphere.",
+                      Phong, Blinn-Phong, Cook-Torrance, Schlick and glTF's BRDF on the same sphere.",
             panels: vec![
                 phong("Phong", sphere(), Reflection::Phong),
                 phong("Blinn-Phong", sphere(), Reflection::BlinnPhong),
                 phong("Cook-Torrance", sphere(), Reflection::CookTorrance),
                 phong("Schlick", sphere(), Reflection::Schlick),
+                phong("glTF", sphere(), Reflection::Gltf),
             ],
         },
     ];

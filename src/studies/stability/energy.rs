@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
-use crate::model::shading::oracle::{beckmann, specular_factor};
+use crate::model::shading::oracle::{beckmann, diffuse_weight, ggx, specular_factor};
 
 /// An integral and how far it may be from the exact value.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -109,10 +109,20 @@ pub fn beckmann_integral(m: f64, rows: usize) -> Estimate {
     estimate(DVec3::Z, rows, &|h| beckmann(h.z, m) * h.z)
 }
 
+/// ∫ D(h) (n·h) dω_h for GGX's D of α = `alpha` (glTF's model): 1 when D is normalised.
+pub fn ggx_integral(alpha: f64, rows: usize) -> Estimate {
+    estimate(DVec3::Z, rows, &|h| ggx(h.z, alpha) * h.z)
+}
+
 /// The largest |f(l, v) − f(v, l)| relative to the larger of the two, over `pairs` pseudo-random pairs of
 /// directions at least `min_cos` above the horizon (fixed seed: the same pairs every run). Values below 1e-9 are
 /// left out: far in a lobe's tail both are subnormal and their relative difference is rounding.
 pub fn reciprocity_error(reflection: Reflection, material: &Material, pairs: usize, min_cos: f64) -> f64 {
+    reciprocity_error_of(&|l, v| brdf(reflection, material, l, v), pairs, min_cos)
+}
+
+/// [`reciprocity_error`] of any BRDF `f(l, v)`.
+fn reciprocity_error_of(f: &dyn Fn(DVec3, DVec3) -> f64, pairs: usize, min_cos: f64) -> f64 {
     let mut state = 0x5eed_u64;
     let mut unit = move || {
         state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
@@ -128,7 +138,7 @@ pub fn reciprocity_error(reflection: Reflection, material: &Material, pairs: usi
             direction(z.acos(), 2.0 * PI * unit())
         };
         let (l, v) = (pick(), pick());
-        let (a, b) = (brdf(reflection, material, l, v), brdf(reflection, material, v, l));
+        let (a, b) = (f(l, v), f(v, l));
         let scale = a.abs().max(b.abs());
         if scale > 1e-9 {
             worst = worst.max((a - b).abs() / scale);
@@ -146,16 +156,53 @@ pub struct Lobe {
     pub parameter: String,
     /// Energy-normalised (Phong and Blinn-Phong only).
     pub normalized: bool,
+    /// glTF's whole BRDF: its specular lobe and its diffuse term of a white m_diff weighted by 1 − F(v·h) (the
+    /// spec's mix of the two); otherwise the specular lobe alone.
+    pub with_diffuse: bool,
     /// The material.
     #[serde(skip)]
     pub material: Material,
 }
 
 impl Lobe {
+    /// A lobe of `reflection`, unnormalised, without a diffuse term.
+    fn of(reflection: Reflection, parameter: String, material: Material) -> Self {
+        Self { reflection, parameter, normalized: false, with_diffuse: false, material }
+    }
+
     /// The row's label, e.g. `blinn-phong normalised, m_shi = 32`.
     pub fn label(&self) -> String {
         let norm = if self.normalized { " normalised" } else { "" };
-        format!("{}{norm}, {}", self.reflection, self.parameter)
+        let diffuse = if self.with_diffuse { " with its diffuse term" } else { "" };
+        format!("{}{norm}{diffuse}, {}", self.reflection, self.parameter)
+    }
+
+    /// Its BRDF f(l, v) ([`brdf`], with the weighted white diffuse term where [`Lobe::with_diffuse`]).
+    pub fn brdf(&self, l: DVec3, v: DVec3) -> f64 {
+        let specular = brdf(self.reflection, &self.material, l, v);
+        if !self.with_diffuse || l.z <= 0.0 || v.z <= 0.0 {
+            return specular;
+        }
+        specular + diffuse_weight(self.reflection, v, l, &self.material.fresnel()).x / PI
+    }
+
+    /// Its directional albedo towards a viewer `theta_v` from the normal ([`albedo`]; the diffuse term's share
+    /// integrated about the normal, where it is spread).
+    pub fn albedo(&self, theta_v: f64, rows: usize) -> Estimate {
+        let specular = albedo(self.reflection, &self.material, theta_v, rows);
+        if !self.with_diffuse {
+            return specular;
+        }
+        let v = direction(theta_v, 0.0);
+        let fresnel = self.material.fresnel();
+        let weight = |l: DVec3| diffuse_weight(self.reflection, v, l, &fresnel).x;
+        let diffuse = estimate(DVec3::Z, rows, &|l| if l.z > 0.0 { weight(l) / PI * l.z } else { 0.0 });
+        Estimate { value: specular.value + diffuse.value, error: specular.error + diffuse.error }
+    }
+
+    /// Its largest relative reciprocity error over `pairs` pairs ([`reciprocity_error`]).
+    pub fn reciprocity_error(&self, pairs: usize) -> f64 {
+        reciprocity_error_of(&|l, v| self.brdf(l, v), pairs, 0.05)
     }
 }
 
@@ -163,33 +210,36 @@ impl Lobe {
 /// exponents where they fail (below 1) and where they are sharp, the physical models over roughness and ior.
 pub fn lobes() -> Vec<Lobe> {
     let base = Material { specular: glam::Vec3::ONE, ..Material::default() };
-    let mut lobes = vec![Lobe {
-        reflection: Reflection::Lambert,
-        parameter: "m_diff = 1".into(),
-        normalized: false,
-        material: base,
-    }];
+    let mut lobes = vec![Lobe::of(Reflection::Lambert, "m_diff = 1".into(), base)];
     for reflection in [Reflection::Phong, Reflection::BlinnPhong] {
         for normalized in [false, true] {
             for shininess in [0.0f32, 0.5, 1.0, 4.0, 32.0, 1000.0] {
                 let material = Material { shininess, normalized, ..base };
-                lobes.push(Lobe { reflection, parameter: format!("m_shi = {shininess}"), normalized, material });
+                lobes.push(Lobe { normalized, ..Lobe::of(reflection, format!("m_shi = {shininess}"), material) });
             }
         }
     }
-    for ior in [1.5f32, 10.0] {
-        for roughness in [0.05f32, 0.3, 1.0] {
-            let material = Material { roughness, ior, ..base };
-            let parameter = format!("m = {roughness}, ior = {ior}");
-            lobes.push(Lobe { reflection: Reflection::CookTorrance, parameter, normalized: false, material });
+    for reflection in [Reflection::CookTorrance, Reflection::Gltf] {
+        for ior in [1.5f32, 10.0] {
+            for roughness in [0.05f32, 0.3, 1.0] {
+                let material = Material { roughness, ior, ..base };
+                let parameter = format!("m = {roughness}, ior = {ior}");
+                lobes.push(Lobe::of(reflection, parameter, material));
+            }
         }
     }
     for (roughness, isotropy) in [(0.05f32, 1.0f32), (0.3, 1.0), (1.0, 1.0), (0.3, 0.1)] {
         for ior in [1.5f32, 10.0] {
             let material = Material { roughness, ior, isotropy, ..base };
             let parameter = format!("m = {roughness}, p = {isotropy}, ior = {ior}");
-            lobes.push(Lobe { reflection: Reflection::Schlick, parameter, normalized: false, material });
+            lobes.push(Lobe::of(Reflection::Schlick, parameter, material));
         }
+    }
+    // glTF's whole BRDF, a white dielectric and a dielectric of ior 10 (F0 0.67): its energy is its mix's.
+    for (roughness, ior) in [(0.05f32, 1.5f32), (0.3, 1.5), (1.0, 1.5), (0.3, 10.0)] {
+        let material = Material { roughness, ior, diffuse: glam::Vec3::ONE, ..base };
+        let parameter = format!("m = {roughness}, ior = {ior}");
+        lobes.push(Lobe { with_diffuse: true, ..Lobe::of(Reflection::Gltf, parameter, material) });
     }
     lobes
 }
@@ -197,7 +247,7 @@ pub fn lobes() -> Vec<Lobe> {
 /// The lobes the albedo chart follows over the view angle: the lecture's lobes where they fail (m_shi = 0.5)
 /// and where they are sharp, both forms, and the physical models at their brightest.
 pub fn chart_lobes() -> Vec<Lobe> {
-    let wanted: [(Reflection, bool, &str); 9] = [
+    let wanted: [(Reflection, bool, &str); 11] = [
         (Reflection::Lambert, false, "m_diff = 1"),
         (Reflection::Phong, false, "m_shi = 0.5"),
         (Reflection::Phong, true, "m_shi = 0.5"),
@@ -207,12 +257,16 @@ pub fn chart_lobes() -> Vec<Lobe> {
         (Reflection::BlinnPhong, true, "m_shi = 32"),
         (Reflection::CookTorrance, false, "m = 0.05, ior = 10"),
         (Reflection::Schlick, false, "m = 0.05, p = 1, ior = 10"),
+        (Reflection::Gltf, false, "m = 0.05, ior = 10"),
+        (Reflection::Gltf, false, "m = 0.05, ior = 1.5"),
     ];
     let all = lobes();
+    // glTF's rows are its whole BRDF (diffuse and specular), where its energy fails.
+    let whole = |l: &Lobe| l.with_diffuse == (l.reflection == Reflection::Gltf && l.parameter.ends_with("1.5"));
     wanted
         .iter()
         .filter_map(|&(r, n, p)| {
-            all.iter().find(|l| l.reflection == r && l.normalized == n && l.parameter == p).cloned()
+            all.iter().find(|l| l.reflection == r && l.normalized == n && l.parameter == p && whole(l)).cloned()
         })
         .collect()
 }
@@ -267,9 +321,41 @@ mod tests {
     }
 
     #[test]
+    fn ggx_is_normalised() {
+        for alpha in [0.05f64, 0.3, 0.6, 1.0] {
+            let e = ggx_integral(alpha, 512);
+            assert!((e.value - 1.0).abs() < 2e-3, "α = {alpha}: {e:?}");
+        }
+    }
+
+    #[test]
+    fn gltf_diffuse_and_specular_together_conserve_energy_but_at_grazing_views_of_smooth_dielectrics() {
+        let whole = |m| Lobe { with_diffuse: true, ..Lobe::of(Reflection::Gltf, String::new(), m) };
+        // The spec's mix weights the diffuse term by 1 − F(v·h) per light, which is not 1 minus the specular
+        // lobe's directional albedo: seen near grazing, a smooth dielectric's sharp lobe reflects F(v·n) of the
+        // light while the diffuse term, lit mostly from where v·h is large, keeps nearly all of its own.
+        for (roughness, ior) in [(0.05f32, 1.5f32), (0.3, 1.5), (1.0, 1.5), (0.3, 10.0)] {
+            let m = Material { roughness, ior, diffuse: glam::Vec3::ONE, ..Material::default() };
+            for deg in [0.0f64, 45.0] {
+                let a = whole(m).albedo(deg.to_radians(), ROWS);
+                assert!(a.value <= 1.0 + 2e-3 + a.error, "m = {roughness}, ior = {ior} at {deg}°: {a:?}");
+                assert!(a.value > 0.85, "m = {roughness}, ior = {ior} at {deg}°: {a:?}");
+            }
+        }
+        let smooth = Material { roughness: 0.05, ior: 1.5, diffuse: glam::Vec3::ONE, ..Material::default() };
+        let grazing = whole(smooth).albedo(80f64.to_radians(), ROWS);
+        assert!(grazing.value > 1.2, "{grazing:?}");
+        let rough = Material { roughness: 1.0, ..smooth };
+        assert!(whole(rough).albedo(80f64.to_radians(), ROWS).value <= 1.0);
+        assert!(whole(rough).reciprocity_error(2_000) < 1e-6, "1 − F(v·h) is symmetric in l and v");
+    }
+
+    #[test]
     fn the_symmetric_models_are_reciprocal_and_the_lectures_are_not() {
         let m = Material { roughness: 0.3, isotropy: 0.2, ..material(20.0, true) };
-        for reflection in [Reflection::Lambert, Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance] {
+        let symmetric =
+            [Reflection::Lambert, Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance, Reflection::Gltf];
+        for reflection in symmetric {
             let e = reciprocity_error(reflection, &m, 20_000, 0.05);
             assert!(e < 1e-6, "{reflection}: {e}");
         }
@@ -282,11 +368,12 @@ mod tests {
     }
 
     #[test]
-    fn cook_torrance_conserves_energy_and_schlick_only_away_from_grazing() {
+    fn cook_torrance_and_gltf_conserve_energy_and_schlick_only_away_from_grazing() {
         let physical = lobes();
         let albedo_at = |lobe: &Lobe, deg: f64| albedo(lobe.reflection, &lobe.material, deg.to_radians(), ROWS);
         let mut schlick_grazing = 0.0f64;
-        for lobe in physical.iter().filter(|l| matches!(l.reflection, Reflection::CookTorrance | Reflection::Schlick)) {
+        let models = [Reflection::CookTorrance, Reflection::Schlick, Reflection::Gltf];
+        for lobe in physical.iter().filter(|l| models.contains(&l.reflection)) {
             for deg in [0.0f64, 45.0, 80.0, 89.0] {
                 let a = albedo_at(lobe, deg);
                 if lobe.reflection == Reflection::Schlick && deg > 85.0 {

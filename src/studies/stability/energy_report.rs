@@ -130,6 +130,7 @@ fn lobe_chart(dir: &Path) -> anyhow::Result<[PathBuf; 2]> {
         (Reflection::BlinnPhong, "blinn-phong m_shi = 32", Material { shininess: 32.0, ..base }),
         (Reflection::CookTorrance, "cook-torrance m = 0.3", Material { roughness: 0.3, ..base }),
         (Reflection::Schlick, "schlick m = 0.3", Material { roughness: 0.3, ..base }),
+        (Reflection::Gltf, "gltf m = 0.3", Material { roughness: 0.3, ..base }),
     ];
     let mut series: Vec<Series> = lobes
         .iter()

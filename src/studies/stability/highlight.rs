@@ -135,8 +135,8 @@ pub struct CrawlPoint {
 pub const STEP_DEGREES: f32 = 0.25;
 
 /// The models whose highlights are followed: every one with a specular term.
-pub const CRAWL_MODELS: [Reflection; 4] =
-    [Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance, Reflection::Schlick];
+pub const CRAWL_MODELS: [Reflection; 5] =
+    [Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance, Reflection::Schlick, Reflection::Gltf];
 
 /// The tessellations the crawl study follows.
 pub fn crawl_tessellations(quick: bool) -> &'static [u32] {

@@ -79,21 +79,21 @@ pub fn run(harness: &Harness, quick: bool) -> anyhow::Result<Stability> {
     let albedo = lobes
         .iter()
         .map(|l| {
-            let values = VIEW_ANGLES.iter().map(|d| energy::albedo(l.reflection, &l.material, d.to_radians(), rows));
+            let values = VIEW_ANGLES.iter().map(|d| l.albedo(d.to_radians(), rows));
             (l.clone(), values.collect())
         })
         .collect();
     let reciprocity = lobes
         .iter()
         .map(|l| {
-            (l.clone(), energy::reciprocity_error(l.reflection, &l.material, if quick { 2_000 } else { 20_000 }, 0.05))
+            (l.clone(), l.reciprocity_error(if quick { 2_000 } else { 20_000 }))
         })
         .collect();
     let albedo_curves = energy::chart_lobes()
         .into_iter()
         .map(|l| {
             let angles = (0..18).map(|k| f64::from(k) * 5.0).chain([89.0]);
-            let curve = angles.map(|a| (a, energy::albedo(l.reflection, &l.material, a.to_radians(), rows).value));
+            let curve = angles.map(|a| (a, l.albedo(a.to_radians(), rows).value));
             (l.clone(), curve.collect())
         })
         .collect();
@@ -160,10 +160,11 @@ impl Stability {
         self.peaks.iter().filter(|p| p.surface == surface && p.interpolation == interpolation).collect()
     }
 
-    fn albedo_of(&self, reflection: Reflection, normalized: bool) -> f64 {
+    /// The largest albedo of `reflection`'s lobes, normalised or not, with the diffuse term or without.
+    fn albedo_of(&self, reflection: Reflection, normalized: bool, with_diffuse: bool) -> f64 {
         self.albedo
             .iter()
-            .filter(|(l, _)| l.reflection == reflection && l.normalized == normalized)
+            .filter(|(l, _)| l.reflection == reflection && l.normalized == normalized && l.with_diffuse == with_diffuse)
             .flat_map(|(_, a)| a.iter().map(|e| e.value))
             .fold(0.0, f64::max)
     }
@@ -179,9 +180,10 @@ impl Stability {
         let counts: Vec<String> = counts.iter().map(ToString::to_string).collect();
         out.push(if faults.is_empty() {
             format!(
-                "**Numeric sweep:** {cases} hostile inputs × 15 variants × both interpolation spaces, at {} \
+                "**Numeric sweep:** {cases} hostile inputs × {} variants × both interpolation spaces, at {} \
                  per pixel: no non-finite pixel, no negative value, no value above what the equation allows. The \
                  guards hold, and MSAA extrapolates no input past its triangle.",
+                crate::model::shading::Variant::all().count(),
                 if counts == ["1"] { "1 sample".to_string() } else { format!("{} samples", counts.join(" and ")) }
             )
         } else {
@@ -227,13 +229,17 @@ impl Stability {
         out.push(format!(
             "**Energy:** the lecture's Phong and Blinn-Phong reflect up to {:.2}× and {:.2}× the light they receive \
              (at m_shi ≤ 1); normalised, at most {:.3}× and {:.3}× (1 at normal incidence). Cook-Torrance stays at or \
-             below {:.3}; Schlick's model exceeds 1 at grazing views (up to {:.2}).",
-            self.albedo_of(Reflection::Phong, false),
-            self.albedo_of(Reflection::BlinnPhong, false),
-            self.albedo_of(Reflection::Phong, true),
-            self.albedo_of(Reflection::BlinnPhong, true),
-            self.albedo_of(Reflection::CookTorrance, false),
-            self.albedo_of(Reflection::Schlick, false)
+             below {:.3}; Schlick's model exceeds 1 at grazing views (up to {:.2}). glTF's specular lobe stays at \
+             or below {:.3}; with its diffuse term weighted by 1 − F(v·h) a smooth dielectric reflects up to {:.2} \
+             at grazing views (the weight is not 1 minus the lobe's albedo).",
+            self.albedo_of(Reflection::Phong, false, false),
+            self.albedo_of(Reflection::BlinnPhong, false, false),
+            self.albedo_of(Reflection::Phong, true, false),
+            self.albedo_of(Reflection::BlinnPhong, true, false),
+            self.albedo_of(Reflection::CookTorrance, false, false),
+            self.albedo_of(Reflection::Schlick, false, false),
+            self.albedo_of(Reflection::Gltf, false, false),
+            self.albedo_of(Reflection::Gltf, false, true)
         ));
         let row = |i, s| self.space.rows.iter().find(|r| r.interpolation == i && r.space == s).map(|r| r.error.flip);
         if let (Some(p), Some(s)) = (

@@ -12,11 +12,11 @@ use crate::model::Samples;
 use crate::model::scene::Scene;
 use crate::model::shading::Material;
 use crate::model::shading::oracle::{MIN_COSINE, MIN_ISOTROPY, MIN_ROUGHNESS, beckmann};
-use crate::model::shading::{InterpSpace, Reflection, Variant};
+use crate::model::shading::{InterpSpace, Interpolation, Reflection, Variant};
 
 /// The largest specular factor (i_spec = m_spec S_spec · factor) `reflection` can return for `material` under
 /// the guards of `shaders/include/illumination.glsl`: n·v ≥ MIN_COSINE, roughness ≥ MIN_ROUGHNESS, isotropy ≥
-/// MIN_ISOTROPY, F ≤ 1, G ≤ 1.
+/// MIN_ISOTROPY, F ≤ 1, G ≤ 1 (glTF's diffuse weight 1 − F ≤ 1 keeps i_diff's bound).
 pub fn largest_factor(reflection: Reflection, material: &Material) -> f64 {
     let roughness = f64::from(material.roughness).clamp(MIN_ROUGHNESS, 1.0);
     match reflection {
@@ -34,6 +34,10 @@ pub fn largest_factor(reflection: Reflection, material: &Material) -> f64 {
             let r = roughness * roughness;
             let p = f64::from(material.isotropy).clamp(MIN_ISOTROPY, 1.0);
             1.0 / (4.0 * r * r * p.sqrt()) + 1.0
+        }
+        Reflection::Gltf => {
+            // D ≤ 1 / (π α²) (at n·h = 1, α ≤ 1), V (n·l) ≤ 0.5 / √((n·v)² (1 − α²) + α²) ≤ 0.5 / α, F ≤ 1.
+            1.0 / (2.0 * roughness.powi(3))
         }
     }
 }
@@ -90,7 +94,7 @@ impl SweepResult {
 }
 
 /// How many images the sweep renders per case and sample count: every variant in both interpolation spaces.
-pub const IMAGES_PER_CASE_AND_SAMPLES: usize = 30;
+pub const IMAGES_PER_CASE_AND_SAMPLES: usize = 2 * Interpolation::ALL.len() * Reflection::ALL.len();
 
 /// Renders every case with every variant, in both interpolation spaces and at each of `samples`, at `size`
 /// and counts the faults.

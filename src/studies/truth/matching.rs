@@ -5,7 +5,7 @@
 //! s = 2 / m² − 2, and Cook-Torrance's specular factor there is π D F G / (4 n·v) ≈ F0 / (4 m²) at normal
 //! incidence (D(1) = 1 / (π m²), G = 1). So the matched Blinn-Phong material has m_shi = 2 / m² − 2 and its
 //! m_spec scaled by F0 / (4 m²). Phong's (v·r)^s' narrows twice as fast in the half-angle, so s' = s / 4 with the
-//! same scale. Schlick's model already takes its r as m² from the same roughness, so it keeps the material.
+//! same scale. Schlick's model already takes its r as m² from the same roughness, so it keeps the material, as glTF's GGX model does (its α is the same m).
 //! What matching cannot remove — Fresnel's rise and G's fall towards grazing angles, the 1 / (n·v) term — is the
 //! model error the chart reports.
 
@@ -32,7 +32,8 @@ pub fn matched(reflection: Reflection, material: &Material) -> Material {
             normalized: false,
             ..*material
         },
-        Reflection::Lambert | Reflection::CookTorrance | Reflection::Schlick => *material,
+        // Lambert has no lobe; the physical models take the roughness and Fresnel term as they are.
+        _ => *material,
     }
 }
 
