@@ -21,8 +21,8 @@ use crate::util::check_writable;
 pub struct ReferenceOptions {
     /// Scene name or file.
     pub scene: String,
-    /// Reflection model of objects without their own.
-    pub reflection: Reflection,
+    /// Reflection model of objects without their own; `None` takes the scene's declared one.
+    pub reflection: Option<Reflection>,
     /// Term mask.
     pub terms: Terms,
     /// Width and height.
@@ -39,16 +39,17 @@ pub struct ReferenceOptions {
 pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::time::Duration)> {
     let samples_per_side = ReferenceRequest::samples_per_side_of(options.samples).map_err(anyhow::Error::msg)?;
     let scene = Scene::open(&options.scene)?;
+    let reflection = scene.reflection(options.reflection);
     let out = options.out.clone().unwrap_or_else(|| {
         let spectral = if options.colour == ColourModel::Spectral { "-spectral" } else { "" };
-        PathBuf::from(format!("{}-reference-{}{spectral}.png", crate::util::file_stem(&scene.name), options.reflection))
+        PathBuf::from(format!("{}-reference-{reflection}{spectral}.png", crate::util::file_stem(&scene.name)))
     });
     check_writable(&out)?;
     ImageKind::of(&out)?;
     let start = std::time::Instant::now();
     let renderer = ReferenceRenderer::new(&scene);
     let request = ReferenceRequest {
-        reflection: options.reflection,
+        reflection,
         terms: options.terms,
         width: options.size.0,
         height: options.size.1,
@@ -321,8 +322,8 @@ pub struct AutoRequest<'a> {
     pub weight: crate::studies::truth::bound::Weight,
     /// FLIP's viewing condition, pixels per degree.
     pub ppd: f64,
-    /// Reflection model of objects that declare none.
-    pub reflection: Reflection,
+    /// Reflection model of objects that declare none; `None` takes the scene's declared one.
+    pub reflection: Option<Reflection>,
     /// Image size.
     pub size: (u32, u32),
     /// Reference samples per pixel.
@@ -358,6 +359,7 @@ pub fn auto(harness: &Harness, r: AutoRequest<'_>) -> anyhow::Result<(crate::stu
         bail!("--out {} is the scene being planned: give the plan another name", out.display());
     }
     let scene = Scene::open(r.scene)?;
+    let reflection = scene.reflection(r.reflection);
     let options = crate::studies::auto::AutoOptions {
         scene,
         tolerance: r.tolerance,
@@ -365,7 +367,7 @@ pub fn auto(harness: &Harness, r: AutoRequest<'_>) -> anyhow::Result<(crate::stu
         measure: r.measure,
         weight: r.weight,
         ppd: r.ppd,
-        reflection: r.reflection,
+        reflection,
         size: r.size,
         samples_per_side,
         msaa: r.msaa,

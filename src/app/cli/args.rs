@@ -99,9 +99,10 @@ pub struct ViewArgs {
     /// Interpolation: flat, gouraud or phong.
     #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
     pub interp: Interpolation,
-    /// Reflection model: lambert, phong, blinn-phong, cook-torrance, schlick or gltf (glTF 2.0's metallic-roughness BRDF).
-    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
-    pub reflect: Reflection,
+    /// Reflection model: lambert, phong, blinn-phong, cook-torrance, schlick or gltf (glTF 2.0's metallic-roughness
+    /// BRDF). Default: the model the scene's materials declare (gltf for a glTF file), else blinn-phong.
+    #[arg(long, value_parser = parse::<Reflection>)]
+    pub reflect: Option<Reflection>,
     /// Where Gouraud's colours and Phong's normals are interpolated: perspective (correct, the GPU's way) or
     /// screen (linear on the screen, the lecture's scanline formulas).
     #[arg(long, default_value = "perspective", value_parser = parse::<InterpSpace>)]
@@ -141,8 +142,9 @@ pub struct ReferenceArgs {
     #[arg(long, default_value = "default")]
     pub scene: String,
     /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance, schlick or gltf.
-    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
-    pub reflect: Reflection,
+    /// Default: the model the scene's materials declare (gltf for a glTF file), else blinn-phong.
+    #[arg(long, value_parser = parse::<Reflection>)]
+    pub reflect: Option<Reflection>,
     /// Terms of the equation, comma-separated: ambient,diffuse,specular,emission (or all).
     #[arg(long, default_value = "all", value_parser = parse::<Terms>)]
     pub terms: Terms,
@@ -273,9 +275,10 @@ pub struct AutoArgs {
     /// How an object's error is averaged: over its own pixels (object) or as its share of the image (image).
     #[arg(long, value_enum, default_value = "object")]
     pub weight: crate::studies::truth::bound::Weight,
-    /// The declared reflection model of objects without their own `reflect`.
-    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
-    pub reflect: Reflection,
+    /// The declared reflection model of objects without their own `reflect`. Default: the model the scene's
+    /// materials declare (gltf for a glTF file), else blinn-phong.
+    #[arg(long, value_parser = parse::<Reflection>)]
+    pub reflect: Option<Reflection>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -313,9 +316,10 @@ pub struct ErrorModelArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
-    /// The declared reflection model of objects without their own `reflect` (the demo's first view's).
-    #[arg(long, default_value = "blinn-phong", value_parser = parse::<Reflection>)]
-    pub reflect: Reflection,
+    /// The declared reflection model of objects without their own `reflect` (the demo's first view's). Default:
+    /// the model the scene's materials declare (gltf for a glTF file), else blinn-phong.
+    #[arg(long, value_parser = parse::<Reflection>)]
+    pub reflect: Option<Reflection>,
     /// Samples per pixel the frames are drawn with (as the demo's --msaa). Default: the scene's `msaa`, else 1.
     #[arg(long, value_parser = parse::<crate::model::Samples>)]
     pub msaa: Option<crate::model::Samples>,

@@ -9,7 +9,6 @@ use super::args::{
     AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, OnOff, ReferenceArgs, RenderArgs,
 };
 use super::render::RenderOptions;
-use crate::model::shading::Variant;
 use crate::studies::harness::{Harness, Timing, fail_on_validation_messages};
 use crate::studies::truth::ColourModel;
 
@@ -232,7 +231,8 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
         harness,
         super::demo::DemoRequest {
             scene: &args.view.scene,
-            variant: Variant::new(args.view.interp, args.view.reflect),
+            interpolation: args.view.interp,
+            reflection: args.view.reflect,
             space: args.view.interp_space,
             compare: args.compare,
             present_mode: args.present_mode,

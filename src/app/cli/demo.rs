@@ -7,7 +7,7 @@ use anyhow::Context as _;
 use crate::app::demo::DemoOptions;
 use crate::gpu::vk::PresentMode;
 use crate::model::scene::Scene;
-use crate::model::shading::{InterpSpace, Variant};
+use crate::model::shading::{InterpSpace, Interpolation, Reflection, Variant};
 use crate::studies::harness::Harness;
 use crate::util::check_writable;
 
@@ -15,8 +15,10 @@ use crate::util::check_writable;
 pub struct DemoRequest<'a> {
     /// Scene name or file.
     pub scene: &'a str,
-    /// First view's variant.
-    pub variant: Variant,
+    /// First view's interpolation.
+    pub interpolation: Interpolation,
+    /// First view's reflection model; `None` takes the scene's declared one ([`Scene::reflection`]).
+    pub reflection: Option<Reflection>,
     /// Where the views interpolate at the start.
     pub space: InterpSpace,
     /// Split views.
@@ -74,11 +76,12 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
     };
     let source = Scene::source(r.scene)?;
     let scene = crate::model::scene::parse_scene(&source.1, &source.0)?;
+    let variant = Variant::new(r.interpolation, scene.reflection(r.reflection));
     Ok(DemoOptions {
         msaa: r.msaa.unwrap_or(scene.msaa),
         scene,
         source,
-        variant: r.variant,
+        variant,
         space: r.space,
         compare: r.compare,
         present_mode: r.present_mode,

@@ -169,9 +169,9 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
     let options = FitOptions {
         ppd: args.ppd,
         ..if args.quick {
-            FitOptions::quick(args.reflect, samples)
+            FitOptions::quick(scene.reflection(args.reflect), samples)
         } else {
-            FitOptions::standard(args.reflect, samples)
+            FitOptions::standard(scene.reflection(args.reflect), samples)
         }
     };
     let folder = cache_folder(args.cache.as_deref());

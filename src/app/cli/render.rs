@@ -18,8 +18,8 @@ pub struct RenderOptions {
     pub scene: String,
     /// Interpolation.
     pub interpolation: Interpolation,
-    /// Reflection model.
-    pub reflection: Reflection,
+    /// Reflection model; `None` takes the scene's declared one ([`Scene::reflection`]).
+    pub reflection: Option<Reflection>,
     /// Term mask.
     pub terms: Terms,
     /// Where varyings are interpolated linearly.
@@ -37,10 +37,11 @@ pub struct RenderOptions {
 /// Renders a scene to a PNG or OpenEXR file and returns the path written.
 pub fn render(harness: &Harness, options: &RenderOptions) -> anyhow::Result<PathBuf> {
     let scene = Scene::open(&options.scene)?;
-    let variant = Variant::new(options.interpolation, options.reflection);
+    let reflection = scene.reflection(options.reflection);
+    let variant = Variant::new(options.interpolation, reflection);
     let out = options.out.clone().unwrap_or_else(|| {
         let stem = crate::util::file_stem(&scene.name);
-        PathBuf::from(format!("{stem}-{}-{}.png", options.interpolation, options.reflection))
+        PathBuf::from(format!("{stem}-{}-{reflection}.png", options.interpolation))
     });
     check_writable(&out)?;
     let kind = ImageKind::of(&out)?;

@@ -413,6 +413,7 @@ fn material(
         ior: 1.5,
         conductor,
         physical: true,
+        declared: Some(crate::model::shading::Reflection::Gltf),
         emission: Vec3::from(m.emissive_factor()).clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR)),
         ..Material::default()
     };

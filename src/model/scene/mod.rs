@@ -29,7 +29,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec3};
 
-use crate::model::shading::{Material, check_colour};
+use crate::model::shading::{Material, Reflection, check_colour};
 
 pub use camera::{Camera, FovAxis};
 pub use file::{load_scene, parse_scene};
@@ -184,6 +184,20 @@ impl Scene {
     pub fn default_scene() -> Self {
         parse_scene(DEFAULT_SCENE, Path::new("assets/scenes/default.toml"))
             .expect("the embedded default scene is valid")
+    }
+
+    /// The reflection model every object without its own `reflect` declares through its material (glTF's for a
+    /// glTF file), if they all declare the same one.
+    pub fn declared_reflection(&self) -> Option<Reflection> {
+        let mut free = self.objects.iter().filter(|o| o.variant.reflection.is_none());
+        let first = free.next()?.material.declared?;
+        free.all(|o| o.material.declared == Some(first)).then_some(first)
+    }
+
+    /// The reflection model a render of this scene uses for objects without their own: `asked` (a `--reflect`),
+    /// else the one the scene's materials declare ([`Self::declared_reflection`]), else Blinn-Phong.
+    pub fn reflection(&self, asked: Option<Reflection>) -> Reflection {
+        asked.or_else(|| self.declared_reflection()).unwrap_or(Reflection::BlinnPhong)
     }
 
     /// This scene with every procedural shape at tessellation `t` (`None`: as it is), each clamped as

@@ -59,6 +59,10 @@ pub struct Material {
     /// the roughness ([`Material::lobe_exponent`]) and their height F0 / (4 m²), F0 its Fresnel term at normal
     /// incidence, so that every model draws the same surface; m_shi is then not read.
     pub physical: bool,
+    /// The reflection model the material's file declares for it — glTF's own for a glTF material and an MTL
+    /// one with PBR keys — which renders it when no model is asked for ([`crate::model::scene::Scene::reflection`]).
+    /// `None`: the file declares none (the lecture's materials).
+    pub declared: Option<Reflection>,
 }
 
 impl Default for Material {
@@ -79,6 +83,7 @@ impl Default for Material {
             normal_scale: 1.0,
             normalized: false,
             physical: false,
+            declared: None,
         }
     }
 }
