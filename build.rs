@@ -52,7 +52,12 @@ impl Modules<'_> {
     fn compile(&mut self, stage: &str, tag: &str, defines: &[(&str, String)]) -> String {
         let defines: Vec<(&str, &str)> = defines.iter().map(|(k, v)| (*k, v.as_str())).collect();
         let include_dir = self.shader_dir.join("include");
-        match glsl::compile(self.compiler, &self.shader_dir.join(stage), &[include_dir.as_path(), self.generated], &defines) {
+        match glsl::compile(
+            self.compiler,
+            &self.shader_dir.join(stage),
+            &[include_dir.as_path(), self.generated],
+            &defines,
+        ) {
             Ok(words) => {
                 let path = self.out_dir.join(format!("{stage}.{tag}.spv"));
                 fs::write(&path, words).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
@@ -127,8 +132,13 @@ fn main() {
     // and why), the primitive-id AOV's fragment module, the benchmark's uber shader (one pipeline branching on a
     // push constant, every varying) and its separate modules (the variant compiled in by #define, with the
     // varyings of the variant and of a textured or untextured object).
-    let mut modules =
-        Modules { compiler: &compiler, shader_dir: &shader_dir, generated: &generated, out_dir: &out_dir, failures: &mut failures };
+    let mut modules = Modules {
+        compiler: &compiler,
+        shader_dir: &shader_dir,
+        generated: &generated,
+        out_dir: &out_dir,
+        failures: &mut failures,
+    };
     let sets = Varyings::every_set();
     table += &modules.by_set("forward.vert", &sets.vertex);
     table += &modules.by_set("forward.frag", &sets.fragment);

@@ -86,10 +86,8 @@ fn every_variants_png_is_the_exact_encoding_of_its_exr_code_for_code() {
         return eprintln!("skipping: no Vulkan device");
     }
     let reflections: Vec<&str> = Reflection::ALL.iter().map(|r| r.name()).collect();
-    let mut cases: Vec<(&str, &str, &str)> = ["flat", "gouraud", "phong"]
-        .into_iter()
-        .flat_map(|i| reflections.iter().map(move |r| (i, *r, "1")))
-        .collect();
+    let mut cases: Vec<(&str, &str, &str)> =
+        ["flat", "gouraud", "phong"].into_iter().flat_map(|i| reflections.iter().map(move |r| (i, *r, "1"))).collect();
     cases.extend([("gouraud", "schlick", "4"), ("phong", "blinn-phong", "4"), ("flat", "lambert", "4")]);
     let mut boundary_pixels = 0;
     for (interp, reflect, msaa) in cases {

@@ -189,7 +189,10 @@ fn keys_switch_through_all_variants_as(mask: Option<&str>) {
         mask,
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains(&format!("{} pipelines built up front, 0 on demand", Variant::all().count())), "switching compiled pipelines: {stdout}");
+    assert!(
+        stdout.contains(&format!("{} pipelines built up front, 0 on demand", Variant::all().count())),
+        "switching compiled pipelines: {stdout}"
+    );
     let shots: Vec<_> = expected
         .iter()
         .map(|v| Rgba8Image::read_png(&dir.join(format!("{}-{}.png", v.interpolation, v.reflection))).unwrap())

@@ -11,7 +11,7 @@ use common::with_gpu;
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::model::image::Rgba8Image;
 use shadelab::model::scene::{Mesh, Scene, Shape, obj_export};
-use shadelab::model::shading::Variant;
+use shadelab::model::shading::{Reflection, Variant};
 
 fn ply_binary(mesh: &Mesh, normals: bool) -> Vec<u8> {
     let normal_props = if normals { "property float nx\nproperty float ny\nproperty float nz\n" } else { "" };
@@ -339,7 +339,7 @@ fn a_gltf_of_default_roughness_is_drawn_as_the_same_surface_under_every_reflecti
         let background =
             r.render_srgb8(&RenderRequest::new(Variant::default(), 200, 150)).unwrap().pixels[..3].to_vec();
         let mut means = Vec::new();
-        for &reflection in shadelab::model::shading::Reflection::ALL {
+        for &reflection in Reflection::ALL {
             let variant = Variant::new(shadelab::model::shading::Interpolation::Phong, reflection);
             let image = r.render_srgb8(&RenderRequest::new(variant, 200, 150)).unwrap();
             let object: Vec<&[u8]> = image.pixels.chunks(4).filter(|p| p[..3] != background[..]).collect();
@@ -350,7 +350,7 @@ fn a_gltf_of_default_roughness_is_drawn_as_the_same_surface_under_every_reflecti
             means.push((reflection, mean / (3.0 * object.len() as f64)));
         }
         // The same surface: every model's mean code within a sixth of Cook-Torrance's.
-        let ct = means.iter().find(|m| m.0 == shadelab::model::shading::Reflection::CookTorrance).unwrap().1;
+        let ct = means.iter().find(|m| m.0 == Reflection::CookTorrance).unwrap().1;
         for (reflection, mean) in &means {
             assert!((mean - ct).abs() < ct / 6.0, "{reflection}: mean code {mean:.1} against Cook-Torrance's {ct:.1}");
         }
@@ -417,5 +417,45 @@ fn an_obj_written_on_windows_finds_its_material_library_and_textures_whatever_th
     let loaded = shadelab::model::scene::model_file::load(&dir.join("box.obj"), None).unwrap();
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     assert!(loaded.parts.iter().all(|p| p.texture.is_some()), "the texture found");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_gltf_declares_its_own_model_and_a_metal_shows_its_colour_under_ambient_light() {
+    let dir = temp_dir("gltf-declared");
+    let mesh = Shape::Sphere.mesh(Some(32));
+    let gold = [1.0, 0.78, 0.34, 1.0];
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), gold, 1.0);
+    let path = dir.join("gold.gltf");
+    std::fs::write(&path, gltf_embedded(&json, &bin)).unwrap();
+    let scene = Scene::open(path.to_str().unwrap()).unwrap();
+    let m = &scene.objects[0].material;
+    assert_eq!(m.declared, Some(shadelab::model::shading::Reflection::Gltf));
+    assert_eq!(scene.reflection(None), shadelab::model::shading::Reflection::Gltf, "opened under glTF's own model");
+    let asked = Some(shadelab::model::shading::Reflection::Phong);
+    assert_eq!(scene.reflection(asked), shadelab::model::shading::Reflection::Phong, "--reflect overrides it");
+    // A metal has no diffuse term; its m_amb is its lobe's albedo under uniform light, gold's colour.
+    assert_eq!(m.diffuse, glam::Vec3::ZERO);
+    let a = m.ambient;
+    assert!(a.x > a.y && a.y > a.z && a.z > 0.15 && a.x > 0.6, "{a}");
+    with_gpu(|ctx| {
+        let mut scene = scene.clone();
+        scene.ambient = glam::Vec3::ONE;
+        scene.lights.clear();
+        let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+        let lambert = Variant::new(shadelab::model::shading::Interpolation::Phong, Reflection::Lambert);
+        let image = r.render_srgb8(&RenderRequest::new(lambert, 160, 120)).unwrap();
+        let at = (60 * 160 + 80) * 4;
+        let centre = &image.pixels[at..at + 3];
+        assert!(centre[0] > centre[1] && centre[1] > centre[2] && centre[0] > 150, "gold under ambient: {centre:?}");
+        // Opening it from the command line names the model in the file it writes.
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .current_dir(&dir)
+            .args(["render", "--scene", "gold.gltf", "--size", "80x60"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(dir.join("gold-phong-gltf.png").is_file(), "{}", String::from_utf8_lossy(&o.stdout));
+    });
     let _ = std::fs::remove_dir_all(&dir);
 }

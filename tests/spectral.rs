@@ -152,7 +152,10 @@ fn copper_is_coloured_by_its_index_of_refraction() {
         "#,
     );
     let m = &copper.objects[0].material;
-    assert_eq!((m.diffuse, m.ambient), (glam::Vec3::ZERO, glam::Vec3::ZERO), "a metal has no diffuse term");
+    assert_eq!(m.diffuse, glam::Vec3::ZERO, "a metal has no diffuse term");
+    // Its m_amb is what its lobe reflects of uniform light: copper's colour, not black.
+    let a = m.ambient;
+    assert!(a.x > a.y && a.y > a.z && a.z > 0.2 && a.x < 1.0, "{a}");
     let conductor = m.conductor.expect("a conductor");
     assert!(conductor.k.x > conductor.k.z && conductor.n.z > conductor.n.x, "{conductor:?}");
     let centre = (SIZE.1 / 2 * SIZE.0 + SIZE.0 / 2) as usize;

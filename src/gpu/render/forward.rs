@@ -181,7 +181,8 @@ impl ForwardPass {
         let start = Instant::now();
         let flat = key.variant.interpolation == Interpolation::Flat;
         let (fragment_set, vertex_set) = key.varyings();
-        let index = (key.variant.interpolation.value() as usize) * Reflection::ALL.len() + key.variant.reflection.value() as usize;
+        let index = (key.variant.interpolation.value() as usize) * Reflection::ALL.len()
+            + key.variant.reflection.value() as usize;
         let textured = key.surface.textured as usize;
         let vert = match key.build {
             Build::Uber => self.module("forward.vert uber".into(), spirv::FORWARD_VERT_UBER)?,

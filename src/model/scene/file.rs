@@ -408,7 +408,8 @@ fn scene_texture_as(
 }
 
 /// `m` with the scene file's overrides, and the spectra given among them. A metal reflects by its Fresnel term
-/// alone: its m_amb and m_diff are 0 unless the table gives them.
+/// alone: its m_diff is 0 and its m_amb what its lobe reflects of uniform light (its colour,
+/// [`uniform_albedo`](crate::model::shading::albedo::uniform_albedo), times m_spec) unless the table gives them.
 fn overridden(
     mut m: Material,
     spec: &MaterialSpec,
@@ -444,5 +445,9 @@ fn overridden(
     m.normal_scale = spec.normal_scale.unwrap_or(m.normal_scale);
     m.normalized = spec.normalized.unwrap_or(m.normalized);
     m.physical = spec.physical.unwrap_or(m.physical);
+    if spec.metal.is_some() && spec.ambient.is_none() {
+        let f0 = m.fresnel().normal().as_vec3();
+        m.ambient = m.specular * crate::model::shading::albedo::uniform_albedo(Vec3::ZERO, f0, m.roughness);
+    }
     Ok((m, (!spectra.is_empty()).then(|| Arc::new(spectra))))
 }

@@ -404,8 +404,10 @@ fn material(
         let root = f0.clamp(Vec3::ZERO, Vec3::ONE).powf(0.5).min(Vec3::splat(0.98));
         crate::model::shading::Conductor { n: (Vec3::ONE + root) / (Vec3::ONE - root), k: Vec3::ZERO }
     });
+    // m_amb is what the surface reflects of uniform light, its diffuse term's and its lobe's (a metal's colour).
+    let ambient = crate::model::shading::albedo::uniform_albedo(base * (1.0 - metallic), f0, m_beckmann);
     let material = Material {
-        ambient: base * (1.0 - metallic),
+        ambient,
         diffuse: base * (1.0 - metallic),
         specular: Vec3::ONE,
         shininess: crate::model::shading::blinn_exponent(f64::from(m_beckmann)) as f32,

@@ -42,8 +42,18 @@ pub const INTERPOLATION: Choices = Choices {
     what: "interpolation",
     doc: "Where the illumination equation is evaluated and how its result spreads over a triangle.",
     values: &[
-        choice("Flat", "INTERP_FLAT", "flat", "Lit at the three vertices; the face gets their mean, C = (C1 + C2 + C3) / 3."),
-        choice("Gouraud", "INTERP_GOURAUD", "gouraud", "Lit at the vertices; colours interpolated across the triangle."),
+        choice(
+            "Flat",
+            "INTERP_FLAT",
+            "flat",
+            "Lit at the three vertices; the face gets their mean, C = (C1 + C2 + C3) / 3.",
+        ),
+        choice(
+            "Gouraud",
+            "INTERP_GOURAUD",
+            "gouraud",
+            "Lit at the vertices; colours interpolated across the triangle.",
+        ),
         choice("Phong", "INTERP_PHONG", "phong", "Normals and positions interpolated; the equation solved per pixel."),
     ],
 };
@@ -86,10 +96,25 @@ pub const OUTPUT: Choices = Choices {
     doc: "What the fragment shader writes: the shaded colour or a float AOV.",
     values: &[
         choice("Shade", "OUTPUT_SHADE", "shade", "The illumination equation's colour."),
-        choice("Position", "OUTPUT_POSITION", "position", "World position; alpha is the object index + 1 (0 = background)."),
-        choice("Normal", "OUTPUT_NORMAL", "normal", "Interpolated normal before renormalisation; alpha is the object index + 1."),
+        choice(
+            "Position",
+            "OUTPUT_POSITION",
+            "position",
+            "World position; alpha is the object index + 1 (0 = background).",
+        ),
+        choice(
+            "Normal",
+            "OUTPUT_NORMAL",
+            "normal",
+            "Interpolated normal before renormalisation; alpha is the object index + 1.",
+        ),
         choice("Tangent", "OUTPUT_TANGENT", "tangent", "Interpolated tangent (xyz) and handedness (w)."),
-        choice("Primitive", "OUTPUT_PRIMITIVE", "primitive", "x = primitive index within the object's mesh, y = object index + 1."),
+        choice(
+            "Primitive",
+            "OUTPUT_PRIMITIVE",
+            "primitive",
+            "x = primitive index within the object's mesh, y = object index + 1.",
+        ),
         choice("Uv", "OUTPUT_UV", "uv", "Texture coordinates; alpha is the object index + 1."),
         choice(
             "Texture",

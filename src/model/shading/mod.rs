@@ -1,10 +1,11 @@
 //! The illumination models as data: interpolation, reflection model, term mask and AOV output, the
 //! specialization constants they become, and the f64 CPU oracle that evaluates the same equations.
 
-mod material;
-pub mod oracle;
+pub mod albedo;
 #[allow(dead_code)] // its generators are build.rs's (OUT_DIR/choices.rs, choices.glsl)
 mod choices;
+mod material;
+pub mod oracle;
 mod radiance;
 pub mod scanline;
 mod variant;

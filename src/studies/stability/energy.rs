@@ -7,102 +7,12 @@
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use rayon::prelude::*;
 
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
-use crate::model::shading::oracle::{beckmann, diffuse_weight, ggx, specular_factor};
-
-/// An integral and how far it may be from the exact value.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Estimate {
-    /// The integral at the full resolution.
-    pub value: f64,
-    /// |value − the same rule at half the resolution|: an upper estimate of the error.
-    pub error: f64,
-}
-
-/// The BRDF f(l, v) per unit m_spec (Lambert: the diffuse lobe of a white m_diff), about the normal +Z with the
-/// tangent +X; 0 when either direction is below the horizon. The renderer's specular term is π f (n·l).
-pub fn brdf(reflection: Reflection, material: &Material, l: DVec3, v: DVec3) -> f64 {
-    let (nl, nv) = (l.z, v.z);
-    if nl <= 0.0 || nv <= 0.0 {
-        return 0.0;
-    }
-    if reflection == Reflection::Lambert {
-        return 1.0 / PI;
-    }
-    specular_factor(reflection, DVec3::Z, v, l, nl, DVec3::X, material) / (PI * nl)
-}
-
-/// A unit vector at polar angle `theta` from +Z and azimuth `phi` from +X.
-pub fn direction(theta: f64, phi: f64) -> DVec3 {
-    DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
-}
-
-/// ∫ g(ω) dω over the upper hemisphere (z > 0), by the midpoint rule in polar coordinates about `axis` with the
-/// polar angle α = α_max u² (u uniform), so that samples crowd where the lobes peak; `rows` rings of 2·`rows`
-/// samples. α_max is where the rings leave the hemisphere and each ring is clipped to it exactly (its arc above
-/// the horizon is found analytically), so a lobe cut by the horizon costs no accuracy: the integrand is only
-/// evaluated where it is defined.
-fn integrate_about(axis: DVec3, rows: usize, g: &(dyn Fn(DVec3) -> f64 + Sync)) -> f64 {
-    let axis = axis.normalize();
-    let (b1, b2) = axis.any_orthonormal_pair();
-    let columns = 2 * rows;
-    let du = 1.0 / rows as f64;
-    // On the ring at polar angle α, z(φ) = axis.z cos α + sin α · radius · cos(φ − centre).
-    let radius = b1.z.hypot(b2.z);
-    let centre = b2.z.atan2(b1.z);
-    let alpha_max = PI / 2.0 + axis.z.clamp(-1.0, 1.0).acos();
-    (0..rows)
-        .into_par_iter()
-        .map(|i| {
-            let u = (i as f64 + 0.5) * du;
-            let alpha = alpha_max * u * u;
-            let (a, r) = (axis.z * alpha.cos(), alpha.sin() * radius);
-            // The arc where z > 0: |φ − centre| < half.
-            let half = if r <= 1e-15 || a >= r {
-                if a > 0.0 { PI } else { 0.0 }
-            } else if a <= -r {
-                0.0
-            } else {
-                (-a / r).acos()
-            };
-            if half == 0.0 {
-                return 0.0;
-            }
-            let dphi = 2.0 * half / columns as f64;
-            let weight = alpha.sin() * 2.0 * alpha_max * u * du * dphi;
-            (0..columns)
-                .map(|j| {
-                    let phi = centre - half + (j as f64 + 0.5) * dphi;
-                    let w = axis * alpha.cos() + (b1 * phi.cos() + b2 * phi.sin()) * alpha.sin();
-                    if w.z > 0.0 { g(w) } else { 0.0 }
-                })
-                .sum::<f64>()
-                * weight
-        })
-        // Collected in row order and summed in one thread, so the result is the same bits every run.
-        .collect::<Vec<f64>>()
-        .into_iter()
-        .sum()
-}
-
-/// [`integrate_about`] at `rows` and `rows / 2`, as an [`Estimate`].
-fn estimate(axis: DVec3, rows: usize, g: &(dyn Fn(DVec3) -> f64 + Sync)) -> Estimate {
-    let value = integrate_about(axis, rows, g);
-    let coarse = integrate_about(axis, rows / 2, g);
-    Estimate { value, error: (value - coarse).abs() }
-}
-
-/// The directional albedo a(v) = ∫ f(l, v) (n·l) dω_l towards a viewer `theta_v` from the normal (in the plane
-/// of the tangent): what fraction of uniform white light a white surface reflects towards it. At most 1 for a
-/// model that conserves energy.
-pub fn albedo(reflection: Reflection, material: &Material, theta_v: f64, rows: usize) -> Estimate {
-    let v = direction(theta_v, 0.0);
-    let mirror = DVec3::new(-v.x, -v.y, v.z);
-    estimate(mirror, rows, &|l| brdf(reflection, material, l, v) * l.z)
-}
+use crate::model::shading::albedo::estimate;
+pub use crate::model::shading::albedo::{Estimate, albedo, brdf, direction};
+use crate::model::shading::oracle::{beckmann, diffuse_weight, ggx};
 
 /// ∫ D(h) (n·h) dω_h for Beckmann's D of roughness `m`: 1 when D is normalised.
 pub fn beckmann_integral(m: f64, rows: usize) -> Estimate {
@@ -353,8 +263,13 @@ mod tests {
     #[test]
     fn the_symmetric_models_are_reciprocal_and_the_lectures_are_not() {
         let m = Material { roughness: 0.3, isotropy: 0.2, ..material(20.0, true) };
-        let symmetric =
-            [Reflection::Lambert, Reflection::Phong, Reflection::BlinnPhong, Reflection::CookTorrance, Reflection::Gltf];
+        let symmetric = [
+            Reflection::Lambert,
+            Reflection::Phong,
+            Reflection::BlinnPhong,
+            Reflection::CookTorrance,
+            Reflection::Gltf,
+        ];
         for reflection in symmetric {
             let e = reciprocity_error(reflection, &m, 20_000, 0.05);
             assert!(e < 1e-6, "{reflection}: {e}");

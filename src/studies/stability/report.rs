@@ -83,12 +83,8 @@ pub fn run(harness: &Harness, quick: bool) -> anyhow::Result<Stability> {
             (l.clone(), values.collect())
         })
         .collect();
-    let reciprocity = lobes
-        .iter()
-        .map(|l| {
-            (l.clone(), l.reciprocity_error(if quick { 2_000 } else { 20_000 }))
-        })
-        .collect();
+    let reciprocity =
+        lobes.iter().map(|l| (l.clone(), l.reciprocity_error(if quick { 2_000 } else { 20_000 }))).collect();
     let albedo_curves = energy::chart_lobes()
         .into_iter()
         .map(|l| {
