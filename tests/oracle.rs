@@ -180,6 +180,38 @@ fn metals_match_the_oracle_per_pixel_and_take_their_colour_from_n_and_k() {
 }
 
 #[test]
+fn a_spot_light_lights_its_cone_as_the_oracle_says_and_nothing_outside_it() {
+    with_gpu(|ctx| {
+        use shadelab::model::scene::{Light, LightKind};
+        let mut scene = Scene::default_scene();
+        // Above the sphere, aimed down past it at the plane: the cone's ring falls on both.
+        let kind = LightKind::Spot {
+            position: glam::Vec3::new(0.8, 4.0, 0.5),
+            direction: glam::Vec3::new(-0.2, -1.0, -0.1),
+            inner: 10f32.to_radians(),
+            outer: 22f32.to_radians(),
+        };
+        scene.lights = vec![Light::rgb(kind, glam::Vec3::splat(0.9), glam::Vec3::ONE)];
+        let physical = [Reflection::BlinnPhong, Reflection::Gltf];
+        let drawn = drawn_as_the_oracle_says(ctx, &scene, physical);
+        // Outside the cone a point receives the ambient term alone; inside, the light.
+        let mut r = shadelab::gpu::capture::HeadlessRenderer::new(ctx, scene.clone()).unwrap();
+        let ambient = render(
+            &mut r,
+            Variant::new(Interpolation::Phong, Reflection::BlinnPhong),
+            Output::Shade,
+            Terms::AMBIENT,
+            SIZE,
+        );
+        let (_, lit) = &drawn[0];
+        let same = |i: usize| (0..3).all(|c| (lit.pixels[i][c] - ambient.pixels[i][c]).abs() < 1e-6);
+        let a = aovs(&mut r);
+        let (dark, bright) = a.covered().fold((0, 0), |(d, b), (i, _)| if same(i) { (d + 1, b) } else { (d, b + 1) });
+        assert!(dark > 3000 && bright > 2000, "{dark} pixels outside the cone, {bright} lit");
+    });
+}
+
+#[test]
 fn flat_triangles_are_one_colour_the_mean_of_the_oracle_vertex_colours() {
     with_each_device(|ctx| {
         let mut r = default_renderer(ctx);

@@ -195,7 +195,7 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
         LightProducts products = current.object.lights[k];
         vec4 light_position = products.position;
         // Directional (xyz towards the light, a unit vector) or point (xyz its position), fixed per pipeline.
-        bool directional = (DIRECTIONAL_LIGHTS & (1u << k)) != 0u;
+        bool directional = (LIGHT_KINDS & (1u << k)) != 0u;
         vec3 lv = directional ? light_position.xyz : light_position.xyz - position;
         float l2 = dot(lv, lv);
         // A point light on the surface has no direction. (A directional light's never vanishes: scenes reject a
@@ -209,11 +209,22 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
         if (nl <= 0.0) {
             continue; // light behind the surface: neither diffuse nor specular
         }
+        // A spot light reaches t^2 of its light, t rising from 0 at its outer cone to 1 at its inner one (glTF's
+        // KHR_lights_punctual falloff); fixed per pipeline, like the kind.
+        float reach = 1.0;
+        if ((LIGHT_KINDS & (1u << (k + 16u))) != 0u) {
+            float s = clamp((dot(products.spot.xyz, -l) - products.spot.w) * products.diffuse.w, 0.0, 1.0);
+            reach = s * s;
+            if (reach <= 0.0) {
+                continue; // outside the cone
+            }
+        }
         if ((terms & TERM_DIFFUSE) != 0u) {
-            lit.base += products.diffuse.rgb * nl * diffuse_weight(v, l, max(params.z, 1.0)); // m_diff S_diff (n.l)
+            // m_diff S_diff (n.l)
+            lit.base += products.diffuse.rgb * diffuse_weight(v, l, max(params.z, 1.0)) * (nl * reach);
         }
         if (REFLECTION != REFLECT_LAMBERT && (terms & TERM_SPECULAR) != 0u) {
-            lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, params);
+            lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, params) * reach;
         }
     }
     return lit;

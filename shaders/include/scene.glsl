@@ -27,9 +27,10 @@ struct Material {
 // uniforms, formed once on the CPU in f32, as the shader would, rather than per pixel). An object's lights are the
 // scene's less those dropped from it (Object::raster_lights), in order.
 struct LightProducts {
-    vec4 position; // w = 1: point light at xyz; w = 0: directional, xyz points towards the light
-    vec4 diffuse;  // rgb m_diff S_diff
+    vec4 position; // w = 1: point (or spot) light at xyz; w = 0: directional, xyz points towards the light
+    vec4 diffuse;  // rgb m_diff S_diff, w a spot light's 1 / (cos(inner) - cos(outer))
     vec4 specular; // rgb m_spec S_spec
+    vec4 spot;     // a spot light's unit axis (xyz, where it shines) and cos(outer) (w)
 };
 
 struct Object {

@@ -31,8 +31,9 @@ layout(constant_id = 3) const uint LIGHT_COUNT = 1u;
 // 1 when the object has a diffuse texture: untextured objects' pipelines carry no sample and no UV varying.
 layout(constant_id = 4) const uint TEXTURED = 0u;
 
-// Bit k set when light k is directional (its position's xyz points towards it), clear for a point light.
-layout(constant_id = 5) const uint DIRECTIONAL_LIGHTS = 0u;
+// The kinds of the object's lights: bit k set when light k is directional (its position's xyz points towards
+// it), bit 16 + k when it is a spot light (a point light in a cone); neither for a point light.
+layout(constant_id = 5) const uint LIGHT_KINDS = 0u;
 
 // Where varyings are interpolated linearly. Screen space is the lecture's scanline interpolation; GLSL's
 // `noperspective` is a declaration a constant cannot choose, so the same arithmetic is done by hand: the vertex

@@ -139,6 +139,16 @@ impl App {
                             // A direction must not vanish (Light::validate; the shaders rely on it).
                             LightKind::Directional { direction: if d.length_squared() < 1e-12 { direction } else { d } }
                         }
+                        // A spot light turns about the vertical with its aim, and rises.
+                        LightKind::Spot { position, direction, inner, outer } => {
+                            let turned = glam::Quat::from_rotation_y(turn);
+                            LightKind::Spot {
+                                position: turned * position + Vec3::Y * lift,
+                                direction: turned * direction,
+                                inner,
+                                outer,
+                            }
+                        }
                     };
                 }
             }

@@ -247,11 +247,11 @@ impl ForwardPass {
         } else {
             key.variant
         };
-        // Every build way takes LIGHT_COUNT, TEXTURED and DIRECTIONAL_LIGHTS; the uber and separate modules declare
+        // Every build way takes LIGHT_COUNT, TEXTURED and LIGHT_KINDS; the uber and separate modules declare
         // no other constant, and map entries for constants a module does not declare have no effect.
         // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
-        let lights = (key.lights, key.directional_lights);
+        let lights = (key.lights, key.light_kinds);
         let store = Store::for_format(key.color_format);
         let spec = SpecConstants::new(
             spec_variant,
@@ -294,7 +294,7 @@ impl ForwardPass {
             key.output,
             key.color_format,
             key.lights,
-            key.directional_lights,
+            key.light_kinds,
             key.samples,
             if key.surface.textured { " textured" } else { "" },
             if key.surface.cutout { " cut-out" } else { "" },

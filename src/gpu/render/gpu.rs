@@ -48,16 +48,18 @@ pub struct GpuMaterial {
     pub params: [f32; 4],
 }
 
-/// One light as one object sees it: where it is, and the material's colours times the light's (three vec4).
+/// One light as one object sees it: where it is, and the material's colours times the light's (four vec4).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct GpuLightProducts {
-    /// w = 1: a point light at xyz; w = 0: directional, xyz towards the light.
+    /// w = 1: a point (or spot) light at xyz; w = 0: directional, xyz towards the light.
     pub position: [f32; 4],
-    /// m_diff S_diff.
+    /// m_diff S_diff; w a spot light's 1 / (cos(inner) − cos(outer)) ([`crate::model::scene::Light::cone`]).
     pub diffuse: [f32; 4],
     /// m_spec S_spec.
     pub specular: [f32; 4],
+    /// A spot light's unit axis (xyz) and cos(outer) (w); zero for other lights.
+    pub spot: [f32; 4],
 }
 
 /// One object's uniform block (`ObjectBlock`, bound at a dynamic offset per draw).
@@ -145,12 +147,14 @@ impl GpuObject {
     /// every uniform a fragment shader reads is loaded again for each block of pixels; docs/models.md).
     pub fn new(object: &Object, scene: &Scene) -> Self {
         let m = &object.material;
-        let mut lights = [GpuLightProducts { position: [0.0; 4], diffuse: [0.0; 4], specular: [0.0; 4] }; MAX_LIGHTS];
+        let mut lights = [bytemuck::Zeroable::zeroed(); MAX_LIGHTS];
         for (slot, light) in lights.iter_mut().zip(scene.raster_lights(object)) {
+            let cone = light.cone();
             *slot = GpuLightProducts {
                 position: light.homogeneous().to_array(),
-                diffuse: rgb(m.diffuse * light.diffuse),
+                diffuse: (m.diffuse * light.diffuse).extend(cone.map_or(0.0, |c| c.scale as f32)).to_array(),
                 specular: rgb(m.specular * light.specular),
+                spot: cone.map_or([0.0; 4], |c| c.axis.as_vec3().extend(c.cos_outer as f32).to_array()),
             };
         }
         Self {

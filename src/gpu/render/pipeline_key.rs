@@ -23,8 +23,8 @@ pub struct PipelineKey {
     pub build: Build,
     /// How many lights the object is lit by (LIGHT_COUNT: the scene's, less those dropped from it).
     pub lights: u32,
-    /// Bit k set when the object's light k is directional (DIRECTIONAL_LIGHTS).
-    pub directional_lights: u32,
+    /// Bit k set when the object's light k is directional (LIGHT_KINDS).
+    pub light_kinds: u32,
     /// Samples per pixel of the attachments.
     pub samples: Samples,
     /// The object's texture, alpha test and term maps (TEXTURED, CUTOUT, MAPS).
@@ -155,14 +155,14 @@ impl DrawSettings {
     /// The pipeline of `object` drawn with `object_variant` in `scene`.
     pub(super) fn key(&self, scene: &Scene, object: &Object, object_variant: VariantOverride) -> PipelineKey {
         let mirrored = glam::Mat3::from_mat4(object.transform).determinant() < 0.0;
-        let (lights, directional_lights) = scene.light_constants(object);
+        let (lights, light_kinds) = scene.light_constants(object);
         PipelineKey {
             variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
             build: self.build,
             lights,
-            directional_lights,
+            light_kinds,
             samples: self.samples,
             surface: SurfaceInputs {
                 textured: object.texture.is_some(),

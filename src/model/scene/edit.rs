@@ -54,6 +54,12 @@ fn object_parts(rest: &str) -> Option<(&str, Vec<&str>)> {
     Some((&rest[..at], vec!["material", &rest[at + ".material.".len()..]]))
 }
 
+/// A spot light at `position` aimed at the origin, full within 15° of its axis and dark beyond 25°.
+fn spot_at(position: Vec3) -> LightKind {
+    let direction = -position.normalize_or(Vec3::Y);
+    LightKind::Spot { position, direction, inner: 15f32.to_radians(), outer: 25f32.to_radians() }
+}
+
 fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, String> {
     let parts: Vec<&str> = match path.strip_prefix("object.").and_then(object_parts) {
         Some((name, fields)) => [vec!["object", name], fields].concat(),
@@ -62,7 +68,8 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
     let unknown = || {
         format!(
             "unknown setting `{path}`; valid: ambient, background, camera.{{position,target,up,fov,near,far}}, \
-             light.N.{{position,direction,diffuse,specular}}, lights.add point|directional X Y Z, lights.remove N, \
+             light.N.{{kind,position,direction,inner,outer,diffuse,specular}}, lights.add point|directional|spot X Y Z, \
+             lights.remove N, \
              object.NAME.{{interp,reflect,tessellation}}, \
              object.NAME.material.{{ambient,diffuse,specular,emission,shininess,roughness,ior,isotropy,opacity,alpha_cutoff,double_sided,normal_scale,normalized,physical}}"
         )
@@ -87,12 +94,16 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
             if scene.lights.len() >= MAX_LIGHTS {
                 return Err(format!("`{path}`: the scene has {MAX_LIGHTS} lights, the most there can be"));
             }
-            let (kind, rest) = values.split_first().ok_or(format!("`{path}` takes point|directional X Y Z"))?;
+            let (kind, rest) = values.split_first().ok_or(format!("`{path}` takes point|directional|spot X Y Z"))?;
             let v = vec3(path, rest)?;
             let kind = match *kind {
                 "point" => LightKind::Point { position: v },
                 "directional" => LightKind::Directional { direction: v },
-                other => return Err(format!("`{path}`: unknown light type {other:?}; valid: point, directional")),
+                // A spot light at X Y Z aimed at the origin.
+                "spot" => spot_at(v),
+                other => {
+                    return Err(format!("`{path}`: unknown light type {other:?}; valid: point, directional, spot"));
+                }
             };
             scene.lights.push(Light::rgb(kind, Vec3::ONE, Vec3::ONE));
         }
@@ -110,24 +121,39 @@ fn apply_to(scene: &mut Scene, path: &str, values: &[&str]) -> Result<Touched, S
                 .and_then(|i| scene.lights.get_mut(i))
                 .ok_or_else(|| format!("`{path}`: the scene has lights 0 to {}", count.saturating_sub(1)))?;
             match (*field, &mut light.kind) {
-                ("position", LightKind::Point { position }) => *position = vec3(path, values)?,
-                ("direction", LightKind::Directional { direction }) => *direction = vec3(path, values)?,
+                ("position", LightKind::Point { position } | LightKind::Spot { position, .. }) => {
+                    *position = vec3(path, values)?;
+                }
+                ("direction", LightKind::Directional { direction } | LightKind::Spot { direction, .. }) => {
+                    *direction = vec3(path, values)?;
+                }
                 ("position" | "direction", _) => {
-                    return Err(format!("`{path}`: a point light has a position, a directional light a direction"));
+                    return Err(format!(
+                        "`{path}`: a point light has a position, a directional light a direction, a spot light both"
+                    ));
+                }
+                ("inner" | "outer", LightKind::Spot { inner, outer, .. }) => {
+                    let angle = scalar(path, values)?.to_radians();
+                    *(if *field == "inner" { inner } else { outer }) = angle;
+                }
+                ("inner" | "outer", _) => {
+                    return Err(format!("`{path}`: only a spot light has cone angles (inner, outer, in degrees)"));
                 }
                 ("kind", kind) => {
                     // Switching keeps the light where it shines from: a point at P becomes a direction towards
-                    // the origin from P, a direction D a point 5 units back along it.
+                    // the origin from P (and a spot at P aimed at it), a direction D a point 5 units back along it.
+                    let position = match *kind {
+                        LightKind::Point { position } | LightKind::Spot { position, .. } => position,
+                        LightKind::Directional { direction } => -direction.normalize_or(Vec3::NEG_Y) * 5.0,
+                    };
                     *kind = match (values, *kind) {
-                        (["point"], LightKind::Directional { direction }) => {
-                            LightKind::Point { position: -direction.normalize_or(Vec3::NEG_Y) * 5.0 }
-                        }
-                        (["directional"], LightKind::Point { position }) => {
-                            LightKind::Directional { direction: -position.normalize_or(Vec3::Y) }
-                        }
                         (["point"], k @ LightKind::Point { .. })
-                        | (["directional"], k @ LightKind::Directional { .. }) => k,
-                        _ => return Err(format!("`{path}` takes point or directional")),
+                        | (["directional"], k @ LightKind::Directional { .. })
+                        | (["spot"], k @ LightKind::Spot { .. }) => k,
+                        (["point"], _) => LightKind::Point { position },
+                        (["directional"], _) => LightKind::Directional { direction: -position.normalize_or(Vec3::Y) },
+                        (["spot"], _) => spot_at(position),
+                        _ => return Err(format!("`{path}` takes point, directional or spot")),
                     }
                 }
                 ("diffuse", _) => light.diffuse = vec3(path, values)?,
@@ -257,14 +283,22 @@ mod tests {
         assert!((direction + Vec3::new(1.0, 4.0, 2.0).normalize()).length() < 1e-6, "{direction}");
         apply(&mut scene, "light.0.kind", &["point"]).unwrap();
         assert!(matches!(scene.lights[0].kind, LightKind::Point { .. }));
-        assert!(apply(&mut scene, "light.0.kind", &["spot"]).unwrap_err().contains("point or directional"));
+        apply(&mut scene, "light.0.kind", &["spot"]).unwrap();
+        let LightKind::Spot { position, direction, .. } = scene.lights[0].kind else { panic!("not a spot light") };
+        assert!(direction.dot(position) < 0.0, "aimed back at the origin");
+        apply(&mut scene, "light.0.outer", &["40"]).unwrap();
+        let LightKind::Spot { outer, .. } = scene.lights[0].kind else { panic!("not a spot light") };
+        assert!((outer.to_degrees() - 40.0).abs() < 1e-4);
+        apply(&mut scene, "light.0.kind", &["point"]).unwrap();
+        assert!(apply(&mut scene, "light.0.inner", &["5"]).unwrap_err().contains("only a spot light"));
+        assert!(apply(&mut scene, "light.0.kind", &["lamp"]).unwrap_err().contains("point, directional or spot"));
         apply(&mut scene, "lights.add", &["directional", "0", "-1", "0"]).unwrap();
         assert_eq!(scene.lights.len(), 3);
         apply(&mut scene, "lights.remove", &["0"]).unwrap();
         assert_eq!(scene.lights.len(), 2);
         assert!(matches!(scene.lights[0].kind, LightKind::Directional { .. }));
         assert!(apply(&mut scene, "lights.remove", &["5"]).unwrap_err().contains("0 to 1"));
-        assert!(apply(&mut scene, "lights.add", &["spot", "0", "1", "0"]).unwrap_err().contains("unknown light type"));
+        assert!(apply(&mut scene, "lights.add", &["lamp", "0", "1", "0"]).unwrap_err().contains("unknown light type"));
         for _ in 2..MAX_LIGHTS {
             apply(&mut scene, "lights.add", &["point", "0", "3", "0"]).unwrap();
         }

@@ -50,6 +50,7 @@ struct CameraSpec {
 enum LightType {
     Point,
     Directional,
+    Spot,
 }
 
 #[derive(Deserialize)]
@@ -59,6 +60,9 @@ struct LightSpec {
     kind: LightType,
     position: Option<Xyz>,
     direction: Option<Xyz>,
+    /// A spot light's cone half-angles, degrees (default 0 and 45, glTF's).
+    inner: Option<f32>,
+    outer: Option<f32>,
     diffuse: Option<ColourSpec>,
     specular: Option<ColourSpec>,
 }
@@ -237,8 +241,22 @@ fn line_of(text: &str, offset: usize) -> usize {
 
 fn light(spec: &LightSpec, dir: &Path) -> Result<Light, String> {
     let kind = match (spec.kind, spec.position, spec.direction) {
+        (LightType::Point | LightType::Directional, ..) if spec.inner.is_some() || spec.outer.is_some() => {
+            return Err("only a spot light (`type = \"spot\"`) takes `inner` and `outer` cone angles".into());
+        }
         (LightType::Point, Some(p), None) => LightKind::Point { position: p.into() },
         (LightType::Directional, None, Some(d)) => LightKind::Directional { direction: d.into() },
+        (LightType::Spot, Some(p), Some(d)) => LightKind::Spot {
+            position: p.into(),
+            direction: d.into(),
+            inner: spec.inner.unwrap_or(0.0).to_radians(),
+            outer: spec.outer.unwrap_or(45.0).to_radians(),
+        },
+        (LightType::Spot, _, _) => {
+            return Err("a spot light takes `position = [x, y, z]` and `direction = [x, y, z]` (where it shines), \
+                        and cone half-angles `inner` and `outer` in degrees (default 0 and 45)"
+                .into());
+        }
         (LightType::Point, _, _) => return Err("a point light takes `position = [x, y, z]` and no `direction`".into()),
         (LightType::Directional, _, _) => {
             return Err(

@@ -193,6 +193,7 @@ fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneE
             LightKind::Directional { direction } => {
                 ("directional", format!("direction = {}", triple(view.place(direction))))
             }
+            LightKind::Spot { .. } => unreachable!("the default scene has no spot light"),
         };
         text += &format!(
             "\n[[light]]\ntype = \"{kind}\"\n{place}\ndiffuse = {}\nspecular = {}\n",

@@ -44,7 +44,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     }
     let mut warnings = Vec::new();
     // Optional extensions: the file reads without them, drawn as if they were not there (one notice).
-    let used: Vec<&str> = gltf.document.extensions_used().collect();
+    let used: Vec<&str> = gltf.document.extensions_used().filter(|e| !IMPLEMENTED.contains(e)).collect();
     if !used.is_empty() {
         warnings.push(format!(
             "{}: uses the glTF extension{} {}, which shadelab does not implement: drawn without {}",
@@ -83,10 +83,14 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
             }
             let (raw, had_normals) = read_primitive(&primitive, &buffers).map_err(|e| at(format!("{name}: {e}")))?;
             let placed = transformed(&raw, world);
-            let (material, texture, maps) =
-                material(path, &dir, &buffers, &primitive.material(), &mut textures, &mut warnings)
-                    .map_err(|e| at(format!("{name}: {e}")))?;
+            let surface = material(path, &dir, &buffers, &primitive.material(), &mut textures, &mut warnings)
+                .map_err(|e| at(format!("{name}: {e}")))?;
+            let mut placed = placed;
+            if let Some(map) = surface.uv {
+                placed.vertices.iter_mut().for_each(|v| v.uv = map.transform_point2(Vec2::from(v.uv)).into());
+            }
             let mesh = finish_mesh(path, &name, placed, had_normals, normals, &mut warnings);
+            let Surface { material, texture, maps, .. } = surface;
             parts.push(ModelPart { name, mesh, material, texture, maps, had_normals });
         }
     }
@@ -134,7 +138,8 @@ fn parse(bytes: &[u8]) -> Result<::gltf::Gltf, Unread> {
         (bytes.to_vec(), None)
     };
     let value: serde_json::Value = serde_json::from_slice(&json).map_err(|e| e.to_string())?;
-    let required = extensions(&value, "extensionsRequired");
+    let mut required = extensions(&value, "extensionsRequired");
+    required.retain(|e| !IMPLEMENTED.contains(&e.as_str()));
     if !required.is_empty() {
         // Checked first: a required extension changes how the file must be read (Draco's accessors have no
         // buffer view), so whatever else would be said of it is beside the point.
@@ -377,6 +382,20 @@ fn transformed(mesh: &Mesh, world: Mat4) -> Mesh {
 /// Each image's texture as it was read (`None` where it could not be), as colour or as data.
 type Textures = std::collections::HashMap<(usize, Texels), Option<Arc<Texture>>>;
 
+/// A glTF material as shadelab draws it: the lecture's material, its textures and maps, and the UV map its
+/// textures share (KHR_texture_transform), baked into the part's texture coordinates.
+struct Surface {
+    material: Material,
+    texture: Option<Arc<Texture>>,
+    maps: TermMaps,
+    uv: Option<glam::Affine2>,
+}
+
+/// The extensions this reader implements: a file requiring only these is read; the rest are refused when
+/// required and named once when used.
+pub const IMPLEMENTED: [&str; 4] =
+    ["KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_texture_transform"];
+
 /// The lecture's material for glTF's metallic-roughness one, its base colour texture and its emissive texture as
 /// the emission map (each image read once; one that cannot be read is a warning, the part going without it).
 fn material(
@@ -386,37 +405,43 @@ fn material(
     m: &::gltf::Material,
     textures: &mut Textures,
     warnings: &mut Vec<String>,
-) -> Result<(Material, Option<Arc<Texture>>, TermMaps), String> {
+) -> Result<Surface, String> {
     let pbr = m.pbr_metallic_roughness();
     let [r, g, b, _] = pbr.base_color_factor();
     let base = Vec3::new(r, g, b);
     let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
     let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
-    // glTF's reflectance at normal incidence is F0 = mix(0.04, base, metallic) (a dielectric's 4 %, ior 1.5; a
-    // metal's its base colour), and a metal has no diffuse light. Where metallic > 0, F0 per channel is that of a
-    // conductor of index n = (1 + √F0) / (1 − √F0) and k = 0, whose Fresnel term rises to 1 at grazing angles as
-    // glTF's Schlick term does. glTF's roughness is perceptual: α = roughness², taken as Beckmann's m. The
-    // material is physical: Phong and Blinn-Phong draw it matched to that roughness and F0 (m_shi, set here to
-    // the matched Blinn-Phong exponent, is shown but not read).
+    // glTF's reflectance at normal incidence is F0 = mix(F0 of the ior, base, metallic) (a dielectric's 4 % at
+    // glTF's default ior 1.5, KHR_materials_ior's otherwise; a metal's its base colour), and a metal has no
+    // diffuse light. Where metallic > 0, F0 per channel is that of a conductor of index n = (1 + √F0) / (1 − √F0)
+    // and k = 0, whose Fresnel term rises to 1 at grazing angles as glTF's Schlick term does. glTF's roughness is
+    // perceptual: α = roughness², taken as Beckmann's m. The material is physical: Phong and Blinn-Phong draw it
+    // matched to that roughness and F0 (m_shi, set here to the matched Blinn-Phong exponent, is shown but not
+    // read).
+    let ior = m.ior().filter(|i| i.is_finite()).unwrap_or(1.5).clamp(1.0, 10.0);
+    let dielectric = ((ior - 1.0) / (ior + 1.0)).powi(2);
     let m_beckmann = (roughness * roughness).max(0.01);
-    let f0 = Vec3::splat(0.04).lerp(base, metallic);
+    let f0 = Vec3::splat(dielectric).lerp(base, metallic);
     let conductor = (metallic > 0.0).then(|| {
         let root = f0.clamp(Vec3::ZERO, Vec3::ONE).powf(0.5).min(Vec3::splat(0.98));
         crate::model::shading::Conductor { n: (Vec3::ONE + root) / (Vec3::ONE - root), k: Vec3::ZERO }
     });
     // m_amb is what the surface reflects of uniform light, its diffuse term's and its lobe's (a metal's colour).
     let ambient = crate::model::shading::albedo::uniform_albedo(base * (1.0 - metallic), f0, m_beckmann);
+    // KHR_materials_emissive_strength scales the emissive factor past glTF's 1.
+    let strength = m.emissive_strength().filter(|s| s.is_finite() && *s >= 0.0).unwrap_or(1.0);
+    let emission = Vec3::from(m.emissive_factor()) * strength;
     let material = Material {
         ambient,
         diffuse: base * (1.0 - metallic),
         specular: Vec3::ONE,
         shininess: crate::model::shading::blinn_exponent(f64::from(m_beckmann)) as f32,
         roughness: m_beckmann,
-        ior: 1.5,
+        ior,
         conductor,
         physical: true,
         declared: Some(crate::model::shading::Reflection::Gltf),
-        emission: Vec3::from(m.emissive_factor()).clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR)),
+        emission: emission.clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR)),
         ..Material::default()
     };
     // MASK is the alpha test (coverage = the factor's alpha × the texture's); BLEND, which shadelab does not
@@ -439,21 +464,59 @@ fn material(
             ));
         }
     }
+    let base_info = pbr.base_color_texture();
+    let emissive_info = m.emissive_texture();
+    let normal_texture = m.normal_texture();
+    // Texture coordinates: one set (TEXCOORD_0) and one map of it per part, the base colour texture's.
+    let references: [(&str, Option<(u32, Option<::gltf::texture::TextureTransform>)>); 3] = [
+        ("base colour", base_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
+        ("emissive", emissive_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
+        ("normal", normal_texture.as_ref().map(|n| (n.tex_coord(), None))),
+    ];
+    let uv = texture_coordinates(&references, |w| warnings.push(format!("{}: material {name:?}: {w}", path.display())));
     let mut read = |texture: Option<::gltf::Texture>, texels, what: &str| match texture {
         Some(t) => image(path, dir, buffers, (&t.source(), texels), textures, warnings, what),
         None => Ok(None),
     };
-    let base = pbr.base_color_texture().map(|i| i.texture());
-    let colour = read(base, Texels::Colour, "base colour texture; using the colour factor")?;
+    let colour = read(base_info.map(|i| i.texture()), Texels::Colour, "base colour texture; using the colour factor")?;
     // The emissive texture scales the emissive factor (glTF's emission = factor × texture).
-    let emissive = m.emissive_texture().map(|i| i.texture());
-    let emission = read(emissive, Texels::Colour, "emissive texture; emitting the factor")?;
-    let normal_texture = m.normal_texture();
+    let emission = read(emissive_info.map(|i| i.texture()), Texels::Colour, "emissive texture; emitting the factor")?;
     if let Some(n) = &normal_texture {
         material.normal_scale = n.scale().clamp(-10.0, 10.0);
     }
     let normal = read(normal_texture.map(|n| n.texture()), Texels::Data, "normal texture; drawn without it")?;
-    Ok((material, colour, TermMaps { ambient: None, emission, normal }))
+    Ok(Surface { material, texture: colour, maps: TermMaps { ambient: None, emission, normal }, uv })
+}
+
+/// The map of texture coordinates a material's textures are drawn with: the first textured reference's
+/// KHR_texture_transform (offset, rotation, scale: T R S, the extension's order) as an affine map of TEXCOORD_0.
+/// A reference that reads another set, or whose transform differs, is drawn with that one, said through `warn`.
+fn texture_coordinates(
+    references: &[(&str, Option<(u32, Option<::gltf::texture::TextureTransform>)>)],
+    mut warn: impl FnMut(String),
+) -> Option<glam::Affine2> {
+    let affine = |t: &::gltf::texture::TextureTransform| {
+        let (scale, offset) = (Vec2::from(t.scale()), Vec2::from(t.offset()));
+        let fine = scale.is_finite() && offset.is_finite() && t.rotation().is_finite();
+        fine.then(|| glam::Affine2::from_scale_angle_translation(scale, t.rotation(), offset))
+    };
+    let mut chosen: Option<(&str, Option<glam::Affine2>)> = None;
+    for (what, reference) in references {
+        let Some((set, transform)) = reference else { continue };
+        let set = transform.as_ref().and_then(|t| t.tex_coord()).unwrap_or(*set);
+        if set != 0 {
+            warn(format!("its {what} texture reads TEXCOORD_{set}; shadelab reads TEXCOORD_0 and draws it with that"));
+        }
+        let map = transform.as_ref().and_then(affine);
+        match chosen {
+            None => chosen = Some((what, map)),
+            Some((first, kept)) if kept != map => warn(format!(
+                "its {what} texture's KHR_texture_transform differs from its {first} texture's; shadelab maps one set                  of texture coordinates per part and draws it with the {first} texture's"
+            )),
+            Some(_) => {}
+        }
+    }
+    chosen.and_then(|(_, map)| map)
 }
 
 /// The texture of one glTF image (read once however many materials use it); one that cannot be read is a warning

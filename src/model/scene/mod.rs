@@ -152,9 +152,14 @@ impl Object {
     }
 }
 
-/// Bit k set when the k-th of `lights` is directional.
-fn directional_mask<'a>(lights: impl Iterator<Item = &'a Light>) -> u32 {
-    lights.enumerate().filter(|(_, l)| matches!(l.kind, LightKind::Directional { .. })).fold(0, |m, (k, _)| m | 1 << k)
+/// The shaders' LIGHT_KINDS of `lights`: bit k set when the k-th is directional, bit 16 + k when it is a spot
+/// light (a point light has neither).
+fn light_kinds_mask<'a>(lights: impl Iterator<Item = &'a Light>) -> u32 {
+    lights.enumerate().fold(0, |m, (k, l)| match l.kind {
+        LightKind::Directional { .. } => m | 1 << k,
+        LightKind::Spot { .. } => m | 1 << (16 + k),
+        LightKind::Point { .. } => m,
+    })
 }
 
 /// A complete scene.
@@ -212,9 +217,9 @@ impl Scene {
         scene
     }
 
-    /// Bit k set when light k (of the first [`MAX_LIGHTS`]) is directional: the shaders' DIRECTIONAL_LIGHTS.
-    pub fn directional_lights(&self) -> u32 {
-        directional_mask(self.lights.iter().take(MAX_LIGHTS))
+    /// Bit k set when light k (of the first [`MAX_LIGHTS`]) is directional: the shaders' LIGHT_KINDS.
+    pub fn light_kinds(&self) -> u32 {
+        light_kinds_mask(self.lights.iter().take(MAX_LIGHTS))
     }
 
     /// The lights the rasteriser lights `object` with, in order ([`Object::raster_lights`]).
@@ -224,9 +229,9 @@ impl Scene {
     }
 
     /// How many lights `object`'s pipeline loops over (LIGHT_COUNT) and which of them are directional
-    /// (DIRECTIONAL_LIGHTS, bit k for its k-th light).
+    /// (LIGHT_KINDS, bit k for its k-th light).
     pub fn light_constants(&self, object: &Object) -> (u32, u32) {
-        (self.raster_lights(object).count() as u32, directional_mask(self.raster_lights(object)))
+        (self.raster_lights(object).count() as u32, light_kinds_mask(self.raster_lights(object)))
     }
 
     /// Checks everything the GPU will read; the message names the object or light at fault.

@@ -18,6 +18,7 @@ impl Environment {
                 .iter()
                 .map(|l| OracleLight {
                     position: l.homogeneous().as_dvec4(),
+                    cone: l.cone(),
                     diffuse: l.diffuse.as_dvec3(),
                     specular: l.specular.as_dvec3(),
                 })

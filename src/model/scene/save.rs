@@ -77,6 +77,13 @@ pub fn edited_scene_text(text: &str, dir: &Path, scene: &Scene) -> Result<String
                     t.insert("type".into(), "directional".into());
                     t.insert("direction".into(), triple(direction));
                 }
+                LightKind::Spot { position, direction, inner, outer } => {
+                    t.insert("type".into(), "spot".into());
+                    t.insert("position".into(), triple(position));
+                    t.insert("direction".into(), triple(direction));
+                    t.insert("inner".into(), float(inner.to_degrees()));
+                    t.insert("outer".into(), float(outer.to_degrees()));
+                }
             }
             let given = l.spectra.as_deref();
             t.insert("diffuse".into(), colour(l.diffuse, given.and_then(|g| g.diffuse.as_ref())));

@@ -140,6 +140,7 @@ impl Light {
         let given = self.spectra.as_deref();
         OracleLight {
             position,
+            cone: self.cone(),
             diffuse: light_spectrum(given.and_then(|s| s.diffuse.as_ref()), self.diffuse),
             specular: light_spectrum(given.and_then(|s| s.specular.as_ref()), self.specular),
         }

@@ -19,12 +19,34 @@ pub const MIN_COSINE: f64 = 1e-4;
 /// Squared lengths at or below this are treated as zero vectors.
 pub const MIN_LENGTH2: f64 = 1e-12;
 
+/// A spot light's cone (glTF's KHR_lights_punctual falloff): a point at angle θ from the axis receives
+/// t² of the light, t = clamp((cos θ − cos(outer)) · scale, 0, 1), scale = 1 / (cos(inner) − cos(outer)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cone {
+    /// The unit axis the light shines along.
+    pub axis: DVec3,
+    /// cos of the outer half-angle.
+    pub cos_outer: f64,
+    /// 1 / (cos(inner) − cos(outer)).
+    pub scale: f64,
+}
+
+impl Cone {
+    /// The share of the light reaching a point that sees it along the unit `l` (from the point to the light).
+    pub fn reach(&self, l: DVec3) -> f64 {
+        let t = ((self.axis.dot(-l) - self.cos_outer) * self.scale).clamp(0.0, 1.0);
+        t * t
+    }
+}
+
 /// A light in the shader's form: `position.w` = 1 point at xyz, 0 direction towards the light. Its colours are
 /// RGB, or spectra in the spectral reference.
 #[derive(Debug, Clone, Copy)]
 pub struct OracleLight<C = DVec3> {
     /// Homogeneous position or direction.
     pub position: DVec4,
+    /// A spot light's cone (a point light with a cone).
+    pub cone: Option<Cone>,
     /// S_diff.
     pub diffuse: C,
     /// S_spec.
@@ -282,12 +304,17 @@ pub fn light_with<C: Channels>(
         if nl <= 0.0 {
             continue;
         }
+        let reach = light.cone.map_or(1.0, |c| c.reach(l));
+        if reach <= 0.0 {
+            continue; // outside a spot light's cone
+        }
         if terms.contains(Terms::DIFFUSE) {
-            lit.base += palette.diffuse * light.diffuse * diffuse_weight(reflection, v, l, &palette.fresnel) * nl;
+            let weight = diffuse_weight(reflection, v, l, &palette.fresnel);
+            lit.base += palette.diffuse * light.diffuse * weight * (nl * reach);
         }
         if reflection != Reflection::Lambert && terms.contains(Terms::SPECULAR) {
             let factor = specular(reflection, n, v, l, nl, t, m, &palette.fresnel);
-            lit.specular += palette.specular * light.specular * factor;
+            lit.specular += palette.specular * light.specular * factor * reach;
         }
     }
     lit
@@ -301,7 +328,12 @@ mod tests {
         Environment {
             eye: DVec3::new(0.0, 0.0, 10.0),
             ambient: DVec3::splat(0.1),
-            lights: vec![OracleLight { position: l.extend(0.0), diffuse: DVec3::ONE, specular: DVec3::ONE }],
+            lights: vec![OracleLight {
+                position: l.extend(0.0),
+                cone: None,
+                diffuse: DVec3::ONE,
+                specular: DVec3::ONE,
+            }],
         }
     }
 

@@ -276,8 +276,8 @@ pub struct SpecConstants {
     pub lights: u32,
     /// `constant_id = 4`: TEXTURED, 1 when the object has a diffuse texture.
     pub textured: u32,
-    /// `constant_id = 5`: DIRECTIONAL_LIGHTS, bit k set when light k is directional (else a point light).
-    pub directional_lights: u32,
+    /// `constant_id = 5`: LIGHT_KINDS, bit k set when light k is directional (else a point light).
+    pub light_kinds: u32,
     /// `constant_id = 6`: INTERP_SPACE, 0 perspective-correct, 1 screen-space interpolation.
     pub space: u32,
     /// `constant_id = 7`: STORE, how the colour attachment stores what the pass writes ([`Store`]).
@@ -349,14 +349,14 @@ impl Store {
 
 impl SpecConstants {
     /// The constants that select `variant` writing `output` interpolated in `space` for a scene with `lights`
-    /// lights of which those in the bit mask `directional_lights` are directional, for an object of `surface`
+    /// lights of which those in the bit mask `light_kinds` are directional, for an object of `surface`
     /// (its front faces, or with `back_faces` a double-sided object's back ones; a metal with `conductor`; a
     /// physically described material with `physical`), into a target that stores what is written as `store` says.
     pub const fn new(
         variant: Variant,
         output: Output,
         space: InterpSpace,
-        (lights, directional_lights): (u32, u32),
+        (lights, light_kinds): (u32, u32),
         (surface, back_faces, conductor, physical): (super::SurfaceInputs, bool, bool, bool),
         store: Store,
     ) -> Self {
@@ -366,7 +366,7 @@ impl SpecConstants {
             output: output.value(),
             lights,
             textured: surface.textured as u32,
-            directional_lights,
+            light_kinds,
             space: space.value(),
             store: store.value(),
             cutout: surface.cutout as u32,
@@ -386,7 +386,7 @@ impl SpecConstants {
             entry(2, offset_of!(Self, output), size_of::<u32>()),
             entry(3, offset_of!(Self, lights), size_of::<u32>()),
             entry(4, offset_of!(Self, textured), size_of::<u32>()),
-            entry(5, offset_of!(Self, directional_lights), size_of::<u32>()),
+            entry(5, offset_of!(Self, light_kinds), size_of::<u32>()),
             entry(6, offset_of!(Self, space), size_of::<u32>()),
             entry(7, offset_of!(Self, store), size_of::<u32>()),
             entry(8, offset_of!(Self, cutout), size_of::<u32>()),

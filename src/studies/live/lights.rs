@@ -58,7 +58,7 @@ pub fn facing(lights: &[Light], object: &Object) -> Vec<bool> {
         .iter()
         .map(|light| {
             let towards = |p: Vec3| match light.kind {
-                LightKind::Point { position } => position - p,
+                LightKind::Point { position } | LightKind::Spot { position, .. } => position - p,
                 LightKind::Directional { direction } => -direction,
             };
             !object.mesh.indices.chunks_exact(3).all(|t| {

@@ -235,27 +235,45 @@ fn lights(ui: &mut Ui, input: &LabInput<'_>, edits: &mut Vec<Edit>) {
                 ui.separator();
                 ui.horizontal(|ui| {
                     ui.label(format!("light {k}"));
-                    let point = matches!(light.kind, LightKind::Point { .. });
-                    let mut chosen = point;
-                    ui.selectable_value(&mut chosen, true, "point");
-                    ui.selectable_value(&mut chosen, false, "directional");
-                    if chosen != point {
-                        set(
-                            edits,
-                            format!("light.{k}.kind"),
-                            vec![if chosen { "point" } else { "directional" }.into()],
-                        );
+                    let kind = |k: &LightKind| match k {
+                        LightKind::Point { .. } => "point",
+                        LightKind::Directional { .. } => "directional",
+                        LightKind::Spot { .. } => "spot",
+                    };
+                    let current = kind(&light.kind);
+                    let mut chosen = current;
+                    for name in ["point", "directional", "spot"] {
+                        ui.selectable_value(&mut chosen, name, name);
+                    }
+                    if chosen != current {
+                        set(edits, format!("light.{k}.kind"), vec![chosen.into()]);
                     }
                     if ui.button("remove").clicked() {
                         set(edits, "lights.remove", vec![k.to_string()]);
                     }
                 });
-                let (field, label, v) = match light.kind {
-                    LightKind::Point { position } => ("position", "position", position),
-                    LightKind::Directional { direction } => ("direction", "direction", direction),
+                let (position, direction, cone) = match light.kind {
+                    LightKind::Point { position } => (Some(position), None, None),
+                    LightKind::Directional { direction } => (None, Some(direction), None),
+                    LightKind::Spot { position, direction, inner, outer } => {
+                        (Some(position), Some(direction), Some((inner, outer)))
+                    }
                 };
-                if let Some(v) = vec3_edit(ui, label, v, 0.05) {
-                    set(edits, format!("light.{k}.{field}"), numbers(v));
+                for (field, v) in [("position", position), ("direction", direction)] {
+                    if let Some(v) = v.and_then(|v| vec3_edit(ui, field, v, 0.05)) {
+                        set(edits, format!("light.{k}.{field}"), numbers(v));
+                    }
+                }
+                if let Some((inner, outer)) = cone {
+                    ui.horizontal(|ui| {
+                        for (field, angle) in [("inner", inner), ("outer", outer)] {
+                            let mut degrees = angle.to_degrees();
+                            ui.label(format!("{field} °"));
+                            if ui.add(egui::DragValue::new(&mut degrees).range(0.0..=90.0).speed(0.5)).changed() {
+                                set(edits, format!("light.{k}.{field}"), vec![degrees.to_string()]);
+                            }
+                        }
+                    });
                 }
                 let given = light.spectra.as_deref();
                 if let Some(c) = colour_edit(ui, "S_diff", light.diffuse, given.and_then(|g| g.diffuse.as_ref())) {
