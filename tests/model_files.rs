@@ -393,14 +393,23 @@ fn a_gltf_requiring_an_extension_is_refused_naming_it_and_an_optional_one_is_not
     let Err(e) = Scene::open(dir.join("draco.glb").to_str().unwrap()) else { panic!("a file requiring Draco opened") };
     let e = e.to_string();
     assert!(e.contains("requires the glTF extension KHR_draco_mesh_compression") && !e.contains("accessors"), "{e}");
-    let optional = with(r#""extensionsUsed": ["KHR_texture_transform", "KHR_materials_ior"]"#);
-    std::fs::write(dir.join("optional.gltf"), gltf_embedded(&optional, &bin)).unwrap();
+    // Optional extensions shadelab does not implement are named once; those it implements are not named.
+    let used = r#""extensionsUsed": ["KHR_materials_sheen", "KHR_texture_transform", "KHR_materials_clearcoat"]"#;
+    std::fs::write(dir.join("optional.gltf"), gltf_embedded(&with(used), &bin)).unwrap();
     let loaded = shadelab::model::scene::model_file::load(&dir.join("optional.gltf"), None).unwrap();
     let notices: Vec<&String> = loaded.warnings.iter().filter(|w| w.contains("KHR_")).collect();
     assert_eq!(notices.len(), 1, "one notice: {:?}", loaded.warnings);
     assert!(
-        notices[0].contains("KHR_texture_transform, KHR_materials_ior") && notices[0].contains("drawn without them")
+        notices[0].contains("KHR_materials_sheen, KHR_materials_clearcoat")
+            && notices[0].contains("drawn without them"),
+        "{}",
+        notices[0]
     );
+    // A file requiring only what shadelab implements opens.
+    let required = with(r#""extensionsUsed": ["KHR_materials_ior"], "extensionsRequired": ["KHR_materials_ior"]"#);
+    std::fs::write(dir.join("ior.gltf"), gltf_embedded(&required, &bin)).unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&dir.join("ior.gltf"), None).unwrap();
+    assert!(loaded.warnings.iter().all(|w| !w.contains("KHR_")), "{:?}", loaded.warnings);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -457,5 +466,105 @@ fn a_gltf_declares_its_own_model_and_a_metal_shows_its_colour_under_ambient_ligh
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert!(dir.join("gold-phong-gltf.png").is_file(), "{}", String::from_utf8_lossy(&o.stdout));
     });
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_gltf_lights_the_scene_with_its_own_lights_and_offers_its_cameras() {
+    let dir = temp_dir("gltf-lights");
+    let mesh = Shape::Sphere.mesh(Some(16));
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [0.8, 0.8, 0.8, 1.0], 0.0);
+    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+    doc["extensionsUsed"] = serde_json::json!(["KHR_lights_punctual"]);
+    doc["extensionsRequired"] = serde_json::json!(["KHR_lights_punctual"]);
+    doc["extensions"] = serde_json::json!({ "KHR_lights_punctual": { "lights": [
+        { "type": "spot", "color": [1.0, 0.5, 0.25], "intensity": 9.0,
+          "spot": { "innerConeAngle": 0.2, "outerConeAngle": 0.5 } },
+        { "type": "directional", "intensity": 2.0 }] } });
+    doc["cameras"] = serde_json::json!([{ "type": "perspective", "perspective": { "yfov": 0.5, "znear": 0.1 } }]);
+    // The spot 3 units above, turned to shine down (−Z to −Y); the camera 4 units in front, looking at the ball.
+    doc["nodes"].as_array_mut().unwrap().extend([
+        serde_json::json!({ "extensions": { "KHR_lights_punctual": { "light": 0 } }, "translation": [0.0, 3.0, 0.0],
+                            "rotation": [-std::f32::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f32::consts::FRAC_1_SQRT_2] }),
+        serde_json::json!({ "extensions": { "KHR_lights_punctual": { "light": 1 } } }),
+        serde_json::json!({ "camera": 0, "translation": [0.0, 0.0, 4.0] }),
+    ]);
+    doc["scenes"][0]["nodes"] = serde_json::json!([0, 1, 2, 3]);
+    let path = dir.join("lit.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let scene = Scene::open(path.to_str().unwrap()).unwrap();
+    use shadelab::model::scene::LightKind;
+    assert_eq!(scene.lights.len(), 2, "the file's lights, not the default scene's");
+    let spot = scene.lights.iter().find(|l| matches!(l.kind, LightKind::Spot { .. })).expect("the spot light");
+    let LightKind::Spot { position, direction, inner, outer } = spot.kind else { unreachable!() };
+    assert!((position - glam::Vec3::new(0.0, 3.0, 0.0)).length() < 1e-5 && direction.y < -0.999, "{:?}", spot.kind);
+    assert!((inner - 0.2).abs() < 1e-5 && (outer - 0.5).abs() < 1e-5);
+    // 9 cd at 3 units from the ball's centre: 1 lux, over π; its colour kept.
+    assert!(
+        (spot.diffuse.x - 1.0 / std::f32::consts::PI).abs() < 1e-4 && spot.diffuse.z < spot.diffuse.y,
+        "{}",
+        spot.diffuse
+    );
+    let summary = Scene::model_summary(&path).unwrap().to_string();
+    assert!(summary.contains("lit by its 2 lights") && summary.contains("1 camera"), "{summary}");
+    // --view camera:0 takes the file's camera; another index names how many there are.
+    let run = |view: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .current_dir(&dir)
+            .args(["render", "--scene", "lit.gltf", "--size", "80x60", "--view", view, "--save-scene", "made.toml"])
+            .output()
+            .unwrap()
+    };
+    let o = run("camera:3");
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("one perspective camera, camera:0"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    with_gpu(|_| {
+        let o = run("camera:0");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let made = Scene::open(dir.join("made.toml").to_str().unwrap()).unwrap();
+        assert_eq!(made.camera.position, glam::Vec3::new(0.0, 0.0, 4.0));
+        assert!((made.camera.fov_y_degrees - 0.5f32.to_degrees()).abs() < 1e-3);
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn gltf_texture_transforms_ior_and_emissive_strength_are_read() {
+    let dir = temp_dir("gltf-khr-materials");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let (json, mut bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
+    let uv_at = bin.len();
+    mesh.vertices.iter().for_each(|v| v.uv.iter().for_each(|c| bin.extend(c.to_le_bytes())));
+    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+    doc["buffers"][0]["byteLength"] = bin.len().into();
+    doc["bufferViews"].as_array_mut().unwrap().push(serde_json::json!(
+        { "buffer": 0, "byteOffset": uv_at, "byteLength": 8 * mesh.vertices.len() }));
+    doc["accessors"].as_array_mut().unwrap().push(serde_json::json!(
+        { "bufferView": 3, "componentType": 5126, "count": mesh.vertices.len(), "type": "VEC2" }));
+    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 3.into();
+    doc["images"] = serde_json::json!([{ "uri": png_uri(2, 2, [200, 100, 50]) }]);
+    doc["textures"] = serde_json::json!([{ "source": 0 }]);
+    let m = &mut doc["materials"][0];
+    m["pbrMetallicRoughness"]["baseColorTexture"] = serde_json::json!({ "index": 0, "extensions": {
+        "KHR_texture_transform": { "offset": [0.5, 0.25], "scale": [2.0, 3.0], "rotation": 0.0 } } });
+    m["emissiveFactor"] = serde_json::json!([0.5, 0.25, 0.0]);
+    m["extensions"] = serde_json::json!({ "KHR_materials_emissive_strength": { "emissiveStrength": 4.0 },
+                                          "KHR_materials_ior": { "ior": 2.0 } });
+    let path = dir.join("khr.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let scene = Scene::open(path.to_str().unwrap()).unwrap();
+    let o = &scene.objects[0];
+    assert_eq!(o.material.emission, glam::Vec3::new(2.0, 1.0, 0.0), "the emissive factor times its strength");
+    assert_eq!(o.material.ior, 2.0);
+    // The texture coordinates carry the transform: u' = 2 u + 0.5, v' = 3 v + 0.25.
+    for read in &o.mesh.vertices {
+        let back = [(read.uv[0] - 0.5) / 2.0, (read.uv[1] - 0.25) / 3.0];
+        let found = mesh.vertices.iter().any(|m| (m.uv[0] - back[0]).abs() < 1e-6 && (m.uv[1] - back[1]).abs() < 1e-6);
+        assert!(found, "{:?} is no written coordinate transformed", read.uv);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

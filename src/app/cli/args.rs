@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::gpu::vk::{DeviceSelector, PresentMode};
-use crate::model::scene::{Axis, Shape, Side, parse_orbit};
+use crate::model::scene::{Axis, Shape, ViewChoice, parse_orbit, parse_view};
 use crate::model::shading::{Build, InterpSpace, Interpolation, Reflection, Terms, Variant};
 
 /// See and measure the classic illumination models side by side.
@@ -32,10 +32,10 @@ pub struct Cli {
     /// With a model as --scene: its up axis (Y for most OBJ and glTF files, Z for many scans and CAD models).
     #[arg(long, global = true, value_name = "AXIS", allow_hyphen_values = true)]
     pub up: Option<Axis>,
-    /// With a model as --scene: the side the camera looks from (default: a three-quarter view from the front,
-    /// right and above).
-    #[arg(long, global = true, value_name = "SIDE")]
-    pub view: Option<Side>,
+    /// With a model as --scene: the side the camera looks from (front, back, left, right, top, bottom; default: a
+    /// three-quarter view from the front, right and above), or camera:N, the file's own camera N (glTF).
+    #[arg(long, global = true, value_name = "SIDE|camera:N", value_parser = parse_view)]
+    pub view: Option<ViewChoice>,
     /// With a model as --scene: turn the camera AZIMUTH degrees about the up axis (towards the model's right) and
     /// ELEVATION degrees above the horizon (-90 to 90), from --view's side (default: the front).
     #[arg(long, global = true, value_name = "AZIMUTH,ELEVATION", value_parser = parse_orbit, allow_hyphen_values = true)]

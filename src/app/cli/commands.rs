@@ -30,7 +30,16 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Compare(a)) => a.scene.as_deref(),
         _ => None,
     };
-    let view = crate::model::scene::ModelView { up: cli.up.unwrap_or_default(), side: cli.view, orbit: cli.orbit };
+    use crate::model::scene::ViewChoice;
+    let side = match cli.view {
+        Some(ViewChoice::Side(s)) => Some(s),
+        _ => None,
+    };
+    let camera = match cli.view {
+        Some(ViewChoice::Camera(n)) => Some(n),
+        _ => None,
+    };
+    let view = crate::model::scene::ModelView { up: cli.up.unwrap_or_default(), side, orbit: cli.orbit, camera };
     let viewed = cli.up.is_some() || cli.view.is_some() || cli.orbit.is_some();
     if viewed && !scene.is_some_and(|s| crate::model::scene::is_model(std::path::Path::new(s))) {
         eprintln!(

@@ -427,8 +427,8 @@ mod tests {
     fn keys_cycle_every_variant_and_toggle_terms() {
         let mut c = Controls::new(Variant::default(), &[]);
         let mut seen = std::collections::HashSet::new();
-        for _ in 0..3 {
-            for _ in 0..5 {
+        for _ in Interpolation::ALL {
+            for _ in Reflection::ALL {
                 seen.insert(c.visible()[0].variant);
                 assert!(c.apply(action_for_key("r").unwrap()));
             }

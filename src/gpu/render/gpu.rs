@@ -192,7 +192,8 @@ mod tests {
         assert_eq!(offset_of!(GpuObject, conductor_n), 240);
         assert_eq!(offset_of!(GpuObject, conductor_k), 256);
         assert_eq!(offset_of!(GpuObject, lights), 272);
-        assert_eq!(size_of::<GpuObject>(), 272 + 48 * MAX_LIGHTS);
+        assert_eq!(size_of::<GpuLightProducts>(), 64);
+        assert_eq!(size_of::<GpuObject>(), 272 + 64 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

@@ -14,7 +14,7 @@ const FOV_DEGREES: f32 = 45.0;
 
 /// How models opened from now on are seen (the command line's `--up`, `--view` and `--orbit`).
 static MODEL_VIEW: std::sync::Mutex<ModelView> =
-    std::sync::Mutex::new(ModelView { up: super::Axis::Y, side: None, orbit: None });
+    std::sync::Mutex::new(ModelView { up: super::Axis::Y, side: None, orbit: None, camera: None });
 
 /// Sets how models opened from now on are seen: the command line does so once, before it opens one.
 pub fn set_model_view(view: ModelView) {
@@ -93,6 +93,10 @@ pub struct ModelSummary {
     pub computed_normals: usize,
     /// The up axis the model was seen with.
     pub up: super::Axis,
+    /// Lights the file places (they light the scene instead of the default scene's).
+    pub lights: usize,
+    /// Perspective cameras the file places (`--view camera:N`).
+    pub cameras: usize,
 }
 
 impl std::fmt::Display for ModelSummary {
@@ -112,6 +116,12 @@ impl std::fmt::Display for ModelSummary {
         }
         if self.computed_normals > 0 {
             write!(f, ", normals computed for {}", count(self.computed_normals, "part", "parts"))?;
+        }
+        if self.lights > 0 {
+            write!(f, ", lit by its {}", count(self.lights, "light", "lights"))?;
+        }
+        if self.cameras > 0 {
+            write!(f, ", {} (--view camera:0…)", count(self.cameras, "camera", "cameras"))?;
         }
         write!(f, "; up {}", self.up)
     }
@@ -136,6 +146,36 @@ pub fn scene_text_for_model(path: &Path) -> Result<(String, ModelSummary), Scene
     Ok((text, summary))
 }
 
+/// The file's camera `n` as a scene camera aimed along its view (its target where the view passes the model's
+/// centre, at least a radius ahead), its far plane beyond the model where the file gives none.
+fn file_camera(
+    cameras: &[model_file::FileCamera],
+    n: usize,
+    centre: Vec3,
+    radius: f32,
+) -> Result<super::Camera, String> {
+    let c = cameras.get(n).ok_or_else(|| match cameras.len() {
+        0 => "--view camera:N: the file places no perspective camera — choose a side (front, back, left, right, \
+              top, bottom) or leave --view out"
+            .to_string(),
+        1 => format!("--view camera:{n}: the file has one perspective camera, camera:0"),
+        k => format!("--view camera:{n}: the file has {k} perspective cameras, camera:0 to camera:{}", k - 1),
+    })?;
+    let ahead = (centre - c.position).dot(c.forward).max(radius);
+    let reach = (centre - c.position).length() + radius;
+    let near = c.near.max(reach * 1e-6);
+    let camera = super::Camera {
+        position: c.position,
+        target: c.position + c.forward * ahead,
+        up: c.up,
+        fov_y_degrees: c.fov_y_degrees,
+        fov_axis: super::FovAxis::Vertical,
+        near,
+        far: c.far.unwrap_or(reach * 1.5).max(near * 2.0),
+    };
+    camera.validate().map(|()| camera).map_err(|e| format!("--view camera:{n}: {e}"))
+}
+
 fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneError> {
     let loaded = model_file::load(path, None)?;
     let summary = ModelSummary {
@@ -147,6 +187,8 @@ fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneE
         cutouts: loaded.parts.iter().filter(|p| p.material.is_cutout()).count(),
         computed_normals: loaded.parts.iter().filter(|p| !p.had_normals).count(),
         up: view.up,
+        lights: loaded.lights.len().min(super::MAX_LIGHTS),
+        cameras: loaded.cameras.len(),
     };
     let points = || loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| Vec3::from(v.position)));
     let (lo, hi) = points()
@@ -159,47 +201,85 @@ fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneE
     // both ways whatever the aspect; near and far bracket it.
     let distance = radius / (FOV_DEGREES.to_radians() / 2.0).sin() * 1.15;
     let (direction, up) = view.direction_and_up();
-    let eye = centre + direction * distance;
-    let (near, far) = ((distance - radius) * 0.5, (distance + radius) * 1.5);
+    let framed = super::Camera {
+        position: centre + direction * distance,
+        target: centre,
+        up,
+        fov_y_degrees: FOV_DEGREES,
+        fov_axis: super::FovAxis::Shorter,
+        near: (distance - radius) * 0.5,
+        far: (distance + radius) * 1.5,
+    };
+    let camera = match view.camera {
+        None => framed,
+        Some(n) => file_camera(&loaded.cameras, n, centre, radius).map_err(|e| SceneError::at(path, None, e))?,
+    };
     let defaults = Scene::default_scene();
     let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     let file = toml::Value::String(absolute.display().to_string()).to_string();
+    let lit =
+        if loaded.lights.is_empty() { "the default scene's lights placed for its size" } else { "the file's lights" };
     let mut text = format!(
         "# The scene `shadelab --scene {name}{flags}` uses: the camera frames the mesh's bounds (centre {c}, radius \
-         {r}), the default scene's lights placed for its size. Edit and pass this file as --scene.\n\
+         {r}){seen}, {lit}. Edit and pass this file as --scene.\n\
          name = {stem}\nambient = {ambient}\nbackground = {background}\n\n[camera]\nposition = {eye}\n\
-         target = {c}\nup = {up}\nfov = {fov}\nfov_axis = \"shorter\"\nnear = {near}\nfar = {far}\n",
+         target = {target}\nup = {up}\nfov = {fov}\nfov_axis = \"{axis}\"\nnear = {near}\nfar = {far}\n",
         name = path.display().to_string().escape_debug(),
         flags = Some(view.flags()).filter(|f| !f.is_empty()).map_or(String::new(), |f| format!(" {f}")),
-        up = triple(up),
+        seen = view.camera.map_or(String::new(), |n| format!(", seen from the file's camera {n}")),
+        up = triple(camera.up),
         c = triple(centre),
         r = number(radius),
         stem = toml::Value::String(crate::util::file_stem(&path.file_stem().unwrap_or_default().to_string_lossy())),
         ambient = triple(defaults.ambient),
         background = triple(defaults.background),
-        eye = triple(eye),
-        fov = number(FOV_DEGREES),
-        near = number(near),
-        far = number(far),
+        eye = triple(camera.position),
+        target = triple(camera.target),
+        fov = number(camera.fov_y_degrees),
+        axis = if camera.fov_axis == super::FovAxis::Shorter { "shorter" } else { "vertical" },
+        near = number(camera.near),
+        far = number(camera.far),
     );
-    // The default scene's lights sit about two of its units from what its camera looks at; here, two radii.
-    let reach = radius / 2.0;
-    for light in &defaults.lights {
-        let (kind, place) = match light.kind {
-            LightKind::Point { position } => {
-                let offset = view.place(position - defaults.camera.target);
-                ("point", format!("position = {}", triple(centre + offset * reach)))
-            }
+    let write_light = |text: &mut String, kind: LightKind, diffuse: Vec3, specular: Vec3| {
+        let place = match kind {
+            LightKind::Point { position } => format!("type = \"point\"\nposition = {}", triple(position)),
             LightKind::Directional { direction } => {
-                ("directional", format!("direction = {}", triple(view.place(direction))))
+                format!("type = \"directional\"\ndirection = {}", triple(direction))
             }
-            LightKind::Spot { .. } => unreachable!("the default scene has no spot light"),
+            LightKind::Spot { position, direction, inner, outer } => format!(
+                "type = \"spot\"\nposition = {}\ndirection = {}\ninner = {}\nouter = {}",
+                triple(position),
+                triple(direction),
+                number(inner.to_degrees()),
+                number(outer.to_degrees())
+            ),
         };
-        text += &format!(
-            "\n[[light]]\ntype = \"{kind}\"\n{place}\ndiffuse = {}\nspecular = {}\n",
-            triple(light.diffuse),
-            triple(light.specular)
-        );
+        *text += &format!("\n[[light]]\n{place}\ndiffuse = {}\nspecular = {}\n", triple(diffuse), triple(specular));
+    };
+    if loaded.lights.is_empty() {
+        // The default scene's lights sit about two of its units from what its camera looks at; here, two radii.
+        let reach = radius / 2.0;
+        for light in &defaults.lights {
+            let kind = match light.kind {
+                LightKind::Point { position } => {
+                    LightKind::Point { position: centre + view.place(position - defaults.camera.target) * reach }
+                }
+                LightKind::Directional { direction } => LightKind::Directional { direction: view.place(direction) },
+                LightKind::Spot { position, direction, inner, outer } => LightKind::Spot {
+                    position: centre + view.place(position - defaults.camera.target) * reach,
+                    direction: view.place(direction),
+                    inner,
+                    outer,
+                },
+            };
+            write_light(&mut text, kind, light.diffuse, light.specular);
+        }
+    } else {
+        // The file's lights as it places them, their intensity the lecture's colour where the model is.
+        for light in loaded.lights.iter().take(super::MAX_LIGHTS) {
+            let colour = light.colour_at(centre, radius);
+            write_light(&mut text, light.kind, colour, colour);
+        }
     }
     text += &format!("\n[[object]]\nmesh = {file}\n");
     // The scene this text makes opens the same file with the same normals: it takes this read.

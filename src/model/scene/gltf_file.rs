@@ -10,11 +10,11 @@ use std::sync::Arc;
 use base64::Engine as _;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
-use super::SceneError;
 use super::geometry::NormalMode;
 use super::mesh::{Mesh, Vertex};
-use super::part::{LoadedModel, ModelPart, finish_mesh};
+use super::part::{FileCamera, FileLight, LoadedModel, ModelPart, finish_mesh};
 use super::texture::{TermMaps, Texels, Texture, TextureError};
+use super::{LightKind, SceneError};
 use crate::model::shading::Material;
 
 /// Loads the glTF or GLB file `path`.
@@ -56,6 +56,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     }
     let mut textures = Textures::new();
     let mut parts = Vec::new();
+    let (mut lights, mut cameras) = (Vec::new(), Vec::new());
     let scene = gltf.document.default_scene().or_else(|| gltf.document.scenes().next());
     let roots: Vec<::gltf::Node> = match &scene {
         Some(s) => s.nodes().collect(),
@@ -68,6 +69,20 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         stack.extend(node.children().map(|c| (c, world, depth + 1)));
+        if let Some(light) = node.light() {
+            lights.push(file_light(&light, world));
+        }
+        if let Some(camera) = node.camera() {
+            match file_camera(&camera, world) {
+                Some(c) => cameras.push(c),
+                None => warnings.push(format!(
+                    "{}: camera {} is orthographic or degenerate, which shadelab does not draw (--view camera:N \
+                     takes the file's perspective cameras)",
+                    path.display(),
+                    camera.index()
+                )),
+            }
+        }
         let Some(mesh) = node.mesh() else { continue };
         let mesh_name = mesh.name().map_or_else(|| format!("mesh {}", mesh.index()), str::to_string);
         let count = mesh.primitives().len();
@@ -97,7 +112,47 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     if parts.is_empty() {
         return Err(at("the file has no triangle meshes in its scene".into()));
     }
-    Ok(LoadedModel { parts, warnings })
+    Ok(LoadedModel { parts, warnings, lights, cameras })
+}
+
+/// A KHR_lights_punctual light at its node's place: a point or spot at the node's origin, shining (directional,
+/// spot) along its −Z; cone angles clamped to glTF's 0 ≤ inner ≤ outer ≤ π/2.
+fn file_light(light: &::gltf::khr_lights_punctual::Light, world: Mat4) -> FileLight {
+    use ::gltf::khr_lights_punctual::Kind;
+    let position = world.transform_point3(Vec3::ZERO);
+    let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
+    let kind = match light.kind() {
+        Kind::Directional => LightKind::Directional { direction },
+        Kind::Point => LightKind::Point { position },
+        Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            let right = std::f32::consts::FRAC_PI_2;
+            let outer = if outer_cone_angle.is_finite() { outer_cone_angle.clamp(0.0, right) } else { right / 2.0 };
+            let inner = if inner_cone_angle.is_finite() { inner_cone_angle.clamp(0.0, outer) } else { 0.0 };
+            LightKind::Spot { position, direction, inner, outer }
+        }
+    };
+    let intensity = if light.intensity().is_finite() { light.intensity().max(0.0) } else { 0.0 };
+    let colour = Vec3::from(light.color()).max(Vec3::ZERO);
+    FileLight { kind, intensity: if colour.is_finite() { colour * intensity } else { Vec3::ZERO } }
+}
+
+/// A perspective camera at its node's place, looking along its −Z with +Y up (`None` for an orthographic one or
+/// a node that flattens it).
+fn file_camera(camera: &::gltf::Camera, world: Mat4) -> Option<FileCamera> {
+    let ::gltf::camera::Projection::Perspective(p) = camera.projection() else { return None };
+    let position = world.transform_point3(Vec3::ZERO);
+    let forward = world.transform_vector3(Vec3::NEG_Z).try_normalize()?;
+    let up = world.transform_vector3(Vec3::Y).try_normalize()?;
+    let fov = p.yfov().to_degrees();
+    let fine = position.is_finite() && fov.is_finite() && fov > 0.0 && fov < 180.0 && p.znear().is_finite();
+    fine.then_some(FileCamera {
+        position,
+        forward,
+        up,
+        fov_y_degrees: fov,
+        near: p.znear(),
+        far: p.zfar().filter(|f| f.is_finite() && *f > p.znear()),
+    })
 }
 
 /// Why a glTF file was not read.
@@ -188,8 +243,15 @@ fn check_indices(root: &serde_json::Value, value: &serde_json::Value, parent: &s
             for (key, v) in fields {
                 // Animation samplers index their own animation's samplers: not a top-level array.
                 let target = if parent == "channels" && key == "sampler" { None } else { indexed_array(parent, key) };
+                // A node's light names one of the lights KHR_lights_punctual lists at the top.
+                let target = if parent == "KHR_lights_punctual" && key == "light" { Some("lights") } else { target };
                 if let Some(array) = target {
-                    let len = root.get(array).and_then(Value::as_array).map_or(0, Vec::len);
+                    let at = if array == "lights" {
+                        "/extensions/KHR_lights_punctual/lights".to_string()
+                    } else {
+                        format!("/{array}")
+                    };
+                    let len = root.pointer(&at).and_then(Value::as_array).map_or(0, Vec::len);
                     let mut indices: Vec<&Value> = match v {
                         Value::Array(a) => a.iter().collect(),
                         Value::Object(o) => o.values().collect(),
@@ -468,7 +530,7 @@ fn material(
     let emissive_info = m.emissive_texture();
     let normal_texture = m.normal_texture();
     // Texture coordinates: one set (TEXCOORD_0) and one map of it per part, the base colour texture's.
-    let references: [(&str, Option<(u32, Option<::gltf::texture::TextureTransform>)>); 3] = [
+    let references: [(&str, Option<TexCoords>); 3] = [
         ("base colour", base_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
         ("emissive", emissive_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
         ("normal", normal_texture.as_ref().map(|n| (n.tex_coord(), None))),
@@ -488,11 +550,14 @@ fn material(
     Ok(Surface { material, texture: colour, maps: TermMaps { ambient: None, emission, normal }, uv })
 }
 
+/// A texture reference's set of texture coordinates and its KHR_texture_transform.
+type TexCoords<'a> = (u32, Option<::gltf::texture::TextureTransform<'a>>);
+
 /// The map of texture coordinates a material's textures are drawn with: the first textured reference's
 /// KHR_texture_transform (offset, rotation, scale: T R S, the extension's order) as an affine map of TEXCOORD_0.
 /// A reference that reads another set, or whose transform differs, is drawn with that one, said through `warn`.
 fn texture_coordinates(
-    references: &[(&str, Option<(u32, Option<::gltf::texture::TextureTransform>)>)],
+    references: &[(&str, Option<TexCoords>)],
     mut warn: impl FnMut(String),
 ) -> Option<glam::Affine2> {
     let affine = |t: &::gltf::texture::TextureTransform| {

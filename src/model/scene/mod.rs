@@ -36,7 +36,7 @@ pub use file::{load_scene, parse_scene};
 pub use light::{Light, LightKind};
 pub use mesh::{Mesh, Vertex};
 pub use model_file::is_model;
-pub use orientation::{Axis, ModelView, Side, parse_orbit};
+pub use orientation::{Axis, ModelView, Side, ViewChoice, parse_orbit, parse_view};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
 pub use spectra::{Given, GivenMetal, LightSpectra, SceneSpectra, SurfaceSpectra};
 pub use texture::{

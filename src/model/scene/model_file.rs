@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::geometry::NormalMode;
-pub use super::part::{LoadedModel, ModelPart};
+pub use super::part::{FileCamera, FileLight, LoadedModel, ModelPart};
 use super::{SceneError, gltf_file, obj, ply, stl};
 
 /// The model formats, by file extension.

@@ -150,7 +150,7 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
             path.display()
         ));
     }
-    Ok(LoadedModel { parts, warnings })
+    Ok(LoadedModel { parts, warnings, ..LoadedModel::default() })
 }
 
 fn build_mesh(m: &tobj::Mesh) -> Mesh {

@@ -107,6 +107,29 @@ pub struct ModelView {
     pub side: Option<Side>,
     /// Degrees about the up axis (towards the model's right) and above the horizon, added to `side`'s.
     pub orbit: Option<(f32, f32)>,
+    /// The file's own camera N (`--view camera:N`, glTF's cameras), instead of a framing one.
+    pub camera: Option<usize>,
+}
+
+/// What `--view` names: a side of the model, or one of the file's cameras.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ViewChoice {
+    /// Looking from this side.
+    Side(Side),
+    /// The file's camera N.
+    Camera(usize),
+}
+
+/// Parses `--view`: a side (front, back, left, right, top, bottom) or `camera:N`.
+pub fn parse_view(s: &str) -> Result<ViewChoice, String> {
+    if let Some(n) = s.strip_prefix("camera:") {
+        return n.trim().parse().map(ViewChoice::Camera).map_err(|_| {
+            format!("invalid view {s:?}: camera:N takes the index of one of the file's cameras, e.g. camera:0")
+        });
+    }
+    <Side as clap::ValueEnum>::from_str(s, true).map(ViewChoice::Side).map_err(|_| {
+        format!("invalid view {s:?}: expected front, back, left, right, top, bottom or camera:N (a glTF file's camera)")
+    })
 }
 
 /// The default scene's view direction from its target, in its Y-up frame: in front, to the right and above.
@@ -164,6 +187,9 @@ impl ModelView {
         if let Some((az, el)) = self.orbit {
             flags.push(format!("--orbit {az},{el}"));
         }
+        if let Some(n) = self.camera {
+            flags.push(format!("--view camera:{n}"));
+        }
         flags.join(" ")
     }
 }
@@ -199,7 +225,7 @@ mod tests {
 
     #[test]
     fn sides_look_along_the_models_axes_with_its_up_on_screen() {
-        let z_up = |side| ModelView { up: Axis::Z, side: Some(side), orbit: None }.direction_and_up();
+        let z_up = |side| ModelView { up: Axis::Z, side: Some(side), ..Default::default() }.direction_and_up();
         assert!(close(z_up(Side::Front).0, Vec3::NEG_Y) && close(z_up(Side::Front).1, Vec3::Z));
         assert!(close(z_up(Side::Right).0, Vec3::X), "a Z-up model's right is +X, as in Blender");
         assert!(close(z_up(Side::Back).0, Vec3::Y));
@@ -209,7 +235,8 @@ mod tests {
         assert!(close(y_up.0, Vec3::NEG_X) && close(y_up.1, Vec3::Y));
         for up in [Axis::X, Axis::NegX, Axis::NegY, Axis::NegZ] {
             for side in [Side::Front, Side::Top, Side::Left] {
-                let (d, camera_up) = ModelView { up, side: Some(side), orbit: Some((10.0, 5.0)) }.direction_and_up();
+                let (d, camera_up) =
+                    ModelView { up, side: Some(side), orbit: Some((10.0, 5.0)), camera: None }.direction_and_up();
                 assert!(d.dot(camera_up).abs() < 1e-6 && (d.length() - 1.0).abs() < 1e-6, "{up:?} {side:?}");
             }
         }

@@ -4,6 +4,8 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use glam::Vec3;
+
 use super::geometry::{NormalMode, apply_normals, compute_tangents, wind_as_normals};
 use super::mesh::Mesh;
 use super::texture::{TermMaps, Texture};
@@ -27,12 +29,59 @@ pub struct ModelPart {
 }
 
 /// A loaded model file.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct LoadedModel {
     /// Its parts, in file order.
     pub parts: Vec<ModelPart>,
     /// What was wrong but survivable, each naming the file (and line where known).
     pub warnings: Vec<String>,
+    /// The lights the file places (glTF's KHR_lights_punctual), in the model's space.
+    pub lights: Vec<FileLight>,
+    /// The cameras the file places (glTF's), in the model's space.
+    pub cameras: Vec<FileCamera>,
+}
+
+/// A light a model file places, in its own units: framing turns its intensity into the lecture's S_diff and
+/// S_spec for where the model is ([`FileLight::colour_at`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileLight {
+    /// Where it is and which way it shines.
+    pub kind: super::LightKind,
+    /// Its linear RGB colour times its intensity: candela for a point or spot light, lux for a directional one.
+    pub intensity: Vec3,
+}
+
+impl FileLight {
+    /// S_diff = S_spec of the light for a model centred at `centre`: the irradiance it brings there over π (a
+    /// white Lambertian surface facing it then shows the radiance glTF's viewers show), a point or spot light's
+    /// I / d² taken at the model's centre, as the lecture's point lights do not fall off with distance.
+    pub fn colour_at(&self, centre: Vec3, radius: f32) -> Vec3 {
+        let irradiance = match self.kind {
+            super::LightKind::Directional { .. } => self.intensity,
+            super::LightKind::Point { position } | super::LightKind::Spot { position, .. } => {
+                let d = (position - centre).length().max(radius * 0.01);
+                self.intensity / (d * d)
+            }
+        };
+        (irradiance / std::f32::consts::PI).clamp(Vec3::ZERO, Vec3::splat(crate::model::shading::MAX_COLOUR))
+    }
+}
+
+/// A perspective camera a model file places (glTF's), in the model's space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FileCamera {
+    /// Where it is.
+    pub position: Vec3,
+    /// The unit direction it looks along.
+    pub forward: Vec3,
+    /// Its unit up.
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    pub fov_y_degrees: f32,
+    /// Near plane distance.
+    pub near: f32,
+    /// Far plane distance (`None`: infinite, placed by framing beyond the model).
+    pub far: Option<f32>,
 }
 
 /// A model part's mesh with its normals (the file's, `normals` overriding; computed where it has none) and
@@ -86,5 +135,5 @@ pub(super) fn single_part(
     let mesh = finish_mesh(path, &name, mesh, had_normals, normals, &mut warnings);
     let part =
         ModelPart { name, mesh, material: Material::default(), texture: None, maps: TermMaps::default(), had_normals };
-    LoadedModel { parts: vec![part], warnings }
+    LoadedModel { parts: vec![part], warnings, ..LoadedModel::default() }
 }
