@@ -94,6 +94,26 @@ vec3 mapped_normal(vec3 normal, vec4 tangent, vec2 uv) {
     return t * (m.x * scale) - b * (m.y * scale) + n * m.z;
 }
 
+// glTF's metallic-roughness map at `uv` (metallic in B, perceptual roughness in G, times the factors in
+// current.object.pbr) on the base colour `base`: the point's reflectance parameters — roughness a = r^2, the
+// matched lobes' exponent 2 / a^2 - 2 and scale 1 / (4 a^2), F0 = mix(F0 of the ior, base, metallic) as a
+// conductor of k = 0 (such materials are drawn with CONDUCTOR = 1) — and its metallic, whose 1 - metallic of the
+// diffuse term it keeps (material.rs's Pbr, in f32).
+Surface mapped_surface(vec2 uv, vec3 base, out float metallic) {
+    vec4 texel = texture(metal_rough_map, uv);
+    vec4 pbr = current.object.pbr;
+    metallic = clamp(texel.b * pbr.x, 0.0, 1.0);
+    float r = clamp(texel.g * pbr.y, 0.0, 1.0);
+    float a = max(r * r, MIN_ROUGHNESS);
+    Surface s = material_surface();
+    s.params.x = clamp(2.0 / (a * a) - 2.0, 0.0, 1.0e4);
+    s.params.y = a;
+    s.lobe_scale = vec2(1.0 / (4.0 * a * a));
+    vec3 root = min(sqrt(clamp(mix(vec3(pbr.z), base, metallic), 0.0, 1.0)), vec3(0.98));
+    s.conductor_n = (1.0 + root) / (1.0 - root);
+    return s;
+}
+
 // Screen-space interpolation: the vertex stage multiplied every varying by its clip w (variant.glsl).
 float unw() {
     return INTERP_SPACE == SPACE_SCREEN ? gl_FragCoord.w : 1.0;
@@ -137,9 +157,17 @@ vec4 color(vec4 tex) {
         return vec4(tex.rgb, id);
     } else {
         Lit lit;
+        // A metallic-roughness map: per texel under Phong interpolation, the diffuse share everywhere.
+        bool metal_rough = (MAPS & MAP_METAL_ROUGH) != 0u;
+        float metallic = 0.0;
         if (INTERPOLATION == INTERP_PHONG) {
             vec3 n = (MAPS & MAP_NORMAL) != 0u ? mapped_normal(v_normal, v_tangent, v_uv) : v_normal;
-            lit = illuminate(v_position, n, v_tangent, lit_terms());
+            if (metal_rough) {
+                Surface s = mapped_surface(v_uv, current.object.material.diffuse.rgb * tex.rgb, metallic);
+                lit = illuminate_surface(v_position, n, v_tangent, lit_terms(), s);
+            } else {
+                lit = illuminate(v_position, n, v_tangent, lit_terms());
+            }
 #if DECLARES(VARY_COLOUR)
             lit.base *= i_colour * unw; // the interpolated vertex colour scales m_amb and m_diff
 #endif
@@ -147,6 +175,14 @@ vec4 color(vec4 tex) {
             lit = Lit(v_base, v_specular);
         } else {
             lit = Lit(v_flat_base, v_flat_specular);
+        }
+        if (metal_rough) {
+            // Lit at the vertices, the lobe keeps the factors; the diffuse part (the ambient is mapped) keeps
+            // 1 - metallic of the texel, as a texture scales it.
+            if (INTERPOLATION != INTERP_PHONG) {
+                metallic = clamp(texture(metal_rough_map, v_uv).b * current.object.pbr.x, 0.0, 1.0);
+            }
+            lit.base *= 1.0 - metallic;
         }
         // The terms with maps of their own (lit_terms left them out), each scaled by its map's texel.
         vec3 mapped = vec3(0.0);

@@ -568,3 +568,66 @@ fn gltf_texture_transforms_ior_and_emissive_strength_are_read() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_gltf_metallic_roughness_texture_gives_metal_and_roughness_per_texel_as_the_reference_does() {
+    use base64::Engine as _;
+    let dir = temp_dir("gltf-metal-rough");
+    let mesh = Shape::Sphere.mesh(Some(48));
+    let (json, mut bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0, 0.78, 0.34, 1.0], 1.0);
+    let uv_at = bin.len();
+    mesh.vertices.iter().for_each(|v| v.uv.iter().for_each(|c| bin.extend(c.to_le_bytes())));
+    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+    doc["buffers"][0]["byteLength"] = bin.len().into();
+    doc["bufferViews"].as_array_mut().unwrap().push(serde_json::json!(
+        { "buffer": 0, "byteOffset": uv_at, "byteLength": 8 * mesh.vertices.len() }));
+    doc["accessors"].as_array_mut().unwrap().push(serde_json::json!(
+        { "bufferView": 3, "componentType": 5126, "count": mesh.vertices.len(), "type": "VEC2" }));
+    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 3.into();
+    // Left half of the texture a smooth metal (B 255, G 80), right half a rough dielectric (B 0, G 230); R the
+    // occlusion, darker on the right.
+    let mut texels = image::RgbImage::new(64, 8);
+    for (x, _, p) in texels.enumerate_pixels_mut() {
+        *p = if x < 32 { image::Rgb([255, 80, 255]) } else { image::Rgb([128, 230, 0]) };
+    }
+    let mut png = Vec::new();
+    texels.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).unwrap();
+    let uri = format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(png));
+    doc["images"] = serde_json::json!([{ "uri": uri }]);
+    doc["textures"] = serde_json::json!([{ "source": 0 }]);
+    let m = &mut doc["materials"][0];
+    m["pbrMetallicRoughness"]["metallicRoughnessTexture"] = serde_json::json!({ "index": 0 });
+    m["pbrMetallicRoughness"]["roughnessFactor"] = 1.0.into();
+    m["occlusionTexture"] = serde_json::json!({ "index": 0 });
+    let path = dir.join("mr.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let scene = Scene::open(path.to_str().unwrap()).unwrap();
+    let o = &scene.objects[0];
+    assert!(o.maps.metal_rough.is_some() && o.maps.ambient.is_some() && o.material.pbr.is_some());
+    // Per texel the ambient map is what the point reflects of uniform light: the metal's gold, the dielectric's
+    // base colour half occluded.
+    let a = o.maps.ambient.as_ref().unwrap();
+    let (metal, dielectric) = (a.linear(0), a.linear(63));
+    assert!(metal[0] > metal[2] * 1.5 && metal[0] > 0.5, "{metal:?}");
+    assert!((dielectric[0] - 0.5 * 1.0).abs() < 0.1, "{dielectric:?}");
+    let run = |args: &[&str]| {
+        let o =
+            std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).current_dir(&dir).args(args).output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    with_gpu(|_| {
+        run(&["render", "--scene", "mr.gltf", "--size", "160x120", "--out", "r.png"]);
+        run(&["reference", "--scene", "mr.gltf", "--size", "160x120", "--out", "t.png"]);
+        // The rasteriser draws the map as the exact reference does.
+        run(&["compare", "t.png", "r.png", "--max-flip", "0.05"]);
+        // Under Lambert the metal has no diffuse term: where the sphere shows both, dark and lit texels.
+        run(&["render", "--scene", "mr.gltf", "--size", "160x120", "--reflect", "lambert", "--out", "l.png"]);
+        let l = Rgba8Image::read_png(&dir.join("l.png")).unwrap();
+        let background = l.pixels[..3].to_vec();
+        let reds: Vec<u8> = l.pixels.chunks(4).filter(|p| p[..3] != background[..]).map(|p| p[0]).collect();
+        let (lo, hi) = reds.iter().fold((255, 0), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+        assert!(reds.len() > 2000 && hi - lo > 60, "{} sphere pixels, red from {lo} to {hi}", reds.len());
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -71,9 +71,11 @@ fn a_z_up_model_stands_and_each_side_shows_what_is_on_it() {
     };
     with_gpu(|ctx| {
         // Seen as Y-up, the pillar lies along the line of sight; as Z-up it stands: taller than wide.
-        let (cols, rows, _) = footprint(ctx, open(ModelView { up: Axis::Z, side: Some(Side::Front), ..Default::default() }));
+        let (cols, rows, _) =
+            footprint(ctx, open(ModelView { up: Axis::Z, side: Some(Side::Front), ..Default::default() }));
         assert!(rows > 2 * cols, "standing: {cols}x{rows} pixels");
-        let (cols, rows, _) = footprint(ctx, open(ModelView { up: Axis::Z, side: Some(Side::Left), ..Default::default() }));
+        let (cols, rows, _) =
+            footprint(ctx, open(ModelView { up: Axis::Z, side: Some(Side::Left), ..Default::default() }));
         assert!(rows > cols, "from the left, the knob sticks out sideways: {cols}x{rows}");
         // From the left (−X) a Z-up model's front (−Y) is on the screen's right, from the right on its left
         // (as in Blender's side views); from the top it is at the bottom; from the front the knob is high.

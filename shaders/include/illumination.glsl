@@ -44,11 +44,24 @@ vec3 fresnel_conductor(float c, vec3 n, vec3 k) {
     return 0.5 * (rs + rp);
 }
 
+// The reflectance parameters of the shaded point: the material's (material_surface), or per texel where a
+// metallic-roughness map gives them (forward.frag's mapped_surface).
+struct Surface {
+    vec4 params;      // as Material.params: x the lobe exponent, y roughness, z index of refraction, w isotropy p
+    vec2 lobe_scale;  // Phong's and Blinn-Phong's lobe scales (Material.ambient.w and diffuse.w)
+    vec3 conductor_n; // a metal's n (read where CONDUCTOR is 1; k is the object's)
+};
+
+Surface material_surface() {
+    Material m = current.object.material;
+    return Surface(m.params, vec2(m.ambient.w, m.diffuse.w), current.object.conductor_n.rgb);
+}
+
 // The physical models' Fresnel term at normal incidence, F0: a metal's ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2) per
 // channel, a dielectric's ((eta - 1) / (eta + 1))^2 (radiance.rs's Fresnel::normal).
-vec3 normal_reflectance(float eta) {
+vec3 normal_reflectance(float eta, Surface s) {
     if (CONDUCTOR != 0u) {
-        vec3 cn = current.object.conductor_n.rgb;
+        vec3 cn = s.conductor_n;
         vec3 ck = current.object.conductor_k.rgb;
         return ((cn - 1.0) * (cn - 1.0) + ck * ck) / ((cn + 1.0) * (cn + 1.0) + ck * ck);
     }
@@ -57,14 +70,14 @@ vec3 normal_reflectance(float eta) {
 }
 
 // Schlick's approximation of the Fresnel term, F0 + (1 - F0)(1 - cos)^5, F0 the material's (normal_reflectance).
-vec3 fresnel_schlick(float c, float eta) {
-    vec3 f0 = normal_reflectance(eta);
+vec3 fresnel_schlick(float c, float eta, Surface s) {
+    vec3 f0 = normal_reflectance(eta, s);
     return f0 + (1.0 - f0) * pow(max(1.0 - c, 0.0), 5.0);
 }
 
 // The share of one light's diffuse term the model keeps: glTF's 1 - F(v.h), the light its specular lobe did not
 // reflect (the spec's mix of diffuse and specular); 1 for every other model (the lecture's i_diff). v and l unit.
-vec3 diffuse_weight(vec3 v, vec3 l, float eta) {
+vec3 diffuse_weight(vec3 v, vec3 l, float eta, Surface s) {
     if (REFLECTION != REFLECT_GLTF) {
         return vec3(1.0);
     }
@@ -72,7 +85,7 @@ vec3 diffuse_weight(vec3 v, vec3 l, float eta) {
     float h2 = dot(hv, hv);
     // l = -v: no half vector, the weight at normal incidence
     float vh = h2 > MIN_LENGTH2 ? clamp(dot(v, hv * inversesqrt(h2)), MIN_COSINE, 1.0) : 1.0;
-    return 1.0 - fresnel_schlick(vh, eta);
+    return 1.0 - fresnel_schlick(vh, eta, s);
 }
 
 // Tangent orthogonalised against n (Gram-Schmidt); any perpendicular when the tangent is missing or parallel.
@@ -90,17 +103,18 @@ vec3 tangent_frame(vec3 n, vec3 t) {
 // Fresnel term's), grey otherwise.
 // n, v, l are unit vectors with n.l > 0; physical models return pi * f_spec * (n.l) so that they share the
 // lecture's scale, in which a white Lambertian surface gives i_diff = S_diff (n.l).
-vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
+vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, Surface s) {
+    vec4 params = s.params;
     float shininess = max(params.x, 0.0);
     // Energy normalisation of the two lecture lobes, arithmetic rather than a branch on the uniform flag (which
     // lavapipe re-inlines at every bind): times 1 exactly when unnormalised.
     Material material = current.object.material;
     // A physical material's matched lobe: its height F0 / (4 m^2), the 1 / (4 m^2) being the lobe scale.
-    vec3 matched = PHYSICAL != 0u ? normal_reflectance(max(params.z, 1.0)) : vec3(1.0);
+    vec3 matched = PHYSICAL != 0u ? normal_reflectance(max(params.z, 1.0), s) : vec3(1.0);
     if (REFLECTION == REFLECT_PHONG) {
         vec3 r = 2.0 * nl * n - l;
         float e = PHYSICAL != 0u ? 0.25 * shininess : shininess;
-        return matched * (safe_pow(max(dot(v, r), 0.0), e) * material.ambient.w * mix(1.0, nl, material.specular.w));
+        return matched * (safe_pow(max(dot(v, r), 0.0), e) * s.lobe_scale.x * mix(1.0, nl, material.specular.w));
     }
     vec3 hv = l + v;
     float h2 = dot(hv, hv);
@@ -110,7 +124,7 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     vec3 h = hv * inversesqrt(h2);
     float nh = dot(n, h);
     if (REFLECTION == REFLECT_BLINN_PHONG) {
-        return matched * (safe_pow(max(nh, 0.0), shininess) * material.diffuse.w * mix(1.0, nl, material.specular.w));
+        return matched * (safe_pow(max(nh, 0.0), shininess) * s.lobe_scale.y * mix(1.0, nl, material.specular.w));
     }
     float nv = dot(n, v);
     if (nv <= 0.0) {
@@ -126,8 +140,7 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
         float nh2 = nh * nh;
         float d = exp((nh2 - 1.0) / (nh2 * m2)) / (PI * m2 * nh2 * nh2);
         float g = min(1.0, min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh));
-        vec3 n_k = current.object.conductor_n.rgb;
-        vec3 f = CONDUCTOR != 0u ? fresnel_conductor(vh, n_k, current.object.conductor_k.rgb)
+        vec3 f = CONDUCTOR != 0u ? fresnel_conductor(vh, s.conductor_n, current.object.conductor_k.rgb)
                                  : vec3(fresnel_dielectric(vh, eta));
         // pi * D F G / (4 (n.l)(n.v)) * (n.l)
         return f * (PI * d * g / (4.0 * nv));
@@ -139,12 +152,12 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
         float dd = nh * nh * (a2 - 1.0) + 1.0;
         float d = a2 / (PI * dd * dd);
         float vis = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
-        return fresnel_schlick(vh, eta) * (PI * d * vis * nl);
+        return fresnel_schlick(vh, eta, s) * (PI * d * vis * nl);
     }
     // Schlick 1994: rational zenith Z(t), azimuth A(w), Smith-like G, Fresnel approximation.
     float r = roughness * roughness;
     float p = clamp(params.w, MIN_ISOTROPY, 1.0);
-    vec3 s = fresnel_schlick(vh, eta);
+    vec3 f = fresnel_schlick(vh, eta, s);
     float zd = 1.0 + r * nh * nh - nh * nh;
     float z = r / (zd * zd);
     vec3 hp = h - n * nh;
@@ -158,7 +171,7 @@ vec3 specular_factor(vec3 n, vec3 v, vec3 l, float nl, vec3 t, vec4 params) {
     float gv = nv / (r - r * nv + nv);
     float gl = nl / (r - r * nl + nl);
     float d = gv * gl * z * a / (4.0 * PI * nv * nl) + (1.0 - gv * gl) / PI;
-    return PI * s * d * nl;
+    return PI * f * d * nl;
 }
 
 // The illumination equation at one surface point, split into the part a diffuse texture modulates
@@ -169,9 +182,10 @@ struct Lit {
     vec3 specular;
 };
 
-// The material and its products with the lights are the drawn object's (`current`).
-Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
-    vec4 params = current.object.material.params;
+// The material and its products with the lights are the drawn object's (`current`), its reflectance parameters
+// `surface`'s.
+Lit illuminate_surface(vec3 position, vec3 normal, vec4 tangent, uint terms, Surface surface) {
+    vec4 params = surface.params;
     vec3 to_eye = frame.eye.xyz - position;
     float v2 = dot(to_eye, to_eye);
     float n2 = dot(normal, normal);
@@ -221,13 +235,18 @@ Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
         }
         if ((terms & TERM_DIFFUSE) != 0u) {
             // m_diff S_diff (n.l)
-            lit.base += products.diffuse.rgb * diffuse_weight(v, l, max(params.z, 1.0)) * (nl * reach);
+            lit.base += products.diffuse.rgb * diffuse_weight(v, l, max(params.z, 1.0), surface) * (nl * reach);
         }
         if (REFLECTION != REFLECT_LAMBERT && (terms & TERM_SPECULAR) != 0u) {
-            lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, params) * reach;
+            lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, surface) * reach;
         }
     }
     return lit;
+}
+
+// The illumination equation with the material's own parameters.
+Lit illuminate(vec3 position, vec3 normal, vec4 tangent, uint terms) {
+    return illuminate_surface(position, normal, tangent, terms, material_surface());
 }
 
 #endif

@@ -42,6 +42,7 @@ struct Object {
     vec4 surface;       // x opacity, y alpha cutoff (read where CUTOUT is 1), z the normal map's scale
     vec4 conductor_n;   // rgb a metal's n (read where CONDUCTOR is 1)
     vec4 conductor_k;   // rgb a metal's k
+    vec4 pbr;           // a metallic-roughness map's factors: x metallic, y perceptual roughness, z the F0 of its ior
     LightProducts lights[MAX_LIGHTS];
 };
 
@@ -58,12 +59,13 @@ layout(set = 0, binding = 1, std140) uniform ObjectBlock {
     Object object;
 } current;
 
-// Set 1: the object's diffuse texture, ambient map, emission map and normal map (a 1x1 white one for each it
-// lacks), mipmapped.
+// Set 1: the object's diffuse texture, ambient map, emission map, normal map and metallic-roughness map (a 1x1
+// white one for each it lacks), mipmapped.
 layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;
 layout(set = 1, binding = 1) uniform sampler2D ambient_map;
 layout(set = 1, binding = 2) uniform sampler2D emission_map;
 layout(set = 1, binding = 3) uniform sampler2D normal_map;
+layout(set = 1, binding = 4) uniform sampler2D metal_rough_map;
 
 layout(push_constant) uniform Push {
     uint object; // the object's index (written by the AOVs, whose w holds index + 1)

@@ -60,6 +60,7 @@ layout(constant_id = 8) const uint CUTOUT = 0u;
 const uint MAP_AMBIENT = 1u;  // scales i_amb instead of the diffuse texture
 const uint MAP_EMISSION = 2u; // scales m_emi
 const uint MAP_NORMAL = 4u;   // bends the normal per pixel (Phong interpolation: the others light vertices)
+const uint MAP_METAL_ROUGH = 8u; // glTF's metallic and roughness per texel (forward.frag's mapped_surface)
 layout(constant_id = 9) const uint MAPS = 0u;
 
 // 1 for the second draw of a double-sided object: it culls the front faces and turns the normal around, so the

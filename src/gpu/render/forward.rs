@@ -67,7 +67,7 @@ impl ForwardPass {
                 .stage_flags(vk::ShaderStageFlags::FRAGMENT),
         ];
         let set_layout = DescriptorSetLayout::new(ctx, &bindings, "forward set layout")?;
-        // Set 1: the diffuse texture, the ambient map and the emission map (TEXTURE_BINDINGS).
+        // Set 1: the diffuse texture and the term maps (TEXTURE_BINDINGS).
         let texture_binding = std::array::from_fn::<_, { TEXTURE_BINDINGS as usize }, _>(|i| {
             vk::DescriptorSetLayoutBinding::default()
                 .binding(i as u32)

@@ -82,6 +82,8 @@ pub struct GpuObject {
     pub conductor_n: [f32; 4],
     /// A metal's k per RGB channel.
     pub conductor_k: [f32; 4],
+    /// A metallic-roughness map's factors: metallic, perceptual roughness, the F0 of the material's ior.
+    pub pbr: [f32; 4],
     /// The lights the object is lit by ([`Object::raster_lights`]), in order, with the material's colours
     /// times each light's; only the first LIGHT_COUNT are read.
     pub lights: [GpuLightProducts; MAX_LIGHTS],
@@ -166,6 +168,7 @@ impl GpuObject {
             surface: [m.opacity, m.alpha_cutoff, m.normal_scale, 0.0],
             conductor_n: m.conductor.map_or([1.0, 1.0, 1.0, 0.0], |c| rgb(c.n)),
             conductor_k: m.conductor.map_or([0.0; 4], |c| rgb(c.k)),
+            pbr: m.pbr.map_or([0.0; 4], |p| [p.metallic, p.roughness, p.dielectric_f0, 0.0]),
             lights,
         }
     }
@@ -191,9 +194,10 @@ mod tests {
         assert_eq!(offset_of!(GpuObject, surface), 224);
         assert_eq!(offset_of!(GpuObject, conductor_n), 240);
         assert_eq!(offset_of!(GpuObject, conductor_k), 256);
-        assert_eq!(offset_of!(GpuObject, lights), 272);
+        assert_eq!(offset_of!(GpuObject, pbr), 272);
+        assert_eq!(offset_of!(GpuObject, lights), 288);
         assert_eq!(size_of::<GpuLightProducts>(), 64);
-        assert_eq!(size_of::<GpuObject>(), 272 + 64 * MAX_LIGHTS);
+        assert_eq!(size_of::<GpuObject>(), 288 + 64 * MAX_LIGHTS);
         assert_eq!(size_of::<PushConstants>(), 12);
     }
 }

@@ -16,7 +16,7 @@ use crate::gpu::vk::{
 use crate::model::scene::{Mesh, Scene, Texture, Vertex};
 
 /// The textures of set 1 (scene.glsl): the diffuse texture, the ambient map, the emission map, the normal map.
-pub const TEXTURE_BINDINGS: u32 = 4;
+pub const TEXTURE_BINDINGS: u32 = 5;
 
 /// One mesh's buffers.
 pub struct GpuMesh {
@@ -146,13 +146,14 @@ impl GpuScene {
         let mut combinations: Vec<[usize; TEXTURE_BINDINGS as usize]> = Vec::new();
         let mut texture_of = Vec::with_capacity(scene.objects.len());
         for object in &scene.objects {
-            let [ambient, emission, normal] = object.maps.each();
+            let [ambient, emission, normal, metal_rough] = object.maps.each();
             let cutoff = object.material.is_cutout().then_some(object.material.alpha_cutoff);
             let images = [
                 upload(object.texture.as_ref(), cutoff, &mut textures)?,
                 upload(ambient, None, &mut textures)?,
                 upload(emission, None, &mut textures)?,
                 upload(normal, None, &mut textures)?,
+                upload(metal_rough, None, &mut textures)?,
             ];
             texture_of.push(combinations.iter().position(|c| *c == images).unwrap_or_else(|| {
                 combinations.push(images);

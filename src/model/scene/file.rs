@@ -307,6 +307,7 @@ fn object(spec: &ObjectSpec, index: usize, dir: &Path, warnings: &mut Vec<String
         ambient: ambient_map.clone().or(file.ambient),
         emission: emission_map.clone().or(file.emission),
         normal: normal_map.clone().or(file.normal),
+        metal_rough: file.metal_rough,
     };
     let default_name = |what: &str| spec.name.clone().unwrap_or_else(|| format!("{what} {}", index + 1));
     match (spec.shape, &spec.obj) {

@@ -527,13 +527,19 @@ fn material(
         }
     }
     let base_info = pbr.base_color_texture();
+    let mr_info = pbr.metallic_roughness_texture();
+    if mr_info.is_some() {
+        material.pbr = Some(crate::model::shading::Pbr { metallic, roughness, dielectric_f0: dielectric });
+    }
     let emissive_info = m.emissive_texture();
     let normal_texture = m.normal_texture();
     // Texture coordinates: one set (TEXCOORD_0) and one map of it per part, the base colour texture's.
-    let references: [(&str, Option<TexCoords>); 3] = [
+    let references: [(&str, Option<TexCoords>); 5] = [
         ("base colour", base_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
         ("emissive", emissive_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
         ("normal", normal_texture.as_ref().map(|n| (n.tex_coord(), None))),
+        ("metallic-roughness", mr_info.as_ref().map(|i| (i.tex_coord(), i.texture_transform()))),
+        ("occlusion", m.occlusion_texture().as_ref().map(|o| (o.tex_coord(), None))),
     ];
     let uv = texture_coordinates(&references, |w| warnings.push(format!("{}: material {name:?}: {w}", path.display())));
     let mut read = |texture: Option<::gltf::Texture>, texels, what: &str| match texture {
@@ -547,7 +553,78 @@ fn material(
         material.normal_scale = n.scale().clamp(-10.0, 10.0);
     }
     let normal = read(normal_texture.map(|n| n.texture()), Texels::Data, "normal texture; drawn without it")?;
-    Ok(Surface { material, texture: colour, maps: TermMaps { ambient: None, emission, normal }, uv })
+    let metal_rough =
+        read(mr_info.map(|i| i.texture()), Texels::Data, "metallic-roughness texture; using the factors")?;
+    let occlusion_texture = m.occlusion_texture();
+    let strength = occlusion_texture.as_ref().map_or(1.0, |o| o.strength().clamp(0.0, 1.0));
+    let occlusion = read(occlusion_texture.map(|o| o.texture()), Texels::Data, "occlusion texture; drawn without it")?;
+    let ambient = match (&metal_rough, &occlusion) {
+        (None, None) => None,
+        (metal_rough, occlusion) => {
+            let textures = [colour.as_deref(), metal_rough.as_deref(), occlusion.as_deref()];
+            let baked = ambient_map(&material, base, textures, strength);
+            if metal_rough.is_some() {
+                // Metallic and roughness per texel: m_diff is the base colour (the map keeps 1 − metallic of it per
+                // texel), m_amb the baked map's, and the lobe a conductor's of k = 0 (its F0 per texel).
+                let pbr = material.pbr.expect("set above for a metallic-roughness map");
+                material.diffuse = base;
+                material.ambient = Vec3::ONE;
+                material.conductor =
+                    Some(crate::model::shading::Pbr::conductor(Vec3::splat(pbr.dielectric_f0).lerp(base, metallic)));
+            } else {
+                material.ambient = Vec3::ONE;
+            }
+            Some(Arc::new(baked))
+        }
+    };
+    Ok(Surface { material, texture: colour, maps: TermMaps { ambient, emission, normal, metal_rough }, uv })
+}
+
+/// The ambient map of a glTF material with a metallic-roughness or occlusion texture: per texel, what the
+/// surface reflects of uniform light (model/shading/albedo.rs's `uniform_albedo` of its base colour — the factor
+/// `base_factor` times the texture — metallic and roughness there; the material's m_amb without a metallic-roughness texture) times the occlusion, 1 + strength ×
+/// (R − 1). At the largest of the textures' sizes (at most 2048 a side), each read at its nearest texel; the
+/// base colour's texture is in it, as an ambient map replaces the diffuse texture's scaling of i_amb.
+fn ambient_map(
+    material: &Material,
+    base_factor: Vec3,
+    [colour, metal_rough, occlusion]: [Option<&Texture>; 3],
+    strength: f32,
+) -> Texture {
+    let given = [colour, metal_rough, occlusion];
+    let width = given.iter().flatten().map(|t| t.width).max().unwrap_or(1).min(2048);
+    let height = given.iter().flatten().map(|t| t.height).max().unwrap_or(1).min(2048);
+    let at = |t: &Texture, x: u32, y: u32| {
+        let tx = (u64::from(x) * u64::from(t.width) / u64::from(width)) as usize;
+        let ty = (u64::from(y) * u64::from(t.height) / u64::from(height)) as usize;
+        t.linear(ty * t.width as usize + tx)
+    };
+    let mut pixels = Vec::with_capacity(width as usize * height as usize * 8);
+    for y in 0..height {
+        for x in 0..width {
+            let base = colour.map_or(Vec3::ONE, |t| Vec4::from(at(t, x, y)).truncate());
+            let albedo = match (metal_rough, material.pbr) {
+                (Some(t), Some(pbr)) => {
+                    let base = base_factor * base;
+                    let (metallic, alpha, f0) = pbr.at(at(t, x, y), base);
+                    crate::model::shading::albedo::uniform_albedo(base * (1.0 - metallic), f0, alpha)
+                }
+                _ => material.ambient * base,
+            };
+            let occluded = occlusion.map_or(1.0, |t| 1.0 + strength * (at(t, x, y)[0] - 1.0));
+            let c = (albedo * occluded).clamp(Vec3::ZERO, Vec3::ONE);
+            for v in [c.x, c.y, c.z, 1.0] {
+                pixels.extend(half::f16::from_f32(v).to_le_bytes());
+            }
+        }
+    }
+    Texture {
+        name: format!("{} (ambient)", colour.or(metal_rough).or(occlusion).map_or("glTF", |t| t.name.as_str())),
+        width,
+        height,
+        pixels,
+        encoding: super::texture::TexelEncoding::LinearHalf,
+    }
 }
 
 /// A texture reference's set of texture coordinates and its KHR_texture_transform.

@@ -64,6 +64,7 @@ impl MtlMaps {
             ambient: ambient.filter(|(p, _)| colour.as_ref().is_none_or(|(c, _)| c != p)).map(|(_, t)| t),
             emission: emission.map(|(_, t)| t),
             normal,
+            metal_rough: None,
         };
         let mask = self.map(mtl.dissolve_texture.as_deref(), "map_d", Texels::Colour, at, warnings)?;
         let transparency = mtl.unknown_param.get("Tr").and_then(|v| v.split_whitespace().next()?.parse::<f32>().ok());

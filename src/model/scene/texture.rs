@@ -45,19 +45,25 @@ pub struct TermMaps {
     /// under Phong interpolation: an MTL's `norm` or a `map_Bump` that is not a grey height map, glTF's normal
     /// texture, a scene's `normal_texture`.
     pub normal: Option<Arc<Texture>>,
+    /// glTF's metallic-roughness texture (data: metallic in B, perceptual roughness in G), scaled by the
+    /// material's [`crate::model::shading::Pbr`] factors: the point's F0, roughness and share of the diffuse term
+    /// per texel. Its object also has an ambient map (what each texel reflects of uniform light).
+    pub metal_rough: Option<Arc<Texture>>,
 }
 
 impl TermMaps {
-    /// The MAPS specialization constant's bits: 1 an ambient map, 2 an emission map, 4 a normal map.
+    /// The MAPS specialization constant's bits: 1 an ambient map, 2 an emission map, 4 a normal map, 8 a
+    /// metallic-roughness map.
     pub fn bits(&self) -> u32 {
         u32::from(self.ambient.is_some())
             | (u32::from(self.emission.is_some()) << 1)
             | (u32::from(self.normal.is_some()) << 2)
+            | (u32::from(self.metal_rough.is_some()) << 3)
     }
 
-    /// The maps in binding order (ambient, emission, normal), `None` where absent.
-    pub fn each(&self) -> [Option<&Arc<Texture>>; 3] {
-        [self.ambient.as_ref(), self.emission.as_ref(), self.normal.as_ref()]
+    /// The maps in binding order (ambient, emission, normal, metallic-roughness), `None` where absent.
+    pub fn each(&self) -> [Option<&Arc<Texture>>; 4] {
+        [self.ambient.as_ref(), self.emission.as_ref(), self.normal.as_ref(), self.metal_rough.as_ref()]
     }
 }
 

@@ -14,6 +14,37 @@ pub struct Conductor {
     pub k: Vec3,
 }
 
+/// glTF's metallic and roughness factors of a material whose metallic-roughness texture gives them per texel
+/// (`TermMaps::metal_rough`): the point's metallic is the texture's B times `metallic`, its roughness α the square
+/// of G times `roughness`, its F0 = mix(`dielectric_f0`, base colour, metallic), drawn as a conductor of k = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pbr {
+    /// glTF's metallicFactor in [0, 1].
+    pub metallic: f32,
+    /// glTF's (perceptual) roughnessFactor in [0, 1].
+    pub roughness: f32,
+    /// F0 of a dielectric of the material's ior (0.04 at glTF's 1.5).
+    pub dielectric_f0: f32,
+}
+
+impl Pbr {
+    /// The point's metallic, roughness α (at least [`super::oracle::MIN_ROUGHNESS`]) and F0 per channel, at a
+    /// texel of the metallic-roughness texture `texel` (its values / 255) on a base colour `base`.
+    pub fn at(&self, texel: [f32; 4], base: Vec3) -> (f32, f32, Vec3) {
+        let metallic = (texel[2] * self.metallic).clamp(0.0, 1.0);
+        let r = (texel[1] * self.roughness).clamp(0.0, 1.0);
+        let alpha = (r * r).max(super::oracle::MIN_ROUGHNESS as f32);
+        let f0 = Vec3::splat(self.dielectric_f0).lerp(base, metallic).clamp(Vec3::ZERO, Vec3::ONE);
+        (metallic, alpha, f0)
+    }
+
+    /// The conductor of k = 0 whose F0 is `f0` per channel: n = (1 + √F0) / (1 − √F0), √F0 at most 0.98.
+    pub fn conductor(f0: Vec3) -> Conductor {
+        let root = f0.clamp(Vec3::ZERO, Vec3::ONE).powf(0.5).min(Vec3::splat(0.98));
+        Conductor { n: (Vec3::ONE + root) / (Vec3::ONE - root), k: Vec3::ZERO }
+    }
+}
+
 /// The largest n or k a conductor may have (measured metals' k in the visible stays below 10).
 pub const MAX_CONDUCTOR_INDEX: f32 = 100.0;
 
@@ -63,6 +94,8 @@ pub struct Material {
     /// one with PBR keys — which renders it when no model is asked for ([`crate::model::scene::Scene::reflection`]).
     /// `None`: the file declares none (the lecture's materials).
     pub declared: Option<Reflection>,
+    /// glTF's factors where its metallic-roughness texture gives metallic and roughness per texel.
+    pub pbr: Option<Pbr>,
 }
 
 impl Default for Material {
@@ -84,6 +117,7 @@ impl Default for Material {
             normalized: false,
             physical: false,
             declared: None,
+            pbr: None,
         }
     }
 }

@@ -28,6 +28,7 @@ const OUTPUT_PRIMITIVE: u32 = value(&OUTPUT, "OUTPUT_PRIMITIVE");
 const OUTPUT_UV: u32 = value(&OUTPUT, "OUTPUT_UV");
 const OUTPUT_TEXTURE: u32 = value(&OUTPUT, "OUTPUT_TEXTURE");
 const MAP_NORMAL: u32 = 4;
+const MAP_METAL_ROUGH: u32 = 8;
 
 /// What an object's surface adds to the inputs of its pipeline: a diffuse texture (TEXTURED), an alpha test
 /// (CUTOUT) and maps of the terms constant over it (MAPS' bits).
@@ -47,11 +48,13 @@ impl SurfaceInputs {
     /// An untextured, opaque surface.
     pub const PLAIN: Self = Self { textured: false, cutout: false, maps: 0, coloured: false };
     /// Every kind of surface a pipeline can draw, for what build.rs compiles.
-    const KINDS: [Self; 32] = {
-        let mut kinds = [Self::PLAIN; 32];
+    const KINDS: [Self; 64] = {
+        let mut kinds = [Self::PLAIN; 64];
         let mut i = 0;
-        while i < 32 {
-            let maps = ((i as u32 >> 2) & 1) | (((i as u32 >> 3) & 1) * MAP_NORMAL);
+        while i < 64 {
+            let maps = ((i as u32 >> 2) & 1)
+                | (((i as u32 >> 3) & 1) * MAP_NORMAL)
+                | (((i as u32 >> 5) & 1) * MAP_METAL_ROUGH);
             kinds[i] = Self { textured: i & 1 != 0, cutout: i & 2 != 0, maps, coloured: i & 16 != 0 };
             i += 1;
         }
@@ -121,7 +124,9 @@ impl Varyings {
     /// textured cut-out reads its texture coordinates for the alpha test whatever it writes (but the primitive-id
     /// AOV, which declares no input and cuts nothing out), and term maps are sampled where the shade is written.
     pub const fn fragment(interpolation: u32, reflection: u32, output: u32, surface: SurfaceInputs) -> Self {
-        let set = Self::written(interpolation, reflection, output, surface.textured);
+        // A metallic-roughness map scales the diffuse part per texel, as a texture does: the lit parts split.
+        let split = surface.textured || surface.maps & MAP_METAL_ROUGH != 0;
+        let set = Self::written(interpolation, reflection, output, split);
         let cut = surface.textured && surface.cutout && output != OUTPUT_PRIMITIVE;
         let mapped = surface.maps != 0 && output == OUTPUT_SHADE;
         let set = if cut || mapped { set.with(Self::UV) } else { set };

@@ -55,17 +55,26 @@ impl std::fmt::Display for ColourModel {
 /// What the reference's colour carriers take from the RGB of a texel or a vertex colour (a factor on light).
 pub(super) trait Carrier: Channels {
     fn factor(rgb: DVec3) -> Self;
+    /// The Fresnel term of `m`'s RGB conductor or ior in this carrier, where it has one of its own (RGB; the
+    /// spectral carrier's metals are measured spectra, not RGB).
+    fn fresnel_of(m: &crate::model::shading::Material) -> Option<crate::model::shading::Fresnel<Self>>;
 }
 
 impl Carrier for DVec3 {
     fn factor(rgb: DVec3) -> Self {
         rgb
     }
+    fn fresnel_of(m: &crate::model::shading::Material) -> Option<crate::model::shading::Fresnel<Self>> {
+        Some(m.fresnel())
+    }
 }
 
 impl Carrier for Sampled {
     fn factor(rgb: DVec3) -> Self {
         colorimetry().reflectance(rgb)
+    }
+    fn fresnel_of(_: &crate::model::shading::Material) -> Option<crate::model::shading::Fresnel<Self>> {
+        None
     }
 }
 

@@ -15,7 +15,7 @@ use super::shapes;
 use crate::model::image::FloatImage;
 use crate::model::scene::{Scene, Texture};
 use crate::model::shading::oracle::{self, SurfacePoint};
-use crate::model::shading::{Reflection, Terms};
+use crate::model::shading::{Material, Reflection, Terms};
 use crate::model::spectrum::{Sampled, colorimetry};
 
 /// The most samples per pixel side (`--samples` takes up to this squared).
@@ -111,8 +111,8 @@ struct Caster {
     model: DMat3,
     normal_matrix: DMat3,
     texture: Option<LinearTexture>,
-    /// The ambient, emission and normal maps.
-    maps: [Option<LinearTexture>; 3],
+    /// The ambient, emission, normal and metallic-roughness maps.
+    maps: [Option<LinearTexture>; 4],
     /// The material's alpha test (opacity, cutoff), for a cut-out.
     cutout: Option<(f64, f64)>,
     /// Back faces are seen too, lit with the normal turned towards the viewer.
@@ -385,7 +385,7 @@ impl ReferenceRenderer {
         let reflection = object.variant.reflection.unwrap_or(request.reflection);
         let caster = &self.casters[hit.object];
         let m = &object.material;
-        let [ambient_map, emission_map, normal_map] = &caster.maps;
+        let [ambient_map, emission_map, normal_map, metal_rough_map] = &caster.maps;
         let normal = match normal_map {
             Some(map) => bent_normal(hit.normal, hit.tangent, hit.handedness, map.sample(hit.uv), m.normal_scale),
             None => hit.normal,
@@ -406,9 +406,27 @@ impl ReferenceRenderer {
                 }
             }
         }
+        let texel = caster.texture.as_ref().map_or(DVec4::ONE, |t| t.sample(hit.uv));
+        // glTF's metallic-roughness map: this point's roughness and F0 (a conductor of k = 0) on its base colour,
+        // and 1 − metallic of the diffuse term (forward.frag's mapped_surface); the spectral reference keeps the
+        // material's Fresnel term (its n and k are spectra).
+        let mapped = match (metal_rough_map, m.pbr) {
+            (Some(map), Some(pbr)) => {
+                let t = map.sample(hit.uv).as_vec4().to_array();
+                let base = m.diffuse * texel.truncate().as_vec3();
+                let (metallic, alpha, f0) = pbr.at(t, base);
+                let conductor = crate::model::shading::Pbr::conductor(f0);
+                let local = Material { roughness: alpha, conductor: Some(conductor), ..*m };
+                let diffuse = palette.diffuse * (1.0 - f64::from(metallic));
+                let fresnel = C::fresnel_of(&local).unwrap_or(palette.fresnel);
+                Some((local, oracle::Palette { fresnel, diffuse, ..*palette }))
+            }
+            _ => None,
+        };
+        let (m, palette) = mapped.as_ref().map_or((m, palette), |(m, p)| (m, p));
         let lit = oracle::light_with(&colours.env, &point, m, palette, reflection, terms);
         // The vertex colour scales what the texture scales: m_amb and m_diff.
-        let texture = caster.texture.as_ref().map_or(DVec3::ONE, |t| t.sample(hit.uv).truncate()) * hit.colour;
+        let texture = texel.truncate() * hit.colour;
         lit.total(C::factor(texture)) + extra
     }
 }
