@@ -631,3 +631,26 @@ fn a_gltf_metallic_roughness_texture_gives_metal_and_roughness_per_texel_as_the_
     });
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_mtl_with_pbr_keys_is_read_as_gltf_reads_its_material() {
+    let dir = temp_dir("mtl-pbr");
+    let mesh = Shape::Sphere.mesh(Some(16));
+    let obj = obj_export::to_obj(&mesh, "ball", "test").replacen("o ball", "mtllib ball.mtl\no ball\nusemtl gold", 1);
+    std::fs::write(dir.join("ball.obj"), obj).unwrap();
+    std::fs::write(
+        dir.join("ball.mtl"),
+        "newmtl gold\nKa 1 1 1\nKd 1.0 0.78 0.34\nKs 0.5 0.5 0.5\nNs 250\nNi 1.5\nPr 0.5\nPm 1.0\nPs 0.2\n",
+    )
+    .unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&dir.join("ball.obj"), None).unwrap();
+    let m = &loaded.parts[0].material;
+    assert!(m.physical && m.declared == Some(Reflection::Gltf), "{m:?}");
+    assert!((m.roughness - 0.25).abs() < 1e-6, "Pr is perceptual: α = Pr²");
+    assert_eq!(m.diffuse, glam::Vec3::ZERO, "a metal has no diffuse term");
+    let conductor = m.conductor.expect("Pm 1 is a metal");
+    assert!(conductor.n.x > conductor.n.z, "gold's F0 from Kd");
+    assert!(m.ambient.x > m.ambient.z && m.ambient.x < 1.0, "m_amb its albedo, not Ka: {}", m.ambient);
+    assert!(loaded.warnings.iter().any(|w| w.contains("Ps") && w.contains("not drawn")), "{:?}", loaded.warnings);
+    let _ = std::fs::remove_dir_all(&dir);
+}

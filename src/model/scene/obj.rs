@@ -209,12 +209,31 @@ fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, wa
         warn("Ni", format!("Ni {} is outside [1, 10]; using {}", m.ior, defaults.ior));
         m.ior = defaults.ior;
     }
-    for (name, value, lo, hi) in
-        [("Ns", &mut m.shininess, 0.0, 1.0e4), ("Pr", &mut m.roughness, 0.0, 1.0), ("aniso", &mut m.isotropy, 0.0, 1.0)]
-    {
-        if !(lo..=hi).contains(value) {
+    let mut metallic = number("Pm").unwrap_or(0.0);
+    for (name, value, lo, hi) in [
+        ("Ns", &mut m.shininess, 0.0, 1.0e4),
+        ("Pr", &mut m.roughness, 0.0, 1.0),
+        ("aniso", &mut m.isotropy, 0.0, 1.0),
+        ("Pm", &mut metallic, 0.0, 1.0),
+    ] {
+        if !(lo..=hi).contains(value) || value.is_nan() {
             warn(name, format!("{name} gives {value}, outside [{lo}, {hi}]; clamped"));
-            *value = value.clamp(lo, hi);
+            *value = if value.is_nan() { lo } else { value.clamp(lo, hi) };
+        }
+    }
+    // The PBR extension (Pr, Pm, …, as Blender writes it) describes the surface as glTF does: physical.
+    if PBR_KEYS.iter().any(|k| mtl.unknown_param.contains_key(*k)) {
+        physical(&mut m, number("Pr").is_some(), metallic);
+        let unread: Vec<&str> =
+            UNREAD_PBR_KEYS.iter().copied().filter(|k| mtl.unknown_param.contains_key(*k)).collect();
+        if !unread.is_empty() {
+            warn(
+                unread[0],
+                format!(
+                    "{} (sheen, clearcoat, their maps) not drawn: shadelab draws base colour, metallic and roughness",
+                    unread.join(", ")
+                ),
+            );
         }
     }
     for (name, c) in [("Ka", &mut m.ambient), ("Kd", &mut m.diffuse), ("Ks", &mut m.specular), ("Ke", &mut m.emission)]
@@ -229,6 +248,31 @@ fn map_material(source: Option<&MtlSource>, obj: &Path, mtl: &tobj::Material, wa
         }
     }
     m
+}
+
+/// The keys of MTL's PBR extension that make a material physical.
+const PBR_KEYS: [&str; 9] = ["Pr", "Pm", "Ps", "Pc", "Pcr", "map_Pr", "map_Pm", "map_Ps", "aniso"];
+/// Those of them shadelab does not draw.
+const UNREAD_PBR_KEYS: [&str; 6] = ["Ps", "Pc", "Pcr", "map_Pr", "map_Pm", "map_Ps"];
+
+/// `m` read as a PBR MTL material, as glTF's is (gltf_file.rs): its Kd the base colour, `metallic` (Pm) of it a
+/// metal's F0 (mix(F0 of Ni, Kd, Pm), a conductor of k = 0) and the rest diffuse; its Pr perceptual, the
+/// roughness α = Pr² (without Pr, the Beckmann width of its Ns lobe as it is); m_spec 1 (the Fresnel term is the
+/// colour) and m_amb what it reflects of uniform light; declared glTF's model.
+fn physical(m: &mut Material, perceptual: bool, metallic: f32) {
+    use crate::model::shading::{Pbr, Reflection, albedo, blinn_exponent};
+    let base = m.diffuse;
+    let alpha = if perceptual { (m.roughness * m.roughness).max(0.01) } else { m.roughness.max(0.01) };
+    let dielectric = ((m.ior - 1.0) / (m.ior + 1.0)).powi(2);
+    let f0 = Vec3::splat(dielectric).lerp(base, metallic);
+    m.roughness = alpha;
+    m.shininess = blinn_exponent(f64::from(alpha)) as f32;
+    m.diffuse = base * (1.0 - metallic);
+    m.specular = Vec3::ONE;
+    m.conductor = (metallic > 0.0).then(|| Pbr::conductor(f0));
+    m.ambient = albedo::uniform_albedo(m.diffuse, f0, alpha);
+    m.physical = true;
+    m.declared = Some(Reflection::Gltf);
 }
 
 /// `usemtl` names (with their lines) that no loaded material has.
