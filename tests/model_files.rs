@@ -619,8 +619,11 @@ fn a_gltf_metallic_roughness_texture_gives_metal_and_roughness_per_texel_as_the_
     with_gpu(|_| {
         run(&["render", "--scene", "mr.gltf", "--size", "160x120", "--out", "r.png"]);
         run(&["reference", "--scene", "mr.gltf", "--size", "160x120", "--out", "t.png"]);
-        // The rasteriser draws the map as the exact reference does.
-        run(&["compare", "t.png", "r.png", "--max-flip", "0.05"]);
+        // The rasteriser draws the map as the exact reference does, judged over the sphere's own pixels.
+        let json = run(&["compare", "t.png", "r.png", "--scene", "mr.gltf", "--json"]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let flip = v["objects"][0]["all"]["flip"].as_f64().unwrap();
+        assert!(flip < 0.05, "FLIP {flip} over the sphere's pixels");
         // Under Lambert the metal has no diffuse term: where the sphere shows both, dark and lit texels.
         run(&["render", "--scene", "mr.gltf", "--size", "160x120", "--reflect", "lambert", "--out", "l.png"]);
         let l = Rgba8Image::read_png(&dir.join("l.png")).unwrap();
