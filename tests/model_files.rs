@@ -657,3 +657,26 @@ fn an_mtl_with_pbr_keys_is_read_as_gltf_reads_its_material() {
     assert!(loaded.warnings.iter().any(|w| w.contains("Ps") && w.contains("not drawn")), "{:?}", loaded.warnings);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_mtl_colour_maps_scale_and_offset_move_the_texture_and_other_options_are_named() {
+    let dir = temp_dir("mtl-options");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let obj = obj_export::to_obj(&mesh, "floor", "test").replacen("o floor", "mtllib f.mtl\no floor\nusemtl m", 1);
+    std::fs::write(dir.join("f.obj"), obj).unwrap();
+    image::RgbImage::from_pixel(2, 2, image::Rgb([200, 100, 50])).save(dir.join("t.png")).unwrap();
+    std::fs::write(dir.join("f.mtl"), "newmtl m\nKd 1 1 1\nmap_Kd -s 2 2 1 -o 0.5 0 0 -clamp on t.png\n").unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&dir.join("f.obj"), None).unwrap();
+    let part = &loaded.parts[0];
+    assert!(part.texture.is_some());
+    // OBJ's u' = 2u + 0.5, v' = 2v (v up); in the image's coordinates (v down) v' = 2v − 1.
+    for read in &part.mesh.vertices {
+        let back = [(read.uv[0] - 0.5) / 2.0, (read.uv[1] + 1.0) / 2.0];
+        let found = mesh.vertices.iter().any(|m| (m.uv[0] - back[0]).abs() < 1e-5 && (m.uv[1] - back[1]).abs() < 1e-5);
+        assert!(found, "{:?} is no written coordinate scaled and offset", read.uv);
+    }
+    let named: Vec<&String> = loaded.warnings.iter().filter(|w| w.contains("-clamp on")).collect();
+    assert_eq!(named.len(), 1, "{:?}", loaded.warnings);
+    assert!(!named[0].contains("-s 2"), "-s is applied, not ignored: {}", named[0]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

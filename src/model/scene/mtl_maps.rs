@@ -156,12 +156,23 @@ impl MtlMaps {
     ) -> Result<Option<(PathBuf, Arc<Texture>)>, SceneError> {
         let Some(statement) = statement else { return Ok(None) };
         let (file, options) = texture_map(statement);
-        // A normal map's -bm is its scale (normal_map reads it); every other option is ignored.
-        let ignored: Vec<&String> =
-            options.iter().filter(|o| !(texels == Texels::Data && o.starts_with("-bm "))).collect();
+        // A normal map's -bm is its scale (normal_map reads it), the colour map's -s and -o map the part's texture
+        // coordinates (uv_map); every other option is named and ignored.
+        let applied = |o: &&String| {
+            (texels == Texels::Data && o.starts_with("-bm "))
+                || (keyword == "map_Kd" && (o.starts_with("-s ") || o.starts_with("-o ")))
+        };
+        let ignored: Vec<&String> = options.iter().filter(|o| !applied(o)).collect();
         if !ignored.is_empty() {
             let list: Vec<&str> = ignored.iter().map(|o| o.as_str()).collect();
-            let what = format!("{keyword} options {} are not supported and are ignored", list.join(" "));
+            let what = if keyword == "map_Kd" {
+                format!("{keyword} options {} are not supported and are ignored", list.join(" "))
+            } else {
+                format!(
+                    "{keyword} options {} are not supported and are ignored (its texture coordinates are map_Kd's)",
+                    list.join(" ")
+                )
+            };
             warnings.push(at.at(keyword, &what));
         }
         let path = crate::util::beside(at.dir, &file);
@@ -186,6 +197,26 @@ impl MtlMaps {
         self.files.insert((path.clone(), texels), loaded.clone());
         Ok(loaded.map(|t| (path, t)))
     }
+}
+
+/// The map of texture coordinates a material's colour map's `-s` (scale) and `-o` (offset) options give, as an
+/// affine map of the part's image-space coordinates (v down: OBJ's u s + o, v s + o with v flipped on both
+/// sides); `None` without them.
+pub fn uv_map(mtl: &tobj::Material) -> Option<glam::Affine2> {
+    let (_, options) = texture_map(mtl.diffuse_texture.as_deref()?);
+    let pair = |flag: &str, default: f32| {
+        options.iter().find_map(|o| o.strip_prefix(flag)).map(|rest| {
+            let mut v = rest.split_whitespace().map(|w| w.parse::<f32>().ok().filter(|x| x.is_finite()));
+            let u = v.next().flatten().unwrap_or(default);
+            glam::Vec2::new(u, v.next().flatten().unwrap_or(u))
+        })
+    };
+    let (scale, offset) = (pair("-s ", 1.0), pair("-o ", 0.0));
+    if scale.is_none() && offset.is_none() {
+        return None;
+    }
+    let (s, o) = (scale.unwrap_or(glam::Vec2::ONE), offset.unwrap_or(glam::Vec2::ZERO));
+    Some(glam::Affine2::from_scale_angle_translation(s, 0.0, glam::Vec2::new(o.x, 1.0 - s.y - o.y)))
 }
 
 /// A texture statement's file name and its options (`map_Kd -s 2 2 1 -bm 0.5 wood.png`): the options of the MTL

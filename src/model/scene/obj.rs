@@ -107,8 +107,13 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
             continue;
         }
         let had_normals = !m.normals.is_empty();
-        let mesh = finish_mesh(path, &model.name, build_mesh(m), had_normals, normals, &mut warnings);
         let mtl = m.material_id.and_then(|i| materials.get(i));
+        let mut built = build_mesh(m);
+        // The colour map's -s and -o, applied to the coordinates (so tangents follow them).
+        if let Some(map) = mtl.and_then(super::mtl_maps::uv_map) {
+            built.vertices.iter_mut().for_each(|v| v.uv = map.transform_point2(glam::Vec2::from(v.uv)).into());
+        }
+        let mesh = finish_mesh(path, &model.name, built, had_normals, normals, &mut warnings);
         let (material, texture, maps) = match mtl {
             Some(mtl) => {
                 let source = mtl_sources.get(&mtl.name);
