@@ -680,3 +680,25 @@ fn an_mtl_colour_maps_scale_and_offset_move_the_texture_and_other_options_are_na
     assert!(!named[0].contains("-s 2"), "-s is applied, not ignored: {}", named[0]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn obj_vertex_colours_and_stl_facet_colours_become_vertex_colours() {
+    let dir = temp_dir("file-colours");
+    std::fs::write(dir.join("c.obj"), "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.5\nf 1 2 3\n").unwrap();
+    let mesh = &shadelab::model::scene::model_file::load(&dir.join("c.obj"), None).unwrap().parts[0].mesh;
+    assert!(mesh.coloured);
+    let colours: Vec<[u8; 4]> = mesh.vertices.iter().map(|v| v.colour).collect();
+    for want in [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 128, 255]] {
+        assert!(colours.contains(&want), "{colours:?}");
+    }
+    // A binary STL whose facet says red in VisCAM's convention (bit 15 set, red in bits 10-14).
+    let mut stl = vec![0u8; 80];
+    stl.extend(1u32.to_le_bytes());
+    stl.extend([0u8; 12]);
+    [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0].iter().for_each(|c| stl.extend(c.to_le_bytes()));
+    stl.extend((0x8000u16 | (31 << 10)).to_le_bytes());
+    std::fs::write(dir.join("c.stl"), stl).unwrap();
+    let mesh = &shadelab::model::scene::model_file::load(&dir.join("c.stl"), None).unwrap().parts[0].mesh;
+    assert!(mesh.coloured && mesh.vertices.iter().all(|v| v.colour == [255, 0, 0, 255]));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -171,7 +171,14 @@ fn build_mesh(m: &tobj::Mesh) -> Mesh {
             } else {
                 Vec2::ZERO
             };
-            Vertex::new(p, n, uv, Vec4::ZERO)
+            let mut vertex = Vertex::new(p, n, uv, Vec4::ZERO);
+            // `v x y z r g b`: vertex colours in [0, 1], taken as sRGB (as MeshLab writes them, and PLY's are).
+            if m.vertex_color.len() >= 3 * count {
+                let code = |c: f32| if c.is_finite() { (c * 255.0).round().clamp(0.0, 255.0) as u8 } else { 255 };
+                let c = &m.vertex_color[3 * i..3 * i + 3];
+                vertex.colour = [code(c[0]), code(c[1]), code(c[2]), 255];
+            }
+            vertex
         })
         .collect();
     Mesh::new(vertices, m.indices.clone())

@@ -1,6 +1,7 @@
 //! STL, binary and ASCII: a soup of triangles with face normals. The vertices are not shared in the file, so the
 //! normals are computed ([`NormalMode::AUTO`]: smooth within 60°, creased beyond), which welds them by position.
-//! A binary file's triangle count is checked against its size before anything is allocated.
+//! A binary file's triangle count is checked against its size before anything is allocated. A binary file's
+//! per-facet colours, in either convention of its attribute bytes ([`facet_colour`]), become its vertices'.
 
 use std::path::Path;
 
@@ -16,8 +17,21 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     let bytes =
         crate::util::read_limited(path, crate::util::limits::OBJ, "STL file").map_err(|e| SceneError::io(path, &e))?;
     let triangles = read(&bytes).map_err(|e| SceneError::at(path, None, e))?;
-    let vertices: Vec<Vertex> =
-        triangles.iter().flatten().map(|&p| Vertex::new(p, Vec3::ZERO, Vec2::ZERO, Vec4::ZERO)).collect();
+    let colours = binary_colours(&bytes, triangles.len());
+    let vertices: Vec<Vertex> = triangles
+        .iter()
+        .enumerate()
+        .flat_map(|(t, tri)| {
+            let colour = colours.as_ref().and_then(|c| c[t]);
+            tri.iter().map(move |&p| {
+                let mut v = Vertex::new(p, Vec3::ZERO, Vec2::ZERO, Vec4::ZERO);
+                if let Some([r, g, b]) = colour {
+                    v.colour = [r, g, b, 255];
+                }
+                v
+            })
+        })
+        .collect();
     let indices = (0..vertices.len() as u32).collect();
     Ok(single_part(path, Mesh::new(vertices, indices), false, normals, Vec::new()))
 }
@@ -61,6 +75,39 @@ fn binary(bytes: &[u8], count: usize) -> Result<Vec<[Vec3; 3]>, String> {
         out.push(tri);
     }
     Ok(out)
+}
+
+/// The per-facet colours of a binary STL of `count` triangles (`None` for ASCII or a file without any).
+fn binary_colours(bytes: &[u8], count: usize) -> Option<Vec<Option<[u8; 3]>>> {
+    if bytes.len() as u64 != 84 + 50 * count as u64 {
+        return None;
+    }
+    // Materialise Magics: "COLOR=" and the object's RGBA in the header.
+    let header = &bytes[..80];
+    let object = header.windows(6).position(|w| w == b"COLOR=").and_then(|i| header.get(i + 6..i + 9));
+    let object = object.map(|c| [c[0], c[1], c[2]]);
+    let colours: Vec<Option<[u8; 3]>> = (0..count)
+        .map(|t| {
+            let at = 84 + 50 * t + 48;
+            facet_colour(u16::from_le_bytes([bytes[at], bytes[at + 1]]), object)
+        })
+        .collect();
+    colours.iter().any(Option::is_some).then_some(colours)
+}
+
+/// A facet's colour from its 2 attribute bytes, as sRGB codes. With an object colour in the header (Materialise
+/// Magics' `COLOR=`): bit 15 clear gives the facet its own colour, red in bits 0–4, green 5–9, blue 10–14; set,
+/// the object's. Without one (VisCAM and SolidView): bit 15 set marks a colour, blue in bits 0–4, green 5–9, red
+/// 10–14; clear, none (a plain STL's zero attribute). Five bits scale to eight as 31 → 255.
+fn facet_colour(attribute: u16, object: Option<[u8; 3]>) -> Option<[u8; 3]> {
+    let five = |shift: u16| (((attribute >> shift) & 31) as u32 * 255 / 31) as u8;
+    let flagged = attribute & 0x8000 != 0;
+    match object {
+        Some(colour) if flagged => Some(colour),
+        Some(_) => Some([five(0), five(5), five(10)]),
+        None if flagged => Some([five(10), five(5), five(0)]),
+        None => None,
+    }
 }
 
 fn ascii(text: &str) -> Result<Vec<[Vec3; 3]>, String> {
@@ -122,6 +169,21 @@ mod tests {
         .unwrap();
         assert_eq!(a, b);
         assert_eq!(b[0][1], Vec3::X);
+    }
+
+    #[test]
+    fn facet_colours_are_read_in_both_conventions() {
+        // VisCAM / SolidView: valid bit, then red in the high bits.
+        assert_eq!(facet_colour(0x8000 | (31 << 10), None), Some([255, 0, 0]));
+        assert_eq!(facet_colour(31, None), None, "no valid bit: no colour");
+        // Materialise: red in the low bits, bit 15 the object's colour.
+        assert_eq!(facet_colour(31, Some([9, 9, 9])), Some([255, 0, 0]));
+        assert_eq!(facet_colour(0x8000, Some([9, 8, 7])), Some([9, 8, 7]));
+        let mut file = binary_file(&[[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]; 2]);
+        let attribute = 84 + 48;
+        file[attribute..attribute + 2].copy_from_slice(&(0x8000u16 | (31 << 5)).to_le_bytes());
+        assert_eq!(binary_colours(&file, 2), Some(vec![Some([0, 255, 0]), None]));
+        assert_eq!(binary_colours(&binary_file(&[[0.0; 9]]), 1), None, "a plain STL has none");
     }
 
     #[test]
