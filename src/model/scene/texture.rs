@@ -103,6 +103,14 @@ pub enum TextureError {
     TooLarge(String),
 }
 
+/// Whether a JPEG's last scan is followed by its end-of-image marker: in the entropy-coded data a 0xFF is always
+/// followed by 0x00 or a restart marker, so the last start-of-scan (FF DA) found is the main image's (an Exif
+/// thumbnail, with its own markers, comes before it), and FF D9 after it says the file holds the whole image.
+fn jpeg_complete(bytes: &[u8]) -> bool {
+    let Some(scan) = bytes.windows(2).rposition(|w| w == [0xFF, 0xDA]) else { return false };
+    bytes[scan..].windows(2).any(|w| w == [0xFF, 0xD9])
+}
+
 /// The most texels a texture may have: 8192², 256 MiB as RGBA8 before its mip chain — checked from the file's
 /// header, before any pixel is decoded.
 pub const MAX_TEXTURE_PIXELS: u64 = 8192 * 8192;
@@ -151,6 +159,14 @@ impl Texture {
             reader.limits(limits);
             Ok::<_, TextureError>(reader)
         };
+        // A JPEG cut short decodes without an error, the rest of it grey: refused, as a PNG cut short is.
+        if bytes.starts_with(&[0xFF, 0xD8]) && !jpeg_complete(bytes) {
+            return Err(unreadable(format!(
+                "texture {} is a JPEG cut short: its data ends before the image does (no end-of-image marker after \
+                 its last scan)",
+                path.display()
+            )));
+        }
         let (width, height) = reader()?.into_dimensions().map_err(|e| not_an_image(&e))?;
         let pixels = u64::from(width) * u64::from(height);
         if width == 0 || height == 0 || width.max(height) > MAX_TEXTURE_SIDE || pixels > MAX_TEXTURE_PIXELS {
@@ -467,6 +483,19 @@ fn srgb_decode_table() -> [f32; 256] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_jpeg_cut_short_is_refused_and_a_whole_one_read() {
+        let mut jpeg = Vec::new();
+        let picture = image::RgbImage::from_fn(64, 64, |x, y| image::Rgb([(x * 4) as u8, (y * 4) as u8, 90]));
+        picture.write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg).unwrap();
+        let path = Path::new("t.jpg");
+        assert!(Texture::decode(&jpeg, path).is_ok());
+        let Err(TextureError::Unreadable(e)) = Texture::decode(&jpeg[..jpeg.len() / 2], path) else {
+            panic!("half a JPEG was read")
+        };
+        assert!(e.contains("cut short"), "{e}");
+    }
 
     #[test]
     fn a_cut_outs_mip_chain_keeps_its_coverage_where_plain_averaging_loses_it() {
