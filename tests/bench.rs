@@ -78,7 +78,8 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
         [r.spec_over_separate, r.spec_over_uber, r.spec_over_floor].iter().all(|x| x.is_some_and(f64::is_finite))
     }));
     let creation = report.creation.as_ref().unwrap();
-    assert!(creation.pipelines == 15 && creation.cold_ms > 0.0 && creation.warm_ms > 0.0);
+    let variants = shadelab::model::shading::Variant::all().count();
+    assert!(creation.pipelines == variants && creation.cold_ms > 0.0 && creation.warm_ms > 0.0);
     assert_eq!(report.capture.len(), 1);
     assert!(report.capture[0].readback_fps > 0.0 && (0.0..=1.0).contains(&report.capture[0].readback_share));
     let csv = std::fs::read_to_string(dir.join("run/bench.csv")).unwrap();

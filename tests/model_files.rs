@@ -702,3 +702,34 @@ fn obj_vertex_colours_and_stl_facet_colours_become_vertex_colours() {
     assert!(mesh.coloured && mesh.vertices.iter().all(|v| v.colour == [255, 0, 0, 255]));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn files_made_elsewhere_render_unsaturated_and_alike_under_every_model() {
+    // NormalTangentTest (Cesium, CC BY 4.0; tests/data/content/README.md): metals and dielectrics side by side in
+    // one packed occlusion-metallic-roughness texture, normal-mapped; BoxTextured: glTF's default roughness.
+    let files = ["NormalTangentTest.glb", "BoxTextured/BoxTextured.gltf"];
+    with_gpu(|ctx| {
+        for file in files {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/content").join(file);
+            let scene = Scene::open(path.to_str().unwrap()).unwrap();
+            let declared = scene.reflection(None);
+            assert_eq!(declared, Reflection::Gltf, "{file}");
+            let mut r = HeadlessRenderer::new(ctx, scene).unwrap();
+            let mut means = Vec::new();
+            for &reflection in Reflection::ALL {
+                let variant = Variant::new(shadelab::model::shading::Interpolation::Phong, reflection);
+                let image = r.render_srgb8(&RenderRequest::new(variant, 320, 240)).unwrap();
+                let background = image.pixels[..3].to_vec();
+                let object: Vec<&[u8]> = image.pixels.chunks(4).filter(|p| p[..3] != background[..]).collect();
+                let white = object.iter().filter(|p| p[..3] == [255, 255, 255]).count();
+                assert!(white * 100 < object.len(), "{file} {reflection}: {white} of {} pixels white", object.len());
+                let mean = object.iter().map(|p| p[..3].iter().map(|&c| f64::from(c)).sum::<f64>()).sum::<f64>();
+                means.push((reflection, mean / (3.0 * object.len() as f64)));
+            }
+            let own = means.iter().find(|m| m.0 == declared).unwrap().1;
+            for (reflection, mean) in &means {
+                assert!((mean - own).abs() < own / 4.0, "{file} {reflection}: mean code {mean:.1}, glTF's {own:.1}");
+            }
+        }
+    });
+}

@@ -103,8 +103,12 @@ fn an_obj_with_two_objects_and_materials_loads_as_written() {
     );
     assert_eq!((red.shininess, red.ior, red.isotropy), (100.0, 1.45, 1.0));
     assert!((red.roughness - (2.0f32 / 102.0).sqrt()).abs() < 1e-6, "roughness from Ns without Pr");
+    // The PBR extension's keys make a material physical, read as glTF's: Pr perceptual (α = Pr²), m_amb what it
+    // reflects of uniform light (its Kd's, as it is no metal), glTF's model declared.
     let brushed = &pentagon.material;
-    assert_eq!((brushed.ambient, brushed.roughness, brushed.isotropy), (Vec3::new(0.6, 0.6, 0.65), 0.35, 0.25));
+    assert!((brushed.roughness - 0.35 * 0.35).abs() < 1e-6 && brushed.isotropy == 0.25, "{brushed:?}");
+    assert!(brushed.physical && brushed.declared == Some(shadelab::model::shading::Reflection::Gltf));
+    assert!((brushed.ambient - Vec3::new(0.6, 0.6, 0.65)).abs().max_element() < 0.1, "{}", brushed.ambient);
     let texture = pentagon.texture.as_ref().expect("map_Kd loads");
     assert_eq!((texture.width, texture.height), (256, 256));
     assert!(quad.texture.is_none());

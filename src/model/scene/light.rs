@@ -5,7 +5,7 @@ use std::sync::Arc;
 use glam::{Vec3, Vec4};
 
 use super::LightSpectra;
-pub use crate::model::shading::oracle::Cone;
+use crate::model::shading::oracle::Cone;
 
 /// Where light comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -235,6 +235,34 @@ pub fn specular<C: Channels>(
     fresnel.schlick(vh) * (PI * d * nl)
 }
 
+/// The largest specular factor (i_spec = m_spec S_spec · factor) `reflection` can return for `material` under
+/// the guards of `the shader and this oracle`: n·v ≥ MIN_COSINE, roughness ≥ MIN_ROUGHNESS, isotropy ≥
+/// MIN_ISOTROPY, F ≤ 1, G ≤ 1 (glTF's diffuse weight 1 − F ≤ 1 keeps i_diff's bound).
+pub fn largest_factor(reflection: Reflection, material: &Material) -> f64 {
+    let roughness = f64::from(material.roughness).clamp(MIN_ROUGHNESS, 1.0);
+    match reflection {
+        Reflection::Lambert => 0.0,
+        Reflection::Phong | Reflection::BlinnPhong => material.lobe_scale(reflection),
+        Reflection::CookTorrance => {
+            // π D F G / (4 n·v); D's largest value over the clamped n·h (at n·h = 1 unless m > 1/√2).
+            let d = (0..=10_000)
+                .map(|i| beckmann(MIN_COSINE + (1.0 - MIN_COSINE) * f64::from(i) / 10_000.0, roughness))
+                .fold(0.0, f64::max);
+            PI * d / (4.0 * MIN_COSINE)
+        }
+        Reflection::Schlick => {
+            // G(v)/v ≤ 1/r, Z ≤ 1/r, A ≤ 1/√p, the multiple-scattering term ≤ 1/π: π S D (n·l) ≤ 1/(4 r² √p) + 1.
+            let r = roughness * roughness;
+            let p = f64::from(material.isotropy).clamp(MIN_ISOTROPY, 1.0);
+            1.0 / (4.0 * r * r * p.sqrt()) + 1.0
+        }
+        Reflection::Gltf => {
+            // D ≤ 1 / (π α²) (at n·h = 1, α ≤ 1), V (n·l) ≤ 0.5 / √((n·v)² (1 − α²) + α²) ≤ 0.5 / α, F ≤ 1.
+            1.0 / (2.0 * roughness.powi(3))
+        }
+    }
+}
+
 /// The illumination equation split as the renderer splits it: `base` = i_amb + Σ i_diff (what a diffuse texture
 /// modulates), `specular` = Σ i_spec; i_tot = texture · base + specular.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

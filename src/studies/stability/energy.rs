@@ -11,7 +11,7 @@ use glam::DVec3;
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
 use crate::model::shading::albedo::estimate;
-pub use crate::model::shading::albedo::{Estimate, albedo, brdf, direction};
+use crate::model::shading::albedo::{Estimate, albedo, brdf, direction};
 use crate::model::shading::oracle::{beckmann, diffuse_weight, ggx};
 
 /// ∫ D(h) (n·h) dω_h for Beckmann's D of roughness `m`: 1 when D is normalised.

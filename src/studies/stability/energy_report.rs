@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
-use super::energy;
 use super::report::{Stability, VIEW_ANGLES, write};
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
@@ -139,7 +138,10 @@ fn lobe_chart(dir: &Path) -> anyhow::Result<[PathBuf; 2]> {
                 .map(|k| {
                     let theta_v = (-90.0 + f64::from(k) * 0.5).to_radians();
                     let v = DVec3::new(theta_v.sin(), 0.0, theta_v.cos());
-                    (theta_v, energy::brdf(*reflection, material, l, v) * std::f64::consts::PI * l.z)
+                    (
+                        theta_v,
+                        crate::model::shading::albedo::brdf(*reflection, material, l, v) * std::f64::consts::PI * l.z,
+                    )
                 })
                 .collect();
             let peak = values.iter().map(|v| v.1).fold(0.0, f64::max).max(1e-30);

@@ -7,10 +7,11 @@ use anyhow::Context as _;
 
 use super::cases;
 use super::colour::{self, ColourStudy};
-use super::energy::{self, Estimate, Lobe};
+use super::energy::{self, Lobe};
 use super::highlight::{self, CrawlPoint, PeakPoint};
 use super::space::{self, SpaceStudy};
 use super::sweep::{self, SweepResult};
+use crate::model::shading::albedo::Estimate;
 use crate::model::shading::{Interpolation, Reflection};
 use crate::report::csv_line;
 use crate::report::document::Document;

@@ -3,44 +3,13 @@
 //! be extrapolated), and each image is searched for non-finite pixels, negative values and values above the
 //! largest the equation can give for that scene (from the models' largest factors under the shader's guards).
 
-use std::f64::consts::PI;
-
 use super::cases::Case;
 use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
 use crate::gpu::vk::Context;
 use crate::model::Samples;
 use crate::model::scene::Scene;
-use crate::model::shading::Material;
-use crate::model::shading::oracle::{MIN_COSINE, MIN_ISOTROPY, MIN_ROUGHNESS, beckmann};
+use crate::model::shading::oracle::largest_factor;
 use crate::model::shading::{InterpSpace, Interpolation, Reflection, Variant};
-
-/// The largest specular factor (i_spec = m_spec S_spec · factor) `reflection` can return for `material` under
-/// the guards of `shaders/include/illumination.glsl`: n·v ≥ MIN_COSINE, roughness ≥ MIN_ROUGHNESS, isotropy ≥
-/// MIN_ISOTROPY, F ≤ 1, G ≤ 1 (glTF's diffuse weight 1 − F ≤ 1 keeps i_diff's bound).
-pub fn largest_factor(reflection: Reflection, material: &Material) -> f64 {
-    let roughness = f64::from(material.roughness).clamp(MIN_ROUGHNESS, 1.0);
-    match reflection {
-        Reflection::Lambert => 0.0,
-        Reflection::Phong | Reflection::BlinnPhong => material.lobe_scale(reflection),
-        Reflection::CookTorrance => {
-            // π D F G / (4 n·v); D's largest value over the clamped n·h (at n·h = 1 unless m > 1/√2).
-            let d = (0..=10_000)
-                .map(|i| beckmann(MIN_COSINE + (1.0 - MIN_COSINE) * f64::from(i) / 10_000.0, roughness))
-                .fold(0.0, f64::max);
-            PI * d / (4.0 * MIN_COSINE)
-        }
-        Reflection::Schlick => {
-            // G(v)/v ≤ 1/r, Z ≤ 1/r, A ≤ 1/√p, the multiple-scattering term ≤ 1/π: π S D (n·l) ≤ 1/(4 r² √p) + 1.
-            let r = roughness * roughness;
-            let p = f64::from(material.isotropy).clamp(MIN_ISOTROPY, 1.0);
-            1.0 / (4.0 * r * r * p.sqrt()) + 1.0
-        }
-        Reflection::Gltf => {
-            // D ≤ 1 / (π α²) (at n·h = 1, α ≤ 1), V (n·l) ≤ 0.5 / √((n·v)² (1 − α²) + α²) ≤ 0.5 / α, F ≤ 1.
-            1.0 / (2.0 * roughness.powi(3))
-        }
-    }
-}
 
 /// The largest value any channel of any pixel of `scene` can take under `variant`: the background, or an
 /// object's m_emi + m_amb S_amb + Σ_k (m_diff S_diff^k + m_spec S_spec^k · largest factor), texture ≤ 1.
@@ -157,6 +126,7 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::shading::Material;
     use crate::model::shading::oracle::specular_factor;
     use glam::DVec3;
 
