@@ -67,6 +67,25 @@ fn reference_writes_png_and_exr_and_compare_of_an_image_with_itself_is_zero() {
 }
 
 #[test]
+fn a_bound_with_a_scene_holds_for_each_object_over_its_own_pixels() {
+    let dir = temp_dir("compare-objects");
+    if !has_device(&dir) {
+        return eprintln!("skipping: no Vulkan device");
+    }
+    for (model, out) in [("blinn-phong", "a.png"), ("lambert", "b.png")] {
+        let o = shadelab(&dir, &["render", "--reflect", model, "--size", "200x150", "--out", out]);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+    }
+    // Without its highlight the sphere is far off over its own pixels, the whole image much less so: the image's
+    // mean is diluted by the background and the floor.
+    let whole = shadelab(&dir, &["compare", "a.png", "b.png", "--max-flip", "0.1"]);
+    assert!(whole.status.success(), "{}", text(&whole.stderr));
+    let each = shadelab(&dir, &["compare", "a.png", "b.png", "--scene", "default", "--max-flip", "0.1"]);
+    assert!(!each.status.success());
+    assert!(text(&each.stderr).contains("of object \"sphere\" is above --max-flip 0.1"), "{}", text(&each.stderr));
+}
+
+#[test]
 fn compare_bad_input_gets_clear_errors() {
     let dir = temp_dir("compare-bad");
     let small = FloatImage { width: 2, height: 2, pixels: vec![[0.5, 0.5, 0.5, 1.0]; 4] };

@@ -242,12 +242,23 @@ pub fn compare(options: &CompareOptions) -> anyhow::Result<CompareOutcome> {
             floor.flip
         )
     };
-    let all = &comparison.all;
-    let exceeded = if let Some(b) = options.max_flip.filter(|b| all.flip > *b) {
-        Some(format!("FLIP mean {:.6} is above --max-flip {b}", all.flip))
-    } else {
-        options.max_rmse.filter(|b| all.rmse > *b).map(|b| format!("RMSE {:.6} is above --max-rmse {b}", all.rmse))
-    };
+    // The bounds hold for the whole image and, with --scene, for each object over its own pixels: the mean of a
+    // view is diluted by the background, so a small object's fault would pass it.
+    let regions = std::iter::once(("the image".to_string(), &comparison.all)).chain(
+        comparison.objects.iter().filter(|o| o.all.pixels > 0).map(|o| (format!("object {:?}", o.name), &o.all)),
+    );
+    let mut exceeded = None;
+    for (region, m) in regions {
+        let over = match (options.max_flip, options.max_rmse) {
+            (Some(b), _) if m.flip > b => Some(format!("FLIP mean {:.6} of {region} is above --max-flip {b}", m.flip)),
+            (_, Some(b)) if m.rmse > b => Some(format!("RMSE {:.6} of {region} is above --max-rmse {b}", m.rmse)),
+            _ => None,
+        };
+        if over.is_some() {
+            exceeded = over;
+            break;
+        }
+    }
     Ok(CompareOutcome { text, exceeded, warnings })
 }
 

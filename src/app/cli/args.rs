@@ -181,10 +181,11 @@ pub struct CompareArgs {
     /// With --scene: only these objects' rows (comma-separated names).
     #[arg(long = "object", value_delimiter = ',')]
     pub objects: Vec<String>,
-    /// Exit with status 1 when the whole image's FLIP mean is above this (a golden-image test).
+    /// Exit with status 1 when the whole image's FLIP mean is above this (a golden-image test) — with --scene, or
+    /// any object's over its own pixels (a small object is not let off by the background around it).
     #[arg(long)]
     pub max_flip: Option<f64>,
-    /// Exit with status 1 when the whole image's linear RMSE is above this.
+    /// Exit with status 1 when the whole image's linear RMSE is above this (with --scene, or any object's).
     #[arg(long)]
     pub max_rmse: Option<f64>,
     /// Measure the float images as they are, or both as exact 8-bit sRGB (default: srgb8 when either file is

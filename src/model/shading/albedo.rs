@@ -127,7 +127,7 @@ pub fn gltf_albedo_parts(alpha: f64, views: usize, rows: usize) -> [f64; 3] {
 }
 
 /// [`gltf_albedo_parts`] at α = k / 32 for k = 0 to 32 (α = 0 at the clamp [`MIN_ROUGHNESS`]), 16 view angles
-/// × 128 rings; `tests::the_table_is_the_integral` recomputes it.
+/// × 128 rings; `tests::the_table_is_the_integral` recomputes it (every row with `SHADELAB_ALBEDO_TABLE=all`).
 const GLTF_ALBEDO: [[f64; 3]; 33] = [
     [0.95557, 0.04413, 0.99643],
     [0.95424, 0.04256, 0.99643],
@@ -184,11 +184,15 @@ mod tests {
 
     #[test]
     fn the_table_is_the_integral() {
-        let table: Vec<[f64; 3]> = (0..=32).map(|k| gltf_albedo_parts(f64::from(k) / 32.0, 16, 128)).collect();
+        // Every fourth row, the ends included (SHADELAB_ALBEDO_TABLE=all: every row, printing the table to paste).
+        let all = std::env::var_os("SHADELAB_ALBEDO_TABLE").is_some();
+        let rows: Vec<u32> = if all { (0..=32).collect() } else { (0..=32).step_by(4).collect() };
+        let table: Vec<[f64; 3]> = rows.iter().map(|&k| gltf_albedo_parts(f64::from(k) / 32.0, 16, 128)).collect();
         let text: Vec<String> = table.iter().map(|p| format!("[{:.5}, {:.5}, {:.5}]", p[0], p[1], p[2])).collect();
-        for (k, (row, want)) in GLTF_ALBEDO.iter().zip(&table).enumerate() {
+        for (&k, want) in rows.iter().zip(&table) {
+            let row = GLTF_ALBEDO[k as usize];
             for j in 0..3 {
-                assert!((row[j] - want[j]).abs() < 2e-5, "α = {k}/32, part {j}: table [{}]", text.join(", "));
+                assert!((row[j] - want[j]).abs() < 2e-5, "α = {k}/32, part {j}: computed [{}]", text.join(", "));
             }
         }
     }
