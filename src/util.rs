@@ -312,15 +312,20 @@ pub fn file_stem(name: &str) -> String {
 }
 
 /// The file that a model file in `dir` names `name`, found as other tools find it: backslashes read as separators
-/// (a file written on Windows, `.\tex\Wood.jpg`); where no file has the name as written, the one whose name differs
-/// from it only in letter case (component by component); failing that, a file of its last component's name beside
-/// the model (an absolute path from the author's machine). Where none is found, the name as written (tidied), so
-/// that the message says what the file asked for.
-pub fn beside(dir: &Path, name: &str) -> std::path::PathBuf {
+/// (a file written on Windows, `.\\tex\\Wood.jpg`); where no file has the name as written, the one whose name
+/// differs from it only in letter case (component by component); failing that, a file of its last component's
+/// name beside the model (an absolute path from the author's machine). Where none is found, the name as written
+/// (tidied), so that the message says what the file asked for.
+///
+/// A model reads only what is in its folder or below it: a name that leads out of it — an absolute path, `..`, a
+/// link to elsewhere — is taken as its last component beside the model, and where there is none it is an error
+/// naming the file (a model from the internet must not read the user's files).
+pub fn beside(dir: &Path, name: &str) -> Result<std::path::PathBuf, String> {
     use std::path::Component;
     let written = tidy_path(&dir.join(name.replace('\\', "/")));
-    if written.exists() {
-        return written;
+    let inside = |p: &Path| within(dir, p);
+    if written.exists() && inside(&written) {
+        return Ok(written);
     }
     let any_case = || {
         let mut found = std::path::PathBuf::new();
@@ -342,14 +347,35 @@ pub fn beside(dir: &Path, name: &str) -> std::path::PathBuf {
                 .find(|e| e.file_name().to_str().is_some_and(|n| n.to_lowercase() == want))?;
             found.push(entry.file_name());
         }
-        Some(found)
+        Some(found).filter(|f| inside(f))
     };
     let last = || {
         let file = Path::new(&name.replace('\\', "/")).file_name()?.to_owned();
         let at = dir.join(file);
-        at.exists().then_some(at)
+        (at.exists() && inside(&at)).then_some(at)
     };
-    any_case().or_else(last).unwrap_or(written)
+    if let Some(found) = any_case().or_else(last) {
+        return Ok(found);
+    }
+    if inside(&written) {
+        return Ok(written);
+    }
+    Err(format!(
+        "names {name:?}, which is outside the model's folder {}: shadelab reads only the files in a model's folder \
+         and below it (a model from elsewhere must not read your files) — copy the file beside the model",
+        dir.display()
+    ))
+}
+
+/// Whether `path` lies in `dir` or below it, links followed (lexically where it does not exist).
+fn within(dir: &Path, path: &Path) -> bool {
+    let absolute = |p: &Path| std::path::absolute(p).map(|a| tidy_path(&a)).unwrap_or_else(|_| tidy_path(p));
+    let (dir, path) = match (std::fs::canonicalize(dir), std::fs::canonicalize(path)) {
+        (Ok(d), Ok(p)) => (d, p),
+        (Ok(d), Err(_)) => (d, absolute(path)),
+        _ => (absolute(dir), absolute(path)),
+    };
+    path.starts_with(&dir)
 }
 
 #[cfg(test)]
@@ -362,12 +388,31 @@ mod tests {
         std::fs::write(dir.join("Textures").join("Wood.JPG"), b"x").unwrap();
         std::fs::write(dir.join("plain.png"), b"x").unwrap();
         let found = dir.join("Textures").join("Wood.JPG");
-        assert_eq!(beside(&dir, ".\\Textures\\Wood.JPG"), found, "backslashes");
-        assert_eq!(beside(&dir, "textures/wood.jpg"), found, "another letter case");
-        assert_eq!(beside(&dir, "TEXTURES\\wood.jpg"), found, "both");
-        assert_eq!(beside(&dir, "C:\\Users\\me\\plain.png"), dir.join("plain.png"), "the author's absolute path");
-        assert_eq!(beside(&dir, "plain.png"), dir.join("plain.png"));
-        assert_eq!(beside(&dir, "missing.png"), dir.join("missing.png"), "none: the name as written");
+        let beside = |name: &str| beside(&dir, name).unwrap();
+        assert_eq!(beside(".\\Textures\\Wood.JPG"), found, "backslashes");
+        assert_eq!(beside("textures/wood.jpg"), found, "another letter case");
+        assert_eq!(beside("TEXTURES\\wood.jpg"), found, "both");
+        assert_eq!(beside("C:\\Users\\me\\plain.png"), dir.join("plain.png"), "the author's absolute path");
+        assert_eq!(beside("plain.png"), dir.join("plain.png"));
+        assert_eq!(beside("missing.png"), dir.join("missing.png"), "none: the name as written");
+        // Nothing outside the model's folder is read: a name leading out of it is its file name beside the model,
+        // else an error.
+        let outside = dir.with_extension("outside");
+        std::fs::create_dir_all(&outside).unwrap();
+        std::fs::write(outside.join("secret.bin"), b"x").unwrap();
+        let up = format!("../{}/secret.bin", outside.file_name().unwrap().to_string_lossy());
+        for name in [outside.join("secret.bin").display().to_string(), up] {
+            let e = super::beside(&dir, &name).unwrap_err();
+            assert!(e.contains("outside the model's folder"), "{name}: {e}");
+        }
+        std::fs::write(dir.join("secret.bin"), b"y").unwrap();
+        assert_eq!(beside(&outside.join("secret.bin").display().to_string()), dir.join("secret.bin"));
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(outside.join("secret.bin"), dir.join("link.bin")).unwrap();
+            assert!(super::beside(&dir, "link.bin").unwrap_err().contains("outside"), "a link out of the folder");
+        }
+        let _ = std::fs::remove_dir_all(&outside);
         let _ = std::fs::remove_dir_all(&dir);
     }
     use super::*;

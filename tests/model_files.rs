@@ -733,3 +733,37 @@ fn files_made_elsewhere_render_unsaturated_and_alike_under_every_model() {
         }
     });
 }
+
+#[test]
+fn a_model_reads_nothing_outside_its_folder() {
+    let dir = temp_dir("model-folder");
+    let outside = temp_dir("model-folder-outside");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
+    std::fs::write(outside.join("data.bin"), &bin).unwrap();
+    let up = format!("../{}/data.bin", outside.file_name().unwrap().to_string_lossy());
+    let escaped = up.replace("..", "%2E%2E");
+    for uri in [outside.join("data.bin").display().to_string(), up, escaped] {
+        let mut doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+        doc["buffers"][0]["uri"] = uri.clone().into();
+        std::fs::write(dir.join("m.gltf"), doc.to_string()).unwrap();
+        let Err(e) = Scene::open(dir.join("m.gltf").to_str().unwrap()) else { panic!("{uri}: read from outside") };
+        assert!(e.to_string().contains("outside the model's folder"), "{uri}: {e}");
+    }
+    // An author's absolute path is the file of that name beside the model, where there is one.
+    std::fs::write(dir.join("data.bin"), &bin).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    doc["buffers"][0]["uri"] = outside.join("data.bin").display().to_string().into();
+    std::fs::write(dir.join("m.gltf"), doc.to_string()).unwrap();
+    assert!(Scene::open(dir.join("m.gltf").to_str().unwrap()).is_ok());
+    // An MTL's texture outside the folder is not read: a notice, the part drawn without it.
+    image::RgbImage::from_pixel(2, 2, image::Rgb([9, 9, 9])).save(outside.join("t.png")).unwrap();
+    let obj = obj_export::to_obj(&mesh, "f", "test").replacen("o f", "mtllib f.mtl\no f\nusemtl m", 1);
+    std::fs::write(dir.join("f.obj"), obj).unwrap();
+    std::fs::write(dir.join("f.mtl"), format!("newmtl m\nmap_Kd {}\n", outside.join("t.png").display())).unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&dir.join("f.obj"), None).unwrap();
+    assert!(loaded.parts[0].texture.is_none());
+    assert!(loaded.warnings.iter().any(|w| w.contains("outside the model's folder")), "{:?}", loaded.warnings);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&outside);
+}

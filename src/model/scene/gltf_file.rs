@@ -295,7 +295,7 @@ fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>, String> {
         return Err("only files beside the model and data: URIs are read".into());
     }
     let file = percent_decoded(uri).ok_or("a file name with a bad %-escape")?;
-    let path = crate::util::beside(dir, &file.to_string_lossy());
+    let path = crate::util::beside(dir, &file.to_string_lossy())?;
     crate::util::read_limited(&path, crate::util::limits::OBJ, "glTF buffer")
         .map_err(|e| format!("{}: {e}", path.display()))
 }

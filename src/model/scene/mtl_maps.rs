@@ -175,7 +175,13 @@ impl MtlMaps {
             };
             warnings.push(at.at(keyword, &what));
         }
-        let path = crate::util::beside(at.dir, &file);
+        let path = match crate::util::beside(at.dir, &file) {
+            Ok(p) => p,
+            Err(e) => {
+                warnings.push(at.at(keyword, &format!("{keyword} {e}; drawn without it")));
+                return Ok(None);
+            }
+        };
         if let Some(cached) = self.files.get(&(path.clone(), texels)) {
             return Ok(cached.clone().map(|t| (path, t)));
         }

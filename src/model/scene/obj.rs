@@ -45,7 +45,17 @@ pub fn load_obj(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel,
     let (scanned, loaded) = std::thread::scope(|scope| {
         let scan = scope.spawn(|| scan_obj(path, scan_reader));
         let loaded = tobj::load_obj_buf(&mut reader, &LOAD_OPTIONS, |mtl| {
-            let mtl_path = crate::util::beside(&dir, &mtl.to_string_lossy());
+            let mtl_path = match crate::util::beside(&dir, &mtl.to_string_lossy()) {
+                Ok(p) => p,
+                Err(e) => {
+                    mtl_errors.borrow_mut().push(SceneError::at(
+                        path,
+                        None,
+                        format!("mtllib {e}; using the default material"),
+                    ));
+                    return Err(tobj::LoadError::OpenFileFailed);
+                }
+            };
             match crate::util::read_text_limited(&mtl_path, crate::util::limits::MTL, "material library") {
                 Ok(mtl_text) => {
                     let lines = match scan_mtl(&mtl_path, &mtl_text) {

@@ -223,7 +223,13 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
     let Read { mesh, had_normals, texture, textured } = read(&bytes).map_err(|e| SceneError::at(path, None, e))?;
     let mut warnings = Vec::new();
     let texture = texture.and_then(|name| {
-        let file = crate::util::beside(path.parent().unwrap_or(Path::new(".")), &name);
+        let file = match crate::util::beside(path.parent().unwrap_or(Path::new(".")), &name) {
+            Ok(f) => f,
+            Err(e) => {
+                warnings.push(format!("{}: its texture (comment TextureFile) {e}; drawn without it", path.display()));
+                return None;
+            }
+        };
         match super::texture::Texture::load(&file) {
             Ok(t) if textured => Some(std::sync::Arc::new(t)),
             Ok(_) => {
