@@ -184,7 +184,7 @@ fn msaa_changes_only_edge_pixels_and_unoffered_counts_are_named() {
 #[test]
 fn unknown_values_are_rejected_with_the_valid_ones_listed() {
     let dir = temp_dir("bad-values");
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["render", "--interp", "gooraud"], "flat, gouraud, phong"),
         (&["render", "--reflect", "ward"], "lambert, phong, blinn-phong, cook-torrance, schlick, gltf"),
         (&["render", "--terms", "ambient,glow"], "ambient, diffuse, specular"),
@@ -195,6 +195,8 @@ fn unknown_values_are_rejected_with_the_valid_ones_listed() {
             "neither a built-in scene (default), a scene file (.toml) nor a model file (.obj, .gltf",
         ),
         (&["render", "--msaa", "3"], "MSAA takes 1, 2, 4, 8, 16, 32 or 64"),
+        (&["demo", "--quick-fit"], "--quick-fit applies to live planning: add --auto"),
+        (&["demo", "--model-cache", "models"], "--model-cache applies to live planning: add --auto"),
     ];
     for (args, expected) in cases {
         let out = shadelab(&dir, args);
@@ -301,4 +303,18 @@ fn export_mesh_writes_an_obj_that_loads_back() {
     let out = shadelab(&dir, &["export-mesh", "sphere", "--tessellation", "0", "--out", "x.obj"]);
     assert!(stderr(&out).contains("tessellation 0 must be 1 to 4096"), "{}", stderr(&out));
     assert!(!dir.join("x.obj").exists());
+}
+
+#[test]
+fn error_model_refuses_to_overwrite_its_scene_before_fitting() {
+    let dir = temp_dir("error-model-out");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/default.toml");
+    std::fs::copy(scene, dir.join("s.toml")).unwrap();
+    let before = std::fs::read(dir.join("s.toml")).unwrap();
+    let start = std::time::Instant::now();
+    let out = shadelab(&dir, &["error-model", "--scene", "s.toml", "--out", "s.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("would overwrite the scene being fitted"), "{}", stderr(&out));
+    assert!(start.elapsed().as_secs() < 5, "refused only after fitting");
+    assert_eq!(std::fs::read(dir.join("s.toml")).unwrap(), before);
 }

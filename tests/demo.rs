@@ -461,3 +461,37 @@ fn without_any_display_the_demo_says_which_variables_to_set() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("DISPLAY (X11) or WAYLAND_DISPLAY (Wayland)") && !stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn an_empty_script_ends_the_demo_at_once_and_a_path_keeps_its_hash() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("script-empty");
+    for (script, shot) in
+        [("", None), ("# nothing but a comment\n\n", None), ("frames 1\nscreenshot x#y.png\n", Some("x#y.png"))]
+    {
+        std::fs::write(dir.join("s.txt"), script).unwrap();
+        let start = std::time::Instant::now();
+        let mut child = display
+            .apply(Command::new(env!("CARGO_BIN_EXE_shadelab")).args(["demo", "--labels", "off", "--size", "160x120"]))
+            .args(["--script", "s.txt"])
+            .current_dir(&dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if start.elapsed().as_secs() > 60 {
+                let _ = child.kill();
+                panic!("{script:?}: the demo did not exit when its script ended");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        };
+        assert!(status.success(), "{script:?}: {status}");
+        if let Some(name) = shot {
+            assert!(dir.join(name).is_file(), "{script:?}: no {name}");
+        }
+    }
+}

@@ -60,6 +60,10 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
     {
         anyhow::bail!("--auto {e}");
     }
+    if r.auto.is_none() && (r.quick_fit || r.model_cache.is_some()) {
+        let given = if r.quick_fit { "--quick-fit" } else { "--model-cache" };
+        anyhow::bail!("{given} applies to live planning: add --auto TOLERANCE (e.g. --auto 0.02), or drop {given}");
+    }
     if r.compare.len() == 1 || r.compare.len() > 4 {
         anyhow::bail!("--compare takes 2 to 4 variants, got {}", r.compare.len());
     }
@@ -70,9 +74,9 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
         Some(path) => {
             let text = crate::util::read_text_limited(path, crate::util::limits::SCRIPT, "demo script")
                 .with_context(|| format!("cannot read script {}", path.display()))?;
-            crate::app::demo::script::parse(path, &text).map_err(anyhow::Error::msg)?
+            Some(crate::app::demo::script::parse(path, &text).map_err(anyhow::Error::msg)?)
         }
-        None => Vec::new(),
+        None => None,
     };
     let source = Scene::source(r.scene)?;
     let scene = crate::model::scene::parse_scene(&source.1, &source.0)?;

@@ -162,6 +162,13 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
     if let Some(out) = &args.out {
         crate::util::check_writable(out)?;
         crate::util::check_writable(&out.with_extension("md"))?;
+        // Refused before any fitting: the models must not overwrite the scene they are of.
+        let (path, _) = Scene::source(&args.scene)?;
+        for written in [out.clone(), out.with_extension("md")] {
+            if crate::util::same_file(&written, &path) {
+                anyhow::bail!("--out {} would overwrite the scene being fitted: give it another name", out.display());
+            }
+        }
     }
     let scene = Scene::open(&args.scene)?;
     scene.validate().map_err(anyhow::Error::msg)?;

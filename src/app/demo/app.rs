@@ -105,7 +105,7 @@ impl App {
             home: options.scene.camera,
             orbit: Orbit::new(options.scene.camera),
             controls,
-            script: options.script.iter().cloned().collect(),
+            script: options.script.iter().flatten().cloned().collect(),
             size: options.size.unwrap_or(super::DEFAULT_SIZE),
             views_size: options.size.unwrap_or(super::DEFAULT_SIZE),
             options,
@@ -202,7 +202,7 @@ impl App {
     pub fn advance_script(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
         while self.wait_frames == 0 && self.settling.is_none() {
             let Some(Line { at, step }) = self.script.pop_front() else {
-                if !self.options.script.is_empty() && self.options.frames.is_none() {
+                if self.options.script.is_some() && self.options.frames.is_none() {
                     event_loop.exit();
                 }
                 return Ok(());

@@ -59,8 +59,8 @@ pub struct DemoOptions {
     pub frames: Option<u64>,
     /// Save the last frame here (with `frames`) before exiting.
     pub screenshot: Option<PathBuf>,
-    /// Scripted input.
-    pub script: Vec<Line>,
+    /// Scripted input (`--script`; `None` without one): the demo exits when it ends, an empty one at once.
+    pub script: Option<Vec<Line>>,
     /// Validation layer.
     pub validation: bool,
     /// Device choice.

@@ -1,5 +1,6 @@
 //! Scripted input for the demo (`--script FILE`), so behaviour can be tested without a person: one command a
-//! line, `#` starts a comment.
+//! line, `#` starts a comment (but in a path, which is the rest of its line, `#` and spaces included). The demo
+//! exits when the script ends — an empty one, or one of comments only, at once.
 //!
 //! ```text
 //! frames 3             render three frames
@@ -78,9 +79,13 @@ pub struct Line {
 pub fn parse(path: &Path, text: &str) -> Result<Vec<Line>, String> {
     let mut steps = Vec::new();
     for (i, raw) in text.lines().enumerate() {
+        let whole = raw.trim();
         let line = raw.split('#').next().unwrap_or("").trim();
         let words: Vec<&str> = line.split_whitespace().collect();
         let Some(&command) = words.first() else { continue };
+        // The commands that take a path read the rest of the raw line: a `#` there is part of the file name.
+        let takes_path = matches!(command, "open" | "save" | "save-plan" | "screenshot");
+        let line = if takes_path && whole.starts_with(command) { whole } else { line };
         let here = format!("{}:{}", path.display(), i + 1);
         let at = |message: String| format!("{}:{}: {message}", path.display(), i + 1);
         let number = |k: usize| -> Result<f32, String> {
@@ -163,6 +168,11 @@ mod tests {
         .unwrap();
         assert_eq!(steps.len(), 5);
         assert_eq!(parse(Path::new("s.txt"), "frames 2\n# comment\nkey r\n").unwrap()[1].at, "s.txt:3");
+        // A path is the rest of its line, `#` and spaces included.
+        let shots = parse(Path::new("s.txt"), "screenshot out/x#y.png\nsave out/a #b.toml\n").unwrap();
+        assert!(matches!(&shots[0].step, Step::Screenshot(p) if p == Path::new("out/x#y.png")));
+        assert!(matches!(&shots[1].step, Step::Save(p) if p == Path::new("out/a #b.toml")));
+        assert!(parse(Path::new("s.txt"), "# only a comment\n\n").unwrap().is_empty());
         assert_eq!(steps[1], Step::Key("r".into(), Action::CycleReflection));
         assert_eq!(steps[2], Step::Resize(0, 0));
         assert_eq!(
@@ -181,7 +191,7 @@ mod tests {
         assert!(parse_steps(Path::new("s.txt"), "click 1 2 3\n").unwrap_err().starts_with("s.txt:1: `click` takes 2"));
         assert_eq!(parse_steps(Path::new("s.txt"), "set lights.add point 1 2 3\n").unwrap().len(), 1);
         assert_eq!(
-            parse_steps(Path::new("s.txt"), "save my scenes/edited one.toml  # kept\n").unwrap(),
+            parse_steps(Path::new("s.txt"), "save my scenes/edited one.toml  \n").unwrap(),
             [Step::Save(PathBuf::from("my scenes/edited one.toml"))]
         );
         assert!(parse_steps(Path::new("s.txt"), "screenshot\n").unwrap_err().contains("`screenshot` needs a path"));
