@@ -767,3 +767,13 @@ fn a_model_reads_nothing_outside_its_folder() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&outside);
 }
+
+#[test]
+fn a_gltf_starting_with_a_byte_order_mark_opens() {
+    let dir = temp_dir("gltf-bom");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let (json, bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
+    std::fs::write(dir.join("bom.gltf"), format!("\u{feff}{}", gltf_embedded(&json, &bin))).unwrap();
+    assert!(Scene::open(dir.join("bom.gltf").to_str().unwrap()).is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -192,6 +192,8 @@ fn parse(bytes: &[u8]) -> Result<::gltf::Gltf, Unread> {
     } else {
         (bytes.to_vec(), None)
     };
+    // A byte order mark before the JSON (some exporters write one; JSON allows none) is not part of it.
+    let json = json.strip_prefix(b"\xEF\xBB\xBF".as_slice()).map_or(json.clone(), <[u8]>::to_vec);
     let value: serde_json::Value = serde_json::from_slice(&json).map_err(|e| e.to_string())?;
     let mut required = extensions(&value, "extensionsRequired");
     required.retain(|e| !IMPLEMENTED.contains(&e.as_str()));
