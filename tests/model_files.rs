@@ -164,6 +164,21 @@ fn gltf_json(mesh: &Mesh, matrix: [f32; 16], base: [f32; 4], metallic: f32) -> (
     (json.to_string(), bin)
 }
 
+/// [`gltf_json`] at the identity, embedded, with the mesh's texture coordinates as TEXCOORD_0 (accessor 3).
+fn gltf_with_uvs(mesh: &Mesh, base: [f32; 4], metallic: f32) -> serde_json::Value {
+    let (json, mut bin) = gltf_json(mesh, glam::Mat4::IDENTITY.to_cols_array(), base, metallic);
+    let uv_at = bin.len();
+    mesh.vertices.iter().for_each(|v| v.uv.iter().for_each(|c| bin.extend(c.to_le_bytes())));
+    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
+    doc["buffers"][0]["byteLength"] = bin.len().into();
+    doc["bufferViews"].as_array_mut().unwrap().push(serde_json::json!(
+        { "buffer": 0, "byteOffset": uv_at, "byteLength": 8 * mesh.vertices.len() }));
+    doc["accessors"].as_array_mut().unwrap().push(serde_json::json!(
+        { "bufferView": 3, "componentType": 5126, "count": mesh.vertices.len(), "type": "VEC2" }));
+    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 3.into();
+    doc
+}
+
 /// The same as a `.gltf` whose buffer is a `data:` URI.
 fn gltf_embedded(json: &str, bin: &[u8]) -> String {
     use base64::Engine as _;
@@ -536,16 +551,7 @@ fn a_gltf_lights_the_scene_with_its_own_lights_and_offers_its_cameras() {
 fn gltf_texture_transforms_ior_and_emissive_strength_are_read() {
     let dir = temp_dir("gltf-khr-materials");
     let mesh = Shape::Plane.mesh(Some(1));
-    let (json, mut bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0; 4], 0.0);
-    let uv_at = bin.len();
-    mesh.vertices.iter().for_each(|v| v.uv.iter().for_each(|c| bin.extend(c.to_le_bytes())));
-    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
-    doc["buffers"][0]["byteLength"] = bin.len().into();
-    doc["bufferViews"].as_array_mut().unwrap().push(serde_json::json!(
-        { "buffer": 0, "byteOffset": uv_at, "byteLength": 8 * mesh.vertices.len() }));
-    doc["accessors"].as_array_mut().unwrap().push(serde_json::json!(
-        { "bufferView": 3, "componentType": 5126, "count": mesh.vertices.len(), "type": "VEC2" }));
-    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 3.into();
+    let mut doc = gltf_with_uvs(&mesh, [1.0; 4], 0.0);
     doc["images"] = serde_json::json!([{ "uri": png_uri(2, 2, [200, 100, 50]) }]);
     doc["textures"] = serde_json::json!([{ "source": 0 }]);
     let m = &mut doc["materials"][0];
@@ -574,16 +580,7 @@ fn a_gltf_metallic_roughness_texture_gives_metal_and_roughness_per_texel_as_the_
     use base64::Engine as _;
     let dir = temp_dir("gltf-metal-rough");
     let mesh = Shape::Sphere.mesh(Some(48));
-    let (json, mut bin) = gltf_json(&mesh, glam::Mat4::IDENTITY.to_cols_array(), [1.0, 0.78, 0.34, 1.0], 1.0);
-    let uv_at = bin.len();
-    mesh.vertices.iter().for_each(|v| v.uv.iter().for_each(|c| bin.extend(c.to_le_bytes())));
-    let mut doc: serde_json::Value = serde_json::from_str(&gltf_embedded(&json, &bin)).unwrap();
-    doc["buffers"][0]["byteLength"] = bin.len().into();
-    doc["bufferViews"].as_array_mut().unwrap().push(serde_json::json!(
-        { "buffer": 0, "byteOffset": uv_at, "byteLength": 8 * mesh.vertices.len() }));
-    doc["accessors"].as_array_mut().unwrap().push(serde_json::json!(
-        { "bufferView": 3, "componentType": 5126, "count": mesh.vertices.len(), "type": "VEC2" }));
-    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 3.into();
+    let mut doc = gltf_with_uvs(&mesh, [1.0, 0.78, 0.34, 1.0], 1.0);
     // Left half of the texture a smooth metal (B 255, G 80), right half a rough dielectric (B 0, G 230); R the
     // occlusion, darker on the right.
     let mut texels = image::RgbImage::new(64, 8);

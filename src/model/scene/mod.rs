@@ -7,6 +7,8 @@ mod file_colours;
 pub mod framing;
 pub mod geometry;
 mod gltf_file;
+mod gltf_material;
+mod gltf_uri;
 mod light;
 mod mesh;
 pub mod mesh_order;
