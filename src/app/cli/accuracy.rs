@@ -56,6 +56,9 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
         samples_per_side,
         colour: options.colour,
     };
+    let size = (request.width, request.height);
+    crate::util::memory::check_host_size("reference", size, ReferenceRenderer::memory(&request))
+        .map_err(anyhow::Error::msg)?;
     // The cost up front, then rows as they finish with the time left (a thousand samples a pixel takes minutes).
     let rays = u64::from(options.size.0) * u64::from(options.size.1) * u64::from(samples_per_side).pow(2);
     let visible = std::io::IsTerminal::is_terminal(&std::io::stderr());
@@ -67,7 +70,7 @@ pub fn reference(options: &ReferenceOptions) -> anyhow::Result<(PathBuf, std::ti
             samples_per_side.pow(2),
             rays as f64 / 1e6,
             rayon::current_num_threads(),
-            renderer.estimate_seconds(&request, 4096).ceil()
+            renderer.estimate_seconds(&request, 0.25).ceil()
         );
     }
     let bar = crate::util::progress_bar(u64::from(options.size.1), "rows", visible);

@@ -17,7 +17,7 @@ use crate::gpu::render::encode::EncodePass;
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::gpu::vk::{
-    Acquired, Buffer, Commands, Context, Error, Image, PresentMode, Result, Retired, Semaphore, Swapchain,
+    Acquired, Buffer, Commands, Context, Error, Image, MemoryNeed, PresentMode, Result, Retired, Semaphore, Swapchain,
     TimestampPool,
 };
 use crate::model::Samples;
@@ -306,8 +306,31 @@ impl WindowRenderer {
         }
     }
 
+    /// Fails, saying the largest window that fits, when a window of the size wanted would take more memory than
+    /// the device or the host has: its swapchain images, depth, views and multisampled images on the device, and
+    /// on the host what the demo keeps a pixel besides (views captured, the exact reference the error is measured
+    /// against, error maps: 80 bytes, of the 100 a pixel measured with them all).
+    fn check_memory(&self) -> Result<()> {
+        let (w, h) = (self.wanted.width, self.wanted.height);
+        let pixels = u64::from(w) * u64::from(h);
+        let samples = u64::from(self.samples.count());
+        let mut allocations = vec![
+            ("swapchain images", 3 * pixels * 4),
+            ("depth image", pixels * 4 * samples),
+            ("views image", pixels * 16),
+        ];
+        if self.samples.is_multisampled() {
+            allocations.push(("multisampled colour image", pixels * 16 * samples));
+        }
+        self.ctx.check_memory(&MemoryNeed { allocations, host: pixels * 80 }).map_err(|short| {
+            let (mw, mh) = short.largest_size(w, h);
+            Error::Invalid(format!("a {w}x{h} window {}: make it at most {mw}x{mh} (--size)", short.describe()))
+        })
+    }
+
     fn rebuild(&mut self, scene: &Scene) -> Result<()> {
         self.wait_idle();
+        self.check_memory()?;
         let old = self.swapchain.take();
         let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
         drop(old);

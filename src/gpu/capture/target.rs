@@ -7,7 +7,7 @@ use gpu_allocator::MemoryLocation;
 
 use crate::gpu::render::DEPTH_FORMAT;
 use crate::gpu::render::scope::Attachments;
-use crate::gpu::vk::{Buffer, Context, Error, Image, Result};
+use crate::gpu::vk::{Buffer, Context, Error, Image, MemoryNeed, Result};
 use crate::model::Samples;
 
 /// The linear float format: the exact values tests and the CPU reference read, and every multisampled target.
@@ -93,6 +93,15 @@ impl Offscreen {
             return Err(Error::Invalid(format!("an 8-bit target takes one sample, not {samples}: render float")));
         }
         samples.check(ctx, format).map_err(Error::Invalid)?;
+        ctx.check_memory(&Self::need(width, height, samples, bytes_per_pixel)).map_err(|short| {
+            let (w, h) = short.largest_size(width, height);
+            let fewer = if samples.is_multisampled() { ", or fewer samples (--msaa 1)" } else { "" };
+            Error::Invalid(format!(
+                "a {width}x{height} render at {samples} sample{} a pixel {}: use a size of at most {w}x{h}{fewer}",
+                if samples.count() == 1 { "" } else { "s" },
+                short.describe()
+            ))
+        })?;
         let extent = vk::Extent2D { width, height };
         let color = Image::new(
             ctx,
@@ -122,6 +131,20 @@ impl Offscreen {
         let readback =
             Buffer::new(ctx, size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu, "readback")?;
         Ok(Self { color, multisampled, depth, readback, samples, format })
+    }
+
+    /// What a target takes: its images and readback buffer, and on the host a copy of what is read back and its
+    /// encoding (at most a float image and an 8-bit one, 20 bytes a pixel).
+    fn need(width: u32, height: u32, samples: Samples, bytes_per_pixel: u64) -> MemoryNeed {
+        let pixels = u64::from(width) * u64::from(height);
+        let per_sample = pixels * u64::from(samples.count());
+        let mut allocations =
+            vec![("colour image", pixels * bytes_per_pixel), ("readback buffer", pixels * bytes_per_pixel)];
+        if samples.is_multisampled() {
+            allocations.push(("multisampled colour image", per_sample * bytes_per_pixel));
+        }
+        allocations.push(("depth image", per_sample * 4));
+        MemoryNeed { allocations, host: pixels * 20 }
     }
 
     /// How many bytes of the readback buffer the image fills (rows packed, no padding).

@@ -1,6 +1,7 @@
 //! Thin Vulkan wrappers with no scene knowledge: instance, device context, buffers, images, shaders,
 //! pipelines, sync, debug messages and the pipeline cache. Everything frees itself in Drop.
 
+mod budget;
 mod buffer;
 mod commands;
 mod context;
@@ -21,6 +22,7 @@ mod surface;
 mod swapchain;
 mod sync;
 
+pub use budget::{MemoryNeed, Shortfall};
 pub use buffer::Buffer;
 pub use commands::{Commands, Recorded, Recording};
 pub use context::{Context, ContextOptions, DeviceLimits};

@@ -12,7 +12,7 @@ use super::geometry::NormalMode;
 use super::gltf_uri::read_uri;
 use super::mesh::{Mesh, Vertex};
 use super::part::{FileCamera, FileLight, LoadedModel, ModelPart, finish_mesh};
-use super::{LightKind, SceneError, gltf_material};
+use super::{LightKind, MAX_MESH_BYTES, SceneError, Shape, gltf_material};
 
 /// Loads the glTF or GLB file `path`.
 pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, SceneError> {
@@ -59,6 +59,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         Some(s) => s.nodes().collect(),
         None => gltf.document.nodes().collect(),
     };
+    instance_count(&roots).map_err(at)?;
     let mut stack: Vec<(::gltf::Node, Mat4, usize)> = roots.into_iter().map(|n| (n, Mat4::IDENTITY, 0)).collect();
     while let Some((node, parent, depth)) = stack.pop() {
         if depth > 256 {
@@ -82,9 +83,13 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         }
         let Some(mesh) = node.mesh() else { continue };
         let mesh_name = mesh.name().map_or_else(|| format!("mesh {}", mesh.index()), str::to_string);
-        let count = mesh.primitives().len();
+        // Primitives of one mesh that share a material (and whether the file gave normals) are one part, as an
+        // exporter that splits a mesh at 65,536 vertices meant: one object, one draw.
+        let materials: Vec<Option<usize>> = mesh.primitives().map(|p| p.material().index()).collect();
+        let one_material = materials.windows(2).all(|w| w[0] == w[1]);
+        let mut joined: Vec<(Option<usize>, bool, usize)> = Vec::new();
         for (k, primitive) in mesh.primitives().enumerate() {
-            let name = if count > 1 { format!("{mesh_name}/{k}") } else { mesh_name.clone() };
+            let name = if one_material { mesh_name.clone() } else { format!("{mesh_name}/{k}") };
             if primitive.mode() != ::gltf::mesh::Mode::Triangles {
                 warnings.push(format!(
                     "{}: {name}: {:?} primitives are skipped (triangles only)",
@@ -103,6 +108,13 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
                 placed.vertices.iter_mut().for_each(|v| v.uv = map.transform_point2(Vec2::from(v.uv)).into());
             }
             let mesh = finish_mesh(path, &name, placed, had_normals, normals, &mut warnings);
+            let key = primitive.material().index();
+            if let Some(&(_, _, part)) = joined.iter().find(|j| j.0 == key && j.1 == had_normals) {
+                let part: &mut ModelPart = &mut parts[part];
+                part.mesh.append(mesh);
+                continue;
+            }
+            joined.push((key, had_normals, parts.len()));
             let gltf_material::Surface { material, texture, maps, .. } = surface;
             parts.push(ModelPart { name, mesh, material, texture, maps, had_normals });
         }
@@ -111,6 +123,102 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
         return Err(at("the file has no triangle meshes in its scene".into()));
     }
     Ok(LoadedModel { parts, warnings, lights, cameras })
+}
+
+/// The most node instances a file's tree may make (a node listed as the child of several is placed once for each
+/// path to it: a DAG of n nodes can make 2^n).
+pub const MAX_NODE_INSTANCES: u64 = 1 << 20;
+
+/// The most primitives a file's tree may place, counting every instance.
+pub const MAX_PRIMITIVE_INSTANCES: u64 = 1 << 16;
+
+/// Counts, before any is placed, the node instances, primitive instances and mesh bytes the tree from `roots`
+/// makes — each node once, its counts summed over its children (a DAG counted, not walked) — and fails past
+/// [`MAX_NODE_INSTANCES`], [`MAX_PRIMITIVE_INSTANCES`] or [`MAX_MESH_BYTES`], or on a cycle.
+fn instance_count(roots: &[::gltf::Node]) -> Result<(), String> {
+    #[derive(Clone, Copy)]
+    struct Count {
+        nodes: u64,
+        primitives: u64,
+        bytes: u64,
+    }
+    let add = |a: Count, b: Count| Count {
+        nodes: a.nodes.saturating_add(b.nodes),
+        primitives: a.primitives.saturating_add(b.primitives),
+        bytes: a.bytes.saturating_add(b.bytes),
+    };
+    let own = |node: &::gltf::Node| {
+        let mut count = Count { nodes: 1, primitives: 0, bytes: 0 };
+        for primitive in node.mesh().iter().flat_map(|m| m.primitives()) {
+            let vertices = primitive.get(&::gltf::Semantic::Positions).map_or(0, |a| a.count() as u64);
+            let indices = primitive.indices().map_or(vertices, |a| a.count() as u64);
+            count.primitives += 1;
+            count.bytes = count.bytes.saturating_add(Shape::mesh_bytes((vertices, indices)));
+        }
+        count
+    };
+    // None: on the path being counted (met again, a cycle); Some: counted.
+    let mut counts: std::collections::HashMap<usize, Option<Count>> = std::collections::HashMap::new();
+    let mut total = Count { nodes: 0, primitives: 0, bytes: 0 };
+    for root in roots {
+        let mut stack = vec![(root.clone(), false)];
+        while let Some((node, children_done)) = stack.pop() {
+            let index = node.index();
+            if children_done {
+                let sum = node.children().fold(own(&node), |sum, c| match counts.get(&c.index()) {
+                    Some(Some(count)) => add(sum, *count),
+                    _ => sum,
+                });
+                counts.insert(index, Some(sum));
+                continue;
+            }
+            match counts.get(&index) {
+                Some(Some(_)) => continue,
+                Some(None) => return Err(format!("node {index} is its own descendant (the node tree has a cycle)")),
+                None => {}
+            }
+            counts.insert(index, None);
+            stack.push((node.clone(), true));
+            for child in node.children() {
+                match counts.get(&child.index()) {
+                    Some(Some(_)) => {}
+                    Some(None) => {
+                        return Err(format!(
+                            "node {} is its own descendant (the node tree has a cycle)",
+                            child.index()
+                        ));
+                    }
+                    None => stack.push((child, false)),
+                }
+            }
+        }
+        if let Some(Some(count)) = counts.get(&root.index()) {
+            total = add(total, *count);
+        }
+    }
+    let shared = "a node listed as the child of several is placed once for each path to it";
+    if total.nodes > MAX_NODE_INSTANCES {
+        return Err(format!(
+            "its node tree places {} node instances, more than the {MAX_NODE_INSTANCES} shadelab takes ({shared}): \
+             give each node one parent",
+            total.nodes
+        ));
+    }
+    if total.primitives > MAX_PRIMITIVE_INSTANCES {
+        return Err(format!(
+            "its node tree places {} primitives, more than the {MAX_PRIMITIVE_INSTANCES} shadelab takes ({shared}): \
+             join primitives that share a material",
+            total.primitives
+        ));
+    }
+    if total.bytes > MAX_MESH_BYTES {
+        return Err(format!(
+            "its node tree places {} MiB of meshes, more than the {} MiB shadelab takes ({shared})",
+            total.bytes >> 20,
+            MAX_MESH_BYTES >> 20
+        ));
+    }
+    Ok(())
 }
 
 /// A KHR_lights_punctual light at its node's place: a point or spot at the node's origin, shining (directional,
@@ -313,6 +421,9 @@ fn check_accessor(
     let size = accessor.size();
     let stride = view.stride().unwrap_or(size);
     let count = accessor.count();
+    if count == 0 {
+        return Err(format!("its {what} accessor has no elements (count 0): give it some, or remove the primitive"));
+    }
     let end = (count.checked_sub(1))
         .and_then(|n| n.checked_mul(stride))
         .and_then(|n| n.checked_add(size))

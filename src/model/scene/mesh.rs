@@ -87,6 +87,14 @@ impl Mesh {
         Self { vertices, indices, coloured }
     }
 
+    /// Adds `other`'s triangles after this mesh's (its indices moved past these vertices).
+    pub fn append(&mut self, other: Mesh) {
+        let base = self.vertices.len() as u32;
+        self.indices.extend(other.indices.iter().map(|i| i + base));
+        self.vertices.extend(other.vertices);
+        self.coloured |= other.coloured;
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3

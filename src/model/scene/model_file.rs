@@ -72,7 +72,7 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
             return Ok(kept.take().expect("matched above").1);
         }
     }
-    match ModelFormat::of(path) {
+    let loaded = match ModelFormat::of(path) {
         Some(ModelFormat::Obj) => obj::load_obj(path, normals),
         Some(ModelFormat::Gltf) => gltf_file::load(path, normals),
         Some(ModelFormat::Ply) => ply::load(path, normals),
@@ -82,5 +82,6 @@ pub fn load(path: &Path, normals: Option<NormalMode>) -> Result<LoadedModel, Sce
             None,
             format!("not a model file shadelab reads: the extension must be one of {MODEL_EXTENSIONS}"),
         )),
-    }
+    }?;
+    super::part::bound_parts(path, loaded)
 }

@@ -28,6 +28,74 @@ pub struct ModelPart {
     pub had_normals: bool,
 }
 
+/// The most parts of a model file drawn as objects of their own; past it, parts that look alike (one material,
+/// the same textures) are joined into one object each, with a notice.
+pub const MAX_SEPARATE_PARTS: usize = 1024;
+
+/// The most parts a model file may have once alike parts are joined: each is an object with its own draw and,
+/// in the exact reference, its own hierarchy.
+pub const MAX_PARTS: usize = 4096;
+
+/// Holds `loaded` to [`MAX_SEPARATE_PARTS`] objects where it can, joining alike parts, and refuses a file still
+/// over [`MAX_PARTS`].
+pub fn bound_parts(path: &Path, mut loaded: LoadedModel) -> Result<LoadedModel, super::SceneError> {
+    let count = loaded.parts.len();
+    if count <= MAX_SEPARATE_PARTS {
+        return Ok(loaded);
+    }
+    let same = |a: &Option<Arc<Texture>>, b: &Option<Arc<Texture>>| match (a, b) {
+        (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+        (a, b) => a.is_none() && b.is_none(),
+    };
+    let alike = |a: &ModelPart, b: &ModelPart| {
+        a.material == b.material
+            && a.had_normals == b.had_normals
+            && same(&a.texture, &b.texture)
+            && a.maps.each().iter().zip(b.maps.each()).all(|(x, y)| same(&x.cloned(), &y.cloned()))
+    };
+    let mut joined: Vec<ModelPart> = Vec::new();
+    let mut joins: Vec<usize> = Vec::new();
+    for part in std::mem::take(&mut loaded.parts) {
+        match joined.iter().position(|j| alike(j, &part)) {
+            Some(k) => {
+                joined[k].mesh.append(part.mesh);
+                joins[k] += 1;
+            }
+            None => {
+                joined.push(part);
+                joins.push(0);
+            }
+        }
+        if joined.len() > MAX_PARTS {
+            return Err(super::SceneError::at(
+                path,
+                None,
+                format!(
+                    "it has {count} parts, and more than {MAX_PARTS} of them differ in material or texture: \
+                     shadelab draws at most {MAX_PARTS} parts of a file — join parts that share a material in a \
+                     modelling tool"
+                ),
+            ));
+        }
+    }
+    for (part, n) in joined.iter_mut().zip(&joins) {
+        if *n > 0 {
+            part.name = format!("{} (+{n} alike)", part.name);
+        }
+    }
+    loaded.warnings.push(format!(
+        "{}: its {count} parts are more than the {MAX_SEPARATE_PARTS} shadelab draws separately: those alike (one \
+         material, the same textures) are joined, {} in all",
+        path.display(),
+        match joined.len() {
+            1 => "one object".to_string(),
+            n => format!("{n} objects"),
+        }
+    ));
+    loaded.parts = joined;
+    Ok(loaded)
+}
+
 /// A loaded model file.
 #[derive(Debug, Clone, Default)]
 pub struct LoadedModel {

@@ -6,11 +6,20 @@ use glam::DVec3;
 
 use crate::model::scene::Mesh;
 
-/// The triangles of one mesh in f64 with their hierarchy.
-pub struct MeshBvh {
-    corners: Vec<[DVec3; 3]>,
+/// A bounding-volume hierarchy over boxes: split at the median of the longest axis of the boxes' centres, walked
+/// nearest box first. The meshes' triangles and the reference's objects are each held in one.
+pub struct BoxTree {
     nodes: Vec<Node>,
     order: Vec<u32>,
+}
+
+/// The triangles of one mesh in f64 with their hierarchy; a triangle that repeats an earlier one corner for corner
+/// is left out (it could only tie with it: a file of one triangle repeated is cast as one).
+pub struct MeshBvh {
+    corners: Vec<[DVec3; 3]>,
+    /// Each kept triangle's index in the mesh.
+    triangles: Vec<u32>,
+    tree: BoxTree,
 }
 
 /// A triangle hit.
@@ -29,37 +38,32 @@ struct Node {
     max: DVec3,
     /// Leaf: first index into `order`; inner: index of the first child (the second follows it).
     start: u32,
-    /// Leaf: triangle count; inner: 0.
+    /// Leaf: item count; inner: 0.
     count: u32,
 }
 
 const LEAF_SIZE: usize = 4;
 
-impl MeshBvh {
-    /// Builds the hierarchy of `mesh`'s triangles (object space).
-    pub fn new(mesh: &Mesh) -> Self {
-        let corners: Vec<[DVec3; 3]> = (0..mesh.triangle_count())
-            .map(|t| mesh.triangle(t).map(|v| DVec3::from(v.position.map(f64::from))))
-            .collect();
-        let mut order: Vec<u32> = (0..corners.len() as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * corners.len() / LEAF_SIZE + 1);
+impl BoxTree {
+    /// The hierarchy of `boxes`, each `[min, max]`; an item is its index there.
+    pub fn new(boxes: &[[DVec3; 2]]) -> Self {
+        let centre = |i: u32| (boxes[i as usize][0] + boxes[i as usize][1]) * 0.5;
+        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * boxes.len() / LEAF_SIZE + 1);
         nodes.push(Node { min: DVec3::ZERO, max: DVec3::ZERO, start: 0, count: 0 });
         let mut stack = vec![(0usize, 0usize, order.len())];
         while let Some((node, lo, hi)) = stack.pop() {
             let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
             let (mut cmin, mut cmax) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-            for &t in &order[lo..hi] {
-                let c = &corners[t as usize];
-                for p in c {
-                    min = min.min(*p);
-                    max = max.max(*p);
-                }
-                let centre = (c[0] + c[1] + c[2]) / 3.0;
-                cmin = cmin.min(centre);
-                cmax = cmax.max(centre);
+            for &i in &order[lo..hi] {
+                let [a, b] = boxes[i as usize];
+                min = min.min(a);
+                max = max.max(b);
+                cmin = cmin.min(centre(i));
+                cmax = cmax.max(centre(i));
             }
             let extent = cmax - cmin;
-            if hi - lo <= LEAF_SIZE || extent.max_element() <= 0.0 {
+            if hi - lo <= LEAF_SIZE || extent.max_element().is_nan() || extent.max_element() <= 0.0 {
                 nodes[node] = Node { min, max, start: lo as u32, count: (hi - lo) as u32 };
                 continue;
             }
@@ -71,11 +75,7 @@ impl MeshBvh {
                 2
             };
             let mid = lo + (hi - lo) / 2;
-            let key = |t: &u32| {
-                let c = &corners[*t as usize];
-                (c[0][axis] + c[1][axis] + c[2][axis]) / 3.0
-            };
-            order[lo..hi].select_nth_unstable_by(mid - lo, |a, b| key(a).total_cmp(&key(b)));
+            order[lo..hi].select_nth_unstable_by(mid - lo, |&a, &b| centre(a)[axis].total_cmp(&centre(b)[axis]));
             let first = nodes.len();
             nodes.push(Node { min: DVec3::ZERO, max: DVec3::ZERO, start: 0, count: 0 });
             nodes.push(Node { min: DVec3::ZERO, max: DVec3::ZERO, start: 0, count: 0 });
@@ -83,7 +83,69 @@ impl MeshBvh {
             stack.push((first, lo, mid));
             stack.push((first + 1, mid, hi));
         }
-        Self { corners, nodes, order }
+        Self { nodes, order }
+    }
+
+    /// The nearest hit of `origin + t · direction` for t in `[t_min, t_max]`: `test(item, far)` is asked, nearest
+    /// box first, for each item whose box the ray meets before the nearest hit so far, and returns its hit nearer
+    /// than `far` (t and what the caller keeps) or `None`.
+    pub fn nearest<H>(
+        &self,
+        origin: DVec3,
+        direction: DVec3,
+        (t_min, t_max): (f64, f64),
+        mut test: impl FnMut(usize, f64) -> Option<(f64, H)>,
+    ) -> Option<(f64, H)> {
+        if self.order.is_empty() {
+            return None;
+        }
+        let inverse = direction.recip();
+        let mut best: Option<(f64, H)> = None;
+        let entry = slab(self.nodes[0].min, self.nodes[0].max, origin, inverse, t_min, t_max)?;
+        let mut stack = vec![(0usize, entry)];
+        while let Some((i, entry)) = stack.pop() {
+            let far = best.as_ref().map_or(t_max, |b| b.0);
+            if entry > far {
+                continue;
+            }
+            let node = &self.nodes[i];
+            if node.count == 0 {
+                let first = node.start as usize;
+                let enter = |k: usize| slab(self.nodes[k].min, self.nodes[k].max, origin, inverse, t_min, far);
+                match (enter(first), enter(first + 1)) {
+                    (Some(a), Some(b)) if a <= b => stack.extend([(first + 1, b), (first, a)]),
+                    (Some(a), Some(b)) => stack.extend([(first, a), (first + 1, b)]),
+                    (Some(a), None) => stack.push((first, a)),
+                    (None, Some(b)) => stack.push((first + 1, b)),
+                    (None, None) => {}
+                }
+                continue;
+            }
+            for &item in &self.order[node.start as usize..(node.start + node.count) as usize] {
+                let far = best.as_ref().map_or(t_max, |b| b.0);
+                if let Some(hit) = test(item as usize, far) {
+                    best = Some(hit);
+                }
+            }
+        }
+        best
+    }
+}
+
+impl MeshBvh {
+    /// Builds the hierarchy of `mesh`'s triangles (object space).
+    pub fn new(mesh: &Mesh) -> Self {
+        let mut seen = std::collections::HashSet::new();
+        let (mut corners, mut triangles) = (Vec::new(), Vec::new());
+        for t in 0..mesh.triangle_count() {
+            let positions = mesh.triangle(t).map(|v| v.position);
+            if seen.insert(positions.map(|p| p.map(f32::to_bits))) {
+                corners.push(positions.map(|p| DVec3::from(p.map(f64::from))));
+                triangles.push(t as u32);
+            }
+        }
+        let boxes: Vec<[DVec3; 2]> = corners.iter().map(|[a, b, c]| [a.min(*b).min(*c), a.max(*b).max(*c)]).collect();
+        Self { tree: BoxTree::new(&boxes), corners, triangles }
     }
 
     /// The nearest hit of `origin + t · direction` for t in `[t_min, t_max]` that `accept`s, given the
@@ -97,45 +159,24 @@ impl MeshBvh {
         t_max: f64,
         accept: impl Fn(DVec3, &TriangleHit) -> bool,
     ) -> Option<TriangleHit> {
-        if self.corners.is_empty() {
-            return None;
-        }
-        let inverse = direction.recip();
-        let mut best: Option<TriangleHit> = None;
-        let mut stack = vec![0usize];
-        while let Some(i) = stack.pop() {
-            let node = &self.nodes[i];
-            let far = best.map_or(t_max, |b| b.t);
-            if !slab(node.min, node.max, origin, inverse, t_min, far) {
-                continue;
-            }
-            if node.count == 0 {
-                stack.push(node.start as usize);
-                stack.push(node.start as usize + 1);
-                continue;
-            }
-            for &t in &self.order[node.start as usize..(node.start + node.count) as usize] {
-                let [a, b, c] = self.corners[t as usize];
-                let far = best.map_or(t_max, |b| b.t);
-                if let Some((hit_t, weights)) = triangle(origin, direction, a, b, c, t_min, far) {
-                    let hit = TriangleHit { t: hit_t, triangle: t as usize, weights };
-                    if accept((b - a).cross(c - a), &hit) {
-                        best = Some(hit);
-                    }
-                }
-            }
-        }
-        best
+        let test = |item: usize, far: f64| {
+            let [a, b, c] = self.corners[item];
+            let (hit_t, weights) = triangle(origin, direction, a, b, c, t_min, far)?;
+            let hit = TriangleHit { t: hit_t, triangle: self.triangles[item] as usize, weights };
+            accept((b - a).cross(c - a), &hit).then_some((hit_t, hit))
+        };
+        self.tree.nearest(origin, direction, (t_min, t_max), test).map(|(_, hit)| hit)
     }
 }
 
-fn slab(min: DVec3, max: DVec3, origin: DVec3, inverse: DVec3, t_min: f64, t_max: f64) -> bool {
+/// Where the ray enters the box within `[t_min, t_max]`, if it meets it there.
+fn slab(min: DVec3, max: DVec3, origin: DVec3, inverse: DVec3, t_min: f64, t_max: f64) -> Option<f64> {
     let (mut lo, mut hi) = (t_min, t_max);
     for axis in 0..3 {
         if inverse[axis].is_infinite() {
             // Parallel to this slab: inside it for every t or for none.
             if origin[axis] < min[axis] || origin[axis] > max[axis] {
-                return false;
+                return None;
             }
             continue;
         }
@@ -144,10 +185,10 @@ fn slab(min: DVec3, max: DVec3, origin: DVec3, inverse: DVec3, t_min: f64, t_max
         lo = lo.max(a);
         hi = hi.min(b);
         if lo > hi * (1.0 + 4.0 * f64::EPSILON) {
-            return false;
+            return None;
         }
     }
-    true
+    Some(lo)
 }
 
 /// Möller-Trumbore: the parameter and the vertex weights, edges included.

@@ -9,7 +9,7 @@
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
-use super::bvh::{MeshBvh, TriangleHit};
+use super::bvh::{BoxTree, MeshBvh, TriangleHit};
 use super::colour_model::{Carrier, ColourModel, Colours};
 use super::shapes;
 use crate::model::image::FloatImage;
@@ -120,6 +120,56 @@ struct Caster {
 }
 
 impl Caster {
+    /// This object's nearest hit of the world ray `o + t d` for t in `near..far`; `index` is its place in the scene.
+    fn hit(&self, index: usize, o: DVec3, d: DVec3, (near, far): (f64, f64)) -> Option<Hit> {
+        let c = self;
+        let (lo, ld) = (c.inverse.transform_point3(o), c.inverse.transform_vector3(d));
+        // Each hit with whether it is a back face (seen only on a double-sided object, its normal turned).
+        let hit = match &c.surface {
+            Surface::Analytic(shape) => {
+                let hit = if c.double_sided {
+                    shapes::intersect_both_sides(*shape, lo, ld, (near, far), |h| c.covers(h.uv))
+                } else {
+                    shapes::intersect(*shape, lo, ld, (near, far), |h| c.covers(h.uv))
+                };
+                hit.map(|h| (h.t, h.normal, h.tangent.extend(h.handedness), h.uv, h.normal.dot(ld) > 0.0, DVec3::ONE))
+            }
+            Surface::Mesh(bvh, mesh) => {
+                let uv_at = |h: &TriangleHit| {
+                    let [a, b, cc] = mesh.triangle(h.triangle);
+                    let w = h.weights;
+                    let uv = |v: &crate::model::scene::Vertex| DVec2::new(v.uv[0].into(), v.uv[1].into());
+                    uv(a) * w.x + uv(b) * w.y + uv(cc) * w.z
+                };
+                let seen = |g: DVec3, h: &TriangleHit| (c.double_sided || g.dot(ld) < 0.0) && c.covers(uv_at(h));
+                bvh.intersect(lo, ld, near, far, seen).map(|h| {
+                    let [a, b, cc] = mesh.triangle(h.triangle);
+                    let w = h.weights;
+                    let mix = |f: &dyn Fn(&crate::model::scene::Vertex) -> DVec3| f(a) * w.x + f(b) * w.y + f(cc) * w.z;
+                    let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
+                    let tangent = mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
+                    let w = mix(&|v| DVec3::splat(v.tangent[3].into())).x;
+                    let tangent = tangent.extend(if w < 0.0 { -1.0 } else { 1.0 });
+                    let p = |v: &crate::model::scene::Vertex| DVec3::from(v.position.map(f64::from));
+                    let back = (p(b) - p(a)).cross(p(cc) - p(a)).dot(ld) > 0.0;
+                    let colour = mix(&|v| DVec3::from(v.linear_colour().map(f64::from)));
+                    (h.t, normal, tangent, uv_at(&h), back, colour)
+                })
+            }
+        };
+        let (t, normal, tangent, uv, back, colour) = hit?;
+        Some(Hit {
+            object: index,
+            t,
+            position: o + t * d,
+            normal: c.normal_matrix * if back { -normal } else { normal },
+            tangent: c.model * tangent.truncate(),
+            handedness: tangent.w,
+            colour,
+            uv,
+        })
+    }
+
     /// Whether the surface is there at texture coordinates `uv`: not cut out by the material's alpha test
     /// (opacity × the texture's alpha, bilinear at the exact UV, against the cutoff).
     fn covers(&self, uv: DVec2) -> bool {
@@ -178,6 +228,8 @@ struct Hit {
 pub struct ReferenceRenderer {
     scene: Scene,
     casters: Vec<Caster>,
+    /// The casters' world-space boxes, so a ray tests only the objects it may meet (a file of many parts).
+    objects: BoxTree,
     rgb: Colours<DVec3>,
     spectral: Colours<Sampled>,
 }
@@ -209,7 +261,8 @@ impl ReferenceRenderer {
                 }
             })
             .collect();
-        Self { scene: scene.clone(), casters, rgb: Colours::rgb(scene), spectral: Colours::spectral(scene) }
+        let objects = BoxTree::new(&scene.objects.iter().map(world_box).collect::<Vec<_>>());
+        Self { scene: scene.clone(), casters, objects, rgb: Colours::rgb(scene), spectral: Colours::spectral(scene) }
     }
 
     /// Takes `scene`'s camera, lights, materials and colours, keeping the prepared geometry: for a scene whose
@@ -230,69 +283,78 @@ impl ReferenceRenderer {
         self.render_reporting(request, &|| {})
     }
 
-    /// About how many seconds [`Self::render`] of `request` takes here: a sparse grid of `probes` samples timed on one
-    /// thread, scaled to every ray and divided among rayon's threads.
-    pub fn estimate_seconds(&self, request: &ReferenceRequest, probes: u32) -> f64 {
+    /// About how many seconds [`Self::render`] of `request` takes here: pixels spread over the image rendered
+    /// as the render does, on every thread, four times as many each round until they take `least` seconds, then
+    /// scaled to every pixel (so the estimate has the machine's real parallel speed in it).
+    pub fn estimate_seconds(&self, request: &ReferenceRequest, least: f64) -> f64 {
         let camera = CameraRays::new(&self.scene, request.width, request.height);
-        let side = f64::from(probes.max(1)).sqrt().ceil() as u32;
-        let start = std::time::Instant::now();
-        for j in 0..side {
-            for i in 0..side {
-                let x = (f64::from(i) + 0.5) / f64::from(side) * f64::from(request.width);
-                let y = (f64::from(j) + 0.5) / f64::from(side) * f64::from(request.height);
-                std::hint::black_box(self.shade(self.cast(&camera, x, y), request));
+        let pixels = f64::from(request.width) * f64::from(request.height);
+        let mut side = 16u32;
+        loop {
+            let start = std::time::Instant::now();
+            (0..side * side).into_par_iter().for_each(|k| {
+                let x = (f64::from(k % side) + 0.5) / f64::from(side) * f64::from(request.width);
+                let y = (f64::from(k / side) + 0.5) / f64::from(side) * f64::from(request.height);
+                std::hint::black_box(self.pixel(&camera, x as u32, y as u32, request));
+            });
+            let took = start.elapsed().as_secs_f64();
+            let probes = f64::from(side * side);
+            if took >= least || probes >= pixels {
+                return took * pixels / probes;
             }
+            side *= 2;
         }
-        let per_ray = start.elapsed().as_secs_f64() / f64::from(side * side);
-        let n = f64::from(request.samples_per_side.max(1));
-        // Each pixel casts its centre too when it takes several samples.
-        let rays = f64::from(request.width) * f64::from(request.height) * (n * n + if n > 1.0 { 1.0 } else { 0.0 });
-        per_ray * rays / rayon::current_num_threads() as f64
     }
 
     /// [`Self::render`], calling `row_done` as each row of pixels is finished (from the worker threads).
     pub fn render_reporting(&self, request: &ReferenceRequest, row_done: &(dyn Fn() + Sync)) -> Reference {
         let (w, h) = (request.width as usize, request.height as usize);
         let camera = CameraRays::new(&self.scene, request.width, request.height);
-        let n = request.samples_per_side.max(1);
-        let rows: Vec<Vec<(DVec3, u32, bool)>> = (0..h)
-            .into_par_iter()
-            .map(|y| {
-                let row = (0..w)
-                    .map(|x| {
-                        let centre = self.cast(&camera, x as f64 + 0.5, y as f64 + 0.5);
-                        let id = centre.as_ref().map_or(0, |hit| hit.object as u32 + 1);
-                        if n == 1 {
-                            return (self.shade(centre, request), id, false);
-                        }
-                        let mut sum = DVec3::ZERO;
-                        let mut mixed = false;
-                        for k in 0..n * n {
-                            let jitter = jitter(x as u32, y as u32, k);
-                            let sx = x as f64 + (f64::from(k % n) + jitter.x) / f64::from(n);
-                            let sy = y as f64 + (f64::from(k / n) + jitter.y) / f64::from(n);
-                            let hit = self.cast(&camera, sx, sy);
-                            mixed |= hit.as_ref().map_or(0, |h| h.object as u32 + 1) != id;
-                            sum += self.shade(hit, request);
-                        }
-                        (sum / f64::from(n * n), id, mixed)
-                    })
-                    .collect::<Vec<_>>();
+        let mut pixels = vec![[0.0f32, 0.0, 0.0, 1.0]; w * h];
+        let (mut ids, mut mixed) = (vec![0u32; w * h], vec![false; w * h]);
+        // Each row written in place: the image takes its own 21 bytes a pixel and no more.
+        pixels.par_chunks_mut(w).zip(ids.par_chunks_mut(w)).zip(mixed.par_chunks_mut(w)).enumerate().for_each(
+            |(y, ((pixels, ids), mixed))| {
+                for x in 0..w {
+                    let (colour, id, edge) = self.pixel(&camera, x as u32, y as u32, request);
+                    pixels[x] = [colour.x as f32, colour.y as f32, colour.z as f32, 1.0];
+                    ids[x] = id;
+                    mixed[x] = edge;
+                }
                 row_done();
-                row
-            })
-            .collect();
-        let mut pixels = Vec::with_capacity(w * h);
-        let (mut ids, mut mixed) = (Vec::with_capacity(w * h), Vec::with_capacity(w * h));
-        for (c, id, m) in rows.into_iter().flatten() {
-            pixels.push([c.x as f32, c.y as f32, c.z as f32, 1.0]);
-            ids.push(id);
-            mixed.push(m);
-        }
+            },
+        );
         Reference {
             image: FloatImage { width: request.width, height: request.height, pixels },
             objects: ObjectMap::new(request.width, request.height, ids, mixed),
         }
+    }
+
+    /// Pixel (x, y): its colour, the object its centre sees (0: none, else index + 1) and whether its samples saw
+    /// another.
+    fn pixel(&self, camera: &CameraRays, x: u32, y: u32, request: &ReferenceRequest) -> (DVec3, u32, bool) {
+        let n = request.samples_per_side.max(1);
+        let centre = self.cast(camera, f64::from(x) + 0.5, f64::from(y) + 0.5);
+        let id = centre.as_ref().map_or(0, |hit| hit.object as u32 + 1);
+        if n == 1 {
+            return (self.shade(centre, request), id, false);
+        }
+        let (mut sum, mut mixed) = (DVec3::ZERO, false);
+        for k in 0..n * n {
+            let jitter = jitter(x, y, k);
+            let sx = f64::from(x) + (f64::from(k % n) + jitter.x) / f64::from(n);
+            let sy = f64::from(y) + (f64::from(k / n) + jitter.y) / f64::from(n);
+            let hit = self.cast(camera, sx, sy);
+            mixed |= hit.as_ref().map_or(0, |h| h.object as u32 + 1) != id;
+            sum += self.shade(hit, request);
+        }
+        (sum / f64::from(n * n), id, mixed)
+    }
+
+    /// The host memory [`Self::render`] of `request` takes: the image (16 bytes a pixel), its object map (6) and
+    /// the 8-bit copy a PNG is encoded from with its encoding (8).
+    pub fn memory(request: &ReferenceRequest) -> u64 {
+        u64::from(request.width) * u64::from(request.height) * 30
     }
 
     /// Only the object map (one ray per pixel centre, nothing shaded).
@@ -311,63 +373,9 @@ impl ReferenceRenderer {
     }
 
     fn cast(&self, camera: &CameraRays, sx: f64, sy: f64) -> Option<Hit> {
-        let d = camera.direction(sx, sy);
-        let o = camera.origin;
-        let mut best: Option<Hit> = None;
-        for (index, c) in self.casters.iter().enumerate() {
-            let far = best.as_ref().map_or(camera.far, |b| b.t);
-            let (lo, ld) = (c.inverse.transform_point3(o), c.inverse.transform_vector3(d));
-            // Each hit with whether it is a back face (seen only on a double-sided object, its normal turned).
-            let hit = match &c.surface {
-                Surface::Analytic(shape) => {
-                    let hit = if c.double_sided {
-                        shapes::intersect_both_sides(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
-                    } else {
-                        shapes::intersect(*shape, lo, ld, (camera.near, far), |h| c.covers(h.uv))
-                    };
-                    hit.map(|h| {
-                        (h.t, h.normal, h.tangent.extend(h.handedness), h.uv, h.normal.dot(ld) > 0.0, DVec3::ONE)
-                    })
-                }
-                Surface::Mesh(bvh, mesh) => {
-                    let uv_at = |h: &TriangleHit| {
-                        let [a, b, cc] = mesh.triangle(h.triangle);
-                        let w = h.weights;
-                        let uv = |v: &crate::model::scene::Vertex| DVec2::new(v.uv[0].into(), v.uv[1].into());
-                        uv(a) * w.x + uv(b) * w.y + uv(cc) * w.z
-                    };
-                    let seen = |g: DVec3, h: &TriangleHit| (c.double_sided || g.dot(ld) < 0.0) && c.covers(uv_at(h));
-                    bvh.intersect(lo, ld, camera.near, far, seen).map(|h| {
-                        let [a, b, cc] = mesh.triangle(h.triangle);
-                        let w = h.weights;
-                        let mix =
-                            |f: &dyn Fn(&crate::model::scene::Vertex) -> DVec3| f(a) * w.x + f(b) * w.y + f(cc) * w.z;
-                        let normal = mix(&|v| DVec3::from(v.normal.map(f64::from)));
-                        let tangent =
-                            mix(&|v| DVec3::new(v.tangent[0].into(), v.tangent[1].into(), v.tangent[2].into()));
-                        let w = mix(&|v| DVec3::splat(v.tangent[3].into())).x;
-                        let tangent = tangent.extend(if w < 0.0 { -1.0 } else { 1.0 });
-                        let p = |v: &crate::model::scene::Vertex| DVec3::from(v.position.map(f64::from));
-                        let back = (p(b) - p(a)).cross(p(cc) - p(a)).dot(ld) > 0.0;
-                        let colour = mix(&|v| DVec3::from(v.linear_colour().map(f64::from)));
-                        (h.t, normal, tangent, uv_at(&h), back, colour)
-                    })
-                }
-            };
-            if let Some((t, normal, tangent, uv, back, colour)) = hit {
-                best = Some(Hit {
-                    object: index,
-                    t,
-                    position: o + t * d,
-                    normal: c.normal_matrix * if back { -normal } else { normal },
-                    tangent: c.model * tangent.truncate(),
-                    handedness: tangent.w,
-                    colour,
-                    uv,
-                });
-            }
-        }
-        best
+        let (o, d) = (camera.origin, camera.direction(sx, sy));
+        let test = |index: usize, far: f64| self.casters[index].hit(index, o, d, (camera.near, far)).map(|h| (h.t, h));
+        self.objects.nearest(o, d, (camera.near, camera.far), test).map(|(_, hit)| hit)
     }
 
     /// The linear sRGB the ray `hit` brings back, carried as `request.colour` says.
@@ -429,6 +437,35 @@ impl ReferenceRenderer {
         let texture = texel.truncate() * hit.colour;
         lit.total(C::factor(texture)) + extra
     }
+}
+
+/// The world-space box of `object`: its mesh's (an analytic shape's, within ±1) corners transformed, widened by a
+/// little more than their rounding so a ray grazing the surface is not culled by the box.
+fn world_box(object: &crate::model::scene::Object) -> [DVec3; 2] {
+    let (lo, hi) = match object.shape {
+        Some(_) => (DVec3::NEG_ONE, DVec3::ONE),
+        None => object.mesh.vertices.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), v| {
+            let p = DVec3::from(v.position.map(f64::from));
+            (lo.min(p), hi.max(p))
+        }),
+    };
+    if lo.cmpgt(hi).any() {
+        return [DVec3::INFINITY, DVec3::NEG_INFINITY];
+    }
+    let model = object.transform.as_dmat4();
+    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for k in 0..8 {
+        let corner = DVec3::new(
+            if k & 1 == 0 { lo.x } else { hi.x },
+            if k & 2 == 0 { lo.y } else { hi.y },
+            if k & 4 == 0 { lo.z } else { hi.z },
+        );
+        let p = model.transform_point3(corner);
+        min = min.min(p);
+        max = max.max(p);
+    }
+    let pad = (max - min).max_element().max(min.abs().max(max.abs()).max_element()) * 1e-9;
+    [min - pad, max + pad]
 }
 
 /// The normal a tangent-space normal map's texel `texel` gives (forward.frag's `mapped_normal` in f64): m =

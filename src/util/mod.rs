@@ -5,6 +5,8 @@ use std::path::Path;
 
 use anyhow::Context as _;
 
+pub mod memory;
+
 /// Fails unless `path` is absent or a regular file: shadelab never replaces a device node, FIFO, socket, folder
 /// or symbolic link (renaming over a link would replace the link, not what it points to; following it could
 /// write anywhere). The message names what is there and what to do.
@@ -322,6 +324,8 @@ pub fn file_stem(name: &str) -> String {
 /// naming the file (a model from the internet must not read the user's files).
 pub fn beside(dir: &Path, name: &str) -> Result<std::path::PathBuf, String> {
     use std::path::Component;
+    // A model named without a folder (`model.gltf`) has the parent "": the working folder.
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
     let written = tidy_path(&dir.join(name.replace('\\', "/")));
     let inside = |p: &Path| within(dir, p);
     if written.exists() && inside(&written) {
