@@ -101,7 +101,7 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
         dither: r.dither,
         auto: r.auto,
         quick_fit: r.quick_fit,
-        model_cache: super::live::cache_folder(r.model_cache),
+        model_cache: super::live::cache_folder(r.model_cache, "--model-cache")?,
         weight: r.weight,
         ppd: r.ppd,
     })

@@ -24,12 +24,45 @@ struct Written<'a> {
     checks: &'a [ObjectCheck],
 }
 
-/// The cache folder `--cache` names (`none`: no cache), else the default.
-pub fn cache_folder(asked: Option<&Path>) -> Option<PathBuf> {
+/// The cache folder `option` names (`none`: no cache), else the default. One named that is a file, a device, a
+/// FIFO or a link to nothing (or below a file) is refused before any fitting; a missing one is made when the first
+/// model is kept; a default one that cannot be a folder is said in a notice and not used.
+pub fn cache_folder(asked: Option<&Path>, option: &str) -> anyhow::Result<Option<PathBuf>> {
     match asked {
-        Some(p) if p == Path::new("none") => None,
-        Some(p) => Some(p.to_path_buf()),
-        None => cache::default_folder(),
+        Some(p) if p == Path::new("none") => Ok(None),
+        Some(p) => match unusable_folder(p) {
+            Some(what) => anyhow::bail!(
+                "{option} {} is {what}: give a folder (it is made when missing), or `none` for no cache",
+                p.display()
+            ),
+            None => Ok(Some(p.to_path_buf())),
+        },
+        None => Ok(cache::default_folder().filter(|p| match unusable_folder(p) {
+            Some(what) => {
+                crate::util::notice(format!(
+                    "the error-model cache {} is {what}: models are fitted and not kept (give --cache or \
+                     --model-cache a folder)",
+                    p.display()
+                ));
+                false
+            }
+            None => true,
+        })),
+    }
+}
+
+/// What `folder` is, where it cannot hold the cache.
+fn unusable_folder(folder: &Path) -> Option<&'static str> {
+    match std::fs::metadata(folder) {
+        Ok(m) if m.is_dir() => None,
+        Ok(m) if m.is_file() => Some("a file"),
+        Ok(_) => Some("not a folder (a device, FIFO or socket)"),
+        Err(_) if std::fs::symlink_metadata(folder).is_ok() => Some("a symbolic link to nothing"),
+        // Missing: made where its nearest existing folder is one.
+        Err(_) => match folder.ancestors().skip(1).find(|a| !a.as_os_str().is_empty() && a.exists()) {
+            Some(a) if !a.is_dir() => Some("below a file"),
+            _ => None,
+        },
     }
 }
 
@@ -181,7 +214,7 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
             FitOptions::standard(scene.reflection(args.reflect), samples)
         }
     };
-    let folder = cache_folder(args.cache.as_deref());
+    let folder = cache_folder(args.cache.as_deref(), "--cache")?;
     harness.run(|h| {
         let ctx = h.context()?;
         let mut entries: Vec<usize> = scene.objects.iter().map(|o| o.entry).collect();

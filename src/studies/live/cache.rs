@@ -99,14 +99,38 @@ pub fn path(folder: &Path, key: &str) -> PathBuf {
     folder.join(format!("{key}.json"))
 }
 
-/// The stored model with `key`, if there is a readable one of this schema (a damaged file is fitted again).
-pub fn load(folder: &Path, key: &str) -> Option<ErrorModel> {
-    let text = std::fs::read_to_string(path(folder, key)).ok()?;
+/// The stored model with `key` of `scene`'s `[[object]]` table `entry`, if there is one of this schema that
+/// [`cache_entry`](super::cache_entry) reads and finds sound; one that is not is said in a notice (and fitted
+/// again by the caller).
+pub fn load(folder: &Path, key: &str, scene: &Scene, entry: usize) -> Option<ErrorModel> {
+    let file = path(folder, key);
+    let refused = |why: String| {
+        crate::util::notice(format!(
+            "the cached error model {} is not used: {why}; it is fitted again",
+            file.display()
+        ));
+    };
+    let text = match super::cache_entry::read(&file) {
+        Ok(text) => text?,
+        Err(why) => {
+            refused(why);
+            return None;
+        }
+    };
     match serde_json::from_str::<ErrorModel>(&text) {
-        Ok(model) if model.schema == SCHEMA && model.key == key && !model.curves.is_empty() => Some(model),
+        Ok(model) if model.schema == SCHEMA && model.key == key => {
+            match super::cache_entry::validate(&model, scene, entry) {
+                Ok(()) => Some(model),
+                Err(why) => {
+                    refused(why);
+                    None
+                }
+            }
+        }
+        // Another schema or key: a model of an earlier shadelab (fitted again without a word).
         Ok(_) => None,
         Err(e) => {
-            log::warn!("ignoring the damaged error model {}: {e}", path(folder, key).display());
+            refused(format!("it does not parse ({e})"));
             None
         }
     }
@@ -130,7 +154,7 @@ pub fn load_or_fit(
     progress: &dyn Fn(usize, usize) -> bool,
 ) -> anyhow::Result<(ErrorModel, bool)> {
     let key = key(&ctx.info, scene, entry, options);
-    if let Some(model) = folder.and_then(|f| load(f, &key)) {
+    if let Some(model) = folder.and_then(|f| load(f, &key, scene, entry)) {
         return Ok((model, true));
     }
     let mut model = super::fit::fit(ctx, scene, entry, options, progress)?;

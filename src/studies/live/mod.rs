@@ -7,6 +7,7 @@
 //! size, with hysteresis; [`lights`] drops the lights that cannot reach an object.
 
 pub mod cache;
+pub mod cache_entry;
 pub mod candidates;
 pub mod check;
 pub mod fit;
