@@ -318,3 +318,19 @@ fn error_model_refuses_to_overwrite_its_scene_before_fitting() {
     assert!(start.elapsed().as_secs() < 5, "refused only after fitting");
     assert_eq!(std::fs::read(dir.join("s.toml")).unwrap(), before);
 }
+
+#[test]
+fn a_sample_count_the_device_lacks_is_named_where_it_was_given() {
+    let dir = temp_dir("msaa-origin");
+    let scene =
+        "name = \"m\"\nmsaa = 2\n[camera]\nposition = [0, 0, 4]\ntarget = [0, 0, 0]\n[[object]]\nshape = \"sphere\"\n";
+    std::fs::write(dir.join("m.toml"), scene).unwrap();
+    // lavapipe offers 1 and 4.
+    let out = shadelab(&dir, &["render", "--scene", "m.toml", "--out", "m.png"]);
+    assert!(stderr(&out).contains("m.toml:2: `msaa = 2`") && stderr(&out).contains("set `msaa`"), "{}", stderr(&out));
+    let out = shadelab(&dir, &["render", "--msaa", "2", "--out", "m.png"]);
+    assert!(stderr(&out).contains("use --msaa with one of them"), "{}", stderr(&out));
+    // The scene's count overridden by one the device has: rendered.
+    let out = shadelab(&dir, &["render", "--scene", "m.toml", "--msaa", "4", "--size", "32x32", "--out", "m.png"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+}

@@ -774,3 +774,24 @@ fn a_gltf_starting_with_a_byte_order_mark_opens() {
     assert!(Scene::open(dir.join("bom.gltf").to_str().unwrap()).is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_image_that_does_not_read_is_named_by_the_file_it_is() {
+    let dir = temp_dir("gltf-image-names");
+    let mesh = Shape::Plane.mesh(Some(1));
+    let mut doc = gltf_with_uvs(&mesh, [1.0; 4], 0.0);
+    std::fs::write(dir.join("broken.png"), b"not a png at all").unwrap();
+    doc["images"] = serde_json::json!([{ "uri": "broken.png" }, { "uri": "data:image/png;base64,AAAA" }]);
+    doc["textures"] = serde_json::json!([{ "source": 0 }, { "source": 1 }]);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = serde_json::json!({ "index": 0 });
+    doc["materials"][0]["emissiveTexture"] = serde_json::json!({ "index": 1 });
+    doc["materials"][0]["emissiveFactor"] = serde_json::json!([1.0, 1.0, 1.0]);
+    let path = dir.join("named.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let loaded = shadelab::model::scene::model_file::load(&path, None).expect("loads without the textures");
+    let said = loaded.warnings.join("\n");
+    assert!(said.contains(&dir.join("broken.png").display().to_string()), "{said}");
+    assert!(said.contains("image 1, a data: URI"), "{said}");
+    assert!(!said.contains("#image"), "{said}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

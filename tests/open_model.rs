@@ -119,7 +119,9 @@ fn the_limits_on_a_models_extent_are_named_in_terms_of_the_mesh_and_within_them_
     for (scale, offset, says) in [
         (1e-9, Vec3::ZERO, "must be 2e-5 to 2e18 units across"),
         (1e19, Vec3::ZERO, "must be 2e-5 to 2e18 units across"),
-        (1e21, Vec3::ZERO, "beyond f32's range"),
+        (1e21, Vec3::ZERO, "2.00e21 units across; a model opened as it is must be 2e-5 to 2e18"),
+        (1e30, Vec3::ZERO, "must be 2e-5 to 2e18 units across"),
+        (1e-30, Vec3::ZERO, "2.00e-30 units across; a model opened as it is must be 2e-5 to 2e18"),
         (1.0, Vec3::splat(1e6), "units from the origin"),
     ] {
         let path = placed_sphere(&dir, "out.obj", scale, offset);

@@ -217,6 +217,13 @@ pub fn error_model(harness: &Harness, args: ErrorModelArgs) -> anyhow::Result<()
     let folder = cache_folder(args.cache.as_deref(), "--cache")?;
     harness.run(|h| {
         let ctx = h.context()?;
+        crate::model::Samples::for_scene(
+            &ctx,
+            args.msaa,
+            (scene.msaa, Path::new(&args.scene)),
+            crate::gpu::capture::LINEAR_FORMAT,
+        )
+        .map_err(anyhow::Error::msg)?;
         let mut entries: Vec<usize> = scene.objects.iter().map(|o| o.entry).collect();
         entries.dedup();
         let mut models = Vec::new();

@@ -1,10 +1,10 @@
 //! `shadelab render` and `shadelab export-mesh`: one image of a scene, and a procedural shape as an OBJ file.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 
-use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
+use crate::gpu::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
 use crate::model::image::ImageKind;
 use crate::model::scene::{Scene, Shape, obj_export};
 use crate::model::shading::{Build, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
@@ -48,9 +48,16 @@ pub fn render(harness: &Harness, options: &RenderOptions) -> anyhow::Result<Path
     if options.dither && kind != ImageKind::Png {
         anyhow::bail!("--dither applies to 8-bit output: give --out a .png name, or drop --dither for an EXR");
     }
-    let samples = options.msaa.unwrap_or(scene.msaa);
     harness.run(|h| {
         let ctx = h.context_with_cache(super::default_pipeline_cache())?;
+        // Multisampled targets are float (one sample is always offered).
+        let samples = crate::model::Samples::for_scene(
+            &ctx,
+            options.msaa,
+            (scene.msaa, Path::new(&options.scene)),
+            LINEAR_FORMAT,
+        )
+        .map_err(anyhow::Error::msg)?;
         let mut renderer = HeadlessRenderer::new(&ctx, scene)?;
         let request = RenderRequest {
             variant,

@@ -19,7 +19,9 @@ use super::measure::{Job, Measurer};
 use super::planning::Planning;
 use super::renderer::{Drawn, FrameRequest, WindowRenderer};
 use super::script::{Line, Step};
+use crate::gpu::capture::LINEAR_FORMAT;
 use crate::gpu::vk::{Context, ContextOptions, WindowHandles};
+use crate::model::Samples;
 use crate::model::scene::{Camera, Scene};
 use crate::studies::truth::bound::Weight;
 
@@ -188,6 +190,10 @@ impl App {
             window: Some(handles),
             mask: None,
         })?;
+        // A count the device lacks, named where it came from (a scene file's `msaa` line, or --msaa).
+        let asked = (self.options.msaa != self.scene.msaa).then_some(self.options.msaa);
+        Samples::for_scene(&ctx, asked, (self.scene.msaa, &self.options.source.0), LINEAR_FORMAT)
+            .map_err(anyhow::Error::msg)?;
         let size = window.inner_size();
         self.size = [size.width, size.height];
         let mut renderer =

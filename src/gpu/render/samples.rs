@@ -36,6 +36,41 @@ impl Samples {
     }
 }
 
+impl Samples {
+    /// The samples a command renders a scene with — `asked` (`--msaa`) where given, else `wanted`, the `msaa` of
+    /// the scene file `scene_file` —
+    /// checked on `ctx` for `color`: a count the device does not offer is an error naming where it came from
+    /// (the scene file and its `msaa` line, or the option).
+    pub fn for_scene(
+        ctx: &Context,
+        asked: Option<Self>,
+        (wanted, scene_file): (Self, &std::path::Path),
+        color: vk::Format,
+    ) -> Result<Self, String> {
+        let Some(asked) = asked else {
+            return match wanted.check(ctx, color) {
+                Ok(()) => Ok(wanted),
+                Err(_) => {
+                    let text = crate::util::read_text_limited(scene_file, crate::util::limits::SCENE, "scene file");
+                    let line = text.ok().and_then(|text| {
+                        text.lines().position(|l| l.trim_start().starts_with("msaa")).map(|i| format!(":{}", i + 1))
+                    });
+                    let offered: Vec<String> = Self::supported(ctx, color).iter().map(ToString::to_string).collect();
+                    Err(format!(
+                        "{}{}: `msaa = {wanted}`: {} does not offer {wanted} samples per pixel; it offers {} — set \
+                         `msaa` to one of them (or give --msaa)",
+                        scene_file.display(),
+                        line.unwrap_or_default(),
+                        ctx.info.name,
+                        offered.join(", ")
+                    ))
+                }
+            };
+        };
+        asked.check(ctx, color).map(|()| asked)
+    }
+}
+
 /// The sample counts a sweep over MSAA covers: the `wanted` ones (each checked against the device), or by
 /// default 1 and, where the device offers it for `color`, 4. Sorted, without repeats.
 pub fn sweep(ctx: &Context, color: vk::Format, wanted: Option<&[Samples]>) -> Result<Vec<Samples>, String> {

@@ -36,11 +36,12 @@ pub const MODEL_RADIUS: (f32, f32) = (1e-5, 1e18);
 pub const MODEL_RADIUS_PER_DISTANCE: f32 = 1e-5;
 
 /// Whether a mesh with this bounding sphere can be framed and lit in f32, or why not, in terms of the mesh.
-fn check_extent(centre: Vec3, radius: f32) -> Result<(), String> {
-    let (least, most) = MODEL_RADIUS;
-    let across = format!("{:e}", 2.0 * radius);
+fn check_extent(centre: glam::DVec3, radius: f64) -> Result<(), String> {
+    let (least, most) = (f64::from(MODEL_RADIUS.0), f64::from(MODEL_RADIUS.1));
+    // Three significant digits, in f64: a size past f32's largest is still a number.
+    let across = format!("{:.2e}", 2.0 * radius);
     if !radius.is_finite() || !centre.is_finite() {
-        return Err("its vertices reach beyond f32's range (a coordinate is infinite or too large to subtract)".into());
+        return Err("its vertices reach beyond f32's range (a coordinate is infinite)".into());
     }
     if radius == 0.0 {
         return Err("the mesh has no extent (all its vertices are one point)".into());
@@ -50,16 +51,16 @@ fn check_extent(centre: Vec3, radius: f32) -> Result<(), String> {
         return Err(format!(
             "the mesh is {across} units across; a model opened as it is must be {:e} to {:e} units across, so that \
              the lighting's squared distances stay within what its f32 equation takes — {fix}",
-            2.0 * least,
-            2.0 * most
+            2.0 * least as f32,
+            2.0 * most as f32
         ));
     }
-    if radius < centre.length() * MODEL_RADIUS_PER_DISTANCE {
+    if radius < centre.length() * f64::from(MODEL_RADIUS_PER_DISTANCE) {
         return Err(format!(
             "the mesh is {across} units across but {:e} units from the origin; f32 coordinates place a camera near a \
              model only when it is at least {MODEL_RADIUS_PER_DISTANCE:e} of its distance across — move its \
              vertices nearer the origin or {fix}",
-            centre.length()
+            centre.length() as f32
         ));
     }
     Ok(())
@@ -190,13 +191,17 @@ fn frame(path: &Path, view: &ModelView) -> Result<(String, ModelSummary), SceneE
         lights: loaded.lights.len().min(super::MAX_LIGHTS),
         cameras: loaded.cameras.len(),
     };
-    let points = || loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| Vec3::from(v.position)));
-    let (lo, hi) = points()
-        .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    // In f64, so that a size past f32's squares (1e20) or below them (1e-30) is measured, not overflowed.
+    let points = || {
+        loaded.parts.iter().flat_map(|p| p.mesh.vertices.iter().map(|v| glam::DVec3::from(v.position.map(f64::from))))
+    };
+    let (lo, hi) =
+        points().fold((glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
     // The box's centre, and the sphere about it that holds every vertex (tighter than the box's half diagonal).
     let centre = (lo + hi) / 2.0;
-    let radius = points().map(|p| (p - centre).length()).fold(0.0f32, f32::max);
+    let radius = points().map(|p| (p - centre).length()).fold(0.0, f64::max);
     check_extent(centre, radius).map_err(|e| SceneError::at(path, None, e))?;
+    let (centre, radius) = (centre.as_vec3(), radius as f32);
     // The bounding sphere fits the field of view with a margin, which spans the image's shorter side, so it fits
     // both ways whatever the aspect; near and far bracket it.
     let distance = radius / (FOV_DEGREES.to_radians() / 2.0).sin() * 1.15;

@@ -241,7 +241,18 @@ fn image(
     if let Some(t) = textures.get(&(image.index(), texels)) {
         return Ok(t.clone());
     }
-    let name = PathBuf::from(format!("{}#image{}", path.display(), image.index()));
+    // Named as the user can find it: the file read, else the image in the glTF file.
+    let name = match image.source() {
+        ::gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+            super::gltf_uri::uri_file(dir, uri).unwrap_or_else(|_| PathBuf::from(uri))
+        }
+        ::gltf::image::Source::Uri { .. } => {
+            PathBuf::from(format!("{} (image {}, a data: URI)", path.display(), image.index()))
+        }
+        ::gltf::image::Source::View { .. } => {
+            PathBuf::from(format!("{} (image {}, in its buffer)", path.display(), image.index()))
+        }
+    };
     let bytes = match image.source() {
         ::gltf::image::Source::View { view, .. } => {
             let buffer = &buffers[view.buffer().index()];

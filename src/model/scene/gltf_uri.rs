@@ -17,10 +17,15 @@ pub(super) fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>, String> {
     if uri.contains("://") {
         return Err("only files beside the model and data: URIs are read".into());
     }
-    let file = percent_decoded(uri).ok_or("a file name with a bad %-escape")?;
-    let path = crate::util::beside(dir, &file.to_string_lossy())?;
+    let path = uri_file(dir, uri)?;
     crate::util::read_limited(&path, crate::util::limits::OBJ, "glTF buffer")
         .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The file a URI that is not `data:` names, beside the model in `dir` ([`crate::util::beside`]).
+pub(super) fn uri_file(dir: &Path, uri: &str) -> Result<PathBuf, String> {
+    let file = percent_decoded(uri).ok_or("a file name with a bad %-escape")?;
+    crate::util::beside(dir, &file.to_string_lossy())
 }
 
 /// `%20` and the like, as URIs write them.

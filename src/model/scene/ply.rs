@@ -384,8 +384,15 @@ fn read(bytes: &[u8]) -> Result<Read, String> {
         return Err("the mesh has no faces: a `face` element with a `vertex_indices` list of 3 or more".into());
     }
     if let Some(&bad) = indices.iter().find(|&&i| i as usize >= vertices.len()) {
-        let bad = if bad == u32::MAX { "a negative or fractional".to_string() } else { bad.to_string() };
-        return Err(format!("a face names vertex {bad}; the file has {} vertices (0 to n − 1)", vertices.len()));
+        let n = vertices.len();
+        return Err(if bad == u32::MAX {
+            format!(
+                "a face names a vertex index that is negative or not a whole number; indices are 0 to {}",
+                n.saturating_sub(1)
+            )
+        } else {
+            format!("a face names vertex {bad}; the file has {n} vertices (0 to {})", n.saturating_sub(1))
+        });
     }
     let had_normals = normal.is_some();
     let textured = uv.is_some() || !corner_uvs.is_empty();
