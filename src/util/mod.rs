@@ -206,6 +206,8 @@ pub mod limits {
     pub const OBJ: u64 = 512 << 20;
     /// An MTL material library.
     pub const MTL: u64 = 16 << 20;
+    /// A spectrum or metal file (CSV).
+    pub const SPECTRUM: u64 = 16 << 20;
     /// An image (PNG texture, or an image `compare` reads).
     pub const IMAGE: u64 = 1 << 30;
     /// A bench report read as a baseline (JSON).

@@ -60,7 +60,7 @@ pub fn load(path: &Path) -> Result<Spectrum, String> {
 
 /// [`parse_columns`] of the file at `path`, as [`load`] reads it.
 pub fn load_columns<const N: usize>(path: &Path, names: [&str; N]) -> Result<[Spectrum; N], String> {
-    let bytes = crate::util::read_limited(path, 16 << 20, "spectrum file")
+    let bytes = crate::util::read_limited(path, crate::util::limits::SPECTRUM, "spectrum file")
         .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     let text = std::str::from_utf8(&bytes).map_err(|e| format!("{}: not UTF-8 text ({e})", path.display()))?;
     parse_columns(text, names).map_err(|e| match e.line {
