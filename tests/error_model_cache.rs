@@ -42,6 +42,12 @@ fn fitted(name: &str) -> (PathBuf, PathBuf, Value) {
     (dir, entry, json)
 }
 
+/// What a test does to an entry's JSON, and in words.
+type Tamper = (&'static str, fn(&mut Value));
+
+/// What a test puts where an entry was, and in words.
+type Maker = (&'static str, &'static dyn Fn(&Path));
+
 #[test]
 fn values_no_fit_can_produce_are_not_used() {
     let (dir, entry, json) = fitted("cache-values");
@@ -49,7 +55,7 @@ fn values_no_fit_can_produce_are_not_used() {
     let key = entry.file_stem().unwrap().to_str().unwrap().to_string();
     let folder = dir.join("cache");
     assert!(cache::load(&folder, &key, &scene, 0).is_some(), "the fitted entry is used");
-    let tampers: [(&str, fn(&mut Value)); 10] = [
+    let tampers: [Tamper; 10] = [
         ("tessellation 0", |m| m["curves"][0]["tessellation"] = 0.into()),
         ("tessellation 4e9", |m| m["curves"][0]["tessellation"] = 4_000_000_000u64.into()),
         ("triangles", |m| m["curves"][0]["triangles"] = 7.into()),
@@ -88,7 +94,7 @@ fn entries_that_are_not_small_regular_files_are_not_read() {
     let scene = Scene::open(dir.join("s.toml").to_str().unwrap()).unwrap();
     let key = entry.file_stem().unwrap().to_str().unwrap().to_string();
     let folder = dir.join("cache");
-    let make: [(&str, &dyn Fn(&Path)); 3] = [
+    let make: [Maker; 3] = [
         ("a FIFO", &|p| assert!(Command::new("mkfifo").arg(p).status().unwrap().success())),
         ("a link to /dev/zero", &|p| std::os::unix::fs::symlink("/dev/zero", p).unwrap()),
         ("a 1 GiB file", &|p| std::fs::File::create(p).unwrap().set_len(1 << 30).unwrap()),
