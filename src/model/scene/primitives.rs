@@ -90,9 +90,10 @@ impl Shape {
         }
     }
 
-    /// The bytes a mesh of these counts takes on the CPU and the GPU (vertices and 32-bit indices).
+    /// The bytes a mesh of these counts takes on the CPU and the GPU (vertices and 32-bit indices), saturating
+    /// (a file may declare any count).
     pub fn mesh_bytes((vertices, indices): (u64, u64)) -> u64 {
-        vertices * std::mem::size_of::<Vertex>() as u64 + indices * 4
+        vertices.saturating_mul(std::mem::size_of::<Vertex>() as u64).saturating_add(indices.saturating_mul(4))
     }
 
     /// Fails, naming the largest tessellation that fits, when the mesh at `tessellation` would need more than
