@@ -41,8 +41,9 @@ cargo build --release --locked
 bin="$(realpath "$target/release/shadelab")"
 step devices "$bin" devices
 # The GPU tests take the device `auto` picks (SHADELAB_DEVICE_MASK applies to them as well).
-step tests cargo test --release --locked --test variants --test oracle --test flat_paths --test builds \
-    --test reference --test interp_space --test cutout --test device_mask
+# (One test binary, `suite`: its modules picked by name.)
+step tests cargo test --release --locked --test suite -- variants:: oracle:: flat_paths:: builds:: \
+    reference:: interp_space:: cutout:: device_mask::
 accuracy() { # the default scene rendered, its exact reference, and the difference of the two
     "$bin" render --device "$device" --out "$out/render.exr" &&
         "$bin" reference --out "$out/reference.exr" &&

@@ -1,6 +1,6 @@
 //! `reference`, `compare`, `chart` and `auto` as a user runs them, including their bad input.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

@@ -1,7 +1,7 @@
 //! Every scene in assets/scenes renders in every variant with zero validation messages and finite pixels, and
 //! the lecture's setups show what the lecture says they show.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

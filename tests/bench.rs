@@ -2,7 +2,7 @@
 //! finite positive times, statistics where the device has them, creation and capture numbers; `--compare`
 //! reads it back. Timing values themselves are not asserted.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

@@ -5,7 +5,7 @@
 //! alone, breaks it by its tail. The faults are made on the GPU and measured against the exact reference of the
 //! declared scene, the object alone, as live planning's fit measures it.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 

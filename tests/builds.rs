@@ -1,7 +1,7 @@
 //! The benchmark's three ways to build a variant — specialization constants, the uber shader, separate
 //! modules — render the same image from the same source; the floor draws the same coverage unshaded.
 
-mod common;
+use crate::common;
 
 use common::{assert_exact_8bit, default_renderer, object_at, with_gpu};
 use shadelab::gpu::capture::RenderRequest;

@@ -1,6 +1,6 @@
 //! The binary as a user runs it: defaults, bad arguments, unwritable outputs, a machine without Vulkan.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

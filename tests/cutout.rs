@@ -1,7 +1,7 @@
 //! Alpha-tested cut-outs: an MTL's `map_d` mask and `map_Kd`'s alpha, a scene's `alpha_cutoff`, glTF's MASK; the
 //! rasteriser discards what the exact reference sees through, and opaque objects' pipelines carry no test.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

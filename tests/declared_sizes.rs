@@ -2,7 +2,7 @@
 //! a file of many parts is joined or refused, and a size or sample count whose memory the device or the host does
 //! not have is refused before any work, with what it needs and the largest size that fits.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Output};

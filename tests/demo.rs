@@ -4,7 +4,7 @@
 //! without geometry shaders on Vulkan 1.2. Without a display the tests start Xvfb (weston for Wayland); without
 //! them they skip, except under CI=true, where they fail.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

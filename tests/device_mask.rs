@@ -1,13 +1,13 @@
 //! `SHADELAB_DEVICE_MASK` makes the device behave as if it lacked what the variable names: here geometry
-//! shaders and MSAA, so that the paths other devices take run on this one. One test, so that setting the
-//! variable races with nothing.
+//! shaders and MSAA, so that the paths other devices take run on this one. In process the mask is passed to the
+//! context (the variable is the command line's way; setting it here would reach the tests running beside).
 
-mod common;
+use crate::common;
 
-use common::with_gpu;
+use common::{with_gpu, with_gpu_as};
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::gpu::render::FlatPath;
-use shadelab::gpu::vk::{Context, ContextOptions};
+use shadelab::gpu::vk::DeviceMask;
 use shadelab::model::Samples;
 use shadelab::model::scene::Scene;
 use shadelab::model::shading::{Build, Interpolation, Reflection, Variant};
@@ -39,9 +39,8 @@ fn a_device_masked_of_geometry_shaders_draws_every_variant_and_refuses_only_what
     // The unmasked device's flat images, by whichever path it takes.
     let mut unmasked = Vec::new();
     with_gpu(|ctx| unmasked = flat_images(&mut HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap()));
-    // SAFETY: this binary's only test; no other thread reads the environment.
-    unsafe { std::env::set_var("SHADELAB_DEVICE_MASK", "geometry-shader,msaa") };
-    with_gpu(|ctx| {
+    let mask = |names: &str| Some(DeviceMask::parse(names).expect("known names"));
+    with_gpu_as(mask("geometry-shader,msaa"), |ctx| {
         assert!(!ctx.geometry_shader && ctx.mask.geometry_shader);
         let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
         assert_eq!(r.pass().flat_path(), FlatPath::Pulled);
@@ -67,9 +66,7 @@ fn a_device_masked_of_geometry_shaders_draws_every_variant_and_refuses_only_what
         assert!(err.contains('1'), "{err}");
     });
     // Vulkan 1.2: the same images, dynamic rendering and synchronization2 taken from their extensions.
-    // SAFETY: as above.
-    unsafe { std::env::set_var("SHADELAB_DEVICE_MASK", "vulkan-1.3") };
-    with_gpu(|ctx| {
+    with_gpu_as(mask("vulkan-1.3"), |ctx| {
         assert_eq!(ctx.api_version, ash::vk::API_VERSION_1_2);
         let masked = flat_images(&mut HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap());
         assert!(masked == unmasked, "the same commands under other names draw the same pixels");
@@ -112,12 +109,16 @@ fn a_device_masked_of_geometry_shaders_draws_every_variant_and_refuses_only_what
     with_gpu(|ctx| seen = ctx.features.lavapipe());
     assert_eq!(lavapipe, seen, "devices and the context agree on the driver");
     let _ = std::fs::remove_dir_all(&dir);
-    // A name the mask does not know is an error that lists the ones it does.
-    // SAFETY: as above.
-    unsafe { std::env::set_var("SHADELAB_DEVICE_MASK", "geometry-shaders") };
-    let err = Context::new(&ContextOptions::default()).err().expect("an unknown name is refused").to_string();
+    // A name the mask does not know is an error that lists the ones it does, from the variable too.
+    let err = DeviceMask::parse("geometry-shaders").expect_err("an unknown name is refused").to_string();
     assert!(
         err.contains("\"geometry-shaders\"") && err.contains("geometry-shader, vulkan-1.3, pipeline-statistics"),
         "{err}"
     );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("devices")
+        .env("SHADELAB_DEVICE_MASK", "geometry-shaders")
+        .output()
+        .expect("the binary runs");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("\"geometry-shaders\""));
 }

@@ -1,7 +1,7 @@
 //! Double-sided materials: a back face is drawn lit with the normal turned towards the viewer, in every
 //! interpolation, where the exact reference sees it too; a single-sided one stays culled.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

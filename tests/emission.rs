@@ -2,7 +2,7 @@
 //! in every variant, textured or not; the term mask switches it; lit, it adds to the rest; scene files, MTL's Ke
 //! and saved scenes carry it.
 
-mod common;
+use crate::common;
 
 use common::{object_at, with_gpu};
 use glam::Vec3;

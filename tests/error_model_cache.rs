@@ -3,7 +3,7 @@
 //! lists of the wrong length, no times) is not used; each is said in a notice and the model fitted again. A cache
 //! folder that cannot be one is refused before any fitting.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

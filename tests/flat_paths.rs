@@ -1,7 +1,7 @@
 //! Flat interpolation's two paths — the geometry stage that averages the three lit vertices, and the vertex
 //! stage that reads all three corners itself (for devices without geometry shaders) — draw the same image.
 
-mod common;
+use crate::common;
 
 use common::with_gpu;
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};

@@ -1,7 +1,7 @@
 //! `shadelab gallery`: every figure matches its committed golden in docs/gallery (which the README shows), and
 //! no golden is left without a figure.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! files are refused and left as they were, a scene's name never leads outside the working folder, and devices
 //! or oversized files as inputs are errors rather than endless reads.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

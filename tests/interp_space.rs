@@ -1,7 +1,7 @@
 //! `--interp-space`: the GPU's screen-space varyings equal the lecture's scanline formulas, its default ones
 //! the perspective-correct interpolation, and on a plane seen at a grazing angle the two differ.
 
-mod common;
+use crate::common;
 
 use common::{object_at, with_gpu};
 use glam::{DVec2, DVec3, Vec3};

@@ -5,7 +5,7 @@
 //! of the saved scene, which saves back to the same file; a UI that stays the same is not drawn again, and the
 //! window shows it unchanged. Zero validation messages throughout (checked by `demo`).
 
-mod common;
+use crate::common;
 
 use common::window::{Display, demo, demo_as, display, headless_of, max_diff, temp_dir};
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};

@@ -6,7 +6,7 @@
 //! baseline timed in the same frames, and saving writes the declared scene while `save-plan` writes the plan. Zero
 //! validation messages (checked by `demo`).
 
-mod common;
+use crate::common;
 
 use common::window::{demo, display, temp_dir};
 

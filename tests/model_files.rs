@@ -1,7 +1,7 @@
 //! Model files beyond OBJ: PLY (ASCII and binary, with and without normals) and STL (binary and ASCII) open as
 //! the same model the OBJ of the same mesh is, framed and rendered alike; a scene file's `mesh =` takes them.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

@@ -2,7 +2,7 @@
 //! replaced by large, negative and zero ones; OBJ and MTL files with broken statements added. Every one either loads or is refused with an error naming the file
 //! — never a panic. Deterministic (a fixed seed), so a failure names a case that can be run again.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

@@ -1,13 +1,13 @@
 //! `--up`, `--view` and `--orbit`: a Z-up model is seen standing, each side shows the part of the model on that
-//! side, and the flags are refused where there is no model to turn. One test per process: the view is set for
-//! the whole process, as the command line does.
+//! side, and the flags are refused where there is no model to turn. Each view is passed to the open, not set
+//! for the process as the command line does, since other tests run beside these.
 
-mod common;
+use crate::common;
 
 use common::{object_at, with_gpu};
 use glam::Vec3;
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
-use shadelab::model::scene::framing::set_model_view;
+use shadelab::model::scene::framing::open_model_as;
 use shadelab::model::scene::{Axis, ModelView, Scene, Shape, Side, obj_export};
 use shadelab::model::shading::{Output, Variant};
 
@@ -65,10 +65,7 @@ fn a_z_up_model_stands_and_each_side_shows_what_is_on_it() {
         .collect();
     let path = dir.join("pillar.obj");
     std::fs::write(&path, obj_export::to_obj(&pillar, "pillar", "test") + &knob_text).unwrap();
-    let open = |view: ModelView| {
-        set_model_view(view);
-        Scene::open(path.to_str().unwrap()).unwrap()
-    };
+    let open = |view: ModelView| open_model_as(&path, &view).unwrap();
     with_gpu(|ctx| {
         // Seen as Y-up, the pillar lies along the line of sight; as Z-up it stands: taller than wide.
         let (cols, rows, _) =

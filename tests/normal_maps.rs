@@ -2,7 +2,7 @@
 //! as the exact reference bends it, +y pointing up the image (OpenGL's convention, glTF's); a grey `map_Bump` is
 //! a height map, refused with a warning.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

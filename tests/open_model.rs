@@ -1,7 +1,7 @@
 //! `--scene model.obj`: a model opens as it is, framed by a camera made for its size — millimetres or
 //! kilometres — neither clipped nor lost, and the scene made for it, saved, reproduces the render.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

@@ -1,7 +1,7 @@
 //! GPU pixels against the f64 CPU oracle: Phong interpolation per pixel, flat per triangle, Gouraud as the
 //! barycentric blend of the oracle's vertex colours, and the term mask term by term.
 
-mod common;
+use crate::common;
 
 use common::{
     Aovs, LINEAR_TOLERANCE, TOLERANCE, barycentric, default_renderer, display, display_error, dvec3, linear_error,

@@ -1,7 +1,7 @@
 //! Which side of a triangle is its front: a mirroring transform flips the winding on screen and an OBJ may wind
 //! its faces clockwise while its normals point outward. Either way the surface must render as its plain twin.
 
-mod common;
+use crate::common;
 
 use common::with_gpu;
 use glam::Vec3;

@@ -1,7 +1,7 @@
 //! The pipeline cache file: saved on exit, reloaded when it matches the device, ignored (with a warning,
 //! never a crash) when corrupt or foreign.
 
-mod common;
+use crate::common;
 
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
 use shadelab::gpu::vk::{Context, ContextOptions, pipeline_cache};

@@ -3,7 +3,7 @@
 //! reach it changes nothing when dropped, bit for bit, while one that does shows. Scene files name the lights by
 //! number and are refused with a clear message when a number is no light, or given twice; a saved scene keeps them.
 
-mod common;
+use crate::common;
 
 use glam::Vec3;
 use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};

@@ -2,7 +2,7 @@
 //! chart relies on: it falls with tessellation, Gouraud loses to Phong interpolation on a glossy sphere, and
 //! MSAA brings the silhouette closer to the antialiased truth.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

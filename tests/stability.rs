@@ -1,7 +1,7 @@
 //! `shadelab stability`: the numeric sweep finds no fault in any variant, the highlight a tessellation keeps
 //! behaves as the lecture says, and the quick report runs end to end.
 
-mod common;
+use crate::common;
 
 use common::with_gpu;
 use shadelab::gpu::capture::LINEAR_FORMAT;

@@ -1,7 +1,7 @@
 //! Maps of the terms constant over an object: an MTL's `map_Ka` scales the ambient term in place of the diffuse
 //! texture and its `map_Ke` scales m_emi, under every interpolation, as the exact reference computes them.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

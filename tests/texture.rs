@@ -2,7 +2,7 @@
 //! matching the oracle at every pixel given the sampled texel, and the GPU's sampling of a magnified texture
 //! matching a CPU bilinear filter of the sRGB-decoded texels.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 

@@ -2,7 +2,7 @@
 //! they hold; a file a scene names that cannot be read is an error, one an MTL names a warning; broken and
 //! oversized files are refused with the file's name, sizes before any pixel is decoded.
 
-mod common;
+use crate::common;
 
 use common::temp_dir;
 

@@ -1,6 +1,6 @@
 //! The zero-validation-messages check can fail: an invalid call is counted.
 
-mod common;
+use crate::common;
 
 use ash::vk;
 use shadelab::gpu::vk::{Context, ContextOptions};

@@ -1,6 +1,6 @@
 //! Every variant renders, stays finite (also on a scene built to break the equations) and is deterministic.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 

@@ -1,7 +1,7 @@
 //! Vertex colours (a PLY's red, green, blue): they scale m_amb and m_diff as a texture does — interpolated per
 //! pixel under Phong interpolation, lit at the vertices under Gouraud and flat — as the exact reference does.
 
-mod common;
+use crate::common;
 
 use common::{blinn_phong_reference, object_at, render, temp_dir, with_gpu, worst_display_error};
 use shadelab::gpu::capture::HeadlessRenderer;

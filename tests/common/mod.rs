@@ -14,10 +14,13 @@ use shadelab::model::scene::Scene;
 use shadelab::model::shading::oracle::SurfacePoint;
 use shadelab::model::shading::{Output, Terms, Variant};
 
-/// An empty folder for test `name` of this test binary, under the system's temporary folder (named with the
-/// process id, so runs side by side do not share it). The test removes it when it is done.
+/// An empty folder for test `name`, under the system's temporary folder, named with the process id and a count
+/// (so runs side by side, and tests of one run that pick one name, never share it). The test removes it when it
+/// is done.
 pub fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-{}-{name}-{}", env!("CARGO_CRATE_NAME"), std::process::id()));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("shadelab-{name}-{}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

@@ -130,7 +130,7 @@ fn unique() -> usize {
 }
 
 pub fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadelab-window-{name}-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("shadelab-window-{name}-{}-{}", std::process::id(), unique()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

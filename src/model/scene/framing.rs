@@ -147,6 +147,13 @@ pub fn scene_text_for_model(path: &Path) -> Result<(String, ModelSummary), Scene
     Ok((text, summary))
 }
 
+/// The scene that frames the model file at `path` as `view` says, whatever view the command line set for the
+/// process ([`set_model_view`]): for a library user, or a test running beside others.
+pub fn open_model_as(path: &Path, view: &ModelView) -> Result<super::Scene, SceneError> {
+    let (text, _) = frame(path, view)?;
+    super::parse_scene(&text, &path.with_extension("obj.toml"))
+}
+
 /// The file's camera `n` as a scene camera aimed along its view (its target where the view passes the model's
 /// centre, at least a radius ahead), its far plane beyond the model where the file gives none.
 fn file_camera(
