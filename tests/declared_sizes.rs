@@ -3,27 +3,12 @@
 //! not have is refused before any work, with what it needs and the largest size that fits.
 
 use crate::common;
+use common::{capped, shadelab};
 
 use std::path::Path;
 use std::process::{Command, Output};
 
 use shadelab::model::scene::model_file;
-
-fn shadelab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
-}
-
-/// The binary with its address space capped at 2 GiB (for commands that fail before Vulkan starts).
-fn capped(dir: &Path, args: &[&str]) -> Output {
-    Command::new("sh")
-        .arg("-c")
-        .arg("ulimit -v 2097152; exec \"$0\" \"$@\"")
-        .arg(env!("CARGO_BIN_EXE_shadelab"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
 
 fn refused(o: &Output, says: &[&str]) -> String {
     let stderr = String::from_utf8_lossy(&o.stderr).into_owned();

@@ -4,6 +4,7 @@
 //! folder that cannot be one is refused before any fitting.
 
 use crate::common;
+use common::shadelab;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -22,10 +23,6 @@ position = [3, 3, 3]
 [[object]]
 shape = "sphere"
 "#;
-
-fn shadelab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
-}
 
 fn text(o: &Output) -> (String, String) {
     (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())

@@ -3,29 +3,12 @@
 //! or oversized files as inputs are errors rather than endless reads.
 
 use crate::common;
+use common::{capped, shadelab};
 
 use common::temp_dir;
 
 use std::path::Path;
 use std::process::{Command, Output};
-
-fn shadelab(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
-}
-
-/// Runs the binary with its address space capped at 2 GiB, so that a regression that reads an endless file fails
-/// fast instead of filling the machine's memory. (Only for commands that fail before Vulkan starts: a driver may
-/// reserve more address space than that on a machine with many cores.)
-fn capped(dir: &Path, args: &[&str]) -> Output {
-    Command::new("sh")
-        .arg("-c")
-        .arg("ulimit -v 2097152; exec \"$0\" \"$@\"")
-        .arg(env!("CARGO_BIN_EXE_shadelab"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -241,3 +241,26 @@ pub fn assert_exact_8bit(r: &mut HeadlessRenderer, request: &RenderRequest, what
     }
     codes
 }
+
+/// Runs the shadelab binary in `dir` with `args`.
+pub fn shadelab(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+/// [`shadelab`] with its address space capped at 2 GiB, so that a regression that reads an endless file or
+/// takes memory it was refused fails fast instead of filling the machine's. (Only for commands that fail before
+/// Vulkan starts: a driver may reserve more address space than that on a machine with many cores.)
+pub fn capped(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 2097152; exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_shadelab"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
