@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::gpu::vk::{DeviceSelector, PresentMode};
 use crate::model::scene::{Axis, Shape, ViewChoice, parse_orbit, parse_view};
-use crate::model::shading::{Build, InterpSpace, Interpolation, Reflection, Terms, Variant};
+use crate::model::shading::{Build, Encode, InterpSpace, Interpolation, Reflection, Terms, Variant};
 
 /// See and measure the classic illumination models side by side.
 #[derive(Parser)]
@@ -132,6 +132,10 @@ pub struct RenderArgs {
     /// Ordered (8x8 Bayer) dithering of the PNG instead of exact rounding: no banding in smooth gradients.
     #[arg(long)]
     pub dither: bool,
+    /// Who makes the PNG's codes: exact (each colour's exactly rounded code, the same on every driver) or driver
+    /// (linear colour into an sRGB target, the driver's encoder rounding it: what a real-time renderer shows).
+    #[arg(long, default_value = "exact", value_enum)]
+    pub encode: Encode,
 }
 
 /// `reference`'s arguments.
@@ -379,6 +383,10 @@ pub struct DemoArgs {
     /// Ordered (8x8 Bayer) dithering of the window's 8-bit codes instead of exact rounding.
     #[arg(long)]
     pub dither: bool,
+    /// Who makes the window's codes: exact (code for code what `render` writes to a PNG) or driver (linear colour
+    /// into the sRGB swapchain, the driver's encoder rounding it). Default: ENCODE_DEFAULT_DOC.
+    #[arg(long, value_enum)]
+    pub encode: Option<Encode>,
     /// Live planning: every frame, each object drawn with the cheapest variant and tessellation its error model
     /// predicts within TOLERANCE over the object's own pixels (its FLIP mean, e.g. 0.02, at most 0.25, and its 99th
     /// percentile within ten times that). Models are fitted once per material and device (`shadelab error-model`
@@ -448,6 +456,11 @@ pub struct BenchArgs {
     /// colour's exact code), or float, the RGBA32F target an EXR is read from.
     #[arg(long, default_value = "srgb8", value_enum)]
     pub target: crate::gpu::capture::TargetKind,
+    /// Who makes the 8-bit target's codes, comma-separated, each timed round-robin with the rest: exact (the
+    /// pass writes each colour's exactly rounded code, what PNGs hold) or driver (linear colour into an sRGB
+    /// target, the driver's encoder rounding it, as real-time renderers do).
+    #[arg(long, value_delimiter = ',', default_value = "exact", value_enum)]
+    pub encode: Vec<Encode>,
 }
 
 /// A switch given as `on` or `off`.

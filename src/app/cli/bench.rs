@@ -1,7 +1,8 @@
 //! `shadelab bench`'s choices checked and its scene read.
 
+use crate::gpu::capture::TargetKind;
 use crate::model::scene::Scene;
-use crate::model::shading::{Build, Interpolation, Reflection, Variant};
+use crate::model::shading::{Build, Encode, Interpolation, Reflection, Variant};
 use crate::studies::bench::BenchOptions;
 
 /// The bench command's choices, before they are checked.
@@ -25,7 +26,9 @@ pub struct BenchRequest<'a> {
     /// Which sections run.
     pub sections: Vec<crate::studies::bench::Section>,
     /// What the draws are timed into.
-    pub target: crate::gpu::capture::TargetKind,
+    pub target: TargetKind,
+    /// Who makes the 8-bit target's codes, each timed.
+    pub encodes: Vec<Encode>,
 }
 
 /// Checks the bench choices and reads the scene.
@@ -55,6 +58,21 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         sizes = vec![(160, 120)];
         (frames, warmup) = (3, 1);
         capture_sizes = vec![(160, 120)];
+    }
+    let mut encodes: Vec<Encode> = Vec::new();
+    for e in r.encodes {
+        if !encodes.contains(&e) {
+            encodes.push(e);
+        }
+    }
+    if encodes.is_empty() {
+        anyhow::bail!("--encode names no encode; valid: exact, driver");
+    }
+    if r.target == TargetKind::Float && encodes != [Encode::Exact] {
+        anyhow::bail!(
+            "--encode driver times the 8-bit target's encode, and --target float has none: drop --target float or \
+             --encode"
+        );
     }
     use crate::studies::bench::Section;
     if r.sections.is_empty() {
@@ -88,6 +106,7 @@ pub fn bench_options(r: BenchRequest<'_>) -> anyhow::Result<BenchOptions> {
         draw,
         capture_sizes,
         target: r.target,
+        encodes,
         load,
     })
 }

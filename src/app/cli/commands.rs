@@ -133,6 +133,7 @@ fn render(harness: &Harness, args: RenderArgs) -> anyhow::Result<()> {
         msaa: args.msaa,
         out: args.out,
         dither: args.dither,
+        encode: args.encode,
     };
     let path = super::render::render(harness, &options)?;
     println!("{}", path.display());
@@ -253,6 +254,7 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
             labels: matches!(args.labels, OnOff::On),
             panel: args.panel,
             dither: args.dither,
+            encode: args.encode,
             auto: args.auto,
             quick_fit: args.quick_fit,
             model_cache: args.model_cache.as_deref(),
@@ -336,6 +338,7 @@ fn bench(harness: &Harness, args: BenchArgs) -> anyhow::Result<()> {
         quick: args.quick,
         sections: args.only,
         target: args.target,
+        encodes: args.encode,
     })?;
     let baseline = args.compare.as_deref().map(crate::studies::bench::read).transpose()?;
     harness.run_into(&args.out, |h| {

@@ -7,7 +7,7 @@ use anyhow::Context as _;
 use crate::app::demo::DemoOptions;
 use crate::gpu::vk::PresentMode;
 use crate::model::scene::Scene;
-use crate::model::shading::{InterpSpace, Interpolation, Reflection, Variant};
+use crate::model::shading::{Encode, InterpSpace, Interpolation, Reflection, Variant};
 use crate::studies::harness::Harness;
 use crate::util::check_writable;
 
@@ -41,6 +41,8 @@ pub struct DemoRequest<'a> {
     pub panel: bool,
     /// Ordered dithering of the window's codes.
     pub dither: bool,
+    /// Who makes the window's codes (`None`: the window's default, exact when dithering).
+    pub encode: Option<Encode>,
     /// Live planning's tolerance.
     pub auto: Option<f64>,
     /// Small fits.
@@ -70,6 +72,14 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
     if let Some(path) = &r.screenshot {
         check_writable(path)?;
     }
+    if r.dither && r.encode == Some(Encode::Driver) {
+        anyhow::bail!("--dither is shadelab's own encode, not the driver's: drop --dither or --encode driver");
+    }
+    let encode = match r.encode {
+        Some(encode) => encode,
+        None if r.dither => Encode::Exact,
+        None => crate::app::demo::WINDOW_ENCODE,
+    };
     let script = match r.script {
         Some(path) => {
             let text = crate::util::read_text_limited(path, crate::util::limits::SCRIPT, "demo script")
@@ -99,6 +109,7 @@ pub fn demo_options(harness: &Harness, r: DemoRequest<'_>) -> anyhow::Result<Dem
         labels: r.labels,
         panel: r.panel,
         dither: r.dither,
+        encode,
         auto: r.auto,
         quick_fit: r.quick_fit,
         model_cache: super::live::cache_folder(r.model_cache, "--model-cache")?,

@@ -7,7 +7,7 @@ use anyhow::Context as _;
 use crate::gpu::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
 use crate::model::image::ImageKind;
 use crate::model::scene::{Scene, Shape, obj_export};
-use crate::model::shading::{Build, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
+use crate::model::shading::{Build, Encode, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
 use crate::studies::harness::Harness;
 use crate::util::check_writable;
 
@@ -32,6 +32,8 @@ pub struct RenderOptions {
     pub out: Option<PathBuf>,
     /// Ordered dithering of the 8-bit output instead of exact rounding (PNG only).
     pub dither: bool,
+    /// Who makes the PNG's codes.
+    pub encode: Encode,
 }
 
 /// Renders a scene to a PNG or OpenEXR file and returns the path written.
@@ -47,6 +49,12 @@ pub fn render(harness: &Harness, options: &RenderOptions) -> anyhow::Result<Path
     let kind = ImageKind::of(&out)?;
     if options.dither && kind != ImageKind::Png {
         anyhow::bail!("--dither applies to 8-bit output: give --out a .png name, or drop --dither for an EXR");
+    }
+    if options.encode == Encode::Driver && kind != ImageKind::Png {
+        anyhow::bail!("--encode driver makes 8-bit codes: give --out a .png name, or drop --encode for an EXR");
+    }
+    if options.encode == Encode::Driver && options.dither {
+        anyhow::bail!("--dither is shadelab's own encode, not the driver's: drop --dither or --encode driver");
     }
     harness.run(|h| {
         let ctx = h.context_with_cache(super::default_pipeline_cache())?;
@@ -68,6 +76,7 @@ pub fn render(harness: &Harness, options: &RenderOptions) -> anyhow::Result<Path
             build: Build::Spec,
             samples,
             space: options.space,
+            encode: options.encode,
         };
         match kind {
             ImageKind::Png if options.dither => renderer.render_float(&request)?.to_srgb8_dithered().write_png(&out)?,

@@ -199,6 +199,7 @@ impl App {
         let mut renderer =
             WindowRenderer::new(&ctx, &self.scene, self.options.present_mode, self.size, self.options.msaa)?;
         renderer.set_dither(self.options.dither);
+        renderer.set_encode(self.options.encode);
         let lab = Lab::new(&window, self.options.panel, self.options.labels);
         self.running = Some(Running { renderer, lab, ctx, window });
         Ok(())

@@ -73,6 +73,8 @@ pub struct DemoOptions {
     pub panel: bool,
     /// Ordered dithering of the window's 8-bit codes instead of exact rounding.
     pub dither: bool,
+    /// Who makes the window's codes ([`WINDOW_ENCODE`] unless asked).
+    pub encode: crate::model::shading::Encode,
     /// Live planning from the start, at this tolerance (each object's mean FLIP over its own pixels, or under
     /// the image weight a view's).
     pub auto: Option<f64>,
@@ -109,6 +111,9 @@ pub struct DemoReport {
 
 /// The window's size when none is asked for, on a screen large enough (physical pixels).
 pub const DEFAULT_SIZE: [u32; 2] = [1024, 768];
+
+/// Who makes the window's codes unless `--encode` says (see the README's "The window's encode").
+pub const WINDOW_ENCODE: crate::model::shading::Encode = crate::model::shading::Encode::Exact;
 
 /// Opens the window and runs until it is closed, the frame count is reached or the script ends.
 pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {

@@ -85,7 +85,8 @@ impl Picker {
         // SAFETY: no submission reading slot 0 is pending (this function's contract).
         unsafe { gpu.write_frame(0, scene, at.aspect) }?;
         let one = vk::Extent2D { width: 1, height: 1 };
-        let attachments = Attachments::new(self.color.target(), self.depth.target(), None);
+        let attachments =
+            Attachments::new(self.color.target(), self.depth.target(), None, crate::model::shading::Encode::Exact);
         let frame = Frame {
             pass,
             scene,

@@ -1,10 +1,13 @@
 //! Drawing into the window: two frames in flight, each with a fence, an acquire semaphore, a command buffer and a
 //! uniform slot; a render-finished semaphore per swapchain image (in [`Swapchain`]); the swapchain rebuilt on
 //! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time per view from timestamps read after the frame's fence (a mark
-//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart). The views draw
-//! into a float image, and the encode pass writes its exactly rounded sRGB codes into the swapchain image (the
-//! codes a PNG of the same render holds); the views are copied out after it, before the overlay, when the error
-//! measurement asks; screenshots are copied from the swapchain image itself, so they show what the window shows.
+//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart). Under the exact
+//! encode the window holds the codes a PNG of the same render holds: the views write them into an 8-bit
+//! swapchain image themselves, or draw into a float image that the encode pass writes as codes (multisampled,
+//! dithered, or a swapchain that is not 8-bit); under the driver's encode they draw linear colour into the sRGB
+//! swapchain image (resolved into it, multisampled). The views are copied out after, before the overlay, when
+//! the error measurement asks; screenshots are copied from the swapchain image itself, so they show what the
+//! window shows.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -13,7 +16,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::gpu::capture::LINEAR_FORMAT;
-use crate::gpu::render::encode::EncodePass;
+use crate::gpu::render::encode::{EncodePass, encodes_itself};
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::gpu::vk::{
@@ -23,7 +26,7 @@ use crate::gpu::vk::{
 use crate::model::Samples;
 use crate::model::image::Rgba8Image;
 use crate::model::scene::Scene;
-use crate::model::shading::{InterpSpace, Store, Terms, Variant};
+use crate::model::shading::{Encode, InterpSpace, Store, Terms, Variant};
 
 use super::controls::{Layout, Shows, View};
 use super::error_maps::ErrorMaps;
@@ -103,6 +106,8 @@ pub struct WindowRenderer {
     encode: EncodePass,
     /// Ordered dithering instead of exact rounding in the encode pass.
     dither: bool,
+    /// Who the window asks to make its codes ([`Self::views_encode`] says who does).
+    codes: Encode,
     samples: Samples,
     swapchain: Option<Swapchain>,
     wanted: vk::Extent2D,
@@ -157,6 +162,7 @@ impl WindowRenderer {
             multisampled: None,
             encode: EncodePass::new(ctx)?,
             dither: false,
+            codes: Encode::Exact,
             samples,
             swapchain: None,
             wanted: vk::Extent2D { width: size[0], height: size[1] },
@@ -189,6 +195,13 @@ impl WindowRenderer {
     /// Dithers the window's 8-bit codes (ordered, 8 × 8 Bayer) instead of rounding them exactly, from the next draw.
     pub fn set_dither(&mut self, dither: bool) {
         self.dither = dither;
+        self.stale = true;
+    }
+
+    /// Has the window's codes made by `encode` from the next draw: exactly (by the pass, or the encode pass), or
+    /// by the driver's encoder where the swapchain is sRGB and the codes are not dithered.
+    pub fn set_encode(&mut self, encode: Encode) {
+        self.codes = encode;
         self.stale = true;
     }
 
@@ -284,16 +297,35 @@ impl WindowRenderer {
         self.captured.take()
     }
 
-    /// How a view of `variant` is drawn into a target of `format` ([`Self::views_format`]).
-    fn settings(&self, variant: Variant, terms: Terms, space: InterpSpace, format: vk::Format) -> DrawSettings {
-        DrawSettings { samples: self.samples, space, ..DrawSettings::shade(variant, terms, format) }
+    /// How a view of `variant` is drawn for a swapchain of `swapchain_format` ([`Self::views_format`]).
+    fn settings(
+        &self,
+        variant: Variant,
+        terms: Terms,
+        space: InterpSpace,
+        swapchain_format: vk::Format,
+    ) -> DrawSettings {
+        let format = self.views_format(swapchain_format);
+        let encode = self.views_encode(swapchain_format);
+        DrawSettings { samples: self.samples, space, encode, ..DrawSettings::shade(variant, terms, format) }
     }
 
-    /// What the views draw into for a swapchain of `swapchain_format`: at one sample, exactly rounded, into an
-    /// 8-bit swapchain image itself, the forward pass's last step writing each code (no float image, no encode
-    /// pass); multisampled (an average of codes is no code), dithered, or into another format, the float image
-    /// the encode pass writes into the swapchain image.
+    /// Who makes the views' codes for a swapchain of `swapchain_format`: the driver when asked, into an sRGB
+    /// swapchain, undithered (dithering is the encode pass's); otherwise exactly.
+    fn views_encode(&self, swapchain_format: vk::Format) -> Encode {
+        let driver = self.codes == Encode::Driver && !self.dither && encodes_itself(swapchain_format);
+        if driver { Encode::Driver } else { Encode::Exact }
+    }
+
+    /// What the views draw into for a swapchain of `swapchain_format`: under the driver's encode, the swapchain
+    /// image itself (multisampled, through an image of its format resolved into it); exactly at one sample into
+    /// an 8-bit swapchain image, the forward pass's last step writing each code (no float image, no encode pass);
+    /// exactly but multisampled (an average of codes is no code), dithered, or into another format, the float
+    /// image the encode pass writes into the swapchain image.
     fn views_format(&self, swapchain_format: vk::Format) -> vk::Format {
+        if self.views_encode(swapchain_format) == Encode::Driver {
+            return swapchain_format;
+        }
         let codes = Store::for_format(swapchain_format) != Store::Linear;
         if codes && !self.samples.is_multisampled() && !self.dither { swapchain_format } else { LINEAR_FORMAT }
     }
@@ -334,7 +366,14 @@ impl WindowRenderer {
         let old = self.swapchain.take();
         let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
         drop(old);
-        self.samples.check(&self.ctx, LINEAR_FORMAT).map_err(Error::Invalid)?;
+        let views_format = self.views_format(swapchain.format());
+        if self.codes == Encode::Driver && self.views_encode(swapchain.format()) == Encode::Exact && !self.dither {
+            log::info!(
+                "the swapchain's format {:?} is not sRGB, so the driver cannot encode: the codes are exact",
+                swapchain.format()
+            );
+        }
+        self.samples.check(&self.ctx, views_format).map_err(Error::Invalid)?;
         self.depth = None;
         self.linear = None;
         self.multisampled = None;
@@ -349,7 +388,6 @@ impl WindowRenderer {
             vk::ImageAspectFlags::DEPTH,
             "window depth",
         )?);
-        let views_format = self.views_format(swapchain.format());
         if views_format == LINEAR_FORMAT {
             let linear = Image::new(
                 &self.ctx,
@@ -368,7 +406,7 @@ impl WindowRenderer {
             self.multisampled = Some(Image::multisampled(
                 &self.ctx,
                 swapchain.extent(),
-                LINEAR_FORMAT,
+                views_format,
                 self.samples.vk(),
                 vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
                 vk::ImageAspectFlags::COLOR,
@@ -379,7 +417,8 @@ impl WindowRenderer {
             self.stats.rebuilds += 1;
         }
         let before = self.pass.pipeline_count();
-        self.pass.prepare_all(scene, views_format, self.samples)?;
+        let like = self.settings(Variant::default(), Terms::ALL, InterpSpace::Perspective, swapchain.format());
+        self.pass.prepare_all(scene, &like)?;
         self.stats.pipelines_up_front += self.pass.pipeline_count() - before;
         self.swapchain = Some(swapchain);
         self.stale = false;
@@ -473,7 +512,7 @@ impl WindowRenderer {
                     offset: vk::Offset2D { x: rect[0] as i32, y: rect[1] as i32 },
                     extent: vk::Extent2D { width: rect[2], height: rect[3] },
                 };
-                (self.settings(view.variant, view.terms, request.space, self.views_format(format)), area)
+                (self.settings(view.variant, view.terms, request.space, format), area)
             })
             .collect();
         for (settings, _) in &draws {
@@ -510,11 +549,14 @@ impl WindowRenderer {
         let swapchain_copy_target = swapchain.writable();
         let depth = self.depth.as_ref().expect("made with the swapchain");
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
-        let attachments = Attachments::new(swapchain.image(index), depth.target(), None);
-        // What the views draw into: the float image (encoded after), or the swapchain image itself.
+        let views_encode = self.views_encode(format);
+        let attachments = Attachments::new(swapchain.image(index), depth.target(), None, views_encode);
+        // What the views draw into: the float image (encoded after), or the swapchain image itself (resolved
+        // into from a multisampled image under the driver's encode).
+        let multisampled = self.multisampled.as_ref().map(Image::target);
         let views = match self.linear.as_ref() {
-            Some(linear) => attachments.with_color(linear.target(), self.multisampled.as_ref().map(Image::target)),
-            None => attachments,
+            Some(linear) => attachments.with_color(linear.target(), multisampled, Encode::Exact),
+            None => attachments.with_color(swapchain.image(index), multisampled, views_encode),
         };
         let mut rec = self.frames[slot].commands.begin()?;
         if let Some(maps) = self.error_maps.as_mut() {
@@ -545,7 +587,7 @@ impl WindowRenderer {
             t.mark(scope.recording(), slot);
         }
         if let Some((_, area)) = baseline {
-            scope::clear_area(&ctx, &scope, views.format(), scene.background.extend(1.0).to_array(), area);
+            scope::clear_area(&ctx, &scope, views.store(), scene.background.extend(1.0).to_array(), area);
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(scope.recording(), slot);

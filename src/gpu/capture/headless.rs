@@ -12,7 +12,7 @@ use crate::gpu::vk::{Commands, Context, Error, Result};
 use crate::model::Samples;
 use crate::model::image::{FloatImage, Rgba8Image};
 use crate::model::scene::Scene;
-use crate::model::shading::{Build, InterpSpace, Output, Terms, Variant};
+use crate::model::shading::{Build, Encode, InterpSpace, Output, Terms, Variant};
 
 /// What to render.
 #[derive(Debug, Clone, Copy)]
@@ -33,6 +33,9 @@ pub struct RenderRequest {
     pub samples: Samples,
     /// Where varyings are interpolated linearly (perspective-correct unless showing the lecture's scanline form).
     pub space: InterpSpace,
+    /// Who makes an 8-bit image's codes ([`HeadlessRenderer::render_srgb8`]): exactly (the default) or the
+    /// driver's sRGB attachment; a float image is linear either way.
+    pub encode: Encode,
 }
 
 impl RenderRequest {
@@ -47,6 +50,7 @@ impl RenderRequest {
             build: Build::Spec,
             samples: Samples::ONE,
             space: InterpSpace::Perspective,
+            encode: Encode::Exact,
         }
     }
 }
@@ -100,12 +104,13 @@ impl HeadlessRenderer {
         Ok(FloatImage { width: request.width, height: request.height, pixels })
     }
 
-    /// Renders the exactly rounded 8-bit sRGB encoding of the float image [`Self::render_float`] returns
-    /// ([`FloatImage::to_srgb8`]), the same on every driver, never a driver's own sRGB encoder: at one sample the
+    /// Renders an 8-bit sRGB image. Under [`Encode::Exact`] it is the exactly rounded encoding of the float image
+    /// [`Self::render_float`] returns ([`FloatImage::to_srgb8`]), the same on every driver: at one sample the
     /// pass's last step writes the codes into an 8-bit target (a quarter of the memory traffic and readback);
-    /// multisampled, the resolved floats are encoded here.
+    /// multisampled, the resolved floats are encoded here. Under [`Encode::Driver`] the pass writes linear
+    /// colour into an sRGB target and the driver's encoder makes the codes (resolving first, multisampled).
     pub fn render_srgb8(&mut self, request: &RenderRequest) -> Result<Rgba8Image> {
-        let format = srgb8_format(request.samples);
+        let format = srgb8_format(request.samples, request.encode);
         if format == LINEAR_FORMAT {
             return Ok(self.render_float(request)?.to_srgb8());
         }
@@ -128,6 +133,7 @@ impl HeadlessRenderer {
             output: request.output,
             terms: request.terms,
             color_format: format,
+            encode: if format == LINEAR_FORMAT { Encode::Exact } else { request.encode },
             build: request.build,
             samples: request.samples,
             space: request.space,

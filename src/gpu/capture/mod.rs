@@ -4,4 +4,4 @@ mod headless;
 mod target;
 
 pub use headless::{HeadlessRenderer, RenderRequest};
-pub use target::{LINEAR_FORMAT, Offscreen, SRGB8_FORMAT, TargetKind, srgb8_format};
+pub use target::{DRIVER_SRGB8_FORMAT, LINEAR_FORMAT, Offscreen, SRGB8_FORMAT, TargetKind, srgb8_format};

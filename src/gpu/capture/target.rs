@@ -9,18 +9,28 @@ use crate::gpu::render::DEPTH_FORMAT;
 use crate::gpu::render::scope::Attachments;
 use crate::gpu::vk::{Buffer, Context, Error, Image, MemoryNeed, Result};
 use crate::model::Samples;
+use crate::model::shading::Encode;
 
 /// The linear float format: the exact values tests and the CPU reference read, and every multisampled target.
 pub const LINEAR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
-/// The 8-bit format a one-sample render for an 8-bit image is drawn into: the forward pass's last step writes
-/// each colour's exactly rounded sRGB code (`crate::model::shading::Store::UnormCode`), never a driver's encoding.
+/// The 8-bit format a one-sample render for an 8-bit image is drawn into under [`Encode::Exact`]: the forward
+/// pass's last step writes each colour's exactly rounded sRGB code (`crate::model::shading::Store::UnormCode`).
 pub const SRGB8_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
-/// The format a render for an 8-bit image is drawn into with `samples`: [`SRGB8_FORMAT`] at one sample;
-/// multisampled, [`LINEAR_FORMAT`], whose resolved floats are encoded after (an average of codes is no code).
-pub fn srgb8_format(samples: Samples) -> vk::Format {
-    if samples.is_multisampled() { LINEAR_FORMAT } else { SRGB8_FORMAT }
+/// The 8-bit format a render for an 8-bit image is drawn into under [`Encode::Driver`]: an sRGB format, whose
+/// encoder the driver applies to the linear colour written (and, multisampled, to the resolved average).
+pub const DRIVER_SRGB8_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+
+/// The format a render for an 8-bit image is drawn into with `samples` when `encode` makes the codes: exactly,
+/// [`SRGB8_FORMAT`] at one sample and multisampled [`LINEAR_FORMAT`], whose resolved floats are encoded after (an
+/// average of codes is no code); by the driver, [`DRIVER_SRGB8_FORMAT`] at any sample count.
+pub fn srgb8_format(samples: Samples, encode: Encode) -> vk::Format {
+    match encode {
+        Encode::Driver => DRIVER_SRGB8_FORMAT,
+        Encode::Exact if samples.is_multisampled() => LINEAR_FORMAT,
+        Encode::Exact => SRGB8_FORMAT,
+    }
 }
 
 /// What a render is drawn into, as the output it is for needs.
@@ -34,10 +44,10 @@ pub enum TargetKind {
 }
 
 impl TargetKind {
-    /// The colour format of such a target with `samples`.
-    pub fn format(self, samples: Samples) -> vk::Format {
+    /// The colour format of such a target with `samples`, its codes made as `encode` says.
+    pub fn format(self, samples: Samples, encode: Encode) -> vk::Format {
         match self {
-            Self::Srgb8 => srgb8_format(samples),
+            Self::Srgb8 => srgb8_format(samples, encode),
             Self::Float => LINEAR_FORMAT,
         }
     }
@@ -56,8 +66,8 @@ impl std::fmt::Display for TargetKind {
 fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
     match format {
         LINEAR_FORMAT => Ok(16),
-        SRGB8_FORMAT => Ok(4),
-        other => Err(Error::Invalid(format!("{other:?} is not an offscreen format (RGBA32F or RGBA8 UNORM)"))),
+        SRGB8_FORMAT | DRIVER_SRGB8_FORMAT => Ok(4),
+        other => Err(Error::Invalid(format!("{other:?} is not an offscreen format (RGBA32F, RGBA8 UNORM or sRGB)"))),
     }
 }
 
@@ -73,13 +83,13 @@ pub struct Offscreen {
     pub readback: Buffer,
     /// Samples per pixel.
     pub samples: Samples,
-    /// The colour format ([`LINEAR_FORMAT`] or, at one sample, [`SRGB8_FORMAT`]).
+    /// The colour format ([`LINEAR_FORMAT`], at one sample [`SRGB8_FORMAT`], or [`DRIVER_SRGB8_FORMAT`]).
     pub format: vk::Format,
 }
 
 impl Offscreen {
     /// Creates a target of `format`; sizes beyond the device's `maxImageDimension2D`, sample counts it does not
-    /// offer and a multisampled 8-bit target are an error, not a validation failure.
+    /// offer and a multisampled target of exact codes are an error, not a validation failure.
     pub fn new(ctx: &Arc<Context>, width: u32, height: u32, samples: Samples, format: vk::Format) -> Result<Self> {
         let max = ctx.limits.max_image_side;
         if width == 0 || height == 0 || width > max || height > max {
@@ -89,8 +99,10 @@ impl Offscreen {
             )));
         }
         let bytes_per_pixel = bytes_per_pixel(format)?;
-        if format != LINEAR_FORMAT && samples.is_multisampled() {
-            return Err(Error::Invalid(format!("an 8-bit target takes one sample, not {samples}: render float")));
+        if format == SRGB8_FORMAT && samples.is_multisampled() {
+            return Err(Error::Invalid(format!(
+                "a target of exact 8-bit codes takes one sample, not {samples}: render float"
+            )));
         }
         samples.check(ctx, format).map_err(Error::Invalid)?;
         ctx.check_memory(&Self::need(width, height, samples, bytes_per_pixel)).map_err(|short| {
@@ -158,8 +170,14 @@ impl Offscreen {
         self.color.extent()
     }
 
+    /// Who makes the target's codes: the driver into its sRGB format, else the pass.
+    pub fn encode(&self) -> Encode {
+        if self.format == DRIVER_SRGB8_FORMAT { Encode::Driver } else { Encode::Exact }
+    }
+
     /// The images as the forward pass's recording scope takes them.
     pub fn attachments(&self) -> Attachments<'_> {
-        Attachments::new(self.color.target(), self.depth.target(), self.multisampled.as_ref().map(Image::target))
+        let multisampled = self.multisampled.as_ref().map(Image::target);
+        Attachments::new(self.color.target(), self.depth.target(), multisampled, self.encode())
     }
 }

@@ -17,7 +17,6 @@ use crate::gpu::vk::{
     Blend, Context, DescriptorSetLayout, GraphicsPipelineDesc, Pipeline, PipelineLayout, Result, ShaderModule, Stage,
     spirv,
 };
-use crate::model::Samples;
 use crate::model::scene::{Scene, Vertex};
 use crate::model::shading::{
     Build, Interpolation, Output, Reflection, SpecConstants, Store, Terms, Variant, VariantOverride, Varyings,
@@ -252,7 +251,7 @@ impl ForwardPass {
         // The floor's vertex stage writes no varying (as the primitive-id AOV's does): position only.
         let spec_output = if key.build == Build::Floor { Output::Primitive } else { key.output };
         let lights = (key.lights, key.light_kinds);
-        let store = Store::for_format(key.color_format);
+        let store = Store::for_target(key.color_format, key.encode);
         let spec = SpecConstants::new(
             spec_variant,
             spec_output,
@@ -310,11 +309,12 @@ impl ForwardPass {
         Ok(raw)
     }
 
-    /// Builds the shaded pipelines of every variant for `scene` into `samples`-sample `color_format` targets
-    /// (the interactive demo does this up front, so switching models only binds a pipeline).
-    pub fn prepare_all(&mut self, scene: &Scene, color_format: vk::Format, samples: Samples) -> Result<()> {
+    /// Builds the shaded pipelines of every variant for `scene`, drawn as `like` draws but for its variant
+    /// (target format, encode, samples, space: the interactive demo does this up front, so switching models
+    /// only binds a pipeline).
+    pub fn prepare_all(&mut self, scene: &Scene, like: &DrawSettings) -> Result<()> {
         for variant in Variant::all() {
-            let settings = DrawSettings { samples, ..DrawSettings::shade(variant, Terms::ALL, color_format) };
+            let settings = DrawSettings { variant, output: Output::Shade, terms: Terms::ALL, ..*like };
             for object in &scene.objects {
                 let front = settings.key(scene, object, VariantOverride::default());
                 self.ensure(front)?;

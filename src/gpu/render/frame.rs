@@ -7,6 +7,7 @@ use super::scope::{self, Attachments, Scope};
 use super::{DrawSettings, ForwardPass, GpuScene};
 use crate::gpu::vk::{Buffer, Context, Recording};
 use crate::model::scene::Scene;
+use crate::model::shading::Store;
 
 /// What one frame draws and where.
 pub struct Frame<'a> {
@@ -44,7 +45,19 @@ impl Frame<'_> {
     }
 
     /// Draws one view into `area` inside the frame's scope.
+    ///
+    /// # Panics
+    /// When the settings are for another colour format, or another way of storing colour, than the
+    /// attachments': the pipelines would write what the image does not hold.
     pub fn view(&self, scope: &Scope<'_, '_>, settings: &DrawSettings, area: vk::Rect2D) {
+        let store = Store::for_target(settings.color_format, settings.encode);
+        assert!(
+            settings.color_format == self.attachments.format() && store == self.attachments.store(),
+            "a view of {:?} ({store:?}) drawn into a {:?} ({:?}) target",
+            settings.color_format,
+            self.attachments.format(),
+            self.attachments.store()
+        );
         self.pass.record(scope, self.scene, self.gpu, self.slot, settings, area);
     }
 }

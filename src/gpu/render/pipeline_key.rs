@@ -8,7 +8,9 @@ use ash::vk;
 use crate::gpu::vk::Context;
 use crate::model::Samples;
 use crate::model::scene::{Object, Scene};
-use crate::model::shading::{Build, InterpSpace, Output, SurfaceInputs, Terms, Variant, VariantOverride, Varyings};
+use crate::model::shading::{
+    Build, Encode, InterpSpace, Output, SurfaceInputs, Terms, Variant, VariantOverride, Varyings,
+};
 
 /// What identifies one forward-pass pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -19,6 +21,8 @@ pub struct PipelineKey {
     pub output: Output,
     /// The colour attachment's format.
     pub color_format: vk::Format,
+    /// Who makes the 8-bit codes (STORE, with the format).
+    pub encode: Encode,
     /// How the pipeline's shaders pick the variant.
     pub build: Build,
     /// How many lights the object is lit by (LIGHT_COUNT: the scene's, less those dropped from it).
@@ -117,6 +121,8 @@ pub struct DrawSettings {
     pub terms: Terms,
     /// The colour attachment's format.
     pub color_format: vk::Format,
+    /// Who makes the 8-bit codes: the pass (exact) or, into an sRGB format, the driver.
+    pub encode: Encode,
     /// How the pipelines are built ([`Build::Spec`] but in benchmarks).
     pub build: Build,
     /// Samples per pixel of the target.
@@ -126,14 +132,15 @@ pub struct DrawSettings {
 }
 
 impl DrawSettings {
-    /// Shaded output of `variant` into a one-sample `color_format` target, built the designed way and
-    /// interpolated perspective-correctly.
+    /// Shaded output of `variant` into a one-sample `color_format` target, built the designed way, interpolated
+    /// perspective-correctly and exactly encoded.
     pub fn shade(variant: Variant, terms: Terms, color_format: vk::Format) -> Self {
         Self {
             variant,
             output: Output::Shade,
             terms,
             color_format,
+            encode: Encode::Exact,
             build: Build::Spec,
             samples: Samples::ONE,
             space: InterpSpace::Perspective,
@@ -160,6 +167,7 @@ impl DrawSettings {
             variant: object_variant.apply(self.variant),
             output: self.output,
             color_format: self.color_format,
+            encode: self.encode,
             build: self.build,
             lights,
             light_kinds,

@@ -7,6 +7,7 @@
 use ash::vk;
 
 use crate::gpu::vk::{Buffer, Context, ImageRef, Recording, image_barrier, subresource_range, texel_bytes};
+use crate::model::shading::{Encode, Store};
 
 /// The images one pass draws into, borrowed from their owners for as long as the recording's inputs live.
 #[derive(Debug, Clone, Copy)]
@@ -14,27 +15,39 @@ pub struct Attachments<'a> {
     color: ImageRef<'a>,
     depth: ImageRef<'a>,
     multisampled: Option<ImageRef<'a>>,
+    encode: Encode,
 }
 
 impl<'a> Attachments<'a> {
     /// `color` (single-sample: the result lands there, read back or presented), `depth` with the pass's sample
-    /// count, and with MSAA the `multisampled` colour image drawn into and resolved (averaged) into `color`.
+    /// count, and with MSAA the `multisampled` colour image drawn into and resolved (averaged) into `color`;
+    /// `encode` says who makes an 8-bit colour image's codes (so what its clear writes, [`Self::store`]).
     ///
     /// # Panics
     /// When the images differ in size: a pass draws into one area.
-    pub fn new(color: ImageRef<'a>, depth: ImageRef<'a>, multisampled: Option<ImageRef<'a>>) -> Self {
+    pub fn new(color: ImageRef<'a>, depth: ImageRef<'a>, multisampled: Option<ImageRef<'a>>, encode: Encode) -> Self {
         let extent = color.extent();
         assert!(
             depth.extent() == extent && multisampled.is_none_or(|m| m.extent() == extent),
             "attachments of one pass differ in size"
         );
-        Self { color, depth, multisampled }
+        Self { color, depth, multisampled, encode }
     }
 
-    /// The same depth image with another colour image (and multisampled one): what the window's views draw into
-    /// before the encode pass writes the swapchain image.
-    pub fn with_color(self, color: ImageRef<'a>, multisampled: Option<ImageRef<'a>>) -> Self {
-        Self::new(color, self.depth, multisampled)
+    /// The same depth image with another colour image (and multisampled one) encoded by `encode`: what the
+    /// window's views draw into before the encode pass writes the swapchain image.
+    pub fn with_color(self, color: ImageRef<'a>, multisampled: Option<ImageRef<'a>>, encode: Encode) -> Self {
+        Self::new(color, self.depth, multisampled, encode)
+    }
+
+    /// Who makes the colour image's codes; the draws into it are keyed on the same ([`super::DrawSettings`]).
+    pub fn encode(&self) -> Encode {
+        self.encode
+    }
+
+    /// How the colour image stores what is written into it, and so what a clear writes.
+    pub fn store(&self) -> Store {
+        Store::for_target(self.format(), self.encode)
     }
 
     /// The single-sample colour image.
@@ -47,8 +60,7 @@ impl<'a> Attachments<'a> {
         self.color.extent()
     }
 
-    /// The colour format: an 8-bit one holds sRGB codes, so its clear is the clear colour's code
-    /// ([`crate::model::shading::Store::clear`]).
+    /// The colour format.
     pub fn format(&self) -> vk::Format {
         self.color.format()
     }
@@ -101,7 +113,7 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags) -> vk::ImageMemoryBar
 /// The source stages order this after any earlier submission's use of the same images (drawn into, copied, or
 /// read by the window's encode pass).
 pub fn begin<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Attachments, clear: [f32; 4]) -> Scope<'s, 'r> {
-    let clear = crate::model::shading::Store::for_format(a.format()).clear(clear);
+    let clear = a.store().clear(clear);
     let cmd = rec.raw();
     let color_barrier = |image| {
         barrier(image, vk::ImageAspectFlags::COLOR)
@@ -167,10 +179,10 @@ pub fn begin<'s, 'r>(ctx: &Context, rec: &'s mut Recording<'r>, a: &Attachments,
     Scope { rec }
 }
 
-/// Clears `area` of the colour attachment (of `format`) to `clear` and of the depth attachment to 1, inside the
-/// scope: a view drawn there for timing only is wiped before the view that is shown.
-pub fn clear_area(ctx: &Context, scope: &Scope<'_, '_>, format: vk::Format, clear: [f32; 4], area: vk::Rect2D) {
-    let clear = crate::model::shading::Store::for_format(format).clear(clear);
+/// Clears `area` of the colour attachment (storing as `store` says) to `clear` and of the depth attachment to 1,
+/// inside the scope: a view drawn there for timing only is wiped before the view that is shown.
+pub fn clear_area(ctx: &Context, scope: &Scope<'_, '_>, store: Store, clear: [f32; 4], area: vk::Rect2D) {
+    let clear = store.clear(clear);
     let attachments = [
         vk::ClearAttachment {
             aspect_mask: vk::ImageAspectFlags::COLOR,

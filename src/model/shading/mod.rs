@@ -14,7 +14,7 @@ mod varyings;
 pub use material::{Conductor, MAX_COLOUR, MAX_CONDUCTOR_INDEX, Material, Pbr, blinn_exponent, check_colour};
 pub use radiance::{Channels, Fresnel, fresnel_conductor, fresnel_dielectric};
 pub use variant::{
-    Build, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Store, Terms, UnknownName, Variant,
+    Build, Encode, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Store, Terms, UnknownName, Variant,
     VariantOverride,
 };
 pub use varyings::{SurfaceInputs, Varyings};

@@ -295,12 +295,45 @@ pub struct SpecConstants {
     pub physical: u32,
 }
 
+/// Who turns the pass's linear colour into 8-bit sRGB codes (`--encode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Encode {
+    /// shadelab: each colour's exactly rounded code (`crate::model::image::encode_srgb`), the same on every
+    /// driver and code for code what a PNG of the float image holds — the pass's last step, or the encode pass.
+    #[default]
+    Exact,
+    /// The driver: the pass writes linear colour into an sRGB attachment, whose encoder rounds it as the driver
+    /// does (as real-time renderers do): a code may differ from the exact one where a value lies near a boundary.
+    Driver,
+}
+
+impl Encode {
+    /// Both, as `bench --encode` names them.
+    pub const ALL: [Self; 2] = [Self::Exact, Self::Driver];
+
+    /// The name `--encode` takes.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Driver => "driver",
+        }
+    }
+}
+
+impl fmt::Display for Encode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// How a colour attachment stores what the forward pass writes, and so what its last step writes
-/// (shaders/include/srgb_encode.glsl): a float target the linear value, an 8-bit one the exactly rounded sRGB code
-/// of each colour (`crate::model::image::encode_srgb` on the GPU), never a driver's own encoding.
+/// (shaders/include/srgb_encode.glsl): a float target the linear value, an 8-bit one under [`Encode::Exact`] the
+/// exactly rounded sRGB code of each colour (`crate::model::image::encode_srgb` on the GPU); an sRGB one under
+/// [`Encode::Driver`] the linear value, which the driver's encoder rounds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Store {
-    /// A float target: the linear value.
+    /// A float target, or an sRGB one the driver encodes: the linear value.
     Linear,
     /// A UNORM target: the code / 255, which it stores as the code.
     UnormCode,
@@ -309,8 +342,18 @@ pub enum Store {
 }
 
 impl Store {
-    /// How a colour attachment of `format` stores the pass's output. 8-bit targets hold codes, so they take one
-    /// sample: an average of codes is no code (multisampled targets are float, encoded after the resolve).
+    /// How a colour attachment of `format` stores the pass's output when `encode` makes the codes: the driver
+    /// encodes only into an sRGB format (a UNORM one still takes exact codes, a float one linear values).
+    pub fn for_target(format: vk::Format, encode: Encode) -> Self {
+        match (encode, Self::for_format(format)) {
+            (Encode::Driver, Self::SrgbCode) => Self::Linear,
+            (_, store) => store,
+        }
+    }
+
+    /// How a colour attachment of `format` stores the pass's output under the exact encode. 8-bit targets hold
+    /// codes, so they take one sample: an average of codes is no code (multisampled targets are float, encoded
+    /// after the resolve).
     pub fn for_format(format: vk::Format) -> Self {
         match format {
             vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_UNORM | vk::Format::A8B8G8R8_UNORM_PACK32 => {

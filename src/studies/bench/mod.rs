@@ -19,7 +19,7 @@ use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
 use crate::gpu::render::DrawSettings;
 use crate::gpu::vk::Context;
 use crate::model::scene::Scene;
-use crate::model::shading::{Build, Output, Terms, Variant};
+use crate::model::shading::{Build, Encode, Output, Terms, Variant};
 use report::{CaptureRow, Creation, Meta, Report, Row, SCHEMA, median_p95, ratios};
 pub use runner::{Runner, Sample};
 
@@ -48,6 +48,9 @@ pub struct BenchOptions {
     pub capture_sizes: Vec<(u32, u32)>,
     /// What the draws are timed into: the 8-bit target a PNG is drawn into, or the float target.
     pub target: crate::gpu::capture::TargetKind,
+    /// Who makes the 8-bit target's codes, each timed (round-robin with the rest): exactly, or the driver's
+    /// sRGB attachment. The float target takes no encode (one).
+    pub encodes: Vec<Encode>,
     /// The model file whose opening is timed (`--only load`), and how many times.
     pub load: Option<(PathBuf, u32)>,
 }
@@ -84,29 +87,30 @@ pub fn run(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Report> 
         let tess = t.map_or("scene".to_string(), |t| t.to_string());
         for &size in &options.sizes {
             // Every configuration of this place, measured round-robin.
-            let mut configs: Vec<(String, Build, Variant)> = Vec::new();
-            if options.builds.contains(&Build::Floor) {
-                configs.push(("-".into(), Build::Floor, Variant::default()));
-            }
-            for &variant in &options.variants {
-                for &build in options.builds.iter().filter(|b| **b != Build::Floor) {
-                    if runs(&ctx, build, variant) {
-                        configs.push((variant.to_string(), build, variant));
+            let mut configs: Vec<(String, Build, Variant, Encode)> = Vec::new();
+            for &encode in &options.encodes {
+                if options.builds.contains(&Build::Floor) {
+                    configs.push(("-".into(), Build::Floor, Variant::default(), encode));
+                }
+                for &variant in &options.variants {
+                    for &build in options.builds.iter().filter(|b| **b != Build::Floor) {
+                        if runs(&ctx, build, variant) {
+                            configs.push((variant.to_string(), build, variant, encode));
+                        }
                     }
                 }
             }
-            let format = options.target.format(crate::model::Samples::ONE);
             let settings: Vec<DrawSettings> = configs
                 .iter()
-                .map(|(_, build, variant)| DrawSettings {
-                    build: *build,
-                    ..DrawSettings::shade(*variant, Terms::ALL, format)
+                .map(|&(_, build, variant, encode)| {
+                    let format = options.target.format(crate::model::Samples::ONE, encode);
+                    DrawSettings { build, encode, ..DrawSettings::shade(variant, Terms::ALL, format) }
                 })
                 .collect();
             bar.set_message(format!("tess {tess} {}x{}", size.0, size.1));
             let samples = runner.measure_many(&scene, &settings, size, options.warmup, options.frames)?;
-            for ((label, build, _), sample) in configs.into_iter().zip(&samples) {
-                rows.push(row(sample, label, build, &tess, size, triangles(&scene)));
+            for ((label, build, _, encode), sample) in configs.into_iter().zip(&samples) {
+                rows.push(row(sample, (label, build, encode), &tess, size, triangles(&scene)));
             }
             bar.inc(1);
         }
@@ -139,13 +143,20 @@ fn runs(ctx: &crate::gpu::vk::Context, build: Build, variant: Variant) -> bool {
     }
 }
 
-fn row(sample: &Sample, variant: String, build: Build, tess: &str, size: (u32, u32), triangles: u64) -> Row {
+fn row(
+    sample: &Sample,
+    (variant, build, encode): (String, Build, Encode),
+    tess: &str,
+    size: (u32, u32),
+    triangles: u64,
+) -> Row {
     let times = if sample.gpu_ms.is_empty() { &sample.wall_ms } else { &sample.gpu_ms };
     let (gpu_median_ms, gpu_p95_ms) = median_p95(times).unwrap_or((f64::NAN, f64::NAN));
     let (cpu_median_ms, cpu_p95_ms) = median_p95(&sample.cpu_ms).unwrap_or((f64::NAN, f64::NAN));
     Row {
         variant,
         build: build.name().into(),
+        encode,
         tessellation: tess.into(),
         width: size.0,
         height: size.1,
@@ -188,6 +199,7 @@ fn meta(ctx: &Context, options: &BenchOptions, timestamps: bool) -> Meta {
         timestamps,
         started_unix: SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
         target: Some(options.target),
+        encodes: options.encodes.clone(),
     }
 }
 
@@ -199,11 +211,8 @@ fn creation(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Creatio
     let build = |path: &Path| -> anyhow::Result<(f64, usize)> {
         let ctx = harness.context_with_cache(Some(path.to_path_buf()))?;
         let mut pass = crate::gpu::render::ForwardPass::new(&ctx)?;
-        pass.prepare_all(
-            &options.scene,
-            options.target.format(crate::model::Samples::ONE),
-            crate::model::Samples::ONE,
-        )?;
+        let format = options.target.format(crate::model::Samples::ONE, Encode::Exact);
+        pass.prepare_all(&options.scene, &DrawSettings::shade(Variant::default(), Terms::ALL, format))?;
         let (ms, pipelines) = (pass.creation_time().as_secs_f64() * 1e3, pass.pipeline_count());
         drop(pass);
         drop(ctx);

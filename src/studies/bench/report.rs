@@ -3,6 +3,7 @@
 //! printed as tables; `--compare` divides by an older report.
 
 use crate::gpu::capture::TargetKind;
+use crate::model::shading::Encode;
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
@@ -42,6 +43,9 @@ pub struct Meta {
     /// What the draws were timed into (`None` in files from before it was recorded).
     #[serde(default)]
     pub target: Option<crate::gpu::capture::TargetKind>,
+    /// Who made the 8-bit target's codes, each encode's rows apart (empty in files from before: exact).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub encodes: Vec<Encode>,
 }
 
 impl Meta {
@@ -53,8 +57,13 @@ impl Meta {
     /// What the times are, and of what.
     fn timing(&self) -> String {
         let times = if self.timestamps { "GPU timestamps" } else { "wall-clock times (no timestamps)" };
+        let codes = match self.encodes.as_slice() {
+            [] | [Encode::Exact] => "the pass writing exact codes",
+            [Encode::Driver] => "the driver's sRGB encode",
+            _ => "the pass writing exact codes, or the driver's sRGB encode, as each row says",
+        };
         match self.target {
-            Some(TargetKind::Srgb8) => format!("{times} of draws into the 8-bit target (the pass writing exact codes)"),
+            Some(TargetKind::Srgb8) => format!("{times} of draws into the 8-bit target ({codes})"),
             Some(TargetKind::Float) => format!("{times} of draws into the RGBA32F target"),
             None => times.to_string(),
         }
@@ -66,8 +75,11 @@ impl Meta {
 pub struct Row {
     /// `interpolation/reflection`, or `-` for the floor.
     pub variant: String,
-    /// `spec`, `uber`, `separate` or `floor`.
+    /// `spec`, `pulled`, `uber`, `separate` or `floor`.
     pub build: String,
+    /// Who made the codes (exact in files from before it was recorded).
+    #[serde(default)]
+    pub encode: Encode,
     /// `scene` (the scene's own) or the shapes' tessellation.
     pub tessellation: String,
     /// Image width.
@@ -90,8 +102,15 @@ pub struct Row {
 
 impl Row {
     /// What identifies the row across runs.
-    pub fn key(&self) -> (String, String, String, u32, u32) {
-        (self.variant.clone(), self.build.clone(), self.tessellation.clone(), self.width, self.height)
+    pub fn key(&self) -> (String, String, Encode, String, u32, u32) {
+        (self.variant.clone(), self.build.clone(), self.encode, self.tessellation.clone(), self.width, self.height)
+    }
+
+    /// Whether `other` was measured at the same place: tessellation, size and encode.
+    fn same_place(&self, other: &Self) -> bool {
+        self.tessellation == other.tessellation
+            && (self.width, self.height) == (other.width, other.height)
+            && self.encode == other.encode
     }
 }
 
@@ -100,6 +119,9 @@ impl Row {
 pub struct Ratio {
     /// `interpolation/reflection`.
     pub variant: String,
+    /// As in [`Row::encode`].
+    #[serde(default)]
+    pub encode: Encode,
     /// As in [`Row::tessellation`].
     pub tessellation: String,
     /// Image width.
@@ -115,6 +137,9 @@ pub struct Ratio {
     /// time(spec) / time(pulled): flat's geometry stage against its vertex-pulling path, where both exist.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spec_over_pulled: Option<f64>,
+    /// On an exact row: time(spec, exact) / time(spec, driver), what the exact codes cost, where both were timed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exact_over_driver: Option<f64>,
 }
 
 /// Building all 15 spec pipelines with an empty and with a warm pipeline cache.
@@ -182,20 +207,19 @@ pub fn median_p95(values: &[f64]) -> Option<(f64, f64)> {
 
 /// The ratio rows of `rows`: every spec row against the separate, uber and floor rows of the same place.
 pub fn ratios(rows: &[Row]) -> Vec<Ratio> {
+    let over = |spec: &Row, other: &Row| spec.gpu_median_ms / other.gpu_median_ms;
     let find = |variant: &str, build: &str, spec: &Row| {
-        rows.iter()
-            .find(|r| {
-                r.variant == variant
-                    && r.build == build
-                    && r.tessellation == spec.tessellation
-                    && (r.width, r.height) == (spec.width, spec.height)
-            })
-            .map(|r| spec.gpu_median_ms / r.gpu_median_ms)
+        rows.iter().find(|r| r.variant == variant && r.build == build && r.same_place(spec)).map(|r| over(spec, r))
+    };
+    let driver = |spec: &Row| {
+        let at = Row { encode: Encode::Driver, ..spec.clone() };
+        rows.iter().find(|r| r.variant == spec.variant && r.build == "spec" && r.same_place(&at)).map(|r| over(spec, r))
     };
     rows.iter()
         .filter(|r| r.build == "spec")
         .map(|spec| Ratio {
             variant: spec.variant.clone(),
+            encode: spec.encode,
             tessellation: spec.tessellation.clone(),
             width: spec.width,
             height: spec.height,
@@ -203,6 +227,7 @@ pub fn ratios(rows: &[Row]) -> Vec<Ratio> {
             spec_over_uber: find(&spec.variant, "uber", spec),
             spec_over_floor: find("-", "floor", spec),
             spec_over_pulled: find(&spec.variant, "pulled", spec),
+            exact_over_driver: if spec.encode == Encode::Exact { driver(spec) } else { None },
         })
         .collect()
 }
@@ -229,8 +254,8 @@ impl Report {
         );
         let _ = writeln!(
             out,
-            "{:<26} {:<9} {:>6} {:>10} {:>8} {:>9} {:>9} {:>9} {:>10} {:>10}",
-            "variant", "build", "tess", "size", "tris", "GPU ms", "GPU p95", "CPU ms", "VS inv", "FS inv"
+            "{:<26} {:<9} {:<7} {:>6} {:>10} {:>8} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            "variant", "build", "encode", "tess", "size", "tris", "GPU ms", "GPU p95", "CPU ms", "VS inv", "FS inv"
         );
         for r in &self.rows {
             let (vs, fs) = r.stats.map_or(("-".into(), "-".into()), |s| {
@@ -238,9 +263,10 @@ impl Report {
             });
             let _ = writeln!(
                 out,
-                "{:<26} {:<9} {:>6} {:>10} {:>8} {:>9.3} {:>9.3} {:>9.3} {:>10} {:>10}",
+                "{:<26} {:<9} {:<7} {:>6} {:>10} {:>8} {:>9.3} {:>9.3} {:>9.3} {:>10} {:>10}",
                 r.variant,
                 r.build,
+                r.encode.name(),
                 r.tessellation,
                 format!("{}x{}", r.width, r.height),
                 r.triangles,
@@ -254,20 +280,30 @@ impl Report {
         if !self.ratios.is_empty() {
             let _ = writeln!(
                 out,
-                "\n{:<26} {:>6} {:>10} {:>12} {:>12} {:>12} {:>12}",
-                "variant", "tess", "size", "spec/separate", "spec/uber", "spec/floor", "spec/pulled"
+                "\n{:<26} {:<7} {:>6} {:>10} {:>13} {:>12} {:>12} {:>12} {:>13}",
+                "variant",
+                "encode",
+                "tess",
+                "size",
+                "spec/separate",
+                "spec/uber",
+                "spec/floor",
+                "spec/pulled",
+                "exact/driver"
             );
             for r in &self.ratios {
                 let _ = writeln!(
                     out,
-                    "{:<26} {:>6} {:>10} {:>12} {:>12} {:>12} {:>12}",
+                    "{:<26} {:<7} {:>6} {:>10} {:>13} {:>12} {:>12} {:>12} {:>13}",
                     r.variant,
+                    r.encode.name(),
                     r.tessellation,
                     format!("{}x{}", r.width, r.height),
                     opt(r.spec_over_separate),
                     opt(r.spec_over_uber),
                     opt(r.spec_over_floor),
-                    opt(r.spec_over_pulled)
+                    opt(r.spec_over_pulled),
+                    opt(r.exact_over_driver)
                 );
             }
         }
@@ -319,25 +355,41 @@ impl Report {
             m.warmup,
             m.timing()
         );
-        let mut places: Vec<(String, u32, u32)> =
-            self.ratios.iter().map(|r| (r.tessellation.clone(), r.width, r.height)).collect();
+        let mut places: Vec<(String, u32, u32, Encode)> =
+            self.ratios.iter().map(|r| (r.tessellation.clone(), r.width, r.height, r.encode)).collect();
         places.dedup();
-        for (tess, w, h) in places {
-            let spec = |variant: &str| {
-                self.rows.iter().find(|r| {
-                    r.variant == variant && r.build == "spec" && r.tessellation == tess && (r.width, r.height) == (w, h)
-                })
+        let encodes = {
+            let mut e: Vec<Encode> = places.iter().map(|p| p.3).collect();
+            e.sort_by_key(|e| e.name());
+            e.dedup();
+            e.len()
+        };
+        let costed = self.ratios.iter().any(|r| r.exact_over_driver.is_some());
+        for (tess, w, h, encode) in places {
+            let here = |r: &&Row| r.tessellation == tess && (r.width, r.height) == (w, h) && r.encode == encode;
+            let spec =
+                |variant: &str| self.rows.iter().filter(here).find(|r| r.variant == variant && r.build == "spec");
+            let codes = match encode {
+                _ if encodes < 2 => String::new(),
+                Encode::Exact => ", exact codes".into(),
+                Encode::Driver => ", the driver's encode".into(),
             };
+            let (cost, rule) = if costed { (" exact / driver |", "---|") } else { ("", "") };
             let _ = write!(
                 out,
-                "\nTessellation {tess}, {w} × {h}:\n\n| variant | triangles | spec ms | spec / separate | spec / uber | \
-                 spec / floor | spec / pulled |\n|---|---|---|---|---|---|---|\n"
+                "\nTessellation {tess}, {w} × {h}{codes}:\n\n| variant | triangles | spec ms | spec / separate | spec / uber | \
+                 spec / floor | spec / pulled |{cost}\n|---|---|---|---|---|---|---|{rule}\n"
             );
-            for r in self.ratios.iter().filter(|r| r.tessellation == tess && (r.width, r.height) == (w, h)) {
+            let ratios = self
+                .ratios
+                .iter()
+                .filter(|r| r.tessellation == tess && (r.width, r.height) == (w, h) && r.encode == encode);
+            for r in ratios {
                 let Some(row) = spec(&r.variant) else { continue };
+                let cost = if costed { format!(" {} |", opt(r.exact_over_driver)) } else { String::new() };
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {:.2} | {} | {} | {} | {} |",
+                    "| {} | {} | {:.2} | {} | {} | {} | {} |{cost}",
                     r.variant,
                     row.triangles,
                     row.gpu_median_ms,
@@ -347,11 +399,7 @@ impl Report {
                     opt(r.spec_over_pulled)
                 );
             }
-            let floor = self
-                .rows
-                .iter()
-                .find(|r| r.build == "floor" && r.tessellation == tess && (r.width, r.height) == (w, h));
-            if let Some(f) = floor {
+            if let Some(f) = self.rows.iter().filter(here).find(|r| r.build == "floor") {
                 let _ = writeln!(
                     out,
                     "\nThe floor (the same geometry unshaded, its colour stored as the pass stores colours) took {:.2} ms.",
@@ -386,7 +434,7 @@ impl Report {
     /// The rows as CSV (one line per row, with a header).
     pub fn csv(&self) -> String {
         let mut out = String::from(
-            "variant,build,tessellation,width,height,triangles,gpu_median_ms,gpu_p95_ms,cpu_median_ms,cpu_p95_ms,\
+            "variant,build,encode,tessellation,width,height,triangles,gpu_median_ms,gpu_p95_ms,cpu_median_ms,cpu_p95_ms,\
              input_primitives,vertex_invocations,geometry_invocations,clipping_invocations,clipping_primitives,\
              fragment_invocations,device,driver,git_revision\n",
         );
@@ -405,9 +453,10 @@ impl Report {
             });
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},\"{}\",\"{}\",{}",
+                "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},\"{}\",\"{}\",{}",
                 r.variant,
                 r.build,
+                r.encode.name(),
                 r.tessellation,
                 r.width,
                 r.height,
@@ -439,12 +488,13 @@ impl Report {
             );
         }
         out += &format!(
-            "against {} at {} ({}):\n{:<26} {:<9} {:>6} {:>10} {:>10} {:>10} {:>8}\n",
+            "against {} at {} ({}):\n{:<26} {:<9} {:<7} {:>6} {:>10} {:>10} {:>10} {:>8}\n",
             baseline.meta.device,
             baseline.meta.git_revision,
             baseline.meta.driver,
             "variant",
             "build",
+            "encode",
             "tess",
             "size",
             "base ms",
@@ -457,9 +507,10 @@ impl Report {
                 matched += 1;
                 let _ = writeln!(
                     out,
-                    "{:<26} {:<9} {:>6} {:>10} {:>10.3} {:>10.3} {:>8.3}",
+                    "{:<26} {:<9} {:<7} {:>6} {:>10} {:>10.3} {:>10.3} {:>8.3}",
                     r.variant,
                     r.build,
+                    r.encode.name(),
                     r.tessellation,
                     format!("{}x{}", r.width, r.height),
                     b.gpu_median_ms,
@@ -469,7 +520,8 @@ impl Report {
             }
         }
         if matched == 0 {
-            out += "no row of this run matches the baseline (different variants, builds, tessellations or sizes)\n";
+            out += "no row of this run matches the baseline (different variants, builds, encodes, tessellations or \
+                    sizes)\n";
         }
         out
     }
@@ -539,6 +591,7 @@ mod tests {
         Row {
             variant: variant.into(),
             build: build.into(),
+            encode: Encode::Exact,
             tessellation: "scene".into(),
             width: 10,
             height: 10,

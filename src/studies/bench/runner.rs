@@ -1,6 +1,6 @@
-//! The timing loop: one offscreen target, one command buffer and fence, a timestamp pair and a statistics query
-//! around the forward pass. Each frame is recorded, submitted and waited on; the timestamps and statistics are
-//! read after its fence, never mid-frame.
+//! The timing loop: one offscreen target, one command buffer and fence, a timestamp pair around the forward
+//! pass, and a statistics query around one more, untimed frame of each configuration. Each frame is recorded,
+//! submitted and waited on; the timestamps and statistics are read after its fence, never mid-frame.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -107,7 +107,7 @@ impl Runner {
             for i in round_order(settings.len(), round) {
                 let (s, sample) = (&settings[i], &mut samples[i]);
                 let start = Instant::now();
-                self.record(scene, s, extent)?;
+                self.record(scene, s, extent, false)?;
                 let cpu = start.elapsed();
                 self.commands.wait()?;
                 let wall = start.elapsed();
@@ -117,16 +117,23 @@ impl Runner {
                     sample.wall_ms.push(wall.as_secs_f64() * 1e3);
                     sample.gpu_ms.extend(gpu_ms);
                 }
-                if round + 1 == warmup + frames {
-                    sample.stats = self.statistics.as_ref().map(StatisticsQuery::read).transpose()?;
-                }
+            }
+        }
+        // The statistics of one more frame of each, untimed: a statistics query around the timed frames costs
+        // them time (measured on lavapipe, which counts as it rasterises: 3-5 % of a frame of the peer's sphere).
+        if self.statistics.is_some() {
+            for (s, sample) in settings.iter().zip(&mut samples) {
+                self.record(scene, s, extent, true)?;
+                self.commands.wait()?;
+                sample.stats = self.statistics.as_ref().map(StatisticsQuery::read).transpose()?;
             }
         }
         Ok(samples)
     }
 
-    /// Records one frame of `settings` and submits it (the caller waits).
-    fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D) -> Result<()> {
+    /// Records one frame of `settings` and submits it (the caller waits); `with_stats` counts its pipeline
+    /// statistics.
+    fn record(&mut self, scene: &Scene, settings: &DrawSettings, extent: vk::Extent2D, with_stats: bool) -> Result<()> {
         let target = self
             .targets
             .iter()
@@ -137,7 +144,8 @@ impl Runner {
         if let Some(t) = self.timestamps.as_mut() {
             t.begin(&mut rec, 0);
         }
-        if let Some(q) = &self.statistics {
+        let stats = self.statistics.as_ref().filter(|_| with_stats);
+        if let Some(q) = stats {
             q.begin(&rec);
         }
         let attachments = target.attachments();
@@ -152,7 +160,7 @@ impl Runner {
             final_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         frame.record(&self.ctx, &mut rec, &[(*settings, vk::Rect2D { offset: vk::Offset2D::default(), extent })]);
-        if let Some(q) = &self.statistics {
+        if let Some(q) = stats {
             q.end(&rec);
         }
         if let Some(t) = self.timestamps.as_mut() {

@@ -89,14 +89,15 @@ impl Measure {
     }
 
     /// The colour format a render of this measure's output is timed into with `samples`: the 8-bit target a PNG
-    /// is drawn into (float where multisampled, encoded after the resolve), or the float target an EXR is read from.
+    /// is drawn into (exactly encoded; float where multisampled, encoded after the resolve), or the float target
+    /// an EXR is read from.
     pub fn target_format(self, samples: crate::model::Samples) -> ash::vk::Format {
         use crate::gpu::capture::TargetKind;
         match self {
             Self::Float => TargetKind::Float,
             Self::Srgb8 => TargetKind::Srgb8,
         }
-        .format(samples)
+        .format(samples, crate::model::shading::Encode::Exact)
     }
 
     /// What it means, for reports.
