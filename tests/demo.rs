@@ -40,6 +40,44 @@ fn the_window_shows_the_headless_render(display: Option<Display>, name: &str) {
 }
 
 #[test]
+fn under_the_drivers_encode_the_window_is_within_one_code_of_the_png() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("driver");
+    for msaa in [1u32, 4] {
+        let shot = format!("driver-{msaa}.png");
+        let samples = msaa.to_string();
+        let args =
+            ["--encode", "driver", "--msaa", &samples, "--frames", "3", "--size", "320x240", "--screenshot", &shot];
+        let out = demo(&display, &dir, &args);
+        let window = Rgba8Image::read_png(&dir.join(&shot)).unwrap();
+        let Some(exact) = headless_msaa(msaa, (320, 240)) else { return };
+        assert!(String::from_utf8_lossy(&out.stdout).contains("codes: the driver's sRGB encode"));
+        // The driver's encoder rounds the same floats the exact encode does: a code apart at most.
+        let diff = max_diff(&window, &exact);
+        assert!(diff <= 1, "{msaa}x: the window under the driver's encode differs by {diff} codes from the PNG");
+        let lit = window.pixels.chunks_exact(4).filter(|p| p[..3] != window.pixels[..3]).count();
+        assert!(lit > 320 * 240 / 10, "{msaa}x: the window shows the render ({lit} pixels differ from the corner)");
+    }
+}
+
+#[test]
+fn the_windows_default_encode_is_the_drivers_and_dithering_makes_it_exact() {
+    let Some(display) = display() else { return };
+    let dir = temp_dir("default-encode");
+    for (extra, says) in [(None, "codes: the driver's sRGB encode"), (Some("--dither"), "codes: exact")] {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_shadelab"));
+        let out = display
+            .apply(command.args(["demo", "--labels", "off", "--frames", "2", "--size", "160x120"]))
+            .args(extra)
+            .current_dir(&dir)
+            .output()
+            .expect("the binary runs");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success() && stdout.contains(says), "{extra:?}: {stdout}");
+    }
+}
+
+#[test]
 fn a_dithered_window_shows_the_dithered_png_of_the_same_render() {
     let Some(display) = display() else { return };
     let dir = temp_dir("dither");

@@ -17,6 +17,7 @@ mod demo;
 mod device_mask;
 mod double_sided;
 mod emission;
+mod encode;
 mod error_model_cache;
 mod flat_paths;
 mod gallery;

@@ -136,7 +136,9 @@ pub fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// Runs the demo; without `--labels` in `args` the labels are off, so frames show only the views.
+/// Runs the demo; without `--labels` in `args` the labels are off, so frames show only the views, and without
+/// `--encode` the codes are exact, so frames equal headless PNGs code for code (the window's default is the
+/// driver's encode: tests/encode.rs and `under_the_drivers_encode_…` test it).
 pub fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
     demo_as(display, dir, args, None)
 }
@@ -144,8 +146,9 @@ pub fn demo(display: &Display, dir: &Path, args: &[&str]) -> Output {
 /// [`demo`] with the device made to lack what `mask` names (`SHADELAB_DEVICE_MASK`).
 pub fn demo_as(display: &Display, dir: &Path, args: &[&str], mask: Option<&str>) -> Output {
     let labels: &[&str] = if args.contains(&"--labels") { &[] } else { &["--labels", "off"] };
+    let encode: &[&str] = if args.contains(&"--encode") { &[] } else { &["--encode", "exact"] };
     let mut command = Command::new(env!("CARGO_BIN_EXE_shadelab"));
-    display.apply(command.arg("demo").args(labels).args(args).current_dir(dir));
+    display.apply(command.arg("demo").args(labels).args(encode).args(args).current_dir(dir));
     match mask {
         Some(mask) => command.env("SHADELAB_DEVICE_MASK", mask),
         None => command.env_remove("SHADELAB_DEVICE_MASK"),

@@ -9,6 +9,7 @@ use super::args::{
     AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, OnOff, ReferenceArgs, RenderArgs,
 };
 use super::render::RenderOptions;
+use crate::model::shading::Encode;
 use crate::studies::harness::{Harness, Timing, fail_on_validation_messages};
 use crate::studies::truth::ColourModel;
 
@@ -286,6 +287,14 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
             s.timed_frames
         );
     }
+    println!(
+        "{}",
+        match s.encode {
+            Encode::Exact => "codes: exact, a PNG's of the same render",
+            Encode::Driver =>
+                "codes: the driver's sRGB encode, within a code of a PNG's (--encode exact for a PNG's own)",
+        }
+    );
     if s.ui_frames > 0 {
         println!(
             "UI overlay: {:.3} ms GPU a frame on average over {} timed frames (apart from the views' times)",

@@ -113,7 +113,7 @@ pub struct DemoReport {
 pub const DEFAULT_SIZE: [u32; 2] = [1024, 768];
 
 /// Who makes the window's codes unless `--encode` says (see the README's "The window's encode").
-pub const WINDOW_ENCODE: crate::model::shading::Encode = crate::model::shading::Encode::Exact;
+pub const WINDOW_ENCODE: crate::model::shading::Encode = crate::model::shading::Encode::Driver;
 
 /// Opens the window and runs until it is closed, the frame count is reached or the script ends.
 pub fn run(options: DemoOptions) -> anyhow::Result<DemoReport> {

@@ -416,6 +416,7 @@ impl WindowRenderer {
         if self.stats.frames > 0 || self.swapchain.is_some() {
             self.stats.rebuilds += 1;
         }
+        self.stats.encode = self.views_encode(swapchain.format());
         let before = self.pass.pipeline_count();
         let like = self.settings(Variant::default(), Terms::ALL, InterpSpace::Perspective, swapchain.format());
         self.pass.prepare_all(scene, &like)?;

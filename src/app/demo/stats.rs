@@ -8,6 +8,8 @@ pub struct Stats {
     pub frames: u64,
     /// Swapchain rebuilds (the first creation not counted).
     pub rebuilds: u32,
+    /// Who made the views' codes at the last rebuild (the driver only where asked and the swapchain is sRGB).
+    pub encode: crate::model::shading::Encode,
     /// GPU time of the last timed frame's views (the UI excluded).
     pub gpu_ms: Option<f64>,
     /// GPU time of each view in the last timed frame.
