@@ -172,3 +172,31 @@ fn the_load_section_times_opening_a_model_against_parsing_it() {
     assert!(serde_json::from_value::<Report>(old).unwrap().load.is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The committed timings (docs/bench/, the peer's table in docs/peer/) were measured on the shaders, pass and
+/// timing loop of this tree: a change to any of them comes with its timings measured again, old and new binaries
+/// in one run (docs/bench/make.sh, docs/peer/make.sh), or this fails naming the files.
+#[test]
+fn the_committed_timings_were_measured_on_these_shaders_and_this_pass() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new(root.join("scripts/bench-sources.sh")).output().expect("the digest script runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let now = String::from_utf8(out.stdout).unwrap();
+    assert!(now.lines().any(|l| l.ends_with("  shaders/forward.frag")), "{now}");
+    for (recorded, script) in
+        [("docs/bench/sources.txt", "docs/bench/make.sh"), ("docs/peer/sources.txt", "docs/peer/make.sh")]
+    {
+        let then = std::fs::read_to_string(root.join(recorded)).unwrap_or_default();
+        let changed: Vec<&str> = now
+            .lines()
+            .chain(then.lines())
+            .filter(|l| !(now.lines().any(|n| n == *l) && then.lines().any(|t| t == *l)))
+            .filter_map(|l| l.split_once("  ").map(|(_, f)| f))
+            .collect();
+        assert!(
+            changed.is_empty(),
+            "{recorded}: the timings were measured on other sources ({}): run `{script}` and commit what it writes",
+            changed.join(", ")
+        );
+    }
+}

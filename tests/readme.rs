@@ -74,13 +74,14 @@ fn every_included_block_is_the_committed_file_it_names() {
         "docs/bench/bench.md",
         "docs/peer/ratios.md",
         "docs/peer/same-image.md",
+        "docs/lab/window-encode.md",
     ];
     for wanted in wanted {
         assert!(included.iter().any(|p| p == wanted), "nothing includes {wanted}");
     }
     assert!(
         bless || stale.is_empty(),
-        "these copies differ from their files: {} — run `SHADELAB_BLESS=1 cargo test --test readme` after \
+        "these copies differ from their files: {} — run `SHADELAB_BLESS=1 cargo test --test suite -- readme::` after \
          checking them",
         stale.join(", ")
     );
