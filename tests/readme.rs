@@ -75,6 +75,7 @@ fn every_included_block_is_the_committed_file_it_names() {
         "docs/peer/ratios.md",
         "docs/peer/same-image.md",
         "docs/lab/window-encode.md",
+        "docs/peer/residual.md",
     ];
     for wanted in wanted {
         assert!(included.iter().any(|p| p == wanted), "nothing includes {wanted}");
