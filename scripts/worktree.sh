@@ -2,7 +2,7 @@
 # docs/peer/residual.sh): a temporary folder $work holding a worktree $tree of a revision, removed on exit, and
 # builds of that worktree in this tree's target folder (only shadelab itself is compiled again). Needs $root
 # (the repository root) set.
-target="${CARGO_TARGET_DIR:-$root/target}"
+target="$(realpath -m "${CARGO_TARGET_DIR:-$root/target}")"
 work="$(mktemp -d)"
 tree="$work/tree"
 cleanup_worktree() {
@@ -13,7 +13,7 @@ trap cleanup_worktree EXIT
 
 # Checks out REV into $tree.
 worktree_at() {
-    git -C "$root" worktree add --detach "$tree" "$1" >/dev/null 2>&1
+    git -C "$root" worktree add --detach "$tree" "$1" >/dev/null
 }
 
 # Builds $tree as it is now into $work/NAME.

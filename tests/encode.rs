@@ -7,11 +7,11 @@
 
 use crate::common;
 
-use shadelab::gpu::capture::{HeadlessRenderer, RenderRequest};
+use shadelab::gpu::capture::{DRIVER_SRGB8_FORMAT, HeadlessRenderer, RenderRequest, SRGB8_FORMAT, srgb8_format};
 use shadelab::model::Samples;
 use shadelab::model::image::Rgba8Image;
 use shadelab::model::scene::Scene;
-use shadelab::model::shading::{Encode, Interpolation, Reflection, Variant};
+use shadelab::model::shading::{Encode, Interpolation, Reflection, Store, Variant};
 use shadelab::studies::bench::report::Report;
 
 /// The codes of `a` and `b` that differ, and by how much at most.
@@ -29,6 +29,20 @@ fn the_drivers_encode_is_within_one_code_of_the_exact_encoding_of_the_same_float
         Variant::new(Interpolation::Gouraud, Reflection::Phong),
         Variant::new(Interpolation::Phong, Reflection::CookTorrance),
     ];
+    // The driver's path is its own: an sRGB target whatever the samples, written linear (STORE_LINEAR), so a
+    // fall-back to the exact path cannot pass for it.
+    for samples in [1, 4] {
+        let samples = Samples::new(samples).unwrap();
+        assert_eq!(srgb8_format(samples, Encode::Driver), DRIVER_SRGB8_FORMAT);
+        assert_ne!(srgb8_format(samples, Encode::Exact), DRIVER_SRGB8_FORMAT);
+    }
+    assert_eq!(Store::for_target(DRIVER_SRGB8_FORMAT, Encode::Driver), Store::Linear);
+    assert_eq!(Store::for_target(DRIVER_SRGB8_FORMAT, Encode::Exact), Store::SrgbCode);
+    assert_eq!(
+        Store::for_target(SRGB8_FORMAT, Encode::Driver),
+        Store::UnormCode,
+        "a UNORM target is never the driver's"
+    );
     common::with_each_device(|ctx| {
         let mut r = HeadlessRenderer::new(ctx, Scene::default_scene()).unwrap();
         for variant in variants {
@@ -37,7 +51,9 @@ fn the_drivers_encode_is_within_one_code_of_the_exact_encoding_of_the_same_float
                 let exact = RenderRequest { samples, ..RenderRequest::new(variant, 160, 120) };
                 let driver = RenderRequest { encode: Encode::Driver, ..exact };
                 let floats = r.render_float(&exact).unwrap();
+                let before = r.pass().pipeline_count();
                 let by_driver = r.render_srgb8(&driver).unwrap();
+                assert!(r.pass().pipeline_count() > before, "{variant} at {samples}: the driver's own pipelines");
                 let (differ, most) = code_differences(&by_driver, &floats.to_srgb8());
                 assert!(most <= 1, "{variant} at {samples}: the driver's codes differ by {most} from exact ({differ})");
                 // The driver's image is the render, not a blank or a copy of the clear.

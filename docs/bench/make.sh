@@ -6,7 +6,7 @@
 # before it. Writes
 # docs/bench/baseline.json (BASE's last run), docs/bench/bench.{json,csv,md} (this tree's last run; the README
 # includes bench.md), docs/bench/compare.md (per row: both medians and the median over the rounds of now/base)
-# and docs/bench/sources.txt, the digest of what the timings depend on (tests/bench_guard.rs fails when the
+# and docs/bench/sources.txt, the digest of what the timings depend on (tests/bench.rs fails when the
 # shaders, the pass or the timing loop change without this being run again). Run from the repository root after
 # `cargo build --release` (SHADELAB names another binary; CARGO_TARGET_DIR is honoured). ROUNDS (default 3) and
 # FRAMES (60) as arguments after BASE. Takes about ten minutes on 2 cores.
@@ -28,15 +28,17 @@ rebuild_here
 # (a sweep of twice the configurations, round-robin, is not the same measurement); this tree's tables then come
 # from one more run of both encodes.
 sweep=(bench --frames "$frames" --only draw --validation off)
-if "$old" bench --help | grep -q -- '--encode'; then sweep+=(--encode exact,driver); fi
+help="$("$old" bench --help)"
+if [[ $help == *--encode* ]]; then sweep+=(--encode exact,driver); fi
 for r in $(seq "$rounds"); do
-    "$old" "${sweep[@]}" --out "$work/base-$r" >/dev/null 2>&1
-    "$bin" "${sweep[@]}" --out "$work/new-$r" --compare "$work/base-$r/bench.json" > "$work/compare-$r.txt" 2>&1
+    "$old" "${sweep[@]}" --out "$work/base-$r" > "$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
+    "$bin" "${sweep[@]}" --out "$work/new-$r" --compare "$work/base-$r/bench.json" > "$work/compare-$r.txt" 2>&1 ||
+        { cat "$work/compare-$r.txt" >&2; exit 1; }
 done
 tables="$work/new-$rounds"
 if [[ " ${sweep[*]} " != *" --encode "* ]]; then
     tables="$work/tables"
-    "$bin" "${sweep[@]}" --encode exact,driver --out "$tables" >/dev/null 2>&1
+    "$bin" "${sweep[@]}" --encode exact,driver --out "$tables" > "$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
 fi
 cp "$work/base-$rounds/bench.json" docs/bench/baseline.json
 cp "$tables/bench.json" "$tables/bench.csv" "$tables/bench.md" docs/bench/

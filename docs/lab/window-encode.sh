@@ -27,8 +27,12 @@ sed "s/^tessellation = .*/tessellation = 64/" ../shared/peers/compare/peer-spher
 for _ in $(seq "$rounds"); do
     for scene in default "$work/peer-sphere.toml"; do
         for encode in exact driver; do
-            ms="$("$bin" demo --scene "$scene" --encode "$encode" --frames "$frames" --size 1280x720 --labels off \
-                --validation off 2>&1 | sed -n 's/^views: \([0-9.]*\) ms GPU a frame.*/\1/p')"
+            out="$("$bin" demo --scene "$scene" --encode "$encode" --frames "$frames" --size 1280x720 --labels off \
+                --validation off 2>&1)"
+            # A swapchain that is not sRGB draws exactly whatever was asked: then there is nothing to compare.
+            [ "$encode" = exact ] || [[ $out == *"codes: the driver's sRGB encode"* ]] ||
+                { echo "the driver did not encode: $out" >&2; exit 1; }
+            ms="$(sed -n 's/^views: \([0-9.]*\) ms GPU a frame.*/\1/p' <<< "$out")"
             echo "$(basename "$scene" .toml) $encode $ms"
         done
     done

@@ -13,8 +13,8 @@
 #   estimate  the exact encode without its look-up: every code the estimate rounded (not exact: a code off in
 #             about one channel value in 17 near a boundary).
 # The last two are timed with both encodes in one run, as this revision is, for the exact encode's cost.
-# Run from the repository root after `cargo build --release` (CARGO_TARGET_DIR is honoured; the binary there is
-# built again at the end); needs the peer (docs/peer/make.sh builds it). Writes docs/peer/residual.md, which the
+# Run from the repository root (CARGO_TARGET_DIR is honoured; this revision as committed is built beside the
+# variants, and the binary there built again from the tree at the end); needs the peer (docs/peer/make.sh builds it). Writes docs/peer/residual.md, which the
 # README includes. ROUNDS (default 9) and FRAMES (60) as arguments. Takes about twelve minutes on 2 cores.
 set -euo pipefail
 rounds="${1:-9}"
@@ -24,7 +24,6 @@ peer="${PEER_TARGET:-$HOME/.cache/shadelab-peer-target}/release/wgpu-blinn"
 [ -x "$peer" ] || { echo "no peer at $peer: run docs/peer/make.sh once" >&2; exit 1; }
 revision="$(git rev-parse --short=12 HEAD)"
 . scripts/worktree.sh
-cp "$target/release/shadelab" "$work/shadelab"
 worktree_at HEAD
 
 # Builds the worktree with edits (triples: FILE, the exact text to replace, its replacement) into $work/NAME.
@@ -76,6 +75,7 @@ select=(shaders/include/srgb_encode.glsl "    uint code = uint(estimate + 0.5);
     }" "    uint m = min(uint(estimate), 254u);
     uint decided = c >= srgb_threshold(m) ? m + 1u : m;
     uint code = abs(fract(estimate) - 0.5) < SRGB_MARGIN ? decided : uint(estimate + 0.5);")
+variant shadelab
 variant guards "${guards[@]}"
 variant terms "${terms[@]}"
 variant lobe "${lobe[@]}"
@@ -90,7 +90,7 @@ sed "s/^tessellation = .*/tessellation = 64/" ../shared/peers/compare/peer-spher
 shadelab() { # name, encodes: one line per row, "name:encode pair ms"
     "$work/$1" bench --scene "$work/scene.toml" --variants phong/blinn-phong,gouraud/blinn-phong --builds spec,floor \
         --tess scene --size 1280x720 --frames "$frames" --warmup 10 --out "$work/b" --validation off --only draw \
-        --encode "$2" >/dev/null 2>&1
+        --encode "$2" > "$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
     python3 - "$work/b/bench.json" "$1" <<'PY'
 import json, sys
 pairs = {("-", "floor"): "flat-color", ("phong/blinn-phong", "spec"): "blinn-pixel", ("gouraud/blinn-phong", "spec"): "blinn-vertex"}

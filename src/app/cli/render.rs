@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 
-use crate::gpu::capture::{HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
+use crate::gpu::capture::{DRIVER_SRGB8_FORMAT, HeadlessRenderer, LINEAR_FORMAT, RenderRequest};
 use crate::model::image::ImageKind;
 use crate::model::scene::{Scene, Shape, obj_export};
 use crate::model::shading::{Build, Encode, InterpSpace, Interpolation, Output, Reflection, Terms, Variant};
@@ -58,14 +58,14 @@ pub fn render(harness: &Harness, options: &RenderOptions) -> anyhow::Result<Path
     }
     harness.run(|h| {
         let ctx = h.context_with_cache(super::default_pipeline_cache())?;
-        // Multisampled targets are float (one sample is always offered).
-        let samples = crate::model::Samples::for_scene(
-            &ctx,
-            options.msaa,
-            (scene.msaa, Path::new(&options.scene)),
-            LINEAR_FORMAT,
-        )
-        .map_err(anyhow::Error::msg)?;
+        // Multisampled targets are float (one sample is always offered), or under the driver's encode sRGB.
+        let format = match (options.encode, kind) {
+            (Encode::Driver, ImageKind::Png) => DRIVER_SRGB8_FORMAT,
+            _ => LINEAR_FORMAT,
+        };
+        let samples =
+            crate::model::Samples::for_scene(&ctx, options.msaa, (scene.msaa, Path::new(&options.scene)), format)
+                .map_err(anyhow::Error::msg)?;
         let mut renderer = HeadlessRenderer::new(&ctx, scene)?;
         let request = RenderRequest {
             variant,
