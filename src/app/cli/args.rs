@@ -384,7 +384,7 @@ pub struct DemoArgs {
     #[arg(long)]
     pub dither: bool,
     /// Who makes the window's codes: exact (code for code what `render` writes to a PNG) or driver (linear colour
-    /// into the sRGB swapchain, the driver's encoder rounding it, within a code of exact). Default: driver (a
+    /// into the sRGB swapchain, the driver's encoder rounding it: at one sample within a code of exact). Default: driver (a
     /// fifth less GPU time a frame on the default scene here: docs/lab/window-encode.md); exact with --dither.
     #[arg(long, value_enum)]
     pub encode: Option<Encode>,

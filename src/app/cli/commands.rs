@@ -291,8 +291,7 @@ fn demo(harness: &Harness, args: DemoArgs) -> anyhow::Result<()> {
         "{}",
         match s.encode {
             Encode::Exact => "codes: exact, a PNG's of the same render",
-            Encode::Driver =>
-                "codes: the driver's sRGB encode, within a code of a PNG's (--encode exact for a PNG's own)",
+            Encode::Driver => "codes: the driver's sRGB encode (--encode exact for a PNG's own codes)",
         }
     );
     if s.ui_frames > 0 {
