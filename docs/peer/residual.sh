@@ -7,7 +7,10 @@
 #             surface, an undefined half vector, safe_pow's 0^0 (plain normalize and pow, as the peer has);
 #   terms     the term mask a constant (all terms) instead of a push constant the shader branches on;
 #   lobe      Blinn-Phong's lobe as the peer's, (n.h)^m_shi, without its scale and energy normalisation;
-#   equation  all three, and no emission term: the peer's equation (i = m_amb S_amb + diffuse + specular);
+#   loop      the light loop as the peer's one light: read once, a point light, no kind, cone or reach;
+#   split     the lit colour in one part: the specular added into the part a texture would modulate;
+#   equation  guards, terms, lobe and loop, and no emission term: the peer's equation (i = m_amb S_amb + diffuse +
+#             specular);
 #   select    the exact encode's look-up without a branch: the threshold read for every channel and selected
 #             where the estimate lies near a boundary;
 #   estimate  the exact encode without its look-up: every code the estimate rounded (not exact: a code off in
@@ -15,7 +18,7 @@
 # The last two are timed with both encodes in one run, as this revision is, for the exact encode's cost.
 # Run from the repository root (CARGO_TARGET_DIR is honoured; this revision as committed is built beside the
 # variants, and the binary there built again from the tree at the end); needs the peer (docs/peer/make.sh builds it). Writes docs/peer/residual.md, which the
-# README includes. ROUNDS (default 9) and FRAMES (60) as arguments. Takes about twelve minutes on 2 cores.
+# README includes. ROUNDS (default 9) and FRAMES (60) as arguments. Takes about sixteen minutes on 2 cores.
 set -euo pipefail
 rounds="${1:-9}"
 frames="${2:-60}"
@@ -67,6 +70,26 @@ terms=(shaders/include/scene.glsl "    return pc.terms & ~mapped;"
     "    return (TERM_AMBIENT | TERM_DIFFUSE | TERM_SPECULAR | TERM_EMISSION) & ~mapped;")
 lobe=("$ill" "        return matched * (safe_pow(max(nh, 0.0), shininess) * s.lobe_scale.y * mix(1.0, nl, material.specular.w));"
     "        return vec3(safe_pow(max(nh, 0.0), shininess));")
+# The one light the scene has as the peer has it: LIGHT_COUNT is 1, so the loop unrolls to one pass when the
+# pipeline is built either way; what goes is what the peer lacks, the kind's select, the cone and its reach.
+loop=("$ill" "        bool directional = (LIGHT_KINDS & (1u << k)) != 0u;
+        vec3 lv = directional ? light_position.xyz : light_position.xyz - position;" "        vec3 lv = light_position.xyz - position;"
+    "$ill" "        float reach = 1.0;
+        if ((LIGHT_KINDS & (1u << (k + 16u))) != 0u) {
+            float s = clamp((dot(products.spot.xyz, -l) - products.spot.w) * products.diffuse.w, 0.0, 1.0);
+            reach = s * s;
+            if (reach <= 0.0) {
+                continue; // outside the cone
+            }
+        }" "        const float reach = 1.0;"
+    "$ill" "    uint count = min(LIGHT_COUNT, MAX_LIGHTS);
+    for (uint k = 0u; k < count; ++k) {" "    for (uint k = 0u; k < 1u; ++k) {")
+# Alone, the point light's guard goes with the kind it tests (the guards take it out otherwise).
+alone=("$ill" "        if (!directional && l2 <= MIN_LENGTH2) {
+            continue;
+        }" "")
+split=("$ill" "            lit.specular += products.specular.rgb * specular_factor(n, v, l, nl, t, surface) * reach;"
+    "            lit.base += products.specular.rgb * specular_factor(n, v, l, nl, t, surface) * reach;")
 emission=("$ill" "        lit.specular += current.object.emission.rgb; // m_emi: emitted, so no texture modulates it" "")
 select=(shaders/include/srgb_encode.glsl "    uint code = uint(estimate + 0.5);
     if (abs(fract(estimate) - 0.5) < SRGB_MARGIN) {
@@ -79,7 +102,9 @@ variant shadelab
 variant guards "${guards[@]}"
 variant terms "${terms[@]}"
 variant lobe "${lobe[@]}"
-variant equation "${guards[@]}" "${terms[@]}" "${lobe[@]}" "${emission[@]}"
+variant loop "${loop[@]}" "${alone[@]}"
+variant split "${split[@]}"
+variant equation "${guards[@]}" "${terms[@]}" "${lobe[@]}" "${loop[@]}" "${emission[@]}"
 variant select "${select[@]}"
 variant estimate shaders/include/srgb_encode.glsl "if (abs(fract(estimate) - 0.5) < SRGB_MARGIN) {" "if (false) {"
 # The target folder's binary is this revision's again (the variants' builds replaced it).
@@ -102,7 +127,7 @@ PY
 # here), and each line carries its round, so that a shaded pair is also compared with its own floor timed in the
 # same process, frame by frame (which no drift between processes reaches).
 for r in $(seq "$rounds"); do
-    for who in $(printf '%s\n' wgpu shadelab guards terms lobe equation select estimate |
+    for who in $(printf '%s\n' wgpu shadelab guards terms lobe loop split equation select estimate |
         shuf --random-source=<(yes "$r")); do
         case "$who" in
             wgpu)
@@ -129,7 +154,8 @@ def median(who, pair):
 def over_floor(who, pair, floor):
     return statistics.median(v / times[who][(r, floor)] for (r, p), v in times[who].items() if p == pair)
 columns = [("shadelab:driver", "driver"), ("guards:driver", "no guards"), ("terms:driver", "terms constant"),
-           ("lobe:driver", "the peer's lobe"), ("equation:driver", "the peer's equation"), ("shadelab:exact", "exact")]
+           ("lobe:driver", "the peer's lobe"),
+           ("loop:driver", "one light, as the peer's"), ("split:driver", "one part"), ("equation:driver", "the peer's equation"), ("shadelab:exact", "exact")]
 head = "| pair | " + " | ".join(name for _, name in columns) + " | wgpu |"
 rule = "|---|" + "---|" * (len(columns) + 1)
 print(f"`docs/peer/residual.sh`: the peer's sphere at 64 segments, 1280 × 720, {rounds} rounds of {frames} frames, the")

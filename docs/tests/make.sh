@@ -39,8 +39,10 @@ import re, sys
 log, revision, cores, build, tests, touched, edited, size = sys.argv[1:]
 runs, binary = [], None
 for line in open(log):
-    if m := re.match(r"\s*(Running|Doc-tests) (.+?)( \(|$)", line):
-        binary = m.group(2).strip()
+    if m := re.match(r"\s*Running (.+?)( \(|$)", line):
+        binary = m.group(1).strip()
+    elif m := re.match(r"\s*Doc-tests (.+)$", line):
+        binary = f"doc-tests {m.group(1).strip()}"
     elif m := re.match(r"test result: ok\. (\d+) passed; (\d+) failed; (\d+) ignored.*finished in ([\d.]+)s", line):
         runs.append((binary, int(m.group(1)), float(m.group(4))))
 total = sum(n for _, n, _ in runs)
