@@ -10,12 +10,10 @@ use std::process::{Command, Output};
 use shadelab::model::image::{FloatImage, Rgba8Image};
 use shadelab::model::shading::Variant;
 
-/// The commands that time frames run one at a time, so that they do not time each other.
-static TIMING: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn timing() -> std::sync::MutexGuard<'static, ()> {
-    TIMING.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-}
+// The commands that time frames (chart, auto) run side by side with each other and every other test: what the
+// tests assert of timings is only that a choice follows the rule on the run's own measurements, never which
+// candidate is faster, so another process's load changes no outcome. (Run one at a time, they kept a test thread
+// idle, waiting for the one timing.)
 
 fn shadelab(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(dir).output().expect("the binary runs")
@@ -215,7 +213,6 @@ fn chart_quick_runs_end_to_end_and_writes_its_files() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let _one_at_a_time = timing();
     let o = shadelab(&dir, &["chart", "--quick", "--out", "out"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     for f in ["chart.json", "chart.csv", "summary.md", "chart.svg", "chart.png", "triangles.svg", "triangles.png"] {
@@ -280,7 +277,6 @@ fn auto_gives_each_object_of_the_fixture_what_it_needs_and_the_plan_renders() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let _one_at_a_time = timing();
     let (p, file) = plan(&dir, "object", "0.02", &[]);
     for c in p["choices"].as_array().unwrap() {
         assert_eq!(c["within_tolerance"], true, "{c}");
@@ -358,7 +354,6 @@ fn auto_plans_4x_msaa_when_one_sample_cannot_meet_the_tolerance_against_the_anti
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let _one_at_a_time = timing();
     // At 400x300 the distant sphere's silhouette keeps its 1-sample FLIP above 0.03 against a 16-sample
     // reference whatever its tessellation; 4 samples bring it near 0.02.
     let (p, file) = plan(&dir, "object", "0.025", &["--samples", "16", "--msaa", "1,4"]);
@@ -382,7 +377,6 @@ fn auto_never_takes_a_candidate_measured_slower_for_being_simpler_on_a_fine_mesh
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let _one_at_a_time = timing();
     // 160,000 triangles of one OBJ (no tessellation ladder): lavapipe runs flat's geometry stage per triangle,
     // so flat shading, the simplest variant, measures among the slowest.
     let o = shadelab(&dir, &["export-mesh", "sphere", "--tessellation", "400", "--out", "fine.obj"]);
@@ -418,7 +412,6 @@ fn auto_drops_a_light_that_cannot_reach_an_object_from_its_plan() {
     if !has_device(&dir) {
         return eprintln!("skipping: no Vulkan device");
     }
-    let _one_at_a_time = timing();
     // A floor and a sphere above it; light 1 shines from under the floor, so it reaches the sphere only.
     let scene = "name = \"under\"\n[camera]\nposition = [0, 2, 5]\ntarget = [0, 0.5, 0]\n\
                  [[light]]\ntype = \"point\"\nposition = [2, 4, 3]\n\
@@ -503,7 +496,6 @@ fn spectral_reference_and_auto_say_where_rgb_is_not_enough() {
         "#,
     )
     .unwrap();
-    let _one_at_a_time = timing();
     let args = ["auto", "--scene", "lamps.toml", "--tolerance", "0.05", "--size", "160x120", "--frames", "2"];
     let o = shadelab(&dir, &[&args[..], &["--spectral", "--json"]].concat());
     assert!(o.status.success(), "{}", text(&o.stderr));
