@@ -90,6 +90,14 @@ fn a_quick_bench_writes_a_complete_report_and_compares_against_it() {
     let cook = report.rows.iter().find(|r| r.variant == "phong/cook-torrance" && r.build == "spec").unwrap();
     assert!(markdown.contains(&format!("| phong/cook-torrance | {} | {:.2} |", cook.triangles, cook.gpu_median_ms)));
 
+    // A run whose output would replace its own baseline is refused before it times anything, the baseline kept.
+    let before = std::fs::read(dir.join("run/bench.json")).unwrap();
+    let over = shadelab(&dir, &["bench", "--quick", "--compare", "run/bench.json", "--out", "./run"]);
+    let stderr = String::from_utf8_lossy(&over.stderr);
+    assert!(!over.status.success() && stderr.contains("over the --compare baseline run/bench.json"), "{stderr}");
+    assert!(!stderr.contains("timing"), "refused before the run: {stderr}");
+    assert_eq!(std::fs::read(dir.join("run/bench.json")).unwrap(), before);
+
     let again = shadelab(
         &dir,
         &[

@@ -349,6 +349,20 @@ fn bench(harness: &Harness, args: BenchArgs) -> anyhow::Result<()> {
         encodes: args.encode,
     })?;
     let baseline = args.compare.as_deref().map(crate::studies::bench::read).transpose()?;
+    // An output over the baseline is refused before any timing (writing it would be refused after the run).
+    if let Some(compare) = &args.compare {
+        for name in ["bench.json", "bench.csv", "bench.md"] {
+            let out = args.out.join(name);
+            if crate::util::same_file(compare, &out) {
+                anyhow::bail!(
+                    "--out {} would write {} over the --compare baseline {}: give another --out",
+                    args.out.display(),
+                    out.display(),
+                    compare.display()
+                );
+            }
+        }
+    }
     harness.run_into(&args.out, |h| {
         let report = crate::studies::bench::run(h, &options)?;
         print!("{}", report.tables());
