@@ -1,7 +1,7 @@
 //! The FLIP maps the lab shows, as the UI's own textures: one per view, each an sRGB image uploaded through a
 //! staging buffer in the next frame's command buffer and sampled by egui through a descriptor set of a layout
 //! defined as egui's is. Nothing waits for the device: a map replaced while a frame in flight may still sample
-//! it is kept until that frame is done, and its staging buffer until the frame that copied it is.
+//! it, and a staging buffer a frame copies from, are destroyed once those frames are done (as every resource is).
 
 use std::sync::Arc;
 
@@ -10,8 +10,8 @@ use ash::vk;
 use super::overlay::Overlay;
 use crate::gpu::render::record_staged_copy;
 use crate::gpu::vk::{
-    Buffer, Context, DescriptorPool, DescriptorSetLayout, Error, Image, Recording, Result, Retired, Sampler,
-    whole_image_copy, write_sampled_image,
+    Buffer, Context, DescriptorPool, DescriptorSetLayout, Error, Image, Recording, Result, Sampler, whole_image_copy,
+    write_sampled_image,
 };
 use crate::model::image::Rgba8Image;
 
@@ -48,16 +48,9 @@ impl ErrorMaps {
     }
 
     /// Makes `map` view `view`'s texture (registered with `overlay`) and returns its id; its pixels are copied in
-    /// by the next [`Self::record_uploads`]. The map it replaces is forgotten by `overlay` and kept in `retired`
-    /// until the frame slots in `pending` (those whose submissions may sample it) are done.
-    pub fn set(
-        &mut self,
-        overlay: &mut Overlay,
-        view: usize,
-        map: &Rgba8Image,
-        retired: &mut Retired,
-        pending: &[usize],
-    ) -> Result<egui::TextureId> {
+    /// by the next [`Self::record_uploads`]. The map it replaces is forgotten by `overlay` and dropped (its
+    /// destruction waits for the frames in flight that may sample it).
+    pub fn set(&mut self, overlay: &mut Overlay, view: usize, map: &Rgba8Image) -> Result<egui::TextureId> {
         let name = format!("error map of view {view}");
         if map.width == 0 || map.height == 0 {
             return Err(Error::Invalid(format!("{name} is empty ({}x{})", map.width, map.height)));
@@ -97,7 +90,6 @@ impl ErrorMaps {
         }
         if let Some(old) = self.maps[view].replace(Map { id, image, _pool: pool }) {
             overlay.remove_user_texture(old.id);
-            retired.keep(old, pending.iter().copied());
         }
         // A copy of the replaced map not yet recorded is dropped with it: nothing samples that image any more.
         self.pending.retain(|(v, _)| *v != view);
@@ -106,16 +98,15 @@ impl ErrorMaps {
     }
 
     /// Records the copies of the maps set since the last frame into `rec` (outside a rendering scope, before
-    /// the UI is drawn); their staging buffers are kept in `retired` until frame slot `slot` is done.
-    pub fn record_uploads(&mut self, rec: &Recording<'_>, retired: &mut Retired, slot: usize) {
+    /// the UI is drawn); their staging buffers are dropped, destroyed once this recording's submission is done.
+    pub fn record_uploads(&mut self, rec: &mut Recording<'_>) {
         for (view, staging) in self.pending.drain(..) {
             let Some(map) = self.maps.get(view).and_then(Option::as_ref) else { continue };
             let region = whole_image_copy(map.image.extent());
             // SAFETY: outside a rendering scope (the caller's contract); the image is new, so no other
-            // submission uses it, and it lives in `maps` or `retired` until this slot is done, as the staging
-            // buffer does.
+            // submission uses it; it and the staging buffer, dropped here, are destroyed only after this
+            // recording's submission is done (lifetimes.rs).
             unsafe { record_staged_copy(&self.ctx, rec.raw(), &staging, &map.image, &[region]) };
-            retired.keep(staging, [slot]);
         }
     }
 }

@@ -20,7 +20,7 @@ use crate::gpu::render::encode::{EncodePass, encodes_itself};
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::gpu::vk::{
-    Acquired, Buffer, Commands, Context, Error, Image, MemoryNeed, PresentMode, Result, Retired, Semaphore, Swapchain,
+    Acquired, Buffer, Commands, Context, Error, Image, MemoryNeed, PresentMode, Result, Semaphore, Swapchain,
     TimestampPool,
 };
 use crate::model::Samples;
@@ -114,8 +114,6 @@ pub struct WindowRenderer {
     stale: bool,
     present_mode: PresentMode,
     gpu: GpuScene,
-    /// Scenes replaced while frames in flight read them, destroyed as those frames finish.
-    retired: Retired,
     pass: ForwardPass,
     overlay: Option<Overlay>,
     /// The views' FLIP maps as the UI's textures (made with the first).
@@ -169,7 +167,6 @@ impl WindowRenderer {
             stale: true,
             present_mode,
             gpu,
-            retired: Retired::default(),
             pass,
             overlay: None,
             error_maps: None,
@@ -212,11 +209,9 @@ impl WindowRenderer {
     }
 
     /// Re-uploads the scene (new meshes or materials) without waiting for the GPU: the frames in flight keep
-    /// reading the scene they were recorded with, which is destroyed once they are done.
+    /// reading the scene they were recorded with, whose destruction waits for them (every resource's does).
     pub fn reupload(&mut self, scene: &Scene) -> Result<()> {
-        let gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
-        let pending = self.pending_slots();
-        self.retired.keep(std::mem::replace(&mut self.gpu, gpu), pending);
+        self.gpu = GpuScene::new(&self.ctx, self.pass.set_layouts(), scene, FRAMES_IN_FLIGHT)?;
         Ok(())
     }
 
@@ -224,11 +219,8 @@ impl WindowRenderer {
     /// ask draw it (with its uniforms as their request's baseline scene has them) into view 0's area before the
     /// views, timed, then wipe it.
     pub fn set_baseline(&mut self, scene: Option<&Scene>) -> Result<()> {
-        let next = scene.map(|s| GpuScene::new(&self.ctx, self.pass.set_layouts(), s, FRAMES_IN_FLIGHT)).transpose()?;
-        if let Some(old) = std::mem::replace(&mut self.baseline, next) {
-            let pending = self.pending_slots();
-            self.retired.keep(old, pending);
-        }
+        self.baseline =
+            scene.map(|s| GpuScene::new(&self.ctx, self.pass.set_layouts(), s, FRAMES_IN_FLIGHT)).transpose()?;
         Ok(())
     }
 
@@ -273,18 +265,12 @@ impl WindowRenderer {
         if self.error_maps.is_none() {
             self.error_maps = Some(ErrorMaps::new(&self.ctx)?);
         }
-        let pending = self.pending_slots();
         self.overlay(format)?;
         let overlay = self.overlay.as_mut().expect("made above");
         let maps = self.error_maps.as_mut().expect("made above");
-        let id = maps.set(overlay, view, map, &mut self.retired, &pending)?;
+        let id = maps.set(overlay, view, map)?;
         self.stats.error_maps += 1;
         Ok(id)
-    }
-
-    /// The frame slots whose submissions may still be running (what they use must outlive them).
-    fn pending_slots(&self) -> Vec<usize> {
-        (0..self.frames.len()).filter(|&s| self.frames[s].commands.is_pending()).collect()
     }
 
     /// Queues the UI's texture changes; the next drawn frame uploads them.
@@ -333,7 +319,7 @@ impl WindowRenderer {
     fn wait_idle(&mut self) {
         // SAFETY: the device is valid; waiting has no other effect.
         match unsafe { self.ctx.device().device_wait_idle() } {
-            Ok(()) => self.retired.all_done(),
+            Ok(()) => {}
             Err(e) => log::warn!("vkDeviceWaitIdle failed: {e}"),
         }
     }
@@ -377,7 +363,7 @@ impl WindowRenderer {
         self.depth = None;
         self.linear = None;
         self.multisampled = None;
-        // SAFETY: the device is idle (waited above): no frame that reads the UI's image is pending.
+        // SAFETY: the device is idle (waited above): no frame that binds the UI's descriptor set is pending.
         unsafe { self.ui_cache.forget() };
         self.depth = Some(Image::multisampled(
             &self.ctx,
@@ -430,7 +416,6 @@ impl WindowRenderer {
     fn collect(&mut self, slot: usize) -> Result<()> {
         // A no-op when draw() waited already; it makes the reads below sound whoever calls this.
         self.frames[slot].commands.wait()?;
-        self.retired.done(slot);
         if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
             self.stats.view_ms.copy_from_slice(&marks[FIRST_VIEW..FIRST_VIEW + 4]);
             for v in 0..self.drew_views[slot] {
@@ -473,7 +458,6 @@ impl WindowRenderer {
         let slot = self.current;
         let ctx = self.ctx.clone();
         self.frames[slot].commands.wait()?;
-        self.retired.done(slot);
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (format, extent) = (swapchain.format(), swapchain.extent());
@@ -561,7 +545,7 @@ impl WindowRenderer {
         };
         let mut rec = self.frames[slot].commands.begin()?;
         if let Some(maps) = self.error_maps.as_mut() {
-            maps.record_uploads(&rec, &mut self.retired, slot);
+            maps.record_uploads(&mut rec);
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.begin(&mut rec, slot);
@@ -607,7 +591,7 @@ impl WindowRenderer {
                 t.mark(scope.recording(), slot);
             }
         }
-        scope::end_rendering(&ctx, scope);
+        scope::end_rendering(scope);
         if let Some(linear) = self.linear.as_ref() {
             self.encode.record(&mut rec, linear, &attachments, self.dither);
         }

@@ -16,7 +16,7 @@ use crate::gpu::render::encode::{covering_pipeline, draw_covering_triangle};
 use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::vk::{
     Blend, Context, DescriptorPool, DescriptorSetLayout, Image, Pipeline, PipelineLayout, Recording, Result, Sampler,
-    ShaderModule, image_barrier, spirv, subresource_range, write_sampled_image,
+    ShaderModule, spirv, subresource_range, write_sampled_image,
 };
 
 /// The UI's image, what it holds, and the composite pass.
@@ -81,8 +81,9 @@ impl UiCache {
     /// Forgets the image (the swapchain is being rebuilt, at another size); the next UI frame makes a new one.
     ///
     /// # Safety
-    /// No submitted frame that reads the image may still be pending (the window calls it after waiting for the
-    /// device).
+    /// No submitted frame that composites the UI may still be pending: the next redraw points the descriptor set
+    /// they bind at the new image, rewriting it in place (the window calls this after waiting for the device).
+    /// The image itself may be in use: its destruction waits for the frames that read it.
     pub unsafe fn forget(&mut self) {
         self.image = None;
         self.image_layout = vk::ImageLayout::UNDEFINED;
@@ -159,19 +160,19 @@ impl UiCache {
         let color = subresource_range(vk::ImageAspectFlags::COLOR);
         // The last frames' composites read the image: their reads come before this frame's writes (and a whole
         // drawing discards what it held).
-        let to_attachment = [image_barrier(image.raw(), color)
+        let (attachment, source) = (vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        let before = if partial.is_some() { self.image_layout } else { vk::ImageLayout::UNDEFINED };
+        let to_attachment = [rec
+            .transition(image.raw(), color, before, attachment, "the UI's redraw")
             .src_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COPY)
             .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
-            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
-            .old_layout(if partial.is_some() { self.image_layout } else { vk::ImageLayout::UNDEFINED })
-            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
-        let to_read = [image_barrier(image.raw(), color)
+            .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_READ | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)];
+        let to_read = [rec
+            .transition(image.raw(), color, attachment, source, "the UI's redraw")
             .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
             .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
             .dst_stage_mask(vk::PipelineStageFlags2::COPY)
-            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)
-            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .new_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)];
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)];
         let transparent = vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } };
         let attachment = [vk::RenderingAttachmentInfo::default()
             .image_view(image.view())
@@ -298,7 +299,7 @@ impl UiCache {
         unsafe {
             draw_covering_triangle(&ctx, scope.raw(), &pipeline.1, &self.layout, self.set, image.extent(), &scissors)
         };
-        scope::end_rendering(&ctx, scope);
+        scope::end_rendering(scope);
     }
 
     /// Records the copy of the opaque box from the image into the target (which goes through TRANSFER_DST and
@@ -307,14 +308,18 @@ impl UiCache {
         let image = self.image.as_ref().expect("drawn");
         let color = subresource_range(vk::ImageAspectFlags::COLOR);
         let target_image = target.color().raw();
-        let before = [image_barrier(target_image, color)
+        let (attachment, destination) =
+            (vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL);
+        let step = "the UI's copy into the frame";
+        rec.expect_layout(image.raw(), vk::ImageLayout::TRANSFER_SRC_OPTIMAL, step);
+        let before = [rec
+            .transition(target_image, color, attachment, destination, step)
             .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
             .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
             .dst_stage_mask(vk::PipelineStageFlags2::COPY)
-            .dst_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .new_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)];
-        let after = [image_barrier(target_image, color)
+            .dst_access_mask(vk::AccessFlags2::TRANSFER_WRITE)];
+        let after = [rec
+            .transition(target_image, color, destination, attachment, step)
             .src_stage_mask(vk::PipelineStageFlags2::COPY)
             .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
             .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
@@ -322,9 +327,7 @@ impl UiCache {
                 vk::AccessFlags2::COLOR_ATTACHMENT_READ
                     | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE
                     | vk::AccessFlags2::TRANSFER_READ,
-            )
-            .old_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)
-            .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)];
+            )];
         let layers = vk::ImageSubresourceLayers {
             aspect_mask: vk::ImageAspectFlags::COLOR,
             mip_level: 0,
@@ -371,12 +374,12 @@ impl UiCache {
         };
         let ((src_stage, _), (dst_stage, dst_access)) = (stage_access(self.image_layout), stage_access(layout));
         // Reads before reads: an execution dependency and the layout change.
-        let barrier = [image_barrier(image.raw(), subresource_range(vk::ImageAspectFlags::COLOR))
+        let color = subresource_range(vk::ImageAspectFlags::COLOR);
+        let barrier = [rec
+            .transition(image.raw(), color, self.image_layout, layout, "the UI's composite")
             .src_stage_mask(src_stage)
             .dst_stage_mask(dst_stage)
-            .dst_access_mask(dst_access)
-            .old_layout(self.image_layout)
-            .new_layout(layout)];
+            .dst_access_mask(dst_access)];
         // SAFETY: cmd is recording outside a rendering scope; the image outlives the submission.
         unsafe {
             self.ctx.cmd_pipeline_barrier2(rec.raw(), &vk::DependencyInfo::default().image_memory_barriers(&barrier))

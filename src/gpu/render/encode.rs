@@ -13,7 +13,7 @@ use super::SrgbTable;
 use super::scope::Attachments;
 use crate::gpu::vk::{
     Blend, Buffer, Context, DescriptorPool, DescriptorSetLayout, GraphicsPipelineDesc, Image, Pipeline, PipelineLayout,
-    Recording, Result, Sampler, ShaderModule, Stage, image_barrier, spirv, subresource_range, write_sampled_image,
+    Recording, Result, Sampler, ShaderModule, Stage, spirv, subresource_range, write_sampled_image,
 };
 
 /// Whether `format` applies the sRGB transfer function itself when written: then the pass writes each code's
@@ -193,20 +193,18 @@ impl EncodePass {
         let (source, format) = (source.raw(), target.format());
         let cmd = rec.raw();
         let color = subresource_range(vk::ImageAspectFlags::COLOR);
+        let attachment = vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL;
+        let step = "the encode pass";
         let barriers = [
-            image_barrier(source, color)
+            rec.transition(source, color, attachment, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, step)
                 .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
                 .src_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
                 .dst_stage_mask(vk::PipelineStageFlags2::FRAGMENT_SHADER)
-                .dst_access_mask(vk::AccessFlags2::SHADER_SAMPLED_READ)
-                .old_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .new_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-            image_barrier(target.color().raw(), color)
+                .dst_access_mask(vk::AccessFlags2::SHADER_SAMPLED_READ),
+            rec.transition(target.color().raw(), color, vk::ImageLayout::UNDEFINED, attachment, step)
                 .src_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY)
                 .dst_stage_mask(vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT)
-                .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE)
-                .old_layout(vk::ImageLayout::UNDEFINED)
-                .new_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+                .dst_access_mask(vk::AccessFlags2::COLOR_ATTACHMENT_WRITE),
         ];
         let attachment = [vk::RenderingAttachmentInfo::default()
             .image_view(target.color().view())

@@ -353,6 +353,9 @@ impl ForwardPass {
 
     /// [`ForwardPass::record`] into `viewport` (whose offset may be negative: a target smaller than the view)
     /// with only `scissor` drawn.
+    ///
+    /// # Panics
+    /// When `gpu` was uploaded from a scene with another number of objects than `scene`.
     #[allow(clippy::too_many_arguments)]
     pub fn record_clipped(
         &self,
@@ -364,6 +367,11 @@ impl ForwardPass {
         viewport: vk::Rect2D,
         scissor: vk::Rect2D,
     ) {
+        assert_eq!(
+            scene.objects.len(),
+            gpu.object_count(),
+            "the scene drawn and the scene uploaded differ in their objects: upload it again"
+        );
         let cmd = scope.raw();
         let device = self.ctx.device();
         let vp = vk::Viewport {
@@ -381,7 +389,7 @@ impl ForwardPass {
             device.cmd_set_scissor(cmd, 0, &[scissor]);
             let (mut bound, mut bound_texture) = (None, None);
             for (index, object) in scene.objects.iter().enumerate() {
-                let offset = [(index as u64 * gpu.object_stride) as u32];
+                let offset = [gpu.object_offset(index)];
                 device.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
@@ -402,13 +410,14 @@ impl ForwardPass {
                     );
                     bound_texture = Some(texture);
                 }
-                let mesh = &gpu.meshes[gpu.mesh_of[index]];
-                device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw()], &[0]);
-                device.cmd_bind_index_buffer(cmd, mesh.indices.raw(), 0, vk::IndexType::UINT32);
+                let mesh = gpu.mesh(index);
+                device.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices().raw()], &[0]);
+                device.cmd_bind_index_buffer(cmd, mesh.indices().raw(), 0, vk::IndexType::UINT32);
                 for asked in settings.keys_for(scene, object) {
                     // The pipeline drawing it (one uber pipeline serves every variant: the push constant picks).
                     let key = self.resolve(asked);
-                    if key.pulled && mesh.mesh_set == vk::DescriptorSet::null() {
+                    let mesh_set = mesh.mesh_set();
+                    if key.pulled && mesh_set.is_none() {
                         // Only where the path was chosen by hand on a device with geometry shaders (GpuScene).
                         log::error!("{}: its mesh is too large to draw flat without a geometry stage", object.name);
                         continue;
@@ -421,19 +430,21 @@ impl ForwardPass {
                     let variant = asked.variant.interpolation.value() | asked.variant.reflection.value() << 8;
                     let push = PushConstants { object: index as u32, terms: settings.terms.bits(), variant };
                     device.cmd_push_constants(cmd, self.layout.raw(), self.stages, 0, bytemuck::bytes_of(&push));
-                    if key.pulled {
-                        // Three vertices a triangle, each reading its corners through set 2 (forward.vert).
-                        device.cmd_bind_descriptor_sets(
-                            cmd,
-                            vk::PipelineBindPoint::GRAPHICS,
-                            self.layout.raw(),
-                            2,
-                            &[mesh.mesh_set],
-                            &[],
-                        );
-                        device.cmd_draw(cmd, mesh.index_count, 1, 0, 0);
-                    } else {
-                        device.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                    match mesh_set.filter(|_| key.pulled) {
+                        Some(set) => {
+                            // Three vertices a triangle, each reading its corners through set 2 (forward.vert).
+                            let layout = self.layout.raw();
+                            device.cmd_bind_descriptor_sets(
+                                cmd,
+                                vk::PipelineBindPoint::GRAPHICS,
+                                layout,
+                                2,
+                                &[set],
+                                &[],
+                            );
+                            device.cmd_draw(cmd, mesh.index_count(), 1, 0, 0);
+                        }
+                        None => device.cmd_draw_indexed(cmd, mesh.index_count(), 1, 0, 0, 0),
                     }
                 }
             }

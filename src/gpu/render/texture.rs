@@ -65,8 +65,8 @@ pub fn upload(ctx: &Arc<Context>, texture: &Texture, cutoff: Option<f32>) -> Res
 /// leaving it in `SHADER_READ_ONLY_OPTIMAL` for fragment shaders to sample.
 ///
 /// # Safety
-/// `cmd` is recording outside a rendering scope; `staging` and `image` live until its submission has completed,
-/// and no other pending submission uses `image`.
+/// `cmd` is recording outside a rendering scope (`staging` and `image` may be dropped after: their destruction
+/// waits for the submission), and no other pending submission uses `image`.
 pub unsafe fn record_staged_copy(
     ctx: &Context,
     cmd: vk::CommandBuffer,

@@ -131,8 +131,11 @@ impl Buffer {
 
 impl Drop for Buffer {
     fn drop(&mut self) {
-        // SAFETY: owners drop buffers only after the GPU work using them has completed.
-        unsafe { self.ctx.device.destroy_buffer(self.raw, None) };
-        self.ctx.free(self.allocation.take());
+        let (raw, allocation) = (self.raw, self.allocation.take());
+        self.ctx.release(move |ctx| {
+            // SAFETY: released once no submission that could use the buffer is still open (lifetimes.rs).
+            unsafe { ctx.device.destroy_buffer(raw, None) };
+            ctx.free(allocation);
+        });
     }
 }

@@ -1,16 +1,19 @@
 //! The device context every GPU object shares: device, queue, allocator, debug names, pipeline cache and a pool
 //! for one-shot command buffers. Drop waits idle, saves the cache, drops the allocator, then the device.
 
+use std::collections::HashMap;
 use std::mem::ManuallyDrop;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
+use ash::vk::Handle;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use super::debug::{self, MessageCounts};
 use super::error::{Error, Result, VkResultExt};
 use super::instance::{DeviceInfo, Instance, kind_name};
+use super::lifetimes::{Lifetimes, Serial};
 use super::mask::DeviceMask;
 use super::pipeline_cache;
 use super::selection::{DeviceSelector, check_features, graphics_queue_family, select};
@@ -95,6 +98,10 @@ pub struct Context {
     /// Bytes of a saved cache the pipeline cache started from (0: none, or one refused as corrupt or foreign).
     cache_loaded: usize,
     one_shot_pool: Mutex<vk::CommandPool>,
+    /// The open submissions and the destructions of resources dropped while they are open.
+    lifetimes: Mutex<Lifetimes<Context>>,
+    /// The names given to the images alive, for messages.
+    image_names: Mutex<HashMap<vk::Image, String>>,
     surface: Option<Surface>,
     /// Dropped by hand, last, so that a context whose device is leaked leaks its instance too.
     instance: ManuallyDrop<Instance>,
@@ -271,6 +278,8 @@ impl Context {
             cache_path: options.pipeline_cache.clone(),
             cache_loaded: cache_data.len(),
             one_shot_pool: Mutex::new(pool),
+            lifetimes: Mutex::default(),
+            image_names: Mutex::default(),
             surface,
             instance: ManuallyDrop::new(instance),
         };
@@ -326,8 +335,23 @@ impl Context {
     }
 
     /// Names a handle for validation messages and debuggers.
-    pub fn name<H: vk::Handle>(&self, handle: H, name: &str) {
+    pub fn name<H: vk::Handle + Copy>(&self, handle: H, name: &str) {
+        if H::TYPE == vk::ObjectType::IMAGE {
+            let image = vk::Image::from_raw(handle.as_raw());
+            self.image_names.lock().unwrap_or_else(|p| p.into_inner()).insert(image, name.to_owned());
+        }
         debug::set_name(self.debug.as_ref(), handle, name);
+    }
+
+    /// The name `image` was given ([`Self::name`]), quoted, or its handle.
+    pub fn image_name(&self, image: vk::Image) -> String {
+        let names = self.image_names.lock().unwrap_or_else(|p| p.into_inner());
+        names.get(&image).map_or_else(|| format!("image {image:?}"), |name| format!("\"{name}\""))
+    }
+
+    /// `image` is destroyed: its name goes.
+    pub(crate) fn forget_image_name(&self, image: vk::Image) {
+        self.image_names.lock().unwrap_or_else(|p| p.into_inner()).remove(&image);
     }
 
     /// The allocator; every allocation goes through it.
@@ -426,6 +450,37 @@ impl Context {
         }
     }
 
+    fn lifetimes(&self) -> MutexGuard<'_, Lifetimes<Context>> {
+        self.lifetimes.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// A submission begins recording: resources dropped from now until [`Self::close_submission`] are destroyed
+    /// only after it (see [`super::lifetimes`]).
+    pub(crate) fn open_submission(&self) -> Serial {
+        self.lifetimes().open()
+    }
+
+    /// Submission `serial` is done (its fence waited, or it was never submitted): destroys what waited only for
+    /// it.
+    pub(crate) fn close_submission(&self, serial: Serial) {
+        let ready = self.lifetimes().close(serial);
+        ready.into_iter().for_each(|destroy| destroy(self));
+    }
+
+    /// Destroys a dropped resource with `destroy`: at once when no submission is open, else once every
+    /// submission open now is done — the one way every resource type here destroys its handles.
+    pub(crate) fn release(&self, destroy: impl FnOnce(&Context) + Send + 'static) {
+        let now = self.lifetimes().release(Box::new(destroy));
+        if let Some(destroy) = now {
+            destroy(self);
+        }
+    }
+
+    /// How many dropped resources wait for open submissions before they are destroyed.
+    pub fn deferred_destructions(&self) -> usize {
+        self.lifetimes().waiting()
+    }
+
     /// Validation message counters (`None` when the layer is not active).
     pub fn message_counts(&self) -> Option<Arc<MessageCounts>> {
         self.instance.message_counts()
@@ -443,7 +498,9 @@ impl Context {
         // SAFETY: the pool is locked, so no other thread records from it.
         let cmd = unsafe { self.device.allocate_command_buffers(&alloc) }.ctx("vkAllocateCommandBuffers")?[0];
         self.name(cmd, "one-shot command buffer");
+        let serial = self.open_submission();
         let result = self.submit_wait(cmd, record);
+        self.close_submission(serial);
         // SAFETY: the submission has completed (or never started) when submit_wait returns.
         unsafe { self.device.free_command_buffers(*pool, &[cmd]) };
         result
@@ -524,6 +581,9 @@ impl Drop for Context {
         // makes sure no submission still runs before the allocator and device are destroyed.
         unsafe {
             let _ = self.device.device_wait_idle();
+            // Idle: what waited for submissions can go (each holds no Arc to this context, so none is lost).
+            let waiting = self.lifetimes().drain();
+            waiting.into_iter().for_each(|destroy| destroy(self));
             self.save_pipeline_cache();
             self.device.destroy_pipeline_cache(self.pipeline_cache, None);
             self.device.destroy_command_pool(*self.one_shot_pool.get_mut().unwrap_or_else(|p| p.into_inner()), None);

@@ -275,13 +275,17 @@ pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRa
 
 impl Drop for Image {
     fn drop(&mut self) {
-        // SAFETY: owners drop images only after the GPU work using them has completed.
-        unsafe {
-            if self.view != vk::ImageView::null() {
-                self.ctx.device.destroy_image_view(self.view, None);
+        let (raw, view, allocation) = (self.raw, self.view, self.allocation.take());
+        self.ctx.release(move |ctx| {
+            // SAFETY: released once no submission that could use the image is still open (lifetimes.rs).
+            unsafe {
+                if view != vk::ImageView::null() {
+                    ctx.device.destroy_image_view(view, None);
+                }
+                ctx.device.destroy_image(raw, None);
             }
-            self.ctx.device.destroy_image(self.raw, None);
-        }
-        self.ctx.free(self.allocation.take());
+            ctx.forget_image_name(raw);
+            ctx.free(allocation);
+        });
     }
 }

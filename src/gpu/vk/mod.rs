@@ -10,11 +10,11 @@ mod debug;
 mod error;
 mod image;
 mod instance;
+mod lifetimes;
 mod mask;
 mod pipeline;
 pub mod pipeline_cache;
 mod query;
-mod retired;
 mod sampler;
 mod selection;
 mod shader;
@@ -36,7 +36,6 @@ pub use pipeline::{
     write_sampled_image,
 };
 pub use query::{PipelineStats, StatisticsQuery, TimestampPool};
-pub use retired::Retired;
 pub use sampler::Sampler;
 pub use selection::DeviceSelector;
 pub use shader::{ShaderModule, spirv};

@@ -160,8 +160,9 @@ impl Pipeline {
 
 impl Drop for Pipeline {
     fn drop(&mut self) {
-        // SAFETY: owners drop pipelines only after the command buffers using them have completed.
-        unsafe { self.ctx.device.destroy_pipeline(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that could bind the pipeline is still open (lifetimes.rs).
+        self.ctx.release(move |ctx| unsafe { ctx.device.destroy_pipeline(raw, None) });
     }
 }
 
@@ -198,8 +199,10 @@ impl PipelineLayout {
 
 impl Drop for PipelineLayout {
     fn drop(&mut self) {
-        // SAFETY: dropped after every pipeline made with it.
-        unsafe { self.ctx.device.destroy_pipeline_layout(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that could use the layout (binding sets, pushing constants) is
+        // still open (lifetimes.rs); pipelines made with it may outlive it.
+        self.ctx.release(move |ctx| unsafe { ctx.device.destroy_pipeline_layout(raw, None) });
     }
 }
 
@@ -243,8 +246,10 @@ impl DescriptorSetLayout {
 
 impl Drop for DescriptorSetLayout {
     fn drop(&mut self) {
-        // SAFETY: dropped after the pipeline layouts and pools that use it.
-        unsafe { self.ctx.device.destroy_descriptor_set_layout(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no open submission could use it; sets allocated with it are not updated after
+        // (their owners drop the layout after the pool, as fields in that order).
+        self.ctx.release(move |ctx| unsafe { ctx.device.destroy_descriptor_set_layout(raw, None) });
     }
 }
 
@@ -285,8 +290,9 @@ impl DescriptorPool {
 
 impl Drop for DescriptorPool {
     fn drop(&mut self) {
-        // SAFETY: dropped after the command buffers that bound its sets have completed.
-        unsafe { self.ctx.device.destroy_descriptor_pool(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that could bind its sets is still open (lifetimes.rs).
+        self.ctx.release(move |ctx| unsafe { ctx.device.destroy_descriptor_pool(raw, None) });
     }
 }
 

@@ -139,8 +139,9 @@ impl TimestampPool {
 
 impl Drop for TimestampPool {
     fn drop(&mut self) {
-        // SAFETY: the owner waits for its frames' fences before dropping the pool.
-        unsafe { self.ctx.device().destroy_query_pool(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that could write its queries is still open (lifetimes.rs).
+        self.ctx.release(move |ctx| unsafe { ctx.device().destroy_query_pool(raw, None) });
     }
 }
 
@@ -193,8 +194,9 @@ impl StatisticsQuery {
         Ok(Some(Self { ctx: ctx.clone(), raw }))
     }
 
-    /// Resets and begins the query (outside a rendering scope).
-    pub fn begin(&self, rec: &Recording<'_>) {
+    /// Resets and begins the query: outside a rendering scope, where a reset may be recorded (so it takes the
+    /// recording mutably, which an open scope holds).
+    pub fn begin(&self, rec: &mut Recording<'_>) {
         let cmd = rec.raw();
         // SAFETY: cmd is recording; the previous result was read after its fence.
         unsafe {
@@ -233,7 +235,8 @@ impl StatisticsQuery {
 
 impl Drop for StatisticsQuery {
     fn drop(&mut self) {
-        // SAFETY: the owner waits for the fence of the last submission using the query.
-        unsafe { self.ctx.device().destroy_query_pool(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that could write the query is still open (lifetimes.rs).
+        self.ctx.release(move |ctx| unsafe { ctx.device().destroy_query_pool(raw, None) });
     }
 }

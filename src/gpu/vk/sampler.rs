@@ -61,7 +61,8 @@ impl Sampler {
 
 impl Drop for Sampler {
     fn drop(&mut self) {
-        // SAFETY: dropped after the command buffers using it have completed.
-        unsafe { self.ctx.device.destroy_sampler(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that could use the sampler is still open (lifetimes.rs).
+        self.ctx.release(move |ctx| unsafe { ctx.device.destroy_sampler(raw, None) });
     }
 }

@@ -272,12 +272,18 @@ impl Swapchain {
 
 impl Drop for Swapchain {
     fn drop(&mut self) {
-        // SAFETY: the owner waits for the GPU to finish with the swapchain before dropping it.
-        unsafe {
-            for &view in &self.views {
-                self.ctx.device().destroy_image_view(view, None);
+        let (raw, views, loader) = (self.raw, std::mem::take(&mut self.views), self.loader.clone());
+        let images = std::mem::take(&mut self.images);
+        self.ctx.release(move |ctx| {
+            images.into_iter().for_each(|image| ctx.forget_image_name(image));
+            // SAFETY: released once no submission that could draw into its images is still open (lifetimes.rs);
+            // the window waits for the device (presentation included) before it drops a swapchain.
+            unsafe {
+                for view in views {
+                    ctx.device().destroy_image_view(view, None);
+                }
+                loader.destroy_swapchain(raw, None);
             }
-            self.loader.destroy_swapchain(self.raw, None);
-        }
+        });
     }
 }

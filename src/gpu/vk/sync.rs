@@ -70,7 +70,9 @@ impl Semaphore {
 
 impl Drop for Semaphore {
     fn drop(&mut self) {
-        // SAFETY: owners drop a semaphore only when nothing pending uses it (see the type's doc).
-        unsafe { self.ctx.device().destroy_semaphore(self.raw, None) };
+        let raw = self.raw;
+        // SAFETY: released once no submission that waits on or signals it is still open (lifetimes.rs); the
+        // window waits for the device before it drops what presentation waits on.
+        self.ctx.release(move |ctx| unsafe { ctx.device().destroy_semaphore(raw, None) });
     }
 }

@@ -146,7 +146,7 @@ impl Runner {
         }
         let stats = self.statistics.as_ref().filter(|_| with_stats);
         if let Some(q) = stats {
-            q.begin(&rec);
+            q.begin(&mut rec);
         }
         let attachments = target.attachments();
         let frame = Frame {
