@@ -351,7 +351,7 @@ fn bench(harness: &Harness, args: BenchArgs) -> anyhow::Result<()> {
     let baseline = args.compare.as_deref().map(crate::studies::bench::read).transpose()?;
     // An output over the baseline is refused before any timing (writing it would be refused after the run).
     if let Some(compare) = &args.compare {
-        for name in ["bench.json", "bench.csv", "bench.md"] {
+        for name in crate::studies::bench::FILES {
             let out = args.out.join(name);
             if crate::util::same_file(compare, &out) {
                 anyhow::bail!(

@@ -265,12 +265,13 @@ fn capture(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Vec<Capt
     Ok(rows)
 }
 
-/// Writes `bench.json`, `bench.csv` and `bench.md` into `dir` (atomically) and returns their paths.
+/// The names of the files [`write`] writes into its folder: the report as JSON, CSV and Markdown.
+pub const FILES: [&str; 3] = ["bench.json", "bench.csv", "bench.md"];
+
+/// Writes [`FILES`] into `dir` (atomically) and returns their paths.
 pub fn write(report: &Report, dir: &Path) -> anyhow::Result<[PathBuf; 3]> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let json = dir.join("bench.json");
-    let csv = dir.join("bench.csv");
-    let markdown = dir.join("bench.md");
+    let [json, csv, markdown] = FILES.map(|name| dir.join(name));
     let text = serde_json::to_string_pretty(report).context("cannot serialise the report")?;
     crate::util::write_atomic(&json, text.as_bytes()).with_context(|| format!("cannot write {}", json.display()))?;
     crate::util::write_atomic(&csv, report.csv().as_bytes())
