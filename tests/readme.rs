@@ -97,3 +97,62 @@ fn blocks_are_found_between_their_markers() {
     assert_eq!((found[0].0.as_str(), found[0].1.as_str()), ("x.md", "one\ntwo\n"));
     assert_eq!((found[1].0.as_str(), found[1].1.as_str()), ("y.md", ""));
 }
+
+/// Every link target of `text` (a Markdown file at `from`) that is a path: `](path)`, without its `#anchor`; a
+/// leading `/` is the repository's root.
+fn linked_paths(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("](") {
+        rest = &rest[i + 2..];
+        let Some(end) = rest.find(')') else { break };
+        let target = rest[..end].split('#').next().unwrap_or_default().trim();
+        let external = target.contains("://") || target.starts_with("mailto:");
+        if !target.is_empty() && !external && !target.contains(' ') {
+            out.push(target.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn every_link_of_the_readme_and_the_guide_leads_to_a_file() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut broken = Vec::new();
+    for document in documents(root) {
+        let text = std::fs::read_to_string(&document).expect("a readable document");
+        let folder = document.parent().expect("a file has a folder");
+        for target in linked_paths(&text) {
+            let path = match target.strip_prefix('/') {
+                Some(from_root) => root.join(from_root),
+                None => folder.join(&target),
+            };
+            if !path.exists() {
+                broken.push(format!("{}: {target}", document.strip_prefix(root).unwrap_or(&document).display()));
+            }
+        }
+    }
+    assert!(broken.is_empty(), "links to nothing:\n{}", broken.join("\n"));
+}
+
+#[test]
+fn the_readme_is_one_screen_and_the_guide_reaches_every_page() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).expect("README.md");
+    let lines = readme.lines().count();
+    assert!(lines <= 300, "README.md has {lines} lines: move detail into docs/ (at most 300)");
+    assert!(linked_paths(&readme).iter().any(|l| l == "docs/README.md"), "the README links no docs/README.md");
+    // The two commands of a fresh machine, as the brief names them.
+    for command in ["./scripts/install-system-deps.sh && cargo run --release", "cargo test"] {
+        assert!(readme.lines().any(|l| l.trim() == command), "the README's quick start lacks `{command}`");
+    }
+    let index = std::fs::read_to_string(root.join("docs/README.md")).expect("docs/README.md");
+    let linked = linked_paths(&index);
+    for page in std::fs::read_dir(root.join("docs")).expect("docs/") {
+        let name = page.expect("an entry").file_name().to_string_lossy().into_owned();
+        let included = name == "auto-fixture-plan.md"; // a study's output, included by studies.md
+        if name.ends_with(".md") && name != "README.md" && !included {
+            assert!(linked.contains(&name), "docs/README.md does not link docs/{name}");
+        }
+    }
+}

@@ -118,7 +118,7 @@ fn check_lines(c: &ObjectCheck) -> String {
          as measured (mean and p99): {} of {}\n{}{}",
         s.points,
         s.unmeasured,
-        crate::studies::live::fit::MEASURED_UP_TO,
+        crate::studies::live::MEASURED_UP_TO,
         s.choices_within,
         s.choices,
         line("mean", &s.mean),
@@ -172,7 +172,7 @@ fn markdown(scene: &str, models: &[ErrorModel], checks: &[ObjectCheck], quick: b
              tolerances 0.01, 0.02 and 0.05 (the p99 within ten times each) checked by measurement:\n\n\
              | object | statistic | points | abs(measured - predicted): median | p90 | measured / predicted: median \
              | p10 - p90 | choices within their bound as measured |\n|---|---|---|---|---|---|---|---|\n",
-            crate::studies::live::fit::MEASURED_UP_TO
+            crate::studies::live::MEASURED_UP_TO
         );
         for c in checks {
             let s = &c.spread;

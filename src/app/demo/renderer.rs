@@ -456,7 +456,6 @@ impl WindowRenderer {
             self.rebuild(scene)?;
         }
         let slot = self.current;
-        let ctx = self.ctx.clone();
         self.frames[slot].commands.wait()?;
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
@@ -531,6 +530,43 @@ impl WindowRenderer {
             Some(generation) if swapchain.copyable() => Some((pixels_buffer("views for measuring")?, generation)),
             _ => None,
         };
+        let steps = FrameSteps {
+            slot,
+            index,
+            draws: &draws,
+            baseline,
+            readback: readback.as_ref(),
+            capture: capture.as_ref().map(|(buffer, _)| buffer),
+        };
+        self.record_frame(scene, request, &steps)?;
+        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        self.frames[slot].capture = capture.map(|(buffer, generation)| (buffer, generation, extent, format));
+        let rebuild = swapchain.present(index)? || suboptimal;
+        self.stats.frames += 1;
+        self.current = (slot + 1) % FRAMES_IN_FLIGHT;
+        if let (Some(path), Some(buffer)) = (request.screenshot, readback) {
+            // Waiting makes the copy visible to the host.
+            self.frames[slot].commands.wait()?;
+            // SAFETY: waited for just above.
+            let image = unsafe { read_pixels(&buffer, extent, format) }?;
+            image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
+        }
+        if rebuild {
+            self.stale = true;
+        }
+        Ok(Drawn::Frame)
+    }
+
+    /// Records the frame's steps into slot `steps.slot`'s command buffer, in the order they must run, and
+    /// submits it: the error maps' uploads, the views' scope (the baseline drawn, timed and wiped, then each
+    /// view, each timed), the encode pass, the copy of the views for measuring, the UI (drawn again where it
+    /// changed, then composited), and the finish that leaves the swapchain image ready to present (copied for
+    /// a screenshot first). Each image transition is checked against the step before it (`Recording::transition`).
+    fn record_frame(&mut self, scene: &Scene, request: &FrameRequest<'_>, steps: &FrameSteps<'_>) -> Result<()> {
+        let (slot, index) = (steps.slot, steps.index);
+        let ctx = self.ctx.clone();
+        let swapchain = self.swapchain.as_ref().expect("rebuilt before the frame");
+        let (format, extent) = (swapchain.format(), swapchain.extent());
         let swapchain_copy_target = swapchain.writable();
         let depth = self.depth.as_ref().expect("made with the swapchain");
         // What the encode pass, the copies, the overlay and presentation use: the swapchain image.
@@ -557,7 +593,7 @@ impl WindowRenderer {
             slot,
             attachments: &views,
             clear: scene.background.extend(1.0).to_array(),
-            readback: readback.as_ref(),
+            readback: steps.readback,
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
         let scope = frame.begin(&ctx, &mut rec);
@@ -565,19 +601,20 @@ impl WindowRenderer {
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(scope.recording(), slot);
         }
-        if let (Some((settings, area)), Some(gpu), Some(b)) = (baseline, self.baseline.as_ref(), request.baseline) {
+        if let (Some((settings, area)), Some(gpu), Some(b)) = (steps.baseline, self.baseline.as_ref(), request.baseline)
+        {
             self.pass.record(&scope, b, gpu, slot, &settings, area);
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(scope.recording(), slot);
         }
-        if let Some((_, area)) = baseline {
+        if let Some((_, area)) = steps.baseline {
             scope::clear_area(&ctx, &scope, views.store(), scene.background.extend(1.0).to_array(), area);
         }
         if let Some(t) = self.timestamps.as_mut() {
             t.mark(scope.recording(), slot);
         }
-        for (k, (settings, area)) in draws.iter().enumerate() {
+        for (k, (settings, area)) in steps.draws.iter().enumerate() {
             // A view showing another's error map is painted by the UI; its own render is not drawn.
             if request.views[k].shows == Shows::Image {
                 frame.view(&scope, settings, *area);
@@ -587,7 +624,7 @@ impl WindowRenderer {
             }
         }
         if let Some(t) = self.timestamps.as_mut() {
-            for _ in draws.len()..4 {
+            for _ in steps.draws.len()..4 {
                 t.mark(scope.recording(), slot);
             }
         }
@@ -595,7 +632,7 @@ impl WindowRenderer {
         if let Some(linear) = self.linear.as_ref() {
             self.encode.record(&mut rec, linear, &attachments, self.dither);
         }
-        if let Some((buffer, _)) = &capture {
+        if let Some(buffer) = steps.capture {
             scope::copy_between(&ctx, &mut rec, &attachments, buffer);
         }
         if let Some(t) = self.timestamps.as_mut() {
@@ -612,34 +649,30 @@ impl WindowRenderer {
             self.stats.ui_shown += 1;
         }
         self.drew_ui[slot] = request.ui.is_some();
-        self.drew_baseline[slot] = baseline.is_some();
-        self.drew_views[slot] = draws.len();
+        self.drew_baseline[slot] = steps.baseline.is_some();
+        self.drew_views[slot] = steps.draws.len();
         if let Some(t) = self.timestamps.as_mut() {
             t.end(&rec, slot);
         }
-        scope::finish(&ctx, &mut rec, &attachments, readback.as_ref(), vk::ImageLayout::PRESENT_SRC_KHR);
-        let swapchain = self.swapchain.as_ref().expect("rebuilt above");
+        scope::finish(&ctx, &mut rec, &attachments, steps.readback, vk::ImageLayout::PRESENT_SRC_KHR);
         let finished = &swapchain.render_finished()[index as usize];
         // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline
         // builds, the screenshot buffer) leaves nothing pending, so the next draw() does not wait for ever.
         let wait = [(&self.acquired[slot], vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)];
         rec.end()?.submit_with(&wait, Some(finished))?;
-        self.frames[slot].capture = capture.map(|(buffer, generation)| (buffer, generation, extent, format));
-        let rebuild = swapchain.present(index)? || suboptimal;
-        self.stats.frames += 1;
-        self.current = (slot + 1) % FRAMES_IN_FLIGHT;
-        if let (Some(path), Some(buffer)) = (request.screenshot, readback) {
-            // Waiting makes the copy visible to the host.
-            self.frames[slot].commands.wait()?;
-            // SAFETY: waited for just above.
-            let image = unsafe { read_pixels(&buffer, extent, format) }?;
-            image.write_png(path).map_err(|e| Error::Invalid(format!("{e:#}")))?;
-        }
-        if rebuild {
-            self.stale = true;
-        }
-        Ok(Drawn::Frame)
+        Ok(())
     }
+}
+
+/// What one frame's recording draws, besides the scene and the request: its slot, its swapchain image, the
+/// views' settings and areas, live planning's baseline, and where the screenshot and the measured views go.
+struct FrameSteps<'a> {
+    slot: usize,
+    index: u32,
+    draws: &'a [(DrawSettings, vk::Rect2D)],
+    baseline: Option<(DrawSettings, vk::Rect2D)>,
+    readback: Option<&'a Buffer>,
+    capture: Option<&'a Buffer>,
 }
 
 /// The RGBA8 image in a finished readback of a swapchain image.

@@ -47,3 +47,35 @@ impl Drop for ShaderModule {
         unsafe { self.ctx.device.destroy_shader_module(self.raw, None) };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::spirv;
+    use crate::model::shading::{Interpolation, Output, Reflection, SurfaceInputs, Varyings};
+
+    #[test]
+    fn every_pipeline_finds_its_modules() {
+        let has = |table: &[(u32, &[u8])], set: Varyings| table.iter().any(|(bits, b)| *bits == set.0 && !b.is_empty());
+        for &i in Interpolation::ALL {
+            for &r in Reflection::ALL {
+                for &o in Output::ALL {
+                    for surface in SurfaceInputs::KINDS {
+                        let plain = Varyings::fragment(i.value(), r.value(), o.value(), surface);
+                        for set in [plain, plain.screen_multisampled()] {
+                            let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
+                            assert!(frag, "{i}/{r} {o}: {set:?}");
+                            let vertex = set.vertex(r.value(), surface.coloured);
+                            assert!(has(spirv::FORWARD_VERT_SETS, vertex), "{i}/{r} {o}: {set:?}");
+                            // Flat's face colour: a geometry stage, or without one a vertex stage that pulls.
+                            if i == Interpolation::Flat && set.contains(Varyings::FLAT) {
+                                assert!(has(spirv::FLAT_GEOM_SETS, set), "{i}/{r} {o}: {set:?}");
+                                let pulled = set.pulled(r.value(), surface.coloured);
+                                assert!(has(spirv::FORWARD_VERT_PULLED_SETS, pulled), "{i}/{r} {o}: {pulled:?}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -178,6 +178,16 @@ impl FloatImage {
     }
 }
 
+impl Rgba8Image {
+    /// Reads a PNG of any colour type and bit depth, converted to 8-bit RGBA (its header's size checked first).
+    pub fn read_png(path: &std::path::Path) -> anyhow::Result<Self> {
+        let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "PNG image")
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        header_size(ImageKind::Png, &bytes).with_context(|| format!("{}", path.display()))?;
+        super::decode_png(&bytes).with_context(|| format!("{} is not a readable PNG", path.display()))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -122,15 +122,6 @@ impl Rgba8Image {
         crate::util::write_atomic(path, &bytes)
             .with_context(|| format!("cannot write {} — check that the folder exists and is writable", path.display()))
     }
-
-    /// Reads a PNG of any colour type and bit depth, converted to 8-bit RGBA.
-    pub fn read_png(path: &Path) -> anyhow::Result<Self> {
-        use anyhow::Context as _;
-        let bytes = crate::util::read_limited(path, crate::util::limits::IMAGE, "PNG image")
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        files::header_size(files::ImageKind::Png, &bytes).with_context(|| format!("{}", path.display()))?;
-        decode_png(&bytes).with_context(|| format!("{} is not a readable PNG", path.display()))
-    }
 }
 
 /// The width and height a PNG's header declares, read without decoding any pixel.

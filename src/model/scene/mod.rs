@@ -6,6 +6,7 @@ mod file;
 mod file_colours;
 pub mod framing;
 pub mod geometry;
+mod given;
 mod gltf_file;
 mod gltf_material;
 mod gltf_uri;
@@ -16,6 +17,7 @@ pub mod model_file;
 mod mtl_maps;
 pub mod obj;
 pub mod obj_export;
+mod open;
 mod oracle_input;
 mod orientation;
 mod part;
@@ -35,12 +37,12 @@ use crate::model::shading::{Material, Reflection, check_colour};
 
 pub use camera::{Camera, FovAxis};
 pub use file::{load_scene, parse_scene};
+pub use given::{Given, GivenMetal, LightSpectra, SceneSpectra, SurfaceSpectra};
 pub use light::{Light, LightKind};
 pub use mesh::{Mesh, Vertex};
 pub use model_file::is_model;
 pub use orientation::{Axis, ModelView, Side, ViewChoice, parse_orbit, parse_view};
 pub use primitives::{MAX_MESH_BYTES, MAX_TESSELLATION, Shape};
-pub use spectra::{Given, GivenMetal, LightSpectra, SceneSpectra, SurfaceSpectra};
 pub use texture::{
     MAX_TEXTURE_PIXELS, MAX_TEXTURE_SIDE, MipLevel, TermMaps, TexelEncoding, Texels, Texture, TextureError,
 };
@@ -259,50 +261,5 @@ impl Scene {
             }
         }
         Ok(())
-    }
-
-    /// The path and text of a built-in scene (`default`), a scene file, or the scene that frames a model file
-    /// ([`framing`]): what [`Scene::open`] parses.
-    pub fn source(name_or_path: &str) -> Result<(PathBuf, String), SceneError> {
-        if name_or_path == "default" {
-            return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
-        }
-        let path = Path::new(name_or_path);
-        if is_model(path) {
-            return Ok((path.with_extension("obj.toml"), framing::scene_text_for_model(path)?.0));
-        }
-        let text = crate::util::read_text_limited(path, crate::util::limits::SCENE, "scene file")
-            .map_err(|e| SceneError::io(path, &e))?;
-        Ok((path.to_path_buf(), text))
-    }
-
-    /// What the model file `path` holds, in one line ([`framing::ModelSummary`]).
-    pub fn model_summary(path: &Path) -> Result<framing::ModelSummary, SceneError> {
-        framing::scene_text_for_model(path).map(|(_, summary)| summary)
-    }
-
-    /// A built-in scene by name (`default`), a scene file by path (`.toml`, or no extension), or a model file
-    /// framed as [`framing`] says; any other extension is an error that lists the ones read.
-    pub fn open(name_or_path: &str) -> Result<Self, SceneError> {
-        let path = Path::new(name_or_path);
-        match name_or_path {
-            "default" => Ok(Self::default_scene()),
-            _ if is_model(path) => {
-                let (scene_path, text) = Self::source(name_or_path)?;
-                parse_scene(&text, &scene_path)
-            }
-            _ if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => load_scene(path),
-            // A scene file may lack an extension; a name that is no file, or has another extension, is neither.
-            _ if path.extension().is_none() && path.exists() => load_scene(path),
-            _ => Err(SceneError::at(
-                path,
-                None,
-                format!(
-                    "neither a built-in scene (default), a scene file (.toml) nor a model file ({}) — give one of \
-                     those",
-                    model_file::MODEL_EXTENSIONS
-                ),
-            )),
-        }
     }
 }

@@ -8,7 +8,8 @@ use std::f64::consts::PI;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
-use super::oracle::{MIN_ROUGHNESS, ggx, smith_visibility, specular_factor};
+use super::MIN_ROUGHNESS;
+use super::oracle::{ggx, smith_visibility, specular_factor};
 use super::{Material, Reflection};
 
 /// An integral and how far it may be from the exact value.

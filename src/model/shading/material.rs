@@ -4,6 +4,9 @@ use glam::{DVec3, Vec3};
 
 use super::{Fresnel, Reflection};
 
+/// Below this roughness the microfacet lobes are clamped (D would overflow; the highlight is sub-pixel anyway).
+pub const MIN_ROUGHNESS: f64 = 0.01;
+
 /// A metal's complex index of refraction n + i k, per RGB channel: what the physical models' Fresnel term is of
 /// instead of `ior` (the spectral reference takes it per wavelength; docs/models.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,12 +31,12 @@ pub struct Pbr {
 }
 
 impl Pbr {
-    /// The point's metallic, roughness α (at least [`super::oracle::MIN_ROUGHNESS`]) and F0 per channel, at a
+    /// The point's metallic, roughness α (at least [`MIN_ROUGHNESS`]) and F0 per channel, at a
     /// texel of the metallic-roughness texture `texel` (its values / 255) on a base colour `base`.
     pub fn at(&self, texel: [f32; 4], base: Vec3) -> (f32, f32, Vec3) {
         let metallic = (texel[2] * self.metallic).clamp(0.0, 1.0);
         let r = (texel[1] * self.roughness).clamp(0.0, 1.0);
-        let alpha = (r * r).max(super::oracle::MIN_ROUGHNESS as f32);
+        let alpha = (r * r).max(MIN_ROUGHNESS as f32);
         let f0 = Vec3::splat(self.dielectric_f0).lerp(base, metallic).clamp(Vec3::ZERO, Vec3::ONE);
         (metallic, alpha, f0)
     }
@@ -125,7 +128,7 @@ impl Default for Material {
 /// The Blinn-Phong exponent whose lobe matches a Beckmann distribution of roughness `m`: near its peak
 /// exp(−tan²α / m²) ≈ cos^s α with s = 2 / m² − 2 (Walter et al. 2007).
 pub fn blinn_exponent(m: f64) -> f64 {
-    let m = m.max(super::oracle::MIN_ROUGHNESS);
+    let m = m.max(MIN_ROUGHNESS);
     (2.0 / (m * m) - 2.0).clamp(0.0, 1.0e4)
 }
 
@@ -140,7 +143,7 @@ impl Material {
         let n = f64::from(self.shininess).max(0.0);
         let lobe = matches!(reflection, Reflection::Phong | Reflection::BlinnPhong);
         if self.physical && lobe {
-            let m = f64::from(self.roughness).max(super::oracle::MIN_ROUGHNESS);
+            let m = f64::from(self.roughness).max(MIN_ROUGHNESS);
             return 1.0 / (4.0 * m * m);
         }
         match reflection {

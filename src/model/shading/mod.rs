@@ -11,7 +11,9 @@ pub mod scanline;
 mod variant;
 mod varyings;
 
-pub use material::{Conductor, MAX_COLOUR, MAX_CONDUCTOR_INDEX, Material, Pbr, blinn_exponent, check_colour};
+pub use material::{
+    Conductor, MAX_COLOUR, MAX_CONDUCTOR_INDEX, MIN_ROUGHNESS, Material, Pbr, blinn_exponent, check_colour,
+};
 pub use radiance::{Channels, Fresnel, fresnel_conductor, fresnel_dielectric};
 pub use variant::{
     Build, Encode, InterpSpace, Interpolation, Output, Reflection, SpecConstants, Store, Terms, UnknownName, Variant,

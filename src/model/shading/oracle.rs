@@ -8,10 +8,8 @@ use glam::{DVec3, DVec4};
 
 use super::Material;
 pub use super::fresnel_dielectric;
-use super::{Channels, Fresnel, Reflection, Terms};
+use super::{Channels, Fresnel, MIN_ROUGHNESS, Reflection, Terms};
 
-/// Below this roughness the microfacet lobes are clamped (D would overflow; the highlight is sub-pixel anyway).
-pub const MIN_ROUGHNESS: f64 = 0.01;
 /// Below this isotropy Schlick's A(w) is clamped (it diverges as p → 0).
 pub const MIN_ISOTROPY: f64 = 0.01;
 /// Smallest cosine the physical models divide by.

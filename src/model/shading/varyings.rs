@@ -48,7 +48,7 @@ impl SurfaceInputs {
     /// An untextured, opaque surface.
     pub const PLAIN: Self = Self { textured: false, cutout: false, maps: 0, coloured: false };
     /// Every kind of surface a pipeline can draw, for what build.rs compiles.
-    const KINDS: [Self; 64] = {
+    pub const KINDS: [Self; 64] = {
         let mut kinds = [Self::PLAIN; 64];
         let mut i = 0;
         while i < 64 {
@@ -324,30 +324,7 @@ mod tests {
     }
 
     #[test]
-    fn every_pipeline_finds_its_modules() {
-        use crate::gpu::vk::spirv;
-        let has = |table: &[(u32, &[u8])], set: Varyings| table.iter().any(|(bits, b)| *bits == set.0 && !b.is_empty());
-        for &i in Interpolation::ALL {
-            for &r in Reflection::ALL {
-                for &o in Output::ALL {
-                    for surface in SurfaceInputs::KINDS {
-                        let plain = Varyings::fragment(i.value(), r.value(), o.value(), surface);
-                        for set in [plain, plain.screen_multisampled()] {
-                            let frag = o == Output::Primitive || has(spirv::FORWARD_FRAG_SETS, set);
-                            assert!(frag, "{i}/{r} {o}: {set:?}");
-                            let vertex = set.vertex(r.value(), surface.coloured);
-                            assert!(has(spirv::FORWARD_VERT_SETS, vertex), "{i}/{r} {o}: {set:?}");
-                            // Flat's face colour: a geometry stage, or without one a vertex stage that pulls.
-                            if i == Interpolation::Flat && set.contains(Varyings::FLAT) {
-                                assert!(has(spirv::FLAT_GEOM_SETS, set), "{i}/{r} {o}: {set:?}");
-                                let pulled = set.pulled(r.value(), surface.coloured);
-                                assert!(has(spirv::FORWARD_VERT_PULLED_SETS, pulled), "{i}/{r} {o}: {pulled:?}");
-                            }
-                        }
-                    }
-                }
-            }
-        }
+    fn the_sets_compiled_are_few() {
         let sets = Varyings::every_set();
         // 18 fragment and 18 vertex sets (a cut-out's AOVs and untextured term maps add UVs, vertex colours their
         // varying), the vertex stages that light coloured vertices, and the screen-space MSAA copies of Gouraud's.

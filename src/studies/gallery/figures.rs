@@ -150,9 +150,15 @@ fn turned(mut scene: Scene, degrees: f32) -> Scene {
 
 /// Every figure, in the lecture's order.
 pub fn figures() -> Vec<Figure> {
+    [equation_figures(), shading_figures(), beyond_the_lecture()].concat()
+}
+
+/// The equation and its reflection models: the face normal it needs, its terms, the observer, m_shi, Phong
+/// against Blinn, Cook-Torrance, glTF's BRDF, Schlick's model.
+fn equation_figures() -> Vec<Figure> {
     let terms = |label: &str, t: Terms| Panel { terms: t, ..phong(label, sphere(), Reflection::Phong) };
     let (a, d, s) = (Terms::AMBIENT, Terms::DIFFUSE, Terms::SPECULAR);
-    let mut figures = vec![
+    vec![
         Figure {
             name: "face-normal",
             title: "Face normal N = (P2 − P1) × (P3 − P1)",
@@ -231,6 +237,13 @@ pub fn figures() -> Vec<Figure> {
                       (around the sphere), and at small p the azimuth term A(w) gives it a cusp at its peak.",
             panels: series(&[1.0, 0.3, 0.08], "p", Reflection::Schlick, |m, v| m.isotropy = v),
         },
+    ]
+}
+
+/// The shading methods: flat against Gouraud, what Gouraud loses and how its highlight crawls, colour against
+/// normal interpolation, every model per pixel.
+fn shading_figures() -> Vec<Figure> {
+    vec![
         Figure {
             name: "flat-gouraud",
             title: "Flat and Gouraud shading for the same number of triangles",
@@ -305,7 +318,13 @@ pub fn figures() -> Vec<Figure> {
                 phong("glTF", sphere(), Reflection::Gltf),
             ],
         },
-    ];
+    ]
+}
+
+/// Where the lecture's equations meet what it leaves aside: light per wavelength (a copper vase) and
+/// interpolation on the screen against on the surface.
+fn beyond_the_lecture() -> Vec<Figure> {
+    let mut figures = Vec::new();
     let grazing = crate::studies::stability::space::grazing_scene();
     let space = |label: &str, interpolation, space| Panel {
         space,

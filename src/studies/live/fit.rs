@@ -20,7 +20,7 @@ use glam::{Quat, Vec3};
 use rayon::prelude::*;
 
 use super::candidates::{Candidate, candidates, dominated, finest};
-use super::{Curve, ErrorModel, SCHEMA, bounding_sphere};
+use super::{Curve, ErrorModel, MEASURED_UP_TO, SCHEMA, bounding_sphere};
 use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
 use crate::gpu::render::DrawSettings;
 use crate::gpu::vk::Context;
@@ -36,12 +36,6 @@ use crate::studies::truth::{ColourModel, ReferenceRenderer, ReferenceRequest};
 
 /// The share of the image's height the object's bounding sphere spans in the fit's images.
 pub const FILL: f64 = 0.8;
-
-/// The largest mean FLIP the fit measures a candidate to: past it at one size, the candidate is not measured at
-/// larger sizes nor from the fit's other directions at that size. An object's pixels that far off are plainly
-/// wrong (a glossy sphere drawn as an 8-segment matte polyhedron measures 0.39), and the lab plans to no
-/// tolerance above it (`demo --auto`, `plan.tolerance`).
-pub const MEASURED_UP_TO: f64 = 0.25;
 
 /// What a model holds where a candidate was not measured: FLIP's largest, past every bound.
 pub const NOT_MEASURED: ObjectError = ObjectError { mean: 1.0, tail: 1.0 };

@@ -20,18 +20,24 @@ use crate::model::scene::{Camera, Object, Shape};
 use crate::model::shading::Variant;
 use crate::studies::truth::bound::ObjectError;
 
+/// The largest mean FLIP the fit measures a candidate to: past it at one size, the candidate is not measured at
+/// larger sizes nor from the fit's other directions at that size. An object's pixels that far off are plainly
+/// wrong (a glossy sphere drawn as an 8-segment matte polyhedron measures 0.39), and the lab plans to no
+/// tolerance above it (`demo --auto`, `plan.tolerance`).
+pub const MEASURED_UP_TO: f64 = 0.25;
+
 /// The schema of a stored error model; a file of another is fitted again.
 pub const SCHEMA: &str = "shadelab-error-model/4";
 
 /// Checks a live planning tolerance: above 0 and at most what error models are measured to.
 pub fn check_tolerance(t: f64) -> Result<(), String> {
-    if t.is_finite() && t > 0.0 && t <= fit::MEASURED_UP_TO {
+    if t.is_finite() && t > 0.0 && t <= MEASURED_UP_TO {
         return Ok(());
     }
     Err(format!(
         "{t} must be above 0 and at most {}: the largest mean FLIP of an object over its own pixels, e.g. 0.02 (past \
          {0} an object is plainly wrong, and error models are measured no further)",
-        fit::MEASURED_UP_TO
+        MEASURED_UP_TO
     ))
 }
 
@@ -76,7 +82,7 @@ pub struct ErrorModel {
     pub coverage: Vec<f64>,
     /// Every candidate.
     pub curves: Vec<Curve>,
-    /// The largest mean FLIP candidates were measured to ([`fit::MEASURED_UP_TO`]): a curve holds 1 (mean and
+    /// The largest mean FLIP candidates were measured to ([`MEASURED_UP_TO`]): a curve holds 1 (mean and
     /// tail) at a size where it was not measured, having measured past this at a smaller size or from another
     /// direction, and no time there. (Defaulted so that a model of an earlier schema reads, and is refitted.)
     #[serde(default)]

@@ -142,7 +142,7 @@ pub(crate) mod tests {
             sizes: vec![32.0, 128.0, 512.0],
             coverage: vec![0.6; 3],
             curves,
-            measured_up_to: crate::studies::live::fit::MEASURED_UP_TO,
+            measured_up_to: crate::studies::live::MEASURED_UP_TO,
             correction: 1.0,
             tail_correction: 1.0,
             seconds: 0.0,

@@ -9,10 +9,10 @@
 //! What matching cannot remove — Fresnel's rise and G's fall towards grazing angles, the 1 / (n·v) term — is the
 //! model error the chart reports.
 
+use crate::model::shading::MIN_ROUGHNESS;
 use crate::model::shading::Material;
 use crate::model::shading::Reflection;
 use crate::model::shading::blinn_exponent;
-use crate::model::shading::oracle::MIN_ROUGHNESS;
 
 /// `material` re-expressed for `reflection` so that its highlight matches the Cook-Torrance highlight of the
 /// same material: exponent from the roughness, peak height from Fresnel at normal incidence — a dielectric's

@@ -4,6 +4,9 @@
 
 use crate::studies::live::planner;
 
+/// Live planning times its all-finest baseline once in this many frames.
+pub(crate) const BASELINE_EVERY: u64 = 30;
+
 /// Baseline frames that must be timed before the summary states what planning saved: fewer say nothing.
 pub const SAVINGS_AFTER: u64 = 20;
 
@@ -15,7 +18,7 @@ pub fn savings(frames: u64, planned_sum: f64, finest_sum: f64) -> String {
         return format!(
             "live planning: planned / all-finest not yet measured ({frames} of the {SAVINGS_AFTER} frames that must \
              time both; the baseline is timed every {} frames)",
-            super::super::app::BASELINE_EVERY
+            BASELINE_EVERY
         );
     }
     let (planned, finest) = (planned_sum / frames as f64, finest_sum / frames as f64);

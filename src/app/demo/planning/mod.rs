@@ -31,6 +31,7 @@ use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, lights, projected_diameter};
 use crate::studies::truth::bound::{Bound, Weight};
 use facing::Facing;
+pub(crate) use judge::BASELINE_EVERY;
 use judge::Judge;
 pub use judge::savings;
 pub use verification::Verified;
