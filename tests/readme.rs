@@ -98,19 +98,49 @@ fn blocks_are_found_between_their_markers() {
     assert_eq!((found[1].0.as_str(), found[1].1.as_str()), ("y.md", ""));
 }
 
-/// Every link target of `text` (a Markdown file at `from`) that is a path: `](path)`, without its `#anchor`; a
+/// Every link target of a Markdown text that is a path, with its `#anchor` if it has one: `](path#anchor)`; a
 /// leading `/` is the repository's root.
-fn linked_paths(text: &str) -> Vec<String> {
+fn links(text: &str) -> Vec<(String, Option<String>)> {
     let mut out = Vec::new();
     let mut rest = text;
     while let Some(i) = rest.find("](") {
         rest = &rest[i + 2..];
         let Some(end) = rest.find(')') else { break };
-        let target = rest[..end].split('#').next().unwrap_or_default().trim();
+        let (target, anchor) = rest[..end].split_once('#').map_or((&rest[..end], None), |(t, a)| (t, Some(a)));
+        let target = target.trim();
         let external = target.contains("://") || target.starts_with("mailto:");
         if !target.is_empty() && !external && !target.contains(' ') {
-            out.push(target.to_string());
+            out.push((target.to_string(), anchor.map(str::to_string)));
         }
+    }
+    out
+}
+
+/// The link targets of `text` that are paths, without their anchors.
+fn linked_paths(text: &str) -> Vec<String> {
+    links(text).into_iter().map(|(path, _)| path).collect()
+}
+
+/// The anchors of a Markdown text's headings, as GitHub makes them: lower case, spaces to `-`, punctuation gone.
+fn anchors(text: &str) -> Vec<String> {
+    let mut fenced = false;
+    let mut out = Vec::new();
+    for line in text.lines() {
+        if line.starts_with("```") {
+            fenced = !fenced;
+        }
+        let Some(title) = line.strip_prefix('#').filter(|_| !fenced) else { continue };
+        let title = title.trim_start_matches('#').trim();
+        let slug: String = title
+            .to_lowercase()
+            .chars()
+            .filter_map(|c| match c {
+                ' ' => Some('-'),
+                c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+                _ => None,
+            })
+            .collect();
+        out.push(slug);
     }
     out
 }
@@ -122,17 +152,32 @@ fn every_link_of_the_readme_and_the_guide_leads_to_a_file() {
     for document in documents(root) {
         let text = std::fs::read_to_string(&document).expect("a readable document");
         let folder = document.parent().expect("a file has a folder");
-        for target in linked_paths(&text) {
+        let name = document.strip_prefix(root).unwrap_or(&document).display().to_string();
+        for (target, anchor) in links(&text) {
             let path = match target.strip_prefix('/') {
                 Some(from_root) => root.join(from_root),
                 None => folder.join(&target),
             };
             if !path.exists() {
-                broken.push(format!("{}: {target}", document.strip_prefix(root).unwrap_or(&document).display()));
+                broken.push(format!("{name}: {target}"));
+            } else if let Some(anchor) = anchor.filter(|_| target.ends_with(".md")) {
+                let headings = anchors(&std::fs::read_to_string(&path).expect("a readable page"));
+                if !headings.contains(&anchor) {
+                    broken.push(format!("{name}: {target}#{anchor} (no such heading)"));
+                }
             }
         }
     }
     assert!(broken.is_empty(), "links to nothing:\n{}", broken.join("\n"));
+}
+
+#[test]
+fn headings_are_anchored_as_github_anchors_them() {
+    let text = "# Quick start\n## Model no more than the scene needs: `shadelab auto`\n```\n# a comment\n```\n### The window's encode\n";
+    assert_eq!(
+        anchors(text),
+        ["quick-start", "model-no-more-than-the-scene-needs-shadelab-auto", "the-windows-encode"]
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@
 # times BASE's binary and this tree's in ROUNDS alternating rounds of `shadelab bench --only draw` on the default
 # scene (both encodes where BASE has `--encode`), each round's new run `--compare`d against the base run just
 # before it. Writes
-# docs/bench/baseline.json (BASE's last run), docs/bench/bench.{json,csv,md} (this tree's last run; the README
+# docs/bench/baseline.json (BASE's last run), docs/bench/bench.{json,csv,md} (this tree's last run; docs/benchmarks.md
 # includes bench.md), docs/bench/compare.md (per row: both medians and the median over the rounds of now/base)
 # and docs/bench/sources.txt, the digest of what the timings depend on (tests/bench.rs fails when the
 # shaders, the pass or the timing loop change without this being run again). Run from the repository root after

@@ -4,7 +4,7 @@
 # or only where it changed; the rest of the frames lay the image of the last over the views); and a `settle` (the exact reference and FLIP of
 # the still view, the label's number) on each, three times. Run from the repository root after `cargo build
 # --release` (SHADELAB names another binary); needs an X display or xvfb-run. Writes docs/lab/cost.md, which
-# the README includes. Takes about a minute.
+# docs/lab.md includes. Takes about a minute.
 set -euo pipefail
 bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
 out="$(realpath docs/lab)"

@@ -2,7 +2,7 @@
 # What the window's encode costs: the demo on the default scene and on the wgpu peer's sphere (64 segments),
 # 1280 x 720, one view, no labels, exact and driver encodes in alternating rounds; each run's mean GPU time of
 # the views a frame (the demo's own report), the median over the rounds. Writes docs/lab/window-encode.md, which
-# the README's "The window's encode" includes. Run from the repository root after `cargo build --release`
+# docs/lab.md's "The window's encode" includes. Run from the repository root after `cargo build --release`
 # (SHADELAB names another binary); needs a display (DISPLAY, or Xvfb, which it starts). ROUNDS (default 5) and
 # FRAMES (150) as arguments. Takes about three minutes on 2 cores.
 set -euo pipefail

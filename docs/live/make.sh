@@ -7,7 +7,7 @@
 # each object's choice, size, predicted and measured FLIP mean and 99th percentile over its own pixels and its
 # verdict against the bound, and the GPU time against the all-finest baseline timed in the same frames
 # (docs/live/zoom.md); the faults the tail catches (docs/live/tail.sh); and the
-# README's screenshot (docs/live/planning.png, by docs/live/planning.txt). Run from the repository root after
+# docs/lab.md's screenshot (docs/live/planning.png, by docs/live/planning.txt). Run from the repository root after
 # `cargo build --release` (SHADELAB names another binary); needs an X display or xvfb-run. About half an hour on
 # 2 cores (the bunny's and the five objects' models are fitted by the demo as a user's would be).
 set -euo pipefail
@@ -58,7 +58,7 @@ for line in text.splitlines():
     if m and steps:
         steps[-1].append(m.groups())
 print(f"**{name}** (`--scene {scene}`):\n")
-# Paths from the repository's root: the README includes this file as it is.
+# Paths from the repository's root: docs/lab.md includes this file as it is.
 print("| step | planned (as drawn) | exact reference |\n|---|---|---|")
 for k in range(1, len(steps) + 1):
     print(f"| {k} | ![planned, step {k}](/docs/live/zoom/{name}-{k}.png) | ![truth, step {k}](/docs/live/zoom/{name}-{k}-truth.png) |")

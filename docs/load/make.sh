@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The README's large-model numbers: a 2.09 M-triangle sphere written as OBJ by export-mesh, with its normals and
+# The large-model numbers of docs/benchmarks.md: a 2.09 M-triangle sphere written as OBJ by export-mesh, with its normals and
 # without them (normals computed on load), opened by `bench --only load` against tobj's parse of the same file,
 # and the peak memory of rendering each once. Run from the repository root after `cargo build --release`
 # (SHADELAB names another binary); writes docs/load/{normals,bare}/bench.* and docs/load/summary.md, which the
-# README includes. Takes about two minutes.
+# docs/benchmarks.md includes. Takes about two minutes.
 set -euo pipefail
 bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
 out="$(realpath docs/load)"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The README's example of measuring in float and in 8-bit: the Stanford bunny (assets/scenes/bunny.toml)
+# The example of measuring (docs/studies.md) in float and in 8-bit: the Stanford bunny (assets/scenes/bunny.toml)
 # rendered as EXR and PNG, compared with the exact reference both ways. Run from the repository root after `cargo build --release`; writes
-# docs/measure/example.md, which the README includes.
+# docs/measure/example.md, which docs/studies.md includes.
 set -euo pipefail
 bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
 out="$(realpath docs/measure)"

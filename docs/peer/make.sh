@@ -3,7 +3,7 @@
 # an sRGB attachment's encode (shadelab's `--encode driver`), with shadelab's exact encode beside it as its own
 # column and its cost over the driver's. Rounds alternate between the two programs (the peer, then one shadelab
 # bench that times both encodes round-robin, frame by frame), at 64 and 512 segments, 1280 x 720. Writes
-# docs/peer/ratios.md, which the README includes, and docs/peer/same-image.md (each pair rendered by both and
+# docs/peer/ratios.md, which docs/benchmarks.md includes, and docs/peer/same-image.md (each pair rendered by both and
 # compared). Run from the repository root after `cargo build --release` (SHADELAB names another binary); the
 # peer builds once into $PEER_TARGET (../shared/peers/compare/run.sh's place). ROUNDS (default 5) and FRAMES
 # (60) as arguments. Takes about five minutes on 2 cores.

@@ -18,7 +18,7 @@
 # The last two are timed with both encodes in one run, as this revision is, for the exact encode's cost.
 # Run from the repository root (CARGO_TARGET_DIR is honoured; this revision as committed is built beside the
 # variants, and the binary there built again from the tree at the end); needs the peer (docs/peer/make.sh builds it). Writes docs/peer/residual.md, which the
-# README includes. ROUNDS (default 9) and FRAMES (60) as arguments. Takes about sixteen minutes on 2 cores.
+# docs/benchmarks.md includes. ROUNDS (default 9) and FRAMES (60) as arguments. Takes about sixteen minutes on 2 cores.
 set -euo pipefail
 rounds="${1:-9}"
 frames="${2:-60}"

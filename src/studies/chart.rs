@@ -342,7 +342,7 @@ impl ChartReport {
         out
     }
 
-    /// The run, the frontier, the floors and the model error as Markdown: `summary.md`, which the README
+    /// The run, the frontier, the floors and the model error as Markdown: `summary.md`, which docs/studies.md
     /// includes as it is (a test holds the two together).
     pub fn markdown(&self) -> String {
         let mut out = format!(

@@ -109,5 +109,5 @@ pub struct DemoReport {
 /// The window's size when none is asked for, on a screen large enough (physical pixels).
 pub const DEFAULT_SIZE: [u32; 2] = [1024, 768];
 
-/// Who makes the window's codes unless `--encode` says (see the README's "The window's encode").
+/// Who makes the window's codes unless `--encode` says (docs/lab.md, "The window's encode").
 pub const WINDOW_ENCODE: crate::model::shading::Encode = crate::model::shading::Encode::Driver;

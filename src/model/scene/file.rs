@@ -1,6 +1,6 @@
 //! Scene files (TOML): camera, global ambient, lights, objects (a procedural shape or an OBJ file) with a
 //! transform, material overrides, a texture and per-object `interp` / `reflect`. The format is documented in
-//! the README; `assets/scenes/default.toml` is the embedded default scene. Unknown keys are errors, and every
+//! docs/scene-files.md; `assets/scenes/default.toml` is the embedded default scene. Unknown keys are errors, and every
 //! error names the file and line.
 
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! glTF 2.0, `.gltf` (JSON with external or `data:` buffers) and `.glb` (binary), through the gltf crate: the
 //! default scene's node tree with its transforms, each triangle primitive a part with its positions, normals and
 //! texture coordinates, and its material's base colour (factor and texture). Metallic-roughness is mapped to the
-//! lecture's parameters (README, "glTF"). Every accessor's byte range is checked against its buffer before it is
+//! lecture's parameters (docs/scene-files.md, "glTF"). Every accessor's byte range is checked against its buffer before it is
 //! read, and buffers and images are read within the same limits as every other file.
 
 use std::path::Path;

@@ -80,7 +80,7 @@ impl Plan {
         out
     }
 
-    /// The plan as Markdown, the file written beside the plan (`PLAN.md`), which the README includes as it is.
+    /// The plan as Markdown, the file written beside the plan (`PLAN.md`), which docs/studies.md includes as it is.
     pub fn markdown(&self) -> String {
         let mut out = format!(
             "`shadelab auto`, within {} ({} weight, {} pixels per degree), measured {}, revision {}:\n\n",

@@ -142,7 +142,7 @@ pub struct Ratio {
     pub exact_over_driver: Option<f64>,
 }
 
-/// Building all 15 spec pipelines with an empty and with a warm pipeline cache.
+/// Building all 18 spec pipelines with an empty and with a warm pipeline cache.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Creation {
     /// Pipelines built each time.
@@ -338,7 +338,7 @@ impl Report {
         out
     }
 
-    /// The run as Markdown tables (`bench.md`, which the README includes as it is): per tessellation and size,
+    /// The run as Markdown tables (`bench.md`, which docs/benchmarks.md includes as it is): per tessellation and size,
     /// each variant's spec time and its ratios to the other builds, then the floor, pipeline creation and capture.
     pub fn markdown(&self) -> String {
         let m = &self.meta;

@@ -90,7 +90,7 @@ impl Stability {
             rows,
         );
         let mut written = vec![write(&dir.join("colour.csv"), csv.as_bytes())?];
-        // The finding alone, which the README's spectral section includes as it is.
+        // The finding alone, which docs/studies.md's spectral section includes as it is.
         let mut finding = Document::default();
         finding.list(vec![self.colour_finding()]);
         written.push(write(&dir.join("colour-finding.md"), finding.markdown().as_bytes())?);

@@ -138,7 +138,7 @@ impl Stability {
         ));
         doc.heading(2, "What fails where");
         doc.list(self.findings());
-        // The findings alone, which the README includes as they are.
+        // The findings alone, which docs/studies.md includes as they are.
         let mut findings = Document::default();
         findings.list(self.findings());
         written.push(write(&dir.join("findings.md"), findings.markdown().as_bytes())?);
