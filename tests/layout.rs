@@ -1,9 +1,10 @@
 //! The module graph has no cycle at any level: among the top-level modules, among the modules of every folder,
-//! and between a folder's own module (its `mod.rs`) and its children; and no layer uses one above it. Read from
-//! every path of each file under `src/`, its tests included: `crate::`, `super::` (in a file's test module,
+//! and between a folder's own module (its `mod.rs`) and its children; and no layer uses one above it, tests
+//! included. Read from every path of each file under `src/`: `crate::`, `super::` (in a file's test module,
 //! `super::` is the file), `self::`, and in a folder's `mod.rs` the paths through its children. A path is
 //! followed through `pub use` re-exports to the module that defines the item, so `super::Item` re-exported by a
-//! parent from a sibling is a use of that sibling. A new cyclic import fails here with the path that closes it.
+//! parent from a sibling is a use of that sibling, and a name a folder's module re-exports from a child and uses
+//! bare in its own code is a use of that child. A new cyclic import fails here with the modules it entangles.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -180,6 +181,23 @@ impl Crate {
         let test_code = if tests { test_code } else { String::new() };
         let children = self.children(module);
         let mut out = BTreeSet::new();
+        // A name the module re-exports from one of its children, used bare in its own code, is a use of that
+        // child (a mod.rs whose code names `Mesh` after `pub use mesh::Mesh`).
+        let declaration =
+            |st: &str| ["mod ", "pub mod ", "pub(crate) mod "].iter().any(|d| st.trim_start().starts_with(d));
+        let own_code: String =
+            main.split(';').filter(|st| re_export(st).is_none() && !declaration(st)).collect::<Vec<_>>().join(";");
+        let words: BTreeSet<&str> =
+            own_code.split(|c: char| !(c.is_alphanumeric() || c == '_')).filter(|w| !w.is_empty()).collect();
+        for (name, full) in self.exports.get(module).into_iter().flatten() {
+            let from_child = full.len() > module.len() && full.starts_with(module);
+            if from_child
+                && words.contains(name.as_str())
+                && let Some(t) = self.resolve(full, 0).filter(|t| t.as_slice() != module)
+            {
+                out.insert(t);
+            }
+        }
         // A test module is a child of the file's module.
         let test_module = [module, &["tests".to_string()]].concat();
         for (text, at) in [(main, module.to_vec()), (test_code, test_module)] {
@@ -384,7 +402,7 @@ fn the_scan_sees_through_re_exports_parents_and_tests() {
         ("gpu.rs", "pub struct Device;\n"),
         (
             "model/mod.rs",
-            "mod light;\nmod spectra;\npub use light::Light;\npub use spectra::{Spectrum as Given};\npub struct Scene;\nfn frame() { let _ = light::Light; }\n",
+            "mod light;\nmod spectra;\npub use light::Light;\npub use spectra::{Spectrum as Given};\npub struct Scene(Vec<Light>);\n",
         ),
         ("model/light.rs", "use super::Given;\npub struct Light(Option<Given>);\n"),
         ("model/spectra.rs", "use super::Light;\npub struct Spectrum;\n"),
@@ -400,10 +418,10 @@ fn the_scan_sees_through_re_exports_parents_and_tests() {
     let found = cycles(&graph);
     assert!(found.iter().any(|c| c.contains("light") && c.contains("spectra")), "{found:?}");
     // With the siblings' cycle cut (spectra no longer uses Light) and the child using its parent's own item, the
-    // parent (whose code names `light::Light`) and the child reach each other.
+    // parent (whose `Scene` holds the re-exported `Light`) and the child reach each other.
     std::fs::write(src.join("model/spectra.rs"), "pub struct Spectrum;\n").expect("the fixture's file");
     let light_uses_scene =
-        "use super::Given;\npub struct Light(Option<Given>);\nfn scene() -> super::Scene { super::Scene }\n";
+        "use super::Given;\npub struct Light(Option<Given>);\nfn scene(s: super::Scene) -> super::Scene { s }\n";
     std::fs::write(src.join("model/light.rs"), light_uses_scene).expect("the fixture's file");
     let found = cycles(&module_graph(&src, false));
     assert!(found.iter().any(|c| c.contains("(its mod.rs)") && c.contains("light")), "{found:?}");

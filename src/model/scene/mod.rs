@@ -49,9 +49,6 @@ pub use texture::{
 
 use crate::model::shading::VariantOverride;
 
-/// The text of the default scene, compiled into the binary.
-const DEFAULT_SCENE: &str = include_str!("../../../assets/scenes/default.toml");
-
 /// Whether a transform is finite and its 3×3 part invertible at any scale: the determinant relative to the
 /// product of the column lengths (1 for any rotation and uniform scale, 0 for a flattened axis), and a finite
 /// inverse for the normal matrix. (An absolute determinant bound would reject a model scaled by 1e-4.)
@@ -188,13 +185,6 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The embedded default scene (`assets/scenes/default.toml`): a glossy sphere on a plane under a point and
-    /// a directional light.
-    pub fn default_scene() -> Self {
-        parse_scene(DEFAULT_SCENE, Path::new("assets/scenes/default.toml"))
-            .expect("the embedded default scene is valid")
-    }
-
     /// The reflection model every object without its own `reflect` declares through its material (glTF's for a
     /// glTF file), if they all declare the same one.
     pub fn declared_reflection(&self) -> Option<Reflection> {

@@ -6,12 +6,21 @@ use super::framing;
 use super::model_file::{MODEL_EXTENSIONS, is_model};
 use super::{Scene, SceneError, load_scene, parse_scene};
 
+/// The text of the default scene, compiled into the binary.
+const DEFAULT_SCENE: &str = include_str!("../../../assets/scenes/default.toml");
+
 impl Scene {
+    /// The embedded default scene (`assets/scenes/default.toml`): a glossy sphere on a plane under a point and
+    /// a directional light.
+    pub fn default_scene() -> Self {
+        parse_scene(DEFAULT_SCENE, Path::new("assets/scenes/default.toml"))
+            .expect("the embedded default scene is valid")
+    }
     /// The path and text of a built-in scene (`default`), a scene file, or the scene that frames a model file
     /// ([`framing`]): what [`Scene::open`] parses.
     pub fn source(name_or_path: &str) -> Result<(PathBuf, String), SceneError> {
         if name_or_path == "default" {
-            return Ok((PathBuf::from("assets/scenes/default.toml"), super::DEFAULT_SCENE.to_string()));
+            return Ok((PathBuf::from("assets/scenes/default.toml"), DEFAULT_SCENE.to_string()));
         }
         let path = Path::new(name_or_path);
         if is_model(path) {

@@ -1,7 +1,7 @@
 //! One object's choice: its candidates timed alone, those close to the fastest timed again, and the ties broken
 //! towards fewer triangles and simpler variants — never in favour of a candidate measured slower than the noise.
 
-use super::{AutoOptions, Choice, NEAR_BEST, Unit, level_tessellation};
+use super::{AutoOptions, Choice, NEAR_BEST, TimedCandidate, Unit, level_tessellation};
 use crate::gpu::render::DrawSettings;
 use crate::model::Samples;
 use crate::model::scene::Scene;
@@ -21,30 +21,6 @@ pub const RETIME_ROUNDS: usize = 3;
 /// round medians up to [`RETIME_MARGIN`], tie, and the fewer triangles and the simpler variant win among them;
 /// the plans at each sample count tie within this fraction.
 pub const TIE_MARGIN: f64 = 0.05;
-
-/// One candidate as `auto` timed it.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct TimedCandidate {
-    /// The variant.
-    #[serde(serialize_with = "variant_name")]
-    pub variant: Variant,
-    /// The tessellation level (index into the ladder).
-    pub level: usize,
-    /// Its error (the metric's mean over the object's pixels).
-    pub error: f64,
-    /// The 99th percentile of its pixels' FLIP.
-    pub tail: f64,
-    /// Its lowest median GPU time over the rounds, ms.
-    pub gpu_ms: f64,
-    /// The spread of its round medians, (highest − lowest) / lowest: how far timing noise moved it.
-    pub spread: f64,
-    /// How many rounds timed it.
-    pub rounds: usize,
-}
-
-fn variant_name<S: serde::Serializer>(v: &Variant, s: S) -> Result<S::Ok, S::Error> {
-    s.collect_str(v)
-}
 
 /// The candidates within [`RETIME_MARGIN`] of the fastest, by index: those to time again when more than one.
 fn close_to_fastest(timed: &[TimedCandidate]) -> Vec<usize> {

@@ -28,8 +28,32 @@ mod choice;
 mod report;
 mod run;
 
-pub use choice::{RETIME_MARGIN, RETIME_ROUNDS, TIE_MARGIN, TimedCandidate};
+pub use choice::{RETIME_MARGIN, RETIME_ROUNDS, TIE_MARGIN};
 pub use run::run;
+
+/// One candidate as `auto` timed it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TimedCandidate {
+    /// The variant.
+    #[serde(serialize_with = "variant_name")]
+    pub variant: Variant,
+    /// The tessellation level (index into the ladder).
+    pub level: usize,
+    /// Its error (the metric's mean over the object's pixels).
+    pub error: f64,
+    /// The 99th percentile of its pixels' FLIP.
+    pub tail: f64,
+    /// Its lowest median GPU time over the rounds, ms.
+    pub gpu_ms: f64,
+    /// The spread of its round medians, (highest − lowest) / lowest: how far timing noise moved it.
+    pub spread: f64,
+    /// How many rounds timed it.
+    pub rounds: usize,
+}
+
+fn variant_name<S: serde::Serializer>(v: &Variant, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(v)
+}
 
 /// Where no candidate meets the tolerance, those within this fraction of the smallest error count as most
 /// accurate, and the fastest of them is taken.

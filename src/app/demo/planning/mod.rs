@@ -29,13 +29,32 @@ use crate::model::shading::{Interpolation, Reflection, VariantOverride};
 use crate::studies::live::fit::FitOptions;
 use crate::studies::live::planner::{self, Decision};
 use crate::studies::live::{ErrorModel, bounding_sphere, lights, projected_diameter};
-use crate::studies::truth::bound::{Bound, Weight};
+use crate::studies::truth::bound::{Bound, ObjectError, Weight};
 use facing::Facing;
 pub(crate) use judge::BASELINE_EVERY;
 use judge::Judge;
 pub use judge::savings;
-pub use verification::Verified;
 use workers::{Fitter, Tessellator};
+
+/// A plan's choice for one table checked by measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verified {
+    /// What its model predicted.
+    pub predicted: ObjectError,
+    /// What was measured over its pixels in view 0.
+    pub measured: ObjectError,
+    /// How many pixels those were.
+    pub pixels: usize,
+    /// The bound it was checked against.
+    pub bound: Bound,
+}
+
+impl Verified {
+    /// `within` or `OVER` its bound, as measured.
+    pub fn verdict(&self) -> &'static str {
+        if self.bound.holds(self.measured) { "within" } else { "OVER" }
+    }
+}
 
 /// The tolerance live planning starts at when the panel turns it on.
 pub const DEFAULT_TOLERANCE: f64 = 0.02;

@@ -3,30 +3,10 @@
 //! exceeds it, the model corrected where it predicted too little; and the lines the labels, a script's `settle` and
 //! the exit summary print.
 
-use super::{Planning, size_text};
+use super::{Planning, Verified, size_text};
 use crate::app::demo::measure::GroupError;
 use crate::studies::live::cache;
-use crate::studies::truth::bound::{Bound, ObjectError, Weight};
-
-/// A plan's choice for one table checked by measurement.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Verified {
-    /// What its model predicted.
-    pub predicted: ObjectError,
-    /// What was measured over its pixels in view 0.
-    pub measured: ObjectError,
-    /// How many pixels those were.
-    pub pixels: usize,
-    /// The bound it was checked against.
-    pub bound: Bound,
-}
-
-impl Verified {
-    /// `within` or `OVER` its bound, as measured.
-    pub fn verdict(&self) -> &'static str {
-        if self.bound.holds(self.measured) { "within" } else { "OVER" }
-    }
-}
+use crate::studies::truth::bound::{Bound, Weight};
 
 /// Fewer pixels than this say too little of a tail to correct a model by (one pixel is the 99th percentile).
 const TAIL_PIXELS: usize = 100;
