@@ -21,14 +21,19 @@ fn fill(rec: &shadelab::gpu::vk::Recording<'_>, ctx: &shadelab::gpu::vk::Context
     unsafe { ctx.device().cmd_fill_buffer(rec.raw(), buffer.raw(), 0, vk::WHOLE_SIZE, word) };
 }
 
+/// Records filling `buffer` with `word` and submits it, not waiting.
+fn submit_fill(commands: &mut Commands, ctx: &shadelab::gpu::vk::Context, buffer: &Buffer, word: u32) {
+    let rec = commands.begin().expect("begin");
+    fill(&rec, ctx, buffer, word);
+    rec.end().expect("end").submit().expect("submit");
+}
+
 #[test]
 fn a_buffer_dropped_after_submit_lives_until_the_fence_is_waited() {
     common::with_gpu(|ctx| {
         let mut commands = Commands::new(ctx, "lifetimes").expect("commands");
         let target = buffer(ctx, "dropped in flight");
-        let rec = commands.begin().expect("begin");
-        fill(&rec, ctx, &target, 7);
-        rec.end().expect("end").submit().expect("submit");
+        submit_fill(&mut commands, ctx, &target, 7);
         drop(target);
         assert_eq!(ctx.deferred_destructions(), 1, "destroyed while its submission may run");
         commands.wait().expect("wait");
@@ -78,9 +83,7 @@ fn a_recording_never_submitted_or_commands_dropped_pending_leave_nothing_behind(
         assert_eq!(ctx.deferred_destructions(), 0);
 
         let target = buffer(ctx, "pending at the commands' drop");
-        let rec = commands.begin().expect("begin");
-        fill(&rec, ctx, &target, 3);
-        rec.end().expect("end").submit().expect("submit");
+        submit_fill(&mut commands, ctx, &target, 3);
         drop(target);
         drop(commands);
         assert_eq!(ctx.deferred_destructions(), 0, "dropping the commands waits for their submission");
@@ -92,9 +95,7 @@ fn with_nothing_open_a_resource_is_destroyed_at_once() {
     common::with_gpu(|ctx| {
         let mut commands = Commands::new(ctx, "idle").expect("commands");
         let target = buffer(ctx, "after the wait");
-        let rec = commands.begin().expect("begin");
-        fill(&rec, ctx, &target, 4);
-        rec.end().expect("end").submit().expect("submit");
+        submit_fill(&mut commands, ctx, &target, 4);
         commands.wait().expect("wait");
         drop(target);
         assert_eq!(ctx.deferred_destructions(), 0);
