@@ -9,7 +9,7 @@ use anyhow::Context as _;
 use glam::Vec2;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use winit::dpi::PhysicalSize;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
 use super::DemoOptions;
@@ -553,42 +553,6 @@ fn fit_to_screen(wanted: [u32; 2], screen: [u32; 2]) -> [u32; 2] {
     let room = [screen[0] as f64 * 0.9, screen[1] as f64 * 0.9];
     let scale = (room[0] / wanted[0] as f64).min(room[1] / wanted[1] as f64).min(1.0);
     [((wanted[0] as f64 * scale) as u32).max(1), ((wanted[1] as f64 * scale) as u32).max(1)]
-}
-
-/// Opens the window and runs until it is closed, the frame count is reached or the script ends.
-pub fn run(options: DemoOptions) -> anyhow::Result<super::DemoReport> {
-    // winit's message ends with its own source location; keep only its reason.
-    let event_loop = EventLoop::new().map_err(|e| {
-        let text = e.to_string();
-        let reason = text.rsplit_once(": ").map_or(text.as_str(), |(_, r)| r).trim_end_matches('.');
-        anyhow::anyhow!(
-            "cannot open a window: {reason} — set DISPLAY (X11) or WAYLAND_DISPLAY (Wayland), or run under Xvfb: \
-             `xvfb-run shadelab demo`"
-        )
-    })?;
-    let mut app = App::new(options);
-    event_loop.run_app(&mut app).context("the window's event loop failed")?;
-    if let Some(e) = app.error.take() {
-        return Err(e);
-    }
-    let running = app.running.take();
-    let stats = running.as_ref().map(|r| r.renderer.stats).unwrap_or_default();
-    let counts = running.as_ref().and_then(|r| r.ctx.message_counts());
-    let label_boxes = running.as_ref().map(|r| r.lab.label_boxes.clone()).unwrap_or_default();
-    let panel_box = running.as_ref().and_then(|r| r.lab.panel_box);
-    drop(running);
-    let planning = app.planning.as_ref().map(|p| p.summary()).unwrap_or_default();
-    let fitter_messages = app.planning.as_ref().map_or(0, |p| p.validation_messages());
-    Ok(super::DemoReport {
-        stats,
-        validation_messages: counts.map_or(0, |c| c.total()) + fitter_messages,
-        idle_ticks: app.idle_ticks,
-        label_boxes,
-        panel_box,
-        measurements: app.measurements,
-        measuring_seconds: app.measuring_seconds,
-        planning,
-    })
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ mod overlay;
 mod pick;
 pub(crate) mod planning;
 mod renderer;
+mod run;
 pub mod script;
 mod stats;
 mod ui_boxes;
@@ -23,8 +24,8 @@ use std::path::PathBuf;
 use crate::gpu::vk::{DeviceSelector, PresentMode};
 use crate::model::scene::Scene;
 use crate::model::shading::Variant;
-pub use app::run;
 pub use renderer::{Drawn, FRAMES_IN_FLIGHT, WindowRenderer};
+pub use run::run;
 use script::Line;
 pub use stats::Stats;
 
