@@ -3,8 +3,9 @@
 //! object's measured FLIP mean and 99th percentile over its own pixels are printed beside the prediction and are
 //! within the bound (or marked OVER, which an object of 200 pixels or more may be only with its model corrected
 //! from that measurement); on the default scene the frames under planning take less GPU time than the all-finest
-//! baseline timed in the same frames, and saving writes the declared scene while `save-plan` writes the plan. Zero
-//! validation messages (checked by `demo`).
+//! baseline timed in the same frames, and saving writes the declared scene while `save-plan` writes the plan; while
+//! models are fitted the window redraws its still views only a few times a second. Zero validation messages
+//! (checked by `demo`).
 
 use crate::common;
 
@@ -152,4 +153,17 @@ fn twenty_seven_tables_of_eight_meshes_and_materials_are_fitted_eight_times_the_
     assert_eq!(first, ["ball", "block", "ring", "table"], "the largest on screen first: {stdout}");
     assert_eq!(steps.len(), 1, "{stdout}");
     assert!(steps[0].len() >= 20, "the tables in view verified: {stdout}");
+    // While it fits, the window holds its still views, redrawn four times a second (the progress, the models
+    // that landed), not the frame after frame it draws otherwise, which take the fit's device and cores.
+    let fitting_s: f64 = stdout
+        .lines()
+        .filter_map(|l| l.split("'s error model ready ").nth(1))
+        .filter_map(|l| l.split(" s after planning began").next()?.parse().ok())
+        .fold(0.0, f64::max);
+    let frames: f64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("rendered ")?.split(' ').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("the demo says how many frames it drew: {stdout}"));
+    let allowed = 40.0 + 10.0 * fitting_s;
+    assert!(frames <= allowed, "{frames} frames drawn over {fitting_s} s of fitting (at most {allowed}): {stdout}");
 }

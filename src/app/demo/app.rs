@@ -32,6 +32,10 @@ const SETTLE: Duration = Duration::from_millis(250);
 /// How long a script's `settle` waits for a measurement before it fails.
 const SETTLE_TIMEOUT: Duration = Duration::from_secs(120);
 
+/// How often still views are redrawn while live planning fits a model: to show the fit's progress and take up
+/// the models that landed (each changes the plan).
+pub const FITTING_REFRESH: Duration = Duration::from_millis(250);
+
 pub(super) struct Running {
     pub renderer: WindowRenderer,
     pub lab: Lab,
@@ -74,6 +78,8 @@ pub(super) struct App {
     pub changed_at: Instant,
     /// The last input event (a key, the mouse): the UI may answer it, so frames are drawn.
     pub input_at: Instant,
+    /// When the last frame was drawn.
+    pub drawn_at: Instant,
     /// When the measurement in progress started.
     pub measuring_since: Instant,
     pub measurer: Measurer,
@@ -124,6 +130,7 @@ impl App {
             geometry: 0,
             changed_at: Instant::now(),
             input_at: Instant::now(),
+            drawn_at: Instant::now(),
             measuring_since: Instant::now(),
             measurer: Measurer::new(),
             capture_pending: None,
@@ -147,6 +154,20 @@ impl App {
             && self.input_at < self.measuring_since
             && self.measurer.busy()
             && !self.measurer.has_views()
+    }
+
+    /// Whether the views are held as they are while live planning fits a model: nothing changed since the last
+    /// frame (no input, no edit, no script frames or capture owed) and that frame is under [`FITTING_REFRESH`]
+    /// old. The fit times its candidates on this device and measures them on the cores, so frames drawn
+    /// meanwhile would slow it and disturb its timings; a model that lands is taken up at the next refresh.
+    pub fn paused_for_fitting(&self) -> bool {
+        self.wait_frames == 0
+            && self.capture_pending.is_none()
+            && self.pending_screenshot.is_none()
+            && self.changed_at < self.drawn_at
+            && self.input_at < self.drawn_at
+            && self.drawn_at.elapsed() < FITTING_REFRESH
+            && self.planning.as_ref().is_some_and(|p| p.on && p.busy())
     }
 
     /// The area the views tile: the window, less the lab panel where it is shown (as last drawn), so the panel
@@ -362,6 +383,7 @@ impl App {
         if self.running.is_none() {
             return Ok(());
         }
+        self.drawn_at = Instant::now();
         self.scene.camera = self.orbit.camera();
         self.plan_frame()?;
         let capture = self.measure()?;

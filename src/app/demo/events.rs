@@ -167,6 +167,9 @@ impl ApplicationHandler for App {
             event_loop.set_control_flow(ControlFlow::WaitUntil(
                 std::time::Instant::now() + std::time::Duration::from_millis(10),
             ));
+        } else if self.paused_for_fitting() {
+            // Still views: the fit takes the device and the cores until the next refresh (or an input).
+            event_loop.set_control_flow(ControlFlow::WaitUntil(self.drawn_at + super::app::FITTING_REFRESH));
         } else {
             event_loop.set_control_flow(ControlFlow::Poll);
             if let Some(r) = self.running.as_ref() {
