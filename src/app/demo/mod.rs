@@ -7,6 +7,7 @@ mod app;
 pub mod controls;
 mod error_maps;
 mod events;
+mod frame_times;
 mod lab;
 pub mod measure;
 mod overlay;
@@ -18,6 +19,7 @@ pub mod script;
 mod stats;
 mod ui_boxes;
 mod ui_cache;
+mod window_ui;
 
 use std::path::PathBuf;
 

@@ -128,9 +128,7 @@ impl Overlay {
 
 impl Drop for Overlay {
     fn drop(&mut self) {
-        // SAFETY: the device is valid; the renderer's buffers and textures must be idle before it frees them.
-        if let Err(e) = unsafe { self.ctx.device().device_wait_idle() } {
-            log::warn!("vkDeviceWaitIdle failed: {e}");
-        }
+        // The renderer's buffers and textures must be idle before it frees them.
+        self.ctx.wait_idle();
     }
 }

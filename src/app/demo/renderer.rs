@@ -1,7 +1,7 @@
 //! Drawing into the window: two frames in flight, each with a fence, an acquire semaphore, a command buffer and a
 //! uniform slot; a render-finished semaphore per swapchain image (in [`Swapchain`]); the swapchain rebuilt on
-//! resize, OUT_OF_DATE and SUBOPTIMAL; GPU time per view from timestamps read after the frame's fence (a mark
-//! after each view, one after the views, one after the UI overlay, so the UI's cost is apart). Under the exact
+//! resize, OUT_OF_DATE and SUBOPTIMAL; GPU times between the frame's steps ([`FrameTimes`]), read after its
+//! fence; the UI laid over the views last ([`WindowUi`]). Under the exact
 //! encode the window holds the codes a PNG of the same render holds: the views write them into an 8-bit
 //! swapchain image themselves, or draw into a float image that the encode pass writes as codes (multisampled,
 //! dithered, or a swapchain that is not 8-bit); under the driver's encode they draw linear colour into the sRGB
@@ -21,7 +21,6 @@ use crate::gpu::render::scope::{self, Attachments};
 use crate::gpu::render::{DEPTH_FORMAT, DrawSettings, ForwardPass, GpuScene};
 use crate::gpu::vk::{
     Acquired, Buffer, Commands, Context, Error, Image, MemoryNeed, PresentMode, Result, Semaphore, Swapchain,
-    TimestampPool,
 };
 use crate::model::Samples;
 use crate::model::image::Rgba8Image;
@@ -29,26 +28,14 @@ use crate::model::scene::Scene;
 use crate::model::shading::{Encode, InterpSpace, Store, Terms, Variant};
 
 use super::controls::{Layout, Shows, View};
-use super::error_maps::ErrorMaps;
-use super::overlay::{Overlay, UiFrame};
+use super::frame_times::{Drew, FrameTimes};
+use super::overlay::UiFrame;
 use super::pick::{PickAt, Picker};
 use super::stats::Stats;
-use super::ui_cache::UiCache;
+use super::window_ui::WindowUi;
 
 /// Frames the CPU may record ahead of the GPU.
 pub const FRAMES_IN_FLIGHT: usize = 2;
-
-/// Timestamp marks a frame: the start, after the clear, after the baseline's draw and after its wiping (both
-/// at once on frames without one), after each of up to four views, after the views' scope (resolve and copies),
-/// after the UI.
-const MARKS: u32 = 10;
-
-/// The intervals between marks: the clear, the baseline, its wiping, the first view, the views' scope, the UI.
-const CLEAR: usize = 0;
-const BASELINE: usize = 1;
-const FIRST_VIEW: usize = 3;
-const VIEWS_SCOPE: usize = 7;
-const UI: usize = 8;
 
 struct FrameSync {
     /// The frame's command buffer and its fence (a slot never submitted is free).
@@ -96,7 +83,7 @@ pub struct WindowRenderer {
     /// borrow it while the slot's commands are recording).
     acquired: Vec<Semaphore>,
     current: usize,
-    timestamps: Option<TimestampPool>,
+    times: FrameTimes,
     depth: Option<Image>,
     /// The views' linear float image (RGBA32F), which the encode pass writes into the swapchain image; none
     /// where the views draw into the swapchain image itself ([`Self::views_format`]).
@@ -115,25 +102,14 @@ pub struct WindowRenderer {
     present_mode: PresentMode,
     gpu: GpuScene,
     pass: ForwardPass,
-    overlay: Option<Overlay>,
-    /// The views' FLIP maps as the UI's textures (made with the first).
-    error_maps: Option<ErrorMaps>,
-    /// The UI as last drawn, laid over the views every frame.
-    ui_cache: UiCache,
+    /// The UI laid over the views, its textures and the views' FLIP maps.
+    ui: WindowUi,
     /// Made at the first click.
     picker: Option<Picker>,
-    /// UI texture changes not yet uploaded (kept across frames that draw nothing).
-    ui_textures: egui::TexturesDelta,
-    /// Per slot: whether its last frame drew the UI (for the UI's time).
-    drew_ui: [bool; FRAMES_IN_FLIGHT],
-    /// Per slot: how many views its last frame drew.
-    drew_views: [usize; FRAMES_IN_FLIGHT],
     /// The views' pixels of a finished frame and the generation they show.
     captured: Option<(Rgba8Image, u64)>,
     /// Live planning's baseline: the scene with every object at its finest choice, uploaded.
     baseline: Option<GpuScene>,
-    /// Per slot: whether its last frame drew the baseline.
-    drew_baseline: [bool; FRAMES_IN_FLIGHT],
     /// Frame counters.
     pub stats: Stats,
     ctx: Arc<Context>,
@@ -154,7 +130,7 @@ impl WindowRenderer {
             frames: Vec::new(),
             acquired: Vec::new(),
             current: 0,
-            timestamps: TimestampPool::with_marks(ctx, FRAMES_IN_FLIGHT, MARKS)?,
+            times: FrameTimes::new(ctx, FRAMES_IN_FLIGHT)?,
             depth: None,
             linear: None,
             multisampled: None,
@@ -168,16 +144,10 @@ impl WindowRenderer {
             present_mode,
             gpu,
             pass,
-            overlay: None,
-            error_maps: None,
-            ui_cache: UiCache::new(ctx)?,
+            ui: WindowUi::new(ctx, FRAMES_IN_FLIGHT)?,
             picker: None,
-            ui_textures: egui::TexturesDelta::default(),
-            drew_ui: [false; FRAMES_IN_FLIGHT],
-            drew_views: [0; FRAMES_IN_FLIGHT],
             captured: None,
             baseline: None,
-            drew_baseline: [false; FRAMES_IN_FLIGHT],
             stats: Stats::default(),
             ctx: ctx.clone(),
         };
@@ -232,27 +202,13 @@ impl WindowRenderer {
     /// The object the window pixel `at` shows in its view (`None`: background): the view drawn again with the
     /// position AOV into one pixel. Waits for the frames in flight.
     pub fn pick(&mut self, scene: &Scene, at: &PickAt) -> Result<Option<usize>> {
-        self.wait_idle();
+        self.ctx.wait_idle();
         if self.picker.is_none() {
             self.picker = Some(Picker::new(&self.ctx)?);
         }
         let picker = self.picker.as_mut().expect("made above");
         // SAFETY: the device is idle (waited above).
         unsafe { picker.pick(&self.ctx, &mut self.pass, &mut self.gpu, scene, at) }
-    }
-
-    /// The UI's renderer, drawing into images of `format` (made, or its pipeline remade, if it is not).
-    fn overlay(&mut self, format: vk::Format) -> Result<&mut Overlay> {
-        match self.overlay.as_ref().map(Overlay::format) {
-            None => self.overlay = Some(Overlay::new(&self.ctx, format, FRAMES_IN_FLIGHT)?),
-            Some(now) if now != format => {
-                // The pipeline may be in use by a frame in flight.
-                self.wait_idle();
-                self.overlay.as_mut().expect("matched above").set_format(format)?;
-            }
-            Some(_) => {}
-        }
-        Ok(self.overlay.as_mut().expect("made above"))
     }
 
     /// Makes `map` view `view`'s FLIP map, a texture the UI can draw (its id), replacing the view's last one.
@@ -262,20 +218,14 @@ impl WindowRenderer {
         // Before the first frame the overlay is made for the usual window format; the first frame of another
         // remakes its pipeline, keeping its textures.
         let format = self.swapchain.as_ref().map_or(vk::Format::B8G8R8A8_SRGB, Swapchain::format);
-        if self.error_maps.is_none() {
-            self.error_maps = Some(ErrorMaps::new(&self.ctx)?);
-        }
-        self.overlay(format)?;
-        let overlay = self.overlay.as_mut().expect("made above");
-        let maps = self.error_maps.as_mut().expect("made above");
-        let id = maps.set(overlay, view, map)?;
+        let id = self.ui.set_error_map(view, map, format)?;
         self.stats.error_maps += 1;
         Ok(id)
     }
 
     /// Queues the UI's texture changes; the next drawn frame uploads them.
     pub fn queue_ui_textures(&mut self, delta: egui::TexturesDelta) {
-        self.ui_textures.append(delta);
+        self.ui.queue_textures(delta);
     }
 
     /// The views' pixels (before the UI) of the latest finished frame that was asked to capture them.
@@ -316,14 +266,6 @@ impl WindowRenderer {
         if codes && !self.samples.is_multisampled() && !self.dither { swapchain_format } else { LINEAR_FORMAT }
     }
 
-    fn wait_idle(&mut self) {
-        // SAFETY: the device is valid; waiting has no other effect.
-        match unsafe { self.ctx.device().device_wait_idle() } {
-            Ok(()) => {}
-            Err(e) => log::warn!("vkDeviceWaitIdle failed: {e}"),
-        }
-    }
-
     /// Fails, saying the largest window that fits, when a window of the size wanted would take more memory than
     /// the device or the host has: its swapchain images, depth, views and multisampled images on the device, and
     /// on the host what the demo keeps a pixel besides (views captured, the exact reference the error is measured
@@ -347,7 +289,7 @@ impl WindowRenderer {
     }
 
     fn rebuild(&mut self, scene: &Scene) -> Result<()> {
-        self.wait_idle();
+        self.ctx.wait_idle();
         self.check_memory()?;
         let old = self.swapchain.take();
         let swapchain = Swapchain::new(&self.ctx, self.wanted, self.present_mode, old.as_ref())?;
@@ -364,7 +306,7 @@ impl WindowRenderer {
         self.linear = None;
         self.multisampled = None;
         // SAFETY: the device is idle (waited above): no frame that binds the UI's descriptor set is pending.
-        unsafe { self.ui_cache.forget() };
+        unsafe { self.ui.forget() };
         self.depth = Some(Image::multisampled(
             &self.ctx,
             swapchain.extent(),
@@ -416,30 +358,7 @@ impl WindowRenderer {
     fn collect(&mut self, slot: usize) -> Result<()> {
         // A no-op when draw() waited already; it makes the reads below sound whoever calls this.
         self.frames[slot].commands.wait()?;
-        if let Some(marks) = self.timestamps.as_mut().map(|t| t.read_intervals(slot)).transpose()?.flatten() {
-            self.stats.view_ms.copy_from_slice(&marks[FIRST_VIEW..FIRST_VIEW + 4]);
-            for v in 0..self.drew_views[slot] {
-                self.stats.view_ms_sum[v] += marks[FIRST_VIEW + v];
-                self.stats.view_frames[v] += 1;
-            }
-            let views: f64 = marks[CLEAR] + marks[FIRST_VIEW..=VIEWS_SCOPE].iter().sum::<f64>();
-            self.stats.gpu_ms = Some(views);
-            self.stats.gpu_ms_sum += views;
-            self.stats.timed_frames += 1;
-            if self.drew_baseline[slot] {
-                self.stats.baseline_ms = Some((marks[FIRST_VIEW], marks[BASELINE]));
-                self.stats.baseline_ms_sum += marks[BASELINE];
-                self.stats.planned_ms_sum += marks[FIRST_VIEW];
-                self.stats.baseline_frames += 1;
-            }
-            if self.drew_ui[slot] {
-                self.stats.ui_ms = Some(marks[UI]);
-                self.stats.ui_ms_sum += marks[UI];
-                self.stats.ui_frames += 1;
-            } else {
-                self.stats.ui_ms = None;
-            }
-        }
+        self.times.read(slot, &mut self.stats)?;
         if let Some((buffer, generation, extent, format)) = self.frames[slot].capture.take() {
             // SAFETY: the slot's commands were waited for at the top of this function.
             self.captured = Some((unsafe { read_pixels(&buffer, extent, format) }?, generation));
@@ -460,18 +379,7 @@ impl WindowRenderer {
         self.collect(slot)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (format, extent) = (swapchain.format(), swapchain.extent());
-        if request.ui.is_some() || !self.ui_textures.is_empty() {
-            let mut textures = std::mem::take(&mut self.ui_textures);
-            let overlay = self.overlay(format)?;
-            let changed = overlay.prepare(&mut textures);
-            self.stats.ui_texture_waits = overlay.waits;
-            // What `prepare` left (all of it, had it failed) is kept for the next frame.
-            self.ui_textures.append(textures);
-            if changed? {
-                self.ui_cache.textures_changed();
-            }
-            self.ui_cache.prepare(format)?;
-        }
+        self.ui.prepare(request.ui.is_some(), format, &mut self.stats)?;
         let swapchain = self.swapchain.as_ref().expect("rebuilt above");
         let (index, suboptimal) = match swapchain.acquire(&self.acquired[slot])? {
             Acquired::Image { index, suboptimal } => (index, suboptimal),
@@ -580,12 +488,8 @@ impl WindowRenderer {
             None => attachments.with_color(swapchain.image(index), multisampled, views_encode),
         };
         let mut rec = self.frames[slot].commands.begin()?;
-        if let Some(maps) = self.error_maps.as_mut() {
-            maps.record_uploads(&mut rec);
-        }
-        if let Some(t) = self.timestamps.as_mut() {
-            t.begin(&mut rec, slot);
-        }
+        self.ui.record_uploads(&mut rec);
+        self.times.begin(&mut rec, slot);
         let frame = crate::gpu::render::Frame {
             pass: &self.pass,
             scene,
@@ -597,37 +501,24 @@ impl WindowRenderer {
             final_layout: vk::ImageLayout::PRESENT_SRC_KHR,
         };
         let scope = frame.begin(&ctx, &mut rec);
-        // The clear is timed apart, so the first view's time is comparable with the others'.
-        if let Some(t) = self.timestamps.as_mut() {
-            t.mark(scope.recording(), slot);
-        }
+        self.times.mark(scope.recording(), slot);
         if let (Some((settings, area)), Some(gpu), Some(b)) = (steps.baseline, self.baseline.as_ref(), request.baseline)
         {
             self.pass.record(&scope, b, gpu, slot, &settings, area);
         }
-        if let Some(t) = self.timestamps.as_mut() {
-            t.mark(scope.recording(), slot);
-        }
+        self.times.mark(scope.recording(), slot);
         if let Some((_, area)) = steps.baseline {
             scope::clear_area(&ctx, &scope, views.store(), scene.background.extend(1.0).to_array(), area);
         }
-        if let Some(t) = self.timestamps.as_mut() {
-            t.mark(scope.recording(), slot);
-        }
+        self.times.mark(scope.recording(), slot);
         for (k, (settings, area)) in steps.draws.iter().enumerate() {
             // A view showing another's error map is painted by the UI; its own render is not drawn.
             if request.views[k].shows == Shows::Image {
                 frame.view(&scope, settings, *area);
             }
-            if let Some(t) = self.timestamps.as_mut() {
-                t.mark(scope.recording(), slot);
-            }
+            self.times.mark(scope.recording(), slot);
         }
-        if let Some(t) = self.timestamps.as_mut() {
-            for _ in steps.draws.len()..4 {
-                t.mark(scope.recording(), slot);
-            }
-        }
+        self.times.skip_views(scope.recording(), slot, steps.draws.len());
         scope::end_rendering(scope);
         if let Some(linear) = self.linear.as_ref() {
             self.encode.record(&mut rec, linear, &attachments, self.dither);
@@ -635,25 +526,13 @@ impl WindowRenderer {
         if let Some(buffer) = steps.capture {
             scope::copy_between(&ctx, &mut rec, &attachments, buffer);
         }
-        if let Some(t) = self.timestamps.as_mut() {
-            t.mark(&rec, slot);
+        self.times.mark(&rec, slot);
+        if let Some(ui) = request.ui {
+            let image = (extent, format, swapchain_copy_target);
+            self.ui.record(&mut rec, ui, &attachments, image, &mut self.stats)?;
         }
-        if let (Some(ui), Some(overlay)) = (request.ui, self.overlay.as_mut()) {
-            if self.ui_cache.needs_redraw(ui) {
-                let partial = self.ui_cache.redraw(&mut rec, overlay, ui, extent, format)?;
-                self.stats.ui_redraws += 1;
-                self.stats.ui_partial_redraws += u64::from(partial);
-                log::debug!("the UI is drawn anew on frame {}", self.stats.frames);
-            }
-            self.ui_cache.composite(&mut rec, &attachments, swapchain_copy_target);
-            self.stats.ui_shown += 1;
-        }
-        self.drew_ui[slot] = request.ui.is_some();
-        self.drew_baseline[slot] = steps.baseline.is_some();
-        self.drew_views[slot] = steps.draws.len();
-        if let Some(t) = self.timestamps.as_mut() {
-            t.end(&rec, slot);
-        }
+        let drew = Drew { views: steps.draws.len(), baseline: steps.baseline.is_some(), ui: request.ui.is_some() };
+        self.times.end(&rec, slot, drew);
         scope::finish(&ctx, &mut rec, &attachments, steps.readback, vk::ImageLayout::PRESENT_SRC_KHR);
         let finished = &swapchain.render_finished()[index as usize];
         // The fence is re-armed only in this submit: a failure anywhere above (acquire, uniform writes, pipeline
@@ -690,9 +569,7 @@ unsafe fn read_pixels(buffer: &Buffer, extent: vk::Extent2D, format: vk::Format)
 
 impl Drop for WindowRenderer {
     fn drop(&mut self) {
-        self.wait_idle();
-        // Changes never uploaded die with the window (egui asserts a delta is not dropped unhandled).
-        self.ui_textures.clear();
-        // The semaphores, command buffers and images go with the fields, the device idle.
+        self.ctx.wait_idle();
+        // The semaphores, command buffers, images and the UI go with the fields, the device idle.
     }
 }

@@ -204,6 +204,15 @@ impl Context {
         &self.device
     }
 
+    /// Waits until the device has finished all its work; a failure (a lost device) is logged, as nothing waits
+    /// for that work any more.
+    pub fn wait_idle(&self) {
+        // SAFETY: the device is valid; waiting has no other effect.
+        if let Err(e) = unsafe { self.device.device_wait_idle() } {
+            log::warn!("vkDeviceWaitIdle failed: {e}");
+        }
+    }
+
     /// Names a handle for validation messages and debuggers.
     pub fn name<H: vk::Handle + Copy>(&self, handle: H, name: &str) {
         if H::TYPE == vk::ObjectType::IMAGE {
