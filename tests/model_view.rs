@@ -1,6 +1,7 @@
 //! `--up`, `--view` and `--orbit`: a Z-up model is seen standing, each side shows the part of the model on that
-//! side, and the flags are refused where there is no model to turn. Each view is passed to the open, not set
-//! for the process as the command line does, since other tests run beside these.
+//! side, and the flags are refused where there is no model to turn (offered only by the commands that take a
+//! scene). Each view is passed to the open, not set for the process as the command line does, since other tests
+//! run beside these.
 
 use crate::common;
 
@@ -106,4 +107,28 @@ fn a_z_up_model_stands_and_each_side_shows_what_is_on_it() {
     let o = run(&["render", "--scene", "pillar.obj", "--orbit", "0,95"]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("elevation -90 to 90"), "{o:?}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_model_options_are_offered_by_the_commands_that_take_a_scene_and_refused_by_the_others() {
+    let help = |args: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).output().unwrap();
+        assert!(o.status.success(), "{args:?}: {o:?}");
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let options = ["--save-scene", "--up", "--view", "--orbit"];
+    for command in ["render", "demo", "bench", "reference", "compare", "chart", "auto", "error-model"] {
+        let text = help(&[command, "--help"]);
+        assert!(text.contains("--scene"), "{command} takes a scene: {text}");
+        assert!(options.iter().all(|o| text.contains(o)), "{command} --help offers the model's options: {text}");
+    }
+    assert!(options.iter().all(|o| help(&["--help"]).contains(o)), "so does shadelab's own (it renders)");
+    for command in ["stability", "gallery", "devices", "export-mesh"] {
+        let text = help(&[command, "--help"]);
+        assert!(options.iter().all(|o| !text.contains(o)), "{command} has no scene to view: {text}");
+    }
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(["stability", "--up", "z"]).output();
+    let o = o.unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && stderr.contains("'--up'"), "refused, naming the option: {stderr}");
 }

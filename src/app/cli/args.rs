@@ -26,20 +26,6 @@ pub struct Cli {
     /// chart and auto).
     #[arg(long, global = true, value_name = "on|off")]
     pub validation: Option<OnOff>,
-    /// With a model file as --scene: write the scene made for it to FILE (-v prints it).
-    #[arg(long, global = true, value_name = "FILE")]
-    pub save_scene: Option<PathBuf>,
-    /// With a model as --scene: its up axis (Y for most OBJ and glTF files, Z for many scans and CAD models).
-    #[arg(long, global = true, value_name = "AXIS", allow_hyphen_values = true)]
-    pub up: Option<Axis>,
-    /// With a model as --scene: the side the camera looks from (front, back, left, right, top, bottom; default: a
-    /// three-quarter view from the front, right and above), or camera:N, the file's own camera N (glTF).
-    #[arg(long, global = true, value_name = "SIDE|camera:N", value_parser = parse_view)]
-    pub view: Option<ViewChoice>,
-    /// With a model as --scene: turn the camera AZIMUTH degrees about the up axis (towards the model's right) and
-    /// ELEVATION degrees above the horizon (-90 to 90), from --view's side (default: the front).
-    #[arg(long, global = true, value_name = "AZIMUTH,ELEVATION", value_parser = parse_orbit, allow_hyphen_values = true)]
-    pub orbit: Option<(f32, f32)>,
     /// Say more: the scene made for an opened model, and the log at level info (RUST_LOG overrides).
     #[arg(short, long, global = true)]
     pub verbose: bool,
@@ -89,6 +75,26 @@ pub enum Command {
     },
 }
 
+/// How a model file opened as `--scene` is viewed, and where the scene made for it is saved: options of the
+/// commands that take a scene.
+#[derive(Args, Clone, Default)]
+pub struct ModelArgs {
+    /// With a model file as --scene: write the scene made for it to FILE (-v prints it).
+    #[arg(long, value_name = "FILE")]
+    pub save_scene: Option<PathBuf>,
+    /// With a model as --scene: its up axis (Y for most OBJ and glTF files, Z for many scans and CAD models).
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
+    pub up: Option<Axis>,
+    /// With a model as --scene: the side the camera looks from (front, back, left, right, top, bottom; default: a
+    /// three-quarter view from the front, right and above), or camera:N, the file's own camera N (glTF).
+    #[arg(long, value_name = "SIDE|camera:N", value_parser = parse_view)]
+    pub view: Option<ViewChoice>,
+    /// With a model as --scene: turn the camera AZIMUTH degrees about the up axis (towards the model's right) and
+    /// ELEVATION degrees above the horizon (-90 to 90), from --view's side (default: the front).
+    #[arg(long, value_name = "AZIMUTH,ELEVATION", value_parser = parse_orbit, allow_hyphen_values = true)]
+    pub orbit: Option<(f32, f32)>,
+}
+
 /// What to look at: shared by `render` and `demo`.
 #[derive(Args)]
 pub struct ViewArgs {
@@ -96,6 +102,9 @@ pub struct ViewArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Interpolation: flat, gouraud or phong.
     #[arg(long, default_value = "phong", value_parser = parse::<Interpolation>)]
     pub interp: Interpolation,
@@ -145,6 +154,9 @@ pub struct ReferenceArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Reflection model of objects without their own: lambert, phong, blinn-phong, cook-torrance, schlick or gltf.
     /// Default: the model the scene's materials declare (gltf for a glTF file), else blinn-phong.
     #[arg(long, value_parser = parse::<Reflection>)]
@@ -182,6 +194,9 @@ pub struct CompareArgs {
     /// A scene whose geometry says which object each pixel shows: adds interior, silhouette and per-object rows.
     #[arg(long)]
     pub scene: Option<String>,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// With --scene: only these objects' rows (comma-separated names).
     #[arg(long = "object", value_delimiter = ',')]
     pub objects: Vec<String>,
@@ -212,6 +227,9 @@ pub struct ChartArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Tessellations of the scene's shapes, comma-separated; `scene` keeps the scene's own.
     #[arg(long, value_delimiter = ',', default_value = "8,16,32,64,128,256,512")]
     pub tess: Vec<String>,
@@ -267,6 +285,9 @@ pub struct AutoArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// The largest error allowed over each object's pixels (FLIP mean in [0, 1], or linear RMSE); with FLIP and
     /// the object weight, the 99th percentile of the object's pixels' FLIP must also be within ten times it.
     #[arg(long)]
@@ -321,6 +342,9 @@ pub struct ErrorModelArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// The declared reflection model of objects without their own `reflect` (the demo's first view's). Default:
     /// the model the scene's materials declare (gltf for a glTF file), else blinn-phong.
     #[arg(long, value_parser = parse::<Reflection>)]
@@ -421,6 +445,9 @@ pub struct BenchArgs {
     /// (framed automatically).
     #[arg(long, default_value = "default")]
     pub scene: String,
+    /// How a model opened as `scene` is viewed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// `all` or comma-separated INTERP/REFLECT variants.
     #[arg(long, default_value = "all")]
     pub variants: String,

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::args::{
-    AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, OnOff, ReferenceArgs, RenderArgs,
+    AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, ModelArgs, OnOff, ReferenceArgs, RenderArgs,
 };
 use super::render::RenderOptions;
 use crate::model::shading::Encode;
@@ -19,29 +19,30 @@ pub fn run(cli: Cli) -> ExitCode {
     let harness = |timing| Harness::new(cli.device.clone(), validation, timing);
     // From here on no file this run reads can be replaced by what it writes.
     crate::util::protect_inputs();
-    let scene = match &cli.command {
-        None => Some(cli.render.view.scene.as_str()),
-        Some(Command::Render(a)) => Some(a.view.scene.as_str()),
-        Some(Command::Demo(a)) => Some(a.view.scene.as_str()),
-        Some(Command::Bench(a)) => Some(a.scene.as_str()),
-        Some(Command::Reference(a)) => Some(a.scene.as_str()),
-        Some(Command::Chart(a)) => Some(a.scene.as_str()),
-        Some(Command::Auto(a)) => Some(a.scene.as_str()),
-        Some(Command::ErrorModel(a)) => Some(a.scene.as_str()),
-        Some(Command::Compare(a)) => a.scene.as_deref(),
-        _ => None,
+    let none = ModelArgs::default();
+    let (scene, model) = match &cli.command {
+        None => (Some(cli.render.view.scene.as_str()), &cli.render.view.model),
+        Some(Command::Render(a)) => (Some(a.view.scene.as_str()), &a.view.model),
+        Some(Command::Demo(a)) => (Some(a.view.scene.as_str()), &a.view.model),
+        Some(Command::Bench(a)) => (Some(a.scene.as_str()), &a.model),
+        Some(Command::Reference(a)) => (Some(a.scene.as_str()), &a.model),
+        Some(Command::Chart(a)) => (Some(a.scene.as_str()), &a.model),
+        Some(Command::Auto(a)) => (Some(a.scene.as_str()), &a.model),
+        Some(Command::ErrorModel(a)) => (Some(a.scene.as_str()), &a.model),
+        Some(Command::Compare(a)) => (a.scene.as_deref(), &a.model),
+        _ => (None, &none),
     };
     use crate::model::scene::ViewChoice;
-    let side = match cli.view {
+    let side = match model.view {
         Some(ViewChoice::Side(s)) => Some(s),
         _ => None,
     };
-    let camera = match cli.view {
+    let camera = match model.view {
         Some(ViewChoice::Camera(n)) => Some(n),
         _ => None,
     };
-    let view = crate::model::scene::ModelView { up: cli.up.unwrap_or_default(), side, orbit: cli.orbit, camera };
-    let viewed = cli.up.is_some() || cli.view.is_some() || cli.orbit.is_some();
+    let view = crate::model::scene::ModelView { up: model.up.unwrap_or_default(), side, orbit: model.orbit, camera };
+    let viewed = model.up.is_some() || model.view.is_some() || model.orbit.is_some();
     if viewed && !scene.is_some_and(|s| crate::model::scene::is_model(std::path::Path::new(s))) {
         eprintln!(
             "error: --up, --view and --orbit turn a model opened as it is (--scene model.obj); a scene file has \
@@ -52,7 +53,7 @@ pub fn run(cli: Cli) -> ExitCode {
     crate::model::scene::framing::set_model_view(view);
     let saved_scene = match super::saved_scene::scene_for_model(
         scene,
-        cli.save_scene.as_deref(),
+        model.save_scene.as_deref(),
         &named_outputs(&cli),
         cli.verbose,
     ) {
