@@ -184,7 +184,7 @@ pub fn run(harness: &Harness, options: &ChartOptions) -> anyhow::Result<ChartRep
             let image = renderer.render_float(&request)?;
             let reference = &measured.iter().find(|(r, _)| *r == variant.reflection).expect("every model").1;
             let error = Difference::seen_at(reference, &options.measure.prepare(&image), options.ppd)?.measure(None);
-            let gpu_ms = super::bench::report::median_p95(&timing.gpu_ms).map_or(f64::NAN, |m| m.0);
+            let gpu_ms = super::bench::median_p95(&timing.gpu_ms).map_or(f64::NAN, |m| m.0);
             points.push(ChartPoint {
                 variant: variant.to_string(),
                 tessellation: tessellation.clone(),

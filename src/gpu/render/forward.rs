@@ -171,7 +171,7 @@ impl ForwardPass {
     }
 
     /// Builds the pipeline for `key` unless it exists. Pipelines are built on first use, so a scene pays only
-    /// for the variants it draws (see the README for the measured cost of building all up front).
+    /// for the variants it draws (docs/benchmarks.md measures building them all up front).
     pub fn ensure(&mut self, key: PipelineKey) -> Result<vk::Pipeline> {
         let key = self.resolve(key);
         if let Some(p) = self.pipelines.get(&key) {

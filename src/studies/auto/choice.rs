@@ -111,7 +111,7 @@ pub(super) fn choose(
                 .collect();
             let measured = runner.measure_many(&scene, &settings, options.size, 2, options.frames)?;
             for (&i, s) in at.iter().zip(measured) {
-                let median = crate::studies::bench::report::median_p95(&s.gpu_ms).map_or(f64::INFINITY, |m| m.0);
+                let median = crate::studies::bench::median_p95(&s.gpu_ms).map_or(f64::INFINITY, |m| m.0);
                 round_ms[i].push(median);
                 let rounds = &round_ms[i];
                 let (low, high) = rounds.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &m| (l.min(m), h.max(m)));

@@ -126,7 +126,7 @@ pub fn run(harness: &Harness, options: &AutoOptions) -> anyhow::Result<Plan> {
     let mut timed: Vec<(&Scene, Samples)> = plan_scenes.iter().zip(&plans).map(|(s, p)| (s, p.samples)).collect();
     timed.push((&baseline_scene, most));
     let times = time_alternately(&mut runner, &timed, options)?;
-    let median = |v: &[f64]| crate::studies::bench::report::median_p95(v).map_or(f64::NAN, |m| m.0);
+    let median = |v: &[f64]| crate::studies::bench::median_p95(v).map_or(f64::NAN, |m| m.0);
     let alternatives: Vec<Alternative> = plans
         .iter()
         .zip(&times)

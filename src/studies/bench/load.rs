@@ -6,12 +6,70 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::report::{Load, median_p95};
+use serde::{Deserialize, Serialize};
+
+use super::stats::median_p95;
 use crate::gpu::capture::{HeadlessRenderer, RenderRequest};
 use crate::model::scene::Scene;
 use crate::model::scene::model_file::ModelFormat;
 use crate::model::shading::Variant;
 use crate::studies::harness::Harness;
+
+/// The load section's numbers (medians of `repeats` runs, ms).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Load {
+    /// The model file's name.
+    pub file: String,
+    /// Its size in bytes.
+    pub bytes: u64,
+    /// Triangles in the opened scene.
+    pub triangles: u64,
+    /// Parts whose normals were computed (the file had none).
+    pub computed_normals: usize,
+    /// Reading and parsing with the format's crate.
+    pub floor_ms: f64,
+    /// `Scene::open`: framing, loading, normals, tangents, vertex order.
+    pub open_ms: f64,
+    /// Opening, uploading and rendering one frame at `size`.
+    pub first_frame_ms: f64,
+    /// The frame's size.
+    pub size: (u32, u32),
+    /// open / floor.
+    pub open_over_floor: f64,
+    /// first frame / floor; the targets are ≤ 2 with normals in the file, ≤ 3 without.
+    pub frame_over_floor: f64,
+    /// Runs each median is of.
+    pub repeats: u32,
+    /// How far the first parse raised the process's resident memory at its peak, in MB (Linux only): what the
+    /// format's crate alone needs, against which opening's peak is judged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parse_peak_mb: Option<f64>,
+}
+
+impl Load {
+    /// One paragraph for `bench.md` and the terminal.
+    pub fn summary(&self) -> String {
+        let normals = if self.computed_normals > 0 { "normals computed" } else { "normals from the file" };
+        format!(
+            "Opening {} ({:.0} MB, {} triangles, {normals}): parsing it with its format's crate took {:.0} ms, \
+             opening it as a scene {:.0} ms ({:.2} × the parse), and opening, uploading and rendering one {}×{} \
+             frame {:.0} ms ({:.2} × the parse); medians of {} runs.",
+            self.file,
+            self.bytes as f64 / 1e6,
+            self.triangles,
+            self.floor_ms,
+            self.open_ms,
+            self.open_over_floor,
+            self.size.0,
+            self.size.1,
+            self.first_frame_ms,
+            self.frame_over_floor,
+            self.repeats
+        ) + &self.parse_peak_mb.map_or(String::new(), |mb| {
+            format!(" The first parse raised the resident memory by {mb:.0} MB at its peak.")
+        })
+    }
+}
 
 /// Reads and parses `path` with its format's crate, keeping nothing.
 fn floor(path: &Path) -> anyhow::Result<()> {

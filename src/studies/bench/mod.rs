@@ -8,6 +8,7 @@
 pub mod load;
 pub mod report;
 mod runner;
+mod stats;
 
 use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime};
@@ -20,8 +21,9 @@ use crate::gpu::render::DrawSettings;
 use crate::gpu::vk::Context;
 use crate::model::scene::Scene;
 use crate::model::shading::{Build, Encode, Output, Terms, Variant};
-use report::{CaptureRow, Creation, Meta, Report, Row, SCHEMA, median_p95, ratios};
+use report::{CaptureRow, Creation, Meta, Report, Row, SCHEMA, ratios};
 pub use runner::{Runner, Sample};
+pub use stats::median_p95;
 
 /// What to sweep.
 #[derive(Debug, Clone)]
@@ -203,8 +205,8 @@ fn meta(ctx: &Context, options: &BenchOptions, timestamps: bool) -> Meta {
     }
 }
 
-/// Builds the 15 spec pipelines with an empty cache, saves the cache, then builds them again in a new context
-/// that loads it.
+/// Builds every variant's spec pipeline with an empty cache, saves the cache, then builds them again in a new
+/// context that loads it.
 fn creation(harness: &Harness, options: &BenchOptions) -> anyhow::Result<Creation> {
     let path = std::env::temp_dir().join(format!("shadelab-bench-cache-{}.bin", std::process::id()));
     let _ = std::fs::remove_file(&path);

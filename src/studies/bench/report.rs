@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
+use super::load::Load;
 use crate::gpu::vk::PipelineStats;
 
 /// The JSON schema name; bumped when fields change meaning.
@@ -192,17 +193,6 @@ pub struct Report {
     /// Opening a model (`--only load`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load: Option<Load>,
-}
-
-/// The median and 95th percentile of `values` (nearest rank); `None` when empty.
-pub fn median_p95(values: &[f64]) -> Option<(f64, f64)> {
-    if values.is_empty() {
-        return None;
-    }
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let rank = |p: f64| sorted[((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1];
-    Some((rank(0.5), rank(0.95)))
 }
 
 /// The ratio rows of `rows`: every spec row against the separate, uber and floor rows of the same place.
@@ -527,62 +517,6 @@ impl Report {
     }
 }
 
-/// The load section's numbers (medians of `repeats` runs, ms).
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Load {
-    /// The model file's name.
-    pub file: String,
-    /// Its size in bytes.
-    pub bytes: u64,
-    /// Triangles in the opened scene.
-    pub triangles: u64,
-    /// Parts whose normals were computed (the file had none).
-    pub computed_normals: usize,
-    /// Reading and parsing with the format's crate.
-    pub floor_ms: f64,
-    /// `Scene::open`: framing, loading, normals, tangents, vertex order.
-    pub open_ms: f64,
-    /// Opening, uploading and rendering one frame at `size`.
-    pub first_frame_ms: f64,
-    /// The frame's size.
-    pub size: (u32, u32),
-    /// open / floor.
-    pub open_over_floor: f64,
-    /// first frame / floor; the targets are ≤ 2 with normals in the file, ≤ 3 without.
-    pub frame_over_floor: f64,
-    /// Runs each median is of.
-    pub repeats: u32,
-    /// How far the first parse raised the process's resident memory at its peak, in MB (Linux only): what the
-    /// format's crate alone needs, against which opening's peak is judged.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub parse_peak_mb: Option<f64>,
-}
-
-impl Load {
-    /// One paragraph for `bench.md` and the terminal.
-    pub fn summary(&self) -> String {
-        let normals = if self.computed_normals > 0 { "normals computed" } else { "normals from the file" };
-        format!(
-            "Opening {} ({:.0} MB, {} triangles, {normals}): parsing it with its format's crate took {:.0} ms, \
-             opening it as a scene {:.0} ms ({:.2} × the parse), and opening, uploading and rendering one {}×{} \
-             frame {:.0} ms ({:.2} × the parse); medians of {} runs.",
-            self.file,
-            self.bytes as f64 / 1e6,
-            self.triangles,
-            self.floor_ms,
-            self.open_ms,
-            self.open_over_floor,
-            self.size.0,
-            self.size.1,
-            self.first_frame_ms,
-            self.frame_over_floor,
-            self.repeats
-        ) + &self.parse_peak_mb.map_or(String::new(), |mb| {
-            format!(" The first parse raised the resident memory by {mb:.0} MB at its peak.")
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -602,14 +536,6 @@ mod tests {
             cpu_p95_ms: 0.1,
             stats: None,
         }
-    }
-
-    #[test]
-    fn percentiles_use_nearest_rank() {
-        assert_eq!(median_p95(&[]), None);
-        assert_eq!(median_p95(&[3.0]), Some((3.0, 3.0)));
-        let v: Vec<f64> = (1..=20).map(f64::from).collect();
-        assert_eq!(median_p95(&v), Some((10.0, 19.0)));
     }
 
     #[test]

@@ -292,7 +292,7 @@ pub fn fit(
             // No warmup round: the median of the timed frames passes over one slow first frame.
             let samples = runner.measure_many(&at, &drawn, (image_side(size), image_side(size)), 0, options.frames)?;
             for (&c, t) in timed.iter().zip(&samples) {
-                gpu_ms[c][k] = crate::studies::bench::report::median_p95(&t.gpu_ms).map_or(f64::NAN, |m| m.0);
+                gpu_ms[c][k] = crate::studies::bench::median_p95(&t.gpu_ms).map_or(f64::NAN, |m| m.0);
             }
         }
         done += 1;
