@@ -269,6 +269,34 @@ fn a_device_that_is_not_there_is_named_in_the_error() {
     );
 }
 
+/// --device and --validation belong to the commands that draw on the GPU; the CPU-only ones (the reference, the
+/// comparison of two images, writing a mesh, listing the devices) neither offer nor accept them.
+#[test]
+fn the_device_options_are_offered_by_the_commands_that_draw_and_refused_by_the_others() {
+    let dir = temp_dir("device-options");
+    let options = ["--device", "--validation"];
+    for command in ["render", "demo", "bench", "chart", "auto", "error-model", "stability", "gallery"] {
+        let out = shadelab(&dir, &[command, "--help"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success() && options.iter().all(|o| text.contains(o)), "{command}: {text}");
+    }
+    let out = shadelab(&dir, &["--help"]);
+    assert!(options.iter().all(|o| String::from_utf8_lossy(&out.stdout).contains(o)), "shadelab renders");
+    for command in ["reference", "compare", "devices", "export-mesh"] {
+        let out = shadelab(&dir, &[command, "--help"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success() && options.iter().all(|o| !text.contains(o)), "{command}: {text}");
+    }
+    let out = shadelab(&dir, &["reference", "--device", "0", "--size", "8x8", "--out", "r.png"]);
+    assert!(!out.status.success() && stderr(&out).contains("'--device'"), "{}", stderr(&out));
+    assert!(!dir.join("r.png").exists(), "nothing written");
+    // Before the command, where only render's options go (it is the default command): the fix is named.
+    let out = shadelab(&dir, &["--device", "0", "bench", "--out", "b"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("`shadelab bench --help`"), "{}", stderr(&out));
+    assert!(!dir.join("b").exists(), "nothing written");
+}
+
 #[test]
 fn scene_files_render_and_bad_ones_are_located() {
     let dir = temp_dir("scene-files");

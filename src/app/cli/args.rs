@@ -19,13 +19,6 @@ pub struct Cli {
     /// Without a command, `shadelab` renders: `shadelab --reflect phong` is `shadelab render --reflect phong`.
     #[command(flatten)]
     pub render: RenderArgs,
-    /// Vulkan device: an index or part of a name from `shadelab devices` (default: the best by type).
-    #[arg(long, global = true, default_value = "auto")]
-    pub device: DeviceSelector,
-    /// Turn the Khronos validation layer on or off (default: on in debug builds, except for the timed bench,
-    /// chart and auto).
-    #[arg(long, global = true, value_name = "on|off")]
-    pub validation: Option<OnOff>,
     /// Say more: the scene made for an opened model, and the log at level info (RUST_LOG overrides).
     #[arg(short, long, global = true)]
     pub verbose: bool,
@@ -53,6 +46,9 @@ pub enum Command {
         /// Folder for the PNGs, index.html and README.md.
         #[arg(long, default_value = "gallery")]
         out: PathBuf,
+        /// The Vulkan device and the validation layer.
+        #[command(flatten)]
+        gpu: GpuArgs,
     },
     /// Pick each object's cheapest variant whose error stays within a tolerance; write the plan as a scene file.
     Auto(AutoArgs),
@@ -73,6 +69,18 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// The Vulkan device and whether the validation layer runs: options of the commands that draw on the GPU.
+#[derive(Args, Clone)]
+pub struct GpuArgs {
+    /// Vulkan device: an index or part of a name from `shadelab devices` (default: the best by type).
+    #[arg(long, default_value = "auto")]
+    pub device: DeviceSelector,
+    /// Turn the Khronos validation layer on or off (default: on in debug builds, except for the timed bench,
+    /// chart, auto and error-model).
+    #[arg(long, value_name = "on|off")]
+    pub validation: Option<OnOff>,
 }
 
 /// How a model file opened as `--scene` is viewed, and where the scene made for it is saved: options of the
@@ -145,6 +153,9 @@ pub struct RenderArgs {
     /// (linear colour into an sRGB target, the driver's encoder rounding it: what a real-time renderer shows).
     #[arg(long, default_value = "exact", value_enum)]
     pub encode: Encode,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// `reference`'s arguments.
@@ -265,6 +276,9 @@ pub struct ChartArgs {
     /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
     #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
     pub ppd: f64,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// `stability`'s arguments.
@@ -276,6 +290,9 @@ pub struct StabilityArgs {
     /// Fewer cases, tessellations and frames at smaller sizes (seconds): a check that everything runs.
     #[arg(long)]
     pub quick: bool,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// `auto`'s arguments.
@@ -333,6 +350,9 @@ pub struct AutoArgs {
     /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
     #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
     pub ppd: f64,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// `error-model`'s arguments.
@@ -368,6 +388,9 @@ pub struct ErrorModelArgs {
     /// display seen from 0.7 m; a viewer twice as far sees twice as many, and forgives smaller faults.
     #[arg(long, default_value_t = crate::studies::truth::bound::DEFAULT_PPD, value_parser = crate::studies::truth::bound::parse_ppd)]
     pub ppd: f64,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// `demo`'s arguments.
@@ -436,6 +459,9 @@ pub struct DemoArgs {
     /// Print the key and mouse bindings and exit.
     #[arg(long)]
     pub help_keys: bool,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// `bench`'s arguments.
@@ -489,6 +515,9 @@ pub struct BenchArgs {
     /// target, the driver's encoder rounding it, as real-time renderers do).
     #[arg(long, value_delimiter = ',', default_value = "exact", value_enum)]
     pub encode: Vec<Encode>,
+    /// The Vulkan device and the validation layer.
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 /// A switch given as `on` or `off`.

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::args::{
-    AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, ModelArgs, OnOff, ReferenceArgs, RenderArgs,
+    AutoArgs, BenchArgs, ChartArgs, Cli, Command, CompareArgs, DemoArgs, GpuArgs, ModelArgs, OnOff, ReferenceArgs,
+    RenderArgs,
 };
 use super::render::RenderOptions;
 use crate::model::shading::Encode;
@@ -15,8 +16,9 @@ use crate::studies::truth::ColourModel;
 
 /// Runs the command `cli` names and says how it ended: errors on stderr, the exit status returned.
 pub fn run(cli: Cli) -> ExitCode {
-    let validation = cli.validation.map(|v| matches!(v, OnOff::On));
-    let harness = |timing| Harness::new(cli.device.clone(), validation, timing);
+    let harness = |gpu: &GpuArgs, timing| {
+        Harness::new(gpu.device.clone(), gpu.validation.map(|v| matches!(v, OnOff::On)), timing)
+    };
     // From here on no file this run reads can be replaced by what it writes.
     crate::util::protect_inputs();
     let none = ModelArgs::default();
@@ -65,26 +67,31 @@ pub fn run(cli: Cli) -> ExitCode {
     };
     let result = match cli.command {
         Some(Command::Devices) => super::devices().map(|text| print!("{text}")),
-        Some(Command::Demo(args)) => demo(&harness(Timing::Untimed), args),
-        Some(Command::Bench(args)) => bench(&harness(Timing::Timed), args),
+        Some(Command::Demo(args)) => demo(&harness(&args.gpu, Timing::Untimed), args),
+        Some(Command::Bench(args)) => bench(&harness(&args.gpu, Timing::Timed), args),
         Some(Command::ExportMesh { shape, tessellation, out }) => {
             super::render::export_mesh(shape, tessellation, &out).map(|line| println!("{line}"))
         }
-        Some(Command::Render(args)) => render(&harness(Timing::Untimed), args),
+        Some(Command::Render(args)) => render(&harness(&args.gpu, Timing::Untimed), args),
         Some(Command::Reference(args)) => reference(args),
         Some(Command::Compare(args)) => compare(args),
-        Some(Command::Chart(args)) => chart(&harness(Timing::Timed), args),
-        Some(Command::Auto(args)) => auto(&harness(Timing::Timed), args),
-        Some(Command::ErrorModel(args)) => super::live::error_model(&harness(Timing::Timed), args),
-        Some(Command::Gallery { out }) => super::stability::gallery(&harness(Timing::Untimed), &out).map(|written| {
-            println!("wrote {} files in {}", written.len(), out.display());
-        }),
-        Some(Command::Stability(args)) => super::stability::stability(&harness(Timing::Untimed), &args.out, args.quick)
-            .map(|(findings, written)| {
-                findings.iter().for_each(|f| println!("- {}", f.replace("**", "")));
-                println!("\nwrote {} files in {}", written.len(), args.out.display());
-            }),
-        None => render(&harness(Timing::Untimed), cli.render),
+        Some(Command::Chart(args)) => chart(&harness(&args.gpu, Timing::Timed), args),
+        Some(Command::Auto(args)) => auto(&harness(&args.gpu, Timing::Timed), args),
+        Some(Command::ErrorModel(args)) => super::live::error_model(&harness(&args.gpu, Timing::Timed), args),
+        Some(Command::Gallery { out, gpu }) => {
+            super::stability::gallery(&harness(&gpu, Timing::Untimed), &out).map(|written| {
+                println!("wrote {} files in {}", written.len(), out.display());
+            })
+        }
+        Some(Command::Stability(args)) => {
+            super::stability::stability(&harness(&args.gpu, Timing::Untimed), &args.out, args.quick).map(
+                |(findings, written)| {
+                    findings.iter().for_each(|f| println!("- {}", f.replace("**", "")));
+                    println!("\nwrote {} files in {}", written.len(), args.out.display());
+                },
+            )
+        }
+        None => render(&harness(&cli.render.gpu, Timing::Untimed), cli.render),
     };
     // The model's scene is written only once the command has done its work.
     let result = result.and_then(|()| saved_scene.as_ref().map_or(Ok(()), super::saved_scene::save_scene));
@@ -117,7 +124,7 @@ fn named_outputs(cli: &Cli) -> Vec<PathBuf> {
         Some(Command::Bench(a)) => vec![a.out.clone()],
         Some(Command::Chart(a)) => vec![a.out.clone()],
         Some(Command::Stability(a)) => vec![a.out.clone()],
-        Some(Command::Gallery { out }) | Some(Command::ExportMesh { out, .. }) => vec![out.clone()],
+        Some(Command::Gallery { out, .. }) | Some(Command::ExportMesh { out, .. }) => vec![out.clone()],
         Some(Command::Devices) => Vec::new(),
     };
     outputs.retain(|o| !o.as_os_str().is_empty());
