@@ -539,7 +539,10 @@ fn a_gltf_lights_the_scene_with_its_own_lights_and_offers_its_cameras() {
     );
     with_gpu(|_| {
         let o = run("camera:0");
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{stderr}");
+        // glTF is Y-up by its specification: no hint to turn it (and --save-scene: none to print the scene).
+        assert!(stderr.lines().any(|l| l.starts_with("lit.gltf: ") && l.ends_with("; up +y")), "{stderr}");
         let made = Scene::open(dir.join("made.toml").to_str().unwrap()).unwrap();
         assert_eq!(made.camera.position, glam::Vec3::new(0.0, 0.0, 4.0));
         assert!((made.camera.fov_y_degrees - 0.5f32.to_degrees()).abs() < 1e-3);

@@ -215,6 +215,11 @@ fn opening_a_model_says_what_it_holds_in_one_line_and_names_objects_by_the_files
     let line = quiet.lines().find(|l| l.contains("sphere-1.obj")).expect("a summary line");
     assert!(line.contains(" triangles in 1 part"), "{quiet}");
     assert!(!quiet.contains("[camera]"), "the scene is not dumped without -v: {quiet}");
+    // An OBJ file has no up axis of its own: the line says which was taken and how to turn it.
+    assert!(line.ends_with("up +y (-v prints the scene made for it; --up z if it lies on its side)"), "{quiet}");
+    let turned = run(&["--up", "z"]);
+    let line = turned.lines().find(|l| l.contains("sphere-1.obj")).expect("a summary line");
+    assert!(line.ends_with("up +z (-v prints the scene made for it)"), "the axis given: {turned}");
     let verbose = run(&["-v"]);
     assert!(verbose.contains("[camera]") && verbose.contains("fov_axis = \"shorter\""), "{verbose}");
     let _ = std::fs::remove_dir_all(&dir);

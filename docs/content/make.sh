@@ -57,7 +57,8 @@ find "$content" -type f \( -iname '*.gltf' -o -iname '*.glb' -o -iname '*.ply' -
   for m in "${models[@]}"; do
     "$bin" render --scene "$file" --reflect "$m" --size "$size" --out "$out/$stem-$m.png" > /dev/null 2>> "$work/$stem.other.log"
   done
-  summary=$(sed -n 's/ (-v prints the scene made for it)//p' "$log" | head -1)
+  # The summary line without the hints in parentheses at its end.
+  summary=$(grep -m1 ' triangles in ' "$log" | sed 's/ ([^()]*)$//')
   {
     echo
     echo "## $name"

@@ -53,12 +53,7 @@ pub fn run(cli: Cli) -> ExitCode {
         return ExitCode::from(1);
     }
     crate::model::scene::framing::set_model_view(view);
-    let saved_scene = match super::saved_scene::scene_for_model(
-        scene,
-        model.save_scene.as_deref(),
-        &named_outputs(&cli),
-        cli.verbose,
-    ) {
+    let saved_scene = match super::saved_scene::scene_for_model(scene, model, &named_outputs(&cli), cli.verbose) {
         Ok(saved) => saved,
         Err(e) => {
             eprintln!("error: {e:#}");

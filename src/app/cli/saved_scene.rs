@@ -5,20 +5,23 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 
+use super::args::ModelArgs;
 use crate::model::scene::Scene;
 use crate::util::check_writable;
 
-/// With an OBJ model as `scene`: says on stderr what the model holds in one line (with `verbose`, the whole scene
-/// made for it, for the user to edit from), and with `save` checks that path as an output — a `.toml`, writable,
-/// not one of the run's inputs (the model itself) and none of `outputs`, the files the command itself writes — and
-/// returns it with the scene, for [`save_scene`] to write once the command succeeded: a run that fails writes
-/// nothing. `--save-scene` without an OBJ scene is an error.
+/// With a model file as `scene`: says on stderr what the model holds in one line (with `verbose`, the whole scene
+/// made for it, for the user to edit from; where the up axis is the default and the format has none of its own,
+/// how to turn it), and with `--save-scene` checks that path as an output — a `.toml`, writable, not one of the
+/// run's inputs (the model itself) and none of `outputs`, the files the command itself writes — and returns it with
+/// the scene, for [`save_scene`] to write once the command succeeded: a run that fails writes nothing.
+/// `--save-scene` without a model as the scene is an error.
 pub fn scene_for_model(
     scene: Option<&str>,
-    save: Option<&Path>,
+    model: &ModelArgs,
     outputs: &[PathBuf],
     verbose: bool,
 ) -> anyhow::Result<Option<(PathBuf, String)>> {
+    let save = model.save_scene.as_deref();
     let Some(obj) = scene.filter(|s| crate::model::scene::is_model(Path::new(s))) else {
         if save.is_some() {
             anyhow::bail!(
@@ -37,7 +40,17 @@ pub fn scene_for_model(
     if verbose {
         eprintln!("{text}");
     }
-    let hint = if save.is_some() || verbose { "" } else { " (-v prints the scene made for it)" };
+    // glTF is Y-up by its specification; OBJ, PLY and STL say nothing, and scans and CAD models are often Z-up.
+    let gltf =
+        Path::new(obj).extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    let hints: Vec<&str> = [
+        (save.is_none() && !verbose).then_some("-v prints the scene made for it"),
+        (model.up.is_none() && !gltf).then_some("--up z if it lies on its side"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let hint = if hints.is_empty() { String::new() } else { format!(" ({})", hints.join("; ")) };
     eprintln!("{}{hint}", Scene::model_summary(Path::new(obj))?);
     let Some(path) = save else { return Ok(None) };
     check_writable(path).with_context(|| format!("--save-scene {}", path.display()))?;
