@@ -174,8 +174,13 @@ fn the_scene_made_for_a_model_saved_and_loaded_renders_the_same() {
     let run = |args: &[&str]| {
         std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).current_dir(&dir).output().unwrap()
     };
-    let out = run(&["export-mesh", "cube", "--out", "cube.obj", "--save-scene", "cube.toml"]);
+    let out = run(&["reference", "--size", "16x12", "--out", "d.png", "--save-scene", "d.toml"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "--save-scene without a model as --scene is accepted");
+    assert!(stderr.contains("--save-scene needs a model file"), "{stderr}");
+    assert!(!dir.join("d.png").exists() && !dir.join("d.toml").exists(), "refused before anything is written");
+    let out = run(&["export-mesh", "cube", "--out", "cube.obj", "--save-scene", "cube.toml"]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("'--save-scene'"));
     let out = run(&[
         "reference",
         "--scene",

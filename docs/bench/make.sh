@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# The benchmark's committed tables and its regression guard. Builds BASE (default HEAD: run this before
-# committing a shader or pass change, so the baseline is the revision before it) in a temporary worktree, then
-# times BASE's binary and this tree's in ROUNDS rounds of `shadelab bench --only draw` on the default scene (both
-# encodes where BASE has `--encode`), the order alternating round by round, each new run `--compare`d against the
-# latest base run. Writes docs/bench/baseline.json (BASE's last run), docs/bench/bench.{json,csv,md} (this tree's
-# last run; docs/benchmarks.md includes bench.md), docs/bench/compare.md (per row: both medians, the median over
-# the rounds of now/base and the rounds' lowest and highest) and docs/bench/sources.txt, the digest of what the
-# timings depend on (tests/bench.rs fails when the shaders, the pass or the timing loop change without this being
-# run again). Run from the repository root after `cargo build --release` (SHADELAB names another binary;
-# CARGO_TARGET_DIR is honoured). ROUNDS (default 4, an even count so that each binary goes first as often) and
-# FRAMES (60) as arguments after BASE. Takes about twelve minutes on 2 cores.
+# The benchmark's committed tables and its regression guard. Builds BASE (default HEAD: run this before committing a
+# shader or pass change, so the baseline is the revision before it) in a temporary worktree, then times BASE's
+# binary and this tree's in ROUNDS rounds of `shadelab bench --only draw` on the default scene (both encodes where
+# BASE has `--encode`), the order alternating round by round (each new run also runs `--compare` against the latest
+# base run before it, so the comparison itself is exercised). Writes docs/bench/baseline.json (BASE's last run),
+# docs/bench/bench.{json,csv,md} (this tree's last run; docs/benchmarks.md includes bench.md), docs/bench/compare.md
+# (per row: both medians, the median over the rounds of now/base, each round's two runs paired, and the rounds'
+# lowest and highest) and docs/bench/sources.txt, the digest of what the timings depend on (tests/bench.rs fails
+# when the shaders, the pass or the timing loop change without this being run again). Run from the repository root
+# after `cargo build --release` (SHADELAB names another binary; CARGO_TARGET_DIR is honoured). ROUNDS (default 4, an
+# even count so that each binary goes first as often) and FRAMES (60) as arguments after BASE. Takes about twelve
+# minutes on 2 cores.
 set -euo pipefail
 base="${1:-HEAD}"
 rounds="${2:-4}"
@@ -31,8 +32,7 @@ sweep=(bench --frames "$frames" --only draw --validation off)
 help="$("$old" bench --help)"
 if [[ $help == *--encode* ]]; then sweep+=(--encode exact,driver); fi
 # The order alternates (base then new, new then base, ...): this machine's speed drifts by tens of percent over
-# a run's length, and a fixed order would charge the drift to one side. Each new run is `--compare`d against the
-# latest base run.
+# a run's length, and a fixed order would charge the drift to one side. The table pairs each round's two runs.
 run_base() {
     "$old" "${sweep[@]}" --out "$work/base-$1" > "$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
 }
@@ -67,7 +67,7 @@ _, old = rows(f"{work}/base-{rounds}/bench.json")
 print(f"`docs/bench/make.sh`: `shadelab bench --only draw` on the default scene (both binaries the same sweep), revision")
 print(f"{meta['git_revision']} against the baseline {base} (docs/bench/baseline.json), {rounds} alternating rounds of")
 print(f"{meta['frames']} frames on {meta['cpu']}; the last round's medians in ms, and the median over the rounds of")
-print("now / base with the rounds' lowest and highest (`bench --compare` prints each round's). The order alternates")
+print("now / base (each round's two runs paired) with the rounds' lowest and highest. The order alternates")
 print("round by round; on a shared machine whole runs drift by tens of percent, so read a row by its range.")
 print()
 print("| variant | build | encode | size | base ms | now ms | now / base | rounds |")

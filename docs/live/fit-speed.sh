@@ -5,7 +5,7 @@
 # `--auto 0.02` and no cache, as a user would, each table's model as it became ready — fitted, or shared with a
 # table of the same mesh and material lit alike. Writes docs/live/fit-speed.md. Run from the repository root after
 # `cargo build --release` (SHADELAB names another binary); needs an X display or xvfb-run. About five minutes on
-# 2 cores (more with SHADELAB_OLD).
+# 2 cores (twice that with SHADELAB_OLD, whose parts scene is also opened, right after this build's).
 set -euo pipefail
 bin="$(realpath "${SHADELAB:-target/release/shadelab}")"
 root="$(pwd)"
@@ -25,13 +25,20 @@ for run in 1 2 3; do
     fitted "$bin" new "$run" >> "$work/default.txt"
     if [ -n "$old" ]; then fitted "$old" old "$run" >> "$work/default.txt"; fi
 done
-printf 'settle\nquit\n' > "$work/settle.txt"
-(cd "$work" && "${x[@]}" "$bin" demo --scene "$root/assets/scenes/parts.toml" --auto 0.02 --model-cache none \
-    --size 800x600 --labels off --script settle.txt 2> /dev/null) > "$work/parts.txt"
+# After the models, frames enough for the planned frame's time against the all-finest one (timed every 30th).
+printf 'settle\nframes 700\nquit\n' > "$work/settle.txt"
+# parts BINARY OUT: the parts scene planned live, as a user opens it.
+parts() {
+    (cd "$work" && "${x[@]}" "$1" demo --scene "$root/assets/scenes/parts.toml" --auto 0.02 --model-cache none \
+        --size 800x600 --labels off --script settle.txt 2> /dev/null) > "$2"
+}
+parts "$bin" "$work/parts.txt"
+if [ -n "$old" ]; then parts "$old" "$work/parts-old.txt"; else : > "$work/parts-old.txt"; fi
 
-python3 - "$work/default.txt" "$work/parts.txt" "$device" "$(git rev-parse --short HEAD)" "${old:+yes}" > "$out" <<'EOF'
+python3 - "$work/default.txt" "$work/parts.txt" "$work/parts-old.txt" "$device" "$(git rev-parse --short HEAD)" "${old:+yes}" > "$out" <<'EOF'
 import re, statistics, sys
-default, parts, device, revision, with_old = open(sys.argv[1]).read().split("\n"), open(sys.argv[2]).read(), *sys.argv[3:6]
+default, parts, parts_old = open(sys.argv[1]).read().split("\n"), open(sys.argv[2]).read(), open(sys.argv[3]).read()
+device, revision, with_old = sys.argv[4:7]
 runs = {}
 for line in filter(None, default):
     label, run, *name, seconds = line.split()
@@ -59,9 +66,10 @@ median = statistics.median(totals["new"])
 print(f"\nMedian of the runs: **{median:.1f} s** for the default scene" + (
     f", {statistics.median(totals['old']):.1f} s before (median ratio "
     f"{statistics.median(o / n for o, n in zip(totals['old'], totals['new'])):.1f})." if with_old else "."))
-rows = re.findall(r"planning: (.+)'s error model ready ([0-9.]+) s after planning began \((.+?); (\d+) of (\d+) tables\)", parts)
+ready = r"planning: (.+)'s error model ready ([0-9.]+) s after planning began \((.+?); (\d+) of (\d+) tables\)"
+rows = re.findall(ready, parts)
 print(f"\nThe 27 tables of `assets/scenes/parts.toml` opened with `demo --auto 0.02 --model-cache none` at 800x600, the "
-      "window drawing meanwhile; the largest on screen first. Each table's model as it became ready:\n")
+      "window redrawing its still views four times a second meanwhile; the largest on screen first. Each table's model as it became ready:\n")
 print("| table | ready after (s) | how | tables ready |\n|---|---|---|---|")
 for name, after, how, k, n in rows:
     how = "shared: " + how if how.startswith("another") else how
@@ -70,6 +78,10 @@ fits = sum(1 for r in rows if r[2].startswith("fitted"))
 if rows:
     print(f"\n{fits} fits for {len(rows)} tables; the largest four ready after {rows[min(3, len(rows) - 1)][1]} s, "
           f"all after {rows[-1][1]} s.")
+old_rows = re.findall(ready, parts_old)
+if rows and old_rows:
+    print(f"\nThe build before this work, run right after: the largest four ready after "
+          f"{old_rows[min(3, len(old_rows) - 1)][1]} s, all after {old_rows[-1][1]} s.")
 for line in parts.splitlines():
     if line.startswith("live planning: "):
         print("\nSettled: " + line[len("live planning: "):] + ".")

@@ -34,7 +34,7 @@ const SETTLE_TIMEOUT: Duration = Duration::from_secs(120);
 
 /// How often still views are redrawn while live planning fits a model: to show the fit's progress and take up
 /// the models that landed (each changes the plan).
-pub const FITTING_REFRESH: Duration = Duration::from_millis(250);
+pub(super) const FITTING_REFRESH: Duration = Duration::from_millis(250);
 
 pub(super) struct Running {
     pub renderer: WindowRenderer,
@@ -167,7 +167,7 @@ impl App {
             && self.changed_at < self.drawn_at
             && self.input_at < self.drawn_at
             && self.drawn_at.elapsed() < FITTING_REFRESH
-            && self.planning.as_ref().is_some_and(|p| p.on && p.busy())
+            && self.planning.as_ref().is_some_and(|p| p.on && p.fitting())
     }
 
     /// The area the views tile: the window, less the lab panel where it is shown (as last drawn), so the panel

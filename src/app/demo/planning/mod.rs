@@ -500,6 +500,11 @@ impl Planning {
         self.units.iter().map(|u| u.objects.clone()).collect()
     }
 
+    /// Whether a model is being fitted (the window redraws still views only now and then meanwhile).
+    pub fn fitting(&self) -> bool {
+        self.fitting > 0
+    }
+
     /// Whether a tessellation or a model is still on its way (a script's `settle` waits for them).
     pub fn busy(&self) -> bool {
         self.fitting > 0 || self.units.iter().any(|u| u.pending.is_some())
