@@ -7,6 +7,7 @@ use anyhow::Context as _;
 
 use super::args::ModelArgs;
 use crate::model::scene::Scene;
+use crate::model::scene::model_file::{MODEL_EXTENSIONS, ModelFormat};
 use crate::util::check_writable;
 
 /// With a model file as `scene`: says on stderr what the model holds in one line (with `verbose`, the whole scene
@@ -25,7 +26,7 @@ pub fn scene_for_model(
     let Some(obj) = scene.filter(|s| crate::model::scene::is_model(Path::new(s))) else {
         if save.is_some() {
             anyhow::bail!(
-                "--save-scene needs a model file (.obj, .gltf, .glb, .ply, .stl) as --scene (a scene file is already one)"
+                "--save-scene needs a model file ({MODEL_EXTENSIONS}) as --scene (a scene file is already one)"
             );
         }
         return Ok(None);
@@ -41,8 +42,7 @@ pub fn scene_for_model(
         eprintln!("{text}");
     }
     // glTF is Y-up by its specification; OBJ, PLY and STL say nothing, and scans and CAD models are often Z-up.
-    let gltf =
-        Path::new(obj).extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    let gltf = ModelFormat::of(Path::new(obj)) == Some(ModelFormat::Gltf);
     let hints: Vec<&str> = [
         (save.is_none() && !verbose).then_some("-v prints the scene made for it"),
         (model.up.is_none() && !gltf).then_some("--up z if it lies on its side"),
